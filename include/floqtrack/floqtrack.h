@@ -1,0 +1,16 @@
+/* floqtrack — umbrella header. */
+#ifndef FLOQTRACK_H
+#define FLOQTRACK_H
+
+#include "floqtrack/status.h"
+#include "floqtrack/model.h"
+#include "floqtrack/floquet.h"
+#include "floqtrack/bands.h"
+#include "floqtrack/study.h"
+#include "floqtrack/table.h"
+
+#define FLOQTRACK_VERSION "0.1.0"
+
+const char *ft_version(void);
+
+#endif

@@ -1,0 +1,153 @@
+/* floqtrack — the track model: rail, support chains, layouts and the periodic cell.
+ *
+ * Data flow: a study fills ft_rail, ft_support and ft_layout (plain structs, SI units); then
+ * ft_cell_build turns the layout into one periodic cell (a supercell with any number of support
+ * bodies). Every analysis reads an ft_cell and nothing else of the study.
+ *
+ * Conventions (see docs/theory-bands.md): time dependence exp(+i omega t); a loss factor eta
+ * turns a stiffness k into k (1 + i eta) at every frequency (for the rail it multiplies E and G);
+ * a viscous damping c turns it into k + i omega c; the rail density is mass / A.
+ */
+#ifndef FLOQTRACK_MODEL_H
+#define FLOQTRACK_MODEL_H
+
+#include <complex.h>
+#include <stddef.h>
+
+#include "floqtrack/status.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+typedef enum ft_beam_theory {
+    FT_BEAM_EULER_BERNOULLI = 0,
+    FT_BEAM_RAYLEIGH = 1,
+    FT_BEAM_TIMOSHENKO = 2
+} ft_beam_theory;
+
+/* The rail, per rail (not per track). A, G, kappa are read only where the beam theory needs
+ * them (A: Rayleigh and Timoshenko; G, kappa: Timoshenko). */
+typedef struct ft_rail {
+    ft_beam_theory beam;
+    double E;           /* Young's modulus, Pa                      */
+    double I;           /* second moment of area, m^4               */
+    double mass;        /* mass per unit length, kg/m               */
+    double A;           /* cross-section area, m^2                  */
+    double G;           /* shear modulus, Pa                        */
+    double kappa;       /* shear coefficient, -                     */
+    double loss_factor; /* multiplies E and G as (1 + i eta)        */
+} ft_rail;
+
+/* A visco-elastic element: K(omega) = stiffness (1 + i loss_factor) + i omega damping. */
+typedef struct ft_spring {
+    double stiffness;   /* N/m (N m/rad for rotational, N/m^2 for a foundation) */
+    double loss_factor; /* -                                                    */
+    double damping;     /* N s/m (N m s/rad, N s/m^2)                           */
+} ft_spring;
+
+typedef enum ft_support_kind {
+    FT_SUPPORT_ELASTIC = 0, /* pad [-> sleeper mass -> ballast] -> ground */
+    FT_SUPPORT_RIGID = 1    /* rigid simple support: w = 0, rotation free */
+} ft_support_kind;
+
+/* One support chain. The pad is per fastener. A sleeper needs a ballast under it; a chain
+ * without sleeper and ballast is a pad to ground. Pitch quantities are used by sleepers with
+ * more than one fastener (double-fastener layout) only. */
+typedef struct ft_support {
+    ft_support_kind kind;
+    ft_spring pad;              /* per fastener                                  */
+    int has_sleeper;            /* 0: pad to ground (or pad in series with ballast) */
+    double sleeper_mass;        /* kg, the share of the sleeper carried by this rail */
+    double sleeper_pitch_inertia; /* kg m^2, about the sleeper centre (double-fastener) */
+    int has_ballast;
+    ft_spring ballast;          /* heave, N/m                                     */
+    ft_spring ballast_pitch;    /* pitch, N m/rad (double-fastener)               */
+} ft_support;
+
+/* Dynamic stiffness of a single-fastener support chain seen by the rail (N/m):
+ * K = kp (kb - omega^2 Ms) / (kp + kb - omega^2 Ms). Rigid supports return INFINITY. */
+double complex ft_support_point_stiffness(const ft_support *support, double omega);
+
+/* K(omega) of one spring, with or without damping. */
+double complex ft_spring_stiffness(const ft_spring *spring, double omega, int undamped);
+
+typedef enum ft_layout_kind {
+    FT_LAYOUT_CLASSIC = 0,
+    FT_LAYOUT_BIPERIODIC = 1,
+    FT_LAYOUT_VSHAPED = 2,
+    FT_LAYOUT_DOUBLE_FASTENER = 3,
+    FT_LAYOUT_CUSTOM = 4,
+    FT_LAYOUT_CONTINUOUS = 5
+} ft_layout_kind;
+
+/* One support of a custom layout: position in the cell and the support chain to use. */
+typedef struct ft_custom_support {
+    double x;              /* m, 0 <= x < period                         */
+    ft_support support;    /* resolved chain (default or a named type)   */
+} ft_custom_support;
+
+typedef struct ft_layout {
+    ft_layout_kind kind;
+    double spacing;        /* classic, v-shaped (mean sleeper spacing), double-fastener  */
+    double spacings[2];    /* bi-periodic                                                 */
+    double angle_deg;      /* v-shaped: skew of each sleeper from the perpendicular       */
+    double gauge;          /* v-shaped: lateral distance between the rails' fastenings, m */
+    double fastener_gap;   /* double-fastener: distance between the two fasteners, m      */
+    double period;         /* custom; continuous: reference length for mu (default 1 m)   */
+    size_t n_custom;
+    ft_custom_support *custom; /* custom supports (not owned by the layout) */
+} ft_layout;
+
+/* One support body of the periodic cell: a sleeper (or a pad to ground, or a rigid pin)
+ * attached to the rail at one or two fastener positions. */
+typedef struct ft_support_body {
+    ft_support support;
+    int n_fasteners;       /* 1 or 2                                   */
+    double x[2];           /* fastener positions in the cell, m        */
+    double x_centre;       /* sleeper centre (pitch lever arms), m     */
+} ft_support_body;
+
+/* The one model every analysis reads. Built by ft_cell_build; freed by ft_cell_free. */
+typedef struct ft_cell {
+    ft_rail rail;
+    double period;             /* m: mu is given per period                       */
+    int continuous;            /* 1: Winkler foundation, no discrete supports      */
+    ft_spring foundation;      /* N/m^2: continuous foundation stiffness per metre */
+    size_t n_bodies;
+    ft_support_body *bodies;   /* owned; sorted by x_centre; fasteners in [0, period) */
+} ft_cell;
+
+/* Build the periodic cell of a layout. `support` is the chain used where a layout does not
+ * name one; `foundation` is read for FT_LAYOUT_CONTINUOUS only. On error, writes a message of
+ * at most errlen bytes into err (if not NULL) and leaves *cell empty. */
+ft_status ft_cell_build(ft_cell *cell, const ft_rail *rail, const ft_support *support,
+                        const ft_spring *foundation, const ft_layout *layout,
+                        char *err, size_t errlen);
+
+/* A deep copy of a cell built by hand or by ft_cell_build (for variants and tests). */
+ft_status ft_cell_copy(ft_cell *dst, const ft_cell *src);
+
+void ft_cell_free(ft_cell *cell);
+
+/* Check a cell for physical sense (positive stiffnesses, masses, spacings; fasteners inside
+ * the period). Returns FT_OK or FT_ERR_INVALID with a message. */
+ft_status ft_cell_validate(const ft_cell *cell, char *err, size_t errlen);
+
+/* The distinct distances between consecutive rail fasteners (including the one across the
+ * cell boundary), sorted ascending. Returns their number (at most max_spans written). */
+size_t ft_cell_span_lengths(const ft_cell *cell, double *spans, size_t max_spans);
+
+/* Pinned-pinned frequency (Hz) of mode n of a span of length L simply supported at both ends,
+ * undamped rail: Euler-Bernoulli f = n^2 pi/(2 L^2) sqrt(EI/m); Rayleigh and Timoshenko from
+ * their exact frequency equations with k = n pi / L (lower, bending root). */
+double ft_pinned_pinned_hz(const ft_rail *rail, double span, int n);
+
+const char *ft_beam_theory_name(ft_beam_theory beam);
+const char *ft_layout_kind_name(ft_layout_kind kind);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif

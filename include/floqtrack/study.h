@@ -1,0 +1,97 @@
+/* floqtrack — study files: YAML in, plain structs (SI units) out.
+ *
+ * ft_study_load parses a study file strictly (unknown keys, missing keys, wrong types and
+ * unphysical values are errors), applies command-line overrides, fills defaults and expands a
+ * `sweep:` into cases. On error it fills one diagnostic that names file, line, column and key
+ * path; ft_diag_format renders it as "FILE:LINE:COL: key.path: what is wrong (expected ...)".
+ * See docs/study-format.md for every key.
+ */
+#ifndef FLOQTRACK_STUDY_H
+#define FLOQTRACK_STUDY_H
+
+#include <stddef.h>
+
+#include "floqtrack/bands.h"
+#include "floqtrack/model.h"
+#include "floqtrack/status.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+typedef struct ft_diag {
+    char file[512];     /* study file, or "--set" for a command-line override */
+    int line;           /* 1-based; 0 when unknown                            */
+    int column;         /* 1-based; 0 when unknown                            */
+    char path[256];     /* key path, e.g. "support.pad.stiffness"             */
+    char message[768];  /* what is wrong (what was expected)                  */
+} ft_diag;
+
+/* Render a diagnostic as one line (no newline). Returns the length snprintf would write. */
+int ft_diag_format(const ft_diag *diag, char *buf, size_t len);
+
+/* A command-line override `--set path=value`; value is YAML text (scalar or flow node). */
+typedef struct ft_override {
+    const char *path;
+    const char *value;
+} ft_override;
+
+typedef struct ft_named_support {
+    char name[64];
+    ft_support support;
+} ft_named_support;
+
+/* One custom-layout support as written in the study (type name kept for run.json). */
+typedef struct ft_study_custom_support {
+    double x;
+    char type[64];       /* "" for the top-level support */
+} ft_study_custom_support;
+
+typedef struct ft_study {
+    char title[256];
+    ft_rail rail;
+    int has_support;             /* 0 for a continuous layout                    */
+    ft_support support;          /* top-level support (or rigid)                 */
+    int has_foundation;
+    ft_spring foundation;        /* continuous layout: N/m^2                     */
+    ft_layout layout;            /* layout.custom points into custom_resolved    */
+    size_t n_support_types;
+    ft_named_support *support_types;
+    size_t n_custom;
+    ft_study_custom_support *custom;       /* as written                        */
+    ft_custom_support *custom_resolved;    /* with the support chain filled in  */
+    int bands_enabled;
+    ft_bands_request bands;
+} ft_study;
+
+/* One case of a study: the study itself, and for a sweep the key paths and values that make
+ * this case (values as YAML text, as written). */
+typedef struct ft_study_case {
+    ft_study study;
+    size_t n_swept;
+    char **swept_paths;
+    char **swept_values;
+} ft_study_case;
+
+typedef struct ft_study_set {
+    char *path;          /* the study file                         */
+    int is_sweep;        /* 1 when the file had a sweep: key       */
+    size_t n_cases;
+    ft_study_case *cases;
+} ft_study_set;
+
+/* Load, validate and expand a study file. overrides may be NULL when n_overrides is 0.
+ * Returns FT_OK, FT_ERR_STUDY (diag filled), FT_ERR_IO (diag filled) or FT_ERR_NOMEM. */
+ft_status ft_study_load(const char *path, const ft_override *overrides, size_t n_overrides,
+                        ft_study_set *set, ft_diag *diag);
+
+void ft_study_set_free(ft_study_set *set);
+
+/* Build the periodic cell a study describes (wraps ft_cell_build). */
+ft_status ft_study_build_cell(const ft_study *study, ft_cell *cell, char *err, size_t errlen);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif

@@ -1,0 +1,53 @@
+project('floqtrack', 'c',
+  version : '0.1.0',
+  license : 'MIT',
+  meson_version : '>= 1.0.0',
+  default_options : ['c_std=c11', 'warning_level=3', 'buildtype=release', 'b_ndebug=if-release'])
+
+cc = meson.get_compiler('c')
+
+# Dependencies: Debian 12 packages only (see tools/setup).
+m_dep = cc.find_library('m', required : true)
+fyaml_dep = dependency('libfyaml')
+jsonc_dep = dependency('json-c')
+lapacke_dep = dependency('lapacke')
+lapack_dep = dependency('lapack')
+blas_dep = dependency('openblas')
+gsl_dep = dependency('gsl')
+
+add_project_arguments('-D_POSIX_C_SOURCE=200809L', language : 'c')
+
+inc = include_directories('include', 'src')
+
+ft_sources = []
+ft_deps = [m_dep, fyaml_dep, jsonc_dep, lapacke_dep, lapack_dep, blas_dep, gsl_dep]
+
+conf = configuration_data()
+conf.set_quoted('FT_VERSION', meson.project_version())
+conf.set_quoted('FT_SOURCE_PLOTS_DIR', meson.current_source_dir() / 'plots')
+conf.set_quoted('FT_INSTALL_PLOTS_DIR', get_option('prefix') / get_option('datadir') / 'floqtrack' / 'plots')
+configure_file(output : 'ft_config.h', configuration : conf)
+config_inc = include_directories('.')
+
+subdir('src')
+
+libfloqtrack = both_libraries('floqtrack', ft_sources,
+  include_directories : [inc, config_inc],
+  dependencies : ft_deps,
+  version : meson.project_version(),
+  install : true)
+
+floqtrack_dep = declare_dependency(link_with : libfloqtrack.get_static_lib(),
+  include_directories : [inc, config_inc], dependencies : ft_deps)
+
+install_subdir('include/floqtrack', install_dir : get_option('includedir'))
+install_subdir('plots', install_dir : get_option('datadir') / 'floqtrack')
+
+pkg = import('pkgconfig')
+pkg.generate(libfloqtrack,
+  description : 'Floquet analysis of periodically supported railway track',
+  requires_private : ['libfyaml', 'json-c', 'lapacke', 'gsl'])
+
+subdir('src/cli')
+subdir('tests')
+subdir('bench')

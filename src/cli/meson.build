@@ -1,0 +1,3 @@
+floqtrack_exe = executable('floqtrack', files('main.c'),
+  dependencies : floqtrack_dep,
+  install : true)

@@ -1,0 +1,6 @@
+# Each group folder adds its own tests; test programs link the static library.
+subdir('bands')
+subdir('reference')
+subdir('study')
+subdir('output')
+subdir('moving')
