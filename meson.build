@@ -15,7 +15,10 @@ lapack_dep = dependency('lapack')
 blas_dep = dependency('openblas')
 gsl_dep = dependency('gsl')
 
-add_project_arguments('-D_POSIX_C_SOURCE=200809L', language : 'c')
+add_project_arguments('-D_XOPEN_SOURCE=700', language : 'c')
+# Complex division with range reduction but without the C99 Annex G NaN/inf recovery calls:
+# the solver never divides by infinities, and the libgcc fallback dominated its profile.
+add_project_arguments(cc.get_supported_arguments('-fcx-fortran-rules'), language : 'c')
 
 inc = include_directories('include', 'src')
 

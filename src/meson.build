@@ -1,4 +1,5 @@
 # Each stage folder appends its sources to ft_sources.
+ft_sources += files('floqtrack.c')
 subdir('study')
 subdir('model')
 subdir('floquet')

@@ -13,6 +13,7 @@
 
 #include "floqtrack/model.h"
 #include "floqtrack/status.h"
+#include "floqtrack/table.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -67,6 +68,16 @@ ft_status ft_bands_execute(ft_bands_plan *plan, ft_bands_result *result);
 const char *ft_bands_errmsg(const ft_bands_plan *plan);
 void ft_bands_plan_destroy(ft_bands_plan *plan);
 void ft_bands_result_free(ft_bands_result *result);
+
+/* Result tables for the writers: bands.csv (f_hz,wave,mu_re,mu_im,decay_db_per_m),
+ * band_edges.csv (band,kind,f_lo_hz,f_hi_hz) and pinned_pinned.csv (span_m,mode,f_hz).
+ * The caller destroys the three tables. */
+ft_status ft_bands_tables(const ft_bands_result *result, ft_table **bands, ft_table **edges,
+                          ft_table **pinned_pinned);
+
+/* The first stopping band that lies above a passing band (NULL if none): the headline
+ * figure of a sweep. */
+const ft_band *ft_bands_first_stop(const ft_bands_result *result);
 
 /* The frequency grid a request describes (n written to *n; caller frees). */
 ft_status ft_bands_grid(const ft_bands_request *request, double **f_hz, size_t *n);

@@ -28,6 +28,8 @@ typedef struct ft_floquet ft_floquet;
 
 typedef struct ft_floquet_options {
     double f_max_hz;   /* highest frequency the plan must serve (span subdivision); 0: 10 kHz */
+    int force_cut;     /* 1: cut the cell at cut_x instead of the middle of its largest free gap */
+    double cut_x;      /* m, a rail section free of fasteners (no support may straddle it)  */
 } ft_floquet_options;
 
 /* One Bloch wave decaying (or, undamped, carrying energy) towards +x. */

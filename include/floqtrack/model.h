@@ -31,7 +31,7 @@ typedef enum ft_beam_theory {
 typedef struct ft_rail {
     ft_beam_theory beam;
     double E;           /* Young's modulus, Pa                      */
-    double I;           /* second moment of area, m^4               */
+    double second_moment; /* I, second moment of area, m^4 (named so: <complex.h> owns I) */
     double mass;        /* mass per unit length, kg/m               */
     double A;           /* cross-section area, m^2                  */
     double G;           /* shear modulus, Pa                        */

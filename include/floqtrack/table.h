@@ -30,6 +30,13 @@ size_t ft_table_rows(const ft_table *table);
 size_t ft_table_cols(const ft_table *table);
 const char *ft_table_column_name(const ft_table *table, size_t col);
 double ft_table_get_double(const ft_table *table, size_t row, size_t col);
+/* Typed access. Out-of-range indices or a column of another type give NaN (get_double), 0
+ * (get_int) or NULL (get_text, column_name); column_type gives FT_COL_DOUBLE for a bad col. */
+ft_column_type ft_table_column_type(const ft_table *table, size_t col);
+long ft_table_get_int(const ft_table *table, size_t row, size_t col);
+const char *ft_table_get_text(const ft_table *table, size_t row, size_t col);
+/* Index of the column called name: FT_OK and *col, or FT_ERR_INVALID if there is none. */
+ft_status ft_table_find_column(const ft_table *table, const char *name, size_t *col);
 /* Write the table as CSV to path via a temporary file in the same folder and rename(2).
  * Non-finite doubles are refused (FT_ERR_NUMERIC): numerical trouble is never written out. */
 ft_status ft_table_write_csv(const ft_table *table, const char *path, char *err, size_t errlen);

@@ -1,1 +1,546 @@
-int main(void) { return 0; }
+/* floqtrack — the command-line tool.
+ *
+ *   floqtrack run STUDY -o OUTDIR [--set key.path=value]... [--no-plot] [--quiet]
+ *   floqtrack check STUDY [--set key.path=value]...
+ *
+ * Data flow: study file -> cases -> cell -> analyses -> result tables -> staged files ->
+ * commit -> plots. Everything is computed before the first file is created, so a study or
+ * numerical error leaves nothing behind. Exit status: 0 success, 1 numerical or I/O failure,
+ * 2 usage or study-file error.
+ */
+#include <json-c/json.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+#include <unistd.h>
+
+#include "floqtrack/floqtrack.h"
+#include "output/output.h"
+#include "study/study_json.h"
+
+enum { EXIT_NUMERIC = 1, EXIT_USAGE = 2 };
+
+typedef struct cli_options {
+    const char *command;
+    const char *study;
+    const char *outdir;
+    ft_override *overrides;
+    size_t n_overrides;
+    int no_plot;
+    int quiet;
+} cli_options;
+
+typedef struct case_result {
+    ft_bands_result bands;
+    int has_bands;
+} case_result;
+
+static double now_seconds(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+static void usage(FILE *f)
+{
+    fputs("usage: floqtrack run STUDY -o OUTDIR [--set key.path=value]... [--no-plot] [--quiet]\n"
+          "       floqtrack check STUDY [--set key.path=value]...\n"
+          "       floqtrack --version\n"
+          "\n"
+          "run    computes every analysis of the study and writes its tables (CSV), run.json\n"
+          "       and plots into OUTDIR (a sweep writes OUTDIR/case-NNN/ and OUTDIR/cases.csv)\n"
+          "check  validates the study and prints what it describes, writes nothing\n"
+          "\n"
+          "--set key.path=value  override a study key (value in YAML), e.g. --set layout.spacing=0.65\n"
+          "--no-plot             do not render plots (batch runs)\n"
+          "--quiet               print nothing but errors\n"
+          "exit status: 0 ok, 1 numerical or I/O failure, 2 usage or study-file error\n",
+          f);
+}
+
+static int parse_args(int argc, char **argv, cli_options *o)
+{
+    memset(o, 0, sizeof *o);
+    if (argc < 2) {
+        usage(stderr);
+        return -1;
+    }
+    o->command = argv[1];
+    o->overrides = calloc((size_t)argc, sizeof *o->overrides);
+    if (!o->overrides)
+        return -1;
+    for (int i = 2; i < argc; i++) {
+        const char *a = argv[i];
+        if (!strcmp(a, "-o") || !strcmp(a, "--output")) {
+            if (++i >= argc) {
+                fprintf(stderr, "floqtrack: %s needs a folder\n", a);
+                return -1;
+            }
+            o->outdir = argv[i];
+        } else if (!strcmp(a, "--set")) {
+            if (++i >= argc || !strchr(argv[i], '=')) {
+                fprintf(stderr, "floqtrack: --set needs key.path=value\n");
+                return -1;
+            }
+            char *eq = strchr(argv[i], '=');
+            *eq = '\0';
+            o->overrides[o->n_overrides].path = argv[i];
+            o->overrides[o->n_overrides].value = eq + 1;
+            o->n_overrides++;
+        } else if (!strcmp(a, "--no-plot")) {
+            o->no_plot = 1;
+        } else if (!strcmp(a, "--quiet") || !strcmp(a, "-q")) {
+            o->quiet = 1;
+        } else if (a[0] == '-') {
+            fprintf(stderr, "floqtrack: unknown option %s\n", a);
+            return -1;
+        } else if (!o->study) {
+            o->study = a;
+        } else {
+            fprintf(stderr, "floqtrack: unexpected argument %s\n", a);
+            return -1;
+        }
+    }
+    if (!o->study) {
+        fprintf(stderr, "floqtrack: %s needs a study file\n", o->command);
+        return -1;
+    }
+    if (!strcmp(o->command, "run") && !o->outdir) {
+        fprintf(stderr, "floqtrack: run needs an output folder (-o OUTDIR)\n");
+        return -1;
+    }
+    return 0;
+}
+
+/* ---- analyses ------------------------------------------------------------------------- */
+
+static int run_case(const char *file, size_t index, int is_sweep, const ft_study *study,
+                    case_result *res)
+{
+    char err[512];
+    ft_cell cell;
+    ft_status st = ft_study_build_cell(study, &cell, err, sizeof err);
+    if (st != FT_OK) {
+        if (is_sweep)
+            fprintf(stderr, "%s: case %zu: %s\n", file, index + 1, err);
+        else
+            fprintf(stderr, "%s: %s\n", file, err);
+        return st == FT_ERR_NOMEM ? EXIT_NUMERIC : EXIT_USAGE;
+    }
+    int rc = 0;
+    if (study->bands_enabled) {
+        ft_bands_plan *plan = NULL;
+        st = ft_bands_plan_create(&plan, &cell, &study->bands);
+        if (st == FT_OK)
+            st = ft_bands_execute(plan, &res->bands);
+        if (st != FT_OK) {
+            const char *msg = plan ? ft_bands_errmsg(plan) : ft_status_string(st);
+            if (is_sweep)
+                fprintf(stderr, "%s: case %zu: %s\n", file, index + 1, msg);
+            else
+                fprintf(stderr, "%s: %s\n", file, msg);
+            rc = st == FT_ERR_INVALID ? EXIT_USAGE : EXIT_NUMERIC;
+        } else {
+            res->has_bands = 1;
+        }
+        ft_bands_plan_destroy(plan);
+    }
+    ft_cell_free(&cell);
+    return rc;
+}
+
+/* ---- writing -------------------------------------------------------------------------- */
+
+static struct json_object *jdouble(double v) { return json_object_new_double(v); }
+
+static struct json_object *bands_summary(const ft_bands_result *r)
+{
+    struct json_object *o = json_object_new_object();
+    struct json_object *bands = json_object_new_array();
+    for (size_t i = 0; i < r->n_bands; i++) {
+        struct json_object *b = json_object_new_object();
+        json_object_object_add(b, "kind",
+                               json_object_new_string(r->bands[i].kind == FT_BAND_PASS ? "pass" : "stop"));
+        json_object_object_add(b, "f_lo_hz", jdouble(r->bands[i].f_lo_hz));
+        json_object_object_add(b, "f_hi_hz", jdouble(r->bands[i].f_hi_hz));
+        json_object_object_add(b, "n_propagating", json_object_new_int(r->bands[i].n_propagating));
+        json_object_array_add(bands, b);
+    }
+    json_object_object_add(o, "period_m", jdouble(r->period_m));
+    json_object_object_add(o, "n_frequencies", json_object_new_int64((int64_t)r->n_freq));
+    json_object_object_add(o, "n_waves", json_object_new_int64((int64_t)r->n_waves));
+    json_object_object_add(o, "bands", bands);
+    json_object_object_add(o, "solve_s", jdouble(r->solve_seconds));
+    json_object_object_add(o, "edges_s", jdouble(r->edges_seconds));
+    return o;
+}
+
+static int stage_json(ft_stage *stage, const char *name, struct json_object *j)
+{
+    char err[512];
+    size_t len = 0;
+    const char *text = json_object_to_json_string_length(
+        j, JSON_C_TO_STRING_PRETTY | JSON_C_TO_STRING_NOSLASHESCAPE, &len);
+    char *copy = malloc(len + 2);
+    if (!copy)
+        return -1;
+    memcpy(copy, text, len);
+    copy[len] = '\n';
+    ft_status st = ft_stage_text(stage, name, copy, len + 1, err, sizeof err);
+    free(copy);
+    if (st != FT_OK) {
+        fprintf(stderr, "floqtrack: %s\n", err);
+        return -1;
+    }
+    return 0;
+}
+
+/* Stage the result files of one case into dir; returns 0 or an exit status. */
+static int stage_case(ft_stage *stage, const case_result *res, struct json_object *run)
+{
+    char err[512];
+    struct json_object *outputs = json_object_new_array();
+    json_object_object_add(run, "outputs", outputs);
+    if (res->has_bands) {
+        ft_table *tb, *te, *tp;
+        ft_status st = ft_bands_tables(&res->bands, &tb, &te, &tp);
+        if (st != FT_OK) {
+            fprintf(stderr, "floqtrack: %s\n", ft_status_string(st));
+            return EXIT_NUMERIC;
+        }
+        const struct { const char *name; ft_table *t; } files[] = {
+            {"bands.csv", tb}, {"band_edges.csv", te}, {"pinned_pinned.csv", tp}};
+        for (size_t i = 0; i < 3 && st == FT_OK; i++) {
+            st = ft_stage_table(stage, files[i].name, files[i].t, err, sizeof err);
+            if (st == FT_OK)
+                json_object_array_add(outputs, json_object_new_string(files[i].name));
+        }
+        ft_table_destroy(tb);
+        ft_table_destroy(te);
+        ft_table_destroy(tp);
+        if (st != FT_OK) {
+            fprintf(stderr, "floqtrack: %s\n", err);
+            return EXIT_NUMERIC;
+        }
+        json_object_object_add(run, "bands", bands_summary(&res->bands));
+    }
+    json_object_array_add(outputs, json_object_new_string("run.json"));
+    return 0;
+}
+
+static struct json_object *run_header(const cli_options *o)
+{
+    struct json_object *run = json_object_new_object();
+    json_object_object_add(run, "floqtrack_version", json_object_new_string(ft_version()));
+    json_object_object_add(run, "study_file", json_object_new_string(o->study));
+    struct json_object *ov = json_object_new_array();
+    for (size_t i = 0; i < o->n_overrides; i++) {
+        struct json_object *e = json_object_new_object();
+        json_object_object_add(e, "path", json_object_new_string(o->overrides[i].path));
+        json_object_object_add(e, "value", json_object_new_string(o->overrides[i].value));
+        json_object_array_add(ov, e);
+    }
+    json_object_object_add(run, "overrides", ov);
+    return run;
+}
+
+static ft_table *cases_table(const ft_study_set *set, const case_result *res)
+{
+    const size_t ns = set->cases[0].n_swept;
+    const size_t nc = 1 + ns + 4;
+    const char **names = calloc(nc, sizeof *names);
+    ft_column_type *types = calloc(nc, sizeof *types);
+    if (!names || !types) {
+        free(names);
+        free(types);
+        return NULL;
+    }
+    names[0] = "case";
+    types[0] = FT_COL_INT;
+    for (size_t k = 0; k < ns; k++) {
+        names[1 + k] = set->cases[0].swept_paths[k];
+        types[1 + k] = FT_COL_TEXT;
+    }
+    const char *tail[] = {"cut_on_hz", "stop1_lo_hz", "stop1_hi_hz", "pp1_hz"};
+    for (size_t k = 0; k < 4; k++) {
+        names[1 + ns + k] = tail[k];
+        types[1 + ns + k] = FT_COL_DOUBLE;
+    }
+    ft_table *t = NULL;
+    if (ft_table_create(&t, nc, names, types) != FT_OK)
+        t = NULL;
+    double *dv = calloc(nc, sizeof *dv);
+    long *iv = calloc(nc, sizeof *iv);
+    const char **sv = calloc(nc, sizeof *sv);
+    for (size_t c = 0; t && dv && iv && sv && c < set->n_cases; c++) {
+        const ft_bands_result *b = &res[c].bands;
+        iv[0] = (long)c + 1;
+        for (size_t k = 0; k < ns; k++)
+            sv[1 + k] = set->cases[c].swept_values[k];
+        /* headline figures; a figure the case does not have is left empty (NaN is refused) */
+        double cut_on = 0.0, lo = 0.0, hi = 0.0, pp = 0.0;
+        for (size_t i = 0; i < b->n_bands; i++)
+            if (b->bands[i].kind == FT_BAND_PASS) {
+                cut_on = b->bands[i].f_lo_hz;
+                break;
+            }
+        const ft_band *s1 = ft_bands_first_stop(b);
+        if (s1) {
+            lo = s1->f_lo_hz;
+            hi = s1->f_hi_hz;
+        }
+        for (size_t i = 0; i < b->n_pinned_pinned; i++)
+            if (b->pinned_pinned[i].mode == 1 && (pp == 0.0 || b->pinned_pinned[i].f_hz < pp))
+                pp = b->pinned_pinned[i].f_hz;
+        dv[1 + ns] = cut_on;
+        dv[2 + ns] = lo;
+        dv[3 + ns] = hi;
+        dv[4 + ns] = pp;
+        if (ft_table_add_row(t, dv, iv, sv) != FT_OK) {
+            ft_table_destroy(t);
+            t = NULL;
+        }
+    }
+    free(dv);
+    free(iv);
+    free(sv);
+    free(names);
+    free(types);
+    return t;
+}
+
+static void print_summary(const char *dir, const ft_study *study, const case_result *res)
+{
+    printf("%s: %s\n", dir, study->title);
+    if (!res->has_bands)
+        return;
+    const ft_bands_result *b = &res->bands;
+    printf("  %zu frequencies x %zu waves, solved in %.1f ms; band edges in %.1f ms\n", b->n_freq,
+           b->n_waves, 1e3 * b->solve_seconds, 1e3 * b->edges_seconds);
+    for (size_t i = 0; i < b->n_bands; i++)
+        printf("  %s band %9.3f - %9.3f Hz\n", b->bands[i].kind == FT_BAND_PASS ? "pass" : "stop",
+               b->bands[i].f_lo_hz, b->bands[i].f_hi_hz);
+    for (size_t i = 0; i < b->n_pinned_pinned; i++)
+        printf("  pinned-pinned: span %.4g m, mode %d: %.3f Hz\n", b->pinned_pinned[i].span_m,
+               b->pinned_pinned[i].mode, b->pinned_pinned[i].f_hz);
+}
+
+static int write_all(const cli_options *o, const ft_study_set *set, case_result *res,
+                     double t_load, double t_solve)
+{
+    char err[1024];
+    const double t0 = now_seconds();
+    const size_t n = set->n_cases;
+    char **dirs = calloc(n, sizeof *dirs);
+    ft_stage **stages = calloc(n + 1, sizeof *stages);
+    struct json_object **runs = calloc(n, sizeof *runs);
+    int rc = 0;
+    if (!dirs || !stages || !runs) {
+        rc = EXIT_NUMERIC;
+        goto out;
+    }
+    if (ft_output_mkdirs(o->outdir, err, sizeof err) != FT_OK) {
+        fprintf(stderr, "floqtrack: %s\n", err);
+        rc = EXIT_NUMERIC;
+        goto out;
+    }
+    for (size_t c = 0; c < n && rc == 0; c++) {
+        const size_t len = strlen(o->outdir) + 32;
+        dirs[c] = malloc(len);
+        if (!dirs[c]) {
+            rc = EXIT_NUMERIC;
+            break;
+        }
+        if (set->is_sweep)
+            snprintf(dirs[c], len, "%s/case-%03zu", o->outdir, c + 1);
+        else
+            snprintf(dirs[c], len, "%s", o->outdir);
+        if (ft_output_mkdirs(dirs[c], err, sizeof err) != FT_OK) {
+            fprintf(stderr, "floqtrack: %s\n", err);
+            rc = EXIT_NUMERIC;
+            break;
+        }
+        stages[c] = ft_stage_create(dirs[c]);
+        runs[c] = run_header(o);
+        if (!stages[c] || !runs[c]) {
+            rc = EXIT_NUMERIC;
+            break;
+        }
+        if (set->is_sweep) {
+            json_object_object_add(runs[c], "case", json_object_new_int64((int64_t)c + 1));
+            struct json_object *sw = json_object_new_object();
+            for (size_t k = 0; k < set->cases[c].n_swept; k++)
+                json_object_object_add(sw, set->cases[c].swept_paths[k],
+                                       json_object_new_string(set->cases[c].swept_values[k]));
+            json_object_object_add(runs[c], "swept", sw);
+        }
+        json_object_object_add(runs[c], "study", ft_study_json(&set->cases[c].study));
+        rc = stage_case(stages[c], &res[c], runs[c]);
+        if (rc == 0) {
+            struct json_object *tm = json_object_new_object();
+            json_object_object_add(tm, "load_s", jdouble(t_load));
+            json_object_object_add(tm, "analyses_s", jdouble(t_solve));
+            json_object_object_add(tm, "write_s", jdouble(now_seconds() - t0));
+            json_object_object_add(runs[c], "timings", tm);
+            if (stage_json(stages[c], "run.json", runs[c]) != 0)
+                rc = EXIT_NUMERIC;
+        }
+    }
+    if (rc == 0 && set->is_sweep) {
+        stages[n] = ft_stage_create(o->outdir);
+        ft_table *t = cases_table(set, res);
+        struct json_object *top = run_header(o);
+        if (!stages[n] || !t || !top) {
+            rc = EXIT_NUMERIC;
+        } else if (ft_stage_table(stages[n], "cases.csv", t, err, sizeof err) != FT_OK) {
+            fprintf(stderr, "floqtrack: %s\n", err);
+            rc = EXIT_NUMERIC;
+        } else {
+            struct json_object *cases = json_object_new_array();
+            for (size_t c = 0; c < n; c++) {
+                struct json_object *e = json_object_new_object();
+                json_object_object_add(e, "case", json_object_new_int64((int64_t)c + 1));
+                json_object_object_add(e, "folder", json_object_new_string(dirs[c]));
+                struct json_object *sw = json_object_new_object();
+                for (size_t k = 0; k < set->cases[c].n_swept; k++)
+                    json_object_object_add(sw, set->cases[c].swept_paths[k],
+                                           json_object_new_string(set->cases[c].swept_values[k]));
+                json_object_object_add(e, "swept", sw);
+                json_object_array_add(cases, e);
+            }
+            json_object_object_add(top, "cases", cases);
+            struct json_object *tm = json_object_new_object();
+            json_object_object_add(tm, "load_s", jdouble(t_load));
+            json_object_object_add(tm, "analyses_s", jdouble(t_solve));
+            json_object_object_add(top, "timings", tm);
+            if (stage_json(stages[n], "run.json", top) != 0)
+                rc = EXIT_NUMERIC;
+        }
+        ft_table_destroy(t);
+        json_object_put(top);
+    }
+    /* Commit only when every file of every case is staged. */
+    for (size_t c = 0; c <= n && rc == 0; c++)
+        if (stages[c] && ft_stage_commit(stages[c], err, sizeof err) != FT_OK) {
+            fprintf(stderr, "floqtrack: %s\n", err);
+            rc = EXIT_NUMERIC;
+        }
+    if (rc == 0 && !o->no_plot) {
+        for (size_t c = 0; c < n; c++) {
+            if (!res[c].has_bands)
+                continue;
+            ft_status st = ft_plot_render("dispersion.gp", dirs[c], set->cases[c].study.title,
+                                          "dispersion", err, sizeof err);
+            if (st != FT_OK) {
+                fprintf(stderr, "floqtrack: warning: no plot: %s\n", err);
+                break;
+            }
+        }
+        if (set->is_sweep && ft_plot_render("cases.gp", o->outdir, set->cases[0].study.title,
+                                            "cases", err, sizeof err) != FT_OK)
+            fprintf(stderr, "floqtrack: warning: no sweep plot: %s\n", err);
+    }
+    if (rc == 0 && !o->quiet)
+        for (size_t c = 0; c < n; c++)
+            print_summary(dirs[c], &set->cases[c].study, &res[c]);
+out:
+    for (size_t c = 0; c <= n; c++) {
+        if (stages)
+            ft_stage_destroy(stages[c]);
+        if (c < n && runs && runs[c])
+            json_object_put(runs[c]);
+        if (c < n && dirs)
+            free(dirs[c]);
+    }
+    free(dirs);
+    free(stages);
+    free(runs);
+    return rc;
+}
+
+static int command_run(const cli_options *o, int write)
+{
+    const double t0 = now_seconds();
+    ft_study_set set;
+    ft_diag diag;
+    ft_status st = ft_study_load(o->study, o->overrides, o->n_overrides, &set, &diag);
+    if (st != FT_OK) {
+        char line[2048];
+        if (st == FT_ERR_STUDY || st == FT_ERR_IO) {
+            ft_diag_format(&diag, line, sizeof line);
+        } else {
+            snprintf(line, sizeof line, "%s: %s", o->study, ft_status_string(st));
+        }
+        fprintf(stderr, "%s\n", line);
+        return st == FT_ERR_NOMEM ? EXIT_NUMERIC : EXIT_USAGE;
+    }
+    const double t_load = now_seconds() - t0;
+    int rc = 0;
+    if (!write) {
+        for (size_t c = 0; c < set.n_cases && rc == 0; c++) {
+            char err[512];
+            ft_cell cell;
+            if (ft_study_build_cell(&set.cases[c].study, &cell, err, sizeof err) != FT_OK) {
+                fprintf(stderr, "%s: %s\n", o->study, err);
+                rc = EXIT_USAGE;
+                break;
+            }
+            if (!o->quiet)
+                printf("case %zu: %s: %s layout, period %.6g m, %zu support bodies\n", c + 1,
+                       set.cases[c].study.title,
+                       ft_layout_kind_name(set.cases[c].study.layout.kind), cell.period,
+                       cell.n_bodies);
+            ft_cell_free(&cell);
+        }
+        if (rc == 0 && !o->quiet)
+            printf("%s: ok\n", o->study);
+        ft_study_set_free(&set);
+        return rc;
+    }
+    case_result *res = calloc(set.n_cases, sizeof *res);
+    if (!res) {
+        ft_study_set_free(&set);
+        return EXIT_NUMERIC;
+    }
+    const double t1 = now_seconds();
+    for (size_t c = 0; c < set.n_cases && rc == 0; c++)
+        rc = run_case(o->study, c, set.is_sweep, &set.cases[c].study, &res[c]);
+    const double t_solve = now_seconds() - t1;
+    if (rc == 0)
+        rc = write_all(o, &set, res, t_load, t_solve);
+    for (size_t c = 0; c < set.n_cases; c++)
+        ft_bands_result_free(&res[c].bands);
+    free(res);
+    ft_study_set_free(&set);
+    return rc;
+}
+
+int main(int argc, char **argv)
+{
+    if (argc >= 2 && (!strcmp(argv[1], "--version") || !strcmp(argv[1], "version"))) {
+        printf("floqtrack %s\n", ft_version());
+        return 0;
+    }
+    if (argc >= 2 && (!strcmp(argv[1], "--help") || !strcmp(argv[1], "-h") || !strcmp(argv[1], "help"))) {
+        usage(stdout);
+        return 0;
+    }
+    cli_options o;
+    int rc;
+    if (parse_args(argc, argv, &o) != 0) {
+        rc = EXIT_USAGE;
+    } else if (!strcmp(o.command, "run")) {
+        rc = command_run(&o, 1);
+    } else if (!strcmp(o.command, "check")) {
+        rc = command_run(&o, 0);
+    } else {
+        fprintf(stderr, "floqtrack: unknown command '%s' (expected run or check)\n", o.command);
+        usage(stderr);
+        rc = EXIT_USAGE;
+    }
+    free(o.overrides);
+    return rc;
+}

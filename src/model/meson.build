@@ -1,1 +1,1 @@
-ft_sources += files()
+ft_sources += files('cell.c')

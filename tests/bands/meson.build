@@ -1,1 +1,3 @@
-# tests/bands
+test('span', executable('test_span', 'test_span.c', dependencies : floqtrack_dep), suite : 'bands')
+test('bands_invariants', executable('test_bands_invariants', 'test_bands_invariants.c',
+  dependencies : floqtrack_dep), suite : 'bands')

@@ -1,0 +1,98 @@
+/* Benchmark of the band solver: prints solver times for the cells the issue names.
+ * Run: build/bench/bench_bands   (not a timed test; figures go into the closing notes) */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <time.h>
+
+#include "floqtrack/floqtrack.h"
+
+static double now(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+static const ft_rail uic60 = {.beam = FT_BEAM_TIMOSHENKO, .E = 2.1e11, .second_moment = 3.055e-5,
+                              .mass = 60.0, .A = 7.69e-3, .G = 8.1e10, .kappa = 0.4,
+                              .loss_factor = 0.02};
+static const ft_support chain = {.kind = FT_SUPPORT_ELASTIC, .pad = {120e6, 0.25, 0.0},
+                                 .has_sleeper = 1, .sleeper_mass = 140.0, .has_ballast = 1,
+                                 .ballast = {50e6, 1.0, 0.0}};
+
+/* Median of `reps` timings of the frequency sweep alone (solver time). */
+static double sweep_ms(const ft_cell *cell, size_t n, double f_max, int reps)
+{
+    ft_floquet *fq = NULL;
+    const ft_floquet_options o = {.f_max_hz = f_max};
+    if (ft_floquet_create(&fq, cell, &o) != FT_OK) {
+        fprintf(stderr, "bench: %s\n", ft_floquet_errmsg(fq));
+        exit(1);
+    }
+    double best[16];
+    for (int r = 0; r < reps && r < 16; r++) {
+        const double t0 = now();
+        ft_bloch_wave w[2];
+        for (size_t i = 0; i < n; i++) {
+            const double f = 10.0 + (f_max - 10.0) * (double)i / (double)(n - 1);
+            if (ft_floquet_solve(fq, 2.0 * M_PI * f, 0, w) != FT_OK) {
+                fprintf(stderr, "bench: %s\n", ft_floquet_errmsg(fq));
+                exit(1);
+            }
+        }
+        best[r] = 1e3 * (now() - t0);
+    }
+    ft_floquet_destroy(fq);
+    for (int i = 0; i < reps; i++)
+        for (int j = i + 1; j < reps; j++)
+            if (best[j] < best[i]) {
+                double t = best[i]; best[i] = best[j]; best[j] = t;
+            }
+    return best[reps / 2];
+}
+
+static void report(const char *name, const ft_layout *layout, const ft_support *s, size_t n,
+                   double f_max, double target_ms)
+{
+    ft_cell cell;
+    char err[256];
+    if (ft_cell_build(&cell, &uic60, s, NULL, layout, err, sizeof err) != FT_OK) {
+        fprintf(stderr, "bench: %s\n", err);
+        exit(1);
+    }
+    const double ms = sweep_ms(&cell, n, f_max, 7);
+    printf("%-34s %6zu frequencies to %5.0f Hz: %9.2f ms  (target < %g ms)\n", name, n, f_max, ms,
+           target_ms);
+    ft_cell_free(&cell);
+}
+
+int main(void)
+{
+    ft_layout classic = {.kind = FT_LAYOUT_CLASSIC, .spacing = 0.6};
+    /* warm-up: the first sweep of a process pays for page faults and clock ramp-up */
+    {
+        ft_cell cell;
+        if (ft_cell_build(&cell, &uic60, &chain, NULL, &classic, NULL, 0) == FT_OK) {
+            (void)sweep_ms(&cell, 10000, 3000.0, 3);
+            ft_cell_free(&cell);
+        }
+    }
+    report("classic, Timoshenko", &classic, &chain, 10000, 3000.0, 20.0);
+    ft_layout bi = {.kind = FT_LAYOUT_BIPERIODIC, .spacings = {0.5, 0.7}};
+    report("bi-periodic 0.5/0.7, Timoshenko", &bi, &chain, 10000, 3000.0, 50.0);
+    ft_support df = chain;
+    df.sleeper_mass = 200.0;
+    df.sleeper_pitch_inertia = 4.0;
+    ft_layout dfl = {.kind = FT_LAYOUT_DOUBLE_FASTENER, .spacing = 0.65, .fastener_gap = 0.25};
+    report("double-fastener, Timoshenko", &dfl, &df, 10000, 3000.0, 50.0);
+    enum { N = 100 };
+    ft_custom_support sup[N];
+    for (int i = 0; i < N; i++) {
+        sup[i].x = 0.6 * i;
+        sup[i].support = chain;
+    }
+    ft_layout custom = {.kind = FT_LAYOUT_CUSTOM, .period = 0.6 * N, .n_custom = N, .custom = sup};
+    report("custom supercell, 100 supports", &custom, &chain, 1000, 5000.0, 2000.0);
+    return 0;
+}

@@ -1,0 +1,312 @@
+/* The band analysis: frequency sweep, band edges by bracketing and bisection on the undamped
+ * model, pinned-pinned frequencies (docs/theory-bands.md). */
+#include "floqtrack/bands.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "floqtrack/floquet.h"
+
+#define MAX_SPANS 64
+
+struct ft_bands_plan {
+    ft_cell cell;
+    ft_bands_request req;
+    ft_floquet *fq;
+    double *f_hz;
+    size_t n_freq;
+    char errmsg[256];
+};
+
+static double now_seconds(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+ft_status ft_bands_grid(const ft_bands_request *r, double **f_hz, size_t *n)
+{
+    *f_hz = NULL;
+    *n = 0;
+    if (!(r->f_min > 0.0) || !(r->f_max > r->f_min) || !isfinite(r->f_max))
+        return FT_ERR_INVALID;
+    size_t count;
+    if (r->f_step > 0.0) {
+        /* f_min + i f_step up to f_max, tolerating round-off in the last step */
+        const double span = (r->f_max - r->f_min) / r->f_step;
+        if (!(span < 1e8))
+            return FT_ERR_INVALID;
+        count = (size_t)floor(span + 1e-9) + 1;
+    } else {
+        if (r->points < 2 || r->points > 100000000)
+            return FT_ERR_INVALID;
+        count = r->points;
+    }
+    double *f = malloc(count * sizeof *f);
+    if (!f)
+        return FT_ERR_NOMEM;
+    for (size_t i = 0; i < count; i++) {
+        if (r->f_step > 0.0)
+            f[i] = r->f_min + (double)i * r->f_step;
+        else if (r->log_spacing)
+            f[i] = r->f_min * pow(r->f_max / r->f_min, (double)i / (double)(count - 1));
+        else
+            f[i] = r->f_min + (r->f_max - r->f_min) * (double)i / (double)(count - 1);
+    }
+    if (r->f_step <= 0.0)
+        f[count - 1] = r->f_max;
+    *f_hz = f;
+    *n = count;
+    return FT_OK;
+}
+
+ft_status ft_bands_plan_create(ft_bands_plan **out, const ft_cell *cell,
+                               const ft_bands_request *request)
+{
+    *out = NULL;
+    ft_bands_plan *p = calloc(1, sizeof *p);
+    if (!p)
+        return FT_ERR_NOMEM;
+    *out = p;
+    p->req = *request;
+    if (p->req.edge_rel_tol <= 0.0)
+        p->req.edge_rel_tol = 1e-12;
+    if (p->req.edge_scan_points == 0)
+        p->req.edge_scan_points = 4000;
+    ft_status st = ft_bands_grid(&p->req, &p->f_hz, &p->n_freq);
+    if (st != FT_OK) {
+        snprintf(p->errmsg, sizeof p->errmsg,
+                 "bands: invalid frequency grid (f_min > 0, f_max > f_min, f_step > 0 or points >= 2)");
+        return st;
+    }
+    st = ft_cell_copy(&p->cell, cell);
+    if (st != FT_OK)
+        return st;
+    const ft_floquet_options fo = {.f_max_hz = p->req.f_max};
+    st = ft_floquet_create(&p->fq, &p->cell, &fo);
+    if (st != FT_OK) {
+        snprintf(p->errmsg, sizeof p->errmsg, "%s", ft_floquet_errmsg(p->fq));
+        return st;
+    }
+    return FT_OK;
+}
+
+const char *ft_bands_errmsg(const ft_bands_plan *plan) { return plan ? plan->errmsg : "out of memory"; }
+
+void ft_bands_plan_destroy(ft_bands_plan *plan)
+{
+    if (!plan)
+        return;
+    ft_floquet_destroy(plan->fq);
+    ft_cell_free(&plan->cell);
+    free(plan->f_hz);
+    free(plan);
+}
+
+void ft_bands_result_free(ft_bands_result *r)
+{
+    if (!r)
+        return;
+    free(r->f_hz);
+    free(r->mu);
+    free(r->decay_db_per_m);
+    free(r->bands);
+    free(r->pinned_pinned);
+    memset(r, 0, sizeof *r);
+}
+
+/* Solve at f; a frequency that hits a singular point exactly (a natural frequency of the
+ * cell clamped at its cut) is moved by a relative 1e-13, far below any tolerance. */
+static ft_status solve_at(ft_bands_plan *p, double f, int undamped, ft_bloch_wave *w)
+{
+    ft_status st = ft_floquet_solve(p->fq, 2.0 * M_PI * f, undamped, w);
+    if (st == FT_ERR_NUMERIC)
+        st = ft_floquet_solve(p->fq, 2.0 * M_PI * f * (1.0 + 1e-13), undamped, w);
+    if (st != FT_OK)
+        snprintf(p->errmsg, sizeof p->errmsg, "bands: at %.9g Hz: %s", f, ft_floquet_errmsg(p->fq));
+    return st;
+}
+
+static ft_status n_propagating(ft_bands_plan *p, double f, int *np)
+{
+    ft_bloch_wave w[2];
+    ft_status st = solve_at(p, f, 1, w);
+    if (st != FT_OK)
+        return st;
+    *np = 0;
+    for (size_t i = 0; i < ft_floquet_wave_count(p->fq); i++)
+        *np += w[i].propagating;
+    return FT_OK;
+}
+
+typedef struct edge_list {
+    size_t n, cap;
+    double *f;
+} edge_list;
+
+static int push_edge(edge_list *e, double f)
+{
+    if (e->n == e->cap) {
+        size_t cap = e->cap ? 2 * e->cap : 16;
+        double *nf = realloc(e->f, cap * sizeof *nf);
+        if (!nf)
+            return -1;
+        e->f = nf;
+        e->cap = cap;
+    }
+    e->f[e->n++] = f;
+    return 0;
+}
+
+/* Find every pass/stop transition in (a, b), given whether a and b pass. */
+static ft_status bisect_edges(ft_bands_plan *p, double a, int pa, double b, int pb, edge_list *e)
+{
+    while (pa != pb) {
+        double lo = a, hi = b;
+        while (hi - lo > p->req.edge_rel_tol * hi) {
+            const double mid = 0.5 * (lo + hi);
+            if (mid <= lo || mid >= hi)
+                break;
+            int nm;
+            ft_status st = n_propagating(p, mid, &nm);
+            if (st != FT_OK)
+                return st;
+            if ((nm > 0) == pa)
+                lo = mid;
+            else
+                hi = mid;
+        }
+        if (push_edge(e, 0.5 * (lo + hi)) != 0)
+            return FT_ERR_NOMEM;
+        /* continue past this edge: hi has the other state */
+        a = hi;
+        int na;
+        ft_status st = n_propagating(p, a, &na);
+        if (st != FT_OK)
+            return st;
+        pa = na > 0;
+    }
+    return FT_OK;
+}
+
+static ft_status find_bands(ft_bands_plan *p, ft_bands_result *r)
+{
+    const size_t ns = p->req.edge_scan_points;
+    const double f0 = p->req.f_min, f1 = p->req.f_max;
+    edge_list e = {0, 0, NULL};
+    int prev = 0, first = 0;
+    double fprev = f0;
+    ft_status st = FT_OK;
+    int np;
+    int np_lo = 0;
+    for (size_t i = 0; i <= ns; i++) {
+        const double f = f0 + (f1 - f0) * (double)i / (double)ns;
+        st = n_propagating(p, f, &np);
+        if (st != FT_OK)
+            goto done;
+        const int pass = np > 0;
+        if (i == 0) {
+            first = pass;
+            np_lo = np;
+        } else if (pass != prev) {
+            st = bisect_edges(p, fprev, prev, f, pass, &e);
+            if (st != FT_OK)
+                goto done;
+        }
+        prev = pass;
+        fprev = f;
+    }
+    (void)np_lo;
+    r->n_bands = e.n + 1;
+    r->bands = calloc(r->n_bands, sizeof *r->bands);
+    if (!r->bands) {
+        st = FT_ERR_NOMEM;
+        goto done;
+    }
+    for (size_t k = 0; k < r->n_bands; k++) {
+        ft_band *b = &r->bands[k];
+        b->f_lo_hz = k == 0 ? f0 : e.f[k - 1];
+        b->f_hi_hz = k == e.n ? f1 : e.f[k];
+        b->kind = ((k % 2 == 0) == (first != 0)) ? FT_BAND_PASS : FT_BAND_STOP;
+        /* the largest number of propagating waves at the band's centre */
+        st = n_propagating(p, 0.5 * (b->f_lo_hz + b->f_hi_hz), &np);
+        if (st != FT_OK)
+            goto done;
+        b->n_propagating = np;
+    }
+done:
+    free(e.f);
+    return st;
+}
+
+static ft_status pinned_pinned(ft_bands_plan *p, ft_bands_result *r)
+{
+    double spans[MAX_SPANS];
+    const size_t ns = ft_cell_span_lengths(&p->cell, spans, MAX_SPANS);
+    size_t cap = 0;
+    for (size_t i = 0; i < ns; i++) {
+        int n = 1;
+        while (n < 1000 && ft_pinned_pinned_hz(&p->cell.rail, spans[i], n + 1) <= p->req.f_max)
+            n++;
+        cap += (size_t)n;
+    }
+    r->pinned_pinned = calloc(cap ? cap : 1, sizeof *r->pinned_pinned);
+    if (!r->pinned_pinned)
+        return FT_ERR_NOMEM;
+    for (size_t i = 0; i < ns; i++)
+        for (int n = 1; n < 1000; n++) {
+            const double f = ft_pinned_pinned_hz(&p->cell.rail, spans[i], n);
+            if (n > 1 && f > p->req.f_max)
+                break;
+            ft_pinned_pinned *pp = &r->pinned_pinned[r->n_pinned_pinned++];
+            pp->span_m = spans[i];
+            pp->mode = n;
+            pp->f_hz = f;
+        }
+    return FT_OK;
+}
+
+ft_status ft_bands_execute(ft_bands_plan *p, ft_bands_result *r)
+{
+    memset(r, 0, sizeof *r);
+    const size_t nw = ft_floquet_wave_count(p->fq);
+    r->period_m = p->cell.period;
+    r->n_freq = p->n_freq;
+    r->n_waves = nw;
+    r->f_hz = malloc(p->n_freq * sizeof *r->f_hz);
+    r->mu = malloc(p->n_freq * nw * sizeof *r->mu);
+    r->decay_db_per_m = malloc(p->n_freq * nw * sizeof *r->decay_db_per_m);
+    if (!r->f_hz || !r->mu || !r->decay_db_per_m) {
+        ft_bands_result_free(r);
+        return FT_ERR_NOMEM;
+    }
+    /* 20 log10(e): dB per neper */
+    const double db_per_np = 20.0 / log(10.0);
+    double t0 = now_seconds();
+    for (size_t i = 0; i < p->n_freq; i++) {
+        ft_bloch_wave w[2];
+        ft_status st = solve_at(p, p->f_hz[i], 0, w);
+        if (st != FT_OK) {
+            ft_bands_result_free(r);
+            return st;
+        }
+        r->f_hz[i] = p->f_hz[i];
+        for (size_t k = 0; k < nw; k++) {
+            r->mu[i * nw + k] = w[k].mu;
+            r->decay_db_per_m[i * nw + k] = -db_per_np * creal(w[k].mu) / p->cell.period;
+        }
+    }
+    r->solve_seconds = now_seconds() - t0;
+    t0 = now_seconds();
+    ft_status st = find_bands(p, r);
+    if (st == FT_OK)
+        st = pinned_pinned(p, r);
+    r->edges_seconds = now_seconds() - t0;
+    if (st != FT_OK)
+        ft_bands_result_free(r);
+    return st;
+}

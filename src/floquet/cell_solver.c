@@ -1,0 +1,720 @@
+/* Floquet waves of one periodic cell: dynamic-stiffness condensation onto the cut and the
+ * Bloch quadratic in z = lambda + 1/lambda (docs/theory-bands.md, "Cell solver"). */
+#include "floqtrack/floquet.h"
+
+#include <lapacke.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "floquet/span.h"
+
+/* A span's growth over its length may reach exp(KL_MAX) before it is split: the transfer
+ * block inverted in ft__span_stiffness loses about exp(kL) eps of relative accuracy. */
+#define KL_MAX 3.0
+/* Interior systems up to this size use the inline dense LU; larger ones LAPACK's band LU. */
+#define DENSE_MAX 24
+
+typedef struct fq_body {
+    const ft_support_body *src;
+    int n_f;
+    size_t node[2];  /* node index of each fastener */
+    double arm[2];   /* lever arm from the sleeper centre, m */
+    int pitch;       /* 1: the pitch degree of freedom is active */
+} fq_body;
+
+struct ft_floquet {
+    ft_cell cell;
+    double x_cut;
+    size_t n_nodes;         /* including both cut nodes (0 and n_nodes - 1) */
+    double *node_x;         /* measured from the cut, 0 .. period           */
+    int *rigid;             /* node has w = 0                               */
+    long *dof;              /* 2 per node: >= 0 interior index, -1 constrained,
+                               -10 - k: boundary dof k (0..3)               */
+    size_t *span_len;       /* span i (node i -> i+1): index into len[]     */
+    size_t n_len;
+    double *len;
+    size_t n_body;
+    fq_body *body;
+    size_t n_int;
+    int kl;                 /* half bandwidth of the interior system        */
+    size_t n_waves;
+    int long_cell;          /* waves may grow by more than e^10 across the period       */
+    int chain;              /* nodes couple only to neighbours, 2 dofs each: det(S_LR) is
+                               then a product of coupling determinants (see bloch_roots)  */
+    /* work */
+    double complex *coup;   /* (n_nodes - 1) x 4: coupling block node i -> node i+1       */
+    double complex logdet_kii; /* log det of the interior system, from its LU             */
+    double complex *Dlen;   /* n_len x 16 */
+    double complex *Kii;    /* dense n_int^2, or band storage (2kl+kl+1) x n_int */
+    double complex *Kib;    /* n_int x 4, column-major (n_int rows)          */
+    lapack_int *ipiv;
+    double complex Kbb[16];
+    double complex S[16];
+    char errmsg[256];
+};
+
+/* |re| + |im|: a magnitude for pivoting and comparisons, without hypot. */
+static inline double mag1(double complex z) { return fabs(creal(z)) + fabs(cimag(z)); }
+
+static int cmp_double(const void *a, const void *b)
+{
+    const double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
+static double wrapd(double x, double p)
+{
+    double r = fmod(x, p);
+    if (r < 0.0)
+        r += p;
+    return r;
+}
+
+/* Choose the cut: the middle of the largest gap between consecutive fasteners that no
+ * two-fastener sleeper spans, so that no support straddles the cell boundary and the cut
+ * nodes are free rail sections. */
+static int choose_cut(const ft_cell *cell, double *x_cut)
+{
+    size_t nx = 0;
+    for (size_t i = 0; i < cell->n_bodies; i++)
+        nx += (size_t)cell->bodies[i].n_fasteners;
+    double *x = malloc(nx * sizeof *x);
+    if (!x)
+        return -1;
+    size_t k = 0;
+    for (size_t i = 0; i < cell->n_bodies; i++)
+        for (int j = 0; j < cell->bodies[i].n_fasteners; j++)
+            x[k++] = cell->bodies[i].x[j];
+    qsort(x, nx, sizeof *x, cmp_double);
+    const double P = cell->period;
+    double best = -1.0;
+    for (size_t i = 0; i < nx; i++) {
+        const double a = x[i];
+        const double gap = (i + 1 < nx) ? x[i + 1] - a : P - a + x[0];
+        if (gap <= best)
+            continue;
+        const double mid = wrapd(a + gap / 2.0, P);
+        int covered = 0;
+        for (size_t b = 0; b < cell->n_bodies && !covered; b++) {
+            const ft_support_body *bd = &cell->bodies[b];
+            if (bd->n_fasteners < 2)
+                continue;
+            const double half = fabs(bd->x[1] - bd->x[0]);
+            const double half_arc = fmin(half, P - half) / 2.0;
+            double dist = fabs(wrapd(mid - bd->x_centre + P / 2.0, P) - P / 2.0);
+            if (dist < half_arc)
+                covered = 1;
+        }
+        if (!covered) {
+            best = gap;
+            *x_cut = mid;
+        }
+    }
+    free(x);
+    return best > 0.0 ? 0 : -1;
+}
+
+static size_t find_node(const double *nx, size_t n, double x, double tol)
+{
+    size_t best = 0;
+    double bd = INFINITY;
+    for (size_t i = 0; i < n; i++)
+        if (fabs(nx[i] - x) < bd) {
+            bd = fabs(nx[i] - x);
+            best = i;
+        }
+    return bd <= tol ? best : (size_t)-1;
+}
+
+static ft_status fail(ft_floquet *fq, ft_status st, const char *msg)
+{
+    snprintf(fq->errmsg, sizeof fq->errmsg, "%s", msg);
+    return st;
+}
+
+ft_status ft_floquet_create(ft_floquet **out, const ft_cell *cell, const ft_floquet_options *opts)
+{
+    *out = NULL;
+    ft_floquet *fq = calloc(1, sizeof *fq);
+    if (!fq)
+        return FT_ERR_NOMEM;
+    ft_status st = ft_cell_validate(cell, fq->errmsg, sizeof fq->errmsg);
+    if (st != FT_OK) {
+        /* keep the message for the caller: return the object in its error state */
+        *out = fq;
+        return st;
+    }
+    st = ft_cell_copy(&fq->cell, cell);
+    if (st != FT_OK) {
+        free(fq);
+        return st;
+    }
+    *out = fq;
+    const double P = cell->period;
+    const double f_max = (opts && opts->f_max_hz > 0.0) ? opts->f_max_hz : 1e4;
+
+    /* Nodes: both cut ends and every distinct fastener position. */
+    size_t nx = 0;
+    for (size_t i = 0; i < cell->n_bodies; i++)
+        nx += (size_t)cell->bodies[i].n_fasteners;
+    fq->x_cut = 0.0;
+    if (opts && opts->force_cut) {
+        fq->x_cut = wrapd(opts->cut_x, P);
+    } else if (nx > 0 && choose_cut(cell, &fq->x_cut) != 0) {
+        return fail(fq, FT_ERR_INVALID, "no free rail section to cut the cell at");
+    }
+    double *fx = malloc((nx + 2) * sizeof *fx);
+    if (!fx)
+        return fail(fq, FT_ERR_NOMEM, "out of memory");
+    size_t m = 0;
+    fx[m++] = 0.0;
+    for (size_t i = 0; i < cell->n_bodies; i++)
+        for (int j = 0; j < cell->bodies[i].n_fasteners; j++)
+            fx[m++] = wrapd(cell->bodies[i].x[j] - fq->x_cut, P);
+    qsort(fx + 1, m - 1, sizeof *fx, cmp_double);
+    const double tol = 1e-12 * P;
+    size_t u = 1;
+    for (size_t i = 1; i < m; i++)
+        if (fx[i] - fx[u - 1] > tol)
+            fx[u++] = fx[i];
+    if (u > 1 && (fx[1] <= tol || P - fx[u - 1] <= tol))
+        return fail(fq, FT_ERR_INVALID, "the cell cut lies on a fastener");
+    fx[u++] = P;
+    /* u nodes now: 0, fasteners..., P. Split spans whose waves grow by more than
+     * exp(KL_MAX) at f_max. */
+    ft__beam beam;
+    ft__beam_at(&beam, &cell->rail, cell->continuous ? &cell->foundation : NULL,
+                2.0 * M_PI * f_max, 0);
+    const double rate = ft__beam_max_rate(&beam);
+    size_t total = 1;
+    for (size_t i = 0; i + 1 < u; i++) {
+        const double L = fx[i + 1] - fx[i];
+        total += (size_t)fmax(1.0, ceil(L * rate / KL_MAX));
+    }
+    fq->n_nodes = total;
+    fq->node_x = malloc(total * sizeof *fq->node_x);
+    fq->rigid = calloc(total, sizeof *fq->rigid);
+    fq->dof = malloc(2 * total * sizeof *fq->dof);
+    fq->span_len = malloc(total * sizeof *fq->span_len);
+    fq->len = malloc(total * sizeof *fq->len);
+    fq->body = calloc(cell->n_bodies + 1, sizeof *fq->body);
+    if (!fq->node_x || !fq->rigid || !fq->dof || !fq->span_len || !fq->len || !fq->body) {
+        free(fx);
+        return fail(fq, FT_ERR_NOMEM, "out of memory");
+    }
+    size_t k = 0;
+    for (size_t i = 0; i + 1 < u; i++) {
+        const double L = fx[i + 1] - fx[i];
+        const size_t ns = (size_t)fmax(1.0, ceil(L * rate / KL_MAX));
+        for (size_t s = 0; s < ns; s++)
+            fq->node_x[k++] = fx[i] + L * (double)s / (double)ns;
+    }
+    fq->node_x[k++] = P;
+    free(fx);
+
+    /* Distinct span lengths (per-frequency span matrices are computed once per length). */
+    for (size_t i = 0; i + 1 < fq->n_nodes; i++) {
+        const double L = fq->node_x[i + 1] - fq->node_x[i];
+        size_t j = 0;
+        while (j < fq->n_len && fabs(fq->len[j] - L) > 1e-12 * L)
+            j++;
+        if (j == fq->n_len)
+            fq->len[fq->n_len++] = L;
+        fq->span_len[i] = j;
+    }
+
+    /* Support bodies -> nodes. */
+    for (size_t i = 0; i < cell->n_bodies; i++) {
+        const ft_support_body *b = &fq->cell.bodies[i];
+        fq_body *qb = &fq->body[fq->n_body++];
+        qb->src = b;
+        qb->n_f = b->n_fasteners;
+        for (int j = 0; j < b->n_fasteners; j++) {
+            const double xr = wrapd(b->x[j] - fq->x_cut, P);
+            qb->node[j] = find_node(fq->node_x, fq->n_nodes, xr, tol * 2.0);
+            if (qb->node[j] == (size_t)-1)
+                return fail(fq, FT_ERR_INVALID, "internal error: fastener without a node");
+            double arm = b->x[j] - b->x_centre;
+            arm = wrapd(arm + P / 2.0, P) - P / 2.0;
+            qb->arm[j] = arm;
+            if (b->support.kind == FT_SUPPORT_RIGID)
+                fq->rigid[qb->node[j]] = 1;
+        }
+        qb->pitch = (qb->n_f == 2 && fabs(qb->arm[1] - qb->arm[0]) > tol
+                     && b->support.kind != FT_SUPPORT_RIGID && b->support.has_ballast);
+    }
+
+    /* Degrees of freedom. */
+    size_t nint = 0;
+    for (size_t i = 0; i < fq->n_nodes; i++) {
+        for (int c = 0; c < 2; c++) {
+            long *d = &fq->dof[2 * i + (size_t)c];
+            if (i == 0)
+                *d = -10 - c;
+            else if (i + 1 == fq->n_nodes)
+                *d = -12 - c;
+            else if (c == 0 && fq->rigid[i])
+                *d = -1;
+            else
+                *d = (long)nint++;
+        }
+    }
+    fq->n_int = nint;
+    /* Half bandwidth: spans couple neighbouring nodes, sleepers their fastener nodes. */
+    long kl = 0;
+    for (size_t i = 1; i + 2 < fq->n_nodes; i++) {
+        long lo = fq->dof[2 * i] >= 0 ? fq->dof[2 * i] : fq->dof[2 * i + 1];
+        long hi = fq->dof[2 * i + 3];
+        if (hi - lo > kl)
+            kl = hi - lo;
+    }
+    for (size_t i = 0; i < fq->n_body; i++)
+        if (fq->body[i].n_f == 2) {
+            const long a = fq->dof[2 * fq->body[i].node[0]];
+            const long b = fq->dof[2 * fq->body[i].node[1]];
+            if (a >= 0 && b >= 0 && labs(a - b) > kl)
+                kl = labs(a - b);
+        }
+    fq->kl = (int)(kl > 1 ? kl : 1);
+    fq->chain = 1;
+    fq->long_cell = rate * P > 10.0;
+    for (size_t i = 0; i < fq->n_nodes; i++)
+        if (fq->rigid[i])
+            fq->chain = 0;
+    for (size_t i = 0; i < fq->n_body; i++)
+        if (fq->body[i].n_f == 2 && fq->body[i].node[0] != fq->body[i].node[1]) {
+            const size_t a = fq->body[i].node[0], b = fq->body[i].node[1];
+            if ((a > b ? a - b : b - a) != 1)
+                fq->chain = 0;
+        }
+    fq->n_waves = 2;
+    for (size_t i = 0; i < fq->n_nodes; i++)
+        if (fq->rigid[i])
+            fq->n_waves = 1;
+
+    const size_t nkii = nint <= DENSE_MAX ? nint * nint : (size_t)(3 * fq->kl + 1) * nint;
+    fq->Dlen = malloc(fq->n_len * 16 * sizeof *fq->Dlen);
+    fq->Kii = malloc((nkii ? nkii : 1) * sizeof *fq->Kii);
+    fq->Kib = malloc((nint ? nint * 4 : 1) * sizeof *fq->Kib);
+    fq->ipiv = malloc((nint ? nint : 1) * sizeof *fq->ipiv);
+    fq->coup = malloc(4 * fq->n_nodes * sizeof *fq->coup);
+    if (!fq->Dlen || !fq->Kii || !fq->Kib || !fq->ipiv || !fq->coup)
+        return fail(fq, FT_ERR_NOMEM, "out of memory");
+    return FT_OK;
+}
+
+size_t ft_floquet_wave_count(const ft_floquet *fq) { return fq->n_waves; }
+
+const double complex *ft_floquet_cut_stiffness(const ft_floquet *fq) { return fq->S; }
+
+double ft_floquet_cut_position(const ft_floquet *fq) { return fq->x_cut; }
+
+const char *ft_floquet_errmsg(const ft_floquet *fq) { return fq ? fq->errmsg : "out of memory"; }
+
+void ft_floquet_destroy(ft_floquet *fq)
+{
+    if (!fq)
+        return;
+    ft_cell_free(&fq->cell);
+    free(fq->node_x);
+    free(fq->rigid);
+    free(fq->dof);
+    free(fq->span_len);
+    free(fq->len);
+    free(fq->body);
+    free(fq->Dlen);
+    free(fq->Kii);
+    free(fq->Kib);
+    free(fq->ipiv);
+    free(fq->coup);
+    free(fq);
+}
+
+/* ---- per-frequency assembly ------------------------------------------------------------ */
+
+static inline void add_ii(ft_floquet *fq, long r, long c, double complex v)
+{
+    const size_t n = fq->n_int;
+    if (n <= DENSE_MAX) {
+        fq->Kii[(size_t)c * n + (size_t)r] += v; /* column-major */
+    } else {
+        const long kl = fq->kl, ldab = 3 * kl + 1;
+        fq->Kii[(size_t)c * (size_t)ldab + (size_t)(2 * kl + r - c)] += v;
+    }
+}
+
+static void add_entry(ft_floquet *fq, long dr, long dc, double complex v)
+{
+    if (dr == -1 || dc == -1)
+        return; /* constrained (rigid support) */
+    if (dr >= 0 && dc >= 0)
+        add_ii(fq, dr, dc, v);
+    else if (dr >= 0) /* interior row, boundary column */
+        fq->Kib[(size_t)(-10 - dc) * fq->n_int + (size_t)dr] += v;
+    else if (dc < 0)
+        fq->Kbb[4 * (-10 - dr) + (-10 - dc)] += v;
+    /* boundary row, interior column: the transpose of Kib (the system is symmetric) */
+}
+
+/* Condensed stiffness of one support body on its fasteners' w (2x2, row-major). */
+static int body_stiffness(const fq_body *b, double omega, int undamped, double complex K[4])
+{
+    const ft_support *s = &b->src->support;
+    const double complex kp = ft_spring_stiffness(&s->pad, omega, undamped);
+    K[0] = kp; K[1] = 0.0; K[2] = 0.0; K[3] = kp;
+    if (!s->has_ballast)
+        return 0;
+    const double w2 = omega * omega;
+    const double complex kb = ft_spring_stiffness(&s->ballast, omega, undamped);
+    const double ms = s->has_sleeper ? s->sleeper_mass : 0.0;
+    /* Sleeper dofs (z, theta); pad i couples w_i to z + arm_i theta. */
+    double complex Kzz = kb + (double)b->n_f * kp - w2 * ms;
+    double complex V[2][2] = {{-kp, 0.0}, {-kp, 0.0}}; /* V[i][j]: rail i, sleeper dof j */
+    if (!b->pitch) {
+        if (Kzz == 0.0)
+            return -1;
+        for (int i = 0; i < b->n_f; i++)
+            for (int j = 0; j < b->n_f; j++)
+                K[2 * i + j] -= V[i][0] * V[j][0] / Kzz;
+        return 0;
+    }
+    const double complex kt = ft_spring_stiffness(&s->ballast_pitch, omega, undamped);
+    const double a0 = b->arm[0], a1 = b->arm[1];
+    const double J = s->has_sleeper ? s->sleeper_pitch_inertia : 0.0;
+    const double complex Kzt = kp * (a0 + a1);
+    const double complex Ktt = kt + kp * (a0 * a0 + a1 * a1) - w2 * J;
+    V[0][1] = -kp * a0;
+    V[1][1] = -kp * a1;
+    const double complex det = Kzz * Ktt - Kzt * Kzt;
+    if (det == 0.0)
+        return -1;
+    const double complex inv[2][2] = {{Ktt / det, -Kzt / det}, {-Kzt / det, Kzz / det}};
+    for (int i = 0; i < 2; i++)
+        for (int j = 0; j < 2; j++) {
+            double complex acc = 0.0;
+            for (int p = 0; p < 2; p++)
+                for (int q = 0; q < 2; q++)
+                    acc += V[i][p] * inv[p][q] * V[j][q];
+            K[2 * i + j] -= acc;
+        }
+    return 0;
+}
+
+/* A product of many factors kept as mantissa * 2^exponent, so that the determinant of a
+ * long supercell neither overflows nor underflows; one clog at the end. */
+typedef struct det_acc {
+    double complex m;
+    long e;
+} det_acc;
+
+static inline void det_mul(det_acc *d, double complex x)
+{
+    d->m *= x;
+    const double a = fabs(creal(d->m)) + fabs(cimag(d->m));
+    if (a > 0x1p200 || (a < 0x1p-200 && a > 0.0)) {
+        int e;
+        frexp(a, &e);
+        d->m = CMPLX(ldexp(creal(d->m), -e), ldexp(cimag(d->m), -e));
+        d->e += e;
+    }
+}
+
+static inline double complex det_log(const det_acc *d)
+{
+    return clog(d->m) + (double)d->e * M_LN2;
+}
+
+/* Dense complex LU with partial pivoting, column-major, solving for 4 right-hand sides. */
+static int dense_solve(double complex *A, size_t n, double complex *B, det_acc *det)
+{
+    for (size_t k = 0; k < n; k++) {
+        size_t p = k;
+        double best = mag1(A[k * n + k]);
+        for (size_t i = k + 1; i < n; i++)
+            if (mag1(A[k * n + i]) > best) {
+                best = mag1(A[k * n + i]);
+                p = i;
+            }
+        if (best == 0.0 || !isfinite(best))
+            return -1;
+        if (p != k) {
+            det->m = -det->m;
+            for (size_t j = 0; j < n; j++) {
+                double complex t = A[j * n + k]; A[j * n + k] = A[j * n + p]; A[j * n + p] = t;
+            }
+            for (size_t j = 0; j < 4; j++) {
+                double complex t = B[j * n + k]; B[j * n + k] = B[j * n + p]; B[j * n + p] = t;
+            }
+        }
+        const double complex piv = A[k * n + k];
+        const double complex rpiv = 1.0 / piv;
+        det_mul(det, piv);
+        for (size_t i = k + 1; i < n; i++) {
+            const double complex l = A[k * n + i] * rpiv;
+            if (l == 0.0)
+                continue;
+            for (size_t j = k + 1; j < n; j++)
+                A[j * n + i] -= l * A[j * n + k];
+            for (size_t j = 0; j < 4; j++)
+                B[j * n + i] -= l * B[j * n + k];
+        }
+    }
+    for (size_t j = 0; j < 4; j++)
+        for (size_t ii = n; ii-- > 0;) {
+            double complex acc = B[j * n + ii];
+            for (size_t c = ii + 1; c < n; c++)
+                acc -= A[c * n + ii] * B[j * n + c];
+            B[j * n + ii] = acc / A[ii * n + ii]; /* n divisions per column: cheap */
+        }
+    return 0;
+}
+
+static ft_status condense(ft_floquet *fq, double omega, int undamped)
+{
+    const size_t n = fq->n_int;
+    const size_t nkii = n <= DENSE_MAX ? n * n : (size_t)(3 * fq->kl + 1) * n;
+    memset(fq->Kii, 0, (nkii ? nkii : 1) * sizeof *fq->Kii);
+    memset(fq->Kib, 0, (n ? n * 4 : 1) * sizeof *fq->Kib);
+    memset(fq->Kbb, 0, sizeof fq->Kbb);
+    memset(fq->coup, 0, 4 * fq->n_nodes * sizeof *fq->coup);
+    fq->logdet_kii = 0.0;
+
+    ft__beam beam;
+    ft__beam_at(&beam, &fq->cell.rail, fq->cell.continuous ? &fq->cell.foundation : NULL,
+                omega, undamped);
+    for (size_t j = 0; j < fq->n_len; j++)
+        if (ft__span_stiffness(&beam, fq->len[j], fq->Dlen + 16 * j) != 0)
+            return fail(fq, FT_ERR_NUMERIC, "span at a clamped-clamped natural frequency");
+    for (size_t i = 0; i + 1 < fq->n_nodes; i++) {
+        const double complex *D = fq->Dlen + 16 * fq->span_len[i];
+        const long d[4] = {fq->dof[2 * i], fq->dof[2 * i + 1], fq->dof[2 * i + 2],
+                           fq->dof[2 * i + 3]};
+        for (int r = 0; r < 4; r++)
+            for (int c = 0; c < 4; c++)
+                add_entry(fq, d[r], d[c], D[4 * r + c]);
+        double complex *cp = fq->coup + 4 * i;
+        cp[0] += D[2]; cp[1] += D[3]; cp[2] += D[6]; cp[3] += D[7];
+    }
+    for (size_t i = 0; i < fq->n_body; i++) {
+        const fq_body *b = &fq->body[i];
+        if (b->src->support.kind == FT_SUPPORT_RIGID)
+            continue;
+        double complex K[4];
+        if (body_stiffness(b, omega, undamped, K) != 0)
+            return fail(fq, FT_ERR_NUMERIC, "support at an anti-resonance (infinite stiffness)");
+        for (int r = 0; r < b->n_f; r++)
+            for (int c = 0; c < b->n_f; c++)
+                add_entry(fq, fq->dof[2 * b->node[r]], fq->dof[2 * b->node[c]], K[2 * r + c]);
+        if (b->n_f == 2 && b->node[0] != b->node[1]) {
+            /* w-w coupling of neighbouring fastener nodes, row = the left node */
+            const int left = b->node[0] < b->node[1] ? 0 : 1;
+            fq->coup[4 * b->node[left]] += K[2 * left + (1 - left)];
+        }
+    }
+
+    /* S = Kbb - Kbi Kii^{-1} Kib, with Kbi = Kib^T. */
+    memcpy(fq->S, fq->Kbb, sizeof fq->S);
+    if (n > 0) {
+        double complex X[4 * DENSE_MAX];
+        double complex *rhs = n <= DENSE_MAX ? X : NULL;
+        double complex *heap = NULL;
+        if (!rhs) {
+            heap = malloc(4 * n * sizeof *heap);
+            if (!heap)
+                return fail(fq, FT_ERR_NOMEM, "out of memory");
+            rhs = heap;
+        }
+        memcpy(rhs, fq->Kib, 4 * n * sizeof *rhs);
+        int bad;
+        det_acc det = {1.0, 0};
+        if (n <= DENSE_MAX) {
+            bad = dense_solve(fq->Kii, n, rhs, &det);
+        } else {
+            const int ldab = 3 * fq->kl + 1;
+            bad = LAPACKE_zgbsv(LAPACK_COL_MAJOR, (lapack_int)n, fq->kl, fq->kl, 4,
+                                (lapack_complex_double *)fq->Kii, ldab, fq->ipiv,
+                                (lapack_complex_double *)rhs, (lapack_int)n) != 0;
+            for (size_t i = 0; !bad && i < n; i++) {
+                det_mul(&det, fq->Kii[i * (size_t)ldab + (size_t)(2 * fq->kl)]);
+                if (fq->ipiv[i] != (lapack_int)i + 1)
+                    det.m = -det.m;
+            }
+        }
+        if (!bad && fq->chain && fq->long_cell)
+            fq->logdet_kii = det_log(&det);
+        if (bad) {
+            free(heap);
+            return fail(fq, FT_ERR_NUMERIC,
+                        "the cell clamped at its cut is at a natural frequency (singular)");
+        }
+        for (int r = 0; r < 4; r++)
+            for (int c = 0; c < 4; c++) {
+                double complex acc = 0.0;
+                for (size_t k = 0; k < n; k++)
+                    acc += fq->Kib[(size_t)r * n + k] * rhs[(size_t)c * n + k];
+                fq->S[4 * r + c] -= acc;
+            }
+        free(heap);
+    }
+    /* The exact S is symmetric (reciprocity); remove the round-off asymmetry. */
+    for (int r = 0; r < 4; r++)
+        for (int c = r + 1; c < 4; c++) {
+            const double complex v = 0.5 * (fq->S[4 * r + c] + fq->S[4 * c + r]);
+            fq->S[4 * r + c] = fq->S[4 * c + r] = v;
+        }
+    for (int i = 0; i < 16; i++)
+        if (!isfinite(creal(fq->S[i])) || !isfinite(cimag(fq->S[i])))
+            return fail(fq, FT_ERR_NUMERIC, "non-finite cell stiffness");
+    return FT_OK;
+}
+
+/* The Bloch wave for one root z: lambda with |lambda| <= 1; on the unit circle (undamped
+ * passing band) the root whose energy flux points to +x. */
+/* The Bloch wave for one root z: lambda with |lambda| <= 1; on the unit circle (undamped
+ * passing band) the root whose energy flux points to +x. A root so large that z^2 would
+ * overflow is given by its logarithm: then lambda = 1/z to within |z|^-2. */
+static void wave_from_z(const ft_floquet *fq, double complex z, double complex logz, int huge,
+                        double omega, int undamped, ft_bloch_wave *w)
+{
+    w->propagating = 0;
+    if (huge) {
+        w->z = cabs(logz) < 700.0 ? cexp(logz) : INFINITY;
+        w->mu = -logz;
+        if (undamped) /* z is real: its phase is 0 or pi */
+            w->mu = CMPLX(creal(w->mu), fabs(cimag(w->mu)) > M_PI / 2.0 ? M_PI : 0.0);
+        return;
+    }
+    const double complex r = csqrt((z - 2.0) * (z + 2.0));
+    const double complex l1 = (z + r) / 2.0, l2 = (z - r) / 2.0;
+    const double n1 = creal(l1) * creal(l1) + cimag(l1) * cimag(l1);
+    const double n2 = creal(l2) * creal(l2) + cimag(l2) * cimag(l2);
+    const double complex big = n1 >= n2 ? l1 : l2;
+    double complex lam = 1.0 / big;
+    w->z = z;
+    if (undamped && cimag(z) == 0.0 && fabs(creal(z)) <= 2.0) {
+        w->propagating = 1;
+        lam = l1; /* on the unit circle: pick by the power entering at the left cut */
+        const double complex *S = fq->S;
+        const double complex B[4] = {S[2], S[3], S[6], S[7]};      /* S_LR */
+        const double complex Ll[4] = {S[0], S[1], S[4], S[5]};     /* S_LL */
+        const double complex Rr[4] = {S[10], S[11], S[14], S[15]}; /* S_RR */
+        double complex M[4];
+        for (int i = 0; i < 4; i++)
+            M[i] = lam * B[i] + Ll[i] + Rr[i];
+        M[0] += B[0] / lam; M[1] += B[2] / lam; M[2] += B[1] / lam; M[3] += B[3] / lam;
+        double complex u0 = M[1], u1 = -M[0];
+        if (mag1(M[2]) + mag1(M[3]) > mag1(M[0]) + mag1(M[1])) {
+            u0 = M[3];
+            u1 = -M[2];
+        }
+        const double complex f0 = (Ll[0] + lam * B[0]) * u0 + (Ll[1] + lam * B[1]) * u1;
+        const double complex f1 = (Ll[2] + lam * B[2]) * u0 + (Ll[3] + lam * B[3]) * u1;
+        /* mean power into the cell at the left cut: (1/2) Re(conj(f) . i omega u) */
+        const double power = -0.5 * omega * cimag(conj(f0) * u0 + conj(f1) * u1);
+        if (power < 0.0)
+            lam = l2;
+    }
+    w->mu = clog(lam);
+    if (w->propagating)
+        w->mu = CMPLX(0.0, cimag(w->mu));
+}
+
+static int cmp_wave(const void *pa, const void *pb)
+{
+    const ft_bloch_wave *a = pa, *b = pb;
+    const double da = -creal(a->mu), db = -creal(b->mu);
+    if (da != db)
+        return (da > db) - (da < db);
+    return (cimag(a->mu) > cimag(b->mu)) - (cimag(a->mu) < cimag(b->mu));
+}
+
+ft_status ft_floquet_solve(ft_floquet *fq, double omega, int undamped, ft_bloch_wave *waves)
+{
+    if (!(omega > 0.0) || !isfinite(omega))
+        return fail(fq, FT_ERR_INVALID, "frequency must be > 0");
+    ft_status st = condense(fq, omega, undamped);
+    if (st != FT_OK)
+        return st;
+    const double complex *S = fq->S;
+    /* det(lambda B + C + B^T / lambda) = a z^2 + b z + c with B = S_LR, C = S_LL + S_RR. */
+    const double complex b11 = S[2], b12 = S[3], b21 = S[6], b22 = S[7];
+    const double complex c11 = S[0] + S[10], c12 = S[1] + S[11], c22 = S[5] + S[15];
+    double complex qa = b11 * b22 - b12 * b21;
+    double complex qb = b11 * c22 + c11 * b22 - c12 * (b12 + b21);
+    double complex qc = c11 * c22 - c12 * c12 - (b12 - b21) * (b12 - b21);
+    if (undamped) { /* mathematically real: drop the round-off imaginary parts */
+        qa = creal(qa);
+        qb = creal(qb);
+        qc = creal(qc);
+    }
+    double complex z[2] = {0.0, 0.0}, logz[2] = {0.0, 0.0};
+    int huge[2] = {0, 0};
+    size_t nz = fq->n_waves;
+    if (nz == 1) {
+        /* mono-coupled (rigid support): B has rank one, a = 0 */
+        if (qb == 0.0)
+            return fail(fq, FT_ERR_NUMERIC, "degenerate Bloch equation");
+        z[0] = -qc / qb;
+    } else {
+        /* For a chain of nodes det(S_LR) = prod det(coupling blocks) / det(K_II) exactly
+         * (the rows L+I, columns I+R of the cell matrix form a block lower-triangular
+         * matrix). Taken in logarithms this keeps the strongly evanescent wave of a long
+         * supercell, whose a = det(S_LR) is far below the round-off of S itself. */
+        double complex loga = 0.0;
+        int have_log = fq->chain && fq->long_cell && fq->n_int > 0;
+        if (have_log) {
+            det_acc prod = {1.0, 0};
+            for (size_t i = 0; i + 1 < fq->n_nodes; i++) {
+                const double complex *cp = fq->coup + 4 * i;
+                const double complex det = cp[0] * cp[3] - cp[1] * cp[2];
+                if (det == 0.0) {
+                    have_log = 0;
+                    break;
+                }
+                det_mul(&prod, det);
+            }
+            loga = det_log(&prod) - fq->logdet_kii;
+        }
+        if (have_log)
+            qa = creal(loga) > -700.0 ? cexp(loga) : 0.0;
+        else if (qa != 0.0)
+            loga = clog(qa);
+        if (undamped)
+            qa = creal(qa);
+        const double complex disc = qb * qb - 4.0 * qa * qc;
+        double complex r;
+        if (undamped && creal(disc) >= 0.0)
+            r = sqrt(creal(disc));
+        else
+            r = csqrt(disc);
+        if (creal(conj(qb) * r) < 0.0)
+            r = -r;
+        const double complex q = -(qb + r) / 2.0;
+        if (q == 0.0 || (qa == 0.0 && !have_log))
+            return fail(fq, FT_ERR_NUMERIC, "degenerate Bloch equation");
+        z[0] = qc / q;
+        logz[1] = clog(q) - loga;
+        if (creal(logz[1]) > 18.0) {
+            huge[1] = 1; /* |z| > 6.6e7: lambda = 1/z to 1e-15 */
+        } else {
+            z[1] = q / qa;
+        }
+        if (undamped && creal(disc) >= 0.0) {
+            z[0] = creal(z[0]);
+            z[1] = creal(z[1]);
+        }
+    }
+    for (size_t i = 0; i < nz; i++) {
+        if (!huge[i] && (!isfinite(creal(z[i])) || !isfinite(cimag(z[i]))))
+            return fail(fq, FT_ERR_NUMERIC, "a Bloch wave is not finite (overflow)");
+        wave_from_z(fq, z[i], logz[i], huge[i], omega, undamped, &waves[i]);
+    }
+    if (nz == 2 && cmp_wave(&waves[0], &waves[1]) > 0) {
+        const ft_bloch_wave t = waves[0];
+        waves[0] = waves[1];
+        waves[1] = t;
+    }
+    return FT_OK;
+}

@@ -1,0 +1,43 @@
+/* Exact span solutions of the rail (internal).
+ *
+ * State y = (w, psi, M, Q) with w' = psi + Q/(kappa G A), psi' = M/EI, M' = -Q - rho I w^2 psi,
+ * Q' = -(rho A w^2 - k_f) w (k_f: Winkler foundation per metre, 0 between discrete supports).
+ * Euler-Bernoulli drops 1/(kappa G A) and rho I, Rayleigh drops 1/(kappa G A). Across a span
+ * y(L) = expm(A L) y(0), evaluated in closed form by the Cayley-Hamilton / Sylvester formula
+ * (docs/theory-bands.md): A has eigenvalues +-sqrt(sigma_1), +-sqrt(sigma_2) with
+ * sigma^2 + p sigma + q = 0, and expm(A L) = C(A^2) + A S(A^2), C(s) = cosh(sqrt(s) L),
+ * S(s) = sinh(sqrt(s) L)/sqrt(s), both entire in s, so no branch choice is needed.
+ */
+#ifndef FT_FLOQUET_SPAN_H
+#define FT_FLOQUET_SPAN_H
+
+#include <complex.h>
+
+#include "floqtrack/model.h"
+
+/* The coefficients of the state matrix at one frequency. */
+typedef struct ft__beam {
+    double complex a;  /* 1/(kappa G A), 0 for Euler-Bernoulli and Rayleigh */
+    double complex b;  /* 1/EI                                              */
+    double complex c;  /* rho I omega^2, 0 for Euler-Bernoulli              */
+    double complex d;  /* rho A omega^2 - k_f                               */
+    double complex sigma[2]; /* roots of sigma^2 + p sigma + q = 0          */
+} ft__beam;
+
+/* Fill the coefficients for a rail at angular frequency omega; foundation (N/m^2) may be
+ * NULL. undamped != 0 ignores every loss factor and damping. */
+void ft__beam_at(ft__beam *beam, const ft_rail *rail, const ft_spring *foundation,
+                 double omega, int undamped);
+
+/* The largest |sqrt(sigma)|: the fastest spatial growth rate of any wave, 1/m. */
+double ft__beam_max_rate(const ft__beam *beam);
+
+/* Transfer matrix expm(A L), row-major 4x4. */
+void ft__span_transfer(const ft__beam *beam, double L, double complex T[16]);
+
+/* Dynamic stiffness of a span, dofs (w_L, psi_L, w_R, psi_R), row-major 4x4, forces
+ * (Q-like, M-like) conjugate to (w, psi) applied to the span's ends. Returns 0, or -1 when
+ * the span is at a clamped-clamped natural frequency (singular transfer block). */
+int ft__span_stiffness(const ft__beam *beam, double L, double complex D[16]);
+
+#endif

@@ -1,0 +1,365 @@
+/* The periodic cell: layouts reduced to support bodies in one period. */
+#include "floqtrack/model.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#define SET_ERR(...) do { if (err && errlen) snprintf(err, errlen, __VA_ARGS__); } while (0)
+
+double complex ft_spring_stiffness(const ft_spring *spring, double omega, int undamped)
+{
+    if (undamped)
+        return spring->stiffness;
+    return spring->stiffness * (1.0 + I * spring->loss_factor) + I * omega * spring->damping;
+}
+
+double complex ft_support_point_stiffness(const ft_support *s, double omega)
+{
+    if (s->kind == FT_SUPPORT_RIGID)
+        return INFINITY;
+    const double complex kp = ft_spring_stiffness(&s->pad, omega, 0);
+    if (!s->has_ballast)
+        return kp;
+    const double complex kb = ft_spring_stiffness(&s->ballast, omega, 0);
+    const double ms = s->has_sleeper ? s->sleeper_mass : 0.0;
+    const double complex lower = kb - omega * omega * ms;
+    return kp * lower / (kp + lower);
+}
+
+const char *ft_beam_theory_name(ft_beam_theory beam)
+{
+    switch (beam) {
+    case FT_BEAM_EULER_BERNOULLI: return "euler-bernoulli";
+    case FT_BEAM_RAYLEIGH: return "rayleigh";
+    case FT_BEAM_TIMOSHENKO: return "timoshenko";
+    }
+    return "unknown";
+}
+
+const char *ft_layout_kind_name(ft_layout_kind kind)
+{
+    switch (kind) {
+    case FT_LAYOUT_CLASSIC: return "classic";
+    case FT_LAYOUT_BIPERIODIC: return "bi-periodic";
+    case FT_LAYOUT_VSHAPED: return "v-shaped";
+    case FT_LAYOUT_DOUBLE_FASTENER: return "double-fastener";
+    case FT_LAYOUT_CUSTOM: return "custom";
+    case FT_LAYOUT_CONTINUOUS: return "continuous";
+    }
+    return "unknown";
+}
+
+static int cmp_body(const void *pa, const void *pb)
+{
+    const ft_support_body *a = pa, *b = pb;
+    return (a->x_centre > b->x_centre) - (a->x_centre < b->x_centre);
+}
+
+static double wrap(double x, double period)
+{
+    double r = fmod(x, period);
+    if (r < 0.0)
+        r += period;
+    if (r >= period)
+        r = 0.0;
+    return r;
+}
+
+/* Add a body with one fastener at x, or two at x_c -/+ gap/2. */
+static void put_body(ft_cell *cell, const ft_support *s, double x_c, double gap, int two)
+{
+    ft_support_body *b = &cell->bodies[cell->n_bodies++];
+    memset(b, 0, sizeof *b);
+    b->support = *s;
+    b->x_centre = x_c;
+    if (two) {
+        b->n_fasteners = 2;
+        b->x[0] = x_c - gap / 2.0;
+        b->x[1] = x_c + gap / 2.0;
+        /* A pitch stiffness of zero means: the ballast acts as two springs under the
+         * fasteners, k_pitch = k_b gap^2 / 4 (docs/study-format.md). */
+        if (s->has_ballast && s->ballast_pitch.stiffness == 0.0 && s->ballast_pitch.damping == 0.0) {
+            b->support.ballast_pitch.stiffness = s->ballast.stiffness * gap * gap / 4.0;
+            b->support.ballast_pitch.loss_factor = s->ballast.loss_factor;
+            b->support.ballast_pitch.damping = s->ballast.damping * gap * gap / 4.0;
+        }
+    } else {
+        b->n_fasteners = 1;
+        b->x[0] = x_c;
+    }
+}
+
+ft_status ft_cell_build(ft_cell *cell, const ft_rail *rail, const ft_support *support,
+                        const ft_spring *foundation, const ft_layout *layout,
+                        char *err, size_t errlen)
+{
+    memset(cell, 0, sizeof *cell);
+    if (!rail || !layout) {
+        SET_ERR("ft_cell_build: rail and layout are required");
+        return FT_ERR_INVALID;
+    }
+    cell->rail = *rail;
+    size_t n = 0;
+    switch (layout->kind) {
+    case FT_LAYOUT_CLASSIC: n = 1; cell->period = layout->spacing; break;
+    case FT_LAYOUT_BIPERIODIC:
+        n = 2; cell->period = layout->spacings[0] + layout->spacings[1]; break;
+    case FT_LAYOUT_VSHAPED: n = 2; cell->period = 2.0 * layout->spacing; break;
+    case FT_LAYOUT_DOUBLE_FASTENER: n = 1; cell->period = layout->spacing; break;
+    case FT_LAYOUT_CUSTOM: n = layout->n_custom; cell->period = layout->period; break;
+    case FT_LAYOUT_CONTINUOUS:
+        n = 0; cell->period = layout->period > 0.0 ? layout->period : 1.0; break;
+    default:
+        SET_ERR("unknown layout kind %d", (int)layout->kind);
+        return FT_ERR_INVALID;
+    }
+    if (!(cell->period > 0.0) || !isfinite(cell->period)) {
+        SET_ERR("layout: the period must be > 0 (got %g)", cell->period);
+        return FT_ERR_INVALID;
+    }
+    if (layout->kind == FT_LAYOUT_CONTINUOUS) {
+        if (!foundation) {
+            SET_ERR("a continuous layout needs a foundation");
+            return FT_ERR_INVALID;
+        }
+        cell->continuous = 1;
+        cell->foundation = *foundation;
+        return ft_cell_validate(cell, err, errlen);
+    }
+    if (n == 0) {
+        SET_ERR("layout: at least one support is needed");
+        return FT_ERR_INVALID;
+    }
+    if (layout->kind != FT_LAYOUT_CUSTOM && !support) {
+        SET_ERR("layout %s needs a support", ft_layout_kind_name(layout->kind));
+        return FT_ERR_INVALID;
+    }
+    cell->bodies = calloc(n, sizeof *cell->bodies);
+    if (!cell->bodies)
+        return FT_ERR_NOMEM;
+
+    switch (layout->kind) {
+    case FT_LAYOUT_CLASSIC:
+        put_body(cell, support, 0.0, 0.0, 0);
+        break;
+    case FT_LAYOUT_BIPERIODIC:
+        put_body(cell, support, 0.0, 0.0, 0);
+        put_body(cell, support, layout->spacings[0], 0.0, 0);
+        break;
+    case FT_LAYOUT_VSHAPED: {
+        /* Sleepers skewed alternately by +-angle: on one rail the crossings sit at
+         * +-(gauge/2) tan(angle) from the sleeper centres, so the rail sees the spacings
+         * s - gauge tan(angle) and s + gauge tan(angle). */
+        const double shift = 0.5 * layout->gauge * tan(layout->angle_deg * M_PI / 180.0);
+        put_body(cell, support, shift, 0.0, 0);
+        put_body(cell, support, layout->spacing - shift, 0.0, 0);
+        break;
+    }
+    case FT_LAYOUT_DOUBLE_FASTENER:
+        put_body(cell, support, 0.0, layout->fastener_gap, 1);
+        break;
+    case FT_LAYOUT_CUSTOM:
+        for (size_t i = 0; i < n; i++)
+            put_body(cell, &layout->custom[i].support, layout->custom[i].x, 0.0, 0);
+        break;
+    default:
+        break;
+    }
+    for (size_t i = 0; i < cell->n_bodies; i++) {
+        ft_support_body *b = &cell->bodies[i];
+        for (int k = 0; k < b->n_fasteners; k++)
+            b->x[k] = wrap(b->x[k], cell->period);
+        b->x_centre = wrap(b->x_centre, cell->period);
+    }
+    qsort(cell->bodies, cell->n_bodies, sizeof *cell->bodies, cmp_body);
+    ft_status st = ft_cell_validate(cell, err, errlen);
+    if (st != FT_OK)
+        ft_cell_free(cell);
+    return st;
+}
+
+ft_status ft_cell_copy(ft_cell *dst, const ft_cell *src)
+{
+    *dst = *src;
+    dst->bodies = NULL;
+    if (src->n_bodies) {
+        dst->bodies = malloc(src->n_bodies * sizeof *dst->bodies);
+        if (!dst->bodies) {
+            dst->n_bodies = 0;
+            return FT_ERR_NOMEM;
+        }
+        memcpy(dst->bodies, src->bodies, src->n_bodies * sizeof *dst->bodies);
+    }
+    return FT_OK;
+}
+
+void ft_cell_free(ft_cell *cell)
+{
+    if (!cell)
+        return;
+    free(cell->bodies);
+    cell->bodies = NULL;
+    cell->n_bodies = 0;
+}
+
+static int spring_ok(const ft_spring *s)
+{
+    return s->stiffness > 0.0 && isfinite(s->stiffness) && s->loss_factor >= 0.0
+           && isfinite(s->loss_factor) && s->damping >= 0.0 && isfinite(s->damping);
+}
+
+static int pos(double v) { return v > 0.0 && isfinite(v); }
+
+ft_status ft_cell_validate(const ft_cell *cell, char *err, size_t errlen)
+{
+    const ft_rail *r = &cell->rail;
+    if (!pos(r->E) || !pos(r->second_moment) || !pos(r->mass)) {
+        SET_ERR("rail: E, I and mass must be > 0");
+        return FT_ERR_INVALID;
+    }
+    if (r->beam != FT_BEAM_EULER_BERNOULLI && !pos(r->A)) {
+        SET_ERR("rail: A must be > 0 for a %s beam", ft_beam_theory_name(r->beam));
+        return FT_ERR_INVALID;
+    }
+    if (r->beam == FT_BEAM_TIMOSHENKO && (!pos(r->G) || !pos(r->kappa))) {
+        SET_ERR("rail: G and kappa must be > 0 for a timoshenko beam");
+        return FT_ERR_INVALID;
+    }
+    if (!(r->loss_factor >= 0.0) || !isfinite(r->loss_factor)) {
+        SET_ERR("rail: loss_factor must be >= 0");
+        return FT_ERR_INVALID;
+    }
+    if (!pos(cell->period)) {
+        SET_ERR("the period must be > 0");
+        return FT_ERR_INVALID;
+    }
+    if (cell->continuous) {
+        if (!spring_ok(&cell->foundation)) {
+            SET_ERR("foundation: stiffness_per_m must be > 0 and damping >= 0");
+            return FT_ERR_INVALID;
+        }
+        return FT_OK;
+    }
+    if (cell->n_bodies == 0) {
+        SET_ERR("the cell has no support");
+        return FT_ERR_INVALID;
+    }
+    for (size_t i = 0; i < cell->n_bodies; i++) {
+        const ft_support_body *b = &cell->bodies[i];
+        const ft_support *s = &b->support;
+        if (b->n_fasteners < 1 || b->n_fasteners > 2) {
+            SET_ERR("support %zu: 1 or 2 fasteners expected", i);
+            return FT_ERR_INVALID;
+        }
+        for (int k = 0; k < b->n_fasteners; k++)
+            if (!(b->x[k] >= 0.0 && b->x[k] < cell->period)) {
+                SET_ERR("support %zu: fastener at %g m outside the period [0, %g)", i, b->x[k],
+                        cell->period);
+                return FT_ERR_INVALID;
+            }
+        if (s->kind == FT_SUPPORT_RIGID)
+            continue;
+        if (!spring_ok(&s->pad)) {
+            SET_ERR("support %zu: pad stiffness must be > 0, loss factor and damping >= 0", i);
+            return FT_ERR_INVALID;
+        }
+        if (s->has_sleeper && !s->has_ballast) {
+            SET_ERR("support %zu: a sleeper needs a ballast under it", i);
+            return FT_ERR_INVALID;
+        }
+        if (s->has_sleeper && (!pos(s->sleeper_mass) || !(s->sleeper_pitch_inertia >= 0.0))) {
+            SET_ERR("support %zu: sleeper mass must be > 0 and pitch inertia >= 0", i);
+            return FT_ERR_INVALID;
+        }
+        if (s->has_ballast && !spring_ok(&s->ballast)) {
+            SET_ERR("support %zu: ballast stiffness must be > 0, loss factor and damping >= 0", i);
+            return FT_ERR_INVALID;
+        }
+        if (s->has_ballast && (!(s->ballast_pitch.stiffness >= 0.0)
+                               || !(s->ballast_pitch.damping >= 0.0))) {
+            SET_ERR("support %zu: ballast pitch stiffness must be >= 0", i);
+            return FT_ERR_INVALID;
+        }
+    }
+    return FT_OK;
+}
+
+static int cmp_double(const void *pa, const void *pb)
+{
+    const double a = *(const double *)pa, b = *(const double *)pb;
+    return (a > b) - (a < b);
+}
+
+size_t ft_cell_span_lengths(const ft_cell *cell, double *spans, size_t max_spans)
+{
+    if (cell->continuous || cell->n_bodies == 0)
+        return 0;
+    size_t nx = 0;
+    for (size_t i = 0; i < cell->n_bodies; i++)
+        nx += (size_t)cell->bodies[i].n_fasteners;
+    double *x = malloc(nx * sizeof *x);
+    double *gaps = malloc(nx * sizeof *gaps);
+    if (!x || !gaps) {
+        free(x);
+        free(gaps);
+        return 0;
+    }
+    size_t k = 0;
+    for (size_t i = 0; i < cell->n_bodies; i++)
+        for (int j = 0; j < cell->bodies[i].n_fasteners; j++)
+            x[k++] = cell->bodies[i].x[j];
+    qsort(x, nx, sizeof *x, cmp_double);
+    const double tol = 1e-12 * cell->period;
+    /* merge fasteners at the same position (a double-fastener sleeper with zero gap) */
+    size_t m = 0;
+    for (size_t i = 0; i < nx; i++)
+        if (m == 0 || x[i] - x[m - 1] > tol)
+            x[m++] = x[i];
+    for (size_t i = 0; i < m; i++)
+        gaps[i] = (i + 1 < m) ? x[i + 1] - x[i] : cell->period - x[i] + x[0];
+    qsort(gaps, m, sizeof *gaps, cmp_double);
+    size_t out = 0;
+    for (size_t i = 0; i < m; i++) {
+        if (out > 0 && gaps[i] - spans[out - 1] <= 1e-9 * gaps[i])
+            continue;
+        if (out == max_spans)
+            break;
+        spans[out++] = gaps[i];
+    }
+    free(x);
+    free(gaps);
+    return out;
+}
+
+double ft_pinned_pinned_hz(const ft_rail *rail, double span, int n)
+{
+    const double k = n * M_PI / span;
+    const double EI = rail->E * rail->second_moment;
+    const double m = rail->mass;
+    double w2;
+    switch (rail->beam) {
+    case FT_BEAM_EULER_BERNOULLI:
+        w2 = EI * k * k * k * k / m;
+        break;
+    case FT_BEAM_RAYLEIGH: {
+        /* EI k^4 = (rho A + rho I k^2) omega^2 */
+        const double rhoI = m / rail->A * rail->second_moment;
+        w2 = EI * k * k * k * k / (m + rhoI * k * k);
+        break;
+    }
+    default: {
+        /* rhoA rhoI w^4 - (kGA rhoI k^2 + rhoA EI k^2 + rhoA kGA) w^2 + kGA EI k^4 = 0,
+         * lower root taken in the cancellation-free form 2 c / (b + sqrt(b^2 - 4 a c)). */
+        const double rhoI = m / rail->A * rail->second_moment;
+        const double kGA = rail->kappa * rail->G * rail->A;
+        const double a = m * rhoI;
+        const double b = kGA * rhoI * k * k + m * EI * k * k + m * kGA;
+        const double c = kGA * EI * k * k * k * k;
+        w2 = 2.0 * c / (b + sqrt(b * b - 4.0 * a * c));
+        break;
+    }
+    }
+    return sqrt(w2) / (2.0 * M_PI);
+}
