@@ -30,6 +30,8 @@ typedef struct ft_floquet_options {
     double f_max_hz;   /* highest frequency the plan must serve (span subdivision); 0: 10 kHz */
     int force_cut;     /* 1: cut the cell at cut_x instead of the middle of its largest free gap */
     double cut_x;      /* m, a rail section free of fasteners (no support may straddle it)  */
+    const double *extra_x; /* positions (cell coordinates, m) that must be nodes of the model: */
+    size_t n_extra_x;      /* load and response points of the receptance analysis            */
 } ft_floquet_options;
 
 /* One Bloch wave decaying (or, undamped, carrying energy) towards +x. */

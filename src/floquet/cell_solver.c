@@ -8,55 +8,9 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "floquet/floquet_internal.h"
 #include "floquet/span.h"
 
-/* A span's growth over its length may reach exp(KL_MAX) before it is split: the transfer
- * block inverted in ft__span_stiffness loses about exp(kL) eps of relative accuracy. */
-#define KL_MAX 3.0
-/* Interior systems up to this size use the inline dense LU; larger ones LAPACK's band LU. */
-#define DENSE_MAX 24
-
-typedef struct fq_body {
-    const ft_support_body *src;
-    int n_f;
-    size_t node[2];  /* node index of each fastener */
-    double arm[2];   /* lever arm from the sleeper centre, m */
-    int pitch;       /* 1: the pitch degree of freedom is active */
-} fq_body;
-
-struct ft_floquet {
-    ft_cell cell;
-    double x_cut;
-    size_t n_nodes;         /* including both cut nodes (0 and n_nodes - 1) */
-    double *node_x;         /* measured from the cut, 0 .. period           */
-    int *rigid;             /* node has w = 0                               */
-    long *dof;              /* 2 per node: >= 0 interior index, -1 constrained,
-                               -10 - k: boundary dof k (0..3)               */
-    size_t *span_len;       /* span i (node i -> i+1): index into len[]     */
-    size_t n_len;
-    double *len;
-    size_t n_body;
-    fq_body *body;
-    size_t n_int;
-    int kl;                 /* half bandwidth of the interior system        */
-    size_t n_waves;
-    int long_cell;          /* waves may grow by more than e^10 across the period       */
-    int chain;              /* nodes couple only to neighbours, 2 dofs each: det(S_LR) is
-                               then a product of coupling determinants (see bloch_roots)  */
-    /* work */
-    double complex *coup;   /* (n_nodes - 1) x 4: coupling block node i -> node i+1       */
-    double complex logdet_kii; /* log det of the interior system, from its LU             */
-    double complex *Dlen;   /* n_len x 16 */
-    double complex *Kii;    /* dense n_int^2, or band storage (2kl+kl+1) x n_int */
-    double complex *Kib;    /* n_int x 4, column-major (n_int rows)          */
-    lapack_int *ipiv;
-    double complex Kbb[16];
-    double complex S[16];
-    char errmsg[256];
-};
-
-/* |re| + |im|: a magnitude for pivoting and comparisons, without hypot. */
-static inline double mag1(double complex z) { return fabs(creal(z)) + fabs(cimag(z)); }
 
 static int cmp_double(const void *a, const void *b)
 {
@@ -75,18 +29,25 @@ static double wrapd(double x, double p)
 /* Choose the cut: the middle of the largest gap between consecutive fasteners that no
  * two-fastener sleeper spans, so that no support straddles the cell boundary and the cut
  * nodes are free rail sections. */
-static int choose_cut(const ft_cell *cell, double *x_cut)
+static int choose_cut(const ft_cell *cell, const double *extra, size_t n_extra, double *x_cut)
 {
-    size_t nx = 0;
+    size_t nx = n_extra;
     for (size_t i = 0; i < cell->n_bodies; i++)
         nx += (size_t)cell->bodies[i].n_fasteners;
-    double *x = malloc(nx * sizeof *x);
+    double *x = malloc((nx ? nx : 1) * sizeof *x);
     if (!x)
         return -1;
     size_t k = 0;
     for (size_t i = 0; i < cell->n_bodies; i++)
         for (int j = 0; j < cell->bodies[i].n_fasteners; j++)
             x[k++] = cell->bodies[i].x[j];
+    for (size_t i = 0; i < n_extra; i++)
+        x[k++] = wrapd(extra[i], cell->period);
+    if (nx == 0) {
+        free(x);
+        *x_cut = 0.0;
+        return 0;
+    }
     qsort(x, nx, sizeof *x, cmp_double);
     const double P = cell->period;
     double best = -1.0;
@@ -155,14 +116,15 @@ ft_status ft_floquet_create(ft_floquet **out, const ft_cell *cell, const ft_floq
     const double P = cell->period;
     const double f_max = (opts && opts->f_max_hz > 0.0) ? opts->f_max_hz : 1e4;
 
-    /* Nodes: both cut ends and every distinct fastener position. */
-    size_t nx = 0;
+    /* Nodes: both cut ends, every distinct fastener position and the requested points. */
+    const size_t n_extra = opts ? opts->n_extra_x : 0;
+    size_t nx = n_extra;
     for (size_t i = 0; i < cell->n_bodies; i++)
         nx += (size_t)cell->bodies[i].n_fasteners;
     fq->x_cut = 0.0;
     if (opts && opts->force_cut) {
         fq->x_cut = wrapd(opts->cut_x, P);
-    } else if (nx > 0 && choose_cut(cell, &fq->x_cut) != 0) {
+    } else if (nx > 0 && choose_cut(cell, n_extra ? opts->extra_x : NULL, n_extra, &fq->x_cut) != 0) {
         return fail(fq, FT_ERR_INVALID, "no free rail section to cut the cell at");
     }
     double *fx = malloc((nx + 2) * sizeof *fx);
@@ -173,6 +135,8 @@ ft_status ft_floquet_create(ft_floquet **out, const ft_cell *cell, const ft_floq
     for (size_t i = 0; i < cell->n_bodies; i++)
         for (int j = 0; j < cell->bodies[i].n_fasteners; j++)
             fx[m++] = wrapd(cell->bodies[i].x[j] - fq->x_cut, P);
+    for (size_t i = 0; i < n_extra; i++)
+        fx[m++] = wrapd(opts->extra_x[i] - fq->x_cut, P);
     qsort(fx + 1, m - 1, sizeof *fx, cmp_double);
     const double tol = 1e-12 * P;
     size_t u = 1;
@@ -329,6 +293,8 @@ void ft_floquet_destroy(ft_floquet *fq)
     free(fq->Kib);
     free(fq->ipiv);
     free(fq->coup);
+    free(fq->sol);
+    free(fq->load_dof);
     free(fq);
 }
 
@@ -427,7 +393,7 @@ static inline double complex det_log(const det_acc *d)
 }
 
 /* Dense complex LU with partial pivoting, column-major, solving for 4 right-hand sides. */
-static int dense_solve(double complex *A, size_t n, double complex *B, det_acc *det)
+static int dense_solve(double complex *A, size_t n, double complex *B, size_t nrhs, det_acc *det)
 {
     for (size_t k = 0; k < n; k++) {
         size_t p = k;
@@ -444,7 +410,7 @@ static int dense_solve(double complex *A, size_t n, double complex *B, det_acc *
             for (size_t j = 0; j < n; j++) {
                 double complex t = A[j * n + k]; A[j * n + k] = A[j * n + p]; A[j * n + p] = t;
             }
-            for (size_t j = 0; j < 4; j++) {
+            for (size_t j = 0; j < nrhs; j++) {
                 double complex t = B[j * n + k]; B[j * n + k] = B[j * n + p]; B[j * n + p] = t;
             }
         }
@@ -457,11 +423,11 @@ static int dense_solve(double complex *A, size_t n, double complex *B, det_acc *
                 continue;
             for (size_t j = k + 1; j < n; j++)
                 A[j * n + i] -= l * A[j * n + k];
-            for (size_t j = 0; j < 4; j++)
+            for (size_t j = 0; j < nrhs; j++)
                 B[j * n + i] -= l * B[j * n + k];
         }
     }
-    for (size_t j = 0; j < 4; j++)
+    for (size_t j = 0; j < nrhs; j++)
         for (size_t ii = n; ii-- > 0;) {
             double complex acc = B[j * n + ii];
             for (size_t c = ii + 1; c < n; c++)
@@ -471,7 +437,7 @@ static int dense_solve(double complex *A, size_t n, double complex *B, det_acc *
     return 0;
 }
 
-static ft_status condense(ft_floquet *fq, double omega, int undamped)
+ft_status ft__floquet_condense(ft_floquet *fq, double omega, int undamped)
 {
     const size_t n = fq->n_int;
     const size_t nkii = n <= DENSE_MAX ? n * n : (size_t)(3 * fq->kl + 1) * n;
@@ -517,23 +483,26 @@ static ft_status condense(ft_floquet *fq, double omega, int undamped)
     /* S = Kbb - Kbi Kii^{-1} Kib, with Kbi = Kib^T. */
     memcpy(fq->S, fq->Kbb, sizeof fq->S);
     if (n > 0) {
-        double complex X[4 * DENSE_MAX];
-        double complex *rhs = n <= DENSE_MAX ? X : NULL;
-        double complex *heap = NULL;
-        if (!rhs) {
-            heap = malloc(4 * n * sizeof *heap);
-            if (!heap)
+        const size_t nrhs = 4 + fq->n_load;
+        if (fq->sol_cap < n * nrhs) {
+            double complex *ns = realloc(fq->sol, n * nrhs * sizeof *ns);
+            if (!ns)
                 return fail(fq, FT_ERR_NOMEM, "out of memory");
-            rhs = heap;
+            fq->sol = ns;
+            fq->sol_cap = n * nrhs;
         }
+        double complex *rhs = fq->sol;
         memcpy(rhs, fq->Kib, 4 * n * sizeof *rhs);
+        memset(rhs + 4 * n, 0, fq->n_load * n * sizeof *rhs);
+        for (size_t j = 0; j < fq->n_load; j++)
+            rhs[(4 + j) * n + (size_t)fq->load_dof[j]] = 1.0;
         int bad;
         det_acc det = {1.0, 0};
         if (n <= DENSE_MAX) {
-            bad = dense_solve(fq->Kii, n, rhs, &det);
+            bad = dense_solve(fq->Kii, n, rhs, nrhs, &det);
         } else {
             const int ldab = 3 * fq->kl + 1;
-            bad = LAPACKE_zgbsv(LAPACK_COL_MAJOR, (lapack_int)n, fq->kl, fq->kl, 4,
+            bad = LAPACKE_zgbsv(LAPACK_COL_MAJOR, (lapack_int)n, fq->kl, fq->kl, (lapack_int)nrhs,
                                 (lapack_complex_double *)fq->Kii, ldab, fq->ipiv,
                                 (lapack_complex_double *)rhs, (lapack_int)n) != 0;
             for (size_t i = 0; !bad && i < n; i++) {
@@ -545,7 +514,6 @@ static ft_status condense(ft_floquet *fq, double omega, int undamped)
         if (!bad && fq->chain && fq->long_cell)
             fq->logdet_kii = det_log(&det);
         if (bad) {
-            free(heap);
             return fail(fq, FT_ERR_NUMERIC,
                         "the cell clamped at its cut is at a natural frequency (singular)");
         }
@@ -556,7 +524,6 @@ static ft_status condense(ft_floquet *fq, double omega, int undamped)
                     acc += fq->Kib[(size_t)r * n + k] * rhs[(size_t)c * n + k];
                 fq->S[4 * r + c] -= acc;
             }
-        free(heap);
     }
     /* The exact S is symmetric (reciprocity); remove the round-off asymmetry. */
     for (int r = 0; r < 4; r++)
@@ -634,9 +601,23 @@ ft_status ft_floquet_solve(ft_floquet *fq, double omega, int undamped, ft_bloch_
 {
     if (!(omega > 0.0) || !isfinite(omega))
         return fail(fq, FT_ERR_INVALID, "frequency must be > 0");
-    ft_status st = condense(fq, omega, undamped);
+    ft_status st = ft__floquet_condense(fq, omega, undamped);
     if (st != FT_OK)
         return st;
+    return ft__floquet_bloch(fq, omega, undamped, waves);
+}
+
+size_t ft__floquet_node_at(const ft_floquet *fq, double x_cell)
+{
+    const double xr = wrapd(x_cell - fq->x_cut, fq->cell.period);
+    size_t k = find_node(fq->node_x, fq->n_nodes, xr, 1e-9 * fq->cell.period);
+    if (k == fq->n_nodes - 1)
+        k = 0;
+    return k;
+}
+
+ft_status ft__floquet_bloch(ft_floquet *fq, double omega, int undamped, ft_bloch_wave *waves)
+{
     const double complex *S = fq->S;
     /* det(lambda B + C + B^T / lambda) = a z^2 + b z + c with B = S_LR, C = S_LL + S_RR. */
     const double complex b11 = S[2], b12 = S[3], b21 = S[6], b22 = S[7];

@@ -1,0 +1,74 @@
+/* Internals of the Floquet cell solver shared with the response analyses (not installed). */
+#ifndef FT_FLOQUET_INTERNAL_H
+#define FT_FLOQUET_INTERNAL_H
+
+#include <complex.h>
+#include <lapacke.h>
+
+#include "floqtrack/floquet.h"
+
+/* A span's growth over its length may reach exp(KL_MAX) before it is split: the transfer
+ * block inverted in ft__span_stiffness loses about exp(kL) eps of relative accuracy. */
+#define KL_MAX 3.0
+/* Interior systems up to this size use the inline dense LU; larger ones LAPACK's band LU. */
+#define DENSE_MAX 24
+
+typedef struct fq_body {
+    const ft_support_body *src;
+    int n_f;
+    size_t node[2];  /* node index of each fastener */
+    double arm[2];   /* lever arm from the sleeper centre, m */
+    int pitch;       /* 1: the pitch degree of freedom is active */
+} fq_body;
+
+struct ft_floquet {
+    ft_cell cell;
+    double x_cut;
+    size_t n_nodes;         /* including both cut nodes (0 and n_nodes - 1) */
+    double *node_x;         /* measured from the cut, 0 .. period           */
+    int *rigid;             /* node has w = 0                               */
+    long *dof;              /* 2 per node: >= 0 interior index, -1 constrained,
+                               -10 - k: boundary dof k (0..3)               */
+    size_t *span_len;       /* span i (node i -> i+1): index into len[]     */
+    size_t n_len;
+    double *len;
+    size_t n_body;
+    fq_body *body;
+    size_t n_int;
+    int kl;                 /* half bandwidth of the interior system        */
+    size_t n_waves;
+    int long_cell;          /* waves may grow by more than e^10 across the period       */
+    int chain;              /* nodes couple only to neighbours, 2 dofs each: det(S_LR) is
+                               then a product of coupling determinants (see bloch_roots)  */
+    /* work */
+    double complex *coup;   /* (n_nodes - 1) x 4: coupling block node i -> node i+1       */
+    double complex logdet_kii; /* log det of the interior system, from its LU             */
+    double complex *Dlen;   /* n_len x 16 */
+    double complex *Kii;    /* dense n_int^2, or band storage (2kl+kl+1) x n_int */
+    double complex *Kib;    /* n_int x 4, column-major (n_int rows)          */
+    lapack_int *ipiv;
+    double complex Kbb[16];
+    double complex S[16];
+    /* receptance: unit loads at interior dofs solved with the cell (K_II^-1 F) */
+    size_t n_load;
+    long *load_dof;         /* n_load interior dof indices (set by the caller)             */
+    double complex *sol;    /* n_int x (4 + n_load), column-major: K_II^-1 [K_IB | F]      */
+    size_t sol_cap;
+    char errmsg[256];
+};
+
+/* |re| + |im|: a magnitude for pivoting and comparisons, without hypot. */
+static inline double mag1(double complex z) { return fabs(creal(z)) + fabs(cimag(z)); }
+
+
+/* Assemble and condense the cell at omega (fills S, coupling blocks, determinant and, for
+ * n_load > 0, the solutions K_II^-1 [K_IB | F]). */
+ft_status ft__floquet_condense(ft_floquet *fq, double omega, int undamped);
+
+/* Node index of a position in cell coordinates (within 1e-9 period), or (size_t)-1. */
+size_t ft__floquet_node_at(const ft_floquet *fq, double x_cell);
+
+/* Solve the Bloch problem on the condensed S of the last condense (no reassembly). */
+ft_status ft__floquet_bloch(ft_floquet *fq, double omega, int undamped, ft_bloch_wave *waves);
+
+#endif
