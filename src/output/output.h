@@ -1,0 +1,144 @@
+/* floqtrack — output stage, internal interface (not installed).
+ *
+ * Every result file is written atomically: the bytes go to a temporary file created with
+ * mkstemp(3) next to the destination ("path.XXXXXX"), which is flushed, fsync(2)ed, closed and
+ * only then rename(2)d over the destination. A reader therefore sees either the old file or the
+ * complete new one, never a partial file; on any error the temporary is removed.
+ *
+ * A stage (ft_stage) extends this to a set of files: each staged file is fully written to its
+ * temporary at once, but nothing is renamed until ft_stage_commit. Destroying a stage that was
+ * not committed removes all its temporaries, so a run that fails part-way leaves no new result
+ * file behind.
+ *
+ * All functions that take (err, errlen) write a one-line message there on failure (err may be
+ * NULL). Nothing here prints or exits.
+ */
+#ifndef FT_OUTPUT_OUTPUT_H
+#define FT_OUTPUT_OUTPUT_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "floqtrack/status.h"
+#include "floqtrack/table.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* ---- atomic files (atomic.c) ------------------------------------------------------------- */
+
+/* Write len bytes of text to path atomically. FT_ERR_IO (with strerror text) on failure. */
+ft_status ft_output_write_text_atomic(const char *path, const char *text, size_t len, char *err,
+                                      size_t errlen);
+
+/* mkdir -p: create dir and any missing parents (mode 0777 & ~umask). An existing directory is
+ * fine; an existing non-directory is FT_ERR_IO. */
+ft_status ft_output_mkdirs(const char *dir, char *err, size_t errlen);
+
+/* Callback that writes the content of a file to fd (use ft_output_write_all). */
+typedef ft_status (*ft_output_emit_fn)(int fd, const void *ctx, char *err, size_t errlen);
+
+/* Create the temporary "path.XXXXXX" with mkstemp and give it the mode the final file should
+ * have: that of an existing regular file at path, else 0666 & ~umask. On success *tmp_path is
+ * its malloc'd name and *fd is open for writing; on failure nothing is left behind. */
+ft_status ft_output_make_temp(const char *path, char **tmp_path, int *fd, char *err,
+                              size_t errlen);
+
+/* Create "path.XXXXXX", let emit fill it, fsync and close it. On success *tmp_path is the
+ * malloc'd name of the finished temporary (the caller renames or unlinks it and frees the
+ * name); on failure the temporary is already removed and *tmp_path is NULL. */
+ft_status ft_output_write_temp(const char *path, ft_output_emit_fn emit, const void *ctx,
+                               char **tmp_path, char *err, size_t errlen);
+
+/* rename(2) tmp_path over path, then fsync the containing folder (best effort). On failure
+ * tmp_path is unlinked. */
+ft_status ft_output_rename_into_place(const char *tmp_path, const char *path, char *err,
+                                      size_t errlen);
+
+/* Emitter for ft_output_write_temp writing a ft_output_text. */
+typedef struct ft_output_text {
+    const char *text;
+    size_t len;
+} ft_output_text;
+ft_status ft_output_emit_text(int fd, const void *ctx, char *err, size_t errlen);
+
+/* write(2) all len bytes, retrying on EINTR and short writes. 0 on success, else errno. */
+int ft_output_write_all(int fd, const void *data, size_t len);
+
+/* snprintf into err if err is non-NULL and errlen > 0. */
+void ft_output_seterr(char *err, size_t errlen, const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 3, 4)))
+#endif
+    ;
+
+/* ---- commit set (stage.c) ---------------------------------------------------------------- */
+
+typedef struct ft_stage ft_stage;
+
+/* A stage writing into folder dir (which must exist when files are staged). NULL only when
+ * out of memory or dir is NULL/empty. */
+ft_stage *ft_stage_create(const char *dir);
+
+/* Write table as CSV (same rules as ft_table_write_csv) / text to a temporary for dir/name.
+ * name is a plain file name (no '/', not "." or ".."), staged at most once per stage. */
+ft_status ft_stage_table(ft_stage *stage, const char *name, const ft_table *table, char *err,
+                         size_t errlen);
+ft_status ft_stage_text(ft_stage *stage, const char *name, const char *text, size_t len,
+                        char *err, size_t errlen);
+
+/* Number of files staged so far. */
+size_t ft_stage_count(const ft_stage *stage);
+
+/* Rename every staged temporary into place, in staging order, then fsync the folder. After
+ * commit the stage is spent (further staging is FT_ERR_INVALID). If a rename fails (which
+ * needs an external cause: the folder removed or made read-only meanwhile), the files already
+ * renamed stay, the rest are removed, and the message names the failing file. */
+ft_status ft_stage_commit(ft_stage *stage, char *err, size_t errlen);
+
+/* Free the stage; temporaries not committed are removed. NULL is a no-op. */
+void ft_stage_destroy(ft_stage *stage);
+
+/* ---- CSV (table.c) ----------------------------------------------------------------------- */
+
+/* Check that every double of table is finite: FT_ERR_NUMERIC with a message naming the
+ * column and the (1-based) data row of the first offender. */
+ft_status ft_table_check_finite(const ft_table *table, char *err, size_t errlen);
+
+/* Write table as CSV to fd (no finiteness check; see ft_table_check_finite). */
+ft_status ft_table_emit_csv(int fd, const void *table, char *err, size_t errlen);
+
+/* ---- number formatting (numfmt.c) -------------------------------------------------------- */
+
+enum { FT_FMT_DOUBLE_MAX = 32 };
+
+/* Write v to buf exactly as snprintf(buf, n, "%.17g", v) does in the default rounding mode
+ * (byte for byte), without the terminating NUL; returns the length (< FT_FMT_DOUBLE_MAX).
+ * buf must have room for FT_FMT_DOUBLE_MAX bytes. */
+size_t ft_fmt_double17(double v, char *buf);
+
+/* Write v as "%ld" would; returns the length (<= 20). buf needs 21 bytes. */
+size_t ft_fmt_long(long v, char *buf);
+
+/* ---- plots (plot.c) ---------------------------------------------------------------------- */
+
+/* Folder holding the gnuplot scripts: $FLOQTRACK_PLOTS_DIR if set and non-empty, else
+ * FT_SOURCE_PLOTS_DIR if that folder exists, else FT_INSTALL_PLOTS_DIR. */
+const char *ft_plot_scripts_dir(void);
+
+/* Render a gnuplot script to dir/basename.png (pngcairo 1200x900) and dir/basename.svg (svg
+ * 1200x900). script is a path, or, if it contains no '/', a file name in
+ * ft_plot_scripts_dir(). The script reads its inputs from the folder dir and gets the gnuplot
+ * variables dir, term ('png' or 'svg'), outfile and, if title is non-NULL, title. Both images
+ * are rendered to temporaries first and renamed into place only when both succeeded.
+ * FT_ERR_UNSUPPORTED if gnuplot is not on PATH; FT_ERR_IO with gnuplot's error message if it
+ * fails; FT_ERR_INVALID for bad arguments or a missing script. */
+ft_status ft_plot_render(const char *script, const char *dir, const char *title,
+                         const char *basename, char *err, size_t errlen);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif
