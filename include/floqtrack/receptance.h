@@ -38,6 +38,69 @@ ft_status ft_receptance_eval(ft_receptance_plan *plan, double omega, int undampe
 const char *ft_receptance_errmsg(const ft_receptance_plan *plan);
 void ft_receptance_plan_destroy(ft_receptance_plan *plan);
 
+/* ---- the receptance analysis: grid, positions, decay rate, resonances ------------------- */
+
+typedef enum ft_position_kind {
+    FT_POS_SUPPORT = 0,  /* above the first fastener of the cell                          */
+    FT_POS_MIDSPAN = 1,  /* half-way from the first fastener to the next one along +x      */
+    FT_POS_OFFSET = 2    /* `offset` metres from the first fastener                         */
+} ft_position_kind;
+
+typedef struct ft_position {
+    ft_position_kind kind;
+    double offset;       /* m, for FT_POS_OFFSET */
+} ft_position;
+
+/* Position of a load point in cell coordinates (m). */
+double ft_position_x(const ft_cell *cell, const ft_position *pos);
+
+/* Label of a position for tables: "support", "midspan" or the offset ("0.15"). */
+void ft_position_label(const ft_position *pos, char *buf, size_t len);
+
+typedef struct ft_receptance_request {
+    double f_min, f_max;      /* Hz, 0 < f_min < f_max                                     */
+    size_t points;            /* >= 2                                                       */
+    int log_spacing;          /* 1: logarithmic (default in study files), 0: linear         */
+    size_t n_load;
+    const ft_position *load_at;
+    size_t n_resp;            /* responses, as offsets from the load point (m); 0: point only */
+    const double *response_offsets;
+    double tdr_load_offset;   /* EN 15461 excitation point, m from a support; < 0: mid-span  */
+} ft_receptance_request;
+
+typedef struct ft_resonance {
+    char name[64];            /* full-track, rail-on-pad, pinned-pinned-peak, pinned-pinned-dip, peak */
+    double f_hz;
+    double abs_m_per_n;
+    char position[32];        /* label of the load (= response) position                    */
+} ft_resonance;
+
+typedef struct ft_receptance_result {
+    size_t n_freq, n_load, n_resp;     /* n_resp includes the point response (offset 0)   */
+    double *f_hz;
+    double complex *alpha;             /* [f][load][resp]                                  */
+    double *resp_offsets;              /* n_resp, m                                        */
+    char (*load_labels)[32];
+    double *tdr_db_per_m;              /* EN 15461 estimator at each frequency              */
+    double *wave_decay_db_per_m;       /* least attenuated Bloch wave, per frequency        */
+    size_t n_third;
+    double *third_f_hz, *third_db_per_m; /* one-third octave bands (exact base-10 centres) */
+    size_t n_resonances;
+    ft_resonance *resonances;
+} ft_receptance_result;
+
+/* The EN 15461 measurement positions, in sleeper spacings (29 values). */
+size_t ft_en15461_positions(const double **spacings);
+
+/* EN 15461 estimator: DR = 4.343 / sum_n (|A_n|^2/|A_0|^2) dx_n, dB/m, for squared magnitudes
+ * a2[n] at positions x[n] (m, increasing, x[0] the excitation point); dx_n is the length of
+ * rail position n stands for (half-way to its neighbours). */
+double ft_en15461_decay(const double *x, const double *a2, size_t n);
+
+ft_status ft_receptance_analyse(const ft_cell *cell, const ft_receptance_request *req,
+                                ft_receptance_result *result, char *err, size_t errlen);
+void ft_receptance_result_free(ft_receptance_result *result);
+
 #ifdef __cplusplus
 }
 #endif

@@ -29,7 +29,8 @@ static double wrapd(double x, double p)
 /* Choose the cut: the middle of the largest gap between consecutive fasteners that no
  * two-fastener sleeper spans, so that no support straddles the cell boundary and the cut
  * nodes are free rail sections. */
-static int choose_cut(const ft_cell *cell, const double *extra, size_t n_extra, double *x_cut)
+static int choose_cut(const ft_cell *cell, const double *extra, size_t n_extra, double *x_cut,
+                      double *gap_out)
 {
     size_t nx = n_extra;
     for (size_t i = 0; i < cell->n_bodies; i++)
@@ -46,6 +47,7 @@ static int choose_cut(const ft_cell *cell, const double *extra, size_t n_extra, 
     if (nx == 0) {
         free(x);
         *x_cut = 0.0;
+        *gap_out = cell->period;
         return 0;
     }
     qsort(x, nx, sizeof *x, cmp_double);
@@ -71,6 +73,7 @@ static int choose_cut(const ft_cell *cell, const double *extra, size_t n_extra, 
         if (!covered) {
             best = gap;
             *x_cut = mid;
+            *gap_out = gap;
         }
     }
     free(x);
@@ -122,9 +125,11 @@ ft_status ft_floquet_create(ft_floquet **out, const ft_cell *cell, const ft_floq
     for (size_t i = 0; i < cell->n_bodies; i++)
         nx += (size_t)cell->bodies[i].n_fasteners;
     fq->x_cut = 0.0;
+    double gap = P;
     if (opts && opts->force_cut) {
         fq->x_cut = wrapd(opts->cut_x, P);
-    } else if (nx > 0 && choose_cut(cell, n_extra ? opts->extra_x : NULL, n_extra, &fq->x_cut) != 0) {
+    } else if (nx > 0
+               && choose_cut(cell, n_extra ? opts->extra_x : NULL, n_extra, &fq->x_cut, &gap) != 0) {
         return fail(fq, FT_ERR_INVALID, "no free rail section to cut the cell at");
     }
     double *fx = malloc((nx + 2) * sizeof *fx);
@@ -264,8 +269,19 @@ ft_status ft_floquet_create(ft_floquet **out, const ft_cell *cell, const ft_floq
     fq->Kib = malloc((nint ? nint * 4 : 1) * sizeof *fq->Kib);
     fq->ipiv = malloc((nint ? nint : 1) * sizeof *fq->ipiv);
     fq->coup = malloc(4 * fq->n_nodes * sizeof *fq->coup);
-    if (!fq->Dlen || !fq->Kii || !fq->Kib || !fq->ipiv || !fq->coup)
+    fq->kii_scale = malloc((nint ? nint : 1) * sizeof *fq->kii_scale);
+    if (!fq->Dlen || !fq->Kii || !fq->Kib || !fq->ipiv || !fq->coup || !fq->kii_scale)
         return fail(fq, FT_ERR_NOMEM, "out of memory");
+    /* A second cut, 0.29 of the free gap away from the first (poles of the two condensed
+     * cells interlace), for the frequencies where this one is close to a pole. */
+    if (!(opts && opts->force_cut) && n_extra == 0 && !cell->continuous) {
+        ft_floquet_options ao = {.f_max_hz = f_max, .force_cut = 1,
+                                 .cut_x = fq->x_cut + 0.29 * gap};
+        if (ft_floquet_create(&fq->alt, &fq->cell, &ao) != FT_OK) {
+            ft_floquet_destroy(fq->alt);
+            fq->alt = NULL;
+        }
+    }
     return FT_OK;
 }
 
@@ -293,8 +309,10 @@ void ft_floquet_destroy(ft_floquet *fq)
     free(fq->Kib);
     free(fq->ipiv);
     free(fq->coup);
+    free(fq->kii_scale);
     free(fq->sol);
     free(fq->load_dof);
+    ft_floquet_destroy(fq->alt);
     free(fq);
 }
 
@@ -303,6 +321,8 @@ void ft_floquet_destroy(ft_floquet *fq)
 static inline void add_ii(ft_floquet *fq, long r, long c, double complex v)
 {
     const size_t n = fq->n_int;
+    if (r == c)
+        fq->kii_scale[r] += fabs(creal(v)) + fabs(cimag(v));
     if (n <= DENSE_MAX) {
         fq->Kii[(size_t)c * n + (size_t)r] += v; /* column-major */
     } else {
@@ -393,8 +413,12 @@ static inline double complex det_log(const det_acc *d)
 }
 
 /* Dense complex LU with partial pivoting, column-major, solving for 4 right-hand sides. */
-static int dense_solve(double complex *A, size_t n, double complex *B, size_t nrhs, det_acc *det)
+/* pivot_ratio: the smallest |pivot| / (sum of |contributions| to its diagonal entry), a
+ * measure of the cancellation that makes the matrix nearly singular. */
+static int dense_solve(double complex *A, size_t n, double complex *B, size_t nrhs, det_acc *det,
+                       double *scale, double *pivot_ratio)
 {
+    double pmin = INFINITY;
     for (size_t k = 0; k < n; k++) {
         size_t p = k;
         double best = mag1(A[k * n + k]);
@@ -406,6 +430,9 @@ static int dense_solve(double complex *A, size_t n, double complex *B, size_t nr
         if (best == 0.0 || !isfinite(best))
             return -1;
         if (p != k) {
+            const double t = scale[k];
+            scale[k] = scale[p];
+            scale[p] = t;
             det->m = -det->m;
             for (size_t j = 0; j < n; j++) {
                 double complex t = A[j * n + k]; A[j * n + k] = A[j * n + p]; A[j * n + p] = t;
@@ -416,7 +443,10 @@ static int dense_solve(double complex *A, size_t n, double complex *B, size_t nr
         }
         const double complex piv = A[k * n + k];
         const double complex rpiv = 1.0 / piv;
+
         det_mul(det, piv);
+        if (scale[k] > 0.0)
+            pmin = fmin(pmin, best / scale[k]);
         for (size_t i = k + 1; i < n; i++) {
             const double complex l = A[k * n + i] * rpiv;
             if (l == 0.0)
@@ -434,6 +464,7 @@ static int dense_solve(double complex *A, size_t n, double complex *B, size_t nr
                 acc -= A[c * n + ii] * B[j * n + c];
             B[j * n + ii] = acc / A[ii * n + ii]; /* n divisions per column: cheap */
         }
+    *pivot_ratio = pmin;
     return 0;
 }
 
@@ -445,14 +476,19 @@ ft_status ft__floquet_condense(ft_floquet *fq, double omega, int undamped)
     memset(fq->Kib, 0, (n ? n * 4 : 1) * sizeof *fq->Kib);
     memset(fq->Kbb, 0, sizeof fq->Kbb);
     memset(fq->coup, 0, 4 * fq->n_nodes * sizeof *fq->coup);
+    memset(fq->kii_scale, 0, (n ? n : 1) * sizeof *fq->kii_scale);
     fq->logdet_kii = 0.0;
 
     ft__beam beam;
     ft__beam_at(&beam, &fq->cell.rail, fq->cell.continuous ? &fq->cell.foundation : NULL,
                 omega, undamped);
-    for (size_t j = 0; j < fq->n_len; j++)
-        if (ft__span_stiffness(&beam, fq->len[j], fq->Dlen + 16 * j) != 0)
+    fq->cond = 1.0;
+    for (size_t j = 0; j < fq->n_len; j++) {
+        double c;
+        if (ft__span_stiffness(&beam, fq->len[j], fq->Dlen + 16 * j, &c) != 0)
             return fail(fq, FT_ERR_NUMERIC, "span at a clamped-clamped natural frequency");
+        fq->cond = fmin(fq->cond, c);
+    }
     for (size_t i = 0; i + 1 < fq->n_nodes; i++) {
         const double complex *D = fq->Dlen + 16 * fq->span_len[i];
         const long d[4] = {fq->dof[2 * i], fq->dof[2 * i + 1], fq->dof[2 * i + 2],
@@ -499,7 +535,10 @@ ft_status ft__floquet_condense(ft_floquet *fq, double omega, int undamped)
         int bad;
         det_acc det = {1.0, 0};
         if (n <= DENSE_MAX) {
-            bad = dense_solve(fq->Kii, n, rhs, nrhs, &det);
+            double ratio;
+            bad = dense_solve(fq->Kii, n, rhs, nrhs, &det, fq->kii_scale, &ratio);
+            if (!bad)
+                fq->cond = fmin(fq->cond, ratio);
         } else {
             const int ldab = 3 * fq->kl + 1;
             bad = LAPACKE_zgbsv(LAPACK_COL_MAJOR, (lapack_int)n, fq->kl, fq->kl, (lapack_int)nrhs,
@@ -549,6 +588,8 @@ static void wave_from_z(const ft_floquet *fq, double complex z, double complex l
     if (huge) {
         w->z = cabs(logz) < 700.0 ? cexp(logz) : INFINITY;
         w->mu = -logz;
+        if (cimag(w->mu) <= -M_PI)
+            w->mu = CMPLX(creal(w->mu), cimag(w->mu) + 2.0 * M_PI);
         if (undamped) /* z is real: its phase is 0 or pi */
             w->mu = CMPLX(creal(w->mu), fabs(cimag(w->mu)) > M_PI / 2.0 ? M_PI : 0.0);
         return;
@@ -584,6 +625,8 @@ static void wave_from_z(const ft_floquet *fq, double complex z, double complex l
             lam = l2;
     }
     w->mu = clog(lam);
+    if (cimag(w->mu) <= -M_PI) /* a negative zero imaginary part of lambda: keep (-pi, pi] */
+        w->mu = CMPLX(creal(w->mu), M_PI);
     if (w->propagating)
         w->mu = CMPLX(0.0, cimag(w->mu));
 }
@@ -601,7 +644,17 @@ ft_status ft_floquet_solve(ft_floquet *fq, double omega, int undamped, ft_bloch_
 {
     if (!(omega > 0.0) || !isfinite(omega))
         return fail(fq, FT_ERR_INVALID, "frequency must be > 0");
+    /* Near a pole of the condensed cell (cond small) the other cut is exact to round-off. */
     ft_status st = ft__floquet_condense(fq, omega, undamped);
+    if (fq->alt && (st != FT_OK || fq->cond < 1e-3)) {
+        ft_status sa = ft__floquet_condense(fq->alt, omega, undamped);
+        if (sa == FT_OK && (st != FT_OK || fq->alt->cond > fq->cond)) {
+            sa = ft__floquet_bloch(fq->alt, omega, undamped, waves);
+            if (sa != FT_OK)
+                snprintf(fq->errmsg, sizeof fq->errmsg, "%s", fq->alt->errmsg);
+            return sa;
+        }
+    }
     if (st != FT_OK)
         return st;
     return ft__floquet_bloch(fq, omega, undamped, waves);

@@ -46,6 +46,7 @@ struct ft_floquet {
     double complex *Dlen;   /* n_len x 16 */
     double complex *Kii;    /* dense n_int^2, or band storage (2kl+kl+1) x n_int */
     double complex *Kib;    /* n_int x 4, column-major (n_int rows)          */
+    double *kii_scale;      /* n_int: sum of |contributions| to each diagonal entry         */
     lapack_int *ipiv;
     double complex Kbb[16];
     double complex S[16];
@@ -54,6 +55,11 @@ struct ft_floquet {
     long *load_dof;         /* n_load interior dof indices (set by the caller)             */
     double complex *sol;    /* n_int x (4 + n_load), column-major: K_II^-1 [K_IB | F]      */
     size_t sol_cap;
+    /* conditioning of the last condensation: the smallest of the span pole indicators and of
+     * the interior pivot ratio; near 0 at a natural frequency of a span or of the cell clamped
+     * at its cut, where S has a pole and round-off grows like eps/cond */
+    double cond;
+    ft_floquet *alt;        /* the same cell cut elsewhere: used where cond is small        */
     char errmsg[256];
 };
 

@@ -146,7 +146,7 @@ static void mul2(const double complex X[4], const double complex Y[4], double co
     Z[3] = X[2] * Y[1] + X[3] * Y[3];
 }
 
-int ft__span_stiffness(const ft__beam *beam, double L, double complex D[16])
+int ft__span_stiffness(const ft__beam *beam, double L, double complex D[16], double *cond)
 {
     double complex T[16];
     ft__span_transfer(beam, L, T);
@@ -157,6 +157,10 @@ int ft__span_stiffness(const ft__beam *beam, double L, double complex D[16])
     const double complex T21[4] = {T[8], T[9], T[12], T[13]};
     const double complex T22[4] = {T[10], T[11], T[14], T[15]};
     double complex X[4];
+    if (cond) {
+        const double terms = cabs(T12[0] * T12[3]) + cabs(T12[1] * T12[2]);
+        *cond = terms > 0.0 ? cabs(T12[0] * T12[3] - T12[1] * T12[2]) / terms : 0.0;
+    }
     if (inv2(T12, X) != 0)
         return -1;
     /* s_L = X (u_R - T11 u_L); s_R = (T21 - T22 X T11) u_L + T22 X u_R. The end forces

@@ -37,7 +37,9 @@ void ft__span_transfer(const ft__beam *beam, double L, double complex T[16]);
 
 /* Dynamic stiffness of a span, dofs (w_L, psi_L, w_R, psi_R), row-major 4x4, forces
  * (Q-like, M-like) conjugate to (w, psi) applied to the span's ends. Returns 0, or -1 when
- * the span is at a clamped-clamped natural frequency (singular transfer block). */
-int ft__span_stiffness(const ft__beam *beam, double L, double complex D[16]);
+ * the span is at a clamped-clamped natural frequency (singular transfer block). If cond is
+ * not NULL it receives |det T12| / (|T12_11 T12_22| + |T12_12 T12_21|): near 0 close to such
+ * a frequency, where D has a pole and loses about eps/cond of relative accuracy. */
+int ft__span_stiffness(const ft__beam *beam, double L, double complex D[16], double *cond);
 
 #endif

@@ -1,0 +1,379 @@
+/* The receptance analysis: point and transfer receptances on a frequency grid, the EN 15461
+ * track decay rate, the least attenuated wave's decay and the track's resonances
+ * (docs/theory-receptance.md). */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "floqtrack/floquet.h"
+#include "floqtrack/receptance.h"
+
+#define SET_ERR(...) do { if (err && errlen) snprintf(err, errlen, __VA_ARGS__); } while (0)
+
+/* EN 15461 positions in sleeper spacings (physics.md; 29 positions). */
+static const double en15461[] = {0.0,  0.25, 0.5,  0.75, 1.0,  1.25, 1.5,  1.75, 2.0,  2.25,
+                                 2.5,  3.0,  3.5,  4.0,  5.0,  6.0,  7.0,  8.0,  10.0, 12.0,
+                                 16.0, 20.0, 24.0, 30.0, 36.0, 42.0, 48.0, 54.0, 66.0};
+#define N_EN15461 (sizeof en15461 / sizeof en15461[0])
+
+size_t ft_en15461_positions(const double **spacings)
+{
+    *spacings = en15461;
+    return N_EN15461;
+}
+
+double ft_en15461_decay(const double *x, const double *a2, size_t n)
+{
+    if (n < 2 || !(a2[0] > 0.0))
+        return NAN;
+    double sum = 0.0;
+    for (size_t i = 0; i < n; i++) {
+        const double left = i > 0 ? 0.5 * (x[i] - x[i - 1]) : 0.0;
+        const double right = i + 1 < n ? 0.5 * (x[i + 1] - x[i]) : 0.0;
+        sum += a2[i] / a2[0] * (left + right);
+    }
+    return 10.0 / log(10.0) / sum; /* 4.343 = 10 log10(e) */
+}
+
+static int cmp_double(const void *a, const void *b)
+{
+    const double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
+/* Fastener positions of the cell, sorted (n returned; caller frees). */
+static size_t fasteners(const ft_cell *cell, double **xs)
+{
+    size_t n = 0;
+    for (size_t i = 0; i < cell->n_bodies; i++)
+        n += (size_t)cell->bodies[i].n_fasteners;
+    *xs = malloc((n ? n : 1) * sizeof **xs);
+    if (!*xs)
+        return 0;
+    size_t k = 0;
+    for (size_t i = 0; i < cell->n_bodies; i++)
+        for (int j = 0; j < cell->bodies[i].n_fasteners; j++)
+            (*xs)[k++] = cell->bodies[i].x[j];
+    qsort(*xs, n, sizeof **xs, cmp_double);
+    return n;
+}
+
+double ft_position_x(const ft_cell *cell, const ft_position *pos)
+{
+    double *xs = NULL;
+    const size_t n = cell->continuous ? 0 : fasteners(cell, &xs);
+    const double x0 = n ? xs[0] : 0.0;
+    double x = x0;
+    if (pos->kind == FT_POS_MIDSPAN) {
+        const double next = n > 1 ? xs[1] : x0 + cell->period;
+        x = 0.5 * (x0 + next);
+    } else if (pos->kind == FT_POS_OFFSET) {
+        x = x0 + pos->offset;
+    }
+    free(xs);
+    return x;
+}
+
+void ft_position_label(const ft_position *pos, char *buf, size_t len)
+{
+    if (pos->kind == FT_POS_SUPPORT)
+        snprintf(buf, len, "support");
+    else if (pos->kind == FT_POS_MIDSPAN)
+        snprintf(buf, len, "midspan");
+    else
+        snprintf(buf, len, "%.10g", pos->offset);
+}
+
+void ft_receptance_result_free(ft_receptance_result *r)
+{
+    if (!r)
+        return;
+    free(r->f_hz);
+    free(r->alpha);
+    free(r->resp_offsets);
+    free(r->load_labels);
+    free(r->tdr_db_per_m);
+    free(r->wave_decay_db_per_m);
+    free(r->third_f_hz);
+    free(r->third_db_per_m);
+    free(r->resonances);
+    memset(r, 0, sizeof *r);
+}
+
+/* |alpha| of one point receptance at f (for the resonance search). */
+static int point_abs(ft_receptance_plan *plan, size_t n_load, size_t n_resp, size_t load,
+                     double f, double complex *work, double *out)
+{
+    if (ft_receptance_eval(plan, 2.0 * M_PI * f, 0, work) != FT_OK)
+        return -1;
+    (void)n_load;
+    *out = cabs(work[load * n_resp + load]); /* responses of this plan = the load points */
+    return 0;
+}
+
+/* Golden-section refinement of an extremum of |alpha| bracketed by [a, b] (sign +1: maximum,
+ * -1: minimum) to a relative 1e-10. */
+static int refine(ft_receptance_plan *plan, size_t n_load, size_t n_resp, size_t load, double a,
+                  double b, int sign, double complex *work, double *f_best, double *v_best)
+{
+    const double g = 0.5 * (sqrt(5.0) - 1.0);
+    double c = b - g * (b - a), d = a + g * (b - a), fc, fd;
+    if (point_abs(plan, n_load, n_resp, load, c, work, &fc) || point_abs(plan, n_load, n_resp, load, d, work, &fd))
+        return -1;
+    for (int it = 0; it < 200 && (b - a) > 1e-10 * b; it++) {
+        if (sign * fc > sign * fd) {
+            b = d;
+            d = c;
+            fd = fc;
+            c = b - g * (b - a);
+            if (point_abs(plan, n_load, n_resp, load, c, work, &fc))
+                return -1;
+        } else {
+            a = c;
+            c = d;
+            fc = fd;
+            d = a + g * (b - a);
+            if (point_abs(plan, n_load, n_resp, load, d, work, &fd))
+                return -1;
+        }
+    }
+    *f_best = 0.5 * (a + b);
+    return point_abs(plan, n_load, n_resp, load, *f_best, work, v_best);
+}
+
+static int push_res(ft_receptance_result *r, size_t *cap, const char *name, double f, double v,
+                    const char *pos)
+{
+    if (r->n_resonances == *cap) {
+        const size_t nc = *cap ? 2 * *cap : 8;
+        ft_resonance *n = realloc(r->resonances, nc * sizeof *n);
+        if (!n)
+            return -1;
+        r->resonances = n;
+        *cap = nc;
+    }
+    ft_resonance *x = &r->resonances[r->n_resonances++];
+    snprintf(x->name, sizeof x->name, "%s", name);
+    snprintf(x->position, sizeof x->position, "%s", pos);
+    x->f_hz = f;
+    x->abs_m_per_n = v;
+    return 0;
+}
+
+static ft_status resonances(const ft_cell *cell, const ft_receptance_request *req,
+                            ft_receptance_plan *plan, ft_receptance_result *r, char *err,
+                            size_t errlen)
+{
+    size_t cap = 0;
+    double complex *work = malloc(r->n_load * r->n_load * sizeof *work);
+    if (!work)
+        return FT_ERR_NOMEM;
+    double spans[8];
+    const size_t ns = ft_cell_span_lengths(cell, spans, 8);
+    const double fpp = ns ? ft_pinned_pinned_hz(&cell->rail, spans[ns - 1], 1) : 0.0;
+    ft_status st = FT_OK;
+    for (size_t l = 0; l < r->n_load && st == FT_OK; l++) {
+        const ft_position_kind kind = req->load_at[l].kind;
+        int n_peaks = 0;
+        for (size_t i = 1; i + 1 < r->n_freq; i++) {
+            const double a0 = cabs(r->alpha[((i - 1) * r->n_load + l) * r->n_resp]);
+            const double a1 = cabs(r->alpha[(i * r->n_load + l) * r->n_resp]);
+            const double a2 = cabs(r->alpha[((i + 1) * r->n_load + l) * r->n_resp]);
+            const int is_max = a1 > a0 && a1 >= a2, is_min = a1 < a0 && a1 <= a2;
+            if (!is_max && !is_min)
+                continue;
+            const int near_pp = fpp > 0.0 && fabs(r->f_hz[i] - fpp) < 0.15 * fpp;
+            const char *name = NULL;
+            if (is_max) {
+                if (near_pp && kind == FT_POS_MIDSPAN)
+                    name = "pinned-pinned-peak";
+                else if (kind == FT_POS_SUPPORT && n_peaks == 0)
+                    name = "full-track";
+                else if (kind == FT_POS_SUPPORT && n_peaks == 1)
+                    name = "rail-on-pad";
+                else
+                    name = "peak";
+                n_peaks++;
+            } else if (near_pp && kind == FT_POS_SUPPORT) {
+                name = "pinned-pinned-dip";
+            } else {
+                continue;
+            }
+            double f, v;
+            if (refine(plan, r->n_load, r->n_load, l, r->f_hz[i - 1], r->f_hz[i + 1],
+                       is_max ? 1 : -1, work, &f, &v) != 0) {
+                SET_ERR("receptance: %s", ft_receptance_errmsg(plan));
+                st = FT_ERR_NUMERIC;
+                break;
+            }
+            if (push_res(r, &cap, name, f, v, r->load_labels[l]) != 0) {
+                st = FT_ERR_NOMEM;
+                break;
+            }
+        }
+    }
+    free(work);
+    return st;
+}
+
+static ft_status decay_rates(const ft_cell *cell, const ft_receptance_request *req,
+                             ft_receptance_result *r, char *err, size_t errlen)
+{
+    const double d = cell->continuous || cell->n_bodies == 0 ? cell->period
+                                                             : cell->period / (double)cell->n_bodies;
+    ft_position mid = {FT_POS_MIDSPAN, 0.0};
+    ft_position off = {FT_POS_OFFSET, req->tdr_load_offset};
+    const double x0 = ft_position_x(cell, req->tdr_load_offset < 0.0 ? &mid : &off);
+    double x[N_EN15461], a2[N_EN15461];
+    for (size_t i = 0; i < N_EN15461; i++)
+        x[i] = x0 + en15461[i] * d;
+    ft_receptance_plan *plan = NULL;
+    ft_floquet *fq = NULL;
+    double complex alpha[N_EN15461];
+    ft_status st = ft_receptance_plan_create(&plan, cell, &x0, 1, x, N_EN15461, req->f_max);
+    const ft_floquet_options fo = {.f_max_hz = req->f_max};
+    if (st == FT_OK)
+        st = ft_floquet_create(&fq, cell, &fo);
+    if (st != FT_OK) {
+        SET_ERR("decay rate: %s", plan ? ft_receptance_errmsg(plan) : "out of memory");
+        goto out;
+    }
+    r->tdr_db_per_m = malloc(r->n_freq * sizeof *r->tdr_db_per_m);
+    r->wave_decay_db_per_m = malloc(r->n_freq * sizeof *r->wave_decay_db_per_m);
+    if (!r->tdr_db_per_m || !r->wave_decay_db_per_m) {
+        st = FT_ERR_NOMEM;
+        goto out;
+    }
+    for (size_t k = 0; k < r->n_freq; k++) {
+        const double w = 2.0 * M_PI * r->f_hz[k];
+        ft_bloch_wave waves[2];
+        st = ft_receptance_eval(plan, w, 0, alpha);
+        if (st == FT_OK)
+            st = ft_floquet_solve(fq, w, 0, waves);
+        if (st != FT_OK) {
+            SET_ERR("decay rate: %s", ft_receptance_errmsg(plan));
+            goto out;
+        }
+        for (size_t i = 0; i < N_EN15461; i++)
+            a2[i] = creal(alpha[i]) * creal(alpha[i]) + cimag(alpha[i]) * cimag(alpha[i]);
+        r->tdr_db_per_m[k] = ft_en15461_decay(x, a2, N_EN15461);
+        r->wave_decay_db_per_m[k] = -20.0 / log(10.0) * creal(waves[0].mu) / cell->period;
+    }
+    /* One-third octave bands with exact base-10 centres 1000 * 10^(k/10) that lie inside
+     * [f_min, f_max]; the band value averages |A_n|^2 over 32 frequencies evenly spread in
+     * the band (the energy average a band filter gives a flat-spectrum excitation). */
+    {
+        const int kmin = (int)ceil(10.0 * log10(req->f_min / 1000.0) + 0.5);
+        const int kmax = (int)floor(10.0 * log10(req->f_max / 1000.0) - 0.5);
+        const size_t nb = kmax >= kmin ? (size_t)(kmax - kmin + 1) : 0;
+        r->third_f_hz = malloc((nb ? nb : 1) * sizeof *r->third_f_hz);
+        r->third_db_per_m = malloc((nb ? nb : 1) * sizeof *r->third_db_per_m);
+        if (!r->third_f_hz || !r->third_db_per_m) {
+            st = FT_ERR_NOMEM;
+            goto out;
+        }
+        for (int k = kmin; k <= kmax; k++) {
+            const double fc = 1000.0 * pow(10.0, k / 10.0);
+            const double lo = fc * pow(10.0, -0.05), hi = fc * pow(10.0, 0.05);
+            double acc[N_EN15461] = {0};
+            enum { NSUB = 32 };
+            for (int s = 0; s < NSUB; s++) {
+                const double f = lo + (hi - lo) * (s + 0.5) / NSUB;
+                st = ft_receptance_eval(plan, 2.0 * M_PI * f, 0, alpha);
+                if (st != FT_OK) {
+                    SET_ERR("decay rate: %s", ft_receptance_errmsg(plan));
+                    goto out;
+                }
+                for (size_t i = 0; i < N_EN15461; i++)
+                    acc[i] += creal(alpha[i]) * creal(alpha[i]) + cimag(alpha[i]) * cimag(alpha[i]);
+            }
+            r->third_f_hz[r->n_third] = fc;
+            r->third_db_per_m[r->n_third] = ft_en15461_decay(x, acc, N_EN15461);
+            r->n_third++;
+        }
+    }
+out:
+    ft_receptance_plan_destroy(plan);
+    ft_floquet_destroy(fq);
+    return st;
+}
+
+ft_status ft_receptance_analyse(const ft_cell *cell, const ft_receptance_request *req,
+                                ft_receptance_result *r, char *err, size_t errlen)
+{
+    memset(r, 0, sizeof *r);
+    if (!(req->f_min > 0.0) || !(req->f_max > req->f_min) || req->points < 2 || req->n_load == 0) {
+        SET_ERR("receptance: need 0 < f_min < f_max, points >= 2 and a load position");
+        return FT_ERR_INVALID;
+    }
+    r->n_freq = req->points;
+    r->n_load = req->n_load;
+    r->n_resp = 1 + req->n_resp;
+    r->f_hz = malloc(r->n_freq * sizeof *r->f_hz);
+    r->alpha = malloc(r->n_freq * r->n_load * r->n_resp * sizeof *r->alpha);
+    r->resp_offsets = calloc(r->n_resp, sizeof *r->resp_offsets);
+    r->load_labels = calloc(r->n_load, sizeof *r->load_labels);
+    double *xl = malloc(r->n_load * sizeof *xl);
+    double *xr = malloc(r->n_load * r->n_resp * sizeof *xr);
+    ft_receptance_plan **plans = calloc(r->n_load, sizeof *plans);
+    ft_status st = FT_OK;
+    if (!r->f_hz || !r->alpha || !r->resp_offsets || !r->load_labels || !xl || !xr || !plans) {
+        st = FT_ERR_NOMEM;
+        goto out;
+    }
+    for (size_t k = 0; k < r->n_freq; k++) {
+        const double t = (double)k / (double)(r->n_freq - 1);
+        r->f_hz[k] = req->log_spacing ? req->f_min * pow(req->f_max / req->f_min, t)
+                                      : req->f_min + (req->f_max - req->f_min) * t;
+    }
+    r->f_hz[r->n_freq - 1] = req->f_max;
+    for (size_t j = 0; j < req->n_resp; j++)
+        r->resp_offsets[1 + j] = req->response_offsets[j];
+    /* One plan per load: its responses are the load point and the offsets from it. */
+    for (size_t i = 0; i < r->n_load; i++) {
+        xl[i] = ft_position_x(cell, &req->load_at[i]);
+        ft_position_label(&req->load_at[i], r->load_labels[i], sizeof r->load_labels[i]);
+        for (size_t j = 0; j < r->n_resp; j++)
+            xr[i * r->n_resp + j] = xl[i] + r->resp_offsets[j];
+        st = ft_receptance_plan_create(&plans[i], cell, &xl[i], 1, &xr[i * r->n_resp], r->n_resp,
+                                       req->f_max);
+        if (st != FT_OK) {
+            SET_ERR("%s", ft_receptance_errmsg(plans[i]));
+            goto out;
+        }
+    }
+    for (size_t k = 0; k < r->n_freq; k++)
+        for (size_t i = 0; i < r->n_load; i++) {
+            st = ft_receptance_eval(plans[i], 2.0 * M_PI * r->f_hz[k], 0,
+                                    r->alpha + (k * r->n_load + i) * r->n_resp);
+            if (st != FT_OK) {
+                SET_ERR("%s", ft_receptance_errmsg(plans[i]));
+                goto out;
+            }
+        }
+    st = decay_rates(cell, req, r, err, errlen);
+    if (st != FT_OK)
+        goto out;
+    {
+        /* Resonances are searched on the point receptances: a plan whose responses are the
+         * load points themselves (response column 0 of every load). */
+        ft_receptance_plan *pp = NULL;
+        st = ft_receptance_plan_create(&pp, cell, xl, r->n_load, xl, r->n_load, req->f_max);
+        if (st == FT_OK)
+            st = resonances(cell, req, pp, r, err, errlen);
+        else
+            SET_ERR("%s", ft_receptance_errmsg(pp));
+        ft_receptance_plan_destroy(pp);
+    }
+out:
+    if (plans)
+        for (size_t i = 0; i < r->n_load; i++)
+            ft_receptance_plan_destroy(plans[i]);
+    free(plans);
+    free(xl);
+    free(xr);
+    if (st != FT_OK)
+        ft_receptance_result_free(r);
+    return st;
+}

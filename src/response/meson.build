@@ -1,0 +1,1 @@
+ft_sources += files('analysis.c')
