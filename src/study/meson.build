@@ -1,1 +1,10 @@
-ft_sources += files()
+# src/study — study files (YAML) to ft_study; see docs/study-format.md.
+ft_sources += files(
+  'cell.c',
+  'diag.c',
+  'load.c',
+  'path.c',
+  'schema.c',
+  'study_json.c',
+  'yaml.c',
+)

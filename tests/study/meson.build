@@ -1,1 +1,27 @@
-# tests/study
+# tests/study — study files: shipped studies, the loader's rules, the bad-input corpus, and
+# the CLI's handling of bad studies.
+study_test_deps = [floqtrack_dep]
+
+test('study_load', executable('test_study_load', 'test_load.c',
+  dependencies : study_test_deps), suite : 'study')
+
+test('study_shipped', executable('test_study_shipped', 'test_shipped.c',
+  dependencies : study_test_deps),
+  args : [meson.project_source_root() / 'studies'], suite : 'study')
+
+test('study_bad', executable('test_study_bad', 'test_bad.c',
+  dependencies : study_test_deps),
+  args : [meson.current_source_dir() / 'bad'], suite : 'study')
+
+# floqtrack run BAD -o OUT: exit 2, one line on stderr naming the file, no OUT created.
+study_sh = find_program('sh')
+test('study_cli_bad', study_sh,
+  args : [files('cli_bad.sh'), floqtrack_exe, meson.current_source_dir() / 'bad'],
+  suite : ['study', 'cli'], timeout : 120)
+
+# Out-of-memory at every allocation of a load (run it with -Db_sanitize=address to catch
+# leaks on those paths).
+test('study_nomem', executable('test_study_nomem', 'test_nomem.c',
+  dependencies : study_test_deps,
+  link_args : ['-Wl,--wrap=malloc', '-Wl,--wrap=calloc', '-Wl,--wrap=realloc']),
+  suite : 'study', timeout : 120)

@@ -1,0 +1,470 @@
+/* floqtrack — ft_study_load: read, override, expand the sweep, validate every case.
+ *
+ * Order matters and is part of the contract: overrides are applied to the document first (so
+ * --set can also change the sweep), then the sweep is taken out and each case is a copy of
+ * the document with that case's values set at their key paths, validated as a whole. A value
+ * in a sweep list therefore gets exactly the checks the same value would get in place.
+ */
+#include <errno.h>
+#include <locale.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "study/study_internal.h"
+
+#define MAX_FILE_BYTES (16u * 1024u * 1024u)
+#define MAX_CASES 100000u
+
+static const char set_label[] = "--set";
+
+static char *dup_str(const char *s)
+{
+    size_t len = strlen(s);
+    char *d = malloc(len + 1);
+    if (d)
+        memcpy(d, s, len + 1);
+    return d;
+}
+
+static ft_status read_file(const char *path, char **text, size_t *len, ft_diag *diag)
+{
+    FILE *fp = fopen(path, "rb");
+    char *buf = NULL;
+    size_t used = 0, cap = 0;
+
+    *text = NULL;
+    *len = 0;
+    if (!fp) {
+        ft__diag_set(diag, path, 0, 0, "", "cannot read the study file: %s", strerror(errno));
+        return FT_ERR_IO;
+    }
+    for (;;) {
+        if (used == cap) {
+            size_t ncap = cap ? 2 * cap : 8192;
+            char *nbuf;
+            if (ncap > MAX_FILE_BYTES + 1)
+                ncap = MAX_FILE_BYTES + 1;
+            if (used == ncap) {
+                free(buf);
+                fclose(fp);
+                ft__diag_set(diag, path, 0, 0, "", "study file too large (more than %u bytes)",
+                             MAX_FILE_BYTES);
+                return FT_ERR_IO;
+            }
+            nbuf = realloc(buf, ncap);
+            if (!nbuf) {
+                free(buf);
+                fclose(fp);
+                ft__diag_set(diag, path, 0, 0, "", "out of memory");
+                return FT_ERR_NOMEM;
+            }
+            buf = nbuf;
+            cap = ncap;
+        }
+        size_t got = fread(buf + used, 1, cap - used, fp);
+        used += got;
+        if (got == 0) {
+            if (ferror(fp)) {
+                int e = errno;
+                free(buf);
+                fclose(fp);
+                ft__diag_set(diag, path, 0, 0, "", "cannot read the study file: %s",
+                             strerror(e ? e : EIO));
+                return FT_ERR_IO;
+            }
+            break;
+        }
+    }
+    fclose(fp);
+    *text = buf;
+    *len = used;
+    return FT_OK;
+}
+
+/* --set sweep.KEY.PATH=[...]: the keys of a sweep are themselves key paths, so everything
+ * after "sweep." is one key of the sweep mapping, not a path into it. Takes ownership of
+ * value. */
+static ft_status set_sweep_entry(ft__ynode *root, const char *key, ft__ynode *value, ft_diag *diag)
+{
+    long si = ft__ymap_find(root, "sweep"), ki;
+    ft__ynode *sweep, *knode;
+
+    if (si < 0) {
+        ft__ynode *skey = ft__yscalar_new("sweep", 5, set_label, 1, 1);
+        sweep = ft__ynode_new(FT__Y_MAP, set_label, 1, 1);
+        if (!skey || !sweep || ft__ynode_append(root, skey, sweep) != 0) {
+            ft__ynode_free(skey);
+            ft__ynode_free(sweep);
+            ft__ynode_free(value);
+            return FT_ERR_NOMEM;
+        }
+    } else {
+        sweep = root->items[si];
+    }
+    if (sweep->kind != FT__Y_MAP) {
+        ft__diag_set(diag, set_label, 1, 1, "sweep",
+                     "sweep is not a mapping (there is no key %s below it)", key);
+        ft__ynode_free(value);
+        return FT_ERR_STUDY;
+    }
+    if ((ki = ft__ymap_find(sweep, key)) >= 0) {
+        ft__ynode_free(sweep->items[ki]);
+        sweep->items[ki] = value;
+        return FT_OK;
+    }
+    knode = ft__yscalar_new(key, strlen(key), set_label, 1, 7);
+    if (!knode || ft__ynode_append(sweep, knode, value) != 0) {
+        ft__ynode_free(knode);
+        ft__ynode_free(value);
+        return FT_ERR_NOMEM;
+    }
+    return FT_OK;
+}
+
+/* One --set: parse the value as YAML placed after "path=" on line 1, graft it in. */
+static ft_status apply_override(ft__ynode *root, const ft_override *ov, ft_diag *diag)
+{
+    size_t plen = strlen(ov->path), bad;
+    const char *why;
+    ft__ynode *value = NULL;
+    ft_status st;
+
+    if (ft__ypath_check(ov->path, &bad, &why) != 0) {
+        ft__diag_set(diag, set_label, 1, (int)bad + 1, ov->path, "%s", why);
+        return FT_ERR_STUDY;
+    }
+    st = ft__yaml_parse(ov->value, strlen(ov->value), set_label, (int)plen + 1, &value, diag);
+    if (st == FT_ERR_STUDY) {
+        /* A syntax error inside the value is about this override's key. libfyaml places an
+         * error at the end of the input on the line after it; the command line has one line,
+         * so point just past the value instead. */
+        snprintf(diag->path, sizeof diag->path, "%s", ov->path);
+        if (diag->line > 1 && !strchr(ov->value, '\n')) {
+            diag->line = 1;
+            diag->column = (int)(plen + 1 + strlen(ov->value) + 1);
+        }
+        return st;
+    }
+    if (st != FT_OK)
+        return st;
+    if (!value) {
+        ft__diag_set(diag, set_label, 1, (int)plen + 2, ov->path,
+                     "missing value (expected --set %s=VALUE)", ov->path);
+        return FT_ERR_STUDY;
+    }
+    if (strncmp(ov->path, "sweep.", 6) == 0 && ov->path[6])
+        return set_sweep_entry(root, ov->path + 6, value, diag);
+    return ft__ytree_set(root, ov->path, value, set_label, 1, 1, diag);
+}
+
+typedef struct swept {
+    const ft__ynode *key; /* the key path as written, with its position */
+    const ft__ynode *list;
+} swept;
+
+static void free_case(ft_study_case *c)
+{
+    ft__study_clear(&c->study);
+    for (size_t j = 0; j < c->n_swept; j++) {
+        if (c->swept_paths)
+            free(c->swept_paths[j]);
+        if (c->swept_values)
+            free(c->swept_values[j]);
+    }
+    free(c->swept_paths);
+    free(c->swept_values);
+    memset(c, 0, sizeof *c);
+}
+
+void ft_study_set_free(ft_study_set *set)
+{
+    if (!set)
+        return;
+    for (size_t i = 0; i < set->n_cases; i++)
+        free_case(&set->cases[i]);
+    free(set->cases);
+    free(set->path);
+    memset(set, 0, sizeof *set);
+}
+
+/* Read the sweep mapping: its key paths and lists, zip, and the number of cases. */
+static ft_status read_sweep(const ft__ynode *sw, swept **out, size_t *n_out, int *zip,
+                            size_t *n_cases, ft_diag *diag)
+{
+    swept *entries;
+    size_t n = 0;
+    char path[300];
+
+    *out = NULL;
+    *n_out = 0;
+    *zip = 0;
+    if (sw->kind != FT__Y_MAP) {
+        ft__diag_set(diag, sw->file, sw->line, sw->column, "sweep",
+                     "expected a mapping of key paths to lists of values, e.g. "
+                     "{layout.spacing: [0.55, 0.6]}");
+        return FT_ERR_STUDY;
+    }
+    entries = calloc(sw->n ? sw->n : 1, sizeof *entries);
+    if (!entries)
+        return FT_ERR_NOMEM;
+    for (size_t i = 0; i < sw->n; i++) {
+        const ft__ynode *k = sw->keys[i], *v = sw->items[i];
+        size_t bad;
+        const char *why;
+        snprintf(path, sizeof path, "sweep.%s", k->text);
+        if (strcmp(k->text, "zip") == 0) {
+            if (v->kind == FT__Y_SCALAR && !(v->flags & FT__YF_QUOTED) &&
+                (strcmp(v->text, "true") == 0 || strcmp(v->text, "True") == 0 ||
+                 strcmp(v->text, "TRUE") == 0)) {
+                *zip = 1;
+            } else if (v->kind == FT__Y_SCALAR && !(v->flags & FT__YF_QUOTED) &&
+                       (strcmp(v->text, "false") == 0 || strcmp(v->text, "False") == 0 ||
+                        strcmp(v->text, "FALSE") == 0)) {
+                *zip = 0;
+            } else {
+                ft__diag_set(diag, v->file, v->line, v->column, path,
+                             "expected true or false (zip: true pairs the lists instead of "
+                             "taking every combination)");
+                free(entries);
+                return FT_ERR_STUDY;
+            }
+            continue;
+        }
+        if (ft__ypath_check(k->text, &bad, &why) != 0) {
+            ft__diag_set(diag, k->file, k->line, k->column + (int)bad, path, "%s", why);
+            free(entries);
+            return FT_ERR_STUDY;
+        }
+        if (strcmp(k->text, "sweep") == 0 || strncmp(k->text, "sweep.", 6) == 0 ||
+            strncmp(k->text, "sweep[", 6) == 0) {
+            ft__diag_set(diag, k->file, k->line, k->column, path,
+                         "a sweep cannot change the sweep itself");
+            free(entries);
+            return FT_ERR_STUDY;
+        }
+        if (v->kind != FT__Y_SEQ || v->n == 0) {
+            ft__diag_set(diag, v->file, v->line, v->column, path,
+                         "expected a non-empty list of values (got %s)",
+                         v->kind == FT__Y_SEQ   ? "an empty list"
+                         : v->kind == FT__Y_MAP ? "a mapping"
+                                                : "a single value; write [value] for one case");
+            free(entries);
+            return FT_ERR_STUDY;
+        }
+        entries[n].key = k;
+        entries[n].list = v;
+        n++;
+    }
+    if (n == 0) {
+        ft__diag_set(diag, sw->file, sw->line, sw->column, "sweep",
+                     "expected at least one key path to sweep, e.g. "
+                     "{layout.spacing: [0.55, 0.6]}");
+        free(entries);
+        return FT_ERR_STUDY;
+    }
+    if (*zip) {
+        for (size_t j = 1; j < n; j++)
+            if (entries[j].list->n != entries[0].list->n) {
+                const ft__ynode *l = entries[j].list;
+                snprintf(path, sizeof path, "sweep.%s", entries[j].key->text);
+                ft__diag_set(diag, l->file, l->line, l->column, path,
+                             "zip: true needs lists of equal length (%s has %zu values, this "
+                             "list has %zu)",
+                             entries[0].key->text, entries[0].list->n, l->n);
+                free(entries);
+                return FT_ERR_STUDY;
+            }
+        *n_cases = entries[0].list->n;
+    } else {
+        size_t total = 1;
+        for (size_t j = 0; j < n; j++) {
+            if (entries[j].list->n > MAX_CASES / total) {
+                ft__diag_set(diag, sw->file, sw->line, sw->column, "sweep",
+                             "too many cases (more than %u)", MAX_CASES);
+                free(entries);
+                return FT_ERR_STUDY;
+            }
+            total *= entries[j].list->n;
+        }
+        *n_cases = total;
+    }
+    if (*n_cases > MAX_CASES) {
+        ft__diag_set(diag, sw->file, sw->line, sw->column, "sweep", "too many cases (more than %u)",
+                     MAX_CASES);
+        free(entries);
+        return FT_ERR_STUDY;
+    }
+    *out = entries;
+    *n_out = n;
+    return FT_OK;
+}
+
+/* Index of the value of entry j in case ci: the first entry varies slowest. */
+static size_t value_index(const swept *e, size_t n, size_t j, size_t ci, int zip)
+{
+    size_t stride = 1;
+    if (zip)
+        return ci;
+    for (size_t k = j + 1; k < n; k++)
+        stride *= e[k].list->n;
+    return (ci / stride) % e[j].list->n;
+}
+
+/* Build case ci: a copy of the document with the case's values set, validated. */
+static ft_status build_case(const ft__ynode *root, const char *path, const swept *e, size_t n,
+                            size_t ci, size_t n_cases, int zip, ft_study_case *out, ft_diag *diag)
+{
+    ft__ynode *doc = ft__ynode_copy(root, 0);
+    char note[512];
+    size_t used;
+    ft_status st = FT_OK;
+
+    memset(out, 0, sizeof *out);
+    if (!doc)
+        return FT_ERR_NOMEM;
+    if (n > 0) {
+        out->swept_paths = calloc(n, sizeof *out->swept_paths);
+        out->swept_values = calloc(n, sizeof *out->swept_values);
+        if (!out->swept_paths || !out->swept_values) {
+            st = FT_ERR_NOMEM;
+            goto done;
+        }
+        out->n_swept = n;
+    }
+    used = (size_t)snprintf(note, sizeof note, " (in sweep case %zu of %zu:", ci + 1, n_cases);
+    for (size_t j = 0; j < n; j++) {
+        const ft__ynode *key = e[j].key;
+        const ft__ynode *item = e[j].list->items[value_index(e, n, j, ci, zip)];
+        ft__ynode *value = ft__ynode_copy(item, FT__YF_SWEPT);
+        out->swept_paths[j] = dup_str(key->text);
+        out->swept_values[j] = ft__ynode_text(item);
+        if (!value || !out->swept_paths[j] || !out->swept_values[j]) {
+            ft__ynode_free(value);
+            st = FT_ERR_NOMEM;
+            goto done;
+        }
+        if (used < sizeof note)
+            used += (size_t)snprintf(note + used, sizeof note - used, "%s %s = %s", j ? "," : "",
+                                     key->text, out->swept_values[j]);
+        /* Keys the path creates sit where the path is written in the sweep. */
+        st = ft__ytree_set(doc, key->text, value, key->file, key->line,
+                           key->column + ((key->flags & FT__YF_QUOTED) ? 1 : 0), diag);
+        if (st != FT_OK)
+            goto done;
+    }
+    if (used < sizeof note)
+        snprintf(note + used, sizeof note - used, ")");
+    /* Case 1 is validated first: an error there is most likely in the document itself, so it
+     * is reported without naming the case. A later case fails only through its values. */
+    st = ft__study_from_tree(doc, path, ci > 0 ? note : NULL, &out->study, diag);
+done:
+    ft__ynode_free(doc);
+    if (st != FT_OK) {
+        if (st == FT_ERR_NOMEM)
+            ft__diag_set(diag, path, 0, 0, "", "out of memory");
+        free_case(out);
+    }
+    return st;
+}
+
+static ft_status load(const char *path, const ft_override *overrides, size_t n_overrides,
+                      ft_study_set *set, ft_diag *diag)
+{
+    char *text = NULL;
+    size_t len = 0;
+    ft__ynode *root = NULL, *sweep = NULL;
+    swept *entries = NULL;
+    size_t n_entries = 0, n_cases = 1;
+    int zip = 0;
+    long si;
+    ft_status st;
+
+    if ((st = read_file(path, &text, &len, diag)) != FT_OK)
+        return st;
+    st = ft__yaml_parse(text, len, path, 0, &root, diag);
+    free(text);
+    if (st != FT_OK)
+        return st;
+    if (!root || (root->kind == FT__Y_SCALAR && root->len == 0 && !(root->flags & FT__YF_QUOTED))) {
+        ft__diag_set(diag, path, 1, 1, "",
+                     "empty study (expected a mapping with rail, support, layout and analyses)");
+        st = FT_ERR_STUDY;
+        goto done;
+    }
+    if (root->kind != FT__Y_MAP) {
+        ft__diag_set(diag, path, 1, 1, "",
+                     "expected a mapping at the top level (rail, support, layout, analyses)");
+        st = FT_ERR_STUDY;
+        goto done;
+    }
+    for (size_t i = 0; i < n_overrides; i++)
+        if ((st = apply_override(root, &overrides[i], diag)) != FT_OK)
+            goto done;
+
+    if ((si = ft__ymap_find(root, "sweep")) >= 0) {
+        sweep = ft__ymap_take(root, (size_t)si);
+        set->is_sweep = 1;
+        if ((st = read_sweep(sweep, &entries, &n_entries, &zip, &n_cases, diag)) != FT_OK)
+            goto done;
+    }
+
+    set->path = dup_str(path);
+    set->cases = calloc(n_cases, sizeof *set->cases);
+    if (!set->path || !set->cases) {
+        st = FT_ERR_NOMEM;
+        goto done;
+    }
+    for (size_t ci = 0; ci < n_cases; ci++) {
+        st = build_case(root, path, entries, n_entries, ci, n_cases, zip, &set->cases[ci], diag);
+        if (st != FT_OK)
+            goto done;
+        set->n_cases = ci + 1;
+    }
+done:
+    free(entries);
+    ft__ynode_free(sweep);
+    ft__ynode_free(root);
+    if (st == FT_ERR_NOMEM)
+        ft__diag_set(diag, path, 0, 0, "", "out of memory");
+    return st;
+}
+
+ft_status ft_study_load(const char *path, const ft_override *overrides, size_t n_overrides,
+                        ft_study_set *set, ft_diag *diag)
+{
+    ft_diag scratch;
+    ft_status st;
+    locale_t c_locale, old_locale = (locale_t)0;
+
+    if (!diag)
+        diag = &scratch;
+    memset(diag, 0, sizeof *diag);
+    if (set)
+        memset(set, 0, sizeof *set);
+    if (!path || !set || (n_overrides && !overrides)) {
+        ft__diag_set(diag, path ? path : "", 0, 0, "", "invalid argument to ft_study_load");
+        return FT_ERR_INVALID;
+    }
+    for (size_t i = 0; i < n_overrides; i++)
+        if (!overrides[i].path || !overrides[i].value) {
+            ft__diag_set(diag, set_label, 0, 0, "", "override %zu has no path or no value", i);
+            return FT_ERR_INVALID;
+        }
+
+    /* Numbers in a study are always read with a '.' decimal point, whatever locale the
+     * program runs under: switch this thread to the C locale for the duration of the load. */
+    c_locale = newlocale(LC_NUMERIC_MASK, "C", (locale_t)0);
+    if (c_locale)
+        old_locale = uselocale(c_locale);
+
+    st = load(path, overrides, n_overrides, set, diag);
+
+    if (c_locale) {
+        uselocale(old_locale);
+        freelocale(c_locale);
+    }
+    if (st != FT_OK)
+        ft_study_set_free(set);
+    return st;
+}

@@ -1,0 +1,264 @@
+/* floqtrack — a study as JSON (see study_json.h).
+ *
+ * The JSON mirrors the study format key for key, so run.json is itself a valid study (JSON is
+ * YAML flow syntax). Where the format offers a choice the loaded study no longer remembers,
+ * the equivalent form is written: damping only when it is set, otherwise loss_factor;
+ * f_step, or points with their spacing. Rail keys a beam theory does not use are written only
+ * when they were given (they are > 0 then).
+ */
+#include <locale.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "study/study_json.h"
+#include "study/study_internal.h"
+
+/* A double written as its shortest exact text, so that 0.6 reads 0.6 in run.json. */
+static int put_num(struct json_object *obj, const char *key, double v)
+{
+    char buf[40];
+    struct json_object *num;
+    ft__fmt_double(buf, sizeof buf, v);
+    num = json_object_new_double_s(v, buf);
+    if (!num)
+        return -1;
+    if (json_object_object_add(obj, key, num) != 0) {
+        json_object_put(num);
+        return -1;
+    }
+    return 0;
+}
+
+static int put_int(struct json_object *obj, const char *key, long long v)
+{
+    struct json_object *num = json_object_new_int64(v);
+    if (!num || json_object_object_add(obj, key, num) != 0) {
+        json_object_put(num);
+        return -1;
+    }
+    return 0;
+}
+
+static int put_str(struct json_object *obj, const char *key, const char *s)
+{
+    struct json_object *str = json_object_new_string(s);
+    if (!str || json_object_object_add(obj, key, str) != 0) {
+        json_object_put(str);
+        return -1;
+    }
+    return 0;
+}
+
+/* Add child under key; takes ownership of child either way. */
+static int put_obj(struct json_object *obj, const char *key, struct json_object *child)
+{
+    if (!child)
+        return -1;
+    if (json_object_object_add(obj, key, child) != 0) {
+        json_object_put(child);
+        return -1;
+    }
+    return 0;
+}
+
+static struct json_object *spring_json(const ft_spring *sp, const char *stiff_key,
+                                       const double *pitch)
+{
+    struct json_object *o = json_object_new_object();
+    int bad;
+    if (!o)
+        return NULL;
+    bad = put_num(o, stiff_key, sp->stiffness);
+    if (sp->damping > 0 && sp->loss_factor == 0)
+        bad |= put_num(o, "damping", sp->damping);
+    else
+        bad |= put_num(o, "loss_factor", sp->loss_factor);
+    if (pitch)
+        bad |= put_num(o, "pitch_stiffness", *pitch);
+    if (bad) {
+        json_object_put(o);
+        return NULL;
+    }
+    return o;
+}
+
+static struct json_object *support_json(const ft_support *s)
+{
+    struct json_object *o, *sleeper;
+    int bad;
+    if (s->kind == FT_SUPPORT_RIGID)
+        return json_object_new_string("rigid");
+    o = json_object_new_object();
+    if (!o)
+        return NULL;
+    bad = put_obj(o, "pad", spring_json(&s->pad, "stiffness", NULL));
+    if (!bad && s->has_sleeper) {
+        sleeper = json_object_new_object();
+        bad = put_obj(o, "sleeper", sleeper);
+        if (!bad)
+            bad = put_num(sleeper, "mass", s->sleeper_mass) |
+                  put_num(sleeper, "pitch_inertia", s->sleeper_pitch_inertia);
+    }
+    if (!bad && s->has_ballast)
+        bad = put_obj(o, "ballast",
+                      spring_json(&s->ballast, "stiffness", &s->ballast_pitch.stiffness));
+    if (bad) {
+        json_object_put(o);
+        return NULL;
+    }
+    return o;
+}
+
+static struct json_object *rail_json(const ft_rail *r)
+{
+    struct json_object *o = json_object_new_object();
+    int bad;
+    if (!o)
+        return NULL;
+    bad = put_str(o, "beam", ft__beam_name(r->beam));
+    bad |= put_num(o, "E", r->E) | put_num(o, "I", r->second_moment) | put_num(o, "mass", r->mass);
+    if (r->A > 0 || r->beam != FT_BEAM_EULER_BERNOULLI)
+        bad |= put_num(o, "A", r->A);
+    if (r->G > 0 || r->beam == FT_BEAM_TIMOSHENKO)
+        bad |= put_num(o, "G", r->G);
+    if (r->kappa > 0 || r->beam == FT_BEAM_TIMOSHENKO)
+        bad |= put_num(o, "kappa", r->kappa);
+    bad |= put_num(o, "loss_factor", r->loss_factor);
+    if (bad) {
+        json_object_put(o);
+        return NULL;
+    }
+    return o;
+}
+
+static struct json_object *layout_json(const ft_study *s)
+{
+    const ft_layout *l = &s->layout;
+    struct json_object *o = json_object_new_object(), *arr;
+    int bad;
+    if (!o)
+        return NULL;
+    bad = put_str(o, "kind", ft__layout_name(l->kind));
+    switch (l->kind) {
+    case FT_LAYOUT_CLASSIC:
+        bad |= put_num(o, "spacing", l->spacing);
+        break;
+    case FT_LAYOUT_BIPERIODIC:
+        arr = json_object_new_array();
+        bad |= put_obj(o, "spacings", arr);
+        for (int i = 0; !bad && i < 2; i++) {
+            char buf[40];
+            struct json_object *num;
+            ft__fmt_double(buf, sizeof buf, l->spacings[i]);
+            num = json_object_new_double_s(l->spacings[i], buf);
+            if (!num || json_object_array_add(arr, num) != 0) {
+                json_object_put(num);
+                bad = 1;
+            }
+        }
+        break;
+    case FT_LAYOUT_VSHAPED:
+        bad |= put_num(o, "spacing", l->spacing) | put_num(o, "angle_deg", l->angle_deg) |
+               put_num(o, "gauge", l->gauge > 0 ? l->gauge : 1.5);
+        break;
+    case FT_LAYOUT_DOUBLE_FASTENER:
+        bad |= put_num(o, "spacing", l->spacing) | put_num(o, "fastener_gap", l->fastener_gap);
+        break;
+    case FT_LAYOUT_CUSTOM:
+        bad |= put_num(o, "period", l->period);
+        arr = json_object_new_array();
+        bad |= put_obj(o, "supports", arr);
+        for (size_t i = 0; !bad && i < s->n_custom; i++) {
+            struct json_object *e = json_object_new_object();
+            if (!e || json_object_array_add(arr, e) != 0) {
+                json_object_put(e);
+                bad = 1;
+                break;
+            }
+            bad |= put_num(e, "x", s->custom[i].x);
+            if (s->custom[i].type[0])
+                bad |= put_str(e, "support", s->custom[i].type);
+        }
+        break;
+    case FT_LAYOUT_CONTINUOUS:
+        bad |= put_num(o, "period", l->period > 0 ? l->period : 1.0);
+        break;
+    }
+    if (bad) {
+        json_object_put(o);
+        return NULL;
+    }
+    return o;
+}
+
+static struct json_object *bands_json(const ft_bands_request *b)
+{
+    struct json_object *o = json_object_new_object();
+    int bad;
+    if (!o)
+        return NULL;
+    bad = put_num(o, "f_min", b->f_min) | put_num(o, "f_max", b->f_max);
+    if (b->f_step > 0) {
+        bad |= put_num(o, "f_step", b->f_step);
+    } else {
+        bad |= put_int(o, "points", (long long)b->points);
+        bad |= put_str(o, "spacing", b->log_spacing ? "log" : "linear");
+    }
+    bad |= put_num(o, "edge_tolerance", b->edge_rel_tol > 0 ? b->edge_rel_tol : 1e-12);
+    bad |= put_int(o, "edge_scan_points",
+                   b->edge_scan_points > 0 ? (long long)b->edge_scan_points : 4000);
+    if (bad) {
+        json_object_put(o);
+        return NULL;
+    }
+    return o;
+}
+
+static struct json_object *build(const ft_study *s)
+{
+    struct json_object *o = json_object_new_object(), *analyses;
+    int bad;
+    if (!o)
+        return NULL;
+    bad = put_str(o, "title", s->title);
+    bad |= put_obj(o, "rail", rail_json(&s->rail));
+    if (s->has_support)
+        bad |= put_obj(o, "support", support_json(&s->support));
+    if (s->n_support_types > 0) {
+        struct json_object *types = json_object_new_object();
+        bad |= put_obj(o, "support_types", types);
+        for (size_t i = 0; !bad && i < s->n_support_types; i++)
+            bad |= put_obj(types, s->support_types[i].name,
+                           support_json(&s->support_types[i].support));
+    }
+    if (s->has_foundation)
+        bad |= put_obj(o, "foundation", spring_json(&s->foundation, "stiffness_per_m", NULL));
+    bad |= put_obj(o, "layout", layout_json(s));
+    analyses = json_object_new_object();
+    bad |= put_obj(o, "analyses", analyses);
+    if (!bad && s->bands_enabled)
+        bad |= put_obj(analyses, "bands", bands_json(&s->bands));
+    if (bad) {
+        json_object_put(o);
+        return NULL;
+    }
+    return o;
+}
+
+struct json_object *ft_study_json(const ft_study *study)
+{
+    struct json_object *o;
+    locale_t c_locale, old_locale = (locale_t)0;
+    if (!study)
+        return NULL;
+    /* Numbers are formatted here with snprintf: always with a '.' decimal point. */
+    c_locale = newlocale(LC_NUMERIC_MASK, "C", (locale_t)0);
+    if (c_locale)
+        old_locale = uselocale(c_locale);
+    o = build(study);
+    if (c_locale) {
+        uselocale(old_locale);
+        freelocale(c_locale);
+    }
+    return o;
+}

@@ -1,0 +1,27 @@
+title: Custom cell, a stiff and a soft support in a 1.2 m period
+rail:
+  beam: timoshenko
+  E: 2.1e11
+  I: 3.055e-5
+  mass: 60.0
+  A: 7.69e-3
+  G: 8.1e10
+  kappa: 0.4
+  loss_factor: 0.02
+support:                    # used where a custom support names no type
+  pad:     {stiffness: 120e6, loss_factor: 0.25}
+  sleeper: {mass: 140}
+  ballast: {stiffness: 50e6, loss_factor: 1.0}
+support_types:
+  soft:
+    pad:     {stiffness: 60e6, loss_factor: 0.25}
+    sleeper: {mass: 140}
+    ballast: {stiffness: 50e6, loss_factor: 1.0}
+layout:
+  kind: custom
+  period: 1.2               # m
+  supports:
+    - {x: 0.0}
+    - {x: 0.55, support: soft}
+analyses:
+  bands: {f_min: 10, f_max: 3000, f_step: 5}

@@ -1,0 +1,3 @@
+# expect: 1:1: expected a mapping at the top level
+- rail
+- layout

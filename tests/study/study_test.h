@@ -1,0 +1,154 @@
+/* tests/study — helpers shared by the study tests (header-only). */
+#ifndef FT_TESTS_STUDY_TEST_H
+#define FT_TESTS_STUDY_TEST_H
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "floqtrack/study.h"
+#include "study/study_json.h"
+
+static int st_failures = 0;
+
+#define CHECK(cond)                                                                                \
+    do {                                                                                           \
+        if (!(cond)) {                                                                             \
+            fprintf(stderr, "%s:%d: check failed: %s\n", __FILE__, __LINE__, #cond);               \
+            st_failures++;                                                                         \
+        }                                                                                          \
+    } while (0)
+
+/* Doubles read from a study are compared exactly: "0.6" must give the double 0.6. */
+#define CHECK_NUM(got, want)                                                                       \
+    do {                                                                                           \
+        double g_ = (got), w_ = (want);                                                            \
+        if (g_ != w_) {                                                                            \
+            fprintf(stderr, "%s:%d: %s is %.17g, expected %.17g\n", __FILE__, __LINE__, #got, g_,  \
+                    w_);                                                                           \
+            st_failures++;                                                                         \
+        }                                                                                          \
+    } while (0)
+
+#define CHECK_STR(got, want)                                                                       \
+    do {                                                                                           \
+        const char *g_ = (got), *w_ = (want);                                                      \
+        if (!g_ || strcmp(g_, w_) != 0) {                                                          \
+            fprintf(stderr, "%s:%d: %s is \"%s\", expected \"%s\"\n", __FILE__, __LINE__, #got,    \
+                    g_ ? g_ : "(null)", w_);                                                       \
+            st_failures++;                                                                         \
+        }                                                                                          \
+    } while (0)
+
+/* Print a failed load so that a broken test says why. */
+static inline void st_print_diag(const ft_diag *d)
+{
+    char buf[2048];
+    ft_diag_format(d, buf, sizeof buf);
+    fprintf(stderr, "  diagnostic: %s\n", buf);
+}
+
+static inline int st_done(const char *name)
+{
+    if (st_failures) {
+        fprintf(stderr, "%s: %d check(s) failed\n", name, st_failures);
+        return 1;
+    }
+    printf("%s: ok\n", name);
+    return 0;
+}
+
+/* Field-by-field comparison of two studies (structs may differ in padding). */
+static inline int st_same_spring(const ft_spring *a, const ft_spring *b)
+{
+    return a->stiffness == b->stiffness && a->loss_factor == b->loss_factor &&
+           a->damping == b->damping;
+}
+
+static inline int st_same_support(const ft_support *a, const ft_support *b)
+{
+    if (a->kind != b->kind)
+        return 0;
+    if (a->kind == FT_SUPPORT_RIGID)
+        return 1;
+    return st_same_spring(&a->pad, &b->pad) && a->has_sleeper == b->has_sleeper &&
+           a->sleeper_mass == b->sleeper_mass &&
+           a->sleeper_pitch_inertia == b->sleeper_pitch_inertia &&
+           a->has_ballast == b->has_ballast && st_same_spring(&a->ballast, &b->ballast) &&
+           st_same_spring(&a->ballast_pitch, &b->ballast_pitch);
+}
+
+static inline int st_same_study(const ft_study *a, const ft_study *b)
+{
+    const ft_rail *r = &a->rail, *q = &b->rail;
+    const ft_layout *l = &a->layout, *m = &b->layout;
+    const ft_bands_request *x = &a->bands, *y = &b->bands;
+    if (strcmp(a->title, b->title) != 0 || r->beam != q->beam || r->E != q->E ||
+        r->second_moment != q->second_moment || r->mass != q->mass || r->A != q->A ||
+        r->G != q->G || r->kappa != q->kappa || r->loss_factor != q->loss_factor)
+        return 0;
+    if (a->has_support != b->has_support ||
+        (a->has_support && !st_same_support(&a->support, &b->support)))
+        return 0;
+    if (a->has_foundation != b->has_foundation ||
+        (a->has_foundation && !st_same_spring(&a->foundation, &b->foundation)))
+        return 0;
+    if (l->kind != m->kind || l->spacing != m->spacing || l->spacings[0] != m->spacings[0] ||
+        l->spacings[1] != m->spacings[1] || l->angle_deg != m->angle_deg || l->gauge != m->gauge ||
+        l->fastener_gap != m->fastener_gap || l->period != m->period || l->n_custom != m->n_custom)
+        return 0;
+    if (a->n_support_types != b->n_support_types || a->n_custom != b->n_custom)
+        return 0;
+    for (size_t i = 0; i < a->n_support_types; i++)
+        if (strcmp(a->support_types[i].name, b->support_types[i].name) != 0 ||
+            !st_same_support(&a->support_types[i].support, &b->support_types[i].support))
+            return 0;
+    for (size_t i = 0; i < a->n_custom; i++)
+        if (a->custom[i].x != b->custom[i].x || strcmp(a->custom[i].type, b->custom[i].type) ||
+            a->custom_resolved[i].x != b->custom_resolved[i].x ||
+            !st_same_support(&a->custom_resolved[i].support, &b->custom_resolved[i].support))
+            return 0;
+    return a->bands_enabled == b->bands_enabled && x->f_min == y->f_min && x->f_max == y->f_max &&
+           x->f_step == y->f_step && x->points == y->points && x->log_spacing == y->log_spacing &&
+           x->edge_rel_tol == y->edge_rel_tol && x->edge_scan_points == y->edge_scan_points;
+}
+
+/* run.json is meant to read back as the same study: JSON is YAML flow syntax. Write the
+ * JSON of every case next to the build and load it again. */
+static inline void st_check_json_roundtrip(const ft_study_set *set)
+{
+    for (size_t i = 0; i < set->n_cases; i++) {
+        const ft_study *s = &set->cases[i].study;
+        struct json_object *j = ft_study_json(s);
+        char path[1400];
+        ft_study_set again;
+        ft_diag d;
+        FILE *fp;
+        CHECK(j != NULL);
+        if (!j)
+            continue;
+        snprintf(path, sizeof path, "roundtrip-%d.json", (int)getpid());
+        fp = fopen(path, "w");
+        CHECK(fp != NULL);
+        if (fp) {
+            fputs(json_object_to_json_string_ext(j, JSON_C_TO_STRING_PRETTY), fp);
+            fclose(fp);
+            if (ft_study_load(path, NULL, 0, &again, &d) != FT_OK) {
+                fprintf(stderr, "the JSON of %s case %zu does not load back:\n%s\n", set->path, i,
+                        json_object_to_json_string_ext(j, JSON_C_TO_STRING_PRETTY));
+                st_print_diag(&d);
+                st_failures++;
+            } else {
+                CHECK(again.n_cases == 1 && !again.is_sweep);
+                CHECK(st_same_study(s, &again.cases[0].study));
+                ft_study_set_free(&again);
+            }
+            remove(path);
+        }
+        json_object_put(j);
+    }
+}
+
+#endif

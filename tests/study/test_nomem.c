@@ -1,0 +1,154 @@
+/* tests/study — out of memory anywhere inside ft_study_load.
+ *
+ * The library's own malloc, calloc and realloc are wrapped at link time (-Wl,--wrap) so that
+ * allocation number k fails, for k = 1, 2, ... until a load gets through. Every load must
+ * return FT_OK or FT_ERR_NOMEM and leave nothing allocated; under -Db_sanitize=address the
+ * leak checker turns any leak on these error paths into a failure.
+ */
+#include <stddef.h>
+
+#include "study/study_json.h"
+#include "study_test.h"
+
+void *__real_malloc(size_t size);
+void *__real_calloc(size_t n, size_t size);
+void *__real_realloc(void *p, size_t size);
+void *__wrap_malloc(size_t size);
+void *__wrap_calloc(size_t n, size_t size);
+void *__wrap_realloc(void *p, size_t size);
+
+static long countdown = -1; /* allocations left before one fails; -1: never fail */
+static int failed = 0;
+
+static int fail_now(void)
+{
+    if (countdown < 0)
+        return 0;
+    if (countdown-- == 0) {
+        failed = 1;
+        return 1;
+    }
+    return 0;
+}
+
+void *__wrap_malloc(size_t size)
+{
+    return fail_now() ? NULL : __real_malloc(size);
+}
+void *__wrap_calloc(size_t n, size_t size)
+{
+    return fail_now() ? NULL : __real_calloc(n, size);
+}
+void *__wrap_realloc(void *p, size_t size)
+{
+    return fail_now() ? NULL : __real_realloc(p, size);
+}
+
+static const char study[] =
+    "title: nomem\n"
+    "rail: {beam: timoshenko, E: 2.1e11, I: 3.055e-5, mass: 60, A: 7.69e-3, G: 8.1e10,\n"
+    "       kappa: 0.4}\n"
+    "support: &s\n"
+    "  pad: {stiffness: 120e6, loss_factor: 0.25}\n"
+    "  sleeper: {mass: 140}\n"
+    "  ballast: {stiffness: 50e6, loss_factor: 1.0}\n"
+    "support_types: {soft: *s, rigid_one: rigid}\n"
+    "layout:\n"
+    "  kind: custom\n"
+    "  period: 1.2\n"
+    "  supports: [{x: 0}, {x: 0.55, support: soft}, {x: 0.9, support: rigid_one}]\n"
+    "analyses: {bands: {f_min: 10, f_max: 3000, f_step: 5}}\n"
+    "sweep:\n"
+    "  support.pad.stiffness: [60e6, 200e6]\n"
+    "  layout.supports[1].x: [0.5, 0.6]\n";
+
+/* The same study with an error that only the last sweep case shows. */
+static const char bad_study[] =
+    "rail: {beam: euler-bernoulli, E: 2.1e11, I: 3.055e-5, mass: 60}\n"
+    "support: {pad: {stiffness: 1e8}, sleeper: {mass: 140}, ballast: {stiffness: 5e7}}\n"
+    "layout: {kind: v-shaped, spacing: 0.6, angle_deg: 10}\n"
+    "analyses: {bands: {f_min: 10, f_max: 3000, f_step: 5}}\n"
+    "sweep: {layout.spacing: [0.6, 0.5, 0.2]}\n";
+
+static void run_bad(const char *path)
+{
+    long k;
+    for (k = 0; k < 100000; k++) {
+        ft_study_set set;
+        ft_diag d;
+        ft_status st;
+        countdown = k;
+        failed = 0;
+        st = ft_study_load(path, NULL, 0, &set, &d);
+        countdown = -1;
+        CHECK(st == (failed ? FT_ERR_NOMEM : FT_ERR_STUDY) || (failed && st == FT_ERR_STUDY));
+        CHECK(set.n_cases == 0 && set.cases == NULL && set.path == NULL);
+        ft_study_set_free(&set);
+        if (!failed)
+            break;
+    }
+    CHECK(k > 10);
+}
+
+int main(void)
+{
+    char path[512];
+    const char *base = getenv("TMPDIR");
+    const ft_override ov[] = {{"rail.loss_factor", "0.02"},
+                              {"support_types.extra", "{pad: {stiffness: 1e8}}"},
+                              {"sweep.layout.period", "[1.2, 1.3]"}};
+    FILE *fp;
+    long k;
+
+    snprintf(path, sizeof path, "%s/ft-study-nomem-%d.yaml", base && base[0] ? base : "/tmp",
+             (int)getpid());
+    fp = fopen(path, "w");
+    if (!fp) {
+        perror(path);
+        return 1;
+    }
+    fputs(study, fp);
+    fclose(fp);
+
+    for (k = 0; k < 100000; k++) {
+        ft_study_set set;
+        ft_diag d;
+        ft_status st;
+        struct json_object *j = NULL;
+        countdown = k;
+        failed = 0;
+        st = ft_study_load(path, ov, 3, &set, &d);
+        if (st == FT_OK && set.n_cases > 0)
+            j = ft_study_json(&set.cases[0].study);
+        countdown = -1;
+        if (failed) {
+            CHECK(st == FT_ERR_NOMEM || st == FT_OK);
+            if (st == FT_ERR_NOMEM)
+                CHECK(set.n_cases == 0 && set.cases == NULL && set.path == NULL);
+        } else {
+            /* No allocation failed: the load went through; this is the last round. */
+            CHECK(st == FT_OK);
+            CHECK(set.n_cases == 8);
+            CHECK(j != NULL);
+        }
+        if (j)
+            json_object_put(j);
+        ft_study_set_free(&set);
+        if (!failed)
+            break;
+    }
+    remove(path);
+
+    fp = fopen(path, "w");
+    if (!fp) {
+        perror(path);
+        return 1;
+    }
+    fputs(bad_study, fp);
+    fclose(fp);
+    run_bad(path);
+    remove(path);
+    printf("failed each of the first %ld allocations in turn\n", k);
+    CHECK(k > 10);
+    return st_done("study_nomem");
+}
