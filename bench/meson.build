@@ -1,1 +1,2 @@
 bench_bands = executable('bench_bands', 'bench_bands.c', dependencies : floqtrack_dep)
+bench_moving = executable('bench_moving', 'bench_moving.c', dependencies : floqtrack_dep)

@@ -8,6 +8,8 @@
 #include "floqtrack/bands.h"
 #include "floqtrack/study.h"
 #include "floqtrack/table.h"
+#include "floqtrack/receptance.h"
+#include "floqtrack/moving_load.h"
 
 #define FLOQTRACK_VERSION "0.1.0"
 

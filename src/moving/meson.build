@@ -1,1 +1,7 @@
-ft_sources += files()
+# Moving and moving-oscillating loads (docs/theory-moving.md).
+ft_sources += files(
+  'continuous.c',
+  'branches.c',
+  'poly.c',
+  'plan.c',
+)

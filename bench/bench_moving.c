@@ -1,0 +1,93 @@
+/* floqtrack bench — moving loads on a continuous foundation: a 200 x 200 (V, f) region map
+ * (target < 0.5 s) and the damped load-point response map 200 x 200 (target < 5 s), for each
+ * beam theory, on a UIC60-like rail on a ballasted-track foundation. Prints the timings; exits
+ * non-zero only if a computation fails (timings are reported, not enforced). */
+#include <stdio.h>
+#include <string.h>
+#include <time.h>
+
+#include "floqtrack/moving_load.h"
+
+static double now(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+int main(void)
+{
+    static const char *const names[] = {"Euler-Bernoulli", "Rayleigh", "Timoshenko"};
+    int rc = 0;
+    for (int b = 0; b < 3; b++) {
+        ft_rail rail;
+        memset(&rail, 0, sizeof rail);
+        rail.beam = (ft_beam_theory)b;
+        rail.E = 2.1e11;
+        rail.second_moment = 3.055e-5;
+        rail.mass = 60.21;
+        rail.A = 7.67e-3;
+        rail.G = 8.1e10;
+        rail.kappa = 0.4;
+        rail.loss_factor = 0.01;
+        ft_spring fnd = {4.0e7, 0.1, 2.0e4};
+
+        ft_moving_request rq;
+        memset(&rq, 0, sizeof rq);
+        rq.n_speeds = 200;
+        rq.speed_min_m_s = 0.0;
+        rq.speed_max_m_s = 1500.0;
+        rq.n_freq = 200;
+        rq.f_min_hz = 0.0;
+        rq.f_max_hz = 2000.0;
+
+        /* region map (with boundaries and critical speeds) */
+        rq.outputs = FT_MOVING_OUT_REGIONS | FT_MOVING_OUT_BOUNDARIES | FT_MOVING_OUT_CRITICAL;
+        double t0 = now();
+        ft_moving_continuous_plan *plan = NULL;
+        ft_moving_continuous_result res;
+        ft_status st = ft_moving_continuous_plan_create(&plan, &rail, &fnd, &rq);
+        double t_plan = now() - t0;
+        if (st == FT_OK) {
+            st = ft_moving_continuous_execute(plan, &res);
+        }
+        if (st != FT_OK) {
+            fprintf(stderr, "bench_moving: %s region map failed (%d): %s\n", names[b], (int)st,
+                    ft_moving_continuous_errmsg(plan));
+            ft_moving_continuous_plan_destroy(plan);
+            rc = 1;
+            continue;
+        }
+        printf("%-15s region map 200 x 200: %.3f s (plan %.3f s, boundaries %.3f s: %zu curves, "
+               "%zu points, %zu critical speeds)  target < 0.5 s\n",
+               names[b], res.regions_seconds, t_plan, res.boundaries_seconds, res.n_curves,
+               res.n_boundary, res.n_critical);
+        ft_moving_continuous_result_free(&res);
+        ft_moving_continuous_plan_destroy(plan);
+
+        /* damped response map */
+        rq.outputs = FT_MOVING_OUT_RESPONSE;
+        plan = NULL;
+        st = ft_moving_continuous_plan_create(&plan, &rail, &fnd, &rq);
+        if (st == FT_OK) {
+            st = ft_moving_continuous_execute(plan, &res);
+        }
+        if (st != FT_OK) {
+            fprintf(stderr, "bench_moving: %s response map failed (%d): %s\n", names[b], (int)st,
+                    ft_moving_continuous_errmsg(plan));
+            ft_moving_continuous_plan_destroy(plan);
+            rc = 1;
+            continue;
+        }
+        double wmax = 0.0;
+        for (size_t i = 0; i < res.n_response; i++) {
+            wmax = res.response[i].abs_w_under_load_m > wmax ? res.response[i].abs_w_under_load_m
+                                                             : wmax;
+        }
+        printf("%-15s response map 200 x 200: %.3f s (max |w| %.3e m/N)  target < 5 s\n",
+               names[b], res.response_seconds, wmax);
+        ft_moving_continuous_result_free(&res);
+        ft_moving_continuous_plan_destroy(plan);
+    }
+    return rc;
+}
