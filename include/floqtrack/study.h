@@ -13,6 +13,7 @@
 
 #include "floqtrack/bands.h"
 #include "floqtrack/model.h"
+#include "floqtrack/receptance.h"
 #include "floqtrack/status.h"
 
 #ifdef __cplusplus
@@ -47,6 +48,21 @@ typedef struct ft_study_custom_support {
     char type[64];       /* "" for the top-level support */
 } ft_study_custom_support;
 
+#define FT_STUDY_MAX_LOADS 16
+#define FT_STUDY_MAX_RESPONSES 64
+
+/* analyses.receptance as written (the CLI builds an ft_receptance_request from it). */
+typedef struct ft_study_receptance {
+    double f_min, f_max;           /* Hz                                              */
+    size_t points;                 /* default 500                                     */
+    int log_spacing;               /* default 1 (log)                                 */
+    size_t n_load;
+    ft_position load_at[FT_STUDY_MAX_LOADS];        /* default [support, midspan]     */
+    size_t n_resp;
+    double response_at[FT_STUDY_MAX_RESPONSES];     /* offsets from the load, m       */
+    ft_position tdr_load_at;       /* EN 15461 excitation point, default midspan      */
+} ft_study_receptance;
+
 typedef struct ft_study {
     char title[256];
     ft_rail rail;
@@ -62,6 +78,8 @@ typedef struct ft_study {
     ft_custom_support *custom_resolved;    /* with the support chain filled in  */
     int bands_enabled;
     ft_bands_request bands;
+    int receptance_enabled;
+    ft_study_receptance receptance;
 } ft_study;
 
 /* One case of a study: the study itself, and for a sweep the key paths and values that make

@@ -35,6 +35,8 @@ typedef struct cli_options {
 typedef struct case_result {
     ft_bands_result bands;
     int has_bands;
+    ft_receptance_result rec;
+    int has_rec;
 } case_result;
 
 static double now_seconds(void)
@@ -148,6 +150,27 @@ static int run_case(const char *file, size_t index, int is_sweep, const ft_study
         }
         ft_bands_plan_destroy(plan);
     }
+    if (rc == 0 && study->receptance_enabled) {
+        const ft_study_receptance *sr = &study->receptance;
+        ft_receptance_request rq = {
+            .f_min = sr->f_min, .f_max = sr->f_max, .points = sr->points,
+            .log_spacing = sr->log_spacing, .n_load = sr->n_load, .load_at = sr->load_at,
+            .n_resp = sr->n_resp, .response_offsets = sr->response_at,
+            .tdr_load_offset = sr->tdr_load_at.kind == FT_POS_MIDSPAN ? -1.0
+                               : sr->tdr_load_at.kind == FT_POS_SUPPORT ? 0.0
+                                                                        : sr->tdr_load_at.offset};
+        char msg[512];
+        st = ft_receptance_analyse(&cell, &rq, &res->rec, msg, sizeof msg);
+        if (st != FT_OK) {
+            if (is_sweep)
+                fprintf(stderr, "%s: case %zu: %s\n", file, index + 1, msg);
+            else
+                fprintf(stderr, "%s: %s\n", file, msg);
+            rc = st == FT_ERR_INVALID ? EXIT_USAGE : EXIT_NUMERIC;
+        } else {
+            res->has_rec = 1;
+        }
+    }
     ft_cell_free(&cell);
     return rc;
 }
@@ -198,8 +221,79 @@ static int stage_json(ft_stage *stage, const char *name, struct json_object *j)
     return 0;
 }
 
+/* receptance.csv, decay_rate.csv, tdr_third_octave.csv and resonances.csv */
+static ft_status receptance_tables(const ft_receptance_result *r, const ft_study_receptance *sr,
+                                   ft_table *t[4])
+{
+    static const char *const rn[] = {"f_hz", "load_at", "response_at", "re_m_per_n",
+                                     "im_m_per_n", "abs_m_per_n", "phase_deg"};
+    static const ft_column_type rt[] = {FT_COL_DOUBLE, FT_COL_TEXT, FT_COL_TEXT, FT_COL_DOUBLE,
+                                        FT_COL_DOUBLE, FT_COL_DOUBLE, FT_COL_DOUBLE};
+    static const char *const dn[] = {"f_hz", "decay_db_per_m", "wave_decay_db_per_m"};
+    static const ft_column_type dt[] = {FT_COL_DOUBLE, FT_COL_DOUBLE, FT_COL_DOUBLE};
+    static const char *const tn[] = {"f_hz", "decay_db_per_m"};
+    static const ft_column_type tt[] = {FT_COL_DOUBLE, FT_COL_DOUBLE};
+    static const char *const sn[] = {"name", "f_hz", "abs_m_per_n", "position"};
+    static const ft_column_type stt[] = {FT_COL_TEXT, FT_COL_DOUBLE, FT_COL_DOUBLE, FT_COL_TEXT};
+    ft_status st = ft_table_create(&t[0], 7, rn, rt);
+    if (st == FT_OK)
+        st = ft_table_create(&t[1], 3, dn, dt);
+    if (st == FT_OK)
+        st = ft_table_create(&t[2], 2, tn, tt);
+    if (st == FT_OK)
+        st = ft_table_create(&t[3], 4, sn, stt);
+    /* response labels: the load's own label, or the position from the support in metres */
+    char (*labels)[32] = calloc(r->n_load * r->n_resp, sizeof *labels);
+    if (!labels)
+        st = FT_ERR_NOMEM;
+    for (size_t i = 0; st == FT_OK && i < r->n_load; i++)
+        for (size_t j = 0; j < r->n_resp; j++) {
+            if (j == 0) {
+                snprintf(labels[i * r->n_resp], sizeof labels[0], "%s", r->load_labels[i]);
+                continue;
+            }
+            const double base = sr->load_at[i].kind == FT_POS_OFFSET ? sr->load_at[i].offset : 0.0;
+            ft_position p = {FT_POS_OFFSET, base + r->resp_offsets[j]};
+            if (sr->load_at[i].kind == FT_POS_MIDSPAN)
+                p.offset = NAN; /* resolved below against the cell */
+            if (isnan(p.offset))
+                snprintf(labels[i * r->n_resp + j], sizeof labels[0], "midspan%+.10g",
+                         r->resp_offsets[j]);
+            else
+                ft_position_label(&p, labels[i * r->n_resp + j], sizeof labels[0]);
+        }
+    /* one block of rows per (load, response) pair, frequencies ascending */
+    for (size_t i = 0; st == FT_OK && i < r->n_load; i++)
+        for (size_t j = 0; st == FT_OK && j < r->n_resp; j++)
+            for (size_t k = 0; st == FT_OK && k < r->n_freq; k++) {
+                const double complex a = r->alpha[(k * r->n_load + i) * r->n_resp + j];
+                const double dv[] = {r->f_hz[k], 0, 0, creal(a), cimag(a), cabs(a),
+                                     atan2(cimag(a), creal(a)) * 180.0 / M_PI};
+                const char *const sv[] = {NULL, r->load_labels[i], labels[i * r->n_resp + j],
+                                          NULL, NULL, NULL, NULL};
+                st = ft_table_add_row(t[0], dv, NULL, sv);
+            }
+    for (size_t k = 0; st == FT_OK && k < r->n_freq; k++) {
+        const double dv[] = {r->f_hz[k], r->tdr_db_per_m[k], r->wave_decay_db_per_m[k]};
+        st = ft_table_add_row(t[1], dv, NULL, NULL);
+    }
+    for (size_t k = 0; st == FT_OK && k < r->n_third; k++) {
+        const double dv[] = {r->third_f_hz[k], r->third_db_per_m[k]};
+        st = ft_table_add_row(t[2], dv, NULL, NULL);
+    }
+    for (size_t k = 0; st == FT_OK && k < r->n_resonances; k++) {
+        const ft_resonance *x = &r->resonances[k];
+        const double dv[] = {0, x->f_hz, x->abs_m_per_n, 0};
+        const char *const sv[] = {x->name, NULL, NULL, x->position};
+        st = ft_table_add_row(t[3], dv, NULL, sv);
+    }
+    free(labels);
+    return st;
+}
+
 /* Stage the result files of one case into dir; returns 0 or an exit status. */
-static int stage_case(ft_stage *stage, const case_result *res, struct json_object *run)
+static int stage_case(ft_stage *stage, const case_result *res, const ft_study *study,
+                      struct json_object *run)
 {
     char err[512];
     struct json_object *outputs = json_object_new_array();
@@ -226,6 +320,25 @@ static int stage_case(ft_stage *stage, const case_result *res, struct json_objec
             return EXIT_NUMERIC;
         }
         json_object_object_add(run, "bands", bands_summary(&res->bands));
+    }
+    if (res->has_rec) {
+        ft_table *t[4] = {NULL, NULL, NULL, NULL};
+        static const char *const names[4] = {"receptance.csv", "decay_rate.csv",
+                                             "tdr_third_octave.csv", "resonances.csv"};
+        ft_status st = receptance_tables(&res->rec, &study->receptance, t);
+        if (st != FT_OK)
+            snprintf(err, sizeof err, "receptance tables: %s", ft_status_string(st));
+        for (size_t i = 0; i < 4 && st == FT_OK; i++) {
+            st = ft_stage_table(stage, names[i], t[i], err, sizeof err);
+            if (st == FT_OK)
+                json_object_array_add(outputs, json_object_new_string(names[i]));
+        }
+        for (size_t i = 0; i < 4; i++)
+            ft_table_destroy(t[i]);
+        if (st != FT_OK) {
+            fprintf(stderr, "floqtrack: %s\n", err);
+            return EXIT_NUMERIC;
+        }
     }
     json_object_array_add(outputs, json_object_new_string("run.json"));
     return 0;
@@ -315,6 +428,11 @@ static ft_table *cases_table(const ft_study_set *set, const case_result *res)
 static void print_summary(const char *dir, const ft_study *study, const case_result *res)
 {
     printf("%s: %s\n", dir, study->title);
+    if (res->has_rec)
+        for (size_t i = 0; i < res->rec.n_resonances; i++)
+            printf("  resonance %-20s %9.3f Hz  |alpha| %.4g m/N  (%s)\n",
+                   res->rec.resonances[i].name, res->rec.resonances[i].f_hz,
+                   res->rec.resonances[i].abs_m_per_n, res->rec.resonances[i].position);
     if (!res->has_bands)
         return;
     const ft_bands_result *b = &res->bands;
@@ -378,7 +496,7 @@ static int write_all(const cli_options *o, const ft_study_set *set, case_result 
             json_object_object_add(runs[c], "swept", sw);
         }
         json_object_object_add(runs[c], "study", ft_study_json(&set->cases[c].study));
-        rc = stage_case(stages[c], &res[c], runs[c]);
+        rc = stage_case(stages[c], &res[c], &set->cases[c].study, runs[c]);
         if (rc == 0) {
             struct json_object *tm = json_object_new_object();
             json_object_object_add(tm, "load_s", jdouble(t_load));
@@ -434,6 +552,19 @@ static int write_all(const cli_options *o, const ft_study_set *set, case_result 
                 continue;
             ft_status st = ft_plot_render("dispersion.gp", dirs[c], set->cases[c].study.title,
                                           "dispersion", err, sizeof err);
+            if (st != FT_OK) {
+                fprintf(stderr, "floqtrack: warning: no plot: %s\n", err);
+                break;
+            }
+        }
+        for (size_t c = 0; c < n; c++) {
+            if (!res[c].has_rec)
+                continue;
+            ft_status st = ft_plot_render("receptance.gp", dirs[c], set->cases[c].study.title,
+                                          "receptance", err, sizeof err);
+            if (st == FT_OK)
+                st = ft_plot_render("decay_rate.gp", dirs[c], set->cases[c].study.title,
+                                    "decay_rate", err, sizeof err);
             if (st != FT_OK) {
                 fprintf(stderr, "floqtrack: warning: no plot: %s\n", err);
                 break;
@@ -511,8 +642,10 @@ static int command_run(const cli_options *o, int write)
     const double t_solve = now_seconds() - t1;
     if (rc == 0)
         rc = write_all(o, &set, res, t_load, t_solve);
-    for (size_t c = 0; c < set.n_cases; c++)
+    for (size_t c = 0; c < set.n_cases; c++) {
         ft_bands_result_free(&res[c].bands);
+        ft_receptance_result_free(&res[c].rec);
+    }
     free(res);
     ft_study_set_free(&set);
     return rc;

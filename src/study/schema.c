@@ -756,7 +756,7 @@ static ft_status check_top_keys_for_kind(vctx *c, const ft__ynode *root, const f
 
 /* ---- analyses ------------------------------------------------------------------------------- */
 
-static const char *const analysis_names[] = {"bands", NULL};
+static const char *const analysis_names[] = {"bands", "receptance", NULL};
 static const char *const bands_keys[] = {"f_min",   "f_max",          "f_step",           "points",
                                          "spacing", "edge_tolerance", "edge_scan_points", NULL};
 static const char *const grid_spacings[] = {"linear", "log", NULL};
@@ -836,6 +836,121 @@ static ft_status parse_bands(vctx *c, const ft__ynode *n, ft_bands_request *b)
     return FT_OK;
 }
 
+static const char *const receptance_keys[] = {"f_min",   "f_max",       "points",      "spacing",
+                                              "load_at", "response_at", "tdr_load_at", NULL};
+static const char *const position_words[] = {"support", "midspan", NULL};
+
+/* A load position: the word support or midspan, or a number (m from a support). */
+static ft_status parse_position(vctx *c, const ft__ynode *v, ft_position *p)
+{
+    if (v->kind == FT__Y_SCALAR && !(v->flags & FT__YF_QUOTED) && v->len > 0
+        && ((v->text[0] >= '0' && v->text[0] <= '9') || v->text[0] == '-' || v->text[0] == '+'
+            || v->text[0] == '.')) {
+        p->kind = FT_POS_OFFSET;
+        ft_status st = as_number(c, v, &p->offset);
+        if (st == FT_OK && fabs(p->offset) > 1000.0)
+            st = fail(c, v, "must be within 1000 m of a support (got %g)", p->offset);
+        return st;
+    }
+    int idx = 0;
+    ft_status st = as_word(c, v, "position", position_words, &idx);
+    if (st != FT_OK)
+        return fail(c, v, "expected support, midspan or a distance from a support in m");
+    p->kind = idx == 0 ? FT_POS_SUPPORT : FT_POS_MIDSPAN;
+    p->offset = 0.0;
+    return FT_OK;
+}
+
+static ft_status parse_receptance(vctx *c, const ft__ynode *n, ft_study_receptance *r)
+{
+    const ft__ynode *v;
+    char num[32], num2[32];
+    int has_points;
+    long long points = 0;
+    ft_status st;
+
+    memset(r, 0, sizeof *r);
+    if ((st = want_map(c, n, " {f_min, f_max, points, load_at}")) != FT_OK ||
+        (st = check_keys(c, n, receptance_keys)) != FT_OK)
+        return st;
+    if ((st = num_key(c, n, "f_min", 1, R_POS, &r->f_min, NULL, " (lowest frequency, Hz)")) !=
+            FT_OK ||
+        (st = num_key(c, n, "f_max", 1, R_ANY, &r->f_max, NULL, " (highest frequency, Hz)")) !=
+            FT_OK)
+        return st;
+    if (!(r->f_max > r->f_min)) {
+        ft__fmt_double(num, sizeof num, r->f_min);
+        ft__fmt_double(num2, sizeof num2, r->f_max);
+        return key_fail(c, n, "f_max", "must be > f_min = %s (got %s)", num, num2);
+    }
+    if ((st = int_key(c, n, "points", 2, (long long)MAX_GRID_POINTS, &points, &has_points)) != FT_OK)
+        return st;
+    r->points = has_points ? (size_t)points : 500;
+    r->log_spacing = 1;
+    if ((v = ft__ymap_get(n, "spacing"))) {
+        int idx = 0;
+        size_t mark = push_key(c, "spacing");
+        st = as_word(c, v, "grid spacing", grid_spacings, &idx);
+        pop(c, mark);
+        if (st != FT_OK)
+            return st;
+        r->log_spacing = idx == 1;
+    }
+    r->n_load = 2;
+    r->load_at[0].kind = FT_POS_SUPPORT;
+    r->load_at[1].kind = FT_POS_MIDSPAN;
+    if ((v = ft__ymap_get(n, "load_at"))) {
+        size_t mark = push_key(c, "load_at");
+        if (v->kind == FT__Y_SEQ) {
+            if (v->n == 0 || v->n > FT_STUDY_MAX_LOADS)
+                st = fail(c, v, "expected a list of 1 to %d positions (got %zu)",
+                          FT_STUDY_MAX_LOADS, v->n);
+            r->n_load = v->n;
+            for (size_t i = 0; st == FT_OK && i < v->n; i++) {
+                size_t m2 = push_index(c, i);
+                st = parse_position(c, v->items[i], &r->load_at[i]);
+                pop(c, m2);
+            }
+        } else {
+            r->n_load = 1;
+            st = parse_position(c, v, &r->load_at[0]);
+        }
+        pop(c, mark);
+        if (st != FT_OK)
+            return st;
+    }
+    if ((v = ft__ymap_get(n, "response_at"))) {
+        size_t mark = push_key(c, "response_at");
+        if (v->kind != FT__Y_SEQ || v->n > FT_STUDY_MAX_RESPONSES) {
+            char got[64];
+            st = fail(c, v, "expected a list of at most %d distances from the load, m (got %s)",
+                      FT_STUDY_MAX_RESPONSES, describe(v, got, sizeof got));
+        }
+        for (size_t i = 0; st == FT_OK && i < v->n; i++) {
+            size_t m2 = push_index(c, i);
+            st = as_number(c, v->items[i], &r->response_at[i]);
+            if (st == FT_OK && fabs(r->response_at[i]) > 1000.0)
+                st = fail(c, v->items[i],
+                          "response position outside the model (at most 1000 m from the load, "
+                          "got %g)", r->response_at[i]);
+            pop(c, m2);
+        }
+        r->n_resp = v->kind == FT__Y_SEQ ? v->n : 0;
+        pop(c, mark);
+        if (st != FT_OK)
+            return st;
+    }
+    r->tdr_load_at.kind = FT_POS_MIDSPAN;
+    if ((v = ft__ymap_get(n, "tdr_load_at"))) {
+        size_t mark = push_key(c, "tdr_load_at");
+        st = parse_position(c, v, &r->tdr_load_at);
+        pop(c, mark);
+        if (st != FT_OK)
+            return st;
+    }
+    return FT_OK;
+}
+
 static ft_status parse_analyses(vctx *c, const ft__ynode *n, ft_study *s)
 {
     char list[64];
@@ -864,6 +979,14 @@ static ft_status parse_analyses(vctx *c, const ft__ynode *n, ft_study *s)
         if (st != FT_OK)
             return st;
         s->bands_enabled = 1;
+    }
+    if ((v = ft__ymap_get(n, "receptance"))) {
+        size_t mark = push_key(c, "receptance");
+        st = parse_receptance(c, v, &s->receptance);
+        pop(c, mark);
+        if (st != FT_OK)
+            return st;
+        s->receptance_enabled = 1;
     }
     return FT_OK;
 }

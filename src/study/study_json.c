@@ -214,6 +214,40 @@ static struct json_object *bands_json(const ft_bands_request *b)
     return o;
 }
 
+static struct json_object *position_json(const ft_position *p)
+{
+    char label[32];
+    if (p->kind == FT_POS_OFFSET)
+        return json_object_new_double(p->offset);
+    ft_position_label(p, label, sizeof label);
+    return json_object_new_string(label);
+}
+
+static struct json_object *receptance_json(const ft_study_receptance *r)
+{
+    struct json_object *o = json_object_new_object(), *loads, *resp;
+    int bad;
+    if (!o)
+        return NULL;
+    bad = put_num(o, "f_min", r->f_min) | put_num(o, "f_max", r->f_max);
+    bad |= put_int(o, "points", (long long)r->points);
+    bad |= put_str(o, "spacing", r->log_spacing ? "log" : "linear");
+    loads = json_object_new_array();
+    bad |= put_obj(o, "load_at", loads);
+    for (size_t i = 0; !bad && i < r->n_load; i++)
+        bad |= json_object_array_add(loads, position_json(&r->load_at[i])) != 0;
+    resp = json_object_new_array();
+    bad |= put_obj(o, "response_at", resp);
+    for (size_t i = 0; !bad && i < r->n_resp; i++)
+        bad |= json_object_array_add(resp, json_object_new_double(r->response_at[i])) != 0;
+    bad |= put_obj(o, "tdr_load_at", position_json(&r->tdr_load_at));
+    if (bad) {
+        json_object_put(o);
+        return NULL;
+    }
+    return o;
+}
+
 static struct json_object *build(const ft_study *s)
 {
     struct json_object *o = json_object_new_object(), *analyses;
@@ -238,6 +272,8 @@ static struct json_object *build(const ft_study *s)
     bad |= put_obj(o, "analyses", analyses);
     if (!bad && s->bands_enabled)
         bad |= put_obj(analyses, "bands", bands_json(&s->bands));
+    if (!bad && s->receptance_enabled)
+        bad |= put_obj(analyses, "receptance", receptance_json(&s->receptance));
     if (bad) {
         json_object_put(o);
         return NULL;

@@ -1,4 +1,4 @@
-# expect: 19:3: analyses.receptance: unknown analysis (expected one of: bands)
+# expect: 19:3: analyses.modal: unknown analysis (expected one of: bands, receptance)
 rail:
   beam: timoshenko
   E: 2.1e11
@@ -16,4 +16,4 @@ layout:
   spacing: 0.6
 analyses:
   bands: {f_min: 10, f_max: 3000, f_step: 5}
-  receptance: {f_min: 10, f_max: 3000}
+  modal: {f_min: 10, f_max: 3000}
