@@ -1,0 +1,51 @@
+#!/bin/sh
+# Runs every shipped study through the CLI (no plots) and checks that each run exits 0 and
+# writes non-empty result tables whose every number is finite; one study also renders its
+# plots. Usage: run_studies.sh FLOQTRACK SOURCE_DIR
+set -u
+exe=$1
+src=$2
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+fail=0
+for study in "$src"/studies/*.yaml; do
+    name=$(basename "$study" .yaml)
+    out="$tmp/$name"
+    if ! "$exe" run "$study" -o "$out" --no-plot --quiet 2>"$tmp/err"; then
+        echo "FAIL $name: exit status $? ($(cat "$tmp/err"))"
+        fail=1
+        continue
+    fi
+    for f in $(find "$out" -name '*.csv'); do
+        # a continuous foundation has no spans: its pinned_pinned.csv is the header alone
+        min=2
+        case "$name/$(basename "$f")" in continuous/pinned_pinned.csv) min=1 ;; esac
+        if [ ! -s "$f" ] || [ "$(wc -l <"$f")" -lt "$min" ]; then
+            echo "FAIL $name: $f is empty"
+            fail=1
+        fi
+        if grep -qiE '(^|,)(nan|-?inf)(,|$)' "$f"; then
+            echo "FAIL $name: $f holds a non-finite number"
+            fail=1
+        fi
+    done
+    [ -s "$out/run.json" ] || { echo "FAIL $name: no run.json"; fail=1; }
+    echo "ok   $name"
+done
+# plots: one study end to end, as the quick start runs it
+if command -v gnuplot >/dev/null 2>&1; then
+    if "$exe" run "$src/studies/classic.yaml" -o "$tmp/plot" --quiet \
+        && [ -s "$tmp/plot/dispersion.png" ] && [ -s "$tmp/plot/dispersion.svg" ]; then
+        echo "ok   classic with plots"
+    else
+        echo "FAIL classic with plots"
+        fail=1
+    fi
+fi
+# a rerun into the same folder replaces the files and leaves no temporary behind
+"$exe" run "$src/studies/classic.yaml" -o "$tmp/classic" --no-plot --quiet || fail=1
+if ls "$tmp/classic" | grep -q '\.[A-Za-z0-9]\{6\}$'; then
+    echo "FAIL temporary files left in $tmp/classic"
+    fail=1
+fi
+exit $fail

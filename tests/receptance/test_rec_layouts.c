@@ -1,0 +1,198 @@
+/* Receptance of the infinite bi-periodic and double-fastener tracks vs the independent long
+ * finite model (rtest.c), UIC60 rail, Euler-Bernoulli and Timoshenko, 10 Hz - 5 kHz.
+ *
+ * The finite models, 2M+1 periods with free rail ends in the middle of a free gap:
+ *  - bi-periodic {0.5, 0.7}: supports at j P and j P + 0.5 (P = 1.2 m), the classic chain;
+ *  - double-fastener (spacing 0.65, fastener gap g = 0.25, sleeper 140 kg, pitch inertia
+ *    4 kg m^2): a rigid sleeper with heave and pitch at j P, its two pads at j P -+ g/2, the
+ *    ballast two springs kb/2 (1 + i eta_b) under the fasteners (heave kb, pitch kb g^2/4, the
+ *    library's documented default when ballast_pitch is zero);
+ *  - the same with an explicit pitch ballast 3e6 N m/rad, eta 0.4 (heave spring and pitch
+ *    spring in the finite model).
+ * Loads on supports, fasteners, the sleeper centre and free mid-gaps; responses at the load, 3
+ * periods away and beyond 7 m on both sides. With M = 800 (1920 m / 1040 m of track) the end
+ * reflection rho = |lambda_1|^(2 (x_right - max)/P) + |lambda_1|^(2 (min - x_left)/P) is below
+ * 1e-8 at every frequency (checked, not assumed: 10 rho <= 1e-7 is required), so the two exact
+ * models must agree to 1e-6 relative (the brief's tolerance); the worst error is printed. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "rtest.h"
+
+#define NF 40
+#define MAXP 6
+#define MAXR 8
+
+typedef struct lcase {
+    const char *name;
+    ft_layout layout;
+    ft_support support;
+    int kind; /* 0 bi-periodic, 1 double-fastener */
+    int ballast_split;
+    size_t n_load;
+    double x_load[MAXP];
+    size_t n_resp;
+    double x_resp[MAXR]; /* offsets from the load */
+} lcase;
+
+static void make_bodies(const lcase *c, int M, fm_body *b, size_t *n)
+{
+    const double P = c->kind == 0 ? c->layout.spacings[0] + c->layout.spacings[1]
+                                  : c->layout.spacing;
+    *n = 0;
+    for (int j = -M; j <= M; j++) {
+        if (c->kind == 0) {
+            for (int k = 0; k < 2; k++) {
+                fm_body *q = &b[(*n)++];
+                memset(q, 0, sizeof *q);
+                q->n_f = 1;
+                q->x[0] = j * P + (k ? c->layout.spacings[0] : 0.0);
+                q->xc = q->x[0];
+                q->s = c->support;
+            }
+        } else {
+            fm_body *q = &b[(*n)++];
+            memset(q, 0, sizeof *q);
+            q->n_f = 2;
+            q->xc = j * P;
+            q->x[0] = q->xc - c->layout.fastener_gap / 2.0;
+            q->x[1] = q->xc + c->layout.fastener_gap / 2.0;
+            q->s = c->support;
+            q->ballast_split = c->ballast_split;
+        }
+    }
+}
+
+static void run_case(const lcase *c, ft_beam_theory theory)
+{
+    const ft_rail rail = rt_uic60(theory);
+    ft_cell cell;
+    if (rt_build(&cell, &rail, &c->support, NULL, &c->layout) != 0)
+        return;
+    const double P = cell.period;
+    const int M = 800;
+    double f[NF], lam1[NF];
+    for (int k = 0; k < NF; k++)
+        f[k] = rt_logspace(10.0, 5000.0, k, NF);
+    ft_floquet *fq = NULL;
+    const ft_floquet_options fo = {.f_max_hz = 5000.0};
+    if (ft_floquet_create(&fq, &cell, &fo) != FT_OK) {
+        rt_fail("%s: ft_floquet_create", c->name);
+        ft_cell_free(&cell);
+        return;
+    }
+    for (int k = 0; k < NF; k++) {
+        ft_bloch_wave wv[2];
+        if (ft_floquet_solve(fq, 2 * M_PI * f[k], 0, wv) != FT_OK)
+            rt_fail("%s: ft_floquet_solve at %g Hz", c->name, f[k]);
+        lam1[k] = exp(creal(wv[0].mu));
+    }
+    ft_floquet_destroy(fq);
+
+    size_t nb = 0;
+    fm_body *bodies = malloc((size_t)(2 * (2 * M + 1)) * sizeof *bodies);
+    if (!bodies) {
+        rt_fail("oom");
+        ft_cell_free(&cell);
+        return;
+    }
+    make_bodies(c, M, bodies, &nb);
+    const fm_model fm = {.rail = rail, .use_expm = theory != FT_BEAM_EULER_BERNOULLI,
+                         .x_left = -(M + 0.5) * P, .x_right = (M + 0.5) * P, .n_body = nb,
+                         .body = bodies};
+    /* the finite model's ends must lie in a free gap; for both layouts here the midpoint
+     * between periods (j + 1/2) P is free of fasteners by construction */
+    rt_worst w;
+    rt_worst_init(&w);
+    int nq = 0, ntot = 0;
+    for (size_t i = 0; i < c->n_load; i++) {
+        double xr[MAXR];
+        for (size_t j = 0; j < c->n_resp; j++)
+            xr[j] = c->x_load[i] + c->x_resp[j];
+        double complex lib[NF * MAXR];
+        rt_library(&cell, &c->x_load[i], 1, xr, c->n_resp, f, NF, 0, lib);
+        for (int k = 0; k < NF; k++) {
+            double complex wf[MAXR];
+            if (fm_receptance(&fm, 2 * M_PI * f[k], c->x_load[i], xr, c->n_resp, wf) != 0) {
+                rt_fail("%s: finite model at %g Hz", c->name, f[k]);
+                continue;
+            }
+            for (size_t j = 0; j < c->n_resp; j++) {
+                const double lo = fmin(c->x_load[i], xr[j]), hi = fmax(c->x_load[i], xr[j]);
+                const double rho = pow(lam1[k], 2.0 * (fm.x_right - hi) / P)
+                                   + pow(lam1[k], 2.0 * (lo - fm.x_left) / P);
+                ntot++;
+                if (!(10.0 * rho <= 1e-7))
+                    continue;
+                nq++;
+                rt_worst_update(&w, rt_relerr(lib[k * c->n_resp + j], wf[j]), f[k],
+                                "load %.3f resp %+.3f", c->x_load[i], xr[j]);
+            }
+        }
+    }
+    char name[160];
+    snprintf(name, sizeof name, "%s, %s, N=%d periods (%d/%d qualify)", c->name,
+             ft_beam_theory_name(theory), 2 * M + 1, nq, ntot);
+    rt_worst_report(&w, name, 1e-6);
+    if (nq != ntot)
+        rt_fail("%s: %d of %d comparisons do not qualify (end reflection too strong)", c->name,
+                ntot - nq, ntot);
+    free(bodies);
+    ft_cell_free(&cell);
+}
+
+int main(void)
+{
+    ft_support chain = rt_chain();
+    lcase cases[3];
+    memset(cases, 0, sizeof cases);
+
+    cases[0].name = "bi-periodic {0.5, 0.7}";
+    cases[0].layout.kind = FT_LAYOUT_BIPERIODIC;
+    cases[0].layout.spacings[0] = 0.5;
+    cases[0].layout.spacings[1] = 0.7;
+    cases[0].support = chain;
+    cases[0].kind = 0;
+    cases[0].n_load = 4;
+    {
+        const double xl[] = {0.0, 0.5, 0.25, 0.85};
+        const double xr[] = {0.0, 3.6, -3.6, 0.37, -0.81, 7.3, -7.9};
+        memcpy(cases[0].x_load, xl, sizeof xl);
+        memcpy(cases[0].x_resp, xr, sizeof xr);
+        cases[0].n_resp = 7;
+    }
+
+    ft_support df = chain;
+    df.sleeper_pitch_inertia = 4.0;
+    cases[1].name = "double-fastener 0.65/0.25, default pitch";
+    cases[1].layout.kind = FT_LAYOUT_DOUBLE_FASTENER;
+    cases[1].layout.spacing = 0.65;
+    cases[1].layout.fastener_gap = 0.25;
+    cases[1].support = df;
+    cases[1].kind = 1;
+    cases[1].ballast_split = 1;
+    cases[1].n_load = 4;
+    {
+        /* sleeper centre, right fastener, mid-gap between sleepers, left fastener of the next */
+        const double xl[] = {0.0, 0.125, 0.325, 0.525};
+        const double xr[] = {0.0, 1.95, -1.95, 0.0625, -0.2, 7.3, -7.9};
+        memcpy(cases[1].x_load, xl, sizeof xl);
+        memcpy(cases[1].x_resp, xr, sizeof xr);
+        cases[1].n_resp = 7;
+    }
+    cases[2] = cases[1];
+    cases[2].name = "double-fastener 0.65/0.25, pitch 3e6 eta 0.4";
+    cases[2].support.ballast_pitch.stiffness = 3e6;
+    cases[2].support.ballast_pitch.loss_factor = 0.4;
+    cases[2].ballast_split = 0;
+
+    for (int c = 0; c < 3; c++) {
+        run_case(&cases[c], FT_BEAM_EULER_BERNOULLI);
+        run_case(&cases[c], FT_BEAM_TIMOSHENKO);
+    }
+    if (rt_failures)
+        printf("%d failure(s)\n", rt_failures);
+    return rt_failures ? 1 : 0;
+}
