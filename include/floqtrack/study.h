@@ -63,6 +63,18 @@ typedef struct ft_study_receptance {
     ft_position tdr_load_at;       /* EN 15461 excitation point, default midspan      */
 } ft_study_receptance;
 
+/* analyses.moving_load (speeds converted to m/s). */
+typedef struct ft_study_moving {
+    double speed_min, speed_max;   /* m/s                                             */
+    size_t speed_points;
+    int speed_kmh;                 /* the unit the study used (for run.json)           */
+    double f_min, f_max;           /* Hz of the oscillating part                       */
+    size_t f_points;
+    double F0;                     /* N, constant part                                 */
+    double F;                      /* N, amplitude of the oscillating part             */
+    int dimensionless;             /* plots in V0, Omega (default 1)                   */
+} ft_study_moving;
+
 typedef struct ft_study {
     char title[256];
     ft_rail rail;
@@ -80,6 +92,8 @@ typedef struct ft_study {
     ft_bands_request bands;
     int receptance_enabled;
     ft_study_receptance receptance;
+    int moving_enabled;
+    ft_study_moving moving;
 } ft_study;
 
 /* One case of a study: the study itself, and for a sweep the key paths and values that make

@@ -37,6 +37,12 @@ typedef struct case_result {
     int has_bands;
     ft_receptance_result rec;
     int has_rec;
+    ft_moving_continuous_result mov;
+    int has_mov;
+    int mov_equivalent;            /* 1: discrete supports smeared into a foundation    */
+    ft_spring mov_foundation;
+    size_t n_const;
+    double *const_speed, *const_w; /* constant load F0: |w| under the load against speed */
 } case_result;
 
 static double now_seconds(void)
@@ -119,6 +125,99 @@ static int parse_args(int argc, char **argv, cli_options *o)
 
 /* ---- analyses ------------------------------------------------------------------------- */
 
+/* The foundation of the continuous moving-load analysis: the layout's own for a continuous
+ * layout, else the supports smeared over the period (static dynamic stiffness per metre, its
+ * loss factor from the phase of K at omega -> 0). */
+static ft_spring moving_foundation(const ft_cell *cell, int *equivalent)
+{
+    *equivalent = !cell->continuous;
+    if (cell->continuous)
+        return cell->foundation;
+    double complex k = 0.0;
+    for (size_t i = 0; i < cell->n_bodies; i++) {
+        const ft_support *s = &cell->bodies[i].support;
+        if (s->kind == FT_SUPPORT_RIGID)
+            continue;
+        k += (double)cell->bodies[i].n_fasteners * ft_support_point_stiffness(s, 1e-9);
+    }
+    k /= cell->period;
+    ft_spring f = {creal(k), creal(k) > 0.0 ? cimag(k) / creal(k) : 0.0, 0.0};
+    return f;
+}
+
+static void report(const char *file, size_t index, int is_sweep, const char *msg)
+{
+    if (is_sweep)
+        fprintf(stderr, "%s: case %zu: %s\n", file, index + 1, msg);
+    else
+        fprintf(stderr, "%s: %s\n", file, msg);
+}
+
+static int run_moving(const char *file, size_t index, int is_sweep, const ft_cell *cell,
+                      const ft_study_moving *m, case_result *res)
+{
+    char err[512];
+    res->mov_foundation = moving_foundation(cell, &res->mov_equivalent);
+    if (!(res->mov_foundation.stiffness > 0.0)) {
+        report(file, index, is_sweep, "moving_load: the track has no elastic support to smear "
+                                      "into a foundation (rigid supports)");
+        return EXIT_USAGE;
+    }
+    ft_moving_request rq = {.speed_min_m_s = m->speed_min, .speed_max_m_s = m->speed_max,
+                            .n_speeds = m->speed_points, .f_min_hz = m->f_min,
+                            .f_max_hz = m->f_max, .n_freq = m->f_points, .force_n = m->F};
+    const int damped = res->mov_foundation.loss_factor > 0.0 || res->mov_foundation.damping > 0.0
+                       || cell->rail.loss_factor > 0.0;
+    rq.outputs = FT_MOVING_OUT_REGIONS | FT_MOVING_OUT_BOUNDARIES | FT_MOVING_OUT_CRITICAL
+                 | (damped ? FT_MOVING_OUT_RESPONSE : 0u);
+    ft_moving_continuous_plan *plan = NULL;
+    ft_status st = ft_moving_continuous_plan_create(&plan, &cell->rail, &res->mov_foundation, &rq);
+    if (st == FT_ERR_INVALID) {
+        ft_moving_continuous_check_request(&cell->rail, &res->mov_foundation, &rq, err, sizeof err);
+        char msg[600];
+        snprintf(msg, sizeof msg, "moving_load: %s", err);
+        report(file, index, is_sweep, msg);
+        return EXIT_USAGE;
+    }
+    if (st == FT_OK)
+        st = ft_moving_continuous_execute(plan, &res->mov);
+    if (st != FT_OK) {
+        char msg[600];
+        snprintf(msg, sizeof msg, "moving_load: %s",
+                 plan ? ft_moving_continuous_errmsg(plan) : ft_status_string(st));
+        report(file, index, is_sweep, msg);
+        ft_moving_continuous_plan_destroy(plan);
+        return st == FT_ERR_NOMEM || st == FT_ERR_NUMERIC ? EXIT_NUMERIC : EXIT_USAGE;
+    }
+    ft_moving_continuous_plan_destroy(plan);
+    res->has_mov = 1;
+    if (m->F0 > 0.0 && damped) {
+        res->n_const = m->speed_points;
+        res->const_speed = malloc(res->n_const * sizeof *res->const_speed);
+        res->const_w = malloc(res->n_const * sizeof *res->const_w);
+        if (!res->const_speed || !res->const_w)
+            return EXIT_NUMERIC;
+        for (size_t i = 0; i < res->n_const; i++) {
+            const double v = res->n_const > 1 ? m->speed_min + (m->speed_max - m->speed_min)
+                                                               * (double)i / (double)(res->n_const - 1)
+                                              : m->speed_min;
+            const double xi = 0.0;
+            double complex w;
+            st = ft_moving_continuous_response(&cell->rail, &res->mov_foundation, v, 0.0, m->F0,
+                                               &xi, 1, &w);
+            if (st != FT_OK) {
+                snprintf(err, sizeof err, "moving_load: constant load at %g m/s: %s", v,
+                         ft_status_string(st));
+                report(file, index, is_sweep, err);
+                return EXIT_NUMERIC;
+            }
+            res->const_speed[i] = v;
+            res->const_w[i] = cabs(w);
+        }
+    }
+    return 0;
+}
+
 static int run_case(const char *file, size_t index, int is_sweep, const ft_study *study,
                     case_result *res)
 {
@@ -171,6 +270,8 @@ static int run_case(const char *file, size_t index, int is_sweep, const ft_study
             res->has_rec = 1;
         }
     }
+    if (rc == 0 && study->moving_enabled)
+        rc = run_moving(file, index, is_sweep, &cell, &study->moving, res);
     ft_cell_free(&cell);
     return rc;
 }
@@ -291,6 +392,64 @@ static ft_status receptance_tables(const ft_receptance_result *r, const ft_study
     return st;
 }
 
+/* regions.csv, boundaries.csv, critical_speeds.csv, moving_response.csv, constant_load.csv */
+static ft_status moving_tables(const case_result *res, ft_table *t[5])
+{
+    const ft_moving_continuous_result *r = &res->mov;
+    static const char *const gn[] = {"speed_m_s", "f_hz", "V0", "Omega", "region",
+                                     "n_propagating", "region_code"};
+    static const ft_column_type gt[] = {FT_COL_DOUBLE, FT_COL_DOUBLE, FT_COL_DOUBLE, FT_COL_DOUBLE,
+                                        FT_COL_TEXT, FT_COL_INT, FT_COL_INT};
+    static const char *const bn[] = {"curve", "V0", "Omega", "speed_m_s", "f_hz"};
+    static const ft_column_type bt[] = {FT_COL_INT, FT_COL_DOUBLE, FT_COL_DOUBLE, FT_COL_DOUBLE,
+                                        FT_COL_DOUBLE};
+    static const char *const cn[] = {"kind", "speed_m_s", "V0", "speed_kmh"};
+    static const ft_column_type ct[] = {FT_COL_TEXT, FT_COL_DOUBLE, FT_COL_DOUBLE, FT_COL_DOUBLE};
+    static const char *const rn[] = {"speed_m_s", "f_hz", "abs_w_under_load_m", "phase_deg"};
+    static const ft_column_type rt[] = {FT_COL_DOUBLE, FT_COL_DOUBLE, FT_COL_DOUBLE, FT_COL_DOUBLE};
+    static const char *const kn[] = {"speed_m_s", "speed_kmh", "abs_w_under_load_m"};
+    static const ft_column_type kt[] = {FT_COL_DOUBLE, FT_COL_DOUBLE, FT_COL_DOUBLE};
+    ft_status st = ft_table_create(&t[0], 7, gn, gt);
+    if (st == FT_OK)
+        st = ft_table_create(&t[1], 5, bn, bt);
+    if (st == FT_OK)
+        st = ft_table_create(&t[2], 4, cn, ct);
+    if (st == FT_OK)
+        st = ft_table_create(&t[3], 4, rn, rt);
+    if (st == FT_OK)
+        st = ft_table_create(&t[4], 3, kn, kt);
+    for (size_t i = 0; st == FT_OK && i < r->n_regions; i++) {
+        const ft_moving_region_point *p = &r->regions[i];
+        const double dv[] = {p->speed_m_s, p->f_hz, p->V0, p->Omega, 0, 0, 0};
+        const long iv[] = {0, 0, 0, 0, 0, p->n_propagating, p->region};
+        const char *const sv[] = {NULL, NULL, NULL, NULL, ft_moving_region_name(p->region), NULL,
+                                  NULL};
+        st = ft_table_add_row(t[0], dv, iv, sv);
+    }
+    for (size_t i = 0; st == FT_OK && i < r->n_boundary; i++) {
+        const ft_moving_boundary_point *p = &r->boundary[i];
+        const double dv[] = {0, p->V0, p->Omega, p->speed_m_s, p->f_hz};
+        const long iv[] = {p->curve, 0, 0, 0, 0};
+        st = ft_table_add_row(t[1], dv, iv, NULL);
+    }
+    for (size_t i = 0; st == FT_OK && i < r->n_critical; i++) {
+        const ft_moving_critical_speed *p = &r->critical[i];
+        const double dv[] = {0, p->speed_m_s, p->V0, 3.6 * p->speed_m_s};
+        const char *const sv[] = {ft_moving_critical_kind_name(p->kind), NULL, NULL, NULL};
+        st = ft_table_add_row(t[2], dv, NULL, sv);
+    }
+    for (size_t i = 0; st == FT_OK && i < r->n_response; i++) {
+        const ft_moving_response_point *p = &r->response[i];
+        const double dv[] = {p->speed_m_s, p->f_hz, p->abs_w_under_load_m, p->phase_deg};
+        st = ft_table_add_row(t[3], dv, NULL, NULL);
+    }
+    for (size_t i = 0; st == FT_OK && i < res->n_const; i++) {
+        const double dv[] = {res->const_speed[i], 3.6 * res->const_speed[i], res->const_w[i]};
+        st = ft_table_add_row(t[4], dv, NULL, NULL);
+    }
+    return st;
+}
+
 /* Stage the result files of one case into dir; returns 0 or an exit status. */
 static int stage_case(ft_stage *stage, const case_result *res, const ft_study *study,
                       struct json_object *run)
@@ -339,6 +498,44 @@ static int stage_case(ft_stage *stage, const case_result *res, const ft_study *s
             fprintf(stderr, "floqtrack: %s\n", err);
             return EXIT_NUMERIC;
         }
+    }
+    if (res->has_mov) {
+        ft_table *t[5] = {NULL, NULL, NULL, NULL, NULL};
+        static const char *const names[5] = {"regions.csv", "boundaries.csv",
+                                             "critical_speeds.csv", "moving_response.csv",
+                                             "constant_load.csv"};
+        ft_status st = moving_tables(res, t);
+        if (st != FT_OK)
+            snprintf(err, sizeof err, "moving-load tables: %s", ft_status_string(st));
+        for (size_t i = 0; i < 5 && st == FT_OK; i++) {
+            if ((i == 3 && res->mov.n_response == 0) || (i == 4 && res->n_const == 0))
+                continue;
+            st = ft_stage_table(stage, names[i], t[i], err, sizeof err);
+            if (st == FT_OK)
+                json_object_array_add(outputs, json_object_new_string(names[i]));
+        }
+        for (size_t i = 0; i < 5; i++)
+            ft_table_destroy(t[i]);
+        if (st != FT_OK) {
+            fprintf(stderr, "floqtrack: %s\n", err);
+            return EXIT_NUMERIC;
+        }
+        struct json_object *mj = json_object_new_object();
+        const ft_moving_scales *sc = &res->mov.scales;
+        json_object_object_add(mj, "foundation_stiffness_per_m",
+                               json_object_new_double(res->mov_foundation.stiffness));
+        json_object_object_add(mj, "foundation_loss_factor",
+                               json_object_new_double(res->mov_foundation.loss_factor));
+        json_object_object_add(mj, "foundation",
+                               json_object_new_string(res->mov_equivalent
+                                   ? "equivalent: the supports smeared over the period"
+                                   : "continuous layout"));
+        json_object_object_add(mj, "critical_speed_eb_m_s", json_object_new_double(sc->speed_m_s));
+        json_object_object_add(mj, "cut_on_hz", json_object_new_double(sc->omega_rad_s / (2 * M_PI)));
+        if (res->mov.n_response == 0)
+            json_object_object_add(mj, "response", json_object_new_string(
+                "not computed: the undamped steady state is not unique past the critical speed"));
+        json_object_object_add(run, "moving_load", mj);
     }
     json_object_array_add(outputs, json_object_new_string("run.json"));
     return 0;
@@ -570,6 +767,19 @@ static int write_all(const cli_options *o, const ft_study_set *set, case_result 
                 break;
             }
         }
+        for (size_t c = 0; c < n; c++) {
+            if (!res[c].has_mov)
+                continue;
+            ft_status st = ft_plot_render("regions.gp", dirs[c], set->cases[c].study.title,
+                                          "regions", err, sizeof err);
+            if (st == FT_OK && res[c].mov.n_response > 0)
+                st = ft_plot_render("moving_response.gp", dirs[c], set->cases[c].study.title,
+                                    "moving_response", err, sizeof err);
+            if (st != FT_OK) {
+                fprintf(stderr, "floqtrack: warning: no plot: %s\n", err);
+                break;
+            }
+        }
         if (set->is_sweep && ft_plot_render("cases.gp", o->outdir, set->cases[0].study.title,
                                             "cases", err, sizeof err) != FT_OK)
             fprintf(stderr, "floqtrack: warning: no sweep plot: %s\n", err);
@@ -645,6 +855,9 @@ static int command_run(const cli_options *o, int write)
     for (size_t c = 0; c < set.n_cases; c++) {
         ft_bands_result_free(&res[c].bands);
         ft_receptance_result_free(&res[c].rec);
+        ft_moving_continuous_result_free(&res[c].mov);
+        free(res[c].const_speed);
+        free(res[c].const_w);
     }
     free(res);
     ft_study_set_free(&set);

@@ -756,7 +756,7 @@ static ft_status check_top_keys_for_kind(vctx *c, const ft__ynode *root, const f
 
 /* ---- analyses ------------------------------------------------------------------------------- */
 
-static const char *const analysis_names[] = {"bands", "receptance", NULL};
+static const char *const analysis_names[] = {"bands", "receptance", "moving_load", NULL};
 static const char *const bands_keys[] = {"f_min",   "f_max",          "f_step",           "points",
                                          "spacing", "edge_tolerance", "edge_scan_points", NULL};
 static const char *const grid_spacings[] = {"linear", "log", NULL};
@@ -951,6 +951,117 @@ static ft_status parse_receptance(vctx *c, const ft__ynode *n, ft_study_receptan
     return FT_OK;
 }
 
+static const char *const moving_keys[] = {"speed", "frequency", "F0", "F", "dimensionless",
+                                          NULL};
+static const char *const speed_keys[] = {"min", "max", "points", "unit", NULL};
+static const char *const freq_keys[] = {"min", "max", "points", NULL};
+static const char *const speed_units[] = {"m/s", "km/h", NULL};
+static const char *const booleans[] = {"false", "true", NULL};
+
+/* {min, max, points}: min >= 0, max >= min (> min when points > 1), points >= 1. */
+static ft_status parse_range(vctx *c, const ft__ynode *n, const char *const *keys, double scale,
+                             const char *unit, double *lo, double *hi, size_t *points)
+{
+    char num[32], num2[32];
+    long long p = 0;
+    int has_p, has_max;
+    ft_status st;
+    if ((st = want_map(c, n, " {min, max, points}")) != FT_OK || (st = check_keys(c, n, keys)) != FT_OK)
+        return st;
+    if ((st = num_key(c, n, "min", 1, R_ANY, lo, NULL, unit)) != FT_OK)
+        return st;
+    if ((st = num_key(c, n, "max", 0, R_ANY, hi, &has_max, unit)) != FT_OK)
+        return st;
+    if ((st = int_key(c, n, "points", 1, 100000, &p, &has_p)) != FT_OK)
+        return st;
+    if (!has_p)
+        return key_fail(c, n, "points", "missing required key (number of grid points, >= 1)");
+    *points = (size_t)p;
+    if (!has_max) {
+        if (p > 1)
+            return key_fail(c, n, "max", "missing required key (points > 1 needs a max)");
+        *hi = *lo;
+    }
+    if (*lo < 0.0 && *hi > 0.0) {
+        ft__fmt_double(num, sizeof num, *lo);
+        ft__fmt_double(num2, sizeof num2, *hi);
+        return key_fail(c, n, "min", "the range [%s, %s] crosses zero (give one direction: "
+                        "min >= 0)", num, num2);
+    }
+    if (*lo < 0.0) {
+        ft__fmt_double(num, sizeof num, *lo);
+        return key_fail(c, n, "min", "must be >= 0 (got %s)", num);
+    }
+    if (*hi < *lo || (p > 1 && !(*hi > *lo))) {
+        ft__fmt_double(num, sizeof num, *lo);
+        ft__fmt_double(num2, sizeof num2, *hi);
+        return key_fail(c, n, "max", "must be > min = %s (got %s)", num, num2);
+    }
+    *lo *= scale;
+    *hi *= scale;
+    return FT_OK;
+}
+
+static ft_status parse_moving(vctx *c, const ft__ynode *n, ft_study_moving *m)
+{
+    const ft__ynode *v;
+    ft_status st;
+    int has;
+    memset(m, 0, sizeof *m);
+    if ((st = want_map(c, n, " {speed, frequency, F0, F}")) != FT_OK ||
+        (st = check_keys(c, n, moving_keys)) != FT_OK)
+        return st;
+    if (!(v = ft__ymap_get(n, "speed")))
+        return key_fail(c, n, "speed", "missing required key ({min, max, points, unit})");
+    {
+        size_t mark = push_key(c, "speed");
+        int unit = 0;
+        const ft__ynode *u = v->kind == FT__Y_MAP ? ft__ymap_get(v, "unit") : NULL;
+        if (u) {
+            size_t m2 = push_key(c, "unit");
+            st = as_word(c, u, "speed unit", speed_units, &unit);
+            pop(c, m2);
+        }
+        if (st == FT_OK)
+            st = parse_range(c, v, speed_keys, unit == 1 ? 1.0 / 3.6 : 1.0,
+                             unit == 1 ? " (speed, km/h)" : " (speed, m/s)", &m->speed_min,
+                             &m->speed_max, &m->speed_points);
+        m->speed_kmh = unit == 1;
+        pop(c, mark);
+        if (st != FT_OK)
+            return st;
+    }
+    if ((v = ft__ymap_get(n, "frequency"))) {
+        size_t mark = push_key(c, "frequency");
+        st = parse_range(c, v, freq_keys, 1.0, " (frequency of the oscillating part, Hz)",
+                         &m->f_min, &m->f_max, &m->f_points);
+        pop(c, mark);
+        if (st != FT_OK)
+            return st;
+    } else {
+        m->f_points = 1; /* a constant load only */
+    }
+    if ((st = num_key(c, n, "F0", 0, R_NONNEG, &m->F0, &has, NULL)) != FT_OK)
+        return st;
+    if (!has)
+        m->F0 = 0.0;
+    if ((st = num_key(c, n, "F", 0, R_NONNEG, &m->F, &has, NULL)) != FT_OK)
+        return st;
+    if (!has)
+        m->F = 1.0;
+    m->dimensionless = 1;
+    if ((v = ft__ymap_get(n, "dimensionless"))) {
+        int idx = 1;
+        size_t mark = push_key(c, "dimensionless");
+        st = as_word(c, v, "value", booleans, &idx);
+        pop(c, mark);
+        if (st != FT_OK)
+            return st;
+        m->dimensionless = idx;
+    }
+    return FT_OK;
+}
+
 static ft_status parse_analyses(vctx *c, const ft__ynode *n, ft_study *s)
 {
     char list[64];
@@ -987,6 +1098,14 @@ static ft_status parse_analyses(vctx *c, const ft__ynode *n, ft_study *s)
         if (st != FT_OK)
             return st;
         s->receptance_enabled = 1;
+    }
+    if ((v = ft__ymap_get(n, "moving_load"))) {
+        size_t mark = push_key(c, "moving_load");
+        st = parse_moving(c, v, &s->moving);
+        pop(c, mark);
+        if (st != FT_OK)
+            return st;
+        s->moving_enabled = 1;
     }
     return FT_OK;
 }

@@ -248,6 +248,34 @@ static struct json_object *receptance_json(const ft_study_receptance *r)
     return o;
 }
 
+static struct json_object *moving_json(const ft_study_moving *m)
+{
+    struct json_object *o = json_object_new_object(), *sp = json_object_new_object(),
+                       *fr = json_object_new_object();
+    const double k = m->speed_kmh ? 3.6 : 1.0;
+    int bad = !o || !sp || !fr;
+    if (!bad) {
+        bad |= put_num(sp, "min", m->speed_min * k) | put_num(sp, "max", m->speed_max * k);
+        bad |= put_int(sp, "points", (long long)m->speed_points);
+        bad |= put_str(sp, "unit", m->speed_kmh ? "km/h" : "m/s");
+        bad |= put_num(fr, "min", m->f_min) | put_num(fr, "max", m->f_max);
+        bad |= put_int(fr, "points", (long long)m->f_points);
+        bad |= put_obj(o, "speed", sp);
+        sp = NULL;
+        bad |= put_obj(o, "frequency", fr);
+        fr = NULL;
+        bad |= put_num(o, "F0", m->F0) | put_num(o, "F", m->F);
+        bad |= put_obj(o, "dimensionless", json_object_new_boolean(m->dimensionless));
+    }
+    json_object_put(sp);
+    json_object_put(fr);
+    if (bad) {
+        json_object_put(o);
+        return NULL;
+    }
+    return o;
+}
+
 static struct json_object *build(const ft_study *s)
 {
     struct json_object *o = json_object_new_object(), *analyses;
@@ -274,6 +302,8 @@ static struct json_object *build(const ft_study *s)
         bad |= put_obj(analyses, "bands", bands_json(&s->bands));
     if (!bad && s->receptance_enabled)
         bad |= put_obj(analyses, "receptance", receptance_json(&s->receptance));
+    if (!bad && s->moving_enabled)
+        bad |= put_obj(analyses, "moving_load", moving_json(&s->moving));
     if (bad) {
         json_object_put(o);
         return NULL;
