@@ -61,6 +61,8 @@ typedef struct ft_support {
     double sleeper_mass;        /* kg, the share of the sleeper carried by this rail */
     double sleeper_pitch_inertia; /* kg m^2, about the sleeper centre (double-fastener) */
     int has_ballast;
+    int hanging;                /* the sleeper has lost contact with its ballast (a hanging
+                                   sleeper, frequency domain): it hangs on its pads alone  */
     ft_spring ballast;          /* heave, N/m                                     */
     ft_spring ballast_pitch;    /* pitch, N m/rad (double-fastener)               */
 } ft_support;

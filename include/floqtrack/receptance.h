@@ -35,6 +35,41 @@ ft_status ft_receptance_plan_create(ft_receptance_plan **plan, const ft_cell *ce
 ft_status ft_receptance_eval(ft_receptance_plan *plan, double omega, int undamped,
                              double complex *alpha);
 
+/* ---- local defects ---------------------------------------------------------------------- */
+
+typedef enum ft_defect_kind {
+    FT_DEFECT_HANGING = 0,   /* the sleeper has lost its ballast contact (a gap under it)    */
+    FT_DEFECT_FRACTURED = 1, /* pad and ballast stiffness (and damping) times a factor       */
+    FT_DEFECT_MISSING = 2    /* the support is gone                                          */
+} ft_defect_kind;
+
+typedef struct ft_defect {
+    long sleeper;            /* 0: the cell's first support body; counted along +x (any sign) */
+    ft_defect_kind kind;
+    double gap;              /* hanging: m, > 0 (in the frequency domain the gap stays open)  */
+    double stiffness_factor; /* fractured: (0, 1]                                             */
+} ft_defect;
+
+/* Absolute position (cell coordinates, m) of a sleeper's centre. */
+double ft_sleeper_x(const ft_cell *cell, long sleeper);
+
+/* As ft_receptance_plan_create, for the infinite periodic track with local defects: the cells
+ * that hold the defects and the loads form a segment, closed on both sides by the exact
+ * dynamic stiffness of the regular semi-infinite track. Positions are absolute (not moved by
+ * whole periods). n_defects = 0 gives the regular track. */
+ft_status ft_receptance_plan_create_defects(ft_receptance_plan **plan, const ft_cell *cell,
+                                            const ft_defect *defects, size_t n_defects,
+                                            const double *x_load, size_t n_load,
+                                            const double *x_resp, size_t n_resp,
+                                            double f_max_hz);
+
+/* Localised (defect) modes: frequencies in [f_lo, f_hi] where the undamped infinite track with
+ * its defects has a free vibration that decays away from them (inside stopping bands), found
+ * by scanning n_scan frequencies and bisecting to 1e-10 relative. Returns the number found (at
+ * most max). Needs a plan made with at least one defect. */
+ft_status ft_receptance_defect_modes(ft_receptance_plan *plan, double f_lo, double f_hi,
+                                     size_t n_scan, double *f_hz, size_t max, size_t *n);
+
 const char *ft_receptance_errmsg(const ft_receptance_plan *plan);
 void ft_receptance_plan_destroy(ft_receptance_plan *plan);
 

@@ -353,7 +353,7 @@ static int body_stiffness(const fq_body *b, double omega, int undamped, double c
     if (!s->has_ballast)
         return 0;
     const double w2 = omega * omega;
-    const double complex kb = ft_spring_stiffness(&s->ballast, omega, undamped);
+    const double complex kb = s->hanging ? 0.0 : ft_spring_stiffness(&s->ballast, omega, undamped);
     const double ms = s->has_sleeper ? s->sleeper_mass : 0.0;
     /* Sleeper dofs (z, theta); pad i couples w_i to z + arm_i theta. */
     double complex Kzz = kb + (double)b->n_f * kp - w2 * ms;
@@ -366,7 +366,8 @@ static int body_stiffness(const fq_body *b, double omega, int undamped, double c
                 K[2 * i + j] -= V[i][0] * V[j][0] / Kzz;
         return 0;
     }
-    const double complex kt = ft_spring_stiffness(&s->ballast_pitch, omega, undamped);
+    const double complex kt =
+        s->hanging ? 0.0 : ft_spring_stiffness(&s->ballast_pitch, omega, undamped);
     const double a0 = b->arm[0], a1 = b->arm[1];
     const double J = s->has_sleeper ? s->sleeper_pitch_inertia : 0.0;
     const double complex Kzt = kp * (a0 + a1);

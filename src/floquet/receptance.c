@@ -4,105 +4,318 @@
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <limits.h>
 #include <string.h>
 
 #include "floquet/floquet_internal.h"
 
 struct ft_receptance_plan {
-    ft_floquet *fq;
+    ft_floquet *reg;        /* the regular cell: Bloch waves, closing impedances, and the
+                               load-free cells outside the loaded structure                */
+    ft_floquet *seg;        /* the loaded structure: the cell itself, or the defect segment */
+    int shared;             /* seg == reg (no defects)                                      */
+    double period, x_cut;
+    long c_min, n_cells;    /* the segment: cells c_min .. c_min + n_cells - 1              */
     size_t n_load, n_resp;
-    size_t *load_node;      /* node of each load (in the cell)                     */
-    int *load_rigid;        /* the load acts on a rigid support: no response      */
-    long *resp_cell;        /* n_load x n_resp: cell index of the response         */
-    size_t *resp_node;      /* n_load x n_resp: node of the response in that cell  */
+    int *load_rigid;        /* the load acts on a rigid support: no response               */
+    long *resp_cell;        /* 0: inside the loaded structure; k < 0: k-th cell to its left;
+                               k > 0: k-th cell to its right                               */
+    size_t *resp_node;      /* node in seg (inside) or in reg (outside)                    */
     char errmsg[256];
 };
 
 static double floor_div(double x, double p) { return floor(x / p); }
 
-ft_status ft_receptance_plan_create(ft_receptance_plan **out, const ft_cell *cell,
-                                    const double *x_load, size_t n_load, const double *x_resp,
-                                    size_t n_resp, double f_max_hz)
+static double wrap(double x, double p)
+{
+    double r = fmod(x, p);
+    if (r < 0.0)
+        r += p;
+    return r >= p ? 0.0 : r;
+}
+
+double ft_sleeper_x(const ft_cell *cell, long sleeper)
+{
+    if (cell->n_bodies == 0)
+        return NAN;
+    const long nb = (long)cell->n_bodies;
+    long b = sleeper % nb;
+    if (b < 0)
+        b += nb;
+    const long k = (sleeper - b) / nb;
+    return cell->bodies[b].x_centre + (double)k * cell->period;
+}
+
+/* The defect segment: cells c_min .. c_min + n - 1 of the regular track (segment coordinates
+ * xi = x - c_min P, the ring cut at x_cut), with the defects applied. */
+static ft_status build_segment(const ft_cell *cell, double x_cut, long c_min, long n,
+                               const ft_defect *defects, size_t n_def, ft_cell *seg, char *err,
+                               size_t errlen)
+{
+    const double P = cell->period;
+    memset(seg, 0, sizeof *seg);
+    seg->rail = cell->rail;
+    seg->period = P * (double)n;
+    seg->bodies = calloc(cell->n_bodies * (size_t)n, sizeof *seg->bodies);
+    int *used = calloc(n_def ? n_def : 1, sizeof *used);
+    if (!seg->bodies || !used) {
+        free(used);
+        ft_cell_free(seg);
+        return FT_ERR_NOMEM;
+    }
+    for (long c = c_min; c < c_min + n; c++)
+        for (size_t b = 0; b < cell->n_bodies; b++) {
+            const ft_support_body *src = &cell->bodies[b];
+            const long k = c + (src->x_centre >= x_cut ? 0 : 1);
+            const double X = src->x_centre + (double)k * P;
+            ft_support_body body = *src;
+            int missing = 0;
+            for (size_t d = 0; d < n_def; d++) {
+                if (fabs(ft_sleeper_x(cell, defects[d].sleeper) - X) > 1e-9 * P)
+                    continue;
+                used[d] = 1;
+                ft_support *s = &body.support;
+                if (defects[d].kind == FT_DEFECT_MISSING) {
+                    missing = 1;
+                } else if (s->kind == FT_SUPPORT_RIGID) {
+                    snprintf(err, errlen, "sleeper %ld: a rigid support cannot be %s",
+                             defects[d].sleeper,
+                             defects[d].kind == FT_DEFECT_HANGING ? "hanging" : "fractured");
+                    free(used);
+                    ft_cell_free(seg);
+                    return FT_ERR_INVALID;
+                } else if (defects[d].kind == FT_DEFECT_HANGING) {
+                    if (!s->has_sleeper || !s->has_ballast) {
+                        snprintf(err, errlen, "sleeper %ld: only a sleeper on ballast can hang",
+                                 defects[d].sleeper);
+                        free(used);
+                        ft_cell_free(seg);
+                        return FT_ERR_INVALID;
+                    }
+                    s->hanging = 1;
+                } else {
+                    const double f = defects[d].stiffness_factor;
+                    s->pad.stiffness *= f;
+                    s->pad.damping *= f;
+                    s->ballast.stiffness *= f;
+                    s->ballast.damping *= f;
+                    s->ballast_pitch.stiffness *= f;
+                    s->ballast_pitch.damping *= f;
+                }
+            }
+            if (missing)
+                continue;
+            const double shift = (double)(k - c_min) * P;
+            for (int j = 0; j < body.n_fasteners; j++)
+                body.x[j] = wrap(src->x[j] + shift, seg->period);
+            body.x_centre = wrap(src->x_centre + shift, seg->period);
+            seg->bodies[seg->n_bodies++] = body;
+        }
+    for (size_t d = 0; d < n_def; d++)
+        if (!used[d]) {
+            snprintf(err, errlen, "sleeper %ld: internal error (not in the segment)",
+                     defects[d].sleeper);
+            free(used);
+            ft_cell_free(seg);
+            return FT_ERR_INVALID;
+        }
+    free(used);
+    if (seg->n_bodies == 0) {
+        snprintf(err, errlen, "the defects remove every support of the segment");
+        ft_cell_free(seg);
+        return FT_ERR_INVALID;
+    }
+    return FT_OK;
+}
+
+static ft_status plan_fail(ft_receptance_plan *p, ft_status st, const char *msg)
+{
+    snprintf(p->errmsg, sizeof p->errmsg, "receptance: %s", msg);
+    return st;
+}
+
+ft_status ft_receptance_plan_create_defects(ft_receptance_plan **out, const ft_cell *cell,
+                                            const ft_defect *defects, size_t n_def,
+                                            const double *x_load, size_t n_load,
+                                            const double *x_resp, size_t n_resp,
+                                            double f_max_hz)
 {
     *out = NULL;
     ft_receptance_plan *p = calloc(1, sizeof *p);
     if (!p)
         return FT_ERR_NOMEM;
     *out = p;
-    if (n_load == 0 || n_resp == 0) {
-        snprintf(p->errmsg, sizeof p->errmsg, "receptance: no load or no response position");
-        return FT_ERR_INVALID;
-    }
+    if (n_load == 0 || n_resp == 0)
+        return plan_fail(p, FT_ERR_INVALID, "no load or no response position");
     const double P = cell->period;
-    double *extra = malloc((n_load + n_load * n_resp) * sizeof *extra);
-    p->load_node = malloc(n_load * sizeof *p->load_node);
+    p->period = P;
+    for (size_t i = 0; i < n_load; i++)
+        if (!isfinite(x_load[i]) || fabs(x_load[i]) > 1e6 * P)
+            return plan_fail(p, FT_ERR_INVALID, "a load position is not finite or too far");
+    for (size_t j = 0; j < n_resp; j++)
+        if (!isfinite(x_resp[j]) || fabs(x_resp[j]) > 1e6 * P)
+            return plan_fail(p, FT_ERR_INVALID, "a response position is not finite or too far");
+    if (n_def > 0 && cell->continuous)
+        return plan_fail(p, FT_ERR_INVALID, "a continuous foundation has no sleepers to be defective");
+    for (size_t d = 0; d < n_def; d++) {
+        if (labs(defects[d].sleeper) > 100000)
+            return plan_fail(p, FT_ERR_INVALID, "a defective sleeper is more than 100000 sleepers away");
+        if (defects[d].kind == FT_DEFECT_FRACTURED
+            && !(defects[d].stiffness_factor > 0.0 && defects[d].stiffness_factor <= 1.0))
+            return plan_fail(p, FT_ERR_INVALID, "stiffness_factor must be in (0, 1]");
+        for (size_t e = 0; e < d; e++)
+            if (defects[e].sleeper == defects[d].sleeper)
+                return plan_fail(p, FT_ERR_INVALID, "two defects on one sleeper");
+    }
+    const size_t ne = n_load + n_load * n_resp;
+    double *extra = malloc(ne * sizeof *extra);
     p->load_rigid = calloc(n_load, sizeof *p->load_rigid);
     p->resp_cell = malloc(n_load * n_resp * sizeof *p->resp_cell);
     p->resp_node = malloc(n_load * n_resp * sizeof *p->resp_node);
-    if (!extra || !p->load_node || !p->load_rigid || !p->resp_cell || !p->resp_node) {
+    if (!extra || !p->load_rigid || !p->resp_cell || !p->resp_node) {
         free(extra);
         return FT_ERR_NOMEM;
     }
-    size_t ne = 0;
-    for (size_t i = 0; i < n_load; i++) {
-        if (!isfinite(x_load[i])) {
-            free(extra);
-            snprintf(p->errmsg, sizeof p->errmsg, "receptance: load position is not finite");
-            return FT_ERR_INVALID;
-        }
-        const double shift = P * floor_div(x_load[i], P);
-        extra[ne++] = x_load[i] - shift;
-        for (size_t j = 0; j < n_resp; j++) {
-            if (!isfinite(x_resp[j]) || fabs(x_resp[j]) > 1e6 * P) {
-                free(extra);
-                snprintf(p->errmsg, sizeof p->errmsg,
-                         "receptance: response position %g m is not finite or too far", x_resp[j]);
-                return FT_ERR_INVALID;
-            }
-            extra[ne++] = x_resp[j] - shift; /* wrapped by the Floquet plan */
-        }
-    }
+    /* The cut: a free rail section of the regular cell away from every load and response
+     * point (all taken modulo the period). */
+    for (size_t i = 0; i < n_load; i++)
+        extra[i] = x_load[i];
+    for (size_t j = 0; j < n_load * n_resp; j++)
+        extra[n_load + j] = x_resp[j % n_resp];
+    ft_floquet *tmp = NULL;
     ft_floquet_options fo = {.f_max_hz = f_max_hz, .extra_x = extra, .n_extra_x = ne};
-    ft_status st = ft_floquet_create(&p->fq, cell, &fo);
+    ft_status st = ft_floquet_create(&tmp, cell, &fo);
     if (st != FT_OK) {
-        snprintf(p->errmsg, sizeof p->errmsg, "%s", ft_floquet_errmsg(p->fq));
+        plan_fail(p, st, ft_floquet_errmsg(tmp));
+        ft_floquet_destroy(tmp);
         free(extra);
         return st;
     }
-    ft_floquet *fq = p->fq;
-    const double xc = fq->x_cut;
-    fq->load_dof = malloc(n_load * sizeof *fq->load_dof);
-    if (!fq->load_dof) {
+    const double xc = ft_floquet_cut_position(tmp);
+    ft_floquet_destroy(tmp);
+    p->x_cut = xc;
+    fo.force_cut = 1;
+    fo.cut_x = xc;
+
+    if (n_def == 0) {
+        /* Each load is moved into cell 0 by whole periods, its responses with it. */
+        for (size_t i = 0; i < n_load; i++) {
+            const double shift = P * floor_div(x_load[i] - xc, P);
+            extra[i * (1 + n_resp)] = x_load[i] - shift;
+            for (size_t j = 0; j < n_resp; j++)
+                extra[i * (1 + n_resp) + 1 + j] = x_resp[j] - shift;
+        }
+        st = ft_floquet_create(&p->reg, cell, &fo);
+        p->seg = p->reg;
+        p->shared = 1;
+        p->c_min = 0;
+        p->n_cells = 1;
+    } else {
+        long c_lo = LONG_MAX, c_hi = LONG_MIN;
+        for (size_t d = 0; d < n_def; d++) {
+            const long c = (long)floor_div(ft_sleeper_x(cell, defects[d].sleeper) - xc, P);
+            c_lo = c < c_lo ? c : c_lo;
+            c_hi = c > c_hi ? c : c_hi;
+        }
+        for (size_t i = 0; i < n_load; i++) {
+            const long c = (long)floor_div(x_load[i] - xc, P);
+            c_lo = c < c_lo ? c : c_lo;
+            c_hi = c > c_hi ? c : c_hi;
+        }
+        p->c_min = c_lo;
+        p->n_cells = c_hi - c_lo + 1;
+        if (p->n_cells > 2000) {
+            free(extra);
+            return plan_fail(p, FT_ERR_INVALID, "the loads and defects span more than 2000 cells");
+        }
+        st = ft_floquet_create(&p->reg, cell, &fo); /* extra: every point modulo P */
+        ft_cell segcell;
+        char msg[200] = "";
+        if (st == FT_OK)
+            st = build_segment(cell, xc, p->c_min, p->n_cells, defects, n_def, &segcell, msg,
+                               sizeof msg);
+        if (st == FT_OK) {
+            /* segment coordinates: xi = x - c_min P */
+            const double off = (double)p->c_min * P;
+            size_t m = 0;
+            for (size_t i = 0; i < n_load; i++)
+                extra[m++] = x_load[i] - off;
+            for (size_t j = 0; j < n_resp; j++) {
+                const long c = (long)floor_div(x_resp[j] - xc, P) - p->c_min;
+                if (c >= 0 && c < p->n_cells)
+                    extra[m++] = x_resp[j] - off;
+            }
+            ft_floquet_options so = {.f_max_hz = f_max_hz, .force_cut = 1, .cut_x = xc,
+                                     .extra_x = extra, .n_extra_x = m};
+            st = ft_floquet_create(&p->seg, &segcell, &so);
+            if (st != FT_OK)
+                snprintf(msg, sizeof msg, "%s", ft_floquet_errmsg(p->seg));
+            ft_cell_free(&segcell);
+        } else if (!msg[0]) {
+            snprintf(msg, sizeof msg, "%s", ft_floquet_errmsg(p->reg));
+        }
+        if (st != FT_OK) {
+            free(extra);
+            return plan_fail(p, st, msg);
+        }
+    }
+    if (st != FT_OK) {
+        free(extra);
+        return plan_fail(p, st, ft_floquet_errmsg(p->reg));
+    }
+    ft_floquet *seg = p->seg;
+    seg->load_dof = malloc(n_load * sizeof *seg->load_dof);
+    if (!seg->load_dof) {
         free(extra);
         return FT_ERR_NOMEM;
     }
     size_t nl = 0;
+    const double off = (double)p->c_min * P;
     for (size_t i = 0; i < n_load; i++) {
-        const double xl = extra[i * (1 + n_resp)];
-        const size_t node = ft__floquet_node_at(fq, xl);
-        const long cell_of_load = (long)floor_div(xl - xc, P);
-        p->load_node[i] = node;
+        const double shift = n_def == 0 ? P * floor_div(x_load[i] - xc, P) : off;
+        const size_t node = ft__floquet_node_at(seg, x_load[i] - shift);
         if (node == (size_t)-1 || node == 0) {
             free(extra);
-            snprintf(p->errmsg, sizeof p->errmsg, "receptance: internal error (load node)");
-            return FT_ERR_INVALID;
+            return plan_fail(p, FT_ERR_INVALID, "internal error (load node)");
         }
-        if (fq->rigid[node]) {
+        if (seg->rigid[node])
             p->load_rigid[i] = 1;
-        } else {
-            fq->load_dof[nl++] = fq->dof[2 * node];
-        }
+        else
+            seg->load_dof[nl++] = seg->dof[2 * node];
+        const double base = n_def == 0 ? shift : 0.0;
         for (size_t j = 0; j < n_resp; j++) {
-            const double xr = extra[i * (1 + n_resp) + 1 + j];
-            p->resp_cell[i * n_resp + j] = (long)floor_div(xr - xc, P) - cell_of_load;
-            p->resp_node[i * n_resp + j] = ft__floquet_node_at(fq, xr);
+            const double xr = x_resp[j] - base;
+            const long c = (long)floor_div(xr - xc, P) - (n_def == 0 ? 0 : p->c_min);
+            size_t node_r;
+            long cell_r;
+            if (c >= 0 && c < p->n_cells) {
+                cell_r = 0;
+                node_r = ft__floquet_node_at(seg, xr - (n_def == 0 ? 0.0 : off));
+            } else {
+                cell_r = c < 0 ? c : c - (p->n_cells - 1);
+                node_r = ft__floquet_node_at(p->reg, xr);
+            }
+            if (node_r == (size_t)-1) {
+                free(extra);
+                return plan_fail(p, FT_ERR_INVALID, "internal error (response node)");
+            }
+            p->resp_cell[i * n_resp + j] = cell_r;
+            p->resp_node[i * n_resp + j] = node_r;
         }
     }
-    fq->n_load = nl;
+    seg->n_load = nl;
     p->n_load = n_load;
     p->n_resp = n_resp;
     free(extra);
     return FT_OK;
+}
+
+ft_status ft_receptance_plan_create(ft_receptance_plan **plan, const ft_cell *cell,
+                                    const double *x_load, size_t n_load, const double *x_resp,
+                                    size_t n_resp, double f_max_hz)
+{
+    return ft_receptance_plan_create_defects(plan, cell, NULL, 0, x_load, n_load, x_resp,
+                                             n_resp, f_max_hz);
 }
 
 const char *ft_receptance_errmsg(const ft_receptance_plan *p) { return p ? p->errmsg : "out of memory"; }
@@ -111,8 +324,9 @@ void ft_receptance_plan_destroy(ft_receptance_plan *p)
 {
     if (!p)
         return;
-    ft_floquet_destroy(p->fq);
-    free(p->load_node);
+    if (!p->shared)
+        ft_floquet_destroy(p->seg);
+    ft_floquet_destroy(p->reg);
     free(p->load_rigid);
     free(p->resp_cell);
     free(p->resp_node);
@@ -210,14 +424,17 @@ static double complex node_w(const ft_floquet *fq, size_t node, const double com
     return w;
 }
 
-ft_status ft_receptance_eval(ft_receptance_plan *p, double omega, int undamped,
-                             double complex *alpha)
+/* The closing impedances of the regular semi-infinite track on both sides, from the Bloch
+ * waves of the last condensed regular cell: Z_R = F U^-1, Z_L = G V^-1. */
+typedef struct closure {
+    double complex lam[2], U[4], V[4], Ui[4], Vi[4], ZL[4], ZR[4];
+} closure;
+
+static ft_status make_closure(ft_receptance_plan *p, double omega, int undamped, closure *cl)
 {
-    ft_floquet *fq = p->fq;
-    ft_status st = ft__floquet_condense(fq, omega, undamped);
+    ft_floquet *fq = p->reg;
     ft_bloch_wave waves[2];
-    if (st == FT_OK)
-        st = ft__floquet_bloch(fq, omega, undamped, waves);
+    ft_status st = ft__floquet_bloch(fq, omega, undamped, waves);
     if (st != FT_OK) {
         snprintf(p->errmsg, sizeof p->errmsg, "receptance at %.9g Hz: %s", omega / (2 * M_PI),
                  ft_floquet_errmsg(fq));
@@ -230,45 +447,77 @@ ft_status ft_receptance_eval(ft_receptance_plan *p, double omega, int undamped,
     const double complex Srr[4] = {S[10], S[11], S[14], S[15]};
     /* Waves decaying to +x (lambda_j) and to -x (1/lambda_j); a mono-coupled cell has a
      * second wave pair with lambda = 0 (it does not pass the rigid support). */
-    double complex lam[2], U[4], F[4], V[4], G[4];
+    double complex F[4], G[4];
     for (int j = 0; j < 2; j++) {
         double complex u[2], v[2];
         if (j < (int)ft_floquet_wave_count(fq)) {
-            lam[j] = cexp(waves[j].mu);
+            cl->lam[j] = cexp(waves[j].mu);
             double complex M[4], Mt[4];
-            for (int i = 0; i < 4; i++) {
-                M[i] = lam[j] * B[i] + Sll[i] + Srr[i] + Bt[i] / lam[j];
-            }
+            for (int i = 0; i < 4; i++)
+                M[i] = cl->lam[j] * B[i] + Sll[i] + Srr[i] + Bt[i] / cl->lam[j];
             Mt[0] = M[0]; Mt[1] = M[2]; Mt[2] = M[1]; Mt[3] = M[3];
             null2(M, u);
             null2(Mt, v);
         } else {
-            lam[j] = 0.0;
+            cl->lam[j] = 0.0;
             null2(Bt, u); /* B^T u = 0 */
             null2(B, v);  /* B v = 0   */
         }
+        const double complex l = cl->lam[j];
         /* forces at the left end (right structure) and at the right end (left structure) */
-        const double complex f0 = (Sll[0] + lam[j] * B[0]) * u[0] + (Sll[1] + lam[j] * B[1]) * u[1];
-        const double complex f1 = (Sll[2] + lam[j] * B[2]) * u[0] + (Sll[3] + lam[j] * B[3]) * u[1];
-        const double complex g0 = (lam[j] * Bt[0] + Srr[0]) * v[0] + (lam[j] * Bt[1] + Srr[1]) * v[1];
-        const double complex g1 = (lam[j] * Bt[2] + Srr[2]) * v[0] + (lam[j] * Bt[3] + Srr[3]) * v[1];
-        U[j] = u[0]; U[2 + j] = u[1];
-        F[j] = f0; F[2 + j] = f1;
-        V[j] = v[0]; V[2 + j] = v[1];
-        G[j] = g0; G[2 + j] = g1;
+        F[j] = (Sll[0] + l * B[0]) * u[0] + (Sll[1] + l * B[1]) * u[1];
+        F[2 + j] = (Sll[2] + l * B[2]) * u[0] + (Sll[3] + l * B[3]) * u[1];
+        G[j] = (l * Bt[0] + Srr[0]) * v[0] + (l * Bt[1] + Srr[1]) * v[1];
+        G[2 + j] = (l * Bt[2] + Srr[2]) * v[0] + (l * Bt[3] + Srr[3]) * v[1];
+        cl->U[j] = u[0]; cl->U[2 + j] = u[1];
+        cl->V[j] = v[0]; cl->V[2 + j] = v[1];
     }
-    double complex Ui[4], Vi[4], ZR[4], ZL[4];
-    if (inv2(U, Ui) != 0 || inv2(V, Vi) != 0) {
+    if (inv2(cl->U, cl->Ui) != 0 || inv2(cl->V, cl->Vi) != 0) {
         snprintf(p->errmsg, sizeof p->errmsg, "receptance at %.9g Hz: degenerate Bloch waves",
                  omega / (2 * M_PI));
         return FT_ERR_NUMERIC;
     }
     for (int r = 0; r < 2; r++)
         for (int c = 0; c < 2; c++) {
-            ZR[2 * r + c] = F[2 * r] * Ui[c] + F[2 * r + 1] * Ui[2 + c];
-            ZL[2 * r + c] = G[2 * r] * Vi[c] + G[2 * r + 1] * Vi[2 + c];
+            cl->ZR[2 * r + c] = F[2 * r] * cl->Ui[c] + F[2 * r + 1] * cl->Ui[2 + c];
+            cl->ZL[2 * r + c] = G[2 * r] * cl->Vi[c] + G[2 * r + 1] * cl->Vi[2 + c];
         }
-    const size_t n = fq->n_int;
+    return FT_OK;
+}
+
+static ft_status condense_both(ft_receptance_plan *p, double omega, int undamped)
+{
+    ft_status st = ft__floquet_condense(p->reg, omega, undamped);
+    if (st == FT_OK && !p->shared)
+        st = ft__floquet_condense(p->seg, omega, undamped);
+    if (st != FT_OK)
+        snprintf(p->errmsg, sizeof p->errmsg, "receptance at %.9g Hz: %s", omega / (2 * M_PI),
+                 ft_floquet_errmsg(st == FT_OK || p->shared ? p->reg : p->seg));
+    return st;
+}
+
+/* The loaded structure closed by the regular track: S + diag(Z_L, Z_R). */
+static void closed_matrix(const ft_receptance_plan *p, const closure *cl, double complex A[16])
+{
+    memcpy(A, p->seg->S, 16 * sizeof *A);
+    for (int r = 0; r < 2; r++)
+        for (int c = 0; c < 2; c++) {
+            A[4 * r + c] += cl->ZL[2 * r + c];
+            A[4 * (r + 2) + c + 2] += cl->ZR[2 * r + c];
+        }
+}
+
+ft_status ft_receptance_eval(ft_receptance_plan *p, double omega, int undamped,
+                             double complex *alpha)
+{
+    closure cl;
+    ft_status st = condense_both(p, omega, undamped);
+    if (st == FT_OK)
+        st = make_closure(p, omega, undamped, &cl);
+    if (st != FT_OK)
+        return st;
+    const ft_floquet *seg = p->seg;
+    const size_t n = seg->n_int;
     size_t col = 0;
     for (size_t i = 0; i < p->n_load; i++) {
         if (p->load_rigid[i]) {
@@ -276,58 +525,150 @@ ft_status ft_receptance_eval(ft_receptance_plan *p, double omega, int undamped,
                 alpha[i * p->n_resp + j] = 0.0;
             continue;
         }
-        /* condensed load on the cut, g = -K_BI K_II^-1 F, and the closed cell */
+        /* condensed load on the cut, g = -K_BI K_II^-1 F, and the closed structure */
         double complex uB[4], A[16];
         for (int r = 0; r < 4; r++) {
             double complex acc = 0.0;
             for (size_t k = 0; k < n; k++)
-                acc += fq->Kib[(size_t)r * n + k] * fq->sol[(4 + col) * n + k];
+                acc += seg->Kib[(size_t)r * n + k] * seg->sol[(4 + col) * n + k];
             uB[r] = -acc;
         }
-        memcpy(A, S, sizeof A);
-        for (int r = 0; r < 2; r++)
-            for (int c = 0; c < 2; c++) {
-                A[4 * r + c] += ZL[2 * r + c];
-                A[4 * (r + 2) + c + 2] += ZR[2 * r + c];
-            }
+        closed_matrix(p, &cl, A);
         if (solve4(A, uB) != 0) {
             snprintf(p->errmsg, sizeof p->errmsg, "receptance at %.9g Hz: singular system",
                      omega / (2 * M_PI));
             return FT_ERR_NUMERIC;
         }
-        /* wave amplitudes leaving the loaded cell */
-        const double complex a0 = Ui[0] * uB[2] + Ui[1] * uB[3];
-        const double complex a1 = Ui[2] * uB[2] + Ui[3] * uB[3];
-        const double complex b0 = Vi[0] * uB[0] + Vi[1] * uB[1];
-        const double complex b1 = Vi[2] * uB[0] + Vi[3] * uB[1];
+        /* wave amplitudes leaving the loaded structure */
+        const double complex a0 = cl.Ui[0] * uB[2] + cl.Ui[1] * uB[3];
+        const double complex a1 = cl.Ui[2] * uB[2] + cl.Ui[3] * uB[3];
+        const double complex b0 = cl.Vi[0] * uB[0] + cl.Vi[1] * uB[1];
+        const double complex b1 = cl.Vi[2] * uB[0] + cl.Vi[3] * uB[1];
         for (size_t j = 0; j < p->n_resp; j++) {
             const long m = p->resp_cell[i * p->n_resp + j];
             const size_t node = p->resp_node[i * p->n_resp + j];
             double complex w;
             if (m == 0) {
-                w = node_w(fq, node, uB, (long)col);
+                w = node_w(seg, node, uB, (long)col);
             } else {
                 double complex ub[4];
                 const long k = m > 0 ? m : -m;
-                const double complex e0 = ipow(lam[0], k - 1), e1 = ipow(lam[1], k - 1);
+                const double complex e0 = ipow(cl.lam[0], k - 1), e1 = ipow(cl.lam[1], k - 1);
+                const double complex *U = cl.U, *V = cl.V;
                 if (m > 0) { /* left end: U L^(m-1) a, right end: U L^m a */
                     const double complex c0 = e0 * a0, c1 = e1 * a1;
                     ub[0] = U[0] * c0 + U[1] * c1;
                     ub[1] = U[2] * c0 + U[3] * c1;
-                    ub[2] = U[0] * c0 * lam[0] + U[1] * c1 * lam[1];
-                    ub[3] = U[2] * c0 * lam[0] + U[3] * c1 * lam[1];
+                    ub[2] = U[0] * c0 * cl.lam[0] + U[1] * c1 * cl.lam[1];
+                    ub[3] = U[2] * c0 * cl.lam[0] + U[3] * c1 * cl.lam[1];
                 } else { /* right end: V L^(|m|-1) b, left end: V L^|m| b */
                     const double complex c0 = e0 * b0, c1 = e1 * b1;
                     ub[2] = V[0] * c0 + V[1] * c1;
                     ub[3] = V[2] * c0 + V[3] * c1;
-                    ub[0] = V[0] * c0 * lam[0] + V[1] * c1 * lam[1];
-                    ub[1] = V[2] * c0 * lam[0] + V[3] * c1 * lam[1];
+                    ub[0] = V[0] * c0 * cl.lam[0] + V[1] * c1 * cl.lam[1];
+                    ub[1] = V[2] * c0 * cl.lam[0] + V[3] * c1 * cl.lam[1];
                 }
-                w = node_w(fq, node, ub, -1);
+                w = node_w(p->reg, node, ub, -1);
             }
             alpha[i * p->n_resp + j] = w;
         }
         col++;
+    }
+    return FT_OK;
+}
+
+/* det(S + diag(Z_L, Z_R)) of the undamped closed structure, and whether the regular track
+ * passes a wave at this frequency (then no mode is localised). */
+static ft_status closed_det(ft_receptance_plan *p, double f, double complex *det, int *passing)
+{
+    const double omega = 2.0 * M_PI * f;
+    closure cl;
+    ft_status st = condense_both(p, omega, 1);
+    if (st == FT_OK)
+        st = make_closure(p, omega, 1, &cl);
+    if (st != FT_OK)
+        return st;
+    *passing = cabs(cl.lam[0]) > 1.0 - 1e-12 || cabs(cl.lam[1]) > 1.0 - 1e-12;
+    double complex A[16], d = 1.0;
+    closed_matrix(p, &cl, A);
+    /* Gaussian elimination for the determinant */
+    for (int k = 0; k < 4; k++) {
+        int q = k;
+        for (int i = k + 1; i < 4; i++)
+            if (cabs(A[4 * i + k]) > cabs(A[4 * q + k]))
+                q = i;
+        if (A[4 * q + k] == 0.0) {
+            *det = 0.0;
+            return FT_OK;
+        }
+        if (q != k) {
+            for (int j = 0; j < 4; j++) {
+                double complex t = A[4 * k + j]; A[4 * k + j] = A[4 * q + j]; A[4 * q + j] = t;
+            }
+            d = -d;
+        }
+        d *= A[4 * k + k];
+        for (int i = k + 1; i < 4; i++) {
+            const double complex l = A[4 * i + k] / A[4 * k + k];
+            for (int j = k; j < 4; j++)
+                A[4 * i + j] -= l * A[4 * k + j];
+        }
+    }
+    *det = d;
+    return FT_OK;
+}
+
+ft_status ft_receptance_defect_modes(ft_receptance_plan *p, double f_lo, double f_hi,
+                                     size_t n_scan, double *f_hz, size_t max, size_t *n)
+{
+    *n = 0;
+    if (p->shared) {
+        snprintf(p->errmsg, sizeof p->errmsg, "defect modes: the track has no defect");
+        return FT_ERR_INVALID;
+    }
+    if (!(f_lo > 0.0) || !(f_hi > f_lo) || n_scan < 2) {
+        snprintf(p->errmsg, sizeof p->errmsg, "defect modes: need 0 < f_lo < f_hi, n_scan >= 2");
+        return FT_ERR_INVALID;
+    }
+    double fprev = 0.0, dprev = 0.0;
+    int have_prev = 0;
+    for (size_t i = 0; i < n_scan; i++) {
+        const double f = f_lo + (f_hi - f_lo) * (double)i / (double)(n_scan - 1);
+        double complex det;
+        int passing;
+        ft_status st = closed_det(p, f, &det, &passing);
+        if (st != FT_OK)
+            return st;
+        /* in a stopping band of the undamped track the closed matrix is real */
+        if (passing) {
+            have_prev = 0;
+            continue;
+        }
+        const double d = creal(det);
+        if (have_prev && ((d < 0.0) != (dprev < 0.0))) {
+            double a = fprev, b = f, da = dprev;
+            for (int it = 0; it < 200 && b - a > 1e-10 * b; it++) {
+                const double m = 0.5 * (a + b);
+                double complex dm;
+                if (closed_det(p, m, &dm, &passing) != FT_OK || passing)
+                    break;
+                if ((creal(dm) < 0.0) == (da < 0.0)) {
+                    a = m;
+                    da = creal(dm);
+                } else {
+                    b = m;
+                }
+            }
+            /* a zero, not a pole: the determinant is small at the crossing */
+            double complex dz;
+            const double fz = 0.5 * (a + b);
+            if (closed_det(p, fz, &dz, &passing) == FT_OK && !passing
+                && cabs(dz) < 1e-3 * fmin(fabs(dprev), fabs(d)) && *n < max)
+                f_hz[(*n)++] = fz;
+        }
+        fprev = f;
+        dprev = d;
+        have_prev = 1;
     }
     return FT_OK;
 }

@@ -22,9 +22,11 @@ double complex ft_support_point_stiffness(const ft_support *s, double omega)
     const double complex kp = ft_spring_stiffness(&s->pad, omega, 0);
     if (!s->has_ballast)
         return kp;
-    const double complex kb = ft_spring_stiffness(&s->ballast, omega, 0);
+    const double complex kb = s->hanging ? 0.0 : ft_spring_stiffness(&s->ballast, omega, 0);
     const double ms = s->has_sleeper ? s->sleeper_mass : 0.0;
     const double complex lower = kb - omega * omega * ms;
+    if (lower == 0.0 && kp == 0.0)
+        return 0.0;
     return kp * lower / (kp + lower);
 }
 
@@ -271,6 +273,10 @@ ft_status ft_cell_validate(const ft_cell *cell, char *err, size_t errlen)
         }
         if (s->has_sleeper && (!pos(s->sleeper_mass) || !(s->sleeper_pitch_inertia >= 0.0))) {
             SET_ERR("support %zu: sleeper mass must be > 0 and pitch inertia >= 0", i);
+            return FT_ERR_INVALID;
+        }
+        if (s->hanging && !(s->has_sleeper && s->has_ballast)) {
+            SET_ERR("support %zu: only a sleeper on ballast can hang", i);
             return FT_ERR_INVALID;
         }
         if (s->has_ballast && !spring_ok(&s->ballast)) {

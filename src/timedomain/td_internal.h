@@ -1,0 +1,154 @@
+/* Internals of the time-domain module (not installed). See docs/theory-time-domain.md. */
+#ifndef FT_TD_INTERNAL_H
+#define FT_TD_INTERNAL_H
+
+#include <pthread.h>
+#include <stddef.h>
+
+#include "floqtrack/time_domain.h"
+
+/* ---- beam elements (element.c) -------------------------------------------------------------
+ * A two-node element of length L, dofs (w1, psi1, w2, psi2). Its shape functions are the exact
+ * homogeneous static solutions of the beam theory: w cubic, psi quadratic, linked through the
+ * shear strain gamma = w' - psi = Q / (kappa G A). phi = 12 EI / (kappa G A L^2) (0 for
+ * Euler-Bernoulli and Rayleigh, which gives the Hermite cubics). */
+typedef struct td_beam {
+    double EI;      /* bending stiffness, N m^2                       */
+    double kGA;     /* shear stiffness, N (0: rigid in shear)        */
+    double rhoA;    /* mass per metre, kg/m                           */
+    double rhoI;    /* rotary inertia per metre, kg m (0: none)       */
+} td_beam;
+
+typedef struct td_shape {
+    double L;
+    double phi;
+    double c[16];   /* w(xi) = sum_k xi^k sum_j c[4k + j] u_j, xi = x / L, u = (w1, psi1, w2, psi2) */
+} td_shape;
+
+void td_shape_init(td_shape *s, const td_beam *b, double L);
+/* Deflection and rotation shape functions at xi in [0, 1]. */
+void td_shape_eval(const td_shape *s, double xi, double Nw[4], double Npsi[4]);
+/* Element stiffness and consistent mass (row-major 4x4). */
+void td_element_matrices(const td_shape *s, const td_beam *b, double K[16], double M[16]);
+/* int_0^L f(x) Nw^T Nw dx with f(x) = f0 + f1 x + f2 x^2 (foundation, dampers); and
+ * int_0^L Nw dx. */
+void td_element_winkler(const td_shape *s, double f0, double f1, double f2, double Kf[16]);
+void td_element_load(const td_shape *s, double q[4]);
+/* Clamped-clamped static Green's function of an element: deflection at xi_r of the element with
+ * both ends fixed under a unit force at xi_f (the static correction of a load inside an
+ * element; exact for all three theories). */
+double td_bubble(const td_beam *b, double L, double xi_f, double xi_r);
+
+/* ---- sparse matrices and the Cholesky factor (sparse.c) ---------------------------------- */
+
+/* Symmetric matrices on one pattern, full storage in compressed rows (= columns). */
+typedef struct td_pattern {
+    size_t n;
+    size_t nnz;
+    size_t *rp;     /* n + 1 */
+    int *ci;        /* nnz, sorted within a row */
+    size_t *diag;   /* n: position of (i, i)   */
+} td_pattern;
+
+typedef struct td_triplets {
+    size_t n, cap;
+    int *r, *c;
+    double *v;      /* 4 values per entry: K, M, C (viscous), E (loss stiffness eta k) */
+} td_triplets;
+
+int td_triplets_add(td_triplets *t, long r, long c, double k, double m, double cv, double ce);
+void td_triplets_free(td_triplets *t);
+/* Build the pattern and the four value arrays (each nnz long, allocated). */
+int td_pattern_build(td_pattern *p, size_t n, const td_triplets *t, double *vals[4]);
+void td_pattern_free(td_pattern *p);
+
+/* L L^T = P A P^T by CHOLMOD (simplicial, natural ordering), copied into plain arrays so that
+ * solves are allocation-free and thread-safe. */
+typedef struct td_factor {
+    size_t n;
+    int *Lp, *Li;
+    double *Lx;
+    double *dinv;   /* 1 / L_jj */
+    int *perm;      /* NULL for the identity */
+} td_factor;
+
+/* Factor A given by its full pattern and values; returns FT_OK, FT_ERR_NUMERIC (not positive
+ * definite) or FT_ERR_NOMEM. */
+ft_status td_factor_build(td_factor *f, const td_pattern *p, const double *vals);
+/* x = A^-1 b in place (work: n doubles when perm != NULL, else unused). */
+void td_factor_solve(const td_factor *f, double *x, double *work);
+void td_factor_free(td_factor *f);
+
+/* ---- rail surface (surface.c) --------------------------------------------------------------- */
+/* r(x) with a search hint for measured profiles (monotone queries are O(1)). */
+double td_surface_height(const ft_time_domain_surface *s, double x, size_t *hint);
+/* The shortest wavelength the surface contains (m), INFINITY for a smooth rail. */
+double td_surface_shortest_wavelength(const ft_time_domain_surface *s);
+
+/* ---- the plan (plan.c) --------------------------------------------------------------------- */
+
+typedef struct td_elem {
+    double x0;          /* left node position */
+    long dof[4];        /* global dofs (w1, psi1, w2, psi2); -1: eliminated (rigid support) */
+    size_t shape;       /* index into plan->shapes */
+} td_elem;
+
+/* A hanging sleeper: its ballast spring (heave) acts only in compression beyond the gap. */
+typedef struct td_hang {
+    long dof;           /* sleeper heave dof */
+    double k;           /* ballast stiffness, N/m */
+    double c_visc;      /* ballast damping, N s/m */
+    double k_loss;      /* eta k (mapped to eta k / omega_ref) */
+    double settlement;  /* m */
+    double x;           /* sleeper centre */
+} td_hang;
+
+struct ft_time_domain_plan {
+    ft_cell cell;
+    ft_time_domain_request req;     /* copy; defects and profile point into the plan */
+    ft_time_domain_defect *defects;
+    double *profile;                /* 2 n: x then z */
+    td_beam beam;
+    double eta_rail;
+    double g;
+
+    double length;
+    size_t n_cells, n_supports;
+    size_t n_nodes;
+    double *node_x;
+    size_t n_elem;
+    td_elem *elem;
+    size_t n_shapes;
+    td_shape *shapes;
+    double element_max;
+    size_t n_dof;
+
+    size_t n_hang;
+    td_hang *hang;
+
+    td_pattern pat;
+    double *K, *M, *Cv, *Ce;        /* nnz each */
+    double *f_grav;                 /* n_dof */
+    td_factor Kst;                  /* static stiffness */
+
+    double f_max, dt;               /* moving runs */
+    double abs_len, abs_damp;
+    double win0, win1;              /* result window (auto or requested) */
+    int auto_window;
+
+    pthread_mutex_t lock;
+    int lock_ok;
+    char errmsg[256];
+};
+
+/* Record an error (thread-safe) and return st. */
+ft_status td_fail(ft_time_domain_plan *p, ft_status st, const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 3, 4)))
+#endif
+    ;
+
+/* The element containing x (the last one for x = length) and the local coordinate. */
+size_t td_find_element(const ft_time_domain_plan *p, double x, size_t hint, double *xi);
+
+#endif
