@@ -101,6 +101,8 @@ typedef struct ft_receptance_request {
     size_t n_resp;            /* responses, as offsets from the load point (m); 0: point only */
     const double *response_offsets;
     double tdr_load_offset;   /* EN 15461 excitation point, m from a support; < 0: mid-span  */
+    size_t n_defects;         /* local defects (the decay rate stays that of the regular track) */
+    const struct ft_defect *defects;
 } ft_receptance_request;
 
 typedef struct ft_resonance {
@@ -122,6 +124,8 @@ typedef struct ft_receptance_result {
     double *third_f_hz, *third_db_per_m; /* one-third octave bands (exact base-10 centres) */
     size_t n_resonances;
     ft_resonance *resonances;
+    size_t n_defect_modes;             /* localised modes of the defects (undamped), Hz     */
+    double *defect_modes_hz;
 } ft_receptance_result;
 
 /* The EN 15461 measurement positions, in sleeper spacings (29 values). */

@@ -50,6 +50,7 @@ typedef struct ft_study_custom_support {
 
 #define FT_STUDY_MAX_LOADS 16
 #define FT_STUDY_MAX_RESPONSES 64
+#define FT_STUDY_MAX_DEFECTS 32
 
 /* analyses.receptance as written (the CLI builds an ft_receptance_request from it). */
 typedef struct ft_study_receptance {
@@ -94,6 +95,8 @@ typedef struct ft_study {
     ft_study_receptance receptance;
     int moving_enabled;
     ft_study_moving moving;
+    size_t n_defects;                      /* local defects (top-level key defects)  */
+    ft_defect defects[FT_STUDY_MAX_DEFECTS];
 } ft_study;
 
 /* One case of a study: the study itself, and for a sweep the key paths and values that make

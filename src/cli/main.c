@@ -257,7 +257,8 @@ static int run_case(const char *file, size_t index, int is_sweep, const ft_study
             .n_resp = sr->n_resp, .response_offsets = sr->response_at,
             .tdr_load_offset = sr->tdr_load_at.kind == FT_POS_MIDSPAN ? -1.0
                                : sr->tdr_load_at.kind == FT_POS_SUPPORT ? 0.0
-                                                                        : sr->tdr_load_at.offset};
+                                                                        : sr->tdr_load_at.offset,
+            .n_defects = study->n_defects, .defects = study->defects};
         char msg[512];
         st = ft_receptance_analyse(&cell, &rq, &res->rec, msg, sizeof msg);
         if (st != FT_OK) {
@@ -324,8 +325,10 @@ static int stage_json(ft_stage *stage, const char *name, struct json_object *j)
 
 /* receptance.csv, decay_rate.csv, tdr_third_octave.csv and resonances.csv */
 static ft_status receptance_tables(const ft_receptance_result *r, const ft_study_receptance *sr,
-                                   ft_table *t[4])
+                                   ft_table *t[5])
 {
+    static const char *const mn[] = {"mode", "f_hz"};
+    static const ft_column_type mt[] = {FT_COL_INT, FT_COL_DOUBLE};
     static const char *const rn[] = {"f_hz", "load_at", "response_at", "re_m_per_n",
                                      "im_m_per_n", "abs_m_per_n", "phase_deg"};
     static const ft_column_type rt[] = {FT_COL_DOUBLE, FT_COL_TEXT, FT_COL_TEXT, FT_COL_DOUBLE,
@@ -343,6 +346,13 @@ static ft_status receptance_tables(const ft_receptance_result *r, const ft_study
         st = ft_table_create(&t[2], 2, tn, tt);
     if (st == FT_OK)
         st = ft_table_create(&t[3], 4, sn, stt);
+    if (st == FT_OK)
+        st = ft_table_create(&t[4], 2, mn, mt);
+    for (size_t k = 0; st == FT_OK && k < r->n_defect_modes; k++) {
+        const double dv[] = {0, r->defect_modes_hz[k]};
+        const long iv[] = {(long)k + 1, 0};
+        st = ft_table_add_row(t[4], dv, iv, NULL);
+    }
     /* response labels: the load's own label, or the position from the support in metres */
     char (*labels)[32] = calloc(r->n_load * r->n_resp, sizeof *labels);
     if (!labels)
@@ -481,18 +491,21 @@ static int stage_case(ft_stage *stage, const case_result *res, const ft_study *s
         json_object_object_add(run, "bands", bands_summary(&res->bands));
     }
     if (res->has_rec) {
-        ft_table *t[4] = {NULL, NULL, NULL, NULL};
-        static const char *const names[4] = {"receptance.csv", "decay_rate.csv",
-                                             "tdr_third_octave.csv", "resonances.csv"};
+        ft_table *t[5] = {NULL, NULL, NULL, NULL, NULL};
+        static const char *const names[5] = {"receptance.csv", "decay_rate.csv",
+                                             "tdr_third_octave.csv", "resonances.csv",
+                                             "defect_modes.csv"};
         ft_status st = receptance_tables(&res->rec, &study->receptance, t);
         if (st != FT_OK)
             snprintf(err, sizeof err, "receptance tables: %s", ft_status_string(st));
-        for (size_t i = 0; i < 4 && st == FT_OK; i++) {
+        for (size_t i = 0; i < 5 && st == FT_OK; i++) {
+            if (i == 4 && study->n_defects == 0)
+                continue;
             st = ft_stage_table(stage, names[i], t[i], err, sizeof err);
             if (st == FT_OK)
                 json_object_array_add(outputs, json_object_new_string(names[i]));
         }
-        for (size_t i = 0; i < 4; i++)
+        for (size_t i = 0; i < 5; i++)
             ft_table_destroy(t[i]);
         if (st != FT_OK) {
             fprintf(stderr, "floqtrack: %s\n", err);

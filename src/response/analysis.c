@@ -98,6 +98,7 @@ void ft_receptance_result_free(ft_receptance_result *r)
     free(r->third_f_hz);
     free(r->third_db_per_m);
     free(r->resonances);
+    free(r->defect_modes_hz);
     memset(r, 0, sizeof *r);
 }
 
@@ -336,8 +337,9 @@ ft_status ft_receptance_analyse(const ft_cell *cell, const ft_receptance_request
         ft_position_label(&req->load_at[i], r->load_labels[i], sizeof r->load_labels[i]);
         for (size_t j = 0; j < r->n_resp; j++)
             xr[i * r->n_resp + j] = xl[i] + r->resp_offsets[j];
-        st = ft_receptance_plan_create(&plans[i], cell, &xl[i], 1, &xr[i * r->n_resp], r->n_resp,
-                                       req->f_max);
+        st = ft_receptance_plan_create_defects(&plans[i], cell, req->defects, req->n_defects,
+                                               &xl[i], 1, &xr[i * r->n_resp], r->n_resp,
+                                               req->f_max);
         if (st != FT_OK) {
             SET_ERR("%s", ft_receptance_errmsg(plans[i]));
             goto out;
@@ -359,11 +361,25 @@ ft_status ft_receptance_analyse(const ft_cell *cell, const ft_receptance_request
         /* Resonances are searched on the point receptances: a plan whose responses are the
          * load points themselves (response column 0 of every load). */
         ft_receptance_plan *pp = NULL;
-        st = ft_receptance_plan_create(&pp, cell, xl, r->n_load, xl, r->n_load, req->f_max);
+        st = ft_receptance_plan_create_defects(&pp, cell, req->defects, req->n_defects, xl,
+                                               r->n_load, xl, r->n_load, req->f_max);
         if (st == FT_OK)
             st = resonances(cell, req, pp, r, err, errlen);
         else
             SET_ERR("%s", ft_receptance_errmsg(pp));
+        if (st == FT_OK && req->n_defects > 0) {
+            /* localised modes: scan at least 4000 frequencies (a mode is a sign change of the
+             * closed determinant inside a stopping band) */
+            const size_t n_scan = r->n_freq * 4 > 4000 ? r->n_freq * 4 : 4000;
+            r->defect_modes_hz = malloc(64 * sizeof *r->defect_modes_hz);
+            if (!r->defect_modes_hz)
+                st = FT_ERR_NOMEM;
+            else
+                st = ft_receptance_defect_modes(pp, req->f_min, req->f_max, n_scan,
+                                                r->defect_modes_hz, 64, &r->n_defect_modes);
+            if (st != FT_OK && st != FT_ERR_NOMEM)
+                SET_ERR("%s", ft_receptance_errmsg(pp));
+        }
         ft_receptance_plan_destroy(pp);
     }
 out:

@@ -1113,7 +1113,74 @@ static ft_status parse_analyses(vctx *c, const ft__ynode *n, ft_study *s)
 /* ---- the whole study ------------------------------------------------------------------------ */
 
 static const char *const top_keys[] = {
-    "title", "rail", "support", "support_types", "foundation", "layout", "analyses", "sweep", NULL};
+    "title", "rail", "support", "support_types", "foundation", "layout", "defects", "analyses",
+    "sweep", NULL};
+static const char *const defect_keys[] = {"sleeper", "kind", "gap", "stiffness_factor", NULL};
+static const char *const defect_kinds[] = {"hanging", "fractured", "missing", NULL};
+
+static ft_status parse_defects(vctx *c, const ft__ynode *n, ft_study *s)
+{
+    char got[64];
+    ft_status st = FT_OK;
+    if (n->kind != FT__Y_SEQ || n->n > FT_STUDY_MAX_DEFECTS)
+        return fail(c, n, "expected a list of at most %d defects {sleeper, kind, ...} (got %s)",
+                    FT_STUDY_MAX_DEFECTS, describe(n, got, sizeof got));
+    if (s->layout.kind == FT_LAYOUT_CONTINUOUS && n->n > 0)
+        return fail(c, n, "a continuous foundation has no sleepers to be defective");
+    for (size_t i = 0; i < n->n && st == FT_OK; i++) {
+        const ft__ynode *e = n->items[i], *v;
+        ft_defect *d = &s->defects[i];
+        long long sl = 0;
+        int has;
+        size_t mark = push_index(c, i);
+        memset(d, 0, sizeof *d);
+        if ((st = want_map(c, e, " {sleeper, kind, gap | stiffness_factor}")) != FT_OK ||
+            (st = check_keys(c, e, defect_keys)) != FT_OK ||
+            (st = int_key(c, e, "sleeper", -100000, 100000, &sl, &has)) != FT_OK) {
+            pop(c, mark);
+            break;
+        }
+        if (!has) {
+            st = key_fail(c, e, "sleeper", "missing required key (index of the sleeper: 0 is the "
+                                           "first support of the cell, counted along the rail)");
+            pop(c, mark);
+            break;
+        }
+        d->sleeper = (long)sl;
+        for (size_t k = 0; k < i; k++)
+            if (s->defects[k].sleeper == d->sleeper) {
+                st = key_fail(c, e, "sleeper", "sleeper %ld already has a defect", d->sleeper);
+                break;
+            }
+        if (st == FT_OK && !(v = ft__ymap_get(e, "kind")))
+            st = key_fail(c, e, "kind", "missing required key (hanging, fractured or missing)");
+        if (st == FT_OK) {
+            int idx = 0;
+            size_t m2 = push_key(c, "kind");
+            st = as_word(c, v, "defect kind", defect_kinds, &idx);
+            pop(c, m2);
+            d->kind = (ft_defect_kind)idx;
+        }
+        if (st == FT_OK && d->kind == FT_DEFECT_HANGING)
+            st = num_key(c, e, "gap", 1, R_POS, &d->gap, NULL, " (the gap under the sleeper, m)");
+        else if (st == FT_OK && ft__ymap_get(e, "gap"))
+            st = key_fail(c, e, "gap", "only a hanging sleeper has a gap");
+        if (st == FT_OK && d->kind == FT_DEFECT_FRACTURED) {
+            st = num_key(c, e, "stiffness_factor", 1, R_POS, &d->stiffness_factor, NULL,
+                         " (what remains of the pad and ballast stiffness, 0 < factor <= 1)");
+            if (st == FT_OK && d->stiffness_factor > 1.0)
+                st = key_fail(c, e, "stiffness_factor", "must be <= 1 (got %g)",
+                              d->stiffness_factor);
+        } else if (st == FT_OK && ft__ymap_get(e, "stiffness_factor")) {
+            st = key_fail(c, e, "stiffness_factor", "only a fractured sleeper has a stiffness_factor");
+        }
+        pop(c, mark);
+    }
+    if (st == FT_OK)
+        s->n_defects = n->n;
+    return st;
+}
+
 
 static void default_title(const char *path, char *title, size_t cap)
 {
@@ -1248,6 +1315,14 @@ ft_status ft__study_from_tree(const ft__ynode *root, const char *study_path, con
     pop(c, mark);
     if (st != FT_OK)
         goto out;
+
+    if ((v = ft__ymap_get(root, "defects"))) {
+        mark = push_key(c, "defects");
+        st = parse_defects(c, v, s);
+        pop(c, mark);
+        if (st != FT_OK)
+            goto out;
+    }
 
     if (!(v = ft__ymap_get(root, "analyses"))) {
         st = key_fail(c, root, "analyses",

@@ -302,6 +302,21 @@ static struct json_object *build(const ft_study *s)
         bad |= put_obj(analyses, "bands", bands_json(&s->bands));
     if (!bad && s->receptance_enabled)
         bad |= put_obj(analyses, "receptance", receptance_json(&s->receptance));
+    if (!bad && s->n_defects > 0) {
+        static const char *const kinds[] = {"hanging", "fractured", "missing"};
+        struct json_object *arr = json_object_new_array();
+        bad |= put_obj(o, "defects", arr);
+        for (size_t i = 0; !bad && i < s->n_defects; i++) {
+            const ft_defect *d = &s->defects[i];
+            struct json_object *e = json_object_new_object();
+            bad |= put_int(e, "sleeper", d->sleeper) | put_str(e, "kind", kinds[d->kind]);
+            if (d->kind == FT_DEFECT_HANGING)
+                bad |= put_num(e, "gap", d->gap);
+            if (d->kind == FT_DEFECT_FRACTURED)
+                bad |= put_num(e, "stiffness_factor", d->stiffness_factor);
+            bad |= json_object_array_add(arr, e) != 0;
+        }
+    }
     if (!bad && s->moving_enabled)
         bad |= put_obj(analyses, "moving_load", moving_json(&s->moving));
     if (bad) {

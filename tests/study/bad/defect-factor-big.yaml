@@ -1,0 +1,20 @@
+# expect: 18:53: defects[0].stiffness_factor: must be <= 1
+rail:
+  beam: timoshenko
+  E: 2.1e11
+  I: 3.055e-5
+  mass: 60.0
+  A: 7.69e-3
+  G: 8.1e10
+  kappa: 0.4
+support:
+  pad: {stiffness: 120e6, loss_factor: 0.25}
+  sleeper: {mass: 140}
+  ballast: {stiffness: 50e6, loss_factor: 1.0}
+layout:
+  kind: classic
+  spacing: 0.6
+defects:
+  - {sleeper: 2, kind: fractured, stiffness_factor: 1.5}
+analyses:
+  receptance: {f_min: 10, f_max: 100}
