@@ -140,6 +140,27 @@ ft_status ft_receptance_analyse(const ft_cell *cell, const ft_receptance_request
                                 ft_receptance_result *result, char *err, size_t errlen);
 void ft_receptance_result_free(ft_receptance_result *result);
 
+/* ---- layout comparison ------------------------------------------------------------------ */
+
+/* Headline figures of one track for a side-by-side comparison of layouts and support chains.
+ * NaN where a figure does not exist (no spans on a continuous foundation, no stopping band). */
+typedef struct ft_layout_metrics {
+    double pp1_hz;                  /* pinned-pinned mode 1 of the longest span               */
+    double pp_peak_hz;              /* the mid-span point-receptance peak near it             */
+    double pp_ratio;                /* |alpha_midspan| / |alpha_support| at pp_peak_hz        */
+    double peak_receptance_m_per_n; /* largest point receptance (support or mid-span)         */
+    double peak_f_hz;
+    double stop1_lo_hz, stop1_hi_hz; /* first stopping band that reaches above pp1_hz         */
+    double stop1_width_hz;
+    double decay_db_per_m[4];       /* EN 15461, one-third octave bands 250, 500, 1000, 2000 Hz */
+    ft_receptance_result rec;       /* the point receptances and decay rates behind them      */
+} ft_layout_metrics;
+
+/* Compute the metrics on 10 Hz - 5 kHz (400 frequencies, log; band edges on the undamped model). */
+ft_status ft_layout_metrics_compute(const ft_cell *cell, ft_layout_metrics *metrics, char *err,
+                                    size_t errlen);
+void ft_layout_metrics_free(ft_layout_metrics *metrics);
+
 #ifdef __cplusplus
 }
 #endif

@@ -103,6 +103,7 @@ typedef struct ft_study {
  * this case (values as YAML text, as written). */
 typedef struct ft_study_case {
     ft_study study;
+    char name[64];       /* compare: the variant's name (its output folder); else ""    */
     size_t n_swept;
     char **swept_paths;
     char **swept_values;
@@ -111,6 +112,7 @@ typedef struct ft_study_case {
 typedef struct ft_study_set {
     char *path;          /* the study file                         */
     int is_sweep;        /* 1 when the file had a sweep: key       */
+    int is_compare;      /* 1 when the file had a compare: key     */
     size_t n_cases;
     ft_study_case *cases;
 } ft_study_set;

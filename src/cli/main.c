@@ -43,6 +43,8 @@ typedef struct case_result {
     ft_spring mov_foundation;
     size_t n_const;
     double *const_speed, *const_w; /* constant load F0: |w| under the load against speed */
+    ft_layout_metrics metrics;     /* compare: headline figures of the variant          */
+    int has_metrics;
 } case_result;
 
 static double now_seconds(void)
@@ -145,21 +147,22 @@ static ft_spring moving_foundation(const ft_cell *cell, int *equivalent)
     return f;
 }
 
-static void report(const char *file, size_t index, int is_sweep, const char *msg)
+/* One error line: "FILE: [case 3: | variant soft: ]message". */
+static void report(const char *file, const char *label, const char *msg)
 {
-    if (is_sweep)
-        fprintf(stderr, "%s: case %zu: %s\n", file, index + 1, msg);
+    if (label)
+        fprintf(stderr, "%s: %s: %s\n", file, label, msg);
     else
         fprintf(stderr, "%s: %s\n", file, msg);
 }
 
-static int run_moving(const char *file, size_t index, int is_sweep, const ft_cell *cell,
+static int run_moving(const char *file, const char *label, const ft_cell *cell,
                       const ft_study_moving *m, case_result *res)
 {
     char err[512];
     res->mov_foundation = moving_foundation(cell, &res->mov_equivalent);
     if (!(res->mov_foundation.stiffness > 0.0)) {
-        report(file, index, is_sweep, "moving_load: the track has no elastic support to smear "
+        report(file, label, "moving_load: the track has no elastic support to smear "
                                       "into a foundation (rigid supports)");
         return EXIT_USAGE;
     }
@@ -176,7 +179,7 @@ static int run_moving(const char *file, size_t index, int is_sweep, const ft_cel
         ft_moving_continuous_check_request(&cell->rail, &res->mov_foundation, &rq, err, sizeof err);
         char msg[600];
         snprintf(msg, sizeof msg, "moving_load: %s", err);
-        report(file, index, is_sweep, msg);
+        report(file, label, msg);
         return EXIT_USAGE;
     }
     if (st == FT_OK)
@@ -185,7 +188,7 @@ static int run_moving(const char *file, size_t index, int is_sweep, const ft_cel
         char msg[600];
         snprintf(msg, sizeof msg, "moving_load: %s",
                  plan ? ft_moving_continuous_errmsg(plan) : ft_status_string(st));
-        report(file, index, is_sweep, msg);
+        report(file, label, msg);
         ft_moving_continuous_plan_destroy(plan);
         return st == FT_ERR_NOMEM || st == FT_ERR_NUMERIC ? EXIT_NUMERIC : EXIT_USAGE;
     }
@@ -208,7 +211,7 @@ static int run_moving(const char *file, size_t index, int is_sweep, const ft_cel
             if (st != FT_OK) {
                 snprintf(err, sizeof err, "moving_load: constant load at %g m/s: %s", v,
                          ft_status_string(st));
-                report(file, index, is_sweep, err);
+                report(file, label, err);
                 return EXIT_NUMERIC;
             }
             res->const_speed[i] = v;
@@ -218,17 +221,14 @@ static int run_moving(const char *file, size_t index, int is_sweep, const ft_cel
     return 0;
 }
 
-static int run_case(const char *file, size_t index, int is_sweep, const ft_study *study,
-                    case_result *res)
+static int run_case(const char *file, const char *label, const ft_study *study,
+                    int want_metrics, case_result *res)
 {
     char err[512];
     ft_cell cell;
     ft_status st = ft_study_build_cell(study, &cell, err, sizeof err);
     if (st != FT_OK) {
-        if (is_sweep)
-            fprintf(stderr, "%s: case %zu: %s\n", file, index + 1, err);
-        else
-            fprintf(stderr, "%s: %s\n", file, err);
+        report(file, label, err);
         return st == FT_ERR_NOMEM ? EXIT_NUMERIC : EXIT_USAGE;
     }
     int rc = 0;
@@ -238,11 +238,7 @@ static int run_case(const char *file, size_t index, int is_sweep, const ft_study
         if (st == FT_OK)
             st = ft_bands_execute(plan, &res->bands);
         if (st != FT_OK) {
-            const char *msg = plan ? ft_bands_errmsg(plan) : ft_status_string(st);
-            if (is_sweep)
-                fprintf(stderr, "%s: case %zu: %s\n", file, index + 1, msg);
-            else
-                fprintf(stderr, "%s: %s\n", file, msg);
+            report(file, label, plan ? ft_bands_errmsg(plan) : ft_status_string(st));
             rc = st == FT_ERR_INVALID ? EXIT_USAGE : EXIT_NUMERIC;
         } else {
             res->has_bands = 1;
@@ -262,17 +258,23 @@ static int run_case(const char *file, size_t index, int is_sweep, const ft_study
         char msg[512];
         st = ft_receptance_analyse(&cell, &rq, &res->rec, msg, sizeof msg);
         if (st != FT_OK) {
-            if (is_sweep)
-                fprintf(stderr, "%s: case %zu: %s\n", file, index + 1, msg);
-            else
-                fprintf(stderr, "%s: %s\n", file, msg);
+            report(file, label, msg);
             rc = st == FT_ERR_INVALID ? EXIT_USAGE : EXIT_NUMERIC;
         } else {
             res->has_rec = 1;
         }
     }
     if (rc == 0 && study->moving_enabled)
-        rc = run_moving(file, index, is_sweep, &cell, &study->moving, res);
+        rc = run_moving(file, label, &cell, &study->moving, res);
+    if (rc == 0 && want_metrics) {
+        st = ft_layout_metrics_compute(&cell, &res->metrics, err, sizeof err);
+        if (st != FT_OK) {
+            report(file, label, err);
+            rc = st == FT_ERR_INVALID ? EXIT_USAGE : EXIT_NUMERIC;
+        } else {
+            res->has_metrics = 1;
+        }
+    }
     ft_cell_free(&cell);
     return rc;
 }
@@ -635,6 +637,83 @@ static ft_table *cases_table(const ft_study_set *set, const case_result *res)
     return t;
 }
 
+/* A number for a text column: empty where it does not exist (NaN). */
+static const char *num_text(double v, char *buf)
+{
+    if (!isfinite(v))
+        return "";
+    buf[ft_fmt_double17(v, buf)] = '\0';
+    return buf;
+}
+
+/* comparison.csv, comparison_receptance.csv and comparison_decay.csv of a compare study. */
+static int stage_comparison(ft_stage *stage, const ft_study_set *set, const case_result *res)
+{
+    static const char *const cn[] = {"variant", "changes", "pp1_hz", "pp_peak_hz",
+                                     "pp_ratio_midspan_to_support", "peak_receptance_m_per_n",
+                                     "peak_f_hz", "stop1_lo_hz", "stop1_hi_hz", "stop1_width_hz",
+                                     "decay_250hz_db_per_m", "decay_500hz_db_per_m",
+                                     "decay_1000hz_db_per_m", "decay_2000hz_db_per_m"};
+    ft_column_type ct[14];
+    for (int i = 0; i < 14; i++)
+        ct[i] = FT_COL_TEXT;
+    static const char *const rn[] = {"variant", "f_hz", "load_at", "abs_m_per_n"};
+    static const ft_column_type rt[] = {FT_COL_TEXT, FT_COL_DOUBLE, FT_COL_TEXT, FT_COL_DOUBLE};
+    static const char *const dn[] = {"variant", "f_hz", "decay_db_per_m"};
+    static const ft_column_type dt[] = {FT_COL_TEXT, FT_COL_DOUBLE, FT_COL_DOUBLE};
+    ft_table *tc = NULL, *tr = NULL, *td = NULL;
+    char err[512] = "";
+    ft_status st = ft_table_create(&tc, 14, cn, ct);
+    if (st == FT_OK)
+        st = ft_table_create(&tr, 4, rn, rt);
+    if (st == FT_OK)
+        st = ft_table_create(&td, 3, dn, dt);
+    for (size_t c = 0; st == FT_OK && c < set->n_cases; c++) {
+        const ft_layout_metrics *m = &res[c].metrics;
+        const ft_study_case *sc = &set->cases[c];
+        char changes[1024] = "", nb[12][32];
+        size_t used = 0;
+        for (size_t k = 0; k < sc->n_swept && used < sizeof changes; k++)
+            used += (size_t)snprintf(changes + used, sizeof changes - used, "%s%s=%s",
+                                     k ? "; " : "", sc->swept_paths[k], sc->swept_values[k]);
+        const double v[12] = {m->pp1_hz, m->pp_peak_hz, m->pp_ratio, m->peak_receptance_m_per_n,
+                              m->peak_f_hz, m->stop1_lo_hz, m->stop1_hi_hz, m->stop1_width_hz,
+                              m->decay_db_per_m[0], m->decay_db_per_m[1], m->decay_db_per_m[2],
+                              m->decay_db_per_m[3]};
+        const char *sv[14] = {sc->name, changes};
+        for (int i = 0; i < 12; i++)
+            sv[2 + i] = num_text(v[i], nb[i]);
+        st = ft_table_add_row(tc, NULL, NULL, sv);
+        const ft_receptance_result *r = &m->rec;
+        for (size_t l = 0; st == FT_OK && l < r->n_load; l++)
+            for (size_t k = 0; st == FT_OK && k < r->n_freq; k++) {
+                const double dv[] = {0, r->f_hz[k], 0,
+                                     cabs(r->alpha[(k * r->n_load + l) * r->n_resp])};
+                const char *const s2[] = {sc->name, NULL, r->load_labels[l], NULL};
+                st = ft_table_add_row(tr, dv, NULL, s2);
+            }
+        for (size_t k = 0; st == FT_OK && k < r->n_third; k++) {
+            const double dv[] = {0, r->third_f_hz[k], r->third_db_per_m[k]};
+            const char *const s3[] = {sc->name, NULL, NULL};
+            st = ft_table_add_row(td, dv, NULL, s3);
+        }
+    }
+    if (st == FT_OK)
+        st = ft_stage_table(stage, "comparison.csv", tc, err, sizeof err);
+    if (st == FT_OK)
+        st = ft_stage_table(stage, "comparison_receptance.csv", tr, err, sizeof err);
+    if (st == FT_OK)
+        st = ft_stage_table(stage, "comparison_decay.csv", td, err, sizeof err);
+    ft_table_destroy(tc);
+    ft_table_destroy(tr);
+    ft_table_destroy(td);
+    if (st != FT_OK) {
+        fprintf(stderr, "floqtrack: comparison: %s\n", err[0] ? err : ft_status_string(st));
+        return -1;
+    }
+    return 0;
+}
+
 static void print_summary(const char *dir, const ft_study *study, const case_result *res)
 {
     printf("%s: %s\n", dir, study->title);
@@ -677,12 +756,14 @@ static int write_all(const cli_options *o, const ft_study_set *set, case_result 
     }
     for (size_t c = 0; c < n && rc == 0; c++) {
         const size_t len = strlen(o->outdir) + 32;
-        dirs[c] = malloc(len);
+        dirs[c] = malloc(len + 64);
         if (!dirs[c]) {
             rc = EXIT_NUMERIC;
             break;
         }
-        if (set->is_sweep)
+        if (set->is_compare)
+            snprintf(dirs[c], len + 64, "%s/%s", o->outdir, set->cases[c].name);
+        else if (set->is_sweep)
             snprintf(dirs[c], len, "%s/case-%03zu", o->outdir, c + 1);
         else
             snprintf(dirs[c], len, "%s", o->outdir);
@@ -697,8 +778,10 @@ static int write_all(const cli_options *o, const ft_study_set *set, case_result 
             rc = EXIT_NUMERIC;
             break;
         }
-        if (set->is_sweep) {
+        if (set->is_sweep || set->is_compare) {
             json_object_object_add(runs[c], "case", json_object_new_int64((int64_t)c + 1));
+            if (set->is_compare)
+                json_object_object_add(runs[c], "variant", json_object_new_string(set->cases[c].name));
             struct json_object *sw = json_object_new_object();
             for (size_t k = 0; k < set->cases[c].n_swept; k++)
                 json_object_object_add(sw, set->cases[c].swept_paths[k],
@@ -717,13 +800,16 @@ static int write_all(const cli_options *o, const ft_study_set *set, case_result 
                 rc = EXIT_NUMERIC;
         }
     }
-    if (rc == 0 && set->is_sweep) {
+    if (rc == 0 && (set->is_sweep || set->is_compare)) {
         stages[n] = ft_stage_create(o->outdir);
-        ft_table *t = cases_table(set, res);
+        ft_table *t = set->is_compare ? NULL : cases_table(set, res);
         struct json_object *top = run_header(o);
-        if (!stages[n] || !t || !top) {
+        if (!stages[n] || (!t && !set->is_compare) || !top) {
             rc = EXIT_NUMERIC;
-        } else if (ft_stage_table(stages[n], "cases.csv", t, err, sizeof err) != FT_OK) {
+        } else if (set->is_compare && stage_comparison(stages[n], set, res) != 0) {
+            rc = EXIT_NUMERIC;
+        } else if (!set->is_compare
+                   && ft_stage_table(stages[n], "cases.csv", t, err, sizeof err) != FT_OK) {
             fprintf(stderr, "floqtrack: %s\n", err);
             rc = EXIT_NUMERIC;
         } else {
@@ -731,6 +817,8 @@ static int write_all(const cli_options *o, const ft_study_set *set, case_result 
             for (size_t c = 0; c < n; c++) {
                 struct json_object *e = json_object_new_object();
                 json_object_object_add(e, "case", json_object_new_int64((int64_t)c + 1));
+                if (set->is_compare)
+                    json_object_object_add(e, "variant", json_object_new_string(set->cases[c].name));
                 json_object_object_add(e, "folder", json_object_new_string(dirs[c]));
                 struct json_object *sw = json_object_new_object();
                 for (size_t k = 0; k < set->cases[c].n_swept; k++)
@@ -796,6 +884,12 @@ static int write_all(const cli_options *o, const ft_study_set *set, case_result 
         if (set->is_sweep && ft_plot_render("cases.gp", o->outdir, set->cases[0].study.title,
                                             "cases", err, sizeof err) != FT_OK)
             fprintf(stderr, "floqtrack: warning: no sweep plot: %s\n", err);
+        if (set->is_compare
+            && (ft_plot_render("comparison_receptance.gp", o->outdir, set->cases[0].study.title,
+                               "comparison_receptance", err, sizeof err) != FT_OK
+                || ft_plot_render("comparison_decay.gp", o->outdir, set->cases[0].study.title,
+                                  "comparison_decay", err, sizeof err) != FT_OK))
+            fprintf(stderr, "floqtrack: warning: no comparison plot: %s\n", err);
     }
     if (rc == 0 && !o->quiet)
         for (size_t c = 0; c < n; c++)
@@ -860,8 +954,15 @@ static int command_run(const cli_options *o, int write)
         return EXIT_NUMERIC;
     }
     const double t1 = now_seconds();
-    for (size_t c = 0; c < set.n_cases && rc == 0; c++)
-        rc = run_case(o->study, c, set.is_sweep, &set.cases[c].study, &res[c]);
+    for (size_t c = 0; c < set.n_cases && rc == 0; c++) {
+        char label[96];
+        if (set.is_compare)
+            snprintf(label, sizeof label, "variant %s", set.cases[c].name);
+        else
+            snprintf(label, sizeof label, "case %zu", c + 1);
+        rc = run_case(o->study, set.is_sweep || set.is_compare ? label : NULL,
+                      &set.cases[c].study, set.is_compare, &res[c]);
+    }
     const double t_solve = now_seconds() - t1;
     if (rc == 0)
         rc = write_all(o, &set, res, t_load, t_solve);
@@ -871,6 +972,7 @@ static int command_run(const cli_options *o, int write)
         ft_moving_continuous_result_free(&res[c].mov);
         free(res[c].const_speed);
         free(res[c].const_w);
+        ft_layout_metrics_free(&res[c].metrics);
     }
     free(res);
     ft_study_set_free(&set);

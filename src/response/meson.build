@@ -1,1 +1,1 @@
-ft_sources += files('analysis.c')
+ft_sources += files('analysis.c', 'compare.c')

@@ -368,9 +368,120 @@ done:
     return st;
 }
 
+/* A compare variant name: a folder name. */
+static int good_name(const ft__ynode *n)
+{
+    if (n->kind != FT__Y_SCALAR || n->len == 0 || n->len > 63)
+        return 0;
+    if (n->text[0] == '.')
+        return 0;
+    for (size_t i = 0; i < n->len; i++) {
+        const char ch = n->text[i];
+        if (!((ch >= 'a' && ch <= 'z') || (ch >= 'A' && ch <= 'Z') || (ch >= '0' && ch <= '9') ||
+              ch == '-' || ch == '_' || ch == '.'))
+            return 0;
+    }
+    return 1;
+}
+
+/* Check the compare list: 1 to 64 mappings, each with a unique, folder-safe name. */
+static ft_status read_compare(const ft__ynode *cmp, ft_diag *diag)
+{
+    if (cmp->kind != FT__Y_SEQ || cmp->n == 0 || cmp->n > 64) {
+        ft__diag_set(diag, cmp->file, cmp->line, cmp->column, "compare",
+                     "expected a list of 1 to 64 variants, e.g. - {name: soft-pads, "
+                     "support.pad.stiffness: 60e6}");
+        return FT_ERR_STUDY;
+    }
+    for (size_t i = 0; i < cmp->n; i++) {
+        const ft__ynode *v = cmp->items[i], *name;
+        char where[64];
+        snprintf(where, sizeof where, "compare[%zu]", i);
+        if (v->kind != FT__Y_MAP) {
+            ft__diag_set(diag, v->file, v->line, v->column, where,
+                         "expected a mapping {name, key.path: value, ...}");
+            return FT_ERR_STUDY;
+        }
+        if (!(name = ft__ymap_get(v, "name"))) {
+            ft__diag_set(diag, v->file, v->line, v->column, where,
+                         "missing required key name (the variant's output folder)");
+            return FT_ERR_STUDY;
+        }
+        snprintf(where, sizeof where, "compare[%zu].name", i);
+        if (!good_name(name)) {
+            ft__diag_set(diag, name->file, name->line, name->column, where,
+                         "expected a folder name: letters, digits, '-', '_', '.' (at most 63)");
+            return FT_ERR_STUDY;
+        }
+        for (size_t j = 0; j < i; j++) {
+            const ft__ynode *other = ft__ymap_get(cmp->items[j], "name");
+            if (other->len == name->len && memcmp(other->text, name->text, name->len) == 0) {
+                ft__diag_set(diag, name->file, name->line, name->column, where,
+                             "two variants are named %s", name->text);
+                return FT_ERR_STUDY;
+            }
+        }
+    }
+    return FT_OK;
+}
+
+/* Build variant vi: a copy of the document with the variant's keys set, validated. */
+static ft_status build_variant(const ft__ynode *root, const char *path, const ft__ynode *var,
+                               size_t vi, ft_study_case *out, ft_diag *diag)
+{
+    ft__ynode *doc = ft__ynode_copy(root, 0);
+    const ft__ynode *name = ft__ymap_get(var, "name");
+    char note[160];
+    ft_status st = FT_OK;
+    size_t k = 0;
+
+    memset(out, 0, sizeof *out);
+    if (!doc)
+        return FT_ERR_NOMEM;
+    memcpy(out->name, name->text, name->len);
+    out->name[name->len] = '\0';
+    if (var->n > 1) {
+        out->swept_paths = calloc(var->n - 1, sizeof *out->swept_paths);
+        out->swept_values = calloc(var->n - 1, sizeof *out->swept_values);
+        if (!out->swept_paths || !out->swept_values) {
+            st = FT_ERR_NOMEM;
+            goto done;
+        }
+    }
+    for (size_t i = 0; i < var->n; i++) {
+        const ft__ynode *key = var->keys[i], *item = var->items[i];
+        if (strcmp(key->text, "name") == 0)
+            continue;
+        ft__ynode *value = ft__ynode_copy(item, FT__YF_SWEPT);
+        out->swept_paths[k] = dup_str(key->text);
+        out->swept_values[k] = ft__ynode_text(item);
+        out->n_swept = ++k;
+        if (!value || !out->swept_paths[k - 1] || !out->swept_values[k - 1]) {
+            ft__ynode_free(value);
+            st = FT_ERR_NOMEM;
+            goto done;
+        }
+        st = ft__ytree_set(doc, key->text, value, key->file, key->line,
+                           key->column + ((key->flags & FT__YF_QUOTED) ? 1 : 0), diag);
+        if (st != FT_OK)
+            goto done;
+    }
+    snprintf(note, sizeof note, " (in compare variant %s)", out->name);
+    st = ft__study_from_tree(doc, path, vi > 0 ? note : NULL, &out->study, diag);
+done:
+    ft__ynode_free(doc);
+    if (st != FT_OK) {
+        if (st == FT_ERR_NOMEM)
+            ft__diag_set(diag, path, 0, 0, "", "out of memory");
+        free_case(out);
+    }
+    return st;
+}
+
 static ft_status load(const char *path, const ft_override *overrides, size_t n_overrides,
                       ft_study_set *set, ft_diag *diag)
 {
+    ft__ynode *compare = NULL;
     char *text = NULL;
     size_t len = 0;
     ft__ynode *root = NULL, *sweep = NULL;
@@ -402,6 +513,20 @@ static ft_status load(const char *path, const ft_override *overrides, size_t n_o
         if ((st = apply_override(root, &overrides[i], diag)) != FT_OK)
             goto done;
 
+    if ((si = ft__ymap_find(root, "compare")) >= 0) {
+        if (ft__ymap_find(root, "sweep") >= 0) {
+            const ft__ynode *k = root->keys[ft__ymap_find(root, "sweep")];
+            ft__diag_set(diag, k->file, k->line, k->column, "sweep",
+                         "give sweep or compare, not both");
+            st = FT_ERR_STUDY;
+            goto done;
+        }
+        compare = ft__ymap_take(root, (size_t)si);
+        if ((st = read_compare(compare, diag)) != FT_OK)
+            goto done;
+        set->is_compare = 1;
+        n_cases = compare->n;
+    }
     if ((si = ft__ymap_find(root, "sweep")) >= 0) {
         sweep = ft__ymap_take(root, (size_t)si);
         set->is_sweep = 1;
@@ -416,13 +541,18 @@ static ft_status load(const char *path, const ft_override *overrides, size_t n_o
         goto done;
     }
     for (size_t ci = 0; ci < n_cases; ci++) {
-        st = build_case(root, path, entries, n_entries, ci, n_cases, zip, &set->cases[ci], diag);
+        if (compare)
+            st = build_variant(root, path, compare->items[ci], ci, &set->cases[ci], diag);
+        else
+            st = build_case(root, path, entries, n_entries, ci, n_cases, zip, &set->cases[ci],
+                            diag);
         if (st != FT_OK)
             goto done;
         set->n_cases = ci + 1;
     }
 done:
     free(entries);
+    ft__ynode_free(compare);
     ft__ynode_free(sweep);
     ft__ynode_free(root);
     if (st == FT_ERR_NOMEM)

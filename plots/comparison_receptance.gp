@@ -1,0 +1,44 @@
+# floqtrack — point receptances of the variants of a compare study, overlaid.  gnuplot >= 5.4.
+#
+#   gnuplot -e "dir='out/compare'; term='png'; outfile='out/compare/comparison_receptance.png'" plots/comparison_receptance.gp
+#
+# comparison_receptance.csv: variant,f_hz,load_at,abs_m_per_n (load_at: support or midspan).
+# Solid: above a support; dashed: at mid-span; one colour per variant.
+
+if (!exists("dir") || strlen(dir) == 0) dir = "."
+if (!exists("term") || strlen(term) == 0) term = "png"
+if (!exists("outfile") || strlen(outfile) == 0) outfile = dir . "/comparison_receptance." . term
+if (!exists("title")) title = ""
+data = dir . "/comparison_receptance.csv"
+
+if (term eq "png") {
+    set terminal pngcairo size 1200,800 enhanced font "Sans,13" linewidth 1.5 background rgb "white"
+} else {
+    set terminal svg size 1200,800 enhanced font "Sans,13" linewidth 1.5 background rgb "white"
+}
+set output outfile
+set datafile separator comma
+set datafile columnheaders
+set table $V
+plot data using (strcol("variant")) with table
+unset table
+variants = ""
+do for [i=1:|$V|] {
+    lab = word($V[i], 1)
+    if (strstrt(" " . variants . " ", " " . lab . " ") == 0) { variants = variants . " " . lab }
+}
+nv = words(variants)
+set title title noenhanced
+set logscale xy
+set format x "10^{%T}"
+set format y "10^{%T}"
+set grid xtics mxtics ytics lc rgb "#dddddd"
+set xlabel "frequency f (Hz)"
+set ylabel "|point receptance| (m/N)"
+set key top right noenhanced
+plot for [i=1:nv] data using "f_hz":(strcol("variant") eq word(variants,i) && \
+         strcol("load_at") eq "support" ? column("abs_m_per_n") : NaN) \
+         with lines lw 2 lc i title word(variants, i) . " (support)", \
+     for [i=1:nv] data using "f_hz":(strcol("variant") eq word(variants,i) && \
+         strcol("load_at") eq "midspan" ? column("abs_m_per_n") : NaN) \
+         with lines lw 1.5 dt 2 lc i title word(variants, i) . " (mid-span)"
