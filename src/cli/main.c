@@ -572,6 +572,15 @@ static struct json_object *run_header(const cli_options *o)
     return run;
 }
 
+/* A number for a text column: empty where it does not exist (NaN). */
+static const char *num_text(double v, char *buf)
+{
+    if (!isfinite(v))
+        return "";
+    buf[ft_fmt_double17(v, buf)] = '\0';
+    return buf;
+}
+
 static ft_table *cases_table(const ft_study_set *set, const case_result *res)
 {
     const size_t ns = set->cases[0].n_swept;
@@ -589,10 +598,11 @@ static ft_table *cases_table(const ft_study_set *set, const case_result *res)
         names[1 + k] = set->cases[0].swept_paths[k];
         types[1 + k] = FT_COL_TEXT;
     }
+    /* headline figures: text columns, empty where the case does not have the figure */
     const char *tail[] = {"cut_on_hz", "stop1_lo_hz", "stop1_hi_hz", "pp1_hz"};
     for (size_t k = 0; k < 4; k++) {
         names[1 + ns + k] = tail[k];
-        types[1 + ns + k] = FT_COL_DOUBLE;
+        types[1 + ns + k] = FT_COL_TEXT;
     }
     ft_table *t = NULL;
     if (ft_table_create(&t, nc, names, types) != FT_OK)
@@ -605,8 +615,7 @@ static ft_table *cases_table(const ft_study_set *set, const case_result *res)
         iv[0] = (long)c + 1;
         for (size_t k = 0; k < ns; k++)
             sv[1 + k] = set->cases[c].swept_values[k];
-        /* headline figures; a figure the case does not have is left empty (NaN is refused) */
-        double cut_on = 0.0, lo = 0.0, hi = 0.0, pp = 0.0;
+        double cut_on = NAN, lo = NAN, hi = NAN, pp = NAN;
         for (size_t i = 0; i < b->n_bands; i++)
             if (b->bands[i].kind == FT_BAND_PASS) {
                 cut_on = b->bands[i].f_lo_hz;
@@ -618,12 +627,13 @@ static ft_table *cases_table(const ft_study_set *set, const case_result *res)
             hi = s1->f_hi_hz;
         }
         for (size_t i = 0; i < b->n_pinned_pinned; i++)
-            if (b->pinned_pinned[i].mode == 1 && (pp == 0.0 || b->pinned_pinned[i].f_hz < pp))
+            if (b->pinned_pinned[i].mode == 1 && !(b->pinned_pinned[i].f_hz >= pp))
                 pp = b->pinned_pinned[i].f_hz;
-        dv[1 + ns] = cut_on;
-        dv[2 + ns] = lo;
-        dv[3 + ns] = hi;
-        dv[4 + ns] = pp;
+        char nb[4][32];
+        sv[1 + ns] = num_text(cut_on, nb[0]);
+        sv[2 + ns] = num_text(lo, nb[1]);
+        sv[3 + ns] = num_text(hi, nb[2]);
+        sv[4 + ns] = num_text(pp, nb[3]);
         if (ft_table_add_row(t, dv, iv, sv) != FT_OK) {
             ft_table_destroy(t);
             t = NULL;
@@ -635,15 +645,6 @@ static ft_table *cases_table(const ft_study_set *set, const case_result *res)
     free(names);
     free(types);
     return t;
-}
-
-/* A number for a text column: empty where it does not exist (NaN). */
-static const char *num_text(double v, char *buf)
-{
-    if (!isfinite(v))
-        return "";
-    buf[ft_fmt_double17(v, buf)] = '\0';
-    return buf;
 }
 
 /* comparison.csv, comparison_receptance.csv and comparison_decay.csv of a compare study. */
