@@ -8,6 +8,7 @@
 #include <string.h>
 
 #include "floquet/floquet_internal.h"
+#include "floquet/span.h"
 
 struct ft_receptance_plan {
     ft_floquet *reg;        /* the regular cell: Bloch waves, closing impedances, and the
@@ -20,7 +21,11 @@ struct ft_receptance_plan {
     int *load_rigid;        /* the load acts on a rigid support: no response               */
     long *resp_cell;        /* 0: inside the loaded structure; k < 0: k-th cell to its left;
                                k > 0: k-th cell to its right                               */
-    size_t *resp_node;      /* node in seg (inside) or in reg (outside)                    */
+    size_t *resp_node;      /* node in seg (inside) or in reg (outside) where the response's
+                               span starts; the response is not a node of the model (a span
+                               of a few micrometres would cost accuracy everywhere), it is
+                               evaluated from the exact solution inside the span           */
+    double *resp_xi;        /* distance from that node, m (0: at the node)                 */
     char errmsg[256];
 };
 
@@ -128,6 +133,30 @@ static ft_status build_segment(const ft_cell *cell, double x_cut, long c_min, lo
     return FT_OK;
 }
 
+/* The span of fq holding position x (cell coordinates): its first node and the distance from
+ * it (0 when x is a node, within 1e-9 of the model's period). */
+static void locate(const ft_floquet *fq, double x, size_t *node, double *xi)
+{
+    const double P = fq->cell.period;
+    const double xr = wrap(x - fq->x_cut, P);
+    size_t i = 0;
+    while (i + 2 < fq->n_nodes && fq->node_x[i + 1] <= xr)
+        i++;
+    double d = xr - fq->node_x[i];
+    if (fabs(d) <= 1e-9 * P) {
+        d = 0.0;
+    } else if (fabs(fq->node_x[i + 1] - xr) <= 1e-9 * P) {
+        if (i + 2 < fq->n_nodes) {
+            i++;
+            d = 0.0;
+        } else {
+            d = fq->node_x[i + 1] - fq->node_x[i]; /* the right cut: end of the last span */
+        }
+    }
+    *node = i;
+    *xi = d;
+}
+
 static ft_status plan_fail(ft_receptance_plan *p, ft_status st, const char *msg)
 {
     snprintf(p->errmsg, sizeof p->errmsg, "receptance: %s", msg);
@@ -172,7 +201,8 @@ ft_status ft_receptance_plan_create_defects(ft_receptance_plan **out, const ft_c
     p->load_rigid = calloc(n_load, sizeof *p->load_rigid);
     p->resp_cell = malloc(n_load * n_resp * sizeof *p->resp_cell);
     p->resp_node = malloc(n_load * n_resp * sizeof *p->resp_node);
-    if (!extra || !p->load_rigid || !p->resp_cell || !p->resp_node) {
+    p->resp_xi = malloc(n_load * n_resp * sizeof *p->resp_xi);
+    if (!extra || !p->load_rigid || !p->resp_cell || !p->resp_node || !p->resp_xi) {
         free(extra);
         return FT_ERR_NOMEM;
     }
@@ -198,13 +228,11 @@ ft_status ft_receptance_plan_create_defects(ft_receptance_plan **out, const ft_c
     fo.cut_x = xc;
 
     if (n_def == 0) {
-        /* Each load is moved into cell 0 by whole periods, its responses with it. */
-        for (size_t i = 0; i < n_load; i++) {
-            const double shift = P * floor_div(x_load[i] - xc, P);
-            extra[i * (1 + n_resp)] = x_load[i] - shift;
-            for (size_t j = 0; j < n_resp; j++)
-                extra[i * (1 + n_resp) + 1 + j] = x_resp[j] - shift;
-        }
+        /* Each load is moved into cell 0 by whole periods, its responses with it. The loads
+         * are nodes of the model; the responses are not. */
+        for (size_t i = 0; i < n_load; i++)
+            extra[i] = x_load[i] - P * floor_div(x_load[i] - xc, P);
+        fo.n_extra_x = n_load;
         st = ft_floquet_create(&p->reg, cell, &fo);
         p->seg = p->reg;
         p->shared = 1;
@@ -228,7 +256,9 @@ ft_status ft_receptance_plan_create_defects(ft_receptance_plan **out, const ft_c
             free(extra);
             return plan_fail(p, FT_ERR_INVALID, "the loads and defects span more than 2000 cells");
         }
-        st = ft_floquet_create(&p->reg, cell, &fo); /* extra: every point modulo P */
+        fo.extra_x = NULL;
+        fo.n_extra_x = 0;
+        st = ft_floquet_create(&p->reg, cell, &fo);
         ft_cell segcell;
         char msg[200] = "";
         if (st == FT_OK)
@@ -240,11 +270,6 @@ ft_status ft_receptance_plan_create_defects(ft_receptance_plan **out, const ft_c
             size_t m = 0;
             for (size_t i = 0; i < n_load; i++)
                 extra[m++] = x_load[i] - off;
-            for (size_t j = 0; j < n_resp; j++) {
-                const long c = (long)floor_div(x_resp[j] - xc, P) - p->c_min;
-                if (c >= 0 && c < p->n_cells)
-                    extra[m++] = x_resp[j] - off;
-            }
             ft_floquet_options so = {.f_max_hz = f_max_hz, .force_cut = 1, .cut_x = xc,
                                      .extra_x = extra, .n_extra_x = m};
             st = ft_floquet_create(&p->seg, &segcell, &so);
@@ -287,20 +312,18 @@ ft_status ft_receptance_plan_create_defects(ft_receptance_plan **out, const ft_c
             const double xr = x_resp[j] - base;
             const long c = (long)floor_div(xr - xc, P) - (n_def == 0 ? 0 : p->c_min);
             size_t node_r;
+            double xi;
             long cell_r;
             if (c >= 0 && c < p->n_cells) {
                 cell_r = 0;
-                node_r = ft__floquet_node_at(seg, xr - (n_def == 0 ? 0.0 : off));
+                locate(seg, xr - (n_def == 0 ? 0.0 : off), &node_r, &xi);
             } else {
                 cell_r = c < 0 ? c : c - (p->n_cells - 1);
-                node_r = ft__floquet_node_at(p->reg, xr);
-            }
-            if (node_r == (size_t)-1) {
-                free(extra);
-                return plan_fail(p, FT_ERR_INVALID, "internal error (response node)");
+                locate(p->reg, xr, &node_r, &xi);
             }
             p->resp_cell[i * n_resp + j] = cell_r;
             p->resp_node[i * n_resp + j] = node_r;
+            p->resp_xi[i * n_resp + j] = xi;
         }
     }
     seg->n_load = nl;
@@ -330,6 +353,7 @@ void ft_receptance_plan_destroy(ft_receptance_plan *p)
     free(p->load_rigid);
     free(p->resp_cell);
     free(p->resp_node);
+    free(p->resp_xi);
     free(p);
 }
 
@@ -407,21 +431,53 @@ static int solve4(double complex A[16], double complex b[4])
     return 0;
 }
 
-/* w at node `node` of a cell with boundary displacements uB (w_L, psi_L, w_R, psi_R) and, for
- * the loaded cell, the particular solution column `load_col` (or -1). */
-static double complex node_w(const ft_floquet *fq, size_t node, const double complex uB[4],
-                             long load_col)
+/* (w, psi) at node `node` of a cell with cut displacements uB (w_L, psi_L, w_R, psi_R) and,
+ * for the loaded structure, the particular solution column `load_col` (or -1). */
+static void node_u(const ft_floquet *fq, size_t node, const double complex uB[4], long load_col,
+                   double complex u[2])
 {
-    if (node == 0)
-        return uB[0];
-    if (fq->rigid[node])
-        return 0.0;
+    if (node == 0 || node + 1 == fq->n_nodes) {
+        const int o = node == 0 ? 0 : 2;
+        u[0] = uB[o];
+        u[1] = uB[o + 1];
+        return;
+    }
     const size_t n = fq->n_int;
-    const long d = fq->dof[2 * node];
-    double complex w = load_col >= 0 ? fq->sol[(size_t)(4 + load_col) * n + (size_t)d] : 0.0;
-    for (int c = 0; c < 4; c++)
-        w -= fq->sol[(size_t)c * n + (size_t)d] * uB[c];
-    return w;
+    for (int k = 0; k < 2; k++) {
+        const long d = fq->dof[2 * node + (size_t)k];
+        if (d < 0) { /* w of a rigid support */
+            u[k] = 0.0;
+            continue;
+        }
+        double complex v = load_col >= 0 ? fq->sol[(size_t)(4 + load_col) * n + (size_t)d] : 0.0;
+        for (int c = 0; c < 4; c++)
+            v -= fq->sol[(size_t)c * n + (size_t)d] * uB[c];
+        u[k] = v;
+    }
+}
+
+/* w at distance xi inside the span that starts at `node`: the state at the node follows from
+ * the displacements of both span ends (s_L = T12^-1 (u_R - T11 u_L)), then w(xi) is the first
+ * row of expm(A xi) applied to it: exact, whatever xi. */
+static double complex span_w(const ft_floquet *fq, const ft__beam *beam, size_t node, double xi,
+                             const double complex uB[4], long load_col)
+{
+    double complex uL[2], uR[2];
+    node_u(fq, node, uB, load_col, uL);
+    if (xi == 0.0)
+        return uL[0];
+    node_u(fq, node + 1, uB, load_col, uR);
+    const double L = fq->node_x[node + 1] - fq->node_x[node];
+    double complex T[16], Tx[16];
+    ft__span_transfer(beam, L, T);
+    ft__span_transfer(beam, xi, Tx);
+    const double complex T12[4] = {T[2], T[3], T[6], T[7]};
+    const double complex det = T12[0] * T12[3] - T12[1] * T12[2];
+    const double complex r0 = uR[0] - T[0] * uL[0] - T[1] * uL[1];
+    const double complex r1 = uR[1] - T[4] * uL[0] - T[5] * uL[1];
+    const double complex M = (T12[3] * r0 - T12[1] * r1) / det;
+    const double complex Q = (-T12[2] * r0 + T12[0] * r1) / det;
+    return Tx[0] * uL[0] + Tx[1] * uL[1] + Tx[2] * M + Tx[3] * Q;
 }
 
 /* The closing impedances of the regular semi-infinite track on both sides, from the Bloch
@@ -519,6 +575,9 @@ ft_status ft_receptance_eval(ft_receptance_plan *p, double omega, int undamped,
     const ft_floquet *seg = p->seg;
     const size_t n = seg->n_int;
     size_t col = 0;
+    ft__beam beam;
+    ft__beam_at(&beam, &seg->cell.rail, seg->cell.continuous ? &seg->cell.foundation : NULL,
+                omega, undamped);
     for (size_t i = 0; i < p->n_load; i++) {
         if (p->load_rigid[i]) {
             for (size_t j = 0; j < p->n_resp; j++)
@@ -547,9 +606,10 @@ ft_status ft_receptance_eval(ft_receptance_plan *p, double omega, int undamped,
         for (size_t j = 0; j < p->n_resp; j++) {
             const long m = p->resp_cell[i * p->n_resp + j];
             const size_t node = p->resp_node[i * p->n_resp + j];
+            const double xi = p->resp_xi[i * p->n_resp + j];
             double complex w;
             if (m == 0) {
-                w = node_w(seg, node, uB, (long)col);
+                w = span_w(seg, &beam, node, xi, uB, (long)col);
             } else {
                 double complex ub[4];
                 const long k = m > 0 ? m : -m;
@@ -568,7 +628,7 @@ ft_status ft_receptance_eval(ft_receptance_plan *p, double omega, int undamped,
                     ub[0] = V[0] * c0 * cl.lam[0] + V[1] * c1 * cl.lam[1];
                     ub[1] = V[2] * c0 * cl.lam[0] + V[3] * c1 * cl.lam[1];
                 }
-                w = node_w(p->reg, node, ub, -1);
+                w = span_w(p->reg, &beam, node, xi, ub, -1);
             }
             alpha[i * p->n_resp + j] = w;
         }

@@ -407,11 +407,9 @@ int fm_receptance(const fm_model *m, double omega, double x_load, const double *
         own[no++] = (owner){nx[i], 0, i};
     for (size_t b = 0; b < m->n_body; b++) {
         const fm_body *bd = &m->body[b];
-        if (bd->s.kind != FT_SUPPORT_ELASTIC) {
-            printf("fm_receptance: only elastic supports\n");
-            goto out;
-        }
-        if (!bd->s.has_ballast)
+        if (bd->s.kind == FT_SUPPORT_RIGID)
+            body_ndof[b] = 0; /* w = 0 imposed after assembly */
+        else if (!bd->s.has_ballast)
             body_ndof[b] = 0; /* pad to ground */
         else if (bd->n_f == 2 && fabs(bd->x[1] - bd->x[0]) > 1e-12)
             body_ndof[b] = 2; /* heave, pitch */
@@ -460,6 +458,8 @@ int fm_receptance(const fm_model *m, double omega, double x_load, const double *
                 goto out;
             wf[f] = node_dof[nd];
         }
+        if (s->kind == FT_SUPPORT_RIGID)
+            continue;
         if (body_ndof[b] == 0) {
             for (int f = 0; f < bd->n_f; f++)
                 tadd(&tl, wf[f], wf[f], kp);
@@ -514,6 +514,21 @@ int fm_receptance(const fm_model *m, double omega, double x_load, const double *
         ab[tl.t[i].c * ldab + 2 * kl + tl.t[i].r - tl.t[i].c] += tl.t[i].v;
     const size_t nl = node_of(nx, nn, x_load);
     rhs[node_dof[nl]] = 1.0;
+    /* rigid supports: w = 0 at their nodes (row and column replaced by the identity; the
+     * reaction takes a load applied there) */
+    for (size_t b = 0; b < m->n_body; b++) {
+        if (m->body[b].s.kind != FT_SUPPORT_RIGID)
+            continue;
+        for (int f = 0; f < m->body[b].n_f; f++) {
+            const size_t d = node_dof[node_of(nx, nn, m->body[b].x[f])];
+            for (size_t c = (d > kl ? d - kl : 0); c <= d + kl && c < ndof; c++) {
+                ab[c * ldab + 2 * kl + d - c] = 0.0;  /* row d */
+                ab[d * ldab + 2 * kl + c - d] = 0.0;  /* column d */
+            }
+            ab[d * ldab + 2 * kl] = 1.0;
+            rhs[d] = 0.0;
+        }
+    }
     lapack_int info = LAPACKE_zgbsv(LAPACK_COL_MAJOR, (lapack_int)ndof, (lapack_int)kl,
                                     (lapack_int)kl, 1, (lapack_complex_double *)ab,
                                     (lapack_int)ldab, ipiv, (lapack_complex_double *)rhs,

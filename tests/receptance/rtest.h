@@ -83,7 +83,7 @@ typedef struct fm_body {
     int n_f;            /* 1 or 2 fasteners                                          */
     double x[2];        /* fastener positions on the rail, m (global)                */
     double xc;          /* sleeper centre, m (lever arms of a two-fastener sleeper)  */
-    ft_support s;       /* chain parameters (elastic only)                           */
+    ft_support s;       /* chain parameters; FT_SUPPORT_RIGID: w = 0 at the fastener(s) */
     int ballast_split;  /* two fasteners: the ballast is two springs kb/2 under the fasteners
                            (heave kb, pitch kb g^2/4); else heave kb and pitch s.ballast_pitch */
 } fm_body;

@@ -10,7 +10,8 @@
  * period (from ft_floquet_solve), excess path = 2 (x_right - max(x_load, x_resp)) at the right
  * end and 2 (min(x_load, x_resp) - x_left) at the left end. So, relative to the response,
  *
- *     err(N) ~ R rho(N),   rho(N) = |lambda_1|^(2 (x_right - max)/d) + |lambda_1|^(2 (min - x_left)/d)
+ *     err(N) ~ R rho(N),
+ *     rho(N) = |lambda_1|^(2 (x_right - max)/d) + |lambda_1|^(2 (min - x_left)/d)
  *
  * with R the reflection coefficient of a free end (|R| <= about 2 for the flexural wave with
  * its near field). The checks:
@@ -95,10 +96,11 @@ static void self_checks(void)
             const double L = Ls[j], EI = r.E * r.second_moment;
             const double Phi = theory ? 12.0 * EI / (r.kappa * r.G * r.A * L * L) : 0.0;
             const double s = EI / ((1.0 + Phi) * L * L * L);
+            const double a4 = (4 + Phi) * L * L * s, a2 = (2 - Phi) * L * L * s;
             const double Ks[16] = {12 * s, 6 * L * s, -12 * s, 6 * L * s,
-                                   6 * L * s, (4 + Phi) * L * L * s, -6 * L * s, (2 - Phi) * L * L * s,
+                                   6 * L * s, a4, -6 * L * s, a2,
                                    -12 * s, -6 * L * s, 12 * s, -6 * L * s,
-                                   6 * L * s, (2 - Phi) * L * L * s, -6 * L * s, (4 + Phi) * L * L * s};
+                                   6 * L * s, a2, -6 * L * s, a4};
             double complex K[16];
             fm_span_expm(&r, 1e-2, L, 0, K);
             double e = 0.0, m = 0.0;

@@ -8,12 +8,15 @@
  *    ballast two springs kb/2 (1 + i eta_b) under the fasteners (heave kb, pitch kb g^2/4, the
  *    library's documented default when ballast_pitch is zero);
  *  - the same with an explicit pitch ballast 3e6 N m/rad, eta 0.4 (heave spring and pitch
- *    spring in the finite model).
+ *    spring in the finite model);
+ *  - the classic track with viscous damping instead of loss factors (pad 2.5e4 N s/m, ballast
+ *    6e4 N s/m: K = k + i omega c).
  * Loads on supports, fasteners, the sleeper centre and free mid-gaps; responses at the load, 3
- * periods away and beyond 7 m on both sides. With M = 800 (1920 m / 1040 m of track) the end
- * reflection rho = |lambda_1|^(2 (x_right - max)/P) + |lambda_1|^(2 (min - x_left)/P) is below
- * 1e-8 at every frequency (checked, not assumed: 10 rho <= 1e-7 is required), so the two exact
- * models must agree to 1e-6 relative (the brief's tolerance); the worst error is printed. */
+ * periods away and beyond 7 m on both sides. M is chosen from the least attenuated Bloch wave
+ * of the band so that the end reflection rho = |lambda_1|^(2 (x_right - max)/P) +
+ * |lambda_1|^(2 (min - x_left)/P) is below 1e-12 at every frequency (checked, not assumed:
+ * 10 rho <= 1e-7 is required of every comparison), so the two exact models must agree to 1e-6
+ * relative (the brief's tolerance); the worst error is printed. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -29,7 +32,7 @@ typedef struct lcase {
     const char *name;
     ft_layout layout;
     ft_support support;
-    int kind; /* 0 bi-periodic, 1 double-fastener */
+    int kind; /* 0 bi-periodic, 1 double-fastener, 2 classic */
     int ballast_split;
     size_t n_load;
     double x_load[MAXP];
@@ -43,7 +46,14 @@ static void make_bodies(const lcase *c, int M, fm_body *b, size_t *n)
                                   : c->layout.spacing;
     *n = 0;
     for (int j = -M; j <= M; j++) {
-        if (c->kind == 0) {
+        if (c->kind == 2) {
+            fm_body *q = &b[(*n)++];
+            memset(q, 0, sizeof *q);
+            q->n_f = 1;
+            q->x[0] = j * P;
+            q->xc = q->x[0];
+            q->s = c->support;
+        } else if (c->kind == 0) {
             for (int k = 0; k < 2; k++) {
                 fm_body *q = &b[(*n)++];
                 memset(q, 0, sizeof *q);
@@ -72,7 +82,6 @@ static void run_case(const lcase *c, ft_beam_theory theory)
     if (rt_build(&cell, &rail, &c->support, NULL, &c->layout) != 0)
         return;
     const double P = cell.period;
-    const int M = 800;
     double f[NF], lam1[NF];
     for (int k = 0; k < NF; k++)
         f[k] = rt_logspace(10.0, 5000.0, k, NF);
@@ -90,6 +99,14 @@ static void run_case(const lcase *c, ft_beam_theory theory)
         lam1[k] = exp(creal(wv[0].mu));
     }
     ft_floquet_destroy(fq);
+    /* the length: 10 rho <= 1e-8 at the least attenuated frequency, for the farthest response */
+    double lam_max = 0.0, far = 0.0;
+    for (int k = 0; k < NF; k++)
+        lam_max = fmax(lam_max, lam1[k]);
+    for (size_t i = 0; i < c->n_load; i++)
+        for (size_t j = 0; j < c->n_resp; j++)
+            far = fmax(far, fabs(c->x_load[i]) + fabs(c->x_resp[j]));
+    const int M = (int)ceil(0.5 * (log(2e12) / -log(lam_max) + 2.0 * far / P)) + 2;
 
     size_t nb = 0;
     fm_body *bodies = malloc((size_t)(2 * (2 * M + 1)) * sizeof *bodies);
@@ -146,7 +163,7 @@ static void run_case(const lcase *c, ft_beam_theory theory)
 int main(void)
 {
     ft_support chain = rt_chain();
-    lcase cases[3];
+    lcase cases[4];
     memset(cases, 0, sizeof cases);
 
     cases[0].name = "bi-periodic {0.5, 0.7}";
@@ -188,7 +205,25 @@ int main(void)
     cases[2].support.ballast_pitch.loss_factor = 0.4;
     cases[2].ballast_split = 0;
 
-    for (int c = 0; c < 3; c++) {
+    cases[3].name = "classic 0.6, viscous pad and ballast";
+    cases[3].layout.kind = FT_LAYOUT_CLASSIC;
+    cases[3].layout.spacing = 0.6;
+    cases[3].support = chain;
+    cases[3].support.pad.loss_factor = 0.0;
+    cases[3].support.pad.damping = 2.5e4;     /* N s/m */
+    cases[3].support.ballast.loss_factor = 0.0;
+    cases[3].support.ballast.damping = 6e4;
+    cases[3].kind = 2;
+    cases[3].n_load = 2;
+    {
+        const double xl[] = {0.0, 0.3};
+        const double xr[] = {0.0, 1.8, -1.8, 0.45, -0.15, 7.2, -6.9};
+        memcpy(cases[3].x_load, xl, sizeof xl);
+        memcpy(cases[3].x_resp, xr, sizeof xr);
+        cases[3].n_resp = 7;
+    }
+
+    for (int c = 0; c < 4; c++) {
         run_case(&cases[c], FT_BEAM_EULER_BERNOULLI);
         run_case(&cases[c], FT_BEAM_TIMOSHENKO);
     }
