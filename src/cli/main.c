@@ -736,6 +736,27 @@ static void print_summary(const char *dir, const ft_study *study, const case_res
                b->pinned_pinned[i].mode, b->pinned_pinned[i].f_hz);
 }
 
+/* The plots of one case folder, drawn from its written tables. */
+static ft_status render_case(const char *dir, const char *title, const case_result *r,
+                             char *err, size_t errlen)
+{
+    const struct { int want; const char *script, *base; } plots[] = {
+        {r->has_bands, "dispersion.gp", "dispersion"},
+        {r->has_rec, "receptance.gp", "receptance"},
+        {r->has_rec, "decay_rate.gp", "decay_rate"},
+        {r->has_mov, "regions.gp", "regions"},
+        {r->has_mov && r->mov.n_response > 0, "moving_response.gp", "moving_response"},
+    };
+    for (size_t i = 0; i < sizeof plots / sizeof plots[0]; i++) {
+        if (!plots[i].want)
+            continue;
+        ft_status st = ft_plot_render(plots[i].script, dir, title, plots[i].base, err, errlen);
+        if (st != FT_OK)
+            return st;
+    }
+    return FT_OK;
+}
+
 static int write_all(const cli_options *o, const ft_study_set *set, case_result *res,
                      double t_load, double t_solve)
 {
@@ -846,42 +867,12 @@ static int write_all(const cli_options *o, const ft_study_set *set, case_result 
             rc = EXIT_NUMERIC;
         }
     if (rc == 0 && !o->no_plot) {
-        for (size_t c = 0; c < n; c++) {
-            if (!res[c].has_bands)
-                continue;
-            ft_status st = ft_plot_render("dispersion.gp", dirs[c], set->cases[c].study.title,
-                                          "dispersion", err, sizeof err);
-            if (st != FT_OK) {
+        for (size_t c = 0; c < n; c++)
+            if (render_case(dirs[c], set->cases[c].study.title, &res[c], err, sizeof err)
+                != FT_OK) {
                 fprintf(stderr, "floqtrack: warning: no plot: %s\n", err);
                 break;
             }
-        }
-        for (size_t c = 0; c < n; c++) {
-            if (!res[c].has_rec)
-                continue;
-            ft_status st = ft_plot_render("receptance.gp", dirs[c], set->cases[c].study.title,
-                                          "receptance", err, sizeof err);
-            if (st == FT_OK)
-                st = ft_plot_render("decay_rate.gp", dirs[c], set->cases[c].study.title,
-                                    "decay_rate", err, sizeof err);
-            if (st != FT_OK) {
-                fprintf(stderr, "floqtrack: warning: no plot: %s\n", err);
-                break;
-            }
-        }
-        for (size_t c = 0; c < n; c++) {
-            if (!res[c].has_mov)
-                continue;
-            ft_status st = ft_plot_render("regions.gp", dirs[c], set->cases[c].study.title,
-                                          "regions", err, sizeof err);
-            if (st == FT_OK && res[c].mov.n_response > 0)
-                st = ft_plot_render("moving_response.gp", dirs[c], set->cases[c].study.title,
-                                    "moving_response", err, sizeof err);
-            if (st != FT_OK) {
-                fprintf(stderr, "floqtrack: warning: no plot: %s\n", err);
-                break;
-            }
-        }
         if (set->is_sweep && ft_plot_render("cases.gp", o->outdir, set->cases[0].study.title,
                                             "cases", err, sizeof err) != FT_OK)
             fprintf(stderr, "floqtrack: warning: no sweep plot: %s\n", err);
