@@ -311,13 +311,14 @@ static size_t value_index(const swept *e, size_t n, size_t j, size_t ci, int zip
     return (ci / stride) % e[j].list->n;
 }
 
-/* Build case ci: a copy of the document with the case's values set, validated. */
-static ft_status build_case(const ft__ynode *root, const char *path, const swept *e, size_t n,
-                            size_t ci, size_t n_cases, int zip, ft_study_case *out, ft_diag *diag)
+/* A case: a copy of the document with values[j] grafted at the key path keys[j] (as written,
+ * with their positions), validated. note (or NULL) is appended to a validation error; the
+ * paths and the values' text are recorded in the case. */
+static ft_status graft_case(const ft__ynode *root, const char *path, const ft__ynode *const *keys,
+                            const ft__ynode *const *values, size_t n, const char *note,
+                            ft_study_case *out, ft_diag *diag)
 {
     ft__ynode *doc = ft__ynode_copy(root, 0);
-    char note[512];
-    size_t used;
     ft_status st = FT_OK;
 
     memset(out, 0, sizeof *out);
@@ -330,34 +331,24 @@ static ft_status build_case(const ft__ynode *root, const char *path, const swept
             st = FT_ERR_NOMEM;
             goto done;
         }
-        out->n_swept = n;
     }
-    used = (size_t)snprintf(note, sizeof note, " (in sweep case %zu of %zu:", ci + 1, n_cases);
     for (size_t j = 0; j < n; j++) {
-        const ft__ynode *key = e[j].key;
-        const ft__ynode *item = e[j].list->items[value_index(e, n, j, ci, zip)];
-        ft__ynode *value = ft__ynode_copy(item, FT__YF_SWEPT);
-        out->swept_paths[j] = dup_str(key->text);
-        out->swept_values[j] = ft__ynode_text(item);
+        ft__ynode *value = ft__ynode_copy(values[j], FT__YF_SWEPT);
+        out->swept_paths[j] = dup_str(keys[j]->text);
+        out->swept_values[j] = ft__ynode_text(values[j]);
+        out->n_swept = j + 1;
         if (!value || !out->swept_paths[j] || !out->swept_values[j]) {
             ft__ynode_free(value);
             st = FT_ERR_NOMEM;
             goto done;
         }
-        if (used < sizeof note)
-            used += (size_t)snprintf(note + used, sizeof note - used, "%s %s = %s", j ? "," : "",
-                                     key->text, out->swept_values[j]);
-        /* Keys the path creates sit where the path is written in the sweep. */
-        st = ft__ytree_set(doc, key->text, value, key->file, key->line,
-                           key->column + ((key->flags & FT__YF_QUOTED) ? 1 : 0), diag);
+        /* Keys the path creates sit where the path is written. */
+        st = ft__ytree_set(doc, keys[j]->text, value, keys[j]->file, keys[j]->line,
+                           keys[j]->column + ((keys[j]->flags & FT__YF_QUOTED) ? 1 : 0), diag);
         if (st != FT_OK)
             goto done;
     }
-    if (used < sizeof note)
-        snprintf(note + used, sizeof note - used, ")");
-    /* Case 1 is validated first: an error there is most likely in the document itself, so it
-     * is reported without naming the case. A later case fails only through its values. */
-    st = ft__study_from_tree(doc, path, ci > 0 ? note : NULL, &out->study, diag);
+    st = ft__study_from_tree(doc, path, note, &out->study, diag);
 done:
     ft__ynode_free(doc);
     if (st != FT_OK) {
@@ -365,6 +356,45 @@ done:
             ft__diag_set(diag, path, 0, 0, "", "out of memory");
         free_case(out);
     }
+    return st;
+}
+
+/* Build sweep case ci. Case 1 is validated without naming it: an error there is most likely
+ * in the document itself. A later case fails only through its values. */
+static ft_status build_case(const ft__ynode *root, const char *path, const swept *e, size_t n,
+                            size_t ci, size_t n_cases, int zip, ft_study_case *out, ft_diag *diag)
+{
+    const ft__ynode **keys = calloc(n ? n : 1, sizeof *keys);
+    const ft__ynode **values = calloc(n ? n : 1, sizeof *values);
+    char note[512];
+    size_t used = (size_t)snprintf(note, sizeof note, " (in sweep case %zu of %zu:", ci + 1,
+                                   n_cases);
+    ft_status st = FT_OK;
+    if (!keys || !values) {
+        st = FT_ERR_NOMEM;
+        goto out;
+    }
+    for (size_t j = 0; j < n; j++) {
+        keys[j] = e[j].key;
+        values[j] = e[j].list->items[value_index(e, n, j, ci, zip)];
+        char *text = ft__ynode_text(values[j]);
+        if (!text) {
+            st = FT_ERR_NOMEM;
+            goto out;
+        }
+        if (used < sizeof note)
+            used += (size_t)snprintf(note + used, sizeof note - used, "%s %s = %s", j ? "," : "",
+                                     keys[j]->text, text);
+        free(text);
+    }
+    if (used < sizeof note)
+        snprintf(note + used, sizeof note - used, ")");
+    st = graft_case(root, path, keys, values, n, ci > 0 ? note : NULL, out, diag);
+out:
+    if (st == FT_ERR_NOMEM)
+        ft__diag_set(diag, path, 0, 0, "", "out of memory");
+    free(keys);
+    free(values);
     return st;
 }
 
@@ -425,56 +455,33 @@ static ft_status read_compare(const ft__ynode *cmp, ft_diag *diag)
     return FT_OK;
 }
 
-/* Build variant vi: a copy of the document with the variant's keys set, validated. */
+/* Build compare variant vi: the variant's keys (all but name) grafted into the document. */
 static ft_status build_variant(const ft__ynode *root, const char *path, const ft__ynode *var,
                                size_t vi, ft_study_case *out, ft_diag *diag)
 {
-    ft__ynode *doc = ft__ynode_copy(root, 0);
+    const ft__ynode **keys = calloc(var->n, sizeof *keys);
+    const ft__ynode **values = calloc(var->n, sizeof *values);
     const ft__ynode *name = ft__ymap_get(var, "name");
     char note[160];
-    ft_status st = FT_OK;
     size_t k = 0;
-
-    memset(out, 0, sizeof *out);
-    if (!doc)
-        return FT_ERR_NOMEM;
-    memcpy(out->name, name->text, name->len);
-    out->name[name->len] = '\0';
-    if (var->n > 1) {
-        out->swept_paths = calloc(var->n - 1, sizeof *out->swept_paths);
-        out->swept_values = calloc(var->n - 1, sizeof *out->swept_values);
-        if (!out->swept_paths || !out->swept_values) {
-            st = FT_ERR_NOMEM;
-            goto done;
+    ft_status st = FT_ERR_NOMEM;
+    if (keys && values) {
+        for (size_t i = 0; i < var->n; i++)
+            if (strcmp(var->keys[i]->text, "name") != 0) {
+                keys[k] = var->keys[i];
+                values[k++] = var->items[i];
+            }
+        snprintf(note, sizeof note, " (in compare variant %s)", name->text);
+        st = graft_case(root, path, keys, values, k, vi > 0 ? note : NULL, out, diag);
+        if (st == FT_OK) {
+            memcpy(out->name, name->text, name->len);
+            out->name[name->len] = '\0';
         }
+    } else {
+        ft__diag_set(diag, path, 0, 0, "", "out of memory");
     }
-    for (size_t i = 0; i < var->n; i++) {
-        const ft__ynode *key = var->keys[i], *item = var->items[i];
-        if (strcmp(key->text, "name") == 0)
-            continue;
-        ft__ynode *value = ft__ynode_copy(item, FT__YF_SWEPT);
-        out->swept_paths[k] = dup_str(key->text);
-        out->swept_values[k] = ft__ynode_text(item);
-        out->n_swept = ++k;
-        if (!value || !out->swept_paths[k - 1] || !out->swept_values[k - 1]) {
-            ft__ynode_free(value);
-            st = FT_ERR_NOMEM;
-            goto done;
-        }
-        st = ft__ytree_set(doc, key->text, value, key->file, key->line,
-                           key->column + ((key->flags & FT__YF_QUOTED) ? 1 : 0), diag);
-        if (st != FT_OK)
-            goto done;
-    }
-    snprintf(note, sizeof note, " (in compare variant %s)", out->name);
-    st = ft__study_from_tree(doc, path, vi > 0 ? note : NULL, &out->study, diag);
-done:
-    ft__ynode_free(doc);
-    if (st != FT_OK) {
-        if (st == FT_ERR_NOMEM)
-            ft__diag_set(diag, path, 0, 0, "", "out of memory");
-        free_case(out);
-    }
+    free(keys);
+    free(values);
     return st;
 }
 
