@@ -928,7 +928,12 @@ static int command_run(const cli_options *o, int write)
                 rc = EXIT_USAGE;
                 break;
             }
-            if (!o->quiet)
+            if (!o->quiet && set.is_compare)
+                printf("variant %s: %s layout, period %.6g m, %zu support bodies\n",
+                       set.cases[c].name,
+                       ft_layout_kind_name(set.cases[c].study.layout.kind), cell.period,
+                       cell.n_bodies);
+            else if (!o->quiet)
                 printf("case %zu: %s: %s layout, period %.6g m, %zu support bodies\n", c + 1,
                        set.cases[c].study.title,
                        ft_layout_kind_name(set.cases[c].study.layout.kind), cell.period,
