@@ -1,3 +1,4 @@
 bench_bands = executable('bench_bands', 'bench_bands.c', dependencies : floqtrack_dep)
 bench_moving = executable('bench_moving', 'bench_moving.c', dependencies : floqtrack_dep)
 bench_receptance = executable('bench_receptance', 'bench_receptance.c', dependencies : floqtrack_dep)
+bench_time_domain = executable('bench_time_domain', 'bench_time_domain.c', dependencies : floqtrack_dep)

@@ -14,6 +14,7 @@
 #include "floqtrack/bands.h"
 #include "floqtrack/model.h"
 #include "floqtrack/receptance.h"
+#include "floqtrack/time_domain.h"
 #include "floqtrack/status.h"
 
 #ifdef __cplusplus
@@ -76,6 +77,22 @@ typedef struct ft_study_moving {
     int dimensionless;             /* plots in V0, Omega (default 1)                   */
 } ft_study_moving;
 
+#define FT_STUDY_MAX_HISTORY 16
+
+/* analyses.time_domain as written. */
+typedef struct ft_study_time_domain {
+    ft_time_domain_speeds speeds;      /* in the unit written                           */
+    ft_time_domain_vehicle vehicle;
+    ft_time_domain_surface surface;    /* measured profiles: the samples are read by the
+                                          CLI from profile_file (surface.profile_* unset) */
+    char profile_file[1024];           /* resolved against the study file's folder       */
+    double track_length;               /* m                                              */
+    double dt;                         /* s, 0: chosen from the contact and mesh         */
+    double f_max;                      /* Hz, 0: chosen from the contact and speeds      */
+    size_t n_history;
+    double history[FT_STUDY_MAX_HISTORY]; /* speeds (unit of speeds) with a history file */
+} ft_study_time_domain;
+
 typedef struct ft_study {
     char title[256];
     ft_rail rail;
@@ -95,6 +112,8 @@ typedef struct ft_study {
     ft_study_receptance receptance;
     int moving_enabled;
     ft_study_moving moving;
+    int time_domain_enabled;
+    ft_study_time_domain time_domain;
     size_t n_defects;                      /* local defects (top-level key defects)  */
     ft_defect defects[FT_STUDY_MAX_DEFECTS];
 } ft_study;

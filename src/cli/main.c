@@ -45,6 +45,11 @@ typedef struct case_result {
     double *const_speed, *const_w; /* constant load F0: |w| under the load against speed */
     ft_layout_metrics metrics;     /* compare: headline figures of the variant          */
     int has_metrics;
+    ft_time_domain_summary *td;    /* time domain: one summary per speed                */
+    size_t n_td;
+    size_t n_hist;
+    FILE *hist[FT_STUDY_MAX_HISTORY]; /* history rows, streamed to temporary files       */
+    char hist_name[FT_STUDY_MAX_HISTORY][64];
 } case_result;
 
 static double now_seconds(void)
@@ -221,6 +226,99 @@ static int run_moving(const char *file, const char *label, const ft_cell *cell,
     return 0;
 }
 
+/* History rows go straight to a temporary file: a long run is never held in memory. */
+static int history_row(const ft_time_domain_history_row *row, void *user)
+{
+    char line[5 * FT_FMT_DOUBLE_MAX + 8];
+    const double v[5] = {row->t_s, row->x_m, row->contact_n, row->w_rail_m, row->w_wheel_m};
+    size_t n = 0;
+    for (int i = 0; i < 5; i++) {
+        n += ft_fmt_double17(v[i], line + n);
+        line[n++] = i < 4 ? ',' : '\n';
+    }
+    return fwrite(line, 1, n, (FILE *)user) == n ? 0 : -1;
+}
+
+static int run_time_domain(const char *file, const char *label, const ft_cell *cell,
+                           const ft_study *study, case_result *res)
+{
+    const ft_study_time_domain *t = &study->time_domain;
+    char err[1024];
+    ft_time_domain_request rq;
+    memset(&rq, 0, sizeof rq);
+    rq.speeds = t->speeds;
+    rq.vehicle = t->vehicle;
+    rq.rail_surface = t->surface;
+    rq.track_length = t->track_length;
+    rq.dt = t->dt;
+    rq.f_max_hz = t->f_max;
+    ft_time_domain_profile prof = {0, NULL, NULL};
+    ft_time_domain_defect defs[FT_STUDY_MAX_DEFECTS];
+    for (size_t i = 0; i < study->n_defects; i++) {
+        const ft_defect *d = &study->defects[i];
+        memset(&defs[i], 0, sizeof defs[i]);
+        defs[i].x = ft_sleeper_x(cell, d->sleeper);
+        defs[i].kind = d->kind == FT_DEFECT_HANGING   ? FT_TD_DEFECT_HANGING
+                       : d->kind == FT_DEFECT_MISSING ? FT_TD_DEFECT_MISSING
+                                                      : FT_TD_DEFECT_FRACTURED;
+        defs[i].settlement = d->gap;
+        defs[i].pad_factor = defs[i].ballast_factor = d->stiffness_factor;
+    }
+    rq.defects = defs;
+    rq.n_defects = study->n_defects;
+    if (t->surface.kind == FT_TD_SURFACE_MEASURED) {
+        if (ft_time_domain_profile_read_csv(t->profile_file, &prof, err, sizeof err) != FT_OK) {
+            report(file, label, err);
+            return EXIT_USAGE;
+        }
+        rq.rail_surface.profile_x = prof.x;
+        rq.rail_surface.profile_z = prof.z;
+        rq.rail_surface.profile_n = prof.n;
+    }
+    ft_time_domain_plan *plan = NULL;
+    ft_status st = ft_time_domain_plan_create(&plan, cell, &rq);
+    int rc = 0;
+    if (st != FT_OK) {
+        snprintf(err, sizeof err, "time_domain: %s",
+                 plan ? ft_time_domain_errmsg(plan) : ft_status_string(st));
+        report(file, label, err);
+        rc = st == FT_ERR_NOMEM || st == FT_ERR_NUMERIC ? EXIT_NUMERIC : EXIT_USAGE;
+        goto out;
+    }
+    res->n_td = ft_time_domain_speed_count(&t->speeds);
+    res->td = calloc(res->n_td, sizeof *res->td);
+    if (!res->td) {
+        rc = EXIT_NUMERIC;
+        goto out;
+    }
+    st = ft_time_domain_run_all(plan, 2, res->td);
+    for (size_t h = 0; st == FT_OK && h < t->n_history; h++) {
+        const double k = t->speeds.unit == FT_TD_SPEED_KM_H ? 1.0 / 3.6 : 1.0;
+        ft_time_domain_summary sum;
+        FILE *f = tmpfile();
+        if (!f) {
+            st = FT_ERR_IO;
+            break;
+        }
+        res->hist[res->n_hist] = f;
+        snprintf(res->hist_name[res->n_hist], sizeof res->hist_name[0], "history_%g", t->history[h]);
+        res->n_hist++;
+        fputs("t_s,x_m,contact_n,w_rail_m,w_wheel_m\n", f);
+        st = ft_time_domain_run(plan, t->history[h] * k, &sum, history_row, f);
+        if (st == FT_OK && (fflush(f) != 0 || ferror(f)))
+            st = FT_ERR_IO;
+    }
+    if (st != FT_OK) {
+        snprintf(err, sizeof err, "time_domain: %s", ft_time_domain_errmsg(plan));
+        report(file, label, err);
+        rc = st == FT_ERR_INVALID ? EXIT_USAGE : EXIT_NUMERIC;
+    }
+out:
+    ft_time_domain_plan_destroy(plan);
+    ft_time_domain_profile_free(&prof);
+    return rc;
+}
+
 static int run_case(const char *file, const char *label, const ft_study *study,
                     int want_metrics, case_result *res)
 {
@@ -266,6 +364,8 @@ static int run_case(const char *file, const char *label, const ft_study *study,
     }
     if (rc == 0 && study->moving_enabled)
         rc = run_moving(file, label, &cell, &study->moving, res);
+    if (rc == 0 && study->time_domain_enabled)
+        rc = run_time_domain(file, label, &cell, study, res);
     if (rc == 0 && want_metrics) {
         st = ft_layout_metrics_compute(&cell, &res->metrics, err, sizeof err);
         if (st != FT_OK) {
@@ -462,6 +562,41 @@ static ft_status moving_tables(const case_result *res, ft_table *t[5])
     return st;
 }
 
+/* Copy a history stream into a staged file. */
+static ft_status emit_stream(int fd, const void *ctx, char *err, size_t errlen)
+{
+    FILE *f = (FILE *)ctx;
+    char buf[65536];
+    size_t n;
+    rewind(f);
+    while ((n = fread(buf, 1, sizeof buf, f)) > 0)
+        if (ft_output_write_all(fd, buf, n) != 0) {
+            snprintf(err, errlen, "cannot write a history file");
+            return FT_ERR_IO;
+        }
+    return ferror(f) ? FT_ERR_IO : FT_OK;
+}
+
+static ft_status time_domain_table(const case_result *res, const ft_time_domain_speeds *sp,
+                                   ft_table **t)
+{
+    static const char *const n[] = {"speed_kmh", "f_min_n", "f_max_n", "f_mean_n", "f_static_n",
+                                    "contact_lost"};
+    static const ft_column_type ty[] = {FT_COL_DOUBLE, FT_COL_DOUBLE, FT_COL_DOUBLE,
+                                        FT_COL_DOUBLE, FT_COL_DOUBLE, FT_COL_INT};
+    ft_status st = ft_table_create(t, 6, n, ty);
+    for (size_t i = 0; st == FT_OK && i < res->n_td; i++) {
+        const ft_time_domain_summary *s = &res->td[i];
+        /* the speed as the study wrote it, not converted back and forth */
+        const double kmh = sp->unit == FT_TD_SPEED_KM_H ? sp->min + (double)i * sp->step
+                                                        : s->speed_kmh;
+        const double dv[] = {kmh, s->f_min_n, s->f_max_n, s->f_mean_n, s->f_static_n, 0};
+        const long iv[] = {0, 0, 0, 0, 0, s->contact_lost};
+        st = ft_table_add_row(*t, dv, iv, NULL);
+    }
+    return st;
+}
+
 /* Stage the result files of one case into dir; returns 0 or an exit status. */
 static int stage_case(ft_stage *stage, const case_result *res, const ft_study *study,
                       struct json_object *run)
@@ -551,6 +686,38 @@ static int stage_case(ft_stage *stage, const case_result *res, const ft_study *s
             json_object_object_add(mj, "response", json_object_new_string(
                 "not computed: the undamped steady state is not unique past the critical speed"));
         json_object_object_add(run, "moving_load", mj);
+    }
+    if (res->td) {
+        ft_table *t = NULL;
+        ft_status st = time_domain_table(res, &study->time_domain.speeds, &t);
+        if (st == FT_OK)
+            st = ft_stage_table(stage, "contact_vs_speed.csv", t, err, sizeof err);
+        else
+            snprintf(err, sizeof err, "time-domain table: %s", ft_status_string(st));
+        ft_table_destroy(t);
+        if (st == FT_OK)
+            json_object_array_add(outputs, json_object_new_string("contact_vs_speed.csv"));
+        for (size_t h = 0; st == FT_OK && h < res->n_hist; h++) {
+            char name[80];
+            snprintf(name, sizeof name, "%s.csv", res->hist_name[h]);
+            st = ft_stage_emit(stage, name, emit_stream, res->hist[h], err, sizeof err);
+            if (st == FT_OK)
+                json_object_array_add(outputs, json_object_new_string(name));
+        }
+        if (st != FT_OK) {
+            fprintf(stderr, "floqtrack: %s\n", err);
+            return EXIT_NUMERIC;
+        }
+        struct json_object *tj = json_object_new_array();
+        for (size_t i = 0; i < res->n_td; i++) {
+            struct json_object *e = json_object_new_object();
+            json_object_object_add(e, "speed_m_s", jdouble(res->td[i].speed_m_s));
+            json_object_object_add(e, "dt_s", jdouble(res->td[i].dt_s));
+            json_object_object_add(e, "steps", json_object_new_int64((int64_t)res->td[i].steps_total));
+            json_object_object_add(e, "omega_ref_rad_s", jdouble(res->td[i].omega_ref));
+            json_object_array_add(tj, e);
+        }
+        json_object_object_add(run, "time_domain", tj);
     }
     json_object_array_add(outputs, json_object_new_string("run.json"));
     return 0;
@@ -746,11 +913,19 @@ static ft_status render_case(const char *dir, const char *title, const case_resu
         {r->has_rec, "decay_rate.gp", "decay_rate"},
         {r->has_mov, "regions.gp", "regions"},
         {r->has_mov && r->mov.n_response > 0, "moving_response.gp", "moving_response"},
+        {r->td != NULL, "contact_vs_speed.gp", "contact_vs_speed"},
     };
     for (size_t i = 0; i < sizeof plots / sizeof plots[0]; i++) {
         if (!plots[i].want)
             continue;
         ft_status st = ft_plot_render(plots[i].script, dir, title, plots[i].base, err, errlen);
+        if (st != FT_OK)
+            return st;
+    }
+    /* time histories: the script reads the table its title names */
+    for (size_t h = 0; h < r->n_hist; h++) {
+        ft_status st = ft_plot_render("history.gp", dir, r->hist_name[h], r->hist_name[h], err,
+                                      errlen);
         if (st != FT_OK)
             return st;
     }
@@ -970,6 +1145,9 @@ static int command_run(const cli_options *o, int write)
         free(res[c].const_speed);
         free(res[c].const_w);
         ft_layout_metrics_free(&res[c].metrics);
+        free(res[c].td);
+        for (size_t h = 0; h < res[c].n_hist; h++)
+            fclose(res[c].hist[h]);
     }
     free(res);
     ft_study_set_free(&set);

@@ -88,6 +88,11 @@ ft_status ft_stage_table(ft_stage *stage, const char *name, const ft_table *tabl
 ft_status ft_stage_text(ft_stage *stage, const char *name, const char *text, size_t len,
                         char *err, size_t errlen);
 
+/* Stage a file whose content emit writes to the temporary (for content too large to hold in
+ * memory, e.g. copied from a stream). */
+ft_status ft_stage_emit(ft_stage *stage, const char *name, ft_output_emit_fn emit,
+                        const void *ctx, char *err, size_t errlen);
+
 /* Number of files staged so far. */
 size_t ft_stage_count(const ft_stage *stage);
 

@@ -144,6 +144,12 @@ ft_status ft_stage_text(ft_stage *stage, const char *name, const char *text, siz
     return stage_with(stage, name, ft_output_emit_text, &ctx, err, errlen);
 }
 
+ft_status ft_stage_emit(ft_stage *stage, const char *name, ft_output_emit_fn emit,
+                        const void *ctx, char *err, size_t errlen)
+{
+    return stage_with(stage, name, emit, ctx, err, errlen);
+}
+
 ft_status ft_stage_commit(ft_stage *stage, char *err, size_t errlen)
 {
     if (!stage) {

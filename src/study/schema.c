@@ -20,6 +20,7 @@
 typedef struct vctx {
     ft_diag *diag;
     const char *note; /* names the sweep case in messages about nodes it did not change */
+    const char *study_path; /* the study file: files it names are relative to its folder */
     char path[256];
     size_t plen;
 } vctx;
@@ -756,7 +757,8 @@ static ft_status check_top_keys_for_kind(vctx *c, const ft__ynode *root, const f
 
 /* ---- analyses ------------------------------------------------------------------------------- */
 
-static const char *const analysis_names[] = {"bands", "receptance", "moving_load", NULL};
+static const char *const analysis_names[] = {"bands", "receptance", "moving_load", "time_domain",
+                                             NULL};
 static const char *const bands_keys[] = {"f_min",   "f_max",          "f_step",           "points",
                                          "spacing", "edge_tolerance", "edge_scan_points", NULL};
 static const char *const grid_spacings[] = {"linear", "log", NULL};
@@ -1062,6 +1064,204 @@ static ft_status parse_moving(vctx *c, const ft__ynode *n, ft_study_moving *m)
     return FT_OK;
 }
 
+static const char *const td_keys[] = {"speeds", "vehicle", "rail_surface", "track_length", "dt",
+                                      "f_max", "history", NULL};
+static const char *const td_speed_keys[] = {"min", "max", "step", "unit", NULL};
+static const char *const td_vehicle_keys[] = {"wheel_mass", "body_mass", "primary_stiffness",
+                                              "primary_damping", "hertz_constant", NULL};
+static const char *const surface_kinds[] = {"smooth", "corrugation", "unimodal", "bimodal",
+                                            "measured", NULL};
+static const char *const surface_keys[5][8] = {
+    {"kind", NULL},
+    {"kind", "amplitude", "wavelength", "start", "end", NULL},
+    {"kind", "depth", "length", "start", NULL},
+    {"kind", "depth", "length", "start", "depth2", "flank", NULL},
+    {"kind", "file", "offset", NULL}};
+
+static ft_status parse_surface(vctx *c, const ft__ynode *n, const char *study_path,
+                               ft_study_time_domain *td)
+{
+    ft_time_domain_surface *sf = &td->surface;
+    const ft__ynode *v;
+    int idx = 0, has;
+    ft_status st;
+    if ((st = want_map(c, n, " {kind, ...}")) != FT_OK)
+        return st;
+    if (!(v = ft__ymap_get(n, "kind")))
+        return key_fail(c, n, "kind", "missing required key (smooth, corrugation, unimodal, "
+                                      "bimodal or measured)");
+    {
+        size_t mark = push_key(c, "kind");
+        st = as_word(c, v, "rail surface", surface_kinds, &idx);
+        pop(c, mark);
+        if (st != FT_OK)
+            return st;
+    }
+    if ((st = check_keys(c, n, surface_keys[idx])) != FT_OK)
+        return st;
+    sf->kind = (ft_td_surface_kind)idx;
+    switch (sf->kind) {
+    case FT_TD_SURFACE_SMOOTH:
+        return FT_OK;
+    case FT_TD_SURFACE_CORRUGATION:
+        if ((st = num_key(c, n, "amplitude", 1, R_POS, &sf->amplitude, NULL,
+                          " (semi-amplitude of the corrugation, m)")) != FT_OK ||
+            (st = num_key(c, n, "wavelength", 1, R_POS, &sf->wavelength, NULL,
+                          " (wavelength, m)")) != FT_OK ||
+            (st = num_key(c, n, "start", 0, R_NONNEG, &sf->start, NULL, NULL)) != FT_OK ||
+            (st = num_key(c, n, "end", 0, R_NONNEG, &sf->end, NULL, NULL)) != FT_OK)
+            return st;
+        return FT_OK;
+    case FT_TD_SURFACE_UNIMODAL:
+    case FT_TD_SURFACE_BIMODAL:
+        if ((st = num_key(c, n, "depth", 1, R_POS, &sf->amplitude, NULL,
+                          " (depth of the irregularity, m)")) != FT_OK ||
+            (st = num_key(c, n, "length", 1, R_POS, &sf->wavelength, NULL,
+                          " (length of the irregularity, m)")) != FT_OK ||
+            (st = num_key(c, n, "start", 0, R_NONNEG, &sf->start, NULL, NULL)) != FT_OK)
+            return st;
+        if (sf->kind == FT_TD_SURFACE_BIMODAL &&
+            ((st = num_key(c, n, "depth2", 0, R_NONNEG, &sf->depth2, NULL, NULL)) != FT_OK ||
+             (st = num_key(c, n, "flank", 0, R_NONNEG, &sf->flank, NULL, NULL)) != FT_OK))
+            return st;
+        return FT_OK;
+    case FT_TD_SURFACE_MEASURED: {
+        if (!(v = ft__ymap_get(n, "file")))
+            return key_fail(c, n, "file", "missing required key (a CSV file with columns x_m,z_m)");
+        size_t mark = push_key(c, "file");
+        if (v->kind != FT__Y_SCALAR || v->len == 0) {
+            char got[64];
+            st = fail(c, v, "expected a file name (got %s)", describe(v, got, sizeof got));
+        } else {
+            /* relative to the study file's folder */
+            const char *slash = strrchr(study_path, '/');
+            int dir = slash && v->text[0] != '/' ? (int)(slash - study_path) + 1 : 0;
+            if ((size_t)dir + v->len >= sizeof td->profile_file)
+                st = fail(c, v, "file name too long");
+            else
+                snprintf(td->profile_file, sizeof td->profile_file, "%.*s%s", dir, study_path,
+                         v->text);
+            FILE *f = st == FT_OK ? fopen(td->profile_file, "r") : NULL;
+            if (st == FT_OK && !f)
+                st = fail(c, v, "cannot read the profile %s: %s", td->profile_file, strerror(errno));
+            if (f)
+                fclose(f);
+        }
+        pop(c, mark);
+        if (st == FT_OK)
+            st = num_key(c, n, "offset", 0, R_ANY, &sf->profile_offset, &has, NULL);
+        return st;
+    }
+    }
+    return FT_OK;
+}
+
+static ft_status parse_time_domain(vctx *c, const ft__ynode *n, const char *study_path,
+                                   ft_study_time_domain *td)
+{
+    const ft__ynode *v;
+    ft_status st;
+    int has;
+    memset(td, 0, sizeof *td);
+    if ((st = want_map(c, n, " {speeds, vehicle, rail_surface, track_length}")) != FT_OK ||
+        (st = check_keys(c, n, td_keys)) != FT_OK)
+        return st;
+    if (!(v = ft__ymap_get(n, "speeds")))
+        return key_fail(c, n, "speeds", "missing required key ({min, max, step, unit})");
+    {
+        size_t mark = push_key(c, "speeds");
+        ft_time_domain_speeds *sp = &td->speeds;
+        int unit = 0, has_max, has_step;
+        if ((st = want_map(c, v, " {min, max, step, unit}")) == FT_OK)
+            st = check_keys(c, v, td_speed_keys);
+        const ft__ynode *u = st == FT_OK ? ft__ymap_get(v, "unit") : NULL;
+        if (u) {
+            size_t m2 = push_key(c, "unit");
+            st = as_word(c, u, "speed unit", speed_units, &unit);
+            pop(c, m2);
+        }
+        sp->unit = unit == 1 ? FT_TD_SPEED_KM_H : FT_TD_SPEED_M_S;
+        if (st == FT_OK)
+            st = num_key(c, v, "min", 1, R_NONNEG, &sp->min, NULL, " (lowest speed)");
+        if (st == FT_OK)
+            st = num_key(c, v, "max", 0, R_NONNEG, &sp->max, &has_max, NULL);
+        if (st == FT_OK)
+            st = num_key(c, v, "step", 0, R_POS, &sp->step, &has_step, NULL);
+        if (st == FT_OK && !has_max)
+            sp->max = sp->min;
+        if (st == FT_OK && sp->max < sp->min)
+            st = key_fail(c, v, "max", "must be >= min (got %g < %g)", sp->max, sp->min);
+        if (st == FT_OK && sp->max > sp->min && !has_step)
+            st = key_fail(c, v, "step", "missing required key (speed step, same unit)");
+        if (st == FT_OK && has_step && (sp->max - sp->min) / sp->step > 10000)
+            st = key_fail(c, v, "step", "too small: more than 10000 speeds");
+        if (st == FT_OK && !has_step)
+            sp->step = 1.0;
+        pop(c, mark);
+        if (st != FT_OK)
+            return st;
+    }
+    if (!(v = ft__ymap_get(n, "vehicle")))
+        return key_fail(c, n, "vehicle", "missing required key ({wheel_mass, body_mass, "
+                                         "primary_stiffness, primary_damping, hertz_constant})");
+    {
+        size_t mark = push_key(c, "vehicle");
+        ft_time_domain_vehicle *vh = &td->vehicle;
+        if ((st = want_map(c, v, " {wheel_mass, ...}")) == FT_OK)
+            st = check_keys(c, v, td_vehicle_keys);
+        if (st == FT_OK)
+            st = num_key(c, v, "wheel_mass", 1, R_POS, &vh->wheel_mass, NULL, " (kg)");
+        if (st == FT_OK)
+            st = num_key(c, v, "body_mass", 0, R_NONNEG, &vh->body_mass, NULL, NULL);
+        if (st == FT_OK)
+            st = num_key(c, v, "primary_stiffness", vh->body_mass > 0.0, R_POS,
+                         &vh->primary_stiffness, NULL, " (N/m, carries the body)");
+        if (st == FT_OK)
+            st = num_key(c, v, "primary_damping", 0, R_NONNEG, &vh->primary_damping, NULL, NULL);
+        if (st == FT_OK)
+            st = num_key(c, v, "hertz_constant", 1, R_POS, &vh->hertz_constant, NULL,
+                         " (C_H of F = C_H delta^1.5, N/m^1.5)");
+        pop(c, mark);
+        if (st != FT_OK)
+            return st;
+    }
+    td->surface.kind = FT_TD_SURFACE_SMOOTH;
+    if ((v = ft__ymap_get(n, "rail_surface"))) {
+        size_t mark = push_key(c, "rail_surface");
+        st = parse_surface(c, v, study_path, td);
+        pop(c, mark);
+        if (st != FT_OK)
+            return st;
+    }
+    if ((st = num_key(c, n, "track_length", 1, R_POS, &td->track_length, NULL,
+                      " (length of the finite track, m)")) != FT_OK ||
+        (st = num_key(c, n, "dt", 0, R_NONNEG, &td->dt, &has, NULL)) != FT_OK ||
+        (st = num_key(c, n, "f_max", 0, R_NONNEG, &td->f_max, &has, NULL)) != FT_OK)
+        return st;
+    if ((v = ft__ymap_get(n, "history"))) {
+        size_t mark = push_key(c, "history");
+        if (v->kind != FT__Y_SEQ || v->n > FT_STUDY_MAX_HISTORY) {
+            char got[64];
+            st = fail(c, v, "expected a list of at most %d speeds (got %s)", FT_STUDY_MAX_HISTORY,
+                      describe(v, got, sizeof got));
+        }
+        for (size_t i = 0; st == FT_OK && i < v->n; i++) {
+            size_t m2 = push_index(c, i);
+            st = as_number(c, v->items[i], &td->history[i]);
+            if (st == FT_OK && (td->history[i] < td->speeds.min || td->history[i] > td->speeds.max))
+                st = fail(c, v->items[i], "not a speed of the sweep (%g to %g)", td->speeds.min,
+                          td->speeds.max);
+            pop(c, m2);
+        }
+        if (st == FT_OK)
+            td->n_history = v->n;
+        pop(c, mark);
+        if (st != FT_OK)
+            return st;
+    }
+    return FT_OK;
+}
+
 static ft_status parse_analyses(vctx *c, const ft__ynode *n, ft_study *s)
 {
     char list[64];
@@ -1106,6 +1306,14 @@ static ft_status parse_analyses(vctx *c, const ft__ynode *n, ft_study *s)
         if (st != FT_OK)
             return st;
         s->moving_enabled = 1;
+    }
+    if ((v = ft__ymap_get(n, "time_domain"))) {
+        size_t mark = push_key(c, "time_domain");
+        st = parse_time_domain(c, v, c->study_path ? c->study_path : "", &s->time_domain);
+        pop(c, mark);
+        if (st != FT_OK)
+            return st;
+        s->time_domain_enabled = 1;
     }
     return FT_OK;
 }
@@ -1249,6 +1457,7 @@ ft_status ft__study_from_tree(const ft__ynode *root, const char *study_path, con
     memset(&ctx, 0, sizeof ctx);
     ctx.diag = diag;
     ctx.note = note;
+    ctx.study_path = study_path;
 
     if ((st = check_keys(c, root, top_keys)) != FT_OK)
         goto out;

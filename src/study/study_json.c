@@ -276,6 +276,58 @@ static struct json_object *moving_json(const ft_study_moving *m)
     return o;
 }
 
+static struct json_object *time_domain_json(const ft_study_time_domain *t)
+{
+    static const char *const kinds[] = {"smooth", "corrugation", "unimodal", "bimodal", "measured"};
+    struct json_object *o = json_object_new_object(), *sp = json_object_new_object(),
+                       *vh = json_object_new_object(), *sf = json_object_new_object(),
+                       *hist = json_object_new_array();
+    int bad = !o || !sp || !vh || !sf || !hist;
+    if (!bad) {
+        const ft_time_domain_surface *u = &t->surface;
+        bad |= put_num(sp, "min", t->speeds.min) | put_num(sp, "max", t->speeds.max);
+        bad |= put_num(sp, "step", t->speeds.step);
+        bad |= put_str(sp, "unit", t->speeds.unit == FT_TD_SPEED_KM_H ? "km/h" : "m/s");
+        bad |= put_num(vh, "wheel_mass", t->vehicle.wheel_mass);
+        bad |= put_num(vh, "body_mass", t->vehicle.body_mass);
+        bad |= put_num(vh, "primary_stiffness", t->vehicle.primary_stiffness);
+        bad |= put_num(vh, "primary_damping", t->vehicle.primary_damping);
+        bad |= put_num(vh, "hertz_constant", t->vehicle.hertz_constant);
+        bad |= put_str(sf, "kind", kinds[u->kind]);
+        if (u->kind == FT_TD_SURFACE_CORRUGATION)
+            bad |= put_num(sf, "amplitude", u->amplitude) | put_num(sf, "wavelength", u->wavelength)
+                   | put_num(sf, "start", u->start) | put_num(sf, "end", u->end);
+        if (u->kind == FT_TD_SURFACE_UNIMODAL || u->kind == FT_TD_SURFACE_BIMODAL)
+            bad |= put_num(sf, "depth", u->amplitude) | put_num(sf, "length", u->wavelength)
+                   | put_num(sf, "start", u->start);
+        if (u->kind == FT_TD_SURFACE_BIMODAL)
+            bad |= put_num(sf, "depth2", u->depth2) | put_num(sf, "flank", u->flank);
+        if (u->kind == FT_TD_SURFACE_MEASURED)
+            bad |= put_str(sf, "file", t->profile_file) | put_num(sf, "offset", u->profile_offset);
+        for (size_t i = 0; i < t->n_history; i++)
+            bad |= json_object_array_add(hist, json_object_new_double(t->history[i])) != 0;
+        bad |= put_obj(o, "speeds", sp);
+        sp = NULL;
+        bad |= put_obj(o, "vehicle", vh);
+        vh = NULL;
+        bad |= put_obj(o, "rail_surface", sf);
+        sf = NULL;
+        bad |= put_num(o, "track_length", t->track_length) | put_num(o, "dt", t->dt)
+               | put_num(o, "f_max", t->f_max);
+        bad |= put_obj(o, "history", hist);
+        hist = NULL;
+    }
+    json_object_put(sp);
+    json_object_put(vh);
+    json_object_put(sf);
+    json_object_put(hist);
+    if (bad) {
+        json_object_put(o);
+        return NULL;
+    }
+    return o;
+}
+
 static struct json_object *build(const ft_study *s)
 {
     struct json_object *o = json_object_new_object(), *analyses;
@@ -317,6 +369,8 @@ static struct json_object *build(const ft_study *s)
             bad |= json_object_array_add(arr, e) != 0;
         }
     }
+    if (!bad && s->time_domain_enabled)
+        bad |= put_obj(analyses, "time_domain", time_domain_json(&s->time_domain));
     if (!bad && s->moving_enabled)
         bad |= put_obj(analyses, "moving_load", moving_json(&s->moving));
     if (bad) {

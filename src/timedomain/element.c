@@ -11,7 +11,7 @@
  * the static equations exactly (the interdependent-interpolation element), the stiffness is the
  * exact static stiffness and a point load applied through the shape functions gives exact nodal
  * displacements; the deflection under the load adds the clamped-clamped Green's function
- * (td_bubble). The mass matrix is consistent: int rhoA Nw^T Nw + rhoI Npsi^T Npsi. */
+ * (ft__td_bubble). The mass matrix is consistent: int rhoA Nw^T Nw + rhoI Npsi^T Npsi. */
 #include "timedomain/td_internal.h"
 
 #include <math.h>
@@ -27,7 +27,7 @@ static const double G5x[5] = {0.0469100770306680, 0.2307653449471585, 0.5,
 static const double G5w[5] = {0.1184634425280945, 0.2393143352496832, 0.2844444444444444,
                               0.2393143352496832, 0.1184634425280945};
 
-void td_shape_init(td_shape *s, const td_beam *b, double L)
+void ft__td_shape_init(td_shape *s, const td_beam *b, double L)
 {
     s->L = L;
     s->phi = b->kGA > 0.0 ? 12.0 * b->EI / (b->kGA * L * L) : 0.0;
@@ -47,7 +47,7 @@ void td_shape_init(td_shape *s, const td_beam *b, double L)
     memcpy(c + 12, c3, sizeof c3);
 }
 
-void td_shape_eval(const td_shape *s, double xi, double Nw[4], double Npsi[4])
+void ft__td_shape_eval(const td_shape *s, double xi, double Nw[4], double Npsi[4])
 {
     const double *c = s->c;
     const double x2 = xi * xi, x3 = x2 * xi;
@@ -59,7 +59,7 @@ void td_shape_eval(const td_shape *s, double xi, double Nw[4], double Npsi[4])
     }
 }
 
-void td_element_matrices(const td_shape *s, const td_beam *b, double K[16], double M[16])
+void ft__td_element_matrices(const td_shape *s, const td_beam *b, double K[16], double M[16])
 {
     const double L = s->L, phi = s->phi;
     const double *c2 = s->c + 8, *c3 = s->c + 12;
@@ -71,7 +71,7 @@ void td_element_matrices(const td_shape *s, const td_beam *b, double K[16], doub
     memset(M, 0, 16 * sizeof *M);
     for (int g = 0; g < 4; g++) {
         double Nw[4], Np[4];
-        td_shape_eval(s, G4x[g], Nw, Np);
+        ft__td_shape_eval(s, G4x[g], Nw, Np);
         const double wg = G4w[g] * L;
         for (int i = 0; i < 4; i++)
             for (int j = 0; j < 4; j++)
@@ -79,13 +79,13 @@ void td_element_matrices(const td_shape *s, const td_beam *b, double K[16], doub
     }
 }
 
-void td_element_winkler(const td_shape *s, double f0, double f1, double f2, double Kf[16])
+void ft__td_element_winkler(const td_shape *s, double f0, double f1, double f2, double Kf[16])
 {
     memset(Kf, 0, 16 * sizeof *Kf);
     const double L = s->L;
     for (int g = 0; g < 5; g++) {
         double Nw[4];
-        td_shape_eval(s, G5x[g], Nw, NULL);
+        ft__td_shape_eval(s, G5x[g], Nw, NULL);
         const double x = G5x[g] * L;
         const double wg = G5w[g] * L * (f0 + f1 * x + f2 * x * x);
         for (int i = 0; i < 4; i++)
@@ -94,12 +94,12 @@ void td_element_winkler(const td_shape *s, double f0, double f1, double f2, doub
     }
 }
 
-void td_element_load(const td_shape *s, double q[4])
+void ft__td_element_load(const td_shape *s, double q[4])
 {
     memset(q, 0, 4 * sizeof *q);
     for (int g = 0; g < 4; g++) {
         double Nw[4];
-        td_shape_eval(s, G4x[g], Nw, NULL);
+        ft__td_shape_eval(s, G4x[g], Nw, NULL);
         for (int j = 0; j < 4; j++)
             q[j] += G4w[g] * s->L * Nw[j];
     }
@@ -119,7 +119,7 @@ static void end_blocks(const td_beam *b, double a, double R[4], double Lb[4])
     Lb[3] = (4.0 + phi) * a * a * k;
 }
 
-double td_bubble(const td_beam *b, double L, double xi_f, double xi_r)
+double ft__td_bubble(const td_beam *b, double L, double xi_f, double xi_r)
 {
     const double a = xi_f * L, c = L - a;
     if (!(a > 1e-9 * L) || !(c > 1e-9 * L))
@@ -139,11 +139,11 @@ double td_bubble(const td_beam *b, double L, double xi_f, double xi_r)
     td_shape sh;
     double Nw[4];
     if (xr < a) {
-        td_shape_init(&sh, b, a);
-        td_shape_eval(&sh, xr / a, Nw, NULL);
+        ft__td_shape_init(&sh, b, a);
+        ft__td_shape_eval(&sh, xr / a, Nw, NULL);
         return Nw[2] * wa + Nw[3] * pa;
     }
-    td_shape_init(&sh, b, c);
-    td_shape_eval(&sh, (xr - a) / c, Nw, NULL);
+    ft__td_shape_init(&sh, b, c);
+    ft__td_shape_eval(&sh, (xr - a) / c, Nw, NULL);
     return Nw[0] * wa + Nw[1] * pa;
 }

@@ -2,10 +2,11 @@
 #include "timedomain/td_internal.h"
 
 #include <cholmod.h>
+#include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
-int td_triplets_add(td_triplets *t, long r, long c, double k, double m, double cv, double ce)
+int ft__td_triplets_add(td_triplets *t, long r, long c, double k, double m, double cv, double ce)
 {
     if (r < 0 || c < 0)
         return 0; /* eliminated dof */
@@ -36,7 +37,7 @@ int td_triplets_add(td_triplets *t, long r, long c, double k, double m, double c
     return 0;
 }
 
-void td_triplets_free(td_triplets *t)
+void ft__td_triplets_free(td_triplets *t)
 {
     free(t->r);
     free(t->c);
@@ -44,7 +45,7 @@ void td_triplets_free(td_triplets *t)
     memset(t, 0, sizeof *t);
 }
 
-void td_pattern_free(td_pattern *p)
+void ft__td_pattern_free(td_pattern *p)
 {
     free(p->rp);
     free(p->ci);
@@ -54,7 +55,7 @@ void td_pattern_free(td_pattern *p)
 
 /* Rows by counting sort, columns sorted by insertion within each (short) row, duplicates
  * summed. Every diagonal entry is present (added if missing). */
-int td_pattern_build(td_pattern *p, size_t n, const td_triplets *t, double *vals[4])
+int ft__td_pattern_build(td_pattern *p, size_t n, const td_triplets *t, double *vals[4])
 {
     memset(p, 0, sizeof *p);
     for (int k = 0; k < 4; k++)
@@ -95,7 +96,7 @@ int td_pattern_build(td_pattern *p, size_t n, const td_triplets *t, double *vals
         free(ci);
         for (int k = 0; k < 4; k++)
             free(v[k]);
-        td_pattern_free(p);
+        ft__td_pattern_free(p);
         return -1;
     }
     size_t nnz = 0;
@@ -153,17 +154,164 @@ int td_pattern_build(td_pattern *p, size_t n, const td_triplets *t, double *vals
     return 0;
 }
 
-void td_factor_free(td_factor *f)
+void ft__td_factor_free(td_factor *f)
 {
-    free(f->Lp);
-    free(f->Li);
-    free(f->Lx);
-    free(f->dinv);
-    free(f->perm);
+    free(f->band);
+    free(f->sepv);
+    free(f->sepr);
+    free(f->slo);
+    free(f->shi);
+    free(f->Sp);
+    free(f->Si);
+    free(f->Sx);
+    free(f->Sdinv);
+    free(f->runs);
     memset(f, 0, sizeof *f);
 }
 
-ft_status td_factor_build(td_factor *f, const td_pattern *p, const double *vals)
+/* Copy CHOLMOD's columns into the band and separator storage. */
+static ft_status to_band(td_factor *f, const int *Lp, const int *Li, const int *Lnz,
+                         const double *Lx)
+{
+    const size_t n = f->n, ni = f->n_int, S = f->n_seg, ns = n - ni;
+    /* bandwidth, separator rows per segment */
+    size_t bw = 1, nsx = 0;
+    int *mark = malloc((ns ? ns : 1) * sizeof *mark);
+    if (!mark)
+        return FT_ERR_NOMEM;
+    f->maxlen = 0;
+    for (size_t s = 0; s < S; s++) {
+        const size_t a = f->seg[s], b = f->seg[s + 1];
+        if (b - a > f->maxlen)
+            f->maxlen = b - a;
+        for (size_t r = 0; r < ns; r++)
+            mark[r] = 0;
+        size_t cnt = 0;
+        for (size_t j = a; j < b; j++)
+            for (int q = Lp[j]; q < Lp[j] + Lnz[j]; q++) {
+                const size_t i = (size_t)Li[q];
+                if (i < ni) {
+                    if (i < j || i >= b) {
+                        free(mark);
+                        return FT_ERR_NUMERIC; /* segments not independent */
+                    }
+                    if (i - j > bw)
+                        bw = i - j;
+                } else if (!mark[i - ni]) {
+                    mark[i - ni] = 1;
+                    cnt++;
+                }
+            }
+        if (cnt > nsx)
+            nsx = cnt;
+    }
+    if (bw < 4)
+        bw = 4; /* padded with zeros: the two-chain kernel handles bandwidths up to 4 */
+    f->bw = bw;
+    f->nsx = nsx;
+    f->band = calloc((ni ? ni : 1) * (bw + 1), sizeof *f->band);
+    f->sepv = calloc(ni * nsx > 0 ? ni * nsx : 1, sizeof *f->sepv);
+    f->sepr = calloc(S * nsx > 0 ? S * nsx : 1, sizeof *f->sepr);
+    if (!f->band || !f->sepv || !f->sepr) {
+        free(mark);
+        return FT_ERR_NOMEM;
+    }
+    for (size_t s = 0; s < S; s++) {
+        const size_t a = f->seg[s], b = f->seg[s + 1];
+        for (size_t r = 0; r < ns; r++)
+            mark[r] = -1;
+        int used = 0;
+        for (size_t j = a; j < b; j++)
+            for (int q = Lp[j]; q < Lp[j] + Lnz[j]; q++) {
+                const size_t i = (size_t)Li[q];
+                if (i == j) {
+                    if (!(Lx[q] > 0.0)) {
+                        free(mark);
+                        return FT_ERR_NUMERIC;
+                    }
+                    f->band[j * (bw + 1)] = 1.0 / Lx[q];
+                } else if (i < ni) {
+                    f->band[j * (bw + 1) + (i - j)] = Lx[q];
+                } else {
+                    int t = mark[i - ni];
+                    if (t < 0) {
+                        t = used++;
+                        mark[i - ni] = t;
+                        f->sepr[s * nsx + (size_t)t] = (int)(i - ni);
+                    }
+                    /* fill that has decayed below 1e-200 (of entries of order 1e0..1e8) is
+                     * dropped: it is negligible, and denormal products are very slow */
+                    f->sepv[j * nsx + (size_t)t] = fabs(Lx[q]) > 1e-200 ? Lx[q] : 0.0;
+                }
+            }
+    }
+    free(mark);
+    /* the columns where each slot is nonzero */
+    f->slo = malloc((S * nsx > 0 ? S * nsx : 1) * sizeof *f->slo);
+    f->shi = malloc((S * nsx > 0 ? S * nsx : 1) * sizeof *f->shi);
+    if (!f->slo || !f->shi)
+        return FT_ERR_NOMEM;
+    for (size_t s = 0; s < S; s++)
+        for (size_t t = 0; t < nsx; t++) {
+            size_t lo = f->seg[s + 1], hi = f->seg[s];
+            for (size_t j = f->seg[s]; j < f->seg[s + 1]; j++)
+                if (f->sepv[j * nsx + t] != 0.0) {
+                    if (j < lo)
+                        lo = j;
+                    hi = j + 1;
+                }
+            if (hi <= lo)
+                lo = hi = f->seg[s];
+            f->slo[s * nsx + t] = lo;
+            f->shi[s * nsx + t] = hi;
+        }
+    /* the separator block */
+    size_t nz = 0;
+    for (size_t j = ni; j < n; j++)
+        nz += (size_t)Lnz[j];
+    f->Sp = malloc((ns + 1) * sizeof *f->Sp);
+    f->Si = malloc((nz ? nz : 1) * sizeof *f->Si);
+    f->Sx = malloc((nz ? nz : 1) * sizeof *f->Sx);
+    f->Sdinv = malloc((ns ? ns : 1) * sizeof *f->Sdinv);
+    if (!f->Sp || !f->Si || !f->Sx || !f->Sdinv)
+        return FT_ERR_NOMEM;
+    size_t k = 0;
+    for (size_t j = ni; j < n; j++) {
+        f->Sp[j - ni] = (int)k;
+        for (int q = Lp[j]; q < Lp[j] + Lnz[j]; q++) {
+            f->Si[k] = Li[q] - (int)ni;
+            f->Sx[k] = Lx[q];
+            k++;
+        }
+        if (f->Si[f->Sp[j - ni]] != (int)(j - ni) || !(f->Sx[f->Sp[j - ni]] > 0.0))
+            return FT_ERR_NUMERIC;
+        f->Sdinv[j - ni] = 1.0 / f->Sx[f->Sp[j - ni]];
+    }
+    f->Sp[ns] = (int)k;
+    f->work_len = n + 8;
+    /* the permutation as runs of consecutive dofs (a few: the segments are natural ranges) */
+    size_t nr = 0;
+    for (size_t k = 0; k < n; k++)
+        if (k == 0 || f->perm[k] != f->perm[k - 1] + 1)
+            nr++;
+    f->runs = malloc(3 * (nr ? nr : 1) * sizeof *f->runs);
+    if (!f->runs)
+        return FT_ERR_NOMEM;
+    f->n_runs = 0;
+    for (size_t k = 0; k < n; k++) {
+        if (k == 0 || f->perm[k] != f->perm[k - 1] + 1) {
+            size_t *r = f->runs + 3 * f->n_runs++;
+            r[0] = k;
+            r[1] = (size_t)f->perm[k];
+            r[2] = 0;
+        }
+        f->runs[3 * (f->n_runs - 1) + 2]++;
+    }
+    return FT_OK;
+}
+
+ft_status ft__td_factor_build(td_factor *f, const td_pattern *p, const double *vals,
+                          const td_ordering *ord)
 {
     memset(f, 0, sizeof *f);
     const size_t n = p->n;
@@ -173,7 +321,7 @@ ft_status td_factor_build(td_factor *f, const td_pattern *p, const double *vals)
     cm.print = 0;
     cm.error_handler = NULL;
     cm.nmethods = 1;
-    cm.method[0].ordering = CHOLMOD_NATURAL; /* the dofs are numbered along the track: banded */
+    cm.method[0].ordering = CHOLMOD_GIVEN;
     cm.postorder = 0;
     cm.supernodal = CHOLMOD_SIMPLICIAL;
     cm.final_ll = 1;
@@ -207,7 +355,7 @@ ft_status td_factor_build(td_factor *f, const td_pattern *p, const double *vals)
         }
         Ap[n] = (int)k;
     }
-    L = cholmod_analyze(A, &cm);
+    L = cholmod_analyze_p(A, ord->perm, NULL, 0, &cm);
     if (!L) {
         st = cm.status == CHOLMOD_OUT_OF_MEMORY ? FT_ERR_NOMEM : FT_ERR_NUMERIC;
         goto done;
@@ -223,49 +371,18 @@ ft_status td_factor_build(td_factor *f, const td_pattern *p, const double *vals)
         }
     }
     {
-        const int *Lp = L->p, *Li = L->i, *Lnz = L->nz, *Perm = L->Perm;
-        const double *Lx = L->x;
-        size_t nz = 0;
+        const int *Perm = L->Perm;
         for (size_t j = 0; j < n; j++)
-            nz += (size_t)Lnz[j];
+            if (Perm[j] != ord->perm[j]) {
+                st = FT_ERR_NUMERIC; /* CHOLMOD did not keep the given ordering */
+                goto done;
+            }
         f->n = n;
-        f->Lp = malloc((n + 1) * sizeof *f->Lp);
-        f->Li = malloc((nz ? nz : 1) * sizeof *f->Li);
-        f->Lx = malloc((nz ? nz : 1) * sizeof *f->Lx);
-        f->dinv = malloc((n ? n : 1) * sizeof *f->dinv);
-        if (!f->Lp || !f->Li || !f->Lx || !f->dinv) {
-            st = FT_ERR_NOMEM;
-            goto done;
-        }
-        size_t k = 0;
-        for (size_t j = 0; j < n; j++) {
-            f->Lp[j] = (int)k;
-            for (int q = Lp[j]; q < Lp[j] + Lnz[j]; q++) {
-                f->Li[k] = Li[q];
-                f->Lx[k] = Lx[q];
-                k++;
-            }
-            /* the diagonal is the first entry of each column */
-            if (f->Li[f->Lp[j]] != (int)j || !(f->Lx[f->Lp[j]] > 0.0)) {
-                st = FT_ERR_NUMERIC;
-                goto done;
-            }
-            f->dinv[j] = 1.0 / f->Lx[f->Lp[j]];
-        }
-        f->Lp[n] = (int)k;
-        int identity = 1;
-        if (Perm)
-            for (size_t j = 0; j < n; j++)
-                if (Perm[j] != (int)j)
-                    identity = 0;
-        if (!identity) {
-            f->perm = malloc(n * sizeof *f->perm);
-            if (!f->perm) {
-                st = FT_ERR_NOMEM;
-                goto done;
-            }
-            memcpy(f->perm, Perm, n * sizeof *f->perm);
-        }
+        f->perm = ord->perm;
+        f->n_seg = ord->n_seg;
+        f->seg = ord->seg;
+        f->n_int = ord->seg[ord->n_seg];
+        st = to_band(f, L->p, L->i, L->nz, L->x);
     }
 done:
     if (L)
@@ -274,36 +391,250 @@ done:
         cholmod_free_sparse(&A, &cm);
     cholmod_finish(&cm);
     if (st != FT_OK)
-        td_factor_free(f);
+        ft__td_factor_free(f);
     return st;
 }
 
-void td_factor_solve(const td_factor *f, double *x, double *work)
+/* Band sweeps of one segment [a, a + len) (generic bandwidth). */
+static void band_fwd1(const double *band, size_t bw, double *y, size_t a, size_t len)
 {
-    const size_t n = f->n;
-    const int *Lp = f->Lp, *Li = f->Li;
-    const double *Lx = f->Lx, *dinv = f->dinv;
-    double *y = x;
-    if (f->perm) {
-        for (size_t k = 0; k < n; k++)
-            work[k] = x[f->perm[k]];
-        y = work;
-    }
-    /* L y = b */
-    for (size_t j = 0; j < n; j++) {
-        const double yj = y[j] * dinv[j];
+    const size_t w1 = bw + 1, end = a + len;
+    for (size_t j = a; j < end; j++) {
+        const double *Lb = band + j * w1;
+        const double yj = y[j] * Lb[0];
         y[j] = yj;
-        for (int q = Lp[j] + 1; q < Lp[j + 1]; q++)
-            y[Li[q]] -= Lx[q] * yj;
+        const size_t dm = j + bw < end ? bw : end - 1 - j;
+        for (size_t d = 1; d <= dm; d++)
+            y[j + d] -= Lb[d] * yj;
     }
-    /* L^T x = y */
-    for (size_t j = n; j-- > 0;) {
-        double acc = y[j];
-        for (int q = Lp[j] + 1; q < Lp[j + 1]; q++)
-            acc -= Lx[q] * y[Li[q]];
-        y[j] = acc * dinv[j];
+}
+
+static void band_bwd1(const double *band, size_t bw, double *y, size_t a, size_t len)
+{
+    const size_t w1 = bw + 1, end = a + len;
+    for (size_t j = end; j-- > a;) {
+        const double *Lb = band + j * w1;
+        const size_t dm = j + bw < end ? bw : end - 1 - j;
+        double s = y[j];
+        for (size_t d = 1; d <= dm; d++)
+            s -= Lb[d] * y[j + d];
+        y[j] = s * Lb[0];
     }
-    if (f->perm)
-        for (size_t k = 0; k < n; k++)
-            x[f->perm[k]] = work[k];
+}
+
+/* Two segments [ja, ja + la) and [jb, jb + lb) with half bandwidth 4 at once, the pending band
+ * values in registers: two independent dependency chains (the solve is latency-bound
+ * otherwise). The common length goes in lock-step, the rest of the longer segment by the
+ * generic sweep. Band entries beyond a segment's end are zero, so the window may read past it
+ * (y is padded by 8). */
+static void band_fwd2(const double *band, double *y, size_t ja, size_t la, size_t jb, size_t lb)
+{
+    const size_t len = la < lb ? la : lb;
+    double a0 = y[ja], a1 = y[ja + 1], a2 = y[ja + 2], a3 = y[ja + 3];
+    double b0 = y[jb], b1 = y[jb + 1], b2 = y[jb + 2], b3 = y[jb + 3];
+    size_t k = 0;
+    for (; k < len; k++) {
+        const double *La = band + (ja + k) * 5, *Lb = band + (jb + k) * 5;
+        const double ya = a0 * La[0], yb = b0 * Lb[0];
+        y[ja + k] = ya;
+        y[jb + k] = yb;
+        a0 = a1 - La[1] * ya;
+        b0 = b1 - Lb[1] * yb;
+        a1 = a2 - La[2] * ya;
+        b1 = b2 - Lb[2] * yb;
+        a2 = a3 - La[3] * ya;
+        b2 = b3 - Lb[3] * yb;
+        a3 = (k + 4 < la ? y[ja + k + 4] : 0.0) - La[4] * ya;
+        b3 = (k + 4 < lb ? y[jb + k + 4] : 0.0) - Lb[4] * yb;
+    }
+    /* write the pending window back and finish the longer segment */
+    const double wa[4] = {a0, a1, a2, a3}, wb[4] = {b0, b1, b2, b3};
+    for (size_t d = 0; d < 4; d++) {
+        if (k + d < la)
+            y[ja + k + d] = wa[d];
+        if (k + d < lb)
+            y[jb + k + d] = wb[d];
+    }
+    if (la > k)
+        band_fwd1(band, 4, y, ja + k, la - k);
+    if (lb > k)
+        band_fwd1(band, 4, y, jb + k, lb - k);
+}
+
+static void band_bwd2(const double *band, double *y, size_t ja, size_t la, size_t jb,
+                      size_t lb)
+{
+    const size_t len = la < lb ? la : lb;
+    /* the tails beyond the common length first */
+    if (la > len)
+        band_bwd1(band, 4, y, ja + len, la - len);
+    if (lb > len)
+        band_bwd1(band, 4, y, jb + len, lb - len);
+    double a1 = len < la ? y[ja + len] : 0.0, a2 = len + 1 < la ? y[ja + len + 1] : 0.0;
+    double a3 = len + 2 < la ? y[ja + len + 2] : 0.0, a4 = len + 3 < la ? y[ja + len + 3] : 0.0;
+    double b1 = len < lb ? y[jb + len] : 0.0, b2 = len + 1 < lb ? y[jb + len + 1] : 0.0;
+    double b3 = len + 2 < lb ? y[jb + len + 2] : 0.0, b4 = len + 3 < lb ? y[jb + len + 3] : 0.0;
+    for (size_t k = len; k-- > 0;) {
+        const size_t ia = ja + k, ib = jb + k;
+        const double *La = band + ia * 5, *Lb = band + ib * 5;
+        const double sa = y[ia] - La[4] * a4 - La[3] * a3 - La[2] * a2;
+        const double sb = y[ib] - Lb[4] * b4 - Lb[3] * b3 - Lb[2] * b2;
+        const double xa = (sa - La[1] * a1) * La[0];
+        const double xb = (sb - Lb[1] * b1) * Lb[0];
+        y[ia] = xa;
+        y[ib] = xb;
+        a4 = a3;
+        a3 = a2;
+        a2 = a1;
+        a1 = xa;
+        b4 = b3;
+        b3 = b2;
+        b2 = b1;
+        b1 = xb;
+    }
+}
+
+TD_KERNEL void ft__td_factor_solve(const td_factor *f, double *x, double *work)
+{
+    const size_t n = f->n, ni = f->n_int, S = f->n_seg, nsx = f->nsx, bw = f->bw;
+    const size_t *seg = f->seg;
+    const double *band = f->band, *sepv = f->sepv;
+    const int *sepr = f->sepr;
+    double *y = work, *ys = work + ni;
+    for (size_t r = 0; r < f->n_runs; r++) {
+        const size_t *q = f->runs + 3 * r;
+        memcpy(y + q[0], x + q[1], q[2] * sizeof *y);
+    }
+    for (size_t k = n; k < n + 8; k++)
+        y[k] = 0.0;
+    /* forward band sweeps of the segments, two at a time */
+    for (size_t s = 0; s < S; s += 2) {
+        const size_t la = seg[s + 1] - seg[s];
+        const size_t lb = s + 1 < S ? seg[s + 2] - seg[s + 1] : 0;
+        if (bw == 4 && lb >= 4 && la >= 4) {
+            band_fwd2(band, y, seg[s], la, seg[s + 1], lb);
+        } else {
+            band_fwd1(band, bw, y, seg[s], la);
+            if (lb)
+                band_fwd1(band, bw, y, seg[s + 1], lb);
+        }
+    }
+    /* separator right-hand sides: ys -= sum_j L(sep, j) y_j, over the columns where the fill
+     * has not decayed */
+    for (size_t s = 0; s < S; s++)
+        for (size_t t = 0; t < nsx; t++) {
+            double a0 = 0.0, a1 = 0.0;
+            const size_t lo = f->slo[s * nsx + t], hi = f->shi[s * nsx + t];
+            size_t j = lo;
+            for (; j + 1 < hi; j += 2) {
+                a0 += sepv[j * nsx + t] * y[j];
+                a1 += sepv[(j + 1) * nsx + t] * y[j + 1];
+            }
+            if (j < hi)
+                a0 += sepv[j * nsx + t] * y[j];
+            ys[sepr[s * nsx + t]] -= a0 + a1;
+        }
+    /* the separator block */
+    const size_t ns = n - ni;
+    const int *Sp = f->Sp, *Si = f->Si;
+    const double *Sx = f->Sx, *Sd = f->Sdinv;
+    for (size_t j = 0; j < ns; j++) {
+        const double yj = ys[j] * Sd[j];
+        ys[j] = yj;
+        for (int q = Sp[j] + 1; q < Sp[j + 1]; q++)
+            ys[Si[q]] -= Sx[q] * yj;
+    }
+    for (size_t j = ns; j-- > 0;) {
+        double a = ys[j];
+        for (int q = Sp[j] + 1; q < Sp[j + 1]; q++)
+            a -= Sx[q] * ys[Si[q]];
+        ys[j] = a * Sd[j];
+    }
+    /* separator terms of the backward sweep, applied to the right-hand side where the fill
+     * has not decayed */
+    for (size_t s = 0; s < S; s++)
+        for (size_t t = 0; t < nsx; t++) {
+            const double yt = ys[sepr[s * nsx + t]];
+            for (size_t j = f->slo[s * nsx + t]; j < f->shi[s * nsx + t]; j++)
+                y[j] -= sepv[j * nsx + t] * yt;
+        }
+    for (size_t s = 0; s < S; s += 2) {
+        const size_t la = seg[s + 1] - seg[s];
+        const size_t lb = s + 1 < S ? seg[s + 2] - seg[s + 1] : 0;
+        if (bw == 4 && lb >= 4 && la >= 4) {
+            band_bwd2(band, y, seg[s], la, seg[s + 1], lb);
+        } else {
+            band_bwd1(band, bw, y, seg[s], la);
+            if (lb)
+                band_bwd1(band, bw, y, seg[s + 1], lb);
+        }
+    }
+    for (size_t r = 0; r < f->n_runs; r++) {
+        const size_t *q = f->runs + 3 * r;
+        memcpy(x + q[1], y + q[0], q[2] * sizeof *y);
+    }
+}
+
+/* ---- diagonal storage ------------------------------------------------------------------- */
+
+#define DIA_MAX 12 /* widest band kept in diagonal storage */
+
+int ft__td_dia_build(td_dia *d, const td_pattern *p)
+{
+    memset(d, 0, sizeof *d);
+    d->n = p->n;
+    int bw = 0;
+    for (size_t i = 0; i < p->n; i++)
+        for (size_t q = p->rp[i]; q < p->rp[i + 1]; q++) {
+            const int off = abs(p->ci[q] - (int)i);
+            if (off > bw)
+                bw = off;
+        }
+    d->bw = bw > DIA_MAX ? 6 : bw;
+    for (size_t i = 0; i < p->n; i++)
+        for (size_t q = p->rp[i]; q < p->rp[i + 1]; q++)
+            if (abs(p->ci[q] - (int)i) > d->bw)
+                d->nx++;
+    if (d->nx) {
+        d->xr = malloc(d->nx * sizeof *d->xr);
+        d->xc = malloc(d->nx * sizeof *d->xc);
+        d->xq = malloc(d->nx * sizeof *d->xq);
+        if (!d->xr || !d->xc || !d->xq) {
+            ft__td_dia_free(d);
+            return -1;
+        }
+        size_t k = 0;
+        for (size_t i = 0; i < p->n; i++)
+            for (size_t q = p->rp[i]; q < p->rp[i + 1]; q++)
+                if (abs(p->ci[q] - (int)i) > d->bw) {
+                    d->xr[k] = (int)i;
+                    d->xc[k] = p->ci[q];
+                    d->xq[k] = q;
+                    k++;
+                }
+    }
+    return 0;
+}
+
+double *ft__td_dia_values(const td_dia *d, const td_pattern *p, const double *vals)
+{
+    const size_t n = d->n, nd = 2 * (size_t)d->bw + 1;
+    double *D = calloc((n ? n : 1) * nd, sizeof *D);
+    if (!D)
+        return NULL;
+    for (size_t i = 0; i < n; i++)
+        for (size_t q = p->rp[i]; q < p->rp[i + 1]; q++) {
+            const int off = p->ci[q] - (int)i;
+            if (abs(off) <= d->bw)
+                D[(size_t)(off + d->bw) * n + i] = vals[q];
+        }
+    return D;
+}
+
+void ft__td_dia_free(td_dia *d)
+{
+    free(d->xr);
+    free(d->xc);
+    free(d->xq);
+    memset(d, 0, sizeof *d);
 }

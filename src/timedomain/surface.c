@@ -28,7 +28,7 @@ static double bimodal(double a1, double a2, double l, double L, double s)
     return -0.5 * a1 * (cos(M_PI * (s - L + l) / l) + 1.0);
 }
 
-double td_surface_height(const ft_time_domain_surface *s, double x, size_t *hint)
+double ft__td_surface_height(const ft_time_domain_surface *s, double x, size_t *hint)
 {
     switch (s->kind) {
     case FT_TD_SURFACE_SMOOTH:
@@ -85,10 +85,10 @@ double td_surface_height(const ft_time_domain_surface *s, double x, size_t *hint
 
 double ft_time_domain_surface_height(const ft_time_domain_surface *s, double x)
 {
-    return td_surface_height(s, x, NULL);
+    return ft__td_surface_height(s, x, NULL);
 }
 
-double td_surface_shortest_wavelength(const ft_time_domain_surface *s)
+double ft__td_surface_shortest_wavelength(const ft_time_domain_surface *s)
 {
     switch (s->kind) {
     case FT_TD_SURFACE_CORRUGATION:

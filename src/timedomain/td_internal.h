@@ -7,6 +7,16 @@
 
 #include "floqtrack/time_domain.h"
 
+/* The per-step kernels are also compiled for x86-64-v3 (AVX2, FMA) and picked at load time
+ * where the processor has it (GCC function multi-versioning); elsewhere the plain build. Not
+ * under ThreadSanitizer, whose runtime is not ready when the ifunc resolvers run. */
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && defined(__linux__) \
+    && !defined(__SANITIZE_THREAD__)
+#define TD_KERNEL __attribute__((target_clones("arch=x86-64-v3", "default")))
+#else
+#define TD_KERNEL
+#endif
+
 /* ---- beam elements (element.c) -------------------------------------------------------------
  * A two-node element of length L, dofs (w1, psi1, w2, psi2). Its shape functions are the exact
  * homogeneous static solutions of the beam theory: w cubic, psi quadratic, linked through the
@@ -25,19 +35,19 @@ typedef struct td_shape {
     double c[16];   /* w(xi) = sum_k xi^k sum_j c[4k + j] u_j, xi = x / L, u = (w1, psi1, w2, psi2) */
 } td_shape;
 
-void td_shape_init(td_shape *s, const td_beam *b, double L);
+void ft__td_shape_init(td_shape *s, const td_beam *b, double L);
 /* Deflection and rotation shape functions at xi in [0, 1]. */
-void td_shape_eval(const td_shape *s, double xi, double Nw[4], double Npsi[4]);
+void ft__td_shape_eval(const td_shape *s, double xi, double Nw[4], double Npsi[4]);
 /* Element stiffness and consistent mass (row-major 4x4). */
-void td_element_matrices(const td_shape *s, const td_beam *b, double K[16], double M[16]);
+void ft__td_element_matrices(const td_shape *s, const td_beam *b, double K[16], double M[16]);
 /* int_0^L f(x) Nw^T Nw dx with f(x) = f0 + f1 x + f2 x^2 (foundation, dampers); and
  * int_0^L Nw dx. */
-void td_element_winkler(const td_shape *s, double f0, double f1, double f2, double Kf[16]);
-void td_element_load(const td_shape *s, double q[4]);
+void ft__td_element_winkler(const td_shape *s, double f0, double f1, double f2, double Kf[16]);
+void ft__td_element_load(const td_shape *s, double q[4]);
 /* Clamped-clamped static Green's function of an element: deflection at xi_r of the element with
  * both ends fixed under a unit force at xi_f (the static correction of a load inside an
  * element; exact for all three theories). */
-double td_bubble(const td_beam *b, double L, double xi_f, double xi_r);
+double ft__td_bubble(const td_beam *b, double L, double xi_f, double xi_r);
 
 /* ---- sparse matrices and the Cholesky factor (sparse.c) ---------------------------------- */
 
@@ -56,34 +66,71 @@ typedef struct td_triplets {
     double *v;      /* 4 values per entry: K, M, C (viscous), E (loss stiffness eta k) */
 } td_triplets;
 
-int td_triplets_add(td_triplets *t, long r, long c, double k, double m, double cv, double ce);
-void td_triplets_free(td_triplets *t);
+int ft__td_triplets_add(td_triplets *t, long r, long c, double k, double m, double cv, double ce);
+void ft__td_triplets_free(td_triplets *t);
 /* Build the pattern and the four value arrays (each nnz long, allocated). */
-int td_pattern_build(td_pattern *p, size_t n, const td_triplets *t, double *vals[4]);
-void td_pattern_free(td_pattern *p);
+int ft__td_pattern_build(td_pattern *p, size_t n, const td_triplets *t, double *vals[4]);
+void ft__td_pattern_free(td_pattern *p);
 
-/* L L^T = P A P^T by CHOLMOD (simplicial, natural ordering), copied into plain arrays so that
- * solves are allocation-free and thread-safe. */
-typedef struct td_factor {
+/* The ordering handed to CHOLMOD: the dofs are numbered along the track (banded); the track is
+ * cut into n_seg segments at separator nodes, each segment's interior dofs in natural order,
+ * the separators last. Eliminating the segments is then independent, and the triangular solves
+ * interleave the segments so that their dependency chains overlap in the processor. */
+typedef struct td_ordering {
     size_t n;
-    int *Lp, *Li;
-    double *Lx;
-    double *dinv;   /* 1 / L_jj */
-    int *perm;      /* NULL for the identity */
+    int *perm;          /* perm[k] = original dof at position k */
+    size_t n_seg;
+    size_t *seg;        /* n_seg + 1 boundaries in permuted positions; seg[n_seg] = n_int */
+} td_ordering;
+
+/* L L^T = P A P^T by CHOLMOD (simplicial, the given ordering), copied into band storage per
+ * segment (the interior of a segment is banded in natural order) plus dense separator slots,
+ * so that the solves are allocation-free, thread-safe and interleave the segments. */
+typedef struct td_factor {
+    size_t n, n_seg, n_int, maxlen;
+    size_t bw;          /* half bandwidth of the segment interiors                     */
+    size_t nsx;         /* separator slots per segment                                 */
+    const int *perm;    /* borrowed from the ordering */
+    const size_t *seg;
+    double *band;       /* n_int x (bw + 1): [0] = 1 / L_jj, [d] = L(j + d, j)            */
+    double *sepv;       /* n_int x nsx: L(separator row of slot t, j)                  */
+    int *sepr;          /* n_seg x nsx: separator row (local) of each slot (0 if unused)  */
+    size_t *slo, *shi;  /* n_seg x nsx: columns [slo, shi) where a slot is nonzero        */
+    int *Sp, *Si;       /* the separator block [n_int, n): CSC, local rows, diagonal first */
+    double *Sx, *Sdinv;
+    size_t work_len;    /* doubles of work a solve needs */
+    size_t n_runs;      /* the permutation as runs of consecutive dofs: */
+    size_t *runs;       /* (position, dof, length) triples                               */
 } td_factor;
 
 /* Factor A given by its full pattern and values; returns FT_OK, FT_ERR_NUMERIC (not positive
- * definite) or FT_ERR_NOMEM. */
-ft_status td_factor_build(td_factor *f, const td_pattern *p, const double *vals);
-/* x = A^-1 b in place (work: n doubles when perm != NULL, else unused). */
-void td_factor_solve(const td_factor *f, double *x, double *work);
-void td_factor_free(td_factor *f);
+ * definite) or FT_ERR_NOMEM. The ordering must outlive the factor. */
+ft_status ft__td_factor_build(td_factor *f, const td_pattern *p, const double *vals,
+                          const td_ordering *ord);
+/* x = A^-1 b in place; work holds f->work_len doubles. */
+void ft__td_factor_solve(const td_factor *f, double *x, double *work);
+void ft__td_factor_free(td_factor *f);
+
+/* Diagonal storage of the mass and damping matrices for the per-step product M p + C q
+ * (vectorisable); entries beyond the stored band are kept in compressed rows. */
+typedef struct td_dia {
+    size_t n;
+    int bw;             /* diagonals -bw..bw */
+    size_t nx;          /* entries outside the band */
+    int *xr, *xc;
+    size_t *xq;         /* their positions in the pattern */
+} td_dia;
+
+int ft__td_dia_build(td_dia *d, const td_pattern *p);
+/* The diagonals of a matrix on the pattern: (2 bw + 1) x n, zero outside; NULL on failure. */
+double *ft__td_dia_values(const td_dia *d, const td_pattern *p, const double *vals);
+void ft__td_dia_free(td_dia *d);
 
 /* ---- rail surface (surface.c) --------------------------------------------------------------- */
 /* r(x) with a search hint for measured profiles (monotone queries are O(1)). */
-double td_surface_height(const ft_time_domain_surface *s, double x, size_t *hint);
+double ft__td_surface_height(const ft_time_domain_surface *s, double x, size_t *hint);
 /* The shortest wavelength the surface contains (m), INFINITY for a smooth rail. */
-double td_surface_shortest_wavelength(const ft_time_domain_surface *s);
+double ft__td_surface_shortest_wavelength(const ft_time_domain_surface *s);
 
 /* ---- the plan (plan.c) --------------------------------------------------------------------- */
 
@@ -127,6 +174,9 @@ struct ft_time_domain_plan {
     td_hang *hang;
 
     td_pattern pat;
+    td_ordering ord;
+    td_dia dia;
+    double *Md;                     /* M in diagonal storage: (2 bw + 1) x n */
     double *K, *M, *Cv, *Ce;        /* nnz each */
     double *f_grav;                 /* n_dof */
     td_factor Kst;                  /* static stiffness */
@@ -142,13 +192,13 @@ struct ft_time_domain_plan {
 };
 
 /* Record an error (thread-safe) and return st. */
-ft_status td_fail(ft_time_domain_plan *p, ft_status st, const char *fmt, ...)
+ft_status ft__td_fail(ft_time_domain_plan *p, ft_status st, const char *fmt, ...)
 #if defined(__GNUC__)
     __attribute__((format(printf, 3, 4)))
 #endif
     ;
 
 /* The element containing x (the last one for x = length) and the local coordinate. */
-size_t td_find_element(const ft_time_domain_plan *p, double x, size_t hint, double *xi);
+size_t ft__td_find_element(const ft_time_domain_plan *p, double x, size_t hint, double *xi);
 
 #endif

@@ -1,0 +1,32 @@
+# floqtrack — time history of one time-domain run.  gnuplot >= 5.4.
+#
+#   gnuplot -e "dir='out/td'; title='history_100'; term='png'; outfile='out/td/history_100.png'" plots/history.gp
+#
+# The table is dir/<title>.csv: t_s,x_m,contact_n,w_rail_m,w_wheel_m. Top: contact force;
+# bottom: rail deflection under the wheel and wheel displacement.
+
+if (!exists("dir") || strlen(dir) == 0) dir = "."
+if (!exists("term") || strlen(term) == 0) term = "png"
+if (!exists("title") || strlen(title) == 0) title = "history"
+if (!exists("outfile") || strlen(outfile) == 0) outfile = dir . "/" . title . "." . term
+data = dir . "/" . title . ".csv"
+
+if (term eq "png") {
+    set terminal pngcairo size 1200,900 enhanced font "Sans,13" linewidth 1.5 background rgb "white"
+} else {
+    set terminal svg size 1200,900 enhanced font "Sans,13" linewidth 1.5 background rgb "white"
+}
+set output outfile
+set datafile separator comma
+set datafile columnheaders
+set multiplot layout 2,1 title title noenhanced
+set grid lc rgb "#dddddd"
+unset xlabel
+set ylabel "contact force (kN)"
+plot data using "x_m":(column("contact_n") / 1e3) with lines lw 1.5 lc rgb "#d02020" notitle
+set xlabel "wheel position x (m)"
+set ylabel "displacement (mm)"
+set key top right
+plot data using "x_m":(1e3 * column("w_rail_m")) with lines lw 1.5 lc rgb "#0060b0" title "rail under the wheel", \
+     data using "x_m":(1e3 * column("w_wheel_m")) with lines lw 1.5 dt 2 lc rgb "#404040" title "wheel"
+unset multiplot
