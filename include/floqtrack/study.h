@@ -114,6 +114,8 @@ typedef struct ft_study {
     ft_study_moving moving;
     int time_domain_enabled;
     ft_study_time_domain time_domain;
+    int crosscheck_enabled;
+    ft_crosscheck_request crosscheck;   /* its vehicle: time_domain's, if given      */
     size_t n_defects;                      /* local defects (top-level key defects)  */
     ft_defect defects[FT_STUDY_MAX_DEFECTS];
 } ft_study;

@@ -251,6 +251,40 @@ ft_status ft_time_domain_harmonic_run(ft_time_domain_plan *plan,
 ft_status ft_time_domain_static_deflection(ft_time_domain_plan *plan, double x_force,
                                            double force_n, double x_response, double *w_m);
 
+/* ---- the crosscheck analysis -------------------------------------------------------------- */
+
+/* The time domain against the frequency domain on the same cell: (a) the steady-state amplitude
+ * and phase of a stationary harmonic force against the exact receptance of the infinite track,
+ * above a support and at mid-span; (b) the static deflection against the receptance at 0.01 Hz
+ * (undamped); (d) the frequency of the mid-span response peak near the pinned-pinned frequency
+ * (five harmonic runs and a parabola) against the pinned-pinned frequency of the longest span. */
+typedef struct ft_crosscheck_request {
+    double f_min, f_max;     /* Hz of check (a); 0: 20 and 2000                             */
+    size_t points;           /* log-spaced frequencies of (a); 0: 12                         */
+    double track_length;     /* m; 0: 120 (near the pinned-pinned frequency the decay is only
+                                ~0.5 dB/m: on 60 m the end reflections cost 3 %)           */
+    ft_time_domain_vehicle vehicle; /* the plan's vehicle (not moving here); 0: a 586 kg wheel */
+} ft_crosscheck_request;
+
+typedef struct ft_crosscheck_row {
+    char check[8];           /* "a", "a-phase", "b", "d"                                     */
+    char position[16];       /* support, midspan                                            */
+    double f_hz;
+    double frequency_domain; /* |alpha| (m/N), phase (rad), deflection (m/N) or f (Hz)       */
+    double time_domain;
+    double rel_diff;         /* |td / fd - 1|; for phases the difference in rad             */
+} ft_crosscheck_row;
+
+typedef struct ft_crosscheck_result {
+    size_t n_rows;
+    ft_crosscheck_row *rows;
+    double worst_a, worst_phase_a, worst_b, worst_d;
+} ft_crosscheck_result;
+
+ft_status ft_crosscheck_run(const ft_cell *cell, const ft_crosscheck_request *request,
+                            ft_crosscheck_result *result, char *err, size_t errlen);
+void ft_crosscheck_result_free(ft_crosscheck_result *result);
+
 /* The text of the plan's last error ("out of memory" for a NULL plan). */
 const char *ft_time_domain_errmsg(const ft_time_domain_plan *plan);
 

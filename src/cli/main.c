@@ -50,6 +50,8 @@ typedef struct case_result {
     size_t n_hist;
     FILE *hist[FT_STUDY_MAX_HISTORY]; /* history rows, streamed to temporary files       */
     char hist_name[FT_STUDY_MAX_HISTORY][64];
+    ft_crosscheck_result cross;
+    int has_cross;
 } case_result;
 
 static double now_seconds(void)
@@ -366,6 +368,15 @@ static int run_case(const char *file, const char *label, const ft_study *study,
         rc = run_moving(file, label, &cell, &study->moving, res);
     if (rc == 0 && study->time_domain_enabled)
         rc = run_time_domain(file, label, &cell, study, res);
+    if (rc == 0 && study->crosscheck_enabled) {
+        st = ft_crosscheck_run(&cell, &study->crosscheck, &res->cross, err, sizeof err);
+        if (st != FT_OK) {
+            report(file, label, err);
+            rc = st == FT_ERR_INVALID ? EXIT_USAGE : EXIT_NUMERIC;
+        } else {
+            res->has_cross = 1;
+        }
+    }
     if (rc == 0 && want_metrics) {
         st = ft_layout_metrics_compute(&cell, &res->metrics, err, sizeof err);
         if (st != FT_OK) {
@@ -687,6 +698,36 @@ static int stage_case(ft_stage *stage, const case_result *res, const ft_study *s
                 "not computed: the undamped steady state is not unique past the critical speed"));
         json_object_object_add(run, "moving_load", mj);
     }
+    if (res->has_cross) {
+        static const char *const n[] = {"check", "position", "f_hz", "frequency_domain",
+                                        "time_domain", "rel_diff"};
+        static const ft_column_type ty[] = {FT_COL_TEXT, FT_COL_TEXT, FT_COL_DOUBLE,
+                                            FT_COL_DOUBLE, FT_COL_DOUBLE, FT_COL_DOUBLE};
+        ft_table *t = NULL;
+        ft_status st = ft_table_create(&t, 6, n, ty);
+        for (size_t i = 0; st == FT_OK && i < res->cross.n_rows; i++) {
+            const ft_crosscheck_row *x = &res->cross.rows[i];
+            const double dv[] = {0, 0, x->f_hz, x->frequency_domain, x->time_domain, x->rel_diff};
+            const char *const sv[] = {x->check, x->position, NULL, NULL, NULL, NULL};
+            st = ft_table_add_row(t, dv, NULL, sv);
+        }
+        if (st == FT_OK)
+            st = ft_stage_table(stage, "crosscheck.csv", t, err, sizeof err);
+        else
+            snprintf(err, sizeof err, "crosscheck table: %s", ft_status_string(st));
+        ft_table_destroy(t);
+        if (st != FT_OK) {
+            fprintf(stderr, "floqtrack: %s\n", err);
+            return EXIT_NUMERIC;
+        }
+        json_object_array_add(outputs, json_object_new_string("crosscheck.csv"));
+        struct json_object *cj = json_object_new_object();
+        json_object_object_add(cj, "a_largest_amplitude_rel_diff", jdouble(res->cross.worst_a));
+        json_object_object_add(cj, "a_largest_phase_diff_rad", jdouble(res->cross.worst_phase_a));
+        json_object_object_add(cj, "b_static_rel_diff", jdouble(res->cross.worst_b));
+        json_object_object_add(cj, "d_pinned_pinned_rel_diff", jdouble(res->cross.worst_d));
+        json_object_object_add(run, "crosscheck", cj);
+    }
     if (res->td) {
         ft_table *t = NULL;
         ft_status st = time_domain_table(res, &study->time_domain.speeds, &t);
@@ -885,6 +926,11 @@ static int stage_comparison(ft_stage *stage, const ft_study_set *set, const case
 static void print_summary(const char *dir, const ft_study *study, const case_result *res)
 {
     printf("%s: %s\n", dir, study->title);
+    if (res->has_cross)
+        printf("  crosscheck, largest differences: (a) amplitude %.3g %%, phase %.3g rad; "
+               "(b) static %.3g %%; (d) pinned-pinned peak %.3g %%\n",
+               100 * res->cross.worst_a, res->cross.worst_phase_a, 100 * res->cross.worst_b,
+               100 * res->cross.worst_d);
     if (res->has_rec)
         for (size_t i = 0; i < res->rec.n_resonances; i++)
             printf("  resonance %-20s %9.3f Hz  |alpha| %.4g m/N  (%s)\n",
@@ -914,6 +960,7 @@ static ft_status render_case(const char *dir, const char *title, const case_resu
         {r->has_mov, "regions.gp", "regions"},
         {r->has_mov && r->mov.n_response > 0, "moving_response.gp", "moving_response"},
         {r->td != NULL, "contact_vs_speed.gp", "contact_vs_speed"},
+        {r->has_cross, "crosscheck.gp", "crosscheck"},
     };
     for (size_t i = 0; i < sizeof plots / sizeof plots[0]; i++) {
         if (!plots[i].want)
@@ -1146,6 +1193,7 @@ static int command_run(const cli_options *o, int write)
         free(res[c].const_w);
         ft_layout_metrics_free(&res[c].metrics);
         free(res[c].td);
+        ft_crosscheck_result_free(&res[c].cross);
         for (size_t h = 0; h < res[c].n_hist; h++)
             fclose(res[c].hist[h]);
     }

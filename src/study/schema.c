@@ -757,8 +757,9 @@ static ft_status check_top_keys_for_kind(vctx *c, const ft__ynode *root, const f
 
 /* ---- analyses ------------------------------------------------------------------------------- */
 
-static const char *const analysis_names[] = {"bands", "receptance", "moving_load", "time_domain",
-                                             NULL};
+static const char *const analysis_names[] = {"bands",       "receptance", "moving_load",
+                                             "time_domain", "crosscheck", NULL};
+static const char *const crosscheck_keys[] = {"f_min", "f_max", "points", "track_length", NULL};
 static const char *const bands_keys[] = {"f_min",   "f_max",          "f_step",           "points",
                                          "spacing", "edge_tolerance", "edge_scan_points", NULL};
 static const char *const grid_spacings[] = {"linear", "log", NULL};
@@ -1314,6 +1315,39 @@ static ft_status parse_analyses(vctx *c, const ft__ynode *n, ft_study *s)
         if (st != FT_OK)
             return st;
         s->time_domain_enabled = 1;
+    }
+    if ((v = ft__ymap_get(n, "crosscheck"))) {
+        size_t mark = push_key(c, "crosscheck");
+        ft_crosscheck_request *x = &s->crosscheck;
+        long long pts = 0;
+        int has = 0;
+        memset(x, 0, sizeof *x);
+        x->f_min = 20.0;
+        x->f_max = 2000.0;
+        x->points = 12;
+        x->track_length = 120.0;
+        if ((st = want_map(c, v, " {f_min, f_max, points, track_length}")) == FT_OK)
+            st = check_keys(c, v, crosscheck_keys);
+        if (st == FT_OK)
+            st = num_key(c, v, "f_min", 0, R_POS, &x->f_min, NULL, NULL);
+        if (st == FT_OK)
+            st = num_key(c, v, "f_max", 0, R_POS, &x->f_max, NULL, NULL);
+        if (st == FT_OK && !(x->f_max > x->f_min))
+            st = key_fail(c, v, "f_max", "must be > f_min = %g (got %g)", x->f_min, x->f_max);
+        if (st == FT_OK)
+            st = int_key(c, v, "points", 2, 200, &pts, &has);
+        if (st == FT_OK && has)
+            x->points = (size_t)pts;
+        if (st == FT_OK)
+            st = num_key(c, v, "track_length", 0, R_POS, &x->track_length, NULL, NULL);
+        if (st == FT_OK && s->layout.kind == FT_LAYOUT_CONTINUOUS)
+            st = fail(c, v, "the crosscheck needs discrete supports (not a continuous layout)");
+        if (st == FT_OK && s->time_domain_enabled)
+            x->vehicle = s->time_domain.vehicle;
+        pop(c, mark);
+        if (st != FT_OK)
+            return st;
+        s->crosscheck_enabled = 1;
     }
     return FT_OK;
 }

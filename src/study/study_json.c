@@ -369,6 +369,14 @@ static struct json_object *build(const ft_study *s)
             bad |= json_object_array_add(arr, e) != 0;
         }
     }
+    if (!bad && s->crosscheck_enabled) {
+        struct json_object *x = json_object_new_object();
+        bad |= put_obj(analyses, "crosscheck", x);
+        if (!bad)
+            bad |= put_num(x, "f_min", s->crosscheck.f_min) | put_num(x, "f_max", s->crosscheck.f_max)
+                   | put_int(x, "points", (long long)s->crosscheck.points)
+                   | put_num(x, "track_length", s->crosscheck.track_length);
+    }
     if (!bad && s->time_domain_enabled)
         bad |= put_obj(analyses, "time_domain", time_domain_json(&s->time_domain));
     if (!bad && s->moving_enabled)

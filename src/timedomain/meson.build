@@ -5,6 +5,7 @@ ft_sources += files(
   'surface.c',
   'plan.c',
   'run.c',
+  'crosscheck.c',
 )
 # SuiteSparse 5 (Debian) ships no pkg-config file: headers in /usr/include/suitesparse.
 ft_deps += declare_dependency(

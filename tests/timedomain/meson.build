@@ -3,3 +3,5 @@ foreach t : ['test_td_elements', 'test_td_frequency', 'test_td_contact']
   exe = executable(t, t + '.c', dependencies : floqtrack_dep)
   test(t, exe, suite : 'timedomain', timeout : 180)
 endforeach
+test('td_crosscheck', executable('test_td_crosscheck', 'test_crosscheck.c',
+  dependencies : floqtrack_dep), suite : 'timedomain', timeout : 120)

@@ -1,4 +1,4 @@
-# expect: 19:3: analyses.modal: unknown analysis (expected one of: bands, receptance, moving_load, time_domain)
+# expect: 19:3: analyses.modal: unknown analysis (expected one of: bands, receptance, moving_load, time_domain, crosscheck)
 rail:
   beam: timoshenko
   E: 2.1e11
