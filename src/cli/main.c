@@ -436,6 +436,29 @@ static int stage_json(ft_stage *stage, const char *name, struct json_object *j)
     return 0;
 }
 
+/* The columns of one result table. */
+typedef struct table_spec {
+    size_t n_cols;
+    const char *const *names;
+    const ft_column_type *types;
+} table_spec;
+
+/* Create n tables from their column specs; on failure none is left. */
+static ft_status create_tables(ft_table **t, const table_spec *spec, size_t n)
+{
+    ft_status st = FT_OK;
+    for (size_t i = 0; i < n; i++)
+        t[i] = NULL;
+    for (size_t i = 0; i < n && st == FT_OK; i++)
+        st = ft_table_create(&t[i], spec[i].n_cols, spec[i].names, spec[i].types);
+    if (st != FT_OK)
+        for (size_t i = 0; i < n; i++) {
+            ft_table_destroy(t[i]);
+            t[i] = NULL;
+        }
+    return st;
+}
+
 /* receptance.csv, decay_rate.csv, tdr_third_octave.csv and resonances.csv */
 static ft_status receptance_tables(const ft_receptance_result *r, const ft_study_receptance *sr,
                                    ft_table *t[5])
@@ -452,15 +475,8 @@ static ft_status receptance_tables(const ft_receptance_result *r, const ft_study
     static const ft_column_type tt[] = {FT_COL_DOUBLE, FT_COL_DOUBLE};
     static const char *const sn[] = {"name", "f_hz", "abs_m_per_n", "position"};
     static const ft_column_type stt[] = {FT_COL_TEXT, FT_COL_DOUBLE, FT_COL_DOUBLE, FT_COL_TEXT};
-    ft_status st = ft_table_create(&t[0], 7, rn, rt);
-    if (st == FT_OK)
-        st = ft_table_create(&t[1], 3, dn, dt);
-    if (st == FT_OK)
-        st = ft_table_create(&t[2], 2, tn, tt);
-    if (st == FT_OK)
-        st = ft_table_create(&t[3], 4, sn, stt);
-    if (st == FT_OK)
-        st = ft_table_create(&t[4], 2, mn, mt);
+    const table_spec spec[5] = {{7, rn, rt}, {3, dn, dt}, {2, tn, tt}, {4, sn, stt}, {2, mn, mt}};
+    ft_status st = create_tables(t, spec, 5);
     for (size_t k = 0; st == FT_OK && k < r->n_defect_modes; k++) {
         const double dv[] = {0, r->defect_modes_hz[k]};
         const long iv[] = {(long)k + 1, 0};
@@ -532,15 +548,8 @@ static ft_status moving_tables(const case_result *res, ft_table *t[5])
     static const ft_column_type rt[] = {FT_COL_DOUBLE, FT_COL_DOUBLE, FT_COL_DOUBLE, FT_COL_DOUBLE};
     static const char *const kn[] = {"speed_m_s", "speed_kmh", "abs_w_under_load_m"};
     static const ft_column_type kt[] = {FT_COL_DOUBLE, FT_COL_DOUBLE, FT_COL_DOUBLE};
-    ft_status st = ft_table_create(&t[0], 7, gn, gt);
-    if (st == FT_OK)
-        st = ft_table_create(&t[1], 5, bn, bt);
-    if (st == FT_OK)
-        st = ft_table_create(&t[2], 4, cn, ct);
-    if (st == FT_OK)
-        st = ft_table_create(&t[3], 4, rn, rt);
-    if (st == FT_OK)
-        st = ft_table_create(&t[4], 3, kn, kt);
+    const table_spec spec[5] = {{7, gn, gt}, {5, bn, bt}, {4, cn, ct}, {4, rn, rt}, {3, kn, kt}};
+    ft_status st = create_tables(t, spec, 5);
     for (size_t i = 0; st == FT_OK && i < r->n_regions; i++) {
         const ft_moving_region_point *p = &r->regions[i];
         const double dv[] = {p->speed_m_s, p->f_hz, p->V0, p->Omega, 0, 0, 0};
@@ -870,13 +879,11 @@ static int stage_comparison(ft_stage *stage, const ft_study_set *set, const case
     static const ft_column_type rt[] = {FT_COL_TEXT, FT_COL_DOUBLE, FT_COL_TEXT, FT_COL_DOUBLE};
     static const char *const dn[] = {"variant", "f_hz", "decay_db_per_m"};
     static const ft_column_type dt[] = {FT_COL_TEXT, FT_COL_DOUBLE, FT_COL_DOUBLE};
-    ft_table *tc = NULL, *tr = NULL, *td = NULL;
+    ft_table *tt[3];
     char err[512] = "";
-    ft_status st = ft_table_create(&tc, 14, cn, ct);
-    if (st == FT_OK)
-        st = ft_table_create(&tr, 4, rn, rt);
-    if (st == FT_OK)
-        st = ft_table_create(&td, 3, dn, dt);
+    const table_spec spec[3] = {{14, cn, ct}, {4, rn, rt}, {3, dn, dt}};
+    ft_status st = create_tables(tt, spec, 3);
+    ft_table *tc = tt[0], *tr = tt[1], *td = tt[2];
     for (size_t c = 0; st == FT_OK && c < set->n_cases; c++) {
         const ft_layout_metrics *m = &res[c].metrics;
         const ft_study_case *sc = &set->cases[c];

@@ -399,35 +399,49 @@ static int inv2(const double complex M[4], double complex R[4])
     return 0;
 }
 
-/* Solve the 4x4 system A x = b (row-major A), partial pivoting. */
-static int solve4(double complex A[16], double complex b[4])
+/* Gaussian elimination with partial pivoting of a 4x4 (row-major) A: its determinant into
+ * *det (if not NULL), and, if b is not NULL, the solution of A x = b into b. Returns -1 for a
+ * singular A (then *det = 0). */
+static int lu4(double complex A[16], double complex *b, double complex *det)
 {
+    double complex d = 1.0;
     for (int k = 0; k < 4; k++) {
         int p = k;
         for (int i = k + 1; i < 4; i++)
             if (cabs(A[4 * i + k]) > cabs(A[4 * p + k]))
                 p = i;
-        if (A[4 * p + k] == 0.0)
+        if (A[4 * p + k] == 0.0) {
+            if (det)
+                *det = 0.0;
             return -1;
+        }
         if (p != k) {
             for (int j = 0; j < 4; j++) {
                 double complex t = A[4 * k + j]; A[4 * k + j] = A[4 * p + j]; A[4 * p + j] = t;
             }
-            double complex t = b[k]; b[k] = b[p]; b[p] = t;
+            if (b) {
+                double complex t = b[k]; b[k] = b[p]; b[p] = t;
+            }
+            d = -d;
         }
+        d *= A[4 * k + k];
         for (int i = k + 1; i < 4; i++) {
             const double complex l = A[4 * i + k] / A[4 * k + k];
             for (int j = k; j < 4; j++)
                 A[4 * i + j] -= l * A[4 * k + j];
-            b[i] -= l * b[k];
+            if (b)
+                b[i] -= l * b[k];
         }
     }
-    for (int i = 3; i >= 0; i--) {
-        double complex acc = b[i];
-        for (int j = i + 1; j < 4; j++)
-            acc -= A[4 * i + j] * b[j];
-        b[i] = acc / A[4 * i + i];
-    }
+    if (det)
+        *det = d;
+    if (b)
+        for (int i = 3; i >= 0; i--) {
+            double complex acc = b[i];
+            for (int j = i + 1; j < 4; j++)
+                acc -= A[4 * i + j] * b[j];
+            b[i] = acc / A[4 * i + i];
+        }
     return 0;
 }
 
@@ -593,7 +607,7 @@ ft_status ft_receptance_eval(ft_receptance_plan *p, double omega, int undamped,
             uB[r] = -acc;
         }
         closed_matrix(p, &cl, A);
-        if (solve4(A, uB) != 0) {
+        if (lu4(A, uB, NULL) != 0) {
             snprintf(p->errmsg, sizeof p->errmsg, "receptance at %.9g Hz: singular system",
                      omega / (2 * M_PI));
             return FT_ERR_NUMERIC;
@@ -649,32 +663,9 @@ static ft_status closed_det(ft_receptance_plan *p, double f, double complex *det
     if (st != FT_OK)
         return st;
     *passing = cabs(cl.lam[0]) > 1.0 - 1e-12 || cabs(cl.lam[1]) > 1.0 - 1e-12;
-    double complex A[16], d = 1.0;
+    double complex A[16];
     closed_matrix(p, &cl, A);
-    /* Gaussian elimination for the determinant */
-    for (int k = 0; k < 4; k++) {
-        int q = k;
-        for (int i = k + 1; i < 4; i++)
-            if (cabs(A[4 * i + k]) > cabs(A[4 * q + k]))
-                q = i;
-        if (A[4 * q + k] == 0.0) {
-            *det = 0.0;
-            return FT_OK;
-        }
-        if (q != k) {
-            for (int j = 0; j < 4; j++) {
-                double complex t = A[4 * k + j]; A[4 * k + j] = A[4 * q + j]; A[4 * q + j] = t;
-            }
-            d = -d;
-        }
-        d *= A[4 * k + k];
-        for (int i = k + 1; i < 4; i++) {
-            const double complex l = A[4 * i + k] / A[4 * k + k];
-            for (int j = k; j < 4; j++)
-                A[4 * i + j] -= l * A[4 * k + j];
-        }
-    }
-    *det = d;
+    lu4(A, NULL, det); /* a singular matrix has det = 0, a localised mode */
     return FT_OK;
 }
 
