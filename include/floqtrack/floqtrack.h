@@ -10,6 +10,7 @@
 #include "floqtrack/table.h"
 #include "floqtrack/receptance.h"
 #include "floqtrack/moving_load.h"
+#include "floqtrack/moving_periodic.h"
 
 #define FLOQTRACK_VERSION "0.1.0"
 

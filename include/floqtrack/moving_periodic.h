@@ -17,7 +17,9 @@
  * series, or an accelerated harmonic sum at low frequency), and W_n is an integral over k
  * evaluated by adaptive Gauss-Kronrod quadrature with a stated tolerance. Euler-Bernoulli,
  * Rayleigh and Timoshenko rails; any layout (any number of support bodies with one or two
- * fasteners, rigid supports, a continuous foundation).
+ * fasteners, rigid supports, a continuous foundation). The comb of a Timoshenko rail decays
+ * like n^-2 (Euler-Bernoulli n^-4); a(t) at chosen load positions without truncating the comb
+ * is available as "exact" values (x_exact_m).
  *
  * Conventions: SI units (speeds m/s, frequencies Hz in f_hz fields, displacements m, forces
  * N); time dependence exp(+i omega t); a loss factor eta turns k into k (1 + i eta), the rail's
@@ -26,7 +28,8 @@
  * that keeps the response to a real load real); viscous dampers are i omega c in both.
  *
  * Plan once (ft_moving_periodic_plan_create), execute for the whole (V, f) grid, or evaluate
- * single points (ft_moving_periodic_eval). The library never prints.
+ * single points (ft_moving_periodic_eval). A plan is not thread-safe: use one per thread. The
+ * library never prints.
  */
 #ifndef FLOQTRACK_MOVING_PERIODIC_H
 #define FLOQTRACK_MOVING_PERIODIC_H

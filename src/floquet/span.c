@@ -96,7 +96,7 @@ void ft__span_transfer(const ft__beam *beam, double L, double complex T[16])
     } else {
         /* d/ds cosh(sqrt(s)L) = L S(s)/2; d/ds S(s) = (L C(s) - S(s)) / (2 s) */
         c2 = L * S1 / 2.0;
-        t2 = (s1 != 0.0) ? (L * C1 - S1) / (2.0 * s1) : L * L * L / 3.0;
+        t2 = (s1 != 0.0) ? (L * C1 - S1) / (2.0 * s1) : L * L * L / 6.0; /* S = L + s L^3/6 + ... */
     }
     const double complex c0 = C1 - c2 * s1;
     const double complex t0 = S1 - t2 * s1;

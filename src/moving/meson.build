@@ -4,4 +4,5 @@ ft_sources += files(
   'branches.c',
   'poly.c',
   'plan.c',
+  'periodic.c',
 )

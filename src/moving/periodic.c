@@ -4,7 +4,6 @@
  * (docs/theory-moving-periodic.md). */
 #include "floqtrack/moving_periodic.h"
 
-#include <float.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -22,7 +21,7 @@
 #define MP_J 4                  /* reference poles rho_j = (1 + j) / P, j = 1..MP_J          */
 #define MP_THETA 3.0            /* |beta| P below which the accelerated harmonic sum is used  */
 #define MP_KC_FACTOR 16.0       /* explicit harmonics up to |k_m| = 16 max(|beta|, rho_J)     */
-#define MP_E_CAP 2048           /* most harmonics solved explicitly at one wavenumber        */
+#define MP_W_CAP 1000000        /* most harmonics summed explicitly at one wavenumber        */
 
 /* Quadrature (theory note, section 6). */
 #define MP_NMAX 64              /* most harmonics per side                                   */
@@ -30,7 +29,7 @@
 #define MP_MAX_INTERVALS 200000 /* adaptive subdivisions per integral                        */
 #define MP_MAX_PANELS 40000     /* initial panels per integral                               */
 #define MP_N_GAMMA 240          /* frequencies of the Bloch attenuation table                */
-#define MP_TAIL_ROUNDS 8        /* doublings of the truncation wavenumber K                  */
+#define MP_TAIL_ROUNDS 16       /* doublings of the truncation wavenumber K                  */
 
 /* ---------------------------------------------------------------------------------------------
  * Gauss-Kronrod 7/15 on [-1, 1]
@@ -80,7 +79,7 @@ typedef struct mp_freq {
     double complex beta[2];            /* free-rail wavenumbers, Im < 0                         */
     double complex amp[2];             /* G(x) = sum amp_i e^{-i beta_i |x|}                     */
     double complex alpha[MP_J];        /* reference H_ref = sum alpha_j / (x + rho_j^2)        */
-    double bmax, bre;                  /* max |beta_i|, max |Re beta_i|                        */
+    double bmax;                       /* max |beta_i|                                         */
     double kc;                         /* explicit harmonics up to |k_m| = kc (spectral)       */
 } mp_freq;
 
@@ -131,7 +130,6 @@ struct ft_moving_periodic_plan {
     double F;
     size_t N, npts, n_exact;
     double *x_exact;     /* relative to x_start                                              */
-    double *x_exact_cell;
     double x_start;
     int causal;
     double rtol;
@@ -152,7 +150,7 @@ struct ft_moving_periodic_plan {
     size_t cap_w, cap_E;
     double complex *wN, *wDp, *wH, *wHr; /* per stored harmonic */
     long *Em;
-    double complex *G, *Q, *TA, *R, *ME, *cE, *r, *Ab, *tmp;
+    double complex *G, *Q, *TA, *ME, *cE, *r, *Ab;
     double complex *outk;  /* one integrand vector */
     /* quadrature */
     size_t nc;
@@ -358,14 +356,12 @@ static void mp_roots(const ft_moving_periodic_plan *pl, mp_freq *fr)
     mp_quad_roots(fr->a2, fr->a1, fr->a0, x);
     fr->nroot = 2;
     fr->bmax = 0.0;
-    fr->bre = 0.0;
     double bmin = INFINITY;
     int bad = 0;
     for (int i = 0; i < 2; i++) {
         fr->beta[i] = mp_root_im_neg(x[i]);
         const double a = cabs(fr->beta[i]);
         fr->bmax = fmax(fr->bmax, a);
-        fr->bre = fmax(fr->bre, fabs(creal(fr->beta[i])));
         bmin = fmin(bmin, a);
         if (!(fabs(cimag(fr->beta[i])) > 1e-13 * a))
             bad = 1;
@@ -465,7 +461,7 @@ static ft_status mp_kdat_setup(ft_moving_periodic_plan *pl, const mp_freq *fr, d
     kd->zero_slot = (0 < kd->w_lo || 0 > kd->w_hi);
     kd->nw = (size_t)(kd->w_hi - kd->w_lo + 1);
     kd->nE = (size_t)(kd->e_hi - kd->e_lo + 1) + ((0 < kd->e_lo || 0 > kd->e_hi) ? 1 : 0);
-    if (kd->nE > MP_E_CAP || kd->nw > 64 * MP_E_CAP)
+    if (kd->nw > MP_W_CAP)
         return mp_fail(pl, FT_ERR_UNSUPPORTED,
                        "too many Bloch harmonics at one wavenumber (frequency too high)");
     /* workspace */
@@ -2015,18 +2011,15 @@ ft_status ft_moving_periodic_plan_create(ft_moving_periodic_plan **plan, const f
     pl->speeds = malloc(pl->n_speeds * sizeof *pl->speeds);
     pl->freqs = malloc(pl->n_freq * sizeof *pl->freqs);
     pl->x_exact = malloc((pl->n_exact ? pl->n_exact : 1) * sizeof *pl->x_exact);
-    pl->x_exact_cell = malloc((pl->n_exact ? pl->n_exact : 1) * sizeof *pl->x_exact_cell);
-    if (!pl->speeds || !pl->freqs || !pl->x_exact || !pl->x_exact_cell)
+    if (!pl->speeds || !pl->freqs || !pl->x_exact)
         goto nomem;
     memcpy(pl->speeds, rq->speeds_m_s, pl->n_speeds * sizeof *pl->speeds);
     if (rq->f_hz)
         memcpy(pl->freqs, rq->f_hz, pl->n_freq * sizeof *pl->freqs);
     else
         pl->freqs[0] = 0.0;
-    for (size_t i = 0; i < pl->n_exact; i++) {
-        pl->x_exact_cell[i] = rq->x_exact_m[i];
+    for (size_t i = 0; i < pl->n_exact; i++)
         pl->x_exact[i] = rq->x_exact_m[i] - pl->x_start;
-    }
     if (mp_setup_bodies(pl, cell) != FT_OK)
         goto nomem;
     for (size_t f = 0; f < pl->nf; f++)
@@ -2111,7 +2104,6 @@ void ft_moving_periodic_plan_destroy(ft_moving_periodic_plan *pl)
     free(pl->speeds);
     free(pl->freqs);
     free(pl->x_exact);
-    free(pl->x_exact_cell);
     free(pl->gam);
     free(pl->Kb);
     free(pl->wN);
@@ -2122,12 +2114,10 @@ void ft_moving_periodic_plan_destroy(ft_moving_periodic_plan *pl)
     free(pl->G);
     free(pl->Q);
     free(pl->TA);
-    free(pl->R);
     free(pl->ME);
     free(pl->cE);
     free(pl->r);
     free(pl->Ab);
-    free(pl->tmp);
     free(pl->outk);
     for (int l = 0; l < 2; l++) {
         mp_qws *ws = &pl->qw[l];
@@ -2467,6 +2457,3 @@ ft_status ft_moving_periodic_execute(ft_moving_periodic_plan *pl, ft_moving_peri
     res->n_eval = pl->n_eval - eval0;
     return FT_OK;
 }
-ft_status ft__mp_phi_dbg(ft_moving_periodic_plan *pl, double omega, double q, double complex *phi);
-ft_status ft__mp_phi_dbg(ft_moving_periodic_plan *pl, double omega, double q, double complex *phi)
-{ return mp_phi(pl, omega, q, phi); }

@@ -1,0 +1,8 @@
+# tests/moving_periodic — a moving load on the periodic track (docs/theory-moving-periodic.md).
+# The tests include the module's internal hooks (src/moving/periodic.h) and GSL, both provided
+# by floqtrack_dep.
+foreach t : ['test_mp_vzero', 'test_mp_continuous', 'test_mp_periodicity', 'test_mp_symmetry',
+             'test_mp_internal', 'test_mp_layouts']
+  exe = executable(t, t + '.c', dependencies : floqtrack_dep)
+  test(t, exe, suite : 'moving_periodic', timeout : 300)
+endforeach
