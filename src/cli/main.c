@@ -52,6 +52,8 @@ typedef struct case_result {
     char hist_name[FT_STUDY_MAX_HISTORY][64];
     ft_crosscheck_result cross;
     int has_cross;
+    ft_moving_periodic_result per; /* moving constant load on the periodic track          */
+    int has_per;
 } case_result;
 
 static double now_seconds(void)
@@ -201,6 +203,44 @@ static int run_moving(const char *file, const char *label, const ft_cell *cell,
     }
     ft_moving_continuous_plan_destroy(plan);
     res->has_mov = 1;
+    if (res->mov_equivalent) {
+        /* The periodic track itself under the constant load F0 (or 1 N): the displacement
+         * under the load over a sleeper passage, against speed, and its resonances. */
+        double *v = malloc(m->speed_points * sizeof *v);
+        if (!v)
+            return EXIT_NUMERIC;
+        for (size_t i = 0; i < m->speed_points; i++)
+            v[i] = m->speed_points > 1 ? m->speed_min + (m->speed_max - m->speed_min) * (double)i
+                                                            / (double)(m->speed_points - 1)
+                                       : m->speed_min;
+        ft_moving_periodic_request pr = {.speeds_m_s = v, .n_speeds = m->speed_points,
+                                         .force_n = m->F0 > 0.0 ? m->F0 : 1.0};
+        ft_moving_periodic_plan *pp = NULL;
+        st = ft_moving_periodic_check_request(cell, &pr, err, sizeof err);
+        if (st == FT_OK)
+            st = ft_moving_periodic_plan_create(&pp, cell, &pr);
+        else {
+            char msg[600];
+            snprintf(msg, sizeof msg, "moving_load (periodic track): %s", err);
+            report(file, label, msg);
+            free(v);
+            return EXIT_USAGE;
+        }
+        if (st == FT_OK)
+            st = ft_moving_periodic_execute(pp, &res->per);
+        if (st != FT_OK) {
+            char msg[600];
+            snprintf(msg, sizeof msg, "moving_load (periodic track): %s",
+                     pp ? ft_moving_periodic_errmsg(pp) : ft_status_string(st));
+            report(file, label, msg);
+        } else {
+            res->has_per = 1;
+        }
+        ft_moving_periodic_plan_destroy(pp);
+        free(v);
+        if (st != FT_OK)
+            return st == FT_ERR_INVALID ? EXIT_USAGE : EXIT_NUMERIC;
+    }
     if (m->F0 > 0.0 && damped) {
         res->n_const = m->speed_points;
         res->const_speed = malloc(res->n_const * sizeof *res->const_speed);
@@ -436,6 +476,9 @@ static int stage_json(ft_stage *stage, const char *name, struct json_object *j)
     return 0;
 }
 
+/* km/h for tables, without the round-off of the m/s round trip (1e-9 km/h). */
+static double kmh(double v_m_s) { return nearbyint(3.6 * v_m_s * 1e9) / 1e9; }
+
 /* The columns of one result table. */
 typedef struct table_spec {
     size_t n_cols;
@@ -566,7 +609,7 @@ static ft_status moving_tables(const case_result *res, ft_table *t[5])
     }
     for (size_t i = 0; st == FT_OK && i < r->n_critical; i++) {
         const ft_moving_critical_speed *p = &r->critical[i];
-        const double dv[] = {0, p->speed_m_s, p->V0, 3.6 * p->speed_m_s};
+        const double dv[] = {0, p->speed_m_s, p->V0, kmh(p->speed_m_s)};
         const char *const sv[] = {ft_moving_critical_kind_name(p->kind), NULL, NULL, NULL};
         st = ft_table_add_row(t[2], dv, NULL, sv);
     }
@@ -576,7 +619,7 @@ static ft_status moving_tables(const case_result *res, ft_table *t[5])
         st = ft_table_add_row(t[3], dv, NULL, NULL);
     }
     for (size_t i = 0; st == FT_OK && i < res->n_const; i++) {
-        const double dv[] = {res->const_speed[i], 3.6 * res->const_speed[i], res->const_w[i]};
+        const double dv[] = {res->const_speed[i], kmh(res->const_speed[i]), res->const_w[i]};
         st = ft_table_add_row(t[4], dv, NULL, NULL);
     }
     return st;
@@ -689,6 +732,55 @@ static int stage_case(ft_stage *stage, const case_result *res, const ft_study *s
         if (st != FT_OK) {
             fprintf(stderr, "floqtrack: %s\n", err);
             return EXIT_NUMERIC;
+        }
+        if (res->has_per) {
+            static const char *const pn[] = {"speed_m_s", "speed_kmh", "mean_abs_w_m",
+                                             "max_abs_w_m", "min_abs_w_m", "modulation",
+                                             "x_max_m", "phase_deg"};
+            static const ft_column_type pt[] = {FT_COL_DOUBLE, FT_COL_DOUBLE, FT_COL_DOUBLE,
+                                                FT_COL_DOUBLE, FT_COL_DOUBLE, FT_COL_DOUBLE,
+                                                FT_COL_DOUBLE, FT_COL_DOUBLE};
+            static const char *const qn[] = {"kind", "speed_m_s", "speed_kmh", "order",
+                                             "track_f_hz", "abs_max_w_m"};
+            static const ft_column_type qt[] = {FT_COL_TEXT, FT_COL_DOUBLE, FT_COL_DOUBLE,
+                                                FT_COL_INT, FT_COL_DOUBLE, FT_COL_DOUBLE};
+            static const char *const kinds[] = {"speed_peak", "pinned_pinned", "continuous"};
+            ft_table *pt2[2];
+            const table_spec spec[2] = {{8, pn, pt}, {6, qn, qt}};
+            st = create_tables(pt2, spec, 2);
+            for (size_t i = 0; st == FT_OK && i < res->per.n_speeds * res->per.n_freq; i++) {
+                const ft_moving_periodic_point *q = &res->per.points[i];
+                if (!q->converged) {
+                    snprintf(err, sizeof err, "moving_load (periodic track): the quadrature did "
+                             "not converge at %g m/s", q->speed_m_s);
+                    st = FT_ERR_NUMERIC;
+                    break;
+                }
+                const double dv[] = {q->speed_m_s, kmh(q->speed_m_s), q->mean_abs_m,
+                                     q->abs_max_m, q->abs_min_m, q->modulation, q->x_max_m,
+                                     q->phase_deg};
+                st = ft_table_add_row(pt2[0], dv, NULL, NULL);
+            }
+            for (size_t i = 0; st == FT_OK && i < res->per.n_resonances; i++) {
+                const ft_moving_periodic_resonance *q = &res->per.resonances[i];
+                const double dv[] = {0, q->speed_m_s, kmh(q->speed_m_s), 0, q->track_f_hz,
+                                     q->abs_max_m};
+                const long iv[] = {0, 0, 0, q->order, 0, 0};
+                const char *const sv[] = {kinds[q->kind], NULL, NULL, NULL, NULL, NULL};
+                st = ft_table_add_row(pt2[1], dv, iv, sv);
+            }
+            if (st == FT_OK)
+                st = ft_stage_table(stage, "periodic_response.csv", pt2[0], err, sizeof err);
+            if (st == FT_OK)
+                st = ft_stage_table(stage, "periodic_resonances.csv", pt2[1], err, sizeof err);
+            for (int i = 0; i < 2; i++)
+                ft_table_destroy(pt2[i]);
+            if (st != FT_OK) {
+                fprintf(stderr, "floqtrack: %s\n", err[0] ? err : ft_status_string(st));
+                return EXIT_NUMERIC;
+            }
+            json_object_array_add(outputs, json_object_new_string("periodic_response.csv"));
+            json_object_array_add(outputs, json_object_new_string("periodic_resonances.csv"));
         }
         struct json_object *mj = json_object_new_object();
         const ft_moving_scales *sc = &res->mov.scales;
@@ -968,6 +1060,7 @@ static ft_status render_case(const char *dir, const char *title, const case_resu
         {r->has_mov && r->mov.n_response > 0, "moving_response.gp", "moving_response"},
         {r->td != NULL, "contact_vs_speed.gp", "contact_vs_speed"},
         {r->has_cross, "crosscheck.gp", "crosscheck"},
+        {r->has_per, "periodic_response.gp", "periodic_response"},
     };
     for (size_t i = 0; i < sizeof plots / sizeof plots[0]; i++) {
         if (!plots[i].want)
@@ -1201,6 +1294,7 @@ static int command_run(const cli_options *o, int write)
         ft_layout_metrics_free(&res[c].metrics);
         free(res[c].td);
         ft_crosscheck_result_free(&res[c].cross);
+        ft_moving_periodic_result_free(&res[c].per);
         for (size_t h = 0; h < res[c].n_hist; h++)
             fclose(res[c].hist[h]);
     }
