@@ -28,6 +28,7 @@ set format cb "10^{%T}"
 set palette rgbformulae 33,13,10
 stats data using "speed_m_s" name "X" nooutput
 stats data using "f_hz" name "Y" nooutput
-set xrange [3.6 * X_min:3.6 * X_max]
-set yrange [Y_min:Y_max]
+# a single frequency or speed still gets a readable strip
+if (X_max <= X_min) { set xrange [3.6 * X_min - 1:3.6 * X_max + 1] } else { set xrange [3.6 * X_min:3.6 * X_max] }
+if (Y_max <= Y_min) { set yrange [Y_min - 0.5:Y_max + 0.5] } else { set yrange [Y_min:Y_max] }
 plot data using (3.6 * column("speed_m_s")):"f_hz":"abs_w_under_load_m" with image notitle

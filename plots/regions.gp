@@ -34,8 +34,9 @@ set cbrange [0:44]
 set cbtics ("A0B0" 0, "A0B2" 2, "A0B4" 4, "A1B1" 11, "A1B3" 13, "A2B2" 22)
 stats regions using "V0" name "X" nooutput
 stats regions using "Omega" name "Y" nooutput
-set xrange [X_min:X_max]
-set yrange [Y_min:Y_max]
+# a single frequency or speed still gets a readable strip
+if (X_max <= X_min) { set xrange [X_min - 0.5:X_max + 0.5] } else { set xrange [X_min:X_max] }
+if (Y_max <= Y_min) { set yrange [Y_min - 0.5:Y_max + 0.5] } else { set yrange [Y_min:Y_max] }
 set key outside bottom center horizontal
 stats bounds using "curve" name "C" nooutput
 ncurves = int(C_max) + 1

@@ -43,6 +43,9 @@ typedef struct case_result {
     ft_spring mov_foundation;
     size_t n_const;
     double *const_speed, *const_w; /* constant load F0: |w| under the load against speed */
+    size_t n_profile;              /* profiles around the load: 3 speeds x PROFILE_N       */
+    double *prof_speed, *prof_xi;
+    double complex *prof_w;
     ft_layout_metrics metrics;     /* compare: headline figures of the variant          */
     int has_metrics;
     ft_time_domain_summary *td;    /* time domain: one summary per speed                */
@@ -203,6 +206,35 @@ static int run_moving(const char *file, const char *label, const ft_cell *cell,
     }
     ft_moving_continuous_plan_destroy(plan);
     res->has_mov = 1;
+    if (damped) {
+        /* the deflection profile around the load under F0 (or F at the lowest frequency) at
+         * the lowest, middle and highest speed, 20 m either side */
+        enum { PROFILE_N = 401 };
+        const double vs[3] = {m->speed_min, 0.5 * (m->speed_min + m->speed_max), m->speed_max};
+        const double force = m->F0 > 0.0 ? m->F0 : m->F;
+        const double f0 = m->F0 > 0.0 ? 0.0 : m->f_min;
+        res->prof_speed = malloc(3 * PROFILE_N * sizeof *res->prof_speed);
+        res->prof_xi = malloc(3 * PROFILE_N * sizeof *res->prof_xi);
+        res->prof_w = malloc(3 * PROFILE_N * sizeof *res->prof_w);
+        if (!res->prof_speed || !res->prof_xi || !res->prof_w)
+            return EXIT_NUMERIC;
+        for (int k = 0; k < 3; k++) {
+            double *xi = res->prof_xi + k * PROFILE_N;
+            for (int j = 0; j < PROFILE_N; j++) {
+                xi[j] = -20.0 + 40.0 * j / (PROFILE_N - 1);
+                res->prof_speed[k * PROFILE_N + j] = vs[k];
+            }
+            st = ft_moving_continuous_response(&cell->rail, &res->mov_foundation, vs[k], f0, force,
+                                               xi, PROFILE_N, res->prof_w + k * PROFILE_N);
+            if (st != FT_OK) {
+                snprintf(err, sizeof err, "moving_load: profile at %g m/s: %s", vs[k],
+                         ft_status_string(st));
+                report(file, label, err);
+                return EXIT_NUMERIC;
+            }
+        }
+        res->n_profile = 3 * PROFILE_N;
+    }
     if (res->mov_equivalent) {
         /* The periodic track itself under the constant load F0 (or 1 N): the displacement
          * under the load over a sleeper passage, against speed, and its resonances. */
@@ -733,6 +765,28 @@ static int stage_case(ft_stage *stage, const case_result *res, const ft_study *s
             fprintf(stderr, "floqtrack: %s\n", err);
             return EXIT_NUMERIC;
         }
+        if (res->n_profile > 0) {
+            static const char *const fn[] = {"speed_m_s", "speed_kmh", "xi_m", "re_w_m",
+                                             "im_w_m", "abs_w_m"};
+            static const ft_column_type ftp[] = {FT_COL_DOUBLE, FT_COL_DOUBLE, FT_COL_DOUBLE,
+                                                 FT_COL_DOUBLE, FT_COL_DOUBLE, FT_COL_DOUBLE};
+            ft_table *pf = NULL;
+            st = ft_table_create(&pf, 6, fn, ftp);
+            for (size_t i = 0; st == FT_OK && i < res->n_profile; i++) {
+                const double complex w = res->prof_w[i];
+                const double dv[] = {res->prof_speed[i], kmh(res->prof_speed[i]), res->prof_xi[i],
+                                     creal(w), cimag(w), cabs(w)};
+                st = ft_table_add_row(pf, dv, NULL, NULL);
+            }
+            if (st == FT_OK)
+                st = ft_stage_table(stage, "moving_profile.csv", pf, err, sizeof err);
+            ft_table_destroy(pf);
+            if (st != FT_OK) {
+                fprintf(stderr, "floqtrack: %s\n", err[0] ? err : ft_status_string(st));
+                return EXIT_NUMERIC;
+            }
+            json_object_array_add(outputs, json_object_new_string("moving_profile.csv"));
+        }
         if (res->has_per) {
             static const char *const pn[] = {"speed_m_s", "speed_kmh", "mean_abs_w_m",
                                              "max_abs_w_m", "min_abs_w_m", "modulation",
@@ -1061,6 +1115,7 @@ static ft_status render_case(const char *dir, const char *title, const case_resu
         {r->td != NULL, "contact_vs_speed.gp", "contact_vs_speed"},
         {r->has_cross, "crosscheck.gp", "crosscheck"},
         {r->has_per, "periodic_response.gp", "periodic_response"},
+        {r->n_profile > 0, "moving_profile.gp", "moving_profile"},
     };
     for (size_t i = 0; i < sizeof plots / sizeof plots[0]; i++) {
         if (!plots[i].want)
@@ -1291,6 +1346,9 @@ static int command_run(const cli_options *o, int write)
         ft_moving_continuous_result_free(&res[c].mov);
         free(res[c].const_speed);
         free(res[c].const_w);
+        free(res[c].prof_speed);
+        free(res[c].prof_xi);
+        free(res[c].prof_w);
         ft_layout_metrics_free(&res[c].metrics);
         free(res[c].td);
         ft_crosscheck_result_free(&res[c].cross);

@@ -1,0 +1,32 @@
+# floqtrack — deflection of the rail around a moving load (continuous foundation), at three
+# speeds.  gnuplot >= 5.4.
+#
+#   gnuplot -e "dir='out/m'; term='png'; outfile='out/m/moving_profile.png'" plots/moving_profile.gp
+#
+# moving_profile.csv: speed_m_s,speed_kmh,xi_m,re_w_m,im_w_m,abs_w_m (xi = x - V t).
+
+if (!exists("dir") || strlen(dir) == 0) dir = "."
+if (!exists("term") || strlen(term) == 0) term = "png"
+if (!exists("outfile") || strlen(outfile) == 0) outfile = dir . "/moving_profile." . term
+if (!exists("title")) title = ""
+data = dir . "/moving_profile.csv"
+
+if (term eq "png") {
+    set terminal pngcairo size 1200,700 enhanced font "Sans,13" linewidth 1.5 background rgb "white"
+} else {
+    set terminal svg size 1200,700 enhanced font "Sans,13" linewidth 1.5 background rgb "white"
+}
+set output outfile
+set datafile separator comma
+set datafile columnheaders
+set title title noenhanced
+set grid lc rgb "#dddddd"
+set xlabel "distance from the load {/Symbol x} = x - V t (m)"
+set ylabel "rail deflection Re w (mm)"
+set key top right
+stats data using "speed_m_s" name "S" nooutput
+v1 = S_min
+v3 = S_max
+plot data using "xi_m":(column("speed_m_s") == v1 ? 1e3 * column("re_w_m") : NaN) with lines lw 2 lc rgb "#0060b0" title sprintf("%.4g km/h", 3.6 * v1), \
+     data using "xi_m":(column("speed_m_s") != v1 && column("speed_m_s") != v3 ? 1e3 * column("re_w_m") : NaN) with lines lw 2 lc rgb "#404040" title "middle speed", \
+     data using "xi_m":(column("speed_m_s") == v3 ? 1e3 * column("re_w_m") : NaN) with lines lw 2 lc rgb "#d02020" title sprintf("%.4g km/h", 3.6 * v3)
