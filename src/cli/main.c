@@ -692,6 +692,31 @@ static ft_status time_domain_table(const case_result *res, const ft_time_domain_
     return st;
 }
 
+/* Stage the tables that are wanted (want[i]) under names[i], list them in outputs, then
+ * destroy all n tables. Returns 0 or an exit status (the message is printed). */
+static int stage_tables(ft_stage *stage, ft_table **t, const char *const *names,
+                        const int *want, size_t n, struct json_object *outputs, ft_status st,
+                        const char *what)
+{
+    char err[1024] = "";
+    if (st != FT_OK)
+        snprintf(err, sizeof err, "%s tables: %s", what, ft_status_string(st));
+    for (size_t i = 0; i < n && st == FT_OK; i++) {
+        if (!want[i])
+            continue;
+        st = ft_stage_table(stage, names[i], t[i], err, sizeof err);
+        if (st == FT_OK)
+            json_object_array_add(outputs, json_object_new_string(names[i]));
+    }
+    for (size_t i = 0; i < n; i++)
+        ft_table_destroy(t[i]);
+    if (st != FT_OK) {
+        fprintf(stderr, "floqtrack: %s\n", err);
+        return EXIT_NUMERIC;
+    }
+    return 0;
+}
+
 /* Stage the result files of one case into dir; returns 0 or an exit status. */
 static int stage_case(ft_stage *stage, const case_result *res, const ft_study *study,
                       struct json_object *run)
@@ -727,44 +752,20 @@ static int stage_case(ft_stage *stage, const case_result *res, const ft_study *s
         static const char *const names[5] = {"receptance.csv", "decay_rate.csv",
                                              "tdr_third_octave.csv", "resonances.csv",
                                              "defect_modes.csv"};
+        const int want[5] = {1, 1, 1, 1, study->n_defects > 0};
         ft_status st = receptance_tables(&res->rec, &study->receptance, t);
-        if (st != FT_OK)
-            snprintf(err, sizeof err, "receptance tables: %s", ft_status_string(st));
-        for (size_t i = 0; i < 5 && st == FT_OK; i++) {
-            if (i == 4 && study->n_defects == 0)
-                continue;
-            st = ft_stage_table(stage, names[i], t[i], err, sizeof err);
-            if (st == FT_OK)
-                json_object_array_add(outputs, json_object_new_string(names[i]));
-        }
-        for (size_t i = 0; i < 5; i++)
-            ft_table_destroy(t[i]);
-        if (st != FT_OK) {
-            fprintf(stderr, "floqtrack: %s\n", err);
+        if (stage_tables(stage, t, names, want, 5, outputs, st, "receptance") != 0)
             return EXIT_NUMERIC;
-        }
     }
     if (res->has_mov) {
         ft_table *t[5] = {NULL, NULL, NULL, NULL, NULL};
         static const char *const names[5] = {"regions.csv", "boundaries.csv",
                                              "critical_speeds.csv", "moving_response.csv",
                                              "constant_load.csv"};
+        const int want[5] = {1, 1, 1, res->mov.n_response > 0, res->n_const > 0};
         ft_status st = moving_tables(res, t);
-        if (st != FT_OK)
-            snprintf(err, sizeof err, "moving-load tables: %s", ft_status_string(st));
-        for (size_t i = 0; i < 5 && st == FT_OK; i++) {
-            if ((i == 3 && res->mov.n_response == 0) || (i == 4 && res->n_const == 0))
-                continue;
-            st = ft_stage_table(stage, names[i], t[i], err, sizeof err);
-            if (st == FT_OK)
-                json_object_array_add(outputs, json_object_new_string(names[i]));
-        }
-        for (size_t i = 0; i < 5; i++)
-            ft_table_destroy(t[i]);
-        if (st != FT_OK) {
-            fprintf(stderr, "floqtrack: %s\n", err);
+        if (stage_tables(stage, t, names, want, 5, outputs, st, "moving-load") != 0)
             return EXIT_NUMERIC;
-        }
         if (res->n_profile > 0) {
             static const char *const fn[] = {"speed_m_s", "speed_kmh", "xi_m", "re_w_m",
                                              "im_w_m", "abs_w_m"};
