@@ -212,6 +212,39 @@ ft_status ft_time_domain_run(ft_time_domain_plan *plan, double speed_m_s,
                              ft_time_domain_summary *summary, ft_time_domain_history_fn history,
                              void *user);
 
+/* ---- ballast settlement and hanging sleepers (docs/theory-time-domain.md, "Settlement") ---- */
+
+/* ft_time_domain_run at speed_m_s (no history) that also records, for every support body of the
+ * track (ft_time_domain_plan_info.n_supports of them, missing ones removed, sorted along the
+ * track), the largest compressive sleeper-ballast force over the whole run, N: the ballast
+ * spring force k z + c z' (hanging sleepers: their unilateral ballast force) in the static start
+ * state and after every step, dead weight of rail and sleepers included. Supports without a
+ * ballast spring (rigid, pad on a rigid base, ft_support.hanging) get 0. Sleepers the wheel
+ * never passes keep roughly their dead-weight force. max_ballast_force_n is required;
+ * x_support_m (may be NULL) receives the support centres (m). A two-fastener sleeper reports its
+ * heave ballast force. */
+ft_status ft_time_domain_run_ballast(ft_time_domain_plan *plan, double speed_m_s,
+                                     ft_time_domain_summary *summary,
+                                     double *max_ballast_force_n, double *x_support_m);
+
+/* Hettler's settlement law (seed 001 eq. 3): u_N = s F_b^1.6 (1 + c ln N), u in mm, F_b in kN,
+ * here with forces in N and settlements in m: settlement_m[i] = 1e-3 s (max(F_i, 0) / 1000)^1.6
+ * (1 + c ln n_cycles). s_mm_per_kn16 0: 9.5e-4 mm/kN^1.6; c 0: 0.43 (Hettler's values). Needs
+ * finite n_cycles >= 1, finite s >= 0 and c >= 0, finite forces; FT_ERR_INVALID otherwise.
+ * Tensile (negative) forces settle nothing. settlement_m may alias force_n. */
+ft_status ft_time_domain_hettler(const double *force_n, size_t n, double n_cycles,
+                                 double s_mm_per_kn16, double c, double *settlement_m);
+
+/* Hanging-sleeper defects from settlements: the uneven settlement of support i is its settlement
+ * minus the smaller settlement of its two neighbours (one neighbour at the ends of the array),
+ * Delta_i = u_i - min(u_{i-1}, u_{i+1}); every support with Delta_i > threshold_m (0: 1e-6 m)
+ * becomes defects[k] = {FT_TD_DEFECT_HANGING, x_m[i], Delta_i}. x_m strictly increasing,
+ * settlements finite; defects holds n entries; *n_defects receives the count. Pass the arrays
+ * of ft_time_domain_run_ballast; the plan rejects hanging two-fastener sleepers. */
+ft_status ft_time_domain_hanging_defects(const double *x_m, const double *settlement_m, size_t n,
+                                         double threshold_m, ft_time_domain_defect *defects,
+                                         size_t *n_defects);
+
 /* Every speed of the request on n_threads threads (0: 1); summaries[i] for speed i (the array
  * holds ft_time_domain_speed_count entries). Stops at the first failure. */
 ft_status ft_time_domain_run_all(ft_time_domain_plan *plan, int n_threads,

@@ -116,6 +116,12 @@ static int cmp_double(const void *a, const void *b)
     return (x > y) - (x < y);
 }
 
+static int cmp_sup(const void *a, const void *b)
+{
+    const double x = ((const td_sup *)a)->x, y = ((const td_sup *)b)->x;
+    return (x > y) - (x < y);
+}
+
 static double wrapd(double x, double P)
 {
     double r = fmod(x, P);
@@ -602,11 +608,31 @@ static ft_status build(ft_time_domain_plan *p)
         st = ft__td_fail(p, FT_ERR_NOMEM, "out of memory");
         goto out;
     }
+    p->sup = calloc(p->n_supports ? p->n_supports : 1, sizeof *p->sup);
+    if (!p->sup) {
+        st = ft__td_fail(p, FT_ERR_NOMEM, "out of memory");
+        goto out;
+    }
+    size_t ns = 0;
     for (size_t i = 0; i < nb; i++) {
         const tbody *b = &tb[i];
         const ft_support *s = &b->s;
-        if (b->missing || s->kind == FT_SUPPORT_RIGID)
+        if (b->missing)
             continue;
+        td_sup *sp = &p->sup[ns++];
+        sp->x = b->xc;
+        sp->dof = -1;
+        sp->hang = -1;
+        if (s->kind == FT_SUPPORT_RIGID)
+            continue;
+        if (s->has_ballast && !s->hanging) {
+            sp->dof = dz[i];
+            sp->k = s->ballast.stiffness;
+            sp->c_visc = s->ballast.damping;
+            sp->k_loss = s->ballast.loss_factor * s->ballast.stiffness;
+            if (b->hanging)
+                sp->hang = (long)p->n_hang; /* the entry added below */
+        }
         const double kp = s->pad.stiffness, cp = s->pad.damping;
         const double ep = s->pad.loss_factor * kp;
         if (!s->has_ballast) {
@@ -656,6 +682,7 @@ static ft_status build(ft_time_domain_plan *p)
                                    s->ballast_pitch.loss_factor * s->ballast_pitch.stiffness);
         }
     }
+    qsort(p->sup, ns, sizeof *p->sup, cmp_sup);
     if (terr) {
         st = ft__td_fail(p, FT_ERR_NOMEM, "out of memory");
         goto out;
@@ -800,6 +827,7 @@ void ft_time_domain_plan_destroy(ft_time_domain_plan *p)
     free(p->elem);
     free(p->shapes);
     free(p->hang);
+    free(p->sup);
     ft__td_pattern_free(&p->pat);
     free(p->K);
     free(p->M);
@@ -814,4 +842,66 @@ void ft_time_domain_plan_destroy(ft_time_domain_plan *p)
     if (p->lock_ok)
         pthread_mutex_destroy(&p->lock);
     free(p);
+}
+
+/* ---- ballast settlement (docs/theory-time-domain.md, "Settlement") ------------------------- */
+
+#define HETTLER_S 9.5e-4        /* mm / kN^1.6, seed 001 eq. 3 */
+#define HETTLER_C 0.43
+#define HANGING_THRESHOLD 1e-6  /* m */
+
+ft_status ft_time_domain_hettler(const double *force_n, size_t n, double n_cycles,
+                                 double s_mm_per_kn16, double c, double *settlement_m)
+{
+    if ((n && (!force_n || !settlement_m)) || !isfinite(n_cycles) || !(n_cycles >= 1.0)
+        || !isfinite(s_mm_per_kn16) || !(s_mm_per_kn16 >= 0.0) || !isfinite(c) || !(c >= 0.0))
+        return FT_ERR_INVALID;
+    for (size_t i = 0; i < n; i++)
+        if (!isfinite(force_n[i]))
+            return FT_ERR_INVALID;
+    const double s = s_mm_per_kn16 > 0.0 ? s_mm_per_kn16 : HETTLER_S;
+    const double cc = c > 0.0 ? c : HETTLER_C;
+    const double growth = 1.0 + cc * log(n_cycles);
+    for (size_t i = 0; i < n; i++) {
+        const double f_kn = fmax(force_n[i], 0.0) * 1e-3;
+        settlement_m[i] = 1e-3 * s * pow(f_kn, 1.6) * growth;
+    }
+    return FT_OK;
+}
+
+ft_status ft_time_domain_hanging_defects(const double *x_m, const double *settlement_m, size_t n,
+                                         double threshold_m, ft_time_domain_defect *defects,
+                                         size_t *n_defects)
+{
+    if (!n_defects)
+        return FT_ERR_INVALID;
+    *n_defects = 0;
+    if (n && (!x_m || !settlement_m || !defects))
+        return FT_ERR_INVALID;
+    if (!isfinite(threshold_m) || !(threshold_m >= 0.0))
+        return FT_ERR_INVALID;
+    const double thr = threshold_m > 0.0 ? threshold_m : HANGING_THRESHOLD;
+    for (size_t i = 0; i < n; i++)
+        if (!isfinite(x_m[i]) || !isfinite(settlement_m[i]) || (i && !(x_m[i] > x_m[i - 1])))
+            return FT_ERR_INVALID;
+    size_t k = 0;
+    for (size_t i = 0; i < n; i++) {
+        double lo = INFINITY;
+        if (i > 0)
+            lo = settlement_m[i - 1];
+        if (i + 1 < n)
+            lo = fmin(lo, settlement_m[i + 1]);
+        if (!isfinite(lo))
+            continue; /* a single support: nothing to hang from */
+        const double d = settlement_m[i] - lo;
+        if (d > thr) {
+            memset(&defects[k], 0, sizeof defects[k]);
+            defects[k].kind = FT_TD_DEFECT_HANGING;
+            defects[k].x = x_m[i];
+            defects[k].settlement = d;
+            k++;
+        }
+    }
+    *n_defects = k;
+    return FT_OK;
 }

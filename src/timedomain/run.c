@@ -626,8 +626,30 @@ static double interp(const point_shape *ps, const double *u)
     return w;
 }
 
+/* The compressive sleeper-ballast force of every support in the current state (u, v and, for
+ * the hanging sleepers, the forces of the last contact solve; at_rest: the static state, no
+ * velocity, hanging ballast k (z - gap)+), kept if larger than fb[i]. */
+static void ballast_peak(const td_run *R, int at_rest, double *fb)
+{
+    const ft_time_domain_plan *p = R->p;
+    for (size_t i = 0; i < p->n_supports; i++) {
+        const td_sup *sp = &p->sup[i];
+        if (sp->dof < 0)
+            continue;
+        const double z = R->u[sp->dof];
+        double F;
+        if (sp->hang >= 0)
+            F = at_rest ? sp->k * fmax(0.0, z - p->hang[sp->hang].settlement)
+                        : R->hF[sp->hang];
+        else
+            F = sp->k * z + (at_rest ? 0.0 : (sp->c_visc + sp->k_loss / R->wref) * R->v[sp->dof]);
+        if (F > fb[i])
+            fb[i] = F;
+    }
+}
+
 static ft_status moving_run(ft_time_domain_plan *p, double V, ft_time_domain_summary *sum,
-                            ft_time_domain_history_fn history, void *user)
+                            ft_time_domain_history_fn history, void *user, double *fb)
 {
     if (!p)
         return FT_ERR_INVALID;
@@ -682,6 +704,10 @@ static ft_status moving_run(ft_time_domain_plan *p, double V, ft_time_domain_sum
     }
     memcpy(R.u, R.x, R.n * sizeof *R.u);
     set_pq(&R);
+    if (fb) {
+        memset(fb, 0, p->n_supports * sizeof *fb);
+        ballast_peak(&R, 1, fb);
+    }
     const double wc0 = interp(&ps, R.u) + ps.bubble * P0;
     const double zw0 = wc0 - ft__td_surface_height(surf, x0, &shint) + pow(P0 / CH, 2.0 / 3.0);
     vehicle_state vs;
@@ -741,6 +767,8 @@ static ft_status moving_run(ft_time_domain_plan *p, double V, ft_time_domain_sum
             hang_apply(&R);
         advance(&R);
         vehicle_advance(&vs, &R, zA, P);
+        if (fb)
+            ballast_peak(&R, 0, fb);
         const int in_win = V > 0.0 ? (x1 >= p->win0 - 1e-12) : (t1 >= t_win);
         if (in_win) {
             fmin_ = fmin(fmin_, P);
@@ -780,7 +808,25 @@ ft_status ft_time_domain_run(ft_time_domain_plan *p, double V, ft_time_domain_su
 {
     fpu_state fs;
     fpu_enter(&fs);
-    const ft_status st = moving_run(p, V, sum, history, user);
+    const ft_status st = moving_run(p, V, sum, history, user, NULL);
+    fpu_leave(&fs);
+    return st;
+}
+
+ft_status ft_time_domain_run_ballast(ft_time_domain_plan *p, double V, ft_time_domain_summary *sum,
+                                     double *max_ballast_force_n, double *x_support_m)
+{
+    if (!p)
+        return FT_ERR_INVALID;
+    if (!max_ballast_force_n)
+        return ft__td_fail(p, FT_ERR_INVALID, "run_ballast: max_ballast_force_n is required");
+    memset(max_ballast_force_n, 0, p->n_supports * sizeof *max_ballast_force_n);
+    if (x_support_m)
+        for (size_t i = 0; i < p->n_supports; i++)
+            x_support_m[i] = p->sup[i].x;
+    fpu_state fs;
+    fpu_enter(&fs);
+    const ft_status st = moving_run(p, V, sum, NULL, NULL, max_ballast_force_n);
     fpu_leave(&fs);
     return st;
 }

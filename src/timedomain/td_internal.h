@@ -150,6 +150,17 @@ typedef struct td_hang {
     double x;           /* sleeper centre */
 } td_hang;
 
+/* A support body of the track (not missing), sorted along the track: where its sleeper-ballast
+ * force is read during a run (ft_time_domain_run_ballast). */
+typedef struct td_sup {
+    double x;           /* centre */
+    long dof;           /* sleeper heave dof; -1: no ballast spring (rigid, pad only, cell-hanging) */
+    long hang;          /* index into plan->hang, -1: a linear ballast spring */
+    double k;           /* ballast stiffness, N/m */
+    double c_visc;      /* ballast damping, N s/m */
+    double k_loss;      /* eta k (mapped to eta k / omega_ref) */
+} td_sup;
+
 struct ft_time_domain_plan {
     ft_cell cell;
     ft_time_domain_request req;     /* copy; defects and profile point into the plan */
@@ -172,6 +183,7 @@ struct ft_time_domain_plan {
 
     size_t n_hang;
     td_hang *hang;
+    td_sup *sup;                    /* n_supports, sorted by x */
 
     td_pattern pat;
     td_ordering ord;
