@@ -91,6 +91,9 @@ typedef struct ft_study_time_domain {
     double f_max;                      /* Hz, 0: chosen from the contact and speeds      */
     size_t n_history;
     double history[FT_STUDY_MAX_HISTORY]; /* speeds (unit of speeds) with a history file */
+    int settlement;                    /* 1: settle the ballast (Hettler) and run again   */
+    double settlement_cycles;          /* N, load cycles                                  */
+    double settlement_speed;           /* speed (unit of speeds) of the settling run      */
 } ft_study_time_domain;
 
 typedef struct ft_study {

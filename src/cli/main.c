@@ -55,6 +55,9 @@ typedef struct case_result {
     char hist_name[FT_STUDY_MAX_HISTORY][64];
     ft_crosscheck_result cross;
     int has_cross;
+    size_t n_sup;                  /* settlement: supports of the finite track          */
+    double *sup_x, *sup_force, *sup_settle, *sup_gap;
+    ft_time_domain_summary *td2;   /* the sweep again over the settled track            */
     ft_moving_periodic_result per; /* moving constant load on the periodic track          */
     int has_per;
 } case_result;
@@ -313,6 +316,77 @@ static int history_row(const ft_time_domain_history_row *row, void *user)
     return fwrite(line, 1, n, (FILE *)user) == n ? 0 : -1;
 }
 
+/* Hettler: the peak sleeper-ballast forces of a run at the settling speed give each sleeper's
+ * settlement after N cycles; the uneven part becomes hanging-sleeper gaps (the sleepers the
+ * wheel passes inside the result window, where every sleeper saw the full load), and the sweep
+ * runs again over the settled track. */
+static int settle_and_rerun(const char *file, const char *label, const ft_cell *cell,
+                            const ft_study_time_domain *t, const ft_time_domain_request *rq0,
+                            ft_time_domain_plan *plan, case_result *res)
+{
+    char err[1024];
+    ft_time_domain_plan_info info;
+    ft_time_domain_plan_info_get(plan, &info);
+    const size_t n = info.n_supports;
+    const double k = t->speeds.unit == FT_TD_SPEED_KM_H ? 1.0 / 3.6 : 1.0;
+    res->sup_x = calloc(n ? n : 1, sizeof *res->sup_x);
+    res->sup_force = calloc(n ? n : 1, sizeof *res->sup_force);
+    res->sup_settle = calloc(n ? n : 1, sizeof *res->sup_settle);
+    res->sup_gap = calloc(n ? n : 1, sizeof *res->sup_gap);
+    ft_time_domain_defect *defs = calloc(n + rq0->n_defects + 1, sizeof *defs);
+    if (!res->sup_x || !res->sup_force || !res->sup_settle || !res->sup_gap || !defs) {
+        free(defs);
+        return EXIT_NUMERIC;
+    }
+    res->n_sup = n;
+    ft_time_domain_summary sum;
+    ft_status st = ft_time_domain_run_ballast(plan, t->settlement_speed * k, &sum, res->sup_force,
+                                              res->sup_x);
+    if (st == FT_OK)
+        st = ft_time_domain_hettler(res->sup_force, n, t->settlement_cycles, 0.0, 0.0,
+                                    res->sup_settle);
+    size_t i0 = 0, i1 = 0, nd = 0;
+    while (i0 < n && res->sup_x[i0] < info.window_start)
+        i0++;
+    i1 = i0;
+    while (i1 < n && res->sup_x[i1] <= info.window_end)
+        i1++;
+    if (st == FT_OK && i1 > i0)
+        st = ft_time_domain_hanging_defects(res->sup_x + i0, res->sup_settle + i0, i1 - i0, 0.0,
+                                            defs, &nd);
+    if (st != FT_OK) {
+        snprintf(err, sizeof err, "time_domain settlement: %s", ft_time_domain_errmsg(plan));
+        report(file, label, err);
+        free(defs);
+        return st == FT_ERR_INVALID ? EXIT_USAGE : EXIT_NUMERIC;
+    }
+    for (size_t d = 0; d < nd; d++)
+        for (size_t i = i0; i < i1; i++)
+            if (res->sup_x[i] == defs[d].x)
+                res->sup_gap[i] = defs[d].settlement;
+    for (size_t d = 0; d < rq0->n_defects; d++)
+        defs[nd++] = rq0->defects[d];
+    ft_time_domain_request rq = *rq0;
+    rq.defects = defs;
+    rq.n_defects = nd;
+    ft_time_domain_plan *p2 = NULL;
+    st = ft_time_domain_plan_create(&p2, cell, &rq);
+    if (st == FT_OK) {
+        res->td2 = calloc(res->n_td, sizeof *res->td2);
+        st = res->td2 ? ft_time_domain_run_all(p2, 2, res->td2) : FT_ERR_NOMEM;
+    }
+    int rc = 0;
+    if (st != FT_OK) {
+        snprintf(err, sizeof err, "time_domain over the settled track: %s",
+                 p2 ? ft_time_domain_errmsg(p2) : ft_status_string(st));
+        report(file, label, err);
+        rc = st == FT_ERR_INVALID || st == FT_ERR_UNSUPPORTED ? EXIT_USAGE : EXIT_NUMERIC;
+    }
+    ft_time_domain_plan_destroy(p2);
+    free(defs);
+    return rc;
+}
+
 static int run_time_domain(const char *file, const char *label, const ft_cell *cell,
                            const ft_study *study, case_result *res)
 {
@@ -387,6 +461,8 @@ static int run_time_domain(const char *file, const char *label, const ft_cell *c
         report(file, label, err);
         rc = st == FT_ERR_INVALID ? EXIT_USAGE : EXIT_NUMERIC;
     }
+    if (rc == 0 && t->settlement)
+        rc = settle_and_rerun(file, label, cell, t, &rq, plan, res);
 out:
     ft_time_domain_plan_destroy(plan);
     ft_time_domain_profile_free(&prof);
@@ -672,16 +748,16 @@ static ft_status emit_stream(int fd, const void *ctx, char *err, size_t errlen)
     return ferror(f) ? FT_ERR_IO : FT_OK;
 }
 
-static ft_status time_domain_table(const case_result *res, const ft_time_domain_speeds *sp,
-                                   ft_table **t)
+static ft_status time_domain_table(const ft_time_domain_summary *td, size_t n_td,
+                                   const ft_time_domain_speeds *sp, ft_table **t)
 {
     static const char *const n[] = {"speed_kmh", "f_min_n", "f_max_n", "f_mean_n", "f_static_n",
                                     "contact_lost"};
     static const ft_column_type ty[] = {FT_COL_DOUBLE, FT_COL_DOUBLE, FT_COL_DOUBLE,
                                         FT_COL_DOUBLE, FT_COL_DOUBLE, FT_COL_INT};
     ft_status st = ft_table_create(t, 6, n, ty);
-    for (size_t i = 0; st == FT_OK && i < res->n_td; i++) {
-        const ft_time_domain_summary *s = &res->td[i];
+    for (size_t i = 0; st == FT_OK && i < n_td; i++) {
+        const ft_time_domain_summary *s = &td[i];
         /* the speed as the study wrote it, not converted back and forth */
         const double kmh = sp->unit == FT_TD_SPEED_KM_H ? sp->min + (double)i * sp->step
                                                         : s->speed_kmh;
@@ -886,7 +962,7 @@ static int stage_case(ft_stage *stage, const case_result *res, const ft_study *s
     }
     if (res->td) {
         ft_table *t = NULL;
-        ft_status st = time_domain_table(res, &study->time_domain.speeds, &t);
+        ft_status st = time_domain_table(res->td, res->n_td, &study->time_domain.speeds, &t);
         if (st == FT_OK)
             st = ft_stage_table(stage, "contact_vs_speed.csv", t, err, sizeof err);
         else
@@ -894,6 +970,33 @@ static int stage_case(ft_stage *stage, const case_result *res, const ft_study *s
         ft_table_destroy(t);
         if (st == FT_OK)
             json_object_array_add(outputs, json_object_new_string("contact_vs_speed.csv"));
+        if (st == FT_OK && res->td2) {
+            t = NULL;
+            st = time_domain_table(res->td2, res->n_td, &study->time_domain.speeds, &t);
+            if (st == FT_OK)
+                st = ft_stage_table(stage, "contact_vs_speed_settled.csv", t, err, sizeof err);
+            ft_table_destroy(t);
+            static const char *const sn[] = {"x_m", "max_ballast_force_n", "settlement_m",
+                                             "gap_m"};
+            static const ft_column_type stp[] = {FT_COL_DOUBLE, FT_COL_DOUBLE, FT_COL_DOUBLE,
+                                                 FT_COL_DOUBLE};
+            t = NULL;
+            if (st == FT_OK)
+                st = ft_table_create(&t, 4, sn, stp);
+            for (size_t i = 0; st == FT_OK && i < res->n_sup; i++) {
+                const double dv[] = {res->sup_x[i], res->sup_force[i], res->sup_settle[i],
+                                     res->sup_gap[i]};
+                st = ft_table_add_row(t, dv, NULL, NULL);
+            }
+            if (st == FT_OK)
+                st = ft_stage_table(stage, "settlement.csv", t, err, sizeof err);
+            ft_table_destroy(t);
+            if (st == FT_OK) {
+                json_object_array_add(outputs,
+                                      json_object_new_string("contact_vs_speed_settled.csv"));
+                json_object_array_add(outputs, json_object_new_string("settlement.csv"));
+            }
+        }
         for (size_t h = 0; st == FT_OK && h < res->n_hist; h++) {
             char name[80];
             snprintf(name, sizeof name, "%s.csv", res->hist_name[h]);
@@ -1352,6 +1455,11 @@ static int command_run(const cli_options *o, int write)
         free(res[c].prof_w);
         ft_layout_metrics_free(&res[c].metrics);
         free(res[c].td);
+        free(res[c].td2);
+        free(res[c].sup_x);
+        free(res[c].sup_force);
+        free(res[c].sup_settle);
+        free(res[c].sup_gap);
         ft_crosscheck_result_free(&res[c].cross);
         ft_moving_periodic_result_free(&res[c].per);
         for (size_t h = 0; h < res[c].n_hist; h++)

@@ -1066,7 +1066,8 @@ static ft_status parse_moving(vctx *c, const ft__ynode *n, ft_study_moving *m)
 }
 
 static const char *const td_keys[] = {"speeds", "vehicle", "rail_surface", "track_length", "dt",
-                                      "f_max", "history", NULL};
+                                      "f_max", "history", "settlement", NULL};
+static const char *const settle_keys[] = {"cycles", "speed", NULL};
 static const char *const td_speed_keys[] = {"min", "max", "step", "unit", NULL};
 static const char *const td_vehicle_keys[] = {"wheel_mass", "body_mass", "primary_stiffness",
                                               "primary_damping", "hertz_constant", NULL};
@@ -1259,6 +1260,27 @@ static ft_status parse_time_domain(vctx *c, const ft__ynode *n, const char *stud
         pop(c, mark);
         if (st != FT_OK)
             return st;
+    }
+    if ((v = ft__ymap_get(n, "settlement"))) {
+        size_t mark = push_key(c, "settlement");
+        if ((st = want_map(c, v, " {cycles, speed}")) == FT_OK)
+            st = check_keys(c, v, settle_keys);
+        if (st == FT_OK)
+            st = num_key(c, v, "cycles", 1, R_POS, &td->settlement_cycles, NULL,
+                         " (number of load cycles N of Hettler's law, >= 1)");
+        if (st == FT_OK && td->settlement_cycles < 1.0)
+            st = key_fail(c, v, "cycles", "must be >= 1 (got %g)", td->settlement_cycles);
+        if (st == FT_OK)
+            st = num_key(c, v, "speed", 1, R_NONNEG, &td->settlement_speed, NULL,
+                         " (speed of the settling run, unit of speeds)");
+        if (st == FT_OK && (td->settlement_speed < td->speeds.min ||
+                            td->settlement_speed > td->speeds.max))
+            st = key_fail(c, v, "speed", "not a speed of the sweep (%g to %g)", td->speeds.min,
+                          td->speeds.max);
+        pop(c, mark);
+        if (st != FT_OK)
+            return st;
+        td->settlement = 1;
     }
     return FT_OK;
 }

@@ -316,6 +316,13 @@ static struct json_object *time_domain_json(const ft_study_time_domain *t)
                | put_num(o, "f_max", t->f_max);
         bad |= put_obj(o, "history", hist);
         hist = NULL;
+        if (t->settlement) {
+            struct json_object *se = json_object_new_object();
+            bad |= put_obj(o, "settlement", se);
+            if (!bad)
+                bad |= put_num(se, "cycles", t->settlement_cycles)
+                       | put_num(se, "speed", t->settlement_speed);
+        }
     }
     json_object_put(sp);
     json_object_put(vh);
