@@ -10,20 +10,13 @@
 
 #include "floquet/floquet_internal.h"
 #include "floquet/span.h"
+#include "model/model_internal.h"
 
 
 static int cmp_double(const void *a, const void *b)
 {
     const double x = *(const double *)a, y = *(const double *)b;
     return (x > y) - (x < y);
-}
-
-static double wrapd(double x, double p)
-{
-    double r = fmod(x, p);
-    if (r < 0.0)
-        r += p;
-    return r;
 }
 
 /* Choose the cut: the middle of the largest gap between consecutive fasteners that no
@@ -43,7 +36,7 @@ static int choose_cut(const ft_cell *cell, const double *extra, size_t n_extra, 
         for (int j = 0; j < cell->bodies[i].n_fasteners; j++)
             x[k++] = cell->bodies[i].x[j];
     for (size_t i = 0; i < n_extra; i++)
-        x[k++] = wrapd(extra[i], cell->period);
+        x[k++] = ft__wrap(extra[i], cell->period);
     if (nx == 0) {
         free(x);
         *x_cut = 0.0;
@@ -58,7 +51,7 @@ static int choose_cut(const ft_cell *cell, const double *extra, size_t n_extra, 
         const double gap = (i + 1 < nx) ? x[i + 1] - a : P - a + x[0];
         if (gap <= best)
             continue;
-        const double mid = wrapd(a + gap / 2.0, P);
+        const double mid = ft__wrap(a + gap / 2.0, P);
         int covered = 0;
         for (size_t b = 0; b < cell->n_bodies && !covered; b++) {
             const ft_support_body *bd = &cell->bodies[b];
@@ -66,7 +59,7 @@ static int choose_cut(const ft_cell *cell, const double *extra, size_t n_extra, 
                 continue;
             const double half = fabs(bd->x[1] - bd->x[0]);
             const double half_arc = fmin(half, P - half) / 2.0;
-            double dist = fabs(wrapd(mid - bd->x_centre + P / 2.0, P) - P / 2.0);
+            double dist = fabs(ft__wrap(mid - bd->x_centre + P / 2.0, P) - P / 2.0);
             if (dist < half_arc)
                 covered = 1;
         }
@@ -127,7 +120,7 @@ ft_status ft_floquet_create(ft_floquet **out, const ft_cell *cell, const ft_floq
     fq->x_cut = 0.0;
     double gap = P;
     if (opts && opts->force_cut) {
-        fq->x_cut = wrapd(opts->cut_x, P);
+        fq->x_cut = ft__wrap(opts->cut_x, P);
     } else if (nx > 0
                && choose_cut(cell, n_extra ? opts->extra_x : NULL, n_extra, &fq->x_cut, &gap) != 0) {
         return fail(fq, FT_ERR_INVALID, "no free rail section to cut the cell at");
@@ -139,9 +132,9 @@ ft_status ft_floquet_create(ft_floquet **out, const ft_cell *cell, const ft_floq
     fx[m++] = 0.0;
     for (size_t i = 0; i < cell->n_bodies; i++)
         for (int j = 0; j < cell->bodies[i].n_fasteners; j++)
-            fx[m++] = wrapd(cell->bodies[i].x[j] - fq->x_cut, P);
+            fx[m++] = ft__wrap(cell->bodies[i].x[j] - fq->x_cut, P);
     for (size_t i = 0; i < n_extra; i++)
-        fx[m++] = wrapd(opts->extra_x[i] - fq->x_cut, P);
+        fx[m++] = ft__wrap(opts->extra_x[i] - fq->x_cut, P);
     qsort(fx + 1, m - 1, sizeof *fx, cmp_double);
     const double tol = 1e-12 * P;
     size_t u = 1;
@@ -201,12 +194,12 @@ ft_status ft_floquet_create(ft_floquet **out, const ft_cell *cell, const ft_floq
         qb->src = b;
         qb->n_f = b->n_fasteners;
         for (int j = 0; j < b->n_fasteners; j++) {
-            const double xr = wrapd(b->x[j] - fq->x_cut, P);
+            const double xr = ft__wrap(b->x[j] - fq->x_cut, P);
             qb->node[j] = find_node(fq->node_x, fq->n_nodes, xr, tol * 2.0);
             if (qb->node[j] == (size_t)-1)
                 return fail(fq, FT_ERR_INVALID, "internal error: fastener without a node");
             double arm = b->x[j] - b->x_centre;
-            arm = wrapd(arm + P / 2.0, P) - P / 2.0;
+            arm = ft__wrap(arm + P / 2.0, P) - P / 2.0;
             qb->arm[j] = arm;
             if (b->support.kind == FT_SUPPORT_RIGID)
                 fq->rigid[qb->node[j]] = 1;
@@ -663,7 +656,7 @@ ft_status ft_floquet_solve(ft_floquet *fq, double omega, int undamped, ft_bloch_
 
 size_t ft__floquet_node_at(const ft_floquet *fq, double x_cell)
 {
-    const double xr = wrapd(x_cell - fq->x_cut, fq->cell.period);
+    const double xr = ft__wrap(x_cell - fq->x_cut, fq->cell.period);
     size_t k = find_node(fq->node_x, fq->n_nodes, xr, 1e-9 * fq->cell.period);
     if (k == fq->n_nodes - 1)
         k = 0;

@@ -9,6 +9,7 @@
 
 #include "floquet/floquet_internal.h"
 #include "floquet/span.h"
+#include "model/model_internal.h"
 
 struct ft_receptance_plan {
     ft_floquet *reg;        /* the regular cell: Bloch waves, closing impedances, and the
@@ -31,13 +32,6 @@ struct ft_receptance_plan {
 
 static double floor_div(double x, double p) { return floor(x / p); }
 
-static double wrap(double x, double p)
-{
-    double r = fmod(x, p);
-    if (r < 0.0)
-        r += p;
-    return r >= p ? 0.0 : r;
-}
 
 double ft_sleeper_x(const ft_cell *cell, long sleeper)
 {
@@ -112,8 +106,8 @@ static ft_status build_segment(const ft_cell *cell, double x_cut, long c_min, lo
                 continue;
             const double shift = (double)(k - c_min) * P;
             for (int j = 0; j < body.n_fasteners; j++)
-                body.x[j] = wrap(src->x[j] + shift, seg->period);
-            body.x_centre = wrap(src->x_centre + shift, seg->period);
+                body.x[j] = ft__wrap(src->x[j] + shift, seg->period);
+            body.x_centre = ft__wrap(src->x_centre + shift, seg->period);
             seg->bodies[seg->n_bodies++] = body;
         }
     for (size_t d = 0; d < n_def; d++)
@@ -138,7 +132,7 @@ static ft_status build_segment(const ft_cell *cell, double x_cut, long c_min, lo
 static void locate(const ft_floquet *fq, double x, size_t *node, double *xi)
 {
     const double P = fq->cell.period;
-    const double xr = wrap(x - fq->x_cut, P);
+    const double xr = ft__wrap(x - fq->x_cut, P);
     size_t i = 0;
     while (i + 2 < fq->n_nodes && fq->node_x[i + 1] <= xr)
         i++;
@@ -387,17 +381,6 @@ static double complex ipow(double complex z, long k)
     return r;
 }
 
-static int inv2(const double complex M[4], double complex R[4])
-{
-    const double complex det = M[0] * M[3] - M[1] * M[2];
-    if (det == 0.0)
-        return -1;
-    R[0] = M[3] / det;
-    R[1] = -M[1] / det;
-    R[2] = -M[2] / det;
-    R[3] = M[0] / det;
-    return 0;
-}
 
 /* Gaussian elimination with partial pivoting of a 4x4 (row-major) A: its determinant into
  * *det (if not NULL), and, if b is not NULL, the solution of A x = b into b. Returns -1 for a
@@ -542,7 +525,7 @@ static ft_status make_closure(ft_receptance_plan *p, double omega, int undamped,
         cl->U[j] = u[0]; cl->U[2 + j] = u[1];
         cl->V[j] = v[0]; cl->V[2 + j] = v[1];
     }
-    if (inv2(cl->U, cl->Ui) != 0 || inv2(cl->V, cl->Vi) != 0) {
+    if (ft__inv2(cl->U, cl->Ui) != 0 || ft__inv2(cl->V, cl->Vi) != 0) {
         snprintf(p->errmsg, sizeof p->errmsg, "receptance at %.9g Hz: degenerate Bloch waves",
                  omega / (2 * M_PI));
         return FT_ERR_NUMERIC;

@@ -125,8 +125,7 @@ void ft__span_transfer(const ft__beam *beam, double L, double complex T[16])
     T[15] = c0 - c2 * ad;
 }
 
-/* Invert a 2x2; returns -1 if singular. */
-static int inv2(const double complex M[4], double complex R[4])
+int ft__inv2(const double complex M[4], double complex R[4])
 {
     const double complex det = M[0] * M[3] - M[1] * M[2];
     if (det == 0.0 || !isfinite(creal(det)) || !isfinite(cimag(det)))
@@ -161,7 +160,7 @@ int ft__span_stiffness(const ft__beam *beam, double L, double complex D[16], dou
         const double terms = cabs(T12[0] * T12[3]) + cabs(T12[1] * T12[2]);
         *cond = terms > 0.0 ? cabs(T12[0] * T12[3] - T12[1] * T12[2]) / terms : 0.0;
     }
-    if (inv2(T12, X) != 0)
+    if (ft__inv2(T12, X) != 0)
         return -1;
     /* s_L = X (u_R - T11 u_L); s_R = (T21 - T22 X T11) u_L + T22 X u_R. The end forces
      * conjugate to (w, psi) are (Q, M): f_L = -P s_L, f_R = P s_R, P swapping the two

@@ -42,4 +42,7 @@ void ft__span_transfer(const ft__beam *beam, double L, double complex T[16]);
  * a frequency, where D has a pole and loses about eps/cond of relative accuracy. */
 int ft__span_stiffness(const ft__beam *beam, double L, double complex D[16], double *cond);
 
+/* Invert a 2x2 (row-major); returns -1 if it is singular or its determinant not finite. */
+int ft__inv2(const double complex M[4], double complex R[4]);
+
 #endif

@@ -1,5 +1,6 @@
 /* The periodic cell: layouts reduced to support bodies in one period. */
 #include "floqtrack/model.h"
+#include "model/model_internal.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -59,7 +60,7 @@ static int cmp_body(const void *pa, const void *pb)
     return (a->x_centre > b->x_centre) - (a->x_centre < b->x_centre);
 }
 
-static double wrap(double x, double period)
+double ft__wrap(double x, double period)
 {
     double r = fmod(x, period);
     if (r < 0.0)
@@ -172,8 +173,8 @@ ft_status ft_cell_build(ft_cell *cell, const ft_rail *rail, const ft_support *su
     for (size_t i = 0; i < cell->n_bodies; i++) {
         ft_support_body *b = &cell->bodies[i];
         for (int k = 0; k < b->n_fasteners; k++)
-            b->x[k] = wrap(b->x[k], cell->period);
-        b->x_centre = wrap(b->x_centre, cell->period);
+            b->x[k] = ft__wrap(b->x[k], cell->period);
+        b->x_centre = ft__wrap(b->x_centre, cell->period);
     }
     qsort(cell->bodies, cell->n_bodies, sizeof *cell->bodies, cmp_body);
     ft_status st = ft_cell_validate(cell, err, errlen);

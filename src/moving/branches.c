@@ -461,21 +461,28 @@ void ft_moving_eb_boundary_point(double khat, double *V0, double *Omega)
     }
 }
 
+/* The model of a rail on a foundation and its undamped ground-frame branches: the common
+ * start of the single-point queries below. */
+static ft_status undamped_branches(const ft_rail *rail, const ft_spring *foundation,
+                                   ft_mv_model *model, ft_mv_branches *br)
+{
+    ft_status st = ft_mv_model_init(model, rail, foundation, NULL, 0);
+    if (st == FT_OK)
+        st = ft_mv_branches_analyse(model, 0.0, br);
+    return st;
+}
+
 ft_status ft_moving_continuous_boundary_at_speed(const ft_rail *rail,
                                                  const ft_spring *foundation, double speed_m_s,
                                                  ft_moving_boundary_point *points, size_t max,
                                                  size_t *n)
 {
-    ft_mv_model model;
-    ft_status st = ft_mv_model_init(&model, rail, foundation, NULL, 0);
-    if (st != FT_OK) {
-        return st;
-    }
     if (!n || (max > 0 && !points) || !isfinite(speed_m_s) || speed_m_s < 0.0) {
         return FT_ERR_INVALID;
     }
+    ft_mv_model model;
     ft_mv_branches br;
-    st = ft_mv_branches_analyse(&model, 0.0, &br);
+    ft_status st = undamped_branches(rail, foundation, &model, &br);
     if (st != FT_OK) {
         return st;
     }
@@ -491,16 +498,12 @@ ft_status ft_moving_continuous_critical_speeds(const ft_rail *rail,
                                                ft_moving_critical_speed *speeds, size_t max,
                                                size_t *n)
 {
-    ft_mv_model model;
-    ft_status st = ft_mv_model_init(&model, rail, foundation, NULL, 0);
-    if (st != FT_OK) {
-        return st;
-    }
     if (!n || (max > 0 && !speeds)) {
         return FT_ERR_INVALID;
     }
+    ft_mv_model model;
     ft_mv_branches br;
-    st = ft_mv_branches_analyse(&model, 0.0, &br);
+    ft_status st = undamped_branches(rail, foundation, &model, &br);
     if (st != FT_OK) {
         return st;
     }
@@ -511,16 +514,12 @@ ft_status ft_moving_continuous_critical_speeds(const ft_rail *rail,
 ft_status ft_moving_continuous_cut_on(const ft_rail *rail, const ft_spring *foundation,
                                       ft_moving_cut_on *cut_on, size_t max, size_t *n)
 {
-    ft_mv_model model;
-    ft_status st = ft_mv_model_init(&model, rail, foundation, NULL, 0);
-    if (st != FT_OK) {
-        return st;
-    }
     if (!n || (max > 0 && !cut_on)) {
         return FT_ERR_INVALID;
     }
+    ft_mv_model model;
     ft_mv_branches br;
-    st = ft_mv_branches_analyse(&model, 0.0, &br);
+    ft_status st = undamped_branches(rail, foundation, &model, &br);
     if (st != FT_OK) {
         return st;
     }

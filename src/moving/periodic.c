@@ -1397,6 +1397,30 @@ static ft_status mp_exact_tails(ft_moving_periodic_plan *pl, const mp_point *pt,
 }
 
 /* sum_n W_n into W[nc] (times F / 2 pi), point statistics. */
+/* The central integral over the two bands K <= |k| <= K2, added to W; their error estimates
+ * add to *err and a band that did not converge clears *conv. */
+static ft_status mp_integrate_bands(ft_moving_periodic_plan *pl, const mp_point *pt, double kfine,
+                                    double K, double K2, double kstar, double complex tails,
+                                    double rtol, double complex *W, double *err, int *conv)
+{
+    for (int side = 0; side < 2; side++) {
+        const double lo = side == 0 ? K : -K2, hi = side == 0 ? K2 : -K;
+        size_t ned;
+        ft_status st = mp_make_edges(pl, pt, kfine, lo, hi, kstar, &ned);
+        if (st != FT_OK)
+            return st;
+        mp_qout q;
+        st = mp_integrate(pl, 0, mp_fn_central, pt, pl->nc, pl->N, pl->edges, ned, tails, rtol,
+                          0.0, W, &q);
+        if (st != FT_OK)
+            return st;
+        *err += q.err;
+        if (!q.converged)
+            *conv = 0;
+    }
+    return FT_OK;
+}
+
 static ft_status mp_eval(ft_moving_periodic_plan *pl, double V, double f_hz, double complex *W,
                          ft_moving_periodic_point *info)
 {
@@ -1448,20 +1472,10 @@ static ft_status mp_eval(ft_moving_periodic_plan *pl, double V, double f_hz, dou
             break;
         }
         const double K2 = 2.0 * K;
-        for (int side = 0; side < 2; side++) {
-            const double lo = side == 0 ? K : -K2, hi = side == 0 ? K2 : -K;
-            st = mp_make_edges(pl, &pt, kfine, lo, hi, kstar, &ned);
-            if (st != FT_OK)
-                return st;
-            mp_qout q;
-            st = mp_integrate(pl, 0, mp_fn_central, &pt, nc, N, pl->edges, ned,
-                              tail[0] + tail[1], 0.02 * rtol, 0.0, W, &q);
-            if (st != FT_OK)
-                return st;
-            err += q.err;
-            if (!q.converged)
-                conv = 0;
-        }
+        st = mp_integrate_bands(pl, &pt, kfine, K, K2, kstar, tail[0] + tail[1], 0.02 * rtol, W,
+                                &err, &conv);
+        if (st != FT_OK)
+            return st;
         K = K2;
         st = mp_tails(pl, &pt, K, kstar, 0.02 * rtol, 0.0, tail, &qt);
         if (st != FT_OK)
@@ -1478,20 +1492,10 @@ static ft_status mp_eval(ft_moving_periodic_plan *pl, double V, double f_hz, dou
         pt.w_taper = wt;
         const double K2 = K + wt;
         const double w0 = cabs(W[N] + tail[0] + tail[1]);
-        for (int side = 0; side < 2; side++) {
-            const double lo = side == 0 ? K : -K2, hi = side == 0 ? K2 : -K;
-            st = mp_make_edges(pl, &pt, kfine, lo, hi, kstar, &ned);
-            if (st != FT_OK)
-                return st;
-            mp_qout q;
-            st = mp_integrate(pl, 0, mp_fn_central, &pt, nc, N, pl->edges, ned,
-                              tail[0] + tail[1], 0.02 * rtol, 0.0, W, &q);
-            if (st != FT_OK)
-                return st;
-            err += q.err;
-            if (!q.converged)
-                conv = 0;
-        }
+        st = mp_integrate_bands(pl, &pt, kfine, K, K2, kstar, tail[0] + tail[1], 0.02 * rtol, W,
+                                &err, &conv);
+        if (st != FT_OK)
+            return st;
         st = mp_tails(pl, &pt, K2, kstar, 0.02 * rtol, 0.0, tail, &qt);
         if (st != FT_OK)
             return st;
