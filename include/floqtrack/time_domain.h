@@ -280,38 +280,95 @@ ft_status ft_time_domain_harmonic_run(ft_time_domain_plan *plan,
                                       const ft_time_domain_harmonic *harmonic,
                                       ft_time_domain_harmonic_result *result);
 
+/* A prescribed force, fixed or moving at constant speed, on the weightless track (no vehicle,
+ * no gravity): cross-check (b), a constant load moving at V, and (c), an impulse. The run
+ * starts at rest in static equilibrium under the force of t = 0 and integrates n_steps steps
+ * of dt; the force acts at x_force + speed t. */
+typedef double (*ft_time_domain_force_fn)(double t_s, void *user);
+
+typedef struct ft_time_domain_force_request {
+    double x_force;             /* m, position of the force at t = 0                         */
+    double speed_m_s;           /* >= 0; the force may cross at most half an element per step */
+    ft_time_domain_force_fn force; /* F(t), N; NULL: the constant force_n                     */
+    void *user;
+    double force_n;             /* the constant force, N; 0: 1                               */
+    const double *x_response;   /* n_response fixed positions (m) where w is recorded         */
+    size_t n_response;
+    double dt_s;                /* 0: the plan's step; at most 1 / (8 f_max)                  */
+    size_t n_steps;             /* >= 1                                                      */
+    double omega_ref;           /* rad/s of the loss-factor mapping; 0: 2 pi 100 Hz           */
+} ft_time_domain_force_request;
+
+/* w_load (may be NULL, n_steps + 1 values): the rail deflection under the force at t = k dt,
+ * k = 0 .. n_steps (static correction included); w_response (may be NULL, (n_steps + 1) x
+ * n_response, row k = time k dt): the deflections at the fixed positions. Every position the
+ * force passes must lie on the track. */
+ft_status ft_time_domain_force_run(ft_time_domain_plan *plan,
+                                   const ft_time_domain_force_request *request, double *w_load,
+                                   double *w_response);
+
 /* Static deflection at x_response (m) of the weightless track under force_n at x_force. */
 ft_status ft_time_domain_static_deflection(ft_time_domain_plan *plan, double x_force,
                                            double force_n, double x_response, double *w_m);
 
 /* ---- the crosscheck analysis -------------------------------------------------------------- */
 
-/* The time domain against the frequency domain on the same cell: (a) the steady-state amplitude
- * and phase of a stationary harmonic force against the exact receptance of the infinite track,
- * above a support and at mid-span; (b) the static deflection against the receptance at 0.01 Hz
- * (undamped); (d) the frequency of the mid-span response peak near the pinned-pinned frequency
- * (five harmonic runs and a parabola) against the pinned-pinned frequency of the longest span. */
+/* The time domain against the frequency domain on the same cell (docs/theory-time-domain.md,
+ * "Cross-checks"):
+ * (a) the steady-state amplitude and phase of a stationary harmonic force against the exact
+ *     receptance of the infinite track, above a support and at mid-span;
+ * (static) the static deflection against the receptance at 0.01 Hz (undamped);
+ * (b) a constant force moving at each speed: the deflection under it, load position by load
+ *     position over the result window, against the periodic-track moving-load solution
+ *     (moving_periodic.h);
+ * (c) an impulse in the middle of the longest span: the spectrum transmitted through n_cells
+ *     cells (|W(x + N P)| / |W(x)|, both points past the near field) against exp(-N Re mu) of
+ *     the least attenuated Bloch wave (compared where that wave alone carries the response:
+ *     the second decays faster by > ln 1000 over the 4 cells before the first point), and the
+ *     frequency of the largest transmission loss near every stopping band of the band solver
+ *     (undamped edges) against that band;
+ * (d) the frequency of the response peak in the middle of the longest span near its
+ *     pinned-pinned frequency (five harmonic runs and a parabola) against that frequency.
+ * (b) and (c) run both domains on the cell with its support loss factors replaced by the
+ * viscous dampers c = eta k / omega_ref (omega_ref = 2 pi 100 Hz, the time domain's mapping):
+ * a loss factor is not a time-domain model, and at omega -> 0 it makes the quasi-static moving
+ * load differ by tens of percent. The rail keeps its loss factor; in (c) the frequency domain
+ * gives it the time domain's stiffness-proportional form, eta omega / omega_ref. */
 typedef struct ft_crosscheck_request {
-    double f_min, f_max;     /* Hz of check (a); 0: 20 and 2000                             */
+    double f_min, f_max;     /* Hz of checks (a) and (c); 0: 20 and 2000                    */
     size_t points;           /* log-spaced frequencies of (a); 0: 12                         */
     double track_length;     /* m; 0: 120 (near the pinned-pinned frequency the decay is only
                                 ~0.5 dB/m: on 60 m the end reflections cost 3 %)           */
     ft_time_domain_vehicle vehicle; /* the plan's vehicle (not moving here); 0: a 586 kg wheel */
+    double speeds_kmh[8];    /* speeds of (b), km/h; n_speeds 0: 100, 200 and 300 km/h       */
+    size_t n_speeds;
+    size_t n_cells;          /* N of (c); 0: 10                                              */
 } ft_crosscheck_request;
 
 typedef struct ft_crosscheck_row {
-    char check[8];           /* "a", "a-phase", "b", "d"                                     */
-    char position[16];       /* support, midspan                                            */
-    double f_hz;
-    double frequency_domain; /* |alpha| (m/N), phase (rad), deflection (m/N) or f (Hz)       */
-    double time_domain;
-    double rel_diff;         /* |td / fd - 1|; for phases the difference in rad             */
+    char check[8];           /* "a", "a-phase", "static", "b", "c", "c-band", "d"             */
+    char position[16];       /* a: support, midspan; b: load; c: transmission, two-waves (not
+                                compared); c-band: inside, outside (the TD's peak against the
+                                undamped edges), smeared (no damped peak near the band); d:
+                                longest-span                                                  */
+    double f_hz;             /* a, d: frequency; c: frequency; c-band: the TD's peak loss      */
+    double speed_kmh;        /* b: the speed; 0 otherwise                                      */
+    double frequency_domain; /* |alpha| (m/N), phase (rad), deflection (m/N), transmission
+                                (-), f (Hz); c-band: the lower band edge (Hz)                 */
+    double time_domain;      /* the same from the time domain; c-band: the upper band edge    */
+    double rel_diff;         /* |td / fd - 1|; phases: the difference in rad; b: the largest
+                                over the window; c-band: 0 inside the band, else the distance
+                                to the nearer edge over the band width                        */
 } ft_crosscheck_row;
 
 typedef struct ft_crosscheck_result {
     size_t n_rows;
     ft_crosscheck_row *rows;
-    double worst_a, worst_phase_a, worst_b, worst_d;
+    double worst_a, worst_phase_a, worst_static, worst_b, worst_d;
+    double worst_c;          /* largest |td / fd - 1| of the transmission where fd >= 0.1     */
+    double worst_c_db;       /* largest |20 log10(td / fd)| where fd >= 1e-3 (60 dB)          */
+    size_t c_bands;          /* stopping bands with a damped loss peak (not "smeared")       */
+    size_t c_bands_inside;   /* of those, the bands whose TD peak loss lies inside the edges   */
 } ft_crosscheck_result;
 
 ft_status ft_crosscheck_run(const ft_cell *cell, const ft_crosscheck_request *request,

@@ -931,16 +931,18 @@ static int stage_case(ft_stage *stage, const case_result *res, const ft_study *s
         json_object_object_add(run, "moving_load", mj);
     }
     if (res->has_cross) {
-        static const char *const n[] = {"check", "position", "f_hz", "frequency_domain",
-                                        "time_domain", "rel_diff"};
+        static const char *const n[] = {"check", "position", "f_hz", "speed_kmh",
+                                        "frequency_domain", "time_domain", "rel_diff"};
         static const ft_column_type ty[] = {FT_COL_TEXT, FT_COL_TEXT, FT_COL_DOUBLE,
-                                            FT_COL_DOUBLE, FT_COL_DOUBLE, FT_COL_DOUBLE};
+                                            FT_COL_DOUBLE, FT_COL_DOUBLE, FT_COL_DOUBLE,
+                                            FT_COL_DOUBLE};
         ft_table *t = NULL;
-        ft_status st = ft_table_create(&t, 6, n, ty);
+        ft_status st = ft_table_create(&t, 7, n, ty);
         for (size_t i = 0; st == FT_OK && i < res->cross.n_rows; i++) {
             const ft_crosscheck_row *x = &res->cross.rows[i];
-            const double dv[] = {0, 0, x->f_hz, x->frequency_domain, x->time_domain, x->rel_diff};
-            const char *const sv[] = {x->check, x->position, NULL, NULL, NULL, NULL};
+            const double dv[] = {0, 0, x->f_hz, x->speed_kmh, x->frequency_domain, x->time_domain,
+                                 x->rel_diff};
+            const char *const sv[] = {x->check, x->position, NULL, NULL, NULL, NULL, NULL};
             st = ft_table_add_row(t, dv, NULL, sv);
         }
         if (st == FT_OK)
@@ -956,8 +958,18 @@ static int stage_case(ft_stage *stage, const case_result *res, const ft_study *s
         struct json_object *cj = json_object_new_object();
         json_object_object_add(cj, "a_largest_amplitude_rel_diff", jdouble(res->cross.worst_a));
         json_object_object_add(cj, "a_largest_phase_diff_rad", jdouble(res->cross.worst_phase_a));
-        json_object_object_add(cj, "b_static_rel_diff", jdouble(res->cross.worst_b));
+        json_object_object_add(cj, "static_rel_diff", jdouble(res->cross.worst_static));
+        json_object_object_add(cj, "b_moving_load_rel_diff", jdouble(res->cross.worst_b));
+        json_object_object_add(cj, "c_transmission_rel_diff", jdouble(res->cross.worst_c));
+        json_object_object_add(cj, "c_transmission_db_diff", jdouble(res->cross.worst_c_db));
+        json_object_object_add(cj, "c_stopping_bands", json_object_new_int64((int64_t)res->cross.c_bands));
+        json_object_object_add(cj, "c_stopping_band_peaks_inside",
+                               json_object_new_int64((int64_t)res->cross.c_bands_inside));
         json_object_object_add(cj, "d_pinned_pinned_rel_diff", jdouble(res->cross.worst_d));
+        json_object_object_add(cj, "damping_of_b_and_c",
+                               json_object_new_string("support loss factors as viscous dampers "
+                                                      "eta k / omega_ref in both domains: (b) at "
+                                                      "100 Hz, (c) at the pinned-pinned frequency"));
         json_object_object_add(run, "crosscheck", cj);
     }
     if (res->td) {
@@ -1185,9 +1197,12 @@ static void print_summary(const char *dir, const ft_study *study, const case_res
     printf("%s: %s\n", dir, study->title);
     if (res->has_cross)
         printf("  crosscheck, largest differences: (a) amplitude %.3g %%, phase %.3g rad; "
-               "(b) static %.3g %%; (d) pinned-pinned peak %.3g %%\n",
-               100 * res->cross.worst_a, res->cross.worst_phase_a, 100 * res->cross.worst_b,
-               100 * res->cross.worst_d);
+               "static %.3g %%; (b) moving load %.3g %%; (c) transmission %.3g %% (%.3g dB), "
+               "%zu of %zu stopping-band peaks inside the band edges; (d) pinned-pinned peak "
+               "%.3g %%\n",
+               100 * res->cross.worst_a, res->cross.worst_phase_a, 100 * res->cross.worst_static,
+               100 * res->cross.worst_b, 100 * res->cross.worst_c, res->cross.worst_c_db,
+               res->cross.c_bands_inside, res->cross.c_bands, 100 * res->cross.worst_d);
     if (res->has_rec)
         for (size_t i = 0; i < res->rec.n_resonances; i++)
             printf("  resonance %-20s %9.3f Hz  |alpha| %.4g m/N  (%s)\n",

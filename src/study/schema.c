@@ -759,7 +759,8 @@ static ft_status check_top_keys_for_kind(vctx *c, const ft__ynode *root, const f
 
 static const char *const analysis_names[] = {"bands",       "receptance", "moving_load",
                                              "time_domain", "crosscheck", NULL};
-static const char *const crosscheck_keys[] = {"f_min", "f_max", "points", "track_length", NULL};
+static const char *const crosscheck_keys[] = {"f_min", "f_max", "points", "track_length",
+                                               "speeds", "n_cells", NULL};
 static const char *const bands_keys[] = {"f_min",   "f_max",          "f_step",           "points",
                                          "spacing", "edge_tolerance", "edge_scan_points", NULL};
 static const char *const grid_spacings[] = {"linear", "log", NULL};
@@ -1348,7 +1349,12 @@ static ft_status parse_analyses(vctx *c, const ft__ynode *n, ft_study *s)
         x->f_max = 2000.0;
         x->points = 12;
         x->track_length = 120.0;
-        if ((st = want_map(c, v, " {f_min, f_max, points, track_length}")) == FT_OK)
+        x->n_cells = 10;
+        x->n_speeds = 3;
+        x->speeds_kmh[0] = 100.0;
+        x->speeds_kmh[1] = 200.0;
+        x->speeds_kmh[2] = 300.0;
+        if ((st = want_map(c, v, " {f_min, f_max, points, track_length, speeds, n_cells}")) == FT_OK)
             st = check_keys(c, v, crosscheck_keys);
         if (st == FT_OK)
             st = num_key(c, v, "f_min", 0, R_POS, &x->f_min, NULL, NULL);
@@ -1362,6 +1368,31 @@ static ft_status parse_analyses(vctx *c, const ft__ynode *n, ft_study *s)
             x->points = (size_t)pts;
         if (st == FT_OK)
             st = num_key(c, v, "track_length", 0, R_POS, &x->track_length, NULL, NULL);
+        if (st == FT_OK)
+            st = int_key(c, v, "n_cells", 1, 200, &pts, &has);
+        if (st == FT_OK && has)
+            x->n_cells = (size_t)pts;
+        const ft__ynode *sv;
+        if (st == FT_OK && (sv = ft__ymap_get(v, "speeds"))) {
+            size_t m2 = push_key(c, "speeds");
+            const size_t cap = sizeof x->speeds_kmh / sizeof x->speeds_kmh[0];
+            if (sv->kind != FT__Y_SEQ || sv->n == 0 || sv->n > cap) {
+                char got[64];
+                st = fail(c, sv, "expected a list of 1 to %zu speeds in km/h (got %s)", cap,
+                          describe(sv, got, sizeof got));
+            }
+            for (size_t i = 0; st == FT_OK && i < sv->n; i++) {
+                size_t m3 = push_index(c, i);
+                st = as_number(c, sv->items[i], &x->speeds_kmh[i]);
+                if (st == FT_OK && !(x->speeds_kmh[i] > 0.0 && x->speeds_kmh[i] <= 1000.0))
+                    st = fail(c, sv->items[i], "expected a speed in km/h, 0 < V <= 1000 (got %g)",
+                              x->speeds_kmh[i]);
+                pop(c, m3);
+            }
+            if (st == FT_OK)
+                x->n_speeds = sv->n;
+            pop(c, m2);
+        }
         if (st == FT_OK && s->layout.kind == FT_LAYOUT_CONTINUOUS)
             st = fail(c, v, "the crosscheck needs discrete supports (not a continuous layout)");
         if (st == FT_OK && s->time_domain_enabled)

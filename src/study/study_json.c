@@ -382,7 +382,16 @@ static struct json_object *build(const ft_study *s)
         if (!bad)
             bad |= put_num(x, "f_min", s->crosscheck.f_min) | put_num(x, "f_max", s->crosscheck.f_max)
                    | put_int(x, "points", (long long)s->crosscheck.points)
-                   | put_num(x, "track_length", s->crosscheck.track_length);
+                   | put_num(x, "track_length", s->crosscheck.track_length)
+                   | put_int(x, "n_cells", (long long)s->crosscheck.n_cells);
+        struct json_object *sp = bad ? NULL : json_object_new_array();
+        bad |= !sp;
+        for (size_t i = 0; !bad && i < s->crosscheck.n_speeds; i++)
+            bad |= json_object_array_add(sp, json_object_new_double(s->crosscheck.speeds_kmh[i])) != 0;
+        if (sp && !bad)
+            bad |= put_obj(x, "speeds", sp);
+        else
+            json_object_put(sp);
     }
     if (!bad && s->time_domain_enabled)
         bad |= put_obj(analyses, "time_domain", time_domain_json(&s->time_domain));

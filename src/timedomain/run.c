@@ -18,6 +18,7 @@
 #define CONTACT_TOL 1e-13
 #define TINY 1e-200           /* state values below this are flushed to zero (see advance) */
 #define MIN_SPP_HARMONIC 16   /* harmonic runs: at least 16 steps per period */
+#define MIN_STEPS_PER_PERIOD_RUN 8 /* force runs: dt <= 1 / (8 f_max), as the plan requires */
 
 typedef struct td_col {
     long dof;
@@ -891,6 +892,136 @@ ft_status ft_time_domain_run_all(ft_time_domain_plan *p, int n_threads,
     return c.st;
 }
 
+/* ---- a prescribed force, fixed or moving ---------------------------------------------------- */
+
+/* Add the response to the force F at the point ps (through the element's shape functions, by
+ * superposition of the cached unit-load responses K_eff^-1 e_k) to R->x. */
+static void add_point_force(td_run *R, const point_shape *ps, double F)
+{
+    if (F == 0.0)
+        return;
+    for (int k = 0; k < 4; k++)
+        if (ps->dof[k] >= 0 && ps->N[k] != 0.0) {
+            const td_col *c = get_col(R, ps->dof[k], ps->dof);
+            const double fk = F * ps->N[k];
+            for (size_t i = c->lo; i < c->hi; i++)
+                R->x[i] += fk * c->x[i];
+        }
+}
+
+/* The static correction between the force point and a response point (nonzero only when both
+ * lie in the same element). */
+static double bubble_between(const ft_time_domain_plan *p, const point_shape *pf,
+                             const point_shape *pr)
+{
+    if (pf->e != pr->e)
+        return 0.0;
+    return ft__td_bubble(&p->beam, p->shapes[p->elem[pf->e].shape].L, pf->xi, pr->xi);
+}
+
+static ft_status force_run(ft_time_domain_plan *p, const ft_time_domain_force_request *fq,
+                           double *w_load, double *w_resp)
+{
+    if (!p)
+        return FT_ERR_INVALID;
+    if (!fq)
+        return ft__td_fail(p, FT_ERR_INVALID, "force run: the request is required");
+    const double V = fq->speed_m_s;
+    const double dt = fq->dt_s > 0.0 ? fq->dt_s : p->dt;
+    const size_t ns = fq->n_steps, nr = fq->n_response;
+    if (!(V >= 0.0) || !isfinite(V) || !isfinite(fq->dt_s) || fq->dt_s < 0.0)
+        return ft__td_fail(p, FT_ERR_INVALID, "force run: need speed >= 0 and dt >= 0");
+    if (ns == 0 || (nr && !fq->x_response))
+        return ft__td_fail(p, FT_ERR_INVALID, "force run: need n_steps >= 1 and the response "
+                                              "positions");
+    if (dt > 1.0 / (MIN_STEPS_PER_PERIOD_RUN * p->f_max))
+        return ft__td_fail(p, FT_ERR_INVALID, "force run: dt = %g s is too large for f_max = %g Hz "
+                           "(at most %g s)", dt, p->f_max, 1.0 / (MIN_STEPS_PER_PERIOD_RUN * p->f_max));
+    if (V * dt > 0.5 * p->element_max)
+        return ft__td_fail(p, FT_ERR_INVALID, "force run: the force would cross half an element "
+                           "(%g m) per step", p->element_max);
+    const double x_end = fq->x_force + V * dt * (double)ns;
+    if (!(fq->x_force >= 0.0) || !(x_end <= p->length))
+        return ft__td_fail(p, FT_ERR_INVALID, "force run: the force travels over [%g, %g] m, "
+                           "outside the track [0, %g] m", fq->x_force, x_end, p->length);
+    for (size_t j = 0; j < nr; j++)
+        if (!(fq->x_response[j] >= 0.0 && fq->x_response[j] <= p->length))
+            return ft__td_fail(p, FT_ERR_INVALID, "force run: response position %g m is not on the "
+                               "track [0, %g] m", fq->x_response[j], p->length);
+    const double F0 = fq->force_n != 0.0 ? fq->force_n : 1.0;
+    const double wref = fq->omega_ref > 0.0 ? fq->omega_ref : 2.0 * M_PI * 100.0;
+    point_shape *pr = nr ? malloc(nr * sizeof *pr) : NULL;
+    if (nr && !pr)
+        return ft__td_fail(p, FT_ERR_NOMEM, "out of memory");
+    td_run R;
+    ft_status st = run_init(&R, p, dt, wref);
+    if (st != FT_OK) {
+        free(pr);
+        return st;
+    }
+    for (size_t j = 0; j < nr; j++)
+        shape_at(p, fq->x_response[j], 0, 0, &pr[j]);
+    point_shape pf;
+    shape_at(p, fq->x_force, 0, 1, &pf);
+    /* the start: at rest under the force of t = 0 (static equilibrium) */
+    double F = fq->force ? fq->force(0.0, fq->user) : F0;
+    memset(R.x, 0, R.n * sizeof *R.x);
+    for (int k = 0; k < 4; k++)
+        if (pf.dof[k] >= 0)
+            R.x[pf.dof[k]] += F * pf.N[k];
+    if (F != 0.0)
+        st = static_solve(p, R.x, R.work);
+    if (st == FT_OK) {
+        memcpy(R.u, R.x, R.n * sizeof *R.u);
+        set_pq(&R);
+    }
+    for (size_t s = 0; s <= ns && st == FT_OK; s++) {
+        if (s > 0) {
+            const double t1 = (double)s * dt;
+            shape_at(p, fq->x_force + V * t1, pf.e, 1, &pf);
+            F = fq->force ? fq->force(t1, fq->user) : F0;
+            if (!isfinite(F)) {
+                st = ft__td_fail(p, FT_ERR_INVALID, "force run: the force is not finite at t = %g s",
+                                 t1);
+                break;
+            }
+            predict(&R, NULL);
+            if (p->n_hang)
+                hang_params(&R);
+            add_point_force(&R, &pf, F);
+            if (p->n_hang) {
+                for (size_t j = 0; j < p->n_hang; j++)
+                    R.hzA[j] = R.x[p->hang[j].dof];
+                double Pd;
+                if (contact_solve(&R, 0, 0.0, 0.0, 1.0, &Pd) != 0) {
+                    st = ft__td_fail(p, FT_ERR_NUMERIC, "force run: the ballast contact iteration "
+                                     "did not converge at t = %g s", t1);
+                    break;
+                }
+                hang_apply(&R);
+            }
+            advance(&R);
+        }
+        if (w_load)
+            w_load[s] = interp(&pf, R.u) + pf.bubble * F;
+        for (size_t j = 0; w_resp && j < nr; j++)
+            w_resp[s * nr + j] = interp(&pr[j], R.u) + bubble_between(p, &pf, &pr[j]) * F;
+    }
+    run_free(&R);
+    free(pr);
+    return st;
+}
+
+ft_status ft_time_domain_force_run(ft_time_domain_plan *p, const ft_time_domain_force_request *fq,
+                                   double *w_load, double *w_response)
+{
+    fpu_state fs;
+    fpu_enter(&fs);
+    const ft_status st = force_run(p, fq, w_load, w_response);
+    fpu_leave(&fs);
+    return st;
+}
+
 /* ---- stationary harmonic force ------------------------------------------------------------ */
 
 static ft_status harmonic_run(ft_time_domain_plan *p, const ft_time_domain_harmonic *hq,
@@ -928,9 +1059,7 @@ static ft_status harmonic_run(ft_time_domain_plan *p, const ft_time_domain_harmo
     point_shape pf, pr;
     shape_at(p, hq->x_force, 0, 1, &pf);
     shape_at(p, hq->x_response, 0, 0, &pr);
-    const td_elem *ef = &p->elem[pf.e];
-    const double Grf = pf.e == pr.e ? ft__td_bubble(&p->beam, p->shapes[ef->shape].L, pf.xi, pr.xi)
-                                    : 0.0;
+    const double Grf = bubble_between(p, &pf, &pr);
     double *cs = malloc(2 * (size_t)spp * sizeof *cs);
     if (!cs) {
         run_free(&R);
@@ -955,15 +1084,7 @@ static ft_status harmonic_run(ft_time_domain_plan *p, const ft_time_domain_harmo
         predict(&R, NULL);
         if (p->n_hang)
             hang_params(&R);
-        /* the point force through the element's shape functions, by superposition of the
-         * cached unit-load responses K_eff^-1 e_k */
-        for (int k = 0; k < 4; k++)
-            if (pf.dof[k] >= 0 && pf.N[k] != 0.0) {
-                const td_col *c = get_col(&R, pf.dof[k], pf.dof);
-                const double fk = F * pf.N[k];
-                for (size_t i = c->lo; i < c->hi; i++)
-                    R.x[i] += fk * c->x[i];
-            }
+        add_point_force(&R, &pf, F);
         if (p->n_hang) {
             for (size_t j = 0; j < p->n_hang; j++)
                 R.hzA[j] = R.x[p->hang[j].dof];
@@ -1045,9 +1166,7 @@ ft_status ft_time_domain_static_deflection(ft_time_domain_plan *p, double xf, do
             u[pf.dof[k]] += F * pf.N[k];
     ft_status st = static_solve(p, u, u + p->n_dof);
     if (st == FT_OK) {
-        const double Grf = pf.e == pr.e
-                               ? ft__td_bubble(&p->beam, p->shapes[p->elem[pf.e].shape].L, pf.xi, pr.xi)
-                               : 0.0;
+        const double Grf = bubble_between(p, &pf, &pr);
         *w = interp(&pr, u) + Grf * F;
     }
     free(u);

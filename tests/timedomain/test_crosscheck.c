@@ -1,9 +1,11 @@
 /* The crosscheck analysis must show the time domain agreeing with the frequency domain on the
  * standard UIC60 track within the issue's 2 % for (a) the harmonic amplitude (phase within
- * 0.05 rad) and (d) the pinned-pinned peak; (b) the static deflection of the same finite
- * element model is exact in statics, 1e-6 (the 120 m track and its absorbing ends leave ~1e-8). */
+ * 0.05 rad) and (d) the pinned-pinned peak; the static deflection of the same finite element
+ * model is exact in statics, 1e-6 (the 120 m track and its absorbing ends leave ~1e-8); (b) the
+ * constant moving load and (c) the impulse transmission, with the bounds stated below. */
 #include <math.h>
 #include <stdio.h>
+#include <string.h>
 
 #include "floqtrack/floqtrack.h"
 #include "floqtrack/time_domain.h"
@@ -31,15 +33,69 @@ int main(void)
         return 1;
     }
     printf("(a) %.3f %%, phase %.4f rad; (b) %.2e; (d) %.3f %%\n", 100 * r.worst_a,
-           r.worst_phase_a, r.worst_b, 100 * r.worst_d);
+           r.worst_phase_a, r.worst_static, 100 * r.worst_d);
     int failures = 0;
     failures += !(r.worst_a < 0.02);
     failures += !(r.worst_phase_a < 0.05);
-    failures += !(r.worst_b < 1e-6);
+    failures += !(r.worst_static < 1e-6);
     failures += !(r.worst_d < 0.02);
-    failures += r.n_rows != 2 + 4 * 8 + 1;
-    printf(failures ? "%d failures\n" : "crosscheck: all checks passed\n", failures);
+    printf("(b) moving %.3f %%; (c) transmission %.3f %% (%.3f dB), %zu of %zu band peaks inside\n",
+           100 * r.worst_b, 100 * r.worst_c, r.worst_c_db, r.c_bands_inside, r.c_bands);
+    size_t nb = 0, nc = 0, na = 0;
+    for (size_t i = 0; i < r.n_rows; i++) {
+        const ft_crosscheck_row *x = &r.rows[i];
+        nb += strcmp(x->check, "b") == 0;
+        nc += strcmp(x->check, "c") == 0;
+        na += x->check[0] == 'a';
+        if (strcmp(x->check, "b") == 0 || strcmp(x->check, "c-band") == 0)
+            printf("  %-7s %-8s f %9.3f Hz  V %5.1f km/h  fd %.6e  td %.6e  diff %.3e\n", x->check,
+                   x->position, x->f_hz, x->speed_kmh, x->frequency_domain, x->time_domain,
+                   x->rel_diff);
+    }
+    /* (b) and (c): the issue asks for 2 %; both domains carry the same (viscous) damping, so
+     * what remains is the time domain's discretisation: the mesh's dispersion error (0.2 % at
+     * f_max with 20 elements per wavelength), Newmark's period error ((omega dt)^2 / 12, 0.2 %
+     * at f_max in (c), which halves the step) and, in (b), the start transient and the
+     * truncated comb (|W_32| / |W_0| ~ 1e-5). Measured: 0.10 % and 0.19 %; bound 0.5 %. */
+    failures += !(r.worst_b < 0.005);
+    failures += !(r.worst_c < 0.005);
+    failures += !(r.worst_c_db < 0.05);
+    /* this track has three stopping bands in 20 Hz - 2 kHz (below the first cut-on, around the
+     * sleeper-on-ballast and rail-on-pad resonances, at the pinned-pinned frequency): the time
+     * domain must lose most inside each */
+    failures += !(r.c_bands == 3 && r.c_bands_inside == r.c_bands);
+    failures += nb != 3 || na != 4 * 8 || nc < 600;
     ft_crosscheck_result_free(&r);
     ft_cell_free(&cell);
+
+    /* (b) and (c) on a bi-periodic layout (0.5 m / 0.7 m: a two-support cell, more stopping
+     * bands), the same bounds; (a) at two frequencies only */
+    const ft_layout bi = {.kind = FT_LAYOUT_BIPERIODIC, .spacings = {0.5, 0.7}};
+    if (ft_cell_build(&cell, &rail, &chain, NULL, &bi, err, sizeof err) != FT_OK) {
+        printf("FAIL cell: %s\n", err);
+        return 1;
+    }
+    const ft_crosscheck_request rq2 = {.f_min = 20, .f_max = 2000, .points = 2,
+                                       .speeds_kmh = {160.0, 320.0}, .n_speeds = 2, .n_cells = 8};
+    if (ft_crosscheck_run(&cell, &rq2, &r, err, sizeof err) != FT_OK) {
+        printf("FAIL crosscheck (bi-periodic): %s\n", err);
+        ft_cell_free(&cell);
+        return 1;
+    }
+    printf("bi-periodic: (a) %.3f %%; (b) moving %.3f %%; (c) transmission %.3f %% (%.3f dB), "
+           "%zu of %zu band peaks inside; (d) %.3f %%\n", 100 * r.worst_a, 100 * r.worst_b,
+           100 * r.worst_c, r.worst_c_db, r.c_bands_inside, r.c_bands, 100 * r.worst_d);
+    for (size_t i = 0; i < r.n_rows; i++)
+        if (strcmp(r.rows[i].check, "c-band") == 0)
+            printf("  c-band %-8s peak %9.3f Hz in [%9.3f, %9.3f] Hz (%.3f widths out)\n", r.rows[i].position, r.rows[i].f_hz, r.rows[i].frequency_domain,
+                   r.rows[i].time_domain, r.rows[i].rel_diff);
+    /* (a) is checked on other layouts in test_td_frequency; here 2 kHz lies 7 Hz above a band
+     * edge, where the mesh's 0.2 % dispersion moves the receptance by 2.7 % */
+    failures += !(r.worst_b < 0.005);
+    failures += !(r.worst_c < 0.005);
+    failures += !(r.c_bands >= 4 && r.c_bands_inside == r.c_bands);
+    ft_crosscheck_result_free(&r);
+    ft_cell_free(&cell);
+    printf(failures ? "%d failures\n" : "crosscheck: all checks passed\n", failures);
     return failures ? 1 : 0;
 }
