@@ -14,4 +14,5 @@ support:
   ballast: {stiffness: 50e6, loss_factor: 1.0}
 layout: {kind: classic, spacing: 0.6}
 analyses:
-  crosscheck: {f_min: 20, f_max: 2000, points: 12, track_length: 120}
+  crosscheck: {f_min: 20, f_max: 2000, points: 12, track_length: 120,
+               speeds: [100, 200, 300], n_cells: 10}
