@@ -34,7 +34,8 @@ typedef struct td_run {
     double *C;              /* Cv + Ce / wref */
     double *Cd;             /* C in diagonal storage */
     td_factor F;
-    double *u, *v, *a, *pp, *qq, *r, *x, *work;
+    double *mem;            /* the state vectors below, one allocation */
+    double *u, *pp, *qq, *x, *zero, *work;
     td_col cols[N_COLS];
     unsigned long clock;
     double *Y;              /* n_hang columns K_eff^-1 e_j */
@@ -75,7 +76,7 @@ static void run_free(td_run *R)
     free(R->C);
     free(R->Cd);
     ft__td_factor_free(&R->F);
-    free(R->u);
+    free(R->mem);
     free(R->work);
     free(R->Y);
     free(R->Ylo);
@@ -114,14 +115,14 @@ static ft_status run_init(td_run *R, ft_time_domain_plan *p, double dt, double w
     R->wref = wref;
     R->C = malloc(nnz * sizeof *R->C);
     double *Ke = malloc(nnz * sizeof *Ke);
-    R->u = malloc(7 * n * sizeof *R->u);
+    R->mem = malloc(5 * n * sizeof *R->mem);
     const size_t m = p->n_hang;
     if (m) {
         R->Y = malloc(m * n * sizeof *R->Y);
         R->Ylo = malloc(2 * m * sizeof *R->Ylo);
         R->hG = malloc((m * m + 5 * m) * sizeof *R->hG);
     }
-    int bad = !R->C || !Ke || !R->u || (m && (!R->Y || !R->Ylo || !R->hG));
+    int bad = !R->C || !Ke || !R->mem || (m && (!R->Y || !R->Ylo || !R->hG));
     for (int k = 0; k < N_COLS && !bad; k++) {
         R->cols[k].x = malloc(n * sizeof *R->cols[k].x);
         R->cols[k].dof = -1;
@@ -132,13 +133,12 @@ static ft_status run_init(td_run *R, ft_time_domain_plan *p, double dt, double w
         run_free(R);
         return ft__td_fail(p, FT_ERR_NOMEM, "out of memory");
     }
-    R->v = R->u + n;
-    R->a = R->u + 2 * n;
-    R->pp = R->u + 3 * n;
-    R->qq = R->u + 4 * n;
-    R->r = R->u + 5 * n;
-    R->x = R->u + 6 * n;
-    memset(R->u, 0, 7 * n * sizeof *R->u);
+    R->u = R->mem;
+    R->pp = R->mem + n;
+    R->qq = R->mem + 2 * n;
+    R->x = R->mem + 3 * n;
+    R->zero = R->mem + 4 * n;
+    memset(R->mem, 0, 5 * n * sizeof *R->mem);
     for (size_t q = 0; q < nnz; q++) {
         R->C[q] = p->Cv[q] + p->Ce[q] / wref;
         Ke[q] = p->K[q] + R->a0 * p->M[q] + R->a1 * R->C[q];
@@ -206,12 +206,49 @@ static const td_col *get_col(td_run *R, long dof, const long keep[4])
     return c;
 }
 
+/* The state at rest at displacements u (v = a = 0). */
 static void set_pq(td_run *R)
 {
     const size_t n = R->n;
     for (size_t i = 0; i < n; i++) {
-        R->pp[i] = R->a0 * R->u[i] + R->a2 * R->v[i] + R->a[i];
-        R->qq[i] = R->a1 * R->u[i] + R->v[i];
+        R->pp[i] = R->a0 * R->u[i];
+        R->qq[i] = R->a1 * R->u[i];
+    }
+}
+
+/* y[j] = f[j] + sum over the diagonals of the band of (M p + C q)_j, gathered row by row (the
+ * matrices are symmetric: diagonal d >= 0 holds (i, i + d), read for row i and row i + d); rows
+ * [j0, j1) with every neighbour inside [0, n) when `inner`. */
+#define GATHER_ROW(j, BW)                                                                    \
+    do {                                                                                     \
+        double acc = (f ? f[j] : 0.0) + m0[j] * pp[j] + c0[j] * qq[j];                      \
+        for (int d = 1; d <= (BW); d++) {                                                    \
+            const double *md = m0 + (size_t)d * n, *cd = c0 + (size_t)d * n;                 \
+            if (j + (size_t)d < n)                                                           \
+                acc += md[j] * pp[j + (size_t)d] + cd[j] * qq[j + (size_t)d];                \
+            if (j >= (size_t)d)                                                              \
+                acc += md[j - (size_t)d] * pp[j - (size_t)d] + cd[j - (size_t)d] * qq[j - (size_t)d]; \
+        }                                                                                    \
+        x[j] = acc;                                                                          \
+    } while (0)
+
+/* Rows [4, n - 4) of the product for half bandwidth 4 (the beam's band: two dofs per node, a
+ * sleeper between), written out so that the loop vectorises. */
+TD_KERNEL static void gather_bw4(size_t n, const double *restrict fr, const double *restrict m0,
+                                 const double *restrict c0, const double *restrict pp,
+                                 const double *restrict qq, double *restrict x)
+{
+    const double *restrict m1 = m0 + n, *restrict m2 = m0 + 2 * n, *restrict m3 = m0 + 3 * n,
+                 *restrict m4 = m0 + 4 * n;
+    const double *restrict c1 = c0 + n, *restrict c2 = c0 + 2 * n, *restrict c3 = c0 + 3 * n,
+                 *restrict c4 = c0 + 4 * n;
+    for (size_t j = 4; j < n - 4; j++) {
+        double acc = fr[j] + m0[j] * pp[j] + c0[j] * qq[j];
+        acc += m1[j] * pp[j + 1] + c1[j] * qq[j + 1] + m1[j - 1] * pp[j - 1] + c1[j - 1] * qq[j - 1];
+        acc += m2[j] * pp[j + 2] + c2[j] * qq[j + 2] + m2[j - 2] * pp[j - 2] + c2[j - 2] * qq[j - 2];
+        acc += m3[j] * pp[j + 3] + c3[j] * qq[j + 3] + m3[j - 3] * pp[j - 3] + c3[j - 3] * qq[j - 3];
+        acc += m4[j] * pp[j + 4] + c4[j] * qq[j + 4] + m4[j - 4] * pp[j - 4] + c4[j - 4] * qq[j - 4];
+        x[j] = acc;
     }
 }
 
@@ -224,27 +261,20 @@ TD_KERNEL static void predict(td_run *R, const double *f)
     const int bw = D->bw;
     double *restrict x = R->x;
     const double *restrict pp = R->pp, *restrict qq = R->qq;
-    if (f)
-        memcpy(x, f, n * sizeof *x);
-    else
-        memset(x, 0, n * sizeof *x);
-    /* symmetric: only the diagonals d >= 0 are read, each used for (i, i + d) and (i + d, i);
-     * blocks of 512 rows keep x in the first-level cache */
     const double *restrict m0 = p->Md + (size_t)bw * n, *restrict c0 = R->Cd + (size_t)bw * n;
-    for (size_t b0 = 0; b0 < n; b0 += 512) {
-        const size_t b1 = b0 + 512 < n ? b0 + 512 : n;
-        for (size_t i = b0; i < b1; i++)
-            x[i] += m0[i] * pp[i] + c0[i] * qq[i];
-        for (int d = 1; d <= bw; d++) {
-            const double *restrict md = m0 + (size_t)d * n;
-            const double *restrict cd = c0 + (size_t)d * n;
-            const size_t e = b1 + (size_t)d <= n ? b1 : n - (size_t)d;
-            for (size_t i = b0; i < e; i++)
-                x[i] += md[i] * pp[i + (size_t)d] + cd[i] * qq[i + (size_t)d];
-            for (size_t i = b0; i < e; i++)
-                x[i + (size_t)d] += md[i] * pp[i] + cd[i] * qq[i];
-        }
+    const size_t b = (size_t)bw;
+    if (bw == 4 && n > 8) {
+        for (size_t j = 0; j < 4; j++)
+            GATHER_ROW(j, 4);
+        /* f = 0 is read from a zero row so that the loop has no branch */
+        gather_bw4(n, f ? f : R->zero, m0, c0, pp, qq, x);
+        for (size_t j = n - 4; j < n; j++)
+            GATHER_ROW(j, 4);
+    } else {
+        for (size_t j = 0; j < n; j++)
+            GATHER_ROW(j, bw);
     }
+    (void)b;
     for (size_t k = 0; k < D->nx; k++) {
         const size_t q = D->xq[k];
         x[D->xr[k]] += p->M[q] * pp[D->xc[k]] + R->C[q] * qq[D->xc[k]];
@@ -252,42 +282,44 @@ TD_KERNEL static void predict(td_run *R, const double *f)
     ft__td_factor_solve(&R->F, x, R->work);
 }
 
-/* Newmark update with the new displacements R->x; refreshes p and q. */
+/* Newmark update with the new displacements R->x. The average-acceleration rule
+ * v' = a1 (u' - u) - v, a' = a0 (u' - u) - a2 v - a turns the right-hand-side vectors
+ * p = a0 u + a2 v + a and q = a1 u + v into p' = 4 a0 u' - a2 q - p and q' = 2 a1 u' - q (with
+ * a1 a2 = 2 a0), so the state is (u, p, q): v = q - a1 u and a = p - a0 u - a2 v when needed.
+ * The new displacements become u by swapping the two arrays. */
 TD_KERNEL static void advance(td_run *R)
 {
     const size_t n = R->n;
-    const double a0 = R->a0, a1 = R->a1, a2 = R->a2, h = 0.5 * R->dt;
-    double *restrict u = R->u, *restrict v = R->v, *restrict a = R->a;
-    double *restrict x = R->x, *restrict pp = R->pp, *restrict qq = R->qq;
+    const double c4 = 4.0 * R->a0, c2 = 2.0 * R->a1, a2 = R->a2;
+    const double *restrict x = R->x;
+    double *restrict pp = R->pp, *restrict qq = R->qq;
 #if defined(__SSE2__)
     /* denormals are flushed by the processor (fpu_enter) */
     for (size_t i = 0; i < n; i++) {
-        const double xi = x[i];
-        const double an = a0 * (xi - u[i]) - a2 * v[i] - a[i];
-        const double vn = v[i] + h * (a[i] + an);
-        u[i] = xi;
-        v[i] = vn;
-        a[i] = an;
-        pp[i] = a0 * xi + a2 * vn + an;
-        qq[i] = a1 * xi + vn;
+        const double xi = x[i], q = qq[i];
+        pp[i] = c4 * xi - a2 * q - pp[i];
+        qq[i] = c2 * xi - q;
     }
 #else
+    /* values below TINY (SI units) are flushed to zero: the implicit scheme spreads every
+     * disturbance instantly with exponential decay, and far from it the state would otherwise
+     * fill with denormal numbers, whose arithmetic is very slow */
     for (size_t i = 0; i < n; i++) {
-        /* values below TINY (SI units) are flushed to zero: the implicit scheme spreads every
-         * disturbance instantly with exponential decay, and far from it the state would
-         * otherwise fill with denormal numbers, whose arithmetic is very slow */
-        const double xi = fabs(x[i]) < TINY ? 0.0 : x[i];
-        double an = a0 * (xi - u[i]) - a2 * v[i] - a[i];
-        double vn = v[i] + h * (a[i] + an);
-        an = fabs(an) < TINY ? 0.0 : an;
-        vn = fabs(vn) < TINY ? 0.0 : vn;
-        u[i] = xi;
-        v[i] = vn;
-        a[i] = an;
-        pp[i] = a0 * xi + a2 * vn + an;
-        qq[i] = a1 * xi + vn;
+        const double xi = x[i], q = qq[i];
+        const double pn = c4 * xi - a2 * q - pp[i], qn = c2 * xi - q;
+        pp[i] = fabs(pn) < TINY ? 0.0 : pn;
+        qq[i] = fabs(qn) < TINY ? 0.0 : qn;
     }
 #endif
+    double *t = R->u;
+    R->u = R->x;
+    R->x = t;
+}
+
+/* The velocity of dof i in the current state. */
+static double velocity(const td_run *R, long i)
+{
+    return R->qq[i] - R->a1 * R->u[i];
 }
 
 /* Hertz: P = C_H delta^1.5 with delta = d0 - phi P, zero in tension. Solves
@@ -382,7 +414,7 @@ static void hang_params(td_run *R)
     for (size_t j = 0; j < p->n_hang; j++) {
         const td_hang *h = &p->hang[j];
         const double c = h->c_visc + h->k_loss / R->wref;
-        const double z = R->u[h->dof], zd = R->v[h->dof];
+        const double z = R->u[h->dof], zd = velocity(R, h->dof);
         R->hs[j] = h->k + R->a1 * c;
         R->hoff[j] = c * (R->a1 * (h->settlement - z) - zd);
         R->hzA[j] = R->x[h->dof];
@@ -643,7 +675,7 @@ static void ballast_peak(const td_run *R, int at_rest, double *fb)
             F = at_rest ? sp->k * fmax(0.0, z - p->hang[sp->hang].settlement)
                         : R->hF[sp->hang];
         else
-            F = sp->k * z + (at_rest ? 0.0 : (sp->c_visc + sp->k_loss / R->wref) * R->v[sp->dof]);
+            F = sp->k * z + (at_rest ? 0.0 : (sp->c_visc + sp->k_loss / R->wref) * velocity(R, sp->dof));
         if (F > fb[i])
             fb[i] = F;
     }
