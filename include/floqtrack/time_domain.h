@@ -327,8 +327,11 @@ ft_status ft_time_domain_static_deflection(ft_time_domain_plan *plan, double x_f
  *     the second decays faster by > ln 1000 over the 4 cells before the first point), and the
  *     frequency of the largest transmission loss near every stopping band of the band solver
  *     (undamped edges) against that band;
- * (d) the frequency of the response peak in the middle of the longest span near its
- *     pinned-pinned frequency (five harmonic runs and a parabola) against that frequency.
+ * (d) the frequency of the response peak in the middle of the longest span (five harmonic runs
+ *     1.5 % apart and a parabola) against the frequency domain's: the local maximum of the exact
+ *     receptance there nearest to the span's pinned-pinned frequency ("peak") and the band
+ *     solver's stopping-band edge nearest to that maximum ("band-edge"; on a single-spacing
+ *     track the pinned-pinned frequency itself). worst_d is the larger of the two.
  * (b) and (c) run both domains on the cell with its support loss factors replaced by the
  * viscous dampers c = eta k / omega_ref (omega_ref = 2 pi 100 Hz, the time domain's mapping):
  * a loss factor is not a time-domain model, and at omega -> 0 it makes the quasi-static moving
@@ -350,7 +353,7 @@ typedef struct ft_crosscheck_row {
     char position[16];       /* a: support, midspan; b: load; c: transmission, two-waves (not
                                 compared); c-band: inside, outside (the TD's peak against the
                                 undamped edges), smeared (no damped peak near the band); d:
-                                longest-span                                                  */
+                                peak, band-edge; f_hz is the span's pinned-pinned frequency   */
     double f_hz;             /* a, d: frequency; c: frequency; c-band: the TD's peak loss      */
     double speed_kmh;        /* b: the speed; 0 otherwise                                      */
     double frequency_domain; /* |alpha| (m/N), phase (rad), deflection (m/N), transmission

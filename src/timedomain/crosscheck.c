@@ -406,6 +406,77 @@ static ft_status check_impulse(xc_ctx *c)
     return st;
 }
 
+/* The frequency domain's pinned-pinned peak for check (d): the local maximum of the exact
+ * receptance |alpha(xm, xm)| in the middle xm of the longest span that lies nearest to that span's
+ * pinned-pinned frequency fpp (scan of 0.6 - 1.6 fpp in 2000 steps, a parabola through the top),
+ * and the band solver's stopping-band edge nearest to that peak. */
+static ft_status pp_reference(const ft_cell *cell, double fpp, double xm, double *f_peak,
+                              double *f_edge, char *err, size_t errlen)
+{
+    enum { NS = 2000 };
+    const double f0 = 0.6 * fpp, f1 = 1.6 * fpp, h = (f1 - f0) / NS;
+    ft_receptance_plan *rp = NULL;
+    ft_status st = ft_receptance_plan_create(&rp, cell, &xm, 1, &xm, 1, 1.01 * f1);
+    double *a = st == FT_OK ? malloc((NS + 1) * sizeof *a) : NULL;
+    if (st == FT_OK && !a)
+        st = FT_ERR_NOMEM;
+    for (size_t k = 0; st == FT_OK && k <= NS; k++) {
+        double complex al;
+        st = ft_receptance_eval(rp, 2.0 * M_PI * (f0 + h * (double)k), 0, &al);
+        a[k] = cabs(al);
+    }
+    if (st != FT_OK) {
+        SET_ERR("crosscheck (d): %s", rp ? ft_receptance_errmsg(rp) : ft_status_string(st));
+        ft_receptance_plan_destroy(rp);
+        free(a);
+        return st;
+    }
+    ft_receptance_plan_destroy(rp);
+    size_t best = 0;
+    for (size_t k = 1; k < NS; k++)
+        if (a[k] > a[k - 1] && a[k] >= a[k + 1]
+            && (best == 0 || fabs(f0 + h * (double)k - fpp) < fabs(f0 + h * (double)best - fpp)))
+            best = k;
+    if (best == 0) {
+        free(a);
+        SET_ERR("crosscheck (d): the receptance in the middle of the longest span has no peak "
+                "between %.1f and %.1f Hz", f0, f1);
+        return FT_ERR_NUMERIC;
+    }
+    const double den = a[best - 1] - 2.0 * a[best] + a[best + 1];
+    *f_peak = f0 + h * ((double)best + (den != 0.0 ? 0.5 * (a[best - 1] - a[best + 1]) / den : 0.0));
+    free(a);
+    const ft_bands_request bq = {.f_min = f0, .f_max = f1, .points = 2};
+    ft_bands_plan *bp = NULL;
+    ft_bands_result br;
+    memset(&br, 0, sizeof br);
+    st = ft_bands_plan_create(&bp, cell, &bq);
+    if (st == FT_OK)
+        st = ft_bands_execute(bp, &br);
+    ft_bands_plan_destroy(bp);
+    if (st != FT_OK) {
+        SET_ERR("crosscheck (d): the band solver failed (%s)", ft_status_string(st));
+        return st;
+    }
+    double e = NAN;
+    for (size_t b = 0; b < br.n_bands; b++) {
+        if (br.bands[b].kind != FT_BAND_STOP)
+            continue;
+        const double ed[2] = {br.bands[b].f_lo_hz, br.bands[b].f_hi_hz};
+        for (int i = 0; i < 2; i++)
+            if (ed[i] > f0 && ed[i] < f1 && (isnan(e) || fabs(ed[i] - *f_peak) < fabs(e - *f_peak)))
+                e = ed[i];
+    }
+    ft_bands_result_free(&br);
+    if (isnan(e)) {
+        SET_ERR("crosscheck (d): the band solver finds no stopping band between %.1f and %.1f Hz",
+                f0, f1);
+        return FT_ERR_NUMERIC;
+    }
+    *f_edge = e;
+    return FT_OK;
+}
+
 ft_status ft_crosscheck_run(const ft_cell *cell, const ft_crosscheck_request *req,
                             ft_crosscheck_result *r, char *err, size_t errlen)
 {
@@ -513,14 +584,21 @@ ft_status ft_crosscheck_run(const ft_cell *cell, const ft_crosscheck_request *re
             r->worst_phase_a = fmax(r->worst_phase_a, dph);
         }
     }
-    /* (d) pinned-pinned peak at mid-span: five runs 1.5 % apart, a parabola through the top */
+    /* (d) the pinned-pinned peak in the middle of the longest span: the frequency domain's
+     * peak and band edge, then five time-domain runs 1.5 % apart around the peak and a parabola
+     * through the top */
     {
+        const double xm = longest_span_middle(cell);
+        double f_ref, f_edge;
+        st = pp_reference(cell, fpp, xm, &f_ref, &f_edge, err, errlen);
+        if (st != FT_OK)
+            goto out;
         double fr[5], amp[5];
         int best = 0;
         for (int k = 0; k < 5; k++) {
-            fr[k] = fpp * (1.0 + 0.015 * (k - 2));
-            const double xm = xc + longest_span_middle(cell);
-            const ft_time_domain_harmonic h = {.x_force = xm, .x_response = xm, .f_hz = fr[k]};
+            fr[k] = f_ref * (1.0 + 0.015 * (k - 2));
+            const ft_time_domain_harmonic h = {.x_force = xc + xm, .x_response = xc + xm,
+                                               .f_hz = fr[k]};
             ft_time_domain_harmonic_result hr;
             st = ft_time_domain_harmonic_run(plan, &h, &hr);
             if (st != FT_OK) {
@@ -531,12 +609,20 @@ ft_status ft_crosscheck_run(const ft_cell *cell, const ft_crosscheck_request *re
             if (amp[k] > amp[best])
                 best = k;
         }
-        const int c = best < 1 ? 1 : best > 3 ? 3 : best;
+        if (best == 0 || best == 4) {
+            SET_ERR("crosscheck (d): the time-domain response has no peak within 3 %% of the "
+                    "frequency domain's %.2f Hz", f_ref);
+            st = FT_ERR_NUMERIC;
+            goto out;
+        }
+        const int c = best;
         const double den = amp[c - 1] - 2.0 * amp[c] + amp[c + 1];
         const double shift = den != 0.0 ? 0.5 * (amp[c - 1] - amp[c + 1]) / den : 0.0;
         const double fpeak = fr[c] + shift * (fr[c + 1] - fr[c]);
-        r->worst_d = fabs(fpeak / fpp - 1.0);
-        if (add_row(r, &cap, "d", "longest-span", fpp, fpp, fpeak, r->worst_d)) {
+        const double d_peak = fabs(fpeak / f_ref - 1.0), d_edge = fabs(fpeak / f_edge - 1.0);
+        r->worst_d = fmax(d_peak, d_edge);
+        if (add_row(r, &cap, "d", "peak", fpp, f_ref, fpeak, d_peak)
+            || add_row(r, &cap, "d", "band-edge", fpp, f_edge, fpeak, d_edge)) {
             st = FT_ERR_NOMEM;
             goto out;
         }

@@ -941,6 +941,20 @@ static void add_point_force(td_run *R, const point_shape *ps, double F)
         }
 }
 
+/* The hanging sleepers' ballast contact of a step without a wheel (after hang_params and the
+ * known forces): solved and applied to R->x; nonzero if the iteration did not converge. */
+static int ballast_contact(td_run *R)
+{
+    const ft_time_domain_plan *p = R->p;
+    for (size_t j = 0; j < p->n_hang; j++)
+        R->hzA[j] = R->x[p->hang[j].dof];
+    double Pd;
+    if (contact_solve(R, 0, 0.0, 0.0, 1.0, &Pd) != 0)
+        return -1;
+    hang_apply(R);
+    return 0;
+}
+
 /* The static correction between the force point and a response point (nonzero only when both
  * lie in the same element). */
 static double bubble_between(const ft_time_domain_plan *p, const point_shape *pf,
@@ -1021,16 +1035,10 @@ static ft_status force_run(ft_time_domain_plan *p, const ft_time_domain_force_re
             if (p->n_hang)
                 hang_params(&R);
             add_point_force(&R, &pf, F);
-            if (p->n_hang) {
-                for (size_t j = 0; j < p->n_hang; j++)
-                    R.hzA[j] = R.x[p->hang[j].dof];
-                double Pd;
-                if (contact_solve(&R, 0, 0.0, 0.0, 1.0, &Pd) != 0) {
-                    st = ft__td_fail(p, FT_ERR_NUMERIC, "force run: the ballast contact iteration "
-                                     "did not converge at t = %g s", t1);
-                    break;
-                }
-                hang_apply(&R);
+            if (p->n_hang && ballast_contact(&R) != 0) {
+                st = ft__td_fail(p, FT_ERR_NUMERIC, "force run: the ballast contact iteration did "
+                                 "not converge at t = %g s", t1);
+                break;
             }
             advance(&R);
         }
@@ -1117,16 +1125,10 @@ static ft_status harmonic_run(ft_time_domain_plan *p, const ft_time_domain_harmo
         if (p->n_hang)
             hang_params(&R);
         add_point_force(&R, &pf, F);
-        if (p->n_hang) {
-            for (size_t j = 0; j < p->n_hang; j++)
-                R.hzA[j] = R.x[p->hang[j].dof];
-            double Pd;
-            if (contact_solve(&R, 0, 0.0, 0.0, 1.0, &Pd) != 0) {
-                st = ft__td_fail(p, FT_ERR_NUMERIC, "harmonic: the ballast contact iteration did not "
+        if (p->n_hang && ballast_contact(&R) != 0) {
+            st = ft__td_fail(p, FT_ERR_NUMERIC, "harmonic: the ballast contact iteration did not "
                              "converge");
-                break;
-            }
-            hang_apply(&R);
+            break;
         }
         advance(&R);
         const double wr = interp(&pr, R.u) + Grf * F;

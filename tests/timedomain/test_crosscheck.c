@@ -47,7 +47,7 @@ int main(void)
         nb += strcmp(x->check, "b") == 0;
         nc += strcmp(x->check, "c") == 0;
         na += x->check[0] == 'a';
-        if (strcmp(x->check, "b") == 0 || strcmp(x->check, "c-band") == 0)
+        if (strcmp(x->check, "b") == 0 || strcmp(x->check, "c-band") == 0 || x->check[0] == 'd')
             printf("  %-7s %-8s f %9.3f Hz  V %5.1f km/h  fd %.6e  td %.6e  diff %.3e\n", x->check,
                    x->position, x->f_hz, x->speed_kmh, x->frequency_domain, x->time_domain,
                    x->rel_diff);
@@ -86,13 +86,17 @@ int main(void)
            "%zu of %zu band peaks inside; (d) %.3f %%\n", 100 * r.worst_a, 100 * r.worst_b,
            100 * r.worst_c, r.worst_c_db, r.c_bands_inside, r.c_bands, 100 * r.worst_d);
     for (size_t i = 0; i < r.n_rows; i++)
-        if (strcmp(r.rows[i].check, "c-band") == 0)
+        if (r.rows[i].check[0] == 'd')
+            printf("  d      %-9s fd %9.3f Hz td %9.3f Hz diff %.3e\n", r.rows[i].position,
+                   r.rows[i].frequency_domain, r.rows[i].time_domain, r.rows[i].rel_diff);
+        else if (strcmp(r.rows[i].check, "c-band") == 0)
             printf("  c-band %-8s peak %9.3f Hz in [%9.3f, %9.3f] Hz (%.3f widths out)\n", r.rows[i].position, r.rows[i].f_hz, r.rows[i].frequency_domain,
                    r.rows[i].time_domain, r.rows[i].rel_diff);
     /* (a) is checked on other layouts in test_td_frequency; here 2 kHz lies 7 Hz above a band
      * edge, where the mesh's 0.2 % dispersion moves the receptance by 2.7 % */
     failures += !(r.worst_b < 0.005);
     failures += !(r.worst_c < 0.005);
+    failures += !(r.worst_d < 0.02);
     failures += !(r.c_bands >= 4 && r.c_bands_inside == r.c_bands);
     ft_crosscheck_result_free(&r);
     ft_cell_free(&cell);
