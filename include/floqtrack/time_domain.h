@@ -114,7 +114,8 @@ void ft_time_domain_profile_free(ft_time_domain_profile *profile);
 
 typedef enum ft_td_defect_kind {
     FT_TD_DEFECT_HANGING = 0,   /* ballast settled by `settlement`: a gap, no tension (seed 001
-                                   eqs. 4-5); single-fastener sleepers                     */
+                                   eqs. 4-5); a two-fastener sleeper rests on two unilateral
+                                   springs at its ends (docs/theory-time-domain.md)        */
     FT_TD_DEFECT_FRACTURED = 1, /* pad and ballast stiffness and damping scaled by factors  */
     FT_TD_DEFECT_MISSING = 2    /* the support is removed                                   */
 } ft_td_defect_kind;
@@ -240,7 +241,7 @@ ft_status ft_time_domain_hettler(const double *force_n, size_t n, double n_cycle
  * Delta_i = u_i - min(u_{i-1}, u_{i+1}); every support with Delta_i > threshold_m (0: 1e-6 m)
  * becomes defects[k] = {FT_TD_DEFECT_HANGING, x_m[i], Delta_i}. x_m strictly increasing,
  * settlements finite; defects holds n entries; *n_defects receives the count. Pass the arrays
- * of ft_time_domain_run_ballast; the plan rejects hanging two-fastener sleepers. */
+ * of ft_time_domain_run_ballast. */
 ft_status ft_time_domain_hanging_defects(const double *x_m, const double *settlement_m, size_t n,
                                          double threshold_m, ft_time_domain_defect *defects,
                                          size_t *n_defects);

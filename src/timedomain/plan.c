@@ -231,10 +231,6 @@ static ft_status apply_defects(ft_time_domain_plan *p, tbody *tb, size_t nb)
             if (!b->s.has_ballast || !b->s.has_sleeper)
                 return ft__td_fail(p, FT_ERR_INVALID, "defect %zu (hanging) at x = %g m: the support "
                                "has no sleeper on ballast", d + 1, df->x);
-            if (b->pitch)
-                return ft__td_fail(p, FT_ERR_UNSUPPORTED, "defect %zu (hanging) at x = %g m: hanging "
-                               "two-fastener sleepers (heave and pitch) are not supported",
-                               d + 1, df->x);
             if (!(df->settlement > 0.0) || !isfinite(df->settlement))
                 return ft__td_fail(p, FT_ERR_INVALID, "defect %zu (hanging): settlement must be > 0 "
                                "(got %g m)", d + 1, df->settlement);
@@ -602,7 +598,7 @@ static ft_status build(ft_time_domain_plan *p)
     size_t nh = 0;
     for (size_t i = 0; i < nb; i++)
         if (tb[i].hanging && !tb[i].missing && !tb[i].s.hanging)
-            nh++;
+            nh += tb[i].pitch ? 2 : 1;
     p->hang = calloc(nh ? nh : 1, sizeof *p->hang);
     if (!p->hang) {
         st = ft__td_fail(p, FT_ERR_NOMEM, "out of memory");
@@ -623,6 +619,7 @@ static ft_status build(ft_time_domain_plan *p)
         sp->x = b->xc;
         sp->dof = -1;
         sp->hang = -1;
+        sp->hang2 = -1;
         if (s->kind == FT_SUPPORT_RIGID)
             continue;
         if (s->has_ballast && !s->hanging) {
@@ -630,8 +627,10 @@ static ft_status build(ft_time_domain_plan *p)
             sp->k = s->ballast.stiffness;
             sp->c_visc = s->ballast.damping;
             sp->k_loss = s->ballast.loss_factor * s->ballast.stiffness;
-            if (b->hanging)
-                sp->hang = (long)p->n_hang; /* the entry added below */
+            if (b->hanging) {
+                sp->hang = (long)p->n_hang; /* the entries added below */
+                sp->hang2 = b->pitch ? (long)p->n_hang + 1 : -1;
+            }
         }
         const double kp = s->pad.stiffness, cp = s->pad.damping;
         const double ep = s->pad.loss_factor * kp;
@@ -662,13 +661,21 @@ static ft_status build(ft_time_domain_plan *p)
             /* a hanging sleeper of the cell (ft_support.hanging): no ballast at all, as in the
              * frequency domain (body_stiffness sets k_b and the pitch stiffness to zero) */
         } else if (b->hanging) {
-            td_hang *h = &p->hang[p->n_hang++];
-            h->dof = z;
-            h->k = s->ballast.stiffness;
-            h->c_visc = s->ballast.damping;
-            h->k_loss = s->ballast.loss_factor * s->ballast.stiffness;
-            h->settlement = b->settlement;
-            h->x = b->xc;
+            /* one unilateral spring, or two at +-e for a sleeper with pitch (td_internal.h) */
+            const int two = b->pitch;
+            const double kb = s->ballast.stiffness;
+            const double e = two && kb > 0.0 ? sqrt(s->ballast_pitch.stiffness / kb) : 0.0;
+            for (int j = 0; j < (two ? 2 : 1); j++) {
+                td_hang *h = &p->hang[p->n_hang++];
+                h->dof = z;
+                h->dof2 = two ? th : -1;
+                h->arm = two ? (j == 0 ? -e : e) : 0.0;
+                h->k = two ? 0.5 * kb : kb;
+                h->c_visc = (two ? 0.5 : 1.0) * s->ballast.damping;
+                h->k_loss = s->ballast.loss_factor * h->k;
+                h->settlement = b->settlement;
+                h->x = b->xc;
+            }
         } else {
             terr |= add_spring(&T, z, -2, s->ballast.stiffness, s->ballast.damping,
                                s->ballast.loss_factor * s->ballast.stiffness);
@@ -676,7 +683,7 @@ static ft_status build(ft_time_domain_plan *p)
         if (b->pitch) {
             const double J = s->has_sleeper ? s->sleeper_pitch_inertia : 0.0;
             terr |= ft__td_triplets_add(&T, th, th, 0.0, J, 0.0, 0.0);
-            if (!s->hanging)
+            if (!s->hanging && !b->hanging)
                 terr |= add_spring(&T, th, -2, s->ballast_pitch.stiffness,
                                    s->ballast_pitch.damping,
                                    s->ballast_pitch.loss_factor * s->ballast_pitch.stiffness);

@@ -167,13 +167,13 @@ static ft_status run_init(td_run *R, ft_time_domain_plan *p, double dt, double w
         for (size_t j = 0; j < m; j++) {
             double *y = R->Y + j * n;
             memset(y, 0, n * sizeof *y);
-            y[p->hang[j].dof] = 1.0;
+            ft__td_hang_load(&p->hang[j], y, 1.0);
             ft__td_factor_solve(&R->F, y, R->work);
             trim_range(y, n, &R->Ylo[j], &R->Yhi[j]);
         }
         for (size_t j = 0; j < m; j++)
             for (size_t k = 0; k < m; k++)
-                R->hG[j * m + k] = R->Y[k * n + (size_t)p->hang[j].dof];
+                R->hG[j * m + k] = ft__td_hang_coord(&p->hang[j], R->Y + k * n);
     }
     return FT_OK;
 }
@@ -414,10 +414,11 @@ static void hang_params(td_run *R)
     for (size_t j = 0; j < p->n_hang; j++) {
         const td_hang *h = &p->hang[j];
         const double c = h->c_visc + h->k_loss / R->wref;
-        const double z = R->u[h->dof], zd = velocity(R, h->dof);
+        const double z = ft__td_hang_coord(h, R->u);
+        const double zd = velocity(R, h->dof) + (h->dof2 >= 0 ? h->arm * velocity(R, h->dof2) : 0.0);
         R->hs[j] = h->k + R->a1 * c;
         R->hoff[j] = c * (R->a1 * (h->settlement - z) - zd);
-        R->hzA[j] = R->x[h->dof];
+        R->hzA[j] = ft__td_hang_coord(h, R->x);
     }
 }
 
@@ -490,13 +491,13 @@ static ft_status static_solve(ft_time_domain_plan *p, double *rhs, double *work)
     for (size_t j = 0; j < m; j++) {
         double *y = Y + j * n;
         memset(y, 0, n * sizeof *y);
-        y[p->hang[j].dof] = 1.0;
+        ft__td_hang_load(&p->hang[j], y, 1.0);
         ft__td_factor_solve(&p->Kst, y, work);
     }
     for (size_t j = 0; j < m; j++) {
-        zA[j] = rhs[p->hang[j].dof];
+        zA[j] = ft__td_hang_coord(&p->hang[j], rhs);
         for (size_t k = 0; k < m; k++)
-            G[j * m + k] = Y[k * n + (size_t)p->hang[j].dof];
+            G[j * m + k] = ft__td_hang_coord(&p->hang[j], Y + k * n);
         act[j] = zA[j] > p->hang[j].settlement;
     }
     ft_status st = FT_ERR_NUMERIC;
@@ -671,9 +672,18 @@ static void ballast_peak(const td_run *R, int at_rest, double *fb)
             continue;
         const double z = R->u[sp->dof];
         double F;
-        if (sp->hang >= 0)
-            F = at_rest ? sp->k * fmax(0.0, z - p->hang[sp->hang].settlement)
-                        : R->hF[sp->hang];
+        if (sp->hang >= 0) {
+            /* the unilateral spring(s) of a hanging sleeper */
+            F = 0.0;
+            const long hs[2] = {sp->hang, sp->hang2};
+            for (int t = 0; t < 2; t++) {
+                if (hs[t] < 0)
+                    continue;
+                const td_hang *h = &p->hang[hs[t]];
+                F += at_rest ? h->k * fmax(0.0, ft__td_hang_coord(h, R->u) - h->settlement)
+                             : R->hF[hs[t]];
+            }
+        }
         else
             F = sp->k * z + (at_rest ? 0.0 : (sp->c_visc + sp->k_loss / R->wref) * velocity(R, sp->dof));
         if (F > fb[i])
@@ -947,7 +957,7 @@ static int ballast_contact(td_run *R)
 {
     const ft_time_domain_plan *p = R->p;
     for (size_t j = 0; j < p->n_hang; j++)
-        R->hzA[j] = R->x[p->hang[j].dof];
+        R->hzA[j] = ft__td_hang_coord(&p->hang[j], R->x);
     double Pd;
     if (contact_solve(R, 0, 0.0, 0.0, 1.0, &Pd) != 0)
         return -1;

@@ -141,8 +141,14 @@ typedef struct td_elem {
 } td_elem;
 
 /* A hanging sleeper: its ballast spring (heave) acts only in compression beyond the gap. */
+/* A two-fastener sleeper hangs on two such springs, k_b / 2 each at the lever arms +-e with
+ * e = sqrt(k_pitch / k_b): in full contact they are exactly its heave and pitch springs (the
+ * pitch damping is the heave damping scaled by e^2, as in the model). The spring's compression
+ * is s = u[dof] + arm u[dof2]. */
 typedef struct td_hang {
     long dof;           /* sleeper heave dof */
+    long dof2;          /* sleeper pitch dof, -1: none (single-fastener sleeper) */
+    double arm;         /* m, lever arm of the spring on the pitch dof (0 without)    */
     double k;           /* ballast stiffness, N/m */
     double c_visc;      /* ballast damping, N s/m */
     double k_loss;      /* eta k (mapped to eta k / omega_ref) */
@@ -156,6 +162,7 @@ typedef struct td_sup {
     double x;           /* centre */
     long dof;           /* sleeper heave dof; -1: no ballast spring (rigid, pad only, cell-hanging) */
     long hang;          /* index into plan->hang, -1: a linear ballast spring */
+    long hang2;         /* the second spring of a hanging two-fastener sleeper, -1: none */
     double k;           /* ballast stiffness, N/m */
     double c_visc;      /* ballast damping, N s/m */
     double k_loss;      /* eta k (mapped to eta k / omega_ref) */
@@ -209,6 +216,20 @@ ft_status ft__td_fail(ft_time_domain_plan *p, ft_status st, const char *fmt, ...
     __attribute__((format(printf, 3, 4)))
 #endif
     ;
+
+/* The compression coordinate of a hanging-sleeper spring in a state vector v. */
+static inline double ft__td_hang_coord(const td_hang *h, const double *v)
+{
+    return v[h->dof] + (h->dof2 >= 0 ? h->arm * v[h->dof2] : 0.0);
+}
+
+/* The unit load of a hanging-sleeper spring added to y (its generalised force direction). */
+static inline void ft__td_hang_load(const td_hang *h, double *y, double f)
+{
+    y[h->dof] += f;
+    if (h->dof2 >= 0)
+        y[h->dof2] += f * h->arm;
+}
 
 /* The element containing x (the last one for x = length) and the local coordinate. */
 size_t ft__td_find_element(const ft_time_domain_plan *p, double x, size_t hint, double *xi);

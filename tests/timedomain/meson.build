@@ -6,3 +6,5 @@ foreach t : ['test_td_elements', 'test_td_frequency', 'test_td_contact',
 endforeach
 test('td_crosscheck', executable('test_td_crosscheck', 'test_crosscheck.c',
   dependencies : floqtrack_dep), suite : 'timedomain', timeout : 120)
+test('td_hanging_pitch', executable('test_td_hanging_pitch', 'test_td_hanging_pitch.c',
+  dependencies : floqtrack_dep), suite : 'timedomain', timeout : 120)
