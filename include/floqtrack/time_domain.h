@@ -251,6 +251,15 @@ ft_status ft_time_domain_hanging_defects(const double *x_m, const double *settle
 ft_status ft_time_domain_run_all(ft_time_domain_plan *plan, int n_threads,
                                  ft_time_domain_summary *summaries);
 
+/* Progress of a sweep: `done` of `total` speeds finished. Called once per finished speed, one
+ * call at a time (under the sweep's lock, from whichever thread finished it). */
+typedef void (*ft_time_domain_progress_fn)(size_t done, size_t total, void *user);
+
+/* ft_time_domain_run_all with a progress callback (may be NULL). */
+ft_status ft_time_domain_run_all_progress(ft_time_domain_plan *plan, int n_threads,
+                                          ft_time_domain_summary *summaries,
+                                          ft_time_domain_progress_fn progress, void *user);
+
 /* ---- cross-checks of the frequency domain ------------------------------------------------- */
 
 /* A stationary force amplitude_n sin(2 pi f t) at x_force, switched on smoothly, integrated

@@ -879,9 +879,11 @@ ft_status ft_time_domain_run_ballast(ft_time_domain_plan *p, double V, ft_time_d
 typedef struct sweep_ctx {
     ft_time_domain_plan *p;
     ft_time_domain_summary *out;
-    size_t n, next;
+    size_t n, next, done;
     ft_status st;
     pthread_mutex_t lock;
+    ft_time_domain_progress_fn progress;
+    void *user;
 } sweep_ctx;
 
 static void *sweep_worker(void *arg)
@@ -896,12 +898,13 @@ static void *sweep_worker(void *arg)
             break;
         const double V = ft_time_domain_speed_m_s(&c->p->req.speeds, i);
         const ft_status st = ft_time_domain_run(c->p, V, &c->out[i], NULL, NULL);
-        if (st != FT_OK) {
-            pthread_mutex_lock(&c->lock);
-            if (c->st == FT_OK)
-                c->st = st;
-            pthread_mutex_unlock(&c->lock);
-        }
+        pthread_mutex_lock(&c->lock);
+        if (st != FT_OK && c->st == FT_OK)
+            c->st = st;
+        c->done++;
+        if (st == FT_OK && c->progress)
+            c->progress(c->done, c->n, c->user);
+        pthread_mutex_unlock(&c->lock);
     }
     return NULL;
 }
@@ -909,10 +912,17 @@ static void *sweep_worker(void *arg)
 ft_status ft_time_domain_run_all(ft_time_domain_plan *p, int n_threads,
                                  ft_time_domain_summary *out)
 {
+    return ft_time_domain_run_all_progress(p, n_threads, out, NULL, NULL);
+}
+
+ft_status ft_time_domain_run_all_progress(ft_time_domain_plan *p, int n_threads,
+                                          ft_time_domain_summary *out,
+                                          ft_time_domain_progress_fn progress, void *user)
+{
     if (!p || !out)
         return p ? ft__td_fail(p, FT_ERR_INVALID, "run_all: summaries are required") : FT_ERR_INVALID;
     sweep_ctx c = {.p = p, .out = out, .n = ft_time_domain_speed_count(&p->req.speeds),
-                   .next = 0, .st = FT_OK};
+                   .next = 0, .st = FT_OK, .progress = progress, .user = user};
     if (pthread_mutex_init(&c.lock, NULL) != 0)
         return ft__td_fail(p, FT_ERR_NOMEM, "run_all: cannot create a mutex");
     int nt = n_threads > 0 ? n_threads : 1;

@@ -8,3 +8,5 @@ test('td_crosscheck', executable('test_td_crosscheck', 'test_crosscheck.c',
   dependencies : floqtrack_dep), suite : 'timedomain', timeout : 120)
 test('td_hanging_pitch', executable('test_td_hanging_pitch', 'test_td_hanging_pitch.c',
   dependencies : floqtrack_dep), suite : 'timedomain', timeout : 120)
+test('td_progress', executable('test_td_progress', 'test_td_progress.c',
+  dependencies : floqtrack_dep), suite : 'timedomain', timeout : 60)
