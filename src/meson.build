@@ -1,5 +1,6 @@
 # Each stage folder appends its sources to ft_sources.
 ft_sources += files('floqtrack.c')
+subdir('util')
 subdir('study')
 subdir('model')
 subdir('floquet')

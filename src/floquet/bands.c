@@ -6,9 +6,9 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 
 #include "floqtrack/floquet.h"
+#include "util/util.h"
 
 #define MAX_SPANS 64
 
@@ -20,13 +20,6 @@ struct ft_bands_plan {
     size_t n_freq;
     char errmsg[256];
 };
-
-static double now_seconds(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
 
 ft_status ft_bands_grid(const ft_bands_request *r, double **f_hz, size_t *n)
 {
@@ -286,7 +279,7 @@ ft_status ft_bands_execute(ft_bands_plan *p, ft_bands_result *r)
     }
     /* 20 log10(e): dB per neper */
     const double db_per_np = 20.0 / log(10.0);
-    double t0 = now_seconds();
+    double t0 = ft__now_seconds();
     for (size_t i = 0; i < p->n_freq; i++) {
         ft_bloch_wave w[2];
         ft_status st = solve_at(p, p->f_hz[i], 0, w);
@@ -300,12 +293,12 @@ ft_status ft_bands_execute(ft_bands_plan *p, ft_bands_result *r)
             r->decay_db_per_m[i * nw + k] = -db_per_np * creal(w[k].mu) / p->cell.period;
         }
     }
-    r->solve_seconds = now_seconds() - t0;
-    t0 = now_seconds();
+    r->solve_seconds = ft__now_seconds() - t0;
+    t0 = ft__now_seconds();
     ft_status st = find_bands(p, r);
     if (st == FT_OK)
         st = pinned_pinned(p, r);
-    r->edges_seconds = now_seconds() - t0;
+    r->edges_seconds = ft__now_seconds() - t0;
     if (st != FT_OK)
         ft_bands_result_free(r);
     return st;

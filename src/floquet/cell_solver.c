@@ -11,13 +11,7 @@
 #include "floquet/floquet_internal.h"
 #include "floquet/span.h"
 #include "model/model_internal.h"
-
-
-static int cmp_double(const void *a, const void *b)
-{
-    const double x = *(const double *)a, y = *(const double *)b;
-    return (x > y) - (x < y);
-}
+#include "util/util.h"
 
 /* Choose the cut: the middle of the largest gap between consecutive fasteners that no
  * two-fastener sleeper spans, so that no support straddles the cell boundary and the cut
@@ -43,7 +37,7 @@ static int choose_cut(const ft_cell *cell, const double *extra, size_t n_extra, 
         *gap_out = cell->period;
         return 0;
     }
-    qsort(x, nx, sizeof *x, cmp_double);
+    qsort(x, nx, sizeof *x, ft__cmp_double);
     const double P = cell->period;
     double best = -1.0;
     for (size_t i = 0; i < nx; i++) {
@@ -135,7 +129,7 @@ ft_status ft_floquet_create(ft_floquet **out, const ft_cell *cell, const ft_floq
             fx[m++] = ft__wrap(cell->bodies[i].x[j] - fq->x_cut, P);
     for (size_t i = 0; i < n_extra; i++)
         fx[m++] = ft__wrap(opts->extra_x[i] - fq->x_cut, P);
-    qsort(fx + 1, m - 1, sizeof *fx, cmp_double);
+    qsort(fx + 1, m - 1, sizeof *fx, ft__cmp_double);
     const double tol = 1e-12 * P;
     size_t u = 1;
     for (size_t i = 1; i < m; i++)
@@ -337,49 +331,17 @@ static void add_entry(ft_floquet *fq, long dr, long dc, double complex v)
     /* boundary row, interior column: the transpose of Kib (the system is symmetric) */
 }
 
-/* Condensed stiffness of one support body on its fasteners' w (2x2, row-major). */
+/* Condensed stiffness of one support body on its fasteners' w (2x2, row-major): springs with
+ * the undamped flag of ft_spring_stiffness; a hanging sleeper has no ballast under it (k_b and
+ * the pitch stiffness zero). -1 at an anti-resonance of the sleeper. */
 static int body_stiffness(const fq_body *b, double omega, int undamped, double complex K[4])
 {
     const ft_support *s = &b->src->support;
     const double complex kp = ft_spring_stiffness(&s->pad, omega, undamped);
-    K[0] = kp; K[1] = 0.0; K[2] = 0.0; K[3] = kp;
-    if (!s->has_ballast)
-        return 0;
-    const double w2 = omega * omega;
     const double complex kb = s->hanging ? 0.0 : ft_spring_stiffness(&s->ballast, omega, undamped);
-    const double ms = s->has_sleeper ? s->sleeper_mass : 0.0;
-    /* Sleeper dofs (z, theta); pad i couples w_i to z + arm_i theta. */
-    double complex Kzz = kb + (double)b->n_f * kp - w2 * ms;
-    double complex V[2][2] = {{-kp, 0.0}, {-kp, 0.0}}; /* V[i][j]: rail i, sleeper dof j */
-    if (!b->pitch) {
-        if (Kzz == 0.0)
-            return -1;
-        for (int i = 0; i < b->n_f; i++)
-            for (int j = 0; j < b->n_f; j++)
-                K[2 * i + j] -= V[i][0] * V[j][0] / Kzz;
-        return 0;
-    }
     const double complex kt =
         s->hanging ? 0.0 : ft_spring_stiffness(&s->ballast_pitch, omega, undamped);
-    const double a0 = b->arm[0], a1 = b->arm[1];
-    const double J = s->has_sleeper ? s->sleeper_pitch_inertia : 0.0;
-    const double complex Kzt = kp * (a0 + a1);
-    const double complex Ktt = kt + kp * (a0 * a0 + a1 * a1) - w2 * J;
-    V[0][1] = -kp * a0;
-    V[1][1] = -kp * a1;
-    const double complex det = Kzz * Ktt - Kzt * Kzt;
-    if (det == 0.0)
-        return -1;
-    const double complex inv[2][2] = {{Ktt / det, -Kzt / det}, {-Kzt / det, Kzz / det}};
-    for (int i = 0; i < 2; i++)
-        for (int j = 0; j < 2; j++) {
-            double complex acc = 0.0;
-            for (int p = 0; p < 2; p++)
-                for (int q = 0; q < 2; q++)
-                    acc += V[i][p] * inv[p][q] * V[j][q];
-            K[2 * i + j] -= acc;
-        }
-    return 0;
+    return ft__body_stiffness(s, kp, kb, kt, omega, b->n_f, b->pitch, b->arm, K);
 }
 
 /* A product of many factors kept as mantissa * 2^exponent, so that the determinant of a

@@ -1,6 +1,7 @@
 /* The periodic cell: layouts reduced to support bodies in one period. */
 #include "floqtrack/model.h"
 #include "model/model_internal.h"
+#include "util/util.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -29,6 +30,47 @@ double complex ft_support_point_stiffness(const ft_support *s, double omega)
     if (lower == 0.0 && kp == 0.0)
         return 0.0;
     return kp * lower / (kp + lower);
+}
+
+int ft__body_stiffness(const ft_support *s, double complex kp, double complex kb,
+                       double complex kt, double omega, int n_f, int pitch, const double arm[2],
+                       double complex K[4])
+{
+    K[0] = kp; K[1] = 0.0; K[2] = 0.0; K[3] = kp;
+    if (!s->has_ballast)
+        return 0;
+    const double w2 = omega * omega;
+    const double ms = s->has_sleeper ? s->sleeper_mass : 0.0;
+    /* Sleeper dofs (z, theta); pad i couples w_i to z + arm_i theta. */
+    const double complex Kzz = kb + (double)n_f * kp - w2 * ms;
+    double complex V[2][2] = {{-kp, 0.0}, {-kp, 0.0}}; /* V[i][j]: rail i, sleeper dof j */
+    if (!pitch) {
+        if (Kzz == 0.0)
+            return -1;
+        for (int i = 0; i < n_f; i++)
+            for (int j = 0; j < n_f; j++)
+                K[2 * i + j] -= V[i][0] * V[j][0] / Kzz;
+        return 0;
+    }
+    const double a0 = arm[0], a1 = arm[1];
+    const double J = s->has_sleeper ? s->sleeper_pitch_inertia : 0.0;
+    const double complex Kzt = kp * (a0 + a1);
+    const double complex Ktt = kt + kp * (a0 * a0 + a1 * a1) - w2 * J;
+    V[0][1] = -kp * a0;
+    V[1][1] = -kp * a1;
+    const double complex det = Kzz * Ktt - Kzt * Kzt;
+    if (det == 0.0)
+        return -1;
+    const double complex inv[2][2] = {{Ktt / det, -Kzt / det}, {-Kzt / det, Kzz / det}};
+    for (int i = 0; i < 2; i++)
+        for (int j = 0; j < 2; j++) {
+            double complex acc = 0.0;
+            for (int p = 0; p < 2; p++)
+                for (int q = 0; q < 2; q++)
+                    acc += V[i][p] * inv[p][q] * V[j][q];
+            K[2 * i + j] -= acc;
+        }
+    return 0;
 }
 
 const char *ft_beam_theory_name(ft_beam_theory beam)
@@ -293,12 +335,6 @@ ft_status ft_cell_validate(const ft_cell *cell, char *err, size_t errlen)
     return FT_OK;
 }
 
-static int cmp_double(const void *pa, const void *pb)
-{
-    const double a = *(const double *)pa, b = *(const double *)pb;
-    return (a > b) - (a < b);
-}
-
 size_t ft_cell_span_lengths(const ft_cell *cell, double *spans, size_t max_spans)
 {
     if (cell->continuous || cell->n_bodies == 0)
@@ -317,7 +353,7 @@ size_t ft_cell_span_lengths(const ft_cell *cell, double *spans, size_t max_spans
     for (size_t i = 0; i < cell->n_bodies; i++)
         for (int j = 0; j < cell->bodies[i].n_fasteners; j++)
             x[k++] = cell->bodies[i].x[j];
-    qsort(x, nx, sizeof *x, cmp_double);
+    qsort(x, nx, sizeof *x, ft__cmp_double);
     const double tol = 1e-12 * cell->period;
     /* merge fasteners at the same position (a double-fastener sleeper with zero gap) */
     size_t m = 0;
@@ -326,7 +362,7 @@ size_t ft_cell_span_lengths(const ft_cell *cell, double *spans, size_t max_spans
             x[m++] = x[i];
     for (size_t i = 0; i < m; i++)
         gaps[i] = (i + 1 < m) ? x[i + 1] - x[i] : cell->period - x[i] + x[0];
-    qsort(gaps, m, sizeof *gaps, cmp_double);
+    qsort(gaps, m, sizeof *gaps, ft__cmp_double);
     size_t out = 0;
     for (size_t i = 0; i < m; i++) {
         if (out > 0 && gaps[i] - spans[out - 1] <= 1e-9 * gaps[i])

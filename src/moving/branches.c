@@ -176,13 +176,22 @@ size_t ft_mv_segment_count(const ft_mv_branches *br)
     return n;
 }
 
-static int locate_segment(const ft_mv_branches *br, size_t seg, int *b, size_t *j)
+/* Segment seg, counted over all branches: its branch b (from 0), its ends qa, qb and the speeds
+ * sa = |W'(qa)|, sb = |W'(qb)| there. -1 if there is no such segment. */
+static int segment_ends(const ft_mv_model *model, const ft_mv_branches *br, size_t seg, int *b,
+                        double *qa, double *qb, double *sa, double *sb)
 {
     for (int bb = 0; bb < br->n_branches; bb++) {
         size_t n = br->n_breaks[bb] - 1;
         if (seg < n) {
+            double W;
             *b = bb;
-            *j = seg;
+            *qa = br->breaks[bb][seg].q;
+            *qb = br->breaks[bb][seg + 1].q;
+            ft_mv_branch(model, bb + 1, *qa, &W, sa);
+            ft_mv_branch(model, bb + 1, *qb, &W, sb);
+            *sa = fabs(*sa);
+            *sb = fabs(*sb);
             return 0;
         }
         seg -= n;
@@ -194,18 +203,12 @@ void ft_mv_segment_range(const ft_mv_model *model, const ft_mv_branches *br, siz
                          double *s_lo, double *s_hi, double *q_lo, double *q_hi, int *branch)
 {
     int b = 0;
-    size_t j = 0;
-    if (locate_segment(br, seg, &b, &j) != 0) {
+    double qa, qb, sa, sb;
+    if (segment_ends(model, br, seg, &b, &qa, &qb, &sa, &sb) != 0) {
         *s_lo = *s_hi = *q_lo = *q_hi = 0.0;
         *branch = 0;
         return;
     }
-    double qa = br->breaks[b][j].q, qb = br->breaks[b][j + 1].q;
-    double W, sa, sb;
-    ft_mv_branch(model, b + 1, qa, &W, &sa);
-    ft_mv_branch(model, b + 1, qb, &W, &sb);
-    sa = fabs(sa);
-    sb = fabs(sb);
     *s_lo = fmin(sa, sb);
     *s_hi = fmax(sa, sb);
     *q_lo = qa;
@@ -263,16 +266,10 @@ int ft_mv_segment_point(const ft_mv_model *model, const ft_mv_branches *br, size
                         double s, ft_moving_boundary_point *pt)
 {
     int b = 0;
-    size_t j = 0;
-    if (locate_segment(br, seg, &b, &j) != 0) {
+    double qa, qb, sa, sb;
+    if (segment_ends(model, br, seg, &b, &qa, &qb, &sa, &sb) != 0) {
         return 0;
     }
-    double qa = br->breaks[b][j].q, qb = br->breaks[b][j + 1].q;
-    double W, sa, sb;
-    ft_mv_branch(model, b + 1, qa, &W, &sa);
-    ft_mv_branch(model, b + 1, qb, &W, &sb);
-    sa = fabs(sa);
-    sb = fabs(sb);
     if (s < fmin(sa, sb) || s > fmax(sa, sb)) {
         return 0;
     }
@@ -285,7 +282,7 @@ int ft_mv_segment_point(const ft_mv_model *model, const ft_mv_branches *br, size
         branch_ctx ctx = {model, b + 1, s};
         q = ft_mv_root_bracket(f_speed_gap, &ctx, qa, qb, sa - s, sb - s, 4.0 * DBL_EPSILON);
     }
-    double Wq;
+    double W, Wq;
     ft_mv_branch(model, b + 1, q, &W, &Wq);
     double om = W - q * Wq;
     double k = ((Wq >= 0.0) == (om >= 0.0)) ? q : -q;

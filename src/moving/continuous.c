@@ -167,17 +167,28 @@ void ft_mv_g(const ft_mv_model *model, double k, double Y, ft_mv_gderiv *d)
  * Classification
  * ------------------------------------------------------------------------------------------- */
 
+/* Roots k of the moving-frame polynomial P (degree 4): real = 1 for the undamped polynomial
+ * (real coefficients: ft_mv_roots_real on the real parts), else ft_mv_roots_complex. Returns
+ * their number, or -1 on failure. */
+static int poly_roots(const double complex P[5], int real, double complex roots[4])
+{
+    if (real) {
+        double a[5];
+        for (int i = 0; i < 5; i++) {
+            a[i] = creal(P[i]);
+        }
+        return ft_mv_roots_real(a, 4, roots);
+    }
+    return ft_mv_roots_complex(P, 4, roots);
+}
+
 ft_status ft_mv_classify(const ft_mv_model *model, double Omega, double s,
                          ft_moving_region_point *pt)
 {
     double complex P[5], N[3];
     ft_mv_poly(model, Omega, s, 1, P, N);
-    double a[5];
-    for (int i = 0; i < 5; i++) {
-        a[i] = creal(P[i]);
-    }
     double complex roots[4];
-    int n = ft_mv_roots_real(a, 4, roots);
+    int n = poly_roots(P, 1, roots);
     if (n < 0) {
         return FT_ERR_NUMERIC;
     }
@@ -218,16 +229,7 @@ ft_status ft_mv_response(const ft_mv_model *model, double Omega, double s, int u
     double complex P[5], N[3];
     ft_mv_poly(model, Omega, s, undamped, P, N);
     double complex roots[4];
-    int nr;
-    if (undamped) {
-        double a[5];
-        for (int i = 0; i < 5; i++) {
-            a[i] = creal(P[i]);
-        }
-        nr = ft_mv_roots_real(a, 4, roots);
-    } else {
-        nr = ft_mv_roots_complex(P, 4, roots);
-    }
+    int nr = poly_roots(P, undamped, roots);
     if (nr < 2) {
         return FT_ERR_NUMERIC;
     }
@@ -334,16 +336,7 @@ ft_status ft_moving_continuous_roots(const ft_rail *rail, const ft_spring *found
     double complex P[5], N[3], r[4];
     int damped = !undamped && model.damped;
     ft_mv_poly(&model, Omega, s, !damped, P, N);
-    int nr;
-    if (!damped) {
-        double a[5];
-        for (int i = 0; i < 5; i++) {
-            a[i] = creal(P[i]);
-        }
-        nr = ft_mv_roots_real(a, 4, r);
-    } else {
-        nr = ft_mv_roots_complex(P, 4, r);
-    }
+    int nr = poly_roots(P, !damped, r);
     if (nr < 0) {
         return FT_ERR_NUMERIC;
     }

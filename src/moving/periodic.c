@@ -8,11 +8,12 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 
 #include "floqtrack/floquet.h"
 #include "floqtrack/moving_load.h"
+#include "model/model_internal.h"
 #include "moving/periodic.h"
+#include "util/util.h"
 
 #define MP_PI 3.14159265358979323846
 #define MP_TWO_PI (2.0 * MP_PI)
@@ -175,16 +176,6 @@ static ft_status mp_fail(ft_moving_periodic_plan *pl, ft_status st, const char *
     return st;
 }
 
-static double mp_wrap(double x, double p)
-{
-    double r = fmod(x, p);
-    if (r < 0.0)
-        r += p;
-    if (r >= p)
-        r = 0.0;
-    return r;
-}
-
 /* ---------------------------------------------------------------------------------------------
  * Small dense complex LU (row-major), partial pivoting
  * ------------------------------------------------------------------------------------------- */
@@ -258,45 +249,14 @@ static double complex mp_spring(const ft_spring *s, double omega, double sg)
 }
 
 /* The 2x2 (or 1x1 in K[0]) dynamic stiffness a support body presents to the rail at its
- * fasteners: pad, sleeper heave (and pitch for two fasteners at distinct lever arms) condensed
- * exactly, as the cell solver does (docs/theory-bands.md, "Supports"). -1 if singular. */
+ * fasteners, condensed as the cell solver does (ft__body_stiffness), with the springs of
+ * mp_spring (loss factor signed by sg). -1 if singular. */
 static int mp_body_stiffness(const mp_body *b, double omega, double sg, double complex K[4])
 {
     const ft_support *s = &b->s;
-    const double complex kp = mp_spring(&s->pad, omega, sg);
-    K[0] = kp;
-    K[1] = 0.0;
-    K[2] = 0.0;
-    K[3] = kp;
-    if (!s->has_ballast)
-        return 0;
-    const double w2 = omega * omega;
-    const double complex kb = mp_spring(&s->ballast, omega, sg);
-    const double ms = s->has_sleeper ? s->sleeper_mass : 0.0;
-    const double complex Kzz = kb + (double)b->nf * kp - w2 * ms;
-    if (!b->pitch) {
-        if (Kzz == 0.0)
-            return -1;
-        const double complex c = kp * kp / Kzz;
-        for (int i = 0; i < b->nf; i++)
-            for (int j = 0; j < b->nf; j++)
-                K[2 * i + j] -= c;
-        return 0;
-    }
-    const double complex kt = mp_spring(&s->ballast_pitch, omega, sg);
-    const double J = s->has_sleeper ? s->sleeper_pitch_inertia : 0.0;
-    const double a0 = b->arm[0], a1 = b->arm[1];
-    const double complex Kzt = kp * (a0 + a1);
-    const double complex Ktt = kt + kp * (a0 * a0 + a1 * a1) - w2 * J;
-    const double complex det = Kzz * Ktt - Kzt * Kzt;
-    if (det == 0.0)
-        return -1;
-    for (int i = 0; i < 2; i++)
-        for (int j = 0; j < 2; j++) {
-            const double ai = b->arm[i], aj = b->arm[j];
-            K[2 * i + j] -= kp * kp * (Ktt - Kzt * (ai + aj) + Kzz * ai * aj) / det;
-        }
-    return 0;
+    return ft__body_stiffness(s, mp_spring(&s->pad, omega, sg), mp_spring(&s->ballast, omega, sg),
+                              mp_spring(&s->ballast_pitch, omega, sg), omega, b->nf, b->pitch,
+                              b->arm, K);
 }
 
 /* Coefficients of H(x) = N(x) / Dp(x), x = k^2, at ground frequency omega. */
@@ -348,6 +308,32 @@ static double complex mp_root_im_neg(double complex x)
     return b;
 }
 
+/* The reference H_ref = sum alpha_j / (x + rho_j^2) matching H's first MP_J asymptotic terms,
+ * and the explicit-harmonic limit kc, of the spectral regime. */
+static void mp_reference(const ft_moving_periodic_plan *pl, mp_freq *fr)
+{
+    const double P = pl->P;
+    /* asymptotic coefficients h_p of H in u = 1/x: (n1 + n0 u)/(a2 + a1 u + a0 u^2) */
+    double complex g[MP_J + 1];
+    g[0] = fr->n1 / fr->a2;
+    g[1] = (fr->n0 - fr->a1 * g[0]) / fr->a2;
+    for (int q = 2; q <= MP_J; q++)
+        g[q] = -(fr->a1 * g[q - 1] + fr->a0 * g[q - 2]) / fr->a2;
+    double complex hs[MP_J];
+    double scale = 1.0;
+    for (int p = 0; p < MP_J; p++) {
+        hs[p] = g[p] * scale;
+        scale *= P * P;
+    }
+    for (int j = 0; j < MP_J; j++) {
+        double complex a = 0.0;
+        for (int p = 0; p < MP_J; p++)
+            a += pl->vinv[j][p] * hs[p];
+        fr->alpha[j] = a;
+    }
+    fr->kc = MP_KC_FACTOR * fmax(fr->bmax, pl->rho[MP_J - 1]);
+}
+
 /* Free-rail wavenumbers, the regime of the lattice sums and the reference poles. */
 static void mp_roots(const ft_moving_periodic_plan *pl, mp_freq *fr)
 {
@@ -377,25 +363,7 @@ static void mp_roots(const ft_moving_periodic_plan *pl, mp_freq *fr)
         bad = 1;
     fr->spectral = bad || bmin * P < MP_THETA;
     if (fr->spectral) {
-        /* asymptotic coefficients h_p of H in u = 1/x: (n1 + n0 u)/(a2 + a1 u + a0 u^2) */
-        double complex g[MP_J + 1];
-        g[0] = fr->n1 / fr->a2;
-        g[1] = (fr->n0 - fr->a1 * g[0]) / fr->a2;
-        for (int q = 2; q <= MP_J; q++)
-            g[q] = -(fr->a1 * g[q - 1] + fr->a0 * g[q - 2]) / fr->a2;
-        double complex hs[MP_J];
-        double scale = 1.0;
-        for (int p = 0; p < MP_J; p++) {
-            hs[p] = g[p] * scale;
-            scale *= P * P;
-        }
-        for (int j = 0; j < MP_J; j++) {
-            double complex a = 0.0;
-            for (int p = 0; p < MP_J; p++)
-                a += pl->vinv[j][p] * hs[p];
-            fr->alpha[j] = a;
-        }
-        fr->kc = MP_KC_FACTOR * fmax(fr->bmax, pl->rho[MP_J - 1]);
+        mp_reference(pl, fr);
     } else {
         fr->kc = 0.0;
     }
@@ -1068,12 +1036,6 @@ static ft_status mp_push_edge(ft_moving_periodic_plan *pl, size_t *n, double x)
     return FT_OK;
 }
 
-static int mp_cmp_double(const void *pa, const void *pb)
-{
-    const double a = *(const double *)pa, b = *(const double *)pb;
-    return (a > b) - (a < b);
-}
-
 /* Panel edges on [a, b]: width c gamma near the centre (|k| <= kfine), pi/P growing linearly
  * beyond; break points at kstar (if finite). */
 static ft_status mp_make_edges(ft_moving_periodic_plan *pl, const mp_point *pt, double kfine,
@@ -1121,7 +1083,7 @@ static ft_status mp_make_edges(ft_moving_periodic_plan *pl, const mp_point *pt, 
             st = mp_push_edge(pl, &n, kstar);
             if (st != FT_OK)
                 return st;
-            qsort(pl->edges, n, sizeof *pl->edges, mp_cmp_double);
+            qsort(pl->edges, n, sizeof *pl->edges, ft__cmp_double);
         }
         /* drop near-duplicates */
         size_t u = 1;
@@ -1152,7 +1114,7 @@ static ft_status mp_tails(ft_moving_periodic_plan *pl, const mp_point *pt, doubl
         if (isfinite(kstar) && c.sign * kstar > K) {
             e[5] = K / fabs(kstar);
             ne = 6;
-            qsort(e, ne, sizeof *e, mp_cmp_double);
+            qsort(e, ne, sizeof *e, ft__cmp_double);
         }
         double complex r = 0.0;
         mp_qout q;
@@ -1383,7 +1345,7 @@ static ft_status mp_exact_tails(ft_moving_periodic_plan *pl, const mp_point *pt,
         e[n++] = 1.0;
         if (isfinite(kstar) && sg * kstar > K) {
             e[n++] = K / fabs(kstar);
-            qsort(e, n, sizeof *e, mp_cmp_double);
+            qsort(e, n, sizeof *e, ft__cmp_double);
         }
         mp_qout q;
         st = mp_integrate(pl, 0, mp_fn_xtail, &c, ne, 0, e, n, 0.0, 0.0, 0.5 * atol, xt, &q);
@@ -1673,28 +1635,8 @@ ft_status ft__mp_lattice(ft_moving_periodic_plan *plan, double k, double omega, 
             if (!want && (fr.bmax == 0.0 || fr.amp[0] == 0.0 || fr.amp[1] == 0.0))
                 return FT_ERR_NUMERIC;
             fr.spectral = want;
-            if (want) {
-                /* reference coefficients as mp_roots computes them */
-                const double P = pl->P;
-                double complex g[MP_J + 1];
-                g[0] = fr.n1 / fr.a2;
-                g[1] = (fr.n0 - fr.a1 * g[0]) / fr.a2;
-                for (int q = 2; q <= MP_J; q++)
-                    g[q] = -(fr.a1 * g[q - 1] + fr.a0 * g[q - 2]) / fr.a2;
-                double scale = 1.0;
-                double complex hs[MP_J];
-                for (int p = 0; p < MP_J; p++) {
-                    hs[p] = g[p] * scale;
-                    scale *= P * P;
-                }
-                for (int j = 0; j < MP_J; j++) {
-                    double complex a = 0.0;
-                    for (int p = 0; p < MP_J; p++)
-                        a += pl->vinv[j][p] * hs[p];
-                    fr.alpha[j] = a;
-                }
-                fr.kc = MP_KC_FACTOR * fmax(fr.bmax, pl->rho[MP_J - 1]);
-            }
+            if (want)
+                mp_reference(pl, &fr); /* as mp_roots sets them up */
             st = mp_kdat_setup(pl, &fr, k, &kd);
             if (st != FT_OK)
                 return st;
@@ -1881,13 +1823,13 @@ static ft_status mp_setup_bodies(ft_moving_periodic_plan *pl, const ft_cell *cel
         b->nf = 0;
         for (int j = 0; j < sb->n_fasteners; j++) {
             double arm = sb->x[j] - sb->x_centre;
-            arm = mp_wrap(arm + P / 2.0, P) - P / 2.0;
+            arm = ft__wrap(arm + P / 2.0, P) - P / 2.0;
             const double x = sb->x_centre + arm;
             if (b->rigid) {
                 /* coincident rigid pins constrain the same point once */
                 int dup = 0;
                 for (size_t g = 0; g < f; g++) {
-                    const double d = mp_wrap(pl->X0[g] - x + P / 2.0, P) - P / 2.0;
+                    const double d = ft__wrap(pl->X0[g] - x + P / 2.0, P) - P / 2.0;
                     if (pl->body[pl->fbody[g]].rigid && fabs(d) <= tol)
                         dup = 1;
                 }
@@ -2037,7 +1979,7 @@ ft_status ft_moving_periodic_plan_create(ft_moving_periodic_plan **plan, const f
         for (size_t i = 0; i < pl->n_exact; i++)
             for (size_t h = 0; h < pl->nf; h++) {
                 const double d = pl->x_exact[i] - pl->X[h];
-                const double dist = fabs(mp_wrap(d + 0.5 * pl->P, pl->P) - 0.5 * pl->P);
+                const double dist = fabs(ft__wrap(d + 0.5 * pl->P, pl->P) - 0.5 * pl->P);
                 if (dist <= 1e-9 * pl->P) {
                     pl->pair[pl->n_pair].ix = i;
                     pl->pair[pl->n_pair].h = h;
@@ -2384,13 +2326,6 @@ static ft_status mp_resonances(ft_moving_periodic_plan *pl, ft_moving_periodic_r
  * Execute
  * ------------------------------------------------------------------------------------------- */
 
-static double mp_now(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
 void ft_moving_periodic_result_free(ft_moving_periodic_result *res)
 {
     if (!res)
@@ -2408,7 +2343,7 @@ ft_status ft_moving_periodic_execute(ft_moving_periodic_plan *pl, ft_moving_peri
     if (!pl || !res)
         return FT_ERR_INVALID;
     memset(res, 0, sizeof *res);
-    const double t0 = mp_now();
+    const double t0 = ft__now_seconds();
     const size_t eval0 = pl->n_eval;
     const size_t np = pl->n_speeds * pl->n_freq, nh = 2 * pl->N + 1;
     res->n_speeds = pl->n_speeds;
@@ -2457,7 +2392,7 @@ ft_status ft_moving_periodic_execute(ft_moving_periodic_plan *pl, ft_moving_peri
         memcpy(pl->errmsg, keep, sizeof keep);
         return st;
     }
-    res->seconds = mp_now() - t0;
+    res->seconds = ft__now_seconds() - t0;
     res->n_eval = pl->n_eval - eval0;
     return FT_OK;
 }

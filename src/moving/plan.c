@@ -8,9 +8,9 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 
 #include "moving_internal.h"
+#include "util/util.h"
 
 #define KNOWN_OUTPUTS                                                                          \
     (FT_MOVING_OUT_REGIONS | FT_MOVING_OUT_BOUNDARIES | FT_MOVING_OUT_CRITICAL |               \
@@ -30,13 +30,6 @@ struct ft_moving_continuous_plan {
     double force_n;
     char err[256];
 };
-
-static double now_seconds(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
 
 #if defined(__GNUC__)
 __attribute__((format(printf, 3, 4)))
@@ -411,7 +404,7 @@ ft_status ft_moving_continuous_execute(ft_moving_continuous_plan *plan,
     size_t ngrid = plan->n_speeds * plan->n_freq;
 
     if (plan->outputs & FT_MOVING_OUT_REGIONS) {
-        double t0 = now_seconds();
+        double t0 = ft__now_seconds();
         result->regions = malloc(ngrid * sizeof *result->regions);
         if (!result->regions) {
             st = FT_ERR_NOMEM;
@@ -434,11 +427,11 @@ ft_status ft_moving_continuous_execute(ft_moving_continuous_plan *plan,
                 pt->f_hz = plan->freqs[j];
             }
         }
-        result->regions_seconds = now_seconds() - t0;
+        result->regions_seconds = ft__now_seconds() - t0;
     }
 
     if (plan->outputs & (FT_MOVING_OUT_BOUNDARIES | FT_MOVING_OUT_CRITICAL)) {
-        double t0 = now_seconds();
+        double t0 = ft__now_seconds();
         if (plan->outputs & FT_MOVING_OUT_BOUNDARIES) {
             st = build_boundaries(plan, result);
             if (st != FT_OK) {
@@ -459,11 +452,11 @@ ft_status ft_moving_continuous_execute(ft_moving_continuous_plan *plan,
             result->n_critical = ft_mv_critical_speeds(m, &plan->br, result->critical, nmax);
             result->n_cut_on = ft_mv_cut_on(m, &plan->br, result->cut_on, nmax);
         }
-        result->boundaries_seconds = now_seconds() - t0;
+        result->boundaries_seconds = ft__now_seconds() - t0;
     }
 
     if (plan->outputs & FT_MOVING_OUT_RESPONSE) {
-        double t0 = now_seconds();
+        double t0 = ft__now_seconds();
         result->response = malloc(ngrid * sizeof *result->response);
         if (!result->response) {
             st = FT_ERR_NOMEM;
@@ -495,7 +488,7 @@ ft_status ft_moving_continuous_execute(ft_moving_continuous_plan *plan,
                 pt->phase_deg = carg(wh) * 180.0 / FT_MV_PI;
             }
         }
-        result->response_seconds = now_seconds() - t0;
+        result->response_seconds = ft__now_seconds() - t0;
     }
     return FT_OK;
 fail:

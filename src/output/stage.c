@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include "output/output.h"
+#include "util/util.h"
 
 typedef struct staged_file {
     char *name;  /* as given */
@@ -18,15 +19,6 @@ struct ft_stage {
     int spent; /* committed (or commit attempted) */
 };
 
-static char *dup_string(const char *s)
-{
-    size_t n = strlen(s) + 1;
-    char *d = malloc(n);
-    if (d)
-        memcpy(d, s, n);
-    return d;
-}
-
 ft_stage *ft_stage_create(const char *dir)
 {
     if (!dir || dir[0] == '\0')
@@ -34,7 +26,7 @@ ft_stage *ft_stage_create(const char *dir)
     ft_stage *s = calloc(1, sizeof *s);
     if (!s)
         return NULL;
-    s->dir = dup_string(dir);
+    s->dir = ft__strdup(dir);
     if (!s->dir) {
         free(s);
         return NULL;
@@ -84,7 +76,7 @@ static staged_file *new_slot(ft_stage *s, const char *name, char *err, size_t er
     }
     staged_file *f = &s->files[s->n];
     size_t dl = strlen(s->dir), nl = strlen(name);
-    f->name = dup_string(name);
+    f->name = ft__strdup(name);
     f->final = malloc(dl + 1 + nl + 1);
     f->tmp = NULL;
     if (!f->name || !f->final) {

@@ -14,6 +14,7 @@
 
 #include "floqtrack/table.h"
 #include "output/output.h"
+#include "util/util.h"
 
 typedef union ft_cell_value {
     double d;
@@ -29,15 +30,6 @@ struct ft_table {
     size_t cap_rows;
     ft_cell_value *cells; /* n_rows * n_cols, row-major */
 };
-
-static char *dup_string(const char *s)
-{
-    size_t n = strlen(s) + 1;
-    char *d = malloc(n);
-    if (d)
-        memcpy(d, s, n);
-    return d;
-}
 
 ft_status ft_table_create(ft_table **table, size_t n_cols, const char *const *names,
                           const ft_column_type *types)
@@ -70,7 +62,7 @@ ft_status ft_table_create(ft_table **table, size_t n_cols, const char *const *na
     t->n_cols = n_cols;
     for (size_t c = 0; c < n_cols; ++c) {
         t->types[c] = types[c];
-        t->names[c] = dup_string(names[c]);
+        t->names[c] = ft__strdup(names[c]);
         if (!t->names[c]) {
             ft_table_destroy(t);
             return FT_ERR_NOMEM;
@@ -122,7 +114,7 @@ ft_status ft_table_add_row(ft_table *table, const double *dvals, const long *iva
             row[c].i = ivals[c];
             break;
         case FT_COL_TEXT:
-            row[c].s = dup_string(svals[c]);
+            row[c].s = ft__strdup(svals[c]);
             if (!row[c].s) {
                 for (size_t j = 0; j < c; ++j)
                     if (table->types[j] == FT_COL_TEXT)

@@ -8,6 +8,7 @@
 
 #include "floqtrack/floquet.h"
 #include "floqtrack/receptance.h"
+#include "util/util.h"
 
 #define SET_ERR(...) do { if (err && errlen) snprintf(err, errlen, __VA_ARGS__); } while (0)
 
@@ -36,12 +37,6 @@ double ft_en15461_decay(const double *x, const double *a2, size_t n)
     return 10.0 / log(10.0) / sum; /* 4.343 = 10 log10(e) */
 }
 
-static int cmp_double(const void *a, const void *b)
-{
-    const double x = *(const double *)a, y = *(const double *)b;
-    return (x > y) - (x < y);
-}
-
 /* Fastener positions of the cell, sorted (n returned; caller frees). */
 static size_t fasteners(const ft_cell *cell, double **xs)
 {
@@ -55,7 +50,7 @@ static size_t fasteners(const ft_cell *cell, double **xs)
     for (size_t i = 0; i < cell->n_bodies; i++)
         for (int j = 0; j < cell->bodies[i].n_fasteners; j++)
             (*xs)[k++] = cell->bodies[i].x[j];
-    qsort(*xs, n, sizeof **xs, cmp_double);
+    qsort(*xs, n, sizeof **xs, ft__cmp_double);
     return n;
 }
 

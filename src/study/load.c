@@ -12,20 +12,12 @@
 #include <string.h>
 
 #include "study/study_internal.h"
+#include "util/util.h"
 
 #define MAX_FILE_BYTES (16u * 1024u * 1024u)
 #define MAX_CASES 100000u
 
 static const char set_label[] = "--set";
-
-static char *dup_str(const char *s)
-{
-    size_t len = strlen(s);
-    char *d = malloc(len + 1);
-    if (d)
-        memcpy(d, s, len + 1);
-    return d;
-}
 
 static ft_status read_file(const char *path, char **text, size_t *len, ft_diag *diag)
 {
@@ -334,7 +326,7 @@ static ft_status graft_case(const ft__ynode *root, const char *path, const ft__y
     }
     for (size_t j = 0; j < n; j++) {
         ft__ynode *value = ft__ynode_copy(values[j], FT__YF_SWEPT);
-        out->swept_paths[j] = dup_str(keys[j]->text);
+        out->swept_paths[j] = ft__strdup(keys[j]->text);
         out->swept_values[j] = ft__ynode_text(values[j]);
         out->n_swept = j + 1;
         if (!value || !out->swept_paths[j] || !out->swept_values[j]) {
@@ -541,7 +533,7 @@ static ft_status load(const char *path, const ft_override *overrides, size_t n_o
             goto done;
     }
 
-    set->path = dup_str(path);
+    set->path = ft__strdup(path);
     set->cases = calloc(n_cases, sizeof *set->cases);
     if (!set->path || !set->cases) {
         st = FT_ERR_NOMEM;

@@ -131,8 +131,8 @@ ft_status ft__ytree_set(ft__ynode *root, const char *path, ft__ynode *value, con
             st = FT_ERR_STUDY;
             goto done;
         }
+        long k = -1; /* the existing child at this segment, or -1: append one */
         if (node->kind == FT__Y_MAP) {
-            long k = -1;
             if (sg->bracket) {
                 ft__diag_set(diag, file, line, col, path,
                              "%.*s is a mapping, not a list (use .key instead of [%.*s])", prefix,
@@ -146,71 +146,54 @@ ft_status ft__ytree_set(ft__ynode *root, const char *path, ft__ynode *value, con
                     k = (long)j;
                     break;
                 }
-            if (k >= 0 && last) {
-                ft__ynode_free(node->items[k]);
-                node->items[k] = value;
-                value = NULL;
+        } else {
+            /* A sequence: the segment is an index, either [n] or a bare number. */
+            if (!sg->numeric) {
+                ft__diag_set(diag, file, line, col, path,
+                             "%.*s is a list (expected an index such as [0], not %.*s)", prefix,
+                             path, (int)sg->len, sg->s);
+                st = FT_ERR_STUDY;
                 goto done;
             }
-            if (k >= 0) {
-                node = node->items[k];
-                continue;
-            }
-            /* A missing key is created, as if it had been written at this segment. */
-            ft__ynode *key = ft__yscalar_new(sg->s, sg->len, file, line, col);
-            ft__ynode *child = last ? value : ft__ynode_new(FT__Y_MAP, file, line, col);
-            if (!key || !child || ft__ynode_append(node, key, child) != 0) {
-                ft__ynode_free(key);
-                if (child != value)
-                    ft__ynode_free(child);
-                st = FT_ERR_NOMEM;
+            if (sg->index > node->n) {
+                ft__diag_set(diag, file, line, col, path,
+                             "index %.*s out of range (%.*s has %zu element%s; an index equal "
+                             "to the length appends)",
+                             (int)sg->len, sg->s, prefix, path, node->n,
+                             node->n == 1 ? "" : "s");
+                st = FT_ERR_STUDY;
                 goto done;
             }
-            if (last) {
-                value = NULL;
-                goto done;
-            }
-            node = child;
-            continue;
+            if (sg->index < node->n)
+                k = (long)sg->index;
         }
-        /* A sequence: the segment is an index, either [n] or a bare number. */
-        if (!sg->numeric) {
-            ft__diag_set(diag, file, line, col, path,
-                         "%.*s is a list (expected an index such as [0], not %.*s)", prefix, path,
-                         (int)sg->len, sg->s);
-            st = FT_ERR_STUDY;
-            goto done;
-        }
-        if (sg->index > node->n) {
-            ft__diag_set(diag, file, line, col, path,
-                         "index %.*s out of range (%.*s has %zu element%s; an index equal to "
-                         "the length appends)",
-                         (int)sg->len, sg->s, prefix, path, node->n, node->n == 1 ? "" : "s");
-            st = FT_ERR_STUDY;
-            goto done;
-        }
-        if (sg->index == node->n) {
-            ft__ynode *child = last ? value : ft__ynode_new(FT__Y_MAP, file, line, col);
-            if (!child || ft__ynode_append(node, NULL, child) != 0) {
-                if (child != value)
-                    ft__ynode_free(child);
-                st = FT_ERR_NOMEM;
-                goto done;
-            }
-            if (last) {
-                value = NULL;
-                goto done;
-            }
-            node = child;
-            continue;
-        }
-        if (last) {
-            ft__ynode_free(node->items[sg->index]);
-            node->items[sg->index] = value;
+        if (k >= 0 && last) {
+            ft__ynode_free(node->items[k]);
+            node->items[k] = value;
             value = NULL;
             goto done;
         }
-        node = node->items[sg->index];
+        if (k >= 0) {
+            node = node->items[k];
+            continue;
+        }
+        /* A missing key (or the index one past the end) is created, as if it had been written
+         * at this segment: the value at the last segment, else a mapping to descend into. */
+        const int keyed = node->kind == FT__Y_MAP;
+        ft__ynode *key = keyed ? ft__yscalar_new(sg->s, sg->len, file, line, col) : NULL;
+        ft__ynode *child = last ? value : ft__ynode_new(FT__Y_MAP, file, line, col);
+        if ((keyed && !key) || !child || ft__ynode_append(node, key, child) != 0) {
+            ft__ynode_free(key);
+            if (child != value)
+                ft__ynode_free(child);
+            st = FT_ERR_NOMEM;
+            goto done;
+        }
+        if (last) {
+            value = NULL;
+            goto done;
+        }
+        node = child;
     }
 done:
     ft__ynode_free(value);

@@ -11,6 +11,7 @@
 #include "floqtrack/moving_periodic.h"
 #include "floqtrack/receptance.h"
 #include "floqtrack/time_domain.h"
+#include "util/util.h"
 
 #define SET_ERR(...) do { if (err && errlen) snprintf(err, errlen, __VA_ARGS__); } while (0)
 #define SET_ERR_C(c, ...) \
@@ -209,12 +210,6 @@ static ft_status check_moving(xc_ctx *c)
     return st;
 }
 
-static int cmp_double(const void *a, const void *b)
-{
-    const double x = *(const double *)a, y = *(const double *)b;
-    return (x > y) - (x < y);
-}
-
 /* The middle of the cell's longest span between consecutive fasteners (cell coordinates): the
  * antinode of its pinned-pinned mode. */
 static double longest_span_middle(const ft_cell *cell)
@@ -224,7 +219,7 @@ static double longest_span_middle(const ft_cell *cell)
     for (size_t b = 0; b < cell->n_bodies; b++)
         for (int k = 0; k < cell->bodies[b].n_fasteners && n < 64; k++)
             x[n++] = cell->bodies[b].x[k];
-    qsort(x, n, sizeof *x, cmp_double);
+    qsort(x, n, sizeof *x, ft__cmp_double);
     double best = -1.0, mid = 0.5 * cell->period;
     for (size_t i = 0; i < n; i++) {
         const double a = x[i], b = i + 1 < n ? x[i + 1] : x[0] + cell->period;
@@ -301,7 +296,7 @@ static ft_status check_impulse(xc_ctx *c)
             f[m++] = fmin(fmax(x, c->f_min), c->f_max);
         }
     }
-    qsort(f, m, sizeof *f, cmp_double);
+    qsort(f, m, sizeof *f, ft__cmp_double);
     size_t mu = 0; /* drop repeats (the band grids are clipped to the range) */
     for (size_t j = 0; j < m; j++)
         if (mu == 0 || f[j] > f[mu - 1])

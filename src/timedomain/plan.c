@@ -2,6 +2,9 @@
  * factor, and the checks of the request (docs/theory-time-domain.md). */
 #include "timedomain/td_internal.h"
 
+#include "model/model_internal.h"
+#include "util/util.h"
+
 #include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
@@ -110,24 +113,10 @@ typedef struct tbody {
     size_t node[2];
 } tbody;
 
-static int cmp_double(const void *a, const void *b)
-{
-    const double x = *(const double *)a, y = *(const double *)b;
-    return (x > y) - (x < y);
-}
-
 static int cmp_sup(const void *a, const void *b)
 {
     const double x = ((const td_sup *)a)->x, y = ((const td_sup *)b)->x;
     return (x > y) - (x < y);
-}
-
-static double wrapd(double x, double P)
-{
-    double r = fmod(x, P);
-    if (r < 0.0)
-        r += P;
-    return r;
 }
 
 static size_t nearest_node(const double *nx, size_t n, double x)
@@ -401,7 +390,7 @@ static ft_status build(ft_time_domain_plan *p)
                 b.xc = (double)c * P + sb->x_centre;
                 int inside = 1;
                 for (int j = 0; j < b.nf; j++) {
-                    b.arm[j] = wrapd(sb->x[j] - sb->x_centre + P / 2.0, P) - P / 2.0;
+                    b.arm[j] = ft__wrap(sb->x[j] - sb->x_centre + P / 2.0, P) - P / 2.0;
                     b.X[j] = b.xc + b.arm[j];
                     if (b.X[j] < -tol || b.X[j] > Lt + tol)
                         inside = 0;
@@ -442,7 +431,7 @@ static ft_status build(ft_time_domain_plan *p)
     for (size_t i = 0; i < nb; i++)
         for (int j = 0; j < tb[i].nf; j++)
             key[m++] = tb[i].X[j];
-    qsort(key, m, sizeof *key, cmp_double);
+    qsort(key, m, sizeof *key, ft__cmp_double);
     size_t u = 1;
     for (size_t i = 1; i < m; i++)
         if (key[i] - key[u - 1] > tol)
