@@ -3,23 +3,12 @@
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
-#include <time.h>
 
 #include "floqtrack/floqtrack.h"
+#include "ft_test.h"
 
-static double now(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
-static const ft_rail uic60 = {.beam = FT_BEAM_TIMOSHENKO, .E = 2.1e11, .second_moment = 3.055e-5,
-                              .mass = 60.0, .A = 7.69e-3, .G = 8.1e10, .kappa = 0.4,
-                              .loss_factor = 0.02};
-static const ft_support chain = {.kind = FT_SUPPORT_ELASTIC, .pad = {120e6, 0.25, 0.0},
-                                 .has_sleeper = 1, .sleeper_mass = 140.0, .has_ballast = 1,
-                                 .ballast = {50e6, 1.0, 0.0}};
+static const ft_rail uic60 = FTT_UIC60;
+static const ft_support chain = FTT_CHAIN;
 
 /* Median of `reps` timings of the frequency sweep alone (solver time). */
 static double sweep_ms(const ft_cell *cell, size_t n, double f_max, int reps)
@@ -32,7 +21,7 @@ static double sweep_ms(const ft_cell *cell, size_t n, double f_max, int reps)
     }
     double best[16];
     for (int r = 0; r < reps && r < 16; r++) {
-        const double t0 = now();
+        const double t0 = ftt_now();
         ft_bloch_wave w[2];
         for (size_t i = 0; i < n; i++) {
             const double f = 10.0 + (f_max - 10.0) * (double)i / (double)(n - 1);
@@ -41,7 +30,7 @@ static double sweep_ms(const ft_cell *cell, size_t n, double f_max, int reps)
                 exit(1);
             }
         }
-        best[r] = 1e3 * (now() - t0);
+        best[r] = 1e3 * (ftt_now() - t0);
     }
     ft_floquet_destroy(fq);
     for (int i = 0; i < reps; i++)

@@ -4,33 +4,18 @@
  * non-zero only if a computation fails (timings are reported, not enforced). */
 #include <stdio.h>
 #include <string.h>
-#include <time.h>
 
 #include "floqtrack/moving_load.h"
-
-static double now(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
+#include "ft_test.h"
 
 int main(void)
 {
     static const char *const names[] = {"Euler-Bernoulli", "Rayleigh", "Timoshenko"};
     int rc = 0;
     for (int b = 0; b < 3; b++) {
-        ft_rail rail;
-        memset(&rail, 0, sizeof rail);
-        rail.beam = (ft_beam_theory)b;
-        rail.E = 2.1e11;
-        rail.second_moment = 3.055e-5;
-        rail.mass = 60.21;
-        rail.A = 7.67e-3;
-        rail.G = 8.1e10;
-        rail.kappa = 0.4;
+        ft_rail rail = ftt_uic60e1((ft_beam_theory)b);
         rail.loss_factor = 0.01;
-        ft_spring fnd = {4.0e7, 0.1, 2.0e4};
+        ft_spring fnd = ftt_winkler(0.1, 2.0e4);
 
         ft_moving_request rq;
         memset(&rq, 0, sizeof rq);
@@ -43,11 +28,11 @@ int main(void)
 
         /* region map (with boundaries and critical speeds) */
         rq.outputs = FT_MOVING_OUT_REGIONS | FT_MOVING_OUT_BOUNDARIES | FT_MOVING_OUT_CRITICAL;
-        double t0 = now();
+        double t0 = ftt_now();
         ft_moving_continuous_plan *plan = NULL;
         ft_moving_continuous_result res;
         ft_status st = ft_moving_continuous_plan_create(&plan, &rail, &fnd, &rq);
-        double t_plan = now() - t0;
+        double t_plan = ftt_now() - t0;
         if (st == FT_OK) {
             st = ft_moving_continuous_execute(plan, &res);
         }

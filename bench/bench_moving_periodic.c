@@ -10,16 +10,9 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 
 #include "floqtrack/moving_periodic.h"
-
-static double now(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
+#include "ft_test.h"
 
 typedef struct job {
     const ft_cell *cell;
@@ -49,7 +42,7 @@ static void *run(void *arg)
 static int sweep(const ft_cell *c, const double *V, size_t n, int nt, job *jobs, double *wall)
 {
     pthread_t th[2];
-    const double t0 = now();
+    const double t0 = ftt_now();
     size_t off = 0;
     for (int t = 0; t < nt; t++) {
         const size_t cnt = (n - off) / (size_t)(nt - t);
@@ -60,7 +53,7 @@ static int sweep(const ft_cell *c, const double *V, size_t n, int nt, job *jobs,
     }
     for (int t = 0; t < nt; t++)
         pthread_join(th[t], NULL);
-    *wall = now() - t0;
+    *wall = ftt_now() - t0;
     for (int t = 0; t < nt; t++)
         if (jobs[t].st != FT_OK)
             return -1;
@@ -69,23 +62,8 @@ static int sweep(const ft_cell *c, const double *V, size_t n, int nt, job *jobs,
 
 int main(void)
 {
-    ft_rail r;
-    memset(&r, 0, sizeof r);
-    r.beam = FT_BEAM_TIMOSHENKO;
-    r.E = 2.1e11;
-    r.second_moment = 3.055e-5;
-    r.mass = 60.0;
-    r.A = 7.69e-3;
-    r.G = 8.1e10;
-    r.kappa = 0.4;
-    r.loss_factor = 0.02;
-    ft_support s;
-    memset(&s, 0, sizeof s);
-    s.pad = (ft_spring){120e6, 0.25, 0.0};
-    s.has_sleeper = 1;
-    s.sleeper_mass = 140.0;
-    s.has_ballast = 1;
-    s.ballast = (ft_spring){50e6, 1.0, 0.0};
+    const ft_rail r = FTT_UIC60;
+    const ft_support s = FTT_CHAIN;
     ft_layout L;
     memset(&L, 0, sizeof L);
     L.kind = FT_LAYOUT_CLASSIC;

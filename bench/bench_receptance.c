@@ -4,22 +4,15 @@
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
-#include <time.h>
 
 #include "floqtrack/floqtrack.h"
-
-static double now(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
+#include "ft_test.h"
 
 static double run(ft_receptance_plan *p, size_t n)
 {
     double best = INFINITY;
     for (int r = 0; r < 5; r++) {
-        const double t0 = now();
+        const double t0 = ftt_now();
         double complex a;
         for (size_t i = 0; i < n; i++) {
             const double f = 10.0 * pow(500.0, (double)i / (double)(n - 1));
@@ -28,7 +21,7 @@ static double run(ft_receptance_plan *p, size_t n)
                 exit(1);
             }
         }
-        const double ms = 1e3 * (now() - t0);
+        const double ms = 1e3 * (ftt_now() - t0);
         best = ms < best ? ms : best;
     }
     return best;
@@ -36,12 +29,8 @@ static double run(ft_receptance_plan *p, size_t n)
 
 int main(void)
 {
-    const ft_rail rail = {.beam = FT_BEAM_TIMOSHENKO, .E = 2.1e11, .second_moment = 3.055e-5,
-                          .mass = 60.0, .A = 7.69e-3, .G = 8.1e10, .kappa = 0.4,
-                          .loss_factor = 0.02};
-    const ft_support chain = {.kind = FT_SUPPORT_ELASTIC, .pad = {120e6, 0.25, 0.0},
-                              .has_sleeper = 1, .sleeper_mass = 140.0, .has_ballast = 1,
-                              .ballast = {50e6, 1.0, 0.0}};
+    const ft_rail rail = FTT_UIC60;
+    const ft_support chain = FTT_CHAIN;
     const ft_layout classic = {.kind = FT_LAYOUT_CLASSIC, .spacing = 0.6};
     ft_cell cell;
     if (ft_cell_build(&cell, &rail, &chain, NULL, &classic, NULL, 0) != FT_OK)

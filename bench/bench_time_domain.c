@@ -8,30 +8,19 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/resource.h>
-#include <time.h>
 #include <unistd.h>
 
 #include "floqtrack/floqtrack.h"
 #include "floqtrack/time_domain.h"
+#include "ft_test.h"
 
-static double now(clockid_t c)
-{
-    struct timespec ts;
-    clock_gettime(c, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
-static const ft_rail uic60 = {.beam = FT_BEAM_TIMOSHENKO, .E = 2.1e11, .second_moment = 3.055e-5,
-                              .mass = 60.0, .A = 7.69e-3, .G = 8.1e10, .kappa = 0.4};
-static const ft_support chain = {.kind = FT_SUPPORT_ELASTIC, .pad = {120e6, 0.25, 0.0},
-                                 .has_sleeper = 1, .sleeper_mass = 140.0, .has_ballast = 1,
-                                 .ballast = {50e6, 1.0, 0.0}};
+static const ft_support chain = FTT_CHAIN;
 
 static ft_time_domain_request sweep_request(double length)
 {
     const ft_time_domain_request rq = {
         .speeds = {10.0, 200.0, 10.0, FT_TD_SPEED_KM_H},
-        .vehicle = {586.0, 7414.0, 0.88e6, 4e3, 9.3e10},
+        .vehicle = FTT_WHEEL,
         .rail_surface = {.kind = FT_TD_SURFACE_CORRUGATION, .amplitude = 1e-5,
                          .wavelength = 0.05},
         .track_length = length};
@@ -57,6 +46,8 @@ int main(int argc, char **argv)
         setenv("OPENBLAS_NUM_THREADS", "1", 1);
         execv("/proc/self/exe", argv);
     }
+    ft_rail uic60 = ftt_uic60(FT_BEAM_TIMOSHENKO);
+    uic60.loss_factor = 0.0; /* this benchmark's rail is undamped */
     ft_cell cell;
     char err[256];
     const ft_layout lay = {.kind = FT_LAYOUT_CLASSIC, .spacing = 0.6};
@@ -75,18 +66,18 @@ int main(int argc, char **argv)
     rq.window_start = info.window_start;
     rq.window_end = info.window_start - run_in + 50000.0 * V * info.dt_s - 1e-9 * V * info.dt_s;
     ft_time_domain_plan_destroy(p);
-    double t0 = now(CLOCK_MONOTONIC), c0 = now(CLOCK_PROCESS_CPUTIME_ID);
+    double t0 = ftt_now(), c0 = ftt_cpu_now();
     p = plan_or_die(&cell, &rq);
-    const double t_plan = now(CLOCK_MONOTONIC) - t0;
+    const double t_plan = ftt_now() - t0;
     ft_time_domain_plan_info_get(p, &info);
     ft_time_domain_summary s;
-    t0 = now(CLOCK_MONOTONIC);
-    c0 = now(CLOCK_PROCESS_CPUTIME_ID);
+    t0 = ftt_now();
+    c0 = ftt_cpu_now();
     if (ft_time_domain_run(p, V, &s, NULL, NULL) != FT_OK) {
         fprintf(stderr, "bench: %s\n", ft_time_domain_errmsg(p));
         return 1;
     }
-    const double t_run = now(CLOCK_MONOTONIC) - t0, c_run = now(CLOCK_PROCESS_CPUTIME_ID) - c0;
+    const double t_run = ftt_now() - t0, c_run = ftt_cpu_now() - c0;
     printf("1. %zu steps, %.0f m track (%zu sleepers, %zu elements of %.3f m, %zu dofs), "
            "dt %.3g s, f_max %.0f Hz\n", s.steps_total, info.track_length, info.n_supports,
            info.n_elements, info.element_max, info.n_dofs, info.dt_s, info.f_max_hz);
@@ -97,8 +88,8 @@ int main(int argc, char **argv)
     /* 2. the sweep */
     const double length = 60.0;
     rq = sweep_request(length);
-    t0 = now(CLOCK_MONOTONIC);
-    c0 = now(CLOCK_PROCESS_CPUTIME_ID);
+    t0 = ftt_now();
+    c0 = ftt_cpu_now();
     p = plan_or_die(&cell, &rq);
     const size_t ns = ft_time_domain_speed_count(&rq.speeds);
     ft_time_domain_summary sum[32];
@@ -106,7 +97,7 @@ int main(int argc, char **argv)
         fprintf(stderr, "bench: %s\n", ft_time_domain_errmsg(p));
         return 1;
     }
-    const double t_sweep = now(CLOCK_MONOTONIC) - t0, c_sweep = now(CLOCK_PROCESS_CPUTIME_ID) - c0;
+    const double t_sweep = ftt_now() - t0, c_sweep = ftt_cpu_now() - c0;
     ft_time_domain_plan_info_get(p, &info);
     size_t steps = 0;
     for (size_t i = 0; i < ns; i++)

@@ -22,7 +22,8 @@ set output outfile
 set datafile separator comma
 set datafile columnheaders
 stats data using "speed_kmh" name "V" nooutput
-set xrange [V_min:V_max]
+# a single speed still gets a readable strip
+if (V_max <= V_min) { set xrange [V_min - 1:V_max + 1] } else { set xrange [V_min:V_max] }
 set multiplot layout 2,1 title title noenhanced
 set grid lc rgb "#dddddd"
 set ylabel "|w| under the load (mm)"

@@ -75,7 +75,13 @@ typedef struct ft_study_moving {
     double F0;                     /* N, constant part                                 */
     double F;                      /* N, amplitude of the oscillating part             */
     int dimensionless;             /* plots in V0, Omega (default 1)                   */
+    int periodic_oscillating;      /* discrete layouts: also the periodic track under the
+                                      oscillating load at every (speed, f > 0) (default 0) */
 } ft_study_moving;
+
+/* With periodic_oscillating, the periodic track is solved under the oscillating load at every
+ * (speed, frequency > 0) of the grid: at most this many points. */
+#define FT_STUDY_MAX_PERIODIC_POINTS 2000
 
 #define FT_STUDY_MAX_HISTORY 16
 

@@ -19,6 +19,7 @@
 #include "floqtrack/floqtrack.h"
 #include "output/output.h"
 #include "study/study_json.h"
+#include "util/util.h"
 
 enum { EXIT_NUMERIC = 1, EXIT_USAGE = 2 };
 
@@ -60,14 +61,9 @@ typedef struct case_result {
     ft_time_domain_summary *td2;   /* the sweep again over the settled track            */
     ft_moving_periodic_result per; /* moving constant load on the periodic track          */
     int has_per;
+    ft_moving_periodic_result osc; /* moving oscillating load F at every f > 0 of the grid */
+    int has_osc;
 } case_result;
-
-static double now_seconds(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
 
 static void usage(FILE *f)
 {
@@ -171,6 +167,45 @@ static void report(const char *file, const char *label, const char *msg)
         fprintf(stderr, "%s: %s\n", file, msg);
 }
 
+/* One periodic-track moving-load solve of the whole (V, f) grid of pr into *out. Every point
+ * must have converged: a point whose quadrature missed its tolerance is an error, never a
+ * table row. Returns 0 or an exit status (the message is printed, prefixed by what). */
+static int periodic_solve(const char *file, const char *label, const ft_cell *cell,
+                          const ft_moving_periodic_request *pr, const char *what,
+                          ft_moving_periodic_result *out)
+{
+    char err[512], msg[768];
+    ft_moving_periodic_plan *pp = NULL;
+    ft_status st = ft_moving_periodic_check_request(cell, pr, err, sizeof err);
+    if (st != FT_OK) {
+        snprintf(msg, sizeof msg, "%s: %s", what, err);
+        report(file, label, msg);
+        return EXIT_USAGE;
+    }
+    st = ft_moving_periodic_plan_create(&pp, cell, pr);
+    if (st == FT_OK)
+        st = ft_moving_periodic_execute(pp, out);
+    if (st != FT_OK) {
+        snprintf(msg, sizeof msg, "%s: %s", what,
+                 pp ? ft_moving_periodic_errmsg(pp) : ft_status_string(st));
+        report(file, label, msg);
+        ft_moving_periodic_plan_destroy(pp);
+        return st == FT_ERR_INVALID ? EXIT_USAGE : EXIT_NUMERIC;
+    }
+    ft_moving_periodic_plan_destroy(pp);
+    for (size_t i = 0; i < out->n_speeds * out->n_freq; i++) {
+        const ft_moving_periodic_point *q = &out->points[i];
+        if (!q->converged) {
+            snprintf(msg, sizeof msg, "%s: the quadrature did not converge at %g m/s, %g Hz "
+                     "(estimated error %.3g of |w|)", what, q->speed_m_s, q->f_hz,
+                     q->quad_error_m / cabs(q->mean_m));
+            report(file, label, msg);
+            return EXIT_NUMERIC;
+        }
+    }
+    return 0;
+}
+
 static int run_moving(const char *file, const char *label, const ft_cell *cell,
                       const ft_study_moving *m, case_result *res)
 {
@@ -240,41 +275,47 @@ static int run_moving(const char *file, const char *label, const ft_cell *cell,
     }
     if (res->mov_equivalent) {
         /* The periodic track itself under the constant load F0 (or 1 N): the displacement
-         * under the load over a sleeper passage, against speed, and its resonances. */
+         * under the load over a sleeper passage, against speed, and its resonances; then, with
+         * periodic_oscillating, under the oscillating load F (or 1 N) at every frequency f > 0
+         * of the grid (f = 0 is the constant load again, scaled: periodic_response.csv). */
         double *v = malloc(m->speed_points * sizeof *v);
-        if (!v)
+        double *f = malloc(m->f_points * sizeof *f);
+        if (!v || !f) {
+            free(v);
+            free(f);
             return EXIT_NUMERIC;
+        }
         for (size_t i = 0; i < m->speed_points; i++)
             v[i] = m->speed_points > 1 ? m->speed_min + (m->speed_max - m->speed_min) * (double)i
                                                             / (double)(m->speed_points - 1)
                                        : m->speed_min;
+        size_t nf = 0;
+        for (size_t i = 0; i < m->f_points; i++) {
+            const double fi = m->f_points == 1 ? m->f_min
+                              : i + 1 == m->f_points
+                                  ? m->f_max
+                                  : m->f_min + (m->f_max - m->f_min) * (double)i
+                                                   / (double)(m->f_points - 1);
+            if (fi > 0.0 && m->periodic_oscillating)
+                f[nf++] = fi;
+        }
         ft_moving_periodic_request pr = {.speeds_m_s = v, .n_speeds = m->speed_points,
                                          .force_n = m->F0 > 0.0 ? m->F0 : 1.0};
-        ft_moving_periodic_plan *pp = NULL;
-        st = ft_moving_periodic_check_request(cell, &pr, err, sizeof err);
-        if (st == FT_OK)
-            st = ft_moving_periodic_plan_create(&pp, cell, &pr);
-        else {
-            char msg[600];
-            snprintf(msg, sizeof msg, "moving_load (periodic track): %s", err);
-            report(file, label, msg);
-            free(v);
-            return EXIT_USAGE;
+        int rc = periodic_solve(file, label, cell, &pr, "moving_load (periodic track)",
+                                &res->per);
+        res->has_per = rc == 0;
+        if (rc == 0 && nf > 0) {
+            pr.f_hz = f;
+            pr.n_freq = nf;
+            pr.force_n = m->F > 0.0 ? m->F : 1.0;
+            rc = periodic_solve(file, label, cell, &pr,
+                                "moving_load (periodic track, oscillating load)", &res->osc);
+            res->has_osc = rc == 0;
         }
-        if (st == FT_OK)
-            st = ft_moving_periodic_execute(pp, &res->per);
-        if (st != FT_OK) {
-            char msg[600];
-            snprintf(msg, sizeof msg, "moving_load (periodic track): %s",
-                     pp ? ft_moving_periodic_errmsg(pp) : ft_status_string(st));
-            report(file, label, msg);
-        } else {
-            res->has_per = 1;
-        }
-        ft_moving_periodic_plan_destroy(pp);
         free(v);
-        if (st != FT_OK)
-            return st == FT_ERR_INVALID ? EXIT_USAGE : EXIT_NUMERIC;
+        free(f);
+        if (rc != 0)
+            return rc;
     }
     if (m->F0 > 0.0 && damped) {
         res->n_const = m->speed_points;
@@ -314,6 +355,23 @@ static int history_row(const ft_time_domain_history_row *row, void *user)
         line[n++] = i < 4 ? ',' : '\n';
     }
     return fwrite(line, 1, n, (FILE *)user) == n ? 0 : -1;
+}
+
+/* A progress line on a terminal (stderr) for the time-domain sweeps; off with --quiet or when
+ * stderr is not a terminal. */
+static int progress_on;
+
+static void td_progress(size_t done, size_t total, void *user)
+{
+    const char *what = user;
+    char bar[31];
+    const size_t w = 30, k = total ? done * w / total : w;
+    for (size_t i = 0; i < w; i++)
+        bar[i] = i < k ? '#' : '.';
+    bar[w] = '\0';
+    fprintf(stderr, "\r%s: [%s] %zu/%zu speeds%s", what, bar, done, total,
+            done == total ? "\n" : "");
+    fflush(stderr);
 }
 
 /* Hettler: the peak sleeper-ballast forces of a run at the settling speed give each sleeper's
@@ -373,7 +431,10 @@ static int settle_and_rerun(const char *file, const char *label, const ft_cell *
     st = ft_time_domain_plan_create(&p2, cell, &rq);
     if (st == FT_OK) {
         res->td2 = calloc(res->n_td, sizeof *res->td2);
-        st = res->td2 ? ft_time_domain_run_all(p2, 2, res->td2) : FT_ERR_NOMEM;
+        st = res->td2 ? ft_time_domain_run_all_progress(p2, 2, res->td2,
+                                                        progress_on ? td_progress : NULL,
+                                                        (void *)"time domain, settled track")
+                      : FT_ERR_NOMEM;
     }
     int rc = 0;
     if (st != FT_OK) {
@@ -439,7 +500,8 @@ static int run_time_domain(const char *file, const char *label, const ft_cell *c
         rc = EXIT_NUMERIC;
         goto out;
     }
-    st = ft_time_domain_run_all(plan, 2, res->td);
+    st = ft_time_domain_run_all_progress(plan, 2, res->td, progress_on ? td_progress : NULL,
+                                         (void *)"time domain");
     for (size_t h = 0; st == FT_OK && h < t->n_history; h++) {
         const double k = t->speeds.unit == FT_TD_SPEED_KM_H ? 1.0 / 3.6 : 1.0;
         ft_time_domain_summary sum;
@@ -913,6 +975,39 @@ static int stage_case(ft_stage *stage, const case_result *res, const ft_study *s
             json_object_array_add(outputs, json_object_new_string("periodic_response.csv"));
             json_object_array_add(outputs, json_object_new_string("periodic_resonances.csv"));
         }
+        if (res->has_osc) {
+            static const char *const on[] = {"speed_m_s", "speed_kmh", "f_hz", "mean_abs_w_m",
+                                             "max_abs_w_m", "min_abs_w_m", "modulation",
+                                             "phase_deg"};
+            static const ft_column_type ot[] = {FT_COL_DOUBLE, FT_COL_DOUBLE, FT_COL_DOUBLE,
+                                                FT_COL_DOUBLE, FT_COL_DOUBLE, FT_COL_DOUBLE,
+                                                FT_COL_DOUBLE, FT_COL_DOUBLE};
+            ft_table *to = NULL;
+            err[0] = '\0';
+            st = ft_table_create(&to, 8, on, ot);
+            /* speed-major, as the library orders the grid: point (i_speed, i_freq) */
+            for (size_t i = 0; st == FT_OK && i < res->osc.n_speeds * res->osc.n_freq; i++) {
+                const ft_moving_periodic_point *q = &res->osc.points[i];
+                if (!q->converged) { /* refused by periodic_solve already; never written */
+                    snprintf(err, sizeof err, "moving_load (periodic track, oscillating load): "
+                             "the quadrature did not converge at %g m/s, %g Hz", q->speed_m_s,
+                             q->f_hz);
+                    st = FT_ERR_NUMERIC;
+                    break;
+                }
+                const double dv[] = {q->speed_m_s, kmh(q->speed_m_s), q->f_hz, q->mean_abs_m,
+                                     q->abs_max_m, q->abs_min_m, q->modulation, q->phase_deg};
+                st = ft_table_add_row(to, dv, NULL, NULL);
+            }
+            if (st == FT_OK)
+                st = ft_stage_table(stage, "periodic_oscillating.csv", to, err, sizeof err);
+            ft_table_destroy(to);
+            if (st != FT_OK) {
+                fprintf(stderr, "floqtrack: %s\n", err[0] ? err : ft_status_string(st));
+                return EXIT_NUMERIC;
+            }
+            json_object_array_add(outputs, json_object_new_string("periodic_oscillating.csv"));
+        }
         struct json_object *mj = json_object_new_object();
         const ft_moving_scales *sc = &res->mov.scales;
         json_object_object_add(mj, "foundation_stiffness_per_m",
@@ -925,6 +1020,20 @@ static int stage_case(ft_stage *stage, const case_result *res, const ft_study *s
                                    : "continuous layout"));
         json_object_object_add(mj, "critical_speed_eb_m_s", json_object_new_double(sc->speed_m_s));
         json_object_object_add(mj, "cut_on_hz", json_object_new_double(sc->omega_rad_s / (2 * M_PI)));
+        if (res->has_osc) {
+            const ft_moving_periodic_result *o = &res->osc;
+            struct json_object *oj = json_object_new_object();
+            json_object_object_add(oj, "force_n", jdouble(study->moving.F > 0.0 ? study->moving.F
+                                                                               : 1.0));
+            json_object_object_add(oj, "speeds", json_object_new_int64((int64_t)o->n_speeds));
+            json_object_object_add(oj, "frequencies", json_object_new_int64((int64_t)o->n_freq));
+            json_object_object_add(oj, "f_zero", json_object_new_string(
+                "not repeated: the constant load of periodic_response.csv"));
+            json_object_object_add(oj, "integrand_evaluations",
+                                   json_object_new_int64((int64_t)o->n_eval));
+            json_object_object_add(oj, "solve_s", jdouble(o->seconds));
+            json_object_object_add(mj, "periodic_oscillating", oj);
+        }
         if (res->mov.n_response == 0)
             json_object_object_add(mj, "response", json_object_new_string(
                 "not computed: the undamped steady state is not unique past the critical speed"));
@@ -1203,6 +1312,9 @@ static void print_summary(const char *dir, const ft_study *study, const case_res
                100 * res->cross.worst_a, res->cross.worst_phase_a, 100 * res->cross.worst_static,
                100 * res->cross.worst_b, 100 * res->cross.worst_c, res->cross.worst_c_db,
                res->cross.c_bands_inside, res->cross.c_bands, 100 * res->cross.worst_d);
+    if (res->has_osc)
+        printf("  periodic track, oscillating load: %zu speeds x %zu frequencies in %.1f s\n",
+               res->osc.n_speeds, res->osc.n_freq, res->osc.seconds);
     if (res->has_rec)
         for (size_t i = 0; i < res->rec.n_resonances; i++)
             printf("  resonance %-20s %9.3f Hz  |alpha| %.4g m/N  (%s)\n",
@@ -1234,6 +1346,7 @@ static ft_status render_case(const char *dir, const char *title, const case_resu
         {r->td != NULL, "contact_vs_speed.gp", "contact_vs_speed"},
         {r->has_cross, "crosscheck.gp", "crosscheck"},
         {r->has_per, "periodic_response.gp", "periodic_response"},
+        {r->has_osc, "periodic_oscillating.gp", "periodic_oscillating"},
         {r->n_profile > 0, "moving_profile.gp", "moving_profile"},
     };
     for (size_t i = 0; i < sizeof plots / sizeof plots[0]; i++) {
@@ -1257,7 +1370,7 @@ static int write_all(const cli_options *o, const ft_study_set *set, case_result 
                      double t_load, double t_solve)
 {
     char err[1024];
-    const double t0 = now_seconds();
+    const double t0 = ft__now_seconds();
     const size_t n = set->n_cases;
     char **dirs = calloc(n, sizeof *dirs);
     ft_stage **stages = calloc(n + 1, sizeof *stages);
@@ -1312,7 +1425,7 @@ static int write_all(const cli_options *o, const ft_study_set *set, case_result 
             struct json_object *tm = json_object_new_object();
             json_object_object_add(tm, "load_s", jdouble(t_load));
             json_object_object_add(tm, "analyses_s", jdouble(t_solve));
-            json_object_object_add(tm, "write_s", jdouble(now_seconds() - t0));
+            json_object_object_add(tm, "write_s", jdouble(ft__now_seconds() - t0));
             json_object_object_add(runs[c], "timings", tm);
             if (stage_json(stages[c], "run.json", runs[c]) != 0)
                 rc = EXIT_NUMERIC;
@@ -1399,7 +1512,7 @@ out:
 
 static int command_run(const cli_options *o, int write)
 {
-    const double t0 = now_seconds();
+    const double t0 = ft__now_seconds();
     ft_study_set set;
     ft_diag diag;
     ft_status st = ft_study_load(o->study, o->overrides, o->n_overrides, &set, &diag);
@@ -1413,7 +1526,7 @@ static int command_run(const cli_options *o, int write)
         fprintf(stderr, "%s\n", line);
         return st == FT_ERR_NOMEM ? EXIT_NUMERIC : EXIT_USAGE;
     }
-    const double t_load = now_seconds() - t0;
+    const double t_load = ft__now_seconds() - t0;
     int rc = 0;
     if (!write) {
         for (size_t c = 0; c < set.n_cases && rc == 0; c++) {
@@ -1446,7 +1559,7 @@ static int command_run(const cli_options *o, int write)
         ft_study_set_free(&set);
         return EXIT_NUMERIC;
     }
-    const double t1 = now_seconds();
+    const double t1 = ft__now_seconds();
     for (size_t c = 0; c < set.n_cases && rc == 0; c++) {
         char label[96];
         if (set.is_compare)
@@ -1456,7 +1569,7 @@ static int command_run(const cli_options *o, int write)
         rc = run_case(o->study, set.is_sweep || set.is_compare ? label : NULL,
                       &set.cases[c].study, set.is_compare, &res[c]);
     }
-    const double t_solve = now_seconds() - t1;
+    const double t_solve = ft__now_seconds() - t1;
     if (rc == 0)
         rc = write_all(o, &set, res, t_load, t_solve);
     for (size_t c = 0; c < set.n_cases; c++) {
@@ -1477,6 +1590,7 @@ static int command_run(const cli_options *o, int write)
         free(res[c].sup_gap);
         ft_crosscheck_result_free(&res[c].cross);
         ft_moving_periodic_result_free(&res[c].per);
+        ft_moving_periodic_result_free(&res[c].osc);
         for (size_t h = 0; h < res[c].n_hist; h++)
             fclose(res[c].hist[h]);
     }
@@ -1500,6 +1614,7 @@ int main(int argc, char **argv)
     if (parse_args(argc, argv, &o) != 0) {
         rc = EXIT_USAGE;
     } else if (!strcmp(o.command, "run")) {
+        progress_on = !o.quiet && isatty(STDERR_FILENO);
         rc = command_run(&o, 1);
     } else if (!strcmp(o.command, "check")) {
         rc = command_run(&o, 0);

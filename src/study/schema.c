@@ -956,11 +956,26 @@ static ft_status parse_receptance(vctx *c, const ft__ynode *n, ft_study_receptan
 }
 
 static const char *const moving_keys[] = {"speed", "frequency", "F0", "F", "dimensionless",
-                                          NULL};
+                                          "periodic_oscillating", NULL};
 static const char *const speed_keys[] = {"min", "max", "points", "unit", NULL};
 static const char *const freq_keys[] = {"min", "max", "points", NULL};
 static const char *const speed_units[] = {"m/s", "km/h", NULL};
 static const char *const booleans[] = {"false", "true", NULL};
+
+/* An optional `true` / `false` key of a mapping: *out is left as it is when the key is absent. */
+static ft_status bool_key(vctx *c, const ft__ynode *map, const char *key, int *out)
+{
+    const ft__ynode *v = ft__ymap_get(map, key);
+    if (!v)
+        return FT_OK;
+    int idx = *out;
+    size_t mark = push_key(c, key);
+    const ft_status st = as_word(c, v, "value", booleans, &idx);
+    pop(c, mark);
+    if (st == FT_OK)
+        *out = idx;
+    return st;
+}
 
 /* {min, max, points}: min >= 0, max >= min (> min when points > 1), points >= 1. */
 static ft_status parse_range(vctx *c, const ft__ynode *n, const char *const *keys, double scale,
@@ -1004,6 +1019,30 @@ static ft_status parse_range(vctx *c, const ft__ynode *n, const char *const *key
     *lo *= scale;
     *hi *= scale;
     return FT_OK;
+}
+
+/* With periodic_oscillating, a discrete layout is also solved as a periodic track under the
+ * oscillating load at every (speed, frequency > 0) of the grid, serially, 20-40 ms a point
+ * (docs/study-format.md):
+ * more than FT_STUDY_MAX_PERIODIC_POINTS points are refused rather than left to run for
+ * minutes. n is the moving_load mapping. */
+static ft_status check_periodic_oscillating(vctx *c, const ft__ynode *n, const ft_study_moving *m)
+{
+    const size_t nf = m->f_max > 0.0 ? (m->f_min > 0.0 ? m->f_points : m->f_points - 1) : 0;
+    const ft__ynode *fr = ft__ymap_get(n, "frequency");
+    if (!m->periodic_oscillating || !fr || nf == 0
+        || m->speed_points * nf <= FT_STUDY_MAX_PERIODIC_POINTS)
+        return FT_OK;
+    size_t mark = push_key(c, "frequency");
+    ft_status st = key_fail(c, fr, "points",
+                            "too many points for the periodic track under the oscillating load: "
+                            "%zu speeds x %zu frequencies > 0 = %zu (speed, frequency) points, "
+                            "at most %d (each takes 20-40 ms; use fewer speed or frequency "
+                            "points)",
+                            m->speed_points, nf, m->speed_points * nf,
+                            FT_STUDY_MAX_PERIODIC_POINTS);
+    pop(c, mark);
+    return st;
 }
 
 static ft_status parse_moving(vctx *c, const ft__ynode *n, ft_study_moving *m)
@@ -1054,16 +1093,9 @@ static ft_status parse_moving(vctx *c, const ft__ynode *n, ft_study_moving *m)
     if (!has)
         m->F = 1.0;
     m->dimensionless = 1;
-    if ((v = ft__ymap_get(n, "dimensionless"))) {
-        int idx = 1;
-        size_t mark = push_key(c, "dimensionless");
-        st = as_word(c, v, "value", booleans, &idx);
-        pop(c, mark);
-        if (st != FT_OK)
-            return st;
-        m->dimensionless = idx;
-    }
-    return FT_OK;
+    if ((st = bool_key(c, n, "dimensionless", &m->dimensionless)) != FT_OK)
+        return st;
+    return bool_key(c, n, "periodic_oscillating", &m->periodic_oscillating);
 }
 
 static const char *const td_keys[] = {"speeds", "vehicle", "rail_surface", "track_length", "dt",
@@ -1326,6 +1358,8 @@ static ft_status parse_analyses(vctx *c, const ft__ynode *n, ft_study *s)
     if ((v = ft__ymap_get(n, "moving_load"))) {
         size_t mark = push_key(c, "moving_load");
         st = parse_moving(c, v, &s->moving);
+        if (st == FT_OK && s->layout.kind != FT_LAYOUT_CONTINUOUS)
+            st = check_periodic_oscillating(c, v, &s->moving);
         pop(c, mark);
         if (st != FT_OK)
             return st;

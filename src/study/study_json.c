@@ -266,6 +266,8 @@ static struct json_object *moving_json(const ft_study_moving *m)
         fr = NULL;
         bad |= put_num(o, "F0", m->F0) | put_num(o, "F", m->F);
         bad |= put_obj(o, "dimensionless", json_object_new_boolean(m->dimensionless));
+        bad |= put_obj(o, "periodic_oscillating",
+                       json_object_new_boolean(m->periodic_oscillating));
     }
     json_object_put(sp);
     json_object_put(fr);

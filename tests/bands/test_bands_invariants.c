@@ -13,24 +13,10 @@
 #include <stdio.h>
 
 #include "floqtrack/floqtrack.h"
+#include "ft_test.h"
 
-static int failures;
-
-static void check(const char *what, double got, double want, double tol)
-{
-    const double err = fabs(got - want) / fmax(fabs(want), 1e-300);
-    if (!(err <= tol)) {
-        printf("FAIL %s: got %.15g want %.15g (rel %.2e > %.1e)\n", what, got, want, err, tol);
-        failures++;
-    }
-}
-
-static const ft_rail uic60 = {.beam = FT_BEAM_TIMOSHENKO, .E = 2.1e11, .second_moment = 3.055e-5,
-                              .mass = 60.0, .A = 7.69e-3, .G = 8.1e10, .kappa = 0.4,
-                              .loss_factor = 0.02};
-static const ft_support chain = {.kind = FT_SUPPORT_ELASTIC, .pad = {120e6, 0.25, 0.0},
-                                 .has_sleeper = 1, .sleeper_mass = 140.0, .has_ballast = 1,
-                                 .ballast = {50e6, 1.0, 0.0}};
+static const ft_rail uic60 = FTT_UIC60;
+static const ft_support chain = FTT_CHAIN;
 
 static void cut_invariance(const ft_layout *layout, const ft_support *s, double cut_a,
                            double cut_b, const char *name)
@@ -38,28 +24,25 @@ static void cut_invariance(const ft_layout *layout, const ft_support *s, double 
     ft_cell cell;
     char err[256];
     if (ft_cell_build(&cell, &uic60, s, NULL, layout, err, sizeof err) != FT_OK) {
-        printf("FAIL %s: %s\n", name, err);
-        failures++;
+        ftt_fail("%s: %s", name, err);
         return;
     }
     ft_floquet *fa = NULL, *fb = NULL;
     ft_floquet_options oa = {.f_max_hz = 5000, .force_cut = 1, .cut_x = cut_a};
     ft_floquet_options ob = {.f_max_hz = 5000, .force_cut = 1, .cut_x = cut_b};
     if (ft_floquet_create(&fa, &cell, &oa) != FT_OK || ft_floquet_create(&fb, &cell, &ob) != FT_OK) {
-        printf("FAIL %s: create\n", name);
-        failures++;
+        ftt_fail("%s: create", name);
     } else {
         for (double f = 20.0; f < 5000.0; f *= 1.13) {
             ft_bloch_wave wa[2], wb[2];
             if (ft_floquet_solve(fa, 2 * M_PI * f, 0, wa) != FT_OK
                 || ft_floquet_solve(fb, 2 * M_PI * f, 0, wb) != FT_OK) {
-                printf("FAIL %s: solve at %g Hz\n", name, f);
-                failures++;
+                ftt_fail("%s: solve at %g Hz", name, f);
                 continue;
             }
             for (size_t k = 0; k < ft_floquet_wave_count(fa); k++) {
                 const double scale = cabs(wa[k].z) + 2.0;
-                check(name, cabs(wa[k].z - wb[k].z) / scale + 1.0, 1.0, 1e-9);
+                ftt_rel(name, cabs(wa[k].z - wb[k].z) / scale + 1.0, 1.0, 1e-9);
             }
         }
     }
@@ -99,21 +82,13 @@ int main(void)
         if (!w[0].propagating)
             continue;
         seen++;
-        if (creal(w[0].mu) != 0.0) {
-            printf("FAIL undamped propagating wave has Re mu = %g\n", creal(w[0].mu));
-            failures++;
-        }
+        ftt_expect(creal(w[0].mu) == 0.0, "undamped propagating wave has Re mu = %g",
+                   creal(w[0].mu));
         const double db = -20.0 / log(10.0) * creal(wd[0].mu) / 0.6;
-        if (!(db >= 0.0 && db < 1e-6)) {
-            printf("FAIL decay with loss 1e-9 at %g Hz: %g dB/m\n", f, db);
-            failures++;
-        }
-        check("phase with vanishing damping", cimag(wd[0].mu), cimag(w[0].mu), 1e-6);
+        ftt_expect(db >= 0.0 && db < 1e-6, "decay with loss 1e-9 at %g Hz: %g dB/m", f, db);
+        ftt_rel("phase with vanishing damping", cimag(wd[0].mu), cimag(w[0].mu), 1e-6);
     }
-    if (seen < 5) {
-        printf("FAIL expected a passing band between 200 and 900 Hz (%d points)\n", seen);
-        failures++;
-    }
+    ftt_expect(seen >= 5, "expected a passing band between 200 and 900 Hz (%d points)", seen);
     ft_floquet_destroy(fq);
     ft_cell_free(&cell);
 
@@ -123,19 +98,16 @@ int main(void)
     ft_bands_request req = {.f_min = 10, .f_max = 3000, .f_step = 10};
     ft_bands_result res;
     if (ft_bands_plan_create(&plan, &cell, &req) != FT_OK || ft_bands_execute(plan, &res) != FT_OK) {
-        printf("FAIL bands: %s\n", ft_bands_errmsg(plan));
-        failures++;
+        ftt_fail("bands: %s", ft_bands_errmsg(plan));
     } else {
         const double fpp = ft_pinned_pinned_hz(&uic60, 0.6, 1);
         double best = INFINITY;
         for (size_t i = 0; i + 1 < res.n_bands; i++)
             if (fabs(res.bands[i].f_hi_hz - fpp) < fabs(best - fpp))
                 best = res.bands[i].f_hi_hz;
-        check("band edge at the pinned-pinned frequency", best, fpp, 1e-10);
-        if (!(fpp > 800.0 && fpp < 1100.0)) {
-            printf("FAIL UIC60 pinned-pinned at 0.6 m should be about 1 kHz: %g\n", fpp);
-            failures++;
-        }
+        ftt_rel("band edge at the pinned-pinned frequency", best, fpp, 1e-10);
+        ftt_expect(fpp > 800.0 && fpp < 1100.0,
+                   "UIC60 pinned-pinned at 0.6 m should be about 1 kHz: %g", fpp);
         ft_bands_result_free(&res);
     }
     ft_bands_plan_destroy(plan);
@@ -147,28 +119,22 @@ int main(void)
     ft_spring fnd = {.stiffness = 1e8, .loss_factor = 0.1};
     ft_layout cont = {.kind = FT_LAYOUT_CONTINUOUS, .period = 1.0};
     if (ft_cell_build(&cell, &eb, NULL, &fnd, &cont, NULL, 0) != FT_OK) {
-        printf("FAIL continuous cell\n");
-        failures++;
+        ftt_fail("continuous cell");
     } else {
         ft_bands_request r2 = {.f_min = 10, .f_max = 500, .f_step = 5};
         if (ft_bands_plan_create(&plan, &cell, &r2) != FT_OK || ft_bands_execute(plan, &res) != FT_OK) {
-            printf("FAIL continuous bands: %s\n", ft_bands_errmsg(plan));
-            failures++;
+            ftt_fail("continuous bands: %s", ft_bands_errmsg(plan));
         } else {
             if (res.n_bands != 2 || res.bands[0].kind != FT_BAND_STOP) {
-                printf("FAIL continuous: expected stop then pass, got %zu bands\n", res.n_bands);
-                failures++;
+                ftt_fail("continuous: expected stop then pass, got %zu bands", res.n_bands);
             } else {
-                check("Winkler cut-on", res.bands[1].f_lo_hz, sqrt(1e8 / 60.0) / (2 * M_PI), 1e-10);
+                ftt_rel("Winkler cut-on", res.bands[1].f_lo_hz, sqrt(1e8 / 60.0) / (2 * M_PI),
+                        1e-10);
             }
             ft_bands_result_free(&res);
         }
         ft_bands_plan_destroy(plan);
         ft_cell_free(&cell);
     }
-    if (failures)
-        printf("%d failures\n", failures);
-    else
-        printf("bands invariants: all checks passed\n");
-    return failures ? 1 : 0;
+    return ftt_summary("bands invariants");
 }

@@ -16,21 +16,15 @@
 #include <stdlib.h>
 
 #include "floqtrack/floqtrack.h"
+#include "ft_test.h"
 
-static int failures;
-
-static const ft_rail uic60 = {.beam = FT_BEAM_TIMOSHENKO, .E = 2.1e11, .second_moment = 3.055e-5,
-                              .mass = 60.0, .A = 7.69e-3, .G = 8.1e10, .kappa = 0.4,
-                              .loss_factor = 0.02};
-static const ft_support chain = {.kind = FT_SUPPORT_ELASTIC, .pad = {120e6, 0.25, 0.0},
-                                 .has_sleeper = 1, .sleeper_mass = 140.0, .has_ballast = 1,
-                                 .ballast = {50e6, 1.0, 0.0}};
+static const ft_rail uic60 = FTT_UIC60;
+static const ft_support chain = FTT_CHAIN;
 
 static double complex eval1(ft_receptance_plan *p, double f, double complex *out, size_t n)
 {
     if (ft_receptance_eval(p, 2 * M_PI * f, 0, out) != FT_OK) {
-        printf("FAIL eval at %g Hz: %s\n", f, ft_receptance_errmsg(p));
-        failures++;
+        ftt_fail("eval at %g Hz: %s", f, ft_receptance_errmsg(p));
         for (size_t i = 0; i < n; i++)
             out[i] = NAN;
     }
@@ -52,10 +46,8 @@ static void supercell(ft_cell *cell, int n, const ft_support *bad, int missing)
     ft_layout lay = {.kind = FT_LAYOUT_CUSTOM, .period = 0.6 * n, .n_custom = (size_t)k,
                      .custom = sup};
     char err[200];
-    if (ft_cell_build(cell, &uic60, &chain, NULL, &lay, err, sizeof err) != FT_OK) {
-        printf("FAIL supercell: %s\n", err);
-        failures++;
-    }
+    if (ft_cell_build(cell, &uic60, &chain, NULL, &lay, err, sizeof err) != FT_OK)
+        ftt_fail("supercell: %s", err);
     free(sup);
 }
 
@@ -73,8 +65,7 @@ int main(void)
         ft_receptance_plan *a = NULL, *b = NULL;
         ft_receptance_plan_create(&a, &cell, xl, 2, xr, 4, 5000);
         if (ft_receptance_plan_create_defects(&b, &cell, &d, 1, xl, 2, xr, 4, 5000) != FT_OK) {
-            printf("FAIL defect plan: %s\n", ft_receptance_errmsg(b));
-            failures++;
+            ftt_fail("defect plan: %s", ft_receptance_errmsg(b));
         } else {
             double worst = 0.0;
             for (double f = 10.0; f < 5000.0; f *= 1.17) {
@@ -85,10 +76,7 @@ int main(void)
                     worst = fmax(worst, cabs(ra[i] - rb[i]) / cabs(ra[i]));
             }
             printf("zero-size defect vs regular track: worst %.2e\n", worst);
-            if (!(worst < 1e-10)) {
-                printf("FAIL zero-size defect differs by %.2e\n", worst);
-                failures++;
-            }
+            ftt_expect(worst < 1e-10, "zero-size defect differs by %.2e", worst);
         }
         ft_receptance_plan_destroy(a);
         ft_receptance_plan_destroy(b);
@@ -106,8 +94,7 @@ int main(void)
         ft_receptance_plan *pd = NULL;
         const double xs[2] = {0.0, 0.3}; /* above the defective sleeper, and next to it */
         if (ft_receptance_plan_create_defects(&pd, &cell, &d, 1, xs, 2, xs, 2, 5000) != FT_OK) {
-            printf("FAIL %s plan: %s\n", cases[c].name, ft_receptance_errmsg(pd));
-            failures++;
+            ftt_fail("%s plan: %s", cases[c].name, ft_receptance_errmsg(pd));
             continue;
         }
         double prev_err = INFINITY;
@@ -132,20 +119,14 @@ int main(void)
                 for (int i = 0; i < 4; i++) {
                     const double e = cabs(a[i] - b[i]) / cabs(a[i]);
                     worst = fmax(worst, e);
-                    if (e > bound) {
-                        printf("FAIL %s N=%d at %.1f Hz: %.2e > bound %.2e\n", cases[c].name,
+                    ftt_expect(!(e > bound), "%s N=%d at %.1f Hz: %.2e > bound %.2e", cases[c].name,
                                Ns[k], f, e, bound);
-                        failures++;
-                    }
                 }
                 bound_worst = fmax(bound_worst, bound);
             }
             printf("%s sleeper vs supercell N=%d: worst %.2e (bound up to %.2e)\n",
                    cases[c].name, Ns[k], worst, bound_worst);
-            if (!(worst < prev_err)) {
-                printf("FAIL %s: no convergence with N\n", cases[c].name);
-                failures++;
-            }
+            ftt_expect(worst < prev_err, "%s: no convergence with N", cases[c].name);
             prev_err = worst;
             ft_receptance_plan_destroy(ps);
             ft_cell_free(&sc);
@@ -161,30 +142,22 @@ int main(void)
         ft_receptance_plan_create_defects(&pd, &cell, &d, 1, &x0, 1, &x0, 1, 5000);
         double modes[16];
         size_t nm = 0;
-        if (ft_receptance_defect_modes(pd, 20.0, 3000.0, 3000, modes, 16, &nm) != FT_OK) {
-            printf("FAIL defect modes: %s\n", ft_receptance_errmsg(pd));
-            failures++;
-        }
+        if (ft_receptance_defect_modes(pd, 20.0, 3000.0, 3000, modes, 16, &nm) != FT_OK)
+            ftt_fail("defect modes: %s", ft_receptance_errmsg(pd));
         printf("missing sleeper: %zu localised modes:", nm);
         for (size_t i = 0; i < nm; i++)
             printf(" %.4f Hz", modes[i]);
         printf("\n");
-        if (nm == 0) {
-            printf("FAIL a missing sleeper should trap at least one mode in a stopping band\n");
-            failures++;
-        }
+        ftt_expect(nm > 0, "a missing sleeper should trap at least one mode in a stopping band");
         for (size_t i = 0; i < nm; i++) {
             ft_bloch_wave w[2];
             ft_floquet_solve(fq, 2 * M_PI * modes[i], 1, w);
-            if (w[0].propagating || w[1].propagating) {
-                printf("FAIL mode %.4f Hz lies in a passing band\n", modes[i]);
-                failures++;
-            }
+            ftt_expect(!w[0].propagating && !w[1].propagating,
+                       "mode %.4f Hz lies in a passing band", modes[i]);
         }
         ft_receptance_plan_destroy(pd);
     }
     ft_floquet_destroy(fq);
     ft_cell_free(&cell);
-    printf(failures ? "%d failures\n" : "defects: all checks passed\n", failures);
-    return failures ? 1 : 0;
+    return ftt_summary("defects");
 }

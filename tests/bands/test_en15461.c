@@ -8,15 +8,15 @@
 #include <stdio.h>
 
 #include "floqtrack/receptance.h"
+#include "ft_test.h"
 
 int main(void)
 {
     const double *s;
     const size_t n = ft_en15461_positions(&s);
-    int failures = 0;
     if (n != 29 || s[0] != 0.0 || s[n - 1] != 66.0) {
-        printf("FAIL positions: %zu, last %g\n", n, s[n - 1]);
-        return 1;
+        ftt_fail("positions: %zu, last %g", n, s[n - 1]);
+        return ftt_summary("en15461");
     }
     const double d = 0.6;
     double x[29], a2[29];
@@ -40,15 +40,10 @@ int main(void)
         const double got = ft_en15461_decay(x, a2, n);
         const double truth = 20.0 / log(10.0) * beta;
         printf("beta %-6g estimator %.12g dB/m (true decay %.12g)\n", beta, got, truth);
-        if (!(fabs(got - want) <= 1e-14 * want)) {
-            printf("FAIL beta %g: %.17g vs %.17g\n", beta, got, want);
-            failures++;
-        }
-        if (beta == 0.001 && !(fabs(got - truth) > 0.01 * truth)) {
-            printf("FAIL the estimator should differ from the true decay at low decay\n");
-            failures++;
-        }
+        ftt_expect(fabs(got - want) <= 1e-14 * want, "beta %g: %.17g vs %.17g", beta, got, want);
+        if (beta == 0.001)
+            ftt_expect(fabs(got - truth) > 0.01 * truth,
+                       "the estimator should differ from the true decay at low decay");
     }
-    printf(failures ? "%d failures\n" : "en15461: all checks passed\n", failures);
-    return failures ? 1 : 0;
+    return ftt_summary("en15461");
 }

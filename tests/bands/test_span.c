@@ -10,17 +10,7 @@
 #include <stdio.h>
 
 #include "floquet/span.h"
-
-static int failures;
-
-static void check(const char *what, double got, double want, double tol)
-{
-    const double err = fabs(got - want) / fmax(fabs(want), 1e-300);
-    if (!(err <= tol)) {
-        printf("FAIL %s: got %.15g want %.15g (rel %.2e > %.1e)\n", what, got, want, err, tol);
-        failures++;
-    }
-}
+#include "ft_test.h"
 
 static void mul4(const double complex *X, const double complex *Y, double complex *Z)
 {
@@ -62,8 +52,7 @@ static double complex det4(const double complex *M)
 
 int main(void)
 {
-    ft_rail rail = {.beam = FT_BEAM_TIMOSHENKO, .E = 2.1e11, .second_moment = 3.055e-5,
-                    .mass = 60.0, .A = 7.69e-3, .G = 8.1e10, .kappa = 0.4, .loss_factor = 0.02};
+    ft_rail rail = FTT_UIC60;
     const ft_beam_theory theories[] = {FT_BEAM_EULER_BERNOULLI, FT_BEAM_RAYLEIGH,
                                        FT_BEAM_TIMOSHENKO};
     for (int t = 0; t < 3; t++) {
@@ -85,23 +74,19 @@ int main(void)
                     for (int k = 0; k < 4; k++)
                         bound += cabs(T1[4 * i + k]) * cabs(T2[4 * k + j]);
                     const double e = cabs(T12[4 * i + j] - T[4 * i + j]) / bound;
-                    if (!(e < 1e-13)) {
-                        printf("FAIL %s %g Hz T(L1)T(L2) entry %d,%d: %.3e of its terms\n",
+                    ftt_expect(e < 1e-13, "%s %g Hz T(L1)T(L2) entry %d,%d: %.3e of its terms",
                                ft_beam_theory_name(rail.beam), freqs[fi], i, j, e);
-                        failures++;
-                    }
                 }
-            check("det T = 1", cabs(det4(T)), 1.0, 1e-11);
+            ftt_rel("det T = 1", cabs(det4(T)), 1.0, 1e-11);
             double complex D[16];
             if (ft__span_stiffness(&b, 0.6, D, NULL) != 0) {
-                printf("FAIL span stiffness singular\n");
-                failures++;
+                ftt_fail("span stiffness singular");
                 continue;
             }
             for (int i = 0; i < 4; i++)
                 for (int j = i + 1; j < 4; j++) {
                     const double s = cabs(D[4 * i + i]) + cabs(D[4 * j + j]);
-                    check("D symmetric", cabs(D[4 * i + j] - D[4 * j + i]) / s + 1.0, 1.0, 1e-12);
+                    ftt_rel("D symmetric", cabs(D[4 * i + j] - D[4 * j + i]) / s + 1.0, 1.0, 1e-12);
                 }
         }
         /* static limit */
@@ -112,15 +97,11 @@ int main(void)
                                ? 12.0 * EI / (rail.kappa * rail.G * rail.A * L * L) : 0.0;
         double complex D[16];
         ft__span_stiffness(&b, L, D, NULL);
-        check("k_ww", creal(D[0]), 12.0 * EI / (L * L * L * (1.0 + phi)), 1e-9);
-        check("k_wpsi", creal(D[1]), 6.0 * EI / (L * L * (1.0 + phi)), 1e-9);
-        check("k_psipsi", creal(D[5]), (4.0 + phi) * EI / (L * (1.0 + phi)), 1e-9);
-        check("k_psi_psiR", creal(D[7]), (2.0 - phi) * EI / (L * (1.0 + phi)), 1e-9);
-        check("k_w_wR", creal(D[2]), -12.0 * EI / (L * L * L * (1.0 + phi)), 1e-9);
+        ftt_rel("k_ww", creal(D[0]), 12.0 * EI / (L * L * L * (1.0 + phi)), 1e-9);
+        ftt_rel("k_wpsi", creal(D[1]), 6.0 * EI / (L * L * (1.0 + phi)), 1e-9);
+        ftt_rel("k_psipsi", creal(D[5]), (4.0 + phi) * EI / (L * (1.0 + phi)), 1e-9);
+        ftt_rel("k_psi_psiR", creal(D[7]), (2.0 - phi) * EI / (L * (1.0 + phi)), 1e-9);
+        ftt_rel("k_w_wR", creal(D[2]), -12.0 * EI / (L * L * L * (1.0 + phi)), 1e-9);
     }
-    if (failures)
-        printf("%d failures\n", failures);
-    else
-        printf("span: all checks passed\n");
-    return failures ? 1 : 0;
+    return ftt_summary("span");
 }

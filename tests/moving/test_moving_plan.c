@@ -40,8 +40,8 @@ static void check_map_consistency(const char *name, const ft_rail *r, const ft_s
     if (st == FT_OK) {
         st = ft_moving_continuous_execute(plan, &res);
     }
-    if (!mt_check(st == FT_OK && res.n_regions == nv * nf, "%s: region map %zu x %zu", name, nv,
-                  nf)) {
+    if (!ftt_check(st == FT_OK && res.n_regions == nv * nf, "%s: region map %zu x %zu", name, nv,
+                   nf)) {
         ft_moving_continuous_plan_destroy(plan);
         return;
     }
@@ -87,8 +87,8 @@ static void check_map_consistency(const char *name, const ft_rail *r, const ft_s
         }
     }
     printf(" (%.3f s for the map)\n", res.regions_seconds);
-    mt_check(bad == 0, "%s: %zu label changes, %zu boundary crossings, %zu inconsistent", name,
-             changes, crossings, bad);
+    ftt_check(bad == 0, "%s: %zu label changes, %zu boundary crossings, %zu inconsistent", name,
+              changes, crossings, bad);
     ft_moving_continuous_result_free(&res);
     ft_moving_continuous_plan_destroy(plan);
 }
@@ -99,7 +99,7 @@ static void check_damping_migration(const char *name, const ft_rail *r0, double 
     ft_rail r = *r0;
     /* viscous damping h (omega + k V) acts on the ground-frame frequency with the right sign
      * at every k; a constant loss factor does not where omega + k V < 0 (docs, section 6) */
-    ft_spring und = mt_foundation(0.0, 0.0);
+    ft_spring und = ftt_winkler(0.0, 0.0);
     und.stiffness = c;
     ft_spring dmp = und;
     dmp.damping = 1e-6 * sqrt(und.stiffness * r.mass);
@@ -126,20 +126,20 @@ static void check_damping_migration(const char *name, const ft_rail *r0, double 
             behind++;
         }
     }
-    mt_check(ok && ahead == pt.n_ahead && behind == pt.n_behind,
-             "%s V = %.0f m/s f = %.0f Hz: %s; with damping %d roots go to Im k < 0 (ahead), "
-             "%d to Im k > 0 (behind)", name, V, f_hz, ft_moving_region_name(pt.region), ahead,
-             behind);
+    ftt_check(ok && ahead == pt.n_ahead && behind == pt.n_behind,
+              "%s V = %.0f m/s f = %.0f Hz: %s; with damping %d roots go to Im k < 0 (ahead), "
+              "%d to Im k > 0 (behind)", name, V, f_hz, ft_moving_region_name(pt.region), ahead,
+              behind);
 }
 
 int main(void)
 {
-    ft_rail eb = mt_rail(FT_BEAM_EULER_BERNOULLI);
-    ft_rail tm = mt_rail(FT_BEAM_TIMOSHENKO);
-    ft_spring fnd = mt_foundation(0.0, 0.0);
+    ft_rail eb = ftt_uic60e1(FT_BEAM_EULER_BERNOULLI);
+    ft_rail tm = ftt_uic60e1(FT_BEAM_TIMOSHENKO);
+    ft_spring fnd = ftt_winkler(0.0, 0.0);
     ft_moving_scales sc;
     ft_moving_continuous_scales(&eb, &fnd, &sc);
-    double fc = sc.omega_rad_s / (2.0 * MT_PI);
+    double fc = sc.omega_rad_s / (2.0 * FTT_PI);
 
     /* 1. region labels consistent with the boundaries */
     check_map_consistency("EB", &eb, &fnd, 2.5 * sc.speed_m_s, 6.0 * fc, 60, 200);
@@ -149,7 +149,7 @@ int main(void)
     ft_moving_scales sg;
     ft_moving_continuous_scales(&tm, &fg, &sg);
     check_map_consistency("Timoshenko V_G = 0.5", &tm, &fg, 4.0 * sg.speed_m_s,
-                          3.0 * sg.omega_rad_s / (2.0 * MT_PI), 80, 300);
+                          3.0 * sg.omega_rad_s / (2.0 * FTT_PI), 80, 300);
 
     /* 2. ahead / behind vs limiting absorption */
     check_damping_migration("EB", &eb, fnd.stiffness, 0.0, 2.0 * fc);
@@ -168,13 +168,13 @@ int main(void)
         for (int j = 0; j < 5; j++) {
             check_damping_migration("Timoshenko V_G = 0.5", &tm, fg.stiffness,
                                     v0[i] * sg.speed_m_s,
-                                    om[j] * sg.omega_rad_s / (2.0 * MT_PI));
+                                    om[j] * sg.omega_rad_s / (2.0 * FTT_PI));
         }
     }
 
     /* 3. the full plan: boundaries, critical speeds, response */
     {
-        ft_spring fd = mt_foundation(0.1, 1.0e4);
+        ft_spring fd = ftt_winkler(0.1, 1.0e4);
         const double speeds[] = {0.0, 100.0, 400.0, 800.0, 1200.0};
         ft_moving_request rq;
         memset(&rq, 0, sizeof rq);
@@ -191,11 +191,12 @@ int main(void)
         ft_status st = ft_moving_continuous_plan_create(&plan, &eb, &fd, &rq);
         ft_moving_continuous_result res;
         st = st == FT_OK ? ft_moving_continuous_execute(plan, &res) : st;
-        mt_check(st == FT_OK, "EB plan with all outputs: status %d", (int)st);
+        ftt_check(st == FT_OK, "EB plan with all outputs: status %d", (int)st);
         if (st == FT_OK) {
-            mt_check(res.n_regions == 155 && res.n_response == 155 && res.regions[31].speed_m_s == 100.0
-                         && res.regions[31].f_hz == 0.0 && res.regions[32].f_hz == 20.0,
-                     "grid is speed-major, list speeds kept, range frequencies evenly spaced");
+            ftt_check(res.n_regions == 155 && res.n_response == 155
+                          && res.regions[31].speed_m_s == 100.0 && res.regions[31].f_hz == 0.0
+                          && res.regions[32].f_hz == 20.0,
+                      "grid is speed-major, list speeds kept, range frequencies evenly spaced");
             int contiguous = res.n_curves > 0;
             size_t next = 0;
             double worst = 0.0;
@@ -213,16 +214,16 @@ int main(void)
                 }
             }
             contiguous &= next == res.n_boundary;
-            mt_check(contiguous, "%zu boundary curves, %zu points, ids contiguous", res.n_curves,
-                     res.n_boundary);
-            mt_check(worst <= 1e-10, "every polyline point is a double root: max residual %.3g "
-                     "(tol 1e-10)", worst);
+            ftt_check(contiguous, "%zu boundary curves, %zu points, ids contiguous", res.n_curves,
+                      res.n_boundary);
+            ftt_check(worst <= 1e-10, "every polyline point is a double root: max residual %.3g "
+                      "(tol 1e-10)", worst);
             ft_moving_critical_speed cs[4];
             size_t n = 0;
             ft_moving_continuous_critical_speeds(&eb, &fd, cs, 4, &n);
-            mt_check(res.n_critical == n && n == 1 && res.critical[0].speed_m_s == cs[0].speed_m_s,
-                     "plan critical speeds = direct (%zu)", res.n_critical);
-            mt_check(res.n_cut_on == 1 && res.cut_on[0].Omega == 1.0, "plan cut-on = 1");
+            ftt_check(res.n_critical == n && n == 1 && res.critical[0].speed_m_s == cs[0].speed_m_s,
+                      "plan critical speeds = direct (%zu)", res.n_critical);
+            ftt_check(res.n_cut_on == 1 && res.cut_on[0].Omega == 1.0, "plan cut-on = 1");
             double worst_r = 0.0;
             for (size_t i = 0; i < res.n_response; i += 7) {
                 const ft_moving_response_point *p = &res.response[i];
@@ -231,16 +232,16 @@ int main(void)
                 ft_moving_continuous_response(&eb, &fd, p->speed_m_s, p->f_hz, 2.0e4, &xi0, 1, &w);
                 worst_r = fmax(worst_r, cabs(w - p->w_m) / cabs(w));
                 worst_r = fmax(worst_r, fabs(cabs(w) - p->abs_w_under_load_m) / cabs(w));
-                double ph = carg(w) * 180.0 / MT_PI;
+                double ph = carg(w) * 180.0 / FTT_PI;
                 worst_r = fmax(worst_r, fabs(ph - p->phase_deg) / 180.0);
             }
-            mt_check(worst_r <= 1e-15, "response map = single-point response (max rel diff %.3g)",
-                     worst_r);
+            ftt_check(worst_r <= 1e-15, "response map = single-point response (max rel diff %.3g)",
+                      worst_r);
             const ft_moving_response_point *p0 = &res.response[0];
-            mt_check(p0->phase_deg <= 0.0 && p0->phase_deg > -90.0,
-                     "static-load phase with damping is a small lag: %.3f deg", p0->phase_deg);
+            ftt_check(p0->phase_deg <= 0.0 && p0->phase_deg > -90.0,
+                      "static-load phase with damping is a small lag: %.3f deg", p0->phase_deg);
             ft_moving_continuous_result_free(&res);
-            mt_check(res.regions == NULL && res.n_regions == 0, "result_free clears the result");
+            ftt_check(res.regions == NULL && res.n_regions == 0, "result_free clears the result");
         }
         ft_moving_continuous_plan_destroy(plan);
     }
@@ -255,7 +256,7 @@ int main(void)
         rq.n_freq = 10;
         rq.f_max_hz = 100.0;
         ft_status st = ft_moving_continuous_check_request(&eb, &fnd, &rq, err, sizeof err);
-        mt_check(st == FT_OK, "a good request passes");
+        ftt_check(st == FT_OK, "a good request passes");
         struct {
             const char *what;
             ft_moving_request rq;
@@ -293,32 +294,32 @@ int main(void)
             ft_moving_continuous_plan *plan = (ft_moving_continuous_plan *)&err;
             ft_status st2 = ft_moving_continuous_plan_create(&plan, &bad[i].rail, &bad[i].fnd,
                                                              &bad[i].rq);
-            mt_check(st == FT_ERR_INVALID && err[0] != '\0' && st2 == FT_ERR_INVALID && !plan,
-                     "refused: %s: \"%s\"", bad[i].what, err);
+            ftt_check(st == FT_ERR_INVALID && err[0] != '\0' && st2 == FT_ERR_INVALID && !plan,
+                      "refused: %s: \"%s\"", bad[i].what, err);
         }
         ft_moving_continuous_plan *plan = NULL;
-        mt_check(ft_moving_continuous_plan_create(&plan, &eb, &fnd, NULL) == FT_ERR_INVALID &&
+        ftt_check(ft_moving_continuous_plan_create(&plan, &eb, &fnd, NULL) == FT_ERR_INVALID &&
                      ft_moving_continuous_plan_create(NULL, &eb, &fnd, &rq) == FT_ERR_INVALID,
-                 "NULL request / plan pointer refused");
+                  "NULL request / plan pointer refused");
         ft_moving_continuous_plan_destroy(NULL);
         ft_moving_continuous_result_free(NULL);
         ft_moving_region_point pt;
-        mt_check(ft_moving_continuous_classify(&eb, &fnd, -1.0, 10.0, &pt) == FT_ERR_INVALID &&
+        ftt_check(ft_moving_continuous_classify(&eb, &fnd, -1.0, 10.0, &pt) == FT_ERR_INVALID &&
                      ft_moving_continuous_classify(&eb, &fnd, 1.0, NAN, &pt) == FT_ERR_INVALID,
-                 "single-point functions refuse negative or NaN (V, f)");
+                  "single-point functions refuse negative or NaN (V, f)");
         /* a default request: regions, boundaries and critical speeds */
         rq.outputs = 0;
         ft_moving_continuous_result res;
         st = ft_moving_continuous_plan_create(&plan, &eb, &fnd, &rq);
         st = st == FT_OK ? ft_moving_continuous_execute(plan, &res) : st;
-        mt_check(st == FT_OK && res.n_regions == 100 && res.n_curves >= 1 && res.n_critical == 1 &&
+        ftt_check(st == FT_OK && res.n_regions == 100 && res.n_curves >= 1 && res.n_critical == 1 &&
                      res.n_response == 0 && res.response == NULL &&
                      strcmp(ft_moving_continuous_errmsg(plan), "") == 0,
-                 "default outputs: regions, boundaries, critical speeds, no response");
+                  "default outputs: regions, boundaries, critical speeds, no response");
         if (st == FT_OK) {
             ft_moving_continuous_result_free(&res);
         }
         ft_moving_continuous_plan_destroy(plan);
     }
-    return mt_summary();
+    return ftt_summary("test_moving_plan");
 }

@@ -129,14 +129,14 @@ static int quad_w(const model *md, double xi, const double *breaks, size_t nbrea
     gsl_integration_workspace_free(ws);
     gsl_integration_workspace_free(cw);
     /* cos part: val0 + i val1; sin part: -i (val2 + i val3) = val3 - i val2 */
-    *w = ((val[0] + MT_I * val[1]) + (val[3] - MT_I * val[2])) / (2.0 * MT_PI);
+    *w = ((val[0] + MT_I * val[1]) + (val[3] - MT_I * val[2])) / (2.0 * FTT_PI);
     return rc;
 }
 
 static void check_against_quadrature(const char *name, ft_rail rail, ft_spring fnd, double V,
                                      double f_hz)
 {
-    model md = {rail, fnd, V, 2.0 * MT_PI * f_hz, 1.0e8}; /* w of order 1 m */
+    model md = {rail, fnd, V, 2.0 * FTT_PI * f_hz, 1.0e8}; /* w of order 1 m */
     double complex k[4];
     size_t nk = 0;
     ft_moving_continuous_roots(&rail, &fnd, V, f_hz, 0, k, &nk);
@@ -149,7 +149,7 @@ static void check_against_quadrature(const char *name, ft_rail rail, ft_spring f
     const double xis[] = {0.0, 0.3, -0.3, 1.0, -1.0, 2.5, -2.5};
     double complex wres[7];
     ft_status st = ft_moving_continuous_response(&rail, &fnd, V, f_hz, md.F, xis, 7, wres);
-    mt_check(st == FT_OK, "%s: residue response status %d", name, (int)st);
+    ftt_check(st == FT_OK, "%s: residue response status %d", name, (int)st);
     double scale = cabs(wres[0]);
     for (size_t i = 0; i < 7; i++) {
         double complex wq;
@@ -157,7 +157,7 @@ static void check_against_quadrature(const char *name, ft_rail rail, ft_spring f
         char what[160];
         snprintf(what, sizeof what, "%s V=%.0f m/s f=%.0f Hz xi=%+.1f m: residues vs quadrature"
                  " (gsl rc %d)", name, V, f_hz, xis[i], rc);
-        mt_close_c(what, wres[i], wq, 1e-8, scale);
+        ftt_close_c(what, wres[i], wq, 1e-8, scale);
     }
 }
 
@@ -169,7 +169,7 @@ static double complex eb_stationary(const ft_rail *r, const ft_spring *f, double
     double complex b4 = (cs - r->mass * omega * omega) / (4.0 * EI);
     /* the fourth root with |arg| < pi/4: the solution decays as exp(-beta (1 +- i) |x|) */
     double complex beta = cpow(b4, 0.25);
-    for (int j = 0; j < 4 && !(fabs(carg(beta)) < MT_PI / 4.0); j++) {
+    for (int j = 0; j < 4 && !(fabs(carg(beta)) < FTT_PI / 4.0); j++) {
         beta *= MT_I;
     }
     return F / (8.0 * EI * beta * beta * beta);
@@ -178,36 +178,36 @@ static double complex eb_stationary(const ft_rail *r, const ft_spring *f, double
 int main(void)
 {
     gsl_set_error_handler_off();
-    ft_rail eb = mt_rail(FT_BEAM_EULER_BERNOULLI);
-    ft_spring fd = mt_foundation(0.2, 0.0);
+    ft_rail eb = ftt_uic60e1(FT_BEAM_EULER_BERNOULLI);
+    ft_spring fd = ftt_winkler(0.2, 0.0);
     ft_moving_scales sc;
     ft_moving_continuous_scales(&eb, &fd, &sc);
-    double fc = sc.omega_rad_s / (2.0 * MT_PI);
+    double fc = sc.omega_rad_s / (2.0 * FTT_PI);
 
     /* 1. V = 0: stationary closed form */
     {
         ft_rail r = eb;
         r.loss_factor = 0.02;
-        ft_spring f = mt_foundation(0.15, 2.0e4);
+        ft_spring f = ftt_winkler(0.15, 2.0e4);
         const double fr[] = {0.0, 0.3 * fc, 0.99 * fc, fc, 1.5 * fc, 5.0 * fc, 40.0 * fc};
         double worst = 0.0;
         for (size_t i = 0; i < sizeof fr / sizeof fr[0]; i++) {
             double xi0 = 0.0;
             double complex w;
             ft_status st = ft_moving_continuous_response(&r, &f, 0.0, fr[i], 1.0, &xi0, 1, &w);
-            double complex want = eb_stationary(&r, &f, 2.0 * MT_PI * fr[i], 1.0);
+            double complex want = eb_stationary(&r, &f, 2.0 * FTT_PI * fr[i], 1.0);
             if (st != FT_OK) {
                 worst = INFINITY;
             }
             worst = fmax(worst, cabs(w - want) / cabs(want));
         }
-        mt_check(worst <= 1e-10, "V = 0 vs stationary closed form F/(8 EI beta^3), 7 frequencies "
-                 "from 0 to 40 f_cut-on: max rel err %.3g (tol 1e-10)", worst);
+        ftt_check(worst <= 1e-10, "V = 0 vs stationary closed form F/(8 EI beta^3), 7 frequencies "
+                  "from 0 to 40 f_cut-on: max rel err %.3g (tol 1e-10)", worst);
     }
 
     /* 2. the 1/sqrt(1 - (V/V_cr)^2) law, undamped constant load */
     {
-        ft_spring f0 = mt_foundation(0.0, 0.0);
+        ft_spring f0 = ftt_winkler(0.0, 0.0);
         const double ratio[] = {0.0, 0.1, 0.3, 0.5, 0.7, 0.9, 0.95};
         double worst = 0.0;
         for (size_t i = 0; i < sizeof ratio / sizeof ratio[0]; i++) {
@@ -223,48 +223,48 @@ int main(void)
             printf("     V/V_cr = %.2f: w/w_static = %.15f, 1/sqrt(1-r^2) = %.15f\n", ratio[i],
                    creal(w) / sc.static_deflection_m_per_n, want / sc.static_deflection_m_per_n);
         }
-        mt_check(worst <= 1e-11, "undamped constant load: w(0)/w_static = 1/sqrt(1-(V/V_cr)^2) "
-                 "for V/V_cr up to 0.95: max rel err %.3g (tol 1e-11)", worst);
+        ftt_check(worst <= 1e-11, "undamped constant load: w(0)/w_static = 1/sqrt(1-(V/V_cr)^2) "
+                  "for V/V_cr up to 0.95: max rel err %.3g (tol 1e-11)", worst);
         double xi0 = 0.0;
         double complex w;
         ft_status st = ft_moving_continuous_response(&eb, &f0, 1.2 * sc.speed_m_s, 0.0, 1.0, &xi0,
                                                      1, &w);
-        mt_check(st == FT_ERR_INVALID, "undamped above the critical speed is refused (status %d)",
-                 (int)st);
+        ftt_check(st == FT_ERR_INVALID, "undamped above the critical speed is refused (status %d)",
+                  (int)st);
         st = ft_moving_continuous_response(&eb, &f0, 0.0, 2.0 * fc, 1.0, &xi0, 1, &w);
-        mt_check(st == FT_ERR_INVALID, "undamped above cut-on is refused (status %d)", (int)st);
+        ftt_check(st == FT_ERR_INVALID, "undamped above cut-on is refused (status %d)", (int)st);
     }
 
     /* 3. residues vs quadrature for the three theories */
     {
-        ft_spring f = mt_foundation(0.3, 0.0);
+        ft_spring f = ftt_winkler(0.3, 0.0);
         check_against_quadrature("EB", eb, f, 0.0, 1.4 * fc);
         check_against_quadrature("EB", eb, f, 0.4 * sc.speed_m_s, 0.7 * fc);
         check_against_quadrature("EB", eb, f, 0.8 * sc.speed_m_s, 1.6 * fc);
         check_against_quadrature("EB", eb, f, 1.3 * sc.speed_m_s, 0.2 * fc);
-        ft_rail ry = mt_rail(FT_BEAM_RAYLEIGH);
+        ft_rail ry = ftt_uic60e1(FT_BEAM_RAYLEIGH);
         ry.loss_factor = 0.05;
-        check_against_quadrature("Rayleigh", ry, mt_foundation(0.1, 3.0e4),
+        check_against_quadrature("Rayleigh", ry, ftt_winkler(0.1, 3.0e4),
                                  0.5 * sc.speed_m_s, 2.0 * fc);
-        ft_rail tm = mt_rail(FT_BEAM_TIMOSHENKO);
+        ft_rail tm = ftt_uic60e1(FT_BEAM_TIMOSHENKO);
         tm.loss_factor = 0.05;
-        check_against_quadrature("Timoshenko", tm, mt_foundation(0.1, 3.0e4),
+        check_against_quadrature("Timoshenko", tm, ftt_winkler(0.1, 3.0e4),
                                  0.5 * sc.speed_m_s, 2.0 * fc);
-        check_against_quadrature("Timoshenko", tm, mt_foundation(0.2, 0.0),
+        check_against_quadrature("Timoshenko", tm, ftt_winkler(0.2, 0.0),
                                  1.2 * sc.speed_m_s, 0.5 * fc);
     }
 
     /* 4. continuity at xi = 0 and linearity */
     {
-        ft_spring f = mt_foundation(0.1, 0.0);
-        ft_rail tm = mt_rail(FT_BEAM_TIMOSHENKO);
+        ft_spring f = ftt_winkler(0.1, 0.0);
+        ft_rail tm = ftt_uic60e1(FT_BEAM_TIMOSHENKO);
         const double xi[3] = {0.0, -1e-300, 1e-300};
         double complex w[3], w2[3];
         ft_moving_continuous_response(&tm, &f, 100.0, 300.0, 1.0, xi, 3, w);
-        mt_close_c("Timoshenko w(0-) vs w(0)", w[1], w[0], 1e-12, 0.0);
-        mt_close_c("Timoshenko w(0+) vs w(0)", w[2], w[0], 1e-12, 0.0);
+        ftt_close_c("Timoshenko w(0-) vs w(0)", w[1], w[0], 1e-12, 0.0);
+        ftt_close_c("Timoshenko w(0+) vs w(0)", w[2], w[0], 1e-12, 0.0);
         ft_moving_continuous_response(&tm, &f, 100.0, 300.0, -7.5, xi, 3, w2);
-        mt_close_c("linear in the force", w2[0], -7.5 * w[0], 1e-15, 0.0);
+        ftt_close_c("linear in the force", w2[0], -7.5 * w[0], 1e-15, 0.0);
     }
-    return mt_summary();
+    return ftt_summary("test_moving_response");
 }

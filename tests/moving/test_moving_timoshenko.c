@@ -112,12 +112,12 @@ static void check_boundaries(const char *name, const ft_rail *r, const ft_spring
         size_t n = 0;
         ft_status st = ft_moving_continuous_boundary_at_speed(r, f, speeds[i], p, 16, &n);
         if (st != FT_OK) {
-            mt_check(0, "%s: boundary at %g m/s: status %d", name, speeds[i], (int)st);
+            ftt_check(0, "%s: boundary at %g m/s: status %d", name, speeds[i], (int)st);
             continue;
         }
         for (size_t j = 0; j < n; j++) {
             double k = p[j].khat / sc.length_m, scale;
-            dual D = D_si(r, f, 2.0 * MT_PI * p[j].f_hz, p[j].speed_m_s, k, &scale);
+            dual D = D_si(r, f, 2.0 * FTT_PI * p[j].f_hz, p[j].speed_m_s, k, &scale);
             worst = fmax(worst, fabs(D.v) / scale);
             worst_k = fmax(worst_k, fabs(D.d * k) / scale);
             npts++;
@@ -138,12 +138,12 @@ static void check_boundaries(const char *name, const ft_rail *r, const ft_spring
             }
         }
     }
-    mt_check(npts > 0 && worst <= 1e-10, "%s: %zu boundary points, max |D| / scale = %.3g "
-             "(tol 1e-10)", name, npts, worst);
-    mt_check(npts > 0 && worst_k <= 1e-10, "%s: max |k dD/dk| / scale = %.3g (tol 1e-10)", name,
-             worst_k);
-    mt_check(nflip == ntested, "%s: real-root count changes by 2 across %zu of %zu boundaries",
-             name, nflip, ntested);
+    ftt_check(npts > 0 && worst <= 1e-10, "%s: %zu boundary points, max |D| / scale = %.3g "
+              "(tol 1e-10)", name, npts, worst);
+    ftt_check(npts > 0 && worst_k <= 1e-10, "%s: max |k dD/dk| / scale = %.3g (tol 1e-10)", name,
+              worst_k);
+    ftt_check(nflip == ntested, "%s: real-root count changes by 2 across %zu of %zu boundaries",
+              name, nflip, ntested);
 }
 
 /* Observed order of convergence to EB as A -> lambda A. */
@@ -166,15 +166,15 @@ static void report_convergence(const conv *c, const double *lambda, int n)
             ok = 0;
         }
     }
-    mt_check(ok && c->err[n - 1] < 1e-5, "%s -> EB: first order in 1/lambda, error %.2e at "
-             "lambda = %.0e (tol 1e-5)", c->what, c->err[n - 1], lambda[n - 1]);
+    ftt_check(ok && c->err[n - 1] < 1e-5, "%s -> EB: first order in 1/lambda, error %.2e at "
+              "lambda = %.0e (tol 1e-5)", c->what, c->err[n - 1], lambda[n - 1]);
 }
 
 int main(void)
 {
-    ft_spring fnd = mt_foundation(0.0, 0.0);
-    ft_rail ry = mt_rail(FT_BEAM_RAYLEIGH);
-    ft_rail tm = mt_rail(FT_BEAM_TIMOSHENKO);
+    ft_spring fnd = ftt_winkler(0.0, 0.0);
+    ft_rail ry = ftt_uic60e1(FT_BEAM_RAYLEIGH);
+    ft_rail tm = ftt_uic60e1(FT_BEAM_TIMOSHENKO);
     double m = tm.mass, c = fnd.stiffness;
     double rhoI = m / tm.A * tm.second_moment, kGA = tm.kappa * tm.G * tm.A;
 
@@ -185,33 +185,33 @@ int main(void)
     int have_f = 0, have_s = 0;
     for (size_t i = 0; i < nco; i++) {
         if (co[i].kind == FT_MOVING_CUT_ON_FOUNDATION) {
-            have_f = mt_close("Timoshenko cut-on sqrt(c/m)/(2 pi)", co[i].f_hz,
-                              sqrt(c / m) / (2.0 * MT_PI), 1e-12, 0.0);
+            have_f = ftt_close("Timoshenko cut-on sqrt(c/m)/(2 pi)", co[i].f_hz,
+                               sqrt(c / m) / (2.0 * FTT_PI), 1e-12, 0.0);
         } else if (co[i].kind == FT_MOVING_CUT_ON_SHEAR) {
-            have_s = mt_close("Timoshenko second cut-on sqrt(kGA/rho I)/(2 pi)", co[i].f_hz,
-                              sqrt(kGA / rhoI) / (2.0 * MT_PI), 1e-12, 0.0);
+            have_s = ftt_close("Timoshenko second cut-on sqrt(kGA/rho I)/(2 pi)", co[i].f_hz,
+                               sqrt(kGA / rhoI) / (2.0 * FTT_PI), 1e-12, 0.0);
             ft_moving_scales sc;
             ft_moving_continuous_scales(&tm, &fnd, &sc);
-            mt_close("second cut-on Omega = V_G = sqrt(kGA A / (I c))", co[i].Omega,
-                     sqrt(kGA * tm.A / (tm.second_moment * c)), 1e-12, 0.0);
-            mt_close("scales V_G", sc.V_G, sqrt(kGA * tm.A / (tm.second_moment * c)), 1e-14, 0.0);
+            ftt_close("second cut-on Omega = V_G = sqrt(kGA A / (I c))", co[i].Omega,
+                      sqrt(kGA * tm.A / (tm.second_moment * c)), 1e-12, 0.0);
+            ftt_close("scales V_G", sc.V_G, sqrt(kGA * tm.A / (tm.second_moment * c)), 1e-14, 0.0);
         }
     }
-    mt_check(have_f && have_s, "Timoshenko: foundation and shear cut-on found (%zu cut-ons)",
-             nco);
+    ftt_check(have_f && have_s, "Timoshenko: foundation and shear cut-on found (%zu cut-ons)",
+              nco);
     ft_moving_continuous_cut_on(&ry, &fnd, co, 8, &nco);
     for (size_t i = 0; i < nco; i++) {
         if (co[i].kind == FT_MOVING_CUT_ON_FOUNDATION) {
-            mt_close("Rayleigh cut-on sqrt(c/m)/(2 pi)", co[i].f_hz, sqrt(c / m) / (2.0 * MT_PI),
-                     1e-12, 0.0);
+            ftt_close("Rayleigh cut-on sqrt(c/m)/(2 pi)", co[i].f_hz, sqrt(c / m) / (2.0 * FTT_PI),
+                      1e-12, 0.0);
         } else if (co[i].kind == FT_MOVING_CUT_ON_STATIONARY) {
             /* rotary inertia bends the branch down near k = 0: minimum of
              * (u^2 + 1)/(1 + eps u) at eps u^2 + 2 u - eps = 0, u = khat^2 */
             ft_moving_scales sc;
             ft_moving_continuous_scales(&ry, &fnd, &sc);
             double e = sc.rotary, u = e / (1.0 + sqrt(1.0 + e * e));
-            mt_close("Rayleigh dispersion minimum below cut-on (Omega)", co[i].Omega,
-                     sqrt((u * u + 1.0) / (1.0 + e * u)), 1e-12, 0.0);
+            ftt_close("Rayleigh dispersion minimum below cut-on (Omega)", co[i].Omega,
+                      sqrt((u * u + 1.0) / (1.0 + e * u)), 1e-12, 0.0);
         }
     }
     {
@@ -222,21 +222,22 @@ int main(void)
         for (size_t i = 0; i < n; i++) {
             if (cs[i].kind == FT_MOVING_CRITICAL_SHEAR_WAVE) {
                 seen |= 1;
-                mt_close("shear wave speed sqrt(kGA/m)", cs[i].speed_m_s, sqrt(kGA / m), 1e-12, 0.0);
+                ftt_close("shear wave speed sqrt(kGA/m)", cs[i].speed_m_s, sqrt(kGA / m), 1e-12,
+                          0.0);
             } else if (cs[i].kind == FT_MOVING_CRITICAL_BAR_WAVE) {
                 seen |= 2;
-                mt_close("bar wave speed sqrt(E/rho)", cs[i].speed_m_s, sqrt(tm.E * tm.A / m),
-                         1e-12, 0.0);
+                ftt_close("bar wave speed sqrt(E/rho)", cs[i].speed_m_s, sqrt(tm.E * tm.A / m),
+                          1e-12, 0.0);
             } else if (cs[i].kind == FT_MOVING_CRITICAL_LOWER_MIN) {
                 seen |= 4;
                 double want = timoshenko_vcr(&tm, &fnd, 1.0 / pow(tm.E * tm.second_moment / c, 0.25));
-                mt_close("Timoshenko critical speed = min phase velocity (golden section here)",
-                         cs[i].speed_m_s, want, 1e-9, 0.0);
+                ftt_close("Timoshenko critical speed = min phase velocity (golden section here)",
+                          cs[i].speed_m_s, want, 1e-9, 0.0);
             }
             printf("     Timoshenko critical speed %s: %.6f m/s (V0 = %.6f)\n",
                    ft_moving_critical_kind_name(cs[i].kind), cs[i].speed_m_s, cs[i].V0);
         }
-        mt_check(seen == 7, "Timoshenko critical speeds: lower minimum, shear and bar wave");
+        ftt_check(seen == 7, "Timoshenko critical speeds: lower minimum, shear and bar wave");
     }
 
     /* 2. boundaries are double roots */
@@ -252,7 +253,7 @@ int main(void)
         f2.stiffness = kGA * tm.A / (tm.second_moment * 0.25);
         ft_moving_scales sc;
         ft_moving_continuous_scales(&t2, &f2, &sc);
-        mt_close("V_G = 0.5 variant", sc.V_G, 0.5, 1e-12, 0.0);
+        ftt_close("V_G = 0.5 variant", sc.V_G, 0.5, 1e-12, 0.0);
         double sp[40];
         for (int i = 0; i < 40; i++) {
             sp[i] = sc.speed_m_s * 0.1 * (i + 0.5);
@@ -264,8 +265,8 @@ int main(void)
     {
         const double lambda[] = {1e1, 1e2, 1e3, 1e4, 1e5, 1e6};
         const int nl = 6;
-        ft_rail eb = mt_rail(FT_BEAM_EULER_BERNOULLI);
-        ft_spring fd = mt_foundation(0.2, 0.0);
+        ft_rail eb = ftt_uic60e1(FT_BEAM_EULER_BERNOULLI);
+        ft_spring fd = ftt_winkler(0.2, 0.0);
         ft_moving_scales sc;
         ft_moving_continuous_scales(&eb, &fnd, &sc);
         double Vcr = sc.speed_m_s;
@@ -281,7 +282,7 @@ int main(void)
                           {"boundary f at V0 = 1.5", {0}}, {"damped w(0) at 0.6 V_cr, 200 Hz", {0}}};
             const char *tn = theory == 0 ? "Rayleigh" : "Timoshenko";
             for (int i = 0; i < nl; i++) {
-                ft_rail r = mt_rail(theory == 0 ? FT_BEAM_RAYLEIGH : FT_BEAM_TIMOSHENKO);
+                ft_rail r = ftt_uic60e1(theory == 0 ? FT_BEAM_RAYLEIGH : FT_BEAM_TIMOSHENKO);
                 r.A *= lambda[i];
                 ft_moving_critical_speed cs[8];
                 size_t n = 0;
@@ -317,5 +318,5 @@ int main(void)
             }
         }
     }
-    return mt_summary();
+    return ftt_summary("test_moving_timoshenko");
 }

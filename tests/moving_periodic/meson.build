@@ -3,6 +3,12 @@
 # by floqtrack_dep.
 foreach t : ['test_mp_vzero', 'test_mp_continuous', 'test_mp_periodicity', 'test_mp_symmetry',
              'test_mp_internal', 'test_mp_layouts']
-  exe = executable(t, t + '.c', dependencies : floqtrack_dep)
+  exe = executable(t, t + '.c', dependencies : floqtrack_dep,
+    include_directories : test_common_inc)
   test(t, exe, suite : 'moving_periodic', timeout : 300)
 endforeach
+
+# The command line's periodic_oscillating.csv against the library and the stationary receptance.
+test('test_mp_cli', executable('test_mp_cli', 'test_mp_cli.c', dependencies : floqtrack_dep,
+    include_directories : test_common_inc),
+  args : [floqtrack_exe], suite : ['moving_periodic', 'cli'], timeout : 120)

@@ -1,119 +1,51 @@
-/* floqtrack tests/moving_periodic — check harness and track builders shared by the tests of
- * the periodic-track moving-load module.
- *
- * Every check prints one line with the measured error and its tolerance; a program ends with
- * "N passed, N failed" and exits non-zero on any failure. NaN or infinity never passes. */
+/* floqtrack tests/moving_periodic — track builders shared by the tests of the periodic-track
+ * moving-load module; the checks (ftt_check, ftt_close_c, ftt_le, ftt_summary) and the standard
+ * track are those of tests/common/ft_test.h. */
 #ifndef FT_MPTEST_H
 #define FT_MPTEST_H
 
 #include <complex.h>
 #include <math.h>
-#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "floqtrack/model.h"
 #include "floqtrack/moving_periodic.h"
+#include "ft_test.h"
 
-#define MP_T_PI 3.14159265358979323846
-
-static int mpt_passed, mpt_failed;
-
-#if defined(__GNUC__)
-__attribute__((format(printf, 2, 3)))
-#endif
-static inline int mpt_check(int ok, const char *fmt, ...)
-{
-    va_list ap;
-    va_start(ap, fmt);
-    printf("%s ", ok ? "ok  " : "FAIL");
-    vprintf(fmt, ap);
-    printf("\n");
-    va_end(ap);
-    if (ok)
-        mpt_passed++;
-    else
-        mpt_failed++;
-    return ok;
-}
-
-/* |got - want| <= rtol * scale (scale = |want| if scale <= 0). */
-static inline int mpt_close_c(const char *what, double complex got, double complex want,
-                              double rtol, double scale)
-{
-    const double ref = scale > 0.0 ? scale : cabs(want);
-    const double err = cabs(got - want);
-    const int ok = isfinite(creal(got)) && isfinite(cimag(got)) && isfinite(ref)
-                   && err <= rtol * ref;
-    return mpt_check(ok, "%s: got %.12e%+.12ei want %.12e%+.12ei (rel err %.3g, tol %.1g)",
-                     what, creal(got), cimag(got), creal(want), cimag(want), err / ref, rtol);
-}
-
-static inline int mpt_le(const char *what, double got, double limit)
-{
-    return mpt_check(isfinite(got) && got <= limit, "%s: %.4g <= %.4g", what, got, limit);
-}
-
-static inline int mpt_summary(void)
-{
-    printf("%d passed, %d failed\n", mpt_passed, mpt_failed);
-    return mpt_failed ? 1 : 0;
-}
-
-/* The classic UIC60 track of the brief (per rail): Timoshenko rail E 2.1e11, I 3.055e-5,
- * 60 kg/m, A 7.69e-3, G 8.1e10, kappa 0.4, loss 0.02; pad 120 MN/m eta 0.25; sleeper 140 kg;
- * ballast 50 MN/m eta 1.0. */
-static inline ft_rail mpt_rail(ft_beam_theory beam)
-{
-    ft_rail r;
-    memset(&r, 0, sizeof r);
-    r.beam = beam;
-    r.E = 2.1e11;
-    r.second_moment = 3.055e-5;
-    r.mass = 60.0;
-    r.A = 7.69e-3;
-    r.G = 8.1e10;
-    r.kappa = 0.4;
-    r.loss_factor = 0.02;
-    return r;
-}
-
+/* The classic UIC60 track of the brief: ftt_uic60 (tests/common/ft_test.h) on its support chain
+ * ftt_chain, with a sleeper pitch inertia of 5 kg m^2 (double-fastener sleepers). */
 static inline ft_support mpt_support(void)
 {
-    ft_support s;
-    memset(&s, 0, sizeof s);
-    s.kind = FT_SUPPORT_ELASTIC;
-    s.pad.stiffness = 120e6;
-    s.pad.loss_factor = 0.25;
-    s.has_sleeper = 1;
-    s.sleeper_mass = 140.0;
+    ft_support s = ftt_chain();
     s.sleeper_pitch_inertia = 5.0;
-    s.has_ballast = 1;
-    s.ballast.stiffness = 50e6;
-    s.ballast.loss_factor = 1.0;
     return s;
 }
 
-static inline ft_cell mpt_cell(ft_beam_theory beam, const ft_support *s, ft_layout_kind kind)
+/* A layout of the tests: spacing 0.6 m (classic, v-shaped, double-fastener), 0.5 / 0.7 m
+ * (bi-periodic), gauge 1.5 m; the v-shaped skew and the fastener gap as given. */
+static inline ft_layout mpt_layout(ft_layout_kind kind, double angle_deg, double fastener_gap)
 {
-    ft_rail r = mpt_rail(beam);
     ft_layout L;
     memset(&L, 0, sizeof L);
     L.kind = kind;
     L.spacing = 0.6;
     L.spacings[0] = 0.5;
     L.spacings[1] = 0.7;
-    L.angle_deg = 10.0;
+    L.angle_deg = angle_deg;
     L.gauge = 1.5;
-    L.fastener_gap = 0.2;
-    ft_cell c;
-    char err[256];
-    if (ft_cell_build(&c, &r, s, NULL, &L, err, sizeof err) != FT_OK) {
-        fprintf(stderr, "cell: %s\n", err);
-        exit(2);
-    }
-    return c;
+    L.fastener_gap = fastener_gap;
+    return L;
+}
+
+/* The UIC60 rail of the given theory on supports s in a layout of the tests (skew 10 deg,
+ * fastener gap 0.2 m). */
+static inline ft_cell mpt_cell(ft_beam_theory beam, const ft_support *s, ft_layout_kind kind)
+{
+    ft_rail r = ftt_uic60(beam);
+    ft_layout L = mpt_layout(kind, 10.0, 0.2);
+    return ftt_cell_or_exit(&r, s, NULL, &L);
 }
 
 static inline ft_moving_periodic_request mpt_request(const double *V, size_t nV, const double *f,
@@ -154,6 +86,20 @@ static inline void mpt_eval(ft_moving_periodic_plan *p, double V, double f, doub
                 ft_moving_periodic_errmsg(p));
         exit(2);
     }
+}
+
+/* One point (V, f) of the request on a plan of its own; a point whose quadrature does not
+ * converge fails a check. */
+static inline void mpt_eval_once(const ft_cell *c, const ft_moving_periodic_request *rq,
+                                 double V, double f, double complex *W, double complex *hist,
+                                 double complex *ex)
+{
+    ft_moving_periodic_plan *p = mpt_plan(c, rq);
+    ft_moving_periodic_point pt;
+    mpt_eval(p, V, f, W, hist, ex, &pt);
+    if (!pt.converged)
+        ftt_check(0, "quadrature converged at V %g f %g", V, f);
+    ft_moving_periodic_plan_destroy(p);
 }
 
 #endif

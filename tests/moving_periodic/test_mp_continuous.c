@@ -98,12 +98,12 @@ static double complex cref_w0(cref *c)
             tot += I * sum;
     }
     gsl_integration_workspace_free(ws);
-    return tot / (2.0 * MP_T_PI);
+    return tot / (2.0 * FTT_PI);
 }
 
 static ft_cell chain_cell(ft_beam_theory beam, double d, int with_sleeper)
 {
-    ft_rail r = mpt_rail(beam);
+    ft_rail r = ftt_uic60(beam);
     ft_support s;
     memset(&s, 0, sizeof s);
     s.pad.stiffness = 2e8 * d;
@@ -119,13 +119,7 @@ static ft_cell chain_cell(ft_beam_theory beam, double d, int with_sleeper)
     memset(&L, 0, sizeof L);
     L.kind = FT_LAYOUT_CLASSIC;
     L.spacing = d;
-    ft_cell c;
-    char err[256];
-    if (ft_cell_build(&c, &r, &s, NULL, &L, err, sizeof err) != FT_OK) {
-        fprintf(stderr, "%s\n", err);
-        exit(2);
-    }
-    return c;
+    return ftt_cell_or_exit(&r, &s, NULL, &L);
 }
 
 int main(void)
@@ -141,7 +135,7 @@ int main(void)
                     const double V = Vs[iv], f = fs[jf];
                     double complex ref;
                     if (chain == 0) {
-                        ft_rail r = mpt_rail((ft_beam_theory)b);
+                        ft_rail r = ftt_uic60((ft_beam_theory)b);
                         ft_spring fnd = {2e8, 0.25, 0.0};
                         double xi = 0.0;
                         if (ft_moving_continuous_response(&r, &fnd, V, f, 1.0, &xi, 1, &ref)
@@ -152,12 +146,12 @@ int main(void)
                     } else {
                         cref c;
                         memset(&c, 0, sizeof c);
-                        c.rail = mpt_rail((ft_beam_theory)b);
+                        c.rail = ftt_uic60((ft_beam_theory)b);
                         c.pad = (ft_spring){2e8, 0.25, 0.0};
                         c.ballast = (ft_spring){50e6 / 0.6, 1.0, 0.0};
                         c.ms = 140.0 / 0.6;
                         c.V = V;
-                        c.Om = 2.0 * MP_T_PI * f;
+                        c.Om = 2.0 * FTT_PI * f;
                         ref = cref_w0(&c);
                     }
                     double err[4], mod[4];
@@ -191,23 +185,23 @@ int main(void)
                     const double q = pow(2.0, p_th);
                     const double complex rich = (q * w0s[3] - w0s[2]) / (q - 1.0);
                     const double erich = cabs(rich - ref) / cabs(ref);
-                    mpt_check(mono, "%s %s V %g f %g: error falls monotonically with d",
+                    ftt_check(mono, "%s %s V %g f %g: error falls monotonically with d",
                               names[b], chain ? "chain" : "pad", V, f);
-                    mpt_check(order >= (b == 0 ? 3.7 : 1.8),
+                    ftt_check(order >= (b == 0 ? 3.7 : 1.8),
                               "%s %s V %g f %g: observed order %.3f (theory %.0f)", names[b],
                               chain ? "chain" : "pad", V, f, order, p_th);
-                    mpt_le("  Richardson-extrapolated W0, relative error", erich,
+                    ftt_le("  Richardson-extrapolated W0, relative error", erich,
                            b == 0 ? 2e-7 : 2e-5);
-                    mpt_le("  ... and at least 5 times better than the finest spacing",
+                    ftt_le("  ... and at least 5 times better than the finest spacing",
                            5.0 * erich, err[3]);
-                    mpt_check(mod[3] * 100.0 <= mod[0],
+                    ftt_check(mod[3] * 100.0 <= mod[0],
                               "%s %s V %g f %g: modulation %.3g -> %.3g (falls by >= 100)",
                               names[b], chain ? "chain" : "pad", V, f, mod[0], mod[3]);
                 }
 
     /* (c) the continuous cell */
     for (int b = 0; b < 3; b++) {
-        ft_rail r = mpt_rail((ft_beam_theory)b);
+        ft_rail r = ftt_uic60((ft_beam_theory)b);
         ft_spring fnd = {4e7, 0.3, 2e4};
         ft_layout L;
         memset(&L, 0, sizeof L);
@@ -237,13 +231,13 @@ int main(void)
                 char what[128];
                 snprintf(what, sizeof what, "continuous cell, %s, V %g f %g: W0 vs residues",
                          names[b], Vs2[iv], fs2[jf]);
-                mpt_close_c(what, W[2], ref, 1e-8, 0.0);
-                mpt_check(cabs(W[1]) == 0.0 && cabs(W[3]) == 0.0 && pt.modulation < 1e-14,
+                ftt_close_c(what, W[2], ref, 1e-8, 0.0);
+                ftt_check(cabs(W[1]) == 0.0 && cabs(W[3]) == 0.0 && pt.modulation < 1e-14,
                           "continuous cell: no comb (|W_1| = %.1g, modulation %.1g)", cabs(W[1]),
                           pt.modulation);
             }
         ft_moving_periodic_plan_destroy(p);
         ft_cell_free(&c);
     }
-    return mpt_summary();
+    return ftt_summary("test_mp_continuous");
 }

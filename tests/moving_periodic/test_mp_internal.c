@@ -61,9 +61,9 @@ static void test_gk(void)
         if (d == 14)
             fail_g = fabs(G - exact);
     }
-    mpt_le("K15 exact for x^d, d <= 22", worst_k, 4e-16);
-    mpt_le("G7 exact for x^d, d <= 13", worst_g, 4e-16);
-    mpt_check(fail_k > 1e-12 && fail_g > 1e-12,
+    ftt_le("K15 exact for x^d, d <= 22", worst_k, 4e-16);
+    ftt_le("G7 exact for x^d, d <= 13", worst_g, 4e-16);
+    ftt_check(fail_k > 1e-12 && fail_g > 1e-12,
               "one degree more is not integrated exactly (K15 d 24: %.2g, G7 d 14: %.2g)",
               fail_k, fail_g);
 }
@@ -99,12 +99,12 @@ static void test_lattice(void)
                     n++;
                 }
         if (b == 0)
-            mpt_le("euler-bernoulli lattice sums, automatic vs plain harmonic sum", worst, 1e-10);
+            ftt_le("euler-bernoulli lattice sums, automatic vs plain harmonic sum", worst, 1e-10);
         else
-            mpt_le(b == 1 ? "rayleigh lattice sums, closed form vs reference poles"
+            ftt_le(b == 1 ? "rayleigh lattice sums, closed form vs reference poles"
                           : "timoshenko lattice sums, closed form vs reference poles",
                    worst, 1e-9);
-        mpt_check(n > 100, "  (%d sample points)", n);
+        ftt_check(n > 100, "  (%d sample points)", n);
         ft_moving_periodic_plan_destroy(p);
         ft_cell_free(&c);
     }
@@ -142,7 +142,7 @@ static void test_tail(void)
     ft__mp_tail(p, V, f, K, &t);
     gsl_set_error_handler_off();
     gsl_integration_workspace *ws = gsl_integration_workspace_alloc(5000);
-    tailp tp = {c.rail, V, 2.0 * MP_T_PI * f, 0, 0};
+    tailp tp = {c.rail, V, 2.0 * FTT_PI * f, 0, 0};
     double complex ref = 0.0;
     for (int side = 0; side < 2; side++)
         for (int part = 0; part < 2; part++) {
@@ -154,7 +154,7 @@ static void test_tail(void)
             ref += part ? I * r : r;
         }
     gsl_integration_workspace_free(ws);
-    mpt_close_c("free-rail tail beyond |k| = 250 1/m vs GSL qagiu", t, ref / (2.0 * MP_T_PI),
+    ftt_close_c("free-rail tail beyond |k| = 250 1/m vs GSL qagiu", t, ref / (2.0 * FTT_PI),
                 1e-10, 0.0);
     ft_moving_periodic_plan_destroy(p);
     ft_cell_free(&c);
@@ -167,7 +167,7 @@ static void expect_refusal(const ft_cell *c, const ft_moving_periodic_request *r
     const ft_status st = ft_moving_periodic_check_request(c, rq, err, sizeof err);
     ft_moving_periodic_plan *p = (ft_moving_periodic_plan *)&err; /* must be reset to NULL */
     const ft_status st2 = ft_moving_periodic_plan_create(&p, c, rq);
-    mpt_check(st == want && st2 == want && p == NULL && err[0] != '\0',
+    ftt_check(st == want && st2 == want && p == NULL && err[0] != '\0',
               "refused: %s (status %d, plan %s): \"%s\"", what, (int)st,
               p == NULL ? "NULL" : "set", err);
     ft_moving_periodic_plan_destroy(p);
@@ -180,7 +180,7 @@ static void test_validation(void)
     const double V[2] = {10.0, 50.0}, f[1] = {0.0};
     ft_moving_periodic_request ok = mpt_request(V, 2, f, 1);
     char err[256];
-    mpt_check(ft_moving_periodic_check_request(&c, &ok, err, sizeof err) == FT_OK,
+    ftt_check(ft_moving_periodic_check_request(&c, &ok, err, sizeof err) == FT_OK,
               "a valid request passes");
     ft_moving_periodic_request rq = ok;
     rq.n_speeds = 0;
@@ -224,12 +224,12 @@ static void test_validation(void)
     ft_cell_free(&c0);
     /* eval outside the limits */
     ft_moving_periodic_plan *p = mpt_plan(&c, &ok);
-    mpt_check(ft_moving_periodic_eval(p, 5000.0, 0.0, NULL, NULL, NULL, NULL)
+    ftt_check(ft_moving_periodic_eval(p, 5000.0, 0.0, NULL, NULL, NULL, NULL)
                       == FT_ERR_UNSUPPORTED
                   && ft_moving_periodic_errmsg(p)[0] != '\0',
               "eval above the speed limit: FT_ERR_UNSUPPORTED (\"%s\")",
               ft_moving_periodic_errmsg(p));
-    mpt_check(ft_moving_periodic_eval(p, 10.0, -1.0, NULL, NULL, NULL, NULL) == FT_ERR_INVALID,
+    ftt_check(ft_moving_periodic_eval(p, 10.0, -1.0, NULL, NULL, NULL, NULL) == FT_ERR_INVALID,
               "eval at a negative frequency: FT_ERR_INVALID");
     ft_moving_periodic_plan_destroy(p);
     ft_moving_periodic_plan_destroy(NULL);
@@ -252,8 +252,8 @@ static void test_execute(void)
     rq.force_n = 2e4;
     ft_moving_periodic_plan *p = mpt_plan(&c, &rq);
     ft_moving_periodic_result res;
-    mpt_check(ft_moving_periodic_execute(p, &res) == FT_OK, "execute");
-    mpt_check(res.n_speeds == 2 && res.n_freq == 2 && res.n_harmonics == 6 && res.n_points == 40
+    ftt_check(ft_moving_periodic_execute(p, &res) == FT_OK, "execute");
+    ftt_check(res.n_speeds == 2 && res.n_freq == 2 && res.n_harmonics == 6 && res.n_points == 40
                   && res.n_exact == 2 && fabs(res.period_m - 1.2) < 1e-15
                   && res.x_start_m == 0.05,
               "result sizes and settings");
@@ -280,7 +280,7 @@ static void test_execute(void)
                 || fabs(pt.passing_hz - V[i] / 1.2) > 1e-12)
                 same = 0;
         }
-    mpt_check(same, "execute = eval bit for bit; speed-major layout; statistics consistent");
+    ftt_check(same, "execute = eval bit for bit; speed-major layout; statistics consistent");
     ft_moving_periodic_result_free(&res);
     ft_moving_periodic_plan_destroy(p);
     ft_cell_free(&c);
@@ -302,15 +302,16 @@ static void test_resonances(void)
             ok = 0;
     }
     /* orders 5..16: 0.6 fpp / 16 = 40.2, / 5 = 128.6 */
-    mpt_check(ok && n == 12, "pinned-pinned speeds V = P f_pp / n in [40, 130] m/s: %zu (n = 5..16), "
+    ftt_check(ok && n == 12,
+              "pinned-pinned speeds V = P f_pp / n in [40, 130] m/s: %zu (n = 5..16), "
               "ascending, f_pp = %.2f Hz", n, fpp);
     ft_moving_periodic_pinned_pinned_speeds(&c, 1500.0, 10.0, 1000.0, 64, r, 64, &n);
-    mpt_check(n > 0 && r[0].order < 0,
+    ftt_check(n > 0 && r[0].order < 0,
               "above f_pp the comb meets it with negative orders (first order %d)", n ? r[0].order : 0);
     size_t n2 = 0;
     const ft_status st2 = ft_moving_periodic_pinned_pinned_speeds(&c, 0.0, 1.0, 1000.0, 64, r,
                                                                   3, &n2);
-    mpt_check(st2 == FT_ERR_NUMERIC && n2 == 64,
+    ftt_check(st2 == FT_ERR_NUMERIC && n2 == 64,
               "more speeds than room: FT_ERR_NUMERIC with the count (%zu of 64)", n2);
 
     double V[15];
@@ -321,7 +322,7 @@ static void test_resonances(void)
     rq.refine_peaks = 1;
     ft_moving_periodic_plan *p = mpt_plan(&c, &rq);
     ft_moving_periodic_result res;
-    mpt_check(ft_moving_periodic_execute(p, &res) == FT_OK, "execute over 100..800 m/s");
+    ftt_check(ft_moving_periodic_execute(p, &res) == FT_OK, "execute over 100..800 m/s");
     size_t npk = 0, npp = 0, ncont = 0;
     double gmax = 0.0;
     for (int i = 0; i < 15; i++)
@@ -330,7 +331,7 @@ static void test_resonances(void)
         const ft_moving_periodic_resonance *e = &res.resonances[i];
         if (e->kind == FT_MP_RES_SPEED_PEAK) {
             npk++;
-            mpt_check(e->refined && e->speed_m_s > 250.0 && e->speed_m_s < 400.0
+            ftt_check(e->refined && e->speed_m_s > 250.0 && e->speed_m_s < 400.0
                           && e->abs_max_m >= gmax,
                       "speed peak at %.2f m/s (refined), max |a| %.5e >= grid max %.5e",
                       e->speed_m_s, e->abs_max_m, gmax);
@@ -340,7 +341,7 @@ static void test_resonances(void)
             ncont++;
         }
     }
-    mpt_check(npk == 1 && npp == 6 && ncont == 1,
+    ftt_check(npk == 1 && npp == 6 && ncont == 1,
               "resonance list: %zu speed peak, %zu pinned-pinned speeds (orders 1..6 in range), "
               "%zu continuous critical speed", npk, npp, ncont);
     ft_moving_periodic_result_free(&res);
@@ -356,5 +357,5 @@ int main(void)
     test_validation();
     test_execute();
     test_resonances();
-    return mpt_summary();
+    return ftt_summary("test_mp_internal");
 }

@@ -19,25 +19,11 @@
 
 static ft_cell layout_cell(ft_layout_kind kind, double angle)
 {
-    ft_rail r = mpt_rail(FT_BEAM_TIMOSHENKO);
+    ft_rail r = ftt_uic60(FT_BEAM_TIMOSHENKO);
     ft_support s = mpt_support();
     s.sleeper_pitch_inertia = 2.0;
-    ft_layout L;
-    memset(&L, 0, sizeof L);
-    L.kind = kind;
-    L.spacing = 0.6;
-    L.spacings[0] = 0.5;
-    L.spacings[1] = 0.7;
-    L.angle_deg = angle;
-    L.gauge = 1.5;
-    L.fastener_gap = 0.25;
-    ft_cell c;
-    char err[256];
-    if (ft_cell_build(&c, &r, &s, NULL, &L, err, sizeof err) != FT_OK) {
-        fprintf(stderr, "%s\n", err);
-        exit(2);
-    }
-    return c;
+    ft_layout L = mpt_layout(kind, angle, 0.25);
+    return ftt_cell_or_exit(&r, &s, NULL, &L);
 }
 
 int main(void)
@@ -96,9 +82,9 @@ int main(void)
                 conv = 0;
             odd = fmax(odd, (cabs(W[NH + 1]) + cabs(W[NH - 1])) / q->abs_mean_m);
         }
-        mpt_check(conv, "%s: all points converged", names[l]);
+        ftt_check(conv, "%s: all points converged", names[l]);
         if (res[l].period_m > 1.0)
-            mpt_check(odd > 1e-4,
+            ftt_check(odd > 1e-4,
                       "%s: lines at odd multiples of V / %.1f m (largest first line %.2g of the "
                       "mean)", names[l], res[l].period_m, odd);
         ft_moving_periodic_result_free(&res[l]);
@@ -125,7 +111,7 @@ int main(void)
                 e_off = fmax(e_off, cabs(Wv[m + 2 * NH]));
         }
         const double sc = cabs(Wc[NH]);
-        mpt_check(e_on <= 1e-9 * sc && e_off <= 1e-9 * sc,
+        ftt_check(e_on <= 1e-9 * sc && e_off <= 1e-9 * sc,
                   "v-shaped with zero skew = classic: W'_2n = W_n (err %.2g), odd lines %.2g of "
                   "|W0|", e_on / sc, e_off / sc);
         ft_moving_periodic_plan_destroy(pv);
@@ -133,5 +119,5 @@ int main(void)
         ft_cell_free(&cv);
         ft_cell_free(&cc);
     }
-    return mpt_summary();
+    return ftt_summary("test_mp_layouts");
 }

@@ -35,17 +35,12 @@ static void harmonics(const ft_cell *c, size_t nh, double x_start, double V, dou
     rq.x_start_m = x_start;
     rq.x_exact_m = xex;
     rq.n_exact = nex;
-    ft_moving_periodic_plan *p = mpt_plan(c, &rq);
-    ft_moving_periodic_point pt;
-    mpt_eval(p, V, f, W, hist, ex, &pt);
-    if (!pt.converged)
-        mpt_check(0, "quadrature converged at V %g f %g", V, f);
-    ft_moving_periodic_plan_destroy(p);
+    mpt_eval_once(c, &rq, V, f, W, hist, ex);
 }
 
 static ft_cell custom_cell(ft_beam_theory beam, const ft_support *s, int n, double shift)
 {
-    ft_rail r = mpt_rail(beam);
+    ft_rail r = ftt_uic60(beam);
     ft_custom_support cs[8];
     static const int order[8] = {2, 0, 4, 1, 3, 6, 5, 7};
     int k = 0;
@@ -62,13 +57,7 @@ static ft_cell custom_cell(ft_beam_theory beam, const ft_support *s, int n, doub
     L.period = 0.6 * n;
     L.n_custom = (size_t)n;
     L.custom = cs;
-    ft_cell c;
-    char err[256];
-    if (ft_cell_build(&c, &r, NULL, NULL, &L, err, sizeof err) != FT_OK) {
-        fprintf(stderr, "%s\n", err);
-        exit(2);
-    }
-    return c;
+    return ftt_cell_or_exit(&r, NULL, NULL, &L);
 }
 
 int main(void)
@@ -93,10 +82,10 @@ int main(void)
                     double e = 0.0;
                     for (int n = -NH; n <= NH; n++) {
                         const double complex want =
-                            W0[n + NH] * cexp(I * (2.0 * MP_T_PI * n * xsv[q] / 0.6));
+                            W0[n + NH] * cexp(I * (2.0 * FTT_PI * n * xsv[q] / 0.6));
                         e = fmax(e, cabs(W[n + NH] - want));
                     }
-                    mpt_check(e <= 1e-9 * sc && fabs(cabs(W[NH]) - sc) <= 1e-9 * sc,
+                    ftt_check(e <= 1e-9 * sc && fabs(cabs(W[NH]) - sc) <= 1e-9 * sc,
                               "%s V %g f %g: start at %g m: harmonics shift by e^{i 2 pi n x/P} "
                               "(max err %.2g of |W0|), mean |W0| unchanged (%.2g)",
                               bn, V, f, xsv[q], e / sc, fabs(cabs(W[NH]) - sc) / sc);
@@ -107,7 +96,7 @@ int main(void)
                     double e = 0.0;
                     for (int j = 0; j < 64; j++)
                         e = fmax(e, cabs(h[j] - h0[(j + 16) % 64]));
-                    mpt_check(e <= 1e-9 * sc,
+                    ftt_check(e <= 1e-9 * sc,
                               "%s V %g f %g: history from 0.15 m is the history from 0 shifted by "
                               "16 samples (max err %.2g of |W0|)", bn, V, f, e / sc);
                 }
@@ -128,7 +117,7 @@ int main(void)
                         else
                             e_off = fmax(e_off, cabs(v));
                     }
-                    mpt_check(e_on <= 1e-9 * sc && e_off <= 1e-9 * sc,
+                    ftt_check(e_on <= 1e-9 * sc && e_off <= 1e-9 * sc,
                               "%s V %g f %g: custom cell of %d supports%s: W'_{%dn} = W_n "
                               "(err %.2g), other harmonics %.2g of |W0|",
                               bn, V, f, n, shift != 0.0 ? " (shifted, shuffled)" : "", n,
@@ -140,24 +129,19 @@ int main(void)
                     const double xe[2] = {0.1, 0.7};
                     double complex W[2 * NH + 1], ex[2];
                     harmonics(&c, NH, 0.0, V, f, W, NULL, xe, 2, ex);
-                    mpt_close_c("exact load-point amplitude at 0.7 m vs 0.1 m", ex[1], ex[0],
+                    ftt_close_c("exact load-point amplitude at 0.7 m vs 0.1 m", ex[1], ex[0],
                                 1e-9, 0.0);
                 }
             }
         /* double-fastener sleeper with zero gap = classic sleeper with twice the pad */
         {
-            ft_rail r = mpt_rail(beams[ib]);
+            ft_rail r = ftt_uic60(beams[ib]);
             ft_layout L;
             memset(&L, 0, sizeof L);
             L.kind = FT_LAYOUT_DOUBLE_FASTENER;
             L.spacing = 0.6;
             L.fastener_gap = 0.0;
-            ft_cell cd;
-            char err[256];
-            if (ft_cell_build(&cd, &r, &s, NULL, &L, err, sizeof err) != FT_OK) {
-                fprintf(stderr, "%s\n", err);
-                return 2;
-            }
+            ft_cell cd = ftt_cell_or_exit(&r, &s, NULL, &L);
             ft_support s2 = s;
             s2.pad.stiffness *= 2.0;
             ft_cell c2 = mpt_cell(beams[ib], &s2, FT_LAYOUT_CLASSIC);
@@ -167,7 +151,7 @@ int main(void)
             double e = 0.0;
             for (int n = 0; n < 2 * NH + 1; n++)
                 e = fmax(e, cabs(Wd[n] - W2[n]));
-            mpt_check(e <= 1e-9 * cabs(W2[NH]),
+            ftt_check(e <= 1e-9 * cabs(W2[NH]),
                       "%s: double fastener with zero gap = classic with 2 kp (max err %.2g of "
                       "|W0|)", bn, e / cabs(W2[NH]));
             ft_cell_free(&cd);
@@ -175,5 +159,5 @@ int main(void)
         }
         ft_cell_free(&c);
     }
-    return mpt_summary();
+    return ftt_summary("test_mp_periodicity");
 }

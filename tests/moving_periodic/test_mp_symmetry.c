@@ -42,17 +42,12 @@ static void run(const ft_cell *c, double V, double f, ft_moving_loss_model lm, d
     rq.force_n = F;
     rq.x_exact_m = xe;
     rq.n_exact = ne;
-    ft_moving_periodic_plan *p = mpt_plan(c, &rq);
-    ft_moving_periodic_point pt;
-    mpt_eval(p, V, f, W, hist, ex, &pt);
-    if (!pt.converged)
-        mpt_check(0, "quadrature converged at V %g f %g", V, f);
-    ft_moving_periodic_plan_destroy(p);
+    mpt_eval_once(c, &rq, V, f, W, hist, ex);
 }
 
 static ft_cell custom3(int mirror, int shuffle)
 {
-    ft_rail r = mpt_rail(FT_BEAM_TIMOSHENKO);
+    ft_rail r = ftt_uic60(FT_BEAM_TIMOSHENKO);
     ft_support s[3];
     for (int i = 0; i < 3; i++)
         s[i] = mpt_support();
@@ -75,13 +70,7 @@ static ft_cell custom3(int mirror, int shuffle)
     L.period = P;
     L.n_custom = 3;
     L.custom = cs;
-    ft_cell c;
-    char err[256];
-    if (ft_cell_build(&c, &r, NULL, NULL, &L, err, sizeof err) != FT_OK) {
-        fprintf(stderr, "%s\n", err);
-        exit(2);
-    }
-    return c;
+    return ftt_cell_or_exit(&r, NULL, NULL, &L);
 }
 
 int main(void)
@@ -106,7 +95,7 @@ int main(void)
                 hre = fmax(hre, fabs(creal(h[j])));
             }
             const double sc = cabs(W[NH]);
-            mpt_check(e <= 1e-9 * sc && him <= 1e-9 * hre,
+            ftt_check(e <= 1e-9 * sc && him <= 1e-9 * hre,
                       "%s V %g f 0, causal loss: W_-n = conj(W_n) (err %.2g of |W0|), a(t) "
                       "real (max |Im a| / max |Re a| = %.2g)", cn[ic], V, e / sc, him / hre);
             run(cells[ic], V, 0.0, FT_MOVING_LOSS_AS_WRITTEN, 0.1, 1.0, W, h, NULL, 0, NULL);
@@ -130,7 +119,7 @@ int main(void)
                 double e = 0.0;
                 for (int n = -NH; n <= NH; n++)
                     e = fmax(e, cabs(W[NH + n] - Wm[NH - n]));
-                mpt_check(e <= 1e-9 * sc,
+                ftt_check(e <= 1e-9 * sc,
                           "asymmetric custom cell, f 0: W_n(cell) = W_-n(mirrored cell) (err "
                           "%.2g of |W0|)", e / sc);
             }
@@ -139,7 +128,7 @@ int main(void)
             double e = 0.0;
             for (int n = 0; n < 2 * NH + 1; n++)
                 e = fmax(e, cabs(W[n] - Ws[n]));
-            mpt_check(e <= 1e-9 * sc,
+            ftt_check(e <= 1e-9 * sc,
                       "custom cell, f %g: bodies listed in another order give the same comb "
                       "(err %.2g of |W0|)", f, e / sc);
             /* (5e) linearity */
@@ -148,7 +137,7 @@ int main(void)
             e = 0.0;
             for (int n = 0; n < 2 * NH + 1; n++)
                 e = fmax(e, cabs(W3[n] / -3.5e4 - W[n]));
-            mpt_check(e <= 1e-13 * sc, "linear in F (err %.2g of |W0|)", e / sc);
+            ftt_check(e <= 1e-13 * sc, "linear in F (err %.2g of |W0|)", e / sc);
         }
         ft_cell_free(&a);
         ft_cell_free(&m);
@@ -162,7 +151,7 @@ int main(void)
         double e = 0.0;
         for (int n = 0; n <= NH; n++)
             e = fmax(e, cabs(W[NH + n] - W[NH - n]));
-        mpt_check(e <= 1e-9 * cabs(W[NH]),
+        ftt_check(e <= 1e-9 * cabs(W[NH]),
                   "%s, loss as written, f 0: W_n = W_-n, even about a symmetry point (err %.2g "
                   "of |W0|)", cn[ic], e / cabs(W[NH]));
         /* (5c) causal: real and even -> W_n real and symmetric */
@@ -175,7 +164,7 @@ int main(void)
         }
         printf("     %s, causal, f 0, start at a symmetry point: |W_n - W_-n| = %.3g of |W0| (damping "
                "makes the history lag: not even)\n", cn[ic], im / cabs(W[NH]));
-        mpt_check(e <= 1e-9 * cabs(W[NH]), "%s causal f 0: W_-n = conj(W_n) (err %.2g)", cn[ic],
+        ftt_check(e <= 1e-9 * cabs(W[NH]), "%s causal f 0: W_-n = conj(W_n) (err %.2g)", cn[ic],
                   e / cabs(W[NH]));
         /* (5d) V = 0, f > 0: the loss models coincide */
         run(cells[ic], 0.0, 150.0, FT_MOVING_LOSS_CAUSAL, 0.0, 1.0, W, NULL, NULL, 0, NULL);
@@ -183,7 +172,7 @@ int main(void)
         e = 0.0;
         for (int n = 0; n < 2 * NH + 1; n++)
             e = fmax(e, cabs(W[n] - Wm[n]));
-        mpt_check(e <= 1e-12 * cabs(W[NH]),
+        ftt_check(e <= 1e-12 * cabs(W[NH]),
                   "%s V 0 f 150: causal = as written (err %.2g of |W0|)", cn[ic], e / cabs(W[NH]));
     }
 
@@ -196,26 +185,26 @@ int main(void)
         const double xe[2] = {0.0, 0.3};
         double complex ex[2];
         run(&rc, 0.0, 200.0, FT_MOVING_LOSS_AS_WRITTEN, 0.0, 1.0, W, NULL, xe, 2, ex);
-        mpt_check(cabs(ex[0]) <= 1e-12 * cabs(ex[1]),
+        ftt_check(cabs(ex[0]) <= 1e-12 * cabs(ex[1]),
                   "rigid supports: the load over a pin does not move it (|a| = %.2g of mid-span)",
                   cabs(ex[0]) / cabs(ex[1]));
         double x = 0.3;
         ft_receptance_plan *rp = NULL;
         double complex a;
         if (ft_receptance_plan_create(&rp, &rc, &x, 1, &x, 1, 2000.0) != FT_OK
-            || ft_receptance_eval(rp, 2.0 * MP_T_PI * 200.0, 0, &a) != FT_OK) {
+            || ft_receptance_eval(rp, 2.0 * FTT_PI * 200.0, 0, &a) != FT_OK) {
             fprintf(stderr, "receptance failed\n");
             return 2;
         }
         ft_receptance_plan_destroy(rp);
-        mpt_close_c("rigid supports, V 0 f 200, mid-span vs receptance", ex[1], a, 1e-8, 0.0);
+        ftt_close_c("rigid supports, V 0 f 200, mid-span vs receptance", ex[1], a, 1e-8, 0.0);
         run(&rc, 50.0, 0.0, FT_MOVING_LOSS_AS_WRITTEN, 0.0, 1.0, W, NULL, xe, 2, ex);
-        mpt_check(cabs(ex[0]) <= 1e-10 * cabs(ex[1]),
+        ftt_check(cabs(ex[0]) <= 1e-10 * cabs(ex[1]),
                   "rigid supports, V 50: the load over a pin does not move it (|a| = %.2g)",
                   cabs(ex[0]) / cabs(ex[1]));
         ft_cell_free(&rc);
     }
     ft_cell_free(&cl);
     ft_cell_free(&bi);
-    return mpt_summary();
+    return ftt_summary("test_mp_symmetry");
 }

@@ -35,7 +35,7 @@ static double complex receptance(const ft_cell *c, double x, double f_hz)
         exit(2);
     }
     double complex a;
-    if (ft_receptance_eval(rp, 2.0 * MP_T_PI * f_hz, 0, &a) != FT_OK) {
+    if (ft_receptance_eval(rp, 2.0 * FTT_PI * f_hz, 0, &a) != FT_OK) {
         fprintf(stderr, "receptance eval failed\n");
         exit(2);
     }
@@ -72,26 +72,26 @@ int main(void)
             double complex W[65], hist[128], ex0[2], ex[2];
             ft_moving_periodic_point pt;
             mpt_eval(p, 0.0, fr[j], W, hist, ex0, &pt);
-            mpt_check(pt.converged, "%s f %g V 0: quadrature converged (est. %.2g of |W0|)",
+            ftt_check(pt.converged, "%s f %g V 0: quadrature converged (est. %.2g of |W0|)",
                       beams[b], fr[j], pt.quad_error_m / pt.abs_mean_m);
             for (int i = 0; i < 2; i++) {
                 char what[128];
                 snprintf(what, sizeof what, "%s f %g Hz V = 0, %s vs F * receptance", beams[b],
                          fr[j], i == 0 ? "support" : "mid-span");
-                mpt_close_c(what, ex0[i], ref[i], 1e-8, 0.0);
+                ftt_close_c(what, ex0[i], ref[i], 1e-8, 0.0);
             }
             /* the comb synthesis at t = 0 (load above the support) */
             const double bound = 4.0 * 32.0 * fmax(cabs(W[0]), cabs(W[64]));
             char what[160];
             snprintf(what, sizeof what, "%s f %g Hz: |comb(N = 32) - exact| above the support",
                      beams[b], fr[j]);
-            mpt_le(what, cabs(hist[0] - ex0[0]), bound);
+            ftt_le(what, cabs(hist[0] - ex0[0]), bound);
 
             mpt_eval(p, 1e-3, fr[j], W, NULL, ex, &pt);
             for (int i = 0; i < 2; i++) {
                 snprintf(what, sizeof what, "%s f %g Hz V = 1e-3 m/s, %s vs F * receptance",
                          beams[b], fr[j], i == 0 ? "support" : "mid-span");
-                mpt_close_c(what, ex[i], ref[i], 1e-6, 0.0);
+                ftt_close_c(what, ex[i], ref[i], 1e-6, 0.0);
             }
             if (b == 2 && j == 2) {
                 /* scaling of the deviation with V */
@@ -102,10 +102,10 @@ int main(void)
                 const double rm = cabs(e2[1] - ex0[1]) / cabs(e1[1] - ex0[1]);
                 printf("     deviation at V = 1e-2 m/s: support %.3g, mid-span %.3g (relative)\n",
                        cabs(e1[0] - ex0[0]) / cabs(ex0[0]), cabs(e1[1] - ex0[1]) / cabs(ex0[1]));
-                mpt_check(fabs(rs - 2.0) <= 0.04,
+                ftt_check(fabs(rs - 2.0) <= 0.04,
                           "timoshenko 300 Hz: support deviation is linear in V (ratio %.4f, "
                           "want 2 +- 0.04)", rs);
-                mpt_check(fabs(rm - 4.0) <= 0.2,
+                ftt_check(fabs(rm - 4.0) <= 0.2,
                           "timoshenko 300 Hz: mid-span deviation is quadratic in V (ratio %.4f, "
                           "want 4 +- 0.2)", rm);
             }
@@ -113,5 +113,5 @@ int main(void)
         ft_moving_periodic_plan_destroy(p);
         ft_cell_free(&c);
     }
-    return mpt_summary();
+    return ftt_summary("test_mp_vzero");
 }

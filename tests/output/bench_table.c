@@ -5,7 +5,6 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 #include <fcntl.h>
 #include <unistd.h>
 
@@ -13,13 +12,9 @@
 #include "output/output.h"
 #include "testutil.h"
 
-#define FT_TEST_PI 3.14159265358979323846
-
 static double now_ms(void)
 {
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec * 1e3 + (double)ts.tv_nsec * 1e-6;
+    return 1e3 * ftt_now();
 }
 
 static int cmp_double(const void *a, const void *b)
@@ -41,7 +36,7 @@ int main(int argc, char **argv)
     for (int i = 0; i < 10000; ++i) {
         double f = 1.0 + 0.3 * i;
         for (int w = 1; w <= 2; ++w) {
-            double re = -0.01 * w - 1e-3 * sin(f / 37.0), im = fmod(f / 900.0 * w, FT_TEST_PI);
+            double re = -0.01 * w - 1e-3 * sin(f / 37.0), im = fmod(f / 900.0 * w, FTT_PI);
             double dv[5] = {f, 0, re, im, 20.0 / log(10.0) * fabs(re) / 0.6};
             long iv[5] = {0, w, 0, 0, 0};
             if (ft_table_add_row(t, dv, iv, NULL) != FT_OK)

@@ -101,5 +101,5 @@ int main(void)
     test_write_text(dir);
     test_mkdirs(dir);
     tu_rmtree(dir);
-    return tu_finish("test_atomic");
+    return ftt_summary("test_atomic");
 }

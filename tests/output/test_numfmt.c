@@ -32,7 +32,7 @@ static void check_double(double v)
     got[n] = '\0';
     n_checked++;
     if (strcmp(want, got) != 0) {
-        tu_failures++;
+        ftt_count(0);
         if (n_reported++ < 20) {
             uint64_t bits;
             memcpy(&bits, &v, sizeof bits);
@@ -171,5 +171,5 @@ int main(int argc, char **argv)
         check_long((long)rng());
 
     printf("compared %ld doubles\n", n_checked);
-    return tu_finish("test_numfmt");
+    return ftt_summary("test_numfmt");
 }

@@ -142,7 +142,7 @@ int main(void)
     if (!gnuplot_on_path()) {
         printf("gnuplot not on PATH: skipping the rendering checks\n");
         tu_rmtree(dir);
-        return tu_failures ? 1 : 77;
+        return ftt_failed ? 1 : 77;
     }
 
     /* two waves; a title that would break out of any naive quoting */
@@ -203,5 +203,5 @@ int main(void)
     CHECK_MSG(tu_count_entries(dir, list, sizeof list) == 3, list);
     tu_rmtree(dir);
 
-    return tu_finish("test_plot");
+    return ftt_summary("test_plot");
 }

@@ -174,5 +174,5 @@ int main(void)
     test_failure_part_way(dir);
     test_rename_failure(dir);
     tu_rmtree(dir);
-    return tu_finish("test_stage");
+    return ftt_summary("test_stage");
 }

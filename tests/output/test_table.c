@@ -304,7 +304,7 @@ static void test_nonfinite(const char *dir)
         unlink(path);
         ft_table_destroy(t);
     }
-    if (tu_failures == 0)
+    if (ftt_failed == 0)
         printf("non-finite refusal ok\n");
 }
 
@@ -365,5 +365,5 @@ int main(void)
     test_nonfinite(dir);
     test_replace_and_errors(dir);
     tu_rmtree(dir);
-    return tu_finish("test_table");
+    return ftt_summary("test_table");
 }

@@ -1,4 +1,5 @@
-/* tests/output — small helpers shared by the output tests (header-only). */
+/* tests/output — small helpers shared by the output tests (header-only); the checks (CHECK,
+ * ftt_summary) are those of tests/common/ft_test.h. */
 #ifndef FT_TESTS_OUTPUT_TESTUTIL_H
 #define FT_TESTS_OUTPUT_TESTUTIL_H
 
@@ -9,22 +10,17 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-static int tu_failures = 0;
+#include "ft_test.h"
 
-#define CHECK(cond)                                                                       \
-    do {                                                                                  \
-        if (!(cond)) {                                                                    \
-            fprintf(stderr, "%s:%d: check failed: %s\n", __FILE__, __LINE__, #cond);      \
-            tu_failures++;                                                                \
-        }                                                                                 \
-    } while (0)
-
+/* CHECK with a message printed on failure. */
 #define CHECK_MSG(cond, msg)                                                              \
     do {                                                                                  \
         if (!(cond)) {                                                                    \
             fprintf(stderr, "%s:%d: check failed: %s (%s)\n", __FILE__, __LINE__, #cond,  \
                     (msg));                                                               \
-            tu_failures++;                                                                \
+            ftt_count(0);                                                                 \
+        } else {                                                                          \
+            ftt_count(1);                                                                 \
         }                                                                                 \
     } while (0)
 
@@ -148,16 +144,6 @@ static inline void tu_rmtree(const char *dir)
     }
     closedir(d);
     rmdir(dir);
-}
-
-static inline int tu_finish(const char *name)
-{
-    if (tu_failures) {
-        fprintf(stderr, "%s: %d check(s) failed\n", name, tu_failures);
-        return 1;
-    }
-    printf("%s: all checks passed\n", name);
-    return 0;
 }
 
 #endif

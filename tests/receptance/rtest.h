@@ -1,8 +1,9 @@
 /* tests/receptance — shared helpers of the receptance checks.
  *
  * Two parts:
- *  - reporting (failure counter, relative errors, worst-error trackers) and the standard
- *    UIC60 track of the checks;
+ *  - reporting (relative errors, worst-error trackers) on the checks of tests/common/ft_test.h,
+ *    and the library glue (rt_build, rt_library); header-only, so that every failure is
+ *    counted in the test program's own translation unit (ft_test.h's counters are static);
  *  - an independent LONG FINITE MODEL of the track (fm_*): the rail in exact span dynamic
  *    stiffness elements (Euler-Bernoulli in closed form, or any beam theory from a matrix
  *    exponential of the state matrix), every sleeper as its own degree(s) of freedom, free rail
@@ -13,24 +14,25 @@
 #define FT_RTEST_H
 
 #include <complex.h>
+#include <math.h>
+#include <stdarg.h>
 #include <stddef.h>
+#include <stdio.h>
 
 #include "floqtrack/floqtrack.h"
 #include "floqtrack/receptance.h"
+#include "ft_test.h"
 
-#if defined(__GNUC__)
-#define RT_PRINTF(a, b) __attribute__((format(printf, a, b)))
-#else
-#define RT_PRINTF(a, b)
-#endif
-
-extern int rt_failures;
-
-/* Print "FAIL ..." and count it. */
-void rt_fail(const char *fmt, ...) RT_PRINTF(1, 2);
+/* ---- reporting: the checks of tests/common/ft_test.h, and ------------------------------- */
 
 /* |got - want| / |want| (|want| = 0: |got|). */
-double rt_relerr(double complex got, double complex want);
+static inline double rt_relerr(double complex got, double complex want)
+{
+    const double d = cabs(got - want), s = cabs(want);
+    if (!isfinite(d))
+        return INFINITY;
+    return s > 0.0 ? d / s : d;
+}
 
 /* Worst error of one comparison, with where it occurred. */
 typedef struct rt_worst {
@@ -39,28 +41,106 @@ typedef struct rt_worst {
     char where[128];
 } rt_worst;
 
-void rt_worst_init(rt_worst *w);
-void rt_worst_update(rt_worst *w, double err, double f_hz, const char *fmt, ...) RT_PRINTF(4, 5);
+static inline void rt_worst_init(rt_worst *w)
+{
+    w->err = 0.0;
+    w->f_hz = 0.0;
+    w->where[0] = '\0';
+}
+
+FTT_PRINTF(4, 5)
+static inline void rt_worst_update(rt_worst *w, double err, double f_hz, const char *fmt, ...)
+{
+    if (isnan(err))
+        err = INFINITY;
+    if (w->where[0] != '\0' && err <= w->err)
+        return;
+    w->err = err;
+    w->f_hz = f_hz;
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(w->where, sizeof w->where, fmt, ap);
+    va_end(ap);
+}
+
 /* Print "name: worst err at f Hz (where)" and fail when err > tol. */
-void rt_worst_report(const rt_worst *w, const char *name, double tol);
+static inline void rt_worst_report(const rt_worst *w, const char *name, double tol)
+{
+    ftt_check(w->err <= tol, "%-58s worst %.3e at %8.2f Hz (%s), tol %.0e", name, w->err,
+              w->f_hz, w->where, tol);
+}
 
-/* log-spaced point i of n in [a, b] */
-double rt_logspace(double a, double b, int i, int n);
-
-/* The standard track of the checks: UIC60 (E 2.1e11, I 3.055e-5, 60 kg/m, A 7.69e-3,
- * G 8.1e10, kappa 0.4, loss 0.02); pad 120e6 N/m eta 0.25, sleeper 140 kg, ballast 50e6 N/m
- * eta 1.0. */
-ft_rail rt_uic60(ft_beam_theory beam);
-ft_support rt_chain(void);
+/* The standard track of the checks is ftt_uic60 / ftt_chain (tests/common/ft_test.h). */
 
 /* ft_cell_build with a printed failure; 0 on success. */
-int rt_build(ft_cell *cell, const ft_rail *rail, const ft_support *support,
-             const ft_spring *foundation, const ft_layout *layout);
+static inline int rt_build(ft_cell *cell, const ft_rail *rail, const ft_support *support,
+                           const ft_spring *foundation, const ft_layout *layout)
+{
+    char err[256] = "";
+    if (ft_cell_build(cell, rail, support, foundation, layout, err, sizeof err) != FT_OK) {
+        ftt_fail("ft_cell_build (%s): %s", ft_layout_kind_name(layout->kind), err);
+        return -1;
+    }
+    return 0;
+}
+
+/* |lambda_1| = exp(Re mu) per period of the least attenuated wave at f_hz[0..n-1]. Returns -1
+ * (lam all NaN) if the Floquet solver cannot be created, else 0; failures are printed and
+ * counted, and a frequency where the solve fails gives NaN. */
+static inline int rt_lambda1(const ft_cell *cell, const double *f_hz, int n, int undamped,
+                             double *lam)
+{
+    ft_floquet *fq = NULL;
+    const ft_floquet_options fo = {.f_max_hz = 5000.0};
+    if (ft_floquet_create(&fq, cell, &fo) != FT_OK) {
+        ftt_fail("ft_floquet_create: %s", ft_floquet_errmsg(fq));
+        ft_floquet_destroy(fq);
+        for (int k = 0; k < n; k++)
+            lam[k] = NAN;
+        return -1;
+    }
+    for (int k = 0; k < n; k++) {
+        ft_bloch_wave wv[2];
+        if (ft_floquet_solve(fq, 2.0 * M_PI * f_hz[k], undamped, wv) != FT_OK) {
+            ftt_fail("ft_floquet_solve at %g Hz", f_hz[k]);
+            lam[k] = NAN;
+        } else {
+            lam[k] = exp(creal(wv[0].mu));
+        }
+    }
+    ft_floquet_destroy(fq);
+    return 0;
+}
 
 /* Library receptances for n_f frequencies: out[(k * n_load + i) * n_resp + j]. 0 on success
  * (failures are printed and counted). */
-int rt_library(const ft_cell *cell, const double *x_load, size_t n_load, const double *x_resp,
-               size_t n_resp, const double *f_hz, size_t n_f, int undamped, double complex *out);
+static inline int rt_library(const ft_cell *cell, const double *x_load, size_t n_load,
+                             const double *x_resp, size_t n_resp, const double *f_hz, size_t n_f,
+                             int undamped, double complex *out)
+{
+    double fmax = 0.0;
+    for (size_t k = 0; k < n_f; k++)
+        fmax = fmax < f_hz[k] ? f_hz[k] : fmax;
+    ft_receptance_plan *plan = NULL;
+    ft_status st = ft_receptance_plan_create(&plan, cell, x_load, n_load, x_resp, n_resp, fmax);
+    if (st != FT_OK) {
+        ftt_fail("ft_receptance_plan_create: %s", ft_receptance_errmsg(plan));
+        ft_receptance_plan_destroy(plan);
+        return -1;
+    }
+    int rc = 0;
+    for (size_t k = 0; k < n_f; k++) {
+        st = ft_receptance_eval(plan, 2.0 * M_PI * f_hz[k], undamped, out + k * n_load * n_resp);
+        if (st != FT_OK) {
+            ftt_fail("ft_receptance_eval at %g Hz: %s", f_hz[k], ft_receptance_errmsg(plan));
+            rc = -1;
+            for (size_t j = 0; j < n_load * n_resp; j++)
+                out[k * n_load * n_resp + j] = NAN;
+        }
+    }
+    ft_receptance_plan_destroy(plan);
+    return rc;
+}
 
 /* ---- the independent finite model ------------------------------------------------------ */
 

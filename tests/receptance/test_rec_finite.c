@@ -66,7 +66,7 @@ static void self_checks(void)
      * ~ (beta L)^4 / 6 >= 5e-5 here (10 Hz, 0.3 m); the exponential route loses about
      * eps e^(2 beta L) in inverting T12 (beta L <= 6 at 5 kHz on the 0.6 m spans the finite
      * model uses: 2e-11). So 1e-9 of the largest entry, on the span lengths of the model. */
-    ft_rail eb = rt_uic60(FT_BEAM_EULER_BERNOULLI);
+    ft_rail eb = ftt_uic60(FT_BEAM_EULER_BERNOULLI);
     rt_worst w;
     rt_worst_init(&w);
     const double fs[] = {10.0, 97.0, 1000.0, 3100.0, 5000.0};
@@ -76,7 +76,7 @@ static void self_checks(void)
             double complex K1[16], K2[16];
             fm_span_eb(&eb, 2 * M_PI * fs[i], Ls[j], 0, K1);
             if (fm_span_expm(&eb, 2 * M_PI * fs[i], Ls[j], 0, K2) != 0) {
-                rt_fail("expm span");
+                ftt_fail("expm span");
                 continue;
             }
             double e = 0.0;
@@ -90,7 +90,7 @@ static void self_checks(void)
      * stiffness at omega = 1e-2 rad/s (the inertia terms are ~1e-14 of the stiffness) */
     rt_worst_init(&w);
     for (int theory = 0; theory < 2; theory++) {
-        ft_rail r = rt_uic60(theory ? FT_BEAM_TIMOSHENKO : FT_BEAM_EULER_BERNOULLI);
+        ft_rail r = ftt_uic60(theory ? FT_BEAM_TIMOSHENKO : FT_BEAM_EULER_BERNOULLI);
         r.loss_factor = 0.0;
         for (size_t j = 0; j < sizeof Ls / sizeof Ls[0]; j++) {
             const double L = Ls[j], EI = r.E * r.second_moment;
@@ -120,7 +120,7 @@ static void self_checks(void)
      * less of |K22 K44| (round-off, amplified by the slope of det), and >= 1e-3 of it 10 % off
      * the root. */
     {
-        ft_rail r = rt_uic60(FT_BEAM_TIMOSHENKO);
+        ft_rail r = ftt_uic60(FT_BEAM_TIMOSHENKO);
         r.loss_factor = 0.0;
         const double L = 0.6, k = M_PI / L, EI = r.E * r.second_moment;
         const double kGA = r.kappa * r.G * r.A, rA = r.mass, rI = r.mass / r.A * r.second_moment;
@@ -134,18 +134,16 @@ static void self_checks(void)
             fm_span_expm(&r, om * (t ? 0.9 : 1.0), L, 0, K);
             ratio[t] = cabs(K[5] * K[15] - K[7] * K[13]) / cabs(K[5] * K[15]);
         }
-        printf("%s finite model: Timoshenko pinned-pinned at %.3f Hz: |det|/|K22 K44| = %.2e "
-               "(root), %.2e (0.9 f)\n", ratio[0] <= 1e-8 && ratio[1] >= 1e-3 ? "ok  " : "FAIL",
-               om / (2 * M_PI), ratio[0], ratio[1]);
-        if (!(ratio[0] <= 1e-8 && ratio[1] >= 1e-3))
-            rt_failures++;
+        ftt_check(ratio[0] <= 1e-8 && ratio[1] >= 1e-3,
+                  "finite model: Timoshenko pinned-pinned at %.3f Hz: |det|/|K22 K44| = %.2e "
+                  "(root), %.2e (0.9 f)", om / (2 * M_PI), ratio[0], ratio[1]);
     }
 
     /* symmetry (reciprocity of one span; round-off eps e^(2 beta L) ~ 2e-11 at 5 kHz, 0.6 m)
      * and T(L1) T(L2) = T(L1 + L2): 1e-10 */
     rt_worst_init(&w);
     for (int theory = 0; theory < 3; theory++) {
-        const ft_rail r = rt_uic60((ft_beam_theory)theory);
+        const ft_rail r = ftt_uic60((ft_beam_theory)theory);
         for (size_t i = 0; i < sizeof fs / sizeof fs[0]; i++) {
             double complex K[16], T1[16], T2[16], T3[16], P[16];
             fm_span_expm(&r, 2 * M_PI * fs[i], 0.6, 0, K);
@@ -178,7 +176,7 @@ static void self_checks(void)
 
 static void make_finite(fm_model *m, fm_body *bodies, const ft_rail *rail, int M)
 {
-    const ft_support s = rt_chain();
+    const ft_support s = ftt_chain();
     for (int j = -M; j <= M; j++) {
         fm_body *b = &bodies[j + M];
         memset(b, 0, sizeof *b);
@@ -197,8 +195,8 @@ static void make_finite(fm_model *m, fm_body *bodies, const ft_rail *rail, int M
 
 static void compare_beam(ft_beam_theory theory)
 {
-    const ft_rail rail = rt_uic60(theory);
-    const ft_support chain = rt_chain();
+    const ft_rail rail = ftt_uic60(theory);
+    const ft_support chain = ftt_chain();
     const ft_layout lay = {.kind = FT_LAYOUT_CLASSIC, .spacing = D_SP};
     ft_cell cell;
     if (rt_build(&cell, &rail, &chain, NULL, &lay) != 0)
@@ -206,13 +204,13 @@ static void compare_beam(ft_beam_theory theory)
     const char *bn = ft_beam_theory_name(theory);
     double f[NF];
     for (int k = 0; k < NF; k++)
-        f[k] = rt_logspace(10.0, 5000.0, k, NF);
+        f[k] = ftt_logspace(10.0, 5000.0, k, NF);
     double complex *lib = malloc(NF * NL * NR * sizeof *lib);
     double lam1[NF];
     ft_floquet *fq = NULL;
     const ft_floquet_options fo = {.f_max_hz = 5000.0};
     if (!lib || ft_floquet_create(&fq, &cell, &fo) != FT_OK) {
-        rt_fail("%s: setup", bn);
+        ftt_fail("%s: setup", bn);
         free(lib);
         ft_floquet_destroy(fq);
         ft_cell_free(&cell);
@@ -221,7 +219,7 @@ static void compare_beam(ft_beam_theory theory)
     for (int k = 0; k < NF; k++) {
         ft_bloch_wave wv[2];
         if (ft_floquet_solve(fq, 2 * M_PI * f[k], 0, wv) != FT_OK)
-            rt_fail("%s: ft_floquet_solve at %g Hz", bn, f[k]);
+            ftt_fail("%s: ft_floquet_solve at %g Hz", bn, f[k]);
         lam1[k] = exp(creal(wv[0].mu));
     }
     ft_floquet_destroy(fq);
@@ -234,7 +232,7 @@ static void compare_beam(ft_beam_theory theory)
         fm_body *bodies = malloc((size_t)(2 * M + 1) * sizeof *bodies);
         fm_model fm;
         if (!bodies) {
-            rt_fail("oom");
+            ftt_fail("oom");
             break;
         }
         make_finite(&fm, bodies, &rail, M);
@@ -242,7 +240,7 @@ static void compare_beam(ft_beam_theory theory)
             for (int i = 0; i < NL; i++) {
                 double complex w[NR];
                 if (fm_receptance(&fm, 2 * M_PI * f[k], x_load[i], x_resp, NR, w) != 0) {
-                    rt_fail("%s: finite model at %g Hz", bn, f[k]);
+                    ftt_fail("%s: finite model at %g Hz", bn, f[k]);
                     continue;
                 }
                 for (int p = 0; p < 5; p++) {
@@ -292,7 +290,7 @@ static void compare_beam(ft_beam_theory theory)
         if (wq.where[0])
             rt_worst_report(&wq, name, 1e-6);
         if (n == NN - 1 && nq != NF)
-            rt_fail("%s N=%d: only %d of %d frequencies qualify", bn, N, nq, NF);
+            ftt_fail("%s N=%d: only %d of %d frequencies qualify", bn, N, nq, NF);
         if (N == 201 || n == NN - 1) {
             printf("     %s N=%d: frequencies where every pair qualifies:", bn, N);
             int in = 0;
@@ -351,7 +349,7 @@ static void compare_beam(ft_beam_theory theory)
     snprintf(name, sizeof name, "%s convergence rate vs -ln|lambda1| (%d cases)", bn, n_conv);
     rt_worst_report(&wc, name, 0.02);
     if (n_conv < 20)
-        rt_fail("%s: only %d cases to observe the convergence rate", bn, n_conv);
+        ftt_fail("%s: only %d cases to observe the convergence rate", bn, n_conv);
 
     free(lib);
     ft_cell_free(&cell);
@@ -363,7 +361,5 @@ int main(void)
     compare_beam(FT_BEAM_EULER_BERNOULLI);
     compare_beam(FT_BEAM_TIMOSHENKO);
     compare_beam(FT_BEAM_RAYLEIGH);
-    if (rt_failures)
-        printf("%d failure(s)\n", rt_failures);
-    return rt_failures ? 1 : 0;
+    return ftt_summary("test_rec_finite");
 }

@@ -49,26 +49,6 @@ typedef struct icase {
 
 static double freq[NF];
 
-/* |lambda_1| per period at every frequency */
-static int decay(const ft_cell *cell, int undamped, double *lam)
-{
-    ft_floquet *fq = NULL;
-    const ft_floquet_options fo = {.f_max_hz = 5000.0};
-    if (ft_floquet_create(&fq, cell, &fo) != FT_OK) {
-        rt_fail("ft_floquet_create: %s", ft_floquet_errmsg(fq));
-        ft_floquet_destroy(fq);
-        return -1;
-    }
-    for (int k = 0; k < NF; k++) {
-        ft_bloch_wave wv[2];
-        if (ft_floquet_solve(fq, 2 * M_PI * freq[k], undamped, wv) != FT_OK)
-            rt_fail("ft_floquet_solve at %g Hz", freq[k]);
-        lam[k] = exp(creal(wv[0].mu));
-    }
-    ft_floquet_destroy(fq);
-    return 0;
-}
-
 /* The cut the plan will use for these points (the plan passes the load and the responses,
  * moved by the same whole periods, to the Floquet plan). */
 static double cut_of(const ft_cell *cell, const double *pts, size_t n)
@@ -110,13 +90,13 @@ static double env_err(double complex got, double complex want, double complex po
 
 static void run_case(const icase *c, ft_beam_theory theory, int undamped)
 {
-    const ft_rail rail = rt_uic60(theory);
+    const ft_rail rail = ftt_uic60(theory);
     ft_cell cell;
     if (rt_build(&cell, &rail, &c->support, NULL, &c->layout) != 0)
         return;
     const double P = cell.period;
     double lam[NF];
-    if (decay(&cell, undamped, lam) != 0) {
+    if (rt_lambda1(&cell, freq, NF, undamped, lam) != 0) {
         ft_cell_free(&cell);
         return;
     }
@@ -140,8 +120,8 @@ static void run_case(const icase *c, ft_beam_theory theory, int undamped)
             pb[nb++] = c->sb[j];
         const double cut_a = cut_of(&cell, pa, na), cut_b = cut_of(&cell, pb, nb);
         if (!(fabs(cut_a - cut_b) > 1e-3))
-            rt_fail("%s: the steering points do not move the cut (%g, %g): test premise", tag,
-                    cut_a, cut_b);
+            ftt_fail("%s: the steering points do not move the cut (%g, %g): test premise", tag,
+                     cut_a, cut_b);
         alpha_of(&cell, c->x_load, c->resp, nr, c->sa, c->n_sa, undamped, ref);
         alpha_of(&cell, c->x_load, c->resp, nr, c->sb, c->n_sb, undamped, got);
         rt_worst w;
@@ -247,8 +227,8 @@ static void run_case(const icase *c, ft_beam_theory theory, int undamped)
 int main(void)
 {
     for (int k = 0; k < NF; k++)
-        freq[k] = rt_logspace(10.0, 5000.0, k, NF);
-    const ft_support chain = rt_chain();
+        freq[k] = ftt_logspace(10.0, 5000.0, k, NF);
+    const ft_support chain = ftt_chain();
     icase cases[3];
     memset(cases, 0, sizeof cases);
 
@@ -309,7 +289,5 @@ int main(void)
         for (int t = 0; t < 2; t++)
             for (int u = 0; u < 2; u++)
                 run_case(&cases[c], t ? FT_BEAM_TIMOSHENKO : FT_BEAM_EULER_BERNOULLI, u);
-    if (rt_failures)
-        printf("%d failure(s)\n", rt_failures);
-    return rt_failures ? 1 : 0;
+    return ftt_summary("test_rec_invariance");
 }

@@ -77,28 +77,18 @@ static void make_bodies(const lcase *c, int M, fm_body *b, size_t *n)
 
 static void run_case(const lcase *c, ft_beam_theory theory)
 {
-    const ft_rail rail = rt_uic60(theory);
+    const ft_rail rail = ftt_uic60(theory);
     ft_cell cell;
     if (rt_build(&cell, &rail, &c->support, NULL, &c->layout) != 0)
         return;
     const double P = cell.period;
     double f[NF], lam1[NF];
     for (int k = 0; k < NF; k++)
-        f[k] = rt_logspace(10.0, 5000.0, k, NF);
-    ft_floquet *fq = NULL;
-    const ft_floquet_options fo = {.f_max_hz = 5000.0};
-    if (ft_floquet_create(&fq, &cell, &fo) != FT_OK) {
-        rt_fail("%s: ft_floquet_create", c->name);
+        f[k] = ftt_logspace(10.0, 5000.0, k, NF);
+    if (rt_lambda1(&cell, f, NF, 0, lam1) != 0) {
         ft_cell_free(&cell);
         return;
     }
-    for (int k = 0; k < NF; k++) {
-        ft_bloch_wave wv[2];
-        if (ft_floquet_solve(fq, 2 * M_PI * f[k], 0, wv) != FT_OK)
-            rt_fail("%s: ft_floquet_solve at %g Hz", c->name, f[k]);
-        lam1[k] = exp(creal(wv[0].mu));
-    }
-    ft_floquet_destroy(fq);
     /* the length: 10 rho <= 1e-8 at the least attenuated frequency, for the farthest response */
     double lam_max = 0.0, far = 0.0;
     for (int k = 0; k < NF; k++)
@@ -111,7 +101,7 @@ static void run_case(const lcase *c, ft_beam_theory theory)
     size_t nb = 0;
     fm_body *bodies = malloc((size_t)(2 * (2 * M + 1)) * sizeof *bodies);
     if (!bodies) {
-        rt_fail("oom");
+        ftt_fail("oom");
         ft_cell_free(&cell);
         return;
     }
@@ -133,7 +123,7 @@ static void run_case(const lcase *c, ft_beam_theory theory)
         for (int k = 0; k < NF; k++) {
             double complex wf[MAXR];
             if (fm_receptance(&fm, 2 * M_PI * f[k], c->x_load[i], xr, c->n_resp, wf) != 0) {
-                rt_fail("%s: finite model at %g Hz", c->name, f[k]);
+                ftt_fail("%s: finite model at %g Hz", c->name, f[k]);
                 continue;
             }
             for (size_t j = 0; j < c->n_resp; j++) {
@@ -154,15 +144,15 @@ static void run_case(const lcase *c, ft_beam_theory theory)
              ft_beam_theory_name(theory), 2 * M + 1, nq, ntot);
     rt_worst_report(&w, name, 1e-6);
     if (nq != ntot)
-        rt_fail("%s: %d of %d comparisons do not qualify (end reflection too strong)", c->name,
-                ntot - nq, ntot);
+        ftt_fail("%s: %d of %d comparisons do not qualify (end reflection too strong)", c->name,
+                 ntot - nq, ntot);
     free(bodies);
     ft_cell_free(&cell);
 }
 
 int main(void)
 {
-    ft_support chain = rt_chain();
+    ft_support chain = ftt_chain();
     lcase cases[4];
     memset(cases, 0, sizeof cases);
 
@@ -227,7 +217,5 @@ int main(void)
         run_case(&cases[c], FT_BEAM_EULER_BERNOULLI);
         run_case(&cases[c], FT_BEAM_TIMOSHENKO);
     }
-    if (rt_failures)
-        printf("%d failure(s)\n", rt_failures);
-    return rt_failures ? 1 : 0;
+    return ftt_summary("test_rec_layouts");
 }

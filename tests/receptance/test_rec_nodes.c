@@ -30,13 +30,13 @@ int main(void)
 {
     double f[NF];
     for (int k = 0; k < NF; k++)
-        f[k] = rt_logspace(10.0, 5000.0, k, NF);
+        f[k] = ftt_logspace(10.0, 5000.0, k, NF);
     const double deltas[] = {1e-1, 1e-2, 1e-3, 1e-4, 1e-5};
     const size_t nd = sizeof deltas / sizeof deltas[0];
     const ft_beam_theory th[3] = {FT_BEAM_EULER_BERNOULLI, FT_BEAM_RAYLEIGH, FT_BEAM_TIMOSHENKO};
     for (int t = 0; t < 3; t++) {
-        const ft_rail rail = rt_uic60(th[t]);
-        const ft_support chain = rt_chain();
+        const ft_rail rail = ftt_uic60(th[t]);
+        const ft_support chain = ftt_chain();
         const ft_layout lay = {.kind = FT_LAYOUT_CLASSIC, .spacing = 0.6};
         ft_cell cell;
         if (rt_build(&cell, &rail, &chain, NULL, &lay) != 0)
@@ -75,7 +75,5 @@ int main(void)
         }
         ft_cell_free(&cell);
     }
-    if (rt_failures)
-        printf("%d failure(s)\n", rt_failures);
-    return rt_failures ? 1 : 0;
+    return ftt_summary("test_rec_nodes");
 }

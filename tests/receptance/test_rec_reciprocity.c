@@ -37,35 +37,23 @@ typedef struct rcase {
 
 static void run(const rcase *c, ft_beam_theory theory, int undamped)
 {
-    const ft_rail rail = rt_uic60(theory);
+    const ft_rail rail = ftt_uic60(theory);
     ft_cell cell;
     if (rt_build(&cell, &rail, &c->support, NULL, &c->layout) != 0)
         return;
     const double P = cell.period;
     double f[NF];
     for (int k = 0; k < NF; k++)
-        f[k] = rt_logspace(10.0, 5000.0, k, NF);
+        f[k] = ftt_logspace(10.0, 5000.0, k, NF);
     double complex *a = malloc(NF * NP * NP * sizeof *a);
     if (!a) {
-        rt_fail("oom");
+        ftt_fail("oom");
         ft_cell_free(&cell);
         return;
     }
     rt_library(&cell, c->x, NP, c->x, NP, f, NF, undamped, a);
     double lam1[NF];
-    ft_floquet *fq = NULL;
-    const ft_floquet_options fo = {.f_max_hz = 5000.0};
-    if (ft_floquet_create(&fq, &cell, &fo) != FT_OK) {
-        rt_fail("ft_floquet_create");
-    } else {
-        for (int k = 0; k < NF; k++) {
-            ft_bloch_wave wv[2];
-            if (ft_floquet_solve(fq, 2 * M_PI * f[k], undamped, wv) != FT_OK)
-                rt_fail("ft_floquet_solve at %g Hz", f[k]);
-            lam1[k] = exp(creal(wv[0].mu));
-        }
-    }
-    ft_floquet_destroy(fq);
+    rt_lambda1(&cell, f, NF, undamped, lam1);
     rt_worst w;
     rt_worst_init(&w);
     int npairs = 0;
@@ -92,7 +80,7 @@ static void run(const rcase *c, ft_beam_theory theory, int undamped)
 
 int main(void)
 {
-    const ft_support chain = rt_chain();
+    const ft_support chain = ftt_chain();
     rcase cases[3];
     memset(cases, 0, sizeof cases);
 
@@ -138,7 +126,5 @@ int main(void)
         for (int t = 0; t < 2; t++)
             for (int u = 0; u < 2; u++)
                 run(&cases[c], t ? FT_BEAM_TIMOSHENKO : FT_BEAM_EULER_BERNOULLI, u);
-    if (rt_failures)
-        printf("%d failure(s)\n", rt_failures);
-    return rt_failures ? 1 : 0;
+    return ftt_summary("test_rec_reciprocity");
 }

@@ -36,11 +36,11 @@ typedef struct kcase {
 
 static void run(const kcase *c, ft_beam_theory theory)
 {
-    const ft_rail rail = rt_uic60(theory);
+    const ft_rail rail = ftt_uic60(theory);
     ft_support rig;
     memset(&rig, 0, sizeof rig);
     rig.kind = FT_SUPPORT_RIGID;
-    const ft_support el = rt_chain();
+    const ft_support el = ftt_chain();
     ft_custom_support cs[3];
     for (size_t j = 0; j < c->n_sup; j++) {
         cs[j].x = c->x[j];
@@ -54,22 +54,22 @@ static void run(const kcase *c, ft_beam_theory theory)
     const double P = c->period;
     double f[NF], lam1[NF];
     for (int k = 0; k < NF; k++)
-        f[k] = rt_logspace(10.0, 5000.0, k, NF);
+        f[k] = ftt_logspace(10.0, 5000.0, k, NF);
     ft_floquet *fq = NULL;
     const ft_floquet_options fo = {.f_max_hz = 5000.0};
     if (ft_floquet_create(&fq, &cell, &fo) != FT_OK) {
-        rt_fail("%s: ft_floquet_create: %s", c->name, ft_floquet_errmsg(fq));
+        ftt_fail("%s: ft_floquet_create: %s", c->name, ft_floquet_errmsg(fq));
         ft_floquet_destroy(fq);
         ft_cell_free(&cell);
         return;
     }
     if (ft_floquet_wave_count(fq) != 1)
-        rt_fail("%s: a rigid support should make the cell mono-coupled (wave count %zu)", c->name,
-                ft_floquet_wave_count(fq));
+        ftt_fail("%s: a rigid support should make the cell mono-coupled (wave count %zu)", c->name,
+                 ft_floquet_wave_count(fq));
     for (int k = 0; k < NF; k++) {
         ft_bloch_wave wv[2];
         if (ft_floquet_solve(fq, 2 * M_PI * f[k], 0, wv) != FT_OK)
-            rt_fail("%s: ft_floquet_solve at %g Hz", c->name, f[k]);
+            ftt_fail("%s: ft_floquet_solve at %g Hz", c->name, f[k]);
         lam1[k] = exp(creal(wv[0].mu));
     }
     ft_floquet_destroy(fq);
@@ -81,7 +81,7 @@ static void run(const kcase *c, ft_beam_theory theory)
     const int M = (int)ceil(0.5 * (log(2e12) / -log(lam_max) + 2.0 * far / P)) + 2;
     fm_body *bodies = malloc((size_t)(2 * M + 1) * c->n_sup * sizeof *bodies);
     if (!bodies) {
-        rt_fail("oom");
+        ftt_fail("oom");
         ft_cell_free(&cell);
         return;
     }
@@ -114,7 +114,7 @@ static void run(const kcase *c, ft_beam_theory theory)
         rt_library(&cell, &c->x_load[i], 1, xr, nr, f, NF, 0, lib);
         for (int k = 0; k < NF; k++) {
             if (fm_receptance(&fm, 2 * M_PI * f[k], c->x_load[i], xr, nr, wf) != 0) {
-                rt_fail("%s: finite model at %g Hz", c->name, f[k]);
+                ftt_fail("%s: finite model at %g Hz", c->name, f[k]);
                 continue;
             }
             const double a0 = cabs(lib[k * nr]);
@@ -132,7 +132,7 @@ static void run(const kcase *c, ft_beam_theory theory)
              2 * M + 1);
     rt_worst_report(&w, name, 1e-6);
     if (nonzero)
-        rt_fail("%s: %d responses on rigid supports are not zero", c->name, nonzero);
+        ftt_fail("%s: %d responses on rigid supports are not zero", c->name, nonzero);
     /* a load on a rigid support: no response anywhere */
     {
         const double xl = c->zero_at[0];
@@ -141,7 +141,7 @@ static void run(const kcase *c, ft_beam_theory theory)
         rt_library(&cell, &xl, 1, xr, 2, f, NF, 0, a);
         for (int k = 0; k < NF * 2; k++)
             if (a[k] != 0.0) {
-                rt_fail("%s: load on a rigid support gives a response", c->name);
+                ftt_fail("%s: load on a rigid support gives a response", c->name);
                 break;
             }
     }
@@ -191,7 +191,5 @@ int main(void)
         run(&cases[c], FT_BEAM_EULER_BERNOULLI);
         run(&cases[c], FT_BEAM_TIMOSHENKO);
     }
-    if (rt_failures)
-        printf("%d failure(s)\n", rt_failures);
-    return rt_failures ? 1 : 0;
+    return ftt_summary("test_rec_rigid");
 }

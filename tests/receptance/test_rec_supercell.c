@@ -34,8 +34,8 @@ static const double offs[] = {0.0, 0.6, -0.6, 1.8, -1.8, 3.3, -4.5, 7.2, -8.7, 1
 
 static void run(ft_beam_theory theory, int undamped, int N)
 {
-    const ft_rail rail = rt_uic60(theory);
-    const ft_support chain = rt_chain();
+    const ft_rail rail = ftt_uic60(theory);
+    const ft_support chain = ftt_chain();
     const ft_layout classic = {.kind = FT_LAYOUT_CLASSIC, .spacing = D_SP};
     ft_custom_support cs[7];
     for (int j = 0; j < N; j++) {
@@ -53,21 +53,9 @@ static void run(ft_beam_theory theory, int undamped, int N)
     }
     double f[NF];
     for (int k = 0; k < NF; k++)
-        f[k] = rt_logspace(10.0, 5000.0, k, NF);
+        f[k] = ftt_logspace(10.0, 5000.0, k, NF);
     double lam1[NF];
-    ft_floquet *fq = NULL;
-    const ft_floquet_options fo = {.f_max_hz = 5000.0};
-    if (ft_floquet_create(&fq, &c1, &fo) != FT_OK) {
-        rt_fail("ft_floquet_create");
-    } else {
-        for (int k = 0; k < NF; k++) {
-            ft_bloch_wave wv[2];
-            if (ft_floquet_solve(fq, 2 * M_PI * f[k], undamped, wv) != FT_OK)
-                rt_fail("ft_floquet_solve at %g Hz", f[k]);
-            lam1[k] = exp(creal(wv[0].mu));
-        }
-    }
-    ft_floquet_destroy(fq);
+    rt_lambda1(&c1, f, NF, undamped, lam1);
     rt_worst w;
     rt_worst_init(&w);
     for (size_t i = 0; i < NL; i++) {
@@ -100,7 +88,5 @@ int main(void)
         for (int u = 0; u < 2; u++)
             for (int n = 0; n < 3; n++)
                 run(t ? FT_BEAM_TIMOSHENKO : FT_BEAM_EULER_BERNOULLI, u, Ns[n]);
-    if (rt_failures)
-        printf("%d failure(s)\n", rt_failures);
-    return rt_failures ? 1 : 0;
+    return ftt_summary("test_rec_supercell");
 }

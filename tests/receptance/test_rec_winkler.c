@@ -160,7 +160,7 @@ static void green_self_check(const ft_rail *r)
     const double complex EI = r->E * r->second_moment * (1.0 + I * r->loss_factor);
     const double complex cs = C_F * (1.0 + I * ETA_F);
     for (int k = 0; k < 6; k++) {
-        const double f = rt_logspace(20.0, 4000.0, k, 6), om = 2 * M_PI * f;
+        const double f = ftt_logspace(20.0, 4000.0, k, 6), om = 2 * M_PI * f;
         const double complex k4 = (r->mass * om * om - cs) / EI;
         const double complex k2 = csqrt(k4);
         const double complex a = csqrt(-k2), b = csqrt(k2);
@@ -174,14 +174,14 @@ static void green_self_check(const ft_rail *r)
         rt_worst_update(&w, fmax(0.0, -fmin(creal(a), creal(b))), f, "Re a, Re b >= 0");
         const double complex g0 = green(r, 0, om, 0.0, NULL);
         if (cabs(A + B - g0) > 1e-14 * cabs(g0))
-            rt_fail("G(0) is not A + B at %g Hz", f);
+            ftt_fail("G(0) is not A + B at %g Hz", f);
         const double xs[4] = {0.0, 0.3, 1.7, 4.1};
         for (int j = 0; j < 4; j++) {
             int bad = 0;
             const double complex gn = green_quadrature(r, om, xs[j], &bad);
             const double complex gc = green(r, 0, om, xs[j], NULL);
             if (bad)
-                rt_fail("quadrature did not converge at %g Hz, x = %g", f, xs[j]);
+                ftt_fail("quadrature did not converge at %g Hz, x = %g", f, xs[j]);
             /* relative to |G(0)|: the quadrature's error is absolute */
             rt_worst_update(&wq, cabs(gn - gc) / cabs(g0), f, "x = %.1f", xs[j]);
         }
@@ -194,7 +194,7 @@ static void green_self_check(const ft_rail *r)
 
 static void compare(const char *label, double period, int thirds, int undamped, double tol)
 {
-    ft_rail r = rt_uic60(FT_BEAM_EULER_BERNOULLI);
+    ft_rail r = ftt_uic60(FT_BEAM_EULER_BERNOULLI);
     const ft_spring fnd = {.stiffness = C_F, .loss_factor = ETA_F, .damping = 0.0};
     ft_layout lay = {.kind = FT_LAYOUT_CONTINUOUS, .period = period};
     ft_cell cell;
@@ -221,12 +221,12 @@ static void compare(const char *label, double period, int thirds, int undamped, 
      * decaying pair turns into a propagating wave (the hardest part for the waves' accuracy) */
     double f[NF];
     for (int k = 0; k < NF_LOG; k++)
-        f[k] = rt_logspace(10.0, 5000.0, k, NF_LOG);
+        f[k] = ftt_logspace(10.0, 5000.0, k, NF_LOG);
     for (int k = 0; k < NF_CUT; k++)
         f[NF_LOG + k] = 100.0 + 65.0 * (k + 0.5) / NF_CUT;
     double complex *a = malloc(NF * nr * sizeof *a);
     if (!a) {
-        rt_fail("oom");
+        ftt_fail("oom");
         ft_cell_free(&cell);
         return;
     }
@@ -260,7 +260,7 @@ static void compare(const char *label, double period, int thirds, int undamped, 
 
 static void discrete_limit(void)
 {
-    const ft_rail r = rt_uic60(FT_BEAM_EULER_BERNOULLI);
+    const ft_rail r = ftt_uic60(FT_BEAM_EULER_BERNOULLI);
     const double fs[3] = {50.0, 300.0, 1000.0};
     const double offs[3] = {0.0, 1.28, 2.56};
     enum { ND = 6 };
@@ -320,8 +320,8 @@ static void discrete_limit(void)
                  * have a nearly vanishing d^4 coefficient; the norm cannot) */
                 if (id == ND - 3 || id == ND - 2) { /* 0.16 -> 0.08 -> 0.04 */
                     if (!(emax > 1e-9))
-                        rt_fail("discrete limit: error %.2e at d = %g too close to round-off",
-                                emax, dd[id]);
+                        ftt_fail("discrete limit: error %.2e at d = %g too close to round-off",
+                                 emax, dd[id]);
                     rt_worst_update(&w, fabs(p - 4.0), fs[k], "d %.2f -> %.2f: order %.3f",
                                     dd[id - 1], dd[id], p);
                 }
@@ -334,13 +334,13 @@ static void discrete_limit(void)
     for (int k = 0; k < 3; k++)
         for (int j = 0; j < 3; j++)
             if (!(err[ND - 2][k][j] < 1e-3 * err[0][k][j]))
-                rt_fail("discrete limit at %g Hz, x = %g: %.2e -> %.2e does not converge", fs[k],
-                        offs[j], err[0][k][j], err[ND - 2][k][j]);
+                ftt_fail("discrete limit at %g Hz, x = %g: %.2e -> %.2e does not converge", fs[k],
+                         offs[j], err[0][k][j], err[ND - 2][k][j]);
 }
 
 int main(void)
 {
-    const ft_rail r = rt_uic60(FT_BEAM_EULER_BERNOULLI);
+    const ft_rail r = ftt_uic60(FT_BEAM_EULER_BERNOULLI);
     green_self_check(&r);
     compare("(a) continuous vs closed form", 0.0, 1, 0, 1e-10);
     compare("(b) continuous vs closed form", 0.45, 0, 0, 1e-10);
@@ -352,7 +352,5 @@ int main(void)
     compare("(c) continuous vs closed form", 0.45, 1, 0, 2e-10);
     compare("(d) continuous vs closed form", 0.0, 1, 1, 1e-9);
     discrete_limit();
-    if (rt_failures)
-        printf("%d failure(s)\n", rt_failures);
-    return rt_failures ? 1 : 0;
+    return ftt_summary("test_rec_winkler");
 }

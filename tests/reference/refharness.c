@@ -25,17 +25,8 @@ ft_rail ref_ft_rail(const ref_beam *b)
 
 ft_support ref_ft_classic_support(void)
 {
-    ft_support s;
-    memset(&s, 0, sizeof s);
-    s.kind = FT_SUPPORT_ELASTIC;
-    s.pad.stiffness = 120e6;
-    s.pad.loss_factor = 0.25;
-    s.has_sleeper = 1;
-    s.sleeper_mass = 140.0;
+    ft_support s = ftt_chain();
     s.sleeper_pitch_inertia = 5.0;
-    s.has_ballast = 1;
-    s.ballast.stiffness = 50e6;
-    s.ballast.loss_factor = 1.0;
     s.ballast_pitch.stiffness = 1e6;
     s.ballast_pitch.loss_factor = 1.0;
     return s;
@@ -206,11 +197,6 @@ double ref_match(const cplx *got, const cplx *want, size_t n, double floor_, int
         }
     }
     return e0;
-}
-
-double ref_logspace(double a, double b, int i, int n)
-{
-    return a * pow(b / a, (double)i / (n - 1));
 }
 
 double ref_db_per_m(cplx mu, double period)

@@ -11,11 +11,13 @@
 #include "floqtrack/bands.h"
 #include "floqtrack/floquet.h"
 #include "floqtrack/model.h"
+#include "ft_test.h"
 
 ft_rail ref_ft_rail(const ref_beam *b);
 
-/* The classic UIC60 chain of the brief: pad 120e6 N/m eta 0.25, sleeper 140 kg, ballast
- * 50e6 N/m eta 1.0. */
+/* The classic UIC60 chain of the brief, ftt_chain (pad 120e6 N/m eta 0.25, sleeper 140 kg,
+ * ballast 50e6 N/m eta 1.0), with a sleeper pitch inertia of 5 kg m^2 and a ballast pitch
+ * stiffness of 1e6 N m/rad eta 1.0. */
 ft_support ref_ft_classic_support(void);
 ft_support ref_ft_pad_support(double kp, double eta, double c);
 ft_support ref_ft_rigid_support(void);
@@ -48,9 +50,6 @@ int ref_ft_tm_z(const ft_cell *cell, const ref_beam *b, double omega, int undamp
 /* Smallest over the pairings of got[] with want[] (n = 1 or 2) of the largest error
  * ref_relerr_floor(got, want, floor); *swapped (if not NULL) tells the pairing. */
 double ref_match(const cplx *got, const cplx *want, size_t n, double floor_, int *swapped);
-
-/* Frequencies: log-spaced i of n in [a, b]. */
-double ref_logspace(double a, double b, int i, int n);
 
 /* Decay in dB/m of mu per period. */
 double ref_db_per_m(cplx mu, double period);

@@ -553,39 +553,6 @@ double ref_mu_err(cplx got, cplx want, double floor_)
     return cabs(d) / fmax(cabs(want), floor_);
 }
 
-static int n_checks, n_failed;
-
-void ref_check(const char *name, double worst, double tol, const char *detail)
-{
-    int ok = worst <= tol; /* NaN fails */
-    n_checks++;
-    if (!ok)
-        n_failed++;
-    printf("%-4s %-58s worst %.3e  tol %.1e  %s\n", ok ? "ok" : "FAIL", name, worst, tol,
-           detail ? detail : "");
-    fflush(stdout);
-}
-
-void ref_require(const char *name, int ok, const char *detail)
-{
-    n_checks++;
-    if (!ok)
-        n_failed++;
-    printf("%-4s %-58s %s\n", ok ? "ok" : "FAIL", name, detail ? detail : "");
-    fflush(stdout);
-}
-
-int ref_failures(void)
-{
-    return n_failed;
-}
-
-int ref_finish(const char *suite)
-{
-    printf("%s: %d passed, %d failed\n", suite, n_checks - n_failed, n_failed);
-    return n_failed ? 1 : 0;
-}
-
 void ref_worst_init(ref_worst *w)
 {
     w->err = 0.0;

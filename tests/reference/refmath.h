@@ -147,13 +147,8 @@ double ref_relerr_floor(cplx got, cplx want, double floor_); /* / max(|want|, fl
 /* Distance of two mu modulo 2 pi i, relative to max(|want|, floor). */
 double ref_mu_err(cplx got, cplx want, double floor_);
 
-/* Record one check: prints a line, counts a failure if !(worst <= tol) (NaN fails). */
-void ref_check(const char *name, double worst, double tol, const char *detail);
-/* Record a boolean check. */
-void ref_require(const char *name, int ok, const char *detail);
-int ref_failures(void);
-/* Print the summary line and return the exit status. */
-int ref_finish(const char *suite);
+/* The checks themselves (ftt_within, ftt_require, ftt_summary) are those of
+ * tests/common/ft_test.h. */
 
 /* Track the worst error of a sweep. */
 typedef struct ref_worst {

@@ -38,13 +38,13 @@ static void sweep(const char *label, const ft_support *sup, int undamped, double
     ft_cell cell;
     char buf[200];
     if (ref_ft_build(&cell, &rail, sup, NULL, &lay) != 0) {
-        ref_require("build classic cell", 0, label);
+        ftt_require("build classic cell", 0, label);
         return;
     }
     ft_floquet *fq = NULL;
     ft_floquet_options opt = ref_ft_opts(5000.0);
     if (ft_floquet_create(&fq, &cell, &opt) != FT_OK || ft_floquet_wave_count(fq) != 2) {
-        ref_require("ft_floquet_create, 2 waves", 0, label);
+        ftt_require("ft_floquet_create, 2 waves", 0, label);
         ft_floquet_destroy(fq);
         ft_cell_free(&cell);
         return;
@@ -60,7 +60,7 @@ static void sweep(const char *label, const ft_support *sup, int undamped, double
     int n_fail = 0, invalid = 0, unsorted = 0, n_sign = 0, bad_sign = 0;
     const char *why = NULL;
     for (int i = 0; i < 200; i++) {
-        double f = ref_logspace(10.0, 5000.0, i, 200), omega = 2 * REF_PI * f;
+        double f = ftt_logspace(10.0, 5000.0, i, 200), omega = 2 * REF_PI * f;
         ft_bloch_wave w[2];
         if (ft_floquet_solve(fq, omega, undamped, w) != FT_OK) {
             n_fail++;
@@ -109,30 +109,30 @@ static void sweep(const char *label, const ft_support *sup, int undamped, double
         }
     }
     snprintf(buf, sizeof buf, "%s: %d failures", label, n_fail);
-    ref_require("ft_floquet_solve succeeds at 200 frequencies", n_fail == 0, buf);
+    ftt_require("ft_floquet_solve succeeds at 200 frequencies", n_fail == 0, buf);
     snprintf(buf, sizeof buf, "%s: %d invalid (%s)", label, invalid, why ? why : "-");
-    ref_require("waves valid: Re mu <= 0, Im in (-pi, pi], z = 2cosh mu", invalid == 0, buf);
+    ftt_require("waves valid: Re mu <= 0, Im in (-pi, pi], z = 2cosh mu", invalid == 0, buf);
     snprintf(buf, sizeof buf, "%s: %d frequencies out of order", label, unsorted);
-    ref_require("waves sorted least attenuated first", unsorted == 0, buf);
+    ftt_require("waves sorted least attenuated first", unsorted == 0, buf);
     if (!undamped) {
         snprintf(buf, sizeof buf, "%s, at %.1f Hz", label, wK.at);
         /* the same rational formula evaluated twice: round-off only */
-        ref_check("ft_support_point_stiffness = kp(kb-w2Ms)/(kp+kb-w2Ms)", wK.err, 1e-13, buf);
+        ftt_within("ft_support_point_stiffness = kp(kb-w2Ms)/(kp+kb-w2Ms)", wK.err, 1e-13, buf);
     }
     /* Exact closed form vs the library's exact span stiffness: round-off only (~1e-13);
      * 1e-8 relative is the brief's tolerance. */
     snprintf(buf, sizeof buf, "%s, at %.1f Hz", label, wz.at);
-    ref_check("EB elastic: z of both waves", wz.err, 1e-8, buf);
+    ftt_within("EB elastic: z of both waves", wz.err, 1e-8, buf);
     snprintf(buf, sizeof buf, "%s, at %.1f Hz wave %d", label, wmu.at, wmu.wave);
-    ref_check("EB elastic: mu where decay > 0.01 dB/m", wmu.err, 1e-8, buf);
+    ftt_within("EB elastic: mu where decay > 0.01 dB/m", wmu.err, 1e-8, buf);
     if (undamped) {
         snprintf(buf, sizeof buf, "%s, at %.1f Hz", label, wre.at);
-        ref_check("EB elastic: |Re mu| of propagating waves (absolute)", wre.err, 1e-9, buf);
+        ftt_within("EB elastic: |Re mu| of propagating waves (absolute)", wre.err, 1e-9, buf);
         snprintf(buf, sizeof buf, "%s, at %.1f Hz", label, wim.at);
-        ref_check("EB elastic: |Im mu| of propagating waves", wim.err, 1e-8, buf);
+        ftt_within("EB elastic: |Im mu| of propagating waves", wim.err, 1e-8, buf);
         snprintf(buf, sizeof buf, "%s: %d of %d points carry energy towards -x", label, bad_sign,
                  n_sign);
-        ref_require("EB elastic: propagating waves carry energy towards +x", bad_sign == 0, buf);
+        ftt_require("EB elastic: propagating waves carry energy towards +x", bad_sign == 0, buf);
     }
     ft_floquet_destroy(fq);
     ft_cell_free(&cell);
@@ -146,5 +146,5 @@ int main(void)
     sweep("pad-sleeper-ballast, damped", &classic, 0, 0.6);
     sweep("pad to ground, undamped", &pad, 1, 0.65);
     sweep("pad to ground, eta 0.2 + c 5e4 N s/m", &pad, 0, 0.65);
-    return ref_finish("eb_elastic");
+    return ftt_summary("eb_elastic");
 }

@@ -80,7 +80,7 @@ static void run(const char *label, const ft_cell *cell, const ref_beam *b)
     ft_floquet_options opt = ref_ft_opts(5000.0);
     char buf[200];
     if (ft_floquet_create(&fq, cell, &opt) != FT_OK) {
-        ref_require("ft_floquet_create", 0, label);
+        ftt_require("ft_floquet_create", 0, label);
         ft_floquet_destroy(fq);
         return;
     }
@@ -91,7 +91,7 @@ static void run(const char *label, const ft_cell *cell, const ref_beam *b)
     const int NS = 6000;
     double wprev = 2 * REF_PI * 10.0, gprev = clamped_det(&c, wprev);
     for (int i = 1; i < NS && nr < 64; i++) {
-        double w = 2 * REF_PI * ref_logspace(10.0, 5000.0, i, NS), g = clamped_det(&c, w);
+        double w = 2 * REF_PI * ftt_logspace(10.0, 5000.0, i, NS), g = clamped_det(&c, w);
         if ((g < 0) != (gprev < 0)) {
             double lo = wprev, hi = w, glo = gprev;
             for (int it = 0; it < 200; it++) {
@@ -146,8 +146,8 @@ static void run(const char *label, const ft_cell *cell, const ref_beam *b)
         printf(" %.4f", roots[r] / (2 * REF_PI));
     printf("\n");
     snprintf(buf, sizeof buf, "%s, at %.7f Hz", label, wz.at);
-    ref_check("z at natural frequencies of the clamped cell (undamped)", nr ? wz.err : NAN, 1e-7,
-              buf);
+    ftt_within("z at natural frequencies of the clamped cell (undamped)", nr ? wz.err : NAN, 1e-7,
+               buf);
     ft_floquet_destroy(fq);
 }
 
@@ -175,5 +175,5 @@ int main(void)
         run("Timoshenko bi-periodic 0.5 + 0.7 m", &cell, &tb);
         ft_cell_free(&cell);
     }
-    return ref_finish("interior_modes");
+    return ftt_summary("interior_modes");
 }

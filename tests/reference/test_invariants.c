@@ -60,21 +60,21 @@ static void folding(int N, int nf)
     ft_cell c1, cN;
     char buf[160];
     if (build_classic(&c1, 0.6, &sup) != 0 || build_supercell(&cN, N, 0.6, &sup) != 0) {
-        ref_require("build supercell", 0, NULL);
+        ftt_require("build supercell", 0, NULL);
         return;
     }
     ft_floquet *f1 = NULL, *fN = NULL;
     ft_floquet_options opt = ref_ft_opts(5000.0);
     if (ft_floquet_create(&f1, &c1, &opt) != FT_OK || ft_floquet_create(&fN, &cN, &opt) != FT_OK) {
         snprintf(buf, sizeof buf, "N = %d: %s", N, fN ? ft_floquet_errmsg(fN) : "create failed");
-        ref_require("floquet plans", 0, buf);
+        ftt_require("floquet plans", 0, buf);
     } else {
         ref_worst wc, wr;
         ref_worst_init(&wc);
         ref_worst_init(&wr);
         int fails = 0;
         for (int i = 0; i < nf; i++) {
-            double f = ref_logspace(10.0, 5000.0, i, nf), omega = 2 * REF_PI * f;
+            double f = ftt_logspace(10.0, 5000.0, i, nf), omega = 2 * REF_PI * f;
             ft_bloch_wave a[2], bN[2];
             if (ft_floquet_solve(f1, omega, 0, a) != FT_OK ||
                 ft_floquet_solve(fN, omega, 0, bN) != FT_OK) {
@@ -87,15 +87,15 @@ static void folding(int N, int nf)
                                    fabs(N * creal(a[0].mu)), f, 0);
         }
         snprintf(buf, sizeof buf, "N = %d: %d failures", N, fails);
-        ref_require("supercell solves succeed", fails == 0, buf);
+        ftt_require("supercell solves succeed", fails == 0, buf);
         /* The classic mu is good to ~1e-13; cosh(N mu) amplifies a relative error in mu by
          * |N mu tanh(N mu)| <= ~N (pi + |Re mu|) ~ 400 at N = 100: ~1e-10. 1e-8 keeps margin
          * and still fails for any folding error (a wrong bay changes Re mu at 1e-3 level). */
         snprintf(buf, sizeof buf, "N = %d, damped, at %.1f Hz", N, wc.at);
-        ref_check("supercell: cosh mu_N = cosh(N mu), least attenuated", wc.err, 1e-8, buf);
+        ftt_within("supercell: cosh mu_N = cosh(N mu), least attenuated", wc.err, 1e-8, buf);
         snprintf(buf, sizeof buf, "N = %d, damped, at %.1f Hz", N, wr.at);
         /* the brief's 1e-6 */
-        ref_check("supercell: Re mu_N = N Re mu (relative)", wr.err, 1e-6, buf);
+        ftt_within("supercell: Re mu_N = N Re mu (relative)", wr.err, 1e-6, buf);
     }
     ft_floquet_destroy(f1);
     ft_floquet_destroy(fN);
@@ -117,7 +117,7 @@ static double compare_cells(const ft_cell *a, const ft_cell *b, int fold, int un
     } else {
         size_t nw = ft_floquet_wave_count(fa);
         for (int i = 0; i < nf; i++) {
-            double f = ref_logspace(10.0, 5000.0, i, nf), omega = 2 * REF_PI * f;
+            double f = ftt_logspace(10.0, 5000.0, i, nf), omega = 2 * REF_PI * f;
             ft_bloch_wave wa[2], wb[2];
             if (ft_floquet_solve(fa, omega, undamped, wa) != FT_OK ||
                 ft_floquet_solve(fb, omega, undamped, wb) != FT_OK) {
@@ -152,7 +152,7 @@ static void biperiodic_equal(void)
     lay.spacings[0] = lay.spacings[1] = 0.6;
     ft_cell bi, c1;
     if (ref_ft_build(&bi, &rail, &sup, NULL, &lay) != 0 || build_classic(&c1, 0.6, &sup) != 0) {
-        ref_require("build bi-periodic 0.6 + 0.6", 0, NULL);
+        ftt_require("build bi-periodic 0.6 + 0.6", 0, NULL);
         return;
     }
     char buf[120];
@@ -160,7 +160,7 @@ static void biperiodic_equal(void)
         double at, e = compare_cells(&c1, &bi, 2, und, 120, &at);
         snprintf(buf, sizeof buf, "%s, at %.1f Hz", und ? "undamped" : "damped", at);
         /* same physics, two code paths: round-off only; 1e-9 relative (floor 1) in z */
-        ref_check("bi-periodic L1 = L2 = classic with period doubled", e, 1e-9, buf);
+        ftt_within("bi-periodic L1 = L2 = classic with period doubled", e, 1e-9, buf);
     }
     ft_cell_free(&bi);
     ft_cell_free(&c1);
@@ -178,7 +178,7 @@ static void double_fastener_zero_gap(void)
     ft_cell df, c2;
     char buf[160];
     if (ref_ft_build(&df, &rail, &sup, NULL, &lay) != 0) {
-        ref_require("double-fastener with fastener_gap = 0 builds", 0, NULL);
+        ftt_require("double-fastener with fastener_gap = 0 builds", 0, NULL);
         return;
     }
     ft_support sup2 = sup;
@@ -192,7 +192,7 @@ static void double_fastener_zero_gap(void)
         double at, e = compare_cells(&c2, &df, 1, und, 120, &at);
         snprintf(buf, sizeof buf, "%s, at %.1f Hz", und ? "undamped" : "damped", at);
         /* two pads in parallel at one point: identical physics; round-off only */
-        ref_check("double fastener gap 0 = classic with pad doubled", e, 1e-9, buf);
+        ftt_within("double fastener gap 0 = classic with pad doubled", e, 1e-9, buf);
     }
     ft_cell_free(&df);
     ft_cell_free(&c2);
@@ -207,7 +207,7 @@ static void cut_independence(void)
     ft_cell a, c;
     if (ref_ft_hand_cell(&a, &rail, d, 1, &x0, &sup) != 0 ||
         ref_ft_hand_cell(&c, &rail, d, 1, &x1, &sup) != 0) {
-        ref_require("hand-built cells (support at 0 and 0.37 d)", 0, NULL);
+        ftt_require("hand-built cells (support at 0 and 0.37 d)", 0, NULL);
         return;
     }
     char buf[120];
@@ -215,7 +215,7 @@ static void cut_independence(void)
         double at, e = compare_cells(&a, &c, 1, und, 120, &at);
         snprintf(buf, sizeof buf, "%s, at %.1f Hz", und ? "undamped" : "damped", at);
         /* the cut moves, the eigenvalues may not: round-off only */
-        ref_check("support at x = 0 vs x = 0.37 d: same waves", e, 1e-9, buf);
+        ftt_within("support at x = 0 vs x = 0.37 d: same waves", e, 1e-9, buf);
     }
     ft_cell_free(&a);
     ft_cell_free(&c);
@@ -247,7 +247,7 @@ static void forced_cuts(void)
         } else {
             xc = ft_floquet_cut_position(fc);
             for (int i = 0; i < 100; i++) {
-                double f = ref_logspace(10.0, 5000.0, i, 100), omega = 2 * REF_PI * f;
+                double f = ftt_logspace(10.0, 5000.0, i, 100), omega = 2 * REF_PI * f;
                 ft_bloch_wave a[2], c[2];
                 if (ft_floquet_solve(f0, omega, 0, a) != FT_OK ||
                     ft_floquet_solve(fc, omega, 0, c) != FT_OK) {
@@ -265,7 +265,7 @@ static void forced_cuts(void)
         char buf[120];
         snprintf(buf, sizeof buf, "cut_x %.2f (reported %.4g) at %.1f Hz", cuts[k], xc, at);
         /* a similarity of the cell transfer matrix: round-off only */
-        ref_check("forced cut position: same waves", worst, 1e-9, buf);
+        ftt_within("forced cut position: same waves", worst, 1e-9, buf);
         ft_floquet_destroy(fc);
     }
     ft_floquet_destroy(f0);
@@ -296,7 +296,8 @@ static void damping_to_zero(void)
     ft_bands_plan *plan = NULL;
     ft_bands_result res = {0};
     if (ft_bands_plan_create(&plan, &cell, &req) != FT_OK || ft_bands_execute(plan, &res) != FT_OK) {
-        ref_require("ft_bands_execute (classic Timoshenko)", 0, plan ? ft_bands_errmsg(plan) : NULL);
+        ftt_require("ft_bands_execute (classic Timoshenko)", 0,
+                    plan ? ft_bands_errmsg(plan) : NULL);
         ft_bands_plan_destroy(plan);
         ft_cell_free(&cell);
         return;
@@ -309,7 +310,7 @@ static void damping_to_zero(void)
             res.bands[k].f_hi_hz <= res.bands[k].f_lo_hz)
             consecutive = 0;
     snprintf(buf, sizeof buf, "%zu bands", res.n_bands);
-    ref_require("bands consecutive and covering [f_min, f_max]", consecutive, buf);
+    ftt_require("bands consecutive and covering [f_min, f_max]", consecutive, buf);
     for (size_t k = 0; k < res.n_bands; k++)
         printf("     band %zu %s %.6f .. %.6f Hz, %d propagating\n", k,
                res.bands[k].kind == FT_BAND_PASS ? "pass" : "stop", res.bands[k].f_lo_hz,
@@ -333,7 +334,7 @@ static void damping_to_zero(void)
     ref_worst_init(&wlin);
     int bad_count = 0, n_pass_pts = 0;
     for (int i = 0; i < 300 && fd && fl; i++) {
-        double f = ref_logspace(10.0, 5000.0, i, 300), omega = 2 * REF_PI * f;
+        double f = ftt_logspace(10.0, 5000.0, i, 300), omega = 2 * REF_PI * f;
         ft_bloch_wave wu[2], wz[2];
         if (ft_floquet_solve(fd, omega, 1, wu) != FT_OK ||
             ft_floquet_solve(fl, omega, 0, wz) != FT_OK) {
@@ -386,17 +387,17 @@ static void damping_to_zero(void)
     (void)b;
     snprintf(buf, sizeof buf, "at %.1f Hz", wflag.at);
     /* identical physics by two routes: round-off only */
-    ref_check("undamped flag = all losses zeroed", wflag.err, 1e-11, buf);
+    ftt_within("undamped flag = all losses zeroed", wflag.err, 1e-11, buf);
     snprintf(buf, sizeof buf, "at %.1f Hz", wre.at);
     /* |lambda| = 1 to round-off for a propagating wave */
-    ref_check("undamped: |Re mu| of waves flagged propagating", wre.err, 1e-10, buf);
+    ftt_within("undamped: |Re mu| of waves flagged propagating", wre.err, 1e-10, buf);
     snprintf(buf, sizeof buf, "%d points disagree, %d passing-band points", bad_count, n_pass_pts);
-    ref_require("n_propagating of the band = waves flagged propagating", bad_count == 0 &&
+    ftt_require("n_propagating of the band = waves flagged propagating", bad_count == 0 &&
                 n_pass_pts > 10, buf);
     snprintf(buf, sizeof buf, "at %.1f Hz", wlin.at);
     /* first-order perturbation: the O(eps^2) term is ~eps relative at eps = 1e-3 (allowing
      * a factor 10 for the size of the second derivative) */
-    ref_check("decay -> 0 linearly with the losses (ratio 0.1)", wlin.err, 1e-2, buf);
+    ftt_within("decay -> 0 linearly with the losses (ratio 0.1)", wlin.err, 1e-2, buf);
     ft_floquet_destroy(fd);
     ft_floquet_destroy(fl);
     ft_cell_free(&lossless);
@@ -436,7 +437,7 @@ static void pencil_reciprocity(void)
     ref_worst_init(&winv);
     double d = cell.period;
     for (int i = 0; i < 80; i++) {
-        double f = ref_logspace(10.0, 5000.0, i, 80), omega = 2 * REF_PI * f;
+        double f = ftt_logspace(10.0, 5000.0, i, 80), omega = 2 * REF_PI * f;
         ft_bloch_wave w[2];
         if (ft_floquet_solve(fq, omega, 0, w) != FT_OK) {
             ref_worst_add(&wl, NAN, f, 0);
@@ -472,9 +473,9 @@ static void pencil_reciprocity(void)
     char buf[96];
     snprintf(buf, sizeof buf, "at %.1f Hz wave %d", wl.at, wl.wave);
     /* a singular pencil to round-off: sigma_min/sigma_max ~ eps * cond; 1e-8 */
-    ref_check("library lambda are eigenvalues of its own cut-stiffness pencil", wl.err, 1e-8, buf);
+    ftt_within("library lambda are eigenvalues of its own cut-stiffness pencil", wl.err, 1e-8, buf);
     snprintf(buf, sizeof buf, "at %.1f Hz wave %d", winv.at, winv.wave);
-    ref_check("... and so are 1/lambda (reciprocity)", winv.err, 1e-8, buf);
+    ftt_within("... and so are 1/lambda (reciprocity)", winv.err, 1e-8, buf);
     ft_floquet_destroy(fq);
     ft_cell_free(&cell);
 }
@@ -491,5 +492,5 @@ int main(void)
     forced_cuts();
     damping_to_zero();
     pencil_reciprocity();
-    return ref_finish("invariants");
+    return ftt_summary("invariants");
 }

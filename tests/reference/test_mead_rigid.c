@@ -38,19 +38,19 @@ static void sweep(int undamped)
     ft_layout lay = ref_ft_classic_layout(0.6);
     ft_cell cell;
     if (ref_ft_build(&cell, &rail, &rigid, NULL, &lay) != 0) {
-        ref_require("build rigid classic cell", 0, NULL);
+        ftt_require("build rigid classic cell", 0, NULL);
         return;
     }
     ft_floquet *fq = NULL;
     ft_floquet_options opt = ref_ft_opts(5000.0);
     if (ft_floquet_create(&fq, &cell, &opt) != FT_OK) {
-        ref_require("ft_floquet_create (rigid)", 0, fq ? ft_floquet_errmsg(fq) : NULL);
+        ftt_require("ft_floquet_create (rigid)", 0, fq ? ft_floquet_errmsg(fq) : NULL);
         ft_floquet_destroy(fq);
         ft_cell_free(&cell);
         return;
     }
     size_t nw = ft_floquet_wave_count(fq);
-    ref_require("rigid supports: one wave (mono-coupled)", nw == 1, NULL);
+    ftt_require("rigid supports: one wave (mono-coupled)", nw == 1, NULL);
     if (nw < 1 || nw > 2) {
         ft_floquet_destroy(fq);
         ft_cell_free(&cell);
@@ -66,7 +66,7 @@ static void sweep(int undamped)
     int n_fail = 0, n_sign = 0, bad_sign = 0, bad_flag = 0, invalid = 0;
     const char *why = NULL;
     for (int i = 0; i < 200; i++) {
-        double f = ref_logspace(10.0, 5000.0, i, 200), omega = 2 * REF_PI * f;
+        double f = ftt_logspace(10.0, 5000.0, i, 200), omega = 2 * REF_PI * f;
         ft_bloch_wave w[2];
         if (ft_floquet_solve(fq, omega, undamped, w) != FT_OK) {
             n_fail++;
@@ -108,30 +108,30 @@ static void sweep(int undamped)
     char buf[160];
     const char *tag = undamped ? "undamped" : "damped eta 0.02";
     snprintf(buf, sizeof buf, "%s: %d solve failures", tag, n_fail);
-    ref_require("ft_floquet_solve succeeds at 200 frequencies", n_fail == 0, buf);
+    ftt_require("ft_floquet_solve succeeds at 200 frequencies", n_fail == 0, buf);
     snprintf(buf, sizeof buf, "%s: %d invalid (%s)", tag, invalid, why ? why : "-");
-    ref_require("waves valid: Re mu <= 0, Im in (-pi, pi], z = 2cosh mu", invalid == 0, buf);
+    ftt_require("waves valid: Re mu <= 0, Im in (-pi, pi], z = 2cosh mu", invalid == 0, buf);
     /* Both sides are exact (closed form vs exact span stiffness): only round-off differs,
      * ~1e-13 for kd <= 6. 1e-8 relative is the brief's tolerance; a wrong inertia, a lost
      * loss factor or a wrong branch is >= 1e-3. z is compared relative to max(|z|, 1): near
      * z = 0 an absolute 1e-8 in z is a relative 1e-8 in mu since |dz/dmu| = |2 sinh mu| ~ 2. */
     snprintf(buf, sizeof buf, "%s, at %.1f Hz", tag, wz.at);
-    ref_check("Mead rigid: z = 2 cosh mu", wz.err, 1e-8, buf);
+    ftt_within("Mead rigid: z = 2 cosh mu", wz.err, 1e-8, buf);
     snprintf(buf, sizeof buf, "%s, at %.1f Hz", tag, wmu.at);
-    ref_check(undamped ? "Mead rigid: mu in stop bands (relative)" : "Mead rigid: mu (relative)",
-              wmu.err, 1e-8, buf);
+    ftt_within(undamped ? "Mead rigid: mu in stop bands (relative)" : "Mead rigid: mu (relative)",
+               wmu.err, 1e-8, buf);
     if (undamped) {
         snprintf(buf, sizeof buf, "at %.1f Hz", wre.at);
         /* |lambda| = 1 to round-off in a passing band: |Re mu| ~ 1e-15 expected */
-        ref_check("Mead rigid: |Re mu| in passing bands (absolute)", wre.err, 1e-9, buf);
+        ftt_within("Mead rigid: |Re mu| in passing bands (absolute)", wre.err, 1e-9, buf);
         snprintf(buf, sizeof buf, "at %.1f Hz", wim.at);
-        ref_check("Mead rigid: |Im mu| in passing bands (relative)", wim.err, 1e-8, buf);
+        ftt_within("Mead rigid: |Im mu| in passing bands (relative)", wim.err, 1e-8, buf);
         snprintf(buf, sizeof buf, "%d of %d passing-band points carry energy towards -x",
                  bad_sign, n_sign);
-        ref_require("Mead rigid: propagating wave carries energy towards +x",
+        ftt_require("Mead rigid: propagating wave carries energy towards +x",
                     bad_sign == 0 && n_sign > 10, buf);
         snprintf(buf, sizeof buf, "%d points with a wrong propagating flag", bad_flag);
-        ref_require("Mead rigid: propagating flag = |cosh mu| < 1", bad_flag == 0, buf);
+        ftt_require("Mead rigid: propagating flag = |cosh mu| < 1", bad_flag == 0, buf);
     }
     ft_floquet_destroy(fq);
     ft_cell_free(&cell);
@@ -153,7 +153,7 @@ static int edges_check(double d, double f_max)
     ft_bands_result res = {0};
     if (ft_bands_plan_create(&plan, &cell, &req) != FT_OK || ft_bands_execute(plan, &res) != FT_OK) {
         snprintf(buf, sizeof buf, "d = %g: %s", d, plan ? ft_bands_errmsg(plan) : "plan failed");
-        ref_require("ft_bands_execute (rigid)", 0, buf);
+        ftt_require("ft_bands_execute (rigid)", 0, buf);
         ft_bands_plan_destroy(plan);
         ft_cell_free(&cell);
         return -1;
@@ -191,7 +191,7 @@ static int edges_check(double d, double f_max)
     }
     snprintf(buf, sizeof buf, "d = %g m, 10..%g Hz: %zu bands, expected %d", d, f_max,
              res.n_bands, nb);
-    ref_require("rigid: band count = pinned-pinned/clamped-clamped edges + 1", ok_struct, buf);
+    ftt_require("rigid: band count = pinned-pinned/clamped-clamped edges + 1", ok_struct, buf);
     if (!ok_struct)
         for (size_t b = 0; b < res.n_bands; b++)
             printf("     band %zu kind %d  %.9g .. %.9g Hz  n_prop %d\n", b,
@@ -199,10 +199,10 @@ static int edges_check(double d, double f_max)
                    res.bands[b].n_propagating);
     if (ok_struct) {
         snprintf(buf, sizeof buf, "d = %g m", d);
-        ref_require("rigid: bands alternate stop/pass starting with stop", kinds_ok, buf);
-        ref_require("rigid: n_propagating 0 in stop, 1 in pass", nprop_ok, buf);
+        ftt_require("rigid: bands alternate stop/pass starting with stop", kinds_ok, buf);
+        ftt_require("rigid: n_propagating 0 in stop, 1 in pass", nprop_ok, buf);
         /* edges bisected to 1e-12 by the library; the reference roots are exact to ~1e-16 */
-        ref_check("rigid: band edges = pp (n pi) and cc (cos l cosh l = 1)", worst, 1e-9, buf);
+        ftt_within("rigid: band edges = pp (n pi) and cc (cos l cosh l = 1)", worst, 1e-9, buf);
     }
     /* the library's z exactly at the reference edges and just beside them: z = +-2 there */
     {
@@ -234,7 +234,7 @@ static int edges_check(double d, double f_max)
         ft_floquet_destroy(fq);
         snprintf(buf, sizeof buf, "d = %g m, at %.9g Hz", d, at);
         /* same tolerance as the sweep: nothing singular happens to the waves at an edge */
-        ref_check("rigid: z at the band edges and 1e-9, 1e-6 beside them", wz, 1e-8, buf);
+        ftt_within("rigid: z at the band edges and 1e-9, 1e-6 beside them", wz, 1e-8, buf);
     }
     /* pinned-pinned list: the EB value for this span */
     double wpp = 0.0;
@@ -248,8 +248,8 @@ static int edges_check(double d, double f_max)
         npp++;
     }
     snprintf(buf, sizeof buf, "d = %g m, %d entries", d, npp);
-    ref_check("rigid: bands' pinned-pinned list = n^2 pi/(2 d^2) sqrt(EI/m)", npp ? wpp : NAN,
-              1e-12, buf);
+    ftt_within("rigid: bands' pinned-pinned list = n^2 pi/(2 d^2) sqrt(EI/m)", npp ? wpp : NAN,
+               1e-12, buf);
     ft_bands_result_free(&res);
     ft_bands_plan_destroy(plan);
     ft_cell_free(&cell);
@@ -262,5 +262,5 @@ int main(void)
     sweep(0);
     edges_check(0.6, 20000.0);
     edges_check(1.2, 5000.0);
-    return ref_finish("mead_rigid");
+    return ftt_summary("mead_rigid");
 }

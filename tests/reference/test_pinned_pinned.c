@@ -28,8 +28,8 @@ static void formula(void)
             }
     }
     /* a closed form evaluated twice (the Timoshenko one through a stable quadratic root) */
-    ref_check("ft_pinned_pinned_hz vs closed forms (EB/R/T, 3 spans, n=1..4)", worst, 1e-12,
-              NULL);
+    ftt_within("ft_pinned_pinned_hz vs closed forms (EB/R/T, 3 spans, n=1..4)", worst, 1e-12,
+               NULL);
     ref_beam bt = ref_uic60(REF_TIMOSHENKO), be = ref_uic60(REF_EB);
     ft_rail rt = ref_ft_rail(&bt), re = ref_ft_rail(&be);
     double ft = ft_pinned_pinned_hz(&rt, 0.6, 1), fe = ft_pinned_pinned_hz(&re, 0.6, 1);
@@ -42,7 +42,7 @@ static void formula(void)
            ref_pp_omega(&be, 0.6, 1) / (2 * REF_PI));
     /* plausibility from the literature: UIC60 at 0.6 m has its pinned-pinned resonance near
      * 1 kHz (Timoshenko); shear and rotary inertia lower it below the EB value */
-    ref_require("UIC60 0.6 m: Timoshenko pp in 800..1200 Hz, below EB", ft > 800 && ft < 1200 &&
+    ftt_require("UIC60 0.6 m: Timoshenko pp in 800..1200 Hz, below EB", ft > 800 && ft < 1200 &&
                 ft < fe, buf);
 }
 
@@ -56,7 +56,7 @@ static void exact_wave_and_edge(ref_theory th)
     char buf[200];
     const char *tn = th == REF_EB ? "EB" : th == REF_RAYLEIGH ? "Rayleigh" : "Timoshenko";
     if (ref_ft_build(&cell, &rail, &sup, NULL, &lay) != 0) {
-        ref_require("build classic", 0, tn);
+        ftt_require("build classic", 0, tn);
         return;
     }
     double worst_res = 0.0;
@@ -80,7 +80,7 @@ static void exact_wave_and_edge(ref_theory th)
     /* z = -2 (or +2) exactly at the pinned-pinned frequency. The library's z is good to
      * ~1e-13 and the reference frequency to ~1e-16; 1e-8 leaves room for round-off only
      * (a pinned-pinned formula wrong by 1e-6 relative moves z by ~1e-6 here). */
-    ref_check("exact Bloch wave at pp: |2 cosh mu -/+ 2|", worst_res, 1e-8, buf);
+    ftt_within("exact Bloch wave at pp: |2 cosh mu -/+ 2|", worst_res, 1e-8, buf);
 
     /* band edge in ft_bands_execute */
     ft_bands_request req = ref_ft_bands_req(10.0, 5000.0, 100);
@@ -88,7 +88,7 @@ static void exact_wave_and_edge(ref_theory th)
     ft_bands_result res = {0};
     if (ft_bands_plan_create(&plan, &cell, &req) != FT_OK ||
         ft_bands_execute(plan, &res) != FT_OK) {
-        ref_require("ft_bands_execute", 0, plan ? ft_bands_errmsg(plan) : tn);
+        ftt_require("ft_bands_execute", 0, plan ? ft_bands_errmsg(plan) : tn);
         ft_bands_plan_destroy(plan);
         ft_cell_free(&cell);
         return;
@@ -99,7 +99,7 @@ static void exact_wave_and_edge(ref_theory th)
         best = fmin(best, fabs(res.bands[k].f_hi_hz - fpp) / fpp);
     snprintf(buf, sizeof buf, "%s classic, pp %.6f Hz", tn, fpp);
     /* edges bisected to 1e-12 relative by the library */
-    ref_check("pp (n=1) is a band edge of ft_bands_execute", best, 1e-9, buf);
+    ftt_within("pp (n=1) is a band edge of ft_bands_execute", best, 1e-9, buf);
     if (!(best <= 1e-9))
         for (size_t k = 0; k < res.n_bands; k++)
             printf("     band %zu kind %d %.9g .. %.9g Hz n_prop %d\n", k, (int)res.bands[k].kind,
@@ -108,7 +108,7 @@ static void exact_wave_and_edge(ref_theory th)
     for (size_t j = 0; j < res.n_pinned_pinned; j++)
         if (fabs(res.pinned_pinned[j].span_m - 0.6) < 1e-12 && res.pinned_pinned[j].mode == 1)
             wl = fabs(res.pinned_pinned[j].f_hz - fpp) / fpp;
-    ref_check("bands' pinned-pinned list (0.6 m, n=1) = reference", wl, 1e-12, buf);
+    ftt_within("bands' pinned-pinned list (0.6 m, n=1) = reference", wl, 1e-12, buf);
     ft_bands_result_free(&res);
     ft_bands_plan_destroy(plan);
     ft_cell_free(&cell);
@@ -120,5 +120,5 @@ int main(void)
     exact_wave_and_edge(REF_TIMOSHENKO);
     exact_wave_and_edge(REF_RAYLEIGH);
     exact_wave_and_edge(REF_EB);
-    return ref_finish("pinned_pinned");
+    return ftt_summary("pinned_pinned");
 }

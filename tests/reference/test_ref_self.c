@@ -15,6 +15,7 @@
  *    rail loss (limiting absorption).
  */
 #include "refmath.h"
+#include "ft_test.h"
 
 #include <float.h>
 #include <math.h>
@@ -26,11 +27,6 @@ static cplx classic_K(double omega, int undamped)
     cplx kp = ref_spring(120e6, 0.25, 0.0, omega, undamped);
     cplx kb = ref_spring(50e6, 1.0, 0.0, omega, undamped);
     return ref_chain(kp, 140.0, kb, omega, 1);
-}
-
-static double logspace(double a, double b, int i, int n)
-{
-    return a * pow(b / a, (double)i / (n - 1));
 }
 
 /* Closed-form EB span transfer matrix (unscaled): w = S w0 + T/k psi0 + U/k^2 M0/EI
@@ -61,7 +57,7 @@ static void check_expm(void)
     ref_worst_init(&w);
     for (int undamped = 0; undamped <= 1; undamped++)
         for (int i = 0; i < 60; i++) {
-            double f = logspace(1.0, 20000.0, i, 60), omega = 2 * REF_PI * f;
+            double f = ftt_logspace(1.0, 20000.0, i, 60), omega = 2 * REF_PI * f;
             for (int l = 0; l < 3; l++) {
                 double L = (double[]){0.05, 0.6, 2.0}[l];
                 ref_tm tm;
@@ -85,12 +81,12 @@ static void check_expm(void)
     snprintf(buf, sizeof buf, "at %.1f Hz", w.at);
     /* Taylor + squaring in double: normwise error a few ulps times the number of squarings
      * (<= 10 here) and the growth of exp (||e^A|| ~ e^{kL}, kL <= 28); 1e-11 is ample. */
-    ref_check("expm(EB span) vs closed-form Krylov matrix (normwise)", w.err, 1e-11, buf);
+    ftt_within("expm(EB span) vs closed-form Krylov matrix (normwise)", w.err, 1e-11, buf);
 
     ref_beam tb = ref_uic60(REF_TIMOSHENKO);
     ref_worst_init(&w);
     for (int i = 0; i < 40; i++) {
-        double f = logspace(10.0, 5000.0, i, 40), omega = 2 * REF_PI * f;
+        double f = ftt_logspace(10.0, 5000.0, i, 40), omega = 2 * REF_PI * f;
         ref_tm tm;
         ref_tm_init(&tm, &tb, 0, omega, 0.6, 0.0);
         ref_m4 A, E1, E2, P;
@@ -110,7 +106,7 @@ static void check_expm(void)
     }
     snprintf(buf, sizeof buf, "at %.1f Hz", w.at);
     /* ||e^A|| ||e^-A|| is at most ~1e4 here; eps times that is ~1e-12. */
-    ref_check("expm(A) expm(-A) = 1, Timoshenko span 0.6 m", w.err, 1e-10, buf);
+    ftt_within("expm(A) expm(-A) = 1, Timoshenko span 0.6 m", w.err, 1e-10, buf);
 }
 
 /* |det M| computed with every product of the Laplace expansion taken in absolute value: the
@@ -140,7 +136,7 @@ static void check_reciprocity(void)
     for (int th = 0; th < 3; th++) {
         ref_beam b = ref_uic60((ref_theory)th);
         for (int i = 0; i < 80; i++) {
-            double f = logspace(10.0, 5000.0, i, 80), omega = 2 * REF_PI * f;
+            double f = ftt_logspace(10.0, 5000.0, i, 80), omega = 2 * REF_PI * f;
             ref_tm tm;
             ref_tm_init(&tm, &b, 0, omega, 0.6, 0.0);
             double x[3] = {0.0, 0.45, 0.8};
@@ -165,12 +161,12 @@ static void check_reciprocity(void)
     snprintf(buf, sizeof buf, "at %.1f Hz, units of eps*sum|terms|", wdet.at);
     /* tr A = 0, so det expm(A L) = 1 exactly, and each support matrix is unit triangular:
      * |det T - 1| must be round-off, i.e. a modest multiple of eps * sum|terms|. */
-    ref_check("det T = 1 (3-support cell, EB/R/T, damped)", wdet.err, 100.0, buf);
+    ftt_within("det T = 1 (3-support cell, EB/R/T, damped)", wdet.err, 100.0, buf);
     snprintf(buf, sizeof buf, "at %.1f Hz, units of eps*||T||*max|lambda|", wpair.at);
     /* |lambda_i lambda_j - 1| <= |dlambda_small| |lambda_big| + ..., dlambda ~ eps ||T|| */
-    ref_check("eigenvalues in pairs lambda, 1/lambda", wpair.err, 1000.0, buf);
+    ftt_within("eigenvalues in pairs lambda, 1/lambda", wpair.err, 1000.0, buf);
     snprintf(buf, sizeof buf, "at %.1f Hz", wz.at);
-    ref_check("z from zgeev pairs vs characteristic polynomial", wz.err, 1e-9, buf);
+    ftt_within("z from zgeev pairs vs characteristic polynomial", wz.err, 1e-9, buf);
 }
 
 static void check_eb_elastic_vs_tm(void)
@@ -180,7 +176,7 @@ static void check_eb_elastic_vs_tm(void)
     ref_worst_init(&w);
     for (int undamped = 0; undamped <= 1; undamped++)
         for (int i = 0; i < 200; i++) {
-            double f = logspace(10.0, 5000.0, i, 200), omega = 2 * REF_PI * f;
+            double f = ftt_logspace(10.0, 5000.0, i, 200), omega = 2 * REF_PI * f;
             cplx EI;
             ref_beam_props(&eb, undamped, &EI, NULL, NULL, NULL);
             cplx K = classic_K(omega, undamped), u[2];
@@ -201,7 +197,7 @@ static void check_eb_elastic_vs_tm(void)
     char buf[128];
     snprintf(buf, sizeof buf, "at %.1f Hz (%s)", w.at, w.wave ? "undamped" : "damped");
     /* two independent exact formulations, both to round-off */
-    ref_check("ref2 EB point-spring closed form vs ref3 EB transfer matrix", w.err, 1e-10, buf);
+    ftt_within("ref2 EB point-spring closed form vs ref3 EB transfer matrix", w.err, 1e-10, buf);
 }
 
 static void check_mead_limit(void)
@@ -210,7 +206,7 @@ static void check_mead_limit(void)
     ref_worst w;
     ref_worst_init(&w);
     for (int i = 0; i < 100; i++) {
-        double f = logspace(10.0, 5000.0, i, 100), omega = 2 * REF_PI * f;
+        double f = ftt_logspace(10.0, 5000.0, i, 100), omega = 2 * REF_PI * f;
         cplx EI;
         ref_beam_props(&eb, 0, &EI, NULL, NULL, NULL);
         cplx k = cpow(eb.mass * omega * omega / EI, 0.25);
@@ -224,7 +220,7 @@ static void check_mead_limit(void)
     snprintf(buf, sizeof buf, "at %.1f Hz", w.at);
     /* the K -> infinity root differs from Mead's by O(beta): measured 742 beta at 10 Hz
      * (the coefficient falls with frequency), so 1e-12 at beta = 1e-15 */
-    ref_check("ref1 Mead rigid = K -> infinity limit of ref2", w.err, 1e-11, buf);
+    ftt_within("ref1 Mead rigid = K -> infinity limit of ref2", w.err, 1e-11, buf);
 }
 
 static void check_clamped_roots(void)
@@ -241,9 +237,9 @@ static void check_clamped_roots(void)
         resid = fmax(resid, fabs(cos(l) - 1.0 / cosh(l)) / (nextafter(l, 100.0) - l));
     }
     /* the tabulated values carry 16 significant digits */
-    ref_check("clamped-clamped roots vs published values", worst, 1e-14, "n = 1..5");
+    ftt_within("clamped-clamped roots vs published values", worst, 1e-14, "n = 1..5");
     /* the root is one of the two doubles bracketing it: residual <= ~1 ulp of l */
-    ref_check("clamped-clamped residual |cos l - sech l| / ulp(l)", resid, 1.5, "n = 1..5");
+    ftt_within("clamped-clamped residual |cos l - sech l| / ulp(l)", resid, 1.5, "n = 1..5");
 }
 
 static void check_pp_determinant(void)
@@ -266,8 +262,8 @@ static void check_pp_determinant(void)
             }
     }
     /* a simple root of the determinant: its relative size is ~ eps times its slope */
-    ref_check("pinned-pinned omega zeroes the transfer-matrix determinant", worst, 1e-10,
-              "EB/R/T, n = 1..4");
+    ftt_within("pinned-pinned omega zeroes the transfer-matrix determinant", worst, 1e-10,
+               "EB/R/T, n = 1..4");
 }
 
 static void check_winkler_generator(void)
@@ -276,7 +272,7 @@ static void check_winkler_generator(void)
     for (int th = 0; th < 3; th++) {
         ref_beam b = ref_uic60((ref_theory)th);
         for (int i = 0; i < 30; i++) {
-            double f = logspace(10.0, 5000.0, i, 30), omega = 2 * REF_PI * f;
+            double f = ftt_logspace(10.0, 5000.0, i, 30), omega = 2 * REF_PI * f;
             cplx c = 5.9e7 * CMPLX(1.0, 0.3);
             ref_tm tm;
             ref_tm_init(&tm, &b, 0, omega, 1.0, c);
@@ -293,8 +289,8 @@ static void check_winkler_generator(void)
             }
         }
     }
-    ref_check("Winkler dispersion roots = eigenvalues of span generator", worst, 1e-10,
-              "EB/R/T, damped foundation");
+    ftt_within("Winkler dispersion roots = eigenvalues of span generator", worst, 1e-10,
+               "EB/R/T, damped foundation");
 }
 
 static void check_cut_stiffness(void)
@@ -314,12 +310,12 @@ static void check_cut_stiffness(void)
         worst = fmax(worst, cabs(D[i] - k[i] * EI / (L * L * L)) / (12 * EI / (L * L * L)));
     /* inertia at 1e-3 rad/s changes D by ~ m w^2 L^4 / EI ~ 1e-12; the transfer-matrix
      * inversion loses ~ eps * cond(T12) */
-    ref_check("cut stiffness of a static EB span = beam element matrix", worst, 1e-8, NULL);
+    ftt_within("cut stiffness of a static EB span = beam element matrix", worst, 1e-8, NULL);
 
     ref_beam tb = ref_uic60(REF_TIMOSHENKO);
     double worst_sym = 0.0;
     for (int i = 0; i < 30; i++) {
-        double f = logspace(10.0, 5000.0, i, 30);
+        double f = ftt_logspace(10.0, 5000.0, i, 30);
         ref_tm_init(&tm, &tb, 0, 2 * REF_PI * f, 0.6, 0.0);
         double x0 = 0.3;
         cplx K = classic_K(2 * REF_PI * f, 0);
@@ -336,7 +332,7 @@ static void check_cut_stiffness(void)
         worst_sym = fmax(worst_sym, asym / nrm);
     }
     /* reciprocity: the condensed dynamic stiffness is complex symmetric */
-    ref_check("cut stiffness symmetric (Timoshenko cell, damped)", worst_sym, 1e-9, NULL);
+    ftt_within("cut stiffness symmetric (Timoshenko cell, damped)", worst_sym, 1e-9, NULL);
 }
 
 /* Energy direction of an undamped propagating wave. With exp(+i w t) and lambda = e^{i phi},
@@ -347,7 +343,7 @@ static void check_energy_rule(void)
 {
     int n = 0, bad = 0;
     for (int i = 0; i < 400; i++) {
-        double f = logspace(10.0, 5000.0, i, 400), omega = 2 * REF_PI * f;
+        double f = ftt_logspace(10.0, 5000.0, i, 400), omega = 2 * REF_PI * f;
         ref_beam eb = ref_uic60(REF_EB);
         cplx EI;
         ref_beam_props(&eb, 1, &EI, NULL, NULL, NULL);
@@ -378,7 +374,7 @@ static void check_energy_rule(void)
     }
     char buf[96];
     snprintf(buf, sizeof buf, "%d of %d propagating points disagree", bad, n);
-    ref_require("group-velocity direction rule = limiting absorption", bad == 0 && n > 50, buf);
+    ftt_require("group-velocity direction rule = limiting absorption", bad == 0 && n > 50, buf);
 }
 
 /* Discrete springs K = c d at spacing d tend to a Winkler foundation c: the per-metre
@@ -416,7 +412,7 @@ static void check_winkler_order(void)
     snprintf(buf, sizeof buf, "min observed order %.3f", min_order);
     /* the exact EB discrete model converges at order 4 (d^4); anything below 3.9 would mean
      * the reference itself has lost accuracy at small kd */
-    ref_require("ref2 discrete springs -> Winkler at order 4 (>= 3.9)", min_order >= 3.9, buf);
+    ftt_require("ref2 discrete springs -> Winkler at order 4 (>= 3.9)", min_order >= 3.9, buf);
 }
 
 int main(void)
@@ -431,5 +427,5 @@ int main(void)
     check_cut_stiffness();
     check_energy_rule();
     check_winkler_order();
-    return ref_finish("reference self-check");
+    return ftt_summary("reference self-check");
 }

@@ -39,14 +39,14 @@ static void compare_cell(const char *label, const ft_cell *cell, const ref_beam 
     ft_floquet_options opt = ref_ft_opts(5000.0);
     if (ft_floquet_create(&fq, cell, &opt) != FT_OK) {
         snprintf(buf, sizeof buf, "%s: %s", label, fq ? ft_floquet_errmsg(fq) : "-");
-        ref_require("ft_floquet_create", 0, buf);
+        ftt_require("ft_floquet_create", 0, buf);
         ft_floquet_destroy(fq);
         return;
     }
     size_t nw = ft_floquet_wave_count(fq);
     if (nw != 2) {
         snprintf(buf, sizeof buf, "%s: %zu", label, nw);
-        ref_require("elastic supports: 2 waves", 0, buf);
+        ftt_require("elastic supports: 2 waves", 0, buf);
         ft_floquet_destroy(fq);
         return;
     }
@@ -55,7 +55,7 @@ static void compare_cell(const char *label, const ft_cell *cell, const ref_beam 
     ref_worst_init(&wmu);
     int n_fail = 0, invalid = 0;
     for (int i = 0; i < NF; i++) {
-        double f = ref_logspace(10.0, 5000.0, i, NF), omega = 2 * REF_PI * f;
+        double f = ftt_logspace(10.0, 5000.0, i, NF), omega = 2 * REF_PI * f;
         ft_bloch_wave w[2];
         if (ft_floquet_solve(fq, omega, undamped, w) != FT_OK) {
             n_fail++;
@@ -78,16 +78,16 @@ static void compare_cell(const char *label, const ft_cell *cell, const ref_beam 
         }
     }
     snprintf(buf, sizeof buf, "%s: %d failures, %d invalid waves", label, n_fail, invalid);
-    ref_require("solve succeeds, waves valid", n_fail == 0 && invalid == 0, buf);
+    ftt_require("solve succeeds, waves valid", n_fail == 0 && invalid == 0, buf);
     /* Reference precision: ~1e-11 in z (test_ref_self.c: zgeev vs characteristic polynomial,
      * 1.2e-11 worst on a 1.3 m cell at 4 kHz); the library's ~1e-12. 1e-7 (brief) is far above
      * both and far below any modelling difference (a shear coefficient off by 1 % moves z by
      * ~1e-3 at 1 kHz). */
     snprintf(buf, sizeof buf, "%s, at %.1f Hz", label, wz.at);
-    ref_check("transfer matrix: z = 2 cosh mu, both waves", wz.err, 1e-7, buf);
+    ftt_within("transfer matrix: z = 2 cosh mu, both waves", wz.err, 1e-7, buf);
     if (!undamped) {
         snprintf(buf, sizeof buf, "%s, at %.1f Hz wave %d", label, wmu.at, wmu.wave);
-        ref_check("transfer matrix: mu where decay > 0.01 dB/m", wmu.err, 1e-7, buf);
+        ftt_within("transfer matrix: mu where decay > 0.01 dB/m", wmu.err, 1e-7, buf);
     }
     ft_floquet_destroy(fq);
 }
@@ -102,7 +102,7 @@ static void classic(ref_theory th, int undamped)
     char label[96];
     snprintf(label, sizeof label, "classic %s %s", theory_name(th), undamped ? "undamped" : "damped");
     if (ref_ft_build(&cell, &rail, &sup, NULL, &lay) != 0) {
-        ref_require("build classic", 0, label);
+        ftt_require("build classic", 0, label);
         return;
     }
     compare_cell(label, &cell, &b, undamped);
@@ -121,10 +121,10 @@ static void biperiodic(void)
     lay.spacings[1] = 0.7;
     ft_cell cell;
     if (ref_ft_build(&cell, &rail, &sup, NULL, &lay) != 0) {
-        ref_require("build bi-periodic", 0, NULL);
+        ftt_require("build bi-periodic", 0, NULL);
         return;
     }
-    ref_require("bi-periodic: period 1.2 m, 2 bodies",
+    ftt_require("bi-periodic: period 1.2 m, 2 bodies",
                 fabs(cell.period - 1.2) < 1e-12 && cell.n_bodies == 2, NULL);
     /* The reference uses its own positions {0, 0.5} (eigenvalues do not depend on the cut). */
     ft_cell mine;
@@ -138,7 +138,7 @@ static void biperiodic(void)
         if (ft_floquet_create(&fq, &cell, &opt) == FT_OK) {
             for (int und = 0; und <= 1; und++)
                 for (int i = 0; i < NF; i++) {
-                    double f = ref_logspace(10.0, 5000.0, i, NF), omega = 2 * REF_PI * f;
+                    double f = ftt_logspace(10.0, 5000.0, i, NF), omega = 2 * REF_PI * f;
                     ft_bloch_wave w[2];
                     cplx zr[2];
                     if (ft_floquet_solve(fq, omega, und, w) != FT_OK ||
@@ -156,7 +156,7 @@ static void biperiodic(void)
         snprintf(buf, sizeof buf, "spacings 0.5 + 0.7, Timoshenko, at %.1f Hz %s", wz.at,
                  wz.wave ? "undamped" : "damped");
         /* product of two span/support matrices; same tolerance argument as the classic cell */
-        ref_check("bi-periodic: z vs product of 2 span/support matrices", wz.err, 1e-7, buf);
+        ftt_within("bi-periodic: z vs product of 2 span/support matrices", wz.err, 1e-7, buf);
         ft_floquet_destroy(fq);
         ft_cell_free(&mine);
     }
@@ -181,7 +181,7 @@ static void custom3(void)
     lay.custom = cs;
     ft_cell cell;
     if (ref_ft_build(&cell, &rail, &s0, NULL, &lay) != 0) {
-        ref_require("build 3-support custom", 0, NULL);
+        ftt_require("build 3-support custom", 0, NULL);
         return;
     }
     compare_cell("custom 3 supports (0.1, 0.45, 0.8 in 1.3 m), damped", &cell, &b, 0);
@@ -203,7 +203,7 @@ static void cut_stiffness(ref_theory th)
     ft_floquet *fq = NULL;
     ft_floquet_options opt = ref_ft_opts(5000.0);
     if (ft_floquet_create(&fq, &cell, &opt) != FT_OK) {
-        ref_require("ft_floquet_create", 0, NULL);
+        ftt_require("ft_floquet_create", 0, NULL);
         ft_cell_free(&cell);
         return;
     }
@@ -213,7 +213,7 @@ static void cut_stiffness(ref_theory th)
     ref_worst_init(&wsym);
     for (int und = 0; und <= 1; und++)
         for (int i = 0; i < 60; i++) {
-            double f = ref_logspace(10.0, 5000.0, i, 60), omega = 2 * REF_PI * f;
+            double f = ftt_logspace(10.0, 5000.0, i, 60), omega = 2 * REF_PI * f;
             ft_bloch_wave w[2];
             if (ft_floquet_solve(fq, omega, und, w) != FT_OK) {
                 ref_worst_add(&wd, NAN, f, und);
@@ -254,10 +254,10 @@ static void cut_stiffness(ref_theory th)
              wd.at, wd.wave ? "undamped" : "damped");
     /* exact on both sides; normwise in (w, d psi) units. Inverting the 2x2 block T12 costs
      * ~ cond(T12) eps; 1e-7 as for z. */
-    ref_check("cut stiffness: diagonal and |off-diagonal| vs reference", wd.err, 1e-7, buf);
+    ftt_within("cut stiffness: diagonal and |off-diagonal| vs reference", wd.err, 1e-7, buf);
     snprintf(buf, sizeof buf, "%s classic, at %.1f Hz", theory_name(th), wsym.at);
     /* reciprocity (Maxwell-Betti): the condensed dynamic stiffness is complex symmetric */
-    ref_check("cut stiffness symmetric (reciprocity)", wsym.err, 1e-9, buf);
+    ftt_within("cut stiffness symmetric (reciprocity)", wsym.err, 1e-9, buf);
     ft_floquet_destroy(fq);
     ft_cell_free(&cell);
 }
@@ -271,5 +271,5 @@ int main(void)
     custom3();
     cut_stiffness(REF_TIMOSHENKO);
     cut_stiffness(REF_EB);
-    return ref_finish("transfer_matrix");
+    return ftt_summary("transfer_matrix");
 }

@@ -72,7 +72,7 @@ static void discrete_limit(ref_theory th, double f)
     }
     char buf[160];
     if (!ok) {
-        ref_require("discrete Winkler cells build and solve", 0, tn);
+        ftt_require("discrete Winkler cells build and solve", 0, tn);
         return;
     }
     double pmin = INFINITY, pdev = 0.0;
@@ -90,13 +90,13 @@ static void discrete_limit(ref_theory th, double f)
              f, pmin, pdev);
     /* the brief's minimum: ~d^2 (EB converges at order 4, Timoshenko at order 2: the shear
      * lets the slope w' jump at a point spring, the EB rail only w''') */
-    ref_require("discrete -> Winkler: observed order >= 1.9", pmin >= 1.9, buf);
+    ftt_require("discrete -> Winkler: observed order >= 1.9", pmin >= 1.9, buf);
     /* and the library's rate is the exact discrete model's (reference) rate */
-    ref_require("discrete -> Winkler: order = reference order within 0.1", pdev <= 0.1, buf);
+    ftt_require("discrete -> Winkler: order = reference order within 0.1", pdev <= 0.1, buf);
     snprintf(buf, sizeof buf, "%s %.0f Hz, d = 0.3 .. 0.019 m", tn, f);
     /* mu ~ 0.03 per period at the finest d: z = 2 + mu^2 + ... leaves mu with relative
      * precision ~ eps/|mu|^2 ~ 1e-13; 1e-8 as in references 2 and 3 */
-    ref_check("discrete Winkler cells: mu vs discrete reference", vs_ref, 1e-8, buf);
+    ftt_within("discrete Winkler cells: mu vs discrete reference", vs_ref, 1e-8, buf);
 }
 
 static void continuous(ref_theory th, int undamped, double period)
@@ -113,19 +113,19 @@ static void continuous(ref_theory th, int undamped, double period)
     char buf[200];
     ft_cell cell;
     if (ref_ft_build(&cell, &rail, &sup, &found, &lay) != 0) {
-        ref_require("build continuous layout", 0, tn);
+        ftt_require("build continuous layout", 0, tn);
         return;
     }
     double L = period > 0 ? period : 1.0;
     if (period <= 0) {
         snprintf(buf, sizeof buf, "period %g", cell.period);
-        ref_require("continuous: default reference length 1 m", cell.period == 1.0, buf);
+        ftt_require("continuous: default reference length 1 m", cell.period == 1.0, buf);
     }
     ft_floquet *fq = NULL;
     ft_floquet_options opt = ref_ft_opts(5000.0);
     if (ft_floquet_create(&fq, &cell, &opt) != FT_OK || ft_floquet_wave_count(fq) != 2) {
         snprintf(buf, sizeof buf, "%s: %s", tn, fq ? ft_floquet_errmsg(fq) : "-");
-        ref_require("continuous: floquet plan with 2 waves", 0, buf);
+        ftt_require("continuous: floquet plan with 2 waves", 0, buf);
         ft_floquet_destroy(fq);
         ft_cell_free(&cell);
         return;
@@ -135,7 +135,7 @@ static void continuous(ref_theory th, int undamped, double period)
     ref_worst_init(&wz);
     int n_fail = 0, invalid = 0;
     for (int i = 0; i < 200; i++) {
-        double f = ref_logspace(10.0, 5000.0, i, 200), omega = 2 * REF_PI * f;
+        double f = ftt_logspace(10.0, 5000.0, i, 200), omega = 2 * REF_PI * f;
         ft_bloch_wave w[2];
         if (ft_floquet_solve(fq, omega, undamped, w) != FT_OK) {
             n_fail++;
@@ -163,14 +163,14 @@ static void continuous(ref_theory th, int undamped, double period)
     }
     snprintf(buf, sizeof buf, "%s %s: %d failures, %d invalid waves", tn,
              undamped ? "undamped" : "damped", n_fail, invalid);
-    ref_require("continuous: solve succeeds, waves valid", n_fail == 0 && invalid == 0, buf);
+    ftt_require("continuous: solve succeeds, waves valid", n_fail == 0 && invalid == 0, buf);
     /* closed form vs the library's continuous model: both exact, 1e-10 (brief) */
     snprintf(buf, sizeof buf, "%s %s L=%g, at %.1f Hz wave %d", tn,
              undamped ? "undamped" : "damped", L, wmu.at, wmu.wave);
-    ref_check("continuous Winkler: mu vs closed-form gamma L", wmu.err, 1e-10, buf);
+    ftt_within("continuous Winkler: mu vs closed-form gamma L", wmu.err, 1e-10, buf);
     snprintf(buf, sizeof buf, "%s %s L=%g, at %.1f Hz", tn, undamped ? "undamped" : "damped", L,
              wz.at);
-    ref_check("continuous Winkler: z = 2 cosh(gamma L)", wz.err, 1e-10, buf);
+    ftt_within("continuous Winkler: z = 2 cosh(gamma L)", wz.err, 1e-10, buf);
     ft_floquet_destroy(fq);
     ft_cell_free(&cell);
 }
@@ -185,5 +185,5 @@ int main(void)
         for (int und = 0; und <= 1; und++)
             continuous((ref_theory)th, und, th == REF_TIMOSHENKO && und ? 0.0 : 1.0);
     continuous(REF_TIMOSHENKO, 0, 0.25);
-    return ref_finish("winkler");
+    return ftt_summary("winkler");
 }

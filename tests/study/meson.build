@@ -3,14 +3,14 @@
 study_test_deps = [floqtrack_dep]
 
 test('study_load', executable('test_study_load', 'test_load.c',
-  dependencies : study_test_deps), suite : 'study')
+  dependencies : study_test_deps, include_directories : test_common_inc), suite : 'study')
 
 test('study_shipped', executable('test_study_shipped', 'test_shipped.c',
-  dependencies : study_test_deps),
+  dependencies : study_test_deps, include_directories : test_common_inc),
   args : [meson.project_source_root() / 'studies'], suite : 'study')
 
 test('study_bad', executable('test_study_bad', 'test_bad.c',
-  dependencies : study_test_deps),
+  dependencies : study_test_deps, include_directories : test_common_inc),
   args : [meson.current_source_dir() / 'bad'], suite : 'study')
 
 # floqtrack run BAD -o OUT: exit 2, one line on stderr naming the file, no OUT created.
@@ -22,6 +22,6 @@ test('study_cli_bad', study_sh,
 # Out-of-memory at every allocation of a load (run it with -Db_sanitize=address to catch
 # leaks on those paths).
 test('study_nomem', executable('test_study_nomem', 'test_nomem.c',
-  dependencies : study_test_deps,
+  dependencies : study_test_deps, include_directories : test_common_inc,
   link_args : ['-Wl,--wrap=malloc', '-Wl,--wrap=calloc', '-Wl,--wrap=realloc']),
   suite : 'study', timeout : 120)

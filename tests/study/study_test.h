@@ -1,4 +1,5 @@
-/* tests/study — helpers shared by the study tests (header-only). */
+/* tests/study — helpers shared by the study tests (header-only); the checks (CHECK,
+ * ftt_summary) are those of tests/common/ft_test.h. */
 #ifndef FT_TESTS_STUDY_TEST_H
 #define FT_TESTS_STUDY_TEST_H
 
@@ -9,17 +10,8 @@
 #include <unistd.h>
 
 #include "floqtrack/study.h"
+#include "ft_test.h"
 #include "study/study_json.h"
-
-static int st_failures = 0;
-
-#define CHECK(cond)                                                                                \
-    do {                                                                                           \
-        if (!(cond)) {                                                                             \
-            fprintf(stderr, "%s:%d: check failed: %s\n", __FILE__, __LINE__, #cond);               \
-            st_failures++;                                                                         \
-        }                                                                                          \
-    } while (0)
 
 /* Doubles read from a study are compared exactly: "0.6" must give the double 0.6. */
 #define CHECK_NUM(got, want)                                                                       \
@@ -28,7 +20,9 @@ static int st_failures = 0;
         if (g_ != w_) {                                                                            \
             fprintf(stderr, "%s:%d: %s is %.17g, expected %.17g\n", __FILE__, __LINE__, #got, g_,  \
                     w_);                                                                           \
-            st_failures++;                                                                         \
+            ftt_count(0);                                                                          \
+        } else {                                                                                   \
+            ftt_count(1);                                                                          \
         }                                                                                          \
     } while (0)
 
@@ -38,7 +32,9 @@ static int st_failures = 0;
         if (!g_ || strcmp(g_, w_) != 0) {                                                          \
             fprintf(stderr, "%s:%d: %s is \"%s\", expected \"%s\"\n", __FILE__, __LINE__, #got,    \
                     g_ ? g_ : "(null)", w_);                                                       \
-            st_failures++;                                                                         \
+            ftt_count(0);                                                                          \
+        } else {                                                                                   \
+            ftt_count(1);                                                                          \
         }                                                                                          \
     } while (0)
 
@@ -48,16 +44,6 @@ static inline void st_print_diag(const ft_diag *d)
     char buf[2048];
     ft_diag_format(d, buf, sizeof buf);
     fprintf(stderr, "  diagnostic: %s\n", buf);
-}
-
-static inline int st_done(const char *name)
-{
-    if (st_failures) {
-        fprintf(stderr, "%s: %d check(s) failed\n", name, st_failures);
-        return 1;
-    }
-    printf("%s: ok\n", name);
-    return 0;
 }
 
 /* Field-by-field comparison of two studies (structs may differ in padding). */
@@ -139,7 +125,7 @@ static inline void st_check_json_roundtrip(const ft_study_set *set)
                 fprintf(stderr, "the JSON of %s case %zu does not load back:\n%s\n", set->path, i,
                         json_object_to_json_string_ext(j, JSON_C_TO_STRING_PRETTY));
                 st_print_diag(&d);
-                st_failures++;
+                ftt_count(0);
             } else {
                 CHECK(again.n_cases == 1 && !again.is_sweep);
                 CHECK(st_same_study(s, &again.cases[0].study));

@@ -61,11 +61,11 @@ static void check_file(const char *path)
     ft_diag d;
     ft_status st;
     char line[2048], prefix[1400];
-    int before = st_failures;
+    int before = ftt_failed;
 
     if (read_expect(path, &ex) != 0) {
         fprintf(stderr, "%s: no '# expect: LINE:COL: path: message' first line\n", path);
-        st_failures++;
+        ftt_count(0);
         return;
     }
     st = ft_study_load(path, NULL, 0, &set, &d);
@@ -87,7 +87,7 @@ static void check_file(const char *path)
         snprintf(prefix, sizeof prefix, "%s:%d:%d: ", path, ex.line, ex.column);
     CHECK(strncmp(line, prefix, strlen(prefix)) == 0);
 
-    if (st_failures != before) {
+    if (ftt_failed != before) {
         fprintf(stderr, "  in %s (expected %d:%d: %s: ...%s...)\n", path, ex.line, ex.column,
                 ex.path, ex.substring);
         st_print_diag(&d);
@@ -137,5 +137,5 @@ int main(int argc, char **argv)
     }
     free(names);
     printf("checked %zu bad studies\n", n);
-    return st_done("study_bad");
+    return ftt_summary("study_bad");
 }

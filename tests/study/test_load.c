@@ -50,7 +50,7 @@ static int load_ok(const char *path, const ft_override *ov, size_t n, ft_study_s
     if (load(path, ov, n, set, &d) != FT_OK) {
         fprintf(stderr, "%s should load\n", path);
         st_print_diag(&d);
-        st_failures++;
+        ftt_count(0);
         return -1;
     }
     return 0;
@@ -62,7 +62,7 @@ static void load_fails(const char *path, const ft_override *ov, size_t n, const 
 {
     ft_study_set set;
     ft_diag d;
-    int before = st_failures;
+    int before = ftt_failed;
     ft_status st = load(path, ov, n, &set, &d);
     CHECK(st == FT_ERR_STUDY);
     CHECK(set.n_cases == 0 && set.cases == NULL);
@@ -71,7 +71,7 @@ static void load_fails(const char *path, const ft_override *ov, size_t n, const 
     CHECK(d.column == col);
     CHECK_STR(d.path, keypath);
     CHECK(strstr(d.message, substring) != NULL);
-    if (st_failures != before) {
+    if (ftt_failed != before) {
         fprintf(stderr, "  expected %s:%d:%d: %s: ...%s...\n", file, line, col, keypath, substring);
         st_print_diag(&d);
     }
@@ -587,5 +587,5 @@ int main(void)
     test_empty_names();
     test_api();
     cleanup();
-    return st_done("study_load");
+    return ftt_summary("study_load");
 }

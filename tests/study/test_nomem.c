@@ -150,5 +150,5 @@ int main(void)
     remove(path);
     printf("failed each of the first %ld allocations in turn\n", k);
     CHECK(k > 10);
-    return st_done("study_nomem");
+    return ftt_summary("study_nomem");
 }

@@ -17,7 +17,7 @@ static int load(const char *name, ft_study_set *set)
     if (ft_study_load(path, NULL, 0, set, &d) != FT_OK) {
         fprintf(stderr, "%s does not load\n", path);
         st_print_diag(&d);
-        st_failures++;
+        ftt_count(0);
         return -1;
     }
     CHECK(set->n_cases >= 1);
@@ -276,5 +276,5 @@ int main(int argc, char **argv)
     test_rigid();
     test_continuous();
     test_sweep_pads();
-    return st_done("study_shipped");
+    return ftt_summary("study_shipped");
 }

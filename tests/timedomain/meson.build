@@ -1,12 +1,15 @@
 # tests/timedomain — the time-domain module (docs/theory-time-domain.md).
 foreach t : ['test_td_elements', 'test_td_frequency', 'test_td_contact',
     'test_td_settlement', 'test_td_trends']
-  exe = executable(t, t + '.c', dependencies : floqtrack_dep)
+  exe = executable(t, t + '.c', dependencies : floqtrack_dep,
+    include_directories : test_common_inc)
   test(t, exe, suite : 'timedomain', timeout : 180)
 endforeach
 test('td_crosscheck', executable('test_td_crosscheck', 'test_crosscheck.c',
   dependencies : floqtrack_dep), suite : 'timedomain', timeout : 120)
 test('td_hanging_pitch', executable('test_td_hanging_pitch', 'test_td_hanging_pitch.c',
-  dependencies : floqtrack_dep), suite : 'timedomain', timeout : 120)
+  dependencies : floqtrack_dep, include_directories : test_common_inc), suite : 'timedomain',
+  timeout : 120)
 test('td_progress', executable('test_td_progress', 'test_td_progress.c',
-  dependencies : floqtrack_dep), suite : 'timedomain', timeout : 60)
+  dependencies : floqtrack_dep, include_directories : test_common_inc), suite : 'timedomain',
+  timeout : 60)

@@ -9,32 +9,11 @@
 #include "floqtrack/floqtrack.h"
 #include "floqtrack/receptance.h"
 #include "floqtrack/time_domain.h"
+#include "tdtest.h"
 
-static int failures;
-
-static void check(const char *what, double got, double want, double tol)
-{
-    const double err = fabs(got - want) / fmax(fabs(want), 1e-300);
-    printf("%-62s got %.6e want %.6e rel %.2e (tol %.0e)%s\n", what, got, want, err, tol,
-           err <= tol ? "" : "  FAIL");
-    if (!(err <= tol))
-        failures++;
-}
-
-static void expect(const char *what, int ok)
-{
-    printf("%-62s %s\n", what, ok ? "ok" : "FAIL");
-    if (!ok)
-        failures++;
-}
-
-static const ft_rail uic60 = {.beam = FT_BEAM_TIMOSHENKO, .E = 2.1e11, .second_moment = 3.055e-5,
-                              .mass = 60.0, .A = 7.69e-3, .G = 8.1e10, .kappa = 0.4,
-                              .loss_factor = 0.02};
-static const ft_support chain = {.kind = FT_SUPPORT_ELASTIC, .pad = {120e6, 0.25, 0.0},
-                                 .has_sleeper = 1, .sleeper_mass = 140.0, .has_ballast = 1,
-                                 .ballast = {50e6, 1.0, 0.0}};
-static const ft_time_domain_vehicle vehicle = {586.0, 7414.0, 0.88e6, 4e3, 9.3e10};
+static const ft_rail uic60 = FTT_UIC60;
+static const ft_support chain = FTT_CHAIN;
+static const ft_time_domain_vehicle vehicle = FTT_WHEEL;
 
 /* history recorder */
 typedef struct rec {
@@ -56,23 +35,10 @@ static int record(const ft_time_domain_history_row *row, void *user)
     return 0;
 }
 
-static ft_time_domain_plan *plan_or_fail(const ft_cell *cell, const ft_time_domain_request *rq)
-{
-    ft_time_domain_plan *p = NULL;
-    if (ft_time_domain_plan_create(&p, cell, rq) != FT_OK) {
-        printf("FAIL plan: %s\n", ft_time_domain_errmsg(p));
-        failures++;
-        ft_time_domain_plan_destroy(p);
-        return NULL;
-    }
-    return p;
-}
-
 static int run_or_fail(ft_time_domain_plan *p, double V, ft_time_domain_summary *s, rec *h)
 {
     if (ft_time_domain_run(p, V, s, h ? record : NULL, h) != FT_OK) {
-        printf("FAIL run at %g m/s: %s\n", V, ft_time_domain_errmsg(p));
-        failures++;
+        ftt_fail("run at %g m/s: %s", V, ft_time_domain_errmsg(p));
         return -1;
     }
     return 0;
@@ -117,13 +83,13 @@ static void at_rest(const ft_cell *cell)
 {
     ft_time_domain_request rq = {.speeds = {0, 0, 0, FT_TD_SPEED_M_S}, .vehicle = vehicle,
                                  .track_length = 30.0};
-    ft_time_domain_plan *p = plan_or_fail(cell, &rq);
+    ft_time_domain_plan *p = tdt_plan(cell, &rq);
     if (!p)
         return;
     ft_time_domain_summary s;
     if (run_or_fail(p, 0.0, &s, NULL) == 0) {
-        check("at rest: min contact force = static load", s.f_min_n, s.f_static_n, 1e-8);
-        check("at rest: max contact force = static load", s.f_max_n, s.f_static_n, 1e-8);
+        ftt_rel_report("at rest: min contact force = static load", s.f_min_n, s.f_static_n, 1e-8);
+        ftt_rel_report("at rest: max contact force = static load", s.f_max_n, s.f_static_n, 1e-8);
     }
     ft_time_domain_plan_destroy(p);
 }
@@ -142,8 +108,7 @@ static void rigid_rail(void)
     ft_cell cell;
     char err[256];
     if (ft_cell_build(&cell, &eb, &pin, NULL, &lay, err, sizeof err) != FT_OK) {
-        printf("FAIL rigid cell: %s\n", err);
-        failures++;
+        ftt_fail("rigid cell: %s", err);
         return;
     }
     const double xd = 3.0;
@@ -154,7 +119,7 @@ static void rigid_rail(void)
                          .start = xd},
         .track_length = 6.0, .f_max_hz = 2000.0, .no_absorbing = 1,
         .window_start = xd + 0.01, .window_end = xd + 0.26, .run_in = 0.05};
-    ft_time_domain_plan *p = plan_or_fail(&cell, &rq);
+    ft_time_domain_plan *p = tdt_plan(&cell, &rq);
     rec h = {0};
     ft_time_domain_summary s;
     if (p && run_or_fail(p, 5.0, &s, &h) == 0 && h.n > 10) {
@@ -175,10 +140,10 @@ static void rigid_rail(void)
             }
         }
         if (nc >= 3)
-            check("rigid rail: ringing frequency = sqrt(k_H/M)/2pi (Hz)",
-                  (nc - 1) / (t_last - t_first), fH, 3e-3);
+            ftt_rel_report("rigid rail: ringing frequency = sqrt(k_H/M)/2pi (Hz)",
+                           (nc - 1) / (t_last - t_first), fH, 3e-3);
         else
-            expect("rigid rail: the wheel rings after the dip", 0);
+            ftt_check(0, "rigid rail: the wheel rings after the dip");
     }
     free(h.r);
     ft_time_domain_plan_destroy(p);
@@ -212,7 +177,7 @@ static void smooth_rail(const ft_cell *cell)
                                      .vehicle = vehicle, .track_length = 30.0,
                                      .elements_per_wavelength = nlam[c],
                                      .no_static_correction = nosc[c], .run_in = 3.0};
-        ft_time_domain_plan *p = plan_or_fail(cell, &rq);
+        ft_time_domain_plan *p = tdt_plan(cell, &rq);
         if (!p)
             return;
         ft_time_domain_plan_info info;
@@ -222,8 +187,8 @@ static void smooth_rail(const ft_cell *cell)
         ft_time_domain_summary s;
         if (run_or_fail(p, 30.0, &s, &h) == 0) {
             if (c == 0)
-                check("smooth rail: mean contact force = static load", s.f_mean_n, s.f_static_n,
-                      1e-3);
+                ftt_rel_report("smooth rail: mean contact force = static load", s.f_mean_n,
+                               s.f_static_n, 1e-3);
             amp[c] = harmonic_amp(&h, 30.0, cell->period, ne[0]);
             pp[c] = s.f_max_n - s.f_min_n;
         }
@@ -233,10 +198,10 @@ static void smooth_rail(const ft_cell *cell)
     printf("smooth rail: sleeper-passing modulation %.1f N p-p; harmonic %d (element passing of "
            "the coarse mesh): %.3f N (coarse), %.3f N (fine), %.3f N (coarse, no correction)\n",
            pp[0], ne[0], amp[0], amp[1], amp[2]);
-    expect("smooth rail: element-passing harmonic matches the fine mesh (2 % of p-p)",
-           fabs(amp[0] - amp[1]) <= 0.02 * pp[1]);
-    expect("smooth rail: without the static correction the ripple is 5x larger",
-           fabs(amp[2] - amp[1]) >= 5.0 * fabs(amp[0] - amp[1]));
+    ftt_check(fabs(amp[0] - amp[1]) <= 0.02 * pp[1],
+              "smooth rail: element-passing harmonic matches the fine mesh (2 %% of p-p)");
+    ftt_check(fabs(amp[2] - amp[1]) >= 5.0 * fabs(amp[0] - amp[1]),
+              "smooth rail: without the static correction the ripple is 5x larger");
 }
 
 /* 4. small roughness: the dynamic contact force (rough run minus smooth run) at f = V / lambda
@@ -267,12 +232,12 @@ static void small_roughness(const ft_cell *cell)
         ft_time_domain_request rs = rq;
         rs.rail_surface.kind = FT_TD_SURFACE_SMOOTH;
         rs.f_max_hz = 0.0;
-        ft_time_domain_plan *pr = plan_or_fail(cell, &rq), *ps = NULL;
+        ft_time_domain_plan *pr = tdt_plan(cell, &rq), *ps = NULL;
         if (pr) { /* the same mesh and step for the smooth run */
             ft_time_domain_plan_info info;
             ft_time_domain_plan_info_get(pr, &info);
             rs.f_max_hz = info.f_max_hz;
-            ps = plan_or_fail(cell, &rs);
+            ps = tdt_plan(cell, &rs);
         }
         rec hr = {0}, hs = {0};
         ft_time_domain_summary s;
@@ -290,8 +255,7 @@ static void small_roughness(const ft_cell *cell)
             double complex ar[4];
             if (ft_receptance_plan_create(&rp, cell, xc, 2, xc, 2, 3000.0) != FT_OK
                 || ft_receptance_eval(rp, w, 0, ar) != FT_OK) {
-                printf("FAIL receptance\n");
-                failures++;
+                ftt_fail("receptance");
             } else {
                 const double complex ks = 0.88e6 + I * w * 4e3;
                 const double complex det = (ks - w * w * 586.0) * (ks - w * w * 7414.0) - ks * ks;
@@ -313,12 +277,9 @@ static void small_roughness(const ft_cell *cell)
                     const double complex Ft = fit_harmonic(t, y, i0, i1, w);
                     char what[100];
                     snprintf(what, sizeof what, "small roughness %5.0f Hz %s: |F|", f, nm[j]);
-                    check(what, cabs(Ft), cabs(Fl), 0.03);
+                    ftt_rel_report(what, cabs(Ft), cabs(Fl), 0.03);
                     const double dph = fabs(carg(Ft / Fl));
-                    if (!(dph <= 0.1)) {
-                        printf("FAIL phase %.3f rad\n", dph);
-                        failures++;
-                    }
+                    ftt_expect(dph <= 0.1, "phase %.3f rad", dph);
                 }
             }
             ft_receptance_plan_destroy(rp);
@@ -343,15 +304,15 @@ static void loss_of_contact(const ft_cell *cell)
                                  .rail_surface = {.kind = FT_TD_SURFACE_CORRUGATION,
                                                   .amplitude = 2e-4, .wavelength = 0.05},
                                  .track_length = 30.0};
-    ft_time_domain_plan *p = plan_or_fail(cell, &rq);
+    ft_time_domain_plan *p = tdt_plan(cell, &rq);
     rec h = {0};
     ft_time_domain_summary s;
     if (p && run_or_fail(p, V, &s, &h) == 0) {
         printf("large roughness: f_min %.1f N, f_max %.1f N (%.2f P0), %zu of %zu steps without "
                "contact\n", s.f_min_n, s.f_max_n, s.f_max_n / s.f_static_n, s.steps_lost,
                s.steps_window);
-        expect("large roughness: contact lost", s.contact_lost == 1 && s.f_min_n == 0.0);
-        expect("large roughness: contact regained", s.steps_lost < s.steps_window);
+        ftt_check(s.contact_lost == 1 && s.f_min_n == 0.0, "large roughness: contact lost");
+        ftt_check(s.steps_lost < s.steps_window, "large roughness: contact regained");
         int ok = 1;
         double worst = 0.0;
         for (size_t i = 0; i < h.n; i++) {
@@ -370,15 +331,15 @@ static void loss_of_contact(const ft_cell *cell)
             }
         }
         printf("large roughness: largest Hertz residual %.2e\n", worst);
-        expect("large roughness: complementarity at every step", ok && worst < 1e-9);
+        ftt_check(ok && worst < 1e-9, "large roughness: complementarity at every step");
     }
     free(h.r);
     ft_time_domain_plan_destroy(p);
 
     rq.rail_surface.amplitude = 1e-7;
-    p = plan_or_fail(cell, &rq);
+    p = tdt_plan(cell, &rq);
     if (p && run_or_fail(p, V, &s, NULL) == 0)
-        expect("small roughness: contact kept", s.contact_lost == 0);
+        ftt_check(s.contact_lost == 0, "small roughness: contact kept");
     ft_time_domain_plan_destroy(p);
 }
 
@@ -391,12 +352,10 @@ static double static_w(const ft_cell *cell, const ft_time_domain_defect *d, size
 {
     ft_time_domain_request rq = {.speeds = {0, 0, 0, FT_TD_SPEED_M_S}, .vehicle = vehicle,
                                  .track_length = 30.0, .defects = d, .n_defects = nd};
-    ft_time_domain_plan *p = plan_or_fail(cell, &rq);
+    ft_time_domain_plan *p = tdt_plan(cell, &rq);
     double w = NAN;
-    if (p && ft_time_domain_static_deflection(p, 15.0, F, 15.0, &w) != FT_OK) {
-        printf("FAIL static: %s\n", ft_time_domain_errmsg(p));
-        failures++;
-    }
+    if (p && ft_time_domain_static_deflection(p, 15.0, F, 15.0, &w) != FT_OK)
+        ftt_fail("static: %s", ft_time_domain_errmsg(p));
     ft_time_domain_plan_destroy(p);
     return w;
 }
@@ -414,12 +373,14 @@ static void defects(const ft_cell *cell)
                                          .pad_factor = 1.0, .ballast_factor = 1.0};
     const ft_time_domain_defect frac = {.kind = FT_TD_DEFECT_FRACTURED, .x = 15.0,
                                         .pad_factor = 0.5, .ballast_factor = 0.3};
-    check("hanging (open gap) = missing sleeper, static", static_w(cell, &hang_big, 1, F),
-          static_w(cell, &missing, 1, F), 1e-9);
-    check("hanging (gap 1e-9 m) ~ intact, static", static_w(cell, &hang_tiny, 1, F), w0, 1e-4);
-    check("fractured with factors 1 = intact, static", static_w(cell, &frac1, 1, F), w0, 0.0);
+    ftt_rel_report("hanging (open gap) = missing sleeper, static", static_w(cell, &hang_big, 1, F),
+                   static_w(cell, &missing, 1, F), 1e-9);
+    ftt_rel_report("hanging (gap 1e-9 m) ~ intact, static", static_w(cell, &hang_tiny, 1, F), w0,
+                   1e-4);
+    ftt_rel_report("fractured with factors 1 = intact, static", static_w(cell, &frac1, 1, F), w0,
+                   0.0);
     const double wf = static_w(cell, &frac, 1, F), wm = static_w(cell, &missing, 1, F);
-    expect("intact < fractured < missing, static", w0 < wf && wf < wm);
+    ftt_check(w0 < wf && wf < wm, "intact < fractured < missing, static");
 
     /* moving */
     const ft_time_domain_defect three[3] = {
@@ -433,7 +394,7 @@ static void defects(const ft_cell *cell)
                                      .track_length = 30.0, .window_start = 13.8,
                                      .window_end = 16.2, .defects = c ? three : NULL,
                                      .n_defects = c ? 3 : 0};
-        ft_time_domain_plan *p = plan_or_fail(cell, &rq);
+        ft_time_domain_plan *p = tdt_plan(cell, &rq);
         rec h = {0};
         ft_time_domain_summary s;
         if (p && run_or_fail(p, V, &s, &h) == 0) {
@@ -447,7 +408,8 @@ static void defects(const ft_cell *cell)
     printf("hanging sleepers at 250 km/h: max rail deflection %.3f mm (intact %.3f mm), max "
            "contact force %.1f kN (intact %.1f kN)\n", 1e3 * wmax[1], 1e3 * wmax[0],
            1e-3 * fmax_[1], 1e-3 * fmax_[0]);
-    expect("three hanging sleepers: the rail deflects at least 1.5x more", wmax[1] > 1.5 * wmax[0]);
+    ftt_check(wmax[1] > 1.5 * wmax[0],
+              "three hanging sleepers: the rail deflects at least 1.5x more");
 }
 
 /* 7. run_all on two threads gives the sequential results bit for bit. */
@@ -457,7 +419,7 @@ static void threads(const ft_cell *cell)
                                  .rail_surface = {.kind = FT_TD_SURFACE_CORRUGATION,
                                                   .amplitude = 1e-5, .wavelength = 0.05},
                                  .track_length = 30.0};
-    ft_time_domain_plan *p = plan_or_fail(cell, &rq);
+    ft_time_domain_plan *p = tdt_plan(cell, &rq);
     if (!p)
         return;
     ft_time_domain_summary all[3], one;
@@ -468,19 +430,14 @@ static void threads(const ft_cell *cell)
         else
             same = memcmp(&one, &all[i], sizeof one) == 0;
     }
-    expect("run_all on 2 threads = sequential runs", same);
+    ftt_check(same, "run_all on 2 threads = sequential runs");
     ft_time_domain_plan_destroy(p);
 }
 
 int main(void)
 {
-    ft_cell cell;
-    char err[256];
     const ft_layout classic = {.kind = FT_LAYOUT_CLASSIC, .spacing = 0.6};
-    if (ft_cell_build(&cell, &uic60, &chain, NULL, &classic, err, sizeof err) != FT_OK) {
-        printf("FAIL cell: %s\n", err);
-        return 1;
-    }
+    ft_cell cell = ftt_cell_or_exit(&uic60, &chain, NULL, &classic);
     at_rest(&cell);
     rigid_rail();
     smooth_rail(&cell);
@@ -489,7 +446,5 @@ int main(void)
     defects(&cell);
     threads(&cell);
     ft_cell_free(&cell);
-    if (failures)
-        printf("%d failure(s)\n", failures);
-    return failures ? 1 : 0;
+    return ftt_summary("test_td_contact");
 }

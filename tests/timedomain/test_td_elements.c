@@ -21,25 +21,7 @@
 #include "floqtrack/floqtrack.h"
 #include "floqtrack/time_domain.h"
 #include "timedomain/td_internal.h"
-
-static int failures;
-
-static void check(const char *what, double got, double want, double tol)
-{
-    const double err = fabs(got - want) / fmax(fabs(want), 1e-300);
-    if (!(err <= tol)) {
-        printf("FAIL %s: got %.15g want %.15g (rel %.2e > %.1e)\n", what, got, want, err, tol);
-        failures++;
-    }
-}
-
-static void expect(const char *what, int ok)
-{
-    if (!ok) {
-        printf("FAIL %s\n", what);
-        failures++;
-    }
-}
+#include "ft_test.h"
 
 static void elements(void)
 {
@@ -59,36 +41,33 @@ static void elements(void)
                                 6 * L, (2 - phi) * L * L, -6 * L, (4 + phi) * L * L};
         for (int i = 0; i < 16; i++) {
             const double scale = c * 12.0;
-            if (!(fabs(K[i] - c * ref[i]) <= 1e-12 * scale)) {
-                printf("FAIL %s stiffness entry %d: %.15g vs %.15g\n", t ? "timoshenko" : "eb", i,
-                       K[i], c * ref[i]);
-                failures++;
-            }
+            ftt_expect(fabs(K[i] - c * ref[i]) <= 1e-12 * scale,
+                       "%s stiffness entry %d: %.15g vs %.15g", t ? "timoshenko" : "eb", i, K[i],
+                       c * ref[i]);
         }
         double Nw[4], Np[4];
         ft__td_shape_eval(&s, 0.0, Nw, Np);
-        expect("shape at xi = 0", fabs(Nw[0] - 1) < 1e-14 && fabs(Nw[1]) < 1e-14
-                                  && fabs(Nw[2]) < 1e-14 && fabs(Nw[3]) < 1e-14
-                                  && fabs(Np[1] - 1) < 1e-13 && fabs(Np[0]) < 1e-12 / L
-                                  && fabs(Np[3]) < 1e-13);
+        ftt_expect(fabs(Nw[0] - 1) < 1e-14 && fabs(Nw[1]) < 1e-14 && fabs(Nw[2]) < 1e-14
+                       && fabs(Nw[3]) < 1e-14 && fabs(Np[1] - 1) < 1e-13 && fabs(Np[0]) < 1e-12 / L
+                       && fabs(Np[3]) < 1e-13, "shape at xi = 0");
         ft__td_shape_eval(&s, 1.0, Nw, Np);
-        expect("shape at xi = 1", fabs(Nw[2] - 1) < 1e-14 && fabs(Nw[0]) < 1e-14
-                                  && fabs(Np[3] - 1) < 1e-13 && fabs(Np[1]) < 1e-13);
+        ftt_expect(fabs(Nw[2] - 1) < 1e-14 && fabs(Nw[0]) < 1e-14 && fabs(Np[3] - 1) < 1e-13
+                       && fabs(Np[1]) < 1e-13, "shape at xi = 1");
         const double mw = M[0] + M[2] + M[8] + M[10];
-        check("consistent mass: total rail mass", mw, 60.0 * L, 1e-14);
+        ftt_rel("consistent mass: total rail mass", mw, 60.0 * L, 1e-14);
         /* static correction at midspan */
         const double fb = ft__td_bubble(bs[t], L, 0.5, 0.5);
         const double want = L * L * L / (192.0 * EI) + (t ? L / (4.0 * kGA) : 0.0);
-        check(t ? "timoshenko bubble at midspan" : "eb bubble at midspan", fb, want, 1e-12);
+        ftt_rel(t ? "timoshenko bubble at midspan" : "eb bubble at midspan", fb, want, 1e-12);
         const double a = 0.3 * L, b = L - a;
         if (!t)
-            check("eb bubble at 0.3 L", ft__td_bubble(&eb, L, 0.3, 0.3),
-                  a * a * a * b * b * b / (3.0 * EI * L * L * L), 1e-12);
+            ftt_rel("eb bubble at 0.3 L", ft__td_bubble(&eb, L, 0.3, 0.3),
+                    a * a * a * b * b * b / (3.0 * EI * L * L * L), 1e-12);
         /* reciprocity of the Green's function */
-        check("bubble reciprocity", ft__td_bubble(bs[t], L, 0.2, 0.7),
-              ft__td_bubble(bs[t], L, 0.7, 0.2), 1e-12);
-        expect("bubble vanishes at the nodes", ft__td_bubble(bs[t], L, 0.0, 0.0) == 0.0
-                                               && ft__td_bubble(bs[t], L, 1.0, 1.0) == 0.0);
+        ftt_rel("bubble reciprocity", ft__td_bubble(bs[t], L, 0.2, 0.7),
+                ft__td_bubble(bs[t], L, 0.7, 0.2), 1e-12);
+        ftt_expect(ft__td_bubble(bs[t], L, 0.0, 0.0) == 0.0
+                       && ft__td_bubble(bs[t], L, 1.0, 1.0) == 0.0, "bubble vanishes at the nodes");
     }
 }
 
@@ -99,19 +78,20 @@ static void surfaces(void)
                                 .wavelength = L, .start = 2.0};
     ft_time_domain_surface b = {.kind = FT_TD_SURFACE_BIMODAL, .amplitude = a1, .wavelength = L,
                                 .start = 2.0};
-    check("unimodal depth at L/2", ft_time_domain_surface_height(&u, 2.5), -a1, 1e-14);
-    expect("unimodal zero at both ends and outside",
-           fabs(ft_time_domain_surface_height(&u, 2.0)) < 1e-18
-               && fabs(ft_time_domain_surface_height(&u, 3.0)) < 1e-18
-               && ft_time_domain_surface_height(&u, 1.9) == 0.0);
-    check("bimodal depth at the flanks (L/4)", ft_time_domain_surface_height(&b, 2.25), -a1,
-          1e-14);
-    check("bimodal depth at the flanks (3L/4)", ft_time_domain_surface_height(&b, 2.75), -a1,
-          1e-14);
-    check("bimodal hump at L/2 = -a2 = -a1/3", ft_time_domain_surface_height(&b, 2.5), -a1 / 3.0,
-          1e-14);
-    expect("bimodal zero at both ends", fabs(ft_time_domain_surface_height(&b, 2.0)) < 1e-18
-                                            && fabs(ft_time_domain_surface_height(&b, 3.0)) < 1e-18);
+    ftt_rel("unimodal depth at L/2", ft_time_domain_surface_height(&u, 2.5), -a1, 1e-14);
+    ftt_expect(fabs(ft_time_domain_surface_height(&u, 2.0)) < 1e-18
+                   && fabs(ft_time_domain_surface_height(&u, 3.0)) < 1e-18
+                   && ft_time_domain_surface_height(&u, 1.9) == 0.0,
+               "unimodal zero at both ends and outside");
+    ftt_rel("bimodal depth at the flanks (L/4)", ft_time_domain_surface_height(&b, 2.25), -a1,
+            1e-14);
+    ftt_rel("bimodal depth at the flanks (3L/4)", ft_time_domain_surface_height(&b, 2.75), -a1,
+            1e-14);
+    ftt_rel("bimodal hump at L/2 = -a2 = -a1/3", ft_time_domain_surface_height(&b, 2.5), -a1 / 3.0,
+            1e-14);
+    ftt_expect(fabs(ft_time_domain_surface_height(&b, 2.0)) < 1e-18
+                   && fabs(ft_time_domain_surface_height(&b, 3.0)) < 1e-18,
+               "bimodal zero at both ends");
     /* C1 at the joints and at the ends: value and slope from both sides */
     const double joints[4] = {2.0, 2.25, 2.75, 3.0}, h = 1e-7;
     for (int k = 0; k < 4; k++) {
@@ -121,21 +101,19 @@ static void surfaces(void)
         const double r1 = ft_time_domain_surface_height(&b, x + h);
         const double r2 = ft_time_domain_surface_height(&b, x + 2 * h);
         const double sl = (l1 - l2) / h, sr = (r2 - r1) / h;
-        if (!(fabs(r1 - l1) < 1e-9 * a1 && fabs(sl - sr) < 1e-4 * a1 / L)) {
-            printf("FAIL bimodal not C1 at %g m (jump %g, slopes %g %g)\n", x, r1 - l1, sl, sr);
-            failures++;
-        }
+        ftt_expect(fabs(r1 - l1) < 1e-9 * a1 && fabs(sl - sr) < 1e-4 * a1 / L,
+                   "bimodal not C1 at %g m (jump %g, slopes %g %g)", x, r1 - l1, sl, sr);
     }
     ft_time_domain_surface c = {.kind = FT_TD_SURFACE_CORRUGATION, .amplitude = 1e-5,
                                 .wavelength = 0.05, .start = 1.0, .end = 2.0};
-    check("corrugation quarter wave", ft_time_domain_surface_height(&c, 1.0125), 1e-5, 1e-12);
-    expect("corrugation off outside [start, end]", ft_time_domain_surface_height(&c, 0.99) == 0.0
-                                                      && ft_time_domain_surface_height(&c, 2.01) == 0.0);
+    ftt_rel("corrugation quarter wave", ft_time_domain_surface_height(&c, 1.0125), 1e-5, 1e-12);
+    ftt_expect(ft_time_domain_surface_height(&c, 0.99) == 0.0
+                   && ft_time_domain_surface_height(&c, 2.01) == 0.0,
+               "corrugation off outside [start, end]");
     char err[256];
     ft_time_domain_surface bad = {.kind = FT_TD_SURFACE_CORRUGATION, .amplitude = 1e-5};
-    expect("corrugation without wavelength refused",
-           ft_time_domain_surface_check(&bad, err, sizeof err) == FT_ERR_INVALID
-               && strstr(err, "wavelength"));
+    ftt_expect(ft_time_domain_surface_check(&bad, err, sizeof err) == FT_ERR_INVALID
+                   && strstr(err, "wavelength"), "corrugation without wavelength refused");
 }
 
 static void csv(void)
@@ -144,68 +122,65 @@ static void csv(void)
     ft_time_domain_profile p;
     ft_status st = ft_time_domain_profile_read_csv("/nonexistent/dir/profile.csv", &p, err,
                                                    sizeof err);
-    expect("missing file: FT_ERR_IO naming the file",
-           st == FT_ERR_IO && strstr(err, "/nonexistent/dir/profile.csv"));
+    ftt_expect(st == FT_ERR_IO && strstr(err, "/nonexistent/dir/profile.csv"),
+               "missing file: FT_ERR_IO naming the file");
     const char *path = "td_profile_test.csv";
     FILE *f = fopen(path, "w");
     if (!f) {
-        printf("FAIL cannot write %s\n", path);
-        failures++;
+        ftt_fail("cannot write %s", path);
         return;
     }
     fputs("x_m,z_m\n# a comment\n0.0,0.0\n0.1, 1e-5\n\n0.2,2e-5\n", f);
     fclose(f);
     st = ft_time_domain_profile_read_csv(path, &p, err, sizeof err);
-    expect("good profile read", st == FT_OK && p.n == 3 && p.z[2] == 2e-5);
+    ftt_expect(st == FT_OK && p.n == 3 && p.z[2] == 2e-5, "good profile read");
     if (st == FT_OK) {
         ft_time_domain_surface s = {.kind = FT_TD_SURFACE_MEASURED, .profile_x = p.x,
                                     .profile_z = p.z, .profile_n = p.n, .profile_offset = 10.0};
-        expect("measured surface checked", ft_time_domain_surface_check(&s, err, sizeof err)
-                                               == FT_OK);
-        check("measured: linear between samples", ft_time_domain_surface_height(&s, 10.15),
-              1.5e-5, 1e-12);
-        check("measured: held beyond the last sample", ft_time_domain_surface_height(&s, 20.0),
-              2e-5, 0.0);
+        ftt_expect(ft_time_domain_surface_check(&s, err, sizeof err) == FT_OK,
+                   "measured surface checked");
+        ftt_rel("measured: linear between samples", ft_time_domain_surface_height(&s, 10.15),
+                1.5e-5, 1e-12);
+        ftt_rel("measured: held beyond the last sample", ft_time_domain_surface_height(&s, 20.0),
+                2e-5, 0.0);
     }
     ft_time_domain_profile_free(&p);
     f = fopen(path, "w");
     fputs("x_m,z_m\n0.0,0.0\n0.1,abc\n", f);
     fclose(f);
     st = ft_time_domain_profile_read_csv(path, &p, err, sizeof err);
-    expect("bad row: FT_ERR_INVALID with line 3", st == FT_ERR_INVALID && strstr(err, ":3:"));
+    ftt_expect(st == FT_ERR_INVALID && strstr(err, ":3:"), "bad row: FT_ERR_INVALID with line 3");
     printf("bad row message: %s\n", err);
     f = fopen(path, "w");
     fputs("0.0,0.0\n0.2,0.0\n0.1,0.0\n", f);
     fclose(f);
     st = ft_time_domain_profile_read_csv(path, &p, err, sizeof err);
-    expect("non-increasing x: FT_ERR_INVALID with line 3",
-           st == FT_ERR_INVALID && strstr(err, ":3:"));
+    ftt_expect(st == FT_ERR_INVALID && strstr(err, ":3:"),
+               "non-increasing x: FT_ERR_INVALID with line 3");
     printf("non-increasing message: %s\n", err);
     remove(path);
 }
 
 static void requests(void)
 {
-    const ft_rail r = {.beam = FT_BEAM_TIMOSHENKO, .E = 2.1e11, .second_moment = 3.055e-5,
-                       .mass = 60.0, .A = 7.69e-3, .G = 8.1e10, .kappa = 0.4};
-    const ft_support s = {.kind = FT_SUPPORT_ELASTIC, .pad = {120e6, 0.25, 0.0}, .has_sleeper = 1,
-                          .sleeper_mass = 140.0, .has_ballast = 1, .ballast = {50e6, 1.0, 0.0}};
+    ft_rail r = FTT_UIC60;
+    r.loss_factor = 0.0; /* these request checks use the undamped rail */
+    const ft_support s = FTT_CHAIN;
     const ft_layout l = {.kind = FT_LAYOUT_CLASSIC, .spacing = 0.6};
     ft_cell cell;
     char err[256];
     if (ft_cell_build(&cell, &r, &s, NULL, &l, err, sizeof err) != FT_OK) {
-        printf("FAIL cell: %s\n", err);
-        failures++;
+        ftt_fail("cell: %s", err);
         return;
     }
     ft_time_domain_request rq = {.speeds = {10, 200, 10, FT_TD_SPEED_KM_H},
-                                 .vehicle = {586.0, 7414.0, 0.88e6, 4e3, 9.3e10},
+                                 .vehicle = FTT_WHEEL,
                                  .track_length = 30.0, .f_max_hz = 2000.0, .dt = 1e-4};
     ft_time_domain_plan *p = NULL;
     ft_status st = ft_time_domain_plan_create(&p, &cell, &rq);
     printf("large dt message: %s\n", ft_time_domain_errmsg(p));
-    expect("dt above 1/(8 f_max) refused", st == FT_ERR_INVALID
-                                               && strstr(ft_time_domain_errmsg(p), "too large"));
+    ftt_expect(st == FT_ERR_INVALID && strstr(ft_time_domain_errmsg(p), "too large"),
+               "dt above 1/(8 f_max) refused");
     ft_time_domain_plan_destroy(p);
     rq.dt = 0.0;
     rq.track_length = 6.0;
@@ -214,30 +189,30 @@ static void requests(void)
     if (st == FT_OK)
         st = ft_time_domain_run(p, 200.0 / 3.6, &sum, NULL, NULL);
     printf("short track message: %s\n", ft_time_domain_errmsg(p));
-    expect("a track too short for the run-in refused", st == FT_ERR_INVALID);
+    ftt_expect(st == FT_ERR_INVALID, "a track too short for the run-in refused");
     ft_time_domain_plan_destroy(p);
     rq.track_length = 30.0;
     rq.vehicle.hertz_constant = 0.0;
     st = ft_time_domain_plan_create(&p, &cell, &rq);
-    expect("hertz_constant 0 refused", st == FT_ERR_INVALID
-                                           && strstr(ft_time_domain_errmsg(p), "hertz_constant"));
+    ftt_expect(st == FT_ERR_INVALID && strstr(ft_time_domain_errmsg(p), "hertz_constant"),
+               "hertz_constant 0 refused");
     ft_time_domain_plan_destroy(p);
     rq.vehicle.hertz_constant = 9.3e10;
     const ft_time_domain_defect far = {.kind = FT_TD_DEFECT_MISSING, .x = 100.0};
     rq.defects = &far;
     rq.n_defects = 1;
     st = ft_time_domain_plan_create(&p, &cell, &rq);
-    expect("a defect off the track refused", st == FT_ERR_INVALID);
+    ftt_expect(st == FT_ERR_INVALID, "a defect off the track refused");
     ft_time_domain_plan_destroy(p);
     ft_cell_free(&cell);
 
     const ft_time_domain_speeds sp = {10, 200, 10, FT_TD_SPEED_KM_H};
-    expect("10..200 km/h by 10: 20 speeds", ft_time_domain_speed_count(&sp) == 20);
-    check("speed 19 in m/s", ft_time_domain_speed_m_s(&sp, 19), 200.0 / 3.6, 1e-15);
+    ftt_expect(ft_time_domain_speed_count(&sp) == 20, "10..200 km/h by 10: 20 speeds");
+    ftt_rel("speed 19 in m/s", ft_time_domain_speed_m_s(&sp, 19), 200.0 / 3.6, 1e-15);
     const ft_time_domain_speeds one = {50, 50, 0, FT_TD_SPEED_M_S};
-    expect("min = max: one speed", ft_time_domain_speed_count(&one) == 1);
+    ftt_expect(ft_time_domain_speed_count(&one) == 1, "min = max: one speed");
     const ft_time_domain_speeds bad = {50, 40, 1, FT_TD_SPEED_M_S};
-    expect("max < min: no speed", ft_time_domain_speed_count(&bad) == 0);
+    ftt_expect(ft_time_domain_speed_count(&bad) == 0, "max < min: no speed");
 }
 
 int main(void)
@@ -246,9 +221,5 @@ int main(void)
     surfaces();
     csv();
     requests();
-    if (failures)
-        printf("%d failure(s)\n", failures);
-    else
-        printf("all element, surface, profile and request checks passed\n");
-    return failures ? 1 : 0;
+    return ftt_summary("element, surface, profile and request checks");
 }

@@ -32,39 +32,18 @@
 #include "floqtrack/floqtrack.h"
 #include "floqtrack/receptance.h"
 #include "floqtrack/time_domain.h"
+#include "tdtest.h"
 
-static int failures;
-
-static void check(const char *what, double got, double want, double tol)
-{
-    const double err = fabs(got - want) / fmax(fabs(want), 1e-300);
-    printf("%-58s got %.6e want %.6e rel %.2e (tol %.0e)%s\n", what, got, want, err, tol,
-           err <= tol ? "" : "  FAIL");
-    if (!(err <= tol))
-        failures++;
-}
-
-static const ft_rail uic60 = {.beam = FT_BEAM_TIMOSHENKO, .E = 2.1e11, .second_moment = 3.055e-5,
-                              .mass = 60.0, .A = 7.69e-3, .G = 8.1e10, .kappa = 0.4,
-                              .loss_factor = 0.02};
-static const ft_support chain = {.kind = FT_SUPPORT_ELASTIC, .pad = {120e6, 0.25, 0.0},
-                                 .has_sleeper = 1, .sleeper_mass = 140.0, .has_ballast = 1,
-                                 .ballast = {50e6, 1.0, 0.0}};
-static const ft_time_domain_vehicle wheel = {586.0, 7414.0, 0.88e6, 4e3, 9.3e10};
+static const ft_rail uic60 = FTT_UIC60;
+static const ft_support chain = FTT_CHAIN;
+static const ft_time_domain_vehicle wheel = FTT_WHEEL;
 
 static ft_time_domain_plan *make_plan(const ft_cell *cell, double length, double f_max, int nlam)
 {
     ft_time_domain_request rq = {.speeds = {0.0, 0.0, 0.0, FT_TD_SPEED_M_S}, .vehicle = wheel,
                                  .track_length = length, .f_max_hz = f_max,
                                  .elements_per_wavelength = nlam};
-    ft_time_domain_plan *p = NULL;
-    if (ft_time_domain_plan_create(&p, cell, &rq) != FT_OK) {
-        printf("FAIL plan: %s\n", ft_time_domain_errmsg(p));
-        failures++;
-        ft_time_domain_plan_destroy(p);
-        return NULL;
-    }
-    return p;
+    return tdt_plan(cell, &rq);
 }
 
 static void static_check(const ft_cell *cell, double tol, const char *name, int nlam)
@@ -78,27 +57,24 @@ static void static_check(const ft_cell *cell, double tol, const char *name, int 
     const double xs[3] = {0.0, 0.5 * P, 0.23 * P};
     ft_receptance_plan *rp = NULL;
     if (ft_receptance_plan_create(&rp, cell, xs, 3, xs, 3, 100.0) != FT_OK) {
-        printf("FAIL receptance plan: %s\n", ft_receptance_errmsg(rp));
-        failures++;
+        ftt_fail("receptance plan: %s", ft_receptance_errmsg(rp));
     } else {
         double complex a[9];
         if (ft_receptance_eval(rp, 2.0 * M_PI * 0.01, 1, a) != FT_OK) {
-            printf("FAIL receptance: %s\n", ft_receptance_errmsg(rp));
-            failures++;
+            ftt_fail("receptance: %s", ft_receptance_errmsg(rp));
         } else {
             for (int i = 0; i < 3; i++)
                 for (int j = 0; j < 3; j++) {
                     double w;
                     if (ft_time_domain_static_deflection(p, xc + xs[i], 1.0, xc + xs[j], &w)
                         != FT_OK) {
-                        printf("FAIL static: %s\n", ft_time_domain_errmsg(p));
-                        failures++;
+                        ftt_fail("static: %s", ft_time_domain_errmsg(p));
                         continue;
                     }
                     char what[96];
                     snprintf(what, sizeof what, "(b) %s/%d static load %.2fP, response %.2fP",
                              name, nlam, xs[i] / P, xs[j] / P);
-                    check(what, w, creal(a[3 * i + j]), tol);
+                    ftt_rel_report(what, w, creal(a[3 * i + j]), tol);
                 }
         }
     }
@@ -108,19 +84,12 @@ static void static_check(const ft_cell *cell, double tol, const char *name, int 
 
 int main(void)
 {
-    ft_cell cell, cont;
     char err[256];
     const ft_layout classic = {.kind = FT_LAYOUT_CLASSIC, .spacing = 0.6};
-    if (ft_cell_build(&cell, &uic60, &chain, NULL, &classic, err, sizeof err) != FT_OK) {
-        printf("FAIL cell: %s\n", err);
-        return 1;
-    }
+    ft_cell cell = ftt_cell_or_exit(&uic60, &chain, NULL, &classic);
     const ft_spring winkler = {.stiffness = 80e6, .loss_factor = 0.3, .damping = 0.0};
     const ft_layout cl = {.kind = FT_LAYOUT_CONTINUOUS, .period = 0.6};
-    if (ft_cell_build(&cont, &uic60, NULL, &winkler, &cl, err, sizeof err) != FT_OK) {
-        printf("FAIL continuous cell: %s\n", err);
-        return 1;
-    }
+    ft_cell cont = ftt_cell_or_exit(&uic60, NULL, &winkler, &cl);
 
     /* (b) */
     static_check(&cell, 1e-7, "classic", 8);
@@ -136,8 +105,7 @@ int main(void)
                                .fastener_gap = 0.25};
         ft_cell dcell;
         if (ft_cell_build(&dcell, &uic60, &df, NULL, &dfl, err, sizeof err) != FT_OK) {
-            printf("FAIL double-fastener cell: %s\n", err);
-            failures++;
+            ftt_fail("double-fastener cell: %s", err);
         } else {
             static_check(&dcell, 1e-7, "double-fastener", 8);
             ft_time_domain_plan *pd = make_plan(&dcell, 60.0, 1000.0, 16);
@@ -155,13 +123,12 @@ int main(void)
                     ft_time_domain_harmonic_result r;
                     if (ft_receptance_eval(rd, 2.0 * M_PI * fs[k], 0, &a) != FT_OK
                         || ft_time_domain_harmonic_run(pd, &h, &r) != FT_OK) {
-                        printf("FAIL double-fastener harmonic %g Hz\n", fs[k]);
-                        failures++;
+                        ftt_fail("double-fastener harmonic %g Hz", fs[k]);
                         continue;
                     }
                     char what[96];
                     snprintf(what, sizeof what, "(a') double-fastener |alpha| %5.0f Hz", fs[k]);
-                    check(what, r.amplitude_m, cabs(a), 0.02);
+                    ftt_rel_report(what, r.amplitude_m, cabs(a), 0.02);
                 }
             }
             ft_receptance_plan_destroy(rd);
@@ -176,8 +143,7 @@ int main(void)
                               .custom = hs};
         ft_cell hcell;
         if (ft_cell_build(&hcell, &uic60, NULL, NULL, &hl, err, sizeof err) != FT_OK) {
-            printf("FAIL hanging cell: %s\n", err);
-            failures++;
+            ftt_fail("hanging cell: %s", err);
         } else {
             static_check(&hcell, 1e-7, "hanging every 2nd", 8);
             ft_cell_free(&hcell);
@@ -188,8 +154,7 @@ int main(void)
         const ft_layout cu = {.kind = FT_LAYOUT_CUSTOM, .period = 0.6, .n_custom = 2,
                               .custom = cs};
         if (ft_cell_build(&rcell, &uic60, NULL, NULL, &cu, err, sizeof err) != FT_OK) {
-            printf("FAIL rigid cell: %s\n", err);
-            failures++;
+            ftt_fail("rigid cell: %s", err);
         } else {
             static_check(&rcell, 1e-7, "rigid+elastic", 8);
             ft_cell_free(&rcell);
@@ -218,8 +183,7 @@ int main(void)
         const double f = 20.0 * pow(100.0, (double)k / (nf - 1));
         double complex a[4];
         if (ft_receptance_eval(rp, 2.0 * M_PI * f, 0, a) != FT_OK) {
-            printf("FAIL receptance at %g Hz\n", f);
-            failures++;
+            ftt_fail("receptance at %g Hz", f);
             continue;
         }
         for (int i = 0; i < 2; i++) {
@@ -227,9 +191,8 @@ int main(void)
                                                .f_hz = f};
             ft_time_domain_harmonic_result r;
             if (ft_time_domain_harmonic_run(p, &h, &r) != FT_OK || !r.converged) {
-                printf("FAIL harmonic %g Hz: %s (converged %d)\n", f, ft_time_domain_errmsg(p),
-                       r.converged);
-                failures++;
+                ftt_fail("harmonic %g Hz: %s (converged %d)", f, ft_time_domain_errmsg(p),
+                         r.converged);
                 continue;
             }
             const double complex ref = a[3 * i];
@@ -238,11 +201,8 @@ int main(void)
             worst = fmax(worst, e);
             char what[96];
             snprintf(what, sizeof what, "(a) |alpha| %7.1f Hz %s", f, where[i]);
-            check(what, r.amplitude_m, cabs(ref), 0.02);
-            if (!(dph <= 0.05)) {
-                printf("FAIL phase %g Hz %s: %.3f rad\n", f, where[i], dph);
-                failures++;
-            }
+            ftt_rel_report(what, r.amplitude_m, cabs(ref), 0.02);
+            ftt_expect(dph <= 0.05, "phase %g Hz %s: %.3f rad", f, where[i], dph);
         }
     }
     printf("(a) largest amplitude error 20 Hz - 2 kHz: %.3f %%\n", 100.0 * worst);
@@ -256,8 +216,7 @@ int main(void)
                                            .f_hz = fr[k]};
         ft_time_domain_harmonic_result r;
         if (ft_time_domain_harmonic_run(p, &h, &r) != FT_OK) {
-            printf("FAIL harmonic %g Hz: %s\n", fr[k], ft_time_domain_errmsg(p));
-            failures++;
+            ftt_fail("harmonic %g Hz: %s", fr[k], ft_time_domain_errmsg(p));
             amp[k] = 0.0;
             continue;
         }
@@ -270,13 +229,11 @@ int main(void)
     const double den = y0 - 2.0 * y1 + y2;
     const double shift = den != 0.0 ? 0.5 * (y0 - y2) / den : 0.0;
     const double fpeak = fr[c] + shift * (fr[c + 1] - fr[c]);
-    check("(d) pinned-pinned peak of the midspan response, Hz", fpeak, fpp, 0.02);
+    ftt_rel_report("(d) pinned-pinned peak of the midspan response, Hz", fpeak, fpp, 0.02);
 
     ft_receptance_plan_destroy(rp);
     ft_time_domain_plan_destroy(p);
     ft_cell_free(&cell);
     ft_cell_free(&cont);
-    if (failures)
-        printf("%d failure(s)\n", failures);
-    return failures ? 1 : 0;
+    return ftt_summary("test_td_frequency");
 }

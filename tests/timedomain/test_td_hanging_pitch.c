@@ -18,16 +18,7 @@
 
 #include "floqtrack/floqtrack.h"
 #include "floqtrack/time_domain.h"
-
-static int failures;
-
-static void check(const char *what, double got, double want, double tol)
-{
-    const double err = fabs(got - want) / fmax(fabs(want), 1e-300);
-    printf("%-58s got %.9e want %.9e rel %.2e (tol %.0e)%s\n", what, got, want, err, tol,
-           err <= tol ? "" : "  FAIL");
-    failures += !(err <= tol);
-}
+#include "tdtest.h"
 
 static int on_row(const ft_time_domain_history_row *row, void *user)
 {
@@ -36,7 +27,7 @@ static int on_row(const ft_time_domain_history_row *row, void *user)
     return 0;
 }
 
-static const ft_time_domain_vehicle wheel = {586.0, 7414.0, 0.88e6, 4e3, 9.3e10};
+static const ft_time_domain_vehicle wheel = FTT_WHEEL;
 
 static ft_time_domain_plan *plan(const ft_cell *cell, const ft_time_domain_defect *d, size_t nd,
                                  double V, double w0, double w1)
@@ -44,45 +35,29 @@ static ft_time_domain_plan *plan(const ft_cell *cell, const ft_time_domain_defec
     ft_time_domain_request rq = {.speeds = {V, V, 0, FT_TD_SPEED_M_S}, .vehicle = wheel,
                                  .track_length = 39.0, .window_start = w0, .window_end = w1,
                                  .defects = d, .n_defects = nd};
-    ft_time_domain_plan *p = NULL;
-    if (ft_time_domain_plan_create(&p, cell, &rq) != FT_OK) {
-        printf("FAIL plan: %s\n", ft_time_domain_errmsg(p));
-        failures++;
-        ft_time_domain_plan_destroy(p);
-        return NULL;
-    }
-    return p;
+    return tdt_plan(cell, &rq);
 }
 
 static double static_w(const ft_cell *cell, const ft_time_domain_defect *d, size_t nd, double x)
 {
     ft_time_domain_plan *p = plan(cell, d, nd, 0.0, 0.0, 0.0);
     double w = NAN;
-    if (p && ft_time_domain_static_deflection(p, x, 1e5, x, &w) != FT_OK) {
-        printf("FAIL static: %s\n", ft_time_domain_errmsg(p));
-        failures++;
-    }
+    if (p && ft_time_domain_static_deflection(p, x, 1e5, x, &w) != FT_OK)
+        ftt_fail("static: %s", ft_time_domain_errmsg(p));
     ft_time_domain_plan_destroy(p);
     return w;
 }
 
 int main(void)
 {
-    const ft_rail rail = {.beam = FT_BEAM_TIMOSHENKO, .E = 2.1e11, .second_moment = 3.055e-5,
-                          .mass = 60.0, .A = 7.69e-3, .G = 8.1e10, .kappa = 0.4,
-                          .loss_factor = 0.02};
+    const ft_rail rail = FTT_UIC60;
     const ft_support chain = {.kind = FT_SUPPORT_ELASTIC, .pad = {200e6, 0.25, 0.0},
                               .has_sleeper = 1, .sleeper_mass = 200.0,
                               .sleeper_pitch_inertia = 4.0, .has_ballast = 1,
                               .ballast = {60e6, 1.0, 0.0}};
     const ft_layout lay = {.kind = FT_LAYOUT_DOUBLE_FASTENER, .spacing = 0.65,
                            .fastener_gap = 0.25};
-    ft_cell cell;
-    char err[256];
-    if (ft_cell_build(&cell, &rail, &chain, NULL, &lay, err, sizeof err) != FT_OK) {
-        printf("FAIL cell: %s\n", err);
-        return 1;
-    }
+    ft_cell cell = ftt_cell_or_exit(&rail, &chain, NULL, &lay);
     /* the sleeper nearest the middle of the 39 m (60-cell) track and one of its fasteners */
     const double P = cell.period, xc = P * 30.0 + cell.bodies[0].x_centre;
     const double xf = P * 30.0 + cell.bodies[0].x[1];
@@ -95,9 +70,11 @@ int main(void)
     for (int i = 0; i < 2; i++) {
         char what[96];
         snprintf(what, sizeof what, "open gap = no ballast, static, load at the %s", at[i]);
-        check(what, static_w(&cell, &open, 1, xs[i]), static_w(&cell, &gone, 1, xs[i]), 1e-9);
+        ftt_rel_report(what, static_w(&cell, &open, 1, xs[i]), static_w(&cell, &gone, 1, xs[i]),
+                       1e-9);
         snprintf(what, sizeof what, "gap 1e-9 m ~ intact, static, load at the %s", at[i]);
-        check(what, static_w(&cell, &tiny, 1, xs[i]), static_w(&cell, NULL, 0, xs[i]), 1e-5);
+        ftt_rel_report(what, static_w(&cell, &tiny, 1, xs[i]), static_w(&cell, NULL, 0, xs[i]),
+                       1e-5);
     }
     /* 3. moving */
     const ft_time_domain_defect three[3] = {
@@ -117,8 +94,7 @@ int main(void)
         ft_time_domain_summary s;
         if (!F || !X || ft_time_domain_run_ballast(p, V, &s, F, X) != FT_OK
             || ft_time_domain_run(p, V, &s, on_row, &wmax[c]) != FT_OK) {
-            printf("FAIL run: %s\n", ft_time_domain_errmsg(p));
-            failures++;
+            ftt_fail("run: %s", ft_time_domain_errmsg(p));
         } else {
             for (size_t i = 0; i < info.n_supports; i++)
                 if (fabs(X[i] - xc) < 1e-9)
@@ -133,11 +109,8 @@ int main(void)
         ft_time_domain_plan_destroy(p);
     }
     const int ok = wmax[1] > 1.2 * wmax[0] && fb[1] < fb[0] && fb[1] >= 0.0;
-    printf("%-4s three hanging two-fastener sleepers: the rail deflects more, the middle sleeper "
-           "carries less\n", ok ? "ok" : "FAIL");
-    failures += !ok;
+    ftt_check(ok, "three hanging two-fastener sleepers: the rail deflects more, the middle sleeper "
+              "carries less");
     ft_cell_free(&cell);
-    printf(failures ? "%d failures\n" : "hanging two-fastener sleepers: all checks passed\n",
-           failures);
-    return failures ? 1 : 0;
+    return ftt_summary("hanging two-fastener sleepers");
 }

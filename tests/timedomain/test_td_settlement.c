@@ -8,32 +8,11 @@
 
 #include "floqtrack/floqtrack.h"
 #include "floqtrack/time_domain.h"
+#include "tdtest.h"
 
-static int failures;
-
-static void check(const char *what, double got, double want, double tol)
-{
-    const double err = fabs(got - want) / fmax(fabs(want), 1e-300);
-    printf("%-62s got %.6e want %.6e rel %.2e (tol %.0e)%s\n", what, got, want, err, tol,
-           err <= tol ? "" : "  FAIL");
-    if (!(err <= tol))
-        failures++;
-}
-
-static void expect(const char *what, int ok)
-{
-    printf("%-62s %s\n", what, ok ? "ok" : "FAIL");
-    if (!ok)
-        failures++;
-}
-
-static const ft_rail uic60 = {.beam = FT_BEAM_TIMOSHENKO, .E = 2.1e11, .second_moment = 3.055e-5,
-                              .mass = 60.0, .A = 7.69e-3, .G = 8.1e10, .kappa = 0.4,
-                              .loss_factor = 0.02};
-static const ft_support chain = {.kind = FT_SUPPORT_ELASTIC, .pad = {120e6, 0.25, 0.0},
-                                 .has_sleeper = 1, .sleeper_mass = 140.0, .has_ballast = 1,
-                                 .ballast = {50e6, 1.0, 0.0}};
-static const ft_time_domain_vehicle vehicle = {586.0, 7414.0, 0.88e6, 4e3, 9.3e10};
+static const ft_rail uic60 = FTT_UIC60;
+static const ft_support chain = FTT_CHAIN;
+static const ft_time_domain_vehicle vehicle = FTT_WHEEL;
 
 /* 1. Hettler's law against its closed form, written out here in its own units (mm, kN):
  *    the function converts N -> kN and mm -> m, so agreement is to round-off (1e-12). */
@@ -45,7 +24,7 @@ static void hettler_law(void)
     double worst = 0.0;
     for (int j = 0; j < 3; j++) {
         if (ft_time_domain_hettler(F, 4, N[j], 0.0, 0.0, u) != FT_OK) {
-            expect("hettler accepts the defaults", 0);
+            ftt_check(0, "hettler accepts the defaults");
             return;
         }
         for (int i = 0; i < 4; i++) {
@@ -53,18 +32,19 @@ static void hettler_law(void)
             worst = fmax(worst, fabs(u[i] / (want_mm * 1e-3) - 1.0));
         }
     }
-    check("hettler = closed form (defaults s, c), worst rel. error", 1.0 + worst, 1.0, 1e-12);
+    ftt_rel_report("hettler = closed form (defaults s, c), worst rel. error", 1.0 + worst, 1.0,
+                   1e-12);
     /* explicit parameters equal the defaults; other parameters scale as the law says */
     double a[1], b[1];
     ft_time_domain_hettler(&F[1], 1, 1e5, 0.0, 0.0, a);
     ft_time_domain_hettler(&F[1], 1, 1e5, 9.5e-4, 0.43, b);
-    check("hettler: explicit s = 9.5e-4, c = 0.43 = defaults", b[0], a[0], 1e-15);
+    ftt_rel_report("hettler: explicit s = 9.5e-4, c = 0.43 = defaults", b[0], a[0], 1e-15);
     ft_time_domain_hettler(&F[1], 1, 1e5, 1.9e-3, 0.2, b);
-    check("hettler: s = 1.9e-3, c = 0.2 closed form", b[0],
-          1e-3 * 1.9e-3 * pow(20.0, 1.6) * (1.0 + 0.2 * log(1e5)), 1e-12);
+    ftt_rel_report("hettler: s = 1.9e-3, c = 0.2 closed form", b[0],
+                   1e-3 * 1.9e-3 * pow(20.0, 1.6) * (1.0 + 0.2 * log(1e5)), 1e-12);
     /* one cycle: u_1 = s F^1.6 (the first-cycle settlement) */
     ft_time_domain_hettler(&F[2], 1, 1.0, 0.0, 0.0, a);
-    check("hettler: N = 1 gives s F^1.6", a[0], 1e-3 * 9.5e-4 * pow(47.5, 1.6), 1e-12);
+    ftt_rel_report("hettler: N = 1 gives s F^1.6", a[0], 1e-3 * 9.5e-4 * pow(47.5, 1.6), 1e-12);
 
     /* monotonic in N and in F */
     int mono = 1;
@@ -74,7 +54,7 @@ static void hettler_law(void)
         mono &= a[0] > prev;
         prev = a[0];
     }
-    expect("hettler: settlement strictly increasing in N", mono);
+    ftt_check(mono, "hettler: settlement strictly increasing in N");
     mono = 1;
     prev = 0.0;
     for (double f = 1e3; f <= 2e5; f *= 1.5) {
@@ -82,14 +62,14 @@ static void hettler_law(void)
         mono &= a[0] > prev;
         prev = a[0];
     }
-    expect("hettler: settlement strictly increasing in F", mono);
+    ftt_check(mono, "hettler: settlement strictly increasing in F");
     const double zero_f[2] = {0.0, -3e3};
     ft_time_domain_hettler(zero_f, 2, 1e6, 0.0, 0.0, u);
-    expect("hettler: no force or tension settles nothing", u[0] == 0.0 && u[1] == 0.0);
-    expect("hettler: N < 1 rejected",
-           ft_time_domain_hettler(F, 1, 0.5, 0.0, 0.0, u) == FT_ERR_INVALID);
-    expect("hettler: negative s rejected",
-           ft_time_domain_hettler(F, 1, 10.0, -1.0, 0.0, u) == FT_ERR_INVALID);
+    ftt_check(u[0] == 0.0 && u[1] == 0.0, "hettler: no force or tension settles nothing");
+    ftt_check(ft_time_domain_hettler(F, 1, 0.5, 0.0, 0.0, u) == FT_ERR_INVALID,
+              "hettler: N < 1 rejected");
+    ftt_check(ft_time_domain_hettler(F, 1, 10.0, -1.0, 0.0, u) == FT_ERR_INVALID,
+              "hettler: negative s rejected");
 }
 
 /* 2. the uneven settlement on a hand-made array (exact arithmetic on the chosen numbers) */
@@ -102,16 +82,15 @@ static void uneven(void)
     const ft_status st = ft_time_domain_hanging_defects(x, u, 6, 0.0, d, &nd);
     /* sleeper 2: 1.5 - min(1.0, 1.2) = 0.5 mm; sleeper 3: 1.2 - min(1.5, 1.1) = 0.1 mm;
      * sleeper 5: 5e-7 m, below the default threshold 1e-6 m; the others are below a neighbour */
-    expect("uneven settlement: two hanging sleepers at 1.2 and 1.8 m",
-           st == FT_OK && nd == 2 && d[0].kind == FT_TD_DEFECT_HANGING && d[0].x == 1.2
-               && d[1].x == 1.8);
+    ftt_check(st == FT_OK && nd == 2 && d[0].kind == FT_TD_DEFECT_HANGING && d[0].x == 1.2
+                  && d[1].x == 1.8, "uneven settlement: two hanging sleepers at 1.2 and 1.8 m");
     if (st == FT_OK && nd == 2) {
-        check("uneven settlement of the sleeper at 1.2 m", d[0].settlement, 0.5e-3, 1e-12);
-        check("uneven settlement of the sleeper at 1.8 m", d[1].settlement, 0.1e-3, 1e-11);
+        ftt_rel_report("uneven settlement of the sleeper at 1.2 m", d[0].settlement, 0.5e-3, 1e-12);
+        ftt_rel_report("uneven settlement of the sleeper at 1.8 m", d[1].settlement, 0.1e-3, 1e-11);
     }
     const double xbad[3] = {0.0, 0.6, 0.6};
-    expect("uneven settlement: non-increasing x rejected",
-           ft_time_domain_hanging_defects(xbad, u, 3, 0.0, d, &nd) == FT_ERR_INVALID);
+    ftt_check(ft_time_domain_hanging_defects(xbad, u, 3, 0.0, d, &nd) == FT_ERR_INVALID,
+              "uneven settlement: non-increasing x rejected");
 }
 
 typedef struct ballast_run {
@@ -127,13 +106,9 @@ static int run_track(const ft_cell *cell, const ft_time_domain_defect *def, size
     ft_time_domain_request rq = {.speeds = {V, V, 0, FT_TD_SPEED_M_S}, .vehicle = vehicle,
                                  .track_length = 30.0, .window_start = 13.2,
                                  .window_end = 16.8, .defects = def, .n_defects = nd};
-    ft_time_domain_plan *p = NULL;
-    if (ft_time_domain_plan_create(&p, cell, &rq) != FT_OK) {
-        printf("FAIL plan: %s\n", ft_time_domain_errmsg(p));
-        failures++;
-        ft_time_domain_plan_destroy(p);
+    ft_time_domain_plan *p = tdt_plan(cell, &rq);
+    if (!p)
         return -1;
-    }
     ft_time_domain_plan_info info;
     ft_time_domain_plan_info_get(p, &info);
     out->n = info.n_supports;
@@ -142,8 +117,7 @@ static int run_track(const ft_cell *cell, const ft_time_domain_defect *def, size
     int rc = 0;
     if (!out->x || !out->f
         || ft_time_domain_run_ballast(p, V, &out->s, out->f, out->x) != FT_OK) {
-        printf("FAIL run at %g m/s: %s\n", V, ft_time_domain_errmsg(p));
-        failures++;
+        ftt_fail("run at %g m/s: %s", V, ft_time_domain_errmsg(p));
         rc = -1;
     }
     ft_time_domain_plan_destroy(p);
@@ -188,7 +162,7 @@ static void moving(const ft_cell *cell)
         int same = ft_time_domain_plan_create(&p, cell, &rq) == FT_OK
                    && ft_time_domain_run(p, V, &s, NULL, NULL) == FT_OK
                    && memcmp(&s, &r0.s, sizeof s) == 0;
-        expect("run_ballast summary = ft_time_domain_run summary (bit for bit)", same);
+        ftt_check(same, "run_ballast summary = ft_time_domain_run summary (bit for bit)");
         ft_time_domain_plan_destroy(p);
     }
     /* (b) static sense: a sleeper the wheel passes carries part of the wheel load plus the dead
@@ -199,10 +173,10 @@ static void moving(const ft_cell *cell)
     printf("peak ballast force at %.2f m: %.1f kN (wheel load %.1f kN); at %.2f m: %.3f kN "
            "(dead weight %.3f kN)\n", r0.x[i0], 1e-3 * r0.f[i0], 1e-3 * P0, r0.x[1],
            1e-3 * r0.f[1], 1e-3 * dead);
-    expect("peak ballast force under the wheel path in (0.25, 0.7) P0 + dead weight",
-           r0.f[i0] > 0.25 * P0 + dead && r0.f[i0] < 0.7 * P0 + dead);
-    check("sleeper at the track's start carries its dead weight (5 %: the end span)", r0.f[1],
-          dead, 5e-2);
+    ftt_check(r0.f[i0] > 0.25 * P0 + dead && r0.f[i0] < 0.7 * P0 + dead,
+              "peak ballast force under the wheel path in (0.25, 0.7) P0 + dead weight");
+    ftt_rel_report("sleeper at the track's start carries its dead weight (5 %: the end span)",
+                   r0.f[1], dead, 5e-2);
 
     /* (c) a softer ballast under one sleeper (ballast_factor 0.5): it carries less, its
      *     neighbours more (the rail redistributes the load to the stiffer supports). Hettler's
@@ -218,9 +192,10 @@ static void moving(const ft_cell *cell)
     printf("peak ballast force, intact -> soft: sleeper %.1f -> %.1f kN, neighbours %.1f, %.1f "
            "-> %.1f, %.1f kN\n", 1e-3 * r0.f[i0], 1e-3 * r1.f[i0], 1e-3 * r0.f[i0 - 1],
            1e-3 * r0.f[i0 + 1], 1e-3 * r1.f[i0 - 1], 1e-3 * r1.f[i0 + 1]);
-    expect("soft ballast: the sleeper carries less than on the intact track", r1.f[i0] < r0.f[i0]);
-    expect("soft ballast: both neighbours carry more than on the intact track",
-           r1.f[i0 - 1] > r0.f[i0 - 1] && r1.f[i0 + 1] > r0.f[i0 + 1]);
+    ftt_check(r1.f[i0] < r0.f[i0],
+              "soft ballast: the sleeper carries less than on the intact track");
+    ftt_check(r1.f[i0 - 1] > r0.f[i0 - 1] && r1.f[i0 + 1] > r0.f[i0 + 1],
+              "soft ballast: both neighbours carry more than on the intact track");
 
     /* (d) settlement after 1e6 axle passes and the hanging sleepers it leaves. Only the
      *     sleepers the wheel passes in full (the window [13.2, 16.8] m; the run starts 1.4 m
@@ -237,7 +212,7 @@ static void moving(const ft_cell *cell)
         b++;
     if (!u || !def || b - a < 5 || ft_time_domain_hettler(r1.f, r1.n, Ncyc, 0.0, 0.0, u) != FT_OK
         || ft_time_domain_hanging_defects(r1.x + a, u + a, b - a, 0.0, def, &nd) != FT_OK) {
-        expect("settlement and defects computed", 0);
+        ftt_check(0, "settlement and defects computed");
         free(u);
         free(def);
         run_free(&r0);
@@ -246,15 +221,15 @@ static void moving(const ft_cell *cell)
     }
     printf("settlement after %.0e cycles: soft sleeper %.3f mm, neighbours %.3f, %.3f mm; %zu "
            "hanging sleepers\n", Ncyc, 1e3 * u[i0], 1e3 * u[i0 - 1], 1e3 * u[i0 + 1], nd);
-    expect("soft ballast: the soft sleeper settles less than its neighbours",
-           u[i0] < u[i0 - 1] && u[i0] < u[i0 + 1]);
+    ftt_check(u[i0] < u[i0 - 1] && u[i0] < u[i0 + 1],
+              "soft ballast: the soft sleeper settles less than its neighbours");
     int nb_hang = 0;
     for (size_t k = 0; k < nd; k++) {
         printf("  hanging at x = %6.2f m, gap %.4f mm\n", def[k].x, 1e3 * def[k].settlement);
         if (fabs(def[k].x - r1.x[i0 - 1]) < 1e-9 || fabs(def[k].x - r1.x[i0 + 1]) < 1e-9)
             nb_hang++;
     }
-    expect("both neighbours of the soft sleeper hang", nb_hang == 2);
+    ftt_check(nb_hang == 2, "both neighbours of the soft sleeper hang");
 
     /* (e) the second run over the settled track (the soft sleeper and the gaps): the gaps make
      *     the support stiffness along the rail more uneven (the wheel drops into the unsupported
@@ -266,7 +241,7 @@ static void moving(const ft_cell *cell)
         printf("contact force excursion at %.0f km/h: intact %.3f kN, soft %.3f kN, settled "
                "%.3f kN (f %.1f .. %.1f kN)\n", 3.6 * V, 1e-3 * (r0.s.f_max_n - r0.s.f_min_n),
                1e-3 * e1, 1e-3 * e2, 1e-3 * r2.s.f_min_n, 1e-3 * r2.s.f_max_n);
-        expect("settled track: larger contact-force excursion than before settlement", e2 > e1);
+        ftt_check(e2 > e1, "settled track: larger contact-force excursion than before settlement");
     }
     free(u);
     free(def);
@@ -277,18 +252,11 @@ static void moving(const ft_cell *cell)
 
 int main(void)
 {
-    ft_cell cell;
-    char err[256];
     const ft_layout classic = {.kind = FT_LAYOUT_CLASSIC, .spacing = 0.6};
     hettler_law();
     uneven();
-    if (ft_cell_build(&cell, &uic60, &chain, NULL, &classic, err, sizeof err) != FT_OK) {
-        printf("FAIL cell: %s\n", err);
-        return 1;
-    }
+    ft_cell cell = ftt_cell_or_exit(&uic60, &chain, NULL, &classic);
     moving(&cell);
     ft_cell_free(&cell);
-    if (failures)
-        printf("%d failure(s)\n", failures);
-    return failures ? 1 : 0;
+    return ftt_summary("test_td_settlement");
 }

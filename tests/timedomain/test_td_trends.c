@@ -21,14 +21,7 @@
 
 #include "floqtrack/floqtrack.h"
 #include "floqtrack/time_domain.h"
-
-static int failures;
-
-static void expect(int ok, const char *what)
-{
-    printf("%-4s %s\n", ok ? "ok" : "FAIL", what);
-    failures += !ok;
-}
+#include "ft_test.h"
 
 #define MAX_ROWS 4096
 
@@ -57,7 +50,7 @@ static int run(const ft_cell *cell, ft_td_surface_kind kind, double depth,
     const double V = 100.0 / 3.6, xs = 29.4; /* a sleeper centre of the 60 m track */
     ft_time_domain_request rq = {
         .speeds = {V, V, 0.0, FT_TD_SPEED_M_S},
-        .vehicle = {586.0, 7414.0, 0.88e6, 4e3, 9.3e10},
+        .vehicle = FTT_WHEEL,
         .rail_surface = {.kind = kind, .amplitude = depth, .wavelength = 1.0, .start = xs - 0.5},
         .track_length = 60.0, .window_start = xs - 1.2, .window_end = xs + 1.2,
         .f_max_hz = 2000.0, .omega_ref = 2.0 * M_PI * 100.0, /* one mesh, step and damping
@@ -70,15 +63,13 @@ static int run(const ft_cell *cell, ft_td_surface_kind kind, double depth,
     if (st == FT_OK)
         st = ft_time_domain_run(p, V, &s, on_row, &pk);
     if (st != FT_OK) {
-        printf("FAIL run: %s\n", ft_time_domain_errmsg(p));
-        failures++;
+        ftt_fail("run: %s", ft_time_domain_errmsg(p));
         ft_time_domain_plan_destroy(p);
         return -1;
     }
     ft_time_domain_plan_destroy(p);
     if (pk.n > MAX_ROWS) {
-        printf("FAIL: %zu history rows, more than %d\n", pk.n, MAX_ROWS);
-        failures++;
+        ftt_fail("%zu history rows, more than %d", pk.n, MAX_ROWS);
         return -1;
     }
     *f_max = s.f_max_n;
@@ -88,19 +79,10 @@ static int run(const ft_cell *cell, ft_td_surface_kind kind, double depth,
 
 int main(void)
 {
-    const ft_rail rail = {.beam = FT_BEAM_TIMOSHENKO, .E = 2.1e11, .second_moment = 3.055e-5,
-                          .mass = 60.0, .A = 7.69e-3, .G = 8.1e10, .kappa = 0.4,
-                          .loss_factor = 0.02};
-    const ft_support chain = {.kind = FT_SUPPORT_ELASTIC, .pad = {120e6, 0.25, 0.0},
-                              .has_sleeper = 1, .sleeper_mass = 140.0, .has_ballast = 1,
-                              .ballast = {50e6, 1.0, 0.0}};
+    const ft_rail rail = FTT_UIC60;
+    const ft_support chain = FTT_CHAIN;
     const ft_layout classic = {.kind = FT_LAYOUT_CLASSIC, .spacing = 0.6};
-    ft_cell cell;
-    char err[256];
-    if (ft_cell_build(&cell, &rail, &chain, NULL, &classic, err, sizeof err) != FT_OK) {
-        printf("FAIL cell: %s\n", err);
-        return 1;
-    }
+    ft_cell cell = ftt_cell_or_exit(&rail, &chain, NULL, &classic);
     const double P0 = 8000.0 * 9.81;
     const double depths[3] = {0.1e-3, 0.3e-3, 0.5e-3};
     const ft_td_surface_kind kinds[2] = {FT_TD_SURFACE_UNIMODAL, FT_TD_SURFACE_BIMODAL};
@@ -116,10 +98,10 @@ int main(void)
                100 * growth[k], W[k][0] * 1e3, W[k][1] * 1e3, W[k][2] * 1e3);
         char what[128];
         snprintf(what, sizeof what, "%s: the peak force grows with the depth", names[k]);
-        expect(F[k][0] > P0 && F[k][1] > F[k][0] && F[k][2] > F[k][1], what);
+        ftt_check(F[k][0] > P0 && F[k][1] > F[k][0] && F[k][2] > F[k][1], "%s", what);
     }
-    expect(growth[1] > growth[0], "the bimodal irregularity raises the force more than the "
-                                  "unimodal one");
+    ftt_check(growth[1] > growth[0],
+              "the bimodal irregularity raises the force more than the unimodal one");
     /* linearity: the force histories over a smooth rail and two small depths */
     static double h0[MAX_ROWS], h1[MAX_ROWS], h2[MAX_ROWS];
     double f0, f1, f2, w;
@@ -138,7 +120,7 @@ int main(void)
            "(ratio %.4f); departure from linearity %.2f %% of the change\n", d1, d2, d2 / d1,
            100 * dev / d2);
     /* the Hertz law's second-order term alone gives dev / d2 ~ (1/6) d1 / P0 = 0.12 % */
-    expect(dev < 0.005 * d2, "small depths: the force change is linear in the depth (0.5 %)");
+    ftt_check(dev < 0.005 * d2, "small depths: the force change is linear in the depth (0.5 %%)");
     const ft_time_domain_defect hang[3] = {{FT_TD_DEFECT_HANGING, 28.8, 1e-3, 0, 0},
                                            {FT_TD_DEFECT_HANGING, 29.4, 1e-3, 0, 0},
                                            {FT_TD_DEFECT_HANGING, 30.0, 1e-3, 0, 0}};
@@ -148,9 +130,8 @@ int main(void)
     const double dw = wh / W[0][1] - 1.0, df = fh / F[0][1] - 1.0;
     printf("hanging sleepers (1 mm, three): rail %.3f -> %.3f mm (+%.0f %%), force %.1f -> %.1f "
            "kN (+%.1f %%)\n", W[0][1] * 1e3, wh * 1e3, 100 * dw, F[0][1] / 1e3, fh / 1e3, 100 * df);
-    expect(dw >= 0.5 && fabs(df) < 0.25 * dw, "hanging sleepers: the deflection grows by more "
-                                              "than half, the force far less");
+    ftt_check(dw >= 0.5 && fabs(df) < 0.25 * dw,
+              "hanging sleepers: the deflection grows by more than half, the force far less");
     ft_cell_free(&cell);
-    printf(failures ? "%d failures\n" : "trends: all checks passed\n", failures);
-    return failures ? 1 : 0;
+    return ftt_summary("trends");
 }
