@@ -254,8 +254,11 @@ static double complex mp_spring(const ft_spring *s, double omega, double sg)
 static int mp_body_stiffness(const mp_body *b, double omega, double sg, double complex K[4])
 {
     const ft_support *s = &b->s;
-    return ft__body_stiffness(s, mp_spring(&s->pad, omega, sg), mp_spring(&s->ballast, omega, sg),
-                              mp_spring(&s->ballast_pitch, omega, sg), omega, b->nf, b->pitch,
+    /* a hanging sleeper (ft_support.hanging) has no ballast under it, as in the cell solver */
+    return ft__body_stiffness(s, mp_spring(&s->pad, omega, sg),
+                              s->hanging ? 0.0 : mp_spring(&s->ballast, omega, sg),
+                              s->hanging ? 0.0 : mp_spring(&s->ballast_pitch, omega, sg), omega,
+                              b->nf, b->pitch,
                               b->arm, K);
 }
 

@@ -19,6 +19,9 @@
  * - The scaling is checked: the deviation doubles when V doubles above a support of a
  *   Timoshenko rail (ratio 2 within 2 %), and quadruples at mid-span (ratio 4 within 5 %), at
  *   V = 1e-2 and 2e-2 m/s where it stands well above the numerical error.
+ * - A cell with every second sleeper hanging (ft_support.hanging): V = 0 against the receptance
+ *   at 50 and 300 Hz, 1e-8 (measured 2e-13; before the periodic solver honoured the flag it
+ *   failed by O(1)).
  * - The comb synthesis a(t = 0) from N = 32 harmonics differs from the exact value by the
  *   truncated harmonics: checked against 4 N max(|W_N|, |W_-N|) (harmonics decay like n^-2
  *   for Timoshenko, n^-4 for Euler-Bernoulli, so their tail sum is below ~2 N |W_N|).
@@ -108,6 +111,47 @@ int main(void)
                 ftt_check(fabs(rm - 4.0) <= 0.2,
                           "timoshenko 300 Hz: mid-span deviation is quadratic in V (ratio %.4f, "
                           "want 4 +- 0.2)", rm);
+            }
+        }
+        ft_moving_periodic_plan_destroy(p);
+        ft_cell_free(&c);
+    }
+    /* every second sleeper hanging (ft_support.hanging: no ballast under it), Timoshenko rail,
+     * a 1.2 m cell of two supports: V = 0 against the receptance, which models the hanging
+     * sleeper the same way (1e-8 as above); f > 0 only (at f = 0 the hanging sleeper carries
+     * nothing and the track is static on every second support) */
+    {
+        ft_support hs = s;
+        hs.hanging = 1;
+        ft_custom_support cs[2] = {{0.0, s}, {0.6, hs}};
+        const ft_layout lay = {.kind = FT_LAYOUT_CUSTOM, .period = 1.2, .n_custom = 2,
+                               .custom = cs};
+        const ft_rail rail = ftt_uic60(FT_BEAM_TIMOSHENKO);
+        ft_cell c;
+        char err[256];
+        if (ft_cell_build(&c, &rail, &s, NULL, &lay, err, sizeof err) != FT_OK) {
+            fprintf(stderr, "cell: %s\n", err);
+            return 2;
+        }
+        const double xs[2] = {0.0, 0.6}; /* above the intact and above the hanging sleeper */
+        const double fh[2] = {50.0, 300.0};
+        const double V0 = 0.0;
+        ft_moving_periodic_request rq = mpt_request(&V0, 1, fh, 2);
+        rq.force_n = F;
+        rq.rel_tol = 1e-10;
+        rq.n_harmonics = 32;
+        rq.x_exact_m = xs;
+        rq.n_exact = 2;
+        ft_moving_periodic_plan *p = mpt_plan(&c, &rq);
+        for (int j = 0; j < 2; j++) {
+            double complex W[65], ex0[2];
+            ft_moving_periodic_point pt;
+            mpt_eval(p, 0.0, fh[j], W, NULL, ex0, &pt);
+            for (int i = 0; i < 2; i++) {
+                char what[128];
+                snprintf(what, sizeof what, "hanging every second sleeper, f %g Hz V = 0, %s",
+                         fh[j], i == 0 ? "intact support" : "hanging support");
+                ftt_close_c(what, ex0[i], F * receptance(&c, xs[i], fh[j]), 1e-8, 0.0);
             }
         }
         ft_moving_periodic_plan_destroy(p);
