@@ -95,6 +95,9 @@ typedef struct ft_study_time_domain {
     double track_length;               /* m                                              */
     double dt;                         /* s, 0: chosen from the contact and mesh         */
     double f_max;                      /* Hz, 0: chosen from the contact and speeds      */
+    double damping_frequency;          /* Hz where loss factors become viscous dampers
+                                          eta k / (2 pi f); 0: per speed, the excitation
+                                          frequency V / wavelength (else 100 Hz)          */
     size_t n_history;
     double history[FT_STUDY_MAX_HISTORY]; /* speeds (unit of speeds) with a history file */
     int settlement;                    /* 1: settle the ballast (Hettler) and run again   */

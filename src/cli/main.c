@@ -461,6 +461,7 @@ static int run_time_domain(const char *file, const char *label, const ft_cell *c
     rq.track_length = t->track_length;
     rq.dt = t->dt;
     rq.f_max_hz = t->f_max;
+    rq.omega_ref = 2.0 * M_PI * t->damping_frequency; /* 0: the module's choice per speed */
     ft_time_domain_profile prof = {0, NULL, NULL};
     ft_time_domain_defect defs[FT_STUDY_MAX_DEFECTS];
     for (size_t i = 0; i < study->n_defects; i++) {

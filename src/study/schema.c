@@ -1099,7 +1099,8 @@ static ft_status parse_moving(vctx *c, const ft__ynode *n, ft_study_moving *m)
 }
 
 static const char *const td_keys[] = {"speeds", "vehicle", "rail_surface", "track_length", "dt",
-                                      "f_max", "history", "settlement", NULL};
+                                      "f_max", "damping_frequency", "history", "settlement",
+                                      NULL};
 static const char *const settle_keys[] = {"cycles", "speed", NULL};
 static const char *const td_speed_keys[] = {"min", "max", "step", "unit", NULL};
 static const char *const td_vehicle_keys[] = {"wheel_mass", "body_mass", "primary_stiffness",
@@ -1271,7 +1272,9 @@ static ft_status parse_time_domain(vctx *c, const ft__ynode *n, const char *stud
     if ((st = num_key(c, n, "track_length", 1, R_POS, &td->track_length, NULL,
                       " (length of the finite track, m)")) != FT_OK ||
         (st = num_key(c, n, "dt", 0, R_NONNEG, &td->dt, &has, NULL)) != FT_OK ||
-        (st = num_key(c, n, "f_max", 0, R_NONNEG, &td->f_max, &has, NULL)) != FT_OK)
+        (st = num_key(c, n, "f_max", 0, R_NONNEG, &td->f_max, &has, NULL)) != FT_OK ||
+        (st = num_key(c, n, "damping_frequency", 0, R_POS, &td->damping_frequency, &has,
+                      " (Hz where loss factors become viscous dampers)")) != FT_OK)
         return st;
     if ((v = ft__ymap_get(n, "history"))) {
         size_t mark = push_key(c, "history");

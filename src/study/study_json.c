@@ -316,6 +316,8 @@ static struct json_object *time_domain_json(const ft_study_time_domain *t)
         sf = NULL;
         bad |= put_num(o, "track_length", t->track_length) | put_num(o, "dt", t->dt)
                | put_num(o, "f_max", t->f_max);
+        if (t->damping_frequency > 0.0)
+            bad |= put_num(o, "damping_frequency", t->damping_frequency);
         bad |= put_obj(o, "history", hist);
         hist = NULL;
         if (t->settlement) {
