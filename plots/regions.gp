@@ -38,9 +38,21 @@ stats regions using "Omega" name "Y" nooutput
 if (X_max <= X_min) { set xrange [X_min - 0.5:X_max + 0.5] } else { set xrange [X_min:X_max] }
 if (Y_max <= Y_min) { set yrange [Y_min - 0.5:Y_max + 0.5] } else { set yrange [Y_min:Y_max] }
 set key outside bottom center horizontal
-stats bounds using "curve" name "C" nooutput
+# the number of curves (a table without rows leaves 0: stats would stop the script)
+C_max = -1
+set table $NOTHING
+plot bounds using (C_max = column("curve") > C_max ? column("curve") : C_max):(0) with table
+unset table
 ncurves = int(C_max) + 1
 # one polyline per curve (an undefined value breaks the line between curves)
+# an image needs a 2 x 2 grid at least: a single speed or frequency is drawn as points
+if (X_max <= X_min || Y_max <= Y_min) {
+plot regions using "V0":"Omega":"region_code" with points pt 5 ps 3 palette notitle, \
+     regions using "V0":"Omega" with points pt 4 ps 3 lc rgb "black" notitle, \
+     for [c=0:ncurves-1] bounds using "V0":(column("curve") == c ? column("Omega") : NaN) \
+         with lines lw 2 lc rgb "black" title (c == 0 ? "region boundaries" : "")
+} else {
 plot regions using "V0":"Omega":"region_code" with image notitle, \
      for [c=0:ncurves-1] bounds using "V0":(column("curve") == c ? column("Omega") : NaN) \
          with lines lw 2 lc rgb "black" title (c == 0 ? "region boundaries" : "")
+}
