@@ -1350,21 +1350,34 @@ static ft_status render_case(const char *dir, const char *title, const case_resu
         {r->has_osc, "periodic_oscillating.gp", "periodic_oscillating"},
         {r->n_profile > 0, "moving_profile.gp", "moving_profile"},
     };
+    /* a plot that fails is reported and the others are still drawn; without gnuplot there
+     * is one message (FT_ERR_UNSUPPORTED) */
+    ft_status first = FT_OK;
     for (size_t i = 0; i < sizeof plots / sizeof plots[0]; i++) {
         if (!plots[i].want)
             continue;
         ft_status st = ft_plot_render(plots[i].script, dir, title, plots[i].base, err, errlen);
-        if (st != FT_OK)
+        if (st == FT_ERR_UNSUPPORTED)
             return st;
+        if (st != FT_OK) {
+            fprintf(stderr, "floqtrack: warning: no plot: %s\n", err);
+            first = first == FT_OK ? st : first;
+        }
     }
     /* time histories: the script reads the table its title names */
     for (size_t h = 0; h < r->n_hist; h++) {
         ft_status st = ft_plot_render("history.gp", dir, r->hist_name[h], r->hist_name[h], err,
                                       errlen);
-        if (st != FT_OK)
+        if (st == FT_ERR_UNSUPPORTED)
             return st;
+        if (st != FT_OK) {
+            fprintf(stderr, "floqtrack: warning: no plot: %s\n", err);
+            first = first == FT_OK ? st : first;
+        }
     }
-    return FT_OK;
+    if (first != FT_OK)
+        snprintf(err, errlen, "some plots of %s were not drawn (see above)", dir);
+    return first;
 }
 
 static int write_all(const cli_options *o, const ft_study_set *set, case_result *res,
@@ -1477,12 +1490,14 @@ static int write_all(const cli_options *o, const ft_study_set *set, case_result 
             rc = EXIT_NUMERIC;
         }
     if (rc == 0 && !o->no_plot) {
-        for (size_t c = 0; c < n; c++)
-            if (render_case(dirs[c], set->cases[c].study.title, &res[c], err, sizeof err)
-                != FT_OK) {
+        for (size_t c = 0; c < n; c++) {
+            const ft_status ps = render_case(dirs[c], set->cases[c].study.title, &res[c], err,
+                                             sizeof err);
+            if (ps != FT_OK)
                 fprintf(stderr, "floqtrack: warning: no plot: %s\n", err);
-                break;
-            }
+            if (ps == FT_ERR_UNSUPPORTED)
+                break; /* no gnuplot: said once */
+        }
         if (set->is_sweep && ft_plot_render("cases.gp", o->outdir, set->cases[0].study.title,
                                             "cases", err, sizeof err) != FT_OK)
             fprintf(stderr, "floqtrack: warning: no sweep plot: %s\n", err);
