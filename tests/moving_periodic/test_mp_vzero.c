@@ -51,6 +51,21 @@ static double complex receptance_static(const ft_cell *c, double x)
     return (4.0 * receptance(c, x, 0.1) - receptance(c, x, 0.2)) / 3.0;
 }
 
+/* A plan at V = 0 for the frequencies fr, force F, exact amplitudes at the two positions xs,
+ * quadrature tolerance 1e-10, 32 comb harmonics. */
+static ft_moving_periodic_plan *vzero_plan(const ft_cell *c, const double *fr, size_t nf,
+                                           const double xs[2], double F)
+{
+    const double V0 = 0.0;
+    ft_moving_periodic_request rq = mpt_request(&V0, 1, fr, nf);
+    rq.force_n = F;
+    rq.rel_tol = 1e-10;
+    rq.n_harmonics = 32;
+    rq.x_exact_m = xs;
+    rq.n_exact = 2;
+    return mpt_plan(c, &rq);
+}
+
 int main(void)
 {
     static const char *const beams[] = {"euler-bernoulli", "rayleigh", "timoshenko"};
@@ -60,14 +75,7 @@ int main(void)
     for (int b = 0; b < 3; b++) {
         ft_cell c = mpt_cell((ft_beam_theory)b, &s, FT_LAYOUT_CLASSIC);
         const double xs[2] = {0.0, 0.3}; /* above the support, mid-span */
-        const double V0 = 0.0;
-        ft_moving_periodic_request rq = mpt_request(&V0, 1, fr, 3);
-        rq.force_n = F;
-        rq.rel_tol = 1e-10;
-        rq.n_harmonics = 32;
-        rq.x_exact_m = xs;
-        rq.n_exact = 2;
-        ft_moving_periodic_plan *p = mpt_plan(&c, &rq);
+        ft_moving_periodic_plan *p = vzero_plan(&c, fr, 3, xs, F);
         for (int j = 0; j < 3; j++) {
             double complex ref[2];
             for (int i = 0; i < 2; i++)
@@ -135,14 +143,7 @@ int main(void)
         }
         const double xs[2] = {0.0, 0.6}; /* above the intact and above the hanging sleeper */
         const double fh[2] = {50.0, 300.0};
-        const double V0 = 0.0;
-        ft_moving_periodic_request rq = mpt_request(&V0, 1, fh, 2);
-        rq.force_n = F;
-        rq.rel_tol = 1e-10;
-        rq.n_harmonics = 32;
-        rq.x_exact_m = xs;
-        rq.n_exact = 2;
-        ft_moving_periodic_plan *p = mpt_plan(&c, &rq);
+        ft_moving_periodic_plan *p = vzero_plan(&c, fh, 2, xs, F);
         for (int j = 0; j < 2; j++) {
             double complex W[65], ex0[2];
             ft_moving_periodic_point pt;
