@@ -18,7 +18,9 @@ defects:
 analyses:
   time_domain:
     speeds: {min: 60, max: 160, step: 20, unit: km/h}
+    # the Hertz constant from the wheel (0.46 m, flat tread) and the UIC60 head (0.3 m), steel
     vehicle: {wheel_mass: 586, body_mass: 7414, primary_stiffness: 0.88e6,
-              primary_damping: 4e3, hertz_constant: 9.3e10}
+              primary_damping: 4e3,
+              hertz: {wheel_radius: 0.46, rail_profile_radius: 0.3, E: 2.1e11, poisson: 0.3}}
     track_length: 60
     settlement: {cycles: 1.0e6, speed: 100}

@@ -88,7 +88,10 @@ typedef struct ft_study_moving {
 /* analyses.time_domain as written. */
 typedef struct ft_study_time_domain {
     ft_time_domain_speeds speeds;      /* in the unit written                           */
-    ft_time_domain_vehicle vehicle;
+    ft_time_domain_vehicle vehicle;    /* hertz_constant as written, or from hertz        */
+    int has_hertz;                     /* 1: vehicle.hertz given as geometry, hertz_constant
+                                          = ft_hertz_constant(&hertz)                     */
+    ft_hertz_geometry hertz;           /* that geometry, E and poisson filled in           */
     ft_time_domain_surface surface;    /* measured profiles: the samples are read by the
                                           CLI from profile_file (surface.profile_* unset) */
     char profile_file[1024];           /* resolved against the study file's folder       */

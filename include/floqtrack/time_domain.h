@@ -67,6 +67,27 @@ typedef struct ft_time_domain_vehicle {
     double hertz_constant;      /* C_H in F = C_H delta^1.5, N/m^1.5                   */
 } ft_time_domain_vehicle;
 
+/* The wheel-rail geometry and steel from which ft_hertz_constant computes C_H (YAML vehicle
+ * hertz {wheel_radius, rail_profile_radius, wheel_profile_radius, rail_radius, E, poisson}).
+ * Radii of convex surfaces; the wheel axle is perpendicular to the rail. */
+typedef struct ft_hertz_geometry {
+    double wheel_radius;          /* m, rolling radius (> 0)                                 */
+    double wheel_profile_radius;  /* m, transverse radius of the wheel tread; 0: flat/conical */
+    double rail_profile_radius;   /* m, transverse radius of the rail head (> 0)            */
+    double rail_radius;           /* m, longitudinal radius of the rail; 0: straight        */
+    double E;                     /* Pa, Young's modulus of wheel and rail; 0: 2.1e11       */
+    double poisson;               /* -, 0: 0.3                                               */
+} ft_hertz_geometry;
+
+/* C_H of the exact Hertz theory of the elliptical contact (src/timedomain/hertz.c, Johnson
+ * 1985): principal relative curvatures A = (1/R_wheel + 1/R_rail) / 2 along the rail and
+ * B = (1/R_wheel_profile + 1/R_rail_profile) / 2 across it, 1/E* = 2 (1 - nu^2) / E, the
+ * eccentricity from B/A through the complete elliptic integrals; for A = B,
+ * C_H = (4/3) E* sqrt(1 / (2 A)). FT_ERR_INVALID with a message for a radius that is not
+ * finite and > 0 (wheel_radius, rail_profile_radius) or >= 0 (the others), E < 0 or not
+ * finite, poisson outside [0, 0.5), or a contact too elongated (B/A above ~4e197). */
+ft_status ft_hertz_constant(const ft_hertz_geometry *g, double *C_H, char *err, size_t errlen);
+
 typedef enum ft_td_surface_kind {
     FT_TD_SURFACE_SMOOTH = 0,
     FT_TD_SURFACE_CORRUGATION = 1, /* a sin(2 pi (x - start) / wavelength) on [start, end]   */

@@ -1140,6 +1140,16 @@ static int stage_case(ft_stage *stage, const case_result *res, const ft_study *s
             json_object_array_add(tj, e);
         }
         json_object_object_add(run, "time_domain", tj);
+        /* the Hertz constant the runs used (computed from the radii when vehicle.hertz gave
+         * them: ft_hertz_constant) */
+        struct json_object *cj = json_object_new_object();
+        json_object_object_add(cj, "hertz_constant_n_per_m1_5",
+                               jdouble(study->time_domain.vehicle.hertz_constant));
+        json_object_object_add(cj, "from", json_object_new_string(
+                                               study->time_domain.has_hertz
+                                                   ? "vehicle.hertz (radii and elastic constants)"
+                                                   : "vehicle.hertz_constant"));
+        json_object_object_add(run, "time_domain_contact", cj);
     }
     json_object_array_add(outputs, json_object_new_string("run.json"));
     return 0;

@@ -1104,7 +1104,11 @@ static const char *const td_keys[] = {"speeds", "vehicle", "rail_surface", "trac
 static const char *const settle_keys[] = {"cycles", "speed", NULL};
 static const char *const td_speed_keys[] = {"min", "max", "step", "unit", NULL};
 static const char *const td_vehicle_keys[] = {"wheel_mass", "body_mass", "primary_stiffness",
-                                              "primary_damping", "hertz_constant", NULL};
+                                              "primary_damping", "hertz_constant", "hertz",
+                                              NULL};
+static const char *const td_hertz_keys[] = {"wheel_radius", "rail_profile_radius",
+                                            "wheel_profile_radius", "rail_radius", "E", "poisson",
+                                            NULL};
 static const char *const surface_kinds[] = {"smooth", "corrugation", "unimodal", "bimodal",
                                             "measured", NULL};
 static const char *const surface_keys[5][8] = {
@@ -1192,6 +1196,43 @@ static ft_status parse_surface(vctx *c, const ft__ynode *n, const char *study_pa
     return FT_OK;
 }
 
+/* vehicle.hertz {wheel_radius, rail_profile_radius, wheel_profile_radius, rail_radius, E,
+ * poisson}: the geometry of the wheel-rail contact; C_H = ft_hertz_constant of it (a failure
+ * there is reported at the hertz key). Each value is checked at its own key first. */
+static ft_status parse_hertz(vctx *c, const ft__ynode *n, ft_study_time_domain *td)
+{
+    ft_hertz_geometry *g = &td->hertz;
+    ft_status st;
+    int has_E, has_nu;
+    memset(g, 0, sizeof *g);
+    if ((st = want_map(c, n, " {wheel_radius, rail_profile_radius, ...}")) != FT_OK ||
+        (st = check_keys(c, n, td_hertz_keys)) != FT_OK ||
+        (st = num_key(c, n, "wheel_radius", 1, R_POS, &g->wheel_radius, NULL,
+                      " (rolling radius of the wheel, m)")) != FT_OK ||
+        (st = num_key(c, n, "rail_profile_radius", 1, R_POS, &g->rail_profile_radius, NULL,
+                      " (transverse radius of the rail head, m)")) != FT_OK ||
+        (st = num_key(c, n, "wheel_profile_radius", 0, R_NONNEG, &g->wheel_profile_radius, NULL,
+                      NULL)) != FT_OK ||
+        (st = num_key(c, n, "rail_radius", 0, R_NONNEG, &g->rail_radius, NULL, NULL)) != FT_OK ||
+        (st = num_key(c, n, "E", 0, R_POS, &g->E, &has_E, NULL)) != FT_OK ||
+        (st = num_key(c, n, "poisson", 0, R_ANY, &g->poisson, &has_nu, NULL)) != FT_OK)
+        return st;
+    if (has_nu && !(g->poisson > 0.0 && g->poisson < 0.5))
+        return key_fail(c, n, "poisson", "must be > 0 and < 0.5 (got %g)", g->poisson);
+    if (!has_E)
+        g->E = 2.1e11;
+    if (!has_nu)
+        g->poisson = 0.3;
+    char msg[256] = "";
+    if (ft_hertz_constant(g, &td->vehicle.hertz_constant, msg, sizeof msg) != FT_OK) {
+        /* "hertz: what" from the library: the path names the key already */
+        const char *what = strncmp(msg, "hertz: ", 7) == 0 ? msg + 7 : msg;
+        return fail(c, n, "%s", what);
+    }
+    td->has_hertz = 1;
+    return FT_OK;
+}
+
 static ft_status parse_time_domain(vctx *c, const ft__ynode *n, const char *study_path,
                                    ft_study_time_domain *td)
 {
@@ -1239,7 +1280,8 @@ static ft_status parse_time_domain(vctx *c, const ft__ynode *n, const char *stud
     }
     if (!(v = ft__ymap_get(n, "vehicle")))
         return key_fail(c, n, "vehicle", "missing required key ({wheel_mass, body_mass, "
-                                         "primary_stiffness, primary_damping, hertz_constant})");
+                                         "primary_stiffness, primary_damping, hertz_constant "
+                                         "or hertz})");
     {
         size_t mark = push_key(c, "vehicle");
         ft_time_domain_vehicle *vh = &td->vehicle;
@@ -1254,9 +1296,27 @@ static ft_status parse_time_domain(vctx *c, const ft__ynode *n, const char *stud
                          &vh->primary_stiffness, NULL, " (N/m, carries the body)");
         if (st == FT_OK)
             st = num_key(c, v, "primary_damping", 0, R_NONNEG, &vh->primary_damping, NULL, NULL);
-        if (st == FT_OK)
+        /* exactly one of hertz_constant and hertz */
+        const ft__ynode *hz = st == FT_OK ? ft__ymap_get(v, "hertz") : NULL;
+        const int has_constant = st == FT_OK && ft__ymap_get(v, "hertz_constant") != NULL;
+        if (st == FT_OK && hz && has_constant) {
+            /* Report at whichever of the two was written second. */
+            long ic = ft__ymap_find(v, "hertz_constant"), ih = ft__ymap_find(v, "hertz");
+            const char *later = ic > ih ? "hertz_constant" : "hertz";
+            st = key_fail(c, v, later, "give either hertz_constant or hertz, not both");
+        } else if (st == FT_OK && !hz && !has_constant) {
+            st = key_fail(c, v, "hertz_constant",
+                          "missing required key (give hertz_constant, C_H of F = C_H "
+                          "delta^1.5 in N/m^1.5, or hertz: {wheel_radius, "
+                          "rail_profile_radius, ...} to compute it)");
+        } else if (st == FT_OK && has_constant) {
             st = num_key(c, v, "hertz_constant", 1, R_POS, &vh->hertz_constant, NULL,
                          " (C_H of F = C_H delta^1.5, N/m^1.5)");
+        } else if (st == FT_OK) {
+            size_t m2 = push_key(c, "hertz");
+            st = parse_hertz(c, hz, td);
+            pop(c, m2);
+        }
         pop(c, mark);
         if (st != FT_OK)
             return st;

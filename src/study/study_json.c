@@ -294,7 +294,20 @@ static struct json_object *time_domain_json(const ft_study_time_domain *t)
         bad |= put_num(vh, "body_mass", t->vehicle.body_mass);
         bad |= put_num(vh, "primary_stiffness", t->vehicle.primary_stiffness);
         bad |= put_num(vh, "primary_damping", t->vehicle.primary_damping);
-        bad |= put_num(vh, "hertz_constant", t->vehicle.hertz_constant);
+        if (t->has_hertz) {
+            /* the geometry as given (E and poisson filled in); C_H follows from it */
+            const ft_hertz_geometry *g = &t->hertz;
+            struct json_object *hz = json_object_new_object();
+            bad |= put_obj(vh, "hertz", hz);
+            if (!bad)
+                bad |= put_num(hz, "wheel_radius", g->wheel_radius)
+                       | put_num(hz, "rail_profile_radius", g->rail_profile_radius)
+                       | put_num(hz, "wheel_profile_radius", g->wheel_profile_radius)
+                       | put_num(hz, "rail_radius", g->rail_radius) | put_num(hz, "E", g->E)
+                       | put_num(hz, "poisson", g->poisson);
+        } else {
+            bad |= put_num(vh, "hertz_constant", t->vehicle.hertz_constant);
+        }
         bad |= put_str(sf, "kind", kinds[u->kind]);
         if (u->kind == FT_TD_SURFACE_CORRUGATION)
             bad |= put_num(sf, "amplitude", u->amplitude) | put_num(sf, "wavelength", u->wavelength)

@@ -3,6 +3,7 @@ ft_sources += files(
   'element.c',
   'sparse.c',
   'surface.c',
+  'hertz.c',
   'plan.c',
   'run.c',
   'crosscheck.c',

@@ -1,0 +1,21 @@
+# expect: 20:14: analyses.time_domain.vehicle.hertz_constant: missing required key (give hertz_constant
+rail:
+  beam: timoshenko
+  E: 2.1e11
+  I: 3.055e-5
+  mass: 60.0
+  A: 7.69e-3
+  G: 8.1e10
+  kappa: 0.4
+support:
+  pad: {stiffness: 120e6, loss_factor: 0.25}
+  sleeper: {mass: 140}
+  ballast: {stiffness: 50e6, loss_factor: 1.0}
+layout:
+  kind: classic
+  spacing: 0.6
+analyses:
+  time_domain:
+    speeds: {min: 10, max: 50, step: 10, unit: km/h}
+    vehicle: {wheel_mass: 586, primary_damping: 0}
+    track_length: 60
