@@ -962,6 +962,49 @@ static const char *const freq_keys[] = {"min", "max", "points", NULL};
 static const char *const speed_units[] = {"m/s", "km/h", NULL};
 static const char *const booleans[] = {"false", "true", NULL};
 
+/* An optional list of numbers at `key` of a mapping: min_n to max_n items, each in [lo, hi]
+ * (lo excluded when lo_open). *n is left as it is when the key is absent. Messages: "expected
+ * a list of [min_n to] max_n <items> (got ...)" and, per item, "<out_of_range> (got v)". */
+typedef struct number_list_spec {
+    size_t min_n, max_n;
+    double lo;
+    int lo_open;
+    double hi;
+    const char *items;          /* "speeds"                                        */
+    const char *out_of_range;   /* "not a speed of the sweep (10 to 200)"          */
+} number_list_spec;
+
+static ft_status number_list(vctx *c, const ft__ynode *map, const char *key,
+                             const number_list_spec *sp, double *out, size_t *n)
+{
+    const ft__ynode *v = ft__ymap_get(map, key);
+    if (!v)
+        return FT_OK;
+    size_t mark = push_key(c, key);
+    ft_status st = FT_OK;
+    if (v->kind != FT__Y_SEQ || v->n < sp->min_n || v->n > sp->max_n) {
+        char got[64], count[48];
+        if (sp->min_n > 0)
+            snprintf(count, sizeof count, "%zu to %zu", sp->min_n, sp->max_n);
+        else
+            snprintf(count, sizeof count, "at most %zu", sp->max_n);
+        st = fail(c, v, "expected a list of %s %s (got %s)", count, sp->items,
+                  describe(v, got, sizeof got));
+    }
+    for (size_t i = 0; st == FT_OK && i < v->n; i++) {
+        size_t m2 = push_index(c, i);
+        st = as_number(c, v->items[i], &out[i]);
+        const int low = sp->lo_open ? !(out[i] > sp->lo) : !(out[i] >= sp->lo);
+        if (st == FT_OK && (low || !(out[i] <= sp->hi)))
+            st = fail(c, v->items[i], "%s (got %g)", sp->out_of_range, out[i]);
+        pop(c, m2);
+    }
+    if (st == FT_OK)
+        *n = v->n;
+    pop(c, mark);
+    return st;
+}
+
 /* An optional `true` / `false` key of a mapping: *out is left as it is when the key is absent. */
 static ft_status bool_key(vctx *c, const ft__ynode *map, const char *key, int *out)
 {
@@ -1336,25 +1379,13 @@ static ft_status parse_time_domain(vctx *c, const ft__ynode *n, const char *stud
         (st = num_key(c, n, "damping_frequency", 0, R_POS, &td->damping_frequency, &has,
                       " (Hz where loss factors become viscous dampers)")) != FT_OK)
         return st;
-    if ((v = ft__ymap_get(n, "history"))) {
-        size_t mark = push_key(c, "history");
-        if (v->kind != FT__Y_SEQ || v->n > FT_STUDY_MAX_HISTORY) {
-            char got[64];
-            st = fail(c, v, "expected a list of at most %d speeds (got %s)", FT_STUDY_MAX_HISTORY,
-                      describe(v, got, sizeof got));
-        }
-        for (size_t i = 0; st == FT_OK && i < v->n; i++) {
-            size_t m2 = push_index(c, i);
-            st = as_number(c, v->items[i], &td->history[i]);
-            if (st == FT_OK && (td->history[i] < td->speeds.min || td->history[i] > td->speeds.max))
-                st = fail(c, v->items[i], "not a speed of the sweep (%g to %g)", td->speeds.min,
-                          td->speeds.max);
-            pop(c, m2);
-        }
-        if (st == FT_OK)
-            td->n_history = v->n;
-        pop(c, mark);
-        if (st != FT_OK)
+    {
+        char in_sweep[96];
+        snprintf(in_sweep, sizeof in_sweep, "not a speed of the sweep (%g to %g)", td->speeds.min,
+                 td->speeds.max);
+        const number_list_spec hs = {0, FT_STUDY_MAX_HISTORY, td->speeds.min, 0, td->speeds.max,
+                                     "speeds", in_sweep};
+        if ((st = number_list(c, n, "history", &hs, td->history, &td->n_history)) != FT_OK)
             return st;
     }
     if ((v = ft__ymap_get(n, "settlement"))) {
@@ -1469,27 +1500,11 @@ static ft_status parse_analyses(vctx *c, const ft__ynode *n, ft_study *s)
             st = int_key(c, v, "n_cells", 1, 200, &pts, &has);
         if (st == FT_OK && has)
             x->n_cells = (size_t)pts;
-        const ft__ynode *sv;
-        if (st == FT_OK && (sv = ft__ymap_get(v, "speeds"))) {
-            size_t m2 = push_key(c, "speeds");
-            const size_t cap = sizeof x->speeds_kmh / sizeof x->speeds_kmh[0];
-            if (sv->kind != FT__Y_SEQ || sv->n == 0 || sv->n > cap) {
-                char got[64];
-                st = fail(c, sv, "expected a list of 1 to %zu speeds in km/h (got %s)", cap,
-                          describe(sv, got, sizeof got));
-            }
-            for (size_t i = 0; st == FT_OK && i < sv->n; i++) {
-                size_t m3 = push_index(c, i);
-                st = as_number(c, sv->items[i], &x->speeds_kmh[i]);
-                if (st == FT_OK && !(x->speeds_kmh[i] > 0.0 && x->speeds_kmh[i] <= 1000.0))
-                    st = fail(c, sv->items[i], "expected a speed in km/h, 0 < V <= 1000 (got %g)",
-                              x->speeds_kmh[i]);
-                pop(c, m3);
-            }
-            if (st == FT_OK)
-                x->n_speeds = sv->n;
-            pop(c, m2);
-        }
+        const number_list_spec cs = {1, sizeof x->speeds_kmh / sizeof x->speeds_kmh[0], 0.0, 1,
+                                     1000.0, "speeds in km/h",
+                                     "expected a speed in km/h, 0 < V <= 1000"};
+        if (st == FT_OK)
+            st = number_list(c, v, "speeds", &cs, x->speeds_kmh, &x->n_speeds);
         if (st == FT_OK && s->layout.kind == FT_LAYOUT_CONTINUOUS)
             st = fail(c, v, "the crosscheck needs discrete supports (not a continuous layout)");
         if (st == FT_OK && s->time_domain_enabled)
