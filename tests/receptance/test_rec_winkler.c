@@ -344,11 +344,13 @@ int main(void)
     green_self_check(&r);
     compare("(a) continuous vs closed form", 0.0, 1, 0, 1e-10);
     compare("(b) continuous vs closed form", 0.45, 0, 0, 1e-10);
-    /* (c) holds responses 40 periods away and P/3 inside a span: measured 1.1e-10 (128 Hz,
-     * +18 m) against 1.7e-13 relative error of mu itself, so about 1e-10 is the floor of the
-     * wave propagation and the in-span evaluation there, not yet explained; the bound is the
-     * measured floor with a factor 2, far below the 1e-6 the receptance must meet. Tighten it
-     * when the source is found (see the closing notes of the receptance issue). */
+    /* (c) holds responses 40 periods (18 m) away: measured 1.1e-10 relative to the local
+     * envelope at 128 Hz, +18 m. That is round-off, not a modelling error: the same error is
+     * 1.1e-14 of the load-point field, and at 18 m the field has decayed to 1e-4 of it (the
+     * envelope there is 9.9e-5 of the load point's; just below the cut-on the least decaying
+     * wave loses ~0.5 dB/m), so a difference of a few eps of |G(0)| shows as 1e-10 of the
+     * local value. (a) and (b) stop at 13 m, where the field is 7e-4 of the load point's. The
+     * bound is the measured value with a factor 2. */
     compare("(c) continuous vs closed form", 0.45, 1, 0, 2e-10);
     compare("(d) continuous vs closed form", 0.0, 1, 1, 1e-9);
     discrete_limit();
