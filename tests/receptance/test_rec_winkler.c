@@ -349,8 +349,8 @@ int main(void)
      * 1.1e-14 of the load-point field, and at 18 m the field has decayed to 1e-4 of it (the
      * envelope there is 9.9e-5 of the load point's; just below the cut-on the least decaying
      * wave loses ~0.5 dB/m), so a difference of a few eps of |G(0)| shows as 1e-10 of the
-     * local value. (a) and (b) stop at 13 m, where the field is 7e-4 of the load point's. The
-     * bound is the measured value with a factor 2. */
+     * local value; (b) reaches the same points just under 1e-10 (the rounding depends on
+     * the nodes, P/3 apart here). The bound is the measured value with a factor 2. */
     compare("(c) continuous vs closed form", 0.45, 1, 0, 2e-10);
     compare("(d) continuous vs closed form", 0.0, 1, 1, 1e-9);
     discrete_limit();
