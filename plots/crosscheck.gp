@@ -44,6 +44,8 @@ set table $C1
 plot data using "f_hz":"time_domain" with table if (selc("transmission"))
 set table $C2
 plot data using "f_hz":"time_domain" with table if (selc("two-waves"))
+set table $CR
+plot data using "f_hz":"frequency_domain" with table if (strcol("check") eq "c-rec")
 set table $CB
 plot data using "f_hz":"frequency_domain":"time_domain" with table if (strcol("check") eq "c-band")
 unset table
@@ -67,6 +69,7 @@ set key at graph 0.98, graph 0.62 right top width 3 samplen 2
 db(v) = v > 0 ? 20 * log10(v) : NaN
 plot $CB using (0.5 * ($2 + $3)):(-47.5):2:3:(-100):(5) with boxxyerror fs solid 0.25 noborder lc rgb "#a0a0a0" title "stopping bands (band solver)", \
      $CT using 1:(db($2)) with lines lw 2 lc rgb "#0060b0" title "exp(-N Re mu), least attenuated wave", \
+     $CR using 1:(db($2)) with lines lw 1.5 dt 2 lc rgb "#000000" title "transfer receptances (both waves)", \
      $C1 using 1:(db($2)) with points pt 7 ps 0.5 lc rgb "#d02020" title "time domain", \
      $C2 using 1:(db($2)) with points pt 6 ps 0.5 lc rgb "#d08080" title "time domain (two waves of like decay)", \
      $CB using 1:(-95) with points pt 9 ps 1.5 lc rgb "#000000" title "time domain: largest loss in a band"

@@ -380,7 +380,7 @@ typedef struct ft_crosscheck_request {
 } ft_crosscheck_request;
 
 typedef struct ft_crosscheck_row {
-    char check[8];           /* "a", "a-phase", "static", "b", "c", "c-band", "d"             */
+    char check[8];           /* "a", "a-phase", "static", "b", "c", "c-rec", "c-band", "d"    */
     char position[16];       /* a: support, midspan; b: load; c: transmission, two-waves (not
                                 compared); c-band: inside, outside (the TD's peak against the
                                 undamped edges), smeared (no damped peak near the band); d:
@@ -401,6 +401,9 @@ typedef struct ft_crosscheck_result {
     double worst_a, worst_phase_a, worst_static, worst_b, worst_d;
     double worst_c;          /* largest |td / fd - 1| of the transmission where fd >= 0.1     */
     double worst_c_db;       /* largest |20 log10(td / fd)| where fd >= 1e-3 (60 dB)          */
+    double worst_c_rec;      /* largest |td / fd - 1| of the transmission against the ratio of
+                                the exact transfer receptances (both waves, every frequency),
+                                where that ratio is >= 1e-3                                 */
     size_t c_bands;          /* stopping bands with a damped loss peak (not "smeared")       */
     size_t c_bands_inside;   /* of those, the bands whose TD peak loss lies inside the edges   */
 } ft_crosscheck_result;

@@ -1072,6 +1072,8 @@ static int stage_case(ft_stage *stage, const case_result *res, const ft_study *s
         json_object_object_add(cj, "b_moving_load_rel_diff", jdouble(res->cross.worst_b));
         json_object_object_add(cj, "c_transmission_rel_diff", jdouble(res->cross.worst_c));
         json_object_object_add(cj, "c_transmission_db_diff", jdouble(res->cross.worst_c_db));
+        json_object_object_add(cj, "c_transmission_vs_receptances_rel_diff",
+                               jdouble(res->cross.worst_c_rec));
         json_object_object_add(cj, "c_stopping_bands", json_object_new_int64((int64_t)res->cross.c_bands));
         json_object_object_add(cj, "c_stopping_band_peaks_inside",
                                json_object_new_int64((int64_t)res->cross.c_bands_inside));
@@ -1317,12 +1319,13 @@ static void print_summary(const char *dir, const ft_study *study, const case_res
     printf("%s: %s\n", dir, study->title);
     if (res->has_cross)
         printf("  crosscheck, largest differences: (a) amplitude %.3g %%, phase %.3g rad; "
-               "static %.3g %%; (b) moving load %.3g %%; (c) transmission %.3g %% (%.3g dB), "
-               "%zu of %zu stopping-band peaks inside the band edges; (d) pinned-pinned peak "
-               "%.3g %%\n",
+               "static %.3g %%; (b) moving load %.3g %%; (c) transmission %.3g %% (%.3g dB; "
+               "%.3g %% against the receptances), %zu of %zu stopping-band peaks inside the band "
+               "edges; (d) pinned-pinned peak %.3g %%\n",
                100 * res->cross.worst_a, res->cross.worst_phase_a, 100 * res->cross.worst_static,
                100 * res->cross.worst_b, 100 * res->cross.worst_c, res->cross.worst_c_db,
-               res->cross.c_bands_inside, res->cross.c_bands, 100 * res->cross.worst_d);
+               100 * res->cross.worst_c_rec, res->cross.c_bands_inside, res->cross.c_bands,
+               100 * res->cross.worst_d);
     if (res->has_osc)
         printf("  periodic track, oscillating load: %zu speeds x %zu frequencies in %.1f s\n",
                res->osc.n_speeds, res->osc.n_freq, res->osc.seconds);

@@ -56,9 +56,12 @@ static int add_row(ft_crosscheck_result *r, size_t *cap, const char *check, cons
 #define B_RUN_IN_S 0.2
 #define B_HARMONICS 32        /* comb harmonics of the periodic-track solution             */
 /* (c): cells between the impulse and the first response point (the near field of the
- * evanescent wave, |lambda_2| < e^-2 per cell, is below 1e-3 there), record length, grid */
+ * evanescent wave, |lambda_2| < e^-2 per cell, is below 1e-3 there), record length (the track
+ * with its support damping mapped at the pinned-pinned frequency is lightly damped at low
+ * frequencies: after 1 s its ringing is below the accuracy of the transmission, after 0.5 s it
+ * still cost 8 % below 70 Hz), frequency grid */
 #define C_NEAR_CELLS 4
-#define C_RECORD_S 0.5
+#define C_RECORD_S 1.0
 #define C_POINTS 600
 #define C_BAND_POINTS 41
 #define C_SINGLE_NP 6.9      /* ln 1000: the second wave is below 1e-3 at the first point  */
@@ -359,6 +362,28 @@ static ft_status check_impulse(xc_ctx *c)
                 c->r->worst_c = fmax(c->r->worst_c, d);
             if (single && tfd[j] >= 1e-3)
                 c->r->worst_c_db = fmax(c->r->worst_c_db, fabs(20.0 * log10(ttd[j] / tfd[j])));
+        }
+        /* both waves: the same ratio from the exact transfer receptances of the infinite track
+         * (the load and the two response points of the time domain, in cell coordinates) */
+        if (st == FT_OK) {
+            const double xl = xf - c->xc, xs[2] = {xl + C_NEAR_CELLS * P,
+                                                   xl + (double)(C_NEAR_CELLS + N) * P};
+            ft_receptance_plan *rp = NULL;
+            double complex al[2];
+            st = ft_receptance_plan_create(&rp, &cf, &xl, 1, xs, 2, 1.01 * c->f_max);
+            if (st == FT_OK)
+                st = ft_receptance_eval(rp, om, 0, al);
+            if (st != FT_OK)
+                SET_ERR_C(c, "crosscheck (c): the receptance failed at %g Hz (%s)", f[j],
+                          rp ? ft_receptance_errmsg(rp) : ft_status_string(st));
+            ft_receptance_plan_destroy(rp);
+            if (st == FT_OK) {
+                const double tr = cabs(al[1]) / cabs(al[0]), d = fabs(ttd[j] / tr - 1.0);
+                if (add_row(c->r, &c->cap, "c-rec", "transmission", f[j], tr, ttd[j], d))
+                    st = FT_ERR_NOMEM;
+                if (tr >= 1e-3)
+                    c->r->worst_c_rec = fmax(c->r->worst_c_rec, d);
+            }
         }
     }
     ft_cell_free(&cf);

@@ -39,8 +39,9 @@ int main(void)
     failures += !(r.worst_phase_a < 0.05);
     failures += !(r.worst_static < 1e-6);
     failures += !(r.worst_d < 0.02);
-    printf("(b) moving %.3f %%; (c) transmission %.3f %% (%.3f dB), %zu of %zu band peaks inside\n",
-           100 * r.worst_b, 100 * r.worst_c, r.worst_c_db, r.c_bands_inside, r.c_bands);
+    printf("(b) moving %.3f %%; (c) transmission %.3f %% (%.3f dB), against the receptances "
+           "%.3f %%, %zu of %zu band peaks inside\n", 100 * r.worst_b, 100 * r.worst_c,
+           r.worst_c_db, 100 * r.worst_c_rec, r.c_bands_inside, r.c_bands);
     size_t nb = 0, nc = 0, na = 0;
     for (size_t i = 0; i < r.n_rows; i++) {
         const ft_crosscheck_row *x = &r.rows[i];
@@ -60,6 +61,11 @@ int main(void)
     failures += !(r.worst_b < 0.005);
     failures += !(r.worst_c < 0.005);
     failures += !(r.worst_c_db < 0.05);
+    /* (c) against the exact transfer receptances (both waves, every frequency where the
+     * transmission is above 1e-3): the same discretisation errors; measured 0.19 % (with a
+     * 0.5 s record it was 8 % below 70 Hz, where the lightly damped track still rang at the
+     * end of the record) */
+    failures += !(r.worst_c_rec < 0.005);
     /* this track has three stopping bands in 20 Hz - 2 kHz (below the first cut-on, around the
      * sleeper-on-ballast and rail-on-pad resonances, at the pinned-pinned frequency): the time
      * domain must lose most inside each */
@@ -83,8 +89,9 @@ int main(void)
         return 1;
     }
     printf("bi-periodic: (a) %.3f %%; (b) moving %.3f %%; (c) transmission %.3f %% (%.3f dB), "
-           "%zu of %zu band peaks inside; (d) %.3f %%\n", 100 * r.worst_a, 100 * r.worst_b,
-           100 * r.worst_c, r.worst_c_db, r.c_bands_inside, r.c_bands, 100 * r.worst_d);
+           "against the receptances %.3f %%, %zu of %zu band peaks inside; (d) %.3f %%\n",
+           100 * r.worst_a, 100 * r.worst_b, 100 * r.worst_c, r.worst_c_db, 100 * r.worst_c_rec,
+           r.c_bands_inside, r.c_bands, 100 * r.worst_d);
     for (size_t i = 0; i < r.n_rows; i++)
         if (r.rows[i].check[0] == 'd')
             printf("  d      %-9s fd %9.3f Hz td %9.3f Hz diff %.3e\n", r.rows[i].position,
@@ -96,6 +103,7 @@ int main(void)
      * edge, where the mesh's 0.2 % dispersion moves the receptance by 2.7 % */
     failures += !(r.worst_b < 0.005);
     failures += !(r.worst_c < 0.005);
+    failures += !(r.worst_c_rec < 0.005);
     failures += !(r.worst_d < 0.02);
     failures += !(r.c_bands >= 4 && r.c_bands_inside == r.c_bands);
     ft_crosscheck_result_free(&r);
