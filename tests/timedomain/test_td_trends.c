@@ -13,6 +13,7 @@
  *     neighbours) raise the rail deflection much more than the contact force (seed: rail
  *     displacement x4-9, contact force +4-9 %): the deflection grows by more than half, the force
  *     changes by less than a quarter as much in relative terms.
+ *  5. the seed 002 resonance of a wheel on a nearly rigid corrugated rail (see the check).
  * The magnitudes differ from the seed's (its track and vehicle are not this one): here the
  * unimodal force grows by 6 % and the bimodal by 27 % from 0.1 to 0.5 mm (seed: 22 % and 39 %),
  * and the hanging sleepers leave the peak force within 1 % while the rail deflects 92 % more. */
@@ -133,5 +134,71 @@ int main(void)
     ftt_check(dw >= 0.5 && fabs(df) < 0.25 * dw,
               "hanging sleepers: the deflection grows by more than half, the force far less");
     ft_cell_free(&cell);
+
+    /* 5. seed 002 (Fig. 7): a wheel over a corrugation of 50 mm wavelength on a nearly rigid
+     *    rail (E x 1000 on rigid supports) resonates where the corrugation frequency V / 0.05 m
+     *    meets the wheel-on-contact frequency sqrt(k_H / M_w) / 2 pi, k_H = 1.5 C_H^(2/3)
+     *    P_0^(1/3) the linearised Hertz stiffness (the soft primary suspension and the stiff
+     *    rail barely add): 43.0 km/h. (i) With a 0.0001 mm corrugation the response stays
+     *    moderate (the resonance is lightly damped: the peak force is still 1.2 times the
+     *    static load): the largest peak force over 38-48 km/h (0.5 km/h apart) lies within
+     *    3 % of that speed (the grid step is 1.2 %; measured at 43.0 km/h; with 0.001 mm the
+     *    peak reaches 2.6 times the static load and has moved to 42 km/h). (ii) With the
+     *    seed's 0.010 mm the wheel bounces: contact is lost near the
+     *    resonance, the peak reaches 3 times the static load or more (the seed: about 3), and
+     *    the Hertz spring's softening moves the peak below the linear speed; at 10 and
+     *    100 km/h contact is kept. */
+    {
+        ft_rail stiff = rail;
+        stiff.beam = FT_BEAM_EULER_BERNOULLI;
+        stiff.E *= 1000.0;
+        const ft_support rigid = {.kind = FT_SUPPORT_RIGID};
+        ft_cell rc = ftt_cell_or_exit(&stiff, &rigid, NULL, &classic);
+        const double CH = 9.3e10, kH = 1.5 * pow(CH, 2.0 / 3.0) * cbrt(P0);
+        const double V_res = 0.05 * sqrt(kH / 586.0) / (2.0 * M_PI) * 3.6;
+        const double amp[2] = {1e-7, 1e-5};
+        const ft_time_domain_speeds grid[2] = {{38.0, 48.0, 0.5, FT_TD_SPEED_KM_H},
+                                               {30.0, 55.0, 1.0, FT_TD_SPEED_KM_H}};
+        ft_time_domain_summary sw[2][26], lo, hi;
+        size_t best[2] = {0, 0}, nsw[2] = {21, 26};
+        int ok = 1;
+        for (int c = 0; c < 2 && ok; c++) {
+            const ft_time_domain_request rq = {
+                .speeds = grid[c], .vehicle = {586.0, 7414.0, 0.88e6, 4e3, CH},
+                .rail_surface = {.kind = FT_TD_SURFACE_CORRUGATION, .amplitude = amp[c],
+                                 .wavelength = 0.05},
+                .track_length = 30.0, .f_max_hz = 2000.0};
+            ft_time_domain_plan *p = NULL;
+            ok = ft_time_domain_plan_create(&p, &rc, &rq) == FT_OK
+                 && ft_time_domain_run_all(p, 2, sw[c]) == FT_OK
+                 && (c == 0 || (ft_time_domain_run(p, 10.0 / 3.6, &lo, NULL, NULL) == FT_OK
+                                && ft_time_domain_run(p, 100.0 / 3.6, &hi, NULL, NULL) == FT_OK));
+            if (!ok)
+                ftt_fail("rigid rail: %s", ft_time_domain_errmsg(p));
+            for (size_t i = 1; ok && i < nsw[c]; i++)
+                if (sw[c][i].f_max_n > sw[c][best[c]].f_max_n)
+                    best[c] = i;
+            ft_time_domain_plan_destroy(p);
+        }
+        if (ok) {
+            const ft_time_domain_summary *b0 = &sw[0][best[0]], *b1 = &sw[1][best[1]];
+            int lost = 0;
+            for (size_t i = 0; i < nsw[1]; i++)
+                lost |= sw[1][i].contact_lost;
+            printf("nearly rigid rail, linear estimate %.1f km/h: 0.0001 mm, largest peak at "
+                   "%.1f km/h (%.3f x static); 0.010 mm, largest peak %.2f x static at %.0f km/h, "
+                   "contact lost there %d; at 10 / 100 km/h %.2f / %.2f x static, lost %d / %d\n",
+                   V_res, b0->speed_kmh, b0->f_max_n / P0, b1->f_max_n / P0, b1->speed_kmh,
+                   b1->contact_lost, lo.f_max_n / P0, hi.f_max_n / P0, lo.contact_lost,
+                   hi.contact_lost);
+            ftt_check(fabs(b0->speed_kmh / V_res - 1.0) < 0.03,
+                      "seed 002, small corrugation: the resonance at V = lambda f_H (3 %%)");
+            ftt_check(lost && b1->contact_lost && b1->f_max_n >= 3.0 * P0
+                          && b1->speed_kmh < V_res && !lo.contact_lost && !hi.contact_lost,
+                      "seed 002, 0.010 mm: the wheel bounces near the resonance, not at 10 or "
+                      "100 km/h");
+        }
+        ft_cell_free(&rc);
+    }
     return ftt_summary("trends");
 }
