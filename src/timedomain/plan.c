@@ -791,6 +791,12 @@ ft_status ft_time_domain_plan_create(ft_time_domain_plan **out, const ft_cell *c
                        "period away from the absorbing layers (track %g m, layers %g m)",
                        p->win0, p->win1, Lt, p->abs_len);
     st = build(p);
+    /* every speed of the request must fit the track before anything runs */
+    const size_t nsp = ft_time_domain_speed_count(&rq->speeds);
+    for (size_t i = 0; st == FT_OK && i < nsp; i++) {
+        double x0;
+        st = ft__td_check_speed(p, ft_time_domain_speed_m_s(&rq->speeds, i), &x0);
+    }
     return st;
 }
 

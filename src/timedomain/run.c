@@ -691,6 +691,24 @@ static void ballast_peak(const td_run *R, int at_rest, double *fb)
     }
 }
 
+ft_status ft__td_check_speed(ft_time_domain_plan *p, double V, double *x0)
+{
+    if (!(V >= 0.0) || !isfinite(V))
+        return ft__td_fail(p, FT_ERR_INVALID, "time domain run: speed must be >= 0 (got %g m/s)", V);
+    if (V * p->dt > 0.5 * p->element_max)
+        return ft__td_fail(p, FT_ERR_INVALID, "speed %g m/s: the wheel would cross half an element "
+                       "(%g m) per step (dt %g s)", V, p->element_max, p->dt);
+    const ft_time_domain_request *rq = &p->req;
+    const double run_in = rq->run_in > 0.0 ? rq->run_in : fmax(2.0 * p->cell.period, 0.05 * V);
+    *x0 = V > 0.0 ? p->win0 - run_in : p->win0;
+    if (*x0 < p->abs_len || *x0 < 0.0)
+        return ft__td_fail(p, FT_ERR_INVALID, "speed %g m/s (%g km/h): the run starts %g m before "
+                       "the result window, at x = %g m, inside the absorbing layer [0, %g] m; "
+                       "lengthen track_length (by %g m at least) or shorten run_in", V, 3.6 * V,
+                       run_in, *x0, p->abs_len, p->abs_len - *x0);
+    return FT_OK;
+}
+
 static ft_status moving_run(ft_time_domain_plan *p, double V, ft_time_domain_summary *sum,
                             ft_time_domain_history_fn history, void *user, double *fb)
 {
@@ -699,23 +717,15 @@ static ft_status moving_run(ft_time_domain_plan *p, double V, ft_time_domain_sum
     if (!sum)
         return ft__td_fail(p, FT_ERR_INVALID, "time domain run: summary is required");
     memset(sum, 0, sizeof *sum);
-    if (!(V >= 0.0) || !isfinite(V))
-        return ft__td_fail(p, FT_ERR_INVALID, "time domain run: speed must be >= 0 (got %g m/s)", V);
-    if (V * p->dt > 0.5 * p->element_max)
-        return ft__td_fail(p, FT_ERR_INVALID, "speed %g m/s: the wheel would cross half an element "
-                       "(%g m) per step (dt %g s)", V, p->element_max, p->dt);
+    double x0;
+    ft_status st = ft__td_check_speed(p, V, &x0);
+    if (st != FT_OK)
+        return st;
     const ft_time_domain_request *rq = &p->req;
     const ft_time_domain_vehicle *veh = &rq->vehicle;
     const double g = p->g, CH = veh->hertz_constant;
     const double P0 = (veh->wheel_mass + veh->body_mass) * g;
     const double wref = rq->omega_ref > 0.0 ? rq->omega_ref : auto_omega_ref(p, V);
-    const double Pc = p->cell.period;
-    const double run_in = rq->run_in > 0.0 ? rq->run_in : fmax(2.0 * Pc, 0.05 * V);
-    const double x0 = V > 0.0 ? p->win0 - run_in : p->win0;
-    if (x0 < p->abs_len || x0 < 0.0)
-        return ft__td_fail(p, FT_ERR_INVALID, "speed %g m/s: the run starts at x = %g m, inside the "
-                       "absorbing layer [0, %g] m; lengthen track_length or shorten run_in",
-                       V, x0, p->abs_len);
     const double dt = p->dt;
     size_t nsteps;
     double t_win = 0.0;
@@ -726,7 +736,7 @@ static ft_status moving_run(ft_time_domain_plan *p, double V, ft_time_domain_sum
         nsteps = (size_t)ceil(0.1 / dt);
     }
     td_run R;
-    ft_status st = run_init(&R, p, dt, wref);
+    st = run_init(&R, p, dt, wref);
     if (st != FT_OK)
         return st;
     const int bub = !rq->no_static_correction;

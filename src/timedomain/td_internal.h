@@ -231,6 +231,11 @@ static inline void ft__td_hang_load(const td_hang *h, double *y, double f)
         y[h->dof2] += f * h->arm;
 }
 
+/* A moving run at V (m/s) fits the plan: the wheel crosses at most half an element per step
+ * and starts (run-in before the result window) outside the absorbing layer; *x0 receives the
+ * start. FT_OK or FT_ERR_INVALID with the message recorded (run.c). */
+ft_status ft__td_check_speed(ft_time_domain_plan *p, double V, double *x0);
+
 /* The element containing x (the last one for x = length) and the local coordinate. */
 size_t ft__td_find_element(const ft_time_domain_plan *p, double x, size_t hint, double *xi);
 

@@ -185,12 +185,21 @@ static void requests(void)
     rq.dt = 0.0;
     rq.track_length = 6.0;
     st = ft_time_domain_plan_create(&p, &cell, &rq);
+    printf("short track message: %s\n", ft_time_domain_errmsg(p));
+    ftt_expect(st == FT_ERR_INVALID && strstr(ft_time_domain_errmsg(p), "track_length"),
+               "a track too short for the run-in of the fastest speed refused by the plan");
+    ft_time_domain_plan_destroy(p);
+    /* a plan for a slow sweep on that track: a faster single run is refused at run time */
+    rq.speeds = (ft_time_domain_speeds){10, 10, 0, FT_TD_SPEED_KM_H};
+    rq.track_length = 8.0;
+    st = ft_time_domain_plan_create(&p, &cell, &rq);
     ft_time_domain_summary sum;
     if (st == FT_OK)
-        st = ft_time_domain_run(p, 200.0 / 3.6, &sum, NULL, NULL);
-    printf("short track message: %s\n", ft_time_domain_errmsg(p));
-    ftt_expect(st == FT_ERR_INVALID, "a track too short for the run-in refused");
+        st = ft_time_domain_run(p, 400.0 / 3.6, &sum, NULL, NULL);
+    ftt_expect(st == FT_ERR_INVALID && strstr(ft_time_domain_errmsg(p), "track_length"),
+               "a run faster than the plan's sweep on a short track refused");
     ft_time_domain_plan_destroy(p);
+    rq.speeds = (ft_time_domain_speeds){10, 200, 10, FT_TD_SPEED_KM_H};
     rq.track_length = 30.0;
     rq.vehicle.hertz_constant = 0.0;
     st = ft_time_domain_plan_create(&p, &cell, &rq);
