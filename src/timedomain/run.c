@@ -18,6 +18,11 @@
 #define CONTACT_TOL 1e-13
 #define TINY 1e-200           /* state values below this are flushed to zero (see advance) */
 #define MIN_SPP_HARMONIC 16   /* harmonic runs: at least 16 steps per period */
+/* The auto run-in: the wheel starts in static equilibrium, and the start excites the wheel on
+ * the track (its P2-like mode, ~50-100 Hz, decays with a time constant of ~45 ms on the
+ * standard track): after 0.3 s its trace in the peak forces is below 0.5 % (after 0.05 s it
+ * was 10 % at 100 km/h). */
+#define RUN_IN_S 0.3
 #define MIN_STEPS_PER_PERIOD_RUN 8 /* force runs: dt <= 1 / (8 f_max), as the plan requires */
 
 typedef struct td_col {
@@ -699,7 +704,8 @@ ft_status ft__td_check_speed(ft_time_domain_plan *p, double V, double *x0)
         return ft__td_fail(p, FT_ERR_INVALID, "speed %g m/s: the wheel would cross half an element "
                        "(%g m) per step (dt %g s)", V, p->element_max, p->dt);
     const ft_time_domain_request *rq = &p->req;
-    const double run_in = rq->run_in > 0.0 ? rq->run_in : fmax(2.0 * p->cell.period, 0.05 * V);
+    const double run_in = rq->run_in > 0.0 ? rq->run_in
+                                           : fmax(2.0 * p->cell.period, RUN_IN_S * V);
     *x0 = V > 0.0 ? p->win0 - run_in : p->win0;
     if (*x0 < p->abs_len || *x0 < 0.0)
         return ft__td_fail(p, FT_ERR_INVALID, "speed %g m/s (%g km/h): the run starts %g m before "

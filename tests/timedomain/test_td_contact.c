@@ -391,6 +391,9 @@ static void defects(const ft_cell *cell)
     double wmax[2] = {0, 0}, fmax_[2] = {0, 0};
     for (int c = 0; c < 2; c++) {
         ft_time_domain_request rq = {.speeds = {V, V, 0, FT_TD_SPEED_M_S}, .vehicle = vehicle,
+                                     /* a short run-in (the comparison is relative, and
+                                      * the 30 m track has no room for the default 0.3 s) */
+                                     .run_in = 3.5,
                                      .track_length = 30.0, .window_start = 13.8,
                                      .window_end = 16.2, .defects = c ? three : NULL,
                                      .n_defects = c ? 3 : 0};
@@ -418,7 +421,8 @@ static void threads(const ft_cell *cell)
     ft_time_domain_request rq = {.speeds = {40, 120, 40, FT_TD_SPEED_KM_H}, .vehicle = vehicle,
                                  .rail_surface = {.kind = FT_TD_SURFACE_CORRUGATION,
                                                   .amplitude = 1e-5, .wavelength = 0.05},
-                                 .track_length = 30.0};
+                                 .track_length = 30.0,
+                                 .run_in = 2.0}; /* short: only the threading is tested */
     ft_time_domain_plan *p = tdt_plan(cell, &rq);
     if (!p)
         return;

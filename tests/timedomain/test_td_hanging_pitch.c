@@ -34,6 +34,7 @@ static ft_time_domain_plan *plan(const ft_cell *cell, const ft_time_domain_defec
 {
     ft_time_domain_request rq = {.speeds = {V, V, 0, FT_TD_SPEED_M_S}, .vehicle = wheel,
                                  .track_length = 39.0, .window_start = w0, .window_end = w1,
+                                 .run_in = 2.5, /* relative comparison; no room for 0.3 s */
                                  .defects = d, .n_defects = nd};
     return tdt_plan(cell, &rq);
 }

@@ -32,7 +32,8 @@ int main(void)
                                        .vehicle = FTT_WHEEL,
                                        .rail_surface = {.kind = FT_TD_SURFACE_CORRUGATION,
                                                         .amplitude = 1e-5, .wavelength = 0.05},
-                                       .track_length = 30.0};
+                                       .track_length = 30.0,
+                                       .run_in = 2.8}; /* short: only the bookkeeping is tested */
     ft_time_domain_plan *p = tdt_plan(&cell, &rq);
     if (!p) {
         ft_cell_free(&cell);

@@ -13,7 +13,8 @@
  *     neighbours) raise the rail deflection much more than the contact force (seed: rail
  *     displacement x4-9, contact force +4-9 %): the deflection grows by more than half, the force
  *     changes by less than a quarter as much in relative terms.
- *  5. the seed 002 resonance of a wheel on a nearly rigid corrugated rail (see the check).
+ *  5. the seed 002 resonance of a wheel on a nearly rigid corrugated rail (see the check);
+ *  6. the default run-in reaches the steady state (see the check).
  * The magnitudes differ from the seed's (its track and vehicle are not this one): here the
  * unimodal force grows by 6 % and the bimodal by 27 % from 0.1 to 0.5 mm (seed: 22 % and 39 %),
  * and the hanging sleepers leave the peak force within 1 % while the rail deflects 92 % more. */
@@ -199,6 +200,45 @@ int main(void)
                       "100 km/h");
         }
         ft_cell_free(&rc);
+    }
+    /* 6. the default run-in reaches the steady state: over the 0.010 mm, 50 mm corrugation on
+     *    the standard track (120 m) the dynamic excursions f_max - P0 and P0 - f_min with the
+     *    automatic run-in (0.3 s of travel) agree within 1 % with those after 40 m of run-in
+     *    (1.1-1.4 s) at 100 and 130 km/h, where the start's transient (the wheel on the track,
+     *    ~45 ms time constant) lasts longest; with the former 0.05 s they were 10 % apart. */
+    {
+        ft_cell sc = ftt_cell_or_exit(&rail, &chain, NULL, &classic);
+        const double Vs[2] = {100.0 / 3.6, 130.0 / 3.6};
+        double ex[2][2][2];
+        int ok = 1;
+        for (int c = 0; c < 2 && ok; c++) {
+            const ft_time_domain_request rq = {
+                .speeds = {Vs[0], Vs[1], Vs[1] - Vs[0], FT_TD_SPEED_M_S},
+                .vehicle = {586.0, 7414.0, 0.88e6, 4e3, 9.3e10},
+                .rail_surface = {.kind = FT_TD_SURFACE_CORRUGATION, .amplitude = 1e-5,
+                                 .wavelength = 0.05},
+                .track_length = 120.0, .run_in = c ? 40.0 : 0.0};
+            ft_time_domain_plan *p = NULL;
+            ft_time_domain_summary sw[2];
+            ok = ft_time_domain_plan_create(&p, &sc, &rq) == FT_OK
+                 && ft_time_domain_run_all(p, 2, sw) == FT_OK;
+            if (!ok)
+                ftt_fail("run-in: %s", ft_time_domain_errmsg(p));
+            for (int i = 0; ok && i < 2; i++) {
+                ex[c][i][0] = sw[i].f_max_n - sw[i].f_static_n;
+                ex[c][i][1] = sw[i].f_static_n - sw[i].f_min_n;
+            }
+            ft_time_domain_plan_destroy(p);
+        }
+        for (int i = 0; ok && i < 2; i++) {
+            const double d0 = fabs(ex[0][i][0] / ex[1][i][0] - 1.0);
+            const double d1 = fabs(ex[0][i][1] / ex[1][i][1] - 1.0);
+            ftt_check(d0 < 0.01 && d1 < 0.01,
+                      "%.0f km/h: excursions with the default run-in %.1f / %.1f N, after 40 m "
+                      "%.1f / %.1f N (differ by %.2f / %.2f %%, tol 1 %%)", 3.6 * Vs[i],
+                      ex[0][i][0], ex[0][i][1], ex[1][i][0], ex[1][i][1], 100 * d0, 100 * d1);
+        }
+        ft_cell_free(&sc);
     }
     return ftt_summary("trends");
 }
