@@ -42,7 +42,7 @@
 #include "floqtrack/moving_periodic.h"
 #include "floqtrack/receptance.h"
 #include "floqtrack/study.h"
-#include "ft_test.h"
+#include "mptest.h"
 
 enum { NV = 3, NF = 2, NCOL = 8, NPOS = 64 };
 
@@ -232,12 +232,7 @@ int main(int argc, char **argv)
         fprintf(stderr, "cell: %s\n", err);
         return 2;
     }
-    ft_moving_periodic_request rq;
-    memset(&rq, 0, sizeof rq);
-    rq.speeds_m_s = V;
-    rq.n_speeds = NV;
-    rq.f_hz = f;
-    rq.n_freq = NF;
+    ft_moving_periodic_request rq = mpt_request(V, NV, f, NF);
     rq.force_n = F;
     ft_moving_periodic_plan *plan = NULL;
     if (ft_moving_periodic_plan_create(&plan, &cell, &rq) != FT_OK) {
