@@ -527,7 +527,13 @@ ft_status ft_crosscheck_run(const ft_cell *cell, const ft_crosscheck_request *re
     rq.track_length = req->track_length > 0.0 ? req->track_length : 120.0;
     /* the mesh must carry the pinned-pinned check and the top of the sweep; 20 elements per
      * bending wavelength keep the element's dispersion error near 0.3 % (theory note) */
-    rq.f_max_hz = fmax(f_max, 1.1 * fpp);
+    /* (d)'s reference first: the runs around it must lie below the plan's f_max */
+    const double xm = longest_span_middle(cell);
+    double f_ref, f_edge;
+    ft_status st0 = pp_reference(cell, fpp, xm, &f_ref, &f_edge, err, errlen);
+    if (st0 != FT_OK)
+        return st0;
+    rq.f_max_hz = fmax(f_max, 1.1 * fmax(fpp, f_ref));
     rq.elements_per_wavelength = 20;
     ft_time_domain_plan *plan = NULL;
     ft_receptance_plan *rp = NULL;
@@ -608,11 +614,6 @@ ft_status ft_crosscheck_run(const ft_cell *cell, const ft_crosscheck_request *re
      * peak and band edge, then five time-domain runs 1.5 % apart around the peak and a parabola
      * through the top */
     {
-        const double xm = longest_span_middle(cell);
-        double f_ref, f_edge;
-        st = pp_reference(cell, fpp, xm, &f_ref, &f_edge, err, errlen);
-        if (st != FT_OK)
-            goto out;
         double fr[5], amp[5];
         int best = 0;
         for (int k = 0; k < 5; k++) {

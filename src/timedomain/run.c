@@ -257,6 +257,33 @@ TD_KERNEL static void gather_bw4(size_t n, const double *restrict fr, const doub
     }
 }
 
+/* x = f + M p + C q for any half bandwidth: diagonal by diagonal (each symmetric diagonal
+ * d > 0 used for (i, i + d) and (i + d, i)), in blocks of 512 rows that keep x in the
+ * first-level cache; every inner loop is unit-stride and vectorises. */
+TD_KERNEL static void scatter_band(size_t n, int bw, const double *f, const double *restrict m0,
+                                   const double *restrict c0, const double *restrict pp,
+                                   const double *restrict qq, double *restrict x)
+{
+    if (f)
+        memcpy(x, f, n * sizeof *x);
+    else
+        memset(x, 0, n * sizeof *x);
+    for (size_t b0 = 0; b0 < n; b0 += 512) {
+        const size_t b1 = b0 + 512 < n ? b0 + 512 : n;
+        for (size_t i = b0; i < b1; i++)
+            x[i] += m0[i] * pp[i] + c0[i] * qq[i];
+        for (int d = 1; d <= bw; d++) {
+            const double *restrict md = m0 + (size_t)d * n;
+            const double *restrict cd = c0 + (size_t)d * n;
+            const size_t e = b1 + (size_t)d <= n ? b1 : n - (size_t)d;
+            for (size_t i = b0; i < e; i++)
+                x[i] += md[i] * pp[i + (size_t)d] + cd[i] * qq[i + (size_t)d];
+            for (size_t i = b0; i < e; i++)
+                x[i + (size_t)d] += md[i] * pp[i] + cd[i] * qq[i];
+        }
+    }
+}
+
 /* x = K_eff^-1 (f + M p + C q); the product in diagonal storage (vectorised). */
 TD_KERNEL static void predict(td_run *R, const double *f)
 {
@@ -276,8 +303,7 @@ TD_KERNEL static void predict(td_run *R, const double *f)
         for (size_t j = n - 4; j < n; j++)
             GATHER_ROW(j, 4);
     } else {
-        for (size_t j = 0; j < n; j++)
-            GATHER_ROW(j, bw);
+        scatter_band(n, bw, f, m0, c0, pp, qq, x);
     }
     (void)b;
     for (size_t k = 0; k < D->nx; k++) {
