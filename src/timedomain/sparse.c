@@ -396,37 +396,53 @@ done:
 }
 
 /* Band sweeps of one segment [a, a + len) (generic bandwidth). */
+/* One segment's band sweeps for any half bandwidth, row by row as dot products of finished
+ * values: the terms of the older values first (three partial sums, off the critical path), the
+ * value finished by the previous row last, so that the rows' dependency chain carries one
+ * fused multiply-add and one multiply per row (the column form paid bw updates and a
+ * store-to-load forwarding of vector stores on every row). */
 static void band_fwd1(const double *band, size_t bw, double *y, size_t a, size_t len)
 {
     const size_t w1 = bw + 1, end = a + len;
     for (size_t j = a; j < end; j++) {
-        const double *Lb = band + j * w1;
-        const double yj = y[j] * Lb[0];
-        y[j] = yj;
-        const size_t dm = j + bw < end ? bw : end - 1 - j;
-        for (size_t d = 1; d <= dm; d++)
-            y[j + d] -= Lb[d] * yj;
+        const size_t dm = j - a < bw ? j - a : bw;
+        double s0 = y[j], s1 = 0.0, s2 = 0.0;
+        size_t d = 2;
+        for (; d + 2 <= dm; d += 3) {
+            s0 -= band[(j - d) * w1 + d] * y[j - d];
+            s1 -= band[(j - d - 1) * w1 + d + 1] * y[j - d - 1];
+            s2 -= band[(j - d - 2) * w1 + d + 2] * y[j - d - 2];
+        }
+        for (; d <= dm; d++)
+            s0 -= band[(j - d) * w1 + d] * y[j - d];
+        double t = s0 + (s1 + s2);
+        if (dm >= 1)
+            t -= band[(j - 1) * w1 + 1] * y[j - 1];
+        y[j] = t * band[j * w1];
     }
 }
-
 static void band_bwd1(const double *band, size_t bw, double *y, size_t a, size_t len)
 {
     const size_t w1 = bw + 1, end = a + len;
     for (size_t j = end; j-- > a;) {
         const double *Lb = band + j * w1;
         const size_t dm = j + bw < end ? bw : end - 1 - j;
-        double s = y[j];
-        for (size_t d = 1; d <= dm; d++)
-            s -= Lb[d] * y[j + d];
-        y[j] = s * Lb[0];
+        double s0 = y[j], s1 = 0.0, s2 = 0.0;
+        size_t d = 2;
+        for (; d + 2 <= dm; d += 3) {
+            s0 -= Lb[d] * y[j + d];
+            s1 -= Lb[d + 1] * y[j + d + 1];
+            s2 -= Lb[d + 2] * y[j + d + 2];
+        }
+        for (; d <= dm; d++)
+            s0 -= Lb[d] * y[j + d];
+        double t = s0 + (s1 + s2);
+        if (dm >= 1)
+            t -= Lb[1] * y[j + 1];
+        y[j] = t * Lb[0];
     }
 }
 
-/* Two segments [ja, ja + la) and [jb, jb + lb) with half bandwidth 4 at once, the pending band
- * values in registers: two independent dependency chains (the solve is latency-bound
- * otherwise). The common length goes in lock-step, the rest of the longer segment by the
- * generic sweep. Band entries beyond a segment's end are zero, so the window may read past it
- * (y is padded by 8). */
 static void band_fwd2(const double *band, double *y, size_t ja, size_t la, size_t jb, size_t lb)
 {
     const size_t len = la < lb ? la : lb;
