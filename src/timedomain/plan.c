@@ -69,15 +69,7 @@ size_t ft__td_find_element(const ft_time_domain_plan *p, double x, size_t hint, 
         } else if (x > nx[e + 1] && e + 2 < p->n_nodes && x <= nx[e + 2]) {
             e++;
         } else {
-            size_t lo = 0, hi = p->n_nodes - 1; /* nx[lo] <= x < nx[hi] */
-            while (hi - lo > 1) {
-                const size_t mid = lo + (hi - lo) / 2;
-                if (nx[mid] <= x)
-                    lo = mid;
-                else
-                    hi = mid;
-            }
-            e = lo;
+            e = ft__td_bracket(nx, p->n_nodes, x);
         }
     }
     const double L = nx[e + 1] - nx[e];
@@ -121,14 +113,7 @@ static int cmp_sup(const void *a, const void *b)
 
 static size_t nearest_node(const double *nx, size_t n, double x)
 {
-    size_t lo = 0, hi = n - 1;
-    while (hi - lo > 1) {
-        const size_t mid = lo + (hi - lo) / 2;
-        if (nx[mid] <= x)
-            lo = mid;
-        else
-            hi = mid;
-    }
+    const size_t lo = ft__td_bracket(nx, n, x), hi = lo + 1;
     return fabs(nx[hi] - x) < fabs(nx[lo] - x) ? hi : lo;
 }
 

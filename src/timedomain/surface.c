@@ -60,18 +60,8 @@ double ft__td_surface_height(const ft_time_domain_surface *s, double x, size_t *
         if (u >= px[n - 1])
             return pz[n - 1];
         size_t k = hint ? *hint : 0;
-        if (k + 1 >= n || px[k] > u) {
-            /* bisection */
-            size_t lo = 0, hi = n - 1;
-            while (hi - lo > 1) {
-                const size_t mid = lo + (hi - lo) / 2;
-                if (px[mid] <= u)
-                    lo = mid;
-                else
-                    hi = mid;
-            }
-            k = lo;
-        }
+        if (k + 1 >= n || px[k] > u)
+            k = ft__td_bracket(px, n, u);
         while (k + 2 < n && px[k + 1] <= u)
             k++;
         if (hint)

@@ -217,6 +217,21 @@ ft_status ft__td_fail(ft_time_domain_plan *p, ft_status st, const char *fmt, ...
 #endif
     ;
 
+/* The interval of a strictly increasing array x[0 .. n-1] (n >= 2) that holds v, by bisection:
+ * the lo with x[lo] <= v < x[lo + 1] (0 for v < x[1], n - 2 for v >= x[n - 2]). */
+static inline size_t ft__td_bracket(const double *x, size_t n, double v)
+{
+    size_t lo = 0, hi = n - 1;
+    while (hi - lo > 1) {
+        const size_t mid = lo + (hi - lo) / 2;
+        if (x[mid] <= v)
+            lo = mid;
+        else
+            hi = mid;
+    }
+    return lo;
+}
+
 /* The compression coordinate of a hanging-sleeper spring in a state vector v. */
 static inline double ft__td_hang_coord(const td_hang *h, const double *v)
 {
