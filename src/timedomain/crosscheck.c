@@ -276,7 +276,7 @@ static ft_status check_impulse(xc_ctx *c)
     size_t nf = C_POINTS;
     for (size_t b = 0; b < br.n_bands; b++)
         nf += br.bands[b].kind == FT_BAND_STOP ? C_BAND_POINTS : 0;
-    double *f = malloc(nf * 6 * sizeof *f);
+    double *f = malloc(3 * nf * sizeof *f); /* f, then tfd and ttd */
     double *w = NULL;
     const size_t ns = (size_t)ceil(C_RECORD_S / dt);
     if (f)
@@ -426,6 +426,14 @@ static ft_status check_impulse(xc_ctx *c)
     return st;
 }
 
+/* The vertex of the parabola through three equally spaced values y[0], y[1], y[2], in steps
+ * from the middle one (0 when they lie on a line). */
+static double parabola_vertex(const double y[3])
+{
+    const double den = y[0] - 2.0 * y[1] + y[2];
+    return den != 0.0 ? 0.5 * (y[0] - y[2]) / den : 0.0;
+}
+
 /* The frequency domain's pinned-pinned peak for check (d): the local maximum of the exact
  * receptance |alpha(xm, xm)| in the middle xm of the longest span that lies nearest to that span's
  * pinned-pinned frequency fpp (scan of 0.6 - 1.6 fpp in 2000 steps, a parabola through the top),
@@ -463,8 +471,7 @@ static ft_status pp_reference(const ft_cell *cell, double fpp, double xm, double
                 "between %.1f and %.1f Hz", f0, f1);
         return FT_ERR_NUMERIC;
     }
-    const double den = a[best - 1] - 2.0 * a[best] + a[best + 1];
-    *f_peak = f0 + h * ((double)best + (den != 0.0 ? 0.5 * (a[best - 1] - a[best + 1]) / den : 0.0));
+    *f_peak = f0 + h * ((double)best + parabola_vertex(a + best - 1));
     free(a);
     const ft_bands_request bq = {.f_min = f0, .f_max = f1, .points = 2};
     ft_bands_plan *bp = NULL;
@@ -637,9 +644,7 @@ ft_status ft_crosscheck_run(const ft_cell *cell, const ft_crosscheck_request *re
             goto out;
         }
         const int c = best;
-        const double den = amp[c - 1] - 2.0 * amp[c] + amp[c + 1];
-        const double shift = den != 0.0 ? 0.5 * (amp[c - 1] - amp[c + 1]) / den : 0.0;
-        const double fpeak = fr[c] + shift * (fr[c + 1] - fr[c]);
+        const double fpeak = fr[c] + parabola_vertex(amp + c - 1) * (fr[c + 1] - fr[c]);
         const double d_peak = fabs(fpeak / f_ref - 1.0), d_edge = fabs(fpeak / f_edge - 1.0);
         r->worst_d = fmax(d_peak, d_edge);
         if (add_row(r, &cap, "d", "peak", fpp, f_ref, fpeak, d_peak)

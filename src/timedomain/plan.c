@@ -12,7 +12,6 @@
 #include <string.h>
 
 #define N_TIME_STEPS_PER_PERIOD 20   /* auto dt = 1 / (20 f_max)               */
-#define MIN_STEPS_PER_PERIOD 8       /* refuse dt > 1 / (8 f_max)               */
 #define ELEMENTS_PER_WAVELENGTH 8    /* default h <= lambda_bending(f_max) / 8  */
 
 ft_status ft__td_fail(ft_time_domain_plan *p, ft_status st, const char *fmt, ...)

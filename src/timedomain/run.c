@@ -23,7 +23,6 @@
  * standard track): after 0.3 s its trace in the peak forces is below 0.5 % (after 0.05 s it
  * was 10 % at 100 km/h). */
 #define RUN_IN_S 0.3
-#define MIN_STEPS_PER_PERIOD_RUN 8 /* force runs: dt <= 1 / (8 f_max), as the plan requires */
 
 typedef struct td_col {
     long dof;
@@ -1042,9 +1041,9 @@ static ft_status force_run(ft_time_domain_plan *p, const ft_time_domain_force_re
     if (ns == 0 || (nr && !fq->x_response))
         return ft__td_fail(p, FT_ERR_INVALID, "force run: need n_steps >= 1 and the response "
                                               "positions");
-    if (dt > 1.0 / (MIN_STEPS_PER_PERIOD_RUN * p->f_max))
+    if (dt > 1.0 / (MIN_STEPS_PER_PERIOD * p->f_max))
         return ft__td_fail(p, FT_ERR_INVALID, "force run: dt = %g s is too large for f_max = %g Hz "
-                           "(at most %g s)", dt, p->f_max, 1.0 / (MIN_STEPS_PER_PERIOD_RUN * p->f_max));
+                           "(at most %g s)", dt, p->f_max, 1.0 / (MIN_STEPS_PER_PERIOD * p->f_max));
     if (V * dt > 0.5 * p->element_max)
         return ft__td_fail(p, FT_ERR_INVALID, "force run: the force would cross half an element "
                            "(%g m) per step", p->element_max);

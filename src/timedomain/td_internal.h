@@ -17,6 +17,10 @@
 #define TD_KERNEL
 #endif
 
+/* Every run refuses dt > 1 / (MIN_STEPS_PER_PERIOD f_max): the plan's requested step and the
+ * step of a prescribed-force run alike. */
+#define MIN_STEPS_PER_PERIOD 8
+
 /* ---- beam elements (element.c) -------------------------------------------------------------
  * A two-node element of length L, dofs (w1, psi1, w2, psi2). Its shape functions are the exact
  * homogeneous static solutions of the beam theory: w cubic, psi quadratic, linked through the
