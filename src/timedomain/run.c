@@ -721,6 +721,26 @@ static void ballast_peak(const td_run *R, int at_rest, double *fb)
     }
 }
 
+/* The run's start: at rest in the static equilibrium under the loads f (NULL: none) and the
+ * point force F through the shape functions of ps. */
+static ft_status start_at_rest(ft_time_domain_plan *p, td_run *R, const double *f,
+                               const point_shape *ps, double F)
+{
+    if (f)
+        memcpy(R->x, f, R->n * sizeof *R->x);
+    else
+        memset(R->x, 0, R->n * sizeof *R->x);
+    for (int k = 0; k < 4; k++)
+        if (ps->dof[k] >= 0)
+            R->x[ps->dof[k]] += F * ps->N[k];
+    const ft_status st = static_solve(p, R->x, R->work);
+    if (st == FT_OK) {
+        memcpy(R->u, R->x, R->n * sizeof *R->u);
+        set_pq(R);
+    }
+    return st;
+}
+
 ft_status ft__td_check_speed(ft_time_domain_plan *p, double V, double *x0)
 {
     if (!(V >= 0.0) || !isfinite(V))
@@ -777,17 +797,11 @@ static ft_status moving_run(ft_time_domain_plan *p, double V, ft_time_domain_sum
     /* static equilibrium under gravity and the static wheel load at x0 */
     point_shape ps;
     shape_at(p, x0, 0, bub, &ps);
-    memcpy(R.x, p->f_grav, R.n * sizeof *R.x);
-    for (int k = 0; k < 4; k++)
-        if (ps.dof[k] >= 0)
-            R.x[ps.dof[k]] += P0 * ps.N[k];
-    st = static_solve(p, R.x, R.work);
+    st = start_at_rest(p, &R, p->f_grav, &ps, P0);
     if (st != FT_OK) {
         run_free(&R);
         return st;
     }
-    memcpy(R.u, R.x, R.n * sizeof *R.u);
-    set_pq(&R);
     if (fb) {
         memset(fb, 0, p->n_supports * sizeof *fb);
         ballast_peak(&R, 1, fb);
@@ -1072,16 +1086,7 @@ static ft_status force_run(ft_time_domain_plan *p, const ft_time_domain_force_re
     shape_at(p, fq->x_force, 0, 1, &pf);
     /* the start: at rest under the force of t = 0 (static equilibrium) */
     double F = fq->force ? fq->force(0.0, fq->user) : F0;
-    memset(R.x, 0, R.n * sizeof *R.x);
-    for (int k = 0; k < 4; k++)
-        if (pf.dof[k] >= 0)
-            R.x[pf.dof[k]] += F * pf.N[k];
-    if (F != 0.0)
-        st = static_solve(p, R.x, R.work);
-    if (st == FT_OK) {
-        memcpy(R.u, R.x, R.n * sizeof *R.u);
-        set_pq(&R);
-    }
+    st = start_at_rest(p, &R, NULL, &pf, F);
     for (size_t s = 0; s <= ns && st == FT_OK; s++) {
         if (s > 0) {
             const double t1 = (double)s * dt;
