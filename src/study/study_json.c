@@ -14,16 +14,43 @@
 #include "study/study_internal.h"
 
 /* A double written as its shortest exact text, so that 0.6 reads 0.6 in run.json. */
-static int put_num(struct json_object *obj, const char *key, double v)
+static struct json_object *num_json(double v)
 {
     char buf[40];
-    struct json_object *num;
     ft__fmt_double(buf, sizeof buf, v);
-    num = json_object_new_double_s(v, buf);
+    return json_object_new_double_s(v, buf);
+}
+
+static int put_num(struct json_object *obj, const char *key, double v)
+{
+    struct json_object *num = num_json(v);
     if (!num)
         return -1;
     if (json_object_object_add(obj, key, num) != 0) {
         json_object_put(num);
+        return -1;
+    }
+    return 0;
+}
+
+/* A list of n doubles under key, each as put_num writes it. */
+static int put_nums(struct json_object *obj, const char *key, const double *v, size_t n)
+{
+    struct json_object *arr = json_object_new_array();
+    int bad = !arr;
+    for (size_t i = 0; !bad && i < n; i++) {
+        struct json_object *num = num_json(v[i]);
+        if (!num || json_object_array_add(arr, num) != 0) {
+            json_object_put(num);
+            bad = 1;
+        }
+    }
+    if (bad) {
+        json_object_put(arr);
+        return -1;
+    }
+    if (json_object_object_add(obj, key, arr) != 0) {
+        json_object_put(arr);
         return -1;
     }
     return 0;
@@ -144,18 +171,7 @@ static struct json_object *layout_json(const ft_study *s)
         bad |= put_num(o, "spacing", l->spacing);
         break;
     case FT_LAYOUT_BIPERIODIC:
-        arr = json_object_new_array();
-        bad |= put_obj(o, "spacings", arr);
-        for (int i = 0; !bad && i < 2; i++) {
-            char buf[40];
-            struct json_object *num;
-            ft__fmt_double(buf, sizeof buf, l->spacings[i]);
-            num = json_object_new_double_s(l->spacings[i], buf);
-            if (!num || json_object_array_add(arr, num) != 0) {
-                json_object_put(num);
-                bad = 1;
-            }
-        }
+        bad |= put_nums(o, "spacings", l->spacings, 2);
         break;
     case FT_LAYOUT_VSHAPED:
         bad |= put_num(o, "spacing", l->spacing) | put_num(o, "angle_deg", l->angle_deg) |
@@ -225,7 +241,7 @@ static struct json_object *position_json(const ft_position *p)
 
 static struct json_object *receptance_json(const ft_study_receptance *r)
 {
-    struct json_object *o = json_object_new_object(), *loads, *resp;
+    struct json_object *o = json_object_new_object(), *loads;
     int bad;
     if (!o)
         return NULL;
@@ -236,10 +252,7 @@ static struct json_object *receptance_json(const ft_study_receptance *r)
     bad |= put_obj(o, "load_at", loads);
     for (size_t i = 0; !bad && i < r->n_load; i++)
         bad |= json_object_array_add(loads, position_json(&r->load_at[i])) != 0;
-    resp = json_object_new_array();
-    bad |= put_obj(o, "response_at", resp);
-    for (size_t i = 0; !bad && i < r->n_resp; i++)
-        bad |= json_object_array_add(resp, json_object_new_double(r->response_at[i])) != 0;
+    bad |= put_nums(o, "response_at", r->response_at, r->n_resp);
     bad |= put_obj(o, "tdr_load_at", position_json(&r->tdr_load_at));
     if (bad) {
         json_object_put(o);
@@ -282,9 +295,8 @@ static struct json_object *time_domain_json(const ft_study_time_domain *t)
 {
     static const char *const kinds[] = {"smooth", "corrugation", "unimodal", "bimodal", "measured"};
     struct json_object *o = json_object_new_object(), *sp = json_object_new_object(),
-                       *vh = json_object_new_object(), *sf = json_object_new_object(),
-                       *hist = json_object_new_array();
-    int bad = !o || !sp || !vh || !sf || !hist;
+                       *vh = json_object_new_object(), *sf = json_object_new_object();
+    int bad = !o || !sp || !vh || !sf;
     if (!bad) {
         const ft_time_domain_surface *u = &t->surface;
         bad |= put_num(sp, "min", t->speeds.min) | put_num(sp, "max", t->speeds.max);
@@ -319,8 +331,6 @@ static struct json_object *time_domain_json(const ft_study_time_domain *t)
             bad |= put_num(sf, "depth2", u->depth2) | put_num(sf, "flank", u->flank);
         if (u->kind == FT_TD_SURFACE_MEASURED)
             bad |= put_str(sf, "file", t->profile_file) | put_num(sf, "offset", u->profile_offset);
-        for (size_t i = 0; i < t->n_history; i++)
-            bad |= json_object_array_add(hist, json_object_new_double(t->history[i])) != 0;
         bad |= put_obj(o, "speeds", sp);
         sp = NULL;
         bad |= put_obj(o, "vehicle", vh);
@@ -331,8 +341,7 @@ static struct json_object *time_domain_json(const ft_study_time_domain *t)
                | put_num(o, "f_max", t->f_max);
         if (t->damping_frequency > 0.0)
             bad |= put_num(o, "damping_frequency", t->damping_frequency);
-        bad |= put_obj(o, "history", hist);
-        hist = NULL;
+        bad |= put_nums(o, "history", t->history, t->n_history);
         if (t->settlement) {
             struct json_object *se = json_object_new_object();
             bad |= put_obj(o, "settlement", se);
@@ -344,7 +353,6 @@ static struct json_object *time_domain_json(const ft_study_time_domain *t)
     json_object_put(sp);
     json_object_put(vh);
     json_object_put(sf);
-    json_object_put(hist);
     if (bad) {
         json_object_put(o);
         return NULL;
@@ -401,14 +409,8 @@ static struct json_object *build(const ft_study *s)
                    | put_int(x, "points", (long long)s->crosscheck.points)
                    | put_num(x, "track_length", s->crosscheck.track_length)
                    | put_int(x, "n_cells", (long long)s->crosscheck.n_cells);
-        struct json_object *sp = bad ? NULL : json_object_new_array();
-        bad |= !sp;
-        for (size_t i = 0; !bad && i < s->crosscheck.n_speeds; i++)
-            bad |= json_object_array_add(sp, json_object_new_double(s->crosscheck.speeds_kmh[i])) != 0;
-        if (sp && !bad)
-            bad |= put_obj(x, "speeds", sp);
-        else
-            json_object_put(sp);
+        if (!bad)
+            bad |= put_nums(x, "speeds", s->crosscheck.speeds_kmh, s->crosscheck.n_speeds);
     }
     if (!bad && s->time_domain_enabled)
         bad |= put_obj(analyses, "time_domain", time_domain_json(&s->time_domain));
