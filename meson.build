@@ -12,7 +12,6 @@ fyaml_dep = dependency('libfyaml')
 jsonc_dep = dependency('json-c')
 lapacke_dep = dependency('lapacke')
 lapack_dep = dependency('lapack')
-blas_dep = dependency('openblas')
 gsl_dep = dependency('gsl')
 
 add_project_arguments('-D_XOPEN_SOURCE=700', language : 'c')
@@ -23,7 +22,7 @@ add_project_arguments(cc.get_supported_arguments('-fcx-fortran-rules'), language
 inc = include_directories('include', 'src')
 
 ft_sources = []
-ft_deps = [m_dep, fyaml_dep, jsonc_dep, lapacke_dep, lapack_dep, blas_dep, gsl_dep]
+ft_deps = [m_dep, fyaml_dep, jsonc_dep, lapacke_dep, lapack_dep, gsl_dep]
 
 conf = configuration_data()
 conf.set_quoted('FT_VERSION', meson.project_version())

@@ -1,7 +1,13 @@
 #!/bin/sh
 # Runs every shipped study through the CLI (no plots) and checks that each run exits 0 and
 # writes non-empty result tables whose every number is finite; one study also renders its
-# plots. Usage: run_studies.sh FLOQTRACK SOURCE_DIR
+# plots. Every table is then compared byte for byte with tests/cli/regression.sha256, the
+# SHA-256 of each CSV recorded before the library study runner (issue 9) replaced the CLI's own
+# analysis code: a refactor must not change a single digit. meson runs this test with glibc's
+# baseline (non-FMA) libm variants (GLIBC_TUNABLES in tests/cli/meson.build), whose results do
+# not depend on the CPU: the FMA variants of exp/sin/... round differently in the last bit.
+# To record new values after an intended change: REGRESSION_UPDATE=1 meson test run_studies.
+# Usage: run_studies.sh FLOQTRACK SOURCE_DIR
 set -u
 exe=$1
 src=$2
@@ -47,5 +53,21 @@ fi
 if ls "$tmp/classic" | grep -q '\.[A-Za-z0-9]\{6\}$'; then
     echo "FAIL temporary files left in $tmp/classic"
     fail=1
+fi
+# regression: every CSV byte-identical to the recorded SHA-256 (run.json holds timings: not compared)
+golden="$src/tests/cli/regression.sha256"
+(cd "$tmp" && for study in "$src"/studies/*.yaml; do
+    name=$(basename "$study" .yaml)
+    find "$name" -name '*.csv'
+done | sort | xargs sha256sum) >"$tmp/hashes"
+if [ "${REGRESSION_UPDATE:-0}" = 1 ]; then
+    cp "$tmp/hashes" "$golden"
+    echo "ok   regression values recorded in $golden"
+elif ! cmp -s "$tmp/hashes" "$golden"; then
+    echo "FAIL regression: tables differ from $golden (< recorded, > this run):"
+    diff "$golden" "$tmp/hashes" | grep '^[<>]'
+    fail=1
+else
+    echo "ok   regression: $(wc -l <"$golden") tables byte-identical to the recorded values"
 fi
 exit $fail

@@ -3,9 +3,9 @@
 # on their own (it reads the public headers only for tests/common/ft_test.h, its checks).
 # refharness.c: glue to the public API. Every other test compares the library.
 ref_math = static_library('ftrefmath', 'refmath.c',
-  dependencies : [m_dep, lapacke_dep, lapack_dep, blas_dep])
+  dependencies : [m_dep, lapacke_dep, lapack_dep])
 ref_math_dep = declare_dependency(link_with : ref_math,
-  dependencies : [m_dep, lapacke_dep, lapack_dep, blas_dep])
+  dependencies : [m_dep, lapacke_dep, lapack_dep])
 
 test('ref_self', executable('test_ref_self', 'test_ref_self.c', dependencies : ref_math_dep,
   include_directories : [test_common_inc, inc]), suite : 'reference')
