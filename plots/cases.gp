@@ -6,8 +6,8 @@
 # outfile (default dir/cases.<term>), title (optional, drawn verbatim).
 #
 # cases.csv: a column "case" (1, 2, ...), the swept values, then headline results; only the
-# columns named case, stop1_lo_hz and stop1_hi_hz are read, so the swept columns can be
-# anything. A case without a stopping band (stop1_hi_hz <= stop1_lo_hz, or empty) is skipped.
+# columns named case, bands.stop1_lo_hz and bands.stop1_hi_hz are read, so the swept columns can be
+# anything. A case without a stopping band (bands.stop1_hi_hz <= bands.stop1_lo_hz, or empty) is skipped.
 
 if (!exists("dir") || strlen(dir) == 0) dir = "."
 if (!exists("term") || strlen(term) == 0) term = "png"
@@ -33,7 +33,7 @@ set datafile columnheaders
 
 has_band(lo, hi) = (hi > lo) ? 1 : 0
 stats cases using "case" name "C" nooutput
-stats cases using (has_band(column("stop1_lo_hz"), column("stop1_hi_hz"))) name "S" nooutput
+stats cases using (has_band(column("bands.stop1_lo_hz"), column("bands.stop1_hi_hz"))) name "S" nooutput
 n_with_band = int(S_sum)
 
 if (strlen(title) > 0) { set title title noenhanced font "Sans,16" }
@@ -57,9 +57,9 @@ if (n_with_band == 0) {
     set autoscale y
     set offsets 0, 0, graph 0.12, graph 0.08
     plot cases using "case" \
-             :(has_band(column("stop1_lo_hz"), column("stop1_hi_hz")) ? \
-               (column("stop1_lo_hz") + column("stop1_hi_hz")) / 2 : NaN) \
-             :(0.3):((column("stop1_hi_hz") - column("stop1_lo_hz")) / 2) \
+             :(has_band(column("bands.stop1_lo_hz"), column("bands.stop1_hi_hz")) ? \
+               (column("bands.stop1_lo_hz") + column("bands.stop1_hi_hz")) / 2 : NaN) \
+             :(0.3):((column("bands.stop1_hi_hz") - column("bands.stop1_lo_hz")) / 2) \
              with boxxyerror fillcolor rgb "#9ecae1" title "first stopping band (f_{lo} to f_{hi})"
 }
 set output

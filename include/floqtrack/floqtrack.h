@@ -11,6 +11,10 @@
 #include "floqtrack/receptance.h"
 #include "floqtrack/moving_load.h"
 #include "floqtrack/moving_periodic.h"
+#include "floqtrack/moving_analysis.h"
+#include "floqtrack/time_domain.h"
+#include "floqtrack/time_domain_analysis.h"
+#include "floqtrack/run.h"
 
 #define FLOQTRACK_VERSION "0.1.0"
 

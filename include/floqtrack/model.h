@@ -140,6 +140,13 @@ ft_status ft_cell_validate(const ft_cell *cell, char *err, size_t errlen);
  * cell boundary), sorted ascending. Returns their number (at most max_spans written). */
 size_t ft_cell_span_lengths(const ft_cell *cell, double *spans, size_t max_spans);
 
+/* The continuous foundation (N/m^2) a cell stands for: its own for a continuous layout
+ * (returns 0), else the supports smeared over the period (returns 1): the static dynamic
+ * stiffness of every elastic support chain per metre of track, with the loss factor of its
+ * phase at omega -> 0; rigid supports are left out (a track of rigid supports has stiffness 0
+ * here). For the Mathews maps of a discrete layout (moving_analysis.h). */
+int ft_cell_equivalent_foundation(const ft_cell *cell, ft_spring *foundation);
+
 /* Pinned-pinned frequency (Hz) of mode n of a span of length L simply supported at both ends,
  * undamped rail: Euler-Bernoulli f = n^2 pi/(2 L^2) sqrt(EI/m); Rayleigh and Timoshenko from
  * their exact frequency equations with k = n pi / L (lower, bending root). */

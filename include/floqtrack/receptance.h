@@ -14,6 +14,7 @@
 
 #include "floqtrack/model.h"
 #include "floqtrack/status.h"
+#include "floqtrack/table.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -139,6 +140,26 @@ double ft_en15461_decay(const double *x, const double *a2, size_t n);
 ft_status ft_receptance_analyse(const ft_cell *cell, const ft_receptance_request *req,
                                 ft_receptance_result *result, char *err, size_t errlen);
 void ft_receptance_result_free(ft_receptance_result *result);
+
+/* The analysis's result tables, in output order; ft_receptance_table_name gives each file name:
+ * receptance.csv (f_hz,load_at,response_at,re_m_per_n,im_m_per_n,abs_m_per_n,phase_deg: one
+ * block per load and response, frequencies ascending), decay_rate.csv
+ * (f_hz,decay_db_per_m,wave_decay_db_per_m), tdr_third_octave.csv (f_hz,decay_db_per_m),
+ * resonances.csv (name,f_hz,abs_m_per_n,position), defect_modes.csv (mode,f_hz; NULL unless the
+ * request has defects). The request is the one the result was computed from (it labels the
+ * responses). The caller destroys the tables; on failure all are NULL. */
+enum {
+    FT_RECEPTANCE_TABLE_RECEPTANCE = 0,
+    FT_RECEPTANCE_TABLE_DECAY_RATE = 1,
+    FT_RECEPTANCE_TABLE_THIRD_OCTAVE = 2,
+    FT_RECEPTANCE_TABLE_RESONANCES = 3,
+    FT_RECEPTANCE_TABLE_DEFECT_MODES = 4,
+    FT_RECEPTANCE_N_TABLES = 5
+};
+const char *ft_receptance_table_name(int table);
+ft_status ft_receptance_tables(const ft_receptance_result *result,
+                               const ft_receptance_request *request,
+                               ft_table *tables[FT_RECEPTANCE_N_TABLES]);
 
 /* ---- layout comparison ------------------------------------------------------------------ */
 

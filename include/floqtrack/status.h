@@ -1,8 +1,16 @@
-/* floqtrack — status codes shared by every module.
+/* floqtrack — status codes and the one way to fail.
  *
- * Every library call that can fail returns an ft_status. Objects that carry state keep the
- * detailed text of their last error (see e.g. ft_bands_errmsg); ft_status_string gives the
- * generic text of a code. The library never prints and never exits.
+ * The rule, for every library call:
+ *   - A call that can fail returns an ft_status; FT_OK is success, anything else failure.
+ *   - A create or plan function ft_X_create(ft_X **out, ...) sets *out to a new object on
+ *     success; on failure it sets *out to NULL and frees everything it built: there is never a
+ *     half-built object to inspect or destroy.
+ *   - A failure leaves a one-line message for the calling thread (what failed, the offending
+ *     value and the rule it breaks): ft_errmsg() returns it, valid until the next failing call
+ *     on the same thread. ft_status_string gives the generic text of a code.
+ *   - The library never prints and never exits.
+ * Older per-object message functions (ft_bands_errmsg, ...) and (err, errlen) buffers still
+ * work and carry the same text; new code reads ft_errmsg().
  */
 #ifndef FLOQTRACK_STATUS_H
 #define FLOQTRACK_STATUS_H
@@ -23,6 +31,10 @@ typedef enum ft_status {
 
 /* Generic, static text for a status code ("ok", "invalid argument", ...). */
 const char *ft_status_string(ft_status status);
+
+/* The message of the last failure on the calling thread ("" if none yet). Thread-local storage
+ * owned by the library; copy it if it must outlive the next failing call. */
+const char *ft_errmsg(void);
 
 #ifdef __cplusplus
 }

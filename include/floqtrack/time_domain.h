@@ -32,6 +32,7 @@
 
 #include "floqtrack/model.h"
 #include "floqtrack/status.h"
+#include "floqtrack/table.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -411,6 +412,10 @@ typedef struct ft_crosscheck_result {
 ft_status ft_crosscheck_run(const ft_cell *cell, const ft_crosscheck_request *request,
                             ft_crosscheck_result *result, char *err, size_t errlen);
 void ft_crosscheck_result_free(ft_crosscheck_result *result);
+
+/* crosscheck.csv (check,position,f_hz,speed_kmh,frequency_domain,time_domain,rel_diff), one row
+ * per ft_crosscheck_row. The caller destroys the table; on failure *table is NULL. */
+ft_status ft_crosscheck_table(const ft_crosscheck_result *result, ft_table **table);
 
 /* The text of the plan's last error ("out of memory" for a NULL plan). */
 const char *ft_time_domain_errmsg(const ft_time_domain_plan *plan);

@@ -5,4 +5,6 @@ ft_sources += files(
   'poly.c',
   'plan.c',
   'periodic.c',
+  'analysis.c',
+  'moving_tables.c',
 )

@@ -114,6 +114,21 @@ ft_status ft_table_check_finite(const ft_table *table, char *err, size_t errlen)
 /* Write table as CSV to fd (no finiteness check; see ft_table_check_finite). */
 ft_status ft_table_emit_csv(int fd, const void *table, char *err, size_t errlen);
 
+/* ---- sets of tables (table.c), for the analyses' *_tables.c ------------------------------ */
+
+/* The columns of one result table. */
+typedef struct ft_table_columns {
+    size_t n_cols;
+    const char *const *names;
+    const ft_column_type *types;
+} ft_table_columns;
+
+/* Create n empty tables from their column specs; on failure none is left (all NULL). */
+ft_status ft__tables_create(ft_table **tables, const ft_table_columns *spec, size_t n);
+
+/* Destroy n tables and set them to NULL. */
+void ft__tables_destroy(ft_table **tables, size_t n);
+
 /* ---- number formatting (numfmt.c) -------------------------------------------------------- */
 
 enum { FT_FMT_DOUBLE_MAX = 32 };

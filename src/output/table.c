@@ -372,3 +372,23 @@ ft_status ft_table_write_csv(const ft_table *table, const char *path, char *err,
     free(tmp);
     return st;
 }
+
+ft_status ft__tables_create(ft_table **t, const ft_table_columns *spec, size_t n)
+{
+    ft_status st = FT_OK;
+    for (size_t i = 0; i < n; i++)
+        t[i] = NULL;
+    for (size_t i = 0; i < n && st == FT_OK; i++)
+        st = ft_table_create(&t[i], spec[i].n_cols, spec[i].names, spec[i].types);
+    if (st != FT_OK)
+        ft__tables_destroy(t, n);
+    return st;
+}
+
+void ft__tables_destroy(ft_table **t, size_t n)
+{
+    for (size_t i = 0; i < n; i++) {
+        ft_table_destroy(t[i]);
+        t[i] = NULL;
+    }
+}

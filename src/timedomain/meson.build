@@ -7,6 +7,9 @@ ft_sources += files(
   'plan.c',
   'run.c',
   'crosscheck.c',
+  'crosscheck_tables.c',
+  'analysis.c',
+  'td_tables.c',
 )
 # SuiteSparse 5 (Debian) ships no pkg-config file: headers in /usr/include/suitesparse.
 ft_deps += declare_dependency(

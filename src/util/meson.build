@@ -1,2 +1,2 @@
 # src/util: small helpers shared by every stage (qsort comparator, string copy, clock).
-ft_sources += files('util.c')
+ft_sources += files('util.c', 'error.c')

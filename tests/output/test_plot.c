@@ -192,8 +192,8 @@ int main(void)
     /* sweep summary */
     tu_mkdtemp(dir, sizeof dir, "cases");
     tu_path(path, sizeof path, dir, "cases.csv");
-    CHECK(tu_write_file(path, "case,support.pad.stiffness_n_per_m,cut_on_hz,stop1_lo_hz,"
-                              "stop1_hi_hz,pp1_hz\n"
+    CHECK(tu_write_file(path, "case,support.pad.stiffness_n_per_m,bands.cut_on_hz,"
+                              "bands.stop1_lo_hz,bands.stop1_hi_hz,track.pinned_pinned_hz\n"
                               "1,1e8,180,850,1020,1000\n"
                               "2,2e8,220,900,1080,1000\n"
                               "3,5e8,300,0,0,1000\n") == 0);

@@ -1,0 +1,87 @@
+/* floqtrack — the command-line tool: plots of the written tables and the headline figures on
+ * stdout. */
+#include <string.h>
+
+#include "cli/cli.h"
+#include "output/output.h"
+
+/* The gnuplot script drawn from each table (plots/<script>, images <base>.png and .svg). */
+static const struct {
+    const char *table, *script, *base;
+} plots[] = {
+    {"bands.csv", "dispersion.gp", "dispersion"},
+    {"receptance.csv", "receptance.gp", "receptance"},
+    {"decay_rate.csv", "decay_rate.gp", "decay_rate"},
+    {"regions.csv", "regions.gp", "regions"},
+    {"moving_response.csv", "moving_response.gp", "moving_response"},
+    {"contact_vs_speed.csv", "contact_vs_speed.gp", "contact_vs_speed"},
+    {"crosscheck.csv", "crosscheck.gp", "crosscheck"},
+    {"periodic_response.csv", "periodic_response.gp", "periodic_response"},
+    {"periodic_oscillating.csv", "periodic_oscillating.gp", "periodic_oscillating"},
+    {"moving_profile.csv", "moving_profile.gp", "moving_profile"},
+};
+
+/* 1 once gnuplot was found missing: said once, then no more plots are tried. */
+static int no_gnuplot;
+
+static void render(const char *script, const char *dir, const char *title, const char *base)
+{
+    char err[1024];
+    if (no_gnuplot)
+        return;
+    const ft_status st = ft_plot_render(script, dir, title, base, err, sizeof err);
+    if (st == FT_ERR_UNSUPPORTED)
+        no_gnuplot = 1;
+    if (st != FT_OK)
+        fprintf(stderr, "floqtrack: warning: no plot: %s\n", err);
+}
+
+void cli_render_case(const char *dir, const char *title, const ft_run *run)
+{
+    for (size_t i = 0; i < sizeof plots / sizeof plots[0]; i++)
+        if (ft_run_find_table(run, plots[i].table))
+            render(plots[i].script, dir, title, plots[i].base);
+    /* time histories: the script reads the table its title names */
+    for (size_t i = 0; i < ft_run_table_count(run); i++) {
+        const char *name;
+        ft_run_table(run, i, &name);
+        char base[80];
+        const size_t len = strlen(name);
+        if (strncmp(name, "history_", 8) != 0 || len < 5 || len - 4 >= sizeof base)
+            continue;
+        memcpy(base, name, len - 4);
+        base[len - 4] = '\0';
+        render("history.gp", dir, base, base);
+    }
+}
+
+void cli_render_summary(const char *dir, const ft_study_set *set)
+{
+    const char *title = set->n_cases ? set->cases[0].study.title : "";
+    /* the sweep plot draws the first stopping band of every case: a sweep that has none
+     * (no bands analysis) gets no plot */
+    int has_band = 0;
+    for (size_t c = 0; c < set->n_cases && !has_band; c++)
+        has_band = set->cases[c].study.bands_enabled;
+    if (set->is_sweep && has_band)
+        render("cases.gp", dir, title, "cases");
+    if (set->is_compare) {
+        render("comparison_receptance.gp", dir, title, "comparison_receptance");
+        render("comparison_decay.gp", dir, title, "comparison_decay");
+    }
+}
+
+void cli_print_case(const char *dir, const ft_study *study, const ft_run *run)
+{
+    printf("%s: %s\n", dir, study->title);
+    const ft_table *edges = ft_run_find_table(run, "band_edges.csv");
+    for (size_t i = 0; i < ft_table_rows(edges); i++)
+        printf("  %s band %9.3f - %9.3f Hz\n", ft_table_get_text(edges, i, 1),
+               ft_table_get_double(edges, i, 2), ft_table_get_double(edges, i, 3));
+    for (size_t i = 0; i < ft_run_figure_count(run); i++) {
+        const ft_figure *f = ft_run_figure(run, i);
+        /* the one-third octave decay rates are many: they are in tdr_third_octave.csv */
+        if (strncmp(f->name, "tdr.", 4) != 0 && strncmp(f->name, "layout.tdr_", 11) != 0)
+            printf("  %-36s %12.6g %s\n", f->name, f->value, strcmp(f->unit, "1") ? f->unit : "");
+    }
+}

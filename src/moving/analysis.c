@@ -1,0 +1,215 @@
+/* The moving-load analysis of a track (moving_analysis.h): the continuous maps on the layout's
+ * (or the equivalent) foundation, the deflection profiles, the constant load against speed and,
+ * on a discrete layout, the periodic track under the constant and the oscillating load. */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "floqtrack/moving_analysis.h"
+#include "util/error.h"
+
+/* Points of each deflection profile around the load, 20 m either side. */
+enum { PROFILE_N = 401 };
+
+/* Speed i of n evenly spaced from lo to hi (n = 1: lo). */
+static double grid_speed(double lo, double hi, size_t n, size_t i)
+{
+    return n > 1 ? lo + (hi - lo) * (double)i / (double)(n - 1) : lo;
+}
+
+void ft_moving_analysis_free(ft_moving_analysis *a)
+{
+    if (!a)
+        return;
+    ft_moving_continuous_result_free(&a->continuous);
+    free(a->profile_speed_m_s);
+    free(a->profile_xi_m);
+    free(a->profile_w_m);
+    free(a->constant_speed_m_s);
+    free(a->constant_abs_w_m);
+    ft_moving_periodic_result_free(&a->periodic);
+    ft_moving_periodic_result_free(&a->oscillating);
+    memset(a, 0, sizeof *a);
+}
+
+/* One periodic-track solve of the whole (V, f) grid of pr into *out; every point must have
+ * converged. what prefixes the message. */
+static ft_status periodic_solve(const ft_cell *cell, const ft_moving_periodic_request *pr,
+                                const char *what, ft_moving_periodic_result *out)
+{
+    char err[512];
+    ft_moving_periodic_plan *pp = NULL;
+    ft_status st = ft_moving_periodic_check_request(cell, pr, err, sizeof err);
+    if (st != FT_OK)
+        return ft__fail(st, "%s: %s", what, err);
+    st = ft_moving_periodic_plan_create(&pp, cell, pr);
+    if (st == FT_OK)
+        st = ft_moving_periodic_execute(pp, out);
+    if (st != FT_OK) {
+        ft__fail(st, "%s: %s", what, pp ? ft_moving_periodic_errmsg(pp) : ft_status_string(st));
+        ft_moving_periodic_plan_destroy(pp);
+        /* the plan's own refusals are the request's fault; anything else is numerical */
+        return st == FT_ERR_INVALID ? FT_ERR_INVALID : st == FT_ERR_NOMEM ? st : FT_ERR_NUMERIC;
+    }
+    ft_moving_periodic_plan_destroy(pp);
+    for (size_t i = 0; i < out->n_speeds * out->n_freq; i++) {
+        const ft_moving_periodic_point *q = &out->points[i];
+        if (!q->converged)
+            return ft__fail(FT_ERR_NUMERIC, "%s: the quadrature did not converge at %g m/s, %g Hz "
+                            "(estimated error %.3g of |w|)", what, q->speed_m_s, q->f_hz,
+                            q->quad_error_m / cabs(q->mean_m));
+    }
+    return FT_OK;
+}
+
+/* The continuous maps: regions, boundaries, critical speeds and (damped) the response map. */
+static ft_status continuous_maps(const ft_cell *cell, const ft_moving_analysis_request *m,
+                                 int damped, ft_moving_analysis *a)
+{
+    char err[512];
+    ft_moving_request rq = {.speed_min_m_s = m->speed_min_m_s, .speed_max_m_s = m->speed_max_m_s,
+                            .n_speeds = m->speed_points, .f_min_hz = m->f_min_hz,
+                            .f_max_hz = m->f_max_hz, .n_freq = m->f_points,
+                            .force_n = m->force_n};
+    rq.outputs = FT_MOVING_OUT_REGIONS | FT_MOVING_OUT_BOUNDARIES | FT_MOVING_OUT_CRITICAL
+                 | (damped ? FT_MOVING_OUT_RESPONSE : 0u);
+    ft_moving_continuous_plan *plan = NULL;
+    ft_status st = ft_moving_continuous_plan_create(&plan, &cell->rail, &a->foundation, &rq);
+    if (st == FT_ERR_INVALID) {
+        ft_moving_continuous_check_request(&cell->rail, &a->foundation, &rq, err, sizeof err);
+        return ft__fail(FT_ERR_INVALID, "moving_load: %s", err);
+    }
+    if (st == FT_OK)
+        st = ft_moving_continuous_execute(plan, &a->continuous);
+    if (st != FT_OK) {
+        ft__fail(st, "moving_load: %s",
+                 plan ? ft_moving_continuous_errmsg(plan) : ft_status_string(st));
+        ft_moving_continuous_plan_destroy(plan);
+        return st == FT_ERR_NOMEM || st == FT_ERR_NUMERIC ? st : FT_ERR_INVALID;
+    }
+    ft_moving_continuous_plan_destroy(plan);
+    return FT_OK;
+}
+
+/* The deflection profile around the load under F0 (or F at the lowest frequency) at the
+ * lowest, middle and highest speed, 20 m either side. */
+static ft_status profiles(const ft_cell *cell, const ft_moving_analysis_request *m,
+                          ft_moving_analysis *a)
+{
+    const double vs[3] = {m->speed_min_m_s, 0.5 * (m->speed_min_m_s + m->speed_max_m_s),
+                          m->speed_max_m_s};
+    const double force = m->force_constant_n > 0.0 ? m->force_constant_n : m->force_n;
+    const double f0 = m->force_constant_n > 0.0 ? 0.0 : m->f_min_hz;
+    a->profile_speed_m_s = malloc(3 * PROFILE_N * sizeof *a->profile_speed_m_s);
+    a->profile_xi_m = malloc(3 * PROFILE_N * sizeof *a->profile_xi_m);
+    a->profile_w_m = malloc(3 * PROFILE_N * sizeof *a->profile_w_m);
+    if (!a->profile_speed_m_s || !a->profile_xi_m || !a->profile_w_m)
+        return ft__fail(FT_ERR_NOMEM, "moving_load: out of memory");
+    for (int k = 0; k < 3; k++) {
+        double *xi = a->profile_xi_m + k * PROFILE_N;
+        for (int j = 0; j < PROFILE_N; j++) {
+            xi[j] = -20.0 + 40.0 * j / (PROFILE_N - 1);
+            a->profile_speed_m_s[k * PROFILE_N + j] = vs[k];
+        }
+        const ft_status st = ft_moving_continuous_response(&cell->rail, &a->foundation, vs[k],
+                                                           f0, force, xi, PROFILE_N,
+                                                           a->profile_w_m + k * PROFILE_N);
+        if (st != FT_OK)
+            return ft__fail(FT_ERR_NUMERIC, "moving_load: profile at %g m/s: %s", vs[k],
+                            ft_status_string(st));
+    }
+    a->n_profile = 3 * PROFILE_N;
+    return FT_OK;
+}
+
+/* The periodic track itself under the constant load F0 (or 1 N): the displacement under the
+ * load over a sleeper passage, against speed, and its resonances; then, with
+ * periodic_oscillating, under the oscillating load F (or 1 N) at every frequency f > 0 of the
+ * grid (f = 0 is the constant load again, scaled). */
+static ft_status periodic_track(const ft_cell *cell, const ft_moving_analysis_request *m,
+                                ft_moving_analysis *a)
+{
+    double *v = malloc((m->speed_points ? m->speed_points : 1) * sizeof *v);
+    double *f = malloc((m->f_points ? m->f_points : 1) * sizeof *f);
+    if (!v || !f) {
+        free(v);
+        free(f);
+        return ft__fail(FT_ERR_NOMEM, "moving_load: out of memory");
+    }
+    for (size_t i = 0; i < m->speed_points; i++)
+        v[i] = grid_speed(m->speed_min_m_s, m->speed_max_m_s, m->speed_points, i);
+    size_t nf = 0;
+    for (size_t i = 0; i < m->f_points; i++) {
+        const double fi = m->f_points == 1 ? m->f_min_hz
+                          : i + 1 == m->f_points
+                              ? m->f_max_hz
+                              : m->f_min_hz + (m->f_max_hz - m->f_min_hz) * (double)i
+                                                  / (double)(m->f_points - 1);
+        if (fi > 0.0 && m->periodic_oscillating)
+            f[nf++] = fi;
+    }
+    a->periodic_force_n = m->force_constant_n > 0.0 ? m->force_constant_n : 1.0;
+    ft_moving_periodic_request pr = {.speeds_m_s = v, .n_speeds = m->speed_points,
+                                     .force_n = a->periodic_force_n};
+    ft_status st = periodic_solve(cell, &pr, "moving_load (periodic track)", &a->periodic);
+    a->has_periodic = st == FT_OK;
+    if (st == FT_OK && nf > 0) {
+        pr.f_hz = f;
+        pr.n_freq = nf;
+        a->oscillating_force_n = pr.force_n = m->force_n > 0.0 ? m->force_n : 1.0;
+        st = periodic_solve(cell, &pr, "moving_load (periodic track, oscillating load)",
+                            &a->oscillating);
+        a->has_oscillating = st == FT_OK;
+    }
+    free(v);
+    free(f);
+    return st;
+}
+
+/* |w| under the constant load F0 against speed (damped track). */
+static ft_status constant_load(const ft_cell *cell, const ft_moving_analysis_request *m,
+                               ft_moving_analysis *a)
+{
+    const size_t n = m->speed_points;
+    a->constant_speed_m_s = malloc((n ? n : 1) * sizeof *a->constant_speed_m_s);
+    a->constant_abs_w_m = malloc((n ? n : 1) * sizeof *a->constant_abs_w_m);
+    if (!a->constant_speed_m_s || !a->constant_abs_w_m)
+        return ft__fail(FT_ERR_NOMEM, "moving_load: out of memory");
+    for (size_t i = 0; i < n; i++) {
+        const double v = grid_speed(m->speed_min_m_s, m->speed_max_m_s, n, i);
+        const double xi = 0.0;
+        double complex w;
+        const ft_status st = ft_moving_continuous_response(&cell->rail, &a->foundation, v, 0.0,
+                                                           m->force_constant_n, &xi, 1, &w);
+        if (st != FT_OK)
+            return ft__fail(FT_ERR_NUMERIC, "moving_load: constant load at %g m/s: %s", v,
+                            ft_status_string(st));
+        a->constant_speed_m_s[i] = v;
+        a->constant_abs_w_m[i] = cabs(w);
+    }
+    a->n_constant = n;
+    return FT_OK;
+}
+
+ft_status ft_moving_analyse(const ft_cell *cell, const ft_moving_analysis_request *m,
+                            ft_moving_analysis *a)
+{
+    memset(a, 0, sizeof *a);
+    ft__error_clear();
+    a->equivalent = ft_cell_equivalent_foundation(cell, &a->foundation);
+    if (!(a->foundation.stiffness > 0.0))
+        return ft__fail(FT_ERR_INVALID, "moving_load: the track has no elastic support to smear "
+                                        "into a foundation (rigid supports)");
+    const int damped = a->foundation.loss_factor > 0.0 || a->foundation.damping > 0.0
+                       || cell->rail.loss_factor > 0.0;
+    ft_status st = continuous_maps(cell, m, damped, a);
+    if (st == FT_OK && damped)
+        st = profiles(cell, m, a);
+    if (st == FT_OK && a->equivalent)
+        st = periodic_track(cell, m, a);
+    if (st == FT_OK && m->force_constant_n > 0.0 && damped)
+        st = constant_load(cell, m, a);
+    if (st != FT_OK)
+        ft_moving_analysis_free(a);
+    return st;
+}

@@ -1,0 +1,62 @@
+/* floqtrack — the study runner, internal interface (include/floqtrack/run.h). */
+#ifndef FT_RUN_RUN_INTERNAL_H
+#define FT_RUN_RUN_INTERNAL_H
+
+#include <json-c/json.h>
+
+#include "floqtrack/floqtrack.h"
+
+typedef struct ft_run_entry {
+    char name[80];
+    ft_table *table;             /* NULL: a streamed history */
+} ft_run_entry;
+
+struct ft_run {
+    size_t n_tables, cap_tables;
+    ft_run_entry *tables;
+    size_t n_figures, cap_figures;
+    ft_figure *figures;
+    double *figure_keys;         /* order within a catalogue pattern (band frequency)  */
+    struct json_object *json;    /* the analyses' run-record sections                */
+    char *json_text;             /* its text, made on first request                  */
+    int has_metrics;
+    ft_layout_metrics metrics;   /* with ft_run_options.layout_metrics              */
+};
+
+/* Append a table (taken over: destroyed with the run, also on failure). */
+ft_status ft__run_add_table(ft_run *run, const char *name, ft_table *table);
+
+/* Append a figure named name (unit and meaning from the catalogue entry pattern); a value that
+ * is not finite is not a figure and is left out. */
+ft_status ft__run_add_figure(ft_run *run, const char *pattern, const char *name, double value);
+/* The same for one of several figures of a pattern, ordered by key (e.g. the band frequency). */
+ft_status ft__run_add_keyed_figure(ft_run *run, const char *pattern, const char *name, double key,
+                                   double value);
+
+/* The catalogue rank of a figure (its entry's index) and its key. */
+size_t ft__figure_rank(const ft_figure *figure);
+
+/* Put the figures in catalogue order (stable within a pattern). */
+void ft__run_sort_figures(ft_run *run);
+
+/* The figures of each analysis (figures.c). */
+ft_status ft__figures_track(ft_run *run, const ft_cell *cell);
+ft_status ft__figures_bands(ft_run *run, const ft_cell *cell, const ft_bands_result *bands);
+ft_status ft__figures_receptance(ft_run *run, const ft_receptance_result *rec);
+ft_status ft__figures_layout(ft_run *run, const ft_layout_metrics *metrics);
+ft_status ft__figures_moving(ft_run *run, const ft_moving_analysis *moving);
+ft_status ft__figures_time_domain(ft_run *run, const ft_time_domain_analysis *td);
+ft_status ft__figures_crosscheck(ft_run *run, const ft_crosscheck_result *cross);
+
+/* The run-record sections of each analysis (run_json.c). */
+struct json_object *ft__json_bands(const ft_bands_result *bands);
+struct json_object *ft__json_receptance(const ft_receptance_result *rec);
+struct json_object *ft__json_moving(const ft_moving_analysis *moving);
+struct json_object *ft__json_crosscheck(const ft_crosscheck_result *cross);
+struct json_object *ft__json_time_domain(const ft_time_domain_analysis *td);
+struct json_object *ft__json_contact(const ft_study_time_domain *td);
+struct json_object *ft__json_figures(const ft_run *run);
+/* A double as its shortest exact text (0.6, not 0.59999999999999998). */
+struct json_object *ft__json_number(double v);
+
+#endif

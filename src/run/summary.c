@@ -1,0 +1,244 @@
+/* The tables of a whole sweep or comparison, built from the cases' figures (run.h:
+ * ft_run_summary_tables). */
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "output/output.h"
+#include "run/run_internal.h"
+#include "util/error.h"
+
+/* One column of a figure table: a figure name some case has, its catalogue rank and key. */
+typedef struct figure_column {
+    const char *name;
+    size_t rank;
+    double key;
+} figure_column;
+
+static int column_order(const void *a, const void *b)
+{
+    const figure_column *x = a, *y = b;
+    if (x->rank != y->rank)
+        return x->rank < y->rank ? -1 : 1;
+    return (x->key > y->key) - (x->key < y->key);
+}
+
+/* The union of the cases' figure names, in catalogue order (and by key within a pattern, e.g.
+ * the one-third octave bands by frequency). */
+static ft_status figure_columns(ft_run *const *runs, size_t n_runs, const char ***names,
+                                size_t *n)
+{
+    size_t cap = 0, k = 0;
+    *names = NULL;
+    *n = 0;
+    for (size_t c = 0; c < n_runs; c++)
+        cap += runs[c]->n_figures;
+    figure_column *cols = malloc((cap ? cap : 1) * sizeof *cols);
+    const char **out = malloc((cap ? cap : 1) * sizeof *out);
+    if (!cols || !out) {
+        free(cols);
+        free(out);
+        return ft__fail(FT_ERR_NOMEM, "out of memory");
+    }
+    for (size_t c = 0; c < n_runs; c++)
+        for (size_t i = 0; i < runs[c]->n_figures; i++) {
+            const ft_figure *f = &runs[c]->figures[i];
+            size_t j = 0;
+            while (j < k && strcmp(cols[j].name, f->name) != 0)
+                j++;
+            if (j == k)
+                cols[k++] = (figure_column){f->name, ft__figure_rank(f), runs[c]->figure_keys[i]};
+        }
+    qsort(cols, k, sizeof *cols, column_order);
+    for (size_t j = 0; j < k; j++)
+        out[j] = cols[j].name;
+    free(cols);
+    *names = out;
+    *n = k;
+    return FT_OK;
+}
+
+/* A figure as table text ("%.17g", as every CSV number); "" where the case lacks it. */
+static const char *figure_text(const ft_run *run, const char *name, char *buf)
+{
+    const ft_figure *f = ft_run_find_figure(run, name);
+    if (!f)
+        return "";
+    buf[ft_fmt_double17(f->value, buf)] = '\0';
+    return buf;
+}
+
+/* One table: the leading text columns lead[0..n_lead) of every case, then its figures. */
+static ft_status figure_table(ft_run *const *runs, size_t n_runs, size_t n_lead,
+                              const char *const *lead_names, const ft_column_type *lead_types,
+                              const char *const *(*lead)(size_t c, void *u, long *iv), void *u,
+                              ft_table **out)
+{
+    const char **fig = NULL;
+    size_t nf = 0;
+    ft_status st = figure_columns(runs, n_runs, &fig, &nf);
+    const size_t nc = n_lead + nf;
+    const char **names = calloc(nc ? nc : 1, sizeof *names);
+    ft_column_type *types = calloc(nc ? nc : 1, sizeof *types);
+    const char **sv = calloc(nc ? nc : 1, sizeof *sv);
+    char (*buf)[FT_FMT_DOUBLE_MAX] = calloc(nf ? nf : 1, sizeof *buf);
+    long *iv = calloc(nc ? nc : 1, sizeof *iv);
+    if (st == FT_OK && (!names || !types || !sv || !buf || !iv))
+        st = ft__fail(FT_ERR_NOMEM, "out of memory");
+    for (size_t i = 0; st == FT_OK && i < nc; i++) {
+        names[i] = i < n_lead ? lead_names[i] : fig[i - n_lead];
+        types[i] = i < n_lead ? lead_types[i] : FT_COL_TEXT;
+    }
+    if (st == FT_OK)
+        st = ft_table_create(out, nc, names, types);
+    for (size_t c = 0; st == FT_OK && c < n_runs; c++) {
+        const char *const *lv = lead(c, u, iv);
+        for (size_t i = 0; i < n_lead; i++)
+            sv[i] = lv[i];
+        for (size_t i = 0; i < nf; i++)
+            sv[n_lead + i] = figure_text(runs[c], fig[i], buf[i]);
+        st = ft_table_add_row(*out, NULL, iv, sv);
+    }
+    if (st != FT_OK && *out) {
+        ft_table_destroy(*out);
+        *out = NULL;
+    }
+    free(fig);
+    free(names);
+    free(types);
+    free(sv);
+    free(buf);
+    free(iv);
+    return st;
+}
+
+/* cases.csv: case number, the swept values as written. */
+typedef struct sweep_lead {
+    const ft_study_set *set;
+    const char **values;
+} sweep_lead;
+
+static const char *const *sweep_values(size_t c, void *u, long *iv)
+{
+    sweep_lead *s = u;
+    const ft_study_case *sc = &s->set->cases[c];
+    iv[0] = (long)c + 1;
+    s->values[0] = NULL;
+    for (size_t k = 0; k < sc->n_swept; k++)
+        s->values[1 + k] = sc->swept_values[k];
+    return s->values;
+}
+
+/* comparison.csv: variant name, its changes "path=value; ...". */
+typedef struct compare_lead {
+    const ft_study_set *set;
+    char changes[1024];
+    const char *values[2];
+} compare_lead;
+
+static const char *const *compare_values(size_t c, void *u, long *iv)
+{
+    compare_lead *s = u;
+    const ft_study_case *sc = &s->set->cases[c];
+    size_t used = 0;
+    s->changes[0] = '\0';
+    for (size_t k = 0; k < sc->n_swept && used < sizeof s->changes; k++)
+        used += (size_t)snprintf(s->changes + used, sizeof s->changes - used, "%s%s=%s",
+                                 k ? "; " : "", sc->swept_paths[k], sc->swept_values[k]);
+    iv[0] = 0;
+    s->values[0] = sc->name;
+    s->values[1] = s->changes;
+    return s->values;
+}
+
+/* comparison_receptance.csv and comparison_decay.csv from the layout metrics. */
+static ft_status metrics_tables(const ft_study_set *set, ft_run *const *runs, ft_table **tr,
+                                ft_table **td)
+{
+    static const char *const rn[] = {"variant", "f_hz", "load_at", "abs_m_per_n"};
+    static const ft_column_type rt[] = {FT_COL_TEXT, FT_COL_DOUBLE, FT_COL_TEXT, FT_COL_DOUBLE};
+    static const char *const dn[] = {"variant", "f_hz", "decay_db_per_m"};
+    static const ft_column_type dt[] = {FT_COL_TEXT, FT_COL_DOUBLE, FT_COL_DOUBLE};
+    ft_table *t[2];
+    const ft_table_columns spec[2] = {{4, rn, rt}, {3, dn, dt}};
+    ft_status st = ft__tables_create(t, spec, 2);
+    for (size_t c = 0; st == FT_OK && c < set->n_cases; c++) {
+        if (!runs[c]->has_metrics)
+            return ft__fail(FT_ERR_INVALID, "comparison: variant %s was run without the layout "
+                            "metrics", set->cases[c].name);
+        const char *name = set->cases[c].name;
+        const ft_receptance_result *r = &runs[c]->metrics.rec;
+        for (size_t l = 0; st == FT_OK && l < r->n_load; l++)
+            for (size_t k = 0; st == FT_OK && k < r->n_freq; k++) {
+                const double dv[] = {0, r->f_hz[k], 0,
+                                     cabs(r->alpha[(k * r->n_load + l) * r->n_resp])};
+                const char *const s2[] = {name, NULL, r->load_labels[l], NULL};
+                st = ft_table_add_row(t[0], dv, NULL, s2);
+            }
+        for (size_t k = 0; st == FT_OK && k < r->n_third; k++) {
+            const double dv[] = {0, r->third_f_hz[k], r->third_db_per_m[k]};
+            const char *const s3[] = {name, NULL, NULL};
+            st = ft_table_add_row(t[1], dv, NULL, s3);
+        }
+    }
+    if (st != FT_OK) {
+        ft__tables_destroy(t, 2);
+        return ft__fail_status(st);
+    }
+    *tr = t[0];
+    *td = t[1];
+    return FT_OK;
+}
+
+ft_status ft_run_summary_tables(const ft_study_set *set, ft_run *const *runs, size_t *n,
+                                const char **names, ft_table **tables)
+{
+    *n = 0;
+    ft__error_clear();
+    if (!set || set->n_cases == 0 || (!set->is_sweep && !set->is_compare))
+        return FT_OK;
+    ft_status st;
+    if (set->is_compare) {
+        static const char *const ln[] = {"variant", "changes"};
+        static const ft_column_type lt[] = {FT_COL_TEXT, FT_COL_TEXT};
+        compare_lead lead = {.set = set};
+        st = figure_table(runs, set->n_cases, 2, ln, lt, compare_values, &lead, &tables[0]);
+        if (st == FT_OK)
+            st = metrics_tables(set, runs, &tables[1], &tables[2]);
+        if (st != FT_OK) {
+            ft_table_destroy(tables[0]);
+            return ft__fail_status(st);
+        }
+        names[0] = "comparison.csv";
+        names[1] = "comparison_receptance.csv";
+        names[2] = "comparison_decay.csv";
+        *n = 3;
+        return FT_OK;
+    }
+    const size_t ns = set->cases[0].n_swept;
+    const char **ln = calloc(1 + ns, sizeof *ln);
+    ft_column_type *lt = calloc(1 + ns, sizeof *lt);
+    const char **values = calloc(1 + ns, sizeof *values);
+    if (!ln || !lt || !values) {
+        free(ln);
+        free(lt);
+        free(values);
+        return ft__fail(FT_ERR_NOMEM, "out of memory");
+    }
+    ln[0] = "case";
+    lt[0] = FT_COL_INT;
+    for (size_t k = 0; k < ns; k++) {
+        ln[1 + k] = set->cases[0].swept_paths[k];
+        lt[1 + k] = FT_COL_TEXT;
+    }
+    sweep_lead lead = {set, values};
+    st = figure_table(runs, set->n_cases, 1 + ns, ln, lt, sweep_values, &lead, &tables[0]);
+    free(ln);
+    free(lt);
+    free(values);
+    if (st != FT_OK)
+        return ft__fail_status(st);
+    names[0] = "cases.csv";
+    *n = 1;
+    return FT_OK;
+}

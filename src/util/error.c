@@ -1,0 +1,33 @@
+/* The library's one error channel (src/util/error.h, include/floqtrack/status.h). */
+#include "util/error.h"
+
+#include <stdio.h>
+
+/* 1 kB: a message names the key, the value and the rule it breaks, never a whole data file. */
+static _Thread_local char last_message[1024];
+
+ft_status ft__vfail(ft_status st, const char *fmt, va_list ap)
+{
+    vsnprintf(last_message, sizeof last_message, fmt, ap);
+    return st;
+}
+
+ft_status ft__fail(ft_status st, const char *fmt, ...)
+{
+    va_list ap;
+    va_start(ap, fmt);
+    ft__vfail(st, fmt, ap);
+    va_end(ap);
+    return st;
+}
+
+ft_status ft__fail_status(ft_status st)
+{
+    if (last_message[0] == '\0')
+        snprintf(last_message, sizeof last_message, "%s", ft_status_string(st));
+    return st;
+}
+
+void ft__error_clear(void) { last_message[0] = '\0'; }
+
+const char *ft_errmsg(void) { return last_message; }

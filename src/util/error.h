@@ -1,0 +1,31 @@
+/* The library's one error channel, internal side (include/floqtrack/status.h states the rule).
+ *
+ * A failing library call records a one-line message for the calling thread with ft__fail and
+ * returns the status; ft_errmsg() reads it. Thread-local, so concurrent plans on different
+ * threads (the time domain's speed sweep, a parallel study) keep their own messages.
+ */
+#ifndef FT_UTIL_ERROR_H
+#define FT_UTIL_ERROR_H
+
+#include <stdarg.h>
+
+#include "floqtrack/status.h"
+
+/* Record the message (printf format) for this thread and return st. */
+ft_status ft__fail(ft_status st, const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 2, 3)))
+#endif
+    ;
+
+/* The same with a va_list. */
+ft_status ft__vfail(ft_status st, const char *fmt, va_list ap);
+
+/* Record st with its generic text (ft_status_string) unless a message was recorded since the
+ * last ft__error_clear: for failures deep inside (out of memory) that have nothing to add. */
+ft_status ft__fail_status(ft_status st);
+
+/* Forget this thread's message (at the start of a public call that may set it). */
+void ft__error_clear(void);
+
+#endif
