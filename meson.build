@@ -51,6 +51,7 @@ pkg.generate(libfloqtrack,
   requires_private : ['libfyaml', 'json-c', 'lapacke', 'gsl'])
 
 subdir('src/cli')
+subdir('examples')
 # tests/common/ft_test.h: the check/report helpers and the standard track of tests and benchmarks.
 test_common_inc = include_directories('tests/common')
 subdir('tests')

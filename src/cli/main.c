@@ -25,7 +25,7 @@ static void usage(FILE *f)
           "run      computes every analysis of the study and writes its tables (CSV), run.json\n"
           "         and plots into OUTDIR (a sweep writes OUTDIR/case-NNN/ and OUTDIR/cases.csv)\n"
           "check    validates the study and prints what it describes, writes nothing\n"
-          "figures  lists every headline figure (name, unit, analysis, meaning)\n"
+          "figures  lists every headline figure (name, unit, analysis, meaning) as a Markdown table\n"
           "\n"
           "--set key.path=value  override a study key (value in YAML), e.g. --set layout.spacing=0.65\n"
           "--no-plot             do not render plots (batch runs)\n"
@@ -167,9 +167,10 @@ static int command_figures(void)
 {
     size_t n;
     const ft_figure_entry *e = ft_figure_catalogue(&n);
-    printf("figure,unit,analysis,meaning\n");
+    /* a Markdown table: docs/figures.md holds exactly this (tests/cli/figures_doc.sh) */
+    printf("| figure | unit | analysis | meaning |\n| --- | --- | --- | --- |\n");
     for (size_t i = 0; i < n; i++)
-        printf("%s,%s,%s,\"%s\"\n", e[i].pattern, e[i].unit, e[i].analysis, e[i].meaning);
+        printf("| `%s` | %s | %s | %s |\n", e[i].pattern, e[i].unit, e[i].analysis, e[i].meaning);
     return 0;
 }
 

@@ -7,10 +7,13 @@
 # baseline (non-FMA) libm variants (GLIBC_TUNABLES in tests/cli/meson.build), whose results do
 # not depend on the CPU: the FMA variants of exp/sin/... round differently in the last bit.
 # To record new values after an intended change: REGRESSION_UPDATE=1 meson test run_studies.
-# Usage: run_studies.sh FLOQTRACK SOURCE_DIR
+# The same studies then run through the library alone (examples/run_study.c: ft_study_load,
+# ft_run_case, ft_table_write_csv; no CLI), whose tables must match the same values.
+# Usage: run_studies.sh FLOQTRACK SOURCE_DIR RUN_STUDY
 set -u
 exe=$1
 src=$2
+lib=$3
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 fail=0
@@ -56,10 +59,12 @@ if ls "$tmp/classic" | grep -q '\.[A-Za-z0-9]\{6\}$'; then
 fi
 # regression: every CSV byte-identical to the recorded SHA-256 (run.json holds timings: not compared)
 golden="$src/tests/cli/regression.sha256"
-(cd "$tmp" && for study in "$src"/studies/*.yaml; do
-    name=$(basename "$study" .yaml)
-    find "$name" -name '*.csv'
-done | sort | xargs sha256sum) >"$tmp/hashes"
+hashes() { # folder holding one output folder per study -> "sha256  study/file" lines
+    (cd "$1" && for study in "$src"/studies/*.yaml; do
+        find "$(basename "$study" .yaml)" -name '*.csv'
+    done | sort | xargs sha256sum)
+}
+hashes "$tmp" >"$tmp/hashes"
 if [ "${REGRESSION_UPDATE:-0}" = 1 ]; then
     cp "$tmp/hashes" "$golden"
     echo "ok   regression values recorded in $golden"
@@ -69,5 +74,19 @@ elif ! cmp -s "$tmp/hashes" "$golden"; then
     fail=1
 else
     echo "ok   regression: $(wc -l <"$golden") tables byte-identical to the recorded values"
+fi
+# the library alone: every study through ft_run_case, the same tables
+mkdir "$tmp/lib"
+for study in "$src"/studies/*.yaml; do
+    name=$(basename "$study" .yaml)
+    "$lib" "$study" "$tmp/lib/$name" 2>"$tmp/err" || { echo "FAIL $name through the library: $(cat "$tmp/err")"; fail=1; }
+done
+hashes "$tmp/lib" >"$tmp/lib-hashes"
+if ! cmp -s "$tmp/lib-hashes" "$golden"; then
+    echo "FAIL library runner: tables differ from $golden (< recorded, > this run):"
+    diff "$golden" "$tmp/lib-hashes" | grep '^[<>]'
+    fail=1
+else
+    echo "ok   library runner: the same $(wc -l <"$golden") tables through ft_run_case alone"
 fi
 exit $fail

@@ -1,0 +1,2 @@
+# Example programs on the public API only (also used by the tests: tests/cli).
+run_study_exe = executable('run_study', 'run_study.c', dependencies : floqtrack_dep)
