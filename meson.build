@@ -48,7 +48,7 @@ install_subdir('plots', install_dir : get_option('datadir') / 'floqtrack')
 pkg = import('pkgconfig')
 pkg.generate(libfloqtrack,
   description : 'Floquet analysis of periodically supported railway track',
-  requires_private : ['libfyaml', 'json-c', 'lapacke', 'gsl'])
+  requires_private : ['libfyaml', 'json-c', 'lapacke', 'gsl', 'nlopt'])
 
 subdir('src/cli')
 subdir('examples')

@@ -15,6 +15,7 @@
 #include "floqtrack/time_domain.h"
 #include "floqtrack/time_domain_analysis.h"
 #include "floqtrack/run.h"
+#include "floqtrack/optimise.h"
 
 #define FLOQTRACK_VERSION "0.1.0"
 

@@ -137,6 +137,13 @@ size_t ft_en15461_positions(const double **spacings);
  * rail position n stands for (half-way to its neighbours). */
 double ft_en15461_decay(const double *x, const double *a2, size_t n);
 
+/* The EN 15461 decay rate (dB/m) in the one-third octave bands of centres fc[0..n) (Hz):
+ * |A_n|^2 at the 29 positions averaged over 32 frequencies evenly spread in each band
+ * [fc 10^-0.05, fc 10^0.05], the excitation tdr_load_offset from a support (m; < 0: mid-span),
+ * the regular track. The message of a failure is in ft_errmsg(). */
+ft_status ft_en15461_bands(const ft_cell *cell, double tdr_load_offset, const double *fc,
+                           size_t n, double *db_per_m);
+
 ft_status ft_receptance_analyse(const ft_cell *cell, const ft_receptance_request *req,
                                 ft_receptance_result *result, char *err, size_t errlen);
 void ft_receptance_result_free(ft_receptance_result *result);

@@ -1,1 +1,1 @@
-ft_sources += files('analysis.c', 'compare.c', 'receptance_tables.c')
+ft_sources += files('analysis.c', 'compare.c', 'receptance_tables.c', 'decay_bands.c')

@@ -1,0 +1,7 @@
+# tests/optimise — design optimisation and calibration against known optima (NLopt).
+test('optimise', executable('test_optimise', 'test_optimise.c',
+  dependencies : [floqtrack_dep], include_directories : test_common_inc),
+  args : [meson.project_source_root() / 'studies'], suite : 'optimise', timeout : 120)
+test('fit', executable('test_fit', 'test_fit.c',
+  dependencies : [floqtrack_dep], include_directories : test_common_inc),
+  args : [meson.project_source_root() / 'studies'], suite : 'optimise', timeout : 300)
