@@ -183,8 +183,9 @@ ft_status ft_optimise(const ft_optimise_spec *spec, const ft_study_source *sourc
                       ft_optimise_result *result);
 void ft_optimise_result_free(ft_optimise_result *result);
 
-/* optimise_history.csv: evaluation, phase, the variables (by key path), the objective (by
- * probe name), the constrained values, feasible. */
+/* optimise_history.csv: evaluation, phase (0 global, 1.. the local searches), the variables (by
+ * key path), objective, best_objective (the best feasible so far), the constrained values
+ * (constraintK_<name>), feasible (1/0); undefined values empty. */
 ft_status ft_optimise_history_table(const ft_optimise_spec *spec,
                                     const ft_optimise_result *result, ft_table **table);
 
@@ -249,8 +250,9 @@ ft_status ft_fit(const ft_fit_spec *spec, const ft_study_source *source,
 void ft_fit_result_free(ft_fit_result *result);
 
 /* fit_parameters.csv (parameter,value,std_error,lower,upper,at_bound), fit_correlation.csv
- * (parameter, then one column per parameter), fit_residuals.csv (data,f_hz,quantity,measured,
- * fitted,residual: receptance data as log-magnitude and phase rows, decay rates as dB/m) and
+ * (parameter, then one column per parameter), fit_residuals.csv (set,data,f_hz,quantity,
+ * measured,fitted,residual: a receptance as abs_m_per_n and phase_deg rows, a decay rate as
+ * decay_db_per_m rows; residual the weighted residual of the fit: ln ratio or radians) and
  * fit_history.csv (evaluation, the parameters, ssr). */
 enum {
     FT_FIT_TABLE_PARAMETERS = 0,

@@ -108,6 +108,9 @@ typedef struct ft_study_time_domain {
     double settlement_speed;           /* speed (unit of speeds) of the settling run      */
 } ft_study_time_domain;
 
+struct ft_optimise_spec; /* optimise.h */
+struct ft_fit_spec;
+
 typedef struct ft_study {
     char title[256];
     ft_rail rail;
@@ -133,6 +136,8 @@ typedef struct ft_study {
     ft_crosscheck_request crosscheck;   /* its vehicle: time_domain's, if given      */
     size_t n_defects;                      /* local defects (top-level key defects)  */
     ft_defect defects[FT_STUDY_MAX_DEFECTS];
+    struct ft_optimise_spec *optimise;     /* optimise: (NULL without); owned            */
+    struct ft_fit_spec *fit;               /* fit: (NULL without); owned with its data   */
 } ft_study;
 
 /* One case of a study: the study itself, and for a sweep the key paths and values that make

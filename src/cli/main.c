@@ -144,7 +144,12 @@ static int command_run(const cli_options *o, const ft_study_set *set, double t_l
         const ft_run_options opts = {
             .layout_metrics = set->is_compare, .stream = &stream,
             .progress = !o->quiet && isatty(STDERR_FILENO) ? progress : NULL};
-        const ft_status st = ft_run_case(&cases[c].run, &set->cases[c].study, &opts);
+        const ft_study *study = &set->cases[c].study;
+        if (study->optimise || study->fit) {
+            rc = cli_optimise_case(o, set, c, &cases[c]);
+            continue;
+        }
+        const ft_status st = ft_run_case(&cases[c].run, study, &opts);
         if (st != FT_OK) {
             if (set->is_compare)
                 fprintf(stderr, "%s: variant %s: %s\n", o->study, set->cases[c].name, ft_errmsg());

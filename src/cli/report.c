@@ -1,5 +1,6 @@
 /* floqtrack — the command-line tool: plots of the written tables and the headline figures on
  * stdout. */
+#include <math.h>
 #include <string.h>
 
 #include "cli/cli.h"
@@ -55,6 +56,20 @@ void cli_render_case(const char *dir, const char *title, const ft_run *run)
     }
 }
 
+void cli_render_search(const char *dir, const char *title, const cli_case *c)
+{
+    if (c->opt) {
+        render("optimise_history.gp", dir, title, "optimise_history");
+        return;
+    }
+    render("fit_history.gp", dir, title, "fit_history");
+    int has_receptance = 0;
+    for (size_t d = 0; c->fit && d < FT_FIT_MAX_DATA; d++)
+        has_receptance |= c->fit->n_points[d] > 0; /* checked per kind by the script */
+    if (has_receptance)
+        render("fit_receptance.gp", dir, title, "fit_receptance");
+}
+
 void cli_render_summary(const char *dir, const ft_study_set *set)
 {
     const char *title = set->n_cases ? set->cases[0].study.title : "";
@@ -71,9 +86,35 @@ void cli_render_summary(const char *dir, const ft_study_set *set)
     }
 }
 
-void cli_print_case(const char *dir, const ft_study *study, const ft_run *run)
+/* The optimum of a search: its key values and the objective (or the fit's residual). */
+static void print_search(const cli_case *c)
+{
+    const ft_override *ov = c->opt ? c->opt->optimum : c->fit->optimum;
+    const size_t n = c->opt ? c->opt->n_optimum : c->fit->n_optimum;
+    if (c->opt)
+        printf("  optimum after %zu evaluations (%s, %s): objective %.10g\n",
+               c->opt->n_evaluations, c->opt->algorithms, ft_opt_stop_name(c->opt->stop),
+               c->opt->objective);
+    else
+        printf("  fit after %zu evaluations (%s): residual standard deviation %.4g\n",
+               c->fit->n_evaluations, ft_opt_stop_name(c->fit->stop), c->fit->sigma);
+    for (size_t i = 0; i < n; i++) {
+        if (c->fit && isfinite(c->fit->std_error[i]))
+            printf("  %-36s %s +- %.3g%s\n", ov[i].path, ov[i].value, c->fit->std_error[i],
+                   c->fit->at_bound[i] ? " (at a bound)" : "");
+        else
+            printf("  %-36s %s%s\n", ov[i].path, ov[i].value,
+                   c->fit && c->fit->at_bound[i] ? " (at a bound)" : "");
+    }
+    printf("  the optimum's results: optimum/\n");
+}
+
+void cli_print_case(const char *dir, const ft_study *study, const cli_case *c)
 {
     printf("%s: %s\n", dir, study->title);
+    if (c->optimum_run)
+        print_search(c);
+    const ft_run *run = c->optimum_run ? c->optimum_run : c->run;
     const ft_table *edges = ft_run_find_table(run, "band_edges.csv");
     for (size_t i = 0; i < ft_table_rows(edges); i++)
         printf("  %s band %9.3f - %9.3f Hz\n", ft_table_get_text(edges, i, 1),

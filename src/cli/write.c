@@ -52,6 +52,7 @@ void cli_case_free(cli_case *c)
     ft_run_destroy(c->run);
     for (size_t i = 0; i < c->n_streams; i++)
         fclose(c->streams[i].file);
+    cli_search_free(c);
     memset(c, 0, sizeof *c);
 }
 
@@ -169,8 +170,8 @@ static int stage_summary(ft_stage *stage, const cli_options *o, const ft_study_s
     ft_run **runs = calloc(set->n_cases, sizeof *runs);
     if (!runs)
         return EXIT_NUMERIC;
-    for (size_t c = 0; c < set->n_cases; c++)
-        runs[c] = cases[c].run;
+    for (size_t c = 0; c < set->n_cases; c++) /* a search's case: the optimum */
+        runs[c] = cases[c].optimum_run ? cases[c].optimum_run : cases[c].run;
     const char *names[3];
     ft_table *t[3];
     size_t n = 0;
@@ -217,73 +218,134 @@ static char *case_dir(const cli_options *o, const ft_study_set *set, size_t c)
     return d;
 }
 
+/* A case's run.json: the header, the case's place in a sweep, the study as understood. */
+static struct json_object *case_json(const cli_options *o, const ft_study_set *set, size_t c,
+                                     const ft_study *study)
+{
+    struct json_object *run = run_header(o);
+    if (set->is_sweep || set->is_compare) {
+        json_object_object_add(run, "case", json_object_new_int64((int64_t)c + 1));
+        if (set->is_compare)
+            json_object_object_add(run, "variant", json_object_new_string(set->cases[c].name));
+        json_object_object_add(run, "swept", swept(&set->cases[c]));
+    }
+    json_object_object_add(run, "study", ft_study_json(study));
+    return run;
+}
+
+/* Stage into dir (created) the tables and run.json of one run, or with search != NULL the
+ * search's outputs of that case. */
+static int stage_folder(const char *dir, ft_stage **stage, const cli_options *o,
+                        const ft_study_set *set, size_t c, const cli_case *cc, int search,
+                        double t_load, double t_solve, double t0)
+{
+    char err[1024];
+    if (ft_output_mkdirs(dir, err, sizeof err) != FT_OK || !(*stage = ft_stage_create(dir))) {
+        fprintf(stderr, "floqtrack: %s\n", err);
+        return EXIT_NUMERIC;
+    }
+    const ft_study *study = search || !cc->optimum_run ? &set->cases[c].study
+                                                       : &cc->optimum_set.cases[0].study;
+    struct json_object *run = case_json(o, set, c, study);
+    int rc;
+    if (search) {
+        struct json_object *outputs = json_object_new_array();
+        json_object_object_add(run, "outputs", outputs);
+        rc = cli_stage_search(*stage, study, cc, run, outputs);
+        json_object_array_add(outputs, json_object_new_string("run.json"));
+    } else {
+        /* the run's own folder: the case's run, or a search's optimum (no streams) */
+        cli_case view = {.run = cc->optimum_run ? cc->optimum_run : cc->run,
+                         .n_streams = cc->optimum_run ? 0 : cc->n_streams};
+        memcpy(view.streams, cc->streams, sizeof view.streams);
+        rc = stage_case(*stage, &view, run);
+    }
+    if (rc == 0) {
+        json_object_object_add(run, "timings", timings(t_load, t_solve, ft__now_seconds() - t0));
+        rc = stage_json(*stage, run) == 0 ? 0 : EXIT_NUMERIC;
+    }
+    json_object_put(run);
+    return rc;
+}
+
+/* The optimum folder of a search case. */
+static char *optimum_dir(const char *dir)
+{
+    const size_t len = strlen(dir) + sizeof "/optimum";
+    char *d = malloc(len);
+    if (d)
+        snprintf(d, len, "%s/optimum", dir);
+    return d;
+}
+
 static int stage_all(const cli_options *o, const ft_study_set *set, const cli_case *cases,
                      char **dirs, ft_stage **stages, double t_load, double t_solve)
 {
     char err[1024];
     const double t0 = ft__now_seconds();
-    const int summary = set->is_sweep || set->is_compare;
+    const size_t n = set->n_cases;
     if (ft_output_mkdirs(o->outdir, err, sizeof err) != FT_OK) {
         fprintf(stderr, "floqtrack: %s\n", err);
         return EXIT_NUMERIC;
     }
-    for (size_t c = 0; c < set->n_cases; c++) {
-        if (!(dirs[c] = case_dir(o, set, c)) || ft_output_mkdirs(dirs[c], err, sizeof err) != FT_OK
-            || !(stages[c] = ft_stage_create(dirs[c]))) {
-            fprintf(stderr, "floqtrack: %s\n", dirs[c] ? err : "out of memory");
+    for (size_t c = 0; c < n; c++) {
+        if (!(dirs[c] = case_dir(o, set, c))) {
+            fprintf(stderr, "floqtrack: out of memory\n");
             return EXIT_NUMERIC;
         }
-        struct json_object *run = run_header(o);
-        if (summary) {
-            json_object_object_add(run, "case", json_object_new_int64((int64_t)c + 1));
-            if (set->is_compare)
-                json_object_object_add(run, "variant", json_object_new_string(set->cases[c].name));
-            json_object_object_add(run, "swept", swept(&set->cases[c]));
+        const int search = cases[c].optimum_run != NULL;
+        int rc = stage_folder(dirs[c], &stages[c], o, set, c, &cases[c], search, t_load, t_solve,
+                              t0);
+        if (rc == 0 && search) {
+            if (!(dirs[n + 1 + c] = optimum_dir(dirs[c])))
+                return EXIT_NUMERIC;
+            rc = stage_folder(dirs[n + 1 + c], &stages[n + 1 + c], o, set, c, &cases[c], 0,
+                              t_load, t_solve, t0);
         }
-        json_object_object_add(run, "study", ft_study_json(&set->cases[c].study));
-        int rc = stage_case(stages[c], &cases[c], run);
-        if (rc == 0) {
-            json_object_object_add(run, "timings",
-                                   timings(t_load, t_solve, ft__now_seconds() - t0));
-            rc = stage_json(stages[c], run) == 0 ? 0 : EXIT_NUMERIC;
-        }
-        json_object_put(run);
         if (rc != 0)
             return rc;
     }
-    if (!summary)
+    if (!set->is_sweep && !set->is_compare)
         return 0;
-    if (!(stages[set->n_cases] = ft_stage_create(o->outdir)))
+    if (!(stages[n] = ft_stage_create(o->outdir)))
         return EXIT_NUMERIC;
-    return stage_summary(stages[set->n_cases], o, set, cases, dirs, t_load, t_solve);
+    return stage_summary(stages[n], o, set, cases, dirs, t_load, t_solve);
 }
 
 int cli_write_all(const cli_options *o, const ft_study_set *set, cli_case *cases, double t_load,
                   double t_solve)
 {
     char err[1024];
-    const size_t n = set->n_cases;
-    char **dirs = calloc(n, sizeof *dirs);
-    ft_stage **stages = calloc(n + 1, sizeof *stages);
+    const size_t n = set->n_cases, ns = 2 * n + 1;
+    /* stages and folders: [c] the cases, [n] the summary, [n + 1 + c] a search's optimum */
+    char **dirs = calloc(ns, sizeof *dirs);
+    ft_stage **stages = calloc(ns, sizeof *stages);
     int rc = dirs && stages ? stage_all(o, set, cases, dirs, stages, t_load, t_solve)
                             : EXIT_NUMERIC;
     /* commit only when every file of every case is staged */
-    for (size_t c = 0; c <= n && rc == 0; c++)
+    for (size_t c = 0; c < ns && rc == 0; c++)
         if (stages[c] && ft_stage_commit(stages[c], err, sizeof err) != FT_OK) {
             fprintf(stderr, "floqtrack: %s\n", err);
             rc = EXIT_NUMERIC;
         }
     if (rc == 0 && !o->no_plot) {
-        for (size_t c = 0; c < n; c++)
-            cli_render_case(dirs[c], set->cases[c].study.title, cases[c].run);
+        for (size_t c = 0; c < n; c++) {
+            if (cases[c].optimum_run) {
+                cli_render_search(dirs[c], set->cases[c].study.title, &cases[c]);
+                cli_render_case(dirs[n + 1 + c], set->cases[c].study.title,
+                                cases[c].optimum_run);
+            } else {
+                cli_render_case(dirs[c], set->cases[c].study.title, cases[c].run);
+            }
+        }
         cli_render_summary(o->outdir, set);
     }
     for (size_t c = 0; rc == 0 && !o->quiet && c < n; c++)
-        cli_print_case(dirs[c], &set->cases[c].study, cases[c].run);
-    for (size_t c = 0; c <= n; c++) {
+        cli_print_case(dirs[c], &set->cases[c].study, &cases[c]);
+    for (size_t c = 0; c < ns; c++) {
         if (stages)
             ft_stage_destroy(stages[c]);
-        if (c < n && dirs)
+        if (dirs)
             free(dirs[c]);
     }
     free(dirs);

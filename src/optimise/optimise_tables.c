@@ -43,35 +43,44 @@ ft_status ft_optimise_history_table(const ft_optimise_spec *s, const ft_optimise
                                     ft_table **t)
 {
     *t = NULL;
-    const size_t nv = s->n_variables, nk = s->n_constraints, nc = nv + 1 + nk + 1;
+    const size_t nv = s->n_variables, nk = s->n_constraints, nc = nv + 2 + nk + 1;
     static const char *const lead[] = {"evaluation", "phase"};
     static const ft_column_type lt[] = {FT_COL_INT, FT_COL_INT};
-    char obj[96], con[FT_OPT_MAX_CONSTRAINTS][112];
-    const char *text[FT_OPT_MAX_VARIABLES + FT_OPT_MAX_CONSTRAINTS + 2];
+    char con[FT_OPT_MAX_CONSTRAINTS][112];
+    const char *text[FT_OPT_MAX_VARIABLES + FT_OPT_MAX_CONSTRAINTS + 3];
     for (size_t i = 0; i < nv; i++)
         text[i] = s->variables[i].path;
-    ft_probe_name(&s->objective, obj, sizeof obj);
-    text[nv] = obj;
+    /* the objective's own name is in run.json: the column names stay fixed for the plot */
+    text[nv] = "objective";
+    text[nv + 1] = "best_objective";
     for (size_t k = 0; k < nk; k++) {
         char p[96] = "linear";
         if (!s->constraints[k].linear)
             ft_probe_name(&s->constraints[k].probe, p, sizeof p);
         snprintf(con[k], sizeof con[k], "constraint%zu_%s", k + 1, p);
-        text[nv + 1 + k] = con[k];
+        text[nv + 2 + k] = con[k];
     }
     text[nc - 1] = "feasible";
     ft_status st = make_table(t, 2, lead, lt, nc, text);
-    char buf[FT_OPT_MAX_VARIABLES + FT_OPT_MAX_CONSTRAINTS + 2][FT_FMT_DOUBLE_MAX];
-    const char *sv[FT_OPT_MAX_VARIABLES + FT_OPT_MAX_CONSTRAINTS + 4];
+    char buf[FT_OPT_MAX_VARIABLES + FT_OPT_MAX_CONSTRAINTS + 3][FT_FMT_DOUBLE_MAX];
+    const char *sv[FT_OPT_MAX_VARIABLES + FT_OPT_MAX_CONSTRAINTS + 5];
+    double best = NAN; /* the best feasible objective so far, in the spec's sense */
     for (size_t e = 0; st == FT_OK && e < r->n_evaluations; e++) {
         const ft_opt_evaluation *h = &r->history[e];
         const long iv[2] = {(long)e + 1, (long)h->phase};
+        if (h->feasible && isfinite(h->objective)) {
+            const double v = s->target ? fabs(h->objective - s->target_value) : h->objective;
+            const double b = s->target ? fabs(best - s->target_value) : best;
+            if (!isfinite(best) || (s->maximise && !s->target ? v > b : v < b))
+                best = h->objective;
+        }
         sv[0] = sv[1] = "";
         for (size_t i = 0; i < nv; i++)
             sv[2 + i] = num(h->x[i], buf[i]);
         sv[2 + nv] = num(h->objective, buf[nv]);
+        sv[3 + nv] = num(best, buf[nv + 1]);
         for (size_t k = 0; k < nk; k++)
-            sv[3 + nv + k] = num(h->constraint[k], buf[nv + 1 + k]);
+            sv[4 + nv + k] = num(h->constraint[k], buf[nv + 2 + k]);
         sv[2 + nc - 1] = h->feasible ? "1" : "0";
         st = ft_table_add_row(*t, NULL, iv, sv);
     }
@@ -122,26 +131,27 @@ static ft_status residual_rows(const ft_fit_spec *s, const ft_fit_result *r, ft_
 {
     ft_status st = FT_OK;
     for (size_t d = 0; st == FT_OK && d < s->n_data; d++) {
+        const long iv[] = {(long)d + 1, 0, 0, 0, 0, 0, 0};
         const ft_measured *m = &s->data[d];
         const double w = m->weight > 0.0 ? m->weight : 1.0;
         for (size_t k = 0; st == FT_OK && k < m->n; k++) {
             const double complex f = r->fitted[d][k];
             if (m->kind == FT_MEASURED_DECAY_RATE) {
                 const double meas = m->decay_db_per_m[k];
-                const double dv[] = {0, m->f_hz[k], 0, meas, creal(f), w * log(creal(f) / meas)};
-                const char *const sv[] = {m->file, NULL, "decay_db_per_m", NULL, NULL, NULL};
-                st = ft_table_add_row(t, dv, NULL, sv);
+                const double dv[] = {0, 0, m->f_hz[k], 0, meas, creal(f), w * log(creal(f) / meas)};
+                const char *const sv[] = {NULL, m->file, NULL, "decay_db_per_m", NULL, NULL, NULL};
+                st = ft_table_add_row(t, dv, iv, sv);
                 continue;
             }
             const double complex a = m->receptance[k];
-            const double d1[] = {0, m->f_hz[k], 0, cabs(a), cabs(f), w * log(cabs(f) / cabs(a))};
-            const char *const s1[] = {m->file, NULL, "abs_m_per_n", NULL, NULL, NULL};
-            st = ft_table_add_row(t, d1, NULL, s1);
-            const double d2[] = {0, m->f_hz[k], 0, carg(a) * 180.0 / M_PI, carg(f) * 180.0 / M_PI,
-                                 w * carg(f / a)};
-            const char *const s2[] = {m->file, NULL, "phase_deg", NULL, NULL, NULL};
+            const double d1[] = {0, 0, m->f_hz[k], 0, cabs(a), cabs(f), w * log(cabs(f) / cabs(a))};
+            const char *const s1[] = {NULL, m->file, NULL, "abs_m_per_n", NULL, NULL, NULL};
+            st = ft_table_add_row(t, d1, iv, s1);
+            const double d2[] = {0, 0, m->f_hz[k], 0, carg(a) * 180.0 / M_PI,
+                                 carg(f) * 180.0 / M_PI, w * carg(f / a)};
+            const char *const s2[] = {NULL, m->file, NULL, "phase_deg", NULL, NULL, NULL};
             if (st == FT_OK)
-                st = ft_table_add_row(t, d2, NULL, s2);
+                st = ft_table_add_row(t, d2, iv, s2);
         }
     }
     return st;
@@ -177,17 +187,17 @@ ft_status ft_fit_tables(const ft_fit_spec *s, const ft_fit_result *r,
                                      "at_bound"};
     static const ft_column_type pt[] = {FT_COL_TEXT, FT_COL_DOUBLE, FT_COL_TEXT, FT_COL_DOUBLE,
                                         FT_COL_DOUBLE, FT_COL_INT};
-    static const char *const rn[] = {"data", "f_hz", "quantity", "measured", "fitted",
+    static const char *const rn[] = {"set", "data", "f_hz", "quantity", "measured", "fitted",
                                      "residual"};
-    static const ft_column_type rt[] = {FT_COL_TEXT, FT_COL_DOUBLE, FT_COL_TEXT, FT_COL_DOUBLE,
-                                        FT_COL_DOUBLE, FT_COL_DOUBLE};
+    static const ft_column_type rt[] = {FT_COL_INT, FT_COL_TEXT, FT_COL_DOUBLE, FT_COL_TEXT,
+                                        FT_COL_DOUBLE, FT_COL_DOUBLE, FT_COL_DOUBLE};
     static const char *const cl[] = {"parameter"};
     static const ft_column_type ct[] = {FT_COL_TEXT};
     ft_status st = ft_table_create(&t[FT_FIT_TABLE_PARAMETERS], 6, pn, pt);
     if (st == FT_OK)
         st = make_table(&t[FT_FIT_TABLE_CORRELATION], 1, cl, ct, n, paths);
     if (st == FT_OK)
-        st = ft_table_create(&t[FT_FIT_TABLE_RESIDUALS], 6, rn, rt);
+        st = ft_table_create(&t[FT_FIT_TABLE_RESIDUALS], 7, rn, rt);
     if (st == FT_OK) {
         const char *hn[FT_OPT_MAX_VARIABLES + 2] = {"evaluation"};
         ft_column_type ht[FT_OPT_MAX_VARIABLES + 2] = {FT_COL_INT};
