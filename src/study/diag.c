@@ -5,6 +5,7 @@
 #include <string.h>
 
 #include "study/study_internal.h"
+#include "util/util.h"
 
 static void copy_trunc(char *dst, size_t cap, const char *src)
 {
@@ -19,14 +20,17 @@ static void copy_trunc(char *dst, size_t cap, const char *src)
 void ft__diag_vset(ft_diag *diag, const char *file, int line, int column, const char *path,
                    const char *fmt, va_list ap)
 {
+    char raw[sizeof diag->message];
     if (!diag)
         return;
     copy_trunc(diag->file, sizeof diag->file, file);
     diag->line = line > 0 ? line : 0;
     /* A column without a line says nothing; keep the pair consistent. */
     diag->column = diag->line && column > 0 ? column : 0;
-    copy_trunc(diag->path, sizeof diag->path, path);
-    vsnprintf(diag->message, sizeof diag->message, fmt, ap);
+    /* Key paths and messages quote the study's own text: keep them one printable line. */
+    ft__escape(diag->path, sizeof diag->path, path ? path : "", path ? strlen(path) : 0);
+    vsnprintf(raw, sizeof raw, fmt, ap);
+    ft__escape(diag->message, sizeof diag->message, raw, strlen(raw));
 }
 
 void ft__diag_set(ft_diag *diag, const char *file, int line, int column, const char *path,
@@ -41,21 +45,38 @@ void ft__diag_set(ft_diag *diag, const char *file, int line, int column, const c
 int ft_diag_format(const ft_diag *diag, char *buf, size_t len)
 {
     char where[64] = "";
-    const char *file, *path;
+    const char *parts[8];
+    size_t total = 0;
 
     if (!diag)
         return snprintf(buf, len, "%s", "");
-    file = diag->file;
-    path = diag->path;
     if (diag->line > 0 && diag->column > 0)
         snprintf(where, sizeof where, "%d:%d", diag->line, diag->column);
     else if (diag->line > 0)
         snprintf(where, sizeof where, "%d", diag->line);
     /* Each part is followed by ": " only when present, so that a diagnostic without position
      * or path still reads as "FILE: message". */
-    return snprintf(buf, len, "%s%s%s%s%s%s%s%s", file, file[0] ? ":" : "", where,
-                    where[0] ? ":" : "", (file[0] || where[0]) ? " " : "", path,
-                    path[0] ? ": " : "", diag->message);
+    parts[0] = diag->file;
+    parts[1] = diag->file[0] ? ":" : "";
+    parts[2] = where;
+    parts[3] = where[0] ? ":" : "";
+    parts[4] = (diag->file[0] || where[0]) ? " " : "";
+    parts[5] = diag->path;
+    parts[6] = diag->path[0] ? ": " : "";
+    parts[7] = diag->message;
+    if (len)
+        buf[0] = '\0';
+    /* Every part is escaped (a file name, or a diagnostic filled by hand, may hold control
+     * characters): what is printed is one line, and no escape sequence reaches a terminal. */
+    for (size_t i = 0; i < 8; i++) {
+        const size_t used = total < len ? total : (len ? len - 1 : 0);
+        total += ft__escape(buf + used, len > used ? len - used : 0, parts[i],
+                            strnlen(parts[i], i == 7 ? sizeof diag->message
+                                                     : i == 5 ? sizeof diag->path
+                                                     : i == 0 ? sizeof diag->file
+                                                              : sizeof where));
+    }
+    return total > (size_t)2147483647 ? 2147483647 : (int)total;
 }
 
 void ft__fmt_double(char *buf, size_t len, double value)

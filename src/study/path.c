@@ -32,6 +32,13 @@ static int parse_path(const char *path, seg *segs, size_t *n_segs, size_t *bad, 
     while (i < len) {
         seg scratch;
         seg *sg = segs ? &segs[n] : &scratch; /* NULL segs: check the syntax only */
+        /* The same limit as the nesting of a study: every part of a path can create a level
+         * (ft__ytree_set), and deeper trees are refused everywhere else. */
+        if (n == FT__YAML_MAX_DEPTH) {
+            *bad = i;
+            *why = "key path too deep (at most " FT__STR(FT__YAML_MAX_DEPTH) " parts)";
+            return -1;
+        }
         memset(sg, 0, sizeof *sg);
         sg->off = i;
         if (path[i] == '[') {

@@ -13,6 +13,7 @@
 #include <string.h>
 
 #include "study/study_internal.h"
+#include "util/util.h"
 
 #define FT__PI 3.14159265358979323846
 #define MAX_GRID_POINTS 10000000.0
@@ -1215,6 +1216,8 @@ static ft_status parse_surface(vctx *c, const ft__ynode *n, const char *study_pa
         if (v->kind != FT__Y_SCALAR || v->len == 0) {
             char got[64];
             st = fail(c, v, "expected a file name (got %s)", describe(v, got, sizeof got));
+        } else if (ft__escape(NULL, 0, v->text, v->len) != v->len) {
+            st = fail(c, v, "a file name holds no control characters");
         } else {
             /* relative to the study file's folder */
             const char *slash = strrchr(study_path, '/');
@@ -1224,9 +1227,13 @@ static ft_status parse_surface(vctx *c, const ft__ynode *n, const char *study_pa
             else
                 snprintf(td->profile_file, sizeof td->profile_file, "%.*s%s", dir, study_path,
                          v->text);
-            FILE *f = st == FT_OK ? fopen(td->profile_file, "r") : NULL;
+            char why[128];
+            FILE *f = st == FT_OK ? ft__fopen_data(td->profile_file, FT__DATA_MAX_BYTES, why,
+                                                   sizeof why)
+                                  : NULL;
             if (st == FT_OK && !f)
-                st = fail(c, v, "cannot read the profile %s: %s", td->profile_file, strerror(errno));
+                st = fail(c, v, "cannot read the profile %s: %s; a profile is a regular file of "
+                          "at most %zu MiB", td->profile_file, why, FT__DATA_MAX_BYTES >> 20);
             if (f)
                 fclose(f);
         }
@@ -1666,6 +1673,8 @@ ft_status ft__study_from_tree(const ft__ynode *root, const char *study_path, con
         mark = push_key(c, "title");
         if (v->kind != FT__Y_SCALAR || (v->len == 0 && !(v->flags & FT__YF_QUOTED)))
             st = fail(c, v, "expected a string (got %s)", describe(v, got, sizeof got));
+        else if (ft__escape(NULL, 0, v->text, v->len) != v->len)
+            st = fail(c, v, "a title is one line of text (no control characters)");
         else if (v->len >= sizeof s->title)
             st = fail(c, v, "too long (at most %zu bytes, got %zu)", sizeof s->title - 1, v->len);
         else

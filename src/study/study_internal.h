@@ -22,6 +22,8 @@ enum { FT__Y_SCALAR = 0, FT__Y_SEQ = 1, FT__Y_MAP = 2 };
 /* Nesting limit of a study tree, checked while parsing and when aliases are expanded, so that
  * the recursive copy and free below stay shallow. */
 #define FT__YAML_MAX_DEPTH 64
+#define FT__STR(x) FT__STR_(x)
+#define FT__STR_(x) #x
 /* Node limit (aliases included), so that a few lines of aliases cannot expand without bound. */
 #define FT__YAML_MAX_NODES 1000000
 /* Pairs in one mapping (support_types, sweep are the only open-ended ones). */
@@ -39,6 +41,7 @@ typedef struct ft__ynode {
     size_t cap;
     struct ft__ynode **keys;  /* mappings: key scalars, parallel to items              */
     struct ft__ynode **items; /* sequence items, or mapping values                     */
+    struct ft__ynode *link;   /* ft__ynode_free's list of nodes still to free          */
 } ft__ynode;
 
 /* Parse YAML text into a tree. file labels every node; col_shift is added to the columns of

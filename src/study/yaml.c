@@ -13,6 +13,7 @@
 #include <libfyaml.h>
 
 #include "study/study_internal.h"
+#include "util/util.h"
 
 /* ---- tree primitives -------------------------------------------------------------------- */
 
@@ -45,19 +46,29 @@ ft__ynode *ft__yscalar_new(const char *text, size_t len, const char *file, int l
     return node;
 }
 
+/* Iterative, so that no tree (however it was built) can overflow the stack: the nodes still
+ * to free are chained through their `link` field, which nothing else uses. */
 void ft__ynode_free(ft__ynode *node)
 {
-    if (!node)
-        return;
-    for (size_t i = 0; i < node->n; i++) {
-        if (node->keys)
-            ft__ynode_free(node->keys[i]);
-        ft__ynode_free(node->items[i]);
+    ft__ynode *todo = node;
+    if (node)
+        node->link = NULL;
+    while (todo) {
+        ft__ynode *n = todo;
+        todo = n->link;
+        for (size_t i = 0; i < n->n; i++) {
+            ft__ynode *child[2] = {n->keys ? n->keys[i] : NULL, n->items[i]};
+            for (int k = 0; k < 2; k++)
+                if (child[k]) {
+                    child[k]->link = todo;
+                    todo = child[k];
+                }
+        }
+        free(n->keys);
+        free(n->items);
+        free(n->text);
+        free(n);
     }
-    free(node->keys);
-    free(node->items);
-    free(node->text);
-    free(node);
 }
 
 int ft__ynode_append(ft__ynode *parent, ft__ynode *key, ft__ynode *value)
@@ -568,6 +579,47 @@ static ft_status syntax_error(builder *b, struct fy_diag *fdiag)
     return build_error(b, NULL, b->last_line, b->last_col, "%s", "yaml syntax error");
 }
 
+/* The text must be UTF-8 without NUL bytes and without YAML directives before libfyaml sees
+ * it: libfyaml 0.7 loops forever on a directive line holding invalid UTF-8, and it stops at a
+ * NUL, ignoring whatever follows. Columns count characters, as libfyaml's do. */
+static ft_status check_text(const char *text, size_t len, const char *file, int col_shift,
+                            ft_diag *diag)
+{
+    const unsigned char *s = (const unsigned char *)text;
+    int line = 1, col = 1;
+    size_t i = 0;
+    if (len >= 3 && s[0] == 0xEF && s[1] == 0xBB && s[2] == 0xBF)
+        i = 3; /* a byte order mark is not a character of line 1 */
+    while (i < len) {
+        const int c = col + (line == 1 ? col_shift : 0);
+        const size_t n = ft__utf8_length(s + i, len - i);
+        if (s[i] == '%' && col == 1) {
+            ft__diag_set(diag, file, line, c, "",
+                         "a line starting with %% is a yaml directive, which a study cannot "
+                         "hold (remove the line, or quote a value that starts with %%)");
+            return FT_ERR_STUDY;
+        }
+        if (s[i] == '\0') {
+            ft__diag_set(diag, file, line, c, "",
+                         "a NUL byte in the text (a study is UTF-8 text without NUL bytes)");
+            return FT_ERR_STUDY;
+        }
+        if (n == 0) {
+            ft__diag_set(diag, file, line, c, "",
+                         "invalid UTF-8 (byte 0x%02x; a study is UTF-8 text)", s[i]);
+            return FT_ERR_STUDY;
+        }
+        if (s[i] == '\n') {
+            line++;
+            col = 1;
+        } else {
+            col++;
+        }
+        i += n;
+    }
+    return FT_OK;
+}
+
 ft_status ft__yaml_parse(const char *text, size_t len, const char *file, int col_shift,
                          ft__ynode **root, ft_diag *diag)
 {
@@ -579,6 +631,8 @@ ft_status ft__yaml_parse(const char *text, size_t len, const char *file, int col
     ft_status st = FT_OK;
 
     *root = NULL;
+    if ((st = check_text(text, len, file, col_shift, diag)) != FT_OK)
+        return st;
     memset(&b, 0, sizeof b);
     b.file = file;
     b.col_shift = col_shift;

@@ -10,6 +10,7 @@
  * middle hump rises to -a2 at s = L/2. Both shapes and their slopes are continuous (C1) at every
  * joint and vanish at both ends (checked in tests/timedomain/test_td_surface.c). */
 #include "timedomain/td_internal.h"
+#include "util/util.h"
 
 #include <errno.h>
 #include <math.h>
@@ -205,18 +206,26 @@ ft_status ft_time_domain_profile_read_csv(const char *path, ft_time_domain_profi
                                           size_t errlen)
 {
     memset(p, 0, sizeof *p);
-    FILE *fp = fopen(path, "r");
+    char why[128], excerpt[64];
+    /* A regular file of bounded size, read with that bound: a device or a FIFO would never
+     * end or never start. */
+    FILE *fp = ft__fopen_data(path, FT__DATA_MAX_BYTES, why, sizeof why);
     if (!fp) {
-        SET_ERR("cannot open profile '%s': %s", path, strerror(errno));
+        SET_ERR("cannot open profile '%s': %s", path, why);
         return FT_ERR_IO;
     }
-    size_t cap = 0, lineno = 0;
+    size_t cap = 0, lineno = 0, bytes = 0;
     char buf[512];
     int seen_data = 0, seen_any = 0;
     ft_status st = FT_OK;
     while (fgets(buf, sizeof buf, fp)) {
         lineno++;
         const size_t len = strlen(buf);
+        if ((bytes += len) > FT__DATA_MAX_BYTES) {
+            SET_ERR("%s: larger than %zu MiB", path, FT__DATA_MAX_BYTES >> 20);
+            st = FT_ERR_INVALID;
+            break;
+        }
         if (len == sizeof buf - 1 && buf[len - 1] != '\n' && !feof(fp)) {
             SET_ERR("%s:%zu: line too long", path, lineno);
             st = FT_ERR_INVALID;
@@ -233,8 +242,11 @@ ft_status ft_time_domain_profile_read_csv(const char *path, ft_time_domain_profi
                 seen_any = 1;
                 continue;
             }
-            s[strcspn(s, "\r\n")] = '\0';
-            SET_ERR("%s:%zu: expected two numbers 'x_m,z_m', got '%.60s'", path, lineno, s);
+            /* a short excerpt, escaped: the file may be anything (not ours to print) */
+            size_t n = strcspn(s, "\r\n");
+            ft__escape(excerpt, sizeof excerpt, s, n > 16 ? 16 : n);
+            SET_ERR("%s:%zu: expected two numbers 'x_m,z_m', got '%s%s'", path, lineno, excerpt,
+                    n > 16 ? "..." : "");
             st = FT_ERR_INVALID;
             break;
         }

@@ -1,9 +1,14 @@
 /* Small helpers shared across the library's stages (src/util/util.h). */
 #include "util/util.h"
 
+#include <errno.h>
+#include <fcntl.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <time.h>
+#include <unistd.h>
 
 int ft__cmp_double(const void *a, const void *b)
 {
@@ -25,4 +30,126 @@ double ft__now_seconds(void)
     struct timespec ts;
     clock_gettime(CLOCK_MONOTONIC, &ts);
     return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+size_t ft__utf8_length(const unsigned char *s, size_t n)
+{
+    unsigned char lo = 0x80, hi = 0xBF;
+    size_t len;
+    if (s[0] < 0x80)
+        return 1;
+    if (s[0] >= 0xC2 && s[0] <= 0xDF)
+        len = 2;
+    else if (s[0] >= 0xE0 && s[0] <= 0xEF)
+        len = 3;
+    else if (s[0] >= 0xF0 && s[0] <= 0xF4)
+        len = 4;
+    else
+        return 0;
+    if (s[0] == 0xE0)
+        lo = 0xA0; /* overlong */
+    else if (s[0] == 0xED)
+        hi = 0x9F; /* surrogates */
+    else if (s[0] == 0xF0)
+        lo = 0x90; /* overlong */
+    else if (s[0] == 0xF4)
+        hi = 0x8F; /* above U+10FFFF */
+    if (n < len || s[1] < lo || s[1] > hi)
+        return 0;
+    for (size_t k = 2; k < len; k++)
+        if (s[k] < 0x80 || s[k] > 0xBF)
+            return 0;
+    return len;
+}
+
+size_t ft__escape(char *dst, size_t cap, const char *src, size_t n)
+{
+    const unsigned char *s = (const unsigned char *)src;
+    size_t used = 0, total = 0;
+    int full = cap == 0;
+    for (size_t i = 0; i < n;) {
+        char esc[8];
+        const char *piece = esc;
+        size_t len = ft__utf8_length(s + i, n - i), step = len ? len : 1;
+        if (s[i] == '\n' || s[i] == '\t' || s[i] == '\r') {
+            esc[0] = '\\';
+            esc[1] = s[i] == '\n' ? 'n' : s[i] == '\t' ? 't' : 'r';
+            len = 2;
+        } else if (len == 0 || s[i] < 0x20 || s[i] == 0x7F) {
+            snprintf(esc, sizeof esc, "\\x%02x", s[i]);
+            len = 4;
+        } else if (len == 2 && s[i] == 0xC2 && s[i + 1] < 0xA0) {
+            snprintf(esc, sizeof esc, "\\u%04x", s[i + 1]);
+            len = 6;
+        } else {
+            piece = src + i;
+        }
+        if (!full && used + len < cap) {
+            memcpy(dst + used, piece, len);
+            used += len;
+        } else {
+            full = 1;
+        }
+        total += len;
+        i += step;
+    }
+    if (cap)
+        dst[used] = '\0';
+    return total;
+}
+
+FILE *ft__fopen_data(const char *path, size_t max_bytes, char *why, size_t whylen)
+{
+    struct stat sb;
+    const char *kind = NULL;
+    FILE *fp;
+    /* O_NONBLOCK: opening a FIFO would otherwise wait for a writer. */
+    int fd = open(path, O_RDONLY | O_NONBLOCK | O_NOCTTY | O_CLOEXEC);
+    if (fd < 0) {
+        snprintf(why, whylen, "%s", strerror(errno));
+        return NULL;
+    }
+    if (fstat(fd, &sb) != 0) {
+        snprintf(why, whylen, "%s", strerror(errno));
+        close(fd);
+        return NULL;
+    }
+    if (!S_ISREG(sb.st_mode)) {
+        kind = S_ISDIR(sb.st_mode)    ? "a directory"
+               : S_ISCHR(sb.st_mode)  ? "a character device"
+               : S_ISBLK(sb.st_mode)  ? "a block device"
+               : S_ISFIFO(sb.st_mode) ? "a FIFO"
+               : S_ISSOCK(sb.st_mode) ? "a socket"
+                                      : "a special file";
+        snprintf(why, whylen, "not a regular file (%s)", kind);
+        close(fd);
+        return NULL;
+    }
+    if ((unsigned long long)sb.st_size > (unsigned long long)max_bytes) {
+        snprintf(why, whylen, "too large (%lld bytes, at most %zu MiB)", (long long)sb.st_size,
+                 max_bytes >> 20);
+        close(fd);
+        return NULL;
+    }
+    /* A regular file never blocks; reads stay blocking as stdio expects. */
+    (void)fcntl(fd, F_SETFL, fcntl(fd, F_GETFL) & ~O_NONBLOCK);
+    fp = fdopen(fd, "rb");
+    if (!fp) {
+        snprintf(why, whylen, "%s", strerror(errno));
+        close(fd);
+    }
+    return fp;
+}
+
+const char *ft__enum_name(const char *const *names, size_t n, long value)
+{
+    return value >= 0 && (size_t)value < n ? names[value] : NULL;
+}
+
+int ft__enum_index(const char *const *names, size_t n, const char *name)
+{
+    for (size_t i = 0; name && i < n; i++)
+        if (strcmp(names[i], name) == 0)
+            return (int)i;
+    return -1;
 }

@@ -11,4 +11,49 @@ char *ft__strdup(const char *s);
 /* Seconds on the monotonic clock (CLOCK_MONOTONIC), for timings. */
 double ft__now_seconds(void);
 
+#include <stddef.h>
+#include <stdio.h>
+
+#include "floqtrack/status.h"
+
+/* One name <-> value table per public enum (values 0 .. n-1, in order), behind the public
+ * pair ft_<enum>_name / ft_<enum>_from_name that FT__ENUM_NAMES defines: the name of a value,
+ * or NULL outside the enum; the value of a name, FT_OK, or FT_ERR_INVALID (value untouched). */
+const char *ft__enum_name(const char *const *names, size_t n, long value);
+int ft__enum_index(const char *const *names, size_t n, const char *name);
+#define FT__ENUM_NAMES(type, fn, table)                                                            \
+    const char *fn##_name(type value)                                                              \
+    {                                                                                              \
+        return ft__enum_name(table, sizeof table / sizeof table[0], (long)value);                  \
+    }                                                                                              \
+    ft_status fn##_from_name(const char *name, type *value)                                        \
+    {                                                                                              \
+        const int i = ft__enum_index(table, sizeof table / sizeof table[0], name);                 \
+        if (i < 0 || !value)                                                                       \
+            return FT_ERR_INVALID;                                                                 \
+        *value = (type)i;                                                                          \
+        return FT_OK;                                                                              \
+    }
+
+/* Length of the UTF-8 sequence at s (n >= 1 bytes available), or 0 when it is not
+ * well-formed: overlong forms, surrogates and code points above U+10FFFF are refused
+ * (RFC 3629). */
+size_t ft__utf8_length(const unsigned char *s, size_t n);
+
+/* Copy the n bytes of src into dst (cap bytes, always NUL-terminated when cap > 0) so that they
+ * are safe to print on a terminal, on one line: newline, tab and carriage return become \n,
+ * \t, \r; other control characters (C0, DEL) and bytes that are not UTF-8 become \xHH; the
+ * C1 controls U+0080-U+009F (which some terminals obey) become \u00HH. An escape or a
+ * character is never cut. Returns the length of the whole escaped text (as snprintf does). */
+size_t ft__escape(char *dst, size_t cap, const char *src, size_t n);
+
+/* Data files a study names (measured profiles) are regular files of at most this size:
+ * docs/study-format.md. */
+#define FT__DATA_MAX_BYTES ((size_t)64 << 20)
+
+/* Open a data file for reading: a regular file of at most max_bytes. Never blocks (a FIFO is
+ * refused, not waited on). On failure returns NULL and writes why into why (whylen bytes), e.g.
+ * "not a regular file (a character device)". */
+FILE *ft__fopen_data(const char *path, size_t max_bytes, char *why, size_t whylen);
+
 #endif

@@ -13,6 +13,11 @@ test('study_bad', executable('test_study_bad', 'test_bad.c',
   dependencies : study_test_deps, include_directories : test_common_inc),
   args : [meson.current_source_dir() / 'bad'], suite : 'study')
 
+# Adversarial input: huge key paths, directives, invalid UTF-8, FIFOs and devices as data files.
+test('study_hardening', executable('test_study_hardening', 'test_hardening.c',
+  dependencies : study_test_deps, include_directories : test_common_inc), suite : 'study',
+  timeout : 120)
+
 # floqtrack run BAD -o OUT: exit 2, one line on stderr naming the file, no OUT created.
 study_sh = find_program('sh')
 test('study_cli_bad', study_sh,

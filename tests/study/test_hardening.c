@@ -1,0 +1,262 @@
+/* tests/study — the loader against adversarial input (issue 10): key paths of 400,000 parts
+ * (--set and sweep), YAML directives and invalid UTF-8 in --set values, data files that are
+ * FIFOs, devices or too large, deep trees freed without recursion, and messages that stay one
+ * printable line. Each case hung or crashed before the fix; an alarm turns a hang into a
+ * failure.
+ */
+#include <errno.h>
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/stat.h>
+
+#include "floqtrack/time_domain.h"
+#include "study/study_internal.h"
+#include "study_test.h"
+#include "util/util.h"
+
+static char tmpdir[512];
+
+/* A file of n bytes under the test's folder; returns its path in a static buffer. */
+static const char *write_file(const char *name, const char *data, size_t n)
+{
+    static char paths[8][1024];
+    static int next = 0;
+    char *path = paths[next++ % 8];
+    snprintf(path, 1024, "%s/%s", tmpdir, name);
+    FILE *fp = fopen(path, "wb");
+    if (!fp || fwrite(data, 1, n, fp) != n) {
+        perror(path);
+        exit(1);
+    }
+    fclose(fp);
+    return path;
+}
+
+#define TRACK                                                                                      \
+    "rail: {beam: euler-bernoulli, E: 2.1e11, I: 3.055e-5, mass: 60}\n"                           \
+    "support: {pad: {stiffness: 120e6}, sleeper: {mass: 140}, ballast: {stiffness: 50e6}}\n"      \
+    "layout: {kind: classic, spacing: 0.6}\n"
+static const char classic[] = TRACK "analyses: {bands: {f_min: 10, f_max: 3000, f_step: 5}}\n";
+
+/* A load that must fail at file:line:col with substring in its message. */
+static void fails(const char *path, const ft_override *ov, size_t n_ov, const char *file,
+                  int line, int col, const char *substring)
+{
+    ft_study_set set;
+    ft_diag d;
+    char text[2048];
+    const int before = ftt_failed;
+    CHECK(ft_study_load(path, ov, n_ov, &set, &d) == FT_ERR_STUDY);
+    CHECK(set.n_cases == 0 && set.cases == NULL);
+    CHECK_STR(d.file, file);
+    CHECK(d.line == line && d.column == col);
+    CHECK(strstr(d.message, substring) != NULL);
+    ft_diag_format(&d, text, sizeof text);
+    CHECK(strchr(text, '\n') == NULL && strchr(text, '\033') == NULL);
+    if (ftt_failed != before) {
+        fprintf(stderr, "  expected %s:%d:%d: ...%s...\n", file, line, col, substring);
+        st_print_diag(&d);
+    }
+    ft_study_set_free(&set);
+}
+
+/* "a.a.a...." of parts parts, malloc'ed. */
+static char *long_path(const char *prefix, size_t parts)
+{
+    const size_t lp = strlen(prefix);
+    char *p = malloc(lp + 2 * parts);
+    if (!p)
+        exit(1);
+    memcpy(p, prefix, lp);
+    for (size_t i = 0; i < parts; i++) {
+        p[lp + 2 * i] = 'a';
+        p[lp + 2 * i + 1] = i + 1 < parts ? '.' : '\0';
+    }
+    return p;
+}
+
+static void test_key_paths(void)
+{
+    const char *path = write_file("classic.yaml", classic, strlen(classic));
+    char *deep = long_path("", 400000), *deep_sweep = long_path("sweep.", 400000);
+    ft_override ov = {deep, "1"};
+    /* the 65th part is refused: 64 parts, 63 dots and the dot before it = byte 128 */
+    fails(path, &ov, 1, "--set", 1, 129, "key path too deep (at most 64 parts)");
+    ov.path = deep_sweep;
+    ov.value = "[1, 2]";
+    fails(path, &ov, 1, "--set", 1, 133, "key path too deep"); /* "sweep" is a part */
+
+    /* the same key path as a sweep key in the file */
+    const size_t n = strlen(classic) + strlen(deep) + 64;
+    char *text = malloc(n);
+    if (!text)
+        exit(1);
+    snprintf(text, n, "%ssweep:\n  %s: [1, 2]\n", classic, deep);
+    const char *swept = write_file("deep-sweep.yaml", text, strlen(text));
+    fails(swept, NULL, 0, swept, 6, 131, "key path too deep");
+    free(text);
+
+    /* 64 parts are a key path like any other (here an unknown key) */
+    char *ok64 = long_path("", 64);
+    ov.path = ok64;
+    ov.value = "1";
+    fails(path, &ov, 1, "--set", 1, 1, "unknown key");
+    free(ok64);
+    free(deep);
+    free(deep_sweep);
+}
+
+static void test_deep_free(void)
+{
+    /* A million nested mappings, built by hand: ft__ynode_free must not recurse. */
+    ft__ynode *root = ft__ynode_new(FT__Y_MAP, "t", 1, 1), *node = root;
+    for (size_t i = 0; node && i < 1000000; i++) {
+        ft__ynode *key = ft__yscalar_new("a", 1, "t", 1, 1);
+        ft__ynode *child = ft__ynode_new(FT__Y_MAP, "t", 1, 1);
+        if (!key || !child || ft__ynode_append(node, key, child) != 0)
+            exit(1);
+        node = child;
+    }
+    ft__ynode_free(root);
+    CHECK(1);
+}
+
+static void test_text(void)
+{
+    const char *path = write_file("classic.yaml", classic, strlen(classic));
+    ft_override ov = {"title", "%\xbb"};
+    fails(path, &ov, 1, "--set", 1, 7, "yaml directive");
+    ov.value = "caf\xe9";
+    fails(path, &ov, 1, "--set", 1, 10, "invalid UTF-8 (byte 0xe9");
+    ov.value = "\"a\\x1bb\"";
+    fails(path, &ov, 1, "--set", 1, 7, "no control characters");
+    ov.value = "plain \xc3\xa9t\xc3\xa9"; /* well-formed UTF-8 is a title like any other */
+    ft_study_set set;
+    CHECK(ft_study_load(path, &ov, 1, &set, NULL) == FT_OK);
+    if (set.n_cases == 1)
+        CHECK_STR(set.cases[0].study.title, "plain \xc3\xa9t\xc3\xa9");
+    ft_study_set_free(&set);
+
+    /* overlong forms, surrogates and code points above U+10FFFF are not UTF-8 */
+    static const char *const bad[] = {"\xc0\xaf", "\xe0\x80\xaf", "\xed\xa0\x80", "\xf4\x90\x80\x80",
+                                      "\xf8\x88\x80\x80\x80", "\xe2\x82"};
+    for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
+        ov.value = bad[i];
+        fails(path, &ov, 1, "--set", 1, 7, "invalid UTF-8");
+    }
+
+    /* everything after a NUL used to be ignored */
+    char text[512];
+    const size_t n = (size_t)snprintf(text, sizeof text, "%s", classic);
+    memcpy(text + n, "\0rail: 1\n", 9);
+    const char *nul = write_file("nul.yaml", text, n + 9);
+    fails(nul, NULL, 0, nul, 5, 1, "NUL byte");
+}
+
+/* A study whose measured profile is file (its text as written in the study). */
+static const char *profile_study(const char *file)
+{
+    char text[1024];
+    snprintf(text, sizeof text,
+             TRACK "analyses:\n"
+             "  time_domain:\n"
+             "    speeds: {min: 40, max: 60, step: 10, unit: km/h}\n"
+             "    vehicle: {wheel_mass: 586, hertz_constant: 9.3e10}\n"
+             "    rail_surface: {kind: measured, file: %s}\n"
+             "    track_length: 60\n",
+             file);
+    return write_file("profile.yaml", text, strlen(text));
+}
+
+static void test_data_files(void)
+{
+    char fifo[1024], big[1024], text[128];
+    snprintf(fifo, sizeof fifo, "%s/fifo.csv", tmpdir);
+    snprintf(big, sizeof big, "%s/big.csv", tmpdir);
+    CHECK(mkfifo(fifo, 0600) == 0);
+    /* a FIFO blocked check (waiting for a writer); relative to the study's folder */
+    const char *path = profile_study("fifo.csv");
+    fails(path, NULL, 0, path, 8, 42, "not a regular file (a FIFO)");
+    path = profile_study("/dev/zero");
+    fails(path, NULL, 0, path, 8, 42, "not a regular file (a character device)");
+    /* 64 MiB + 1 byte, sparse */
+    int fd = open(big, O_WRONLY | O_CREAT | O_TRUNC, 0600);
+    CHECK(fd >= 0 && ftruncate(fd, (off_t)FT__DATA_MAX_BYTES + 1) == 0);
+    if (fd >= 0)
+        close(fd);
+    path = profile_study("big.csv");
+    fails(path, NULL, 0, path, 8, 42, "too large (67108865 bytes, at most 64 MiB)");
+    path = profile_study("\"a\\eb.csv\"");
+    fails(path, NULL, 0, path, 8, 42, "no control characters");
+
+    /* the profile reader itself: the same refusals, and a short escaped excerpt of a file
+     * that is not CSV */
+    ft_time_domain_profile prof;
+    char err[512];
+    CHECK(ft_time_domain_profile_read_csv(fifo, &prof, err, sizeof err) == FT_ERR_IO);
+    CHECK(strstr(err, "a FIFO") != NULL);
+    CHECK(ft_time_domain_profile_read_csv("/dev/zero", &prof, err, sizeof err) == FT_ERR_IO);
+    CHECK(ft_time_domain_profile_read_csv(big, &prof, err, sizeof err) == FT_ERR_IO);
+    snprintf(text, sizeof text, "x_m,z_m\nroot:x:0:0:secret-password-of-root:/root:\033[31m\n");
+    const char *passwd = write_file("passwd.csv", text, strlen(text));
+    CHECK(ft_time_domain_profile_read_csv(passwd, &prof, err, sizeof err) == FT_ERR_INVALID);
+    CHECK(strstr(err, "'root:x:0:0:secre...'") != NULL);
+    CHECK(strstr(err, "password") == NULL && strchr(err, '\033') == NULL);
+    remove(fifo);
+    remove(big);
+    remove(passwd);
+}
+
+static void test_format_escapes(void)
+{
+    ft_diag d;
+    char buf[512];
+    memset(&d, 0, sizeof d);
+    snprintf(d.file, sizeof d.file, "a\033b.yaml");
+    d.line = 2;
+    d.column = 3;
+    snprintf(d.path, sizeof d.path, "rail.beam");
+    snprintf(d.message, sizeof d.message, "x\ny\tz\r\x7f\xc2\x9b\xff \xc3\xa9");
+    const int n = ft_diag_format(&d, buf, sizeof buf);
+    CHECK_STR(buf, "a\\x1bb.yaml:2:3: rail.beam: x\\ny\\tz\\r\\x7f\\u009b\\xff \xc3\xa9");
+    CHECK(n == (int)strlen(buf));
+    /* truncation never cuts an escape, and still reports the whole length */
+    CHECK(ft_diag_format(&d, buf, 3) == n && strcmp(buf, "a") == 0);
+}
+
+static void on_alarm(int sig)
+{
+    (void)sig;
+    static const char msg[] = "study_hardening: timed out (a load hung)\n";
+    if (write(2, msg, sizeof msg - 1) < 0)
+        _exit(1);
+    _exit(1);
+}
+
+int main(void)
+{
+    const char *base = getenv("TMPDIR");
+    if (!base || !base[0])
+        base = "/tmp";
+    snprintf(tmpdir, sizeof tmpdir, "%s/ft-hard-XXXXXX", base);
+    if (!mkdtemp(tmpdir)) {
+        perror("mkdtemp");
+        return 1;
+    }
+    signal(SIGALRM, on_alarm);
+    alarm(60);
+    test_format_escapes();
+    test_key_paths();
+    test_deep_free();
+    test_text();
+    test_data_files();
+    static const char *const names[] = {"classic.yaml", "deep-sweep.yaml", "nul.yaml",
+                                        "profile.yaml", NULL};
+    char path[1024];
+    for (size_t i = 0; names[i]; i++) {
+        snprintf(path, sizeof path, "%s/%s", tmpdir, names[i]);
+        remove(path);
+    }
+    rmdir(tmpdir);
+    return ftt_summary("study_hardening");
+}
