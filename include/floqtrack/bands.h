@@ -29,7 +29,14 @@ typedef struct ft_bands_request {
     size_t edge_scan_points; /* scan grid that brackets band edges; 0: 4000                  */
 } ft_bands_request;
 
+/* A request with every default filled in (edge_rel_tol 1e-12, edge_scan_points 4000) and the
+ * grid left empty: the caller sets f_min, f_max and f_step or points. */
+void ft_bands_request_defaults(ft_bands_request *request);
+
 typedef enum ft_band_kind { FT_BAND_STOP = 0, FT_BAND_PASS = 1 } ft_band_kind;
+/* "stop", "pass" (the kind column of band_edges.csv); the rule of model.h's names. */
+const char *ft_band_kind_name(ft_band_kind kind);
+ft_status ft_band_kind_from_name(const char *name, ft_band_kind *kind);
 
 typedef struct ft_band {
     ft_band_kind kind;

@@ -101,6 +101,10 @@ typedef struct ft_layout {
     ft_custom_support *custom; /* custom supports (not owned by the layout) */
 } ft_layout;
 
+/* A layout of the given kind with its defaults filled in (v-shaped: gauge 1.5 m; continuous:
+ * period 1 m) and every other field 0. */
+void ft_layout_defaults(ft_layout *layout, ft_layout_kind kind);
+
 /* One support body of the periodic cell: a sleeper (or a pad to ground, or a rigid pin)
  * attached to the rail at one or two fastener positions. */
 typedef struct ft_support_body {
@@ -145,8 +149,16 @@ size_t ft_cell_span_lengths(const ft_cell *cell, double *spans, size_t max_spans
  * their exact frequency equations with k = n pi / L (lower, bending root). */
 double ft_pinned_pinned_hz(const ft_rail *rail, double span, int n);
 
+/* Names of the enums, as the study format spells them ("timoshenko", "rigid", "v-shaped"):
+ * ft_<enum>_name gives the name of a value, or NULL for a value outside the enum;
+ * ft_<enum>_from_name gives the value of a name: FT_OK, or FT_ERR_INVALID (value untouched)
+ * for any other text. Every public enum with names follows this rule. */
 const char *ft_beam_theory_name(ft_beam_theory beam);
+ft_status ft_beam_theory_from_name(const char *name, ft_beam_theory *beam);
+const char *ft_support_kind_name(ft_support_kind kind);
+ft_status ft_support_kind_from_name(const char *name, ft_support_kind *kind);
 const char *ft_layout_kind_name(ft_layout_kind kind);
+ft_status ft_layout_kind_from_name(const char *name, ft_layout_kind *kind);
 
 #ifdef __cplusplus
 }

@@ -171,8 +171,9 @@ typedef struct ft_moving_critical_speed {
 } ft_moving_critical_speed;
 
 /* "lower_min_phase", "lower_max_phase", "upper_min_phase", "upper_max_phase", "shear_wave",
- * "bar_wave" (static). */
+ * "bar_wave" (static); the rule of model.h's names (NULL outside the enum). */
 const char *ft_moving_critical_kind_name(ft_moving_critical_kind kind);
+ft_status ft_moving_critical_kind_from_name(const char *name, ft_moving_critical_kind *kind);
 
 /* All critical speeds, ascending. Writes at most max and the total count in *n; FT_ERR_NUMERIC
  * if more than max exist. */
@@ -196,7 +197,9 @@ typedef struct ft_moving_cut_on {
     double khat;
 } ft_moving_cut_on;
 
+/* "foundation", "shear", "stationary"; the rule of model.h's names. */
 const char *ft_moving_cut_on_kind_name(ft_moving_cut_on_kind kind);
+ft_status ft_moving_cut_on_kind_from_name(const char *name, ft_moving_cut_on_kind *kind);
 
 /* All cut-on frequencies, ascending; same conventions as ft_moving_continuous_critical_speeds. */
 ft_status ft_moving_continuous_cut_on(const ft_rail *rail, const ft_spring *foundation,

@@ -104,6 +104,11 @@ typedef enum ft_moving_periodic_resonance_kind {
                                      static support stiffness smeared over the period, rail
                                      only; moving_load.h), for orientation                     */
 } ft_moving_periodic_resonance_kind;
+/* "speed_peak", "pinned_pinned", "continuous" (the kind column of periodic_resonances.csv);
+ * the rule of model.h's names. */
+const char *ft_moving_periodic_resonance_kind_name(ft_moving_periodic_resonance_kind kind);
+ft_status ft_moving_periodic_resonance_kind_from_name(const char *name,
+                                                      ft_moving_periodic_resonance_kind *kind);
 
 typedef struct ft_moving_periodic_resonance {
     ft_moving_periodic_resonance_kind kind;

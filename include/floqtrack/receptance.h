@@ -42,6 +42,9 @@ typedef enum ft_defect_kind {
     FT_DEFECT_FRACTURED = 1, /* pad and ballast stiffness (and damping) times a factor       */
     FT_DEFECT_MISSING = 2    /* the support is gone                                          */
 } ft_defect_kind;
+/* "hanging", "fractured", "missing"; the rule of model.h's names. */
+const char *ft_defect_kind_name(ft_defect_kind kind);
+ft_status ft_defect_kind_from_name(const char *name, ft_defect_kind *kind);
 
 typedef struct ft_defect {
     long sleeper;            /* 0: the cell's first support body; counted along +x (any sign) */
@@ -80,6 +83,9 @@ typedef enum ft_position_kind {
     FT_POS_MIDSPAN = 1,  /* half-way from the first fastener to the next one along +x      */
     FT_POS_OFFSET = 2    /* `offset` metres from the first fastener                         */
 } ft_position_kind;
+/* "support", "midspan", "offset"; the rule of model.h's names. */
+const char *ft_position_kind_name(ft_position_kind kind);
+ft_status ft_position_kind_from_name(const char *name, ft_position_kind *kind);
 
 typedef struct ft_position {
     ft_position_kind kind;

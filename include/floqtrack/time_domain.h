@@ -43,6 +43,9 @@ typedef enum ft_td_speed_unit {
     FT_TD_SPEED_M_S = 0,
     FT_TD_SPEED_KM_H = 1
 } ft_td_speed_unit;
+/* "m/s", "km/h"; the rule of model.h's names. */
+const char *ft_td_speed_unit_name(ft_td_speed_unit unit);
+ft_status ft_td_speed_unit_from_name(const char *name, ft_td_speed_unit *unit);
 
 /* Speeds min, min + step, ... up to max (inclusive within 1e-9 step), in `unit`. min == max
  * gives one speed (step is then ignored). YAML: speeds {min, max, step, unit}. */
@@ -88,6 +91,9 @@ typedef struct ft_hertz_geometry {
  * finite, poisson outside [0, 0.5), or a contact too elongated (B/A above ~4e197). */
 ft_status ft_hertz_constant(const ft_hertz_geometry *g, double *C_H, char *err, size_t errlen);
 
+/* A geometry with the defaults filled in (E 2.1e11 Pa, poisson 0.3, the radii 0). */
+void ft_hertz_geometry_defaults(ft_hertz_geometry *g);
+
 typedef enum ft_td_surface_kind {
     FT_TD_SURFACE_SMOOTH = 0,
     FT_TD_SURFACE_CORRUGATION = 1, /* a sin(2 pi (x - start) / wavelength) on [start, end]   */
@@ -95,6 +101,9 @@ typedef enum ft_td_surface_kind {
     FT_TD_SURFACE_BIMODAL = 3,     /* seed 001 eq. 2 (two troughs of depth a1, hump to -a2)   */
     FT_TD_SURFACE_MEASURED = 4     /* samples (x, z), linear between them, held at the ends   */
 } ft_td_surface_kind;
+/* "smooth", "corrugation", "unimodal", "bimodal", "measured"; the rule of model.h's names. */
+const char *ft_td_surface_kind_name(ft_td_surface_kind kind);
+ft_status ft_td_surface_kind_from_name(const char *name, ft_td_surface_kind *kind);
 
 /* The rail surface height r(x) (m, positive up). YAML rail_surface {kind, amplitude,
  * wavelength, ...}. */
@@ -140,6 +149,9 @@ typedef enum ft_td_defect_kind {
     FT_TD_DEFECT_FRACTURED = 1, /* pad and ballast stiffness and damping scaled by factors  */
     FT_TD_DEFECT_MISSING = 2    /* the support is removed                                   */
 } ft_td_defect_kind;
+/* The names of ft_defect_kind ("hanging", "fractured", "missing"): the same defects. */
+const char *ft_td_defect_kind_name(ft_td_defect_kind kind);
+ft_status ft_td_defect_kind_from_name(const char *name, ft_td_defect_kind *kind);
 
 /* A defect of the support whose centre lies nearest to x (within half a period). */
 typedef struct ft_time_domain_defect {
@@ -378,6 +390,10 @@ typedef struct ft_crosscheck_request {
     size_t n_speeds;
     size_t n_cells;          /* N of (c); 0: 10                                              */
 } ft_crosscheck_request;
+
+/* A request with the defaults filled in: 20 - 2000 Hz, 12 points, 120 m, 10 cells, 100, 200
+ * and 300 km/h, the vehicle left 0 (the 586 kg wheel). */
+void ft_crosscheck_request_defaults(ft_crosscheck_request *request);
 
 typedef struct ft_crosscheck_row {
     char check[8];           /* "a", "a-phase", "static", "b", "c", "c-rec", "c-band", "d"    */

@@ -57,6 +57,17 @@ ft_status ft_bands_grid(const ft_bands_request *r, double **f_hz, size_t *n)
     return FT_OK;
 }
 
+/* The defaults of ft_bands_request, here only (bands.h). */
+#define EDGE_REL_TOL_DEFAULT 1e-12
+#define EDGE_SCAN_POINTS_DEFAULT 4000
+
+void ft_bands_request_defaults(ft_bands_request *request)
+{
+    memset(request, 0, sizeof *request);
+    request->edge_rel_tol = EDGE_REL_TOL_DEFAULT;
+    request->edge_scan_points = EDGE_SCAN_POINTS_DEFAULT;
+}
+
 ft_status ft_bands_plan_create(ft_bands_plan **out, const ft_cell *cell,
                                const ft_bands_request *request)
 {
@@ -67,9 +78,9 @@ ft_status ft_bands_plan_create(ft_bands_plan **out, const ft_cell *cell,
     *out = p;
     p->req = *request;
     if (p->req.edge_rel_tol <= 0.0)
-        p->req.edge_rel_tol = 1e-12;
+        p->req.edge_rel_tol = EDGE_REL_TOL_DEFAULT;
     if (p->req.edge_scan_points == 0)
-        p->req.edge_scan_points = 4000;
+        p->req.edge_scan_points = EDGE_SCAN_POINTS_DEFAULT;
     ft_status st = ft_bands_grid(&p->req, &p->f_hz, &p->n_freq);
     if (st != FT_OK) {
         snprintf(p->errmsg, sizeof p->errmsg,

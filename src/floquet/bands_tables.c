@@ -2,6 +2,10 @@
 #include <stdlib.h>
 
 #include "floqtrack/bands.h"
+#include "util/util.h"
+
+static const char *const band_kind_names[] = {"stop", "pass"};
+FT__ENUM_NAMES(ft_band_kind, ft_band_kind, band_kind_names)
 
 ft_status ft_bands_tables(const ft_bands_result *r, ft_table **bands, ft_table **edges,
                           ft_table **pp)
@@ -31,7 +35,7 @@ ft_status ft_bands_tables(const ft_bands_result *r, ft_table **bands, ft_table *
         const ft_band *b = &r->bands[i];
         const double dv[] = {0.0, 0.0, b->f_lo_hz, b->f_hi_hz};
         const long iv[] = {(long)i + 1, 0, 0, 0};
-        const char *const sv[] = {NULL, b->kind == FT_BAND_PASS ? "pass" : "stop", NULL, NULL};
+        const char *const sv[] = {NULL, ft_band_kind_name(b->kind), NULL, NULL};
         st = ft_table_add_row(*edges, dv, iv, sv);
     }
     for (size_t i = 0; st == FT_OK && i < r->n_pinned_pinned; i++) {

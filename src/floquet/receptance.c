@@ -10,6 +10,10 @@
 #include "floquet/floquet_internal.h"
 #include "floquet/span.h"
 #include "model/model_internal.h"
+#include "util/util.h"
+
+static const char *const defect_kind_names[] = {"hanging", "fractured", "missing"};
+FT__ENUM_NAMES(ft_defect_kind, ft_defect_kind, defect_kind_names)
 
 struct ft_receptance_plan {
     ft_floquet *reg;        /* the regular cell: Bloch waves, closing impedances, and the
@@ -79,7 +83,7 @@ static ft_status build_segment(const ft_cell *cell, double x_cut, long c_min, lo
                 } else if (s->kind == FT_SUPPORT_RIGID) {
                     snprintf(err, errlen, "sleeper %ld: a rigid support cannot be %s",
                              defects[d].sleeper,
-                             defects[d].kind == FT_DEFECT_HANGING ? "hanging" : "fractured");
+                             ft_defect_kind_name(defects[d].kind));
                     free(used);
                     ft_cell_free(seg);
                     return FT_ERR_INVALID;

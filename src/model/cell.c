@@ -73,27 +73,28 @@ int ft__body_stiffness(const ft_support *s, double complex kp, double complex kb
     return 0;
 }
 
-const char *ft_beam_theory_name(ft_beam_theory beam)
-{
-    switch (beam) {
-    case FT_BEAM_EULER_BERNOULLI: return "euler-bernoulli";
-    case FT_BEAM_RAYLEIGH: return "rayleigh";
-    case FT_BEAM_TIMOSHENKO: return "timoshenko";
-    }
-    return "unknown";
-}
+/* The words of the study format (docs/study-format.md), in enum order. */
+static const char *const beam_names[] = {"euler-bernoulli", "rayleigh", "timoshenko"};
+static const char *const support_kind_names[] = {"elastic", "rigid"};
+static const char *const layout_names[] = {"classic",         "bi-periodic", "v-shaped",
+                                           "double-fastener", "custom",      "continuous"};
+FT__ENUM_NAMES(ft_beam_theory, ft_beam_theory, beam_names)
+FT__ENUM_NAMES(ft_support_kind, ft_support_kind, support_kind_names)
+FT__ENUM_NAMES(ft_layout_kind, ft_layout_kind, layout_names)
 
-const char *ft_layout_kind_name(ft_layout_kind kind)
+/* The defaults of ft_layout, here only (model.h): a standard-gauge track (1.5 m between the
+ * rails' fastenings) and a 1 m reference period for a continuous foundation. */
+#define LAYOUT_GAUGE_DEFAULT 1.5
+#define LAYOUT_PERIOD_DEFAULT 1.0
+
+void ft_layout_defaults(ft_layout *layout, ft_layout_kind kind)
 {
-    switch (kind) {
-    case FT_LAYOUT_CLASSIC: return "classic";
-    case FT_LAYOUT_BIPERIODIC: return "bi-periodic";
-    case FT_LAYOUT_VSHAPED: return "v-shaped";
-    case FT_LAYOUT_DOUBLE_FASTENER: return "double-fastener";
-    case FT_LAYOUT_CUSTOM: return "custom";
-    case FT_LAYOUT_CONTINUOUS: return "continuous";
-    }
-    return "unknown";
+    memset(layout, 0, sizeof *layout);
+    layout->kind = kind;
+    if (kind == FT_LAYOUT_VSHAPED)
+        layout->gauge = LAYOUT_GAUGE_DEFAULT;
+    if (kind == FT_LAYOUT_CONTINUOUS)
+        layout->period = LAYOUT_PERIOD_DEFAULT;
 }
 
 static int cmp_body(const void *pa, const void *pb)
@@ -155,7 +156,7 @@ ft_status ft_cell_build(ft_cell *cell, const ft_rail *rail, const ft_support *su
     case FT_LAYOUT_DOUBLE_FASTENER: n = 1; cell->period = layout->spacing; break;
     case FT_LAYOUT_CUSTOM: n = layout->n_custom; cell->period = layout->period; break;
     case FT_LAYOUT_CONTINUOUS:
-        n = 0; cell->period = layout->period > 0.0 ? layout->period : 1.0; break;
+        n = 0; cell->period = layout->period > 0.0 ? layout->period : LAYOUT_PERIOD_DEFAULT; break;
     default:
         SET_ERR("unknown layout kind %d", (int)layout->kind);
         return FT_ERR_INVALID;

@@ -13,7 +13,9 @@
 #include <math.h>
 #include <string.h>
 
+#include "floqtrack/moving_periodic.h"
 #include "moving_internal.h"
+#include "util/util.h"
 
 void ft_mv_branch(const ft_mv_model *model, int branch, double q, double *W, double *Wq)
 {
@@ -527,21 +529,13 @@ ft_status ft_moving_continuous_cut_on(const ft_rail *rail, const ft_spring *foun
 static const char *const critical_names[] = {
     "lower_min_phase", "lower_max_phase", "upper_min_phase", "upper_max_phase",
     "shear_wave", "bar_wave"};
-
-const char *ft_moving_critical_kind_name(ft_moving_critical_kind kind)
-{
-    if ((int)kind < 0 || (size_t)kind >= sizeof critical_names / sizeof critical_names[0]) {
-        return "invalid";
-    }
-    return critical_names[kind];
-}
+FT__ENUM_NAMES(ft_moving_critical_kind, ft_moving_critical_kind, critical_names)
 
 static const char *const cut_on_names[] = {"foundation", "shear", "stationary"};
+FT__ENUM_NAMES(ft_moving_cut_on_kind, ft_moving_cut_on_kind, cut_on_names)
 
-const char *ft_moving_cut_on_kind_name(ft_moving_cut_on_kind kind)
-{
-    if ((int)kind < 0 || (size_t)kind >= sizeof cut_on_names / sizeof cut_on_names[0]) {
-        return "invalid";
-    }
-    return cut_on_names[kind];
-}
+/* The kind column of periodic_resonances.csv (moving_periodic.h). */
+static const char *const periodic_resonance_names[] = {"speed_peak", "pinned_pinned",
+                                                       "continuous"};
+FT__ENUM_NAMES(ft_moving_periodic_resonance_kind, ft_moving_periodic_resonance_kind,
+               periodic_resonance_names)

@@ -70,14 +70,15 @@ double ft_position_x(const ft_cell *cell, const ft_position *pos)
     return x;
 }
 
+static const char *const position_kind_names[] = {"support", "midspan", "offset"};
+FT__ENUM_NAMES(ft_position_kind, ft_position_kind, position_kind_names)
+
 void ft_position_label(const ft_position *pos, char *buf, size_t len)
 {
-    if (pos->kind == FT_POS_SUPPORT)
-        snprintf(buf, len, "support");
-    else if (pos->kind == FT_POS_MIDSPAN)
-        snprintf(buf, len, "midspan");
-    else
+    if (pos->kind == FT_POS_OFFSET)
         snprintf(buf, len, "%.10g", pos->offset);
+    else
+        snprintf(buf, len, "%s", ft_position_kind_name(pos->kind));
 }
 
 void ft_receptance_result_free(ft_receptance_result *r)

@@ -5,6 +5,10 @@ ft_sources += files(
   'load.c',
   'path.c',
   'schema.c',
+  'schema_analyses.c',
+  'schema_core.c',
+  'schema_model.c',
+  'schema_td.c',
   'study_json.c',
   'yaml.c',
 )

@@ -81,9 +81,6 @@ int ft__ypath_check(const char *path, size_t *bad_offset, const char **why);
 ft_status ft__study_from_tree(const ft__ynode *root, const char *study_path, const char *note,
                               ft_study *study, ft_diag *diag);
 void ft__study_clear(ft_study *study);
-/* The study-format words for a beam theory and a layout kind. */
-const char *ft__beam_name(ft_beam_theory beam);
-const char *ft__layout_name(ft_layout_kind kind);
 
 /* Diagnostics. */
 void ft__diag_set(ft_diag *diag, const char *file, int line, int column, const char *path,

@@ -11,7 +11,7 @@
 #include <string.h>
 
 #include "study/study_json.h"
-#include "study/study_internal.h"
+#include "study/schema.h"
 
 /* A double written as its shortest exact text, so that 0.6 reads 0.6 in run.json. */
 static struct json_object *num_json(double v)
@@ -114,7 +114,7 @@ static struct json_object *support_json(const ft_support *s)
     struct json_object *o, *sleeper;
     int bad;
     if (s->kind == FT_SUPPORT_RIGID)
-        return json_object_new_string("rigid");
+        return json_object_new_string(ft_support_kind_name(s->kind));
     o = json_object_new_object();
     if (!o)
         return NULL;
@@ -142,7 +142,7 @@ static struct json_object *rail_json(const ft_rail *r)
     int bad;
     if (!o)
         return NULL;
-    bad = put_str(o, "beam", ft__beam_name(r->beam));
+    bad = put_str(o, "beam", ft_beam_theory_name(r->beam));
     bad |= put_num(o, "E", r->E) | put_num(o, "I", r->second_moment) | put_num(o, "mass", r->mass);
     if (r->A > 0 || r->beam != FT_BEAM_EULER_BERNOULLI)
         bad |= put_num(o, "A", r->A);
@@ -165,7 +165,7 @@ static struct json_object *layout_json(const ft_study *s)
     int bad;
     if (!o)
         return NULL;
-    bad = put_str(o, "kind", ft__layout_name(l->kind));
+    bad = put_str(o, "kind", ft_layout_kind_name(l->kind));
     switch (l->kind) {
     case FT_LAYOUT_CLASSIC:
         bad |= put_num(o, "spacing", l->spacing);
@@ -175,7 +175,7 @@ static struct json_object *layout_json(const ft_study *s)
         break;
     case FT_LAYOUT_VSHAPED:
         bad |= put_num(o, "spacing", l->spacing) | put_num(o, "angle_deg", l->angle_deg) |
-               put_num(o, "gauge", l->gauge > 0 ? l->gauge : 1.5);
+               put_num(o, "gauge", l->gauge);
         break;
     case FT_LAYOUT_DOUBLE_FASTENER:
         bad |= put_num(o, "spacing", l->spacing) | put_num(o, "fastener_gap", l->fastener_gap);
@@ -197,7 +197,7 @@ static struct json_object *layout_json(const ft_study *s)
         }
         break;
     case FT_LAYOUT_CONTINUOUS:
-        bad |= put_num(o, "period", l->period > 0 ? l->period : 1.0);
+        bad |= put_num(o, "period", l->period);
         break;
     }
     if (bad) {
@@ -218,11 +218,11 @@ static struct json_object *bands_json(const ft_bands_request *b)
         bad |= put_num(o, "f_step", b->f_step);
     } else {
         bad |= put_int(o, "points", (long long)b->points);
-        bad |= put_str(o, "spacing", b->log_spacing ? "log" : "linear");
+        bad |= put_str(o, "spacing", ft__grid_spacing_name(b->log_spacing));
     }
-    bad |= put_num(o, "edge_tolerance", b->edge_rel_tol > 0 ? b->edge_rel_tol : 1e-12);
-    bad |= put_int(o, "edge_scan_points",
-                   b->edge_scan_points > 0 ? (long long)b->edge_scan_points : 4000);
+    /* the loader filled in the library's defaults (ft_bands_request_defaults) */
+    bad |= put_num(o, "edge_tolerance", b->edge_rel_tol);
+    bad |= put_int(o, "edge_scan_points", (long long)b->edge_scan_points);
     if (bad) {
         json_object_put(o);
         return NULL;
@@ -247,7 +247,7 @@ static struct json_object *receptance_json(const ft_study_receptance *r)
         return NULL;
     bad = put_num(o, "f_min", r->f_min) | put_num(o, "f_max", r->f_max);
     bad |= put_int(o, "points", (long long)r->points);
-    bad |= put_str(o, "spacing", r->log_spacing ? "log" : "linear");
+    bad |= put_str(o, "spacing", ft__grid_spacing_name(r->log_spacing));
     loads = json_object_new_array();
     bad |= put_obj(o, "load_at", loads);
     for (size_t i = 0; !bad && i < r->n_load; i++)
@@ -270,7 +270,8 @@ static struct json_object *moving_json(const ft_study_moving *m)
     if (!bad) {
         bad |= put_num(sp, "min", m->speed_min * k) | put_num(sp, "max", m->speed_max * k);
         bad |= put_int(sp, "points", (long long)m->speed_points);
-        bad |= put_str(sp, "unit", m->speed_kmh ? "km/h" : "m/s");
+        bad |= put_str(sp, "unit",
+                       ft_td_speed_unit_name(m->speed_kmh ? FT_TD_SPEED_KM_H : FT_TD_SPEED_M_S));
         bad |= put_num(fr, "min", m->f_min) | put_num(fr, "max", m->f_max);
         bad |= put_int(fr, "points", (long long)m->f_points);
         bad |= put_obj(o, "speed", sp);
@@ -293,7 +294,6 @@ static struct json_object *moving_json(const ft_study_moving *m)
 
 static struct json_object *time_domain_json(const ft_study_time_domain *t)
 {
-    static const char *const kinds[] = {"smooth", "corrugation", "unimodal", "bimodal", "measured"};
     struct json_object *o = json_object_new_object(), *sp = json_object_new_object(),
                        *vh = json_object_new_object(), *sf = json_object_new_object();
     int bad = !o || !sp || !vh || !sf;
@@ -301,7 +301,7 @@ static struct json_object *time_domain_json(const ft_study_time_domain *t)
         const ft_time_domain_surface *u = &t->surface;
         bad |= put_num(sp, "min", t->speeds.min) | put_num(sp, "max", t->speeds.max);
         bad |= put_num(sp, "step", t->speeds.step);
-        bad |= put_str(sp, "unit", t->speeds.unit == FT_TD_SPEED_KM_H ? "km/h" : "m/s");
+        bad |= put_str(sp, "unit", ft_td_speed_unit_name(t->speeds.unit));
         bad |= put_num(vh, "wheel_mass", t->vehicle.wheel_mass);
         bad |= put_num(vh, "body_mass", t->vehicle.body_mass);
         bad |= put_num(vh, "primary_stiffness", t->vehicle.primary_stiffness);
@@ -320,7 +320,7 @@ static struct json_object *time_domain_json(const ft_study_time_domain *t)
         } else {
             bad |= put_num(vh, "hertz_constant", t->vehicle.hertz_constant);
         }
-        bad |= put_str(sf, "kind", kinds[u->kind]);
+        bad |= put_str(sf, "kind", ft_td_surface_kind_name(u->kind));
         if (u->kind == FT_TD_SURFACE_CORRUGATION)
             bad |= put_num(sf, "amplitude", u->amplitude) | put_num(sf, "wavelength", u->wavelength)
                    | put_num(sf, "start", u->start) | put_num(sf, "end", u->end);
@@ -387,13 +387,12 @@ static struct json_object *build(const ft_study *s)
     if (!bad && s->receptance_enabled)
         bad |= put_obj(analyses, "receptance", receptance_json(&s->receptance));
     if (!bad && s->n_defects > 0) {
-        static const char *const kinds[] = {"hanging", "fractured", "missing"};
         struct json_object *arr = json_object_new_array();
         bad |= put_obj(o, "defects", arr);
         for (size_t i = 0; !bad && i < s->n_defects; i++) {
             const ft_defect *d = &s->defects[i];
             struct json_object *e = json_object_new_object();
-            bad |= put_int(e, "sleeper", d->sleeper) | put_str(e, "kind", kinds[d->kind]);
+            bad |= put_int(e, "sleeper", d->sleeper) | put_str(e, "kind", ft_defect_kind_name(d->kind));
             if (d->kind == FT_DEFECT_HANGING)
                 bad |= put_num(e, "gap", d->gap);
             if (d->kind == FT_DEFECT_FRACTURED)

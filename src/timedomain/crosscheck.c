@@ -122,13 +122,35 @@ static ft_status viscous_setup(xc_ctx *c, double w)
     return st;
 }
 
+/* The defaults of ft_crosscheck_request, here only (time_domain.h). */
+#define XC_F_MIN_DEFAULT 20.0
+#define XC_F_MAX_DEFAULT 2000.0
+#define XC_POINTS_DEFAULT 12
+#define XC_TRACK_LENGTH_DEFAULT 120.0
+#define XC_N_CELLS_DEFAULT 10
+#define XC_SPEEDS_KMH_DEFAULT {100.0, 200.0, 300.0}
+
+void ft_crosscheck_request_defaults(ft_crosscheck_request *request)
+{
+    static const double speeds[] = XC_SPEEDS_KMH_DEFAULT;
+    memset(request, 0, sizeof *request);
+    request->f_min = XC_F_MIN_DEFAULT;
+    request->f_max = XC_F_MAX_DEFAULT;
+    request->points = XC_POINTS_DEFAULT;
+    request->track_length = XC_TRACK_LENGTH_DEFAULT;
+    request->n_cells = XC_N_CELLS_DEFAULT;
+    request->n_speeds = sizeof speeds / sizeof speeds[0];
+    memcpy(request->speeds_kmh, speeds, sizeof speeds);
+}
+
 /* (b) a constant unit force moving at V: the deflection under it at every step of the result
  * window against the periodic-track solution w(s) = Re sum_n W_n e^{i 2 pi n s / P}, s the
  * load's cell coordinate. */
 static ft_status check_moving(xc_ctx *c)
 {
-    static const double def[3] = {100.0, 200.0, 300.0};
-    const size_t n = c->req->n_speeds > 0 ? (c->req->n_speeds < 8 ? c->req->n_speeds : 8) : 3;
+    static const double def[] = XC_SPEEDS_KMH_DEFAULT;
+    const size_t n_def = sizeof def / sizeof def[0];
+    const size_t n = c->req->n_speeds > 0 ? (c->req->n_speeds < 8 ? c->req->n_speeds : 8) : n_def;
     const double *kmh = c->req->n_speeds > 0 ? c->req->speeds_kmh : def;
     double V[8];
     for (size_t i = 0; i < n; i++)
@@ -250,7 +272,7 @@ static double pulse_force(double t, void *user)
 static ft_status check_impulse(xc_ctx *c)
 {
     const ft_cell *cell = &c->visc;
-    const size_t N = c->req->n_cells > 0 ? c->req->n_cells : 10;
+    const size_t N = c->req->n_cells > 0 ? c->req->n_cells : XC_N_CELLS_DEFAULT;
     const double P = cell->period, dt = c->vinfo.dt_s / C_DT_DIVIDE;
     const double xf = c->xc - P * floor(0.5 * (double)(N + C_NEAR_CELLS)) + longest_span_middle(cell);
     const double xr[2] = {xf + C_NEAR_CELLS * P, xf + (double)(C_NEAR_CELLS + N) * P};
@@ -510,9 +532,9 @@ ft_status ft_crosscheck_run(const ft_cell *cell, const ft_crosscheck_request *re
     memset(r, 0, sizeof *r);
     if (err && errlen)
         err[0] = '\0';
-    const double f_min = req->f_min > 0.0 ? req->f_min : 20.0;
-    const double f_max = req->f_max > 0.0 ? req->f_max : 2000.0;
-    const size_t nf = req->points > 0 ? req->points : 12;
+    const double f_min = req->f_min > 0.0 ? req->f_min : XC_F_MIN_DEFAULT;
+    const double f_max = req->f_max > 0.0 ? req->f_max : XC_F_MAX_DEFAULT;
+    const size_t nf = req->points > 0 ? req->points : XC_POINTS_DEFAULT;
     if (!(f_max > f_min) || nf < 2) {
         SET_ERR("crosscheck: need f_min < f_max and at least 2 points");
         return FT_ERR_INVALID;
@@ -531,7 +553,7 @@ ft_status ft_crosscheck_run(const ft_cell *cell, const ft_crosscheck_request *re
         rq.vehicle.wheel_mass = 586.0;
         rq.vehicle.hertz_constant = 9.3e10;
     }
-    rq.track_length = req->track_length > 0.0 ? req->track_length : 120.0;
+    rq.track_length = req->track_length > 0.0 ? req->track_length : XC_TRACK_LENGTH_DEFAULT;
     /* the mesh must carry the pinned-pinned check and the top of the sweep; 20 elements per
      * bending wavelength keep the element's dispersion error near 0.3 % (theory note) */
     /* (d)'s reference first: the runs around it must lie below the plan's f_max */
@@ -554,7 +576,7 @@ ft_status ft_crosscheck_run(const ft_cell *cell, const ft_crosscheck_request *re
     ft_time_domain_plan_info_get(plan, &info);
     /* a cell in the middle of the finite track, measured like the infinite one */
     const ft_position at[2] = {{FT_POS_SUPPORT, 0.0}, {FT_POS_MIDSPAN, 0.0}};
-    const char *names[2] = {"support", "midspan"};
+    const char *names[2] = {ft_position_kind_name(at[0].kind), ft_position_kind_name(at[1].kind)};
     const double xs[2] = {ft_position_x(cell, &at[0]), ft_position_x(cell, &at[1])};
     const double xc = cell->period * floor(0.5 * info.track_length / cell->period);
     size_t cap = 0;

@@ -54,6 +54,7 @@
 #include "floqtrack/time_domain.h"
 
 #include <math.h>
+#include <string.h>
 #include <stdio.h>
 
 #include <gsl/gsl_mode.h>
@@ -84,6 +85,17 @@ static double hertz_ratio(double q)
 static int radius_ok(double r, int zero_ok)
 {
     return isfinite(r) && (r > 0.0 || (zero_ok && r == 0.0));
+}
+
+/* The defaults of ft_hertz_geometry, here only (time_domain.h): steel. */
+#define HERTZ_E_DEFAULT 2.1e11
+#define HERTZ_POISSON_DEFAULT 0.3
+
+void ft_hertz_geometry_defaults(ft_hertz_geometry *g)
+{
+    memset(g, 0, sizeof *g);
+    g->E = HERTZ_E_DEFAULT;
+    g->poisson = HERTZ_POISSON_DEFAULT;
 }
 
 ft_status ft_hertz_constant(const ft_hertz_geometry *g, double *C_H, char *err, size_t errlen)
@@ -119,8 +131,8 @@ ft_status ft_hertz_constant(const ft_hertz_geometry *g, double *C_H, char *err, 
         SET_ERR("hertz: poisson must be >= 0 and < 0.5, 0 for 0.3 (got %g)", g->poisson);
         return FT_ERR_INVALID;
     }
-    const double E = g->E > 0.0 ? g->E : 2.1e11;
-    const double nu = g->poisson > 0.0 ? g->poisson : 0.3;
+    const double E = g->E > 0.0 ? g->E : HERTZ_E_DEFAULT;
+    const double nu = g->poisson > 0.0 ? g->poisson : HERTZ_POISSON_DEFAULT;
     const double E_star = E / (2.0 * (1.0 - nu * nu));
 
     double A = 0.5 * (1.0 / g->wheel_radius + (g->rail_radius > 0.0 ? 1.0 / g->rail_radius : 0.0));

@@ -7,6 +7,7 @@ ft_sources += files(
   'plan.c',
   'run.c',
   'crosscheck.c',
+  'names.c',
 )
 # SuiteSparse 5 (Debian) ships no pkg-config file: headers in /usr/include/suitesparse.
 ft_deps += declare_dependency(

@@ -38,6 +38,19 @@
         }                                                                                          \
     } while (0)
 
+/* A new temporary folder $TMPDIR/NAME-XXXXXX (or under /tmp); exits when it cannot be made. */
+static inline void st_mkdtemp(char *dir, size_t len, const char *name)
+{
+    const char *base = getenv("TMPDIR");
+    if (!base || !base[0])
+        base = "/tmp";
+    snprintf(dir, len, "%s/%s-XXXXXX", base, name);
+    if (!mkdtemp(dir)) {
+        perror("mkdtemp");
+        exit(1);
+    }
+}
+
 /* Print a failed load so that a broken test says why. */
 static inline void st_print_diag(const ft_diag *d)
 {

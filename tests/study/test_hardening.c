@@ -209,14 +209,10 @@ static void test_data_files(void)
 
 static void test_format_escapes(void)
 {
-    ft_diag d;
+    /* a diagnostic filled by hand: a file name with ESC, a message with every kind of byte */
+    ft_diag d = {.file = "a\033b.yaml", .line = 2, .column = 3, .path = "rail.beam",
+                 .message = "x\ny\tz\r\x7f\xc2\x9b\xff \xc3\xa9"};
     char buf[512];
-    memset(&d, 0, sizeof d);
-    snprintf(d.file, sizeof d.file, "a\033b.yaml");
-    d.line = 2;
-    d.column = 3;
-    snprintf(d.path, sizeof d.path, "rail.beam");
-    snprintf(d.message, sizeof d.message, "x\ny\tz\r\x7f\xc2\x9b\xff \xc3\xa9");
     const int n = ft_diag_format(&d, buf, sizeof buf);
     CHECK_STR(buf, "a\\x1bb.yaml:2:3: rail.beam: x\\ny\\tz\\r\\x7f\\u009b\\xff \xc3\xa9");
     CHECK(n == (int)strlen(buf));
@@ -235,14 +231,7 @@ static void on_alarm(int sig)
 
 int main(void)
 {
-    const char *base = getenv("TMPDIR");
-    if (!base || !base[0])
-        base = "/tmp";
-    snprintf(tmpdir, sizeof tmpdir, "%s/ft-hard-XXXXXX", base);
-    if (!mkdtemp(tmpdir)) {
-        perror("mkdtemp");
-        return 1;
-    }
+    st_mkdtemp(tmpdir, sizeof tmpdir, "ft-hard");
     signal(SIGALRM, on_alarm);
     alarm(60);
     test_format_escapes();

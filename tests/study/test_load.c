@@ -570,14 +570,7 @@ static void cleanup(void)
 
 int main(void)
 {
-    const char *base = getenv("TMPDIR");
-    if (!base || !base[0])
-        base = "/tmp";
-    snprintf(tmpdir, sizeof tmpdir, "%s/ft-study-XXXXXX", base);
-    if (!mkdtemp(tmpdir)) {
-        perror("mkdtemp");
-        return 1;
-    }
+    st_mkdtemp(tmpdir, sizeof tmpdir, "ft-study");
     test_format();
     test_defaults();
     test_anchors();
