@@ -257,6 +257,10 @@ typedef struct ft_moving_request {
     double force_n;          /* load amplitude F of the response map, N; 0: 1 N                */
 } ft_moving_request;
 
+/* A request with the defaults filled in (regions, boundaries and critical speeds; 201 points
+ * per boundary; a 1 N load) and an empty grid. */
+void ft_moving_request_defaults(ft_moving_request *request);
+
 /* Results, owned by the caller, freed by ft_moving_continuous_result_free. Grid maps are
  * speed-major: point (i_speed, i_freq) is at i_speed * n_freq + i_freq. Arrays of outputs not
  * requested are NULL with count 0. */

@@ -16,6 +16,8 @@
     (FT_MOVING_OUT_REGIONS | FT_MOVING_OUT_BOUNDARIES | FT_MOVING_OUT_CRITICAL |               \
      FT_MOVING_OUT_RESPONSE)
 #define DEFAULT_BOUNDARY_POINTS 201
+#define DEFAULT_FORCE_N 1.0 /* the load amplitude of the response map (moving_load.h) */
+#define DEFAULT_OUTPUTS (FT_MOVING_OUT_REGIONS | FT_MOVING_OUT_BOUNDARIES | FT_MOVING_OUT_CRITICAL)
 #define MAX_REFINE_DEPTH 16
 
 struct ft_moving_continuous_plan {
@@ -165,12 +167,10 @@ ft_status ft_moving_continuous_plan_create(ft_moving_continuous_plan **plan,
         st = FT_ERR_NOMEM;
         goto fail;
     }
-    p->outputs = request->outputs ? request->outputs
-                                  : (FT_MOVING_OUT_REGIONS | FT_MOVING_OUT_BOUNDARIES |
-                                     FT_MOVING_OUT_CRITICAL);
+    p->outputs = request->outputs ? request->outputs : DEFAULT_OUTPUTS;
     p->boundary_points = request->boundary_points ? request->boundary_points
                                                   : DEFAULT_BOUNDARY_POINTS;
-    p->force_n = request->force_n != 0.0 ? request->force_n : 1.0;
+    p->force_n = request->force_n != 0.0 ? request->force_n : DEFAULT_FORCE_N;
     st = ft_mv_branches_analyse(&p->model, 0.0, &p->br);
     if (st != FT_OK) {
         goto fail;
@@ -180,6 +180,14 @@ ft_status ft_moving_continuous_plan_create(ft_moving_continuous_plan **plan,
 fail:
     ft_moving_continuous_plan_destroy(p);
     return st;
+}
+
+void ft_moving_request_defaults(ft_moving_request *request)
+{
+    memset(request, 0, sizeof *request);
+    request->outputs = DEFAULT_OUTPUTS;
+    request->boundary_points = DEFAULT_BOUNDARY_POINTS;
+    request->force_n = DEFAULT_FORCE_N;
 }
 
 const char *ft_moving_continuous_errmsg(const ft_moving_continuous_plan *plan)

@@ -9,6 +9,7 @@
 #include <stdio.h>
 #include <string.h>
 
+#include "floqtrack/moving_load.h"
 #include "study/schema.h"
 
 FT__WORDS(ft_td_speed_unit, ft_td_speed_unit);
@@ -254,13 +255,16 @@ static ft_status parse_receptance(ft__vctx *c, const ft__ynode *n, void *recepta
 
 /* ---- moving load ---------------------------------------------------------------------------- */
 
-/* The defaults of analyses.moving_load (docs/study-format.md): a unit load, no constant part,
- * a constant load only (one frequency, 0), plots in V0, Omega. */
+/* The defaults of analyses.moving_load (docs/study-format.md): the library's load amplitude
+ * (ft_moving_request_defaults), no constant part, a constant load only (one frequency, 0),
+ * plots in V0, Omega. */
 static void moving_defaults(ft_study_moving *m)
 {
+    ft_moving_request rq;
+    ft_moving_request_defaults(&rq);
     memset(m, 0, sizeof *m);
     m->f_points = 1;
-    m->F = 1.0;
+    m->F = rq.force_n;
     m->dimensionless = 1;
 }
 
@@ -305,8 +309,10 @@ static ft_status parse_range(ft__vctx *c, const ft__ynode *n, range *g, size_t n
             return ft__key_fail(c, n, "max", "missing required key (points > 1 needs a max)");
         g->max = g->min;
     }
-    ft__fmt_double(num, sizeof num, g->min);
-    ft__fmt_double(num2, sizeof num2, g->max);
+    if (g->min < 0.0 || g->max < g->min || (g->points > 1 && !(g->max > g->min))) {
+        ft__fmt_double(num, sizeof num, g->min);
+        ft__fmt_double(num2, sizeof num2, g->max);
+    }
     if (g->min < 0.0 && g->max > 0.0)
         return ft__key_fail(c, n, "min",
                             "the range [%s, %s] crosses zero (give one direction: min >= 0)", num,

@@ -207,12 +207,11 @@ ft_status ft__as_word(ft__vctx *c, const ft__ynode *n, const char *what, const f
 ft_status ft__check_rule(ft__vctx *c, const ft__ynode *n, int rule, double v)
 {
     char got[32];
+    const int bad = (rule == FT__R_POS && !(v > 0)) || (rule == FT__R_NONNEG && !(v >= 0));
+    if (!bad)
+        return FT_OK; /* the shortest text of v is worth its cost only in a message */
     ft__fmt_double(got, sizeof got, v);
-    if (rule == FT__R_POS && !(v > 0))
-        return ft__fail(c, n, "must be > 0 (got %s)", got);
-    if (rule == FT__R_NONNEG && !(v >= 0))
-        return ft__fail(c, n, "must be >= 0 (got %s)", got);
-    return FT_OK;
+    return ft__fail(c, n, "must be %s 0 (got %s)", rule == FT__R_POS ? ">" : ">=", got);
 }
 
 /* ---- keys --------------------------------------------------------------------------------- */

@@ -128,8 +128,7 @@ ft_status ft_time_domain_surface_check(const ft_time_domain_surface *s, char *er
             || !fin(s->wavelength) || !fin(s->start)) {
             SET_ERR("rail_surface %s: amplitude (depth a1) must be >= 0 and wavelength "
                     "(length L) > 0 (got %g m, %g m)",
-                    s->kind == FT_TD_SURFACE_UNIMODAL ? "unimodal" : "bimodal", s->amplitude,
-                    s->wavelength);
+                    ft_td_surface_kind_name(s->kind), s->amplitude, s->wavelength);
             return FT_ERR_INVALID;
         }
         if (s->kind == FT_TD_SURFACE_BIMODAL) {

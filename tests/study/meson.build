@@ -13,6 +13,10 @@ test('study_bad', executable('test_study_bad', 'test_bad.c',
   dependencies : study_test_deps, include_directories : test_common_inc),
   args : [meson.current_source_dir() / 'bad'], suite : 'study')
 
+# The library's enum names and request defaults, which the loader uses.
+test('study_names', executable('test_study_names', 'test_names.c',
+  dependencies : study_test_deps, include_directories : test_common_inc), suite : 'study')
+
 # Adversarial input: huge key paths, directives, invalid UTF-8, FIFOs and devices as data files.
 test('study_hardening', executable('test_study_hardening', 'test_hardening.c',
   dependencies : study_test_deps, include_directories : test_common_inc), suite : 'study',
