@@ -4,10 +4,10 @@ ft_sources += files(
   'sparse.c',
   'surface.c',
   'hertz.c',
+  'names.c',
   'plan.c',
   'run.c',
   'crosscheck.c',
-  'names.c',
 )
 # SuiteSparse 5 (Debian) ships no pkg-config file: headers in /usr/include/suitesparse.
 ft_deps += declare_dependency(
