@@ -34,11 +34,12 @@ static ft_status parse_title(ft__vctx *c, const ft__ynode *v, void *study)
     ft_study *s = study;
     char got[64];
     if (v->kind != FT__Y_SCALAR || (v->len == 0 && !(v->flags & FT__YF_QUOTED)))
-        return ft__fail(c, v, "expected a string (got %s)", ft__describe(v, got, sizeof got));
+        return ft__node_fail(c, v, "expected a string (got %s)", ft__describe(v, got, sizeof got));
     if (ft__escape(NULL, 0, v->text, v->len) != v->len)
-        return ft__fail(c, v, "a title is one line of text (no control characters)");
+        return ft__node_fail(c, v, "a title is one line of text (no control characters)");
     if (v->len >= sizeof s->title)
-        return ft__fail(c, v, "too long (at most %zu bytes, got %zu)", sizeof s->title - 1, v->len);
+        return ft__node_fail(c, v, "too long (at most %zu bytes, got %zu)", sizeof s->title - 1,
+                             v->len);
     memcpy(s->title, v->text, v->len + 1);
     return FT_OK;
 }

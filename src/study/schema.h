@@ -93,7 +93,7 @@ void ft__pop(ft__vctx *c, size_t mark);
 #define FT__PRINTF(a, b)
 #endif
 /* An error at node at, with the current key path. */
-ft_status ft__fail(ft__vctx *c, const ft__ynode *at, const char *fmt, ...) FT__PRINTF(3, 4);
+ft_status ft__node_fail(ft__vctx *c, const ft__ynode *at, const char *fmt, ...) FT__PRINTF(3, 4);
 /* An error about the value under key (or the mapping, when the key is absent). */
 ft_status ft__key_fail(ft__vctx *c, const ft__ynode *map, const char *key, const char *fmt, ...)
     FT__PRINTF(4, 5);

@@ -67,7 +67,8 @@ static ft_status grid_head(ft__vctx *c, const ft__ynode *n, const char *what,
                            const double *f_max)
 {
     ft_status st;
-    if ((st = ft__want_map(c, n, what)) != FT_OK || (st = ft__check_keys(c, n, keys, nk)) != FT_OK ||
+    if ((st = ft__want_map(c, n, what)) != FT_OK ||
+        (st = ft__check_keys(c, n, keys, nk)) != FT_OK ||
         (st = ft__read_keys(c, n, keys, 2, base)) != FT_OK)
         return st;
     return f_max_rule(c, n, *f_min, *f_max);
@@ -118,7 +119,8 @@ static ft_status bands_grid_rules(ft__vctx *c, const ft__ynode *n, ft_bands_requ
     }
     if ((v = ft__ymap_get(n, "spacing")) && !has_points) {
         size_t mark = ft__push_key(c, "spacing");
-        ft_status st = ft__fail(c, v, "spacing goes with points (a grid given by f_step is linear)");
+        ft_status st =
+            ft__node_fail(c, v, "spacing goes with points (a grid given by f_step is linear)");
         ft__pop(c, mark);
         return st;
     }
@@ -182,12 +184,12 @@ static ft_status parse_position(ft__vctx *c, const ft__ynode *v, void *position)
         p->kind = FT_POS_OFFSET;
         ft_status st = ft__as_number(c, v, &p->offset);
         if (st == FT_OK && fabs(p->offset) > 1000.0)
-            st = ft__fail(c, v, "must be within 1000 m of a support (got %g)", p->offset);
+            st = ft__node_fail(c, v, "must be within 1000 m of a support (got %g)", p->offset);
         return st;
     }
     if (ft__as_word(c, v, "position", &position_words, &kind) != FT_OK)
-        return ft__fail(c, v, "expected %s or a distance from a support in m",
-                        ft__join_words(&position_words, ", ", words, sizeof words));
+        return ft__node_fail(c, v, "expected %s or a distance from a support in m",
+                             ft__join_words(&position_words, ", ", words, sizeof words));
     p->kind = (ft_position_kind)kind;
     p->offset = 0.0;
     return FT_OK;
@@ -202,8 +204,8 @@ static ft_status parse_load_at(ft__vctx *c, const ft__ynode *v, void *receptance
         return parse_position(c, v, &r->load_at[0]);
     }
     if (v->n == 0 || v->n > FT_STUDY_MAX_LOADS)
-        st = ft__fail(c, v, "expected a list of 1 to %d positions (got %zu)", FT_STUDY_MAX_LOADS,
-                      v->n);
+        st = ft__node_fail(c, v, "expected a list of 1 to %d positions (got %zu)",
+                           FT_STUDY_MAX_LOADS, v->n);
     r->n_load = v->n;
     for (size_t i = 0; st == FT_OK && i < v->n; i++) {
         size_t m2 = ft__push_index(c, i);
@@ -219,17 +221,18 @@ static ft_status parse_response_at(ft__vctx *c, const ft__ynode *v, void *recept
     ft_status st = FT_OK;
     if (v->kind != FT__Y_SEQ || v->n > FT_STUDY_MAX_RESPONSES) {
         char got[64];
-        st = ft__fail(c, v, "expected a list of at most %d distances from the load, m (got %s)",
-                      FT_STUDY_MAX_RESPONSES, ft__describe(v, got, sizeof got));
+        st =
+            ft__node_fail(c, v, "expected a list of at most %d distances from the load, m (got %s)",
+                          FT_STUDY_MAX_RESPONSES, ft__describe(v, got, sizeof got));
     }
     for (size_t i = 0; st == FT_OK && i < v->n; i++) {
         size_t m2 = ft__push_index(c, i);
         st = ft__as_number(c, v->items[i], &r->response_at[i]);
         if (st == FT_OK && fabs(r->response_at[i]) > 1000.0)
-            st = ft__fail(c, v->items[i],
-                          "response position outside the model (at most 1000 m from the load, "
-                          "got %g)",
-                          r->response_at[i]);
+            st = ft__node_fail(c, v->items[i],
+                               "response position outside the model (at most 1000 m from the load, "
+                               "got %g)",
+                               r->response_at[i]);
         ft__pop(c, m2);
     }
     r->n_resp = v->kind == FT__Y_SEQ ? v->n : 0;
@@ -425,7 +428,8 @@ static ft_status parse_crosscheck(ft__vctx *c, const ft__ynode *v, void *study)
         (st = ft__read_number_list(c, v, "speeds", &speeds, x->speeds_kmh, &x->n_speeds)) != FT_OK)
         return st;
     if (s->layout.kind == FT_LAYOUT_CONTINUOUS)
-        return ft__fail(c, v, "the crosscheck needs discrete supports (not a continuous layout)");
+        return ft__node_fail(c, v,
+                             "the crosscheck needs discrete supports (not a continuous layout)");
     /* its vehicle: the time domain's, if the study has one */
     if (s->time_domain_enabled)
         x->vehicle = s->time_domain.vehicle;
@@ -451,13 +455,13 @@ ft_status ft__parse_analyses(ft__vctx *c, const ft__ynode *n, void *study)
         const ft__ynode *k = n->keys[i];
         if (ft__key_index(analysis_keys, FT__NKEYS(analysis_keys), k) < 0) {
             size_t mark = ft__push_key(c, k->text);
-            st = ft__fail(c, k, "unknown analysis (expected one of: %s)", list);
+            st = ft__node_fail(c, k, "unknown analysis (expected one of: %s)", list);
             ft__pop(c, mark);
             return st;
         }
     }
     if (n->n == 0)
-        return ft__fail(c, n, "expected at least one analysis (expected one of: %s)", list);
+        return ft__node_fail(c, n, "expected at least one analysis (expected one of: %s)", list);
     /* the crosscheck takes the time domain's vehicle: it comes last */
     if ((st = ft__section(c, n, "bands", parse_bands, &s->bands, &s->bands_enabled)) != FT_OK ||
         (st = ft__section(c, n, "receptance", parse_receptance, &s->receptance,

@@ -61,7 +61,7 @@ static ft_status vfail(ft__vctx *c, const ft__ynode *at, const char *fmt, va_lis
     return FT_ERR_STUDY;
 }
 
-ft_status ft__fail(ft__vctx *c, const ft__ynode *at, const char *fmt, ...)
+ft_status ft__node_fail(ft__vctx *c, const ft__ynode *at, const char *fmt, ...)
 {
     va_list ap;
     va_start(ap, fmt);
@@ -124,7 +124,7 @@ ft_status ft__either(ft__vctx *c, const ft__ynode *map, const char *a, const cha
     const char *later = ft__ymap_find(map, a) > ft__ymap_find(map, b) ? a : b;
     const ft__ynode *at = at_value ? ft__ymap_get(map, later) : ft__key_node(map, later);
     size_t mark = ft__push_key(c, later);
-    ft_status st = ft__fail(c, at, "give either %s or %s, not both", a, b);
+    ft_status st = ft__node_fail(c, at, "give either %s or %s, not both", a, b);
     ft__pop(c, mark);
     return st;
 }
@@ -136,12 +136,12 @@ static ft_status plain_scalar(ft__vctx *c, const ft__ynode *n, const char *what)
 {
     char got[64];
     if (n->kind != FT__Y_SCALAR)
-        return ft__fail(c, n, "expected %s (got %s)", what, ft__describe(n, got, sizeof got));
+        return ft__node_fail(c, n, "expected %s (got %s)", what, ft__describe(n, got, sizeof got));
     if (n->flags & FT__YF_QUOTED)
-        return ft__fail(c, n, "expected %s, not a quoted string (got %s)", what,
-                        ft__describe(n, got, sizeof got));
+        return ft__node_fail(c, n, "expected %s, not a quoted string (got %s)", what,
+                             ft__describe(n, got, sizeof got));
     if (n->len == 0)
-        return ft__fail(c, n, "expected %s (got nothing)", what);
+        return ft__node_fail(c, n, "expected %s (got nothing)", what);
     return FT_OK;
 }
 
@@ -155,12 +155,13 @@ ft_status ft__as_number(ft__vctx *c, const ft__ynode *n, double *out)
     errno = 0;
     double v = strtod(n->text, &end);
     if (end == n->text || end != n->text + n->len)
-        return ft__fail(c, n, "expected a number (got %s)", ft__describe(n, got, sizeof got));
+        return ft__node_fail(c, n, "expected a number (got %s)", ft__describe(n, got, sizeof got));
     if (errno == ERANGE)
-        return ft__fail(c, n, "number out of range (got %s)", ft__describe(n, got, sizeof got));
+        return ft__node_fail(c, n, "number out of range (got %s)",
+                             ft__describe(n, got, sizeof got));
     if (!isfinite(v))
-        return ft__fail(c, n, "expected a finite number (got %s)",
-                        ft__describe(n, got, sizeof got));
+        return ft__node_fail(c, n, "expected a finite number (got %s)",
+                             ft__describe(n, got, sizeof got));
     *out = v;
     return FT_OK;
 }
@@ -181,11 +182,13 @@ ft_status ft__as_integer(ft__vctx *c, const ft__ynode *n, long long *out)
         if (n->text[i] < '0' || n->text[i] > '9')
             digits = 0;
     if (!digits)
-        return ft__fail(c, n, "expected an integer (got %s)", ft__describe(n, got, sizeof got));
+        return ft__node_fail(c, n, "expected an integer (got %s)",
+                             ft__describe(n, got, sizeof got));
     errno = 0;
     long long v = strtoll(n->text, NULL, 10);
     if (errno == ERANGE)
-        return ft__fail(c, n, "number out of range (got %s)", ft__describe(n, got, sizeof got));
+        return ft__node_fail(c, n, "number out of range (got %s)",
+                             ft__describe(n, got, sizeof got));
     *out = v;
     return FT_OK;
 }
@@ -195,12 +198,14 @@ ft_status ft__as_word(ft__vctx *c, const ft__ynode *n, const char *what, const f
 {
     char got[64], list[256];
     if (n->kind != FT__Y_SCALAR)
-        return ft__fail(c, n, "expected one of: %s (got %s)", ft__join_words(w, ", ", list, sizeof list),
-                        ft__describe(n, got, sizeof got));
+        return ft__node_fail(c, n, "expected one of: %s (got %s)",
+                             ft__join_words(w, ", ", list, sizeof list),
+                             ft__describe(n, got, sizeof got));
     /* a word with a NUL inside (a quoted "\0") is no word */
     if (strlen(n->text) != n->len || w->parse(n->text, value) != 0)
-        return ft__fail(c, n, "unknown %s %s (expected one of: %s)", what,
-                        ft__describe(n, got, sizeof got), ft__join_words(w, ", ", list, sizeof list));
+        return ft__node_fail(c, n, "unknown %s %s (expected one of: %s)", what,
+                             ft__describe(n, got, sizeof got),
+                             ft__join_words(w, ", ", list, sizeof list));
     return FT_OK;
 }
 
@@ -211,7 +216,7 @@ ft_status ft__check_rule(ft__vctx *c, const ft__ynode *n, int rule, double v)
     if (!bad)
         return FT_OK; /* the shortest text of v is worth its cost only in a message */
     ft__fmt_double(got, sizeof got, v);
-    return ft__fail(c, n, "must be %s 0 (got %s)", rule == FT__R_POS ? ">" : ">=", got);
+    return ft__node_fail(c, n, "must be %s 0 (got %s)", rule == FT__R_POS ? ">" : ">=", got);
 }
 
 /* ---- keys --------------------------------------------------------------------------------- */
@@ -220,8 +225,8 @@ ft_status ft__want_map(ft__vctx *c, const ft__ynode *n, const char *what)
 {
     char got[64];
     if (n->kind != FT__Y_MAP)
-        return ft__fail(c, n, "expected a mapping%s (got %s)", what ? what : "",
-                        ft__describe(n, got, sizeof got));
+        return ft__node_fail(c, n, "expected a mapping%s (got %s)", what ? what : "",
+                             ft__describe(n, got, sizeof got));
     return FT_OK;
 }
 
@@ -262,8 +267,8 @@ ft_status ft__check_keys(ft__vctx *c, const ft__ynode *map, const ft__key *table
             continue;
         char list[512];
         size_t mark = ft__push_key(c, k->text);
-        ft_status st = ft__fail(c, k, "unknown key (expected one of: %s)",
-                                ft__join_keys(table, n, list, sizeof list));
+        ft_status st = ft__node_fail(c, k, "unknown key (expected one of: %s)",
+                                     ft__join_keys(table, n, list, sizeof list));
         ft__pop(c, mark);
         return st;
     }
@@ -281,7 +286,7 @@ ft_status ft__num_key(ft__vctx *c, const ft__ynode *map, const char *key, int re
         return FT_OK;
     size_t mark = ft__push_key(c, key);
     if (!v)
-        st = ft__fail(c, map, "missing required key%s", hint ? hint : "");
+        st = ft__node_fail(c, map, "missing required key%s", hint ? hint : "");
     else if ((st = ft__as_number(c, v, out)) == FT_OK)
         st = ft__check_rule(c, v, rule, *out);
     ft__pop(c, mark);
@@ -298,9 +303,9 @@ ft_status ft__int_key(ft__vctx *c, const ft__ynode *map, const char *key, long l
     size_t mark = ft__push_key(c, key);
     ft_status st = ft__as_integer(c, v, out);
     if (st == FT_OK && *out < min)
-        st = ft__fail(c, v, "must be >= %lld (got %lld)", min, *out);
+        st = ft__node_fail(c, v, "must be >= %lld (got %lld)", min, *out);
     if (st == FT_OK && *out > max)
-        st = ft__fail(c, v, "must be <= %lld (got %lld)", max, *out);
+        st = ft__node_fail(c, v, "must be <= %lld (got %lld)", max, *out);
     ft__pop(c, mark);
     return st;
 }
@@ -392,15 +397,15 @@ ft_status ft__read_number_list(ft__vctx *c, const ft__ynode *map, const char *ke
             snprintf(count, sizeof count, "%zu to %zu", sp->min_n, sp->max_n);
         else
             snprintf(count, sizeof count, "at most %zu", sp->max_n);
-        st = ft__fail(c, v, "expected a list of %s %s (got %s)", count, sp->items,
-                      ft__describe(v, got, sizeof got));
+        st = ft__node_fail(c, v, "expected a list of %s %s (got %s)", count, sp->items,
+                           ft__describe(v, got, sizeof got));
     }
     for (size_t i = 0; st == FT_OK && i < v->n; i++) {
         size_t m2 = ft__push_index(c, i);
         st = ft__as_number(c, v->items[i], &out[i]);
         const int low = sp->lo_open ? !(out[i] > sp->lo) : !(out[i] >= sp->lo);
         if (st == FT_OK && (low || !(out[i] <= sp->hi)))
-            st = ft__fail(c, v->items[i], "%s (got %g)", sp->out_of_range, out[i]);
+            st = ft__node_fail(c, v->items[i], "%s (got %g)", sp->out_of_range, out[i]);
         ft__pop(c, m2);
     }
     if (st == FT_OK)

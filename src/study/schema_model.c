@@ -90,7 +90,8 @@ static ft_status parse_spring(ft__vctx *c, const ft__ynode *n, const ft__key *ke
 {
     ft_status st;
     memset(sp, 0, sizeof *sp);
-    if ((st = ft__want_map(c, n, NULL)) != FT_OK || (st = ft__check_keys(c, n, keys, nk)) != FT_OK ||
+    if ((st = ft__want_map(c, n, NULL)) != FT_OK ||
+        (st = ft__check_keys(c, n, keys, nk)) != FT_OK ||
         (st = ft__read_keys(c, n, keys, nk, sp)) != FT_OK)
         return st;
     if (ft__ymap_get(n, "loss_factor") && ft__ymap_get(n, "damping"))
@@ -145,7 +146,8 @@ static ft_status parse_ballast(ft__vctx *c, const ft__ynode *n, void *support)
     return FT_OK;
 }
 
-static const ft__key support_keys[] = {FT__OTHER("pad"), FT__OTHER("sleeper"), FT__OTHER("ballast")};
+static const ft__key support_keys[] = {FT__OTHER("pad"), FT__OTHER("sleeper"),
+                                       FT__OTHER("ballast")};
 
 ft_status ft__parse_support(ft__vctx *c, const ft__ynode *n, void *arg)
 {
@@ -160,9 +162,9 @@ ft_status ft__parse_support(ft__vctx *c, const ft__ynode *n, void *arg)
         return FT_OK;
     }
     if (n->kind != FT__Y_MAP)
-        return ft__fail(c, n,
-                        "expected a mapping {pad, sleeper, ballast} or the word %s (got %s)",
-                        ft_support_kind_name(FT_SUPPORT_RIGID), ft__describe(n, got, sizeof got));
+        return ft__node_fail(
+            c, n, "expected a mapping {pad, sleeper, ballast} or the word %s (got %s)",
+            ft_support_kind_name(FT_SUPPORT_RIGID), ft__describe(n, got, sizeof got));
     if ((st = ft__check_keys(c, n, support_keys, FT__NKEYS(support_keys))) != FT_OK)
         return st;
     s->kind = FT_SUPPORT_ELASTIC;
@@ -195,8 +197,8 @@ ft_status ft__parse_support_types(ft__vctx *c, const ft__ynode *n, void *arg)
         ft_named_support *ns = &s->support_types[i];
         size_t mark = ft__push_key(c, k->text);
         if (k->len == 0 || k->len >= sizeof ns->name || memchr(k->text, '\0', k->len))
-            st = ft__fail(c, k, "a support type name has 1 to %zu characters (got %zu)",
-                          sizeof ns->name - 1, k->len);
+            st = ft__node_fail(c, k, "a support type name has 1 to %zu characters (got %zu)",
+                               sizeof ns->name - 1, k->len);
         else {
             memcpy(ns->name, k->text, k->len + 1);
             st = ft__parse_support(c, n->items[i], &ns->support);
@@ -276,8 +278,8 @@ static ft_status check_layout_keys(ft__vctx *c, const ft__ynode *n, ft_layout_ki
         else
             snprintf(hint, sizeof hint, "unknown key");
         size_t mark = ft__push_key(c, k->text);
-        ft_status st = ft__fail(c, k, "%s (expected one of: %s)", hint,
-                                ft__join_keys(keys, nk, list, sizeof list));
+        ft_status st = ft__node_fail(c, k, "%s (expected one of: %s)", hint,
+                                     ft__join_keys(keys, nk, list, sizeof list));
         ft__pop(c, mark);
         return st;
     }
@@ -304,8 +306,8 @@ static ft_status custom_type(ft__vctx *c, const ft__ynode *name, const ft_study 
     char got[64], list[400];
     size_t k, used = 0;
     if (name->kind != FT__Y_SCALAR)
-        return ft__fail(c, name, "expected the name of a support_types entry (got %s)",
-                        ft__describe(name, got, sizeof got));
+        return ft__node_fail(c, name, "expected the name of a support_types entry (got %s)",
+                             ft__describe(name, got, sizeof got));
     for (k = 0; k < s->n_support_types; k++)
         if (strlen(s->support_types[k].name) == name->len &&
             memcmp(s->support_types[k].name, name->text, name->len) == 0) {
@@ -314,8 +316,9 @@ static ft_status custom_type(ft__vctx *c, const ft__ynode *name, const ft_study 
             return FT_OK;
         }
     if (s->n_support_types == 0)
-        return ft__fail(c, name, "unknown support type %s (the study defines no support_types)",
-                        ft__describe(name, got, sizeof got));
+        return ft__node_fail(c, name,
+                             "unknown support type %s (the study defines no support_types)",
+                             ft__describe(name, got, sizeof got));
     list[0] = '\0';
     for (k = 0; k < s->n_support_types; k++) {
         int w = snprintf(list + used, sizeof list - used, "%s%s", k ? ", " : "",
@@ -324,8 +327,8 @@ static ft_status custom_type(ft__vctx *c, const ft__ynode *name, const ft_study 
             break;
         used += (size_t)w;
     }
-    return ft__fail(c, name, "unknown support type %s (expected one of: %s)",
-                    ft__describe(name, got, sizeof got), list);
+    return ft__node_fail(c, name, "unknown support type %s (expected one of: %s)",
+                         ft__describe(name, got, sizeof got), list);
 }
 
 static const ft__key custom_entry_keys[] = {
@@ -394,9 +397,9 @@ static ft_status parse_custom(ft__vctx *c, const ft__ynode *list, void *study)
     char got[64];
     ft_status st = FT_OK;
     if (list->kind != FT__Y_SEQ || list->n == 0)
-        return ft__fail(c, list, "expected a non-empty list of supports {x, support} (got %s)",
-                        list->kind == FT__Y_SEQ ? "an empty list"
-                                                : ft__describe(list, got, sizeof got));
+        return ft__node_fail(c, list, "expected a non-empty list of supports {x, support} (got %s)",
+                             list->kind == FT__Y_SEQ ? "an empty list"
+                                                     : ft__describe(list, got, sizeof got));
     s->custom = calloc(list->n, sizeof *s->custom);
     s->custom_resolved = calloc(list->n, sizeof *s->custom_resolved);
     if (!s->custom || !s->custom_resolved)
@@ -424,8 +427,8 @@ static ft_status parse_spacings(ft__vctx *c, const ft__ynode *v, void *layout)
     if (v->kind != FT__Y_SEQ || v->n != 2) {
         if (v->kind == FT__Y_SEQ)
             snprintf(what, sizeof what, "a list of %zu", v->n);
-        st = ft__fail(c, v, "expected a list of 2 numbers (got %s)",
-                      v->kind == FT__Y_SEQ ? what : ft__describe(v, got, sizeof got));
+        st = ft__node_fail(c, v, "expected a list of 2 numbers (got %s)",
+                           v->kind == FT__Y_SEQ ? what : ft__describe(v, got, sizeof got));
     }
     for (size_t i = 0; st == FT_OK && i < 2; i++) {
         size_t m2 = ft__push_index(c, i);
@@ -528,9 +531,9 @@ ft_status ft__check_top_keys_for_kind(ft__vctx *c, const ft__ynode *root, const 
     if (kind == FT_LAYOUT_CONTINUOUS) {
         if (s->has_support) {
             mark = ft__push_key(c, "support");
-            st = ft__fail(c, ft__key_node(root, "support"),
-                          "a continuous layout has no discrete supports (remove support; the "
-                          "foundation carries the rail)");
+            st = ft__node_fail(c, ft__key_node(root, "support"),
+                               "a continuous layout has no discrete supports (remove support; the "
+                               "foundation carries the rail)");
             ft__pop(c, mark);
             return st;
         }
@@ -542,9 +545,9 @@ ft_status ft__check_top_keys_for_kind(ft__vctx *c, const ft__ynode *root, const 
     }
     if (s->has_foundation) {
         mark = ft__push_key(c, "foundation");
-        st = ft__fail(c, ft__key_node(root, "foundation"),
-                      "foundation is used by a continuous layout only (this layout is %s)",
-                      ft_layout_kind_name(kind));
+        st = ft__node_fail(c, ft__key_node(root, "foundation"),
+                           "foundation is used by a continuous layout only (this layout is %s)",
+                           ft_layout_kind_name(kind));
         ft__pop(c, mark);
         return st;
     }
@@ -622,10 +625,11 @@ ft_status ft__parse_defects(ft__vctx *c, const ft__ynode *n, void *study)
     char got[64];
     ft_status st = FT_OK;
     if (n->kind != FT__Y_SEQ || n->n > FT_STUDY_MAX_DEFECTS)
-        return ft__fail(c, n, "expected a list of at most %d defects {sleeper, kind, ...} (got %s)",
-                        FT_STUDY_MAX_DEFECTS, ft__describe(n, got, sizeof got));
+        return ft__node_fail(c, n,
+                             "expected a list of at most %d defects {sleeper, kind, ...} (got %s)",
+                             FT_STUDY_MAX_DEFECTS, ft__describe(n, got, sizeof got));
     if (s->layout.kind == FT_LAYOUT_CONTINUOUS && n->n > 0)
-        return ft__fail(c, n, "a continuous foundation has no sleepers to be defective");
+        return ft__node_fail(c, n, "a continuous foundation has no sleepers to be defective");
     for (size_t i = 0; i < n->n && st == FT_OK; i++) {
         size_t mark = ft__push_index(c, i);
         st = parse_defect(c, n->items[i], s, i);

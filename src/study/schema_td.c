@@ -83,7 +83,7 @@ static ft_status parse_hertz(ft__vctx *c, const ft__ynode *n, void *time_domain)
     if (ft_hertz_constant(g, &td->vehicle.hertz_constant, msg, sizeof msg) != FT_OK) {
         /* "hertz: what" from the library: the path names the key already */
         const char *what = strncmp(msg, "hertz: ", 7) == 0 ? msg + 7 : msg;
-        return ft__fail(c, n, "%s", what);
+        return ft__node_fail(c, n, "%s", what);
     }
     td->has_hertz = 1;
     return FT_OK;
@@ -170,20 +170,22 @@ static ft_status parse_profile_file(ft__vctx *c, const ft__ynode *v, void *time_
     const char *study_path = c->study_path ? c->study_path : "";
     char got[64], why[128];
     if (v->kind != FT__Y_SCALAR || v->len == 0)
-        return ft__fail(c, v, "expected a file name (got %s)", ft__describe(v, got, sizeof got));
+        return ft__node_fail(c, v, "expected a file name (got %s)",
+                             ft__describe(v, got, sizeof got));
     if (ft__escape(NULL, 0, v->text, v->len) != v->len)
-        return ft__fail(c, v, "a file name holds no control characters");
+        return ft__node_fail(c, v, "a file name holds no control characters");
     const char *slash = strrchr(study_path, '/');
     const int dir = slash && v->text[0] != '/' ? (int)(slash - study_path) + 1 : 0;
     if ((size_t)dir + v->len >= sizeof td->profile_file)
-        return ft__fail(c, v, "file name too long");
+        return ft__node_fail(c, v, "file name too long");
     snprintf(td->profile_file, sizeof td->profile_file, "%.*s%s", dir, study_path, v->text);
     FILE *f = ft__fopen_data(td->profile_file, FT__DATA_MAX_BYTES, why, sizeof why);
     if (!f)
-        return ft__fail(c, v,
-                        "cannot read the profile %s: %s; a profile is a regular file of at most "
-                        "%zu MiB",
-                        td->profile_file, why, FT__DATA_MAX_BYTES >> 20);
+        return ft__node_fail(
+            c, v,
+            "cannot read the profile %s: %s; a profile is a regular file of at most "
+            "%zu MiB",
+            td->profile_file, why, FT__DATA_MAX_BYTES >> 20);
     fclose(f);
     return FT_OK;
 }

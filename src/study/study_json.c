@@ -392,7 +392,8 @@ static struct json_object *build(const ft_study *s)
         for (size_t i = 0; !bad && i < s->n_defects; i++) {
             const ft_defect *d = &s->defects[i];
             struct json_object *e = json_object_new_object();
-            bad |= put_int(e, "sleeper", d->sleeper) | put_str(e, "kind", ft_defect_kind_name(d->kind));
+            bad |= put_int(e, "sleeper", d->sleeper) |
+                   put_str(e, "kind", ft_defect_kind_name(d->kind));
             if (d->kind == FT_DEFECT_HANGING)
                 bad |= put_num(e, "gap", d->gap);
             if (d->kind == FT_DEFECT_FRACTURED)
@@ -404,10 +405,11 @@ static struct json_object *build(const ft_study *s)
         struct json_object *x = json_object_new_object();
         bad |= put_obj(analyses, "crosscheck", x);
         if (!bad)
-            bad |= put_num(x, "f_min", s->crosscheck.f_min) | put_num(x, "f_max", s->crosscheck.f_max)
-                   | put_int(x, "points", (long long)s->crosscheck.points)
-                   | put_num(x, "track_length", s->crosscheck.track_length)
-                   | put_int(x, "n_cells", (long long)s->crosscheck.n_cells);
+            bad |= put_num(x, "f_min", s->crosscheck.f_min) |
+                   put_num(x, "f_max", s->crosscheck.f_max) |
+                   put_int(x, "points", (long long)s->crosscheck.points) |
+                   put_num(x, "track_length", s->crosscheck.track_length) |
+                   put_int(x, "n_cells", (long long)s->crosscheck.n_cells);
         if (!bad)
             bad |= put_nums(x, "speeds", s->crosscheck.speeds_kmh, s->crosscheck.n_speeds);
     }

@@ -138,8 +138,8 @@ static void test_text(void)
     ft_study_set_free(&set);
 
     /* overlong forms, surrogates and code points above U+10FFFF are not UTF-8 */
-    static const char *const bad[] = {"\xc0\xaf", "\xe0\x80\xaf", "\xed\xa0\x80", "\xf4\x90\x80\x80",
-                                      "\xf8\x88\x80\x80\x80", "\xe2\x82"};
+    static const char *const bad[] = {"\xc0\xaf",         "\xe0\x80\xaf",         "\xed\xa0\x80",
+                                      "\xf4\x90\x80\x80", "\xf8\x88\x80\x80\x80", "\xe2\x82"};
     for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
         ov.value = bad[i];
         fails(path, &ov, 1, "--set", 1, 7, "invalid UTF-8");

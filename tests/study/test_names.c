@@ -42,7 +42,8 @@ static void test_names(void)
     CHECK_STR(ft_moving_periodic_resonance_kind_name(FT_MP_RES_PINNED_PINNED), "pinned_pinned");
     /* the time-domain defects are the frequency domain's, word for word */
     for (int i = 0; i < 3; i++)
-        CHECK_STR(ft_td_defect_kind_name((ft_td_defect_kind)i), ft_defect_kind_name((ft_defect_kind)i));
+        CHECK_STR(ft_td_defect_kind_name((ft_td_defect_kind)i),
+                  ft_defect_kind_name((ft_defect_kind)i));
 }
 
 static const char study[] =
