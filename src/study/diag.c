@@ -70,7 +70,7 @@ int ft_diag_format(const ft_diag *diag, char *buf, size_t len)
      * characters): what is printed is one line, and no escape sequence reaches a terminal. */
     for (size_t i = 0; i < 8; i++) {
         const size_t used = total < len ? total : (len ? len - 1 : 0);
-        total += ft__escape(buf + used, len > used ? len - used : 0, parts[i],
+        total += ft__escape(buf ? buf + used : NULL, len > used ? len - used : 0, parts[i],
                             strnlen(parts[i], i == 7 ? sizeof diag->message
                                                      : i == 5 ? sizeof diag->path
                                                      : i == 0 ? sizeof diag->file
