@@ -4,6 +4,7 @@ ft_sources += files(
   'sparse.c',
   'surface.c',
   'hertz.c',
+  'names.c',
   'plan.c',
   'run.c',
   'crosscheck.c',
