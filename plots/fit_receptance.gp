@@ -29,6 +29,7 @@ is(q, k) = strcol("quantity") eq q && column("set") == k
 
 set multiplot layout 2,1 title title noenhanced font "Sans,15"
 set logscale xy
+set autoscale xfix
 set format x "10^{%T}"
 set format y "10^{%T}"
 set grid xtics mxtics ytics mytics lc rgb "#dddddd"
@@ -36,7 +37,7 @@ set xlabel "frequency f (Hz)"
 set ylabel "|receptance| (m/N)"
 set key top right
 plot for [k=1:nsets] r using "f_hz":(is("abs_m_per_n", k) ? column("measured") : NaN) \
-         with points pt 7 ps 0.8 lc rgb col(k) title sprintf("measured, set %d", k), \
+         with points pt 6 ps 0.9 lc rgb col(k) title sprintf("measured, set %d", k), \
      for [k=1:nsets] r using "f_hz":(is("abs_m_per_n", k) ? column("fitted") : NaN) \
          with lines lw 2 lc rgb col(k) title sprintf("fitted, set %d", k)
 unset logscale y
@@ -45,7 +46,7 @@ set ylabel "phase (deg)"
 set yrange [-180:180]
 set ytics 45
 plot for [k=1:nsets] r using "f_hz":(is("phase_deg", k) ? column("measured") : NaN) \
-         with points pt 7 ps 0.8 lc rgb col(k) notitle, \
+         with points pt 6 ps 0.9 lc rgb col(k) notitle, \
      for [k=1:nsets] r using "f_hz":(is("phase_deg", k) ? column("fitted") : NaN) \
          with lines lw 2 lc rgb col(k) notitle
 unset multiplot

@@ -24,7 +24,7 @@ set title title noenhanced
 set grid xtics ytics lc rgb "#dddddd"
 set xlabel "evaluation"
 set ylabel "objective"
-set key outside bottom center horizontal
+set key outside right top vertical
 h = dir . "/optimise_history.csv"
 plot h using "evaluation":(column("feasible") == 1 && column("phase") == 0 ? column("objective") : NaN) \
          with points pt 7 ps 0.7 lc rgb "#6a9fd0" title "global search", \

@@ -251,7 +251,8 @@ void ft_fit_result_free(ft_fit_result *result);
 
 /* fit_parameters.csv (parameter,value,std_error,lower,upper,at_bound), fit_correlation.csv
  * (parameter, then one column per parameter), fit_residuals.csv (set,data,f_hz,quantity,
- * measured,fitted,residual: a receptance as abs_m_per_n and phase_deg rows, a decay rate as
+ * measured,fitted,residual: a receptance as its abs_m_per_n rows then its phase_deg rows, a
+ * decay rate as
  * decay_db_per_m rows; residual the weighted residual of the fit: ln ratio or radians) and
  * fit_history.csv (evaluation, the parameters, ssr). */
 enum {

@@ -165,6 +165,12 @@ ft_status ft_study_load(const char *path, const ft_override *overrides, size_t n
 
 void ft_study_set_free(ft_study_set *set);
 
+/* As ft_study_load, for one case of the study: its sweep, compare, optimise and fit keys are
+ * left out after the overrides are applied (the optimiser loads each point of a search so, with
+ * a sweep case's values among the overrides). */
+ft_status ft_study_load_case(const char *path, const ft_override *overrides, size_t n_overrides,
+                             ft_study_set *set, ft_diag *diag);
+
 /* Build the periodic cell a study describes (wraps ft_cell_build). */
 ft_status ft_study_build_cell(const ft_study *study, ft_cell *cell, char *err, size_t errlen);
 

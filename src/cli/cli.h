@@ -65,7 +65,7 @@ int cli_write_all(const cli_options *o, const ft_study_set *set, cli_case *cases
 
 /* The plots of a committed folder (report.c): one per table that has a script. */
 void cli_render_case(const char *dir, const char *title, const ft_run *run);
-void cli_render_search(const char *dir, const char *title, const cli_case *c);
+void cli_render_search(const char *dir, const ft_study *study, const cli_case *c);
 void cli_render_summary(const char *dir, const ft_study_set *set);
 
 /* The headline figures of one case on stdout (report.c). */

@@ -1,6 +1,7 @@
 /* floqtrack — the command-line tool: plots of the written tables and the headline figures on
  * stdout. */
 #include <math.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "cli/cli.h"
@@ -56,10 +57,18 @@ void cli_render_case(const char *dir, const char *title, const ft_run *run)
     }
 }
 
-void cli_render_search(const char *dir, const char *title, const cli_case *c)
+void cli_render_search(const char *dir, const ft_study *study, const cli_case *c)
 {
+    const char *title = study->title;
     if (c->opt) {
-        render("optimise_history.gp", dir, title, "optimise_history");
+        /* the objective's name and unit go into the title (the column is "objective") */
+        char name[96], full[512];
+        ft_probe_name(&study->optimise->objective, name, sizeof name);
+        snprintf(full, sizeof full, "%s\n%s %s (%s)", title,
+                 study->optimise->target ? "target for" : study->optimise->maximise ? "maximise"
+                                                                                  : "minimise",
+                 name, ft_probe_unit(&study->optimise->objective));
+        render("optimise_history.gp", dir, full, "optimise_history");
         return;
     }
     render("fit_history.gp", dir, title, "fit_history");
@@ -100,8 +109,8 @@ static void print_search(const cli_case *c)
                c->fit->n_evaluations, ft_opt_stop_name(c->fit->stop), c->fit->sigma);
     for (size_t i = 0; i < n; i++) {
         if (c->fit && isfinite(c->fit->std_error[i]))
-            printf("  %-36s %s +- %.3g%s\n", ov[i].path, ov[i].value, c->fit->std_error[i],
-                   c->fit->at_bound[i] ? " (at a bound)" : "");
+            printf("  %-36s %12.6g +- %.2g%s\n", ov[i].path, strtod(ov[i].value, NULL),
+                   c->fit->std_error[i], c->fit->at_bound[i] ? " (at a bound)" : "");
         else
             printf("  %-36s %s%s\n", ov[i].path, ov[i].value,
                    c->fit && c->fit->at_bound[i] ? " (at a bound)" : "");

@@ -331,7 +331,7 @@ int cli_write_all(const cli_options *o, const ft_study_set *set, cli_case *cases
     if (rc == 0 && !o->no_plot) {
         for (size_t c = 0; c < n; c++) {
             if (cases[c].optimum_run) {
-                cli_render_search(dirs[c], set->cases[c].study.title, &cases[c]);
+                cli_render_search(dirs[c], &set->cases[c].study, &cases[c]);
                 cli_render_case(dirs[n + 1 + c], set->cases[c].study.title,
                                 cases[c].optimum_run);
             } else {

@@ -143,15 +143,19 @@ static ft_status residual_rows(const ft_fit_spec *s, const ft_fit_result *r, ft_
                 st = ft_table_add_row(t, dv, iv, sv);
                 continue;
             }
+            /* a receptance: its magnitude rows, then its phase rows (a plot draws each as
+             * one line) */
             const double complex a = m->receptance[k];
             const double d1[] = {0, 0, m->f_hz[k], 0, cabs(a), cabs(f), w * log(cabs(f) / cabs(a))};
             const char *const s1[] = {NULL, m->file, NULL, "abs_m_per_n", NULL, NULL, NULL};
             st = ft_table_add_row(t, d1, iv, s1);
+        }
+        for (size_t k = 0; st == FT_OK && m->kind == FT_MEASURED_RECEPTANCE && k < m->n; k++) {
+            const double complex a = m->receptance[k], f = r->fitted[d][k];
             const double d2[] = {0, 0, m->f_hz[k], 0, carg(a) * 180.0 / M_PI,
                                  carg(f) * 180.0 / M_PI, w * carg(f / a)};
             const char *const s2[] = {NULL, m->file, NULL, "phase_deg", NULL, NULL, NULL};
-            if (st == FT_OK)
-                st = ft_table_add_row(t, d2, iv, s2);
+            st = ft_table_add_row(t, d2, iv, s2);
         }
     }
     return st;

@@ -16,7 +16,7 @@ static ft_status file_study(void *user, const ft_override *ov, size_t n, ft_stud
         memcpy(all, f->base, f->n_base * sizeof *all);
     if (n)
         memcpy(all + f->n_base, ov, n * sizeof *all);
-    const ft_status st = ft_study_load(f->path, all, f->n_base + n, set, diag);
+    const ft_status st = ft_study_load_case(f->path, all, f->n_base + n, set, diag);
     free(all);
     return st;
 }

@@ -478,7 +478,7 @@ static ft_status build_variant(const ft__ynode *root, const char *path, const ft
 }
 
 static ft_status load(const char *path, const ft_override *overrides, size_t n_overrides,
-                      ft_study_set *set, ft_diag *diag)
+                      int one_case, ft_study_set *set, ft_diag *diag)
 {
     ft__ynode *compare = NULL;
     char *text = NULL;
@@ -511,6 +511,13 @@ static ft_status load(const char *path, const ft_override *overrides, size_t n_o
     for (size_t i = 0; i < n_overrides; i++)
         if ((st = apply_override(root, &overrides[i], diag)) != FT_OK)
             goto done;
+    if (one_case) {
+        /* the study as one case: what would make more of it, or search it, is left out */
+        static const char *const drop[] = {"sweep", "compare", "optimise", "fit"};
+        for (size_t i = 0; i < 4; i++)
+            if ((si = ft__ymap_find(root, drop[i])) >= 0)
+                ft__ynode_free(ft__ymap_take(root, (size_t)si));
+    }
 
     if ((si = ft__ymap_find(root, "compare")) >= 0) {
         if (ft__ymap_find(root, "sweep") >= 0) {
@@ -559,8 +566,8 @@ done:
     return st;
 }
 
-ft_status ft_study_load(const char *path, const ft_override *overrides, size_t n_overrides,
-                        ft_study_set *set, ft_diag *diag)
+static ft_status load_locale(const char *path, const ft_override *overrides, size_t n_overrides,
+                             int one_case, ft_study_set *set, ft_diag *diag)
 {
     ft_diag scratch;
     ft_status st;
@@ -587,7 +594,7 @@ ft_status ft_study_load(const char *path, const ft_override *overrides, size_t n
     if (c_locale)
         old_locale = uselocale(c_locale);
 
-    st = load(path, overrides, n_overrides, set, diag);
+    st = load(path, overrides, n_overrides, one_case, set, diag);
 
     if (c_locale) {
         uselocale(old_locale);
@@ -596,4 +603,16 @@ ft_status ft_study_load(const char *path, const ft_override *overrides, size_t n
     if (st != FT_OK)
         ft_study_set_free(set);
     return st;
+}
+
+ft_status ft_study_load(const char *path, const ft_override *overrides, size_t n_overrides,
+                        ft_study_set *set, ft_diag *diag)
+{
+    return load_locale(path, overrides, n_overrides, 0, set, diag);
+}
+
+ft_status ft_study_load_case(const char *path, const ft_override *overrides, size_t n_overrides,
+                             ft_study_set *set, ft_diag *diag)
+{
+    return load_locale(path, overrides, n_overrides, 1, set, diag);
 }

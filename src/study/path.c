@@ -209,3 +209,29 @@ done:
         ft__diag_set(diag, file, 0, 0, "", "out of memory");
     return st;
 }
+
+const ft__ynode *ft__ytree_get(const ft__ynode *root, const char *path)
+{
+    size_t n = 0, bad = 0;
+    const char *why = NULL;
+    seg *segs = malloc((strlen(path) + 1) * sizeof *segs);
+    const ft__ynode *node = root;
+    if (!segs || parse_path(path, segs, &n, &bad, &why) != 0) {
+        free(segs);
+        return NULL;
+    }
+    for (size_t i = 0; node && i < n; i++) {
+        const seg *sg = &segs[i];
+        const ft__ynode *next = NULL;
+        if (node->kind == FT__Y_MAP && !sg->bracket) {
+            for (size_t j = 0; j < node->n && !next; j++)
+                if (node->keys[j]->len == sg->len && !memcmp(node->keys[j]->text, sg->s, sg->len))
+                    next = node->items[j];
+        } else if (node->kind == FT__Y_SEQ && sg->numeric && sg->index < node->n) {
+            next = node->items[sg->index];
+        }
+        node = next;
+    }
+    free(segs);
+    return node;
+}

@@ -12,7 +12,8 @@
 static const ft__key top_keys[] = {
     FT__OTHER("title"),      FT__OTHER("rail"),   FT__OTHER("support"),
     FT__OTHER("support_types"), FT__OTHER("foundation"), FT__OTHER("layout"),
-    FT__OTHER("defects"),    FT__OTHER("analyses"), FT__OTHER("sweep")};
+    FT__OTHER("defects"),    FT__OTHER("analyses"), FT__OTHER("sweep"),
+    FT__OTHER("optimise"),   FT__OTHER("fit")};
 
 /* The file name without folder and extension. */
 static void default_title(const char *path, char *title, size_t cap)
@@ -51,6 +52,7 @@ void ft__study_clear(ft_study *study)
     free(study->support_types);
     free(study->custom);
     free(study->custom_resolved);
+    ft__optimise_clear(study);
     memset(study, 0, sizeof *study);
 }
 
@@ -76,11 +78,17 @@ static ft_status walk(ft__vctx *c, const ft__ynode *root, ft_study *s)
         (st = need(c, root, "layout", "the layout: {kind, ...}")) != FT_OK ||
         (st = ft__check_top_keys_for_kind(c, root, ft__ymap_get(root, "layout"), s)) != FT_OK ||
         (st = ft__section(c, root, "layout", ft__parse_layout, s, NULL)) != FT_OK ||
-        (st = ft__section(c, root, "defects", ft__parse_defects, s, NULL)) != FT_OK ||
-        (st = need(c, root, "analyses",
-                   "what to compute, e.g. {bands: {f_min, f_max, f_step}}")) != FT_OK)
+        (st = ft__section(c, root, "defects", ft__parse_defects, s, NULL)) != FT_OK)
         return st;
-    return ft__section(c, root, "analyses", ft__parse_analyses, s, NULL);
+    /* an optimisation or a fit needs no analysis of its own: the figures it names say what it
+     * computes (its optimum's folder then holds the analyses the study asks for, if any) */
+    const int search = ft__ymap_get(root, "optimise") || ft__ymap_get(root, "fit");
+    if (!search && (st = need(c, root, "analyses",
+                              "what to compute, e.g. {bands: {f_min, f_max, f_step}}")) != FT_OK)
+        return st;
+    if ((st = ft__section(c, root, "analyses", ft__parse_analyses, s, NULL)) != FT_OK)
+        return st;
+    return ft__parse_search(c, root, s);
 }
 
 ft_status ft__study_from_tree(const ft__ynode *root, const char *study_path, const char *note,

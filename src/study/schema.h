@@ -173,5 +173,12 @@ ft_status ft__parse_layout(ft__vctx *c, const ft__ynode *n, void *study);
 ft_status ft__parse_defects(ft__vctx *c, const ft__ynode *n, void *study);
 ft_status ft__parse_analyses(ft__vctx *c, const ft__ynode *n, void *study);
 ft_status ft__parse_time_domain(ft__vctx *c, const ft__ynode *n, void *time_domain);
+/* A load position: support, midspan or a number (m from a support). */
+ft_status ft__parse_position(ft__vctx *c, const ft__ynode *v, void *position);
+/* optimise: and fit: (schema_optimise.c); root: the whole study (starts, bound checks). */
+ft_status ft__parse_optimise(ft__vctx *c, const ft__ynode *n, void *whole);
+ft_status ft__parse_fit(ft__vctx *c, const ft__ynode *n, void *whole);
+ft_status ft__parse_search(ft__vctx *c, const ft__ynode *root, ft_study *study);
+void ft__optimise_clear(ft_study *study);
 
 #endif

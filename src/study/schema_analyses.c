@@ -173,7 +173,7 @@ static const ft__key receptance_keys[] = {
 };
 
 /* A load position: the word support or midspan, or a number (m from a support). */
-static ft_status parse_position(ft__vctx *c, const ft__ynode *v, void *position)
+ft_status ft__parse_position(ft__vctx *c, const ft__ynode *v, void *position)
 {
     ft_position *p = position;
     char words[64];
@@ -201,7 +201,7 @@ static ft_status parse_load_at(ft__vctx *c, const ft__ynode *v, void *receptance
     ft_status st = FT_OK;
     if (v->kind != FT__Y_SEQ) {
         r->n_load = 1;
-        return parse_position(c, v, &r->load_at[0]);
+        return ft__parse_position(c, v, &r->load_at[0]);
     }
     if (v->n == 0 || v->n > FT_STUDY_MAX_LOADS)
         st = ft__node_fail(c, v, "expected a list of 1 to %d positions (got %zu)",
@@ -209,7 +209,7 @@ static ft_status parse_load_at(ft__vctx *c, const ft__ynode *v, void *receptance
     r->n_load = v->n;
     for (size_t i = 0; st == FT_OK && i < v->n; i++) {
         size_t m2 = ft__push_index(c, i);
-        st = parse_position(c, v->items[i], &r->load_at[i]);
+        st = ft__parse_position(c, v->items[i], &r->load_at[i]);
         ft__pop(c, m2);
     }
     return st;
@@ -253,7 +253,7 @@ static ft_status parse_receptance(ft__vctx *c, const ft__ynode *n, void *recepta
         (st = ft__section(c, n, "load_at", parse_load_at, r, NULL)) != FT_OK ||
         (st = ft__section(c, n, "response_at", parse_response_at, r, NULL)) != FT_OK)
         return st;
-    return ft__section(c, n, "tdr_load_at", parse_position, &r->tdr_load_at, NULL);
+    return ft__section(c, n, "tdr_load_at", ft__parse_position, &r->tdr_load_at, NULL);
 }
 
 /* ---- moving load ---------------------------------------------------------------------------- */

@@ -73,6 +73,8 @@ char *ft__ynode_text(const ft__ynode *node);
  * case. Errors (a path through a scalar, a bad index) fill diag with path as given. */
 ft_status ft__ytree_set(ft__ynode *root, const char *path, ft__ynode *value, const char *file,
                         int line, int column, ft_diag *diag);
+/* The node at a key path, or NULL when there is none (or the path is not one). */
+const ft__ynode *ft__ytree_get(const ft__ynode *root, const char *path);
 /* Syntax check of a key path alone; on error *bad_offset is the offending byte. */
 int ft__ypath_check(const char *path, size_t *bad_offset, const char **why);
 

@@ -5,3 +5,5 @@ test('optimise', executable('test_optimise', 'test_optimise.c',
 test('fit', executable('test_fit', 'test_fit.c',
   dependencies : [floqtrack_dep], include_directories : test_common_inc),
   args : [meson.project_source_root() / 'studies'], suite : 'optimise', timeout : 300)
+test('fit_study', find_program('fit_study.sh'),
+  args : [floqtrack_exe, meson.project_source_root()], suite : ['optimise', 'cli'], timeout : 120)
