@@ -11,6 +11,7 @@
 #include "floqtrack/receptance.h"
 #include "floqtrack/moving_load.h"
 #include "floqtrack/moving_periodic.h"
+#include "floqtrack/track.h"
 
 #define FLOQTRACK_VERSION "0.1.0"
 

@@ -1,0 +1,164 @@
+/* The Bloch waves of a two-rail cell: two family lines for a symmetric cell, one two-rail
+ * line otherwise (docs/theory-two-rail.md, "The symmetry split"). */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "track/track_internal.h"
+#include "track/track_plan.h"
+
+static ft_status fq_fail(ft_track_floquet *fq, ft_status st, const char *msg)
+{
+    snprintf(fq->errmsg, sizeof fq->errmsg, "%s", msg);
+    return st;
+}
+
+int tr_cell_places(const ft_track_cell *cell, tr_types *ts, tr_place **out)
+{
+    *out = malloc(cell->n_sleepers * sizeof **out);
+    if (!*out)
+        return -1;
+    for (size_t i = 0; i < cell->n_sleepers; i++) {
+        const size_t t = tr_types_add(ts, &cell->sleepers[i]);
+        if (t == (size_t)-1)
+            return -1;
+        (*out)[i].type = t;
+        (*out)[i].x_seat[0] = cell->sleepers[i].x_seat[0];
+        (*out)[i].x_seat[1] = cell->sleepers[i].x_seat[1];
+    }
+    return 0;
+}
+
+int tr_lines_init(tr_line *lines, int split, const ft_track_cell *cell, double x_cut,
+                  const tr_place *pl, size_t n_pl, int wrap, const tr_types *ts,
+                  const double *extra, size_t n_extra, double f_max_hz, char *err, size_t errlen)
+{
+    const int n = split ? 2 : 1;
+    for (int i = 0; i < n; i++)
+        if (tr_line_init(&lines[i], &cell->rail, split ? 1 : 2, split ? (i == 0 ? 1.0 : -1.0) : 0.0,
+                         cell->period, x_cut, pl, n_pl, wrap, ts, extra, n_extra, f_max_hz) != 0) {
+            snprintf(err, errlen, "%s", lines[i].errmsg);
+            return -1;
+        }
+    return 0;
+}
+
+ft_status ft_track_floquet_create(ft_track_floquet **out, const ft_track_cell *cell,
+                                  const ft_track_floquet_options *opts)
+{
+    *out = NULL;
+    ft_track_floquet *fq = calloc(1, sizeof *fq);
+    if (!fq)
+        return FT_ERR_NOMEM;
+    *out = fq;
+    ft_status st = ft_track_cell_validate(cell, fq->errmsg, sizeof fq->errmsg);
+    if (st != FT_OK)
+        return st;
+    if (ft_track_cell_copy(&fq->cell, cell) != FT_OK)
+        return fq_fail(fq, FT_ERR_NOMEM, "out of memory");
+    const double f_max = (opts && opts->f_max_hz > 0.0) ? opts->f_max_hz : 1e4;
+    fq->types.f_max_hz = f_max;
+    fq->split = !(opts && opts->no_split) && ft_track_cell_symmetric(cell);
+    fq->n_lines = fq->split ? 2 : 1;
+    tr_place *pl = NULL;
+    if (tr_cell_places(&fq->cell, &fq->types, &pl) != 0) {
+        free(pl);
+        return fq_fail(fq, FT_ERR_NOMEM, "out of memory");
+    }
+    double x_cut, gap;
+    if (tr_choose_cut(pl, cell->n_sleepers, &fq->types, cell->period, NULL, 0, &x_cut, &gap) != 0) {
+        free(pl);
+        return fq_fail(fq, FT_ERR_INVALID, "no rail section free of sleepers to cut the cell at");
+    }
+    int rc = tr_lines_init(fq->line, fq->split, &fq->cell, x_cut, pl, cell->n_sleepers, 1,
+                           &fq->types, NULL, 0, f_max, fq->errmsg, sizeof fq->errmsg);
+    /* a second cut, 0.29 of the free gap away (the poles of the two condensed cells
+     * interlace), for the frequencies where the first is close to a pole */
+    if (rc == 0)
+        fq->have_alt = tr_lines_init(fq->alt, fq->split, &fq->cell, x_cut + 0.29 * gap, pl,
+                                     cell->n_sleepers, 1, &fq->types, NULL, 0, f_max, fq->errmsg,
+                                     sizeof fq->errmsg) == 0;
+    free(pl);
+    if (rc != 0)
+        return FT_ERR_INVALID; /* the line's message is in fq->errmsg */
+    fq->errmsg[0] = '\0';
+    return FT_OK;
+}
+
+int ft_track_floquet_split(const ft_track_floquet *fq) { return fq->split; }
+
+const char *ft_track_floquet_errmsg(const ft_track_floquet *fq)
+{
+    return fq ? fq->errmsg : "out of memory";
+}
+
+void ft_track_floquet_destroy(ft_track_floquet *fq)
+{
+    if (!fq)
+        return;
+    for (int i = 0; i < 2; i++) {
+        tr_line_clear(&fq->line[i]);
+        tr_line_clear(&fq->alt[i]);
+    }
+    tr_types_clear(&fq->types);
+    ft_track_cell_free(&fq->cell);
+    free(fq);
+}
+
+int tr_types_eval_msg(tr_types *ts, double omega, int undamped, char *err, size_t errlen)
+{
+    size_t bad;
+    if (tr_types_eval(ts, omega, undamped, &bad) != 0) {
+        snprintf(err, errlen, "a sleeper held at its fasteners is at a natural frequency (%s "
+                 "sleeper)", ft_sleeper_model_name(ts->t[bad].sl.body.model));
+        return -1;
+    }
+    return 0;
+}
+
+/* Condense a line, near a pole the other cut; the waves of the better one. */
+int tr_line_waves(tr_line *ln, tr_line *alt, const tr_types *ts, double omega, int undamped,
+                  int with_vectors, tr_waves *w, tr_line **used, char *err, size_t errlen)
+{
+    int rc = tr_line_condense(ln, ts, omega, undamped);
+    tr_line *best = ln;
+    if (alt && alt->n_nodes && (rc != 0 || ln->cond < 1e-3)) {
+        const int ra = tr_line_condense(alt, ts, omega, undamped);
+        if (ra == 0 && (rc != 0 || alt->cond > ln->cond)) {
+            best = alt;
+            rc = 0;
+        }
+    }
+    if (rc == 0)
+        rc = tr_bloch(best, omega, undamped, with_vectors, w);
+    if (rc != 0)
+        snprintf(err, errlen, "%s", best->errmsg);
+    if (used)
+        *used = best;
+    return rc;
+}
+
+ft_status ft_track_floquet_solve(ft_track_floquet *fq, double omega, int undamped,
+                                 ft_track_wave *waves)
+{
+    if (!(omega > 0.0) || !isfinite(omega))
+        return fq_fail(fq, FT_ERR_INVALID, "frequency must be > 0");
+    if (tr_types_eval_msg(&fq->types, omega, undamped, fq->errmsg, sizeof fq->errmsg) != 0)
+        return FT_ERR_NUMERIC;
+    int k = 0;
+    for (int i = 0; i < fq->n_lines; i++) {
+        tr_waves w;
+        if (tr_line_waves(&fq->line[i], fq->have_alt ? &fq->alt[i] : NULL, &fq->types, omega,
+                          undamped, 0, &w, NULL, fq->errmsg, sizeof fq->errmsg) != 0)
+            return FT_ERR_NUMERIC;
+        for (int j = 0; j < w.m; j++, k++) {
+            waves[k].mu = tr_mu(w.lam[j], w.propagating[j]);
+            waves[k].z = w.z[j];
+            waves[k].propagating = w.propagating[j];
+            waves[k].family = fq->split ? (i == 0 ? FT_FAMILY_SYMMETRIC : FT_FAMILY_ANTISYMMETRIC)
+                                        : FT_FAMILY_MIXED;
+        }
+    }
+    return FT_OK;
+}

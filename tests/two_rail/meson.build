@@ -1,0 +1,7 @@
+# tests/two_rail — the two-rail track (src/track) against the one-rail model, closed forms and
+# an own long finite model (trfm.c: both rails, sleepers as exact beam elements; no library
+# code). trt.h: the shared helpers and the standard two-rail track.
+foreach t : ['single']
+  test('tr_' + t, executable('test_tr_' + t, 'test_tr_' + t + '.c', dependencies : floqtrack_dep,
+    include_directories : test_common_inc), suite : 'two_rail', timeout : 600)
+endforeach
