@@ -9,38 +9,7 @@
 
 #include "track/track_internal.h"
 
-/* ---- small dense helpers --------------------------------------------------------------- */
-
-int tr_solve(int n, double complex *A, double complex *B, int nrhs)
-{
-    double complex a[64], b[64];
-    lapack_int ipiv[8];
-    if (n > 8 || nrhs > 8)
-        return -1;
-    for (int i = 0; i < n; i++) {
-        for (int j = 0; j < n; j++)
-            a[j * n + i] = A[i * n + j];
-        for (int j = 0; j < nrhs; j++)
-            b[j * n + i] = B[i * nrhs + j];
-    }
-    if (LAPACKE_zgesv_work(LAPACK_COL_MAJOR, n, nrhs, (lapack_complex_double *)a, n, ipiv,
-                           (lapack_complex_double *)b, n) != 0)
-        return -1;
-    for (int i = 0; i < n; i++)
-        for (int j = 0; j < nrhs; j++)
-            B[i * nrhs + j] = b[j * n + i];
-    return 0;
-}
-
-int tr_inverse(int n, const double complex *A, double complex *Ai)
-{
-    double complex a[64];
-    memcpy(a, A, (size_t)(n * n) * sizeof *a);
-    for (int i = 0; i < n; i++)
-        for (int j = 0; j < n; j++)
-            Ai[i * n + j] = i == j ? 1.0 : 0.0;
-    return tr_solve(n, a, Ai, n);
-}
+/* ---- null vectors ------------------------------------------------------------------------ */
 
 /* A null vector of a (numerically) singular n x n matrix (n <= 4, row-major) by elimination
  * with complete pivoting: the last pivot is the one that vanishes. Scaled to max |v_i| = 1. */
@@ -232,91 +201,124 @@ static double complex lam_of_z(const blocks *k, double complex z, double complex
 
 /* ---- two rails: the eigenvalues of the linearised pencil ------------------------------ */
 
-/* Newton on det Q(lambda), Q = lambda^2 B + lambda C + B^T: the step is
- * -1 / tr(Q^-1 Q'), Q' = 2 lambda B + C (d det Q = det Q tr(Q^-1 dQ)). Polishes an eigenvalue
- * of the linearisation to the accuracy of Q itself. */
-static double complex polish(const blocks *k, double complex lam)
+/* A decaying wave of two rails: multiplier, cut vectors u (Q(lam) u = 0) and v
+ * (Q(lam)^T v = 0), Q = lam^2 B + lam C + B^T. */
+typedef struct gwave {
+    double complex lam, u[4], v[4];
+    int prop;
+} gwave;
+
+/* One correction lam -= (v^T Q u) / (v^T Q' u), Q' = 2 lam B + C, with the wave's own vectors:
+ * it converges to that wave's multiplier even beside another one (two families nearly
+ * degenerate). */
+static void correct(const blocks *k, gwave *g)
 {
     const int m = k->m;
-    for (int it = 0; it < 4; it++) {
-        double complex Q[16], D[16];
-        for (int i = 0; i < m; i++)
-            for (int j = 0; j < m; j++) {
-                Q[i * m + j] = lam * lam * k->B[i * m + j] + lam * k->C[i * m + j] + k->B[j * m + i];
-                D[i * m + j] = 2.0 * lam * k->B[i * m + j] + k->C[i * m + j];
-            }
-        if (tr_solve(m, Q, D, m) != 0)
-            break; /* singular: lambda is an eigenvalue to round-off */
-        double complex t = 0.0;
-        for (int i = 0; i < m; i++)
-            t += D[i * m + i];
-        if (t == 0.0 || !isfinite(creal(t)) || !isfinite(cimag(t)))
-            break;
-        const double complex d = -1.0 / t;
-        lam += d;
-        if (cabs(d) <= 1e-15 * cabs(lam))
-            break;
-    }
-    return lam;
+    double complex num = 0.0, den = 0.0;
+    for (int i = 0; i < m; i++)
+        for (int j = 0; j < m; j++) {
+            const double complex q = g->lam * g->lam * k->B[i * m + j] + g->lam * k->C[i * m + j]
+                                     + k->B[j * m + i];
+            const double complex d = 2.0 * g->lam * k->B[i * m + j] + k->C[i * m + j];
+            num += g->v[i] * q * g->u[j];
+            den += g->v[i] * d * g->u[j];
+        }
+    if (den != 0.0 && isfinite(creal(num / den)) && isfinite(cimag(num / den)))
+        g->lam -= num / den;
 }
 
-/* The m = 4 waves decaying towards +x: eigenvalues of [[0, I], [-B^T, -C]] - lambda
- * [[I, 0], [0, B]] (the cut dofs scaled so that the w and psi blocks of C are of one size),
- * polished by Newton; the ones on the unit circle (undamped) chosen by their flux. */
-static int pencil_waves(const blocks *k, double omega, int undamped, double complex *lam,
-                        int *prop)
+/* One step of inverse iteration on the wave's vectors: Q(lam) u' = u, Q(lam)^T v' = v (Q
+ * nearly singular: the step pulls u and v onto its null vectors), scaled to max 1. */
+static void refine_vectors(const blocks *k, gwave *g)
+{
+    const int m = k->m;
+    double complex Q[16], Qt[16], u[4], v[4];
+    for (int i = 0; i < m; i++)
+        for (int j = 0; j < m; j++) {
+            Q[i * m + j] = g->lam * g->lam * k->B[i * m + j] + g->lam * k->C[i * m + j]
+                           + k->B[j * m + i];
+            Qt[j * m + i] = Q[i * m + j];
+        }
+    memcpy(u, g->u, sizeof u);
+    memcpy(v, g->v, sizeof v);
+    if (tr_solve(m, Q, u, 1) != 0 || tr_solve(m, Qt, v, 1) != 0)
+        return; /* exactly singular: the vectors are null vectors already */
+    double nu = 0.0, nv = 0.0;
+    for (int i = 0; i < m; i++) {
+        nu = fmax(nu, tr_mag(u[i]));
+        nv = fmax(nv, tr_mag(v[i]));
+    }
+    if (!(nu > 0.0 && nv > 0.0 && isfinite(nu) && isfinite(nv)))
+        return;
+    for (int i = 0; i < m; i++) {
+        g->u[i] = u[i] / nu;
+        g->v[i] = v[i] / nv;
+    }
+}
+
+/* The m = 4 waves decaying towards +x: the eigenpairs of the linearisation
+ * [[0, s I], [-B^T, -C]] x = lam [[s I, 0], [0, B]] x, x = (u, lam u), left eigenvectors
+ * (., v) (s: the size of C, so that every block is of one size; the cut dofs scaled so that
+ * the w and psi blocks of C are too), then one correction each; the ones on the unit circle
+ * (undamped) chosen by their flux. */
+static int pencil_waves(const blocks *k, double omega, int undamped, gwave *out)
 {
     enum { M = 4, N = 8 };
-    double complex A[N * N], E[N * N], al[N], be[N];
-    double sc[M];
+    double complex A[N * N], E[N * N], al[N], be[N], VL[N * N], VR[N * N];
+    double sc[M], size = 0.0;
     for (int i = 0; i < M; i += 2) {
         const double w = tr_mag(k->C[i * M + i]), p = tr_mag(k->C[(i + 1) * M + i + 1]);
         sc[i] = 1.0;
         sc[i + 1] = (w > 0.0 && p > 0.0) ? sqrt(w / p) : 1.0;
+        size = fmax(size, w);
     }
+    if (!(size > 0.0))
+        size = 1.0;
     memset(A, 0, sizeof A);
     memset(E, 0, sizeof E);
     for (int i = 0; i < M; i++) {
-        A[(M + i) * N + i] = 1.0; /* column-major: A(i, M + i) = 1 */
-        E[i * N + i] = 1.0;
+        A[(M + i) * N + i] = size; /* column-major: A(i, M + i) = s */
+        E[i * N + i] = size;
         for (int j = 0; j < M; j++) {
-            const double s = sc[i] * sc[j];
-            A[j * N + M + i] = -s * k->B[j * M + i]; /* A(M + i, j) = -B^T(i, j) */
-            A[(M + j) * N + M + i] = -s * k->C[i * M + j];
-            E[(M + j) * N + M + i] = s * k->B[i * M + j];
+            const double f = sc[i] * sc[j];
+            A[j * N + M + i] = -f * k->B[j * M + i]; /* A(M + i, j) = -B^T(i, j) */
+            A[(M + j) * N + M + i] = -f * k->C[i * M + j];
+            E[(M + j) * N + M + i] = f * k->B[i * M + j];
         }
     }
-    if (LAPACKE_zggev(LAPACK_COL_MAJOR, 'N', 'N', N, (lapack_complex_double *)A, N,
+    if (LAPACKE_zggev(LAPACK_COL_MAJOR, 'V', 'V', N, (lapack_complex_double *)A, N,
                       (lapack_complex_double *)E, N, (lapack_complex_double *)al,
-                      (lapack_complex_double *)be, NULL, N, NULL, N) != 0)
+                      (lapack_complex_double *)be, (lapack_complex_double *)VL, N,
+                      (lapack_complex_double *)VR, N) != 0)
         return -1;
-    double complex l[N];
+    gwave g[N];
     double mod[N];
     int circle[N];
     for (int i = 0; i < N; i++) {
-        l[i] = be[i] != 0.0 ? al[i] / be[i] : INFINITY;
-        if (isfinite(creal(l[i])) && isfinite(cimag(l[i])) && l[i] != 0.0)
-            l[i] = polish(k, l[i]);
-        mod[i] = cabs(l[i]);
+        g[i].lam = be[i] != 0.0 ? al[i] / be[i] : INFINITY;
+        for (int j = 0; j < M; j++) {
+            g[i].u[j] = sc[j] * VR[i * N + j];
+            g[i].v[j] = sc[j] * conj(VL[i * N + M + j]);
+        }
+        if (isfinite(creal(g[i].lam)) && isfinite(cimag(g[i].lam)) && g[i].lam != 0.0) {
+            correct(k, &g[i]);
+            refine_vectors(k, &g[i]);
+            correct(k, &g[i]);
+        }
+        mod[i] = cabs(g[i].lam);
         circle[i] = 0;
         if (undamped && isfinite(mod[i]) && mod[i] > 0.0) {
-            const double complex z = l[i] + 1.0 / l[i];
+            const double complex z = g[i].lam + 1.0 / g[i].lam;
             circle[i] = fabs(cimag(z)) <= 1e-9 * (1.0 + cabs(z)) && fabs(creal(z)) <= 2.0;
         }
     }
     int n = 0;
     for (int i = 0; i < N && n <= M; i++) {
-        if (circle[i]) {
-            double complex u[4];
-            wave_vectors(k, l[i], u, NULL);
-            if (flux(k, l[i], u, omega) < 0.0)
-                continue;
-        } else if (!(mod[i] < 1.0)) {
+        if (circle[i] ? flux(k, g[i].lam, g[i].u, omega) < 0.0 : !(mod[i] < 1.0))
             continue;
-        }
         if (n < M) {
-            lam[n] = l[i];
-            prop[n] = circle[i];
+            out[n] = g[i];
+            out[n].prop = circle[i];
         }
         n++;
     }
@@ -328,13 +330,13 @@ static int pencil_waves(const blocks *k, double omega, int undamped, double comp
                 if (!used[i] && (best < 0 || mod[i] < mod[best]))
                     best = i;
             used[best] = 1;
-            lam[j] = l[best];
-            prop[j] = circle[best];
+            out[j] = g[best];
+            out[j].prop = circle[best];
         }
     }
     for (int j = 0; j < M; j++)
-        if (prop[j]) /* on the unit circle exactly */
-            lam[j] /= cabs(lam[j]);
+        if (out[j].prop) /* on the unit circle exactly */
+            out[j].lam /= cabs(out[j].lam);
     return 0;
 }
 
@@ -354,6 +356,7 @@ int tr_bloch(tr_line *ln, double omega, int undamped, int with_vectors, tr_waves
     get_blocks(ln, &k);
     const int m = k.m;
     w->m = m;
+    gwave g[4];
     if (m == 2) {
         double complex z[2], logz[2];
         int huge[2];
@@ -366,49 +369,54 @@ int tr_bloch(tr_line *ln, double omega, int undamped, int with_vectors, tr_waves
                 snprintf(ln->errmsg, sizeof ln->errmsg, "a Bloch wave is not finite (overflow)");
                 return -1;
             }
-            w->lam[i] = lam_of_z(&k, z[i], logz[i], huge[i], omega, undamped, &w->propagating[i]);
+            g[i].lam = lam_of_z(&k, z[i], logz[i], huge[i], omega, undamped, &g[i].prop);
             w->z[i] = huge[i] ? (creal(logz[i]) < 700.0 ? cexp(logz[i]) : INFINITY) : z[i];
+            if (with_vectors)
+                wave_vectors(&k, g[i].lam, g[i].u, g[i].v);
         }
     } else {
-        if (pencil_waves(&k, omega, undamped, w->lam, w->propagating) != 0) {
+        if (pencil_waves(&k, omega, undamped, g) != 0) {
             snprintf(ln->errmsg, sizeof ln->errmsg, "the Bloch eigenproblem failed");
             return -1;
         }
         for (int i = 0; i < m; i++)
-            w->z[i] = w->lam[i] != 0.0 ? w->lam[i] + 1.0 / w->lam[i] : INFINITY;
+            w->z[i] = g[i].lam != 0.0 ? g[i].lam + 1.0 / g[i].lam : INFINITY;
     }
     /* least attenuated first; equal attenuations within round-off (a complex pair of the
      * undamped track) by ascending Im mu, so that the order does not follow round-off */
     for (int i = 1; i < m; i++)
         for (int j = i; j > 0; j--) {
-            const double a = cabs(w->lam[j - 1]), b = cabs(w->lam[j]);
+            const double a = cabs(g[j - 1].lam), b = cabs(g[j].lam);
             const int tie = fabs(a - b) <= 1e-12 * fmax(a, b);
             if ((!tie && b > a)
-                || (tie && cimag(tr_mu(w->lam[j], 0)) < cimag(tr_mu(w->lam[j - 1], 0)))) {
-                double complex t = w->lam[j]; w->lam[j] = w->lam[j - 1]; w->lam[j - 1] = t;
-                t = w->z[j]; w->z[j] = w->z[j - 1]; w->z[j - 1] = t;
-                const int p = w->propagating[j];
-                w->propagating[j] = w->propagating[j - 1];
-                w->propagating[j - 1] = p;
+                || (tie && cimag(tr_mu(g[j].lam, 0)) < cimag(tr_mu(g[j - 1].lam, 0)))) {
+                const gwave t = g[j];
+                g[j] = g[j - 1];
+                g[j - 1] = t;
+                const double complex zt = w->z[j];
+                w->z[j] = w->z[j - 1];
+                w->z[j - 1] = zt;
             }
         }
+    for (int j = 0; j < m; j++) {
+        w->lam[j] = g[j].lam;
+        w->propagating[j] = g[j].prop;
+    }
     if (!with_vectors)
         return 0;
     double complex F[16], G[16];
     for (int j = 0; j < m; j++) {
-        double complex u[4], v[4];
-        const double complex l = w->lam[j];
-        wave_vectors(&k, l, u, v);
+        const double complex l = g[j].lam;
         for (int i = 0; i < m; i++) {
-            double complex f = 0.0, g = 0.0;
+            double complex f = 0.0, gg = 0.0;
             for (int c = 0; c < m; c++) {
-                f += (k.Sll[i * m + c] + l * k.B[i * m + c]) * u[c];
-                g += (l * k.B[c * m + i] + k.Srr[i * m + c]) * v[c];
+                f += (k.Sll[i * m + c] + l * k.B[i * m + c]) * g[j].u[c];
+                gg += (l * k.B[c * m + i] + k.Srr[i * m + c]) * g[j].v[c];
             }
             F[i * m + j] = f;
-            G[i * m + j] = g;
-            w->U[i * m + j] = u[i];
-            w->V[i * m + j] = v[i];
+            G[i * m + j] = gg;
+            w->U[i * m + j] = g[j].u[i];
+            w->V[i * m + j] = g[j].v[i];
         }
     }
     if (tr_inverse(m, w->U, w->Ui) != 0 || tr_inverse(m, w->V, w->Vi) != 0) {

@@ -607,7 +607,10 @@ int ft_track_cell_symmetric(const ft_track_cell *cell)
         if (t->x_seat[0] != t->x_seat[1] || !same_spring(&t->pad[0], &t->pad[1])
             || fabs(t->y_seat[0] + t->y_seat[1]) > tol || !bed_symmetric(&t->body))
             return 0;
-        if (t->body.crack.present && fabs(t->body.crack.position) > tol)
+        /* a crack off the centre breaks the symmetry unless its joint is intact */
+        const ft_crack *c = &t->body.crack;
+        if (c->present && fabs(c->position) > tol
+            && (isfinite(c->rotational.stiffness) || c->shear_flexible))
             return 0;
     }
     return 1;

@@ -509,12 +509,9 @@ int tr_line_condense(tr_line *ln, const tr_types *ts, double omega, int undamped
         const double complex *diag;
         size_t stride;
         if (n <= TR_DENSE_MAX) {
-            info = LAPACKE_zgetrf_work(LAPACK_COL_MAJOR, (lapack_int)n, (lapack_int)n,
-                                       (lapack_complex_double *)ln->Kii, (lapack_int)n, ln->ipiv);
+            info = tr_lu(ln->Kii, n, n, ln->ipiv);
             if (info == 0)
-                info = LAPACKE_zgetrs_work(LAPACK_COL_MAJOR, 'N', (lapack_int)n, (lapack_int)nrhs,
-                                           (const lapack_complex_double *)ln->Kii, (lapack_int)n,
-                                           ln->ipiv, (lapack_complex_double *)rhs, (lapack_int)n);
+                tr_lu_solve(ln->Kii, n, n, ln->ipiv, rhs, nrhs, n);
             diag = ln->Kii;
             stride = n + 1;
         } else {

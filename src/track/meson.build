@@ -7,6 +7,7 @@ ft_sources += files(
   'sleeper_modes.c',
   'line.c',
   'bloch.c',
+  'dense.c',
   'floquet.c',
   'bands.c',
   'receptance.c',

@@ -320,11 +320,9 @@ int tr_type_eval(tr_type *t, double omega, int undamped)
         }
     }
     /* condense the sleeper: X = A_ss^-1 A_sk (in place in A's kept columns) */
-    lapack_int info = LAPACKE_zgesv_work(LAPACK_COL_MAJOR, (lapack_int)ns, (lapack_int)nk,
-                                         (lapack_complex_double *)A, (lapack_int)N, t->ipiv,
-                                         (lapack_complex_double *)(A + ns * N), (lapack_int)N);
-    if (info != 0)
+    if (tr_lu(A, ns, N, t->ipiv) != 0)
         return -1;
+    tr_lu_solve(A, ns, N, t->ipiv, A + ns * N, nk, N);
     for (size_t c = 0; c < nk; c++)
         memcpy(t->X + c * ns, A + (ns + c) * N, ns * sizeof *A);
     for (size_t i = 0; i < nk; i++)
