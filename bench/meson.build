@@ -9,4 +9,4 @@ bench_time_domain = executable('bench_time_domain', 'bench_time_domain.c',
 bench_moving_periodic = executable('bench_moving_periodic', 'bench_moving_periodic.c',
   dependencies : [floqtrack_dep, dependency('threads')], include_directories : test_common_inc)
 bench_two_rail = executable('bench_two_rail', 'bench_two_rail.c', dependencies : floqtrack_dep,
-  include_directories : test_common_inc)
+  include_directories : [test_common_inc, include_directories('../tests/two_rail')])

@@ -193,10 +193,11 @@ typedef struct ft_track_floquet_options {
                                     (the general eight-wave solver; for checks)              */
 } ft_track_floquet_options;
 
-/* Plan the Bloch problem of a cell: the cut, nodes, the sleepers' own models. *fq is set
- * (possibly in its error state, see ft_track_floquet_errmsg) unless out of memory. */
+/* Plan the Bloch problem of a cell: the cut, nodes, the sleepers' own models. On failure:
+ * the status, *fq = NULL, a message of at most errlen bytes in err (if not NULL). The messages
+ * of later calls: ft_track_floquet_errmsg. */
 ft_status ft_track_floquet_create(ft_track_floquet **fq, const ft_track_cell *cell,
-                                  const ft_track_floquet_options *opts);
+                                  const ft_track_floquet_options *opts, char *err, size_t errlen);
 
 /* The FT_TRACK_WAVES waves at omega (rad/s): for a symmetric cell (and without no_split) the
  * symmetric family first, each family least attenuated first; else least attenuated first. */
@@ -238,14 +239,17 @@ typedef struct ft_track_bands_result {
     double solve_seconds, edges_seconds;
 } ft_track_bands_result;
 
+void ft_track_bands_result_free(ft_track_bands_result *result);
+
 typedef struct ft_track_bands_plan ft_track_bands_plan;
 
+/* Plan the sweep (the grid, the Bloch problem). On failure: the status, *plan = NULL, the
+ * message in err (as ft_track_floquet_create). */
 ft_status ft_track_bands_plan_create(ft_track_bands_plan **plan, const ft_track_cell *cell,
-                                     const ft_bands_request *request);
+                                     const ft_bands_request *request, char *err, size_t errlen);
+/* The damped sweep of every wave, the bands of the undamped track (all waves and each
+ * family), pinned-pinned frequencies and the sleepers' modes. */
 ft_status ft_track_bands_execute(ft_track_bands_plan *plan, ft_track_bands_result *result);
-const char *ft_track_bands_errmsg(const ft_track_bands_plan *plan);
-void ft_track_bands_plan_destroy(ft_track_bands_plan *plan);
-void ft_track_bands_result_free(ft_track_bands_result *result);
 
 /* bands.csv (f_hz,wave,family,mu_re,mu_im,decay_db_per_m), band_edges.csv
  * (family,band,kind,f_lo_hz,f_hi_hz; family "all", "symmetric", "antisymmetric"),
@@ -254,6 +258,10 @@ void ft_track_bands_result_free(ft_track_bands_result *result);
 ft_status ft_track_bands_tables(const ft_track_bands_result *result, ft_table **bands,
                                 ft_table **edges, ft_table **pinned_pinned,
                                 ft_table **sleeper_modes);
+
+/* The message of the last failure of ft_track_bands_execute. */
+const char *ft_track_bands_errmsg(const ft_track_bands_plan *plan);
+void ft_track_bands_plan_destroy(ft_track_bands_plan *plan);
 
 /* ---- receptance --------------------------------------------------------------------------- */
 
@@ -300,17 +308,17 @@ enum {
 
 typedef struct ft_track_receptance_plan ft_track_receptance_plan;
 
-/* Receptances of the infinite two-rail track with local defects (n_defects may be 0): loads
- * and rail responses at absolute positions (cell coordinates, m), responses of the listed
- * sleepers (indices as ft_track_defect.sleeper). f_max_hz: the highest frequency (span
- * subdivision). *plan is set (possibly in its error state) unless out of memory. */
+/* Receptances of the infinite two-rail track with local defects (n_defects may be 0): up to 8
+ * loads and the rail responses at absolute positions (cell coordinates, m), responses of the
+ * listed sleepers (indices as ft_track_defect.sleeper). f_max_hz: the highest frequency (span
+ * subdivision). On failure: the status, *plan = NULL, the message in err. */
 ft_status ft_track_receptance_plan_create(ft_track_receptance_plan **plan,
                                           const ft_track_cell *cell,
                                           const ft_track_defect *defects, size_t n_defects,
                                           const ft_track_load *loads, size_t n_load,
                                           const ft_track_point *resp, size_t n_resp,
                                           const long *sleepers, size_t n_sleepers,
-                                          double f_max_hz);
+                                          double f_max_hz, char *err, size_t errlen);
 
 /* At omega: alpha[i * n_resp + j] = w(resp j) / F(load i) (m/N); sleeper (may be NULL):
  * sleeper[(i * n_sleepers + s) * FT_SLEEPER_N_RESPONSES + q]. */

@@ -7,6 +7,7 @@
 #include <string.h>
 
 #include "floqtrack/track.h"
+#include "track/track_internal.h"
 
 #define SET_ERR(...) do { if (err && errlen) snprintf(err, errlen, __VA_ARGS__); } while (0)
 
@@ -14,13 +15,8 @@ void ft_track_receptance_result_free(ft_track_receptance_result *r)
 {
     if (!r)
         return;
-    free(r->f_hz);
-    free(r->resp_offsets);
-    free(r->alpha);
-    free(r->sleeper);
-    free(r->tdr_db_per_m);
-    free(r->third_f_hz);
-    free(r->third_db_per_m);
+    TR_FREE_ALL(r->f_hz, r->resp_offsets, r->alpha, r->sleeper, r->tdr_db_per_m, r->third_f_hz,
+                r->third_db_per_m);
     memset(r, 0, sizeof *r);
 }
 
@@ -66,10 +62,11 @@ static ft_status tdr_create(tdr_plan *t, const ft_track_cell *cell,
     }
     const ft_track_load loads[N_TDR_LOADS] = {{FT_LOAD_RAIL0, x0}, {FT_LOAD_IN_PHASE, x0},
                                               {FT_LOAD_OUT_OF_PHASE, x0}};
+    char msg[256] = "";
     ft_status st = ft_track_receptance_plan_create(&t->plan, cell, NULL, 0, loads, N_TDR_LOADS,
-                                                   pts, t->n, NULL, 0, req->f_max);
+                                                   pts, t->n, NULL, 0, req->f_max, msg, sizeof msg);
     if (st != FT_OK)
-        SET_ERR("decay rate: %s", ft_track_receptance_errmsg(t->plan));
+        SET_ERR("decay rate: %s", msg);
     return st;
 }
 
@@ -176,9 +173,7 @@ ft_status ft_track_receptance_analyse(const ft_track_cell *cell,
                 pts[2 * j + (size_t)rail] = (ft_track_point){rail, ld.x + r->resp_offsets[j]};
         st = ft_track_receptance_plan_create(&plans[i], cell, req->defects, req->n_defects, &ld,
                                              1, pts, 2 * nr, req->sleepers, req->n_sleepers,
-                                             req->f_max);
-        if (st != FT_OK)
-            SET_ERR("%s", ft_track_receptance_errmsg(plans[i]));
+                                             req->f_max, err, errlen);
     }
     for (size_t k = 0; k < r->n_freq && st == FT_OK; k++)
         for (size_t i = 0; i < r->n_load && st == FT_OK; i++) {
@@ -192,11 +187,9 @@ ft_status ft_track_receptance_analyse(const ft_track_cell *cell,
     if (st == FT_OK)
         st = decay_rates(cell, req, r, err, errlen);
 out:
-    if (plans)
-        for (size_t i = 0; i < r->n_load; i++)
-            ft_track_receptance_plan_destroy(plans[i]);
-    free(plans);
-    free(pts);
+    for (size_t i = 0; plans && i < r->n_load; i++)
+        ft_track_receptance_plan_destroy(plans[i]);
+    TR_FREE_ALL(plans, pts);
     if (st != FT_OK)
         ft_track_receptance_result_free(r);
     return st;

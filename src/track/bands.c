@@ -1,5 +1,6 @@
 /* The band analysis of the two-rail track: sweep of every wave, passing and stopping bands of
- * all waves and of each family, pinned-pinned frequencies, the sleepers' own modes. */
+ * all waves and of each family, pinned-pinned frequencies, the sleepers' own modes
+ * (docs/theory-two-rail.md, "Bands"). */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -9,6 +10,8 @@
 #include "util/util.h"
 
 #define MAX_SPANS 64
+/* the sets of waves whose bands are reported: bit s set when set s passes */
+enum { SET_ALL = 0, SET_SYM = 1, SET_ANTI = 2, N_SETS = 3 };
 
 struct ft_track_bands_plan {
     ft_track_cell cell;
@@ -19,36 +22,45 @@ struct ft_track_bands_plan {
     char errmsg[256];
 };
 
+/* A list of n items of `size` bytes grown (doubling) to hold one more: the list, or NULL out of
+ * memory (the old list is then still the caller's). */
+static void *grow(void *list, size_t *cap, size_t n, size_t size)
+{
+    if (n < *cap)
+        return list;
+    const size_t c = *cap ? 2 * *cap : 16;
+    void *q = realloc(list, c * size);
+    if (q)
+        *cap = c;
+    return q;
+}
+
 ft_status ft_track_bands_plan_create(ft_track_bands_plan **out, const ft_track_cell *cell,
-                                     const ft_bands_request *request)
+                                     const ft_bands_request *request, char *err, size_t errlen)
 {
     *out = NULL;
     ft_track_bands_plan *p = calloc(1, sizeof *p);
     if (!p)
         return FT_ERR_NOMEM;
-    *out = p;
     p->req = *request;
-    if (p->req.edge_rel_tol <= 0.0)
-        p->req.edge_rel_tol = 1e-12;
-    if (p->req.edge_scan_points == 0)
-        p->req.edge_scan_points = 4000;
+    p->req.edge_rel_tol = request->edge_rel_tol > 0.0 ? request->edge_rel_tol : 1e-12;
+    p->req.edge_scan_points = request->edge_scan_points ? request->edge_scan_points : 4000;
     ft_status st = ft_bands_grid(&p->req, &p->f_hz, &p->n_freq);
-    if (st != FT_OK) {
-        snprintf(p->errmsg, sizeof p->errmsg,
-                 "bands: invalid frequency grid (f_min > 0, f_max > f_min, f_step > 0 or points >= 2)");
-        return st;
+    if (st != FT_OK)
+        snprintf(err, errlen, "bands: invalid frequency grid (f_min > 0, f_max > f_min, "
+                 "f_step > 0 or points >= 2)");
+    else if ((st = ft_track_cell_copy(&p->cell, cell)) != FT_OK)
+        snprintf(err, errlen, "bands: out of memory");
+    if (st == FT_OK) {
+        const ft_track_floquet_options fo = {.f_max_hz = p->req.f_max};
+        st = ft_track_floquet_create(&p->fq, &p->cell, &fo, err, errlen);
     }
-    st = ft_track_cell_copy(&p->cell, cell);
-    if (st != FT_OK)
-        return st;
-    const ft_track_floquet_options fo = {.f_max_hz = p->req.f_max};
-    st = ft_track_floquet_create(&p->fq, &p->cell, &fo);
-    if (st != FT_OK)
-        snprintf(p->errmsg, sizeof p->errmsg, "%s", ft_track_floquet_errmsg(p->fq));
+    if (st == FT_OK)
+        *out = p;
+    else
+        ft_track_bands_plan_destroy(p);
     return st;
 }
-
-const char *ft_track_bands_errmsg(const ft_track_bands_plan *p) { return p ? p->errmsg : "out of memory"; }
 
 void ft_track_bands_plan_destroy(ft_track_bands_plan *p)
 {
@@ -56,49 +68,54 @@ void ft_track_bands_plan_destroy(ft_track_bands_plan *p)
         return;
     ft_track_floquet_destroy(p->fq);
     ft_track_cell_free(&p->cell);
-    free(p->f_hz);
-    free(p);
+    TR_FREE_ALL(p->f_hz, p);
 }
 
 void ft_track_bands_result_free(ft_track_bands_result *r)
 {
     if (!r)
         return;
-    free(r->f_hz);
-    free(r->mu);
-    free(r->decay_db_per_m);
-    free(r->family);
-    for (int i = 0; i < 3; i++)
-        free(r->bands[i]);
-    free(r->pinned_pinned);
-    free(r->sleeper_modes);
+    TR_FREE_ALL(r->f_hz, r->mu, r->decay_db_per_m, r->family, r->bands[0], r->bands[1],
+                r->bands[2], r->pinned_pinned, r->sleeper_modes);
     memset(r, 0, sizeof *r);
 }
 
-/* Solve at f; exactly on a singular point (a natural frequency of the cell held at its cut or
- * of a sleeper held at its fasteners) the frequency moves by a relative 1e-13. */
-static ft_status solve_at(ft_track_bands_plan *p, double f, int undamped, ft_track_wave *w)
+/* The waves at f; exactly on a singular point (a natural frequency of the cell held at its cut
+ * or of a sleeper held at its fasteners) the frequency moves by a relative 1e-13. */
+static ft_status waves_at(ft_track_bands_plan *p, double f, int undamped, ft_track_wave *w)
 {
-    ft_status st = ft_track_floquet_solve(p->fq, 2.0 * M_PI * f, undamped, w);
-    if (st == FT_ERR_NUMERIC)
-        st = ft_track_floquet_solve(p->fq, 2.0 * M_PI * f * (1.0 + 1e-13), undamped, w);
-    if (st != FT_OK)
-        snprintf(p->errmsg, sizeof p->errmsg, "bands: at %.9g Hz: %s", f,
-                 ft_track_floquet_errmsg(p->fq));
-    return st;
+    for (int attempt = 0; attempt < 2; attempt++) {
+        const double omega = 2.0 * M_PI * f * (attempt ? 1.0 + 1e-13 : 1.0);
+        const ft_status st = ft_track_floquet_solve(p->fq, omega, undamped, w);
+        if (st == FT_OK)
+            return FT_OK;
+        if (st != FT_ERR_NUMERIC || attempt) {
+            snprintf(p->errmsg, sizeof p->errmsg, "bands: at %.9g Hz: %s", f,
+                     ft_track_floquet_errmsg(p->fq));
+            return st;
+        }
+    }
+    return FT_ERR_NUMERIC;
 }
 
-/* Propagating waves at f: all, symmetric and antisymmetric family. */
-static ft_status count_at(ft_track_bands_plan *p, double f, int np[3])
+/* Which sets pass at f (bit s: set s has a propagating wave), and how many waves of each. */
+static ft_status passing(ft_track_bands_plan *p, double f, unsigned *mask, int count[N_SETS])
 {
     ft_track_wave w[FT_TRACK_WAVES];
-    ft_status st = solve_at(p, f, 1, w);
-    np[0] = np[1] = np[2] = 0;
+    const ft_status st = waves_at(p, f, 1, w);
+    int c[N_SETS] = {0, 0, 0};
     for (int k = 0; st == FT_OK && k < FT_TRACK_WAVES; k++)
         if (w[k].propagating) {
-            np[0]++;
-            np[w[k].family == FT_FAMILY_ANTISYMMETRIC ? 2 : 1]++;
+            c[SET_ALL]++;
+            c[w[k].family == FT_FAMILY_ANTISYMMETRIC ? SET_ANTI : SET_SYM]++;
         }
+    *mask = 0;
+    for (int s = 0; s < N_SETS; s++) {
+        if (c[s] > 0)
+            *mask |= 1u << s;
+        if (count)
+            count[s] = c[s];
+    }
     return st;
 }
 
@@ -107,116 +124,101 @@ typedef struct edges {
     double *f;
 } edges;
 
-static int push(edges *e, double f)
+/* Every change of set s's state in (a, b), a passing iff pa: bisect the first to the
+ * relative tolerance, then look again above it. */
+static ft_status locate(ft_track_bands_plan *p, int s, double a, int pa, double b, int pb,
+                        edges *e)
 {
-    if (e->n == e->cap) {
-        const size_t cap = e->cap ? 2 * e->cap : 16;
-        double *nf = realloc(e->f, cap * sizeof *nf);
-        if (!nf)
-            return -1;
-        e->f = nf;
-        e->cap = cap;
-    }
-    e->f[e->n++] = f;
-    return 0;
-}
-
-/* Every pass/stop transition of set s in (a, b), a passing iff pa. */
-static ft_status bisect(ft_track_bands_plan *p, int s, double a, int pa, double b, int pb, edges *e)
-{
-    while (pa != pb) {
-        double lo = a, hi = b;
-        while (hi - lo > p->req.edge_rel_tol * hi) {
-            const double mid = 0.5 * (lo + hi);
-            if (mid <= lo || mid >= hi)
-                break;
-            int np[3];
-            ft_status st = count_at(p, mid, np);
-            if (st != FT_OK)
-                return st;
-            if ((np[s] > 0) == pa)
-                lo = mid;
-            else
-                hi = mid;
-        }
-        if (push(e, 0.5 * (lo + hi)) != 0)
-            return FT_ERR_NOMEM;
-        a = hi;
-        int np[3];
-        ft_status st = count_at(p, a, np);
+    if (pa == pb)
+        return FT_OK;
+    double lo = a, hi = b;
+    unsigned m;
+    while (hi - lo > p->req.edge_rel_tol * hi && 0.5 * (lo + hi) > lo && 0.5 * (lo + hi) < hi) {
+        const double mid = 0.5 * (lo + hi);
+        const ft_status st = passing(p, mid, &m, NULL);
         if (st != FT_OK)
             return st;
-        pa = np[s] > 0;
+        if ((((m >> s) & 1u) != 0) == (pa != 0))
+            lo = mid;
+        else
+            hi = mid;
+    }
+    double *f = grow(e->f, &e->cap, e->n, sizeof *f);
+    if (!f)
+        return FT_ERR_NOMEM;
+    e->f = f;
+    f[e->n++] = 0.5 * (lo + hi);
+    const ft_status st = passing(p, hi, &m, NULL);
+    return st != FT_OK ? st : locate(p, s, hi, (int)((m >> s) & 1u), b, pb, e);
+}
+
+/* The bands of a set from its edges: consecutive, alternating, covering [f_min, f_max]. */
+static ft_status bands_of(ft_track_bands_plan *p, int s, int first, const edges *e,
+                          ft_track_bands_result *r)
+{
+    const size_t n = e->n + 1;
+    ft_band *b = calloc(n, sizeof *b);
+    if (!b)
+        return FT_ERR_NOMEM;
+    r->bands[s] = b;
+    r->n_bands[s] = n;
+    for (size_t k = 0; k < n; k++) {
+        b[k].f_lo_hz = k ? e->f[k - 1] : p->req.f_min;
+        b[k].f_hi_hz = k < e->n ? e->f[k] : p->req.f_max;
+        b[k].kind = (k % 2 == 0) == (first != 0) ? FT_BAND_PASS : FT_BAND_STOP;
+        /* the number of propagating waves of the set at the band's centre */
+        unsigned m;
+        int count[N_SETS];
+        const ft_status st = passing(p, 0.5 * (b[k].f_lo_hz + b[k].f_hi_hz), &m, count);
+        if (st != FT_OK)
+            return st;
+        b[k].n_propagating = count[s];
     }
     return FT_OK;
 }
 
-/* The bands of the sets: 0 all waves, and with the split 1 and 2, the families. */
+/* Scan edge_scan_points + 1 frequencies, locate every change of every set. */
 static ft_status find_bands(ft_track_bands_plan *p, ft_track_bands_result *r)
 {
-    const int nset = r->split ? 3 : 1;
+    const int nset = r->split ? N_SETS : 1;
     const size_t ns = p->req.edge_scan_points;
-    const double f0 = p->req.f_min, f1 = p->req.f_max;
-    edges e[3] = {{0, 0, NULL}, {0, 0, NULL}, {0, 0, NULL}};
-    int prev[3] = {0, 0, 0}, first[3] = {0, 0, 0};
-    double fprev = f0;
+    const double f0 = p->req.f_min, df = (p->req.f_max - f0) / (double)ns;
+    edges e[N_SETS];
+    memset(e, 0, sizeof e);
+    unsigned first = 0, prev = 0;
     ft_status st = FT_OK;
     for (size_t i = 0; i <= ns && st == FT_OK; i++) {
-        const double f = f0 + (f1 - f0) * (double)i / (double)ns;
-        int np[3];
-        st = count_at(p, f, np);
-        for (int s = 0; st == FT_OK && s < nset; s++) {
-            const int pass = np[s] > 0;
-            if (i == 0)
-                first[s] = pass;
-            else if (pass != prev[s])
-                st = bisect(p, s, fprev, prev[s], f, pass, &e[s]);
-            prev[s] = pass;
-        }
-        fprev = f;
+        unsigned m;
+        st = passing(p, f0 + df * (double)i, &m, NULL);
+        if (i == 0)
+            first = m;
+        for (int s = 0; st == FT_OK && i > 0 && s < nset; s++)
+            st = locate(p, s, f0 + df * (double)(i - 1), (int)((prev >> s) & 1u),
+                        f0 + df * (double)i, (int)((m >> s) & 1u), &e[s]);
+        prev = m;
     }
-    for (int s = 0; st == FT_OK && s < nset; s++) {
-        r->n_bands[s] = e[s].n + 1;
-        r->bands[s] = calloc(r->n_bands[s], sizeof *r->bands[s]);
-        if (!r->bands[s]) {
-            st = FT_ERR_NOMEM;
-            break;
-        }
-        for (size_t k = 0; st == FT_OK && k < r->n_bands[s]; k++) {
-            ft_band *b = &r->bands[s][k];
-            b->f_lo_hz = k == 0 ? f0 : e[s].f[k - 1];
-            b->f_hi_hz = k == e[s].n ? f1 : e[s].f[k];
-            b->kind = ((k % 2 == 0) == (first[s] != 0)) ? FT_BAND_PASS : FT_BAND_STOP;
-            int np[3];
-            st = count_at(p, 0.5 * (b->f_lo_hz + b->f_hi_hz), np);
-            b->n_propagating = np[s];
-        }
-    }
-    for (int s = 0; s < 3; s++)
+    for (int s = 0; st == FT_OK && s < nset; s++)
+        st = bands_of(p, s, (int)((first >> s) & 1u), &e[s], r);
+    for (int s = 0; s < N_SETS; s++)
         free(e[s].f);
     return st;
 }
 
-static ft_status pinned_pinned(const ft_track_bands_plan *p, ft_track_bands_result *r)
+/* Every pinned-pinned mode of every span of either rail up to f_max (at least mode 1). */
+static ft_status pinned_pinned(ft_track_bands_plan *p, ft_track_bands_result *r)
 {
     double spans[MAX_SPANS];
-    const size_t ns = ft_track_cell_span_lengths(&p->cell, spans, MAX_SPANS);
     size_t cap = 0;
-    for (size_t i = 0; i < ns; i++) {
-        int n = 1;
-        while (n < 1000 && ft_pinned_pinned_hz(&p->cell.rail, spans[i], n + 1) <= p->req.f_max)
-            n++;
-        cap += (size_t)n;
-    }
-    r->pinned_pinned = calloc(cap ? cap : 1, sizeof *r->pinned_pinned);
-    if (!r->pinned_pinned)
-        return FT_ERR_NOMEM;
-    for (size_t i = 0; i < ns; i++)
-        for (int n = 1; n < 1000; n++) {
-            const double f = ft_pinned_pinned_hz(&p->cell.rail, spans[i], n);
-            if (n > 1 && f > p->req.f_max)
+    for (size_t i = 0, ns = ft_track_cell_span_lengths(&p->cell, spans, MAX_SPANS); i < ns; i++)
+        for (int mode = 1; mode < 1000; mode++) {
+            const double f = ft_pinned_pinned_hz(&p->cell.rail, spans[i], mode);
+            if (mode > 1 && f > p->req.f_max)
                 break;
-            r->pinned_pinned[r->n_pinned_pinned++] = (ft_pinned_pinned){spans[i], n, f};
+            ft_pinned_pinned *pp = grow(r->pinned_pinned, &cap, r->n_pinned_pinned, sizeof *pp);
+            if (!pp)
+                return FT_ERR_NOMEM;
+            r->pinned_pinned = pp;
+            pp[r->n_pinned_pinned++] = (ft_pinned_pinned){spans[i], mode, f};
         }
     return FT_OK;
 }
@@ -249,31 +251,22 @@ static ft_status sleeper_modes(ft_track_bands_plan *p, ft_track_bands_result *r)
     return FT_OK;
 }
 
-ft_status ft_track_bands_execute(ft_track_bands_plan *p, ft_track_bands_result *r)
+/* The damped sweep: every wave at every frequency of the grid. */
+static ft_status sweep(ft_track_bands_plan *p, ft_track_bands_result *r)
 {
-    memset(r, 0, sizeof *r);
     const size_t nw = FT_TRACK_WAVES;
-    r->period_m = p->cell.period;
-    r->split = ft_track_floquet_split(p->fq);
-    r->n_freq = p->n_freq;
-    r->n_waves = nw;
     r->f_hz = malloc(p->n_freq * sizeof *r->f_hz);
     r->mu = malloc(p->n_freq * nw * sizeof *r->mu);
     r->decay_db_per_m = malloc(p->n_freq * nw * sizeof *r->decay_db_per_m);
     r->family = malloc(nw * sizeof *r->family);
-    if (!r->f_hz || !r->mu || !r->decay_db_per_m || !r->family) {
-        ft_track_bands_result_free(r);
+    if (!r->f_hz || !r->mu || !r->decay_db_per_m || !r->family)
         return FT_ERR_NOMEM;
-    }
     const double db_per_np = 20.0 / log(10.0);
-    double t0 = ft__now_seconds();
     for (size_t i = 0; i < p->n_freq; i++) {
         ft_track_wave w[FT_TRACK_WAVES];
-        ft_status st = solve_at(p, p->f_hz[i], 0, w);
-        if (st != FT_OK) {
-            ft_track_bands_result_free(r);
+        const ft_status st = waves_at(p, p->f_hz[i], 0, w);
+        if (st != FT_OK)
             return st;
-        }
         r->f_hz[i] = p->f_hz[i];
         for (size_t k = 0; k < nw; k++) {
             r->mu[i * nw + k] = w[k].mu;
@@ -281,15 +274,32 @@ ft_status ft_track_bands_execute(ft_track_bands_plan *p, ft_track_bands_result *
             r->family[k] = w[k].family;
         }
     }
-    r->solve_seconds = ft__now_seconds() - t0;
-    t0 = ft__now_seconds();
-    ft_status st = find_bands(p, r);
-    if (st == FT_OK)
-        st = pinned_pinned(p, r);
-    if (st == FT_OK)
-        st = sleeper_modes(p, r);
-    r->edges_seconds = ft__now_seconds() - t0;
+    return FT_OK;
+}
+
+ft_status ft_track_bands_execute(ft_track_bands_plan *p, ft_track_bands_result *r)
+{
+    memset(r, 0, sizeof *r);
+    r->period_m = p->cell.period;
+    r->split = ft_track_floquet_split(p->fq);
+    r->n_freq = p->n_freq;
+    r->n_waves = FT_TRACK_WAVES;
+    double t = ft__now_seconds();
+    ft_status st = sweep(p, r);
+    r->solve_seconds = ft__now_seconds() - t;
+    t = ft__now_seconds();
+    /* then the undamped analyses */
+    ft_status (*const step[])(ft_track_bands_plan *, ft_track_bands_result *) = {
+        find_bands, pinned_pinned, sleeper_modes};
+    for (size_t k = 0; st == FT_OK && k < sizeof step / sizeof step[0]; k++)
+        st = step[k](p, r);
+    r->edges_seconds = ft__now_seconds() - t;
     if (st != FT_OK)
         ft_track_bands_result_free(r);
     return st;
+}
+
+const char *ft_track_bands_errmsg(const ft_track_bands_plan *p)
+{
+    return p ? p->errmsg : "out of memory";
 }

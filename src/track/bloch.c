@@ -12,42 +12,36 @@
 /* ---- null vectors ------------------------------------------------------------------------ */
 
 /* A null vector of a (numerically) singular n x n matrix (n <= 4, row-major) by elimination
- * with complete pivoting: the last pivot is the one that vanishes. Scaled to max |v_i| = 1. */
+ * with complete pivoting: the last pivot is the one that vanishes. The pivoting permutes the
+ * index lists r (rows) and c (columns), not the entries. Scaled to max |v_i| = 1. */
 static void null_vector(int n, const double complex *M, double complex *v)
 {
     double complex a[16];
-    int col[4] = {0, 1, 2, 3};
+    int r[4] = {0, 1, 2, 3}, c[4] = {0, 1, 2, 3};
     memcpy(a, M, (size_t)(n * n) * sizeof *a);
     int rank = n - 1;
-    for (int k = 0; k < n - 1; k++) {
-        int pr = k, pc = k;
+    for (int k = 0; k < n - 1 && rank == n - 1; k++) {
+        int bi = k, bj = k;
         for (int i = k; i < n; i++)
             for (int j = k; j < n; j++)
-                if (tr_mag(a[i * n + j]) > tr_mag(a[pr * n + pc])) {
-                    pr = i;
-                    pc = j;
+                if (tr_mag(a[r[i] * n + c[j]]) > tr_mag(a[r[bi] * n + c[bj]])) {
+                    bi = i;
+                    bj = j;
                 }
-        if (a[pr * n + pc] == 0.0) {
-            rank = k;
+        const int ti = r[k], tj = c[k];
+        r[k] = r[bi];
+        r[bi] = ti;
+        c[k] = c[bj];
+        c[bj] = tj;
+        const double complex piv = a[r[k] * n + c[k]];
+        if (piv == 0.0) {
+            rank = k; /* the rest is zero: a null space of more dimensions */
             break;
         }
-        for (int j = 0; j < n; j++) {
-            const double complex t = a[k * n + j];
-            a[k * n + j] = a[pr * n + j];
-            a[pr * n + j] = t;
-        }
-        for (int i = 0; i < n; i++) {
-            const double complex t = a[i * n + k];
-            a[i * n + k] = a[i * n + pc];
-            a[i * n + pc] = t;
-        }
-        const int t = col[k];
-        col[k] = col[pc];
-        col[pc] = t;
         for (int i = k + 1; i < n; i++) {
-            const double complex l = a[i * n + k] / a[k * n + k];
+            const double complex l = a[r[i] * n + c[k]] / piv;
             for (int j = k; j < n; j++)
-                a[i * n + j] -= l * a[k * n + j];
+                a[r[i] * n + c[j]] -= l * a[r[k] * n + c[j]];
         }
     }
     /* y_rank = 1, y beyond rank = 0, back substitution above */
@@ -56,14 +50,14 @@ static void null_vector(int n, const double complex *M, double complex *v)
     for (int i = rank - 1; i >= 0; i--) {
         double complex acc = 0.0;
         for (int j = i + 1; j <= rank; j++)
-            acc -= a[i * n + j] * y[j];
-        y[i] = acc / a[i * n + i];
+            acc -= a[r[i] * n + c[j]] * y[j];
+        y[i] = acc / a[r[i] * n + c[i]];
     }
     double big = 0.0;
     for (int i = 0; i < n; i++)
         big = fmax(big, tr_mag(y[i]));
     for (int i = 0; i < n; i++)
-        v[col[i]] = y[i] / big;
+        v[c[i]] = y[i] / big;
 }
 
 /* ---- blocks of the condensed line ---------------------------------------------------- */

@@ -8,40 +8,35 @@
 #include <string.h>
 
 #include "model/model_internal.h"
+#include "track/track_internal.h"
 #include "util/util.h"
 
 #define SET_ERR(...) do { if (err && errlen) snprintf(err, errlen, __VA_ARGS__); } while (0)
 
 #define DEFAULT_GAUGE 1.5
 
+/* The name of entry k of a table of n names, or "unknown". */
+static const char *name_of(const char *const *names, size_t n, int k)
+{
+    return k >= 0 && (size_t)k < n ? names[k] : "unknown";
+}
+
 const char *ft_sleeper_model_name(ft_sleeper_model model)
 {
-    switch (model) {
-    case FT_SLEEPER_RIGID: return "rigid";
-    case FT_SLEEPER_BEAM: return "beam";
-    }
-    return "unknown";
+    static const char *const names[] = {"rigid", "beam"};
+    return name_of(names, sizeof names / sizeof names[0], (int)model);
 }
 
 const char *ft_wave_family_name(ft_wave_family family)
 {
-    switch (family) {
-    case FT_FAMILY_MIXED: return "mixed";
-    case FT_FAMILY_SYMMETRIC: return "symmetric";
-    case FT_FAMILY_ANTISYMMETRIC: return "antisymmetric";
-    }
-    return "unknown";
+    static const char *const names[] = {"mixed", "symmetric", "antisymmetric"};
+    return name_of(names, sizeof names / sizeof names[0], (int)family);
 }
 
 const char *ft_track_load_kind_name(ft_track_load_kind kind)
 {
-    switch (kind) {
-    case FT_LOAD_RAIL0: return "rail0";
-    case FT_LOAD_RAIL1: return "rail1";
-    case FT_LOAD_IN_PHASE: return "in-phase";
-    case FT_LOAD_OUT_OF_PHASE: return "out-of-phase";
-    }
-    return "unknown";
+    static const char *const names[] = {"rail0", "rail1", "in-phase", "out-of-phase"};
+    return name_of(names, sizeof names / sizeof names[0], (int)kind);
 }
 
 static int pos(double v) { return v > 0.0 && isfinite(v); }
@@ -250,24 +245,25 @@ static int cmp_sleeper(const void *pa, const void *pb)
     return (a->x_centre > b->x_centre) - (a->x_centre < b->x_centre);
 }
 
+/* The first rule a rail breaks, as a table of conditions and messages. */
 static ft_status check_rail(const ft_rail *r, char *err, size_t errlen)
 {
-    if (!pos(r->E) || !pos(r->second_moment) || !pos(r->mass)) {
-        SET_ERR("rail: E, I and mass must be > 0");
-        return FT_ERR_INVALID;
-    }
-    if (r->beam != FT_BEAM_EULER_BERNOULLI && !pos(r->A)) {
-        SET_ERR("rail.A: must be > 0 for a %s rail", ft_beam_theory_name(r->beam));
-        return FT_ERR_INVALID;
-    }
-    if (r->beam == FT_BEAM_TIMOSHENKO && (!pos(r->G) || !pos(r->kappa))) {
-        SET_ERR("rail: G and kappa must be > 0 for a timoshenko rail");
-        return FT_ERR_INVALID;
-    }
-    if (!(r->loss_factor >= 0.0) || !isfinite(r->loss_factor)) {
-        SET_ERR("rail.loss_factor: must be >= 0");
-        return FT_ERR_INVALID;
-    }
+    const struct {
+        int broken;
+        const char *msg;
+    } rules[] = {
+        {!pos(r->E) || !pos(r->second_moment) || !pos(r->mass), "rail: E, I and mass must be > 0"},
+        {r->beam != FT_BEAM_EULER_BERNOULLI && !pos(r->A),
+         "rail.A: must be > 0 for a rayleigh or timoshenko rail"},
+        {r->beam == FT_BEAM_TIMOSHENKO && (!pos(r->G) || !pos(r->kappa)),
+         "rail: G and kappa must be > 0 for a timoshenko rail"},
+        {!(r->loss_factor >= 0.0) || !isfinite(r->loss_factor), "rail.loss_factor: must be >= 0"},
+    };
+    for (size_t i = 0; i < sizeof rules / sizeof rules[0]; i++)
+        if (rules[i].broken) {
+            SET_ERR("%s", rules[i].msg);
+            return FT_ERR_INVALID;
+        }
     return FT_OK;
 }
 
@@ -478,26 +474,26 @@ ft_status ft_track_cell_build(ft_track_cell *cell, const ft_rail *rail, const ft
 
 ft_status ft_track_cell_copy(ft_track_cell *dst, const ft_track_cell *src)
 {
+    const size_t bytes = src->n_sleepers * sizeof *src->sleepers;
+    ft_track_sleeper *sl = bytes ? malloc(bytes) : NULL;
     *dst = *src;
-    dst->sleepers = NULL;
-    if (src->n_sleepers) {
-        dst->sleepers = malloc(src->n_sleepers * sizeof *dst->sleepers);
-        if (!dst->sleepers) {
-            dst->n_sleepers = 0;
-            return FT_ERR_NOMEM;
-        }
-        memcpy(dst->sleepers, src->sleepers, src->n_sleepers * sizeof *dst->sleepers);
+    dst->sleepers = sl;
+    if (bytes && !sl) {
+        dst->n_sleepers = 0;
+        return FT_ERR_NOMEM;
     }
+    if (bytes)
+        memcpy(sl, src->sleepers, bytes);
     return FT_OK;
 }
 
 void ft_track_cell_free(ft_track_cell *cell)
 {
-    if (!cell)
-        return;
-    free(cell->sleepers);
-    cell->sleepers = NULL;
-    cell->n_sleepers = 0;
+    if (cell) {
+        free(cell->sleepers);
+        cell->sleepers = NULL;
+        cell->n_sleepers = 0;
+    }
 }
 
 /* Signed distance from the sleeper centre to a rail position, the nearest periodic image. */
@@ -509,17 +505,12 @@ static double arm_of(double x, double x_c, double period)
 ft_status ft_track_cell_validate(const ft_track_cell *cell, char *err, size_t errlen)
 {
     ft_status st = check_rail(&cell->rail, err, errlen);
-    if (st != FT_OK)
-        return st;
-    if (!pos(cell->period) || !pos(cell->gauge)) {
-        SET_ERR("the period and the gauge must be > 0");
-        return FT_ERR_INVALID;
+    if (st == FT_OK && (!pos(cell->period) || !pos(cell->gauge) || cell->n_sleepers == 0)) {
+        SET_ERR("the cell needs a period and a gauge > 0 and a sleeper (period %g, gauge %g, "
+                "%zu sleepers)", cell->period, cell->gauge, cell->n_sleepers);
+        st = FT_ERR_INVALID;
     }
-    if (cell->n_sleepers == 0) {
-        SET_ERR("the cell has no sleeper");
-        return FT_ERR_INVALID;
-    }
-    for (size_t i = 0; i < cell->n_sleepers; i++) {
+    for (size_t i = 0; st == FT_OK && i < cell->n_sleepers; i++) {
         const ft_track_sleeper *t = &cell->sleepers[i];
         char pre[48];
         snprintf(pre, sizeof pre, "sleeper %zu", i);
@@ -574,7 +565,7 @@ ft_status ft_track_cell_validate(const ft_track_cell *cell, char *err, size_t er
             return FT_ERR_INVALID;
         }
     }
-    return FT_OK;
+    return st;
 }
 
 static int same_spring(const ft_spring *a, const ft_spring *b)
@@ -642,15 +633,11 @@ size_t ft_track_cell_span_lengths(const ft_track_cell *cell, double *spans, size
             all[na++] = (i + 1 < k) ? x[i + 1] - x[i] : P - x[i] + x[0];
     }
     qsort(all, na, sizeof *all, ft__cmp_double);
-    for (size_t i = 0; i < na; i++) {
-        if (all[i] <= 1e-12 * P || (out > 0 && all[i] - spans[out - 1] <= 1e-9 * all[i]))
-            continue;
-        if (out == max)
-            break;
-        spans[out++] = all[i];
-    }
-    free(x);
-    free(all);
+    /* distinct lengths (to 1e-9 relative; a zero gap is two fasteners at one place) */
+    for (size_t i = 0; i < na && out < max; i++)
+        if (all[i] > 1e-12 * P && (out == 0 || all[i] - spans[out - 1] > 1e-9 * all[i]))
+            spans[out++] = all[i];
+    TR_FREE_ALL(x, all);
     return out;
 }
 
@@ -658,9 +645,9 @@ double ft_track_sleeper_x(const ft_track_cell *cell, long sleeper)
 {
     if (cell->n_sleepers == 0)
         return NAN;
-    const long nb = (long)cell->n_sleepers;
-    long b = sleeper % nb;
-    if (b < 0)
-        b += nb;
-    return cell->sleepers[b].x_centre + (double)((sleeper - b) / nb) * cell->period;
+    /* sleeper = k n + b with 0 <= b < n: the b-th sleeper of the k-th cell */
+    const double n = (double)cell->n_sleepers;
+    const double k = floor((double)sleeper / n);
+    const size_t b = (size_t)((double)sleeper - k * n);
+    return cell->sleepers[b].x_centre + k * cell->period;
 }

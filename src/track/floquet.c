@@ -8,12 +8,6 @@
 #include "track/track_internal.h"
 #include "track/track_plan.h"
 
-static ft_status fq_fail(ft_track_floquet *fq, ft_status st, const char *msg)
-{
-    snprintf(fq->errmsg, sizeof fq->errmsg, "%s", msg);
-    return st;
-}
-
 int tr_cell_places(const ft_track_cell *cell, tr_types *ts, tr_place **out)
 {
     *out = malloc(cell->n_sleepers * sizeof **out);
@@ -45,44 +39,46 @@ int tr_lines_init(tr_line *lines, int split, const ft_track_cell *cell, double x
 }
 
 ft_status ft_track_floquet_create(ft_track_floquet **out, const ft_track_cell *cell,
-                                  const ft_track_floquet_options *opts)
+                                  const ft_track_floquet_options *opts, char *err, size_t errlen)
 {
     *out = NULL;
-    ft_track_floquet *fq = calloc(1, sizeof *fq);
-    if (!fq)
-        return FT_ERR_NOMEM;
-    *out = fq;
-    ft_status st = ft_track_cell_validate(cell, fq->errmsg, sizeof fq->errmsg);
+    ft_status st = ft_track_cell_validate(cell, err, errlen);
     if (st != FT_OK)
         return st;
-    if (ft_track_cell_copy(&fq->cell, cell) != FT_OK)
-        return fq_fail(fq, FT_ERR_NOMEM, "out of memory");
+    ft_track_floquet *fq = calloc(1, sizeof *fq);
+    tr_place *pl = NULL;
+    if (!fq || ft_track_cell_copy(&fq->cell, cell) != FT_OK) {
+        free(fq);
+        return FT_ERR_NOMEM;
+    }
     const double f_max = (opts && opts->f_max_hz > 0.0) ? opts->f_max_hz : 1e4;
     fq->types.f_max_hz = f_max;
     fq->split = !(opts && opts->no_split) && ft_track_cell_symmetric(cell);
     fq->n_lines = fq->split ? 2 : 1;
-    tr_place *pl = NULL;
-    if (tr_cell_places(&fq->cell, &fq->types, &pl) != 0) {
-        free(pl);
-        return fq_fail(fq, FT_ERR_NOMEM, "out of memory");
-    }
     double x_cut, gap;
-    if (tr_choose_cut(pl, cell->n_sleepers, &fq->types, cell->period, NULL, 0, &x_cut, &gap) != 0) {
-        free(pl);
-        return fq_fail(fq, FT_ERR_INVALID, "no rail section free of sleepers to cut the cell at");
-    }
-    int rc = tr_lines_init(fq->line, fq->split, &fq->cell, x_cut, pl, cell->n_sleepers, 1,
-                           &fq->types, NULL, 0, f_max, fq->errmsg, sizeof fq->errmsg);
-    /* a second cut, 0.29 of the free gap away (the poles of the two condensed cells
-     * interlace), for the frequencies where the first is close to a pole */
-    if (rc == 0)
+    if (tr_cell_places(&fq->cell, &fq->types, &pl) != 0) {
+        st = FT_ERR_NOMEM;
+    } else if (tr_choose_cut(pl, cell->n_sleepers, &fq->types, cell->period, NULL, 0, &x_cut,
+                             &gap) != 0) {
+        snprintf(err, errlen, "no rail section free of sleepers to cut the cell at");
+        st = FT_ERR_INVALID;
+    } else if (tr_lines_init(fq->line, fq->split, &fq->cell, x_cut, pl, cell->n_sleepers, 1,
+                             &fq->types, NULL, 0, f_max, err, errlen) != 0) {
+        st = FT_ERR_INVALID;
+    } else {
+        /* a second cut, 0.29 of the free gap away (the poles of the two condensed cells
+         * interlace), for the frequencies where the first is close to a pole */
+        char alt_err[200];
         fq->have_alt = tr_lines_init(fq->alt, fq->split, &fq->cell, x_cut + 0.29 * gap, pl,
-                                     cell->n_sleepers, 1, &fq->types, NULL, 0, f_max, fq->errmsg,
-                                     sizeof fq->errmsg) == 0;
+                                     cell->n_sleepers, 1, &fq->types, NULL, 0, f_max, alt_err,
+                                     sizeof alt_err) == 0;
+    }
     free(pl);
-    if (rc != 0)
-        return FT_ERR_INVALID; /* the line's message is in fq->errmsg */
-    fq->errmsg[0] = '\0';
+    if (st != FT_OK) {
+        ft_track_floquet_destroy(fq);
+        return st;
+    }
+    *out = fq;
     return FT_OK;
 }
 
@@ -142,8 +138,10 @@ int tr_line_waves(tr_line *ln, tr_line *alt, const tr_types *ts, double omega, i
 ft_status ft_track_floquet_solve(ft_track_floquet *fq, double omega, int undamped,
                                  ft_track_wave *waves)
 {
-    if (!(omega > 0.0) || !isfinite(omega))
-        return fq_fail(fq, FT_ERR_INVALID, "frequency must be > 0");
+    if (!(omega > 0.0) || !isfinite(omega)) {
+        snprintf(fq->errmsg, sizeof fq->errmsg, "frequency must be > 0");
+        return FT_ERR_INVALID;
+    }
     if (tr_types_eval_msg(&fq->types, omega, undamped, fq->errmsg, sizeof fq->errmsg) != 0)
         return FT_ERR_NUMERIC;
     int k = 0;

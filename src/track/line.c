@@ -93,19 +93,6 @@ static double rel_x(const tr_place *p, const tr_type *t, int r, int f, double x_
     return base + a;
 }
 
-typedef struct pnode {
-    double x;
-    int rail;
-} pnode;
-
-static int cmp_pnode(const void *pa, const void *pb)
-{
-    const pnode *a = pa, *b = pb;
-    if (a->x != b->x)
-        return (a->x > b->x) - (a->x < b->x);
-    return a->rail - b->rail;
-}
-
 size_t tr_line_node_at(const tr_line *ln, int rail, double x_rel)
 {
     const double tol = 1e-9 * ln->period;
@@ -119,83 +106,98 @@ size_t tr_line_node_at(const tr_line *ln, int rail, double x_rel)
     return bd <= tol ? best : (size_t)-1;
 }
 
-/* Nodes of every rail: both cut ends, fasteners, extra points, spans split by growth. */
+/* The node positions of one rail, from the cut, sorted: both cut ends, its fasteners, the
+ * extra points, spans split by growth; n returned (0 on failure, message in ln). */
+static size_t rail_nodes(tr_line *ln, int r, const tr_place *pl, size_t n_pl, int wrap,
+                         const tr_types *ts, const double *extra, size_t n_extra, double rate,
+                         double **out)
+{
+    const double P = ln->period, tol = 1e-12 * P;
+    size_t cap = 2 + n_extra;
+    for (size_t i = 0; i < n_pl; i++)
+        cap += (size_t)ts->t[pl[i].type].n_f;
+    double *px = malloc(cap * sizeof *px);
+    if (!px) {
+        (void)LINE_FAIL(ln, "out of memory");
+        return 0;
+    }
+    size_t m = 0;
+    px[m++] = 0.0;
+    px[m++] = P;
+    for (size_t i = 0; i < n_pl; i++) {
+        const tr_type *t = &ts->t[pl[i].type];
+        for (int f = 0; f < t->n_f; f++) {
+            const double x = rel_x(&pl[i], t, r, f, ln->x_cut, P, wrap);
+            if (!(x > tol && x < P - tol)) {
+                free(px);
+                (void)LINE_FAIL(ln, "a fastener at %g m lies on or outside the line's cut",
+                                x + ln->x_cut);
+                return 0;
+            }
+            px[m++] = x;
+        }
+    }
+    for (size_t i = 0; i < n_extra; i++)
+        if (extra[i] > tol && extra[i] < P - tol)
+            px[m++] = extra[i];
+    qsort(px, m, sizeof *px, ft__cmp_double);
+    size_t u = 1;
+    for (size_t i = 1; i < m; i++)
+        if (px[i] - px[u - 1] > tol)
+            px[u++] = px[i];
+    size_t total = 1;
+    for (size_t i = 0; i + 1 < u; i++)
+        total += (size_t)fmax(1.0, ceil((px[i + 1] - px[i]) * rate / TR_KL_MAX));
+    double *x = malloc(total * sizeof *x);
+    if (!x) {
+        free(px);
+        (void)LINE_FAIL(ln, "out of memory");
+        return 0;
+    }
+    size_t k = 0;
+    for (size_t i = 0; i + 1 < u; i++) {
+        const size_t ns = (size_t)fmax(1.0, ceil((px[i + 1] - px[i]) * rate / TR_KL_MAX));
+        for (size_t s = 0; s < ns; s++)
+            x[k++] = px[i] + (px[i + 1] - px[i]) * (double)s / (double)ns;
+    }
+    x[k++] = P;
+    free(px);
+    *out = x;
+    return k;
+}
+
+/* Nodes of every rail, merged in x order (rail 0 first at equal x). */
 static int make_nodes(tr_line *ln, const tr_place *pl, size_t n_pl, int wrap, const tr_types *ts,
                       const double *extra, size_t n_extra, double f_max_hz)
 {
-    const double P = ln->period, tol = 1e-12 * P;
-    size_t cap = 2;
-    for (size_t i = 0; i < n_pl; i++)
-        cap += 2 * (size_t)ts->t[pl[i].type].n_f;
-    cap += n_extra;
-    double *px = malloc(cap * sizeof *px);
-    pnode *all = NULL;
-    if (!px)
-        return LINE_FAIL(ln, "out of memory");
     ft__beam beam;
     ft__beam_at(&beam, &ln->rail, NULL, 2.0 * M_PI * f_max_hz, 0);
     const double rate = ft__beam_max_rate(&beam);
-    ln->long_cell = rate * P > 10.0;
-    size_t n_all = 0, cap_all = 0;
+    ln->long_cell = rate * ln->period > 10.0;
+    double *x[2] = {NULL, NULL};
+    size_t n[2] = {0, 0};
     for (int r = 0; r < ln->n_r; r++) {
-        size_t m = 0;
-        px[m++] = 0.0;
-        px[m++] = P;
-        for (size_t i = 0; i < n_pl; i++) {
-            const tr_type *t = &ts->t[pl[i].type];
-            for (int f = 0; f < t->n_f; f++) {
-                const double x = rel_x(&pl[i], t, r, f, ln->x_cut, P, wrap);
-                if (!(x > tol && x < P - tol)) {
-                    free(px);
-                    free(all);
-                    return LINE_FAIL(ln, "a fastener at %g m lies on or outside the line's cut",
-                                     x + ln->x_cut);
-                }
-                px[m++] = x;
-            }
+        n[r] = rail_nodes(ln, r, pl, n_pl, wrap, ts, extra, n_extra, rate, &x[r]);
+        if (!x[r]) {
+            free(x[0]);
+            return -1;
         }
-        for (size_t i = 0; i < n_extra; i++)
-            if (extra[i] > tol && extra[i] < P - tol)
-                px[m++] = extra[i];
-        qsort(px, m, sizeof *px, ft__cmp_double);
-        size_t u = 1;
-        for (size_t i = 1; i < m; i++)
-            if (px[i] - px[u - 1] > tol)
-                px[u++] = px[i];
-        size_t total = 1;
-        for (size_t i = 0; i + 1 < u; i++)
-            total += (size_t)fmax(1.0, ceil((px[i + 1] - px[i]) * rate / TR_KL_MAX));
-        if (n_all + total > cap_all) {
-            cap_all = 2 * (n_all + total);
-            pnode *na = realloc(all, cap_all * sizeof *na);
-            if (!na) {
-                free(px);
-                free(all);
-                return LINE_FAIL(ln, "out of memory");
-            }
-            all = na;
-        }
-        for (size_t i = 0; i + 1 < u; i++) {
-            const size_t ns = (size_t)fmax(1.0, ceil((px[i + 1] - px[i]) * rate / TR_KL_MAX));
-            for (size_t s = 0; s < ns; s++)
-                all[n_all++] = (pnode){px[i] + (px[i + 1] - px[i]) * (double)s / (double)ns, r};
-        }
-        all[n_all++] = (pnode){P, r};
     }
-    free(px);
-    qsort(all, n_all, sizeof *all, cmp_pnode);
-    ln->n_nodes = n_all;
-    ln->node_x = malloc(n_all * sizeof *ln->node_x);
-    ln->node_rail = malloc(n_all * sizeof *ln->node_rail);
+    ln->n_nodes = n[0] + n[1];
+    ln->node_x = malloc(ln->n_nodes * sizeof *ln->node_x);
+    ln->node_rail = malloc(ln->n_nodes * sizeof *ln->node_rail);
     if (!ln->node_x || !ln->node_rail) {
-        free(all);
+        free(x[0]);
+        free(x[1]);
         return LINE_FAIL(ln, "out of memory");
     }
-    for (size_t i = 0; i < n_all; i++) {
-        ln->node_x[i] = all[i].x;
-        ln->node_rail[i] = all[i].rail;
+    for (size_t k = 0, i0 = 0, i1 = 0; k < ln->n_nodes; k++) {
+        const int take1 = i0 == n[0] || (i1 < n[1] && x[1][i1] < x[0][i0]);
+        ln->node_rail[k] = take1;
+        ln->node_x[k] = take1 ? x[1][i1++] : x[0][i0++];
     }
-    free(all);
+    free(x[0]);
+    free(x[1]);
     return 0;
 }
 
@@ -234,13 +236,7 @@ static int make_dofs(tr_line *ln)
             const size_t s = ln->n_span++;
             ln->span_a[s] = last[r];
             ln->span_b[s] = i;
-            const double L = ln->node_x[i] - ln->node_x[last[r]];
-            size_t j = 0;
-            while (j < ln->n_len && fabs(ln->len[j] - L) > 1e-12 * L)
-                j++;
-            if (j == ln->n_len)
-                ln->len[ln->n_len++] = L;
-            ln->span_len[s] = j;
+            ln->span_len[s] = tr_index_of(ln->len, &ln->n_len, ln->node_x[i] - ln->node_x[last[r]]);
         }
         last[r] = i;
     }
@@ -329,23 +325,19 @@ int tr_line_init(tr_line *ln, const ft_rail *rail, int n_r, double sign, double 
 
 void tr_line_clear(tr_line *ln)
 {
-    free(ln->node_x);
-    free(ln->node_rail);
-    free(ln->dof);
-    free(ln->span_a);
-    free(ln->span_b);
-    free(ln->span_len);
-    free(ln->len);
-    free(ln->body);
-    free(ln->load);
-    free(ln->Dlen);
-    free(ln->Kii);
-    free(ln->Kib);
-    free(ln->scale);
-    free(ln->sol);
-    free(ln->coup);
-    free(ln->ipiv);
+    TR_FREE_ALL(ln->node_x, ln->node_rail, ln->dof, ln->span_a, ln->span_b, ln->span_len,
+                ln->len, ln->body, ln->load, ln->Dlen, ln->Kii, ln->Kib, ln->scale, ln->sol,
+                ln->coup, ln->ipiv);
     memset(ln, 0, sizeof *ln);
+}
+
+size_t tr_index_of(double *x, size_t *n, double v)
+{
+    for (size_t j = 0; j < *n; j++)
+        if (fabs(x[j] - v) <= 1e-12 * fabs(v))
+            return j;
+    x[*n] = v;
+    return (*n)++;
 }
 
 int tr_line_set_loads(tr_line *ln, const ft_track_load *loads, size_t n, double shift)

@@ -275,39 +275,43 @@ static ft_status make_segment(ft_track_receptance_plan *p, const ft_track_defect
     return st;
 }
 
-ft_status ft_track_receptance_plan_create(ft_track_receptance_plan **out,
-                                          const ft_track_cell *cell,
-                                          const ft_track_defect *defects, size_t n_def,
-                                          const ft_track_load *loads, size_t n_load,
-                                          const ft_track_point *resp, size_t n_resp,
-                                          const long *sleepers, size_t n_sl, double f_max_hz)
+/* The arguments' sense, before anything is built: FT_OK or FT_ERR_INVALID with msg. */
+static ft_status check_arguments(const ft_track_cell *cell, const ft_track_defect *defects,
+                                 size_t n_def, const ft_track_load *loads, size_t n_load,
+                                 const ft_track_point *resp, size_t n_resp, size_t n_sl,
+                                 char *msg, size_t len)
 {
-    *out = NULL;
-    ft_track_receptance_plan *p = calloc(1, sizeof *p);
-    if (!p)
-        return FT_ERR_NOMEM;
-    *out = p;
-    ft_status st = ft_track_cell_validate(cell, p->errmsg, sizeof p->errmsg);
-    if (st != FT_OK)
-        return st;
-    if (n_load == 0 || (n_resp == 0 && n_sl == 0))
-        return plan_fail(p, FT_ERR_INVALID, "no load, or nothing to respond");
-    if (n_load > 8)
-        return plan_fail(p, FT_ERR_INVALID, "at most 8 loads in one plan");
-    char msg[200];
-    if (check_defects(cell, defects, n_def, msg, sizeof msg) != FT_OK)
-        return plan_fail(p, FT_ERR_INVALID, msg);
-    const double P = cell->period;
+    if (n_load == 0 || (n_resp == 0 && n_sl == 0)) {
+        snprintf(msg, len, "no load, or nothing to respond");
+        return FT_ERR_INVALID;
+    }
+    if (n_load > 8) {
+        snprintf(msg, len, "at most 8 loads in one plan");
+        return FT_ERR_INVALID;
+    }
     for (size_t i = 0; i < n_load + n_resp; i++) {
         const double x = i < n_load ? loads[i].x : resp[i - n_load].x;
-        if (!isfinite(x) || fabs(x) > 1e6 * P || (i >= n_load && resp[i - n_load].rail != 0
-                                                   && resp[i - n_load].rail != 1))
-            return plan_fail(p, FT_ERR_INVALID, "a position is not finite, too far or on no rail");
-        if (i < n_load && (loads[i].kind < FT_LOAD_RAIL0 || loads[i].kind > FT_LOAD_OUT_OF_PHASE))
-            return plan_fail(p, FT_ERR_INVALID, "unknown load kind");
+        const int bad_rail = i >= n_load && resp[i - n_load].rail != 0 && resp[i - n_load].rail != 1;
+        const int bad_kind = i < n_load && (loads[i].kind < FT_LOAD_RAIL0
+                                            || loads[i].kind > FT_LOAD_OUT_OF_PHASE);
+        if (!isfinite(x) || fabs(x) > 1e6 * cell->period || bad_rail || bad_kind) {
+            snprintf(msg, len, "%s %zu: a position not finite or too far, no such rail or load "
+                     "kind", i < n_load ? "load" : "response", i < n_load ? i : i - n_load);
+            return FT_ERR_INVALID;
+        }
     }
+    return check_defects(cell, defects, n_def, msg, len);
+}
+
+/* Everything of a plan after its allocation; messages in p->errmsg. */
+static ft_status plan_build(ft_track_receptance_plan *p, const ft_track_cell *cell,
+                            const ft_track_defect *defects, size_t n_def,
+                            const ft_track_load *loads, size_t n_load, const ft_track_point *resp,
+                            size_t n_resp, const long *sleepers, size_t n_sl, double f_max_hz)
+{
     if (ft_track_cell_copy(&p->cell, cell) != FT_OK)
         return plan_fail(p, FT_ERR_NOMEM, "out of memory");
+    const double P = cell->period;
     p->period = P;
     p->n_load = n_load;
     p->n_resp = n_resp;
@@ -328,45 +332,64 @@ ft_status ft_track_receptance_plan_create(ft_track_receptance_plan **out,
     }
     memcpy(p->resp, resp, n_resp * sizeof *resp);
     /* the cut: a rail section free of sleepers, away from the loads and responses */
-    for (size_t i = 0; i < n_load; i++)
-        extra[i] = loads[i].x;
-    for (size_t j = 0; j < n_resp; j++)
-        extra[n_load + j] = resp[j].x;
+    for (size_t i = 0; i < n_load + n_resp; i++)
+        extra[i] = i < n_load ? loads[i].x : resp[i - n_load].x;
     double gap;
-    if (tr_choose_cut(pl, cell->n_sleepers, &p->types, P, extra, n_load + n_resp, &p->x_cut,
-                      &gap) != 0) {
-        free(extra);
-        free(pl);
-        return plan_fail(p, FT_ERR_INVALID, "no rail section free of sleepers to cut the cell at");
-    }
+    const int no_cut = tr_choose_cut(pl, cell->n_sleepers, &p->types, P, extra, n_load + n_resp,
+                                     &p->x_cut, &gap);
     free(extra);
     p->split = ft_track_cell_symmetric(cell);
     p->n_reg = p->split ? 2 : 1;
     char err[200];
-    const int rc = tr_lines_init(p->reg, p->split, &p->cell, p->x_cut, pl, cell->n_sleepers, 1,
-                                 &p->types, NULL, 0, f_max_hz, err, sizeof err);
+    const int rc = no_cut ? -1 : tr_lines_init(p->reg, p->split, &p->cell, p->x_cut, pl,
+                                               cell->n_sleepers, 1, &p->types, NULL, 0, f_max_hz,
+                                               err, sizeof err);
     free(pl);
     if (rc != 0)
-        return plan_fail(p, FT_ERR_INVALID, err);
-    st = make_segment(p, defects, n_def, loads, sleepers, f_max_hz);
+        return plan_fail(p, FT_ERR_INVALID,
+                         no_cut ? "no rail section free of sleepers to cut the cell at" : err);
+    const ft_status st = make_segment(p, defects, n_def, loads, sleepers, f_max_hz);
     if (st != FT_OK)
         return st;
     for (size_t j = 0; j < n_resp; j++) {
         const long c = cell_of(resp[j].x, p->x_cut, P) - p->c_min;
-        if (c >= 0 && c < p->n_cells) {
-            p->resp_cell[j] = 0;
-            p->resp_rel[j] = resp[j].x - (p->x_cut + (double)p->c_min * P);
-        } else {
-            p->resp_cell[j] = c < 0 ? c : c - (p->n_cells - 1);
-            p->resp_rel[j] = ft__wrap(resp[j].x - p->x_cut, P);
-        }
+        const int inside = c >= 0 && c < p->n_cells;
+        p->resp_cell[j] = inside ? 0 : (c < 0 ? c : c - (p->n_cells - 1));
+        p->resp_rel[j] = inside ? resp[j].x - (p->x_cut + (double)p->c_min * P)
+                                : ft__wrap(resp[j].x - p->x_cut, P);
     }
     return FT_OK;
 }
 
-const char *ft_track_receptance_errmsg(const ft_track_receptance_plan *p)
+ft_status ft_track_receptance_plan_create(ft_track_receptance_plan **out,
+                                          const ft_track_cell *cell,
+                                          const ft_track_defect *defects, size_t n_def,
+                                          const ft_track_load *loads, size_t n_load,
+                                          const ft_track_point *resp, size_t n_resp,
+                                          const long *sleepers, size_t n_sl, double f_max_hz,
+                                          char *err, size_t errlen)
 {
-    return p ? p->errmsg : "out of memory";
+    *out = NULL;
+    char msg[200];
+    ft_status st = ft_track_cell_validate(cell, err, errlen);
+    if (st != FT_OK)
+        return st;
+    st = check_arguments(cell, defects, n_def, loads, n_load, resp, n_resp, n_sl, msg, sizeof msg);
+    if (st != FT_OK) {
+        snprintf(err, errlen, "receptance: %s", msg);
+        return st;
+    }
+    ft_track_receptance_plan *p = calloc(1, sizeof *p);
+    if (!p)
+        return FT_ERR_NOMEM;
+    st = plan_build(p, cell, defects, n_def, loads, n_load, resp, n_resp, sleepers, n_sl, f_max_hz);
+    if (st == FT_OK) {
+        *out = p;
+        return FT_OK;
+    }
+    snprintf(err, errlen, "%s", p->errmsg);
+    ft_track_receptance_plan_destroy(p);
+    return st;
 }
 
 void ft_track_receptance_plan_destroy(ft_track_receptance_plan *p)
@@ -378,12 +401,7 @@ void ft_track_receptance_plan_destroy(ft_track_receptance_plan *p)
     tr_line_clear(&p->seg);
     tr_types_clear(&p->types);
     ft_track_cell_free(&p->cell);
-    free(p->resp);
-    free(p->resp_cell);
-    free(p->resp_rel);
-    free(p->sl_body);
-    free(p->work);
-    free(p);
+    TR_FREE_ALL(p->resp, p->resp_cell, p->resp_rel, p->sl_body, p->work, p);
 }
 
 /* ---- evaluation --------------------------------------------------------------------------- */
@@ -528,4 +546,9 @@ ft_status ft_track_receptance_eval(ft_track_receptance_plan *p, double omega, in
         }
     }
     return FT_OK;
+}
+
+const char *ft_track_receptance_errmsg(const ft_track_receptance_plan *p)
+{
+    return p ? p->errmsg : "out of memory";
 }

@@ -71,32 +71,38 @@ static double max_rate(const ft_sleeper *s, const ft_rail *sec, double omega)
     return r;
 }
 
-/* Nodes along a beam sleeper: ends, seats, centre, zone edges, crack; spans split where a wave
- * grows by more than exp(TR_KL_MAX) at f_max. */
-static int beam_nodes(tr_type *t, double f_max_hz)
+size_t tr_sleeper_breaks(const ft_sleeper *s, const double *extra, size_t n_extra, double *p)
 {
-    const ft_sleeper *s = &t->sl.body;
     const double h = 0.5 * s->length, tol = 1e-12 * s->length;
-    double p[6 + 2 * FT_BED_MAX_ZONES];
     size_t n = 0;
     p[n++] = -h;
     p[n++] = h;
-    p[n++] = 0.0;
-    p[n++] = t->sl.y_seat[0];
-    p[n++] = t->sl.y_seat[1];
+    for (size_t i = 0; i < n_extra; i++)
+        p[n++] = extra[i];
     if (s->crack.present)
         p[n++] = s->crack.position;
-    for (size_t z = 0; z < s->n_bed; z++) {
-        if (s->bed[z].from > -h + tol)
-            p[n++] = s->bed[z].from;
-        if (s->bed[z].to < h - tol)
-            p[n++] = s->bed[z].to;
-    }
+    for (size_t z = 0; z < s->n_bed; z++)
+        for (int e = 0; e < 2; e++) {
+            const double y = e ? s->bed[z].to : s->bed[z].from;
+            if (fabs(y) < h - tol)
+                p[n++] = y;
+        }
     qsort(p, n, sizeof *p, ft__cmp_double);
     size_t u = 1;
     for (size_t i = 1; i < n; i++)
         if (p[i] - p[u - 1] > tol)
             p[u++] = p[i];
+    return u;
+}
+
+/* Nodes along a beam sleeper: ends, seats, centre, zone edges, crack; spans split where a wave
+ * grows by more than exp(TR_KL_MAX) at f_max. */
+static int beam_nodes(tr_type *t, double f_max_hz)
+{
+    const ft_sleeper *s = &t->sl.body;
+    double p[TR_MAX_BREAKS];
+    const double extra[3] = {0.0, t->sl.y_seat[0], t->sl.y_seat[1]};
+    const size_t u = tr_sleeper_breaks(s, extra, 3, p);
     const double rate = max_rate(s, &t->section, 2.0 * M_PI * f_max_hz);
     size_t total = 1;
     for (size_t i = 0; i + 1 < u; i++)
@@ -147,17 +153,18 @@ static void beam_dofs(tr_type *t)
     }
     t->pitch_dof = t->n_f == 2 ? d++ : -1;
     t->n_s = (int)d;
+    /* span kinds: a length and a bed zone, each computed once a frequency */
     t->n_kind = 0;
     for (size_t i = 0; i < t->n_span; i++) {
         const double L = t->y[i + 1] - t->y[i];
         const int z = zone_at(s, 0.5 * (t->y[i] + t->y[i + 1]));
-        size_t j = 0;
-        while (j < t->n_kind && !(fabs(t->kind_len[j] - L) <= 1e-12 * L && t->kind_zone[j] == z))
-            j++;
+        size_t j;
+        for (j = 0; j < t->n_kind; j++)
+            if (t->kind_zone[j] == z && fabs(t->kind_len[j] - L) <= 1e-12 * L)
+                break;
         if (j == t->n_kind) {
-            t->kind_len[j] = L;
-            t->kind_zone[j] = z;
-            t->n_kind++;
+            t->kind_len[t->n_kind] = L;
+            t->kind_zone[t->n_kind++] = z;
         }
         t->span_kind[i] = j;
     }
@@ -194,15 +201,8 @@ int tr_type_init(tr_type *t, const ft_track_sleeper *sl, double f_max_hz)
 
 void tr_type_clear(tr_type *t)
 {
-    free(t->y);
-    free(t->dof);
-    free(t->span_kind);
-    free(t->kind_len);
-    free(t->kind_zone);
-    free(t->work);
-    free(t->X);
-    free(t->ipiv);
-    free(t->Dk);
+    TR_FREE_ALL(t->y, t->dof, t->span_kind, t->kind_len, t->kind_zone, t->work, t->X, t->ipiv,
+                t->Dk);
     memset(t, 0, sizeof *t);
 }
 
@@ -244,11 +244,8 @@ static int assemble_beam(tr_type *t, double omega, int undamped, double complex 
     }
     for (size_t i = 0; i < t->n_span; i++) {
         const double complex *D = t->Dk + 16 * t->span_kind[i];
-        long d[4] = {t->dof[2 * i], t->dof[2 * i + 1], t->dof[2 * i + 2], t->dof[2 * i + 3]};
-        if (i == t->crack_node) {
-            d[0] = t->crack_dof[0];
-            d[1] = t->crack_dof[1];
-        }
+        long d[4];
+        tr_span_dofs(t->dof, i, t->crack_node, t->crack_dof, d);
         for (int r = 0; r < 4; r++)
             for (int c = 0; c < 4; c++)
                 A[(size_t)d[c] * N + (size_t)d[r]] += D[4 * r + c];
@@ -378,11 +375,8 @@ static double complex beam_moment(const tr_type *t, const double complex *s, siz
     const int right = i + 1 < t->n_nodes; /* use the span to the right, the last: the left one */
     const size_t sp = right ? i : i - 1;
     const double complex *D = t->Dk + 16 * t->span_kind[sp];
-    long d[4] = {t->dof[2 * sp], t->dof[2 * sp + 1], t->dof[2 * sp + 2], t->dof[2 * sp + 3]};
-    if (sp == t->crack_node) {
-        d[0] = t->crack_dof[0];
-        d[1] = t->crack_dof[1];
-    }
+    long d[4];
+    tr_span_dofs(t->dof, sp, t->crack_node, t->crack_dof, d);
     /* end forces f = D u are (-Q, -M) at the left end, (Q, M) at the right end */
     const int row = right ? 1 : 3;
     double complex f = 0.0;

@@ -53,24 +53,9 @@ static double bed_at(const ft_sleeper *s, double y)
 static int ww_nodes(ww *m, double f_max)
 {
     const ft_sleeper *s = m->s;
-    const double h = 0.5 * s->length, tol = 1e-12 * s->length;
-    double p[3 + 2 * FT_BED_MAX_ZONES];
-    size_t n = 0;
-    p[n++] = -h;
-    p[n++] = h;
-    if (s->crack.present)
-        p[n++] = s->crack.position;
-    for (size_t z = 0; z < s->n_bed; z++) {
-        if (s->bed[z].from > -h + tol)
-            p[n++] = s->bed[z].from;
-        if (s->bed[z].to < h - tol)
-            p[n++] = s->bed[z].to;
-    }
-    qsort(p, n, sizeof *p, ft__cmp_double);
-    size_t u = 1;
-    for (size_t i = 1; i < n; i++)
-        if (p[i] - p[u - 1] > tol)
-            p[u++] = p[i];
+    const double tol = 1e-12 * s->length;
+    double p[TR_MAX_BREAKS];
+    const size_t u = tr_sleeper_breaks(s, NULL, 0, p);
     const double w = 2.0 * M_PI * f_max, rho = s->beam == FT_BEAM_EULER_BERNOULLI ? 0.0
                                                                                   : m->sec.mass / s->A;
     double Lmax = 1.5 * pow(s->E * s->second_moment / (m->sec.mass * w * w), 0.25);
@@ -113,14 +98,7 @@ static int ww_nodes(ww *m, double f_max)
     return (m->K && m->ipiv && m->work) ? 0 : -1;
 }
 
-static void ww_clear(ww *m)
-{
-    free(m->y);
-    free(m->dof);
-    free(m->K);
-    free(m->ipiv);
-    free(m->work);
-}
+static void ww_clear(ww *m) { TR_FREE_ALL(m->y, m->dof, m->K, m->ipiv, m->work); }
 
 /* The number of natural frequencies below omega: negative eigenvalues of K(omega). */
 static long ww_count(ww *m, double omega)
@@ -135,11 +113,8 @@ static long ww_count(ww *m, double omega)
         double complex D[16];
         if (ft__span_stiffness(&b, L, D, NULL) != 0)
             return -1;
-        long d[4] = {m->dof[2 * i], m->dof[2 * i + 1], m->dof[2 * i + 2], m->dof[2 * i + 3]};
-        if (i == m->crack) {
-            d[0] = m->crack_dof[0];
-            d[1] = m->crack_dof[1];
-        }
+        long d[4];
+        tr_span_dofs(m->dof, i, m->crack, m->crack_dof, d);
         for (int r = 0; r < 4; r++)
             for (int c = 0; c < 4; c++)
                 m->K[(size_t)d[c] * n + (size_t)d[r]] += creal(D[4 * r + c]);

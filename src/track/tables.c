@@ -10,6 +10,22 @@ static const char *const quantity[FT_SLEEPER_N_RESPONSES] = {
     "roll_rad_per_n", "pitch_rad_per_n", "moment_seat0_nm_per_n", "moment_seat1_nm_per_n",
     "moment_centre_nm_per_n"};
 
+/* A table's columns: names and types, n_cols of them. */
+typedef struct table_spec {
+    const char *const *names;
+    const ft_column_type *types;
+    size_t n_cols;
+} table_spec;
+
+/* Create the tables of a list of specifications (stopping at the first failure). */
+static ft_status create_all(ft_table **t, const table_spec *spec, int n)
+{
+    ft_status st = FT_OK;
+    for (int i = 0; st == FT_OK && i < n; i++)
+        st = ft_table_create(t + i, spec[i].n_cols, spec[i].names, spec[i].types);
+    return st;
+}
+
 static void destroy_all(ft_table **t, int n)
 {
     for (int i = 0; i < n; i++) {
@@ -45,13 +61,8 @@ ft_status ft_track_bands_tables(const ft_track_bands_result *r, ft_table **bands
     static const ft_column_type pt[] = {FT_COL_DOUBLE, FT_COL_INT, FT_COL_DOUBLE};
     static const char *const mn[] = {"sleeper", "mode", "f_hz"};
     static const ft_column_type mt[] = {FT_COL_INT, FT_COL_INT, FT_COL_DOUBLE};
-    ft_status st = ft_table_create(&t[0], 6, bn, bt);
-    if (st == FT_OK)
-        st = ft_table_create(&t[1], 5, en, et);
-    if (st == FT_OK)
-        st = ft_table_create(&t[2], 3, pn, pt);
-    if (st == FT_OK)
-        st = ft_table_create(&t[3], 3, mn, mt);
+    const table_spec spec[4] = {{bn, bt, 6}, {en, et, 5}, {pn, pt, 3}, {mn, mt, 3}};
+    ft_status st = create_all(t, spec, 4);
     for (size_t i = 0; st == FT_OK && i < r->n_freq; i++)
         for (size_t k = 0; st == FT_OK && k < r->n_waves; k++) {
             const double complex mu = r->mu[i * r->n_waves + k];
@@ -90,20 +101,20 @@ static ft_status receptance_rows(ft_table *t, const ft_track_receptance_result *
                                  const ft_track_receptance_request *req)
 {
     ft_status st = FT_OK;
-    for (size_t i = 0; i < r->n_load; i++)
-        for (size_t j = 0; j < r->n_resp; j++)
-            for (int rail = 0; rail < 2; rail++)
-                for (size_t k = 0; st == FT_OK && k < r->n_freq; k++) {
-                    const double complex a =
-                        r->alpha[((k * r->n_load + i) * r->n_resp + j) * 2 + (size_t)rail];
-                    const double dv[] = {r->f_hz[k], 0.0, req->loads[i].x, 0.0,
-                                         r->resp_offsets[j], creal(a), cimag(a), cabs(a),
-                                         carg(a) * 180.0 / M_PI};
-                    const long iv[] = {0, 0, 0, rail, 0, 0, 0, 0, 0};
-                    const char *const sv[] = {NULL, ft_track_load_kind_name(req->loads[i].kind),
-                                              NULL, NULL, NULL, NULL, NULL, NULL, NULL};
-                    st = ft_table_add_row(t, dv, iv, sv);
-                }
+    /* one block of rows per (load, response, rail), b = (i n_resp + j) 2 + rail */
+    for (size_t b = 0; b < r->n_load * r->n_resp * 2; b++) {
+        const size_t i = b / (2 * r->n_resp), j = (b / 2) % r->n_resp;
+        const long rail = (long)(b % 2);
+        for (size_t k = 0; st == FT_OK && k < r->n_freq; k++) {
+            const double complex a = r->alpha[k * r->n_load * r->n_resp * 2 + b];
+            const double dv[] = {r->f_hz[k], 0.0, req->loads[i].x, 0.0, r->resp_offsets[j],
+                                 creal(a), cimag(a), cabs(a), carg(a) * 180.0 / M_PI};
+            const long iv[] = {0, 0, 0, rail, 0, 0, 0, 0, 0};
+            const char *const sv[] = {NULL, ft_track_load_kind_name(req->loads[i].kind), NULL,
+                                      NULL, NULL, NULL, NULL, NULL, NULL};
+            st = ft_table_add_row(t, dv, iv, sv);
+        }
+    }
     return st;
 }
 
@@ -155,13 +166,8 @@ ft_status ft_track_receptance_tables(const ft_track_receptance_result *r,
     static const char *const sn[] = {"f_hz", "load", "sleeper", "quantity", "re", "im", "abs"};
     static const ft_column_type stp[] = {FT_COL_DOUBLE, FT_COL_TEXT, FT_COL_INT, FT_COL_TEXT,
                                          FT_COL_DOUBLE, FT_COL_DOUBLE, FT_COL_DOUBLE};
-    ft_status st = ft_table_create(&t[0], 9, rn, rt);
-    if (st == FT_OK)
-        st = ft_table_create(&t[1], 4, dn, dt);
-    if (st == FT_OK)
-        st = ft_table_create(&t[2], 4, dn, dt);
-    if (st == FT_OK)
-        st = ft_table_create(&t[3], 7, sn, stp);
+    const table_spec spec[4] = {{rn, rt, 9}, {dn, dt, 4}, {dn, dt, 4}, {sn, stp, 7}};
+    ft_status st = create_all(t, spec, 4);
     if (st == FT_OK)
         st = receptance_rows(t[0], r, req);
     if (st == FT_OK)

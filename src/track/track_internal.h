@@ -16,6 +16,7 @@
 #include <complex.h>
 #include <lapacke.h>
 #include <stddef.h>
+#include <stdlib.h>
 
 #include "floqtrack/track.h"
 
@@ -26,6 +27,18 @@
 #define TR_DENSE_MAX 24
 /* Cut coordinates per side of a line: (w, psi) per rail. */
 #define TR_MAX_B 8
+
+/* free() each of n owned blocks (the clear functions list what they own in a table) */
+static inline void tr_free_all(void *const *p, size_t n)
+{
+    for (size_t i = 0; i < n; i++)
+        free(p[i]);
+}
+#define TR_FREE_ALL(...)                                                                          \
+    do {                                                                                          \
+        void *const owned_[] = {__VA_ARGS__};                                                     \
+        tr_free_all(owned_, sizeof owned_ / sizeof owned_[0]);                                    \
+    } while (0)
 
 /* |re| + |im| */
 static inline double tr_mag(double complex z) { return fabs(creal(z)) + fabs(cimag(z)); }
@@ -63,6 +76,26 @@ typedef struct tr_type {
     double complex kz[FT_BED_MAX_ZONES]; /* bed modulus (with USP) of each zone            */
     lapack_int *ipiv;
 } tr_type;
+
+/* The breakpoints along a sleeper, sorted and distinct: its ends, the crack, the edges of its
+ * bed zones and n_extra more; at most TR_MAX_BREAKS (p's size). */
+#define TR_MAX_BREAKS (8 + 2 * FT_BED_MAX_ZONES)
+size_t tr_sleeper_breaks(const ft_sleeper *s, const double *extra, size_t n_extra, double *p);
+
+/* The dofs (w_L, psi_L, w_R, psi_R) of span i of a sleeper's node chain (2 dofs per node),
+ * the span right of a cracked node starting from the crack's right-hand dofs. */
+static inline void tr_span_dofs(const long *dof, size_t i, size_t crack_node,
+                                const long crack_dof[2], long d[4])
+{
+    const int cracked = i == crack_node;
+    d[0] = cracked ? crack_dof[0] : dof[2 * i];
+    d[1] = cracked ? crack_dof[1] : dof[2 * i + 1];
+    d[2] = dof[2 * i + 2];
+    d[3] = dof[2 * i + 3];
+}
+
+/* Index of the value v in the list x (n of them) within a relative 1e-12, appended if new. */
+size_t tr_index_of(double *x, size_t *n, double v);
 
 /* Plan a type for a sleeper (x fields ignored) up to f_max_hz. 0, or -1 out of memory. */
 int tr_type_init(tr_type *t, const ft_track_sleeper *sl, double f_max_hz);

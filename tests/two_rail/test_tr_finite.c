@@ -167,8 +167,9 @@ static void run_case(const fcase *c)
     int n_ok = 0, n_skip = 0;
     ft_track_floquet *fq = NULL;
     const ft_track_floquet_options fo = {.f_max_hz = 2000.0};
-    if (ft_track_floquet_create(&fq, &cell, &fo) != FT_OK) {
-        ftt_fail("%s: %s", c->name, ft_track_floquet_errmsg(fq));
+    char err[256] = "";
+    if (ft_track_floquet_create(&fq, &cell, &fo, err, sizeof err) != FT_OK) {
+        ftt_fail("%s: %s", c->name, err);
         return;
     }
     for (int l = 0; l < NL; l++) {
@@ -178,9 +179,8 @@ static void run_case(const fcase *c)
                 pts[2 * j + r] = (ft_track_point){r, loads[l].x + off[j]};
         ft_track_receptance_plan *p = NULL;
         if (ft_track_receptance_plan_create(&p, &cell, c->def, c->n_def, &loads[l], 1, pts,
-                                            2 * NOFF, &lib_s0, 1, 2000.0) != FT_OK) {
-            ftt_fail("%s: plan: %s", c->name, ft_track_receptance_errmsg(p));
-            ft_track_receptance_plan_destroy(p);
+                                            2 * NOFF, &lib_s0, 1, 2000.0, err, sizeof err) != FT_OK) {
+            ftt_fail("%s: plan: %s", c->name, err);
             continue;
         }
         for (int i = 0; i < NFQ; i++) {
@@ -248,11 +248,12 @@ static void reciprocity(const fcase *c)
         const ft_track_load la = {FT_LOAD_RAIL0, x1[k]}, lb = {FT_LOAD_RAIL1, x2[k]};
         const ft_track_point pa = {1, x2[k]}, pb = {0, x1[k]};
         ft_track_receptance_plan *p1 = NULL, *p2 = NULL;
+        char err[256] = "";
         if (ft_track_receptance_plan_create(&p1, &cell, c->def, c->n_def, &la, 1, &pa, 1, NULL,
-                                            0, 3000.0) != FT_OK
+                                            0, 3000.0, err, sizeof err) != FT_OK
             || ft_track_receptance_plan_create(&p2, &cell, c->def, c->n_def, &lb, 1, &pb, 1, NULL,
-                                               0, 3000.0) != FT_OK) {
-            ftt_fail("%s: plans: %s", c->name, ft_track_receptance_errmsg(p1));
+                                               0, 3000.0, err, sizeof err) != FT_OK) {
+            ftt_fail("%s: plans: %s", c->name, err);
             worst = INFINITY;
         }
         for (int i = 0; p1 && p2 && i < 40; i++) {

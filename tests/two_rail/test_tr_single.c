@@ -43,9 +43,11 @@ static double compare_mu(const ft_cell *one, const ft_track_cell *two, int famil
     ft_track_floquet *tq = NULL;
     const ft_floquet_options o = {.f_max_hz = 5000.0};
     const ft_track_floquet_options to = {.f_max_hz = 5000.0};
-    if (ft_floquet_create(&fq, one, &o) != FT_OK || ft_track_floquet_create(&tq, two, &to) != FT_OK
+    char err[256] = "";
+    if (ft_floquet_create(&fq, one, &o) != FT_OK
+        || ft_track_floquet_create(&tq, two, &to, err, sizeof err) != FT_OK
         || !ft_track_floquet_split(tq)) {
-        ftt_fail("floquet create: %s / %s", ft_floquet_errmsg(fq), ft_track_floquet_errmsg(tq));
+        ftt_fail("floquet create: %s / %s", ft_floquet_errmsg(fq), err);
         ft_floquet_destroy(fq);
         ft_track_floquet_destroy(tq);
         return INFINITY;
@@ -93,8 +95,10 @@ static double compare_edges(const ft_cell *one, const ft_track_cell *two, int fa
         ft_bands_plan_destroy(bp);
         return INFINITY;
     }
-    if (ft_track_bands_plan_create(&tp, two, &rq) != FT_OK || ft_track_bands_execute(tp, &tr) != FT_OK) {
-        ftt_fail("two-rail bands: %s", ft_track_bands_errmsg(tp));
+    char err[256] = "";
+    if (ft_track_bands_plan_create(&tp, two, &rq, err, sizeof err) != FT_OK
+        || ft_track_bands_execute(tp, &tr) != FT_OK) {
+        ftt_fail("two-rail bands: %s %s", err, ft_track_bands_errmsg(tp));
         ft_bands_plan_destroy(bp);
         ft_bands_result_free(&br);
         ft_track_bands_plan_destroy(tp);
@@ -153,15 +157,15 @@ static void compare_receptance(const rcase *c, const ft_cell *one, const ft_cell
                                         {FT_LOAD_RAIL0, xl[l]}};
         ft_receptance_plan *ps = NULL, *pa = NULL;
         ft_track_receptance_plan *pt = NULL;
+        char err[256] = "";
         ft_status st = ft_receptance_plan_create_defects(&ps, one, def, n_def, &xl[l], 1, xr, NO, 5000.0);
         if (st == FT_OK && c->anti)
             st = ft_receptance_plan_create_defects(&pa, one_a, def, n_def, &xl[l], 1, xr, NO, 5000.0);
         if (st == FT_OK)
             st = ft_track_receptance_plan_create(&pt, two, td, n_def, loads, 3, pts, 2 * NO, NULL,
-                                                 0, 5000.0);
+                                                 0, 5000.0, err, sizeof err);
         if (st != FT_OK) {
-            ftt_fail("%s: plans: %s | %s", c->name, ft_receptance_errmsg(ps),
-                     ft_track_receptance_errmsg(pt));
+            ftt_fail("%s: plans: %s | %s", c->name, ft_receptance_errmsg(ps), err);
             worst[0] = INFINITY;
         }
         for (int i = 0; st == FT_OK && i < NF; i += 3) {

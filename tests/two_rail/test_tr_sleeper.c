@@ -149,12 +149,13 @@ static int track_q(const ft_track_cell *cell, double f, double complex *q)
     const long sl = 0;
     ft_track_receptance_plan *p = NULL;
     double complex a[4], s[2 * FT_SLEEPER_N_RESPONSES];
+    char err[256] = "";
     ft_status st = ft_track_receptance_plan_create(&p, cell, NULL, 0, loads, 2, pts, 2, &sl, 1,
-                                                   3000.0);
+                                                   3000.0, err, sizeof err);
     if (st == FT_OK)
         st = ft_track_receptance_eval(p, 2.0 * FTT_PI * f, 0, a, s);
     if (st != FT_OK) {
-        ftt_fail("receptance: %s", ft_track_receptance_errmsg(p));
+        ftt_fail("receptance: %s %s", err, p ? ft_track_receptance_errmsg(p) : "");
         ft_track_receptance_plan_destroy(p);
         return -1;
     }
@@ -299,10 +300,13 @@ static void v_at_zero(void)
     const ft_track_cell v = trt_cell(&uic60, &pad, &V, &tk);
     ft_track_floquet *fc = NULL, *fv = NULL, *fg = NULL;
     const ft_track_floquet_options o = {.f_max_hz = 3000.0}, og = {.f_max_hz = 3000.0, .no_split = 1};
-    if (ft_track_floquet_create(&fc, &classic, &o) != FT_OK
-        || ft_track_floquet_create(&fv, &v, &o) != FT_OK
-        || ft_track_floquet_create(&fg, &classic, &og) != FT_OK) {
-        ftt_fail("floquet: %s", ft_track_floquet_errmsg(fv));
+    char err[256] = "";
+    if (ft_track_floquet_create(&fc, &classic, &o, err, sizeof err) != FT_OK
+        || ft_track_floquet_create(&fv, &v, &o, err, sizeof err) != FT_OK
+        || ft_track_floquet_create(&fg, &classic, &og, err, sizeof err) != FT_OK) {
+        ftt_fail("floquet: %s", err);
+        ft_track_floquet_destroy(fc);
+        ft_track_floquet_destroy(fv);
         return;
     }
     double fold = 0.0, gen = 0.0;

@@ -97,32 +97,21 @@ static double complex bed_at(const ft_sleeper *b, double y, double omega)
 
 /* ---- assembly ----------------------------------------------------------------------------- */
 
-typedef struct trip {
-    size_t r, c;
-    double complex v;
-} trip;
-
+/* The assembled matrix in LAPACK band storage (entry (r, c) at row 2 kl + r - c of column c,
+ * 3 kl + 1 rows). The assembly runs twice: first without storage (ab NULL), to find the half
+ * bandwidth kl, then into the band. */
 typedef struct tl {
-    trip *t;
-    size_t n, cap;
-    int oom;
+    double complex *ab;
+    size_t kl;
 } tl;
 
 static void put(tl *l, size_t r, size_t c, double complex v)
 {
-    if (l->oom || v == 0.0)
-        return;
-    if (l->n == l->cap) {
-        const size_t cap = l->cap ? 2 * l->cap : 4096;
-        trip *nt = realloc(l->t, cap * sizeof *nt);
-        if (!nt) {
-            l->oom = 1;
-            return;
-        }
-        l->t = nt;
-        l->cap = cap;
-    }
-    l->t[l->n++] = (trip){r, c, v};
+    const size_t d = r > c ? r - c : c - r;
+    if (!l->ab)
+        l->kl = d > l->kl ? d : l->kl;
+    else
+        l->ab[c * (3 * l->kl + 1) + (2 * l->kl + r) - c] += v;
 }
 
 /* k (sum a_i u_i)^2 / 2 on the dofs d with coefficients a */
@@ -203,13 +192,19 @@ static void sleeper_nodes(const fm2_sleeper *s, double omega, size_t base, snode
     sn->n_dof = d - base;
 }
 
+/* The node at y (y a breakpoint of the sleeper: seats, centre): bisection of the sorted
+ * positions. */
 static size_t node_near(const snodes *sn, double y)
 {
-    size_t b = 0;
-    for (size_t i = 1; i < sn->n; i++)
-        if (fabs(sn->y[i] - y) < fabs(sn->y[b] - y))
-            b = i;
-    return b;
+    size_t lo = 0, hi = sn->n - 1;
+    while (hi - lo > 1) {
+        const size_t mid = (lo + hi) / 2;
+        if (sn->y[mid] <= y)
+            lo = mid;
+        else
+            hi = mid;
+    }
+    return y - sn->y[lo] <= sn->y[hi] - y ? lo : hi;
 }
 
 /* Elements, crack springs, pitch of a beam sleeper. */
@@ -271,20 +266,6 @@ static void assemble_rigid(tl *l, const fm2_sleeper *s, size_t base, double omeg
     if (s->n_f == 2)
         put(l, base + 2, base + 2,
             (b->hanging ? 0.0 : spring(&b->ballast_pitch, omega)) - w2 * b->pitch_inertia);
-}
-
-typedef struct obj {
-    double x;
-    int kind;               /* 0 rail node, 1 sleeper                                      */
-    size_t idx;
-} obj;
-
-static int cmp_obj(const void *pa, const void *pb)
-{
-    const obj *a = pa, *b = pb;
-    if (a->x != b->x)
-        return (a->x > b->x) - (a->x < b->x);
-    return a->kind != b->kind ? a->kind - b->kind : (a->idx > b->idx) - (a->idx < b->idx);
 }
 
 typedef struct rnode {
@@ -374,28 +355,67 @@ static int assemble_pads(tl *l, const fm2_sleeper *s, const snodes *sn, size_t b
     return 0;
 }
 
-/* Bending moment at node i of a beam sleeper from an element beside it (M = EI w''). */
+/* Bending moment M = EI w'' at node i of a beam sleeper: the element to its right (the last
+ * node: to its left) carries the state whose end displacements the solution gives; its initial
+ * state follows from w(0), w'(0), w(L), w'(L) through the Krylov functions, and at the right
+ * end w'' is the third row of the transfer. */
 static double complex moment(const fm2_sleeper *s, const snodes *sn, const double complex *x,
                              size_t i, double omega)
 {
     const ft_sleeper *b = &s->body;
-    const int right = i + 1 < sn->n;
-    const size_t e = right ? i : i - 1;
+    const int at_left = i + 1 < sn->n;
+    const size_t e = at_left ? i : i - 1;
     const double L = sn->y[e + 1] - sn->y[e];
-    double complex K[16];
-    element(b->E * b->second_moment * (1.0 + I * b->loss_factor),
-            b->mass / b->length * omega * omega - bed_at(b, sn->y[e] + 0.5 * L, omega), L, K);
-    size_t d[4] = {sn->dof[e][0], sn->dof[e][1], sn->dof[e + 1][0], sn->dof[e + 1][1]};
-    if (e == sn->crack) {
-        d[0] = sn->crack_dof[0];
-        d[1] = sn->crack_dof[1];
+    const double complex EI = b->E * b->second_moment * (1.0 + I * b->loss_factor);
+    const double complex b4 =
+        (b->mass / b->length * omega * omega - bed_at(b, sn->y[e] + 0.5 * L, omega)) / EI;
+    double complex g[4];
+    krylov(b4, L, g);
+    const size_t wl = e == sn->crack ? sn->crack_dof[0] : sn->dof[e][0];
+    const size_t pl = e == sn->crack ? sn->crack_dof[1] : sn->dof[e][1];
+    /* w(L) = w0 g0 + w0' g1 + w0'' g2 + w0''' g3, w'(L) = w0 b4 g3 + w0' g0 + w0'' g1 +
+     * w0''' g2: two equations for w0'', w0''' */
+    const double complex w0 = x[wl], t0 = x[pl], wL = x[sn->dof[e + 1][0]], tL = x[sn->dof[e + 1][1]];
+    const double complex r1 = wL - w0 * g[0] - t0 * g[1], r2 = tL - w0 * b4 * g[3] - t0 * g[0];
+    const double complex det = g[2] * g[2] - g[3] * g[1];
+    const double complex w2 = (r1 * g[2] - r2 * g[3]) / det, w3 = (r2 * g[2] - r1 * g[1]) / det;
+    if (at_left)
+        return EI * w2;
+    /* w''(L) = w0 b4 g2 + w0' b4 g3 + w0'' g0 + w0''' g1 */
+    return EI * (w0 * b4 * g[2] + t0 * b4 * g[3] + w2 * g[0] + w3 * g[1]);
+}
+
+/* Rails, sleepers and pads into l. 0, or -1 (an element failed, a fastener without a node). */
+static int assemble_all(tl *l, const fm2_model *m, double omega, double *const *rx,
+                        const size_t *nr, const rnode *rn, size_t n_rn, const snodes *sn,
+                        const size_t *sbase)
+{
+    const double complex EIr = m->rail.E * m->rail.second_moment * (1.0 + I * m->rail.loss_factor);
+    for (int r = 0, k0 = 0; r < 2; k0 += (int)nr[r], r++)
+        for (size_t i = 0; i + 1 < nr[r]; i++) {
+            double complex K[16];
+            if (element(EIr, m->rail.mass * omega * omega, rx[r][i + 1] - rx[r][i], K) != 0)
+                return -1;
+            const size_t a = rn[(size_t)k0 + i].dof, b = rn[(size_t)k0 + i + 1].dof;
+            const size_t d[4] = {a, a + 1, b, b + 1};
+            for (int p = 0; p < 4; p++)
+                for (int q = 0; q < 4; q++)
+                    put(l, d[p], d[q], K[4 * p + q]);
+        }
+    for (size_t i = 0; i < m->n; i++) {
+        const fm2_sleeper *s = &m->sl[i];
+        if (s->body.model == FT_SLEEPER_BEAM) {
+            if (assemble_beam(l, s, &sn[i], omega) != 0)
+                return -1;
+        } else {
+            assemble_rigid(l, s, sbase[i], omega);
+        }
+        if (assemble_pads(l, s, &sn[i], sbase[i], rn, n_rn, omega) != 0) {
+            printf("fm2_solve: a fastener without a rail node\n");
+            return -1;
+        }
     }
-    /* end forces: -EI w'' at the left end (row 1), EI w'' at the right end (row 3) */
-    const int row = right ? 1 : 3;
-    double complex f = 0.0;
-    for (int c = 0; c < 4; c++)
-        f += K[4 * row + c] * x[d[c]];
-    return right ? -f : f;
+    return 0;
 }
 
 int fm2_solve(const fm2_model *m, double omega, const fm2_load *loads, size_t n_load,
@@ -411,78 +431,58 @@ int fm2_solve(const fm2_model *m, double omega, const fm2_load *loads, size_t n_
     rnode *rn = malloc(n_rn * sizeof *rn);
     snodes *sn = malloc((m->n ? m->n : 1) * sizeof *sn);
     size_t *sbase = malloc((m->n ? m->n : 1) * sizeof *sbase);
-    obj *ob = malloc((n_rn + m->n) * sizeof *ob);
-    tl l = {NULL, 0, 0, 0};
+    tl l = {NULL, 1};
     double complex *ab = NULL, *rhs = NULL;
     lapack_int *ipiv = NULL;
-    if (!rx[0] || !rx[1] || !rn || !sn || !sbase || !ob)
+    if (!rx[0] || !rx[1] || !rn || !sn || !sbase)
         goto done;
-    size_t no = 0;
     for (int r = 0, k = 0; r < 2; r++)
-        for (size_t i = 0; i < nr[r]; i++, k++) {
+        for (size_t i = 0; i < nr[r]; i++, k++)
             rn[k] = (rnode){r, rx[r][i], 0};
-            ob[no++] = (obj){rx[r][i], 0, (size_t)k};
+    /* dofs in the order of position along the track (a narrow band): the three sorted lists
+     * (rail 0 nodes, rail 1 nodes, sleepers by their mid-seat x, as given) merged */
+    size_t ndof = 0, at[3] = {0, 0, 0};
+    const size_t len[3] = {nr[0], nr[1], m->n};
+    while (at[0] < len[0] || at[1] < len[1] || at[2] < len[2]) {
+        int next = -1;
+        double xn = INFINITY;
+        for (int q = 0; q < 3; q++) {
+            if (at[q] == len[q])
+                continue;
+            const double xq = q < 2 ? rx[q][at[q]]
+                                    : 0.5 * (m->sl[at[2]].x_seat[0] + m->sl[at[2]].x_seat[1]);
+            if (xq < xn) {
+                xn = xq;
+                next = q;
+            }
         }
-    for (size_t i = 0; i < m->n; i++)
-        ob[no++] = (obj){0.5 * (m->sl[i].x_seat[0] + m->sl[i].x_seat[1]), 1, i};
-    qsort(ob, no, sizeof *ob, cmp_obj);
-    size_t ndof = 0;
-    for (size_t i = 0; i < no; i++) {
-        if (ob[i].kind == 0) {
-            rn[ob[i].idx].dof = ndof;
+        if (next < 2) {
+            rn[(next ? nr[0] : 0) + at[next]++].dof = ndof;
             ndof += 2;
             continue;
         }
-        const fm2_sleeper *s = &m->sl[ob[i].idx];
-        sbase[ob[i].idx] = ndof;
+        const size_t i = at[2]++;
+        const fm2_sleeper *s = &m->sl[i];
+        sbase[i] = ndof;
         if (s->body.model == FT_SLEEPER_BEAM) {
-            sleeper_nodes(s, omega, ndof, &sn[ob[i].idx]);
-            ndof += sn[ob[i].idx].n_dof;
+            sleeper_nodes(s, omega, ndof, &sn[i]);
+            ndof += sn[i].n_dof;
         } else {
             ndof += s->n_f == 2 ? 3 : 2;
         }
     }
-    /* rails */
-    const double complex EIr = m->rail.E * m->rail.second_moment * (1.0 + I * m->rail.loss_factor);
-    for (int r = 0, k0 = 0; r < 2; k0 += (int)nr[r], r++)
-        for (size_t i = 0; i + 1 < nr[r]; i++) {
-            double complex K[16];
-            if (element(EIr, m->rail.mass * omega * omega, rx[r][i + 1] - rx[r][i], K) != 0)
+    for (int pass = 0; pass < 2; pass++) {
+        if (pass == 1) {
+            ab = l.ab = calloc((3 * l.kl + 1) * ndof, sizeof *l.ab);
+            rhs = calloc(ndof * n_load, sizeof *rhs);
+            ipiv = malloc(ndof * sizeof *ipiv);
+            if (!l.ab || !rhs || !ipiv)
                 goto done;
-            const size_t a = rn[(size_t)k0 + i].dof, b = rn[(size_t)k0 + i + 1].dof;
-            const size_t d[4] = {a, a + 1, b, b + 1};
-            for (int p = 0; p < 4; p++)
-                for (int q = 0; q < 4; q++)
-                    put(&l, d[p], d[q], K[4 * p + q]);
         }
-    for (size_t i = 0; i < m->n; i++) {
-        const fm2_sleeper *s = &m->sl[i];
-        if (s->body.model == FT_SLEEPER_BEAM) {
-            if (assemble_beam(&l, s, &sn[i], omega) != 0)
-                goto done;
-        } else {
-            assemble_rigid(&l, s, sbase[i], omega);
-        }
-        if (assemble_pads(&l, s, &sn[i], sbase[i], rn, n_rn, omega) != 0) {
-            printf("fm2_solve: a fastener without a rail node\n");
+        if (assemble_all(&l, m, omega, rx, nr, rn, n_rn, sn, sbase) != 0)
             goto done;
-        }
     }
-    if (l.oom)
-        goto done;
-    size_t kl = 1;
-    for (size_t i = 0; i < l.n; i++) {
-        const size_t d = l.t[i].r > l.t[i].c ? l.t[i].r - l.t[i].c : l.t[i].c - l.t[i].r;
-        kl = d > kl ? d : kl;
-    }
-    const size_t ldab = 3 * kl + 1;
-    ab = calloc(ldab * ndof, sizeof *ab);
-    rhs = calloc(ndof * n_load, sizeof *rhs);
-    ipiv = malloc(ndof * sizeof *ipiv);
-    if (!ab || !rhs || !ipiv)
-        goto done;
-    for (size_t i = 0; i < l.n; i++)
-        ab[l.t[i].c * ldab + 2 * kl + l.t[i].r - l.t[i].c] += l.t[i].v;
+    const size_t kl = l.kl, ldab = 3 * kl + 1;
     static const double val[4][2] = {{1, 0}, {0, 1}, {1, 1}, {1, -1}};
     for (size_t q = 0; q < n_load; q++)
         for (int r = 0; r < 2; r++)
@@ -525,8 +525,6 @@ done:
     free(rn);
     free(sn);
     free(sbase);
-    free(ob);
-    free(l.t);
     free(ab);
     free(rhs);
     free(ipiv);

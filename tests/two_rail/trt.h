@@ -50,37 +50,26 @@ static inline ft_sleeper trt_rigid(const ft_support *half)
  * evenly over the length. */
 static inline ft_sleeper trt_beam(ft_beam_theory theory)
 {
-    ft_sleeper s;
-    memset(&s, 0, sizeof s);
-    s.model = FT_SLEEPER_BEAM;
-    s.beam = theory;
-    s.length = TRT_LENGTH;
-    s.mass = 320.0;
-    s.E = 33e9;
-    s.second_moment = 1.4e-4;
-    s.A = 0.04904;
-    s.G = 33e9 / 2.4;
-    s.kappa = 5.0 / 6.0;
-    s.loss_factor = 0.01;
-    s.n_bed = 1;
-    s.bed[0].from = -0.5 * TRT_LENGTH;
-    s.bed[0].to = 0.5 * TRT_LENGTH;
-    s.bed[0].modulus.stiffness = 100e6 / TRT_LENGTH;
-    s.bed[0].modulus.loss_factor = 1.0;
+    const ft_sleeper s = {.model = FT_SLEEPER_BEAM, .beam = theory, .length = TRT_LENGTH,
+                          .mass = 320.0, .E = 33e9, .second_moment = 1.4e-4, .A = 0.04904,
+                          .G = 33e9 / 2.4, .kappa = 5.0 / 6.0, .loss_factor = 0.01, .n_bed = 1,
+                          .bed = {{-0.5 * TRT_LENGTH, 0.5 * TRT_LENGTH,
+                                   {100e6 / TRT_LENGTH, 1.0, 0.0}}}};
     return s;
 }
 
-/* ft_track_cell_build or exit (status 2) with the reason. */
+/* ft_track_cell_build, or stop the test (exit status 2) with the reason. */
 static inline ft_track_cell trt_cell(const ft_rail *rail, const ft_support *pad,
                                      const ft_layout *layout, const ft_track *track)
 {
     ft_track_cell c;
     char err[256] = "";
-    if (ft_track_cell_build(&c, rail, pad, layout, track, err, sizeof err) != FT_OK) {
-        fprintf(stderr, "ft_track_cell_build (%s): %s\n", ft_layout_kind_name(layout->kind), err);
-        exit(2);
-    }
-    return c;
+    const ft_status st = ft_track_cell_build(&c, rail, pad, layout, track, err, sizeof err);
+    if (st == FT_OK)
+        return c;
+    fprintf(stderr, "ft_track_cell_build (%s): %s (%s)\n", ft_layout_kind_name(layout->kind), err,
+            ft_status_string(st));
+    exit(2);
 }
 
 /* |a - b| / max(|b|, floor) */
