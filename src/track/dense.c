@@ -41,11 +41,12 @@ int tr_lu(double complex *A, size_t n, size_t lda, lapack_int *piv)
     return 0;
 }
 
-void tr_lu_solve(const double complex *A, size_t n, size_t lda, const lapack_int *piv,
-                 double complex *B, size_t nrhs, size_t ldb)
+void tr_lu_solve(const double complex *restrict A, size_t n, size_t lda,
+                 const lapack_int *restrict piv, double complex *restrict B, size_t nrhs,
+                 size_t ldb)
 {
     for (size_t c = 0; c < nrhs; c++) {
-        double complex *b = B + c * ldb;
+        double complex *restrict b = B + c * ldb;
         for (size_t k = 0; k < n; k++) {
             const size_t p = (size_t)piv[k] - 1;
             if (p != k) {

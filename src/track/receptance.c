@@ -87,20 +87,21 @@ static ft_status apply_defects(ft_track_sleeper *t, long j, const ft_track_defec
             s->hanging = 1;
         } else if (df->crack.present) {
             if (s->model != FT_SLEEPER_BEAM) {
-                snprintf(msg, len, "defects: sleeper %ld: a crack needs a beam sleeper", j);
+                snprintf(msg, len, "defects[%zu].crack: sleeper %ld is rigid (a crack needs a beam "
+                         "sleeper)", d, j);
                 return FT_ERR_INVALID;
             }
             s->crack = df->crack;
             const double h = 0.5 * s->length;
             if (!(fabs(df->crack.position) < h)) {
-                snprintf(msg, len, "defects: sleeper %ld: crack.position %g m is outside the "
-                         "sleeper (expected |y| < %g)", j, df->crack.position, h);
+                snprintf(msg, len, "defects[%zu].crack.position: %g m is outside the sleeper "
+                         "(expected |y| < %g)", d, df->crack.position, h);
                 return FT_ERR_INVALID;
             }
             for (int r = 0; r < 2; r++)
                 if (fabs(t->y_seat[r] - df->crack.position) <= 1e-9 * s->length) {
-                    snprintf(msg, len, "defects: sleeper %ld: crack.position on the rail seat "
-                             "of rail %d", j, r);
+                    snprintf(msg, len, "defects[%zu].crack.position: on the rail seat of rail %d "
+                             "(expected a crack beside the seat)", d, r);
                     return FT_ERR_INVALID;
                 }
         } else {
@@ -188,7 +189,7 @@ static ft_status segment_places(ft_track_receptance_plan *p, const ft_track_defe
             char msg[200] = "";
             st = apply_defects(&t, j, defs, n_def, used, &missing, msg, sizeof msg);
             if (st != FT_OK) {
-                plan_fail(p, st, msg);
+                snprintf(p->errmsg, sizeof p->errmsg, "%s", msg); /* a key path first */
                 break;
             }
             if (missing)
@@ -263,9 +264,9 @@ static ft_status make_segment(ft_track_receptance_plan *p, const ft_track_defect
         while (k < n_pl && idx[k] != sl[s])
             k++;
         if (k == n_pl) {
-            char msg[96];
-            snprintf(msg, sizeof msg, "sleepers: sleeper %ld is missing", sl[s]);
-            st = plan_fail(p, FT_ERR_INVALID, msg);
+            snprintf(p->errmsg, sizeof p->errmsg, "sleepers[%zu]: sleeper %ld is missing (a "
+                     "defect removes it)", s, sl[s]);
+            st = FT_ERR_INVALID;
         }
         p->sl_body[s] = k; /* line bodies are in the order of the placements */
     }
@@ -282,11 +283,11 @@ static ft_status check_arguments(const ft_track_cell *cell, const ft_track_defec
                                  char *msg, size_t len)
 {
     if (n_load == 0 || (n_resp == 0 && n_sl == 0)) {
-        snprintf(msg, len, "no load, or nothing to respond");
+        snprintf(msg, len, "receptance: no load, or nothing to respond");
         return FT_ERR_INVALID;
     }
     if (n_load > 8) {
-        snprintf(msg, len, "at most 8 loads in one plan");
+        snprintf(msg, len, "receptance: at most 8 loads in one plan");
         return FT_ERR_INVALID;
     }
     for (size_t i = 0; i < n_load + n_resp; i++) {
@@ -295,8 +296,8 @@ static ft_status check_arguments(const ft_track_cell *cell, const ft_track_defec
         const int bad_kind = i < n_load && (loads[i].kind < FT_LOAD_RAIL0
                                             || loads[i].kind > FT_LOAD_OUT_OF_PHASE);
         if (!isfinite(x) || fabs(x) > 1e6 * cell->period || bad_rail || bad_kind) {
-            snprintf(msg, len, "%s %zu: a position not finite or too far, no such rail or load "
-                     "kind", i < n_load ? "load" : "response", i < n_load ? i : i - n_load);
+            snprintf(msg, len, "receptance: %s %zu: a position not finite or too far, no such rail "
+                     "or load kind", i < n_load ? "load" : "response", i < n_load ? i : i - n_load);
             return FT_ERR_INVALID;
         }
     }
@@ -376,7 +377,7 @@ ft_status ft_track_receptance_plan_create(ft_track_receptance_plan **out,
         return st;
     st = check_arguments(cell, defects, n_def, loads, n_load, resp, n_resp, n_sl, msg, sizeof msg);
     if (st != FT_OK) {
-        snprintf(err, errlen, "receptance: %s", msg);
+        snprintf(err, errlen, "%s", msg);
         return st;
     }
     ft_track_receptance_plan *p = calloc(1, sizeof *p);

@@ -236,8 +236,9 @@ double complex tr_mu(double complex lam, int propagating);
  * lda; piv 1-based as LAPACK's; 0, or -1 on a zero or non-finite pivot), and the solve of
  * nrhs columns with it. */
 int tr_lu(double complex *A, size_t n, size_t lda, lapack_int *piv);
-void tr_lu_solve(const double complex *A, size_t n, size_t lda, const lapack_int *piv,
-                 double complex *B, size_t nrhs, size_t ldb);
+void tr_lu_solve(const double complex *restrict A, size_t n, size_t lda,
+                 const lapack_int *restrict piv, double complex *restrict B, size_t nrhs,
+                 size_t ldb);
 /* Row-major helpers, n <= 8: solve A X = B for nrhs <= 8 columns in place (A destroyed; 0 or
  * -1 singular); the inverse. */
 int tr_solve(int n, double complex *A, double complex *B, int nrhs);

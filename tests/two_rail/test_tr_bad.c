@@ -147,14 +147,14 @@ static void plan_errors(void)
     } cases[] = {
         {"crack in a rigid sleeper (defect)",
          {.sleeper = 2, .seat = -1, .kind = FT_DEFECT_FRACTURED, .crack = {.present = 1, .position = 0.3}},
-         "receptance: defects: sleeper 2: a crack needs a beam sleeper"},
+         "defects[0].crack: sleeper 2 is rigid (a crack needs a beam sleeper)"},
         {"seat out of range", {.sleeper = 0, .seat = 2, .kind = FT_DEFECT_MISSING},
-         "receptance: defects[0].seat: 2 (expected rail 0 or 1, or the sleeper)"},
+         "defects[0].seat: 2 (expected rail 0 or 1, or the sleeper)"},
         {"fractured without factor", {.sleeper = 1, .seat = -1, .kind = FT_DEFECT_FRACTURED},
-         "receptance: defects[0].stiffness_factor: must be in (0, 1]"},
+         "defects[0].stiffness_factor: must be in (0, 1]"},
         {"crack at a seat", {.sleeper = 1, .seat = 0, .kind = FT_DEFECT_FRACTURED,
                              .crack = {.present = 1, .position = 0.3}},
-         "receptance: defects[0].crack: a crack belongs to the sleeper, not a seat"},
+         "defects[0].crack: a crack belongs to the sleeper, not a seat"},
     };
     for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
         ft_track_receptance_plan *p = (ft_track_receptance_plan *)&cell; /* must become NULL */

@@ -17,7 +17,8 @@
  * Cases: classic track on beam sleepers (the family split), V-shaped sleepers at 10 degrees
  * (the general eight-wave solver), defects that break the symmetry (a hinge crack off the
  * centre, a missing fastening, a voided sleeper end, a missing sleeper, a fractured one),
- * rigid double-fastener sleepers (pitch), an under-sleeper pad on a two-zone bed. Loads on one
+ * rigid double-fastener sleepers (pitch), an under-sleeper pad on a two-zone bed, sleepers laid
+ * 0.2 m off the track's centre line (asymmetric seats: the general solver). Loads on one
  * rail and wheelsets in and out of phase; responses on both rails near and far; the sleeper's
  * seat and centre deflections and bending moments.
  * The loads are kept 5 cm or more from every fastener: a load is a node of the model, and a
@@ -50,6 +51,7 @@ typedef struct fcase {
     size_t n_def;
     ft_track_defect def[6];
     int check_all;               /* every frequency must qualify                            */
+    double offset;               /* the track centre line from the sleepers' centres, m     */
 } fcase;
 
 /* The finite model's sleepers: the layout repeated, the defects applied (own code). */
@@ -83,7 +85,7 @@ static size_t fm_sleepers(const fcase *c, fm2_sleeper *out)
         }
         for (int r = 0; r < 2; r++) {
             s.x_seat[r] = xc + (r ? 0.5 : -0.5) * g * tan(a);
-            s.y_seat[r] = (r ? 0.5 : -0.5) * g / cos(a);
+            s.y_seat[r] = c->offset + (r ? 0.5 : -0.5) * g / cos(a);
         }
         if (s.body.roll_inertia == 0.0)
             s.body.roll_inertia = s.body.mass * s.body.length * s.body.length / 12.0;
@@ -147,7 +149,7 @@ static void run_case(const fcase *c)
     static fm2_sleeper sl[MAXS];
     const ft_rail rail = rail_eb(c->rail_eta);
     const ft_support pad = trt_pad();
-    ft_track tk = {.gauge = TRT_GAUGE};
+    ft_track tk = {.gauge = TRT_GAUGE, .offset = c->offset};
     tk.sleeper = c->sleeper;
     const ft_track_cell cell = trt_cell(&rail, &pad, &c->layout, &tk);
     const size_t nsl = fm_sleepers(c, sl);
@@ -297,19 +299,20 @@ int main(void)
     const ft_crack hinge = {.present = 1, .position = 0.4, .rotational = {0.0, 0.0, 0.0}};
     const ft_layout classic = {.kind = FT_LAYOUT_CLASSIC, .spacing = 0.6};
     const fcase cases[] = {
-        {"classic, beam sleepers", classic, beam, 0.2, 200, 0, {{0}}, 1},
+        {"classic, beam sleepers", classic, beam, 0.2, 200, 0, {{0}}, 1, 0.0},
         {"v-shaped 10 deg, beam sleepers", {.kind = FT_LAYOUT_VSHAPED, .spacing = 0.6,
-                                            .angle_deg = 10.0}, beam, 0.2, 200, 0, {{0}}, 1},
+                                            .angle_deg = 10.0}, beam, 0.2, 200, 0, {{0}}, 1, 0.0},
         {"classic, asymmetric defects", classic, beam, 0.2, 200, 5,
          {{.sleeper = 0, .seat = -1, .kind = FT_DEFECT_FRACTURED, .crack = hinge},
           {.sleeper = 2, .seat = 1, .kind = FT_DEFECT_MISSING},
           {.sleeper = -3, .seat = 0, .kind = FT_DEFECT_HANGING},
           {.sleeper = 4, .seat = -1, .kind = FT_DEFECT_MISSING},
-          {.sleeper = -1, .seat = -1, .kind = FT_DEFECT_FRACTURED, .stiffness_factor = 0.5}}, 1},
+          {.sleeper = -1, .seat = -1, .kind = FT_DEFECT_FRACTURED, .stiffness_factor = 0.5}}, 1, 0.0},
         {"double-fastener, rigid sleepers", {.kind = FT_LAYOUT_DOUBLE_FASTENER, .spacing = 0.65,
-                                             .fastener_gap = 0.25}, rigid, 0.2, 200, 0, {{0}}, 1},
-        {"usp on a two-zone bed", classic, usp, 0.2, 200, 0, {{0}}, 1},
-        {"classic, rail loss 0.02", classic, beam, 0.02, 400, 0, {{0}}, 0},
+                                             .fastener_gap = 0.25}, rigid, 0.2, 200, 0, {{0}}, 1, 0.0},
+        {"usp on a two-zone bed", classic, usp, 0.2, 200, 0, {{0}}, 1, 0.0},
+        {"sleepers 0.2 m off the centre line", classic, beam, 0.2, 200, 0, {{0}}, 1, 0.2},
+        {"classic, rail loss 0.02", classic, beam, 0.02, 400, 0, {{0}}, 0, 0.0},
     };
     for (size_t k = 0; k < sizeof cases / sizeof cases[0]; k++)
         run_case(&cases[k]);

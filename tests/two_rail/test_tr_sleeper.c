@@ -23,7 +23,9 @@
  *      general eight-wave solver (no_split) reproduces the family split on symmetric cells
  *      (1e-10: eigenvalues of a linearisation, corrected with their own vectors), bands and
  *      receptances (a uniform bed given as two zones, which the cell does not see as
- *      symmetric).
+ *      symmetric);
+ *  (e) a supercell of 40 identical sleepers folds the classic bands, mu_40 = 40 mu (mod 2 pi i;
+ *      1e-10 of |mu_40|: the strongly evanescent waves through the chain's log det(S_LR)).
  */
 #include "trt.h"
 
@@ -370,8 +372,65 @@ static void v_at_zero(void)
     ft_track_cell_free(&c3);
 }
 
+/* A supercell of N identical sleepers folds the classic bands: mu_N = N mu (mod 2 pi i), the
+ * strongly evanescent waves too (the chain's log det(S_LR) keeps them; 1e-10 of |mu_N|). */
+static void supercell(void)
+{
+    enum { NS = 40 };
+    const ft_sleeper sl = trt_beam(FT_BEAM_TIMOSHENKO);
+    const ft_track_cell classic = classic_on(&sl);
+    ft_custom_support cs[NS];
+    for (int i = 0; i < NS; i++)
+        cs[i] = (ft_custom_support){0.6 * i, trt_pad()};
+    const ft_layout L = {.kind = FT_LAYOUT_CUSTOM, .period = 0.6 * NS, .n_custom = NS, .custom = cs};
+    ft_track tk = {.gauge = TRT_GAUGE};
+    tk.sleeper = sl;
+    const ft_support pad = trt_pad();
+    ft_track_cell big = trt_cell(&uic60, &pad, &L, &tk);
+    ft_track_floquet *fc = NULL, *fb = NULL;
+    const ft_track_floquet_options o = {.f_max_hz = 3000.0};
+    char err[256] = "";
+    if (ft_track_floquet_create(&fc, &classic, &o, err, sizeof err) != FT_OK
+        || ft_track_floquet_create(&fb, &big, &o, err, sizeof err) != FT_OK) {
+        ftt_fail("supercell: %s", err);
+        ft_track_floquet_destroy(fc);
+        return;
+    }
+    double worst = 0.0;
+    for (int i = 0; i < 60; i++) {
+        const double w = 2.0 * FTT_PI * ftt_logspace(10.0, 3000.0, i, 60);
+        ft_track_wave a[4], b[4];
+        if (ft_track_floquet_solve(fc, w, 0, a) != FT_OK || ft_track_floquet_solve(fb, w, 0, b) != FT_OK) {
+            worst = INFINITY;
+            break;
+        }
+        for (int k = 0; k < 4; k++) {
+            /* N mu folded into (-pi, pi] */
+            double complex m = NS * a[k].mu;
+            const double im = cimag(m) - 2.0 * FTT_PI * floor((cimag(m) + FTT_PI) / (2.0 * FTT_PI));
+            m = CMPLX(creal(m), im);
+            double best = INFINITY;
+            for (int j = 0; j < 4; j++)
+                if (b[j].family == a[k].family) {
+                    double d = cabs(b[j].mu - m);
+                    d = fmin(d, cabs(b[j].mu - m + 2.0 * FTT_PI * I));
+                    d = fmin(d, cabs(b[j].mu - m - 2.0 * FTT_PI * I));
+                    best = fmin(best, d / cabs(m));
+                }
+            worst = fmax(worst, best);
+        }
+    }
+    ftt_within("40-sleeper supercell folds the classic bands", worst, 1e-10, "mu_N = N mu");
+    ft_track_floquet_destroy(fc);
+    ft_track_floquet_destroy(fb);
+    ft_track_cell c1 = classic;
+    ft_track_cell_free(&c1);
+    ft_track_cell_free(&big);
+}
+
 int main(void)
 {
+    supercell();
     free_free();
     beam_to_rigid();
     crack_joint();
