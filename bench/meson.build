@@ -10,3 +10,5 @@ bench_moving_periodic = executable('bench_moving_periodic', 'bench_moving_period
   dependencies : [floqtrack_dep, dependency('threads')], include_directories : test_common_inc)
 bench_optimise = executable('bench_optimise', 'bench_optimise.c', dependencies : floqtrack_dep,
   include_directories : test_common_inc)
+bench_two_rail = executable('bench_two_rail', 'bench_two_rail.c', dependencies : floqtrack_dep,
+  include_directories : [test_common_inc, include_directories('../tests/two_rail')])

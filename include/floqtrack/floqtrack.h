@@ -16,6 +16,7 @@
 #include "floqtrack/time_domain_analysis.h"
 #include "floqtrack/run.h"
 #include "floqtrack/optimise.h"
+#include "floqtrack/track.h"
 
 #define FLOQTRACK_VERSION "0.1.0"
 
