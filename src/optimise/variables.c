@@ -90,8 +90,8 @@ ft_status ft__nlopt_algorithm(const char *name, const char *what, int *alg)
     /* derivative-based methods need gradients this module does not compute; meta-algorithms
      * (AUGLAG, G_MLSL) need a subsidiary one: only the plain derivative-free ones are taken */
     if (strncmp(name, "GN_", 3) != 0 && strncmp(name, "LN_", 3) != 0)
-        return ft__fail(FT_ERR_INVALID, "%s: %s is not a derivative-free global (GN_...) or local "
-                        "(LN_...) algorithm", what, name);
+        return ft__fail(FT_ERR_INVALID, "%s: not a derivative-free global (GN_...) or local "
+                        "(LN_...) NLopt algorithm: %s", what, name);
     *alg = a;
     return FT_OK;
 }

@@ -88,15 +88,22 @@ static ft_status walk(ft__vctx *c, const ft__ynode *root, ft_study *s)
         return st;
     if ((st = ft__section(c, root, "analyses", ft__parse_analyses, s, NULL)) != FT_OK)
         return st;
-    return ft__parse_search(c, root, s);
+    return c->no_search ? FT_OK : ft__parse_search(c, root, s);
 }
 
 ft_status ft__study_from_tree(const ft__ynode *root, const char *study_path, const char *note,
                               ft_study *s, ft_diag *diag)
 {
+    return ft__study_from_tree_search(root, study_path, note, 1, s, diag);
+}
+
+ft_status ft__study_from_tree_search(const ft__ynode *root, const char *study_path,
+                                     const char *note, int search, ft_study *s, ft_diag *diag)
+{
     ft__vctx ctx;
     memset(s, 0, sizeof *s);
     memset(&ctx, 0, sizeof ctx);
+    ctx.no_search = !search;
     ctx.diag = diag;
     ctx.note = note;
     ctx.study_path = study_path;

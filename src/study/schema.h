@@ -26,6 +26,8 @@ typedef struct ft__vctx {
     const char *study_path; /* the study file: files it names are relative to its folder     */
     char path[256];
     size_t plen;
+    int no_search;          /* the optimise: and fit: sections are taken as given, not read
+                               (a search checking its own bounds)                            */
 } ft__vctx;
 
 /* Rules for numbers. */

@@ -58,8 +58,10 @@ static ft_status check_value(ft__vctx *c, const whole *w, const ft__ynode *at, c
         ft__ynode_free(v);
         return FT_ERR_NOMEM;
     }
-    static const char *const drop[] = {"optimise", "fit", "sweep", "compare"};
-    for (size_t i = 0; i < 4; i++) {
+    /* the study without its sweep (a case's values are in the tree already); its search keys
+     * stay, unread, so that a study without analyses stays valid */
+    static const char *const drop[] = {"sweep", "compare"};
+    for (size_t i = 0; i < 2; i++) {
         const long k = ft__ymap_find(copy, drop[i]);
         if (k >= 0)
             ft__ynode_free(ft__ymap_take(copy, (size_t)k));
@@ -68,7 +70,8 @@ static ft_status check_value(ft__vctx *c, const whole *w, const ft__ynode *at, c
     memset(&d, 0, sizeof d);
     ft_status st = ft__ytree_set(copy, path, v, at->file, at->line, at->column, &d);
     ft_study s;
-    if (st == FT_OK && (st = ft__study_from_tree(copy, c->study_path, NULL, &s, &d)) == FT_OK)
+    if (st == FT_OK
+        && (st = ft__study_from_tree_search(copy, c->study_path, NULL, 0, &s, &d)) == FT_OK)
         ft__study_clear(&s);
     ft__ynode_free(copy);
     if (st == FT_ERR_NOMEM)

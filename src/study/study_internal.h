@@ -82,6 +82,10 @@ int ft__ypath_check(const char *path, size_t *bad_offset, const char **why);
  * appended to messages about nodes that were not grafted from a sweep, to name the case. */
 ft_status ft__study_from_tree(const ft__ynode *root, const char *study_path, const char *note,
                               ft_study *study, ft_diag *diag);
+/* The same; search 0 takes the optimise: and fit: sections as given without reading them. */
+ft_status ft__study_from_tree_search(const ft__ynode *root, const char *study_path,
+                                     const char *note, int search, ft_study *study,
+                                     ft_diag *diag);
 void ft__study_clear(ft_study *study);
 
 /* Diagnostics. */

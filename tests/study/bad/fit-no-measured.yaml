@@ -1,0 +1,10 @@
+# expect: 9:3: fit.measured: missing required key (a list of {file, ...})
+rail: {beam: euler-bernoulli, E: 2.1e11, I: 3.055e-5, mass: 60}
+support:
+  pad: {stiffness: 120e6, loss_factor: 0.25}
+  sleeper: {mass: 140}
+  ballast: {stiffness: 50e6, loss_factor: 1.0}
+layout: {kind: classic, spacing: 0.6}
+fit:
+  parameters:
+    support.pad.stiffness: [1e8, 2e8]

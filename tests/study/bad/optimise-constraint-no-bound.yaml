@@ -1,0 +1,13 @@
+# expect: 13:7: optimise.constraints[0]: expected exactly one of max, min, equals
+rail: {beam: euler-bernoulli, E: 2.1e11, I: 3.055e-5, mass: 60}
+support:
+  pad: {stiffness: 120e6, loss_factor: 0.25}
+  sleeper: {mass: 140}
+  ballast: {stiffness: 50e6, loss_factor: 1.0}
+layout: {kind: classic, spacing: 0.6}
+optimise:
+  variables:
+    layout.spacing: [0.5, 0.7]
+  objective: {maximise: track.pinned_pinned_hz}
+  constraints:
+    - {figure: track.mass_per_m}

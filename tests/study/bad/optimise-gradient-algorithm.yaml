@@ -1,0 +1,12 @@
+# expect: 12:14: optimise.algorithm: not a derivative-free global (GN_...) or local (LN_...) NLopt algorithm: LD_MMA
+rail: {beam: euler-bernoulli, E: 2.1e11, I: 3.055e-5, mass: 60}
+support:
+  pad: {stiffness: 120e6, loss_factor: 0.25}
+  sleeper: {mass: 140}
+  ballast: {stiffness: 50e6, loss_factor: 1.0}
+layout: {kind: classic, spacing: 0.6}
+optimise:
+  variables:
+    layout.spacing: [0.5, 0.7]
+  objective: {maximise: track.pinned_pinned_hz}
+  algorithm: LD_MMA
