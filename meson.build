@@ -20,12 +20,12 @@ add_project_arguments('-D_XOPEN_SOURCE=700', language : 'c')
 add_project_arguments(cc.get_supported_arguments('-fcx-fortran-rules'), language : 'c')
 
 inc = include_directories('include', 'src')
+subdir('include/floqtrack')
 
 ft_sources = []
 ft_deps = [m_dep, fyaml_dep, jsonc_dep, lapacke_dep, lapack_dep, gsl_dep]
 
 conf = configuration_data()
-conf.set_quoted('FT_VERSION', meson.project_version())
 conf.set_quoted('FT_SOURCE_PLOTS_DIR', meson.current_source_dir() / 'plots')
 conf.set_quoted('FT_INSTALL_PLOTS_DIR', get_option('prefix') / get_option('datadir') / 'floqtrack' / 'plots')
 configure_file(output : 'ft_config.h', configuration : conf)
@@ -37,12 +37,14 @@ libfloqtrack = both_libraries('floqtrack', ft_sources,
   include_directories : [inc, config_inc],
   dependencies : ft_deps,
   version : meson.project_version(),
+  soversion : meson.project_version().split('.')[0],
   install : true)
 
 floqtrack_dep = declare_dependency(link_with : libfloqtrack.get_static_lib(),
   include_directories : [inc, config_inc], dependencies : ft_deps)
 
-install_subdir('include/floqtrack', install_dir : get_option('includedir'))
+install_subdir('include/floqtrack', install_dir : get_option('includedir'),
+  exclude_files : ['meson.build', 'version.h.in'])
 install_subdir('plots', install_dir : get_option('datadir') / 'floqtrack')
 
 pkg = import('pkgconfig')

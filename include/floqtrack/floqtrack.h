@@ -2,6 +2,7 @@
 #ifndef FLOQTRACK_H
 #define FLOQTRACK_H
 
+#include "floqtrack/version.h"
 #include "floqtrack/status.h"
 #include "floqtrack/model.h"
 #include "floqtrack/floquet.h"
@@ -18,7 +19,6 @@
 #include "floqtrack/optimise.h"
 #include "floqtrack/track.h"
 
-#define FLOQTRACK_VERSION "0.1.0"
 
 const char *ft_version(void);
 

@@ -12,8 +12,14 @@ ft_sources += files(
   'analysis.c',
   'td_tables.c',
 )
-# SuiteSparse 5 (Debian) ships no pkg-config file: headers in /usr/include/suitesparse.
-ft_deps += declare_dependency(
-  include_directories : include_directories('/usr/include/suitesparse', is_system : true),
-  dependencies : [cc.find_library('cholmod'), cc.find_library('suitesparseconfig')])
+# CHOLMOD through pkg-config where the system has it (SuiteSparse 7); SuiteSparse 5 (Debian 12)
+# ships no pkg-config file: its headers are in /usr/include/suitesparse.
+cholmod_dep = dependency('CHOLMOD', required : false)
+if cholmod_dep.found()
+  ft_deps += cholmod_dep
+else
+  ft_deps += declare_dependency(
+    include_directories : include_directories('/usr/include/suitesparse', is_system : true),
+    dependencies : [cc.find_library('cholmod'), cc.find_library('suitesparseconfig')])
+endif
 ft_deps += dependency('threads')

@@ -1,0 +1,62 @@
+#!/bin/sh
+# The installed library serves outside programs: `meson install` into a temporary folder, then
+# the README's library example (examples/readme_example.c, which must equal the README's code
+# block) and the C++ example compile with `pkg-config --cflags --libs floqtrack` alone and run a
+# shipped study through the runner. Usage: install_test.sh BUILD_DIR SOURCE_DIR
+set -u
+build=$1
+src=$2
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+fail=0
+# the README's snippet is the example
+awk '/^## Library/{f=1} f&&/^```c$/{g=1;next} g&&/^```$/{exit} g{print}' "$src/README.md" >"$tmp/readme.c"
+if ! cmp -s "$tmp/readme.c" "$src/examples/readme_example.c"; then
+    echo "FAIL the README's library example differs from examples/readme_example.c"
+    diff "$tmp/readme.c" "$src/examples/readme_example.c"
+    fail=1
+fi
+meson install -C "$build" --destdir "$tmp/root" --quiet >/dev/null 2>&1 || { echo "FAIL meson install"; exit 1; }
+pc=$(find "$tmp/root" -name floqtrack.pc | head -n 1)
+[ -n "$pc" ] || { echo "FAIL no floqtrack.pc installed"; exit 1; }
+prefix=$(sed -n 's/^prefix=//p' "$pc")
+mkdir "$tmp/pc"
+sed "s|^prefix=.*|prefix=$tmp/root$prefix|" "$pc" >"$tmp/pc/floqtrack.pc"
+flags=$(PKG_CONFIG_PATH="$tmp/pc" pkg-config --cflags --libs floqtrack) || { echo "FAIL pkg-config"; exit 1; }
+libdir=$(PKG_CONFIG_PATH="$tmp/pc" pkg-config --variable=libdir floqtrack)
+run() { # NAME BINARY: run from the source folder (the example loads studies/classic.yaml)
+    if out=$(cd "$src" && LD_LIBRARY_PATH="$libdir" "$2" 2>&1) && echo "$out" | grep -q "bands.cut_on_hz = 84.0"; then
+        echo "ok   $1: $(echo "$out" | head -n 1)"
+    else
+        echo "FAIL $1: $out"
+        fail=1
+    fi
+}
+# shellcheck disable=SC2086
+if cc -std=c11 -Wall -Wextra -Werror "$src/examples/readme_example.c" $flags -o "$tmp/c_example"; then
+    run "C program, installed headers and library" "$tmp/c_example"
+else
+    echo "FAIL the C example does not compile against the installed library"
+    fail=1
+fi
+if command -v c++ >/dev/null 2>&1 && [ -f "$src/examples/cpp_example.cpp" ]; then
+    # shellcheck disable=SC2086
+    if c++ -std=c++17 -Wall -Wextra -Werror "$src/examples/cpp_example.cpp" $flags -o "$tmp/cpp_example"; then
+        run "C++ program" "$tmp/cpp_example"
+    else
+        echo "FAIL the C++ example does not compile against the installed headers"
+        fail=1
+    fi
+fi
+# every public header compiles on its own (C), and the umbrella includes every one
+inc="$tmp/root$prefix/include"
+for h in "$inc"/floqtrack/*.h; do
+    name=$(basename "$h")
+    printf '#include <floqtrack/%s>\nint main(void) { return 0; }\n' "$name" >"$tmp/h.c"
+    cc -std=c11 -Wall -Wextra -Werror -I"$inc" -c "$tmp/h.c" -o "$tmp/h.o" 2>"$tmp/err" \
+        || { echo "FAIL floqtrack/$name does not compile alone: $(head -n 3 "$tmp/err")"; fail=1; }
+    [ "$name" = floqtrack.h ] || grep -q "floqtrack/$name" "$inc/floqtrack/floqtrack.h" \
+        || { echo "FAIL the umbrella header does not include floqtrack/$name"; fail=1; }
+done
+[ "$fail" = 0 ] && echo "ok   every installed header compiles alone and is in the umbrella header"
+exit $fail
