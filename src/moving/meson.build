@@ -4,5 +4,10 @@ ft_sources += files(
   'branches.c',
   'poly.c',
   'plan.c',
-  'periodic.c',
+  'periodic_green.c',
+  'periodic_lattice.c',
+  'periodic_integrand.c',
+  'periodic_eval.c',
+  'periodic_plan.c',
+  'periodic_resonances.c',
 )

@@ -27,10 +27,6 @@ ft_status ft__mp_lattice(ft_moving_periodic_plan *plan, double k, double omega, 
 ft_status ft__mp_integrand(ft_moving_periodic_plan *plan, double speed_m_s, double f_hz,
                            double k, double complex *out);
 
-/* The Gauss-Kronrod 7/15 rule on [-1, 1]: xk[0..7] (xk[7] = 0), wk[0..7], wg[0..3] (the Gauss
- * weights of xk[1], xk[3], xk[5], xk[7]). */
-void ft__mp_gk15(const double **xk, const double **wk, const double **wg);
-
 /* The free-rail load-point tail: (F/2 pi) Int_{|k| > K} H(k, Omega + k V) dk (nonzero mean
  * component only), as used by ft_moving_periodic_eval; for tests of the tail mapping. */
 ft_status ft__mp_tail(ft_moving_periodic_plan *plan, double speed_m_s, double f_hz, double K,

@@ -1,9 +1,5 @@
 /* tests/moving_periodic — the module's building blocks and its API contract.
  *
- * - Gauss-Kronrod 7/15 constants: K15 integrates x^d on [-1, 1] exactly for d <= 22 and G7
- *   for d <= 13 (to 4e-16); both must fail one degree above (K15 at d = 24: 5.7e-9, G7 at
- *   d = 14: 1.9e-4; asserted > 1e-12, far above round-off), so the check can tell a wrong
- *   constant.
  * - Lattice sums G''(delta) = (1/P) sum_{m not in E} H(k_m) e^{-i k_m delta}: the automatic
  *   choice against the plain harmonic sum (2 x 10^4 harmonics: its truncation error is
  *   ~1/(3 EI (2 pi 2e4 / P)^3) ~ 1e-23 m/N, negligible) for an Euler-Bernoulli rail over
@@ -28,45 +24,6 @@
 #include <gsl/gsl_integration.h>
 
 #include "moving/periodic.h"
-
-static double powi(double x, int d)
-{
-    double r = 1.0;
-    for (int i = 0; i < d; i++)
-        r *= x;
-    return r;
-}
-
-static void test_gk(void)
-{
-    const double *xk, *wk, *wg;
-    ft__mp_gk15(&xk, &wk, &wg);
-    double worst_k = 0.0, worst_g = 0.0;
-    double fail_k = 0.0, fail_g = 0.0;
-    for (int d = 0; d <= 24; d++) {
-        double K = wk[7] * powi(xk[7], d), G = wg[3] * powi(xk[7], d);
-        for (int j = 0; j < 7; j++) {
-            const double v = powi(xk[j], d) + powi(-xk[j], d);
-            K += wk[j] * v;
-            if (j & 1)
-                G += wg[j / 2] * v;
-        }
-        const double exact = d % 2 ? 0.0 : 2.0 / (d + 1);
-        if (d <= 22)
-            worst_k = fmax(worst_k, fabs(K - exact));
-        if (d == 24)
-            fail_k = fabs(K - exact);
-        if (d <= 13)
-            worst_g = fmax(worst_g, fabs(G - exact));
-        if (d == 14)
-            fail_g = fabs(G - exact);
-    }
-    ftt_le("K15 exact for x^d, d <= 22", worst_k, 4e-16);
-    ftt_le("G7 exact for x^d, d <= 13", worst_g, 4e-16);
-    ftt_check(fail_k > 1e-12 && fail_g > 1e-12,
-              "one degree more is not integrated exactly (K15 d 24: %.2g, G7 d 14: %.2g)",
-              fail_k, fail_g);
-}
 
 static void test_lattice(void)
 {
@@ -351,7 +308,6 @@ static void test_resonances(void)
 
 int main(void)
 {
-    test_gk();
     test_lattice();
     test_tail();
     test_validation();

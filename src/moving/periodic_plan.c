@@ -1,0 +1,492 @@
+/* The periodic-track moving load: the request, the plan, execute (docs/theory-moving-periodic.md).
+ * A moving (oscillating) load on the periodically supported rail of an ft_cell: harmonic
+ * amplitudes of the load-point displacement by an exact wavenumber integral, with the support
+ * reactions solved through the Bloch-periodic lattice sums of the free rail. */
+#include "moving/periodic_internal.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "floqtrack/floquet.h"
+#include "model/model_internal.h"
+#include "util/util.h"
+
+ft_status ft__mp_fail(ft_moving_periodic_plan *pl, ft_status st, const char *msg)
+{
+    if (pl)
+        snprintf(pl->errmsg, sizeof pl->errmsg, "%s", msg);
+    return st;
+}
+
+#define MP_ERR(...)                                                                            \
+    do {                                                                                       \
+        if (err && errlen)                                                                     \
+            snprintf(err, errlen, __VA_ARGS__);                                                \
+    } while (0)
+
+static double mp_speed_limit(const ft_rail *r)
+{
+    double v = INFINITY;
+    if (r->beam == FT_BEAM_TIMOSHENKO)
+        v = fmin(v, sqrt(r->kappa * r->G * r->A / r->mass));
+    if (r->beam != FT_BEAM_EULER_BERNOULLI)
+        v = fmin(v, sqrt(r->E * r->A / r->mass));
+    return 0.9 * v;
+}
+
+ft_status ft_moving_periodic_check_request(const ft_cell *cell,
+                                           const ft_moving_periodic_request *rq, char *err,
+                                           size_t errlen)
+{
+    if (err && errlen)
+        err[0] = '\0';
+    if (!cell || !rq) {
+        MP_ERR("moving periodic: cell and request are required");
+        return FT_ERR_INVALID;
+    }
+    ft_status st = ft_cell_validate(cell, err, errlen);
+    if (st != FT_OK)
+        return st;
+    if (!(cell->rail.loss_factor > 0.0)) {
+        MP_ERR("moving periodic: the rail loss factor must be > 0 (a moving load on a periodic "
+               "track radiates at every speed; waves with nodes at the supports are damped by "
+               "the rail only)");
+        return FT_ERR_INVALID;
+    }
+    if (rq->n_speeds == 0 || !rq->speeds_m_s) {
+        MP_ERR("moving periodic: at least one speed is needed");
+        return FT_ERR_INVALID;
+    }
+    const double vlim = mp_speed_limit(&cell->rail);
+    for (size_t i = 0; i < rq->n_speeds; i++) {
+        const double v = rq->speeds_m_s[i];
+        if (!(v >= 0.0) || !isfinite(v)) {
+            MP_ERR("moving periodic: speed %zu is %g m/s; speeds must be finite and >= 0", i, v);
+            return FT_ERR_INVALID;
+        }
+        if (v >= vlim) {
+            MP_ERR("moving periodic: speed %g m/s is not below 0.9 of the rail's lowest wave "
+                   "speed (%g m/s)",
+                   v, vlim / 0.9);
+            return FT_ERR_UNSUPPORTED;
+        }
+    }
+    if (rq->f_hz && rq->n_freq == 0) {
+        MP_ERR("moving periodic: f_hz given with n_freq = 0");
+        return FT_ERR_INVALID;
+    }
+    if (rq->f_hz) {
+        for (size_t i = 0; i < rq->n_freq; i++)
+            if (!(rq->f_hz[i] >= 0.0) || !isfinite(rq->f_hz[i])) {
+                MP_ERR("moving periodic: frequency %zu is %g Hz; frequencies must be >= 0", i,
+                       rq->f_hz[i]);
+                return FT_ERR_INVALID;
+            }
+    } else if (rq->n_freq > 1) {
+        MP_ERR("moving periodic: n_freq = %zu without f_hz", rq->n_freq);
+        return FT_ERR_INVALID;
+    }
+    if (!isfinite(rq->force_n)) {
+        MP_ERR("moving periodic: the force must be finite");
+        return FT_ERR_INVALID;
+    }
+    if (rq->n_harmonics > MP_NMAX) {
+        MP_ERR("moving periodic: n_harmonics = %zu exceeds %d", rq->n_harmonics, MP_NMAX);
+        return FT_ERR_INVALID;
+    }
+    if (rq->points_per_passage > 65536) {
+        MP_ERR("moving periodic: points_per_passage = %zu exceeds 65536",
+               rq->points_per_passage);
+        return FT_ERR_INVALID;
+    }
+    if (!isfinite(rq->x_start_m)) {
+        MP_ERR("moving periodic: x_start must be finite");
+        return FT_ERR_INVALID;
+    }
+    if (rq->loss_model != FT_MOVING_LOSS_AS_WRITTEN && rq->loss_model != FT_MOVING_LOSS_CAUSAL) {
+        MP_ERR("moving periodic: unknown loss model %d", (int)rq->loss_model);
+        return FT_ERR_INVALID;
+    }
+    if (rq->rel_tol != 0.0 && !(rq->rel_tol >= 1e-13 && rq->rel_tol <= 1e-2)) {
+        MP_ERR("moving periodic: rel_tol = %g outside [1e-13, 1e-2]", rq->rel_tol);
+        return FT_ERR_INVALID;
+    }
+    if (rq->n_exact > 0 && !rq->x_exact_m) {
+        MP_ERR("moving periodic: n_exact > 0 without x_exact_m");
+        return FT_ERR_INVALID;
+    }
+    for (size_t i = 0; i < rq->n_exact; i++)
+        if (!isfinite(rq->x_exact_m[i])) {
+            MP_ERR("moving periodic: x_exact %zu is not finite", i);
+            return FT_ERR_INVALID;
+        }
+    if (rq->n_exact > 1024) {
+        MP_ERR("moving periodic: n_exact = %zu exceeds 1024", rq->n_exact);
+        return FT_ERR_INVALID;
+    }
+    return FT_OK;
+}
+
+/* Bodies and fasteners of the cell. */
+static ft_status mp_setup_bodies(ft_moving_periodic_plan *pl, const ft_cell *cell)
+{
+    const double P = cell->period;
+    const double tol = 1e-12 * P;
+    size_t nf = 0;
+    for (size_t i = 0; i < cell->n_bodies; i++)
+        nf += (size_t)cell->bodies[i].n_fasteners;
+    pl->body = calloc(cell->n_bodies ? cell->n_bodies : 1, sizeof *pl->body);
+    pl->X0 = calloc(nf ? nf : 1, sizeof *pl->X0);
+    pl->X = calloc(nf ? nf : 1, sizeof *pl->X);
+    pl->fbody = calloc(nf ? nf : 1, sizeof *pl->fbody);
+    pl->flocal = calloc(nf ? nf : 1, sizeof *pl->flocal);
+    pl->Kb = calloc(4 * (cell->n_bodies ? cell->n_bodies : 1), sizeof *pl->Kb);
+    if (!pl->body || !pl->X0 || !pl->X || !pl->fbody || !pl->flocal || !pl->Kb)
+        return FT_ERR_NOMEM;
+    size_t f = 0;
+    for (size_t i = 0; i < cell->n_bodies; i++) {
+        const ft_support_body *sb = &cell->bodies[i];
+        mp_body *b = &pl->body[pl->nb];
+        b->s = sb->support;
+        b->rigid = sb->support.kind == FT_SUPPORT_RIGID;
+        b->nf = 0;
+        for (int j = 0; j < sb->n_fasteners; j++) {
+            double arm = sb->x[j] - sb->x_centre;
+            arm = ft__wrap(arm + P / 2.0, P) - P / 2.0;
+            const double x = sb->x_centre + arm;
+            if (b->rigid) {
+                /* coincident rigid pins constrain the same point once */
+                int dup = 0;
+                for (size_t g = 0; g < f; g++) {
+                    const double d = ft__wrap(pl->X0[g] - x + P / 2.0, P) - P / 2.0;
+                    if (pl->body[pl->fbody[g]].rigid && fabs(d) <= tol)
+                        dup = 1;
+                }
+                if (dup)
+                    continue;
+            }
+            b->arm[b->nf] = arm;
+            b->f[b->nf] = f;
+            pl->X0[f] = x;
+            pl->fbody[f] = pl->nb;
+            pl->flocal[f] = b->nf;
+            b->nf++;
+            f++;
+        }
+        b->pitch = (b->nf == 2 && fabs(b->arm[1] - b->arm[0]) > tol && !b->rigid
+                    && b->s.has_ballast);
+        if (b->nf > 0)
+            pl->nb++;
+    }
+    pl->nf = f;
+    return FT_OK;
+}
+
+/* Least Bloch attenuation over a log grid of frequencies (for the panel widths). */
+static void mp_gamma_table(ft_moving_periodic_plan *pl, double w_hi)
+{
+    pl->n_gam = 0;
+    if (pl->continuous)
+        return;
+    const double w_lo = MP_TWO_PI * 0.5;
+    w_hi = fmax(w_hi, 4.0 * w_lo);
+    ft_floquet_options fo;
+    memset(&fo, 0, sizeof fo);
+    fo.f_max_hz = 1.05 * w_hi / MP_TWO_PI;
+    ft_floquet *fq = NULL;
+    if (ft_floquet_create(&fq, &pl->cell, &fo) != FT_OK) {
+        ft_floquet_destroy(fq);
+        return;
+    }
+    const size_t nw = ft_floquet_wave_count(fq);
+    ft_bloch_wave waves[8];
+    pl->gam = malloc(MP_N_GAMMA * sizeof *pl->gam);
+    if (!pl->gam || nw > 8) {
+        ft_floquet_destroy(fq);
+        return;
+    }
+    pl->gam_lw0 = log(w_lo);
+    pl->gam_dlw = (log(w_hi) - log(w_lo)) / (double)(MP_N_GAMMA - 1);
+    size_t good = 0;
+    for (size_t i = 0; i < MP_N_GAMMA; i++) {
+        const double w = exp(pl->gam_lw0 + pl->gam_dlw * (double)i);
+        double g = NAN;
+        if (ft_floquet_solve(fq, w, 0, waves) == FT_OK) {
+            g = INFINITY;
+            for (size_t j = 0; j < nw; j++)
+                g = fmin(g, -creal(waves[j].mu) / pl->P);
+            good++;
+        }
+        pl->gam[i] = g;
+    }
+    ft_floquet_destroy(fq);
+    if (good == 0) {
+        free(pl->gam);
+        pl->gam = NULL;
+        return;
+    }
+    /* fill failed frequencies from their neighbours */
+    for (size_t i = 0; i < MP_N_GAMMA; i++)
+        if (isnan(pl->gam[i])) {
+            double g = INFINITY;
+            for (size_t j = 1; j < MP_N_GAMMA && isinf(g); j++) {
+                if (i >= j && !isnan(pl->gam[i - j]))
+                    g = pl->gam[i - j];
+                if (i + j < MP_N_GAMMA && !isnan(pl->gam[i + j]))
+                    g = fmin(g, pl->gam[i + j]);
+            }
+            pl->gam[i] = g;
+        }
+    pl->n_gam = MP_N_GAMMA;
+}
+
+/* The request's settings (defaults filled) and its arrays, copied. */
+static ft_status copy_request(ft_moving_periodic_plan *pl, const ft_moving_periodic_request *rq)
+{
+    pl->n_speeds = rq->n_speeds;
+    pl->n_freq = rq->f_hz ? rq->n_freq : 1;
+    pl->N = rq->n_harmonics ? rq->n_harmonics : 16;
+    pl->npts = rq->points_per_passage ? rq->points_per_passage
+                                      : (4 * pl->N > 64 ? 4 * pl->N : 64);
+    pl->F = rq->force_n != 0.0 ? rq->force_n : 1.0;
+    pl->x_start = rq->x_start_m;
+    pl->causal = rq->loss_model == FT_MOVING_LOSS_CAUSAL;
+    pl->rtol = rq->rel_tol > 0.0 ? rq->rel_tol : 1e-8;
+    pl->keep_history = rq->keep_history;
+    pl->refine = rq->refine_peaks;
+    pl->n_exact = rq->n_exact;
+    pl->nc = 2 * pl->N + 1 + pl->n_exact;
+    pl->speeds = malloc(pl->n_speeds * sizeof *pl->speeds);
+    pl->freqs = malloc(pl->n_freq * sizeof *pl->freqs);
+    pl->x_exact = malloc((pl->n_exact ? pl->n_exact : 1) * sizeof *pl->x_exact);
+    if (!pl->speeds || !pl->freqs || !pl->x_exact)
+        return FT_ERR_NOMEM;
+    memcpy(pl->speeds, rq->speeds_m_s, pl->n_speeds * sizeof *pl->speeds);
+    if (rq->f_hz)
+        memcpy(pl->freqs, rq->f_hz, pl->n_freq * sizeof *pl->freqs);
+    else
+        pl->freqs[0] = 0.0;
+    for (size_t i = 0; i < pl->n_exact; i++)
+        pl->x_exact[i] = rq->x_exact_m[i] - pl->x_start;
+    return FT_OK;
+}
+
+/* The exact positions that lie on fasteners (mod P), and the least distance of the others. */
+static ft_status exact_pairs(ft_moving_periodic_plan *pl)
+{
+    pl->dmin = 0.5 * pl->P;
+    if (!pl->n_exact || !pl->nf)
+        return FT_OK;
+    pl->pair = malloc(pl->n_exact * pl->nf * sizeof *pl->pair);
+    if (!pl->pair)
+        return FT_ERR_NOMEM;
+    for (size_t i = 0; i < pl->n_exact; i++)
+        for (size_t h = 0; h < pl->nf; h++) {
+            const double d = pl->x_exact[i] - pl->X[h];
+            const double dist = fabs(ft__wrap(d + 0.5 * pl->P, pl->P) - 0.5 * pl->P);
+            if (dist <= 1e-9 * pl->P) {
+                pl->pair[pl->n_pair].ix = i;
+                pl->pair[pl->n_pair].h = h;
+                pl->n_pair++;
+            } else {
+                pl->dmin = fmin(pl->dmin, dist);
+            }
+        }
+    return FT_OK;
+}
+
+/* The fixed-size workspace: support matrices, one integrand vector, the two quadrature levels,
+ * the exact tails. */
+static ft_status alloc_workspace(ft_moving_periodic_plan *pl)
+{
+    const size_t nf = pl->nf ? pl->nf : 1;
+    pl->G = malloc(nf * nf * sizeof *pl->G);
+    pl->Q = malloc(nf * nf * sizeof *pl->Q);
+    pl->r = malloc(nf * sizeof *pl->r);
+    const size_t ncm = pl->nc > pl->n_pair ? pl->nc : pl->n_pair;
+    pl->nc_max = ncm;
+    pl->outk = malloc(pl->nc * sizeof *pl->outk);
+    int bad = 0;
+    for (int l = 0; l < 2; l++)
+        if (ft__quad_ws_init(&pl->qw[l], ncm) != FT_OK)
+            bad = 1;
+    pl->xtail = malloc((pl->n_exact + 2 * pl->n_pair + 1) * sizeof *pl->xtail);
+    pl->phi_y = malloc(nf * sizeof *pl->phi_y);
+    pl->phi_g = malloc((nf + nf * nf) * sizeof *pl->phi_g);
+    pl->phi_q = malloc(nf * nf * sizeof *pl->phi_q);
+    if (bad || !pl->G || !pl->Q || !pl->r || !pl->outk || !pl->xtail || !pl->phi_y
+        || !pl->phi_g || !pl->phi_q)
+        return FT_ERR_NOMEM;
+    return FT_OK;
+}
+
+ft_status ft_moving_periodic_plan_create(ft_moving_periodic_plan **plan, const ft_cell *cell,
+                                         const ft_moving_periodic_request *rq)
+{
+    if (!plan)
+        return FT_ERR_INVALID;
+    *plan = NULL;
+    ft_status st = ft_moving_periodic_check_request(cell, rq, NULL, 0);
+    if (st != FT_OK)
+        return st;
+    ft_moving_periodic_plan *pl = calloc(1, sizeof *pl);
+    if (!pl)
+        return FT_ERR_NOMEM;
+    st = ft_cell_copy(&pl->cell, cell);
+    if (st != FT_OK) {
+        free(pl);
+        return st;
+    }
+    const ft_rail *r = &cell->rail;
+    pl->beam = r->beam;
+    pl->EI = r->E * r->second_moment;
+    pl->kGA = r->kappa * r->G * r->A;
+    pl->m = r->mass;
+    pl->rhoI = r->beam == FT_BEAM_EULER_BERNOULLI ? 0.0 : r->mass / r->A * r->second_moment;
+    pl->eta = r->loss_factor;
+    pl->P = cell->period;
+    pl->continuous = cell->continuous;
+    pl->fnd = cell->foundation;
+    pl->v_limit = mp_speed_limit(r);
+    ft__mp_reference_poles(pl);
+    st = copy_request(pl, rq);
+    if (st == FT_OK)
+        st = mp_setup_bodies(pl, cell);
+    if (st == FT_OK) {
+        for (size_t f = 0; f < pl->nf; f++)
+            pl->X[f] = pl->X0[f] - pl->x_start;
+        st = exact_pairs(pl);
+    }
+    if (st == FT_OK)
+        st = alloc_workspace(pl);
+    if (st != FT_OK) {
+        ft_moving_periodic_plan_destroy(pl);
+        return st;
+    }
+    double w_hi = 0.0;
+    for (size_t i = 0; i < pl->n_speeds; i++)
+        for (size_t j = 0; j < pl->n_freq; j++) {
+            const double V = pl->speeds[i], Om = MP_TWO_PI * pl->freqs[j];
+            w_hi = fmax(w_hi, 1.2 * (fabs(Om) + ft__mp_kfine(pl, V, Om) * V));
+        }
+    mp_gamma_table(pl, w_hi);
+    *plan = pl;
+    return FT_OK;
+}
+
+const char *ft_moving_periodic_errmsg(const ft_moving_periodic_plan *plan)
+{
+    return plan ? plan->errmsg : "";
+}
+
+void ft_moving_periodic_plan_destroy(ft_moving_periodic_plan *pl)
+{
+    if (!pl)
+        return;
+    ft_cell_free(&pl->cell);
+    free(pl->body);
+    free(pl->X0);
+    free(pl->X);
+    free(pl->fbody);
+    free(pl->flocal);
+    free(pl->speeds);
+    free(pl->freqs);
+    free(pl->x_exact);
+    free(pl->gam);
+    free(pl->Kb);
+    free(pl->wN);
+    free(pl->wDp);
+    free(pl->wH);
+    free(pl->wHr);
+    free(pl->Em);
+    free(pl->G);
+    free(pl->Q);
+    free(pl->TA);
+    free(pl->ME);
+    free(pl->cE);
+    free(pl->r);
+    free(pl->Ab);
+    free(pl->outk);
+    ft__quad_ws_free(&pl->qw[0]);
+    ft__quad_ws_free(&pl->qw[1]);
+    free(pl->pair);
+    free(pl->xtail);
+    free(pl->phi_y);
+    free(pl->phi_g);
+    free(pl->phi_q);
+    free(pl->edges);
+    free(pl);
+}
+
+void ft_moving_periodic_result_free(ft_moving_periodic_result *res)
+{
+    if (!res)
+        return;
+    free(res->points);
+    free(res->harmonics);
+    free(res->history);
+    free(res->exact);
+    free(res->resonances);
+    memset(res, 0, sizeof *res);
+}
+
+ft_status ft_moving_periodic_execute(ft_moving_periodic_plan *pl, ft_moving_periodic_result *res)
+{
+    if (!pl || !res)
+        return FT_ERR_INVALID;
+    memset(res, 0, sizeof *res);
+    const double t0 = ft__now_seconds();
+    const size_t eval0 = pl->n_eval;
+    const size_t np = pl->n_speeds * pl->n_freq, nh = 2 * pl->N + 1;
+    res->n_speeds = pl->n_speeds;
+    res->n_freq = pl->n_freq;
+    res->n_harmonics = pl->N;
+    res->n_points = pl->npts;
+    res->period_m = pl->P;
+    res->x_start_m = pl->x_start;
+    res->n_exact = pl->n_exact;
+    res->points = calloc(np, sizeof *res->points);
+    res->harmonics = calloc(np * nh, sizeof *res->harmonics);
+    if (pl->keep_history)
+        res->history = calloc(np * pl->npts, sizeof *res->history);
+    if (pl->n_exact)
+        res->exact = calloc(np * pl->n_exact, sizeof *res->exact);
+    double complex *W = malloc(pl->nc * sizeof *W);
+    if (!res->points || !res->harmonics || (pl->keep_history && !res->history)
+        || (pl->n_exact && !res->exact) || !W) {
+        free(W);
+        ft_moving_periodic_result_free(res);
+        return ft__mp_fail(pl, FT_ERR_NOMEM, "out of memory");
+    }
+    ft_status st = FT_OK;
+    for (size_t i = 0; i < pl->n_speeds && st == FT_OK; i++)
+        for (size_t j = 0; j < pl->n_freq && st == FT_OK; j++) {
+            const size_t p = i * pl->n_freq + j;
+            ft_moving_periodic_point *pt = &res->points[p];
+            st = ft__mp_eval(pl, pl->speeds[i], pl->freqs[j], W, pt);
+            if (st != FT_OK)
+                break;
+            ft__mp_history(pl, W, res->history ? res->history + p * pl->npts : NULL, pt);
+            memcpy(res->harmonics + p * nh, W, nh * sizeof *W);
+            if (pl->n_exact)
+                memcpy(res->exact + p * pl->n_exact, W + nh, pl->n_exact * sizeof *W);
+        }
+    if (st == FT_OK) {
+        st = ft__mp_resonances(pl, res);
+        if (st == FT_ERR_NOMEM)
+            ft__mp_fail(pl, st, "out of memory");
+    }
+    free(W);
+    if (st != FT_OK) {
+        char keep[256];
+        memcpy(keep, pl->errmsg, sizeof keep);
+        ft_moving_periodic_result_free(res);
+        memcpy(pl->errmsg, keep, sizeof keep);
+        return st;
+    }
+    res->seconds = ft__now_seconds() - t0;
+    res->n_eval = pl->n_eval - eval0;
+    return FT_OK;
+}

@@ -1,0 +1,40 @@
+/* Small dense linear algebra shared by the solvers (not installed): one complex LU with partial
+ * pivoting and one real Cholesky factorisation. The systems are small (a cell's interior, the
+ * support reactions of a period, the 4 x 4 closed structure), where LAPACK's call overhead and
+ * its blocked code paths cost more than they save.
+ *
+ * A matrix is addressed by strides: element (i, j) of A is A[i * rs + j * cs] (row-major:
+ * rs = n, cs = 1; column-major: rs = 1, cs = n), so that both storage orders of the callers are
+ * served without copies. */
+#ifndef FT_UTIL_LINALG_H
+#define FT_UTIL_LINALG_H
+
+#include <complex.h>
+#include <math.h>
+#include <stddef.h>
+
+/* |re| + |im|: the magnitude by which a pivot is chosen (as LAPACK's izamax), without hypot. */
+static inline double ft__mag1(double complex z) { return fabs(creal(z)) + fabs(cimag(z)); }
+
+/* LU factorisation P A = L U in place, partial pivoting by rows: at step k the entry of largest
+ * |re| + |im| on or below the diagonal of column k becomes the pivot (the first of equals), and
+ * row k is swapped with that row piv[k] >= k over the whole width. The multipliers l_ik =
+ * a_ik (1 / u_kk) are stored below the diagonal (unit diagonal implied), U on and above it.
+ * Returns 0, or -1 if a pivot is zero or not finite (A is then unusable). */
+int ft__zlu_factor(double complex *A, size_t n, size_t rs, size_t cs, size_t *piv);
+
+/* B := A^-1 B with the factor of ft__zlu_factor: B is n x nrhs, element (i, j) at
+ * B[i * brs + j * bcs]. The row interchanges, the forward substitution (zero multipliers
+ * skipped) and the back substitution dividing by u_ii. */
+void ft__zlu_solve(const double complex *A, size_t n, size_t rs, size_t cs, const size_t *piv,
+                   double complex *B, size_t nrhs, size_t brs, size_t bcs);
+
+/* Cholesky factorisation A = L L^T of a symmetric positive definite n x n row-major A: L
+ * overwrites the lower triangle (the strict upper triangle is not read). Returns 0, or -1 if A
+ * is not positive definite (a pivot <= 0 or not a number). */
+int ft__chol_factor(double *A, size_t n);
+
+/* b := A^-1 b with the factor of ft__chol_factor (forward, then backward substitution). */
+void ft__chol_solve(const double *L, size_t n, double *b);
+
+#endif

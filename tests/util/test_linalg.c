@@ -1,0 +1,122 @@
+/* tests/util — the dense LU and Cholesky of src/util/linalg.h:
+ * - LU solve of A x = b for the rank-one update A = D + u v^T (D diagonal, complex), whose
+ *   inverse is Sherman-Morrison's closed form A^-1 = D^-1 - D^-1 u v^T D^-1 / (1 + v^T D^-1 u):
+ *   x to 1e-13 relative, n = 1 .. 24, with two right-hand sides, in row-major and in
+ *   column-major storage (both must give bit-identical solutions: the same operations);
+ * - a matrix whose (0, 0) entry is zero (pivoting needed) and a singular one (refused);
+ * - the pivot is the entry of largest |re| + |im|, the first of equals;
+ * - Cholesky of the second-difference matrix tridiag(-1, 2, -1), whose inverse is
+ *   min(i, j) (n + 1 - max(i, j)) / (n + 1) (1-based): the solution for e_1 to 1e-13;
+ *   an indefinite matrix is refused. */
+#include <math.h>
+#include <string.h>
+
+#include "ft_test.h"
+#include "util/linalg.h"
+
+#define NMAX 24
+
+static void test_lu_closed_form(void)
+{
+    double worst = 0.0;
+    int identical = 1;
+    for (size_t n = 1; n <= NMAX; n++) {
+        double complex d[NMAX], u[NMAX], v[NMAX], b[2][NMAX];
+        for (size_t i = 0; i < n; i++) {
+            d[i] = CMPLX(1.0 + 0.3 * (double)i, 0.2 * sin((double)i));
+            u[i] = CMPLX(cos(1.7 * (double)i), 0.5);
+            v[i] = CMPLX(0.4, sin(2.3 * (double)i + 0.1));
+            b[0][i] = CMPLX((double)i - 3.0, 1.0);
+            b[1][i] = CMPLX(0.5, -(double)(i % 5));
+        }
+        double complex Ar[NMAX * NMAX], Ac[NMAX * NMAX], Br[NMAX * 2], Bc[2 * NMAX];
+        for (size_t i = 0; i < n; i++)
+            for (size_t j = 0; j < n; j++) {
+                const double complex a = (i == j ? d[i] : 0.0) + u[i] * v[j];
+                Ar[i * n + j] = a;
+                Ac[j * n + i] = a;
+            }
+        for (size_t i = 0; i < n; i++)
+            for (int r = 0; r < 2; r++) {
+                Br[i * 2 + (size_t)r] = b[r][i];
+                Bc[(size_t)r * n + i] = b[r][i];
+            }
+        size_t pr[NMAX], pc[NMAX];
+        CHECK(ft__zlu_factor(Ar, n, n, 1, pr) == 0);
+        CHECK(ft__zlu_factor(Ac, n, 1, n, pc) == 0);
+        ft__zlu_solve(Ar, n, n, 1, pr, Br, 2, 2, 1);
+        ft__zlu_solve(Ac, n, 1, n, pc, Bc, 2, 1, n);
+        for (int r = 0; r < 2; r++) {
+            /* Sherman-Morrison */
+            double complex vdb = 0.0, vdu = 0.0;
+            for (size_t i = 0; i < n; i++) {
+                vdb += v[i] * b[r][i] / d[i];
+                vdu += v[i] * u[i] / d[i];
+            }
+            double num = 0.0, den = 0.0;
+            for (size_t i = 0; i < n; i++) {
+                const double complex x = b[r][i] / d[i] - u[i] / d[i] * vdb / (1.0 + vdu);
+                num = fmax(num, cabs(Br[i * 2 + (size_t)r] - x));
+                den = fmax(den, cabs(x));
+                if (Br[i * 2 + (size_t)r] != Bc[(size_t)r * n + i])
+                    identical = 0;
+            }
+            worst = fmax(worst, num / den);
+        }
+    }
+    ftt_le("LU against Sherman-Morrison, n = 1..24 (max-norm relative)", worst, 1e-13);
+    ftt_check(identical, "row-major and column-major storage give identical solutions");
+}
+
+static void test_lu_pivoting(void)
+{
+    /* [[0, 1], [2, 1]] x = [1, 3]: x = (1, 1) needs the row swap */
+    double complex A[4] = {0.0, 1.0, 2.0, 1.0}, b[2] = {1.0, 3.0};
+    size_t p[2];
+    const int ok = ft__zlu_factor(A, 2, 2, 1, p) == 0;
+    ft__zlu_solve(A, 2, 2, 1, p, b, 1, 1, 1);
+    ftt_check(ok && p[0] == 1 && b[0] == 1.0 && b[1] == 1.0,
+              "zero leading entry: rows swapped, x = (1, 1) exactly");
+    /* pivot by |re| + |im|: 3 + 3i (6) beats 5 (5) although |3 + 3i| = 4.24 < 5 */
+    double complex B[4] = {5.0, 1.0, CMPLX(3.0, 3.0), 1.0};
+    ft__zlu_factor(B, 2, 2, 1, p);
+    ftt_check(p[0] == 1, "the pivot is the entry of largest |re| + |im|");
+    double complex E[4] = {2.0, 1.0, -2.0, 1.0};
+    ft__zlu_factor(E, 2, 2, 1, p);
+    ftt_check(p[0] == 0, "the first of equal pivots is kept");
+    double complex S[9] = {1.0, 2.0, 3.0, 2.0, 4.0, 6.0, 1.0, 0.0, 1.0};
+    size_t q[3];
+    ftt_check(ft__zlu_factor(S, 3, 3, 1, q) != 0, "a singular matrix is refused");
+}
+
+static void test_cholesky(void)
+{
+    double worst = 0.0;
+    for (size_t n = 1; n <= NMAX; n++) {
+        double A[NMAX * NMAX], b[NMAX];
+        memset(A, 0, sizeof A);
+        for (size_t i = 0; i < n; i++) {
+            A[i * n + i] = 2.0;
+            if (i > 0)
+                A[i * n + i - 1] = A[(i - 1) * n + i] = -1.0;
+            b[i] = i == 0 ? 1.0 : 0.0;
+        }
+        CHECK(ft__chol_factor(A, n) == 0);
+        ft__chol_solve(A, n, b);
+        for (size_t i = 0; i < n; i++) {
+            const double x = (double)(n - i) / (double)(n + 1); /* column 1 of the inverse */
+            worst = fmax(worst, fabs(b[i] - x) / x);
+        }
+    }
+    ftt_le("Cholesky of tridiag(-1, 2, -1) against its inverse, n = 1..24", worst, 1e-13);
+    double M[4] = {1.0, 2.0, 2.0, 1.0};
+    ftt_check(ft__chol_factor(M, 2) != 0, "an indefinite matrix is refused");
+}
+
+int main(void)
+{
+    test_lu_closed_form();
+    test_lu_pivoting();
+    test_cholesky();
+    return ftt_summary("test_linalg");
+}
