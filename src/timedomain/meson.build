@@ -5,7 +5,13 @@ ft_sources += files(
   'surface.c',
   'hertz.c',
   'plan.c',
-  'run.c',
+  'mesh.c',
+  'assembly.c',
+  'newmark.c',
+  'contact.c',
+  'vehicle.c',
+  'moving.c',
+  'force.c',
   'crosscheck.c',
 )
 # SuiteSparse 5 (Debian) ships no pkg-config file: headers in /usr/include/suitesparse.

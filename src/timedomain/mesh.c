@@ -1,0 +1,426 @@
+/* The mesh of the finite track (td_mesh.h; docs/theory-time-domain.md, "The finite track"):
+ * frequency range, element size and time step; the support bodies on the track; nodes, degrees
+ * of freedom and their ordering; elements. */
+#include "timedomain/td_mesh.h"
+
+#include "model/model_internal.h"
+#include "util/util.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#define N_TIME_STEPS_PER_PERIOD 20   /* auto dt = 1 / (20 f_max)               */
+#define ELEMENTS_PER_WAVELENGTH 8    /* default h <= lambda_bending(f_max) / 8  */
+
+/* Wavenumber (1/m) of the lower bending branch at omega, no foundation (the shortest
+ * wavelength at that frequency): k^2 = (p + sqrt(p^2 - 4 q)) / 2 with p = a d + b c,
+ * q = b d (a c - 1) (docs/theory-bands.md). */
+static double bending_wavenumber(const td_beam *b, double omega)
+{
+    const double a = b->kGA > 0.0 ? 1.0 / b->kGA : 0.0, bb = 1.0 / b->EI;
+    const double c = b->rhoI * omega * omega, d = b->rhoA * omega * omega;
+    const double pp = a * d + bb * c, q = bb * d * (a * c - 1.0);
+    const double disc = pp * pp - 4.0 * q;
+    return sqrt(0.5 * (pp + sqrt(disc > 0.0 ? disc : 0.0)));
+}
+
+static size_t nearest_node(const double *nx, size_t n, double x)
+{
+    const size_t lo = ft__td_bracket(nx, n, x), hi = lo + 1;
+    return fabs(nx[hi] - x) < fabs(nx[lo] - x) ? hi : lo;
+}
+
+/* The highest frequency of interest (the pinned-pinned frequency, the wheel on the Hertz
+ * spring, the rail surface's shortest wavelength at the top speed), the absorbing layers'
+ * damping, the largest element h_max and the time step. */
+static ft_status time_step(ft_time_domain_plan *p, double *h_max)
+{
+    const ft_cell *cell = &p->cell;
+    const ft_time_domain_request *rq = &p->req;
+    const ft_time_domain_vehicle *veh = &rq->vehicle;
+    const double P0 = (veh->wheel_mass + veh->body_mass) * p->g;
+    const double kH = 1.5 * pow(veh->hertz_constant, 2.0 / 3.0) * cbrt(P0);
+    const double fH = sqrt(kH / veh->wheel_mass) / (2.0 * M_PI);
+    double vmax = 0.0;
+    const size_t nsp = ft_time_domain_speed_count(&rq->speeds);
+    for (size_t i = 0; i < nsp; i++)
+        vmax = fmax(vmax, ft_time_domain_speed_m_s(&rq->speeds, i));
+    const double lam = ft__td_surface_shortest_wavelength(&rq->rail_surface);
+    const double f_exc = isfinite(lam) ? vmax / lam : 0.0;
+    double f_pp = 1000.0;
+    if (!cell->continuous) {
+        double spans[64];
+        const size_t ns = ft_cell_span_lengths(cell, spans, 64);
+        if (ns > 0)
+            f_pp = ft_pinned_pinned_hz(&cell->rail, spans[ns - 1], 1);
+    }
+    p->f_max = rq->f_max_hz > 0.0 ? rq->f_max_hz : fmax(fmax(1.5 * f_pp, 3.0 * fH), 1.5 * f_exc);
+    if (p->abs_len > 0.0 && !(p->abs_damp > 0.0))
+        p->abs_damp = 2.0 * p->beam.rhoA * 2.0 * M_PI * 0.75 * p->f_max;
+    const int nlam = rq->elements_per_wavelength ? rq->elements_per_wavelength
+                                                 : ELEMENTS_PER_WAVELENGTH;
+    const double kmax = bending_wavenumber(&p->beam, 2.0 * M_PI * p->f_max);
+    *h_max = 2.0 * M_PI / (kmax * (double)nlam);
+    const double dt_limit = 1.0 / (MIN_STEPS_PER_PERIOD * p->f_max);
+    if (rq->dt > 0.0) {
+        if (rq->dt > dt_limit)
+            return ft__td_fail(p, FT_ERR_INVALID, "dt = %g s is too large: the highest frequency of "
+                           "interest %.6g Hz needs dt <= %.4g s (%d steps per period; auto uses "
+                           "%d)", rq->dt, p->f_max, dt_limit, MIN_STEPS_PER_PERIOD,
+                           N_TIME_STEPS_PER_PERIOD);
+        p->dt = rq->dt;
+    } else {
+        p->dt = 1.0 / (N_TIME_STEPS_PER_PERIOD * p->f_max);
+    }
+    return FT_OK;
+}
+
+static ft_status apply_defects(ft_time_domain_plan *p, tbody *tb, size_t nb)
+{
+    const double P = p->cell.period;
+    for (size_t d = 0; d < p->req.n_defects; d++) {
+        const ft_time_domain_defect *df = &p->defects[d];
+        if (!isfinite(df->x))
+            return ft__td_fail(p, FT_ERR_INVALID, "defect %zu: x is not finite", d + 1);
+        size_t best = (size_t)-1;
+        double bd = INFINITY;
+        for (size_t i = 0; i < nb; i++)
+            if (fabs(tb[i].xc - df->x) < bd) {
+                bd = fabs(tb[i].xc - df->x);
+                best = i;
+            }
+        if (best == (size_t)-1 || bd > 0.5 * P)
+            return ft__td_fail(p, FT_ERR_INVALID, "defect %zu: no support within half a period of "
+                           "x = %g m", d + 1, df->x);
+        tbody *b = &tb[best];
+        if (b->s.kind == FT_SUPPORT_RIGID)
+            return ft__td_fail(p, FT_ERR_INVALID, "defect %zu at x = %g m: the support is rigid",
+                           d + 1, df->x);
+        switch (df->kind) {
+        case FT_TD_DEFECT_MISSING:
+            b->missing = 1;
+            break;
+        case FT_TD_DEFECT_FRACTURED: {
+            const double fp = df->pad_factor == 0.0 ? 1.0 : df->pad_factor;
+            const double fb = df->ballast_factor == 0.0 ? 1.0 : df->ballast_factor;
+            if (!(fp > 0.0) || !(fb > 0.0) || !isfinite(fp) || !isfinite(fb))
+                return ft__td_fail(p, FT_ERR_INVALID, "defect %zu (fractured): pad_factor and "
+                               "ballast_factor must be > 0 (got %g, %g)", d + 1, fp, fb);
+            b->s.pad.stiffness *= fp;
+            b->s.pad.damping *= fp;
+            b->s.ballast.stiffness *= fb;
+            b->s.ballast.damping *= fb;
+            b->s.ballast_pitch.stiffness *= fb;
+            b->s.ballast_pitch.damping *= fb;
+            break;
+        }
+        case FT_TD_DEFECT_HANGING:
+            if (!b->s.has_ballast || !b->s.has_sleeper)
+                return ft__td_fail(p, FT_ERR_INVALID, "defect %zu (hanging) at x = %g m: the support "
+                               "has no sleeper on ballast", d + 1, df->x);
+            if (!(df->settlement > 0.0) || !isfinite(df->settlement))
+                return ft__td_fail(p, FT_ERR_INVALID, "defect %zu (hanging): settlement must be > 0 "
+                               "(got %g m)", d + 1, df->settlement);
+            b->hanging = 1;
+            b->settlement = df->settlement;
+            break;
+        default:
+            return ft__td_fail(p, FT_ERR_INVALID, "defect %zu: unknown kind %d", d + 1,
+                           (int)df->kind);
+        }
+    }
+    return FT_OK;
+}
+
+/* The support bodies of every cell whose fasteners lie on the track, the defects applied. */
+static ft_status place_bodies(ft_time_domain_plan *p, td_mesh *m)
+{
+    const ft_cell *cell = &p->cell;
+    const ft_time_domain_request *rq = &p->req;
+    const double P = cell->period;
+    const double tol = 1e-9 * P;
+    p->n_cells = (size_t)ceil(rq->track_length / P - 1e-9);
+    if (p->n_cells < 1)
+        p->n_cells = 1;
+    if (p->n_cells > 2000000)
+        return ft__td_fail(p, FT_ERR_INVALID, "track_length %g m: too many cells", rq->track_length);
+    p->length = (double)p->n_cells * P;
+    const double Lt = p->length;
+    if (cell->continuous) {
+        if (rq->n_defects)
+            return ft__td_fail(p, FT_ERR_INVALID, "defects need discrete supports (the layout is "
+                           "continuous)");
+        return FT_OK;
+    }
+    m->tb = calloc(p->n_cells * cell->n_bodies, sizeof *m->tb);
+    if (!m->tb)
+        return ft__td_fail(p, FT_ERR_NOMEM, "out of memory");
+    for (size_t c = 0; c < p->n_cells; c++)
+        for (size_t i = 0; i < cell->n_bodies; i++) {
+            const ft_support_body *sb = &cell->bodies[i];
+            tbody b;
+            memset(&b, 0, sizeof b);
+            b.s = sb->support;
+            b.nf = sb->n_fasteners;
+            b.xc = (double)c * P + sb->x_centre;
+            int inside = 1;
+            for (int j = 0; j < b.nf; j++) {
+                b.arm[j] = ft__wrap(sb->x[j] - sb->x_centre + P / 2.0, P) - P / 2.0;
+                b.X[j] = b.xc + b.arm[j];
+                if (b.X[j] < -tol || b.X[j] > Lt + tol)
+                    inside = 0;
+                b.X[j] = fmin(fmax(b.X[j], 0.0), Lt);
+            }
+            if (!inside)
+                continue;
+            b.pitch = (b.nf == 2 && fabs(b.arm[1] - b.arm[0]) > tol
+                       && b.s.kind != FT_SUPPORT_RIGID && b.s.has_ballast);
+            m->tb[m->nb++] = b;
+        }
+    return apply_defects(p, m->tb, m->nb);
+}
+
+/* The nodes: the track ends, the absorbing layers' inner ends and every fastener, spans
+ * subdivided into elements of at most h_max. */
+static ft_status make_nodes(ft_time_domain_plan *p, const td_mesh *m, double h_max)
+{
+    const double tol = 1e-9 * p->cell.period, Lt = p->length;
+    size_t nk = 4;
+    for (size_t i = 0; i < m->nb; i++)
+        nk += (size_t)m->tb[i].nf;
+    double *key = malloc(nk * sizeof *key);
+    if (!key)
+        return ft__td_fail(p, FT_ERR_NOMEM, "out of memory");
+    size_t n = 0;
+    key[n++] = 0.0;
+    key[n++] = Lt;
+    if (p->abs_len > 0.0) {
+        key[n++] = p->abs_len;
+        key[n++] = Lt - p->abs_len;
+    }
+    for (size_t i = 0; i < m->nb; i++)
+        for (int j = 0; j < m->tb[i].nf; j++)
+            key[n++] = m->tb[i].X[j];
+    qsort(key, n, sizeof *key, ft__cmp_double);
+    size_t u = 1;
+    for (size_t i = 1; i < n; i++)
+        if (key[i] - key[u - 1] > tol)
+            key[u++] = key[i];
+    key[u - 1] = Lt;
+    size_t nn = 1;
+    for (size_t i = 0; i + 1 < u; i++)
+        nn += (size_t)fmax(1.0, ceil((key[i + 1] - key[i]) / h_max - 1e-9));
+    p->n_nodes = nn;
+    p->n_elem = nn - 1;
+    p->node_x = malloc(nn * sizeof *p->node_x);
+    p->elem = calloc(p->n_elem, sizeof *p->elem);
+    p->shapes = malloc(p->n_elem * sizeof *p->shapes);
+    if (!p->node_x || !p->elem || !p->shapes) {
+        free(key);
+        return ft__td_fail(p, FT_ERR_NOMEM, "out of memory");
+    }
+    size_t k = 0;
+    for (size_t i = 0; i + 1 < u; i++) {
+        const double L = key[i + 1] - key[i];
+        const size_t ne = (size_t)fmax(1.0, ceil(L / h_max - 1e-9));
+        for (size_t s = 0; s < ne; s++)
+            p->node_x[k++] = key[i] + L * (double)s / (double)ne;
+    }
+    p->node_x[k++] = Lt;
+    free(key);
+    return FT_OK;
+}
+
+/* The segmented ordering of the dofs (td_internal.h, td_ordering): the separator is a rail node
+ * near the middle of the track that no two-fastener sleeper couples across. */
+static int make_ordering(ft_time_domain_plan *p, const tbody *tb, size_t nb, const long *dw,
+                         const long *dp)
+{
+    const size_t nn = p->n_nodes, nd = p->n_dof;
+    td_ordering *o = &p->ord;
+    o->n = nd;
+    o->perm = malloc((nd ? nd : 1) * sizeof *o->perm);
+    int *blocked = calloc(nn, sizeof *blocked);
+    int *is_sep_dof = calloc(nd ? nd : 1, sizeof *is_sep_dof);
+    /* two segments: the triangular sweeps run the two dependency chains side by side (more
+     * segments add separator work without adding parallel chains to the kernel) */
+    const size_t S = nn >= 32 ? 2 : 1;
+    o->seg = malloc((S + 1) * sizeof *o->seg);
+    if (!o->perm || !blocked || !is_sep_dof || !o->seg) {
+        free(blocked);
+        free(is_sep_dof);
+        return -1;
+    }
+    for (size_t i = 0; i < nb; i++)
+        if (tb[i].nf == 2 && tb[i].node[0] != tb[i].node[1]) {
+            size_t a = tb[i].node[0], b = tb[i].node[1];
+            if (a > b) {
+                const size_t t = a;
+                a = b;
+                b = t;
+            }
+            for (size_t k = a + 1; k <= b; k++)
+                blocked[k] = 1;
+        }
+    size_t sep[2], nsep = 0;
+    for (size_t s = 1; s < S; s++) {
+        const size_t t = s * nn / S;
+        size_t c = (size_t)-1;
+        for (size_t d = 0; d < nn / (2 * S) && c == (size_t)-1; d++) {
+            if (t + d < nn - 1 && !blocked[t + d])
+                c = t + d;
+            else if (t > d && t - d > 0 && !blocked[t - d])
+                c = t - d;
+        }
+        if (c != (size_t)-1 && (nsep == 0 || c > sep[nsep - 1] + 1))
+            sep[nsep++] = c;
+    }
+    for (size_t k = 0; k < nsep; k++) {
+        if (dw[sep[k]] >= 0)
+            is_sep_dof[dw[sep[k]]] = 1;
+        is_sep_dof[dp[sep[k]]] = 1;
+    }
+    /* segments: the dofs between consecutive separators, in natural order */
+    size_t m = 0, s = 0;
+    o->seg[0] = 0;
+    size_t next_sep = 0;
+    for (size_t d = 0; d < nd; d++) {
+        if (is_sep_dof[d]) {
+            /* the first dof of a separator closes the current segment */
+            if (next_sep < nsep && (long)d == (dw[sep[next_sep]] >= 0 ? dw[sep[next_sep]]
+                                                                       : dp[sep[next_sep]])) {
+                o->seg[++s] = m;
+                next_sep++;
+            }
+            continue;
+        }
+        o->perm[m++] = (int)d;
+    }
+    o->n_seg = s + 1;
+    o->seg[o->n_seg] = m;
+    for (size_t d = 0; d < nd; d++)
+        if (is_sep_dof[d])
+            o->perm[m++] = (int)d;
+    free(blocked);
+    free(is_sep_dof);
+    return 0;
+}
+
+/* The degrees of freedom along the track: per node w (unless on a rigid support) and psi, the
+ * sleeper heave and pitch of a body after its last node; then the segmented ordering. */
+static ft_status number_dofs(ft_time_domain_plan *p, td_mesh *m)
+{
+    const size_t nn = p->n_nodes, nb = m->nb;
+    tbody *tb = m->tb;
+    int *rigid = calloc(nn, sizeof *rigid);
+    m->dw = malloc(nn * sizeof *m->dw);
+    m->dp = malloc(nn * sizeof *m->dp);
+    m->dz = malloc((nb ? nb : 1) * sizeof *m->dz);
+    m->dth = malloc((nb ? nb : 1) * sizeof *m->dth);
+    size_t *last = malloc((nb ? nb : 1) * sizeof *last);
+    size_t *order = malloc((nb ? nb : 1) * sizeof *order);
+    ft_status st = FT_OK;
+    if (!rigid || !m->dw || !m->dp || !m->dz || !m->dth || !last || !order) {
+        st = ft__td_fail(p, FT_ERR_NOMEM, "out of memory");
+        goto out;
+    }
+    long *dw = m->dw, *dp = m->dp, *dz = m->dz, *dth = m->dth;
+    for (size_t i = 0; i < nb; i++) {
+        last[i] = 0;
+        for (int j = 0; j < tb[i].nf; j++) {
+            tb[i].node[j] = nearest_node(p->node_x, nn, tb[i].X[j]);
+            if (tb[i].node[j] > last[i])
+                last[i] = tb[i].node[j];
+            if (tb[i].s.kind == FT_SUPPORT_RIGID)
+                rigid[tb[i].node[j]] = 1;
+        }
+        order[i] = i;
+        dz[i] = dth[i] = -1;
+    }
+    /* bodies by their last node (insertion sort: nearly sorted already) */
+    for (size_t a = 1; a < nb; a++) {
+        const size_t v = order[a];
+        size_t b = a;
+        while (b > 0 && last[order[b - 1]] > last[v]) {
+            order[b] = order[b - 1];
+            b--;
+        }
+        order[b] = v;
+    }
+    size_t nd = 0, ob = 0;
+    p->n_supports = 0;
+    for (size_t i = 0; i < nn; i++) {
+        dw[i] = rigid[i] ? -1 : (long)nd++;
+        dp[i] = (long)nd++;
+        while (ob < nb && last[order[ob]] == i) {
+            tbody *b = &tb[order[ob]];
+            if (!b->missing && b->s.kind != FT_SUPPORT_RIGID && b->s.has_ballast) {
+                dz[order[ob]] = (long)nd++;
+                if (b->pitch)
+                    dth[order[ob]] = (long)nd++;
+            }
+            ob++;
+        }
+    }
+    p->n_dof = nd;
+    for (size_t i = 0; i < nb; i++)
+        if (!tb[i].missing)
+            p->n_supports++;
+    if (make_ordering(p, tb, nb, dw, dp) != 0)
+        st = ft__td_fail(p, FT_ERR_NOMEM, "out of memory");
+out:
+    free(rigid);
+    free(last);
+    free(order);
+    return st;
+}
+
+/* The elements between consecutive nodes and their shapes (one per distinct length). */
+static void make_elements(ft_time_domain_plan *p, const td_mesh *m)
+{
+    p->n_shapes = 0;
+    p->element_max = 0.0;
+    for (size_t e = 0; e < p->n_elem; e++) {
+        const double L = p->node_x[e + 1] - p->node_x[e];
+        size_t s = 0;
+        while (s < p->n_shapes && fabs(p->shapes[s].L - L) > 1e-12 * L)
+            s++;
+        if (s == p->n_shapes)
+            ft__td_shape_init(&p->shapes[p->n_shapes++], &p->beam, L);
+        td_elem *el = &p->elem[e];
+        el->x0 = p->node_x[e];
+        el->shape = s;
+        el->dof[0] = m->dw[e];
+        el->dof[1] = m->dp[e];
+        el->dof[2] = m->dw[e + 1];
+        el->dof[3] = m->dp[e + 1];
+        p->element_max = fmax(p->element_max, L);
+    }
+}
+
+ft_status ft__td_mesh_build(ft_time_domain_plan *p, td_mesh *m)
+{
+    memset(m, 0, sizeof *m);
+    double h_max;
+    ft_status st = time_step(p, &h_max);
+    if (st == FT_OK)
+        st = place_bodies(p, m);
+    if (st == FT_OK)
+        st = make_nodes(p, m, h_max);
+    if (st == FT_OK)
+        st = number_dofs(p, m);
+    if (st == FT_OK)
+        make_elements(p, m);
+    return st;
+}
+
+void ft__td_mesh_free(td_mesh *m)
+{
+    free(m->tb);
+    free(m->dw);
+    free(m->dp);
+    free(m->dz);
+    free(m->dth);
+    memset(m, 0, sizeof *m);
+}

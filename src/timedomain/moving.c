@@ -1,0 +1,319 @@
+/* The moving wheel on the finite track (docs/theory-time-domain.md): one speed (the contact
+ * force over the result window, the history, the peak ballast forces), and every speed of the
+ * request on threads. */
+#include "timedomain/td_run.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+/* The auto run-in: the wheel starts in static equilibrium, and the start excites the wheel on
+ * the track (its P2-like mode, ~50-100 Hz, decays with a time constant of ~45 ms on the
+ * standard track): after 0.3 s its trace in the peak forces is below 0.5 % (after 0.05 s it
+ * was 10 % at 100 km/h). */
+#define RUN_IN_S 0.3
+
+/* The compressive sleeper-ballast force of every support in the current state (u, v and, for
+ * the hanging sleepers, the forces of the last contact solve; at_rest: the static state, no
+ * velocity, hanging ballast k (z - gap)+), kept if larger than fb[i]. */
+static void ballast_peak(const td_run *R, int at_rest, double *fb)
+{
+    const ft_time_domain_plan *p = R->p;
+    for (size_t i = 0; i < p->n_supports; i++) {
+        const td_sup *sp = &p->sup[i];
+        if (sp->dof < 0)
+            continue;
+        const double z = R->u[sp->dof];
+        double F;
+        if (sp->hang >= 0) {
+            /* the unilateral spring(s) of a hanging sleeper */
+            F = 0.0;
+            const long hs[2] = {sp->hang, sp->hang2};
+            for (int t = 0; t < 2; t++) {
+                if (hs[t] < 0)
+                    continue;
+                const td_hang *h = &p->hang[hs[t]];
+                F += at_rest ? h->k * fmax(0.0, ft__td_hang_coord(h, R->u) - h->settlement)
+                             : R->hF[hs[t]];
+            }
+        }
+        else
+            F = sp->k * z + (at_rest ? 0.0
+                                     : (sp->c_visc + sp->k_loss / R->wref)
+                                           * ft__td_velocity(R, sp->dof));
+        if (F > fb[i])
+            fb[i] = F;
+    }
+}
+
+ft_status ft__td_check_speed(ft_time_domain_plan *p, double V, double *x0)
+{
+    if (!(V >= 0.0) || !isfinite(V))
+        return ft__td_fail(p, FT_ERR_INVALID, "time domain run: speed must be >= 0 (got %g m/s)", V);
+    if (V * p->dt > 0.5 * p->element_max)
+        return ft__td_fail(p, FT_ERR_INVALID, "speed %g m/s: the wheel would cross half an element "
+                       "(%g m) per step (dt %g s)", V, p->element_max, p->dt);
+    const ft_time_domain_request *rq = &p->req;
+    const double run_in = rq->run_in > 0.0 ? rq->run_in
+                                           : fmax(2.0 * p->cell.period, RUN_IN_S * V);
+    *x0 = V > 0.0 ? p->win0 - run_in : p->win0;
+    if (*x0 < p->abs_len || *x0 < 0.0)
+        return ft__td_fail(p, FT_ERR_INVALID, "speed %g m/s (%g km/h): the run starts %g m before "
+                       "the result window, at x = %g m, inside the absorbing layer [0, %g] m; "
+                       "lengthen track_length (by %g m at least) or shorten run_in", V, 3.6 * V,
+                       run_in, *x0, p->abs_len, p->abs_len - *x0);
+    return FT_OK;
+}
+
+/* One step of the moving wheel over the shape functions ps (unit-load responses col, rail
+ * surface height rough under the wheel): the predictor, the contact force *P (solved with the
+ * hanging sleepers), the update of the track and of the vehicle. Nonzero if the contact
+ * iteration did not converge. */
+static int wheel_step(td_run *R, const point_shape *ps, const td_col *const col[4],
+                      vehicle_state *vs, double rough, double CH, double *P)
+{
+    const ft_time_domain_plan *p = R->p;
+    ft__td_predict(R, p->f_grav);
+    double zA[2], h;
+    ft__td_vehicle_predict(vs, R, zA, &h);
+    const double wcA = ft__td_interp(ps, R->x);
+    double ge = 0.0;
+    for (int k = 0; k < 4; k++)
+        for (int l = 0; l < 4; l++)
+            if (col[k] && ps->dof[l] >= 0)
+                ge += ps->N[k] * ps->N[l] * col[k]->x[ps->dof[l]];
+    const double d0 = zA[0] - wcA + rough;
+    const double phi = h + ge + ps->bubble;
+    if (p->n_hang) {
+        ft__td_hang_params(R);
+        for (size_t j = 0; j < p->n_hang; j++) {
+            double c = 0.0;
+            for (int k = 0; k < 4; k++)
+                if (ps->dof[k] >= 0)
+                    c += ps->N[k] * R->Y[j * R->n + (size_t)ps->dof[k]];
+            R->hcw[j] = c;
+        }
+    }
+    if (ft__td_contact_solve(R, 1, d0, phi, CH, P) != 0)
+        return -1;
+    if (*P != 0.0)
+        for (int k = 0; k < 4; k++)
+            if (col[k]) {
+                const double f = *P * ps->N[k];
+                const double *cx = col[k]->x;
+                for (size_t i = col[k]->lo; i < col[k]->hi; i++)
+                    R->x[i] += f * cx[i];
+            }
+    if (p->n_hang)
+        ft__td_hang_apply(R);
+    ft__td_advance(R);
+    ft__td_vehicle_advance(vs, R, zA, *P);
+    return 0;
+}
+
+static ft_status moving_run(ft_time_domain_plan *p, double V, ft_time_domain_summary *sum,
+                            ft_time_domain_history_fn history, void *user, double *fb)
+{
+    if (!p)
+        return FT_ERR_INVALID;
+    if (!sum)
+        return ft__td_fail(p, FT_ERR_INVALID, "time domain run: summary is required");
+    memset(sum, 0, sizeof *sum);
+    double x0;
+    ft_status st = ft__td_check_speed(p, V, &x0);
+    if (st != FT_OK)
+        return st;
+    const ft_time_domain_request *rq = &p->req;
+    const ft_time_domain_vehicle *veh = &rq->vehicle;
+    const double g = p->g, CH = veh->hertz_constant;
+    const double P0 = (veh->wheel_mass + veh->body_mass) * g;
+    const double wref = rq->omega_ref > 0.0 ? rq->omega_ref : ft__td_auto_omega_ref(p, V);
+    const double dt = p->dt;
+    size_t nsteps;
+    double t_win = 0.0;
+    if (V > 0.0) {
+        nsteps = (size_t)ceil((p->win1 - x0) / (V * dt) - 1e-9);
+    } else {
+        t_win = 0.05;
+        nsteps = (size_t)ceil(0.1 / dt);
+    }
+    td_run R;
+    st = ft__td_run_init(&R, p, dt, wref);
+    if (st != FT_OK)
+        return st;
+    const int bub = !rq->no_static_correction;
+    const ft_time_domain_surface *surf = &rq->rail_surface;
+    size_t shint = 0;
+
+    /* static equilibrium under gravity and the static wheel load at x0 */
+    point_shape ps;
+    ft__td_shape_at(p, x0, 0, bub, &ps);
+    st = ft__td_start_at_rest(p, &R, p->f_grav, &ps, P0);
+    if (st != FT_OK) {
+        ft__td_run_free(&R);
+        return st;
+    }
+    if (fb) {
+        memset(fb, 0, p->n_supports * sizeof *fb);
+        ballast_peak(&R, 1, fb);
+    }
+    const double wc0 = ft__td_interp(&ps, R.u) + ps.bubble * P0;
+    const double zw0 = wc0 - ft__td_surface_height(surf, x0, &shint) + pow(P0 / CH, 2.0 / 3.0);
+    vehicle_state vs;
+    ft__td_vehicle_init(&vs, veh, &R, g, zw0);
+
+    double fmin_ = INFINITY, fmax_ = -INFINITY, fsum = 0.0;
+    size_t nwin = 0, nlost = 0;
+    const size_t stride = rq->history_stride > 1 ? rq->history_stride : 1;
+    size_t e_prev = (size_t)-1;
+    const td_col *col[4] = {NULL, NULL, NULL, NULL};
+    for (size_t s = 0; s < nsteps && st == FT_OK; s++) {
+        const double t1 = (double)(s + 1) * dt;
+        const double x1 = x0 + V * t1;
+        ft__td_shape_at(p, x1, ps.e, bub, &ps);
+        if (ps.e != e_prev) {
+            for (int k = 0; k < 4; k++)
+                col[k] = ps.dof[k] >= 0 ? ft__td_get_col(&R, ps.dof[k], ps.dof) : NULL;
+            e_prev = ps.e;
+        }
+        double P;
+        const double rough = ft__td_surface_height(surf, x1, &shint);
+        if (wheel_step(&R, &ps, col, &vs, rough, CH, &P) != 0) {
+            st = ft__td_fail(p, FT_ERR_NUMERIC, "speed %g m/s, t = %g s: the contact iteration did "
+                         "not converge", V, t1);
+            break;
+        }
+        if (fb)
+            ballast_peak(&R, 0, fb);
+        const int in_win = V > 0.0 ? (x1 >= p->win0 - 1e-12) : (t1 >= t_win);
+        if (in_win) {
+            fmin_ = fmin(fmin_, P);
+            fmax_ = fmax(fmax_, P);
+            fsum += P;
+            if (P == 0.0)
+                nlost++;
+            if (history && nwin % stride == 0) {
+                ft_time_domain_history_row row = {t1, x1, P,
+                                                  ft__td_interp(&ps, R.u) + ps.bubble * P,
+                                                  vs.z[0]};
+                if (history(&row, user) != 0)
+                    st = ft__td_fail(p, FT_ERR_IO, "speed %g m/s: the history callback failed", V);
+            }
+            nwin++;
+        }
+    }
+    ft__td_run_free(&R);
+    if (st != FT_OK)
+        return st;
+    sum->speed_m_s = V;
+    sum->speed_kmh = 3.6 * V;
+    sum->f_min_n = nwin ? fmin_ : 0.0;
+    sum->f_max_n = nwin ? fmax_ : 0.0;
+    sum->f_mean_n = nwin ? fsum / (double)nwin : 0.0;
+    sum->f_static_n = P0;
+    sum->contact_lost = nlost > 0;
+    sum->steps_lost = nlost;
+    sum->steps_window = nwin;
+    sum->steps_total = nsteps;
+    sum->dt_s = dt;
+    sum->omega_ref = wref;
+    return FT_OK;
+}
+
+ft_status ft_time_domain_run(ft_time_domain_plan *p, double V, ft_time_domain_summary *sum,
+                             ft_time_domain_history_fn history, void *user)
+{
+    fpu_state fs;
+    ft__td_fpu_enter(&fs);
+    const ft_status st = moving_run(p, V, sum, history, user, NULL);
+    ft__td_fpu_leave(&fs);
+    return st;
+}
+
+ft_status ft_time_domain_run_ballast(ft_time_domain_plan *p, double V, ft_time_domain_summary *sum,
+                                     double *max_ballast_force_n, double *x_support_m)
+{
+    if (!p)
+        return FT_ERR_INVALID;
+    if (!max_ballast_force_n)
+        return ft__td_fail(p, FT_ERR_INVALID, "run_ballast: max_ballast_force_n is required");
+    memset(max_ballast_force_n, 0, p->n_supports * sizeof *max_ballast_force_n);
+    if (x_support_m)
+        for (size_t i = 0; i < p->n_supports; i++)
+            x_support_m[i] = p->sup[i].x;
+    fpu_state fs;
+    ft__td_fpu_enter(&fs);
+    const ft_status st = moving_run(p, V, sum, NULL, NULL, max_ballast_force_n);
+    ft__td_fpu_leave(&fs);
+    return st;
+}
+
+/* ---- every speed, on threads ------------------------------------------------------------- */
+
+typedef struct sweep_ctx {
+    ft_time_domain_plan *p;
+    ft_time_domain_summary *out;
+    size_t n, next, done;
+    ft_status st;
+    pthread_mutex_t lock;
+    ft_time_domain_progress_fn progress;
+    void *user;
+} sweep_ctx;
+
+static void *sweep_worker(void *arg)
+{
+    sweep_ctx *c = arg;
+    for (;;) {
+        pthread_mutex_lock(&c->lock);
+        const size_t i = c->next++;
+        const int stop = c->st != FT_OK || i >= c->n;
+        pthread_mutex_unlock(&c->lock);
+        if (stop)
+            break;
+        const double V = ft_time_domain_speed_m_s(&c->p->req.speeds, i);
+        const ft_status st = ft_time_domain_run(c->p, V, &c->out[i], NULL, NULL);
+        pthread_mutex_lock(&c->lock);
+        if (st != FT_OK && c->st == FT_OK)
+            c->st = st;
+        c->done++;
+        if (st == FT_OK && c->progress)
+            c->progress(c->done, c->n, c->user);
+        pthread_mutex_unlock(&c->lock);
+    }
+    return NULL;
+}
+
+ft_status ft_time_domain_run_all(ft_time_domain_plan *p, int n_threads,
+                                 ft_time_domain_summary *out)
+{
+    return ft_time_domain_run_all_progress(p, n_threads, out, NULL, NULL);
+}
+
+ft_status ft_time_domain_run_all_progress(ft_time_domain_plan *p, int n_threads,
+                                          ft_time_domain_summary *out,
+                                          ft_time_domain_progress_fn progress, void *user)
+{
+    if (!p || !out)
+        return p ? ft__td_fail(p, FT_ERR_INVALID, "run_all: summaries are required") : FT_ERR_INVALID;
+    sweep_ctx c = {.p = p, .out = out, .n = ft_time_domain_speed_count(&p->req.speeds),
+                   .next = 0, .st = FT_OK, .progress = progress, .user = user};
+    if (pthread_mutex_init(&c.lock, NULL) != 0)
+        return ft__td_fail(p, FT_ERR_NOMEM, "run_all: cannot create a mutex");
+    int nt = n_threads > 0 ? n_threads : 1;
+    if ((size_t)nt > c.n)
+        nt = (int)(c.n ? c.n : 1);
+    pthread_t th[64];
+    if (nt > 64)
+        nt = 64;
+    int started = 0;
+    for (int i = 1; i < nt; i++) {
+        if (pthread_create(&th[started], NULL, sweep_worker, &c) != 0)
+            break;
+        started++;
+    }
+    sweep_worker(&c);
+    for (int i = 0; i < started; i++)
+        pthread_join(th[i], NULL);
+    pthread_mutex_destroy(&c.lock);
+    return c.st;
+}
