@@ -11,6 +11,8 @@
 #include "floqtrack/receptance.h"
 #include "floqtrack/moving_load.h"
 #include "floqtrack/moving_periodic.h"
+#include "floqtrack/time_domain.h"
+#include "floqtrack/crosscheck.h"
 
 #define FLOQTRACK_VERSION "0.1.0"
 

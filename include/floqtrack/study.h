@@ -12,6 +12,7 @@
 #include <stddef.h>
 
 #include "floqtrack/bands.h"
+#include "floqtrack/crosscheck.h"
 #include "floqtrack/model.h"
 #include "floqtrack/receptance.h"
 #include "floqtrack/time_domain.h"

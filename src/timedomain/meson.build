@@ -12,7 +12,6 @@ ft_sources += files(
   'vehicle.c',
   'moving.c',
   'force.c',
-  'crosscheck.c',
 )
 # SuiteSparse 5 (Debian) ships no pkg-config file: headers in /usr/include/suitesparse.
 ft_deps += declare_dependency(

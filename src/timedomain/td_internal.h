@@ -136,7 +136,7 @@ double ft__td_surface_height(const ft_time_domain_surface *s, double x, size_t *
 /* The shortest wavelength the surface contains (m), INFINITY for a smooth rail. */
 double ft__td_surface_shortest_wavelength(const ft_time_domain_surface *s);
 
-/* ---- the plan (plan.c) --------------------------------------------------------------------- */
+/* ---- the plan (plan.c, mesh.c, assembly.c) ----------------------------------------------- */
 
 typedef struct td_elem {
     double x0;          /* left node position */
@@ -252,7 +252,7 @@ static inline void ft__td_hang_load(const td_hang *h, double *y, double f)
 
 /* A moving run at V (m/s) fits the plan: the wheel crosses at most half an element per step
  * and starts (run-in before the result window) outside the absorbing layer; *x0 receives the
- * start. FT_OK or FT_ERR_INVALID with the message recorded (run.c). */
+ * start. FT_OK or FT_ERR_INVALID with the message recorded (moving.c). */
 ft_status ft__td_check_speed(ft_time_domain_plan *p, double V, double *x0);
 
 /* The element containing x (the last one for x = length) and the local coordinate. */

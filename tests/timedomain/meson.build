@@ -5,8 +5,6 @@ foreach t : ['test_td_elements', 'test_td_frequency', 'test_td_contact',
     include_directories : test_common_inc)
   test(t, exe, suite : 'timedomain', timeout : 180)
 endforeach
-test('td_crosscheck', executable('test_td_crosscheck', 'test_crosscheck.c',
-  dependencies : floqtrack_dep), suite : 'timedomain', timeout : 120)
 test('td_hanging_pitch', executable('test_td_hanging_pitch', 'test_td_hanging_pitch.c',
   dependencies : floqtrack_dep, include_directories : test_common_inc), suite : 'timedomain',
   timeout : 120)

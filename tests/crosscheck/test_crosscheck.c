@@ -7,8 +7,8 @@
 #include <stdio.h>
 #include <string.h>
 
+#include "floqtrack/crosscheck.h"
 #include "floqtrack/floqtrack.h"
-#include "floqtrack/time_domain.h"
 
 int main(void)
 {

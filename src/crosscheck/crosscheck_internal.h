@@ -1,0 +1,66 @@
+/* The crosscheck analysis inside (not installed): what its files share.
+ *   crosscheck.c      the run: the time-domain plan, (static), (a), (d), then (b) and (c) on
+ *                     the cell with viscous support damping; the rows of the result
+ *   check_moving.c    (b) the constant moving load against the periodic-track solution
+ *   check_impulse.c   (c) the impulse transmission against the Bloch waves, the receptances
+ *                     and the stopping bands */
+#ifndef FT_CROSSCHECK_INTERNAL_H
+#define FT_CROSSCHECK_INTERNAL_H
+
+#include <stdio.h>
+
+#include "floqtrack/crosscheck.h"
+
+#define SET_ERR(...) do { if (err && errlen) snprintf(err, errlen, __VA_ARGS__); } while (0)
+#define SET_ERR_C(c, ...) \
+    do { if ((c)->err && (c)->errlen) snprintf((c)->err, (c)->errlen, __VA_ARGS__); } while (0)
+
+/* (b) and (c) run both domains with viscous support damping c = eta k / omega_ref at this
+ * omega_ref (the time domain's mapping for a smooth rail). */
+#define OMEGA_VISCOUS (2.0 * M_PI * 100.0)
+/* (b): the run starts this long (s of travel, at least 4 cells) before the result window: the
+ * start transient (free waves from the sudden start) has left or decayed by then */
+#define B_RUN_IN_S 0.2
+#define B_HARMONICS 32        /* comb harmonics of the periodic-track solution             */
+/* (c): cells between the impulse and the first response point (the near field of the
+ * evanescent wave, |lambda_2| < e^-2 per cell, is below 1e-3 there), record length (the track
+ * with its support damping mapped at the pinned-pinned frequency is lightly damped at low
+ * frequencies: after 1 s its ringing is below the accuracy of the transmission, after 0.5 s it
+ * still cost 8 % below 70 Hz), frequency grid */
+#define C_NEAR_CELLS 4
+#define C_RECORD_S 1.0
+#define C_POINTS 600
+#define C_BAND_POINTS 41
+#define C_SINGLE_NP 6.9      /* ln 1000: the second wave is below 1e-3 at the first point  */
+#define C_DT_DIVIDE 2        /* (c) steps at half the plan's dt: the Newmark period error
+                                (omega dt)^2 / 12 is 0.2 % at f_max                           */
+
+typedef struct xc_ctx {
+    const ft_cell *cell;
+    ft_cell visc;               /* the cell with viscous support damping */
+    const ft_crosscheck_request *req;
+    ft_crosscheck_result *r;
+    size_t cap;
+    char *err;
+    size_t errlen;
+    double f_min, f_max;
+    ft_time_domain_plan *vplan; /* the time-domain track of the viscous cell */
+    ft_time_domain_plan_info vinfo;
+    double w_visc;              /* omega_ref of the viscous supports, rad/s */
+    double xc;                  /* start of a cell near the middle of the track */
+    const ft_time_domain_request *rq;
+} xc_ctx;
+
+/* Append a row to r (the array grows as needed); -1 when out of memory. */
+int ft__xc_add_row(ft_crosscheck_result *r, size_t *cap, const char *check, const char *pos,
+                   double f, double fd, double td, double diff);
+
+/* The middle of the cell's longest span between consecutive fasteners (cell coordinates): the
+ * antinode of its pinned-pinned mode. */
+double ft__xc_longest_span_middle(const ft_cell *cell);
+
+/* (b) and (c): their rows into c->r (check_moving.c, check_impulse.c). */
+ft_status ft__xc_check_moving(xc_ctx *c);
+ft_status ft__xc_check_impulse(xc_ctx *c);
+
+#endif

@@ -1,0 +1,2 @@
+# The crosscheck analysis: the time domain against the frequency domain (crosscheck.h).
+ft_sources += files('crosscheck.c', 'check_moving.c', 'check_impulse.c')
