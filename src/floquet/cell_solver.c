@@ -85,38 +85,25 @@ static ft_status fail(ft_floquet *fq, ft_status st, const char *msg)
     return st;
 }
 
-ft_status ft_floquet_create(ft_floquet **out, const ft_cell *cell, const ft_floquet_options *opts)
+/* The nodes: both cut ends, every distinct fastener position and the requested points (cut
+ * coordinates), spans split where their waves grow by more than exp(KL_MAX) at rate (1/m, the
+ * fastest growth at f_max); the arrays sized by the node count. *gap: the free gap the cut is
+ * in. */
+static ft_status make_nodes(ft_floquet *fq, const ft_floquet_options *opts, double rate,
+                            double *gap)
 {
-    *out = NULL;
-    ft_floquet *fq = calloc(1, sizeof *fq);
-    if (!fq)
-        return FT_ERR_NOMEM;
-    ft_status st = ft_cell_validate(cell, fq->errmsg, sizeof fq->errmsg);
-    if (st != FT_OK) {
-        /* keep the message for the caller: return the object in its error state */
-        *out = fq;
-        return st;
-    }
-    st = ft_cell_copy(&fq->cell, cell);
-    if (st != FT_OK) {
-        free(fq);
-        return st;
-    }
-    *out = fq;
+    const ft_cell *cell = &fq->cell;
     const double P = cell->period;
-    const double f_max = (opts && opts->f_max_hz > 0.0) ? opts->f_max_hz : 1e4;
-
-    /* Nodes: both cut ends, every distinct fastener position and the requested points. */
     const size_t n_extra = opts ? opts->n_extra_x : 0;
     size_t nx = n_extra;
     for (size_t i = 0; i < cell->n_bodies; i++)
         nx += (size_t)cell->bodies[i].n_fasteners;
     fq->x_cut = 0.0;
-    double gap = P;
+    *gap = P;
     if (opts && opts->force_cut) {
         fq->x_cut = ft__wrap(opts->cut_x, P);
     } else if (nx > 0
-               && choose_cut(cell, n_extra ? opts->extra_x : NULL, n_extra, &fq->x_cut, &gap) != 0) {
+               && choose_cut(cell, n_extra ? opts->extra_x : NULL, n_extra, &fq->x_cut, gap) != 0) {
         return fail(fq, FT_ERR_INVALID, "no free rail section to cut the cell at");
     }
     double *fx = malloc((nx + 2) * sizeof *fx);
@@ -135,15 +122,11 @@ ft_status ft_floquet_create(ft_floquet **out, const ft_cell *cell, const ft_floq
     for (size_t i = 1; i < m; i++)
         if (fx[i] - fx[u - 1] > tol)
             fx[u++] = fx[i];
-    if (u > 1 && (fx[1] <= tol || P - fx[u - 1] <= tol))
+    if (u > 1 && (fx[1] <= tol || P - fx[u - 1] <= tol)) {
+        free(fx);
         return fail(fq, FT_ERR_INVALID, "the cell cut lies on a fastener");
+    }
     fx[u++] = P;
-    /* u nodes now: 0, fasteners..., P. Split spans whose waves grow by more than
-     * exp(KL_MAX) at f_max. */
-    ft__beam beam;
-    ft__beam_at(&beam, &cell->rail, cell->continuous ? &cell->foundation : NULL,
-                2.0 * M_PI * f_max, 0);
-    const double rate = ft__beam_max_rate(&beam);
     size_t total = 1;
     for (size_t i = 0; i + 1 < u; i++) {
         const double L = fx[i + 1] - fx[i];
@@ -169,8 +152,14 @@ ft_status ft_floquet_create(ft_floquet **out, const ft_cell *cell, const ft_floq
     }
     fq->node_x[k++] = P;
     free(fx);
+    return FT_OK;
+}
 
-    /* Distinct span lengths (per-frequency span matrices are computed once per length). */
+/* The distinct span lengths (per-frequency span matrices are computed once per length) and
+ * the support bodies on their nodes. */
+static ft_status place_bodies(ft_floquet *fq)
+{
+    const double P = fq->cell.period, tol = 1e-12 * P;
     for (size_t i = 0; i + 1 < fq->n_nodes; i++) {
         const double L = fq->node_x[i + 1] - fq->node_x[i];
         size_t j = 0;
@@ -180,9 +169,7 @@ ft_status ft_floquet_create(ft_floquet **out, const ft_cell *cell, const ft_floq
             fq->len[fq->n_len++] = L;
         fq->span_len[i] = j;
     }
-
-    /* Support bodies -> nodes. */
-    for (size_t i = 0; i < cell->n_bodies; i++) {
+    for (size_t i = 0; i < fq->cell.n_bodies; i++) {
         const ft_support_body *b = &fq->cell.bodies[i];
         fq_body *qb = &fq->body[fq->n_body++];
         qb->src = b;
@@ -201,8 +188,13 @@ ft_status ft_floquet_create(ft_floquet **out, const ft_cell *cell, const ft_floq
         qb->pitch = (qb->n_f == 2 && fabs(qb->arm[1] - qb->arm[0]) > tol
                      && b->support.kind != FT_SUPPORT_RIGID && b->support.has_ballast);
     }
+    return FT_OK;
+}
 
-    /* Degrees of freedom. */
+/* The degrees of freedom (interior, constrained, boundary), the half bandwidth of the interior
+ * system, whether the cell is a chain of nodes (see ft__floquet_bloch) and its wave count. */
+static void number_dofs(ft_floquet *fq, double rate)
+{
     size_t nint = 0;
     for (size_t i = 0; i < fq->n_nodes; i++) {
         for (int c = 0; c < 2; c++) {
@@ -235,7 +227,7 @@ ft_status ft_floquet_create(ft_floquet **out, const ft_cell *cell, const ft_floq
         }
     fq->kl = (int)(kl > 1 ? kl : 1);
     fq->chain = 1;
-    fq->long_cell = rate * P > 10.0;
+    fq->long_cell = rate * fq->cell.period > 10.0;
     for (size_t i = 0; i < fq->n_nodes; i++)
         if (fq->rigid[i])
             fq->chain = 0;
@@ -249,7 +241,12 @@ ft_status ft_floquet_create(ft_floquet **out, const ft_cell *cell, const ft_floq
     for (size_t i = 0; i < fq->n_nodes; i++)
         if (fq->rigid[i])
             fq->n_waves = 1;
+}
 
+/* The per-frequency work arrays. */
+static ft_status alloc_work(ft_floquet *fq)
+{
+    const size_t nint = fq->n_int;
     const size_t nkii = nint <= DENSE_MAX ? nint * nint : (size_t)(3 * fq->kl + 1) * nint;
     fq->Dlen = malloc(fq->n_len * 16 * sizeof *fq->Dlen);
     fq->Kii = malloc((nkii ? nkii : 1) * sizeof *fq->Kii);
@@ -259,8 +256,45 @@ ft_status ft_floquet_create(ft_floquet **out, const ft_cell *cell, const ft_floq
     fq->kii_scale = malloc((nint ? nint : 1) * sizeof *fq->kii_scale);
     if (!fq->Dlen || !fq->Kii || !fq->Kib || !fq->ipiv || !fq->coup || !fq->kii_scale)
         return fail(fq, FT_ERR_NOMEM, "out of memory");
+    return FT_OK;
+}
+
+ft_status ft_floquet_create(ft_floquet **out, const ft_cell *cell, const ft_floquet_options *opts)
+{
+    *out = NULL;
+    ft_floquet *fq = calloc(1, sizeof *fq);
+    if (!fq)
+        return FT_ERR_NOMEM;
+    ft_status st = ft_cell_validate(cell, fq->errmsg, sizeof fq->errmsg);
+    if (st != FT_OK) {
+        /* keep the message for the caller: return the object in its error state */
+        *out = fq;
+        return st;
+    }
+    st = ft_cell_copy(&fq->cell, cell);
+    if (st != FT_OK) {
+        free(fq);
+        return st;
+    }
+    *out = fq;
+    const double f_max = (opts && opts->f_max_hz > 0.0) ? opts->f_max_hz : 1e4;
+    ft__beam beam;
+    ft__beam_at(&beam, &cell->rail, cell->continuous ? &cell->foundation : NULL,
+                2.0 * M_PI * f_max, 0);
+    const double rate = ft__beam_max_rate(&beam);
+    double gap;
+    st = make_nodes(fq, opts, rate, &gap);
+    if (st == FT_OK)
+        st = place_bodies(fq);
+    if (st != FT_OK)
+        return st;
+    number_dofs(fq, rate);
+    st = alloc_work(fq);
+    if (st != FT_OK)
+        return st;
     /* A second cut, 0.29 of the free gap away from the first (poles of the two condensed
      * cells interlace), for the frequencies where this one is close to a pole. */
+    const size_t n_extra = opts ? opts->n_extra_x : 0;
     if (!(opts && opts->force_cut) && n_extra == 0 && !cell->continuous) {
         ft_floquet_options ao = {.f_max_hz = f_max, .force_cut = 1,
                                  .cut_x = fq->x_cut + 0.29 * gap};

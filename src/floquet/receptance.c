@@ -157,21 +157,15 @@ static ft_status plan_fail(ft_receptance_plan *p, ft_status st, const char *msg)
     return st;
 }
 
-ft_status ft_receptance_plan_create_defects(ft_receptance_plan **out, const ft_cell *cell,
-                                            const ft_defect *defects, size_t n_def,
-                                            const double *x_load, size_t n_load,
-                                            const double *x_resp, size_t n_resp,
-                                            double f_max_hz)
+/* The positions and defects of a request: finite, within 1e6 periods; defects on distinct
+ * sleepers within 100000 sleepers, a fracture factor in (0, 1]. */
+static ft_status check_request(ft_receptance_plan *p, const ft_cell *cell,
+                               const ft_defect *defects, size_t n_def, const double *x_load,
+                               size_t n_load, const double *x_resp, size_t n_resp)
 {
-    *out = NULL;
-    ft_receptance_plan *p = calloc(1, sizeof *p);
-    if (!p)
-        return FT_ERR_NOMEM;
-    *out = p;
+    const double P = cell->period;
     if (n_load == 0 || n_resp == 0)
         return plan_fail(p, FT_ERR_INVALID, "no load or no response position");
-    const double P = cell->period;
-    p->period = P;
     for (size_t i = 0; i < n_load; i++)
         if (!isfinite(x_load[i]) || fabs(x_load[i]) > 1e6 * P)
             return plan_fail(p, FT_ERR_INVALID, "a load position is not finite or too far");
@@ -190,113 +184,73 @@ ft_status ft_receptance_plan_create_defects(ft_receptance_plan **out, const ft_c
             if (defects[e].sleeper == defects[d].sleeper)
                 return plan_fail(p, FT_ERR_INVALID, "two defects on one sleeper");
     }
-    const size_t ne = n_load + n_load * n_resp;
-    double *extra = malloc(ne * sizeof *extra);
-    p->load_rigid = calloc(n_load, sizeof *p->load_rigid);
-    p->resp_cell = malloc(n_load * n_resp * sizeof *p->resp_cell);
-    p->resp_node = malloc(n_load * n_resp * sizeof *p->resp_node);
-    p->resp_xi = malloc(n_load * n_resp * sizeof *p->resp_xi);
-    if (!extra || !p->load_rigid || !p->resp_cell || !p->resp_node || !p->resp_xi) {
-        free(extra);
-        return FT_ERR_NOMEM;
-    }
-    /* The cut: a free rail section of the regular cell away from every load and response
-     * point (all taken modulo the period). */
-    for (size_t i = 0; i < n_load; i++)
-        extra[i] = x_load[i];
-    for (size_t j = 0; j < n_load * n_resp; j++)
-        extra[n_load + j] = x_resp[j % n_resp];
-    ft_floquet *tmp = NULL;
-    ft_floquet_options fo = {.f_max_hz = f_max_hz, .extra_x = extra, .n_extra_x = ne};
-    ft_status st = ft_floquet_create(&tmp, cell, &fo);
-    if (st != FT_OK) {
-        plan_fail(p, st, ft_floquet_errmsg(tmp));
-        ft_floquet_destroy(tmp);
-        free(extra);
-        return st;
-    }
-    const double xc = ft_floquet_cut_position(tmp);
-    ft_floquet_destroy(tmp);
-    p->x_cut = xc;
-    fo.force_cut = 1;
-    fo.cut_x = xc;
+    return FT_OK;
+}
 
-    if (n_def == 0) {
-        /* Each load is moved into cell 0 by whole periods, its responses with it. The loads
-         * are nodes of the model; the responses are not. */
+/* The loaded structure with defects: the regular cell (cut at xc) and the segment of the
+ * cells from the first to the last that holds a defect or a load, the loads its nodes. */
+static ft_status build_defect_segment(ft_receptance_plan *p, const ft_cell *cell,
+                                      const ft_defect *defects, size_t n_def,
+                                      const double *x_load, size_t n_load, double f_max_hz,
+                                      double *extra)
+{
+    const double P = cell->period, xc = p->x_cut;
+    long c_lo = LONG_MAX, c_hi = LONG_MIN;
+    for (size_t d = 0; d < n_def; d++) {
+        const long c = (long)floor_div(ft_sleeper_x(cell, defects[d].sleeper) - xc, P);
+        c_lo = c < c_lo ? c : c_lo;
+        c_hi = c > c_hi ? c : c_hi;
+    }
+    for (size_t i = 0; i < n_load; i++) {
+        const long c = (long)floor_div(x_load[i] - xc, P);
+        c_lo = c < c_lo ? c : c_lo;
+        c_hi = c > c_hi ? c : c_hi;
+    }
+    p->c_min = c_lo;
+    p->n_cells = c_hi - c_lo + 1;
+    if (p->n_cells > 2000)
+        return plan_fail(p, FT_ERR_INVALID, "the loads and defects span more than 2000 cells");
+    const ft_floquet_options fo = {.f_max_hz = f_max_hz, .force_cut = 1, .cut_x = xc};
+    ft_status st = ft_floquet_create(&p->reg, cell, &fo);
+    ft_cell segcell;
+    char msg[200] = "";
+    if (st == FT_OK)
+        st = build_segment(cell, xc, p->c_min, p->n_cells, defects, n_def, &segcell, msg,
+                           sizeof msg);
+    if (st == FT_OK) {
+        /* segment coordinates: xi = x - c_min P */
+        const double off = (double)p->c_min * P;
         for (size_t i = 0; i < n_load; i++)
-            extra[i] = x_load[i] - P * floor_div(x_load[i] - xc, P);
-        fo.n_extra_x = n_load;
-        st = ft_floquet_create(&p->reg, cell, &fo);
-        p->seg = p->reg;
-        p->shared = 1;
-        p->c_min = 0;
-        p->n_cells = 1;
-    } else {
-        long c_lo = LONG_MAX, c_hi = LONG_MIN;
-        for (size_t d = 0; d < n_def; d++) {
-            const long c = (long)floor_div(ft_sleeper_x(cell, defects[d].sleeper) - xc, P);
-            c_lo = c < c_lo ? c : c_lo;
-            c_hi = c > c_hi ? c : c_hi;
-        }
-        for (size_t i = 0; i < n_load; i++) {
-            const long c = (long)floor_div(x_load[i] - xc, P);
-            c_lo = c < c_lo ? c : c_lo;
-            c_hi = c > c_hi ? c : c_hi;
-        }
-        p->c_min = c_lo;
-        p->n_cells = c_hi - c_lo + 1;
-        if (p->n_cells > 2000) {
-            free(extra);
-            return plan_fail(p, FT_ERR_INVALID, "the loads and defects span more than 2000 cells");
-        }
-        fo.extra_x = NULL;
-        fo.n_extra_x = 0;
-        st = ft_floquet_create(&p->reg, cell, &fo);
-        ft_cell segcell;
-        char msg[200] = "";
-        if (st == FT_OK)
-            st = build_segment(cell, xc, p->c_min, p->n_cells, defects, n_def, &segcell, msg,
-                               sizeof msg);
-        if (st == FT_OK) {
-            /* segment coordinates: xi = x - c_min P */
-            const double off = (double)p->c_min * P;
-            size_t m = 0;
-            for (size_t i = 0; i < n_load; i++)
-                extra[m++] = x_load[i] - off;
-            ft_floquet_options so = {.f_max_hz = f_max_hz, .force_cut = 1, .cut_x = xc,
-                                     .extra_x = extra, .n_extra_x = m};
-            st = ft_floquet_create(&p->seg, &segcell, &so);
-            if (st != FT_OK)
-                snprintf(msg, sizeof msg, "%s", ft_floquet_errmsg(p->seg));
-            ft_cell_free(&segcell);
-        } else if (!msg[0]) {
-            snprintf(msg, sizeof msg, "%s", ft_floquet_errmsg(p->reg));
-        }
-        if (st != FT_OK) {
-            free(extra);
-            return plan_fail(p, st, msg);
-        }
+            extra[i] = x_load[i] - off;
+        ft_floquet_options so = {.f_max_hz = f_max_hz, .force_cut = 1, .cut_x = xc,
+                                 .extra_x = extra, .n_extra_x = n_load};
+        st = ft_floquet_create(&p->seg, &segcell, &so);
+        if (st != FT_OK)
+            snprintf(msg, sizeof msg, "%s", ft_floquet_errmsg(p->seg));
+        ft_cell_free(&segcell);
+    } else if (!msg[0]) {
+        snprintf(msg, sizeof msg, "%s", ft_floquet_errmsg(p->reg));
     }
-    if (st != FT_OK) {
-        free(extra);
-        return plan_fail(p, st, ft_floquet_errmsg(p->reg));
-    }
+    return st == FT_OK ? FT_OK : plan_fail(p, st, msg);
+}
+
+/* The load dofs of the loaded structure and, for each load, where each response lies: in the
+ * loaded structure or in the k-th regular cell beside it, its span and the distance into it. */
+static ft_status locate_points(ft_receptance_plan *p, size_t n_def, const double *x_load,
+                               size_t n_load, const double *x_resp, size_t n_resp)
+{
     ft_floquet *seg = p->seg;
+    const double P = p->period, xc = p->x_cut;
     seg->load_dof = malloc(n_load * sizeof *seg->load_dof);
-    if (!seg->load_dof) {
-        free(extra);
+    if (!seg->load_dof)
         return FT_ERR_NOMEM;
-    }
     size_t nl = 0;
     const double off = (double)p->c_min * P;
     for (size_t i = 0; i < n_load; i++) {
         const double shift = n_def == 0 ? P * floor_div(x_load[i] - xc, P) : off;
         const size_t node = ft__floquet_node_at(seg, x_load[i] - shift);
-        if (node == (size_t)-1 || node == 0) {
-            free(extra);
+        if (node == (size_t)-1 || node == 0)
             return plan_fail(p, FT_ERR_INVALID, "internal error (load node)");
-        }
         if (seg->rigid[node])
             p->load_rigid[i] = 1;
         else
@@ -321,9 +275,78 @@ ft_status ft_receptance_plan_create_defects(ft_receptance_plan **out, const ft_c
         }
     }
     seg->n_load = nl;
+    return FT_OK;
+}
+
+ft_status ft_receptance_plan_create_defects(ft_receptance_plan **out, const ft_cell *cell,
+                                            const ft_defect *defects, size_t n_def,
+                                            const double *x_load, size_t n_load,
+                                            const double *x_resp, size_t n_resp,
+                                            double f_max_hz)
+{
+    *out = NULL;
+    ft_receptance_plan *p = calloc(1, sizeof *p);
+    if (!p)
+        return FT_ERR_NOMEM;
+    *out = p;
+    const double P = cell->period;
+    p->period = P;
+    ft_status st = check_request(p, cell, defects, n_def, x_load, n_load, x_resp, n_resp);
+    if (st != FT_OK)
+        return st;
+    const size_t ne = n_load + n_load * n_resp;
+    double *extra = malloc(ne * sizeof *extra);
+    p->load_rigid = calloc(n_load, sizeof *p->load_rigid);
+    p->resp_cell = malloc(n_load * n_resp * sizeof *p->resp_cell);
+    p->resp_node = malloc(n_load * n_resp * sizeof *p->resp_node);
+    p->resp_xi = malloc(n_load * n_resp * sizeof *p->resp_xi);
+    if (!extra || !p->load_rigid || !p->resp_cell || !p->resp_node || !p->resp_xi) {
+        free(extra);
+        return FT_ERR_NOMEM;
+    }
+    /* The cut: a free rail section of the regular cell away from every load and response
+     * point (all taken modulo the period). */
+    for (size_t i = 0; i < n_load; i++)
+        extra[i] = x_load[i];
+    for (size_t j = 0; j < n_load * n_resp; j++)
+        extra[n_load + j] = x_resp[j % n_resp];
+    ft_floquet *tmp = NULL;
+    ft_floquet_options fo = {.f_max_hz = f_max_hz, .extra_x = extra, .n_extra_x = ne};
+    st = ft_floquet_create(&tmp, cell, &fo);
+    if (st != FT_OK) {
+        plan_fail(p, st, ft_floquet_errmsg(tmp));
+        ft_floquet_destroy(tmp);
+        free(extra);
+        return st;
+    }
+    p->x_cut = ft_floquet_cut_position(tmp);
+    ft_floquet_destroy(tmp);
+    if (n_def == 0) {
+        /* Each load is moved into cell 0 by whole periods, its responses with it. The loads
+         * are nodes of the model; the responses are not. */
+        for (size_t i = 0; i < n_load; i++)
+            extra[i] = x_load[i] - P * floor_div(x_load[i] - p->x_cut, P);
+        fo.n_extra_x = n_load;
+        fo.force_cut = 1;
+        fo.cut_x = p->x_cut;
+        st = ft_floquet_create(&p->reg, cell, &fo);
+        p->seg = p->reg;
+        p->shared = 1;
+        p->c_min = 0;
+        p->n_cells = 1;
+        if (st != FT_OK)
+            plan_fail(p, st, ft_floquet_errmsg(p->reg));
+    } else {
+        st = build_defect_segment(p, cell, defects, n_def, x_load, n_load, f_max_hz, extra);
+    }
+    free(extra);
+    if (st != FT_OK)
+        return st;
+    st = locate_points(p, n_def, x_load, n_load, x_resp, n_resp);
+    if (st != FT_OK)
+        return st;
     p->n_load = n_load;
     p->n_resp = n_resp;
-    free(extra);
     return FT_OK;
 }
 
