@@ -11,6 +11,7 @@
 #include "floquet/floquet_internal.h"
 #include "floquet/span.h"
 #include "model/model_internal.h"
+#include "util/linalg.h"
 #include "util/util.h"
 
 /* Choose the cut: the middle of the largest gap between consecutive fasteners that no
@@ -402,58 +403,30 @@ static inline double complex det_log(const det_acc *d)
     return clog(d->m) + (double)d->e * M_LN2;
 }
 
-/* Dense complex LU with partial pivoting, column-major, solving for 4 right-hand sides. */
-/* pivot_ratio: the smallest |pivot| / (sum of |contributions| to its diagonal entry), a
- * measure of the cancellation that makes the matrix nearly singular. */
+/* The interior system K_II X = B (column-major, n <= DENSE_MAX) by the shared LU, with its
+ * determinant into det and pivot_ratio = the smallest |pivot| / (sum of |contributions| to its
+ * diagonal entry, scale), a measure of the cancellation that makes the matrix nearly
+ * singular. -1 if singular. */
 static int dense_solve(double complex *A, size_t n, double complex *B, size_t nrhs, det_acc *det,
                        double *scale, double *pivot_ratio)
 {
+    size_t piv[DENSE_MAX];
+    if (ft__zlu_factor(A, n, 1, n, piv) != 0)
+        return -1;
     double pmin = INFINITY;
     for (size_t k = 0; k < n; k++) {
-        size_t p = k;
-        double best = mag1(A[k * n + k]);
-        for (size_t i = k + 1; i < n; i++)
-            if (mag1(A[k * n + i]) > best) {
-                best = mag1(A[k * n + i]);
-                p = i;
-            }
-        if (best == 0.0 || !isfinite(best))
-            return -1;
-        if (p != k) {
+        if (piv[k] != k) {
             const double t = scale[k];
-            scale[k] = scale[p];
-            scale[p] = t;
+            scale[k] = scale[piv[k]];
+            scale[piv[k]] = t;
             det->m = -det->m;
-            for (size_t j = 0; j < n; j++) {
-                double complex t = A[j * n + k]; A[j * n + k] = A[j * n + p]; A[j * n + p] = t;
-            }
-            for (size_t j = 0; j < nrhs; j++) {
-                double complex t = B[j * n + k]; B[j * n + k] = B[j * n + p]; B[j * n + p] = t;
-            }
         }
-        const double complex piv = A[k * n + k];
-        const double complex rpiv = 1.0 / piv;
-
-        det_mul(det, piv);
+        const double complex u = A[k * n + k];
+        det_mul(det, u);
         if (scale[k] > 0.0)
-            pmin = fmin(pmin, best / scale[k]);
-        for (size_t i = k + 1; i < n; i++) {
-            const double complex l = A[k * n + i] * rpiv;
-            if (l == 0.0)
-                continue;
-            for (size_t j = k + 1; j < n; j++)
-                A[j * n + i] -= l * A[j * n + k];
-            for (size_t j = 0; j < nrhs; j++)
-                B[j * n + i] -= l * B[j * n + k];
-        }
+            pmin = fmin(pmin, ft__mag1(u) / scale[k]);
     }
-    for (size_t j = 0; j < nrhs; j++)
-        for (size_t ii = n; ii-- > 0;) {
-            double complex acc = B[j * n + ii];
-            for (size_t c = ii + 1; c < n; c++)
-                acc -= A[c * n + ii] * B[j * n + c];
-            B[j * n + ii] = acc / A[ii * n + ii]; /* n divisions per column: cheap */
-        }
+    ft__zlu_solve(A, n, 1, n, piv, B, nrhs, 1, n);
     *pivot_ratio = pmin;
     return 0;
 }

@@ -6,6 +6,7 @@
 #include <lapacke.h>
 
 #include "floqtrack/floquet.h"
+#include "util/linalg.h"
 
 /* A span's growth over its length may reach exp(KL_MAX) before it is split: the transfer
  * block inverted in ft__span_stiffness loses about exp(kL) eps of relative accuracy. */
@@ -63,8 +64,8 @@ struct ft_floquet {
     char errmsg[256];
 };
 
-/* |re| + |im|: a magnitude for pivoting and comparisons, without hypot. */
-static inline double mag1(double complex z) { return fabs(creal(z)) + fabs(cimag(z)); }
+/* |re| + |im|: a magnitude for pivoting and comparisons, without hypot (util/linalg.h). */
+static inline double mag1(double complex z) { return ft__mag1(z); }
 
 
 /* Assemble and condense the cell at omega (fills S, coupling blocks, determinant and, for

@@ -10,6 +10,7 @@
 #include "floquet/floquet_internal.h"
 #include "floquet/span.h"
 #include "model/model_internal.h"
+#include "util/linalg.h"
 
 struct ft_receptance_plan {
     ft_floquet *reg;        /* the regular cell: Bloch waves, closing impedances, and the
@@ -405,49 +406,28 @@ static double complex ipow(double complex z, long k)
 }
 
 
-/* Gaussian elimination with partial pivoting of a 4x4 (row-major) A: its determinant into
- * *det (if not NULL), and, if b is not NULL, the solution of A x = b into b. Returns -1 for a
+/* The closed 4x4 system (row-major A, overwritten) by the shared LU: its determinant into *det
+ * (if not NULL) and, if b is not NULL, the solution of A x = b into b. Returns -1 for a
  * singular A (then *det = 0). */
 static int lu4(double complex A[16], double complex *b, double complex *det)
 {
-    double complex d = 1.0;
-    for (int k = 0; k < 4; k++) {
-        int p = k;
-        for (int i = k + 1; i < 4; i++)
-            if (cabs(A[4 * i + k]) > cabs(A[4 * p + k]))
-                p = i;
-        if (A[4 * p + k] == 0.0) {
-            if (det)
-                *det = 0.0;
-            return -1;
-        }
-        if (p != k) {
-            for (int j = 0; j < 4; j++) {
-                double complex t = A[4 * k + j]; A[4 * k + j] = A[4 * p + j]; A[4 * p + j] = t;
-            }
-            if (b) {
-                double complex t = b[k]; b[k] = b[p]; b[p] = t;
-            }
-            d = -d;
-        }
-        d *= A[4 * k + k];
-        for (int i = k + 1; i < 4; i++) {
-            const double complex l = A[4 * i + k] / A[4 * k + k];
-            for (int j = k; j < 4; j++)
-                A[4 * i + j] -= l * A[4 * k + j];
-            if (b)
-                b[i] -= l * b[k];
-        }
+    size_t piv[4];
+    if (ft__zlu_factor(A, 4, 4, 1, piv) != 0) {
+        if (det)
+            *det = 0.0;
+        return -1;
     }
-    if (det)
-        *det = d;
-    if (b)
-        for (int i = 3; i >= 0; i--) {
-            double complex acc = b[i];
-            for (int j = i + 1; j < 4; j++)
-                acc -= A[4 * i + j] * b[j];
-            b[i] = acc / A[4 * i + i];
+    if (det) {
+        double complex d = 1.0;
+        for (int k = 0; k < 4; k++) {
+            if (piv[k] != (size_t)k)
+                d = -d;
+            d *= A[4 * k + k];
         }
+        *det = d;
+    }
+    if (b)
+        ft__zlu_solve(A, 4, 4, 1, piv, b, 1, 1, 1);
     return 0;
 }
 

@@ -8,6 +8,7 @@
 #include <math.h>
 
 #include "model/model_internal.h"
+#include "util/linalg.h"
 
 static double mp_sign(const ft_moving_periodic_plan *pl, double omega)
 {
@@ -221,41 +222,23 @@ double ft__mp_kfine(ft_moving_periodic_plan *pl, double V, double Om)
 }
 
 /* The reference poles rho_j = (j + 2) / P, j = 0 .. MP_J - 1, and the inverse of their
- * Vandermonde matrix V[p][j] = yhat_j^p, yhat_j = -(j + 2)^2 (real Gauss-Jordan). */
+ * Vandermonde matrix V[p][j] = yhat_j^p, yhat_j = -(j + 2)^2 (distinct nodes: regular). */
 void ft__mp_reference_poles(ft_moving_periodic_plan *pl)
 {
-    double A[MP_J][2 * MP_J];
+    double complex A[MP_J * MP_J], B[MP_J * MP_J];
+    size_t piv[MP_J];
     for (int j = 0; j < MP_J; j++)
         pl->rho[j] = (double)(j + 2) / pl->P;
     for (int p = 0; p < MP_J; p++)
         for (int j = 0; j < MP_J; j++) {
             const double y = -(double)((j + 2) * (j + 2));
-            A[p][j] = pow(y, p);
-            A[p][MP_J + j] = p == j ? 1.0 : 0.0;
+            A[p * MP_J + j] = pow(y, p);
+            B[p * MP_J + j] = p == j ? 1.0 : 0.0;
         }
-    for (int c = 0; c < MP_J; c++) {
-        int piv = c;
-        for (int i = c + 1; i < MP_J; i++)
-            if (fabs(A[i][c]) > fabs(A[piv][c]))
-                piv = i;
-        for (int j = 0; j < 2 * MP_J; j++) {
-            const double t = A[c][j];
-            A[c][j] = A[piv][j];
-            A[piv][j] = t;
-        }
-        const double d = A[c][c];
-        for (int j = 0; j < 2 * MP_J; j++)
-            A[c][j] /= d;
-        for (int i = 0; i < MP_J; i++) {
-            if (i == c)
-                continue;
-            const double f = A[i][c];
-            for (int j = 0; j < 2 * MP_J; j++)
-                A[i][j] -= f * A[c][j];
-        }
-    }
+    ft__zlu_factor(A, MP_J, MP_J, 1, piv);
+    ft__zlu_solve(A, MP_J, MP_J, 1, piv, B, MP_J, MP_J, 1);
     /* alpha = V^{-1} h: vinv[j][p] */
     for (int j = 0; j < MP_J; j++)
         for (int p = 0; p < MP_J; p++)
-            pl->vinv[j][p] = A[j][MP_J + p];
+            pl->vinv[j][p] = creal(B[j * MP_J + p]);
 }

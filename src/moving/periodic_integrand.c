@@ -7,55 +7,16 @@
 #include <math.h>
 #include <string.h>
 
-static double mp_mag(double complex z) { return fabs(creal(z)) + fabs(cimag(z)); }
+#include "util/linalg.h"
 
-/* Solve A X = B in place (A n x n, B n x nrhs, both row-major). -1 if singular. */
-static int mp_solve(double complex *A, size_t n, double complex *B, size_t nrhs)
+/* Solve A X = B in place (A n x n, B n x nrhs, both row-major) by the shared LU; -1 if A is
+ * singular. */
+static int mp_solve(ft_moving_periodic_plan *pl, double complex *A, size_t n, double complex *B,
+                    size_t nrhs)
 {
-    for (size_t c = 0; c < n; c++) {
-        size_t p = c;
-        double best = mp_mag(A[c * n + c]);
-        for (size_t i = c + 1; i < n; i++) {
-            const double v = mp_mag(A[i * n + c]);
-            if (v > best) {
-                best = v;
-                p = i;
-            }
-        }
-        if (!(best > 0.0) || !isfinite(best))
-            return -1;
-        if (p != c) {
-            for (size_t j = 0; j < n; j++) {
-                const double complex t = A[c * n + j];
-                A[c * n + j] = A[p * n + j];
-                A[p * n + j] = t;
-            }
-            for (size_t j = 0; j < nrhs; j++) {
-                const double complex t = B[c * nrhs + j];
-                B[c * nrhs + j] = B[p * nrhs + j];
-                B[p * nrhs + j] = t;
-            }
-        }
-        const double complex inv = 1.0 / A[c * n + c];
-        for (size_t i = c + 1; i < n; i++) {
-            const double complex f = A[i * n + c] * inv;
-            if (f == 0.0)
-                continue;
-            for (size_t j = c + 1; j < n; j++)
-                A[i * n + j] -= f * A[c * n + j];
-            for (size_t j = 0; j < nrhs; j++)
-                B[i * nrhs + j] -= f * B[c * nrhs + j];
-        }
-    }
-    for (size_t c = n; c-- > 0;) {
-        const double complex inv = 1.0 / A[c * n + c];
-        for (size_t j = 0; j < nrhs; j++) {
-            double complex s = B[c * nrhs + j];
-            for (size_t i = c + 1; i < n; i++)
-                s -= A[c * n + i] * B[i * nrhs + j];
-            B[c * nrhs + j] = s * inv;
-        }
-    }
+    if (ft__zlu_factor(A, n, n, 1, pl->piv) != 0)
+        return -1;
+    ft__zlu_solve(A, n, n, 1, pl->piv, B, nrhs, nrhs, 1);
     return 0;
 }
 
@@ -143,7 +104,7 @@ static ft_status support_system(ft_moving_periodic_plan *pl, size_t nE)
                 ta[j] += kk * pl->Ab[f2 * nE + j];
         }
     }
-    if (mp_solve(pl->Q, nf, pl->TA, nE) != 0)
+    if (mp_solve(pl, pl->Q, nf, pl->TA, nE) != 0)
         return ft__mp_fail(pl, FT_ERR_NUMERIC, "singular support system");
     return FT_OK;
 }
@@ -167,7 +128,7 @@ static ft_status harmonic_system(ft_moving_periodic_plan *pl, const mp_kdat *kd)
         }
         cE[i] = m == 0 ? Nm : 0.0;
     }
-    if (mp_solve(ME, nE, cE, 1) != 0)
+    if (mp_solve(pl, ME, nE, cE, 1) != 0)
         return ft__mp_fail(pl, FT_ERR_NUMERIC, "singular harmonic system (undamped resonance)");
     for (size_t g = 0; g < nf; g++) {
         double complex acc = 0.0;
@@ -304,13 +265,9 @@ ft_status ft__mp_phi(ft_moving_periodic_plan *pl, double omega, double q, double
             Tm[f * nf + f2] += kk;
         }
     }
-    /* transpose Q in place for Q^T y = g */
-    for (size_t f = 0; f < nf; f++)
-        for (size_t g = f + 1; g < nf; g++) {
-            const double complex t = Q[f * nf + g];
-            Q[f * nf + g] = Q[g * nf + f];
-            Q[g * nf + f] = t;
-        }
+    /* Q^T y = g for each position: one factor of Q^T (row-major Q read by columns) */
+    if (ft__zlu_factor(Q, nf, 1, nf, pl->piv) != 0)
+        return ft__mp_fail(pl, FT_ERR_NUMERIC, "singular support system");
     size_t last = (size_t)-1;
     for (size_t pi = 0; pi < pl->n_pair; pi++) {
         const size_t ix = pl->pair[pi].ix, h = pl->pair[pi].h;
@@ -318,11 +275,7 @@ ft_status ft__mp_phi(ft_moving_periodic_plan *pl, double omega, double q, double
         if (ix != last) {
             for (size_t g = 0; g < nf; g++)
                 gv[g] = y[g] = ft__mp_glfull(pl, &fr, &kd, x - X[g]);
-            /* the solve destroys its matrix: factor a copy for each position */
-            double complex *Qc = pl->phi_q;
-            memcpy(Qc, Q, nf * nf * sizeof *Qc);
-            if (mp_solve(Qc, nf, y, 1) != 0)
-                return ft__mp_fail(pl, FT_ERR_NUMERIC, "singular support system");
+            ft__zlu_solve(Q, nf, 1, nf, pl->piv, y, 1, 1, 1);
             last = ix;
         }
         double complex acc = 0.0;

@@ -142,7 +142,8 @@ struct ft_moving_periodic_plan {
     mp_pair *pair;
     double dmin;         /* least distance (mod P) of an exact position from a fastener it is
                             not on, m                                                          */
-    double complex *xtail, *phi_y, *phi_g, *phi_q;
+    double complex *xtail, *phi_y, *phi_g;
+    size_t *piv;         /* max(nf, cap_E): the row interchanges of the LU factors           */
     double *edges;
     size_t edge_cap;
     size_t n_eval;

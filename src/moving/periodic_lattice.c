@@ -83,7 +83,10 @@ static ft_status kdat_reserve(ft_moving_periodic_plan *pl, size_t nw, size_t nE)
         double complex *ce = realloc(pl->cE, cap * sizeof *ce);
         if (ce)
             pl->cE = ce;
-        if (!em || !ta || !ab || !me || !ce)
+        size_t *pv = realloc(pl->piv, (cap > nf ? cap : nf) * sizeof *pv);
+        if (pv)
+            pl->piv = pv;
+        if (!em || !ta || !ab || !me || !ce || !pv)
             return ft__mp_fail(pl, FT_ERR_NOMEM, "out of memory");
         pl->cap_E = cap;
     }

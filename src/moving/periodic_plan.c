@@ -315,9 +315,9 @@ static ft_status alloc_workspace(ft_moving_periodic_plan *pl)
     pl->xtail = malloc((pl->n_exact + 2 * pl->n_pair + 1) * sizeof *pl->xtail);
     pl->phi_y = malloc(nf * sizeof *pl->phi_y);
     pl->phi_g = malloc((nf + nf * nf) * sizeof *pl->phi_g);
-    pl->phi_q = malloc(nf * nf * sizeof *pl->phi_q);
+    pl->piv = malloc(nf * sizeof *pl->piv);
     if (bad || !pl->G || !pl->Q || !pl->r || !pl->outk || !pl->xtail || !pl->phi_y
-        || !pl->phi_g || !pl->phi_q)
+        || !pl->phi_g || !pl->piv)
         return FT_ERR_NOMEM;
     return FT_OK;
 }
@@ -415,7 +415,7 @@ void ft_moving_periodic_plan_destroy(ft_moving_periodic_plan *pl)
     free(pl->xtail);
     free(pl->phi_y);
     free(pl->phi_g);
-    free(pl->phi_q);
+    free(pl->piv);
     free(pl->edges);
     free(pl);
 }
