@@ -70,8 +70,8 @@ typedef struct ft_moving_periodic_request {
                                    amplitude when the load is there (costs one lattice sum per
                                    fastener and position per integrand evaluation) [none]       */
     size_t n_exact;
-    int refine_peaks;           /* 1: refine the speed peaks by golden-section search to 1e-5
-                                   relative in V (costs ~25 evaluations per peak); 0: parabolic
+    int refine_peaks;           /* 1: refine the speed peaks by Brent's method to 1e-5 relative
+                                   in V (costs ~10-25 evaluations per peak); 0: parabolic
                                    interpolation on the grid                                    */
 } ft_moving_periodic_request;
 
@@ -113,7 +113,7 @@ typedef struct ft_moving_periodic_resonance {
     double track_f_hz;          /* pinned-pinned frequency; 0 otherwise                         */
     double span_m;              /* span of that pinned-pinned mode; 0 otherwise                 */
     double abs_max_m;           /* speed peaks: abs_max_m at the peak; 0 otherwise              */
-    int refined;                /* speed peaks: 1 golden section, 0 parabolic                   */
+    int refined;                /* speed peaks: 1 refined (refine_peaks), 0 parabolic           */
 } ft_moving_periodic_resonance;
 
 /* Results, owned by the caller, freed by ft_moving_periodic_result_free. Point (i_speed,

@@ -14,6 +14,7 @@
 #include <string.h>
 
 #include "moving_internal.h"
+#include "util/extremum.h"
 
 void ft_mv_branch(const ft_mv_model *model, int branch, double q, double *W, double *Wq)
 {
@@ -51,6 +52,13 @@ static double f_slope(double q, void *ctx)
     double W, Wq;
     ft_mv_branch(c->model, c->branch, q, &W, &Wq);
     return Wq;
+}
+
+/* f_slope for the extremum search (util/extremum.h): W'(q), which cannot fail. */
+static ft_status slope_value(void *ctx, double q, double *v)
+{
+    *v = f_slope(q, ctx);
+    return FT_OK;
 }
 
 static double f_intercept(double q, void *ctx)
@@ -136,8 +144,10 @@ ft_status ft_mv_branches_analyse(const ft_mv_model *model, double q_max, ft_mv_b
                 double tol = 1e-12 * fabs(sp);
                 if (((d1 > 0.0 && d2 < 0.0) || (d1 < 0.0 && d2 > 0.0)) && fabs(d1) > tol &&
                     fabs(d2) > tol) {
-                    double qe = ft_mv_golden(f_slope, &ctx, qpp, q, d1 > 0.0 ? 1.0 : -1.0,
-                                             1e-12);
+                    const ft__extremum_opts eo = {.sign = d1 > 0.0 ? 1 : -1, .rel_tol = 1e-12};
+                    ft__extremum_result er;
+                    ft__extremum(slope_value, &ctx, qpp, q, qp, sp, &eo, &er);
+                    const double qe = er.x;
                     if (add_break(br, b, qe, FT_MV_BREAK_VEXT, d1 > 0.0 ? 1 : -1) != 0) {
                         return FT_ERR_NUMERIC;
                     }

@@ -83,8 +83,6 @@ typedef double (*ft_mv_fun)(double x, void *ctx);
 double ft_mv_root_bracket(ft_mv_fun f, void *ctx, double a, double b, double fa, double fb,
                           double rel_tol);
 
-/* Golden-section search for an extremum of f on [a, b] (sign = +1 maximum, -1 minimum). */
-double ft_mv_golden(ft_mv_fun f, void *ctx, double a, double b, double sign, double rel_tol);
 
 /* ---------------------------------------------------------------------------------------------
  * Ground-frame branches: Y = W_b(q), q >= 0, b = 1 (lower), 2 (upper, Timoshenko).

@@ -8,6 +8,7 @@
 #include <string.h>
 
 #include "floqtrack/moving_load.h"
+#include "util/extremum.h"
 
 ft_status ft_moving_periodic_pinned_pinned_speeds(const ft_cell *cell, double f_hz,
                                                   double v_min, double v_max, int max_order,
@@ -84,21 +85,28 @@ static ft_status mp_add_res(ft_moving_periodic_result *res, size_t *cap,
     return FT_OK;
 }
 
-/* abs_max at one speed (for the golden-section refinement). */
-static ft_status mp_absmax(ft_moving_periodic_plan *pl, double V, double f, double complex *W,
-                           double *y)
+/* abs_max at one speed (for the refinement). */
+typedef struct absmax_ctx {
+    ft_moving_periodic_plan *pl;
+    double f;
+    double complex *W;
+} absmax_ctx;
+
+static ft_status mp_absmax(void *ctx, double V, double *y)
 {
+    const absmax_ctx *c = ctx;
     ft_moving_periodic_point info;
-    ft_status st = ft__mp_eval(pl, V, f, W, &info);
+    ft_status st = ft__mp_eval(c->pl, V, c->f, c->W, &info);
     if (st != FT_OK)
         return st;
-    ft__mp_history(pl, W, NULL, &info);
+    ft__mp_history(c->pl, c->W, NULL, &info);
     *y = info.abs_max_m;
     return FT_OK;
 }
 
 /* A speed peak between the grid points a < b < c: the vertex of the parabola through them or,
- * with refine_peaks, a golden-section search in [a, c]. */
+ * with refine_peaks, Brent's method in [a, c] to 1e-5 relative in V (util/extremum.h; the
+ * values carry the quadrature's relative error rtol as their noise). */
 static ft_status speed_peak(ft_moving_periodic_plan *pl, double f,
                             const ft_moving_periodic_point *a, const ft_moving_periodic_point *b,
                             const ft_moving_periodic_point *c, double complex *W,
@@ -122,31 +130,14 @@ static ft_status speed_peak(ft_moving_periodic_plan *pl, double f,
     e->abs_max_m = yv;
     if (!pl->refine)
         return FT_OK;
-    const double gr = 0.5 * (sqrt(5.0) - 1.0);
-    double lo = x0, hi = x2;
-    double u = hi - gr * (hi - lo), v = lo + gr * (hi - lo), fu, fv;
-    ft_status st = mp_absmax(pl, u, f, W, &fu);
-    if (st == FT_OK)
-        st = mp_absmax(pl, v, f, W, &fv);
-    while (st == FT_OK && hi - lo > 1e-5 * hi) {
-        if (fu > fv) {
-            hi = v;
-            v = u;
-            fv = fu;
-            u = hi - gr * (hi - lo);
-            st = mp_absmax(pl, u, f, W, &fu);
-        } else {
-            lo = u;
-            u = v;
-            fu = fv;
-            v = lo + gr * (hi - lo);
-            st = mp_absmax(pl, v, f, W, &fv);
-        }
-    }
+    absmax_ctx ctx = {pl, f, W};
+    const ft__extremum_opts o = {.sign = 1, .rel_tol = 1e-5, .noise = pl->rtol};
+    ft__extremum_result r;
+    const ft_status st = ft__extremum(mp_absmax, &ctx, x0, x2, x1, y1, &o, &r);
     if (st != FT_OK)
         return st;
-    e->speed_m_s = fu > fv ? u : v;
-    e->abs_max_m = fmax(fu, fv);
+    e->speed_m_s = r.x;
+    e->abs_max_m = r.fx;
     e->refined = 1;
     return FT_OK;
 }

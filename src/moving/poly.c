@@ -1,6 +1,6 @@
 /* floqtrack — small numerical kernels of the moving-load module: roots of polynomials of degree
  * <= 4 (companion-matrix eigenvalues by LAPACK's Hessenberg QR, then Newton polishing), a
- * bracketing scalar root finder and a golden-section search. */
+ * bracketing scalar root finder (extrema: src/util/extremum.h). */
 #include <float.h>
 #include <math.h>
 #include <string.h>
@@ -303,32 +303,4 @@ double ft_mv_root_bracket(ft_mv_fun f, void *ctx, double a, double b, double fa,
         }
     }
     return fabs(fa) < fabs(fb) ? a : b;
-}
-
-double ft_mv_golden(ft_mv_fun f, void *ctx, double a, double b, double sign, double rel_tol)
-{
-    const double r = 0.5 * (sqrt(5.0) - 1.0);
-    double x1 = b - r * (b - a);
-    double x2 = a + r * (b - a);
-    double f1 = sign * f(x1, ctx);
-    double f2 = sign * f(x2, ctx);
-    for (int it = 0; it < 200; it++) {
-        if (fabs(b - a) <= rel_tol * fmax(fabs(a), fabs(b))) {
-            break;
-        }
-        if (f1 > f2) {
-            b = x2;
-            x2 = x1;
-            f2 = f1;
-            x1 = b - r * (b - a);
-            f1 = sign * f(x1, ctx);
-        } else {
-            a = x1;
-            x1 = x2;
-            f1 = f2;
-            x2 = a + r * (b - a);
-            f2 = sign * f(x2, ctx);
-        }
-    }
-    return 0.5 * (a + b);
 }

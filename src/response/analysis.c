@@ -8,6 +8,7 @@
 
 #include "floqtrack/floquet.h"
 #include "floqtrack/receptance.h"
+#include "util/extremum.h"
 #include "util/util.h"
 
 #define SET_ERR(...) do { if (err && errlen) snprintf(err, errlen, __VA_ARGS__); } while (0)
@@ -97,45 +98,41 @@ void ft_receptance_result_free(ft_receptance_result *r)
     memset(r, 0, sizeof *r);
 }
 
-/* |alpha| of one point receptance at f (for the resonance search). */
-static int point_abs(ft_receptance_plan *plan, size_t n_load, size_t n_resp, size_t load,
-                     double f, double complex *work, double *out)
+/* |alpha| of one point receptance (load = response `load`) at f, for the resonance search. */
+typedef struct point_ctx {
+    ft_receptance_plan *plan;
+    size_t n_resp, load;
+    double complex *work;
+} point_ctx;
+
+static ft_status point_abs(void *ctx, double f, double *out)
 {
-    if (ft_receptance_eval(plan, 2.0 * M_PI * f, 0, work) != FT_OK)
-        return -1;
-    (void)n_load;
-    *out = cabs(work[load * n_resp + load]); /* responses of this plan = the load points */
-    return 0;
+    const point_ctx *c = ctx;
+    const ft_status st = ft_receptance_eval(c->plan, 2.0 * M_PI * f, 0, c->work);
+    if (st != FT_OK)
+        return st;
+    *out = cabs(c->work[c->load * c->n_resp + c->load]); /* responses of this plan = the loads */
+    return FT_OK;
 }
 
-/* Golden-section refinement of an extremum of |alpha| bracketed by [a, b] (sign +1: maximum,
- * -1: minimum) to a relative 1e-10. */
-static int refine(ft_receptance_plan *plan, size_t n_load, size_t n_resp, size_t load, double a,
+/* The rounding noise of |alpha|: the second differences of |alpha| at 1e-9 relative spacing
+ * on the standard track (78, 326, 1086, 2932 Hz) are 0.7 - 4e-14 rms, a noise of 0.3 - 1.6e-14
+ * per value; the refinement is told 2e-14. */
+#define RECEPTANCE_NOISE 2e-14
+
+/* The extremum of |alpha| bracketed by the grid points [a, b] around f0 (sign +1: maximum,
+ * -1: minimum), to 1e-10 relative (Brent's method and the final parabola, util/extremum.h). */
+static int refine(ft_receptance_plan *plan, size_t n_resp, size_t load, double a, double f0,
                   double b, int sign, double complex *work, double *f_best, double *v_best)
 {
-    const double g = 0.5 * (sqrt(5.0) - 1.0);
-    double c = b - g * (b - a), d = a + g * (b - a), fc, fd;
-    if (point_abs(plan, n_load, n_resp, load, c, work, &fc) || point_abs(plan, n_load, n_resp, load, d, work, &fd))
+    point_ctx c = {plan, n_resp, load, work};
+    const ft__extremum_opts o = {.sign = sign, .rel_tol = 1e-10, .noise = RECEPTANCE_NOISE};
+    ft__extremum_result r;
+    if (ft__extremum(point_abs, &c, a, b, f0, NAN, &o, &r) != FT_OK)
         return -1;
-    for (int it = 0; it < 200 && (b - a) > 1e-10 * b; it++) {
-        if (sign * fc > sign * fd) {
-            b = d;
-            d = c;
-            fd = fc;
-            c = b - g * (b - a);
-            if (point_abs(plan, n_load, n_resp, load, c, work, &fc))
-                return -1;
-        } else {
-            a = c;
-            c = d;
-            fc = fd;
-            d = a + g * (b - a);
-            if (point_abs(plan, n_load, n_resp, load, d, work, &fd))
-                return -1;
-        }
-    }
-    *f_best = 0.5 * (a + b);
-    return point_abs(plan, n_load, n_resp, load, *f_best, work, v_best);
+    *f_best = r.x;
+    *v_best = r.fx;
+    return 0;
 }
 
 static int push_res(ft_receptance_result *r, size_t *cap, const char *name, double f, double v,
@@ -197,7 +194,7 @@ static ft_status resonances(const ft_cell *cell, const ft_receptance_request *re
                 continue;
             }
             double f, v;
-            if (refine(plan, r->n_load, r->n_load, l, r->f_hz[i - 1], r->f_hz[i + 1],
+            if (refine(plan, r->n_load, l, r->f_hz[i - 1], r->f_hz[i], r->f_hz[i + 1],
                        is_max ? 1 : -1, work, &f, &v) != 0) {
                 SET_ERR("receptance: %s", ft_receptance_errmsg(plan));
                 st = FT_ERR_NUMERIC;

@@ -6,7 +6,9 @@
 #include <math.h>
 
 #define DEFAULT_MAX_EVAL 200
-#define POLISH_ROUNDS 8     /* spacing adjustments of the final parabola                  */
+#define POLISH_ROUNDS 8     /* spacing adjustments of the curvature measurement              */
+#define POLISH_LEVELS 10    /* spacings of the Richardson table                              */
+#define POLISH_ORDER 3      /* powers of h^2 it removes                                       */
 
 /* The search minimises g = -sign f. */
 typedef struct search {
@@ -124,64 +126,108 @@ static double vertex(double gm, double g0, double gp, double h)
     return 0.5 * h * (gm - gp) / (gp + gm - 2.0 * g0);
 }
 
+/* l = sqrt(|g / g''|) at the best point x (value gx) in [lo, hi], from the second difference at
+ * a spacing where the curvature stands out of the noise ef (widened from 1 % of the bracket up
+ * to hmax as needed); 0 where none does. */
+static ft_status curvature_length(search *s, double x, double gx, double ef, double lo,
+                                  double hi, double hmax, double *ell)
+{
+    *ell = 0.0;
+    double h = fmin(0.01 * (hi - lo), hmax);
+    for (int it = 0; it < POLISH_ROUNDS && s->n_eval + 2 <= s->max_eval; it++) {
+        double gm, gp;
+        ft_status st = eval(s, x - h, &gm);
+        if (st == FT_OK)
+            st = eval(s, x + h, &gp);
+        if (st != FT_OK)
+            return st;
+        const double den = gp + gm - 2.0 * gx;
+        if (den > 8.0 * ef) {
+            *ell = h * sqrt(fabs(gx) / den);
+            if (h <= 2.0 * *ell) /* the spacing lies inside the peak: the estimate holds */
+                return FT_OK;
+            h = 0.5 * *ell;     /* a peak narrower than the spacing: measure again inside it */
+            continue;
+        }
+        if (h >= hmax)
+            return FT_OK;
+        h = fmin(30.0 * h, hmax);
+    }
+    return FT_OK;
+}
+
+/* The vertex offset from x by Richardson extrapolation of the three-point vertices v(h) over
+ * the spacings h_k = h_0 / 2^k (v(h) = v* + c_1 h^2 + c_2 h^4 + ...: each column of the table
+ * removes one power of h^2), started at h_0 = 4 l e^(1/5) (the optimum of one extrapolation
+ * step when the function's higher derivatives scale with l) and halved while the change
+ * between levels exceeds the noise of the vertex (~ h ef / (g(x+h) + g(x-h) - 2 g(x))), so
+ * that a peak whose asymmetry lives on a shorter length than l is followed down. *v = the
+ * extrapolation of least estimated error (NaN if none), |*v| <= h_0. */
+static ft_status richardson(search *s, double x, double gx, double ef, double ell, double hmax,
+                            double *v)
+{
+    double T[POLISH_LEVELS][POLISH_ORDER + 1];
+    const double h0 = fmin(hmax, 4.0 * ell * pow(s->noise, 0.2));
+    double h = h0, best_err = INFINITY;
+    *v = NAN;
+    for (int k = 0; k < POLISH_LEVELS && s->n_eval + 3 <= s->max_eval; k++, h *= 0.5) {
+        double gm, gp;
+        ft_status st = eval(s, x - h, &gm);
+        if (st == FT_OK)
+            st = eval(s, x + h, &gp);
+        if (st != FT_OK)
+            return st;
+        const double den = gp + gm - 2.0 * gx;
+        if (!(den > 8.0 * ef))
+            break; /* the curvature is lost in the noise: smaller spacings only get worse */
+        T[k][0] = vertex(gm, gx, gp, h);
+        const int jmax = k < POLISH_ORDER ? k : POLISH_ORDER;
+        double f4 = 4.0;
+        for (int j = 1; j <= jmax; j++, f4 *= 4.0)
+            T[k][j] = T[k][j - 1] + (T[k][j - 1] - T[k - 1][j - 1]) / (f4 - 1.0);
+        const double noise = 2.0 * h * ef / den; /* the extrapolation doubles it at most */
+        const double change = k > 0 ? fabs(T[k][jmax] - T[k - 1][jmax > 0 ? jmax - 1 : 0])
+                                    : INFINITY;
+        if (change + noise < best_err && fabs(T[k][jmax]) <= h0) {
+            best_err = change + noise;
+            *v = T[k][jmax];
+        }
+        if (change <= noise)
+            break;
+    }
+    return FT_OK;
+}
+
 /* The final parabola of the header around the best point *x (value *gx) inside [lo, hi]: the
- * spacing h is set from the measured l (h = l e^(1/5)), then the Richardson vertex of the
- * spacings h and 2 h replaces *x. Nothing changes where the values have no noise to speak of
- * (f* = 0), where Brent's comparisons already resolve rtol, or where no curvature stands out
- * of the noise at any spacing the bracket allows. */
+ * Richardson-extrapolated vertex replaces *x. Nothing changes where the values have no noise
+ * to speak of (f* = 0), where Brent's comparisons already resolve rtol, where no curvature
+ * stands out of the noise at any spacing the bracket allows, or where the new point is worse
+ * beyond the noise (not this extremum's parabola). */
 static ft_status polish(search *s, double lo, double hi, double rtol, double *x, double *gx,
                         int *used)
 {
     *used = 0;
     const double e = s->noise, ef = e * fabs(*gx);
-    const double hmax = 0.5 * fmin(*x - lo, hi - *x); /* x +- 2 h stays in the bracket */
+    const double hmax = 0.5 * fmin(*x - lo, hi - *x); /* x +- h stays in the bracket */
     if (!(ef > 0.0) || !(hmax > 0.0))
         return FT_OK;
-    double h = fmin(0.01 * (hi - lo), hmax);
-    for (int it = 0; it < POLISH_ROUNDS && s->n_eval + 5 <= s->max_eval; it++) {
-        double gm, gp;
-        ft_status st = eval(s, *x - h, &gm);
-        if (st == FT_OK)
-            st = eval(s, *x + h, &gp);
-        if (st != FT_OK)
-            return st;
-        const double den = gp + gm - 2.0 * *gx;
-        if (!(den > 8.0 * ef)) { /* the curvature is lost in the noise: a wider spacing */
-            if (h >= hmax)
-                return FT_OK;
-            h = fmin(30.0 * h, hmax);
-            continue;
-        }
-        const double ell = h * sqrt(fabs(*gx) / den);
-        if (ell * sqrt(2.0 * e) <= 0.5 * rtol * fabs(*x))
-            return FT_OK; /* the comparisons resolved the extremum: Brent's x stands */
-        const double hopt = fmin(ell * pow(e, 0.2), hmax);
-        if (h > 3.0 * hopt || 3.0 * h < hopt) {
-            h = hopt;
-            continue;
-        }
-        double gm2, gp2;
-        st = eval(s, *x - 2.0 * h, &gm2);
-        if (st == FT_OK)
-            st = eval(s, *x + 2.0 * h, &gp2);
-        if (st != FT_OK)
-            return st;
-        if (!(gp2 + gm2 - 2.0 * *gx > 0.0))
-            return FT_OK;
-        const double v = (4.0 * vertex(gm, *gx, gp, h) - vertex(gm2, *gx, gp2, 2.0 * h)) / 3.0;
-        if (!(fabs(v) <= h))
-            return FT_OK; /* not the parabola of this extremum */
-        double gv;
-        st = eval(s, *x + v, &gv);
-        if (st != FT_OK)
-            return st;
-        if (gv > *gx + 8.0 * ef)
-            return FT_OK; /* worse beyond the noise: not this extremum's parabola either */
-        *x += v;
-        *gx = gv;
-        *used = 1;
-        return FT_OK;
-    }
+    double ell;
+    ft_status st = curvature_length(s, *x, *gx, ef, lo, hi, hmax, &ell);
+    if (st != FT_OK || !(ell > 0.0))
+        return st;
+    if (ell * sqrt(2.0 * e) <= 0.5 * rtol * fabs(*x))
+        return FT_OK; /* the comparisons resolved the extremum: Brent's x stands */
+    double v;
+    st = richardson(s, *x, *gx, ef, ell, hmax, &v);
+    if (st != FT_OK || isnan(v))
+        return st;
+    double gv;
+    st = eval(s, *x + v, &gv);
+    if (st != FT_OK || gv > *gx + 8.0 * ef)
+        return st;
+    *x += v;
+    *gx = gv;
+    *used = 1;
     return FT_OK;
 }
 

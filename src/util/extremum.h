@@ -1,5 +1,5 @@
-/* One-dimensional extremum refinement (not installed): Brent's method, then a final parabola at
- * the spacing the rounding noise of the function allows.
+/* One-dimensional extremum refinement (not installed): Brent's method, then the vertex of a
+ * parabola extrapolated over the spacings the rounding noise of the function allows.
  *
  * Brent's method (Brent 1973, "Algorithms for minimization without derivatives", ch. 5):
  * parabolic interpolation through the three best points, with a golden-section step wherever
@@ -10,11 +10,13 @@
  * section, Brent) cannot tell points apart closer than about l sqrt(2 e), l = sqrt(|f* / f''|)
  * the length over which f changes by itself: for a resonance peak of damping ratio zeta,
  * l = zeta f_peak / sqrt(2) and e = 1e-16 give 1e-9 relative at zeta = 0.1, so a 1e-10 target
- * is not reached by comparisons alone. The vertex of the parabola through x, x +- h is not
- * limited that way: its noise error is ~ e l^2 / h, and the cubic term biases it by
- * -f''' h^2 / (6 f''), which Richardson's combination (4 v(h) - v(2 h)) / 3 of the vertices at
- * h and 2 h removes; with h = l e^(1/5) the error is ~ l e^(4/5) (1e-13 l at e = 1e-16). So the
- * search ends, where the comparisons were noise-limited, with that parabola. */
+ * is not reached by comparisons alone. The vertex v(h) of the parabola through x, x +- h is not
+ * limited that way: its noise error is ~ e l^2 / h only, and its bias is a series in h^2
+ * (-f''' h^2 / (6 f'') first), which Richardson extrapolation over h, h/2, h/4, ... removes
+ * (Romberg's table: ~ l e^(4/5), 1e-13 l at e = 1e-16, where the higher derivatives scale
+ * with l; a peak skewed on a shorter length is followed down the table until the noise
+ * dominates). So the search ends, where the comparisons were noise-limited, with that
+ * extrapolated vertex. */
 #ifndef FT_UTIL_EXTREMUM_H
 #define FT_UTIL_EXTREMUM_H
 
@@ -36,7 +38,7 @@ typedef struct ft__extremum_result {
     double x, fx;        /* the extremum and f there                                           */
     size_t n_eval;
     int converged;       /* Brent met rel_tol (or the noise limit) within max_eval             */
-    int polished;        /* the final parabola was used                                        */
+    int polished;        /* the extrapolated vertex was used                                    */
 } ft__extremum_result;
 
 /* The extremum of f in the bracket [a, b] around x0 (a < x0 < b with f(x0) at least as good as

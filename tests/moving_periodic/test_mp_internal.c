@@ -16,7 +16,7 @@
  *   histories, exact values) is as documented.
  * - Resonances: the pinned-pinned speeds V = P |f_pp - f| / n in the grid's range, ascending,
  *   with the sign of the comb order; a speed peak found by execute over 100..800 m/s, refined
- *   by golden section inside its bracket and not below the grid maximum.
+ *   by Brent's method inside its bracket and not below the grid maximum.
  */
 #include "mptest.h"
 

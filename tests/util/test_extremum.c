@@ -8,6 +8,10 @@
  * - x e^{-x} (maximum at 1: asymmetric, f''' != 0, so the bias of a plain three-point parabola
  *   is present), cosh(x - sqrt 2) (minimum 1 at sqrt 2: flat, noise-limited), (x - pi)^2 (1 + x)
  *   (minimum 0 at pi: no noise floor, Brent's comparisons alone resolve it);
+ * - two Lorentzian peaks 0.3 apart, 1 / ((x - 1)^2 + 0.01) + 0.5 / ((x - 1.3)^2 + 0.01): the
+ *   first is skewed by the second on a length shorter than its own width (the three-point
+ *   parabola's bias is not the one l predicts); the reference is the root of the analytic
+ *   derivative by bisection (well conditioned: f'' != 0 there), 1e-10;
  * - a function with a stated relative noise of 1e-9 (a Gaussian peak of width s times
  *   1 + 1e-9 u(x), u a deterministic pseudo-random sequence in [-1, 1]): the abscissa to
  *   within 50 l e^(4/5) = 3e-6 s, l = s the peak's own length (the error the header states; a
@@ -57,6 +61,19 @@ static ft_status f_square(void *ctx, double x, double *v)
     (void)ctx;
     *v = (x - FTT_PI) * (x - FTT_PI) * (1.0 + x);
     return FT_OK;
+}
+
+static ft_status f_two_peaks(void *ctx, double x, double *v)
+{
+    (void)ctx;
+    *v = 1.0 / ((x - 1.0) * (x - 1.0) + 0.01) + 0.5 / ((x - 1.3) * (x - 1.3) + 0.01);
+    return FT_OK;
+}
+
+static double two_peaks_slope(double x)
+{
+    const double a = (x - 1.0) * (x - 1.0) + 0.01, b = (x - 1.3) * (x - 1.3) + 0.01;
+    return -2.0 * (x - 1.0) / (a * a) - (x - 1.3) / (b * b);
 }
 
 /* A Gaussian peak at 3 of width 0.01, with a deterministic relative noise of 1e-9. */
@@ -134,6 +151,17 @@ static void test_closed_forms(void)
     ftt_close("(x - pi)^2 (1 + x): minimum 0 at pi", x, FTT_PI, 1e-10, 0.0);
     ftt_check(!r.polished, "(x - pi)^2 (1 + x): no noise floor, Brent alone (%zu evals)",
               r.n_eval);
+    double lo = 0.95, hi = 1.1; /* f' > 0 at lo, < 0 at hi */
+    for (int i = 0; i < 200 && hi - lo > 1e-16; i++) {
+        const double m = 0.5 * (lo + hi);
+        if (two_peaks_slope(m) > 0.0)
+            lo = m;
+        else
+            hi = m;
+    }
+    x = refine_on_grid(f_two_peaks, NULL, 0.5, 1.2, 36, 1, 0.0, &r);
+    ftt_close("two Lorentzians: the skewed first peak (root of f')", x, 0.5 * (lo + hi), 1e-10,
+              0.0);
     x = refine_on_grid(f_noisy, NULL, 2.9, 3.1, 41, 1, 1e-9, &r);
     ftt_close("Gaussian peak with 1e-9 noise: within 50 l e^(4/5) (l = 0.01)", x, 3.0,
               50.0 * 0.01 * pow(1e-9, 0.8) / 3.0, 0.0);
