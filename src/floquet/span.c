@@ -3,6 +3,8 @@
 
 #include <math.h>
 
+#include "model/model_internal.h"
+
 static double complex spring_k(const ft_spring *s, double omega, int undamped)
 {
     if (undamped)
@@ -14,18 +16,20 @@ void ft__beam_at(ft__beam *beam, const ft_rail *rail, const ft_spring *foundatio
                  double omega, int undamped)
 {
     const double eta = undamped ? 0.0 : rail->loss_factor;
-    const double complex EI = rail->E * rail->second_moment * (1.0 + I * eta);
+    ft__rail_props rp;
+    ft__rail_props_get(rail, &rp);
+    const double complex EI = rp.EI * (1.0 + I * eta);
     const double w2 = omega * omega;
     beam->b = 1.0 / EI;
     beam->a = 0.0;
     beam->c = 0.0;
     if (rail->beam == FT_BEAM_TIMOSHENKO) {
-        const double complex kGA = rail->kappa * rail->G * rail->A * (1.0 + I * eta);
+        const double complex kGA = rp.kGA * (1.0 + I * eta);
         beam->a = 1.0 / kGA;
     }
     if (rail->beam != FT_BEAM_EULER_BERNOULLI)
-        beam->c = rail->mass / rail->A * rail->second_moment * w2; /* rho I omega^2, rho = mass / A */
-    beam->d = rail->mass * w2;
+        beam->c = rp.rhoI * w2; /* rho I omega^2 */
+    beam->d = rp.rhoA * w2;
     if (foundation)
         beam->d -= spring_k(foundation, omega, undamped);
 

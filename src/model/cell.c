@@ -102,6 +102,16 @@ static int cmp_body(const void *pa, const void *pb)
     return (a->x_centre > b->x_centre) - (a->x_centre < b->x_centre);
 }
 
+void ft__rail_props_get(const ft_rail *rail, ft__rail_props *props)
+{
+    props->EI = rail->E * rail->second_moment;
+    props->rhoA = rail->mass;
+    props->kGA = rail->beam == FT_BEAM_TIMOSHENKO ? rail->kappa * rail->G * rail->A : 0.0;
+    props->EA = rail->beam != FT_BEAM_EULER_BERNOULLI ? rail->E * rail->A : 0.0;
+    props->rhoI = rail->beam != FT_BEAM_EULER_BERNOULLI ? rail->mass / rail->A * rail->second_moment
+                                                        : 0.0;
+}
+
 double ft__wrap(double x, double period)
 {
     double r = fmod(x, period);
@@ -379,8 +389,9 @@ size_t ft_cell_span_lengths(const ft_cell *cell, double *spans, size_t max_spans
 double ft_pinned_pinned_hz(const ft_rail *rail, double span, int n)
 {
     const double k = n * M_PI / span;
-    const double EI = rail->E * rail->second_moment;
-    const double m = rail->mass;
+    ft__rail_props rp;
+    ft__rail_props_get(rail, &rp);
+    const double EI = rp.EI, m = rp.rhoA, rhoI = rp.rhoI, kGA = rp.kGA;
     double w2;
     switch (rail->beam) {
     case FT_BEAM_EULER_BERNOULLI:
@@ -388,15 +399,12 @@ double ft_pinned_pinned_hz(const ft_rail *rail, double span, int n)
         break;
     case FT_BEAM_RAYLEIGH: {
         /* EI k^4 = (rho A + rho I k^2) omega^2 */
-        const double rhoI = m / rail->A * rail->second_moment;
         w2 = EI * k * k * k * k / (m + rhoI * k * k);
         break;
     }
     default: {
         /* rhoA rhoI w^4 - (kGA rhoI k^2 + rhoA EI k^2 + rhoA kGA) w^2 + kGA EI k^4 = 0,
          * lower root taken in the cancellation-free form 2 c / (b + sqrt(b^2 - 4 a c)). */
-        const double rhoI = m / rail->A * rail->second_moment;
-        const double kGA = rail->kappa * rail->G * rail->A;
         const double a = m * rhoI;
         const double b = kGA * rhoI * k * k + m * EI * k * k + m * kGA;
         const double c = kGA * EI * k * k * k * k;

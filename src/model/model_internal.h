@@ -6,6 +6,19 @@
 
 #include "floqtrack/model.h"
 
+/* The rail's section properties as the beam theories use them (docs/theory-bands.md): what
+ * every analysis derives from ft_rail, in one place. */
+typedef struct ft__rail_props {
+    double EI;      /* bending stiffness E I, N m^2                                           */
+    double kGA;     /* shear stiffness kappa G A, N; 0 unless Timoshenko (rigid in shear)      */
+    double EA;      /* axial stiffness E A, N (the bar wave); 0 for Euler-Bernoulli            */
+    double rhoA;    /* mass per metre, kg/m                                                   */
+    double rhoI;    /* rotary inertia per metre rho I = (mass / A) I, kg m; 0 for
+                       Euler-Bernoulli                                                         */
+} ft__rail_props;
+
+void ft__rail_props_get(const ft_rail *rail, ft__rail_props *props);
+
 /* x reduced to [0, period): a position along the rail within its cell. */
 double ft__wrap(double x, double period);
 

@@ -5,6 +5,7 @@
 #include <stdio.h>
 #include <string.h>
 
+#include "model/model_internal.h"
 #include "moving_internal.h"
 
 #define SQRT2 FT_MV_SQRT2
@@ -74,8 +75,10 @@ ft_status ft_mv_model_init(ft_mv_model *model, const ft_rail *rail, const ft_spr
                     foundation->damping);
     }
 
-    double EI = rail->E * rail->second_moment;
-    double m = rail->mass;
+    ft__rail_props rp;
+    ft__rail_props_get(rail, &rp);
+    double EI = rp.EI;
+    double m = rp.rhoA;
     double c = foundation->stiffness;
     ft_moving_scales *sc = &model->sc;
     sc->length_m = pow(EI / c, 0.25);
@@ -92,10 +95,10 @@ ft_status ft_mv_model_init(ft_mv_model *model, const ft_rail *rail, const ft_spr
     sc->damping = model->hhat;
     if (rail->beam != FT_BEAM_EULER_BERNOULLI) {
         model->eps = rail->second_moment / (rail->A * sc->length_m * sc->length_m);
-        sc->bar_wave_m_s = sqrt(rail->E * rail->A / m);
+        sc->bar_wave_m_s = sqrt(rp.EA / m);
     }
     if (rail->beam == FT_BEAM_TIMOSHENKO) {
-        double kGA = rail->kappa * rail->G * rail->A;
+        double kGA = rp.kGA;
         model->gam = sqrt(c * EI) / kGA;
         model->beta = CMPLX(1.0, rail->loss_factor);
         sc->V_G = 1.0 / sqrt(model->eps * model->gam);

@@ -26,13 +26,16 @@ ft_status ft__mp_fail(ft_moving_periodic_plan *pl, ft_status st, const char *msg
             snprintf(err, errlen, __VA_ARGS__);                                                \
     } while (0)
 
+/* 0.9 of the rail's lowest wave speed: the shear wave sqrt(kGA / m), the bar wave sqrt(EA / m). */
 static double mp_speed_limit(const ft_rail *r)
 {
+    ft__rail_props rp;
+    ft__rail_props_get(r, &rp);
     double v = INFINITY;
     if (r->beam == FT_BEAM_TIMOSHENKO)
-        v = fmin(v, sqrt(r->kappa * r->G * r->A / r->mass));
+        v = fmin(v, sqrt(rp.kGA / rp.rhoA));
     if (r->beam != FT_BEAM_EULER_BERNOULLI)
-        v = fmin(v, sqrt(r->E * r->A / r->mass));
+        v = fmin(v, sqrt(rp.EA / rp.rhoA));
     return 0.9 * v;
 }
 
@@ -340,11 +343,13 @@ ft_status ft_moving_periodic_plan_create(ft_moving_periodic_plan **plan, const f
         return st;
     }
     const ft_rail *r = &cell->rail;
+    ft__rail_props rp;
+    ft__rail_props_get(r, &rp);
     pl->beam = r->beam;
-    pl->EI = r->E * r->second_moment;
-    pl->kGA = r->kappa * r->G * r->A;
-    pl->m = r->mass;
-    pl->rhoI = r->beam == FT_BEAM_EULER_BERNOULLI ? 0.0 : r->mass / r->A * r->second_moment;
+    pl->EI = rp.EI;
+    pl->kGA = rp.kGA;
+    pl->m = rp.rhoA;
+    pl->rhoI = rp.rhoI;
     pl->eta = r->loss_factor;
     pl->P = cell->period;
     pl->continuous = cell->continuous;

@@ -175,10 +175,12 @@ ft_status ft_time_domain_plan_create(ft_time_domain_plan **out, const ft_cell *c
         p->req.rail_surface.profile_z = p->profile + n;
     }
     const ft_rail *r = &cell->rail;
-    p->beam.EI = r->E * r->second_moment;
-    p->beam.kGA = r->beam == FT_BEAM_TIMOSHENKO ? r->kappa * r->G * r->A : 0.0;
-    p->beam.rhoA = r->mass;
-    p->beam.rhoI = r->beam == FT_BEAM_EULER_BERNOULLI ? 0.0 : r->mass / r->A * r->second_moment;
+    ft__rail_props rp;
+    ft__rail_props_get(r, &rp);
+    p->beam.EI = rp.EI;
+    p->beam.kGA = rp.kGA;
+    p->beam.rhoA = rp.rhoA;
+    p->beam.rhoI = rp.rhoI;
     p->eta_rail = r->loss_factor;
     p->g = rq->gravity > 0.0 ? rq->gravity : 9.81;
 
