@@ -105,6 +105,10 @@ typedef enum ft_moving_periodic_resonance_kind {
                                      only; moving_load.h), for orientation                     */
 } ft_moving_periodic_resonance_kind;
 
+/* The name of a resonance kind in tables ("speed_peak", "pinned_pinned", "continuous"), or
+ * "invalid". */
+const char *ft_moving_periodic_resonance_kind_name(ft_moving_periodic_resonance_kind kind);
+
 typedef struct ft_moving_periodic_resonance {
     ft_moving_periodic_resonance_kind kind;
     double speed_m_s;

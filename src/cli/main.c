@@ -938,7 +938,6 @@ static int stage_case(ft_stage *stage, const case_result *res, const ft_study *s
                                              "track_f_hz", "abs_max_w_m"};
             static const ft_column_type qt[] = {FT_COL_TEXT, FT_COL_DOUBLE, FT_COL_DOUBLE,
                                                 FT_COL_INT, FT_COL_DOUBLE, FT_COL_DOUBLE};
-            static const char *const kinds[] = {"speed_peak", "pinned_pinned", "continuous"};
             ft_table *pt2[2];
             const table_spec spec[2] = {{8, pn, pt}, {6, qn, qt}};
             st = create_tables(pt2, spec, 2);
@@ -960,7 +959,8 @@ static int stage_case(ft_stage *stage, const case_result *res, const ft_study *s
                 const double dv[] = {0, q->speed_m_s, kmh(q->speed_m_s), 0, q->track_f_hz,
                                      q->abs_max_m};
                 const long iv[] = {0, 0, 0, q->order, 0, 0};
-                const char *const sv[] = {kinds[q->kind], NULL, NULL, NULL, NULL, NULL};
+                const char *const sv[] = {ft_moving_periodic_resonance_kind_name(q->kind),
+                                          NULL, NULL, NULL, NULL, NULL};
                 st = ft_table_add_row(pt2[1], dv, iv, sv);
             }
             if (st == FT_OK)

@@ -10,6 +10,16 @@
 #include "floqtrack/moving_load.h"
 #include "util/extremum.h"
 
+static const char *const resonance_kind_names[] = {"speed_peak", "pinned_pinned", "continuous"};
+
+const char *ft_moving_periodic_resonance_kind_name(ft_moving_periodic_resonance_kind kind)
+{
+    if ((int)kind < 0
+        || (size_t)kind >= sizeof resonance_kind_names / sizeof resonance_kind_names[0])
+        return "invalid";
+    return resonance_kind_names[kind];
+}
+
 ft_status ft_moving_periodic_pinned_pinned_speeds(const ft_cell *cell, double f_hz,
                                                   double v_min, double v_max, int max_order,
                                                   ft_moving_periodic_resonance *out, size_t max,

@@ -14,7 +14,7 @@
  *   plan_create refuses the same requests and leaves *plan NULL.
  * - execute and eval agree bit for bit; the result layout (speed-major points, harmonics,
  *   histories, exact values) is as documented.
- * - Resonances: the pinned-pinned speeds V = P |f_pp - f| / n in the grid's range, ascending,
+ * - Resonances (and the names of their kinds): the pinned-pinned speeds V = P |f_pp - f| / n in the grid's range, ascending,
  *   with the sign of the comb order; a speed peak found by execute over 100..800 m/s, refined
  *   by Brent's method inside its bracket and not below the grid maximum.
  */
@@ -301,6 +301,14 @@ static void test_resonances(void)
     ftt_check(npk == 1 && npp == 6 && ncont == 1,
               "resonance list: %zu speed peak, %zu pinned-pinned speeds (orders 1..6 in range), "
               "%zu continuous critical speed", npk, npp, ncont);
+    ftt_check(!strcmp(ft_moving_periodic_resonance_kind_name(FT_MP_RES_SPEED_PEAK), "speed_peak")
+                  && !strcmp(ft_moving_periodic_resonance_kind_name(FT_MP_RES_PINNED_PINNED),
+                             "pinned_pinned")
+                  && !strcmp(ft_moving_periodic_resonance_kind_name(FT_MP_RES_CONTINUOUS),
+                             "continuous")
+                  && !strcmp(ft_moving_periodic_resonance_kind_name(
+                                 (ft_moving_periodic_resonance_kind)3), "invalid"),
+              "resonance kind names (the table's kind column)");
     ft_moving_periodic_result_free(&res);
     ft_moving_periodic_plan_destroy(p);
     ft_cell_free(&c);
