@@ -104,9 +104,8 @@ typedef enum ft_moving_periodic_resonance_kind {
                                      static support stiffness smeared over the period, rail
                                      only; moving_load.h), for orientation                     */
 } ft_moving_periodic_resonance_kind;
-
-/* The name of a resonance kind in tables ("speed_peak", "pinned_pinned", "continuous"), or
- * "invalid". */
+/* "speed_peak", "pinned_pinned", "continuous" (the kind column of periodic_resonances.csv);
+ * NULL outside the enum. */
 const char *ft_moving_periodic_resonance_kind_name(ft_moving_periodic_resonance_kind kind);
 
 typedef struct ft_moving_periodic_resonance {

@@ -22,14 +22,10 @@ void ft_crosscheck_result_free(ft_crosscheck_result *r)
 int ft__xc_add_row(ft_crosscheck_result *r, size_t *cap, const char *check, const char *pos,
                    double f, double fd, double td, double diff)
 {
-    if (r->n_rows == *cap) {
-        const size_t nc = *cap ? 2 * *cap : 64;
-        ft_crosscheck_row *rows = realloc(r->rows, nc * sizeof *rows);
-        if (!rows)
-            return -1;
-        r->rows = rows;
-        *cap = nc;
-    }
+    ft_crosscheck_row *rows = ft__reserve_one(r->rows, r->n_rows, cap, sizeof *rows, 64);
+    if (!rows)
+        return -1;
+    r->rows = rows;
     ft_crosscheck_row *x = &r->rows[r->n_rows++];
     memset(x, 0, sizeof *x);
     snprintf(x->check, sizeof x->check, "%s", check);

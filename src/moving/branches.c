@@ -13,8 +13,10 @@
 #include <math.h>
 #include <string.h>
 
+#include "floqtrack/moving_periodic.h"
 #include "moving_internal.h"
 #include "util/extremum.h"
+#include "util/util.h"
 
 void ft_mv_branch(const ft_mv_model *model, int branch, double q, double *W, double *Wq)
 {
@@ -75,6 +77,33 @@ static double f_speed_gap(double q, void *ctx)
     double W, Wq;
     ft_mv_branch(c->model, c->branch, q, &W, &Wq);
     return fabs(Wq) - c->s;
+}
+
+/* The orders of the sorted lists (ft__sort_stable): by q, by Omega, by speed. */
+static int break_before(const void *a, const void *b, void *ctx)
+{
+    (void)ctx;
+    return ((const ft_mv_break *)a)->q < ((const ft_mv_break *)b)->q;
+}
+
+static int point_before(const void *a, const void *b, void *ctx)
+{
+    (void)ctx;
+    return ((const ft_moving_boundary_point *)a)->Omega
+           < ((const ft_moving_boundary_point *)b)->Omega;
+}
+
+static int critical_before(const void *a, const void *b, void *ctx)
+{
+    (void)ctx;
+    return ((const ft_moving_critical_speed *)a)->speed_m_s
+           < ((const ft_moving_critical_speed *)b)->speed_m_s;
+}
+
+static int cut_on_before(const void *a, const void *b, void *ctx)
+{
+    (void)ctx;
+    return ((const ft_moving_cut_on *)a)->Omega < ((const ft_moving_cut_on *)b)->Omega;
 }
 
 static int add_break(ft_mv_branches *br, int b, double q, int type, int dir)
@@ -162,17 +191,8 @@ ft_status ft_mv_branches_analyse(const ft_mv_model *model, double q_max, ft_mv_b
         if (add_break(br, b, q_max, FT_MV_BREAK_END, 0) != 0) {
             return FT_ERR_NUMERIC;
         }
-        /* insertion sort by q */
-        ft_mv_break *k = br->breaks[b];
-        for (size_t i = 1; i < br->n_breaks[b]; i++) {
-            ft_mv_break v = k[i];
-            size_t j = i;
-            while (j > 0 && k[j - 1].q > v.q) {
-                k[j] = k[j - 1];
-                j--;
-            }
-            k[j] = v;
-        }
+        ft__sort_stable(br->breaks[b], br->n_breaks[b], sizeof br->breaks[b][0], break_before,
+                        NULL);
     }
     return FT_OK;
 }
@@ -333,16 +353,7 @@ ft_status ft_mv_boundary_at_s(const ft_mv_model *model, const ft_mv_branches *br
             found[nf++] = p;
         }
     }
-    /* sort by Omega */
-    for (size_t i = 1; i < nf; i++) {
-        ft_moving_boundary_point v = found[i];
-        size_t j = i;
-        while (j > 0 && found[j - 1].Omega > v.Omega) {
-            found[j] = found[j - 1];
-            j--;
-        }
-        found[j] = v;
-    }
+    ft__sort_stable(found, nf, sizeof *found, point_before, NULL);
     for (size_t i = 0; i < nf && i < max; i++) {
         pts[i] = found[i];
     }
@@ -392,15 +403,7 @@ size_t ft_mv_critical_speeds(const ft_mv_model *model, const ft_mv_branches *br,
         c->speed_m_s = s * model->s_unit;
         c->khat = 0.0;
     }
-    for (size_t i = 1; i < n; i++) {
-        ft_moving_critical_speed v = all[i];
-        size_t j = i;
-        while (j > 0 && all[j - 1].speed_m_s > v.speed_m_s) {
-            all[j] = all[j - 1];
-            j--;
-        }
-        all[j] = v;
-    }
+    ft__sort_stable(all, n, sizeof *all, critical_before, NULL);
     for (size_t i = 0; i < n && i < max; i++) {
         out[i] = all[i];
     }
@@ -436,15 +439,7 @@ size_t ft_mv_cut_on(const ft_mv_model *model, const ft_mv_branches *br, ft_movin
             }
         }
     }
-    for (size_t i = 1; i < n; i++) {
-        ft_moving_cut_on v = all[i];
-        size_t j = i;
-        while (j > 0 && all[j - 1].Omega > v.Omega) {
-            all[j] = all[j - 1];
-            j--;
-        }
-        all[j] = v;
-    }
+    ft__sort_stable(all, n, sizeof *all, cut_on_before, NULL);
     for (size_t i = 0; i < n && i < max; i++) {
         out[i] = all[i];
     }
@@ -554,4 +549,18 @@ const char *ft_moving_cut_on_kind_name(ft_moving_cut_on_kind kind)
         return "invalid";
     }
     return cut_on_names[kind];
+}
+
+/* The kind column of periodic_resonances.csv (moving_periodic.h), next to the other moving-load
+ * enum names. */
+static const char *const periodic_resonance_names[] = {"speed_peak", "pinned_pinned",
+                                                       "continuous"};
+
+const char *ft_moving_periodic_resonance_kind_name(ft_moving_periodic_resonance_kind kind)
+{
+    if ((int)kind < 0 || (size_t)kind >= sizeof periodic_resonance_names
+                                             / sizeof periodic_resonance_names[0]) {
+        return NULL;
+    }
+    return periodic_resonance_names[kind];
 }

@@ -7,6 +7,8 @@
 #include <math.h>
 #include <stdlib.h>
 
+#include "util/util.h"
+
 /* Sum_j e^{-i k j P} e^{-i beta |d0 - j P|}, 0 <= d0 < P, Im beta < 0; E = e^{-i beta P}. */
 static inline double complex mp_S(double complex beta, double complex E, double d0, double P,
                                   double complex z)
@@ -47,46 +49,27 @@ static void kdat_windows(const ft_moving_periodic_plan *pl, const mp_freq *fr, d
 /* Room for nw + 1 stored harmonics and nE harmonics of E (the arrays double). */
 static ft_status kdat_reserve(ft_moving_periodic_plan *pl, size_t nw, size_t nE)
 {
+    int bad = 0;
     if (nw + 1 > pl->cap_w) {
-        const size_t cap = 2 * (nw + 1);
-        double complex *a = realloc(pl->wN, cap * sizeof *a);
-        if (a)
-            pl->wN = a;
-        double complex *b = realloc(pl->wDp, cap * sizeof *b);
-        if (b)
-            pl->wDp = b;
-        double complex *c = realloc(pl->wH, cap * sizeof *c);
-        if (c)
-            pl->wH = c;
-        double complex *d = realloc(pl->wHr, cap * sizeof *d);
-        if (d)
-            pl->wHr = d;
-        if (!a || !b || !c || !d)
+        const size_t cap = 2 * (nw + 1), b = cap * sizeof(double complex);
+        pl->wN = ft__realloc_keep(pl->wN, b, &bad);
+        pl->wDp = ft__realloc_keep(pl->wDp, b, &bad);
+        pl->wH = ft__realloc_keep(pl->wH, b, &bad);
+        pl->wHr = ft__realloc_keep(pl->wHr, b, &bad);
+        if (bad)
             return ft__mp_fail(pl, FT_ERR_NOMEM, "out of memory");
         pl->cap_w = cap;
     }
     if (nE > pl->cap_E) {
         const size_t cap = 2 * nE;
-        const size_t nf = pl->nf ? pl->nf : 1;
-        long *em = realloc(pl->Em, cap * sizeof *em);
-        if (em)
-            pl->Em = em;
-        double complex *ta = realloc(pl->TA, nf * cap * sizeof *ta);
-        if (ta)
-            pl->TA = ta;
-        double complex *ab = realloc(pl->Ab, nf * cap * sizeof *ab);
-        if (ab)
-            pl->Ab = ab;
-        double complex *me = realloc(pl->ME, cap * cap * sizeof *me);
-        if (me)
-            pl->ME = me;
-        double complex *ce = realloc(pl->cE, cap * sizeof *ce);
-        if (ce)
-            pl->cE = ce;
-        size_t *pv = realloc(pl->piv, (cap > nf ? cap : nf) * sizeof *pv);
-        if (pv)
-            pl->piv = pv;
-        if (!em || !ta || !ab || !me || !ce || !pv)
+        const size_t nf = pl->nf ? pl->nf : 1, c = sizeof(double complex);
+        pl->Em = ft__realloc_keep(pl->Em, cap * sizeof *pl->Em, &bad);
+        pl->TA = ft__realloc_keep(pl->TA, nf * cap * c, &bad);
+        pl->Ab = ft__realloc_keep(pl->Ab, nf * cap * c, &bad);
+        pl->ME = ft__realloc_keep(pl->ME, cap * cap * c, &bad);
+        pl->cE = ft__realloc_keep(pl->cE, cap * c, &bad);
+        pl->piv = ft__realloc_keep(pl->piv, (cap > nf ? cap : nf) * sizeof *pl->piv, &bad);
+        if (bad)
             return ft__mp_fail(pl, FT_ERR_NOMEM, "out of memory");
         pl->cap_E = cap;
     }

@@ -9,15 +9,20 @@
 
 #include "floqtrack/moving_load.h"
 #include "util/extremum.h"
+#include "util/util.h"
 
-static const char *const resonance_kind_names[] = {"speed_peak", "pinned_pinned", "continuous"};
-
-const char *ft_moving_periodic_resonance_kind_name(ft_moving_periodic_resonance_kind kind)
+/* The orders of ft__sort_stable: resonances by speed, speed indices by their speed. */
+static int resonance_before(const void *a, const void *b, void *ctx)
 {
-    if ((int)kind < 0
-        || (size_t)kind >= sizeof resonance_kind_names / sizeof resonance_kind_names[0])
-        return "invalid";
-    return resonance_kind_names[kind];
+    (void)ctx;
+    return ((const ft_moving_periodic_resonance *)a)->speed_m_s
+           < ((const ft_moving_periodic_resonance *)b)->speed_m_s;
+}
+
+static int speed_index_before(const void *a, const void *b, void *ctx)
+{
+    const double *V = ctx;
+    return V[*(const size_t *)a] < V[*(const size_t *)b];
 }
 
 ft_status ft_moving_periodic_pinned_pinned_speeds(const ft_cell *cell, double f_hz,
@@ -57,17 +62,8 @@ ft_status ft_moving_periodic_pinned_pinned_speeds(const ft_cell *cell, double f_
     }
     *n = cnt;
     if (out) {
-        /* ascending speed (insertion sort on what was written) */
-        const size_t w = cnt < max ? cnt : max;
-        for (size_t i = 1; i < w; i++) {
-            ft_moving_periodic_resonance t = out[i];
-            size_t j = i;
-            while (j > 0 && out[j - 1].speed_m_s > t.speed_m_s) {
-                out[j] = out[j - 1];
-                j--;
-            }
-            out[j] = t;
-        }
+        /* ascending speed (what was written) */
+        ft__sort_stable(out, cnt < max ? cnt : max, sizeof *out, resonance_before, NULL);
     }
     return st;
 }
@@ -83,14 +79,11 @@ static int mp_cmp_res(const void *pa, const void *pb)
 static ft_status mp_add_res(ft_moving_periodic_result *res, size_t *cap,
                             const ft_moving_periodic_resonance *e)
 {
-    if (res->n_resonances == *cap) {
-        const size_t nc = *cap ? 2 * *cap : 32;
-        ft_moving_periodic_resonance *p = realloc(res->resonances, nc * sizeof *p);
-        if (!p)
-            return FT_ERR_NOMEM;
-        res->resonances = p;
-        *cap = nc;
-    }
+    ft_moving_periodic_resonance *p =
+        ft__reserve_one(res->resonances, res->n_resonances, cap, sizeof *p, 32);
+    if (!p)
+        return FT_ERR_NOMEM;
+    res->resonances = p;
     res->resonances[res->n_resonances++] = *e;
     return FT_OK;
 }
@@ -239,15 +232,7 @@ ft_status ft__mp_resonances(ft_moving_periodic_plan *pl, ft_moving_periodic_resu
     }
     for (size_t i = 0; i < ns; i++)
         ord[i] = i;
-    for (size_t i = 1; i < ns; i++) { /* sort the speed indices by speed */
-        const size_t t = ord[i];
-        size_t j = i;
-        while (j > 0 && pl->speeds[ord[j - 1]] > pl->speeds[t]) {
-            ord[j] = ord[j - 1];
-            j--;
-        }
-        ord[j] = t;
-    }
+    ft__sort_stable(ord, ns, sizeof *ord, speed_index_before, pl->speeds);
     double vmin = INFINITY, vmax = -INFINITY;
     for (size_t i = 0; i < ns; i++) {
         vmin = fmin(vmin, pl->speeds[i]);

@@ -8,6 +8,7 @@
 #include <lapacke.h>
 
 #include "moving_internal.h"
+#include "util/util.h"
 
 #define FT_MV_MAXDEG 4
 
@@ -129,17 +130,15 @@ static int root_before(double complex x, double complex y)
     return cimag(x) < cimag(y);
 }
 
+static int root_order(const void *a, const void *b, void *ctx)
+{
+    (void)ctx;
+    return root_before(*(const double complex *)a, *(const double complex *)b);
+}
+
 static void sort_roots(double complex *r, int n)
 {
-    for (int i = 1; i < n; i++) {
-        double complex v = r[i];
-        int j = i - 1;
-        while (j >= 0 && root_before(v, r[j])) {
-            r[j + 1] = r[j];
-            j--;
-        }
-        r[j + 1] = v;
-    }
+    ft__sort_stable(r, (size_t)n, sizeof *r, root_order, NULL);
 }
 
 int ft_mv_roots_real(const double *a_in, int deg, double complex *roots)

@@ -138,14 +138,10 @@ static int refine(ft_receptance_plan *plan, size_t n_resp, size_t load, double a
 static int push_res(ft_receptance_result *r, size_t *cap, const char *name, double f, double v,
                     const char *pos)
 {
-    if (r->n_resonances == *cap) {
-        const size_t nc = *cap ? 2 * *cap : 8;
-        ft_resonance *n = realloc(r->resonances, nc * sizeof *n);
-        if (!n)
-            return -1;
-        r->resonances = n;
-        *cap = nc;
-    }
+    ft_resonance *n = ft__reserve_one(r->resonances, r->n_resonances, cap, sizeof *n, 8);
+    if (!n)
+        return -1;
+    r->resonances = n;
     ft_resonance *x = &r->resonances[r->n_resonances++];
     snprintf(x->name, sizeof x->name, "%s", name);
     snprintf(x->position, sizeof x->position, "%s", pos);

@@ -20,6 +20,21 @@ static double bubble_between(const ft_time_domain_plan *p, const point_shape *pf
     return ft__td_bubble(&p->beam, p->shapes[p->elem[pf->e].shape].L, pf->xi, pr->xi);
 }
 
+/* One step under the force F at the point pf: the predictor, the force, the hanging
+ * sleepers' contact, the update. Nonzero if the contact iteration did not converge. */
+static int force_step(td_run *R, const point_shape *pf, double F)
+{
+    const int hang = R->p->n_hang > 0;
+    ft__td_predict(R, NULL);
+    if (hang)
+        ft__td_hang_params(R);
+    ft__td_add_point_force(R, pf, F);
+    if (hang && ft__td_ballast_contact(R) != 0)
+        return -1;
+    ft__td_advance(R);
+    return 0;
+}
+
 static ft_status force_run(ft_time_domain_plan *p, const ft_time_domain_force_request *fq,
                            double *w_load, double *w_resp)
 {
@@ -77,16 +92,11 @@ static ft_status force_run(ft_time_domain_plan *p, const ft_time_domain_force_re
                                  t1);
                 break;
             }
-            ft__td_predict(&R, NULL);
-            if (p->n_hang)
-                ft__td_hang_params(&R);
-            ft__td_add_point_force(&R, &pf, F);
-            if (p->n_hang && ft__td_ballast_contact(&R) != 0) {
+            if (force_step(&R, &pf, F) != 0) {
                 st = ft__td_fail(p, FT_ERR_NUMERIC, "force run: the ballast contact iteration did "
                                  "not converge at t = %g s", t1);
                 break;
             }
-            ft__td_advance(&R);
         }
         if (w_load)
             w_load[s] = ft__td_interp(&pf, R.u) + pf.bubble * F;
@@ -167,16 +177,11 @@ static ft_status harmonic_run(ft_time_domain_plan *p, const ft_time_domain_harmo
         const double ramp = t1 < n_ramp * T ? 0.5 * (1.0 - cos(M_PI * t1 / (n_ramp * T))) : 1.0;
         const int ph = (int)(n1 % (size_t)spp);
         const double F = A * ramp * cs[2 * ph + 1];
-        ft__td_predict(&R, NULL);
-        if (p->n_hang)
-            ft__td_hang_params(&R);
-        ft__td_add_point_force(&R, &pf, F);
-        if (p->n_hang && ft__td_ballast_contact(&R) != 0) {
+        if (force_step(&R, &pf, F) != 0) {
             st = ft__td_fail(p, FT_ERR_NUMERIC, "harmonic: the ballast contact iteration did not "
                              "converge");
             break;
         }
-        ft__td_advance(&R);
         const double wr = ft__td_interp(&pr, R.u) + Grf * F;
         if (n1 > (size_t)n_ramp * (size_t)spp) {
             acc += wr * (cs[2 * ph] - I * cs[2 * ph + 1]);

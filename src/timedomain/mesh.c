@@ -307,6 +307,13 @@ static int make_ordering(ft_time_domain_plan *p, const tbody *tb, size_t nb, con
     return 0;
 }
 
+/* ft__sort_stable's order of body indices: by the last node. */
+static int last_node_before(const void *a, const void *b, void *ctx)
+{
+    const size_t *last = ctx;
+    return last[*(const size_t *)a] < last[*(const size_t *)b];
+}
+
 /* The degrees of freedom along the track: per node w (unless on a rigid support) and psi, the
  * sleeper heave and pitch of a body after its last node; then the segmented ordering. */
 static ft_status number_dofs(ft_time_domain_plan *p, td_mesh *m)
@@ -338,16 +345,8 @@ static ft_status number_dofs(ft_time_domain_plan *p, td_mesh *m)
         order[i] = i;
         dz[i] = dth[i] = -1;
     }
-    /* bodies by their last node (insertion sort: nearly sorted already) */
-    for (size_t a = 1; a < nb; a++) {
-        const size_t v = order[a];
-        size_t b = a;
-        while (b > 0 && last[order[b - 1]] > last[v]) {
-            order[b] = order[b - 1];
-            b--;
-        }
-        order[b] = v;
-    }
+    /* bodies by their last node (nearly sorted already) */
+    ft__sort_stable(order, nb, sizeof *order, last_node_before, last);
     size_t nd = 0, ob = 0;
     p->n_supports = 0;
     for (size_t i = 0; i < nn; i++) {

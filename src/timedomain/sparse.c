@@ -510,11 +510,36 @@ static void band_bwd2(const double *band, double *y, size_t ja, size_t la, size_
     }
 }
 
+/* The band sweeps of the segment interiors, forward (L) or backward (L^T), two segments at a
+ * time (the bandwidth-4 kernels interleave their dependency chains). */
+static inline void band_sweeps(const td_factor *f, double *y, int forward)
+{
+    const size_t S = f->n_seg, bw = f->bw, *seg = f->seg;
+    const double *band = f->band;
+    for (size_t s = 0; s < S; s += 2) {
+        const size_t la = seg[s + 1] - seg[s];
+        const size_t lb = s + 1 < S ? seg[s + 2] - seg[s + 1] : 0;
+        if (bw == 4 && lb >= 4 && la >= 4) {
+            if (forward)
+                band_fwd2(band, y, seg[s], la, seg[s + 1], lb);
+            else
+                band_bwd2(band, y, seg[s], la, seg[s + 1], lb);
+            continue;
+        }
+        for (int k = 0; k < (lb ? 2 : 1); k++) {
+            const size_t a = seg[s + (size_t)k], len = k ? lb : la;
+            if (forward)
+                band_fwd1(band, bw, y, a, len);
+            else
+                band_bwd1(band, bw, y, a, len);
+        }
+    }
+}
+
 TD_KERNEL void ft__td_factor_solve(const td_factor *f, double *x, double *work)
 {
-    const size_t n = f->n, ni = f->n_int, S = f->n_seg, nsx = f->nsx, bw = f->bw;
-    const size_t *seg = f->seg;
-    const double *band = f->band, *sepv = f->sepv;
+    const size_t n = f->n, ni = f->n_int, S = f->n_seg, nsx = f->nsx;
+    const double *sepv = f->sepv;
     const int *sepr = f->sepr;
     double *y = work, *ys = work + ni;
     for (size_t r = 0; r < f->n_runs; r++) {
@@ -523,18 +548,7 @@ TD_KERNEL void ft__td_factor_solve(const td_factor *f, double *x, double *work)
     }
     for (size_t k = n; k < n + 8; k++)
         y[k] = 0.0;
-    /* forward band sweeps of the segments, two at a time */
-    for (size_t s = 0; s < S; s += 2) {
-        const size_t la = seg[s + 1] - seg[s];
-        const size_t lb = s + 1 < S ? seg[s + 2] - seg[s + 1] : 0;
-        if (bw == 4 && lb >= 4 && la >= 4) {
-            band_fwd2(band, y, seg[s], la, seg[s + 1], lb);
-        } else {
-            band_fwd1(band, bw, y, seg[s], la);
-            if (lb)
-                band_fwd1(band, bw, y, seg[s + 1], lb);
-        }
-    }
+    band_sweeps(f, y, 1);
     /* separator right-hand sides: ys -= sum_j L(sep, j) y_j, over the columns where the fill
      * has not decayed */
     for (size_t s = 0; s < S; s++)
@@ -574,17 +588,7 @@ TD_KERNEL void ft__td_factor_solve(const td_factor *f, double *x, double *work)
             for (size_t j = f->slo[s * nsx + t]; j < f->shi[s * nsx + t]; j++)
                 y[j] -= sepv[j * nsx + t] * yt;
         }
-    for (size_t s = 0; s < S; s += 2) {
-        const size_t la = seg[s + 1] - seg[s];
-        const size_t lb = s + 1 < S ? seg[s + 2] - seg[s + 1] : 0;
-        if (bw == 4 && lb >= 4 && la >= 4) {
-            band_bwd2(band, y, seg[s], la, seg[s + 1], lb);
-        } else {
-            band_bwd1(band, bw, y, seg[s], la);
-            if (lb)
-                band_bwd1(band, bw, y, seg[s + 1], lb);
-        }
-    }
+    band_sweeps(f, y, 0);
     for (size_t r = 0; r < f->n_runs; r++) {
         const size_t *q = f->runs + 3 * r;
         memcpy(x + q[1], y + q[0], q[2] * sizeof *y);

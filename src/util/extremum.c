@@ -120,6 +120,13 @@ static ft_status brent_run(search *s, brent *B, double rtol, double atol, int *c
     }
 }
 
+/* g at x - h and x + h. */
+static ft_status eval_pair(search *s, double x, double h, double *gm, double *gp)
+{
+    const ft_status st = eval(s, x - h, gm);
+    return st == FT_OK ? eval(s, x + h, gp) : st;
+}
+
 /* The vertex of the parabola through (-h, gm), (0, g0), (h, gp), relative to the middle. */
 static double vertex(double gm, double g0, double gp, double h)
 {
@@ -136,9 +143,7 @@ static ft_status curvature_length(search *s, double x, double gx, double ef, dou
     double h = fmin(0.01 * (hi - lo), hmax);
     for (int it = 0; it < POLISH_ROUNDS && s->n_eval + 2 <= s->max_eval; it++) {
         double gm, gp;
-        ft_status st = eval(s, x - h, &gm);
-        if (st == FT_OK)
-            st = eval(s, x + h, &gp);
+        const ft_status st = eval_pair(s, x, h, &gm, &gp);
         if (st != FT_OK)
             return st;
         const double den = gp + gm - 2.0 * gx;
@@ -172,9 +177,7 @@ static ft_status richardson(search *s, double x, double gx, double ef, double el
     *v = NAN;
     for (int k = 0; k < POLISH_LEVELS && s->n_eval + 3 <= s->max_eval; k++, h *= 0.5) {
         double gm, gp;
-        ft_status st = eval(s, x - h, &gm);
-        if (st == FT_OK)
-            st = eval(s, x + h, &gp);
+        const ft_status st = eval_pair(s, x, h, &gm, &gp);
         if (st != FT_OK)
             return st;
         const double den = gp + gm - 2.0 * gx;

@@ -1,4 +1,5 @@
-# src/util: helpers shared by every stage: qsort comparator, string copy, clock (util.c); dense
+# src/util: helpers shared by every stage: qsort comparator, stable insertion sort, growing
+# arrays, string copy, clock (util.c); dense
 # complex LU and real Cholesky (linalg.c); adaptive vector Gauss-Kronrod quadrature
 # (quadrature.c); Brent's extremum search (extremum.c).
 ft_sources += files('util.c', 'linalg.c', 'quadrature.c', 'extremum.c')

@@ -5,6 +5,8 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "util/util.h"
+
 #define QUAD_MAX_INTERVALS 200000 /* default panel limit of one integral                   */
 #define QUAD_RESUM_EVERY 512      /* bisections between exact re-sums of the error estimate */
 
@@ -66,22 +68,13 @@ static ft_status reserve(ft__quad_ws *ws, size_t n)
     size_t cap = ws->cap ? ws->cap : 1024;
     while (cap < n)
         cap *= 2;
-    double *a = realloc(ws->a, cap * sizeof *a);
-    if (a)
-        ws->a = a;
-    double *b = realloc(ws->b, cap * sizeof *b);
-    if (b)
-        ws->b = b;
-    double *e = realloc(ws->err, cap * sizeof *e);
-    if (e)
-        ws->err = e;
-    size_t *h = realloc(ws->heap, cap * sizeof *h);
-    if (h)
-        ws->heap = h;
-    double complex *r = realloc(ws->res, cap * ws->nc_max * sizeof *r);
-    if (r)
-        ws->res = r;
-    if (!a || !b || !e || !h || !r)
+    int bad = 0;
+    ws->a = ft__realloc_keep(ws->a, cap * sizeof *ws->a, &bad);
+    ws->b = ft__realloc_keep(ws->b, cap * sizeof *ws->b, &bad);
+    ws->err = ft__realloc_keep(ws->err, cap * sizeof *ws->err, &bad);
+    ws->heap = ft__realloc_keep(ws->heap, cap * sizeof *ws->heap, &bad);
+    ws->res = ft__realloc_keep(ws->res, cap * ws->nc_max * sizeof *ws->res, &bad);
+    if (bad)
         return FT_ERR_NOMEM;
     ws->cap = cap;
     return FT_OK;

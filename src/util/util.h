@@ -2,6 +2,8 @@
 #ifndef FT_UTIL_UTIL_H
 #define FT_UTIL_UTIL_H
 
+#include <stddef.h>
+
 /* qsort comparator for doubles, ascending: (x > y) - (x < y) (NaNs compare equal to all). */
 int ft__cmp_double(const void *a, const void *b);
 
@@ -10,5 +12,20 @@ char *ft__strdup(const char *s);
 
 /* Seconds on the monotonic clock (CLOCK_MONOTONIC), for timings. */
 double ft__now_seconds(void);
+
+/* Stable insertion sort of n elements of `size` bytes: an element moves before its
+ * predecessor while before(element, predecessor, ctx) is nonzero (a strict order, so equal
+ * elements keep their order). For the short lists of the analyses (roots, breaks, critical
+ * speeds, resonances), most of them nearly sorted. */
+void ft__sort_stable(void *base, size_t n, size_t size,
+                     int (*before)(const void *a, const void *b, void *ctx), void *ctx);
+
+/* realloc(p, bytes) that keeps p when it fails: the new block, or p with *bad set to 1 (so
+ * that several arrays can grow before one check). */
+void *ft__realloc_keep(void *p, size_t bytes, int *bad);
+
+/* Room for element n of a growing array of elem-byte elements with capacity *cap (doubled,
+ * from `first`): the array, possibly moved, or NULL when out of memory (arr stays valid). */
+void *ft__reserve_one(void *arr, size_t n, size_t *cap, size_t elem, size_t first);
 
 #endif

@@ -306,8 +306,8 @@ static void test_resonances(void)
                              "pinned_pinned")
                   && !strcmp(ft_moving_periodic_resonance_kind_name(FT_MP_RES_CONTINUOUS),
                              "continuous")
-                  && !strcmp(ft_moving_periodic_resonance_kind_name(
-                                 (ft_moving_periodic_resonance_kind)3), "invalid"),
+                  && !ft_moving_periodic_resonance_kind_name(
+                         (ft_moving_periodic_resonance_kind)3),
               "resonance kind names (the table's kind column)");
     ft_moving_periodic_result_free(&res);
     ft_moving_periodic_plan_destroy(p);

@@ -88,6 +88,22 @@ static double env_err(double complex got, double complex want, double complex po
     return cabs(got - want) / (cabs(point) * pow(lam, dist_periods));
 }
 
+/* The worst env_err of got against ref over the grid and the responses of c (distances from the
+ * load in periods P), reported under name against tol. */
+static void report_env(const icase *c, const double complex *got, const double complex *ref,
+                       const double *lam, double P, const char *name, double tol)
+{
+    const size_t nr = c->n_resp;
+    rt_worst w;
+    rt_worst_init(&w);
+    for (int k = 0; k < NF; k++)
+        for (size_t j = 0; j < nr; j++)
+            rt_worst_update(&w, env_err(got[k * nr + j], ref[k * nr + j], ref[k * nr], lam[k],
+                                        fabs(c->resp[j] - c->x_load) / P),
+                            freq[k], "resp %+.3f", c->resp[j]);
+    rt_worst_report(&w, name, tol);
+}
+
 static void run_case(const icase *c, ft_beam_theory theory, int undamped)
 {
     const ft_rail rail = ftt_uic60(theory);
@@ -124,16 +140,9 @@ static void run_case(const icase *c, ft_beam_theory theory, int undamped)
                      cut_a, cut_b);
         alpha_of(&cell, c->x_load, c->resp, nr, c->sa, c->n_sa, undamped, ref);
         alpha_of(&cell, c->x_load, c->resp, nr, c->sb, c->n_sb, undamped, got);
-        rt_worst w;
-        rt_worst_init(&w);
-        for (int k = 0; k < NF; k++)
-            for (size_t j = 0; j < nr; j++)
-                rt_worst_update(&w, env_err(got[k * nr + j], ref[k * nr + j], ref[k * nr], lam[k],
-                                            fabs(c->resp[j] - c->x_load) / P),
-                                freq[k], "resp %+.3f", c->resp[j]);
         char name[200];
         snprintf(name, sizeof name, "(a) cut %.3f vs %.3f: %s", cut_a, cut_b, tag);
-        rt_worst_report(&w, name, 1e-9);
+        report_env(c, got, ref, lam, P, name, 1e-9);
     }
     /* (b) whole periods */
     {
@@ -183,16 +192,9 @@ static void run_case(const icase *c, ft_beam_theory theory, int undamped)
             for (size_t j = 0; j < nr; j++)
                 rs[j] = c->resp[j] + s;
             alpha_of(&cc, c->x_load + s, rs, nr, NULL, 0, undamped, got);
-            rt_worst w;
-            rt_worst_init(&w);
-            for (int k = 0; k < NF; k++)
-                for (size_t j = 0; j < nr; j++)
-                    rt_worst_update(&w, env_err(got[k * nr + j], ref[k * nr + j], ref[k * nr],
-                                                lam[k], fabs(c->resp[j] - c->x_load) / P),
-                                    freq[k], "resp %+.3f", c->resp[j]);
             char name[200];
             snprintf(name, sizeof name, "(c) origin shifted by %.2f m: %s", s, tag);
-            rt_worst_report(&w, name, 1e-9);
+            report_env(c, got, ref, lam, P, name, 1e-9);
             ft_cell_free(&cc);
         }
     }
@@ -207,17 +209,10 @@ static void run_case(const icase *c, ft_beam_theory theory, int undamped)
         ft_cell c2;
         if (rt_build(&c2, &r2, &s2, NULL, &c->layout) == 0) {
             alpha_of(&c2, c->x_load, c->resp, nr, NULL, 0, 0, got);
-            rt_worst w;
-            rt_worst_init(&w);
-            for (int k = 0; k < NF; k++)
-                for (size_t j = 0; j < nr; j++)
-                    rt_worst_update(&w, env_err(got[k * nr + j], ref[k * nr + j], ref[k * nr],
-                                                lam[k], fabs(c->resp[j] - c->x_load) / P),
-                                    freq[k], "resp %+.3f", c->resp[j]);
             char name[200];
             snprintf(name, sizeof name, "(d) undamped = limit of loss x 1e-9: %s, %s", c->name,
                      ft_beam_theory_name(theory));
-            rt_worst_report(&w, name, 1e-6);
+            report_env(c, got, ref, lam, P, name, 1e-6);
             ft_cell_free(&c2);
         }
     }

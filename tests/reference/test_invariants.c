@@ -141,6 +141,20 @@ static double compare_cells(const ft_cell *a, const ft_cell *b, int fold, int un
     return worst;
 }
 
+/* compare_cells damped and undamped, each within 1e-9 (the same physics by two code paths:
+ * round-off only); frees both cells. */
+static void same_waves(ft_cell *a, ft_cell *b, int fold, const char *what)
+{
+    char buf[120];
+    for (int und = 0; und <= 1; und++) {
+        double at, e = compare_cells(a, b, fold, und, 120, &at);
+        snprintf(buf, sizeof buf, "%s, at %.1f Hz", und ? "undamped" : "damped", at);
+        ftt_within(what, e, 1e-9, buf);
+    }
+    ft_cell_free(a);
+    ft_cell_free(b);
+}
+
 static void biperiodic_equal(void)
 {
     ref_beam b = tim();
@@ -155,15 +169,8 @@ static void biperiodic_equal(void)
         ftt_require("build bi-periodic 0.6 + 0.6", 0, NULL);
         return;
     }
-    char buf[120];
-    for (int und = 0; und <= 1; und++) {
-        double at, e = compare_cells(&c1, &bi, 2, und, 120, &at);
-        snprintf(buf, sizeof buf, "%s, at %.1f Hz", und ? "undamped" : "damped", at);
-        /* same physics, two code paths: round-off only; 1e-9 relative (floor 1) in z */
-        ftt_within("bi-periodic L1 = L2 = classic with period doubled", e, 1e-9, buf);
-    }
-    ft_cell_free(&bi);
-    ft_cell_free(&c1);
+    /* same physics, two code paths: round-off only; 1e-9 relative (floor 1) in z */
+    same_waves(&c1, &bi, 2, "bi-periodic L1 = L2 = classic with period doubled");
 }
 
 static void double_fastener_zero_gap(void)
@@ -176,7 +183,6 @@ static void double_fastener_zero_gap(void)
     lay.kind = FT_LAYOUT_DOUBLE_FASTENER;
     lay.fastener_gap = 0.0;
     ft_cell df, c2;
-    char buf[160];
     if (ref_ft_build(&df, &rail, &sup, NULL, &lay) != 0) {
         ftt_require("double-fastener with fastener_gap = 0 builds", 0, NULL);
         return;
@@ -188,14 +194,8 @@ static void double_fastener_zero_gap(void)
         ft_cell_free(&df);
         return;
     }
-    for (int und = 0; und <= 1; und++) {
-        double at, e = compare_cells(&c2, &df, 1, und, 120, &at);
-        snprintf(buf, sizeof buf, "%s, at %.1f Hz", und ? "undamped" : "damped", at);
-        /* two pads in parallel at one point: identical physics; round-off only */
-        ftt_within("double fastener gap 0 = classic with pad doubled", e, 1e-9, buf);
-    }
-    ft_cell_free(&df);
-    ft_cell_free(&c2);
+    /* two pads in parallel at one point: identical physics; round-off only */
+    same_waves(&c2, &df, 1, "double fastener gap 0 = classic with pad doubled");
 }
 
 static void cut_independence(void)
@@ -210,15 +210,8 @@ static void cut_independence(void)
         ftt_require("hand-built cells (support at 0 and 0.37 d)", 0, NULL);
         return;
     }
-    char buf[120];
-    for (int und = 0; und <= 1; und++) {
-        double at, e = compare_cells(&a, &c, 1, und, 120, &at);
-        snprintf(buf, sizeof buf, "%s, at %.1f Hz", und ? "undamped" : "damped", at);
-        /* the cut moves, the eigenvalues may not: round-off only */
-        ftt_within("support at x = 0 vs x = 0.37 d: same waves", e, 1e-9, buf);
-    }
-    ft_cell_free(&a);
-    ft_cell_free(&c);
+    /* the cut moves, the eigenvalues may not: round-off only */
+    same_waves(&a, &c, 1, "support at x = 0 vs x = 0.37 d: same waves");
 }
 
 /* The library's own choice of cut vs forced cuts (ft_floquet_options.force_cut). */

@@ -42,31 +42,22 @@ static ft_status f_sdof(void *ctx, double f, double *v)
     return FT_OK;
 }
 
-static ft_status f_xexp(void *ctx, double x, double *v)
+/* The closed-form test functions, f(x) by name. */
+typedef struct closed {
+    double (*f)(double x);
+} closed;
+
+static double xexp(double x) { return x * exp(-x); }
+static double cosh_shifted(double x) { return cosh(x - sqrt(2.0)); }
+static double square_cubic(double x) { return (x - FTT_PI) * (x - FTT_PI) * (1.0 + x); }
+static double two_peaks(double x)
 {
-    (void)ctx;
-    *v = x * exp(-x);
-    return FT_OK;
+    return 1.0 / ((x - 1.0) * (x - 1.0) + 0.01) + 0.5 / ((x - 1.3) * (x - 1.3) + 0.01);
 }
 
-static ft_status f_cosh(void *ctx, double x, double *v)
+static ft_status f_closed(void *ctx, double x, double *v)
 {
-    (void)ctx;
-    *v = cosh(x - sqrt(2.0));
-    return FT_OK;
-}
-
-static ft_status f_square(void *ctx, double x, double *v)
-{
-    (void)ctx;
-    *v = (x - FTT_PI) * (x - FTT_PI) * (1.0 + x);
-    return FT_OK;
-}
-
-static ft_status f_two_peaks(void *ctx, double x, double *v)
-{
-    (void)ctx;
-    *v = 1.0 / ((x - 1.0) * (x - 1.0) + 0.01) + 0.5 / ((x - 1.3) * (x - 1.3) + 0.01);
+    *v = ((const closed *)ctx)->f(x);
     return FT_OK;
 }
 
@@ -142,12 +133,15 @@ static void test_sdof(void)
 static void test_closed_forms(void)
 {
     ft__extremum_result r;
-    double x = refine_on_grid(f_xexp, NULL, 0.0, 3.0, 31, 1, 0.0, &r);
+    closed c = {xexp};
+    double x = refine_on_grid(f_closed, &c, 0.0, 3.0, 31, 1, 0.0, &r);
     ftt_close("x e^-x: maximum at 1", x, 1.0, 1e-10, 0.0);
     ftt_close("x e^-x: f at the maximum 1/e", r.fx, exp(-1.0), 1e-15, 0.0);
-    x = refine_on_grid(f_cosh, NULL, 0.0, 3.0, 31, -1, 0.0, &r);
+    c.f = cosh_shifted;
+    x = refine_on_grid(f_closed, &c, 0.0, 3.0, 31, -1, 0.0, &r);
     ftt_close("cosh(x - sqrt 2): minimum at sqrt 2", x, sqrt(2.0), 1e-10, 0.0);
-    x = refine_on_grid(f_square, NULL, 0.0, 5.0, 21, -1, 0.0, &r);
+    c.f = square_cubic;
+    x = refine_on_grid(f_closed, &c, 0.0, 5.0, 21, -1, 0.0, &r);
     ftt_close("(x - pi)^2 (1 + x): minimum 0 at pi", x, FTT_PI, 1e-10, 0.0);
     ftt_check(!r.polished, "(x - pi)^2 (1 + x): no noise floor, Brent alone (%zu evals)",
               r.n_eval);
@@ -159,7 +153,8 @@ static void test_closed_forms(void)
         else
             hi = m;
     }
-    x = refine_on_grid(f_two_peaks, NULL, 0.5, 1.2, 36, 1, 0.0, &r);
+    c.f = two_peaks;
+    x = refine_on_grid(f_closed, &c, 0.5, 1.2, 36, 1, 0.0, &r);
     ftt_close("two Lorentzians: the skewed first peak (root of f')", x, 0.5 * (lo + hi), 1e-10,
               0.0);
     x = refine_on_grid(f_noisy, NULL, 2.9, 3.1, 41, 1, 1e-9, &r);

@@ -72,8 +72,8 @@ static ft_status f_exp(void *ctx, double x, double complex *out)
 }
 
 typedef struct nested {
-    ft__quad_ws *inner;
-    double x;
+    double x;           /* the outer abscissa */
+    ft__quad_ws *inner; /* the inner integral's workspace */
 } nested;
 
 static ft_status f_inner(void *ctx, double y, double complex *out)
@@ -126,7 +126,7 @@ static void test_adaptive(void)
     r[0] = 0.0;
     st = ft__quad_adaptive(&ws, f_exp, NULL, 1, e40, 2, &t2, r, &q);
     ftt_close("e^-x on [0, 40]", creal(r[0]), -expm1(-40.0), 1e-12, 0.0);
-    nested c = {&w2, 0.0};
+    nested c = {0.0, &w2};
     const ft__quad_target t3 = {.rtol = 1e-13};
     r[0] = 0.0;
     st = ft__quad_adaptive(&ws, f_outer, &c, 1, e01, 2, &t3, r, &q);
