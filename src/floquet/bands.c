@@ -2,6 +2,7 @@
  * model, pinned-pinned frequencies (docs/theory-bands.md). */
 #include "floqtrack/bands.h"
 
+#include <limits.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -155,24 +156,32 @@ static int push_edge(edge_list *e, double f)
     return 0;
 }
 
+/* The side of a band edge f lies on (ft__bisect): 1 where it passes as the bracket's lower end
+ * does (pa), 0 where not, -1 on a solver error (kept in st). */
+typedef struct edge_side {
+    ft_bands_plan *p;
+    int pa;
+    ft_status st;
+} edge_side;
+
+static int edge_side_at(void *ctx, double f)
+{
+    edge_side *c = ctx;
+    int nm;
+    c->st = n_propagating(c->p, f, &nm);
+    if (c->st != FT_OK)
+        return -1;
+    return (nm > 0) == c->pa;
+}
+
 /* Find every pass/stop transition in (a, b), given whether a and b pass. */
 static ft_status bisect_edges(ft_bands_plan *p, double a, int pa, double b, int pb, edge_list *e)
 {
     while (pa != pb) {
         double lo = a, hi = b;
-        while (hi - lo > p->req.edge_rel_tol * hi) {
-            const double mid = 0.5 * (lo + hi);
-            if (mid <= lo || mid >= hi)
-                break;
-            int nm;
-            ft_status st = n_propagating(p, mid, &nm);
-            if (st != FT_OK)
-                return st;
-            if ((nm > 0) == pa)
-                lo = mid;
-            else
-                hi = mid;
-        }
+        edge_side c = {p, pa, FT_OK};
+        if (ft__bisect(edge_side_at, &c, &lo, &hi, p->req.edge_rel_tol, INT_MAX) < 0)
+            return c.st;
         if (push_edge(e, 0.5 * (lo + hi)) != 0)
             return FT_ERR_NOMEM;
         /* continue past this edge: hi has the other state */

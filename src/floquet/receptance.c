@@ -11,6 +11,7 @@
 #include "floquet/span.h"
 #include "model/model_internal.h"
 #include "util/linalg.h"
+#include "util/util.h"
 
 struct ft_receptance_plan {
     ft_floquet *reg;        /* the regular cell: Bloch waves, closing impedances, and the
@@ -655,6 +656,24 @@ static ft_status closed_det(ft_receptance_plan *p, double f, double complex *det
     return FT_OK;
 }
 
+/* The side of a sign change of the closed determinant (ft__bisect): 1 where its sign is that of
+ * the bracket's lower end, 0 where not, -1 where it cannot be had (solver failure, or a
+ * passing band: not a localised mode). */
+typedef struct det_side {
+    ft_receptance_plan *p;
+    int negative;
+} det_side;
+
+static int det_side_at(void *ctx, double f)
+{
+    const det_side *c = ctx;
+    double complex det;
+    int passing;
+    if (closed_det(c->p, f, &det, &passing) != FT_OK || passing)
+        return -1;
+    return (creal(det) < 0.0) == c->negative;
+}
+
 ft_status ft_receptance_defect_modes(ft_receptance_plan *p, double f_lo, double f_hi,
                                      size_t n_scan, double *f_hz, size_t max, size_t *n)
 {
@@ -683,19 +702,9 @@ ft_status ft_receptance_defect_modes(ft_receptance_plan *p, double f_lo, double 
         }
         const double d = creal(det);
         if (have_prev && ((d < 0.0) != (dprev < 0.0))) {
-            double a = fprev, b = f, da = dprev;
-            for (int it = 0; it < 200 && b - a > 1e-10 * b; it++) {
-                const double m = 0.5 * (a + b);
-                double complex dm;
-                if (closed_det(p, m, &dm, &passing) != FT_OK || passing)
-                    break;
-                if ((creal(dm) < 0.0) == (da < 0.0)) {
-                    a = m;
-                    da = creal(dm);
-                } else {
-                    b = m;
-                }
-            }
+            double a = fprev, b = f;
+            det_side c = {p, dprev < 0.0};
+            ft__bisect(det_side_at, &c, &a, &b, 1e-10, 200); /* a failure keeps the bracket */
             /* a zero, not a pole: the determinant is small at the crossing */
             double complex dz;
             const double fz = 0.5 * (a + b);

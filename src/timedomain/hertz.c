@@ -59,6 +59,8 @@
 #include <gsl/gsl_mode.h>
 #include <gsl/gsl_sf_ellint.h>
 
+#include "util/util.h"
+
 #define SET_ERR(...) do { if (err && errlen) snprintf(err, errlen, __VA_ARGS__); } while (0)
 
 #define HERTZ_Q_MIN 1e-200
@@ -84,6 +86,12 @@ static double hertz_ratio(double q)
 static int radius_ok(double r, int zero_ok)
 {
     return isfinite(r) && (r > 0.0 || (zero_ok && r == 0.0));
+}
+
+/* ft__bisect's side of s = ln q: 1 while rho(e^s) exceeds the wanted ratio. */
+static int ratio_side(void *ctx, double s)
+{
+    return hertz_ratio(exp(s)) > *(const double *)ctx;
 }
 
 ft_status ft_hertz_constant(const ft_hertz_geometry *g, double *C_H, char *err, size_t errlen)
@@ -151,15 +159,8 @@ ft_status ft_hertz_constant(const ft_hertz_geometry *g, double *C_H, char *err, 
     } else {
         /* rho(exp(s)) - ratio: > 0 at lo, <= 0 at hi */
         double lo = log(HERTZ_Q_MIN), hi = 0.0;
-        for (int it = 0; it < 4000; it++) {
-            const double mid = 0.5 * (lo + hi);
-            if (mid <= lo || mid >= hi)
-                break;
-            if (hertz_ratio(exp(mid)) > ratio)
-                lo = mid;
-            else
-                hi = mid;
-        }
+        double want = ratio;
+        ft__bisect(ratio_side, &want, &lo, &hi, 0.0, 4000);
         const double s = 0.5 * (lo + hi);
         double K, D, Bq;
         hertz_functions(exp(s), &K, &D, &Bq);

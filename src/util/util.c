@@ -1,6 +1,7 @@
 /* Small helpers shared across the library's stages (src/util/util.h). */
 #include "util/util.h"
 
+#include <math.h>
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
@@ -41,6 +42,24 @@ void ft__sort_stable(void *base, size_t n, size_t size,
     for (size_t i = 1; i < n; i++)
         for (size_t j = i; j > 0 && before(p + j * size, p + (j - 1) * size, ctx); j--)
             swap_bytes(p + j * size, p + (j - 1) * size, size);
+}
+
+int ft__bisect(int (*side)(void *ctx, double x), void *ctx, double *lo, double *hi,
+               double rel_tol, int max_it)
+{
+    for (int it = 0; it < max_it && *hi - *lo > rel_tol * fabs(*hi); it++) {
+        const double mid = 0.5 * (*lo + *hi);
+        if (mid <= *lo || mid >= *hi)
+            break;
+        const int s = side(ctx, mid);
+        if (s < 0)
+            return s;
+        if (s)
+            *lo = mid;
+        else
+            *hi = mid;
+    }
+    return 0;
 }
 
 void *ft__realloc_keep(void *p, size_t bytes, int *bad)

@@ -20,6 +20,13 @@ double ft__now_seconds(void);
 void ft__sort_stable(void *base, size_t n, size_t size,
                      int (*before)(const void *a, const void *b, void *ctx), void *ctx);
 
+/* Bisection of a bracket [*lo, *hi] across which a predicate changes: side(x) is 1 on lo's side,
+ * 0 on hi's, or negative to stop (an error). The midpoint replaces the end of its side while
+ * hi - lo > rel_tol |hi|, the midpoint lies strictly between them and fewer than max_it steps
+ * were taken. Returns 0, or side's negative value (the bracket as far as it got). */
+int ft__bisect(int (*side)(void *ctx, double x), void *ctx, double *lo, double *hi,
+               double rel_tol, int max_it);
+
 /* realloc(p, bytes) that keeps p when it fails: the new block, or p with *bad set to 1 (so
  * that several arrays can grow before one check). */
 void *ft__realloc_keep(void *p, size_t bytes, int *bad);
