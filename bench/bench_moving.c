@@ -8,6 +8,28 @@
 #include "floqtrack/moving_load.h"
 #include "ft_test.h"
 
+/* Plan (its time into *t_plan) and execute one map; on failure the message and the plan
+ * destroyed (*plan NULL). */
+static ft_status map(const char *name, const char *what, const ft_rail *rail,
+                     const ft_spring *fnd, const ft_moving_request *rq,
+                     ft_moving_continuous_plan **plan, ft_moving_continuous_result *res,
+                     double *t_plan)
+{
+    *plan = NULL;
+    const double t0 = ftt_now();
+    ft_status st = ft_moving_continuous_plan_create(plan, rail, fnd, rq);
+    *t_plan = ftt_now() - t0;
+    if (st == FT_OK)
+        st = ft_moving_continuous_execute(*plan, res);
+    if (st != FT_OK) {
+        fprintf(stderr, "bench_moving: %s %s failed (%d): %s\n", name, what, (int)st,
+                ft_moving_continuous_errmsg(*plan));
+        ft_moving_continuous_plan_destroy(*plan);
+        *plan = NULL;
+    }
+    return st;
+}
+
 int main(void)
 {
     static const char *const names[] = {"Euler-Bernoulli", "Rayleigh", "Timoshenko"};
@@ -28,18 +50,10 @@ int main(void)
 
         /* region map (with boundaries and critical speeds) */
         rq.outputs = FT_MOVING_OUT_REGIONS | FT_MOVING_OUT_BOUNDARIES | FT_MOVING_OUT_CRITICAL;
-        double t0 = ftt_now();
-        ft_moving_continuous_plan *plan = NULL;
+        ft_moving_continuous_plan *plan;
         ft_moving_continuous_result res;
-        ft_status st = ft_moving_continuous_plan_create(&plan, &rail, &fnd, &rq);
-        double t_plan = ftt_now() - t0;
-        if (st == FT_OK) {
-            st = ft_moving_continuous_execute(plan, &res);
-        }
-        if (st != FT_OK) {
-            fprintf(stderr, "bench_moving: %s region map failed (%d): %s\n", names[b], (int)st,
-                    ft_moving_continuous_errmsg(plan));
-            ft_moving_continuous_plan_destroy(plan);
+        double t_plan;
+        if (map(names[b], "region map", &rail, &fnd, &rq, &plan, &res, &t_plan) != FT_OK) {
             rc = 1;
             continue;
         }
@@ -52,15 +66,7 @@ int main(void)
 
         /* damped response map */
         rq.outputs = FT_MOVING_OUT_RESPONSE;
-        plan = NULL;
-        st = ft_moving_continuous_plan_create(&plan, &rail, &fnd, &rq);
-        if (st == FT_OK) {
-            st = ft_moving_continuous_execute(plan, &res);
-        }
-        if (st != FT_OK) {
-            fprintf(stderr, "bench_moving: %s response map failed (%d): %s\n", names[b], (int)st,
-                    ft_moving_continuous_errmsg(plan));
-            ft_moving_continuous_plan_destroy(plan);
+        if (map(names[b], "response map", &rail, &fnd, &rq, &plan, &res, &t_plan) != FT_OK) {
             rc = 1;
             continue;
         }

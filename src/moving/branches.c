@@ -495,38 +495,38 @@ ft_status ft_moving_continuous_boundary_at_speed(const ft_rail *rail,
     return st;
 }
 
+/* The critical speeds (critical != 0, out an ft_moving_critical_speed array) or the cut-on
+ * frequencies (out an ft_moving_cut_on array) of a rail on a foundation: at most max written,
+ * the count in *n, FT_ERR_NUMERIC if there are more. */
+static ft_status continuous_list(const ft_rail *rail, const ft_spring *foundation, int critical,
+                                 void *out, size_t max, size_t *n)
+{
+    if (!n || (max > 0 && !out)) {
+        return FT_ERR_INVALID;
+    }
+    ft_mv_model model;
+    ft_mv_branches br;
+    ft_status st = undamped_branches(rail, foundation, &model, &br);
+    if (st != FT_OK) {
+        return st;
+    }
+    *n = critical ? ft_mv_critical_speeds(&model, &br, out, max)
+                  : ft_mv_cut_on(&model, &br, out, max);
+    return *n > max ? FT_ERR_NUMERIC : FT_OK;
+}
+
 ft_status ft_moving_continuous_critical_speeds(const ft_rail *rail,
                                                const ft_spring *foundation,
                                                ft_moving_critical_speed *speeds, size_t max,
                                                size_t *n)
 {
-    if (!n || (max > 0 && !speeds)) {
-        return FT_ERR_INVALID;
-    }
-    ft_mv_model model;
-    ft_mv_branches br;
-    ft_status st = undamped_branches(rail, foundation, &model, &br);
-    if (st != FT_OK) {
-        return st;
-    }
-    *n = ft_mv_critical_speeds(&model, &br, speeds, max);
-    return *n > max ? FT_ERR_NUMERIC : FT_OK;
+    return continuous_list(rail, foundation, 1, speeds, max, n);
 }
 
 ft_status ft_moving_continuous_cut_on(const ft_rail *rail, const ft_spring *foundation,
                                       ft_moving_cut_on *cut_on, size_t max, size_t *n)
 {
-    if (!n || (max > 0 && !cut_on)) {
-        return FT_ERR_INVALID;
-    }
-    ft_mv_model model;
-    ft_mv_branches br;
-    ft_status st = undamped_branches(rail, foundation, &model, &br);
-    if (st != FT_OK) {
-        return st;
-    }
-    *n = ft_mv_cut_on(&model, &br, cut_on, max);
-    return *n > max ? FT_ERR_NUMERIC : FT_OK;
+    return continuous_list(rail, foundation, 0, cut_on, max, n);
 }
 
 static const char *const critical_names[] = {

@@ -321,17 +321,17 @@ static ft_status number_dofs(ft_time_domain_plan *p, td_mesh *m)
     const size_t nn = p->n_nodes, nb = m->nb;
     tbody *tb = m->tb;
     int *rigid = calloc(nn, sizeof *rigid);
-    m->dw = malloc(nn * sizeof *m->dw);
-    m->dp = malloc(nn * sizeof *m->dp);
-    m->dz = malloc((nb ? nb : 1) * sizeof *m->dz);
-    m->dth = malloc((nb ? nb : 1) * sizeof *m->dth);
-    size_t *last = malloc((nb ? nb : 1) * sizeof *last);
-    size_t *order = malloc((nb ? nb : 1) * sizeof *order);
+    m->dw = malloc(2 * nn * sizeof *m->dw);
+    m->dz = malloc(2 * (nb ? nb : 1) * sizeof *m->dz);
+    size_t *last = malloc(2 * (nb ? nb : 1) * sizeof *last);
     ft_status st = FT_OK;
-    if (!rigid || !m->dw || !m->dp || !m->dz || !m->dth || !last || !order) {
+    if (!rigid || !m->dw || !m->dz || !last) {
         st = ft__td_fail(p, FT_ERR_NOMEM, "out of memory");
         goto out;
     }
+    m->dp = m->dw + nn;
+    m->dth = m->dz + (nb ? nb : 1);
+    size_t *order = last + (nb ? nb : 1);
     long *dw = m->dw, *dp = m->dp, *dz = m->dz, *dth = m->dth;
     for (size_t i = 0; i < nb; i++) {
         last[i] = 0;
@@ -371,7 +371,6 @@ static ft_status number_dofs(ft_time_domain_plan *p, td_mesh *m)
 out:
     free(rigid);
     free(last);
-    free(order);
     return st;
 }
 
@@ -417,9 +416,7 @@ ft_status ft__td_mesh_build(ft_time_domain_plan *p, td_mesh *m)
 void ft__td_mesh_free(td_mesh *m)
 {
     free(m->tb);
-    free(m->dw);
-    free(m->dp);
-    free(m->dz);
-    free(m->dth);
+    free(m->dw); /* and dp */
+    free(m->dz); /* and dth */
     memset(m, 0, sizeof *m);
 }

@@ -27,8 +27,8 @@ typedef struct tbody {
 typedef struct td_mesh {
     tbody *tb;          /* nb bodies on the track, the defects applied */
     size_t nb;
-    long *dw, *dp;      /* per node: the w and psi dofs (-1: w of a rigid support) */
-    long *dz, *dth;     /* per body: the sleeper heave and pitch dofs (-1: none) */
+    long *dw, *dp;      /* per node: the w and psi dofs (-1: w of a rigid support); one block */
+    long *dz, *dth;     /* per body: the sleeper heave and pitch dofs (-1: none); one block */
 } td_mesh;
 
 /* Everything up to the elements (the plan's f_max, dt, length, nodes, elements, dofs,

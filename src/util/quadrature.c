@@ -51,9 +51,7 @@ void ft__quad_ws_free(ft__quad_ws *ws)
 {
     if (!ws)
         return;
-    free(ws->a);
-    free(ws->b);
-    free(ws->err);
+    free(ws->pan);
     free(ws->res);
     free(ws->heap);
     free(ws->total);
@@ -69,9 +67,7 @@ static ft_status reserve(ft__quad_ws *ws, size_t n)
     while (cap < n)
         cap *= 2;
     int bad = 0;
-    ws->a = ft__realloc_keep(ws->a, cap * sizeof *ws->a, &bad);
-    ws->b = ft__realloc_keep(ws->b, cap * sizeof *ws->b, &bad);
-    ws->err = ft__realloc_keep(ws->err, cap * sizeof *ws->err, &bad);
+    ws->pan = ft__realloc_keep(ws->pan, cap * sizeof *ws->pan, &bad);
     ws->heap = ft__realloc_keep(ws->heap, cap * sizeof *ws->heap, &bad);
     ws->res = ft__realloc_keep(ws->res, cap * ws->nc_max * sizeof *ws->res, &bad);
     if (bad)
@@ -122,7 +118,7 @@ static void heap_up(ft__quad_ws *ws, size_t pos)
     size_t *hp = ws->heap;
     while (pos > 0) {
         const size_t par = (pos - 1) / 2;
-        if (ws->err[hp[par]] >= ws->err[hp[pos]])
+        if (ws->pan[hp[par]].err >= ws->pan[hp[pos]].err)
             break;
         const size_t t = hp[par];
         hp[par] = hp[pos];
@@ -137,9 +133,9 @@ static void heap_down(ft__quad_ws *ws, size_t n, size_t pos)
     for (;;) {
         const size_t l = 2 * pos + 1, r = l + 1;
         size_t big = pos;
-        if (l < n && ws->err[hp[l]] > ws->err[hp[big]])
+        if (l < n && ws->pan[hp[l]].err > ws->pan[hp[big]].err)
             big = l;
-        if (r < n && ws->err[hp[r]] > ws->err[hp[big]])
+        if (r < n && ws->pan[hp[r]].err > ws->pan[hp[big]].err)
             big = r;
         if (big == pos)
             break;
@@ -166,9 +162,9 @@ static ft_status first_pass(ft__quad_ws *ws, ft__quad_fn fn, void *ctx, size_t n
         ft_status st = gk15(ws, fn, ctx, nc, edges[p], edges[p + 1], ws->res + k * nc, &e);
         if (st != FT_OK)
             return st;
-        ws->a[k] = edges[p];
-        ws->b[k] = edges[p + 1];
-        ws->err[k] = e;
+        ws->pan[k].a = edges[p];
+        ws->pan[k].b = edges[p + 1];
+        ws->pan[k].err = e;
         for (size_t i = 0; i < nc; i++)
             ws->total[i] += ws->res[k * nc + i];
         *esum += e;
@@ -212,13 +208,13 @@ ft_status ft__quad_adaptive(ft__quad_ws *ws, ft__quad_fn fn, void *ctx, size_t n
         if (st != FT_OK)
             return st;
         const size_t i = ws->heap[0];
-        const double a = ws->a[i], b = ws->b[i];
+        const double a = ws->pan[i].a, b = ws->pan[i].b;
         const double mid = 0.5 * (a + b);
         if (!(mid > a && mid < b) || (b - a) <= 1e-13 * fmax(1.0, fabs(a) + fabs(b))) {
             /* cannot be split further: keep its error aside */
-            frozen += ws->err[i];
-            esum -= ws->err[i];
-            ws->err[i] = 0.0;
+            frozen += ws->pan[i].err;
+            esum -= ws->pan[i].err;
+            ws->pan[i].err = 0.0;
             heap_down(ws, n, 0);
             continue;
         }
@@ -226,7 +222,7 @@ ft_status ft__quad_adaptive(ft__quad_ws *ws, ft__quad_fn fn, void *ctx, size_t n
         double complex *rl = ws->res + i * nc, *rr = ws->res + n * nc;
         for (size_t c = 0; c < nc; c++)
             total[c] -= rl[c];
-        esum -= ws->err[i];
+        esum -= ws->pan[i].err;
         st = gk15(ws, fn, ctx, nc, a, mid, rl, &el);
         if (st != FT_OK)
             return st;
@@ -235,11 +231,11 @@ ft_status ft__quad_adaptive(ft__quad_ws *ws, ft__quad_fn fn, void *ctx, size_t n
             return st;
         for (size_t c = 0; c < nc; c++)
             total[c] += rl[c] + rr[c];
-        ws->b[i] = mid;
-        ws->err[i] = el;
-        ws->a[n] = mid;
-        ws->b[n] = b;
-        ws->err[n] = er;
+        ws->pan[i].b = mid;
+        ws->pan[i].err = el;
+        ws->pan[n].a = mid;
+        ws->pan[n].b = b;
+        ws->pan[n].err = er;
         esum += el + er;
         heap_down(ws, n, 0);
         ws->heap[n] = n;
@@ -248,7 +244,7 @@ ft_status ft__quad_adaptive(ft__quad_ws *ws, ft__quad_fn fn, void *ctx, size_t n
         if (++iter % QUAD_RESUM_EVERY == 0) { /* the running sum drifts by round-off */
             esum = 0.0;
             for (size_t j = 0; j < n; j++)
-                esum += ws->err[j];
+                esum += ws->pan[j].err;
         }
     }
     for (size_t c = 0; c < nc; c++)

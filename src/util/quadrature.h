@@ -18,10 +18,15 @@
  * than FT_OK stops the integration and is returned. */
 typedef ft_status (*ft__quad_fn)(void *ctx, double x, double complex *out);
 
+/* A panel: its ends and error estimate. */
+typedef struct ft__quad_panel {
+    double a, b, err;
+} ft__quad_panel;
+
 typedef struct ft__quad_ws {
     size_t nc_max;          /* components the buffers hold                                   */
     size_t cap;             /* panels the panel arrays hold (grown on demand)                 */
-    double *a, *b, *err;    /* panel ends and error estimates                                 */
+    ft__quad_panel *pan;
     double complex *res;    /* cap x nc_max: the K15 values of each panel                     */
     size_t *heap;           /* max-heap of panels by error estimate                           */
     double complex *total;  /* nc_max each: the running sum and the rule's scratch vectors    */
