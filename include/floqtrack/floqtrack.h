@@ -18,6 +18,7 @@
 #include "floqtrack/run.h"
 #include "floqtrack/optimise.h"
 #include "floqtrack/track.h"
+#include "floqtrack/crosscheck.h"
 
 
 const char *ft_version(void);

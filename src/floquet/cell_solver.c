@@ -11,6 +11,7 @@
 #include "floquet/floquet_internal.h"
 #include "floquet/span.h"
 #include "model/model_internal.h"
+#include "util/linalg.h"
 #include "util/util.h"
 
 /* Choose the cut: the middle of the largest gap between consecutive fasteners that no
@@ -85,38 +86,25 @@ static ft_status fail(ft_floquet *fq, ft_status st, const char *msg)
     return st;
 }
 
-ft_status ft_floquet_create(ft_floquet **out, const ft_cell *cell, const ft_floquet_options *opts)
+/* The nodes: both cut ends, every distinct fastener position and the requested points (cut
+ * coordinates), spans split where their waves grow by more than exp(KL_MAX) at rate (1/m, the
+ * fastest growth at f_max); the arrays sized by the node count. *gap: the free gap the cut is
+ * in. */
+static ft_status make_nodes(ft_floquet *fq, const ft_floquet_options *opts, double rate,
+                            double *gap)
 {
-    *out = NULL;
-    ft_floquet *fq = calloc(1, sizeof *fq);
-    if (!fq)
-        return FT_ERR_NOMEM;
-    ft_status st = ft_cell_validate(cell, fq->errmsg, sizeof fq->errmsg);
-    if (st != FT_OK) {
-        /* keep the message for the caller: return the object in its error state */
-        *out = fq;
-        return st;
-    }
-    st = ft_cell_copy(&fq->cell, cell);
-    if (st != FT_OK) {
-        free(fq);
-        return st;
-    }
-    *out = fq;
+    const ft_cell *cell = &fq->cell;
     const double P = cell->period;
-    const double f_max = (opts && opts->f_max_hz > 0.0) ? opts->f_max_hz : 1e4;
-
-    /* Nodes: both cut ends, every distinct fastener position and the requested points. */
     const size_t n_extra = opts ? opts->n_extra_x : 0;
     size_t nx = n_extra;
     for (size_t i = 0; i < cell->n_bodies; i++)
         nx += (size_t)cell->bodies[i].n_fasteners;
     fq->x_cut = 0.0;
-    double gap = P;
+    *gap = P;
     if (opts && opts->force_cut) {
         fq->x_cut = ft__wrap(opts->cut_x, P);
     } else if (nx > 0
-               && choose_cut(cell, n_extra ? opts->extra_x : NULL, n_extra, &fq->x_cut, &gap) != 0) {
+               && choose_cut(cell, n_extra ? opts->extra_x : NULL, n_extra, &fq->x_cut, gap) != 0) {
         return fail(fq, FT_ERR_INVALID, "no free rail section to cut the cell at");
     }
     double *fx = malloc((nx + 2) * sizeof *fx);
@@ -135,15 +123,11 @@ ft_status ft_floquet_create(ft_floquet **out, const ft_cell *cell, const ft_floq
     for (size_t i = 1; i < m; i++)
         if (fx[i] - fx[u - 1] > tol)
             fx[u++] = fx[i];
-    if (u > 1 && (fx[1] <= tol || P - fx[u - 1] <= tol))
+    if (u > 1 && (fx[1] <= tol || P - fx[u - 1] <= tol)) {
+        free(fx);
         return fail(fq, FT_ERR_INVALID, "the cell cut lies on a fastener");
+    }
     fx[u++] = P;
-    /* u nodes now: 0, fasteners..., P. Split spans whose waves grow by more than
-     * exp(KL_MAX) at f_max. */
-    ft__beam beam;
-    ft__beam_at(&beam, &cell->rail, cell->continuous ? &cell->foundation : NULL,
-                2.0 * M_PI * f_max, 0);
-    const double rate = ft__beam_max_rate(&beam);
     size_t total = 1;
     for (size_t i = 0; i + 1 < u; i++) {
         const double L = fx[i + 1] - fx[i];
@@ -169,8 +153,14 @@ ft_status ft_floquet_create(ft_floquet **out, const ft_cell *cell, const ft_floq
     }
     fq->node_x[k++] = P;
     free(fx);
+    return FT_OK;
+}
 
-    /* Distinct span lengths (per-frequency span matrices are computed once per length). */
+/* The distinct span lengths (per-frequency span matrices are computed once per length) and
+ * the support bodies on their nodes. */
+static ft_status place_bodies(ft_floquet *fq)
+{
+    const double P = fq->cell.period, tol = 1e-12 * P;
     for (size_t i = 0; i + 1 < fq->n_nodes; i++) {
         const double L = fq->node_x[i + 1] - fq->node_x[i];
         size_t j = 0;
@@ -180,9 +170,7 @@ ft_status ft_floquet_create(ft_floquet **out, const ft_cell *cell, const ft_floq
             fq->len[fq->n_len++] = L;
         fq->span_len[i] = j;
     }
-
-    /* Support bodies -> nodes. */
-    for (size_t i = 0; i < cell->n_bodies; i++) {
+    for (size_t i = 0; i < fq->cell.n_bodies; i++) {
         const ft_support_body *b = &fq->cell.bodies[i];
         fq_body *qb = &fq->body[fq->n_body++];
         qb->src = b;
@@ -201,8 +189,13 @@ ft_status ft_floquet_create(ft_floquet **out, const ft_cell *cell, const ft_floq
         qb->pitch = (qb->n_f == 2 && fabs(qb->arm[1] - qb->arm[0]) > tol
                      && b->support.kind != FT_SUPPORT_RIGID && b->support.has_ballast);
     }
+    return FT_OK;
+}
 
-    /* Degrees of freedom. */
+/* The degrees of freedom (interior, constrained, boundary), the half bandwidth of the interior
+ * system, whether the cell is a chain of nodes (see ft__floquet_bloch) and its wave count. */
+static void number_dofs(ft_floquet *fq, double rate)
+{
     size_t nint = 0;
     for (size_t i = 0; i < fq->n_nodes; i++) {
         for (int c = 0; c < 2; c++) {
@@ -235,7 +228,7 @@ ft_status ft_floquet_create(ft_floquet **out, const ft_cell *cell, const ft_floq
         }
     fq->kl = (int)(kl > 1 ? kl : 1);
     fq->chain = 1;
-    fq->long_cell = rate * P > 10.0;
+    fq->long_cell = rate * fq->cell.period > 10.0;
     for (size_t i = 0; i < fq->n_nodes; i++)
         if (fq->rigid[i])
             fq->chain = 0;
@@ -249,7 +242,12 @@ ft_status ft_floquet_create(ft_floquet **out, const ft_cell *cell, const ft_floq
     for (size_t i = 0; i < fq->n_nodes; i++)
         if (fq->rigid[i])
             fq->n_waves = 1;
+}
 
+/* The per-frequency work arrays. */
+static ft_status alloc_work(ft_floquet *fq)
+{
+    const size_t nint = fq->n_int;
     const size_t nkii = nint <= DENSE_MAX ? nint * nint : (size_t)(3 * fq->kl + 1) * nint;
     fq->Dlen = malloc(fq->n_len * 16 * sizeof *fq->Dlen);
     fq->Kii = malloc((nkii ? nkii : 1) * sizeof *fq->Kii);
@@ -259,8 +257,45 @@ ft_status ft_floquet_create(ft_floquet **out, const ft_cell *cell, const ft_floq
     fq->kii_scale = malloc((nint ? nint : 1) * sizeof *fq->kii_scale);
     if (!fq->Dlen || !fq->Kii || !fq->Kib || !fq->ipiv || !fq->coup || !fq->kii_scale)
         return fail(fq, FT_ERR_NOMEM, "out of memory");
+    return FT_OK;
+}
+
+ft_status ft_floquet_create(ft_floquet **out, const ft_cell *cell, const ft_floquet_options *opts)
+{
+    *out = NULL;
+    ft_floquet *fq = calloc(1, sizeof *fq);
+    if (!fq)
+        return FT_ERR_NOMEM;
+    ft_status st = ft_cell_validate(cell, fq->errmsg, sizeof fq->errmsg);
+    if (st != FT_OK) {
+        /* keep the message for the caller: return the object in its error state */
+        *out = fq;
+        return st;
+    }
+    st = ft_cell_copy(&fq->cell, cell);
+    if (st != FT_OK) {
+        free(fq);
+        return st;
+    }
+    *out = fq;
+    const double f_max = (opts && opts->f_max_hz > 0.0) ? opts->f_max_hz : 1e4;
+    ft__beam beam;
+    ft__beam_at(&beam, &cell->rail, cell->continuous ? &cell->foundation : NULL,
+                2.0 * M_PI * f_max, 0);
+    const double rate = ft__beam_max_rate(&beam);
+    double gap;
+    st = make_nodes(fq, opts, rate, &gap);
+    if (st == FT_OK)
+        st = place_bodies(fq);
+    if (st != FT_OK)
+        return st;
+    number_dofs(fq, rate);
+    st = alloc_work(fq);
+    if (st != FT_OK)
+        return st;
     /* A second cut, 0.29 of the free gap away from the first (poles of the two condensed
      * cells interlace), for the frequencies where this one is close to a pole. */
+    const size_t n_extra = opts ? opts->n_extra_x : 0;
     if (!(opts && opts->force_cut) && n_extra == 0 && !cell->continuous) {
         ft_floquet_options ao = {.f_max_hz = f_max, .force_cut = 1,
                                  .cut_x = fq->x_cut + 0.29 * gap};
@@ -368,58 +403,30 @@ static inline double complex det_log(const det_acc *d)
     return clog(d->m) + (double)d->e * M_LN2;
 }
 
-/* Dense complex LU with partial pivoting, column-major, solving for 4 right-hand sides. */
-/* pivot_ratio: the smallest |pivot| / (sum of |contributions| to its diagonal entry), a
- * measure of the cancellation that makes the matrix nearly singular. */
+/* The interior system K_II X = B (column-major, n <= DENSE_MAX) by the shared LU, with its
+ * determinant into det and pivot_ratio = the smallest |pivot| / (sum of |contributions| to its
+ * diagonal entry, scale), a measure of the cancellation that makes the matrix nearly
+ * singular. -1 if singular. */
 static int dense_solve(double complex *A, size_t n, double complex *B, size_t nrhs, det_acc *det,
                        double *scale, double *pivot_ratio)
 {
+    size_t piv[DENSE_MAX];
+    if (ft__zlu_factor(A, n, 1, n, piv) != 0)
+        return -1;
     double pmin = INFINITY;
     for (size_t k = 0; k < n; k++) {
-        size_t p = k;
-        double best = mag1(A[k * n + k]);
-        for (size_t i = k + 1; i < n; i++)
-            if (mag1(A[k * n + i]) > best) {
-                best = mag1(A[k * n + i]);
-                p = i;
-            }
-        if (best == 0.0 || !isfinite(best))
-            return -1;
-        if (p != k) {
+        if (piv[k] != k) {
             const double t = scale[k];
-            scale[k] = scale[p];
-            scale[p] = t;
+            scale[k] = scale[piv[k]];
+            scale[piv[k]] = t;
             det->m = -det->m;
-            for (size_t j = 0; j < n; j++) {
-                double complex t = A[j * n + k]; A[j * n + k] = A[j * n + p]; A[j * n + p] = t;
-            }
-            for (size_t j = 0; j < nrhs; j++) {
-                double complex t = B[j * n + k]; B[j * n + k] = B[j * n + p]; B[j * n + p] = t;
-            }
         }
-        const double complex piv = A[k * n + k];
-        const double complex rpiv = 1.0 / piv;
-
-        det_mul(det, piv);
+        const double complex u = A[k * n + k];
+        det_mul(det, u);
         if (scale[k] > 0.0)
-            pmin = fmin(pmin, best / scale[k]);
-        for (size_t i = k + 1; i < n; i++) {
-            const double complex l = A[k * n + i] * rpiv;
-            if (l == 0.0)
-                continue;
-            for (size_t j = k + 1; j < n; j++)
-                A[j * n + i] -= l * A[j * n + k];
-            for (size_t j = 0; j < nrhs; j++)
-                B[j * n + i] -= l * B[j * n + k];
-        }
+            pmin = fmin(pmin, ft__mag1(u) / scale[k]);
     }
-    for (size_t j = 0; j < nrhs; j++)
-        for (size_t ii = n; ii-- > 0;) {
-            double complex acc = B[j * n + ii];
-            for (size_t c = ii + 1; c < n; c++)
-                acc -= A[c * n + ii] * B[j * n + c];
-            B[j * n + ii] = acc / A[ii * n + ii]; /* n divisions per column: cheap */
-        }
+    ft__zlu_solve(A, n, 1, n, piv, B, nrhs, 1, n);
     *pivot_ratio = pmin;
     return 0;
 }

@@ -15,6 +15,7 @@
 
 #include "floqtrack/moving_periodic.h"
 #include "moving_internal.h"
+#include "util/extremum.h"
 #include "util/util.h"
 
 void ft_mv_branch(const ft_mv_model *model, int branch, double q, double *W, double *Wq)
@@ -55,6 +56,13 @@ static double f_slope(double q, void *ctx)
     return Wq;
 }
 
+/* f_slope for the extremum search (util/extremum.h): W'(q), which cannot fail. */
+static ft_status slope_value(void *ctx, double q, double *v)
+{
+    *v = f_slope(q, ctx);
+    return FT_OK;
+}
+
 static double f_intercept(double q, void *ctx)
 {
     branch_ctx *c = ctx;
@@ -69,6 +77,33 @@ static double f_speed_gap(double q, void *ctx)
     double W, Wq;
     ft_mv_branch(c->model, c->branch, q, &W, &Wq);
     return fabs(Wq) - c->s;
+}
+
+/* The orders of the sorted lists (ft__sort_stable): by q, by Omega, by speed. */
+static int break_before(const void *a, const void *b, void *ctx)
+{
+    (void)ctx;
+    return ((const ft_mv_break *)a)->q < ((const ft_mv_break *)b)->q;
+}
+
+static int point_before(const void *a, const void *b, void *ctx)
+{
+    (void)ctx;
+    return ((const ft_moving_boundary_point *)a)->Omega
+           < ((const ft_moving_boundary_point *)b)->Omega;
+}
+
+static int critical_before(const void *a, const void *b, void *ctx)
+{
+    (void)ctx;
+    return ((const ft_moving_critical_speed *)a)->speed_m_s
+           < ((const ft_moving_critical_speed *)b)->speed_m_s;
+}
+
+static int cut_on_before(const void *a, const void *b, void *ctx)
+{
+    (void)ctx;
+    return ((const ft_moving_cut_on *)a)->Omega < ((const ft_moving_cut_on *)b)->Omega;
 }
 
 static int add_break(ft_mv_branches *br, int b, double q, int type, int dir)
@@ -138,8 +173,10 @@ ft_status ft_mv_branches_analyse(const ft_mv_model *model, double q_max, ft_mv_b
                 double tol = 1e-12 * fabs(sp);
                 if (((d1 > 0.0 && d2 < 0.0) || (d1 < 0.0 && d2 > 0.0)) && fabs(d1) > tol &&
                     fabs(d2) > tol) {
-                    double qe = ft_mv_golden(f_slope, &ctx, qpp, q, d1 > 0.0 ? 1.0 : -1.0,
-                                             1e-12);
+                    const ft__extremum_opts eo = {.sign = d1 > 0.0 ? 1 : -1, .rel_tol = 1e-12};
+                    ft__extremum_result er;
+                    ft__extremum(slope_value, &ctx, qpp, q, qp, sp, &eo, &er);
+                    const double qe = er.x;
                     if (add_break(br, b, qe, FT_MV_BREAK_VEXT, d1 > 0.0 ? 1 : -1) != 0) {
                         return FT_ERR_NUMERIC;
                     }
@@ -154,17 +191,8 @@ ft_status ft_mv_branches_analyse(const ft_mv_model *model, double q_max, ft_mv_b
         if (add_break(br, b, q_max, FT_MV_BREAK_END, 0) != 0) {
             return FT_ERR_NUMERIC;
         }
-        /* insertion sort by q */
-        ft_mv_break *k = br->breaks[b];
-        for (size_t i = 1; i < br->n_breaks[b]; i++) {
-            ft_mv_break v = k[i];
-            size_t j = i;
-            while (j > 0 && k[j - 1].q > v.q) {
-                k[j] = k[j - 1];
-                j--;
-            }
-            k[j] = v;
-        }
+        ft__sort_stable(br->breaks[b], br->n_breaks[b], sizeof br->breaks[b][0], break_before,
+                        NULL);
     }
     return FT_OK;
 }
@@ -325,16 +353,7 @@ ft_status ft_mv_boundary_at_s(const ft_mv_model *model, const ft_mv_branches *br
             found[nf++] = p;
         }
     }
-    /* sort by Omega */
-    for (size_t i = 1; i < nf; i++) {
-        ft_moving_boundary_point v = found[i];
-        size_t j = i;
-        while (j > 0 && found[j - 1].Omega > v.Omega) {
-            found[j] = found[j - 1];
-            j--;
-        }
-        found[j] = v;
-    }
+    ft__sort_stable(found, nf, sizeof *found, point_before, NULL);
     for (size_t i = 0; i < nf && i < max; i++) {
         pts[i] = found[i];
     }
@@ -384,15 +403,7 @@ size_t ft_mv_critical_speeds(const ft_mv_model *model, const ft_mv_branches *br,
         c->speed_m_s = s * model->s_unit;
         c->khat = 0.0;
     }
-    for (size_t i = 1; i < n; i++) {
-        ft_moving_critical_speed v = all[i];
-        size_t j = i;
-        while (j > 0 && all[j - 1].speed_m_s > v.speed_m_s) {
-            all[j] = all[j - 1];
-            j--;
-        }
-        all[j] = v;
-    }
+    ft__sort_stable(all, n, sizeof *all, critical_before, NULL);
     for (size_t i = 0; i < n && i < max; i++) {
         out[i] = all[i];
     }
@@ -428,15 +439,7 @@ size_t ft_mv_cut_on(const ft_mv_model *model, const ft_mv_branches *br, ft_movin
             }
         }
     }
-    for (size_t i = 1; i < n; i++) {
-        ft_moving_cut_on v = all[i];
-        size_t j = i;
-        while (j > 0 && all[j - 1].Omega > v.Omega) {
-            all[j] = all[j - 1];
-            j--;
-        }
-        all[j] = v;
-    }
+    ft__sort_stable(all, n, sizeof *all, cut_on_before, NULL);
     for (size_t i = 0; i < n && i < max; i++) {
         out[i] = all[i];
     }
@@ -492,38 +495,38 @@ ft_status ft_moving_continuous_boundary_at_speed(const ft_rail *rail,
     return st;
 }
 
+/* The critical speeds (critical != 0, out an ft_moving_critical_speed array) or the cut-on
+ * frequencies (out an ft_moving_cut_on array) of a rail on a foundation: at most max written,
+ * the count in *n, FT_ERR_NUMERIC if there are more. */
+static ft_status continuous_list(const ft_rail *rail, const ft_spring *foundation, int critical,
+                                 void *out, size_t max, size_t *n)
+{
+    if (!n || (max > 0 && !out)) {
+        return FT_ERR_INVALID;
+    }
+    ft_mv_model model;
+    ft_mv_branches br;
+    ft_status st = undamped_branches(rail, foundation, &model, &br);
+    if (st != FT_OK) {
+        return st;
+    }
+    *n = critical ? ft_mv_critical_speeds(&model, &br, out, max)
+                  : ft_mv_cut_on(&model, &br, out, max);
+    return *n > max ? FT_ERR_NUMERIC : FT_OK;
+}
+
 ft_status ft_moving_continuous_critical_speeds(const ft_rail *rail,
                                                const ft_spring *foundation,
                                                ft_moving_critical_speed *speeds, size_t max,
                                                size_t *n)
 {
-    if (!n || (max > 0 && !speeds)) {
-        return FT_ERR_INVALID;
-    }
-    ft_mv_model model;
-    ft_mv_branches br;
-    ft_status st = undamped_branches(rail, foundation, &model, &br);
-    if (st != FT_OK) {
-        return st;
-    }
-    *n = ft_mv_critical_speeds(&model, &br, speeds, max);
-    return *n > max ? FT_ERR_NUMERIC : FT_OK;
+    return continuous_list(rail, foundation, 1, speeds, max, n);
 }
 
 ft_status ft_moving_continuous_cut_on(const ft_rail *rail, const ft_spring *foundation,
                                       ft_moving_cut_on *cut_on, size_t max, size_t *n)
 {
-    if (!n || (max > 0 && !cut_on)) {
-        return FT_ERR_INVALID;
-    }
-    ft_mv_model model;
-    ft_mv_branches br;
-    ft_status st = undamped_branches(rail, foundation, &model, &br);
-    if (st != FT_OK) {
-        return st;
-    }
-    *n = ft_mv_cut_on(&model, &br, cut_on, max);
-    return *n > max ? FT_ERR_NUMERIC : FT_OK;
+    return continuous_list(rail, foundation, 0, cut_on, max, n);
 }
 
 static const char *const critical_names[] = {

@@ -1,2 +1,5 @@
-# src/util: small helpers shared by every stage (qsort comparator, string copy, clock).
-ft_sources += files('util.c', 'error.c')
+# src/util: helpers shared by every stage: qsort comparator, stable insertion sort, growing
+# arrays, string copy, clock (util.c); the thread's error channel (error.c); dense
+# complex LU and real Cholesky (linalg.c); adaptive vector Gauss-Kronrod quadrature
+# (quadrature.c); Brent's extremum search (extremum.c).
+ft_sources += files('util.c', 'error.c', 'linalg.c', 'quadrature.c', 'extremum.c')

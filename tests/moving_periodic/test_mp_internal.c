@@ -1,9 +1,5 @@
 /* tests/moving_periodic — the module's building blocks and its API contract.
  *
- * - Gauss-Kronrod 7/15 constants: K15 integrates x^d on [-1, 1] exactly for d <= 22 and G7
- *   for d <= 13 (to 4e-16); both must fail one degree above (K15 at d = 24: 5.7e-9, G7 at
- *   d = 14: 1.9e-4; asserted > 1e-12, far above round-off), so the check can tell a wrong
- *   constant.
  * - Lattice sums G''(delta) = (1/P) sum_{m not in E} H(k_m) e^{-i k_m delta}: the automatic
  *   choice against the plain harmonic sum (2 x 10^4 harmonics: its truncation error is
  *   ~1/(3 EI (2 pi 2e4 / P)^3) ~ 1e-23 m/N, negligible) for an Euler-Bernoulli rail over
@@ -18,9 +14,9 @@
  *   plan_create refuses the same requests and leaves *plan NULL.
  * - execute and eval agree bit for bit; the result layout (speed-major points, harmonics,
  *   histories, exact values) is as documented.
- * - Resonances: the pinned-pinned speeds V = P |f_pp - f| / n in the grid's range, ascending,
+ * - Resonances (and the names of their kinds): the pinned-pinned speeds V = P |f_pp - f| / n in the grid's range, ascending,
  *   with the sign of the comb order; a speed peak found by execute over 100..800 m/s, refined
- *   by golden section inside its bracket and not below the grid maximum.
+ *   by Brent's method inside its bracket and not below the grid maximum.
  */
 #include "mptest.h"
 
@@ -28,45 +24,6 @@
 #include <gsl/gsl_integration.h>
 
 #include "moving/periodic.h"
-
-static double powi(double x, int d)
-{
-    double r = 1.0;
-    for (int i = 0; i < d; i++)
-        r *= x;
-    return r;
-}
-
-static void test_gk(void)
-{
-    const double *xk, *wk, *wg;
-    ft__mp_gk15(&xk, &wk, &wg);
-    double worst_k = 0.0, worst_g = 0.0;
-    double fail_k = 0.0, fail_g = 0.0;
-    for (int d = 0; d <= 24; d++) {
-        double K = wk[7] * powi(xk[7], d), G = wg[3] * powi(xk[7], d);
-        for (int j = 0; j < 7; j++) {
-            const double v = powi(xk[j], d) + powi(-xk[j], d);
-            K += wk[j] * v;
-            if (j & 1)
-                G += wg[j / 2] * v;
-        }
-        const double exact = d % 2 ? 0.0 : 2.0 / (d + 1);
-        if (d <= 22)
-            worst_k = fmax(worst_k, fabs(K - exact));
-        if (d == 24)
-            fail_k = fabs(K - exact);
-        if (d <= 13)
-            worst_g = fmax(worst_g, fabs(G - exact));
-        if (d == 14)
-            fail_g = fabs(G - exact);
-    }
-    ftt_le("K15 exact for x^d, d <= 22", worst_k, 4e-16);
-    ftt_le("G7 exact for x^d, d <= 13", worst_g, 4e-16);
-    ftt_check(fail_k > 1e-12 && fail_g > 1e-12,
-              "one degree more is not integrated exactly (K15 d 24: %.2g, G7 d 14: %.2g)",
-              fail_k, fail_g);
-}
 
 static void test_lattice(void)
 {
@@ -344,6 +301,14 @@ static void test_resonances(void)
     ftt_check(npk == 1 && npp == 6 && ncont == 1,
               "resonance list: %zu speed peak, %zu pinned-pinned speeds (orders 1..6 in range), "
               "%zu continuous critical speed", npk, npp, ncont);
+    ftt_check(!strcmp(ft_moving_periodic_resonance_kind_name(FT_MP_RES_SPEED_PEAK), "speed_peak")
+                  && !strcmp(ft_moving_periodic_resonance_kind_name(FT_MP_RES_PINNED_PINNED),
+                             "pinned_pinned")
+                  && !strcmp(ft_moving_periodic_resonance_kind_name(FT_MP_RES_CONTINUOUS),
+                             "continuous")
+                  && !ft_moving_periodic_resonance_kind_name(
+                         (ft_moving_periodic_resonance_kind)3),
+              "resonance kind names (the table's kind column)");
     ft_moving_periodic_result_free(&res);
     ft_moving_periodic_plan_destroy(p);
     ft_cell_free(&c);
@@ -351,7 +316,6 @@ static void test_resonances(void)
 
 int main(void)
 {
-    test_gk();
     test_lattice();
     test_tail();
     test_validation();

@@ -1,5 +1,5 @@
-/* The crosscheck analysis's result table (time_domain.h: ft_crosscheck_table). */
-#include "floqtrack/time_domain.h"
+/* The crosscheck analysis's result table (crosscheck.h: ft_crosscheck_table). */
+#include "floqtrack/crosscheck.h"
 
 ft_status ft_crosscheck_table(const ft_crosscheck_result *r, ft_table **t)
 {
