@@ -144,6 +144,11 @@ ft_status ft_cell_validate(const ft_cell *cell, char *err, size_t errlen);
  * cell boundary), sorted ascending. Returns their number (at most max_spans written). */
 size_t ft_cell_span_lengths(const ft_cell *cell, double *spans, size_t max_spans);
 
+/* The longest distance between consecutive rail fasteners (m); 0 without spans (a continuous
+ * foundation). Unlike ft_cell_span_lengths it needs no buffer: a supercell of any number of
+ * distinct spans gives its longest. */
+double ft_cell_longest_span(const ft_cell *cell);
+
 /* The continuous foundation (N/m^2) a cell stands for: its own for a continuous layout
  * (returns 0), else the supports smeared over the period (returns 1): the static dynamic
  * stiffness of every elastic support chain per metre of track, with the loss factor of its

@@ -146,9 +146,10 @@ double ft_en15461_decay(const double *x, const double *a2, size_t n);
 /* The EN 15461 decay rate (dB/m) in the one-third octave bands of centres fc[0..n) (Hz):
  * |A_n|^2 at the 29 positions averaged over 32 frequencies evenly spread in each band
  * [fc 10^-0.05, fc 10^0.05], the excitation tdr_load_offset from a support (m; < 0: mid-span),
- * the regular track. The message of a failure is in ft_errmsg(). */
+ * the regular track; f_max_hz the highest frequency the receptance plan serves (0: the top
+ * band's upper edge). The message of a failure is in ft_errmsg(). */
 ft_status ft_en15461_bands(const ft_cell *cell, double tdr_load_offset, const double *fc,
-                           size_t n, double *db_per_m);
+                           size_t n, double f_max_hz, double *db_per_m);
 
 ft_status ft_receptance_analyse(const ft_cell *cell, const ft_receptance_request *req,
                                 ft_receptance_result *result, char *err, size_t errlen);

@@ -387,6 +387,21 @@ size_t ft_cell_span_lengths(const ft_cell *cell, double *spans, size_t max_spans
     return out;
 }
 
+double ft_cell_longest_span(const ft_cell *cell)
+{
+    if (cell->continuous || cell->n_bodies == 0)
+        return 0.0;
+    size_t nx = 1;
+    for (size_t i = 0; i < cell->n_bodies; i++)
+        nx += (size_t)cell->bodies[i].n_fasteners;
+    double *spans = malloc(nx * sizeof *spans);
+    /* every distinct span fits: there are at most as many as fasteners */
+    const size_t ns = spans ? ft_cell_span_lengths(cell, spans, nx) : 0;
+    const double longest = ns ? spans[ns - 1] : 0.0;
+    free(spans);
+    return longest;
+}
+
 double ft_pinned_pinned_hz(const ft_rail *rail, double span, int n)
 {
     const double k = n * M_PI / span;

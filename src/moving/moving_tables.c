@@ -61,7 +61,6 @@ static ft_status check_converged(const ft_moving_periodic_point *q, const char *
 
 static ft_status periodic_rows(const ft_moving_analysis *a, ft_table **t)
 {
-    static const char *const kinds[] = {"speed_peak", "pinned_pinned", "continuous"};
     const ft_moving_periodic_result *r = &a->periodic;
     ft_status st = FT_OK;
     for (size_t i = 0; st == FT_OK && i < r->n_speeds * r->n_freq; i++) {
@@ -77,7 +76,8 @@ static ft_status periodic_rows(const ft_moving_analysis *a, ft_table **t)
         const double dv[] = {0, q->speed_m_s, ft_speed_kmh(q->speed_m_s), 0, q->track_f_hz,
                              q->abs_max_m};
         const long iv[] = {0, 0, 0, q->order, 0, 0};
-        const char *const sv[] = {kinds[q->kind], NULL, NULL, NULL, NULL, NULL};
+        const char *const sv[] = {ft_moving_periodic_resonance_kind_name(q->kind), NULL, NULL, NULL,
+                                  NULL, NULL};
         st = ft_table_add_row(t[FT_MOVING_TABLE_PERIODIC_RESONANCES], dv, iv, sv);
     }
     return st;

@@ -33,8 +33,13 @@ ft_status ft_moving_periodic_pinned_pinned_speeds(const ft_cell *cell, double f_
     *n = 0;
     if (!cell || cell->continuous || cell->n_bodies == 0)
         return FT_OK;
-    double spans[64];
-    const size_t ns = ft_cell_span_lengths(cell, spans, 64);
+    size_t nx = 1;
+    for (size_t i = 0; i < cell->n_bodies; i++)
+        nx += (size_t)cell->bodies[i].n_fasteners;
+    double *spans = malloc(nx * sizeof *spans); /* every distinct span (at most one a fastener) */
+    if (!spans)
+        return FT_ERR_NOMEM;
+    const size_t ns = ft_cell_span_lengths(cell, spans, nx);
     size_t cnt = 0;
     ft_status st = FT_OK;
     for (size_t i = 0; i < ns; i++) {
@@ -60,6 +65,7 @@ ft_status ft_moving_periodic_pinned_pinned_speeds(const ft_cell *cell, double f_
             cnt++;
         }
     }
+    free(spans);
     *n = cnt;
     if (out) {
         /* ascending speed (what was written) */

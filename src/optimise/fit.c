@@ -55,7 +55,7 @@ static ft_status model_values(ft__point *p, const ft_measured *d, double complex
         double *dr = malloc(d->n * sizeof *dr);
         if (!dr)
             return ft__fail(FT_ERR_NOMEM, "fit: out of memory");
-        st = ft_en15461_bands(cell, -1.0, d->f_hz, d->n, dr);
+        st = ft_en15461_bands(cell, -1.0, d->f_hz, d->n, 0.0, dr);
         for (size_t k = 0; st == FT_OK && k < d->n; k++)
             out[k] = dr[k];
         free(dr);

@@ -190,7 +190,7 @@ static ft_status decay_rate_bands(const ft_cell *cell, double f_lo, double f_hi,
     if (n == 0)
         return ft__fail(FT_ERR_INVALID, "decay rate: no one-third octave band from %g to %g Hz",
                         f_lo, f_hi);
-    const ft_status st = ft_en15461_bands(cell, -1.0, fc, n, dr);
+    const ft_status st = ft_en15461_bands(cell, -1.0, fc, n, 0.0, dr);
     if (st != FT_OK)
         return st;
     double sum = 0.0;

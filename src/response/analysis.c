@@ -159,9 +159,8 @@ static ft_status resonances(const ft_cell *cell, const ft_receptance_request *re
     double complex *work = malloc(r->n_load * r->n_load * sizeof *work);
     if (!work)
         return FT_ERR_NOMEM;
-    double spans[8];
-    const size_t ns = ft_cell_span_lengths(cell, spans, 8);
-    const double fpp = ns ? ft_pinned_pinned_hz(&cell->rail, spans[ns - 1], 1) : 0.0;
+    const double longest = ft_cell_longest_span(cell);
+    const double fpp = longest > 0.0 ? ft_pinned_pinned_hz(&cell->rail, longest, 1) : 0.0;
     ft_status st = FT_OK;
     for (size_t l = 0; l < r->n_load && st == FT_OK; l++) {
         const ft_position_kind kind = req->load_at[l].kind;
@@ -263,25 +262,12 @@ static ft_status decay_rates(const ft_cell *cell, const ft_receptance_request *r
             st = FT_ERR_NOMEM;
             goto out;
         }
-        for (int k = kmin; k <= kmax; k++) {
-            const double fc = 1000.0 * pow(10.0, k / 10.0);
-            const double lo = fc * pow(10.0, -0.05), hi = fc * pow(10.0, 0.05);
-            double acc[N_EN15461] = {0};
-            enum { NSUB = 32 };
-            for (int s = 0; s < NSUB; s++) {
-                const double f = lo + (hi - lo) * (s + 0.5) / NSUB;
-                st = ft_receptance_eval(plan, 2.0 * M_PI * f, 0, alpha);
-                if (st != FT_OK) {
-                    SET_ERR("decay rate: %s", ft_receptance_errmsg(plan));
-                    goto out;
-                }
-                for (size_t i = 0; i < N_EN15461; i++)
-                    acc[i] += creal(alpha[i]) * creal(alpha[i]) + cimag(alpha[i]) * cimag(alpha[i]);
-            }
-            r->third_f_hz[r->n_third] = fc;
-            r->third_db_per_m[r->n_third] = ft_en15461_decay(x, acc, N_EN15461);
-            r->n_third++;
-        }
+        for (int k = kmin; k <= kmax; k++)
+            r->third_f_hz[r->n_third++] = 1000.0 * pow(10.0, k / 10.0);
+        st = ft_en15461_bands(cell, req->tdr_load_offset, r->third_f_hz, r->n_third, req->f_max,
+                              r->third_db_per_m);
+        if (st != FT_OK)
+            SET_ERR("%s", ft_errmsg());
     }
 out:
     ft_receptance_plan_destroy(plan);

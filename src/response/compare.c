@@ -56,11 +56,10 @@ ft_status ft_layout_metrics_compute(const ft_cell *cell, ft_layout_metrics *m, c
                 m->decay_db_per_m[b] = r->third_db_per_m[i];
     }
 
-    double spans[16];
-    const size_t ns = ft_cell_span_lengths(cell, spans, 16);
-    if (ns == 0)
+    const double longest = ft_cell_longest_span(cell);
+    if (!(longest > 0.0))
         return FT_OK;
-    m->pp1_hz = ft_pinned_pinned_hz(&cell->rail, spans[ns - 1], 1);
+    m->pp1_hz = ft_pinned_pinned_hz(&cell->rail, longest, 1);
     for (size_t i = 0; i < r->n_resonances; i++)
         if (strcmp(r->resonances[i].name, "pinned-pinned-peak") == 0)
             m->pp_peak_hz = r->resonances[i].f_hz;

@@ -6,7 +6,7 @@
 #include "util/error.h"
 
 ft_status ft_en15461_bands(const ft_cell *cell, double tdr_load_offset, const double *fc,
-                           size_t n, double *db_per_m)
+                           size_t n, double f_max_hz, double *db_per_m)
 {
     const double *spacings;
     const size_t np = ft_en15461_positions(&spacings);
@@ -29,7 +29,8 @@ ft_status ft_en15461_bands(const ft_cell *cell, double tdr_load_offset, const do
     for (size_t i = 0; i < np; i++)
         x[i] = x0 + spacings[i] * d;
     ft_receptance_plan *plan = NULL;
-    ft_status st = ft_receptance_plan_create(&plan, cell, &x0, 1, x, np, f_top);
+    ft_status st = ft_receptance_plan_create(&plan, cell, &x0, 1, x, np,
+                                             f_max_hz > 0.0 ? f_max_hz : f_top);
     if (st != FT_OK) {
         ft__fail(st, "decay rate: %s", plan ? ft_receptance_errmsg(plan) : ft_status_string(st));
         ft_receptance_plan_destroy(plan);

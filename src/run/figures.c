@@ -215,16 +215,8 @@ static void band_label(double fc, char *buf, size_t len)
 /* The first pinned-pinned frequency of the longest span (NaN without spans). */
 static double pinned_pinned_hz(const ft_cell *cell)
 {
-    if (cell->continuous)
-        return NAN;
-    size_t n = 1;
-    for (size_t i = 0; i < cell->n_bodies; i++)
-        n += (size_t)cell->bodies[i].n_fasteners;
-    double *spans = malloc(n * sizeof *spans);
-    const size_t ns = spans ? ft_cell_span_lengths(cell, spans, n) : 0;
-    const double f = ns > 0 && ns <= n ? ft_pinned_pinned_hz(&cell->rail, spans[ns - 1], 1) : NAN;
-    free(spans);
-    return f;
+    const double longest = ft_cell_longest_span(cell);
+    return longest > 0.0 ? ft_pinned_pinned_hz(&cell->rail, longest, 1) : NAN;
 }
 
 ft_status ft__figures_track(ft_run *run, const ft_cell *cell)

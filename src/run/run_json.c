@@ -34,7 +34,7 @@ struct json_object *ft__json_bands(const ft_bands_result *r)
     struct json_object *bands = json_object_new_array();
     for (size_t i = 0; i < r->n_bands; i++) {
         struct json_object *b = json_object_new_object();
-        put_str(b, "kind", r->bands[i].kind == FT_BAND_PASS ? "pass" : "stop");
+        put_str(b, "kind", ft_band_kind_name(r->bands[i].kind));
         put(b, "f_lo_hz", r->bands[i].f_lo_hz);
         put(b, "f_hi_hz", r->bands[i].f_hi_hz);
         put_int(b, "n_propagating", (size_t)r->bands[i].n_propagating);

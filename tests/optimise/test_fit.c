@@ -185,7 +185,7 @@ static void decay_rate(void)
                      diag.message))
         return;
     const int built = ft_study_build_cell(&set.cases[0].study, &cell, err, sizeof err) == FT_OK;
-    const int ok = built && ft_en15461_bands(&cell, -1.0, fc, 10, dr) == FT_OK;
+    const int ok = built && ft_en15461_bands(&cell, -1.0, fc, 10, 0.0, dr) == FT_OK;
     if (built)
         ft_cell_free(&cell);
     ft_study_set_free(&set);
