@@ -15,6 +15,10 @@ lapack_dep = dependency('lapack')
 gsl_dep = dependency('gsl')
 
 add_project_arguments('-D_XOPEN_SOURCE=700', language : 'c')
+# The same floating-point results on every processor: never fuse a multiply and an add (also
+# in the x86-64-v3 clones of the time-domain kernels); ISO C mode has it off already, this
+# keeps it so whatever the mode (NLopt's DISABLE_FP_CONTRACT for the same reason).
+add_project_arguments('-ffp-contract=off', language : 'c')
 # Complex division with range reduction but without the C99 Annex G NaN/inf recovery calls:
 # the solver never divides by infinities, and the libgcc fallback dominated its profile.
 add_project_arguments(cc.get_supported_arguments('-fcx-fortran-rules'), language : 'c')
@@ -38,6 +42,9 @@ libfloqtrack = both_libraries('floqtrack', ft_sources,
   dependencies : ft_deps,
   version : meson.project_version(),
   soversion : meson.project_version().split('.')[0],
+  gnu_symbol_visibility : 'hidden',
+  link_args : ['-Wl,--version-script=' + meson.current_source_dir() / 'src' / 'floqtrack.map'],
+  link_depends : files('src/floqtrack.map'),
   install : true)
 
 floqtrack_dep = declare_dependency(link_with : libfloqtrack.get_static_lib(),

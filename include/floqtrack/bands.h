@@ -8,7 +8,6 @@
 #ifndef FLOQTRACK_BANDS_H
 #define FLOQTRACK_BANDS_H
 
-#include <complex.h>
 #include <stddef.h>
 
 #include "floqtrack/model.h"
@@ -18,6 +17,8 @@
 #ifdef __cplusplus
 extern "C" {
 #endif
+
+FT_API_BEGIN
 
 typedef struct ft_bands_request {
     double f_min;            /* Hz, > 0                                                      */
@@ -57,7 +58,7 @@ typedef struct ft_bands_result {
     size_t n_freq;
     size_t n_waves;          /* waves per frequency                                          */
     double *f_hz;            /* n_freq                                                       */
-    double complex *mu;      /* n_freq * n_waves, row-major, least attenuated wave first      */
+    ft_complex *mu;      /* n_freq * n_waves, row-major, least attenuated wave first      */
     double *decay_db_per_m;  /* n_freq * n_waves: -20 log10(e) Re(mu) / period               */
     size_t n_bands;
     ft_band *bands;          /* consecutive bands covering [f_min, f_max]                    */
@@ -88,6 +89,8 @@ const ft_band *ft_bands_first_stop(const ft_bands_result *result);
 
 /* The frequency grid a request describes (n written to *n; caller frees). */
 ft_status ft_bands_grid(const ft_bands_request *request, double **f_hz, size_t *n);
+
+FT_API_END
 
 #ifdef __cplusplus
 }

@@ -16,6 +16,8 @@
 extern "C" {
 #endif
 
+FT_API_BEGIN
+
 /* The time domain against the frequency domain on the same cell (docs/theory-time-domain.md,
  * "Cross-checks"):
  * (a) the steady-state amplitude and phase of a stationary harmonic force against the exact
@@ -91,6 +93,8 @@ void ft_crosscheck_result_free(ft_crosscheck_result *result);
 /* crosscheck.csv (check,position,f_hz,speed_kmh,frequency_domain,time_domain,rel_diff), one row
  * per ft_crosscheck_row. The caller destroys the table; on failure *table is NULL. */
 ft_status ft_crosscheck_table(const ft_crosscheck_result *result, ft_table **table);
+
+FT_API_END
 
 #ifdef __cplusplus
 }

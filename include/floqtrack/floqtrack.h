@@ -20,7 +20,17 @@
 #include "floqtrack/track.h"
 #include "floqtrack/crosscheck.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
 
+FT_API_BEGIN
+/* The library's version text, as FLOQTRACK_VERSION when it was built. */
 const char *ft_version(void);
+FT_API_END
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

@@ -14,7 +14,6 @@
 #ifndef FLOQTRACK_FLOQUET_H
 #define FLOQTRACK_FLOQUET_H
 
-#include <complex.h>
 #include <stddef.h>
 
 #include "floqtrack/model.h"
@@ -23,6 +22,8 @@
 #ifdef __cplusplus
 extern "C" {
 #endif
+
+FT_API_BEGIN
 
 typedef struct ft_floquet ft_floquet;
 
@@ -36,8 +37,8 @@ typedef struct ft_floquet_options {
 
 /* One Bloch wave decaying (or, undamped, carrying energy) towards +x. */
 typedef struct ft_bloch_wave {
-    double complex mu;      /* propagation constant per period: lambda = exp(mu), Re mu <= 0 */
-    double complex z;       /* lambda + 1/lambda = 2 cosh mu                                 */
+    ft_complex mu;      /* propagation constant per period: lambda = exp(mu), Re mu <= 0 */
+    ft_complex z;       /* lambda + 1/lambda = 2 cosh mu                                 */
     int propagating;        /* |lambda| = 1 within round-off (undamped passing band)         */
 } ft_bloch_wave;
 
@@ -53,13 +54,15 @@ ft_status ft_floquet_solve(ft_floquet *fq, double omega, int undamped, ft_bloch_
 
 /* The condensed 4x4 dynamic stiffness of the cell at the cut, dofs (w_L, psi_L, w_R, psi_R),
  * row-major, at the last solved frequency (for tests and for the receptance module). */
-const double complex *ft_floquet_cut_stiffness(const ft_floquet *fq);
+const ft_complex *ft_floquet_cut_stiffness(const ft_floquet *fq);
 
 /* Position of the cut, m, in the cell's coordinates: the cell [x_cut, x_cut + period). */
 double ft_floquet_cut_position(const ft_floquet *fq);
 
 const char *ft_floquet_errmsg(const ft_floquet *fq);
 void ft_floquet_destroy(ft_floquet *fq);
+
+FT_API_END
 
 #ifdef __cplusplus
 }

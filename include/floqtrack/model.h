@@ -11,7 +11,6 @@
 #ifndef FLOQTRACK_MODEL_H
 #define FLOQTRACK_MODEL_H
 
-#include <complex.h>
 #include <stddef.h>
 
 #include "floqtrack/status.h"
@@ -19,6 +18,8 @@
 #ifdef __cplusplus
 extern "C" {
 #endif
+
+FT_API_BEGIN
 
 typedef enum ft_beam_theory {
     FT_BEAM_EULER_BERNOULLI = 0,
@@ -69,10 +70,10 @@ typedef struct ft_support {
 
 /* Dynamic stiffness of a single-fastener support chain seen by the rail (N/m):
  * K = kp (kb - omega^2 Ms) / (kp + kb - omega^2 Ms). Rigid supports return INFINITY. */
-double complex ft_support_point_stiffness(const ft_support *support, double omega);
+ft_complex ft_support_point_stiffness(const ft_support *support, double omega);
 
 /* K(omega) of one spring, with or without damping. */
-double complex ft_spring_stiffness(const ft_spring *spring, double omega, int undamped);
+ft_complex ft_spring_stiffness(const ft_spring *spring, double omega, int undamped);
 
 typedef enum ft_layout_kind {
     FT_LAYOUT_CLASSIC = 0,
@@ -171,6 +172,8 @@ const char *ft_support_kind_name(ft_support_kind kind);
 ft_status ft_support_kind_from_name(const char *name, ft_support_kind *kind);
 const char *ft_layout_kind_name(ft_layout_kind kind);
 ft_status ft_layout_kind_from_name(const char *name, ft_layout_kind *kind);
+
+FT_API_END
 
 #ifdef __cplusplus
 }

@@ -16,7 +16,6 @@
 #ifndef FLOQTRACK_MOVING_ANALYSIS_H
 #define FLOQTRACK_MOVING_ANALYSIS_H
 
-#include <complex.h>
 #include <stddef.h>
 
 #include "floqtrack/model.h"
@@ -28,6 +27,8 @@
 #ifdef __cplusplus
 extern "C" {
 #endif
+
+FT_API_BEGIN
 
 /* With periodic_oscillating, at most this many (speed, frequency > 0) points. */
 #define FT_MOVING_MAX_PERIODIC_POINTS 2000
@@ -54,7 +55,7 @@ typedef struct ft_moving_analysis {
     ft_moving_continuous_result continuous;
     size_t n_profile;                /* 3 speeds x points around the load (damped track)     */
     double *profile_speed_m_s, *profile_xi_m;
-    double complex *profile_w_m;
+    ft_complex *profile_w_m;
     size_t n_constant;               /* the constant load F0 against speed (damped track)    */
     double *constant_speed_m_s, *constant_abs_w_m;
     int has_periodic;                /* the periodic track under F0 (or 1 N)                 */
@@ -103,6 +104,8 @@ ft_status ft_moving_analysis_tables(const ft_moving_analysis *result,
 /* Speed in km/h for tables, without the round-off of the m/s round trip: 3.6 V rounded to
  * 1e-9 km/h. */
 double ft_speed_kmh(double speed_m_s);
+
+FT_API_END
 
 #ifdef __cplusplus
 }

@@ -27,7 +27,6 @@
 #ifndef FLOQTRACK_MOVING_LOAD_H
 #define FLOQTRACK_MOVING_LOAD_H
 
-#include <complex.h>
 #include <stddef.h>
 
 #include "floqtrack/model.h"
@@ -36,6 +35,8 @@
 #ifdef __cplusplus
 extern "C" {
 #endif
+
+FT_API_BEGIN
 
 /* ---------------------------------------------------------------------------------------------
  * Scales and dimensionless parameters of a rail on a Winkler foundation
@@ -100,7 +101,7 @@ ft_status ft_moving_continuous_classify(const ft_rail *rail, const ft_spring *fo
  * others by ascending real part. Undamped real roots have an imaginary part of exactly 0. */
 ft_status ft_moving_continuous_roots(const ft_rail *rail, const ft_spring *foundation,
                                      double speed_m_s, double f_hz, int undamped,
-                                     double complex k_per_m[4], size_t *n);
+                                     ft_complex k_per_m[4], size_t *n);
 
 /* ---------------------------------------------------------------------------------------------
  * Region boundaries (double roots), critical speeds, cut-on frequencies
@@ -216,7 +217,7 @@ ft_status ft_moving_continuous_cut_on(const ft_rail *rail, const ft_spring *foun
  * steady state needs damping. force_n: amplitude F in N. */
 ft_status ft_moving_continuous_response(const ft_rail *rail, const ft_spring *foundation,
                                         double speed_m_s, double f_hz, double force_n,
-                                        const double *xi_m, size_t n, double complex *w_m);
+                                        const double *xi_m, size_t n, ft_complex *w_m);
 
 /* One point of the response map; the first four fields are the columns of
  * moving_response.csv (speed_m_s, f_hz, abs_w_under_load_m, phase_deg). */
@@ -225,7 +226,7 @@ typedef struct ft_moving_response_point {
     double f_hz;
     double abs_w_under_load_m;  /* |w(0)| for the request's force amplitude                */
     double phase_deg;           /* arg w(0) - arg F in degrees, (-180, 180]: negative = lag */
-    double complex w_m;         /* w(0)                                                     */
+    ft_complex w_m;         /* w(0)                                                     */
 } ft_moving_response_point;
 
 /* ---------------------------------------------------------------------------------------------
@@ -311,6 +312,8 @@ const char *ft_moving_continuous_errmsg(const ft_moving_continuous_plan *plan);
 
 void ft_moving_continuous_plan_destroy(ft_moving_continuous_plan *plan);
 void ft_moving_continuous_result_free(ft_moving_continuous_result *result);
+
+FT_API_END
 
 #ifdef __cplusplus
 }

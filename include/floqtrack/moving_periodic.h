@@ -34,7 +34,6 @@
 #ifndef FLOQTRACK_MOVING_PERIODIC_H
 #define FLOQTRACK_MOVING_PERIODIC_H
 
-#include <complex.h>
 #include <stddef.h>
 
 #include "floqtrack/model.h"
@@ -43,6 +42,8 @@
 #ifdef __cplusplus
 extern "C" {
 #endif
+
+FT_API_BEGIN
 
 typedef enum ft_moving_loss_model {
     FT_MOVING_LOSS_AS_WRITTEN = 0, /* k (1 + i eta) at every frequency (project convention) */
@@ -89,7 +90,7 @@ typedef struct ft_moving_periodic_point {
     double x_min_m;
     double modulation;          /* (abs_max - abs_min) / abs_mean                               */
     double phase_deg;           /* arg W_0 - arg F, degrees, (-180, 180]                        */
-    double complex mean_m;      /* W_0 (for the request's force)                                */
+    ft_complex mean_m;      /* W_0 (for the request's force)                                */
     double quad_error_m;        /* estimated absolute quadrature error (max over harmonics)     */
     double truncation;          /* max(|W_N|, |W_-N|) / |W_0|: size of the last harmonics kept */
     size_t n_eval;              /* integrand evaluations                                       */
@@ -134,10 +135,10 @@ typedef struct ft_moving_periodic_result {
     double period_m;
     double x_start_m;
     ft_moving_periodic_point *points;
-    double complex *harmonics;
-    double complex *history;
+    ft_complex *harmonics;
+    ft_complex *history;
     size_t n_exact;
-    double complex *exact;
+    ft_complex *exact;
     size_t n_resonances;
     ft_moving_periodic_resonance *resonances; /* speed peaks, pinned-pinned speeds inside the
                                                  grid's speed range, the continuous critical
@@ -174,8 +175,8 @@ ft_status ft_moving_periodic_execute(ft_moving_periodic_plan *plan,
  * values written; point (may be NULL) written. May grow the plan's workspace
  * (FT_ERR_NOMEM). */
 ft_status ft_moving_periodic_eval(ft_moving_periodic_plan *plan, double speed_m_s, double f_hz,
-                                  double complex *harmonics, double complex *history,
-                                  double complex *exact, ft_moving_periodic_point *point);
+                                  ft_complex *harmonics, ft_complex *history,
+                                  ft_complex *exact, ft_moving_periodic_point *point);
 
 /* The speeds V = P |f_pp - f| / n, n = 1 .. max_order, of every distinct span's first
  * pinned-pinned frequency f_pp that lie in [v_min, v_max]; writes at most max entries
@@ -190,6 +191,8 @@ const char *ft_moving_periodic_errmsg(const ft_moving_periodic_plan *plan);
 
 void ft_moving_periodic_plan_destroy(ft_moving_periodic_plan *plan);
 void ft_moving_periodic_result_free(ft_moving_periodic_result *result);
+
+FT_API_END
 
 #ifdef __cplusplus
 }

@@ -17,7 +17,6 @@
 #ifndef FLOQTRACK_OPTIMISE_H
 #define FLOQTRACK_OPTIMISE_H
 
-#include <complex.h>
 #include <stddef.h>
 
 #include "floqtrack/receptance.h"
@@ -29,6 +28,8 @@
 #ifdef __cplusplus
 extern "C" {
 #endif
+
+FT_API_BEGIN
 
 #define FT_OPT_MAX_VARIABLES 16
 #define FT_OPT_MAX_CONSTRAINTS 16
@@ -202,7 +203,7 @@ typedef struct ft_measured {
     char file[1024];            /* as written in the study (messages, tables)                    */
     size_t n;
     double *f_hz;               /* n, strictly increasing, > 0                                    */
-    double complex *receptance; /* receptance: n values, m/N                                      */
+    ft_complex *receptance; /* receptance: n values, m/N                                      */
     double *decay_db_per_m;     /* decay rate: n values, > 0                                      */
     ft_position load_at;        /* receptance: the load (default support)                         */
     double response_offset;     /* m from the load (0: point receptance)                          */
@@ -239,7 +240,7 @@ typedef struct ft_fit_result {
     double seconds;
     /* per data set d, the points of its residual table: measured and fitted values */
     size_t n_points[FT_FIT_MAX_DATA];
-    double complex *fitted[FT_FIT_MAX_DATA]; /* receptance: complex; decay: real part             */
+    ft_complex *fitted[FT_FIT_MAX_DATA]; /* receptance: complex; decay: real part             */
     ft_override *optimum;
     size_t n_optimum;
     char (*values)[40];
@@ -265,6 +266,8 @@ enum {
 const char *ft_fit_table_name(int table);
 ft_status ft_fit_tables(const ft_fit_spec *spec, const ft_fit_result *result,
                         ft_table *tables[FT_FIT_N_TABLES]);
+
+FT_API_END
 
 #ifdef __cplusplus
 }

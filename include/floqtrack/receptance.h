@@ -9,7 +9,6 @@
 #ifndef FLOQTRACK_RECEPTANCE_H
 #define FLOQTRACK_RECEPTANCE_H
 
-#include <complex.h>
 #include <stddef.h>
 
 #include "floqtrack/model.h"
@@ -19,6 +18,8 @@
 #ifdef __cplusplus
 extern "C" {
 #endif
+
+FT_API_BEGIN
 
 typedef struct ft_receptance_plan ft_receptance_plan;
 
@@ -34,7 +35,7 @@ ft_status ft_receptance_plan_create(ft_receptance_plan **plan, const ft_cell *ce
  * m/N, complex (exp(+i omega t)). undamped != 0 drops every loss factor (the undamped infinite
  * track still radiates: waves are chosen by their energy flux). */
 ft_status ft_receptance_eval(ft_receptance_plan *plan, double omega, int undamped,
-                             double complex *alpha);
+                             ft_complex *alpha);
 
 /* ---- local defects ---------------------------------------------------------------------- */
 
@@ -122,7 +123,7 @@ typedef struct ft_resonance {
 typedef struct ft_receptance_result {
     size_t n_freq, n_load, n_resp;     /* n_resp includes the point response (offset 0)   */
     double *f_hz;
-    double complex *alpha;             /* [f][load][resp]                                  */
+    ft_complex *alpha;             /* [f][load][resp]                                  */
     double *resp_offsets;              /* n_resp, m                                        */
     char (*load_labels)[32];
     double *tdr_db_per_m;              /* EN 15461 estimator at each frequency              */
@@ -195,6 +196,8 @@ typedef struct ft_layout_metrics {
 ft_status ft_layout_metrics_compute(const ft_cell *cell, ft_layout_metrics *metrics, char *err,
                                     size_t errlen);
 void ft_layout_metrics_free(ft_layout_metrics *metrics);
+
+FT_API_END
 
 #ifdef __cplusplus
 }

@@ -37,6 +37,8 @@
 extern "C" {
 #endif
 
+FT_API_BEGIN
+
 /* A headline figure. name: dotted, lower case, ending in its unit where it has one
  * ("receptance.peak_m_per_n"); unit: SI symbol ("Hz", "m/N", "dB/m", "m/s", "km/h", "N", "m",
  * "rad"; "1" for a pure number or a count); meaning: one line. */
@@ -118,6 +120,8 @@ const char *ft_run_json(const ft_run *run);
  * and tables receive at most 3 entries; *n their number. The caller destroys the tables. */
 ft_status ft_run_summary_tables(const ft_study_set *set, ft_run *const *runs, size_t *n,
                                 const char **names, ft_table **tables);
+
+FT_API_END
 
 #ifdef __cplusplus
 }

@@ -15,9 +15,32 @@
 #ifndef FLOQTRACK_STATUS_H
 #define FLOQTRACK_STATUS_H
 
+/* A complex double in the public structs and calls: C's double complex, C++'s
+ * std::complex<double> (the same two doubles, real part first, in both languages). */
+#ifdef __cplusplus
+#include <complex>
+typedef std::complex<double> ft_complex;
+#else
+#include <complex.h>
+typedef double complex ft_complex;
+#endif
+
+/* The library's public symbols: every declaration between FT_API_BEGIN and FT_API_END (the
+ * public headers) is exported from the shared library, which is built with hidden visibility:
+ * the ft__ internals stay inside it. */
+#if defined(__GNUC__) || defined(__clang__)
+#define FT_API_BEGIN _Pragma("GCC visibility push(default)")
+#define FT_API_END _Pragma("GCC visibility pop")
+#else
+#define FT_API_BEGIN
+#define FT_API_END
+#endif
+
 #ifdef __cplusplus
 extern "C" {
 #endif
+
+FT_API_BEGIN
 
 typedef enum ft_status {
     FT_OK = 0,
@@ -35,6 +58,8 @@ const char *ft_status_string(ft_status status);
 /* The message of the last failure on the calling thread ("" if none yet). Thread-local storage
  * owned by the library; copy it if it must outlive the next failing call. */
 const char *ft_errmsg(void);
+
+FT_API_END
 
 #ifdef __cplusplus
 }

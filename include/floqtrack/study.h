@@ -22,6 +22,8 @@
 extern "C" {
 #endif
 
+FT_API_BEGIN
+
 typedef struct ft_diag {
     char file[512];     /* study file, or "--set" for a command-line override */
     int line;           /* 1-based; 0 when unknown                            */
@@ -174,6 +176,8 @@ ft_status ft_study_load_case(const char *path, const ft_override *overrides, siz
 
 /* Build the periodic cell a study describes (wraps ft_cell_build). */
 ft_status ft_study_build_cell(const ft_study *study, ft_cell *cell, char *err, size_t errlen);
+
+FT_API_END
 
 #ifdef __cplusplus
 }

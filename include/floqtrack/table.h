@@ -15,6 +15,8 @@
 extern "C" {
 #endif
 
+FT_API_BEGIN
+
 typedef enum ft_column_type { FT_COL_DOUBLE = 0, FT_COL_INT = 1, FT_COL_TEXT = 2 } ft_column_type;
 
 typedef struct ft_table ft_table;
@@ -41,6 +43,8 @@ ft_status ft_table_find_column(const ft_table *table, const char *name, size_t *
  * Non-finite doubles are refused (FT_ERR_NUMERIC): numerical trouble is never written out. */
 ft_status ft_table_write_csv(const ft_table *table, const char *path, char *err, size_t errlen);
 void ft_table_destroy(ft_table *table);
+
+FT_API_END
 
 #ifdef __cplusplus
 }

@@ -27,7 +27,6 @@
 #ifndef FLOQTRACK_TIME_DOMAIN_H
 #define FLOQTRACK_TIME_DOMAIN_H
 
-#include <complex.h>
 #include <stddef.h>
 
 #include "floqtrack/model.h"
@@ -37,6 +36,8 @@
 #ifdef __cplusplus
 extern "C" {
 #endif
+
+FT_API_BEGIN
 
 /* ---- request ------------------------------------------------------------------------------ */
 
@@ -311,7 +312,7 @@ typedef struct ft_time_domain_harmonic {
 } ft_time_domain_harmonic;
 
 typedef struct ft_time_domain_harmonic_result {
-    double complex receptance; /* W / F, m/N, exp(+i omega t): w = Re(W e^{i omega t})   */
+    ft_complex receptance; /* W / F, m/N, exp(+i omega t): w = Re(W e^{i omega t})   */
     double amplitude_m;        /* |W|                                                   */
     double phase_rad;          /* arg(receptance)                                       */
     double change;             /* relative change between the last two windows          */
@@ -359,6 +360,8 @@ ft_status ft_time_domain_static_deflection(ft_time_domain_plan *plan, double x_f
 const char *ft_time_domain_errmsg(const ft_time_domain_plan *plan);
 
 void ft_time_domain_plan_destroy(ft_time_domain_plan *plan);
+
+FT_API_END
 
 #ifdef __cplusplus
 }

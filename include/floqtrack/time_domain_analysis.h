@@ -24,6 +24,8 @@
 extern "C" {
 #endif
 
+FT_API_BEGIN
+
 /* The history rows of history run `index` (0-based, in request order). Return 0 to go on;
  * anything else stops the analysis with FT_ERR_IO. */
 typedef int (*ft_time_domain_history_sink)(size_t index, const ft_time_domain_history_row *row,
@@ -90,6 +92,8 @@ enum {
 const char *ft_time_domain_table_name(int table);
 ft_status ft_time_domain_analysis_tables(const ft_time_domain_analysis *result,
                                          ft_table *tables[FT_TIME_DOMAIN_N_TABLES]);
+
+FT_API_END
 
 #ifdef __cplusplus
 }

@@ -20,7 +20,6 @@
 #ifndef FLOQTRACK_TRACK_H
 #define FLOQTRACK_TRACK_H
 
-#include <complex.h>
 #include <stddef.h>
 
 #include "floqtrack/bands.h"
@@ -32,6 +31,8 @@
 #ifdef __cplusplus
 extern "C" {
 #endif
+
+FT_API_BEGIN
 
 /* ---- the sleeper -------------------------------------------------------------------------- */
 
@@ -105,7 +106,7 @@ ft_status ft_sleeper_from_half(const ft_support *half, double length, ft_sleeper
 /* Heave, coupling and roll stiffness of a sleeper's bed (with its USP in series): the integrals
  * of k(y), k(y) y and k(y) y^2 over the zones, complex at omega (undamped: real). */
 void ft_sleeper_bed_moments(const ft_sleeper *sleeper, double omega, int undamped,
-                            double complex moments[3]);
+                            ft_complex moments[3]);
 
 /* Free vibration of the sleeper alone on its bed (no rails, no pads), undamped: the natural
  * frequencies in (0, f_max_hz], ascending, found by scanning n_scan frequencies (0: 2000) and
@@ -177,8 +178,8 @@ typedef enum ft_wave_family {
 } ft_wave_family;
 
 typedef struct ft_track_wave {
-    double complex mu;           /* per period, Re mu <= 0 (decays towards +x)              */
-    double complex z;            /* lambda + 1/lambda                                       */
+    ft_complex mu;           /* per period, Re mu <= 0 (decays towards +x)              */
+    ft_complex z;            /* lambda + 1/lambda                                       */
     int propagating;             /* undamped passing wave                                   */
     ft_wave_family family;
 } ft_track_wave;
@@ -225,7 +226,7 @@ typedef struct ft_track_bands_result {
     size_t n_freq;
     size_t n_waves;              /* FT_TRACK_WAVES                                         */
     double *f_hz;                /* n_freq                                                 */
-    double complex *mu;          /* n_freq * n_waves                                       */
+    ft_complex *mu;          /* n_freq * n_waves                                       */
     double *decay_db_per_m;      /* n_freq * n_waves                                       */
     ft_wave_family *family;      /* n_waves: the family of wave k (the same at every f)    */
     /* passing and stopping bands of the undamped track: [0] all waves; split: [1] the
@@ -323,7 +324,7 @@ ft_status ft_track_receptance_plan_create(ft_track_receptance_plan **plan,
 /* At omega: alpha[i * n_resp + j] = w(resp j) / F(load i) (m/N); sleeper (may be NULL):
  * sleeper[(i * n_sleepers + s) * FT_SLEEPER_N_RESPONSES + q]. */
 ft_status ft_track_receptance_eval(ft_track_receptance_plan *plan, double omega, int undamped,
-                                   double complex *alpha, double complex *sleeper);
+                                   ft_complex *alpha, ft_complex *sleeper);
 
 const char *ft_track_receptance_errmsg(const ft_track_receptance_plan *plan);
 void ft_track_receptance_plan_destroy(ft_track_receptance_plan *plan);
@@ -352,8 +353,8 @@ typedef struct ft_track_receptance_result {
     size_t n_freq, n_load, n_resp, n_sleepers;
     double *f_hz;
     double *resp_offsets;        /* n_resp (0 first)                                        */
-    double complex *alpha;       /* [f][load][resp][rail]                                   */
-    double complex *sleeper;     /* [f][load][sleeper][FT_SLEEPER_N_RESPONSES]              */
+    ft_complex *alpha;       /* [f][load][resp][rail]                                   */
+    ft_complex *sleeper;     /* [f][load][sleeper][FT_SLEEPER_N_RESPONSES]              */
     /* EN 15461 decay rate along rail 0, [f][3]: a load on rail 0, an in-phase and an
        out-of-phase wheelset (the symmetric and antisymmetric family of a symmetric track) */
     double *tdr_db_per_m;
@@ -376,6 +377,8 @@ ft_status ft_track_receptance_tables(const ft_track_receptance_result *result,
                                      ft_table **decay, ft_table **third, ft_table **sleeper);
 
 const char *ft_track_load_kind_name(ft_track_load_kind kind);
+
+FT_API_END
 
 #ifdef __cplusplus
 }

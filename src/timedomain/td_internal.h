@@ -16,6 +16,15 @@
 #else
 #define TD_KERNEL
 #endif
+/* The kernels' declarations: internal, also from the shared library (an ifunc is exported
+ * unless its declaration says otherwise). The clones compute the same bits as the plain build:
+ * the project compiles with -ffp-contract=off, so x86-64-v3's FMA never fuses a product and a
+ * sum, and no option lets the vectoriser reorder a sum. */
+#if defined(__GNUC__)
+#define TD_INTERNAL __attribute__((visibility("hidden")))
+#else
+#define TD_INTERNAL
+#endif
 
 /* Every run refuses dt > 1 / (MIN_STEPS_PER_PERIOD f_max): the plan's requested step and the
  * step of a prescribed-force run alike. */
@@ -112,7 +121,7 @@ typedef struct td_factor {
 ft_status ft__td_factor_build(td_factor *f, const td_pattern *p, const double *vals,
                           const td_ordering *ord);
 /* x = A^-1 b in place; work holds f->work_len doubles. */
-void ft__td_factor_solve(const td_factor *f, double *x, double *work);
+TD_INTERNAL void ft__td_factor_solve(const td_factor *f, double *x, double *work);
 void ft__td_factor_free(td_factor *f);
 
 /* Diagonal storage of the mass and damping matrices for the per-step product M p + C q

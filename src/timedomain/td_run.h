@@ -67,9 +67,9 @@ void ft__td_run_free(td_run *R);
 /* The unit-load response K_eff^-1 e_dof, cached (the dofs in keep stay cached). */
 const td_col *ft__td_get_col(td_run *R, long dof, const long keep[4]);
 /* x = K_eff^-1 (f + M p + C q), f may be NULL. */
-void ft__td_predict(td_run *R, const double *f);
+TD_INTERNAL void ft__td_predict(td_run *R, const double *f);
 /* The Newmark update with the new displacements R->x. */
-void ft__td_advance(td_run *R);
+TD_INTERNAL void ft__td_advance(td_run *R);
 
 /* The velocity of dof i in the current state. */
 static inline double ft__td_velocity(const td_run *R, long i)

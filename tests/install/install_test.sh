@@ -48,6 +48,15 @@ if command -v c++ >/dev/null 2>&1 && [ -f "$src/examples/cpp_example.cpp" ]; the
         fail=1
     fi
 fi
+# the shared library exports the public API only
+so=$(find "$tmp/root" -name 'libfloqtrack.so.*' -type f | head -n 1)
+other=$(nm -D --defined-only "$so" | awk '{print $3}' | grep -v '^ft_[a-z]' | head -n 5)
+if [ -n "$other" ]; then
+    echo "FAIL the shared library exports more than the ft_ API: $other"
+    fail=1
+else
+    echo "ok   the shared library exports $(nm -D --defined-only "$so" | grep -c ' ft_') ft_ symbols and nothing else"
+fi
 # every public header compiles on its own (C), and the umbrella includes every one
 inc="$tmp/root$prefix/include"
 for h in "$inc"/floqtrack/*.h; do
@@ -55,8 +64,13 @@ for h in "$inc"/floqtrack/*.h; do
     printf '#include <floqtrack/%s>\nint main(void) { return 0; }\n' "$name" >"$tmp/h.c"
     cc -std=c11 -Wall -Wextra -Werror -I"$inc" -c "$tmp/h.c" -o "$tmp/h.o" 2>"$tmp/err" \
         || { echo "FAIL floqtrack/$name does not compile alone: $(head -n 3 "$tmp/err")"; fail=1; }
+    if command -v c++ >/dev/null 2>&1; then
+        cp "$tmp/h.c" "$tmp/h.cpp"
+        c++ -std=c++17 -Wall -Wextra -Werror -I"$inc" -c "$tmp/h.cpp" -o "$tmp/h.o" 2>"$tmp/err" \
+            || { echo "FAIL floqtrack/$name does not compile alone as C++: $(head -n 3 "$tmp/err")"; fail=1; }
+    fi
     [ "$name" = floqtrack.h ] || grep -q "floqtrack/$name" "$inc/floqtrack/floqtrack.h" \
         || { echo "FAIL the umbrella header does not include floqtrack/$name"; fail=1; }
 done
-[ "$fail" = 0 ] && echo "ok   every installed header compiles alone and is in the umbrella header"
+[ "$fail" = 0 ] && echo "ok   every installed header compiles alone (C and C++) and is in the umbrella header"
 exit $fail
