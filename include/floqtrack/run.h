@@ -105,6 +105,11 @@ size_t ft_run_figure_count(const ft_run *run);
 const ft_figure *ft_run_figure(const ft_run *run, size_t i);
 const ft_figure *ft_run_find_figure(const ft_run *run, const char *name);
 
+/* Where figure i goes among the columns of a summary table (cases.csv orders them so): its
+ * catalogue rank and its key within a pattern (e.g. the band frequency). For programs that
+ * build such tables themselves, case by case (the command-line tool's streamed sweeps). */
+void ft_run_figure_order(const ft_run *run, size_t i, size_t *rank, double *key);
+
 /* What the analyses report beyond their tables, for the run record: a JSON object text with a
  * member per analysis ("bands", "receptance", "moving_load", "crosscheck", "time_domain",
  * "time_domain_contact") and "figures" (name, unit, value). Owned by the run. */

@@ -171,6 +171,22 @@ void ft_study_set_free(ft_study_set *set);
 ft_status ft_study_load_case(const char *path, const ft_override *overrides, size_t n_overrides,
                              ft_study_set *set, ft_diag *diag);
 
+/* A study cut into cases one at a time, for studies too large to hold (a sweep of 100,000 cases
+ * holds about 4 kB per case as an ft_study_set): ft_study_plan_open reads the file, applies the
+ * overrides and validates every case exactly as ft_study_load does (the same diagnostics), but
+ * keeps only the document; ft_study_plan_case builds case ci (0-based) again into a set of one
+ * case (is_sweep / is_compare as the whole study's; free it with ft_study_set_free). Cases may
+ * be built from several threads at once. */
+typedef struct ft_study_plan ft_study_plan;
+ft_status ft_study_plan_open(const char *path, const ft_override *overrides, size_t n_overrides,
+                             ft_study_plan **plan, ft_diag *diag);
+size_t ft_study_plan_count(const ft_study_plan *plan);
+int ft_study_plan_is_sweep(const ft_study_plan *plan);
+int ft_study_plan_is_compare(const ft_study_plan *plan);
+ft_status ft_study_plan_case(const ft_study_plan *plan, size_t ci, ft_study_set *one,
+                             ft_diag *diag);
+void ft_study_plan_free(ft_study_plan *plan);
+
 /* Build the periodic cell a study describes (wraps ft_cell_build). */
 ft_status ft_study_build_cell(const ft_study *study, ft_cell *cell, char *err, size_t errlen);
 

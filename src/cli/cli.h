@@ -1,15 +1,21 @@
 /* floqtrack — the command-line tool, internal interface. The tool only dispatches: arguments ->
- * study (ft_study_load) -> each case through the library's runner (ft_run_case) -> staged files
- * -> commit -> plots. */
+ * study plan (ft_study_plan_open) -> each case through the library's runner (ft_run_case), on
+ * --jobs worker threads (and MPI ranks) -> a staged case folder, committed whole as soon as the
+ * case is done -> the sweep's or comparison's summary at the end. */
 #ifndef FT_CLI_CLI_H
 #define FT_CLI_CLI_H
 
+#include <pthread.h>
 #include <stdio.h>
 
 #include "floqtrack/floqtrack.h"
 #include "output/output.h"
 
-enum { EXIT_NUMERIC = 1, EXIT_USAGE = 2 };
+/* Exit statuses (usage text, README): 0 everything written; 1 numerical failure (of the one
+ * case, or of every case of a sweep); 2 usage or study-file error, nothing written; 3 the
+ * results are written but some plots failed; 4 the output could not be written (I/O error,
+ * a folder refused or locked); 5 some cases of a sweep failed, the others are written. */
+enum { EXIT_NUMERIC = 1, EXIT_USAGE = 2, EXIT_PLOTS = 3, EXIT_IO = 4, EXIT_CASES = 5 };
 
 typedef struct cli_options {
     const char *command;
@@ -19,6 +25,12 @@ typedef struct cli_options {
     size_t n_overrides;
     int no_plot;
     int quiet;
+    int jobs;             /* worker threads (0: the number of online CPUs)           */
+    int resume;           /* skip the complete case folders of an unchanged study    */
+    int force;            /* remove floqtrack's own stale files first                */
+    size_t shard_k, shard_n; /* --shard K/N: cases K, K+N, ... (1-based); 0/0: all    */
+    const char **inputs;  /* merge: the shard folders                                */
+    size_t n_inputs;
 } cli_options;
 
 /* A time-domain history streamed to a temporary file while its case runs (write.c). */
@@ -50,25 +62,139 @@ extern const ft_run_stream cli_stream_ops;
 void cli_case_free(cli_case *c);
 
 /* A case with an optimise: or fit: key (optimise.c): the search, then the optimum's results.
- * Returns 0 or an exit status (the message is printed). */
-int cli_optimise_case(const cli_options *o, const ft_study_set *set, size_t c, cli_case *out);
+ * set holds the one case (ft_study_plan_case). Returns 0 or an exit status; the message goes
+ * to msg. */
+int cli_optimise_case(const cli_options *o, const ft_study_set *set, int tty, cli_case *out,
+                      char *msg, size_t msglen);
 /* Stage the search's tables, optimum.yaml and its run-record section into the case folder. */
 struct json_object;
 int cli_stage_search(ft_stage *stage, const ft_study *study, const cli_case *c,
-                     struct json_object *run, struct json_object *outputs);
+                     struct json_object *run, struct json_object *outputs, char *msg,
+                     size_t msglen);
 void cli_search_free(cli_case *c);
 
-/* Stage and commit every case folder and the sweep or comparison summary, then draw the plots
- * and print the headline figures. Returns 0 or an exit status (the message is printed). */
-int cli_write_all(const cli_options *o, const ft_study_set *set, cli_case *cases, double t_load,
-                  double t_solve);
+/* ---- a run of the tool (run.c) ----------------------------------------------------------- */
 
-/* The plots of a committed folder (report.c): one per table that has a script. */
-void cli_render_case(const char *dir, const char *title, const ft_run *run);
-void cli_render_search(const char *dir, const ft_study *study, const cli_case *c);
-void cli_render_summary(const char *dir, const ft_study_set *set);
+enum { CASE_PENDING, CASE_DONE, CASE_SKIPPED, CASE_FAILED, CASE_ELSEWHERE };
 
-/* The headline figures of one case on stdout (report.c). */
-void cli_print_case(const char *dir, const ft_study *study, const cli_case *c);
+/* A failed case, for cases.csv and run.json. */
+typedef struct cli_failure {
+    size_t ci;
+    char *message;
+    size_t n_swept;
+    char **paths, **values;
+    struct cli_failure *next;
+} cli_failure;
+
+typedef struct cli_run {
+    const cli_options *o;
+    ft_study_plan *plan;
+    size_t n_cases;
+    int is_sweep, is_compare;
+    ft_outdir *od;
+    char set_hash[FT_OUTDIR_HASH_LEN + 1];
+    int rank, n_ranks;            /* MPI; 0 and 1 without                                */
+    int tty;                      /* progress lines on stderr                            */
+    unsigned char *status;        /* per case: CASE_*                                    */
+    ft_run **held;                /* a comparison's runs (its summary needs them all)     */
+    cli_failure *failures;
+    int plots_failed, io_failed, worst; /* worst: the worst exit status of a failed case */
+    size_t n_done, n_failed, n_skipped, n_total;
+    double t_start, t_load, t_solve;
+    char title[256];              /* the study's title (the summary plot's)              */
+} cli_run;
+
+/* The folder name of case ci: "case-NNN", a variant's name, or "" (the output folder). */
+void cli_case_name(const cli_run *r, size_t ci, char *buf, size_t len);
+
+/* Run every case of r (those of this shard and rank), committing each case folder as it is
+ * done; returns 0 or the worst exit status. */
+int cli_run_cases(cli_run *r);
+
+/* ---- one case's folder (write.c) --------------------------------------------------------- */
+
+/* The result of one case on a worker. */
+typedef struct cli_result {
+    size_t ci;
+    int rc;               /* 0 or an exit status                                        */
+    int skipped;          /* --resume: the folder is complete and the study unchanged   */
+    int plots_failed;
+    char stage[32];       /* the staging folder in .floqtrack ("" if none)              */
+    char folder[80];      /* the case's folder name ("" : the output folder itself)     */
+    char *message;        /* what failed                                                */
+    size_t n_swept;       /* a failed case's swept keys and values (for cases.csv)      */
+    char **paths, **values;
+    ft_run *held;         /* a comparison variant's run, kept for the summary           */
+    char *report;         /* the headline figures, printed when the folder is committed */
+    struct cli_result *next;
+} cli_result;
+
+/* Compute case ci and stage its folder: what a worker does. */
+void cli_do_case(cli_run *r, size_t ci, int n_threads, ft_run_progress_fn progress,
+                 void *progress_user, cli_result *res);
+
+/* run.json pieces (write.c). */
+struct json_object *cli_run_header(const cli_options *o);
+struct json_object *cli_timings(double t_load, double t_solve, double t_write);
+int cli_stage_json(ft_stage *stage, struct json_object *j, char *err, size_t errlen);
+void cli_record_escape(char *dst, size_t cap, const char *s);
+void cli_record_unescape(char *s);
+void cli_result_free(cli_result *res);
+
+/* The 64-bit FNV-1a hash of text as 16 hex digits. */
+void cli_hash_text(const char *text, size_t len, uint64_t seed, char out[FT_OUTDIR_HASH_LEN + 1]);
+uint64_t cli_hash_seed(void);
+
+/* ---- commits and summaries (summary.c) ---------------------------------------------------- */
+
+/* Commit the staged folder of the one case of a study into the output folder (after checking
+ * what the folder holds against what this run writes). */
+int cli_commit_single(cli_run *r, cli_result *res, char *err, size_t errlen);
+
+/* Will a sweep or comparison write the top-level entry name? (ft_outdir_writes_fn, user: r) */
+int cli_writes(const char *name, int is_dir, void *user);
+
+/* cases.csv (streamed from the case records of the folders in dirfd, in case order), run.json
+ * and the plots of the summary of a sweep; comparison.csv & co. from the held runs of a
+ * comparison. Committed as one set. Returns 0 or an exit status. */
+int cli_write_summary(cli_run *r);
+
+/* Stage cases.csv for cases [0, n) whose status is CASE_DONE / CASE_SKIPPED (a record in
+ * dirfd) or CASE_FAILED (failures); list receives the run.json entry of each case. */
+int cli_stage_cases_csv(ft_stage *stage, int dirfd, size_t n, const unsigned char *status,
+                        const cli_failure *failures, struct json_object *list, int *has_band,
+                        char *err, size_t errlen);
+void cli_failures_free(cli_failure *f);
+
+/* ---- plots and the terminal (report.c) --------------------------------------------------- */
+
+/* The plots of a staged folder: one per table that has a script. Returns the number of plots
+ * that failed (their message is printed); gnuplot missing is a warning, said once. */
+int cli_render_case(const char *dir, const char *title, const ft_run *run);
+int cli_render_search(const char *dir, const ft_study *study, const cli_case *c);
+int cli_render_summary(const char *dir, const char *title, int is_sweep, int has_band,
+                       int is_compare);
+
+/* The headline figures of one case. */
+void cli_print_case(FILE *f, const char *dir, const ft_study *study, const cli_case *c);
+
+/* ---- shards (merge.c) and MPI (mpi.c) ---------------------------------------------------- */
+
+int cli_merge(const cli_options *o);
+
+/* MPI (mpi.c; stubs without the mpi build feature). init: 1 if this process runs under mpirun
+ * with more than one rank. Rank 0 hands out case numbers (serve: answer what the other ranks
+ * sent: requests, reports of finished cases, goodbyes; all_done: every other rank said
+ * goodbye); the others request case numbers (-1: no more) and report each finished case. */
+int cli_mpi_init(int *argc, char ***argv, int *rank, int *size);
+void cli_mpi_finalize(int *rc);
+int cli_mpi_bcast_int(int v);
+void cli_mpi_serve(cli_run *r, size_t (*next)(cli_run *r, void *u), void *u);
+int cli_mpi_all_done(const cli_run *r);
+long cli_mpi_request(cli_run *r);
+void cli_mpi_report(cli_run *r, const cli_result *res);
+void cli_mpi_bye(cli_run *r);
+/* Rank 0: record a case another rank finished (sched.c). */
+void cli_note_remote(cli_run *r, cli_result *res);
 
 #endif

@@ -1,13 +1,14 @@
 /* floqtrack — the command-line tool.
  *
  *   floqtrack run STUDY -o OUTDIR [--set key.path=value]... [--no-plot] [--quiet]
+ *                 [--jobs N] [--resume] [--force] [--shard K/N]
+ *   floqtrack merge -o OUTDIR SHARD_OUTDIR...
  *   floqtrack check STUDY [--set key.path=value]...
  *   floqtrack figures
  *
- * Every case is computed by the library's runner before the first file is created, so a study or
- * numerical error leaves nothing behind. Exit status: 0 success, 1 numerical or I/O failure, 2
- * usage or study-file error.
+ * Exit statuses: see cli.h and the usage text.
  */
+#include <errno.h>
 #include <stdlib.h>
 #include <string.h>
 #include <unistd.h>
@@ -18,20 +19,59 @@
 static void usage(FILE *f)
 {
     fputs("usage: floqtrack run STUDY -o OUTDIR [--set key.path=value]... [--no-plot] [--quiet]\n"
+          "                     [--jobs N] [--resume] [--force] [--shard K/N]\n"
+          "       floqtrack merge -o OUTDIR SHARD_OUTDIR...\n"
           "       floqtrack check STUDY [--set key.path=value]...\n"
           "       floqtrack figures\n"
           "       floqtrack --version\n"
           "\n"
           "run      computes every analysis of the study and writes its tables (CSV), run.json\n"
           "         and plots into OUTDIR (a sweep writes OUTDIR/case-NNN/ and OUTDIR/cases.csv)\n"
+          "merge    joins the output folders of the shards of one sweep into OUTDIR\n"
           "check    validates the study and prints what it describes, writes nothing\n"
           "figures  lists every headline figure (name, unit, analysis, meaning) as a Markdown table\n"
           "\n"
           "--set key.path=value  override a study key (value in YAML), e.g. --set layout.spacing=0.65\n"
           "--no-plot             do not render plots (batch runs)\n"
           "--quiet               print nothing but errors\n"
-          "exit status: 0 ok, 1 numerical or I/O failure, 2 usage or study-file error\n",
+          "--jobs N              cases (or a single case's analyses) on N threads; default: every\n"
+          "                      online CPU; under mpirun, per rank (default 1)\n"
+          "--resume              continue a killed or failed sweep: keep the case folders that are\n"
+          "                      complete and whose study is unchanged\n"
+          "--force               write into a folder that holds stale results (floqtrack's own\n"
+          "                      files no longer wanted are removed) or other files (kept)\n"
+          "--shard K/N           run cases K, K+N, K+2N, ... only (for job arrays; then merge)\n"
+          "exit status: 0 ok; 1 numerical failure; 2 usage or study-file error (nothing written);\n"
+          "             3 results written but some plots failed; 4 the output could not be\n"
+          "             written (I/O error, folder refused or locked); 5 some cases of a sweep\n"
+          "             failed, the others are written\n",
           f);
+}
+
+/* --jobs N, --shard K/N */
+static int parse_count(const char *s, long *v)
+{
+    char *end;
+    errno = 0;
+    *v = strtol(s, &end, 10);
+    return errno == 0 && end != s && *end == '\0' && *v >= 1 && *v <= 100000;
+}
+
+static int parse_shard(const char *s, cli_options *o)
+{
+    long k, n;
+    char a[32], b[32];
+    const char *slash = strchr(s, '/');
+    if (!slash || (size_t)(slash - s) >= sizeof a || strlen(slash + 1) >= sizeof b)
+        return 0;
+    memcpy(a, s, (size_t)(slash - s));
+    a[slash - s] = '\0';
+    snprintf(b, sizeof b, "%s", slash + 1);
+    if (!parse_count(a, &k) || !parse_count(b, &n) || k > n)
+        return 0;
+    o->shard_k = (size_t)k;
+    o->shard_n = (size_t)n;
+    return 1;
 }
 
 static int parse_args(int argc, char **argv, cli_options *o)
@@ -39,7 +79,8 @@ static int parse_args(int argc, char **argv, cli_options *o)
     memset(o, 0, sizeof *o);
     o->command = argv[1];
     o->overrides = calloc((size_t)argc, sizeof *o->overrides);
-    if (!o->overrides)
+    o->inputs = calloc((size_t)argc, sizeof *o->inputs);
+    if (!o->overrides || !o->inputs)
         return -1;
     for (int i = 2; i < argc; i++) {
         const char *a = argv[i];
@@ -59,6 +100,22 @@ static int parse_args(int argc, char **argv, cli_options *o)
             o->overrides[o->n_overrides].path = argv[i];
             o->overrides[o->n_overrides].value = eq + 1;
             o->n_overrides++;
+        } else if (!strcmp(a, "--jobs") || !strcmp(a, "-j")) {
+            long v;
+            if (++i >= argc || !parse_count(argv[i], &v)) {
+                fprintf(stderr, "floqtrack: %s needs a number of threads (1 or more)\n", a);
+                return -1;
+            }
+            o->jobs = (int)v;
+        } else if (!strcmp(a, "--shard")) {
+            if (++i >= argc || !parse_shard(argv[i], o)) {
+                fprintf(stderr, "floqtrack: --shard needs K/N with 1 <= K <= N, e.g. 2/8\n");
+                return -1;
+            }
+        } else if (!strcmp(a, "--resume")) {
+            o->resume = 1;
+        } else if (!strcmp(a, "--force")) {
+            o->force = 1;
         } else if (!strcmp(a, "--no-plot")) {
             o->no_plot = 1;
         } else if (!strcmp(a, "--quiet") || !strcmp(a, "-q")) {
@@ -66,12 +123,21 @@ static int parse_args(int argc, char **argv, cli_options *o)
         } else if (a[0] == '-') {
             fprintf(stderr, "floqtrack: unknown option %s\n", a);
             return -1;
+        } else if (!strcmp(o->command, "merge")) {
+            o->inputs[o->n_inputs++] = a;
         } else if (!o->study) {
             o->study = a;
         } else {
             fprintf(stderr, "floqtrack: unexpected argument %s\n", a);
             return -1;
         }
+    }
+    if (!strcmp(o->command, "merge")) {
+        if (!o->outdir || o->n_inputs == 0) {
+            fprintf(stderr, "floqtrack: merge needs -o OUTDIR and the shards' folders\n");
+            return -1;
+        }
+        return 0;
     }
     if (!o->study) {
         fprintf(stderr, "floqtrack: %s needs a study file\n", o->command);
@@ -82,28 +148,6 @@ static int parse_args(int argc, char **argv, cli_options *o)
         return -1;
     }
     return 0;
-}
-
-/* Input trouble is the user's (2), everything else numerical or I/O (1). */
-static int exit_status(ft_status st)
-{
-    return st == FT_ERR_INVALID || st == FT_ERR_UNSUPPORTED || st == FT_ERR_STUDY ? EXIT_USAGE
-                                                                                 : EXIT_NUMERIC;
-}
-
-/* A progress line on a terminal (stderr) for the long analyses; off with --quiet or when stderr
- * is not a terminal. */
-static void progress(const char *what, size_t done, size_t total, void *user)
-{
-    (void)user;
-    char bar[31];
-    const size_t w = 30, k = total ? done * w / total : w;
-    for (size_t i = 0; i < w; i++)
-        bar[i] = i < k ? '#' : '.';
-    bar[w] = '\0';
-    fprintf(stderr, "\r%s: [%s] %zu/%zu speeds%s", what, bar, done, total,
-            done == total ? "\n" : "");
-    fflush(stderr);
 }
 
 static int command_check(const cli_options *o, const ft_study_set *set)
@@ -131,40 +175,154 @@ static int command_check(const cli_options *o, const ft_study_set *set)
     return 0;
 }
 
-static int command_run(const cli_options *o, const ft_study_set *set, double t_load)
+/* The hash of the study as given (file and overrides): what the top-level files were written
+ * for. Each case folder has its own, of its resolved study. */
+static void set_hash(const cli_options *o, char out[FT_OUTDIR_HASH_LEN + 1])
 {
-    cli_case *cases = calloc(set->n_cases ? set->n_cases : 1, sizeof *cases);
-    if (!cases)
-        return EXIT_NUMERIC;
-    int rc = 0;
-    const double t1 = ft__now_seconds();
-    for (size_t c = 0; c < set->n_cases && rc == 0; c++) {
-        ft_run_stream stream = cli_stream_ops;
-        stream.user = &cases[c];
-        const ft_run_options opts = {
-            .layout_metrics = set->is_compare, .stream = &stream,
-            .progress = !o->quiet && isatty(STDERR_FILENO) ? progress : NULL};
-        const ft_study *study = &set->cases[c].study;
-        if (study->optimise || study->fit) {
-            rc = cli_optimise_case(o, set, c, &cases[c]);
-            continue;
-        }
-        const ft_status st = ft_run_case(&cases[c].run, study, &opts);
-        if (st != FT_OK) {
-            if (set->is_compare)
-                fprintf(stderr, "%s: variant %s: %s\n", o->study, set->cases[c].name, ft_errmsg());
-            else if (set->is_sweep)
-                fprintf(stderr, "%s: case %zu: %s\n", o->study, c + 1, ft_errmsg());
-            else
-                fprintf(stderr, "%s: %s\n", o->study, ft_errmsg());
-            rc = exit_status(st);
-        }
+    uint64_t h = cli_hash_seed();
+    FILE *f = fopen(o->study, "rb");
+    char buf[65536], hex[FT_OUTDIR_HASH_LEN + 1];
+    size_t n;
+    while (f && (n = fread(buf, 1, sizeof buf, f)) > 0) {
+        cli_hash_text(buf, n, h, hex);
+        h = strtoull(hex, NULL, 16);
     }
+    if (f)
+        fclose(f);
+    for (size_t i = 0; i < o->n_overrides; i++) {
+        cli_hash_text(o->overrides[i].path, strlen(o->overrides[i].path) + 1, h, hex);
+        h = strtoull(hex, NULL, 16);
+        cli_hash_text(o->overrides[i].value, strlen(o->overrides[i].value) + 1, h, hex);
+        h = strtoull(hex, NULL, 16);
+    }
+    cli_hash_text("", 0, h, out);
+}
+
+/* The exit status of a run from what happened to its cases. */
+static int run_status(const cli_run *r, int summary_rc)
+{
+    if (r->io_failed)
+        return EXIT_IO;
+    if (r->n_failed) {
+        const int single = !r->is_sweep && !r->is_compare;
+        if (single || r->n_failed == r->n_total)
+            return r->worst ? r->worst : EXIT_NUMERIC;
+        return EXIT_CASES;
+    }
+    if (summary_rc)
+        return summary_rc;
+    return r->plots_failed ? EXIT_PLOTS : 0;
+}
+
+/* Rank 0 opens (locks, cleans up, checks) the folder; then the other ranks may use it. */
+static int open_output(cli_run *r)
+{
+    const cli_options *o = r->o;
+    char err[2048];
+    int rc = 0;
+    if (o->shard_n && !r->is_sweep) {
+        fprintf(stderr, "floqtrack: --shard needs a study with a sweep: key\n");
+        rc = EXIT_USAGE;
+    }
+    if (rc == 0 && r->rank == 0 && ft_outdir_open(&r->od, o->outdir, 1, err, sizeof err) != FT_OK)
+        rc = EXIT_IO;
+    if (rc == 0 && r->rank == 0 && (r->is_sweep || r->is_compare)) {
+        for (size_t ci = 0; ci < r->n_cases; ci++) /* cli_writes reads the shard */
+            if (o->shard_n && ci % o->shard_n != o->shard_k - 1)
+                r->status[ci] = CASE_ELSEWHERE;
+        if (ft_outdir_check(r->od, r->set_hash, cli_writes, r, o->force, err, sizeof err)
+            != FT_OK)
+            rc = EXIT_IO;
+        memset(r->status, 0, r->n_cases);
+    }
+    if (rc == EXIT_IO && r->rank == 0)
+        fprintf(stderr, "floqtrack: %s\n", err);
+    if (r->n_ranks > 1)
+        rc = cli_mpi_bcast_int(rc);
+    if (rc == 0 && r->rank != 0 && ft_outdir_open(&r->od, o->outdir, 0, err, sizeof err) != FT_OK) {
+        fprintf(stderr, "floqtrack: rank %d: %s\n", r->rank, err);
+        rc = EXIT_IO;
+    }
+    return rc;
+}
+
+static int command_run(const cli_options *o, ft_study_plan *plan, double t_load, int rank,
+                       int n_ranks)
+{
+    cli_run r;
+    memset(&r, 0, sizeof r);
+    r.o = o;
+    r.plan = plan;
+    r.n_cases = ft_study_plan_count(plan);
+    r.is_sweep = ft_study_plan_is_sweep(plan);
+    r.is_compare = ft_study_plan_is_compare(plan);
+    r.rank = rank;
+    r.n_ranks = n_ranks;
+    r.tty = rank == 0 && !o->quiet && isatty(STDERR_FILENO);
+    r.t_start = ft__now_seconds();
+    r.t_load = t_load;
+    set_hash(o, r.set_hash);
+    ft_study_set first;
+    if (r.n_cases && ft_study_plan_case(plan, 0, &first, NULL) == FT_OK) {
+        snprintf(r.title, sizeof r.title, "%s", first.cases[0].study.title);
+        ft_study_set_free(&first);
+    }
+    r.status = calloc(r.n_cases ? r.n_cases : 1, 1);
+    r.held = calloc(r.n_cases ? r.n_cases : 1, sizeof *r.held);
+    int rc = r.status && r.held ? open_output(&r) : EXIT_NUMERIC;
+    ft_output_set_batched_sync(1);
     if (rc == 0)
-        rc = cli_write_all(o, set, cases, t_load, ft__now_seconds() - t1);
-    for (size_t c = 0; c < set->n_cases; c++)
-        cli_case_free(&cases[c]);
-    free(cases);
+        rc = cli_run_cases(&r);
+    r.t_solve = ft__now_seconds() - r.t_start;
+    int summary_rc = 0;
+    if (rc == 0 && rank == 0 && (r.is_sweep || r.is_compare) && !r.io_failed &&
+        r.n_done + r.n_skipped + r.n_failed > 0)
+        summary_rc = cli_write_summary(&r);
+    if (rc == 0 && rank == 0)
+        rc = run_status(&r, summary_rc);
+    if (rank == 0 && !o->quiet && (r.is_sweep || r.is_compare) && (r.n_failed || r.n_skipped))
+        fprintf(stderr, "floqtrack: %zu of %zu cases done, %zu kept from an earlier run, %zu "
+                "failed\n", r.n_done, r.n_total, r.n_skipped, r.n_failed);
+    ft_outdir_close(r.od, rc != 0 && rc != EXIT_PLOTS && rc != EXIT_CASES);
+    for (size_t ci = 0; r.held && ci < r.n_cases; ci++)
+        ft_run_destroy(r.held[ci]);
+    cli_failures_free(r.failures);
+    free(r.held);
+    free(r.status);
+    return rc;
+}
+
+static int report_load_error(const cli_options *o, ft_status st, const ft_diag *diag)
+{
+    char line[2048];
+    if (st == FT_ERR_STUDY || st == FT_ERR_IO)
+        ft_diag_format(diag, line, sizeof line);
+    else
+        snprintf(line, sizeof line, "%s: %s", o->study, ft_status_string(st));
+    fprintf(stderr, "%s\n", line);
+    return st == FT_ERR_NOMEM ? EXIT_NUMERIC : EXIT_USAGE;
+}
+
+static int load_and_run(const cli_options *o, int rank, int n_ranks)
+{
+    const double t0 = ft__now_seconds();
+    ft_diag diag;
+    int rc;
+    if (!strcmp(o->command, "check")) {
+        ft_study_set set;
+        const ft_status st = ft_study_load(o->study, o->overrides, o->n_overrides, &set, &diag);
+        if (st != FT_OK)
+            return report_load_error(o, st, &diag);
+        rc = command_check(o, &set);
+        ft_study_set_free(&set);
+        return rc;
+    }
+    ft_study_plan *plan;
+    const ft_status st = ft_study_plan_open(o->study, o->overrides, o->n_overrides, &plan, &diag);
+    if (st != FT_OK)
+        return rank == 0 ? report_load_error(o, st, &diag) : EXIT_USAGE;
+    rc = command_run(o, plan, ft__now_seconds() - t0, rank, n_ranks);
+    ft_study_plan_free(plan);
     return rc;
 }
 
@@ -181,49 +339,35 @@ static int command_figures(void)
 
 int main(int argc, char **argv)
 {
+    int rank = 0, n_ranks = 1;
+    cli_mpi_init(&argc, &argv, &rank, &n_ranks);
+    int rc = EXIT_USAGE;
     if (argc < 2) {
         usage(stderr);
-        return EXIT_USAGE;
-    }
-    if (!strcmp(argv[1], "--version") || !strcmp(argv[1], "version")) {
+    } else if (!strcmp(argv[1], "--version") || !strcmp(argv[1], "version")) {
         printf("floqtrack %s\n", ft_version());
-        return 0;
-    }
-    if (!strcmp(argv[1], "--help") || !strcmp(argv[1], "-h") || !strcmp(argv[1], "help")) {
+        rc = 0;
+    } else if (!strcmp(argv[1], "--help") || !strcmp(argv[1], "-h") || !strcmp(argv[1], "help")) {
         usage(stdout);
-        return 0;
-    }
-    if (!strcmp(argv[1], "figures"))
-        return command_figures();
-    if (strcmp(argv[1], "run") != 0 && strcmp(argv[1], "check") != 0) {
-        fprintf(stderr, "floqtrack: unknown command '%s' (expected run, check or figures)\n",
-                argv[1]);
+        rc = 0;
+    } else if (!strcmp(argv[1], "figures")) {
+        rc = command_figures();
+    } else if (strcmp(argv[1], "run") != 0 && strcmp(argv[1], "check") != 0 &&
+               strcmp(argv[1], "merge") != 0) {
+        fprintf(stderr, "floqtrack: unknown command '%s' (expected run, merge, check or "
+                "figures)\n", argv[1]);
         usage(stderr);
-        return EXIT_USAGE;
-    }
-    cli_options o;
-    if (parse_args(argc, argv, &o) != 0) {
-        free(o.overrides);
-        return EXIT_USAGE;
-    }
-    const double t0 = ft__now_seconds();
-    ft_study_set set;
-    ft_diag diag;
-    const ft_status st = ft_study_load(o.study, o.overrides, o.n_overrides, &set, &diag);
-    int rc;
-    if (st != FT_OK) {
-        char line[2048];
-        if (st == FT_ERR_STUDY || st == FT_ERR_IO)
-            ft_diag_format(&diag, line, sizeof line);
-        else
-            snprintf(line, sizeof line, "%s: %s", o.study, ft_status_string(st));
-        fprintf(stderr, "%s\n", line);
-        rc = st == FT_ERR_NOMEM ? EXIT_NUMERIC : EXIT_USAGE;
     } else {
-        rc = !strcmp(o.command, "check") ? command_check(&o, &set)
-                                         : command_run(&o, &set, ft__now_seconds() - t0);
-        ft_study_set_free(&set);
+        cli_options o;
+        if (parse_args(argc, argv, &o) != 0)
+            rc = EXIT_USAGE;
+        else if (!strcmp(o.command, "merge"))
+            rc = cli_merge(&o);
+        else
+            rc = load_and_run(&o, rank, n_ranks);
+        free(o.overrides);
+        free(o.inputs);
     }
-    free(o.overrides);
+    cli_mpi_finalize(&rc);
     return rc;
 }

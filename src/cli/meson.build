@@ -1,3 +1,4 @@
-floqtrack_exe = executable('floqtrack', files('main.c', 'write.c', 'report.c', 'optimise.c'),
-  dependencies : floqtrack_dep,
+floqtrack_exe = executable('floqtrack', files('main.c', 'write.c', 'report.c', 'optimise.c',
+  'sched.c', 'summary.c', 'merge.c', 'mpi.c'),
+  dependencies : [floqtrack_dep, mpi_dep],
   install : true)

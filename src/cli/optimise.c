@@ -36,16 +36,18 @@ static ft_override *case_overrides(const cli_options *o, const ft_study_case *sc
     return ov;
 }
 
-int cli_optimise_case(const cli_options *o, const ft_study_set *set, size_t c, cli_case *out)
+int cli_optimise_case(const cli_options *o, const ft_study_set *set, int tty, cli_case *out,
+                      char *msg, size_t msglen)
 {
-    const ft_study *study = &set->cases[c].study;
+    const ft_study *study = &set->cases[0].study;
     size_t n_base;
-    ft_override *base = case_overrides(o, &set->cases[c], &n_base);
-    if (!base)
+    ft_override *base = case_overrides(o, &set->cases[0], &n_base);
+    if (!base) {
+        snprintf(msg, msglen, "out of memory");
         return EXIT_NUMERIC;
+    }
     ft_study_file_source file = {o->study, base, n_base};
     const ft_study_source src = ft_study_source_file(&file);
-    const int tty = !o->quiet && isatty(STDERR_FILENO);
     ft_status st;
     const ft_override *optimum;
     size_t n_optimum;
@@ -80,7 +82,7 @@ int cli_optimise_case(const cli_options *o, const ft_study_set *set, size_t c, c
         st = src.study(src.user, optimum, n_optimum, &out->optimum_set, &diag);
         out->has_optimum_set = st == FT_OK;
         if (st != FT_OK)
-            fprintf(stderr, "%s: the optimum: %s\n", o->study, diag.message);
+            snprintf(msg, msglen, "the optimum: %s", diag.message);
     }
     if (st == FT_OK) {
         ft_study *s = &out->optimum_set.cases[0].study;
@@ -89,7 +91,8 @@ int cli_optimise_case(const cli_options *o, const ft_study_set *set, size_t c, c
     }
     free(base);
     if (st != FT_OK) {
-        fprintf(stderr, "%s: %s%s\n", o->study, set->is_sweep ? "case: " : "", ft_errmsg());
+        if (!msg[0])
+            snprintf(msg, msglen, "%s", ft_errmsg());
         return st == FT_ERR_INVALID || st == FT_ERR_UNSUPPORTED ? EXIT_USAGE : EXIT_NUMERIC;
     }
     return 0;
@@ -138,14 +141,12 @@ static struct json_object *search_json(const ft_study *study, const cli_case *c)
 }
 
 int cli_stage_search(ft_stage *stage, const ft_study *study, const cli_case *c,
-                     struct json_object *run, struct json_object *outputs)
+                     struct json_object *run, struct json_object *outputs, char *err,
+                     size_t errlen)
 {
-    char err[1024];
     for (size_t i = 0; i < c->n_tables; i++) {
-        if (ft_stage_table(stage, c->table_names[i], c->tables[i], err, sizeof err) != FT_OK) {
-            fprintf(stderr, "floqtrack: %s\n", err);
-            return EXIT_NUMERIC;
-        }
+        if (ft_stage_table(stage, c->table_names[i], c->tables[i], err, errlen) != FT_OK)
+            return EXIT_IO;
         json_object_array_add(outputs, json_object_new_string(c->table_names[i]));
     }
     /* optimum.yaml: the study at the optimum, as JSON (YAML flow syntax): runnable as it is */
@@ -159,11 +160,9 @@ int cli_stage_search(ft_stage *stage, const ft_study *study, const cli_case *c,
         const int h = snprintf(copy, 96, "# the study at the optimum (floqtrack %s)\n", ft_version());
         memcpy(copy + h, text, len);
         copy[h + len] = '\n';
-        if (ft_stage_text(stage, "optimum.yaml", copy, (size_t)h + len + 1, err, sizeof err)
-            != FT_OK) {
-            fprintf(stderr, "floqtrack: %s\n", err);
-            rc = EXIT_NUMERIC;
-        }
+        if (ft_stage_text(stage, "optimum.yaml", copy, (size_t)h + len + 1, err, errlen)
+            != FT_OK)
+            rc = EXIT_IO;
         json_object_array_add(outputs, json_object_new_string("optimum.yaml"));
     }
     free(copy);

@@ -1,6 +1,7 @@
 /* floqtrack — the command-line tool: plots of the written tables and the headline figures on
  * stdout. */
 #include <math.h>
+#include <pthread.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -25,24 +26,39 @@ static const struct {
 
 /* 1 once gnuplot was found missing: said once, then no more plots are tried. */
 static int no_gnuplot;
+static pthread_mutex_t no_gnuplot_lock = PTHREAD_MUTEX_INITIALIZER;
 
-static void render(const char *script, const char *dir, const char *title, const char *base)
+/* Render one plot into the staged folder dir; 1 if it failed (message printed), 0 if it was
+ * drawn or gnuplot is missing (a warning, said once: --no-plot is the way to say "no plots"). */
+static int render(const char *script, const char *dir, const char *title, const char *base)
 {
     char err[1024];
-    if (no_gnuplot)
-        return;
+    pthread_mutex_lock(&no_gnuplot_lock);
+    const int missing = no_gnuplot;
+    pthread_mutex_unlock(&no_gnuplot_lock);
+    if (missing)
+        return 0;
     const ft_status st = ft_plot_render(script, dir, title, base, err, sizeof err);
-    if (st == FT_ERR_UNSUPPORTED)
+    if (st == FT_ERR_UNSUPPORTED) {
+        pthread_mutex_lock(&no_gnuplot_lock);
+        const int first = !no_gnuplot;
         no_gnuplot = 1;
+        pthread_mutex_unlock(&no_gnuplot_lock);
+        if (first)
+            fprintf(stderr, "floqtrack: warning: no plots: %s\n", err);
+        return 0;
+    }
     if (st != FT_OK)
-        fprintf(stderr, "floqtrack: warning: no plot: %s\n", err);
+        fprintf(stderr, "floqtrack: plot %s not drawn: %s\n", base, err);
+    return st != FT_OK;
 }
 
-void cli_render_case(const char *dir, const char *title, const ft_run *run)
+int cli_render_case(const char *dir, const char *title, const ft_run *run)
 {
+    int bad = 0;
     for (size_t i = 0; i < sizeof plots / sizeof plots[0]; i++)
         if (ft_run_find_table(run, plots[i].table))
-            render(plots[i].script, dir, title, plots[i].base);
+            bad += render(plots[i].script, dir, title, plots[i].base);
     /* time histories: the script reads the table its title names */
     for (size_t i = 0; i < ft_run_table_count(run); i++) {
         const char *name;
@@ -53,11 +69,12 @@ void cli_render_case(const char *dir, const char *title, const ft_run *run)
             continue;
         memcpy(base, name, len - 4);
         base[len - 4] = '\0';
-        render("history.gp", dir, base, base);
+        bad += render("history.gp", dir, base, base);
     }
+    return bad;
 }
 
-void cli_render_search(const char *dir, const ft_study *study, const cli_case *c)
+int cli_render_search(const char *dir, const ft_study *study, const cli_case *c)
 {
     const char *title = study->title;
     if (c->opt) {
@@ -68,70 +85,70 @@ void cli_render_search(const char *dir, const ft_study *study, const cli_case *c
                  study->optimise->target ? "target for" : study->optimise->maximise ? "maximise"
                                                                                   : "minimise",
                  name, ft_probe_unit(&study->optimise->objective));
-        render("optimise_history.gp", dir, full, "optimise_history");
-        return;
+        return render("optimise_history.gp", dir, full, "optimise_history");
     }
-    render("fit_history.gp", dir, title, "fit_history");
+    int bad = render("fit_history.gp", dir, title, "fit_history");
     int has_receptance = 0;
     for (size_t d = 0; c->fit && d < FT_FIT_MAX_DATA; d++)
         has_receptance |= c->fit->n_points[d] > 0; /* checked per kind by the script */
     if (has_receptance)
-        render("fit_receptance.gp", dir, title, "fit_receptance");
+        bad += render("fit_receptance.gp", dir, title, "fit_receptance");
+    return bad;
 }
 
-void cli_render_summary(const char *dir, const ft_study_set *set)
+int cli_render_summary(const char *dir, const char *title, int is_sweep, int has_band,
+                       int is_compare)
 {
-    const char *title = set->n_cases ? set->cases[0].study.title : "";
     /* the sweep plot draws the first stopping band of every case: a sweep that has none
      * (no bands analysis) gets no plot */
-    int has_band = 0;
-    for (size_t c = 0; c < set->n_cases && !has_band; c++)
-        has_band = set->cases[c].study.bands_enabled;
-    if (set->is_sweep && has_band)
-        render("cases.gp", dir, title, "cases");
-    if (set->is_compare) {
-        render("comparison_receptance.gp", dir, title, "comparison_receptance");
-        render("comparison_decay.gp", dir, title, "comparison_decay");
+    int bad = 0;
+    if (is_sweep && has_band)
+        bad += render("cases.gp", dir, title, "cases");
+    if (is_compare) {
+        bad += render("comparison_receptance.gp", dir, title, "comparison_receptance");
+        bad += render("comparison_decay.gp", dir, title, "comparison_decay");
     }
+    return bad;
 }
 
 /* The optimum of a search: its key values and the objective (or the fit's residual). */
-static void print_search(const cli_case *c)
+static void print_search(FILE *f, const cli_case *c)
 {
     const ft_override *ov = c->opt ? c->opt->optimum : c->fit->optimum;
     const size_t n = c->opt ? c->opt->n_optimum : c->fit->n_optimum;
     if (c->opt)
-        printf("  optimum after %zu evaluations (%s, %s): objective %.10g\n",
+        fprintf(f, "  optimum after %zu evaluations (%s, %s): objective %.10g\n",
                c->opt->n_evaluations, c->opt->algorithms, ft_opt_stop_name(c->opt->stop),
                c->opt->objective);
     else
-        printf("  fit after %zu evaluations (%s): residual standard deviation %.4g\n",
+        fprintf(f, "  fit after %zu evaluations (%s): residual standard deviation %.4g\n",
                c->fit->n_evaluations, ft_opt_stop_name(c->fit->stop), c->fit->sigma);
     for (size_t i = 0; i < n; i++) {
         if (c->fit && isfinite(c->fit->std_error[i]))
-            printf("  %-36s %12.6g +- %.2g%s\n", ov[i].path, strtod(ov[i].value, NULL),
+            fprintf(f, "  %-36s %12.6g +- %.2g%s\n", ov[i].path, strtod(ov[i].value, NULL),
                    c->fit->std_error[i], c->fit->at_bound[i] ? " (at a bound)" : "");
         else
-            printf("  %-36s %s%s\n", ov[i].path, ov[i].value,
+            fprintf(f, "  %-36s %s%s\n", ov[i].path, ov[i].value,
                    c->fit && c->fit->at_bound[i] ? " (at a bound)" : "");
     }
-    printf("  the optimum's results: optimum/\n");
+    fprintf(f, "  the optimum's results: optimum/\n");
 }
 
-void cli_print_case(const char *dir, const ft_study *study, const cli_case *c)
+void cli_print_case(FILE *f, const char *dir, const ft_study *study, const cli_case *c)
 {
-    printf("%s: %s\n", dir, study->title);
+    fprintf(f, "%s: %s\n", dir, study->title);
     if (c->optimum_run)
-        print_search(c);
+        print_search(f, c);
     const ft_run *run = c->optimum_run ? c->optimum_run : c->run;
     const ft_table *edges = ft_run_find_table(run, "band_edges.csv");
     for (size_t i = 0; i < ft_table_rows(edges); i++)
-        printf("  %s band %9.3f - %9.3f Hz\n", ft_table_get_text(edges, i, 1),
+        fprintf(f, "  %s band %9.3f - %9.3f Hz\n", ft_table_get_text(edges, i, 1),
                ft_table_get_double(edges, i, 2), ft_table_get_double(edges, i, 3));
     for (size_t i = 0; i < ft_run_figure_count(run); i++) {
-        const ft_figure *f = ft_run_figure(run, i);
+        const ft_figure *g = ft_run_figure(run, i);
         /* the one-third octave decay rates are many: they are in tdr_third_octave.csv */
-        if (strncmp(f->name, "tdr.", 4) != 0 && strncmp(f->name, "layout.tdr_", 11) != 0)
-            printf("  %-36s %12.6g %s\n", f->name, f->value, strcmp(f->unit, "1") ? f->unit : "");
+        if (strncmp(g->name, "tdr.", 4) != 0 && strncmp(g->name, "layout.tdr_", 11) != 0)
+            fprintf(f, "  %-36s %12.6g %s\n", g->name, g->value,
+                    strcmp(g->unit, "1") ? g->unit : "");
     }
 }

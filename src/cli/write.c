@@ -1,8 +1,15 @@
-/* floqtrack — the command-line tool: history streams, staging and committing the output folders,
- * run.json. Nothing is renamed into place until every file of every case is staged. */
+/* floqtrack — the command-line tool: one case on a worker. The case is built from the plan,
+ * computed, and its folder (tables, history streams, run.json, plots, case record) written
+ * into a private staging folder of the output folder, which the scheduler (sched.c) then
+ * commits whole. */
+#include <dirent.h>
+#include <fcntl.h>
 #include <json-c/json.h>
+#include <stdarg.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 #include "cli/cli.h"
 #include "output/output.h"
@@ -72,7 +79,7 @@ static ft_status emit_stream(int fd, const void *ctx, char *err, size_t errlen)
 
 /* ---- run.json ------------------------------------------------------------------------------- */
 
-static struct json_object *run_header(const cli_options *o)
+struct json_object *cli_run_header(const cli_options *o)
 {
     struct json_object *run = json_object_new_object();
     json_object_object_add(run, "floqtrack_version", json_object_new_string(ft_version()));
@@ -96,7 +103,7 @@ static struct json_object *swept(const ft_study_case *sc)
     return sw;
 }
 
-static struct json_object *timings(double t_load, double t_solve, double t_write)
+struct json_object *cli_timings(double t_load, double t_solve, double t_write)
 {
     struct json_object *tm = json_object_new_object();
     json_object_object_add(tm, "load_s", json_object_new_double(t_load));
@@ -106,9 +113,8 @@ static struct json_object *timings(double t_load, double t_solve, double t_write
     return tm;
 }
 
-static int stage_json(ft_stage *stage, struct json_object *j)
+int cli_stage_json(ft_stage *stage, struct json_object *j, char *err, size_t errlen)
 {
-    char err[512];
     size_t len = 0;
     const char *text = json_object_to_json_string_length(
         j, JSON_C_TO_STRING_PRETTY | JSON_C_TO_STRING_NOSLASHESCAPE, &len);
@@ -117,238 +123,433 @@ static int stage_json(ft_stage *stage, struct json_object *j)
         return -1;
     memcpy(copy, text, len);
     copy[len] = '\n';
-    const ft_status st = ft_stage_text(stage, "run.json", copy, len + 1, err, sizeof err);
+    const ft_status st = ft_stage_text(stage, "run.json", copy, len + 1, err, errlen);
     free(copy);
-    if (st != FT_OK)
-        fprintf(stderr, "floqtrack: %s\n", err);
     return st == FT_OK ? 0 : -1;
 }
 
 /* ---- staging -------------------------------------------------------------------------------- */
 
 /* Stage one case's tables (and history streams) and its run.json into stage. */
-static int stage_case(ft_stage *stage, const cli_case *c, struct json_object *run)
+static int stage_case(ft_stage *stage, const cli_case *c, struct json_object *run, char *err,
+                      size_t errlen)
 {
-    char err[1024];
     struct json_object *outputs = json_object_new_array();
     json_object_object_add(run, "outputs", outputs);
     for (size_t i = 0; i < ft_run_table_count(c->run); i++) {
         const char *name;
         const ft_table *t = ft_run_table(c->run, i, &name);
         ft_status st = FT_ERR_IO;
-        snprintf(err, sizeof err, "%s: no stream", name);
+        snprintf(err, errlen, "%s: no stream", name);
         if (t) {
-            st = ft_stage_table(stage, name, t, err, sizeof err);
+            st = ft_stage_table(stage, name, t, err, errlen);
         } else {
             for (size_t k = 0; k < c->n_streams; k++)
                 if (!strcmp(c->streams[k].name, name) && c->streams[k].ok)
-                    st = ft_stage_emit(stage, name, emit_stream, c->streams[k].file, err,
-                                       sizeof err);
+                    st = ft_stage_emit(stage, name, emit_stream, c->streams[k].file, err, errlen);
         }
-        if (st != FT_OK) {
-            fprintf(stderr, "floqtrack: %s\n", err);
-            return EXIT_NUMERIC;
-        }
+        if (st != FT_OK)
+            return st == FT_ERR_NUMERIC ? EXIT_NUMERIC : EXIT_IO;
         json_object_array_add(outputs, json_object_new_string(name));
     }
     json_object_array_add(outputs, json_object_new_string("run.json"));
     /* the analyses' own sections of the run record */
     struct json_object *sections = json_tokener_parse(ft_run_json(c->run));
-    if (!sections)
+    if (!sections) {
+        snprintf(err, errlen, "out of memory");
         return EXIT_NUMERIC;
+    }
     json_object_object_foreach(sections, key, val)
         json_object_object_add(run, key, json_object_get(val));
     json_object_put(sections);
     return 0;
 }
 
-/* The sweep or comparison summary into stage. */
-static int stage_summary(ft_stage *stage, const cli_options *o, const ft_study_set *set,
-                         const cli_case *cases, char **dirs, double t_load, double t_solve)
-{
-    char err[1024];
-    ft_run **runs = calloc(set->n_cases, sizeof *runs);
-    if (!runs)
-        return EXIT_NUMERIC;
-    for (size_t c = 0; c < set->n_cases; c++) /* a search's case: the optimum */
-        runs[c] = cases[c].optimum_run ? cases[c].optimum_run : cases[c].run;
-    const char *names[3];
-    ft_table *t[3];
-    size_t n = 0;
-    ft_status st = ft_run_summary_tables(set, runs, &n, names, t);
-    free(runs);
-    if (st != FT_OK) {
-        fprintf(stderr, "floqtrack: %s\n", ft_errmsg());
-        return EXIT_NUMERIC;
-    }
-    for (size_t i = 0; i < n; i++) {
-        if (st == FT_OK && (st = ft_stage_table(stage, names[i], t[i], err, sizeof err)) != FT_OK)
-            fprintf(stderr, "floqtrack: %s\n", err);
-        ft_table_destroy(t[i]);
-    }
-    struct json_object *top = run_header(o);
-    struct json_object *list = json_object_new_array();
-    for (size_t c = 0; c < set->n_cases; c++) {
-        struct json_object *e = json_object_new_object();
-        json_object_object_add(e, "case", json_object_new_int64((int64_t)c + 1));
-        if (set->is_compare)
-            json_object_object_add(e, "variant", json_object_new_string(set->cases[c].name));
-        json_object_object_add(e, "folder", json_object_new_string(dirs[c]));
-        json_object_object_add(e, "swept", swept(&set->cases[c]));
-        json_object_array_add(list, e);
-    }
-    json_object_object_add(top, "cases", list);
-    json_object_object_add(top, "timings", timings(t_load, t_solve, -1.0));
-    const int rc = st == FT_OK && stage_json(stage, top) == 0 ? 0 : EXIT_NUMERIC;
-    json_object_put(top);
-    return rc;
-}
-
-/* The folder of case c: OUTDIR, OUTDIR/case-NNN or OUTDIR/<variant>. */
-static char *case_dir(const cli_options *o, const ft_study_set *set, size_t c)
-{
-    const size_t len = strlen(o->outdir) + sizeof set->cases[c].name + 16;
-    char *d = malloc(len);
-    if (d && set->is_compare)
-        snprintf(d, len, "%s/%s", o->outdir, set->cases[c].name);
-    else if (d && set->is_sweep)
-        snprintf(d, len, "%s/case-%03zu", o->outdir, c + 1);
-    else if (d)
-        snprintf(d, len, "%s", o->outdir);
-    return d;
-}
-
 /* A case's run.json: the header, the case's place in a sweep, the study as understood. */
-static struct json_object *case_json(const cli_options *o, const ft_study_set *set, size_t c,
+static struct json_object *case_json(const cli_run *r, size_t ci, const ft_study_case *sc,
                                      const ft_study *study)
 {
-    struct json_object *run = run_header(o);
-    if (set->is_sweep || set->is_compare) {
-        json_object_object_add(run, "case", json_object_new_int64((int64_t)c + 1));
-        if (set->is_compare)
-            json_object_object_add(run, "variant", json_object_new_string(set->cases[c].name));
-        json_object_object_add(run, "swept", swept(&set->cases[c]));
+    struct json_object *run = cli_run_header(r->o);
+    if (r->is_sweep || r->is_compare) {
+        json_object_object_add(run, "case", json_object_new_int64((int64_t)ci + 1));
+        if (r->is_compare)
+            json_object_object_add(run, "variant", json_object_new_string(sc->name));
+        json_object_object_add(run, "swept", swept(sc));
     }
     json_object_object_add(run, "study", ft_study_json(study));
     return run;
 }
 
-/* Stage into dir (created) the tables and run.json of one run, or with search != NULL the
- * search's outputs of that case. */
-static int stage_folder(const char *dir, ft_stage **stage, const cli_options *o,
-                        const ft_study_set *set, size_t c, const cli_case *cc, int search,
-                        double t_load, double t_solve, double t0)
+/* Stage into dir the tables and run.json of one run, or with search != 0 the search's outputs
+ * of that case; then commit them within dir (a private folder: no fsync). */
+static int stage_folder(const char *dir, const cli_run *r, size_t ci, const ft_study_set *one,
+                        const cli_case *cc, int search, double t_solve, char *err,
+                        size_t errlen)
 {
-    char err[1024];
-    if (ft_output_mkdirs(dir, err, sizeof err) != FT_OK || !(*stage = ft_stage_create(dir))) {
-        fprintf(stderr, "floqtrack: %s\n", err);
+    const double t0 = ft__now_seconds();
+    ft_stage *stage = ft_stage_create(dir);
+    if (!stage) {
+        snprintf(err, errlen, "out of memory");
         return EXIT_NUMERIC;
     }
-    const ft_study *study = search || !cc->optimum_run ? &set->cases[c].study
+    const ft_study *study = search || !cc->optimum_run ? &one->cases[0].study
                                                        : &cc->optimum_set.cases[0].study;
-    struct json_object *run = case_json(o, set, c, study);
+    struct json_object *run = case_json(r, ci, &one->cases[0], study);
     int rc;
     if (search) {
         struct json_object *outputs = json_object_new_array();
         json_object_object_add(run, "outputs", outputs);
-        rc = cli_stage_search(*stage, study, cc, run, outputs);
+        rc = cli_stage_search(stage, study, cc, run, outputs, err, errlen);
         json_object_array_add(outputs, json_object_new_string("run.json"));
     } else {
         /* the run's own folder: the case's run, or a search's optimum (no streams) */
         cli_case view = {.run = cc->optimum_run ? cc->optimum_run : cc->run,
                          .n_streams = cc->optimum_run ? 0 : cc->n_streams};
         memcpy(view.streams, cc->streams, sizeof view.streams);
-        rc = stage_case(*stage, &view, run);
+        rc = stage_case(stage, &view, run, err, errlen);
     }
     if (rc == 0) {
-        json_object_object_add(run, "timings", timings(t_load, t_solve, ft__now_seconds() - t0));
-        rc = stage_json(*stage, run) == 0 ? 0 : EXIT_NUMERIC;
+        json_object_object_add(run, "timings",
+                               cli_timings(r->t_load, t_solve, ft__now_seconds() - t0));
+        rc = cli_stage_json(stage, run, err, errlen) == 0 ? 0 : EXIT_IO;
     }
+    if (rc == 0 && ft_stage_commit(stage, err, errlen) != FT_OK)
+        rc = EXIT_IO;
     json_object_put(run);
+    ft_stage_destroy(stage);
     return rc;
 }
 
-/* The optimum folder of a search case. */
-static char *optimum_dir(const char *dir)
+/* ---- the case record ------------------------------------------------------------------------- */
+
+/* Append text to a growing buffer; -1 when out of memory. */
+typedef struct textbuf {
+    char *s;
+    size_t len, cap;
+    int bad;
+} textbuf;
+
+static void put(textbuf *b, const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 2, 3)))
+#endif
+    ;
+
+static void put(textbuf *b, const char *fmt, ...)
 {
-    const size_t len = strlen(dir) + sizeof "/optimum";
-    char *d = malloc(len);
-    if (d)
-        snprintf(d, len, "%s/optimum", dir);
-    return d;
+    va_list ap;
+    for (int pass = 0; pass < 2 && !b->bad; pass++) {
+        va_start(ap, fmt);
+        const int n = vsnprintf(b->s ? b->s + b->len : NULL, b->s ? b->cap - b->len : 0, fmt, ap);
+        va_end(ap);
+        if (n < 0) {
+            b->bad = 1;
+        } else if (b->s && (size_t)n < b->cap - b->len) {
+            b->len += (size_t)n;
+            return;
+        } else {
+            const size_t cap = 2 * b->cap + (size_t)n + 256;
+            char *p = realloc(b->s, cap);
+            if (!p)
+                b->bad = 1;
+            b->s = p ? p : b->s;
+            b->cap = p ? cap : b->cap;
+        }
+    }
 }
 
-static int stage_all(const cli_options *o, const ft_study_set *set, const cli_case *cases,
-                     char **dirs, ft_stage **stages, double t_load, double t_solve)
+/* A record field: tab, newline and backslash escaped (the record is one field per line). */
+void cli_record_escape(char *dst, size_t cap, const char *s)
 {
-    char err[1024];
-    const double t0 = ft__now_seconds();
-    const size_t n = set->n_cases;
-    if (ft_output_mkdirs(o->outdir, err, sizeof err) != FT_OK) {
-        fprintf(stderr, "floqtrack: %s\n", err);
-        return EXIT_NUMERIC;
-    }
-    for (size_t c = 0; c < n; c++) {
-        if (!(dirs[c] = case_dir(o, set, c))) {
-            fprintf(stderr, "floqtrack: out of memory\n");
-            return EXIT_NUMERIC;
+    size_t n = 0;
+    for (; *s && n + 3 < cap; s++) {
+        if (*s == '\t' || *s == '\n' || *s == '\\') {
+            dst[n++] = '\\';
+            dst[n++] = *s == '\t' ? 't' : *s == '\n' ? 'n' : '\\';
+        } else {
+            dst[n++] = *s;
         }
-        const int search = cases[c].optimum_run != NULL;
-        int rc = stage_folder(dirs[c], &stages[c], o, set, c, &cases[c], search, t_load, t_solve,
-                              t0);
-        if (rc == 0 && search) {
-            if (!(dirs[n + 1 + c] = optimum_dir(dirs[c])))
-                return EXIT_NUMERIC;
-            rc = stage_folder(dirs[n + 1 + c], &stages[n + 1 + c], o, set, c, &cases[c], 0,
-                              t_load, t_solve, t0);
-        }
-        if (rc != 0)
-            return rc;
     }
-    if (!set->is_sweep && !set->is_compare)
-        return 0;
-    if (!(stages[n] = ft_stage_create(o->outdir)))
-        return EXIT_NUMERIC;
-    return stage_summary(stages[n], o, set, cases, dirs, t_load, t_solve);
+    dst[n] = '\0';
 }
 
-int cli_write_all(const cli_options *o, const ft_study_set *set, cli_case *cases, double t_load,
-                  double t_solve)
+void cli_record_unescape(char *s)
 {
-    char err[1024];
-    const size_t n = set->n_cases, ns = 2 * n + 1;
-    /* stages and folders: [c] the cases, [n] the summary, [n + 1 + c] a search's optimum */
-    char **dirs = calloc(ns, sizeof *dirs);
-    ft_stage **stages = calloc(ns, sizeof *stages);
-    int rc = dirs && stages ? stage_all(o, set, cases, dirs, stages, t_load, t_solve)
-                            : EXIT_NUMERIC;
-    /* commit only when every file of every case is staged */
-    for (size_t c = 0; c < ns && rc == 0; c++)
-        if (stages[c] && ft_stage_commit(stages[c], err, sizeof err) != FT_OK) {
-            fprintf(stderr, "floqtrack: %s\n", err);
-            rc = EXIT_NUMERIC;
+    char *w = s;
+    for (const char *p = s; *p; p++) {
+        if (*p == '\\' && p[1]) {
+            p++;
+            *w++ = *p == 't' ? '\t' : *p == 'n' ? '\n' : *p;
+        } else {
+            *w++ = *p;
         }
-    if (rc == 0 && !o->no_plot) {
-        for (size_t c = 0; c < n; c++) {
-            if (cases[c].optimum_run) {
-                cli_render_search(dirs[c], &set->cases[c].study, &cases[c]);
-                cli_render_case(dirs[n + 1 + c], set->cases[c].study.title,
-                                cases[c].optimum_run);
-            } else {
-                cli_render_case(dirs[c], set->cases[c].study.title, cases[c].run);
+    }
+    *w = '\0';
+}
+
+/* The files of folder fd, recursively, as "file REL" lines. */
+static void list_files(int fd, const char *rel, textbuf *b)
+{
+    DIR *d = fdopendir(dup(fd));
+    struct dirent *e;
+    while (d && (e = readdir(d)) != NULL) {
+        if (e->d_name[0] == '.')
+            continue;
+        char path[512];
+        snprintf(path, sizeof path, "%s%s%.300s", rel, rel[0] ? "/" : "", e->d_name);
+        struct stat st;
+        if (fstatat(fd, e->d_name, &st, AT_SYMLINK_NOFOLLOW) != 0)
+            continue;
+        if (S_ISDIR(st.st_mode)) {
+            int sub = openat(fd, e->d_name, O_RDONLY | O_DIRECTORY | O_NOFOLLOW);
+            if (sub >= 0) {
+                list_files(sub, path, b);
+                close(sub);
             }
+        } else {
+            put(b, "file %s\n", path);
         }
-        cli_render_summary(o->outdir, set);
     }
-    for (size_t c = 0; rc == 0 && !o->quiet && c < n; c++)
-        cli_print_case(dirs[c], &set->cases[c].study, &cases[c]);
-    for (size_t c = 0; c < ns; c++) {
-        if (stages)
-            ft_stage_destroy(stages[c]);
-        if (dirs)
-            free(dirs[c]);
+    if (d)
+        closedir(d);
+}
+
+/* Write dir/.floqtrack-case: the study's hash, the case, its swept values, every file of the
+ * folder and the headline figures (for cases.csv, exactly as they will be written). */
+static int write_record(const char *dir, const char *hash, size_t ci, const ft_study_case *sc,
+                        const ft_run *run, char *err, size_t errlen)
+{
+    textbuf b = {NULL, 0, 0, 0};
+    put(&b, "floqtrack-case 1\nhash %s\ncase %zu\nname %s\n", hash, ci + 1, sc->name);
+    for (size_t k = 0; k < sc->n_swept; k++) {
+        char p[1024], v[4096];
+        cli_record_escape(p, sizeof p, sc->swept_paths[k]);
+        cli_record_escape(v, sizeof v, sc->swept_values[k]);
+        put(&b, "swept %s\t%s\n", p, v);
     }
-    free(dirs);
-    free(stages);
+    int fd = open(dir, O_RDONLY | O_DIRECTORY | O_NOFOLLOW);
+    if (fd >= 0) {
+        list_files(fd, "", &b);
+        close(fd);
+    }
+    for (size_t i = 0; run && i < ft_run_figure_count(run); i++) {
+        const ft_figure *f = ft_run_figure(run, i);
+        size_t rank;
+        double key;
+        char v[FT_FMT_DOUBLE_MAX + 1];
+        ft_run_figure_order(run, i, &rank, &key);
+        v[ft_fmt_double17(f->value, v)] = '\0';
+        put(&b, "figure %zu %a %s %s\n", rank, key, f->name, v);
+    }
+    int rc = 0;
+    char path[1200];
+    snprintf(path, sizeof path, "%s/" FT_OUTDIR_RECORD, dir);
+    if (b.bad) {
+        snprintf(err, errlen, "out of memory");
+        rc = EXIT_NUMERIC;
+    } else if (ft_output_write_text_atomic(path, b.s, b.len, err, errlen) != FT_OK) {
+        rc = EXIT_IO;
+    }
+    free(b.s);
     return rc;
+}
+
+/* ---- one case ---------------------------------------------------------------------------- */
+
+uint64_t cli_hash_seed(void)
+{
+    /* the version is part of every hash: another floqtrack may compute other results */
+    uint64_t h = 1469598103934665603ull;
+    for (const char *p = ft_version(); *p; p++)
+        h = (h ^ (unsigned char)*p) * 1099511628211ull;
+    return h;
+}
+
+void cli_hash_text(const char *text, size_t len, uint64_t h, char out[FT_OUTDIR_HASH_LEN + 1])
+{
+    for (size_t i = 0; i < len; i++)
+        h = (h ^ (unsigned char)text[i]) * 1099511628211ull; /* FNV-1a, 64 bits */
+    snprintf(out, FT_OUTDIR_HASH_LEN + 1, "%016llx", (unsigned long long)h);
+}
+
+static void study_hash(const ft_study *study, char out[FT_OUTDIR_HASH_LEN + 1])
+{
+    struct json_object *j = ft_study_json(study);
+    size_t len = 0;
+    const char *t = json_object_to_json_string_length(j, JSON_C_TO_STRING_PLAIN, &len);
+    cli_hash_text(t ? t : "", t ? len : 0, cli_hash_seed(), out);
+    json_object_put(j);
+}
+
+static int hash_line(const char *line, void *user)
+{
+    if (!strncmp(line, "hash ", 5))
+        snprintf(user, FT_OUTDIR_HASH_LEN + 1, "%s", line + 5);
+    return 0;
+}
+
+void cli_case_name(const cli_run *r, size_t ci, char *buf, size_t len)
+{
+    if (r->is_sweep)
+        snprintf(buf, len, "case-%03zu", ci + 1);
+    else if (!r->is_compare)
+        snprintf(buf, len, "%s", "");
+    /* a variant's name is filled in by cli_do_case from the study */
+}
+
+static char *dup_printf(const char *fmt, const char *a, const char *b)
+{
+    const int n = snprintf(NULL, 0, fmt, a, b);
+    char *s = n >= 0 ? malloc((size_t)n + 1) : NULL;
+    if (s)
+        snprintf(s, (size_t)n + 1, fmt, a, b);
+    return s;
+}
+
+/* Input trouble is the user's (2), a stream refused is I/O (4), the rest numerical (1). */
+static int exit_status(ft_status st)
+{
+    return st == FT_ERR_INVALID || st == FT_ERR_UNSUPPORTED || st == FT_ERR_STUDY ? EXIT_USAGE
+           : st == FT_ERR_IO                                                     ? EXIT_IO
+                                                                                 : EXIT_NUMERIC;
+}
+
+static int compute(cli_run *r, const ft_study_set *one, cli_case *c, int n_threads,
+                   ft_run_progress_fn progress, void *pu, char *msg, size_t msglen)
+{
+    const ft_study *study = &one->cases[0].study;
+    if (study->optimise || study->fit)
+        return cli_optimise_case(r->o, one, r->tty && !r->is_sweep, c, msg, msglen);
+    ft_run_stream stream = cli_stream_ops;
+    stream.user = c;
+    const ft_run_options opts = {.n_threads = n_threads, .layout_metrics = r->is_compare,
+                                 .stream = &stream, .progress = progress,
+                                 .progress_user = pu};
+    const ft_status st = ft_run_case(&c->run, study, &opts);
+    if (st != FT_OK) {
+        snprintf(msg, msglen, "%s", ft_errmsg());
+        return exit_status(st);
+    }
+    return 0;
+}
+
+/* Stage the folder of a computed case (and its optimum/), with plots and the record. */
+static int stage_all(cli_run *r, size_t ci, const ft_study_set *one, const cli_case *c,
+                     const char *hash, double t_solve, cli_result *res, char *msg, size_t msglen)
+{
+    if (ft_outdir_stage(r->od, res->stage, sizeof res->stage, msg, msglen) != FT_OK)
+        return EXIT_IO;
+    char *dir = ft_outdir_stage_path(r->od, res->stage);
+    char *opt = dir ? dup_printf("%s%s", dir, "/optimum") : NULL;
+    if (!dir || !opt) {
+        free(dir);
+        snprintf(msg, msglen, "out of memory");
+        return EXIT_NUMERIC;
+    }
+    const ft_study_case *sc = &one->cases[0];
+    const int search = c->optimum_run != NULL;
+    int rc = stage_folder(dir, r, ci, one, c, search, t_solve, msg, msglen);
+    if (rc == 0 && search) {
+        if (mkdir(opt, 0755) != 0) {
+            snprintf(msg, msglen, "cannot create '%s'", opt);
+            rc = EXIT_IO;
+        } else {
+            rc = stage_folder(opt, r, ci, one, c, 0, t_solve, msg, msglen);
+        }
+    }
+    if (rc == 0 && !r->o->no_plot) {
+        int bad = 0;
+        if (search) {
+            bad += cli_render_search(dir, &sc->study, c);
+            bad += cli_render_case(opt, sc->study.title, c->optimum_run);
+        } else {
+            bad += cli_render_case(dir, sc->study.title, c->run);
+        }
+        res->plots_failed = bad > 0;
+    }
+    const ft_run *run = search ? c->optimum_run : c->run;
+    if (rc == 0 && (r->is_sweep || r->is_compare))
+        rc = write_record(dir, hash, ci, sc, run, msg, msglen);
+    else if (rc == 0 && search) /* the one case's optimum/ is a folder of its own */
+        rc = write_record(opt, hash, ci, sc, run, msg, msglen);
+    free(opt);
+    free(dir);
+    return rc;
+}
+
+void cli_do_case(cli_run *r, size_t ci, int n_threads, ft_run_progress_fn progress,
+                 void *progress_user, cli_result *res)
+{
+    char msg[2048] = "";
+    memset(res, 0, sizeof *res);
+    res->ci = ci;
+    ft_study_set one;
+    ft_diag diag;
+    if (ft_study_plan_case(r->plan, ci, &one, &diag) != FT_OK) {
+        ft_diag_format(&diag, msg, sizeof msg);
+        res->rc = EXIT_USAGE;
+        res->message = ft__strdup(msg);
+        return;
+    }
+    const ft_study_case *sc = &one.cases[0];
+    char hash[FT_OUTDIR_HASH_LEN + 1], name[80], old[FT_OUTDIR_HASH_LEN + 1] = "";
+    study_hash(&sc->study, hash);
+    cli_case_name(r, ci, name, sizeof name);
+    if (r->is_compare)
+        snprintf(name, sizeof name, "%s", sc->name);
+    snprintf(res->folder, sizeof res->folder, "%s", name);
+    if (r->o->resume && r->is_sweep &&
+        ft_outdir_read_record(ft_outdir_fd(r->od), name, hash_line, old) == 0 &&
+        !strcmp(old, hash)) {
+        res->skipped = 1;
+        ft_study_set_free(&one);
+        return;
+    }
+    cli_case c;
+    memset(&c, 0, sizeof c);
+    const double t0 = ft__now_seconds();
+    res->rc = compute(r, &one, &c, n_threads, progress, progress_user, msg, sizeof msg);
+    const double t_solve = ft__now_seconds() - t0;
+    if (res->rc == 0)
+        res->rc = stage_all(r, ci, &one, &c, hash, t_solve, res, msg, sizeof msg);
+    if (res->rc != 0) {
+        if (res->stage[0])
+            ft_outdir_remove_stage(r->od, res->stage);
+        res->stage[0] = '\0';
+        if (r->is_sweep)
+            res->message = dup_printf("case %s: %s", name + 5, msg);
+        else if (r->is_compare)
+            res->message = dup_printf("variant %s: %s", name, msg);
+        else
+            res->message = ft__strdup(msg);
+        res->paths = calloc(sc->n_swept ? sc->n_swept : 1, sizeof *res->paths);
+        res->values = calloc(sc->n_swept ? sc->n_swept : 1, sizeof *res->values);
+        for (size_t k = 0; res->paths && res->values && k < sc->n_swept; k++) {
+            res->paths[k] = ft__strdup(sc->swept_paths[k]);
+            res->values[k] = ft__strdup(sc->swept_values[k]);
+            res->n_swept = k + 1;
+        }
+    } else if (!r->o->quiet) {
+        /* the headline figures, printed by the scheduler when the folder is committed */
+        char *text = NULL;
+        size_t len = 0;
+        FILE *f = open_memstream(&text, &len);
+        if (f) {
+            char *where = name[0] ? dup_printf("%s/%s", ft_outdir_path(r->od), name)
+                                  : ft__strdup(ft_outdir_path(r->od));
+            cli_print_case(f, where ? where : name, &sc->study, &c);
+            free(where);
+            fclose(f);
+            res->report = text;
+        }
+    }
+    if (res->rc == 0 && r->is_compare) {
+        res->held = c.optimum_run ? c.optimum_run : c.run;
+        if (c.optimum_run)
+            c.optimum_run = NULL;
+        else
+            c.run = NULL;
+    }
+    cli_case_free(&c);
+    ft_study_set_free(&one);
 }

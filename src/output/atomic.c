@@ -1,6 +1,7 @@
 /* floqtrack — atomic file writes and mkdir -p (see output.h). */
 #include <errno.h>
 #include <fcntl.h>
+#include <pthread.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -47,17 +48,31 @@ int ft_output_write_all(int fd, const void *data, size_t len)
     return 0;
 }
 
-/* Mode for a new file: that of an existing regular file at path, else 0666 & ~umask. The umask
- * can only be read by setting it; we set the restrictive 077 for that instant, so a file that
- * another thread creates meanwhile can only get fewer permissions, never more. */
-static mode_t new_file_mode(const char *path)
+/* Batched durability (ft_output_set_batched_sync): no fsync per file or folder, the caller
+ * flushes a whole batch at once. */
+static int batched;
+
+void ft_output_set_batched_sync(int on) { batched = on; }
+int ft_output_batched_sync(void) { return batched; }
+
+/* The umask, read once: it can only be read by setting it, which is not safe while other
+ * threads create files. */
+static pthread_once_t umask_once = PTHREAD_ONCE_INIT;
+static mode_t umask_value;
+
+static void read_umask(void)
 {
-    struct stat st;
-    if (stat(path, &st) == 0 && S_ISREG(st.st_mode))
-        return st.st_mode & 07777;
-    mode_t mask = umask(077);
-    umask(mask);
-    return 0666 & ~mask;
+    umask_value = umask(077);
+    umask(umask_value);
+}
+
+/* Mode for a new file: 0644 & ~umask, always. The mode of an existing file at path is never
+ * copied (stat(2) would follow a link there: a link bands.csv -> a setuid file would make the
+ * new bands.csv setuid). */
+static mode_t new_file_mode(void)
+{
+    pthread_once(&umask_once, read_umask);
+    return 0644 & ~umask_value;
 }
 
 ft_status ft_output_make_temp(const char *path, char **tmp_path, int *fd, char *err,
@@ -78,7 +93,7 @@ ft_status ft_output_make_temp(const char *path, char **tmp_path, int *fd, char *
     }
     memcpy(tmp, path, n);
     memcpy(tmp + n, ".XXXXXX", 8);
-    mode_t mode = new_file_mode(path);
+    mode_t mode = new_file_mode();
     int f = mkstemp(tmp);
     if (f < 0) {
         int e = errno;
@@ -123,7 +138,7 @@ ft_status ft_output_write_temp(const char *path, ft_output_emit_fn emit, const v
         if (st != FT_OK)
             ft_output_seterr(err, errlen, "cannot write '%s': %s", path, msg);
     }
-    if (st == FT_OK && fsync(fd) != 0) {
+    if (st == FT_OK && !batched && fsync(fd) != 0) {
         int e = errno;
         ft_output_seterr(err, errlen, "cannot write '%s' (fsync): %s", path,
                          errtext(e, eb, sizeof eb));
@@ -189,7 +204,8 @@ ft_status ft_output_rename_into_place(const char *tmp_path, const char *path, ch
         unlink(tmp_path);
         return FT_ERR_IO;
     }
-    sync_parent_dir(path);
+    if (!batched)
+        sync_parent_dir(path);
     return FT_OK;
 }
 

@@ -1,2 +1,3 @@
 # src/output: result tables, atomic writes, commit sets, number formatting, plots.
-ft_sources += files('table.c', 'numfmt.c', 'atomic.c', 'stage.c', 'plot.c')
+ft_sources += files('table.c', 'numfmt.c', 'atomic.c', 'stage.c', 'plot.c', 'outdir.c',
+  'verify.c')

@@ -18,6 +18,7 @@
 
 #include <stddef.h>
 #include <stdint.h>
+#include <stdio.h>
 
 #include "floqtrack/status.h"
 #include "floqtrack/table.h"
@@ -40,7 +41,7 @@ ft_status ft_output_mkdirs(const char *dir, char *err, size_t errlen);
 typedef ft_status (*ft_output_emit_fn)(int fd, const void *ctx, char *err, size_t errlen);
 
 /* Create the temporary "path.XXXXXX" with mkstemp and give it the mode the final file should
- * have: that of an existing regular file at path, else 0666 & ~umask. On success *tmp_path is
+ * have: 0644 & ~umask (never the mode of a file already at path). On success *tmp_path is
  * its malloc'd name and *fd is open for writing; on failure nothing is left behind. */
 ft_status ft_output_make_temp(const char *path, char **tmp_path, int *fd, char *err,
                               size_t errlen);
@@ -72,6 +73,84 @@ void ft_output_seterr(char *err, size_t errlen, const char *fmt, ...)
     __attribute__((format(printf, 3, 4)))
 #endif
     ;
+
+/* Batched durability: with on = 1 the atomic writes, stages and plots no longer fsync each
+ * file and folder (rename(2) still makes every file appear complete or not at all to other
+ * processes, and after a kill -9); the caller then calls ft_outdir_sync once per batch before
+ * its commit, for durability across a system crash. Set once, before any thread writes. */
+void ft_output_set_batched_sync(int on);
+int ft_output_batched_sync(void);
+
+/* 1 if name looks like a temporary of floqtrack 0.1's atomic writer: a result file name
+ * (.csv, .png, .svg, .json, .yaml), a dot and six letters or digits. */
+int ft_output_is_temp_name(const char *name);
+
+/* ---- output folders (outdir.c) ----------------------------------------------------------- */
+
+/* An output folder being written (see outdir.c for its layout): locked against a second
+ * writer, its manifest of what floqtrack wrote there read, what an interrupted run left
+ * cleaned up. Case folders are staged under a private name and swapped in whole; top-level
+ * files are committed as one set under a journal. */
+typedef struct ft_outdir ft_outdir;
+
+enum { FT_OUTDIR_HASH_LEN = 16 };
+#define FT_OUTDIR_RECORD ".floqtrack-case"
+
+/* Open (creating it and its parents) the output folder path. primary = 1: take the lock
+ * (FT_ERR_IO with a message naming the other run's process if it is held), finish an
+ * interrupted top-level commit, remove staging folders and temporaries of earlier runs, read
+ * the manifest. primary = 0 (the other ranks of an MPI run): only open it for staging. */
+ft_status ft_outdir_open(ft_outdir **od, const char *path, int primary, char *err,
+                         size_t errlen);
+const char *ft_outdir_path(const ft_outdir *od);
+int ft_outdir_fd(const ft_outdir *od);
+int ft_outdir_state_fd(const ft_outdir *od);
+/* 1 if the manifest lists the top-level file name. */
+int ft_outdir_listed(const ft_outdir *od, const char *name);
+
+/* Close (releasing the lock). failed = 1 and the folder was created by this open and nothing
+ * was committed: the folder is removed again. */
+void ft_outdir_close(ft_outdir *od, int failed);
+
+/* Will this run write the top-level entry name (a folder if is_dir)? */
+typedef int (*ft_outdir_writes_fn)(const char *name, int is_dir, void *user);
+
+/* Check what the folder holds before writing: every entry must be floqtrack's (in the
+ * manifest, or a folder with a case record listing all it holds), and one this run will not
+ * write again must have been written for the same study (hash). Otherwise FT_ERR_IO with a
+ * message naming them, unless force: then floqtrack's stale entries are removed (only the
+ * files the manifest or a case record lists) and anything else is kept. A symbolic link where
+ * this run writes is always refused. */
+ft_status ft_outdir_check(ft_outdir *od, const char *hash, ft_outdir_writes_fn writes,
+                          void *user, int force, char *err, size_t errlen);
+
+/* Create a private staging folder in the state folder; its name (in .floqtrack) goes to name
+ * (len >= 16). ft_outdir_stage_path gives its path (malloc'd). */
+ft_status ft_outdir_stage(ft_outdir *od, char *name, size_t len, char *err, size_t errlen);
+char *ft_outdir_stage_path(const ft_outdir *od, const char *stage);
+void ft_outdir_remove_stage(ft_outdir *od, const char *stage);
+
+/* Flush the file system holding the folder (syncfs(2)): once per batch of commits. */
+void ft_outdir_sync(ft_outdir *od);
+
+/* Make the staging folder stage the case folder OUT/name (which must hold a case record): a
+ * rename, or an exchange with the old folder of that name, which is then removed (its
+ * record's files; anything else in it is moved into the new folder). */
+ft_status ft_outdir_commit_dir(ft_outdir *od, const char *stage, const char *name, char *err,
+                               size_t errlen);
+
+/* Commit every file of the staging folder stage into OUT as one set (manifest, journal,
+ * renames; a kill midway is completed by the next ft_outdir_open), and remove the top-level
+ * files remove[0..n_remove) that the manifest lists. The stage is removed. */
+ft_status ft_outdir_commit_top(ft_outdir *od, const char *stage, const char *hash,
+                               const char *const *remove, size_t n_remove, char *err,
+                               size_t errlen);
+
+/* Read the case record of folder dir (in dirfd): fn gets every line after the header
+ * ("floqtrack-case 1"); lines "hash H" and "file PATH" are the folder's. 0, or -1 if there is
+ * no valid record or fn returned non-zero. */
+typedef int (*ft_outdir_record_fn)(const char *line, void *user);
+int ft_outdir_read_record(int dirfd, const char *dir, ft_outdir_record_fn fn, void *user);
 
 /* ---- commit set (stage.c) ---------------------------------------------------------------- */
 
@@ -110,6 +189,10 @@ void ft_stage_destroy(ft_stage *stage);
 /* Check that every double of table is finite: FT_ERR_NUMERIC with a message naming the
  * column and the (1-based) data row of the first offender. */
 ft_status ft_table_check_finite(const ft_table *table, char *err, size_t errlen);
+
+/* One CSV field as the tables write text: verbatim, or in double quotes with inner quotes
+ * doubled when it holds ',', '"', '\n' or '\r' (RFC 4180). */
+void ft_output_csv_field(FILE *f, const char *s);
 
 /* Write table as CSV to fd (no finiteness check; see ft_table_check_finite). */
 ft_status ft_table_emit_csv(int fd, const void *table, char *err, size_t errlen);
@@ -151,9 +234,14 @@ const char *ft_plot_scripts_dir(void);
  * 1200x900). script is a path, or, if it contains no '/', a file name in
  * ft_plot_scripts_dir(). The script reads its inputs from the folder dir and gets the gnuplot
  * variables dir, term ('png' or 'svg'), outfile and, if title is non-NULL, title. Both images
- * are rendered to temporaries first and renamed into place only when both succeeded.
+ * are rendered to temporaries first, verified (ft_plot_verify) and renamed into place only when
+ * both succeeded.
  * FT_ERR_UNSUPPORTED if gnuplot is not on PATH; FT_ERR_IO with gnuplot's error message if it
  * fails; FT_ERR_INVALID for bad arguments or a missing script. */
+/* Check that an image file is complete: a PNG's chunks and CRCs through IEND, which ends the
+ * file; an SVG well-formed with one closed svg root (verify.c). FT_ERR_IO with what is wrong. */
+ft_status ft_plot_verify(const char *path, char *err, size_t errlen);
+
 ft_status ft_plot_render(const char *script, const char *dir, const char *title,
                          const char *basename, char *err, size_t errlen);
 

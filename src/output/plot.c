@@ -359,7 +359,10 @@ ft_status ft_plot_render(const char *script, const char *dir, const char *title,
             break;
         close(fd);
         st = run_gnuplot(gnuplot, script_path, dir_arg, title, terms[i], tmps[i], err, errlen);
+        /* gnuplot exits 0 when a write fails: the image is checked before it is kept */
         if (st == FT_OK)
+            st = ft_plot_verify(tmps[i], err, errlen);
+        if (st == FT_OK && !ft_output_batched_sync())
             st = sync_file(tmps[i], err, errlen);
     }
     for (int i = 0; i < 2; ++i) {

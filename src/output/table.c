@@ -392,3 +392,18 @@ void ft__tables_destroy(ft_table **t, size_t n)
         t[i] = NULL;
     }
 }
+
+void ft_output_csv_field(FILE *f, const char *s)
+{
+    if (strpbrk(s, ",\"\n\r") == NULL) {
+        fputs(s, f);
+        return;
+    }
+    fputc('"', f);
+    for (; *s; s++) {
+        if (*s == '"')
+            fputc('"', f);
+        fputc(*s, f);
+    }
+    fputc('"', f);
+}

@@ -242,3 +242,10 @@ ft_status ft_run_summary_tables(const ft_study_set *set, ft_run *const *runs, si
     *n = 1;
     return FT_OK;
 }
+
+void ft_run_figure_order(const ft_run *run, size_t i, size_t *rank, double *key)
+{
+    const int ok = run && i < run->n_figures;
+    *rank = ok ? ft__figure_rank(&run->figures[i]) : (size_t)-1;
+    *key = ok ? run->figure_keys[i] : 0.0;
+}

@@ -477,40 +477,57 @@ static ft_status build_variant(const ft__ynode *root, const char *path, const ft
     return st;
 }
 
-static ft_status load(const char *path, const ft_override *overrides, size_t n_overrides,
-                      int one_case, ft_study_set *set, ft_diag *diag)
+/* A study document ready to be cut into cases: the tree after the overrides, with the sweep
+ * or compare list taken out (ft_study_plan, study.h). */
+struct ft_study_plan {
+    char *path;
+    ft__ynode *root, *sweep, *compare;
+    swept *entries;
+    size_t n_entries, n_cases;
+    int zip, is_sweep, is_compare;
+};
+
+static void plan_clear(ft_study_plan *p)
 {
-    ft__ynode *compare = NULL;
+    free(p->entries);
+    ft__ynode_free(p->compare);
+    ft__ynode_free(p->sweep);
+    ft__ynode_free(p->root);
+    free(p->path);
+    memset(p, 0, sizeof *p);
+}
+
+/* Read the file, apply the overrides, take out and check the sweep or compare list. */
+static ft_status prepare(const char *path, const ft_override *overrides, size_t n_overrides,
+                         int one_case, ft_study_plan *p, ft_diag *diag)
+{
     char *text = NULL;
     size_t len = 0;
-    ft__ynode *root = NULL, *sweep = NULL;
-    swept *entries = NULL;
-    size_t n_entries = 0, n_cases = 1;
-    int zip = 0;
     long si;
     ft_status st;
 
+    memset(p, 0, sizeof *p);
+    p->n_cases = 1;
     if ((st = read_file(path, &text, &len, diag)) != FT_OK)
         return st;
-    st = ft__yaml_parse(text, len, path, 0, &root, diag);
+    st = ft__yaml_parse(text, len, path, 0, &p->root, diag);
     free(text);
     if (st != FT_OK)
         return st;
+    ft__ynode *root = p->root;
     if (!root || (root->kind == FT__Y_SCALAR && root->len == 0 && !(root->flags & FT__YF_QUOTED))) {
         ft__diag_set(diag, path, 1, 1, "",
                      "empty study (expected a mapping with rail, support, layout and analyses)");
-        st = FT_ERR_STUDY;
-        goto done;
+        return FT_ERR_STUDY;
     }
     if (root->kind != FT__Y_MAP) {
         ft__diag_set(diag, path, 1, 1, "",
                      "expected a mapping at the top level (rail, support, layout, analyses)");
-        st = FT_ERR_STUDY;
-        goto done;
+        return FT_ERR_STUDY;
     }
     for (size_t i = 0; i < n_overrides; i++)
         if ((st = apply_override(root, &overrides[i], diag)) != FT_OK)
-            goto done;
+            return st;
     if (one_case) {
         /* the study as one case: what would make more of it, or search it, is left out */
         static const char *const drop[] = {"sweep", "compare", "optimise", "fit"};
@@ -524,43 +541,52 @@ static ft_status load(const char *path, const ft_override *overrides, size_t n_o
             const ft__ynode *k = root->keys[ft__ymap_find(root, "sweep")];
             ft__diag_set(diag, k->file, k->line, k->column, "sweep",
                          "give sweep or compare, not both");
-            st = FT_ERR_STUDY;
-            goto done;
+            return FT_ERR_STUDY;
         }
-        compare = ft__ymap_take(root, (size_t)si);
-        if ((st = read_compare(compare, diag)) != FT_OK)
-            goto done;
-        set->is_compare = 1;
-        n_cases = compare->n;
+        p->compare = ft__ymap_take(root, (size_t)si);
+        if ((st = read_compare(p->compare, diag)) != FT_OK)
+            return st;
+        p->is_compare = 1;
+        p->n_cases = p->compare->n;
     }
     if ((si = ft__ymap_find(root, "sweep")) >= 0) {
-        sweep = ft__ymap_take(root, (size_t)si);
-        set->is_sweep = 1;
-        if ((st = read_sweep(sweep, &entries, &n_entries, &zip, &n_cases, diag)) != FT_OK)
-            goto done;
+        p->sweep = ft__ymap_take(root, (size_t)si);
+        p->is_sweep = 1;
+        if ((st = read_sweep(p->sweep, &p->entries, &p->n_entries, &p->zip, &p->n_cases, diag))
+            != FT_OK)
+            return st;
     }
+    p->path = ft__strdup(path);
+    return p->path ? FT_OK : FT_ERR_NOMEM;
+}
 
-    set->path = ft__strdup(path);
-    set->cases = calloc(n_cases, sizeof *set->cases);
-    if (!set->path || !set->cases) {
-        st = FT_ERR_NOMEM;
-        goto done;
+static ft_status build_one(const ft_study_plan *p, size_t ci, ft_study_case *out, ft_diag *diag)
+{
+    if (p->compare)
+        return build_variant(p->root, p->path, p->compare->items[ci], ci, out, diag);
+    return build_case(p->root, p->path, p->entries, p->n_entries, ci, p->n_cases, p->zip, out,
+                      diag);
+}
+
+static ft_status load(const char *path, const ft_override *overrides, size_t n_overrides,
+                      int one_case, ft_study_set *set, ft_diag *diag)
+{
+    ft_study_plan p;
+    ft_status st = prepare(path, overrides, n_overrides, one_case, &p, diag);
+    if (st == FT_OK) {
+        set->is_sweep = p.is_sweep;
+        set->is_compare = p.is_compare;
+        set->path = ft__strdup(path);
+        set->cases = calloc(p.n_cases, sizeof *set->cases);
+        if (!set->path || !set->cases)
+            st = FT_ERR_NOMEM;
     }
-    for (size_t ci = 0; ci < n_cases; ci++) {
-        if (compare)
-            st = build_variant(root, path, compare->items[ci], ci, &set->cases[ci], diag);
-        else
-            st = build_case(root, path, entries, n_entries, ci, n_cases, zip, &set->cases[ci],
-                            diag);
-        if (st != FT_OK)
-            goto done;
-        set->n_cases = ci + 1;
+    for (size_t ci = 0; st == FT_OK && ci < p.n_cases; ci++) {
+        st = build_one(&p, ci, &set->cases[ci], diag);
+        if (st == FT_OK)
+            set->n_cases = ci + 1;
     }
-done:
-    free(entries);
-    ft__ynode_free(compare);
-    ft__ynode_free(sweep);
-    ft__ynode_free(root);
+    plan_clear(&p);
     if (st == FT_ERR_NOMEM)
         ft__diag_set(diag, path, 0, 0, "", "out of memory");
     return st;
@@ -615,4 +641,108 @@ ft_status ft_study_load_case(const char *path, const ft_override *overrides, siz
                              ft_study_set *set, ft_diag *diag)
 {
     return load_locale(path, overrides, n_overrides, 1, set, diag);
+}
+
+/* ---- plans: the cases built one at a time (study.h) ---------------------------------------- */
+
+/* Run f in the C numeric locale (see load_locale). */
+static locale_t c_numeric_begin(locale_t *old)
+{
+    locale_t c = newlocale(LC_NUMERIC_MASK, "C", (locale_t)0);
+    *old = c ? uselocale(c) : (locale_t)0;
+    return c;
+}
+
+static void c_numeric_end(locale_t c, locale_t old)
+{
+    if (c) {
+        uselocale(old);
+        freelocale(c);
+    }
+}
+
+ft_status ft_study_plan_open(const char *path, const ft_override *overrides, size_t n_overrides,
+                             ft_study_plan **plan, ft_diag *diag)
+{
+    ft_diag scratch;
+    if (!diag)
+        diag = &scratch;
+    memset(diag, 0, sizeof *diag);
+    if (plan)
+        *plan = NULL;
+    if (!path || !plan || (n_overrides && !overrides)) {
+        ft__diag_set(diag, path ? path : "", 0, 0, "", "invalid argument to ft_study_plan_open");
+        return FT_ERR_INVALID;
+    }
+    for (size_t i = 0; i < n_overrides; i++)
+        if (!overrides[i].path || !overrides[i].value) {
+            ft__diag_set(diag, set_label, 0, 0, "", "override %zu has no path or no value", i);
+            return FT_ERR_INVALID;
+        }
+    ft_study_plan *p = calloc(1, sizeof *p);
+    if (!p) {
+        ft__diag_set(diag, path, 0, 0, "", "out of memory");
+        return FT_ERR_NOMEM;
+    }
+    locale_t old, c = c_numeric_begin(&old);
+    ft_status st = prepare(path, overrides, n_overrides, 0, p, diag);
+    /* every case is validated now, as ft_study_load does, and let go */
+    for (size_t ci = 0; st == FT_OK && ci < p->n_cases; ci++) {
+        ft_study_case one;
+        st = build_one(p, ci, &one, diag);
+        if (st == FT_OK)
+            free_case(&one);
+    }
+    c_numeric_end(c, old);
+    if (st != FT_OK) {
+        if (st == FT_ERR_NOMEM)
+            ft__diag_set(diag, path, 0, 0, "", "out of memory");
+        plan_clear(p);
+        free(p);
+        return st;
+    }
+    *plan = p;
+    return FT_OK;
+}
+
+size_t ft_study_plan_count(const ft_study_plan *plan) { return plan ? plan->n_cases : 0; }
+int ft_study_plan_is_sweep(const ft_study_plan *plan) { return plan && plan->is_sweep; }
+int ft_study_plan_is_compare(const ft_study_plan *plan) { return plan && plan->is_compare; }
+
+ft_status ft_study_plan_case(const ft_study_plan *plan, size_t ci, ft_study_set *one,
+                             ft_diag *diag)
+{
+    ft_diag scratch;
+    if (!diag)
+        diag = &scratch;
+    memset(diag, 0, sizeof *diag);
+    if (one)
+        memset(one, 0, sizeof *one);
+    if (!plan || !one || ci >= plan->n_cases) {
+        ft__diag_set(diag, plan ? plan->path : "", 0, 0, "", "invalid argument to "
+                     "ft_study_plan_case");
+        return FT_ERR_INVALID;
+    }
+    one->is_sweep = plan->is_sweep;
+    one->is_compare = plan->is_compare;
+    one->path = ft__strdup(plan->path);
+    one->cases = calloc(1, sizeof *one->cases);
+    ft_status st = one->path && one->cases ? FT_OK : FT_ERR_NOMEM;
+    if (st == FT_OK) {
+        locale_t old, c = c_numeric_begin(&old);
+        st = build_one(plan, ci, &one->cases[0], diag);
+        c_numeric_end(c, old);
+        one->n_cases = st == FT_OK;
+    }
+    if (st != FT_OK)
+        ft_study_set_free(one);
+    return st;
+}
+
+void ft_study_plan_free(ft_study_plan *plan)
+{
+    if (!plan)
+        return;
+    plan_clear(plan);
+    free(plan);
 }

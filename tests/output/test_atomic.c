@@ -19,7 +19,8 @@ static void test_write_text(const char *dir)
     free(text);
     CHECK_MSG(tu_count_entries(dir, list, sizeof list) == 1, list);
 
-    /* replace an existing file (shorter content, mode kept) */
+    /* replace an existing file (shorter content; the new file gets 0644 & ~umask, never the
+     * old file's mode: a link there would hand over its target's mode, issue 10) */
     CHECK(chmod(path, 0600) == 0);
     const char *b = "{}\n";
     CHECK_MSG(ft_output_write_text_atomic(path, b, strlen(b), err, sizeof err) == FT_OK, err);
@@ -27,7 +28,9 @@ static void test_write_text(const char *dir)
     CHECK(text && strcmp(text, b) == 0);
     free(text);
     struct stat sb;
-    CHECK(stat(path, &sb) == 0 && (sb.st_mode & 0777) == 0600);
+    const mode_t mask = umask(022);
+    umask(mask);
+    CHECK(stat(path, &sb) == 0 && (sb.st_mode & 07777) == (0644 & ~mask));
     CHECK_MSG(tu_count_entries(dir, list, sizeof list) == 1, list);
 
     /* embedded NUL bytes and an exact length */

@@ -318,7 +318,7 @@ static void test_replace_and_errors(const char *dir)
     CHECK(ft_table_add_row(t, NULL, &one, NULL) == FT_OK);
 
     char path[4096], err[512] = "", list[1024];
-    /* existing file replaced, its mode kept, nothing else left */
+    /* existing file replaced with 0644 & ~umask (its mode is not copied), nothing else left */
     tu_path(path, sizeof path, dir, "r.csv");
     CHECK(tu_write_file(path, "old content that is longer than the new one\n") == 0);
     CHECK(chmod(path, 0640) == 0);
@@ -327,7 +327,9 @@ static void test_replace_and_errors(const char *dir)
     CHECK(text && strcmp(text, "x\n1\n") == 0);
     free(text);
     struct stat sb;
-    CHECK(stat(path, &sb) == 0 && (sb.st_mode & 0777) == 0640);
+    const mode_t mask = umask(022);
+    umask(mask);
+    CHECK(stat(path, &sb) == 0 && (sb.st_mode & 07777) == (0644 & ~mask));
     CHECK_MSG(tu_count_entries(dir, list, sizeof list) == 1, list);
     unlink(path);
 

@@ -1,0 +1,436 @@
+/* floqtrack — the command-line tool: the cases of a study on worker threads (and MPI ranks).
+ *
+ * Workers take the next case number (dynamic scheduling: cases differ in cost by orders of
+ * magnitude), compute the case and stage its folder; the main thread commits the staged folders
+ * in batches (one flush of the file system per batch, at most every half second, instead of an
+ * fsync per file), reports failures and draws the progress line. Memory does not grow with the
+ * number of cases: a case's results are freed once its folder is staged (a comparison's runs
+ * are kept: its summary needs them all, and it has at most 64 variants).
+ *
+ * Under MPI (mpi.c) rank 0 also hands out the case numbers to the other ranks, which stage and
+ * commit their own case folders into the shared output folder and report back.
+ */
+#include <errno.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+#include <unistd.h>
+
+#include "cli/cli.h"
+#include "util/util.h"
+
+typedef struct sched {
+    cli_run *r;
+    pthread_mutex_t mu;
+    pthread_cond_t cv;      /* a result is ready, or a case number                          */
+    size_t next;            /* next case number to consider (local dispenser)               */
+    int remote;             /* case numbers come from rank 0                                */
+    long *queue;            /* remote: case numbers received, not yet taken                 */
+    size_t q_head, q_len, q_cap;
+    int exhausted;          /* no more case numbers                                        */
+    int stop;               /* an I/O failure: start no new case                            */
+    int running;            /* workers not yet finished                                     */
+    int n_threads;          /* threads of each case's analyses                              */
+    cli_result *done, **done_tail;
+    /* progress of the one running analysis of a single case */
+    char what[64];
+    size_t p_done, p_total;
+} sched;
+
+void cli_result_free(cli_result *res)
+{
+    free(res->message);
+    for (size_t k = 0; k < res->n_swept; k++) {
+        free(res->paths ? res->paths[k] : NULL);
+        free(res->values ? res->values[k] : NULL);
+    }
+    free(res->paths);
+    free(res->values);
+    free(res->report);
+    ft_run_destroy(res->held);
+    memset(res, 0, sizeof *res);
+}
+
+/* Is case ci one of this run's (its shard's)? */
+static int mine(const cli_run *r, size_t ci)
+{
+    return r->o->shard_n == 0 || ci % r->o->shard_n == r->o->shard_k - 1;
+}
+
+/* The next case number of the local dispenser, or (size_t)-1. Called with the lock held. */
+static size_t dispense(sched *s)
+{
+    while (!s->stop && s->next < s->r->n_cases && !mine(s->r, s->next))
+        s->next++;
+    if (s->stop || s->next >= s->r->n_cases)
+        return (size_t)-1;
+    return s->next++;
+}
+
+static size_t dispense_locked(cli_run *r, void *u)
+{
+    sched *s = u;
+    (void)r;
+    pthread_mutex_lock(&s->mu);
+    const size_t ci = dispense(s);
+    pthread_mutex_unlock(&s->mu);
+    return ci;
+}
+
+static void progress_cb(const char *what, size_t done, size_t total, void *user)
+{
+    sched *s = user;
+    pthread_mutex_lock(&s->mu);
+    snprintf(s->what, sizeof s->what, "%s", what);
+    s->p_done = done;
+    s->p_total = total;
+    pthread_mutex_unlock(&s->mu);
+}
+
+/* A worker: take a case number (locally, or from the queue rank 0 fills), do the case, hand
+ * the result to the main thread. */
+static void *worker(void *arg)
+{
+    sched *s = arg;
+    for (;;) {
+        size_t ci;
+        pthread_mutex_lock(&s->mu);
+        if (s->remote) {
+            while (s->q_len == 0 && !s->exhausted && !s->stop)
+                pthread_cond_wait(&s->cv, &s->mu);
+            ci = s->q_len && !s->stop ? (size_t)s->queue[s->q_head] : (size_t)-1;
+            if (s->q_len && !s->stop) {
+                s->q_head = (s->q_head + 1) % s->q_cap;
+                s->q_len--;
+                pthread_cond_broadcast(&s->cv); /* room for another number */
+            }
+        } else {
+            ci = dispense(s);
+        }
+        pthread_mutex_unlock(&s->mu);
+        if (ci == (size_t)-1)
+            break;
+        cli_result *res = malloc(sizeof *res);
+        if (!res)
+            break;
+        const int single = !s->r->is_sweep && !s->r->is_compare;
+        cli_do_case(s->r, ci, s->n_threads, single && s->r->tty ? progress_cb : NULL, s, res);
+        pthread_mutex_lock(&s->mu);
+        res->next = NULL;
+        *s->done_tail = res;
+        s->done_tail = &res->next;
+        pthread_cond_broadcast(&s->cv);
+        pthread_mutex_unlock(&s->mu);
+    }
+    pthread_mutex_lock(&s->mu);
+    s->running--;
+    pthread_cond_broadcast(&s->cv);
+    pthread_mutex_unlock(&s->mu);
+    return NULL;
+}
+
+/* ---- the main thread --------------------------------------------------------------------- */
+
+static void clock_text(double s, char *buf, size_t len)
+{
+    const long t = (long)(s + 0.5);
+    if (t >= 3600)
+        snprintf(buf, len, "%ld:%02ld:%02ld", t / 3600, t / 60 % 60, t % 60);
+    else
+        snprintf(buf, len, "%ld:%02ld", t / 60, t % 60);
+}
+
+/* The one progress line (stderr, a terminal only). */
+static void progress_line(sched *s, int last)
+{
+    cli_run *r = s->r;
+    if (!r->tty)
+        return;
+    const double el = ft__now_seconds() - r->t_start;
+    char e[32], left[48] = "";
+    clock_text(el, e, sizeof e);
+    if (r->is_sweep || r->is_compare) {
+        const size_t done = r->n_done + r->n_failed + r->n_skipped;
+        const size_t computed = r->n_done + r->n_failed;
+        if (computed > 0 && done < r->n_total) {
+            char l[32];
+            clock_text(el / (double)computed * (double)(r->n_total - done), l, sizeof l);
+            snprintf(left, sizeof left, ", about %s left", l);
+        }
+        fprintf(stderr, "\r%zu/%zu cases done, %zu failed, %s elapsed%s   %s", done, r->n_total,
+                r->n_failed, e, left, last ? "\n" : "");
+    } else if (el >= 1.0 || last) {
+        pthread_mutex_lock(&s->mu);
+        if (s->p_total)
+            fprintf(stderr, "\r%s: %zu/%zu, %s elapsed   %s", s->what, s->p_done, s->p_total, e,
+                    last ? "\n" : "");
+        else if (!last)
+            fprintf(stderr, "\rcomputing, %s elapsed   ", e);
+        else if (el >= 1.0)
+            fprintf(stderr, "\rcomputed in %s          \n", e);
+        pthread_mutex_unlock(&s->mu);
+    }
+    fflush(stderr);
+}
+
+static void note_failure(cli_run *r, cli_result *res)
+{
+    r->n_failed++;
+    r->status[res->ci] = CASE_FAILED;
+    if (res->rc == EXIT_IO)
+        r->io_failed = 1;
+    if (r->worst == 0 || res->rc == EXIT_IO || (res->rc == EXIT_USAGE && r->worst != EXIT_IO))
+        r->worst = res->rc;
+    if (r->tty)
+        fputc('\n', stderr);
+    fprintf(stderr, "%s: %s\n", r->o->study, res->message ? res->message : "failed");
+    cli_failure *f = calloc(1, sizeof *f);
+    if (!f)
+        return;
+    f->ci = res->ci;
+    f->message = res->message;
+    f->n_swept = res->n_swept;
+    f->paths = res->paths;
+    f->values = res->values;
+    res->message = NULL;
+    res->paths = NULL;
+    res->values = NULL;
+    res->n_swept = 0;
+    /* kept in case order: cases.csv and run.json list them so */
+    cli_failure **p = &r->failures;
+    while (*p && (*p)->ci < f->ci)
+        p = &(*p)->next;
+    f->next = *p;
+    *p = f;
+}
+
+/* Commit the batch of staged case folders: one flush, then a rename each. */
+static void commit_batch(sched *s, cli_result **batch, size_t n)
+{
+    cli_run *r = s->r;
+    if (n == 0)
+        return;
+    ft_outdir_sync(r->od);
+    for (size_t i = 0; i < n; i++) {
+        cli_result *res = batch[i];
+        char err[1024];
+        int rc = 0;
+        if (r->is_sweep || r->is_compare) {
+            if (ft_outdir_commit_dir(r->od, res->stage, res->folder, err, sizeof err) != FT_OK)
+                rc = EXIT_IO;
+        } else {
+            rc = cli_commit_single(r, res, err, sizeof err);
+        }
+        if (rc != 0) {
+            ft_outdir_remove_stage(r->od, res->stage);
+            res->rc = rc;
+            free(res->message);
+            res->message = ft__strdup(err);
+            note_failure(r, res);
+            pthread_mutex_lock(&s->mu);
+            s->stop = 1; /* the output cannot be written: start no new case */
+            pthread_mutex_unlock(&s->mu);
+        } else {
+            r->n_done++;
+            r->status[res->ci] = CASE_DONE;
+            r->plots_failed |= res->plots_failed;
+            if (res->report) {
+                if (r->tty)
+                    fprintf(stderr, "\r\033[K");
+                fputs(res->report, stdout);
+                fflush(stdout);
+            }
+            if (res->held) {
+                r->held[res->ci] = res->held;
+                res->held = NULL;
+            }
+        }
+        cli_mpi_report(r, res);
+        cli_result_free(res);
+        free(res);
+    }
+}
+
+/* Take the finished results; failures are reported now, staged folders batched. */
+static void collect(sched *s, cli_result ***batch, size_t *n, size_t *cap)
+{
+    cli_result *list = s->done;
+    s->done = NULL;
+    s->done_tail = &s->done;
+    pthread_mutex_unlock(&s->mu);
+    while (list) {
+        cli_result *res = list;
+        list = list->next;
+        if (res->skipped) {
+            s->r->n_skipped++;
+            s->r->status[res->ci] = CASE_SKIPPED;
+            cli_mpi_report(s->r, res);
+            cli_result_free(res);
+            free(res);
+        } else if (res->rc != 0) {
+            note_failure(s->r, res);
+            if (res->rc == EXIT_IO) {
+                pthread_mutex_lock(&s->mu);
+                s->stop = 1;
+                pthread_mutex_unlock(&s->mu);
+            }
+            cli_mpi_report(s->r, res);
+            cli_result_free(res);
+            free(res);
+        } else {
+            if (*n == *cap) {
+                const size_t nc = *cap ? 2 * *cap : 64;
+                cli_result **b = realloc(*batch, nc * sizeof *b);
+                if (!b) {
+                    cli_result_free(res);
+                    free(res);
+                    continue;
+                }
+                *batch = b;
+                *cap = nc;
+            }
+            (*batch)[(*n)++] = res;
+        }
+    }
+    pthread_mutex_lock(&s->mu);
+}
+
+/* Remote rank: keep the queue of case numbers filled from rank 0. */
+static void refill(sched *s)
+{
+    while (s->remote && !s->exhausted && !s->stop && s->q_len < (size_t)s->q_cap) {
+        pthread_mutex_unlock(&s->mu);
+        const long ci = cli_mpi_request(s->r);
+        pthread_mutex_lock(&s->mu);
+        if (ci < 0) {
+            s->exhausted = 1;
+        } else {
+            s->queue[(s->q_head + s->q_len) % s->q_cap] = ci;
+            s->q_len++;
+        }
+        pthread_cond_broadcast(&s->cv);
+    }
+}
+
+static void wait_a_while(sched *s, double seconds)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_REALTIME, &ts);
+    const long ns = ts.tv_nsec + (long)(seconds * 1e9);
+    ts.tv_sec += ns / 1000000000L;
+    ts.tv_nsec = ns % 1000000000L;
+    (void)pthread_cond_timedwait(&s->cv, &s->mu, &ts);
+}
+
+static void main_loop(sched *s)
+{
+    cli_run *r = s->r;
+    cli_result **batch = NULL;
+    size_t n = 0, cap = 0;
+    double last_commit = ft__now_seconds(), last_line = 0.0;
+    pthread_mutex_lock(&s->mu);
+    for (;;) {
+        refill(s);
+        if (r->rank == 0 && r->n_ranks > 1) {
+            pthread_mutex_unlock(&s->mu);
+            cli_mpi_serve(r, dispense_locked, s);
+            pthread_mutex_lock(&s->mu);
+        }
+        const int finished = s->running == 0 && !s->done;
+        if (s->done)
+            collect(s, &batch, &n, &cap);
+        const double now = ft__now_seconds();
+        if (n && (finished || s->running == 0 || now - last_commit >= 0.5)) {
+            pthread_mutex_unlock(&s->mu);
+            commit_batch(s, batch, n);
+            n = 0;
+            last_commit = now;
+            pthread_mutex_lock(&s->mu);
+        }
+        if (now - last_line >= 0.25) {
+            pthread_mutex_unlock(&s->mu);
+            progress_line(s, 0);
+            last_line = now;
+            pthread_mutex_lock(&s->mu);
+        }
+        if (finished && n == 0 && (r->rank != 0 || r->n_ranks == 1 || cli_mpi_all_done(r)))
+            break;
+        if (!s->done)
+            wait_a_while(s, r->n_ranks > 1 ? 0.002 : 0.25);
+    }
+    pthread_mutex_unlock(&s->mu);
+    free(batch);
+    if (r->rank != 0)
+        cli_mpi_bye(r);
+    progress_line(s, 1);
+}
+
+void cli_note_remote(cli_run *r, cli_result *res)
+{
+    if (res->skipped) {
+        r->n_skipped++;
+        r->status[res->ci] = CASE_SKIPPED;
+    } else if (res->rc != 0) {
+        note_failure(r, res);
+    } else {
+        r->n_done++;
+        r->status[res->ci] = CASE_DONE;
+        r->plots_failed |= res->plots_failed;
+    }
+}
+
+int cli_run_cases(cli_run *r)
+{
+    sched s;
+    memset(&s, 0, sizeof s);
+    s.r = r;
+    s.done_tail = &s.done;
+    s.remote = r->rank != 0;
+    pthread_mutex_init(&s.mu, NULL);
+    pthread_cond_init(&s.cv, NULL);
+    for (size_t ci = 0; ci < r->n_cases; ci++)
+        if (!mine(r, ci))
+            r->status[ci] = CASE_ELSEWHERE;
+        else
+            r->n_total++;
+    /* workers: --jobs of them, but no more than there are cases; a single case gets the
+     * threads for its analyses instead */
+    long jobs = r->o->jobs > 0 ? r->o->jobs : sysconf(_SC_NPROCESSORS_ONLN);
+    if (jobs < 1)
+        jobs = 1;
+    long workers = r->is_sweep || r->is_compare ? jobs : 1;
+    if (r->n_ranks == 1 && workers > (long)r->n_total)
+        workers = r->n_total > 0 ? (long)r->n_total : 1;
+    s.n_threads = (int)(jobs / workers > 0 ? jobs / workers : 1);
+    s.q_cap = (size_t)workers;
+    s.queue = calloc(s.q_cap, sizeof *s.queue);
+    pthread_t *t = calloc((size_t)workers, sizeof *t);
+    if (!t || !s.queue) {
+        free(t);
+        free(s.queue);
+        fprintf(stderr, "floqtrack: out of memory\n");
+        return EXIT_NUMERIC;
+    }
+    long started = 0;
+    for (; started < workers; started++) {
+        s.running++;
+        if (pthread_create(&t[started], NULL, worker, &s) != 0) {
+            s.running--;
+            break;
+        }
+    }
+    if (started == 0) {
+        free(t);
+        free(s.queue);
+        fprintf(stderr, "floqtrack: cannot start a worker thread\n");
+        return EXIT_NUMERIC;
+    }
+    main_loop(&s);
+    for (long i = 0; i < started; i++)
+        pthread_join(t[i], NULL);
+    free(t);
+    free(s.queue);
+    pthread_cond_destroy(&s.cv);
+    pthread_mutex_destroy(&s.mu);
+    return 0;
+}

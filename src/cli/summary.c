@@ -1,0 +1,467 @@
+/* floqtrack — the command-line tool: the commit of a single case's output and the summary of a
+ * sweep or comparison.
+ *
+ * cases.csv is built from the case records (OUT/case-NNN/.floqtrack-case), in two passes over
+ * them in case order: the columns (every figure any case has, in catalogue order, exactly as
+ * ft_run_summary_tables orders them), then the rows. Memory does not grow with the number of
+ * cases, and cases skipped by --resume, computed by other MPI ranks or merged from shards are
+ * read the same way. A sweep with failed cases gets a last column, error.
+ */
+#include <fcntl.h>
+#include <json-c/json.h>
+#include <sys/stat.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "cli/cli.h"
+#include "study/study_json.h"
+#include "util/util.h"
+
+void cli_failures_free(cli_failure *f)
+{
+    while (f) {
+        cli_failure *next = f->next;
+        for (size_t k = 0; k < f->n_swept; k++) {
+            free(f->paths ? f->paths[k] : NULL);
+            free(f->values ? f->values[k] : NULL);
+        }
+        free(f->paths);
+        free(f->values);
+        free(f->message);
+        free(f);
+        f = next;
+    }
+}
+
+/* ---- what a run writes ------------------------------------------------------------------- */
+
+static int is_summary_file(const cli_run *r, const char *name)
+{
+    static const char *const sweep[] = {"cases.csv", "cases.png", "cases.svg", "run.json"};
+    static const char *const cmp[] = {"comparison.csv", "comparison_receptance.csv",
+                                      "comparison_decay.csv", "comparison_receptance.png",
+                                      "comparison_receptance.svg", "comparison_decay.png",
+                                      "comparison_decay.svg", "run.json"};
+    const char *const *l = r->is_compare ? cmp : sweep;
+    const size_t n = r->is_compare ? 8 : 4;
+    for (size_t i = 0; i < n; i++)
+        if (!strcmp(l[i], name))
+            return 1;
+    return 0;
+}
+
+int cli_writes(const char *name, int is_dir, void *user)
+{
+    const cli_run *r = user;
+    if (!is_dir)
+        return is_summary_file(r, name);
+    if (r->is_sweep) {
+        char *end;
+        if (strncmp(name, "case-", 5) != 0 || name[5] < '0' || name[5] > '9')
+            return 0;
+        const unsigned long n = strtoul(name + 5, &end, 10);
+        char canon[40];
+        snprintf(canon, sizeof canon, "case-%03lu", n);
+        return *end == '\0' && n >= 1 && n <= r->n_cases && !strcmp(canon, name) &&
+               r->status[n - 1] != CASE_ELSEWHERE;
+    }
+    for (size_t ci = 0; r->is_compare && ci < r->n_cases; ci++) {
+        ft_study_set one;
+        if (ft_study_plan_case(r->plan, ci, &one, NULL) != FT_OK)
+            continue;
+        const int same = !strcmp(one.cases[0].name, name);
+        ft_study_set_free(&one);
+        if (same)
+            return 1;
+    }
+    return 0;
+}
+
+/* ---- one case into the output folder itself ---------------------------------------------- */
+
+typedef struct staged_names {
+    int stagefd;
+} staged_names;
+
+static int writes_staged(const char *name, int is_dir, void *user)
+{
+    const staged_names *s = user;
+    struct stat st;
+    (void)is_dir;
+    return fstatat(s->stagefd, name, &st, AT_SYMLINK_NOFOLLOW) == 0;
+}
+
+int cli_commit_single(cli_run *r, cli_result *res, char *err, size_t errlen)
+{
+    staged_names s;
+    s.stagefd = openat(ft_outdir_state_fd(r->od), res->stage, O_RDONLY | O_DIRECTORY | O_NOFOLLOW);
+    if (s.stagefd < 0) {
+        snprintf(err, errlen, "the staged output of '%s' is gone", ft_outdir_path(r->od));
+        return EXIT_IO;
+    }
+    ft_status st = ft_outdir_check(r->od, r->set_hash, writes_staged, &s, r->o->force, err,
+                                   errlen);
+    struct stat sb;
+    const int has_optimum = fstatat(s.stagefd, "optimum", &sb, AT_SYMLINK_NOFOLLOW) == 0;
+    close(s.stagefd);
+    if (st != FT_OK)
+        return EXIT_IO;
+    if (has_optimum) {
+        char sub[64];
+        snprintf(sub, sizeof sub, "%s/optimum", res->stage);
+        if (ft_outdir_commit_dir(r->od, sub, "optimum", err, errlen) != FT_OK)
+            return EXIT_IO;
+    }
+    return ft_outdir_commit_top(r->od, res->stage, r->set_hash, NULL, 0, err, errlen) == FT_OK
+               ? 0
+               : EXIT_IO;
+}
+
+/* ---- cases.csv from the records ---------------------------------------------------------- */
+
+typedef struct column {
+    char name[64];
+    size_t rank;
+    double key;
+} column;
+
+typedef struct columns {
+    column *c;
+    size_t n, cap;
+    char **paths;    /* the swept key paths, from the first record */
+    size_t n_paths;
+    int has_band;
+    int bad;
+} columns;
+
+
+static int figure_fields(const char *line, size_t *rank, double *key, char *name, char *value)
+{
+    return sscanf(line, "figure %zu %la %63s %39s", rank, key, name, value) == 4;
+}
+
+static int columns_line(const char *line, void *user)
+{
+    columns *c = user;
+    size_t rank;
+    double key;
+    char name[64], value[40];
+    if (!strcmp(line, "file bands.csv"))
+        c->has_band = 1;
+    if (!strncmp(line, "swept ", 6) && !c->bad) {
+        char *p = ft__strdup(line + 6), **np = realloc(c->paths, (c->n_paths + 1) * sizeof *np);
+        if (!p || !np) {
+            free(p);
+            c->paths = np ? np : c->paths;
+            c->bad = 1;
+            return 0;
+        }
+        p[strcspn(p, "\t")] = '\0';
+        cli_record_unescape(p);
+        c->paths = np;
+        c->paths[c->n_paths++] = p;
+        return 0;
+    }
+    if (!figure_fields(line, &rank, &key, name, value))
+        return 0;
+    for (size_t i = 0; i < c->n; i++)
+        if (!strcmp(c->c[i].name, name))
+            return 0;
+    if (c->n == c->cap) {
+        const size_t cap = c->cap ? 2 * c->cap : 64;
+        column *nc = realloc(c->c, cap * sizeof *nc);
+        if (!nc) {
+            c->bad = 1;
+            return 0;
+        }
+        c->c = nc;
+        c->cap = cap;
+    }
+    column *col = &c->c[c->n++];
+    snprintf(col->name, sizeof col->name, "%s", name);
+    col->rank = rank;
+    col->key = key;
+    return 0;
+}
+
+static int column_order(const void *a, const void *b)
+{
+    const column *x = a, *y = b;
+    if (x->rank != y->rank)
+        return x->rank < y->rank ? -1 : 1;
+    return (x->key > y->key) - (x->key < y->key);
+}
+
+/* One row of a record: its swept values and its figures' texts by column. */
+typedef struct row {
+    const columns *cols;
+    char **values;    /* n_paths */
+    size_t n_values;
+    char (*fig)[40];  /* n columns, "" where absent */
+} row;
+
+static int row_line(const char *line, void *user)
+{
+    row *w = user;
+    size_t rank;
+    double key;
+    char name[64], value[40];
+    if (!strncmp(line, "swept ", 6)) {
+        const char *tab = strchr(line + 6, '\t');
+        if (tab && w->n_values < w->cols->n_paths) {
+            char *v = ft__strdup(tab + 1);
+            if (v)
+                cli_record_unescape(v);
+            w->values[w->n_values++] = v;
+        }
+        return 0;
+    }
+    if (!figure_fields(line, &rank, &key, name, value))
+        return 0;
+    for (size_t i = 0; i < w->cols->n; i++)
+        if (!strcmp(w->cols->c[i].name, name)) {
+            snprintf(w->fig[i], sizeof w->fig[i], "%s", value);
+            break;
+        }
+    return 0;
+}
+
+typedef struct cases_ctx {
+    int dirfd;
+    size_t n;
+    const unsigned char *status;
+    const cli_failure *failures;
+    columns cols;
+    struct json_object *list;
+} cases_ctx;
+
+static void folder_of(size_t ci, char *buf, size_t len)
+{
+    snprintf(buf, len, "case-%03zu", ci + 1);
+}
+
+static struct json_object *case_entry(size_t ci, const char *folder, char **paths, char **values,
+                                      size_t n)
+{
+    struct json_object *e = json_object_new_object(), *sw = json_object_new_object();
+    json_object_object_add(e, "case", json_object_new_int64((int64_t)ci + 1));
+    json_object_object_add(e, "folder", json_object_new_string(folder));
+    for (size_t k = 0; k < n; k++)
+        json_object_object_add(sw, paths[k], json_object_new_string(values[k] ? values[k] : ""));
+    json_object_object_add(e, "swept", sw);
+    return e;
+}
+
+static ft_status emit_cases(int fd, const void *ctx, char *err, size_t errlen)
+{
+    const cases_ctx *x = ctx;
+    const columns *c = &x->cols;
+    FILE *f = fdopen(dup(fd), "w");
+    if (!f) {
+        snprintf(err, errlen, "cannot write cases.csv");
+        return FT_ERR_IO;
+    }
+    fputs("case", f);
+    for (size_t k = 0; k < c->n_paths; k++) {
+        fputc(',', f);
+        ft_output_csv_field(f, c->paths[k]);
+    }
+    for (size_t i = 0; i < c->n; i++) {
+        fputc(',', f);
+        ft_output_csv_field(f, c->c[i].name);
+    }
+    if (x->failures)
+        fputs(",error", f);
+    fputc('\n', f);
+    row w = {c, calloc(c->n_paths + 1, sizeof(char *)), 0, calloc(c->n + 1, sizeof *w.fig)};
+    const cli_failure *fl = x->failures;
+    for (size_t ci = 0; w.values && w.fig && ci < x->n; ci++) {
+        const int st = x->status[ci];
+        while (fl && fl->ci < ci)
+            fl = fl->next;
+        if (st != CASE_DONE && st != CASE_SKIPPED && !(st == CASE_FAILED && fl && fl->ci == ci))
+            continue;
+        char folder[40];
+        folder_of(ci, folder, sizeof folder);
+        w.n_values = 0;
+        memset(w.fig, 0, (c->n + 1) * sizeof *w.fig);
+        const char *error = "";
+        if (st == CASE_FAILED) {
+            for (size_t k = 0; k < c->n_paths && k < fl->n_swept; k++)
+                w.values[w.n_values++] = ft__strdup(fl->values[k]);
+            error = fl->message ? fl->message : "failed";
+        } else {
+            (void)ft_outdir_read_record(x->dirfd, folder, row_line, &w);
+        }
+        fprintf(f, "%zu", ci + 1);
+        for (size_t k = 0; k < c->n_paths; k++) {
+            fputc(',', f);
+            ft_output_csv_field(f, k < w.n_values && w.values[k] ? w.values[k] : "");
+        }
+        for (size_t i = 0; i < c->n; i++) {
+            fputc(',', f);
+            fputs(w.fig[i], f);
+        }
+        if (x->failures) {
+            fputc(',', f);
+            ft_output_csv_field(f, error);
+        }
+        fputc('\n', f);
+        if (x->list)
+            json_object_array_add(x->list, case_entry(ci, folder, c->paths, w.values,
+                                                      w.n_values));
+        for (size_t k = 0; k < w.n_values; k++)
+            free(w.values[k]);
+    }
+    const int bad = !w.values || !w.fig;
+    free(w.values);
+    free(w.fig);
+    if (fclose(f) != 0 || bad) {
+        snprintf(err, errlen, bad ? "out of memory" : "cannot write cases.csv");
+        return bad ? FT_ERR_NOMEM : FT_ERR_IO;
+    }
+    return FT_OK;
+}
+
+int cli_stage_cases_csv(ft_stage *stage, int dirfd, size_t n, const unsigned char *status,
+                        const cli_failure *failures, struct json_object *list, int *has_band,
+                        char *err, size_t errlen)
+{
+    cases_ctx x = {dirfd, n, status, failures, {NULL, 0, 0, NULL, 0, 0, 0}, list};
+    for (size_t ci = 0; ci < n; ci++) /* pass 1: the columns */
+        if (status[ci] == CASE_DONE || status[ci] == CASE_SKIPPED) {
+            char folder[40];
+            folder_of(ci, folder, sizeof folder);
+            const size_t had = x.cols.n_paths;
+            (void)ft_outdir_read_record(dirfd, folder, columns_line, &x.cols);
+            if (had) { /* the swept paths are taken from the first record only */
+                for (size_t k = had; k < x.cols.n_paths; k++)
+                    free(x.cols.paths[k]);
+                x.cols.n_paths = had;
+            }
+        }
+    if (x.cols.n_paths == 0 && failures && failures->n_swept) {
+        /* every case failed: the paths from a failure */
+        x.cols.paths = calloc(failures->n_swept, sizeof *x.cols.paths);
+        for (size_t k = 0; x.cols.paths && k < failures->n_swept; k++)
+            x.cols.paths[x.cols.n_paths++] = ft__strdup(failures->paths[k]);
+        x.cols.bad |= !x.cols.paths;
+    }
+    qsort(x.cols.c, x.cols.n, sizeof *x.cols.c, column_order);
+    *has_band = x.cols.has_band;
+    int rc = 0;
+    if (x.cols.bad) {
+        snprintf(err, errlen, "out of memory");
+        rc = EXIT_NUMERIC;
+    } else if (ft_stage_emit(stage, "cases.csv", emit_cases, &x, err, errlen) != FT_OK) {
+        rc = EXIT_IO;
+    }
+    for (size_t k = 0; k < x.cols.n_paths; k++)
+        free(x.cols.paths[k]);
+    free(x.cols.paths);
+    free(x.cols.c);
+    return rc;
+}
+
+/* ---- the summary --------------------------------------------------------------------------- */
+
+static struct json_object *failures_json(const cli_failure *f)
+{
+    struct json_object *a = json_object_new_array();
+    for (; f; f = f->next) {
+        struct json_object *e = json_object_new_object(), *sw = json_object_new_object();
+        json_object_object_add(e, "case", json_object_new_int64((int64_t)f->ci + 1));
+        json_object_object_add(e, "error", json_object_new_string(f->message ? f->message : ""));
+        for (size_t k = 0; k < f->n_swept; k++)
+            json_object_object_add(sw, f->paths[k], json_object_new_string(f->values[k]));
+        json_object_object_add(e, "swept", sw);
+        json_object_array_add(a, e);
+    }
+    return a;
+}
+
+/* comparison.csv and its receptance and decay tables, from the held runs. */
+static int stage_comparison(cli_run *r, ft_stage *stage, struct json_object *list, char *err,
+                            size_t errlen)
+{
+    ft_study_set set;
+    ft_diag diag;
+    if (ft_study_load(r->o->study, r->o->overrides, r->o->n_overrides, &set, &diag) != FT_OK) {
+        ft_diag_format(&diag, err, errlen);
+        return EXIT_USAGE;
+    }
+    for (size_t ci = 0; ci < set.n_cases; ci++)
+        if (!r->held[ci]) {
+            ft_study_set_free(&set);
+            return 0; /* a variant failed: no comparison */
+        }
+    const char *names[3];
+    ft_table *t[3];
+    size_t n = 0;
+    int rc = 0;
+    if (ft_run_summary_tables(&set, r->held, &n, names, t) != FT_OK) {
+        snprintf(err, errlen, "%s", ft_errmsg());
+        rc = EXIT_NUMERIC;
+    }
+    for (size_t i = 0; i < n; i++) {
+        if (rc == 0 && ft_stage_table(stage, names[i], t[i], err, errlen) != FT_OK)
+            rc = EXIT_IO;
+        ft_table_destroy(t[i]);
+    }
+    for (size_t ci = 0; ci < set.n_cases; ci++) {
+        const ft_study_case *sc = &set.cases[ci];
+        struct json_object *e = case_entry(ci, sc->name, sc->swept_paths, sc->swept_values,
+                                           sc->n_swept);
+        json_object_object_add(e, "variant", json_object_new_string(sc->name));
+        json_object_array_add(list, e);
+    }
+    ft_study_set_free(&set);
+    return rc;
+}
+
+int cli_write_summary(cli_run *r)
+{
+    char err[2048] = "", stage_name[32];
+    if (ft_outdir_stage(r->od, stage_name, sizeof stage_name, err, sizeof err) != FT_OK) {
+        fprintf(stderr, "floqtrack: %s\n", err);
+        return EXIT_IO;
+    }
+    char *dir = ft_outdir_stage_path(r->od, stage_name);
+    ft_stage *stage = dir ? ft_stage_create(dir) : NULL;
+    struct json_object *top = cli_run_header(r->o), *list = json_object_new_array();
+    int rc = stage ? 0 : EXIT_NUMERIC, has_band = 0;
+    if (rc == 0 && r->is_sweep)
+        rc = cli_stage_cases_csv(stage, ft_outdir_fd(r->od), r->n_cases, r->status, r->failures,
+                                 list, &has_band, err, sizeof err);
+    else if (rc == 0)
+        rc = stage_comparison(r, stage, list, err, sizeof err);
+    json_object_object_add(top, "cases", list);
+    if (r->o->shard_n) {
+        char shard[64];
+        snprintf(shard, sizeof shard, "%zu/%zu", r->o->shard_k, r->o->shard_n);
+        json_object_object_add(top, "shard", json_object_new_string(shard));
+    }
+    json_object_object_add(top, "failed", failures_json(r->failures));
+    json_object_object_add(top, "study_hash", json_object_new_string(r->set_hash));
+    json_object_object_add(top, "n_cases", json_object_new_int64((int64_t)r->n_cases));
+    json_object_object_add(top, "timings", cli_timings(r->t_load, r->t_solve, -1.0));
+    if (rc == 0 && cli_stage_json(stage, top, err, sizeof err) != 0)
+        rc = EXIT_IO;
+    json_object_put(top);
+    if (rc == 0 && ft_stage_commit(stage, err, sizeof err) != FT_OK)
+        rc = EXIT_IO;
+    if (rc == 0 && !r->o->no_plot)
+        r->plots_failed |= cli_render_summary(dir, r->title, r->is_sweep, has_band,
+                                              r->is_compare) > 0;
+    ft_stage_destroy(stage);
+    free(dir);
+    if (rc == 0 && ft_outdir_commit_top(r->od, stage_name, r->set_hash, NULL, 0, err,
+                                        sizeof err) != FT_OK)
+        rc = EXIT_IO;
+    else if (rc != 0)
+        ft_outdir_remove_stage(r->od, stage_name);
+    if (rc != 0)
+        fprintf(stderr, "floqtrack: %s\n", err);
+    return rc;
+}
