@@ -290,7 +290,10 @@ void cli_record_unescape(char *s)
 /* The files of folder fd, recursively, as "file REL" lines. */
 static void list_files(int fd, const char *rel, textbuf *b)
 {
-    DIR *d = fdopendir(dup(fd));
+    const int dfd = dup(fd);
+    DIR *d = dfd >= 0 ? fdopendir(dfd) : NULL;
+    if (d)
+        rewinddir(d);
     struct dirent *e;
     while (d && (e = readdir(d)) != NULL) {
         if (e->d_name[0] == '.')

@@ -55,6 +55,19 @@ static const char *errtext(int e, char *buf, size_t n)
     return buf;
 }
 
+/* A directory stream on a copy of fd, from the start (a dup shares the read position with fd
+ * and every earlier stream on it). */
+static DIR *dir_stream(int fd)
+{
+    const int d = dup(fd);
+    DIR *s = d >= 0 ? fdopendir(d) : NULL;
+    if (!s && d >= 0)
+        close(d);
+    if (s)
+        rewinddir(s);
+    return s;
+}
+
 /* ---- removal of what is ours ------------------------------------------------------------- */
 
 /* Remove the folder name (in dirfd) and everything in it; never follows a link (a link is
@@ -280,7 +293,7 @@ static int listed(const listing *l, const char *rel)
 static size_t foreign_in(int fd, const char *rel, const listing *l,
                          void (*found)(const char *path, void *u), void *u)
 {
-    DIR *d = fdopendir(dup(fd));
+    DIR *d = dir_stream(fd);
     if (!d)
         return 0;
     size_t n = 0;
@@ -365,14 +378,14 @@ static void roll_forward(ft_outdir *od)
  * folders. */
 static void clean_orphans(ft_outdir *od)
 {
-    DIR *d = fdopendir(dup(od->statefd));
+    DIR *d = dir_stream(od->statefd);
     struct dirent *e;
     while (d && (e = readdir(d)) != NULL)
         if (!strncmp(e->d_name, "tmp-", 4) || strstr(e->d_name, ".new"))
             remove_tree_at(od->statefd, e->d_name);
     if (d)
         closedir(d);
-    d = fdopendir(dup(od->dirfd));
+    d = dir_stream(od->dirfd);
     while (d && (e = readdir(d)) != NULL) {
         const size_t n = strlen(e->d_name);
         if (ft_output_is_temp_name(e->d_name)) {
@@ -528,7 +541,7 @@ ft_status ft_outdir_check(ft_outdir *od, const char *hash, ft_outdir_writes_fn w
                           void *user, int force, char *err, size_t errlen)
 {
     problems stale = {"", 0}, foreign = {"", 0}, links = {"", 0};
-    DIR *d = fdopendir(dup(od->dirfd));
+    DIR *d = dir_stream(od->dirfd);
     if (!d) {
         ft_output_seterr(err, errlen, "cannot read folder '%s'", od->path);
         return FT_ERR_IO;
@@ -677,7 +690,7 @@ static void keep_foreign(ft_outdir *od, const char *stage, const char *name)
         return;
     int from = openat(od->statefd, stage, O_RDONLY | O_DIRECTORY | O_NOFOLLOW | O_CLOEXEC);
     int to = openat(od->dirfd, name, O_RDONLY | O_DIRECTORY | O_NOFOLLOW | O_CLOEXEC);
-    DIR *d = from >= 0 && to >= 0 ? fdopendir(dup(from)) : NULL;
+    DIR *d = from >= 0 && to >= 0 ? dir_stream(from) : NULL;
     struct dirent *e;
     while (d && (e = readdir(d)) != NULL)
         if (strcmp(e->d_name, ".") && strcmp(e->d_name, "..") &&

@@ -169,9 +169,10 @@ static const char *check_svg(const char *p, size_t n)
 
 ft_status ft_plot_verify(const char *path, char *err, size_t errlen)
 {
-    const size_t n = strlen(path);
-    const int png = n > 4 && !strcmp(path + n - 4, ".png");
-    const int svg = n > 4 && !strcmp(path + n - 4, ".svg");
+    /* the kind from the name: "dispersion.png", or its temporary "dispersion.png.Ab12Cd" */
+    const char *base = strrchr(path, '/') ? strrchr(path, '/') + 1 : path;
+    const int png = strstr(base, ".png") != NULL;
+    const int svg = !png && strstr(base, ".svg") != NULL;
     FILE *f = fopen(path, "rb");
     if (!f) {
         ft_output_seterr(err, errlen, "%s: no image", path);

@@ -3,3 +3,10 @@ test('run_studies', find_program('run_studies.sh'),
   env : ['GLIBC_TUNABLES=glibc.cpu.hwcaps=-AVX2,-FMA,-AVX512F,-AVX'])
 test('figures_doc', find_program('figures_doc.sh'),
   args : [floqtrack_exe, meson.project_source_root()], suite : ['cli'])
+# Studies at scale and output integrity (issues 12, 10); with the mpi feature also mpirun -np 2.
+scale_args = [floqtrack_exe, meson.project_source_root()]
+mpirun = find_program('mpirun', required : false)
+if mpi_dep.found() and mpirun.found()
+  scale_args += [mpirun.full_path()]
+endif
+test('scale', find_program('scale.sh'), args : scale_args, suite : ['cli'], timeout : 300)
