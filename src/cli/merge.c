@@ -192,7 +192,7 @@ int cli_merge(const cli_options *o)
     r.n_total = r.n_cases;
     if (rc == 0) {
         title_from(o, tops[0], r.title, sizeof r.title);
-        ft_outdir_sync(r.od);
+        (void)fsync(ft_outdir_fd(r.od));
         rc = cli_write_summary(&r);
         err[0] = '\0';
     }

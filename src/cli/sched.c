@@ -210,7 +210,10 @@ static void commit_batch(sched *s, cli_result **batch, size_t n)
     cli_run *r = s->r;
     if (n == 0)
         return;
-    ft_outdir_sync(r->od);
+    for (size_t i = 0; i < n && (r->is_sweep || r->is_compare); i++) /* single: commit_top */
+        ft_outdir_sync(r->od, batch[i]->stage);
+    if (n > 0) /* the renames of the previous batch */
+        (void)fsync(ft_outdir_fd(r->od));
     for (size_t i = 0; i < n; i++) {
         cli_result *res = batch[i];
         char err[1024];
@@ -327,7 +330,7 @@ static void main_loop(sched *s)
     cli_run *r = s->r;
     cli_result **batch = NULL;
     size_t n = 0, cap = 0;
-    double last_commit = ft__now_seconds(), last_line = 0.0;
+    double last_line = 0.0;
     pthread_mutex_lock(&s->mu);
     for (;;) {
         refill(s);
@@ -340,11 +343,10 @@ static void main_loop(sched *s)
         if (s->done)
             collect(s, &batch, &n, &cap);
         const double now = ft__now_seconds();
-        if (n && (finished || s->running == 0 || now - last_commit >= 0.5)) {
+        if (n) { /* every folder is flushed on its own: nothing is gained by waiting */
             pthread_mutex_unlock(&s->mu);
             commit_batch(s, batch, n);
             n = 0;
-            last_commit = now;
             pthread_mutex_lock(&s->mu);
         }
         if (now - last_line >= 0.25) {
@@ -355,7 +357,8 @@ static void main_loop(sched *s)
         }
         if (finished && n == 0 && (r->rank != 0 || r->n_ranks == 1 || cli_mpi_all_done(r)))
             break;
-        if (!s->done)
+        /* sleep only while something can still happen: a worker or (rank 0) another rank */
+        if (!s->done && (s->running > 0 || (r->rank == 0 && r->n_ranks > 1)))
             wait_a_while(s, r->n_ranks > 1 ? 0.002 : 0.25);
     }
     pthread_mutex_unlock(&s->mu);

@@ -661,14 +661,39 @@ char *ft_outdir_stage_path(const ft_outdir *od, const char *stage)
     return p;
 }
 
-void ft_outdir_sync(ft_outdir *od)
+/* fsync every file of folder fd (recursively) and the folder itself. */
+static void sync_tree(int fd)
 {
-#if defined(__linux__)
-    /* one flush of the file system for a batch of case folders, instead of one fsync per file */
-    if (syncfs(od->statefd) == 0)
-        return;
-#endif
-    sync();
+    DIR *d = dir_stream(fd);
+    struct dirent *e;
+    while (d && (e = readdir(d)) != NULL) {
+        if (!strcmp(e->d_name, ".") || !strcmp(e->d_name, ".."))
+            continue;
+        const int f = openat(fd, e->d_name, O_RDONLY | O_NOFOLLOW | O_CLOEXEC);
+        struct stat st;
+        if (f < 0)
+            continue;
+        if (fstat(f, &st) == 0 && S_ISDIR(st.st_mode))
+            sync_tree(f);
+        else if (S_ISREG(st.st_mode))
+            (void)fdatasync(f);
+        close(f);
+    }
+    if (d)
+        closedir(d);
+    (void)fsync(fd);
+}
+
+void ft_outdir_sync(ft_outdir *od, const char *stage)
+{
+    /* the files of a staged folder, flushed together just before it is committed: a crash
+     * then leaves the complete folder or none (syncfs(2) would be one call, but it flushes
+     * every dirty file of the file system, other programs' too) */
+    const int fd = openat(od->statefd, stage, O_RDONLY | O_DIRECTORY | O_NOFOLLOW | O_CLOEXEC);
+    if (fd >= 0) {
+        sync_tree(fd);
+        close(fd);
+    }
 }
 
 static int exchange(int fd1, const char *a, int fd2, const char *b)
@@ -801,7 +826,7 @@ ft_status ft_outdir_commit_top(ft_outdir *od, const char *stage, const char *has
     }
     if (st == FT_ERR_NOMEM)
         ft_output_seterr(err, errlen, "out of memory");
-    ft_outdir_sync(od);
+    ft_outdir_sync(od, stage);
     if (st == FT_OK)
         st = manifest_write(od, err, errlen);
     if (st == FT_OK)

@@ -130,8 +130,9 @@ ft_status ft_outdir_stage(ft_outdir *od, char *name, size_t len, char *err, size
 char *ft_outdir_stage_path(const ft_outdir *od, const char *stage);
 void ft_outdir_remove_stage(ft_outdir *od, const char *stage);
 
-/* Flush the file system holding the folder (syncfs(2)): once per batch of commits. */
-void ft_outdir_sync(ft_outdir *od);
+/* Flush the files of the staging folder stage (fdatasync each, then the folder) just before
+ * it is committed: once per folder, not once per file as it is written. */
+void ft_outdir_sync(ft_outdir *od, const char *stage);
 
 /* Make the staging folder stage the case folder OUT/name (which must hold a case record): a
  * rename, or an exchange with the old folder of that name, which is then removed (its

@@ -1,0 +1,41 @@
+#!/bin/sh
+# Studies at scale (issue 12): wall time and peak memory of sweeps of the classic track's bands
+# (100 frequencies per case) with 100, 1,000 and 10,000 cases, --jobs 1 against --jobs 2; the
+# 10,000-frequency bands run of the classic track with --jobs 1 and 2; optionally the same
+# figures for another floqtrack (BASELINE=path/to/floqtrack, e.g. main's build) in the same run.
+# Usage: bench/bench_scale.sh [FLOQTRACK] [SOURCE_DIR]
+set -eu
+exe=${1:-build/src/cli/floqtrack}
+src=${2:-.}
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+sweep() { # sweep N_SPACINGS N_PADS -> a study with N_SPACINGS x N_PADS cases
+    sp=$(awk -v n="$1" 'BEGIN { for (i = 0; i < n; i++) printf "%s%.6f", i ? ", " : "", 0.5 + 0.3 * i / n }')
+    pd=$(awk -v n="$2" 'BEGIN { for (i = 0; i < n; i++) printf "%s%.6g", i ? ", " : "", 50e6 + 550e6 * i / n }')
+    sed -e 's/f_step: 10/f_step: 29.9/' -e "s/\[0.55, 0.6, 0.65\]/[$sp]/" \
+        -e "s/\[60e6, 200e6, 600e6\]/[$pd]/" "$src/studies/sweep-pads.yaml"
+}
+measure() { # LABEL EXE ARGS... -> "label: wall s, peak RSS MiB"
+    label=$1; shift
+    rm -rf "$tmp/out"
+    /usr/bin/time -f '%e %M' -o "$tmp/time" "$@" -o "$tmp/out" --no-plot --quiet >/dev/null 2>&1 || true
+    read -r wall kb <"$tmp/time"
+    printf '%-44s %8.2f s %8.1f MiB\n' "$label" "$wall" "$(echo "$kb / 1024" | bc -l)"
+}
+sweep 10 10 >"$tmp/s100.yaml"
+sweep 25 40 >"$tmp/s1000.yaml"
+sweep 100 100 >"$tmp/s10000.yaml"
+for n in ${SIZES:-100 1000 10000}; do
+    measure "sweep $n cases, --jobs 1" "$exe" run "$tmp/s$n.yaml" --jobs 1
+    measure "sweep $n cases, --jobs 2" "$exe" run "$tmp/s$n.yaml" --jobs 2
+done
+if [ -n "${BASELINE:-}" ]; then
+    measure "baseline: sweep 100 cases" "$BASELINE" run "$tmp/s100.yaml"
+    measure "baseline: sweep 1000 cases" "$BASELINE" run "$tmp/s1000.yaml"
+fi
+sed -e 's/f_step: 5/f_step: 0.299/' "$src/studies/classic.yaml" >"$tmp/b10k.yaml"
+grep -q 'f_step: 0.299' "$tmp/b10k.yaml" || sed -i 's/\(bands: {[^}]*f_step: *\)[0-9.]*/\10.299/' "$tmp/b10k.yaml"
+measure "bands 10,000 frequencies, --jobs 1" "$exe" run "$tmp/b10k.yaml" --jobs 1
+measure "bands 10,000 frequencies, --jobs 2" "$exe" run "$tmp/b10k.yaml" --jobs 2
+[ -n "${BASELINE:-}" ] && measure "baseline: bands 10,000 frequencies" "$BASELINE" run "$tmp/b10k.yaml"
+exit 0
