@@ -46,7 +46,7 @@ ft_status ft_optimise_history_table(const ft_optimise_spec *s, const ft_optimise
     const size_t nv = s->n_variables, nk = s->n_constraints, nc = nv + 2 + nk + 1;
     static const char *const lead[] = {"evaluation", "phase"};
     static const ft_column_type lt[] = {FT_COL_INT, FT_COL_INT};
-    char con[FT_OPT_MAX_CONSTRAINTS][112];
+    char con[FT_OPT_MAX_CONSTRAINTS][128];
     const char *text[FT_OPT_MAX_VARIABLES + FT_OPT_MAX_CONSTRAINTS + 3];
     for (size_t i = 0; i < nv; i++)
         text[i] = s->variables[i].path;
