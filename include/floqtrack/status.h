@@ -9,8 +9,11 @@
  *     value and the rule it breaks): ft_errmsg() returns it, valid until the next failing call
  *     on the same thread. ft_status_string gives the generic text of a code.
  *   - The library never prints and never exits.
- * Older per-object message functions (ft_bands_errmsg, ...) and (err, errlen) buffers still
- * work and carry the same text; new code reads ft_errmsg().
+ * The per-object message functions (ft_bands_errmsg, ...) and the (err, errlen) buffers of
+ * some calls carry the same text (given NULL, the object functions return ft_errmsg()): they
+ * stay for existing code; new code reads ft_errmsg(). tests/run/test_failure.c checks the rule
+ * for every create and plan function, with bad input and with out of memory at every
+ * allocation.
  */
 #ifndef FLOQTRACK_STATUS_H
 #define FLOQTRACK_STATUS_H

@@ -89,7 +89,7 @@ static ft_status transmission_rows(xc_ctx *c, ft_cell *cf, double f, double ttd,
     }
     if (st != FT_OK)
         SET_ERR_C(c, "crosscheck (c): the Bloch solver failed at %g Hz (%s)", f,
-                  fl ? ft_floquet_errmsg(fl) : ft_status_string(st));
+                  ft_floquet_errmsg(fl));
     ft_floquet_destroy(fl);
     if (st != FT_OK)
         return st;
@@ -117,7 +117,7 @@ static ft_status transmission_rows(xc_ctx *c, ft_cell *cf, double f, double ttd,
         st = ft_receptance_eval(rp, om, 0, al);
     if (st != FT_OK)
         SET_ERR_C(c, "crosscheck (c): the receptance failed at %g Hz (%s)", f,
-                  rp ? ft_receptance_errmsg(rp) : ft_status_string(st));
+                  ft_receptance_errmsg(rp));
     ft_receptance_plan_destroy(rp);
     if (st != FT_OK)
         return st;

@@ -34,8 +34,7 @@ ft_status ft__xc_check_moving(xc_ctx *c)
         st = ft_moving_periodic_execute(mp, &mr);
     if (st != FT_OK) {
         if (!(c->err && c->err[0]))
-            SET_ERR_C(c, "crosscheck (b): %s", mp ? ft_moving_periodic_errmsg(mp)
-                                                  : ft_status_string(st));
+            SET_ERR_C(c, "crosscheck (b): %s", ft_moving_periodic_errmsg(mp));
         ft_moving_periodic_plan_destroy(mp);
         return st;
     }

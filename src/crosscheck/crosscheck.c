@@ -122,7 +122,7 @@ static ft_status pp_reference(const ft_cell *cell, double fpp, double xm, double
         a[k] = cabs(al);
     }
     if (st != FT_OK) {
-        SET_ERR("crosscheck (d): %s", rp ? ft_receptance_errmsg(rp) : ft_status_string(st));
+        SET_ERR("crosscheck (d): %s", ft_receptance_errmsg(rp));
         ft_receptance_plan_destroy(rp);
         free(a);
         return st;

@@ -10,10 +10,11 @@
 #include <stdio.h>
 
 #include "floqtrack/crosscheck.h"
+#include "util/error.h"
 
-#define SET_ERR(...) do { if (err && errlen) snprintf(err, errlen, __VA_ARGS__); } while (0)
-#define SET_ERR_C(c, ...) \
-    do { if ((c)->err && (c)->errlen) snprintf((c)->err, (c)->errlen, __VA_ARGS__); } while (0)
+/* the message into err and into the thread's channel (util/error.h) */
+#define SET_ERR(...) ft__set_err(err, errlen, __VA_ARGS__)
+#define SET_ERR_C(c, ...) ft__set_err((c)->err, (c)->errlen, __VA_ARGS__)
 
 /* The defaults of ft_crosscheck_request, here only (crosscheck.h). */
 #define XC_F_MIN_DEFAULT 20.0

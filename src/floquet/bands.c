@@ -10,6 +10,7 @@
 
 #include "floqtrack/floquet.h"
 #include "util/util.h"
+#include "util/error.h"
 
 #define MAX_SPANS 64
 
@@ -69,8 +70,8 @@ void ft_bands_request_defaults(ft_bands_request *request)
     request->edge_scan_points = EDGE_SCAN_POINTS_DEFAULT;
 }
 
-ft_status ft_bands_plan_create(ft_bands_plan **out, const ft_cell *cell,
-                               const ft_bands_request *request)
+static ft_status plan_create(ft_bands_plan **out, const ft_cell *cell,
+                             const ft_bands_request *request)
 {
     *out = NULL;
     ft_bands_plan *p = calloc(1, sizeof *p);
@@ -100,7 +101,23 @@ ft_status ft_bands_plan_create(ft_bands_plan **out, const ft_cell *cell,
     return FT_OK;
 }
 
-const char *ft_bands_errmsg(const ft_bands_plan *plan) { return plan ? plan->errmsg : "out of memory"; }
+/* The one way to fail (status.h): NULL and the message in the thread's channel. */
+ft_status ft_bands_plan_create(ft_bands_plan **out, const ft_cell *cell,
+                               const ft_bands_request *request)
+{
+    ft_bands_plan *p = NULL;
+    const ft_status st = plan_create(&p, cell, request);
+    if (st != FT_OK) {
+        ft__publish(st, p ? p->errmsg : NULL);
+        ft_bands_plan_destroy(p);
+        p = NULL;
+    }
+    *out = p;
+    return st;
+}
+
+/* NULL (a plan that could not be made): the thread's last message. */
+const char *ft_bands_errmsg(const ft_bands_plan *plan) { return plan ? plan->errmsg : ft_errmsg(); }
 
 void ft_bands_plan_destroy(ft_bands_plan *plan)
 {
@@ -283,7 +300,7 @@ static ft_status pinned_pinned(ft_bands_plan *p, ft_bands_result *r)
     return FT_OK;
 }
 
-ft_status ft_bands_execute(ft_bands_plan *p, ft_bands_result *r)
+static ft_status execute(ft_bands_plan *p, ft_bands_result *r)
 {
     memset(r, 0, sizeof *r);
     const size_t nw = ft_floquet_wave_count(p->fq);
@@ -322,4 +339,9 @@ ft_status ft_bands_execute(ft_bands_plan *p, ft_bands_result *r)
     if (st != FT_OK)
         ft_bands_result_free(r);
     return st;
+}
+
+ft_status ft_bands_execute(ft_bands_plan *plan, ft_bands_result *result)
+{
+    return ft__publish(execute(plan, result), plan->errmsg);
 }

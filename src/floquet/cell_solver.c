@@ -13,6 +13,7 @@
 #include "model/model_internal.h"
 #include "util/linalg.h"
 #include "util/util.h"
+#include "util/error.h"
 
 /* Choose the cut: the middle of the largest gap between consecutive fasteners that no
  * two-fastener sleeper spans, so that no support straddles the cell boundary and the cut
@@ -260,7 +261,8 @@ static ft_status alloc_work(ft_floquet *fq)
     return FT_OK;
 }
 
-ft_status ft_floquet_create(ft_floquet **out, const ft_cell *cell, const ft_floquet_options *opts)
+static ft_status floquet_create(ft_floquet **out, const ft_cell *cell,
+                                const ft_floquet_options *opts)
 {
     *out = NULL;
     ft_floquet *fq = calloc(1, sizeof *fq);
@@ -313,7 +315,22 @@ const double complex *ft_floquet_cut_stiffness(const ft_floquet *fq) { return fq
 
 double ft_floquet_cut_position(const ft_floquet *fq) { return fq->x_cut; }
 
-const char *ft_floquet_errmsg(const ft_floquet *fq) { return fq ? fq->errmsg : "out of memory"; }
+/* The one way to fail (status.h): NULL and the message in the thread's channel. */
+ft_status ft_floquet_create(ft_floquet **out, const ft_cell *cell, const ft_floquet_options *opts)
+{
+    ft_floquet *fq = NULL;
+    const ft_status st = floquet_create(&fq, cell, opts);
+    if (st != FT_OK) {
+        ft__publish(st, fq ? fq->errmsg : NULL);
+        ft_floquet_destroy(fq);
+        fq = NULL;
+    }
+    *out = fq;
+    return st;
+}
+
+/* NULL (a plan that could not be made): the thread's last message. */
+const char *ft_floquet_errmsg(const ft_floquet *fq) { return fq ? fq->errmsg : ft_errmsg(); }
 
 void ft_floquet_destroy(ft_floquet *fq)
 {
@@ -603,7 +620,7 @@ static int cmp_wave(const void *pa, const void *pb)
     return (cimag(a->mu) > cimag(b->mu)) - (cimag(a->mu) < cimag(b->mu));
 }
 
-ft_status ft_floquet_solve(ft_floquet *fq, double omega, int undamped, ft_bloch_wave *waves)
+static ft_status floquet_solve(ft_floquet *fq, double omega, int undamped, ft_bloch_wave *waves)
 {
     if (!(omega > 0.0) || !isfinite(omega))
         return fail(fq, FT_ERR_INVALID, "frequency must be > 0");
@@ -621,6 +638,11 @@ ft_status ft_floquet_solve(ft_floquet *fq, double omega, int undamped, ft_bloch_
     if (st != FT_OK)
         return st;
     return ft__floquet_bloch(fq, omega, undamped, waves);
+}
+
+ft_status ft_floquet_solve(ft_floquet *fq, double omega, int undamped, ft_bloch_wave *waves)
+{
+    return ft__publish(floquet_solve(fq, omega, undamped, waves), fq->errmsg);
 }
 
 size_t ft__floquet_node_at(const ft_floquet *fq, double x_cell)

@@ -12,6 +12,7 @@
 #include "model/model_internal.h"
 #include "util/linalg.h"
 #include "util/util.h"
+#include "util/error.h"
 
 static const char *const defect_kind_names[] = {"hanging", "fractured", "missing"};
 FT__ENUM_NAMES(ft_defect_kind, ft_defect_kind, defect_kind_names)
@@ -283,11 +284,9 @@ static ft_status locate_points(ft_receptance_plan *p, size_t n_def, const double
     return FT_OK;
 }
 
-ft_status ft_receptance_plan_create_defects(ft_receptance_plan **out, const ft_cell *cell,
-                                            const ft_defect *defects, size_t n_def,
-                                            const double *x_load, size_t n_load,
-                                            const double *x_resp, size_t n_resp,
-                                            double f_max_hz)
+static ft_status plan_create(ft_receptance_plan **out, const ft_cell *cell,
+                             const ft_defect *defects, size_t n_def, const double *x_load,
+                             size_t n_load, const double *x_resp, size_t n_resp, double f_max_hz)
 {
     *out = NULL;
     ft_receptance_plan *p = calloc(1, sizeof *p);
@@ -355,6 +354,25 @@ ft_status ft_receptance_plan_create_defects(ft_receptance_plan **out, const ft_c
     return FT_OK;
 }
 
+/* The one way to fail (status.h): NULL and the message in the thread's channel. */
+ft_status ft_receptance_plan_create_defects(ft_receptance_plan **out, const ft_cell *cell,
+                                            const ft_defect *defects, size_t n_def,
+                                            const double *x_load, size_t n_load,
+                                            const double *x_resp, size_t n_resp,
+                                            double f_max_hz)
+{
+    ft_receptance_plan *p = NULL;
+    const ft_status st = plan_create(&p, cell, defects, n_def, x_load, n_load, x_resp, n_resp,
+                                     f_max_hz);
+    if (st != FT_OK) {
+        ft__publish(st, p ? p->errmsg : NULL);
+        ft_receptance_plan_destroy(p);
+        p = NULL;
+    }
+    *out = p;
+    return st;
+}
+
 ft_status ft_receptance_plan_create(ft_receptance_plan **plan, const ft_cell *cell,
                                     const double *x_load, size_t n_load, const double *x_resp,
                                     size_t n_resp, double f_max_hz)
@@ -363,7 +381,8 @@ ft_status ft_receptance_plan_create(ft_receptance_plan **plan, const ft_cell *ce
                                              n_resp, f_max_hz);
 }
 
-const char *ft_receptance_errmsg(const ft_receptance_plan *p) { return p ? p->errmsg : "out of memory"; }
+/* NULL (a plan that could not be made): the thread's last message. */
+const char *ft_receptance_errmsg(const ft_receptance_plan *p) { return p ? p->errmsg : ft_errmsg(); }
 
 void ft_receptance_plan_destroy(ft_receptance_plan *p)
 {
@@ -567,8 +586,8 @@ static void closed_matrix(const ft_receptance_plan *p, const closure *cl, double
         }
 }
 
-ft_status ft_receptance_eval(ft_receptance_plan *p, double omega, int undamped,
-                             double complex *alpha)
+static ft_status receptance_eval(ft_receptance_plan *p, double omega, int undamped,
+                                 double complex *alpha)
 {
     closure cl;
     ft_status st = condense_both(p, omega, undamped);
@@ -677,8 +696,14 @@ static int det_side_at(void *ctx, double f)
     return (creal(det) < 0.0) == c->negative;
 }
 
-ft_status ft_receptance_defect_modes(ft_receptance_plan *p, double f_lo, double f_hi,
-                                     size_t n_scan, double *f_hz, size_t max, size_t *n)
+ft_status ft_receptance_eval(ft_receptance_plan *p, double omega, int undamped,
+                             double complex *alpha)
+{
+    return ft__publish(receptance_eval(p, omega, undamped, alpha), p->errmsg);
+}
+
+static ft_status defect_modes(ft_receptance_plan *p, double f_lo, double f_hi, size_t n_scan,
+                              double *f_hz, size_t max, size_t *n)
 {
     *n = 0;
     if (p->shared) {
@@ -720,4 +745,10 @@ ft_status ft_receptance_defect_modes(ft_receptance_plan *p, double f_lo, double 
         have_prev = 1;
     }
     return FT_OK;
+}
+
+ft_status ft_receptance_defect_modes(ft_receptance_plan *p, double f_lo, double f_hi,
+                                     size_t n_scan, double *f_hz, size_t max, size_t *n)
+{
+    return ft__publish(defect_modes(p, f_lo, f_hi, n_scan, f_hz, max, n), p->errmsg);
 }

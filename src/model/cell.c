@@ -2,13 +2,15 @@
 #include "floqtrack/model.h"
 #include "model/model_internal.h"
 #include "util/util.h"
+#include "util/error.h"
 
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
-#define SET_ERR(...) do { if (err && errlen) snprintf(err, errlen, __VA_ARGS__); } while (0)
+/* the message into err and into the thread's channel (util/error.h) */
+#define SET_ERR(...) ft__set_err(err, errlen, __VA_ARGS__)
 
 double complex ft_spring_stiffness(const ft_spring *spring, double omega, int undamped)
 {

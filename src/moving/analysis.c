@@ -46,7 +46,7 @@ static ft_status periodic_solve(const ft_cell *cell, const ft_moving_periodic_re
     if (st == FT_OK)
         st = ft_moving_periodic_execute(pp, out);
     if (st != FT_OK) {
-        ft__fail(st, "%s: %s", what, pp ? ft_moving_periodic_errmsg(pp) : ft_status_string(st));
+        ft__fail(st, "%s: %s", what, ft_moving_periodic_errmsg(pp));
         ft_moving_periodic_plan_destroy(pp);
         /* the plan's own refusals are the request's fault; anything else is numerical */
         return st == FT_ERR_INVALID ? FT_ERR_INVALID : st == FT_ERR_NOMEM ? st : FT_ERR_NUMERIC;
@@ -83,7 +83,7 @@ static ft_status continuous_maps(const ft_cell *cell, const ft_moving_analysis_r
         st = ft_moving_continuous_execute(plan, &a->continuous);
     if (st != FT_OK) {
         ft__fail(st, "moving_load: %s",
-                 plan ? ft_moving_continuous_errmsg(plan) : ft_status_string(st));
+                 ft_moving_continuous_errmsg(plan));
         ft_moving_continuous_plan_destroy(plan);
         return st == FT_ERR_NOMEM || st == FT_ERR_NUMERIC ? st : FT_ERR_INVALID;
     }

@@ -7,14 +7,13 @@
 
 #include "model/model_internal.h"
 #include "moving_internal.h"
+#include "util/error.h"
 
 #define SQRT2 FT_MV_SQRT2
 
 static ft_status fail(char *err, size_t errlen, const char *msg, double value)
 {
-    if (err && errlen > 0) {
-        snprintf(err, errlen, "%s, got %.6g", msg, value);
-    }
+    ft__set_err(err, errlen, "%s, got %.6g", msg, value);
     return FT_ERR_INVALID;
 }
 

@@ -12,19 +12,17 @@
 #include "floqtrack/floquet.h"
 #include "model/model_internal.h"
 #include "util/util.h"
+#include "util/error.h"
 
 ft_status ft__mp_fail(ft_moving_periodic_plan *pl, ft_status st, const char *msg)
 {
     if (pl)
         snprintf(pl->errmsg, sizeof pl->errmsg, "%s", msg);
-    return st;
+    return ft__fail(st, "%s", msg); /* and the thread's channel */
 }
 
-#define MP_ERR(...)                                                                            \
-    do {                                                                                       \
-        if (err && errlen)                                                                     \
-            snprintf(err, errlen, __VA_ARGS__);                                                \
-    } while (0)
+/* the message into err and into the thread's channel (util/error.h) */
+#define MP_ERR(...) ft__set_err(err, errlen, __VA_ARGS__)
 
 /* 0.9 of the rail's lowest wave speed: the shear wave sqrt(kGA / m), the bar wave sqrt(EA / m). */
 static double mp_speed_limit(const ft_rail *r)
@@ -329,18 +327,19 @@ ft_status ft_moving_periodic_plan_create(ft_moving_periodic_plan **plan, const f
                                          const ft_moving_periodic_request *rq)
 {
     if (!plan)
-        return FT_ERR_INVALID;
+        return ft__fail(FT_ERR_INVALID, "moving load (periodic): no plan pointer");
     *plan = NULL;
+    ft__error_clear(); /* the checks below leave their message in the thread's channel */
     ft_status st = ft_moving_periodic_check_request(cell, rq, NULL, 0);
     if (st != FT_OK)
         return st;
     ft_moving_periodic_plan *pl = calloc(1, sizeof *pl);
     if (!pl)
-        return FT_ERR_NOMEM;
+        return ft__fail(FT_ERR_NOMEM, "moving load (periodic): out of memory");
     st = ft_cell_copy(&pl->cell, cell);
     if (st != FT_OK) {
         free(pl);
-        return st;
+        return ft__fail_status(st);
     }
     const ft_rail *r = &cell->rail;
     ft__rail_props rp;
@@ -368,7 +367,7 @@ ft_status ft_moving_periodic_plan_create(ft_moving_periodic_plan **plan, const f
         st = alloc_workspace(pl);
     if (st != FT_OK) {
         ft_moving_periodic_plan_destroy(pl);
-        return st;
+        return ft__fail_status(st);
     }
     double w_hi = 0.0;
     for (size_t i = 0; i < pl->n_speeds; i++)
@@ -383,7 +382,7 @@ ft_status ft_moving_periodic_plan_create(ft_moving_periodic_plan **plan, const f
 
 const char *ft_moving_periodic_errmsg(const ft_moving_periodic_plan *plan)
 {
-    return plan ? plan->errmsg : "";
+    return plan ? plan->errmsg : ft_errmsg(); /* no plan: the thread's last message */
 }
 
 void ft_moving_periodic_plan_destroy(ft_moving_periodic_plan *pl)

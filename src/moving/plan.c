@@ -11,6 +11,7 @@
 
 #include "moving_internal.h"
 #include "util/util.h"
+#include "util/error.h"
 
 #define KNOWN_OUTPUTS                                                                          \
     (FT_MOVING_OUT_REGIONS | FT_MOVING_OUT_BOUNDARIES | FT_MOVING_OUT_CRITICAL |               \
@@ -36,14 +37,15 @@ struct ft_moving_continuous_plan {
 #if defined(__GNUC__)
 __attribute__((format(printf, 3, 4)))
 #endif
+/* The message into err and into the thread's channel (util/error.h). */
 static ft_status set_err(char *err, size_t errlen, const char *fmt, ...)
 {
-    if (err && errlen > 0) {
-        va_list ap;
-        va_start(ap, fmt);
-        vsnprintf(err, errlen, fmt, ap);
-        va_end(ap);
-    }
+    va_list ap;
+    va_start(ap, fmt);
+    ft__vfail(FT_ERR_INVALID, fmt, ap);
+    va_end(ap);
+    if (err && errlen > 0)
+        snprintf(err, errlen, "%s", ft_errmsg());
     return FT_ERR_INVALID;
 }
 
@@ -142,16 +144,17 @@ ft_status ft_moving_continuous_plan_create(ft_moving_continuous_plan **plan,
                                            const ft_moving_request *request)
 {
     if (!plan) {
-        return FT_ERR_INVALID;
+        return ft__fail(FT_ERR_INVALID, "moving load: no plan pointer");
     }
     *plan = NULL;
+    ft__error_clear(); /* the checks below leave their message in the thread's channel */
     ft_status st = ft_moving_continuous_check_request(rail, foundation, request, NULL, 0);
     if (st != FT_OK) {
         return st;
     }
     ft_moving_continuous_plan *p = calloc(1, sizeof *p);
     if (!p) {
-        return FT_ERR_NOMEM;
+        return ft__fail(FT_ERR_NOMEM, "moving load: out of memory");
     }
     st = ft_mv_model_init(&p->model, rail, foundation, NULL, 0);
     if (st != FT_OK) {
@@ -179,7 +182,7 @@ ft_status ft_moving_continuous_plan_create(ft_moving_continuous_plan **plan,
     return FT_OK;
 fail:
     ft_moving_continuous_plan_destroy(p);
-    return st;
+    return ft__fail_status(st);
 }
 
 void ft_moving_request_defaults(ft_moving_request *request)
@@ -192,7 +195,7 @@ void ft_moving_request_defaults(ft_moving_request *request)
 
 const char *ft_moving_continuous_errmsg(const ft_moving_continuous_plan *plan)
 {
-    return plan ? plan->err : "moving load: no plan";
+    return plan ? plan->err : ft_errmsg(); /* no plan: the thread's last message */
 }
 
 void ft_moving_continuous_plan_destroy(ft_moving_continuous_plan *plan)
@@ -400,7 +403,7 @@ ft_status ft_moving_continuous_execute(ft_moving_continuous_plan *plan,
     }
     memset(result, 0, sizeof *result);
     if (!plan) {
-        return FT_ERR_INVALID;
+        return ft__fail(FT_ERR_INVALID, "moving load: no plan");
     }
     plan->err[0] = '\0';
     const ft_mv_model *m = &plan->model;
@@ -501,5 +504,5 @@ ft_status ft_moving_continuous_execute(ft_moving_continuous_plan *plan,
     return FT_OK;
 fail:
     ft_moving_continuous_result_free(result);
-    return st;
+    return ft__publish(st, plan->err);
 }

@@ -69,7 +69,7 @@ static ft_status model_values(ft__point *p, const ft_measured *d, double complex
     for (size_t k = 0; st == FT_OK && k < d->n; k++)
         st = ft_receptance_eval(plan, 2.0 * M_PI * d->f_hz[k], 0, &out[k]);
     if (st != FT_OK)
-        ft__fail(st, "fit: %s: %s", d->file, plan ? ft_receptance_errmsg(plan) : ft_status_string(st));
+        ft__fail(st, "fit: %s: %s", d->file, ft_receptance_errmsg(plan));
     ft_receptance_plan_destroy(plan);
     return st;
 }

@@ -151,7 +151,7 @@ static ft_status decay_at(const ft_cell *cell, double f_hz, double *value)
     if (st == FT_OK)
         st = ft_floquet_solve(fq, 2.0 * M_PI * f_hz, 0, waves);
     if (st != FT_OK)
-        ft__fail(st, "decay at %g Hz: %s", f_hz, fq ? ft_floquet_errmsg(fq) : ft_status_string(st));
+        ft__fail(st, "decay at %g Hz: %s", f_hz, ft_floquet_errmsg(fq));
     else
         *value = -20.0 / log(10.0) * creal(waves[0].mu) / cell->period;
     ft_floquet_destroy(fq);
@@ -171,7 +171,7 @@ static ft_status receptance_at(const ft__point *p, const ft_cell *cell, const ft
         st = ft_receptance_eval(plan, 2.0 * M_PI * pr->f_hz, 0, &a);
     if (st != FT_OK)
         ft__fail(st, "receptance at %g Hz: %s", pr->f_hz,
-                 plan ? ft_receptance_errmsg(plan) : ft_status_string(st));
+                 ft_receptance_errmsg(plan));
     else
         *value = cabs(a);
     ft_receptance_plan_destroy(plan);
@@ -215,7 +215,7 @@ static ft_status stop_width_at(const ft_cell *cell, double f, double *value)
             st = ft_bands_execute(plan, &res);
         if (st != FT_OK) {
             ft__fail(st, "stopping band at %g Hz: %s", f,
-                     plan ? ft_bands_errmsg(plan) : ft_status_string(st));
+                     ft_bands_errmsg(plan));
             ft_bands_plan_destroy(plan);
             return st;
         }

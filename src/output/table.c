@@ -15,6 +15,7 @@
 #include "floqtrack/table.h"
 #include "output/output.h"
 #include "util/util.h"
+#include "util/error.h"
 
 typedef union ft_cell_value {
     double d;
@@ -35,29 +36,29 @@ ft_status ft_table_create(ft_table **table, size_t n_cols, const char *const *na
                           const ft_column_type *types)
 {
     if (!table)
-        return FT_ERR_INVALID;
+        return ft__fail(FT_ERR_INVALID, "table: no table pointer");
     *table = NULL;
     if (n_cols == 0 || !names || !types || n_cols > SIZE_MAX / sizeof(ft_cell_value))
-        return FT_ERR_INVALID;
+        return ft__fail(FT_ERR_INVALID, "table: needs 1 or more columns with names and types");
     for (size_t c = 0; c < n_cols; ++c) {
         if (!names[c] || names[c][0] == '\0')
-            return FT_ERR_INVALID;
+            return ft__fail(FT_ERR_INVALID, "table: column %zu has no name", c + 1);
         if (types[c] != FT_COL_DOUBLE && types[c] != FT_COL_INT && types[c] != FT_COL_TEXT)
-            return FT_ERR_INVALID;
+            return ft__fail(FT_ERR_INVALID, "table: column %s has an unknown type", names[c]);
         for (size_t j = 0; j < c; ++j)
             if (strcmp(names[j], names[c]) == 0)
-                return FT_ERR_INVALID;
+                return ft__fail(FT_ERR_INVALID, "table: column %s is named twice", names[c]);
     }
     ft_table *t = calloc(1, sizeof *t);
     if (!t)
-        return FT_ERR_NOMEM;
+        return ft__fail(FT_ERR_NOMEM, "table: out of memory");
     t->names = calloc(n_cols, sizeof *t->names);
     t->types = malloc(n_cols * sizeof *t->types);
     if (!t->names || !t->types) {
         free(t->names);
         free(t->types);
         free(t);
-        return FT_ERR_NOMEM;
+        return ft__fail(FT_ERR_NOMEM, "table: out of memory");
     }
     t->n_cols = n_cols;
     for (size_t c = 0; c < n_cols; ++c) {
@@ -65,7 +66,7 @@ ft_status ft_table_create(ft_table **table, size_t n_cols, const char *const *na
         t->names[c] = ft__strdup(names[c]);
         if (!t->names[c]) {
             ft_table_destroy(t);
-            return FT_ERR_NOMEM;
+            return ft__fail(FT_ERR_NOMEM, "table: out of memory");
         }
     }
     *table = t;

@@ -10,8 +10,10 @@
 #include "floqtrack/receptance.h"
 #include "util/extremum.h"
 #include "util/util.h"
+#include "util/error.h"
 
-#define SET_ERR(...) do { if (err && errlen) snprintf(err, errlen, __VA_ARGS__); } while (0)
+/* the message into err and into the thread's channel (util/error.h) */
+#define SET_ERR(...) ft__set_err(err, errlen, __VA_ARGS__)
 
 /* EN 15461 positions in sleeper spacings (physics.md; 29 positions). */
 static const double en15461[] = {0.0,  0.25, 0.5,  0.75, 1.0,  1.25, 1.5,  1.75, 2.0,  2.25,
@@ -225,7 +227,7 @@ static ft_status decay_rates(const ft_cell *cell, const ft_receptance_request *r
     if (st == FT_OK)
         st = ft_floquet_create(&fq, cell, &fo);
     if (st != FT_OK) {
-        SET_ERR("decay rate: %s", plan ? ft_receptance_errmsg(plan) : "out of memory");
+        SET_ERR("decay rate: %s", ft_receptance_errmsg(plan));
         goto out;
     }
     r->tdr_db_per_m = malloc(r->n_freq * sizeof *r->tdr_db_per_m);

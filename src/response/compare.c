@@ -5,8 +5,10 @@
 
 #include "floqtrack/bands.h"
 #include "floqtrack/receptance.h"
+#include "util/error.h"
 
-#define SET_ERR(...) do { if (err && errlen) snprintf(err, errlen, __VA_ARGS__); } while (0)
+/* the message into err and into the thread's channel (util/error.h) */
+#define SET_ERR(...) ft__set_err(err, errlen, __VA_ARGS__)
 
 void ft_layout_metrics_free(ft_layout_metrics *m)
 {

@@ -32,7 +32,7 @@ ft_status ft_en15461_bands(const ft_cell *cell, double tdr_load_offset, const do
     ft_status st = ft_receptance_plan_create(&plan, cell, &x0, 1, x, np,
                                              f_max_hz > 0.0 ? f_max_hz : f_top);
     if (st != FT_OK) {
-        ft__fail(st, "decay rate: %s", plan ? ft_receptance_errmsg(plan) : ft_status_string(st));
+        ft__fail(st, "decay rate: %s", ft_receptance_errmsg(plan));
         ft_receptance_plan_destroy(plan);
         return st;
     }

@@ -137,7 +137,7 @@ static ft_status run_bands(ft_run *run, const ft_cell *cell, const ft_study *stu
         st = ft_bands_execute(plan, &res);
     if (st != FT_OK) {
         ft__fail(st == FT_ERR_INVALID ? st : analysis_status(st), "%s",
-                 plan ? ft_bands_errmsg(plan) : ft_status_string(st));
+                 ft_bands_errmsg(plan));
         ft_bands_plan_destroy(plan);
         return st == FT_ERR_INVALID ? st : analysis_status(st);
     }

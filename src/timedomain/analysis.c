@@ -38,7 +38,7 @@ void ft_time_domain_analysis_free(ft_time_domain_analysis *a)
  * anything else is numerical (as the plan reports it). */
 static ft_status plan_failure(ft_status st, const ft_time_domain_plan *plan, const char *what)
 {
-    ft__fail(st, "%s: %s", what, plan ? ft_time_domain_errmsg(plan) : ft_status_string(st));
+    ft__fail(st, "%s: %s", what, ft_time_domain_errmsg(plan));
     return st;
 }
 

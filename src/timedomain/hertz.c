@@ -61,8 +61,10 @@
 #include <gsl/gsl_sf_ellint.h>
 
 #include "util/util.h"
+#include "util/error.h"
 
-#define SET_ERR(...) do { if (err && errlen) snprintf(err, errlen, __VA_ARGS__); } while (0)
+/* the message into err and into the thread's channel (util/error.h) */
+#define SET_ERR(...) ft__set_err(err, errlen, __VA_ARGS__)
 
 #define HERTZ_Q_MIN 1e-200
 #define HERTZ_NEAR_CIRCLE 1e-12

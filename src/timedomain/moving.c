@@ -2,6 +2,7 @@
  * force over the result window, the history, the peak ballast forces), and every speed of the
  * request on threads. */
 #include "timedomain/td_run.h"
+#include "util/error.h"
 
 #include <math.h>
 #include <stdlib.h>
@@ -315,5 +316,6 @@ ft_status ft_time_domain_run_all_progress(ft_time_domain_plan *p, int n_threads,
     for (int i = 0; i < started; i++)
         pthread_join(th[i], NULL);
     pthread_mutex_destroy(&c.lock);
-    return c.st;
+    /* a worker's failure: its message (the plan's) into the caller's channel */
+    return ft__publish(c.st, p->errmsg);
 }

@@ -5,6 +5,7 @@
 
 #include "model/model_internal.h"
 #include "util/util.h"
+#include "util/error.h"
 
 #include <math.h>
 #include <stdarg.h>
@@ -26,12 +27,12 @@ ft_status ft__td_fail(ft_time_domain_plan *p, ft_status st, const char *fmt, ...
     memcpy(p->errmsg, buf, sizeof buf);
     if (p->lock_ok)
         pthread_mutex_unlock(&p->lock);
-    return st;
+    return ft__fail(st, "%s", buf); /* and the failing thread's channel */
 }
 
 const char *ft_time_domain_errmsg(const ft_time_domain_plan *p)
 {
-    return p ? p->errmsg : "out of memory";
+    return p ? p->errmsg : ft_errmsg(); /* no plan: the thread's last message */
 }
 
 size_t ft_time_domain_speed_count(const ft_time_domain_speeds *s)
@@ -135,8 +136,8 @@ static ft_status build(ft_time_domain_plan *p)
     return st;
 }
 
-ft_status ft_time_domain_plan_create(ft_time_domain_plan **out, const ft_cell *cell,
-                                     const ft_time_domain_request *rq)
+static ft_status plan_create(ft_time_domain_plan **out, const ft_cell *cell,
+                             const ft_time_domain_request *rq)
 {
     *out = NULL;
     ft_time_domain_plan *p = calloc(1, sizeof *p);
@@ -219,6 +220,22 @@ ft_status ft_time_domain_plan_create(ft_time_domain_plan **out, const ft_cell *c
         double x0;
         st = ft__td_check_speed(p, ft_time_domain_speed_m_s(&rq->speeds, i), &x0);
     }
+    return st;
+}
+
+/* The one way to fail (status.h): NULL and the message in the thread's channel. */
+ft_status ft_time_domain_plan_create(ft_time_domain_plan **out, const ft_cell *cell,
+                                     const ft_time_domain_request *request)
+{
+    ft_time_domain_plan *p = NULL;
+    ft__error_clear();
+    const ft_status st = plan_create(&p, cell, request);
+    if (st != FT_OK) {
+        ft__publish(st, p && p->errmsg[0] ? p->errmsg : ft_errmsg());
+        ft_time_domain_plan_destroy(p);
+        p = NULL;
+    }
+    *out = p;
     return st;
 }
 

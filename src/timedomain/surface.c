@@ -11,6 +11,7 @@
  * joint and vanish at both ends (checked in tests/timedomain/test_td_surface.c). */
 #include "timedomain/td_internal.h"
 #include "util/util.h"
+#include "util/error.h"
 
 #include <errno.h>
 #include <math.h>
@@ -18,7 +19,8 @@
 #include <stdlib.h>
 #include <string.h>
 
-#define SET_ERR(...) do { if (err && errlen) snprintf(err, errlen, __VA_ARGS__); } while (0)
+/* the message into err and into the thread's channel (util/error.h) */
+#define SET_ERR(...) ft__set_err(err, errlen, __VA_ARGS__)
 
 static double bimodal(double a1, double a2, double l, double L, double s)
 {

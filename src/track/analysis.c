@@ -8,8 +8,10 @@
 
 #include "floqtrack/track.h"
 #include "track/track_internal.h"
+#include "util/error.h"
 
-#define SET_ERR(...) do { if (err && errlen) snprintf(err, errlen, __VA_ARGS__); } while (0)
+/* the message into err and into the thread's channel (util/error.h) */
+#define SET_ERR(...) ft__set_err(err, errlen, __VA_ARGS__)
 
 void ft_track_receptance_result_free(ft_track_receptance_result *r)
 {

@@ -10,8 +10,10 @@
 #include "model/model_internal.h"
 #include "track/track_internal.h"
 #include "util/util.h"
+#include "util/error.h"
 
-#define SET_ERR(...) do { if (err && errlen) snprintf(err, errlen, __VA_ARGS__); } while (0)
+/* the message into err and into the thread's channel (util/error.h) */
+#define SET_ERR(...) ft__set_err(err, errlen, __VA_ARGS__)
 
 #define DEFAULT_GAUGE 1.5
 

@@ -28,6 +28,29 @@ ft_status ft__fail_status(ft_status st)
     return st;
 }
 
+void ft__set_err(char *err, size_t errlen, const char *fmt, ...)
+{
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(last_message, sizeof last_message, fmt, ap);
+    va_end(ap);
+    if (err && errlen)
+        snprintf(err, errlen, "%s", last_message);
+}
+
+ft_status ft__publish(ft_status st, const char *object_message)
+{
+    if (st == FT_OK)
+        return st;
+    if (object_message && object_message[0]) {
+        if (object_message != last_message)
+            snprintf(last_message, sizeof last_message, "%s", object_message);
+    } else {
+        snprintf(last_message, sizeof last_message, "%s", ft_status_string(st));
+    }
+    return st;
+}
+
 void ft__error_clear(void) { last_message[0] = '\0'; }
 
 const char *ft_errmsg(void) { return last_message; }

@@ -8,6 +8,7 @@
 #define FT_UTIL_ERROR_H
 
 #include <stdarg.h>
+#include <stddef.h>
 
 #include "floqtrack/status.h"
 
@@ -24,6 +25,18 @@ ft_status ft__vfail(ft_status st, const char *fmt, va_list ap);
 /* Record st with its generic text (ft_status_string) unless a message was recorded since the
  * last ft__error_clear: for failures deep inside (out of memory) that have nothing to add. */
 ft_status ft__fail_status(ft_status st);
+
+/* Write the message (printf format) into err (errlen bytes; err may be NULL) and into the
+ * thread's channel: the message functions of the (err, errlen) calls. */
+void ft__set_err(char *err, size_t errlen, const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 3, 4)))
+#endif
+    ;
+
+/* The end of a public call on an object that keeps its own message: st unchanged; on failure
+ * the object's message (or, empty or NULL, the status's text) becomes the thread's. */
+ft_status ft__publish(ft_status st, const char *object_message);
 
 /* Forget this thread's message (at the start of a public call that may set it). */
 void ft__error_clear(void);

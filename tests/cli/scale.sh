@@ -40,7 +40,10 @@ run -o "$tmp/s1" --shard 1/2 && run -o "$tmp/s2" --shard 2/2 \
     && "$exe" merge -o "$tmp/merged" "$tmp/s1" "$tmp/s2" || bad "shards and merge: exit $?"
 same "$tmp/j1" "$tmp/merged" "--shard 1/2 + 2/2 + merge: byte-identical CSVs"
 if [ -n "$mpirun" ]; then
+    # OpenMPI's own start-up allocations are never freed: under LeakSanitizer they are not
+    # floqtrack's leaks (the serial runs above check those)
     OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1 \
+        ASAN_OPTIONS="${ASAN_OPTIONS:+$ASAN_OPTIONS:}detect_leaks=0" \
         "$mpirun" --allow-run-as-root --oversubscribe -np 2 "$exe" run "$tmp/sweep.yaml" \
         --no-plot --quiet -o "$tmp/mpi" || bad "mpirun -np 2: exit $?"
     same "$tmp/j1" "$tmp/mpi" "mpirun -np 2: byte-identical CSVs"

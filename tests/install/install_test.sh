@@ -23,6 +23,11 @@ prefix=$(sed -n 's/^prefix=//p' "$pc")
 mkdir "$tmp/pc"
 sed "s|^prefix=.*|prefix=$tmp/root$prefix|" "$pc" >"$tmp/pc/floqtrack.pc"
 flags=$(PKG_CONFIG_PATH="$tmp/pc" pkg-config --cflags --libs floqtrack) || { echo "FAIL pkg-config"; exit 1; }
+# a library built with the sanitizers needs its runtime first: the programs then use them too
+so=$(find "$tmp/root" -name 'libfloqtrack.so.*' -type f | head -n 1)
+if ldd "$so" | grep -q libasan; then
+    flags="-fsanitize=address,undefined $flags"
+fi
 libdir=$(PKG_CONFIG_PATH="$tmp/pc" pkg-config --variable=libdir floqtrack)
 run() { # NAME BINARY: run from the source folder (the example loads studies/classic.yaml)
     if out=$(cd "$src" && LD_LIBRARY_PATH="$libdir" "$2" 2>&1) && echo "$out" | grep -q "bands.cut_on_hz = 84.0"; then

@@ -1,0 +1,187 @@
+/* tests/run — the one way to fail (include/floqtrack/status.h) for every create / plan
+ * function of the library:
+ *  - bad input: the call returns an error status, *out is NULL (it was set to garbage before),
+ *    and ft_errmsg() holds a message that names what is wrong;
+ *  - out of memory at every allocation: the library's malloc, calloc and realloc are wrapped at
+ *    link time (-Wl,--wrap) so that allocation k fails, for k = 1, 2, ... until the call gets
+ *    through; every call then returns FT_OK (with a usable object) or an error with *out NULL
+ *    and a message, and leaves nothing allocated (under -Db_sanitize=address the leak checker
+ *    turns a leak on an error path into a failure).
+ */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "floqtrack/floqtrack.h"
+#include "ft_test.h"
+
+void *__real_malloc(size_t size);
+void *__real_calloc(size_t n, size_t size);
+void *__real_realloc(void *p, size_t size);
+void *__wrap_malloc(size_t size);
+void *__wrap_calloc(size_t n, size_t size);
+void *__wrap_realloc(void *p, size_t size);
+
+static long countdown = -1; /* allocations left before one fails; -1: never fail */
+static int failed;
+
+static int fail_now(void)
+{
+    if (countdown < 0)
+        return 0;
+    if (countdown-- == 0) {
+        failed = 1;
+        return 1;
+    }
+    return 0;
+}
+void *__wrap_malloc(size_t size) { return fail_now() ? NULL : __real_malloc(size); }
+void *__wrap_calloc(size_t n, size_t size) { return fail_now() ? NULL : __real_calloc(n, size); }
+void *__wrap_realloc(void *p, size_t size)
+{
+    return fail_now() ? NULL : __real_realloc(p, size);
+}
+
+static ft_cell cell; /* the standard classic track */
+
+/* One create call: returns its status, the object in *obj (destroyed by the caller). */
+typedef ft_status (*create_fn)(void **obj, int bad);
+typedef void (*destroy_fn)(void *obj);
+
+static ft_status floquet(void **o, int bad)
+{
+    ft_cell c = cell;
+    ft_rail r = cell.rail;
+    r.E = bad ? -1.0 : r.E;
+    c.rail = r;
+    return ft_floquet_create((ft_floquet **)o, &c, NULL);
+}
+static void floquet_free(void *o) { ft_floquet_destroy(o); }
+
+static ft_status bands(void **o, int bad)
+{
+    const ft_bands_request rq = {.f_min = bad ? 100.0 : 10.0, .f_max = 50.0 + 950.0 * !bad,
+                                 .points = 20};
+    return ft_bands_plan_create((ft_bands_plan **)o, &cell, &rq);
+}
+static void bands_free(void *o) { ft_bands_plan_destroy(o); }
+
+static ft_status receptance(void **o, int bad)
+{
+    const double x = 0.1, xr[2] = {0.1, 0.4};
+    return ft_receptance_plan_create((ft_receptance_plan **)o, &cell, &x, bad ? 0 : 1, xr, 2,
+                                     2000.0);
+}
+static void receptance_free(void *o) { ft_receptance_plan_destroy(o); }
+
+static ft_status defects(void **o, int bad)
+{
+    const ft_defect d = {.sleeper = 0, .kind = FT_DEFECT_FRACTURED,
+                         .stiffness_factor = bad ? 5.0 : 0.5};
+    const double x = 0.3;
+    return ft_receptance_plan_create_defects((ft_receptance_plan **)o, &cell, &d, 1, &x, 1, &x, 1,
+                                             2000.0);
+}
+
+static ft_status moving_continuous(void **o, int bad)
+{
+    const ft_spring fnd = {1e8, 0.2, 0.0};
+    const ft_moving_request rq = {.n_speeds = bad ? 0 : 5, .speed_min_m_s = 10,
+                                  .speed_max_m_s = 100, .n_freq = 3, .f_min_hz = 0,
+                                  .f_max_hz = 100};
+    return ft_moving_continuous_plan_create((ft_moving_continuous_plan **)o, &cell.rail, &fnd, &rq);
+}
+static void moving_continuous_free(void *o) { ft_moving_continuous_plan_destroy(o); }
+
+static ft_status moving_periodic(void **o, int bad)
+{
+    const double v[2] = {20.0, bad ? -5.0 : 40.0};
+    const ft_moving_periodic_request rq = {.speeds_m_s = v, .n_speeds = 2, .force_n = 1.0};
+    return ft_moving_periodic_plan_create((ft_moving_periodic_plan **)o, &cell, &rq);
+}
+static void moving_periodic_free(void *o) { ft_moving_periodic_plan_destroy(o); }
+
+static ft_status time_domain(void **o, int bad)
+{
+    ft_time_domain_request rq;
+    memset(&rq, 0, sizeof rq);
+    rq.speeds = (ft_time_domain_speeds){100.0, 100.0, 10.0, FT_TD_SPEED_KM_H};
+    rq.vehicle = (ft_time_domain_vehicle)FTT_WHEEL;
+    rq.track_length = bad ? -30.0 : 30.0;
+    return ft_time_domain_plan_create((ft_time_domain_plan **)o, &cell, &rq);
+}
+static void time_domain_free(void *o) { ft_time_domain_plan_destroy(o); }
+
+static ft_status table(void **o, int bad)
+{
+    const char *const names[2] = {"f_hz", bad ? "f_hz" : "abs_m_per_n"};
+    const ft_column_type types[2] = {FT_COL_DOUBLE, FT_COL_DOUBLE};
+    return ft_table_create((ft_table **)o, 2, names, types);
+}
+static void table_free(void *o) { ft_table_destroy(o); }
+
+static const struct {
+    const char *name;
+    create_fn create;
+    destroy_fn destroy;
+    const char *bad_message; /* a word the bad input's message holds */
+} calls[] = {
+    {"ft_floquet_create", floquet, floquet_free, "E"},
+    {"ft_bands_plan_create", bands, bands_free, "grid"},
+    {"ft_receptance_plan_create", receptance, receptance_free, "load"},
+    {"ft_receptance_plan_create_defects", defects, receptance_free, "factor"},
+    {"ft_moving_continuous_plan_create", moving_continuous, moving_continuous_free, "speed"},
+    {"ft_moving_periodic_plan_create", moving_periodic, moving_periodic_free, "speed"},
+    {"ft_time_domain_plan_create", time_domain, time_domain_free, "track_length"},
+    {"ft_table_create", table, table_free, "column"},
+};
+
+static void *garbage(void) { return (void *)(size_t)0x1; }
+
+int main(void)
+{
+    const ft_rail rail = FTT_UIC60;
+    const ft_support sup = FTT_CHAIN;
+    const ft_layout lay = {.kind = FT_LAYOUT_CLASSIC, .spacing = 0.6};
+    if (ft_cell_build(&cell, &rail, &sup, NULL, &lay, NULL, 0) != FT_OK)
+        return 2;
+    for (size_t i = 0; i < sizeof calls / sizeof calls[0]; i++) {
+        /* bad input */
+        void *o = garbage();
+        const ft_status st = calls[i].create(&o, 1);
+        ftt_check(st != FT_OK && o == NULL && ft_errmsg()[0] && strstr(ft_errmsg(),
+                  calls[i].bad_message),
+                  "%s, bad input: status %d, object %s, \"%s\"", calls[i].name, (int)st,
+                  o ? "left" : "NULL", ft_errmsg());
+        if (st == FT_OK)
+            calls[i].destroy(o);
+        /* out of memory at allocation k = 0, 1, ... */
+        int ok = 1;
+        long k;
+        for (k = 0; k < 100000; k++) {
+            failed = 0;
+            countdown = k;
+            o = garbage();
+            const ft_status s2 = calls[i].create(&o, 0);
+            countdown = -1;
+            if (s2 == FT_OK) {
+                ok &= o != NULL;
+                calls[i].destroy(o);
+                if (!failed)
+                    break; /* through without a failed allocation: every one was tried */
+                continue;
+            }
+            if (!(o == NULL && ft_errmsg()[0])) {
+                ok = 0;
+                printf("FAIL %s: allocation %ld failed: status %d, object %s, \"%s\"\n",
+                       calls[i].name, k, (int)s2, o ? "left" : "NULL", ft_errmsg());
+                if (o && o != garbage())
+                    calls[i].destroy(o);
+            }
+        }
+        ftt_check(ok, "%s: out of memory at each of its %ld allocations: NULL and a message, or "
+                  "a usable object", calls[i].name, k);
+    }
+    ft_cell_free(&cell);
+    return ftt_summary("test_failure");
+}
