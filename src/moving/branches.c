@@ -18,7 +18,7 @@
 #include "util/extremum.h"
 #include "util/util.h"
 
-void ft_mv_branch(const ft_mv_model *model, int branch, double q, double *W, double *Wq)
+void ft__mv_branch(const ft__mv_model *model, int branch, double q, double *W, double *Wq)
 {
     /* eps gam X^2 - b X + c0 = 0, X = Y^2, with the discriminant written as a sum of squares:
      * b^2 - 4 eps gam c0 = (1 - eps gam + (gam - eps) q^2)^2 + 4 eps q^2. */
@@ -43,7 +43,7 @@ void ft_mv_branch(const ft_mv_model *model, int branch, double q, double *W, dou
 }
 
 typedef struct branch_ctx {
-    const ft_mv_model *model;
+    const ft__mv_model *model;
     int branch;
     double s;
 } branch_ctx;
@@ -52,7 +52,7 @@ static double f_slope(double q, void *ctx)
 {
     branch_ctx *c = ctx;
     double W, Wq;
-    ft_mv_branch(c->model, c->branch, q, &W, &Wq);
+    ft__mv_branch(c->model, c->branch, q, &W, &Wq);
     return Wq;
 }
 
@@ -67,7 +67,7 @@ static double f_intercept(double q, void *ctx)
 {
     branch_ctx *c = ctx;
     double W, Wq;
-    ft_mv_branch(c->model, c->branch, q, &W, &Wq);
+    ft__mv_branch(c->model, c->branch, q, &W, &Wq);
     return W - q * Wq;
 }
 
@@ -75,7 +75,7 @@ static double f_speed_gap(double q, void *ctx)
 {
     branch_ctx *c = ctx;
     double W, Wq;
-    ft_mv_branch(c->model, c->branch, q, &W, &Wq);
+    ft__mv_branch(c->model, c->branch, q, &W, &Wq);
     return fabs(Wq) - c->s;
 }
 
@@ -83,7 +83,7 @@ static double f_speed_gap(double q, void *ctx)
 static int break_before(const void *a, const void *b, void *ctx)
 {
     (void)ctx;
-    return ((const ft_mv_break *)a)->q < ((const ft_mv_break *)b)->q;
+    return ((const ft__mv_break *)a)->q < ((const ft__mv_break *)b)->q;
 }
 
 static int point_before(const void *a, const void *b, void *ctx)
@@ -106,19 +106,19 @@ static int cut_on_before(const void *a, const void *b, void *ctx)
     return ((const ft_moving_cut_on *)a)->Omega < ((const ft_moving_cut_on *)b)->Omega;
 }
 
-static int add_break(ft_mv_branches *br, int b, double q, int type, int dir)
+static int add_break(ft__mv_branches *br, int b, double q, int type, int dir)
 {
-    if (br->n_breaks[b] >= FT_MV_MAX_BREAKS) {
+    if (br->n_breaks[b] >= FT__MV_MAX_BREAKS) {
         return -1;
     }
-    ft_mv_break *k = &br->breaks[b][br->n_breaks[b]++];
+    ft__mv_break *k = &br->breaks[b][br->n_breaks[b]++];
     k->q = q;
     k->type = type;
     k->dir = dir;
     return 0;
 }
 
-ft_status ft_mv_branches_analyse(const ft_mv_model *model, double q_max, ft_mv_branches *br)
+ft_status ft__mv_branches_analyse(const ft__mv_model *model, double q_max, ft__mv_branches *br)
 {
     memset(br, 0, sizeof *br);
     br->n_branches = model->gam > 0.0 ? 2 : 1;
@@ -137,7 +137,7 @@ ft_status ft_mv_branches_analyse(const ft_mv_model *model, double q_max, ft_mv_b
     const double ratio = log(q_max / q_lo) / (n_grid - 1);
     for (int b = 0; b < br->n_branches; b++) {
         branch_ctx ctx = {model, b + 1, 0.0};
-        if (add_break(br, b, 0.0, FT_MV_BREAK_START, 0) != 0) {
+        if (add_break(br, b, 0.0, FT__MV_BREAK_START, 0) != 0) {
             return FT_ERR_NUMERIC;
         }
         double qp = 0.0, qpp = 0.0, sp = 0.0, spp = 0.0, op = 0.0;
@@ -147,23 +147,23 @@ ft_status ft_mv_branches_analyse(const ft_mv_model *model, double q_max, ft_mv_b
                 q = q_max;
             }
             double W, Wq;
-            ft_mv_branch(model, b + 1, q, &W, &Wq);
+            ft__mv_branch(model, b + 1, q, &W, &Wq);
             double om = W - q * Wq;
             if (!isfinite(W) || !isfinite(Wq)) {
                 return FT_ERR_NUMERIC;
             }
             if (i > 0) {
                 if ((om > 0.0) != (op > 0.0)) {
-                    double qr = ft_mv_root_bracket(f_intercept, &ctx, qp, q, op, om,
+                    double qr = ft__mv_root_bracket(f_intercept, &ctx, qp, q, op, om,
                                                    4.0 * DBL_EPSILON);
-                    if (add_break(br, b, qr, FT_MV_BREAK_OMEGA0, op > 0.0 ? 1 : -1) != 0) {
+                    if (add_break(br, b, qr, FT__MV_BREAK_OMEGA0, op > 0.0 ? 1 : -1) != 0) {
                         return FT_ERR_NUMERIC;
                     }
                 }
                 if ((Wq > 0.0) != (sp > 0.0)) {
-                    double qr = ft_mv_root_bracket(f_slope, &ctx, qp, q, sp, Wq,
+                    double qr = ft__mv_root_bracket(f_slope, &ctx, qp, q, sp, Wq,
                                                    4.0 * DBL_EPSILON);
-                    if (add_break(br, b, qr, FT_MV_BREAK_SLOPE0, 0) != 0) {
+                    if (add_break(br, b, qr, FT__MV_BREAK_SLOPE0, 0) != 0) {
                         return FT_ERR_NUMERIC;
                     }
                 }
@@ -177,7 +177,7 @@ ft_status ft_mv_branches_analyse(const ft_mv_model *model, double q_max, ft_mv_b
                     ft__extremum_result er;
                     ft__extremum(slope_value, &ctx, qpp, q, qp, sp, &eo, &er);
                     const double qe = er.x;
-                    if (add_break(br, b, qe, FT_MV_BREAK_VEXT, d1 > 0.0 ? 1 : -1) != 0) {
+                    if (add_break(br, b, qe, FT__MV_BREAK_VEXT, d1 > 0.0 ? 1 : -1) != 0) {
                         return FT_ERR_NUMERIC;
                     }
                 }
@@ -188,7 +188,7 @@ ft_status ft_mv_branches_analyse(const ft_mv_model *model, double q_max, ft_mv_b
             sp = Wq;
             op = om;
         }
-        if (add_break(br, b, q_max, FT_MV_BREAK_END, 0) != 0) {
+        if (add_break(br, b, q_max, FT__MV_BREAK_END, 0) != 0) {
             return FT_ERR_NUMERIC;
         }
         ft__sort_stable(br->breaks[b], br->n_breaks[b], sizeof br->breaks[b][0], break_before,
@@ -197,7 +197,7 @@ ft_status ft_mv_branches_analyse(const ft_mv_model *model, double q_max, ft_mv_b
     return FT_OK;
 }
 
-size_t ft_mv_segment_count(const ft_mv_branches *br)
+size_t ft__mv_segment_count(const ft__mv_branches *br)
 {
     size_t n = 0;
     for (int b = 0; b < br->n_branches; b++) {
@@ -208,7 +208,7 @@ size_t ft_mv_segment_count(const ft_mv_branches *br)
 
 /* Segment seg, counted over all branches: its branch b (from 0), its ends qa, qb and the speeds
  * sa = |W'(qa)|, sb = |W'(qb)| there. -1 if there is no such segment. */
-static int segment_ends(const ft_mv_model *model, const ft_mv_branches *br, size_t seg, int *b,
+static int segment_ends(const ft__mv_model *model, const ft__mv_branches *br, size_t seg, int *b,
                         double *qa, double *qb, double *sa, double *sb)
 {
     for (int bb = 0; bb < br->n_branches; bb++) {
@@ -218,8 +218,8 @@ static int segment_ends(const ft_mv_model *model, const ft_mv_branches *br, size
             *b = bb;
             *qa = br->breaks[bb][seg].q;
             *qb = br->breaks[bb][seg + 1].q;
-            ft_mv_branch(model, bb + 1, *qa, &W, sa);
-            ft_mv_branch(model, bb + 1, *qb, &W, sb);
+            ft__mv_branch(model, bb + 1, *qa, &W, sa);
+            ft__mv_branch(model, bb + 1, *qb, &W, sb);
             *sa = fabs(*sa);
             *sb = fabs(*sb);
             return 0;
@@ -229,7 +229,7 @@ static int segment_ends(const ft_mv_model *model, const ft_mv_branches *br, size
     return -1;
 }
 
-void ft_mv_segment_range(const ft_mv_model *model, const ft_mv_branches *br, size_t seg,
+void ft__mv_segment_range(const ft__mv_model *model, const ft__mv_branches *br, size_t seg,
                          double *s_lo, double *s_hi, double *q_lo, double *q_hi, int *branch)
 {
     int b = 0;
@@ -246,18 +246,18 @@ void ft_mv_segment_range(const ft_mv_model *model, const ft_mv_branches *br, siz
     *branch = b + 1;
 }
 
-void ft_mv_boundary_fill(const ft_mv_model *model, ft_moving_boundary_point *pt)
+void ft__mv_boundary_fill(const ft__mv_model *model, ft_moving_boundary_point *pt)
 {
-    pt->speed_m_s = pt->V0 * FT_MV_SQRT2 * model->s_unit;
-    pt->f_hz = pt->Omega * model->sc.omega_rad_s / (2.0 * FT_MV_PI);
+    pt->speed_m_s = pt->V0 * FT__MV_SQRT2 * model->s_unit;
+    pt->f_hz = pt->Omega * model->sc.omega_rad_s / (2.0 * FT__MV_PI);
 }
 
 /* Newton on F1 = P(k, Omega) = G(k, Omega + s k), F2 = dP/dk = G_k + s G_Y at fixed s. */
-static void polish_double_root(const ft_mv_model *model, double s, double *k, double *Omega)
+static void polish_double_root(const ft__mv_model *model, double s, double *k, double *Omega)
 {
     double kk = *k, om = *Omega;
-    ft_mv_gderiv d;
-    ft_mv_g(model, kk, om + s * kk, &d);
+    ft__mv_gderiv d;
+    ft__mv_g(model, kk, om + s * kk, &d);
     double Y = om + s * kk;
     double sc1 = 1.0 + kk * kk * kk * kk + Y * Y * (1.0 + kk * kk);
     double sc2 = 1.0 + fabs(kk * kk * kk) + fabs(s * Y) * (1.0 + kk * kk);
@@ -277,8 +277,8 @@ static void polish_double_root(const ft_mv_model *model, double s, double *k, do
         if (omn < 0.0) {
             break;
         }
-        ft_mv_gderiv dn;
-        ft_mv_g(model, kn, omn + s * kn, &dn);
+        ft__mv_gderiv dn;
+        ft__mv_g(model, kn, omn + s * kn, &dn);
         double rn = fabs(dn.G) / sc1 + fabs(dn.Gk + s * dn.GY) / sc2;
         if (!(rn < r)) {
             break;
@@ -292,7 +292,7 @@ static void polish_double_root(const ft_mv_model *model, double s, double *k, do
     *Omega = om;
 }
 
-int ft_mv_segment_point(const ft_mv_model *model, const ft_mv_branches *br, size_t seg,
+int ft__mv_segment_point(const ft__mv_model *model, const ft__mv_branches *br, size_t seg,
                         double s, ft_moving_boundary_point *pt)
 {
     int b = 0;
@@ -310,10 +310,10 @@ int ft_mv_segment_point(const ft_mv_model *model, const ft_mv_branches *br, size
         q = qb;
     } else {
         branch_ctx ctx = {model, b + 1, s};
-        q = ft_mv_root_bracket(f_speed_gap, &ctx, qa, qb, sa - s, sb - s, 4.0 * DBL_EPSILON);
+        q = ft__mv_root_bracket(f_speed_gap, &ctx, qa, qb, sa - s, sb - s, 4.0 * DBL_EPSILON);
     }
     double W, Wq;
-    ft_mv_branch(model, b + 1, q, &W, &Wq);
+    ft__mv_branch(model, b + 1, q, &W, &Wq);
     double om = W - q * Wq;
     double k = ((Wq >= 0.0) == (om >= 0.0)) ? q : -q;
     double Omega = fabs(om);
@@ -322,23 +322,23 @@ int ft_mv_segment_point(const ft_mv_model *model, const ft_mv_branches *br, size
     }
     memset(pt, 0, sizeof *pt);
     pt->curve = (int)seg;
-    pt->V0 = s / FT_MV_SQRT2;
+    pt->V0 = s / FT__MV_SQRT2;
     pt->Omega = Omega;
     pt->khat = k;
     pt->branch = b + 1;
-    ft_mv_boundary_fill(model, pt);
+    ft__mv_boundary_fill(model, pt);
     return 1;
 }
 
-ft_status ft_mv_boundary_at_s(const ft_mv_model *model, const ft_mv_branches *br, double s,
+ft_status ft__mv_boundary_at_s(const ft__mv_model *model, const ft__mv_branches *br, double s,
                               ft_moving_boundary_point *pts, size_t max, size_t *n)
 {
-    ft_moving_boundary_point found[2 * FT_MV_MAX_BREAKS];
+    ft_moving_boundary_point found[2 * FT__MV_MAX_BREAKS];
     size_t nf = 0;
-    size_t nseg = ft_mv_segment_count(br);
+    size_t nseg = ft__mv_segment_count(br);
     for (size_t seg = 0; seg < nseg; seg++) {
         ft_moving_boundary_point p;
-        if (!ft_mv_segment_point(model, br, seg, s, &p)) {
+        if (!ft__mv_segment_point(model, br, seg, s, &p)) {
             continue;
         }
         int dup = 0;
@@ -349,7 +349,7 @@ ft_status ft_mv_boundary_at_s(const ft_mv_model *model, const ft_mv_branches *br
                 break;
             }
         }
-        if (!dup && nf < 2 * FT_MV_MAX_BREAKS) {
+        if (!dup && nf < 2 * FT__MV_MAX_BREAKS) {
             found[nf++] = p;
         }
     }
@@ -361,23 +361,23 @@ ft_status ft_mv_boundary_at_s(const ft_mv_model *model, const ft_mv_branches *br
     return nf > max ? FT_ERR_NUMERIC : FT_OK;
 }
 
-size_t ft_mv_critical_speeds(const ft_mv_model *model, const ft_mv_branches *br,
+size_t ft__mv_critical_speeds(const ft__mv_model *model, const ft__mv_branches *br,
                              ft_moving_critical_speed *out, size_t max)
 {
-    ft_moving_critical_speed all[2 * FT_MV_MAX_BREAKS + 2];
+    ft_moving_critical_speed all[2 * FT__MV_MAX_BREAKS + 2];
     size_t n = 0;
     for (int b = 0; b < br->n_branches; b++) {
         for (size_t i = 0; i < br->n_breaks[b]; i++) {
-            const ft_mv_break *k = &br->breaks[b][i];
-            if (k->type != FT_MV_BREAK_OMEGA0) {
+            const ft__mv_break *k = &br->breaks[b][i];
+            if (k->type != FT__MV_BREAK_OMEGA0) {
                 continue;
             }
             double W, Wq;
-            ft_mv_branch(model, b + 1, k->q, &W, &Wq);
+            ft__mv_branch(model, b + 1, k->q, &W, &Wq);
             ft_moving_critical_speed *c = &all[n++];
             /* at Omega = 0 the double root speed is the stationary phase velocity W / q */
             double s = W / k->q;
-            c->V0 = s / FT_MV_SQRT2;
+            c->V0 = s / FT__MV_SQRT2;
             c->speed_m_s = s * model->s_unit;
             c->khat = k->q;
             if (b == 0) {
@@ -391,7 +391,7 @@ size_t ft_mv_critical_speeds(const ft_mv_model *model, const ft_mv_branches *br,
         ft_moving_critical_speed *c = &all[n++];
         double s = 1.0 / sqrt(model->eps);
         c->kind = FT_MOVING_CRITICAL_BAR_WAVE;
-        c->V0 = s / FT_MV_SQRT2;
+        c->V0 = s / FT__MV_SQRT2;
         c->speed_m_s = s * model->s_unit;
         c->khat = 0.0;
     }
@@ -399,7 +399,7 @@ size_t ft_mv_critical_speeds(const ft_mv_model *model, const ft_mv_branches *br,
         ft_moving_critical_speed *c = &all[n++];
         double s = 1.0 / sqrt(model->gam);
         c->kind = FT_MOVING_CRITICAL_SHEAR_WAVE;
-        c->V0 = s / FT_MV_SQRT2;
+        c->V0 = s / FT__MV_SQRT2;
         c->speed_m_s = s * model->s_unit;
         c->khat = 0.0;
     }
@@ -410,25 +410,25 @@ size_t ft_mv_critical_speeds(const ft_mv_model *model, const ft_mv_branches *br,
     return n;
 }
 
-size_t ft_mv_cut_on(const ft_mv_model *model, const ft_mv_branches *br, ft_moving_cut_on *out,
+size_t ft__mv_cut_on(const ft__mv_model *model, const ft__mv_branches *br, ft_moving_cut_on *out,
                     size_t max)
 {
-    ft_moving_cut_on all[2 * FT_MV_MAX_BREAKS];
+    ft_moving_cut_on all[2 * FT__MV_MAX_BREAKS];
     size_t n = 0;
     for (int b = 0; b < br->n_branches; b++) {
         for (size_t i = 0; i < br->n_breaks[b]; i++) {
-            const ft_mv_break *k = &br->breaks[b][i];
-            if (k->type != FT_MV_BREAK_START && k->type != FT_MV_BREAK_SLOPE0) {
+            const ft__mv_break *k = &br->breaks[b][i];
+            if (k->type != FT__MV_BREAK_START && k->type != FT__MV_BREAK_SLOPE0) {
                 continue;
             }
             double W, Wq;
-            ft_mv_branch(model, b + 1, k->q, &W, &Wq);
+            ft__mv_branch(model, b + 1, k->q, &W, &Wq);
             ft_moving_cut_on *c = &all[n++];
             c->branch = b + 1;
             c->Omega = W;
             c->khat = k->q;
-            c->f_hz = W * model->sc.omega_rad_s / (2.0 * FT_MV_PI);
-            if (k->type == FT_MV_BREAK_SLOPE0) {
+            c->f_hz = W * model->sc.omega_rad_s / (2.0 * FT__MV_PI);
+            if (k->type == FT__MV_BREAK_SLOPE0) {
                 c->kind = FT_MOVING_CUT_ON_STATIONARY;
             } else if (model->gam > 0.0) {
                 double X = W * W, Xs = 1.0 / (model->eps * model->gam);
@@ -456,7 +456,7 @@ void ft_moving_eb_boundary_point(double khat, double *V0, double *Omega)
     double r = sqrt(1.0 + k4);
     double sg = khat < 0.0 ? -1.0 : 1.0;
     if (V0) {
-        *V0 = FT_MV_SQRT2 * fabs(khat * khat * khat) / r;
+        *V0 = FT__MV_SQRT2 * fabs(khat * khat * khat) / r;
     }
     if (Omega) {
         *Omega = sg * (1.0 - k4) / r;
@@ -466,11 +466,11 @@ void ft_moving_eb_boundary_point(double khat, double *V0, double *Omega)
 /* The model of a rail on a foundation and its undamped ground-frame branches: the common
  * start of the single-point queries below. */
 static ft_status undamped_branches(const ft_rail *rail, const ft_spring *foundation,
-                                   ft_mv_model *model, ft_mv_branches *br)
+                                   ft__mv_model *model, ft__mv_branches *br)
 {
-    ft_status st = ft_mv_model_init(model, rail, foundation, NULL, 0);
+    ft_status st = ft__mv_model_init(model, rail, foundation, NULL, 0);
     if (st == FT_OK)
-        st = ft_mv_branches_analyse(model, 0.0, br);
+        st = ft__mv_branches_analyse(model, 0.0, br);
     return st;
 }
 
@@ -482,13 +482,13 @@ ft_status ft_moving_continuous_boundary_at_speed(const ft_rail *rail,
     if (!n || (max > 0 && !points) || !isfinite(speed_m_s) || speed_m_s < 0.0) {
         return FT_ERR_INVALID;
     }
-    ft_mv_model model;
-    ft_mv_branches br;
+    ft__mv_model model;
+    ft__mv_branches br;
     ft_status st = undamped_branches(rail, foundation, &model, &br);
     if (st != FT_OK) {
         return st;
     }
-    st = ft_mv_boundary_at_s(&model, &br, speed_m_s / model.s_unit, points, max, n);
+    st = ft__mv_boundary_at_s(&model, &br, speed_m_s / model.s_unit, points, max, n);
     for (size_t i = 0; i < *n && i < max; i++) {
         points[i].curve = -1;
     }
@@ -504,14 +504,14 @@ static ft_status continuous_list(const ft_rail *rail, const ft_spring *foundatio
     if (!n || (max > 0 && !out)) {
         return FT_ERR_INVALID;
     }
-    ft_mv_model model;
-    ft_mv_branches br;
+    ft__mv_model model;
+    ft__mv_branches br;
     ft_status st = undamped_branches(rail, foundation, &model, &br);
     if (st != FT_OK) {
         return st;
     }
-    *n = critical ? ft_mv_critical_speeds(&model, &br, out, max)
-                  : ft_mv_cut_on(&model, &br, out, max);
+    *n = critical ? ft__mv_critical_speeds(&model, &br, out, max)
+                  : ft__mv_cut_on(&model, &br, out, max);
     return *n > max ? FT_ERR_NUMERIC : FT_OK;
 }
 

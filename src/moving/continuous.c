@@ -9,7 +9,7 @@
 #include "moving_internal.h"
 #include "util/error.h"
 
-#define SQRT2 FT_MV_SQRT2
+#define SQRT2 FT__MV_SQRT2
 
 static ft_status fail(char *err, size_t errlen, const char *msg, double value)
 {
@@ -17,7 +17,7 @@ static ft_status fail(char *err, size_t errlen, const char *msg, double value)
     return FT_ERR_INVALID;
 }
 
-ft_status ft_mv_model_init(ft_mv_model *model, const ft_rail *rail, const ft_spring *foundation,
+ft_status ft__mv_model_init(ft__mv_model *model, const ft_rail *rail, const ft_spring *foundation,
                            char *err, size_t errlen)
 {
     if (err && errlen > 0) {
@@ -118,7 +118,7 @@ ft_status ft_mv_model_init(ft_mv_model *model, const ft_rail *rail, const ft_spr
  * Polynomials
  * ------------------------------------------------------------------------------------------- */
 
-void ft_mv_poly(const ft_mv_model *model, double Omega, double s, int undamped,
+void ft__mv_poly(const ft__mv_model *model, double Omega, double s, int undamped,
                 double complex P[5], double complex N[3])
 {
     double complex al = undamped ? 1.0 : model->alpha;
@@ -134,8 +134,8 @@ void ft_mv_poly(const ft_mv_model *model, double Omega, double s, int undamped,
     double complex A3 = -be * eps * y1;
     double complex A4 = be * (al - eps * y2);
     /* B = f + i h Y - Y^2 */
-    double complex B0 = fn + FT_MV_I * h * Omega - y0;
-    double complex B1 = FT_MV_I * h * s - y1;
+    double complex B0 = fn + FT__MV_I * h * Omega - y0;
+    double complex B1 = FT__MV_I * h * s - y1;
     double complex B2 = -y2;
     /* C = beta + alpha gam k^2 - eps gam Y^2 */
     double complex C0 = be - eps * gam * y0;
@@ -151,7 +151,7 @@ void ft_mv_poly(const ft_mv_model *model, double Omega, double s, int undamped,
     N[2] = C2;
 }
 
-void ft_mv_g(const ft_mv_model *model, double k, double Y, ft_mv_gderiv *d)
+void ft__mv_g(const ft__mv_model *model, double k, double Y, ft__mv_gderiv *d)
 {
     /* G = k^2 (k^2 - eps Y^2) + (1 - Y^2)(1 + gam k^2 - eps gam Y^2) */
     double e = model->eps, g = model->gam;
@@ -170,7 +170,7 @@ void ft_mv_g(const ft_mv_model *model, double k, double Y, ft_mv_gderiv *d)
  * ------------------------------------------------------------------------------------------- */
 
 /* Roots k of the moving-frame polynomial P (degree 4): real = 1 for the undamped polynomial
- * (real coefficients: ft_mv_roots_real on the real parts), else ft_mv_roots_complex. Returns
+ * (real coefficients: ft__mv_roots_real on the real parts), else ft__mv_roots_complex. Returns
  * their number, or -1 on failure. */
 static int poly_roots(const double complex P[5], int real, double complex roots[4])
 {
@@ -179,16 +179,16 @@ static int poly_roots(const double complex P[5], int real, double complex roots[
         for (int i = 0; i < 5; i++) {
             a[i] = creal(P[i]);
         }
-        return ft_mv_roots_real(a, 4, roots);
+        return ft__mv_roots_real(a, 4, roots);
     }
-    return ft_mv_roots_complex(P, 4, roots);
+    return ft__mv_roots_complex(P, 4, roots);
 }
 
-ft_status ft_mv_classify(const ft_mv_model *model, double Omega, double s,
+ft_status ft__mv_classify(const ft__mv_model *model, double Omega, double s,
                          ft_moving_region_point *pt)
 {
     double complex P[5], N[3];
-    ft_mv_poly(model, Omega, s, 1, P, N);
+    ft__mv_poly(model, Omega, s, 1, P, N);
     double complex roots[4];
     int n = poly_roots(P, 1, roots);
     if (n < 0) {
@@ -200,8 +200,8 @@ ft_status ft_mv_classify(const ft_mv_model *model, double Omega, double s,
             continue;
         }
         double k = creal(roots[i]);
-        ft_mv_gderiv d;
-        ft_mv_g(model, k, Omega + s * k, &d);
+        ft__mv_gderiv d;
+        ft__mv_g(model, k, Omega + s * k, &d);
         double Pk = d.Gk + s * d.GY;
         double POm = d.GY;
         /* moving-frame group velocity dOmega/dk = -P_k / P_Omega = c_g - s */
@@ -225,21 +225,21 @@ ft_status ft_mv_classify(const ft_mv_model *model, double Omega, double s,
  * Response by residues
  * ------------------------------------------------------------------------------------------- */
 
-ft_status ft_mv_response(const ft_mv_model *model, double Omega, double s, int undamped,
+ft_status ft__mv_response(const ft__mv_model *model, double Omega, double s, int undamped,
                          const double *xihat, size_t n, double complex *what)
 {
     double complex P[5], N[3];
-    ft_mv_poly(model, Omega, s, undamped, P, N);
+    ft__mv_poly(model, Omega, s, undamped, P, N);
     double complex roots[4];
     int nr = poly_roots(P, undamped, roots);
     if (nr < 2) {
         return FT_ERR_NUMERIC;
     }
-    int deg = ft_mv_degree(P, 4);
+    int deg = ft__mv_degree(P, 4);
     double complex res[4];
     for (int j = 0; j < nr; j++) {
         double complex dP;
-        ft_mv_horner(P, deg, roots[j], &dP);
+        ft__mv_horner(P, deg, roots[j], &dP);
         double complex Nk = N[0] + roots[j] * (N[1] + roots[j] * N[2]);
         double im = cimag(roots[j]);
         if (im == 0.0 || fabs(im) <= 1e-13 * (1.0 + cabs(roots[j])) || dP == 0.0) {
@@ -254,17 +254,17 @@ ft_status ft_mv_response(const ft_mv_model *model, double Omega, double s, int u
             /* close in the lower half-plane (clockwise): -2 pi i sum / 2 pi */
             for (int j = 0; j < nr; j++) {
                 if (cimag(roots[j]) < 0.0) {
-                    sum += res[j] * cexp(-FT_MV_I * roots[j] * x);
+                    sum += res[j] * cexp(-FT__MV_I * roots[j] * x);
                 }
             }
-            what[i] = -FT_MV_I * sum;
+            what[i] = -FT__MV_I * sum;
         } else {
             for (int j = 0; j < nr; j++) {
                 if (cimag(roots[j]) > 0.0) {
-                    sum += res[j] * cexp(-FT_MV_I * roots[j] * x);
+                    sum += res[j] * cexp(-FT__MV_I * roots[j] * x);
                 }
             }
-            what[i] = FT_MV_I * sum;
+            what[i] = FT__MV_I * sum;
         }
     }
     return FT_OK;
@@ -277,18 +277,18 @@ ft_status ft_mv_response(const ft_mv_model *model, double Omega, double s, int u
 ft_status ft_moving_continuous_check(const ft_rail *rail, const ft_spring *foundation,
                                      char *err, size_t errlen)
 {
-    ft_mv_model model;
-    return ft_mv_model_init(&model, rail, foundation, err, errlen);
+    ft__mv_model model;
+    return ft__mv_model_init(&model, rail, foundation, err, errlen);
 }
 
 ft_status ft_moving_continuous_scales(const ft_rail *rail, const ft_spring *foundation,
                                       ft_moving_scales *scales)
 {
-    ft_mv_model model;
+    ft__mv_model model;
     if (!scales) {
         return FT_ERR_INVALID;
     }
-    ft_status st = ft_mv_model_init(&model, rail, foundation, NULL, 0);
+    ft_status st = ft__mv_model_init(&model, rail, foundation, NULL, 0);
     if (st != FT_OK) {
         return st;
     }
@@ -305,17 +305,17 @@ ft_status ft_moving_continuous_classify(const ft_rail *rail, const ft_spring *fo
                                         double speed_m_s, double f_hz,
                                         ft_moving_region_point *point)
 {
-    ft_mv_model model;
-    ft_status st = ft_mv_model_init(&model, rail, foundation, NULL, 0);
+    ft__mv_model model;
+    ft_status st = ft__mv_model_init(&model, rail, foundation, NULL, 0);
     if (st != FT_OK) {
         return st;
     }
     if (!point || !point_ok(speed_m_s, f_hz)) {
         return FT_ERR_INVALID;
     }
-    double Omega = 2.0 * FT_MV_PI * f_hz / model.sc.omega_rad_s;
+    double Omega = 2.0 * FT__MV_PI * f_hz / model.sc.omega_rad_s;
     double s = speed_m_s / model.s_unit;
-    st = ft_mv_classify(&model, Omega, s, point);
+    st = ft__mv_classify(&model, Omega, s, point);
     point->speed_m_s = speed_m_s;
     point->f_hz = f_hz;
     return st;
@@ -325,19 +325,19 @@ ft_status ft_moving_continuous_roots(const ft_rail *rail, const ft_spring *found
                                      double speed_m_s, double f_hz, int undamped,
                                      double complex k_per_m[4], size_t *n)
 {
-    ft_mv_model model;
-    ft_status st = ft_mv_model_init(&model, rail, foundation, NULL, 0);
+    ft__mv_model model;
+    ft_status st = ft__mv_model_init(&model, rail, foundation, NULL, 0);
     if (st != FT_OK) {
         return st;
     }
     if (!k_per_m || !n || !point_ok(speed_m_s, f_hz)) {
         return FT_ERR_INVALID;
     }
-    double Omega = 2.0 * FT_MV_PI * f_hz / model.sc.omega_rad_s;
+    double Omega = 2.0 * FT__MV_PI * f_hz / model.sc.omega_rad_s;
     double s = speed_m_s / model.s_unit;
     double complex P[5], N[3], r[4];
     int damped = !undamped && model.damped;
-    ft_mv_poly(&model, Omega, s, !damped, P, N);
+    ft__mv_poly(&model, Omega, s, !damped, P, N);
     int nr = poly_roots(P, !damped, r);
     if (nr < 0) {
         return FT_ERR_NUMERIC;
@@ -353,15 +353,15 @@ ft_status ft_moving_continuous_response(const ft_rail *rail, const ft_spring *fo
                                         double speed_m_s, double f_hz, double force_n,
                                         const double *xi_m, size_t n, double complex *w_m)
 {
-    ft_mv_model model;
-    ft_status st = ft_mv_model_init(&model, rail, foundation, NULL, 0);
+    ft__mv_model model;
+    ft_status st = ft__mv_model_init(&model, rail, foundation, NULL, 0);
     if (st != FT_OK) {
         return st;
     }
     if ((n > 0 && (!xi_m || !w_m)) || !point_ok(speed_m_s, f_hz) || !isfinite(force_n)) {
         return FT_ERR_INVALID;
     }
-    double Omega = 2.0 * FT_MV_PI * f_hz / model.sc.omega_rad_s;
+    double Omega = 2.0 * FT__MV_PI * f_hz / model.sc.omega_rad_s;
     double s = speed_m_s / model.s_unit;
     double L = model.sc.length_m;
     double scale = force_n / (model.c * L);
@@ -378,7 +378,7 @@ ft_status ft_moving_continuous_response(const ft_rail *rail, const ft_spring *fo
         for (size_t i = 0; i < m; i++) {
             xh[i] = xi_m[i0 + i] / L;
         }
-        st = ft_mv_response(&model, Omega, s, !model.damped, xh, m, wh);
+        st = ft__mv_response(&model, Omega, s, !model.damped, xh, m, wh);
         if (st != FT_OK) {
             return st;
         }

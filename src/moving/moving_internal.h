@@ -19,15 +19,15 @@
 #include "floqtrack/moving_load.h"
 #include "floqtrack/status.h"
 
-/* complex.h's I clashes with ft_rail.I: use FT_MV_I for the imaginary unit. */
+/* complex.h's I clashes with ft_rail.I: use FT__MV_I for the imaginary unit. */
 #undef I
-#define FT_MV_I _Complex_I
+#define FT__MV_I _Complex_I
 
-#define FT_MV_PI 3.14159265358979323846
-#define FT_MV_SQRT2 1.41421356237309504880
+#define FT__MV_PI 3.14159265358979323846
+#define FT__MV_SQRT2 1.41421356237309504880
 
 /* The model in dimensionless form. */
-typedef struct ft_mv_model {
+typedef struct ft__mv_model {
     ft_beam_theory beam;
     ft_moving_scales sc;
     double eps;              /* rotary inertia parameter                                    */
@@ -39,48 +39,48 @@ typedef struct ft_mv_model {
     int damped;              /* any loss factor or damping > 0                              */
     double c;                /* foundation stiffness, N/m^2                                 */
     double s_unit;           /* m/s per unit of s: L omega_ref                              */
-} ft_mv_model;
+} ft__mv_model;
 
-ft_status ft_mv_model_init(ft_mv_model *model, const ft_rail *rail, const ft_spring *foundation,
+ft_status ft__mv_model_init(ft__mv_model *model, const ft_rail *rail, const ft_spring *foundation,
                            char *err, size_t errlen);
 
 /* Dimensionless P (5 coefficients, ascending powers of khat) and N (3 coefficients). */
-void ft_mv_poly(const ft_mv_model *model, double Omega, double s, int undamped,
+void ft__mv_poly(const ft__mv_model *model, double Omega, double s, int undamped,
                 double complex P[5], double complex N[3]);
 
 /* Undamped ground-frame relation G(k, Y) and its partial derivatives (real). */
-typedef struct ft_mv_gderiv {
+typedef struct ft__mv_gderiv {
     double G, Gk, GY, Gkk, GkY, GYY;
-} ft_mv_gderiv;
-void ft_mv_g(const ft_mv_model *model, double k, double Y, ft_mv_gderiv *d);
+} ft__mv_gderiv;
+void ft__mv_g(const ft__mv_model *model, double k, double Y, ft__mv_gderiv *d);
 
 /* Effective degree of a polynomial (trailing tiny leading coefficients dropped). */
-int ft_mv_degree(const double complex *a, int deg);
+int ft__mv_degree(const double complex *a, int deg);
 
 /* Roots of a real polynomial a[0..deg] (deg <= 4): companion matrix eigenvalues (LAPACK
  * dhseqr) polished by Newton. Real roots have imaginary part exactly 0 and come first,
  * ascending. Returns the number of roots (the effective degree), -1 on failure. */
-int ft_mv_roots_real(const double *a, int deg, double complex *roots);
+int ft__mv_roots_real(const double *a, int deg, double complex *roots);
 
 /* Roots of a complex polynomial (zhseqr + Newton). Returns the number of roots or -1. */
-int ft_mv_roots_complex(const double complex *a, int deg, double complex *roots);
+int ft__mv_roots_complex(const double complex *a, int deg, double complex *roots);
 
-double complex ft_mv_horner(const double complex *a, int deg, double complex x,
+double complex ft__mv_horner(const double complex *a, int deg, double complex x,
                             double complex *deriv);
 
 /* Classify the undamped point (Omega, s). */
-ft_status ft_mv_classify(const ft_mv_model *model, double Omega, double s,
+ft_status ft__mv_classify(const ft__mv_model *model, double Omega, double s,
                          ft_moving_region_point *pt);
 
 /* Dimensionless response what(xihat) (w = F / (c L) what). undamped: use the undamped
  * polynomial (allowed only without real roots). */
-ft_status ft_mv_response(const ft_mv_model *model, double Omega, double s, int undamped,
+ft_status ft__mv_response(const ft__mv_model *model, double Omega, double s, int undamped,
                          const double *xihat, size_t n, double complex *what);
 
 /* Bracketing root finder of my own (bisection safeguarded Illinois regula falsi).
  * Requires fa * fb <= 0. */
-typedef double (*ft_mv_fun)(double x, void *ctx);
-double ft_mv_root_bracket(ft_mv_fun f, void *ctx, double a, double b, double fa, double fb,
+typedef double (*ft__mv_fun)(double x, void *ctx);
+double ft__mv_root_bracket(ft__mv_fun f, void *ctx, double a, double b, double fa, double fb,
                           double rel_tol);
 
 
@@ -89,49 +89,49 @@ double ft_mv_root_bracket(ft_mv_fun f, void *ctx, double a, double b, double fa,
  * ------------------------------------------------------------------------------------------- */
 
 /* W_b(q) and W_b'(q). */
-void ft_mv_branch(const ft_mv_model *model, int branch, double q, double *W, double *Wq);
+void ft__mv_branch(const ft__mv_model *model, int branch, double q, double *W, double *Wq);
 
-enum { FT_MV_BREAK_START = 0, FT_MV_BREAK_VEXT = 1, FT_MV_BREAK_OMEGA0 = 2,
-       FT_MV_BREAK_SLOPE0 = 3, FT_MV_BREAK_END = 4 };
+enum { FT__MV_BREAK_START = 0, FT__MV_BREAK_VEXT = 1, FT__MV_BREAK_OMEGA0 = 2,
+       FT__MV_BREAK_SLOPE0 = 3, FT__MV_BREAK_END = 4 };
 
-#define FT_MV_MAX_BREAKS 64
+#define FT__MV_MAX_BREAKS 64
 
-typedef struct ft_mv_break {
+typedef struct ft__mv_break {
     double q;
-    int type;            /* FT_MV_BREAK_*                                                   */
+    int type;            /* FT__MV_BREAK_*                                                   */
     int dir;             /* OMEGA0: +1 if W - qW' goes from + to - (phase velocity minimum) */
-} ft_mv_break;
+} ft__mv_break;
 
-typedef struct ft_mv_branches {
+typedef struct ft__mv_branches {
     int n_branches;
     size_t n_breaks[2];
-    ft_mv_break breaks[2][FT_MV_MAX_BREAKS];
-} ft_mv_branches;
+    ft__mv_break breaks[2][FT__MV_MAX_BREAKS];
+} ft__mv_branches;
 
 /* Find the special points of each branch on q in [0, q_max] (q_max <= 0: default). */
-ft_status ft_mv_branches_analyse(const ft_mv_model *model, double q_max, ft_mv_branches *br);
+ft_status ft__mv_branches_analyse(const ft__mv_model *model, double q_max, ft__mv_branches *br);
 
 /* Boundary points (s, Omega >= 0) at speed s: writes at most max, returns the count found
  * through *n. Point fields V0/Omega/khat/branch filled, dimensional fields too; curve = the
  * segment index (branch-major numbering) so that the plan can group them. */
-ft_status ft_mv_boundary_at_s(const ft_mv_model *model, const ft_mv_branches *br, double s,
+ft_status ft__mv_boundary_at_s(const ft__mv_model *model, const ft__mv_branches *br, double s,
                               ft_moving_boundary_point *pts, size_t max, size_t *n);
 
-/* The segment numbering used by ft_mv_boundary_at_s. */
-size_t ft_mv_segment_count(const ft_mv_branches *br);
+/* The segment numbering used by ft__mv_boundary_at_s. */
+size_t ft__mv_segment_count(const ft__mv_branches *br);
 /* Point on segment seg at speed s; returns 0 if s is outside the segment's speed range. */
-int ft_mv_segment_point(const ft_mv_model *model, const ft_mv_branches *br, size_t seg,
+int ft__mv_segment_point(const ft__mv_model *model, const ft__mv_branches *br, size_t seg,
                         double s, ft_moving_boundary_point *pt);
 /* Speed range [s_lo, s_hi] and |khat| range of segment seg; branch in *branch. */
-void ft_mv_segment_range(const ft_mv_model *model, const ft_mv_branches *br, size_t seg,
+void ft__mv_segment_range(const ft__mv_model *model, const ft__mv_branches *br, size_t seg,
                          double *s_lo, double *s_hi, double *q_lo, double *q_hi, int *branch);
 
-size_t ft_mv_critical_speeds(const ft_mv_model *model, const ft_mv_branches *br,
+size_t ft__mv_critical_speeds(const ft__mv_model *model, const ft__mv_branches *br,
                              ft_moving_critical_speed *out, size_t max);
-size_t ft_mv_cut_on(const ft_mv_model *model, const ft_mv_branches *br,
+size_t ft__mv_cut_on(const ft__mv_model *model, const ft__mv_branches *br,
                     ft_moving_cut_on *out, size_t max);
 
 /* Fill the dimensional fields of a boundary point from V0, Omega. */
-void ft_mv_boundary_fill(const ft_mv_model *model, ft_moving_boundary_point *pt);
+void ft__mv_boundary_fill(const ft__mv_model *model, ft_moving_boundary_point *pt);
 
 #endif

@@ -22,8 +22,8 @@
 #define MAX_REFINE_DEPTH 16
 
 struct ft_moving_continuous_plan {
-    ft_mv_model model;
-    ft_mv_branches br;
+    ft__mv_model model;
+    ft__mv_branches br;
     size_t n_speeds;
     size_t n_freq;
     double *speeds;          /* m/s                                                        */
@@ -79,8 +79,8 @@ ft_status ft_moving_continuous_check_request(const ft_rail *rail, const ft_sprin
                                              const ft_moving_request *request, char *err,
                                              size_t errlen)
 {
-    ft_mv_model model;
-    ft_status st = ft_mv_model_init(&model, rail, foundation, err, errlen);
+    ft__mv_model model;
+    ft_status st = ft__mv_model_init(&model, rail, foundation, err, errlen);
     if (st != FT_OK) {
         return st;
     }
@@ -156,7 +156,7 @@ ft_status ft_moving_continuous_plan_create(ft_moving_continuous_plan **plan,
     if (!p) {
         return ft__fail(FT_ERR_NOMEM, "moving load: out of memory");
     }
-    st = ft_mv_model_init(&p->model, rail, foundation, NULL, 0);
+    st = ft__mv_model_init(&p->model, rail, foundation, NULL, 0);
     if (st != FT_OK) {
         goto fail;
     }
@@ -174,7 +174,7 @@ ft_status ft_moving_continuous_plan_create(ft_moving_continuous_plan **plan,
     p->boundary_points = request->boundary_points ? request->boundary_points
                                                   : DEFAULT_BOUNDARY_POINTS;
     p->force_n = request->force_n != 0.0 ? request->force_n : DEFAULT_FORCE_N;
-    st = ft_mv_branches_analyse(&p->model, 0.0, &p->br);
+    st = ft__mv_branches_analyse(&p->model, 0.0, &p->br);
     if (st != FT_OK) {
         goto fail;
     }
@@ -263,7 +263,7 @@ static int trace_between(trace_ctx *t, double sa, const ft_moving_boundary_point
         fabs(sb - sa) > t->ds_min) {
         double sm = 0.5 * (sa + sb);
         ft_moving_boundary_point pm;
-        if (ft_mv_segment_point(&t->plan->model, &t->plan->br, t->seg, sm, &pm)) {
+        if (ft__mv_segment_point(&t->plan->model, &t->plan->br, t->seg, sm, &pm)) {
             if (trace_between(t, sa, pa, sm, &pm, depth + 1) != 0) {
                 return -1;
             }
@@ -276,18 +276,18 @@ static int trace_between(trace_ctx *t, double sa, const ft_moving_boundary_point
 static ft_status build_boundaries(const ft_moving_continuous_plan *plan,
                                   ft_moving_continuous_result *res)
 {
-    const ft_mv_model *m = &plan->model;
+    const ft__mv_model *m = &plan->model;
     double smin = INFINITY, smax = -INFINITY, omin = INFINITY, omax = -INFINITY;
     for (size_t i = 0; i < plan->n_speeds; i++) {
         smin = fmin(smin, plan->speeds[i] / m->s_unit);
         smax = fmax(smax, plan->speeds[i] / m->s_unit);
     }
     for (size_t j = 0; j < plan->n_freq; j++) {
-        double om = 2.0 * FT_MV_PI * plan->freqs[j] / m->sc.omega_rad_s;
+        double om = 2.0 * FT__MV_PI * plan->freqs[j] / m->sc.omega_rad_s;
         omin = fmin(omin, om);
         omax = fmax(omax, om);
     }
-    size_t nseg = ft_mv_segment_count(&plan->br);
+    size_t nseg = ft__mv_segment_count(&plan->br);
     point_list pts = {NULL, 0, 0};
     ft_moving_curve *curves = calloc(nseg + 2, sizeof *curves);
     size_t nc = 0;
@@ -299,14 +299,14 @@ static ft_status build_boundaries(const ft_moving_continuous_plan *plan,
     for (size_t seg = 0; seg < nseg; seg++) {
         double s_lo, s_hi, q_lo, q_hi;
         int branch;
-        ft_mv_segment_range(m, &plan->br, seg, &s_lo, &s_hi, &q_lo, &q_hi, &branch);
+        ft__mv_segment_range(m, &plan->br, seg, &s_lo, &s_hi, &q_lo, &q_hi, &branch);
         double a = fmax(s_lo, smin), b = fmin(s_hi, smax);
         if (!(a <= b)) {
             continue;
         }
         /* walk from the q_lo end of the segment to its q_hi end */
         double W, sq;
-        ft_mv_branch(m, branch, q_lo, &W, &sq);
+        ft__mv_branch(m, branch, q_lo, &W, &sq);
         int ascending = fabs(fabs(sq) - s_lo) <= fabs(fabs(sq) - s_hi);
         double s0 = ascending ? a : b, s1 = ascending ? b : a;
         size_t first = pts.n;
@@ -318,7 +318,7 @@ static ft_status build_boundaries(const ft_moving_continuous_plan *plan,
         for (size_t i = 0; i < nsamp; i++) {
             double s = (i + 1 == nsamp) ? s1 : s0 + (s1 - s0) * (double)i / (double)(np - 1);
             ft_moving_boundary_point pt;
-            if (!ft_mv_segment_point(m, &plan->br, seg, s, &pt)) {
+            if (!ft__mv_segment_point(m, &plan->br, seg, s, &pt)) {
                 continue;
             }
             int rc = (pts.n == first) ? list_push(&pts, &pt)
@@ -365,9 +365,9 @@ static ft_status build_boundaries(const ft_moving_continuous_plan *plan,
             ft_moving_boundary_point pt;
             memset(&pt, 0, sizeof pt);
             pt.curve = (int)nc;
-            pt.V0 = drops[d] / FT_MV_SQRT2;
+            pt.V0 = drops[d] / FT__MV_SQRT2;
             pt.Omega = e == 0 ? omin : omax;
-            ft_mv_boundary_fill(m, &pt);
+            ft__mv_boundary_fill(m, &pt);
             if (list_push(&pts, &pt) != 0) {
                 free(pts.p);
                 free(curves);
@@ -406,7 +406,7 @@ ft_status ft_moving_continuous_execute(ft_moving_continuous_plan *plan,
         return ft__fail(FT_ERR_INVALID, "moving load: no plan");
     }
     plan->err[0] = '\0';
-    const ft_mv_model *m = &plan->model;
+    const ft__mv_model *m = &plan->model;
     ft_status st = FT_OK;
     result->beam = m->beam;
     result->scales = m->sc;
@@ -427,8 +427,8 @@ ft_status ft_moving_continuous_execute(ft_moving_continuous_plan *plan,
             double s = plan->speeds[i] / m->s_unit;
             for (size_t j = 0; j < plan->n_freq; j++) {
                 ft_moving_region_point *pt = &result->regions[i * plan->n_freq + j];
-                double Omega = 2.0 * FT_MV_PI * plan->freqs[j] / m->sc.omega_rad_s;
-                st = ft_mv_classify(m, Omega, s, pt);
+                double Omega = 2.0 * FT__MV_PI * plan->freqs[j] / m->sc.omega_rad_s;
+                st = ft__mv_classify(m, Omega, s, pt);
                 if (st != FT_OK) {
                     set_err(plan->err, sizeof plan->err, "moving load: root finding failed at "
                             "V = %.6g m/s, f = %.6g Hz", plan->speeds[i], plan->freqs[j]);
@@ -451,7 +451,7 @@ ft_status ft_moving_continuous_execute(ft_moving_continuous_plan *plan,
             }
         }
         if (plan->outputs & FT_MOVING_OUT_CRITICAL) {
-            size_t nmax = 2 * FT_MV_MAX_BREAKS + 2;
+            size_t nmax = 2 * FT__MV_MAX_BREAKS + 2;
             result->critical = calloc(nmax, sizeof *result->critical);
             result->cut_on = calloc(nmax, sizeof *result->cut_on);
             if (!result->critical || !result->cut_on) {
@@ -460,8 +460,8 @@ ft_status ft_moving_continuous_execute(ft_moving_continuous_plan *plan,
                         "speeds)");
                 goto fail;
             }
-            result->n_critical = ft_mv_critical_speeds(m, &plan->br, result->critical, nmax);
-            result->n_cut_on = ft_mv_cut_on(m, &plan->br, result->cut_on, nmax);
+            result->n_critical = ft__mv_critical_speeds(m, &plan->br, result->critical, nmax);
+            result->n_cut_on = ft__mv_cut_on(m, &plan->br, result->cut_on, nmax);
         }
         result->boundaries_seconds = ft__now_seconds() - t0;
     }
@@ -481,9 +481,9 @@ ft_status ft_moving_continuous_execute(ft_moving_continuous_plan *plan,
             double s = plan->speeds[i] / m->s_unit;
             for (size_t j = 0; j < plan->n_freq; j++) {
                 ft_moving_response_point *pt = &result->response[i * plan->n_freq + j];
-                double Omega = 2.0 * FT_MV_PI * plan->freqs[j] / m->sc.omega_rad_s;
+                double Omega = 2.0 * FT__MV_PI * plan->freqs[j] / m->sc.omega_rad_s;
                 double complex wh;
-                st = ft_mv_response(m, Omega, s, 0, &xi0, 1, &wh);
+                st = ft__mv_response(m, Omega, s, 0, &xi0, 1, &wh);
                 if (st != FT_OK) {
                     set_err(plan->err, sizeof plan->err, "moving load: response failed at "
                             "V = %.6g m/s, f = %.6g Hz (a root on the real axis: too little "
@@ -496,7 +496,7 @@ ft_status ft_moving_continuous_execute(ft_moving_continuous_plan *plan,
                 pt->w_m = w;
                 pt->abs_w_under_load_m = cabs(w);
                 /* w / F = what / (c L): the phase of what is the phase relative to the load */
-                pt->phase_deg = carg(wh) * 180.0 / FT_MV_PI;
+                pt->phase_deg = carg(wh) * 180.0 / FT__MV_PI;
             }
         }
         result->response_seconds = ft__now_seconds() - t0;

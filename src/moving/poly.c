@@ -10,9 +10,9 @@
 #include "moving_internal.h"
 #include "util/util.h"
 
-#define FT_MV_MAXDEG 4
+#define FT__MV_MAXDEG 4
 
-int ft_mv_degree(const double complex *a, int deg)
+int ft__mv_degree(const double complex *a, int deg)
 {
     double scale = 0.0;
     for (int i = 0; i <= deg; i++) {
@@ -24,7 +24,7 @@ int ft_mv_degree(const double complex *a, int deg)
     return deg;
 }
 
-double complex ft_mv_horner(const double complex *a, int deg, double complex x,
+double complex ft__mv_horner(const double complex *a, int deg, double complex x,
                             double complex *deriv)
 {
     double complex p = a[deg];
@@ -93,7 +93,7 @@ static double polish_real(const double *a, int deg, double x)
 static double complex polish_complex(const double complex *a, int deg, double complex x)
 {
     double complex dp;
-    double complex p = ft_mv_horner(a, deg, x, &dp);
+    double complex p = ft__mv_horner(a, deg, x, &dp);
     for (int it = 0; it < 8 && p != 0.0; it++) {
         if (dp == 0.0) {
             break;
@@ -101,7 +101,7 @@ static double complex polish_complex(const double complex *a, int deg, double co
         double complex dx = p / dp;
         double complex xn = x - dx;
         double complex dpn;
-        double complex pn = ft_mv_horner(a, deg, xn, &dpn);
+        double complex pn = ft__mv_horner(a, deg, xn, &dpn);
         if (!(cabs(pn) < cabs(p))) {
             break;
         }
@@ -141,17 +141,17 @@ static void sort_roots(double complex *r, int n)
     ft__sort_stable(r, (size_t)n, sizeof *r, root_order, NULL);
 }
 
-int ft_mv_roots_real(const double *a_in, int deg, double complex *roots)
+int ft__mv_roots_real(const double *a_in, int deg, double complex *roots)
 {
-    double complex ac[FT_MV_MAXDEG + 1];
+    double complex ac[FT__MV_MAXDEG + 1];
     for (int i = 0; i <= deg; i++) {
         ac[i] = a_in[i];
     }
-    deg = ft_mv_degree(ac, deg);
+    deg = ft__mv_degree(ac, deg);
     if (deg <= 0) {
         return deg == 0 ? 0 : -1;
     }
-    double a[FT_MV_MAXDEG + 1];
+    double a[FT__MV_MAXDEG + 1];
     memcpy(a, a_in, sizeof(double) * (size_t)(deg + 1));
     if (deg == 1) {
         roots[0] = -a[0] / a[1];
@@ -159,14 +159,14 @@ int ft_mv_roots_real(const double *a_in, int deg, double complex *roots)
     }
     double rho = balance_scale(a[0], a[deg], deg);
     /* Monic polynomial in y = x / rho: y^n + sum c_i y^i, c_i = a_i rho^i / (a_n rho^n). */
-    double cfs[FT_MV_MAXDEG];
+    double cfs[FT__MV_MAXDEG];
     double rn = pow(rho, deg);
     double ri = 1.0;
     for (int i = 0; i < deg; i++) {
         cfs[i] = a[i] * ri / (a[deg] * rn);
         ri *= rho;
     }
-    double h[FT_MV_MAXDEG * FT_MV_MAXDEG];
+    double h[FT__MV_MAXDEG * FT__MV_MAXDEG];
     memset(h, 0, sizeof h);
     int n = deg;
     for (int j = 0; j < n; j++) {
@@ -175,9 +175,9 @@ int ft_mv_roots_real(const double *a_in, int deg, double complex *roots)
     for (int i = 1; i < n; i++) {
         h[i + (i - 1) * n] = 1.0;
     }
-    double wr[FT_MV_MAXDEG], wi[FT_MV_MAXDEG], z[1] = {0.0}, work[4 * FT_MV_MAXDEG];
+    double wr[FT__MV_MAXDEG], wi[FT__MV_MAXDEG], z[1] = {0.0}, work[4 * FT__MV_MAXDEG];
     lapack_int info = LAPACKE_dhseqr_work(LAPACK_COL_MAJOR, 'E', 'N', n, 1, n, h, n, wr, wi,
-                                          z, 1, work, 4 * FT_MV_MAXDEG);
+                                          z, 1, work, 4 * FT__MV_MAXDEG);
     if (info != 0) {
         return -1;
     }
@@ -185,7 +185,7 @@ int ft_mv_roots_real(const double *a_in, int deg, double complex *roots)
         if (wi[i] == 0.0) {
             roots[i] = polish_real(a, deg, rho * wr[i]);
         } else if (wi[i] > 0.0 && i + 1 < n) {
-            double complex x = polish_complex(ac, deg, rho * (wr[i] + FT_MV_I * wi[i]));
+            double complex x = polish_complex(ac, deg, rho * (wr[i] + FT__MV_I * wi[i]));
             if (cimag(x) == 0.0) {
                 x = CMPLX(creal(x), rho * wi[i] * DBL_EPSILON); /* keep the pair complex */
             }
@@ -194,7 +194,7 @@ int ft_mv_roots_real(const double *a_in, int deg, double complex *roots)
             i++;
         } else {
             /* wi < 0 first: LAPACK returns pairs with wi > 0 first; be safe anyway. */
-            double complex x = polish_complex(ac, deg, rho * (wr[i] + FT_MV_I * wi[i]));
+            double complex x = polish_complex(ac, deg, rho * (wr[i] + FT__MV_I * wi[i]));
             roots[i] = x;
         }
     }
@@ -202,9 +202,9 @@ int ft_mv_roots_real(const double *a_in, int deg, double complex *roots)
     return n;
 }
 
-int ft_mv_roots_complex(const double complex *a_in, int deg, double complex *roots)
+int ft__mv_roots_complex(const double complex *a_in, int deg, double complex *roots)
 {
-    deg = ft_mv_degree(a_in, deg);
+    deg = ft__mv_degree(a_in, deg);
     if (deg <= 0) {
         return deg == 0 ? 0 : -1;
     }
@@ -213,7 +213,7 @@ int ft_mv_roots_complex(const double complex *a_in, int deg, double complex *roo
         return 1;
     }
     double rho = balance_scale(cabs(a_in[0]), cabs(a_in[deg]), deg);
-    double complex cfs[FT_MV_MAXDEG];
+    double complex cfs[FT__MV_MAXDEG];
     double complex an = a_in[deg] * pow(rho, deg);
     double ri = 1.0;
     for (int i = 0; i < deg; i++) {
@@ -221,7 +221,7 @@ int ft_mv_roots_complex(const double complex *a_in, int deg, double complex *roo
         ri *= rho;
     }
     int n = deg;
-    double complex h[FT_MV_MAXDEG * FT_MV_MAXDEG];
+    double complex h[FT__MV_MAXDEG * FT__MV_MAXDEG];
     for (int i = 0; i < n * n; i++) {
         h[i] = 0.0;
     }
@@ -231,9 +231,9 @@ int ft_mv_roots_complex(const double complex *a_in, int deg, double complex *roo
     for (int i = 1; i < n; i++) {
         h[i + (i - 1) * n] = 1.0;
     }
-    double complex w[FT_MV_MAXDEG], z[1] = {0.0}, work[4 * FT_MV_MAXDEG];
+    double complex w[FT__MV_MAXDEG], z[1] = {0.0}, work[4 * FT__MV_MAXDEG];
     lapack_int info = LAPACKE_zhseqr_work(LAPACK_COL_MAJOR, 'E', 'N', n, 1, n, h, n, w, z, 1,
-                                          work, 4 * FT_MV_MAXDEG);
+                                          work, 4 * FT__MV_MAXDEG);
     if (info != 0) {
         return -1;
     }
@@ -244,7 +244,7 @@ int ft_mv_roots_complex(const double complex *a_in, int deg, double complex *roo
     return n;
 }
 
-double ft_mv_root_bracket(ft_mv_fun f, void *ctx, double a, double b, double fa, double fb,
+double ft__mv_root_bracket(ft__mv_fun f, void *ctx, double a, double b, double fa, double fb,
                           double rel_tol)
 {
     if (fa == 0.0) {
