@@ -306,7 +306,8 @@ static size_t value_index(const swept *e, size_t n, size_t j, size_t ci, int zip
 /* A case: a copy of the document with values[j] grafted at the key path keys[j] (as written,
  * with their positions), validated. note (or NULL) is appended to a validation error; the
  * paths and the values' text are recorded in the case. */
-static ft_status graft_case(const ft__ynode *root, const char *path, const ft__ynode *const *keys,
+static ft_status graft_case(const ft__ynode *root, const char *path, int search,
+                            const ft__ynode *const *keys,
                             const ft__ynode *const *values, size_t n, const char *note,
                             ft_study_case *out, ft_diag *diag)
 {
@@ -340,7 +341,7 @@ static ft_status graft_case(const ft__ynode *root, const char *path, const ft__y
         if (st != FT_OK)
             goto done;
     }
-    st = ft__study_from_tree(doc, path, note, &out->study, diag);
+    st = ft__study_from_tree_search(doc, path, note, search, &out->study, diag);
 done:
     ft__ynode_free(doc);
     if (st != FT_OK) {
@@ -353,7 +354,8 @@ done:
 
 /* Build sweep case ci. Case 1 is validated without naming it: an error there is most likely
  * in the document itself. A later case fails only through its values. */
-static ft_status build_case(const ft__ynode *root, const char *path, const swept *e, size_t n,
+static ft_status build_case(const ft__ynode *root, const char *path, int search, const swept *e,
+                            size_t n,
                             size_t ci, size_t n_cases, int zip, ft_study_case *out, ft_diag *diag)
 {
     const ft__ynode **keys = calloc(n ? n : 1, sizeof *keys);
@@ -381,7 +383,7 @@ static ft_status build_case(const ft__ynode *root, const char *path, const swept
     }
     if (used < sizeof note)
         snprintf(note + used, sizeof note - used, ")");
-    st = graft_case(root, path, keys, values, n, ci > 0 ? note : NULL, out, diag);
+    st = graft_case(root, path, search, keys, values, n, ci > 0 ? note : NULL, out, diag);
 out:
     if (st == FT_ERR_NOMEM)
         ft__diag_set(diag, path, 0, 0, "", "out of memory");
@@ -448,7 +450,8 @@ static ft_status read_compare(const ft__ynode *cmp, ft_diag *diag)
 }
 
 /* Build compare variant vi: the variant's keys (all but name) grafted into the document. */
-static ft_status build_variant(const ft__ynode *root, const char *path, const ft__ynode *var,
+static ft_status build_variant(const ft__ynode *root, const char *path, int search,
+                               const ft__ynode *var,
                                size_t vi, ft_study_case *out, ft_diag *diag)
 {
     const ft__ynode **keys = calloc(var->n, sizeof *keys);
@@ -464,7 +467,7 @@ static ft_status build_variant(const ft__ynode *root, const char *path, const ft
                 values[k++] = var->items[i];
             }
         snprintf(note, sizeof note, " (in compare variant %s)", name->text);
-        st = graft_case(root, path, keys, values, k, vi > 0 ? note : NULL, out, diag);
+        st = graft_case(root, path, search, keys, values, k, vi > 0 ? note : NULL, out, diag);
         if (st == FT_OK) {
             memcpy(out->name, name->text, name->len);
             out->name[name->len] = '\0';
@@ -485,6 +488,7 @@ struct ft_study_plan {
     swept *entries;
     size_t n_entries, n_cases;
     int zip, is_sweep, is_compare;
+    int no_search; /* one case of a search: optimise and fit taken as given, not read */
 };
 
 static void plan_clear(ft_study_plan *p)
@@ -529,11 +533,14 @@ static ft_status prepare(const char *path, const ft_override *overrides, size_t 
         if ((st = apply_override(root, &overrides[i], diag)) != FT_OK)
             return st;
     if (one_case) {
-        /* the study as one case: what would make more of it, or search it, is left out */
-        static const char *const drop[] = {"sweep", "compare", "optimise", "fit"};
-        for (size_t i = 0; i < 4; i++)
+        /* the study as one case: what would make more of it is left out, and its search keys
+         * are taken as given without being read (a study that only searches needs no
+         * analyses, and a point of the search must not read the measured data again) */
+        static const char *const drop[] = {"sweep", "compare"};
+        for (size_t i = 0; i < 2; i++)
             if ((si = ft__ymap_find(root, drop[i])) >= 0)
                 ft__ynode_free(ft__ymap_take(root, (size_t)si));
+        p->no_search = 1;
     }
 
     if ((si = ft__ymap_find(root, "compare")) >= 0) {
@@ -563,9 +570,10 @@ static ft_status prepare(const char *path, const ft_override *overrides, size_t 
 static ft_status build_one(const ft_study_plan *p, size_t ci, ft_study_case *out, ft_diag *diag)
 {
     if (p->compare)
-        return build_variant(p->root, p->path, p->compare->items[ci], ci, out, diag);
-    return build_case(p->root, p->path, p->entries, p->n_entries, ci, p->n_cases, p->zip, out,
-                      diag);
+        return build_variant(p->root, p->path, !p->no_search, p->compare->items[ci], ci, out,
+                             diag);
+    return build_case(p->root, p->path, !p->no_search, p->entries, p->n_entries, ci, p->n_cases,
+                      p->zip, out, diag);
 }
 
 static ft_status load(const char *path, const ft_override *overrides, size_t n_overrides,

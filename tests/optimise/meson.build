@@ -9,3 +9,5 @@ test('fit_study', find_program('fit_study.sh'),
   args : [floqtrack_exe, meson.project_source_root()], suite : ['optimise', 'cli'], timeout : 120)
 test('fit_input', executable('test_fit_input', 'test_fit_input.c',
   dependencies : [floqtrack_dep], include_directories : test_common_inc), suite : 'optimise')
+test('sweep_optimise', find_program('sweep_optimise.sh'), args : [floqtrack_exe],
+  suite : ['optimise', 'cli'])
