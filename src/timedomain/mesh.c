@@ -12,6 +12,11 @@
 
 #define N_TIME_STEPS_PER_PERIOD 20   /* auto dt = 1 / (20 f_max)               */
 #define ELEMENTS_PER_WAVELENGTH 8    /* default h <= lambda_bending(f_max) / 8  */
+/* What a plan may grow to, checked in floating point before anything is allocated: a rail of
+ * 2e6 nodes needs about 3 GB of matrices and factor (the default 120 m track has 1,200); the
+ * highest frequency of interest of a rail model is far below 1 MHz. */
+#define MAX_NODES 2e6
+#define MAX_F_MAX_HZ 1e6
 
 /* Wavenumber (1/m) of the lower bending branch at omega, no foundation (the shortest
  * wavelength at that frequency): k^2 = (p + sqrt(p^2 - 4 q)) / 2 with p = a d + b c,
@@ -49,13 +54,16 @@ static ft_status time_step(ft_time_domain_plan *p, double *h_max)
     const double lam = ft__td_surface_shortest_wavelength(&rq->rail_surface);
     const double f_exc = isfinite(lam) ? vmax / lam : 0.0;
     double f_pp = 1000.0;
-    if (!cell->continuous) {
-        double spans[64];
-        const size_t ns = ft_cell_span_lengths(cell, spans, 64);
-        if (ns > 0)
-            f_pp = ft_pinned_pinned_hz(&cell->rail, spans[ns - 1], 1);
-    }
+    if (!cell->continuous && ft_cell_longest_span(cell) > 0.0)
+        f_pp = ft_pinned_pinned_hz(&cell->rail, ft_cell_longest_span(cell), 1);
     p->f_max = rq->f_max_hz > 0.0 ? rq->f_max_hz : fmax(fmax(1.5 * f_pp, 3.0 * fH), 1.5 * f_exc);
+    if (!(p->f_max <= MAX_F_MAX_HZ))
+        return ft__td_fail(p, FT_ERR_INVALID,
+                           "the highest frequency of interest is %.3g Hz (%s): at most %.0e Hz; %s",
+                           p->f_max, rq->f_max_hz > 0.0 ? "f_max" : "from the wheel on its Hertz "
+                           "spring, the pinned-pinned frequency and the surface's wavelengths",
+                           MAX_F_MAX_HZ, rq->f_max_hz > 0.0 ? "lower f_max"
+                           : "check vehicle.wheel_mass and the Hertz constant, or set f_max");
     if (p->abs_len > 0.0 && !(p->abs_damp > 0.0))
         p->abs_damp = 2.0 * p->beam.rhoA * 2.0 * M_PI * 0.75 * p->f_max;
     const int nlam = rq->elements_per_wavelength ? rq->elements_per_wavelength
@@ -208,6 +216,16 @@ static ft_status make_nodes(ft_time_domain_plan *p, const td_mesh *m, double h_m
         if (key[i] - key[u - 1] > tol)
             key[u++] = key[i];
     key[u - 1] = Lt;
+    /* the count in floating point first: nothing is allocated for a mesh beyond the limit */
+    double nn_d = 1.0;
+    for (size_t i = 0; i + 1 < u; i++)
+        nn_d += fmax(1.0, ceil((key[i + 1] - key[i]) / h_max - 1e-9));
+    if (!(nn_d <= MAX_NODES)) {
+        free(key);
+        return ft__td_fail(p, FT_ERR_INVALID, "the finite track would need %.3g nodes (%.6g m of "
+                           "track_length at elements of %.3g m for %.4g Hz): at most %.0e; shorten "
+                           "track_length or lower f_max", nn_d, Lt, h_max, p->f_max, MAX_NODES);
+    }
     size_t nn = 1;
     for (size_t i = 0; i + 1 < u; i++)
         nn += (size_t)fmax(1.0, ceil((key[i + 1] - key[i]) / h_max - 1e-9));
@@ -400,7 +418,7 @@ static void make_elements(ft_time_domain_plan *p, const td_mesh *m)
 ft_status ft__td_mesh_build(ft_time_domain_plan *p, td_mesh *m)
 {
     memset(m, 0, sizeof *m);
-    double h_max;
+    double h_max = 0.0;
     ft_status st = time_step(p, &h_max);
     if (st == FT_OK)
         st = place_bodies(p, m);

@@ -58,6 +58,13 @@ ft_status ft__td_check_speed(ft_time_domain_plan *p, double V, double *x0)
     const double run_in = rq->run_in > 0.0 ? rq->run_in
                                            : fmax(2.0 * p->cell.period, RUN_IN_S * V);
     *x0 = V > 0.0 ? p->win0 - run_in : p->win0;
+    /* the steps in floating point before any run: a slow wheel over a long way with a small dt
+     * must be refused, not started */
+    const double steps = V > 0.0 ? (p->win1 - *x0) / (V * p->dt) : 0.0;
+    if (!(steps <= 1e9))
+        return ft__td_fail(p, FT_ERR_INVALID, "speed %g m/s (%g km/h): %.3g time steps of %g s to "
+                           "cross %g m: at most 1e9; raise the speed, shorten the run or raise dt",
+                           V, 3.6 * V, steps, p->dt, p->win1 - *x0);
     if (*x0 < p->abs_len || *x0 < 0.0)
         return ft__td_fail(p, FT_ERR_INVALID, "speed %g m/s (%g km/h): the run starts %g m before "
                        "the result window, at x = %g m, inside the absorbing layer [0, %g] m; "

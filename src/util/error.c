@@ -2,13 +2,18 @@
 #include "util/error.h"
 
 #include <stdio.h>
+#include <string.h>
 
 /* 1 kB: a message names the key, the value and the rule it breaks, never a whole data file. */
 static _Thread_local char last_message[1024];
 
 ft_status ft__vfail(ft_status st, const char *fmt, va_list ap)
 {
-    vsnprintf(last_message, sizeof last_message, fmt, ap);
+    /* through a local buffer: an argument may be ft_errmsg() itself (a message that wraps the
+     * last one) */
+    char buf[sizeof last_message];
+    vsnprintf(buf, sizeof buf, fmt, ap);
+    memcpy(last_message, buf, sizeof buf);
     return st;
 }
 
@@ -32,7 +37,7 @@ void ft__set_err(char *err, size_t errlen, const char *fmt, ...)
 {
     va_list ap;
     va_start(ap, fmt);
-    vsnprintf(last_message, sizeof last_message, fmt, ap);
+    ft__vfail(FT_OK, fmt, ap);
     va_end(ap);
     if (err && errlen)
         snprintf(err, errlen, "%s", last_message);
