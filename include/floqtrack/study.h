@@ -15,6 +15,7 @@
 #include "floqtrack/model.h"
 #include "floqtrack/receptance.h"
 #include "floqtrack/time_domain.h"
+#include "floqtrack/track.h"
 #include "floqtrack/status.h"
 
 #ifdef __cplusplus
@@ -43,15 +44,31 @@ typedef struct ft_named_support {
     ft_support support;
 } ft_named_support;
 
-/* One custom-layout support as written in the study (type name kept for run.json). */
+/* One custom-layout support as written in the study (type names kept for run.json). */
 typedef struct ft_study_custom_support {
     double x;
-    char type[64];       /* "" for the top-level support */
+    char type[64];       /* "" for the top-level support                                   */
+    char sleeper[64];    /* two rails: a track.sleeper_types name, "" for track.sleeper     */
 } ft_study_custom_support;
+
+/* A named sleeper of track.sleeper_types (two rails: a custom support may name one). */
+typedef struct ft_named_sleeper {
+    char name[64];
+    ft_sleeper sleeper;
+} ft_named_sleeper;
+
+/* A load of a two-rail receptance (analyses.receptance.loads[i]): on one rail or a wheelset, at
+ * a position measured from the first rail seat of rail 0 (support: there; midspan: half-way to
+ * the next seat of rail 0; an offset in m). */
+typedef struct ft_study_track_load {
+    ft_track_load_kind kind;
+    ft_position at;
+} ft_study_track_load;
 
 #define FT_STUDY_MAX_LOADS 16
 #define FT_STUDY_MAX_RESPONSES 64
 #define FT_STUDY_MAX_DEFECTS 32
+#define FT_STUDY_MAX_SLEEPERS 16
 
 /* analyses.receptance as written (the CLI builds an ft_receptance_request from it). */
 typedef struct ft_study_receptance {
@@ -63,6 +80,12 @@ typedef struct ft_study_receptance {
     size_t n_resp;
     double response_at[FT_STUDY_MAX_RESPONSES];     /* offsets from the load, m       */
     ft_position tdr_load_at;       /* EN 15461 excitation point, default midspan      */
+    /* two rails (load_at is not used): the loads, default rail0, in-phase and out-of-phase
+       above a support, and the sleepers whose responses are reported (default none) */
+    size_t n_track_loads;
+    ft_study_track_load track_loads[FT_STUDY_MAX_LOADS];
+    size_t n_sleepers;
+    long sleepers[FT_STUDY_MAX_SLEEPERS];
 } ft_study_receptance;
 
 /* analyses.moving_load (speeds converted to m/s). */
@@ -138,6 +161,18 @@ typedef struct ft_study {
     ft_defect defects[FT_STUDY_MAX_DEFECTS];
     struct ft_optimise_spec *optimise;     /* optimise: (NULL without); owned            */
     struct ft_fit_spec *fit;               /* fit: (NULL without); owned with its data   */
+    /* The track cross-section (docs/theory-two-rail.md): rails 2 makes a two-rail study, whose
+     * support is the pad of a rail seat and whose sleepers are track.sleeper; any other value
+     * (1 from the loader, 0 in a struct filled by hand) the one-rail study of every key above. */
+    int rails;
+    ft_track track;                        /* rails 2: gauge, offset, sleeper; track.custom
+                                              points into custom_sleepers                   */
+    size_t n_sleeper_types;
+    ft_named_sleeper *sleeper_types;
+    ft_sleeper *custom_sleepers;           /* custom layout naming sleeper types: one per
+                                              support (NULL otherwise)                      */
+    ft_track_defect track_defects[FT_STUDY_MAX_DEFECTS]; /* rails 2: defects[i] with its seat
+                                              and crack (n_defects of them)                 */
 } ft_study;
 
 /* One case of a study: the study itself, and for a sweep the key paths and values that make
@@ -171,8 +206,14 @@ void ft_study_set_free(ft_study_set *set);
 ft_status ft_study_load_case(const char *path, const ft_override *overrides, size_t n_overrides,
                              ft_study_set *set, ft_diag *diag);
 
-/* Build the periodic cell a study describes (wraps ft_cell_build). */
+/* Build the periodic cell a study describes (wraps ft_cell_build). A two-rail study has no
+ * one-rail cell: FT_ERR_INVALID. */
 ft_status ft_study_build_cell(const ft_study *study, ft_cell *cell, char *err, size_t errlen);
+
+/* Build the two-rail cell of a study with rails 2 (wraps ft_track_cell_build; the loader has
+ * built it once already, so a loaded study builds). */
+ft_status ft_study_build_track_cell(const ft_study *study, ft_track_cell *cell, char *err,
+                                    size_t errlen);
 
 #ifdef __cplusplus
 }

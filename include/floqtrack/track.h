@@ -95,6 +95,10 @@ typedef struct ft_track {
     const ft_sleeper *custom;
 } ft_track;
 
+/* The defaults of ft_track, here only: gauge 1.5 m, the track centred on its sleepers (offset
+ * 0), the sleeper zeroed (to be filled in). */
+void ft_track_defaults(ft_track *track);
+
 /* The rigid sleeper that a one-rail half-sleeper chain stands for: mass 2 Ms, the ballast 2 kb
  * as one bed zone over `length`, the pitch inertia 2 J and the ballast pitch 2 k_pitch; roll
  * inertia and roll stiffness those of a uniform bar on a uniform bed. `half` must have a
@@ -360,6 +364,10 @@ typedef struct ft_track_receptance_result {
     size_t n_third;
     double *third_f_hz, *third_db_per_m; /* [band][3]                                       */
 } ft_track_receptance_result;
+
+/* A position as the analysis measures loads (m from the first rail seat of rail 0, along the
+ * track): support 0, an offset itself, midspan half-way to the next seat of rail 0. */
+double ft_track_position_offset(const ft_track_cell *cell, const ft_position *pos);
 
 ft_status ft_track_receptance_analyse(const ft_track_cell *cell,
                                       const ft_track_receptance_request *req,

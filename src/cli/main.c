@@ -106,20 +106,45 @@ static void progress(const char *what, size_t done, size_t total, void *user)
     fflush(stderr);
 }
 
+/* What the cell of a two-rail case is (the loader built it once; a loaded study builds). */
+static int check_track(const cli_options *o, const ft_study *s)
+{
+    char err[512];
+    ft_track_cell cell;
+    if (ft_study_build_track_cell(s, &cell, err, sizeof err) != FT_OK) {
+        fprintf(stderr, "%s: %s\n", o->study, err);
+        return EXIT_USAGE;
+    }
+    if (!o->quiet)
+        printf("two rails, gauge %.6g m, %s layout, period %.6g m, %zu %s sleeper%s (%s)\n",
+               cell.gauge, ft_layout_kind_name(s->layout.kind), cell.period, cell.n_sleepers,
+               ft_sleeper_model_name(s->track.sleeper.model), cell.n_sleepers == 1 ? "" : "s",
+               ft_track_cell_symmetric(&cell) ? "symmetric: in-phase and out-of-phase families"
+                                              : "asymmetric: the waves do not split");
+    ft_track_cell_free(&cell);
+    return 0;
+}
+
 static int command_check(const cli_options *o, const ft_study_set *set)
 {
     for (size_t c = 0; c < set->n_cases; c++) {
         char err[512];
         ft_cell cell;
         const ft_study *s = &set->cases[c].study;
-        if (ft_study_build_cell(s, &cell, err, sizeof err) != FT_OK) {
-            fprintf(stderr, "%s: %s\n", o->study, err);
-            return EXIT_USAGE;
-        }
         if (!o->quiet && set->is_compare)
             printf("variant %s: ", set->cases[c].name);
         else if (!o->quiet)
             printf("case %zu: %s: ", c + 1, s->title);
+        if (s->rails == 2) {
+            const int rc = check_track(o, s);
+            if (rc != 0)
+                return rc;
+            continue;
+        }
+        if (ft_study_build_cell(s, &cell, err, sizeof err) != FT_OK) {
+            fprintf(stderr, "%s: %s\n", o->study, err);
+            return EXIT_USAGE;
+        }
         if (!o->quiet)
             printf("%s layout, period %.6g m, %zu support bod%s\n",
                    ft_layout_kind_name(s->layout.kind), cell.period, cell.n_bodies,

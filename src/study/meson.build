@@ -9,6 +9,7 @@ ft_sources += files(
   'schema_core.c',
   'schema_model.c',
   'schema_td.c',
+  'schema_track.c',
   'schema_optimise.c',
   'study_json.c',
   'yaml.c',

@@ -10,7 +10,7 @@
 #include "util/util.h"
 
 static const ft__key top_keys[] = {
-    FT__OTHER("title"),      FT__OTHER("rail"),   FT__OTHER("support"),
+    FT__OTHER("title"),      FT__OTHER("rail"),   FT__OTHER("track"),  FT__OTHER("support"),
     FT__OTHER("support_types"), FT__OTHER("foundation"), FT__OTHER("layout"),
     FT__OTHER("defects"),    FT__OTHER("analyses"), FT__OTHER("sweep"),
     FT__OTHER("optimise"),   FT__OTHER("fit")};
@@ -53,6 +53,7 @@ void ft__study_clear(ft_study *study)
     free(study->custom);
     free(study->custom_resolved);
     ft__optimise_clear(study);
+    ft__track_clear(study);
     memset(study, 0, sizeof *study);
 }
 
@@ -70,6 +71,7 @@ static ft_status walk(ft__vctx *c, const ft__ynode *root, ft_study *s)
         (st = ft__section(c, root, "title", parse_title, s, NULL)) != FT_OK ||
         (st = need(c, root, "rail", "the rail: {beam, E, I, mass, ...}")) != FT_OK ||
         (st = ft__section(c, root, "rail", ft__parse_rail, &s->rail, NULL)) != FT_OK ||
+        (st = ft__parse_track(c, root, s)) != FT_OK ||
         (st = ft__section(c, root, "support", ft__parse_support, &s->support, &s->has_support)) !=
             FT_OK ||
         (st = ft__section(c, root, "support_types", ft__parse_support_types, s, NULL)) != FT_OK ||
@@ -86,7 +88,8 @@ static ft_status walk(ft__vctx *c, const ft__ynode *root, ft_study *s)
     if (!search && (st = need(c, root, "analyses",
                               "what to compute, e.g. {bands: {f_min, f_max, f_step}}")) != FT_OK)
         return st;
-    if ((st = ft__section(c, root, "analyses", ft__parse_analyses, s, NULL)) != FT_OK)
+    if ((st = ft__section(c, root, "analyses", ft__parse_analyses, s, NULL)) != FT_OK ||
+        (st = ft__track_finish(c, root, s)) != FT_OK)
         return st;
     return ft__parse_search(c, root, s);
 }

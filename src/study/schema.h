@@ -180,5 +180,13 @@ ft_status ft__parse_optimise(ft__vctx *c, const ft__ynode *n, void *whole);
 ft_status ft__parse_fit(ft__vctx *c, const ft__ynode *n, void *whole);
 ft_status ft__parse_search(ft__vctx *c, const ft__ynode *root, ft_study *study);
 void ft__optimise_clear(ft_study *study);
+/* track: (schema_track.c): read before the support, so that the sections know the number of
+ * rails; finished after the analyses (the two-rail keys of the other sections, the library's
+ * checks of the two-rail cell and its plans at the study's keys). */
+ft_status ft__parse_track(ft__vctx *c, const ft__ynode *root, ft_study *study);
+ft_status ft__track_finish(ft__vctx *c, const ft__ynode *root, ft_study *study);
+/* A crack {position, rotational_stiffness, rotational_loss_factor, shear_stiffness}. */
+ft_status ft__parse_crack(ft__vctx *c, const ft__ynode *n, void *crack);
+void ft__track_clear(ft_study *study);
 
 #endif

@@ -170,6 +170,8 @@ static const ft__key receptance_keys[] = {
     FT__OTHER("load_at"),
     FT__OTHER("response_at"),
     FT__OTHER("tdr_load_at"),
+    FT__OTHER("loads"), /* two rails (schema_track.c) */
+    FT__OTHER("sleepers"),
 };
 
 /* A load position: the word support or midspan, or a number (m from a support). */

@@ -335,6 +335,7 @@ static const ft__key custom_entry_keys[] = {
     {"x", FT__K_NUMBER, offsetof(ft_study_custom_support, x), 1, FT__R_ANY, 0, 0,
      " (position in the cell, m)"},
     FT__OTHER("support"),
+    FT__OTHER("sleeper"), /* two rails: a track.sleeper_types name (schema_track.c) */
 };
 
 /* supports[i] of a custom layout: {x, support}, 0 <= x < period. */
@@ -451,6 +452,8 @@ static ft_status layout_rules(ft__vctx *c, const ft__ynode *n, ft_study *s)
                                 "missing required key (two alternating spacings, m: [0.5, 0.7])");
         return ft__section(c, n, "spacings", parse_spacings, lay, NULL);
     case FT_LAYOUT_VSHAPED: {
+        if (s->rails == 2)
+            return FT_OK; /* the library checks the skew with the track's gauge */
         const double offset = lay->gauge * tan(lay->angle_deg * FT__PI / 180.0);
         if (!(lay->spacing - offset > 0)) {
             snprintf(num, sizeof num, "%.4g", lay->spacing - offset);
@@ -568,6 +571,8 @@ static const ft__key defect_keys[] = {
     {"gap", FT__K_NUMBER, DEFECT(gap), 1, FT__R_POS, 0, 0, " (the gap under the sleeper, m)"},
     {"stiffness_factor", FT__K_NUMBER, DEFECT(stiffness_factor), 1, FT__R_POS, 0, 0,
      " (what remains of the pad and ballast stiffness, 0 < factor <= 1)"},
+    FT__OTHER("seat"), /* two rails (schema_track.c) */
+    FT__OTHER("crack"),
 };
 enum { D_SLEEPER, D_KIND, D_GAP, D_FACTOR };
 
@@ -580,12 +585,14 @@ static ft_status defect_rules(ft__vctx *c, const ft__ynode *e, ft_defect *d)
     else if (ft__ymap_get(e, "gap"))
         st = ft__key_fail(c, e, "gap", "only a %s sleeper has a gap",
                           ft_defect_kind_name(FT_DEFECT_HANGING));
-    if (st == FT_OK && d->kind == FT_DEFECT_FRACTURED) {
+    /* a crack (two rails) says what is left of the sleeper by its joint */
+    if (st == FT_OK && d->kind == FT_DEFECT_FRACTURED && !ft__ymap_get(e, "crack")) {
         st = ft__read_keys(c, e, defect_keys + D_FACTOR, 1, d);
         if (st == FT_OK && d->stiffness_factor > 1.0)
             st = ft__key_fail(c, e, "stiffness_factor", "must be <= 1 (got %g)",
                               d->stiffness_factor);
-    } else if (st == FT_OK && ft__ymap_get(e, "stiffness_factor")) {
+    } else if (st == FT_OK && d->kind != FT_DEFECT_FRACTURED
+               && ft__ymap_get(e, "stiffness_factor")) {
         st = ft__key_fail(c, e, "stiffness_factor", "only a %s sleeper has a stiffness_factor",
                           ft_defect_kind_name(FT_DEFECT_FRACTURED));
     }
@@ -609,7 +616,8 @@ static ft_status parse_defect(ft__vctx *c, const ft__ynode *e, ft_study *s, size
                             "missing required key (index of the sleeper: 0 is the first support "
                             "of the cell, counted along the rail)");
     d->sleeper = (long)sl;
-    for (size_t k = 0; k < i; k++)
+    /* two rails: each rail seat may have its own defect (the library checks them) */
+    for (size_t k = 0; k < i && s->rails != 2; k++)
         if (s->defects[k].sleeper == d->sleeper)
             return ft__key_fail(c, e, "sleeper", "sleeper %ld already has a defect", d->sleeper);
     if ((st = ft__need_word(c, e, "kind", "defect kind", &ft_defect_kind_words, 0, &kind)) !=

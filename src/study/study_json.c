@@ -7,6 +7,7 @@
  * when they were given (they are > 0 then).
  */
 #include <locale.h>
+#include <math.h>
 #include <stdio.h>
 #include <string.h>
 
@@ -158,6 +159,116 @@ static struct json_object *rail_json(const ft_rail *r)
     return o;
 }
 
+/* ---- two rails (docs/study-format.md, "Two rails") ------------------------------------------ */
+
+static struct json_object *crack_json(const ft_crack *k)
+{
+    struct json_object *o = json_object_new_object();
+    if (!o)
+        return NULL;
+    int bad = put_num(o, "position", k->position);
+    /* the library's infinite joint is the word intact (YAML numbers are finite) */
+    if (isinf(k->rotational.stiffness))
+        bad |= put_str(o, "rotational_stiffness", "intact");
+    else
+        bad |= put_num(o, "rotational_stiffness", k->rotational.stiffness);
+    bad |= put_num(o, "rotational_loss_factor", k->rotational.loss_factor);
+    if (k->shear_flexible)
+        bad |= put_num(o, "shear_stiffness", k->shear.stiffness);
+    else
+        bad |= put_str(o, "shear_stiffness", "rigid");
+    if (bad) {
+        json_object_put(o);
+        return NULL;
+    }
+    return o;
+}
+
+/* The bed: one modulus (n_bed 0) or its zones, and a pitch stiffness that was given. */
+static struct json_object *bed_json(const ft_sleeper *sl)
+{
+    struct json_object *o, *zones;
+    int bad = 0;
+    if (sl->n_bed == 0) {
+        o = spring_json(&sl->bed[0].modulus, "stiffness_per_m", NULL);
+    } else {
+        o = json_object_new_object();
+        zones = json_object_new_array();
+        bad = !o || put_obj(o, "zones", zones);
+        for (size_t z = 0; !bad && z < sl->n_bed; z++) {
+            struct json_object *e = spring_json(&sl->bed[z].modulus, "stiffness_per_m", NULL);
+            bad = !e || put_num(e, "from", sl->bed[z].from) || put_num(e, "to", sl->bed[z].to);
+            if (bad || json_object_array_add(zones, e) != 0) {
+                json_object_put(e);
+                bad = 1;
+            }
+        }
+    }
+    if (!bad && o && sl->ballast_pitch.stiffness > 0)
+        bad = put_num(o, "pitch_stiffness", sl->ballast_pitch.stiffness);
+    if (bad) {
+        json_object_put(o);
+        return NULL;
+    }
+    return o;
+}
+
+static struct json_object *sleeper_json(const ft_sleeper *sl)
+{
+    struct json_object *o = json_object_new_object();
+    if (!o)
+        return NULL;
+    const int beam = sl->model == FT_SLEEPER_BEAM;
+    int bad = put_str(o, "model", ft_sleeper_model_name(sl->model));
+    bad |= put_num(o, "length", sl->length) | put_num(o, "mass", sl->mass);
+    bad |= put_num(o, "roll_inertia", sl->roll_inertia);
+    bad |= put_num(o, "pitch_inertia", sl->pitch_inertia);
+    /* the section: what a beam needs, and what a rigid sleeper was given */
+    if (beam || sl->E > 0 || sl->second_moment > 0 || sl->A > 0)
+        bad |= put_str(o, "beam", ft_beam_theory_name(sl->beam));
+    const struct {
+        const char *key;
+        double v;
+    } section[] = {{"E", sl->E}, {"I", sl->second_moment}, {"A", sl->A}, {"G", sl->G},
+                   {"kappa", sl->kappa}};
+    for (size_t i = 0; i < sizeof section / sizeof section[0]; i++)
+        if (section[i].v > 0)
+            bad |= put_num(o, section[i].key, section[i].v);
+    bad |= put_num(o, "loss_factor", sl->loss_factor);
+    bad |= put_obj(o, "ballast", bed_json(sl));
+    if (sl->has_usp)
+        bad |= put_obj(o, "usp", spring_json(&sl->usp, "stiffness_per_m", NULL));
+    if (sl->crack.present)
+        bad |= put_obj(o, "crack", crack_json(&sl->crack));
+    if (bad) {
+        json_object_put(o);
+        return NULL;
+    }
+    return o;
+}
+
+static struct json_object *track_json(const ft_study *s)
+{
+    struct json_object *o = json_object_new_object();
+    if (!o)
+        return NULL;
+    int bad = put_int(o, "rails", 2);
+    bad |= put_num(o, "gauge", s->track.gauge) | put_num(o, "offset", s->track.offset);
+    bad |= put_obj(o, "sleeper", sleeper_json(&s->track.sleeper));
+    if (!bad && s->n_sleeper_types > 0) {
+        struct json_object *types = json_object_new_object();
+        bad |= put_obj(o, "sleeper_types", types);
+        for (size_t i = 0; !bad && i < s->n_sleeper_types; i++)
+            bad |= put_obj(types, s->sleeper_types[i].name,
+                           sleeper_json(&s->sleeper_types[i].sleeper));
+    }
+    if (bad) {
+        json_object_put(o);
+        return NULL;
+    }
+    return o;
+}
+
 static struct json_object *layout_json(const ft_study *s)
 {
     const ft_layout *l = &s->layout;
@@ -194,6 +305,8 @@ static struct json_object *layout_json(const ft_study *s)
             bad |= put_num(e, "x", s->custom[i].x);
             if (s->custom[i].type[0])
                 bad |= put_str(e, "support", s->custom[i].type);
+            if (s->custom[i].sleeper[0])
+                bad |= put_str(e, "sleeper", s->custom[i].sleeper);
         }
         break;
     case FT_LAYOUT_CONTINUOUS:
@@ -239,7 +352,30 @@ static struct json_object *position_json(const ft_position *p)
     return json_object_new_string(label);
 }
 
-static struct json_object *receptance_json(const ft_study_receptance *r)
+/* Two rails: the loads {kind, at} and the sleepers to report. */
+static int track_loads_json(struct json_object *o, const ft_study_receptance *r)
+{
+    struct json_object *loads = json_object_new_array(), *sl = json_object_new_array();
+    int bad = put_obj(o, "loads", loads) | put_obj(o, "sleepers", sl);
+    for (size_t i = 0; !bad && i < r->n_track_loads; i++) {
+        struct json_object *e = json_object_new_object();
+        bad = !e || json_object_array_add(loads, e) != 0;
+        if (bad)
+            json_object_put(e);
+        else
+            bad = put_str(e, "kind", ft_track_load_kind_name(r->track_loads[i].kind))
+                  | put_obj(e, "at", position_json(&r->track_loads[i].at));
+    }
+    for (size_t i = 0; !bad && i < r->n_sleepers; i++) {
+        struct json_object *k = json_object_new_int64(r->sleepers[i]);
+        bad = !k || json_object_array_add(sl, k) != 0;
+        if (bad)
+            json_object_put(k);
+    }
+    return bad;
+}
+
+static struct json_object *receptance_json(const ft_study_receptance *r, int rails)
 {
     struct json_object *o = json_object_new_object(), *loads;
     int bad;
@@ -248,10 +384,14 @@ static struct json_object *receptance_json(const ft_study_receptance *r)
     bad = put_num(o, "f_min", r->f_min) | put_num(o, "f_max", r->f_max);
     bad |= put_int(o, "points", (long long)r->points);
     bad |= put_str(o, "spacing", ft__grid_spacing_name(r->log_spacing));
-    loads = json_object_new_array();
-    bad |= put_obj(o, "load_at", loads);
-    for (size_t i = 0; !bad && i < r->n_load; i++)
-        bad |= json_object_array_add(loads, position_json(&r->load_at[i])) != 0;
+    if (rails == 2) {
+        bad |= track_loads_json(o, r);
+    } else {
+        loads = json_object_new_array();
+        bad |= put_obj(o, "load_at", loads);
+        for (size_t i = 0; !bad && i < r->n_load; i++)
+            bad |= json_object_array_add(loads, position_json(&r->load_at[i])) != 0;
+    }
     bad |= put_nums(o, "response_at", r->response_at, r->n_resp);
     bad |= put_obj(o, "tdr_load_at", position_json(&r->tdr_load_at));
     if (bad) {
@@ -368,6 +508,8 @@ static struct json_object *build(const ft_study *s)
         return NULL;
     bad = put_str(o, "title", s->title);
     bad |= put_obj(o, "rail", rail_json(&s->rail));
+    if (s->rails == 2)
+        bad |= put_obj(o, "track", track_json(s));
     if (s->has_support)
         bad |= put_obj(o, "support", support_json(&s->support));
     if (s->n_support_types > 0) {
@@ -385,19 +527,25 @@ static struct json_object *build(const ft_study *s)
     if (!bad && s->bands_enabled)
         bad |= put_obj(analyses, "bands", bands_json(&s->bands));
     if (!bad && s->receptance_enabled)
-        bad |= put_obj(analyses, "receptance", receptance_json(&s->receptance));
+        bad |= put_obj(analyses, "receptance", receptance_json(&s->receptance, s->rails));
     if (!bad && s->n_defects > 0) {
         struct json_object *arr = json_object_new_array();
         bad |= put_obj(o, "defects", arr);
         for (size_t i = 0; !bad && i < s->n_defects; i++) {
             const ft_defect *d = &s->defects[i];
+            const ft_track_defect *td = &s->track_defects[i];
+            const int crack = s->rails == 2 && td->crack.present;
             struct json_object *e = json_object_new_object();
             bad |= put_int(e, "sleeper", d->sleeper) |
                    put_str(e, "kind", ft_defect_kind_name(d->kind));
+            if (s->rails == 2 && td->seat >= 0)
+                bad |= put_int(e, "seat", td->seat);
             if (d->kind == FT_DEFECT_HANGING)
                 bad |= put_num(e, "gap", d->gap);
-            if (d->kind == FT_DEFECT_FRACTURED)
+            if (d->kind == FT_DEFECT_FRACTURED && !crack)
                 bad |= put_num(e, "stiffness_factor", d->stiffness_factor);
+            if (crack)
+                bad |= put_obj(e, "crack", crack_json(&td->crack));
             bad |= json_object_array_add(arr, e) != 0;
         }
     }

@@ -26,6 +26,23 @@ static double seat_ref(const ft_track_cell *cell)
     return cell->sleepers[0].x_seat[0];
 }
 
+double ft_track_position_offset(const ft_track_cell *cell, const ft_position *pos)
+{
+    if (pos->kind == FT_POS_OFFSET)
+        return pos->offset;
+    if (pos->kind != FT_POS_MIDSPAN || cell->n_sleepers == 0)
+        return 0.0;
+    /* mid-span: half-way to the next rail-0 seat along +x */
+    double next = INFINITY;
+    for (size_t i = 0; i < cell->n_sleepers; i++)
+        for (int k = 0; k < 2; k++) {
+            const double x = cell->sleepers[i].x_seat[0] + k * cell->period;
+            if (x > seat_ref(cell) + 1e-9 * cell->period && x < next)
+                next = x;
+        }
+    return 0.5 * (next - seat_ref(cell));
+}
+
 static double abs2(double complex a) { return creal(a) * creal(a) + cimag(a) * cimag(a); }
 
 /* The EN 15461 estimator along rail 0 for a load on rail 0 and the two wheelsets. */
@@ -43,18 +60,9 @@ static ft_status tdr_create(tdr_plan *t, const ft_track_cell *cell,
     const double *sp;
     t->n = ft_en15461_positions(&sp);
     const double d = cell->period / (double)cell->n_sleepers;
-    double x0 = seat_ref(cell) + req->tdr_load_offset;
-    if (req->tdr_load_offset < 0.0) {
-        /* mid-span: half-way to the next rail-0 seat along +x */
-        double next = INFINITY;
-        for (size_t i = 0; i < cell->n_sleepers; i++)
-            for (int k = 0; k < 2; k++) {
-                const double x = cell->sleepers[i].x_seat[0] + k * cell->period;
-                if (x > seat_ref(cell) + 1e-9 * cell->period && x < next)
-                    next = x;
-            }
-        x0 = 0.5 * (seat_ref(cell) + next);
-    }
+    const ft_position at = {req->tdr_load_offset < 0.0 ? FT_POS_MIDSPAN : FT_POS_OFFSET,
+                            req->tdr_load_offset};
+    const double x0 = seat_ref(cell) + ft_track_position_offset(cell, &at);
     ft_track_point pts[64];
     for (size_t i = 0; i < t->n; i++) {
         t->x[i] = x0 + sp[i] * d;

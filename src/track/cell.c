@@ -39,6 +39,12 @@ const char *ft_track_load_kind_name(ft_track_load_kind kind)
     return name_of(names, sizeof names / sizeof names[0], (int)kind);
 }
 
+void ft_track_defaults(ft_track *track)
+{
+    memset(track, 0, sizeof *track);
+    track->gauge = DEFAULT_GAUGE;
+}
+
 static int pos(double v) { return v > 0.0 && isfinite(v); }
 
 /* A spring with stiffness > 0 (>= 0 if zero_ok), loss factor and damping >= 0, all finite. */

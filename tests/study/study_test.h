@@ -79,8 +79,76 @@ static inline int st_same_support(const ft_support *a, const ft_support *b)
            st_same_spring(&a->ballast_pitch, &b->ballast_pitch);
 }
 
+static inline int st_same_crack(const ft_crack *a, const ft_crack *b)
+{
+    return a->present == b->present && a->position == b->position &&
+           st_same_spring(&a->rotational, &b->rotational) &&
+           a->shear_flexible == b->shear_flexible && st_same_spring(&a->shear, &b->shear);
+}
+
+static inline int st_same_sleeper(const ft_sleeper *a, const ft_sleeper *b)
+{
+    if (a->model != b->model || a->length != b->length || a->mass != b->mass ||
+        a->roll_inertia != b->roll_inertia || a->pitch_inertia != b->pitch_inertia ||
+        a->E != b->E || a->second_moment != b->second_moment || a->A != b->A || a->G != b->G ||
+        a->kappa != b->kappa || a->loss_factor != b->loss_factor || a->n_bed != b->n_bed ||
+        !st_same_spring(&a->ballast_pitch, &b->ballast_pitch) || a->has_usp != b->has_usp ||
+        (a->has_usp && !st_same_spring(&a->usp, &b->usp)) || !st_same_crack(&a->crack, &b->crack) ||
+        a->hanging != b->hanging)
+        return 0;
+    if (a->model == FT_SLEEPER_BEAM && a->beam != b->beam)
+        return 0;
+    for (size_t z = 0; z < (a->n_bed ? a->n_bed : 1); z++)
+        if ((a->n_bed && (a->bed[z].from != b->bed[z].from || a->bed[z].to != b->bed[z].to)) ||
+            !st_same_spring(&a->bed[z].modulus, &b->bed[z].modulus))
+            return 0;
+    return 1;
+}
+
+/* The two-rail parts of two studies (docs/study-format.md, "Two rails"). */
+static inline int st_same_two_rail(const ft_study *a, const ft_study *b)
+{
+    if ((a->rails == 2) != (b->rails == 2))
+        return 0;
+    if (a->rails != 2)
+        return 1;
+    const ft_study_receptance *p = &a->receptance, *q = &b->receptance;
+    if (a->track.gauge != b->track.gauge || a->track.offset != b->track.offset ||
+        !st_same_sleeper(&a->track.sleeper, &b->track.sleeper) ||
+        a->track.n_custom != b->track.n_custom || a->n_sleeper_types != b->n_sleeper_types ||
+        a->n_defects != b->n_defects || p->n_track_loads != q->n_track_loads ||
+        p->n_sleepers != q->n_sleepers)
+        return 0;
+    for (size_t i = 0; i < a->track.n_custom; i++)
+        if (!st_same_sleeper(&a->track.custom[i], &b->track.custom[i]) ||
+            strcmp(a->custom[i].sleeper, b->custom[i].sleeper) != 0)
+            return 0;
+    for (size_t i = 0; i < a->n_sleeper_types; i++)
+        if (strcmp(a->sleeper_types[i].name, b->sleeper_types[i].name) != 0 ||
+            !st_same_sleeper(&a->sleeper_types[i].sleeper, &b->sleeper_types[i].sleeper))
+            return 0;
+    for (size_t i = 0; i < a->n_defects; i++) {
+        const ft_track_defect *d = &a->track_defects[i], *e = &b->track_defects[i];
+        if (d->sleeper != e->sleeper || d->seat != e->seat || d->kind != e->kind ||
+            (!d->crack.present && d->stiffness_factor != e->stiffness_factor) ||
+            !st_same_crack(&d->crack, &e->crack))
+            return 0;
+    }
+    for (size_t i = 0; i < p->n_track_loads; i++)
+        if (p->track_loads[i].kind != q->track_loads[i].kind ||
+            p->track_loads[i].at.kind != q->track_loads[i].at.kind ||
+            p->track_loads[i].at.offset != q->track_loads[i].at.offset)
+            return 0;
+    for (size_t i = 0; i < p->n_sleepers; i++)
+        if (p->sleepers[i] != q->sleepers[i])
+            return 0;
+    return 1;
+}
+
 static inline int st_same_study(const ft_study *a, const ft_study *b)
 {
+    if (!st_same_two_rail(a, b))
+        return 0;
     const ft_rail *r = &a->rail, *q = &b->rail;
     const ft_layout *l = &a->layout, *m = &b->layout;
     const ft_bands_request *x = &a->bands, *y = &b->bands;

@@ -1,6 +1,6 @@
 /* Bad input to the two-rail model gets the clear error of every other key (issue 14, last
  * check): FT_ERR_INVALID and one message "key.path: what is wrong (what was expected)" naming the
- * study key of docs/theory-two-rail.md ("Study keys (proposed)"), the exact text checked; the
+ * study key of docs/theory-two-rail.md ("Study keys"), the exact text checked; the
  * cell is left empty. Plans refuse bad defects, loads and responses the same way, *plan NULL. */
 #include "trt.h"
 

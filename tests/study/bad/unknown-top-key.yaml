@@ -1,4 +1,4 @@
-# expect: 19:1: output: unknown key (expected one of: title, rail, support, support_types, foundation, layout, defects, analyses, sweep, optimise, fit)
+# expect: 19:1: output: unknown key (expected one of: title, rail, track, support, support_types, foundation, layout, defects, analyses, sweep, optimise, fit)
 rail:
   beam: timoshenko
   E: 2.1e11

@@ -1,0 +1,29 @@
+# expect: 27:53: defects[0].stiffness_factor: a cracked sleeper has no stiffness_factor (its crack's joint says what is left of it)
+rail:
+  beam: timoshenko
+  E: 2.1e11
+  I: 3.055e-5
+  mass: 60.0
+  A: 7.69e-3
+  G: 8.1e10
+  kappa: 0.4
+track:
+  rails: 2
+  sleeper:
+    model: beam
+    length: 2.6
+    mass: 320
+    beam: timoshenko
+    E: 33e9
+    I: 1.4e-4
+    A: 0.04904
+    G: 13.75e9
+    kappa: 0.8333
+    ballast: {stiffness_per_m: 38.46e6, loss_factor: 1.0}
+support:
+  pad: {stiffness: 120e6, loss_factor: 0.25}
+layout: {kind: classic, spacing: 0.6}
+defects:
+  - {sleeper: 0, kind: fractured, stiffness_factor: 0.5, crack: {position: 0.3}}
+analyses:
+  receptance: {f_min: 10, f_max: 1000, points: 50}

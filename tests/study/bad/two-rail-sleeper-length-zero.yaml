@@ -1,0 +1,27 @@
+# expect: 14:13: track.sleeper.length: must be > 0 (got 0)
+rail:
+  beam: timoshenko
+  E: 2.1e11
+  I: 3.055e-5
+  mass: 60.0
+  A: 7.69e-3
+  G: 8.1e10
+  kappa: 0.4
+track:
+  rails: 2
+  sleeper:
+    model: beam
+    length: 0
+    mass: 320
+    beam: timoshenko
+    E: 33e9
+    I: 1.4e-4
+    A: 0.04904
+    G: 13.75e9
+    kappa: 0.8333
+    ballast: {stiffness_per_m: 38.46e6, loss_factor: 1.0}
+support:
+  pad: {stiffness: 120e6, loss_factor: 0.25}
+layout: {kind: classic, spacing: 0.6}
+analyses:
+  bands: {f_min: 10, f_max: 2000, f_step: 5}

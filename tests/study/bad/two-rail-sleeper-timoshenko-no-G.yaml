@@ -1,0 +1,26 @@
+# expect: 13:5: track.sleeper.G: missing required key (a timoshenko beam sleeper needs G, the shear modulus in Pa)
+rail:
+  beam: timoshenko
+  E: 2.1e11
+  I: 3.055e-5
+  mass: 60.0
+  A: 7.69e-3
+  G: 8.1e10
+  kappa: 0.4
+track:
+  rails: 2
+  sleeper:
+    model: beam
+    length: 2.6
+    mass: 320
+    beam: timoshenko
+    E: 33e9
+    I: 1.4e-4
+    A: 0.04904
+    kappa: 0.8333
+    ballast: {stiffness_per_m: 38.46e6, loss_factor: 1.0}
+support:
+  pad: {stiffness: 120e6, loss_factor: 0.25}
+layout: {kind: classic, spacing: 0.6}
+analyses:
+  bands: {f_min: 10, f_max: 2000, f_step: 5}
