@@ -8,6 +8,7 @@
 
 #include "floqtrack/floquet.h"
 #include "floqtrack/receptance.h"
+#include "response/response_internal.h"
 #include "util/util.h"
 
 #define SET_ERR(...) do { if (err && errlen) snprintf(err, errlen, __VA_ARGS__); } while (0)
@@ -98,61 +99,48 @@ void ft_receptance_result_free(ft_receptance_result *r)
     memset(r, 0, sizeof *r);
 }
 
-/* |alpha| of one point receptance at f (for the resonance search). */
-static int point_abs(ft_receptance_plan *plan, size_t n_load, size_t n_resp, size_t load,
-                     double f, double complex *work, double *out)
+/* One load's point receptance for the resonance search (response_internal.h): the grid of
+ * the result and the plan whose responses are the load points themselves. */
+typedef struct point_curve {
+    const ft_receptance_result *r;
+    ft_receptance_plan *plan;
+    size_t load;
+    double complex *work;
+    size_t *cap;
+    const char *label;
+    ft_receptance_result *out;
+} point_curve;
+
+static double curve_grid(size_t k, void *user)
 {
-    if (ft_receptance_eval(plan, 2.0 * M_PI * f, 0, work) != FT_OK)
+    const point_curve *p = user;
+    return cabs(p->r->alpha[(k * p->r->n_load + p->load) * p->r->n_resp]);
+}
+
+static int curve_eval(double f, void *user, double *abs)
+{
+    point_curve *p = user;
+    if (ft_receptance_eval(p->plan, 2.0 * M_PI * f, 0, p->work) != FT_OK)
         return -1;
-    (void)n_load;
-    *out = cabs(work[load * n_resp + load]); /* responses of this plan = the load points */
+    *abs = cabs(p->work[p->load * p->r->n_load + p->load]);
     return 0;
 }
 
-/* Golden-section refinement of an extremum of |alpha| bracketed by [a, b] (sign +1: maximum,
- * -1: minimum) to a relative 1e-10. */
-static int refine(ft_receptance_plan *plan, size_t n_load, size_t n_resp, size_t load, double a,
-                  double b, int sign, double complex *work, double *f_best, double *v_best)
+static int push_res(const char *name, double f, double v, void *user)
 {
-    const double g = 0.5 * (sqrt(5.0) - 1.0);
-    double c = b - g * (b - a), d = a + g * (b - a), fc, fd;
-    if (point_abs(plan, n_load, n_resp, load, c, work, &fc) || point_abs(plan, n_load, n_resp, load, d, work, &fd))
-        return -1;
-    for (int it = 0; it < 200 && (b - a) > 1e-10 * b; it++) {
-        if (sign * fc > sign * fd) {
-            b = d;
-            d = c;
-            fd = fc;
-            c = b - g * (b - a);
-            if (point_abs(plan, n_load, n_resp, load, c, work, &fc))
-                return -1;
-        } else {
-            a = c;
-            c = d;
-            fc = fd;
-            d = a + g * (b - a);
-            if (point_abs(plan, n_load, n_resp, load, d, work, &fd))
-                return -1;
-        }
-    }
-    *f_best = 0.5 * (a + b);
-    return point_abs(plan, n_load, n_resp, load, *f_best, work, v_best);
-}
-
-static int push_res(ft_receptance_result *r, size_t *cap, const char *name, double f, double v,
-                    const char *pos)
-{
-    if (r->n_resonances == *cap) {
-        const size_t nc = *cap ? 2 * *cap : 8;
+    point_curve *p = user;
+    ft_receptance_result *r = p->out;
+    if (r->n_resonances == *p->cap) {
+        const size_t nc = *p->cap ? 2 * *p->cap : 8;
         ft_resonance *n = realloc(r->resonances, nc * sizeof *n);
         if (!n)
             return -1;
         r->resonances = n;
-        *cap = nc;
+        *p->cap = nc;
     }
     ft_resonance *x = &r->resonances[r->n_resonances++];
     snprintf(x->name, sizeof x->name, "%s", name);
-    snprintf(x->position, sizeof x->position, "%s", pos);
+    snprintf(x->position, sizeof x->position, "%s", p->label);
     x->f_hz = f;
     x->abs_m_per_n = v;
     return 0;
@@ -171,43 +159,14 @@ static ft_status resonances(const ft_cell *cell, const ft_receptance_request *re
     const double fpp = ns ? ft_pinned_pinned_hz(&cell->rail, spans[ns - 1], 1) : 0.0;
     ft_status st = FT_OK;
     for (size_t l = 0; l < r->n_load && st == FT_OK; l++) {
-        const ft_position_kind kind = req->load_at[l].kind;
-        int n_peaks = 0;
-        for (size_t i = 1; i + 1 < r->n_freq; i++) {
-            const double a0 = cabs(r->alpha[((i - 1) * r->n_load + l) * r->n_resp]);
-            const double a1 = cabs(r->alpha[(i * r->n_load + l) * r->n_resp]);
-            const double a2 = cabs(r->alpha[((i + 1) * r->n_load + l) * r->n_resp]);
-            const int is_max = a1 > a0 && a1 >= a2, is_min = a1 < a0 && a1 <= a2;
-            if (!is_max && !is_min)
-                continue;
-            const int near_pp = fpp > 0.0 && fabs(r->f_hz[i] - fpp) < 0.15 * fpp;
-            const char *name = NULL;
-            if (is_max) {
-                if (near_pp && kind == FT_POS_MIDSPAN)
-                    name = "pinned-pinned-peak";
-                else if (kind == FT_POS_SUPPORT && n_peaks == 0)
-                    name = "full-track";
-                else if (kind == FT_POS_SUPPORT && n_peaks == 1)
-                    name = "rail-on-pad";
-                else
-                    name = "peak";
-                n_peaks++;
-            } else if (near_pp && kind == FT_POS_SUPPORT) {
-                name = "pinned-pinned-dip";
-            } else {
-                continue;
-            }
-            double f, v;
-            if (refine(plan, r->n_load, r->n_load, l, r->f_hz[i - 1], r->f_hz[i + 1],
-                       is_max ? 1 : -1, work, &f, &v) != 0) {
-                SET_ERR("receptance: %s", ft_receptance_errmsg(plan));
-                st = FT_ERR_NUMERIC;
-                break;
-            }
-            if (push_res(r, &cap, name, f, v, r->load_labels[l]) != 0) {
-                st = FT_ERR_NOMEM;
-                break;
-            }
+        point_curve p = {r, plan, l, work, &cap, r->load_labels[l], r};
+        const ft__point_curve pc = {r->n_freq, r->f_hz, curve_grid, curve_eval, &p};
+        const int rc = ft__point_resonances(&pc, req->load_at[l].kind, fpp, push_res, &p);
+        if (rc == -1) {
+            SET_ERR("receptance: %s", ft_receptance_errmsg(plan));
+            st = FT_ERR_NUMERIC;
+        } else if (rc != 0) {
+            st = FT_ERR_NOMEM;
         }
     }
     free(work);

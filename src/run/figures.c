@@ -14,7 +14,11 @@ static const ft_figure_entry catalogue[] = {
     {"track.pinned_pinned_hz", "Hz", "track",
      "first pinned-pinned frequency of the longest span (undamped rail, closed form)"},
     {"track.mass_per_m", "kg/m", "track",
-     "rail mass per metre plus the sleeper mass per metre of one rail (sleeper shares / period)"},
+     "rail mass per metre plus the sleeper mass per metre of one rail (sleeper shares / period; "
+     "two rails: half of every sleeper)"},
+    {"track.sleeper_mode<n>_hz", "Hz", "track",
+     "two rails: natural frequency n (1, 2, 3) of the cell's first sleeper alone on its bed "
+     "(free-free, without rails and pads, undamped; up to 5 kHz)"},
     {"bands.cut_on_hz", "Hz", "bands",
      "lower edge of the lowest passing band, where a stopping band lies below it in the range "
      "(undamped model)"},
@@ -28,6 +32,21 @@ static const ft_figure_entry catalogue[] = {
      "(the band at the pinned-pinned frequency) and inside the range"},
     {"bands.pp_stop_hi_hz", "Hz", "bands", "upper edge of that band"},
     {"bands.pp_stop_width_hz", "Hz", "bands", "width of that band"},
+    {"bands.out_of_phase_cut_on_hz", "Hz", "bands",
+     "two rails, a symmetric track: bands.cut_on_hz of the out-of-phase (antisymmetric) family "
+     "(the bands.* figures above are of the in-phase family)"},
+    {"bands.out_of_phase_stop1_lo_hz", "Hz", "bands",
+     "bands.stop1_lo_hz of the out-of-phase family"},
+    {"bands.out_of_phase_stop1_hi_hz", "Hz", "bands",
+     "bands.stop1_hi_hz of the out-of-phase family"},
+    {"bands.out_of_phase_stop1_width_hz", "Hz", "bands",
+     "bands.stop1_width_hz of the out-of-phase family"},
+    {"bands.out_of_phase_pp_stop_lo_hz", "Hz", "bands",
+     "bands.pp_stop_lo_hz of the out-of-phase family"},
+    {"bands.out_of_phase_pp_stop_hi_hz", "Hz", "bands",
+     "bands.pp_stop_hi_hz of the out-of-phase family"},
+    {"bands.out_of_phase_pp_stop_width_hz", "Hz", "bands",
+     "bands.pp_stop_width_hz of the out-of-phase family"},
     {"receptance.peak_m_per_n", "m/N", "receptance",
      "largest point-receptance magnitude over the load positions (grid and refined peaks)"},
     {"receptance.peak_f_hz", "Hz", "receptance", "frequency of that peak"},
@@ -45,12 +64,36 @@ static const ft_figure_entry catalogue[] = {
      "pinned-pinned dip: the point-receptance minimum above a support within 15 % of "
      "track.pinned_pinned_hz"},
     {"receptance.pp_dip_m_per_n", "m/N", "receptance", "its receptance magnitude"},
+    {"receptance.out_of_phase_full_track_hz", "Hz", "receptance",
+     "two rails: receptance.full_track_hz of the out-of-phase wheelset (the resonance figures "
+     "above are of the in-phase wheelset, point receptance on rail 0)"},
+    {"receptance.out_of_phase_full_track_m_per_n", "m/N", "receptance",
+     "the magnitude of that out-of-phase full-track"},
+    {"receptance.out_of_phase_rail_on_pad_hz", "Hz", "receptance",
+     "receptance.rail_on_pad_hz of the out-of-phase wheelset"},
+    {"receptance.out_of_phase_rail_on_pad_m_per_n", "m/N", "receptance",
+     "the magnitude of that out-of-phase rail-on-pad"},
+    {"receptance.out_of_phase_pp_peak_hz", "Hz", "receptance",
+     "receptance.pp_peak_hz of the out-of-phase wheelset"},
+    {"receptance.out_of_phase_pp_peak_m_per_n", "m/N", "receptance",
+     "the magnitude of that out-of-phase pinned-pinned peak"},
+    {"receptance.out_of_phase_pp_dip_hz", "Hz", "receptance",
+     "receptance.pp_dip_hz of the out-of-phase wheelset"},
+    {"receptance.out_of_phase_pp_dip_m_per_n", "m/N", "receptance",
+     "the magnitude of that out-of-phase pinned-pinned dip"},
+    {"receptance.sleeper_moment_peak_nm_per_n", "N m/N", "receptance",
+     "two rails: largest bending moment per unit load at the rail seats and the centre of the "
+     "sleepers of analyses.receptance.sleepers, over the loads and frequencies"},
+    {"receptance.sleeper_moment_peak_f_hz", "Hz", "receptance", "frequency of that moment"},
     {"receptance.defect_modes", "1", "receptance",
      "number of localised modes of the defects in the range (undamped)"},
     {"receptance.defect_mode1_hz", "Hz", "receptance", "frequency of the lowest of them"},
     {"tdr.band_<f>_db_per_m", "dB/m", "receptance",
      "EN 15461 track decay rate in the one-third octave band of nominal centre <f> Hz (31p5 for "
-     "31.5 Hz), for every band inside the receptance range"},
+     "31.5 Hz), for every band inside the receptance range (two rails: the in-phase wheelset, "
+     "along rail 0)"},
+    {"tdr.out_of_phase_band_<f>_db_per_m", "dB/m", "receptance",
+     "two rails: the same for the out-of-phase wheelset"},
     {"layout.pp_peak_hz", "Hz", "layout",
      "comparison metrics (fixed range 10 Hz - 5 kHz, 400 log-spaced frequencies): the mid-span "
      "point-receptance peak near track.pinned_pinned_hz"},
@@ -198,7 +241,7 @@ void ft__run_sort_figures(ft_run *run)
 
 /* The nominal centre of a one-third octave band (IEC 61260 preferred numbers) as it appears in
  * a figure name: 250, 1000, 31p5, 12p5. */
-static void band_label(double fc, char *buf, size_t len)
+void ft__band_label(double fc, char *buf, size_t len)
 {
     static const double mantissa[10] = {1.0, 1.25, 1.6, 2.0, 2.5, 3.15, 4.0, 5.0, 6.3, 8.0};
     const long k = lround(10.0 * log10(fc)); /* fc = 10^(k/10) Hz exactly, k may be negative */
@@ -245,39 +288,46 @@ ft_status ft__figures_track(ft_run *run, const ft_cell *cell)
 
 /* The figures of one stopping band: lo always, hi and width where the band closes inside the
  * range (it is not the last band). */
-static ft_status stop_band(ft_run *run, const ft_bands_result *b, size_t i, const char *lo,
+static ft_status stop_band(ft_run *run, const ft_band *b, size_t n, size_t i, const char *lo,
                            const char *hi, const char *width)
 {
-    ft_status st = ft__run_add_figure(run, lo, NULL, b->bands[i].f_lo_hz);
-    if (st == FT_OK && i + 1 < b->n_bands)
-        st = ft__run_add_figure(run, hi, NULL, b->bands[i].f_hi_hz);
-    if (st == FT_OK && i + 1 < b->n_bands)
-        st = ft__run_add_figure(run, width, NULL, b->bands[i].f_hi_hz - b->bands[i].f_lo_hz);
+    ft_status st = ft__run_add_figure(run, lo, NULL, b[i].f_lo_hz);
+    if (st == FT_OK && i + 1 < n)
+        st = ft__run_add_figure(run, hi, NULL, b[i].f_hi_hz);
+    if (st == FT_OK && i + 1 < n)
+        st = ft__run_add_figure(run, width, NULL, b[i].f_hi_hz - b[i].f_lo_hz);
+    return st;
+}
+
+ft_status ft__figures_band_family(ft_run *run, const ft_band *b, size_t n, double pp,
+                                  const char *const names[7])
+{
+    ft_status st = FT_OK;
+    for (size_t i = 1; i < n; i++)
+        if (b[i].kind == FT_BAND_PASS && b[i - 1].kind == FT_BAND_STOP) {
+            st = ft__run_add_figure(run, names[0], NULL, b[i].f_lo_hz);
+            break;
+        }
+    for (size_t i = 1; st == FT_OK && i < n; i++)
+        if (b[i].kind == FT_BAND_STOP && b[i - 1].kind == FT_BAND_PASS) {
+            st = stop_band(run, b, n, i, names[1], names[2], names[3]);
+            break;
+        }
+    for (size_t i = 0; st == FT_OK && isfinite(pp) && i + 1 < n; i++)
+        if (b[i].kind == FT_BAND_STOP && b[i].f_hi_hz > pp * (1.0 - 1e-9)) {
+            st = stop_band(run, b, n, i, names[4], names[5], names[6]);
+            break;
+        }
     return st;
 }
 
 ft_status ft__figures_bands(ft_run *run, const ft_cell *cell, const ft_bands_result *b)
 {
-    ft_status st = FT_OK;
-    for (size_t i = 1; i < b->n_bands; i++)
-        if (b->bands[i].kind == FT_BAND_PASS && b->bands[i - 1].kind == FT_BAND_STOP) {
-            st = ft__run_add_figure(run, "bands.cut_on_hz", NULL, b->bands[i].f_lo_hz);
-            break;
-        }
-    for (size_t i = 1; st == FT_OK && i < b->n_bands; i++)
-        if (b->bands[i].kind == FT_BAND_STOP && b->bands[i - 1].kind == FT_BAND_PASS) {
-            st = stop_band(run, b, i, "bands.stop1_lo_hz", "bands.stop1_hi_hz",
-                           "bands.stop1_width_hz");
-            break;
-        }
-    const double pp = pinned_pinned_hz(cell);
-    for (size_t i = 0; st == FT_OK && isfinite(pp) && i + 1 < b->n_bands; i++)
-        if (b->bands[i].kind == FT_BAND_STOP && b->bands[i].f_hi_hz > pp * (1.0 - 1e-9)) {
-            st = stop_band(run, b, i, "bands.pp_stop_lo_hz", "bands.pp_stop_hi_hz",
-                           "bands.pp_stop_width_hz");
-            break;
-        }
-    return st;
+    static const char *const names[7] = {
+        "bands.cut_on_hz",      "bands.stop1_lo_hz",   "bands.stop1_hi_hz",
+        "bands.stop1_width_hz", "bands.pp_stop_lo_hz", "bands.pp_stop_hi_hz",
+        "bands.pp_stop_width_hz"};
+    return ft__figures_band_family(run, b->bands, b->n_bands, pinned_pinned_hz(cell), names);
 }
 
 /* The first resonance called name: its frequency and magnitude. */
@@ -330,7 +380,7 @@ ft_status ft__figures_receptance(ft_run *run, const ft_receptance_result *r)
         st = ft__run_add_figure(run, "receptance.defect_mode1_hz", NULL, r->defect_modes_hz[0]);
     for (size_t k = 0; st == FT_OK && k < r->n_third; k++) {
         char label[32], name[64];
-        band_label(r->third_f_hz[k], label, sizeof label);
+        ft__band_label(r->third_f_hz[k], label, sizeof label);
         snprintf(name, sizeof name, "tdr.band_%s_db_per_m", label);
         st = ft__run_add_keyed_figure(run, "tdr.band_<f>_db_per_m", name, r->third_f_hz[k],
                                       r->third_db_per_m[k]);

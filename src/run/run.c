@@ -363,6 +363,31 @@ static ft_status run_metrics(ft_run *run, const ft_cell *cell)
     return ft__figures_layout(run, &run->metrics);
 }
 
+/* One rail: every analysis on the study's cell. */
+static ft_status run_one_rail(ft_run *run, const ft_study *study, const ft_run_options *o)
+{
+    char err[512] = "";
+    ft_cell cell;
+    ft_status st = ft_study_build_cell(study, &cell, err, sizeof err);
+    if (st != FT_OK)
+        return ft__fail(st == FT_ERR_NOMEM ? st : FT_ERR_INVALID, "%s", err);
+    st = ft__figures_track(run, &cell);
+    if (st == FT_OK && study->bands_enabled)
+        st = run_bands(run, &cell, study);
+    if (st == FT_OK && study->receptance_enabled)
+        st = run_receptance(run, &cell, study);
+    if (st == FT_OK && study->moving_enabled)
+        st = run_moving(run, &cell, study);
+    if (st == FT_OK && study->time_domain_enabled)
+        st = run_time_domain(run, &cell, study, o);
+    if (st == FT_OK && study->crosscheck_enabled)
+        st = run_crosscheck(run, &cell, study);
+    if (st == FT_OK && o->layout_metrics)
+        st = run_metrics(run, &cell);
+    ft_cell_free(&cell);
+    return st;
+}
+
 ft_status ft_run_case(ft_run **out, const ft_study *study, const ft_run_options *options)
 {
     if (!out)
@@ -380,27 +405,9 @@ ft_status ft_run_case(ft_run **out, const ft_study *study, const ft_run_options 
         free(run);
         return ft__fail(FT_ERR_NOMEM, "out of memory");
     }
-    char err[512] = "";
-    ft_cell cell;
-    ft_status st = ft_study_build_cell(study, &cell, err, sizeof err);
-    if (st != FT_OK) {
-        ft_run_destroy(run);
-        return ft__fail(st == FT_ERR_NOMEM ? st : FT_ERR_INVALID, "%s", err);
-    }
-    st = ft__figures_track(run, &cell);
-    if (st == FT_OK && study->bands_enabled)
-        st = run_bands(run, &cell, study);
-    if (st == FT_OK && study->receptance_enabled)
-        st = run_receptance(run, &cell, study);
-    if (st == FT_OK && study->moving_enabled)
-        st = run_moving(run, &cell, study);
-    if (st == FT_OK && study->time_domain_enabled)
-        st = run_time_domain(run, &cell, study, &o);
-    if (st == FT_OK && study->crosscheck_enabled)
-        st = run_crosscheck(run, &cell, study);
-    if (st == FT_OK && o.layout_metrics)
-        st = run_metrics(run, &cell);
-    ft_cell_free(&cell);
+    /* two rails: the bands and the receptance of the track cross-section (run_track.c; the
+     * layout metrics of a comparison are one-rail figures) */
+    ft_status st = study->rails == 2 ? ft__run_track(run, study) : run_one_rail(run, study, &o);
     if (st == FT_OK) {
         ft__run_sort_figures(run);
         json_object_object_add(run->json, "figures", ft__json_figures(run));

@@ -48,6 +48,18 @@ ft_status ft__figures_moving(ft_run *run, const ft_moving_analysis *moving);
 ft_status ft__figures_time_domain(ft_run *run, const ft_time_domain_analysis *td);
 ft_status ft__figures_crosscheck(ft_run *run, const ft_crosscheck_result *cross);
 
+/* The band figures of one family of waves (the one-rail track, or a family of two rails):
+ * names[] of the cut-on, the first stopping band (lo, hi, width) and the stopping band at the
+ * pinned-pinned frequency pp (lo, hi, width). */
+ft_status ft__figures_band_family(ft_run *run, const ft_band *bands, size_t n, double pp,
+                                  const char *const names[7]);
+/* A one-third octave band's centre as a figure name has it: 250, 1000, 31p5. */
+void ft__band_label(double fc, char *buf, size_t len);
+
+/* Two rails (run_track.c): the bands and the receptance of the two-rail cell, their tables,
+ * figures and run-record sections. */
+ft_status ft__run_track(ft_run *run, const ft_study *study);
+
 /* The run-record sections of each analysis (run_json.c). */
 struct json_object *ft__json_bands(const ft_bands_result *bands);
 struct json_object *ft__json_receptance(const ft_receptance_result *rec);

@@ -203,7 +203,12 @@ ft_status ft_run_summary_tables(const ft_study_set *set, ft_run *const *runs, si
         static const ft_column_type lt[] = {FT_COL_TEXT, FT_COL_TEXT};
         compare_lead lead = {.set = set};
         st = figure_table(runs, set->n_cases, 2, ln, lt, compare_values, &lead, &tables[0]);
-        if (st == FT_OK)
+        /* the layout metrics are one-rail figures: a comparison of two-rail variants has its
+         * figures only */
+        int two_rail = 0;
+        for (size_t c = 0; c < set->n_cases; c++)
+            two_rail |= set->cases[c].study.rails == 2;
+        if (st == FT_OK && !two_rail)
             st = metrics_tables(set, runs, &tables[1], &tables[2]);
         if (st != FT_OK) {
             ft_table_destroy(tables[0]);
@@ -212,7 +217,7 @@ ft_status ft_run_summary_tables(const ft_study_set *set, ft_run *const *runs, si
         names[0] = "comparison.csv";
         names[1] = "comparison_receptance.csv";
         names[2] = "comparison_decay.csv";
-        *n = 3;
+        *n = two_rail ? 1 : 3;
         return FT_OK;
     }
     const size_t ns = set->cases[0].n_swept;

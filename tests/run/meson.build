@@ -2,3 +2,8 @@
 test('runner', executable('test_runner', 'test_runner.c',
   dependencies : [floqtrack_dep], include_directories : test_common_inc),
   args : [meson.project_source_root() / 'studies'], suite : 'run', timeout : 120)
+# Two-rail studies end to end: the loader and the runner against the library called directly,
+# and the symmetric rigid track in phase against the one-rail half-sleeper study.
+test('run_two_rail', executable('test_run_two_rail', 'test_run_two_rail.c',
+  dependencies : [floqtrack_dep], include_directories : test_common_inc), suite : 'run',
+  timeout : 120)

@@ -1,0 +1,411 @@
+/* The study runner for two rails (run.h; docs/theory-two-rail.md): the bands and the receptance
+ * of a study with track: {rails: 2} on its two-rail cell (ft_track_bands_*,
+ * ft_track_receptance_analyse), their tables (the library's writers), headline figures
+ * (docs/figures.md, "Two rails") and run-record sections. */
+#include <complex.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "response/response_internal.h"
+#include "run/run_internal.h"
+#include "util/error.h"
+
+/* The highest sleeper mode reported as a figure, and how many. */
+#define SLEEPER_MODE_F_MAX 5000.0
+#define SLEEPER_MODE_FIGURES 3
+
+static ft_status add_named(ft_run *run, const char *const *names, ft_table **t, size_t n)
+{
+    ft_status st = FT_OK;
+    for (size_t i = 0; i < n; i++) {
+        if (st == FT_OK && t[i])
+            st = ft__run_add_table(run, names[i], t[i]);
+        else
+            ft_table_destroy(t[i]);
+    }
+    return st;
+}
+
+/* A failed plan or analysis: input trouble stays what it is, everything else is numerical. */
+static ft_status failed(ft_status st, const char *what, const char *msg)
+{
+    const ft_status kind = st == FT_ERR_INVALID || st == FT_ERR_NOMEM ? st : FT_ERR_NUMERIC;
+    return ft__fail(kind, "%s%s", what, msg);
+}
+
+/* ---- the track ------------------------------------------------------------------------------ */
+
+/* The first pinned-pinned frequency of the longest span of either rail. */
+static double pinned_pinned_hz(const ft_track_cell *cell)
+{
+    const size_t max = 4 * cell->n_sleepers + 1;
+    double *spans = malloc(max * sizeof *spans);
+    const size_t ns = spans ? ft_track_cell_span_lengths(cell, spans, max) : 0;
+    const double f = ns > 0 && ns <= max ? ft_pinned_pinned_hz(&cell->rail, spans[ns - 1], 1) : NAN;
+    free(spans);
+    return f;
+}
+
+static ft_status track_figures(ft_run *run, const ft_track_cell *cell)
+{
+    double sleepers = 0.0;
+    for (size_t i = 0; i < cell->n_sleepers; i++)
+        sleepers += cell->sleepers[i].body.mass;
+    /* per rail, as the one-rail model's: each rail carries half of every sleeper */
+    ft_status st = ft__run_add_figure(run, "track.period_m", NULL, cell->period);
+    if (st == FT_OK)
+        st = ft__run_add_figure(run, "track.pinned_pinned_hz", NULL, pinned_pinned_hz(cell));
+    if (st == FT_OK)
+        st = ft__run_add_figure(run, "track.mass_per_m", NULL,
+                                cell->rail.mass + 0.5 * sleepers / cell->period);
+    double f[SLEEPER_MODE_FIGURES];
+    size_t n = 0;
+    char err[256] = "";
+    const ft_status ms = ft_sleeper_modes(&cell->sleepers[0].body, SLEEPER_MODE_F_MAX, 0, f,
+                                          SLEEPER_MODE_FIGURES, &n, err, sizeof err);
+    if (st == FT_OK && ms != FT_OK)
+        st = failed(ms, "sleeper modes: ", err);
+    for (size_t k = 0; st == FT_OK && k < n && k < SLEEPER_MODE_FIGURES; k++) {
+        char name[64];
+        snprintf(name, sizeof name, "track.sleeper_mode%zu_hz", k + 1);
+        st = ft__run_add_keyed_figure(run, "track.sleeper_mode<n>_hz", name, (double)k, f[k]);
+    }
+    return st;
+}
+
+/* ---- bands ---------------------------------------------------------------------------------- */
+
+static const char *const in_phase_bands[7] = {
+    "bands.cut_on_hz",    "bands.stop1_lo_hz",    "bands.stop1_hi_hz",     "bands.stop1_width_hz",
+    "bands.pp_stop_lo_hz", "bands.pp_stop_hi_hz", "bands.pp_stop_width_hz"};
+static const char *const out_of_phase_bands[7] = {
+    "bands.out_of_phase_cut_on_hz",    "bands.out_of_phase_stop1_lo_hz",
+    "bands.out_of_phase_stop1_hi_hz",  "bands.out_of_phase_stop1_width_hz",
+    "bands.out_of_phase_pp_stop_lo_hz", "bands.out_of_phase_pp_stop_hi_hz",
+    "bands.out_of_phase_pp_stop_width_hz"};
+
+static struct json_object *bands_json(const ft_track_bands_result *r)
+{
+    static const char *const family[3] = {"all", "symmetric", "antisymmetric"};
+    struct json_object *o = json_object_new_object();
+    struct json_object *bands = json_object_new_array();
+    for (int s = 0; s < 3; s++)
+        for (size_t i = 0; i < r->n_bands[s]; i++) {
+            const ft_band *b = &r->bands[s][i];
+            struct json_object *e = json_object_new_object();
+            json_object_object_add(e, "family", json_object_new_string(family[s]));
+            json_object_object_add(e, "kind", json_object_new_string(b->kind == FT_BAND_PASS
+                                                                         ? "pass" : "stop"));
+            json_object_object_add(e, "f_lo_hz", ft__json_number(b->f_lo_hz));
+            json_object_object_add(e, "f_hi_hz", ft__json_number(b->f_hi_hz));
+            json_object_object_add(e, "n_propagating", json_object_new_int(b->n_propagating));
+            json_object_array_add(bands, e);
+        }
+    json_object_object_add(o, "period_m", ft__json_number(r->period_m));
+    json_object_object_add(o, "n_frequencies", json_object_new_int64((int64_t)r->n_freq));
+    json_object_object_add(o, "n_waves", json_object_new_int64((int64_t)r->n_waves));
+    json_object_object_add(o, "families", json_object_new_string(
+                                              r->split ? "symmetric and antisymmetric"
+                                                       : "mixed: the track does not split"));
+    json_object_object_add(o, "bands", bands);
+    json_object_object_add(o, "solve_s", ft__json_number(r->solve_seconds));
+    json_object_object_add(o, "edges_s", ft__json_number(r->edges_seconds));
+    return o;
+}
+
+static ft_status track_bands(ft_run *run, const ft_track_cell *cell, const ft_study *study)
+{
+    static const char *const names[4] = {"bands.csv", "band_edges.csv", "pinned_pinned.csv",
+                                         "sleeper_modes.csv"};
+    ft_track_bands_plan *plan = NULL;
+    ft_track_bands_result res;
+    char err[512] = "";
+    memset(&res, 0, sizeof res);
+    ft_status st = ft_track_bands_plan_create(&plan, cell, &study->bands, err, sizeof err);
+    if (st != FT_OK)
+        return failed(st, "bands: ", err);
+    st = ft_track_bands_execute(plan, &res);
+    if (st != FT_OK) {
+        st = failed(st, "bands: ", ft_track_bands_errmsg(plan));
+        ft_track_bands_plan_destroy(plan);
+        return st;
+    }
+    ft_track_bands_plan_destroy(plan);
+    ft_table *t[4];
+    st = ft_track_bands_tables(&res, &t[0], &t[1], &t[2], &t[3]);
+    if (st == FT_OK)
+        st = add_named(run, names, t, 4);
+    /* the in-phase family keeps the one-rail figures' names; a track that does not split has
+     * all its waves in them */
+    const double pp = pinned_pinned_hz(cell);
+    const int fam = res.split ? 1 : 0;
+    if (st == FT_OK)
+        st = ft__figures_band_family(run, res.bands[fam], res.n_bands[fam], pp, in_phase_bands);
+    if (st == FT_OK && res.split)
+        st = ft__figures_band_family(run, res.bands[2], res.n_bands[2], pp, out_of_phase_bands);
+    if (st == FT_OK)
+        json_object_object_add(run->json, "bands", bands_json(&res));
+    ft_track_bands_result_free(&res);
+    return st == FT_OK ? st : ft__fail_status(st);
+}
+
+/* ---- receptance: resonances of the point receptances ---------------------------------------- */
+
+/* The resonance figures of a family of loads: full-track, rail-on-pad, pinned-pinned peak and
+ * dip (frequency, magnitude). */
+typedef struct resonance_names {
+    const char *name[4][2];
+} resonance_names;
+
+static const char *const resonance_kinds[4] = {"full-track", "rail-on-pad",
+                                               "pinned-pinned-peak", "pinned-pinned-dip"};
+static const resonance_names in_phase_res = {{
+    {"receptance.full_track_hz", "receptance.full_track_m_per_n"},
+    {"receptance.rail_on_pad_hz", "receptance.rail_on_pad_m_per_n"},
+    {"receptance.pp_peak_hz", "receptance.pp_peak_m_per_n"},
+    {"receptance.pp_dip_hz", "receptance.pp_dip_m_per_n"}}};
+static const resonance_names out_of_phase_res = {{
+    {"receptance.out_of_phase_full_track_hz", "receptance.out_of_phase_full_track_m_per_n"},
+    {"receptance.out_of_phase_rail_on_pad_hz", "receptance.out_of_phase_rail_on_pad_m_per_n"},
+    {"receptance.out_of_phase_pp_peak_hz", "receptance.out_of_phase_pp_peak_m_per_n"},
+    {"receptance.out_of_phase_pp_dip_hz", "receptance.out_of_phase_pp_dip_m_per_n"}}};
+
+/* One load's point receptance (response on the loaded rail; rail 0 for a wheelset) and what
+ * its resonances give: the figures of its family (the first load of a family names them), the
+ * peak over every load, the run-record list. */
+typedef struct point_search {
+    const ft_track_receptance_result *r;
+    size_t load;
+    int rail;
+    ft_track_receptance_plan *plan;
+    const resonance_names *names; /* NULL: a load on one rail (its peaks only)              */
+    int *done;                    /* [4] the family's figures already given                 */
+    ft_run *run;
+    double peak, f_peak;
+    struct json_object *list;
+    const char *label;
+} point_search;
+
+static double grid_abs(size_t k, void *user)
+{
+    const point_search *p = user;
+    const ft_track_receptance_result *r = p->r;
+    return cabs(r->alpha[((k * r->n_load + p->load) * r->n_resp) * 2 + (size_t)p->rail]);
+}
+
+static int eval_abs(double f, void *user, double *abs)
+{
+    point_search *p = user;
+    double complex a;
+    if (ft_track_receptance_eval(p->plan, 2.0 * M_PI * f, 0, &a, NULL) != FT_OK)
+        return -1;
+    *abs = cabs(a);
+    return 0;
+}
+
+static int push_resonance(const char *name, double f, double v, void *user)
+{
+    point_search *p = user;
+    if (strcmp(name, "pinned-pinned-dip") != 0 && v > p->peak) {
+        p->peak = v;
+        p->f_peak = f;
+    }
+    struct json_object *e = json_object_new_object();
+    json_object_object_add(e, "load", json_object_new_string(p->label));
+    json_object_object_add(e, "name", json_object_new_string(name));
+    json_object_object_add(e, "f_hz", ft__json_number(f));
+    json_object_object_add(e, "abs_m_per_n", ft__json_number(v));
+    json_object_array_add(p->list, e);
+    for (int i = 0; p->names && i < 4; i++)
+        if (!strcmp(name, resonance_kinds[i]) && !p->done[i]) {
+            p->done[i] = 1;
+            if (ft__run_add_figure(p->run, p->names->name[i][0], NULL, f) != FT_OK
+                || ft__run_add_figure(p->run, p->names->name[i][1], NULL, v) != FT_OK)
+                return -1;
+        }
+    return 0;
+}
+
+/* The resonances of every load's point receptance, the peak over all of them. */
+static ft_status resonances(ft_run *run, const ft_track_cell *cell, const ft_study *study,
+                            const ft_track_receptance_request *rq,
+                            const ft_track_receptance_result *r, struct json_object *list)
+{
+    int done[2][4] = {{0}};
+    double peak = 0.0, f_peak = NAN;
+    const double fpp = pinned_pinned_hz(cell);
+    ft_status st = FT_OK;
+    for (size_t l = 0; st == FT_OK && l < r->n_load; l++) {
+        const ft_track_load_kind kind = rq->loads[l].kind;
+        const double x = cell->sleepers[0].x_seat[0] + rq->loads[l].x;
+        point_search p = {r, l, kind == FT_LOAD_RAIL1, NULL, NULL, NULL, run, peak, f_peak, list,
+                          ft_track_load_kind_name(kind)};
+        if (kind == FT_LOAD_IN_PHASE || kind == FT_LOAD_OUT_OF_PHASE) {
+            p.names = kind == FT_LOAD_IN_PHASE ? &in_phase_res : &out_of_phase_res;
+            p.done = done[kind == FT_LOAD_OUT_OF_PHASE];
+        }
+        for (size_t k = 0; k < r->n_freq; k++)
+            if (grid_abs(k, &p) > p.peak) {
+                p.peak = grid_abs(k, &p);
+                p.f_peak = r->f_hz[k];
+            }
+        char err[512] = "";
+        const ft_track_load load = {kind, x};
+        const ft_track_point pt = {p.rail, x};
+        st = ft_track_receptance_plan_create(&p.plan, cell, rq->defects, rq->n_defects, &load, 1,
+                                             &pt, 1, NULL, 0, rq->f_max, err, sizeof err);
+        if (st != FT_OK)
+            return failed(st, "", err);
+        const ft__point_curve pc = {r->n_freq, r->f_hz, grid_abs, eval_abs, &p};
+        const int rc = ft__point_resonances(&pc, study->receptance.track_loads[l].at.kind, fpp,
+                                            push_resonance, &p);
+        if (rc == -1)
+            st = failed(FT_ERR_NUMERIC, "", ft_track_receptance_errmsg(p.plan));
+        else if (rc != 0)
+            st = ft__fail_status(FT_ERR_NOMEM);
+        ft_track_receptance_plan_destroy(p.plan);
+        peak = p.peak;
+        f_peak = p.f_peak;
+    }
+    if (st == FT_OK && isfinite(f_peak)) {
+        st = ft__run_add_figure(run, "receptance.peak_m_per_n", NULL, peak);
+        if (st == FT_OK)
+            st = ft__run_add_figure(run, "receptance.peak_f_hz", NULL, f_peak);
+    }
+    return st;
+}
+
+/* ---- receptance: the other figures ---------------------------------------------------------- */
+
+/* The largest bending moment per unit load at the seats and the centre of the sleepers asked
+ * for, over the loads and frequencies. */
+static ft_status moment_figures(ft_run *run, const ft_track_receptance_result *r)
+{
+    static const int q[3] = {FT_SLEEPER_M_SEAT0, FT_SLEEPER_M_SEAT1, FT_SLEEPER_M_CENTRE};
+    double peak = 0.0, f_peak = NAN;
+    for (size_t k = 0; k < r->n_freq; k++)
+        for (size_t i = 0; i < r->n_load * r->n_sleepers; i++)
+            for (int j = 0; j < 3; j++) {
+                const double a = cabs(r->sleeper[((k * r->n_load * r->n_sleepers) + i)
+                                                 * FT_SLEEPER_N_RESPONSES + (size_t)q[j]]);
+                if (a > peak) {
+                    peak = a;
+                    f_peak = r->f_hz[k];
+                }
+            }
+    if (!isfinite(f_peak))
+        return FT_OK;
+    ft_status st = ft__run_add_figure(run, "receptance.sleeper_moment_peak_nm_per_n", NULL, peak);
+    return st == FT_OK ? ft__run_add_figure(run, "receptance.sleeper_moment_peak_f_hz", NULL,
+                                            f_peak)
+                       : st;
+}
+
+/* EN 15461 per one-third octave band: the in-phase wheelset (the one-rail figures' meaning)
+ * and the out-of-phase one. */
+static ft_status decay_figures(ft_run *run, const ft_track_receptance_result *r)
+{
+    ft_status st = FT_OK;
+    for (size_t k = 0; st == FT_OK && k < r->n_third; k++) {
+        char label[32], name[64];
+        ft__band_label(r->third_f_hz[k], label, sizeof label);
+        snprintf(name, sizeof name, "tdr.band_%s_db_per_m", label);
+        st = ft__run_add_keyed_figure(run, "tdr.band_<f>_db_per_m", name, r->third_f_hz[k],
+                                      r->third_db_per_m[3 * k + 1]);
+        snprintf(name, sizeof name, "tdr.out_of_phase_band_%s_db_per_m", label);
+        if (st == FT_OK)
+            st = ft__run_add_keyed_figure(run, "tdr.out_of_phase_band_<f>_db_per_m", name,
+                                          r->third_f_hz[k], r->third_db_per_m[3 * k + 2]);
+    }
+    return st;
+}
+
+static struct json_object *receptance_json(const ft_track_receptance_request *rq,
+                                           const ft_track_receptance_result *r,
+                                           struct json_object *resonances)
+{
+    struct json_object *o = json_object_new_object();
+    json_object_object_add(o, "n_frequencies", json_object_new_int64((int64_t)r->n_freq));
+    struct json_object *loads = json_object_new_array();
+    for (size_t i = 0; i < r->n_load; i++) {
+        struct json_object *e = json_object_new_object();
+        json_object_object_add(e, "kind",
+                               json_object_new_string(ft_track_load_kind_name(rq->loads[i].kind)));
+        json_object_object_add(e, "x_m", ft__json_number(rq->loads[i].x));
+        json_object_array_add(loads, e);
+    }
+    json_object_object_add(o, "loads", loads);
+    json_object_object_add(o, "load_x_from",
+                           json_object_new_string("the first rail seat of rail 0"));
+    struct json_object *resp = json_object_new_array();
+    for (size_t j = 0; j < r->n_resp; j++)
+        json_object_array_add(resp, ft__json_number(r->resp_offsets[j]));
+    json_object_object_add(o, "response_offsets_m", resp);
+    json_object_object_add(o, "resonances", resonances);
+    json_object_object_add(o, "third_octave_bands", json_object_new_int64((int64_t)r->n_third));
+    return o;
+}
+
+static ft_status track_receptance(ft_run *run, const ft_track_cell *cell, const ft_study *study)
+{
+    static const char *const names[4] = {"receptance.csv", "decay_rate.csv",
+                                         "tdr_third_octave.csv", "sleeper_response.csv"};
+    const ft_study_receptance *sr = &study->receptance;
+    ft_track_load loads[FT_STUDY_MAX_LOADS];
+    for (size_t i = 0; i < sr->n_track_loads; i++)
+        loads[i] = (ft_track_load){sr->track_loads[i].kind,
+                                   ft_track_position_offset(cell, &sr->track_loads[i].at)};
+    const ft_track_receptance_request rq = {
+        .f_min = sr->f_min, .f_max = sr->f_max, .points = sr->points,
+        .log_spacing = sr->log_spacing, .n_load = sr->n_track_loads, .loads = loads,
+        .n_resp = sr->n_resp, .response_offsets = sr->response_at,
+        .n_sleepers = sr->n_sleepers, .sleepers = sr->sleepers,
+        .tdr_load_offset = sr->tdr_load_at.kind == FT_POS_MIDSPAN   ? -1.0
+                           : sr->tdr_load_at.kind == FT_POS_SUPPORT ? 0.0
+                                                                    : sr->tdr_load_at.offset,
+        .n_defects = study->n_defects, .defects = study->track_defects};
+    char err[512] = "";
+    ft_track_receptance_result res;
+    ft_status st = ft_track_receptance_analyse(cell, &rq, &res, err, sizeof err);
+    if (st != FT_OK)
+        return failed(st, "", err);
+    ft_table *t[4];
+    st = ft_track_receptance_tables(&res, &rq, &t[0], &t[1], &t[2], &t[3]);
+    if (st == FT_OK && res.n_sleepers == 0) {
+        ft_table_destroy(t[3]); /* no sleeper asked for: no table */
+        t[3] = NULL;
+    }
+    if (st == FT_OK)
+        st = add_named(run, names, t, 4);
+    struct json_object *list = json_object_new_array();
+    if (st == FT_OK)
+        st = resonances(run, cell, study, &rq, &res, list);
+    if (st == FT_OK)
+        st = moment_figures(run, &res);
+    if (st == FT_OK)
+        st = decay_figures(run, &res);
+    if (st == FT_OK)
+        json_object_object_add(run->json, "receptance", receptance_json(&rq, &res, list));
+    else
+        json_object_put(list);
+    ft_track_receptance_result_free(&res);
+    return st == FT_OK ? st : ft__fail_status(st);
+}
+
+ft_status ft__run_track(ft_run *run, const ft_study *study)
+{
+    ft_track_cell cell;
+    char err[512] = "";
+    ft_status st = ft_study_build_track_cell(study, &cell, err, sizeof err);
+    if (st != FT_OK)
+        return ft__fail(st == FT_ERR_NOMEM ? st : FT_ERR_INVALID, "%s", err);
+    st = track_figures(run, &cell);
+    if (st == FT_OK && study->bands_enabled)
+        st = track_bands(run, &cell, study);
+    if (st == FT_OK && study->receptance_enabled)
+        st = track_receptance(run, &cell, study);
+    ft_track_cell_free(&cell);
+    return st;
+}
