@@ -7,21 +7,33 @@
 #include "cli/cli.h"
 #include "output/output.h"
 
-/* The gnuplot script drawn from each table (plots/<script>, images <base>.png and .svg). */
+/* The gnuplot script drawn from each table (plots/<script>, images <base>.png and .svg): the
+ * first entry of a table whose column is NULL or one the table has (the two-rail tables of
+ * the same names have their own columns and scripts). */
 static const struct {
-    const char *table, *script, *base;
+    const char *table, *column, *script, *base;
 } plots[] = {
-    {"bands.csv", "dispersion.gp", "dispersion"},
-    {"receptance.csv", "receptance.gp", "receptance"},
-    {"decay_rate.csv", "decay_rate.gp", "decay_rate"},
-    {"regions.csv", "regions.gp", "regions"},
-    {"moving_response.csv", "moving_response.gp", "moving_response"},
-    {"contact_vs_speed.csv", "contact_vs_speed.gp", "contact_vs_speed"},
-    {"crosscheck.csv", "crosscheck.gp", "crosscheck"},
-    {"periodic_response.csv", "periodic_response.gp", "periodic_response"},
-    {"periodic_oscillating.csv", "periodic_oscillating.gp", "periodic_oscillating"},
-    {"moving_profile.csv", "moving_profile.gp", "moving_profile"},
+    {"bands.csv", "family", "dispersion_two_rail.gp", "dispersion"},
+    {"bands.csv", NULL, "dispersion.gp", "dispersion"},
+    {"receptance.csv", "response_rail", "receptance_two_rail.gp", "receptance"},
+    {"receptance.csv", NULL, "receptance.gp", "receptance"},
+    {"decay_rate.csv", "in_phase_db_per_m", "decay_rate_two_rail.gp", "decay_rate"},
+    {"decay_rate.csv", NULL, "decay_rate.gp", "decay_rate"},
+    {"sleeper_response.csv", NULL, "sleeper_response.gp", "sleeper_response"},
+    {"regions.csv", NULL, "regions.gp", "regions"},
+    {"moving_response.csv", NULL, "moving_response.gp", "moving_response"},
+    {"contact_vs_speed.csv", NULL, "contact_vs_speed.gp", "contact_vs_speed"},
+    {"crosscheck.csv", NULL, "crosscheck.gp", "crosscheck"},
+    {"periodic_response.csv", NULL, "periodic_response.gp", "periodic_response"},
+    {"periodic_oscillating.csv", NULL, "periodic_oscillating.gp", "periodic_oscillating"},
+    {"moving_profile.csv", NULL, "moving_profile.gp", "moving_profile"},
 };
+
+/* 1 when a plot entry fits the table: it names no column, or one the table has. */
+static int fits(const ft_table *t, const char *column)
+{
+    return !column || ft_table_find_column(t, column, NULL) == FT_OK;
+}
 
 /* 1 once gnuplot was found missing: said once, then no more plots are tried. */
 static int no_gnuplot;
@@ -40,9 +52,15 @@ static void render(const char *script, const char *dir, const char *title, const
 
 void cli_render_case(const char *dir, const char *title, const ft_run *run)
 {
-    for (size_t i = 0; i < sizeof plots / sizeof plots[0]; i++)
-        if (ft_run_find_table(run, plots[i].table))
+    const size_t n = sizeof plots / sizeof plots[0];
+    for (size_t i = 0; i < n; i++) {
+        const ft_table *t = ft_run_find_table(run, plots[i].table);
+        int drawn = 0; /* by an earlier entry of the same table */
+        for (size_t j = 0; j < i; j++)
+            drawn |= !strcmp(plots[j].table, plots[i].table) && fits(t, plots[j].column);
+        if (t && !drawn && fits(t, plots[i].column))
             render(plots[i].script, dir, title, plots[i].base);
+    }
     /* time histories: the script reads the table its title names */
     for (size_t i = 0; i < ft_run_table_count(run); i++) {
         const char *name;
@@ -89,7 +107,11 @@ void cli_render_summary(const char *dir, const ft_study_set *set)
         has_band = set->cases[c].study.bands_enabled;
     if (set->is_sweep && has_band)
         render("cases.gp", dir, title, "cases");
-    if (set->is_compare) {
+    /* a comparison of two-rail variants has no layout metrics, so no overlays */
+    int two_rail = 0;
+    for (size_t c = 0; c < set->n_cases; c++)
+        two_rail |= set->cases[c].study.rails == 2;
+    if (set->is_compare && !two_rail) {
         render("comparison_receptance.gp", dir, title, "comparison_receptance");
         render("comparison_decay.gp", dir, title, "comparison_decay");
     }
@@ -125,9 +147,15 @@ void cli_print_case(const char *dir, const ft_study *study, const cli_case *c)
         print_search(c);
     const ft_run *run = c->optimum_run ? c->optimum_run : c->run;
     const ft_table *edges = ft_run_find_table(run, "band_edges.csv");
+    size_t kind = 1, family = 0; /* two rails: a family column first */
+    const int two_rail = ft_table_find_column(edges, "family", &family) == FT_OK;
+    if (two_rail)
+        kind = 2;
     for (size_t i = 0; i < ft_table_rows(edges); i++)
-        printf("  %s band %9.3f - %9.3f Hz\n", ft_table_get_text(edges, i, 1),
-               ft_table_get_double(edges, i, 2), ft_table_get_double(edges, i, 3));
+        printf("  %s%s%s band %9.3f - %9.3f Hz\n",
+               two_rail ? ft_table_get_text(edges, i, family) : "", two_rail ? ": " : "",
+               ft_table_get_text(edges, i, kind), ft_table_get_double(edges, i, kind + 1),
+               ft_table_get_double(edges, i, kind + 2));
     for (size_t i = 0; i < ft_run_figure_count(run); i++) {
         const ft_figure *f = ft_run_figure(run, i);
         /* the one-third octave decay rates are many: they are in tdr_third_octave.csv */
