@@ -107,13 +107,19 @@ void cli_render_summary(const char *dir, const ft_study_set *set)
         has_band = set->cases[c].study.bands_enabled;
     if (set->is_sweep && has_band)
         render("cases.gp", dir, title, "cases");
-    /* a comparison of two-rail variants has no layout metrics, so no overlays */
-    int two_rail = 0;
-    for (size_t c = 0; c < set->n_cases; c++)
+    /* two-rail variants are compared by their own receptances (no layout metrics) */
+    int two_rail = 0, all_two_rail = 1, receptance = 1;
+    for (size_t c = 0; c < set->n_cases; c++) {
         two_rail |= set->cases[c].study.rails == 2;
+        all_two_rail &= set->cases[c].study.rails == 2;
+        receptance &= set->cases[c].study.receptance_enabled;
+    }
     if (set->is_compare && !two_rail) {
         render("comparison_receptance.gp", dir, title, "comparison_receptance");
         render("comparison_decay.gp", dir, title, "comparison_decay");
+    } else if (set->is_compare && all_two_rail && receptance) {
+        render("comparison_receptance_two_rail.gp", dir, title, "comparison_receptance");
+        render("comparison_decay_two_rail.gp", dir, title, "comparison_decay");
     }
 }
 

@@ -3,11 +3,13 @@
 
 #include "response/response_internal.h"
 
-/* Golden-section refinement of an extremum of |alpha| bracketed by [a, b] (sign +1: maximum,
- * -1: minimum) to a relative 1e-10. */
-static int refine(const ft__point_curve *pc, double a, double b, int sign, double *f_best,
-                  double *v_best)
+/* Golden-section refinement of an extremum of |alpha| bracketed by the grid points [a, b]
+ * around the grid's best point f0 (sign +1: maximum, -1: minimum) to a relative 1e-10. (The
+ * golden section does not use f0; a search that starts from the best point can.) */
+static int refine(const ft__point_curve *pc, double a, double f0, double b, int sign,
+                  double *f_best, double *v_best)
 {
+    (void)f0;
     const double g = 0.5 * (sqrt(5.0) - 1.0);
     double c = b - g * (b - a), d = a + g * (b - a), fc, fd;
     if (pc->eval(c, pc->user, &fc) || pc->eval(d, pc->user, &fd))
@@ -62,7 +64,8 @@ int ft__point_resonances(const ft__point_curve *pc, ft_position_kind kind, doubl
             continue;
         }
         double f, v;
-        if (refine(pc, pc->f_hz[i - 1], pc->f_hz[i + 1], is_max ? 1 : -1, &f, &v) != 0)
+        if (refine(pc, pc->f_hz[i - 1], pc->f_hz[i], pc->f_hz[i + 1], is_max ? 1 : -1, &f,
+                   &v) != 0)
             return -1;
         if (push(name, f, v, user) != 0)
             return -2;

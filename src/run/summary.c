@@ -190,6 +190,66 @@ static ft_status metrics_tables(const ft_study_set *set, ft_run *const *runs, ft
     return FT_OK;
 }
 
+/* Two rails: the variants' own curves (their layout metrics would be one-rail figures):
+ * comparison_receptance.csv (variant,f_hz,load,load_x_m,response_rail,abs_m_per_n: each load's
+ * point receptance on the loaded rail, both rails for a wheelset, which a defect near one
+ * rail tells apart) and comparison_decay.csv
+ * (variant,f_hz,rail0_db_per_m,in_phase_db_per_m,out_of_phase_db_per_m: one-third octave
+ * bands), from each variant's receptance.csv and tdr_third_octave.csv. */
+static ft_status track_curves(const ft_study_set *set, ft_run *const *runs, ft_table **tr,
+                              ft_table **td)
+{
+    static const char *const rn[] = {"variant", "f_hz", "load", "load_x_m", "response_rail",
+                                     "abs_m_per_n"};
+    static const ft_column_type rt[] = {FT_COL_TEXT, FT_COL_DOUBLE, FT_COL_TEXT, FT_COL_DOUBLE,
+                                        FT_COL_INT, FT_COL_DOUBLE};
+    static const char *const dn[] = {"variant", "f_hz", "rail0_db_per_m", "in_phase_db_per_m",
+                                     "out_of_phase_db_per_m"};
+    static const ft_column_type dt[] = {FT_COL_TEXT, FT_COL_DOUBLE, FT_COL_DOUBLE,
+                                        FT_COL_DOUBLE, FT_COL_DOUBLE};
+    ft_table *t[2];
+    const ft_table_columns spec[2] = {{6, rn, rt}, {5, dn, dt}};
+    ft_status st = ft__tables_create(t, spec, 2);
+    for (size_t c = 0; st == FT_OK && c < set->n_cases; c++) {
+        const char *name = set->cases[c].name;
+        const ft_table *r = ft_run_find_table(runs[c], "receptance.csv");
+        size_t col[6] = {0};
+        static const char *const rc[6] = {"f_hz", "load", "load_x_m", "response_rail",
+                                          "response_offset_m", "abs_m_per_n"};
+        for (int k = 0; k < 6; k++)
+            ft_table_find_column(r, rc[k], &col[k]);
+        for (size_t i = 0; st == FT_OK && i < ft_table_rows(r); i++) {
+            const char *load = ft_table_get_text(r, i, col[1]);
+            const long rail = ft_table_get_int(r, i, col[3]);
+            const int other = (!strcmp(load, ft_track_load_kind_name(FT_LOAD_RAIL0)) && rail != 0)
+                              || (!strcmp(load, ft_track_load_kind_name(FT_LOAD_RAIL1))
+                                  && rail != 1);
+            if (ft_table_get_double(r, i, col[4]) != 0.0 || other)
+                continue;
+            const double dv[] = {0, ft_table_get_double(r, i, col[0]), 0,
+                                 ft_table_get_double(r, i, col[2]), 0,
+                                 ft_table_get_double(r, i, col[5])};
+            const long iv[] = {0, 0, 0, 0, rail, 0};
+            const char *const sv[] = {name, NULL, load, NULL, NULL, NULL};
+            st = ft_table_add_row(t[0], dv, iv, sv);
+        }
+        const ft_table *d = ft_run_find_table(runs[c], "tdr_third_octave.csv");
+        for (size_t i = 0; st == FT_OK && i < ft_table_rows(d); i++) {
+            const double dv[] = {0, ft_table_get_double(d, i, 0), ft_table_get_double(d, i, 1),
+                                 ft_table_get_double(d, i, 2), ft_table_get_double(d, i, 3)};
+            const char *const sv[] = {name, NULL, NULL, NULL, NULL};
+            st = ft_table_add_row(t[1], dv, NULL, sv);
+        }
+    }
+    if (st != FT_OK) {
+        ft__tables_destroy(t, 2);
+        return ft__fail_status(st);
+    }
+    *tr = t[0];
+    *td = t[1];
+    return FT_OK;
+}
+
 ft_status ft_run_summary_tables(const ft_study_set *set, ft_run *const *runs, size_t *n,
                                 const char **names, ft_table **tables)
 {
@@ -203,13 +263,18 @@ ft_status ft_run_summary_tables(const ft_study_set *set, ft_run *const *runs, si
         static const ft_column_type lt[] = {FT_COL_TEXT, FT_COL_TEXT};
         compare_lead lead = {.set = set};
         st = figure_table(runs, set->n_cases, 2, ln, lt, compare_values, &lead, &tables[0]);
-        /* the layout metrics are one-rail figures: a comparison of two-rail variants has its
-         * figures only */
-        int two_rail = 0;
-        for (size_t c = 0; c < set->n_cases; c++)
+        /* the layout metrics are one-rail figures: two-rail variants are compared by their own
+         * receptances, where every variant is two-rail and has them */
+        int two_rail = 0, receptance = 1;
+        for (size_t c = 0; c < set->n_cases; c++) {
             two_rail |= set->cases[c].study.rails == 2;
+            receptance &= set->cases[c].study.rails == 2
+                          && ft_run_find_table(runs[c], "receptance.csv") != NULL;
+        }
         if (st == FT_OK && !two_rail)
             st = metrics_tables(set, runs, &tables[1], &tables[2]);
+        else if (st == FT_OK && receptance)
+            st = track_curves(set, runs, &tables[1], &tables[2]);
         if (st != FT_OK) {
             ft_table_destroy(tables[0]);
             return ft__fail_status(st);
@@ -217,7 +282,7 @@ ft_status ft_run_summary_tables(const ft_study_set *set, ft_run *const *runs, si
         names[0] = "comparison.csv";
         names[1] = "comparison_receptance.csv";
         names[2] = "comparison_decay.csv";
-        *n = two_rail ? 1 : 3;
+        *n = !two_rail || receptance ? 3 : 1;
         return FT_OK;
     }
     const size_t ns = set->cases[0].n_swept;

@@ -162,6 +162,25 @@ typedef ft_status (*ft__section_fn)(ft__vctx *c, const ft__ynode *n, void *arg);
 ft_status ft__section(ft__vctx *c, const ft__ynode *map, const char *key, ft__section_fn fn,
                       void *arg, int *present);
 
+/* The numbers keys[0 .. n) (FT__K_OTHER entries with offset, rule and doc) of a section whose
+ * other keys say which are required (needed[i]: a beam theory's A, G, kappa), the hint of a
+ * missing one " (a <who> needs <key>, <doc>)". */
+ft_status ft__read_needed(ft__vctx *c, const ft__ynode *map, const ft__key *keys, size_t n,
+                          const int *needed, const char *who, void *base);
+
+/* A mapping of names to items (support_types, track.sleeper_types): an array of items of
+ * `size` bytes, each its name (char[FT__NAME_CAP], 1 to 63 characters) first and the value read
+ * by parse at value_offset. *items is calloc'ed (owned by the caller also on failure), *count
+ * counts the items read. */
+#define FT__NAME_CAP 64
+typedef struct ft__named {
+    const char *what;           /* "support", "sleeper": in messages                        */
+    size_t size, value_offset;
+    ft__section_fn parse;
+} ft__named;
+ft_status ft__parse_named(ft__vctx *c, const ft__ynode *n, const ft__named *spec, void **items,
+                          size_t *count);
+
 /* ---- the sections ---- */
 ft_status ft__parse_rail(ft__vctx *c, const ft__ynode *n, void *rail);
 ft_status ft__parse_support(ft__vctx *c, const ft__ynode *n, void *support);

@@ -414,6 +414,50 @@ ft_status ft__read_number_list(ft__vctx *c, const ft__ynode *map, const char *ke
     return st;
 }
 
+ft_status ft__read_needed(ft__vctx *c, const ft__ynode *map, const ft__key *keys, size_t n,
+                          const int *needed, const char *who, void *base)
+{
+    ft_status st = FT_OK;
+    for (size_t i = 0; st == FT_OK && i < n; i++) {
+        char hint[160];
+        snprintf(hint, sizeof hint, " (a %s needs %s, %s)", who, keys[i].name, keys[i].doc);
+        st = ft__num_key(c, map, keys[i].name, needed[i], keys[i].rule,
+                         (double *)((char *)base + keys[i].offset), NULL, hint);
+    }
+    return st;
+}
+
+ft_status ft__parse_named(ft__vctx *c, const ft__ynode *n, const ft__named *spec, void **items,
+                          size_t *count)
+{
+    char what[64];
+    ft_status st;
+    snprintf(what, sizeof what, " of names to %ss", spec->what);
+    if ((st = ft__want_map(c, n, what)) != FT_OK || n->n == 0)
+        return st;
+    char *a = calloc(n->n, spec->size);
+    if (!a)
+        return FT_ERR_NOMEM;
+    *items = a;
+    for (size_t i = 0; i < n->n; i++) {
+        const ft__ynode *k = n->keys[i];
+        char *item = a + i * spec->size; /* its name first: char[FT__NAME_CAP] */
+        size_t mark = ft__push_key(c, k->text);
+        if (k->len == 0 || k->len >= FT__NAME_CAP || memchr(k->text, '\0', k->len))
+            st = ft__node_fail(c, k, "a %s type name has 1 to %d characters (got %zu)", spec->what,
+                               FT__NAME_CAP - 1, k->len);
+        else {
+            memcpy(item, k->text, k->len + 1);
+            st = spec->parse(c, n->items[i], item + spec->value_offset);
+        }
+        ft__pop(c, mark);
+        if (st != FT_OK)
+            return st;
+        (*count)++;
+    }
+    return FT_OK;
+}
+
 ft_status ft__section(ft__vctx *c, const ft__ynode *map, const char *key, ft__section_fn fn,
                       void *arg, int *present)
 {

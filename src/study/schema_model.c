@@ -33,7 +33,7 @@ static const ft__key rail_keys[] = {
 ft_status ft__parse_rail(ft__vctx *c, const ft__ynode *n, void *arg)
 {
     ft_rail *r = arg;
-    char hint[128];
+    char who[64];
     int beam = 0;
     ft_status st;
 
@@ -50,14 +50,9 @@ ft_status ft__parse_rail(ft__vctx *c, const ft__ynode *n, void *arg)
     /* A for Rayleigh and Timoshenko, G and kappa for Timoshenko (model.h) */
     const int needed[3] = {r->beam != FT_BEAM_EULER_BERNOULLI, r->beam == FT_BEAM_TIMOSHENKO,
                            r->beam == FT_BEAM_TIMOSHENKO};
-    for (int i = 0; i < 3; i++) {
-        const ft__key *k = &rail_keys[4 + i];
-        snprintf(hint, sizeof hint, " (a %s beam needs %s, %s)", ft_beam_theory_name(r->beam),
-                 k->name, k->doc);
-        if ((st = ft__num_key(c, n, k->name, needed[i], k->rule, (double *)((char *)r + k->offset),
-                              NULL, hint)) != FT_OK)
-            return st;
-    }
+    snprintf(who, sizeof who, "%s beam", ft_beam_theory_name(r->beam));
+    if ((st = ft__read_needed(c, n, rail_keys + 4, 3, needed, who, r)) != FT_OK)
+        return st;
     return ft__read_keys(c, n, rail_keys + 7, 1, r);
 }
 
@@ -184,31 +179,15 @@ ft_status ft__parse_support(ft__vctx *c, const ft__ynode *n, void *arg)
 ft_status ft__parse_support_types(ft__vctx *c, const ft__ynode *n, void *arg)
 {
     ft_study *s = arg;
-    ft_status st;
-    if ((st = ft__want_map(c, n, " of names to supports")) != FT_OK)
-        return st;
-    if (n->n == 0)
-        return FT_OK;
-    s->support_types = calloc(n->n, sizeof *s->support_types);
-    if (!s->support_types)
-        return FT_ERR_NOMEM;
-    for (size_t i = 0; i < n->n; i++) {
-        const ft__ynode *k = n->keys[i];
-        ft_named_support *ns = &s->support_types[i];
-        size_t mark = ft__push_key(c, k->text);
-        if (k->len == 0 || k->len >= sizeof ns->name || memchr(k->text, '\0', k->len))
-            st = ft__node_fail(c, k, "a support type name has 1 to %zu characters (got %zu)",
-                               sizeof ns->name - 1, k->len);
-        else {
-            memcpy(ns->name, k->text, k->len + 1);
-            st = ft__parse_support(c, n->items[i], &ns->support);
-        }
-        ft__pop(c, mark);
-        if (st != FT_OK)
-            return st;
-        s->n_support_types++;
-    }
-    return FT_OK;
+    _Static_assert(offsetof(ft_named_support, name) == 0
+                       && sizeof(((ft_named_support *)0)->name) == FT__NAME_CAP,
+                   "a named support starts with its name");
+    static const ft__named spec = {"support", sizeof(ft_named_support),
+                                   offsetof(ft_named_support, support), ft__parse_support};
+    void *items = NULL;
+    const ft_status st = ft__parse_named(c, n, &spec, &items, &s->n_support_types);
+    s->support_types = items;
+    return st;
 }
 
 /* ---- layout -------------------------------------------------------------------------------- */

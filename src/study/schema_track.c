@@ -281,16 +281,10 @@ static ft_status parse_sleeper(ft__vctx *c, const ft__ynode *n, void *sleeper)
     const int needed[5] = {is_beam, is_beam, is_beam && s->beam != FT_BEAM_EULER_BERNOULLI,
                            is_beam && s->beam == FT_BEAM_TIMOSHENKO,
                            is_beam && s->beam == FT_BEAM_TIMOSHENKO};
-    for (int i = 0; i < 5; i++) {
-        const ft__key *k = &sleeper_keys[S_SECTION + i];
-        char hint[128];
-        snprintf(hint, sizeof hint, " (a %s beam sleeper needs %s, %s)",
-                 ft_beam_theory_name(s->beam), k->name, k->doc);
-        if ((st = ft__num_key(c, n, k->name, needed[i], k->rule, (double *)((char *)s + k->offset),
-                              NULL, hint)) != FT_OK)
-            return st;
-    }
-    if ((st = ft__read_keys(c, n, sleeper_keys + S_LOSS, 1, s)) != FT_OK)
+    char who[64];
+    snprintf(who, sizeof who, "%s beam sleeper", ft_beam_theory_name(s->beam));
+    if ((st = ft__read_needed(c, n, sleeper_keys + S_SECTION, 5, needed, who, s)) != FT_OK
+        || (st = ft__read_keys(c, n, sleeper_keys + S_LOSS, 1, s)) != FT_OK)
         return st;
     if (!ft__ymap_get(n, "ballast"))
         return ft__key_fail(c, n, "ballast", "missing required key (the bed under the sleeper: "
@@ -304,29 +298,15 @@ static ft_status parse_sleeper(ft__vctx *c, const ft__ynode *n, void *sleeper)
 static ft_status parse_sleeper_types(ft__vctx *c, const ft__ynode *n, void *study)
 {
     ft_study *s = study;
-    ft_status st;
-    if ((st = ft__want_map(c, n, " of names to sleepers")) != FT_OK || n->n == 0)
-        return st;
-    s->sleeper_types = calloc(n->n, sizeof *s->sleeper_types);
-    if (!s->sleeper_types)
-        return FT_ERR_NOMEM;
-    for (size_t i = 0; i < n->n; i++) {
-        const ft__ynode *k = n->keys[i];
-        ft_named_sleeper *ns = &s->sleeper_types[i];
-        size_t mark = ft__push_key(c, k->text);
-        if (k->len == 0 || k->len >= sizeof ns->name || memchr(k->text, '\0', k->len))
-            st = ft__node_fail(c, k, "a sleeper type name has 1 to %zu characters (got %zu)",
-                               sizeof ns->name - 1, k->len);
-        else {
-            memcpy(ns->name, k->text, k->len + 1);
-            st = parse_sleeper(c, n->items[i], &ns->sleeper);
-        }
-        ft__pop(c, mark);
-        if (st != FT_OK)
-            return st;
-        s->n_sleeper_types++;
-    }
-    return FT_OK;
+    _Static_assert(offsetof(ft_named_sleeper, name) == 0
+                       && sizeof(((ft_named_sleeper *)0)->name) == FT__NAME_CAP,
+                   "a named sleeper starts with its name");
+    static const ft__named spec = {"sleeper", sizeof(ft_named_sleeper),
+                                   offsetof(ft_named_sleeper, sleeper), parse_sleeper};
+    void *items = NULL;
+    const ft_status st = ft__parse_named(c, n, &spec, &items, &s->n_sleeper_types);
+    s->sleeper_types = items;
+    return st;
 }
 
 /* ---- track ---------------------------------------------------------------------------------- */

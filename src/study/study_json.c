@@ -89,6 +89,16 @@ static int put_obj(struct json_object *obj, const char *key, struct json_object 
     return 0;
 }
 
+/* o when everything went in, else NULL (o freed): the end of every builder below. */
+static struct json_object *finish(struct json_object *o, int bad)
+{
+    if (bad) {
+        json_object_put(o);
+        return NULL;
+    }
+    return o;
+}
+
 static struct json_object *spring_json(const ft_spring *sp, const char *stiff_key,
                                        const double *pitch)
 {
@@ -177,11 +187,7 @@ static struct json_object *crack_json(const ft_crack *k)
         bad |= put_num(o, "shear_stiffness", k->shear.stiffness);
     else
         bad |= put_str(o, "shear_stiffness", "rigid");
-    if (bad) {
-        json_object_put(o);
-        return NULL;
-    }
-    return o;
+    return finish(o, bad);
 }
 
 /* The bed: one modulus (n_bed 0) or its zones, and a pitch stiffness that was given. */
@@ -206,11 +212,7 @@ static struct json_object *bed_json(const ft_sleeper *sl)
     }
     if (!bad && o && sl->ballast_pitch.stiffness > 0)
         bad = put_num(o, "pitch_stiffness", sl->ballast_pitch.stiffness);
-    if (bad) {
-        json_object_put(o);
-        return NULL;
-    }
-    return o;
+    return finish(o, bad);
 }
 
 static struct json_object *sleeper_json(const ft_sleeper *sl)
@@ -240,11 +242,7 @@ static struct json_object *sleeper_json(const ft_sleeper *sl)
         bad |= put_obj(o, "usp", spring_json(&sl->usp, "stiffness_per_m", NULL));
     if (sl->crack.present)
         bad |= put_obj(o, "crack", crack_json(&sl->crack));
-    if (bad) {
-        json_object_put(o);
-        return NULL;
-    }
-    return o;
+    return finish(o, bad);
 }
 
 static struct json_object *track_json(const ft_study *s)
@@ -262,11 +260,7 @@ static struct json_object *track_json(const ft_study *s)
             bad |= put_obj(types, s->sleeper_types[i].name,
                            sleeper_json(&s->sleeper_types[i].sleeper));
     }
-    if (bad) {
-        json_object_put(o);
-        return NULL;
-    }
-    return o;
+    return finish(o, bad);
 }
 
 static struct json_object *layout_json(const ft_study *s)
