@@ -59,11 +59,13 @@ static void check_catalogue(const ft_run *run, const char *what)
         const ft_figure *f = ft_run_figure(run, i);
         int found = 0;
         for (size_t k = 0; k < n && !found; k++) {
-            const char *p = cat[k].pattern, *hole = strstr(p, "<f>");
+            /* a pattern's hole: <f> (a band centre), <n> (a count) */
+            const char *p = cat[k].pattern, *hole = strchr(p, '<');
+            const char *after = hole ? strchr(hole, '>') + 1 : NULL;
             const size_t pre = hole ? (size_t)(hole - p) : strlen(p);
             found = hole ? !strncmp(f->name, p, pre)
-                               && strlen(f->name) > strlen(p) - 3
-                               && !strcmp(f->name + strlen(f->name) - strlen(hole + 3), hole + 3)
+                               && strlen(f->name) > pre + strlen(after)
+                               && !strcmp(f->name + strlen(f->name) - strlen(after), after)
                          : !strcmp(f->name, p);
             found = found && !strcmp(f->unit, cat[k].unit) && isfinite(f->value);
         }
@@ -112,6 +114,32 @@ static void classic(void)
     const char *json = ft_run_json(run);
     ftt_require("classic: run record holds the bands and the figures",
                 json && strstr(json, "\"bands\"") && strstr(json, "\"figures\""), NULL);
+    ft_run_destroy(run);
+    ft_study_set_free(&set);
+}
+
+/* Two rails (issue 14): the figures of a shipped two-rail study are catalogue entries; the
+ * out-of-phase family has its own; sleeper responses give the moment figure. (The two-rail
+ * figures against the one-rail ones and the library: tests/run/test_run_two_rail.c.) */
+static void two_rail(void)
+{
+    const ft_override ov[] = {{"analyses.receptance.points", "60"},
+                              {"analyses.receptance.loads",
+                               "[{kind: in-phase, at: support}, "
+                               "{kind: out-of-phase, at: support}]"}};
+    ft_study_set set;
+    ft_run *run = run_study("fractured-sleeper.yaml", ov, 2, 2, &set);
+    if (!run)
+        return;
+    check_catalogue(run, "fractured-sleeper.yaml, crack at l/4");
+    static const char *const named[] = {"track.sleeper_mode1_hz", "bands.cut_on_hz",
+                                        "bands.out_of_phase_cut_on_hz",
+                                        "receptance.full_track_hz",
+                                        "receptance.out_of_phase_full_track_hz",
+                                        "receptance.sleeper_moment_peak_nm_per_n",
+                                        "tdr.out_of_phase_band_1000_db_per_m"};
+    for (size_t i = 0; i < sizeof named / sizeof named[0]; i++)
+        ftt_check(ft_run_find_figure(run, named[i]) != NULL, "two rails: %s", named[i]);
     ft_run_destroy(run);
     ft_study_set_free(&set);
 }
@@ -287,6 +315,7 @@ int main(int argc, char **argv)
     studies = argv[1];
     classic();
     receptance();
+    two_rail();
     moving_eb();
     settlement();
     sweep();

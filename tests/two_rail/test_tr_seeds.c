@@ -1,5 +1,6 @@
-/* The seed papers' findings on the two-rail model: what the three studies of
- * docs/two-rail-studies/ compute, with the same parameters (docs/theory-two-rail.md,
+/* The seed papers' findings on the two-rail model: what the three shipped studies
+ * studies/fractured-sleeper.yaml, v-shaped-vs-classic.yaml and under-sleeper-pads.yaml
+ * compute, with the same parameters (docs/theory-two-rail.md,
  * "The seed papers"). The numbers are printed for the discussion in the docs; the checks are
  * only what must hold whatever the numbers (Rayleigh's monotony: a structure made softer
  * somewhere is more compliant under a static load, so a crack or an under-sleeper pad in series

@@ -1,6 +1,6 @@
 # Seed 002: classic against V-shaped sleepers, the same sleepers and fastenings, two rails
-# (docs/theory-two-rail.md, "The seed papers"). Proposed two-rail study keys; tests/two_rail/
-# test_tr_seeds.c computes the same with the library until the loader reads these keys.
+# (docs/theory-two-rail.md, "The seed papers"; the two-rail keys: docs/study-format.md, "Two
+# rails"). tests/two_rail/test_tr_seeds.c computes the same with the library called directly.
 title: Classic against V-shaped sleepers (10 degrees), two rails (seed 002)
 rail:
   beam: timoshenko

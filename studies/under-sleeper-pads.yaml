@@ -1,6 +1,7 @@
 # Seed 003: a sleeper with and without under-sleeper pads, on a bed stiffer under its ends than
-# under its centre (docs/theory-two-rail.md, "The seed papers"). Proposed two-rail study keys;
-# tests/two_rail/test_tr_seeds.c computes the same with the library until the loader reads them.
+# under its centre (docs/theory-two-rail.md, "The seed papers"; the two-rail keys:
+# docs/study-format.md, "Two rails"). tests/two_rail/test_tr_seeds.c computes the same with the
+# library called directly.
 title: Under-sleeper pads on a beam sleeper (seed 003)
 rail:                          # 60E1
   beam: timoshenko

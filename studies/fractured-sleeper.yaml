@@ -1,6 +1,6 @@
 # Seed 000: a fractured sleeper and where along it the crack is (docs/theory-two-rail.md,
-# "The seed papers"). Proposed two-rail study keys ("Study keys (proposed)"); tests/two_rail/
-# test_tr_seeds.c computes the same with the library until the loader reads these keys.
+# "The seed papers"; the two-rail keys: docs/study-format.md, "Two rails"). tests/two_rail/
+# test_tr_seeds.c computes the same with the library called directly.
 title: Fractured sleeper, crack at the centre, at l/4 and at l/3 (seed 000)
 rail:                          # both rails
   beam: timoshenko
