@@ -14,9 +14,9 @@ if (!exists("title")) title = ""
 data = dir . "/comparison_receptance.csv"
 
 if (term eq "png") {
-    set terminal pngcairo size 1200,800 enhanced font "Sans,13" linewidth 1.5 background rgb "white"
+    set terminal pngcairo size 1400,800 enhanced font "Sans,13" linewidth 1.5 background rgb "white"
 } else {
-    set terminal svg size 1200,800 enhanced font "Sans,13" linewidth 1.5 background rgb "white"
+    set terminal svg size 1400,800 enhanced font "Sans,13" linewidth 1.5 background rgb "white"
 }
 set output outfile
 set datafile separator comma
@@ -56,7 +56,14 @@ set format y "10^{%T}"
 set grid xtics mxtics ytics lc rgb "#dddddd"
 set xlabel "frequency f (Hz)"
 set ylabel "|point receptance| (m/N)"
-set key bottom left noenhanced font ",12" opaque
+# a few curves: the legend inside; many (loads along a period): outside, thinner lines
+if (nv * nl <= 8) {
+    set key bottom left noenhanced font ",12" opaque
+    lw = 2
+} else {
+    set key outside right top noenhanced font ",10" samplen 3 spacing 0.9
+    lw = 1.3
+}
 plot for [j=1:nl] for [i=1:nv] data using "f_hz":(this(i, j) ? column("abs_m_per_n") : NaN) \
-         with lines lw 2 dt j lc rgb C[(i - 1) % 8 + 1] \
+         with lines lw lw dt j lc rgb C[(i - 1) % 8 + 1] \
          title sprintf("%s: %s at %.4g m, rail %d", word(variants, i), kind(j), xload(j), rail(j))
