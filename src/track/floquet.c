@@ -33,7 +33,7 @@ int tr_lines_init(tr_line *lines, int split, const ft_track_cell *cell, double x
         if (tr_line_init(&lines[i], &cell->rail, split ? 1 : 2, split ? (i == 0 ? 1.0 : -1.0) : 0.0,
                          cell->period, x_cut, pl, n_pl, wrap, ts, extra, n_extra, f_max_hz) != 0) {
             snprintf(err, errlen, "%s", lines[i].errmsg);
-            return -1;
+            return lines[i].nomem ? -2 : -1;
         }
     return 0;
 }
@@ -56,15 +56,17 @@ ft_status ft_track_floquet_create(ft_track_floquet **out, const ft_track_cell *c
     fq->split = !(opts && opts->no_split) && ft_track_cell_symmetric(cell);
     fq->n_lines = fq->split ? 2 : 1;
     double x_cut, gap;
+    int rc = 0;
     if (tr_cell_places(&fq->cell, &fq->types, &pl) != 0) {
         st = FT_ERR_NOMEM;
-    } else if (tr_choose_cut(pl, cell->n_sleepers, &fq->types, cell->period, NULL, 0, &x_cut,
-                             &gap) != 0) {
-        snprintf(err, errlen, "no rail section free of sleepers to cut the cell at");
-        st = FT_ERR_INVALID;
-    } else if (tr_lines_init(fq->line, fq->split, &fq->cell, x_cut, pl, cell->n_sleepers, 1,
-                             &fq->types, NULL, 0, f_max, err, errlen) != 0) {
-        st = FT_ERR_INVALID;
+    } else if ((rc = tr_choose_cut(pl, cell->n_sleepers, &fq->types, cell->period, NULL, 0,
+                                   &x_cut, &gap)) != 0) {
+        snprintf(err, errlen, "%s", rc == -2 ? "out of memory"
+                                             : "no rail section free of sleepers to cut the cell at");
+        st = rc == -2 ? FT_ERR_NOMEM : FT_ERR_INVALID;
+    } else if ((rc = tr_lines_init(fq->line, fq->split, &fq->cell, x_cut, pl, cell->n_sleepers,
+                                   1, &fq->types, NULL, 0, f_max, err, errlen)) != 0) {
+        st = rc == -2 ? FT_ERR_NOMEM : FT_ERR_INVALID;
     } else {
         /* a second cut, 0.29 of the free gap away (the poles of the two condensed cells
          * interlace), for the frequencies where the first is close to a pole */

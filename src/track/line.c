@@ -13,6 +13,8 @@
 #include "util/util.h"
 
 #define LINE_FAIL(ln, ...) (snprintf((ln)->errmsg, sizeof (ln)->errmsg, __VA_ARGS__), -1)
+/* out of memory: the caller reports FT_ERR_NOMEM (ln->nomem) */
+#define LINE_NOMEM(ln) ((ln)->nomem = 1, LINE_FAIL(ln, "out of memory"))
 
 /* Position of fastener f of seat r of a placed sleeper, absolute. */
 static double fastener_x(const tr_place *p, const tr_type *t, int r, int f)
@@ -45,7 +47,7 @@ int tr_choose_cut(const tr_place *pl, size_t n_pl, const tr_types *ts, double pe
         nx += 2 * (size_t)ts->t[pl[i].type].n_f;
     double *x = malloc((nx ? nx : 1) * sizeof *x);
     if (!x)
-        return -1;
+        return -2;
     size_t k = 0;
     for (size_t i = 0; i < n_pl; i++) {
         const tr_type *t = &ts->t[pl[i].type];
@@ -118,7 +120,7 @@ static size_t rail_nodes(tr_line *ln, int r, const tr_place *pl, size_t n_pl, in
         cap += (size_t)ts->t[pl[i].type].n_f;
     double *px = malloc(cap * sizeof *px);
     if (!px) {
-        (void)LINE_FAIL(ln, "out of memory");
+        (void)LINE_NOMEM(ln);
         return 0;
     }
     size_t m = 0;
@@ -151,7 +153,7 @@ static size_t rail_nodes(tr_line *ln, int r, const tr_place *pl, size_t n_pl, in
     double *x = malloc(total * sizeof *x);
     if (!x) {
         free(px);
-        (void)LINE_FAIL(ln, "out of memory");
+        (void)LINE_NOMEM(ln);
         return 0;
     }
     size_t k = 0;
@@ -189,7 +191,7 @@ static int make_nodes(tr_line *ln, const tr_place *pl, size_t n_pl, int wrap, co
     if (!ln->node_x || !ln->node_rail) {
         free(x[0]);
         free(x[1]);
-        return LINE_FAIL(ln, "out of memory");
+        return LINE_NOMEM(ln);
     }
     for (size_t k = 0, i0 = 0, i1 = 0; k < ln->n_nodes; k++) {
         const int take1 = i0 == n[0] || (i1 < n[1] && x[1][i1] < x[0][i0]);
@@ -213,7 +215,7 @@ static int make_dofs(tr_line *ln)
     ln->span_len = malloc(n * sizeof *ln->span_len);
     ln->len = malloc(n * sizeof *ln->len);
     if (!ln->dof || !ln->span_a || !ln->span_b || !ln->span_len || !ln->len)
-        return LINE_FAIL(ln, "out of memory");
+        return LINE_NOMEM(ln);
     long nint = 0;
     for (size_t i = 0; i < n; i++) {
         const int r = ln->node_rail[i];
@@ -292,7 +294,7 @@ int tr_line_init(tr_line *ln, const ft_rail *rail, int n_r, double sign, double 
         return -1;
     ln->body = calloc(n_pl ? n_pl : 1, sizeof *ln->body);
     if (!ln->body)
-        return LINE_FAIL(ln, "out of memory");
+        return LINE_NOMEM(ln);
     for (size_t i = 0; i < n_pl; i++) {
         const tr_type *t = &ts->t[pl[i].type];
         tr_lbody *b = &ln->body[ln->n_body++];
@@ -319,7 +321,7 @@ int tr_line_init(tr_line *ln, const ft_rail *rail, int n_r, double sign, double 
     ln->ipiv = malloc((n ? n : 1) * sizeof *ln->ipiv);
     ln->coup = malloc(4 * ln->n_nodes * sizeof *ln->coup);
     if (!ln->Dlen || !ln->Kii || !ln->Kib || !ln->scale || !ln->sol || !ln->ipiv || !ln->coup)
-        return LINE_FAIL(ln, "out of memory");
+        return LINE_NOMEM(ln);
     return 0;
 }
 
@@ -347,7 +349,7 @@ int tr_line_set_loads(tr_line *ln, const ft_track_load *loads, size_t n, double 
     double complex *ns = realloc(ln->sol, (ln->n_int ? ln->n_int : 1) * ((size_t)ln->n_b + n)
                                               * sizeof *ns);
     if (!ln->load || !ns)
-        return LINE_FAIL(ln, "out of memory");
+        return LINE_NOMEM(ln);
     ln->sol = ns;
     ln->n_load = n;
     for (size_t i = 0; i < n; i++) {

@@ -257,7 +257,7 @@ static ft_status make_segment(ft_track_receptance_plan *p, const ft_track_defect
         if (tr_line_init(&p->seg, &rail, 2, 0.0, P * (double)p->n_cells, x0, pl, n_pl, 0,
                          &p->types, extra, p->n_load, f_max) != 0
             || tr_line_set_loads(&p->seg, loads, p->n_load, x0) != 0)
-            st = plan_fail(p, FT_ERR_INVALID, p->seg.errmsg);
+            st = plan_fail(p, p->seg.nomem ? FT_ERR_NOMEM : FT_ERR_INVALID, p->seg.errmsg);
     }
     for (size_t s = 0; st == FT_OK && s < p->n_sl; s++) {
         size_t k = 0;
@@ -346,6 +346,8 @@ static ft_status plan_build(ft_track_receptance_plan *p, const ft_track_cell *ce
                                                cell->n_sleepers, 1, &p->types, NULL, 0, f_max_hz,
                                                err, sizeof err);
     free(pl);
+    if (no_cut == -2 || rc == -2)
+        return plan_fail(p, FT_ERR_NOMEM, "out of memory");
     if (rc != 0)
         return plan_fail(p, FT_ERR_INVALID,
                          no_cut ? "no rail section free of sleepers to cut the cell at" : err);

@@ -176,6 +176,7 @@ typedef struct tr_line {
     double complex logdet;      /* chain and long cell: log det K_II                        */
     double cond;                /* near 0 close to a pole of S (as in the one-rail solver)   */
     char errmsg[200];
+    int nomem;                  /* the failure was out of memory (errmsg says so)            */
 } tr_line;
 
 /* One sleeper placed on a line: its type, and where its fasteners are (absolute x of the seat
@@ -208,7 +209,7 @@ double complex tr_line_w_at(const tr_line *ln, int rail, double x_rel, const dou
 
 /* Choose a cut for sleepers placed in a periodic cell: the middle of the largest gap between
  * the sleepers' occupied x ranges (both rails, every fastener) and extra points; the gap in
- * *gap. 0, or -1 when no rail section is free. */
+ * *gap. 0, -1 when no rail section is free, -2 out of memory. */
 int tr_choose_cut(const tr_place *pl, size_t n_pl, const tr_types *ts, double period,
                   const double *extra, size_t n_extra, double *x_cut, double *gap);
 

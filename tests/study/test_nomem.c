@@ -62,6 +62,67 @@ static const char study[] =
     "  support.pad.stiffness: [60e6, 200e6]\n"
     "  layout.supports[1].x: [0.5, 0.6]\n";
 
+/* Two rails (the loader builds the two-rail cell, each sleeper type and the runner's plans):
+ * every allocation of those fails in turn too. */
+static const char two_rail_study[] =
+    "rail: {beam: euler-bernoulli, E: 2.1e11, I: 3.055e-5, mass: 60}\n"
+    "track:\n"
+    "  rails: 2\n"
+    "  sleeper: {model: beam, length: 2.6, mass: 320, beam: euler-bernoulli, E: 33e9,\n"
+    "            I: 1.4e-4, ballast: {zones: [{from: -1.3, to: 0, stiffness_per_m: 4e7},\n"
+    "                                         {from: 0, to: 1.3, stiffness_per_m: 3e7}]}}\n"
+    "  sleeper_types: {light: {model: rigid, length: 2.4, mass: 200,\n"
+    "                          ballast: {stiffness_per_m: 4e7}}}\n"
+    "support: {pad: {stiffness: 120e6, loss_factor: 0.25}}\n"
+    "layout:\n"
+    "  kind: custom\n"
+    "  period: 1.2\n"
+    "  supports: [{x: 0}, {x: 0.6, sleeper: light}]\n"
+    "defects: [{sleeper: 2, kind: fractured, crack: {position: 0.3}},\n"
+    "          {sleeper: 1, seat: 0, kind: missing}]\n"
+    "analyses:\n"
+    "  bands: {f_min: 10, f_max: 1000, f_step: 10}\n"
+    "  receptance: {f_min: 10, f_max: 1000, points: 20, sleepers: [0, 2],\n"
+    "               loads: [{kind: rail1, at: midspan}, {kind: in-phase}]}\n"
+    "compare: [{name: a}, {name: b, track.sleeper.usp: {stiffness_per_m: 9e7}}]\n";
+
+/* A study that loads: every failed allocation gives FT_ERR_NOMEM (or is survived), the last
+ * round FT_OK with n_cases cases and its JSON; returns the number of rounds. */
+static long run_good(const char *path, const ft_override *ov, size_t n_ov, size_t n_cases)
+{
+    long k;
+    for (k = 0; k < 100000; k++) {
+        ft_study_set set;
+        ft_diag d;
+        ft_status st;
+        struct json_object *j = NULL;
+        countdown = k;
+        failed = 0;
+        st = ft_study_load(path, ov, n_ov, &set, &d);
+        if (st == FT_OK && set.n_cases > 0)
+            j = ft_study_json(&set.cases[0].study);
+        countdown = -1;
+        if (failed) {
+            CHECK(st == FT_ERR_NOMEM || st == FT_OK);
+            if (st == FT_ERR_NOMEM)
+                CHECK(set.n_cases == 0 && set.cases == NULL && set.path == NULL);
+            if (st != FT_ERR_NOMEM && st != FT_OK)
+                st_print_diag(&d);
+        } else {
+            /* No allocation failed: the load went through; this is the last round. */
+            CHECK(st == FT_OK);
+            CHECK(set.n_cases == n_cases);
+            CHECK(j != NULL);
+        }
+        if (j)
+            json_object_put(j);
+        ft_study_set_free(&set);
+        if (!failed)
+            break;
+    }
+    return k;
+}
+
 /* The same study with an error that only the last sweep case shows. */
 static const char bad_study[] =
     "rail: {beam: euler-bernoulli, E: 2.1e11, I: 3.055e-5, mass: 60}\n"
@@ -110,34 +171,20 @@ int main(void)
     fputs(study, fp);
     fclose(fp);
 
-    for (k = 0; k < 100000; k++) {
-        ft_study_set set;
-        ft_diag d;
-        ft_status st;
-        struct json_object *j = NULL;
-        countdown = k;
-        failed = 0;
-        st = ft_study_load(path, ov, 3, &set, &d);
-        if (st == FT_OK && set.n_cases > 0)
-            j = ft_study_json(&set.cases[0].study);
-        countdown = -1;
-        if (failed) {
-            CHECK(st == FT_ERR_NOMEM || st == FT_OK);
-            if (st == FT_ERR_NOMEM)
-                CHECK(set.n_cases == 0 && set.cases == NULL && set.path == NULL);
-        } else {
-            /* No allocation failed: the load went through; this is the last round. */
-            CHECK(st == FT_OK);
-            CHECK(set.n_cases == 8);
-            CHECK(j != NULL);
-        }
-        if (j)
-            json_object_put(j);
-        ft_study_set_free(&set);
-        if (!failed)
-            break;
-    }
+    k = run_good(path, ov, 3, 8);
     remove(path);
+
+    fp = fopen(path, "w");
+    if (!fp) {
+        perror(path);
+        return 1;
+    }
+    fputs(two_rail_study, fp);
+    fclose(fp);
+    const long k2 = run_good(path, NULL, 0, 2);
+    remove(path);
+    printf("two rails: failed each of the first %ld allocations in turn\n", k2);
+    CHECK(k2 > 100);
 
     fp = fopen(path, "w");
     if (!fp) {
