@@ -348,9 +348,10 @@ int tr_line_set_loads(tr_line *ln, const ft_track_load *loads, size_t n, double 
     ln->load = calloc(n ? n : 1, sizeof *ln->load);
     double complex *ns = realloc(ln->sol, (ln->n_int ? ln->n_int : 1) * ((size_t)ln->n_b + n)
                                               * sizeof *ns);
+    if (ns)
+        ln->sol = ns; /* moved even when the load columns failed: freed once, by the clear */
     if (!ln->load || !ns)
         return LINE_NOMEM(ln);
-    ln->sol = ns;
     ln->n_load = n;
     for (size_t i = 0; i < n; i++) {
         tr_lload *l = &ln->load[i];
