@@ -151,6 +151,18 @@ static void run_bad(const char *path)
     CHECK(k > 10);
 }
 
+/* The text of a study into path: 0, or -1 (said on stderr). */
+static int write_study(const char *path, const char *text)
+{
+    FILE *fp = fopen(path, "w");
+    const int bad = !fp || fputs(text, fp) < 0;
+    if ((fp && fclose(fp) != 0) || bad) {
+        perror(path);
+        return -1;
+    }
+    return 0;
+}
+
 int main(void)
 {
     char path[512];
@@ -158,41 +170,24 @@ int main(void)
     const ft_override ov[] = {{"rail.loss_factor", "0.02"},
                               {"support_types.extra", "{pad: {stiffness: 1e8}}"},
                               {"sweep.layout.period", "[1.2, 1.3]"}};
-    FILE *fp;
     long k;
 
     snprintf(path, sizeof path, "%s/ft-study-nomem-%d.yaml", base && base[0] ? base : "/tmp",
              (int)getpid());
-    fp = fopen(path, "w");
-    if (!fp) {
-        perror(path);
+    if (write_study(path, study) != 0)
         return 1;
-    }
-    fputs(study, fp);
-    fclose(fp);
-
     k = run_good(path, ov, 3, 8);
     remove(path);
 
-    fp = fopen(path, "w");
-    if (!fp) {
-        perror(path);
+    if (write_study(path, two_rail_study) != 0)
         return 1;
-    }
-    fputs(two_rail_study, fp);
-    fclose(fp);
     const long k2 = run_good(path, NULL, 0, 2);
     remove(path);
     printf("two rails: failed each of the first %ld allocations in turn\n", k2);
     CHECK(k2 > 100);
 
-    fp = fopen(path, "w");
-    if (!fp) {
-        perror(path);
+    if (write_study(path, bad_study) != 0)
         return 1;
-    }
-    fputs(bad_study, fp);
-    fclose(fp);
     run_bad(path);
     remove(path);
     printf("failed each of the first %ld allocations in turn\n", k);
