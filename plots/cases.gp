@@ -16,20 +16,11 @@ if (!exists("title")) title = ""
 
 cases = dir . "/cases.csv"
 
-if (term eq "png") {
-    set terminal pngcairo size 1200,900 enhanced font "Sans,13" linewidth 1.5 background rgb "white"
-} else {
-    if (term eq "svg") {
-        set terminal svg size 1200,900 enhanced font "Sans,13" linewidth 1.5 background rgb "white"
-    } else {
-        print "cases.gp: term must be 'png' or 'svg', not '" . term . "'"
-        exit status 1
-    }
-}
-set output outfile
+if (!exists("plotdir") || strlen(plotdir) == 0) plotdir = system("dirname '" . ARG0 . "'")
+width = 1200
+height = 900
+load plotdir . "/style.gp"
 
-set datafile separator comma
-set datafile columnheaders
 
 has_band(lo, hi) = (hi > lo) ? 1 : 0
 stats cases using "case" name "C" nooutput

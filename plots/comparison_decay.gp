@@ -10,14 +10,10 @@ if (!exists("outfile") || strlen(outfile) == 0) outfile = dir . "/comparison_dec
 if (!exists("title")) title = ""
 data = dir . "/comparison_decay.csv"
 
-if (term eq "png") {
-    set terminal pngcairo size 1200,700 enhanced font "Sans,13" linewidth 1.5 background rgb "white"
-} else {
-    set terminal svg size 1200,700 enhanced font "Sans,13" linewidth 1.5 background rgb "white"
-}
-set output outfile
-set datafile separator comma
-set datafile columnheaders
+if (!exists("plotdir") || strlen(plotdir) == 0) plotdir = system("dirname '" . ARG0 . "'")
+width = 1200
+height = 700
+load plotdir . "/style.gp"
 set table $V
 plot data using (strcol("variant")) with table
 unset table

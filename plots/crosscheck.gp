@@ -14,14 +14,10 @@ if (!exists("outfile") || strlen(outfile) == 0) outfile = dir . "/crosscheck." .
 if (!exists("title")) title = ""
 data = dir . "/crosscheck.csv"
 
-if (term eq "png") {
-    set terminal pngcairo size 1600,700 enhanced font "Sans,13" linewidth 1.5 background rgb "white"
-} else {
-    set terminal svg size 1600,700 enhanced font "Sans,13" linewidth 1.5 background rgb "white"
-}
-set output outfile
-set datafile separator comma
-set datafile columnheaders
+if (!exists("plotdir") || strlen(plotdir) == 0) plotdir = system("dirname '" . ARG0 . "'")
+width = 1600
+height = 700
+load plotdir . "/style.gp"
 set multiplot layout 1,2 title title noenhanced
 set title "(a) stationary harmonic force: receptance"
 set logscale xy

@@ -23,20 +23,11 @@ if (!exists("title")) title = ""
 bands = dir . "/bands.csv"
 edges = dir . "/band_edges.csv"
 
-if (term eq "png") {
-    set terminal pngcairo size 1200,900 enhanced font "Sans,13" linewidth 1.5 background rgb "white"
-} else {
-    if (term eq "svg") {
-        set terminal svg size 1200,900 enhanced font "Sans,13" linewidth 1.5 background rgb "white"
-    } else {
-        print "dispersion.gp: term must be 'png' or 'svg', not '" . term . "'"
-        exit status 1
-    }
-}
-set output outfile
+if (!exists("plotdir") || strlen(plotdir) == 0) plotdir = system("dirname '" . ARG0 . "'")
+width = 1200
+height = 900
+load plotdir . "/style.gp"
 
-set datafile separator comma
-set datafile columnheaders
 
 # ---- the data: waves, frequency range, decay range ------------------------------------------
 stats bands using "wave" name "W" nooutput

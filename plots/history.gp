@@ -11,14 +11,10 @@ if (!exists("title") || strlen(title) == 0) title = "history"
 if (!exists("outfile") || strlen(outfile) == 0) outfile = dir . "/" . title . "." . term
 data = dir . "/" . title . ".csv"
 
-if (term eq "png") {
-    set terminal pngcairo size 1200,900 enhanced font "Sans,13" linewidth 1.5 background rgb "white"
-} else {
-    set terminal svg size 1200,900 enhanced font "Sans,13" linewidth 1.5 background rgb "white"
-}
-set output outfile
-set datafile separator comma
-set datafile columnheaders
+if (!exists("plotdir") || strlen(plotdir) == 0) plotdir = system("dirname '" . ARG0 . "'")
+width = 1200
+height = 900
+load plotdir . "/style.gp"
 set multiplot layout 2,1 title title noenhanced
 set grid lc rgb "#dddddd"
 unset xlabel

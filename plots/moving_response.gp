@@ -10,14 +10,10 @@ if (!exists("term") || strlen(term) == 0) term = "png"
 if (!exists("outfile") || strlen(outfile) == 0) outfile = dir . "/moving_response." . term
 if (!exists("title")) title = ""
 
-if (term eq "png") {
-    set terminal pngcairo size 1200,900 enhanced font "Sans,13" linewidth 1.5 background rgb "white"
-} else {
-    set terminal svg size 1200,900 enhanced font "Sans,13" linewidth 1.5 background rgb "white"
-}
-set output outfile
-set datafile separator comma
-set datafile columnheaders
+if (!exists("plotdir") || strlen(plotdir) == 0) plotdir = system("dirname '" . ARG0 . "'")
+width = 1200
+height = 900
+load plotdir . "/style.gp"
 set title title noenhanced
 data = dir . "/moving_response.csv"
 set xlabel "speed (km/h)"

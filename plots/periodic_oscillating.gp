@@ -15,14 +15,10 @@ if (!exists("outfile") || strlen(outfile) == 0) outfile = dir . "/periodic_oscil
 if (!exists("title")) title = ""
 data = dir . "/periodic_oscillating.csv"
 
-if (term eq "png") {
-    set terminal pngcairo size 1200,800 enhanced font "Sans,13" linewidth 1.5 background rgb "white"
-} else {
-    set terminal svg size 1200,800 enhanced font "Sans,13" linewidth 1.5 background rgb "white"
-}
-set output outfile
-set datafile separator comma
-set datafile columnheaders
+if (!exists("plotdir") || strlen(plotdir) == 0) plotdir = system("dirname '" . ARG0 . "'")
+width = 1200
+height = 800
+load plotdir . "/style.gp"
 stats data using "speed_kmh" name "V" nooutput
 stats data using "f_hz" name "F" nooutput
 # frequencies per speed: the rows of the first (lowest) speed

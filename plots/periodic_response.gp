@@ -13,14 +13,10 @@ if (!exists("title")) title = ""
 data = dir . "/periodic_response.csv"
 res = dir . "/periodic_resonances.csv"
 
-if (term eq "png") {
-    set terminal pngcairo size 1200,800 enhanced font "Sans,13" linewidth 1.5 background rgb "white"
-} else {
-    set terminal svg size 1200,800 enhanced font "Sans,13" linewidth 1.5 background rgb "white"
-}
-set output outfile
-set datafile separator comma
-set datafile columnheaders
+if (!exists("plotdir") || strlen(plotdir) == 0) plotdir = system("dirname '" . ARG0 . "'")
+width = 1200
+height = 800
+load plotdir . "/style.gp"
 stats data using "speed_kmh" name "V" nooutput
 # a single speed still gets a readable strip
 if (V_max <= V_min) { set xrange [V_min - 1:V_max + 1] } else { set xrange [V_min:V_max] }

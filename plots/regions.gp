@@ -13,14 +13,10 @@ if (!exists("outfile") || strlen(outfile) == 0) outfile = dir . "/regions." . te
 if (!exists("title")) title = ""
 if (!exists("dimensionless")) dimensionless = 1
 
-if (term eq "png") {
-    set terminal pngcairo size 1200,900 enhanced font "Sans,13" linewidth 1.5 background rgb "white"
-} else {
-    set terminal svg size 1200,900 enhanced font "Sans,13" linewidth 1.5 background rgb "white"
-}
-set output outfile
-set datafile separator comma
-set datafile columnheaders
+if (!exists("plotdir") || strlen(plotdir) == 0) plotdir = system("dirname '" . ARG0 . "'")
+width = 1200
+height = 900
+load plotdir . "/style.gp"
 set title title noenhanced
 regions = dir . "/regions.csv"
 bounds = dir . "/boundaries.csv"

@@ -31,7 +31,11 @@ typedef struct cli_options {
     size_t shard_k, shard_n; /* --shard K/N: cases K, K+N, ... (1-based); 0/0: all    */
     const char **inputs;  /* merge: the shard folders                                */
     size_t n_inputs;
+    int argc;             /* the command line as given (for run.json)                */
+    char **argv;
 } cli_options;
+
+typedef struct cli_plot_log cli_plot_log;
 
 /* A time-domain history streamed to a temporary file while its case runs (write.c). */
 typedef struct cli_stream {
@@ -102,6 +106,7 @@ typedef struct cli_run {
     size_t n_done, n_failed, n_skipped, n_total;
     double t_start, t_load, t_solve;
     char title[256];              /* the study's title (the summary plot's)              */
+    char swept[512];              /* the swept key paths, space-separated                */
 } cli_run;
 
 /* The folder name of case ci: "case-NNN", a variant's name, or "" (the output folder). */
@@ -132,6 +137,26 @@ typedef struct cli_result {
 /* Compute case ci and stage its folder: what a worker does. */
 void cli_do_case(cli_run *r, size_t ci, int n_threads, ft_run_progress_fn progress,
                  void *progress_user, cli_result *res);
+
+/* run.json's provenance: revision, version, date, command line, host, libraries and (plots
+ * != 0) gnuplot (provenance.c). */
+struct json_object *cli_provenance(const cli_options *o, int plots);
+/* Every file of folder dir (recursively, in name order; not its run.json): path relative to
+ * dir, size, sha256. */
+struct json_object *cli_files_json(const char *dir);
+
+/* The report page dir/report.html (html.c): one self-contained page of the folder's run
+ * record (run, the record as it will be written less its files list), its plots (SVG inline),
+ * table previews and links; a summary's page indexes its cases (rows of index_csv, each linked
+ * to link_fmt with the case's folder). Returns 0 or -1 (message in err). */
+int cli_write_report_html(const char *dir, struct json_object *run, const char *title,
+                          const char *index_csv, char *err, size_t errlen);
+
+/* Finish a folder whose tables and plots are written (write.c): provenance, plots, timings
+ * into run, the report page, then run.json with every file's size and SHA-256. */
+int cli_finish_folder(const char *dir, struct json_object *run, const cli_options *o,
+                      const cli_plot_log *log, const char *title, const char *index_csv,
+                      double t_load, double t_solve, double t0, char *err, size_t errlen);
 
 /* run.json pieces (write.c). */
 struct json_object *cli_run_header(const cli_options *o);
@@ -166,14 +191,45 @@ int cli_stage_cases_csv(ft_stage *stage, int dirfd, size_t n, const unsigned cha
                         char *err, size_t errlen);
 void cli_failures_free(cli_failure *f);
 
-/* ---- plots and the terminal (report.c) --------------------------------------------------- */
+/* ---- plots and the terminal (plots.c, describe.c, report.c) ------------------------------ */
+
+/* What a plot title says: the resolved study of the case, what makes the case (swept values,
+ * a variant's name, --set overrides), its place among n_cases (0 or 1: a single case). A
+ * summary (summary = 1) says how many cases and which keys it sweeps. */
+typedef struct cli_plot_ctx {
+    const ft_study *study;
+    const ft_study_case *sc;  /* may be NULL */
+    const cli_options *o;     /* may be NULL */
+    size_t ci, n_cases;
+    int summary;
+    const char *swept;        /* a summary: the swept key paths, space-separated */
+    const char *title;        /* the title where study is NULL (a merged summary) */
+} cli_plot_ctx;
+
+/* Which plots were drawn and which failed (base names), for run.json and the report page. */
+enum { CLI_MAX_PLOTS = 64 };
+struct cli_plot_log {
+    size_t n_drawn, n_failed;
+    char drawn[CLI_MAX_PLOTS][80];
+    char failed[CLI_MAX_PLOTS][80];
+    int missing;              /* gnuplot was not found                              */
+};
+
+/* The track in words ("timoshenko rail 60 kg/m, sleepers 0.6 m apart, pad 120 MN/m ..."), the
+ * case in words ("case 3 of 9: layout.spacing = 0.65"), and a plot title: the study's title and
+ * what, then a line of the case and the track. */
+void cli_describe_track(const ft_study *s, char *buf, size_t len);
+void cli_describe_case(const cli_plot_ctx *x, char *buf, size_t len);
+void cli_plot_title(const cli_plot_ctx *x, const char *what, char *buf, size_t len);
 
 /* The plots of a staged folder: one per table that has a script. Returns the number of plots
- * that failed (their message is printed); gnuplot missing is a warning, said once. */
-int cli_render_case(const char *dir, const char *title, const ft_run *run);
-int cli_render_search(const char *dir, const ft_study *study, const cli_case *c);
-int cli_render_summary(const char *dir, const char *title, int is_sweep, int has_band,
-                       int is_compare);
+ * that failed (their message is printed); gnuplot missing is a warning, said once. log may be
+ * NULL. */
+int cli_render_case(const char *dir, const cli_plot_ctx *x, const ft_run *run, cli_plot_log *log);
+int cli_render_search(const char *dir, const cli_plot_ctx *x, const cli_case *c,
+                      cli_plot_log *log);
+int cli_render_summary(const char *dir, const cli_plot_ctx *x, int has_band, int is_compare,
+                       cli_plot_log *log);
 
 /* The headline figures of one case. */
 void cli_print_case(FILE *f, const char *dir, const ft_study *study, const cli_case *c);

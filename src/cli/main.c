@@ -5,6 +5,7 @@
  *   floqtrack merge -o OUTDIR SHARD_OUTDIR...
  *   floqtrack check STUDY [--set key.path=value]...
  *   floqtrack figures
+ *   floqtrack help [COMMAND], floqtrack COMMAND --help
  *
  * Exit statuses: see cli.h and the usage text.
  */
@@ -16,36 +17,96 @@
 #include "cli/cli.h"
 #include "util/util.h"
 
-static void usage(FILE *f)
+static const char overview[] =
+    "usage: floqtrack run STUDY -o OUTDIR [--set key.path=value]... [--no-plot] [--quiet]\n"
+    "                     [--jobs N] [--resume] [--force] [--shard K/N]\n"
+    "       floqtrack merge -o OUTDIR SHARD_OUTDIR...\n"
+    "       floqtrack check STUDY [--set key.path=value]...\n"
+    "       floqtrack figures\n"
+    "       floqtrack --version | -V\n"
+    "       floqtrack help [COMMAND] | COMMAND --help\n"
+    "\n"
+    "run      computes every analysis of the study and writes its tables (CSV), run.json, plots\n"
+    "         and report.html into OUTDIR (a sweep writes OUTDIR/case-NNN/ and OUTDIR/cases.csv)\n"
+    "merge    joins the output folders of the shards of one sweep into OUTDIR\n"
+    "check    validates the study and prints what it describes, writes nothing\n"
+    "figures  lists every headline figure (name, unit, analysis, meaning) as a Markdown table\n"
+    "\n"
+    "exit status: 0 ok; 1 numerical failure; 2 usage or study-file error (nothing written);\n"
+    "             3 results written but some plots failed; 4 the output could not be\n"
+    "             written (I/O error, folder refused or locked); 5 some cases of a sweep\n"
+    "             failed, the others are written\n"
+    "The study format: docs/study-format.md; every output table: docs/outputs.md; man floqtrack.\n";
+
+static const char help_run[] =
+    "usage: floqtrack run STUDY -o OUTDIR [options]\n"
+    "\n"
+    "Computes every analysis the study names and writes OUTDIR: the tables (CSV), run.json (the\n"
+    "study as understood, the headline figures, provenance, every file with its SHA-256), the\n"
+    "plots (PNG and SVG) and report.html (one self-contained page). A sweep writes a folder per\n"
+    "case (case-NNN/) and cases.csv; a comparison a folder per variant and comparison.csv.\n"
+    "\n"
+    "options:\n"
+    "  -o, --output OUTDIR     the output folder (created; its results are replaced whole)\n"
+    "  --set key.path=value    override a study key (value in YAML); may be repeated\n"
+    "  --no-plot               no plots (batch runs; report.html then has the tables only)\n"
+    "  -q, --quiet             print nothing but errors\n"
+    "  -j, --jobs N            cases (or a single case's analyses) on N threads; default: every\n"
+    "                          online CPU; under mpirun, per rank (default 1)\n"
+    "  --resume                continue a killed or failed sweep: keep the case folders that are\n"
+    "                          complete and whose study is unchanged\n"
+    "  --force                 write into a folder that holds stale results (floqtrack's own\n"
+    "                          files no longer wanted are removed) or other files (kept)\n"
+    "  --shard K/N             run cases K, K+N, K+2N, ... only (for job arrays; then merge)\n"
+    "\n"
+    "examples:\n"
+    "  floqtrack run studies/classic.yaml -o out/classic\n"
+    "  floqtrack run studies/classic.yaml -o out/wide --set layout.spacing=0.65\n"
+    "  floqtrack run studies/sweep-pads.yaml -o out/sweep --jobs 2 --no-plot\n"
+    "\n"
+    "exit status: 0 ok; 1 numerical failure; 2 usage or study-file error (nothing written);\n"
+    "             3 results written but some plots failed (run.json lists them); 4 the output\n"
+    "             could not be written; 5 some cases of a sweep failed, the others are written\n";
+
+static const char help_check[] =
+    "usage: floqtrack check STUDY [--set key.path=value]... [-q]\n"
+    "\n"
+    "Validates the study (every key, type, unit range) and prints, per case, its layout, period\n"
+    "and number of support bodies; writes nothing. A bad study gets one line\n"
+    "FILE:LINE:COL: key.path: what is wrong (what was expected) and exit status 2.\n"
+    "\n"
+    "examples:\n"
+    "  floqtrack check studies/receptance.yaml\n"
+    "  floqtrack check studies/classic.yaml --set support=rigid\n";
+
+static const char help_merge[] =
+    "usage: floqtrack merge -o OUTDIR SHARD_OUTDIR...\n"
+    "\n"
+    "Moves the case folders of the shards of one sweep (floqtrack run ... --shard K/N) into\n"
+    "OUTDIR (same file system) and writes the sweep's summary (cases.csv, run.json, plots).\n"
+    "\n"
+    "example:\n"
+    "  floqtrack merge -o out/big out/shard-*\n";
+
+static const char help_figures[] =
+    "usage: floqtrack figures\n"
+    "\n"
+    "Prints every headline figure a run can report (name, unit, analysis, meaning) as a Markdown\n"
+    "table: docs/figures.md holds exactly this.\n";
+
+/* The help of a command, or the overview (NULL or an unknown command). */
+static void usage(FILE *f, const char *command)
 {
-    fputs("usage: floqtrack run STUDY -o OUTDIR [--set key.path=value]... [--no-plot] [--quiet]\n"
-          "                     [--jobs N] [--resume] [--force] [--shard K/N]\n"
-          "       floqtrack merge -o OUTDIR SHARD_OUTDIR...\n"
-          "       floqtrack check STUDY [--set key.path=value]...\n"
-          "       floqtrack figures\n"
-          "       floqtrack --version\n"
-          "\n"
-          "run      computes every analysis of the study and writes its tables (CSV), run.json\n"
-          "         and plots into OUTDIR (a sweep writes OUTDIR/case-NNN/ and OUTDIR/cases.csv)\n"
-          "merge    joins the output folders of the shards of one sweep into OUTDIR\n"
-          "check    validates the study and prints what it describes, writes nothing\n"
-          "figures  lists every headline figure (name, unit, analysis, meaning) as a Markdown table\n"
-          "\n"
-          "--set key.path=value  override a study key (value in YAML), e.g. --set layout.spacing=0.65\n"
-          "--no-plot             do not render plots (batch runs)\n"
-          "--quiet               print nothing but errors\n"
-          "--jobs N              cases (or a single case's analyses) on N threads; default: every\n"
-          "                      online CPU; under mpirun, per rank (default 1)\n"
-          "--resume              continue a killed or failed sweep: keep the case folders that are\n"
-          "                      complete and whose study is unchanged\n"
-          "--force               write into a folder that holds stale results (floqtrack's own\n"
-          "                      files no longer wanted are removed) or other files (kept)\n"
-          "--shard K/N           run cases K, K+N, K+2N, ... only (for job arrays; then merge)\n"
-          "exit status: 0 ok; 1 numerical failure; 2 usage or study-file error (nothing written);\n"
-          "             3 results written but some plots failed; 4 the output could not be\n"
-          "             written (I/O error, folder refused or locked); 5 some cases of a sweep\n"
-          "             failed, the others are written\n",
-          f);
+    const char *text = overview;
+    if (command && !strcmp(command, "run"))
+        text = help_run;
+    else if (command && !strcmp(command, "check"))
+        text = help_check;
+    else if (command && !strcmp(command, "merge"))
+        text = help_merge;
+    else if (command && !strcmp(command, "figures"))
+        text = help_figures;
+    fputs(text, f);
 }
 
 /* --jobs N, --shard K/N */
@@ -74,41 +135,69 @@ static int parse_shard(const char *s, cli_options *o)
     return 1;
 }
 
+/* An option that takes a value, given as "--opt value" or "--opt=value" (or "-o value"):
+ * 1 and *value if argv[*i] is that option (*i moved past its value), 0 if it is not, -1 if
+ * its value is missing. */
+static int option_value(int argc, char **argv, int *i, const char *lng, const char *shrt,
+                        const char **value)
+{
+    const char *a = argv[*i];
+    const size_t n = strlen(lng);
+    if (!strncmp(a, lng, n) && a[n] == '=') {
+        *value = a + n + 1;
+        return 1;
+    }
+    if (strcmp(a, lng) != 0 && (!shrt || strcmp(a, shrt) != 0))
+        return 0;
+    if (*i + 1 >= argc)
+        return -1;
+    *value = argv[++*i];
+    return 1;
+}
+
 static int parse_args(int argc, char **argv, cli_options *o)
 {
     memset(o, 0, sizeof *o);
     o->command = argv[1];
+    o->argc = argc;
+    o->argv = argv;
     o->overrides = calloc((size_t)argc, sizeof *o->overrides);
     o->inputs = calloc((size_t)argc, sizeof *o->inputs);
     if (!o->overrides || !o->inputs)
         return -1;
     for (int i = 2; i < argc; i++) {
-        const char *a = argv[i];
-        if (!strcmp(a, "-o") || !strcmp(a, "--output")) {
-            if (++i >= argc) {
+        const char *a = argv[i], *v = NULL;
+        int k;
+        if ((k = option_value(argc, argv, &i, "--output", "-o", &v)) != 0) {
+            if (k < 0) {
                 fprintf(stderr, "floqtrack: %s needs a folder\n", a);
                 return -1;
             }
-            o->outdir = argv[i];
-        } else if (!strcmp(a, "--set")) {
-            if (++i >= argc || !strchr(argv[i], '=')) {
+            o->outdir = v;
+        } else if ((k = option_value(argc, argv, &i, "--set", NULL, &v)) != 0) {
+            const char *eq = k > 0 ? strchr(v, '=') : NULL;
+            if (!eq || eq == v) {
                 fprintf(stderr, "floqtrack: --set needs key.path=value\n");
                 return -1;
             }
-            char *eq = strchr(argv[i], '=');
-            *eq = '\0';
-            o->overrides[o->n_overrides].path = argv[i];
+            /* the key path is copied: the command line stays as given (run.json) */
+            char *path = malloc((size_t)(eq - v) + 1);
+            if (!path)
+                return -1;
+            memcpy(path, v, (size_t)(eq - v));
+            path[eq - v] = '\0';
+            o->overrides[o->n_overrides].path = path;
             o->overrides[o->n_overrides].value = eq + 1;
             o->n_overrides++;
-        } else if (!strcmp(a, "--jobs") || !strcmp(a, "-j")) {
-            long v;
-            if (++i >= argc || !parse_count(argv[i], &v)) {
+        } else if ((k = option_value(argc, argv, &i, "--jobs", "-j", &v)) != 0) {
+            long n;
+            if (k < 0 || !parse_count(v, &n)) {
                 fprintf(stderr, "floqtrack: %s needs a number of threads (1 or more)\n", a);
                 return -1;
             }
-            o->jobs = (int)v;
-        } else if (!strcmp(a, "--shard")) {
-            if (++i >= argc || !parse_shard(argv[i], o)) {
+            o->jobs = (int)n;
+        } else if ((k = option_value(argc, argv, &i, "--shard", NULL, &v)) != 0) {
+            if (k < 0 || !parse_shard(v, o)) {
                 fprintf(stderr, "floqtrack: --shard needs K/N with 1 <= K <= N, e.g. 2/8\n");
                 return -1;
             }
@@ -120,8 +209,12 @@ static int parse_args(int argc, char **argv, cli_options *o)
             o->no_plot = 1;
         } else if (!strcmp(a, "--quiet") || !strcmp(a, "-q")) {
             o->quiet = 1;
+        } else if (!strcmp(a, "--help") || !strcmp(a, "-h")) {
+            usage(stdout, o->command);
+            return 1;
         } else if (a[0] == '-') {
-            fprintf(stderr, "floqtrack: unknown option %s\n", a);
+            fprintf(stderr, "floqtrack: unknown option %s (floqtrack %s --help lists them)\n", a,
+                    o->command);
             return -1;
         } else if (!strcmp(o->command, "merge")) {
             o->inputs[o->n_inputs++] = a;
@@ -265,6 +358,11 @@ static int command_run(const cli_options *o, ft_study_plan *plan, double t_load,
     ft_study_set first;
     if (r.n_cases && ft_study_plan_case(plan, 0, &first, NULL) == FT_OK) {
         snprintf(r.title, sizeof r.title, "%s", first.cases[0].study.title);
+        for (size_t k = 0; k < first.cases[0].n_swept; k++) {
+            const size_t n = strlen(r.swept);
+            snprintf(r.swept + n, sizeof r.swept - n, "%s%s", k ? " " : "",
+                     first.cases[0].swept_paths[k]);
+        }
         ft_study_set_free(&first);
     }
     r.status = calloc(r.n_cases ? r.n_cases : 1, 1);
@@ -343,28 +441,41 @@ int main(int argc, char **argv)
     cli_mpi_init(&argc, &argv, &rank, &n_ranks);
     int rc = EXIT_USAGE;
     if (argc < 2) {
-        usage(stderr);
-    } else if (!strcmp(argv[1], "--version") || !strcmp(argv[1], "version")) {
+        usage(stderr, NULL);
+    } else if (!strcmp(argv[1], "--version") || !strcmp(argv[1], "-V") ||
+               !strcmp(argv[1], "version")) {
         printf("floqtrack %s\n", ft_version());
         rc = 0;
     } else if (!strcmp(argv[1], "--help") || !strcmp(argv[1], "-h") || !strcmp(argv[1], "help")) {
-        usage(stdout);
+        usage(stdout, argc > 2 ? argv[2] : NULL);
         rc = 0;
     } else if (!strcmp(argv[1], "figures")) {
-        rc = command_figures();
+        if (argc > 2 && (!strcmp(argv[2], "--help") || !strcmp(argv[2], "-h"))) {
+            usage(stdout, "figures");
+            rc = 0;
+        } else if (argc > 2) {
+            fprintf(stderr, "floqtrack: figures takes no arguments\n");
+        } else {
+            rc = command_figures();
+        }
     } else if (strcmp(argv[1], "run") != 0 && strcmp(argv[1], "check") != 0 &&
                strcmp(argv[1], "merge") != 0) {
-        fprintf(stderr, "floqtrack: unknown command '%s' (expected run, merge, check or "
-                "figures)\n", argv[1]);
-        usage(stderr);
+        fprintf(stderr, "floqtrack: unknown command '%s' (expected run, merge, check, figures "
+                "or help)\n", argv[1]);
+        usage(stderr, NULL);
     } else {
         cli_options o;
-        if (parse_args(argc, argv, &o) != 0)
+        const int pa = parse_args(argc, argv, &o);
+        if (pa > 0)
+            rc = 0;
+        else if (pa != 0)
             rc = EXIT_USAGE;
         else if (!strcmp(o.command, "merge"))
             rc = cli_merge(&o);
         else
             rc = load_and_run(&o, rank, n_ranks);
+        for (size_t k = 0; o.overrides && k < o.n_overrides; k++)
+            free((char *)o.overrides[k].path);
         free(o.overrides);
         free(o.inputs);
     }

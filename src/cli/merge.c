@@ -142,8 +142,9 @@ static int read_shards(const cli_options *o, struct json_object **tops, size_t *
     return 0;
 }
 
-/* The study's title, from a case's run.json (for the summary plot). */
-static void title_from(const cli_options *o, struct json_object *top, char *title, size_t len)
+/* The study's title and swept keys, from a case's run.json (for the summary plot). */
+static void title_from(const cli_options *o, struct json_object *top, char *title, size_t len,
+                       char *swept, size_t swept_len)
 {
     struct json_object *cases, *study;
     if (!json_object_object_get_ex(top, "cases", &cases) || !json_object_array_length(cases))
@@ -154,6 +155,14 @@ static void title_from(const cli_options *o, struct json_object *top, char *titl
     struct json_object *run = json_object_from_file(path);
     if (run && json_object_object_get_ex(run, "study", &study) && jstr(study, "title"))
         snprintf(title, len, "%s", jstr(study, "title"));
+    struct json_object *sw;
+    if (run && json_object_object_get_ex(run, "swept", &sw) && json_object_is_type(sw, json_type_object)) {
+        json_object_object_foreach(sw, key, val) {
+            (void)val;
+            const size_t n = strlen(swept);
+            snprintf(swept + n, swept_len - n, "%s%s", n ? " " : "", key);
+        }
+    }
     json_object_put(run);
 }
 
@@ -191,7 +200,7 @@ int cli_merge(const cli_options *o)
         rc = move_cases(&r, o->inputs[i], tops[i], err, sizeof err);
     r.n_total = r.n_cases;
     if (rc == 0) {
-        title_from(o, tops[0], r.title, sizeof r.title);
+        title_from(o, tops[0], r.title, sizeof r.title, r.swept, sizeof r.swept);
         (void)fsync(ft_outdir_fd(r.od));
         rc = cli_write_summary(&r);
         err[0] = '\0';

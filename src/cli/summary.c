@@ -38,13 +38,16 @@ void cli_failures_free(cli_failure *f)
 
 static int is_summary_file(const cli_run *r, const char *name)
 {
-    static const char *const sweep[] = {"cases.csv", "cases.png", "cases.svg", "run.json"};
+    static const char *const sweep[] = {"cases.csv", "cases.png", "cases.svg", "run.json",
+                                        "report.html"};
     static const char *const cmp[] = {"comparison.csv", "comparison_receptance.csv",
-                                      "comparison_decay.csv", "comparison_receptance.png",
-                                      "comparison_receptance.svg", "comparison_decay.png",
-                                      "comparison_decay.svg", "run.json"};
+                                      "comparison_decay.csv", "comparison_moving.csv",
+                                      "comparison_receptance.png", "comparison_receptance.svg",
+                                      "comparison_decay.png", "comparison_decay.svg",
+                                      "comparison_moving.png", "comparison_moving.svg",
+                                      "run.json", "report.html"};
     const char *const *l = r->is_compare ? cmp : sweep;
-    const size_t n = r->is_compare ? 8 : 4;
+    const size_t n = r->is_compare ? sizeof cmp / sizeof cmp[0] : sizeof sweep / sizeof sweep[0];
     for (size_t i = 0; i < n; i++)
         if (!strcmp(l[i], name))
             return 1;
@@ -445,15 +448,24 @@ int cli_write_summary(cli_run *r)
     json_object_object_add(top, "failed", failures_json(r->failures));
     json_object_object_add(top, "study_hash", json_object_new_string(r->set_hash));
     json_object_object_add(top, "n_cases", json_object_new_int64((int64_t)r->n_cases));
-    json_object_object_add(top, "timings", cli_timings(r->t_load, r->t_solve, -1.0));
-    if (rc == 0 && cli_stage_json(stage, top, err, sizeof err) != 0)
-        rc = EXIT_IO;
-    json_object_put(top);
+    const double t0 = ft__now_seconds();
     if (rc == 0 && ft_stage_commit(stage, err, sizeof err) != FT_OK)
         rc = EXIT_IO;
+    cli_plot_log *log = calloc(1, sizeof *log);
+    const cli_plot_ctx x = {.o = r->o, .n_cases = r->n_cases, .summary = 1,
+                            .swept = r->is_sweep ? r->swept : "", .title = r->title};
+    if (rc == 0 && !log)
+        rc = EXIT_NUMERIC;
     if (rc == 0 && !r->o->no_plot)
-        r->plots_failed |= cli_render_summary(dir, r->title, r->is_sweep, has_band,
-                                              r->is_compare) > 0;
+        r->plots_failed |= cli_render_summary(dir, &x, has_band, r->is_compare, log) > 0;
+    char title[1024];
+    cli_plot_title(&x, NULL, title, sizeof title);
+    if (rc == 0)
+        rc = cli_finish_folder(dir, top, r->o, log, title,
+                               r->is_sweep ? "cases.csv" : "comparison.csv", r->t_load,
+                               r->t_solve, t0, err, sizeof err);
+    free(log);
+    json_object_put(top);
     ft_stage_destroy(stage);
     free(dir);
     if (rc == 0 && ft_outdir_commit_top(r->od, stage_name, r->set_hash, NULL, 0, err,

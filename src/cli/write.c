@@ -103,13 +103,21 @@ static struct json_object *swept(const ft_study_case *sc)
     return sw;
 }
 
+/* A time in seconds to the microsecond (its 17 digits are noise). */
+static struct json_object *seconds(double s)
+{
+    char text[32];
+    snprintf(text, sizeof text, "%.6f", s);
+    return json_object_new_double_s(strtod(text, NULL), text);
+}
+
 struct json_object *cli_timings(double t_load, double t_solve, double t_write)
 {
     struct json_object *tm = json_object_new_object();
-    json_object_object_add(tm, "load_s", json_object_new_double(t_load));
-    json_object_object_add(tm, "analyses_s", json_object_new_double(t_solve));
+    json_object_object_add(tm, "load_s", seconds(t_load));
+    json_object_object_add(tm, "analyses_s", seconds(t_solve));
     if (t_write >= 0.0)
-        json_object_object_add(tm, "write_s", json_object_new_double(t_write));
+        json_object_object_add(tm, "write_s", seconds(t_write));
     return tm;
 }
 
@@ -180,13 +188,13 @@ static struct json_object *case_json(const cli_run *r, size_t ci, const ft_study
     return run;
 }
 
-/* Stage into dir the tables and run.json of one run, or with search != 0 the search's outputs
- * of that case; then commit them within dir (a private folder: no fsync). */
+/* Stage into dir the tables of one run, or with search != 0 the search's outputs of that
+ * case, and commit them within dir (a private folder: no fsync); *json receives the run
+ * record so far (finished by finish_folder once the plots are drawn). */
 static int stage_folder(const char *dir, const cli_run *r, size_t ci, const ft_study_set *one,
-                        const cli_case *cc, int search, double t_solve, char *err,
+                        const cli_case *cc, int search, struct json_object **json, char *err,
                         size_t errlen)
 {
-    const double t0 = ft__now_seconds();
     ft_stage *stage = ft_stage_create(dir);
     if (!stage) {
         snprintf(err, errlen, "out of memory");
@@ -208,15 +216,51 @@ static int stage_folder(const char *dir, const cli_run *r, size_t ci, const ft_s
         memcpy(view.streams, cc->streams, sizeof view.streams);
         rc = stage_case(stage, &view, run, err, errlen);
     }
-    if (rc == 0) {
-        json_object_object_add(run, "timings",
-                               cli_timings(r->t_load, t_solve, ft__now_seconds() - t0));
-        rc = cli_stage_json(stage, run, err, errlen) == 0 ? 0 : EXIT_IO;
-    }
     if (rc == 0 && ft_stage_commit(stage, err, errlen) != FT_OK)
         rc = EXIT_IO;
-    json_object_put(run);
     ft_stage_destroy(stage);
+    if (rc != 0)
+        json_object_put(run);
+    *json = rc == 0 ? run : NULL;
+    return rc;
+}
+
+/* The plots of a folder, as run.json records them. */
+static struct json_object *plots_json(const cli_plot_log *log, int no_plot)
+{
+    struct json_object *p = json_object_new_object(), *d = json_object_new_array(),
+                       *f = json_object_new_array();
+    for (size_t i = 0; i < log->n_drawn; i++)
+        json_object_array_add(d, json_object_new_string(log->drawn[i]));
+    for (size_t i = 0; i < log->n_failed; i++)
+        json_object_array_add(f, json_object_new_string(log->failed[i]));
+    json_object_object_add(p, "status", json_object_new_string(
+        no_plot ? "not asked (--no-plot)" : log->missing ? "gnuplot not found"
+                                          : log->n_failed ? "some failed" : "ok"));
+    json_object_object_add(p, "drawn", d);
+    json_object_object_add(p, "failed", f);
+    return p;
+}
+
+/* Finish a folder whose tables and plots are written: the provenance, the plots, the report
+ * page, then run.json listing every file (the page included) with its size and SHA-256. */
+int cli_finish_folder(const char *dir, struct json_object *run, const cli_options *o,
+                      const cli_plot_log *log, const char *title, const char *index_csv,
+                      double t_load, double t_solve, double t0, char *err, size_t errlen)
+{
+    json_object_object_add(run, "provenance", cli_provenance(o, !o->no_plot));
+    json_object_object_add(run, "plots", plots_json(log, o->no_plot));
+    json_object_object_add(run, "timings", cli_timings(t_load, t_solve, ft__now_seconds() - t0));
+    int rc = cli_write_report_html(dir, run, title, index_csv, err, errlen) == 0 ? 0 : EXIT_IO;
+    if (rc == 0) {
+        json_object_object_add(run, "files", cli_files_json(dir));
+        ft_stage *stage = ft_stage_create(dir);
+        rc = stage && cli_stage_json(stage, run, err, errlen) == 0 &&
+                     ft_stage_commit(stage, err, errlen) == FT_OK
+                 ? 0
+                 : EXIT_IO;
+        ft_stage_destroy(stage);
+    }
     return rc;
 }
 
@@ -436,10 +480,12 @@ static int compute(cli_run *r, const ft_study_set *one, cli_case *c, int n_threa
     return 0;
 }
 
-/* Stage the folder of a computed case (and its optimum/), with plots and the record. */
+/* Stage the folder of a computed case (and its optimum/), with plots, report page, run.json
+ * and the record. */
 static int stage_all(cli_run *r, size_t ci, const ft_study_set *one, const cli_case *c,
                      const char *hash, double t_solve, cli_result *res, char *msg, size_t msglen)
 {
+    const double t0 = ft__now_seconds();
     if (ft_outdir_stage(r->od, res->stage, sizeof res->stage, msg, msglen) != FT_OK)
         return EXIT_IO;
     char *dir = ft_outdir_stage_path(r->od, res->stage);
@@ -451,25 +497,46 @@ static int stage_all(cli_run *r, size_t ci, const ft_study_set *one, const cli_c
     }
     const ft_study_case *sc = &one->cases[0];
     const int search = c->optimum_run != NULL;
-    int rc = stage_folder(dir, r, ci, one, c, search, t_solve, msg, msglen);
+    struct json_object *jmain = NULL, *jopt = NULL;
+    int rc = stage_folder(dir, r, ci, one, c, search, &jmain, msg, msglen);
     if (rc == 0 && search) {
         if (mkdir(opt, 0755) != 0) {
             snprintf(msg, msglen, "cannot create '%s'", opt);
             rc = EXIT_IO;
         } else {
-            rc = stage_folder(opt, r, ci, one, c, 0, t_solve, msg, msglen);
+            rc = stage_folder(opt, r, ci, one, c, 0, &jopt, msg, msglen);
         }
     }
+    cli_plot_log *logs = calloc(2, sizeof *logs);
+    if (!logs && rc == 0) {
+        snprintf(msg, msglen, "out of memory");
+        rc = EXIT_NUMERIC;
+    }
+    const cli_plot_ctx x = {.study = &sc->study, .sc = sc, .o = r->o, .ci = ci,
+                            .n_cases = r->n_cases};
     if (rc == 0 && !r->o->no_plot) {
         int bad = 0;
         if (search) {
-            bad += cli_render_search(dir, &sc->study, c);
-            bad += cli_render_case(opt, sc->study.title, c->optimum_run);
+            const cli_plot_ctx xo = {.study = &c->optimum_set.cases[0].study, .sc = sc,
+                                     .o = r->o, .ci = ci, .n_cases = r->n_cases};
+            bad += cli_render_search(dir, &x, c, &logs[0]);
+            bad += cli_render_case(opt, &xo, c->optimum_run, &logs[1]);
         } else {
-            bad += cli_render_case(dir, sc->study.title, c->run);
+            bad += cli_render_case(dir, &x, c->run, &logs[0]);
         }
         res->plots_failed = bad > 0;
     }
+    char title[1024];
+    cli_plot_title(&x, NULL, title, sizeof title);
+    if (rc == 0 && search)
+        rc = cli_finish_folder(opt, jopt, r->o, &logs[1], title, NULL, r->t_load, t_solve, t0,
+                               msg, msglen);
+    if (rc == 0)
+        rc = cli_finish_folder(dir, jmain, r->o, &logs[0], title, NULL, r->t_load, t_solve, t0,
+                               msg, msglen);
+    json_object_put(jmain);
+    json_object_put(jopt);
+    free(logs);
     const ft_run *run = search ? c->optimum_run : c->run;
     if (rc == 0 && (r->is_sweep || r->is_compare))
         rc = write_record(dir, hash, ci, sc, run, msg, msglen);

@@ -225,6 +225,22 @@ size_t ft_fmt_double17(double v, char *buf);
 /* Write v as "%ld" would; returns the length (<= 20). buf needs 21 bytes. */
 size_t ft_fmt_long(long v, char *buf);
 
+/* ---- checksums (sha256.c) --------------------------------------------------------------- */
+
+/* SHA-256 (FIPS 180-4): init, update with any number of bytes, then the digest as 64 lower-case
+ * hex digits (the state is spent). */
+typedef struct ft_sha256 {
+    uint32_t h[8];
+    uint64_t len;
+    unsigned char buf[64];
+    size_t n;
+} ft_sha256;
+void ft__sha256_init(ft_sha256 *s);
+void ft__sha256_update(ft_sha256 *s, const void *data, size_t len);
+void ft__sha256_hex(ft_sha256 *s, char out[65]);
+/* The digest and size of the file path (relative to dirfd; links not followed): 0, or -1. */
+int ft__sha256_file(int dirfd, const char *path, char out[65], uint64_t *size);
+
 /* ---- plots (plot.c) ---------------------------------------------------------------------- */
 
 /* Folder holding the gnuplot scripts: $FLOQTRACK_PLOTS_DIR if set and non-empty, else
@@ -245,6 +261,21 @@ ft_status ft_plot_verify(const char *path, char *err, size_t errlen);
 
 ft_status ft_plot_render(const char *script, const char *dir, const char *title,
                          const char *basename, char *err, size_t errlen);
+
+/* A further string variable of a script: name (a letter, then letters, digits or '_', at most
+ * FT_PLOT_VAR_NAME_MAX characters) = value, passed like the title (never parsed by gnuplot as
+ * code). Every script also gets plotdir, the folder of the scripts. */
+enum { FT_PLOT_MAX_VARS = 20, FT_PLOT_VAR_NAME_MAX = 24 };
+typedef struct ft_plot_var {
+    const char *name;
+    const char *value;
+} ft_plot_var;
+/* The first line of `gnuplot --version` ("gnuplot 5.4 patchlevel 4") into buf;
+ * FT_ERR_UNSUPPORTED if gnuplot is not on PATH. */
+ft_status ft_plot_gnuplot_version(char *buf, size_t len);
+ft_status ft_plot_render_vars(const char *script, const char *dir, const char *title,
+                              const ft_plot_var *vars, size_t n_vars, const char *basename,
+                              char *err, size_t errlen);
 
 #ifdef __cplusplus
 }

@@ -10,6 +10,9 @@
  *
  *     dir = system('printenv FT_PLOT_DIR'); term = 'png'; outfile = ...; title = ...
  *
+ * and so are the scripts' folder (plotdir, where the shared style.gp is) and any further
+ * variables a caller names (ft_plot_render_vars: FT_PLOT_VAR_<name>, assigned to <name>).
+ *
  * system() runs the constant command "printenv NAME" and returns its output as a string
  * value, so quotes, semicolons, backquotes or newlines in a title stay plain characters (the
  * scripts also draw the title with "noenhanced", so '_' or '^' are not taken as markup).
@@ -158,19 +161,34 @@ static void pick_message(const char *text, char *out, size_t outlen)
 
 /* Run gnuplot once, rendering to outfile; FT_OK, or an error with its message in err. */
 static ft_status run_gnuplot(const char *gnuplot, const char *script, const char *dir,
-                             const char *title, const char *term, const char *outfile,
-                             char *err, size_t errlen)
+                             const char *title, const ft_plot_var *vars, size_t n_vars,
+                             const char *term, const char *outfile, char *err, size_t errlen)
 {
     char eb[128];
-    char prologue[512];
-    snprintf(prologue, sizeof prologue,
-             "dir = system('printenv FT_PLOT_DIR'); term = '%s'; "
-             "outfile = system('printenv FT_PLOT_OUTFILE')%s",
-             term, title ? "; title = system('printenv FT_PLOT_TITLE')" : "");
+    /* the fixed part, then one "; NAME = system('printenv FT_PLOT_VAR_NAME')" per variable
+     * (names are checked identifiers of at most FT_PLOT_VAR_NAME_MAX characters) */
+    char prologue[512 + FT_PLOT_MAX_VARS * (2 * FT_PLOT_VAR_NAME_MAX + 48)];
+    int pn = snprintf(prologue, sizeof prologue,
+                      "dir = system('printenv FT_PLOT_DIR'); term = '%s'; "
+                      "outfile = system('printenv FT_PLOT_OUTFILE'); "
+                      "plotdir = system('printenv FT_PLOT_SCRIPTS')%s",
+                      term, title ? "; title = system('printenv FT_PLOT_TITLE')" : "");
+    for (size_t i = 0; i < n_vars && pn > 0 && (size_t)pn < sizeof prologue; i++)
+        pn += snprintf(prologue + pn, sizeof prologue - (size_t)pn,
+                       "; %s = system('printenv FT_PLOT_VAR_%s')", vars[i].name, vars[i].name);
 
-    char *extra[3] = {join3("FT_PLOT_DIR", "=", dir), join3("FT_PLOT_OUTFILE", "=", outfile),
-                      title ? join3("FT_PLOT_TITLE", "=", title) : NULL};
-    size_t n_extra = title ? 3 : 2;
+    char *extra[4 + FT_PLOT_MAX_VARS] = {join3("FT_PLOT_DIR", "=", dir),
+                                         join3("FT_PLOT_OUTFILE", "=", outfile),
+                                         join3("FT_PLOT_SCRIPTS", "=", ft_plot_scripts_dir()),
+                                         title ? join3("FT_PLOT_TITLE", "=", title) : NULL};
+    size_t n_extra = title ? 4 : 3;
+    int extra_ok = extra[0] && extra[1] && extra[2] && (!title || extra[3]);
+    for (size_t i = 0; i < n_vars; i++) {
+        char name[FT_PLOT_VAR_NAME_MAX + 16];
+        snprintf(name, sizeof name, "FT_PLOT_VAR_%s", vars[i].name);
+        extra[n_extra] = join3(name, "=", vars[i].value);
+        extra_ok &= extra[n_extra++] != NULL;
+    }
     /* A relative script path is passed as "./path": a name starting with '-' would be read as
      * an option, one starting with '<' as a command. */
     char *script_arg = script[0] == '/' ? join3(script, "", "") : join3("./", script, "");
@@ -179,7 +197,7 @@ static ft_status run_gnuplot(const char *gnuplot, const char *script, const char
     int pfd[2] = {-1, -1};
     int devnull = -1;
 
-    if (!extra[0] || !extra[1] || (title && !extra[2]) || !script_arg) {
+    if (!extra_ok || !script_arg) {
         ft_output_seterr(err, errlen, "out of memory");
         st = FT_ERR_NOMEM;
         goto done;
@@ -278,7 +296,7 @@ done:
     if (devnull >= 0)
         close(devnull);
     free(envp);
-    for (size_t i = 0; i < 3; ++i)
+    for (size_t i = 0; i < n_extra; ++i)
         free(extra[i]);
     free(script_arg);
     return st;
@@ -301,11 +319,34 @@ static ft_status sync_file(const char *path, char *err, size_t errlen)
     return FT_OK;
 }
 
+/* A variable name the prologue can assign: a letter, then letters, digits or '_'. */
+static int valid_var_name(const char *s)
+{
+    size_t n = 0;
+    if (!s || !((s[0] >= 'a' && s[0] <= 'z') || (s[0] >= 'A' && s[0] <= 'Z')))
+        return 0;
+    for (; s[n]; n++)
+        if (!((s[n] >= 'a' && s[n] <= 'z') || (s[n] >= 'A' && s[n] <= 'Z') ||
+              (s[n] >= '0' && s[n] <= '9') || s[n] == '_'))
+            return 0;
+    return n <= FT_PLOT_VAR_NAME_MAX;
+}
+
 ft_status ft_plot_render(const char *script, const char *dir, const char *title,
                          const char *basename, char *err, size_t errlen)
 {
+    return ft_plot_render_vars(script, dir, title, NULL, 0, basename, err, errlen);
+}
+
+ft_status ft_plot_render_vars(const char *script, const char *dir, const char *title,
+                              const ft_plot_var *vars, size_t n_vars, const char *basename,
+                              char *err, size_t errlen)
+{
+    int vars_ok = n_vars <= FT_PLOT_MAX_VARS && (vars || n_vars == 0);
+    for (size_t i = 0; vars_ok && i < n_vars; i++)
+        vars_ok = valid_var_name(vars[i].name) && vars[i].value;
     if (!script || !script[0] || !dir || !dir[0] || !basename || !basename[0] ||
-        strchr(basename, '/')) {
+        strchr(basename, '/') || !vars_ok) {
         ft_output_seterr(err, errlen, "ft_plot_render: invalid argument");
         return FT_ERR_INVALID;
     }
@@ -358,7 +399,8 @@ ft_status ft_plot_render(const char *script, const char *dir, const char *title,
         if (st != FT_OK)
             break;
         close(fd);
-        st = run_gnuplot(gnuplot, script_path, dir_arg, title, terms[i], tmps[i], err, errlen);
+        st = run_gnuplot(gnuplot, script_path, dir_arg, title, vars, n_vars, terms[i], tmps[i],
+                         err, errlen);
         /* gnuplot exits 0 when a write fails: the image is checked before it is kept */
         if (st == FT_OK)
             st = ft_plot_verify(tmps[i], err, errlen);
@@ -377,4 +419,48 @@ ft_status ft_plot_render(const char *script, const char *dir, const char *title,
     free(gnuplot);
     free(script_path);
     return st;
+}
+
+ft_status ft_plot_gnuplot_version(char *buf, size_t len)
+{
+    if (len)
+        buf[0] = '\0';
+    char *gnuplot = find_gnuplot();
+    if (!gnuplot)
+        return FT_ERR_UNSUPPORTED;
+    int pfd[2];
+    if (pipe(pfd) != 0) {
+        free(gnuplot);
+        return FT_ERR_IO;
+    }
+    (void)fcntl(pfd[0], F_SETFD, FD_CLOEXEC);
+    char *argv[] = {(char *)"gnuplot", (char *)"--version", NULL};
+    const pid_t pid = fork();
+    if (pid == 0) {
+        if (dup2(pfd[1], 1) < 0)
+            _exit(127);
+        execve(gnuplot, argv, environ);
+        _exit(127);
+    }
+    close(pfd[1]);
+    size_t n = 0;
+    for (;;) {
+        char chunk[256];
+        const ssize_t r = pid > 0 ? read(pfd[0], chunk, sizeof chunk) : 0;
+        if (r < 0 && errno == EINTR)
+            continue;
+        if (r <= 0)
+            break;
+        for (ssize_t i = 0; i < r; i++)
+            if (n + 1 < len && chunk[i] != '\n')
+                buf[n++] = chunk[i];
+    }
+    if (len)
+        buf[n < len ? n : len - 1] = '\0';
+    close(pfd[0]);
+    int ws = 0;
+    while (pid > 0 && waitpid(pid, &ws, 0) < 0 && errno == EINTR)
+        ;
+    free(gnuplot);
+    return pid > 0 && WIFEXITED(ws) && WEXITSTATUS(ws) == 0 && n > 0 ? FT_OK : FT_ERR_IO;
 }

@@ -1,0 +1,252 @@
+/* floqtrack — the command-line tool: the plots of a case folder, one gnuplot script per table,
+ * titled from the resolved study (cli_plot_title) and given what the script cannot read from
+ * its tables (ft_plot_render_vars): the legend names of the load positions, whether a layout is
+ * continuous, the swept keys of a sweep. */
+#include <math.h>
+#include <pthread.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "cli/cli.h"
+#include "output/output.h"
+
+/* The variables of one plot: names and values live in the struct. */
+typedef struct plot_vars {
+    ft_plot_var v[FT_PLOT_MAX_VARS];
+    char names[FT_PLOT_MAX_VARS][FT_PLOT_VAR_NAME_MAX + 1];
+    char values[FT_PLOT_MAX_VARS][256];
+    size_t n;
+} plot_vars;
+
+static void var(plot_vars *pv, const char *name, const char *value)
+{
+    if (pv->n == FT_PLOT_MAX_VARS)
+        return;
+    snprintf(pv->names[pv->n], sizeof pv->names[pv->n], "%s", name);
+    snprintf(pv->values[pv->n], sizeof pv->values[pv->n], "%s", value);
+    pv->v[pv->n].name = pv->names[pv->n];
+    pv->v[pv->n].value = pv->values[pv->n];
+    pv->n++;
+}
+
+/* ---- what each script is told ----------------------------------------------------------------- */
+
+static void vars_dispersion(const cli_plot_ctx *x, const ft_run *run, plot_vars *pv)
+{
+    (void)run;
+    /* a continuous foundation has no period: its phase is unwrapped into a wavenumber */
+    var(pv, "continuous", x->study->layout.kind == FT_LAYOUT_CONTINUOUS ? "1" : "0");
+    char p[64];
+    snprintf(p, sizeof p, "%.10g", x->study->layout.kind == FT_LAYOUT_CONTINUOUS
+                                       ? x->study->layout.period : 0.0);
+    var(pv, "period", p);
+}
+
+/* The legend name of load i: where it is and, when it stands over one, the defect there. */
+static void load_name(const ft_study *s, const ft_cell *cell, size_t i, char *buf, size_t len)
+{
+    const ft_position *p = &s->receptance.load_at[i];
+    if (p->kind == FT_POS_SUPPORT)
+        snprintf(buf, len, "load above a support (x = 0)");
+    else if (p->kind == FT_POS_MIDSPAN)
+        snprintf(buf, len, "load at mid-span");
+    else
+        snprintf(buf, len, "load at x = %.6g m", p->offset);
+    if (!cell)
+        return;
+    const double x = ft_position_x(cell, p);
+    for (size_t d = 0; d < s->n_defects; d++)
+        if (fabs(ft_sleeper_x(cell, s->defects[d].sleeper) - x) < 1e-9) {
+            const size_t n = strlen(buf);
+            snprintf(buf + n, len - n, ", over sleeper %ld: %s", s->defects[d].sleeper,
+                     ft_defect_kind_name(s->defects[d].kind));
+            return;
+        }
+    if (s->n_defects && p->kind == FT_POS_OFFSET) {
+        const size_t n = strlen(buf);
+        snprintf(buf + n, len - n, " (regular track)");
+    }
+}
+
+static void vars_receptance(const cli_plot_ctx *x, const ft_run *run, plot_vars *pv)
+{
+    (void)run;
+    const ft_study *s = x->study;
+    ft_cell cell;
+    char err[256];
+    const int have_cell = ft_study_build_cell(s, &cell, err, sizeof err) == FT_OK;
+    for (size_t i = 0; i < s->receptance.n_load && i + 1 < FT_PLOT_MAX_VARS; i++) {
+        char name[16], text[256];
+        snprintf(name, sizeof name, "load%zu", i + 1);
+        load_name(s, have_cell ? &cell : NULL, i, text, sizeof text);
+        var(pv, name, text);
+    }
+    if (have_cell)
+        ft_cell_free(&cell);
+}
+
+static void vars_contact(const cli_plot_ctx *x, const ft_run *run, plot_vars *pv)
+{
+    (void)x;
+    var(pv, "settled", ft_run_find_table(run, "contact_vs_speed_settled.csv") ? "1" : "0");
+}
+
+static const struct {
+    const char *table, *script, *base, *what;
+    void (*vars)(const cli_plot_ctx *x, const ft_run *run, plot_vars *pv);
+} plots[] = {
+    {"bands.csv", "dispersion.gp", "dispersion", "Floquet bands", vars_dispersion},
+    {"receptance.csv", "receptance.gp", "receptance", "receptance", vars_receptance},
+    {"decay_rate.csv", "decay_rate.gp", "decay_rate", "track decay rate", NULL},
+    {"regions.csv", "regions.gp", "regions", "regions of the moving oscillating load", NULL},
+    {"moving_response.csv", "moving_response.gp", "moving_response",
+     "moving load on the continuous foundation", NULL},
+    {"contact_vs_speed.csv", "contact_vs_speed.gp", "contact_vs_speed",
+     "wheel-rail contact force", vars_contact},
+    {"settlement.csv", "settlement.gp", "settlement", "ballast settlement (Hettler)", NULL},
+    {"crosscheck.csv", "crosscheck.gp", "crosscheck", "time domain against frequency domain",
+     NULL},
+    {"periodic_response.csv", "periodic_response.gp", "periodic_response",
+     "moving constant load on the periodic track", NULL},
+    {"periodic_oscillating.csv", "periodic_oscillating.gp", "periodic_oscillating",
+     "moving oscillating load on the periodic track", NULL},
+    {"moving_profile.csv", "moving_profile.gp", "moving_profile",
+     "rail deflection around the moving load", NULL},
+};
+
+/* ---- rendering --------------------------------------------------------------------------------- */
+
+/* 1 once gnuplot was found missing: said once, then no more plots are tried. */
+static int no_gnuplot;
+static pthread_mutex_t no_gnuplot_lock = PTHREAD_MUTEX_INITIALIZER;
+
+/* Render one plot into the staged folder dir; 1 if it failed (message printed, its name added
+ * to failed), 0 if it was drawn or gnuplot is missing (a warning, said once: --no-plot is the
+ * way to say "no plots"). */
+static int render(const char *script, const char *dir, const char *title, const plot_vars *pv,
+                  const char *base, cli_plot_log *log)
+{
+    char err[1024];
+    pthread_mutex_lock(&no_gnuplot_lock);
+    const int missing = no_gnuplot;
+    pthread_mutex_unlock(&no_gnuplot_lock);
+    if (missing) {
+        if (log)
+            log->missing = 1;
+        return 0;
+    }
+    const ft_status st = ft_plot_render_vars(script, dir, title, pv ? pv->v : NULL,
+                                             pv ? pv->n : 0, base, err, sizeof err);
+    if (st == FT_ERR_UNSUPPORTED) {
+        pthread_mutex_lock(&no_gnuplot_lock);
+        const int first = !no_gnuplot;
+        no_gnuplot = 1;
+        pthread_mutex_unlock(&no_gnuplot_lock);
+        if (first)
+            fprintf(stderr, "floqtrack: warning: no plots: %s\n", err);
+        if (log)
+            log->missing = 1;
+        return 0;
+    }
+    if (st != FT_OK) {
+        fprintf(stderr, "floqtrack: plot %s not drawn: %s\n", base, err);
+        if (log && log->n_failed < CLI_MAX_PLOTS)
+            snprintf(log->failed[log->n_failed++], sizeof log->failed[0], "%s", base);
+    } else if (log && log->n_drawn < CLI_MAX_PLOTS) {
+        snprintf(log->drawn[log->n_drawn++], sizeof log->drawn[0], "%s", base);
+    }
+    return st != FT_OK;
+}
+
+int cli_render_case(const char *dir, const cli_plot_ctx *x, const ft_run *run, cli_plot_log *log)
+{
+    int bad = 0;
+    char title[1024];
+    for (size_t i = 0; i < sizeof plots / sizeof plots[0]; i++) {
+        if (!ft_run_find_table(run, plots[i].table))
+            continue;
+        plot_vars pv = {.n = 0};
+        if (plots[i].vars)
+            plots[i].vars(x, run, &pv);
+        cli_plot_title(x, plots[i].what, title, sizeof title);
+        bad += render(plots[i].script, dir, title, &pv, plots[i].base, log);
+    }
+    /* time histories: the script reads the table named by the variable table */
+    for (size_t i = 0; i < ft_run_table_count(run); i++) {
+        const char *name;
+        ft_run_table(run, i, &name);
+        char base[80], what[128];
+        const size_t len = strlen(name);
+        if (strncmp(name, "history_", 8) != 0 || len < 13 || len - 4 >= sizeof base)
+            continue;
+        memcpy(base, name, len - 4);
+        base[len - 4] = '\0';
+        snprintf(what, sizeof what, "the wheel at %s %s", base + 8,
+                 ft_td_speed_unit_name(x->study->time_domain.speeds.unit));
+        plot_vars pv = {.n = 0};
+        var(&pv, "table", name);
+        cli_plot_title(x, what, title, sizeof title);
+        bad += render("history.gp", dir, title, &pv, base, log);
+    }
+    return bad;
+}
+
+int cli_render_search(const char *dir, const cli_plot_ctx *x, const cli_case *c,
+                      cli_plot_log *log)
+{
+    const ft_study *study = x->study;
+    char title[1024];
+    if (c->opt) {
+        /* the objective's name and unit go into the title (the column is "objective") */
+        char name[96], what[256];
+        ft_probe_name(&study->optimise->objective, name, sizeof name);
+        snprintf(what, sizeof what, "%s %s (%s)",
+                 study->optimise->target ? "target for" : study->optimise->maximise ? "maximise"
+                                                                                  : "minimise",
+                 name, ft_probe_unit(&study->optimise->objective));
+        cli_plot_title(x, what, title, sizeof title);
+        return render("optimise_history.gp", dir, title, NULL, "optimise_history", log);
+    }
+    cli_plot_title(x, "fit", title, sizeof title);
+    int bad = render("fit_history.gp", dir, title, NULL, "fit_history", log);
+    int has_receptance = 0;
+    for (size_t d = 0; c->fit && d < FT_FIT_MAX_DATA; d++)
+        has_receptance |= c->fit->n_points[d] > 0; /* checked per kind by the script */
+    if (has_receptance)
+        bad += render("fit_receptance.gp", dir, title, NULL, "fit_receptance", log);
+    return bad;
+}
+
+int cli_render_summary(const char *dir, const cli_plot_ctx *x, int has_band, int is_compare,
+                       cli_plot_log *log)
+{
+    /* the sweep plot draws the first stopping band of every case: a sweep that has none
+     * (no bands analysis) gets no plot */
+    int bad = 0;
+    char title[1024];
+    if (!is_compare && has_band) {
+        plot_vars pv = {.n = 0};
+        var(&pv, "swept", x->swept ? x->swept : "");
+        cli_plot_title(x, "first stopping band of every case", title, sizeof title);
+        bad += render("cases.gp", dir, title, &pv, "cases", log);
+    }
+    if (is_compare) {
+        static const char *const base[] = {"comparison_receptance", "comparison_decay",
+                                           "comparison_moving"};
+        static const char *const what[] = {"point receptances", "track decay rates",
+                                           "moving constant load"};
+        static const char *const table[] = {"comparison_receptance.csv",
+                                            "comparison_decay.csv", "comparison_moving.csv"};
+        for (size_t i = 0; i < 3; i++) {
+            char path[1200], script[64];
+            snprintf(path, sizeof path, "%s/%s", dir, table[i]);
+            if (access(path, R_OK) != 0)
+                continue;
+            snprintf(script, sizeof script, "%s.gp", base[i]);
+            cli_plot_title(x, what[i], title, sizeof title);
+            bad += render(script, dir, title, NULL, base[i], log);
+        }
+    }
+    return bad;
+}
