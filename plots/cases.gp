@@ -28,10 +28,21 @@ stats cases using (has_band(column("bands.stop1_lo_hz"), column("bands.stop1_hi_
 n_with_band = int(S_sum)
 
 if (strlen(title) > 0) { set title title noenhanced font "Sans,16" }
-set xlabel "case"
+# the x axis: each case by its swept values (variable swept: the key paths, space-separated)
+if (!exists("swept")) swept = ""
+nswept = words(swept)
+# (the first three swept keys label the cases, written out in the plot command: strcol cannot
+# be called from a user function there)
+if (nswept > 0) {
+    xl = ""
+    do for [k=1:nswept] { xl = xl . (k > 1 ? " / " : "") . word(swept, k) }
+    set xlabel "case: " . xl noenhanced offset 0, -(nswept < 3 ? nswept - 1 : 2)
+} else {
+    set xlabel "case"
+}
 set ylabel "frequency f (Hz)"
 set xrange [C_min - 0.5:C_max + 0.5]
-set xtics 1 nomirror out
+set xtics 1 nomirror out noenhanced
 set mxtics 1
 set ytics nomirror out
 set border 3
@@ -47,10 +58,20 @@ if (n_with_band == 0) {
 } else {
     set autoscale y
     set offsets 0, 0, graph 0.12, graph 0.08
-    plot cases using "case" \
-             :(has_band(column("bands.stop1_lo_hz"), column("bands.stop1_hi_hz")) ? \
-               (column("bands.stop1_lo_hz") + column("bands.stop1_hi_hz")) / 2 : NaN) \
-             :(0.3):((column("bands.stop1_hi_hz") - column("bands.stop1_lo_hz")) / 2) \
-             with boxxyerror fillcolor rgb "#9ecae1" title "first stopping band (f_{lo} to f_{hi})"
+    # the tic label: the swept values of the case, one per line (strcol cannot sit in a
+    # conditional there, so the expression is written for the number of swept keys)
+    xt = "sprintf('%d', int(column('case')))"
+    if (nswept > 0) {
+        xt = ""
+        do for [k=1:(nswept < 3 ? nswept : 3)] {
+            xt = xt . (k > 1 ? " . \"\\n\" . " : "") . sprintf("strcol('%s')", word(swept, k))
+        }
+    }
+    eval "plot cases using 'case'" . \
+         ":(has_band(column('bands.stop1_lo_hz'), column('bands.stop1_hi_hz')) ? " . \
+         "(column('bands.stop1_lo_hz') + column('bands.stop1_hi_hz')) / 2 : NaN)" . \
+         ":(0.3):((column('bands.stop1_hi_hz') - column('bands.stop1_lo_hz')) / 2)" . \
+         ":xtic(" . xt . ") with boxxyerror fillcolor rgb '#9ecae1' " . \
+         "title 'first stopping band (f_{lo} to f_{hi})'"
 }
 set output

@@ -24,6 +24,8 @@ do for [i=1:|$V|] {
 }
 nv = words(variants)
 set title title noenhanced
+stats data using "f_hz" name "F" nooutput
+set xrange [F_min:F_max]
 set logscale xy
 set format x "10^{%T}"
 set grid xtics mxtics ytics mytics lc rgb "#dddddd"
@@ -31,4 +33,4 @@ set xlabel "one-third octave band centre frequency (Hz)"
 set ylabel "decay rate, EN 15461 (dB/m)"
 set key top right noenhanced
 plot for [i=1:nv] data using "f_hz":(strcol("variant") eq word(variants,i) ? \
-         column("decay_db_per_m") : NaN) with linespoints lw 2 pt 7 lc i title word(variants, i)
+         column("decay_db_per_m") : NaN) with linespoints lw 2 pt 7 lc rgb col(i) title word(variants, i)

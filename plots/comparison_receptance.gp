@@ -25,6 +25,8 @@ do for [i=1:|$V|] {
 }
 nv = words(variants)
 set title title noenhanced
+stats data using "f_hz" name "F" nooutput
+set xrange [F_min:F_max]
 set logscale xy
 set format x "10^{%T}"
 set format y "10^{%T}"
@@ -34,7 +36,7 @@ set ylabel "|point receptance| (m/N)"
 set key top right noenhanced
 plot for [i=1:nv] data using "f_hz":(strcol("variant") eq word(variants,i) && \
          strcol("load_at") eq "support" ? column("abs_m_per_n") : NaN) \
-         with lines lw 2 lc i title word(variants, i) . " (support)", \
+         with lines lw 2 lc rgb col(i) title word(variants, i) . " (support)", \
      for [i=1:nv] data using "f_hz":(strcol("variant") eq word(variants,i) && \
          strcol("load_at") eq "midspan" ? column("abs_m_per_n") : NaN) \
-         with lines lw 1.5 dt 2 lc i title word(variants, i) . " (mid-span)"
+         with lines lw 1.5 dt 2 lc rgb col(i) title word(variants, i) . " (mid-span)"

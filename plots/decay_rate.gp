@@ -15,6 +15,8 @@ width = 1200
 height = 700
 load plotdir . "/style.gp"
 set title title noenhanced
+stats dir . "/decay_rate.csv" using "f_hz" name "F" nooutput
+set xrange [F_min:F_max]
 set logscale xy
 set format x "10^{%T}"
 set grid xtics mxtics ytics mytics lc rgb "#dddddd"

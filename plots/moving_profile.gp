@@ -1,5 +1,6 @@
-# floqtrack — deflection of the rail around a moving load (continuous foundation), at three
-# speeds.  gnuplot >= 5.4.
+# floqtrack — deflection of the rail around a moving load on the continuous foundation (a
+# discrete layout's supports smeared over its period: the plot title says so), at the lowest,
+# the middle and the highest speed.  gnuplot >= 5.4.
 #
 #   gnuplot -e "dir='out/m'; term='png'; outfile='out/m/moving_profile.png'" plots/moving_profile.gp
 #
@@ -23,6 +24,9 @@ set key top right
 stats data using "speed_m_s" name "S" nooutput
 v1 = S_min
 v3 = S_max
-plot data using "xi_m":(column("speed_m_s") == v1 ? 1e3 * column("re_w_m") : NaN) with lines lw 2 lc rgb "#0060b0" title sprintf("%.4g km/h", 3.6 * v1), \
-     data using "xi_m":(column("speed_m_s") != v1 && column("speed_m_s") != v3 ? 1e3 * column("re_w_m") : NaN) with lines lw 2 lc rgb "#404040" title "middle speed", \
-     data using "xi_m":(column("speed_m_s") == v3 ? 1e3 * column("re_w_m") : NaN) with lines lw 2 lc rgb "#d02020" title sprintf("%.4g km/h", 3.6 * v3)
+# the middle speed: the one that is neither the lowest nor the highest (NaN rows are skipped)
+stats data using (column("speed_m_s") != v1 && column("speed_m_s") != v3 ? column("speed_m_s") : NaN) name "M" nooutput
+v2 = M_mean
+plot data using "xi_m":(column("speed_m_s") == v1 ? 1e3 * column("re_w_m") : NaN) with lines lw 2 lc rgb col(1) title sprintf("%.4g km/h", 3.6 * v1), \
+     data using "xi_m":(column("speed_m_s") == v2 ? 1e3 * column("re_w_m") : NaN) with lines lw 2 lc rgb col(3) title sprintf("%.4g km/h", 3.6 * v2), \
+     data using "xi_m":(column("speed_m_s") == v3 ? 1e3 * column("re_w_m") : NaN) with lines lw 2 lc rgb col(2) title sprintf("%.4g km/h", 3.6 * v3)

@@ -28,3 +28,7 @@ do for [k=1:8] {
 set linetype cycle 8
 # the title (the study's and what this case is) in a font a little larger than the labels
 if (!exists("title")) title = ""
+# lines of the title (a newline-separated string), for the scripts that place panels by hand
+title_lines = (strlen(title) > 0) ? 1 : 0
+do for [i=1:strlen(title)] { if (title[i:i] eq "\n") { title_lines = title_lines + 1 } }
+# a log axis spanning the data exactly: range(lo, hi) of stats minima and maxima

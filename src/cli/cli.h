@@ -49,6 +49,7 @@ typedef struct cli_stream {
  * to the case's optimum/ folder). */
 typedef struct cli_case {
     ft_run *run;
+    const ft_study *study;   /* the study the run computed (for its warnings)       */
     size_t n_streams;
     cli_stream streams[FT_STUDY_MAX_HISTORY];
     ft_optimise_result *opt;
@@ -148,15 +149,17 @@ struct json_object *cli_files_json(const char *dir);
 /* The report page dir/report.html (html.c): one self-contained page of the folder's run
  * record (run, the record as it will be written less its files list), its plots (SVG inline),
  * table previews and links; a summary's page indexes its cases (rows of index_csv, each linked
- * to link_fmt with the case's folder). Returns 0 or -1 (message in err). */
+ * to its case folder's report.html where casedir, the final output folder, has it). Returns 0
+ * or -1 (message in err). */
 int cli_write_report_html(const char *dir, struct json_object *run, const char *title,
-                          const char *index_csv, char *err, size_t errlen);
+                          const char *index_csv, const char *casedir, char *err, size_t errlen);
 
 /* Finish a folder whose tables and plots are written (write.c): provenance, plots, timings
  * into run, the report page, then run.json with every file's size and SHA-256. */
 int cli_finish_folder(const char *dir, struct json_object *run, const cli_options *o,
                       const cli_plot_log *log, const char *title, const char *index_csv,
-                      double t_load, double t_solve, double t0, char *err, size_t errlen);
+                      const char *casedir, double t_load, double t_solve, double t0, char *err,
+                      size_t errlen);
 
 /* run.json pieces (write.c). */
 struct json_object *cli_run_header(const cli_options *o);
@@ -204,6 +207,8 @@ typedef struct cli_plot_ctx {
     int summary;
     const char *swept;        /* a summary: the swept key paths, space-separated */
     const char *title;        /* the title where study is NULL (a merged summary) */
+    const char *casedir;      /* a comparison: the folder of the variants' folders */
+    const char *variants;     /* their names, space-separated                      */
 } cli_plot_ctx;
 
 /* Which plots were drawn and which failed (base names), for run.json and the report page. */
@@ -230,6 +235,12 @@ int cli_render_search(const char *dir, const cli_plot_ctx *x, const cli_case *c,
                       cli_plot_log *log);
 int cli_render_summary(const char *dir, const cli_plot_ctx *x, int has_band, int is_compare,
                        cli_plot_log *log);
+
+/* The warnings of a case: results that are physically doubtful (e.g. a moving constant load on
+ * a track with loss factors), one line each, at most max; returns their number. */
+enum { CLI_WARNING_LEN = 640, CLI_MAX_WARNINGS = 4 };
+size_t cli_case_warnings(const ft_study *study, const ft_run *run, char (*w)[CLI_WARNING_LEN],
+                         size_t max);
 
 /* The headline figures of one case. */
 void cli_print_case(FILE *f, const char *dir, const ft_study *study, const cli_case *c);

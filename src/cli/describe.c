@@ -140,7 +140,13 @@ void cli_plot_title(const cli_plot_ctx *x, const char *what, char *buf, size_t l
     cli_describe_case(x, which, sizeof which);
     snprintf(buf, len, "%s%s%s\n%s%s%s", x->study ? x->study->title : x->title ? x->title : "", what && what[0] ? ": " : "",
              what ? what : "", which, which[0] && track[0] ? " - " : "", track);
-    const char *nl = strchr(buf, '\n');
+    /* each line on its own (the first one ends at the first newline) */
+    char *nl = strchr(buf, '\n');
     if (nl)
-        wrap(buf + (nl - buf) + 1, 120);
+        *nl = '\0';
+    wrap(buf, 110);
+    if (nl) {
+        *nl = '\n';
+        wrap(nl + 1, 115);
+    }
 }

@@ -210,7 +210,8 @@ static void table_preview(FILE *f, const char *dir, const char *name)
 }
 
 /* The index of a sweep or comparison: every row, the first cell linked to the case's page. */
-static void case_index(FILE *f, const char *dir, const char *name, const char *top_name)
+static void case_index(FILE *f, const char *dir, const char *casedir, const char *name,
+                       const char *top_name)
 {
     char *text = slurp(dir, name, NULL);
     if (!text)
@@ -233,7 +234,7 @@ static void case_index(FILE *f, const char *dir, const char *name, const char *t
         else
             snprintf(link, sizeof link, "%s/report.html", first);
         const int linked = i > 0 && !strchr(first, '/') && strcmp(first, "..") &&
-                           exists(dir, link);
+                           exists(casedir, link);
         csv_row(f, line, i == 0 ? "th" : "td", linked ? link : NULL);
         const char *nl = strchr(line, '\n');
         line = nl ? nl + 1 : line + strlen(line);
@@ -360,7 +361,7 @@ static const char style[] =
     "border:1px solid #eee}nav a{margin-right:1em}code{font-size:.95em}";
 
 static void page(FILE *f, const char *dir, struct json_object *run, const char *title,
-                 const char *index_csv, char **names, size_t n)
+                 const char *index_csv, const char *casedir, char **names, size_t n)
 {
     const char *nl = strchr(title, '\n');
     fputs("<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">"
@@ -380,14 +381,41 @@ static void page(FILE *f, const char *dir, struct json_object *run, const char *
         esc(f, title);
         fputs("</h1>\n", f);
     }
+    /* the sections this page has */
+    struct json_object *o;
+    const int has_figures = json_object_object_get_ex(run, "figures", &o) &&
+                            json_object_array_length(o) > 0;
+    const int has_study = json_object_object_get_ex(run, "study", &o);
     fputs("<nav>", f);
     if (index_csv)
         fputs("<a href=\"#cases\">cases</a>", f);
-    fputs("<a href=\"#figures\">figures</a><a href=\"#plots\">plots</a><a href=\"#tables\">"
-          "tables</a><a href=\"#study\">study</a><a href=\"#provenance\">provenance</a>"
-          "<a href=\"run.json\">run.json</a></nav>\n", f);
+    if (has_figures)
+        fputs("<a href=\"#figures\">figures</a>", f);
+    fputs("<a href=\"#plots\">plots</a><a href=\"#tables\">tables</a>", f);
+    if (has_study)
+        fputs("<a href=\"#study\">study</a>", f);
+    fputs("<a href=\"#provenance\">provenance</a><a href=\"#files\">files</a></nav>\n", f);
+    /* what the results must not be taken for, and plots that failed, before anything else */
+    struct json_object *w, *pl, *failed;
+    if (json_object_object_get_ex(run, "warnings", &w) && json_object_array_length(w) > 0) {
+        fputs("<section id=\"warnings\"><h2>Warnings</h2><ul>\n", f);
+        for (size_t i = 0; i < json_object_array_length(w); i++) {
+            fputs("<li>", f);
+            esc(f, json_object_get_string(json_object_array_get_idx(w, i)));
+            fputs("</li>\n", f);
+        }
+        fputs("</ul></section>\n", f);
+    }
+    if (json_object_object_get_ex(run, "plots", &pl) &&
+        json_object_object_get_ex(pl, "failed", &failed) && json_object_array_length(failed)) {
+        fputs("<p><strong>Plots not drawn:</strong> ", f);
+        for (size_t i = 0; i < json_object_array_length(failed); i++) {
+            esc(f, json_object_get_string(json_object_array_get_idx(failed, i)));
+            fputs(i + 1 < json_object_array_length(failed) ? ", " : " (see the run's messages)</p>\n", f);
+        }
+    }
     if (index_csv)
-        case_index(f, dir, index_csv, !strcmp(index_csv, "cases.csv") ? "Cases" : "Variants");
+        case_index(f, dir, casedir ? casedir : dir, index_csv, !strcmp(index_csv, "cases.csv") ? "Cases" : "Variants");
     figures(f, run);
     fputs("<section id=\"plots\"><h2>Plots</h2>\n", f);
     size_t n_plots = 0;
@@ -425,7 +453,7 @@ static void page(FILE *f, const char *dir, struct json_object *run, const char *
 }
 
 int cli_write_report_html(const char *dir, struct json_object *run, const char *title,
-                          const char *index_csv, char *err, size_t errlen)
+                          const char *index_csv, const char *casedir, char *err, size_t errlen)
 {
     size_t n = 0;
     char **names = files_of(dir, &n);
@@ -434,7 +462,7 @@ int cli_write_report_html(const char *dir, struct json_object *run, const char *
     FILE *f = names ? open_memstream(&text, &len) : NULL;
     int rc = -1;
     if (f) {
-        page(f, dir, run, title ? title : "floqtrack", index_csv, names, n);
+        page(f, dir, run, title ? title : "floqtrack", index_csv, casedir, names, n);
         rc = fclose(f) == 0 ? 0 : -1;
     }
     for (size_t i = 0; names && i < n; i++)

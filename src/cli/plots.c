@@ -48,7 +48,7 @@ static void load_name(const ft_study *s, const ft_cell *cell, size_t i, char *bu
 {
     const ft_position *p = &s->receptance.load_at[i];
     if (p->kind == FT_POS_SUPPORT)
-        snprintf(buf, len, "load above a support (x = 0)");
+        snprintf(buf, len, "load at x = 0, above a support");
     else if (p->kind == FT_POS_MIDSPAN)
         snprintf(buf, len, "load at mid-span");
     else
@@ -59,13 +59,13 @@ static void load_name(const ft_study *s, const ft_cell *cell, size_t i, char *bu
     for (size_t d = 0; d < s->n_defects; d++)
         if (fabs(ft_sleeper_x(cell, s->defects[d].sleeper) - x) < 1e-9) {
             const size_t n = strlen(buf);
-            snprintf(buf + n, len - n, ", over sleeper %ld: %s", s->defects[d].sleeper,
+            snprintf(buf + n, len - n, ", sleeper %ld %s", s->defects[d].sleeper,
                      ft_defect_kind_name(s->defects[d].kind));
             return;
         }
     if (s->n_defects && p->kind == FT_POS_OFFSET) {
         const size_t n = strlen(buf);
-        snprintf(buf + n, len - n, " (regular track)");
+        snprintf(buf + n, len - n, ", regular track");
     }
 }
 
@@ -111,8 +111,7 @@ static const struct {
      "moving constant load on the periodic track", NULL},
     {"periodic_oscillating.csv", "periodic_oscillating.gp", "periodic_oscillating",
      "moving oscillating load on the periodic track", NULL},
-    {"moving_profile.csv", "moving_profile.gp", "moving_profile",
-     "rail deflection around the moving load", NULL},
+    {"moving_profile.csv", "moving_profile.gp", "moving_profile", NULL, NULL},
 };
 
 /* ---- rendering --------------------------------------------------------------------------------- */
@@ -169,7 +168,13 @@ int cli_render_case(const char *dir, const cli_plot_ctx *x, const ft_run *run, c
         plot_vars pv = {.n = 0};
         if (plots[i].vars)
             plots[i].vars(x, run, &pv);
-        cli_plot_title(x, plots[i].what, title, sizeof title);
+        /* a discrete layout's profile is that of its smeared (continuous) foundation */
+        const char *what = plots[i].what ? plots[i].what
+                           : x->study->layout.kind == FT_LAYOUT_CONTINUOUS
+                               ? "rail deflection around the moving load"
+                               : "rail deflection around the moving load, on the equivalent "
+                                 "continuous foundation (supports smeared)";
+        cli_plot_title(x, what, title, sizeof title);
         bad += render(plots[i].script, dir, title, &pv, plots[i].base, log);
     }
     /* time histories: the script reads the table named by the variable table */
@@ -232,20 +237,26 @@ int cli_render_summary(const char *dir, const cli_plot_ctx *x, int has_band, int
         bad += render("cases.gp", dir, title, &pv, "cases", log);
     }
     if (is_compare) {
-        static const char *const base[] = {"comparison_receptance", "comparison_decay",
-                                           "comparison_moving"};
-        static const char *const what[] = {"point receptances", "track decay rates",
-                                           "moving constant load"};
-        static const char *const table[] = {"comparison_receptance.csv",
-                                            "comparison_decay.csv", "comparison_moving.csv"};
-        for (size_t i = 0; i < 3; i++) {
-            char path[1200], script[64];
-            snprintf(path, sizeof path, "%s/%s", dir, table[i]);
-            if (access(path, R_OK) != 0)
-                continue;
+        static const char *const base[] = {"comparison_receptance", "comparison_decay"};
+        static const char *const what[] = {"point receptances", "track decay rates"};
+        for (size_t i = 0; i < 2; i++) {
+            char script[64];
             snprintf(script, sizeof script, "%s.gp", base[i]);
             cli_plot_title(x, what[i], title, sizeof title);
             bad += render(script, dir, title, NULL, base[i], log);
+        }
+        /* the moving load, from the variants' own folders (already committed) */
+        char path[2048];
+        const char *first = x->variants ? x->variants : "";
+        const size_t n = strcspn(first, " ");
+        snprintf(path, sizeof path, "%s/%.*s/periodic_response.csv", x->casedir ? x->casedir : dir,
+                 (int)n, first);
+        if (n && access(path, R_OK) == 0) {
+            plot_vars pv = {.n = 0};
+            var(&pv, "casedir", x->casedir ? x->casedir : dir);
+            var(&pv, "variants", x->variants);
+            cli_plot_title(x, "moving constant load on the periodic track", title, sizeof title);
+            bad += render("comparison_moving.gp", dir, title, &pv, "comparison_moving", log);
         }
     }
     return bad;

@@ -47,3 +47,57 @@ void cli_print_case(FILE *f, const char *dir, const ft_study *study, const cli_c
                     strcmp(g->unit, "1") ? g->unit : "");
     }
 }
+
+/* ---- warnings: results a track engineer should not take at face value --------------------- */
+
+/* 1 if any spring of the track has a loss factor (a complex stiffness at zero frequency). */
+static int has_loss_factor(const ft_study *s)
+{
+    if (s->has_foundation && s->foundation.loss_factor > 0.0)
+        return 1;
+    const ft_support *p = &s->support;
+    return s->has_support && p->kind == FT_SUPPORT_ELASTIC &&
+           (p->pad.loss_factor > 0.0 || (p->has_ballast && p->ballast.loss_factor > 0.0));
+}
+
+/* |w| and Re w under the constant load at the lowest speed of moving_profile.csv (xi nearest
+ * 0): 0 if the table is not there. */
+static int profile_at_load(const ft_run *run, double *abs_w, double *re_w)
+{
+    const ft_table *t = ft_run_find_table(run, "moving_profile.csv");
+    size_t cs, cx, cr, ca;
+    if (!t || ft_table_find_column(t, "speed_m_s", &cs) != FT_OK ||
+        ft_table_find_column(t, "xi_m", &cx) != FT_OK ||
+        ft_table_find_column(t, "re_w_m", &cr) != FT_OK ||
+        ft_table_find_column(t, "abs_w_m", &ca) != FT_OK || ft_table_rows(t) == 0)
+        return 0;
+    const double v0 = ft_table_get_double(t, 0, cs);
+    double best = INFINITY;
+    for (size_t i = 0; i < ft_table_rows(t) && ft_table_get_double(t, i, cs) == v0; i++) {
+        const double xi = fabs(ft_table_get_double(t, i, cx));
+        if (xi < best) {
+            best = xi;
+            *abs_w = ft_table_get_double(t, i, ca);
+            *re_w = ft_table_get_double(t, i, cr);
+        }
+    }
+    return isfinite(best);
+}
+
+size_t cli_case_warnings(const ft_study *study, const ft_run *run, char (*w)[CLI_WARNING_LEN],
+                         size_t max)
+{
+    size_t n = 0;
+    double a = 0.0, re = 0.0;
+    if (n < max && study->moving_enabled && study->moving.F0 != 0.0 && has_loss_factor(study) &&
+        profile_at_load(run, &a, &re) && fabs(a - fabs(re)) > 0.05 * a)
+        snprintf(w[n++], CLI_WARNING_LEN,
+                 "moving constant load on a track with loss factors: a loss factor makes the "
+                 "static stiffness complex, k (1 + i eta), so the constant load's deflection is "
+                 "complex too (|w| = %.3g mm under the load, Re w = %.3g mm): physically doubtful. "
+                 "Give the foundation and the pads viscous damping (damping: N s/m instead of "
+                 "loss_factor), or use the causal loss model of the library "
+                 "(FT_MOVING_LOSS_CAUSAL, moving_periodic.h)",
+                 1e3 * a, 1e3 * re);
+    return n;
+}

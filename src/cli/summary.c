@@ -452,8 +452,18 @@ int cli_write_summary(cli_run *r)
     if (rc == 0 && ft_stage_commit(stage, err, sizeof err) != FT_OK)
         rc = EXIT_IO;
     cli_plot_log *log = calloc(1, sizeof *log);
+    char variants[2048] = "";
+    for (size_t ci = 0; r->is_compare && ci < r->n_cases; ci++) {
+        ft_study_set one;
+        if (r->plan && ft_study_plan_case(r->plan, ci, &one, NULL) == FT_OK) {
+            const size_t n = strlen(variants);
+            snprintf(variants + n, sizeof variants - n, "%s%s", n ? " " : "", one.cases[0].name);
+            ft_study_set_free(&one);
+        }
+    }
     const cli_plot_ctx x = {.o = r->o, .n_cases = r->n_cases, .summary = 1,
-                            .swept = r->is_sweep ? r->swept : "", .title = r->title};
+                            .swept = r->is_sweep ? r->swept : "", .title = r->title,
+                            .casedir = ft_outdir_path(r->od), .variants = variants};
     if (rc == 0 && !log)
         rc = EXIT_NUMERIC;
     if (rc == 0 && !r->o->no_plot)
@@ -462,7 +472,8 @@ int cli_write_summary(cli_run *r)
     cli_plot_title(&x, NULL, title, sizeof title);
     if (rc == 0)
         rc = cli_finish_folder(dir, top, r->o, log, title,
-                               r->is_sweep ? "cases.csv" : "comparison.csv", r->t_load,
+                               r->is_sweep ? "cases.csv" : "comparison.csv",
+                               ft_outdir_path(r->od), r->t_load,
                                r->t_solve, t0, err, sizeof err);
     free(log);
     json_object_put(top);

@@ -170,6 +170,13 @@ static int stage_case(ft_stage *stage, const cli_case *c, struct json_object *ru
     json_object_object_foreach(sections, key, val)
         json_object_object_add(run, key, json_object_get(val));
     json_object_put(sections);
+    /* what the results must not be taken for (also printed on stderr) */
+    char warn[CLI_MAX_WARNINGS][CLI_WARNING_LEN];
+    const size_t n_warn = cli_case_warnings(c->study, c->run, warn, CLI_MAX_WARNINGS);
+    struct json_object *wj = json_object_new_array();
+    for (size_t i = 0; i < n_warn; i++)
+        json_object_array_add(wj, json_object_new_string(warn[i]));
+    json_object_object_add(run, "warnings", wj);
     return 0;
 }
 
@@ -212,7 +219,7 @@ static int stage_folder(const char *dir, const cli_run *r, size_t ci, const ft_s
     } else {
         /* the run's own folder: the case's run, or a search's optimum (no streams) */
         cli_case view = {.run = cc->optimum_run ? cc->optimum_run : cc->run,
-                         .n_streams = cc->optimum_run ? 0 : cc->n_streams};
+                         .n_streams = cc->optimum_run ? 0 : cc->n_streams, .study = study};
         memcpy(view.streams, cc->streams, sizeof view.streams);
         rc = stage_case(stage, &view, run, err, errlen);
     }
@@ -246,12 +253,13 @@ static struct json_object *plots_json(const cli_plot_log *log, int no_plot)
  * page, then run.json listing every file (the page included) with its size and SHA-256. */
 int cli_finish_folder(const char *dir, struct json_object *run, const cli_options *o,
                       const cli_plot_log *log, const char *title, const char *index_csv,
-                      double t_load, double t_solve, double t0, char *err, size_t errlen)
+                      const char *casedir, double t_load, double t_solve, double t0, char *err,
+                      size_t errlen)
 {
     json_object_object_add(run, "provenance", cli_provenance(o, !o->no_plot));
     json_object_object_add(run, "plots", plots_json(log, o->no_plot));
     json_object_object_add(run, "timings", cli_timings(t_load, t_solve, ft__now_seconds() - t0));
-    int rc = cli_write_report_html(dir, run, title, index_csv, err, errlen) == 0 ? 0 : EXIT_IO;
+    int rc = cli_write_report_html(dir, run, title, index_csv, casedir, err, errlen) == 0 ? 0 : EXIT_IO;
     if (rc == 0) {
         json_object_object_add(run, "files", cli_files_json(dir));
         ft_stage *stage = ft_stage_create(dir);
@@ -529,10 +537,10 @@ static int stage_all(cli_run *r, size_t ci, const ft_study_set *one, const cli_c
     char title[1024];
     cli_plot_title(&x, NULL, title, sizeof title);
     if (rc == 0 && search)
-        rc = cli_finish_folder(opt, jopt, r->o, &logs[1], title, NULL, r->t_load, t_solve, t0,
+        rc = cli_finish_folder(opt, jopt, r->o, &logs[1], title, NULL, NULL, r->t_load, t_solve, t0,
                                msg, msglen);
     if (rc == 0)
-        rc = cli_finish_folder(dir, jmain, r->o, &logs[0], title, NULL, r->t_load, t_solve, t0,
+        rc = cli_finish_folder(dir, jmain, r->o, &logs[0], title, NULL, NULL, r->t_load, t_solve, t0,
                                msg, msglen);
     json_object_put(jmain);
     json_object_put(jopt);
@@ -600,6 +608,12 @@ void cli_do_case(cli_run *r, size_t ci, int n_threads, ft_run_progress_fn progre
             res->n_swept = k + 1;
         }
     } else if (!r->o->quiet) {
+        char warn[CLI_MAX_WARNINGS][CLI_WARNING_LEN];
+        const ft_study *ws = c.optimum_run ? &c.optimum_set.cases[0].study : &sc->study;
+        const size_t n_warn = cli_case_warnings(ws, c.optimum_run ? c.optimum_run : c.run, warn,
+                                                CLI_MAX_WARNINGS);
+        for (size_t i = 0; i < n_warn; i++)
+            fprintf(stderr, "floqtrack: warning: %s%s%s\n", name, name[0] ? ": " : "", warn[i]);
         /* the headline figures, printed by the scheduler when the folder is committed */
         char *text = NULL;
         size_t len = 0;

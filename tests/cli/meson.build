@@ -10,3 +10,7 @@ if mpi_dep.found() and mpirun.found()
   scale_args += [mpirun.full_path()]
 endif
 test('scale', find_program('scale.sh'), args : scale_args, suite : ['cli'], timeout : 300)
+# report.html in headless Chromium (tools/setup installs it): loads without errors, every image
+# renders, every link points to a file that exists.
+test('report_page', find_program('report_page.sh'),
+  args : [floqtrack_exe, meson.project_source_root()], suite : ['cli'], timeout : 300)
