@@ -31,6 +31,6 @@ set format x "10^{%T}"
 set grid xtics mxtics ytics mytics lc rgb "#dddddd"
 set xlabel "one-third octave band centre frequency (Hz)"
 set ylabel "decay rate, EN 15461 (dB/m)"
-set key top right noenhanced
+set key outside right top vertical noenhanced font "Sans,11"
 plot for [i=1:nv] data using "f_hz":(strcol("variant") eq word(variants,i) ? \
          column("decay_db_per_m") : NaN) with linespoints lw 2 pt 7 lc rgb col(i) title word(variants, i)

@@ -33,7 +33,7 @@ set format y "10^{%T}"
 set grid xtics mxtics ytics lc rgb "#dddddd"
 set xlabel "frequency f (Hz)"
 set ylabel "|point receptance| (m/N)"
-set key top right noenhanced
+set key outside right top vertical noenhanced font "Sans,11"
 plot for [i=1:nv] data using "f_hz":(strcol("variant") eq word(variants,i) && \
          strcol("load_at") eq "support" ? column("abs_m_per_n") : NaN) \
          with lines lw 2 lc rgb col(i) title word(variants, i) . " (support)", \

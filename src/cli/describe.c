@@ -111,7 +111,8 @@ void cli_describe_case(const cli_plot_ctx *x, char *buf, size_t len)
             x->o->overrides[k].value);
 }
 
-/* Break text into lines of at most width characters, at the last ", " or " - " that fits. */
+/* Break text into lines of at most width characters, at the last ", " or " - " that fits,
+ * else at the last space. */
 static void wrap(char *text, size_t width)
 {
     size_t start = 0;
@@ -119,14 +120,17 @@ static void wrap(char *text, size_t width)
         const size_t n = strlen(text + start);
         if (n <= width)
             return;
-        size_t cut = 0;
-        for (size_t i = start + 1; i < start + width; i++)
+        size_t cut = 0, space = 0;
+        for (size_t i = start + 1; i < start + width; i++) {
             if ((text[i] == ',' && text[i + 1] == ' ') || (text[i] == ' ' && text[i + 1] == '-'))
-                cut = i;
+                cut = text[i] == ',' ? i + 1 : i; /* keep the comma; the space becomes the break */
+            if (text[i] == ' ')
+                space = i;
+        }
+        if (!cut)
+            cut = space;
         if (!cut)
             return;
-        if (text[cut] == ',')
-            cut++; /* keep the comma, the space becomes the break */
         text[cut] = '\n';
         start = cut + 1;
     }

@@ -9,3 +9,6 @@ floqtrack_exe = executable('floqtrack', files('main.c', 'write.c', 'report.c', '
   ft_revision_h,
   dependencies : [floqtrack_dep, mpi_dep],
   install : true)
+install_man('floqtrack.1')
+install_data('floqtrack.bash-completion', rename : 'floqtrack',
+  install_dir : get_option('datadir') / 'bash-completion' / 'completions')

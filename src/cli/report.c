@@ -60,9 +60,9 @@ static int has_loss_factor(const ft_study *s)
            (p->pad.loss_factor > 0.0 || (p->has_ballast && p->ballast.loss_factor > 0.0));
 }
 
-/* |w| and Re w under the constant load at the lowest speed of moving_profile.csv (xi nearest
- * 0): 0 if the table is not there. */
-static int profile_at_load(const ft_run *run, double *abs_w, double *re_w)
+/* |w| and Re w under the constant load (xi nearest 0 in moving_profile.csv) at the speed where
+ * they differ most: 0 if the table is not there. */
+static int profile_at_load(const ft_run *run, double *abs_w, double *re_w, double *speed)
 {
     const ft_table *t = ft_run_find_table(run, "moving_profile.csv");
     size_t cs, cx, cr, ca;
@@ -71,33 +71,43 @@ static int profile_at_load(const ft_run *run, double *abs_w, double *re_w)
         ft_table_find_column(t, "re_w_m", &cr) != FT_OK ||
         ft_table_find_column(t, "abs_w_m", &ca) != FT_OK || ft_table_rows(t) == 0)
         return 0;
-    const double v0 = ft_table_get_double(t, 0, cs);
-    double best = INFINITY;
-    for (size_t i = 0; i < ft_table_rows(t) && ft_table_get_double(t, i, cs) == v0; i++) {
-        const double xi = fabs(ft_table_get_double(t, i, cx));
-        if (xi < best) {
-            best = xi;
-            *abs_w = ft_table_get_double(t, i, ca);
-            *re_w = ft_table_get_double(t, i, cr);
+    double worst = -1.0;
+    for (size_t i = 0; i < ft_table_rows(t);) {
+        const double v = ft_table_get_double(t, i, cs);
+        double best = INFINITY, a = 0.0, re = 0.0;
+        for (; i < ft_table_rows(t) && ft_table_get_double(t, i, cs) == v; i++) {
+            const double xi = fabs(ft_table_get_double(t, i, cx));
+            if (xi < best) {
+                best = xi;
+                a = ft_table_get_double(t, i, ca);
+                re = ft_table_get_double(t, i, cr);
+            }
+        }
+        if (a > 0.0 && (a - fabs(re)) / a > worst) {
+            worst = (a - fabs(re)) / a;
+            *abs_w = a;
+            *re_w = re;
+            *speed = v;
         }
     }
-    return isfinite(best);
+    return worst >= 0.0;
 }
 
 size_t cli_case_warnings(const ft_study *study, const ft_run *run, char (*w)[CLI_WARNING_LEN],
                          size_t max)
 {
     size_t n = 0;
-    double a = 0.0, re = 0.0;
+    double a = 0.0, re = 0.0, v = 0.0;
     if (n < max && study->moving_enabled && study->moving.F0 != 0.0 && has_loss_factor(study) &&
-        profile_at_load(run, &a, &re) && fabs(a - fabs(re)) > 0.05 * a)
+        profile_at_load(run, &a, &re, &v) && fabs(a - fabs(re)) > 0.05 * a)
         snprintf(w[n++], CLI_WARNING_LEN,
                  "moving constant load on a track with loss factors: a loss factor makes the "
                  "static stiffness complex, k (1 + i eta), so the constant load's deflection is "
-                 "complex too (|w| = %.3g mm under the load, Re w = %.3g mm): physically doubtful. "
+                 "complex too (at %.4g m/s |w| = %.3g mm under the load, Re w = %.3g mm): "
+                 "physically doubtful. "
                  "Give the foundation and the pads viscous damping (damping: N s/m instead of "
                  "loss_factor), or use the causal loss model of the library "
                  "(FT_MOVING_LOSS_CAUSAL, moving_periodic.h)",
-                 1e3 * a, 1e3 * re);
+                 v, 1e3 * a, 1e3 * re);
     return n;
 }

@@ -14,3 +14,6 @@ test('scale', find_program('scale.sh'), args : scale_args, suite : ['cli'], time
 # renders, every link points to a file that exists.
 test('report_page', find_program('report_page.sh'),
   args : [floqtrack_exe, meson.project_source_root()], suite : ['cli'], timeout : 300)
+# Help, man page, completion, exit status 3 (a new user's first commands).
+test('cli_help', find_program('cli_help.sh'),
+  args : [floqtrack_exe, meson.project_source_root()], suite : ['cli'])
