@@ -1,5 +1,6 @@
 #!/bin/sh
-# Runs every shipped study through the CLI (no plots) and checks that each run exits 0 and
+# Runs every shipped study (and the gallery of studies/seeds/, whose published trends
+# tests/cli/seed_trends.sh then asserts) through the CLI (no plots) and checks that each run exits 0 and
 # writes non-empty result tables whose every number is finite; one study also renders its
 # plots. Every table is then compared byte for byte with tests/cli/regression.sha256, the
 # SHA-256 of each CSV recorded before the library study runner (issue 9) replaced the CLI's own
@@ -17,8 +18,11 @@ lib=$3
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 fail=0
-for study in "$src"/studies/*.yaml; do
+# the shipped studies, then the gallery of the seed papers' results (studies/seeds/, written to
+# seeds/<name>; their trends are asserted below)
+for study in "$src"/studies/*.yaml "$src"/studies/seeds/*.yaml; do
     name=$(basename "$study" .yaml)
+    case "$study" in */seeds/*) name=seeds/$name ;; esac
     out="$tmp/$name"
     if ! "$exe" run "$study" -o "$out" --no-plot --quiet 2>"$tmp/err"; then
         echo "FAIL $name: exit status $? ($(cat "$tmp/err"))"
@@ -60,8 +64,10 @@ fi
 # regression: every CSV byte-identical to the recorded SHA-256 (run.json holds timings: not compared)
 golden="$src/tests/cli/regression.sha256"
 hashes() { # folder holding one output folder per study -> "sha256  study/file" lines
-    (cd "$1" && for study in "$src"/studies/*.yaml; do
-        find "$(basename "$study" .yaml)" -name '*.csv'
+    (cd "$1" && for study in "$src"/studies/*.yaml "$src"/studies/seeds/*.yaml; do
+        name=$(basename "$study" .yaml)
+        case "$study" in */seeds/*) name=seeds/$name ;; esac
+        [ -d "$name" ] && find "$name" -name '*.csv'
     done | sort | xargs sha256sum)
 }
 hashes "$tmp" >"$tmp/hashes"
@@ -81,12 +87,16 @@ for study in "$src"/studies/*.yaml; do
     name=$(basename "$study" .yaml)
     "$lib" "$study" "$tmp/lib/$name" 2>"$tmp/err" || { echo "FAIL $name through the library: $(cat "$tmp/err")"; fail=1; }
 done
+# (the gallery is a CLI matter: its sweeps are not run through the library a second time)
 hashes "$tmp/lib" >"$tmp/lib-hashes"
-if ! cmp -s "$tmp/lib-hashes" "$golden"; then
+grep -v '  seeds/' "$golden" >"$tmp/golden-lib"
+if ! cmp -s "$tmp/lib-hashes" "$tmp/golden-lib"; then
     echo "FAIL library runner: tables differ from $golden (< recorded, > this run):"
-    diff "$golden" "$tmp/lib-hashes" | grep '^[<>]'
+    diff "$tmp/golden-lib" "$tmp/lib-hashes" | grep '^[<>]'
     fail=1
 else
-    echo "ok   library runner: the same $(wc -l <"$golden") tables through ft_run_case alone"
+    echo "ok   library runner: the same $(wc -l <"$tmp/golden-lib") tables through ft_run_case alone"
 fi
+# the seed papers' trends on the gallery's tables
+sh "$src/tests/cli/seed_trends.sh" "$tmp/seeds" || fail=1
 exit $fail
