@@ -99,4 +99,6 @@ else
 fi
 # the seed papers' trends on the gallery's tables
 sh "$src/tests/cli/seed_trends.sh" "$tmp/seeds" || fail=1
+# every table as docs/outputs.md describes it
+python3 "$src/tests/cli/outputs_doc.py" "$tmp" "$src/docs/outputs.md" || fail=1
 exit $fail
