@@ -17,3 +17,6 @@ test('report_page', find_program('report_page.sh'),
 # Help, man page, completion, exit status 3 (a new user's first commands).
 test('cli_help', find_program('cli_help.sh'),
   args : [floqtrack_exe, meson.project_source_root()], suite : ['cli'])
+# Every plot of every shipped study rendered, complete, and showing every series of its table.
+test('plots', find_program('plots.sh'),
+  args : [floqtrack_exe, meson.project_source_root()], suite : ['cli'], timeout : 900)
