@@ -16,7 +16,11 @@ width = 1200
 height = 700
 load plotdir . "/style.gp"
 if (!exists("settled") || strlen(settled) == 0) settled = "0"
-set title title noenhanced
+# the title centred on the canvas (the legend takes the right of it)
+set multiplot title title noenhanced
+set tmargin at screen (0.93 - 0.04 * title_lines)
+set bmargin at screen 0.11
+set lmargin at screen 0.08
 set grid lc rgb "#dddddd"
 set xlabel "speed (km/h)"
 set ylabel "contact force (kN)"
@@ -36,3 +40,4 @@ plot data using "speed_kmh":(column("f_static_n") / 1e3) with lines lw 1.5 dt 2 
      (settled eq "1" ? after : data) using "speed_kmh":(settled eq "1" ? column("f_mean_n") / 1e3 : NaN) with lines lw 2 dt 3 lc rgb "#208040" title (settled eq "1" ? "mean, settled track" : ""), \
      (settled eq "1" ? after : data) using "speed_kmh":(settled eq "1" ? column("f_min_n") / 1e3 : NaN) with linespoints lw 2 dt 3 pt 6 lc rgb "#0060b0" title (settled eq "1" ? "minimum, settled track" : ""), \
      (settled eq "1" ? after : data) using "speed_kmh":(settled eq "1" && column("contact_lost") > 0.5 ? 0 : NaN) with points pt 8 ps 2 lc rgb "#7030a0" title (settled eq "1" ? "loss of contact, settled" : "")
+unset multiplot

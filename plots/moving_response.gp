@@ -24,7 +24,7 @@ if (Y_max <= Y_min) {
     # one load frequency (a constant load when it is 0): |w| and phase against speed
     set multiplot layout 2,1 title title . sprintf("\nload frequency %g Hz", Y_min) noenhanced
     if (X_max > X_min) { set xrange [3.6 * X_min:3.6 * X_max] }
-    set ylabel "|w| under the load (m)"
+    set ylabel "|w| under the load, for the load amplitude F (m)"
     set format y "%.4g"
     unset xlabel
     plot data using (3.6 * column("speed_m_s")):"abs_w_under_load_m" with lines lw 2 lc rgb col(1) notitle
