@@ -6,10 +6,7 @@
 set -u
 exe=$1
 src=$2
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-fail=0
-no() { echo "FAIL $*"; fail=1; }
+. "$src/tests/cli/common.sh"
 for c in run check merge figures; do
     "$exe" "$c" --help >"$tmp/h" 2>&1 || no "$c --help exits $?"
     grep -q "^usage: floqtrack $c" "$tmp/h" || no "$c --help: $(head -1 "$tmp/h")"

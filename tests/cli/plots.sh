@@ -6,13 +6,8 @@
 set -u
 exe=$1
 src=$2
-if ! command -v gnuplot >/dev/null 2>&1; then
-    echo "SKIP: gnuplot is not installed (tools/setup installs gnuplot-nox)"
-    exit 77
-fi
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-fail=0
+. "$src/tests/cli/common.sh"
+need_gnuplot "no plots to check"
 for study in "$src"/studies/*.yaml "$src/studies/seeds/002-regions.yaml"; do
     name=$(basename "$study" .yaml)
     "$exe" run "$study" -o "$tmp/$name" --quiet --jobs 2 2>"$tmp/err" || { echo "FAIL $name: exit status $? ($(cat "$tmp/err"))"; fail=1; }

@@ -13,13 +13,8 @@ if [ -z "$browser" ]; then
     echo "SKIP: chromium is not installed (tools/setup installs the Debian package chromium)"
     exit 77
 fi
-if ! command -v gnuplot >/dev/null 2>&1; then
-    echo "SKIP: gnuplot is not installed: the pages would have no plots to check"
-    exit 77
-fi
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-fail=0
+. "$src/tests/cli/common.sh"
+need_gnuplot "the pages would have no plots to check"
 "$exe" run "$src/studies/classic.yaml" -o "$tmp/classic" --quiet || { echo "FAIL classic run"; fail=1; }
 "$exe" run "$src/studies/sweep-pads.yaml" -o "$tmp/sweep" --quiet --jobs 2 || { echo "FAIL sweep run"; fail=1; }
 
