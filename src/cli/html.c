@@ -178,35 +178,39 @@ static void csv_row(FILE *f, const char *line, const char *cell, const char *lin
     fputs("</tr>\n", f);
 }
 
-static size_t count_lines(const char *s)
-{
-    size_t n = 0;
-    for (; *s; s++)
-        n += *s == '\n';
-    return n;
-}
-
+/* A table's first rows and its size, read as a stream (a time history may be large). */
 static void table_preview(FILE *f, const char *dir, const char *name)
 {
-    size_t len;
-    char *text = slurp(dir, name, &len);
-    if (!text)
+    char path[2048];
+    snprintf(path, sizeof path, "%s/%s", dir, name);
+    FILE *in = fopen(path, "rb");
+    if (!in)
         return;
-    const size_t rows = count_lines(text) ? count_lines(text) - 1 : 0;
+    char *head[PREVIEW_ROWS + 1] = {NULL};
+    char *line = NULL;
+    size_t cap = 0, n_lines = 0, bytes = 0;
+    ssize_t len;
+    while ((len = getline(&line, &cap, in)) > 0) {
+        bytes += (size_t)len;
+        if (n_lines <= PREVIEW_ROWS)
+            head[n_lines] = strdup(line);
+        n_lines++;
+    }
+    free(line);
+    fclose(in);
+    const size_t rows = n_lines ? n_lines - 1 : 0;
     fputs("<section class=\"table\"><h3><a href=\"", f);
     href(f, name);
     fputs("\">", f);
     esc(f, name);
     fprintf(f, "</a></h3><p>%zu row%s, %zu bytes%s</p>\n<div class=\"scroll\"><table>\n", rows,
-            rows == 1 ? "" : "s", len, rows > PREVIEW_ROWS ? "; the first rows" : "");
-    const char *line = text;
-    for (size_t i = 0; *line && i <= PREVIEW_ROWS; i++) {
-        csv_row(f, line, i == 0 ? "th" : "td", NULL);
-        const char *nl = strchr(line, '\n');
-        line = nl ? nl + 1 : line + strlen(line);
-    }
+            rows == 1 ? "" : "s", bytes, rows > PREVIEW_ROWS ? "; the first rows" : "");
+    for (size_t i = 0; i <= PREVIEW_ROWS && i < n_lines; i++)
+        if (head[i])
+            csv_row(f, head[i], i == 0 ? "th" : "td", NULL);
+    for (size_t i = 0; i <= PREVIEW_ROWS; i++)
+        free(head[i]);
     fputs("</table></div></section>\n", f);
-    free(text);
 }
 
 /* The index of a sweep or comparison: every row, the first cell linked to the case's page. */
