@@ -155,6 +155,22 @@ static const char *csv_field(const char *p, char *out, size_t len)
     return *p == ',' ? p + 1 : p;
 }
 
+/* A cell's text: a long number shown to 6 significant digits (the CSV keeps all 17; the full
+ * value is the cell's tooltip), anything else as it is. */
+static void cell_text(FILE *f, const char *field)
+{
+    char *end;
+    const double v = strtod(field, &end);
+    if (end != field && *end == '\0' && strlen(field) > 8 && strspn(field, "0123456789+-.eE") ==
+        strlen(field)) {
+        fputs("<span title=\"", f);
+        esc(f, field);
+        fprintf(f, "\">%.6g</span>", v);
+    } else {
+        esc(f, field);
+    }
+}
+
 /* One CSV line as a table row; the first cell linked to link (if not NULL). */
 static void csv_row(FILE *f, const char *line, const char *cell, const char *link)
 {
@@ -171,7 +187,7 @@ static void csv_row(FILE *f, const char *line, const char *cell, const char *lin
             esc(f, field);
             fputs("</a>", f);
         } else {
-            esc(f, field);
+            cell_text(f, field);
         }
         fprintf(f, "</%s>", cell);
     }
