@@ -22,16 +22,18 @@ stats data using "speed_kmh" name "V" nooutput
 if (V_max <= V_min) { set xrange [V_min - 1:V_max + 1] } else { set xrange [V_min:V_max] }
 set multiplot layout 2,1 title title noenhanced
 set grid lc rgb "#dddddd"
+# the legends right of the panels, clear of the curves
+set rmargin at screen 0.72
 set ylabel "|w| under the load (mm)"
 unset xlabel
-set key top left
+set key at screen 0.74, graph 1 left top Left reverse font "Sans,11"
 plot data using "speed_kmh":(1e3 * column("max_abs_w_m")) with lines lw 1.5 lc rgb "#d02020" title "largest over a sleeper passage", \
      data using "speed_kmh":(1e3 * column("mean_abs_w_m")) with lines lw 2 lc rgb "#000000" title "mean", \
      data using "speed_kmh":(1e3 * column("min_abs_w_m")) with lines lw 1.5 lc rgb "#0060b0" title "smallest"
 set ylabel "modulation (%)"
 set xlabel "speed (km/h)"
 set yrange [0:*]
-set key bottom right
+set key at screen 0.74, graph 1 left top Left reverse font "Sans,11"
 plot data using "speed_kmh":(100 * column("modulation")) with lines lw 2 lc rgb "#404040" title "(max - min) / mean", \
-     res using "speed_kmh":(strcol("kind") eq "pinned_pinned" ? 0 : NaN) with points pt 9 ps 2 lc rgb "#ff8000" title "sleeper passing meets pinned-pinned (V = P f_{pp} / n)"
+     res using "speed_kmh":(strcol("kind") eq "pinned_pinned" ? 0 : NaN) with points pt 9 ps 2 lc rgb "#ff8000" title "passing meets pinned-pinned, V = P f_{pp} / n"
 unset multiplot
