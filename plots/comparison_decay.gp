@@ -10,14 +10,10 @@ if (!exists("outfile") || strlen(outfile) == 0) outfile = dir . "/comparison_dec
 if (!exists("title")) title = ""
 data = dir . "/comparison_decay.csv"
 
-if (term eq "png") {
-    set terminal pngcairo size 1200,700 enhanced font "Sans,13" linewidth 1.5 background rgb "white"
-} else {
-    set terminal svg size 1200,700 enhanced font "Sans,13" linewidth 1.5 background rgb "white"
-}
-set output outfile
-set datafile separator comma
-set datafile columnheaders
+if (!exists("plotdir") || strlen(plotdir) == 0) plotdir = system("dirname '" . ARG0 . "'")
+width = 1200
+height = 700
+load plotdir . "/style.gp"
 set table $V
 plot data using (strcol("variant")) with table
 unset table
@@ -28,11 +24,13 @@ do for [i=1:|$V|] {
 }
 nv = words(variants)
 set title title noenhanced
+stats data using "f_hz" name "F" nooutput
+set xrange [F_min:F_max]
 set logscale xy
 set format x "10^{%T}"
 set grid xtics mxtics ytics mytics lc rgb "#dddddd"
 set xlabel "one-third octave band centre frequency (Hz)"
 set ylabel "decay rate, EN 15461 (dB/m)"
-set key top right noenhanced
+set key outside right top vertical noenhanced font "Sans,11"
 plot for [i=1:nv] data using "f_hz":(strcol("variant") eq word(variants,i) ? \
-         column("decay_db_per_m") : NaN) with linespoints lw 2 pt 7 lc i title word(variants, i)
+         column("decay_db_per_m") : NaN) with linespoints lw 2 pt 7 lc rgb col(i) title word(variants, i)

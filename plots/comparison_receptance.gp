@@ -11,14 +11,10 @@ if (!exists("outfile") || strlen(outfile) == 0) outfile = dir . "/comparison_rec
 if (!exists("title")) title = ""
 data = dir . "/comparison_receptance.csv"
 
-if (term eq "png") {
-    set terminal pngcairo size 1200,800 enhanced font "Sans,13" linewidth 1.5 background rgb "white"
-} else {
-    set terminal svg size 1200,800 enhanced font "Sans,13" linewidth 1.5 background rgb "white"
-}
-set output outfile
-set datafile separator comma
-set datafile columnheaders
+if (!exists("plotdir") || strlen(plotdir) == 0) plotdir = system("dirname '" . ARG0 . "'")
+width = 1200
+height = 800
+load plotdir . "/style.gp"
 set table $V
 plot data using (strcol("variant")) with table
 unset table
@@ -29,16 +25,18 @@ do for [i=1:|$V|] {
 }
 nv = words(variants)
 set title title noenhanced
+stats data using "f_hz" name "F" nooutput
+set xrange [F_min:F_max]
 set logscale xy
 set format x "10^{%T}"
 set format y "10^{%T}"
 set grid xtics mxtics ytics lc rgb "#dddddd"
 set xlabel "frequency f (Hz)"
 set ylabel "|point receptance| (m/N)"
-set key top right noenhanced
+set key outside right top vertical noenhanced font "Sans,11"
 plot for [i=1:nv] data using "f_hz":(strcol("variant") eq word(variants,i) && \
          strcol("load_at") eq "support" ? column("abs_m_per_n") : NaN) \
-         with lines lw 2 lc i title word(variants, i) . " (support)", \
+         with lines lw 2 lc rgb col(i) title word(variants, i) . " (support)", \
      for [i=1:nv] data using "f_hz":(strcol("variant") eq word(variants,i) && \
          strcol("load_at") eq "midspan" ? column("abs_m_per_n") : NaN) \
-         with lines lw 1.5 dt 2 lc i title word(variants, i) . " (mid-span)"
+         with lines lw 1.5 dt 2 lc rgb col(i) title word(variants, i) . " (mid-span)"

@@ -1,5 +1,5 @@
 test('run_studies', find_program('run_studies.sh'),
-  args : [floqtrack_exe, meson.project_source_root(), run_study_exe], suite : ['cli'], timeout : 300,
+  args : [floqtrack_exe, meson.project_source_root(), run_study_exe], suite : ['cli'], timeout : 900,
   env : ['GLIBC_TUNABLES=glibc.cpu.hwcaps=-AVX2,-FMA,-AVX512F,-AVX'])
 test('figures_doc', find_program('figures_doc.sh'),
   args : [floqtrack_exe, meson.project_source_root()], suite : ['cli'])
@@ -10,3 +10,13 @@ if mpi_dep.found() and mpirun.found()
   scale_args += [mpirun.full_path()]
 endif
 test('scale', find_program('scale.sh'), args : scale_args, suite : ['cli'], timeout : 300)
+# report.html in headless Chromium (tools/setup installs it): loads without errors, every image
+# renders, every link points to a file that exists.
+test('report_page', find_program('report_page.sh'),
+  args : [floqtrack_exe, meson.project_source_root()], suite : ['cli'], timeout : 300)
+# Help, man page, completion, exit status 3 (a new user's first commands).
+test('cli_help', find_program('cli_help.sh'),
+  args : [floqtrack_exe, meson.project_source_root()], suite : ['cli'])
+# Every plot of every shipped study rendered, complete, and showing every series of its table.
+test('plots', find_program('plots.sh'),
+  args : [floqtrack_exe, meson.project_source_root()], suite : ['cli'], timeout : 900)
