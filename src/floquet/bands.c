@@ -2,13 +2,13 @@
  * model, pinned-pinned frequencies (docs/theory-bands.md). */
 #include "floqtrack/bands.h"
 
-#include <limits.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "floqtrack/floquet.h"
+#include "floquet/floquet_internal.h"
 #include "util/util.h"
 #include "util/error.h"
 
@@ -153,123 +153,32 @@ static ft_status solve_at(ft_bands_plan *p, double f, int undamped, ft_bloch_wav
     return st;
 }
 
-static ft_status n_propagating(ft_bands_plan *p, double f, int *np)
-{
-    ft_bloch_wave w[2];
-    ft_status st = solve_at(p, f, 1, w);
-    if (st != FT_OK)
-        return st;
-    *np = 0;
-    for (size_t i = 0; i < ft_floquet_wave_count(p->fq); i++)
-        *np += w[i].propagating;
-    return FT_OK;
-}
-
-typedef struct edge_list {
-    size_t n, cap;
-    double *f;
-} edge_list;
-
-static int push_edge(edge_list *e, double f)
-{
-    if (e->n == e->cap) {
-        size_t cap = e->cap ? 2 * e->cap : 16;
-        double *nf = realloc(e->f, cap * sizeof *nf);
-        if (!nf)
-            return -1;
-        e->f = nf;
-        e->cap = cap;
-    }
-    e->f[e->n++] = f;
-    return 0;
-}
-
-/* The side of a band edge f lies on (ft__bisect): 1 where it passes as the bracket's lower end
- * does (pa), 0 where not, -1 on a solver error (kept in st). */
-typedef struct edge_side {
-    ft_bands_plan *p;
-    int pa;
-    ft_status st;
-} edge_side;
-
-static int edge_side_at(void *ctx, double f)
-{
-    edge_side *c = ctx;
-    int nm;
-    c->st = n_propagating(c->p, f, &nm);
-    if (c->st != FT_OK)
-        return -1;
-    return (nm > 0) == c->pa;
-}
-
-/* Find every pass/stop transition in (a, b), given whether a and b pass. */
-static ft_status bisect_edges(ft_bands_plan *p, double a, int pa, double b, int pb, edge_list *e)
-{
-    while (pa != pb) {
-        double lo = a, hi = b;
-        edge_side c = {p, pa, FT_OK};
-        if (ft__bisect(edge_side_at, &c, &lo, &hi, p->req.edge_rel_tol, INT_MAX) < 0)
-            return c.st;
-        if (push_edge(e, 0.5 * (lo + hi)) != 0)
-            return FT_ERR_NOMEM;
-        /* continue past this edge: hi has the other state */
-        a = hi;
-        int na;
-        ft_status st = n_propagating(p, a, &na);
-        if (st != FT_OK)
-            return st;
-        pa = na > 0;
-    }
-    return FT_OK;
-}
-
+/* The bands of the undamped cell (edges.c: every edge, whatever the scan), each with the
+ * number of propagating wave pairs at its centre. */
 static ft_status find_bands(ft_bands_plan *p, ft_bands_result *r)
 {
-    const size_t ns = p->req.edge_scan_points;
     const double f0 = p->req.f_min, f1 = p->req.f_max;
-    edge_list e = {0, 0, NULL};
-    int prev = 0, first = 0;
-    double fprev = f0;
-    ft_status st = FT_OK;
-    int np;
-    int np_lo = 0;
-    for (size_t i = 0; i <= ns; i++) {
-        const double f = f0 + (f1 - f0) * (double)i / (double)ns;
-        st = n_propagating(p, f, &np);
-        if (st != FT_OK)
-            goto done;
-        const int pass = np > 0;
-        if (i == 0) {
-            first = pass;
-            np_lo = np;
-        } else if (pass != prev) {
-            st = bisect_edges(p, fprev, prev, f, pass, &e);
-            if (st != FT_OK)
-                goto done;
-        }
-        prev = pass;
-        fprev = f;
-    }
-    (void)np_lo;
-    r->n_bands = e.n + 1;
-    r->bands = calloc(r->n_bands, sizeof *r->bands);
-    if (!r->bands) {
+    char msg[200] = "";
+    double *e = NULL;
+    size_t ne = 0;
+    int first = 0;
+    ft_status st = ft__floquet_band_edges(p->fq, f0, f1, p->req.edge_scan_points,
+                                          p->req.edge_rel_tol, &e, &ne, &first, msg, sizeof msg);
+    r->n_bands = ne + 1;
+    r->bands = st == FT_OK ? calloc(r->n_bands, sizeof *r->bands) : NULL;
+    if (st == FT_OK && !r->bands)
         st = FT_ERR_NOMEM;
-        goto done;
-    }
-    for (size_t k = 0; k < r->n_bands; k++) {
+    for (size_t k = 0; st == FT_OK && k < r->n_bands; k++) {
         ft_band *b = &r->bands[k];
-        b->f_lo_hz = k == 0 ? f0 : e.f[k - 1];
-        b->f_hi_hz = k == e.n ? f1 : e.f[k];
+        b->f_lo_hz = k == 0 ? f0 : e[k - 1];
+        b->f_hi_hz = k == ne ? f1 : e[k];
         b->kind = ((k % 2 == 0) == (first != 0)) ? FT_BAND_PASS : FT_BAND_STOP;
-        /* the largest number of propagating waves at the band's centre */
-        st = n_propagating(p, 0.5 * (b->f_lo_hz + b->f_hi_hz), &np);
-        if (st != FT_OK)
-            goto done;
-        b->n_propagating = np;
+        st = ft__floquet_n_propagating(p->fq, 0.5 * (b->f_lo_hz + b->f_hi_hz), &b->n_propagating,
+                                       msg, sizeof msg);
     }
-done:
-    free(e.f);
+    if (st != FT_OK && msg[0])
+        snprintf(p->errmsg, sizeof p->errmsg, "bands: %s", msg);
+    free(e);
     return st;
 }
 

@@ -140,8 +140,10 @@ static ft_status make_nodes(ft_floquet *fq, const ft_floquet_options *opts, doub
     fq->dof = malloc(2 * total * sizeof *fq->dof);
     fq->span_len = malloc(total * sizeof *fq->span_len);
     fq->len = malloc(total * sizeof *fq->len);
+    fq->len_mult = malloc(total * sizeof *fq->len_mult);
     fq->body = calloc(cell->n_bodies + 1, sizeof *fq->body);
-    if (!fq->node_x || !fq->rigid || !fq->dof || !fq->span_len || !fq->len || !fq->body) {
+    if (!fq->node_x || !fq->rigid || !fq->dof || !fq->span_len || !fq->len || !fq->len_mult
+        || !fq->body) {
         free(fx);
         return fail(fq, FT_ERR_NOMEM, "out of memory");
     }
@@ -167,8 +169,11 @@ static ft_status place_bodies(ft_floquet *fq)
         size_t j = 0;
         while (j < fq->n_len && fabs(fq->len[j] - L) > 1e-12 * L)
             j++;
-        if (j == fq->n_len)
+        if (j == fq->n_len) {
+            fq->len_mult[fq->n_len] = 0;
             fq->len[fq->n_len++] = L;
+        }
+        fq->len_mult[j]++;
         fq->span_len[i] = j;
     }
     for (size_t i = 0; i < fq->cell.n_bodies; i++) {
@@ -256,7 +261,10 @@ static ft_status alloc_work(ft_floquet *fq)
     fq->ipiv = malloc((nint ? nint : 1) * sizeof *fq->ipiv);
     fq->coup = malloc(4 * fq->n_nodes * sizeof *fq->coup);
     fq->kii_scale = malloc((nint ? nint : 1) * sizeof *fq->kii_scale);
-    if (!fq->Dlen || !fq->Kii || !fq->Kib || !fq->ipiv || !fq->coup || !fq->kii_scale)
+    fq->band_work = malloc((nint ? nint : 1) * (size_t)(fq->kl + 1) * sizeof *fq->band_work);
+    fq->xs = fq->long_cell && nint > DENSE_MAX ? malloc(2 * nint * sizeof *fq->xs) : NULL;
+    if (!fq->Dlen || !fq->Kii || !fq->Kib || !fq->ipiv || !fq->coup || !fq->kii_scale
+        || !fq->band_work || (fq->long_cell && nint > DENSE_MAX && !fq->xs))
         return fail(fq, FT_ERR_NOMEM, "out of memory");
     return FT_OK;
 }
@@ -349,6 +357,9 @@ void ft_floquet_destroy(ft_floquet *fq)
     free(fq->ipiv);
     free(fq->coup);
     free(fq->kii_scale);
+    free(fq->band_work);
+    free(fq->xs);
+    free(fq->len_mult);
     free(fq->sol);
     free(fq->load_dof);
     ft_floquet_destroy(fq->alt);
@@ -448,6 +459,82 @@ static int dense_solve(double complex *A, size_t n, double complex *B, size_t nr
     return 0;
 }
 
+/* S_LR = Bm 2^Be of a long banded cell (docs/theory-bands.md, "Long supercells"): the
+ * right-end columns of K_IB solved again with the band LU that zgbsv left in Kii and ipiv
+ * (LAPACK's gbtrf storage: U in rows 0 .. 2 kl, the multipliers below). Their right-hand
+ * sides are non-zero in the last rows only, so the back substitution above them is
+ * homogeneous and can be rescaled freely: the partial solution is scaled by a power of two
+ * whenever it falls below 2^-200, and the exponent is kept. Cost: one more pair of triangular
+ * solves, O(n kl). */
+static void scaled_coupling(ft_floquet *fq)
+{
+    const size_t n = fq->n_int, kl = (size_t)fq->kl, kv = 2 * kl, ldab = 3 * kl + 1;
+    const double complex *AB = fq->Kii;
+    double complex *x0 = fq->xs, *x1 = fq->xs + n;
+    memcpy(x0, fq->Kib + 2 * n, n * sizeof *x0);
+    memcpy(x1, fq->Kib + 3 * n, n * sizeof *x1);
+    size_t top = n; /* rows above top are zero */
+    for (size_t k = 0; k < n; k++)
+        if (x0[k] != 0.0 || x1[k] != 0.0) {
+            top = k;
+            break;
+        }
+    /* forward: P and L, as zgbtrs applies them */
+    for (size_t j = 0; j + 1 < n; j++) {
+        const size_t l = (size_t)fq->ipiv[j] - 1;
+        if (l != j) {
+            double complex t = x0[l]; x0[l] = x0[j]; x0[j] = t;
+            t = x1[l]; x1[l] = x1[j]; x1[j] = t;
+            if (j < top && (x0[j] != 0.0 || x1[j] != 0.0))
+                top = j;
+        }
+        if (x0[j] == 0.0 && x1[j] == 0.0)
+            continue;
+        const size_t lm = n - 1 - j < kl ? n - 1 - j : kl;
+        for (size_t i = 1; i <= lm; i++) {
+            const double complex m = AB[j * ldab + kv + i];
+            x0[j + i] -= m * x0[j];
+            x1[j + i] -= m * x1[j];
+        }
+    }
+    /* backward, column by column, rescaled; stored = true value * 2^E */
+    long E = 0;
+    for (size_t j = n; j-- > 0;) {
+        const double complex u = AB[j * ldab + kv];
+        x0[j] /= u;
+        x1[j] /= u;
+        const size_t i0 = j > kv ? j - kv : 0;
+        for (size_t i = i0; i < j; i++) {
+            const double complex uij = AB[j * ldab + kv + i - j];
+            x0[i] -= uij * x0[j];
+            x1[i] -= uij * x1[j];
+        }
+        const size_t lo = top < i0 ? top : i0;
+        double m = 0.0;
+        for (size_t i = lo; i < j; i++)
+            m = fmax(m, fmax(mag1(x0[i]), mag1(x1[i])));
+        if (m > 0.0 && (m < 0x1p-200 || m > 0x1p200)) {
+            int e;
+            frexp(m, &e);
+            for (size_t i = lo; i < j; i++) {
+                x0[i] = CMPLX(ldexp(creal(x0[i]), -e), ldexp(cimag(x0[i]), -e));
+                x1[i] = CMPLX(ldexp(creal(x1[i]), -e), ldexp(cimag(x1[i]), -e));
+            }
+            E -= e;
+        }
+    }
+    for (int r = 0; r < 2; r++) {
+        double complex a0 = 0.0, a1 = 0.0;
+        for (size_t k = 0; k < n; k++) {
+            a0 += fq->Kib[(size_t)r * n + k] * x0[k];
+            a1 += fq->Kib[(size_t)r * n + k] * x1[k];
+        }
+        fq->Bm[2 * r] = -a0;
+        fq->Bm[2 * r + 1] = -a1;
+    }
+    fq->Be = -E;
+}
+
 ft_status ft__floquet_condense(ft_floquet *fq, double omega, int undamped)
 {
     const size_t n = fq->n_int;
@@ -496,6 +583,8 @@ ft_status ft__floquet_condense(ft_floquet *fq, double omega, int undamped)
         }
     }
 
+    if (undamped && fq->counting)
+        ft__floquet_kii_inertia(fq); /* before the factorisation overwrites K_II */
     /* S = Kbb - Kbi Kii^{-1} Kib, with Kbi = Kib^T. */
     memcpy(fq->S, fq->Kbb, sizeof fq->S);
     if (n > 0) {
@@ -553,6 +642,32 @@ ft_status ft__floquet_condense(ft_floquet *fq, double omega, int undamped)
     for (int i = 0; i < 16; i++)
         if (!isfinite(creal(fq->S[i])) || !isfinite(cimag(fq->S[i])))
             return fail(fq, FT_ERR_NUMERIC, "non-finite cell stiffness");
+    fq->Be = 0;
+    fq->Bm[0] = fq->S[2];
+    fq->Bm[1] = fq->S[3];
+    fq->Bm[2] = fq->S[6];
+    fq->Bm[3] = fq->S[7];
+    if (fq->long_cell) {
+        double bmax = 0.0, smax = 0.0;
+        for (int k = 0; k < 4; k++)
+            bmax = fmax(bmax, mag1(fq->Bm[k]));
+        for (int r = 0; r < 2; r++)
+            for (int c = 0; c < 2; c++)
+                smax = fmax(smax, fmax(mag1(fq->S[4 * r + c]), mag1(fq->S[4 * (r + 2) + c + 2])));
+        if (fq->xs && bmax < 0x1p-600 * smax) {
+            /* S_LR within 2^-600 of the cut stiffness: its solutions decayed through the cell
+             * towards the range where doubles lose digits (2^-1022); solve again, rescaled */
+            scaled_coupling(fq);
+        } else if (bmax > 0.0 && bmax < 0x1p-100 * smax) {
+            /* accurate but small: a power of two brings it to the scale of S, so that det(S_LR)
+             * and the discriminant of the Bloch quadratic do not underflow (exact scaling) */
+            int e;
+            frexp(bmax / smax, &e);
+            for (int k = 0; k < 4; k++)
+                fq->Bm[k] = CMPLX(ldexp(creal(fq->Bm[k]), -e), ldexp(cimag(fq->Bm[k]), -e));
+            fq->Be = e;
+        }
+    }
     return FT_OK;
 }
 
@@ -654,15 +769,43 @@ size_t ft__floquet_node_at(const ft_floquet *fq, double x_cell)
     return k;
 }
 
+/* log det(S_LR) of a chain from its coupling blocks and K_II (see ft__floquet_bloch); 0 if a
+ * coupling block is singular (then *ok = 0). */
+static double complex chain_log_det(const ft_floquet *fq, int *ok)
+{
+    det_acc prod = {1.0, 0};
+    *ok = 1;
+    for (size_t i = 0; i + 1 < fq->n_nodes; i++) {
+        const double complex *cp = fq->coup + 4 * i;
+        const double complex det = cp[0] * cp[3] - cp[1] * cp[2];
+        if (det == 0.0) {
+            *ok = 0;
+            return 0.0;
+        }
+        det_mul(&prod, det);
+    }
+    return det_log(&prod) - fq->logdet_kii;
+}
+
 ft_status ft__floquet_bloch(ft_floquet *fq, double omega, int undamped, ft_bloch_wave *waves)
 {
     const double complex *S = fq->S;
-    /* det(lambda B + C + B^T / lambda) = a z^2 + b z + c with B = S_LR, C = S_LL + S_RR. */
-    const double complex b11 = S[2], b12 = S[3], b21 = S[6], b22 = S[7];
+    /* det(lambda B + C + B^T / lambda) = a z^2 + b z + c with B = S_LR, C = S_LL + S_RR. A long
+     * cell's B may be scaled, B = Bm 2^Be (Be < 0): then the quadratic is solved for
+     * w = z 2^Be, whose coefficients a 2^-2Be, b 2^-Be and c are in range, and z = w 2^-Be is
+     * kept as its logarithm where it is huge (lambda = 1/z). */
+    const int scaled = fq->Be != 0;
+    const double complex *Bv = scaled ? fq->Bm : S + 2;
+    const double complex b11 = Bv[0], b12 = Bv[1];
+    const double complex b21 = scaled ? fq->Bm[2] : S[6], b22 = scaled ? fq->Bm[3] : S[7];
     const double complex c11 = S[0] + S[10], c12 = S[1] + S[11], c22 = S[5] + S[15];
+    const double shift = scaled ? (double)fq->Be * M_LN2 : 0.0; /* log of the scale of B */
     double complex qa = b11 * b22 - b12 * b21;
     double complex qb = b11 * c22 + c11 * b22 - c12 * (b12 + b21);
-    double complex qc = c11 * c22 - c12 * c12 - (b12 - b21) * (b12 - b21);
+    double complex asym = (b12 - b21) * (b12 - b21);
+    if (scaled)
+        asym = CMPLX(ldexp(creal(asym), 2 * (int)fq->Be), ldexp(cimag(asym), 2 * (int)fq->Be));
+    double complex qc = c11 * c22 - c12 * c12 - asym;
     if (undamped) { /* mathematically real: drop the round-off imaginary parts */
         qa = creal(qa);
         qb = creal(qb);
@@ -683,19 +826,8 @@ ft_status ft__floquet_bloch(ft_floquet *fq, double omega, int undamped, ft_bloch
          * supercell, whose a = det(S_LR) is far below the round-off of S itself. */
         double complex loga = 0.0;
         int have_log = fq->chain && fq->long_cell && fq->n_int > 0;
-        if (have_log) {
-            det_acc prod = {1.0, 0};
-            for (size_t i = 0; i + 1 < fq->n_nodes; i++) {
-                const double complex *cp = fq->coup + 4 * i;
-                const double complex det = cp[0] * cp[3] - cp[1] * cp[2];
-                if (det == 0.0) {
-                    have_log = 0;
-                    break;
-                }
-                det_mul(&prod, det);
-            }
-            loga = det_log(&prod) - fq->logdet_kii;
-        }
+        if (have_log)
+            loga = chain_log_det(fq, &have_log) - 2.0 * shift;
         if (have_log)
             qa = creal(loga) > -700.0 ? cexp(loga) : 0.0;
         else if (qa != 0.0)
@@ -725,8 +857,17 @@ ft_status ft__floquet_bloch(ft_floquet *fq, double omega, int undamped, ft_bloch
             z[1] = creal(z[1]);
         }
     }
+    for (size_t i = 0; scaled && i < nz; i++) {
+        /* z = w 2^-Be: exact while in range, else kept as its logarithm (lambda = 1/z) */
+        logz[i] = (huge[i] ? logz[i] : clog(z[i])) - shift;
+        huge[i] = creal(logz[i]) > 18.0;
+        if (!huge[i])
+            z[i] = CMPLX(ldexp(creal(z[i]), -(int)fq->Be), ldexp(cimag(z[i]), -(int)fq->Be));
+    }
     for (size_t i = 0; i < nz; i++) {
         if (!huge[i] && (!isfinite(creal(z[i])) || !isfinite(cimag(z[i]))))
+            return fail(fq, FT_ERR_NUMERIC, "a Bloch wave is not finite (overflow)");
+        if (huge[i] && (!isfinite(creal(logz[i])) || !isfinite(cimag(logz[i]))))
             return fail(fq, FT_ERR_NUMERIC, "a Bloch wave is not finite (overflow)");
         wave_from_z(fq, z[i], logz[i], huge[i], omega, undamped, &waves[i]);
     }

@@ -61,6 +61,18 @@ struct ft_floquet {
      * at its cut, where S has a pole and round-off grows like eps/cond */
     double cond;
     ft_floquet *alt;        /* the same cell cut elsewhere: used where cond is small        */
+    /* Long cells: S_LR = Bm 2^Be. Be = 0 where S_LR as condensed is accurate; in a stopping
+     * band of a cell hundreds of metres long it lies below the range of a double (e^-745), and
+     * the right-end solutions are then back-substituted with rescaling (scaled_coupling). */
+    double complex Bm[4];
+    long Be;
+    double complex *xs;     /* n_int x 2: the rescaled solutions                              */
+    /* Wittrick-Williams counts (count.c): with counting set, an undamped condensation also
+     * counts the negative eigenvalues of K_II (neg_kii) */
+    int counting;
+    long neg_kii;
+    double *band_work;      /* (kl + 1) x n_int: the real lower band of K_II                  */
+    long *len_mult;         /* n_len: spans of each distinct length                           */
     char errmsg[256];
 };
 
@@ -77,5 +89,36 @@ size_t ft__floquet_node_at(const ft_floquet *fq, double x_cell);
 
 /* Solve the Bloch problem on the condensed S of the last condense (no reassembly). */
 ft_status ft__floquet_bloch(ft_floquet *fq, double omega, int undamped, ft_bloch_wave *waves);
+
+/* ---- counting natural frequencies (count.c; docs/theory-bands.md) ------------------------ */
+
+/* The negative eigenvalues of the real part of the assembled K_II (called by the condensation
+ * before it factorises K_II, when counting). */
+void ft__floquet_kii_inertia(ft_floquet *fq);
+
+/* J(omega): the natural frequencies below omega of the cell clamped at its cut (w = psi = 0 at
+ * both ends), from the last undamped condensation made with counting set: the clamped spans'
+ * and sleepers' own modes (J0) plus the negative eigenvalues of K_II (Wittrick and Williams,
+ * Q. J. Mech. Appl. Math. 24 (1971) 263-284). */
+ft_status ft__floquet_clamped_count(ft_floquet *fq, double omega, long *count);
+
+/* The undamped waves at omega and the Bloch counts: counts[0] (counts[1]) the natural
+ * frequencies below omega of the cell with periodic (anti-periodic) ends, u_R = u_L
+ * (u_R = -u_L), i.e. the band edges with z = 2 (z = -2) below omega: J + s{S_LL + S_RR +- (S_LR
+ * + S_RL)}. The same cut (or the alternate one near a pole) serves waves and counts. */
+ft_status ft__floquet_solve_count(ft_floquet *fq, double omega, ft_bloch_wave *waves,
+                                  long counts[2]);
+
+/* Every band edge of the undamped cell in (f0, f1) (edges.c): a scan of n_scan intervals,
+ * each split where the counts show more than one natural frequency with periodic or
+ * anti-periodic ends, edges bisected to rel_tol; *edges (ascending, caller frees) are where the
+ * state changes, *first_pass the state at f0. A message "at F Hz: ..." on failure. */
+ft_status ft__floquet_band_edges(ft_floquet *fq, double f0, double f1, size_t n_scan,
+                                 double rel_tol, double **edges, size_t *n_edges,
+                                 int *first_pass, char *err, size_t errlen);
+
+/* The number of propagating wave pairs of the undamped cell at f Hz, decided by the counts
+ * where round-off could not (edges.c). */
+ft_status ft__floquet_n_propagating(ft_floquet *fq, double f, int *np, char *err, size_t errlen);
 
 #endif

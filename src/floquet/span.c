@@ -190,3 +190,47 @@ int ft__span_stiffness(const ft__beam *beam, double L, double complex D[16], dou
             return -1;
     return 0;
 }
+
+int ft__sym2_neg(double p, double q, double r)
+{
+    const double det = p * r - q * q;
+    if (det < 0.0)
+        return 1;
+    if (det > 0.0)
+        return p < 0.0 ? 2 : 0; /* p and r have the same sign */
+    return (p + r < 0.0) ? 1 : 0; /* singular: one eigenvalue p + r, the other 0 (not negative) */
+}
+
+/* A lower bound of omega^2 of the fundamental of a span l clamped at both ends, from its
+ * Rayleigh quotient U / T with U = int (EI psi'^2 + kGA gamma^2 [+ k_f w^2]), T = int (m w^2 +
+ * rhoI psi^2), gamma = w' - psi: with w and psi zero at both ends, int f^2 <= (l/pi)^2 int f'^2
+ * (Wirtinger) and int w'^2 <= 2 int gamma^2 + 2 int psi^2 give T <= A int gamma^2 + B int psi'^2,
+ * A = 2 m (l/pi)^2, B = 2 m (l/pi)^4 + rhoI (l/pi)^2, so omega^2 >= min(kGA / A, EI / B). Rigid
+ * in shear (gamma = 0, psi = w'): T <= (m (l/pi)^4 + rhoI (l/pi)^2) int psi'^2. A foundation
+ * only adds to U. */
+static double clamped_bound(const ft__rail_props *rp, double l)
+{
+    const double p = l / M_PI, p2 = p * p;
+    if (rp->kGA > 0.0)
+        return fmin(rp->kGA / (2.0 * rp->rhoA * p2), rp->EI / (2.0 * rp->rhoA * p2 * p2
+                                                              + rp->rhoI * p2));
+    return rp->EI / (rp->rhoA * p2 * p2 + rp->rhoI * p2);
+}
+
+int ft__span_clamped_count(const ft__beam *beam, const ft__rail_props *rp, double L,
+                           double omega, long *count)
+{
+    int depth = 0;
+    const double w2 = omega * omega;
+    while (depth < 60 && !(clamped_bound(rp, ldexp(L, -depth)) > w2))
+        depth++;
+    long J = 0;
+    for (int k = depth - 1; k >= 0; k--) {
+        double complex D[16];
+        if (ft__span_stiffness(beam, ldexp(L, -(k + 1)), D, NULL) != 0)
+            return -1;
+        J = 2 * J + ft__sym2_neg(creal(D[10] + D[0]), creal(D[11] + D[1]), creal(D[15] + D[5]));
+    }
+    *count = J;
+    return 0;
+}

@@ -14,6 +14,7 @@
 #include <complex.h>
 
 #include "floqtrack/model.h"
+#include "model/model_internal.h"
 
 /* The coefficients of the state matrix at one frequency. */
 typedef struct ft__beam {
@@ -41,6 +42,18 @@ void ft__span_transfer(const ft__beam *beam, double L, double complex T[16]);
  * not NULL it receives |det T12| / (|T12_11 T12_22| + |T12_12 T12_21|): near 0 close to such
  * a frequency, where D has a pole and loses about eps/cond of relative accuracy. */
 int ft__span_stiffness(const ft__beam *beam, double L, double complex D[16], double *cond);
+
+/* The number of natural frequencies below omega of a span of length L clamped at both ends
+ * (w = psi = 0), for the undamped beam at omega (a Wittrick-Williams count, docs/theory-bands.md
+ * "Counting natural frequencies"): the span is halved until a Rayleigh-quotient lower bound of
+ * the fundamental of the pieces exceeds omega (no mode: count 0), then J(L) = 2 J(L/2) +
+ * s{D_RR(L/2) + D_LL(L/2)}, s{} the number of negative eigenvalues of the stiffness of the
+ * joint. Returns 0, or -1 when a piece is at one of its own clamped-clamped frequencies. */
+int ft__span_clamped_count(const ft__beam *beam, const ft__rail_props *rp, double L,
+                           double omega, long *count);
+
+/* The number of negative eigenvalues of the real symmetric 2x2 [[p, q], [q, r]]. */
+int ft__sym2_neg(double p, double q, double r);
 
 /* Invert a 2x2 (row-major); returns -1 if it is singular or its determinant not finite. */
 int ft__inv2(const double complex M[4], double complex R[4]);

@@ -111,3 +111,73 @@ void ft__chol_solve(const double *L, size_t n, double *b)
         b[i] = s / L[i * n + i];
     }
 }
+
+size_t ft__sym_band_negcount(double *W, size_t n, size_t kl, const double *scale)
+{
+    const size_t ld = kl + 1;
+    size_t neg = 0;
+    for (size_t j = 0; j < n; j++) {
+        double *cj = W + j * ld; /* cj[i - j]: element (i, j) */
+        double d = cj[0];
+        if (d == 0.0)
+            d = cj[0] = 2.2e-16 * (scale && scale[j] > 0.0 ? scale[j] : 1.0);
+        if (d < 0.0)
+            neg++;
+        const size_t m = n - 1 - j < kl ? n - 1 - j : kl;
+        /* the trailing block minus l l^T d, l = column j / d (lower triangle only) */
+        for (size_t k = 1; k <= m; k++) {
+            const double lk = cj[k] / d;
+            if (lk == 0.0)
+                continue;
+            double *ck = W + (j + k) * ld; /* column j + k */
+            for (size_t i = k; i <= m; i++)
+                ck[i - k] -= lk * cj[i];
+        }
+    }
+    return neg;
+}
+
+int ft__sym_negcount(const double *A, size_t n)
+{
+    /* cyclic Jacobi (Golub and Van Loan, Matrix Computations, 4th ed., section 8.5) on a copy:
+     * rotations until the off-diagonal part is below round-off of the diagonal */
+    double a[64];
+    if (n == 0 || n > 8)
+        return -1;
+    for (size_t i = 0; i < n * n; i++)
+        a[i] = A[i];
+    for (int sweep = 0; sweep < 60; sweep++) {
+        double off = 0.0, diag = 0.0;
+        for (size_t i = 0; i < n; i++) {
+            diag += a[i * n + i] * a[i * n + i];
+            for (size_t j = i + 1; j < n; j++)
+                off += a[i * n + j] * a[i * n + j];
+        }
+        if (off <= 1e-34 * diag || off == 0.0)
+            break;
+        for (size_t p = 0; p + 1 < n; p++)
+            for (size_t q = p + 1; q < n; q++) {
+                const double apq = a[p * n + q];
+                if (apq == 0.0)
+                    continue;
+                const double theta = (a[q * n + q] - a[p * n + p]) / (2.0 * apq);
+                const double t = (theta >= 0.0 ? 1.0 : -1.0)
+                                 / (fabs(theta) + sqrt(theta * theta + 1.0));
+                const double c = 1.0 / sqrt(t * t + 1.0), s = t * c;
+                for (size_t k = 0; k < n; k++) { /* columns p, q */
+                    const double akp = a[k * n + p], akq = a[k * n + q];
+                    a[k * n + p] = c * akp - s * akq;
+                    a[k * n + q] = s * akp + c * akq;
+                }
+                for (size_t k = 0; k < n; k++) { /* rows p, q */
+                    const double apk = a[p * n + k], aqk = a[q * n + k];
+                    a[p * n + k] = c * apk - s * aqk;
+                    a[q * n + k] = s * apk + c * aqk;
+                }
+            }
+    }
+    int neg = 0;
+    for (size_t i = 0; i < n; i++)
+        neg += a[i * n + i] < 0.0;
+    return neg;
+}

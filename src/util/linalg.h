@@ -37,4 +37,23 @@ int ft__chol_factor(double *A, size_t n);
 /* b := A^-1 b with the factor of ft__chol_factor (forward, then backward substitution). */
 void ft__chol_solve(const double *L, size_t n, double *b);
 
+/* Inertia counts (Sylvester's law of inertia: congruence keeps the number of negative
+ * eigenvalues) for the Wittrick-Williams counts of natural frequencies (docs/theory-bands.md,
+ * "Counting natural frequencies").
+ *
+ * The number of negative eigenvalues of the real symmetric band matrix W (n x n, half
+ * bandwidth kl, lower band stored by columns: element (i, j), j <= i <= j + kl, at
+ * W[j * (kl + 1) + i - j]; overwritten) by an LDL^T factorisation without pivoting: the
+ * pivots are the ratios of consecutive leading principal minors, and a pivot that is tiny
+ * because a leading minor is nearly singular is followed by a large one of the other sign, so
+ * the pair counts one negative eigenvalue whichever sign round-off gives the tiny one (the
+ * Sturm-sequence argument). An exactly zero pivot is replaced by +eps scale[j] (scale: the sum
+ * of the magnitudes of the contributions to each diagonal entry; may be NULL). */
+size_t ft__sym_band_negcount(double *W, size_t n, size_t kl, const double *scale);
+
+/* The number of negative eigenvalues of a small real symmetric matrix (n <= 8, row-major,
+ * both triangles read; A is not changed), from its eigenvalues (Jacobi rotations to
+ * round-off): robust where A is nearly singular, which is where the count changes. */
+int ft__sym_negcount(const double *A, size_t n);
+
 #endif

@@ -85,7 +85,11 @@ static double compare_mu(const ft_cell *one, const ft_track_cell *two, int famil
 /* The band edges of one family against the one-rail bands. */
 static double compare_edges(const ft_cell *one, const ft_track_cell *two, int family)
 {
-    const ft_bands_request rq = {.f_min = 10.0, .f_max = 3000.0, .f_step = 10.0};
+    /* a scan fine enough for the two-rail solver, which brackets edges on its scan alone:
+     * the one-rail solver finds every band at any scan (issue 16 item 1), the five-support
+     * custom cell has a stopping band of 0.69 Hz at 88 Hz, below the default step of 0.75 Hz */
+    const ft_bands_request rq = {.f_min = 10.0, .f_max = 3000.0, .f_step = 10.0,
+                                 .edge_scan_points = 20000};
     ft_bands_plan *bp = NULL;
     ft_track_bands_plan *tp = NULL;
     ft_bands_result br;

@@ -1,0 +1,265 @@
+/* Passing and stopping bands of the undamped cell (docs/theory-bands.md, "Passing and
+ * stopping bands, band edges"): every band edge in a frequency range, whatever the scan.
+ *
+ * A band edge is a frequency where the number of propagating waves changes between none and
+ * some. Two kinds exist: a wave's z = 2 cosh mu reaching +2 or -2 (a natural frequency of the
+ * cell with periodic or anti-periodic ends), and the two roots z of the Bloch quadratic
+ * meeting inside (-2, 2) and leaving the real axis as a complex pair. The first kind is
+ * counted exactly (count.c): N0(f), Npi(f), the natural frequencies below f with periodic and
+ * anti-periodic ends, so a scan interval that holds more than one of them is split until each
+ * piece holds at most one, however close two of them are (a stopping band of any width above
+ * the edge tolerance between two passing bands that nearly touch). The second kind, where the
+ * scan sees no change, is found by following the normalised discriminant of the quadratic
+ * between scan points: a local minimum that comes within reach of zero is refined (Brent), and
+ * bisected on both sides if it goes below zero.
+ *
+ * The number of propagating wave pairs is taken from the counts where they decide it: each
+ * propagating wave changes N_theta(f) by one as theta runs from 0 to pi, so N0 - Npi has the
+ * parity of their number; |N0 - Npi| = 1 (2) means one (two) propagate. Only N0 = Npi leaves
+ * 0 or 2 open, which the root farther from the boundary |z| = 2 decides (both roots are then
+ * inside or both outside). A wave whose z lies within round-off of +-2, in a band 1e-9 wide,
+ * is thus never misjudged. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+
+#include "floquet/floquet_internal.h"
+#include "util/extremum.h"
+#include "util/util.h"
+
+/* One evaluated frequency. */
+typedef struct pt {
+    double f;
+    int np;         /* propagating wave pairs                                              */
+    long n[2];      /* N0, Npi                                                             */
+    double dhat;    /* ((z1 - z2) / (|z1| + |z2|))^2: the discriminant, normalised; < 0: a
+                       complex pair; 1 when a root is beyond the range of doubles           */
+    double zstar;   /* Re (z1 + z2) / 2, where the roots meet                              */
+} pt;
+
+typedef struct edge {
+    double f;
+    int pass_above;
+} edge;
+
+typedef struct finder {
+    ft_floquet *fq;
+    double tol;
+    edge *e;
+    size_t n_e, cap_e;
+    char *err;
+    size_t errlen;
+} finder;
+
+static int robust_np(size_t nw, const ft_bloch_wave *w, const long n[2])
+{
+    const long d = labs(n[0] - n[1]);
+    if (nw == 1)
+        return d >= 1;
+    if (d == 1)
+        return 1;
+    if (d >= 2)
+        return 2;
+    /* none or both propagate: the root farther from |z| = 2 decides */
+    if (w[0].propagating == w[1].propagating)
+        return w[0].propagating ? 2 : 0;
+    const double m0 = isfinite(cabs(w[0].z)) ? fabs(cabs(w[0].z) - 2.0) : INFINITY;
+    const double m1 = isfinite(cabs(w[1].z)) ? fabs(cabs(w[1].z) - 2.0) : INFINITY;
+    return (m0 >= m1 ? w[0].propagating : w[1].propagating) ? 2 : 0;
+}
+
+/* Evaluate at f; a frequency on a singular point of the condensation (a natural frequency of
+ * a piece of the model) is moved by a relative 1e-13, far below any tolerance. */
+static ft_status eval(finder *F, double f, pt *p)
+{
+    ft_bloch_wave w[2];
+    ft_status st = ft__floquet_solve_count(F->fq, 2.0 * M_PI * f, w, p->n);
+    if (st == FT_ERR_NUMERIC)
+        st = ft__floquet_solve_count(F->fq, 2.0 * M_PI * f * (1.0 + 1e-13), w, p->n);
+    if (st != FT_OK) {
+        snprintf(F->err, F->errlen, "at %.9g Hz: %s", f, ft_floquet_errmsg(F->fq));
+        return st;
+    }
+    const size_t nw = ft_floquet_wave_count(F->fq);
+    p->f = f;
+    p->np = robust_np(nw, w, p->n);
+    p->dhat = 1.0;
+    p->zstar = 0.0;
+    if (nw == 2 && isfinite(cabs(w[0].z)) && isfinite(cabs(w[1].z))) {
+        const double complex q = (w[0].z - w[1].z) / (cabs(w[0].z) + cabs(w[1].z));
+        p->dhat = creal(q * q);
+        p->zstar = 0.5 * creal(w[0].z + w[1].z);
+    }
+    return FT_OK;
+}
+
+static ft_status push_edge(finder *F, double f, int pass_above)
+{
+    edge *e = ft__reserve_one(F->e, F->n_e, &F->cap_e, sizeof *e, 16);
+    if (!e)
+        return FT_ERR_NOMEM;
+    F->e = e;
+    F->e[F->n_e++] = (edge){f, pass_above};
+    return FT_OK;
+}
+
+/* The side of a band edge f lies on (ft__bisect): 1 where it passes as the bracket's lower end
+ * does, 0 where not, -1 on a solver error (kept in st). */
+typedef struct side_ctx {
+    finder *F;
+    int pa;
+    ft_status st;
+} side_ctx;
+
+static int side_at(void *ctx, double f)
+{
+    side_ctx *c = ctx;
+    pt p;
+    c->st = eval(c->F, f, &p);
+    if (c->st != FT_OK)
+        return -1;
+    return (p.np > 0) == c->pa;
+}
+
+/* Every pass/stop transition in (a, b), given the states at both ends: the first from a by
+ * bisection, then on from the far side of it. */
+static ft_status bisect_edges(finder *F, pt a, const pt *b)
+{
+    while ((a.np > 0) != (b->np > 0)) {
+        double lo = a.f, hi = b->f;
+        side_ctx c = {F, a.np > 0, FT_OK};
+        if (ft__bisect(side_at, &c, &lo, &hi, F->tol, 10000) < 0)
+            return c.st;
+        ft_status st = push_edge(F, 0.5 * (lo + hi), !(a.np > 0));
+        if (st == FT_OK)
+            st = eval(F, hi, &a);
+        if (st != FT_OK)
+            return st;
+    }
+    return FT_OK;
+}
+
+/* The interval (a, b): split while it holds two or more natural frequencies with periodic or
+ * anti-periodic ends, then bisect what changes state. */
+static ft_status resolve(finder *F, const pt *a, const pt *b)
+{
+    long m = (b->n[0] - a->n[0]) + (b->n[1] - a->n[1]);
+    if (m < 0)
+        m = 2; /* counts that decrease (round-off at a singular point): look closer */
+    if (m <= 1 || b->f - a->f <= F->tol * fabs(b->f))
+        return (a->np > 0) != (b->np > 0) ? bisect_edges(F, *a, b) : FT_OK;
+    pt mid;
+    ft_status st = eval(F, 0.5 * (a->f + b->f), &mid);
+    if (st == FT_OK)
+        st = resolve(F, a, &mid);
+    if (st == FT_OK)
+        st = resolve(F, &mid, b);
+    return st;
+}
+
+/* The normalised discriminant at f, for the extremum search. */
+typedef struct dhat_ctx {
+    finder *F;
+    pt last;
+} dhat_ctx;
+
+static ft_status dhat_at(void *ctx, double f, double *v)
+{
+    dhat_ctx *c = ctx;
+    const ft_status st = eval(c->F, f, &c->last);
+    *v = c->last.dhat;
+    return st;
+}
+
+/* Three consecutive scan points, all passing with both roots real inside (-2, 2) and no count
+ * change: where the roots come closest (a local minimum of dhat below 1/4), refine; below zero
+ * the roots have left the real axis between the scan points: a narrow complex stopping band. */
+static ft_status complex_gap(finder *F, const pt *p0, const pt *p1, const pt *p2)
+{
+    if (!(p1->dhat > 0.0 && p1->dhat <= p0->dhat && p1->dhat <= p2->dhat && p1->dhat < 0.25)
+        || fabs(p1->zstar) >= 2.0 || p0->np != 2 || p1->np != 2 || p2->np != 2
+        || p0->n[0] != p2->n[0] || p0->n[1] != p2->n[1])
+        return FT_OK;
+    dhat_ctx c = {F, *p1};
+    const ft__extremum_opts o = {.sign = -1, .rel_tol = 1e-13, .max_eval = 100};
+    ft__extremum_result r;
+    ft_status st = ft__extremum(dhat_at, &c, p0->f, p2->f, p1->f, p1->dhat, &o, &r);
+    if (st != FT_OK || !(r.fx < 0.0))
+        return st;
+    pt m;
+    st = eval(F, r.x, &m);
+    if (st == FT_OK)
+        st = bisect_edges(F, *p0, &m);
+    if (st == FT_OK)
+        st = bisect_edges(F, m, p2);
+    return st;
+}
+
+static int edge_before(const void *a, const void *b, void *ctx)
+{
+    (void)ctx;
+    return ((const edge *)a)->f < ((const edge *)b)->f;
+}
+
+ft_status ft__floquet_band_edges(ft_floquet *fq, double f0, double f1, size_t n_scan,
+                                 double rel_tol, double **edges, size_t *n_edges,
+                                 int *first_pass, char *err, size_t errlen)
+{
+    *edges = NULL;
+    *n_edges = 0;
+    finder F = {fq, rel_tol, NULL, 0, 0, err, errlen};
+    pt p0 = {0}, p1 = {0}, p2 = {0};
+    ft_status st = FT_OK;
+    for (size_t i = 0; i <= n_scan && st == FT_OK; i++) {
+        p0 = p1;
+        p1 = p2;
+        st = eval(&F, f0 + (f1 - f0) * (double)i / (double)n_scan, &p2);
+        if (st != FT_OK)
+            break;
+        if (i == 0)
+            *first_pass = p2.np > 0;
+        else
+            st = resolve(&F, &p1, &p2);
+        if (st == FT_OK && i >= 2 && ft_floquet_wave_count(fq) == 2)
+            st = complex_gap(&F, &p0, &p1, &p2);
+    }
+    if (st != FT_OK) {
+        free(F.e);
+        return st;
+    }
+    /* in order, each edge a change of state (a transition found twice is one) */
+    ft__sort_stable(F.e, F.n_e, sizeof *F.e, edge_before, NULL);
+    double *out = malloc((F.n_e ? F.n_e : 1) * sizeof *out);
+    if (!out) {
+        free(F.e);
+        return FT_ERR_NOMEM;
+    }
+    int state = *first_pass;
+    size_t n = 0;
+    for (size_t k = 0; k < F.n_e; k++) {
+        if (F.e[k].pass_above == state)
+            continue;
+        state = F.e[k].pass_above;
+        /* two edges within the tolerance of each other bound no band that can be resolved:
+         * the state a round-off count or root gives at a touching point (two passing bands
+         * of a supercell of identical supports meet with zero width) */
+        if (n > 0 && F.e[k].f - out[n - 1] <= 2.0 * rel_tol * fabs(F.e[k].f))
+            n--;
+        else
+            out[n++] = F.e[k].f;
+    }
+    free(F.e);
+    *edges = out;
+    *n_edges = n;
+    return FT_OK;
+}
+
+ft_status ft__floquet_n_propagating(ft_floquet *fq, double f, int *np, char *err, size_t errlen)
+{
+    finder F = {fq, 0.0, NULL, 0, 0, err, errlen};
+    pt p;
+    const ft_status st = eval(&F, f, &p);
+    if (st == FT_OK)
+        *np = p.np;
+    return st;
+}

@@ -1,0 +1,256 @@
+/* Every band, whatever the scan (issue 16, item 1; docs/theory-bands.md, "Counting natural
+ * frequencies"):
+ * 1. stopping bands that close continuously: a bi-periodic cell of spacings 0.6 (1 -+ d) is the
+ *    classic cell of 0.6 m folded for d = 0, whose folded bands touch; for d > 0 each touching
+ *    point opens into a stopping band of width c d + O(d^2) (first-order perturbation: the
+ *    gap is the perturbation's Fourier component at the folding wavenumber). With the default
+ *    scan (4000 points, a step of 0.75 Hz) the three gaps below 2 kHz are found for d = 1e-3 ..
+ *    1e-8, i.e. relative widths 1e-4 .. 1e-9 (the scan step is 4e-4 .. 5e-3 of their frequency);
+ *    the width / d is the same at every d to 1 % (the edges are exact to 1e-12 relative, the
+ *    narrowest gap 1e-9: 2e-3 of its width, plus the O(d) term); for gaps wider than 1e-6 of
+ *    their frequency, nothing propagates at a gap's centre and something does 10 widths
+ *    outside it by the roots' own classification (narrower gaps are below its round-off: z
+ *    leaves [-2, 2] by about (w / f)^2 only; the counts see them, and the linear law checks);
+ * 2. the same for a support of a three-support custom cell moved by d from its regular place;
+ * 3. every shipped layout (classic Timoshenko and Euler-Bernoulli, bi-periodic, v-shaped,
+ *    double-fastener, custom) against a plain scan 100 times finer (400,000 points) written
+ *    here: every change of state that scan sees is an edge within one of its steps, every
+ *    edge found is such a change or bounds a band narrower than one fine step whose centre has
+ *    the other state. Main missed none of these at the shipped layouts, but the fine scan is
+ *    the only independent reference for them. */
+#include <complex.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+
+#include "floqtrack/floqtrack.h"
+#include "ft_test.h"
+
+static const ft_rail uic60 = FTT_UIC60;
+static const ft_support chain = FTT_CHAIN;
+
+static int passes(ft_floquet *fq, double f)
+{
+    ft_bloch_wave w[2];
+    if (ft_floquet_solve(fq, 2.0 * FTT_PI * f, 1, w) != FT_OK)
+        return -1;
+    int np = 0;
+    for (size_t i = 0; i < ft_floquet_wave_count(fq); i++)
+        np += w[i].propagating;
+    return np > 0;
+}
+
+static int bands_of(const ft_cell *cell, double f0, double f1, size_t scan, ft_bands_result *r)
+{
+    ft_bands_request rq;
+    ft_bands_request_defaults(&rq);
+    rq.f_min = f0;
+    rq.f_max = f1;
+    rq.points = 2;
+    if (scan)
+        rq.edge_scan_points = scan;
+    ft_bands_plan *p = NULL;
+    if (ft_bands_plan_create(&p, cell, &rq) != FT_OK) {
+        ftt_fail("bands plan: %s", ft_errmsg());
+        return -1;
+    }
+    const int ok = ft_bands_execute(p, r) == FT_OK;
+    if (!ok)
+        ftt_fail("bands: %s", ft_bands_errmsg(p));
+    ft_bands_plan_destroy(p);
+    return ok ? 0 : -1;
+}
+
+/* The stopping band that contains f (NULL if f passes). */
+static const ft_band *stop_at(const ft_bands_result *r, double f)
+{
+    for (size_t k = 0; k < r->n_bands; k++)
+        if (r->bands[k].kind == FT_BAND_STOP && r->bands[k].f_lo_hz < f && f < r->bands[k].f_hi_hz)
+            return &r->bands[k];
+    return NULL;
+}
+
+/* A closing family: cell(d) for d = 1e-3 .. 1e-8; near each of the n frequencies fc a gap of
+ * width proportional to d, checked as the header says. */
+typedef int (*family)(double d, ft_cell *cell);
+
+static void closing(const char *name, family make, const double *fc, int n)
+{
+    double ratio0[8] = {0};
+    double narrowest = 1.0;
+    for (int e = 3; e <= 8; e++) {
+        const double d = pow(10.0, -e);
+        ft_cell cell;
+        if (make(d, &cell) != 0) {
+            ftt_fail("%s: cell", name);
+            return;
+        }
+        ft_bands_result r;
+        ft_floquet *fq = NULL;
+        const ft_floquet_options o = {.f_max_hz = 3000};
+        if (bands_of(&cell, 1.0, 3000.0, 0, &r) != 0 || ft_floquet_create(&fq, &cell, &o) != FT_OK) {
+            ft_cell_free(&cell);
+            return;
+        }
+        for (int g = 0; g < n; g++) {
+            /* the gap near fc[g]: the stopping band that holds the centre of the pair of edges
+             * nearest to it (gaps move by O(d^2) only) */
+            const ft_band *b = NULL;
+            for (size_t k = 0; k < r.n_bands; k++)
+                if (r.bands[k].kind == FT_BAND_STOP && fabs(r.bands[k].f_lo_hz - fc[g]) < 1e-3 * fc[g]
+                    && r.bands[k].f_hi_hz - r.bands[k].f_lo_hz < 2e-3 * fc[g])
+                    b = &r.bands[k];
+            if (!ftt_require(name, b != NULL, "the closing gap is found")) {
+                printf("    d = %g: no stopping band near %g Hz\n", d, fc[g]);
+                continue;
+            }
+            const double w = b->f_hi_hz - b->f_lo_hz, mid = 0.5 * (b->f_lo_hz + b->f_hi_hz);
+            narrowest = fmin(narrowest, w / mid);
+            if (e == 3)
+                ratio0[g] = w / d;
+            else
+                ftt_rel(name, w / d, ratio0[g], 1e-2);
+            CHECK(stop_at(&r, mid) == b);
+            if (w > 1e-6 * mid) {
+                /* z -+ 2 is quadratic in the distance to the gap's centre, about (w / f)^2:
+                 * the roots' classification sees the gap while that is above round-off */
+                CHECK(passes(fq, mid) == 0);
+                CHECK(passes(fq, b->f_lo_hz - 10.0 * w) == 1);
+                CHECK(passes(fq, b->f_hi_hz + 10.0 * w) == 1);
+            }
+        }
+        ft_floquet_destroy(fq);
+        ft_bands_result_free(&r);
+        ft_cell_free(&cell);
+    }
+    printf("  %s: gaps found down to a relative width of %.2g\n", name, narrowest);
+    ftt_le("narrowest gap found (relative width)", narrowest, 2e-9);
+}
+
+static int biperiodic(double d, ft_cell *cell)
+{
+    const ft_layout l = {.kind = FT_LAYOUT_BIPERIODIC, .spacings = {0.6 * (1.0 - d), 0.6 * (1.0 + d)}};
+    return ft_cell_build(cell, &uic60, &chain, NULL, &l, NULL, 0) == FT_OK ? 0 : -1;
+}
+
+static int moved_support(double d, ft_cell *cell)
+{
+    ft_custom_support s[3];
+    for (int i = 0; i < 3; i++)
+        s[i] = (ft_custom_support){.x = 0.6 * i + 0.3, .support = chain};
+    s[1].x += 0.6 * d;
+    const ft_layout l = {.kind = FT_LAYOUT_CUSTOM, .period = 1.8, .n_custom = 3, .custom = s};
+    return ft_cell_build(cell, &uic60, &chain, NULL, &l, NULL, 0) == FT_OK ? 0 : -1;
+}
+
+/* Every default edge against a plain scan of n_fine points. */
+static void against_fine_scan(const char *name, const ft_cell *cell, size_t n_fine)
+{
+    const double f0 = 1.0, f1 = 3000.0, h = (f1 - f0) / (double)n_fine;
+    ft_bands_result r;
+    ft_floquet *fq = NULL;
+    const ft_floquet_options o = {.f_max_hz = f1};
+    if (bands_of(cell, f0, f1, 0, &r) != 0 || ft_floquet_create(&fq, cell, &o) != FT_OK)
+        return;
+    size_t n_ref = 0, unmatched = 0;
+    int prev = passes(fq, f0);
+    for (size_t i = 1; i <= n_fine; i++) {
+        const double f = f0 + (f1 - f0) * (double)i / (double)n_fine;
+        const int s = passes(fq, f);
+        if (s < 0) {
+            ftt_fail("%s: solve at %g Hz", name, f);
+            break;
+        }
+        if (s != prev) {
+            n_ref++;
+            int found = 0;
+            for (size_t k = 1; k < r.n_bands; k++)
+                found |= fabs(r.bands[k].f_lo_hz - (f - 0.5 * h)) <= 0.5 * h * (1.0 + 1e-9);
+            if (!found) {
+                unmatched++;
+                printf("    %s: the fine scan changes state near %.6f Hz, no edge there\n", name, f);
+            }
+        }
+        prev = s;
+    }
+    CHECK(unmatched == 0);
+    /* the other way: each edge is a change of state the fine scan saw, or bounds a band
+     * narrower than its step */
+    size_t extra = 0;
+    for (size_t k = 1; k < r.n_bands; k++) {
+        const double e = r.bands[k].f_lo_hz;
+        const int below = passes(fq, e - h), above = passes(fq, e + h);
+        if (below != above)
+            continue;
+        const ft_band *nb = r.bands[k].f_hi_hz - e < h ? &r.bands[k] : &r.bands[k - 1];
+        if (nb->f_hi_hz - nb->f_lo_hz < h
+            && passes(fq, 0.5 * (nb->f_lo_hz + nb->f_hi_hz)) == (nb->kind == FT_BAND_PASS))
+            continue;
+        extra++;
+        printf("    %s: an edge at %.9f Hz that the fine scan does not see\n", name, e);
+    }
+    CHECK(extra == 0);
+    printf("  %s: %zu edges, %zu changes of state on the fine scan\n", name, r.n_bands - 1, n_ref);
+    ft_floquet_destroy(fq);
+    ft_bands_result_free(&r);
+}
+
+static void shipped_layouts(size_t n_fine)
+{
+    ft_support df = chain; /* a sleeper that pitches between its two fasteners */
+    df.sleeper_pitch_inertia = 4.0;
+    df.sleeper_mass = 200.0;
+    ft_support soft = chain;
+    soft.pad.stiffness = 60e6;
+    ft_custom_support cs[2] = {{.x = 0.0, .support = chain}, {.x = 0.55, .support = soft}};
+    const struct {
+        const char *name;
+        ft_beam_theory beam;
+        ft_layout l;
+        const ft_support *s;
+    } cases[] = {
+        {"classic", FT_BEAM_TIMOSHENKO, {.kind = FT_LAYOUT_CLASSIC, .spacing = 0.6}, &chain},
+        {"classic (Euler-Bernoulli)", FT_BEAM_EULER_BERNOULLI,
+         {.kind = FT_LAYOUT_CLASSIC, .spacing = 0.6}, &chain},
+        {"bi-periodic", FT_BEAM_TIMOSHENKO, {.kind = FT_LAYOUT_BIPERIODIC, .spacings = {0.5, 0.7}},
+         &chain},
+        {"v-shaped", FT_BEAM_TIMOSHENKO,
+         {.kind = FT_LAYOUT_VSHAPED, .spacing = 0.6, .angle_deg = 10, .gauge = 1.5}, &chain},
+        {"double-fastener", FT_BEAM_TIMOSHENKO,
+         {.kind = FT_LAYOUT_DOUBLE_FASTENER, .spacing = 0.65, .fastener_gap = 0.25}, &df},
+        {"custom", FT_BEAM_TIMOSHENKO,
+         {.kind = FT_LAYOUT_CUSTOM, .period = 1.2, .n_custom = 2, .custom = cs}, &chain},
+    };
+    for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+        const ft_rail rail = ftt_uic60(cases[i].beam);
+        ft_cell cell = ftt_cell_or_exit(&rail, cases[i].s, NULL, &cases[i].l);
+        against_fine_scan(cases[i].name, &cell, n_fine);
+        ft_cell_free(&cell);
+    }
+}
+
+int main(void)
+{
+    const double bi_gaps[] = {141.106, 442.5316, 1978.6135};
+    closing("bi-periodic 0.6 (1 -+ d)", biperiodic, bi_gaps, 3);
+    /* a three-support cell folds the classic bands at theta = 2 pi / 3: gaps open at the
+     * frequencies where the classic wave has cos(theta) = -1/2 (found on the d = 1e-3 cell) */
+    ft_cell c3;
+    if (moved_support(1e-3, &c3) == 0) {
+        ft_bands_result r;
+        double g3[8];
+        int n3 = 0;
+        if (bands_of(&c3, 1.0, 3000.0, 0, &r) == 0) {
+            for (size_t k = 1; k + 1 < r.n_bands && n3 < 8; k++)
+                if (r.bands[k].kind == FT_BAND_STOP
+                    && r.bands[k].f_hi_hz - r.bands[k].f_lo_hz < 2e-3 * r.bands[k].f_lo_hz)
+                    g3[n3++] = r.bands[k].f_lo_hz;
+            ft_bands_result_free(&r);
+        }
+        ft_cell_free(&c3);
+        CHECK(n3 >= 2);
+        closing("three supports, the middle one moved by 0.6 d", moved_support, g3, n3);
+    }
+    shipped_layouts(400000);
+    return ftt_summary("band_finding");
+}
