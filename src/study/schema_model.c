@@ -33,7 +33,7 @@ static const ft__key rail_keys[] = {
 ft_status ft__parse_rail(ft__vctx *c, const ft__ynode *n, void *arg)
 {
     ft_rail *r = arg;
-    char hint[128];
+    char who[64];
     int beam = 0;
     ft_status st;
 
@@ -50,14 +50,9 @@ ft_status ft__parse_rail(ft__vctx *c, const ft__ynode *n, void *arg)
     /* A for Rayleigh and Timoshenko, G and kappa for Timoshenko (model.h) */
     const int needed[3] = {r->beam != FT_BEAM_EULER_BERNOULLI, r->beam == FT_BEAM_TIMOSHENKO,
                            r->beam == FT_BEAM_TIMOSHENKO};
-    for (int i = 0; i < 3; i++) {
-        const ft__key *k = &rail_keys[4 + i];
-        snprintf(hint, sizeof hint, " (a %s beam needs %s, %s)", ft_beam_theory_name(r->beam),
-                 k->name, k->doc);
-        if ((st = ft__num_key(c, n, k->name, needed[i], k->rule, (double *)((char *)r + k->offset),
-                              NULL, hint)) != FT_OK)
-            return st;
-    }
+    snprintf(who, sizeof who, "%s beam", ft_beam_theory_name(r->beam));
+    if ((st = ft__read_needed(c, n, rail_keys + 4, 3, needed, who, r)) != FT_OK)
+        return st;
     return ft__read_keys(c, n, rail_keys + 7, 1, r);
 }
 
@@ -184,31 +179,15 @@ ft_status ft__parse_support(ft__vctx *c, const ft__ynode *n, void *arg)
 ft_status ft__parse_support_types(ft__vctx *c, const ft__ynode *n, void *arg)
 {
     ft_study *s = arg;
-    ft_status st;
-    if ((st = ft__want_map(c, n, " of names to supports")) != FT_OK)
-        return st;
-    if (n->n == 0)
-        return FT_OK;
-    s->support_types = calloc(n->n, sizeof *s->support_types);
-    if (!s->support_types)
-        return FT_ERR_NOMEM;
-    for (size_t i = 0; i < n->n; i++) {
-        const ft__ynode *k = n->keys[i];
-        ft_named_support *ns = &s->support_types[i];
-        size_t mark = ft__push_key(c, k->text);
-        if (k->len == 0 || k->len >= sizeof ns->name || memchr(k->text, '\0', k->len))
-            st = ft__node_fail(c, k, "a support type name has 1 to %zu characters (got %zu)",
-                               sizeof ns->name - 1, k->len);
-        else {
-            memcpy(ns->name, k->text, k->len + 1);
-            st = ft__parse_support(c, n->items[i], &ns->support);
-        }
-        ft__pop(c, mark);
-        if (st != FT_OK)
-            return st;
-        s->n_support_types++;
-    }
-    return FT_OK;
+    _Static_assert(offsetof(ft_named_support, name) == 0
+                       && sizeof(((ft_named_support *)0)->name) == FT__NAME_CAP,
+                   "a named support starts with its name");
+    static const ft__named spec = {"support", sizeof(ft_named_support),
+                                   offsetof(ft_named_support, support), ft__parse_support};
+    void *items = NULL;
+    const ft_status st = ft__parse_named(c, n, &spec, &items, &s->n_support_types);
+    s->support_types = items;
+    return st;
 }
 
 /* ---- layout -------------------------------------------------------------------------------- */
@@ -335,6 +314,7 @@ static const ft__key custom_entry_keys[] = {
     {"x", FT__K_NUMBER, offsetof(ft_study_custom_support, x), 1, FT__R_ANY, 0, 0,
      " (position in the cell, m)"},
     FT__OTHER("support"),
+    FT__OTHER("sleeper"), /* two rails: a track.sleeper_types name (schema_track.c) */
 };
 
 /* supports[i] of a custom layout: {x, support}, 0 <= x < period. */
@@ -451,6 +431,8 @@ static ft_status layout_rules(ft__vctx *c, const ft__ynode *n, ft_study *s)
                                 "missing required key (two alternating spacings, m: [0.5, 0.7])");
         return ft__section(c, n, "spacings", parse_spacings, lay, NULL);
     case FT_LAYOUT_VSHAPED: {
+        if (s->rails == 2)
+            return FT_OK; /* the library checks the skew with the track's gauge */
         const double offset = lay->gauge * tan(lay->angle_deg * FT__PI / 180.0);
         if (!(lay->spacing - offset > 0)) {
             snprintf(num, sizeof num, "%.4g", lay->spacing - offset);
@@ -568,6 +550,8 @@ static const ft__key defect_keys[] = {
     {"gap", FT__K_NUMBER, DEFECT(gap), 1, FT__R_POS, 0, 0, " (the gap under the sleeper, m)"},
     {"stiffness_factor", FT__K_NUMBER, DEFECT(stiffness_factor), 1, FT__R_POS, 0, 0,
      " (what remains of the pad and ballast stiffness, 0 < factor <= 1)"},
+    FT__OTHER("seat"), /* two rails (schema_track.c) */
+    FT__OTHER("crack"),
 };
 enum { D_SLEEPER, D_KIND, D_GAP, D_FACTOR };
 
@@ -580,12 +564,14 @@ static ft_status defect_rules(ft__vctx *c, const ft__ynode *e, ft_defect *d)
     else if (ft__ymap_get(e, "gap"))
         st = ft__key_fail(c, e, "gap", "only a %s sleeper has a gap",
                           ft_defect_kind_name(FT_DEFECT_HANGING));
-    if (st == FT_OK && d->kind == FT_DEFECT_FRACTURED) {
+    /* a crack (two rails) says what is left of the sleeper by its joint */
+    if (st == FT_OK && d->kind == FT_DEFECT_FRACTURED && !ft__ymap_get(e, "crack")) {
         st = ft__read_keys(c, e, defect_keys + D_FACTOR, 1, d);
         if (st == FT_OK && d->stiffness_factor > 1.0)
             st = ft__key_fail(c, e, "stiffness_factor", "must be <= 1 (got %g)",
                               d->stiffness_factor);
-    } else if (st == FT_OK && ft__ymap_get(e, "stiffness_factor")) {
+    } else if (st == FT_OK && d->kind != FT_DEFECT_FRACTURED
+               && ft__ymap_get(e, "stiffness_factor")) {
         st = ft__key_fail(c, e, "stiffness_factor", "only a %s sleeper has a stiffness_factor",
                           ft_defect_kind_name(FT_DEFECT_FRACTURED));
     }
@@ -609,7 +595,8 @@ static ft_status parse_defect(ft__vctx *c, const ft__ynode *e, ft_study *s, size
                             "missing required key (index of the sleeper: 0 is the first support "
                             "of the cell, counted along the rail)");
     d->sleeper = (long)sl;
-    for (size_t k = 0; k < i; k++)
+    /* two rails: each rail seat may have its own defect (the library checks them) */
+    for (size_t k = 0; k < i && s->rails != 2; k++)
         if (s->defects[k].sleeper == d->sleeper)
             return ft__key_fail(c, e, "sleeper", "sleeper %ld already has a defect", d->sleeper);
     if ((st = ft__need_word(c, e, "kind", "defect kind", &ft_defect_kind_words, 0, &kind)) !=

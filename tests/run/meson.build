@@ -8,3 +8,8 @@ test('failure', executable('test_failure', 'test_failure.c',
   dependencies : [floqtrack_dep], include_directories : test_common_inc,
   link_args : ['-Wl,--wrap=malloc', '-Wl,--wrap=calloc', '-Wl,--wrap=realloc']),
   suite : 'run', timeout : 300)
+# Two-rail studies end to end: the loader and the runner against the library called directly,
+# and the symmetric rigid track in phase against the one-rail half-sleeper study.
+test('run_two_rail', executable('test_run_two_rail', 'test_run_two_rail.c',
+  dependencies : [floqtrack_dep], include_directories : test_common_inc), suite : 'run',
+  timeout : 120)
