@@ -7,6 +7,7 @@
 #include <limits.h>
 #include <string.h>
 
+#include "floquet/defects.h"
 #include "floquet/floquet_internal.h"
 #include "floquet/span.h"
 #include "model/model_internal.h"
@@ -51,6 +52,38 @@ double ft_sleeper_x(const ft_cell *cell, long sleeper)
     return cell->bodies[b].x_centre + (double)k * cell->period;
 }
 
+/* Why a support cannot take a defect of this kind (NULL: it can). */
+static const char *defect_misfit(const ft_support *s, ft_defect_kind kind)
+{
+    if (kind == FT_DEFECT_MISSING)
+        return NULL;
+    if (s->kind == FT_SUPPORT_RIGID)
+        return kind == FT_DEFECT_HANGING ? "a rigid support cannot be hanging"
+                                         : "a rigid support cannot be fractured";
+    if (kind == FT_DEFECT_HANGING && (!s->has_sleeper || !s->has_ballast))
+        return "only a sleeper on ballast can hang";
+    return NULL;
+}
+
+ft_status ft__defects_check(const ft_cell *cell, const ft_defect *defects, size_t n_def,
+                            char *err, size_t errlen)
+{
+    if (n_def > 0 && (cell->continuous || cell->n_bodies == 0)) {
+        snprintf(err, errlen, "a continuous foundation has no sleepers to be defective");
+        return FT_ERR_INVALID;
+    }
+    for (size_t d = 0; d < n_def; d++) {
+        const long nb = (long)cell->n_bodies;
+        const long b = ((defects[d].sleeper % nb) + nb) % nb;
+        const char *misfit = defect_misfit(&cell->bodies[b].support, defects[d].kind);
+        if (misfit) {
+            snprintf(err, errlen, "sleeper %ld: %s", defects[d].sleeper, misfit);
+            return FT_ERR_INVALID;
+        }
+    }
+    return FT_OK;
+}
+
 /* The defect segment: cells c_min .. c_min + n - 1 of the regular track (segment coordinates
  * xi = x - c_min P, the ring cut at x_cut), with the defects applied. */
 static ft_status build_segment(const ft_cell *cell, double x_cut, long c_min, long n,
@@ -80,23 +113,16 @@ static ft_status build_segment(const ft_cell *cell, double x_cut, long c_min, lo
                     continue;
                 used[d] = 1;
                 ft_support *s = &body.support;
-                if (defects[d].kind == FT_DEFECT_MISSING) {
-                    missing = 1;
-                } else if (s->kind == FT_SUPPORT_RIGID) {
-                    snprintf(err, errlen, "sleeper %ld: a rigid support cannot be %s",
-                             defects[d].sleeper,
-                             ft_defect_kind_name(defects[d].kind));
+                const char *misfit = defect_misfit(s, defects[d].kind);
+                if (misfit) {
+                    snprintf(err, errlen, "sleeper %ld: %s", defects[d].sleeper, misfit);
                     free(used);
                     ft_cell_free(seg);
                     return FT_ERR_INVALID;
+                }
+                if (defects[d].kind == FT_DEFECT_MISSING) {
+                    missing = 1;
                 } else if (defects[d].kind == FT_DEFECT_HANGING) {
-                    if (!s->has_sleeper || !s->has_ballast) {
-                        snprintf(err, errlen, "sleeper %ld: only a sleeper on ballast can hang",
-                                 defects[d].sleeper);
-                        free(used);
-                        ft_cell_free(seg);
-                        return FT_ERR_INVALID;
-                    }
                     s->hanging = 1;
                 } else {
                     const double f = defects[d].stiffness_factor;
@@ -212,6 +238,13 @@ static ft_status build_defect_segment(ft_receptance_plan *p, const ft_cell *cell
         c_lo = c < c_lo ? c : c_lo;
         c_hi = c > c_hi ? c : c_hi;
     }
+    /* the missing sleepers may take every support of those cells (one sleeper per cell):
+     * the segment then extends itself with regular cells until a support is left */
+    size_t n_missing = 0;
+    for (size_t d = 0; d < n_def; d++)
+        n_missing += defects[d].kind == FT_DEFECT_MISSING;
+    while (cell->n_bodies > 0 && (size_t)(c_hi - c_lo + 1) * cell->n_bodies <= n_missing)
+        c_hi++;
     p->c_min = c_lo;
     p->n_cells = c_hi - c_lo + 1;
     if (p->n_cells > 2000)

@@ -6,6 +6,7 @@
 #include <stdio.h>
 
 #include "floqtrack/study.h"
+#include "floquet/defects.h"
 
 ft_status ft_study_build_cell(const ft_study *study, ft_cell *cell, char *err, size_t errlen)
 {
@@ -20,8 +21,18 @@ ft_status ft_study_build_cell(const ft_study *study, ft_cell *cell, char *err, s
                      "(ft_study_build_track_cell builds its track)");
         return FT_ERR_INVALID;
     }
-    return ft_cell_build(cell, &study->rail, &study->support, &study->foundation, &study->layout,
-                         err, errlen);
+    ft_status st = ft_cell_build(cell, &study->rail, &study->support, &study->foundation,
+                                 &study->layout, err, errlen);
+    /* the defects against their sleepers here, where `check` sees them too (issue 16 item 3) */
+    char msg[200];
+    if (st == FT_OK && study->n_defects > 0
+        && (st = ft__defects_check(cell, study->defects, study->n_defects, msg, sizeof msg))
+               != FT_OK) {
+        ft_cell_free(cell);
+        if (err && errlen)
+            snprintf(err, errlen, "defects: %s", msg);
+    }
+    return st;
 }
 
 ft_status ft_study_build_track_cell(const ft_study *study, ft_track_cell *cell, char *err,

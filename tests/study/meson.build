@@ -34,3 +34,8 @@ test('study_nomem', executable('test_study_nomem', 'test_nomem.c',
   dependencies : study_test_deps, include_directories : test_common_inc,
   link_args : ['-Wl,--wrap=malloc', '-Wl,--wrap=calloc', '-Wl,--wrap=realloc']),
   suite : 'study', timeout : 120)
+
+# floqtrack check refuses what run refuses on input grounds: defects against their supports.
+test('study_check_defects', study_sh,
+  args : [files('check_defects.sh'), floqtrack_exe, meson.project_source_root()],
+  suite : ['study', 'cli'], timeout : 120)
