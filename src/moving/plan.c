@@ -347,40 +347,11 @@ static ft_status build_boundaries(const ft_moving_continuous_plan *plan,
         }
         nc++;
     }
-    /* vertical lines where the leading coefficient vanishes */
-    double drops[2];
-    size_t nd = 0;
-    if (m->eps > 0.0) {
-        drops[nd++] = 1.0 / sqrt(m->eps);
-    }
-    if (m->gam > 0.0) {
-        drops[nd++] = 1.0 / sqrt(m->gam);
-    }
-    for (size_t d = 0; d < nd; d++) {
-        if (drops[d] < smin || drops[d] > smax) {
-            continue;
-        }
-        size_t first = pts.n;
-        for (int e = 0; e < (omax > omin ? 2 : 1); e++) {
-            ft_moving_boundary_point pt;
-            memset(&pt, 0, sizeof pt);
-            pt.curve = (int)nc;
-            pt.V0 = drops[d] / FT__MV_SQRT2;
-            pt.Omega = e == 0 ? omin : omax;
-            ft__mv_boundary_fill(m, &pt);
-            if (list_push(&pts, &pt) != 0) {
-                free(pts.p);
-                free(curves);
-                return FT_ERR_NOMEM;
-            }
-        }
-        ft_moving_curve *c = &curves[nc];
-        c->curve = (int)nc;
-        c->kind = FT_MOVING_CURVE_DEGREE_DROP;
-        c->first = first;
-        c->count = pts.n - first;
-        nc++;
-    }
+    /* No line at the speeds where the leading coefficient vanishes (shear, bar wave): a real
+     * root passes through infinity there and comes back real from the other side, so the
+     * number of real roots does not change across them; the count changes only across the
+     * double-root curve Omega ~ C sqrt|V - V_d| that touches the line at Omega = 0, and that
+     * curve is traced with the others (docs/theory-moving.md, section 5). */
     res->curves = curves;
     res->n_curves = nc;
     res->boundary = pts.p;

@@ -1,5 +1,6 @@
 # tests/moving — moving and moving-oscillating loads on a continuous foundation.
-foreach t : ['test_moving_eb', 'test_moving_response', 'test_moving_timoshenko', 'test_moving_plan']
+foreach t : ['test_moving_eb', 'test_moving_response', 'test_moving_timoshenko', 'test_moving_plan',
+     'test_moving_boundaries']
   exe = executable(t, t + '.c', dependencies : floqtrack_dep,
     include_directories : test_common_inc)
   test(t, exe, suite : 'moving', timeout : 120)
