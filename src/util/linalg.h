@@ -51,9 +51,4 @@ void ft__chol_solve(const double *L, size_t n, double *b);
  * of the magnitudes of the contributions to each diagonal entry; may be NULL). */
 size_t ft__sym_band_negcount(double *W, size_t n, size_t kl, const double *scale);
 
-/* The number of negative eigenvalues of a small real symmetric matrix (n <= 8, row-major,
- * both triangles read; A is not changed), from its eigenvalues (Jacobi rotations to
- * round-off): robust where A is nearly singular, which is where the count changes. */
-int ft__sym_negcount(const double *A, size_t n);
-
 #endif

@@ -7,7 +7,13 @@
  * - the pivot is the entry of largest |re| + |im|, the first of equals;
  * - Cholesky of the second-difference matrix tridiag(-1, 2, -1), whose inverse is
  *   min(i, j) (n + 1 - max(i, j)) / (n + 1) (1-based): the solution for e_1 to 1e-13;
- *   an indefinite matrix is refused. */
+ *   an indefinite matrix is refused;
+ * - the inertia count of a symmetric band matrix (ft__sym_band_negcount, the Wittrick-Williams
+ *   counts of src/floquet/count.c): tridiag(-1, 2, -1) - sigma I and the pentadiagonal square of
+ *   tridiag(-1, 2, -1) minus sigma I, whose eigenvalues are 2 - 2 cos(k pi / (n + 1)) and their
+ *   squares: the number below sigma exactly, for sigma on a grid and 1e-12 of the matrix norm
+ *   either side of each eigenvalue (a backward-stable count errs only within eps |A| n), n = 1
+ *   .. 60. */
 #include <math.h>
 #include <string.h>
 
@@ -113,8 +119,55 @@ static void test_cholesky(void)
     ftt_check(ft__chol_factor(M, 2) != 0, "an indefinite matrix is refused");
 }
 
+static void test_band_inertia(void)
+{
+    size_t bad = 0, cases = 0;
+    for (size_t n = 1; n <= 60; n++)
+        for (int square = 0; square < 2; square++) {
+            const size_t kl = square ? 2 : 1, ld = kl + 1;
+            double lam[60], W[60 * 3];
+            for (size_t k = 0; k < n; k++) {
+                lam[k] = 2.0 - 2.0 * cos((double)(k + 1) * M_PI / (double)(n + 1));
+                if (square)
+                    lam[k] *= lam[k];
+            }
+            for (size_t t = 0; t < 3 * n + 2; t++) {
+                /* a grid, and just either side of each eigenvalue */
+                double sigma;
+                if (t < n + 2)
+                    sigma = (square ? 16.0 : 4.0) * ((double)t + 0.37) / (double)(n + 1);
+                else
+                    sigma = lam[(t - n - 2) / 2] + ((t - n) % 2 ? 1e-12 : -1e-12) * (square ? 16.0 : 4.0);
+                for (size_t j = 0; j < n; j++) { /* lower band by columns */
+                    double *c = W + j * ld;
+                    if (square) { /* T^2: 6 (5 at the ends), -4, 1 */
+                        c[0] = (j == 0 || j == n - 1) ? 5.0 : 6.0;
+                        if (n == 1)
+                            c[0] = 4.0;
+                        c[1] = -4.0;
+                        c[2] = 1.0;
+                    } else {
+                        c[0] = 2.0;
+                        c[1] = -1.0;
+                    }
+                    c[0] -= sigma;
+                }
+                size_t want = 0;
+                for (size_t k = 0; k < n; k++)
+                    want += lam[k] < sigma;
+                cases++;
+                const size_t got = ft__sym_band_negcount(W, n, kl, NULL);
+                if (got != want && bad < 4)
+                    printf("    n %zu square %d t %zu sigma %.17g: %zu, want %zu\n", n, square, t, sigma, got, want);
+                bad += got != want;
+            }
+        }
+    ftt_check(bad == 0, "band inertia count: %zu of %zu counts wrong", bad, cases);
+}
+
 int main(void)
 {
+    test_band_inertia();
     test_lu_closed_form();
     test_lu_pivoting();
     test_cholesky();
