@@ -6,8 +6,7 @@
 # although `check` accepted it, is accepted by both and run writes the receptance tables.
 # Usage: check_defects.sh FLOQTRACK SOURCE_DIR
 set -u
-exe=$1
-src=$2
+exe=$1 src=$2
 work=$(mktemp -d "${TMPDIR:-/tmp}/ft-check-defects-XXXXXX") || exit 1
 trap 'rm -rf "$work"' EXIT HUP INT TERM
 fail=0
