@@ -161,7 +161,8 @@ static ft_status resonances(const ft_cell *cell, const ft_receptance_request *re
     ft_status st = FT_OK;
     for (size_t l = 0; l < r->n_load && st == FT_OK; l++) {
         point_curve p = {r, plan, l, work, &cap, r->load_labels[l], r};
-        const ft__point_curve pc = {r->n_freq, r->f_hz, curve_grid, curve_eval, &p};
+        ft__point_curve pc = {r->n_freq, r->f_hz, curve_grid, curve_eval, &p, {0.0, 0.0}, 1};
+        ft__chain_resonances(cell, pc.f_est);
         const int rc = ft__point_resonances(&pc, req->load_at[l].kind, fpp, push_res, &p);
         if (rc == -1) {
             SET_ERR("receptance: %s", ft_receptance_errmsg(plan));

@@ -258,7 +258,7 @@ static ft_status resonances(ft_run *run, const ft_track_cell *cell, const ft_stu
                                              &pt, 1, NULL, 0, rq->f_max, err, sizeof err);
         if (st != FT_OK)
             return failed(st, "", err);
-        const ft__point_curve pc = {r->n_freq, r->f_hz, grid_abs, eval_abs, &p};
+        const ft__point_curve pc = {r->n_freq, r->f_hz, grid_abs, eval_abs, &p, {0.0, 0.0}, 0};
         const int rc = ft__point_resonances(&pc, study->receptance.track_loads[l].at.kind, fpp,
                                             push_resonance, &p);
         if (rc == -1)
