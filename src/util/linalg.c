@@ -111,3 +111,28 @@ void ft__chol_solve(const double *L, size_t n, double *b)
         b[i] = s / L[i * n + i];
     }
 }
+
+size_t ft__sym_band_negcount(double *W, size_t n, size_t kl, const double *scale)
+{
+    const size_t ld = kl + 1;
+    size_t neg = 0;
+    for (size_t j = 0; j < n; j++) {
+        double *cj = W + j * ld; /* cj[i - j]: element (i, j) */
+        double d = cj[0];
+        if (d == 0.0)
+            d = cj[0] = 2.2e-16 * (scale && scale[j] > 0.0 ? scale[j] : 1.0);
+        if (d < 0.0)
+            neg++;
+        const size_t m = n - 1 - j < kl ? n - 1 - j : kl;
+        /* the trailing block minus l l^T d, l = column j / d (lower triangle only) */
+        for (size_t k = 1; k <= m; k++) {
+            const double lk = cj[k] / d;
+            if (lk == 0.0)
+                continue;
+            double *ck = W + (j + k) * ld; /* column j + k */
+            for (size_t i = k; i <= m; i++)
+                ck[i - k] -= lk * cj[i];
+        }
+    }
+    return neg;
+}
