@@ -19,6 +19,7 @@
 #include "floqtrack/optimise.h"
 #include "floqtrack/track.h"
 #include "floqtrack/crosscheck.h"
+#include "floqtrack/track_time_domain.h"
 
 #ifdef __cplusplus
 extern "C" {

@@ -30,7 +30,7 @@ static int add_spring(td_triplets *t, long a, long b, double k, double cv, doubl
 /* The rail elements: stiffness (loss stiffness eta K), consistent mass, the absorbing layers'
  * damping c(x) = c_abs s^2 / L_abs^2 (s the depth into the layer), a continuous foundation;
  * the rail's weight into f_grav. Nonzero when out of memory. */
-static int assemble_rail(ft_time_domain_plan *p, td_triplets *T)
+int ft__td_assemble_rail(ft_time_domain_plan *p, td_triplets *T)
 {
     const ft_cell *cell = &p->cell;
     const double L_abs = p->abs_len, c_abs = p->abs_damp, Lt = p->length;
@@ -184,15 +184,11 @@ static int assemble_supports(ft_time_domain_plan *p, const td_mesh *m, td_triple
     return terr;
 }
 
-ft_status ft__td_assemble(ft_time_domain_plan *p, const td_mesh *m)
+ft_status ft__td_assemble_finish(ft_time_domain_plan *p, const td_triplets *T)
 {
-    td_triplets T;
-    memset(&T, 0, sizeof T);
-    p->f_grav = calloc(p->n_dof, sizeof *p->f_grav);
     ft_status st = FT_ERR_NOMEM;
     double *vals[4];
-    if (!p->f_grav || assemble_rail(p, &T) || assemble_supports(p, m, &T)
-        || ft__td_pattern_build(&p->pat, p->n_dof, &T, vals) != 0)
+    if (ft__td_pattern_build(&p->pat, p->n_dof, T, vals) != 0)
         goto out;
     p->K = vals[0];
     p->M = vals[1];
@@ -208,6 +204,19 @@ out:
                 "part of the track without support?)");
     else if (st != FT_OK)
         ft__td_fail(p, st, "out of memory");
+    return st;
+}
+
+ft_status ft__td_assemble(ft_time_domain_plan *p, const td_mesh *m)
+{
+    td_triplets T;
+    memset(&T, 0, sizeof T);
+    p->f_grav = calloc(p->n_dof, sizeof *p->f_grav);
+    ft_status st;
+    if (!p->f_grav || ft__td_assemble_rail(p, &T) || assemble_supports(p, m, &T))
+        st = ft__td_fail(p, FT_ERR_NOMEM, "out of memory");
+    else
+        st = ft__td_assemble_finish(p, &T);
     ft__td_triplets_free(&T);
     return st;
 }

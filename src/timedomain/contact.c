@@ -16,7 +16,7 @@
 /* Hertz: P = C_H delta^1.5 with delta = d0 - phi P, zero in tension. Solves
  * g(delta) = delta + phi C_H delta^1.5 - d0 = 0 by Newton from the right: g is increasing and
  * convex, so the iterates decrease monotonically to the root. */
-static double hertz_solve(double d0, double phi, double CH)
+double ft__td_hertz_solve(double d0, double phi, double CH)
 {
     if (!(d0 > 0.0))
         return 0.0;
@@ -61,7 +61,7 @@ int ft__td_contact_solve(td_run *R, int wheel, double d0, double phi, double CH,
     const size_t m = R->p->n_hang;
     double Pw = 0.0;
     if (m == 0) {
-        *P = wheel ? hertz_solve(d0, phi, CH) : 0.0;
+        *P = wheel ? ft__td_hertz_solve(d0, phi, CH) : 0.0;
         return 0;
     }
     double *F = R->hF;
@@ -73,7 +73,7 @@ int ft__td_contact_solve(td_run *R, int wheel, double d0, double phi, double CH,
             double dd = d0;
             for (size_t j = 0; j < m; j++)
                 dd += R->hcw[j] * F[j];
-            const double Pn = hertz_solve(dd, phi, CH);
+            const double Pn = ft__td_hertz_solve(dd, phi, CH);
             change = fmax(change, fabs(Pn - Pw));
             scale = fmax(scale, Pn);
             Pw = Pn;

@@ -120,6 +120,89 @@ ft_status ft_time_domain_force_run(ft_time_domain_plan *p, const ft_time_domain_
 
 /* ---- stationary harmonic force ------------------------------------------------------------ */
 
+ft_status ft__td_harmonic_loop(const td_harmonic_loop *h, ft_time_domain_harmonic_result *res)
+{
+    const int spp = h->spp;
+    const double T = 1.0 / h->f, dt = T / spp, A = h->A;
+    const int n_ramp = 8;                 /* periods of the smooth switch-on */
+    const int n_meas = 8;                 /* periods per measuring window   */
+    double *cs = malloc(2 * (size_t)spp * sizeof *cs);
+    if (!cs)
+        return FT_ERR_NOMEM;
+    for (int k = 0; k < spp; k++) {
+        cs[2 * k] = cos(2.0 * M_PI * k / spp);
+        cs[2 * k + 1] = sin(2.0 * M_PI * k / spp);
+    }
+    const size_t win = (size_t)n_meas * (size_t)spp;
+    const size_t nmax = (size_t)ceil(h->tmax / dt);
+    double complex Wprev = 0.0, Wcur = 0.0, acc = 0.0;
+    int have_prev = 0, conv = 0;
+    double change = INFINITY;
+    ft_status st = FT_OK;
+    size_t s = 0;
+    for (; s < nmax; s++) {
+        const size_t n1 = s + 1;
+        const double t1 = (double)n1 * dt;
+        const double ramp = t1 < n_ramp * T ? 0.5 * (1.0 - cos(M_PI * t1 / (n_ramp * T))) : 1.0;
+        const int ph = (int)(n1 % (size_t)spp);
+        const double F = A * ramp * cs[2 * ph + 1];
+        if (h->step(h->ctx, F) != 0) {
+            st = FT_ERR_NUMERIC;
+            break;
+        }
+        const double wr = h->response(h->ctx, F);
+        if (n1 > (size_t)n_ramp * (size_t)spp) {
+            acc += wr * (cs[2 * ph] - I * cs[2 * ph + 1]);
+            const size_t k = n1 - (size_t)n_ramp * (size_t)spp;
+            if (k % win == 0) {
+                Wcur = 2.0 * acc / (double)win;
+                acc = 0.0;
+                if (have_prev) {
+                    change = cabs(Wcur - Wprev) / fmax(cabs(Wcur), 1e-300);
+                    if (change <= h->tol) {
+                        conv = 1;
+                        s++;
+                        break;
+                    }
+                }
+                Wprev = Wcur;
+                have_prev = 1;
+            }
+        }
+    }
+    free(cs);
+    if (st != FT_OK)
+        return st;
+    /* F(t) = A sin(w t) = Re(-i A e^{iwt}) */
+    res->receptance = Wcur / (-I * A);
+    res->amplitude_m = cabs(res->receptance);
+    res->phase_rad = carg(res->receptance);
+    res->change = change;
+    res->converged = conv;
+    res->n_steps = s;
+    res->dt_s = dt;
+    return FT_OK;
+}
+
+/* The one-rail harmonic run's step and response (a force at pf, the deflection at pr). */
+typedef struct harmonic_ctx {
+    td_run *R;
+    const point_shape *pf, *pr;
+    double Grf;
+} harmonic_ctx;
+
+static int harmonic_step(void *ctx, double F)
+{
+    const harmonic_ctx *c = ctx;
+    return force_step(c->R, c->pf, F);
+}
+
+static double harmonic_response(void *ctx, double F)
+{
+    const harmonic_ctx *c = ctx;
+    return ft__td_interp(c->pr, c->R->u) + c->Grf * F;
+}
+
 static ft_status harmonic_run(ft_time_domain_plan *p, const ft_time_domain_harmonic *hq,
                               ft_time_domain_harmonic_result *res)
 {
@@ -136,84 +219,48 @@ static ft_status harmonic_run(ft_time_domain_plan *p, const ft_time_domain_harmo
         || !(hq->x_response >= 0.0 && hq->x_response <= p->length))
         return ft__td_fail(p, FT_ERR_INVALID, "harmonic: positions must lie on the track [0, %g] m",
                        p->length);
-    const int spp = hq->steps_per_period > 0 ? hq->steps_per_period : 64;
-    if (spp < MIN_SPP_HARMONIC)
-        return ft__td_fail(p, FT_ERR_INVALID, "harmonic: steps_per_period must be >= %d",
-                       MIN_SPP_HARMONIC);
-    const double w = 2.0 * M_PI * f;
-    const double A = hq->amplitude_n > 0.0 ? hq->amplitude_n : 1.0;
-    const double wref = hq->omega_ref > 0.0 ? hq->omega_ref : w;
-    const double tol = hq->tolerance > 0.0 ? hq->tolerance : 1e-4;
-    const double T = 1.0 / f, dt = T / spp;
-    const double tmax = hq->max_time_s > 0.0 ? hq->max_time_s : fmax(2.0, 400.0 * T);
-    const int n_ramp = 8;                 /* periods of the smooth switch-on */
-    const int n_meas = 8;                 /* periods per measuring window   */
+    td_harmonic_loop h;
+    const ft_status chk = ft__td_harmonic_setup(p, hq->f_hz, hq->steps_per_period,
+                                                hq->amplitude_n, hq->omega_ref, hq->tolerance,
+                                                hq->max_time_s, &h);
+    if (chk != FT_OK)
+        return chk;
     td_run R;
-    ft_status st = ft__td_run_init(&R, p, dt, wref);
+    ft_status st = ft__td_run_init(&R, p, 1.0 / f / h.spp, h.wref);
     if (st != FT_OK)
         return st;
     point_shape pf, pr;
     ft__td_shape_at(p, hq->x_force, 0, 1, &pf);
     ft__td_shape_at(p, hq->x_response, 0, 0, &pr);
-    const double Grf = bubble_between(p, &pf, &pr);
-    double *cs = malloc(2 * (size_t)spp * sizeof *cs);
-    if (!cs) {
-        ft__td_run_free(&R);
-        return ft__td_fail(p, FT_ERR_NOMEM, "out of memory");
-    }
-    for (int k = 0; k < spp; k++) {
-        cs[2 * k] = cos(2.0 * M_PI * k / spp);
-        cs[2 * k + 1] = sin(2.0 * M_PI * k / spp);
-    }
-    const size_t win = (size_t)n_meas * (size_t)spp;
-    const size_t nmax = (size_t)ceil(tmax / dt);
-    double complex Wprev = 0.0, Wcur = 0.0, acc = 0.0;
-    int have_prev = 0, conv = 0;
-    double change = INFINITY;
-    size_t s = 0;
-    for (; s < nmax; s++) {
-        const size_t n1 = s + 1;
-        const double t1 = (double)n1 * dt;
-        const double ramp = t1 < n_ramp * T ? 0.5 * (1.0 - cos(M_PI * t1 / (n_ramp * T))) : 1.0;
-        const int ph = (int)(n1 % (size_t)spp);
-        const double F = A * ramp * cs[2 * ph + 1];
-        if (force_step(&R, &pf, F) != 0) {
-            st = ft__td_fail(p, FT_ERR_NUMERIC, "harmonic: the ballast contact iteration did not "
-                             "converge");
-            break;
-        }
-        const double wr = ft__td_interp(&pr, R.u) + Grf * F;
-        if (n1 > (size_t)n_ramp * (size_t)spp) {
-            acc += wr * (cs[2 * ph] - I * cs[2 * ph + 1]);
-            const size_t k = n1 - (size_t)n_ramp * (size_t)spp;
-            if (k % win == 0) {
-                Wcur = 2.0 * acc / (double)win;
-                acc = 0.0;
-                if (have_prev) {
-                    change = cabs(Wcur - Wprev) / fmax(cabs(Wcur), 1e-300);
-                    if (change <= tol) {
-                        conv = 1;
-                        s++;
-                        break;
-                    }
-                }
-                Wprev = Wcur;
-                have_prev = 1;
-            }
-        }
-    }
-    free(cs);
+    harmonic_ctx c = {&R, &pf, &pr, bubble_between(p, &pf, &pr)};
+    h.step = harmonic_step;
+    h.response = harmonic_response;
+    h.ctx = &c;
+    st = ft__td_harmonic_loop(&h, res);
     ft__td_run_free(&R);
+    if (st == FT_ERR_NOMEM)
+        return ft__td_fail(p, FT_ERR_NOMEM, "out of memory");
     if (st != FT_OK)
-        return st;
-    /* F(t) = A sin(w t) = Re(-i A e^{iwt}) */
-    res->receptance = Wcur / (-I * A);
-    res->amplitude_m = cabs(res->receptance);
-    res->phase_rad = carg(res->receptance);
-    res->change = change;
-    res->converged = conv;
-    res->n_steps = s;
-    res->dt_s = dt;
+        return ft__td_fail(p, FT_ERR_NUMERIC, "harmonic: the ballast contact iteration did not "
+                           "converge");
+    return FT_OK;
+}
+
+ft_status ft__td_harmonic_setup(ft_time_domain_plan *p, double f, int steps_per_period,
+                                double amplitude, double omega_ref, double tolerance,
+                                double max_time, td_harmonic_loop *h)
+{
+    memset(h, 0, sizeof *h);
+    h->f = f;
+    h->spp = steps_per_period > 0 ? steps_per_period : 64;
+    if (h->spp < MIN_SPP_HARMONIC)
+        return ft__td_fail(p, FT_ERR_INVALID, "harmonic: steps_per_period must be >= %d",
+                       MIN_SPP_HARMONIC);
+    const double w = 2.0 * M_PI * f;
+    h->A = amplitude > 0.0 ? amplitude : 1.0;
+    h->wref = omega_ref > 0.0 ? omega_ref : w;
+    h->tol = tolerance > 0.0 ? tolerance : 1e-4;
+    h->tmax = max_time > 0.0 ? max_time : fmax(2.0, 400.0 * (1.0 / f));
     return FT_OK;
 }
 

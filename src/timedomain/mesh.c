@@ -16,7 +16,7 @@
 /* Wavenumber (1/m) of the lower bending branch at omega, no foundation (the shortest
  * wavelength at that frequency): k^2 = (p + sqrt(p^2 - 4 q)) / 2 with p = a d + b c,
  * q = b d (a c - 1) (docs/theory-bands.md). */
-static double bending_wavenumber(const td_beam *b, double omega)
+double ft__td_bending_wavenumber(const td_beam *b, double omega)
 {
     const double a = b->kGA > 0.0 ? 1.0 / b->kGA : 0.0, bb = 1.0 / b->EI;
     const double c = b->rhoI * omega * omega, d = b->rhoA * omega * omega;
@@ -60,7 +60,7 @@ static ft_status time_step(ft_time_domain_plan *p, double *h_max)
         p->abs_damp = 2.0 * p->beam.rhoA * 2.0 * M_PI * 0.75 * p->f_max;
     const int nlam = rq->elements_per_wavelength ? rq->elements_per_wavelength
                                                  : ELEMENTS_PER_WAVELENGTH;
-    const double kmax = bending_wavenumber(&p->beam, 2.0 * M_PI * p->f_max);
+    const double kmax = ft__td_bending_wavenumber(&p->beam, 2.0 * M_PI * p->f_max);
     *h_max = 2.0 * M_PI / (kmax * (double)nlam);
     const double dt_limit = 1.0 / (MIN_STEPS_PER_PERIOD * p->f_max);
     if (rq->dt > 0.0) {
@@ -181,6 +181,34 @@ static ft_status place_bodies(ft_time_domain_plan *p, td_mesh *m)
     return apply_defects(p, m->tb, m->nb);
 }
 
+ft_status ft__td_nodes_from_keys(double *key, size_t n, double tol, double end, double h_max,
+                                 double **node_x, size_t *n_nodes)
+{
+    qsort(key, n, sizeof *key, ft__cmp_double);
+    size_t u = 1;
+    for (size_t i = 1; i < n; i++)
+        if (key[i] - key[u - 1] > tol)
+            key[u++] = key[i];
+    key[u - 1] = end;
+    size_t nn = 1;
+    for (size_t i = 0; i + 1 < u; i++)
+        nn += (size_t)fmax(1.0, ceil((key[i + 1] - key[i]) / h_max - 1e-9));
+    double *x = malloc(nn * sizeof *x);
+    if (!x)
+        return FT_ERR_NOMEM;
+    size_t k = 0;
+    for (size_t i = 0; i + 1 < u; i++) {
+        const double L = key[i + 1] - key[i];
+        const size_t ne = (size_t)fmax(1.0, ceil(L / h_max - 1e-9));
+        for (size_t s = 0; s < ne; s++)
+            x[k++] = key[i] + L * (double)s / (double)ne;
+    }
+    x[k++] = end;
+    *node_x = x;
+    *n_nodes = nn;
+    return FT_OK;
+}
+
 /* The nodes: the track ends, the absorbing layers' inner ends and every fastener, spans
  * subdivided into elements of at most h_max. */
 static ft_status make_nodes(ft_time_domain_plan *p, const td_mesh *m, double h_max)
@@ -202,33 +230,15 @@ static ft_status make_nodes(ft_time_domain_plan *p, const td_mesh *m, double h_m
     for (size_t i = 0; i < m->nb; i++)
         for (int j = 0; j < m->tb[i].nf; j++)
             key[n++] = m->tb[i].X[j];
-    qsort(key, n, sizeof *key, ft__cmp_double);
-    size_t u = 1;
-    for (size_t i = 1; i < n; i++)
-        if (key[i] - key[u - 1] > tol)
-            key[u++] = key[i];
-    key[u - 1] = Lt;
-    size_t nn = 1;
-    for (size_t i = 0; i + 1 < u; i++)
-        nn += (size_t)fmax(1.0, ceil((key[i + 1] - key[i]) / h_max - 1e-9));
-    p->n_nodes = nn;
-    p->n_elem = nn - 1;
-    p->node_x = malloc(nn * sizeof *p->node_x);
+    const ft_status st = ft__td_nodes_from_keys(key, n, tol, Lt, h_max, &p->node_x, &p->n_nodes);
+    free(key);
+    if (st != FT_OK)
+        return ft__td_fail(p, st, "out of memory");
+    p->n_elem = p->n_nodes - 1;
     p->elem = calloc(p->n_elem, sizeof *p->elem);
     p->shapes = malloc(p->n_elem * sizeof *p->shapes);
-    if (!p->node_x || !p->elem || !p->shapes) {
-        free(key);
+    if (!p->elem || !p->shapes)
         return ft__td_fail(p, FT_ERR_NOMEM, "out of memory");
-    }
-    size_t k = 0;
-    for (size_t i = 0; i + 1 < u; i++) {
-        const double L = key[i + 1] - key[i];
-        const size_t ne = (size_t)fmax(1.0, ceil(L / h_max - 1e-9));
-        for (size_t s = 0; s < ne; s++)
-            p->node_x[k++] = key[i] + L * (double)s / (double)ne;
-    }
-    p->node_x[k++] = Lt;
-    free(key);
     return FT_OK;
 }
 

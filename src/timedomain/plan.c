@@ -80,7 +80,7 @@ size_t ft__td_find_element(const ft_time_domain_plan *p, double x, size_t hint, 
     return e;
 }
 
-static ft_status check_request(ft_time_domain_plan *p, const ft_time_domain_request *r)
+ft_status ft__td_check_request(ft_time_domain_plan *p, const ft_time_domain_request *r)
 {
     const ft_time_domain_vehicle *v = &r->vehicle;
     if (!(v->wheel_mass > 0.0) || !isfinite(v->wheel_mass))
@@ -150,7 +150,7 @@ static ft_status plan_create(ft_time_domain_plan **out, const ft_cell *cell,
     ft_status st = ft_cell_validate(cell, p->errmsg, sizeof p->errmsg);
     if (st != FT_OK)
         return st;
-    st = check_request(p, rq);
+    st = ft__td_check_request(p, rq);
     if (st != FT_OK)
         return st;
     st = ft_cell_copy(&p->cell, cell);

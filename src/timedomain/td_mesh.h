@@ -31,6 +31,16 @@ typedef struct td_mesh {
     long *dz, *dth;     /* per body: the sleeper heave and pitch dofs (-1: none); one block */
 } td_mesh;
 
+/* Wavenumber (1/m) of the lower bending branch of a beam without foundation at omega: the
+ * shortest wavelength at that frequency (mesh.c; also the two-rail sleepers' element size). */
+double ft__td_bending_wavenumber(const td_beam *b, double omega);
+
+/* Nodes from key points (n of them, sorted and merged within tol in place, the last set to
+ * end): every interval split into equal elements of at most h_max; *node_x malloc'd. FT_OK or
+ * FT_ERR_NOMEM. */
+ft_status ft__td_nodes_from_keys(double *key, size_t n, double tol, double end, double h_max,
+                                 double **node_x, size_t *n_nodes);
+
 /* Everything up to the elements (the plan's f_max, dt, length, nodes, elements, dofs,
  * ordering); FT_OK or the error recorded in the plan. The mesh is freed by ft__td_mesh_free
  * whatever the outcome. */
@@ -39,5 +49,17 @@ void ft__td_mesh_free(td_mesh *m);
 
 /* The matrices, gravity, supports and the static factor of the plan. */
 ft_status ft__td_assemble(ft_time_domain_plan *p, const td_mesh *m);
+
+/* The rail elements of p (n_elem, elem, shapes, beam, eta_rail; the absorbing layers of
+ * abs_len, abs_damp over length; cell.continuous's foundation) into T and their weight
+ * (g rhoA) into f_grav. Nonzero when out of memory. */
+int ft__td_assemble_rail(ft_time_domain_plan *p, td_triplets *T);
+/* The pattern and values of T (n_dof), the diagonal storage of M and the static factor of p;
+ * FT_OK or the error recorded. */
+ft_status ft__td_assemble_finish(ft_time_domain_plan *p, const td_triplets *T);
+
+/* The request's checks common to every time-domain plan (vehicle, surface, lengths, steps,
+ * window, defects array); FT_OK or FT_ERR_INVALID recorded in p. */
+ft_status ft__td_check_request(ft_time_domain_plan *p, const ft_time_domain_request *r);
 
 #endif

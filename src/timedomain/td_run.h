@@ -111,6 +111,10 @@ void ft__td_vehicle_advance(vehicle_state *vs, const td_run *R, const double zA[
 
 /* ---- contact.c --------------------------------------------------------------------------- */
 
+/* Hertz: the force P = C_H delta^1.5 with delta = d0 - phi P (0 when d0 <= 0), solved
+ * exactly. */
+double ft__td_hertz_solve(double d0, double phi, double CH);
+
 /* The coupled contact problem of one step: the wheel (wheel != 0; Hertz with the approach d0,
  * flexibility phi, constant CH) and the hanging sleepers; P the wheel force. Nonzero if the
  * iteration did not converge. */
@@ -123,5 +127,28 @@ void ft__td_hang_apply(td_run *R);
 int ft__td_ballast_contact(td_run *R);
 /* u = K^-1 rhs with the hanging sleepers' unilateral ballast; rhs is overwritten by u. */
 ft_status ft__td_static_solve(ft_time_domain_plan *p, double *rhs, double *work);
+
+/* ---- force.c ---------------------------------------------------------------------------- */
+
+/* The steady state of a stationary harmonic force A sin(2 pi f t), switched on smoothly over 8
+ * periods, spp steps a period: the response's Fourier coefficient over windows of 8 periods
+ * until two windows agree within tol, at most tmax seconds (docs/theory-time-domain.md,
+ * "Cross-checks"). step: one step under the force F (nonzero: failed); response: the response
+ * after it. */
+typedef struct td_harmonic_loop {
+    double f, A, tol, tmax, wref;
+    int spp;
+    int (*step)(void *ctx, double F);
+    double (*response)(void *ctx, double F);
+    void *ctx;
+} td_harmonic_loop;
+
+/* The loop's parameters with their defaults (steps 64 a period, at least 16, amplitude 1 N,
+ * omega_ref = 2 pi f, tolerance 1e-4, max(2 s, 400 periods)); FT_ERR_INVALID recorded in p. */
+ft_status ft__td_harmonic_setup(ft_time_domain_plan *p, double f, int steps_per_period,
+                                double amplitude, double omega_ref, double tolerance,
+                                double max_time, td_harmonic_loop *h);
+/* Run it into res: FT_OK, FT_ERR_NOMEM, or FT_ERR_NUMERIC when a step failed. */
+ft_status ft__td_harmonic_loop(const td_harmonic_loop *h, ft_time_domain_harmonic_result *res);
 
 #endif

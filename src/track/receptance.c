@@ -43,9 +43,8 @@ static double seat_arm(const ft_track_cell *cell, const ft_track_sleeper *t, int
     return ft__wrap(t->x_seat[r] - t->x_centre + 0.5 * P, P) - 0.5 * P;
 }
 
-/* Apply the defects that name sleeper j to a copy of it; *missing when it is gone. */
-static ft_status apply_defects(ft_track_sleeper *t, long j, const ft_track_defect *defs,
-                               size_t n_def, int *used, int *missing, char *msg, size_t len)
+ft_status tr_apply_defects(ft_track_sleeper *t, long j, const ft_track_defect *defs,
+                           size_t n_def, int *used, int *missing, char *msg, size_t len)
 {
     *missing = 0;
     for (size_t d = 0; d < n_def; d++) {
@@ -122,8 +121,8 @@ static ft_status apply_defects(ft_track_sleeper *t, long j, const ft_track_defec
     return FT_OK;
 }
 
-static ft_status check_defects(const ft_track_cell *cell, const ft_track_defect *d, size_t n,
-                               char *msg, size_t len)
+ft_status tr_check_defects(const ft_track_cell *cell, const ft_track_defect *d, size_t n,
+                           char *msg, size_t len)
 {
     for (size_t i = 0; i < n; i++) {
         if (labs(d[i].sleeper) > 100000) {
@@ -187,7 +186,7 @@ static ft_status segment_places(ft_track_receptance_plan *p, const ft_track_defe
                 continue;
             int missing = 0;
             char msg[200] = "";
-            st = apply_defects(&t, j, defs, n_def, used, &missing, msg, sizeof msg);
+            st = tr_apply_defects(&t, j, defs, n_def, used, &missing, msg, sizeof msg);
             if (st != FT_OK) {
                 snprintf(p->errmsg, sizeof p->errmsg, "%s", msg); /* a key path first */
                 break;
@@ -301,7 +300,7 @@ static ft_status check_arguments(const ft_track_cell *cell, const ft_track_defec
             return FT_ERR_INVALID;
         }
     }
-    return check_defects(cell, defects, n_def, msg, len);
+    return tr_check_defects(cell, defects, n_def, msg, len);
 }
 
 /* Everything of a plan after its allocation; messages in p->errmsg. */

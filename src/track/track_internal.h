@@ -122,6 +122,14 @@ void tr_types_clear(tr_types *ts);
 /* Evaluate every type; 0 or -1 (index of the failing type in *bad). */
 int tr_types_eval(tr_types *ts, double omega, int undamped, size_t *bad);
 
+/* The defects (receptance.c; docs/theory-two-rail.md, "Receptance"): their checks (one message
+ * "defects[i]...: what is wrong" each), and those naming sleeper j applied to a copy of it
+ * (used[d] set for each; *missing when the sleeper is gone). FT_OK or FT_ERR_INVALID. */
+ft_status tr_check_defects(const ft_track_cell *cell, const ft_track_defect *d, size_t n,
+                           char *msg, size_t len);
+ft_status tr_apply_defects(ft_track_sleeper *t, long j, const ft_track_defect *defs,
+                           size_t n_def, int *used, int *missing, char *msg, size_t len);
+
 /* ---- line systems ------------------------------------------------------------------------- */
 
 /* A sleeper in a line: its type and the line node of each fastener it carries. */

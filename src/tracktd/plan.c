@@ -1,0 +1,390 @@
+/* The two-rail time-domain plan (docs/theory-two-rail-time-domain.md): the request's checks
+ * (the one-rail ones, then the wheelset's and the second surface's), the frequency range, mesh
+ * size and time step, the absorbing layers and the window, the finite track (mesh.c,
+ * assembly.c), the observed sleepers, the plan's queries. */
+#include "tracktd/ttd_internal.h"
+
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "model/model_internal.h"
+#include "timedomain/td_mesh.h"
+#include "track/track_internal.h"
+#include "util/error.h"
+
+#define N_TIME_STEPS_PER_PERIOD 20 /* auto dt = 1 / (20 f_max), as the one-rail time domain */
+#define ELEMENTS_PER_WAVELENGTH 8
+
+ft_status ft__ttd_fail(ft_track_td_plan *p, ft_status st, const char *fmt, ...)
+{
+    char buf[256];
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(buf, sizeof buf, fmt, ap);
+    va_end(ap);
+    if (!p)
+        return ft__fail(st, "%s", buf);
+    if (p->lock_ok)
+        pthread_mutex_lock(&p->lock);
+    memcpy(p->errmsg, buf, sizeof buf);
+    if (p->lock_ok)
+        pthread_mutex_unlock(&p->lock);
+    return ft__fail(st, "%s", buf);
+}
+
+const char *ft_track_td_errmsg(const ft_track_td_plan *p)
+{
+    return p ? p->errmsg : ft_errmsg();
+}
+
+const char *ft_track_td_quantity_name(int q)
+{
+    static const char *const names[FT_TTD_N_QUANTITIES] = {
+        "w_seat0_m", "w_seat1_m", "w_centre_m", "heave_m", "roll_rad", "pitch_rad",
+        "moment_seat0_nm", "moment_seat1_nm", "moment_centre_nm", "ballast_force_n",
+        "moment_crack_nm", "crack_rotation_rad"};
+    return q >= 0 && q < FT_TTD_N_QUANTITIES ? names[q] : NULL;
+}
+
+/* The one-rail request a two-rail request checks as (one side of the wheelset, rail 0's
+ * surface). */
+static void one_rail_request(const ft_track_td_request *r, ft_time_domain_request *o)
+{
+    memset(o, 0, sizeof *o);
+    o->speeds = r->speeds;
+    o->vehicle = r->wheelset.side;
+    o->rail_surface = r->surface[0];
+    o->track_length = r->track_length;
+    o->dt = r->dt;
+    o->f_max_hz = r->f_max_hz;
+    o->omega_ref = r->omega_ref;
+    o->window_start = r->window_start;
+    o->window_end = r->window_end;
+    o->run_in = r->run_in;
+    o->no_absorbing = r->no_absorbing;
+    o->absorbing_length = r->absorbing_length;
+    o->absorbing_damping = r->absorbing_damping;
+    o->gravity = r->gravity;
+    o->elements_per_wavelength = r->elements_per_wavelength;
+}
+
+static ft_status check_request(ft_track_td_plan *p, const ft_track_td_request *r)
+{
+    ft_time_domain_request o;
+    one_rail_request(r, &o);
+    ft_time_domain_plan *tmp = calloc(1, sizeof *tmp);
+    if (!tmp)
+        return ft__ttd_fail(p, FT_ERR_NOMEM, "out of memory");
+    ft_status st = ft__td_check_request(tmp, &o);
+    if (st != FT_OK)
+        ft__ttd_fail(p, st, "%s", tmp->errmsg);
+    free(tmp);
+    if (st != FT_OK)
+        return st;
+    char err[200];
+    if (ft_time_domain_surface_check(&r->surface[1], err, sizeof err) != FT_OK)
+        return ft__ttd_fail(p, FT_ERR_INVALID, "rail_surface[1]: %s", err);
+    const ft_wheelset *w = &r->wheelset;
+    const double nonneg[] = {w->roll_inertia, w->body_roll_inertia, w->primary_spacing,
+                             w->contact_gauge};
+    const char *names[] = {"roll_inertia", "body_roll_inertia", "primary_spacing",
+                           "contact_gauge"};
+    for (size_t i = 0; i < sizeof nonneg / sizeof *nonneg; i++)
+        if (!(nonneg[i] >= 0.0) || !isfinite(nonneg[i]))
+            return ft__ttd_fail(p, FT_ERR_INVALID, "vehicle.%s: must be >= 0 (got %g)", names[i],
+                                nonneg[i]);
+    if ((r->n_defects && !r->defects) || (r->n_observe && !r->observe))
+        return ft__ttd_fail(p, FT_ERR_INVALID, "time domain: n_defects or n_observe > 0 without "
+                            "the array");
+    if (r->n_observe > 64)
+        return ft__ttd_fail(p, FT_ERR_INVALID, "time domain: at most 64 observed sleepers (got "
+                            "%zu)", r->n_observe);
+    char msg[200] = "";
+    st = tr_check_defects(&p->cell, r->defects, r->n_defects, msg, sizeof msg);
+    return st == FT_OK ? FT_OK : ft__ttd_fail(p, st, "%s", msg);
+}
+
+/* Copies of what the plan keeps: the cell, the defects, the observed sleepers, the profiles. */
+static ft_status keep_copies(ft_track_td_plan *p, const ft_track_cell *cell,
+                             const ft_track_td_request *rq)
+{
+    if (ft_track_cell_copy(&p->cell, cell) != FT_OK)
+        return ft__ttd_fail(p, FT_ERR_NOMEM, "out of memory");
+    p->req = *rq;
+    p->req.defects = NULL;
+    p->req.observe = NULL;
+    if (rq->n_defects) {
+        p->defects = malloc(rq->n_defects * sizeof *p->defects);
+        if (!p->defects)
+            return ft__ttd_fail(p, FT_ERR_NOMEM, "out of memory");
+        memcpy(p->defects, rq->defects, rq->n_defects * sizeof *p->defects);
+        p->req.defects = p->defects;
+    }
+    if (rq->n_observe) {
+        p->observe_req = malloc(rq->n_observe * sizeof *p->observe_req);
+        if (!p->observe_req)
+            return ft__ttd_fail(p, FT_ERR_NOMEM, "out of memory");
+        memcpy(p->observe_req, rq->observe, rq->n_observe * sizeof *p->observe_req);
+        p->req.observe = p->observe_req;
+    }
+    for (int r = 0; r < 2; r++) {
+        const ft_time_domain_surface *s = &rq->surface[r];
+        if (s->kind != FT_TD_SURFACE_MEASURED)
+            continue;
+        p->profile[r] = malloc(2 * s->profile_n * sizeof *p->profile[r]);
+        if (!p->profile[r])
+            return ft__ttd_fail(p, FT_ERR_NOMEM, "out of memory");
+        memcpy(p->profile[r], s->profile_x, s->profile_n * sizeof *p->profile[r]);
+        memcpy(p->profile[r] + s->profile_n, s->profile_z, s->profile_n * sizeof *p->profile[r]);
+        p->req.surface[r].profile_x = p->profile[r];
+        p->req.surface[r].profile_z = p->profile[r] + s->profile_n;
+    }
+    return FT_OK;
+}
+
+/* The highest frequency of interest (the longest span's pinned-pinned frequency, the wheel on
+ * its Hertz spring, the shortest wavelength of either surface at the top speed), the layers'
+ * damping, the rail's element size and the time step: the one-rail rules. */
+static ft_status time_step(ft_track_td_plan *p)
+{
+    const ft_track_td_request *rq = &p->req;
+    const ft_time_domain_vehicle *veh = &rq->wheelset.side;
+    const double P0 = (veh->wheel_mass + veh->body_mass) * p->g;
+    const double kH = 1.5 * pow(veh->hertz_constant, 2.0 / 3.0) * cbrt(P0);
+    const double fH = sqrt(kH / veh->wheel_mass) / (2.0 * M_PI);
+    double vmax = 0.0;
+    const size_t nsp = ft_time_domain_speed_count(&rq->speeds);
+    for (size_t i = 0; i < nsp; i++)
+        vmax = fmax(vmax, ft_time_domain_speed_m_s(&rq->speeds, i));
+    const double lam = fmin(ft__td_surface_shortest_wavelength(&rq->surface[0]),
+                            ft__td_surface_shortest_wavelength(&rq->surface[1]));
+    const double f_exc = isfinite(lam) ? vmax / lam : 0.0;
+    double spans[64], f_pp = 1000.0;
+    const size_t ns = ft_track_cell_span_lengths(&p->cell, spans, 64);
+    if (ns > 0)
+        f_pp = ft_pinned_pinned_hz(&p->cell.rail, spans[ns - 1], 1);
+    p->f_max = rq->f_max_hz > 0.0 ? rq->f_max_hz : fmax(fmax(1.5 * f_pp, 3.0 * fH), 1.5 * f_exc);
+    if (p->abs_len > 0.0 && !(p->abs_damp > 0.0))
+        p->abs_damp = 2.0 * p->beam.rhoA * 2.0 * M_PI * 0.75 * p->f_max;
+    const int nlam = rq->elements_per_wavelength ? rq->elements_per_wavelength
+                                                 : ELEMENTS_PER_WAVELENGTH;
+    p->h_max = 2.0 * M_PI / (ft__td_bending_wavenumber(&p->beam, 2.0 * M_PI * p->f_max) * nlam);
+    const double dt_limit = 1.0 / (MIN_STEPS_PER_PERIOD * p->f_max);
+    if (rq->dt > dt_limit)
+        return ft__ttd_fail(p, FT_ERR_INVALID, "dt = %g s is too large: the highest frequency of "
+                            "interest %.6g Hz needs dt <= %.4g s", rq->dt, p->f_max, dt_limit);
+    p->dt = rq->dt > 0.0 ? rq->dt : 1.0 / (N_TIME_STEPS_PER_PERIOD * p->f_max);
+    return FT_OK;
+}
+
+/* The layers and the window (3 periods from a sleeper near the middle by default), at least a
+ * period inside the layers. */
+static ft_status layers_and_window(ft_track_td_plan *p)
+{
+    const ft_track_td_request *rq = &p->req;
+    const double P = p->cell.period;
+    p->n_cells = (size_t)ceil(rq->track_length / P - 1e-9);
+    if (p->n_cells < 1)
+        p->n_cells = 1;
+    if (p->n_cells > 2000000)
+        return ft__ttd_fail(p, FT_ERR_INVALID, "track_length %g m: too many cells",
+                            rq->track_length);
+    const double L = (double)p->n_cells * P;
+    p->length = L;
+    if (!rq->no_absorbing) {
+        p->abs_len = rq->absorbing_length > 0.0 ? rq->absorbing_length : fmin(10.0, 0.15 * L);
+        p->abs_damp = rq->absorbing_damping;
+        if (2.0 * p->abs_len >= L)
+            return ft__ttd_fail(p, FT_ERR_INVALID, "absorbing_length %g m: two layers do not fit "
+                                "on the %g m track", p->abs_len, L);
+    }
+    if (rq->window_end > rq->window_start) {
+        p->win0 = rq->window_start;
+        p->win1 = rq->window_end;
+    } else {
+        p->win0 = P * floor((0.5 * L - 1.5 * P) / P) + p->cell.sleepers[0].x_centre;
+        p->win1 = p->win0 + 3.0 * P;
+    }
+    if (p->win0 < p->abs_len + P || p->win1 > L - p->abs_len - P)
+        return ft__ttd_fail(p, FT_ERR_INVALID, "the result window [%g, %g] m must lie at least one "
+                            "period away from the absorbing layers (track %g m, layers %g m)",
+                            p->win0, p->win1, L, p->abs_len);
+    return FT_OK;
+}
+
+/* The observed sleepers (the request's, else each defect's, else the one nearest the window's
+ * centre) and the sleepers centred in the window. */
+static ft_status observe(ft_track_td_plan *p)
+{
+    const ft_track_td_request *rq = &p->req;
+    size_t want = rq->n_observe ? rq->n_observe : rq->n_defects;
+    p->obs = malloc((want ? want : 1) * sizeof *p->obs);
+    p->win = malloc(p->n_place * sizeof *p->win);
+    if (!p->obs || !p->win)
+        return ft__ttd_fail(p, FT_ERR_NOMEM, "out of memory");
+    for (size_t k = 0; k < want; k++) {
+        const long j = rq->n_observe ? rq->observe[k] : rq->defects[k].sleeper;
+        size_t i = 0;
+        while (i < p->n_place && p->place[i].index != j)
+            i++;
+        if (i == p->n_place) {
+            if (!rq->n_observe)
+                continue; /* a missing sleeper has no responses */
+            return ft__ttd_fail(p, FT_ERR_INVALID, "observe[%zu]: sleeper %ld is not on the finite "
+                                "track (missing, or outside sleepers 0 to %zu)", k, j,
+                                p->n_cells * p->cell.n_sleepers - 1);
+        }
+        size_t o = 0;
+        while (o < p->n_obs && p->obs[o] != i)
+            o++;
+        if (o == p->n_obs)
+            p->obs[p->n_obs++] = i;
+    }
+    const double xm = 0.5 * (p->win0 + p->win1);
+    if (p->n_obs == 0) {
+        size_t best = 0;
+        for (size_t i = 1; i < p->n_place; i++)
+            if (fabs(p->place[i].xc - xm) < fabs(p->place[best].xc - xm))
+                best = i;
+        p->obs[p->n_obs++] = best;
+    }
+    for (size_t i = 0; i < p->n_place; i++)
+        if (p->place[i].xc >= p->win0 && p->place[i].xc <= p->win1)
+            p->win[p->n_win++] = i;
+    return FT_OK;
+}
+
+/* The run-in of a speed and its start (ttd_internal.h: the one-rail rule). */
+static ft_status check_speeds(ft_track_td_plan *p)
+{
+    const size_t nsp = ft_time_domain_speed_count(&p->req.speeds);
+    for (size_t i = 0; i < nsp; i++) {
+        double x0;
+        const ft_status st = ft__ttd_start_x(p, ft_time_domain_speed_m_s(&p->req.speeds, i), &x0);
+        if (st != FT_OK)
+            return st;
+    }
+    return FT_OK;
+}
+
+static ft_status plan_create(ft_track_td_plan *p, const ft_track_cell *cell,
+                             const ft_track_td_request *rq)
+{
+    p->lock_ok = pthread_mutex_init(&p->lock, NULL) == 0;
+    if (!cell || !rq)
+        return ft__ttd_fail(p, FT_ERR_INVALID, "time domain: cell and request are required");
+    char err[256] = "";
+    ft_status st = ft_track_cell_validate(cell, err, sizeof err);
+    if (st != FT_OK)
+        return ft__ttd_fail(p, st, "%s", err);
+    if (cell->n_sleepers == 0)
+        return ft__ttd_fail(p, FT_ERR_INVALID, "time domain: the cell has no sleeper");
+    st = keep_copies(p, cell, rq);
+    if (st == FT_OK)
+        st = check_request(p, rq);
+    if (st != FT_OK)
+        return st;
+    ft__rail_props rp;
+    ft__rail_props_get(&cell->rail, &rp);
+    p->beam.EI = rp.EI;
+    p->beam.kGA = rp.kGA;
+    p->beam.rhoA = rp.rhoA;
+    p->beam.rhoI = rp.rhoI;
+    p->eta_rail = cell->rail.loss_factor;
+    p->g = rq->gravity > 0.0 ? rq->gravity : 9.81;
+    st = layers_and_window(p);
+    if (st == FT_OK)
+        st = time_step(p);
+    if (st == FT_OK)
+        st = ft__ttd_mesh(p);
+    if (st == FT_OK)
+        st = ft__ttd_assemble(p);
+    if (st == FT_OK)
+        st = observe(p);
+    if (st == FT_OK)
+        st = check_speeds(p);
+    return st;
+}
+
+ft_status ft_track_td_plan_create(ft_track_td_plan **out, const ft_track_cell *cell,
+                                  const ft_track_td_request *rq)
+{
+    *out = NULL;
+    ft__error_clear();
+    ft_track_td_plan *p = calloc(1, sizeof *p);
+    if (!p)
+        return ft__fail(FT_ERR_NOMEM, "out of memory");
+    const ft_status st = plan_create(p, cell, rq);
+    if (st != FT_OK) {
+        ft__publish(st, p->errmsg);
+        ft_track_td_plan_destroy(p);
+        return st;
+    }
+    *out = p;
+    return FT_OK;
+}
+
+void ft_track_td_plan_info_get(const ft_track_td_plan *p, ft_track_td_plan_info *info)
+{
+    memset(info, 0, sizeof *info);
+    if (!p)
+        return;
+    info->track_length = p->length;
+    info->n_cells = p->n_cells;
+    info->n_sleepers = p->n_place;
+    info->split = p->split;
+    for (int r = 0; r < p->n_rails; r++)
+        info->n_elements += p->n_elem[r] * (p->split ? 2 : 1);
+    for (int k = 0; k < p->n_sys; k++)
+        info->n_dofs += p->sys[k]->n_dof;
+    info->element_max = p->element_max;
+    info->f_max_hz = p->f_max;
+    info->dt_s = p->dt;
+    info->absorbing_length = p->abs_len;
+    info->window_start = p->win0;
+    info->window_end = p->win1;
+    info->n_observe = p->n_obs;
+}
+
+void ft_track_td_observed(const ft_track_td_plan *p, long *sleeper, double *x_m)
+{
+    for (size_t o = 0; p && o < p->n_obs; o++) {
+        if (sleeper)
+            sleeper[o] = p->place[p->obs[o]].index;
+        if (x_m)
+            x_m[o] = p->place[p->obs[o]].xc;
+    }
+}
+
+void ft_track_td_plan_destroy(ft_track_td_plan *p)
+{
+    if (!p)
+        return;
+    ft_track_cell_free(&p->cell);
+    free(p->defects);
+    free(p->observe_req);
+    free(p->profile[0]);
+    free(p->profile[1]);
+    for (int r = 0; r < 2; r++)
+        free(p->node_x[r]);
+    free(p->shapes);
+    for (size_t i = 0; i < p->n_types; i++)
+        ft__ttd_type_free(&p->types[i]);
+    free(p->types);
+    free(p->place);
+    for (int k = 0; k < 2; k++) {
+        ft_time_domain_plan_destroy(p->sys[k]);
+        for (int r = 0; r < 2; r++) {
+            free(p->rail[k][r].dw); /* and dp */
+            free(p->rail[k][r].elem);
+        }
+    }
+    free(p->obs);
+    free(p->win);
+    if (p->lock_ok)
+        pthread_mutex_destroy(&p->lock);
+    free(p);
+}
