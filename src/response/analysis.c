@@ -8,7 +8,7 @@
 
 #include "floqtrack/floquet.h"
 #include "floqtrack/receptance.h"
-#include "util/extremum.h"
+#include "response/response_internal.h"
 #include "util/util.h"
 #include "util/error.h"
 
@@ -101,53 +101,48 @@ void ft_receptance_result_free(ft_receptance_result *r)
     memset(r, 0, sizeof *r);
 }
 
-/* |alpha| of one point receptance (load = response `load`) at f, for the resonance search. */
-typedef struct point_ctx {
+/* One load's point receptance for the resonance search (response_internal.h): the grid of
+ * the result and the plan whose responses are the load points themselves. */
+typedef struct point_curve {
+    const ft_receptance_result *r;
     ft_receptance_plan *plan;
-    size_t n_resp, load;
+    size_t load;
     double complex *work;
-} point_ctx;
+    size_t *cap;
+    const char *label;
+    ft_receptance_result *out;
+} point_curve;
 
-static ft_status point_abs(void *ctx, double f, double *out)
+static double curve_grid(size_t k, void *user)
 {
-    const point_ctx *c = ctx;
-    const ft_status st = ft_receptance_eval(c->plan, 2.0 * M_PI * f, 0, c->work);
-    if (st != FT_OK)
-        return st;
-    *out = cabs(c->work[c->load * c->n_resp + c->load]); /* responses of this plan = the loads */
-    return FT_OK;
+    const point_curve *p = user;
+    return cabs(p->r->alpha[(k * p->r->n_load + p->load) * p->r->n_resp]);
 }
 
-/* The rounding noise of |alpha|: the second differences of |alpha| at 1e-9 relative spacing
- * on the standard track (78, 326, 1086, 2932 Hz) are 0.7 - 4e-14 rms, a noise of 0.3 - 1.6e-14
- * per value; the refinement is told 2e-14. */
-#define RECEPTANCE_NOISE 2e-14
-
-/* The extremum of |alpha| bracketed by the grid points [a, b] around f0 (sign +1: maximum,
- * -1: minimum), to 1e-10 relative (Brent's method and the final parabola, util/extremum.h). */
-static int refine(ft_receptance_plan *plan, size_t n_resp, size_t load, double a, double f0,
-                  double b, int sign, double complex *work, double *f_best, double *v_best)
+static int curve_eval(double f, void *user, double *abs)
 {
-    point_ctx c = {plan, n_resp, load, work};
-    const ft__extremum_opts o = {.sign = sign, .rel_tol = 1e-10, .noise = RECEPTANCE_NOISE};
-    ft__extremum_result r;
-    if (ft__extremum(point_abs, &c, a, b, f0, NAN, &o, &r) != FT_OK)
+    point_curve *p = user;
+    if (ft_receptance_eval(p->plan, 2.0 * M_PI * f, 0, p->work) != FT_OK)
         return -1;
-    *f_best = r.x;
-    *v_best = r.fx;
+    *abs = cabs(p->work[p->load * p->r->n_load + p->load]);
     return 0;
 }
 
-static int push_res(ft_receptance_result *r, size_t *cap, const char *name, double f, double v,
-                    const char *pos)
+static int push_res(const char *name, double f, double v, void *user)
 {
-    ft_resonance *n = ft__reserve_one(r->resonances, r->n_resonances, cap, sizeof *n, 8);
-    if (!n)
-        return -1;
-    r->resonances = n;
+    point_curve *p = user;
+    ft_receptance_result *r = p->out;
+    if (r->n_resonances == *p->cap) {
+        const size_t nc = *p->cap ? 2 * *p->cap : 8;
+        ft_resonance *n = realloc(r->resonances, nc * sizeof *n);
+        if (!n)
+            return -1;
+        r->resonances = n;
+        *p->cap = nc;
+    }
     ft_resonance *x = &r->resonances[r->n_resonances++];
     snprintf(x->name, sizeof x->name, "%s", name);
-    snprintf(x->position, sizeof x->position, "%s", pos);
+    snprintf(x->position, sizeof x->position, "%s", p->label);
     x->f_hz = f;
     x->abs_m_per_n = v;
     return 0;
@@ -165,43 +160,14 @@ static ft_status resonances(const ft_cell *cell, const ft_receptance_request *re
     const double fpp = longest > 0.0 ? ft_pinned_pinned_hz(&cell->rail, longest, 1) : 0.0;
     ft_status st = FT_OK;
     for (size_t l = 0; l < r->n_load && st == FT_OK; l++) {
-        const ft_position_kind kind = req->load_at[l].kind;
-        int n_peaks = 0;
-        for (size_t i = 1; i + 1 < r->n_freq; i++) {
-            const double a0 = cabs(r->alpha[((i - 1) * r->n_load + l) * r->n_resp]);
-            const double a1 = cabs(r->alpha[(i * r->n_load + l) * r->n_resp]);
-            const double a2 = cabs(r->alpha[((i + 1) * r->n_load + l) * r->n_resp]);
-            const int is_max = a1 > a0 && a1 >= a2, is_min = a1 < a0 && a1 <= a2;
-            if (!is_max && !is_min)
-                continue;
-            const int near_pp = fpp > 0.0 && fabs(r->f_hz[i] - fpp) < 0.15 * fpp;
-            const char *name = NULL;
-            if (is_max) {
-                if (near_pp && kind == FT_POS_MIDSPAN)
-                    name = "pinned-pinned-peak";
-                else if (kind == FT_POS_SUPPORT && n_peaks == 0)
-                    name = "full-track";
-                else if (kind == FT_POS_SUPPORT && n_peaks == 1)
-                    name = "rail-on-pad";
-                else
-                    name = "peak";
-                n_peaks++;
-            } else if (near_pp && kind == FT_POS_SUPPORT) {
-                name = "pinned-pinned-dip";
-            } else {
-                continue;
-            }
-            double f, v;
-            if (refine(plan, r->n_load, l, r->f_hz[i - 1], r->f_hz[i], r->f_hz[i + 1],
-                       is_max ? 1 : -1, work, &f, &v) != 0) {
-                SET_ERR("receptance: %s", ft_receptance_errmsg(plan));
-                st = FT_ERR_NUMERIC;
-                break;
-            }
-            if (push_res(r, &cap, name, f, v, r->load_labels[l]) != 0) {
-                st = FT_ERR_NOMEM;
-                break;
-            }
+        point_curve p = {r, plan, l, work, &cap, r->load_labels[l], r};
+        const ft__point_curve pc = {r->n_freq, r->f_hz, curve_grid, curve_eval, &p};
+        const int rc = ft__point_resonances(&pc, req->load_at[l].kind, fpp, push_res, &p);
+        if (rc == -1) {
+            SET_ERR("receptance: %s", ft_receptance_errmsg(plan));
+            st = FT_ERR_NUMERIC;
+        } else if (rc != 0) {
+            st = FT_ERR_NOMEM;
         }
     }
     free(work);

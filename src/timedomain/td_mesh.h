@@ -35,11 +35,16 @@ typedef struct td_mesh {
  * shortest wavelength at that frequency (mesh.c; also the two-rail sleepers' element size). */
 double ft__td_bending_wavenumber(const td_beam *b, double omega);
 
+/* The most nodes of a rail, checked in floating point before anything is allocated: 2e6 nodes
+ * need about 3 GB of matrices and factor (the default 120 m track has 1,200). */
+#define FT__TD_MAX_NODES 2e6
+
 /* Nodes from key points (n of them, sorted and merged within tol in place, the last set to
- * end): every interval split into equal elements of at most h_max; *node_x malloc'd. FT_OK or
- * FT_ERR_NOMEM. */
+ * end): every interval split into equal elements of at most h_max; *node_x malloc'd; *count
+ * the number of nodes (in floating point). FT_OK, FT_ERR_INVALID (more than FT__TD_MAX_NODES,
+ * nothing allocated) or FT_ERR_NOMEM. */
 ft_status ft__td_nodes_from_keys(double *key, size_t n, double tol, double end, double h_max,
-                                 double **node_x, size_t *n_nodes);
+                                 double **node_x, size_t *n_nodes, double *count);
 
 /* Everything up to the elements (the plan's f_max, dt, length, nodes, elements, dofs,
  * ordering); FT_OK or the error recorded in the plan. The mesh is freed by ft__td_mesh_free

@@ -169,9 +169,15 @@ static ft_status rail_nodes(ft_track_td_plan *p)
         for (size_t i = 0; i < p->n_place; i++)
             for (int f = 0; f < p->types[p->place[i].type].nf; f++)
                 key[n++] = p->place[i].xf[r][f];
+        double nn_d = 0.0;
         const ft_status st = ft__td_nodes_from_keys(key, n, tol, L, p->h_max, &p->node_x[r],
-                                                   &p->n_nodes[r]);
+                                                   &p->n_nodes[r], &nn_d);
         free(key);
+        if (st == FT_ERR_INVALID)
+            return ft__ttd_fail(p, st, "the finite track would need %.3g nodes a rail (%.6g m of "
+                                "track_length at elements of %.3g m for %.4g Hz): at most %.0e; "
+                                "shorten track_length or lower f_max", nn_d, L, p->h_max,
+                                p->f_max, FT__TD_MAX_NODES);
         if (st != FT_OK)
             return ft__ttd_fail(p, st, "out of memory");
         p->n_elem[r] = p->n_nodes[r] - 1;
