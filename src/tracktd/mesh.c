@@ -122,8 +122,12 @@ static void decide_split(ft_track_td_plan *p)
     p->n_rails = p->split ? 1 : 2;
 }
 
-/* x_sep: the middle of the free gap between the sleepers' occupied ranges (both rails) nearest
- * to the track's middle: the separator of the orderings and a node of every rail. */
+/* x_sep: in the free gap between the sleepers' occupied ranges (both rails) nearest to the
+ * track's middle: the separator of the orderings and a node of every rail. Of the gap the node
+ * nearest its middle that the gap's own subdivision into elements of at most h_max has anyway
+ * (the one-rail rule), so that the separator adds no node where the gap's ends are nodes of a
+ * rail (both rails' fasteners at the same x: the mesh is the one-rail plan's, and a symmetric
+ * track's families are the one-rail track exactly); the gap's middle when it is one element. */
 static void choose_separator(ft_track_td_plan *p)
 {
     double best = INFINITY;
@@ -139,10 +143,13 @@ static void choose_separator(ft_track_td_plan *p)
                 hi = fmax(hi, s->xf[r][f]);
             }
         if (lo > hi_prev && isfinite(hi_prev)) {
-            const double mid = 0.5 * (lo + hi_prev);
-            if (fabs(mid - 0.5 * p->length) < best) {
-                best = fabs(mid - 0.5 * p->length);
-                p->x_sep = mid;
+            const double gap = lo - hi_prev;
+            const double ne = fmax(1.0, ceil(gap / p->h_max - 1e-9));
+            const double x = ne >= 2.0 ? hi_prev + gap * floor(0.5 * ne) / ne
+                                       : 0.5 * (lo + hi_prev);
+            if (fabs(x - 0.5 * p->length) < best) {
+                best = fabs(x - 0.5 * p->length);
+                p->x_sep = x;
             }
         }
         hi_prev = fmax(hi_prev, hi);
