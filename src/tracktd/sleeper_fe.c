@@ -626,8 +626,13 @@ static int mirror_holds(const fe_b *b)
                     return 0;
             }
     }
+    /* the gravity masses relative to the largest: a beam's rotation dofs carry round-off
+     * (the consistent load's moments of neighbouring elements cancel) */
+    double mmax = 1e-300;
     for (int i = 0; i < n; i++)
-        if (fabs(b->m[i] - b->sgn[i] * b->m[b->mir[i]]) > MIRROR_TOL * (fabs(b->m[i]) + 1e-300))
+        mmax = fmax(mmax, fabs(b->m[i]));
+    for (int i = 0; i < n; i++)
+        if (fabs(b->m[i] - b->sgn[i] * b->m[b->mir[i]]) > MIRROR_TOL * mmax)
             return 0;
     return 1;
 }
