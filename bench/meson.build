@@ -12,3 +12,6 @@ bench_optimise = executable('bench_optimise', 'bench_optimise.c', dependencies :
   include_directories : test_common_inc)
 bench_two_rail = executable('bench_two_rail', 'bench_two_rail.c', dependencies : floqtrack_dep,
   include_directories : [test_common_inc, include_directories('../tests/two_rail')])
+bench_track_time_domain = executable('bench_track_time_domain', 'bench_track_time_domain.c',
+  dependencies : floqtrack_dep,
+  include_directories : [test_common_inc, include_directories('../tests/two_rail')])
