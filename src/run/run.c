@@ -407,7 +407,7 @@ ft_status ft_run_case(ft_run **out, const ft_study *study, const ft_run_options 
     }
     /* two rails: the bands and the receptance of the track cross-section (run_track.c; the
      * layout metrics of a comparison are one-rail figures) */
-    ft_status st = study->rails == 2 ? ft__run_track(run, study) : run_one_rail(run, study, &o);
+    ft_status st = study->rails == 2 ? ft__run_track(run, study, &o) : run_one_rail(run, study, &o);
     if (st == FT_OK) {
         ft__run_sort_figures(run);
         json_object_object_add(run->json, "figures", ft__json_figures(run));

@@ -394,7 +394,7 @@ static ft_status track_receptance(ft_run *run, const ft_track_cell *cell, const 
     return st == FT_OK ? st : ft__fail_status(st);
 }
 
-ft_status ft__run_track(ft_run *run, const ft_study *study)
+ft_status ft__run_track(ft_run *run, const ft_study *study, const ft_run_options *o)
 {
     ft_track_cell cell;
     char err[512] = "";
@@ -406,6 +406,8 @@ ft_status ft__run_track(ft_run *run, const ft_study *study)
         st = track_bands(run, &cell, study);
     if (st == FT_OK && study->receptance_enabled)
         st = track_receptance(run, &cell, study);
+    if (st == FT_OK && study->time_domain_enabled)
+        st = ft__run_track_td(run, &cell, study, o);
     ft_track_cell_free(&cell);
     return st;
 }

@@ -661,10 +661,17 @@ static ft_status track_receptance(ft__vctx *c, const ft__ynode *root, ft_study *
 static ft_status not_yet(ft__vctx *c, const ft__ynode *root)
 {
     static const char msg[] = "not available for two-rail tracks yet";
-    static const char *const analyses[] = {"moving_load", "time_domain", "crosscheck", NULL};
+    static const char *const analyses[] = {"moving_load", "crosscheck", NULL};
     static const char *const searches[] = {"optimise", "fit", NULL};
+    static const char *const td[] = {"settlement", NULL};
+    const ft__ynode *an = ft__ymap_get(root, "analyses");
     size_t mark = ft__push_key(c, "analyses");
-    ft_status st = refuse_keys(c, ft__ymap_get(root, "analyses"), analyses, msg);
+    ft_status st = refuse_keys(c, an, analyses, msg);
+    const ft__ynode *tdn = an && an->kind == FT__Y_MAP ? ft__ymap_get(an, "time_domain") : NULL;
+    if (st == FT_OK && tdn) {
+        ft__push_key(c, "time_domain");
+        st = refuse_keys(c, tdn, td, msg);
+    }
     ft__pop(c, mark);
     return st == FT_OK ? refuse_keys(c, root, searches, msg) : st;
 }

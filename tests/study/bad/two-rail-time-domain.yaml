@@ -1,4 +1,4 @@
-# expect: 27:3: analyses.time_domain: not available for two-rail tracks yet
+# expect: 29:5: analyses.time_domain.settlement: not available for two-rail tracks yet
 rail:
   beam: timoshenko
   E: 2.1e11
@@ -26,3 +26,4 @@ layout: {kind: classic, spacing: 0.6}
 analyses:
   time_domain:
     speeds: {min: 50, max: 100, step: 50, unit: km/h}
+    settlement: {cycles: 1e6, speed: 50}
