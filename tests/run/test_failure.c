@@ -112,6 +112,40 @@ static ft_status time_domain(void **o, int bad)
 }
 static void time_domain_free(void *o) { ft_time_domain_plan_destroy(o); }
 
+static ft_track_cell track_cell; /* two rails: the standard pads on rigid sleepers */
+static ft_track_cell beam_cell;  /* and on concrete beam sleepers on under-sleeper pads */
+
+static ft_status track_td(void **o, int bad)
+{
+    ft_track_td_request rq;
+    memset(&rq, 0, sizeof rq);
+    rq.speeds = (ft_time_domain_speeds){100.0, 100.0, 10.0, FT_TD_SPEED_KM_H};
+    rq.wheelset.side = (ft_time_domain_vehicle)FTT_WHEEL;
+    rq.track_length = bad ? -30.0 : 30.0;
+    const ft_track_defect d = {.sleeper = 20, .seat = 1, .kind = FT_DEFECT_FRACTURED,
+                               .stiffness_factor = 0.5};
+    rq.defects = &d;
+    rq.n_defects = 1;
+    return ft_track_td_plan_create((ft_track_td_plan **)o, &track_cell, &rq);
+}
+static void track_td_free(void *o) { ft_track_td_plan_destroy(o); }
+
+static ft_status track_td_beam(void **o, int bad)
+{
+    ft_track_td_request rq;
+    memset(&rq, 0, sizeof rq);
+    rq.speeds = (ft_time_domain_speeds){100.0, 100.0, 10.0, FT_TD_SPEED_KM_H};
+    rq.wheelset.side = (ft_time_domain_vehicle)FTT_WHEEL;
+    rq.track_length = 30.0;
+    rq.f_max_hz = bad ? -1.0 : 1000.0;
+    const ft_track_defect d = {.sleeper = 20, .seat = -1, .kind = FT_DEFECT_FRACTURED,
+                               .crack = {.present = 1, .position = 0.4,
+                                         .rotational = {1e6, 0.0, 0.0}}};
+    rq.defects = &d;
+    rq.n_defects = 1;
+    return ft_track_td_plan_create((ft_track_td_plan **)o, &beam_cell, &rq);
+}
+
 static ft_status table(void **o, int bad)
 {
     const char *const names[2] = {"f_hz", bad ? "f_hz" : "abs_m_per_n"};
@@ -133,6 +167,8 @@ static const struct {
     {"ft_moving_continuous_plan_create", moving_continuous, moving_continuous_free, "speed"},
     {"ft_moving_periodic_plan_create", moving_periodic, moving_periodic_free, "speed"},
     {"ft_time_domain_plan_create", time_domain, time_domain_free, "track_length"},
+    {"ft_track_td_plan_create", track_td, track_td_free, "track_length"},
+    {"ft_track_td_plan_create (beam sleepers)", track_td_beam, track_td_free, "f_max"},
     {"ft_table_create", table, table_free, "column"},
 };
 
@@ -144,6 +180,19 @@ int main(void)
     const ft_support sup = FTT_CHAIN;
     const ft_layout lay = {.kind = FT_LAYOUT_CLASSIC, .spacing = 0.6};
     if (ft_cell_build(&cell, &rail, &sup, NULL, &lay, NULL, 0) != FT_OK)
+        return 2;
+    const ft_support pad = {.kind = FT_SUPPORT_ELASTIC, .pad = sup.pad};
+    ft_track tk = {.gauge = 1.5};
+    if (ft_sleeper_from_half(&sup, 2.6, &tk.sleeper, NULL, 0) != FT_OK
+        || ft_track_cell_build(&track_cell, &rail, &pad, &lay, &tk, NULL, 0) != FT_OK)
+        return 2;
+    ft_track tb = {.gauge = 1.5};
+    tb.sleeper = (ft_sleeper){.model = FT_SLEEPER_BEAM, .beam = FT_BEAM_TIMOSHENKO, .length = 2.6,
+                              .mass = 320.0, .E = 33e9, .second_moment = 1.4e-4, .A = 0.04904,
+                              .G = 33e9 / 2.4, .kappa = 5.0 / 6.0, .loss_factor = 0.01,
+                              .has_usp = 1, .usp = {60e6 / 2.6, 0.2, 0.0}, .n_bed = 1,
+                              .bed = {{-1.3, 1.3, {100e6 / 2.6, 1.0, 0.0}}}};
+    if (ft_track_cell_build(&beam_cell, &rail, &pad, &lay, &tb, NULL, 0) != FT_OK)
         return 2;
     for (size_t i = 0; i < sizeof calls / sizeof calls[0]; i++) {
         /* bad input */
@@ -183,5 +232,7 @@ int main(void)
                   "a usable object", calls[i].name, k);
     }
     ft_cell_free(&cell);
+    ft_track_cell_free(&track_cell);
+    ft_track_cell_free(&beam_cell);
     return ftt_summary("test_failure");
 }
