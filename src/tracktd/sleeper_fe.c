@@ -543,7 +543,21 @@ static void beam_build(fe_b *b, const ttd_type *t, const beam_mesh *m)
         }
         row_of(b, FT_TTD_CRACK_ROTATION, TTD_ROW_K)[m->cp] += 1.0;
         row_of(b, FT_TTD_CRACK_ROTATION, TTD_ROW_K)[m->dp[c]] -= 1.0;
-        beam_moment_rows(b, t, m, &bm, FT_TTD_M_CRACK, c, 1);
+        if (m->cp != m->dp[c]) {
+            /* the moment the joint carries, k_theta (psi_right - psi_left) (and its loss and
+             * damping on the rates): exact, 0 at a hinge; the element's end force would add
+             * the fixed-end moment of its own weight, q h^2 / 12 (about 1 N m) */
+            const ft_spring *k = &s->crack.rotational;
+            const int q[TTD_ROWS] = {TTD_ROW_K, TTD_ROW_M, TTD_ROW_CV, TTD_ROW_CE};
+            const double a[TTD_ROWS] = {k->stiffness, 0.0, k->damping,
+                                        k->loss_factor * k->stiffness};
+            for (int r = 0; r < TTD_ROWS; r++) {
+                row_of(b, FT_TTD_M_CRACK, q[r])[m->cp] += a[r];
+                row_of(b, FT_TTD_M_CRACK, q[r])[m->dp[c]] -= a[r];
+            }
+        } else {
+            beam_moment_rows(b, t, m, &bm, FT_TTD_M_CRACK, c, 1);
+        }
     }
     if (m->theta >= 0) {
         b->M[(size_t)m->theta * n + (size_t)m->theta] = s->pitch_inertia;
