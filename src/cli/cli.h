@@ -37,6 +37,7 @@ typedef struct cli_options {
 typedef struct cli_stream {
     char name[64];
     FILE *file;
+    size_t n_cols;   /* values a row (a two-rail history has more than the one-rail five) */
     int ok;
 } cli_stream;
 

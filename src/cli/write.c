@@ -29,6 +29,7 @@ static void *stream_open(void *user, const char *name, size_t n_cols, const char
     if (!s->file)
         return NULL;
     c->n_streams++;
+    s->n_cols = n_cols;
     for (size_t i = 0; i < n_cols; i++)
         fprintf(s->file, "%s%c", cols[i], i + 1 < n_cols ? ',' : '\n');
     return s;
@@ -37,13 +38,14 @@ static void *stream_open(void *user, const char *name, size_t n_cols, const char
 static int stream_row(void *handle, const double *v)
 {
     cli_stream *s = handle;
-    char line[FT_TIME_DOMAIN_HISTORY_COLUMNS * FT_FMT_DOUBLE_MAX + 8];
-    size_t n = 0;
-    for (int i = 0; i < FT_TIME_DOMAIN_HISTORY_COLUMNS; i++) {
-        n += ft_fmt_double17(v[i], line + n);
-        line[n++] = i + 1 < FT_TIME_DOMAIN_HISTORY_COLUMNS ? ',' : '\n';
+    char line[FT_FMT_DOUBLE_MAX + 2];
+    for (size_t i = 0; i < s->n_cols; i++) {
+        size_t n = ft_fmt_double17(v[i], line);
+        line[n++] = i + 1 < s->n_cols ? ',' : '\n';
+        if (fwrite(line, 1, n, s->file) != n)
+            return -1;
     }
-    return fwrite(line, 1, n, s->file) == n ? 0 : -1;
+    return 0;
 }
 
 static void stream_close(void *handle, int ok)
