@@ -1,6 +1,6 @@
 # Seed 000 in the time domain: a wheelset on the whole track over a fractured sleeper, the crack
 # at the centre, at l/4 and at l/3 (docs/theory-two-rail-time-domain.md, "The seed papers").
-# The track of studies/fractured-sleeper.yaml; the cracked sleeper is sleeper 50 of the 60 m
+# The track of studies/fractured-sleeper.yaml; the cracked sleeper is sleeper 37 of the 45 m
 # finite track, at the centre of the result window (the sleeper observed: its heave, roll,
 # moments, ballast force and the bending at the crack against speed in sleeper_vs_speed.csv).
 title: Wheelset over a fractured sleeper, crack at the centre, at l/4 and at l/3 (seed 000)
@@ -33,23 +33,23 @@ support:
 layout: {kind: classic, spacing: 0.6}
 analyses:
   time_domain:
-    speeds: {min: 80, max: 160, step: 80, unit: km/h}
+    speeds: {min: 160, unit: km/h}
     vehicle: {wheel_mass: 586, body_mass: 7414, primary_stiffness: 0.88e6,
               primary_damping: 4e3, hertz_constant: 9.3e10}
     rail_surface: {kind: smooth}
-    track_length: 60
+    track_length: 45
     f_max: 1500
 compare:
   - {name: intact}
   - name: crack-centre
     defects:                   # two beams: no moment, no shear across the crack
-      - {sleeper: 50, kind: fractured,
+      - {sleeper: 37, kind: fractured,
          crack: {position: 0.0, rotational_stiffness: hinge, shear_stiffness: 0}}
   - name: crack-l4             # l/4 = 0.65 m from the centre, inside the rail seat at 0.75 m
     defects:
-      - {sleeper: 50, kind: fractured,
+      - {sleeper: 37, kind: fractured,
          crack: {position: 0.65, rotational_stiffness: hinge, shear_stiffness: 0}}
   - name: crack-l3             # l/3 = 0.867 m from the centre, outside the rail seat
     defects:
-      - {sleeper: 50, kind: fractured,
+      - {sleeper: 37, kind: fractured,
          crack: {position: 0.8667, rotational_stiffness: hinge, shear_stiffness: 0}}

@@ -37,7 +37,7 @@ analyses:
     vehicle: {wheel_mass: 586, body_mass: 7414, primary_stiffness: 0.88e6,
               primary_damping: 4e3, hertz_constant: 9.3e10}
     rail_surface: {kind: smooth}
-    track_length: 60
+    track_length: 45
     f_max: 1500
     history: [160]
 compare:

@@ -12,10 +12,6 @@
 
 #define N_TIME_STEPS_PER_PERIOD 20   /* auto dt = 1 / (20 f_max)               */
 #define ELEMENTS_PER_WAVELENGTH 8    /* default h <= lambda_bending(f_max) / 8  */
-/* What a plan may grow to, checked in floating point before anything is allocated: the nodes
- * (td_mesh.h, FT__TD_MAX_NODES); the highest frequency of interest of a rail model is far
- * below 1 MHz. */
-#define MAX_F_MAX_HZ 1e6
 
 /* Wavenumber (1/m) of the lower bending branch at omega, no foundation (the shortest
  * wavelength at that frequency): k^2 = (p + sqrt(p^2 - 4 q)) / 2 with p = a d + b c,
@@ -42,26 +38,19 @@ static ft_status time_step(ft_time_domain_plan *p, double *h_max)
 {
     const ft_cell *cell = &p->cell;
     const ft_time_domain_request *rq = &p->req;
-    const ft_time_domain_vehicle *veh = &rq->vehicle;
-    const double P0 = (veh->wheel_mass + veh->body_mass) * p->g;
-    const double kH = 1.5 * pow(veh->hertz_constant, 2.0 / 3.0) * cbrt(P0);
-    const double fH = sqrt(kH / veh->wheel_mass) / (2.0 * M_PI);
-    double vmax = 0.0;
-    const size_t nsp = ft_time_domain_speed_count(&rq->speeds);
-    for (size_t i = 0; i < nsp; i++)
-        vmax = fmax(vmax, ft_time_domain_speed_m_s(&rq->speeds, i));
-    const double lam = ft__td_surface_shortest_wavelength(&rq->rail_surface);
-    const double f_exc = isfinite(lam) ? vmax / lam : 0.0;
     double f_pp = 1000.0;
     if (!cell->continuous && ft_cell_longest_span(cell) > 0.0)
         f_pp = ft_pinned_pinned_hz(&cell->rail, ft_cell_longest_span(cell), 1);
-    p->f_max = rq->f_max_hz > 0.0 ? rq->f_max_hz : fmax(fmax(1.5 * f_pp, 3.0 * fH), 1.5 * f_exc);
-    if (!(p->f_max <= MAX_F_MAX_HZ))
+    p->f_max = rq->f_max_hz > 0.0 ? rq->f_max_hz
+                                  : ft__td_auto_f_max(&rq->vehicle, p->g, &rq->speeds,
+                                                      ft__td_surface_shortest_wavelength(
+                                                          &rq->rail_surface), f_pp);
+    if (!(p->f_max <= FT__TD_MAX_F_MAX_HZ))
         return ft__td_fail(p, FT_ERR_INVALID,
                            "the highest frequency of interest is %.3g Hz (%s): at most %.0e Hz; %s",
                            p->f_max, rq->f_max_hz > 0.0 ? "f_max" : "from the wheel on its Hertz "
                            "spring, the pinned-pinned frequency and the surface's wavelengths",
-                           MAX_F_MAX_HZ, rq->f_max_hz > 0.0 ? "lower f_max"
+                           FT__TD_MAX_F_MAX_HZ, rq->f_max_hz > 0.0 ? "lower f_max"
                            : "check vehicle.wheel_mass and the Hertz constant, or set f_max");
     if (p->abs_len > 0.0 && !(p->abs_damp > 0.0))
         p->abs_damp = 2.0 * p->beam.rhoA * 2.0 * M_PI * 0.75 * p->f_max;
@@ -186,6 +175,20 @@ static ft_status place_bodies(ft_time_domain_plan *p, td_mesh *m)
             m->tb[m->nb++] = b;
         }
     return apply_defects(p, m->tb, m->nb);
+}
+
+double ft__td_auto_f_max(const ft_time_domain_vehicle *veh, double g,
+                         const ft_time_domain_speeds *speeds, double lambda_min, double f_pp)
+{
+    const double P0 = (veh->wheel_mass + veh->body_mass) * g;
+    const double kH = 1.5 * pow(veh->hertz_constant, 2.0 / 3.0) * cbrt(P0);
+    const double fH = sqrt(kH / veh->wheel_mass) / (2.0 * M_PI);
+    double vmax = 0.0;
+    const size_t nsp = ft_time_domain_speed_count(speeds);
+    for (size_t i = 0; i < nsp; i++)
+        vmax = fmax(vmax, ft_time_domain_speed_m_s(speeds, i));
+    const double f_exc = isfinite(lambda_min) ? vmax / lambda_min : 0.0;
+    return fmax(fmax(1.5 * f_pp, 3.0 * fH), 1.5 * f_exc);
 }
 
 ft_status ft__td_nodes_from_keys(double *key, size_t n, double tol, double end, double h_max,

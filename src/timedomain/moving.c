@@ -291,6 +291,25 @@ static void *sweep_worker(void *arg)
     return NULL;
 }
 
+void ft__td_threads(void *(*worker)(void *), void *ctx, int n_threads, size_t n_items)
+{
+    int nt = n_threads > 0 ? n_threads : 1;
+    if ((size_t)nt > n_items)
+        nt = (int)(n_items ? n_items : 1);
+    pthread_t th[64];
+    if (nt > 64)
+        nt = 64;
+    int started = 0;
+    for (int i = 1; i < nt; i++) {
+        if (pthread_create(&th[started], NULL, worker, ctx) != 0)
+            break; /* fewer threads: the workers share the items all the same */
+        started++;
+    }
+    worker(ctx);
+    for (int i = 0; i < started; i++)
+        pthread_join(th[i], NULL);
+}
+
 ft_status ft_time_domain_run_all(ft_time_domain_plan *p, int n_threads,
                                  ft_time_domain_summary *out)
 {
@@ -307,21 +326,7 @@ ft_status ft_time_domain_run_all_progress(ft_time_domain_plan *p, int n_threads,
                    .next = 0, .st = FT_OK, .progress = progress, .user = user};
     if (pthread_mutex_init(&c.lock, NULL) != 0)
         return ft__td_fail(p, FT_ERR_NOMEM, "run_all: cannot create a mutex");
-    int nt = n_threads > 0 ? n_threads : 1;
-    if ((size_t)nt > c.n)
-        nt = (int)(c.n ? c.n : 1);
-    pthread_t th[64];
-    if (nt > 64)
-        nt = 64;
-    int started = 0;
-    for (int i = 1; i < nt; i++) {
-        if (pthread_create(&th[started], NULL, sweep_worker, &c) != 0)
-            break;
-        started++;
-    }
-    sweep_worker(&c);
-    for (int i = 0; i < started; i++)
-        pthread_join(th[i], NULL);
+    ft__td_threads(sweep_worker, &c, n_threads, c.n);
     pthread_mutex_destroy(&c.lock);
     /* a worker's failure: its message (the plan's) into the caller's channel */
     return ft__publish(c.st, p->errmsg);

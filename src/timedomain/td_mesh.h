@@ -35,6 +35,16 @@ typedef struct td_mesh {
  * shortest wavelength at that frequency (mesh.c; also the two-rail sleepers' element size). */
 double ft__td_bending_wavenumber(const td_beam *b, double omega);
 
+/* The highest frequency of interest of a rail model is far below 1 MHz: a plan asking for more
+ * (a wheel of 1e-100 kg, a Hertz constant of 1e70) is refused before its mesh. */
+#define FT__TD_MAX_F_MAX_HZ 1e6
+
+/* The automatic highest frequency of interest (docs/theory-time-domain.md, "Frequencies"):
+ * 1.5 times the pinned-pinned frequency f_pp, 3 times the wheel on its Hertz spring under its
+ * static load, 1.5 times the top speed over the surface's shortest wavelength. */
+double ft__td_auto_f_max(const ft_time_domain_vehicle *veh, double g,
+                         const ft_time_domain_speeds *speeds, double lambda_min, double f_pp);
+
 /* The most nodes of a rail, checked in floating point before anything is allocated: 2e6 nodes
  * need about 3 GB of matrices and factor (the default 120 m track has 1,200). */
 #define FT__TD_MAX_NODES 2e6

@@ -237,15 +237,8 @@ ft_status ft_track_td_harmonic_run(ft_track_td_plan *p, const ft_track_td_harmon
 /* The static state as a run's state: the static factor of each system, the load's forces. */
 static ft_status static_state(ft_track_td_plan *p, ttd_run *r, const ttd_load *l, double F)
 {
-    memset(r, 0, sizeof *r);
-    r->p = p;
-    r->wref = 1.0;
-    int nmax = 1;
-    for (size_t t = 0; t < p->n_types; t++)
-        nmax = p->types[t].var[TTD_COUPLED].n > nmax ? p->types[t].var[TTD_COUPLED].n : nmax;
-    r->loc = malloc(3 * (size_t)nmax * sizeof *r->loc);
-    if (!r->loc)
-        return ft__ttd_fail(p, FT_ERR_NOMEM, "out of memory");
+    if (ft__ttd_run_scratch(r, p, 0.0, 1.0) != FT_OK)
+        return FT_ERR_NOMEM;
     for (int k = 0; k < p->n_sys; k++) {
         td_run *R = &r->R[k];
         const ft_time_domain_plan *sp = p->sys[k];

@@ -30,6 +30,12 @@ ft_status ft__ttd_start_x(ft_track_td_plan *p, double V, double *x0)
     const double run_in = p->req.run_in > 0.0 ? p->req.run_in
                                                : fmax(2.0 * p->cell.period, RUN_IN_S * V);
     *x0 = V > 0.0 ? p->win0 - run_in : p->win0;
+    /* the steps in floating point before any run (the one-rail rule) */
+    const double steps = V > 0.0 ? (p->win1 - *x0) / (V * p->dt) : 0.0;
+    if (!(steps <= 1e9))
+        return ft__ttd_fail(p, FT_ERR_INVALID, "speed %g m/s (%g km/h): %.3g time steps of %g s "
+                            "to cross %g m: at most 1e9; raise the speed, shorten the run or raise "
+                            "dt", V, 3.6 * V, steps, p->dt, p->win1 - *x0);
     if (*x0 < p->abs_len || *x0 < 0.0)
         return ft__ttd_fail(p, FT_ERR_INVALID, "speed %g m/s (%g km/h): the run starts %g m before "
                             "the result window, at x = %g m, inside the absorbing layer [0, %g] m; "
@@ -303,21 +309,7 @@ ft_status ft_track_td_run_all(ft_track_td_plan *p, int n_threads, ft_track_td_su
                    .progress = progress, .user = user};
     if (pthread_mutex_init(&c.lock, NULL) != 0)
         return ft__ttd_fail(p, FT_ERR_NOMEM, "run_all: cannot create a mutex");
-    int nt = n_threads > 0 ? n_threads : 1;
-    if ((size_t)nt > c.n)
-        nt = (int)(c.n ? c.n : 1);
-    if (nt > 64)
-        nt = 64;
-    pthread_t th[64];
-    int started = 0;
-    for (int i = 1; i < nt; i++) {
-        if (pthread_create(&th[started], NULL, sweep_worker, &c) != 0)
-            break;
-        started++;
-    }
-    sweep_worker(&c);
-    for (int i = 0; i < started; i++)
-        pthread_join(th[i], NULL);
+    ft__td_threads(sweep_worker, &c, n_threads, c.n);
     pthread_mutex_destroy(&c.lock);
     return ft__publish(c.st, p->errmsg);
 }

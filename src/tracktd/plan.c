@@ -151,22 +151,22 @@ static ft_status keep_copies(ft_track_td_plan *p, const ft_track_cell *cell,
 static ft_status time_step(ft_track_td_plan *p)
 {
     const ft_track_td_request *rq = &p->req;
-    const ft_time_domain_vehicle *veh = &rq->wheelset.side;
-    const double P0 = (veh->wheel_mass + veh->body_mass) * p->g;
-    const double kH = 1.5 * pow(veh->hertz_constant, 2.0 / 3.0) * cbrt(P0);
-    const double fH = sqrt(kH / veh->wheel_mass) / (2.0 * M_PI);
-    double vmax = 0.0;
-    const size_t nsp = ft_time_domain_speed_count(&rq->speeds);
-    for (size_t i = 0; i < nsp; i++)
-        vmax = fmax(vmax, ft_time_domain_speed_m_s(&rq->speeds, i));
     const double lam = fmin(ft__td_surface_shortest_wavelength(&rq->surface[0]),
                             ft__td_surface_shortest_wavelength(&rq->surface[1]));
-    const double f_exc = isfinite(lam) ? vmax / lam : 0.0;
     double spans[64], f_pp = 1000.0;
     const size_t ns = ft_track_cell_span_lengths(&p->cell, spans, 64);
     if (ns > 0)
         f_pp = ft_pinned_pinned_hz(&p->cell.rail, spans[ns - 1], 1);
-    p->f_max = rq->f_max_hz > 0.0 ? rq->f_max_hz : fmax(fmax(1.5 * f_pp, 3.0 * fH), 1.5 * f_exc);
+    p->f_max = rq->f_max_hz > 0.0 ? rq->f_max_hz
+                                  : ft__td_auto_f_max(&rq->wheelset.side, p->g, &rq->speeds, lam,
+                                                      f_pp);
+    if (!(p->f_max <= FT__TD_MAX_F_MAX_HZ))
+        return ft__ttd_fail(p, FT_ERR_INVALID, "the highest frequency of interest is %.3g Hz (%s): "
+                            "at most %.0e Hz; %s", p->f_max, rq->f_max_hz > 0.0 ? "f_max"
+                            : "from the wheel on its Hertz spring, the pinned-pinned frequency and "
+                            "the surfaces' wavelengths", FT__TD_MAX_F_MAX_HZ,
+                            rq->f_max_hz > 0.0 ? "lower f_max"
+                            : "check vehicle.wheel_mass and the Hertz constant, or set f_max");
     if (p->abs_len > 0.0 && !(p->abs_damp > 0.0))
         p->abs_damp = 2.0 * p->beam.rhoA * 2.0 * M_PI * 0.75 * p->f_max;
     const int nlam = rq->elements_per_wavelength ? rq->elements_per_wavelength

@@ -38,7 +38,7 @@ void ft__ttd_family_loads(const ft_track_td_plan *p, double c0, double c1, doubl
     out[1][0] = 0.5 * (c0 - c1);
 }
 
-ft_status ft__ttd_run_init(ttd_run *r, ft_track_td_plan *p, double dt, double wref)
+ft_status ft__ttd_run_scratch(ttd_run *r, ft_track_td_plan *p, double dt, double wref)
 {
     memset(r, 0, sizeof *r);
     r->p = p;
@@ -48,8 +48,13 @@ ft_status ft__ttd_run_init(ttd_run *r, ft_track_td_plan *p, double dt, double wr
     for (size_t t = 0; t < p->n_types; t++)
         nmax = p->types[t].var[TTD_COUPLED].n > nmax ? p->types[t].var[TTD_COUPLED].n : nmax;
     r->loc = malloc(3 * (size_t)nmax * sizeof *r->loc);
-    if (!r->loc)
-        return ft__ttd_fail(p, FT_ERR_NOMEM, "out of memory");
+    return r->loc ? FT_OK : ft__ttd_fail(p, FT_ERR_NOMEM, "out of memory");
+}
+
+ft_status ft__ttd_run_init(ttd_run *r, ft_track_td_plan *p, double dt, double wref)
+{
+    if (ft__ttd_run_scratch(r, p, dt, wref) != FT_OK)
+        return FT_ERR_NOMEM;
     for (int k = 0; k < p->n_sys; k++) {
         const ft_status st = ft__td_run_init(&r->R[k], p->sys[k], dt, wref);
         if (st != FT_OK) {

@@ -171,6 +171,8 @@ typedef struct ttd_run {
 } ttd_run;
 
 ft_status ft__ttd_run_init(ttd_run *r, ft_track_td_plan *p, double dt, double wref);
+/* Only r's plan, step, omega_ref and scratch (no systems yet); FT_OK or FT_ERR_NOMEM recorded. */
+ft_status ft__ttd_run_scratch(ttd_run *r, ft_track_td_plan *p, double dt, double wref);
 void ft__ttd_run_free(ttd_run *r);
 /* The point at x on a rail (hint: the previous point's, may be NULL). */
 void ft__ttd_point(const ft_track_td_plan *p, int rail, double x, const ttd_point *hint,
