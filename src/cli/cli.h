@@ -41,6 +41,7 @@ typedef struct cli_plot_log cli_plot_log;
 typedef struct cli_stream {
     char name[64];
     FILE *file;
+    size_t n_cols;   /* values a row (a two-rail history has more than the one-rail five) */
     int ok;
 } cli_stream;
 

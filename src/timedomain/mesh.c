@@ -12,16 +12,11 @@
 
 #define N_TIME_STEPS_PER_PERIOD 20   /* auto dt = 1 / (20 f_max)               */
 #define ELEMENTS_PER_WAVELENGTH 8    /* default h <= lambda_bending(f_max) / 8  */
-/* What a plan may grow to, checked in floating point before anything is allocated: a rail of
- * 2e6 nodes needs about 3 GB of matrices and factor (the default 120 m track has 1,200); the
- * highest frequency of interest of a rail model is far below 1 MHz. */
-#define MAX_NODES 2e6
-#define MAX_F_MAX_HZ 1e6
 
 /* Wavenumber (1/m) of the lower bending branch at omega, no foundation (the shortest
  * wavelength at that frequency): k^2 = (p + sqrt(p^2 - 4 q)) / 2 with p = a d + b c,
  * q = b d (a c - 1) (docs/theory-bands.md). */
-static double bending_wavenumber(const td_beam *b, double omega)
+double ft__td_bending_wavenumber(const td_beam *b, double omega)
 {
     const double a = b->kGA > 0.0 ? 1.0 / b->kGA : 0.0, bb = 1.0 / b->EI;
     const double c = b->rhoI * omega * omega, d = b->rhoA * omega * omega;
@@ -43,32 +38,25 @@ static ft_status time_step(ft_time_domain_plan *p, double *h_max)
 {
     const ft_cell *cell = &p->cell;
     const ft_time_domain_request *rq = &p->req;
-    const ft_time_domain_vehicle *veh = &rq->vehicle;
-    const double P0 = (veh->wheel_mass + veh->body_mass) * p->g;
-    const double kH = 1.5 * pow(veh->hertz_constant, 2.0 / 3.0) * cbrt(P0);
-    const double fH = sqrt(kH / veh->wheel_mass) / (2.0 * M_PI);
-    double vmax = 0.0;
-    const size_t nsp = ft_time_domain_speed_count(&rq->speeds);
-    for (size_t i = 0; i < nsp; i++)
-        vmax = fmax(vmax, ft_time_domain_speed_m_s(&rq->speeds, i));
-    const double lam = ft__td_surface_shortest_wavelength(&rq->rail_surface);
-    const double f_exc = isfinite(lam) ? vmax / lam : 0.0;
     double f_pp = 1000.0;
     if (!cell->continuous && ft_cell_longest_span(cell) > 0.0)
         f_pp = ft_pinned_pinned_hz(&cell->rail, ft_cell_longest_span(cell), 1);
-    p->f_max = rq->f_max_hz > 0.0 ? rq->f_max_hz : fmax(fmax(1.5 * f_pp, 3.0 * fH), 1.5 * f_exc);
-    if (!(p->f_max <= MAX_F_MAX_HZ))
+    p->f_max = rq->f_max_hz > 0.0 ? rq->f_max_hz
+                                  : ft__td_auto_f_max(&rq->vehicle, p->g, &rq->speeds,
+                                                      ft__td_surface_shortest_wavelength(
+                                                          &rq->rail_surface), f_pp);
+    if (!(p->f_max <= FT__TD_MAX_F_MAX_HZ))
         return ft__td_fail(p, FT_ERR_INVALID,
                            "the highest frequency of interest is %.3g Hz (%s): at most %.0e Hz; %s",
                            p->f_max, rq->f_max_hz > 0.0 ? "f_max" : "from the wheel on its Hertz "
                            "spring, the pinned-pinned frequency and the surface's wavelengths",
-                           MAX_F_MAX_HZ, rq->f_max_hz > 0.0 ? "lower f_max"
+                           FT__TD_MAX_F_MAX_HZ, rq->f_max_hz > 0.0 ? "lower f_max"
                            : "check vehicle.wheel_mass and the Hertz constant, or set f_max");
     if (p->abs_len > 0.0 && !(p->abs_damp > 0.0))
         p->abs_damp = 2.0 * p->beam.rhoA * 2.0 * M_PI * 0.75 * p->f_max;
     const int nlam = rq->elements_per_wavelength ? rq->elements_per_wavelength
                                                  : ELEMENTS_PER_WAVELENGTH;
-    const double kmax = bending_wavenumber(&p->beam, 2.0 * M_PI * p->f_max);
+    const double kmax = ft__td_bending_wavenumber(&p->beam, 2.0 * M_PI * p->f_max);
     *h_max = 2.0 * M_PI / (kmax * (double)nlam);
     const double dt_limit = 1.0 / (MIN_STEPS_PER_PERIOD * p->f_max);
     if (rq->dt > 0.0) {
@@ -189,6 +177,55 @@ static ft_status place_bodies(ft_time_domain_plan *p, td_mesh *m)
     return apply_defects(p, m->tb, m->nb);
 }
 
+double ft__td_auto_f_max(const ft_time_domain_vehicle *veh, double g,
+                         const ft_time_domain_speeds *speeds, double lambda_min, double f_pp)
+{
+    const double P0 = (veh->wheel_mass + veh->body_mass) * g;
+    const double kH = 1.5 * pow(veh->hertz_constant, 2.0 / 3.0) * cbrt(P0);
+    const double fH = sqrt(kH / veh->wheel_mass) / (2.0 * M_PI);
+    double vmax = 0.0;
+    const size_t nsp = ft_time_domain_speed_count(speeds);
+    for (size_t i = 0; i < nsp; i++)
+        vmax = fmax(vmax, ft_time_domain_speed_m_s(speeds, i));
+    const double f_exc = isfinite(lambda_min) ? vmax / lambda_min : 0.0;
+    return fmax(fmax(1.5 * f_pp, 3.0 * fH), 1.5 * f_exc);
+}
+
+ft_status ft__td_nodes_from_keys(double *key, size_t n, double tol, double end, double h_max,
+                                 double **node_x, size_t *n_nodes, double *count)
+{
+    qsort(key, n, sizeof *key, ft__cmp_double);
+    size_t u = 1;
+    for (size_t i = 1; i < n; i++)
+        if (key[i] - key[u - 1] > tol)
+            key[u++] = key[i];
+    key[u - 1] = end;
+    /* the count in floating point first: nothing is allocated for a mesh beyond the limit */
+    double nn_d = 1.0;
+    for (size_t i = 0; i + 1 < u; i++)
+        nn_d += fmax(1.0, ceil((key[i + 1] - key[i]) / h_max - 1e-9));
+    *count = nn_d;
+    if (!(nn_d <= FT__TD_MAX_NODES))
+        return FT_ERR_INVALID;
+    size_t nn = 1;
+    for (size_t i = 0; i + 1 < u; i++)
+        nn += (size_t)fmax(1.0, ceil((key[i + 1] - key[i]) / h_max - 1e-9));
+    double *x = malloc(nn * sizeof *x);
+    if (!x)
+        return FT_ERR_NOMEM;
+    size_t k = 0;
+    for (size_t i = 0; i + 1 < u; i++) {
+        const double L = key[i + 1] - key[i];
+        const size_t ne = (size_t)fmax(1.0, ceil(L / h_max - 1e-9));
+        for (size_t s = 0; s < ne; s++)
+            x[k++] = key[i] + L * (double)s / (double)ne;
+    }
+    x[k++] = end;
+    *node_x = x;
+    *n_nodes = nn;
+    return FT_OK;
+}
+
 /* The nodes: the track ends, the absorbing layers' inner ends and every fastener, spans
  * subdivided into elements of at most h_max. */
 static ft_status make_nodes(ft_time_domain_plan *p, const td_mesh *m, double h_max)
@@ -210,43 +247,22 @@ static ft_status make_nodes(ft_time_domain_plan *p, const td_mesh *m, double h_m
     for (size_t i = 0; i < m->nb; i++)
         for (int j = 0; j < m->tb[i].nf; j++)
             key[n++] = m->tb[i].X[j];
-    qsort(key, n, sizeof *key, ft__cmp_double);
-    size_t u = 1;
-    for (size_t i = 1; i < n; i++)
-        if (key[i] - key[u - 1] > tol)
-            key[u++] = key[i];
-    key[u - 1] = Lt;
-    /* the count in floating point first: nothing is allocated for a mesh beyond the limit */
-    double nn_d = 1.0;
-    for (size_t i = 0; i + 1 < u; i++)
-        nn_d += fmax(1.0, ceil((key[i + 1] - key[i]) / h_max - 1e-9));
-    if (!(nn_d <= MAX_NODES)) {
-        free(key);
+    double nn_d = 0.0;
+    const ft_status st = ft__td_nodes_from_keys(key, n, tol, Lt, h_max, &p->node_x, &p->n_nodes,
+                                                &nn_d);
+    free(key);
+    if (st == FT_ERR_INVALID)
         return ft__td_fail(p, FT_ERR_INVALID, "the finite track would need %.3g nodes (%.6g m of "
                            "track_length at elements of %.3g m for %.4g Hz): at most %.0e; shorten "
-                           "track_length or lower f_max", nn_d, Lt, h_max, p->f_max, MAX_NODES);
-    }
-    size_t nn = 1;
-    for (size_t i = 0; i + 1 < u; i++)
-        nn += (size_t)fmax(1.0, ceil((key[i + 1] - key[i]) / h_max - 1e-9));
-    p->n_nodes = nn;
-    p->n_elem = nn - 1;
-    p->node_x = malloc(nn * sizeof *p->node_x);
+                           "track_length or lower f_max", nn_d, Lt, h_max, p->f_max,
+                           FT__TD_MAX_NODES);
+    if (st != FT_OK)
+        return ft__td_fail(p, st, "out of memory");
+    p->n_elem = p->n_nodes - 1;
     p->elem = calloc(p->n_elem, sizeof *p->elem);
     p->shapes = malloc(p->n_elem * sizeof *p->shapes);
-    if (!p->node_x || !p->elem || !p->shapes) {
-        free(key);
+    if (!p->elem || !p->shapes)
         return ft__td_fail(p, FT_ERR_NOMEM, "out of memory");
-    }
-    size_t k = 0;
-    for (size_t i = 0; i + 1 < u; i++) {
-        const double L = key[i + 1] - key[i];
-        const size_t ne = (size_t)fmax(1.0, ceil(L / h_max - 1e-9));
-        for (size_t s = 0; s < ne; s++)
-            p->node_x[k++] = key[i] + L * (double)s / (double)ne;
-    }
-    p->node_x[k++] = Lt;
-    free(key);
     return FT_OK;
 }
 
