@@ -56,6 +56,49 @@ static void report(const char *name, const ft_layout *layout, const ft_support *
     ft_cell_free(&cell);
 }
 
+static int cmp_ms(const void *a, const void *b)
+{
+    const double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
+/* The whole band analysis (ft_bands_execute: the sweep, the edge scan and bisection) of the
+ * classic track over 10,000 frequencies on 1 and 2 threads: median of 7 of each, interleaved. */
+static void analysis_threads(const ft_layout *layout)
+{
+    ft_cell cell;
+    if (ft_cell_build(&cell, &uic60, &chain, NULL, layout, NULL, 0) != FT_OK)
+        exit(1);
+    double solve[2][7], edges[2][7];
+    for (int r = 0; r < 7; r++)
+        for (int t = 0; t < 2; t++) {
+            ft_bands_request rq;
+            ft_bands_request_defaults(&rq);
+            rq.f_min = 10.0;
+            rq.f_max = 3000.0;
+            rq.points = 10000;
+            rq.n_threads = t + 1;
+            ft_bands_plan *plan = NULL;
+            ft_bands_result res;
+            if (ft_bands_plan_create(&plan, &cell, &rq) != FT_OK
+                || ft_bands_execute(plan, &res) != FT_OK) {
+                fprintf(stderr, "bench: %s\n", ft_bands_errmsg(plan));
+                exit(1);
+            }
+            solve[t][r] = 1e3 * res.solve_seconds;
+            edges[t][r] = 1e3 * res.edges_seconds;
+            ft_bands_result_free(&res);
+            ft_bands_plan_destroy(plan);
+        }
+    for (int t = 0; t < 2; t++) {
+        qsort(solve[t], 7, sizeof solve[t][0], cmp_ms);
+        qsort(edges[t], 7, sizeof edges[t][0], cmp_ms);
+        printf("band analysis, classic, 10000 frequencies, %d thread%s: sweep %6.2f ms, edges "
+               "%6.2f ms (medians of 7)\n", t + 1, t ? "s" : " ", solve[t][3], edges[t][3]);
+    }
+    ft_cell_free(&cell);
+}
+
 int main(void)
 {
     ft_layout classic = {.kind = FT_LAYOUT_CLASSIC, .spacing = 0.6};
@@ -68,6 +111,7 @@ int main(void)
         }
     }
     report("classic, Timoshenko", &classic, &chain, 10000, 3000.0, 20.0);
+    analysis_threads(&classic);
     ft_layout bi = {.kind = FT_LAYOUT_BIPERIODIC, .spacings = {0.5, 0.7}};
     report("bi-periodic 0.5/0.7, Timoshenko", &bi, &chain, 10000, 3000.0, 50.0);
     ft_support df = chain;

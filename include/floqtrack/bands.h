@@ -28,6 +28,8 @@ typedef struct ft_bands_request {
     int log_spacing;         /* with points: logarithmic spacing                             */
     double edge_rel_tol;     /* relative accuracy of band edges; 0: 1e-12                    */
     size_t edge_scan_points; /* scan grid that brackets band edges; 0: 4000                  */
+    int n_threads;           /* threads of the frequency sweeps; 0: 1 (the results do not
+                                depend on it, bit for bit)                                   */
 } ft_bands_request;
 
 /* A request with every default filled in (edge_rel_tol 1e-12, edge_scan_points 4000) and the

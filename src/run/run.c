@@ -127,12 +127,15 @@ static const char *bands_table_name(int i)
     return names[i];
 }
 
-static ft_status run_bands(ft_run *run, const ft_cell *cell, const ft_study *study)
+static ft_status run_bands(ft_run *run, const ft_cell *cell, const ft_study *study,
+                           const ft_run_options *o)
 {
     ft_bands_plan *plan = NULL;
     ft_bands_result res;
     memset(&res, 0, sizeof res);
-    ft_status st = ft_bands_plan_create(&plan, cell, &study->bands);
+    ft_bands_request rq = study->bands;
+    rq.n_threads = o->n_threads;
+    ft_status st = ft_bands_plan_create(&plan, cell, &rq);
     if (st == FT_OK)
         st = ft_bands_execute(plan, &res);
     if (st != FT_OK) {
@@ -373,7 +376,7 @@ static ft_status run_one_rail(ft_run *run, const ft_study *study, const ft_run_o
         return ft__fail(st == FT_ERR_NOMEM ? st : FT_ERR_INVALID, "%s", err);
     st = ft__figures_track(run, &cell);
     if (st == FT_OK && study->bands_enabled)
-        st = run_bands(run, &cell, study);
+        st = run_bands(run, &cell, study, o);
     if (st == FT_OK && study->receptance_enabled)
         st = run_receptance(run, &cell, study);
     if (st == FT_OK && study->moving_enabled)
@@ -400,6 +403,8 @@ ft_status ft_run_case(ft_run **out, const ft_study *study, const ft_run_options 
     memset(&o, 0, sizeof o);
     if (options)
         o = *options;
+    if (o.n_threads <= 0)
+        o.n_threads = 2;
     ft_run *run = calloc(1, sizeof *run);
     if (!run || !(run->json = json_object_new_object())) {
         free(run);

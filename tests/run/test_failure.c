@@ -65,6 +65,13 @@ static ft_status bands(void **o, int bad)
     return ft_bands_plan_create((ft_bands_plan **)o, &cell, &rq);
 }
 static void bands_free(void *o) { ft_bands_plan_destroy(o); }
+/* with two threads: a solver per thread */
+static ft_status bands_threads(void **o, int bad)
+{
+    const ft_bands_request rq = {.f_min = bad ? 100.0 : 10.0, .f_max = 50.0 + 950.0 * !bad,
+                                 .points = 20, .n_threads = 2};
+    return ft_bands_plan_create((ft_bands_plan **)o, &cell, &rq);
+}
 
 static ft_status receptance(void **o, int bad)
 {
@@ -128,6 +135,7 @@ static const struct {
 } calls[] = {
     {"ft_floquet_create", floquet, floquet_free, "E"},
     {"ft_bands_plan_create", bands, bands_free, "grid"},
+    {"ft_bands_plan_create (2 threads)", bands_threads, bands_free, "grid"},
     {"ft_receptance_plan_create", receptance, receptance_free, "load"},
     {"ft_receptance_plan_create_defects", defects, receptance_free, "factor"},
     {"ft_moving_continuous_plan_create", moving_continuous, moving_continuous_free, "speed"},
