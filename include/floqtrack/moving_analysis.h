@@ -45,6 +45,7 @@ typedef struct ft_moving_analysis_request {
     double force_n;                  /* F, amplitude of the oscillating part (0: none)       */
     int periodic_oscillating;        /* discrete layouts: the periodic track under F at every
                                         (speed, f > 0)                                       */
+    int n_threads;                   /* threads of the maps; 0: 1 (bit-identical results)    */
 } ft_moving_analysis_request;
 
 /* Results, owned by the caller, freed by ft_moving_analysis_free. Arrays not computed are NULL

@@ -256,6 +256,8 @@ typedef struct ft_moving_request {
     size_t boundary_points;  /* speeds sampled per boundary curve over the grid's speed range
                                 (curves are refined where they turn); 0: 201                   */
     double force_n;          /* load amplitude F of the response map, N; 0: 1 N                */
+    int n_threads;           /* threads of the (speed, frequency) maps; 0: 1 (the results do
+                                not depend on it, bit for bit)                                 */
 } ft_moving_request;
 
 /* A request with the defaults filled in (regions, boundaries and critical speeds; 201 points

@@ -74,6 +74,8 @@ typedef struct ft_moving_periodic_request {
     int refine_peaks;           /* 1: refine the speed peaks by golden-section search to 1e-5
                                    relative in V (costs ~25 evaluations per peak); 0: parabolic
                                    interpolation on the grid                                    */
+    int n_threads;              /* threads of the (speed, frequency) grid; 0: 1 (the results do
+                                   not depend on it, bit for bit)                               */
 } ft_moving_periodic_request;
 
 /* One (V, f) point. The first fields are the columns of a response table. */

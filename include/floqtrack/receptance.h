@@ -111,6 +111,8 @@ typedef struct ft_receptance_request {
     double tdr_load_offset;   /* EN 15461 excitation point, m from a support; < 0: mid-span  */
     size_t n_defects;         /* local defects (the decay rate stays that of the regular track) */
     const struct ft_defect *defects;
+    int n_threads;            /* threads of the frequency sweeps; 0: 1 (the results do not
+                                 depend on it, bit for bit)                                 */
 } ft_receptance_request;
 
 typedef struct ft_resonance {

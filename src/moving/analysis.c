@@ -70,7 +70,7 @@ static ft_status continuous_maps(const ft_cell *cell, const ft_moving_analysis_r
     ft_moving_request rq = {.speed_min_m_s = m->speed_min_m_s, .speed_max_m_s = m->speed_max_m_s,
                             .n_speeds = m->speed_points, .f_min_hz = m->f_min_hz,
                             .f_max_hz = m->f_max_hz, .n_freq = m->f_points,
-                            .force_n = m->force_n};
+                            .force_n = m->force_n, .n_threads = m->n_threads};
     rq.outputs = FT_MOVING_OUT_REGIONS | FT_MOVING_OUT_BOUNDARIES | FT_MOVING_OUT_CRITICAL
                  | (damped ? FT_MOVING_OUT_RESPONSE : 0u);
     ft_moving_continuous_plan *plan = NULL;
@@ -150,7 +150,8 @@ static ft_status periodic_track(const ft_cell *cell, const ft_moving_analysis_re
     }
     a->periodic_force_n = m->force_constant_n > 0.0 ? m->force_constant_n : 1.0;
     ft_moving_periodic_request pr = {.speeds_m_s = v, .n_speeds = m->speed_points,
-                                     .force_n = a->periodic_force_n};
+                                     .force_n = a->periodic_force_n,
+                                     .n_threads = m->n_threads};
     ft_status st = periodic_solve(cell, &pr, "moving_load (periodic track)", &a->periodic);
     a->has_periodic = st == FT_OK;
     if (st == FT_OK && nf > 0) {

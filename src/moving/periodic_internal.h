@@ -147,6 +147,10 @@ struct ft_moving_periodic_plan {
     double *edges;
     size_t edge_cap;
     size_t n_eval;
+    /* the threads of the grid: plans built the same way (whose workspaces they use), worker
+     * k > 0 on workers[k - 1]; worker 0 on this plan */
+    int n_workers;
+    struct ft_moving_periodic_plan **workers;
     char errmsg[256];
 };
 

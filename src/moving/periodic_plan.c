@@ -11,8 +11,9 @@
 
 #include "floqtrack/floquet.h"
 #include "model/model_internal.h"
-#include "util/util.h"
 #include "util/error.h"
+#include "util/parallel.h"
+#include "util/util.h"
 
 ft_status ft__mp_fail(ft_moving_periodic_plan *pl, ft_status st, const char *msg)
 {
@@ -376,6 +377,20 @@ ft_status ft_moving_periodic_plan_create(ft_moving_periodic_plan **plan, const f
             w_hi = fmax(w_hi, 1.2 * (fabs(Om) + ft__mp_kfine(pl, V, Om) * V));
         }
     mp_gamma_table(pl, w_hi);
+    /* a plan per further thread, built the same way from the same request: the same numbers */
+    pl->n_workers = ft__parallel_workers(pl->n_speeds * pl->n_freq, rq->n_threads);
+    if (pl->n_workers > 1) {
+        ft_moving_periodic_request one = *rq;
+        one.n_threads = 1;
+        pl->workers = calloc((size_t)pl->n_workers - 1, sizeof *pl->workers);
+        st = pl->workers ? FT_OK : ft__fail(FT_ERR_NOMEM, "moving load (periodic): out of memory");
+        for (int k = 0; st == FT_OK && k < pl->n_workers - 1; k++)
+            st = ft_moving_periodic_plan_create(&pl->workers[k], cell, &one);
+        if (st != FT_OK) {
+            ft_moving_periodic_plan_destroy(pl);
+            return ft__fail_status(st);
+        }
+    }
     *plan = pl;
     return FT_OK;
 }
@@ -389,6 +404,9 @@ void ft_moving_periodic_plan_destroy(ft_moving_periodic_plan *pl)
 {
     if (!pl)
         return;
+    for (int k = 0; pl->workers && k < pl->n_workers - 1; k++)
+        ft_moving_periodic_plan_destroy(pl->workers[k]);
+    free(pl->workers);
     ft_cell_free(&pl->cell);
     free(pl->body);
     free(pl->X0);
@@ -436,6 +454,33 @@ void ft_moving_periodic_result_free(ft_moving_periodic_result *res)
     memset(res, 0, sizeof *res);
 }
 
+/* One (speed, frequency) point of the grid on worker w's plan and harmonics buffer. */
+typedef struct grid_sweep {
+    ft_moving_periodic_plan *pl;
+    ft_moving_periodic_result *res;
+    size_t nh;
+    double complex *W;  /* per worker: nc */
+} grid_sweep;
+
+static int grid_point(void *ctx, size_t p, int w)
+{
+    grid_sweep *g = ctx;
+    const ft_moving_periodic_plan *pl = g->pl;
+    ft_moving_periodic_plan *pw = w > 0 ? pl->workers[w - 1] : g->pl;
+    ft_moving_periodic_result *res = g->res;
+    double complex *W = g->W + (size_t)w * pl->nc;
+    const size_t i = p / pl->n_freq, j = p % pl->n_freq;
+    ft_moving_periodic_point *pt = &res->points[p];
+    const ft_status st = ft__mp_eval(pw, pl->speeds[i], pl->freqs[j], W, pt);
+    if (st != FT_OK)
+        return (int)st;
+    ft__mp_history(pw, W, res->history ? res->history + p * pl->npts : NULL, pt);
+    memcpy(res->harmonics + p * g->nh, W, g->nh * sizeof *W);
+    if (pl->n_exact)
+        memcpy(res->exact + p * pl->n_exact, W + g->nh, pl->n_exact * sizeof *W);
+    return 0;
+}
+
 ft_status ft_moving_periodic_execute(ft_moving_periodic_plan *pl, ft_moving_periodic_result *res)
 {
     if (!pl || !res)
@@ -457,32 +502,30 @@ ft_status ft_moving_periodic_execute(ft_moving_periodic_plan *pl, ft_moving_peri
         res->history = calloc(np * pl->npts, sizeof *res->history);
     if (pl->n_exact)
         res->exact = calloc(np * pl->n_exact, sizeof *res->exact);
-    double complex *W = malloc(pl->nc * sizeof *W);
+    grid_sweep g = {.pl = pl, .res = res, .nh = nh};
+    g.W = malloc((size_t)pl->n_workers * pl->nc * sizeof *g.W);
     if (!res->points || !res->harmonics || (pl->keep_history && !res->history)
-        || (pl->n_exact && !res->exact) || !W) {
-        free(W);
+        || (pl->n_exact && !res->exact) || !g.W) {
+        free(g.W);
         ft_moving_periodic_result_free(res);
         return ft__mp_fail(pl, FT_ERR_NOMEM, "out of memory");
     }
-    ft_status st = FT_OK;
-    for (size_t i = 0; i < pl->n_speeds && st == FT_OK; i++)
-        for (size_t j = 0; j < pl->n_freq && st == FT_OK; j++) {
-            const size_t p = i * pl->n_freq + j;
-            ft_moving_periodic_point *pt = &res->points[p];
-            st = ft__mp_eval(pl, pl->speeds[i], pl->freqs[j], W, pt);
-            if (st != FT_OK)
-                break;
-            ft__mp_history(pl, W, res->history ? res->history + p * pl->npts : NULL, pt);
-            memcpy(res->harmonics + p * nh, W, nh * sizeof *W);
-            if (pl->n_exact)
-                memcpy(res->exact + p * pl->n_exact, W + nh, pl->n_exact * sizeof *W);
-        }
+    size_t worker_eval0 = 0, worker_eval1 = 0;
+    for (int k = 0; k < pl->n_workers - 1; k++)
+        worker_eval0 += pl->workers[k]->n_eval;
+    ft__parallel par = {.n = np, .n_threads = pl->n_workers, .body = grid_point, .ctx = &g};
+    ft_status st = (ft_status)ft__parallel_for(&par);
+    for (int k = 0; k < pl->n_workers - 1; k++)
+        worker_eval1 += pl->workers[k]->n_eval;
+    pl->n_eval += worker_eval1 - worker_eval0;
+    if (st != FT_OK && par.failed_worker > 0)
+        memcpy(pl->errmsg, pl->workers[par.failed_worker - 1]->errmsg, sizeof pl->errmsg);
     if (st == FT_OK) {
         st = ft__mp_resonances(pl, res);
         if (st == FT_ERR_NOMEM)
             ft__mp_fail(pl, st, "out of memory");
     }
-    free(W);
+    free(g.W);
     if (st != FT_OK) {
         char keep[256];
         memcpy(keep, pl->errmsg, sizeof keep);

@@ -10,8 +10,9 @@
 #include <string.h>
 
 #include "moving_internal.h"
-#include "util/util.h"
 #include "util/error.h"
+#include "util/parallel.h"
+#include "util/util.h"
 
 #define KNOWN_OUTPUTS                                                                          \
     (FT_MOVING_OUT_REGIONS | FT_MOVING_OUT_BOUNDARIES | FT_MOVING_OUT_CRITICAL |               \
@@ -31,6 +32,7 @@ struct ft_moving_continuous_plan {
     unsigned outputs;
     size_t boundary_points;
     double force_n;
+    int n_threads;           /* of the maps (their rows: the speeds)                       */
     char err[256];
 };
 
@@ -174,6 +176,7 @@ ft_status ft_moving_continuous_plan_create(ft_moving_continuous_plan **plan,
     p->boundary_points = request->boundary_points ? request->boundary_points
                                                   : DEFAULT_BOUNDARY_POINTS;
     p->force_n = request->force_n != 0.0 ? request->force_n : DEFAULT_FORCE_N;
+    p->n_threads = request->n_threads;
     st = ft__mv_branches_analyse(&p->model, 0.0, &p->br);
     if (st != FT_OK) {
         goto fail;
@@ -392,6 +395,62 @@ static ft_status build_boundaries(const ft_moving_continuous_plan *plan,
  * Execute
  * ------------------------------------------------------------------------------------------- */
 
+/* The maps, one speed (a row of the grid) per point of the parallel loop: the model is shared
+ * read-only, each row writes its own points; a failure keeps its frequency for the message. */
+typedef struct map_sweep {
+    const ft_moving_continuous_plan *plan;
+    ft_moving_continuous_result *result;
+    size_t failed_freq[FT__PARALLEL_MAX_THREADS];
+} map_sweep;
+
+static int region_row(void *ctx, size_t i, int worker)
+{
+    map_sweep *ms = ctx;
+    const ft_moving_continuous_plan *plan = ms->plan;
+    const ft__mv_model *m = &plan->model;
+    const double s = plan->speeds[i] / m->s_unit;
+    for (size_t j = 0; j < plan->n_freq; j++) {
+        ft_moving_region_point *pt = &ms->result->regions[i * plan->n_freq + j];
+        const double Omega = 2.0 * FT__MV_PI * plan->freqs[j] / m->sc.omega_rad_s;
+        const ft_status st = ft__mv_classify(m, Omega, s, pt);
+        if (st != FT_OK) {
+            ms->failed_freq[worker] = j;
+            return (int)st;
+        }
+        pt->speed_m_s = plan->speeds[i];
+        pt->f_hz = plan->freqs[j];
+    }
+    return 0;
+}
+
+static int response_row(void *ctx, size_t i, int worker)
+{
+    map_sweep *ms = ctx;
+    const ft_moving_continuous_plan *plan = ms->plan;
+    const ft__mv_model *m = &plan->model;
+    const double scale = plan->force_n / (m->c * m->sc.length_m);
+    const double xi0 = 0.0;
+    const double s = plan->speeds[i] / m->s_unit;
+    for (size_t j = 0; j < plan->n_freq; j++) {
+        ft_moving_response_point *pt = &ms->result->response[i * plan->n_freq + j];
+        const double Omega = 2.0 * FT__MV_PI * plan->freqs[j] / m->sc.omega_rad_s;
+        double complex wh;
+        const ft_status st = ft__mv_response(m, Omega, s, 0, &xi0, 1, &wh);
+        if (st != FT_OK) {
+            ms->failed_freq[worker] = j;
+            return (int)st;
+        }
+        const double complex w = scale * wh;
+        pt->speed_m_s = plan->speeds[i];
+        pt->f_hz = plan->freqs[j];
+        pt->w_m = w;
+        pt->abs_w_under_load_m = cabs(w);
+        /* w / F = what / (c L): the phase of what is the phase relative to the load */
+        pt->phase_deg = carg(wh) * 180.0 / FT__MV_PI;
+    }
+    return 0;
+}
+
 ft_status ft_moving_continuous_execute(ft_moving_continuous_plan *plan,
                                        ft_moving_continuous_result *result)
 {
@@ -423,20 +482,15 @@ ft_status ft_moving_continuous_execute(ft_moving_continuous_plan *plan,
             goto fail;
         }
         result->n_regions = ngrid;
-        for (size_t i = 0; i < plan->n_speeds; i++) {
-            double s = plan->speeds[i] / m->s_unit;
-            for (size_t j = 0; j < plan->n_freq; j++) {
-                ft_moving_region_point *pt = &result->regions[i * plan->n_freq + j];
-                double Omega = 2.0 * FT__MV_PI * plan->freqs[j] / m->sc.omega_rad_s;
-                st = ft__mv_classify(m, Omega, s, pt);
-                if (st != FT_OK) {
-                    set_err(plan->err, sizeof plan->err, "moving load: root finding failed at "
-                            "V = %.6g m/s, f = %.6g Hz", plan->speeds[i], plan->freqs[j]);
-                    goto fail;
-                }
-                pt->speed_m_s = plan->speeds[i];
-                pt->f_hz = plan->freqs[j];
-            }
+        map_sweep ms = {.plan = plan, .result = result};
+        ft__parallel par = {.n = plan->n_speeds, .n_threads = plan->n_threads,
+                            .body = region_row, .ctx = &ms};
+        st = (ft_status)ft__parallel_for(&par);
+        if (st != FT_OK) {
+            set_err(plan->err, sizeof plan->err, "moving load: root finding failed at "
+                    "V = %.6g m/s, f = %.6g Hz", plan->speeds[par.failed],
+                    plan->freqs[ms.failed_freq[par.failed_worker]]);
+            goto fail;
         }
         result->regions_seconds = ft__now_seconds() - t0;
     }
@@ -475,29 +529,16 @@ ft_status ft_moving_continuous_execute(ft_moving_continuous_plan *plan,
             goto fail;
         }
         result->n_response = ngrid;
-        double scale = plan->force_n / (m->c * m->sc.length_m);
-        const double xi0 = 0.0;
-        for (size_t i = 0; i < plan->n_speeds; i++) {
-            double s = plan->speeds[i] / m->s_unit;
-            for (size_t j = 0; j < plan->n_freq; j++) {
-                ft_moving_response_point *pt = &result->response[i * plan->n_freq + j];
-                double Omega = 2.0 * FT__MV_PI * plan->freqs[j] / m->sc.omega_rad_s;
-                double complex wh;
-                st = ft__mv_response(m, Omega, s, 0, &xi0, 1, &wh);
-                if (st != FT_OK) {
-                    set_err(plan->err, sizeof plan->err, "moving load: response failed at "
-                            "V = %.6g m/s, f = %.6g Hz (a root on the real axis: too little "
-                            "damping)", plan->speeds[i], plan->freqs[j]);
-                    goto fail;
-                }
-                double complex w = scale * wh;
-                pt->speed_m_s = plan->speeds[i];
-                pt->f_hz = plan->freqs[j];
-                pt->w_m = w;
-                pt->abs_w_under_load_m = cabs(w);
-                /* w / F = what / (c L): the phase of what is the phase relative to the load */
-                pt->phase_deg = carg(wh) * 180.0 / FT__MV_PI;
-            }
+        map_sweep ms = {.plan = plan, .result = result};
+        ft__parallel par = {.n = plan->n_speeds, .n_threads = plan->n_threads,
+                            .body = response_row, .ctx = &ms};
+        st = (ft_status)ft__parallel_for(&par);
+        if (st != FT_OK) {
+            set_err(plan->err, sizeof plan->err, "moving load: response failed at "
+                    "V = %.6g m/s, f = %.6g Hz (a root on the real axis: too little "
+                    "damping)", plan->speeds[par.failed],
+                    plan->freqs[ms.failed_freq[par.failed_worker]]);
+            goto fail;
         }
         result->response_seconds = ft__now_seconds() - t0;
     }

@@ -9,8 +9,9 @@
 #include "floqtrack/floquet.h"
 #include "floqtrack/receptance.h"
 #include "response/response_internal.h"
-#include "util/util.h"
 #include "util/error.h"
+#include "util/parallel.h"
+#include "util/util.h"
 
 /* the message into err and into the thread's channel (util/error.h) */
 #define SET_ERR(...) ft__set_err(err, errlen, __VA_ARGS__)
@@ -174,6 +175,37 @@ static ft_status resonances(const ft_cell *cell, const ft_receptance_request *re
     return st;
 }
 
+/* The decay rates at one frequency of the grid, on worker w's plan and solver. */
+typedef struct decay_sweep {
+    const ft_cell *cell;
+    ft_receptance_result *r;
+    const double *x;            /* the EN 15461 positions                       */
+    int nw;
+    ft_receptance_plan **plan;  /* per worker */
+    ft_floquet **fq;            /* per worker */
+    double complex *alpha;      /* per worker: N_EN15461                        */
+} decay_sweep;
+
+static int decay_point(void *ctx, size_t k, int w)
+{
+    decay_sweep *ds = ctx;
+    ft_receptance_result *r = ds->r;
+    double complex *alpha = ds->alpha + (size_t)w * N_EN15461;
+    const double om = 2.0 * M_PI * r->f_hz[k];
+    ft_bloch_wave waves[2];
+    ft_status st = ft_receptance_eval(ds->plan[w], om, 0, alpha);
+    if (st == FT_OK)
+        st = ft_floquet_solve(ds->fq[w], om, 0, waves);
+    if (st != FT_OK)
+        return (int)st;
+    double a2[N_EN15461];
+    for (size_t i = 0; i < N_EN15461; i++)
+        a2[i] = creal(alpha[i]) * creal(alpha[i]) + cimag(alpha[i]) * cimag(alpha[i]);
+    r->tdr_db_per_m[k] = ft_en15461_decay(ds->x, a2, N_EN15461);
+    r->wave_decay_db_per_m[k] = -20.0 / log(10.0) * creal(waves[0].mu) / ds->cell->period;
+    return 0;
+}
+
 static ft_status decay_rates(const ft_cell *cell, const ft_receptance_request *req,
                              ft_receptance_result *r, char *err, size_t errlen)
 {
@@ -182,19 +214,27 @@ static ft_status decay_rates(const ft_cell *cell, const ft_receptance_request *r
     ft_position mid = {FT_POS_MIDSPAN, 0.0};
     ft_position off = {FT_POS_OFFSET, req->tdr_load_offset};
     const double x0 = ft_position_x(cell, req->tdr_load_offset < 0.0 ? &mid : &off);
-    double x[N_EN15461], a2[N_EN15461];
+    double x[N_EN15461];
     for (size_t i = 0; i < N_EN15461; i++)
         x[i] = x0 + en15461[i] * d;
-    ft_receptance_plan *plan = NULL;
-    ft_floquet *fq = NULL;
-    double complex alpha[N_EN15461];
-    ft_status st = ft_receptance_plan_create(&plan, cell, &x0, 1, x, N_EN15461, req->f_max);
-    const ft_floquet_options fo = {.f_max_hz = req->f_max};
-    if (st == FT_OK)
-        st = ft_floquet_create(&fq, cell, &fo);
-    if (st != FT_OK) {
-        SET_ERR("decay rate: %s", ft_receptance_errmsg(plan));
+    const int nw = ft__parallel_workers(r->n_freq, req->n_threads);
+    decay_sweep ds = {.cell = cell, .r = r, .x = x, .nw = nw};
+    ft_status st = FT_ERR_NOMEM;
+    ds.plan = calloc((size_t)nw, sizeof *ds.plan);
+    ds.fq = calloc((size_t)nw, sizeof *ds.fq);
+    ds.alpha = malloc((size_t)nw * N_EN15461 * sizeof *ds.alpha);
+    if (!ds.plan || !ds.fq || !ds.alpha)
         goto out;
+    /* a plan and a solver per thread, each built the same way: the same numbers */
+    const ft_floquet_options fo = {.f_max_hz = req->f_max};
+    for (int w = 0; w < nw; w++) {
+        st = ft_receptance_plan_create(&ds.plan[w], cell, &x0, 1, x, N_EN15461, req->f_max);
+        if (st == FT_OK)
+            st = ft_floquet_create(&ds.fq[w], cell, &fo);
+        if (st != FT_OK) {
+            SET_ERR("decay rate: %s", ft_receptance_errmsg(ds.plan[w]));
+            goto out;
+        }
     }
     r->tdr_db_per_m = malloc(r->n_freq * sizeof *r->tdr_db_per_m);
     r->wave_decay_db_per_m = malloc(r->n_freq * sizeof *r->wave_decay_db_per_m);
@@ -202,20 +242,11 @@ static ft_status decay_rates(const ft_cell *cell, const ft_receptance_request *r
         st = FT_ERR_NOMEM;
         goto out;
     }
-    for (size_t k = 0; k < r->n_freq; k++) {
-        const double w = 2.0 * M_PI * r->f_hz[k];
-        ft_bloch_wave waves[2];
-        st = ft_receptance_eval(plan, w, 0, alpha);
-        if (st == FT_OK)
-            st = ft_floquet_solve(fq, w, 0, waves);
-        if (st != FT_OK) {
-            SET_ERR("decay rate: %s", ft_receptance_errmsg(plan));
-            goto out;
-        }
-        for (size_t i = 0; i < N_EN15461; i++)
-            a2[i] = creal(alpha[i]) * creal(alpha[i]) + cimag(alpha[i]) * cimag(alpha[i]);
-        r->tdr_db_per_m[k] = ft_en15461_decay(x, a2, N_EN15461);
-        r->wave_decay_db_per_m[k] = -20.0 / log(10.0) * creal(waves[0].mu) / cell->period;
+    ft__parallel par = {.n = r->n_freq, .n_threads = nw, .body = decay_point, .ctx = &ds};
+    st = (ft_status)ft__parallel_for(&par);
+    if (st != FT_OK) {
+        SET_ERR("decay rate: %s", ft_receptance_errmsg(ds.plan[par.failed_worker]));
+        goto out;
     }
     /* One-third octave bands with exact base-10 centres 1000 * 10^(k/10) that lie inside
      * [f_min, f_max]; the band value averages |A_n|^2 over 32 frequencies evenly spread in
@@ -238,9 +269,37 @@ static ft_status decay_rates(const ft_cell *cell, const ft_receptance_request *r
             SET_ERR("%s", ft_errmsg());
     }
 out:
-    ft_receptance_plan_destroy(plan);
-    ft_floquet_destroy(fq);
+    for (int w = 0; ds.plan && w < nw; w++)
+        ft_receptance_plan_destroy(ds.plan[w]);
+    for (int w = 0; ds.fq && w < nw; w++)
+        ft_floquet_destroy(ds.fq[w]);
+    free(ds.plan);
+    free(ds.fq);
+    free(ds.alpha);
     return st;
+}
+
+/* Every load's receptances at one frequency of the grid, on worker w's plans. */
+typedef struct load_sweep {
+    ft_receptance_result *r;
+    ft_receptance_plan **plans;                  /* worker w, load i: w n_load + i */
+    size_t failed_load[FT__PARALLEL_MAX_THREADS];
+} load_sweep;
+
+static int load_point(void *ctx, size_t k, int w)
+{
+    load_sweep *ls = ctx;
+    ft_receptance_result *r = ls->r;
+    for (size_t i = 0; i < r->n_load; i++) {
+        const ft_status st = ft_receptance_eval(ls->plans[(size_t)w * r->n_load + i],
+                                                2.0 * M_PI * r->f_hz[k], 0,
+                                                r->alpha + (k * r->n_load + i) * r->n_resp);
+        if (st != FT_OK) {
+            ls->failed_load[w] = i;
+            return (int)st;
+        }
+    }
+    return 0;
 }
 
 ft_status ft_receptance_analyse(const ft_cell *cell, const ft_receptance_request *req,
@@ -260,7 +319,9 @@ ft_status ft_receptance_analyse(const ft_cell *cell, const ft_receptance_request
     r->load_labels = calloc(r->n_load, sizeof *r->load_labels);
     double *xl = malloc(r->n_load * sizeof *xl);
     double *xr = malloc(r->n_load * r->n_resp * sizeof *xr);
-    ft_receptance_plan **plans = calloc(r->n_load, sizeof *plans);
+    /* one plan per load and thread, each built the same way: the same numbers */
+    const int nw = ft__parallel_workers(r->n_freq, req->n_threads);
+    ft_receptance_plan **plans = calloc((size_t)nw * r->n_load, sizeof *plans);
     ft_status st = FT_OK;
     if (!r->f_hz || !r->alpha || !r->resp_offsets || !r->load_labels || !xl || !xr || !plans) {
         st = FT_ERR_NOMEM;
@@ -280,23 +341,27 @@ ft_status ft_receptance_analyse(const ft_cell *cell, const ft_receptance_request
         ft_position_label(&req->load_at[i], r->load_labels[i], sizeof r->load_labels[i]);
         for (size_t j = 0; j < r->n_resp; j++)
             xr[i * r->n_resp + j] = xl[i] + r->resp_offsets[j];
-        st = ft_receptance_plan_create_defects(&plans[i], cell, req->defects, req->n_defects,
+    }
+    for (size_t wi = 0; wi < (size_t)nw * r->n_load; wi++) {
+        const size_t i = wi % r->n_load;
+        st = ft_receptance_plan_create_defects(&plans[wi], cell, req->defects, req->n_defects,
                                                &xl[i], 1, &xr[i * r->n_resp], r->n_resp,
                                                req->f_max);
         if (st != FT_OK) {
-            SET_ERR("%s", ft_receptance_errmsg(plans[i]));
+            SET_ERR("%s", ft_receptance_errmsg(plans[wi]));
             goto out;
         }
     }
-    for (size_t k = 0; k < r->n_freq; k++)
-        for (size_t i = 0; i < r->n_load; i++) {
-            st = ft_receptance_eval(plans[i], 2.0 * M_PI * r->f_hz[k], 0,
-                                    r->alpha + (k * r->n_load + i) * r->n_resp);
-            if (st != FT_OK) {
-                SET_ERR("%s", ft_receptance_errmsg(plans[i]));
-                goto out;
-            }
+    {
+        load_sweep ls = {.r = r, .plans = plans};
+        ft__parallel par = {.n = r->n_freq, .n_threads = nw, .body = load_point, .ctx = &ls};
+        st = (ft_status)ft__parallel_for(&par);
+        if (st != FT_OK) {
+            SET_ERR("%s", ft_receptance_errmsg(plans[(size_t)par.failed_worker * r->n_load
+                                                     + ls.failed_load[par.failed_worker]]));
+            goto out;
         }
+    }
     st = decay_rates(cell, req, r, err, errlen);
     if (st != FT_OK)
         goto out;
@@ -327,7 +392,7 @@ ft_status ft_receptance_analyse(const ft_cell *cell, const ft_receptance_request
     }
 out:
     if (plans)
-        for (size_t i = 0; i < r->n_load; i++)
+        for (size_t i = 0; i < (size_t)nw * r->n_load; i++)
             ft_receptance_plan_destroy(plans[i]);
     free(plans);
     free(xl);

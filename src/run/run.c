@@ -157,7 +157,8 @@ static ft_status run_bands(ft_run *run, const ft_cell *cell, const ft_study *stu
     return st == FT_OK ? st : ft__fail_status(st);
 }
 
-static ft_status run_receptance(ft_run *run, const ft_cell *cell, const ft_study *study)
+static ft_status run_receptance(ft_run *run, const ft_cell *cell, const ft_study *study,
+                                const ft_run_options *o)
 {
     const ft_study_receptance *sr = &study->receptance;
     const ft_receptance_request rq = {
@@ -167,7 +168,7 @@ static ft_status run_receptance(ft_run *run, const ft_cell *cell, const ft_study
         .tdr_load_offset = sr->tdr_load_at.kind == FT_POS_MIDSPAN   ? -1.0
                            : sr->tdr_load_at.kind == FT_POS_SUPPORT ? 0.0
                                                                     : sr->tdr_load_at.offset,
-        .n_defects = study->n_defects, .defects = study->defects};
+        .n_defects = study->n_defects, .defects = study->defects, .n_threads = o->n_threads};
     char msg[512] = "";
     ft_receptance_result res;
     ft_status st = ft_receptance_analyse(cell, &rq, &res, msg, sizeof msg);
@@ -185,14 +186,15 @@ static ft_status run_receptance(ft_run *run, const ft_cell *cell, const ft_study
     return st == FT_OK ? st : ft__fail_status(st);
 }
 
-static ft_status run_moving(ft_run *run, const ft_cell *cell, const ft_study *study)
+static ft_status run_moving(ft_run *run, const ft_cell *cell, const ft_study *study,
+                            const ft_run_options *o)
 {
     const ft_study_moving *m = &study->moving;
     const ft_moving_analysis_request rq = {
         .speed_min_m_s = m->speed_min, .speed_max_m_s = m->speed_max,
         .speed_points = m->speed_points, .f_min_hz = m->f_min, .f_max_hz = m->f_max,
         .f_points = m->f_points, .force_constant_n = m->F0, .force_n = m->F,
-        .periodic_oscillating = m->periodic_oscillating};
+        .periodic_oscillating = m->periodic_oscillating, .n_threads = o->n_threads};
     ft_moving_analysis res;
     ft_status st = ft_moving_analyse(cell, &rq, &res);
     if (st != FT_OK)
@@ -378,9 +380,9 @@ static ft_status run_one_rail(ft_run *run, const ft_study *study, const ft_run_o
     if (st == FT_OK && study->bands_enabled)
         st = run_bands(run, &cell, study, o);
     if (st == FT_OK && study->receptance_enabled)
-        st = run_receptance(run, &cell, study);
+        st = run_receptance(run, &cell, study, o);
     if (st == FT_OK && study->moving_enabled)
-        st = run_moving(run, &cell, study);
+        st = run_moving(run, &cell, study, o);
     if (st == FT_OK && study->time_domain_enabled)
         st = run_time_domain(run, &cell, study, o);
     if (st == FT_OK && study->crosscheck_enabled)

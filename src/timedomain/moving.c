@@ -3,6 +3,7 @@
  * request on threads. */
 #include "timedomain/td_run.h"
 #include "util/error.h"
+#include "util/parallel.h"
 
 #include <math.h>
 #include <stdlib.h>
@@ -258,37 +259,27 @@ ft_status ft_time_domain_run_ballast(ft_time_domain_plan *p, double V, ft_time_d
 
 /* ---- every speed, on threads ------------------------------------------------------------- */
 
+/* The speeds are independent runs on the shared plan (ft_time_domain_run takes its work
+ * arrays from the plan's pool), one point each of the parallel loop. */
 typedef struct sweep_ctx {
     ft_time_domain_plan *p;
     ft_time_domain_summary *out;
-    size_t n, next, done;
-    ft_status st;
-    pthread_mutex_t lock;
     ft_time_domain_progress_fn progress;
     void *user;
 } sweep_ctx;
 
-static void *sweep_worker(void *arg)
+static int sweep_speed(void *ctx, size_t i, int worker)
 {
-    sweep_ctx *c = arg;
-    for (;;) {
-        pthread_mutex_lock(&c->lock);
-        const size_t i = c->next++;
-        const int stop = c->st != FT_OK || i >= c->n;
-        pthread_mutex_unlock(&c->lock);
-        if (stop)
-            break;
-        const double V = ft_time_domain_speed_m_s(&c->p->req.speeds, i);
-        const ft_status st = ft_time_domain_run(c->p, V, &c->out[i], NULL, NULL);
-        pthread_mutex_lock(&c->lock);
-        if (st != FT_OK && c->st == FT_OK)
-            c->st = st;
-        c->done++;
-        if (st == FT_OK && c->progress)
-            c->progress(c->done, c->n, c->user);
-        pthread_mutex_unlock(&c->lock);
-    }
-    return NULL;
+    (void)worker;
+    sweep_ctx *c = ctx;
+    const double V = ft_time_domain_speed_m_s(&c->p->req.speeds, i);
+    return (int)ft_time_domain_run(c->p, V, &c->out[i], NULL, NULL);
+}
+
+static void sweep_progress(void *ctx, size_t done, size_t n)
+{
+    const sweep_ctx *c = ctx;
+    c->progress(done, n, c->user);
 }
 
 ft_status ft_time_domain_run_all(ft_time_domain_plan *p, int n_threads,
@@ -303,26 +294,11 @@ ft_status ft_time_domain_run_all_progress(ft_time_domain_plan *p, int n_threads,
 {
     if (!p || !out)
         return p ? ft__td_fail(p, FT_ERR_INVALID, "run_all: summaries are required") : FT_ERR_INVALID;
-    sweep_ctx c = {.p = p, .out = out, .n = ft_time_domain_speed_count(&p->req.speeds),
-                   .next = 0, .st = FT_OK, .progress = progress, .user = user};
-    if (pthread_mutex_init(&c.lock, NULL) != 0)
-        return ft__td_fail(p, FT_ERR_NOMEM, "run_all: cannot create a mutex");
-    int nt = n_threads > 0 ? n_threads : 1;
-    if ((size_t)nt > c.n)
-        nt = (int)(c.n ? c.n : 1);
-    pthread_t th[64];
-    if (nt > 64)
-        nt = 64;
-    int started = 0;
-    for (int i = 1; i < nt; i++) {
-        if (pthread_create(&th[started], NULL, sweep_worker, &c) != 0)
-            break;
-        started++;
-    }
-    sweep_worker(&c);
-    for (int i = 0; i < started; i++)
-        pthread_join(th[i], NULL);
-    pthread_mutex_destroy(&c.lock);
+    sweep_ctx c = {.p = p, .out = out, .progress = progress, .user = user};
+    ft__parallel par = {.n = ft_time_domain_speed_count(&p->req.speeds), .n_threads = n_threads,
+                        .body = sweep_speed, .ctx = &c,
+                        .progress = progress ? sweep_progress : NULL};
+    const ft_status st = (ft_status)ft__parallel_for(&par);
     /* a worker's failure: its message (the plan's) into the caller's channel */
-    return ft__publish(c.st, p->errmsg);
+    return ft__publish(st, p->errmsg);
 }
