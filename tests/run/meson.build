@@ -13,3 +13,7 @@ test('failure', executable('test_failure', 'test_failure.c',
 test('run_two_rail', executable('test_run_two_rail', 'test_run_two_rail.c',
   dependencies : [floqtrack_dep], include_directories : test_common_inc), suite : 'run',
   timeout : 120)
+# Threads inside one case: every analysis on 1 and 3 threads, bit-identical tables and figures.
+test('threads', executable('test_threads', 'test_threads.c',
+  dependencies : [floqtrack_dep], include_directories : test_common_inc),
+  args : [meson.project_source_root() / 'studies'], suite : 'run', timeout : 120)

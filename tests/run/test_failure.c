@@ -107,6 +107,14 @@ static ft_status moving_periodic(void **o, int bad)
     return ft_moving_periodic_plan_create((ft_moving_periodic_plan **)o, &cell, &rq);
 }
 static void moving_periodic_free(void *o) { ft_moving_periodic_plan_destroy(o); }
+/* with two threads: a plan per thread */
+static ft_status moving_periodic_threads(void **o, int bad)
+{
+    const double v[2] = {20.0, bad ? -5.0 : 40.0};
+    const ft_moving_periodic_request rq = {.speeds_m_s = v, .n_speeds = 2, .force_n = 1.0,
+                                           .n_threads = 2};
+    return ft_moving_periodic_plan_create((ft_moving_periodic_plan **)o, &cell, &rq);
+}
 
 static ft_status time_domain(void **o, int bad)
 {
@@ -140,6 +148,8 @@ static const struct {
     {"ft_receptance_plan_create_defects", defects, receptance_free, "factor"},
     {"ft_moving_continuous_plan_create", moving_continuous, moving_continuous_free, "speed"},
     {"ft_moving_periodic_plan_create", moving_periodic, moving_periodic_free, "speed"},
+    {"ft_moving_periodic_plan_create (2 threads)", moving_periodic_threads, moving_periodic_free,
+     "speed"},
     {"ft_time_domain_plan_create", time_domain, time_domain_free, "track_length"},
     {"ft_table_create", table, table_free, "column"},
 };
