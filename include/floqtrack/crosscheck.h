@@ -88,6 +88,13 @@ typedef struct ft_crosscheck_result {
 
 ft_status ft_crosscheck_run(const ft_cell *cell, const ft_crosscheck_request *request,
                             ft_crosscheck_result *result, char *err, size_t errlen);
+/* As ft_crosscheck_run, reporting its progress (the checks take 15-35 s): done of total steps
+ * (the static check, each frequency of (a), each run of (d), (b), (c)), after each step, on the
+ * caller's thread. progress may be NULL. */
+typedef void (*ft_crosscheck_progress_fn)(size_t done, size_t total, void *user);
+ft_status ft_crosscheck_run_progress(const ft_cell *cell, const ft_crosscheck_request *request,
+                                     ft_crosscheck_result *result, char *err, size_t errlen,
+                                     ft_crosscheck_progress_fn progress, void *user);
 void ft_crosscheck_result_free(ft_crosscheck_result *result);
 
 /* crosscheck.csv (check,position,f_hz,speed_kmh,frequency_domain,time_domain,rel_diff), one row

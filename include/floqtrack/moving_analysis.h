@@ -46,6 +46,10 @@ typedef struct ft_moving_analysis_request {
     int periodic_oscillating;        /* discrete layouts: the periodic track under F at every
                                         (speed, f > 0)                                       */
     int n_threads;                   /* threads of the maps; 0: 1 (bit-identical results)    */
+    /* optional: the progress of the periodic track's grids (the long part), as in
+       ft_moving_periodic_request */
+    void (*progress)(size_t done, size_t total, void *user);
+    void *progress_user;
 } ft_moving_analysis_request;
 
 /* Results, owned by the caller, freed by ft_moving_analysis_free. Arrays not computed are NULL

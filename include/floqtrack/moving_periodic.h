@@ -76,6 +76,10 @@ typedef struct ft_moving_periodic_request {
                                    interpolation on the grid                                    */
     int n_threads;              /* threads of the (speed, frequency) grid; 0: 1 (the results do
                                    not depend on it, bit for bit)                               */
+    /* optional: after each grid point, the points done of the grid's; one call at a time,
+       possibly from a worker thread */
+    void (*progress)(size_t done, size_t total, void *user);
+    void *progress_user;
 } ft_moving_periodic_request;
 
 /* One (V, f) point. The first fields are the columns of a response table. */

@@ -183,7 +183,18 @@ typedef struct xc_main {
     size_t cap;
     char *err;
     size_t errlen;
+    ft_crosscheck_progress_fn progress;
+    void *user;
+    size_t done, total;
 } xc_main;
+
+/* One step of the checks done (ft_crosscheck_run_progress). */
+static void step(xc_main *m)
+{
+    m->done++;
+    if (m->progress)
+        m->progress(m->done, m->total, m->user);
+}
 
 /* the two positions of (a) and (static), named as the position kinds are */
 static const char *xc_name(int i)
@@ -224,6 +235,7 @@ static ft_status check_static(xc_main *m)
             return FT_ERR_NOMEM;
         m->r->worst_static = fmax(m->r->worst_static, d);
     }
+    step(m);
     return FT_OK;
 }
 
@@ -262,6 +274,7 @@ static ft_status check_harmonic(xc_main *m, double f_min, double f_max, size_t n
             m->r->worst_a = fmax(m->r->worst_a, d);
             m->r->worst_phase_a = fmax(m->r->worst_phase_a, dph);
         }
+        step(m);
     }
     return FT_OK;
 }
@@ -286,6 +299,7 @@ static ft_status check_peak(xc_main *m, double xm, double fpp, double f_ref, dou
         amp[k] = hr.amplitude_m;
         if (amp[k] > amp[best])
             best = k;
+        step(m);
     }
     if (best == 0 || best == 4) {
         SET_ERR_C(m, "crosscheck (d): the time-domain response has no peak within 3 %% of the "
@@ -313,10 +327,14 @@ static ft_status check_viscous(xc_main *m, const ft_crosscheck_request *req,
     ft_status st = viscous_setup(&c, OMEGA_VISCOUS);
     if (st == FT_OK)
         st = ft__xc_check_moving(&c);
-    if (st == FT_OK)
+    if (st == FT_OK) {
+        step(m);
         st = viscous_setup(&c, 2.0 * M_PI * fpp);
+    }
     if (st == FT_OK)
         st = ft__xc_check_impulse(&c);
+    if (st == FT_OK)
+        step(m);
     if (st == FT_ERR_NOMEM && m->err && m->errlen && !m->err[0])
         SET_ERR_C(m, "crosscheck: out of memory");
     ft_time_domain_plan_destroy(c.vplan);
@@ -326,6 +344,13 @@ static ft_status check_viscous(xc_main *m, const ft_crosscheck_request *req,
 
 ft_status ft_crosscheck_run(const ft_cell *cell, const ft_crosscheck_request *req,
                             ft_crosscheck_result *r, char *err, size_t errlen)
+{
+    return ft_crosscheck_run_progress(cell, req, r, err, errlen, NULL, NULL);
+}
+
+ft_status ft_crosscheck_run_progress(const ft_cell *cell, const ft_crosscheck_request *req,
+                                     ft_crosscheck_result *r, char *err, size_t errlen,
+                                     ft_crosscheck_progress_fn progress, void *user)
 {
     memset(r, 0, sizeof *r);
     if (err && errlen)
@@ -362,7 +387,9 @@ ft_status ft_crosscheck_run(const ft_cell *cell, const ft_crosscheck_request *re
         return st;
     rq.f_max_hz = fmax(f_max, 1.1 * fmax(fpp, f_ref));
     rq.elements_per_wavelength = 20;
-    xc_main m = {.cell = cell, .r = r, .err = err, .errlen = errlen};
+    /* steps: static, the nf frequencies of (a), the 5 runs of (d), (b), (c) */
+    xc_main m = {.cell = cell, .r = r, .err = err, .errlen = errlen, .progress = progress,
+                 .user = user, .total = 1 + nf + 5 + 2};
     st = ft_time_domain_plan_create(&m.plan, cell, &rq);
     if (st != FT_OK) {
         SET_ERR("crosscheck: %s", ft_time_domain_errmsg(m.plan));

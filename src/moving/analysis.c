@@ -151,7 +151,8 @@ static ft_status periodic_track(const ft_cell *cell, const ft_moving_analysis_re
     a->periodic_force_n = m->force_constant_n > 0.0 ? m->force_constant_n : 1.0;
     ft_moving_periodic_request pr = {.speeds_m_s = v, .n_speeds = m->speed_points,
                                      .force_n = a->periodic_force_n,
-                                     .n_threads = m->n_threads};
+                                     .n_threads = m->n_threads, .progress = m->progress,
+                                     .progress_user = m->progress_user};
     ft_status st = periodic_solve(cell, &pr, "moving_load (periodic track)", &a->periodic);
     a->has_periodic = st == FT_OK;
     if (st == FT_OK && nf > 0) {

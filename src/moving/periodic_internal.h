@@ -151,6 +151,8 @@ struct ft_moving_periodic_plan {
      * k > 0 on workers[k - 1]; worker 0 on this plan */
     int n_workers;
     struct ft_moving_periodic_plan **workers;
+    void (*progress)(size_t done, size_t total, void *user);
+    void *progress_user;
     char errmsg[256];
 };
 

@@ -377,11 +377,14 @@ ft_status ft_moving_periodic_plan_create(ft_moving_periodic_plan **plan, const f
             w_hi = fmax(w_hi, 1.2 * (fabs(Om) + ft__mp_kfine(pl, V, Om) * V));
         }
     mp_gamma_table(pl, w_hi);
+    pl->progress = rq->progress;
+    pl->progress_user = rq->progress_user;
     /* a plan per further thread, built the same way from the same request: the same numbers */
     pl->n_workers = ft__parallel_workers(pl->n_speeds * pl->n_freq, rq->n_threads);
     if (pl->n_workers > 1) {
         ft_moving_periodic_request one = *rq;
         one.n_threads = 1;
+        one.progress = NULL;
         pl->workers = calloc((size_t)pl->n_workers - 1, sizeof *pl->workers);
         st = pl->workers ? FT_OK : ft__fail(FT_ERR_NOMEM, "moving load (periodic): out of memory");
         for (int k = 0; st == FT_OK && k < pl->n_workers - 1; k++)
@@ -481,6 +484,12 @@ static int grid_point(void *ctx, size_t p, int w)
     return 0;
 }
 
+static void grid_progress(void *ctx, size_t done, size_t n)
+{
+    const grid_sweep *g = ctx;
+    g->pl->progress(done, n, g->pl->progress_user);
+}
+
 ft_status ft_moving_periodic_execute(ft_moving_periodic_plan *pl, ft_moving_periodic_result *res)
 {
     if (!pl || !res)
@@ -513,7 +522,8 @@ ft_status ft_moving_periodic_execute(ft_moving_periodic_plan *pl, ft_moving_peri
     size_t worker_eval0 = 0, worker_eval1 = 0;
     for (int k = 0; k < pl->n_workers - 1; k++)
         worker_eval0 += pl->workers[k]->n_eval;
-    ft__parallel par = {.n = np, .n_threads = pl->n_workers, .body = grid_point, .ctx = &g};
+    ft__parallel par = {.n = np, .n_threads = pl->n_workers, .body = grid_point, .ctx = &g,
+                        .progress = pl->progress ? grid_progress : NULL};
     ft_status st = (ft_status)ft__parallel_for(&par);
     for (int k = 0; k < pl->n_workers - 1; k++)
         worker_eval1 += pl->workers[k]->n_eval;

@@ -121,6 +121,18 @@ static ft_status analysis_status(ft_status st)
 
 /* ---- the analyses --------------------------------------------------------------------------- */
 
+/* An analysis's progress, forwarded to the runner's callback with its name. */
+typedef struct progress_fwd {
+    const ft_run_options *o;
+    const char *what;
+} progress_fwd;
+
+static void forward_progress(size_t done, size_t total, void *user)
+{
+    const progress_fwd *p = user;
+    p->o->progress(p->what, done, total, p->o->progress_user);
+}
+
 static const char *bands_table_name(int i)
 {
     static const char *const names[3] = {"bands.csv", "band_edges.csv", "pinned_pinned.csv"};
@@ -190,11 +202,13 @@ static ft_status run_moving(ft_run *run, const ft_cell *cell, const ft_study *st
                             const ft_run_options *o)
 {
     const ft_study_moving *m = &study->moving;
+    progress_fwd pf = {o, "moving load (periodic track)"};
     const ft_moving_analysis_request rq = {
         .speed_min_m_s = m->speed_min, .speed_max_m_s = m->speed_max,
         .speed_points = m->speed_points, .f_min_hz = m->f_min, .f_max_hz = m->f_max,
         .f_points = m->f_points, .force_constant_n = m->F0, .force_n = m->F,
-        .periodic_oscillating = m->periodic_oscillating, .n_threads = o->n_threads};
+        .periodic_oscillating = m->periodic_oscillating, .n_threads = o->n_threads,
+        .progress = o->progress ? forward_progress : NULL, .progress_user = &pf};
     ft_moving_analysis res;
     ft_status st = ft_moving_analyse(cell, &rq, &res);
     if (st != FT_OK)
@@ -336,12 +350,15 @@ static ft_status run_time_domain(ft_run *run, const ft_cell *cell, const ft_stud
     return st == FT_OK ? st : ft__fail_status(st);
 }
 
-static ft_status run_crosscheck(ft_run *run, const ft_cell *cell, const ft_study *study)
+static ft_status run_crosscheck(ft_run *run, const ft_cell *cell, const ft_study *study,
+                                const ft_run_options *o)
 {
     char err[1024] = "";
     ft_crosscheck_result res;
     memset(&res, 0, sizeof res);
-    ft_status st = ft_crosscheck_run(cell, &study->crosscheck, &res, err, sizeof err);
+    progress_fwd pf = {o, "crosscheck"};
+    ft_status st = ft_crosscheck_run_progress(cell, &study->crosscheck, &res, err, sizeof err,
+                                              o->progress ? forward_progress : NULL, &pf);
     if (st != FT_OK)
         return ft__fail(st == FT_ERR_INVALID ? st : analysis_status(st), "%s", err);
     ft_table *t = NULL;
@@ -386,7 +403,7 @@ static ft_status run_one_rail(ft_run *run, const ft_study *study, const ft_run_o
     if (st == FT_OK && study->time_domain_enabled)
         st = run_time_domain(run, &cell, study, o);
     if (st == FT_OK && study->crosscheck_enabled)
-        st = run_crosscheck(run, &cell, study);
+        st = run_crosscheck(run, &cell, study, o);
     if (st == FT_OK && o->layout_metrics)
         st = run_metrics(run, &cell);
     ft_cell_free(&cell);
