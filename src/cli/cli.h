@@ -160,10 +160,12 @@ int cli_writes(const char *name, int is_dir, void *user);
 int cli_write_summary(cli_run *r);
 
 /* Stage cases.csv for cases [0, n) whose status is CASE_DONE / CASE_SKIPPED (a record in
- * dirfd) or CASE_FAILED (failures); list receives the run.json entry of each case. */
+ * dirfd) or CASE_FAILED (failures); list (may be NULL) receives the run.json entry of each
+ * case as text, one at a time (the entries of the "cases" array, indented and separated as in
+ * run.json: memory does not grow with the number of cases). */
 int cli_stage_cases_csv(ft_stage *stage, int dirfd, size_t n, const unsigned char *status,
-                        const cli_failure *failures, struct json_object *list, int *has_band,
-                        char *err, size_t errlen);
+                        const cli_failure *failures, FILE *list, int *has_band, char *err,
+                        size_t errlen);
 void cli_failures_free(cli_failure *f);
 
 /* ---- plots and the terminal (report.c) --------------------------------------------------- */

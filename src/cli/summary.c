@@ -233,7 +233,8 @@ typedef struct cases_ctx {
     const unsigned char *status;
     const cli_failure *failures;
     columns cols;
-    struct json_object *list;
+    FILE *list;
+    size_t n_listed;
 } cases_ctx;
 
 static void folder_of(size_t ci, char *buf, size_t len)
@@ -253,9 +254,29 @@ static struct json_object *case_entry(size_t ci, const char *folder, char **path
     return e;
 }
 
+/* Append entry e (consumed) to the text of run.json's "cases" array: as json-c prints an
+ * element of an array that is a member of the top object (PRETTY: each line indented by two
+ * levels, elements separated by ",\n"), so that the streamed run.json is byte for byte the one
+ * the whole tree would give. */
+static void list_entry(FILE *list, size_t *n_listed, struct json_object *e)
+{
+    const char *text = json_object_to_json_string_ext(
+        e, JSON_C_TO_STRING_PRETTY | JSON_C_TO_STRING_NOSLASHESCAPE);
+    if (*n_listed > 0)
+        fputs(",\n", list);
+    fputs("    ", list);
+    for (const char *c = text; *c; c++) {
+        fputc(*c, list);
+        if (*c == '\n')
+            fputs("    ", list);
+    }
+    ++*n_listed;
+    json_object_put(e);
+}
+
 static ft_status emit_cases(int fd, const void *ctx, char *err, size_t errlen)
 {
-    const cases_ctx *x = ctx;
+    cases_ctx *x = (cases_ctx *)ctx;
     const columns *c = &x->cols;
     FILE *f = fdopen(dup(fd), "w");
     if (!f) {
@@ -309,8 +330,8 @@ static ft_status emit_cases(int fd, const void *ctx, char *err, size_t errlen)
         }
         fputc('\n', f);
         if (x->list)
-            json_object_array_add(x->list, case_entry(ci, folder, c->paths, w.values,
-                                                      w.n_values));
+            list_entry(x->list, &x->n_listed, case_entry(ci, folder, c->paths, w.values,
+                                                         w.n_values));
         for (size_t k = 0; k < w.n_values; k++)
             free(w.values[k]);
     }
@@ -325,10 +346,10 @@ static ft_status emit_cases(int fd, const void *ctx, char *err, size_t errlen)
 }
 
 int cli_stage_cases_csv(ft_stage *stage, int dirfd, size_t n, const unsigned char *status,
-                        const cli_failure *failures, struct json_object *list, int *has_band,
-                        char *err, size_t errlen)
+                        const cli_failure *failures, FILE *list, int *has_band, char *err,
+                        size_t errlen)
 {
-    cases_ctx x = {dirfd, n, status, failures, {NULL, 0, 0, NULL, 0, 0, 0}, list};
+    cases_ctx x = {dirfd, n, status, failures, {NULL, 0, 0, NULL, 0, 0, 0}, list, 0};
     for (size_t ci = 0; ci < n; ci++) /* pass 1: the columns */
         if (status[ci] == CASE_DONE || status[ci] == CASE_SKIPPED) {
             char folder[40];
@@ -420,6 +441,63 @@ static int stage_comparison(cli_run *r, ft_stage *stage, struct json_object *lis
     return rc;
 }
 
+/* run.json of a sweep: the header tree printed with an empty "cases" array, into which the
+ * streamed entries (a temporary file) are spliced. */
+typedef struct summary_json {
+    const char *text;  /* the tree's text, "cases" empty                        */
+    size_t len;
+    FILE *list;        /* the entries' text (list_entry), or NULL: none          */
+} summary_json;
+
+static ft_status emit_summary_json(int fd, const void *ctx, char *err, size_t errlen)
+{
+    const summary_json *sj = ctx;
+    static const char marker[] = "\n  \"cases\":[\n  ]";
+    const char *at = strstr(sj->text, marker);
+    FILE *f = fdopen(dup(fd), "w");
+    if (!f) {
+        snprintf(err, errlen, "cannot write run.json");
+        return FT_ERR_IO;
+    }
+    long n_list = 0;
+    if (at && sj->list && fflush(sj->list) == 0)
+        n_list = ftell(sj->list);
+    if (!at || n_list <= 0) {
+        fwrite(sj->text, 1, sj->len, f);
+    } else {
+        /* the text up to "[", the entries, then from the array's closing line on */
+        const size_t head = (size_t)(at - sj->text) + sizeof marker - 1 - 4;
+        fwrite(sj->text, 1, head, f);
+        fputc('\n', f);
+        rewind(sj->list);
+        char buf[8192];
+        size_t got;
+        while ((got = fread(buf, 1, sizeof buf, sj->list)) > 0)
+            fwrite(buf, 1, got, f);
+        fwrite(sj->text + head, 1, sj->len - head, f);
+    }
+    fputc('\n', f);
+    if (fclose(f) != 0 || (sj->list && ferror(sj->list))) {
+        snprintf(err, errlen, "cannot write run.json");
+        return FT_ERR_IO;
+    }
+    return FT_OK;
+}
+
+static int stage_summary_json(ft_stage *stage, struct json_object *top, FILE *list, char *err,
+                              size_t errlen)
+{
+    summary_json sj = {.list = list};
+    sj.text = json_object_to_json_string_length(
+        top, JSON_C_TO_STRING_PRETTY | JSON_C_TO_STRING_NOSLASHESCAPE, &sj.len);
+    if (!sj.text) {
+        snprintf(err, errlen, "out of memory");
+        return -1;
+    }
+    return ft_stage_emit(stage, "run.json", emit_summary_json, &sj, err, errlen) == FT_OK ? 0
+                                                                                        : -1;
+}
+
 int cli_write_summary(cli_run *r)
 {
     char err[2048] = "", stage_name[32];
@@ -431,9 +509,15 @@ int cli_write_summary(cli_run *r)
     ft_stage *stage = dir ? ft_stage_create(dir) : NULL;
     struct json_object *top = cli_run_header(r->o), *list = json_object_new_array();
     int rc = stage ? 0 : EXIT_NUMERIC, has_band = 0;
+    /* a sweep's case list is streamed through a temporary file, never held */
+    FILE *streamed = rc == 0 && r->is_sweep ? tmpfile() : NULL;
+    if (rc == 0 && r->is_sweep && !streamed) {
+        snprintf(err, sizeof err, "cannot create a temporary file for run.json");
+        rc = EXIT_IO;
+    }
     if (rc == 0 && r->is_sweep)
         rc = cli_stage_cases_csv(stage, ft_outdir_fd(r->od), r->n_cases, r->status, r->failures,
-                                 list, &has_band, err, sizeof err);
+                                 streamed, &has_band, err, sizeof err);
     else if (rc == 0)
         rc = stage_comparison(r, stage, list, err, sizeof err);
     json_object_object_add(top, "cases", list);
@@ -446,9 +530,11 @@ int cli_write_summary(cli_run *r)
     json_object_object_add(top, "study_hash", json_object_new_string(r->set_hash));
     json_object_object_add(top, "n_cases", json_object_new_int64((int64_t)r->n_cases));
     json_object_object_add(top, "timings", cli_timings(r->t_load, r->t_solve, -1.0));
-    if (rc == 0 && cli_stage_json(stage, top, err, sizeof err) != 0)
+    if (rc == 0 && stage_summary_json(stage, top, streamed, err, sizeof err) != 0)
         rc = EXIT_IO;
     json_object_put(top);
+    if (streamed)
+        fclose(streamed);
     if (rc == 0 && ft_stage_commit(stage, err, sizeof err) != FT_OK)
         rc = EXIT_IO;
     if (rc == 0 && !r->o->no_plot)
