@@ -115,6 +115,10 @@ static void *worker(void *arg)
             break;
         const int single = !s->r->is_sweep && !s->r->is_compare;
         cli_do_case(s->r, ci, s->n_threads, single && s->r->tty ? progress_cb : NULL, s, res);
+        /* the folder's files flushed here, on the worker, so that the flushes of the cases
+         * overlap (on the main thread they were the serial part of a sweep) */
+        if (!single && res->rc == 0 && !res->skipped && res->stage[0])
+            ft_outdir_sync(s->r->od, res->stage);
         pthread_mutex_lock(&s->mu);
         res->next = NULL;
         *s->done_tail = res;
@@ -204,14 +208,13 @@ static void note_failure(cli_run *r, cli_result *res)
     *p = f;
 }
 
-/* Commit the batch of staged case folders: one flush, then a rename each. */
+/* Commit the batch of staged case folders (flushed by their workers): a rename each. */
 static void commit_batch(sched *s, cli_result **batch, size_t n)
 {
     cli_run *r = s->r;
     if (n == 0)
         return;
-    for (size_t i = 0; i < n && (r->is_sweep || r->is_compare); i++) /* single: commit_top */
-        ft_outdir_sync(r->od, batch[i]->stage);
+    /* each folder was flushed by its worker (a single case: by commit_top) */
     if (n > 0) /* the renames of the previous batch */
         (void)fsync(ft_outdir_fd(r->od));
     for (size_t i = 0; i < n; i++) {
