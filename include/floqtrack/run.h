@@ -78,7 +78,8 @@ typedef struct ft_run_stream {
 typedef void (*ft_run_progress_fn)(const char *what, size_t done, size_t total, void *user);
 
 typedef struct ft_run_options {
-    int n_threads;               /* threads of the analyses that use them; 0: 2               */
+    int n_threads;               /* threads of every analysis's frequency and speed sweeps
+                                    (bit-identical results whatever their number); 0: 2      */
     int layout_metrics;          /* 1: also the layout metrics (the figures layout.*, and the
                                     comparison tables of ft_run_summary_tables)               */
     const ft_run_stream *stream; /* time-domain histories: NULL holds them as tables          */
