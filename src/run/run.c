@@ -8,6 +8,7 @@
 
 #include "run/run_internal.h"
 #include "util/error.h"
+#include "util/parallel.h"
 #include "util/util.h"
 
 /* ---- the run object ----------------------------------------------------------------------- */
@@ -121,18 +122,6 @@ static ft_status analysis_status(ft_status st)
 
 /* ---- the analyses --------------------------------------------------------------------------- */
 
-/* An analysis's progress, forwarded to the runner's callback with its name. */
-typedef struct progress_fwd {
-    const ft_run_options *o;
-    const char *what;
-} progress_fwd;
-
-static void forward_progress(size_t done, size_t total, void *user)
-{
-    const progress_fwd *p = user;
-    p->o->progress(p->what, done, total, p->o->progress_user);
-}
-
 static const char *bands_table_name(int i)
 {
     static const char *const names[3] = {"bands.csv", "band_edges.csv", "pinned_pinned.csv"};
@@ -202,13 +191,13 @@ static ft_status run_moving(ft_run *run, const ft_cell *cell, const ft_study *st
                             const ft_run_options *o)
 {
     const ft_study_moving *m = &study->moving;
-    progress_fwd pf = {o, "moving load (periodic track)"};
+    ft__named_progress pf = {o->progress, o->progress_user, "moving load (periodic track)"};
     const ft_moving_analysis_request rq = {
         .speed_min_m_s = m->speed_min, .speed_max_m_s = m->speed_max,
         .speed_points = m->speed_points, .f_min_hz = m->f_min, .f_max_hz = m->f_max,
         .f_points = m->f_points, .force_constant_n = m->F0, .force_n = m->F,
         .periodic_oscillating = m->periodic_oscillating, .n_threads = o->n_threads,
-        .progress = o->progress ? forward_progress : NULL, .progress_user = &pf};
+        .progress = o->progress ? ft__named_progress_forward : NULL, .progress_user = &pf};
     ft_moving_analysis res;
     ft_status st = ft_moving_analyse(cell, &rq, &res);
     if (st != FT_OK)
@@ -356,9 +345,10 @@ static ft_status run_crosscheck(ft_run *run, const ft_cell *cell, const ft_study
     char err[1024] = "";
     ft_crosscheck_result res;
     memset(&res, 0, sizeof res);
-    progress_fwd pf = {o, "crosscheck"};
+    ft__named_progress pf = {o->progress, o->progress_user, "crosscheck"};
     ft_status st = ft_crosscheck_run_progress(cell, &study->crosscheck, &res, err, sizeof err,
-                                              o->progress ? forward_progress : NULL, &pf);
+                                              o->progress ? ft__named_progress_forward : NULL,
+                                              &pf);
     if (st != FT_OK)
         return ft__fail(st == FT_ERR_INVALID ? st : analysis_status(st), "%s", err);
     ft_table *t = NULL;

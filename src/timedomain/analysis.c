@@ -5,6 +5,7 @@
 
 #include "floqtrack/time_domain_analysis.h"
 #include "util/error.h"
+#include "util/parallel.h"
 
 void ft_time_domain_defects_from_cell(const ft_cell *cell, const ft_defect *defects, size_t n,
                                       ft_time_domain_defect *out)
@@ -42,24 +43,13 @@ static ft_status plan_failure(ft_status st, const ft_time_domain_plan *plan, con
     return st;
 }
 
-/* The progress of one sweep, forwarded with its name. */
-typedef struct sweep_progress {
-    const ft_time_domain_analysis_request *rq;
-    const char *what;
-} sweep_progress;
-
-static void forward_progress(size_t done, size_t total, void *user)
-{
-    const sweep_progress *p = user;
-    p->rq->progress(p->what, done, total, p->rq->progress_user);
-}
-
+/* One sweep, its progress forwarded with its name. */
 static ft_status sweep(ft_time_domain_plan *plan, const ft_time_domain_analysis_request *rq,
                        const char *what, ft_time_domain_summary *out)
 {
-    sweep_progress p = {rq, what};
+    ft__named_progress p = {rq->progress, rq->progress_user, what};
     return ft_time_domain_run_all_progress(plan, rq->n_threads > 0 ? rq->n_threads : 2, out,
-                                           rq->progress ? forward_progress : NULL, &p);
+                                           rq->progress ? ft__named_progress_forward : NULL, &p);
 }
 
 /* History rows of run `index`, forwarded to the request's sink. */

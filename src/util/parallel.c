@@ -114,3 +114,9 @@ int ft__parallel_for(ft__parallel *p)
         pthread_mutex_destroy(&l.lock);
     return p->failed < p->n ? p->failed_value : 0;
 }
+
+void ft__named_progress_forward(size_t done, size_t total, void *ctx)
+{
+    const ft__named_progress *p = ctx;
+    p->fn(p->what, done, total, p->user);
+}

@@ -41,4 +41,14 @@ int ft__parallel_workers(size_t n, int n_threads);
  * value (failed, failed_worker, failed_value set). */
 int ft__parallel_for(ft__parallel *p);
 
+/* A named progress callback (the runner's: what, done, total, user) seen as the unnamed one
+ * the sweeps call (done, total, ctx = the ft__named_progress): how the analyses forward the
+ * progress of a step-counting part under its name. */
+typedef struct ft__named_progress {
+    void (*fn)(const char *what, size_t done, size_t total, void *user);
+    void *user;
+    const char *what;
+} ft__named_progress;
+void ft__named_progress_forward(size_t done, size_t total, void *ctx);
+
 #endif
