@@ -74,6 +74,12 @@ typedef struct ft_moving_periodic_request {
     int refine_peaks;           /* 1: refine the speed peaks by golden-section search to 1e-5
                                    relative in V (costs ~25 evaluations per peak); 0: parabolic
                                    interpolation on the grid                                    */
+    int n_threads;              /* threads of the (speed, frequency) grid; 0: 1 (the results do
+                                   not depend on it, bit for bit)                               */
+    /* optional: after each grid point, the points done of the grid's; one call at a time,
+       possibly from a worker thread */
+    void (*progress)(size_t done, size_t total, void *user);
+    void *progress_user;
 } ft_moving_periodic_request;
 
 /* One (V, f) point. The first fields are the columns of a response table. */

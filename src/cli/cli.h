@@ -157,7 +157,12 @@ int cli_write_report_html(const char *dir, struct json_object *run, const char *
 
 /* Finish a folder whose tables and plots are written (write.c): provenance, plots, timings
  * into run, the report page, then run.json with every file's size and SHA-256. */
-int cli_finish_folder(const char *dir, struct json_object *run, const cli_options *o,
+/* streamed_cases: a sweep's case list (cli_stage_cases_csv), spliced into run.json's empty
+ * "cases" array by cli_stage_summary_json (summary.c); NULL: run is written whole. */
+int cli_stage_summary_json(ft_stage *stage, struct json_object *top, FILE *list, char *err,
+                           size_t errlen);
+int cli_finish_folder(const char *dir, struct json_object *run, FILE *streamed_cases,
+                      const cli_options *o,
                       const cli_plot_log *log, const char *title, const char *index_csv,
                       const char *casedir, double t_load, double t_solve, double t0, char *err,
                       size_t errlen);
@@ -189,10 +194,12 @@ int cli_writes(const char *name, int is_dir, void *user);
 int cli_write_summary(cli_run *r);
 
 /* Stage cases.csv for cases [0, n) whose status is CASE_DONE / CASE_SKIPPED (a record in
- * dirfd) or CASE_FAILED (failures); list receives the run.json entry of each case. */
+ * dirfd) or CASE_FAILED (failures); list (may be NULL) receives the run.json entry of each
+ * case as text, one at a time (the entries of the "cases" array, indented and separated as in
+ * run.json: memory does not grow with the number of cases). */
 int cli_stage_cases_csv(ft_stage *stage, int dirfd, size_t n, const unsigned char *status,
-                        const cli_failure *failures, struct json_object *list, int *has_band,
-                        char *err, size_t errlen);
+                        const cli_failure *failures, FILE *list, int *has_band, char *err,
+                        size_t errlen);
 void cli_failures_free(cli_failure *f);
 
 /* ---- plots and the terminal (plots.c, describe.c, report.c) ------------------------------ */

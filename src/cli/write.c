@@ -253,7 +253,8 @@ static struct json_object *plots_json(const cli_plot_log *log, int no_plot)
 
 /* Finish a folder whose tables and plots are written: the provenance, the plots, the report
  * page, then run.json listing every file (the page included) with its size and SHA-256. */
-int cli_finish_folder(const char *dir, struct json_object *run, const cli_options *o,
+int cli_finish_folder(const char *dir, struct json_object *run, FILE *streamed_cases,
+                      const cli_options *o,
                       const cli_plot_log *log, const char *title, const char *index_csv,
                       const char *casedir, double t_load, double t_solve, double t0, char *err,
                       size_t errlen)
@@ -265,7 +266,10 @@ int cli_finish_folder(const char *dir, struct json_object *run, const cli_option
     if (rc == 0) {
         json_object_object_add(run, "files", cli_files_json(dir));
         ft_stage *stage = ft_stage_create(dir);
-        rc = stage && cli_stage_json(stage, run, err, errlen) == 0 &&
+        const int staged = streamed_cases
+                               ? cli_stage_summary_json(stage, run, streamed_cases, err, errlen)
+                               : stage ? cli_stage_json(stage, run, err, errlen) : -1;
+        rc = stage && staged == 0 &&
                      ft_stage_commit(stage, err, errlen) == FT_OK
                  ? 0
                  : EXIT_IO;
@@ -539,10 +543,10 @@ static int stage_all(cli_run *r, size_t ci, const ft_study_set *one, const cli_c
     char title[1024];
     cli_plot_title(&x, NULL, title, sizeof title);
     if (rc == 0 && search)
-        rc = cli_finish_folder(opt, jopt, r->o, &logs[1], title, NULL, NULL, r->t_load, t_solve, t0,
+        rc = cli_finish_folder(opt, jopt, NULL, r->o, &logs[1], title, NULL, NULL, r->t_load, t_solve, t0,
                                msg, msglen);
     if (rc == 0)
-        rc = cli_finish_folder(dir, jmain, r->o, &logs[0], title, NULL, NULL, r->t_load, t_solve, t0,
+        rc = cli_finish_folder(dir, jmain, NULL, r->o, &logs[0], title, NULL, NULL, r->t_load, t_solve, t0,
                                msg, msglen);
     json_object_put(jmain);
     json_object_put(jopt);

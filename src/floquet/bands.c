@@ -9,15 +9,25 @@
 
 #include "floqtrack/floquet.h"
 #include "floquet/floquet_internal.h"
-#include "util/util.h"
 #include "util/error.h"
+#include "util/parallel.h"
+#include "util/util.h"
 
 #define MAX_SPANS 64
+
+/* What one thread of a sweep writes to: its own solver (ft_floquet keeps work arrays) and its
+ * message. Worker 0's solver is the plan's. */
+typedef struct bands_worker {
+    ft_floquet *fq;
+    char errmsg[256];
+} bands_worker;
 
 struct ft_bands_plan {
     ft_cell cell;
     ft_bands_request req;
     ft_floquet *fq;
+    int n_workers;
+    bands_worker *w;
     double *f_hz;
     size_t n_freq;
     char errmsg[256];
@@ -98,6 +108,21 @@ static ft_status plan_create(ft_bands_plan **out, const ft_cell *cell,
         snprintf(p->errmsg, sizeof p->errmsg, "%s", ft_floquet_errmsg(p->fq));
         return st;
     }
+    /* one solver per thread, each built the same way from the same cell: the same numbers */
+    const size_t most = p->n_freq > p->req.edge_scan_points + 1 ? p->n_freq
+                                                                 : p->req.edge_scan_points + 1;
+    p->n_workers = ft__parallel_workers(most, p->req.n_threads);
+    p->w = calloc((size_t)p->n_workers, sizeof *p->w);
+    if (!p->w)
+        return FT_ERR_NOMEM;
+    p->w[0].fq = p->fq;
+    for (int k = 1; k < p->n_workers; k++) {
+        st = ft_floquet_create(&p->w[k].fq, &p->cell, &fo);
+        if (st != FT_OK) {
+            snprintf(p->errmsg, sizeof p->errmsg, "%s", ft_floquet_errmsg(p->w[k].fq));
+            return st;
+        }
+    }
     return FT_OK;
 }
 
@@ -123,6 +148,9 @@ void ft_bands_plan_destroy(ft_bands_plan *plan)
 {
     if (!plan)
         return;
+    for (int k = 1; plan->w && k < plan->n_workers; k++)
+        ft_floquet_destroy(plan->w[k].fq);
+    free(plan->w);
     ft_floquet_destroy(plan->fq);
     ft_cell_free(&plan->cell);
     free(plan->f_hz);
@@ -143,14 +171,27 @@ void ft_bands_result_free(ft_bands_result *r)
 
 /* Solve at f; a frequency that hits a singular point exactly (a natural frequency of the
  * cell clamped at its cut) is moved by a relative 1e-13, far below any tolerance. */
-static ft_status solve_at(ft_bands_plan *p, double f, int undamped, ft_bloch_wave *w)
+static ft_status solve_at(bands_worker *bw, double f, int undamped, ft_bloch_wave *w)
 {
-    ft_status st = ft_floquet_solve(p->fq, 2.0 * M_PI * f, undamped, w);
+    ft_status st = ft_floquet_solve(bw->fq, 2.0 * M_PI * f, undamped, w);
     if (st == FT_ERR_NUMERIC)
-        st = ft_floquet_solve(p->fq, 2.0 * M_PI * f * (1.0 + 1e-13), undamped, w);
+        st = ft_floquet_solve(bw->fq, 2.0 * M_PI * f * (1.0 + 1e-13), undamped, w);
     if (st != FT_OK)
-        snprintf(p->errmsg, sizeof p->errmsg, "bands: at %.9g Hz: %s", f, ft_floquet_errmsg(p->fq));
+        snprintf(bw->errmsg, sizeof bw->errmsg, "bands: at %.9g Hz: %s", f,
+                 ft_floquet_errmsg(bw->fq));
     return st;
+}
+
+/* A sweep of the plan's points on its workers; a failure's message (the lowest failing
+ * point's, as on one thread) becomes the plan's. */
+static ft_status sweep(ft_bands_plan *p, size_t n, int (*body)(void *, size_t, int), void *ctx)
+{
+    ft__parallel par = {.n = n, .n_threads = p->n_workers, .body = body, .ctx = ctx};
+    const int v = ft__parallel_for(&par);
+    if (v == 0)
+        return FT_OK;
+    snprintf(p->errmsg, sizeof p->errmsg, "%s", p->w[par.failed_worker].errmsg);
+    return (ft_status)v;
 }
 
 /* The bands of the undamped cell (edges.c: every edge, whatever the scan), each with the
@@ -209,9 +250,36 @@ static ft_status pinned_pinned(ft_bands_plan *p, ft_bands_result *r)
     return FT_OK;
 }
 
+/* One frequency of the sweep: its waves in its own rows of the result. */
+typedef struct solve_sweep {
+    ft_bands_plan *p;
+    ft_bands_result *r;
+} solve_sweep;
+
+static int solve_point(void *ctx, size_t i, int worker)
+{
+    solve_sweep *s = ctx;
+    const ft_bands_plan *p = s->p;
+    ft_bands_result *r = s->r;
+    const size_t nw = r->n_waves;
+    /* 20 log10(e): dB per neper */
+    const double db_per_np = 20.0 / log(10.0);
+    ft_bloch_wave w[2];
+    const ft_status st = solve_at(&s->p->w[worker], p->f_hz[i], 0, w);
+    if (st != FT_OK)
+        return (int)st;
+    r->f_hz[i] = p->f_hz[i];
+    for (size_t k = 0; k < nw; k++) {
+        r->mu[i * nw + k] = w[k].mu;
+        r->decay_db_per_m[i * nw + k] = -db_per_np * creal(w[k].mu) / p->cell.period;
+    }
+    return 0;
+}
+
 static ft_status execute(ft_bands_plan *p, ft_bands_result *r)
 {
     memset(r, 0, sizeof *r);
+    p->errmsg[0] = '\0';
     const size_t nw = ft_floquet_wave_count(p->fq);
     r->period_m = p->cell.period;
     r->n_freq = p->n_freq;
@@ -223,25 +291,16 @@ static ft_status execute(ft_bands_plan *p, ft_bands_result *r)
         ft_bands_result_free(r);
         return FT_ERR_NOMEM;
     }
-    /* 20 log10(e): dB per neper */
-    const double db_per_np = 20.0 / log(10.0);
     double t0 = ft__now_seconds();
-    for (size_t i = 0; i < p->n_freq; i++) {
-        ft_bloch_wave w[2];
-        ft_status st = solve_at(p, p->f_hz[i], 0, w);
-        if (st != FT_OK) {
-            ft_bands_result_free(r);
-            return st;
-        }
-        r->f_hz[i] = p->f_hz[i];
-        for (size_t k = 0; k < nw; k++) {
-            r->mu[i * nw + k] = w[k].mu;
-            r->decay_db_per_m[i * nw + k] = -db_per_np * creal(w[k].mu) / p->cell.period;
-        }
+    solve_sweep sw = {p, r};
+    ft_status st = sweep(p, p->n_freq, solve_point, &sw);
+    if (st != FT_OK) {
+        ft_bands_result_free(r);
+        return st;
     }
     r->solve_seconds = ft__now_seconds() - t0;
     t0 = ft__now_seconds();
-    ft_status st = find_bands(p, r);
+    st = find_bands(p, r);
     if (st == FT_OK)
         st = pinned_pinned(p, r);
     r->edges_seconds = ft__now_seconds() - t0;

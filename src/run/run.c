@@ -8,6 +8,7 @@
 
 #include "run/run_internal.h"
 #include "util/error.h"
+#include "util/parallel.h"
 #include "util/util.h"
 
 /* ---- the run object ----------------------------------------------------------------------- */
@@ -127,12 +128,15 @@ static const char *bands_table_name(int i)
     return names[i];
 }
 
-static ft_status run_bands(ft_run *run, const ft_cell *cell, const ft_study *study)
+static ft_status run_bands(ft_run *run, const ft_cell *cell, const ft_study *study,
+                           const ft_run_options *o)
 {
     ft_bands_plan *plan = NULL;
     ft_bands_result res;
     memset(&res, 0, sizeof res);
-    ft_status st = ft_bands_plan_create(&plan, cell, &study->bands);
+    ft_bands_request rq = study->bands;
+    rq.n_threads = o->n_threads;
+    ft_status st = ft_bands_plan_create(&plan, cell, &rq);
     if (st == FT_OK)
         st = ft_bands_execute(plan, &res);
     if (st != FT_OK) {
@@ -154,7 +158,8 @@ static ft_status run_bands(ft_run *run, const ft_cell *cell, const ft_study *stu
     return st == FT_OK ? st : ft__fail_status(st);
 }
 
-static ft_status run_receptance(ft_run *run, const ft_cell *cell, const ft_study *study)
+static ft_status run_receptance(ft_run *run, const ft_cell *cell, const ft_study *study,
+                                const ft_run_options *o)
 {
     const ft_study_receptance *sr = &study->receptance;
     const ft_receptance_request rq = {
@@ -164,7 +169,7 @@ static ft_status run_receptance(ft_run *run, const ft_cell *cell, const ft_study
         .tdr_load_offset = sr->tdr_load_at.kind == FT_POS_MIDSPAN   ? -1.0
                            : sr->tdr_load_at.kind == FT_POS_SUPPORT ? 0.0
                                                                     : sr->tdr_load_at.offset,
-        .n_defects = study->n_defects, .defects = study->defects};
+        .n_defects = study->n_defects, .defects = study->defects, .n_threads = o->n_threads};
     char msg[512] = "";
     ft_receptance_result res;
     ft_status st = ft_receptance_analyse(cell, &rq, &res, msg, sizeof msg);
@@ -182,14 +187,17 @@ static ft_status run_receptance(ft_run *run, const ft_cell *cell, const ft_study
     return st == FT_OK ? st : ft__fail_status(st);
 }
 
-static ft_status run_moving(ft_run *run, const ft_cell *cell, const ft_study *study)
+static ft_status run_moving(ft_run *run, const ft_cell *cell, const ft_study *study,
+                            const ft_run_options *o)
 {
     const ft_study_moving *m = &study->moving;
+    ft__named_progress pf = {o->progress, o->progress_user, "moving load (periodic track)"};
     const ft_moving_analysis_request rq = {
         .speed_min_m_s = m->speed_min, .speed_max_m_s = m->speed_max,
         .speed_points = m->speed_points, .f_min_hz = m->f_min, .f_max_hz = m->f_max,
         .f_points = m->f_points, .force_constant_n = m->F0, .force_n = m->F,
-        .periodic_oscillating = m->periodic_oscillating};
+        .periodic_oscillating = m->periodic_oscillating, .n_threads = o->n_threads,
+        .progress = o->progress ? ft__named_progress_forward : NULL, .progress_user = &pf};
     ft_moving_analysis res;
     ft_status st = ft_moving_analyse(cell, &rq, &res);
     if (st != FT_OK)
@@ -331,12 +339,16 @@ static ft_status run_time_domain(ft_run *run, const ft_cell *cell, const ft_stud
     return st == FT_OK ? st : ft__fail_status(st);
 }
 
-static ft_status run_crosscheck(ft_run *run, const ft_cell *cell, const ft_study *study)
+static ft_status run_crosscheck(ft_run *run, const ft_cell *cell, const ft_study *study,
+                                const ft_run_options *o)
 {
     char err[1024] = "";
     ft_crosscheck_result res;
     memset(&res, 0, sizeof res);
-    ft_status st = ft_crosscheck_run(cell, &study->crosscheck, &res, err, sizeof err);
+    ft__named_progress pf = {o->progress, o->progress_user, "crosscheck"};
+    ft_status st = ft_crosscheck_run_progress(cell, &study->crosscheck, &res, err, sizeof err,
+                                              o->progress ? ft__named_progress_forward : NULL,
+                                              &pf);
     if (st != FT_OK)
         return ft__fail(st == FT_ERR_INVALID ? st : analysis_status(st), "%s", err);
     ft_table *t = NULL;
@@ -373,15 +385,15 @@ static ft_status run_one_rail(ft_run *run, const ft_study *study, const ft_run_o
         return ft__fail(st == FT_ERR_NOMEM ? st : FT_ERR_INVALID, "%s", err);
     st = ft__figures_track(run, &cell);
     if (st == FT_OK && study->bands_enabled)
-        st = run_bands(run, &cell, study);
+        st = run_bands(run, &cell, study, o);
     if (st == FT_OK && study->receptance_enabled)
-        st = run_receptance(run, &cell, study);
+        st = run_receptance(run, &cell, study, o);
     if (st == FT_OK && study->moving_enabled)
-        st = run_moving(run, &cell, study);
+        st = run_moving(run, &cell, study, o);
     if (st == FT_OK && study->time_domain_enabled)
         st = run_time_domain(run, &cell, study, o);
     if (st == FT_OK && study->crosscheck_enabled)
-        st = run_crosscheck(run, &cell, study);
+        st = run_crosscheck(run, &cell, study, o);
     if (st == FT_OK && o->layout_metrics)
         st = run_metrics(run, &cell);
     ft_cell_free(&cell);
@@ -400,6 +412,8 @@ ft_status ft_run_case(ft_run **out, const ft_study *study, const ft_run_options 
     memset(&o, 0, sizeof o);
     if (options)
         o = *options;
+    if (o.n_threads <= 0)
+        o.n_threads = 2;
     ft_run *run = calloc(1, sizeof *run);
     if (!run || !(run->json = json_object_new_object())) {
         free(run);
