@@ -126,6 +126,46 @@ const char *ft_run_json(const ft_run *run);
 ft_status ft_run_summary_tables(const ft_study_set *set, ft_run *const *runs, size_t *n,
                                 const char **names, ft_table **tables);
 
+/* What one analysis of a case needs, estimated from the study before anything is allocated
+ * (docs/estimates.md): the memory its plans, results and tables hold, its work in
+ * floating-point operations, and the key paths responsible for the largest factor of each
+ * (e.g. "analyses.receptance.f_max", "rail.I", "layout"). */
+typedef struct ft_estimate_item {
+    char analysis[32];        /* "bands", "receptance", "moving_load", "time_domain", ...    */
+    double memory_bytes;
+    double work_ops;
+    char memory_key[128];
+    char work_key[128];
+} ft_estimate_item;
+
+#define FT_ESTIMATE_MAX_ITEMS 8
+/* What the process holds besides the analyses (libraries, the study): measured, about 8 MB. */
+#define FT_ESTIMATE_BASE_BYTES 8e6
+
+/* A case's estimate: its analyses, the memory of all of them together (the tables of one stay
+ * while the next runs) and the base, their total work, and the keys of the largest item. */
+typedef struct ft_estimate {
+    size_t n_items;
+    ft_estimate_item items[FT_ESTIMATE_MAX_ITEMS];
+    double memory_bytes;
+    double work_ops;
+    char memory_key[128];
+    char work_key[128];
+} ft_estimate;
+
+/* Estimate the case study (no allocation beyond its cell): FT_OK, or FT_ERR_INVALID when a
+ * plan of it would be refused (its message, starting with the key path, in ft_errmsg()), or
+ * FT_ERR_NOMEM. */
+ft_status ft_run_estimate(const ft_study *study, ft_estimate *estimate);
+
+/* The dry run of a case: every plan ft_run_case would make (bands, the receptance's per load,
+ * the periodic moving load's request, the time domain's finite track with its measured
+ * profile read), made and destroyed without sweeping. FT_OK, or what ft_run_case would fail
+ * with as bad input (FT_ERR_INVALID / FT_ERR_UNSUPPORTED; ft_errmsg() starts with the key path,
+ * the analysis's section when the plan names none) or FT_ERR_NOMEM. Make the estimate first:
+ * the plans allocate what it estimates. */
+ft_status ft_run_check(const ft_study *study);
+
 FT_API_END
 
 #ifdef __cplusplus

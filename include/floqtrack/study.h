@@ -225,6 +225,14 @@ ft_status ft_study_plan_case(const ft_study_plan *plan, size_t ci, ft_study_set 
                              ft_diag *diag);
 void ft_study_plan_free(ft_study_plan *plan);
 
+/* A library message about case ci that starts with its key path ("analyses.bands.f_max: what
+ * is wrong", as ft_errmsg() gives them) as a diagnostic at that key: the swept or compared
+ * value when the path lies under one, else the key in the study file, else its nearest parent
+ * written there (a key left to its default). Returns 1 when a position was found; else 0 and
+ * the whole message, at the study file without a position. */
+int ft_study_plan_key_diag(const ft_study_plan *plan, size_t ci, const char *message,
+                           ft_diag *diag);
+
 /* Build the periodic cell a study describes (wraps ft_cell_build). A two-rail study has no
  * one-rail cell: FT_ERR_INVALID. */
 ft_status ft_study_build_cell(const ft_study *study, ft_cell *cell, char *err, size_t errlen);

@@ -31,7 +31,23 @@ typedef struct cli_options {
     size_t shard_k, shard_n; /* --shard K/N: cases K, K+N, ... (1-based); 0/0: all    */
     const char **inputs;  /* merge: the shard folders                                */
     size_t n_inputs;
+    double max_memory;    /* --max-memory: bytes a case may need; 0: the default     */
+    double max_work;      /* --max-work: operations the study may need; 0: default   */
 } cli_options;
+
+/* The default budgets (docs/estimates.md): 4 GiB for a case, whatever the machine (a study
+ * checked on a laptop is refused or accepted on a cluster alike; the shipped studies need at
+ * most tens of MB); the work of about an hour on one core at the measured rate. */
+#define CLI_DEFAULT_MAX_MEMORY (4.0 * 1024.0 * 1024.0 * 1024.0)
+#define CLI_OPS_PER_SECOND 2e9
+#define CLI_DEFAULT_MAX_WORK (3600.0 * CLI_OPS_PER_SECOND)
+
+/* check.c: --max-memory SIZE and --max-work N; check (every case built, estimated and
+ * dry-run); run's budget (every case estimated). 0 or an exit status. */
+int cli_parse_size(const char *s, double *bytes);
+int cli_parse_work(const char *s, double *ops);
+int cli_check(const cli_options *o, const ft_study_plan *plan);
+int cli_budget(const cli_options *o, const ft_study_plan *plan);
 
 /* A time-domain history streamed to a temporary file while its case runs (write.c). */
 typedef struct cli_stream {

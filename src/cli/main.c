@@ -20,15 +20,17 @@ static void usage(FILE *f)
 {
     fputs("usage: floqtrack run STUDY -o OUTDIR [--set key.path=value]... [--no-plot] [--quiet]\n"
           "                     [--jobs N] [--resume] [--force] [--shard K/N]\n"
+          "                     [--max-memory SIZE] [--max-work N]\n"
           "       floqtrack merge -o OUTDIR SHARD_OUTDIR...\n"
-          "       floqtrack check STUDY [--set key.path=value]...\n"
+          "       floqtrack check STUDY [--set key.path=value]... [--max-memory SIZE] [--max-work N]\n"
           "       floqtrack figures\n"
           "       floqtrack --version\n"
           "\n"
           "run      computes every analysis of the study and writes its tables (CSV), run.json\n"
           "         and plots into OUTDIR (a sweep writes OUTDIR/case-NNN/ and OUTDIR/cases.csv)\n"
           "merge    joins the output folders of the shards of one sweep into OUTDIR\n"
-          "check    validates the study and prints what it describes, writes nothing\n"
+          "check    validates the study (every case's plans made, not run) and prints what it\n"
+          "         describes and each case's estimated memory and work, writes nothing\n"
           "figures  lists every headline figure (name, unit, analysis, meaning) as a Markdown table\n"
           "\n"
           "--set key.path=value  override a study key (value in YAML), e.g. --set layout.spacing=0.65\n"
@@ -41,6 +43,10 @@ static void usage(FILE *f)
           "--force               write into a folder that holds stale results (floqtrack's own\n"
           "                      files no longer wanted are removed) or other files (kept)\n"
           "--shard K/N           run cases K, K+N, K+2N, ... only (for job arrays; then merge)\n"
+          "--max-memory SIZE     refuse a case estimated to need more memory (bytes, or with K, M,\n"
+          "                      G, T: KiB ... TiB); default 4G\n"
+          "--max-work N          refuse a study estimated to need more work (floating-point\n"
+          "                      operations, ~2e9 a second on one core); default 7.2e12 (an hour)\n"
           "exit status: 0 ok; 1 numerical failure; 2 usage or study-file error (nothing written);\n"
           "             3 results written but some plots failed; 4 the output could not be\n"
           "             written (I/O error, folder refused or locked); 5 some cases of a sweep\n"
@@ -112,6 +118,15 @@ static int parse_args(int argc, char **argv, cli_options *o)
                 fprintf(stderr, "floqtrack: --shard needs K/N with 1 <= K <= N, e.g. 2/8\n");
                 return -1;
             }
+        } else if (!strcmp(a, "--max-memory") || !strcmp(a, "--max-work")) {
+            const int mem = a[6] == 'm';
+            if (++i >= argc || !(mem ? cli_parse_size(argv[i], &o->max_memory)
+                                     : cli_parse_work(argv[i], &o->max_work))) {
+                fprintf(stderr, "floqtrack: %s needs %s\n", a,
+                        mem ? "a size > 0 (bytes, or with K, M, G, T), e.g. 8G"
+                            : "a number of operations > 0, e.g. 1e13");
+                return -1;
+            }
         } else if (!strcmp(a, "--resume")) {
             o->resume = 1;
         } else if (!strcmp(a, "--force")) {
@@ -147,56 +162,6 @@ static int parse_args(int argc, char **argv, cli_options *o)
         fprintf(stderr, "floqtrack: run needs an output folder (-o OUTDIR)\n");
         return -1;
     }
-    return 0;
-}
-
-/* What the cell of a two-rail case is (the loader built it once; a loaded study builds). */
-static int check_track(const cli_options *o, const ft_study *s)
-{
-    char err[512];
-    ft_track_cell cell;
-    if (ft_study_build_track_cell(s, &cell, err, sizeof err) != FT_OK) {
-        fprintf(stderr, "%s: %s\n", o->study, err);
-        return EXIT_USAGE;
-    }
-    if (!o->quiet)
-        printf("two rails, gauge %.6g m, %s layout, period %.6g m, %zu %s sleeper%s (%s)\n",
-               cell.gauge, ft_layout_kind_name(s->layout.kind), cell.period, cell.n_sleepers,
-               ft_sleeper_model_name(s->track.sleeper.model), cell.n_sleepers == 1 ? "" : "s",
-               ft_track_cell_symmetric(&cell) ? "symmetric: in-phase and out-of-phase families"
-                                              : "asymmetric: the waves do not split");
-    ft_track_cell_free(&cell);
-    return 0;
-}
-
-static int command_check(const cli_options *o, const ft_study_set *set)
-{
-    for (size_t c = 0; c < set->n_cases; c++) {
-        char err[512];
-        ft_cell cell;
-        const ft_study *s = &set->cases[c].study;
-        if (!o->quiet && set->is_compare)
-            printf("variant %s: ", set->cases[c].name);
-        else if (!o->quiet)
-            printf("case %zu: %s: ", c + 1, s->title);
-        if (s->rails == 2) {
-            const int rc = check_track(o, s);
-            if (rc != 0)
-                return rc;
-            continue;
-        }
-        if (ft_study_build_cell(s, &cell, err, sizeof err) != FT_OK) {
-            fprintf(stderr, "%s: %s\n", o->study, err);
-            return EXIT_USAGE;
-        }
-        if (!o->quiet)
-            printf("%s layout, period %.6g m, %zu support bod%s\n",
-                   ft_layout_kind_name(s->layout.kind), cell.period, cell.n_bodies,
-                   cell.n_bodies == 1 ? "y" : "ies");
-        ft_cell_free(&cell);
-    }
-    if (!o->quiet)
-        printf("%s: ok\n", o->study);
     return 0;
 }
 
@@ -333,20 +298,20 @@ static int load_and_run(const cli_options *o, int rank, int n_ranks)
     const double t0 = ft__now_seconds();
     ft_diag diag;
     int rc;
-    if (!strcmp(o->command, "check")) {
-        ft_study_set set;
-        const ft_status st = ft_study_load(o->study, o->overrides, o->n_overrides, &set, &diag);
-        if (st != FT_OK)
-            return report_load_error(o, st, &diag);
-        rc = command_check(o, &set);
-        ft_study_set_free(&set);
-        return rc;
-    }
     ft_study_plan *plan;
     const ft_status st = ft_study_plan_open(o->study, o->overrides, o->n_overrides, &plan, &diag);
     if (st != FT_OK)
-        return rank == 0 ? report_load_error(o, st, &diag) : EXIT_USAGE;
-    rc = command_run(o, plan, ft__now_seconds() - t0, rank, n_ranks);
+        return rank == 0 || !strcmp(o->command, "check") ? report_load_error(o, st, &diag)
+                                                         : EXIT_USAGE;
+    if (!strcmp(o->command, "check")) {
+        rc = cli_check(o, plan);
+    } else {
+        rc = rank == 0 ? cli_budget(o, plan) : 0; /* rank 0 says why */
+        if (n_ranks > 1)
+            rc = cli_mpi_bcast_int(rc);
+        if (rc == 0)
+            rc = command_run(o, plan, ft__now_seconds() - t0, rank, n_ranks);
+    }
     ft_study_plan_free(plan);
     return rc;
 }

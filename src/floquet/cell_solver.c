@@ -87,37 +87,45 @@ static ft_status fail(ft_floquet *fq, ft_status st, const char *msg)
     return st;
 }
 
-/* The nodes: both cut ends, every distinct fastener position and the requested points (cut
- * coordinates), spans split where their waves grow by more than exp(KL_MAX) at rate (1/m, the
- * fastest growth at f_max); the arrays sized by the node count. *gap: the free gap the cut is
- * in. */
-static ft_status make_nodes(ft_floquet *fq, const ft_floquet_options *opts, double rate,
-                            double *gap)
+/* Subdivisions of a free span of length L at growth rate (1/m): split where the waves grow by
+ * more than exp(KL_MAX). In floating point: a huge rate (f_max 1e12, rail.I 1e-300) is a large
+ * count to refuse, not an overflowing conversion. */
+static double span_divisions(double L, double rate) { return fmax(1.0, ceil(L * rate / KL_MAX)); }
+
+/* The cut and the key positions of the mesh: both cut ends, every distinct fastener position
+ * and the requested points (cut coordinates, sorted, *fx of *u, the last the period). *gap: the
+ * free gap the cut is in. On failure *msg says why. */
+static ft_status key_positions(const ft_cell *cell, const ft_floquet_options *opts,
+                               double *x_cut, double *gap, double **fx_out, size_t *u_out,
+                               const char **msg)
 {
-    const ft_cell *cell = &fq->cell;
     const double P = cell->period;
     const size_t n_extra = opts ? opts->n_extra_x : 0;
     size_t nx = n_extra;
     for (size_t i = 0; i < cell->n_bodies; i++)
         nx += (size_t)cell->bodies[i].n_fasteners;
-    fq->x_cut = 0.0;
+    *x_cut = 0.0;
     *gap = P;
+    *fx_out = NULL;
     if (opts && opts->force_cut) {
-        fq->x_cut = ft__wrap(opts->cut_x, P);
+        *x_cut = ft__wrap(opts->cut_x, P);
     } else if (nx > 0
-               && choose_cut(cell, n_extra ? opts->extra_x : NULL, n_extra, &fq->x_cut, gap) != 0) {
-        return fail(fq, FT_ERR_INVALID, "no free rail section to cut the cell at");
+               && choose_cut(cell, n_extra ? opts->extra_x : NULL, n_extra, x_cut, gap) != 0) {
+        *msg = "no free rail section to cut the cell at";
+        return FT_ERR_INVALID;
     }
     double *fx = malloc((nx + 2) * sizeof *fx);
-    if (!fx)
-        return fail(fq, FT_ERR_NOMEM, "out of memory");
+    if (!fx) {
+        *msg = "out of memory";
+        return FT_ERR_NOMEM;
+    }
     size_t m = 0;
     fx[m++] = 0.0;
     for (size_t i = 0; i < cell->n_bodies; i++)
         for (int j = 0; j < cell->bodies[i].n_fasteners; j++)
-            fx[m++] = ft__wrap(cell->bodies[i].x[j] - fq->x_cut, P);
+            fx[m++] = ft__wrap(cell->bodies[i].x[j] - *x_cut, P);
     for (size_t i = 0; i < n_extra; i++)
-        fx[m++] = ft__wrap(opts->extra_x[i] - fq->x_cut, P);
+        fx[m++] = ft__wrap(opts->extra_x[i] - *x_cut, P);
     qsort(fx + 1, m - 1, sizeof *fx, ft__cmp_double);
     const double tol = 1e-12 * P;
     size_t u = 1;
@@ -126,14 +134,48 @@ static ft_status make_nodes(ft_floquet *fq, const ft_floquet_options *opts, doub
             fx[u++] = fx[i];
     if (u > 1 && (fx[1] <= tol || P - fx[u - 1] <= tol)) {
         free(fx);
-        return fail(fq, FT_ERR_INVALID, "the cell cut lies on a fastener");
+        *msg = "the cell cut lies on a fastener";
+        return FT_ERR_INVALID;
     }
     fx[u++] = P;
-    size_t total = 1;
-    for (size_t i = 0; i + 1 < u; i++) {
-        const double L = fx[i + 1] - fx[i];
-        total += (size_t)fmax(1.0, ceil(L * rate / KL_MAX));
+    *fx_out = fx;
+    *u_out = u;
+    return FT_OK;
+}
+
+/* The node count of the mesh on the key positions, in floating point. */
+static double node_count(const double *fx, size_t u, double rate)
+{
+    double total = 1.0;
+    for (size_t i = 0; i + 1 < u; i++)
+        total += span_divisions(fx[i + 1] - fx[i], rate);
+    return total;
+}
+
+/* The nodes: the key positions, spans split where their waves grow by more than exp(KL_MAX) at
+ * rate (1/m, the fastest growth at f_max); the arrays sized by the node count, which is checked
+ * against FT__FLOQUET_MAX_NODES before anything is allocated. *gap: the free gap the cut is in. */
+static ft_status make_nodes(ft_floquet *fq, const ft_floquet_options *opts, double rate,
+                            double f_max, double *gap)
+{
+    const ft_cell *cell = &fq->cell;
+    const double P = cell->period;
+    double *fx;
+    size_t u;
+    const char *msg = "";
+    ft_status st = key_positions(cell, opts, &fq->x_cut, gap, &fx, &u, &msg);
+    if (st != FT_OK)
+        return fail(fq, st, msg);
+    const double total_d = node_count(fx, u, rate);
+    if (!(total_d <= FT__FLOQUET_MAX_NODES)) {
+        free(fx);
+        snprintf(fq->errmsg, sizeof fq->errmsg, "the cell of %.4g m needs %.3g rail nodes for "
+                 "%.4g Hz (its waves grow by %.3g per m there): at most %.0e; lower the highest "
+                 "frequency or check the rail's section (rail.I, rail.A, rail.mass)", P, total_d,
+                 f_max, rate, FT__FLOQUET_MAX_NODES);
+        return FT_ERR_INVALID;
     }
+    const size_t total = (size_t)total_d;
     fq->n_nodes = total;
     fq->node_x = malloc(total * sizeof *fq->node_x);
     fq->rigid = calloc(total, sizeof *fq->rigid);
@@ -148,7 +190,7 @@ static ft_status make_nodes(ft_floquet *fq, const ft_floquet_options *opts, doub
     size_t k = 0;
     for (size_t i = 0; i + 1 < u; i++) {
         const double L = fx[i + 1] - fx[i];
-        const size_t ns = (size_t)fmax(1.0, ceil(L * rate / KL_MAX));
+        const size_t ns = (size_t)span_divisions(L, rate);
         for (size_t s = 0; s < ns; s++)
             fq->node_x[k++] = fx[i] + L * (double)s / (double)ns;
     }
@@ -286,7 +328,7 @@ static ft_status floquet_create(ft_floquet **out, const ft_cell *cell,
                 2.0 * M_PI * f_max, 0);
     const double rate = ft__beam_max_rate(&beam);
     double gap;
-    st = make_nodes(fq, opts, rate, &gap);
+    st = make_nodes(fq, opts, rate, f_max, &gap);
     if (st == FT_OK)
         st = place_bodies(fq);
     if (st != FT_OK)
@@ -306,6 +348,57 @@ static ft_status floquet_create(ft_floquet **out, const ft_cell *cell,
             fq->alt = NULL;
         }
     }
+    return FT_OK;
+}
+
+/* What ft_floquet_create allocates and what one condensation costs, from the counts it uses
+ * (key_positions, node_count; the interior dofs and band of number_dofs; the arrays of
+ * make_nodes and alloc_work; the second cut), computed before any of it is allocated. */
+ft_status ft__floquet_estimate(const ft_cell *cell, const ft_floquet_options *opts, size_t n_load,
+                               ft__estimate *e)
+{
+    memset(e, 0, sizeof *e);
+    const double f_max = (opts && opts->f_max_hz > 0.0) ? opts->f_max_hz : 1e4;
+    ft__beam beam;
+    ft__beam_at(&beam, &cell->rail, cell->continuous ? &cell->foundation : NULL,
+                2.0 * M_PI * f_max, 0);
+    const double rate = ft__beam_max_rate(&beam);
+    double x_cut, gap, *fx;
+    size_t u;
+    const char *msg = "";
+    const ft_status st = key_positions(cell, opts, &x_cut, &gap, &fx, &u, &msg);
+    if (st != FT_OK)
+        return st;
+    const double nodes = node_count(fx, u, rate);
+    /* the band: neighbouring nodes couple 3 dofs apart, a two-fastener sleeper its fasteners'
+       nodes (2 dofs per node between them) */
+    double kl = 3.0;
+    for (size_t i = 0; i < cell->n_bodies; i++)
+        if (cell->bodies[i].n_fasteners == 2) {
+            double d = fabs(cell->bodies[i].x[1] - cell->bodies[i].x[0]);
+            d = fmin(d, cell->period - d);
+            kl = fmax(kl, 2.0 * (span_divisions(d, rate) + (double)u));
+        }
+    free(fx);
+    const double n_int = 2.0 * nodes, cx = (double)sizeof(double complex);
+    const double dense = n_int <= DENSE_MAX;
+    const double kii = dense ? n_int * n_int : (3.0 * kl + 1.0) * n_int;
+    const double per_node = sizeof(double) * 3.0 + sizeof(int) + 2.0 * sizeof(long) + 4.0 * cx;
+    const double per_int = 4.0 * cx + sizeof(lapack_int) + sizeof(double);
+    double bytes = nodes * per_node + n_int * per_int + kii * cx
+                   + n_int * (4.0 + (double)n_load) * cx /* the receptance's solutions */;
+    /* complex band LU (8 real operations per multiply-add) and the 4 + n_load solves; the span
+       matrices of the distinct lengths (about 400 operations each: hyperbolic functions) */
+    const double lu = dense ? 8.0 * n_int * n_int * n_int / 3.0
+                            : 8.0 * n_int * kl * (2.0 * kl + 1.0);
+    const double solve = 8.0 * n_int * (dense ? n_int : 3.0 * kl + 1.0) * (4.0 + (double)n_load);
+    double work = lu + solve + 400.0 * (double)u + 64.0 * nodes;
+    const int alt = !(opts && opts->force_cut) && !(opts && opts->n_extra_x) && !cell->continuous;
+    if (alt)
+        bytes *= 2.0; /* the second cut (floquet_create): built whole, used near the poles */
+    e->bytes = bytes;
+    e->work = work;
+    e->nodes = nodes;
     return FT_OK;
 }
 

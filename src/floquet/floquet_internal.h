@@ -7,12 +7,21 @@
 
 #include "floqtrack/floquet.h"
 #include "util/linalg.h"
+#include "util/util.h"
 
 /* A span's growth over its length may reach exp(KL_MAX) before it is split: the transfer
  * block inverted in ft__span_stiffness loses about exp(kL) eps of relative accuracy. */
 #define KL_MAX 3.0
 /* Interior systems up to this size use the inline dense LU; larger ones LAPACK's band LU. */
 #define DENSE_MAX 24
+/* The most rail nodes a cell's mesh may have: 1e7 nodes are about 6 GB of work arrays (the
+ * classic cell at 3 kHz has 5); checked in floating point before anything is allocated. */
+#define FT__FLOQUET_MAX_NODES 1e7
+
+/* What ft_floquet_create allocates and, as work, one condensation at one frequency
+ * (ft__estimate: util.h). */
+ft_status ft__floquet_estimate(const struct ft_cell *cell, const ft_floquet_options *opts,
+                               size_t n_load, ft__estimate *e);
 
 typedef struct fq_body {
     const ft_support_body *src;

@@ -1,2 +1,3 @@
 # src/run: the study runner (include/floqtrack/run.h): one case in, tables and figures out.
-ft_sources += files('run.c', 'run_track.c', 'figures.c', 'run_json.c', 'summary.c')
+ft_sources += files('run.c', 'run_track.c', 'figures.c', 'run_json.c', 'summary.c',
+                   'estimate.c', 'dryrun.c')

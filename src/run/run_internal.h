@@ -59,6 +59,8 @@ void ft__band_label(double fc, char *buf, size_t len);
 /* Two rails (run_track.c): the bands and the receptance of the two-rail cell, their tables,
  * figures and run-record sections. */
 ft_status ft__run_track(ft_run *run, const ft_study *study);
+/* The estimate of a two-rail case (estimate.c). */
+ft_status ft__run_track_estimate(const ft_study *study, ft_estimate *estimate);
 
 /* The run-record sections of each analysis (run_json.c). */
 struct json_object *ft__json_bands(const ft_bands_result *bands);

@@ -754,3 +754,60 @@ void ft_study_plan_free(ft_study_plan *plan)
     plan_clear(plan);
     free(plan);
 }
+
+/* The node a key path names in case ci: a swept or compared value at or above the path (as
+ * written in the sweep: or compare: list), else the path in the document, else its nearest
+ * parent there (a key left to its default). NULL when nothing of it is written. */
+static const ft__ynode *case_node(const ft_study_plan *p, size_t ci, const char *path)
+{
+    const ft__ynode *var = p->compare && ci < p->compare->n ? p->compare->items[ci] : NULL;
+    const size_t nk = var ? var->n : p->n_entries;
+    for (size_t j = 0; j < nk; j++) {
+        const ft__ynode *key = var ? var->keys[j] : p->entries[j].key;
+        const size_t kl = key->len;
+        if (strncmp(path, key->text, kl) != 0 || (path[kl] && path[kl] != '.' && path[kl] != '['))
+            continue;
+        const ft__ynode *value = var ? var->items[j]
+                                     : p->entries[j].list->items[value_index(
+                                           p->entries, p->n_entries, j, ci, p->zip)];
+        const ft__ynode *below = path[kl] ? ft__ytree_get(value, path + kl + (path[kl] == '.'))
+                                          : NULL;
+        return below ? below : value;
+    }
+    char at[256];
+    snprintf(at, sizeof at, "%s", path);
+    while (at[0]) {
+        const ft__ynode *node = ft__ytree_get(p->root, at);
+        if (node)
+            return node;
+        char *cut = strrchr(at, '.'), *br = strrchr(at, '[');
+        cut = br > cut ? br : cut;
+        *(cut ? cut : at) = '\0';
+    }
+    return NULL;
+}
+
+int ft_study_plan_key_diag(const ft_study_plan *plan, size_t ci, const char *message,
+                           ft_diag *diag)
+{
+    memset(diag, 0, sizeof *diag);
+    if (!plan || !message)
+        return 0;
+    /* "key.path: what is wrong": a key path has no spaces */
+    const char *colon = strstr(message, ": ");
+    const size_t plen = colon ? (size_t)(colon - message) : 0;
+    int found = 0;
+    if (colon && plen > 0 && plen < sizeof diag->path && !memchr(message, ' ', plen)) {
+        char path[sizeof diag->path];
+        memcpy(path, message, plen);
+        path[plen] = '\0';
+        const ft__ynode *node = case_node(plan, ci, path);
+        if (node) {
+            ft__diag_set(diag, node->file, node->line, node->column, path, colon + 2);
+            found = 1;
+        }
+    }
+    if (!found)
+        ft__diag_set(diag, plan->path, 0, 0, "", message);
+    return found;
+}

@@ -438,3 +438,56 @@ void ft__td_mesh_free(td_mesh *m)
     free(m->dz); /* and dth */
     memset(m, 0, sizeof *m);
 }
+
+/* What a plan of the request on cell holds (bytes: its matrices and static factor, about
+ * TD_BYTES_PER_DOF a dof, measured on the band-stored factor of the segmented ordering) and
+ * what one run at each speed of the request costs (work: the plan's assembly and factor, then
+ * TD_OPS_PER_DOF_STEP a dof and time step, measured), from
+ * time_step's f_max, element size and dt and make_nodes' count (bounded above: a gap of length
+ * L has at most 1 + L / h elements), before anything is allocated. FT_ERR_INVALID with the
+ * plan's message (in the thread's channel) for what the plan would refuse there. */
+#define TD_BYTES_PER_DOF 800.0
+#define TD_OPS_PER_DOF_STEP 24.0
+#define TD_OPS_PER_DOF_PLAN 2000.0
+ft_status ft__td_estimate(const ft_cell *cell, const ft_time_domain_request *rq,
+                          ft__estimate *e)
+{
+    memset(e, 0, sizeof *e);
+    ft_time_domain_plan *p = calloc(1, sizeof *p);
+    if (!p)
+        return FT_ERR_NOMEM;
+    p->cell = *cell; /* shallow: read only, never freed here */
+    p->req = *rq;
+    ft__rail_props rp;
+    ft__rail_props_get(&cell->rail, &rp);
+    p->beam.EI = rp.EI;
+    p->beam.kGA = rp.kGA;
+    p->beam.rhoA = rp.rhoA;
+    p->beam.rhoI = rp.rhoI;
+    p->g = rq->gravity > 0.0 ? rq->gravity : 9.81;
+    double h_max = 0.0;
+    ft_status st = time_step(p, &h_max);
+    if (st == FT_OK) {
+        const double P = cell->period;
+        const double n_cells = fmax(1.0, ceil(rq->track_length / P - 1e-9));
+        double nf = 0.0;
+        for (size_t i = 0; i < cell->n_bodies; i++)
+            nf += (double)cell->bodies[i].n_fasteners;
+        const double Lt = n_cells * P, keys = 4.0 + n_cells * nf;
+        e->nodes = 1.0 + keys + Lt / h_max;
+        /* w and psi a node, heave and pitch a support body */
+        const double dofs = 2.0 * e->nodes + 2.0 * n_cells * (double)cell->n_bodies;
+        e->bytes = TD_BYTES_PER_DOF * dofs;
+        double steps = 0.0;
+        const size_t nsp = ft_time_domain_speed_count(&rq->speeds);
+        for (size_t i = 0; i < nsp; i++) {
+            const double V = ft_time_domain_speed_m_s(&rq->speeds, i);
+            const double run_in = rq->run_in > 0.0 ? rq->run_in : fmax(2.0 * P, RUN_IN_S * V);
+            steps += V > 0.0 ? (3.0 * P + run_in) / (V * p->dt) : 0.1 / p->dt;
+        }
+        e->work = TD_OPS_PER_DOF_STEP * dofs * steps + TD_OPS_PER_DOF_PLAN * dofs;
+        e->steps = steps;
+    }
+    free(p);
+    return st;
+}

@@ -8,12 +8,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-/* The auto run-in: the wheel starts in static equilibrium, and the start excites the wheel on
- * the track (its P2-like mode, ~50-100 Hz, decays with a time constant of ~45 ms on the
- * standard track): after 0.3 s its trace in the peak forces is below 0.5 % (after 0.05 s it
- * was 10 % at 100 km/h). */
-#define RUN_IN_S 0.3
-
 /* The compressive sleeper-ballast force of every support in the current state (u, v and, for
  * the hanging sleepers, the forces of the last contact solve; at_rest: the static state, no
  * velocity, hanging ballast k (z - gap)+), kept if larger than fb[i]. */

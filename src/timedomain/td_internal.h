@@ -29,6 +29,11 @@
 /* Every run refuses dt > 1 / (MIN_STEPS_PER_PERIOD f_max): the plan's requested step and the
  * step of a prescribed-force run alike. */
 #define MIN_STEPS_PER_PERIOD 8
+/* The auto run-in (moving.c; the estimate in mesh.c): the wheel starts in static
+ * equilibrium, and the start excites the wheel on the track (its P2-like mode, ~50-100 Hz,
+ * decays with a time constant of ~45 ms on the standard track): after 0.3 s its trace in the
+ * peak forces is below 0.5 % (after 0.05 s it was 10 % at 100 km/h). */
+#define RUN_IN_S 0.3
 
 /* ---- beam elements (element.c) -------------------------------------------------------------
  * A two-node element of length L, dofs (w1, psi1, w2, psi2). Its shape functions are the exact

@@ -10,6 +10,7 @@
 #define FT_TD_MESH_H
 
 #include "timedomain/td_internal.h"
+#include "util/util.h"
 
 /* A support body placed on the track. */
 typedef struct tbody {
@@ -39,5 +40,10 @@ void ft__td_mesh_free(td_mesh *m);
 
 /* The matrices, gravity, supports and the static factor of the plan. */
 ft_status ft__td_assemble(ft_time_domain_plan *p, const td_mesh *m);
+
+/* The plan's size and one run at every speed of rq, estimated before anything is allocated
+ * (ft__estimate: util.h); FT_ERR_INVALID for what the plan would refuse. */
+ft_status ft__td_estimate(const ft_cell *cell, const ft_time_domain_request *rq,
+                          ft__estimate *e);
 
 #endif

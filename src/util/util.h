@@ -80,4 +80,15 @@ void *ft__realloc_keep(void *p, size_t bytes, int *bad);
  * from `first`): the array, possibly moved, or NULL when out of memory (arr stays valid). */
 void *ft__reserve_one(void *arr, size_t n, size_t *cap, size_t elem, size_t first);
 
+/* An estimate of what a plan allocates and of its work, computed in floating point from its
+ * request before anything is allocated (src/run/estimate.c adds them up per analysis): bytes of
+ * memory, work in floating-point operations, nodes the size of its mesh, steps its time steps
+ * (time domain). */
+typedef struct ft__estimate {
+    double bytes;
+    double work;
+    double nodes;
+    double steps;
+} ft__estimate;
+
 #endif

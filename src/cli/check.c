@@ -1,0 +1,216 @@
+/* floqtrack check, and the resource budget of check and run (docs/estimates.md): every case is
+ * built, estimated (ft_run_estimate) and dry-run (ft_run_check); a case beyond the memory
+ * budget, or a study beyond the work budget, is refused as bad input at the key responsible. */
+#include <errno.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "cli/cli.h"
+
+/* A size: a number of bytes with an optional binary suffix K, M, G, T (KiB ... TiB; "4G",
+ * "512M", "1e9"). */
+int cli_parse_size(const char *s, double *bytes)
+{
+    char *end;
+    errno = 0;
+    double v = strtod(s, &end);
+    if (errno || end == s || !(v > 0.0) || !isfinite(v))
+        return 0;
+    static const char suffix[] = "KMGT";
+    const char *k = *end ? strchr(suffix, *end) : NULL;
+    if (k && *end) {
+        v *= pow(1024.0, (double)(k - suffix + 1));
+        end++;
+        if (*end == 'i' && end[1] == 'B')
+            end += 2;
+        else if (*end == 'B')
+            end++;
+    }
+    if (*end != '\0')
+        return 0;
+    *bytes = v;
+    return 1;
+}
+
+/* A work budget: floating-point operations, > 0. */
+int cli_parse_work(const char *s, double *ops)
+{
+    char *end;
+    errno = 0;
+    const double v = strtod(s, &end);
+    if (errno || end == s || *end != '\0' || !(v > 0.0) || !isfinite(v))
+        return 0;
+    *ops = v;
+    return 1;
+}
+
+static double budget_memory(const cli_options *o)
+{
+    return o->max_memory > 0.0 ? o->max_memory : CLI_DEFAULT_MAX_MEMORY;
+}
+
+static double budget_work(const cli_options *o)
+{
+    return o->max_work > 0.0 ? o->max_work : CLI_DEFAULT_MAX_WORK;
+}
+
+/* 19.4 GiB, 512 MiB, 3.1 KiB (the units of --max-memory) */
+static void human_bytes(double b, char *buf, size_t len)
+{
+    static const char *const unit[] = {"B", "KiB", "MiB", "GiB", "TiB", "PiB"};
+    int u = 0;
+    while (b >= 1024.0 && u < 5) {
+        b /= 1024.0;
+        u++;
+    }
+    snprintf(buf, len, "%.3g %s", b, unit[u]);
+}
+
+/* The message of a refused case at its key: "FILE:LINE:COL: key.path: what". */
+static int refuse(const ft_study_plan *plan, size_t ci, const char *msg)
+{
+    ft_diag d;
+    char line[2048];
+    ft_study_plan_key_diag(plan, ci, msg, &d);
+    ft_diag_format(&d, line, sizeof line);
+    fprintf(stderr, "%s\n", line);
+    return EXIT_USAGE;
+}
+
+/* The estimate of case ci against the memory budget (printed by check); *work receives its
+ * work. */
+static int estimate_case(const cli_options *o, const ft_study_plan *plan, size_t ci,
+                         const ft_study *s, int print, double *work)
+{
+    ft_estimate e;
+    char msg[1024], mem[32], lim[32];
+    if (ft_run_estimate(s, &e) != FT_OK)
+        return refuse(plan, ci, ft_errmsg());
+    *work = e.work_ops;
+    for (size_t i = 0; print && i < e.n_items; i++) {
+        human_bytes(e.items[i].memory_bytes, mem, sizeof mem);
+        printf("  %-12s memory %-9s work %.2g operations (%s; %s)\n", e.items[i].analysis, mem,
+               e.items[i].work_ops, e.items[i].memory_key, e.items[i].work_key);
+    }
+    human_bytes(e.memory_bytes, mem, sizeof mem);
+    if (print)
+        printf("  estimate     memory %-9s work %.2g operations, about %.2g s on one core\n", mem,
+               e.work_ops, e.work_ops / CLI_OPS_PER_SECOND);
+    if (e.memory_bytes > budget_memory(o)) {
+        human_bytes(budget_memory(o), lim, sizeof lim);
+        snprintf(msg, sizeof msg, "%s: case %zu needs about %s of memory, more than the budget "
+                 "of %s (lower this key, or raise the budget with --max-memory SIZE)",
+                 e.memory_key, ci + 1, mem, lim);
+        return refuse(plan, ci, msg);
+    }
+    return 0;
+}
+
+/* The whole study's work against the work budget; worst: the case of the most work. */
+static int check_work(const cli_options *o, const ft_study_plan *plan, size_t worst,
+                      double total, int print)
+{
+    if (print && ft_study_plan_count(plan) > 1)
+        printf("total: work %.2g operations in %zu cases, about %.2g s on one core\n", total,
+               ft_study_plan_count(plan), total / CLI_OPS_PER_SECOND);
+    if (total <= budget_work(o))
+        return 0;
+    ft_study_set one;
+    ft_diag d;
+    if (ft_study_plan_case(plan, worst, &one, &d) != FT_OK)
+        return EXIT_USAGE;
+    ft_estimate e;
+    char msg[1024];
+    const ft_status st = ft_run_estimate(&one.cases[0].study, &e);
+    ft_study_set_free(&one);
+    if (st != FT_OK)
+        return refuse(plan, worst, ft_errmsg());
+    snprintf(msg, sizeof msg, "%s: the study needs about %.2g operations (about %.2g s on one "
+             "core), more than the budget of %.2g (lower this key%s, or raise the budget with "
+             "--max-work N)", e.work_key, total, total / CLI_OPS_PER_SECOND, budget_work(o),
+             ft_study_plan_count(plan) > 1 ? " or use fewer cases" : "");
+    return refuse(plan, worst, msg);
+}
+
+/* What check prints of a case's cell. */
+static int describe(const cli_options *o, const ft_study_plan *plan, size_t ci,
+                    const ft_study *s)
+{
+    char err[512];
+    if (s->rails == 2) {
+        ft_track_cell cell;
+        if (ft_study_build_track_cell(s, &cell, err, sizeof err) != FT_OK)
+            return refuse(plan, ci, err);
+        if (!o->quiet)
+            printf("two rails, gauge %.6g m, %s layout, period %.6g m, %zu %s sleeper%s (%s)\n",
+                   cell.gauge, ft_layout_kind_name(s->layout.kind), cell.period,
+                   cell.n_sleepers, ft_sleeper_model_name(s->track.sleeper.model),
+                   cell.n_sleepers == 1 ? "" : "s",
+                   ft_track_cell_symmetric(&cell) ? "symmetric: in-phase and out-of-phase "
+                                                    "families"
+                                                  : "asymmetric: the waves do not split");
+        ft_track_cell_free(&cell);
+        return 0;
+    }
+    ft_cell cell;
+    if (ft_study_build_cell(s, &cell, err, sizeof err) != FT_OK)
+        return refuse(plan, ci, err);
+    if (!o->quiet)
+        printf("%s layout, period %.6g m, %zu support bod%s\n",
+               ft_layout_kind_name(s->layout.kind), cell.period, cell.n_bodies,
+               cell.n_bodies == 1 ? "y" : "ies");
+    ft_cell_free(&cell);
+    return 0;
+}
+
+/* check (print) or run's budget (no print, no dry run: run makes the plans itself). */
+static int walk(const cli_options *o, const ft_study_plan *plan, int check)
+{
+    const int print = check && !o->quiet;
+    const size_t n = ft_study_plan_count(plan);
+    double total = 0.0, worst_work = -1.0;
+    size_t worst = 0;
+    int rc = 0;
+    for (size_t ci = 0; rc == 0 && ci < n; ci++) {
+        ft_study_set one;
+        ft_diag d;
+        char line[2048];
+        if (ft_study_plan_case(plan, ci, &one, &d) != FT_OK) {
+            ft_diag_format(&d, line, sizeof line);
+            fprintf(stderr, "%s\n", line);
+            return EXIT_USAGE;
+        }
+        const ft_study *s = &one.cases[0].study;
+        if (print && one.is_compare)
+            printf("variant %s: ", one.cases[0].name);
+        else if (print)
+            printf("case %zu: %s: ", ci + 1, s->title);
+        double work = 0.0;
+        if (check)
+            rc = describe(o, plan, ci, s);
+        if (rc == 0)
+            rc = estimate_case(o, plan, ci, s, print, &work);
+        if (rc == 0 && check && ft_run_check(s) != FT_OK)
+            rc = refuse(plan, ci, ft_errmsg());
+        ft_study_set_free(&one);
+        total += work;
+        if (work > worst_work) {
+            worst_work = work;
+            worst = ci;
+        }
+    }
+    if (rc == 0)
+        rc = check_work(o, plan, worst, total, print);
+    return rc;
+}
+
+int cli_check(const cli_options *o, const ft_study_plan *plan)
+{
+    const int rc = walk(o, plan, 1);
+    if (rc == 0 && !o->quiet)
+        printf("%s: ok\n", o->study);
+    return rc;
+}
+
+int cli_budget(const cli_options *o, const ft_study_plan *plan) { return walk(o, plan, 0); }

@@ -1,0 +1,375 @@
+/* What a case needs (include/floqtrack/run.h, ft_run_estimate): each analysis's memory and work,
+ * estimated from the study before anything is allocated, from the size formulas of the code
+ * that allocates (the Floquet mesh: ft__floquet_estimate; the finite track: ft__td_estimate;
+ * the grids, tables and result arrays below), and the key path responsible for the largest
+ * factor of each. docs/estimates.md states the formulas and how they were measured. */
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "floquet/floquet_internal.h"
+#include "floquet/span.h"
+#include "run/run_internal.h"
+#include "timedomain/td_mesh.h"
+#include "util/error.h"
+#include "util/util.h"
+
+/* The frequency the factors are measured from (the shipped studies' f_max) and the rail they
+ * are measured against (UIC60, the shipped studies' rail). */
+#define REF_F_HZ 3000.0
+static const ft_rail uic60 = {FT_BEAM_TIMOSHENKO, 2.1e11, 3.055e-5, 60.0, 7.69e-3, 8.1e10, 0.4,
+                              0.0};
+/* A table cell: a double in its column, and the growth slack of the table's rows. */
+#define TABLE_CELL_BYTES 16.0
+
+/* One factor of an estimate: how many times its reference a key makes it. */
+typedef struct factor {
+    const char *key;
+    double ratio;
+} factor;
+
+static double rate_at(const ft_rail *rail, const ft_cell *cell, double f_hz)
+{
+    ft__beam beam;
+    ft__beam_at(&beam, rail, cell->continuous ? &cell->foundation : NULL, 2.0 * M_PI * f_hz, 1);
+    return ft__beam_max_rate(&beam);
+}
+
+/* The rail key furthest from UIC60 (a rail property enters the growth rate through its
+ * fourth or square root: the one furthest off is the one to look at). */
+static const char *rail_key(const ft_rail *r)
+{
+    const double v[6] = {r->E / uic60.E, r->second_moment / uic60.second_moment,
+                         r->mass / uic60.mass, r->A / uic60.A, r->G / uic60.G,
+                         r->kappa / uic60.kappa};
+    static const char *const keys[6] = {"rail.E", "rail.I", "rail.mass", "rail.A", "rail.G",
+                                        "rail.kappa"};
+    const int n = r->beam == FT_BEAM_TIMOSHENKO ? 6 : r->beam == FT_BEAM_RAYLEIGH ? 4 : 3;
+    int best = 1;
+    double worst = -1.0;
+    for (int i = 0; i < n; i++) {
+        const double d = v[i] > 0.0 && isfinite(v[i]) ? fabs(log(v[i])) : INFINITY;
+        if (d > worst) {
+            worst = d;
+            best = i;
+        }
+    }
+    return keys[best];
+}
+
+static const char *largest(const factor *f, size_t n)
+{
+    size_t best = 0;
+    for (size_t i = 1; i < n; i++)
+        if (!(f[i].ratio <= f[best].ratio))
+            best = i;
+    return f[best].key;
+}
+
+/* The factors of a Floquet mesh at f_max: the frequency (its key fkey), the rail, the cell. */
+static void mesh_factors(const ft_cell *cell, double f_max, const char *fkey, factor f[3])
+{
+    const double r = rate_at(&cell->rail, cell, f_max), r_ref = rate_at(&cell->rail, cell,
+                                                                         REF_F_HZ);
+    const double r_uic = rate_at(&uic60, cell, REF_F_HZ);
+    f[0] = (factor){fkey, r / r_ref};
+    f[1] = (factor){rail_key(&cell->rail), r_ref / r_uic};
+    f[2] = (factor){"layout", fmax(cell->period / 0.6, (double)cell->n_bodies)};
+}
+
+static ft_estimate_item *add_item(ft_estimate *e, const char *analysis)
+{
+    ft_estimate_item *it = &e->items[e->n_items++];
+    memset(it, 0, sizeof *it);
+    snprintf(it->analysis, sizeof it->analysis, "%s", analysis);
+    return it;
+}
+
+static void set_keys(ft_estimate_item *it, const factor *f, size_t n_mem, size_t n_work)
+{
+    snprintf(it->memory_key, sizeof it->memory_key, "%s", largest(f, n_mem));
+    snprintf(it->work_key, sizeof it->work_key, "%s", largest(f, n_work));
+}
+
+/* The frequencies of a bands grid (ft_bands_grid's count, in floating point). */
+static double bands_grid_count(const ft_bands_request *r)
+{
+    if (r->f_step > 0.0)
+        return floor((r->f_max - r->f_min) / r->f_step + 1e-9) + 1.0;
+    return (double)r->points;
+}
+
+/* Bands: the plan's Floquet object; one condensation a grid frequency, a scan point and a
+ * bisection step (about 45 to 1e-12 per edge; BANDS_EDGES edges: the shipped studies have 2
+ * to 12, the scan finds no more than the bands the scan resolves); the result arrays (f, mu
+ * and decay of 2 waves) and the three tables. */
+#define BANDS_EDGES 20.0
+static ft_status estimate_bands(const ft_study *s, const ft_cell *cell, ft_estimate *e)
+{
+    const ft_bands_request *r = &s->bands;
+    const ft_floquet_options fo = {.f_max_hz = r->f_max};
+    ft__estimate fq;
+    ft_status st = ft__floquet_estimate(cell, &fo, 0, &fq);
+    if (st != FT_OK)
+        return st;
+    const double n = bands_grid_count(r);
+    const double scan = r->edge_scan_points ? (double)r->edge_scan_points : 4000.0;
+    ft_estimate_item *it = add_item(e, "bands");
+    it->memory_bytes = fq.bytes + n * (8.0 + 2.0 * 24.0) + n * 2.0 * 6.0 * TABLE_CELL_BYTES;
+    it->work_ops = (n + scan + 45.0 * BANDS_EDGES) * (fq.work + 2000.0);
+    factor f[4];
+    mesh_factors(cell, r->f_max, "analyses.bands.f_max", f);
+    f[3] = (factor){r->f_step > 0.0 ? "analyses.bands.f_step" : "analyses.bands.points",
+                    n / 600.0};
+    set_keys(it, f, 3, 4);
+    return FT_OK;
+}
+
+/* Receptance: a plan per load (its Floquet object with the load and response points, and the
+ * defect segment of the cells from the first defect to the last), the decay's Floquet object;
+ * the frequency grid of every load and response point (the EN 15461 positions, 29, at each
+ * frequency), the resonance refinements (about 60 evaluations a resonance, a few a load). */
+static ft_status estimate_receptance(const ft_study *s, const ft_cell *cell, ft_estimate *e)
+{
+    const ft_study_receptance *r = &s->receptance;
+    const double n_load = (double)(r->n_load ? r->n_load : 2);
+    const double n_resp = (double)(r->n_resp ? r->n_resp : 1);
+    /* the first load a node of the mesh (each plan has its own load) */
+    const double x_load = r->n_load ? ft_position_x(cell, &r->load_at[0]) : 0.0;
+    const ft_floquet_options fo = {.f_max_hz = r->f_max, .extra_x = &x_load, .n_extra_x = 1};
+    ft__estimate fq, fd;
+    ft_status st = ft__floquet_estimate(cell, &fo, 1, &fq);
+    const ft_floquet_options fdo = {.f_max_hz = r->f_max};
+    if (st == FT_OK)
+        st = ft__floquet_estimate(cell, &fdo, 0, &fd);
+    if (st != FT_OK)
+        return st;
+    double seg = 1.0; /* cells of the defect segment */
+    if (s->n_defects) {
+        long lo = s->defects[0].sleeper, hi = lo;
+        for (size_t d = 1; d < s->n_defects; d++) {
+            lo = s->defects[d].sleeper < lo ? s->defects[d].sleeper : lo;
+            hi = s->defects[d].sleeper > hi ? s->defects[d].sleeper : hi;
+        }
+        seg = fmin(2000.0, (double)(hi - lo) / (double)(cell->n_bodies ? cell->n_bodies : 1)
+                               + 2.0);
+    }
+    const double n = (double)r->points;
+    ft_estimate_item *it = add_item(e, "receptance");
+    it->memory_bytes = n_load * (1.0 + seg) * fq.bytes + fd.bytes
+                       + n * n_load * n_resp * 16.0
+                       + n * (n_load * n_resp + 2.0) * 6.0 * TABLE_CELL_BYTES;
+    it->work_ops = (n * n_load * seg + n * 29.0 + 60.0 * 4.0 * n_load) * (fq.work + 2000.0);
+    factor f[5];
+    mesh_factors(cell, r->f_max, "analyses.receptance.f_max", f);
+    f[3] = (factor){"analyses.receptance.points", n / 500.0};
+    f[4] = (factor){"defects", seg};
+    const factor fm[4] = {f[0], f[1], f[2], f[4]};
+    snprintf(it->memory_key, sizeof it->memory_key, "%s", largest(fm, 4));
+    snprintf(it->work_key, sizeof it->work_key, "%s", largest(f, 5));
+    return FT_OK;
+}
+
+/* Moving loads: the continuous maps (speed x frequency points, a few hundred operations each),
+ * the profiles; on a discrete layout the periodic track at every speed (and with
+ * periodic_oscillating every (speed, f > 0)): about 2000 integrand evaluations a point, each
+ * an LU of the fasteners' n_f x n_f lattice matrix and the sums over 2 x 16 + 1 harmonics. */
+static void estimate_moving(const ft_study *s, const ft_cell *cell, ft_estimate *e)
+{
+    const ft_study_moving *m = &s->moving;
+    double nf = 0.0;
+    for (size_t i = 0; i < cell->n_bodies; i++)
+        nf += (double)cell->bodies[i].n_fasteners;
+    const double nv = (double)m->speed_points, nfr = (double)m->f_points;
+    const double points = cell->continuous ? 0.0
+                          : nv * (1.0 + (m->periodic_oscillating ? nfr : 0.0));
+    ft_estimate_item *it = add_item(e, "moving_load");
+    it->memory_bytes = nv * nfr * 8.0 * TABLE_CELL_BYTES + 3.0 * 2000.0 * 32.0
+                       + 4.0 * nf * nf * 16.0 + points * 33.0 * 8.0 * TABLE_CELL_BYTES;
+    const double eval = 8.0 * nf * nf * nf / 3.0 + 33.0 * 200.0 * nf * nf + 2000.0;
+    it->work_ops = nv * nfr * 400.0 + points * 2000.0 * eval;
+    const factor f[3] = {{"analyses.moving_load.speed.points", nv / 50.0},
+                         {"analyses.moving_load.frequency.points", nfr / 10.0},
+                         {"layout", nf}};
+    set_keys(it, f, 3, 3);
+}
+
+/* The time-domain request of a study (as run.c builds it; the estimate reads only sizes). */
+static void td_request(const ft_study *s, ft_time_domain_request *rq)
+{
+    const ft_study_time_domain *t = &s->time_domain;
+    memset(rq, 0, sizeof *rq);
+    rq->speeds = t->speeds;
+    rq->vehicle = t->vehicle;
+    rq->rail_surface = t->surface;
+    rq->track_length = t->track_length;
+    rq->dt = t->dt;
+    rq->f_max_hz = t->f_max;
+}
+
+/* Time domain: the plan; a run per speed (again for the settling run and the speeds after
+ * it), the history rows of the history speeds. */
+static ft_status estimate_time_domain(const ft_study *s, const ft_cell *cell, ft_estimate *e)
+{
+    const ft_study_time_domain *t = &s->time_domain;
+    ft_time_domain_request rq;
+    td_request(s, &rq);
+    ft__estimate td;
+    ft_status st = ft__td_estimate(cell, &rq, &td);
+    if (st != FT_OK)
+        return st;
+    const double nsp = (double)ft_time_domain_speed_count(&t->speeds);
+    ft_estimate_item *it = add_item(e, "time_domain");
+    const double steps_per_speed = nsp > 0.0 ? td.steps / nsp : 0.0;
+    it->memory_bytes = td.bytes + (double)t->n_history * steps_per_speed * 5.0 * TABLE_CELL_BYTES;
+    it->work_ops = td.work * (t->settlement ? 2.0 : 1.0);
+    const double nodes_ref = 1200.0;
+    const factor f[3] = {{"analyses.time_domain.track_length", td.nodes / nodes_ref},
+                         {t->f_max > 0.0 ? "analyses.time_domain.f_max" : "analyses.time_domain",
+                          steps_per_speed / 1e4},
+                         {"analyses.time_domain.speeds", nsp}};
+    set_keys(it, f, 1, 3);
+    return FT_OK;
+}
+
+/* Crosscheck: the time domain on its track for (a) points + (d) 5 harmonic runs of about 40
+ * periods of 20 Hz each, (b) one run per speed and (c) one impulse run of 0.5 s; the frequency
+ * domain beside it is small. */
+static ft_status estimate_crosscheck(const ft_study *s, const ft_cell *cell, ft_estimate *e)
+{
+    const ft_crosscheck_request *c = &s->crosscheck;
+    ft_time_domain_request rq;
+    memset(&rq, 0, sizeof rq);
+    rq.track_length = c->track_length > 0.0 ? c->track_length : 120.0;
+    rq.vehicle = c->vehicle;
+    if (!(rq.vehicle.wheel_mass > 0.0)) {
+        rq.vehicle.wheel_mass = 586.0;
+        rq.vehicle.hertz_constant = 9.3e10; /* the default wheel (crosscheck.c) */
+    }
+    rq.speeds = (ft_time_domain_speeds){0.0, 0.0, 1.0, FT_TD_SPEED_M_S}; /* one 0.1 s run */
+    ft__estimate td;
+    ft_status st = ft__td_estimate(cell, &rq, &td);
+    if (st != FT_OK)
+        return st;
+    const double n_harm = (double)(c->points ? c->points : 12) + 5.0;
+    const double n_sp = (double)(c->n_speeds ? c->n_speeds : 3);
+    /* td.work: one 0.1 s run; harmonic runs 2 s, speed runs ~1 s, the impulse 0.5 s */
+    ft_estimate_item *it = add_item(e, "crosscheck");
+    it->memory_bytes = 2.0 * td.bytes;
+    it->work_ops = td.work * (20.0 * n_harm + 10.0 * n_sp + 5.0);
+    snprintf(it->memory_key, sizeof it->memory_key, "analyses.crosscheck.track_length");
+    snprintf(it->work_key, sizeof it->work_key, "%s",
+             n_harm > 4.0 * n_sp ? "analyses.crosscheck.points"
+                                 : "analyses.crosscheck.track_length");
+    return FT_OK;
+}
+
+static void totals(ft_estimate *e)
+{
+    e->memory_bytes = FT_ESTIMATE_BASE_BYTES;
+    e->work_ops = 0.0;
+    double worst_m = -1.0, worst_w = -1.0;
+    for (size_t i = 0; i < e->n_items; i++) {
+        const ft_estimate_item *it = &e->items[i];
+        e->memory_bytes += it->memory_bytes;
+        e->work_ops += it->work_ops;
+        if (it->memory_bytes > worst_m) {
+            worst_m = it->memory_bytes;
+            snprintf(e->memory_key, sizeof e->memory_key, "%s", it->memory_key);
+        }
+        if (it->work_ops > worst_w) {
+            worst_w = it->work_ops;
+            snprintf(e->work_key, sizeof e->work_key, "%s", it->work_key);
+        }
+    }
+}
+
+/* An analysis whose plan would refuse the request: its message, at its section. */
+static ft_status refused(ft_status st, const char *section)
+{
+    if (st == FT_ERR_NOMEM)
+        return ft__fail(st, "out of memory");
+    return ft__fail(FT_ERR_INVALID, "%s: %s", section, ft_errmsg());
+}
+
+ft_status ft_run_estimate(const ft_study *study, ft_estimate *e)
+{
+    if (!e)
+        return ft__fail(FT_ERR_INVALID, "ft_run_estimate: no estimate");
+    memset(e, 0, sizeof *e);
+    if (!study)
+        return ft__fail(FT_ERR_INVALID, "ft_run_estimate: no study");
+    ft__error_clear();
+    if (study->rails == 2)
+        return ft__run_track_estimate(study, e);
+    ft_cell cell;
+    char err[512] = "";
+    ft_status st = ft_study_build_cell(study, &cell, err, sizeof err);
+    if (st != FT_OK)
+        return ft__fail(st == FT_ERR_NOMEM ? st : FT_ERR_INVALID, "%s", err);
+    if (study->bands_enabled && (st = estimate_bands(study, &cell, e)) != FT_OK)
+        st = refused(st, "analyses.bands");
+    if (st == FT_OK && study->receptance_enabled
+        && (st = estimate_receptance(study, &cell, e)) != FT_OK)
+        st = refused(st, "analyses.receptance");
+    if (st == FT_OK && study->moving_enabled)
+        estimate_moving(study, &cell, e);
+    if (st == FT_OK && study->time_domain_enabled
+        && (st = estimate_time_domain(study, &cell, e)) != FT_OK)
+        st = refused(st, "analyses.time_domain");
+    if (st == FT_OK && study->crosscheck_enabled
+        && (st = estimate_crosscheck(study, &cell, e)) != FT_OK)
+        st = refused(st, "analyses.crosscheck");
+    ft_cell_free(&cell);
+    if (st == FT_OK)
+        totals(e);
+    return st;
+}
+
+/* Two rails: a rail of the track cell's period meshed as one rail at the bands' and the
+ * receptance's f_max, four times (two rails, each sleeper a beam between them: about twice the
+ * dofs, a band twice as wide), the receptance a plan per load. */
+ft_status ft__run_track_estimate(const ft_study *s, ft_estimate *e)
+{
+    ft_track_cell tc;
+    char err[512] = "";
+    ft_status st = ft_study_build_track_cell(s, &tc, err, sizeof err);
+    if (st != FT_OK)
+        return ft__fail(st == FT_ERR_NOMEM ? st : FT_ERR_INVALID, "%s", err);
+    ft_cell cell;
+    memset(&cell, 0, sizeof cell);
+    cell.rail = s->rail;
+    cell.period = tc.period;
+    ft_track_cell_free(&tc);
+    ft__estimate fq;
+    if (s->bands_enabled) {
+        const ft_floquet_options fo = {.f_max_hz = s->bands.f_max};
+        if ((st = ft__floquet_estimate(&cell, &fo, 0, &fq)) != FT_OK)
+            return refused(st, "analyses.bands");
+        const double n = bands_grid_count(&s->bands);
+        ft_estimate_item *it = add_item(e, "bands");
+        it->memory_bytes = 4.0 * fq.bytes + n * 8.0 * 6.0 * TABLE_CELL_BYTES;
+        it->work_ops = 8.0 * (n + 4000.0) * (fq.work + 2000.0);
+        factor f[4];
+        mesh_factors(&cell, s->bands.f_max, "analyses.bands.f_max", f);
+        f[3] = (factor){s->bands.f_step > 0.0 ? "analyses.bands.f_step" : "analyses.bands.points",
+                        n / 600.0};
+        set_keys(it, f, 3, 4);
+    }
+    if (s->receptance_enabled) {
+        const ft_study_receptance *r = &s->receptance;
+        const ft_floquet_options fo = {.f_max_hz = r->f_max};
+        if ((st = ft__floquet_estimate(&cell, &fo, 1, &fq)) != FT_OK)
+            return refused(st, "analyses.receptance");
+        const double nl = (double)(r->n_track_loads ? r->n_track_loads : 3), n = (double)r->points;
+        ft_estimate_item *it = add_item(e, "receptance");
+        it->memory_bytes = 4.0 * nl * fq.bytes + n * nl * 8.0 * 6.0 * TABLE_CELL_BYTES;
+        it->work_ops = 8.0 * (n * nl + 29.0 * n) * (fq.work + 2000.0);
+        factor f[4];
+        mesh_factors(&cell, r->f_max, "analyses.receptance.f_max", f);
+        f[3] = (factor){"analyses.receptance.points", n / 500.0};
+        set_keys(it, f, 3, 4);
+    }
+    totals(e);
+    return FT_OK;
+}
