@@ -1,6 +1,7 @@
 /* floqtrack check, and the resource budget of check and run (docs/estimates.md): every case is
- * built, estimated (ft_run_estimate) and dry-run (ft_run_check); a case beyond the memory
- * budget, or a study beyond the work budget, is refused as bad input at the key responsible. */
+ * built, estimated (ft_run_estimate) and dry-run (ft_run_check), by check and by run before
+ * it opens its output; a case beyond the memory budget, or a study beyond the work budget, is
+ * refused as bad input at the key responsible. */
 #include <errno.h>
 #include <math.h>
 #include <stdlib.h>
@@ -109,11 +110,12 @@ static int estimate_case(const cli_options *o, const ft_study_plan *plan, size_t
 
 /* The whole study's work against the work budget; worst: the case of the most work. */
 static int check_work(const cli_options *o, const ft_study_plan *plan, size_t worst,
-                      double total, int print)
+                      size_t walked, double total, int print)
 {
-    if (print && ft_study_plan_count(plan) > 1)
-        printf("total: work %.2g operations in %zu cases, about %.2g s on one core\n", total,
-               ft_study_plan_count(plan), total / CLI_OPS_PER_SECOND);
+    const size_t n = ft_study_plan_count(plan);
+    if (print && n > 1 && walked == n)
+        printf("total: work %.2g operations in %zu cases, about %.2g s on one core\n", total, n,
+               total / CLI_OPS_PER_SECOND);
     if (total <= budget_work(o))
         return 0;
     ft_study_set one;
@@ -126,10 +128,13 @@ static int check_work(const cli_options *o, const ft_study_plan *plan, size_t wo
     ft_study_set_free(&one);
     if (st != FT_OK)
         return refuse(plan, worst, ft_errmsg());
-    snprintf(msg, sizeof msg, "%s: the study needs about %.2g operations (about %.2g s on one "
-             "core), more than the budget of %.2g (lower this key%s, or raise the budget with "
-             "--max-work N)", e.work_key, total, total / CLI_OPS_PER_SECOND, budget_work(o),
-             ft_study_plan_count(plan) > 1 ? " or use fewer cases" : "");
+    char part[64] = "";
+    if (walked < n)
+        snprintf(part, sizeof part, " (its first %zu of %zu cases)", walked, n);
+    snprintf(msg, sizeof msg, "%s: the study needs about %.2g operations%s, about %.2g s on one "
+             "core, more than the budget of %.2g (lower this key%s, or raise the budget with "
+             "--max-work N)", e.work_key, total, part, total / CLI_OPS_PER_SECOND, budget_work(o),
+             n > 1 ? " or use fewer cases" : "");
     return refuse(plan, worst, msg);
 }
 
@@ -164,15 +169,17 @@ static int describe(const cli_options *o, const ft_study_plan *plan, size_t ci,
     return 0;
 }
 
-/* check (print) or run's budget (no print, no dry run: run makes the plans itself). */
+/* check (print), or run's budget and dry run before anything is written (a case's bad input
+ * is refused at its key, as check refuses it). */
 static int walk(const cli_options *o, const ft_study_plan *plan, int check)
 {
     const int print = check && !o->quiet;
     const size_t n = ft_study_plan_count(plan);
     double total = 0.0, worst_work = -1.0;
-    size_t worst = 0;
+    size_t worst = 0, walked = 0;
     int rc = 0;
-    for (size_t ci = 0; rc == 0 && ci < n; ci++) {
+    /* the walk stops where the work so far is beyond the budget: the study is refused then */
+    for (size_t ci = 0; rc == 0 && ci < n && total <= budget_work(o); ci++) {
         ft_study_set one;
         ft_diag d;
         char line[2048];
@@ -191,9 +198,10 @@ static int walk(const cli_options *o, const ft_study_plan *plan, int check)
             rc = describe(o, plan, ci, s);
         if (rc == 0)
             rc = estimate_case(o, plan, ci, s, print, &work);
-        if (rc == 0 && check && ft_run_check(s) != FT_OK)
+        if (rc == 0 && ft_run_check(s) != FT_OK)
             rc = refuse(plan, ci, ft_errmsg());
         ft_study_set_free(&one);
+        walked++;
         total += work;
         if (work > worst_work) {
             worst_work = work;
@@ -201,7 +209,7 @@ static int walk(const cli_options *o, const ft_study_plan *plan, int check)
         }
     }
     if (rc == 0)
-        rc = check_work(o, plan, worst, total, print);
+        rc = check_work(o, plan, worst, walked, total, print);
     return rc;
 }
 

@@ -43,7 +43,7 @@ typedef struct cli_options {
 #define CLI_DEFAULT_MAX_WORK (3600.0 * CLI_OPS_PER_SECOND)
 
 /* check.c: --max-memory SIZE and --max-work N; check (every case built, estimated and
- * dry-run); run's budget (every case estimated). 0 or an exit status. */
+ * dry-run); run's budget (every case estimated and dry-run). 0 or an exit status. */
 int cli_parse_size(const char *s, double *bytes);
 int cli_parse_work(const char *s, double *ops);
 int cli_check(const cli_options *o, const ft_study_plan *plan);

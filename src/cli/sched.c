@@ -183,7 +183,15 @@ static void note_failure(cli_run *r, cli_result *res)
         r->worst = res->rc;
     if (r->tty)
         fputc('\n', stderr);
-    fprintf(stderr, "%s: %s\n", r->o->study, res->message ? res->message : "failed");
+    ft_diag d; /* bad input: at its key's FILE:LINE:COL when the message names one */
+    char line[2048];
+    if (res->rc == EXIT_USAGE && res->message
+        && ft_study_plan_key_diag(r->plan, res->ci, res->message, &d)) {
+        ft_diag_format(&d, line, sizeof line);
+        fprintf(stderr, "%s\n", line);
+    } else {
+        fprintf(stderr, "%s: %s\n", r->o->study, res->message ? res->message : "failed");
+    }
     cli_failure *f = calloc(1, sizeof *f);
     if (!f)
         return;

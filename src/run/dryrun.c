@@ -19,7 +19,9 @@ static ft_status at_section(ft_status st, const char *section, const char *msg)
         return ft__fail(st, "out of memory");
     const char *colon = strstr(msg, ": ");
     const size_t n = colon ? (size_t)(colon - msg) : 0;
-    const int keyed = n > 0 && !memchr(msg, ' ', n) && memchr(msg, '.', n);
+    /* a key path: words of [a-z0-9_] joined by dots and indices (a file:line:col is not) */
+    const int keyed = n > 0 && strspn(msg, "abcdefghijklmnopqrstuvwxyz0123456789_.[]") == n
+                      && memchr(msg, '.', n);
     char copy[1024];
     snprintf(copy, sizeof copy, "%s", msg);
     if (keyed)
@@ -88,7 +90,7 @@ static ft_status check_time_domain(const ft_cell *cell, const ft_study *s)
     if (t->surface.kind == FT_TD_SURFACE_MEASURED && !t->surface.profile_x) {
         char err[1024];
         if (ft_time_domain_profile_read_csv(t->profile_file, &prof, err, sizeof err) != FT_OK)
-            return at_section(FT_ERR_INVALID, "analyses.time_domain.rail_surface", err);
+            return at_section(FT_ERR_INVALID, "analyses.time_domain.rail_surface.file", err);
         rq.rail_surface.profile_x = prof.x;
         rq.rail_surface.profile_z = prof.z;
         rq.rail_surface.profile_n = prof.n;

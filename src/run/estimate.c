@@ -100,10 +100,10 @@ static double bands_grid_count(const ft_bands_request *r)
 }
 
 /* Bands: the plan's Floquet object; one condensation a grid frequency, a scan point and a
- * bisection step (about 45 to 1e-12 per edge; BANDS_EDGES edges: the shipped studies have 2
- * to 12, the scan finds no more than the bands the scan resolves); the result arrays (f, mu
+ * bisection step (about 45 to 1e-12 per edge; BANDS_EDGES edges: the shipped studies have 3
+ * to 14 bands below 3 kHz); the result arrays (f, mu
  * and decay of 2 waves) and the three tables. */
-#define BANDS_EDGES 20.0
+#define BANDS_EDGES 16.0
 static ft_status estimate_bands(const ft_study *s, const ft_cell *cell, ft_estimate *e)
 {
     const ft_bands_request *r = &s->bands;
@@ -128,7 +128,8 @@ static ft_status estimate_bands(const ft_study *s, const ft_cell *cell, ft_estim
 /* Receptance: a plan per load (its Floquet object with the load and response points, and the
  * defect segment of the cells from the first defect to the last), the decay's Floquet object;
  * the frequency grid of every load and response point (the EN 15461 positions, 29, at each
- * frequency), the resonance refinements (about 60 evaluations a resonance, a few a load). */
+ * frequency), the resonance refinements (about 60 evaluations a resonance, 16 a load), the
+ * localised modes' scan. */
 static ft_status estimate_receptance(const ft_study *s, const ft_cell *cell, ft_estimate *e)
 {
     const ft_study_receptance *r = &s->receptance;
@@ -159,7 +160,11 @@ static ft_status estimate_receptance(const ft_study *s, const ft_cell *cell, ft_
     it->memory_bytes = n_load * (1.0 + seg) * fq.bytes + fd.bytes
                        + n * n_load * n_resp * 16.0
                        + n * (n_load * n_resp + 2.0) * 6.0 * TABLE_CELL_BYTES;
-    it->work_ops = (n * n_load * seg + n * 29.0 + 60.0 * 4.0 * n_load) * (fq.work + 2000.0);
+    /* with defects, the localised modes: max(4 n, 4000) evaluations of the whole structure
+       (response/analysis.c), the segment and its regular neighbours */
+    const double scan = s->n_defects ? fmax(4.0 * n, 4000.0) * (seg + 2.0) : 0.0;
+    it->work_ops = (n * n_load * seg + n * 29.0 + 60.0 * 16.0 * n_load * seg + scan)
+                   * (fq.work + 2000.0);
     factor f[5];
     mesh_factors(cell, r->f_max, "analyses.receptance.f_max", f);
     f[3] = (factor){"analyses.receptance.points", n / 500.0};

@@ -180,27 +180,30 @@ void ft_time_domain_profile_free(ft_time_domain_profile *p)
     memset(p, 0, sizeof *p);
 }
 
-/* Parse "x,z" with optional blanks; 0 on success. */
-static int parse_row(char *line, double *x, double *z)
+/* Parse "x,z" with optional blanks; 0 on success, else the 1-based column in line of the
+ * first character that does not fit (for the message's FILE:LINE:COL). */
+static size_t parse_row(char *line, double *x, double *z)
 {
     char *end;
     errno = 0;
     *x = strtod(line, &end);
-    if (end == line || errno)
-        return -1;
+    if (end == line || errno || !isfinite(*x))
+        return 1;
     while (*end == ' ' || *end == '\t')
         end++;
     if (*end != ',')
-        return -1;
+        return (size_t)(end - line) + 1;
     char *p = end + 1;
+    while (*p == ' ' || *p == '\t')
+        p++;
     *z = strtod(p, &end);
-    if (end == p || errno)
-        return -1;
+    if (end == p || errno || !isfinite(*z))
+        return (size_t)(p - line) + 1;
     while (*end == ' ' || *end == '\t' || *end == '\r' || *end == '\n')
         end++;
     if (*end != '\0')
-        return -1;
-    return isfinite(*x) && isfinite(*z) ? 0 : -1;
+        return (size_t)(end - line) + 1;
+    return 0;
 }
 
 ft_status ft_time_domain_profile_read_csv(const char *path, ft_time_domain_profile *p, char *err,
@@ -228,7 +231,7 @@ ft_status ft_time_domain_profile_read_csv(const char *path, ft_time_domain_profi
             break;
         }
         if (len == sizeof buf - 1 && buf[len - 1] != '\n' && !feof(fp)) {
-            SET_ERR("%s:%zu: line too long", path, lineno);
+            SET_ERR("%s:%zu:%zu: line too long", path, lineno, sizeof buf - 1);
             st = FT_ERR_INVALID;
             break;
         }
@@ -237,8 +240,9 @@ ft_status ft_time_domain_profile_read_csv(const char *path, ft_time_domain_profi
             s++;
         if (*s == '#' || *s == '\n' || *s == '\r' || *s == '\0')
             continue;
-        double x, z;
-        if (parse_row(s, &x, &z) != 0) {
+        double x = 0.0, z = 0.0;
+        const size_t col = parse_row(s, &x, &z);
+        if (col != 0) {
             if (!seen_any) { /* a header line */
                 seen_any = 1;
                 continue;
@@ -246,15 +250,15 @@ ft_status ft_time_domain_profile_read_csv(const char *path, ft_time_domain_profi
             /* a short excerpt, escaped: the file may be anything (not ours to print) */
             size_t n = strcspn(s, "\r\n");
             ft__escape(excerpt, sizeof excerpt, s, n > 16 ? 16 : n);
-            SET_ERR("%s:%zu: expected two numbers 'x_m,z_m', got '%s%s'", path, lineno, excerpt,
-                    n > 16 ? "..." : "");
+            SET_ERR("%s:%zu:%zu: expected two numbers 'x_m,z_m', got '%s%s'", path, lineno,
+                    (size_t)(s - buf) + col, excerpt, n > 16 ? "..." : "");
             st = FT_ERR_INVALID;
             break;
         }
         seen_any = 1;
         if (seen_data && !(x > p->x[p->n - 1])) {
-            SET_ERR("%s:%zu: x_m = %g is not greater than the previous %g", path, lineno, x,
-                    p->x[p->n - 1]);
+            SET_ERR("%s:%zu:%zu: x_m = %g is not greater than the previous %g", path, lineno,
+                    (size_t)(s - buf) + 1, x, p->x[p->n - 1]);
             st = FT_ERR_INVALID;
             break;
         }

@@ -10,3 +10,7 @@ if mpi_dep.found() and mpirun.found()
   scale_args += [mpirun.full_path()]
 endif
 test('scale', find_program('scale.sh'), args : scale_args, suite : ['cli'], timeout : 300)
+# The resource budget and check's dry run (issue 10 items 5, 11): the reproducers of
+# tests/cli/budget/ refused at their keys, --max-memory, --max-work.
+test('budget', find_program('budget.sh'), args : [floqtrack_exe, meson.project_source_root()],
+  suite : ['cli'], timeout : 200)

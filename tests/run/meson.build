@@ -13,3 +13,8 @@ test('failure', executable('test_failure', 'test_failure.c',
 test('run_two_rail', executable('test_run_two_rail', 'test_run_two_rail.c',
   dependencies : [floqtrack_dep], include_directories : test_common_inc), suite : 'run',
   timeout : 120)
+# The estimates (ft_run_estimate) against the measured peak memory and user time of the same
+# studies run in child processes (docs/estimates.md).
+test('estimate', executable('test_estimate', 'test_estimate.c',
+  dependencies : [floqtrack_dep], include_directories : test_common_inc),
+  args : [meson.project_source_root() / 'studies'], suite : 'run', timeout : 120)

@@ -1,0 +1,71 @@
+#!/bin/sh
+# The resource budget and check's dry run (issue 10, items 5 and 11), through the CLI:
+#  * every reproducer in tests/cli/budget/ (its "# expect: KEY" line names the key responsible)
+#    is refused by `check` and by `run` with exit 2, one line on stderr
+#    "STUDY:LINE:COL: KEY: ...", within 20 s and 4 GB of address space, and run creates no
+#    output folder;
+#  * check prints each case's estimate; --max-memory and --max-work override the budgets (a
+#    small budget refuses the classic study at its key, a larger one lets the 1100 km track
+#    through to its plan's own limit, still refused at its key); bad budget values are usage
+#    errors.
+# Usage: budget.sh FLOQTRACK SOURCE_DIR
+set -u
+exe=$1
+src=$2
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+fail=0
+ok() { echo "ok   $1"; }
+bad() { echo "FAIL $1"; fail=1; }
+
+# refused STUDY KEY WHAT [ARGS...]: exit 2, one line, at KEY with a position, no output
+refused() {
+    study=$1 key=$2 what=$3
+    shift 3
+    rm -rf "$tmp/out"
+    (ulimit -v 4000000; timeout 20 "$exe" "$what" "$study" "$@" >"$tmp/stdout" 2>"$tmp/stderr")
+    rc=$?
+    line=$(head -n 1 "$tmp/stderr")
+    name="$(basename "$study") $what $*"
+    if [ "$rc" -ne 2 ]; then
+        bad "$name: exit $rc, expected 2 ($line)"
+    elif [ "$(wc -l <"$tmp/stderr")" -ne 1 ]; then
+        bad "$name: not one line on stderr"; cat "$tmp/stderr"
+    elif ! printf '%s\n' "$line" | grep -q "^$study:[0-9][0-9]*:[0-9][0-9]*: $key: "; then
+        bad "$name: not '$study:LINE:COL: $key: ...': $line"
+    elif [ -e "$tmp/out" ]; then
+        bad "$name: the output folder was created"
+    else
+        ok "$name: $(printf '%s' "$line" | cut -c1-150)"
+    fi
+}
+
+n=0
+for study in "$src"/tests/cli/budget/*.yaml; do
+    key=$(sed -n 's/^# expect: //p' "$study")
+    refused "$study" "$key" check
+    refused "$study" "$key" run -o "$tmp/out" --no-plot
+    n=$((n + 1))
+done
+[ "$n" -ge 8 ] || bad "only $n reproducers"
+
+classic="$src/studies/classic.yaml"
+if "$exe" check "$classic" | grep -q "^  estimate     memory .* work .* operations"; then
+    ok "check prints the estimate"
+else
+    bad "check prints the estimate"
+fi
+refused "$classic" "analyses.bands.f_max" check --max-memory 1M
+refused "$classic" "analyses.bands.f_max" run -o "$tmp/out" --max-work 1e6
+"$exe" check "$classic" --max-memory 64MiB --max-work 1e9 >/dev/null \
+    && ok "classic within 64 MiB and 1e9 operations" || bad "classic within 64 MiB, 1e9"
+# past the budget, the finite track's own limit (2e6 nodes) still refuses it before allocating
+refused "$src/tests/cli/budget/td-track-length-1.1e6.yaml" "analyses.time_domain" check \
+    --max-memory 1T
+for v in abc 0 -1 1Q 1e400; do
+    "$exe" check "$classic" --max-memory "$v" >/dev/null 2>&1
+    [ $? -eq 2 ] && ok "--max-memory $v refused" || bad "--max-memory $v refused"
+    "$exe" check "$classic" --max-work "$v" >/dev/null 2>&1
+    [ $? -eq 2 ] && ok "--max-work $v refused" || bad "--max-work $v refused"
+done
+exit $fail

@@ -1,0 +1,11 @@
+# expect: analyses.receptance.f_max
+# issue 10 item 5: grew to 20.8 GB before the OOM killer
+title: receptance up to 1e12 Hz
+rail: {beam: timoshenko, E: 2.1e11, I: 3.055e-5, mass: 60.0, A: 7.69e-3, G: 8.1e10, kappa: 0.4, loss_factor: 0.02}
+support:
+  pad: {stiffness: 120e6, loss_factor: 0.25}
+  sleeper: {mass: 140}
+  ballast: {stiffness: 50e6, loss_factor: 1.0}
+layout: {kind: classic, spacing: 0.6}
+analyses:
+  receptance: {f_min: 10, f_max: 1e12, points: 500}

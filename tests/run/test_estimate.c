@@ -1,0 +1,129 @@
+/* tests/run — the estimates of ft_run_estimate against what ft_run_case measurably uses.
+ *
+ * Each study runs in a child process of its own (a fresh peak): the child loads it, estimates
+ * it, runs it and reports its peak resident set (getrusage ru_maxrss) and its user time. The
+ * studies are chosen so that the analysis, not the process's ~8 MB base, holds most of the
+ * memory (Floquet meshes of 4e3 - 1e4 nodes, a 600 m finite track, a defect segment).
+ *
+ * Tolerances, and why:
+ *  - memory: estimated / measured peak within [1/1.6, 2.5]. The estimate counts the arrays the
+ *    plans and results allocate, not the allocator's slack, the pages of the libraries or the
+ *    stack; measured when the estimate was written: 0.9 - 1.8 on these studies. A budget built
+ *    on it must not be off by more than a small factor either way.
+ *  - work: the estimated seconds on one core (ft_estimate.work_ops at the rate the CLI states,
+ *    2e9 operations a second) against the measured user time within a factor of 8 either way:
+ *    a timing depends on the machine (measured 0.5 - 3.5 on the development machine); the
+ *    budget is about an hour, so a factor of a few is what is promised.
+ * Usage: test_estimate STUDIES_DIR
+ */
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include "floqtrack/floqtrack.h"
+#include "ft_test.h"
+
+#define OPS_PER_SECOND 2e9 /* src/cli/cli.h, CLI_OPS_PER_SECOND */
+
+typedef struct measured {
+    int ok;
+    double est_bytes, est_work, rss_bytes, user_s;
+    char msg[1024];
+} measured;
+
+static void child(const char *path, const ft_override *ov, size_t n_ov, int fd)
+{
+    measured m;
+    memset(&m, 0, sizeof m);
+    ft_study_set set;
+    ft_diag diag;
+    ft_estimate e;
+    ft_run *run = NULL;
+    if (ft_study_load(path, ov, n_ov, &set, &diag) != FT_OK) {
+        snprintf(m.msg, sizeof m.msg, "load: %s", diag.message);
+    } else if (ft_run_estimate(&set.cases[0].study, &e) != FT_OK) {
+        snprintf(m.msg, sizeof m.msg, "estimate: %s", ft_errmsg());
+    } else if (ft_run_case(&run, &set.cases[0].study, NULL) != FT_OK) {
+        snprintf(m.msg, sizeof m.msg, "run: %s", ft_errmsg());
+    } else {
+        struct rusage ru;
+        getrusage(RUSAGE_SELF, &ru);
+        m.ok = 1;
+        m.est_bytes = e.memory_bytes;
+        m.est_work = e.work_ops;
+        m.rss_bytes = 1024.0 * (double)ru.ru_maxrss;
+        m.user_s = (double)ru.ru_utime.tv_sec + 1e-6 * (double)ru.ru_utime.tv_usec;
+    }
+    ft_run_destroy(run);
+    if (write(fd, &m, sizeof m) != (ssize_t)sizeof m)
+        _exit(3);
+    _exit(0);
+}
+
+static void check_study(const char *dir, const char *name, const ft_override *ov, size_t n_ov)
+{
+    char path[1024];
+    snprintf(path, sizeof path, "%s/%s", dir, name);
+    int fds[2];
+    if (pipe(fds) != 0) {
+        ftt_fail("%s: pipe", name);
+        return;
+    }
+    const pid_t pid = fork();
+    if (pid == 0) {
+        close(fds[0]);
+        child(path, ov, n_ov, fds[1]);
+    }
+    close(fds[1]);
+    measured m;
+    memset(&m, 0, sizeof m);
+    const ssize_t got = read(fds[0], &m, sizeof m);
+    close(fds[0]);
+    int status = 0;
+    waitpid(pid, &status, 0);
+    if (!ftt_check(got == (ssize_t)sizeof m && m.ok, "%s (%s%s): ran (%s)", name,
+                   n_ov ? ov[0].path : "", n_ov > 1 ? ", ..." : "", m.msg))
+        return;
+    const double rm = m.est_bytes / m.rss_bytes;
+    const double est_s = m.est_work / OPS_PER_SECOND;
+    const double rw = est_s / (m.user_s > 0.01 ? m.user_s : 0.01);
+    printf("%-16s memory: estimated %.3g MB, peak %.3g MB (%.2f); time: estimated %.3g s, "
+           "user %.3g s (%.2f)\n", name, m.est_bytes / 1e6, m.rss_bytes / 1e6, rm, est_s,
+           m.user_s, rw);
+    ftt_check(rm >= 1.0 / 1.6 && rm <= 2.5, "%s: estimated / measured memory %.3g in "
+              "[0.625, 2.5]", name, rm);
+    ftt_check(rw >= 1.0 / 8.0 && rw <= 8.0, "%s: estimated / measured time %.3g in "
+              "[1/8, 8]", name, rw);
+}
+
+int main(int argc, char **argv)
+{
+    if (argc < 2) {
+        fprintf(stderr, "usage: test_estimate STUDIES_DIR\n");
+        return 2;
+    }
+    const char *dir = argv[1];
+    /* bands: a mesh of ~8e3 nodes (2e7 Hz), the scan of the edges */
+    const ft_override bands[] = {
+        {"analyses.bands", "{f_min: 10, f_max: 2e7, points: 2, edge_scan_points: 400}"}};
+    check_study(dir, "classic.yaml", bands, 1);
+    /* receptance: two loads' plans and the decay at 1e6 Hz */
+    const ft_override rec[] = {{"analyses.bands", "{f_min: 10, f_max: 30, points: 2}"},
+                               {"analyses.receptance.f_max", "1e6"},
+                               {"analyses.receptance.points", "50"}};
+    check_study(dir, "receptance.yaml", rec, 3);
+    /* defects: the segment of the defect sleepers and the localised modes' scan */
+    const ft_override def[] = {{"analyses.receptance.f_max", "1e5"},
+                               {"analyses.receptance.points", "20"}};
+    check_study(dir, "defects.yaml", def, 2);
+    /* the time domain: a 600 m finite track, one speed */
+    const ft_override td[] = {{"analyses.time_domain.track_length", "600"},
+                              {"analyses.time_domain.speeds",
+                               "{min: 100, max: 100, step: 10, unit: km/h}"},
+                              {"analyses.time_domain.history", "[]"}};
+    check_study(dir, "corrugation.yaml", td, 3);
+    return ftt_summary("estimate");
+}
