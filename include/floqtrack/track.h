@@ -156,6 +156,12 @@ ft_status ft_track_cell_build(ft_track_cell *cell, const ft_rail *rail, const ft
                               const ft_layout *layout, const ft_track *track, char *err,
                               size_t errlen);
 
+/* The sizes of the cell's two-rail mesh at f_max_hz (0: 10 kHz), in floating point, before
+ * anything is built: the nodes of both rails over the period and of its largest beam sleeper
+ * (the plans refuse more than 1e7 and 2000). */
+void ft_track_mesh_size(const ft_track_cell *cell, double f_max_hz, double *rail_nodes,
+                        double *sleeper_nodes);
+
 ft_status ft_track_cell_copy(ft_track_cell *dst, const ft_track_cell *src);
 void ft_track_cell_free(ft_track_cell *cell);
 

@@ -331,9 +331,19 @@ ft_status ft_run_estimate(const ft_study *study, ft_estimate *e)
     return st;
 }
 
+/* A beam sleeper of sn nodes (ft_track_mesh_size): its dofs are condensed densely at every
+ * frequency, a type at a time: memory (2 sn)^2 complex entries, work the LU of that matrix. */
+static void sleeper_cost(double sn, double *bytes, double *work)
+{
+    const double n = 2.0 * sn;
+    *bytes = n * n * 16.0;
+    *work = 8.0 * n * n * n / 3.0;
+}
+
 /* Two rails: a rail of the track cell's period meshed as one rail at the bands' and the
  * receptance's f_max, four times (two rails, each sleeper a beam between them: about twice the
- * dofs, a band twice as wide), the receptance a plan per load. */
+ * dofs, a band twice as wide), each beam sleeper condensed densely at every frequency; the
+ * receptance a plan per load. */
 ft_status ft__run_track_estimate(const ft_study *s, ft_estimate *e)
 {
     ft_track_cell tc;
@@ -345,6 +355,15 @@ ft_status ft__run_track_estimate(const ft_study *s, ft_estimate *e)
     memset(&cell, 0, sizeof cell);
     cell.rail = s->rail;
     cell.period = tc.period;
+    double rail_n, sl_b = 0.0, sl_w = 0.0, sl_bb = 0.0, sl_wr = 0.0;
+    if (s->bands_enabled) {
+        ft_track_mesh_size(&tc, s->bands.f_max, &rail_n, &sl_b);
+        sleeper_cost(sl_b, &sl_b, &sl_w);
+    }
+    if (s->receptance_enabled) {
+        ft_track_mesh_size(&tc, s->receptance.f_max, &rail_n, &sl_bb);
+        sleeper_cost(sl_bb, &sl_bb, &sl_wr);
+    }
     ft_track_cell_free(&tc);
     ft__estimate fq;
     if (s->bands_enabled) {
@@ -353,8 +372,8 @@ ft_status ft__run_track_estimate(const ft_study *s, ft_estimate *e)
             return refused(st, "analyses.bands");
         const double n = bands_grid_count(&s->bands);
         ft_estimate_item *it = add_item(e, "bands");
-        it->memory_bytes = 4.0 * fq.bytes + n * 8.0 * 6.0 * TABLE_CELL_BYTES;
-        it->work_ops = 8.0 * (n + 4000.0) * (fq.work + 2000.0);
+        it->memory_bytes = 4.0 * fq.bytes + sl_b + n * 8.0 * 6.0 * TABLE_CELL_BYTES;
+        it->work_ops = (n + 4000.0 + 45.0 * BANDS_EDGES) * (4.0 * fq.work + sl_w + 8000.0);
         factor f[4];
         mesh_factors(&cell, s->bands.f_max, "analyses.bands.f_max", f);
         f[3] = (factor){s->bands.f_step > 0.0 ? "analyses.bands.f_step" : "analyses.bands.points",
@@ -368,8 +387,8 @@ ft_status ft__run_track_estimate(const ft_study *s, ft_estimate *e)
             return refused(st, "analyses.receptance");
         const double nl = (double)(r->n_track_loads ? r->n_track_loads : 3), n = (double)r->points;
         ft_estimate_item *it = add_item(e, "receptance");
-        it->memory_bytes = 4.0 * nl * fq.bytes + n * nl * 8.0 * 6.0 * TABLE_CELL_BYTES;
-        it->work_ops = 8.0 * (n * nl + 29.0 * n) * (fq.work + 2000.0);
+        it->memory_bytes = 4.0 * nl * fq.bytes + sl_bb + n * nl * 8.0 * 6.0 * TABLE_CELL_BYTES;
+        it->work_ops = (n * nl + 29.0 * n + 60.0 * 16.0 * nl) * (4.0 * fq.work + sl_wr + 8000.0);
         factor f[4];
         mesh_factors(&cell, r->f_max, "analyses.receptance.f_max", f);
         f[3] = (factor){"analyses.receptance.points", n / 500.0};

@@ -755,11 +755,45 @@ static ft_status sleeper_types_fit(ft__vctx *c, const ft__ynode *root, const ft_
 
 /* The plans the runner makes (the Bloch problem of the bands; the receptance's loaded
  * structure with its defects and sleepers, one per load as the analysis makes them). */
+/* The mesh an analysis of highest frequency f_max (its key fkey) would build, refused beyond
+ * the plans' limits before any of it is allocated (the message at fkey: the frequency is what
+ * makes a mesh of a sound track large). */
+static ft_status mesh_fits(ft__vctx *c, const ft__ynode *root, const ft_study *s,
+                           const ft_track_cell *cell, double f_max, const char *fkey)
+{
+    double rail, sleeper, rail_ref, sleeper_ref;
+    ft_track_mesh_size(cell, f_max, &rail, &sleeper);
+    /* at 3 kHz a sound rail needs a few nodes a metre, a sound sleeper a few dozen: far more
+       there, and the section is what to look at */
+    ft_track_mesh_size(cell, 3000.0, &rail_ref, &sleeper_ref);
+    const char *rkey = rail_ref > 1e4 * cell->period ? "rail" : fkey;
+    const char *skey = sleeper_ref > 500.0 ? "track.sleeper" : fkey;
+    char msg[512];
+    if (!(rail <= 1e7))
+        snprintf(msg, sizeof msg, "%s: the rails' mesh would need %.3g nodes at %.4g Hz: at most "
+                 "1e7 (lower %s, or check the rail's section: rail.I, rail.A, rail.mass)", rkey,
+                 rail, f_max, fkey);
+    else if (!(sleeper <= 2000.0))
+        snprintf(msg, sizeof msg, "%s: a beam sleeper's mesh would need %.3g nodes at %.4g Hz: "
+                 "at most 2000 (lower %s, or check the sleeper's section)", skey, sleeper, f_max,
+                 fkey);
+    else
+        return FT_OK;
+    return library_fail(c, root, s, msg, NULL, NULL, fkey);
+}
+
 static ft_status plans(ft__vctx *c, const ft__ynode *root, const ft_study *s,
                        const ft_track_cell *cell)
 {
     char err[512] = "";
     ft_status st = FT_OK;
+    if (s->bands_enabled
+        && (st = mesh_fits(c, root, s, cell, s->bands.f_max, "analyses.bands.f_max")) != FT_OK)
+        return st;
+    if (s->receptance_enabled
+        && (st = mesh_fits(c, root, s, cell, s->receptance.f_max, "analyses.receptance.f_max"))
+               != FT_OK)
+        return st;
     if (s->bands_enabled) {
         ft_track_floquet *fq = NULL;
         const ft_track_floquet_options fo = {.f_max_hz = s->bands.f_max};

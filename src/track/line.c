@@ -147,6 +147,18 @@ static size_t rail_nodes(tr_line *ln, int r, const tr_place *pl, size_t n_pl, in
     for (size_t i = 1; i < m; i++)
         if (px[i] - px[u - 1] > tol)
             px[u++] = px[i];
+    /* the count in floating point first: a huge rate (f_max 1e12, rail.I 1e-300) is refused,
+       not an overflowing conversion */
+    double total_d = 1.0;
+    for (size_t i = 0; i + 1 < u; i++)
+        total_d += fmax(1.0, ceil((px[i + 1] - px[i]) * rate / TR_KL_MAX));
+    if (!(total_d <= TR_MAX_RAIL_NODES)) {
+        free(px);
+        (void)LINE_FAIL(ln, "the rail needs %.3g nodes at the highest frequency: at most "
+                        "%.0e; lower f_max or check rail.I, rail.A, rail.mass", total_d,
+                        TR_MAX_RAIL_NODES);
+        return 0;
+    }
     size_t total = 1;
     for (size_t i = 0; i + 1 < u; i++)
         total += (size_t)fmax(1.0, ceil((px[i + 1] - px[i]) * rate / TR_KL_MAX));

@@ -104,6 +104,13 @@ static int beam_nodes(tr_type *t, double f_max_hz)
     const double extra[3] = {0.0, t->sl.y_seat[0], t->sl.y_seat[1]};
     const size_t u = tr_sleeper_breaks(s, extra, 3, p);
     const double rate = max_rate(s, &t->section, 2.0 * M_PI * f_max_hz);
+    /* the count in floating point first (a huge rate must not overflow the conversion); the
+       loader refuses a mesh beyond the limit with its key (ft_track_mesh_size) */
+    double total_d = 1.0;
+    for (size_t i = 0; i + 1 < u; i++)
+        total_d += fmax(1.0, ceil((p[i + 1] - p[i]) * rate / TR_KL_MAX));
+    if (!(total_d <= TR_MAX_SLEEPER_NODES))
+        return -1;
     size_t total = 1;
     for (size_t i = 0; i + 1 < u; i++)
         total += (size_t)fmax(1.0, ceil((p[i + 1] - p[i]) * rate / TR_KL_MAX));
@@ -473,4 +480,35 @@ int tr_types_eval(tr_types *ts, double omega, int undamped, size_t *bad)
             return -1;
         }
     return 0;
+}
+
+/* The node counts of a cell's two-rail mesh at f_max_hz, in floating point before anything is
+ * built: both rails over the period (as line.c's rail_nodes counts them, each span at most one
+ * node more) and the largest beam sleeper (exactly as beam_nodes counts them). */
+void ft_track_mesh_size(const ft_track_cell *cell, double f_max_hz, double *rail_nodes,
+                        double *sleeper_nodes)
+{
+    const double omega = 2.0 * M_PI * (f_max_hz > 0.0 ? f_max_hz : 1e4);
+    ft__beam b;
+    ft__beam_at(&b, &cell->rail, NULL, omega, 0);
+    const double rate = ft__beam_max_rate(&b);
+    double nf = 0.0;
+    *sleeper_nodes = 0.0;
+    for (size_t i = 0; i < cell->n_sleepers; i++) {
+        const ft_track_sleeper *sl = &cell->sleepers[i];
+        nf += 2.0 * (double)sl->n_fasteners;
+        if (sl->body.model != FT_SLEEPER_BEAM)
+            continue;
+        ft_rail sec;
+        section_of(&sl->body, &sec);
+        double p[TR_MAX_BREAKS];
+        const double extra[3] = {0.0, sl->y_seat[0], sl->y_seat[1]};
+        const size_t u = tr_sleeper_breaks(&sl->body, extra, 3, p);
+        const double rate_s = max_rate(&sl->body, &sec, omega);
+        double n = 1.0;
+        for (size_t k = 0; k + 1 < u; k++)
+            n += fmax(1.0, ceil((p[k + 1] - p[k]) * rate_s / TR_KL_MAX));
+        *sleeper_nodes = fmax(*sleeper_nodes, n);
+    }
+    *rail_nodes = 2.0 * (cell->period * rate / TR_KL_MAX + 2.0) + nf;
 }

@@ -23,6 +23,10 @@
 /* Largest growth exp(TR_KL_MAX) of a wave across one span before it is split (as the one-rail
  * solver: the span stiffness loses about exp(kL) eps of relative accuracy). */
 #define TR_KL_MAX 3.0
+/* The most nodes of both rails' mesh of a cell (as the one-rail FT__FLOQUET_MAX_NODES) and of
+ * one beam sleeper (its dofs are condensed densely: 2000 nodes hold 256 MB of work array). */
+#define TR_MAX_RAIL_NODES 1e7
+#define TR_MAX_SLEEPER_NODES 2000.0
 /* Interior systems up to this size: dense LU; larger: LAPACK's band LU. */
 #define TR_DENSE_MAX 24
 /* Cut coordinates per side of a line: (w, psi) per rail. */

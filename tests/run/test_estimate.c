@@ -3,7 +3,8 @@
  * Each study runs in a child process of its own (a fresh peak): the child loads it, estimates
  * it, runs it and reports its peak resident set (getrusage ru_maxrss) and its user time. The
  * studies are chosen so that the analysis, not the process's ~8 MB base, holds most of the
- * memory (Floquet meshes of 4e3 - 1e4 nodes, a 600 m finite track, a defect segment).
+ * memory (Floquet meshes of 4e3 - 1e4 nodes, a 600 m finite track, a defect segment); the
+ * two-rail study is small (its estimate near the base), a check of the two-rail formulas' scale.
  *
  * Tolerances, and why:
  *  - memory: estimated / measured peak within [1/1.6, 2.5]. The estimate counts the arrays the
@@ -125,5 +126,7 @@ int main(int argc, char **argv)
                                "{min: 100, max: 100, step: 10, unit: km/h}"},
                               {"analyses.time_domain.history", "[]"}};
     check_study(dir, "corrugation.yaml", td, 3);
+    /* two rails on beam sleepers (the first variant): the rails' and the sleeper's meshes */
+    check_study(dir, "under-sleeper-pads.yaml", NULL, 0);
     return ftt_summary("estimate");
 }
