@@ -69,34 +69,56 @@ static ft_status check_moving(const ft_cell *cell, const ft_study *s)
     return st == FT_OK ? st : at_section(st, "analyses.moving_load.speed", err);
 }
 
+/* The time-domain request of a study on its cell, as the runner makes it (run.c), the
+ * defects into defs (FT_STUDY_MAX_DEFECTS of them). */
+void ft__run_td_request(const ft_study *s, const ft_cell *cell, ft_time_domain_defect *defs,
+                        ft_time_domain_request *rq)
+{
+    const ft_study_time_domain *t = &s->time_domain;
+    memset(rq, 0, sizeof *rq);
+    rq->speeds = t->speeds;
+    rq->vehicle = t->vehicle;
+    rq->rail_surface = t->surface;
+    rq->track_length = t->track_length;
+    rq->dt = t->dt;
+    rq->f_max_hz = t->f_max;
+    rq->omega_ref = 2.0 * M_PI * t->damping_frequency; /* 0: the module's choice per speed */
+    ft_time_domain_defects_from_cell(cell, s->defects, s->n_defects, defs);
+    rq->defects = defs;
+    rq->n_defects = s->n_defects;
+}
+
+/* A measured profile read into prof and rq's surface (nothing to read: FT_OK); its errors
+ * (FILE:LINE:COL of the profile) in err. */
+ft_status ft__run_td_profile(const ft_study_time_domain *t, ft_time_domain_profile *prof,
+                             ft_time_domain_request *rq, char *err, size_t errlen)
+{
+    memset(prof, 0, sizeof *prof);
+    if (t->surface.kind != FT_TD_SURFACE_MEASURED || t->surface.profile_x)
+        return FT_OK;
+    const ft_status st = ft_time_domain_profile_read_csv(t->profile_file, prof, err, errlen);
+    if (st != FT_OK)
+        return st;
+    rq->rail_surface.profile_x = prof->x;
+    rq->rail_surface.profile_z = prof->z;
+    rq->rail_surface.profile_n = prof->n;
+    return FT_OK;
+}
+
 /* The plan of the finite track with the measured profile read (its file's errors name it). */
 static ft_status check_time_domain(const ft_cell *cell, const ft_study *s)
 {
-    const ft_study_time_domain *t = &s->time_domain;
     ft_time_domain_request rq;
-    memset(&rq, 0, sizeof rq);
-    rq.speeds = t->speeds;
-    rq.vehicle = t->vehicle;
-    rq.rail_surface = t->surface;
-    rq.track_length = t->track_length;
-    rq.dt = t->dt;
-    rq.f_max_hz = t->f_max;
-    rq.omega_ref = 2.0 * M_PI * t->damping_frequency;
     ft_time_domain_defect defs[FT_STUDY_MAX_DEFECTS];
-    ft_time_domain_defects_from_cell(cell, s->defects, s->n_defects, defs);
-    rq.defects = defs;
-    rq.n_defects = s->n_defects;
-    ft_time_domain_profile prof = {0, NULL, NULL};
-    if (t->surface.kind == FT_TD_SURFACE_MEASURED && !t->surface.profile_x) {
-        char err[1024];
-        if (ft_time_domain_profile_read_csv(t->profile_file, &prof, err, sizeof err) != FT_OK)
-            return at_section(FT_ERR_INVALID, "analyses.time_domain.rail_surface.file", err);
-        rq.rail_surface.profile_x = prof.x;
-        rq.rail_surface.profile_z = prof.z;
-        rq.rail_surface.profile_n = prof.n;
-    }
+    ft__run_td_request(s, cell, defs, &rq);
+    ft_time_domain_profile prof;
+    char err[1024] = "";
+    ft_status st = ft__run_td_profile(&s->time_domain, &prof, &rq, err, sizeof err);
+    if (st != FT_OK)
+        return at_section(st == FT_ERR_NOMEM ? st : FT_ERR_INVALID,
+                          "analyses.time_domain.rail_surface.file", err);
     ft_time_domain_plan *p = NULL;
-    const ft_status st = ft_time_domain_plan_create(&p, cell, &rq);
+    st = ft_time_domain_plan_create(&p, cell, &rq);
     ft_time_domain_plan_destroy(p);
     ft_time_domain_profile_free(&prof);
     return st == FT_OK ? st : at_section(st, "analyses.time_domain", ft_errmsg());

@@ -199,26 +199,14 @@ static void estimate_moving(const ft_study *s, const ft_cell *cell, ft_estimate 
     set_keys(it, f, 3, 3);
 }
 
-/* The time-domain request of a study (as run.c builds it; the estimate reads only sizes). */
-static void td_request(const ft_study *s, ft_time_domain_request *rq)
-{
-    const ft_study_time_domain *t = &s->time_domain;
-    memset(rq, 0, sizeof *rq);
-    rq->speeds = t->speeds;
-    rq->vehicle = t->vehicle;
-    rq->rail_surface = t->surface;
-    rq->track_length = t->track_length;
-    rq->dt = t->dt;
-    rq->f_max_hz = t->f_max;
-}
-
 /* Time domain: the plan; a run per speed (again for the settling run and the speeds after
  * it), the history rows of the history speeds. */
 static ft_status estimate_time_domain(const ft_study *s, const ft_cell *cell, ft_estimate *e)
 {
     const ft_study_time_domain *t = &s->time_domain;
     ft_time_domain_request rq;
-    td_request(s, &rq);
+    ft_time_domain_defect defs[FT_STUDY_MAX_DEFECTS];
+    ft__run_td_request(s, cell, defs, &rq);
     ft__estimate td;
     ft_status st = ft__td_estimate(cell, &rq, &td);
     if (st != FT_OK)

@@ -271,17 +271,8 @@ static ft_status run_time_domain(ft_run *run, const ft_cell *cell, const ft_stud
     const ft_study_time_domain *t = &study->time_domain;
     ft_time_domain_analysis_request rq;
     memset(&rq, 0, sizeof rq);
-    rq.run.speeds = t->speeds;
-    rq.run.vehicle = t->vehicle;
-    rq.run.rail_surface = t->surface;
-    rq.run.track_length = t->track_length;
-    rq.run.dt = t->dt;
-    rq.run.f_max_hz = t->f_max;
-    rq.run.omega_ref = 2.0 * M_PI * t->damping_frequency; /* 0: the module's choice per speed */
     ft_time_domain_defect defs[FT_STUDY_MAX_DEFECTS];
-    ft_time_domain_defects_from_cell(cell, study->defects, study->n_defects, defs);
-    rq.run.defects = defs;
-    rq.run.n_defects = study->n_defects;
+    ft__run_td_request(study, cell, defs, &rq.run);
     rq.n_history = t->n_history;
     rq.history_speeds = t->history;
     rq.settlement = t->settlement;
@@ -291,15 +282,10 @@ static ft_status run_time_domain(ft_run *run, const ft_cell *cell, const ft_stud
     rq.progress = o->progress;
     rq.progress_user = o->progress_user;
     /* TODO(issue 9): the loader reads the measured profile into the study (no I/O here). */
-    ft_time_domain_profile prof = {0, NULL, NULL};
-    if (t->surface.kind == FT_TD_SURFACE_MEASURED && !t->surface.profile_x) {
-        char err[1024];
-        if (ft_time_domain_profile_read_csv(t->profile_file, &prof, err, sizeof err) != FT_OK)
-            return ft__fail(FT_ERR_INVALID, "%s", err);
-        rq.run.rail_surface.profile_x = prof.x;
-        rq.run.rail_surface.profile_z = prof.z;
-        rq.run.rail_surface.profile_n = prof.n;
-    }
+    ft_time_domain_profile prof;
+    char err[1024] = "";
+    if (ft__run_td_profile(t, &prof, &rq.run, err, sizeof err) != FT_OK)
+        return ft__fail(FT_ERR_INVALID, "%s", err);
     histories h;
     memset(&h, 0, sizeof h);
     h.stream = o->stream;

@@ -59,6 +59,12 @@ void ft__band_label(double fc, char *buf, size_t len);
 /* Two rails (run_track.c): the bands and the receptance of the two-rail cell, their tables,
  * figures and run-record sections. */
 ft_status ft__run_track(ft_run *run, const ft_study *study);
+/* The time-domain request of a study on its cell (defs: FT_STUDY_MAX_DEFECTS) and its
+ * measured profile read into prof (dryrun.c; run.c, estimate.c use them too). */
+void ft__run_td_request(const ft_study *study, const ft_cell *cell, ft_time_domain_defect *defs,
+                        ft_time_domain_request *rq);
+ft_status ft__run_td_profile(const ft_study_time_domain *t, ft_time_domain_profile *prof,
+                             ft_time_domain_request *rq, char *err, size_t errlen);
 /* The estimate of a two-rail case (estimate.c). */
 ft_status ft__run_track_estimate(const ft_study *study, ft_estimate *estimate);
 
