@@ -18,12 +18,18 @@ fail=0
 ok() { echo "ok   $1"; }
 bad() { echo "FAIL $1"; fail=1; }
 
+# 4 GB of address space, unless the build cannot start under it (AddressSanitizer reserves
+# terabytes of shadow memory: then the time limit alone)
+limit=4000000
+(ulimit -v $limit; "$exe" --version) >/dev/null 2>&1 || limit=unlimited
+[ "$limit" = unlimited ] && echo "note: no address-space limit (a sanitizer build)"
+
 # refused STUDY KEY WHAT [ARGS...]: exit 2, one line, at KEY with a position, no output
 refused() {
     study=$1 key=$2 what=$3
     shift 3
     rm -rf "$tmp/out"
-    (ulimit -v 4000000; timeout 20 "$exe" "$what" "$study" "$@" >"$tmp/stdout" 2>"$tmp/stderr")
+    (ulimit -v $limit; timeout 20 "$exe" "$what" "$study" "$@" >"$tmp/stdout" 2>"$tmp/stderr")
     rc=$?
     line=$(head -n 1 "$tmp/stderr")
     name="$(basename "$study") $what $*"

@@ -94,10 +94,17 @@ static void check_study(const char *dir, const char *name, const ft_override *ov
     printf("%-16s memory: estimated %.3g MB, peak %.3g MB (%.2f); time: estimated %.3g s, "
            "user %.3g s (%.2f)\n", name, m.est_bytes / 1e6, m.rss_bytes / 1e6, rm, est_s,
            m.user_s, rw);
+#ifdef __SANITIZE_ADDRESS__
+    /* AddressSanitizer's shadow memory, redzones and quarantine, and its slower code, are not
+       what the estimate describes: the studies still run (leaks, UB), the ratios are shown */
+    (void)rm;
+    (void)rw;
+#else
     ftt_check(rm >= 1.0 / 1.6 && rm <= 2.5, "%s: estimated / measured memory %.3g in "
               "[0.625, 2.5]", name, rm);
     ftt_check(rw >= 1.0 / 8.0 && rw <= 8.0, "%s: estimated / measured time %.3g in "
               "[1/8, 8]", name, rw);
+#endif
 }
 
 int main(int argc, char **argv)
