@@ -33,7 +33,23 @@ typedef struct cli_options {
     size_t n_inputs;
     int argc;             /* the command line as given (for run.json)                */
     char **argv;
+    double max_memory;    /* --max-memory: bytes a case may need; 0: the default     */
+    double max_work;      /* --max-work: operations the study may need; 0: default   */
 } cli_options;
+
+/* The default budgets (docs/estimates.md): 4 GiB for a case, whatever the machine (a study
+ * checked on a laptop is refused or accepted on a cluster alike; the shipped studies need at
+ * most tens of MB); the work of about an hour on one core at the measured rate. */
+#define CLI_DEFAULT_MAX_MEMORY (4.0 * 1024.0 * 1024.0 * 1024.0)
+#define CLI_OPS_PER_SECOND 2e9
+#define CLI_DEFAULT_MAX_WORK (3600.0 * CLI_OPS_PER_SECOND)
+
+/* check.c: --max-memory SIZE and --max-work N; check (every case built, estimated and
+ * dry-run); run's budget (every case estimated and dry-run). 0 or an exit status. */
+int cli_parse_size(const char *s, double *bytes);
+int cli_parse_work(const char *s, double *ops);
+int cli_check(const cli_options *o, const ft_study_plan *plan);
+int cli_budget(const cli_options *o, const ft_study_plan *plan);
 
 typedef struct cli_plot_log cli_plot_log;
 

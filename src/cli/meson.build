@@ -5,7 +5,8 @@ ft_revision_h = vcs_tag(command : ['git', '-C', meson.project_source_root(), 'de
   fallback : meson.project_version())
 
 floqtrack_exe = executable('floqtrack', files('main.c', 'write.c', 'report.c', 'plots.c',
-  'describe.c', 'provenance.c', 'html.c', 'optimise.c', 'sched.c', 'summary.c', 'merge.c', 'mpi.c'),
+  'describe.c', 'provenance.c', 'html.c', 'optimise.c', 'sched.c', 'summary.c', 'merge.c', 'mpi.c',
+  'check.c'),
   ft_revision_h,
   dependencies : [floqtrack_dep, mpi_dep],
   install : true)

@@ -62,6 +62,14 @@ ft_status ft__run_track(ft_run *run, const ft_study *study, const ft_run_options
 /* Two rails in the time domain (run_track_td.c): the wheelset's sweep and histories. */
 ft_status ft__run_track_td(ft_run *run, const ft_track_cell *cell, const ft_study *study,
                            const ft_run_options *o);
+/* The time-domain request of a study on its cell (defs: FT_STUDY_MAX_DEFECTS) and its
+ * measured profile read into prof (dryrun.c; run.c, estimate.c use them too). */
+void ft__run_td_request(const ft_study *study, const ft_cell *cell, ft_time_domain_defect *defs,
+                        ft_time_domain_request *rq);
+ft_status ft__run_td_profile(const ft_study_time_domain *t, ft_time_domain_profile *prof,
+                             ft_time_domain_request *rq, char *err, size_t errlen);
+/* The estimate of a two-rail case (estimate.c). */
+ft_status ft__run_track_estimate(const ft_study *study, ft_estimate *estimate);
 
 /* The run-record sections of each analysis (run_json.c). */
 struct json_object *ft__json_bands(const ft_bands_result *bands);

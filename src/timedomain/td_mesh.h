@@ -10,6 +10,7 @@
 #define FT_TD_MESH_H
 
 #include "timedomain/td_internal.h"
+#include "util/util.h"
 
 /* A support body placed on the track. */
 typedef struct tbody {
@@ -76,5 +77,10 @@ ft_status ft__td_assemble_finish(ft_time_domain_plan *p, const td_triplets *T);
 /* The request's checks common to every time-domain plan (vehicle, surface, lengths, steps,
  * window, defects array); FT_OK or FT_ERR_INVALID recorded in p. */
 ft_status ft__td_check_request(ft_time_domain_plan *p, const ft_time_domain_request *r);
+
+/* The plan's size and one run at every speed of rq, estimated before anything is allocated
+ * (ft__estimate: util.h); FT_ERR_INVALID for what the plan would refuse. */
+ft_status ft__td_estimate(const ft_cell *cell, const ft_time_domain_request *rq,
+                          ft__estimate *e);
 
 #endif

@@ -20,3 +20,7 @@ test('cli_help', find_program('cli_help.sh'),
 # Every plot of every shipped study rendered, complete, and showing every series of its table.
 test('plots', find_program('plots.sh'),
   args : [floqtrack_exe, meson.project_source_root()], suite : ['cli'], timeout : 900)
+# The resource budget and check's dry run (issue 10 items 5, 11): the reproducers of
+# tests/cli/budget/ refused at their keys, --max-memory, --max-work.
+test('budget', find_program('budget.sh'), args : [floqtrack_exe, meson.project_source_root()],
+  suite : ['cli'], timeout : 200)

@@ -17,3 +17,8 @@ test('run_two_rail', executable('test_run_two_rail', 'test_run_two_rail.c',
 test('threads', executable('test_threads', 'test_threads.c',
   dependencies : [floqtrack_dep], include_directories : test_common_inc),
   args : [meson.project_source_root() / 'studies'], suite : 'run', timeout : 120)
+# The estimates (ft_run_estimate) against the measured peak memory and user time of the same
+# studies run in child processes (docs/estimates.md).
+test('estimate', executable('test_estimate', 'test_estimate.c',
+  dependencies : [floqtrack_dep], include_directories : test_common_inc),
+  args : [meson.project_source_root() / 'studies'], suite : 'run', timeout : 120)
