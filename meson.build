@@ -23,6 +23,19 @@ add_project_arguments('-ffp-contract=off', language : 'c')
 # the solver never divides by infinities, and the libgcc fallback dominated its profile.
 add_project_arguments(cc.get_supported_arguments('-fcx-fortran-rules'), language : 'c')
 
+# glibc's <complex.h> defines CMPLX for GCC only; clang (the fuzz build) has the same builtin.
+if not cc.has_header_symbol('complex.h', 'CMPLX', args : ['-std=c11'])
+  add_project_arguments('-DCMPLX(x,y)=__builtin_complex((double)(x),(double)(y))', language : 'c')
+endif
+# -Dfuzz=true (tests/fuzz): every object carries libFuzzer's coverage instrumentation.
+if get_option('fuzz')
+  if cc.get_id() != 'clang'
+    error('-Dfuzz=true needs clang (CC=clang meson setup build-fuzz -Dfuzz=true -Db_sanitize=address,undefined)')
+  endif
+  add_project_arguments('-fsanitize=fuzzer-no-link', language : 'c')
+  add_project_link_arguments('-fsanitize=fuzzer-no-link', language : 'c')
+endif
+
 inc = include_directories('include', 'src')
 subdir('include/floqtrack')
 

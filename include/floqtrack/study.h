@@ -225,6 +225,15 @@ ft_status ft_study_plan_case(const ft_study_plan *plan, size_t ci, ft_study_set 
                              ft_diag *diag);
 void ft_study_plan_free(ft_study_plan *plan);
 
+/* Data files a study names (time_domain.rail_surface.file, fit.measured[].file) are resolved
+ * against the folder of the study file (an absolute name is taken as it is). For studies from
+ * untrusted sources, ft_study_set_data_root(dir) makes every later load in this process refuse a
+ * data file that is not inside dir once every symbolic link is resolved (the message names the
+ * key; the file is not opened); the checked path, without links, is the one kept and read.
+ * NULL lifts the limit. A setting of the program: set it before loading, not while loads run on
+ * other threads. FT_OK, or FT_ERR_IO when dir cannot be resolved (ft_errmsg() says why). */
+ft_status ft_study_set_data_root(const char *dir);
+
 /* Build the periodic cell a study describes (wraps ft_cell_build). A two-rail study has no
  * one-rail cell: FT_ERR_INVALID. */
 ft_status ft_study_build_cell(const ft_study *study, ft_cell *cell, char *err, size_t errlen);

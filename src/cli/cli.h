@@ -28,6 +28,7 @@ typedef struct cli_options {
     int jobs;             /* worker threads (0: the number of online CPUs)           */
     int resume;           /* skip the complete case folders of an unchanged study    */
     int force;            /* remove floqtrack's own stale files first                */
+    const char *data_root; /* --data-root DIR: data files inside DIR only          */
     size_t shard_k, shard_n; /* --shard K/N: cases K, K+N, ... (1-based); 0/0: all    */
     const char **inputs;  /* merge: the shard folders                                */
     size_t n_inputs;

@@ -1,9 +1,9 @@
 /* floqtrack — the command-line tool.
  *
  *   floqtrack run STUDY -o OUTDIR [--set key.path=value]... [--no-plot] [--quiet]
- *                 [--jobs N] [--resume] [--force] [--shard K/N]
+ *                 [--jobs N] [--resume] [--force] [--shard K/N] [--data-root DIR]
  *   floqtrack merge -o OUTDIR SHARD_OUTDIR...
- *   floqtrack check STUDY [--set key.path=value]...
+ *   floqtrack check STUDY [--set key.path=value]... [--data-root DIR]
  *   floqtrack figures
  *
  * Exit statuses: see cli.h and the usage text.
@@ -20,8 +20,9 @@ static void usage(FILE *f)
 {
     fputs("usage: floqtrack run STUDY -o OUTDIR [--set key.path=value]... [--no-plot] [--quiet]\n"
           "                     [--jobs N] [--resume] [--force] [--shard K/N]\n"
+          "                     [--data-root DIR]\n"
           "       floqtrack merge -o OUTDIR SHARD_OUTDIR...\n"
-          "       floqtrack check STUDY [--set key.path=value]...\n"
+          "       floqtrack check STUDY [--set key.path=value]... [--data-root DIR]\n"
           "       floqtrack figures\n"
           "       floqtrack --version\n"
           "\n"
@@ -41,6 +42,9 @@ static void usage(FILE *f)
           "--force               write into a folder that holds stale results (floqtrack's own\n"
           "                      files no longer wanted are removed) or other files (kept)\n"
           "--shard K/N           run cases K, K+N, K+2N, ... only (for job arrays; then merge)\n"
+          "--data-root DIR       refuse data files (profiles, measured data) outside DIR, links\n"
+          "                      resolved (studies from untrusted sources); data file names are\n"
+          "                      relative to the study file's folder\n"
           "exit status: 0 ok; 1 numerical failure; 2 usage or study-file error (nothing written);\n"
           "             3 results written but some plots failed; 4 the output could not be\n"
           "             written (I/O error, folder refused or locked); 5 some cases of a sweep\n"
@@ -112,6 +116,12 @@ static int parse_args(int argc, char **argv, cli_options *o)
                 fprintf(stderr, "floqtrack: --shard needs K/N with 1 <= K <= N, e.g. 2/8\n");
                 return -1;
             }
+        } else if (!strcmp(a, "--data-root")) {
+            if (++i >= argc) {
+                fprintf(stderr, "floqtrack: --data-root needs a folder\n");
+                return -1;
+            }
+            o->data_root = argv[i];
         } else if (!strcmp(a, "--resume")) {
             o->resume = 1;
         } else if (!strcmp(a, "--force")) {
@@ -328,6 +338,15 @@ static int report_load_error(const cli_options *o, ft_status st, const ft_diag *
     return st == FT_ERR_NOMEM ? EXIT_NUMERIC : EXIT_USAGE;
 }
 
+/* --data-root DIR that cannot be resolved: one escaped line (the name is the user's). */
+static int cli_data_root_error(const char *msg)
+{
+    char line[1024];
+    ft__escape(line, sizeof line, msg, strlen(msg));
+    fprintf(stderr, "floqtrack: --data-root: %s\n", line);
+    return EXIT_USAGE;
+}
+
 static int load_and_run(const cli_options *o, int rank, int n_ranks)
 {
     const double t0 = ft__now_seconds();
@@ -388,6 +407,8 @@ int main(int argc, char **argv)
             rc = EXIT_USAGE;
         else if (!strcmp(o.command, "merge"))
             rc = cli_merge(&o);
+        else if (o.data_root && ft_study_set_data_root(o.data_root) != FT_OK)
+            rc = cli_data_root_error(ft_errmsg());
         else
             rc = load_and_run(&o, rank, n_ranks);
         free(o.overrides);

@@ -1,6 +1,7 @@
 # src/study — study files (YAML) to ft_study; see docs/study-format.md.
 ft_sources += files(
   'cell.c',
+  'data_path.c',
   'diag.c',
   'load.c',
   'path.c',

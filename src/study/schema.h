@@ -99,6 +99,10 @@ ft_status ft__node_fail(ft__vctx *c, const ft__ynode *at, const char *fmt, ...) 
 /* An error about the value under key (or the mapping, when the key is absent). */
 ft_status ft__key_fail(ft__vctx *c, const ft__ynode *map, const char *key, const char *fmt, ...)
     FT__PRINTF(4, 5);
+/* A data file named by the scalar v (what: "profile", "measured data"): resolved against the
+ * study file's folder into out, refused outside the data root (data_path.c). */
+ft_status ft__data_path(ft__vctx *c, const ft__ynode *v, const char *what, char *out,
+                        size_t outlen);
 /* What a node is, for "(got ...)": a quoted excerpt of a scalar, or its kind. */
 const char *ft__describe(const ft__ynode *n, char *buf, size_t len);
 /* "a, b, c": the words of a set, for "(expected one of: ...)"; last separates the last two

@@ -589,10 +589,9 @@ static ft_status read_measured(ft__vctx *c, const data_file *df, double f_min, d
                     layout = k;
             if (layout < 0) {
                 char excerpt[64];
-                ft__escape(excerpt, sizeof excerpt, line, len > 40 ? 40 : len);
                 st = data_fail(c, df->path, 1, 1, "expected the columns %s or %s (a receptance) "
-                               "or %s (a decay rate) (got \"%s\")", layouts[0], layouts[1],
-                               layouts[2], excerpt);
+                               "or %s (a decay rate) (got %s)", layouts[0], layouts[1],
+                               layouts[2], ft__excerpt(excerpt, sizeof excerpt, line, len));
             }
             continue;
         }
@@ -606,12 +605,12 @@ static ft_status read_measured(ft__vctx *c, const data_file *df, double f_min, d
             v[k] = strtod(p, &end);
             const int sep_ok = k + 1 < ncol ? *end == ',' : *end == '\0';
             if (end == p || !isfinite(v[k])) {
-                char excerpt[32];
+                char excerpt[64];
                 const char *e = strchr(p, ',');
                 const size_t el = e ? (size_t)(e - p) : strlen(p);
-                ft__escape(excerpt, sizeof excerpt, p, el > 16 ? 16 : el);
                 st = data_fail(c, df->path, lineno, (int)(p - line) + 1,
-                               "expected a finite number (got \"%s\")", excerpt);
+                               "expected a finite number (got %s)",
+                               ft__excerpt(excerpt, sizeof excerpt, p, el));
             } else if (!sep_ok) {
                 st = data_fail(c, df->path, lineno, (int)(end - line) + 1,
                                "expected %d comma-separated numbers per row (%s)", ncol,
@@ -691,7 +690,6 @@ static ft_status parse_measured_entry(ft__vctx *c, const ft__ynode *n, ft_measur
         FT__OTHER("f_min"), FT__OTHER("f_max"),
         {"weight", FT__K_NUMBER, offsetof(ft_measured, weight), 0, FT__R_POS, 0, 0, NULL}};
     ft_status st;
-    char got[64];
     m->load_at.kind = FT_POS_SUPPORT;
     if ((st = ft__want_map(c, n, " {file, load_at, response_at, ...}")) != FT_OK ||
         (st = ft__check_keys(c, n, keys, FT__NKEYS(keys))) != FT_OK ||
@@ -708,23 +706,14 @@ static ft_status parse_measured_entry(ft__vctx *c, const ft__ynode *n, ft_measur
     if (!v)
         return ft__key_fail(c, n, "file", "missing required key (a CSV file of measured data)");
     const size_t mark = ft__push_key(c, "file");
-    if (v->kind != FT__Y_SCALAR || v->len == 0 || ft__escape(NULL, 0, v->text, v->len) != v->len) {
-        st = ft__node_fail(c, v, "expected a file name (got %s)", ft__describe(v, got, sizeof got));
-    } else if (v->len >= sizeof m->file) {
-        st = ft__node_fail(c, v, "file name too long");
-    } else {
-        memcpy(m->file, v->text, v->len + 1);
-        const char *sp = c->study_path ? c->study_path : "";
-        const char *slash = strrchr(sp, '/');
-        const int dir = slash && v->text[0] != '/' ? (int)(slash - sp) + 1 : 0;
-        char *path = malloc((size_t)dir + v->len + 1);
-        if (!path) {
-            st = FT_ERR_NOMEM;
+    char path[4096];
+    if ((st = ft__data_path(c, v, "measured data", path, sizeof path)) == FT_OK) {
+        if (v->len >= sizeof m->file) {
+            st = ft__node_fail(c, v, "file name too long");
         } else {
-            snprintf(path, (size_t)dir + v->len + 1, "%.*s%s", dir, sp, v->text);
+            memcpy(m->file, v->text, v->len + 1);
             const data_file df = {path, v};
             st = read_measured(c, &df, f_min, f_max, m);
-            free(path);
         }
     }
     ft__pop(c, mark);

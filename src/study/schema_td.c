@@ -167,18 +167,10 @@ static const int surface_keys[][S_N + 1] = {
 static ft_status parse_profile_file(ft__vctx *c, const ft__ynode *v, void *time_domain)
 {
     ft_study_time_domain *td = time_domain;
-    const char *study_path = c->study_path ? c->study_path : "";
-    char got[64], why[128];
-    if (v->kind != FT__Y_SCALAR || v->len == 0)
-        return ft__node_fail(c, v, "expected a file name (got %s)",
-                             ft__describe(v, got, sizeof got));
-    if (ft__escape(NULL, 0, v->text, v->len) != v->len)
-        return ft__node_fail(c, v, "a file name holds no control characters");
-    const char *slash = strrchr(study_path, '/');
-    const int dir = slash && v->text[0] != '/' ? (int)(slash - study_path) + 1 : 0;
-    if ((size_t)dir + v->len >= sizeof td->profile_file)
-        return ft__node_fail(c, v, "file name too long");
-    snprintf(td->profile_file, sizeof td->profile_file, "%.*s%s", dir, study_path, v->text);
+    char why[128];
+    ft_status st = ft__data_path(c, v, "profile", td->profile_file, sizeof td->profile_file);
+    if (st != FT_OK)
+        return st;
     FILE *f = ft__fopen_data(td->profile_file, FT__DATA_MAX_BYTES, why, sizeof why);
     if (!f)
         return ft__node_fail(

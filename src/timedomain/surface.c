@@ -243,11 +243,9 @@ ft_status ft_time_domain_profile_read_csv(const char *path, ft_time_domain_profi
                 seen_any = 1;
                 continue;
             }
-            /* a short excerpt, escaped: the file may be anything (not ours to print) */
-            size_t n = strcspn(s, "\r\n");
-            ft__escape(excerpt, sizeof excerpt, s, n > 16 ? 16 : n);
-            SET_ERR("%s:%zu: expected two numbers 'x_m,z_m', got '%s%s'", path, lineno, excerpt,
-                    n > 16 ? "..." : "");
+            /* a short excerpt at most: the file may be anything (not ours to print) */
+            SET_ERR("%s:%zu: expected two numbers 'x_m,z_m' (got %s)", path, lineno,
+                    ft__excerpt(excerpt, sizeof excerpt, s, strcspn(s, "\r\n")));
             st = FT_ERR_INVALID;
             break;
         }

@@ -161,6 +161,27 @@ size_t ft__escape(char *dst, size_t cap, const char *src, size_t n)
     return total;
 }
 
+const char *ft__excerpt(char *dst, size_t cap, const char *line, size_t n)
+{
+    const unsigned char *s = (const unsigned char *)line;
+    size_t keep = 0;
+    for (size_t i = 0; i < n;) {
+        const size_t len = ft__utf8_length(s + i, n - i);
+        if (len == 0 || (s[i] < 0x20 && s[i] != '\t') || s[i] == 0x7F ||
+            (s[i] == 0xC2 && s[i + 1] < 0xA0)) {
+            snprintf(dst, cap, "a line that is not text");
+            return dst;
+        }
+        if (i + len <= FT__EXCERPT_BYTES)
+            keep = i + len;
+        i += len;
+    }
+    char text[4 * FT__EXCERPT_BYTES + 1];
+    ft__escape(text, sizeof text, line, keep); /* only tabs are left to escape */
+    snprintf(dst, cap, "\"%s%s\"", text, keep < n ? "..." : "");
+    return dst;
+}
+
 FILE *ft__fopen_data(const char *path, size_t max_bytes, char *why, size_t whylen)
 {
     struct stat sb;

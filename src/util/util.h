@@ -49,6 +49,14 @@ size_t ft__utf8_length(const unsigned char *s, size_t n);
  * character is never cut. Returns the length of the whole escaped text (as snprintf does). */
 size_t ft__escape(char *dst, size_t cap, const char *src, size_t n);
 
+/* What a message about a line of a data file may quote of it (issue 10 item 12: the file may be
+ * anything, a password file or a key): when the line is text (UTF-8 without control characters
+ * but tabs), its first FT__EXCERPT_BYTES bytes (never a cut character) in double quotes, with
+ * "..." when the line goes on; otherwise, for a line that is not text, no byte of it but the
+ * words "a line that is not text". Returns dst (cap >= 48). */
+#define FT__EXCERPT_BYTES 16
+const char *ft__excerpt(char *dst, size_t cap, const char *line, size_t n);
+
 /* Data files a study names (measured profiles) are regular files of at most this size:
  * docs/study-format.md. */
 #define FT__DATA_MAX_BYTES ((size_t)64 << 20)

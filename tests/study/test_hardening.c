@@ -200,11 +200,143 @@ static void test_data_files(void)
     snprintf(text, sizeof text, "x_m,z_m\nroot:x:0:0:secret-password-of-root:/root:\033[31m\n");
     const char *passwd = write_file("passwd.csv", text, strlen(text));
     CHECK(ft_time_domain_profile_read_csv(passwd, &prof, err, sizeof err) == FT_ERR_INVALID);
-    CHECK(strstr(err, "'root:x:0:0:secre...'") != NULL);
+    /* (its ESC makes the line not text: nothing of it is quoted) */
+    CHECK(strstr(err, "(got a line that is not text)") != NULL);
     CHECK(strstr(err, "password") == NULL && strchr(err, '\033') == NULL);
+    snprintf(text, sizeof text, "x_m,z_m\nroot:x:0:0:secret-password-of-root:/root:\n");
+    write_file("passwd.csv", text, strlen(text));
+    CHECK(ft_time_domain_profile_read_csv(passwd, &prof, err, sizeof err) == FT_ERR_INVALID);
+    CHECK(strstr(err, "(got \"root:x:0:0:secre...\")") != NULL);
+    CHECK(strstr(err, "password") == NULL);
+    /* a line that is not text: not one byte of it */
+    static const char binary[] = "x_m,z_m\nPK\003\004key=\377\376hunter2\n";
+    const char *bin = write_file("binary.csv", binary, sizeof binary - 1);
+    CHECK(ft_time_domain_profile_read_csv(bin, &prof, err, sizeof err) == FT_ERR_INVALID);
+    CHECK(strstr(err, "(got a line that is not text)") != NULL && strstr(err, "PK") == NULL);
+    remove(bin);
+    /* the measured data of a fit: the header of a password file is quoted to 16 bytes */
+    snprintf(text, sizeof text, "root:x:0:0:root:/root:/bin/bash\n");
+    write_file("sub-m.csv", text, strlen(text));
+    char fit[1024];
+    snprintf(fit, sizeof fit,
+             TRACK "analyses: {receptance: {f_min: 30, f_max: 2000, points: 20}}\n"
+                   "fit: {parameters: {support.pad.stiffness: {min: 30e6, max: 1e9}},\n"
+                   "      measured: [{file: sub-m.csv}]}\n");
+    ft_study_set set;
+    ft_diag d;
+    CHECK(ft_study_load(write_file("fit.yaml", fit, strlen(fit)), NULL, 0, &set, &d)
+          == FT_ERR_STUDY);
+    CHECK(strstr(d.message, "(got \"root:x:0:0:root:...\")") != NULL);
+    CHECK(strstr(d.message, "bash") == NULL);
+    write_file("sub-m.csv", binary + 8, sizeof binary - 9);
+    CHECK(ft_study_load(write_file("fit.yaml", fit, strlen(fit)), NULL, 0, &set, &d)
+          == FT_ERR_STUDY);
+    CHECK(strstr(d.message, "(got a line that is not text)") != NULL);
+    CHECK(strstr(d.message, "PK") == NULL);
     remove(fifo);
     remove(big);
     remove(passwd);
+}
+
+/* A study in tmpdir/sub/ whose profile (or measured receptance, fit 1) is file. */
+static const char *root_study(const char *file, int fit)
+{
+    char text[1536];
+    if (fit)
+        snprintf(text, sizeof text,
+                 TRACK "analyses: {receptance: {f_min: 30, f_max: 2000, points: 20}}\n"
+                       "fit:\n"
+                       "  parameters: {support.pad.stiffness: {min: 30e6, max: 1e9}}\n"
+                       "  measured: [{file: %s}]\n",
+                 file);
+    else
+        snprintf(text, sizeof text,
+                 TRACK "analyses:\n"
+                       "  time_domain:\n"
+                       "    speeds: {min: 40, max: 60, step: 10, unit: km/h}\n"
+                       "    vehicle: {wheel_mass: 586, hertz_constant: 9.3e10}\n"
+                       "    rail_surface: {kind: measured, file: %s}\n"
+                       "    track_length: 60\n",
+                 file);
+    return write_file("sub/root.yaml", text, strlen(text));
+}
+
+/* The load must fail at the file key, naming the key path, without quoting the file. */
+static void refused(const char *path, int fit)
+{
+    ft_study_set set;
+    ft_diag d;
+    CHECK(ft_study_load(path, NULL, 0, &set, &d) == FT_ERR_STUDY);
+    CHECK_STR(d.path, fit ? "fit.measured[0].file" : "analyses.time_domain.rail_surface.file");
+    CHECK(strstr(d.message, "outside the data root") != NULL);
+    CHECK(strstr(d.message, "secret") == NULL);
+    ft_study_set_free(&set);
+}
+
+static void test_data_root(void)
+{
+    char sub[1024], link[1024], linkdir[1024];
+    snprintf(sub, sizeof sub, "%s/sub", tmpdir);
+    snprintf(link, sizeof link, "%s/sub/link.csv", tmpdir);
+    snprintf(linkdir, sizeof linkdir, "%s/sub/up", tmpdir);
+    CHECK(mkdir(sub, 0700) == 0);
+    static const char profile[] = "x_m,z_m\n0,0\n0.5,1e-5\n1,0\n";
+    static const char measured[] = "f_hz,re_m_per_n,im_m_per_n\n100,1e-9,-1e-9\n200,1e-9,-2e-9\n";
+    static const char secret[] = "x_m,z_m\nsecret\n";
+    write_file("sub/in.csv", profile, strlen(profile));
+    write_file("sub/m.csv", measured, strlen(measured));
+    write_file("m.csv", measured, strlen(measured));
+    write_file("out.csv", secret, strlen(secret));
+    CHECK(symlink("../out.csv", link) == 0 && symlink("..", linkdir) == 0);
+
+    /* without a root: relative names are read from the study's folder, whatever they reach */
+    ft_study_set set;
+    const char *path = root_study("../out.csv", 0);
+    CHECK(ft_study_load(path, NULL, 0, &set, NULL) == FT_OK);
+    ft_study_set_free(&set);
+
+    CHECK(ft_study_set_data_root("/no/such/folder") == FT_ERR_IO);
+    CHECK(strstr(ft_errmsg(), "/no/such/folder") != NULL);
+    CHECK(ft_study_set_data_root(sub) == FT_OK);
+    path = root_study("in.csv", 0); /* inside: read, and kept without links */
+    CHECK(ft_study_load(path, NULL, 0, &set, NULL) == FT_OK);
+    if (set.n_cases == 1)
+        CHECK(strstr(set.cases[0].study.time_domain.profile_file, "/sub/in.csv") != NULL);
+    ft_study_set_free(&set);
+    path = root_study("m.csv", 1);
+    CHECK(ft_study_load(path, NULL, 0, &set, NULL) == FT_OK);
+    ft_study_set_free(&set);
+    refused(root_study("../out.csv", 0), 0);  /* a parent folder */
+    refused(root_study("link.csv", 0), 0);    /* a link inside pointing out */
+    refused(root_study("up/out.csv", 0), 0);  /* a folder link pointing out */
+    char abs[1200];
+    snprintf(abs, sizeof abs, "%s/out.csv", tmpdir);
+    refused(root_study(abs, 0), 0);           /* an absolute name */
+    refused(root_study("/etc/passwd", 0), 0);
+    refused(root_study("../m.csv", 1), 1);    /* the measured data of a fit */
+    /* a name that does not exist says so without resolving anything outside */
+    ft_diag d;
+    CHECK(ft_study_load(root_study("none.csv", 0), NULL, 0, &set, &d) == FT_ERR_STUDY);
+    CHECK(strstr(d.message, "No such file") != NULL);
+    /* a root that is a prefix of another folder's name does not hold it: sub vs sub2 */
+    char sub2[1024];
+    snprintf(sub2, sizeof sub2, "%s/sub2", tmpdir);
+    CHECK(mkdir(sub2, 0700) == 0);
+    write_file("sub2/p.csv", profile, strlen(profile));
+    refused(root_study("../sub2/p.csv", 0), 0);
+    CHECK(ft_study_set_data_root(NULL) == FT_OK);
+    CHECK(ft_study_load(root_study("../out.csv", 0), NULL, 0, &set, NULL) == FT_OK);
+    ft_study_set_free(&set);
+
+    static const char *const names[] = {"sub/in.csv", "sub/m.csv", "sub/link.csv", "sub/up",
+                                        "sub/root.yaml", "sub2/p.csv", "m.csv", "out.csv", NULL};
+    char p[1200];
+    for (size_t i = 0; names[i]; i++) {
+        snprintf(p, sizeof p, "%s/%s", tmpdir, names[i]);
+        remove(p);
+    }
+    rmdir(sub);
+    rmdir(sub2);
 }
 
 static void test_format_escapes(void)
@@ -239,8 +371,9 @@ int main(void)
     test_deep_free();
     test_text();
     test_data_files();
+    test_data_root();
     static const char *const names[] = {"classic.yaml", "deep-sweep.yaml", "nul.yaml",
-                                        "profile.yaml", NULL};
+                                        "profile.yaml", "fit.yaml", "sub-m.csv", NULL};
     char path[1024];
     for (size_t i = 0; names[i]; i++) {
         snprintf(path, sizeof path, "%s/%s", tmpdir, names[i]);
