@@ -170,7 +170,10 @@ void cli_failures_free(cli_failure *f);
 /* ---- plots and the terminal (report.c) --------------------------------------------------- */
 
 /* The plots of a staged folder: one per table that has a script. Returns the number of plots
- * that failed (their message is printed); gnuplot missing is a warning, said once. */
+ * that failed (their message is printed); gnuplot missing is a warning, said once. A plot that a
+ * full disk cut short adds CLI_PLOTS_NO_SPACE instead (nothing printed: the case then fails as
+ * an I/O error, exit 4, and its old output stays). */
+#define CLI_PLOTS_NO_SPACE (1 << 20)
 int cli_render_case(const char *dir, const char *title, const ft_run *run);
 int cli_render_search(const char *dir, const ft_study *study, const cli_case *c);
 int cli_render_summary(const char *dir, const char *title, int is_sweep, int has_band,

@@ -40,7 +40,8 @@ static int fits(const ft_table *t, const char *column)
 static int no_gnuplot;
 static pthread_mutex_t no_gnuplot_lock = PTHREAD_MUTEX_INITIALIZER;
 
-/* Render one plot into the staged folder dir; 1 if it failed (message printed), 0 if it was
+/* Render one plot into the staged folder dir; 1 if it failed (message printed), CLI_PLOTS_NO_SPACE
+ * if it failed because the disk is full (nothing printed), 0 if it was
  * drawn or gnuplot is missing (a warning, said once: --no-plot is the way to say "no plots"). */
 static int render(const char *script, const char *dir, const char *title, const char *base)
 {
@@ -60,6 +61,8 @@ static int render(const char *script, const char *dir, const char *title, const 
             fprintf(stderr, "floqtrack: warning: no plots: %s\n", err);
         return 0;
     }
+    if (st == FT_ERR_IO && !strncmp(err, FT_OUTPUT_NO_SPACE, strlen(FT_OUTPUT_NO_SPACE)))
+        return CLI_PLOTS_NO_SPACE; /* an I/O failure of the whole output: the caller says so */
     if (st != FT_OK)
         fprintf(stderr, "floqtrack: plot %s not drawn: %s\n", base, err);
     return st != FT_OK;

@@ -469,6 +469,11 @@ static int stage_all(cli_run *r, size_t ci, const ft_study_set *one, const cli_c
             bad += cli_render_case(dir, sc->study.title, c->run);
         }
         res->plots_failed = bad > 0;
+        if (bad >= CLI_PLOTS_NO_SPACE) {
+            snprintf(msg, msglen, "cannot write the plots into '%s': No space left on device",
+                     r->o->outdir);
+            rc = EXIT_IO;
+        }
     }
     const ft_run *run = search ? c->optimum_run : c->run;
     if (rc == 0 && (r->is_sweep || r->is_compare))

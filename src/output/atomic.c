@@ -189,6 +189,32 @@ static void sync_parent_dir(const char *path)
     free(dir);
 }
 
+int ft_output_no_space(const char *dir)
+{
+    char *probe = dir ? malloc(strlen(dir) + 32) : NULL;
+    if (!probe)
+        return 0;
+    sprintf(probe, "%s/.floqtrack-probe.XXXXXX", dir);
+    const int fd = mkstemp(probe);
+    int full = 0;
+    if (fd < 0) {
+        full = errno == ENOSPC || errno == EDQUOT;
+    } else {
+        static const char zeros[4096];
+        for (int i = 0; i < 16 && !full; i++) {
+            const int e = ft_output_write_all(fd, zeros, sizeof zeros);
+            full = e == ENOSPC || e == EDQUOT;
+        }
+        /* tmpfs and others reserve blocks at close or fsync only */
+        if (!full && fsync(fd) != 0)
+            full = errno == ENOSPC || errno == EDQUOT;
+        close(fd);
+        unlink(probe);
+    }
+    free(probe);
+    return full;
+}
+
 ft_status ft_output_rename_into_place(const char *tmp_path, const char *path, char *err,
                                       size_t errlen)
 {

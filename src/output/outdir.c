@@ -48,11 +48,12 @@ struct ft_outdir {
     manifest_entry *m;
 };
 
+/* _GNU_SOURCE (above) gives the GNU strerror_r, which returns the text (in buf or static);
+ * read as the XSI one it printed "error 2" for every error (tests/cli/faults.sh) */
 static const char *errtext(int e, char *buf, size_t n)
 {
-    if (strerror_r(e, buf, n) != 0)
-        snprintf(buf, n, "error %d", e);
-    return buf;
+    const char *m = strerror_r(e, buf, n);
+    return m ? m : "unknown error";
 }
 
 /* A directory stream on a copy of fd, from the start (a dup shares the read position with fd
@@ -501,8 +502,10 @@ void ft_outdir_close(ft_outdir *od, int failed)
 {
     if (!od)
         return;
-    /* a folder this run created and never committed into goes again */
-    if (failed && od->created && !od->committed && od->statefd >= 0) {
+    /* a folder this run created and never committed into goes again; only by the run that
+     * holds the lock: two runs may both have seen no folder, and the one refused must not
+     * remove the lock and state of the one writing (tests/cli/faults.sh) */
+    if (failed && od->created && !od->committed && od->statefd >= 0 && od->lockfd >= 0) {
         (void)unlinkat(od->statefd, "lock", 0);
         (void)unlinkat(od->statefd, "manifest", 0);
         (void)unlinkat(od->dirfd, STATE, AT_REMOVEDIR);

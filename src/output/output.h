@@ -67,6 +67,15 @@ ft_status ft_output_emit_text(int fd, const void *ctx, char *err, size_t errlen)
 /* write(2) all len bytes, retrying on EINTR and short writes. 0 on success, else errno. */
 int ft_output_write_all(int fd, const void *data, size_t len);
 
+/* 1 when the file system of folder dir has no room left: a 64 KiB probe file cannot be written
+ * there (ENOSPC or EDQUOT); it is removed at once. gnuplot exits 0 when its writes fail, so a
+ * plot cut short is told from a full disk by this (issue 10: a full disk leaves the old output
+ * intact and says so). */
+int ft_output_no_space(const char *dir);
+/* ft_plot_render's message for a plot a full disk cut short begins with this. */
+#define FT_OUTPUT_NO_SPACE "No space left on device"
+
+
 /* snprintf into err if err is non-NULL and errlen > 0. */
 void ft_output_seterr(char *err, size_t errlen, const char *fmt, ...)
 #if defined(__GNUC__)
@@ -238,7 +247,8 @@ const char *ft_plot_scripts_dir(void);
  * are rendered to temporaries first, verified (ft_plot_verify) and renamed into place only when
  * both succeeded.
  * FT_ERR_UNSUPPORTED if gnuplot is not on PATH; FT_ERR_IO with gnuplot's error message if it
- * fails; FT_ERR_INVALID for bad arguments or a missing script. */
+ * fails, or FT_OUTPUT_NO_SPACE first when a full disk cut the plot short; FT_ERR_INVALID for
+ * bad arguments or a missing script. */
 /* Check that an image file is complete: a PNG's chunks and CRCs through IEND, which ends the
  * file; an SVG well-formed with one closed svg root (verify.c). FT_ERR_IO with what is wrong. */
 ft_status ft_plot_verify(const char *path, char *err, size_t errlen);

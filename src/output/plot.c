@@ -362,6 +362,11 @@ ft_status ft_plot_render(const char *script, const char *dir, const char *title,
         /* gnuplot exits 0 when a write fails: the image is checked before it is kept */
         if (st == FT_OK)
             st = ft_plot_verify(tmps[i], err, errlen);
+        /* a plot cut short by a full disk (probed while the cut file still holds its blocks):
+         * an I/O failure of the output, said as such */
+        if (st != FT_OK && ft_output_no_space(dir_arg))
+            ft_output_seterr(err, errlen, FT_OUTPUT_NO_SPACE " (the plot '%s.%s' was cut short)",
+                             basename, terms[i]);
         if (st == FT_OK && !ft_output_batched_sync())
             st = sync_file(tmps[i], err, errlen);
     }

@@ -1,0 +1,182 @@
+#!/bin/sh
+# Fault tests (issue 10, "checks that stay"), end to end through the CLI, on a single case with
+# plots (tables, run.json, SVG and PNG: every kind of file floqtrack writes):
+#  * kill -9 at spread-out moments of a run over an older complete output (computing, writing,
+#    plotting, committing): the folder then holds the old complete output or the new one, never
+#    a mix, a truncated file or a file outside floqtrack's private .floqtrack/ (a commit that
+#    was cut short is rolled forward by the next run, which also removes what the kill left);
+#  * a full disk at many points (tmpfs of growing sizes, as root): every run either writes the
+#    whole output (exit 0) or says "No space", exits 4 and leaves the old output as it was, with
+#    nothing of its own left behind (tests/cli/scale.sh has one size, without plots);
+#  * two runs into one folder at the same moment: one is refused (exit 4) or they follow each
+#    other; the folder holds one run's complete output.
+# scale.sh covers the kill of a sweep between case folders and --resume.
+# Usage: faults.sh FLOQTRACK SOURCE_DIR
+set -u
+exe=$1
+src=$2
+tmp=$(mktemp -d "${TMPDIR:-/tmp}/ft-faults-XXXXXX")
+trap 'umount "$tmp/disk" 2>/dev/null; rm -rf "$tmp"' EXIT HUP INT TERM
+fail=0
+ok() { echo "ok   $1"; }
+bad() { echo "FAIL $1"; fail=1; }
+study=$src/studies/classic.yaml
+# old and new outputs differ in every table (another frequency step)
+old() { "$exe" run "$study" --quiet -o "$1" "$@"; }
+new_args="--set analyses.bands.f_step=7"
+# the state of a folder: its file names (outside .floqtrack) and the hashes of its tables
+state() { (cd "$1" && find . -path ./.floqtrack -prune -o -print | sort && \
+           find . -path ./.floqtrack -prune -o -name '*.csv' -print | sort | xargs sha256sum); }
+# every plot complete (the SVG closed, the PNG ending with its IEND chunk)
+plots_whole() {
+    for f in "$1"/*.svg; do [ -e "$f" ] || continue; tail -c 16 "$f" | grep -q '</svg>' || return 1; done
+    for f in "$1"/*.png; do
+        [ -e "$f" ] || continue
+        [ "$(tail -c 8 "$f" | od -An -tx1 | tr -d ' \n')" = "49454e44ae426082" ] || return 1
+    done
+}
+# nothing of floqtrack's outside .floqtrack but result files; in it only lock, manifest (and
+# after a kill, the staging it will clean up)
+no_orphans() {
+    [ -z "$(cd "$1" && find . -path ./.floqtrack -prune -o -type f -name '*.*.??????' -print)" ] &&
+        [ "$(ls "$1/.floqtrack")" = "$(printf 'lock\nmanifest')" ]
+}
+
+"$exe" run "$study" --quiet -o "$tmp/ref-old" || bad "reference old run: exit $?"
+# shellcheck disable=SC2086
+"$exe" run "$study" --quiet -o "$tmp/ref-new" $new_args || bad "reference new run: exit $?"
+state "$tmp/ref-old" >"$tmp/old.state"
+state "$tmp/ref-new" >"$tmp/new.state"
+cmp -s "$tmp/old.state" "$tmp/new.state" && bad "old and new outputs do not differ"
+
+# ---- kill -9 at spread-out moments ----------------------------------------------------------
+# the run to kill: the new study over a copy of the old output (timed as it is killed)
+rm -rf "$tmp/k"
+cp -a "$tmp/ref-old" "$tmp/k"
+t0=$(date +%s%N)
+# shellcheck disable=SC2086
+"$exe" run "$study" --quiet -o "$tmp/k" --force $new_args || bad "timed run"
+t1=$(date +%s%N)
+dur=$(( (t1 - t0) / 1000 ))   # microseconds
+kills=${FT_FAULT_KILLS:-12}
+mixed=0 left=0 seen_old=0 seen_new=0 seen_mid=0
+k=0 scale=12
+while [ $k -lt $kills ] || { [ $seen_new -eq 0 ] && [ $k -lt $((kills + 6)) ]; }; do
+    rm -rf "$tmp/k"
+    cp -a "$tmp/ref-old" "$tmp/k"
+    # shellcheck disable=SC2086
+    "$exe" run "$study" --quiet -o "$tmp/k" --force $new_args 2>/dev/null &
+    pid=$!
+    # moments spread over the whole run, the last one 1.2 times its duration; if the machine
+    # is slower now and no kill came late enough, later ones wait longer
+    [ $k -ge $kills ] && scale=$((scale * 2))
+    sleep "$(awk -v d="$dur" -v k="$k" -v n="$kills" -v s="$scale" \
+        'BEGIN { if (k >= n) k = n - 1; printf "%.6f", d * s / 10 * k / (n - 1) / 1e6 }')"
+    kill -9 $pid 2>/dev/null
+    wait $pid 2>/dev/null
+    state "$tmp/k" >"$tmp/k.state"
+    if cmp -s "$tmp/k.state" "$tmp/old.state"; then
+        seen_old=$((seen_old + 1))
+    elif cmp -s "$tmp/k.state" "$tmp/new.state"; then
+        seen_new=$((seen_new + 1))
+    elif [ -e "$tmp/k/.floqtrack/journal" ]; then
+        seen_mid=$((seen_mid + 1)) # a commit cut short: the next run must finish it
+    else
+        mixed=1
+        echo "after a kill at $k/$kills: neither the old nor the new output:"
+        diff "$tmp/old.state" "$tmp/k.state" | head -8
+    fi
+    plots_whole "$tmp/k" || { mixed=1; echo "after a kill at $k/$kills: a truncated plot"; }
+    # the next run (the same study) rolls forward, cleans up and leaves the new output
+    # shellcheck disable=SC2086
+    "$exe" run "$study" --quiet -o "$tmp/k" --force $new_args 2>"$tmp/err" \
+        || { left=1; echo "run after the kill: $(cat "$tmp/err")"; }
+    state "$tmp/k" >"$tmp/k.state"
+    cmp -s "$tmp/k.state" "$tmp/new.state" && no_orphans "$tmp/k" && plots_whole "$tmp/k" \
+        || { left=1; echo "after the kill at $k/$kills and a new run: $(ls -a "$tmp/k" "$tmp/k/.floqtrack")"; }
+    k=$((k + 1))
+done
+[ $mixed = 0 ] && ok "kill -9 at $k moments: old output $seen_old, new $seen_new, commit cut short $seen_mid times; never a mix or a truncated file" \
+    || bad "kill -9: a mixed or truncated output"
+[ $left = 0 ] && ok "after each kill the next run leaves the complete new output and no orphan" \
+    || bad "kill -9: orphans or a wrong output after the next run"
+[ $seen_old -ge 1 ] && [ $seen_new -ge 1 ] || bad "the kills did not span the run (old $seen_old, new $seen_new)"
+
+# ---- a full disk at many points -------------------------------------------------------------
+# A 1 MiB tmpfs (as root) and a filler file that leaves free only so much room: from 8 KiB to
+# more than a whole output, so that the disk fills while the tables, run.json, each plot, the
+# manifest are written, or not at all.
+mkdir "$tmp/disk"
+if mount -t tmpfs -o size=1m tmpfs "$tmp/disk" 2>/dev/null; then
+    need=$(du -sk "$tmp/ref-new" | cut -f1)
+    full=0 nsizes=0 nfull=0 s=8
+    fill() { # leave $1 KiB free
+        rm -f "$tmp/disk/fill"
+        avail=$(df -k --output=avail "$tmp/disk" | tail -1)
+        [ "$avail" -gt "$1" ] && dd if=/dev/zero of="$tmp/disk/fill" bs=1k count=$((avail - $1)) 2>/dev/null
+        true
+    }
+    while [ $s -le $((need + 64)) ]; do
+        nsizes=$((nsizes + 1))
+        # over the old complete output: the old output stays as it was, or the new is whole
+        rm -rf "$tmp/disk/out" "$tmp/disk/fill"
+        cp -a "$tmp/ref-old" "$tmp/disk/out"
+        fill $s
+        # shellcheck disable=SC2086
+        "$exe" run "$study" --quiet -o "$tmp/disk/out" --force $new_args 2>"$tmp/err"
+        st=$?
+        state "$tmp/disk/out" >"$tmp/d.state"
+        if [ $st -eq 0 ]; then
+            cmp -s "$tmp/d.state" "$tmp/new.state" && plots_whole "$tmp/disk/out" \
+                || { full=1; echo "${s}k free over the old output: exit 0, incomplete"; }
+        else
+            nfull=$((nfull + 1))
+            [ $st -eq 4 ] && grep -q 'No space' "$tmp/err" && [ "$(wc -l <"$tmp/err")" -eq 1 ] \
+                && cmp -s "$tmp/d.state" "$tmp/old.state" && plots_whole "$tmp/disk/out" \
+                && no_orphans "$tmp/disk/out" \
+                || { full=1; echo "${s}k free over the old output: exit $st: $(cat "$tmp/err")"
+                     diff "$tmp/old.state" "$tmp/d.state" | head -5; ls -a "$tmp/disk/out/.floqtrack"; }
+        fi
+        # into a new folder: complete, or no folder left
+        rm -rf "$tmp/disk/out"
+        fill $s
+        "$exe" run "$study" --quiet -o "$tmp/disk/out" 2>"$tmp/err"
+        st=$?
+        if [ $st -eq 0 ]; then
+            state "$tmp/disk/out" | cmp -s - "$tmp/old.state" && plots_whole "$tmp/disk/out" \
+                || { full=1; echo "${s}k free, new folder: exit 0 with an incomplete output"; }
+        else
+            [ $st -eq 4 ] && grep -q 'No space' "$tmp/err" && [ ! -e "$tmp/disk/out" ] \
+                || { full=1; echo "${s}k free, new folder: exit $st: $(cat "$tmp/err"); left: $(find "$tmp/disk/out" 2>/dev/null)"; }
+        fi
+        s=$((s + (need + 64) / 10))
+    done
+    umount "$tmp/disk"
+    [ $full = 0 ] && [ $nfull -ge 3 ] \
+        && ok "a full disk at $nsizes points ($nfull too small): the old output intact or the new one complete; one line 'No space', exit 4, nothing left behind" \
+        || bad "full disk ($nfull of $nsizes sizes too small)"
+else
+    echo "skip full disk (cannot mount a tmpfs here: needs root)"
+fi
+
+# ---- two runs into one folder at the same moment --------------------------------------------
+mixed=0
+for i in 1 2 3 4; do
+    rm -rf "$tmp/c"
+    "$exe" run "$study" --quiet -o "$tmp/c" 2>"$tmp/e1" & p1=$!
+    # shellcheck disable=SC2086
+    "$exe" run "$study" --quiet -o "$tmp/c" --force $new_args 2>"$tmp/e2" & p2=$!
+    wait $p1; s1=$?
+    wait $p2; s2=$?
+    state "$tmp/c" >"$tmp/c.state"
+    if ! cmp -s "$tmp/c.state" "$tmp/old.state" && ! cmp -s "$tmp/c.state" "$tmp/new.state"; then
+        mixed=1; echo "concurrent runs (exits $s1 $s2): a mixed folder"
+    fi
+    for s in $s1 $s2; do [ "$s" -eq 0 ] || [ "$s" -eq 4 ] || { mixed=1; echo "exit $s"; }; done
+    if [ $s1 -eq 4 ]; then grep -q 'another floqtrack run\|another study\|did not write' "$tmp/e1" || { mixed=1; cat "$tmp/e1"; }; fi
+done
+[ $mixed = 0 ] && ok "two concurrent runs: one refused or one after the other, never a mix" \
+    || bad "concurrent runs"
+
+[ $fail -eq 0 ] && echo "faults: all checks passed"
+exit $fail
