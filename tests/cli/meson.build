@@ -14,3 +14,6 @@ test('scale', find_program('scale.sh'), args : scale_args, suite : ['cli'], time
 # concurrent runs (issue 10 "fault tests"); FT_FAULT_KILLS sets the number of kills (12).
 test('faults', find_program('faults.sh'), args : [floqtrack_exe, meson.project_source_root()],
   suite : ['cli'], timeout : 300, is_parallel : false)
+# Every reproducer of issue 10 (crashes, hangs, messages, --data-root) through the CLI.
+test('reproducers', find_program('reproducers.sh'),
+  args : [floqtrack_exe, meson.project_source_root()], suite : ['cli'], timeout : 300)

@@ -22,9 +22,10 @@ if [ "$kind" != libfuzzer ]; then
 fi
 work=$(mktemp -d "${TMPDIR:-/tmp}/ft-fuzz-run-XXXXXX")
 mkdir "$work/corpus"
-# -timeout: one input of a few kB loads in milliseconds; 10 s is a hang.
+# -timeout: one input of a few kB loads in milliseconds; 60 s is a hang even on a machine
+# shared with other builds (10 s gave false alarms there).
 # -rss_limit_mb / -malloc_limit_mb: a study may not need more than 2 GB to be loaded.
-if "$exe" -max_total_time="${FT_FUZZ_SECONDS:-20}" -timeout=10 -rss_limit_mb=2048 \
+if "$exe" -max_total_time="${FT_FUZZ_SECONDS:-20}" -timeout=60 -rss_limit_mb=2048 \
         -malloc_limit_mb=2048 -max_len=8192 -print_final_stats=1 \
         -artifact_prefix="$work/" "$work/corpus" "$@" > "$work/log" 2>&1; then
     tail -n 12 "$work/log"

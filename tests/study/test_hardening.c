@@ -1,7 +1,8 @@
 /* tests/study — the loader against adversarial input (issue 10): key paths of 400,000 parts
  * (--set and sweep), YAML directives and invalid UTF-8 in --set values, data files that are
- * FIFOs, devices or too large, deep trees freed without recursion, and messages that stay one
- * printable line. Each case hung or crashed before the fix; an alarm turns a hang into a
+ * FIFOs, devices or too large, deep trees freed without recursion, messages that stay one
+ * printable line and quote at most 16 bytes of a data file, and the data root
+ * (ft_study_set_data_root: data files outside it refused, links resolved). Each case hung or crashed before the fix; an alarm turns a hang into a
  * failure.
  */
 #include <errno.h>
