@@ -77,6 +77,15 @@ pkg.generate(libfloqtrack,
 
 subdir('src/cli')
 subdir('examples')
+# Under the sanitizers (b_sanitize) everything runs 10 to 30 times slower: the slowest tests then
+# run a lighter variant (FT_TEST_LIGHT=1, tests/common/ft_test.h ftt_light: fewer frequencies,
+# speeds and cases, every code path and every bound kept; meson option test_light), and every
+# time limit is 4 times the release one (the light variants measured under AddressSanitizer fit
+# in it with a margin), so that `meson test -C build-asan` passes as it is (README, Tests).
+ft_sanitized = get_option('b_sanitize') != 'none'
+ft_test_light = get_option('test_light').enabled() or (ft_sanitized and get_option('test_light').auto())
+add_test_setup('default', is_default : true, timeout_multiplier : ft_sanitized ? 4 : 1,
+  env : ['FT_TEST_LIGHT=' + (ft_test_light ? '1' : '0')])
 # tests/common/ft_test.h: the check/report helpers and the standard track of tests and benchmarks.
 test_common_inc = include_directories('tests/common')
 subdir('tests')

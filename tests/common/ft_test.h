@@ -41,6 +41,15 @@
 
 #define FTT_PI 3.14159265358979323846
 
+/* 1 when the test is to run its lighter variant (environment FT_TEST_LIGHT=1: meson sets it in
+ * a build with the sanitizers, README "Tests"): fewer frequencies, speeds or cases, never another
+ * bound, and every code path of the full test. */
+static inline int ftt_light(void)
+{
+    const char *e = getenv("FT_TEST_LIGHT");
+    return e && e[0] == '1' && e[1] == '\0';
+}
+
 /* ---- counting and reporting ------------------------------------------------------------ */
 
 static int ftt_passed, ftt_failed;

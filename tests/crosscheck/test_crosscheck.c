@@ -5,6 +5,7 @@
  * constant moving load and (c) the impulse transmission, with the bounds stated below. */
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "floqtrack/crosscheck.h"
@@ -12,6 +13,11 @@
 
 int main(void)
 {
+    /* FT_TEST_LIGHT=1 (the sanitizer builds, README "Tests"): (a) at 2 frequencies and (b) at one
+     * speed on each track; (c), (d) and the static check as in the full test. The same code
+     * paths and the same bounds in about 65 % of the time. */
+    const char *light_env = getenv("FT_TEST_LIGHT");
+    const int light = light_env && !strcmp(light_env, "1");
     const ft_rail rail = {.beam = FT_BEAM_TIMOSHENKO, .E = 2.1e11, .second_moment = 3.055e-5,
                           .mass = 60.0, .A = 7.69e-3, .G = 8.1e10, .kappa = 0.4,
                           .loss_factor = 0.02};
@@ -25,7 +31,12 @@ int main(void)
         printf("FAIL cell: %s\n", err);
         return 1;
     }
-    const ft_crosscheck_request rq = {.f_min = 20, .f_max = 2000, .points = 8, .track_length = 120};
+    const size_t points = light ? 2 : 8;
+    ft_crosscheck_request rq = {.f_min = 20, .f_max = 2000, .points = points, .track_length = 120};
+    if (light) {
+        rq.speeds_kmh[0] = 200.0;
+        rq.n_speeds = 1;
+    }
     ft_crosscheck_result r;
     if (ft_crosscheck_run(&cell, &rq, &r, err, sizeof err) != FT_OK) {
         printf("FAIL crosscheck: %s\n", err);
@@ -70,7 +81,7 @@ int main(void)
      * sleeper-on-ballast and rail-on-pad resonances, at the pinned-pinned frequency): the time
      * domain must lose most inside each */
     failures += !(r.c_bands == 3 && r.c_bands_inside == r.c_bands);
-    failures += nb != 3 || na != 4 * 8 || nc < 600;
+    failures += nb != (light ? 1u : 3u) || na != 4 * points || nc < 600;
     ft_crosscheck_result_free(&r);
     ft_cell_free(&cell);
 
@@ -82,7 +93,8 @@ int main(void)
         return 1;
     }
     const ft_crosscheck_request rq2 = {.f_min = 20, .f_max = 2000, .points = 2,
-                                       .speeds_kmh = {160.0, 320.0}, .n_speeds = 2, .n_cells = 8};
+                                       .speeds_kmh = {160.0, 320.0}, .n_speeds = light ? 1 : 2,
+                                       .n_cells = 8};
     if (ft_crosscheck_run(&cell, &rq2, &r, err, sizeof err) != FT_OK) {
         printf("FAIL crosscheck (bi-periodic): %s\n", err);
         ft_cell_free(&cell);

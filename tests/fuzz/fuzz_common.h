@@ -15,6 +15,8 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "floqtrack/study.h"
+
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
 
 static char fz_dir[256];
@@ -73,6 +75,20 @@ static void fz_check_message(const char *what, const char *msg)
                     msg);
             abort();
         }
+}
+
+/* Load the study at path with its overrides: it loads, or its diagnostic is one printable line. */
+static void fz_load(const char *path, const ft_override *ov, size_t n_ov)
+{
+    ft_study_set set;
+    ft_diag diag;
+    char line[2048];
+    if (ft_study_load(path, ov, n_ov, &set, &diag) == FT_OK) {
+        ft_study_set_free(&set);
+    } else {
+        ft_diag_format(&diag, line, sizeof line);
+        fz_check_message("diagnostic", line);
+    }
 }
 
 #endif

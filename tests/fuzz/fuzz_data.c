@@ -3,7 +3,6 @@
  * receptances / decay rates of a fit (the loader's fit.measured reader). The first byte picks
  * the reader, the rest is the file. Messages are one printable line and quote at most a short
  * excerpt of the file. */
-#include "floqtrack/study.h"
 #include "floqtrack/time_domain.h"
 #include "fuzz_common.h"
 
@@ -32,21 +31,6 @@ static const char fit_study[] =
           "  measured:\n"
           "    - {file: data.csv, load_at: support}\n";
 
-/* A study naming data.csv: loaded, its diagnostic checked. */
-static void load(const char *name, const char *text, size_t len)
-{
-    const char *path = fz_write(name, text, len);
-    ft_study_set set;
-    ft_diag diag;
-    char line[2048];
-    if (ft_study_load(path, NULL, 0, &set, &diag) == FT_OK) {
-        ft_study_set_free(&set);
-    } else {
-        ft_diag_format(&diag, line, sizeof line);
-        fz_check_message("diagnostic", line);
-    }
-}
-
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
     if (size == 0)
@@ -61,9 +45,9 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         else
             fz_check_message("profile reader message", err);
     } else if (which == 1) {
-        load("profile.yaml", profile_study, sizeof profile_study - 1);
+        fz_load(fz_write("profile.yaml", profile_study, sizeof profile_study - 1), NULL, 0);
     } else {
-        load("fit.yaml", fit_study, sizeof fit_study - 1);
+        fz_load(fz_write("fit.yaml", fit_study, sizeof fit_study - 1), NULL, 0);
     }
     return 0;
 }

@@ -1,7 +1,6 @@
 /* tests/fuzz — command-line overrides: any bytes as up to 8 `--set PATH=VALUE` arguments (one
  * per line, split at the first '=') applied to the classic study. The override parser (key
  * paths, YAML values, sweep entries) either applies them or fails with one printable line. */
-#include "floqtrack/study.h"
 #include "fuzz_common.h"
 
 static const char base[] =
@@ -42,15 +41,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         n++;
         p = nl ? nl + 1 : NULL;
     }
-    ft_study_set set;
-    ft_diag diag;
-    char line[2048];
-    if (ft_study_load(path, ov, n, &set, &diag) == FT_OK) {
-        ft_study_set_free(&set);
-    } else {
-        ft_diag_format(&diag, line, sizeof line);
-        fz_check_message("diagnostic", line);
-    }
+    fz_load(path, ov, n);
     free(text);
     return 0;
 }

@@ -154,11 +154,10 @@ static void test_text(void)
     fails(nul, NULL, 0, nul, 5, 1, "NUL byte");
 }
 
-/* A study whose measured profile is file (its text as written in the study). */
-static const char *profile_study(const char *file)
+/* The text of a study whose measured profile is file (as written in the study). */
+static void profile_text(char *text, size_t len, const char *file)
 {
-    char text[1024];
-    snprintf(text, sizeof text,
+    snprintf(text, len,
              TRACK "analyses:\n"
              "  time_domain:\n"
              "    speeds: {min: 40, max: 60, step: 10, unit: km/h}\n"
@@ -166,6 +165,13 @@ static const char *profile_study(const char *file)
              "    rail_surface: {kind: measured, file: %s}\n"
              "    track_length: 60\n",
              file);
+}
+
+/* A study whose measured profile is file (its text as written in the study). */
+static const char *profile_study(const char *file)
+{
+    char text[1024];
+    profile_text(text, sizeof text, file);
     return write_file("profile.yaml", text, strlen(text));
 }
 
@@ -251,14 +257,7 @@ static const char *root_study(const char *file, int fit)
                        "  measured: [{file: %s}]\n",
                  file);
     else
-        snprintf(text, sizeof text,
-                 TRACK "analyses:\n"
-                       "  time_domain:\n"
-                       "    speeds: {min: 40, max: 60, step: 10, unit: km/h}\n"
-                       "    vehicle: {wheel_mass: 586, hertz_constant: 9.3e10}\n"
-                       "    rail_surface: {kind: measured, file: %s}\n"
-                       "    track_length: 60\n",
-                 file);
+        profile_text(text, sizeof text, file);
     return write_file("sub/root.yaml", text, strlen(text));
 }
 

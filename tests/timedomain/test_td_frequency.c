@@ -178,7 +178,8 @@ int main(void)
         return 1;
     }
     double worst = 0.0;
-    const int nf = 16;
+    /* FT_TEST_LIGHT (sanitizer builds): 6 of the frequencies, the same span 20 Hz - 2 kHz */
+    const int nf = ftt_light() ? 6 : 16;
     for (int k = 0; k < nf; k++) {
         const double f = 20.0 * pow(100.0, (double)k / (nf - 1));
         double complex a[4];

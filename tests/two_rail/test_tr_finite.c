@@ -185,8 +185,10 @@ static void run_case(const fcase *c)
             ftt_fail("%s: plan: %s", c->name, err);
             continue;
         }
-        for (int i = 0; i < NFQ; i++) {
-            const double f = ftt_logspace(20.0, 2000.0, i, NFQ), w = 2.0 * FTT_PI * f;
+        /* FT_TEST_LIGHT (sanitizer builds): 4 of the frequencies, the same span */
+        const int nfq = ftt_light() ? 4 : NFQ;
+        for (int i = 0; i < nfq; i++) {
+            const double f = ftt_logspace(20.0, 2000.0, i, nfq), w = 2.0 * FTT_PI * f;
             double att = INFINITY;
             if (!qualifies(fq, w, cell.period, 0.5 * (m.x_right - m.x_left) - 12.0, &att)) {
                 if (l == 0)
