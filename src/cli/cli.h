@@ -17,6 +17,12 @@
  * a folder refused or locked); 5 some cases of a sweep failed, the others are written. */
 enum { EXIT_NUMERIC = 1, EXIT_USAGE = 2, EXIT_PLOTS = 3, EXIT_IO = 4, EXIT_CASES = 5 };
 
+#if defined(__GNUC__)
+#define FT__CLI_PRINTF(a, b) __attribute__((format(printf, a, b)))
+#else
+#define FT__CLI_PRINTF(a, b)
+#endif
+
 typedef struct cli_options {
     const char *command;
     const char *study;
@@ -33,6 +39,10 @@ typedef struct cli_options {
     const char **inputs;  /* merge: the shard folders                                */
     size_t n_inputs;
 } cli_options;
+
+/* Print one error line on stderr, escaped so that it is one line and safe to print whatever
+ * it quotes (message.c); a trailing newline in fmt is the line's end. */
+void cli_eprint(const char *fmt, ...) FT__CLI_PRINTF(1, 2);
 
 /* A time-domain history streamed to a temporary file while its case runs (write.c). */
 typedef struct cli_stream {

@@ -131,14 +131,14 @@ static int parse_args(int argc, char **argv, cli_options *o)
         } else if (!strcmp(a, "--quiet") || !strcmp(a, "-q")) {
             o->quiet = 1;
         } else if (a[0] == '-') {
-            fprintf(stderr, "floqtrack: unknown option %s\n", a);
+            cli_eprint("floqtrack: unknown option %s\n", a);
             return -1;
         } else if (!strcmp(o->command, "merge")) {
             o->inputs[o->n_inputs++] = a;
         } else if (!o->study) {
             o->study = a;
         } else {
-            fprintf(stderr, "floqtrack: unexpected argument %s\n", a);
+            cli_eprint("floqtrack: unexpected argument %s\n", a);
             return -1;
         }
     }
@@ -166,7 +166,7 @@ static int check_track(const cli_options *o, const ft_study *s)
     char err[512];
     ft_track_cell cell;
     if (ft_study_build_track_cell(s, &cell, err, sizeof err) != FT_OK) {
-        fprintf(stderr, "%s: %s\n", o->study, err);
+        cli_eprint("%s: %s\n", o->study, err);
         return EXIT_USAGE;
     }
     if (!o->quiet)
@@ -196,7 +196,7 @@ static int command_check(const cli_options *o, const ft_study_set *set)
             continue;
         }
         if (ft_study_build_cell(s, &cell, err, sizeof err) != FT_OK) {
-            fprintf(stderr, "%s: %s\n", o->study, err);
+            cli_eprint("%s: %s\n", o->study, err);
             return EXIT_USAGE;
         }
         if (!o->quiet)
@@ -271,11 +271,11 @@ static int open_output(cli_run *r)
         memset(r->status, 0, r->n_cases);
     }
     if (rc == EXIT_IO && r->rank == 0)
-        fprintf(stderr, "floqtrack: %s\n", err);
+        cli_eprint("floqtrack: %s\n", err);
     if (r->n_ranks > 1)
         rc = cli_mpi_bcast_int(rc);
     if (rc == 0 && r->rank != 0 && ft_outdir_open(&r->od, o->outdir, 0, err, sizeof err) != FT_OK) {
-        fprintf(stderr, "floqtrack: rank %d: %s\n", r->rank, err);
+        cli_eprint("floqtrack: rank %d: %s\n", r->rank, err);
         rc = EXIT_IO;
     }
     return rc;
@@ -334,16 +334,14 @@ static int report_load_error(const cli_options *o, ft_status st, const ft_diag *
         ft_diag_format(diag, line, sizeof line);
     else
         snprintf(line, sizeof line, "%s: %s", o->study, ft_status_string(st));
-    fprintf(stderr, "%s\n", line);
+    cli_eprint("%s\n", line);
     return st == FT_ERR_NOMEM ? EXIT_NUMERIC : EXIT_USAGE;
 }
 
-/* --data-root DIR that cannot be resolved: one escaped line (the name is the user's). */
+/* --data-root DIR that cannot be resolved. */
 static int cli_data_root_error(const char *msg)
 {
-    char line[1024];
-    ft__escape(line, sizeof line, msg, strlen(msg));
-    fprintf(stderr, "floqtrack: --data-root: %s\n", line);
+    cli_eprint("floqtrack: --data-root: %s", msg);
     return EXIT_USAGE;
 }
 
@@ -398,8 +396,8 @@ int main(int argc, char **argv)
         rc = command_figures();
     } else if (strcmp(argv[1], "run") != 0 && strcmp(argv[1], "check") != 0 &&
                strcmp(argv[1], "merge") != 0) {
-        fprintf(stderr, "floqtrack: unknown command '%s' (expected run, merge, check or "
-                "figures)\n", argv[1]);
+        cli_eprint("floqtrack: unknown command '%s' (expected run, merge, check or "
+                   "figures)\n", argv[1]);
         usage(stderr);
     } else {
         cli_options o;

@@ -206,7 +206,7 @@ int cli_merge(const cli_options *o)
         rc = EXIT_PLOTS;
     }
     if (err[0])
-        fprintf(stderr, "floqtrack: merge: %s\n", err);
+        cli_eprint("floqtrack: merge: %s\n", err);
     ft_outdir_close(r.od, rc != 0 && rc != EXIT_CASES && rc != EXIT_PLOTS);
     for (size_t i = 0; tops && i < o->n_inputs; i++)
         json_object_put(tops[i]);

@@ -58,13 +58,13 @@ static int render(const char *script, const char *dir, const char *title, const 
         no_gnuplot = 1;
         pthread_mutex_unlock(&no_gnuplot_lock);
         if (first)
-            fprintf(stderr, "floqtrack: warning: no plots: %s\n", err);
+            cli_eprint("floqtrack: warning: no plots: %s\n", err);
         return 0;
     }
     if (st == FT_ERR_IO && !strncmp(err, FT_OUTPUT_NO_SPACE, strlen(FT_OUTPUT_NO_SPACE)))
         return CLI_PLOTS_NO_SPACE; /* an I/O failure of the whole output: the caller says so */
     if (st != FT_OK)
-        fprintf(stderr, "floqtrack: plot %s not drawn: %s\n", base, err);
+        cli_eprint("floqtrack: plot %s not drawn: %s\n", base, err);
     return st != FT_OK;
 }
 

@@ -183,7 +183,7 @@ static void note_failure(cli_run *r, cli_result *res)
         r->worst = res->rc;
     if (r->tty)
         fputc('\n', stderr);
-    fprintf(stderr, "%s: %s\n", r->o->study, res->message ? res->message : "failed");
+    cli_eprint("%s: %s\n", r->o->study, res->message ? res->message : "failed");
     cli_failure *f = calloc(1, sizeof *f);
     if (!f)
         return;

@@ -424,7 +424,7 @@ int cli_write_summary(cli_run *r)
 {
     char err[2048] = "", stage_name[32];
     if (ft_outdir_stage(r->od, stage_name, sizeof stage_name, err, sizeof err) != FT_OK) {
-        fprintf(stderr, "floqtrack: %s\n", err);
+        cli_eprint("floqtrack: %s\n", err);
         return EXIT_IO;
     }
     char *dir = ft_outdir_stage_path(r->od, stage_name);
@@ -462,6 +462,6 @@ int cli_write_summary(cli_run *r)
     else if (rc != 0)
         ft_outdir_remove_stage(r->od, stage_name);
     if (rc != 0)
-        fprintf(stderr, "floqtrack: %s\n", err);
+        cli_eprint("floqtrack: %s\n", err);
     return rc;
 }

@@ -15,7 +15,7 @@ fail=0
 n=0
 esc=$(printf '\033')
 cr=$(printf '\r')
-# expect WHAT TEXT CMD...: exit 2 within 60 s, one line holding TEXT, no ESC or CR, no folder
+# expect WHAT TEXT CMD...: exit 2 (or $want) within 60 s, one line holding TEXT, no ESC or CR, no folder
 expect() {
     what=$1 text=$2
     shift 2
@@ -23,7 +23,7 @@ expect() {
     rm -rf "$tmp/out"
     timeout 60 "$@" >"$tmp/stdout" 2>"$tmp/err"
     st=$?
-    if [ $st -ne 2 ] || [ "$(wc -l <"$tmp/err")" -ne 1 ] || ! grep -qF -- "$text" "$tmp/err" \
+    if [ $st -ne "${want:-2}" ] || [ "$(wc -l <"$tmp/err")" -ne 1 ] || ! grep -qF -- "$text" "$tmp/err" \
         || grep -q "$esc\|$cr" "$tmp/err" || [ -e "$tmp/out" ]; then
         echo "FAIL $what: exit $st (124: timed out), stderr:"
         cat "$tmp/err"
@@ -83,5 +83,9 @@ expect "--data-root that does not exist" "cannot resolve" \
 "$exe" check "$src/studies/fit-receptance.yaml" --data-root "$src/studies" >/dev/null 2>"$tmp/err" \
     && echo "ok   --data-root: the shipped fit study reads its data inside studies/" \
     || { echo "FAIL --data-root studies/: $(cat "$tmp/err")"; fail=1; }
+# the CLI's own messages quote the command line: a study or folder name with ESC, an option
+expect "ESC in the study's name" 'a\x1b]0;x\x07.yaml' "$exe" check "$tmp/$(printf 'a\033]0;x\007.yaml')"
+expect "ESC in an unknown option" '\x1b[31m' "$exe" check "$src/studies/classic.yaml" "$(printf -- '-x\033[31m')"
+want=4 expect "ESC in the output folder's name (an I/O failure)" '\x1b[31m' "$exe" run "$src/studies/classic.yaml" --no-plot -o "/proc/$(printf 'x\033[31m')/y"
 [ $fail -eq 0 ] && echo "reproducers: all $n passed"
 exit $fail
