@@ -12,6 +12,8 @@ fuzz_targets = {
   'data' : [meson.current_source_dir() / 'corpus' / 'data'],
 }
 fuzz_sh = files('run.sh')
+# libfyaml's own leak (lsan.supp) is not floqtrack's
+fuzz_env = ['LSAN_OPTIONS=suppressions=' + meson.current_source_dir() / 'lsan.supp']
 fuzz_exes = []
 foreach name, seeds : fuzz_targets
   if get_option('fuzz')
@@ -24,9 +26,9 @@ foreach name, seeds : fuzz_targets
   fuzz_exes += [exe]
   test('fuzz_corpus_' + name, find_program('sh'),
     args : [fuzz_sh, 'replay', get_option('fuzz') ? 'libfuzzer' : 'replay', exe] + seeds,
-    suite : 'fuzz', timeout : 120)
+    suite : 'fuzz', timeout : 120, env : fuzz_env)
   # 20 s per target, 60 s in all (FT_FUZZ_SECONDS changes it)
   test('fuzz_run_' + name, find_program('sh'),
     args : [fuzz_sh, 'fuzz', get_option('fuzz') ? 'libfuzzer' : 'replay', exe] + seeds,
-    suite : 'fuzz', timeout : 180, is_parallel : false)
+    suite : 'fuzz', timeout : 180, is_parallel : false, env : fuzz_env)
 endforeach
