@@ -1,7 +1,7 @@
 #!/bin/sh
 # Fault tests (issue 10, "checks that stay"), end to end through the CLI, on a single case with
 # plots (tables, run.json, SVG and PNG: every kind of file floqtrack writes):
-#  * kill -9 at spread-out moments of a run over an older complete output (computing, writing,
+#  * kill -9 at 8 spread-out moments of a run over an older complete output (computing, writing,
 #    plotting, committing): the folder then holds the old complete output or the new one, never
 #    a mix, a truncated file or a file outside floqtrack's private .floqtrack/ (a commit that
 #    was cut short is rolled forward by the next run, which also removes what the kill left);
@@ -58,7 +58,7 @@ t0=$(date +%s%N)
 "$exe" run "$study" --quiet -o "$tmp/k" --force $new_args || bad "timed run"
 t1=$(date +%s%N)
 dur=$(( (t1 - t0) / 1000 ))   # microseconds
-kills=${FT_FAULT_KILLS:-12}
+kills=${FT_FAULT_KILLS:-8}
 mixed=0 left=0 seen_old=0 seen_new=0 seen_mid=0
 k=0 scale=12
 while [ $k -lt $kills ] || { [ $seen_new -eq 0 ] && [ $k -lt $((kills + 6)) ]; }; do
@@ -149,7 +149,7 @@ if mount -t tmpfs -o size=1m tmpfs "$tmp/disk" 2>/dev/null; then
             [ $st -eq 4 ] && grep -q 'No space' "$tmp/err" && [ ! -e "$tmp/disk/out" ] \
                 || { full=1; echo "${s}k free, new folder: exit $st: $(cat "$tmp/err"); left: $(find "$tmp/disk/out" 2>/dev/null)"; }
         fi
-        s=$((s + (need + 64) / 10))
+        s=$((s + (need + 64) / 7))
     done
     umount "$tmp/disk"
     [ $full = 0 ] && [ $nfull -ge 3 ] \

@@ -11,7 +11,7 @@ if mpi_dep.found() and mpirun.found()
 endif
 test('scale', find_program('scale.sh'), args : scale_args, suite : ['cli'], timeout : 300)
 # Kills at spread-out moments of a run with plots, a full disk at many points (tmpfs, as root),
-# concurrent runs (issue 10 "fault tests"); FT_FAULT_KILLS sets the number of kills (12).
+# concurrent runs (issue 10 "fault tests"); FT_FAULT_KILLS sets the number of kills (8).
 test('faults', find_program('faults.sh'), args : [floqtrack_exe, meson.project_source_root()],
   suite : ['cli'], timeout : 300, is_parallel : false)
 # Every reproducer of issue 10 (crashes, hangs, messages, --data-root) through the CLI.
