@@ -17,3 +17,13 @@ test('faults', find_program('faults.sh'), args : [floqtrack_exe, meson.project_s
 # Every reproducer of issue 10 (crashes, hangs, messages, --data-root) through the CLI.
 test('reproducers', find_program('reproducers.sh'),
   args : [floqtrack_exe, meson.project_source_root()], suite : ['cli'], timeout : 300)
+# report.html in headless Chromium (tools/setup installs it): loads without errors, every image
+# renders, every link points to a file that exists.
+test('report_page', find_program('report_page.sh'),
+  args : [floqtrack_exe, meson.project_source_root()], suite : ['cli'], timeout : 300)
+# Help, man page, completion, exit status 3 (a new user's first commands).
+test('cli_help', find_program('cli_help.sh'),
+  args : [floqtrack_exe, meson.project_source_root()], suite : ['cli'])
+# Every plot of every shipped study rendered, complete, and showing every series of its table.
+test('plots', find_program('plots.sh'),
+  args : [floqtrack_exe, meson.project_source_root()], suite : ['cli'], timeout : 900)
