@@ -17,6 +17,12 @@
  * a folder refused or locked); 5 some cases of a sweep failed, the others are written. */
 enum { EXIT_NUMERIC = 1, EXIT_USAGE = 2, EXIT_PLOTS = 3, EXIT_IO = 4, EXIT_CASES = 5 };
 
+#if defined(__GNUC__)
+#define FT__CLI_PRINTF(a, b) __attribute__((format(printf, a, b)))
+#else
+#define FT__CLI_PRINTF(a, b)
+#endif
+
 typedef struct cli_options {
     const char *command;
     const char *study;
@@ -28,6 +34,7 @@ typedef struct cli_options {
     int jobs;             /* worker threads (0: the number of online CPUs)           */
     int resume;           /* skip the complete case folders of an unchanged study    */
     int force;            /* remove floqtrack's own stale files first                */
+    const char *data_root; /* --data-root DIR: data files inside DIR only          */
     size_t shard_k, shard_n; /* --shard K/N: cases K, K+N, ... (1-based); 0/0: all    */
     const char **inputs;  /* merge: the shard folders                                */
     size_t n_inputs;
@@ -50,6 +57,10 @@ int cli_parse_size(const char *s, double *bytes);
 int cli_parse_work(const char *s, double *ops);
 int cli_check(const cli_options *o, const ft_study_plan *plan);
 int cli_budget(const cli_options *o, const ft_study_plan *plan);
+
+/* Print one error line on stderr, escaped so that it is one line and safe to print whatever
+ * it quotes (message.c); a trailing newline in fmt is the line's end. */
+void cli_eprint(const char *fmt, ...) FT__CLI_PRINTF(1, 2);
 
 typedef struct cli_plot_log cli_plot_log;
 
@@ -253,7 +264,9 @@ void cli_plot_title(const cli_plot_ctx *x, const char *what, char *buf, size_t l
 
 /* The plots of a staged folder: one per table that has a script. Returns the number of plots
  * that failed (their message is printed); gnuplot missing is a warning, said once. log may be
- * NULL. */
+ * NULL. A plot that a full disk cut short adds CLI_PLOTS_NO_SPACE instead (nothing printed: the
+ * case then fails as an I/O error, exit 4, and its old output stays). */
+#define CLI_PLOTS_NO_SPACE (1 << 20)
 int cli_render_case(const char *dir, const cli_plot_ctx *x, const ft_run *run, cli_plot_log *log);
 int cli_render_search(const char *dir, const cli_plot_ctx *x, const cli_case *c,
                       cli_plot_log *log);

@@ -2,9 +2,10 @@
  *
  *   floqtrack run STUDY -o OUTDIR [--set key.path=value]... [--no-plot] [--quiet]
  *                 [--jobs N] [--resume] [--force] [--shard K/N]
+ *                 [--max-memory SIZE] [--max-work N] [--data-root DIR]
  *   floqtrack merge -o OUTDIR SHARD_OUTDIR...
- *                 [--max-memory SIZE] [--max-work N]
  *   floqtrack check STUDY [--set key.path=value]... [--max-memory SIZE] [--max-work N]
+ *                   [--data-root DIR]
  *   floqtrack figures
  *   floqtrack help [COMMAND], floqtrack COMMAND --help
  *
@@ -21,9 +22,10 @@
 static const char overview[] =
     "usage: floqtrack run STUDY -o OUTDIR [--set key.path=value]... [--no-plot] [--quiet]\n"
     "                     [--jobs N] [--resume] [--force] [--shard K/N]\n"
-    "                     [--max-memory SIZE] [--max-work N]\n"
+    "                     [--max-memory SIZE] [--max-work N] [--data-root DIR]\n"
     "       floqtrack merge -o OUTDIR SHARD_OUTDIR...\n"
     "       floqtrack check STUDY [--set key.path=value]... [--max-memory SIZE] [--max-work N]\n"
+    "                       [--data-root DIR]\n"
     "       floqtrack figures\n"
     "       floqtrack --version | -V\n"
     "       floqtrack help [COMMAND] | COMMAND --help\n"
@@ -65,6 +67,9 @@ static const char help_run[] =
     "                          G, T: KiB ... TiB); default 4G\n"
     "  --max-work N            refuse a study estimated to need more work (floating-point\n"
     "                          operations, ~2e9 a second on one core); default 7.2e12 (an hour)\n"
+    "  --data-root DIR         refuse data files (profiles, measured data) outside DIR, links\n"
+    "                          resolved (studies from untrusted sources); data file names are\n"
+    "                          relative to the study file's folder\n"
     "\n"
     "examples:\n"
     "  floqtrack run studies/classic.yaml -o out/classic\n"
@@ -77,7 +82,7 @@ static const char help_run[] =
 
 static const char help_check[] =
     "usage: floqtrack check STUDY [--set key.path=value]... [-q] [--max-memory SIZE]\n"
-    "                       [--max-work N]\n"
+    "                       [--max-work N] [--data-root DIR]\n"
     "\n"
     "Validates the study (every key, type, unit range; every case's plans made as run makes\n"
     "them, not run) and prints, per case, its layout, period, number of support bodies and\n"
@@ -89,6 +94,9 @@ static const char help_check[] =
     "                          G, T: KiB ... TiB); default 4G\n"
     "  --max-work N            refuse a study estimated to need more work (floating-point\n"
     "                          operations, ~2e9 a second on one core); default 7.2e12 (an hour)\n"
+    "  --data-root DIR         refuse data files (profiles, measured data) outside DIR, links\n"
+    "                          resolved (studies from untrusted sources); data file names are\n"
+    "                          relative to the study file's folder\n"
     "\n"
     "examples:\n"
     "  floqtrack check studies/receptance.yaml\n"
@@ -225,6 +233,12 @@ static int parse_args(int argc, char **argv, cli_options *o)
                             : "a number of operations > 0, e.g. 1e13");
                 return -1;
             }
+        } else if (!strcmp(a, "--data-root")) {
+            if (++i >= argc) {
+                fprintf(stderr, "floqtrack: --data-root needs a folder\n");
+                return -1;
+            }
+            o->data_root = argv[i];
         } else if (!strcmp(a, "--resume")) {
             o->resume = 1;
         } else if (!strcmp(a, "--force")) {
@@ -237,15 +251,15 @@ static int parse_args(int argc, char **argv, cli_options *o)
             usage(stdout, o->command);
             return 1;
         } else if (a[0] == '-') {
-            fprintf(stderr, "floqtrack: unknown option %s (floqtrack %s --help lists them)\n", a,
-                    o->command);
+            cli_eprint("floqtrack: unknown option %s (floqtrack %s --help lists them)\n", a,
+                       o->command);
             return -1;
         } else if (!strcmp(o->command, "merge")) {
             o->inputs[o->n_inputs++] = a;
         } else if (!o->study) {
             o->study = a;
         } else {
-            fprintf(stderr, "floqtrack: unexpected argument %s\n", a);
+            cli_eprint("floqtrack: unexpected argument %s\n", a);
             return -1;
         }
     }
@@ -328,11 +342,11 @@ static int open_output(cli_run *r)
         memset(r->status, 0, r->n_cases);
     }
     if (rc == EXIT_IO && r->rank == 0)
-        fprintf(stderr, "floqtrack: %s\n", err);
+        cli_eprint("floqtrack: %s\n", err);
     if (r->n_ranks > 1)
         rc = cli_mpi_bcast_int(rc);
     if (rc == 0 && r->rank != 0 && ft_outdir_open(&r->od, o->outdir, 0, err, sizeof err) != FT_OK) {
-        fprintf(stderr, "floqtrack: rank %d: %s\n", r->rank, err);
+        cli_eprint("floqtrack: rank %d: %s\n", r->rank, err);
         rc = EXIT_IO;
     }
     return rc;
@@ -396,8 +410,15 @@ static int report_load_error(const cli_options *o, ft_status st, const ft_diag *
         ft_diag_format(diag, line, sizeof line);
     else
         snprintf(line, sizeof line, "%s: %s", o->study, ft_status_string(st));
-    fprintf(stderr, "%s\n", line);
+    cli_eprint("%s\n", line);
     return st == FT_ERR_NOMEM ? EXIT_NUMERIC : EXIT_USAGE;
+}
+
+/* --data-root DIR that cannot be resolved. */
+static int cli_data_root_error(const char *msg)
+{
+    cli_eprint("floqtrack: --data-root: %s", msg);
+    return EXIT_USAGE;
 }
 
 static int load_and_run(const cli_options *o, int rank, int n_ranks)
@@ -459,8 +480,8 @@ int main(int argc, char **argv)
         }
     } else if (strcmp(argv[1], "run") != 0 && strcmp(argv[1], "check") != 0 &&
                strcmp(argv[1], "merge") != 0) {
-        fprintf(stderr, "floqtrack: unknown command '%s' (expected run, merge, check, figures "
-                "or help)\n", argv[1]);
+        cli_eprint("floqtrack: unknown command '%s' (expected run, merge, check, figures "
+                   "or help)\n", argv[1]);
         usage(stderr, NULL);
     } else {
         cli_options o;
@@ -471,6 +492,8 @@ int main(int argc, char **argv)
             rc = EXIT_USAGE;
         else if (!strcmp(o.command, "merge"))
             rc = cli_merge(&o);
+        else if (o.data_root && ft_study_set_data_root(o.data_root) != FT_OK)
+            rc = cli_data_root_error(ft_errmsg());
         else
             rc = load_and_run(&o, rank, n_ranks);
         for (size_t k = 0; o.overrides && k < o.n_overrides; k++)

@@ -6,7 +6,7 @@ ft_revision_h = vcs_tag(command : ['git', '-C', meson.project_source_root(), 'de
 
 floqtrack_exe = executable('floqtrack', files('main.c', 'write.c', 'report.c', 'plots.c',
   'describe.c', 'provenance.c', 'html.c', 'optimise.c', 'sched.c', 'summary.c', 'merge.c', 'mpi.c',
-  'check.c'),
+  'check.c', 'message.c'),
   ft_revision_h,
   dependencies : [floqtrack_dep, mpi_dep],
   install : true)

@@ -156,7 +156,8 @@ static int no_gnuplot;
 static pthread_mutex_t no_gnuplot_lock = PTHREAD_MUTEX_INITIALIZER;
 
 /* Render one plot into the staged folder dir; 1 if it failed (message printed, its name added
- * to failed), 0 if it was drawn or gnuplot is missing (a warning, said once: --no-plot is the
+ * to failed), CLI_PLOTS_NO_SPACE if a full disk cut it short (nothing printed: the case fails as
+ * an I/O error), 0 if it was drawn or gnuplot is missing (a warning, said once: --no-plot is the
  * way to say "no plots"). */
 static int render(const char *script, const char *dir, const char *title, const plot_vars *pv,
                   const char *base, cli_plot_log *log)
@@ -178,13 +179,15 @@ static int render(const char *script, const char *dir, const char *title, const 
         no_gnuplot = 1;
         pthread_mutex_unlock(&no_gnuplot_lock);
         if (first)
-            fprintf(stderr, "floqtrack: warning: no plots: %s\n", err);
+            cli_eprint("floqtrack: warning: no plots: %s\n", err);
         if (log)
             log->missing = 1;
         return 0;
     }
+    if (st == FT_ERR_IO && !strncmp(err, FT_OUTPUT_NO_SPACE, strlen(FT_OUTPUT_NO_SPACE)))
+        return CLI_PLOTS_NO_SPACE; /* an I/O failure of the whole output: the caller says so */
     if (st != FT_OK) {
-        fprintf(stderr, "floqtrack: plot %s not drawn: %s\n", base, err);
+        cli_eprint("floqtrack: plot %s not drawn: %s\n", base, err);
         if (log && log->n_failed < CLI_MAX_PLOTS)
             snprintf(log->failed[log->n_failed++], sizeof log->failed[0], "%s", base);
     } else if (log && log->n_drawn < CLI_MAX_PLOTS) {

@@ -192,9 +192,9 @@ static void note_failure(cli_run *r, cli_result *res)
     if (res->rc == EXIT_USAGE && res->message
         && ft_study_plan_key_diag(r->plan, res->ci, res->message, &d)) {
         ft_diag_format(&d, line, sizeof line);
-        fprintf(stderr, "%s\n", line);
+        cli_eprint("%s\n", line);
     } else {
-        fprintf(stderr, "%s: %s\n", r->o->study, res->message ? res->message : "failed");
+        cli_eprint("%s: %s\n", r->o->study, res->message ? res->message : "failed");
     }
     cli_failure *f = calloc(1, sizeof *f);
     if (!f)

@@ -539,6 +539,11 @@ static int stage_all(cli_run *r, size_t ci, const ft_study_set *one, const cli_c
             bad += cli_render_case(dir, &x, c->run, &logs[0]);
         }
         res->plots_failed = bad > 0;
+        if (bad >= CLI_PLOTS_NO_SPACE) {
+            snprintf(msg, msglen, "cannot write the plots into '%s': No space left on device",
+                     r->o->outdir);
+            rc = EXIT_IO;
+        }
     }
     char title[1024];
     cli_plot_title(&x, NULL, title, sizeof title);
@@ -619,7 +624,7 @@ void cli_do_case(cli_run *r, size_t ci, int n_threads, ft_run_progress_fn progre
         const size_t n_warn = cli_case_warnings(ws, c.optimum_run ? c.optimum_run : c.run, warn,
                                                 CLI_MAX_WARNINGS);
         for (size_t i = 0; i < n_warn; i++)
-            fprintf(stderr, "floqtrack: warning: %s%s%s\n", name, name[0] ? ": " : "", warn[i]);
+            cli_eprint("floqtrack: warning: %s%s%s\n", name, name[0] ? ": " : "", warn[i]);
         /* the headline figures, printed by the scheduler when the folder is committed */
         char *text = NULL;
         size_t len = 0;
