@@ -109,7 +109,10 @@ ft_status ft_moving_continuous_roots(const ft_rail *rail, const ft_spring *found
 
 typedef enum ft_moving_curve_kind {
     FT_MOVING_CURVE_DOUBLE_ROOT = 0, /* two real roots merge: group velocity = load speed     */
-    FT_MOVING_CURVE_DEGREE_DROP = 1  /* V = shear or bar wave speed: a root passes infinity   */
+    /* V = shear or bar wave speed, where a root passes infinity: no longer emitted (it stays
+     * real there, the count of real roots does not change: docs/theory-moving.md section 5);
+     * the value is kept so that existing code compiles */
+    FT_MOVING_CURVE_DEGREE_DROP = 1
 } ft_moving_curve_kind;
 
 /* One point on a boundary; the first five fields are the columns of boundaries.csv

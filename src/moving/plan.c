@@ -277,19 +277,18 @@ static ft_status build_boundaries(const ft_moving_continuous_plan *plan,
                                   ft_moving_continuous_result *res)
 {
     const ft__mv_model *m = &plan->model;
-    double smin = INFINITY, smax = -INFINITY, omin = INFINITY, omax = -INFINITY;
+    double smin = INFINITY, smax = -INFINITY, omax = -INFINITY;
     for (size_t i = 0; i < plan->n_speeds; i++) {
         smin = fmin(smin, plan->speeds[i] / m->s_unit);
         smax = fmax(smax, plan->speeds[i] / m->s_unit);
     }
     for (size_t j = 0; j < plan->n_freq; j++) {
         double om = 2.0 * FT__MV_PI * plan->freqs[j] / m->sc.omega_rad_s;
-        omin = fmin(omin, om);
         omax = fmax(omax, om);
     }
     size_t nseg = ft__mv_segment_count(&plan->br);
     point_list pts = {NULL, 0, 0};
-    ft_moving_curve *curves = calloc(nseg + 2, sizeof *curves);
+    ft_moving_curve *curves = calloc(nseg + 1, sizeof *curves);
     size_t nc = 0;
     if (!curves) {
         return FT_ERR_NOMEM;
@@ -347,40 +346,12 @@ static ft_status build_boundaries(const ft_moving_continuous_plan *plan,
         }
         nc++;
     }
-    /* vertical lines where the leading coefficient vanishes */
-    double drops[2];
-    size_t nd = 0;
-    if (m->eps > 0.0) {
-        drops[nd++] = 1.0 / sqrt(m->eps);
-    }
-    if (m->gam > 0.0) {
-        drops[nd++] = 1.0 / sqrt(m->gam);
-    }
-    for (size_t d = 0; d < nd; d++) {
-        if (drops[d] < smin || drops[d] > smax) {
-            continue;
-        }
-        size_t first = pts.n;
-        for (int e = 0; e < (omax > omin ? 2 : 1); e++) {
-            ft_moving_boundary_point pt;
-            memset(&pt, 0, sizeof pt);
-            pt.curve = (int)nc;
-            pt.V0 = drops[d] / FT__MV_SQRT2;
-            pt.Omega = e == 0 ? omin : omax;
-            ft__mv_boundary_fill(m, &pt);
-            if (list_push(&pts, &pt) != 0) {
-                free(pts.p);
-                free(curves);
-                return FT_ERR_NOMEM;
-            }
-        }
-        ft_moving_curve *c = &curves[nc];
-        c->curve = (int)nc;
-        c->kind = FT_MOVING_CURVE_DEGREE_DROP;
-        c->first = first;
-        c->count = pts.n - first;
-        nc++;
-    }
+    /* No vertical lines at the bar- and shear-wave speeds, where the leading coefficient
+     * vanishes: there one root passes through infinity and stays real (the k^3 coefficient,
+     * 2 Omega s (2 eps gam s^2 - eps - gam), is nonzero for Omega > 0), so the count of real
+     * wavenumbers does not change across them; the double-root curve that runs close to the
+     * line at low Omega is traced above (q -> infinity on its branch, docs/theory-moving.md
+     * section 5). */
     res->curves = curves;
     res->n_curves = nc;
     res->boundary = pts.p;
