@@ -43,6 +43,7 @@ typedef struct ft_moving_analysis_request {
     size_t f_points;
     double force_constant_n;         /* F0, constant part (0: none)                          */
     double force_n;                  /* F, amplitude of the oscillating part (0: none)       */
+    ft_moving_loss_model loss_model; /* how loss factors act: 0 causal (moving_load.h)      */
     int periodic_oscillating;        /* discrete layouts: the periodic track under F at every
                                         (speed, f > 0)                                       */
 } ft_moving_analysis_request;

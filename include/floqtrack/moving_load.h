@@ -57,6 +57,22 @@ typedef struct ft_moving_scales {
                                  beta = (c / (4 EI))^(1/4); reference for all theories        */
 } ft_moving_scales;
 
+/* How a loss factor eta enters a stiffness k under a moving load (docs/theory-moving.md,
+ * "Damping models and causality"). A wave e^{i(omega t - k xi)} of the moving frame has the
+ * ground-frame frequency omega + k V, which is negative for k < -omega / V: the causal
+ * hysteretic form k (1 + i eta sgn(omega + k V)) damps every wave (and leaves the stiffness
+ * real at zero frequency), the form as written, k (1 + i eta), drives the waves of negative
+ * ground frequency and makes the static stiffness complex; it is kept for comparison with the
+ * literature. Viscous damping (i omega_ground h) is causal in both. */
+typedef enum ft_moving_loss_model {
+    FT_MOVING_LOSS_CAUSAL = 0,    /* k (1 + i eta sgn omega_ground): the default             */
+    FT_MOVING_LOSS_AS_WRITTEN = 1 /* k (1 + i eta) at every frequency                         */
+} ft_moving_loss_model;
+
+/* "causal", "as-written" (the study key loss_model); from_name: FT_ERR_INVALID if unknown. */
+const char *ft_moving_loss_model_name(ft_moving_loss_model model);
+ft_status ft_moving_loss_model_from_name(const char *name, ft_moving_loss_model *model);
+
 /* Check rail and foundation (stiffness > 0, loss factor >= 0, damping >= 0; E, I, mass > 0;
  * A > 0 for Rayleigh and Timoshenko; G, kappa > 0 for Timoshenko). Returns FT_OK or
  * FT_ERR_INVALID with a message of at most errlen bytes in err (if not NULL). */
@@ -214,13 +230,23 @@ ft_status ft_moving_continuous_cut_on(const ft_rail *rail, const ft_spring *foun
  * ------------------------------------------------------------------------------------------- */
 
 /* w(xi) = (1/2 pi) Int F N(k) e^{-i k xi} / D(k) dk at the moving coordinates xi_m[n] (read),
- * xi = x - V t (positive ahead of the load), by residues of the damped polynomial. Writes the
- * complex amplitudes w_m[n] (m; the displacement is Re(w e^{i omega t})). The undamped model
- * is accepted only where no root is real (region A0B0); elsewhere FT_ERR_INVALID: a radiating
+ * xi = x - V t (positive ahead of the load), with the causal loss model: by residues where the
+ * ground frequency omega + k V keeps its sign over the poles' half-planes (V = 0, or no loss
+ * factor), else by the half-line integrals of docs/theory-moving.md section 6 (exponential
+ * integrals of the partial fractions on k > -omega/V and k < -omega/V). Writes the complex
+ * amplitudes w_m[n] (m; the displacement is Re(w e^{i omega t})). The undamped model is
+ * accepted only where no root is real (region A0B0); elsewhere FT_ERR_INVALID: a radiating
  * steady state needs damping. force_n: amplitude F in N. */
 ft_status ft_moving_continuous_response(const ft_rail *rail, const ft_spring *foundation,
                                         double speed_m_s, double f_hz, double force_n,
                                         const double *xi_m, size_t n, ft_complex *w_m);
+
+/* The same with the loss model given (FT_MOVING_LOSS_AS_WRITTEN: residues of the polynomial
+ * with k (1 + i eta) everywhere). */
+ft_status ft_moving_continuous_response_loss(const ft_rail *rail, const ft_spring *foundation,
+                                             ft_moving_loss_model loss, double speed_m_s,
+                                             double f_hz, double force_n, const double *xi_m,
+                                             size_t n, ft_complex *w_m);
 
 /* One point of the response map; the first four fields are the columns of
  * moving_response.csv (speed_m_s, f_hz, abs_w_under_load_m, phase_deg). */
@@ -259,6 +285,7 @@ typedef struct ft_moving_request {
     size_t boundary_points;  /* speeds sampled per boundary curve over the grid's speed range
                                 (curves are refined where they turn); 0: 201                   */
     double force_n;          /* load amplitude F of the response map, N; 0: 1 N                */
+    ft_moving_loss_model loss_model; /* of the response map; 0: FT_MOVING_LOSS_CAUSAL          */
 } ft_moving_request;
 
 /* A request with the defaults filled in (regions, boundaries and critical speeds; 201 points

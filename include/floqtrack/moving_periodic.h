@@ -37,6 +37,7 @@
 #include <stddef.h>
 
 #include "floqtrack/model.h"
+#include "floqtrack/moving_load.h" /* ft_moving_loss_model */
 #include "floqtrack/status.h"
 
 #ifdef __cplusplus
@@ -44,11 +45,6 @@ extern "C" {
 #endif
 
 FT_API_BEGIN
-
-typedef enum ft_moving_loss_model {
-    FT_MOVING_LOSS_AS_WRITTEN = 0, /* k (1 + i eta) at every frequency (project convention) */
-    FT_MOVING_LOSS_CAUSAL = 1      /* k (1 + i eta sgn omega), omega the ground frequency    */
-} ft_moving_loss_model;
 
 /* The request. Arrays are read at plan creation and not kept. Zero fields take the defaults
  * given in brackets. */
@@ -62,7 +58,7 @@ typedef struct ft_moving_periodic_request {
     size_t n_harmonics;         /* N: the harmonics -N..N of the comb are computed [16]; <= 64 */
     size_t points_per_passage;  /* samples of a(t) over one passage P / V [max(64, 4 N)]       */
     double x_start_m;           /* load position at t = 0, cell coordinates, m [0]             */
-    ft_moving_loss_model loss_model; /* [FT_MOVING_LOSS_AS_WRITTEN]                             */
+    ft_moving_loss_model loss_model; /* [FT_MOVING_LOSS_CAUSAL] (moving_load.h)                 */
     double rel_tol;             /* quadrature tolerance: the estimated absolute error of every
                                    W_n is <= rel_tol |W_0| [1e-8]; 1e-13 <= rel_tol <= 1e-2     */
     int keep_history;           /* 1: store the sampled a(t) in the result                     */

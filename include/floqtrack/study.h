@@ -103,6 +103,8 @@ typedef struct ft_study_moving {
     int dimensionless;             /* plots in V0, Omega (default 1)                   */
     int periodic_oscillating;      /* discrete layouts: also the periodic track under the
                                       oscillating load at every (speed, f > 0) (default 0) */
+    int loss_model;                /* ft_moving_loss_model: loss_model: causal (default) |
+                                      as-written                                          */
 } ft_study_moving;
 
 /* With periodic_oscillating, the periodic track is solved under the oscillating load at every

@@ -98,7 +98,10 @@ size_t cli_case_warnings(const ft_study *study, const ft_run *run, char (*w)[CLI
 {
     size_t n = 0;
     double a = 0.0, re = 0.0, v = 0.0;
+    /* only the loss model as written makes the static stiffness complex (the causal one,
+     * the default, signs eta by the ground frequency) */
     if (n < max && study->moving_enabled && study->moving.F0 != 0.0 && has_loss_factor(study) &&
+        study->moving.loss_model == FT_MOVING_LOSS_AS_WRITTEN &&
         profile_at_load(run, &a, &re, &v) && fabs(a - fabs(re)) > 0.05 * a)
         snprintf(w[n++], CLI_WARNING_LEN,
                  "moving constant load on a track with loss factors: a loss factor makes the "
@@ -106,8 +109,8 @@ size_t cli_case_warnings(const ft_study *study, const ft_run *run, char (*w)[CLI
                  "complex too (at %.4g m/s |w| = %.3g mm under the load, Re w = %.3g mm): "
                  "physically doubtful. "
                  "Give the foundation and the pads viscous damping (damping: N s/m instead of "
-                 "loss_factor), or use the causal loss model of the library "
-                 "(FT_MOVING_LOSS_CAUSAL, moving_periodic.h)",
+                 "loss_factor), or drop loss_model: as-written (the causal model, the "
+                 "default, signs eta by the ground frequency)",
                  v, 1e3 * a, 1e3 * re);
     return n;
 }

@@ -70,7 +70,7 @@ static ft_status continuous_maps(const ft_cell *cell, const ft_moving_analysis_r
     ft_moving_request rq = {.speed_min_m_s = m->speed_min_m_s, .speed_max_m_s = m->speed_max_m_s,
                             .n_speeds = m->speed_points, .f_min_hz = m->f_min_hz,
                             .f_max_hz = m->f_max_hz, .n_freq = m->f_points,
-                            .force_n = m->force_n};
+                            .force_n = m->force_n, .loss_model = m->loss_model};
     rq.outputs = FT_MOVING_OUT_REGIONS | FT_MOVING_OUT_BOUNDARIES | FT_MOVING_OUT_CRITICAL
                  | (damped ? FT_MOVING_OUT_RESPONSE : 0u);
     ft_moving_continuous_plan *plan = NULL;
@@ -111,9 +111,9 @@ static ft_status profiles(const ft_cell *cell, const ft_moving_analysis_request 
             xi[j] = -20.0 + 40.0 * j / (PROFILE_N - 1);
             a->profile_speed_m_s[k * PROFILE_N + j] = vs[k];
         }
-        const ft_status st = ft_moving_continuous_response(&cell->rail, &a->foundation, vs[k],
-                                                           f0, force, xi, PROFILE_N,
-                                                           a->profile_w_m + k * PROFILE_N);
+        const ft_status st = ft_moving_continuous_response_loss(
+            &cell->rail, &a->foundation, m->loss_model, vs[k], f0, force, xi, PROFILE_N,
+            a->profile_w_m + k * PROFILE_N);
         if (st != FT_OK)
             return ft__fail(FT_ERR_NUMERIC, "moving_load: profile at %g m/s: %s", vs[k],
                             ft_status_string(st));
@@ -150,7 +150,8 @@ static ft_status periodic_track(const ft_cell *cell, const ft_moving_analysis_re
     }
     a->periodic_force_n = m->force_constant_n > 0.0 ? m->force_constant_n : 1.0;
     ft_moving_periodic_request pr = {.speeds_m_s = v, .n_speeds = m->speed_points,
-                                     .force_n = a->periodic_force_n};
+                                     .force_n = a->periodic_force_n,
+                                     .loss_model = m->loss_model};
     ft_status st = periodic_solve(cell, &pr, "moving_load (periodic track)", &a->periodic);
     a->has_periodic = st == FT_OK;
     if (st == FT_OK && nf > 0) {
@@ -179,8 +180,8 @@ static ft_status constant_load(const ft_cell *cell, const ft_moving_analysis_req
         const double v = grid_speed(m->speed_min_m_s, m->speed_max_m_s, n, i);
         const double xi = 0.0;
         double complex w;
-        const ft_status st = ft_moving_continuous_response(&cell->rail, &a->foundation, v, 0.0,
-                                                           m->force_constant_n, &xi, 1, &w);
+        const ft_status st = ft_moving_continuous_response_loss(
+            &cell->rail, &a->foundation, m->loss_model, v, 0.0, m->force_constant_n, &xi, 1, &w);
         if (st != FT_OK)
             return ft__fail(FT_ERR_NUMERIC, "moving_load: constant load at %g m/s: %s", v,
                             ft_status_string(st));

@@ -8,6 +8,7 @@
 #include "model/model_internal.h"
 #include "moving_internal.h"
 #include "util/error.h"
+#include "util/util.h"
 
 #define SQRT2 FT__MV_SQRT2
 
@@ -107,6 +108,9 @@ ft_status ft__mv_model_init(ft__mv_model *model, const ft_rail *rail, const ft_s
     sc->shear = model->gam;
     model->damped = rail->loss_factor > 0.0 || foundation->loss_factor > 0.0 ||
                     foundation->damping > 0.0;
+    model->eta_r = rail->loss_factor;
+    model->eta_f = foundation->loss_factor;
+    model->loss = FT_MOVING_LOSS_CAUSAL;
     if (!isfinite(sc->length_m) || !isfinite(sc->speed_m_s) || !(sc->length_m > 0.0)) {
         return fail(err, errlen, "moving load: rail and foundation give no finite length scale",
                     sc->length_m);
@@ -118,13 +122,11 @@ ft_status ft__mv_model_init(ft__mv_model *model, const ft_rail *rail, const ft_s
  * Polynomials
  * ------------------------------------------------------------------------------------------- */
 
-void ft__mv_poly(const ft__mv_model *model, double Omega, double s, int undamped,
-                double complex P[5], double complex N[3])
+/* P and N for the stiffness factors al (bending), be (shear), fn (foundation) and viscous h. */
+static void poly_of(const ft__mv_model *model, double Omega, double s, double complex al,
+                    double complex be, double complex fn, double h, double complex P[5],
+                    double complex N[3])
 {
-    double complex al = undamped ? 1.0 : model->alpha;
-    double complex be = undamped ? 1.0 : model->beta;
-    double complex fn = undamped ? 1.0 : model->fnd;
-    double h = undamped ? 0.0 : model->hhat;
     double eps = model->eps;
     double gam = model->gam;
     /* Y = Omega + s k, Y^2 = Omega^2 + 2 Omega s k + s^2 k^2 */
@@ -149,6 +151,24 @@ void ft__mv_poly(const ft__mv_model *model, double Omega, double s, int undamped
     N[0] = C0;
     N[1] = C1;
     N[2] = C2;
+}
+
+void ft__mv_poly(const ft__mv_model *model, double Omega, double s, int undamped,
+                double complex P[5], double complex N[3])
+{
+    if (undamped) {
+        poly_of(model, Omega, s, 1.0, 1.0, 1.0, 0.0, P, N);
+    } else {
+        poly_of(model, Omega, s, model->alpha, model->beta, model->fnd, model->hhat, P, N);
+    }
+}
+
+void ft__mv_poly_signed(const ft__mv_model *model, double Omega, double s, int sg,
+                        double complex P[5], double complex N[3])
+{
+    double er = sg * model->eta_r, ef = sg * model->eta_f;
+    double complex be = model->gam > 0.0 ? CMPLX(1.0, er) : 1.0;
+    poly_of(model, Omega, s, CMPLX(1.0, er), be, CMPLX(1.0, ef), model->hhat, P, N);
 }
 
 void ft__mv_g(const ft__mv_model *model, double k, double Y, ft__mv_gderiv *d)
@@ -225,13 +245,11 @@ ft_status ft__mv_classify(const ft__mv_model *model, double Omega, double s,
  * Response by residues
  * ------------------------------------------------------------------------------------------- */
 
-ft_status ft__mv_response(const ft__mv_model *model, double Omega, double s, int undamped,
-                         const double *xihat, size_t n, double complex *what)
+ft_status ft__mv_residues(const double complex P[5], const double complex N[3], int real,
+                          const double *xihat, size_t n, double complex *what)
 {
-    double complex P[5], N[3];
-    ft__mv_poly(model, Omega, s, undamped, P, N);
     double complex roots[4];
-    int nr = poly_roots(P, undamped, roots);
+    int nr = poly_roots(P, real, roots);
     if (nr < 2) {
         return FT_ERR_NUMERIC;
     }
@@ -268,6 +286,24 @@ ft_status ft__mv_response(const ft__mv_model *model, double Omega, double s, int
         }
     }
     return FT_OK;
+}
+
+ft_status ft__mv_response(const ft__mv_model *model, double Omega, double s, int undamped,
+                         const double *xihat, size_t n, double complex *what)
+{
+    double complex P[5], N[3];
+    int lossy = model->eta_r > 0.0 || model->eta_f > 0.0;
+    if (!undamped && lossy && model->loss == FT_MOVING_LOSS_CAUSAL) {
+        if (s > 0.0) {
+            return ft__mv_response_causal(model, Omega, s, xihat, n, what);
+        }
+        /* V = 0: every wave has the ground frequency Omega >= 0; at Omega = 0 the static
+         * stiffness is real (sgn 0 = 0) */
+        ft__mv_poly_signed(model, Omega, s, Omega > 0.0 ? 1 : 0, P, N);
+        return ft__mv_residues(P, N, 0, xihat, n, what);
+    }
+    ft__mv_poly(model, Omega, s, undamped, P, N);
+    return ft__mv_residues(P, N, undamped, xihat, n, what);
 }
 
 /* ---------------------------------------------------------------------------------------------
@@ -353,14 +389,25 @@ ft_status ft_moving_continuous_response(const ft_rail *rail, const ft_spring *fo
                                         double speed_m_s, double f_hz, double force_n,
                                         const double *xi_m, size_t n, double complex *w_m)
 {
+    return ft_moving_continuous_response_loss(rail, foundation, FT_MOVING_LOSS_CAUSAL,
+                                              speed_m_s, f_hz, force_n, xi_m, n, w_m);
+}
+
+ft_status ft_moving_continuous_response_loss(const ft_rail *rail, const ft_spring *foundation,
+                                             ft_moving_loss_model loss, double speed_m_s,
+                                             double f_hz, double force_n, const double *xi_m,
+                                             size_t n, double complex *w_m)
+{
     ft__mv_model model;
     ft_status st = ft__mv_model_init(&model, rail, foundation, NULL, 0);
     if (st != FT_OK) {
         return st;
     }
-    if ((n > 0 && (!xi_m || !w_m)) || !point_ok(speed_m_s, f_hz) || !isfinite(force_n)) {
+    if ((n > 0 && (!xi_m || !w_m)) || !point_ok(speed_m_s, f_hz) || !isfinite(force_n) ||
+        (loss != FT_MOVING_LOSS_CAUSAL && loss != FT_MOVING_LOSS_AS_WRITTEN)) {
         return FT_ERR_INVALID;
     }
+    model.loss = loss;
     double Omega = 2.0 * FT__MV_PI * f_hz / model.sc.omega_rad_s;
     double s = speed_m_s / model.s_unit;
     double L = model.sc.length_m;
@@ -405,3 +452,6 @@ const char *ft_moving_region_name(int region)
     }
     return region_names[a][b];
 }
+
+static const char *const loss_model_names[] = {"causal", "as-written"};
+FT__ENUM_NAMES(ft_moving_loss_model, ft_moving_loss_model, loss_model_names)

@@ -1,6 +1,7 @@
 # Moving and moving-oscillating loads (docs/theory-moving.md).
 ft_sources += files(
   'continuous.c',
+  'causal.c',
   'branches.c',
   'poly.c',
   'plan.c',

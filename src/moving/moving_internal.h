@@ -37,6 +37,8 @@ typedef struct ft__mv_model {
     double complex beta;     /* 1 + i eta_rail for Timoshenko (shear stiffness), else 1     */
     double complex fnd;      /* 1 + i eta_foundation                                        */
     int damped;              /* any loss factor or damping > 0                              */
+    double eta_r, eta_f;     /* the loss factors (rail, foundation)                         */
+    ft_moving_loss_model loss; /* how they act (causal by default, ft__mv_model_init)       */
     double c;                /* foundation stiffness, N/m^2                                 */
     double s_unit;           /* m/s per unit of s: L omega_ref                              */
 } ft__mv_model;
@@ -47,6 +49,11 @@ ft_status ft__mv_model_init(ft__mv_model *model, const ft_rail *rail, const ft_s
 /* Dimensionless P (5 coefficients, ascending powers of khat) and N (3 coefficients). */
 void ft__mv_poly(const ft__mv_model *model, double Omega, double s, int undamped,
                 double complex P[5], double complex N[3]);
+
+/* P and N with the loss factors multiplied by sg (+1: k (1 + i eta), -1: k (1 - i eta), 0: no
+ * loss factor; the viscous damping h is kept in all three). */
+void ft__mv_poly_signed(const ft__mv_model *model, double Omega, double s, int sg,
+                        double complex P[5], double complex N[3]);
 
 /* Undamped ground-frame relation G(k, Y) and its partial derivatives (real). */
 typedef struct ft__mv_gderiv {
@@ -76,6 +83,21 @@ ft_status ft__mv_classify(const ft__mv_model *model, double Omega, double s,
  * polynomial (allowed only without real roots). */
 ft_status ft__mv_response(const ft__mv_model *model, double Omega, double s, int undamped,
                          const double *xihat, size_t n, double complex *what);
+
+/* The residue sum of N/P e^{-ik xi} over the poles of one half-plane (xi >= 0: lower), what[i]
+ * (dimensionless, no 1/(c L)); real: P has real coefficients (undamped). FT_ERR_INVALID if a
+ * root is on the real axis. */
+ft_status ft__mv_residues(const double complex P[5], const double complex N[3], int real,
+                          const double *xihat, size_t n, double complex *what);
+
+/* The causal response (docs/theory-moving.md section 6) at s > 0: the half-line integrals of
+ * N+/P+ on k > k0 = -Omega/s (ground frequency > 0) and of N-/P- on k < k0, P+- the polynomials
+ * with the loss factors signed +-1. */
+ft_status ft__mv_response_causal(const ft__mv_model *model, double Omega, double s,
+                                 const double *xihat, size_t n, double complex *what);
+
+/* e^z E1(z) = Int_0^inf e^{-t} / (t + z) dt, |arg z| < pi (principal branch of E1). */
+double complex ft__mv_expint_scaled(double complex z);
 
 /* Bracketing root finder of my own (bisection safeguarded Illinois regula falsi).
  * Requires fa * fb <= 0. */

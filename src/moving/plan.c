@@ -113,6 +113,11 @@ ft_status ft_moving_continuous_check_request(const ft_rail *rail, const ft_sprin
         return set_err(err, errlen, "moving load: force amplitude must be finite, got %.6g",
                        request->force_n);
     }
+    if (request->loss_model != FT_MOVING_LOSS_CAUSAL &&
+        request->loss_model != FT_MOVING_LOSS_AS_WRITTEN) {
+        return set_err(err, errlen, "moving load: unknown loss model %d",
+                       (int)request->loss_model);
+    }
     if ((request->outputs & FT_MOVING_OUT_RESPONSE) && !model.damped) {
         return set_err(err, errlen, "moving load: a response map needs damping (a foundation "
                        "loss factor or viscous damping, or a rail loss factor > 0): undamped, "
@@ -160,6 +165,7 @@ ft_status ft_moving_continuous_plan_create(ft_moving_continuous_plan **plan,
     if (st != FT_OK) {
         goto fail;
     }
+    p->model.loss = request->loss_model;
     p->n_speeds = request->n_speeds;
     p->n_freq = request->n_freq;
     p->speeds = expand_axis(request->speeds_m_s, request->n_speeds, request->speed_min_m_s,

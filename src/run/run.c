@@ -189,7 +189,8 @@ static ft_status run_moving(ft_run *run, const ft_cell *cell, const ft_study *st
         .speed_min_m_s = m->speed_min, .speed_max_m_s = m->speed_max,
         .speed_points = m->speed_points, .f_min_hz = m->f_min, .f_max_hz = m->f_max,
         .f_points = m->f_points, .force_constant_n = m->F0, .force_n = m->F,
-        .periodic_oscillating = m->periodic_oscillating};
+        .periodic_oscillating = m->periodic_oscillating,
+        .loss_model = (ft_moving_loss_model)m->loss_model};
     ft_moving_analysis res;
     ft_status st = ft_moving_analyse(cell, &rq, &res);
     if (st != FT_OK)

@@ -13,6 +13,7 @@
 #include "study/schema.h"
 
 FT__WORDS(ft_td_speed_unit, ft_td_speed_unit);
+FT__WORDS(ft_moving_loss_model, ft_moving_loss_model);
 
 static const char *grid_spacing_word(int v)
 {
@@ -281,6 +282,7 @@ static const ft__key moving_keys[] = {
     {"F", FT__K_NUMBER, MOVING(F), 0, FT__R_NONNEG, 0, 0, NULL},
     {"dimensionless", FT__K_BOOL, MOVING(dimensionless), 0, 0, 0, 0, NULL},
     {"periodic_oscillating", FT__K_BOOL, MOVING(periodic_oscillating), 0, 0, 0, 0, NULL},
+    FT__OTHER("loss_model"),
 };
 
 /* A grid {min, max, points} (speed: also unit). */
@@ -397,7 +399,9 @@ static ft_status parse_moving(ft__vctx *c, const ft__ynode *n, void *study)
         return ft__key_fail(c, n, "speed", "missing required key ({min, max, points, unit})");
     if ((st = ft__section(c, n, "speed", parse_speed, m, NULL)) != FT_OK ||
         (st = ft__section(c, n, "frequency", parse_frequency, m, NULL)) != FT_OK ||
-        (st = ft__read_keys(c, n, moving_keys, FT__NKEYS(moving_keys), m)) != FT_OK)
+        (st = ft__read_keys(c, n, moving_keys, FT__NKEYS(moving_keys), m)) != FT_OK ||
+        (st = ft__word_key(c, n, "loss_model", "loss model", &ft_moving_loss_model_words,
+                           &m->loss_model)) != FT_OK)
         return st;
     return s->layout.kind != FT_LAYOUT_CONTINUOUS ? check_periodic_oscillating(c, n, m) : FT_OK;
 }

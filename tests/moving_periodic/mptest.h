@@ -57,6 +57,11 @@ static inline ft_moving_periodic_request mpt_request(const double *V, size_t nV,
     rq.n_speeds = nV;
     rq.f_hz = f;
     rq.n_freq = nf;
+    /* the references of these tests (receptances, the continuous foundation's residues, the
+     * GSL tails) are written with k (1 + i eta) at every frequency; the causal model, the
+     * library's default, is tested in test_mp_symmetry (a real response, W_-n = conj W_n) and
+     * against the continuous module's half-line integrals (test_mp_continuous, causal part) */
+    rq.loss_model = FT_MOVING_LOSS_AS_WRITTEN;
     return rq;
 }
 

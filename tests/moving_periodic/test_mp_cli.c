@@ -234,6 +234,7 @@ int main(int argc, char **argv)
     }
     ft_moving_periodic_request rq = mpt_request(V, NV, f, NF);
     rq.force_n = F;
+    rq.loss_model = (ft_moving_loss_model)set.cases[0].study.moving.loss_model; /* as the CLI */
     ft_moving_periodic_plan *plan = NULL;
     if (ft_moving_periodic_plan_create(&plan, &cell, &rq) != FT_OK) {
         ft_moving_periodic_check_request(&cell, &rq, err, sizeof err);

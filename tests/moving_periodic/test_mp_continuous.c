@@ -138,8 +138,9 @@ int main(void)
                         ft_rail r = ftt_uic60((ft_beam_theory)b);
                         ft_spring fnd = {2e8, 0.25, 0.0};
                         double xi = 0.0;
-                        if (ft_moving_continuous_response(&r, &fnd, V, f, 1.0, &xi, 1, &ref)
-                            != FT_OK) {
+                        if (ft_moving_continuous_response_loss(&r, &fnd,
+                                                               FT_MOVING_LOSS_AS_WRITTEN, V, f,
+                                                               1.0, &xi, 1, &ref) != FT_OK) {
                             fprintf(stderr, "continuous reference failed\n");
                             return 2;
                         }
@@ -213,30 +214,36 @@ int main(void)
             return 2;
         }
         const double Vs2[3] = {0.0, 80.0, 300.0}, fs2[2] = {0.0, 120.0};
-        ft_moving_periodic_request rq = mpt_request(Vs2, 3, fs2, 2);
-        rq.rel_tol = 1e-10;
-        rq.n_harmonics = 2;
-        ft_moving_periodic_plan *p = mpt_plan(&c, &rq);
-        for (int iv = 0; iv < 3; iv++)
-            for (int jf = 0; jf < 2; jf++) {
-                double complex W[5], ref;
-                double xi = 0.0;
-                ft_moving_periodic_point pt;
-                mpt_eval(p, Vs2[iv], fs2[jf], W, NULL, NULL, &pt);
-                if (ft_moving_continuous_response(&r, &fnd, Vs2[iv], fs2[jf], 1.0, &xi, 1, &ref)
-                    != FT_OK) {
-                    fprintf(stderr, "continuous response failed\n");
-                    return 2;
+        /* both loss models: the periodic module's k-quadrature against the continuous module's
+         * residues (as written) and half-line integrals (causal) */
+        for (int lm = 0; lm < 2; lm++) {
+            ft_moving_periodic_request rq = mpt_request(Vs2, 3, fs2, 2);
+            rq.rel_tol = 1e-10;
+            rq.n_harmonics = 2;
+            rq.loss_model = (ft_moving_loss_model)lm;
+            ft_moving_periodic_plan *p = mpt_plan(&c, &rq);
+            for (int iv = 0; iv < 3; iv++)
+                for (int jf = 0; jf < 2; jf++) {
+                    double complex W[5], ref;
+                    double xi = 0.0;
+                    ft_moving_periodic_point pt;
+                    mpt_eval(p, Vs2[iv], fs2[jf], W, NULL, NULL, &pt);
+                    if (ft_moving_continuous_response_loss(&r, &fnd, rq.loss_model, Vs2[iv],
+                                                           fs2[jf], 1.0, &xi, 1, &ref) != FT_OK) {
+                        fprintf(stderr, "continuous response failed\n");
+                        return 2;
+                    }
+                    char what[160];
+                    snprintf(what, sizeof what, "continuous cell, %s, %s, V %g f %g: W0 vs %s",
+                             names[b], ft_moving_loss_model_name(rq.loss_model), Vs2[iv],
+                             fs2[jf], lm == 0 ? "half-line integrals" : "residues");
+                    ftt_close_c(what, W[2], ref, 1e-8, 0.0);
+                    ftt_check(cabs(W[1]) == 0.0 && cabs(W[3]) == 0.0 && pt.modulation < 1e-14,
+                              "continuous cell: no comb (|W_1| = %.1g, modulation %.1g)",
+                              cabs(W[1]), pt.modulation);
                 }
-                char what[128];
-                snprintf(what, sizeof what, "continuous cell, %s, V %g f %g: W0 vs residues",
-                         names[b], Vs2[iv], fs2[jf]);
-                ftt_close_c(what, W[2], ref, 1e-8, 0.0);
-                ftt_check(cabs(W[1]) == 0.0 && cabs(W[3]) == 0.0 && pt.modulation < 1e-14,
-                          "continuous cell: no comb (|W_1| = %.1g, modulation %.1g)", cabs(W[1]),
-                          pt.modulation);
-            }
-        ft_moving_periodic_plan_destroy(p);
+            ft_moving_periodic_plan_destroy(p);
+        }
         ft_cell_free(&c);
     }
     return ftt_summary("test_mp_continuous");
