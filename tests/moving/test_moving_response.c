@@ -211,6 +211,63 @@ static double complex eb_stationary(const ft_rail *r, const ft_spring *f, double
     return F / (8.0 * EI * beta * beta * beta);
 }
 
+/* The causal model under a constant load on an EB rail: V -> 0 (a real profile, the
+ * hysteretic quasi-static compliance) and 1.3 V_cr (larger behind the load than ahead). */
+static void check_causal_constant_load(const ft_rail *eb, double v_cr)
+{
+    ft_rail r = *eb;
+    r.loss_factor = 0.02;
+    ft_spring f = ftt_winkler(0.2, 0.0);
+    ft_rail re = r;
+    ft_spring fe = f;
+    re.loss_factor = fe.loss_factor = 0.0;
+    const double w_el = creal(eb_stationary(&re, &fe, 0.0, 1.0));
+    const double w_re = creal(eb_stationary(&r, &f, 0.0, 1.0));
+    double xi[41];
+    for (int i = 0; i < 41; i++) {
+        xi[i] = -10.0 + 0.5 * i;
+    }
+    const double vs[] = {1e-6, 1e-3};
+    for (size_t iv = 0; iv < sizeof vs / sizeof vs[0]; iv++) {
+        double complex w[41];
+        ft_status st = ft_moving_continuous_response(&r, &f, vs[iv], 0.0, 1.0, xi, 41, w);
+        double im = 0.0, wmax = 0.0;
+        for (int i = 0; i < 41; i++) {
+            im = fmax(im, fabs(cimag(w[i])));
+            wmax = fmax(wmax, cabs(w[i]));
+        }
+        ftt_check(st == FT_OK && im <= 1e-8 * wmax, "causal, V = %g m/s, constant load: the "
+                  "profile is real, max |Im w| / max |w| = %.3g (tol 1e-8)", vs[iv],
+                  im / wmax);
+        ftt_close("causal, V -> 0: w(0) -> Re F / (8 EI* beta*^3) (the hysteretic "
+                  "quasi-static compliance)", creal(w[20]), w_re, 1e-8, 0.0);
+    }
+    printf("     V -> 0: w(0) = %.12g m/N, elastic (eta = 0, the value at V = 0 exactly) "
+           "%.12g m/N\n", w_re, w_el);
+    /* supercritical: the waves trail the load; a constant loss factor as written damps the
+     * two sides alike (its profile is symmetric), the causal one does not */
+    double complex wc[41], wa[41];
+    ft_status st = ft_moving_continuous_response(&r, &f, 1.3 * v_cr, 0.0, 1.0, xi, 41,
+                                                 wc);
+    ft_status sta = ft_moving_continuous_response_loss(&r, &f, FT_MOVING_LOSS_AS_WRITTEN,
+                                                       1.3 * v_cr, 0.0, 1.0, xi, 41,
+                                                       wa);
+    double ahead = 0.0, behind = 0.0, asym = 0.0, amax = 0.0;
+    for (int i = 0; i < 41; i++) {
+        if (xi[i] > 0.0) {
+            ahead = fmax(ahead, cabs(wc[i]));
+        } else if (xi[i] < 0.0) {
+            behind = fmax(behind, cabs(wc[i]));
+        }
+        asym = fmax(asym, fabs(cabs(wa[i]) - cabs(wa[40 - i])));
+        amax = fmax(amax, cabs(wa[i]));
+    }
+    ftt_check(st == FT_OK && behind > 1.5 * ahead, "causal, V = 1.3 V_cr: max |w| behind the "
+              "load %.4g m/N > 1.5 x ahead %.4g m/N", behind, ahead);
+    ftt_check(sta == FT_OK && asym <= 1e-10 * amax, "as written, V = 1.3 V_cr: the profile is "
+              "symmetric, max ||w(xi)| - |w(-xi)|| / max |w| = %.3g", asym / amax);
+}
+
 int main(void)
 {
     gsl_set_error_handler_off();
@@ -300,59 +357,7 @@ int main(void)
     }
 
     /* 5. the causal model under a constant load: V -> 0 and supercritical */
-    {
-        ft_rail r = eb;
-        r.loss_factor = 0.02;
-        ft_spring f = ftt_winkler(0.2, 0.0);
-        ft_rail re = r;
-        ft_spring fe = f;
-        re.loss_factor = fe.loss_factor = 0.0;
-        const double w_el = creal(eb_stationary(&re, &fe, 0.0, 1.0));
-        const double w_re = creal(eb_stationary(&r, &f, 0.0, 1.0));
-        double xi[41];
-        for (int i = 0; i < 41; i++) {
-            xi[i] = -10.0 + 0.5 * i;
-        }
-        const double vs[] = {1e-6, 1e-3};
-        for (size_t iv = 0; iv < sizeof vs / sizeof vs[0]; iv++) {
-            double complex w[41];
-            ft_status st = ft_moving_continuous_response(&r, &f, vs[iv], 0.0, 1.0, xi, 41, w);
-            double im = 0.0, wmax = 0.0;
-            for (int i = 0; i < 41; i++) {
-                im = fmax(im, fabs(cimag(w[i])));
-                wmax = fmax(wmax, cabs(w[i]));
-            }
-            ftt_check(st == FT_OK && im <= 1e-8 * wmax, "causal, V = %g m/s, constant load: the "
-                      "profile is real, max |Im w| / max |w| = %.3g (tol 1e-8)", vs[iv],
-                      im / wmax);
-            ftt_close("causal, V -> 0: w(0) -> Re F / (8 EI* beta*^3) (the hysteretic "
-                      "quasi-static compliance)", creal(w[20]), w_re, 1e-8, 0.0);
-        }
-        printf("     V -> 0: w(0) = %.12g m/N, elastic (eta = 0, the value at V = 0 exactly) "
-               "%.12g m/N\n", w_re, w_el);
-        /* supercritical: the waves trail the load; a constant loss factor as written damps the
-         * two sides alike (its profile is symmetric), the causal one does not */
-        double complex wc[41], wa[41];
-        ft_status st = ft_moving_continuous_response(&r, &f, 1.3 * sc.speed_m_s, 0.0, 1.0, xi, 41,
-                                                     wc);
-        ft_status sta = ft_moving_continuous_response_loss(&r, &f, FT_MOVING_LOSS_AS_WRITTEN,
-                                                           1.3 * sc.speed_m_s, 0.0, 1.0, xi, 41,
-                                                           wa);
-        double ahead = 0.0, behind = 0.0, asym = 0.0, amax = 0.0;
-        for (int i = 0; i < 41; i++) {
-            if (xi[i] > 0.0) {
-                ahead = fmax(ahead, cabs(wc[i]));
-            } else if (xi[i] < 0.0) {
-                behind = fmax(behind, cabs(wc[i]));
-            }
-            asym = fmax(asym, fabs(cabs(wa[i]) - cabs(wa[40 - i])));
-            amax = fmax(amax, cabs(wa[i]));
-        }
-        ftt_check(st == FT_OK && behind > 1.5 * ahead, "causal, V = 1.3 V_cr: max |w| behind the "
-                  "load %.4g m/N > 1.5 x ahead %.4g m/N", behind, ahead);
-        ftt_check(sta == FT_OK && asym <= 1e-10 * amax, "as written, V = 1.3 V_cr: the profile is "
-                  "symmetric, max ||w(xi)| - |w(-xi)|| / max |w| = %.3g", asym / amax);
-    }
+    check_causal_constant_load(&eb, sc.speed_m_s);
 
     /* 4. continuity at xi = 0 and linearity */
     {
