@@ -22,7 +22,9 @@
  * Units: SI everywhere (speeds m/s, frequencies Hz in f_hz fields, angular frequencies rad/s,
  * displacements m, forces N); dimensionless quantities are named V0, Omega, khat.
  * Conventions: time dependence exp(+i omega t); a loss factor eta turns a stiffness k into
- * k (1 + i eta) (the rail's multiplies E and G); rail density rho = mass / A.
+ * k (1 + i eta sgn omega_ground) under a moving load by default, k (1 + i eta) with
+ * FT_MOVING_LOSS_AS_WRITTEN (ft_moving_loss_model below; the rail's multiplies E and G); rail
+ * density rho = mass / A.
  */
 #ifndef FLOQTRACK_MOVING_LOAD_H
 #define FLOQTRACK_MOVING_LOAD_H

@@ -22,10 +22,11 @@
  * is available as "exact" values (x_exact_m).
  *
  * Conventions: SI units (speeds m/s, frequencies Hz in f_hz fields, displacements m, forces
- * N); time dependence exp(+i omega t); a loss factor eta turns k into k (1 + i eta), the rail's
- * multiplies E and G (FT_MOVING_LOSS_AS_WRITTEN, the project convention and that of
- * moving_load.h), or into k (1 + i eta sgn omega) (FT_MOVING_LOSS_CAUSAL, the hysteretic model
- * that keeps the response to a real load real); viscous dampers are i omega c in both.
+ * N); time dependence exp(+i omega t); a loss factor eta turns k into k (1 + i eta sgn omega),
+ * omega the ground frequency (FT_MOVING_LOSS_CAUSAL, the default: the hysteretic model that
+ * keeps the response to a real load real), or into k (1 + i eta) (FT_MOVING_LOSS_AS_WRITTEN,
+ * for comparison with the literature); the rail's multiplies E and G; viscous dampers are
+ * i omega c in both (ft_moving_loss_model, moving_load.h).
  *
  * Plan once (ft_moving_periodic_plan_create), execute for the whole (V, f) grid, or evaluate
  * single points (ft_moving_periodic_eval). A plan is not thread-safe: use one per thread. The
