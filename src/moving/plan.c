@@ -115,6 +115,11 @@ ft_status ft_moving_continuous_check_request(const ft_rail *rail, const ft_sprin
         return set_err(err, errlen, "moving load: force amplitude must be finite, got %.6g",
                        request->force_n);
     }
+    if (request->loss_model != FT_MOVING_LOSS_CAUSAL &&
+        request->loss_model != FT_MOVING_LOSS_AS_WRITTEN) {
+        return set_err(err, errlen, "moving load: unknown loss model %d",
+                       (int)request->loss_model);
+    }
     if ((request->outputs & FT_MOVING_OUT_RESPONSE) && !model.damped) {
         return set_err(err, errlen, "moving load: a response map needs damping (a foundation "
                        "loss factor or viscous damping, or a rail loss factor > 0): undamped, "
@@ -162,6 +167,7 @@ ft_status ft_moving_continuous_plan_create(ft_moving_continuous_plan **plan,
     if (st != FT_OK) {
         goto fail;
     }
+    p->model.loss = request->loss_model;
     p->n_speeds = request->n_speeds;
     p->n_freq = request->n_freq;
     p->speeds = expand_axis(request->speeds_m_s, request->n_speeds, request->speed_min_m_s,
@@ -280,19 +286,18 @@ static ft_status build_boundaries(const ft_moving_continuous_plan *plan,
                                   ft_moving_continuous_result *res)
 {
     const ft__mv_model *m = &plan->model;
-    double smin = INFINITY, smax = -INFINITY, omin = INFINITY, omax = -INFINITY;
+    double smin = INFINITY, smax = -INFINITY, omax = -INFINITY;
     for (size_t i = 0; i < plan->n_speeds; i++) {
         smin = fmin(smin, plan->speeds[i] / m->s_unit);
         smax = fmax(smax, plan->speeds[i] / m->s_unit);
     }
     for (size_t j = 0; j < plan->n_freq; j++) {
         double om = 2.0 * FT__MV_PI * plan->freqs[j] / m->sc.omega_rad_s;
-        omin = fmin(omin, om);
         omax = fmax(omax, om);
     }
     size_t nseg = ft__mv_segment_count(&plan->br);
     point_list pts = {NULL, 0, 0};
-    ft_moving_curve *curves = calloc(nseg + 2, sizeof *curves);
+    ft_moving_curve *curves = calloc(nseg + 1, sizeof *curves);
     size_t nc = 0;
     if (!curves) {
         return FT_ERR_NOMEM;
@@ -350,11 +355,12 @@ static ft_status build_boundaries(const ft_moving_continuous_plan *plan,
         }
         nc++;
     }
-    /* No line at the speeds where the leading coefficient vanishes (shear, bar wave): a real
-     * root passes through infinity there and comes back real from the other side, so the
-     * number of real roots does not change across them; the count changes only across the
-     * double-root curve Omega ~ C sqrt|V - V_d| that touches the line at Omega = 0, and that
-     * curve is traced with the others (docs/theory-moving.md, section 5). */
+    /* No vertical lines at the bar- and shear-wave speeds, where the leading coefficient
+     * vanishes: there one root passes through infinity and stays real (the k^3 coefficient,
+     * 2 Omega s (2 eps gam s^2 - eps - gam), is nonzero for Omega > 0), so the count of real
+     * wavenumbers does not change across them; the double-root curve that runs close to the
+     * line at low Omega is traced above (q -> infinity on its branch, docs/theory-moving.md
+     * section 5). */
     res->curves = curves;
     res->n_curves = nc;
     res->boundary = pts.p;
