@@ -222,10 +222,13 @@ int cli_render_case(const char *dir, const cli_plot_ctx *x, const ft_run *run, c
     /* time histories: the script reads the table named by the variable table */
     for (size_t i = 0; i < ft_run_table_count(run); i++) {
         const char *name;
-        ft_run_table(run, i, &name);
+        const ft_table *t = ft_run_table(run, i, &name);
         char base[80], what[128];
         const size_t len = strlen(name);
         if (strncmp(name, "history_", 8) != 0 || len < 13 || len - 4 >= sizeof base)
+            continue;
+        /* a wheelset's history (two rails: contact0_n, contact1_n) has no script yet */
+        if (!fits(t, "contact_n"))
             continue;
         memcpy(base, name, len - 4);
         base[len - 4] = '\0';

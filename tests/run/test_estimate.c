@@ -43,11 +43,14 @@ static void child(const char *path, const ft_override *ov, size_t n_ov, int fd)
     ft_diag diag;
     ft_estimate e;
     ft_run *run = NULL;
+    /* one thread: the estimate counts one solver per analysis (a thread of a sweep adds its
+     * own workspace: not in the estimate yet) */
+    ft_run_options one_thread = {.n_threads = 1};
     if (ft_study_load(path, ov, n_ov, &set, &diag) != FT_OK) {
         snprintf(m.msg, sizeof m.msg, "load: %s", diag.message);
     } else if (ft_run_estimate(&set.cases[0].study, &e) != FT_OK) {
         snprintf(m.msg, sizeof m.msg, "estimate: %s", ft_errmsg());
-    } else if (ft_run_case(&run, &set.cases[0].study, NULL) != FT_OK) {
+    } else if (ft_run_case(&run, &set.cases[0].study, &one_thread) != FT_OK) {
         snprintf(m.msg, sizeof m.msg, "run: %s", ft_errmsg());
     } else {
         struct rusage ru;

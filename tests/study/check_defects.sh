@@ -40,7 +40,7 @@ for kind in "hanging, gap: 1.0e-3" "fractured, stiffness_factor: 0.5"; do
         echo "rigid support, $kind: check exit $c, run exit $r, expected 2 and 2" >&2
         fail=1
     fi
-    if ! grep -q "^$work/rigid.yaml: defects: sleeper 2: a rigid support cannot be" "$work/check.err" \
+    if ! grep -q "^$work/rigid.yaml:[0-9]*:[0-9]*: defects: sleeper 2: a rigid support cannot be" "$work/check.err" \
         || ! cmp -s "$work/check.err" "$work/run.err"; then
         echo "rigid support, $kind: messages differ or do not say why:" >&2
         cat "$work/check.err" "$work/run.err" >&2
