@@ -19,6 +19,16 @@
 #include "cli/cli.h"
 #include "util/util.h"
 
+/* The options run and check share: the budgets and the data root. */
+#define HELP_INPUT_OPTIONS \
+    "  --max-memory SIZE       refuse a case estimated to need more memory (bytes, or with K, M,\n" \
+    "                          G, T: KiB ... TiB); default 4G\n" \
+    "  --max-work N            refuse a study estimated to need more work (floating-point\n" \
+    "                          operations, ~2e9 a second on one core); default 7.2e12 (an hour)\n" \
+    "  --data-root DIR         refuse data files (profiles, measured data) outside DIR, links\n" \
+    "                          resolved (studies from untrusted sources); data file names are\n" \
+    "                          relative to the study file's folder\n"
+
 static const char overview[] =
     "usage: floqtrack run STUDY -o OUTDIR [--set key.path=value]... [--no-plot] [--quiet]\n"
     "                     [--jobs N] [--resume] [--force] [--shard K/N]\n"
@@ -63,13 +73,7 @@ static const char help_run[] =
     "  --force                 write into a folder that holds stale results (floqtrack's own\n"
     "                          files no longer wanted are removed) or other files (kept)\n"
     "  --shard K/N             run cases K, K+N, K+2N, ... only (for job arrays; then merge)\n"
-    "  --max-memory SIZE       refuse a case estimated to need more memory (bytes, or with K, M,\n"
-    "                          G, T: KiB ... TiB); default 4G\n"
-    "  --max-work N            refuse a study estimated to need more work (floating-point\n"
-    "                          operations, ~2e9 a second on one core); default 7.2e12 (an hour)\n"
-    "  --data-root DIR         refuse data files (profiles, measured data) outside DIR, links\n"
-    "                          resolved (studies from untrusted sources); data file names are\n"
-    "                          relative to the study file's folder\n"
+    HELP_INPUT_OPTIONS
     "\n"
     "examples:\n"
     "  floqtrack run studies/classic.yaml -o out/classic\n"
@@ -90,13 +94,7 @@ static const char help_check[] =
     "line FILE:LINE:COL: key.path: what is wrong (what was expected) and exit status 2.\n"
     "\n"
     "options:\n"
-    "  --max-memory SIZE       refuse a case estimated to need more memory (bytes, or with K, M,\n"
-    "                          G, T: KiB ... TiB); default 4G\n"
-    "  --max-work N            refuse a study estimated to need more work (floating-point\n"
-    "                          operations, ~2e9 a second on one core); default 7.2e12 (an hour)\n"
-    "  --data-root DIR         refuse data files (profiles, measured data) outside DIR, links\n"
-    "                          resolved (studies from untrusted sources); data file names are\n"
-    "                          relative to the study file's folder\n"
+    HELP_INPUT_OPTIONS
     "\n"
     "examples:\n"
     "  floqtrack check studies/receptance.yaml\n"
