@@ -146,15 +146,21 @@ static void manifest_drop(ft_outdir *od, const char *name)
     *e = od->m[--od->n];
 }
 
+/* The state file name of od's state folder opened for reading, or NULL (missing, a link). */
+static FILE *state_open_read(const ft_outdir *od, const char *name)
+{
+    const int fd = openat(od->statefd, name, O_RDONLY | O_NOFOLLOW | O_CLOEXEC);
+    FILE *f = fd >= 0 ? fdopen(fd, "r") : NULL;
+    if (!f && fd >= 0)
+        close(fd);
+    return f;
+}
+
 static void manifest_read(ft_outdir *od)
 {
-    int fd = openat(od->statefd, "manifest", O_RDONLY | O_NOFOLLOW | O_CLOEXEC);
-    FILE *f = fd >= 0 ? fdopen(fd, "r") : NULL;
-    if (!f) {
-        if (fd >= 0)
-            close(fd);
+    FILE *f = state_open_read(od, "manifest");
+    if (!f)
         return;
-    }
     char line[1200];
     while (fgets(line, sizeof line, f)) {
         char name[1024], hash[64];
@@ -349,13 +355,9 @@ static void remove_case_files(int dirfd, const char *dir, const listing *l)
  * files still have to be renamed into OUT, and old files to remove. */
 static void roll_forward(ft_outdir *od)
 {
-    int fd = openat(od->statefd, "journal", O_RDONLY | O_NOFOLLOW | O_CLOEXEC);
-    FILE *f = fd >= 0 ? fdopen(fd, "r") : NULL;
-    if (!f) {
-        if (fd >= 0)
-            close(fd);
+    FILE *f = state_open_read(od, "journal");
+    if (!f)
         return;
-    }
     char line[1200], stage[256] = "";
     while (fgets(line, sizeof line, f)) {
         line[strcspn(line, "\n")] = '\0';
