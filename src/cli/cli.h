@@ -101,7 +101,7 @@ int cli_optimise_case(const cli_options *o, const ft_study_set *set, int tty, cl
                       char *msg, size_t msglen);
 /* Stage the search's tables, optimum.yaml and its run-record section into the case folder. */
 struct json_object;
-int cli_stage_search(ft_stage *stage, const ft_study *study, const cli_case *c,
+int cli_stage_search(ft__stage *stage, const ft_study *study, const cli_case *c,
                      struct json_object *run, struct json_object *outputs, char *msg,
                      size_t msglen);
 void cli_search_free(cli_case *c);
@@ -124,7 +124,7 @@ typedef struct cli_run {
     ft_study_plan *plan;
     size_t n_cases;
     int is_sweep, is_compare;
-    ft_outdir *od;
+    ft__outdir *od;
     char set_hash[FT_OUTDIR_HASH_LEN + 1];
     int rank, n_ranks;            /* MPI; 0 and 1 without                                */
     int tty;                      /* progress lines on stderr                            */
@@ -186,7 +186,7 @@ int cli_write_report_html(const char *dir, struct json_object *run, const char *
  * into run, the report page, then run.json with every file's size and SHA-256. */
 /* streamed_cases: a sweep's case list (cli_stage_cases_csv), spliced into run.json's empty
  * "cases" array by cli_stage_summary_json (summary.c); NULL: run is written whole. */
-int cli_stage_summary_json(ft_stage *stage, struct json_object *top, FILE *list, char *err,
+int cli_stage_summary_json(ft__stage *stage, struct json_object *top, FILE *list, char *err,
                            size_t errlen);
 int cli_finish_folder(const char *dir, struct json_object *run, FILE *streamed_cases,
                       const cli_options *o,
@@ -197,7 +197,7 @@ int cli_finish_folder(const char *dir, struct json_object *run, FILE *streamed_c
 /* run.json pieces (write.c). */
 struct json_object *cli_run_header(const cli_options *o);
 struct json_object *cli_timings(double t_load, double t_solve, double t_write);
-int cli_stage_json(ft_stage *stage, struct json_object *j, char *err, size_t errlen);
+int cli_stage_json(ft__stage *stage, struct json_object *j, char *err, size_t errlen);
 void cli_record_escape(char *dst, size_t cap, const char *s);
 void cli_record_unescape(char *s);
 void cli_result_free(cli_result *res);
@@ -212,7 +212,7 @@ uint64_t cli_hash_seed(void);
  * what the folder holds against what this run writes). */
 int cli_commit_single(cli_run *r, cli_result *res, char *err, size_t errlen);
 
-/* Will a sweep or comparison write the top-level entry name? (ft_outdir_writes_fn, user: r) */
+/* Will a sweep or comparison write the top-level entry name? (ft__outdir_writes_fn, user: r) */
 int cli_writes(const char *name, int is_dir, void *user);
 
 /* cases.csv (streamed from the case records of the folders in dirfd, in case order), run.json
@@ -224,7 +224,7 @@ int cli_write_summary(cli_run *r);
  * dirfd) or CASE_FAILED (failures); list (may be NULL) receives the run.json entry of each
  * case as text, one at a time (the entries of the "cases" array, indented and separated as in
  * run.json: memory does not grow with the number of cases). */
-int cli_stage_cases_csv(ft_stage *stage, int dirfd, size_t n, const unsigned char *status,
+int cli_stage_cases_csv(ft__stage *stage, int dirfd, size_t n, const unsigned char *status,
                         const cli_failure *failures, FILE *list, int *has_band, char *err,
                         size_t errlen);
 void cli_failures_free(cli_failure *f);

@@ -493,12 +493,12 @@ int cli_write_report_html(const char *dir, struct json_object *run, const char *
         free(text);
         return -1;
     }
-    ft_stage *stage = ft_stage_create(dir);
-    rc = stage && ft_stage_text(stage, "report.html", text, len, err, errlen) == FT_OK &&
-                 ft_stage_commit(stage, err, errlen) == FT_OK
+    ft__stage *stage = ft__stage_create(dir);
+    rc = stage && ft__stage_text(stage, "report.html", text, len, err, errlen) == FT_OK &&
+                 ft__stage_commit(stage, err, errlen) == FT_OK
              ? 0
              : -1;
-    ft_stage_destroy(stage);
+    ft__stage_destroy(stage);
     free(text);
     return rc;
 }

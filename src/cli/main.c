@@ -328,13 +328,13 @@ static int open_output(cli_run *r)
         fprintf(stderr, "floqtrack: --shard needs a study with a sweep: key\n");
         rc = EXIT_USAGE;
     }
-    if (rc == 0 && r->rank == 0 && ft_outdir_open(&r->od, o->outdir, 1, err, sizeof err) != FT_OK)
+    if (rc == 0 && r->rank == 0 && ft__outdir_open(&r->od, o->outdir, 1, err, sizeof err) != FT_OK)
         rc = EXIT_IO;
     if (rc == 0 && r->rank == 0 && (r->is_sweep || r->is_compare)) {
         for (size_t ci = 0; ci < r->n_cases; ci++) /* cli_writes reads the shard */
             if (o->shard_n && ci % o->shard_n != o->shard_k - 1)
                 r->status[ci] = CASE_ELSEWHERE;
-        if (ft_outdir_check(r->od, r->set_hash, cli_writes, r, o->force, err, sizeof err)
+        if (ft__outdir_check(r->od, r->set_hash, cli_writes, r, o->force, err, sizeof err)
             != FT_OK)
             rc = EXIT_IO;
         memset(r->status, 0, r->n_cases);
@@ -343,7 +343,7 @@ static int open_output(cli_run *r)
         cli_eprint("floqtrack: %s\n", err);
     if (r->n_ranks > 1)
         rc = cli_mpi_bcast_int(rc);
-    if (rc == 0 && r->rank != 0 && ft_outdir_open(&r->od, o->outdir, 0, err, sizeof err) != FT_OK) {
+    if (rc == 0 && r->rank != 0 && ft__outdir_open(&r->od, o->outdir, 0, err, sizeof err) != FT_OK) {
         cli_eprint("floqtrack: rank %d: %s\n", r->rank, err);
         rc = EXIT_IO;
     }
@@ -379,7 +379,7 @@ static int command_run(const cli_options *o, ft_study_plan *plan, double t_load,
     r.status = calloc(r.n_cases ? r.n_cases : 1, 1);
     r.held = calloc(r.n_cases ? r.n_cases : 1, sizeof *r.held);
     int rc = r.status && r.held ? open_output(&r) : EXIT_NUMERIC;
-    ft_output_set_batched_sync(1);
+    ft__output_set_batched_sync(1);
     if (rc == 0)
         rc = cli_run_cases(&r);
     r.t_solve = ft__now_seconds() - r.t_start;
@@ -392,7 +392,7 @@ static int command_run(const cli_options *o, ft_study_plan *plan, double t_load,
     if (rank == 0 && !o->quiet && (r.is_sweep || r.is_compare) && (r.n_failed || r.n_skipped))
         fprintf(stderr, "floqtrack: %zu of %zu cases done, %zu kept from an earlier run, %zu "
                 "failed\n", r.n_done, r.n_total, r.n_skipped, r.n_failed);
-    ft_outdir_close(r.od, rc != 0 && rc != EXIT_PLOTS && rc != EXIT_CASES);
+    ft__outdir_close(r.od, rc != 0 && rc != EXIT_PLOTS && rc != EXIT_CASES);
     for (size_t ci = 0; r.held && ci < r.n_cases; ci++)
         ft_run_destroy(r.held[ci]);
     cli_failures_free(r.failures);

@@ -78,18 +78,18 @@ static int move_cases(cli_run *r, const char *shard, struct json_object *top, ch
         if (lstat(from, &st) == 0 && S_ISDIR(st.st_mode)) {
             char stage[32];
             /* through a staging folder: a merge again replaces the case folder whole */
-            if (ft_outdir_stage(r->od, stage, sizeof stage, err, errlen) != FT_OK)
+            if (ft__outdir_stage(r->od, stage, sizeof stage, err, errlen) != FT_OK)
                 return EXIT_IO;
-            char *sp = ft_outdir_stage_path(r->od, stage);
+            char *sp = ft__outdir_stage_path(r->od, stage);
             const int moved = sp && rmdir(sp) == 0 && rename(from, sp) == 0;
             free(sp);
-            if (!moved || ft_outdir_commit_dir(r->od, stage, name, err, errlen) != FT_OK) {
+            if (!moved || ft__outdir_commit_dir(r->od, stage, name, err, errlen) != FT_OK) {
                 if (!moved)
                     snprintf(err, errlen, "cannot move '%.900s' into '%.900s' (the shards must be on "
                              "its file system)", from, r->o->outdir);
                 return EXIT_IO;
             }
-        } else if (ft_outdir_read_record(ft_outdir_fd(r->od), name, NULL, NULL) != 0) {
+        } else if (ft__outdir_read_record(ft__outdir_fd(r->od), name, NULL, NULL) != 0) {
             snprintf(err, errlen, "'%.900s' is missing (and not in '%.900s' from an earlier merge)",
                      from, r->o->outdir);
             return EXIT_IO;
@@ -188,12 +188,12 @@ int cli_merge(const cli_options *o)
         if (!r.status)
             rc = EXIT_NUMERIC;
     }
-    if (rc == 0 && ft_outdir_open(&r.od, o->outdir, 1, err, sizeof err) != FT_OK)
+    if (rc == 0 && ft__outdir_open(&r.od, o->outdir, 1, err, sizeof err) != FT_OK)
         rc = EXIT_IO;
-    if (rc == 0 && ft_outdir_check(r.od, r.set_hash, cli_writes, &r, o->force, err, sizeof err)
+    if (rc == 0 && ft__outdir_check(r.od, r.set_hash, cli_writes, &r, o->force, err, sizeof err)
         != FT_OK)
         rc = EXIT_IO;
-    ft_output_set_batched_sync(1);
+    ft__output_set_batched_sync(1);
     for (size_t i = 0; rc == 0 && i < o->n_inputs; i++)
         read_failures(&r, tops[i]);
     for (size_t i = 0; rc == 0 && i < o->n_inputs; i++)
@@ -201,7 +201,7 @@ int cli_merge(const cli_options *o)
     r.n_total = r.n_cases;
     if (rc == 0) {
         title_from(o, tops[0], r.title, sizeof r.title, r.swept, sizeof r.swept);
-        (void)fsync(ft_outdir_fd(r.od));
+        (void)fsync(ft__outdir_fd(r.od));
         rc = cli_write_summary(&r);
         err[0] = '\0';
     }
@@ -216,7 +216,7 @@ int cli_merge(const cli_options *o)
     }
     if (err[0])
         cli_eprint("floqtrack: merge: %s\n", err);
-    ft_outdir_close(r.od, rc != 0 && rc != EXIT_CASES && rc != EXIT_PLOTS);
+    ft__outdir_close(r.od, rc != 0 && rc != EXIT_CASES && rc != EXIT_PLOTS);
     for (size_t i = 0; tops && i < o->n_inputs; i++)
         json_object_put(tops[i]);
     free(tops);

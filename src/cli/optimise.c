@@ -140,12 +140,12 @@ static struct json_object *search_json(const ft_study *study, const cli_case *c)
     return j;
 }
 
-int cli_stage_search(ft_stage *stage, const ft_study *study, const cli_case *c,
+int cli_stage_search(ft__stage *stage, const ft_study *study, const cli_case *c,
                      struct json_object *run, struct json_object *outputs, char *err,
                      size_t errlen)
 {
     for (size_t i = 0; i < c->n_tables; i++) {
-        if (ft_stage_table(stage, c->table_names[i], c->tables[i], err, errlen) != FT_OK)
+        if (ft__stage_table(stage, c->table_names[i], c->tables[i], err, errlen) != FT_OK)
             return EXIT_IO;
         json_object_array_add(outputs, json_object_new_string(c->table_names[i]));
     }
@@ -160,7 +160,7 @@ int cli_stage_search(ft_stage *stage, const ft_study *study, const cli_case *c,
         const int h = snprintf(copy, 96, "# the study at the optimum (floqtrack %s)\n", ft_version());
         memcpy(copy + h, text, len);
         copy[h + len] = '\n';
-        if (ft_stage_text(stage, "optimum.yaml", copy, (size_t)h + len + 1, err, errlen)
+        if (ft__stage_text(stage, "optimum.yaml", copy, (size_t)h + len + 1, err, errlen)
             != FT_OK)
             rc = EXIT_IO;
         json_object_array_add(outputs, json_object_new_string("optimum.yaml"));

@@ -1,6 +1,6 @@
 /* floqtrack — the command-line tool: the plots of a case folder, one gnuplot script per table,
  * titled from the resolved study (cli_plot_title) and given what the script cannot read from
- * its tables (ft_plot_render_vars): the legend names of the load positions, whether a layout is
+ * its tables (ft__plot_render_vars): the legend names of the load positions, whether a layout is
  * continuous, the swept keys of a sweep. */
 #include <math.h>
 #include <pthread.h>
@@ -13,7 +13,7 @@
 
 /* The variables of one plot: names and values live in the struct. */
 typedef struct plot_vars {
-    ft_plot_var v[FT_PLOT_MAX_VARS];
+    ft__plot_var v[FT_PLOT_MAX_VARS];
     char names[FT_PLOT_MAX_VARS][FT_PLOT_VAR_NAME_MAX + 1];
     char values[FT_PLOT_MAX_VARS][256];
     size_t n;
@@ -171,7 +171,7 @@ static int render(const char *script, const char *dir, const char *title, const 
             log->missing = 1;
         return 0;
     }
-    const ft_status st = ft_plot_render_vars(script, dir, title, pv ? pv->v : NULL,
+    const ft_status st = ft__plot_render_vars(script, dir, title, pv ? pv->v : NULL,
                                              pv ? pv->n : 0, base, err, sizeof err);
     if (st == FT_ERR_UNSUPPORTED) {
         pthread_mutex_lock(&no_gnuplot_lock);

@@ -59,7 +59,7 @@ static void gnuplot_text(char *buf, size_t len)
 {
     pthread_mutex_lock(&gnuplot_lock);
     if (!gnuplot_asked) {
-        if (ft_plot_gnuplot_version(gnuplot_version, sizeof gnuplot_version) != FT_OK)
+        if (ft__plot_gnuplot_version(gnuplot_version, sizeof gnuplot_version) != FT_OK)
             snprintf(gnuplot_version, sizeof gnuplot_version, "%s", "not found");
         gnuplot_asked = 1;
     }

@@ -118,7 +118,7 @@ static void *worker(void *arg)
         /* the folder's files flushed here, on the worker, so that the flushes of the cases
          * overlap (on the main thread they were the serial part of a sweep) */
         if (!single && res->rc == 0 && !res->skipped && res->stage[0])
-            ft_outdir_sync(s->r->od, res->stage);
+            ft__outdir_sync(s->r->od, res->stage);
         pthread_mutex_lock(&s->mu);
         res->next = NULL;
         *s->done_tail = res;
@@ -224,19 +224,19 @@ static void commit_batch(sched *s, cli_result **batch, size_t n)
         return;
     /* each folder was flushed by its worker (a single case: by commit_top) */
     if (n > 0) /* the renames of the previous batch */
-        (void)fsync(ft_outdir_fd(r->od));
+        (void)fsync(ft__outdir_fd(r->od));
     for (size_t i = 0; i < n; i++) {
         cli_result *res = batch[i];
         char err[1024];
         int rc = 0;
         if (r->is_sweep || r->is_compare) {
-            if (ft_outdir_commit_dir(r->od, res->stage, res->folder, err, sizeof err) != FT_OK)
+            if (ft__outdir_commit_dir(r->od, res->stage, res->folder, err, sizeof err) != FT_OK)
                 rc = EXIT_IO;
         } else {
             rc = cli_commit_single(r, res, err, sizeof err);
         }
         if (rc != 0) {
-            ft_outdir_remove_stage(r->od, res->stage);
+            ft__outdir_remove_stage(r->od, res->stage);
             res->rc = rc;
             free(res->message);
             res->message = ft__strdup(err);

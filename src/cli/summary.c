@@ -98,12 +98,12 @@ static int writes_staged(const char *name, int is_dir, void *user)
 int cli_commit_single(cli_run *r, cli_result *res, char *err, size_t errlen)
 {
     staged_names s;
-    s.stagefd = openat(ft_outdir_state_fd(r->od), res->stage, O_RDONLY | O_DIRECTORY | O_NOFOLLOW);
+    s.stagefd = openat(ft__outdir_state_fd(r->od), res->stage, O_RDONLY | O_DIRECTORY | O_NOFOLLOW);
     if (s.stagefd < 0) {
-        snprintf(err, errlen, "the staged output of '%s' is gone", ft_outdir_path(r->od));
+        snprintf(err, errlen, "the staged output of '%s' is gone", ft__outdir_path(r->od));
         return EXIT_IO;
     }
-    ft_status st = ft_outdir_check(r->od, r->set_hash, writes_staged, &s, r->o->force, err,
+    ft_status st = ft__outdir_check(r->od, r->set_hash, writes_staged, &s, r->o->force, err,
                                    errlen);
     struct stat sb;
     const int has_optimum = fstatat(s.stagefd, "optimum", &sb, AT_SYMLINK_NOFOLLOW) == 0;
@@ -113,10 +113,10 @@ int cli_commit_single(cli_run *r, cli_result *res, char *err, size_t errlen)
     if (has_optimum) {
         char sub[64];
         snprintf(sub, sizeof sub, "%s/optimum", res->stage);
-        if (ft_outdir_commit_dir(r->od, sub, "optimum", err, errlen) != FT_OK)
+        if (ft__outdir_commit_dir(r->od, sub, "optimum", err, errlen) != FT_OK)
             return EXIT_IO;
     }
-    return ft_outdir_commit_top(r->od, res->stage, r->set_hash, NULL, 0, err, errlen) == FT_OK
+    return ft__outdir_commit_top(r->od, res->stage, r->set_hash, NULL, 0, err, errlen) == FT_OK
                ? 0
                : EXIT_IO;
 }
@@ -289,11 +289,11 @@ static ft_status emit_cases(int fd, const void *ctx, char *err, size_t errlen)
     fputs("case", f);
     for (size_t k = 0; k < c->n_paths; k++) {
         fputc(',', f);
-        ft_output_csv_field(f, c->paths[k]);
+        ft__output_csv_field(f, c->paths[k]);
     }
     for (size_t i = 0; i < c->n; i++) {
         fputc(',', f);
-        ft_output_csv_field(f, c->c[i].name);
+        ft__output_csv_field(f, c->c[i].name);
     }
     if (x->failures)
         fputs(",error", f);
@@ -316,12 +316,12 @@ static ft_status emit_cases(int fd, const void *ctx, char *err, size_t errlen)
                 w.values[w.n_values++] = ft__strdup(fl->values[k]);
             error = fl->message ? fl->message : "failed";
         } else {
-            (void)ft_outdir_read_record(x->dirfd, folder, row_line, &w);
+            (void)ft__outdir_read_record(x->dirfd, folder, row_line, &w);
         }
         fprintf(f, "%zu", ci + 1);
         for (size_t k = 0; k < c->n_paths; k++) {
             fputc(',', f);
-            ft_output_csv_field(f, k < w.n_values && w.values[k] ? w.values[k] : "");
+            ft__output_csv_field(f, k < w.n_values && w.values[k] ? w.values[k] : "");
         }
         for (size_t i = 0; i < c->n; i++) {
             fputc(',', f);
@@ -329,7 +329,7 @@ static ft_status emit_cases(int fd, const void *ctx, char *err, size_t errlen)
         }
         if (x->failures) {
             fputc(',', f);
-            ft_output_csv_field(f, error);
+            ft__output_csv_field(f, error);
         }
         fputc('\n', f);
         if (x->list)
@@ -348,7 +348,7 @@ static ft_status emit_cases(int fd, const void *ctx, char *err, size_t errlen)
     return FT_OK;
 }
 
-int cli_stage_cases_csv(ft_stage *stage, int dirfd, size_t n, const unsigned char *status,
+int cli_stage_cases_csv(ft__stage *stage, int dirfd, size_t n, const unsigned char *status,
                         const cli_failure *failures, FILE *list, int *has_band, char *err,
                         size_t errlen)
 {
@@ -358,7 +358,7 @@ int cli_stage_cases_csv(ft_stage *stage, int dirfd, size_t n, const unsigned cha
             char folder[40];
             folder_of(ci, folder, sizeof folder);
             const size_t had = x.cols.n_paths;
-            (void)ft_outdir_read_record(dirfd, folder, columns_line, &x.cols);
+            (void)ft__outdir_read_record(dirfd, folder, columns_line, &x.cols);
             if (had) { /* the swept paths are taken from the first record only */
                 for (size_t k = had; k < x.cols.n_paths; k++)
                     free(x.cols.paths[k]);
@@ -378,7 +378,7 @@ int cli_stage_cases_csv(ft_stage *stage, int dirfd, size_t n, const unsigned cha
     if (x.cols.bad) {
         snprintf(err, errlen, "out of memory");
         rc = EXIT_NUMERIC;
-    } else if (ft_stage_emit(stage, "cases.csv", emit_cases, &x, err, errlen) != FT_OK) {
+    } else if (ft__stage_emit(stage, "cases.csv", emit_cases, &x, err, errlen) != FT_OK) {
         rc = EXIT_IO;
     }
     for (size_t k = 0; k < x.cols.n_paths; k++)
@@ -406,7 +406,7 @@ static struct json_object *failures_json(const cli_failure *f)
 }
 
 /* comparison.csv and its receptance and decay tables, from the held runs. */
-static int stage_comparison(cli_run *r, ft_stage *stage, struct json_object *list, char *err,
+static int stage_comparison(cli_run *r, ft__stage *stage, struct json_object *list, char *err,
                             size_t errlen)
 {
     ft_study_set set;
@@ -429,7 +429,7 @@ static int stage_comparison(cli_run *r, ft_stage *stage, struct json_object *lis
         rc = EXIT_NUMERIC;
     }
     for (size_t i = 0; i < n; i++) {
-        if (rc == 0 && ft_stage_table(stage, names[i], t[i], err, errlen) != FT_OK)
+        if (rc == 0 && ft__stage_table(stage, names[i], t[i], err, errlen) != FT_OK)
             rc = EXIT_IO;
         ft_table_destroy(t[i]);
     }
@@ -487,7 +487,7 @@ static ft_status emit_summary_json(int fd, const void *ctx, char *err, size_t er
     return FT_OK;
 }
 
-int cli_stage_summary_json(ft_stage *stage, struct json_object *top, FILE *list, char *err,
+int cli_stage_summary_json(ft__stage *stage, struct json_object *top, FILE *list, char *err,
                            size_t errlen)
 {
     summary_json sj = {.list = list};
@@ -497,19 +497,19 @@ int cli_stage_summary_json(ft_stage *stage, struct json_object *top, FILE *list,
         snprintf(err, errlen, "out of memory");
         return -1;
     }
-    return ft_stage_emit(stage, "run.json", emit_summary_json, &sj, err, errlen) == FT_OK ? 0
+    return ft__stage_emit(stage, "run.json", emit_summary_json, &sj, err, errlen) == FT_OK ? 0
                                                                                         : -1;
 }
 
 int cli_write_summary(cli_run *r)
 {
     char err[2048] = "", stage_name[32];
-    if (ft_outdir_stage(r->od, stage_name, sizeof stage_name, err, sizeof err) != FT_OK) {
+    if (ft__outdir_stage(r->od, stage_name, sizeof stage_name, err, sizeof err) != FT_OK) {
         cli_eprint("floqtrack: %s\n", err);
         return EXIT_IO;
     }
-    char *dir = ft_outdir_stage_path(r->od, stage_name);
-    ft_stage *stage = dir ? ft_stage_create(dir) : NULL;
+    char *dir = ft__outdir_stage_path(r->od, stage_name);
+    ft__stage *stage = dir ? ft__stage_create(dir) : NULL;
     struct json_object *top = cli_run_header(r->o), *list = json_object_new_array();
     int rc = stage ? 0 : EXIT_NUMERIC, has_band = 0;
     /* a sweep's case list is streamed through a temporary file, never held */
@@ -519,7 +519,7 @@ int cli_write_summary(cli_run *r)
         rc = EXIT_IO;
     }
     if (rc == 0 && r->is_sweep)
-        rc = cli_stage_cases_csv(stage, ft_outdir_fd(r->od), r->n_cases, r->status, r->failures,
+        rc = cli_stage_cases_csv(stage, ft__outdir_fd(r->od), r->n_cases, r->status, r->failures,
                                  streamed, &has_band, err, sizeof err);
     else if (rc == 0)
         rc = stage_comparison(r, stage, list, err, sizeof err);
@@ -533,7 +533,7 @@ int cli_write_summary(cli_run *r)
     json_object_object_add(top, "study_hash", json_object_new_string(r->set_hash));
     json_object_object_add(top, "n_cases", json_object_new_int64((int64_t)r->n_cases));
     const double t0 = ft__now_seconds();
-    if (rc == 0 && ft_stage_commit(stage, err, sizeof err) != FT_OK)
+    if (rc == 0 && ft__stage_commit(stage, err, sizeof err) != FT_OK)
         rc = EXIT_IO;
     cli_plot_log *log = calloc(1, sizeof *log);
     char variants[2048] = "";
@@ -547,7 +547,7 @@ int cli_write_summary(cli_run *r)
     }
     const cli_plot_ctx x = {.o = r->o, .n_cases = r->n_cases, .summary = 1,
                             .swept = r->is_sweep ? r->swept : "", .title = r->title,
-                            .casedir = ft_outdir_path(r->od), .variants = variants};
+                            .casedir = ft__outdir_path(r->od), .variants = variants};
     if (rc == 0 && !log)
         rc = EXIT_NUMERIC;
     if (rc == 0 && !r->o->no_plot)
@@ -557,19 +557,19 @@ int cli_write_summary(cli_run *r)
     if (rc == 0)
         rc = cli_finish_folder(dir, top, streamed, r->o, log, title,
                                r->is_sweep ? "cases.csv" : "comparison.csv",
-                               ft_outdir_path(r->od), r->t_load,
+                               ft__outdir_path(r->od), r->t_load,
                                r->t_solve, t0, err, sizeof err);
     if (streamed)
         fclose(streamed);
     free(log);
     json_object_put(top);
-    ft_stage_destroy(stage);
+    ft__stage_destroy(stage);
     free(dir);
-    if (rc == 0 && ft_outdir_commit_top(r->od, stage_name, r->set_hash, NULL, 0, err,
+    if (rc == 0 && ft__outdir_commit_top(r->od, stage_name, r->set_hash, NULL, 0, err,
                                         sizeof err) != FT_OK)
         rc = EXIT_IO;
     else if (rc != 0)
-        ft_outdir_remove_stage(r->od, stage_name);
+        ft__outdir_remove_stage(r->od, stage_name);
     if (rc != 0)
         cli_eprint("floqtrack: %s\n", err);
     return rc;

@@ -40,7 +40,7 @@ static int stream_row(void *handle, const double *v)
     cli_stream *s = handle;
     char line[FT_FMT_DOUBLE_MAX + 2];
     for (size_t i = 0; i < s->n_cols; i++) {
-        size_t n = ft_fmt_double17(v[i], line);
+        size_t n = ft__fmt_double17(v[i], line);
         line[n++] = i + 1 < s->n_cols ? ',' : '\n';
         if (fwrite(line, 1, n, s->file) != n)
             return -1;
@@ -72,7 +72,7 @@ static ft_status emit_stream(int fd, const void *ctx, char *err, size_t errlen)
     size_t n;
     rewind(f);
     while ((n = fread(buf, 1, sizeof buf, f)) > 0)
-        if (ft_output_write_all(fd, buf, n) != 0) {
+        if (ft__output_write_all(fd, buf, n) != 0) {
             snprintf(err, errlen, "cannot write a history file");
             return FT_ERR_IO;
         }
@@ -123,7 +123,7 @@ struct json_object *cli_timings(double t_load, double t_solve, double t_write)
     return tm;
 }
 
-int cli_stage_json(ft_stage *stage, struct json_object *j, char *err, size_t errlen)
+int cli_stage_json(ft__stage *stage, struct json_object *j, char *err, size_t errlen)
 {
     size_t len = 0;
     const char *text = json_object_to_json_string_length(
@@ -133,7 +133,7 @@ int cli_stage_json(ft_stage *stage, struct json_object *j, char *err, size_t err
         return -1;
     memcpy(copy, text, len);
     copy[len] = '\n';
-    const ft_status st = ft_stage_text(stage, "run.json", copy, len + 1, err, errlen);
+    const ft_status st = ft__stage_text(stage, "run.json", copy, len + 1, err, errlen);
     free(copy);
     return st == FT_OK ? 0 : -1;
 }
@@ -141,7 +141,7 @@ int cli_stage_json(ft_stage *stage, struct json_object *j, char *err, size_t err
 /* ---- staging -------------------------------------------------------------------------------- */
 
 /* Stage one case's tables (and history streams) and its run.json into stage. */
-static int stage_case(ft_stage *stage, const cli_case *c, struct json_object *run, char *err,
+static int stage_case(ft__stage *stage, const cli_case *c, struct json_object *run, char *err,
                       size_t errlen)
 {
     struct json_object *outputs = json_object_new_array();
@@ -152,11 +152,11 @@ static int stage_case(ft_stage *stage, const cli_case *c, struct json_object *ru
         ft_status st = FT_ERR_IO;
         snprintf(err, errlen, "%s: no stream", name);
         if (t) {
-            st = ft_stage_table(stage, name, t, err, errlen);
+            st = ft__stage_table(stage, name, t, err, errlen);
         } else {
             for (size_t k = 0; k < c->n_streams; k++)
                 if (!strcmp(c->streams[k].name, name) && c->streams[k].ok)
-                    st = ft_stage_emit(stage, name, emit_stream, c->streams[k].file, err, errlen);
+                    st = ft__stage_emit(stage, name, emit_stream, c->streams[k].file, err, errlen);
         }
         if (st != FT_OK)
             return st == FT_ERR_NUMERIC ? EXIT_NUMERIC : EXIT_IO;
@@ -204,7 +204,7 @@ static int stage_folder(const char *dir, const cli_run *r, size_t ci, const ft_s
                         const cli_case *cc, int search, struct json_object **json, char *err,
                         size_t errlen)
 {
-    ft_stage *stage = ft_stage_create(dir);
+    ft__stage *stage = ft__stage_create(dir);
     if (!stage) {
         snprintf(err, errlen, "out of memory");
         return EXIT_NUMERIC;
@@ -225,9 +225,9 @@ static int stage_folder(const char *dir, const cli_run *r, size_t ci, const ft_s
         memcpy(view.streams, cc->streams, sizeof view.streams);
         rc = stage_case(stage, &view, run, err, errlen);
     }
-    if (rc == 0 && ft_stage_commit(stage, err, errlen) != FT_OK)
+    if (rc == 0 && ft__stage_commit(stage, err, errlen) != FT_OK)
         rc = EXIT_IO;
-    ft_stage_destroy(stage);
+    ft__stage_destroy(stage);
     if (rc != 0)
         json_object_put(run);
     *json = rc == 0 ? run : NULL;
@@ -265,15 +265,15 @@ int cli_finish_folder(const char *dir, struct json_object *run, FILE *streamed_c
     int rc = cli_write_report_html(dir, run, title, index_csv, casedir, err, errlen) == 0 ? 0 : EXIT_IO;
     if (rc == 0) {
         json_object_object_add(run, "files", cli_files_json(dir));
-        ft_stage *stage = ft_stage_create(dir);
+        ft__stage *stage = ft__stage_create(dir);
         const int staged = streamed_cases
                                ? cli_stage_summary_json(stage, run, streamed_cases, err, errlen)
                                : stage ? cli_stage_json(stage, run, err, errlen) : -1;
         rc = stage && staged == 0 &&
-                     ft_stage_commit(stage, err, errlen) == FT_OK
+                     ft__stage_commit(stage, err, errlen) == FT_OK
                  ? 0
                  : EXIT_IO;
-        ft_stage_destroy(stage);
+        ft__stage_destroy(stage);
     }
     return rc;
 }
@@ -399,7 +399,7 @@ static int write_record(const char *dir, const char *hash, size_t ci, const ft_s
         double key;
         char v[FT_FMT_DOUBLE_MAX + 1];
         ft_run_figure_order(run, i, &rank, &key);
-        v[ft_fmt_double17(f->value, v)] = '\0';
+        v[ft__fmt_double17(f->value, v)] = '\0';
         put(&b, "figure %zu %a %s %s\n", rank, key, f->name, v);
     }
     int rc = 0;
@@ -408,7 +408,7 @@ static int write_record(const char *dir, const char *hash, size_t ci, const ft_s
     if (b.bad) {
         snprintf(err, errlen, "out of memory");
         rc = EXIT_NUMERIC;
-    } else if (ft_output_write_text_atomic(path, b.s, b.len, err, errlen) != FT_OK) {
+    } else if (ft__output_write_text_atomic(path, b.s, b.len, err, errlen) != FT_OK) {
         rc = EXIT_IO;
     }
     free(b.s);
@@ -500,9 +500,9 @@ static int stage_all(cli_run *r, size_t ci, const ft_study_set *one, const cli_c
                      const char *hash, double t_solve, cli_result *res, char *msg, size_t msglen)
 {
     const double t0 = ft__now_seconds();
-    if (ft_outdir_stage(r->od, res->stage, sizeof res->stage, msg, msglen) != FT_OK)
+    if (ft__outdir_stage(r->od, res->stage, sizeof res->stage, msg, msglen) != FT_OK)
         return EXIT_IO;
-    char *dir = ft_outdir_stage_path(r->od, res->stage);
+    char *dir = ft__outdir_stage_path(r->od, res->stage);
     char *opt = dir ? dup_printf("%s%s", dir, "/optimum") : NULL;
     if (!dir || !opt) {
         free(dir);
@@ -588,7 +588,7 @@ void cli_do_case(cli_run *r, size_t ci, int n_threads, ft_run_progress_fn progre
         snprintf(name, sizeof name, "%s", sc->name);
     snprintf(res->folder, sizeof res->folder, "%s", name);
     if (r->o->resume && r->is_sweep &&
-        ft_outdir_read_record(ft_outdir_fd(r->od), name, hash_line, old) == 0 &&
+        ft__outdir_read_record(ft__outdir_fd(r->od), name, hash_line, old) == 0 &&
         !strcmp(old, hash)) {
         res->skipped = 1;
         ft_study_set_free(&one);
@@ -603,7 +603,7 @@ void cli_do_case(cli_run *r, size_t ci, int n_threads, ft_run_progress_fn progre
         res->rc = stage_all(r, ci, &one, &c, hash, t_solve, res, msg, sizeof msg);
     if (res->rc != 0) {
         if (res->stage[0])
-            ft_outdir_remove_stage(r->od, res->stage);
+            ft__outdir_remove_stage(r->od, res->stage);
         res->stage[0] = '\0';
         if (r->is_sweep)
             res->message = dup_printf("case %s: %s", name + 5, msg);
@@ -630,8 +630,8 @@ void cli_do_case(cli_run *r, size_t ci, int n_threads, ft_run_progress_fn progre
         size_t len = 0;
         FILE *f = open_memstream(&text, &len);
         if (f) {
-            char *where = name[0] ? dup_printf("%s/%s", ft_outdir_path(r->od), name)
-                                  : ft__strdup(ft_outdir_path(r->od));
+            char *where = name[0] ? dup_printf("%s/%s", ft__outdir_path(r->od), name)
+                                  : ft__strdup(ft__outdir_path(r->od));
             cli_print_case(f, where ? where : name, &sc->study, &c);
             free(where);
             fclose(f);

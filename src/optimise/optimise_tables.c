@@ -14,7 +14,7 @@ static const char *num(double v, char *buf)
 {
     if (!isfinite(v))
         return "";
-    buf[ft_fmt_double17(v, buf)] = '\0';
+    buf[ft__fmt_double17(v, buf)] = '\0';
     return buf;
 }
 

@@ -12,7 +12,7 @@
 
 #include "output/output.h"
 
-void ft_output_seterr(char *err, size_t errlen, const char *fmt, ...)
+void ft__output_seterr(char *err, size_t errlen, const char *fmt, ...)
 {
     if (!err || errlen == 0)
         return;
@@ -30,7 +30,7 @@ static const char *errtext(int e, char *buf, size_t n)
     return buf;
 }
 
-int ft_output_write_all(int fd, const void *data, size_t len)
+int ft__output_write_all(int fd, const void *data, size_t len)
 {
     const char *p = data;
     while (len > 0) {
@@ -48,12 +48,12 @@ int ft_output_write_all(int fd, const void *data, size_t len)
     return 0;
 }
 
-/* Batched durability (ft_output_set_batched_sync): no fsync per file or folder, the caller
+/* Batched durability (ft__output_set_batched_sync): no fsync per file or folder, the caller
  * flushes a whole batch at once. */
 static int batched;
 
-void ft_output_set_batched_sync(int on) { batched = on; }
-int ft_output_batched_sync(void) { return batched; }
+void ft__output_set_batched_sync(int on) { batched = on; }
+int ft__output_batched_sync(void) { return batched; }
 
 /* The umask, read once: it can only be read by setting it, which is not safe while other
  * threads create files. */
@@ -75,12 +75,12 @@ static mode_t new_file_mode(void)
     return 0644 & ~umask_value;
 }
 
-ft_status ft_output_make_temp(const char *path, char **tmp_path, int *fd, char *err,
+ft_status ft__output_make_temp(const char *path, char **tmp_path, int *fd, char *err,
                               size_t errlen)
 {
     char eb[128];
     if (!path || path[0] == '\0' || !tmp_path || !fd) {
-        ft_output_seterr(err, errlen, "ft_output_make_temp: invalid argument");
+        ft__output_seterr(err, errlen, "ft__output_make_temp: invalid argument");
         return FT_ERR_INVALID;
     }
     *tmp_path = NULL;
@@ -88,7 +88,7 @@ ft_status ft_output_make_temp(const char *path, char **tmp_path, int *fd, char *
     size_t n = strlen(path);
     char *tmp = malloc(n + 8);
     if (!tmp) {
-        ft_output_seterr(err, errlen, "%s: out of memory", path);
+        ft__output_seterr(err, errlen, "%s: out of memory", path);
         return FT_ERR_NOMEM;
     }
     memcpy(tmp, path, n);
@@ -97,14 +97,14 @@ ft_status ft_output_make_temp(const char *path, char **tmp_path, int *fd, char *
     int f = mkstemp(tmp);
     if (f < 0) {
         int e = errno;
-        ft_output_seterr(err, errlen, "cannot create a temporary file for '%s': %s", path,
+        ft__output_seterr(err, errlen, "cannot create a temporary file for '%s': %s", path,
                          errtext(e, eb, sizeof eb));
         free(tmp);
         return FT_ERR_IO;
     }
     if (fchmod(f, mode) != 0) {
         int e = errno;
-        ft_output_seterr(err, errlen, "cannot set the mode of '%s': %s", tmp,
+        ft__output_seterr(err, errlen, "cannot set the mode of '%s': %s", tmp,
                          errtext(e, eb, sizeof eb));
         close(f);
         unlink(tmp);
@@ -116,19 +116,19 @@ ft_status ft_output_make_temp(const char *path, char **tmp_path, int *fd, char *
     return FT_OK;
 }
 
-ft_status ft_output_write_temp(const char *path, ft_output_emit_fn emit, const void *ctx,
+ft_status ft__output_write_temp(const char *path, ft__output_emit_fn emit, const void *ctx,
                                char **tmp_path, char *err, size_t errlen)
 {
     char eb[128];
     if (tmp_path)
         *tmp_path = NULL;
     if (!path || path[0] == '\0' || !emit || !tmp_path) {
-        ft_output_seterr(err, errlen, "ft_output_write_temp: invalid argument");
+        ft__output_seterr(err, errlen, "ft__output_write_temp: invalid argument");
         return FT_ERR_INVALID;
     }
     char *tmp;
     int fd;
-    ft_status st = ft_output_make_temp(path, &tmp, &fd, err, errlen);
+    ft_status st = ft__output_make_temp(path, &tmp, &fd, err, errlen);
     if (st != FT_OK)
         return st;
     {
@@ -136,11 +136,11 @@ ft_status ft_output_write_temp(const char *path, ft_output_emit_fn emit, const v
         msg[0] = '\0';
         st = emit(fd, ctx, msg, sizeof msg);
         if (st != FT_OK)
-            ft_output_seterr(err, errlen, "cannot write '%s': %s", path, msg);
+            ft__output_seterr(err, errlen, "cannot write '%s': %s", path, msg);
     }
     if (st == FT_OK && !batched && fsync(fd) != 0) {
         int e = errno;
-        ft_output_seterr(err, errlen, "cannot write '%s' (fsync): %s", path,
+        ft__output_seterr(err, errlen, "cannot write '%s' (fsync): %s", path,
                          errtext(e, eb, sizeof eb));
         st = FT_ERR_IO;
     }
@@ -148,7 +148,7 @@ ft_status ft_output_write_temp(const char *path, ft_output_emit_fn emit, const v
      * state unspecified, so it is not retried, but it is not counted as a failure either. */
     if (close(fd) != 0 && errno != EINTR && st == FT_OK) {
         int e = errno;
-        ft_output_seterr(err, errlen, "cannot write '%s' (close): %s", path,
+        ft__output_seterr(err, errlen, "cannot write '%s' (close): %s", path,
                          errtext(e, eb, sizeof eb));
         st = FT_ERR_IO;
     }
@@ -189,7 +189,7 @@ static void sync_parent_dir(const char *path)
     free(dir);
 }
 
-int ft_output_no_space(const char *dir)
+int ft__output_no_space(const char *dir)
 {
     char *probe = dir ? malloc(strlen(dir) + 32) : NULL;
     if (!probe)
@@ -202,7 +202,7 @@ int ft_output_no_space(const char *dir)
     } else {
         static const char zeros[4096];
         for (int i = 0; i < 16 && !full; i++) {
-            const int e = ft_output_write_all(fd, zeros, sizeof zeros);
+            const int e = ft__output_write_all(fd, zeros, sizeof zeros);
             full = e == ENOSPC || e == EDQUOT;
         }
         /* tmpfs and others reserve blocks at close or fsync only */
@@ -215,17 +215,17 @@ int ft_output_no_space(const char *dir)
     return full;
 }
 
-ft_status ft_output_rename_into_place(const char *tmp_path, const char *path, char *err,
+ft_status ft__output_rename_into_place(const char *tmp_path, const char *path, char *err,
                                       size_t errlen)
 {
     char eb[128];
     if (!tmp_path || !path) {
-        ft_output_seterr(err, errlen, "ft_output_rename_into_place: invalid argument");
+        ft__output_seterr(err, errlen, "ft__output_rename_into_place: invalid argument");
         return FT_ERR_INVALID;
     }
     if (rename(tmp_path, path) != 0) {
         int e = errno;
-        ft_output_seterr(err, errlen, "cannot rename '%s' to '%s': %s", tmp_path, path,
+        ft__output_seterr(err, errlen, "cannot rename '%s' to '%s': %s", tmp_path, path,
                          errtext(e, eb, sizeof eb));
         unlink(tmp_path);
         return FT_ERR_IO;
@@ -235,31 +235,31 @@ ft_status ft_output_rename_into_place(const char *tmp_path, const char *path, ch
     return FT_OK;
 }
 
-ft_status ft_output_emit_text(int fd, const void *ctx, char *err, size_t errlen)
+ft_status ft__output_emit_text(int fd, const void *ctx, char *err, size_t errlen)
 {
-    const ft_output_text *t = ctx;
-    int e = ft_output_write_all(fd, t->text, t->len);
+    const ft__output_text *t = ctx;
+    int e = ft__output_write_all(fd, t->text, t->len);
     if (e != 0) {
         char eb[128];
-        ft_output_seterr(err, errlen, "write failed: %s", errtext(e, eb, sizeof eb));
+        ft__output_seterr(err, errlen, "write failed: %s", errtext(e, eb, sizeof eb));
         return FT_ERR_IO;
     }
     return FT_OK;
 }
 
-ft_status ft_output_write_text_atomic(const char *path, const char *text, size_t len, char *err,
+ft_status ft__output_write_text_atomic(const char *path, const char *text, size_t len, char *err,
                                       size_t errlen)
 {
     if (!path || path[0] == '\0' || (!text && len > 0)) {
-        ft_output_seterr(err, errlen, "ft_output_write_text_atomic: invalid argument");
+        ft__output_seterr(err, errlen, "ft__output_write_text_atomic: invalid argument");
         return FT_ERR_INVALID;
     }
-    ft_output_text ctx = {text ? text : "", len};
+    ft__output_text ctx = {text ? text : "", len};
     char *tmp = NULL;
-    ft_status st = ft_output_write_temp(path, ft_output_emit_text, &ctx, &tmp, err, errlen);
+    ft_status st = ft__output_write_temp(path, ft__output_emit_text, &ctx, &tmp, err, errlen);
     if (st != FT_OK)
         return st;
-    st = ft_output_rename_into_place(tmp, path, err, errlen);
+    st = ft__output_rename_into_place(tmp, path, err, errlen);
     free(tmp);
     return st;
 }
@@ -275,25 +275,25 @@ static ft_status mkdir_one(const char *path, const char *full, char *err, size_t
     if (stat(path, &st) == 0) {
         if (S_ISDIR(st.st_mode))
             return FT_OK;
-        ft_output_seterr(err, errlen, "cannot create folder '%s': '%s' exists and is not a folder",
+        ft__output_seterr(err, errlen, "cannot create folder '%s': '%s' exists and is not a folder",
                          full, path);
         return FT_ERR_IO;
     }
-    ft_output_seterr(err, errlen, "cannot create folder '%s': %s: %s", full, path,
+    ft__output_seterr(err, errlen, "cannot create folder '%s': %s: %s", full, path,
                      errtext(e, eb, sizeof eb));
     return FT_ERR_IO;
 }
 
-ft_status ft_output_mkdirs(const char *dir, char *err, size_t errlen)
+ft_status ft__output_mkdirs(const char *dir, char *err, size_t errlen)
 {
     if (!dir || dir[0] == '\0') {
-        ft_output_seterr(err, errlen, "ft_output_mkdirs: empty folder name");
+        ft__output_seterr(err, errlen, "ft__output_mkdirs: empty folder name");
         return FT_ERR_INVALID;
     }
     size_t n = strlen(dir);
     char *p = malloc(n + 1);
     if (!p) {
-        ft_output_seterr(err, errlen, "%s: out of memory", dir);
+        ft__output_seterr(err, errlen, "%s: out of memory", dir);
         return FT_ERR_NOMEM;
     }
     memcpy(p, dir, n + 1);

@@ -146,7 +146,7 @@ static size_t fallback(double v, char *buf)
     return (size_t)len;
 }
 
-size_t ft_fmt_double17(double v, char *buf)
+size_t ft__fmt_double17(double v, char *buf)
 {
     uint64_t bits;
     memcpy(&bits, &v, sizeof bits);
@@ -253,7 +253,7 @@ size_t ft_fmt_double17(double v, char *buf)
     return len;
 }
 
-size_t ft_fmt_long(long v, char *buf)
+size_t ft__fmt_long(long v, char *buf)
 {
     char tmp[24];
     size_t n = 0;

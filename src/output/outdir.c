@@ -39,7 +39,7 @@ typedef struct manifest_entry {
     char hash[FT_OUTDIR_HASH_LEN + 1];
 } manifest_entry;
 
-struct ft_outdir {
+struct ft__outdir {
     char *path;
     int dirfd, statefd, lockfd;
     int created;       /* OUT did not exist before this run            */
@@ -100,7 +100,7 @@ static void remove_tree_at(int dirfd, const char *name)
     (void)unlinkat(dirfd, name, AT_REMOVEDIR);
 }
 
-void ft_outdir_remove_stage(ft_outdir *od, const char *stage)
+void ft__outdir_remove_stage(ft__outdir *od, const char *stage)
 {
     if (od && stage)
         remove_tree_at(od->statefd, stage);
@@ -108,7 +108,7 @@ void ft_outdir_remove_stage(ft_outdir *od, const char *stage)
 
 /* ---- the manifest ------------------------------------------------------------------------ */
 
-static manifest_entry *manifest_find(const ft_outdir *od, const char *name)
+static manifest_entry *manifest_find(const ft__outdir *od, const char *name)
 {
     for (size_t i = 0; i < od->n; i++)
         if (!strcmp(od->m[i].name, name))
@@ -116,7 +116,7 @@ static manifest_entry *manifest_find(const ft_outdir *od, const char *name)
     return NULL;
 }
 
-static int manifest_set(ft_outdir *od, const char *name, const char *hash)
+static int manifest_set(ft__outdir *od, const char *name, const char *hash)
 {
     manifest_entry *e = manifest_find(od, name);
     if (!e) {
@@ -137,7 +137,7 @@ static int manifest_set(ft_outdir *od, const char *name, const char *hash)
     return 0;
 }
 
-static void manifest_drop(ft_outdir *od, const char *name)
+static void manifest_drop(ft__outdir *od, const char *name)
 {
     manifest_entry *e = manifest_find(od, name);
     if (!e)
@@ -147,7 +147,7 @@ static void manifest_drop(ft_outdir *od, const char *name)
 }
 
 /* The state file name of od's state folder opened for reading, or NULL (missing, a link). */
-static FILE *state_open_read(const ft_outdir *od, const char *name)
+static FILE *state_open_read(const ft__outdir *od, const char *name)
 {
     const int fd = openat(od->statefd, name, O_RDONLY | O_NOFOLLOW | O_CLOEXEC);
     FILE *f = fd >= 0 ? fdopen(fd, "r") : NULL;
@@ -156,7 +156,7 @@ static FILE *state_open_read(const ft_outdir *od, const char *name)
     return f;
 }
 
-static void manifest_read(ft_outdir *od)
+static void manifest_read(ft__outdir *od)
 {
     FILE *f = state_open_read(od, "manifest");
     if (!f)
@@ -171,14 +171,14 @@ static void manifest_read(ft_outdir *od)
 }
 
 /* Write a small text file in the state folder atomically (temporary, fsync, rename). */
-static ft_status state_write(ft_outdir *od, const char *name, const char *text, size_t len,
+static ft_status state_write(ft__outdir *od, const char *name, const char *text, size_t len,
                              char *err, size_t errlen)
 {
     char tmp[64], eb[128];
     snprintf(tmp, sizeof tmp, "%s.new", name);
     int fd = openat(od->statefd, tmp, O_WRONLY | O_CREAT | O_TRUNC | O_NOFOLLOW | O_CLOEXEC,
                     0644);
-    int e = fd < 0 ? errno : ft_output_write_all(fd, text, len);
+    int e = fd < 0 ? errno : ft__output_write_all(fd, text, len);
     if (e == 0 && fsync(fd) != 0)
         e = errno;
     if (fd >= 0 && close(fd) != 0 && e == 0 && errno != EINTR)
@@ -187,7 +187,7 @@ static ft_status state_write(ft_outdir *od, const char *name, const char *text, 
         e = errno;
     if (e != 0) {
         (void)unlinkat(od->statefd, tmp, 0);
-        ft_output_seterr(err, errlen, "cannot write '%s/" STATE "/%s': %s", od->path, name,
+        ft__output_seterr(err, errlen, "cannot write '%s/" STATE "/%s': %s", od->path, name,
                          errtext(e, eb, sizeof eb));
         return FT_ERR_IO;
     }
@@ -195,14 +195,14 @@ static ft_status state_write(ft_outdir *od, const char *name, const char *text, 
     return FT_OK;
 }
 
-static ft_status manifest_write(ft_outdir *od, char *err, size_t errlen)
+static ft_status manifest_write(ft__outdir *od, char *err, size_t errlen)
 {
     size_t cap = 64, len = 0;
     for (size_t i = 0; i < od->n; i++)
         cap += strlen(od->m[i].name) + FT_OUTDIR_HASH_LEN + 8;
     char *text = malloc(cap);
     if (!text) {
-        ft_output_seterr(err, errlen, "out of memory");
+        ft__output_seterr(err, errlen, "out of memory");
         return FT_ERR_NOMEM;
     }
     len += (size_t)snprintf(text, cap, "floqtrack-output 1\n");
@@ -216,7 +216,7 @@ static ft_status manifest_write(ft_outdir *od, char *err, size_t errlen)
 
 /* ---- case records ------------------------------------------------------------------------ */
 
-int ft_outdir_read_record(int dirfd, const char *dir, ft_outdir_record_fn fn, void *user)
+int ft__outdir_read_record(int dirfd, const char *dir, ft__outdir_record_fn fn, void *user)
 {
     int dfd = openat(dirfd, dir, O_RDONLY | O_DIRECTORY | O_NOFOLLOW | O_CLOEXEC);
     if (dfd < 0)
@@ -353,7 +353,7 @@ static void remove_case_files(int dirfd, const char *dir, const listing *l)
 
 /* Finish a top-level commit a kill interrupted: the journal names the staging folder whose
  * files still have to be renamed into OUT, and old files to remove. */
-static void roll_forward(ft_outdir *od)
+static void roll_forward(ft__outdir *od)
 {
     FILE *f = state_open_read(od, "journal");
     if (!f)
@@ -379,7 +379,7 @@ static void roll_forward(ft_outdir *od)
  * the lock and the manifest; in OUT, files named like the temporaries of floqtrack 0.1
  * ("bands.csv.Ab12Cd": a result name, a dot and six letters or digits) and empty case
  * folders. */
-static void clean_orphans(ft_outdir *od)
+static void clean_orphans(ft__outdir *od)
 {
     DIR *d = dir_stream(od->statefd);
     struct dirent *e;
@@ -391,7 +391,7 @@ static void clean_orphans(ft_outdir *od)
     d = dir_stream(od->dirfd);
     while (d && (e = readdir(d)) != NULL) {
         const size_t n = strlen(e->d_name);
-        if (ft_output_is_temp_name(e->d_name)) {
+        if (ft__output_is_temp_name(e->d_name)) {
             (void)unlinkat(od->dirfd, e->d_name, 0);
         } else if (n > 5 && !strncmp(e->d_name, "case-", 5)) {
             (void)unlinkat(od->dirfd, e->d_name, AT_REMOVEDIR); /* only if empty */
@@ -401,7 +401,7 @@ static void clean_orphans(ft_outdir *od)
         closedir(d);
 }
 
-int ft_output_is_temp_name(const char *name)
+int ft__output_is_temp_name(const char *name)
 {
     static const char *const ext[] = {".csv.", ".png.", ".svg.", ".json.", ".yaml."};
     const size_t n = strlen(name);
@@ -420,17 +420,17 @@ int ft_output_is_temp_name(const char *name)
     return 0;
 }
 
-static ft_status open_state(ft_outdir *od, int primary, char *err, size_t errlen)
+static ft_status open_state(ft__outdir *od, int primary, char *err, size_t errlen)
 {
     char eb[128];
     if (mkdirat(od->dirfd, STATE, 0755) != 0 && errno != EEXIST) {
-        ft_output_seterr(err, errlen, "cannot create '%s/" STATE "': %s", od->path,
+        ft__output_seterr(err, errlen, "cannot create '%s/" STATE "': %s", od->path,
                          errtext(errno, eb, sizeof eb));
         return FT_ERR_IO;
     }
     od->statefd = openat(od->dirfd, STATE, O_RDONLY | O_DIRECTORY | O_NOFOLLOW | O_CLOEXEC);
     if (od->statefd < 0) {
-        ft_output_seterr(err, errlen, "'%s/" STATE "' is not a folder (%s): floqtrack keeps its "
+        ft__output_seterr(err, errlen, "'%s/" STATE "' is not a folder (%s): floqtrack keeps its "
                          "lock and manifest there", od->path, errtext(errno, eb, sizeof eb));
         return FT_ERR_IO;
     }
@@ -438,7 +438,7 @@ static ft_status open_state(ft_outdir *od, int primary, char *err, size_t errlen
         return FT_OK;
     od->lockfd = openat(od->statefd, "lock", O_RDWR | O_CREAT | O_NOFOLLOW | O_CLOEXEC, 0644);
     if (od->lockfd < 0) {
-        ft_output_seterr(err, errlen, "cannot open the lock of '%s': %s", od->path,
+        ft__output_seterr(err, errlen, "cannot open the lock of '%s': %s", od->path,
                          errtext(errno, eb, sizeof eb));
         return FT_ERR_IO;
     }
@@ -447,7 +447,7 @@ static ft_status open_state(ft_outdir *od, int primary, char *err, size_t errlen
         const ssize_t r = pread(od->lockfd, pid, sizeof pid - 1, 0);
         pid[r > 0 ? r : 0] = '\0';
         pid[strcspn(pid, "\n")] = '\0';
-        ft_output_seterr(err, errlen, "'%s' is being written by another floqtrack run%s%s%s: "
+        ft__output_seterr(err, errlen, "'%s' is being written by another floqtrack run%s%s%s: "
                          "wait for it to finish, or write to another folder", od->path,
                          pid[0] ? " (process " : "", pid, pid[0] ? ")" : "");
         close(od->lockfd);
@@ -464,24 +464,24 @@ static ft_status open_state(ft_outdir *od, int primary, char *err, size_t errlen
     return FT_OK;
 }
 
-ft_status ft_outdir_open(ft_outdir **out, const char *path, int primary, char *err, size_t errlen)
+ft_status ft__outdir_open(ft__outdir **out, const char *path, int primary, char *err, size_t errlen)
 {
     char eb[128];
     *out = NULL;
-    ft_outdir *od = calloc(1, sizeof *od);
+    ft__outdir *od = calloc(1, sizeof *od);
     if (!od || !(od->path = ft__strdup(path))) {
         free(od);
-        ft_output_seterr(err, errlen, "out of memory");
+        ft__output_seterr(err, errlen, "out of memory");
         return FT_ERR_NOMEM;
     }
     od->dirfd = od->statefd = od->lockfd = -1;
     struct stat st;
     od->created = stat(path, &st) != 0;
-    ft_status s = ft_output_mkdirs(path, err, errlen);
+    ft_status s = ft__output_mkdirs(path, err, errlen);
     if (s == FT_OK) {
         od->dirfd = open(path, O_RDONLY | O_DIRECTORY | O_CLOEXEC);
         if (od->dirfd < 0) {
-            ft_output_seterr(err, errlen, "cannot open folder '%s': %s", path,
+            ft__output_seterr(err, errlen, "cannot open folder '%s': %s", path,
                              errtext(errno, eb, sizeof eb));
             s = FT_ERR_IO;
         }
@@ -489,18 +489,18 @@ ft_status ft_outdir_open(ft_outdir **out, const char *path, int primary, char *e
     if (s == FT_OK)
         s = open_state(od, primary, err, errlen);
     if (s != FT_OK) {
-        ft_outdir_close(od, 1);
+        ft__outdir_close(od, 1);
         return s;
     }
     *out = od;
     return FT_OK;
 }
 
-const char *ft_outdir_path(const ft_outdir *od) { return od->path; }
-int ft_outdir_fd(const ft_outdir *od) { return od->dirfd; }
-int ft_outdir_state_fd(const ft_outdir *od) { return od->statefd; }
+const char *ft__outdir_path(const ft__outdir *od) { return od->path; }
+int ft__outdir_fd(const ft__outdir *od) { return od->dirfd; }
+int ft__outdir_state_fd(const ft__outdir *od) { return od->statefd; }
 
-void ft_outdir_close(ft_outdir *od, int failed)
+void ft__outdir_close(ft__outdir *od, int failed)
 {
     if (!od)
         return;
@@ -542,13 +542,13 @@ static void add_problem(const char *path, void *u)
     p->n++;
 }
 
-ft_status ft_outdir_check(ft_outdir *od, const char *hash, ft_outdir_writes_fn writes,
+ft_status ft__outdir_check(ft__outdir *od, const char *hash, ft__outdir_writes_fn writes,
                           void *user, int force, char *err, size_t errlen)
 {
     problems stale = {"", 0}, foreign = {"", 0}, links = {"", 0};
     DIR *d = dir_stream(od->dirfd);
     if (!d) {
-        ft_output_seterr(err, errlen, "cannot read folder '%s'", od->path);
+        ft__output_seterr(err, errlen, "cannot read folder '%s'", od->path);
         return FT_ERR_IO;
     }
     struct dirent *e;
@@ -569,7 +569,7 @@ ft_status ft_outdir_check(ft_outdir *od, const char *hash, ft_outdir_writes_fn w
         }
         if (S_ISDIR(st.st_mode)) {
             listing l = {0, 0, NULL, ""};
-            if (ft_outdir_read_record(od->dirfd, name, listing_line, &l) != 0) {
+            if (ft__outdir_read_record(od->dirfd, name, listing_line, &l) != 0) {
                 add_problem(name, &foreign); /* not a case folder of floqtrack's */
             } else {
                 int fd = openat(od->dirfd, name, O_RDONLY | O_DIRECTORY | O_NOFOLLOW | O_CLOEXEC);
@@ -607,19 +607,19 @@ ft_status ft_outdir_check(ft_outdir *od, const char *hash, ft_outdir_writes_fn w
     }
     closedir(d);
     if (links.n) {
-        ft_output_seterr(err, errlen, "'%s': %s %s a symbolic link: floqtrack does not write "
+        ft__output_seterr(err, errlen, "'%s': %s %s a symbolic link: floqtrack does not write "
                          "through links (remove %s)", od->path, links.text,
                          links.n == 1 ? "is" : "are", links.n == 1 ? "it" : "them");
         return FT_ERR_IO;
     }
     if (stale.n && !force) {
-        ft_output_seterr(err, errlen, "'%s' holds results of another study: %s%s (write to "
+        ft__output_seterr(err, errlen, "'%s' holds results of another study: %s%s (write to "
                          "another folder, or --force to remove them)", od->path, stale.text,
                          stale.n > 5 ? ", ..." : "");
         return FT_ERR_IO;
     }
     if (foreign.n && !force) {
-        ft_output_seterr(err, errlen, "'%s' holds files floqtrack did not write: %s%s (write to "
+        ft__output_seterr(err, errlen, "'%s' holds files floqtrack did not write: %s%s (write to "
                          "another folder, or --force to write beside them: they are kept)",
                          od->path, foreign.text, foreign.n > 5 ? ", ..." : "");
         return FT_ERR_IO;
@@ -629,7 +629,7 @@ ft_status ft_outdir_check(ft_outdir *od, const char *hash, ft_outdir_writes_fn w
 
 /* ---- staging and commits ----------------------------------------------------------------- */
 
-ft_status ft_outdir_stage(ft_outdir *od, char *name, size_t len, char *err, size_t errlen)
+ft_status ft__outdir_stage(ft__outdir *od, char *name, size_t len, char *err, size_t errlen)
 {
     char eb[128];
     for (int attempt = 0; attempt < 100; attempt++) {
@@ -648,16 +648,16 @@ ft_status ft_outdir_stage(ft_outdir *od, char *name, size_t len, char *err, size
             return FT_OK;
         }
         if (errno != EEXIST) {
-            ft_output_seterr(err, errlen, "cannot create a staging folder in '%s/" STATE "': %s",
+            ft__output_seterr(err, errlen, "cannot create a staging folder in '%s/" STATE "': %s",
                              od->path, errtext(errno, eb, sizeof eb));
             return FT_ERR_IO;
         }
     }
-    ft_output_seterr(err, errlen, "cannot create a staging folder in '%s/" STATE "'", od->path);
+    ft__output_seterr(err, errlen, "cannot create a staging folder in '%s/" STATE "'", od->path);
     return FT_ERR_IO;
 }
 
-char *ft_outdir_stage_path(const ft_outdir *od, const char *stage)
+char *ft__outdir_stage_path(const ft__outdir *od, const char *stage)
 {
     const size_t n = strlen(od->path) + strlen(stage) + sizeof STATE + 3;
     char *p = malloc(n);
@@ -689,7 +689,7 @@ static void sync_tree(int fd)
     (void)fsync(fd);
 }
 
-void ft_outdir_sync(ft_outdir *od, const char *stage)
+void ft__outdir_sync(ft__outdir *od, const char *stage)
 {
     /* the files of a staged folder, flushed together just before it is committed: a crash
      * then leaves the complete folder or none (syncfs(2) would be one call, but it flushes
@@ -714,7 +714,7 @@ static int exchange(int fd1, const char *a, int fd2, const char *b)
 
 /* After a swap, what is left in the old case folder (now the staging folder stage) was not
  * floqtrack's: move it into the new folder, or keep the old folder aside in .floqtrack. */
-static void keep_foreign(ft_outdir *od, const char *stage, const char *name)
+static void keep_foreign(ft__outdir *od, const char *stage, const char *name)
 {
     if (unlinkat(od->statefd, stage, AT_REMOVEDIR) == 0 || errno == ENOENT)
         return;
@@ -739,7 +739,7 @@ static void keep_foreign(ft_outdir *od, const char *stage, const char *name)
     }
 }
 
-ft_status ft_outdir_commit_dir(ft_outdir *od, const char *stage, const char *name, char *err,
+ft_status ft__outdir_commit_dir(ft__outdir *od, const char *stage, const char *name, char *err,
                                size_t errlen)
 {
     char eb[128];
@@ -749,12 +749,12 @@ ft_status ft_outdir_commit_dir(ft_outdir *od, const char *stage, const char *nam
     }
     int e = errno;
     if (e == EEXIST || e == ENOTEMPTY) {
-        /* the old case folder: its record lists what it holds (ft_outdir_check refused a
+        /* the old case folder: its record lists what it holds (ft__outdir_check refused a
          * folder holding anything else); swapped out in one step, then removed */
         listing l = {0, 0, NULL, ""};
-        if (ft_outdir_read_record(od->dirfd, name, listing_line, &l) != 0) {
+        if (ft__outdir_read_record(od->dirfd, name, listing_line, &l) != 0) {
             listing_free(&l);
-            ft_output_seterr(err, errlen, "'%s/%s' exists and is not a case folder of "
+            ft__output_seterr(err, errlen, "'%s/%s' exists and is not a case folder of "
                              "floqtrack's: not replaced", od->path, name);
             return FT_ERR_IO;
         }
@@ -774,12 +774,12 @@ ft_status ft_outdir_commit_dir(ft_outdir *od, const char *stage, const char *nam
         }
         e = errno;
     }
-    ft_output_seterr(err, errlen, "cannot commit '%s/%s': %s", od->path, name,
+    ft__output_seterr(err, errlen, "cannot commit '%s/%s': %s", od->path, name,
                      errtext(e, eb, sizeof eb));
     return FT_ERR_IO;
 }
 
-ft_status ft_outdir_commit_top(ft_outdir *od, const char *stage, const char *hash,
+ft_status ft__outdir_commit_top(ft__outdir *od, const char *stage, const char *hash,
                                const char *const *remove, size_t n_remove, char *err,
                                size_t errlen)
 {
@@ -789,7 +789,7 @@ ft_status ft_outdir_commit_top(ft_outdir *od, const char *stage, const char *has
     if (!d) {
         if (sfd >= 0)
             close(sfd);
-        ft_output_seterr(err, errlen, "cannot read the staging folder of '%s'", od->path);
+        ft__output_seterr(err, errlen, "cannot read the staging folder of '%s'", od->path);
         return FT_ERR_IO;
     }
     /* the journal: which files go in, which old ones go; the manifest lists them first */
@@ -830,8 +830,8 @@ ft_status ft_outdir_commit_top(ft_outdir *od, const char *stage, const char *has
         manifest_drop(od, remove[i]);
     }
     if (st == FT_ERR_NOMEM)
-        ft_output_seterr(err, errlen, "out of memory");
-    ft_outdir_sync(od, stage);
+        ft__output_seterr(err, errlen, "out of memory");
+    ft__outdir_sync(od, stage);
     if (st == FT_OK)
         st = manifest_write(od, err, errlen);
     if (st == FT_OK)
@@ -841,7 +841,7 @@ ft_status ft_outdir_commit_top(ft_outdir *od, const char *stage, const char *has
         roll_forward(od);
         od->committed = 1;
         if (fsync(od->dirfd) != 0 && errno != EINVAL && errno != EROFS) {
-            ft_output_seterr(err, errlen, "cannot sync '%s': %s", od->path,
+            ft__output_seterr(err, errlen, "cannot sync '%s': %s", od->path,
                              errtext(errno, eb, sizeof eb));
             st = FT_ERR_IO;
         }
@@ -851,7 +851,7 @@ ft_status ft_outdir_commit_top(ft_outdir *od, const char *stage, const char *has
     return st;
 }
 
-int ft_outdir_listed(const ft_outdir *od, const char *name)
+int ft__outdir_listed(const ft__outdir *od, const char *name)
 {
     return manifest_find(od, name) != NULL;
 }

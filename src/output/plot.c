@@ -11,7 +11,7 @@
  *     dir = system('printenv FT_PLOT_DIR'); term = 'png'; outfile = ...; title = ...
  *
  * and so are the scripts' folder (plotdir, where the shared style.gp is) and any further
- * variables a caller names (ft_plot_render_vars: FT_PLOT_VAR_<name>, assigned to <name>).
+ * variables a caller names (ft__plot_render_vars: FT_PLOT_VAR_<name>, assigned to <name>).
  *
  * system() runs the constant command "printenv NAME" and returns its output as a string
  * value, so quotes, semicolons, backquotes or newlines in a title stay plain characters (the
@@ -37,7 +37,7 @@
 
 extern char **environ;
 
-const char *ft_plot_scripts_dir(void)
+const char *ft__plot_scripts_dir(void)
 {
     const char *env = getenv("FLOQTRACK_PLOTS_DIR");
     if (env && env[0] != '\0')
@@ -161,7 +161,7 @@ static void pick_message(const char *text, char *out, size_t outlen)
 
 /* Run gnuplot once, rendering to outfile; FT_OK, or an error with its message in err. */
 static ft_status run_gnuplot(const char *gnuplot, const char *script, const char *dir,
-                             const char *title, const ft_plot_var *vars, size_t n_vars,
+                             const char *title, const ft__plot_var *vars, size_t n_vars,
                              const char *term, const char *outfile, char *err, size_t errlen)
 {
     char eb[128];
@@ -179,7 +179,7 @@ static ft_status run_gnuplot(const char *gnuplot, const char *script, const char
 
     char *extra[4 + FT_PLOT_MAX_VARS] = {join3("FT_PLOT_DIR", "=", dir),
                                          join3("FT_PLOT_OUTFILE", "=", outfile),
-                                         join3("FT_PLOT_SCRIPTS", "=", ft_plot_scripts_dir()),
+                                         join3("FT_PLOT_SCRIPTS", "=", ft__plot_scripts_dir()),
                                          title ? join3("FT_PLOT_TITLE", "=", title) : NULL};
     size_t n_extra = title ? 4 : 3;
     int extra_ok = extra[0] && extra[1] && extra[2] && (!title || extra[3]);
@@ -198,19 +198,19 @@ static ft_status run_gnuplot(const char *gnuplot, const char *script, const char
     int devnull = -1;
 
     if (!extra_ok || !script_arg) {
-        ft_output_seterr(err, errlen, "out of memory");
+        ft__output_seterr(err, errlen, "out of memory");
         st = FT_ERR_NOMEM;
         goto done;
     }
     envp = make_envp(extra, n_extra);
     if (!envp) {
-        ft_output_seterr(err, errlen, "out of memory");
+        ft__output_seterr(err, errlen, "out of memory");
         st = FT_ERR_NOMEM;
         goto done;
     }
     devnull = open("/dev/null", O_RDWR);
     if (devnull < 0 || pipe(pfd) != 0) {
-        ft_output_seterr(err, errlen, "cannot start gnuplot: %s",
+        ft__output_seterr(err, errlen, "cannot start gnuplot: %s",
                          strerror_r(errno, eb, sizeof eb) == 0 ? eb : "error");
         st = FT_ERR_IO;
         goto done;
@@ -222,7 +222,7 @@ static ft_status run_gnuplot(const char *gnuplot, const char *script, const char
     char *argv[] = {(char *)"gnuplot", (char *)"-e", prologue, script_arg, NULL};
     pid_t pid = fork();
     if (pid < 0) {
-        ft_output_seterr(err, errlen, "cannot start gnuplot: fork: %s",
+        ft__output_seterr(err, errlen, "cannot start gnuplot: fork: %s",
                          strerror_r(errno, eb, sizeof eb) == 0 ? eb : "error");
         st = FT_ERR_IO;
         goto done;
@@ -264,7 +264,7 @@ static ft_status run_gnuplot(const char *gnuplot, const char *script, const char
         w = waitpid(pid, &wstatus, 0);
     } while (w < 0 && errno == EINTR);
     if (w < 0) {
-        ft_output_seterr(err, errlen, "gnuplot (%s): waitpid: %s", term,
+        ft__output_seterr(err, errlen, "gnuplot (%s): waitpid: %s", term,
                          strerror_r(errno, eb, sizeof eb) == 0 ? eb : "error");
         st = FT_ERR_IO;
         goto done;
@@ -272,17 +272,17 @@ static ft_status run_gnuplot(const char *gnuplot, const char *script, const char
     char line[512];
     pick_message(text, line, sizeof line);
     if (WIFSIGNALED(wstatus)) {
-        ft_output_seterr(err, errlen, "gnuplot (%s) killed by signal %d rendering '%s'", term,
+        ft__output_seterr(err, errlen, "gnuplot (%s) killed by signal %d rendering '%s'", term,
                          WTERMSIG(wstatus), script);
         st = FT_ERR_IO;
     } else if (!WIFEXITED(wstatus) || WEXITSTATUS(wstatus) != 0) {
-        ft_output_seterr(err, errlen, "gnuplot (%s) failed rendering '%s': %s", term, script,
+        ft__output_seterr(err, errlen, "gnuplot (%s) failed rendering '%s': %s", term, script,
                          line);
         st = FT_ERR_IO;
     } else {
         struct stat sb;
         if (stat(outfile, &sb) != 0 || sb.st_size == 0) {
-            ft_output_seterr(err, errlen, "gnuplot (%s) wrote no image rendering '%s': %s",
+            ft__output_seterr(err, errlen, "gnuplot (%s) wrote no image rendering '%s': %s",
                              term, script, line);
             st = FT_ERR_IO;
         }
@@ -311,7 +311,7 @@ static ft_status sync_file(const char *path, char *err, size_t errlen)
         int e = errno;
         if (fd >= 0)
             close(fd);
-        ft_output_seterr(err, errlen, "cannot sync '%s': %s", path,
+        ft__output_seterr(err, errlen, "cannot sync '%s': %s", path,
                          strerror_r(e, eb, sizeof eb) == 0 ? eb : "error");
         return FT_ERR_IO;
     }
@@ -332,14 +332,14 @@ static int valid_var_name(const char *s)
     return n <= FT_PLOT_VAR_NAME_MAX;
 }
 
-ft_status ft_plot_render(const char *script, const char *dir, const char *title,
+ft_status ft__plot_render(const char *script, const char *dir, const char *title,
                          const char *basename, char *err, size_t errlen)
 {
-    return ft_plot_render_vars(script, dir, title, NULL, 0, basename, err, errlen);
+    return ft__plot_render_vars(script, dir, title, NULL, 0, basename, err, errlen);
 }
 
-ft_status ft_plot_render_vars(const char *script, const char *dir, const char *title,
-                              const ft_plot_var *vars, size_t n_vars, const char *basename,
+ft_status ft__plot_render_vars(const char *script, const char *dir, const char *title,
+                              const ft__plot_var *vars, size_t n_vars, const char *basename,
                               char *err, size_t errlen)
 {
     int vars_ok = n_vars <= FT_PLOT_MAX_VARS && (vars || n_vars == 0);
@@ -347,25 +347,25 @@ ft_status ft_plot_render_vars(const char *script, const char *dir, const char *t
         vars_ok = valid_var_name(vars[i].name) && vars[i].value;
     if (!script || !script[0] || !dir || !dir[0] || !basename || !basename[0] ||
         strchr(basename, '/') || !vars_ok) {
-        ft_output_seterr(err, errlen, "ft_plot_render: invalid argument");
+        ft__output_seterr(err, errlen, "ft__plot_render: invalid argument");
         return FT_ERR_INVALID;
     }
     char *script_path =
-        strchr(script, '/') ? join3(script, "", "") : join3(ft_plot_scripts_dir(), "/", script);
+        strchr(script, '/') ? join3(script, "", "") : join3(ft__plot_scripts_dir(), "/", script);
     if (!script_path) {
-        ft_output_seterr(err, errlen, "out of memory");
+        ft__output_seterr(err, errlen, "out of memory");
         return FT_ERR_NOMEM;
     }
     if (access(script_path, R_OK) != 0) {
         char eb[128];
-        ft_output_seterr(err, errlen, "plot script '%s': %s", script_path,
+        ft__output_seterr(err, errlen, "plot script '%s': %s", script_path,
                          strerror_r(errno, eb, sizeof eb) == 0 ? eb : "error");
         free(script_path);
         return FT_ERR_INVALID;
     }
     char *gnuplot = find_gnuplot();
     if (!gnuplot) {
-        ft_output_seterr(err, errlen,
+        ft__output_seterr(err, errlen,
                          "gnuplot not found on PATH: plots not drawn (install gnuplot, e.g. "
                          "the Debian package gnuplot-nox, to draw them)");
         free(script_path);
@@ -378,7 +378,7 @@ ft_status ft_plot_render_vars(const char *script, const char *dir, const char *t
     if (!dir_arg) {
         free(gnuplot);
         free(script_path);
-        ft_output_seterr(err, errlen, "out of memory");
+        ft__output_seterr(err, errlen, "out of memory");
         return FT_ERR_NOMEM;
     }
     static const char *const terms[2] = {"png", "svg"};
@@ -390,12 +390,12 @@ ft_status ft_plot_render_vars(const char *script, const char *dir, const char *t
         finals[i] = stem ? join3(stem, ".", terms[i]) : NULL;
         free(stem);
         if (!finals[i]) {
-            ft_output_seterr(err, errlen, "out of memory");
+            ft__output_seterr(err, errlen, "out of memory");
             st = FT_ERR_NOMEM;
             break;
         }
         int fd;
-        st = ft_output_make_temp(finals[i], &tmps[i], &fd, err, errlen);
+        st = ft__output_make_temp(finals[i], &tmps[i], &fd, err, errlen);
         if (st != FT_OK)
             break;
         close(fd);
@@ -403,18 +403,18 @@ ft_status ft_plot_render_vars(const char *script, const char *dir, const char *t
                          err, errlen);
         /* gnuplot exits 0 when a write fails: the image is checked before it is kept */
         if (st == FT_OK)
-            st = ft_plot_verify(tmps[i], err, errlen);
+            st = ft__plot_verify(tmps[i], err, errlen);
         /* a plot cut short by a full disk (probed while the cut file still holds its blocks):
          * an I/O failure of the output, said as such */
-        if (st != FT_OK && ft_output_no_space(dir_arg))
-            ft_output_seterr(err, errlen, FT_OUTPUT_NO_SPACE " (the plot '%s.%s' was cut short)",
+        if (st != FT_OK && ft__output_no_space(dir_arg))
+            ft__output_seterr(err, errlen, FT_OUTPUT_NO_SPACE " (the plot '%s.%s' was cut short)",
                              basename, terms[i]);
-        if (st == FT_OK && !ft_output_batched_sync())
+        if (st == FT_OK && !ft__output_batched_sync())
             st = sync_file(tmps[i], err, errlen);
     }
     for (int i = 0; i < 2; ++i) {
         if (tmps[i] && st == FT_OK)
-            st = ft_output_rename_into_place(tmps[i], finals[i], err, errlen);
+            st = ft__output_rename_into_place(tmps[i], finals[i], err, errlen);
         else if (tmps[i])
             unlink(tmps[i]);
         free(tmps[i]);
@@ -426,7 +426,7 @@ ft_status ft_plot_render_vars(const char *script, const char *dir, const char *t
     return st;
 }
 
-ft_status ft_plot_gnuplot_version(char *buf, size_t len)
+ft_status ft__plot_gnuplot_version(char *buf, size_t len)
 {
     if (len)
         buf[0] = '\0';

@@ -12,18 +12,18 @@ typedef struct staged_file {
     char *tmp;   /* finished temporary, NULL once renamed or removed */
 } staged_file;
 
-struct ft_stage {
+struct ft__stage {
     char *dir;
     staged_file *files;
     size_t n, cap;
     int spent; /* committed (or commit attempted) */
 };
 
-ft_stage *ft_stage_create(const char *dir)
+ft__stage *ft__stage_create(const char *dir)
 {
     if (!dir || dir[0] == '\0')
         return NULL;
-    ft_stage *s = calloc(1, sizeof *s);
+    ft__stage *s = calloc(1, sizeof *s);
     if (!s)
         return NULL;
     s->dir = ft__strdup(dir);
@@ -34,32 +34,32 @@ ft_stage *ft_stage_create(const char *dir)
     return s;
 }
 
-size_t ft_stage_count(const ft_stage *stage)
+size_t ft__stage_count(const ft__stage *stage)
 {
     return stage ? stage->n : 0;
 }
 
 /* Validate name and reserve a slot with dir/name filled in; returns it or NULL (err set). */
-static staged_file *new_slot(ft_stage *s, const char *name, char *err, size_t errlen,
+static staged_file *new_slot(ft__stage *s, const char *name, char *err, size_t errlen,
                              ft_status *st)
 {
     *st = FT_ERR_INVALID;
     if (!s) {
-        ft_output_seterr(err, errlen, "no stage");
+        ft__output_seterr(err, errlen, "no stage");
         return NULL;
     }
     if (s->spent) {
-        ft_output_seterr(err, errlen, "stage for '%s' already committed", s->dir);
+        ft__output_seterr(err, errlen, "stage for '%s' already committed", s->dir);
         return NULL;
     }
     if (!name || name[0] == '\0' || strchr(name, '/') || strcmp(name, ".") == 0 ||
         strcmp(name, "..") == 0) {
-        ft_output_seterr(err, errlen, "invalid result file name '%s'", name ? name : "(null)");
+        ft__output_seterr(err, errlen, "invalid result file name '%s'", name ? name : "(null)");
         return NULL;
     }
     for (size_t i = 0; i < s->n; ++i) {
         if (strcmp(s->files[i].name, name) == 0) {
-            ft_output_seterr(err, errlen, "result file '%s' staged twice", name);
+            ft__output_seterr(err, errlen, "result file '%s' staged twice", name);
             return NULL;
         }
     }
@@ -68,7 +68,7 @@ static staged_file *new_slot(ft_stage *s, const char *name, char *err, size_t er
         size_t cap = s->cap ? 2 * s->cap : 8;
         staged_file *f = realloc(s->files, cap * sizeof *f);
         if (!f) {
-            ft_output_seterr(err, errlen, "out of memory");
+            ft__output_seterr(err, errlen, "out of memory");
             return NULL;
         }
         s->files = f;
@@ -82,7 +82,7 @@ static staged_file *new_slot(ft_stage *s, const char *name, char *err, size_t er
     if (!f->name || !f->final) {
         free(f->name);
         free(f->final);
-        ft_output_seterr(err, errlen, "out of memory");
+        ft__output_seterr(err, errlen, "out of memory");
         return NULL;
     }
     memcpy(f->final, s->dir, dl);
@@ -92,14 +92,14 @@ static staged_file *new_slot(ft_stage *s, const char *name, char *err, size_t er
     return f;
 }
 
-static ft_status stage_with(ft_stage *s, const char *name, ft_output_emit_fn emit,
+static ft_status stage_with(ft__stage *s, const char *name, ft__output_emit_fn emit,
                             const void *ctx, char *err, size_t errlen)
 {
     ft_status st;
     staged_file *f = new_slot(s, name, err, errlen, &st);
     if (!f)
         return st;
-    st = ft_output_write_temp(f->final, emit, ctx, &f->tmp, err, errlen);
+    st = ft__output_write_temp(f->final, emit, ctx, &f->tmp, err, errlen);
     if (st != FT_OK) {
         free(f->name);
         free(f->final);
@@ -109,47 +109,47 @@ static ft_status stage_with(ft_stage *s, const char *name, ft_output_emit_fn emi
     return FT_OK;
 }
 
-ft_status ft_stage_table(ft_stage *stage, const char *name, const ft_table *table, char *err,
+ft_status ft__stage_table(ft__stage *stage, const char *name, const ft_table *table, char *err,
                          size_t errlen)
 {
     if (!table) {
-        ft_output_seterr(err, errlen, "no table for '%s'", name ? name : "(null)");
+        ft__output_seterr(err, errlen, "no table for '%s'", name ? name : "(null)");
         return FT_ERR_INVALID;
     }
     char msg[512];
-    ft_status st = ft_table_check_finite(table, msg, sizeof msg);
+    ft_status st = ft__table_check_finite(table, msg, sizeof msg);
     if (st != FT_OK) {
-        ft_output_seterr(err, errlen, "%s: %s", name ? name : "(null)", msg);
+        ft__output_seterr(err, errlen, "%s: %s", name ? name : "(null)", msg);
         return st;
     }
-    return stage_with(stage, name, ft_table_emit_csv, table, err, errlen);
+    return stage_with(stage, name, ft__table_emit_csv, table, err, errlen);
 }
 
-ft_status ft_stage_text(ft_stage *stage, const char *name, const char *text, size_t len,
+ft_status ft__stage_text(ft__stage *stage, const char *name, const char *text, size_t len,
                         char *err, size_t errlen)
 {
     if (!text && len > 0) {
-        ft_output_seterr(err, errlen, "no text for '%s'", name ? name : "(null)");
+        ft__output_seterr(err, errlen, "no text for '%s'", name ? name : "(null)");
         return FT_ERR_INVALID;
     }
-    ft_output_text ctx = {text ? text : "", len};
-    return stage_with(stage, name, ft_output_emit_text, &ctx, err, errlen);
+    ft__output_text ctx = {text ? text : "", len};
+    return stage_with(stage, name, ft__output_emit_text, &ctx, err, errlen);
 }
 
-ft_status ft_stage_emit(ft_stage *stage, const char *name, ft_output_emit_fn emit,
+ft_status ft__stage_emit(ft__stage *stage, const char *name, ft__output_emit_fn emit,
                         const void *ctx, char *err, size_t errlen)
 {
     return stage_with(stage, name, emit, ctx, err, errlen);
 }
 
-ft_status ft_stage_commit(ft_stage *stage, char *err, size_t errlen)
+ft_status ft__stage_commit(ft__stage *stage, char *err, size_t errlen)
 {
     if (!stage) {
-        ft_output_seterr(err, errlen, "no stage");
+        ft__output_seterr(err, errlen, "no stage");
         return FT_ERR_INVALID;
     }
     if (stage->spent) {
-        ft_output_seterr(err, errlen, "stage for '%s' already committed", stage->dir);
+        ft__output_seterr(err, errlen, "stage for '%s' already committed", stage->dir);
         return FT_ERR_INVALID;
     }
     stage->spent = 1;
@@ -159,11 +159,11 @@ ft_status ft_stage_commit(ft_stage *stage, char *err, size_t errlen)
         staged_file *f = &stage->files[i];
         if (st == FT_OK) {
             char msg[1024];
-            st = ft_output_rename_into_place(f->tmp, f->final, msg, sizeof msg);
+            st = ft__output_rename_into_place(f->tmp, f->final, msg, sizeof msg);
             if (st == FT_OK)
                 ++done;
             else
-                ft_output_seterr(err, errlen, "%s (%zu of %zu result files already in place)",
+                ft__output_seterr(err, errlen, "%s (%zu of %zu result files already in place)",
                                  msg, done, stage->n);
         } else {
             unlink(f->tmp);
@@ -174,7 +174,7 @@ ft_status ft_stage_commit(ft_stage *stage, char *err, size_t errlen)
     return st;
 }
 
-void ft_stage_destroy(ft_stage *stage)
+void ft__stage_destroy(ft__stage *stage)
 {
     if (!stage)
         return;

@@ -2,7 +2,7 @@
  *
  * Cells are stored row-major as a union per cell; text cells own a copy of their string.
  * CSV: a header line of column names, then one line per row, fields separated by ',', lines
- * ended by '\n'. Doubles are written as "%.17g" (via ft_fmt_double17, byte-identical and
+ * ended by '\n'. Doubles are written as "%.17g" (via ft__fmt_double17, byte-identical and
  * faster), integers as "%ld", text verbatim unless it contains ',', '"', '\n' or '\r', in
  * which case it is enclosed in double quotes with inner quotes doubled (RFC 4180).
  */
@@ -216,10 +216,10 @@ void ft_table_destroy(ft_table *table)
 
 /* ---- CSV ------------------------------------------------------------------------------ */
 
-ft_status ft_table_check_finite(const ft_table *table, char *err, size_t errlen)
+ft_status ft__table_check_finite(const ft_table *table, char *err, size_t errlen)
 {
     if (!table) {
-        ft_output_seterr(err, errlen, "no table");
+        ft__output_seterr(err, errlen, "no table");
         return FT_ERR_INVALID;
     }
     size_t nc = table->n_cols;
@@ -227,7 +227,7 @@ ft_status ft_table_check_finite(const ft_table *table, char *err, size_t errlen)
         const ft_cell_value *row = table->cells + r * nc;
         for (size_t c = 0; c < nc; ++c) {
             if (table->types[c] == FT_COL_DOUBLE && !isfinite(row[c].d)) {
-                ft_output_seterr(err, errlen,
+                ft__output_seterr(err, errlen,
                                  "column '%s', row %zu of %zu: value %s is not finite; "
                                  "table not written",
                                  table->names[c], r + 1, table->n_rows,
@@ -251,7 +251,7 @@ typedef struct csv_writer {
 static void csv_flush(csv_writer *w)
 {
     if (w->error == 0 && w->len > 0)
-        w->error = ft_output_write_all(w->fd, w->buf, w->len);
+        w->error = ft__output_write_all(w->fd, w->buf, w->len);
     w->len = 0;
 }
 
@@ -304,12 +304,12 @@ static void csv_text(csv_writer *w, const char *s)
     csv_putc(w, '"');
 }
 
-ft_status ft_table_emit_csv(int fd, const void *ctx, char *err, size_t errlen)
+ft_status ft__table_emit_csv(int fd, const void *ctx, char *err, size_t errlen)
 {
     const ft_table *table = ctx;
     csv_writer w = {fd, malloc(CSV_BUF_SIZE), 0, 0};
     if (!w.buf) {
-        ft_output_seterr(err, errlen, "out of memory");
+        ft__output_seterr(err, errlen, "out of memory");
         return FT_ERR_NOMEM;
     }
     size_t nc = table->n_cols;
@@ -327,12 +327,12 @@ ft_status ft_table_emit_csv(int fd, const void *ctx, char *err, size_t errlen)
             switch (table->types[c]) {
             case FT_COL_DOUBLE: {
                 char *p = csv_reserve(&w, FT_FMT_DOUBLE_MAX);
-                w.len += ft_fmt_double17(row[c].d, p);
+                w.len += ft__fmt_double17(row[c].d, p);
                 break;
             }
             case FT_COL_INT: {
                 char *p = csv_reserve(&w, 24);
-                w.len += ft_fmt_long(row[c].i, p);
+                w.len += ft__fmt_long(row[c].i, p);
                 break;
             }
             case FT_COL_TEXT:
@@ -346,7 +346,7 @@ ft_status ft_table_emit_csv(int fd, const void *ctx, char *err, size_t errlen)
     free(w.buf);
     if (w.error != 0) {
         char msg[128];
-        ft_output_seterr(err, errlen, "write failed: %s",
+        ft__output_seterr(err, errlen, "write failed: %s",
                          strerror_r(w.error, msg, sizeof msg) == 0 ? msg : "unknown error");
         return FT_ERR_IO;
     }
@@ -356,20 +356,20 @@ ft_status ft_table_emit_csv(int fd, const void *ctx, char *err, size_t errlen)
 ft_status ft_table_write_csv(const ft_table *table, const char *path, char *err, size_t errlen)
 {
     if (!table || !path || path[0] == '\0') {
-        ft_output_seterr(err, errlen, "ft_table_write_csv: no table or no path");
+        ft__output_seterr(err, errlen, "ft_table_write_csv: no table or no path");
         return FT_ERR_INVALID;
     }
     char msg[512];
-    ft_status st = ft_table_check_finite(table, msg, sizeof msg);
+    ft_status st = ft__table_check_finite(table, msg, sizeof msg);
     if (st != FT_OK) {
-        ft_output_seterr(err, errlen, "%s: %s", path, msg);
+        ft__output_seterr(err, errlen, "%s: %s", path, msg);
         return st;
     }
     char *tmp = NULL;
-    st = ft_output_write_temp(path, ft_table_emit_csv, table, &tmp, err, errlen);
+    st = ft__output_write_temp(path, ft__table_emit_csv, table, &tmp, err, errlen);
     if (st != FT_OK)
         return st;
-    st = ft_output_rename_into_place(tmp, path, err, errlen);
+    st = ft__output_rename_into_place(tmp, path, err, errlen);
     free(tmp);
     return st;
 }
@@ -394,7 +394,7 @@ void ft__tables_destroy(ft_table **t, size_t n)
     }
 }
 
-void ft_output_csv_field(FILE *f, const char *s)
+void ft__output_csv_field(FILE *f, const char *s)
 {
     if (strpbrk(s, ",\"\n\r") == NULL) {
         fputs(s, f);

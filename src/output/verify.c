@@ -167,7 +167,7 @@ static const char *check_svg(const char *p, size_t n)
 
 /* ---- files ------------------------------------------------------------------------------- */
 
-ft_status ft_plot_verify(const char *path, char *err, size_t errlen)
+ft_status ft__plot_verify(const char *path, char *err, size_t errlen)
 {
     /* the kind from the name: "dispersion.png", or its temporary "dispersion.png.Ab12Cd" */
     const char *base = strrchr(path, '/') ? strrchr(path, '/') + 1 : path;
@@ -175,7 +175,7 @@ ft_status ft_plot_verify(const char *path, char *err, size_t errlen)
     const int svg = !png && strstr(base, ".svg") != NULL;
     FILE *f = fopen(path, "rb");
     if (!f) {
-        ft_output_seterr(err, errlen, "%s: no image", path);
+        ft__output_seterr(err, errlen, "%s: no image", path);
         return FT_ERR_IO;
     }
     size_t cap = 1 << 16, len = 0, got;
@@ -195,7 +195,7 @@ ft_status ft_plot_verify(const char *path, char *err, size_t errlen)
     fclose(f);
     if (!b || bad_read) {
         free(b);
-        ft_output_seterr(err, errlen, "%s: cannot read the image back", path);
+        ft__output_seterr(err, errlen, "%s: cannot read the image back", path);
         return FT_ERR_IO;
     }
     const char *why = png   ? check_png((const unsigned char *)b, len)
@@ -203,7 +203,7 @@ ft_status ft_plot_verify(const char *path, char *err, size_t errlen)
                             : (len ? NULL : "empty image");
     free(b);
     if (why) {
-        ft_output_seterr(err, errlen, "%s: %s", path, why);
+        ft__output_seterr(err, errlen, "%s: %s", path, why);
         return FT_ERR_IO;
     }
     return FT_OK;

@@ -64,7 +64,7 @@ static const char *figure_text(const ft_run *run, const char *name, char *buf)
     const ft_figure *f = ft_run_find_figure(run, name);
     if (!f)
         return "";
-    buf[ft_fmt_double17(f->value, buf)] = '\0';
+    buf[ft__fmt_double17(f->value, buf)] = '\0';
     return buf;
 }
 

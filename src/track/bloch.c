@@ -24,7 +24,7 @@ static void null_vector(int n, const double complex *M, double complex *v)
         int bi = k, bj = k;
         for (int i = k; i < n; i++)
             for (int j = k; j < n; j++)
-                if (tr_mag(a[r[i] * n + c[j]]) > tr_mag(a[r[bi] * n + c[bj]])) {
+                if (ft__tr_mag(a[r[i] * n + c[j]]) > ft__tr_mag(a[r[bi] * n + c[bj]])) {
                     bi = i;
                     bj = j;
                 }
@@ -55,7 +55,7 @@ static void null_vector(int n, const double complex *M, double complex *v)
     }
     double big = 0.0;
     for (int i = 0; i < n; i++)
-        big = fmax(big, tr_mag(y[i]));
+        big = fmax(big, ft__tr_mag(y[i]));
     for (int i = 0; i < n; i++)
         v[c[i]] = y[i] / big;
 }
@@ -67,7 +67,7 @@ typedef struct blocks {
     double complex B[16], C[16], Sll[16], Srr[16];
 } blocks;
 
-static void get_blocks(const tr_line *ln, blocks *k)
+static void get_blocks(const ft__tr_line *ln, blocks *k)
 {
     const int m = ln->n_b / 2, nb = ln->n_b;
     k->m = m;
@@ -114,7 +114,7 @@ static double flux(const blocks *k, double complex lam, const double complex *u,
 /* log det S_LR of a chain: prod det(coupling blocks) / det K_II (the rows L + I and columns
  * I + R of the cell matrix form a block triangular matrix whose diagonal blocks are the
  * couplings of consecutive nodes). Keeps the strongly evanescent wave of a long line. */
-static int chain_logdet(const tr_line *ln, double complex *loga)
+static int chain_logdet(const ft__tr_line *ln, double complex *loga)
 {
     double complex m = 1.0;
     long e = 0;
@@ -125,7 +125,7 @@ static int chain_logdet(const tr_line *ln, double complex *loga)
             return -1;
         m *= d;
         int k;
-        frexp(tr_mag(m), &k);
+        frexp(ft__tr_mag(m), &k);
         m = CMPLX(ldexp(creal(m), -k), ldexp(cimag(m), -k));
         e += k;
     }
@@ -135,7 +135,7 @@ static int chain_logdet(const tr_line *ln, double complex *loga)
 
 /* z roots of det(B) z^2 + b z + c = 0 (docs/theory-bands.md); logz[i] set where |z| is too
  * large for z itself (then lambda = 1/z). */
-static int z_roots(const tr_line *ln, const blocks *k, int undamped, double complex z[2],
+static int z_roots(const ft__tr_line *ln, const blocks *k, int undamped, double complex z[2],
                    double complex logz[2], int huge[2])
 {
     const double complex *B = k->B, *C = k->C;
@@ -190,7 +190,7 @@ static double complex lam_of_z(const blocks *k, double complex z, double complex
         wave_vectors(k, l1, u, NULL);
         return flux(k, l1, u, omega) >= 0.0 ? l1 : l2;
     }
-    return tr_mag(l1) >= tr_mag(l2) ? 1.0 / l1 : 1.0 / l2;
+    return ft__tr_mag(l1) >= ft__tr_mag(l2) ? 1.0 / l1 : 1.0 / l2;
 }
 
 /* ---- two rails: the eigenvalues of the linearised pencil ------------------------------ */
@@ -235,12 +235,12 @@ static void refine_vectors(const blocks *k, gwave *g)
         }
     memcpy(u, g->u, sizeof u);
     memcpy(v, g->v, sizeof v);
-    if (tr_solve(m, Q, u, 1) != 0 || tr_solve(m, Qt, v, 1) != 0)
+    if (ft__tr_solve(m, Q, u, 1) != 0 || ft__tr_solve(m, Qt, v, 1) != 0)
         return; /* exactly singular: the vectors are null vectors already */
     double nu = 0.0, nv = 0.0;
     for (int i = 0; i < m; i++) {
-        nu = fmax(nu, tr_mag(u[i]));
-        nv = fmax(nv, tr_mag(v[i]));
+        nu = fmax(nu, ft__tr_mag(u[i]));
+        nv = fmax(nv, ft__tr_mag(v[i]));
     }
     if (!(nu > 0.0 && nv > 0.0 && isfinite(nu) && isfinite(nv)))
         return;
@@ -261,7 +261,7 @@ static int pencil_waves(const blocks *k, double omega, int undamped, gwave *out)
     double complex A[N * N], E[N * N], al[N], be[N], VL[N * N], VR[N * N];
     double sc[M], size = 0.0;
     for (int i = 0; i < M; i += 2) {
-        const double w = tr_mag(k->C[i * M + i]), p = tr_mag(k->C[(i + 1) * M + i + 1]);
+        const double w = ft__tr_mag(k->C[i * M + i]), p = ft__tr_mag(k->C[(i + 1) * M + i + 1]);
         sc[i] = 1.0;
         sc[i + 1] = (w > 0.0 && p > 0.0) ? sqrt(w / p) : 1.0;
         size = fmax(size, w);
@@ -336,7 +336,7 @@ static int pencil_waves(const blocks *k, double omega, int undamped, gwave *out)
 
 /* ---- the waves of a line ------------------------------------------------------------- */
 
-double complex tr_mu(double complex lam, int propagating)
+double complex ft__tr_mu(double complex lam, int propagating)
 {
     double complex mu = lam != 0.0 ? clog(lam) : CMPLX(-INFINITY, 0.0);
     if (cimag(mu) <= -M_PI)
@@ -344,7 +344,7 @@ double complex tr_mu(double complex lam, int propagating)
     return propagating ? CMPLX(0.0, cimag(mu)) : mu;
 }
 
-int tr_bloch(tr_line *ln, double omega, int undamped, int with_vectors, tr_waves *w)
+int ft__tr_bloch(ft__tr_line *ln, double omega, int undamped, int with_vectors, ft__tr_waves *w)
 {
     blocks k;
     get_blocks(ln, &k);
@@ -383,7 +383,7 @@ int tr_bloch(tr_line *ln, double omega, int undamped, int with_vectors, tr_waves
             const double a = cabs(g[j - 1].lam), b = cabs(g[j].lam);
             const int tie = fabs(a - b) <= 1e-12 * fmax(a, b);
             if ((!tie && b > a)
-                || (tie && cimag(tr_mu(g[j].lam, 0)) < cimag(tr_mu(g[j - 1].lam, 0)))) {
+                || (tie && cimag(ft__tr_mu(g[j].lam, 0)) < cimag(ft__tr_mu(g[j - 1].lam, 0)))) {
                 const gwave t = g[j];
                 g[j] = g[j - 1];
                 g[j - 1] = t;
@@ -413,7 +413,7 @@ int tr_bloch(tr_line *ln, double omega, int undamped, int with_vectors, tr_waves
             w->V[i * m + j] = g[j].v[i];
         }
     }
-    if (tr_inverse(m, w->U, w->Ui) != 0 || tr_inverse(m, w->V, w->Vi) != 0) {
+    if (ft__tr_inverse(m, w->U, w->Ui) != 0 || ft__tr_inverse(m, w->V, w->Vi) != 0) {
         snprintf(ln->errmsg, sizeof ln->errmsg, "degenerate Bloch waves");
         return -1;
     }

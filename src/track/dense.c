@@ -7,15 +7,15 @@
 
 #include "track/track_internal.h"
 
-int tr_lu(double complex *A, size_t n, size_t lda, lapack_int *piv)
+int ft__tr_lu(double complex *A, size_t n, size_t lda, lapack_int *piv)
 {
     for (size_t k = 0; k < n; k++) {
         double complex *col = A + k * lda;
         size_t p = k;
-        double big = tr_mag(col[k]);
+        double big = ft__tr_mag(col[k]);
         for (size_t i = k + 1; i < n; i++)
-            if (tr_mag(col[i]) > big) {
-                big = tr_mag(col[i]);
+            if (ft__tr_mag(col[i]) > big) {
+                big = ft__tr_mag(col[i]);
                 p = i;
             }
         piv[k] = (lapack_int)p + 1;
@@ -41,7 +41,7 @@ int tr_lu(double complex *A, size_t n, size_t lda, lapack_int *piv)
     return 0;
 }
 
-void tr_lu_solve(const double complex *restrict A, size_t n, size_t lda,
+void ft__tr_lu_solve(const double complex *restrict A, size_t n, size_t lda,
                  const lapack_int *restrict piv, double complex *restrict B, size_t nrhs,
                  size_t ldb)
 {
@@ -68,7 +68,7 @@ void tr_lu_solve(const double complex *restrict A, size_t n, size_t lda,
     }
 }
 
-int tr_solve(int n, double complex *A, double complex *B, int nrhs)
+int ft__tr_solve(int n, double complex *A, double complex *B, int nrhs)
 {
     double complex a[64], b[64];
     lapack_int piv[8];
@@ -80,21 +80,21 @@ int tr_solve(int n, double complex *A, double complex *B, int nrhs)
         for (int j = 0; j < nrhs; j++)
             b[j * n + i] = B[i * nrhs + j];
     }
-    if (tr_lu(a, (size_t)n, (size_t)n, piv) != 0)
+    if (ft__tr_lu(a, (size_t)n, (size_t)n, piv) != 0)
         return -1;
-    tr_lu_solve(a, (size_t)n, (size_t)n, piv, b, (size_t)nrhs, (size_t)n);
+    ft__tr_lu_solve(a, (size_t)n, (size_t)n, piv, b, (size_t)nrhs, (size_t)n);
     for (int i = 0; i < n; i++)
         for (int j = 0; j < nrhs; j++)
             B[i * nrhs + j] = b[j * n + i];
     return 0;
 }
 
-int tr_inverse(int n, const double complex *A, double complex *Ai)
+int ft__tr_inverse(int n, const double complex *A, double complex *Ai)
 {
     double complex a[64];
     memcpy(a, A, (size_t)(n * n) * sizeof *a);
     for (int i = 0; i < n; i++)
         for (int j = 0; j < n; j++)
             Ai[i * n + j] = i == j ? 1.0 : 0.0;
-    return tr_solve(n, a, Ai, n);
+    return ft__tr_solve(n, a, Ai, n);
 }

@@ -8,13 +8,13 @@
 #include "track/track_internal.h"
 #include "track/track_plan.h"
 
-int tr_cell_places(const ft_track_cell *cell, tr_types *ts, tr_place **out)
+int ft__tr_cell_places(const ft_track_cell *cell, ft__tr_types *ts, ft__tr_place **out)
 {
     *out = malloc(cell->n_sleepers * sizeof **out);
     if (!*out)
         return -1;
     for (size_t i = 0; i < cell->n_sleepers; i++) {
-        const size_t t = tr_types_add(ts, &cell->sleepers[i]);
+        const size_t t = ft__tr_types_add(ts, &cell->sleepers[i]);
         if (t == (size_t)-1)
             return -1;
         (*out)[i].type = t;
@@ -24,13 +24,13 @@ int tr_cell_places(const ft_track_cell *cell, tr_types *ts, tr_place **out)
     return 0;
 }
 
-int tr_lines_init(tr_line *lines, int split, const ft_track_cell *cell, double x_cut,
-                  const tr_place *pl, size_t n_pl, int wrap, const tr_types *ts,
+int ft__tr_lines_init(ft__tr_line *lines, int split, const ft_track_cell *cell, double x_cut,
+                  const ft__tr_place *pl, size_t n_pl, int wrap, const ft__tr_types *ts,
                   const double *extra, size_t n_extra, double f_max_hz, char *err, size_t errlen)
 {
     const int n = split ? 2 : 1;
     for (int i = 0; i < n; i++)
-        if (tr_line_init(&lines[i], &cell->rail, split ? 1 : 2, split ? (i == 0 ? 1.0 : -1.0) : 0.0,
+        if (ft__tr_line_init(&lines[i], &cell->rail, split ? 1 : 2, split ? (i == 0 ? 1.0 : -1.0) : 0.0,
                          cell->period, x_cut, pl, n_pl, wrap, ts, extra, n_extra, f_max_hz) != 0) {
             snprintf(err, errlen, "%s", lines[i].errmsg);
             return lines[i].nomem ? -2 : -1;
@@ -46,7 +46,7 @@ ft_status ft_track_floquet_create(ft_track_floquet **out, const ft_track_cell *c
     if (st != FT_OK)
         return st;
     ft_track_floquet *fq = calloc(1, sizeof *fq);
-    tr_place *pl = NULL;
+    ft__tr_place *pl = NULL;
     if (!fq || ft_track_cell_copy(&fq->cell, cell) != FT_OK) {
         free(fq);
         return FT_ERR_NOMEM;
@@ -57,21 +57,21 @@ ft_status ft_track_floquet_create(ft_track_floquet **out, const ft_track_cell *c
     fq->n_lines = fq->split ? 2 : 1;
     double x_cut, gap;
     int rc = 0;
-    if (tr_cell_places(&fq->cell, &fq->types, &pl) != 0) {
+    if (ft__tr_cell_places(&fq->cell, &fq->types, &pl) != 0) {
         st = FT_ERR_NOMEM;
-    } else if ((rc = tr_choose_cut(pl, cell->n_sleepers, &fq->types, cell->period, NULL, 0,
+    } else if ((rc = ft__tr_choose_cut(pl, cell->n_sleepers, &fq->types, cell->period, NULL, 0,
                                    &x_cut, &gap)) != 0) {
         snprintf(err, errlen, "%s", rc == -2 ? "out of memory"
                                              : "no rail section free of sleepers to cut the cell at");
         st = rc == -2 ? FT_ERR_NOMEM : FT_ERR_INVALID;
-    } else if ((rc = tr_lines_init(fq->line, fq->split, &fq->cell, x_cut, pl, cell->n_sleepers,
+    } else if ((rc = ft__tr_lines_init(fq->line, fq->split, &fq->cell, x_cut, pl, cell->n_sleepers,
                                    1, &fq->types, NULL, 0, f_max, err, errlen)) != 0) {
         st = rc == -2 ? FT_ERR_NOMEM : FT_ERR_INVALID;
     } else {
         /* a second cut, 0.29 of the free gap away (the poles of the two condensed cells
          * interlace), for the frequencies where the first is close to a pole */
         char alt_err[200];
-        fq->have_alt = tr_lines_init(fq->alt, fq->split, &fq->cell, x_cut + 0.29 * gap, pl,
+        fq->have_alt = ft__tr_lines_init(fq->alt, fq->split, &fq->cell, x_cut + 0.29 * gap, pl,
                                      cell->n_sleepers, 1, &fq->types, NULL, 0, f_max, alt_err,
                                      sizeof alt_err) == 0;
     }
@@ -96,18 +96,18 @@ void ft_track_floquet_destroy(ft_track_floquet *fq)
     if (!fq)
         return;
     for (int i = 0; i < 2; i++) {
-        tr_line_clear(&fq->line[i]);
-        tr_line_clear(&fq->alt[i]);
+        ft__tr_line_clear(&fq->line[i]);
+        ft__tr_line_clear(&fq->alt[i]);
     }
-    tr_types_clear(&fq->types);
+    ft__tr_types_clear(&fq->types);
     ft_track_cell_free(&fq->cell);
     free(fq);
 }
 
-int tr_types_eval_msg(tr_types *ts, double omega, int undamped, char *err, size_t errlen)
+int ft__tr_types_eval_msg(ft__tr_types *ts, double omega, int undamped, char *err, size_t errlen)
 {
     size_t bad;
-    if (tr_types_eval(ts, omega, undamped, &bad) != 0) {
+    if (ft__tr_types_eval(ts, omega, undamped, &bad) != 0) {
         snprintf(err, errlen, "a sleeper held at its fasteners is at a natural frequency (%s "
                  "sleeper)", ft_sleeper_model_name(ts->t[bad].sl.body.model));
         return -1;
@@ -116,20 +116,20 @@ int tr_types_eval_msg(tr_types *ts, double omega, int undamped, char *err, size_
 }
 
 /* Condense a line, near a pole the other cut; the waves of the better one. */
-int tr_line_waves(tr_line *ln, tr_line *alt, const tr_types *ts, double omega, int undamped,
-                  int with_vectors, tr_waves *w, tr_line **used, char *err, size_t errlen)
+int ft__tr_line_waves(ft__tr_line *ln, ft__tr_line *alt, const ft__tr_types *ts, double omega, int undamped,
+                  int with_vectors, ft__tr_waves *w, ft__tr_line **used, char *err, size_t errlen)
 {
-    int rc = tr_line_condense(ln, ts, omega, undamped);
-    tr_line *best = ln;
+    int rc = ft__tr_line_condense(ln, ts, omega, undamped);
+    ft__tr_line *best = ln;
     if (alt && alt->n_nodes && (rc != 0 || ln->cond < 1e-3)) {
-        const int ra = tr_line_condense(alt, ts, omega, undamped);
+        const int ra = ft__tr_line_condense(alt, ts, omega, undamped);
         if (ra == 0 && (rc != 0 || alt->cond > ln->cond)) {
             best = alt;
             rc = 0;
         }
     }
     if (rc == 0)
-        rc = tr_bloch(best, omega, undamped, with_vectors, w);
+        rc = ft__tr_bloch(best, omega, undamped, with_vectors, w);
     if (rc != 0)
         snprintf(err, errlen, "%s", best->errmsg);
     if (used)
@@ -144,16 +144,16 @@ ft_status ft_track_floquet_solve(ft_track_floquet *fq, double omega, int undampe
         snprintf(fq->errmsg, sizeof fq->errmsg, "frequency must be > 0");
         return FT_ERR_INVALID;
     }
-    if (tr_types_eval_msg(&fq->types, omega, undamped, fq->errmsg, sizeof fq->errmsg) != 0)
+    if (ft__tr_types_eval_msg(&fq->types, omega, undamped, fq->errmsg, sizeof fq->errmsg) != 0)
         return FT_ERR_NUMERIC;
     int k = 0;
     for (int i = 0; i < fq->n_lines; i++) {
-        tr_waves w;
-        if (tr_line_waves(&fq->line[i], fq->have_alt ? &fq->alt[i] : NULL, &fq->types, omega,
+        ft__tr_waves w;
+        if (ft__tr_line_waves(&fq->line[i], fq->have_alt ? &fq->alt[i] : NULL, &fq->types, omega,
                           undamped, 0, &w, NULL, fq->errmsg, sizeof fq->errmsg) != 0)
             return FT_ERR_NUMERIC;
         for (int j = 0; j < w.m; j++, k++) {
-            waves[k].mu = tr_mu(w.lam[j], w.propagating[j]);
+            waves[k].mu = ft__tr_mu(w.lam[j], w.propagating[j]);
             waves[k].z = w.z[j];
             waves[k].propagating = w.propagating[j];
             waves[k].family = fq->split ? (i == 0 ? FT_FAMILY_SYMMETRIC : FT_FAMILY_ANTISYMMETRIC)

@@ -17,14 +17,14 @@
 #define LINE_NOMEM(ln) ((ln)->nomem = 1, LINE_FAIL(ln, "out of memory"))
 
 /* Position of fastener f of seat r of a placed sleeper, absolute. */
-static double fastener_x(const tr_place *p, const tr_type *t, int r, int f)
+static double fastener_x(const ft__tr_place *p, const ft__tr_type *t, int r, int f)
 {
     return p->x_seat[r] + t->arm[f];
 }
 
 /* The occupied range of a sleeper along the track: [centre + lo, centre + hi] with centre the
  * seat of rail 0 (ranges of wrapped seats are taken about it). */
-static void extent(const tr_place *p, const tr_type *t, double period, double *c, double *lo,
+static void extent(const ft__tr_place *p, const ft__tr_type *t, double period, double *c, double *lo,
                    double *hi)
 {
     *c = p->x_seat[0];
@@ -39,7 +39,7 @@ static void extent(const tr_place *p, const tr_type *t, double period, double *c
         }
 }
 
-int tr_choose_cut(const tr_place *pl, size_t n_pl, const tr_types *ts, double period,
+int ft__tr_choose_cut(const ft__tr_place *pl, size_t n_pl, const ft__tr_types *ts, double period,
                   const double *extra, size_t n_extra, double *x_cut, double *gap)
 {
     size_t nx = n_extra;
@@ -50,7 +50,7 @@ int tr_choose_cut(const tr_place *pl, size_t n_pl, const tr_types *ts, double pe
         return -2;
     size_t k = 0;
     for (size_t i = 0; i < n_pl; i++) {
-        const tr_type *t = &ts->t[pl[i].type];
+        const ft__tr_type *t = &ts->t[pl[i].type];
         for (int r = 0; r < 2; r++)
             for (int f = 0; f < t->n_f; f++)
                 x[k++] = ft__wrap(fastener_x(&pl[i], t, r, f), period);
@@ -83,7 +83,7 @@ int tr_choose_cut(const tr_place *pl, size_t n_pl, const tr_types *ts, double pe
 
 /* Position of a sleeper's fastener relative to the cut: periodic lines take the sleeper's own
  * image in [x_cut, x_cut + P) (its range unsplit), segments the position itself. */
-static double rel_x(const tr_place *p, const tr_type *t, int r, int f, double x_cut, double P,
+static double rel_x(const ft__tr_place *p, const ft__tr_type *t, int r, int f, double x_cut, double P,
                     int wrap)
 {
     if (!wrap)
@@ -95,7 +95,7 @@ static double rel_x(const tr_place *p, const tr_type *t, int r, int f, double x_
     return base + a;
 }
 
-size_t tr_line_node_at(const tr_line *ln, int rail, double x_rel)
+size_t ft__tr_line_node_at(const ft__tr_line *ln, int rail, double x_rel)
 {
     const double tol = 1e-9 * ln->period;
     size_t best = (size_t)-1;
@@ -110,8 +110,8 @@ size_t tr_line_node_at(const tr_line *ln, int rail, double x_rel)
 
 /* The node positions of one rail, from the cut, sorted: both cut ends, its fasteners, the
  * extra points, spans split by growth; n returned (0 on failure, message in ln). */
-static size_t rail_nodes(tr_line *ln, int r, const tr_place *pl, size_t n_pl, int wrap,
-                         const tr_types *ts, const double *extra, size_t n_extra, double rate,
+static size_t rail_nodes(ft__tr_line *ln, int r, const ft__tr_place *pl, size_t n_pl, int wrap,
+                         const ft__tr_types *ts, const double *extra, size_t n_extra, double rate,
                          double **out)
 {
     const double P = ln->period, tol = 1e-12 * P;
@@ -127,7 +127,7 @@ static size_t rail_nodes(tr_line *ln, int r, const tr_place *pl, size_t n_pl, in
     px[m++] = 0.0;
     px[m++] = P;
     for (size_t i = 0; i < n_pl; i++) {
-        const tr_type *t = &ts->t[pl[i].type];
+        const ft__tr_type *t = &ts->t[pl[i].type];
         for (int f = 0; f < t->n_f; f++) {
             const double x = rel_x(&pl[i], t, r, f, ln->x_cut, P, wrap);
             if (!(x > tol && x < P - tol)) {
@@ -181,7 +181,7 @@ static size_t rail_nodes(tr_line *ln, int r, const tr_place *pl, size_t n_pl, in
 }
 
 /* Nodes of every rail, merged in x order (rail 0 first at equal x). */
-static int make_nodes(tr_line *ln, const tr_place *pl, size_t n_pl, int wrap, const tr_types *ts,
+static int make_nodes(ft__tr_line *ln, const ft__tr_place *pl, size_t n_pl, int wrap, const ft__tr_types *ts,
                       const double *extra, size_t n_extra, double f_max_hz)
 {
     ft__beam beam;
@@ -216,7 +216,7 @@ static int make_nodes(tr_line *ln, const tr_place *pl, size_t n_pl, int wrap, co
 }
 
 /* Dofs (interior in x order; the cut nodes' dofs are the boundary), spans, bandwidth. */
-static int make_dofs(tr_line *ln)
+static int make_dofs(ft__tr_line *ln)
 {
     const size_t n = ln->n_nodes;
     const int nr = ln->n_r;
@@ -250,7 +250,7 @@ static int make_dofs(tr_line *ln)
             const size_t s = ln->n_span++;
             ln->span_a[s] = last[r];
             ln->span_b[s] = i;
-            ln->span_len[s] = tr_index_of(ln->len, &ln->n_len, ln->node_x[i] - ln->node_x[last[r]]);
+            ln->span_len[s] = ft__tr_index_of(ln->len, &ln->n_len, ln->node_x[i] - ln->node_x[last[r]]);
         }
         last[r] = i;
     }
@@ -258,7 +258,7 @@ static int make_dofs(tr_line *ln)
 }
 
 /* The half bandwidth of the interior system and whether it is a chain of nodes. */
-static void bandwidth(tr_line *ln)
+static void bandwidth(ft__tr_line *ln)
 {
     long kl = 1;
     for (size_t s = 0; s < ln->n_span; s++) {
@@ -277,7 +277,7 @@ static void bandwidth(tr_line *ln)
     }
     ln->chain = ln->n_r == 1;
     for (size_t b = 0; b < ln->n_body; b++) {
-        const tr_lbody *bd = &ln->body[b];
+        const ft__tr_lbody *bd = &ln->body[b];
         for (int i = 0; i < bd->n_k; i++)
             for (int j = 0; j < bd->n_k; j++) {
                 const long a = ln->dof[2 * bd->node[i]], c = ln->dof[2 * bd->node[j]];
@@ -291,8 +291,8 @@ static void bandwidth(tr_line *ln)
     ln->kl = (int)kl;
 }
 
-int tr_line_init(tr_line *ln, const ft_rail *rail, int n_r, double sign, double period,
-                 double x_cut, const tr_place *pl, size_t n_pl, int wrap, const tr_types *ts,
+int ft__tr_line_init(ft__tr_line *ln, const ft_rail *rail, int n_r, double sign, double period,
+                 double x_cut, const ft__tr_place *pl, size_t n_pl, int wrap, const ft__tr_types *ts,
                  const double *extra_x, size_t n_extra, double f_max_hz)
 {
     memset(ln, 0, sizeof *ln);
@@ -308,15 +308,15 @@ int tr_line_init(tr_line *ln, const ft_rail *rail, int n_r, double sign, double 
     if (!ln->body)
         return LINE_NOMEM(ln);
     for (size_t i = 0; i < n_pl; i++) {
-        const tr_type *t = &ts->t[pl[i].type];
-        tr_lbody *b = &ln->body[ln->n_body++];
+        const ft__tr_type *t = &ts->t[pl[i].type];
+        ft__tr_lbody *b = &ln->body[ln->n_body++];
         b->type = pl[i].type;
         b->sleeper = i;
         b->n_k = n_r * t->n_f;
         for (int r = 0; r < n_r; r++)
             for (int f = 0; f < t->n_f; f++) {
                 const double x = rel_x(&pl[i], t, r, f, x_cut, period, wrap);
-                const size_t nd = tr_line_node_at(ln, r, x);
+                const size_t nd = ft__tr_line_node_at(ln, r, x);
                 if (nd == (size_t)-1)
                     return LINE_FAIL(ln, "internal error: a fastener without a node");
                 b->node[r * t->n_f + f] = nd;
@@ -337,7 +337,7 @@ int tr_line_init(tr_line *ln, const ft_rail *rail, int n_r, double sign, double 
     return 0;
 }
 
-void tr_line_clear(tr_line *ln)
+void ft__tr_line_clear(ft__tr_line *ln)
 {
     TR_FREE_ALL(ln->node_x, ln->node_rail, ln->dof, ln->span_a, ln->span_b, ln->span_len,
                 ln->len, ln->body, ln->load, ln->Dlen, ln->Kii, ln->Kib, ln->scale, ln->sol,
@@ -345,7 +345,7 @@ void tr_line_clear(tr_line *ln)
     memset(ln, 0, sizeof *ln);
 }
 
-size_t tr_index_of(double *x, size_t *n, double v)
+size_t ft__tr_index_of(double *x, size_t *n, double v)
 {
     for (size_t j = 0; j < *n; j++)
         if (fabs(x[j] - v) <= 1e-12 * fabs(v))
@@ -354,7 +354,7 @@ size_t tr_index_of(double *x, size_t *n, double v)
     return (*n)++;
 }
 
-int tr_line_set_loads(tr_line *ln, const ft_track_load *loads, size_t n, double shift)
+int ft__tr_line_set_loads(ft__tr_line *ln, const ft_track_load *loads, size_t n, double shift)
 {
     free(ln->load);
     ln->load = calloc(n ? n : 1, sizeof *ln->load);
@@ -366,13 +366,13 @@ int tr_line_set_loads(tr_line *ln, const ft_track_load *loads, size_t n, double 
         return LINE_NOMEM(ln);
     ln->n_load = n;
     for (size_t i = 0; i < n; i++) {
-        tr_lload *l = &ln->load[i];
+        ft__tr_lload *l = &ln->load[i];
         static const double val[4][2] = {{1.0, 0.0}, {0.0, 1.0}, {1.0, 1.0}, {1.0, -1.0}};
         const int k = (int)loads[i].kind;
         for (int r = 0; r < ln->n_r; r++) {
             if (val[k][r] == 0.0)
                 continue;
-            const size_t nd = tr_line_node_at(ln, r, loads[i].x - shift);
+            const size_t nd = ft__tr_line_node_at(ln, r, loads[i].x - shift);
             if (nd == (size_t)-1 || ln->dof[2 * nd] < 0)
                 return LINE_FAIL(ln, "internal error: a load without an interior node");
             l->node[l->n] = nd;
@@ -384,12 +384,12 @@ int tr_line_set_loads(tr_line *ln, const ft_track_load *loads, size_t n, double 
 
 /* ---- per-frequency assembly ------------------------------------------------------------ */
 
-static void add(tr_line *ln, long r, long c, double complex v)
+static void add(ft__tr_line *ln, long r, long c, double complex v)
 {
     const size_t n = ln->n_int;
     if (r >= 0 && c >= 0) {
         if (r == c)
-            ln->scale[r] += tr_mag(v);
+            ln->scale[r] += ft__tr_mag(v);
         if (n <= TR_DENSE_MAX)
             ln->Kii[(size_t)c * n + (size_t)r] += v;
         else
@@ -402,7 +402,7 @@ static void add(tr_line *ln, long r, long c, double complex v)
 }
 
 /* Spans of every rail and the sleepers; -1 at a clamped-clamped span frequency. */
-static int assemble(tr_line *ln, const tr_types *ts, double omega, int undamped)
+static int assemble(ft__tr_line *ln, const ft__tr_types *ts, double omega, int undamped)
 {
     ft__beam beam;
     ft__beam_at(&beam, &ln->rail, NULL, omega, undamped);
@@ -425,8 +425,8 @@ static int assemble(tr_line *ln, const tr_types *ts, double omega, int undamped)
         }
     }
     for (size_t i = 0; i < ln->n_body; i++) {
-        const tr_lbody *b = &ln->body[i];
-        const tr_type *t = &ts->t[b->type];
+        const ft__tr_lbody *b = &ln->body[i];
+        const ft__tr_type *t = &ts->t[b->type];
         const int nk = t->n_k, nf = t->n_f;
         for (int r = 0; r < b->n_k; r++)
             for (int c = 0; c < b->n_k; c++) {
@@ -453,7 +453,7 @@ static double complex lu_logdet(const double complex *diag, size_t stride, const
         if (ipiv[i] != (lapack_int)i + 1)
             m = -m;
         int k;
-        frexp(tr_mag(m), &k);
+        frexp(ft__tr_mag(m), &k);
         if (k > 200 || k < -200) {
             m = CMPLX(ldexp(creal(m), -k), ldexp(cimag(m), -k));
             e += k;
@@ -463,7 +463,7 @@ static double complex lu_logdet(const double complex *diag, size_t stride, const
 }
 
 /* Smallest |pivot| / (sum of |contributions| to its row's diagonal entry). */
-static double pivot_ratio(const tr_line *ln, const double complex *diag, size_t stride)
+static double pivot_ratio(const ft__tr_line *ln, const double complex *diag, size_t stride)
 {
     double pmin = INFINITY;
     size_t n = ln->n_int;
@@ -480,14 +480,14 @@ static double pivot_ratio(const tr_line *ln, const double complex *diag, size_t 
         perm[p] = t;
         const double s = ln->scale[perm[k]];
         if (s > 0.0)
-            pmin = fmin(pmin, tr_mag(diag[k * stride]) / s);
+            pmin = fmin(pmin, ft__tr_mag(diag[k * stride]) / s);
     }
     if (perm != perm_stack)
         free(perm);
     return pmin;
 }
 
-int tr_line_condense(tr_line *ln, const tr_types *ts, double omega, int undamped)
+int ft__tr_line_condense(ft__tr_line *ln, const ft__tr_types *ts, double omega, int undamped)
 {
     const size_t n = ln->n_int, nb = (size_t)ln->n_b;
     const size_t nkii = n <= TR_DENSE_MAX ? n * n : (size_t)(3 * ln->kl + 1) * n;
@@ -516,9 +516,9 @@ int tr_line_condense(tr_line *ln, const tr_types *ts, double omega, int undamped
         const double complex *diag;
         size_t stride;
         if (n <= TR_DENSE_MAX) {
-            info = tr_lu(ln->Kii, n, n, ln->ipiv);
+            info = ft__tr_lu(ln->Kii, n, n, ln->ipiv);
             if (info == 0)
-                tr_lu_solve(ln->Kii, n, n, ln->ipiv, rhs, nrhs, n);
+                ft__tr_lu_solve(ln->Kii, n, n, ln->ipiv, rhs, nrhs, n);
             diag = ln->Kii;
             stride = n + 1;
         } else {
@@ -551,7 +551,7 @@ int tr_line_condense(tr_line *ln, const tr_types *ts, double omega, int undamped
     return 0;
 }
 
-void tr_line_node_u(const tr_line *ln, size_t node, const double complex *uB, long load,
+void ft__tr_line_node_u(const ft__tr_line *ln, size_t node, const double complex *uB, long load,
                     double complex u[2])
 {
     const size_t n = ln->n_int, nb = (size_t)ln->n_b;
@@ -568,7 +568,7 @@ void tr_line_node_u(const tr_line *ln, size_t node, const double complex *uB, lo
     }
 }
 
-double complex tr_line_w_at(const tr_line *ln, int rail, double x_rel, const double complex *uB,
+double complex ft__tr_line_w_at(const ft__tr_line *ln, int rail, double x_rel, const double complex *uB,
                             long load, double omega, int undamped)
 {
     const double tol = 1e-9 * ln->period;
@@ -585,11 +585,11 @@ double complex tr_line_w_at(const tr_line *ln, int rail, double x_rel, const dou
     if (a == (size_t)-1)
         return NAN;
     double complex uL[2], uR[2];
-    tr_line_node_u(ln, a, uB, load, uL);
+    ft__tr_line_node_u(ln, a, uB, load, uL);
     const double xi = x_rel - ln->node_x[a];
     if (fabs(xi) <= tol)
         return uL[0];
-    tr_line_node_u(ln, b, uB, load, uR);
+    ft__tr_line_node_u(ln, b, uB, load, uR);
     if (fabs(ln->node_x[b] - x_rel) <= tol)
         return uR[0];
     /* the state at the span's start from both ends' displacements, then expm(A xi) */

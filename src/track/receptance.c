@@ -13,11 +13,11 @@
 
 struct ft_track_receptance_plan {
     ft_track_cell cell;
-    tr_types types;
+    ft__tr_types types;
     int split;                  /* the regular track by its two families                     */
     int n_reg;
-    tr_line reg[2];             /* the regular cell: families, or both rails                  */
-    tr_line seg;                /* the loaded structure, both rails                          */
+    ft__tr_line reg[2];             /* the regular cell: families, or both rails                  */
+    ft__tr_line seg;                /* the loaded structure, both rails                          */
     double period, x_cut;
     long c_min, n_cells;
     size_t n_load, n_resp, n_sl;
@@ -43,7 +43,7 @@ static double seat_arm(const ft_track_cell *cell, const ft_track_sleeper *t, int
     return ft__wrap(t->x_seat[r] - t->x_centre + 0.5 * P, P) - 0.5 * P;
 }
 
-ft_status tr_apply_defects(ft_track_sleeper *t, long j, const ft_track_defect *defs,
+ft_status ft__tr_apply_defects(ft_track_sleeper *t, long j, const ft_track_defect *defs,
                            size_t n_def, int *used, int *missing, char *msg, size_t len)
 {
     *missing = 0;
@@ -121,7 +121,7 @@ ft_status tr_apply_defects(ft_track_sleeper *t, long j, const ft_track_defect *d
     return FT_OK;
 }
 
-ft_status tr_check_defects(const ft_track_cell *cell, const ft_track_defect *d, size_t n,
+ft_status ft__tr_check_defects(const ft_track_cell *cell, const ft_track_defect *d, size_t n,
                            char *msg, size_t len)
 {
     for (size_t i = 0; i < n; i++) {
@@ -160,7 +160,7 @@ static long cell_of(double x, double x_cut, double P) { return (long)floor((x - 
 /* The sleepers of cells c_min .. c_min + n - 1, defects applied, as placements of the loaded
  * structure; the sleeper index of each (for the responses asked for). */
 static ft_status segment_places(ft_track_receptance_plan *p, const ft_track_defect *defs,
-                                size_t n_def, tr_place **pl, long **idx, size_t *n_pl)
+                                size_t n_def, ft__tr_place **pl, long **idx, size_t *n_pl)
 {
     const ft_track_cell *cell = &p->cell;
     const long nb = (long)cell->n_sleepers;
@@ -186,19 +186,19 @@ static ft_status segment_places(ft_track_receptance_plan *p, const ft_track_defe
                 continue;
             int missing = 0;
             char msg[200] = "";
-            st = tr_apply_defects(&t, j, defs, n_def, used, &missing, msg, sizeof msg);
+            st = ft__tr_apply_defects(&t, j, defs, n_def, used, &missing, msg, sizeof msg);
             if (st != FT_OK) {
                 snprintf(p->errmsg, sizeof p->errmsg, "%s", msg); /* a key path first */
                 break;
             }
             if (missing)
                 continue;
-            const size_t ty = tr_types_add(&p->types, &t);
+            const size_t ty = ft__tr_types_add(&p->types, &t);
             if (ty == (size_t)-1) {
                 st = plan_fail(p, FT_ERR_NOMEM, "out of memory");
                 break;
             }
-            tr_place *q = &(*pl)[*n_pl];
+            ft__tr_place *q = &(*pl)[*n_pl];
             q->type = ty;
             for (int r = 0; r < 2; r++)
                 q->x_seat[r] = xc + seat_arm(cell, &t, r);
@@ -238,7 +238,7 @@ static ft_status make_segment(ft_track_receptance_plan *p, const ft_track_defect
         return plan_fail(p, FT_ERR_INVALID, "the loads, defects and sleepers span more than 2000 cells");
     p->c_min = lo;
     p->n_cells = hi - lo + 1;
-    tr_place *pl = NULL;
+    ft__tr_place *pl = NULL;
     long *idx = NULL;
     size_t n_pl = 0;
     ft_status st = segment_places(p, defs, n_def, &pl, &idx, &n_pl);
@@ -253,9 +253,9 @@ static ft_status make_segment(ft_track_receptance_plan *p, const ft_track_defect
     if (st == FT_OK) {
         /* the structure's line: its own period is n_cells P, placed without wrapping */
         ft_rail rail = p->cell.rail;
-        if (tr_line_init(&p->seg, &rail, 2, 0.0, P * (double)p->n_cells, x0, pl, n_pl, 0,
+        if (ft__tr_line_init(&p->seg, &rail, 2, 0.0, P * (double)p->n_cells, x0, pl, n_pl, 0,
                          &p->types, extra, p->n_load, f_max) != 0
-            || tr_line_set_loads(&p->seg, loads, p->n_load, x0) != 0)
+            || ft__tr_line_set_loads(&p->seg, loads, p->n_load, x0) != 0)
             st = plan_fail(p, p->seg.nomem ? FT_ERR_NOMEM : FT_ERR_INVALID, p->seg.errmsg);
     }
     for (size_t s = 0; st == FT_OK && s < p->n_sl; s++) {
@@ -300,7 +300,7 @@ static ft_status check_arguments(const ft_track_cell *cell, const ft_track_defec
             return FT_ERR_INVALID;
         }
     }
-    return tr_check_defects(cell, defects, n_def, msg, len);
+    return ft__tr_check_defects(cell, defects, n_def, msg, len);
 }
 
 /* Everything of a plan after its allocation; messages in p->errmsg. */
@@ -323,9 +323,9 @@ static ft_status plan_build(ft_track_receptance_plan *p, const ft_track_cell *ce
     p->sl_body = malloc((n_sl ? n_sl : 1) * sizeof *p->sl_body);
     p->work = malloc(8 * n_load * sizeof *p->work);
     double *extra = malloc((n_load + n_resp) * sizeof *extra);
-    tr_place *pl = NULL;
+    ft__tr_place *pl = NULL;
     if (!p->resp || !p->resp_cell || !p->resp_rel || !p->sl_body || !p->work || !extra
-        || tr_cell_places(&p->cell, &p->types, &pl) != 0) {
+        || ft__tr_cell_places(&p->cell, &p->types, &pl) != 0) {
         free(extra);
         free(pl);
         return plan_fail(p, FT_ERR_NOMEM, "out of memory");
@@ -335,13 +335,13 @@ static ft_status plan_build(ft_track_receptance_plan *p, const ft_track_cell *ce
     for (size_t i = 0; i < n_load + n_resp; i++)
         extra[i] = i < n_load ? loads[i].x : resp[i - n_load].x;
     double gap;
-    const int no_cut = tr_choose_cut(pl, cell->n_sleepers, &p->types, P, extra, n_load + n_resp,
+    const int no_cut = ft__tr_choose_cut(pl, cell->n_sleepers, &p->types, P, extra, n_load + n_resp,
                                      &p->x_cut, &gap);
     free(extra);
     p->split = ft_track_cell_symmetric(cell);
     p->n_reg = p->split ? 2 : 1;
     char err[200];
-    const int rc = no_cut ? -1 : tr_lines_init(p->reg, p->split, &p->cell, p->x_cut, pl,
+    const int rc = no_cut ? -1 : ft__tr_lines_init(p->reg, p->split, &p->cell, p->x_cut, pl,
                                                cell->n_sleepers, 1, &p->types, NULL, 0, f_max_hz,
                                                err, sizeof err);
     free(pl);
@@ -399,9 +399,9 @@ void ft_track_receptance_plan_destroy(ft_track_receptance_plan *p)
     if (!p)
         return;
     for (int i = 0; i < 2; i++)
-        tr_line_clear(&p->reg[i]);
-    tr_line_clear(&p->seg);
-    tr_types_clear(&p->types);
+        ft__tr_line_clear(&p->reg[i]);
+    ft__tr_line_clear(&p->seg);
+    ft__tr_types_clear(&p->types);
     ft_track_cell_free(&p->cell);
     TR_FREE_ALL(p->resp, p->resp_cell, p->resp_rel, p->sl_body, p->work, p);
 }
@@ -428,7 +428,7 @@ static void to_families(const double complex *u, double complex *us, double comp
 
 /* The impedances of the regular semi-infinite track on both sides, rail coordinates:
  * split, Z = (1/2) [[Zs + Za, Zs - Za], [Zs - Za, Zs + Za]] (2 x 2 blocks). */
-static void rail_impedance(const ft_track_receptance_plan *p, const tr_waves *w, int right,
+static void rail_impedance(const ft_track_receptance_plan *p, const ft__tr_waves *w, int right,
                            double complex Z[16])
 {
     if (!p->split) {
@@ -447,7 +447,7 @@ static void rail_impedance(const ft_track_receptance_plan *p, const tr_waves *w,
 
 /* w at a response outside the loaded structure: the waves leaving it through its end ub
  * (rail coordinates) carried k cells (k > 0 to the right, k < 0 to the left). */
-static double complex outside_w(const ft_track_receptance_plan *p, const tr_waves *w,
+static double complex outside_w(const ft_track_receptance_plan *p, const ft__tr_waves *w,
                                 const double complex *ub, long k, int rail, double x_rel,
                                 double omega, int undamped)
 {
@@ -457,7 +457,7 @@ static double complex outside_w(const ft_track_receptance_plan *p, const tr_wave
         to_families(ub, parts[0], parts[1]);
     double complex total = 0.0;
     for (int f = 0; f < nf; f++) {
-        const tr_waves *wv = &w[f];
+        const ft__tr_waves *wv = &w[f];
         const int m = wv->m;
         const double complex *u = p->split ? parts[f] : ub;
         const double complex *Wm = k > 0 ? wv->U : wv->V, *Wi = k > 0 ? wv->Ui : wv->Vi;
@@ -481,7 +481,7 @@ static double complex outside_w(const ft_track_receptance_plan *p, const tr_wave
             cut[i] = k > 0 ? near[i] : far[i];
             cut[m + i] = k > 0 ? far[i] : near[i];
         }
-        const double complex wf = tr_line_w_at(&p->reg[f], p->split ? 0 : rail, x_rel, cut, -1,
+        const double complex wf = ft__tr_line_w_at(&p->reg[f], p->split ? 0 : rail, x_rel, cut, -1,
                                                omega, undamped);
         total += (p->split && rail == 1 && f == 1) ? -wf : wf;
     }
@@ -492,15 +492,15 @@ ft_status ft_track_receptance_eval(ft_track_receptance_plan *p, double omega, in
                                    double complex *alpha, double complex *sleeper)
 {
     char err[200];
-    if (tr_types_eval_msg(&p->types, omega, undamped, err, sizeof err) != 0)
+    if (ft__tr_types_eval_msg(&p->types, omega, undamped, err, sizeof err) != 0)
         return plan_fail(p, FT_ERR_NUMERIC, err);
-    tr_waves w[2];
+    ft__tr_waves w[2];
     for (int f = 0; f < p->n_reg; f++)
-        if (tr_line_waves(&p->reg[f], NULL, &p->types, omega, undamped, 1, &w[f], NULL, err,
+        if (ft__tr_line_waves(&p->reg[f], NULL, &p->types, omega, undamped, 1, &w[f], NULL, err,
                           sizeof err) != 0)
             return plan_fail(p, FT_ERR_NUMERIC, err);
-    tr_line *sg = &p->seg;
-    if (tr_line_condense(sg, &p->types, omega, undamped) != 0)
+    ft__tr_line *sg = &p->seg;
+    if (ft__tr_line_condense(sg, &p->types, omega, undamped) != 0)
         return plan_fail(p, FT_ERR_NUMERIC, sg->errmsg);
     /* (S + diag(Z_L, Z_R)) u_B = -K_BI K_II^-1 F for every load */
     double complex A[64], ZL[16], ZR[16];
@@ -521,7 +521,7 @@ ft_status ft_track_receptance_eval(ft_track_receptance_plan *p, double omega, in
                 acc += sg->Kib[(size_t)r * n + k] * sg->sol[(8 + l) * n + k];
             uB[(size_t)r * nl + l] = -acc;
         }
-    if (tr_solve(8, A, uB, (int)nl) != 0)
+    if (ft__tr_solve(8, A, uB, (int)nl) != 0)
         return plan_fail(p, FT_ERR_NUMERIC, "singular closed system");
     for (size_t l = 0; l < nl; l++) {
         double complex u[8];
@@ -531,19 +531,19 @@ ft_status ft_track_receptance_eval(ft_track_receptance_plan *p, double omega, in
             const long k = p->resp_cell[j];
             const int rail = p->resp[j].rail;
             alpha[l * p->n_resp + j] =
-                k == 0 ? tr_line_w_at(sg, rail, p->resp_rel[j], u, (long)l, omega, undamped)
+                k == 0 ? ft__tr_line_w_at(sg, rail, p->resp_rel[j], u, (long)l, omega, undamped)
                        : outside_w(p, w, k > 0 ? u + 4 : u, k, rail, p->resp_rel[j], omega,
                                    undamped);
         }
         for (size_t s = 0; s < p->n_sl && sleeper; s++) {
-            const tr_lbody *b = &sg->body[p->sl_body[s]];
+            const ft__tr_lbody *b = &sg->body[p->sl_body[s]];
             double complex q[4];
             for (int k = 0; k < b->n_k; k++) {
                 double complex un[2];
-                tr_line_node_u(sg, b->node[k], u, (long)l, un);
+                ft__tr_line_node_u(sg, b->node[k], u, (long)l, un);
                 q[k] = un[0];
             }
-            tr_type_response(&p->types.t[b->type], omega, undamped, q,
+            ft__tr_type_response(&p->types.t[b->type], omega, undamped, q,
                              sleeper + (l * p->n_sl + s) * FT_SLEEPER_N_RESPONSES);
         }
     }

@@ -71,7 +71,7 @@ static double max_rate(const ft_sleeper *s, const ft_rail *sec, double omega)
     return r;
 }
 
-size_t tr_sleeper_breaks(const ft_sleeper *s, const double *extra, size_t n_extra, double *p)
+size_t ft__tr_sleeper_breaks(const ft_sleeper *s, const double *extra, size_t n_extra, double *p)
 {
     const double h = 0.5 * s->length, tol = 1e-12 * s->length;
     size_t n = 0;
@@ -97,12 +97,12 @@ size_t tr_sleeper_breaks(const ft_sleeper *s, const double *extra, size_t n_extr
 
 /* Nodes along a beam sleeper: ends, seats, centre, zone edges, crack; spans split where a wave
  * grows by more than exp(TR_KL_MAX) at f_max. */
-static int beam_nodes(tr_type *t, double f_max_hz)
+static int beam_nodes(ft__tr_type *t, double f_max_hz)
 {
     const ft_sleeper *s = &t->sl.body;
     double p[TR_MAX_BREAKS];
     const double extra[3] = {0.0, t->sl.y_seat[0], t->sl.y_seat[1]};
-    const size_t u = tr_sleeper_breaks(s, extra, 3, p);
+    const size_t u = ft__tr_sleeper_breaks(s, extra, 3, p);
     const double rate = max_rate(s, &t->section, 2.0 * M_PI * f_max_hz);
     /* the count in floating point first (a huge rate must not overflow the conversion); the
        loader refuses a mesh beyond the limit with its key (ft_track_mesh_size) */
@@ -143,7 +143,7 @@ static size_t nearest(const double *y, size_t n, double v)
 }
 
 /* Degrees of freedom of a beam sleeper, the span kinds (length, zone) and the special nodes. */
-static void beam_dofs(tr_type *t)
+static void beam_dofs(ft__tr_type *t)
 {
     const ft_sleeper *s = &t->sl.body;
     long d = 0;
@@ -180,7 +180,7 @@ static void beam_dofs(tr_type *t)
     t->centre_node = nearest(t->y, t->n_nodes, 0.0);
 }
 
-int tr_type_init(tr_type *t, const ft_track_sleeper *sl, double f_max_hz)
+int ft__tr_type_init(ft__tr_type *t, const ft_track_sleeper *sl, double f_max_hz)
 {
     memset(t, 0, sizeof *t);
     t->sl = *sl;
@@ -206,14 +206,14 @@ int tr_type_init(tr_type *t, const ft_track_sleeper *sl, double f_max_hz)
     return (t->work && t->X && t->ipiv && t->Dk) ? 0 : -1;
 }
 
-void tr_type_clear(tr_type *t)
+void ft__tr_type_clear(ft__tr_type *t)
 {
     TR_FREE_ALL(t->y, t->dof, t->span_kind, t->kind_len, t->kind_zone, t->work, t->X, t->ipiv,
                 t->Dk);
     memset(t, 0, sizeof *t);
 }
 
-int tr_type_same(const ft_track_sleeper *a, const ft_track_sleeper *b)
+int ft__tr_type_same(const ft_track_sleeper *a, const ft_track_sleeper *b)
 {
     ft_track_sleeper x = *a, y = *b;
     x.x_centre = y.x_centre = 0.0;
@@ -234,7 +234,7 @@ static void add_spring(double complex *A, size_t N, const long *d, const double 
 }
 
 /* Spans, crack and bed of a beam sleeper into A; -1 at a clamped-clamped span frequency. */
-static int assemble_beam(tr_type *t, double omega, int undamped, double complex *A, size_t N)
+static int assemble_beam(ft__tr_type *t, double omega, int undamped, double complex *A, size_t N)
 {
     const ft_sleeper *s = &t->sl.body;
     ft__beam bz[FT_BED_MAX_ZONES + 1];
@@ -252,7 +252,7 @@ static int assemble_beam(tr_type *t, double omega, int undamped, double complex 
     for (size_t i = 0; i < t->n_span; i++) {
         const double complex *D = t->Dk + 16 * t->span_kind[i];
         long d[4];
-        tr_span_dofs(t->dof, i, t->crack_node, t->crack_dof, d);
+        ft__tr_span_dofs(t->dof, i, t->crack_node, t->crack_dof, d);
         for (int r = 0; r < 4; r++)
             for (int c = 0; c < 4; c++)
                 A[(size_t)d[c] * N + (size_t)d[r]] += D[4 * r + c];
@@ -273,7 +273,7 @@ static int assemble_beam(tr_type *t, double omega, int undamped, double complex 
 }
 
 /* Heave and roll of a rigid sleeper on its bed: [[m0 - w2 M, m1], [m1, m2 - w2 J]]. */
-static void assemble_rigid(tr_type *t, double omega, int undamped, double complex *A, size_t N)
+static void assemble_rigid(ft__tr_type *t, double omega, int undamped, double complex *A, size_t N)
 {
     const ft_sleeper *s = &t->sl.body;
     double complex m[3];
@@ -285,7 +285,7 @@ static void assemble_rigid(tr_type *t, double omega, int undamped, double comple
     A[N + 1] += m[2] - w2 * s->roll_inertia;
 }
 
-int tr_type_eval(tr_type *t, double omega, int undamped)
+int ft__tr_type_eval(ft__tr_type *t, double omega, int undamped)
 {
     const ft_sleeper *s = &t->sl.body;
     const size_t ns = (size_t)t->n_s, nk = (size_t)t->n_k, N = ns + nk;
@@ -324,9 +324,9 @@ int tr_type_eval(tr_type *t, double omega, int undamped)
         }
     }
     /* condense the sleeper: X = A_ss^-1 A_sk (in place in A's kept columns) */
-    if (tr_lu(A, ns, N, t->ipiv) != 0)
+    if (ft__tr_lu(A, ns, N, t->ipiv) != 0)
         return -1;
-    tr_lu_solve(A, ns, N, t->ipiv, A + ns * N, nk, N);
+    ft__tr_lu_solve(A, ns, N, t->ipiv, A + ns * N, nk, N);
     for (size_t c = 0; c < nk; c++)
         memcpy(t->X + c * ns, A + (ns + c) * N, ns * sizeof *A);
     for (size_t i = 0; i < nk; i++)
@@ -360,7 +360,7 @@ static double complex lever(double eta, double a, double b, double complex z, do
  * sleeper), point loads P_r of the pads at the seats, free ends: M(eta) = int (eta - u)
  * (d w + p) du - c phi (eta + l/2), where c = (J - M l^2 / 12) omega^2 / l spreads the roll
  * inertia beyond the uniform bar's along the sleeper (a Timoshenko beam's rho I). */
-static double complex rigid_moment(const tr_type *t, double omega, double complex z,
+static double complex rigid_moment(const ft__tr_type *t, double omega, double complex z,
                                    double complex phi, const double complex P[2], double eta)
 {
     const ft_sleeper *s = &t->sl.body;
@@ -377,13 +377,13 @@ static double complex rigid_moment(const tr_type *t, double omega, double comple
 }
 
 /* Bending moment at node i of a beam sleeper from the span beside it (sleeper dofs s). */
-static double complex beam_moment(const tr_type *t, const double complex *s, size_t i)
+static double complex beam_moment(const ft__tr_type *t, const double complex *s, size_t i)
 {
     const int right = i + 1 < t->n_nodes; /* use the span to the right, the last: the left one */
     const size_t sp = right ? i : i - 1;
     const double complex *D = t->Dk + 16 * t->span_kind[sp];
     long d[4];
-    tr_span_dofs(t->dof, sp, t->crack_node, t->crack_dof, d);
+    ft__tr_span_dofs(t->dof, sp, t->crack_node, t->crack_dof, d);
     /* end forces f = D u are (-Q, -M) at the left end, (Q, M) at the right end */
     const int row = right ? 1 : 3;
     double complex f = 0.0;
@@ -392,7 +392,7 @@ static double complex beam_moment(const tr_type *t, const double complex *s, siz
     return right ? -f : f;
 }
 
-void tr_type_response(const tr_type *t, double omega, int undamped, const double complex *q,
+void ft__tr_type_response(const ft__tr_type *t, double omega, int undamped, const double complex *q,
                       double complex *out)
 {
     const size_t ns = (size_t)t->n_s, nk = (size_t)t->n_k;
@@ -443,39 +443,39 @@ void tr_type_response(const tr_type *t, double omega, int undamped, const double
 
 /* ---- the list of types ------------------------------------------------------------------ */
 
-size_t tr_types_add(tr_types *ts, const ft_track_sleeper *sl)
+size_t ft__tr_types_add(ft__tr_types *ts, const ft_track_sleeper *sl)
 {
     for (size_t i = 0; i < ts->n; i++)
-        if (tr_type_same(&ts->t[i].sl, sl))
+        if (ft__tr_type_same(&ts->t[i].sl, sl))
             return i;
     if (ts->n == ts->cap) {
         const size_t cap = ts->cap ? 2 * ts->cap : 4;
-        tr_type *nt = realloc(ts->t, cap * sizeof *nt);
+        ft__tr_type *nt = realloc(ts->t, cap * sizeof *nt);
         if (!nt)
             return (size_t)-1;
         ts->t = nt;
         ts->cap = cap;
     }
-    if (tr_type_init(&ts->t[ts->n], sl, ts->f_max_hz) != 0) {
-        tr_type_clear(&ts->t[ts->n]);
+    if (ft__tr_type_init(&ts->t[ts->n], sl, ts->f_max_hz) != 0) {
+        ft__tr_type_clear(&ts->t[ts->n]);
         return (size_t)-1;
     }
     return ts->n++;
 }
 
-void tr_types_clear(tr_types *ts)
+void ft__tr_types_clear(ft__tr_types *ts)
 {
     for (size_t i = 0; i < ts->n; i++)
-        tr_type_clear(&ts->t[i]);
+        ft__tr_type_clear(&ts->t[i]);
     free(ts->t);
     ts->t = NULL;
     ts->n = ts->cap = 0;
 }
 
-int tr_types_eval(tr_types *ts, double omega, int undamped, size_t *bad)
+int ft__tr_types_eval(ft__tr_types *ts, double omega, int undamped, size_t *bad)
 {
     for (size_t i = 0; i < ts->n; i++)
-        if (tr_type_eval(&ts->t[i], omega, undamped) != 0) {
+        if (ft__tr_type_eval(&ts->t[i], omega, undamped) != 0) {
             *bad = i;
             return -1;
         }
@@ -503,7 +503,7 @@ void ft_track_mesh_size(const ft_track_cell *cell, double f_max_hz, double *rail
         section_of(&sl->body, &sec);
         double p[TR_MAX_BREAKS];
         const double extra[3] = {0.0, sl->y_seat[0], sl->y_seat[1]};
-        const size_t u = tr_sleeper_breaks(&sl->body, extra, 3, p);
+        const size_t u = ft__tr_sleeper_breaks(&sl->body, extra, 3, p);
         const double rate_s = max_rate(&sl->body, &sec, omega);
         double n = 1.0;
         for (size_t k = 0; k + 1 < u; k++)

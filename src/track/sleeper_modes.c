@@ -57,7 +57,7 @@ static int ww_nodes(ww *m, double f_max)
     const ft_sleeper *s = m->s;
     const double tol = 1e-12 * s->length;
     double p[TR_MAX_BREAKS];
-    const size_t u = tr_sleeper_breaks(s, NULL, 0, p);
+    const size_t u = ft__tr_sleeper_breaks(s, NULL, 0, p);
     const double w = 2.0 * M_PI * f_max, rho = s->beam == FT_BEAM_EULER_BERNOULLI ? 0.0
                                                                                   : m->sec.mass / s->A;
     double Lmax = 1.5 * pow(s->E * s->second_moment / (m->sec.mass * w * w), 0.25);
@@ -116,7 +116,7 @@ static long ww_count(ww *m, double omega)
         if (ft__span_stiffness(&b, L, D, NULL) != 0)
             return -1;
         long d[4];
-        tr_span_dofs(m->dof, i, m->crack, m->crack_dof, d);
+        ft__tr_span_dofs(m->dof, i, m->crack, m->crack_dof, d);
         for (int r = 0; r < 4; r++)
             for (int c = 0; c < 4; c++)
                 m->K[(size_t)d[c] * n + (size_t)d[r]] += creal(D[4 * r + c]);

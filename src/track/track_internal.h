@@ -2,13 +2,13 @@
  *
  * Three layers:
  *  - a sleeper type (sleeper.c): one distinct sleeper with its pads, condensed at each
- *    frequency onto the rail fasteners it carries (2 or 4 dofs): tr_type;
+ *    frequency onto the rail fasteners it carries (2 or 4 dofs): ft__tr_type;
  *  - a line system (line.c): one periodic cell (or defect segment) of one rail (a symmetric
  *    or antisymmetric family of a symmetric track) or of both rails, its sleepers condensed
- *    by their types, every interior dof condensed onto the cut: S, 4 n_r square: tr_line;
+ *    by their types, every interior dof condensed onto the cut: S, 4 n_r square: ft__tr_line;
  *  - the Bloch waves of a line (bloch.c): the palindromic quadratic in z = lambda + 1/lambda
  *    for one rail, a generalised eigenproblem for two rails, and the closing impedances of
- *    the semi-infinite track (tr_waves).
+ *    the semi-infinite track (ft__tr_waves).
  */
 #ifndef FT_TRACK_INTERNAL_H
 #define FT_TRACK_INTERNAL_H
@@ -33,7 +33,7 @@
 #define TR_MAX_B 8
 
 /* free() each of n owned blocks (the clear functions list what they own in a table) */
-static inline void tr_free_all(void *const *p, size_t n)
+static inline void ft__tr_free_all(void *const *p, size_t n)
 {
     for (size_t i = 0; i < n; i++)
         free(p[i]);
@@ -41,15 +41,15 @@ static inline void tr_free_all(void *const *p, size_t n)
 #define TR_FREE_ALL(...)                                                                          \
     do {                                                                                          \
         void *const owned_[] = {__VA_ARGS__};                                                     \
-        tr_free_all(owned_, sizeof owned_ / sizeof owned_[0]);                                    \
+        ft__tr_free_all(owned_, sizeof owned_ / sizeof owned_[0]);                                    \
     } while (0)
 
 /* |re| + |im| */
-static inline double tr_mag(double complex z) { return fabs(creal(z)) + fabs(cimag(z)); }
+static inline double ft__tr_mag(double complex z) { return fabs(creal(z)) + fabs(cimag(z)); }
 
 /* ---- sleeper types ------------------------------------------------------------------------ */
 
-typedef struct tr_type {
+typedef struct ft__tr_type {
     ft_track_sleeper sl;        /* its x fields are not used                                */
     int n_f;                    /* fasteners per seat                                       */
     int n_k;                    /* kept (fastener) dofs: 2 n_f, rail 0's first              */
@@ -79,16 +79,16 @@ typedef struct tr_type {
     double complex *Dk;         /* n_kind x 16 span stiffnesses                             */
     double complex kz[FT_BED_MAX_ZONES]; /* bed modulus (with USP) of each zone            */
     lapack_int *ipiv;
-} tr_type;
+} ft__tr_type;
 
 /* The breakpoints along a sleeper, sorted and distinct: its ends, the crack, the edges of its
  * bed zones and n_extra more; at most TR_MAX_BREAKS (p's size). */
 #define TR_MAX_BREAKS (8 + 2 * FT_BED_MAX_ZONES)
-size_t tr_sleeper_breaks(const ft_sleeper *s, const double *extra, size_t n_extra, double *p);
+size_t ft__tr_sleeper_breaks(const ft_sleeper *s, const double *extra, size_t n_extra, double *p);
 
 /* The dofs (w_L, psi_L, w_R, psi_R) of span i of a sleeper's node chain (2 dofs per node),
  * the span right of a cracked node starting from the crack's right-hand dofs. */
-static inline void tr_span_dofs(const long *dof, size_t i, size_t crack_node,
+static inline void ft__tr_span_dofs(const long *dof, size_t i, size_t crack_node,
                                 const long crack_dof[2], long d[4])
 {
     const int cracked = i == crack_node;
@@ -99,60 +99,60 @@ static inline void tr_span_dofs(const long *dof, size_t i, size_t crack_node,
 }
 
 /* Index of the value v in the list x (n of them) within a relative 1e-12, appended if new. */
-size_t tr_index_of(double *x, size_t *n, double v);
+size_t ft__tr_index_of(double *x, size_t *n, double v);
 
 /* Plan a type for a sleeper (x fields ignored) up to f_max_hz. 0, or -1 out of memory. */
-int tr_type_init(tr_type *t, const ft_track_sleeper *sl, double f_max_hz);
-void tr_type_clear(tr_type *t);
+int ft__tr_type_init(ft__tr_type *t, const ft_track_sleeper *sl, double f_max_hz);
+void ft__tr_type_clear(ft__tr_type *t);
 /* 1 when two sleepers have the same type (all but their positions). */
-int tr_type_same(const ft_track_sleeper *a, const ft_track_sleeper *b);
+int ft__tr_type_same(const ft_track_sleeper *a, const ft_track_sleeper *b);
 /* Condense at omega; 0, or -1 at a natural frequency of the sleeper held at its fasteners. */
-int tr_type_eval(tr_type *t, double omega, int undamped);
+int ft__tr_type_eval(ft__tr_type *t, double omega, int undamped);
 /* The responses (FT_SLEEPER_*) for fastener displacements q (n_k) at the last evaluated
  * frequency. */
-void tr_type_response(const tr_type *t, double omega, int undamped, const double complex *q,
+void ft__tr_type_response(const ft__tr_type *t, double omega, int undamped, const double complex *q,
                       double complex *out);
 
 /* A list of the distinct types of some set of sleepers. */
-typedef struct tr_types {
+typedef struct ft__tr_types {
     size_t n, cap;
-    tr_type *t;
+    ft__tr_type *t;
     double f_max_hz;
-} tr_types;
+} ft__tr_types;
 
 /* Index of the type of sl in the list (added if new); (size_t)-1 out of memory. */
-size_t tr_types_add(tr_types *ts, const ft_track_sleeper *sl);
-void tr_types_clear(tr_types *ts);
+size_t ft__tr_types_add(ft__tr_types *ts, const ft_track_sleeper *sl);
+void ft__tr_types_clear(ft__tr_types *ts);
 /* Evaluate every type; 0 or -1 (index of the failing type in *bad). */
-int tr_types_eval(tr_types *ts, double omega, int undamped, size_t *bad);
+int ft__tr_types_eval(ft__tr_types *ts, double omega, int undamped, size_t *bad);
 
 /* The defects (receptance.c; docs/theory-two-rail.md, "Receptance"): their checks (one message
  * "defects[i]...: what is wrong" each), and those naming sleeper j applied to a copy of it
  * (used[d] set for each; *missing when the sleeper is gone). FT_OK or FT_ERR_INVALID. */
-ft_status tr_check_defects(const ft_track_cell *cell, const ft_track_defect *d, size_t n,
+ft_status ft__tr_check_defects(const ft_track_cell *cell, const ft_track_defect *d, size_t n,
                            char *msg, size_t len);
-ft_status tr_apply_defects(ft_track_sleeper *t, long j, const ft_track_defect *defs,
+ft_status ft__tr_apply_defects(ft_track_sleeper *t, long j, const ft_track_defect *defs,
                            size_t n_def, int *used, int *missing, char *msg, size_t len);
 
 /* ---- line systems ------------------------------------------------------------------------- */
 
 /* A sleeper in a line: its type and the line node of each fastener it carries. */
-typedef struct tr_lbody {
+typedef struct ft__tr_lbody {
     size_t type;
     size_t sleeper;             /* index in the line's sleeper list (responses)              */
     int n_k;                    /* fasteners on this line: n_f (family) or 2 n_f            */
     size_t node[4];
     int missing[2];             /* (not used: a missing sleeper is not in the line)          */
-} tr_lbody;
+} ft__tr_lbody;
 
 /* A load column of a line: a unit force on one or both rails at one position. */
-typedef struct tr_lload {
+typedef struct ft__tr_lload {
     size_t node[2];
     double value[2];            /* rail 0, rail 1 (a family line: value[0] only)            */
     int n;                      /* 1 or 2 nodes                                             */
-} tr_lload;
+} ft__tr_lload;
 
-typedef struct tr_line {
+typedef struct ft__tr_line {
     int n_r;                    /* rails on the line: 1 (a family) or 2                     */
     double sign;                /* family: +1 symmetric, -1 antisymmetric; 0: two rails     */
     ft_rail rail;
@@ -167,14 +167,14 @@ typedef struct tr_line {
     size_t n_len;
     double *len;
     size_t n_body;
-    tr_lbody *body;
+    ft__tr_lbody *body;
     size_t n_int;               /* interior dofs                                            */
     int n_b;                    /* cut dofs: 4 n_r                                          */
     int kl;                     /* half bandwidth of the interior system                    */
     int chain;                  /* n_r = 1 and nodes couple only to their neighbours        */
     int long_cell;              /* waves may grow by more than e^10 across the line         */
     size_t n_load;
-    tr_lload *load;
+    ft__tr_lload *load;
     /* work */
     double complex *Dlen;       /* n_len x 16                                               */
     double complex *Kii;        /* dense n_int^2 or band (3 kl + 1) n_int, column-major     */
@@ -189,45 +189,45 @@ typedef struct tr_line {
     double cond;                /* near 0 close to a pole of S (as in the one-rail solver)   */
     char errmsg[200];
     int nomem;                  /* the failure was out of memory (errmsg says so)            */
-} tr_line;
+} ft__tr_line;
 
 /* One sleeper placed on a line: its type, and where its fasteners are (absolute x of the seat
  * centres on rails 0 and 1; the fasteners at -/+ gap/2 about them). */
-typedef struct tr_place {
+typedef struct ft__tr_place {
     size_t type;
     double x_seat[2];
-} tr_place;
+} ft__tr_place;
 
 /* Create a line over [x_cut, x_cut + period): n_r rails (sign for a family), sleepers placed
  * at absolute positions (moved into the line by whole periods only when wrap != 0: a periodic
  * cell), extra node positions on rail 0 (family) or on both rails (loads). 0 on success; -1
  * with errmsg. */
-int tr_line_init(tr_line *ln, const ft_rail *rail, int n_r, double sign, double period,
-                 double x_cut, const tr_place *pl, size_t n_pl, int wrap, const tr_types *ts,
+int ft__tr_line_init(ft__tr_line *ln, const ft_rail *rail, int n_r, double sign, double period,
+                 double x_cut, const ft__tr_place *pl, size_t n_pl, int wrap, const ft__tr_types *ts,
                  const double *extra_x, size_t n_extra, double f_max_hz);
-void tr_line_clear(tr_line *ln);
+void ft__tr_line_clear(ft__tr_line *ln);
 /* Add load columns (before the first condensation): nodes at their x must exist. */
-int tr_line_set_loads(tr_line *ln, const ft_track_load *loads, size_t n, double shift);
+int ft__tr_line_set_loads(ft__tr_line *ln, const ft_track_load *loads, size_t n, double shift);
 /* Node of a rail at a position (from the cut), or (size_t)-1. */
-size_t tr_line_node_at(const tr_line *ln, int rail, double x_rel);
+size_t ft__tr_line_node_at(const ft__tr_line *ln, int rail, double x_rel);
 /* Assemble and condense at omega (the types evaluated before). 0, or -1 with errmsg. */
-int tr_line_condense(tr_line *ln, const tr_types *ts, double omega, int undamped);
+int ft__tr_line_condense(ft__tr_line *ln, const ft__tr_types *ts, double omega, int undamped);
 /* (w, psi) of a node given the cut displacements uB (n_b) and a load column (or -1). */
-void tr_line_node_u(const tr_line *ln, size_t node, const double complex *uB, long load,
+void ft__tr_line_node_u(const ft__tr_line *ln, size_t node, const double complex *uB, long load,
                     double complex u[2]);
 /* w at x_rel (from the cut) on a rail, exact inside its span. */
-double complex tr_line_w_at(const tr_line *ln, int rail, double x_rel, const double complex *uB,
+double complex ft__tr_line_w_at(const ft__tr_line *ln, int rail, double x_rel, const double complex *uB,
                             long load, double omega, int undamped);
 
 /* Choose a cut for sleepers placed in a periodic cell: the middle of the largest gap between
  * the sleepers' occupied x ranges (both rails, every fastener) and extra points; the gap in
  * *gap. 0, -1 when no rail section is free, -2 out of memory. */
-int tr_choose_cut(const tr_place *pl, size_t n_pl, const tr_types *ts, double period,
+int ft__tr_choose_cut(const ft__tr_place *pl, size_t n_pl, const ft__tr_types *ts, double period,
                   const double *extra, size_t n_extra, double *x_cut, double *gap);
 
 /* ---- Bloch waves -------------------------------------------------------------------------- */
 
-typedef struct tr_waves {
+typedef struct ft__tr_waves {
     int m;                      /* wave pairs = cut dofs per side (2 n_r)                    */
     double complex lam[4];      /* decaying towards +x, |lam| <= 1                           */
     double complex z[4];
@@ -236,25 +236,25 @@ typedef struct tr_waves {
     double complex V[16];       /* the same for the waves decaying towards -x (1/lam)       */
     double complex Ui[16], Vi[16];
     double complex ZL[16], ZR[16]; /* impedances of the semi-infinite track, m x m           */
-} tr_waves;
+} ft__tr_waves;
 
 /* The waves of the last condensed line; with_vectors: also U, V and the impedances. 0, or -1
  * with ln->errmsg. */
-int tr_bloch(tr_line *ln, double omega, int undamped, int with_vectors, tr_waves *w);
+int ft__tr_bloch(ft__tr_line *ln, double omega, int undamped, int with_vectors, ft__tr_waves *w);
 
 /* mu = log lambda, Im mu in (-pi, pi]; a propagating wave has Re mu = 0. */
-double complex tr_mu(double complex lam, int propagating);
+double complex ft__tr_mu(double complex lam, int propagating);
 
 /* Small dense LU (dense.c): LU with partial pivoting in place (column-major, leading dimension
  * lda; piv 1-based as LAPACK's; 0, or -1 on a zero or non-finite pivot), and the solve of
  * nrhs columns with it. */
-int tr_lu(double complex *A, size_t n, size_t lda, lapack_int *piv);
-void tr_lu_solve(const double complex *restrict A, size_t n, size_t lda,
+int ft__tr_lu(double complex *A, size_t n, size_t lda, lapack_int *piv);
+void ft__tr_lu_solve(const double complex *restrict A, size_t n, size_t lda,
                  const lapack_int *restrict piv, double complex *restrict B, size_t nrhs,
                  size_t ldb);
 /* Row-major helpers, n <= 8: solve A X = B for nrhs <= 8 columns in place (A destroyed; 0 or
  * -1 singular); the inverse. */
-int tr_solve(int n, double complex *A, double complex *B, int nrhs);
-int tr_inverse(int n, const double complex *A, double complex *Ai);
+int ft__tr_solve(int n, double complex *A, double complex *B, int nrhs);
+int ft__tr_inverse(int n, const double complex *A, double complex *Ai);
 
 #endif

@@ -6,29 +6,29 @@
 
 struct ft_track_floquet {
     ft_track_cell cell;
-    tr_types types;
+    ft__tr_types types;
     int split;                 /* two family lines (symmetric cell) or one two-rail line    */
     int n_lines;
-    tr_line line[2];
-    tr_line alt[2];            /* the same cut 0.29 of the free gap away (near poles)        */
+    ft__tr_line line[2];
+    ft__tr_line alt[2];            /* the same cut 0.29 of the free gap away (near poles)        */
     int have_alt;
     char errmsg[256];
 };
 
 /* The types of a cell's sleepers and their placements (*out malloc'd; -1 out of memory). */
-int tr_cell_places(const ft_track_cell *cell, tr_types *ts, tr_place **out);
+int ft__tr_cell_places(const ft_track_cell *cell, ft__tr_types *ts, ft__tr_place **out);
 
 /* The line(s) of a cell cut at x_cut: two family lines (split) or one two-rail line. */
-int tr_lines_init(tr_line *lines, int split, const ft_track_cell *cell, double x_cut,
-                  const tr_place *pl, size_t n_pl, int wrap, const tr_types *ts,
+int ft__tr_lines_init(ft__tr_line *lines, int split, const ft_track_cell *cell, double x_cut,
+                  const ft__tr_place *pl, size_t n_pl, int wrap, const ft__tr_types *ts,
                   const double *extra, size_t n_extra, double f_max_hz, char *err, size_t errlen);
 
 /* Evaluate every type at omega; -1 with a message. */
-int tr_types_eval_msg(tr_types *ts, double omega, int undamped, char *err, size_t errlen);
+int ft__tr_types_eval_msg(ft__tr_types *ts, double omega, int undamped, char *err, size_t errlen);
 
 /* Condense a line (near a pole: alt, if not NULL and planned) and solve its waves; *used (if
  * not NULL) is the line whose condensation the waves belong to. */
-int tr_line_waves(tr_line *ln, tr_line *alt, const tr_types *ts, double omega, int undamped,
-                  int with_vectors, tr_waves *w, tr_line **used, char *err, size_t errlen);
+int ft__tr_line_waves(ft__tr_line *ln, ft__tr_line *alt, const ft__tr_types *ts, double omega, int undamped,
+                  int with_vectors, ft__tr_waves *w, ft__tr_line **used, char *err, size_t errlen);
 
 #endif

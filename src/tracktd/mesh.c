@@ -23,7 +23,7 @@
 static size_t type_of(ft_track_td_plan *p, const ft_track_sleeper *t, size_t *cap)
 {
     for (size_t i = 0; i < p->n_types; i++)
-        if (tr_type_same(&p->types[i].sl, t))
+        if (ft__tr_type_same(&p->types[i].sl, t))
             return i;
     ttd_type *nt = ft__reserve_one(p->types, p->n_types, cap, sizeof *nt, 4);
     if (!nt)
@@ -73,7 +73,7 @@ static ft_status place_sleepers(ft_track_td_plan *p)
             const long j = (long)(c * ns + i);
             int missing = 0;
             char msg[200] = "";
-            st = tr_apply_defects(&t, j, p->defects, nd, used, &missing, msg, sizeof msg);
+            st = ft__tr_apply_defects(&t, j, p->defects, nd, used, &missing, msg, sizeof msg);
             if (st != FT_OK) {
                 st = ft__ttd_fail(p, st, "%s", msg);
                 break;

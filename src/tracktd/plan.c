@@ -103,7 +103,7 @@ static ft_status check_request(ft_track_td_plan *p, const ft_track_td_request *r
         return ft__ttd_fail(p, FT_ERR_INVALID, "time domain: at most 64 observed sleepers (got "
                             "%zu)", r->n_observe);
     char msg[200] = "";
-    st = tr_check_defects(&p->cell, r->defects, r->n_defects, msg, sizeof msg);
+    st = ft__tr_check_defects(&p->cell, r->defects, r->n_defects, msg, sizeof msg);
     return st == FT_OK ? FT_OK : ft__ttd_fail(p, st, "%s", msg);
 }
 

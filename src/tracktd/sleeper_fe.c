@@ -377,7 +377,7 @@ static int beam_mesh_build(beam_mesh *m, const ttd_type *t, double h)
     m->crack = (size_t)-1;
     double p[TR_MAX_BREAKS];
     const double extra[3] = {0.0, t->sl.y_seat[0], t->sl.y_seat[1]};
-    const size_t u = tr_sleeper_breaks(s, extra, 3, p);
+    const size_t u = ft__tr_sleeper_breaks(s, extra, 3, p);
     size_t nn = 1;
     for (size_t i = 0; i + 1 < u; i++)
         nn += (size_t)fmax(1.0, ceil((p[i + 1] - p[i]) / h - 1e-9));

@@ -62,7 +62,7 @@ int main(int argc, char **argv)
         ours[r] = now_ms() - t0;
 
         t0 = now_ms();
-        if (ft_table_emit_csv(devnull, t, err, sizeof err) != FT_OK)
+        if (ft__table_emit_csv(devnull, t, err, sizeof err) != FT_OK)
             return 1;
         fmt_only[r] = now_ms() - t0;
 

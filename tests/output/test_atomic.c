@@ -1,4 +1,4 @@
-/* tests/output — ft_output_write_text_atomic and ft_output_mkdirs. */
+/* tests/output — ft__output_write_text_atomic and ft__output_mkdirs. */
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -13,7 +13,7 @@ static void test_write_text(const char *dir)
     tu_path(path, sizeof path, dir, "run.json");
 
     const char *a = "{\"a\": 1}\n";
-    CHECK_MSG(ft_output_write_text_atomic(path, a, strlen(a), err, sizeof err) == FT_OK, err);
+    CHECK_MSG(ft__output_write_text_atomic(path, a, strlen(a), err, sizeof err) == FT_OK, err);
     char *text = tu_read_file(path, NULL);
     CHECK(text && strcmp(text, a) == 0);
     free(text);
@@ -23,7 +23,7 @@ static void test_write_text(const char *dir)
      * old file's mode: a link there would hand over its target's mode, issue 10) */
     CHECK(chmod(path, 0600) == 0);
     const char *b = "{}\n";
-    CHECK_MSG(ft_output_write_text_atomic(path, b, strlen(b), err, sizeof err) == FT_OK, err);
+    CHECK_MSG(ft__output_write_text_atomic(path, b, strlen(b), err, sizeof err) == FT_OK, err);
     text = tu_read_file(path, NULL);
     CHECK(text && strcmp(text, b) == 0);
     free(text);
@@ -35,14 +35,14 @@ static void test_write_text(const char *dir)
 
     /* embedded NUL bytes and an exact length */
     const char bin[] = {'x', '\0', 'y'};
-    CHECK(ft_output_write_text_atomic(path, bin, 3, err, sizeof err) == FT_OK);
+    CHECK(ft__output_write_text_atomic(path, bin, 3, err, sizeof err) == FT_OK);
     size_t len = 0;
     text = tu_read_file(path, &len);
     CHECK(text && len == 3 && memcmp(text, bin, 3) == 0);
     free(text);
 
     /* empty content */
-    CHECK(ft_output_write_text_atomic(path, NULL, 0, err, sizeof err) == FT_OK);
+    CHECK(ft__output_write_text_atomic(path, NULL, 0, err, sizeof err) == FT_OK);
     text = tu_read_file(path, &len);
     CHECK(text && len == 0);
     free(text);
@@ -53,21 +53,21 @@ static void test_write_text(const char *dir)
 
     /* missing folder */
     tu_path(path, sizeof path, dir, "nope/run.json");
-    CHECK(ft_output_write_text_atomic(path, a, strlen(a), err, sizeof err) == FT_ERR_IO);
+    CHECK(ft__output_write_text_atomic(path, a, strlen(a), err, sizeof err) == FT_ERR_IO);
     CHECK_MSG(strstr(err, "No such file or directory") != NULL, err);
     CHECK(tu_count_entries(dir, NULL, 0) == 0);
 
     /* destination is a folder */
     tu_path(path, sizeof path, dir, "d");
     CHECK(mkdir(path, 0755) == 0);
-    CHECK(ft_output_write_text_atomic(path, a, strlen(a), err, sizeof err) == FT_ERR_IO);
+    CHECK(ft__output_write_text_atomic(path, a, strlen(a), err, sizeof err) == FT_ERR_IO);
     CHECK_MSG(tu_count_entries(dir, list, sizeof list) == 1, list);
     rmdir(path);
 
     /* bad arguments */
-    CHECK(ft_output_write_text_atomic(NULL, a, 1, err, sizeof err) == FT_ERR_INVALID);
-    CHECK(ft_output_write_text_atomic(path, NULL, 5, err, sizeof err) == FT_ERR_INVALID);
-    CHECK(ft_output_write_text_atomic("", a, 1, NULL, 0) == FT_ERR_INVALID);
+    CHECK(ft__output_write_text_atomic(NULL, a, 1, err, sizeof err) == FT_ERR_INVALID);
+    CHECK(ft__output_write_text_atomic(path, NULL, 5, err, sizeof err) == FT_ERR_INVALID);
+    CHECK(ft__output_write_text_atomic("", a, 1, NULL, 0) == FT_ERR_INVALID);
 }
 
 static void test_mkdirs(const char *dir)
@@ -76,24 +76,24 @@ static void test_mkdirs(const char *dir)
     struct stat sb;
 
     tu_path(path, sizeof path, dir, "a/b//c/");
-    CHECK_MSG(ft_output_mkdirs(path, err, sizeof err) == FT_OK, err);
+    CHECK_MSG(ft__output_mkdirs(path, err, sizeof err) == FT_OK, err);
     tu_path(path, sizeof path, dir, "a/b/c");
     CHECK(stat(path, &sb) == 0 && S_ISDIR(sb.st_mode));
-    CHECK_MSG(ft_output_mkdirs(path, err, sizeof err) == FT_OK, err); /* exists: fine */
-    CHECK(ft_output_mkdirs(dir, err, sizeof err) == FT_OK);
-    CHECK(ft_output_mkdirs("/", err, sizeof err) == FT_OK);
+    CHECK_MSG(ft__output_mkdirs(path, err, sizeof err) == FT_OK, err); /* exists: fine */
+    CHECK(ft__output_mkdirs(dir, err, sizeof err) == FT_OK);
+    CHECK(ft__output_mkdirs("/", err, sizeof err) == FT_OK);
 
     /* a plain file in the way */
     tu_path(path, sizeof path, dir, "a/file");
     CHECK(tu_write_file(path, "x") == 0);
-    CHECK(ft_output_mkdirs(path, err, sizeof err) == FT_ERR_IO);
+    CHECK(ft__output_mkdirs(path, err, sizeof err) == FT_ERR_IO);
     CHECK_MSG(strstr(err, "not a folder") != NULL, err);
     tu_path(path, sizeof path, dir, "a/file/sub");
-    CHECK(ft_output_mkdirs(path, err, sizeof err) == FT_ERR_IO);
+    CHECK(ft__output_mkdirs(path, err, sizeof err) == FT_ERR_IO);
     CHECK_MSG(strstr(err, "a/file") != NULL, err);
 
-    CHECK(ft_output_mkdirs("", err, sizeof err) == FT_ERR_INVALID);
-    CHECK(ft_output_mkdirs(NULL, NULL, 0) == FT_ERR_INVALID);
+    CHECK(ft__output_mkdirs("", err, sizeof err) == FT_ERR_INVALID);
+    CHECK(ft__output_mkdirs(NULL, NULL, 0) == FT_ERR_INVALID);
 }
 
 int main(void)

@@ -1,5 +1,5 @@
-/* tests/output — ft_fmt_double17 must print exactly what snprintf("%.17g") prints, and
- * ft_fmt_long exactly what "%ld" prints. */
+/* tests/output — ft__fmt_double17 must print exactly what snprintf("%.17g") prints, and
+ * ft__fmt_long exactly what "%ld" prints. */
 #include <float.h>
 #include <limits.h>
 #include <math.h>
@@ -28,7 +28,7 @@ static void check_double(double v)
 {
     char want[64], got[FT_FMT_DOUBLE_MAX + 1];
     snprintf(want, sizeof want, "%.17g", v);
-    size_t n = ft_fmt_double17(v, got);
+    size_t n = ft__fmt_double17(v, got);
     got[n] = '\0';
     n_checked++;
     if (strcmp(want, got) != 0) {
@@ -52,7 +52,7 @@ static void check_long(long v)
 {
     char want[32], got[32];
     snprintf(want, sizeof want, "%ld", v);
-    size_t n = ft_fmt_long(v, got);
+    size_t n = ft__fmt_long(v, got);
     got[n] = '\0';
     CHECK_MSG(strcmp(want, got) == 0, want);
 }

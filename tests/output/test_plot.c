@@ -1,4 +1,4 @@
-/* tests/output — rendering plots/dispersion.gp and plots/cases.gp through ft_plot_render on
+/* tests/output — rendering plots/dispersion.gp and plots/cases.gp through ft__plot_render on
  * tiny hand-made tables; exits 77 (skipped) when gnuplot is not on PATH. */
 #include <math.h>
 #include <stdio.h>
@@ -110,19 +110,19 @@ int main(void)
 
     /* scripts folder */
     setenv("FLOQTRACK_PLOTS_DIR", "/some/where", 1);
-    CHECK(strcmp(ft_plot_scripts_dir(), "/some/where") == 0);
+    CHECK(strcmp(ft__plot_scripts_dir(), "/some/where") == 0);
     unsetenv("FLOQTRACK_PLOTS_DIR");
-    CHECK(strcmp(ft_plot_scripts_dir(), FT_SOURCE_PLOTS_DIR) == 0);
-    snprintf(script, sizeof script, "%s/dispersion.gp", ft_plot_scripts_dir());
+    CHECK(strcmp(ft__plot_scripts_dir(), FT_SOURCE_PLOTS_DIR) == 0);
+    snprintf(script, sizeof script, "%s/dispersion.gp", ft__plot_scripts_dir());
 
     char dir[4096];
     tu_mkdtemp(dir, sizeof dir, "plot");
     write_inputs(dir, 2);
 
     /* bad arguments and a missing script */
-    CHECK(ft_plot_render(NULL, dir, NULL, "x", err, sizeof err) == FT_ERR_INVALID);
-    CHECK(ft_plot_render(script, dir, NULL, "a/b", err, sizeof err) == FT_ERR_INVALID);
-    CHECK(ft_plot_render("no-such-script.gp", dir, NULL, "x", err, sizeof err) ==
+    CHECK(ft__plot_render(NULL, dir, NULL, "x", err, sizeof err) == FT_ERR_INVALID);
+    CHECK(ft__plot_render(script, dir, NULL, "a/b", err, sizeof err) == FT_ERR_INVALID);
+    CHECK(ft__plot_render("no-such-script.gp", dir, NULL, "x", err, sizeof err) ==
           FT_ERR_INVALID);
     CHECK_MSG(strstr(err, "no-such-script.gp") != NULL, err);
 
@@ -130,7 +130,7 @@ int main(void)
     const char *saved = getenv("PATH");
     char *saved_path = saved ? strcpy(malloc(strlen(saved) + 1), saved) : NULL;
     setenv("PATH", "/nonexistent-floqtrack-test", 1);
-    CHECK(ft_plot_render(script, dir, "t", "dispersion", err, sizeof err) == FT_ERR_UNSUPPORTED);
+    CHECK(ft__plot_render(script, dir, "t", "dispersion", err, sizeof err) == FT_ERR_UNSUPPORTED);
     CHECK_MSG(strstr(err, "gnuplot") != NULL, err);
     CHECK_MSG(tu_count_entries(dir, list, sizeof list) == 2, list);
     if (saved_path)
@@ -147,7 +147,7 @@ int main(void)
 
     /* two waves; a title that would break out of any naive quoting */
     const char *title = "Classic track \"A\" it's; system('touch PWNED') `touch PWNED2` _x^2 {y}";
-    CHECK_MSG(ft_plot_render(script, dir, title, "dispersion", err, sizeof err) == FT_OK, err);
+    CHECK_MSG(ft__plot_render(script, dir, title, "dispersion", err, sizeof err) == FT_OK, err);
     check_images(dir, "dispersion");
     CHECK(!tu_exists("PWNED") && !tu_exists("PWNED2"));
     CHECK(!tu_exists(tu_path(path, sizeof path, dir, "PWNED")));
@@ -159,7 +159,7 @@ int main(void)
     CHECK_MSG(tu_count_entries(dir, list, sizeof list) == 4, list);
 
     /* rendering again replaces the images; by script name (found in the scripts folder) */
-    CHECK_MSG(ft_plot_render("dispersion.gp", dir, NULL, "dispersion", err, sizeof err) == FT_OK,
+    CHECK_MSG(ft__plot_render("dispersion.gp", dir, NULL, "dispersion", err, sizeof err) == FT_OK,
               err);
     check_images(dir, "dispersion");
     CHECK_MSG(tu_count_entries(dir, list, sizeof list) == 4, list);
@@ -168,7 +168,7 @@ int main(void)
     /* one wave only */
     tu_mkdtemp(dir, sizeof dir, "plot one 'wave\"");
     write_inputs(dir, 1);
-    CHECK_MSG(ft_plot_render(script, dir, "one wave", "dispersion", err, sizeof err) == FT_OK,
+    CHECK_MSG(ft__plot_render(script, dir, "one wave", "dispersion", err, sizeof err) == FT_OK,
               err);
     check_images(dir, "dispersion");
     CHECK_MSG(tu_count_entries(dir, list, sizeof list) == 4, list);
@@ -178,13 +178,13 @@ int main(void)
     tu_path(bad, sizeof bad, dir, "bad.gp");
     CHECK(tu_write_file(bad, "set terminal pngcairo\nset output outfile\nplot undefined_fn(x)\n") ==
           0);
-    CHECK(ft_plot_render(bad, dir, NULL, "bad", err, sizeof err) == FT_ERR_IO);
+    CHECK(ft__plot_render(bad, dir, NULL, "bad", err, sizeof err) == FT_ERR_IO);
     printf("gnuplot failure reported as: %s\n", err);
     CHECK_MSG(strstr(err, "undefined_fn") != NULL || strstr(err, "undefined") != NULL, err);
     CHECK_MSG(tu_count_entries(dir, list, sizeof list) == 5, list); /* + bad.gp */
     /* a script that succeeds without drawing anything */
     CHECK(tu_write_file(bad, "x = 1\n") == 0);
-    CHECK(ft_plot_render(bad, dir, NULL, "bad", err, sizeof err) == FT_ERR_IO);
+    CHECK(ft__plot_render(bad, dir, NULL, "bad", err, sizeof err) == FT_ERR_IO);
     CHECK_MSG(strstr(err, "no image") != NULL, err);
     CHECK_MSG(tu_count_entries(dir, list, sizeof list) == 5, list);
     tu_rmtree(dir);
@@ -197,7 +197,7 @@ int main(void)
                               "1,1e8,180,850,1020,1000\n"
                               "2,2e8,220,900,1080,1000\n"
                               "3,5e8,300,0,0,1000\n") == 0);
-    CHECK_MSG(ft_plot_render("cases.gp", dir, "pad sweep", "cases", err, sizeof err) == FT_OK,
+    CHECK_MSG(ft__plot_render("cases.gp", dir, "pad sweep", "cases", err, sizeof err) == FT_OK,
               err);
     check_images(dir, "cases");
     CHECK_MSG(tu_count_entries(dir, list, sizeof list) == 3, list);

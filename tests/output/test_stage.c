@@ -47,15 +47,15 @@ static void test_commit(const char *dir)
 {
     char err[512] = "", path[4096];
     ft_table *t = make_table(10.0);
-    ft_stage *s = ft_stage_create(dir);
+    ft__stage *s = ft__stage_create(dir);
     CHECK(s != NULL);
     /* an old result file is replaced only at commit */
     tu_path(path, sizeof path, dir, "run.json");
     CHECK(tu_write_file(path, "old\n") == 0);
 
-    CHECK_MSG(ft_stage_table(s, "bands.csv", t, err, sizeof err) == FT_OK, err);
-    CHECK_MSG(ft_stage_text(s, "run.json", "{}\n", 3, err, sizeof err) == FT_OK, err);
-    CHECK(ft_stage_count(s) == 2);
+    CHECK_MSG(ft__stage_table(s, "bands.csv", t, err, sizeof err) == FT_OK, err);
+    CHECK_MSG(ft__stage_text(s, "run.json", "{}\n", 3, err, sizeof err) == FT_OK, err);
+    CHECK(ft__stage_count(s) == 2);
     tu_path(path, sizeof path, dir, "bands.csv");
     CHECK(!tu_exists(path));
     tu_path(path, sizeof path, dir, "run.json");
@@ -65,15 +65,15 @@ static void test_commit(const char *dir)
     CHECK(tu_count_entries(dir, NULL, 0) == 3); /* old run.json + 2 temporaries */
 
     /* staging rules */
-    CHECK(ft_stage_text(s, "run.json", "x", 1, err, sizeof err) == FT_ERR_INVALID);
+    CHECK(ft__stage_text(s, "run.json", "x", 1, err, sizeof err) == FT_ERR_INVALID);
     CHECK_MSG(strstr(err, "twice") != NULL, err);
-    CHECK(ft_stage_text(s, "a/b", "x", 1, err, sizeof err) == FT_ERR_INVALID);
-    CHECK(ft_stage_text(s, "..", "x", 1, err, sizeof err) == FT_ERR_INVALID);
-    CHECK(ft_stage_text(s, "", "x", 1, err, sizeof err) == FT_ERR_INVALID);
-    CHECK(ft_stage_table(s, "t.csv", NULL, err, sizeof err) == FT_ERR_INVALID);
-    CHECK(ft_stage_count(s) == 2);
+    CHECK(ft__stage_text(s, "a/b", "x", 1, err, sizeof err) == FT_ERR_INVALID);
+    CHECK(ft__stage_text(s, "..", "x", 1, err, sizeof err) == FT_ERR_INVALID);
+    CHECK(ft__stage_text(s, "", "x", 1, err, sizeof err) == FT_ERR_INVALID);
+    CHECK(ft__stage_table(s, "t.csv", NULL, err, sizeof err) == FT_ERR_INVALID);
+    CHECK(ft__stage_count(s) == 2);
 
-    CHECK_MSG(ft_stage_commit(s, err, sizeof err) == FT_OK, err);
+    CHECK_MSG(ft__stage_commit(s, err, sizeof err) == FT_OK, err);
     text = tu_read_file(path, NULL);
     CHECK(text && strcmp(text, "{}\n") == 0);
     free(text);
@@ -85,9 +85,9 @@ static void test_commit(const char *dir)
     CHECK_MSG(tu_count_entries(dir, list, sizeof list) == 2, list);
 
     /* a committed stage is spent */
-    CHECK(ft_stage_commit(s, err, sizeof err) == FT_ERR_INVALID);
-    CHECK(ft_stage_text(s, "more.txt", "x", 1, err, sizeof err) == FT_ERR_INVALID);
-    ft_stage_destroy(s);
+    CHECK(ft__stage_commit(s, err, sizeof err) == FT_ERR_INVALID);
+    CHECK(ft__stage_text(s, "more.txt", "x", 1, err, sizeof err) == FT_ERR_INVALID);
+    ft__stage_destroy(s);
     CHECK(tu_count_entries(dir, NULL, 0) == 2);
     ft_table_destroy(t);
 }
@@ -96,14 +96,14 @@ static void test_abort(const char *dir)
 {
     char err[512] = "";
     ft_table *t = make_table(1.0);
-    ft_stage *s = ft_stage_create(dir);
-    CHECK(ft_stage_table(s, "bands.csv", t, err, sizeof err) == FT_OK);
-    CHECK(ft_stage_text(s, "run.json", "{}", 2, err, sizeof err) == FT_OK);
+    ft__stage *s = ft__stage_create(dir);
+    CHECK(ft__stage_table(s, "bands.csv", t, err, sizeof err) == FT_OK);
+    CHECK(ft__stage_text(s, "run.json", "{}", 2, err, sizeof err) == FT_OK);
     CHECK(only_temporaries(dir, 2));
-    ft_stage_destroy(s); /* no commit: nothing stays */
+    ft__stage_destroy(s); /* no commit: nothing stays */
     CHECK(tu_count_entries(dir, NULL, 0) == 0);
     ft_table_destroy(t);
-    ft_stage_destroy(NULL);
+    ft__stage_destroy(NULL);
 }
 
 static void test_failure_part_way(const char *dir)
@@ -111,30 +111,30 @@ static void test_failure_part_way(const char *dir)
     char err[512] = "";
     ft_table *good = make_table(1.0);
     ft_table *bad = make_table(NAN);
-    ft_stage *s = ft_stage_create(dir);
-    CHECK(ft_stage_table(s, "bands.csv", good, err, sizeof err) == FT_OK);
-    CHECK(ft_stage_table(s, "band_edges.csv", bad, err, sizeof err) == FT_ERR_NUMERIC);
+    ft__stage *s = ft__stage_create(dir);
+    CHECK(ft__stage_table(s, "bands.csv", good, err, sizeof err) == FT_OK);
+    CHECK(ft__stage_table(s, "band_edges.csv", bad, err, sizeof err) == FT_ERR_NUMERIC);
     CHECK_MSG(strstr(err, "band_edges.csv") && strstr(err, "'f_hz'") && strstr(err, "row 2"),
               err);
-    CHECK(ft_stage_count(s) == 1);
+    CHECK(ft__stage_count(s) == 1);
     CHECK(only_temporaries(dir, 1));
     /* the caller gives up: destroy without commit */
-    ft_stage_destroy(s);
+    ft__stage_destroy(s);
     CHECK(tu_count_entries(dir, NULL, 0) == 0);
 
     /* staging into a folder that does not exist fails cleanly */
     char missing[4096];
     tu_path(missing, sizeof missing, dir, "no/such");
-    s = ft_stage_create(missing);
+    s = ft__stage_create(missing);
     CHECK(s != NULL);
-    CHECK(ft_stage_table(s, "bands.csv", good, err, sizeof err) == FT_ERR_IO);
+    CHECK(ft__stage_table(s, "bands.csv", good, err, sizeof err) == FT_ERR_IO);
     CHECK_MSG(strstr(err, "No such file or directory") != NULL, err);
-    CHECK(ft_stage_count(s) == 0);
-    CHECK(ft_stage_commit(s, err, sizeof err) == FT_OK); /* empty commit */
-    ft_stage_destroy(s);
+    CHECK(ft__stage_count(s) == 0);
+    CHECK(ft__stage_commit(s, err, sizeof err) == FT_OK); /* empty commit */
+    ft__stage_destroy(s);
     CHECK(tu_count_entries(dir, NULL, 0) == 0);
 
-    CHECK(ft_stage_create(NULL) == NULL && ft_stage_create("") == NULL);
+    CHECK(ft__stage_create(NULL) == NULL && ft__stage_create("") == NULL);
     ft_table_destroy(good);
     ft_table_destroy(bad);
 }
@@ -142,16 +142,16 @@ static void test_failure_part_way(const char *dir)
 static void test_rename_failure(const char *dir)
 {
     char err[512] = "", path[4096], list[1024];
-    ft_stage *s = ft_stage_create(dir);
-    CHECK(ft_stage_text(s, "a.txt", "a", 1, err, sizeof err) == FT_OK);
-    CHECK(ft_stage_text(s, "b.txt", "b", 1, err, sizeof err) == FT_OK);
-    CHECK(ft_stage_text(s, "c.txt", "c", 1, err, sizeof err) == FT_OK);
+    ft__stage *s = ft__stage_create(dir);
+    CHECK(ft__stage_text(s, "a.txt", "a", 1, err, sizeof err) == FT_OK);
+    CHECK(ft__stage_text(s, "b.txt", "b", 1, err, sizeof err) == FT_OK);
+    CHECK(ft__stage_text(s, "c.txt", "c", 1, err, sizeof err) == FT_OK);
     /* something external puts a folder where b.txt should go */
     tu_path(path, sizeof path, dir, "b.txt");
     CHECK(mkdir(path, 0755) == 0);
-    CHECK(ft_stage_commit(s, err, sizeof err) == FT_ERR_IO);
+    CHECK(ft__stage_commit(s, err, sizeof err) == FT_ERR_IO);
     CHECK_MSG(strstr(err, "b.txt") && strstr(err, "1 of 3"), err);
-    ft_stage_destroy(s);
+    ft__stage_destroy(s);
     /* a.txt was in place already; b's and c's temporaries are gone */
     CHECK_MSG(tu_count_entries(dir, list, sizeof list) == 2, list);
     tu_path(path, sizeof path, dir, "a.txt");
