@@ -9,15 +9,25 @@
  *   floqtrack figures
  *   floqtrack help [COMMAND], floqtrack COMMAND --help
  *
- * Exit statuses: see cli.h and the usage text.
+ * Exit statuses: ft_batch_outcome (include/floqtrack/batch.h) and the usage text.
  */
 #include <errno.h>
+#include <math.h>
 #include <stdlib.h>
 #include <string.h>
 #include <unistd.h>
 
-#include "cli/cli.h"
+#include "batch/batch.h"
 #include "util/util.h"
+
+/* The command line: the batch options, and what the tool keeps of its own. */
+typedef struct cli_args {
+    const char *command;
+    const char *data_root;    /* --data-root DIR: data files inside DIR only */
+    ft_override *overrides;   /* o.overrides, owned                          */
+    const char **inputs;      /* o.inputs (merge), owned                     */
+    ft_batch_options o;
+} cli_args;
 
 /* The options run and check share: the budgets and the data root. */
 #define HELP_INPUT_OPTIONS \
@@ -139,7 +149,44 @@ static int parse_count(const char *s, long *v)
     return errno == 0 && end != s && *end == '\0' && *v >= 1 && *v <= 100000;
 }
 
-static int parse_shard(const char *s, cli_options *o)
+/* A size: a number of bytes with an optional binary suffix K, M, G, T (KiB ... TiB; "4G",
+ * "512M", "1e9"). */
+static int parse_size(const char *s, double *bytes)
+{
+    char *end;
+    errno = 0;
+    double v = strtod(s, &end);
+    if (errno || end == s || !(v > 0.0) || !isfinite(v))
+        return 0;
+    static const char suffix[] = "KMGT";
+    const char *k = *end ? strchr(suffix, *end) : NULL;
+    if (k && *end) {
+        v *= pow(1024.0, (double)(k - suffix + 1));
+        end++;
+        if (*end == 'i' && end[1] == 'B')
+            end += 2;
+        else if (*end == 'B')
+            end++;
+    }
+    if (*end != '\0')
+        return 0;
+    *bytes = v;
+    return 1;
+}
+
+/* A work budget: floating-point operations, > 0. */
+static int parse_work(const char *s, double *ops)
+{
+    char *end;
+    errno = 0;
+    const double v = strtod(s, &end);
+    if (errno || end == s || *end != '\0' || !(v > 0.0) || !isfinite(v))
+        return 0;
+    *ops = v;
+    return 1;
+}
+
+static int parse_shard(const char *s, ft_batch_options *o)
 {
     long k, n;
     char a[32], b[32];
@@ -176,15 +223,19 @@ static int option_value(int argc, char **argv, int *i, const char *lng, const ch
     return 1;
 }
 
-static int parse_args(int argc, char **argv, cli_options *o)
+static int parse_args(int argc, char **argv, cli_args *c)
 {
-    memset(o, 0, sizeof *o);
-    o->command = argv[1];
+    memset(c, 0, sizeof *c);
+    ft_batch_options *o = &c->o;
+    ft_batch_options_defaults(o);
+    c->command = argv[1];
     o->argc = argc;
     o->argv = argv;
-    o->overrides = calloc((size_t)argc, sizeof *o->overrides);
-    o->inputs = calloc((size_t)argc, sizeof *o->inputs);
-    if (!o->overrides || !o->inputs)
+    c->overrides = calloc((size_t)argc, sizeof *c->overrides);
+    c->inputs = calloc((size_t)argc, sizeof *c->inputs);
+    o->overrides = c->overrides;
+    o->inputs = c->inputs;
+    if (!c->overrides || !c->inputs)
         return -1;
     for (int i = 2; i < argc; i++) {
         const char *a = argv[i], *v = NULL;
@@ -207,8 +258,8 @@ static int parse_args(int argc, char **argv, cli_options *o)
                 return -1;
             memcpy(path, v, (size_t)(eq - v));
             path[eq - v] = '\0';
-            o->overrides[o->n_overrides].path = path;
-            o->overrides[o->n_overrides].value = eq + 1;
+            c->overrides[o->n_overrides].path = path;
+            c->overrides[o->n_overrides].value = eq + 1;
             o->n_overrides++;
         } else if ((k = option_value(argc, argv, &i, "--jobs", "-j", &v)) != 0) {
             long n;
@@ -224,8 +275,8 @@ static int parse_args(int argc, char **argv, cli_options *o)
             }
         } else if (!strcmp(a, "--max-memory") || !strcmp(a, "--max-work")) {
             const int mem = a[6] == 'm';
-            if (++i >= argc || !(mem ? cli_parse_size(argv[i], &o->max_memory)
-                                     : cli_parse_work(argv[i], &o->max_work))) {
+            if (++i >= argc || !(mem ? parse_size(argv[i], &o->max_memory)
+                                     : parse_work(argv[i], &o->max_work))) {
                 fprintf(stderr, "floqtrack: %s needs %s\n", a,
                         mem ? "a size > 0 (bytes, or with K, M, G, T), e.g. 8G"
                             : "a number of operations > 0, e.g. 1e13");
@@ -236,7 +287,7 @@ static int parse_args(int argc, char **argv, cli_options *o)
                 fprintf(stderr, "floqtrack: --data-root needs a folder\n");
                 return -1;
             }
-            o->data_root = argv[i];
+            c->data_root = argv[i];
         } else if (!strcmp(a, "--resume")) {
             o->resume = 1;
         } else if (!strcmp(a, "--force")) {
@@ -246,22 +297,22 @@ static int parse_args(int argc, char **argv, cli_options *o)
         } else if (!strcmp(a, "--quiet") || !strcmp(a, "-q")) {
             o->quiet = 1;
         } else if (!strcmp(a, "--help") || !strcmp(a, "-h")) {
-            usage(stdout, o->command);
+            usage(stdout, c->command);
             return 1;
         } else if (a[0] == '-') {
-            cli_eprint("floqtrack: unknown option %s (floqtrack %s --help lists them)\n", a,
-                       o->command);
+            ft__eprint("floqtrack: unknown option %s (floqtrack %s --help lists them)\n", a,
+                       c->command);
             return -1;
-        } else if (!strcmp(o->command, "merge")) {
-            o->inputs[o->n_inputs++] = a;
+        } else if (!strcmp(c->command, "merge")) {
+            c->inputs[o->n_inputs++] = a;
         } else if (!o->study) {
             o->study = a;
         } else {
-            cli_eprint("floqtrack: unexpected argument %s\n", a);
+            ft__eprint("floqtrack: unexpected argument %s\n", a);
             return -1;
         }
     }
-    if (!strcmp(o->command, "merge")) {
+    if (!strcmp(c->command, "merge")) {
         if (!o->outdir || o->n_inputs == 0) {
             fprintf(stderr, "floqtrack: merge needs -o OUTDIR and the shards' folders\n");
             return -1;
@@ -269,177 +320,21 @@ static int parse_args(int argc, char **argv, cli_options *o)
         return 0;
     }
     if (!o->study) {
-        fprintf(stderr, "floqtrack: %s needs a study file\n", o->command);
+        fprintf(stderr, "floqtrack: %s needs a study file\n", c->command);
         return -1;
     }
-    if (!strcmp(o->command, "run") && !o->outdir) {
+    if (!strcmp(c->command, "run") && !o->outdir) {
         fprintf(stderr, "floqtrack: run needs an output folder (-o OUTDIR)\n");
         return -1;
     }
     return 0;
 }
 
-/* The hash of the study as given (file and overrides): what the top-level files were written
- * for. Each case folder has its own, of its resolved study. */
-static void set_hash(const cli_options *o, char out[FT_OUTDIR_HASH_LEN + 1])
-{
-    uint64_t h = cli_hash_seed();
-    FILE *f = fopen(o->study, "rb");
-    char buf[65536], hex[FT_OUTDIR_HASH_LEN + 1];
-    size_t n;
-    while (f && (n = fread(buf, 1, sizeof buf, f)) > 0) {
-        cli_hash_text(buf, n, h, hex);
-        h = strtoull(hex, NULL, 16);
-    }
-    if (f)
-        fclose(f);
-    for (size_t i = 0; i < o->n_overrides; i++) {
-        cli_hash_text(o->overrides[i].path, strlen(o->overrides[i].path) + 1, h, hex);
-        h = strtoull(hex, NULL, 16);
-        cli_hash_text(o->overrides[i].value, strlen(o->overrides[i].value) + 1, h, hex);
-        h = strtoull(hex, NULL, 16);
-    }
-    cli_hash_text("", 0, h, out);
-}
-
-/* The exit status of a run from what happened to its cases. */
-static int run_status(const cli_run *r, int summary_rc)
-{
-    if (r->io_failed)
-        return EXIT_IO;
-    if (r->n_failed) {
-        const int single = !r->is_sweep && !r->is_compare;
-        if (single || r->n_failed == r->n_total)
-            return r->worst ? r->worst : EXIT_NUMERIC;
-        return EXIT_CASES;
-    }
-    if (summary_rc)
-        return summary_rc;
-    return r->plots_failed ? EXIT_PLOTS : 0;
-}
-
-/* Rank 0 opens (locks, cleans up, checks) the folder; then the other ranks may use it. */
-static int open_output(cli_run *r)
-{
-    const cli_options *o = r->o;
-    char err[2048];
-    int rc = 0;
-    if (o->shard_n && !r->is_sweep) {
-        fprintf(stderr, "floqtrack: --shard needs a study with a sweep: key\n");
-        rc = EXIT_USAGE;
-    }
-    if (rc == 0 && r->rank == 0 && ft__outdir_open(&r->od, o->outdir, 1, err, sizeof err) != FT_OK)
-        rc = EXIT_IO;
-    if (rc == 0 && r->rank == 0 && (r->is_sweep || r->is_compare)) {
-        for (size_t ci = 0; ci < r->n_cases; ci++) /* cli_writes reads the shard */
-            if (o->shard_n && ci % o->shard_n != o->shard_k - 1)
-                r->status[ci] = CASE_ELSEWHERE;
-        if (ft__outdir_check(r->od, r->set_hash, cli_writes, r, o->force, err, sizeof err)
-            != FT_OK)
-            rc = EXIT_IO;
-        memset(r->status, 0, r->n_cases);
-    }
-    if (rc == EXIT_IO && r->rank == 0)
-        cli_eprint("floqtrack: %s\n", err);
-    if (r->n_ranks > 1)
-        rc = cli_mpi_bcast_int(rc);
-    if (rc == 0 && r->rank != 0 && ft__outdir_open(&r->od, o->outdir, 0, err, sizeof err) != FT_OK) {
-        cli_eprint("floqtrack: rank %d: %s\n", r->rank, err);
-        rc = EXIT_IO;
-    }
-    return rc;
-}
-
-static int command_run(const cli_options *o, ft_study_plan *plan, double t_load, int rank,
-                       int n_ranks)
-{
-    cli_run r;
-    memset(&r, 0, sizeof r);
-    r.o = o;
-    r.plan = plan;
-    r.n_cases = ft_study_plan_count(plan);
-    r.is_sweep = ft_study_plan_is_sweep(plan);
-    r.is_compare = ft_study_plan_is_compare(plan);
-    r.rank = rank;
-    r.n_ranks = n_ranks;
-    r.tty = rank == 0 && !o->quiet && isatty(STDERR_FILENO);
-    r.t_start = ft__now_seconds();
-    r.t_load = t_load;
-    set_hash(o, r.set_hash);
-    ft_study_set first;
-    if (r.n_cases && ft_study_plan_case(plan, 0, &first, NULL) == FT_OK) {
-        snprintf(r.title, sizeof r.title, "%s", first.cases[0].study.title);
-        for (size_t k = 0; k < first.cases[0].n_swept; k++) {
-            const size_t n = strlen(r.swept);
-            snprintf(r.swept + n, sizeof r.swept - n, "%s%s", k ? " " : "",
-                     first.cases[0].swept_paths[k]);
-        }
-        ft_study_set_free(&first);
-    }
-    r.status = calloc(r.n_cases ? r.n_cases : 1, 1);
-    r.held = calloc(r.n_cases ? r.n_cases : 1, sizeof *r.held);
-    int rc = r.status && r.held ? open_output(&r) : EXIT_NUMERIC;
-    ft__output_set_batched_sync(1);
-    if (rc == 0)
-        rc = cli_run_cases(&r);
-    r.t_solve = ft__now_seconds() - r.t_start;
-    int summary_rc = 0;
-    if (rc == 0 && rank == 0 && (r.is_sweep || r.is_compare) && !r.io_failed &&
-        r.n_done + r.n_skipped + r.n_failed > 0)
-        summary_rc = cli_write_summary(&r);
-    if (rc == 0 && rank == 0)
-        rc = run_status(&r, summary_rc);
-    if (rank == 0 && !o->quiet && (r.is_sweep || r.is_compare) && (r.n_failed || r.n_skipped))
-        fprintf(stderr, "floqtrack: %zu of %zu cases done, %zu kept from an earlier run, %zu "
-                "failed\n", r.n_done, r.n_total, r.n_skipped, r.n_failed);
-    ft__outdir_close(r.od, rc != 0 && rc != EXIT_PLOTS && rc != EXIT_CASES);
-    for (size_t ci = 0; r.held && ci < r.n_cases; ci++)
-        ft_run_destroy(r.held[ci]);
-    cli_failures_free(r.failures);
-    free(r.held);
-    free(r.status);
-    return rc;
-}
-
-static int report_load_error(const cli_options *o, ft_status st, const ft_diag *diag)
-{
-    char line[2048];
-    if (st == FT_ERR_STUDY || st == FT_ERR_IO)
-        ft_diag_format(diag, line, sizeof line);
-    else
-        snprintf(line, sizeof line, "%s: %s", o->study, ft_status_string(st));
-    cli_eprint("%s\n", line);
-    return st == FT_ERR_NOMEM ? EXIT_NUMERIC : EXIT_USAGE;
-}
-
 /* --data-root DIR that cannot be resolved. */
-static int cli_data_root_error(const char *msg)
+static int data_root_error(const char *msg)
 {
-    cli_eprint("floqtrack: --data-root: %s", msg);
-    return EXIT_USAGE;
-}
-
-static int load_and_run(const cli_options *o, int rank, int n_ranks)
-{
-    const double t0 = ft__now_seconds();
-    ft_diag diag;
-    int rc;
-    ft_study_plan *plan;
-    const ft_status st = ft_study_plan_open(o->study, o->overrides, o->n_overrides, &plan, &diag);
-    if (st != FT_OK)
-        return rank == 0 || !strcmp(o->command, "check") ? report_load_error(o, st, &diag)
-                                                         : EXIT_USAGE;
-    if (!strcmp(o->command, "check")) {
-        rc = cli_check(o, plan);
-    } else {
-        rc = rank == 0 ? cli_budget(o, plan) : 0; /* rank 0 says why */
-        if (n_ranks > 1)
-            rc = cli_mpi_bcast_int(rc);
-        if (rc == 0)
-            rc = command_run(o, plan, ft__now_seconds() - t0, rank, n_ranks);
-    }
-    ft_study_plan_free(plan);
-    return rc;
+    ft__eprint("floqtrack: --data-root: %s", msg);
+    return FT_BATCH_USAGE;
 }
 
 static int command_figures(void)
@@ -456,8 +351,8 @@ static int command_figures(void)
 int main(int argc, char **argv)
 {
     int rank = 0, n_ranks = 1;
-    cli_mpi_init(&argc, &argv, &rank, &n_ranks);
-    int rc = EXIT_USAGE;
+    ft_batch_mpi_init(&argc, &argv, &rank, &n_ranks);
+    int rc = FT_BATCH_USAGE;
     if (argc < 2) {
         usage(stderr, NULL);
     } else if (!strcmp(argv[1], "--version") || !strcmp(argv[1], "-V") ||
@@ -478,27 +373,30 @@ int main(int argc, char **argv)
         }
     } else if (strcmp(argv[1], "run") != 0 && strcmp(argv[1], "check") != 0 &&
                strcmp(argv[1], "merge") != 0) {
-        cli_eprint("floqtrack: unknown command '%s' (expected run, merge, check, figures "
+        ft__eprint("floqtrack: unknown command '%s' (expected run, merge, check, figures "
                    "or help)\n", argv[1]);
         usage(stderr, NULL);
     } else {
-        cli_options o;
-        const int pa = parse_args(argc, argv, &o);
+        cli_args c;
+        const int pa = parse_args(argc, argv, &c);
+        c.o.progress = isatty(STDERR_FILENO);
         if (pa > 0)
             rc = 0;
         else if (pa != 0)
-            rc = EXIT_USAGE;
-        else if (!strcmp(o.command, "merge"))
-            rc = cli_merge(&o);
-        else if (o.data_root && ft_study_set_data_root(o.data_root) != FT_OK)
-            rc = cli_data_root_error(ft_errmsg());
+            rc = FT_BATCH_USAGE;
+        else if (!strcmp(c.command, "merge"))
+            rc = ft_batch_merge(&c.o);
+        else if (c.data_root && ft_study_set_data_root(c.data_root) != FT_OK)
+            rc = data_root_error(ft_errmsg());
+        else if (!strcmp(c.command, "check"))
+            rc = ft_batch_check(&c.o);
         else
-            rc = load_and_run(&o, rank, n_ranks);
-        for (size_t k = 0; o.overrides && k < o.n_overrides; k++)
-            free((char *)o.overrides[k].path);
-        free(o.overrides);
-        free(o.inputs);
+            rc = ft_batch_run(&c.o);
+        for (size_t k = 0; c.overrides && k < c.o.n_overrides; k++)
+            free((char *)c.overrides[k].path);
+        free(c.overrides);
+        free(c.inputs);
     }
-    cli_mpi_finalize(&rc);
+    ft_batch_mpi_finalize(&rc);
     return rc;
 }

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""The plots of output folders: for every table that has a plot (the list of src/cli/plots.c),
+"""The plots of output folders: for every table that has a plot (the list of src/output/plots.c),
 its PNG (signature, chunks to IEND) and SVG (closed root) exist and are not empty, and the SVG
 draws every series of the table: gnuplot writes each curve as a group gnuplot_plot_<n><panel>,
 and a curve that drew data has a path of three points or more (a legend sample has two).
@@ -11,7 +11,7 @@ import re
 import struct
 import sys
 
-# table -> plot base name (src/cli/plots.c, and the summaries')
+# table -> plot base name (src/output/plots.c, and the summaries')
 PLOTS = {
     "bands.csv": "dispersion", "receptance.csv": "receptance", "decay_rate.csv": "decay_rate",
     "regions.csv": "regions", "moving_response.csv": "moving_response",

@@ -27,7 +27,7 @@
 #include "floqtrack/floqtrack.h"
 #include "ft_test.h"
 
-#define OPS_PER_SECOND 2e9 /* src/cli/cli.h, CLI_OPS_PER_SECOND */
+#define OPS_PER_SECOND 2e9 /* src/batch/batch.h, FT__OPS_PER_SECOND */
 
 typedef struct measured {
     int ok;

@@ -14,7 +14,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-#include "cli/cli.h"
+#include "batch/batch.h"
 #include "output/output.h"
 
 enum { PREVIEW_ROWS = 6, INDEX_ROWS = 2000, MAX_FILES = 512 };
@@ -472,7 +472,7 @@ static void page(FILE *f, const char *dir, struct json_object *run, const char *
           "</ul></section>\n</body></html>\n", f);
 }
 
-int cli_write_report_html(const char *dir, struct json_object *run, const char *title,
+int ft__write_report_html(const char *dir, struct json_object *run, const char *title,
                           const char *index_csv, const char *casedir, char *err, size_t errlen)
 {
     size_t n = 0;

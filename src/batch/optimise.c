@@ -8,7 +8,7 @@
 #include <string.h>
 #include <unistd.h>
 
-#include "cli/cli.h"
+#include "batch/batch.h"
 #include "output/output.h"
 #include "study/study_json.h"
 
@@ -22,7 +22,7 @@ static void progress(size_t evaluation, double best, void *user)
 }
 
 /* The overrides of case c: the command line's, then the case's swept values. */
-static ft_override *case_overrides(const cli_options *o, const ft_study_case *sc, size_t *n)
+static ft_override *case_overrides(const ft_batch_options *o, const ft_study_case *sc, size_t *n)
 {
     ft_override *ov = calloc(o->n_overrides + sc->n_swept + 1, sizeof *ov);
     if (!ov)
@@ -36,7 +36,7 @@ static ft_override *case_overrides(const cli_options *o, const ft_study_case *sc
     return ov;
 }
 
-int cli_optimise_case(const cli_options *o, const ft_study_set *set, int tty, cli_case *out,
+int ft__optimise_case(const ft_batch_options *o, const ft_study_set *set, int tty, ft__case *out,
                       char *msg, size_t msglen)
 {
     const ft_study *study = &set->cases[0].study;
@@ -44,7 +44,7 @@ int cli_optimise_case(const cli_options *o, const ft_study_set *set, int tty, cl
     ft_override *base = case_overrides(o, &set->cases[0], &n_base);
     if (!base) {
         snprintf(msg, msglen, "out of memory");
-        return EXIT_NUMERIC;
+        return FT_BATCH_NUMERIC;
     }
     ft_study_file_source file = {o->study, base, n_base};
     const ft_study_source src = ft_study_source_file(&file);
@@ -93,7 +93,7 @@ int cli_optimise_case(const cli_options *o, const ft_study_set *set, int tty, cl
     if (st != FT_OK) {
         if (!msg[0])
             snprintf(msg, msglen, "%s", ft_errmsg());
-        return st == FT_ERR_INVALID || st == FT_ERR_UNSUPPORTED ? EXIT_USAGE : EXIT_NUMERIC;
+        return st == FT_ERR_INVALID || st == FT_ERR_UNSUPPORTED ? FT_BATCH_USAGE : FT_BATCH_NUMERIC;
     }
     return 0;
 }
@@ -108,7 +108,7 @@ static struct json_object *keys_json(const ft_override *ov, size_t n)
 }
 
 /* The run-record section of the search. */
-static struct json_object *search_json(const ft_study *study, const cli_case *c)
+static struct json_object *search_json(const ft_study *study, const ft__case *c)
 {
     struct json_object *j = json_object_new_object();
     if (c->opt) {
@@ -140,13 +140,13 @@ static struct json_object *search_json(const ft_study *study, const cli_case *c)
     return j;
 }
 
-int cli_stage_search(ft__stage *stage, const ft_study *study, const cli_case *c,
+int ft__stage_search(ft__stage *stage, const ft_study *study, const ft__case *c,
                      struct json_object *run, struct json_object *outputs, char *err,
                      size_t errlen)
 {
     for (size_t i = 0; i < c->n_tables; i++) {
         if (ft__stage_table(stage, c->table_names[i], c->tables[i], err, errlen) != FT_OK)
-            return EXIT_IO;
+            return FT_BATCH_IO;
         json_object_array_add(outputs, json_object_new_string(c->table_names[i]));
     }
     /* optimum.yaml: the study at the optimum, as JSON (YAML flow syntax): runnable as it is */
@@ -155,14 +155,14 @@ int cli_stage_search(ft__stage *stage, const ft_study *study, const cli_case *c,
     const char *text = json_object_to_json_string_length(
         yaml, JSON_C_TO_STRING_PRETTY | JSON_C_TO_STRING_NOSLASHESCAPE, &len);
     char *copy = malloc(len + 96);
-    int rc = copy ? 0 : EXIT_NUMERIC;
+    int rc = copy ? 0 : FT_BATCH_NUMERIC;
     if (copy) {
         const int h = snprintf(copy, 96, "# the study at the optimum (floqtrack %s)\n", ft_version());
         memcpy(copy + h, text, len);
         copy[h + len] = '\n';
         if (ft__stage_text(stage, "optimum.yaml", copy, (size_t)h + len + 1, err, errlen)
             != FT_OK)
-            rc = EXIT_IO;
+            rc = FT_BATCH_IO;
         json_object_array_add(outputs, json_object_new_string("optimum.yaml"));
     }
     free(copy);
@@ -171,7 +171,7 @@ int cli_stage_search(ft__stage *stage, const ft_study *study, const cli_case *c,
     return rc;
 }
 
-void cli_search_free(cli_case *c)
+void ft__search_free(ft__case *c)
 {
     for (size_t i = 0; i < c->n_tables; i++)
         ft_table_destroy(c->tables[i]);

@@ -10,7 +10,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-#include "cli/cli.h"
+#include "batch/batch.h"
 #include "util/util.h"
 
 static const char *jstr(struct json_object *o, const char *key)
@@ -20,7 +20,7 @@ static const char *jstr(struct json_object *o, const char *key)
 }
 
 /* The failures a shard's run.json lists, into r (in case order). */
-static void read_failures(cli_run *r, struct json_object *top)
+static void read_failures(ft__batch *r, struct json_object *top)
 {
     struct json_object *failed;
     if (!json_object_object_get_ex(top, "failed", &failed))
@@ -32,7 +32,7 @@ static void read_failures(cli_run *r, struct json_object *top)
         const int64_t c = json_object_get_int64(v);
         if (c < 1 || (size_t)c > r->n_cases)
             continue;
-        cli_failure *f = calloc(1, sizeof *f);
+        ft__case_failure *f = calloc(1, sizeof *f);
         if (!f)
             return;
         f->ci = (size_t)c - 1;
@@ -49,7 +49,7 @@ static void read_failures(cli_run *r, struct json_object *top)
         }
         r->status[f->ci] = CASE_FAILED;
         r->n_failed++;
-        cli_failure **p = &r->failures;
+        ft__case_failure **p = &r->failures;
         while (*p && (*p)->ci < f->ci)
             p = &(*p)->next;
         f->next = *p;
@@ -58,7 +58,7 @@ static void read_failures(cli_run *r, struct json_object *top)
 }
 
 /* Move the case folders of one shard into OUTDIR. */
-static int move_cases(cli_run *r, const char *shard, struct json_object *top, char *err,
+static int move_cases(ft__batch *r, const char *shard, struct json_object *top, char *err,
                       size_t errlen)
 {
     struct json_object *cases;
@@ -79,7 +79,7 @@ static int move_cases(cli_run *r, const char *shard, struct json_object *top, ch
             char stage[32];
             /* through a staging folder: a merge again replaces the case folder whole */
             if (ft__outdir_stage(r->od, stage, sizeof stage, err, errlen) != FT_OK)
-                return EXIT_IO;
+                return FT_BATCH_IO;
             char *sp = ft__outdir_stage_path(r->od, stage);
             const int moved = sp && rmdir(sp) == 0 && rename(from, sp) == 0;
             free(sp);
@@ -87,12 +87,12 @@ static int move_cases(cli_run *r, const char *shard, struct json_object *top, ch
                 if (!moved)
                     snprintf(err, errlen, "cannot move '%.900s' into '%.900s' (the shards must be on "
                              "its file system)", from, r->o->outdir);
-                return EXIT_IO;
+                return FT_BATCH_IO;
             }
         } else if (ft__outdir_read_record(ft__outdir_fd(r->od), name, NULL, NULL) != 0) {
             snprintf(err, errlen, "'%.900s' is missing (and not in '%.900s' from an earlier merge)",
                      from, r->o->outdir);
-            return EXIT_IO;
+            return FT_BATCH_IO;
         }
         r->status[c - 1] = CASE_DONE;
         r->n_done++;
@@ -101,7 +101,7 @@ static int move_cases(cli_run *r, const char *shard, struct json_object *top, ch
 }
 
 /* Read the run.json of every shard; check they are the shards 1..N of one study. */
-static int read_shards(const cli_options *o, struct json_object **tops, size_t *n_cases,
+static int read_shards(const ft_batch_options *o, struct json_object **tops, size_t *n_cases,
                        char *hash, char *err, size_t errlen)
 {
     size_t n_shards = 0;
@@ -118,7 +118,7 @@ static int read_shards(const cli_options *o, struct json_object **tops, size_t *
             !json_object_object_get_ex(tops[i], "n_cases", &nc)) {
             snprintf(err, errlen, "'%.900s' is not the output of a sweep run with --shard", path);
             free(seen);
-            return EXIT_USAGE;
+            return FT_BATCH_USAGE;
         }
         if (i == 0) {
             n_shards = n;
@@ -130,20 +130,20 @@ static int read_shards(const cli_options *o, struct json_object **tops, size_t *
             snprintf(err, errlen, "'%s': shard %s is not one of the other shards' sweep "
                      "(another study, another N, or given twice)", o->inputs[i], sh);
             free(seen);
-            return EXIT_USAGE;
+            return FT_BATCH_USAGE;
         }
         seen[k] = 1;
     }
     free(seen);
     if (o->n_inputs != n_shards) {
         snprintf(err, errlen, "%zu shards given, the sweep has %zu", o->n_inputs, n_shards);
-        return EXIT_USAGE;
+        return FT_BATCH_USAGE;
     }
     return 0;
 }
 
 /* The study's title and swept keys, from a case's run.json (for the summary plot). */
-static void title_from(const cli_options *o, struct json_object *top, char *title, size_t len,
+static void title_from(const ft_batch_options *o, struct json_object *top, char *title, size_t len,
                        char *swept, size_t swept_len)
 {
     struct json_object *cases, *study;
@@ -166,18 +166,18 @@ static void title_from(const cli_options *o, struct json_object *top, char *titl
     json_object_put(run);
 }
 
-int cli_merge(const cli_options *o)
+int ft_batch_merge(const ft_batch_options *o)
 {
     char err[2048] = "";
     struct json_object **tops = calloc(o->n_inputs, sizeof *tops);
-    cli_options mo = *o;
-    cli_run r;
+    ft_batch_options mo = *o;
+    ft__batch r;
     memset(&r, 0, sizeof r);
     r.o = &mo;
     r.is_sweep = 1;
     r.n_ranks = 1;
     r.t_start = ft__now_seconds();
-    int rc = tops ? read_shards(o, tops, &r.n_cases, r.set_hash, err, sizeof err) : EXIT_NUMERIC;
+    int rc = tops ? read_shards(o, tops, &r.n_cases, r.set_hash, err, sizeof err) : FT_BATCH_NUMERIC;
     if (rc == 0) {
         /* the run record's header: the study file and overrides the shards ran */
         mo.study = jstr(tops[0], "study_file") ? jstr(tops[0], "study_file") : "";
@@ -186,13 +186,13 @@ int cli_merge(const cli_options *o)
         mo.shard_n = 0;
         r.status = calloc(r.n_cases ? r.n_cases : 1, 1);
         if (!r.status)
-            rc = EXIT_NUMERIC;
+            rc = FT_BATCH_NUMERIC;
     }
     if (rc == 0 && ft__outdir_open(&r.od, o->outdir, 1, err, sizeof err) != FT_OK)
-        rc = EXIT_IO;
-    if (rc == 0 && ft__outdir_check(r.od, r.set_hash, cli_writes, &r, o->force, err, sizeof err)
+        rc = FT_BATCH_IO;
+    if (rc == 0 && ft__outdir_check(r.od, r.set_hash, ft__writes, &r, o->force, err, sizeof err)
         != FT_OK)
-        rc = EXIT_IO;
+        rc = FT_BATCH_IO;
     ft__output_set_batched_sync(1);
     for (size_t i = 0; rc == 0 && i < o->n_inputs; i++)
         read_failures(&r, tops[i]);
@@ -202,25 +202,25 @@ int cli_merge(const cli_options *o)
     if (rc == 0) {
         title_from(o, tops[0], r.title, sizeof r.title, r.swept, sizeof r.swept);
         (void)fsync(ft__outdir_fd(r.od));
-        rc = cli_write_summary(&r);
+        rc = ft__write_summary(&r);
         err[0] = '\0';
     }
     if (rc == 0 && r.n_done + r.n_failed < r.n_cases) {
         snprintf(err, sizeof err, "%zu of %zu cases are in no shard's output (run them "
                  "again with --resume)", r.n_cases - r.n_done - r.n_failed, r.n_cases);
-        rc = EXIT_CASES;
+        rc = FT_BATCH_CASES;
     } else if (rc == 0 && r.n_failed) {
-        rc = EXIT_CASES;
+        rc = FT_BATCH_CASES;
     } else if (rc == 0 && r.plots_failed) {
-        rc = EXIT_PLOTS;
+        rc = FT_BATCH_PLOTS;
     }
     if (err[0])
-        cli_eprint("floqtrack: merge: %s\n", err);
-    ft__outdir_close(r.od, rc != 0 && rc != EXIT_CASES && rc != EXIT_PLOTS);
+        ft__eprint("floqtrack: merge: %s\n", err);
+    ft__outdir_close(r.od, rc != 0 && rc != FT_BATCH_CASES && rc != FT_BATCH_PLOTS);
     for (size_t i = 0; tops && i < o->n_inputs; i++)
         json_object_put(tops[i]);
     free(tops);
-    cli_failures_free(r.failures);
+    ft__case_failures_free(r.failures);
     free(r.status);
     return rc;
 }

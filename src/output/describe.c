@@ -6,7 +6,7 @@
 #include <stdarg.h>
 #include <string.h>
 
-#include "cli/cli.h"
+#include "batch/batch.h"
 
 /* Append to buf (always terminated; silently cut when full). */
 static void add(char *buf, size_t len, const char *fmt, ...)
@@ -51,7 +51,7 @@ static void describe_support(char *buf, size_t len, const ft_support *s)
                    1e6);
 }
 
-void cli_describe_track(const ft_study *s, char *buf, size_t len)
+void ft__describe_track(const ft_study *s, char *buf, size_t len)
 {
     if (!len)
         return;
@@ -87,7 +87,7 @@ void cli_describe_track(const ft_study *s, char *buf, size_t len)
         add(buf, len, ", %zu local defect%s", s->n_defects, s->n_defects == 1 ? "" : "s");
 }
 
-void cli_describe_case(const cli_plot_ctx *x, char *buf, size_t len)
+void ft__describe_case(const ft__plot_ctx *x, char *buf, size_t len)
 {
     if (!len)
         return;
@@ -136,12 +136,12 @@ static void wrap(char *text, size_t width)
     }
 }
 
-void cli_plot_title(const cli_plot_ctx *x, const char *what, char *buf, size_t len)
+void ft__plot_title(const ft__plot_ctx *x, const char *what, char *buf, size_t len)
 {
     char track[512] = "", which[512];
     if (!x->summary && x->study) /* the track of a summary differs from case to case */
-        cli_describe_track(x->study, track, sizeof track);
-    cli_describe_case(x, which, sizeof which);
+        ft__describe_track(x->study, track, sizeof track);
+    ft__describe_case(x, which, sizeof which);
     snprintf(buf, len, "%s%s%s\n%s%s%s", x->study ? x->study->title : x->title ? x->title : "", what && what[0] ? ": " : "",
              what ? what : "", which, which[0] && track[0] ? " - " : "", track);
     /* each line on its own (the first one ends at the first newline) */

@@ -14,14 +14,14 @@
 #include <string.h>
 #include <unistd.h>
 
-#include "cli/cli.h"
+#include "batch/batch.h"
 #include "study/study_json.h"
 #include "util/util.h"
 
-void cli_failures_free(cli_failure *f)
+void ft__case_failures_free(ft__case_failure *f)
 {
     while (f) {
-        cli_failure *next = f->next;
+        ft__case_failure *next = f->next;
         for (size_t k = 0; k < f->n_swept; k++) {
             free(f->paths ? f->paths[k] : NULL);
             free(f->values ? f->values[k] : NULL);
@@ -36,7 +36,7 @@ void cli_failures_free(cli_failure *f)
 
 /* ---- what a run writes ------------------------------------------------------------------- */
 
-static int is_summary_file(const cli_run *r, const char *name)
+static int is_summary_file(const ft__batch *r, const char *name)
 {
     static const char *const sweep[] = {"cases.csv", "cases.png", "cases.svg", "run.json",
                                         "report.html"};
@@ -54,9 +54,9 @@ static int is_summary_file(const cli_run *r, const char *name)
     return 0;
 }
 
-int cli_writes(const char *name, int is_dir, void *user)
+int ft__writes(const char *name, int is_dir, void *user)
 {
-    const cli_run *r = user;
+    const ft__batch *r = user;
     if (!is_dir)
         return is_summary_file(r, name);
     if (r->is_sweep) {
@@ -95,13 +95,13 @@ static int writes_staged(const char *name, int is_dir, void *user)
     return fstatat(s->stagefd, name, &st, AT_SYMLINK_NOFOLLOW) == 0;
 }
 
-int cli_commit_single(cli_run *r, cli_result *res, char *err, size_t errlen)
+int ft__commit_single(ft__batch *r, ft__case_result *res, char *err, size_t errlen)
 {
     staged_names s;
     s.stagefd = openat(ft__outdir_state_fd(r->od), res->stage, O_RDONLY | O_DIRECTORY | O_NOFOLLOW);
     if (s.stagefd < 0) {
         snprintf(err, errlen, "the staged output of '%s' is gone", ft__outdir_path(r->od));
-        return EXIT_IO;
+        return FT_BATCH_IO;
     }
     ft_status st = ft__outdir_check(r->od, r->set_hash, writes_staged, &s, r->o->force, err,
                                    errlen);
@@ -109,16 +109,16 @@ int cli_commit_single(cli_run *r, cli_result *res, char *err, size_t errlen)
     const int has_optimum = fstatat(s.stagefd, "optimum", &sb, AT_SYMLINK_NOFOLLOW) == 0;
     close(s.stagefd);
     if (st != FT_OK)
-        return EXIT_IO;
+        return FT_BATCH_IO;
     if (has_optimum) {
         char sub[64];
         snprintf(sub, sizeof sub, "%s/optimum", res->stage);
         if (ft__outdir_commit_dir(r->od, sub, "optimum", err, errlen) != FT_OK)
-            return EXIT_IO;
+            return FT_BATCH_IO;
     }
     return ft__outdir_commit_top(r->od, res->stage, r->set_hash, NULL, 0, err, errlen) == FT_OK
                ? 0
-               : EXIT_IO;
+               : FT_BATCH_IO;
 }
 
 /* ---- cases.csv from the records ---------------------------------------------------------- */
@@ -161,7 +161,7 @@ static int columns_line(const char *line, void *user)
             return 0;
         }
         p[strcspn(p, "\t")] = '\0';
-        cli_record_unescape(p);
+        ft__record_unescape(p);
         c->paths = np;
         c->paths[c->n_paths++] = p;
         return 0;
@@ -215,7 +215,7 @@ static int row_line(const char *line, void *user)
         if (tab && w->n_values < w->cols->n_paths) {
             char *v = ft__strdup(tab + 1);
             if (v)
-                cli_record_unescape(v);
+                ft__record_unescape(v);
             w->values[w->n_values++] = v;
         }
         return 0;
@@ -234,7 +234,7 @@ typedef struct cases_ctx {
     int dirfd;
     size_t n;
     const unsigned char *status;
-    const cli_failure *failures;
+    const ft__case_failure *failures;
     columns cols;
     FILE *list;
     size_t n_listed;
@@ -299,7 +299,7 @@ static ft_status emit_cases(int fd, const void *ctx, char *err, size_t errlen)
         fputs(",error", f);
     fputc('\n', f);
     row w = {c, calloc(c->n_paths + 1, sizeof(char *)), 0, calloc(c->n + 1, sizeof *w.fig)};
-    const cli_failure *fl = x->failures;
+    const ft__case_failure *fl = x->failures;
     for (size_t ci = 0; w.values && w.fig && ci < x->n; ci++) {
         const int st = x->status[ci];
         while (fl && fl->ci < ci)
@@ -348,8 +348,8 @@ static ft_status emit_cases(int fd, const void *ctx, char *err, size_t errlen)
     return FT_OK;
 }
 
-int cli_stage_cases_csv(ft__stage *stage, int dirfd, size_t n, const unsigned char *status,
-                        const cli_failure *failures, FILE *list, int *has_band, char *err,
+int ft__stage_cases_csv(ft__stage *stage, int dirfd, size_t n, const unsigned char *status,
+                        const ft__case_failure *failures, FILE *list, int *has_band, char *err,
                         size_t errlen)
 {
     cases_ctx x = {dirfd, n, status, failures, {NULL, 0, 0, NULL, 0, 0, 0}, list, 0};
@@ -377,9 +377,9 @@ int cli_stage_cases_csv(ft__stage *stage, int dirfd, size_t n, const unsigned ch
     int rc = 0;
     if (x.cols.bad) {
         snprintf(err, errlen, "out of memory");
-        rc = EXIT_NUMERIC;
+        rc = FT_BATCH_NUMERIC;
     } else if (ft__stage_emit(stage, "cases.csv", emit_cases, &x, err, errlen) != FT_OK) {
-        rc = EXIT_IO;
+        rc = FT_BATCH_IO;
     }
     for (size_t k = 0; k < x.cols.n_paths; k++)
         free(x.cols.paths[k]);
@@ -390,7 +390,7 @@ int cli_stage_cases_csv(ft__stage *stage, int dirfd, size_t n, const unsigned ch
 
 /* ---- the summary --------------------------------------------------------------------------- */
 
-static struct json_object *failures_json(const cli_failure *f)
+static struct json_object *failures_json(const ft__case_failure *f)
 {
     struct json_object *a = json_object_new_array();
     for (; f; f = f->next) {
@@ -406,14 +406,14 @@ static struct json_object *failures_json(const cli_failure *f)
 }
 
 /* comparison.csv and its receptance and decay tables, from the held runs. */
-static int stage_comparison(cli_run *r, ft__stage *stage, struct json_object *list, char *err,
+static int stage_comparison(ft__batch *r, ft__stage *stage, struct json_object *list, char *err,
                             size_t errlen)
 {
     ft_study_set set;
     ft_diag diag;
     if (ft_study_load(r->o->study, r->o->overrides, r->o->n_overrides, &set, &diag) != FT_OK) {
         ft_diag_format(&diag, err, errlen);
-        return EXIT_USAGE;
+        return FT_BATCH_USAGE;
     }
     for (size_t ci = 0; ci < set.n_cases; ci++)
         if (!r->held[ci]) {
@@ -426,11 +426,11 @@ static int stage_comparison(cli_run *r, ft__stage *stage, struct json_object *li
     int rc = 0;
     if (ft_run_summary_tables(&set, r->held, &n, names, t) != FT_OK) {
         snprintf(err, errlen, "%s", ft_errmsg());
-        rc = EXIT_NUMERIC;
+        rc = FT_BATCH_NUMERIC;
     }
     for (size_t i = 0; i < n; i++) {
         if (rc == 0 && ft__stage_table(stage, names[i], t[i], err, errlen) != FT_OK)
-            rc = EXIT_IO;
+            rc = FT_BATCH_IO;
         ft_table_destroy(t[i]);
     }
     for (size_t ci = 0; ci < set.n_cases; ci++) {
@@ -487,7 +487,7 @@ static ft_status emit_summary_json(int fd, const void *ctx, char *err, size_t er
     return FT_OK;
 }
 
-int cli_stage_summary_json(ft__stage *stage, struct json_object *top, FILE *list, char *err,
+int ft__stage_summary_json(ft__stage *stage, struct json_object *top, FILE *list, char *err,
                            size_t errlen)
 {
     summary_json sj = {.list = list};
@@ -501,25 +501,25 @@ int cli_stage_summary_json(ft__stage *stage, struct json_object *top, FILE *list
                                                                                         : -1;
 }
 
-int cli_write_summary(cli_run *r)
+int ft__write_summary(ft__batch *r)
 {
     char err[2048] = "", stage_name[32];
     if (ft__outdir_stage(r->od, stage_name, sizeof stage_name, err, sizeof err) != FT_OK) {
-        cli_eprint("floqtrack: %s\n", err);
-        return EXIT_IO;
+        ft__eprint("floqtrack: %s\n", err);
+        return FT_BATCH_IO;
     }
     char *dir = ft__outdir_stage_path(r->od, stage_name);
     ft__stage *stage = dir ? ft__stage_create(dir) : NULL;
-    struct json_object *top = cli_run_header(r->o), *list = json_object_new_array();
-    int rc = stage ? 0 : EXIT_NUMERIC, has_band = 0;
+    struct json_object *top = ft__run_header(r->o), *list = json_object_new_array();
+    int rc = stage ? 0 : FT_BATCH_NUMERIC, has_band = 0;
     /* a sweep's case list is streamed through a temporary file, never held */
     FILE *streamed = rc == 0 && r->is_sweep ? tmpfile() : NULL;
     if (rc == 0 && r->is_sweep && !streamed) {
         snprintf(err, sizeof err, "cannot create a temporary file for run.json");
-        rc = EXIT_IO;
+        rc = FT_BATCH_IO;
     }
     if (rc == 0 && r->is_sweep)
-        rc = cli_stage_cases_csv(stage, ft__outdir_fd(r->od), r->n_cases, r->status, r->failures,
+        rc = ft__stage_cases_csv(stage, ft__outdir_fd(r->od), r->n_cases, r->status, r->failures,
                                  streamed, &has_band, err, sizeof err);
     else if (rc == 0)
         rc = stage_comparison(r, stage, list, err, sizeof err);
@@ -534,8 +534,8 @@ int cli_write_summary(cli_run *r)
     json_object_object_add(top, "n_cases", json_object_new_int64((int64_t)r->n_cases));
     const double t0 = ft__now_seconds();
     if (rc == 0 && ft__stage_commit(stage, err, sizeof err) != FT_OK)
-        rc = EXIT_IO;
-    cli_plot_log *log = calloc(1, sizeof *log);
+        rc = FT_BATCH_IO;
+    ft__plot_log *log = calloc(1, sizeof *log);
     char variants[2048] = "";
     for (size_t ci = 0; r->is_compare && ci < r->n_cases; ci++) {
         ft_study_set one;
@@ -545,17 +545,17 @@ int cli_write_summary(cli_run *r)
             ft_study_set_free(&one);
         }
     }
-    const cli_plot_ctx x = {.o = r->o, .n_cases = r->n_cases, .summary = 1,
+    const ft__plot_ctx x = {.o = r->o, .n_cases = r->n_cases, .summary = 1,
                             .swept = r->is_sweep ? r->swept : "", .title = r->title,
                             .casedir = ft__outdir_path(r->od), .variants = variants};
     if (rc == 0 && !log)
-        rc = EXIT_NUMERIC;
+        rc = FT_BATCH_NUMERIC;
     if (rc == 0 && !r->o->no_plot)
-        r->plots_failed |= cli_render_summary(dir, &x, has_band, r->is_compare, log) > 0;
+        r->plots_failed |= ft__render_summary(dir, &x, has_band, r->is_compare, log) > 0;
     char title[1024];
-    cli_plot_title(&x, NULL, title, sizeof title);
+    ft__plot_title(&x, NULL, title, sizeof title);
     if (rc == 0)
-        rc = cli_finish_folder(dir, top, streamed, r->o, log, title,
+        rc = ft__finish_folder(dir, top, streamed, r->o, log, title,
                                r->is_sweep ? "cases.csv" : "comparison.csv",
                                ft__outdir_path(r->od), r->t_load,
                                r->t_solve, t0, err, sizeof err);
@@ -567,10 +567,10 @@ int cli_write_summary(cli_run *r)
     free(dir);
     if (rc == 0 && ft__outdir_commit_top(r->od, stage_name, r->set_hash, NULL, 0, err,
                                         sizeof err) != FT_OK)
-        rc = EXIT_IO;
+        rc = FT_BATCH_IO;
     else if (rc != 0)
         ft__outdir_remove_stage(r->od, stage_name);
     if (rc != 0)
-        cli_eprint("floqtrack: %s\n", err);
+        ft__eprint("floqtrack: %s\n", err);
     return rc;
 }

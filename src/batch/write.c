@@ -11,7 +11,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-#include "cli/cli.h"
+#include "batch/batch.h"
 #include "output/output.h"
 #include "study/study_json.h"
 #include "util/util.h"
@@ -20,10 +20,10 @@
 
 static void *stream_open(void *user, const char *name, size_t n_cols, const char *const *cols)
 {
-    cli_case *c = user;
+    ft__case *c = user;
     if (c->n_streams == FT_STUDY_MAX_HISTORY)
         return NULL;
-    cli_stream *s = &c->streams[c->n_streams];
+    ft__stream *s = &c->streams[c->n_streams];
     snprintf(s->name, sizeof s->name, "%s", name);
     s->file = tmpfile();
     if (!s->file)
@@ -37,7 +37,7 @@ static void *stream_open(void *user, const char *name, size_t n_cols, const char
 
 static int stream_row(void *handle, const double *v)
 {
-    cli_stream *s = handle;
+    ft__stream *s = handle;
     char line[FT_FMT_DOUBLE_MAX + 2];
     for (size_t i = 0; i < s->n_cols; i++) {
         size_t n = ft__fmt_double17(v[i], line);
@@ -50,18 +50,18 @@ static int stream_row(void *handle, const double *v)
 
 static void stream_close(void *handle, int ok)
 {
-    cli_stream *s = handle;
+    ft__stream *s = handle;
     s->ok = ok && fflush(s->file) == 0 && !ferror(s->file);
 }
 
-const ft_run_stream cli_stream_ops = {stream_open, stream_row, stream_close, NULL};
+const ft_run_stream ft__stream_ops = {stream_open, stream_row, stream_close, NULL};
 
-void cli_case_free(cli_case *c)
+void ft__case_free(ft__case *c)
 {
     ft_run_destroy(c->run);
     for (size_t i = 0; i < c->n_streams; i++)
         fclose(c->streams[i].file);
-    cli_search_free(c);
+    ft__search_free(c);
     memset(c, 0, sizeof *c);
 }
 
@@ -81,7 +81,7 @@ static ft_status emit_stream(int fd, const void *ctx, char *err, size_t errlen)
 
 /* ---- run.json ------------------------------------------------------------------------------- */
 
-struct json_object *cli_run_header(const cli_options *o)
+struct json_object *ft__run_header(const ft_batch_options *o)
 {
     struct json_object *run = json_object_new_object();
     json_object_object_add(run, "floqtrack_version", json_object_new_string(ft_version()));
@@ -113,7 +113,7 @@ static struct json_object *seconds(double s)
     return json_object_new_double_s(strtod(text, NULL), text);
 }
 
-struct json_object *cli_timings(double t_load, double t_solve, double t_write)
+struct json_object *ft__timings(double t_load, double t_solve, double t_write)
 {
     struct json_object *tm = json_object_new_object();
     json_object_object_add(tm, "load_s", seconds(t_load));
@@ -123,7 +123,7 @@ struct json_object *cli_timings(double t_load, double t_solve, double t_write)
     return tm;
 }
 
-int cli_stage_json(ft__stage *stage, struct json_object *j, char *err, size_t errlen)
+int ft__stage_json(ft__stage *stage, struct json_object *j, char *err, size_t errlen)
 {
     size_t len = 0;
     const char *text = json_object_to_json_string_length(
@@ -141,7 +141,7 @@ int cli_stage_json(ft__stage *stage, struct json_object *j, char *err, size_t er
 /* ---- staging -------------------------------------------------------------------------------- */
 
 /* Stage one case's tables (and history streams) and its run.json into stage. */
-static int stage_case(ft__stage *stage, const cli_case *c, struct json_object *run, char *err,
+static int stage_case(ft__stage *stage, const ft__case *c, struct json_object *run, char *err,
                       size_t errlen)
 {
     struct json_object *outputs = json_object_new_array();
@@ -159,7 +159,7 @@ static int stage_case(ft__stage *stage, const cli_case *c, struct json_object *r
                     st = ft__stage_emit(stage, name, emit_stream, c->streams[k].file, err, errlen);
         }
         if (st != FT_OK)
-            return st == FT_ERR_NUMERIC ? EXIT_NUMERIC : EXIT_IO;
+            return st == FT_ERR_NUMERIC ? FT_BATCH_NUMERIC : FT_BATCH_IO;
         json_object_array_add(outputs, json_object_new_string(name));
     }
     json_object_array_add(outputs, json_object_new_string("run.json"));
@@ -167,14 +167,14 @@ static int stage_case(ft__stage *stage, const cli_case *c, struct json_object *r
     struct json_object *sections = json_tokener_parse(ft_run_json(c->run));
     if (!sections) {
         snprintf(err, errlen, "out of memory");
-        return EXIT_NUMERIC;
+        return FT_BATCH_NUMERIC;
     }
     json_object_object_foreach(sections, key, val)
         json_object_object_add(run, key, json_object_get(val));
     json_object_put(sections);
     /* what the results must not be taken for (also printed on stderr) */
-    char warn[CLI_MAX_WARNINGS][CLI_WARNING_LEN];
-    const size_t n_warn = cli_case_warnings(c->study, c->run, warn, CLI_MAX_WARNINGS);
+    char warn[FT__MAX_WARNINGS][FT__WARNING_LEN];
+    const size_t n_warn = ft__case_warnings(c->study, c->run, warn, FT__MAX_WARNINGS);
     struct json_object *wj = json_object_new_array();
     for (size_t i = 0; i < n_warn; i++)
         json_object_array_add(wj, json_object_new_string(warn[i]));
@@ -183,10 +183,10 @@ static int stage_case(ft__stage *stage, const cli_case *c, struct json_object *r
 }
 
 /* A case's run.json: the header, the case's place in a sweep, the study as understood. */
-static struct json_object *case_json(const cli_run *r, size_t ci, const ft_study_case *sc,
+static struct json_object *case_json(const ft__batch *r, size_t ci, const ft_study_case *sc,
                                      const ft_study *study)
 {
-    struct json_object *run = cli_run_header(r->o);
+    struct json_object *run = ft__run_header(r->o);
     if (r->is_sweep || r->is_compare) {
         json_object_object_add(run, "case", json_object_new_int64((int64_t)ci + 1));
         if (r->is_compare)
@@ -200,14 +200,14 @@ static struct json_object *case_json(const cli_run *r, size_t ci, const ft_study
 /* Stage into dir the tables of one run, or with search != 0 the search's outputs of that
  * case, and commit them within dir (a private folder: no fsync); *json receives the run
  * record so far (finished by finish_folder once the plots are drawn). */
-static int stage_folder(const char *dir, const cli_run *r, size_t ci, const ft_study_set *one,
-                        const cli_case *cc, int search, struct json_object **json, char *err,
+static int stage_folder(const char *dir, const ft__batch *r, size_t ci, const ft_study_set *one,
+                        const ft__case *cc, int search, struct json_object **json, char *err,
                         size_t errlen)
 {
     ft__stage *stage = ft__stage_create(dir);
     if (!stage) {
         snprintf(err, errlen, "out of memory");
-        return EXIT_NUMERIC;
+        return FT_BATCH_NUMERIC;
     }
     const ft_study *study = search || !cc->optimum_run ? &one->cases[0].study
                                                        : &cc->optimum_set.cases[0].study;
@@ -216,17 +216,17 @@ static int stage_folder(const char *dir, const cli_run *r, size_t ci, const ft_s
     if (search) {
         struct json_object *outputs = json_object_new_array();
         json_object_object_add(run, "outputs", outputs);
-        rc = cli_stage_search(stage, study, cc, run, outputs, err, errlen);
+        rc = ft__stage_search(stage, study, cc, run, outputs, err, errlen);
         json_object_array_add(outputs, json_object_new_string("run.json"));
     } else {
         /* the run's own folder: the case's run, or a search's optimum (no streams) */
-        cli_case view = {.run = cc->optimum_run ? cc->optimum_run : cc->run,
+        ft__case view = {.run = cc->optimum_run ? cc->optimum_run : cc->run,
                          .n_streams = cc->optimum_run ? 0 : cc->n_streams, .study = study};
         memcpy(view.streams, cc->streams, sizeof view.streams);
         rc = stage_case(stage, &view, run, err, errlen);
     }
     if (rc == 0 && ft__stage_commit(stage, err, errlen) != FT_OK)
-        rc = EXIT_IO;
+        rc = FT_BATCH_IO;
     ft__stage_destroy(stage);
     if (rc != 0)
         json_object_put(run);
@@ -235,7 +235,7 @@ static int stage_folder(const char *dir, const cli_run *r, size_t ci, const ft_s
 }
 
 /* The plots of a folder, as run.json records them. */
-static struct json_object *plots_json(const cli_plot_log *log, int no_plot)
+static struct json_object *plots_json(const ft__plot_log *log, int no_plot)
 {
     struct json_object *p = json_object_new_object(), *d = json_object_new_array(),
                        *f = json_object_new_array();
@@ -253,26 +253,26 @@ static struct json_object *plots_json(const cli_plot_log *log, int no_plot)
 
 /* Finish a folder whose tables and plots are written: the provenance, the plots, the report
  * page, then run.json listing every file (the page included) with its size and SHA-256. */
-int cli_finish_folder(const char *dir, struct json_object *run, FILE *streamed_cases,
-                      const cli_options *o,
-                      const cli_plot_log *log, const char *title, const char *index_csv,
+int ft__finish_folder(const char *dir, struct json_object *run, FILE *streamed_cases,
+                      const ft_batch_options *o,
+                      const ft__plot_log *log, const char *title, const char *index_csv,
                       const char *casedir, double t_load, double t_solve, double t0, char *err,
                       size_t errlen)
 {
-    json_object_object_add(run, "provenance", cli_provenance(o, !o->no_plot));
+    json_object_object_add(run, "provenance", ft__provenance(o, !o->no_plot));
     json_object_object_add(run, "plots", plots_json(log, o->no_plot));
-    json_object_object_add(run, "timings", cli_timings(t_load, t_solve, ft__now_seconds() - t0));
-    int rc = cli_write_report_html(dir, run, title, index_csv, casedir, err, errlen) == 0 ? 0 : EXIT_IO;
+    json_object_object_add(run, "timings", ft__timings(t_load, t_solve, ft__now_seconds() - t0));
+    int rc = ft__write_report_html(dir, run, title, index_csv, casedir, err, errlen) == 0 ? 0 : FT_BATCH_IO;
     if (rc == 0) {
-        json_object_object_add(run, "files", cli_files_json(dir));
+        json_object_object_add(run, "files", ft__files_json(dir));
         ft__stage *stage = ft__stage_create(dir);
         const int staged = streamed_cases
-                               ? cli_stage_summary_json(stage, run, streamed_cases, err, errlen)
-                               : stage ? cli_stage_json(stage, run, err, errlen) : -1;
+                               ? ft__stage_summary_json(stage, run, streamed_cases, err, errlen)
+                               : stage ? ft__stage_json(stage, run, err, errlen) : -1;
         rc = stage && staged == 0 &&
                      ft__stage_commit(stage, err, errlen) == FT_OK
                  ? 0
-                 : EXIT_IO;
+                 : FT_BATCH_IO;
         ft__stage_destroy(stage);
     }
     return rc;
@@ -317,7 +317,7 @@ static void put(textbuf *b, const char *fmt, ...)
 }
 
 /* A record field: tab, newline and backslash escaped (the record is one field per line). */
-void cli_record_escape(char *dst, size_t cap, const char *s)
+void ft__record_escape(char *dst, size_t cap, const char *s)
 {
     size_t n = 0;
     for (; *s && n + 3 < cap; s++) {
@@ -331,7 +331,7 @@ void cli_record_escape(char *dst, size_t cap, const char *s)
     dst[n] = '\0';
 }
 
-void cli_record_unescape(char *s)
+void ft__record_unescape(char *s)
 {
     char *w = s;
     for (const char *p = s; *p; p++) {
@@ -384,8 +384,8 @@ static int write_record(const char *dir, const char *hash, size_t ci, const ft_s
     put(&b, "floqtrack-case 1\nhash %s\ncase %zu\nname %s\n", hash, ci + 1, sc->name);
     for (size_t k = 0; k < sc->n_swept; k++) {
         char p[1024], v[4096];
-        cli_record_escape(p, sizeof p, sc->swept_paths[k]);
-        cli_record_escape(v, sizeof v, sc->swept_values[k]);
+        ft__record_escape(p, sizeof p, sc->swept_paths[k]);
+        ft__record_escape(v, sizeof v, sc->swept_values[k]);
         put(&b, "swept %s\t%s\n", p, v);
     }
     int fd = open(dir, O_RDONLY | O_DIRECTORY | O_NOFOLLOW);
@@ -407,9 +407,9 @@ static int write_record(const char *dir, const char *hash, size_t ci, const ft_s
     snprintf(path, sizeof path, "%s/" FT_OUTDIR_RECORD, dir);
     if (b.bad) {
         snprintf(err, errlen, "out of memory");
-        rc = EXIT_NUMERIC;
+        rc = FT_BATCH_NUMERIC;
     } else if (ft__output_write_text_atomic(path, b.s, b.len, err, errlen) != FT_OK) {
-        rc = EXIT_IO;
+        rc = FT_BATCH_IO;
     }
     free(b.s);
     return rc;
@@ -417,7 +417,7 @@ static int write_record(const char *dir, const char *hash, size_t ci, const ft_s
 
 /* ---- one case ---------------------------------------------------------------------------- */
 
-uint64_t cli_hash_seed(void)
+uint64_t ft__hash_seed(void)
 {
     /* the version is part of every hash: another floqtrack may compute other results */
     uint64_t h = 1469598103934665603ull;
@@ -426,7 +426,7 @@ uint64_t cli_hash_seed(void)
     return h;
 }
 
-void cli_hash_text(const char *text, size_t len, uint64_t h, char out[FT_OUTDIR_HASH_LEN + 1])
+void ft__hash_text(const char *text, size_t len, uint64_t h, char out[FT_OUTDIR_HASH_LEN + 1])
 {
     for (size_t i = 0; i < len; i++)
         h = (h ^ (unsigned char)text[i]) * 1099511628211ull; /* FNV-1a, 64 bits */
@@ -438,7 +438,7 @@ static void study_hash(const ft_study *study, char out[FT_OUTDIR_HASH_LEN + 1])
     struct json_object *j = ft_study_json(study);
     size_t len = 0;
     const char *t = json_object_to_json_string_length(j, JSON_C_TO_STRING_PLAIN, &len);
-    cli_hash_text(t ? t : "", t ? len : 0, cli_hash_seed(), out);
+    ft__hash_text(t ? t : "", t ? len : 0, ft__hash_seed(), out);
     json_object_put(j);
 }
 
@@ -449,13 +449,13 @@ static int hash_line(const char *line, void *user)
     return 0;
 }
 
-void cli_case_name(const cli_run *r, size_t ci, char *buf, size_t len)
+void ft__case_name(const ft__batch *r, size_t ci, char *buf, size_t len)
 {
     if (r->is_sweep)
         snprintf(buf, len, "case-%03zu", ci + 1);
     else if (!r->is_compare)
         snprintf(buf, len, "%s", "");
-    /* a variant's name is filled in by cli_do_case from the study */
+    /* a variant's name is filled in by ft__do_case from the study */
 }
 
 static char *dup_printf(const char *fmt, const char *a, const char *b)
@@ -470,18 +470,18 @@ static char *dup_printf(const char *fmt, const char *a, const char *b)
 /* Input trouble is the user's (2), a stream refused is I/O (4), the rest numerical (1). */
 static int exit_status(ft_status st)
 {
-    return st == FT_ERR_INVALID || st == FT_ERR_UNSUPPORTED || st == FT_ERR_STUDY ? EXIT_USAGE
-           : st == FT_ERR_IO                                                     ? EXIT_IO
-                                                                                 : EXIT_NUMERIC;
+    return st == FT_ERR_INVALID || st == FT_ERR_UNSUPPORTED || st == FT_ERR_STUDY ? FT_BATCH_USAGE
+           : st == FT_ERR_IO                                                     ? FT_BATCH_IO
+                                                                                 : FT_BATCH_NUMERIC;
 }
 
-static int compute(cli_run *r, const ft_study_set *one, cli_case *c, int n_threads,
+static int compute(ft__batch *r, const ft_study_set *one, ft__case *c, int n_threads,
                    ft_run_progress_fn progress, void *pu, char *msg, size_t msglen)
 {
     const ft_study *study = &one->cases[0].study;
     if (study->optimise || study->fit)
-        return cli_optimise_case(r->o, one, r->tty && !r->is_sweep, c, msg, msglen);
-    ft_run_stream stream = cli_stream_ops;
+        return ft__optimise_case(r->o, one, r->tty && !r->is_sweep, c, msg, msglen);
+    ft_run_stream stream = ft__stream_ops;
     stream.user = c;
     const ft_run_options opts = {.n_threads = n_threads, .layout_metrics = r->is_compare,
                                  .stream = &stream, .progress = progress,
@@ -496,18 +496,18 @@ static int compute(cli_run *r, const ft_study_set *one, cli_case *c, int n_threa
 
 /* Stage the folder of a computed case (and its optimum/), with plots, report page, run.json
  * and the record. */
-static int stage_all(cli_run *r, size_t ci, const ft_study_set *one, const cli_case *c,
-                     const char *hash, double t_solve, cli_result *res, char *msg, size_t msglen)
+static int stage_all(ft__batch *r, size_t ci, const ft_study_set *one, const ft__case *c,
+                     const char *hash, double t_solve, ft__case_result *res, char *msg, size_t msglen)
 {
     const double t0 = ft__now_seconds();
     if (ft__outdir_stage(r->od, res->stage, sizeof res->stage, msg, msglen) != FT_OK)
-        return EXIT_IO;
+        return FT_BATCH_IO;
     char *dir = ft__outdir_stage_path(r->od, res->stage);
     char *opt = dir ? dup_printf("%s%s", dir, "/optimum") : NULL;
     if (!dir || !opt) {
         free(dir);
         snprintf(msg, msglen, "out of memory");
-        return EXIT_NUMERIC;
+        return FT_BATCH_NUMERIC;
     }
     const ft_study_case *sc = &one->cases[0];
     const int search = c->optimum_run != NULL;
@@ -516,42 +516,42 @@ static int stage_all(cli_run *r, size_t ci, const ft_study_set *one, const cli_c
     if (rc == 0 && search) {
         if (mkdir(opt, 0755) != 0) {
             snprintf(msg, msglen, "cannot create '%s'", opt);
-            rc = EXIT_IO;
+            rc = FT_BATCH_IO;
         } else {
             rc = stage_folder(opt, r, ci, one, c, 0, &jopt, msg, msglen);
         }
     }
-    cli_plot_log *logs = calloc(2, sizeof *logs);
+    ft__plot_log *logs = calloc(2, sizeof *logs);
     if (!logs && rc == 0) {
         snprintf(msg, msglen, "out of memory");
-        rc = EXIT_NUMERIC;
+        rc = FT_BATCH_NUMERIC;
     }
-    const cli_plot_ctx x = {.study = &sc->study, .sc = sc, .o = r->o, .ci = ci,
+    const ft__plot_ctx x = {.study = &sc->study, .sc = sc, .o = r->o, .ci = ci,
                             .n_cases = r->n_cases};
     if (rc == 0 && !r->o->no_plot) {
         int bad = 0;
         if (search) {
-            const cli_plot_ctx xo = {.study = &c->optimum_set.cases[0].study, .sc = sc,
+            const ft__plot_ctx xo = {.study = &c->optimum_set.cases[0].study, .sc = sc,
                                      .o = r->o, .ci = ci, .n_cases = r->n_cases};
-            bad += cli_render_search(dir, &x, c, &logs[0]);
-            bad += cli_render_case(opt, &xo, c->optimum_run, &logs[1]);
+            bad += ft__render_search(dir, &x, c, &logs[0]);
+            bad += ft__render_case(opt, &xo, c->optimum_run, &logs[1]);
         } else {
-            bad += cli_render_case(dir, &x, c->run, &logs[0]);
+            bad += ft__render_case(dir, &x, c->run, &logs[0]);
         }
         res->plots_failed = bad > 0;
-        if (bad >= CLI_PLOTS_NO_SPACE) {
+        if (bad >= FT__PLOTS_NO_SPACE) {
             snprintf(msg, msglen, "cannot write the plots into '%s': No space left on device",
                      r->o->outdir);
-            rc = EXIT_IO;
+            rc = FT_BATCH_IO;
         }
     }
     char title[1024];
-    cli_plot_title(&x, NULL, title, sizeof title);
+    ft__plot_title(&x, NULL, title, sizeof title);
     if (rc == 0 && search)
-        rc = cli_finish_folder(opt, jopt, NULL, r->o, &logs[1], title, NULL, NULL, r->t_load, t_solve, t0,
+        rc = ft__finish_folder(opt, jopt, NULL, r->o, &logs[1], title, NULL, NULL, r->t_load, t_solve, t0,
                                msg, msglen);
     if (rc == 0)
-        rc = cli_finish_folder(dir, jmain, NULL, r->o, &logs[0], title, NULL, NULL, r->t_load, t_solve, t0,
+        rc = ft__finish_folder(dir, jmain, NULL, r->o, &logs[0], title, NULL, NULL, r->t_load, t_solve, t0,
                                msg, msglen);
     json_object_put(jmain);
     json_object_put(jopt);
@@ -566,8 +566,8 @@ static int stage_all(cli_run *r, size_t ci, const ft_study_set *one, const cli_c
     return rc;
 }
 
-void cli_do_case(cli_run *r, size_t ci, int n_threads, ft_run_progress_fn progress,
-                 void *progress_user, cli_result *res)
+void ft__do_case(ft__batch *r, size_t ci, int n_threads, ft_run_progress_fn progress,
+                 void *progress_user, ft__case_result *res)
 {
     char msg[2048] = "";
     memset(res, 0, sizeof *res);
@@ -576,14 +576,14 @@ void cli_do_case(cli_run *r, size_t ci, int n_threads, ft_run_progress_fn progre
     ft_diag diag;
     if (ft_study_plan_case(r->plan, ci, &one, &diag) != FT_OK) {
         ft_diag_format(&diag, msg, sizeof msg);
-        res->rc = EXIT_USAGE;
+        res->rc = FT_BATCH_USAGE;
         res->message = ft__strdup(msg);
         return;
     }
     const ft_study_case *sc = &one.cases[0];
     char hash[FT_OUTDIR_HASH_LEN + 1], name[80], old[FT_OUTDIR_HASH_LEN + 1] = "";
     study_hash(&sc->study, hash);
-    cli_case_name(r, ci, name, sizeof name);
+    ft__case_name(r, ci, name, sizeof name);
     if (r->is_compare)
         snprintf(name, sizeof name, "%s", sc->name);
     snprintf(res->folder, sizeof res->folder, "%s", name);
@@ -594,7 +594,7 @@ void cli_do_case(cli_run *r, size_t ci, int n_threads, ft_run_progress_fn progre
         ft_study_set_free(&one);
         return;
     }
-    cli_case c;
+    ft__case c;
     memset(&c, 0, sizeof c);
     const double t0 = ft__now_seconds();
     res->rc = compute(r, &one, &c, n_threads, progress, progress_user, msg, sizeof msg);
@@ -619,12 +619,12 @@ void cli_do_case(cli_run *r, size_t ci, int n_threads, ft_run_progress_fn progre
             res->n_swept = k + 1;
         }
     } else if (!r->o->quiet) {
-        char warn[CLI_MAX_WARNINGS][CLI_WARNING_LEN];
+        char warn[FT__MAX_WARNINGS][FT__WARNING_LEN];
         const ft_study *ws = c.optimum_run ? &c.optimum_set.cases[0].study : &sc->study;
-        const size_t n_warn = cli_case_warnings(ws, c.optimum_run ? c.optimum_run : c.run, warn,
-                                                CLI_MAX_WARNINGS);
+        const size_t n_warn = ft__case_warnings(ws, c.optimum_run ? c.optimum_run : c.run, warn,
+                                                FT__MAX_WARNINGS);
         for (size_t i = 0; i < n_warn; i++)
-            cli_eprint("floqtrack: warning: %s%s%s\n", name, name[0] ? ": " : "", warn[i]);
+            ft__eprint("floqtrack: warning: %s%s%s\n", name, name[0] ? ": " : "", warn[i]);
         /* the headline figures, printed by the scheduler when the folder is committed */
         char *text = NULL;
         size_t len = 0;
@@ -632,7 +632,7 @@ void cli_do_case(cli_run *r, size_t ci, int n_threads, ft_run_progress_fn progre
         if (f) {
             char *where = name[0] ? dup_printf("%s/%s", ft__outdir_path(r->od), name)
                                   : ft__strdup(ft__outdir_path(r->od));
-            cli_print_case(f, where ? where : name, &sc->study, &c);
+            ft__print_case(f, where ? where : name, &sc->study, &c);
             free(where);
             fclose(f);
             res->report = text;
@@ -645,6 +645,6 @@ void cli_do_case(cli_run *r, size_t ci, int n_threads, ft_run_progress_fn progre
         else
             c.run = NULL;
     }
-    cli_case_free(&c);
+    ft__case_free(&c);
     ft_study_set_free(&one);
 }

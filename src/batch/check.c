@@ -7,53 +7,16 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "cli/cli.h"
+#include "batch/batch.h"
 
-/* A size: a number of bytes with an optional binary suffix K, M, G, T (KiB ... TiB; "4G",
- * "512M", "1e9"). */
-int cli_parse_size(const char *s, double *bytes)
+static double budget_memory(const ft_batch_options *o)
 {
-    char *end;
-    errno = 0;
-    double v = strtod(s, &end);
-    if (errno || end == s || !(v > 0.0) || !isfinite(v))
-        return 0;
-    static const char suffix[] = "KMGT";
-    const char *k = *end ? strchr(suffix, *end) : NULL;
-    if (k && *end) {
-        v *= pow(1024.0, (double)(k - suffix + 1));
-        end++;
-        if (*end == 'i' && end[1] == 'B')
-            end += 2;
-        else if (*end == 'B')
-            end++;
-    }
-    if (*end != '\0')
-        return 0;
-    *bytes = v;
-    return 1;
+    return o->max_memory > 0.0 ? o->max_memory : FT__BATCH_DEFAULT_MAX_MEMORY;
 }
 
-/* A work budget: floating-point operations, > 0. */
-int cli_parse_work(const char *s, double *ops)
+static double budget_work(const ft_batch_options *o)
 {
-    char *end;
-    errno = 0;
-    const double v = strtod(s, &end);
-    if (errno || end == s || *end != '\0' || !(v > 0.0) || !isfinite(v))
-        return 0;
-    *ops = v;
-    return 1;
-}
-
-static double budget_memory(const cli_options *o)
-{
-    return o->max_memory > 0.0 ? o->max_memory : CLI_DEFAULT_MAX_MEMORY;
-}
-
-static double budget_work(const cli_options *o)
-{
-    return o->max_work > 0.0 ? o->max_work : CLI_DEFAULT_MAX_WORK;
+    return o->max_work > 0.0 ? o->max_work : FT__BATCH_DEFAULT_MAX_WORK;
 }
 
 /* 19.4 GiB, 512 MiB, 3.1 KiB (the units of --max-memory) */
@@ -76,12 +39,12 @@ static int refuse(const ft_study_plan *plan, size_t ci, const char *msg)
     ft_study_plan_key_diag(plan, ci, msg, &d);
     ft_diag_format(&d, line, sizeof line);
     fprintf(stderr, "%s\n", line);
-    return EXIT_USAGE;
+    return FT_BATCH_USAGE;
 }
 
 /* The estimate of case ci against the memory budget (printed by check); *work receives its
  * work. */
-static int estimate_case(const cli_options *o, const ft_study_plan *plan, size_t ci,
+static int estimate_case(const ft_batch_options *o, const ft_study_plan *plan, size_t ci,
                          const ft_study *s, int print, double *work)
 {
     ft_estimate e;
@@ -97,7 +60,7 @@ static int estimate_case(const cli_options *o, const ft_study_plan *plan, size_t
     human_bytes(e.memory_bytes, mem, sizeof mem);
     if (print)
         printf("  estimate     memory %-9s work %.2g operations, about %.2g s on one core\n", mem,
-               e.work_ops, e.work_ops / CLI_OPS_PER_SECOND);
+               e.work_ops, e.work_ops / FT__OPS_PER_SECOND);
     if (e.memory_bytes > budget_memory(o)) {
         human_bytes(budget_memory(o), lim, sizeof lim);
         snprintf(msg, sizeof msg, "%s: case %zu needs about %s of memory, more than the budget "
@@ -109,19 +72,19 @@ static int estimate_case(const cli_options *o, const ft_study_plan *plan, size_t
 }
 
 /* The whole study's work against the work budget; worst: the case of the most work. */
-static int check_work(const cli_options *o, const ft_study_plan *plan, size_t worst,
+static int check_work(const ft_batch_options *o, const ft_study_plan *plan, size_t worst,
                       size_t walked, double total, int print)
 {
     const size_t n = ft_study_plan_count(plan);
     if (print && n > 1 && walked == n)
         printf("total: work %.2g operations in %zu cases, about %.2g s on one core\n", total, n,
-               total / CLI_OPS_PER_SECOND);
+               total / FT__OPS_PER_SECOND);
     if (total <= budget_work(o))
         return 0;
     ft_study_set one;
     ft_diag d;
     if (ft_study_plan_case(plan, worst, &one, &d) != FT_OK)
-        return EXIT_USAGE;
+        return FT_BATCH_USAGE;
     ft_estimate e;
     char msg[1024];
     const ft_status st = ft_run_estimate(&one.cases[0].study, &e);
@@ -133,13 +96,13 @@ static int check_work(const cli_options *o, const ft_study_plan *plan, size_t wo
         snprintf(part, sizeof part, " (its first %zu of %zu cases)", walked, n);
     snprintf(msg, sizeof msg, "%s: the study needs about %.2g operations%s, about %.2g s on one "
              "core, more than the budget of %.2g (lower this key%s, or raise the budget with "
-             "--max-work N)", e.work_key, total, part, total / CLI_OPS_PER_SECOND, budget_work(o),
+             "--max-work N)", e.work_key, total, part, total / FT__OPS_PER_SECOND, budget_work(o),
              n > 1 ? " or use fewer cases" : "");
     return refuse(plan, worst, msg);
 }
 
 /* What check prints of a case's cell. */
-static int describe(const cli_options *o, const ft_study_plan *plan, size_t ci,
+static int describe(const ft_batch_options *o, const ft_study_plan *plan, size_t ci,
                     const ft_study *s)
 {
     char err[512];
@@ -171,7 +134,7 @@ static int describe(const cli_options *o, const ft_study_plan *plan, size_t ci,
 
 /* check (print), or run's budget and dry run before anything is written (a case's bad input
  * is refused at its key, as check refuses it). */
-static int walk(const cli_options *o, const ft_study_plan *plan, int check)
+static int walk(const ft_batch_options *o, const ft_study_plan *plan, int check)
 {
     const int print = check && !o->quiet;
     const size_t n = ft_study_plan_count(plan);
@@ -186,7 +149,7 @@ static int walk(const cli_options *o, const ft_study_plan *plan, int check)
         if (ft_study_plan_case(plan, ci, &one, &d) != FT_OK) {
             ft_diag_format(&d, line, sizeof line);
             fprintf(stderr, "%s\n", line);
-            return EXIT_USAGE;
+            return FT_BATCH_USAGE;
         }
         const ft_study *s = &one.cases[0].study;
         if (print && one.is_compare)
@@ -213,7 +176,7 @@ static int walk(const cli_options *o, const ft_study_plan *plan, int check)
     return rc;
 }
 
-int cli_check(const cli_options *o, const ft_study_plan *plan)
+int ft__batch_check_plan(const ft_batch_options *o, const ft_study_plan *plan)
 {
     const int rc = walk(o, plan, 1);
     if (rc == 0 && !o->quiet)
@@ -221,4 +184,4 @@ int cli_check(const cli_options *o, const ft_study_plan *plan)
     return rc;
 }
 
-int cli_budget(const cli_options *o, const ft_study_plan *plan) { return walk(o, plan, 0); }
+int ft__batch_budget(const ft_batch_options *o, const ft_study_plan *plan) { return walk(o, plan, 0); }

@@ -16,11 +16,11 @@
 #include <time.h>
 #include <unistd.h>
 
-#include "cli/cli.h"
+#include "batch/batch.h"
 #include "util/util.h"
 
 typedef struct sched {
-    cli_run *r;
+    ft__batch *r;
     pthread_mutex_t mu;
     pthread_cond_t cv;      /* a result is ready, or a case number                          */
     size_t next;            /* next case number to consider (local dispenser)               */
@@ -31,13 +31,13 @@ typedef struct sched {
     int stop;               /* an I/O failure: start no new case                            */
     int running;            /* workers not yet finished                                     */
     int n_threads;          /* threads of each case's analyses                              */
-    cli_result *done, **done_tail;
+    ft__case_result *done, **done_tail;
     /* progress of the one running analysis of a single case */
     char what[64];
     size_t p_done, p_total;
 } sched;
 
-void cli_result_free(cli_result *res)
+void ft__case_result_free(ft__case_result *res)
 {
     free(res->message);
     for (size_t k = 0; k < res->n_swept; k++) {
@@ -52,7 +52,7 @@ void cli_result_free(cli_result *res)
 }
 
 /* Is case ci one of this run's (its shard's)? */
-static int mine(const cli_run *r, size_t ci)
+static int mine(const ft__batch *r, size_t ci)
 {
     return r->o->shard_n == 0 || ci % r->o->shard_n == r->o->shard_k - 1;
 }
@@ -67,7 +67,7 @@ static size_t dispense(sched *s)
     return s->next++;
 }
 
-static size_t dispense_locked(cli_run *r, void *u)
+static size_t dispense_locked(ft__batch *r, void *u)
 {
     sched *s = u;
     (void)r;
@@ -110,11 +110,11 @@ static void *worker(void *arg)
         pthread_mutex_unlock(&s->mu);
         if (ci == (size_t)-1)
             break;
-        cli_result *res = malloc(sizeof *res);
+        ft__case_result *res = malloc(sizeof *res);
         if (!res)
             break;
         const int single = !s->r->is_sweep && !s->r->is_compare;
-        cli_do_case(s->r, ci, s->n_threads, single && s->r->tty ? progress_cb : NULL, s, res);
+        ft__do_case(s->r, ci, s->n_threads, single && s->r->tty ? progress_cb : NULL, s, res);
         /* the folder's files flushed here, on the worker, so that the flushes of the cases
          * overlap (on the main thread they were the serial part of a sweep) */
         if (!single && res->rc == 0 && !res->skipped && res->stage[0])
@@ -147,7 +147,7 @@ static void clock_text(double s, char *buf, size_t len)
 /* The one progress line (stderr, a terminal only). */
 static void progress_line(sched *s, int last)
 {
-    cli_run *r = s->r;
+    ft__batch *r = s->r;
     if (!r->tty)
         return;
     const double el = ft__now_seconds() - r->t_start;
@@ -177,26 +177,26 @@ static void progress_line(sched *s, int last)
     fflush(stderr);
 }
 
-static void note_failure(cli_run *r, cli_result *res)
+static void note_failure(ft__batch *r, ft__case_result *res)
 {
     r->n_failed++;
     r->status[res->ci] = CASE_FAILED;
-    if (res->rc == EXIT_IO)
+    if (res->rc == FT_BATCH_IO)
         r->io_failed = 1;
-    if (r->worst == 0 || res->rc == EXIT_IO || (res->rc == EXIT_USAGE && r->worst != EXIT_IO))
+    if (r->worst == 0 || res->rc == FT_BATCH_IO || (res->rc == FT_BATCH_USAGE && r->worst != FT_BATCH_IO))
         r->worst = res->rc;
     if (r->tty)
         fputc('\n', stderr);
     ft_diag d; /* bad input: at its key's FILE:LINE:COL when the message names one */
     char line[2048];
-    if (res->rc == EXIT_USAGE && res->message
+    if (res->rc == FT_BATCH_USAGE && res->message
         && ft_study_plan_key_diag(r->plan, res->ci, res->message, &d)) {
         ft_diag_format(&d, line, sizeof line);
-        cli_eprint("%s\n", line);
+        ft__eprint("%s\n", line);
     } else {
-        cli_eprint("%s: %s\n", r->o->study, res->message ? res->message : "failed");
+        ft__eprint("%s: %s\n", r->o->study, res->message ? res->message : "failed");
     }
-    cli_failure *f = calloc(1, sizeof *f);
+    ft__case_failure *f = calloc(1, sizeof *f);
     if (!f)
         return;
     f->ci = res->ci;
@@ -209,7 +209,7 @@ static void note_failure(cli_run *r, cli_result *res)
     res->values = NULL;
     res->n_swept = 0;
     /* kept in case order: cases.csv and run.json list them so */
-    cli_failure **p = &r->failures;
+    ft__case_failure **p = &r->failures;
     while (*p && (*p)->ci < f->ci)
         p = &(*p)->next;
     f->next = *p;
@@ -217,23 +217,23 @@ static void note_failure(cli_run *r, cli_result *res)
 }
 
 /* Commit the batch of staged case folders (flushed by their workers): a rename each. */
-static void commit_batch(sched *s, cli_result **batch, size_t n)
+static void commit_batch(sched *s, ft__case_result **batch, size_t n)
 {
-    cli_run *r = s->r;
+    ft__batch *r = s->r;
     if (n == 0)
         return;
     /* each folder was flushed by its worker (a single case: by commit_top) */
     if (n > 0) /* the renames of the previous batch */
         (void)fsync(ft__outdir_fd(r->od));
     for (size_t i = 0; i < n; i++) {
-        cli_result *res = batch[i];
+        ft__case_result *res = batch[i];
         char err[1024];
         int rc = 0;
         if (r->is_sweep || r->is_compare) {
             if (ft__outdir_commit_dir(r->od, res->stage, res->folder, err, sizeof err) != FT_OK)
-                rc = EXIT_IO;
+                rc = FT_BATCH_IO;
         } else {
-            rc = cli_commit_single(r, res, err, sizeof err);
+            rc = ft__commit_single(r, res, err, sizeof err);
         }
         if (rc != 0) {
             ft__outdir_remove_stage(r->od, res->stage);
@@ -259,44 +259,44 @@ static void commit_batch(sched *s, cli_result **batch, size_t n)
                 res->held = NULL;
             }
         }
-        cli_mpi_report(r, res);
-        cli_result_free(res);
+        ft__mpi_report(r, res);
+        ft__case_result_free(res);
         free(res);
     }
 }
 
 /* Take the finished results; failures are reported now, staged folders batched. */
-static void collect(sched *s, cli_result ***batch, size_t *n, size_t *cap)
+static void collect(sched *s, ft__case_result ***batch, size_t *n, size_t *cap)
 {
-    cli_result *list = s->done;
+    ft__case_result *list = s->done;
     s->done = NULL;
     s->done_tail = &s->done;
     pthread_mutex_unlock(&s->mu);
     while (list) {
-        cli_result *res = list;
+        ft__case_result *res = list;
         list = list->next;
         if (res->skipped) {
             s->r->n_skipped++;
             s->r->status[res->ci] = CASE_SKIPPED;
-            cli_mpi_report(s->r, res);
-            cli_result_free(res);
+            ft__mpi_report(s->r, res);
+            ft__case_result_free(res);
             free(res);
         } else if (res->rc != 0) {
             note_failure(s->r, res);
-            if (res->rc == EXIT_IO) {
+            if (res->rc == FT_BATCH_IO) {
                 pthread_mutex_lock(&s->mu);
                 s->stop = 1;
                 pthread_mutex_unlock(&s->mu);
             }
-            cli_mpi_report(s->r, res);
-            cli_result_free(res);
+            ft__mpi_report(s->r, res);
+            ft__case_result_free(res);
             free(res);
         } else {
             if (*n == *cap) {
                 const size_t nc = *cap ? 2 * *cap : 64;
-                cli_result **b = realloc(*batch, nc * sizeof *b);
+                ft__case_result **b = realloc(*batch, nc * sizeof *b);
                 if (!b) {
-                    cli_result_free(res);
+                    ft__case_result_free(res);
                     free(res);
                     continue;
                 }
@@ -314,7 +314,7 @@ static void refill(sched *s)
 {
     while (s->remote && !s->exhausted && !s->stop && s->q_len < (size_t)s->q_cap) {
         pthread_mutex_unlock(&s->mu);
-        const long ci = cli_mpi_request(s->r);
+        const long ci = ft__mpi_request(s->r);
         pthread_mutex_lock(&s->mu);
         if (ci < 0) {
             s->exhausted = 1;
@@ -338,8 +338,8 @@ static void wait_a_while(sched *s, double seconds)
 
 static void main_loop(sched *s)
 {
-    cli_run *r = s->r;
-    cli_result **batch = NULL;
+    ft__batch *r = s->r;
+    ft__case_result **batch = NULL;
     size_t n = 0, cap = 0;
     double last_line = 0.0;
     pthread_mutex_lock(&s->mu);
@@ -347,7 +347,7 @@ static void main_loop(sched *s)
         refill(s);
         if (r->rank == 0 && r->n_ranks > 1) {
             pthread_mutex_unlock(&s->mu);
-            cli_mpi_serve(r, dispense_locked, s);
+            ft__mpi_serve(r, dispense_locked, s);
             pthread_mutex_lock(&s->mu);
         }
         const int finished = s->running == 0 && !s->done;
@@ -366,7 +366,7 @@ static void main_loop(sched *s)
             last_line = now;
             pthread_mutex_lock(&s->mu);
         }
-        if (finished && n == 0 && (r->rank != 0 || r->n_ranks == 1 || cli_mpi_all_done(r)))
+        if (finished && n == 0 && (r->rank != 0 || r->n_ranks == 1 || ft__mpi_all_done(r)))
             break;
         /* sleep only while something can still happen: a worker or (rank 0) another rank */
         if (!s->done && (s->running > 0 || (r->rank == 0 && r->n_ranks > 1)))
@@ -375,11 +375,11 @@ static void main_loop(sched *s)
     pthread_mutex_unlock(&s->mu);
     free(batch);
     if (r->rank != 0)
-        cli_mpi_bye(r);
+        ft__mpi_bye(r);
     progress_line(s, 1);
 }
 
-void cli_note_remote(cli_run *r, cli_result *res)
+void ft__note_remote(ft__batch *r, ft__case_result *res)
 {
     if (res->skipped) {
         r->n_skipped++;
@@ -393,7 +393,7 @@ void cli_note_remote(cli_run *r, cli_result *res)
     }
 }
 
-int cli_run_cases(cli_run *r)
+int ft__batch_run_cases(ft__batch *r)
 {
     sched s;
     memset(&s, 0, sizeof s);
@@ -423,7 +423,7 @@ int cli_run_cases(cli_run *r)
         free(t);
         free(s.queue);
         fprintf(stderr, "floqtrack: out of memory\n");
-        return EXIT_NUMERIC;
+        return FT_BATCH_NUMERIC;
     }
     long started = 0;
     for (; started < workers; started++) {
@@ -437,7 +437,7 @@ int cli_run_cases(cli_run *r)
         free(t);
         free(s.queue);
         fprintf(stderr, "floqtrack: cannot start a worker thread\n");
-        return EXIT_NUMERIC;
+        return FT_BATCH_NUMERIC;
     }
     main_loop(&s);
     for (long i = 0; i < started; i++)

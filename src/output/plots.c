@@ -1,5 +1,5 @@
 /* floqtrack — the command-line tool: the plots of a case folder, one gnuplot script per table,
- * titled from the resolved study (cli_plot_title) and given what the script cannot read from
+ * titled from the resolved study (ft__plot_title) and given what the script cannot read from
  * its tables (ft__plot_render_vars): the legend names of the load positions, whether a layout is
  * continuous, the swept keys of a sweep. */
 #include <math.h>
@@ -8,7 +8,7 @@
 #include <string.h>
 #include <unistd.h>
 
-#include "cli/cli.h"
+#include "batch/batch.h"
 #include "output/output.h"
 
 /* The variables of one plot: names and values live in the struct. */
@@ -32,7 +32,7 @@ static void var(plot_vars *pv, const char *name, const char *value)
 
 /* ---- what each script is told ----------------------------------------------------------------- */
 
-static void vars_dispersion(const cli_plot_ctx *x, const ft_run *run, plot_vars *pv)
+static void vars_dispersion(const ft__plot_ctx *x, const ft_run *run, plot_vars *pv)
 {
     (void)run;
     /* a continuous foundation has no period: its phase is unwrapped into a wavenumber */
@@ -69,7 +69,7 @@ static void load_name(const ft_study *s, const ft_cell *cell, size_t i, char *bu
     }
 }
 
-static void vars_receptance(const cli_plot_ctx *x, const ft_run *run, plot_vars *pv)
+static void vars_receptance(const ft__plot_ctx *x, const ft_run *run, plot_vars *pv)
 {
     (void)run;
     const ft_study *s = x->study;
@@ -86,7 +86,7 @@ static void vars_receptance(const cli_plot_ctx *x, const ft_run *run, plot_vars 
         ft_cell_free(&cell);
 }
 
-static void vars_contact(const cli_plot_ctx *x, const ft_run *run, plot_vars *pv)
+static void vars_contact(const ft__plot_ctx *x, const ft_run *run, plot_vars *pv)
 {
     (void)x;
     var(pv, "settled", ft_run_find_table(run, "contact_vs_speed_settled.csv") ? "1" : "0");
@@ -97,7 +97,7 @@ static void vars_contact(const cli_plot_ctx *x, const ft_run *run, plot_vars *pv
  * the same names have their own columns and scripts). */
 static const struct {
     const char *table, *column, *script, *base, *what;
-    void (*vars)(const cli_plot_ctx *x, const ft_run *run, plot_vars *pv);
+    void (*vars)(const ft__plot_ctx *x, const ft_run *run, plot_vars *pv);
 } plots[] = {
     {"bands.csv", "family", "dispersion_two_rail.gp", "dispersion",
      "Floquet bands of the two-rail track", NULL},
@@ -156,11 +156,11 @@ static int no_gnuplot;
 static pthread_mutex_t no_gnuplot_lock = PTHREAD_MUTEX_INITIALIZER;
 
 /* Render one plot into the staged folder dir; 1 if it failed (message printed, its name added
- * to failed), CLI_PLOTS_NO_SPACE if a full disk cut it short (nothing printed: the case fails as
+ * to failed), FT__PLOTS_NO_SPACE if a full disk cut it short (nothing printed: the case fails as
  * an I/O error), 0 if it was drawn or gnuplot is missing (a warning, said once: --no-plot is the
  * way to say "no plots"). */
 static int render(const char *script, const char *dir, const char *title, const plot_vars *pv,
-                  const char *base, cli_plot_log *log)
+                  const char *base, ft__plot_log *log)
 {
     char err[1024];
     pthread_mutex_lock(&no_gnuplot_lock);
@@ -179,24 +179,24 @@ static int render(const char *script, const char *dir, const char *title, const 
         no_gnuplot = 1;
         pthread_mutex_unlock(&no_gnuplot_lock);
         if (first)
-            cli_eprint("floqtrack: warning: no plots: %s\n", err);
+            ft__eprint("floqtrack: warning: no plots: %s\n", err);
         if (log)
             log->missing = 1;
         return 0;
     }
     if (st == FT_ERR_IO && !strncmp(err, FT_OUTPUT_NO_SPACE, strlen(FT_OUTPUT_NO_SPACE)))
-        return CLI_PLOTS_NO_SPACE; /* an I/O failure of the whole output: the caller says so */
+        return FT__PLOTS_NO_SPACE; /* an I/O failure of the whole output: the caller says so */
     if (st != FT_OK) {
-        cli_eprint("floqtrack: plot %s not drawn: %s\n", base, err);
-        if (log && log->n_failed < CLI_MAX_PLOTS)
+        ft__eprint("floqtrack: plot %s not drawn: %s\n", base, err);
+        if (log && log->n_failed < FT__MAX_PLOTS)
             snprintf(log->failed[log->n_failed++], sizeof log->failed[0], "%s", base);
-    } else if (log && log->n_drawn < CLI_MAX_PLOTS) {
+    } else if (log && log->n_drawn < FT__MAX_PLOTS) {
         snprintf(log->drawn[log->n_drawn++], sizeof log->drawn[0], "%s", base);
     }
     return st != FT_OK;
 }
 
-int cli_render_case(const char *dir, const cli_plot_ctx *x, const ft_run *run, cli_plot_log *log)
+int ft__render_case(const char *dir, const ft__plot_ctx *x, const ft_run *run, ft__plot_log *log)
 {
     int bad = 0;
     char title[1024];
@@ -216,7 +216,7 @@ int cli_render_case(const char *dir, const cli_plot_ctx *x, const ft_run *run, c
                                ? "rail deflection around the moving load"
                                : "rail deflection around the moving load, on the equivalent "
                                  "continuous foundation (supports smeared)";
-        cli_plot_title(x, what, title, sizeof title);
+        ft__plot_title(x, what, title, sizeof title);
         bad += render(plots[i].script, dir, title, &pv, plots[i].base, log);
     }
     /* time histories: the script reads the table named by the variable table */
@@ -236,14 +236,14 @@ int cli_render_case(const char *dir, const cli_plot_ctx *x, const ft_run *run, c
                  ft_td_speed_unit_name(x->study->time_domain.speeds.unit));
         plot_vars pv = {.n = 0};
         var(&pv, "table", name);
-        cli_plot_title(x, what, title, sizeof title);
+        ft__plot_title(x, what, title, sizeof title);
         bad += render("history.gp", dir, title, &pv, base, log);
     }
     return bad;
 }
 
-int cli_render_search(const char *dir, const cli_plot_ctx *x, const cli_case *c,
-                      cli_plot_log *log)
+int ft__render_search(const char *dir, const ft__plot_ctx *x, const ft__case *c,
+                      ft__plot_log *log)
 {
     const ft_study *study = x->study;
     char title[1024];
@@ -255,10 +255,10 @@ int cli_render_search(const char *dir, const cli_plot_ctx *x, const cli_case *c,
                  study->optimise->target ? "target for" : study->optimise->maximise ? "maximise"
                                                                                   : "minimise",
                  name, ft_probe_unit(&study->optimise->objective));
-        cli_plot_title(x, what, title, sizeof title);
+        ft__plot_title(x, what, title, sizeof title);
         return render("optimise_history.gp", dir, title, NULL, "optimise_history", log);
     }
-    cli_plot_title(x, "fit", title, sizeof title);
+    ft__plot_title(x, "fit", title, sizeof title);
     int bad = render("fit_history.gp", dir, title, NULL, "fit_history", log);
     int has_receptance = 0;
     for (size_t d = 0; c->fit && d < FT_FIT_MAX_DATA; d++)
@@ -268,8 +268,8 @@ int cli_render_search(const char *dir, const cli_plot_ctx *x, const cli_case *c,
     return bad;
 }
 
-int cli_render_summary(const char *dir, const cli_plot_ctx *x, int has_band, int is_compare,
-                       cli_plot_log *log)
+int ft__render_summary(const char *dir, const ft__plot_ctx *x, int has_band, int is_compare,
+                       ft__plot_log *log)
 {
     /* the sweep plot draws the first stopping band of every case: a sweep that has none
      * (no bands analysis) gets no plot */
@@ -278,7 +278,7 @@ int cli_render_summary(const char *dir, const cli_plot_ctx *x, int has_band, int
     if (!is_compare && has_band) {
         plot_vars pv = {.n = 0};
         var(&pv, "swept", x->swept ? x->swept : "");
-        cli_plot_title(x, "first stopping band of every case", title, sizeof title);
+        ft__plot_title(x, "first stopping band of every case", title, sizeof title);
         bad += render("cases.gp", dir, title, &pv, "cases", log);
     }
     if (is_compare) {
@@ -291,7 +291,7 @@ int cli_render_summary(const char *dir, const cli_plot_ctx *x, int has_band, int
         for (size_t i = 0; i < 2 && (two_rail || one_rail); i++) {
             char script[64];
             snprintf(script, sizeof script, "%s%s.gp", base[i], two_rail ? "_two_rail" : "");
-            cli_plot_title(x, what[i], title, sizeof title);
+            ft__plot_title(x, what[i], title, sizeof title);
             bad += render(script, dir, title, NULL, base[i], log);
         }
         /* the moving load, from the variants' own folders (already committed) */
@@ -304,7 +304,7 @@ int cli_render_summary(const char *dir, const cli_plot_ctx *x, int has_band, int
             plot_vars pv = {.n = 0};
             var(&pv, "casedir", x->casedir ? x->casedir : dir);
             var(&pv, "variants", x->variants);
-            cli_plot_title(x, "moving constant load on the periodic track", title, sizeof title);
+            ft__plot_title(x, "moving constant load on the periodic track", title, sizeof title);
             bad += render("comparison_moving.gp", dir, title, &pv, "comparison_moving", log);
         }
     }

@@ -17,8 +17,8 @@
 #include <time.h>
 #include <unistd.h>
 
-#include "cli/cli.h"
-#include "ft_revision.h"
+#include "batch/batch.h"
+#include "output/ft_revision.h"
 #include "output/output.h"
 
 /* LAPACK's own version (Fortran: every argument by reference). */
@@ -67,7 +67,7 @@ static void gnuplot_text(char *buf, size_t len)
     pthread_mutex_unlock(&gnuplot_lock);
 }
 
-struct json_object *cli_provenance(const cli_options *o, int plots)
+struct json_object *ft__provenance(const ft_batch_options *o, int plots)
 {
     struct json_object *p = json_object_new_object();
     add_str(p, "revision", FT_REVISION);
@@ -168,7 +168,7 @@ static void list(int fd, const char *rel, struct json_object *a, int depth)
     free(names);
 }
 
-struct json_object *cli_files_json(const char *dir)
+struct json_object *ft__files_json(const char *dir)
 {
     struct json_object *a = json_object_new_array();
     const int fd = open(dir, O_RDONLY | O_DIRECTORY | O_NOFOLLOW);

@@ -3,11 +3,11 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "cli/cli.h"
+#include "batch/batch.h"
 #include "output/output.h"
 
 /* The optimum of a search: its key values and the objective (or the fit's residual). */
-static void print_search(FILE *f, const cli_case *c)
+static void print_search(FILE *f, const ft__case *c)
 {
     const ft_override *ov = c->opt ? c->opt->optimum : c->fit->optimum;
     const size_t n = c->opt ? c->opt->n_optimum : c->fit->n_optimum;
@@ -29,7 +29,7 @@ static void print_search(FILE *f, const cli_case *c)
     fprintf(f, "  the optimum's results: optimum/\n");
 }
 
-void cli_print_case(FILE *f, const char *dir, const ft_study *study, const cli_case *c)
+void ft__print_case(FILE *f, const char *dir, const ft_study *study, const ft__case *c)
 {
     fprintf(f, "%s: %s\n", dir, study->title);
     if (c->optimum_run)
@@ -93,7 +93,7 @@ static int profile_at_load(const ft_run *run, double *abs_w, double *re_w, doubl
     return worst >= 0.0;
 }
 
-size_t cli_case_warnings(const ft_study *study, const ft_run *run, char (*w)[CLI_WARNING_LEN],
+size_t ft__case_warnings(const ft_study *study, const ft_run *run, char (*w)[FT__WARNING_LEN],
                          size_t max)
 {
     size_t n = 0;
@@ -103,7 +103,7 @@ size_t cli_case_warnings(const ft_study *study, const ft_run *run, char (*w)[CLI
     if (n < max && study->moving_enabled && study->moving.F0 != 0.0 && has_loss_factor(study) &&
         study->moving.loss_model == FT_MOVING_LOSS_AS_WRITTEN &&
         profile_at_load(run, &a, &re, &v) && fabs(a - fabs(re)) > 0.05 * a)
-        snprintf(w[n++], CLI_WARNING_LEN,
+        snprintf(w[n++], FT__WARNING_LEN,
                  "moving constant load on a track with loss factors: a loss factor makes the "
                  "static stiffness complex, k (1 + i eta), so the constant load's deflection is "
                  "complex too (at %.4g m/s |w| = %.3g mm under the load, Re w = %.3g mm): "

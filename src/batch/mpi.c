@@ -12,7 +12,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "cli/cli.h"
+#include "batch/batch.h"
 #include "ft_config.h"
 
 #if FT_HAVE_MPI
@@ -20,9 +20,9 @@
 
 enum { TAG_REQ = 1, TAG_IDX, TAG_DONE, TAG_BYE };
 
-static int active, byes, world;
+static int active, byes, world, me;
 
-int cli_mpi_init(int *argc, char ***argv, int *rank, int *size)
+int ft_batch_mpi_init(int *argc, char ***argv, int *rank, int *size)
 {
     /* only under a launcher: a plain run starts no MPI (its singleton start costs time) */
     if (!getenv("OMPI_COMM_WORLD_SIZE") && !getenv("PMI_SIZE") && !getenv("PMIX_RANK"))
@@ -34,19 +34,26 @@ int cli_mpi_init(int *argc, char ***argv, int *rank, int *size)
     MPI_Comm_rank(MPI_COMM_WORLD, rank);
     MPI_Comm_size(MPI_COMM_WORLD, size);
     world = *size;
+    me = *rank;
     return *size > 1;
 }
 
-void cli_mpi_finalize(int *rc)
+void ft__mpi_rank(int *rank, int *size)
+{
+    *rank = active ? me : 0;
+    *size = active ? world : 1;
+}
+
+void ft_batch_mpi_finalize(int *rc)
 {
     if (!active)
         return;
     if (world > 1) /* every rank exits with rank 0's status */
-        *rc = cli_mpi_bcast_int(*rc);
+        *rc = ft__mpi_bcast_int(*rc);
     MPI_Finalize();
 }
 
-int cli_mpi_bcast_int(int v)
+int ft__mpi_bcast_int(int v)
 {
     if (active)
         MPI_Bcast(&v, 1, MPI_INT, 0, MPI_COMM_WORLD);
@@ -54,7 +61,7 @@ int cli_mpi_bcast_int(int v)
 }
 
 /* A DONE message: "ci rc skipped plots n\nmessage\npath\tvalue\n..." (values escaped). */
-static char *done_text(const cli_result *res, int *len)
+static char *done_text(const ft__case_result *res, int *len)
 {
     size_t cap = 256 + (res->message ? 2 * strlen(res->message) : 0);
     for (size_t k = 0; k < res->n_swept; k++)
@@ -67,12 +74,12 @@ static char *done_text(const cli_result *res, int *len)
     }
     size_t n = (size_t)snprintf(t, cap, "%zu %d %d %d %zu\n", res->ci, res->rc, res->skipped,
                                 res->plots_failed, res->n_swept);
-    cli_record_escape(esc, cap, res->message ? res->message : "");
+    ft__record_escape(esc, cap, res->message ? res->message : "");
     n += (size_t)snprintf(t + n, cap - n, "%s\n", esc);
     for (size_t k = 0; k < res->n_swept; k++) {
-        cli_record_escape(esc, cap, res->paths[k]);
+        ft__record_escape(esc, cap, res->paths[k]);
         n += (size_t)snprintf(t + n, cap - n, "%s\t", esc);
-        cli_record_escape(esc, cap, res->values[k]);
+        ft__record_escape(esc, cap, res->values[k]);
         n += (size_t)snprintf(t + n, cap - n, "%s\n", esc);
     }
     free(esc);
@@ -81,9 +88,9 @@ static char *done_text(const cli_result *res, int *len)
 }
 
 
-static void read_done(cli_run *r, char *t)
+static void read_done(ft__batch *r, char *t)
 {
-    cli_result res;
+    ft__case_result res;
     memset(&res, 0, sizeof res);
     size_t n = 0;
     if (sscanf(t, "%zu %d %d %d %zu", &res.ci, &res.rc, &res.skipped, &res.plots_failed, &n)
@@ -93,7 +100,7 @@ static void read_done(cli_run *r, char *t)
     char *msg = line ? line + 1 : NULL, *end = msg ? strchr(msg, '\n') : NULL;
     if (end) {
         *end = '\0';
-        cli_record_unescape(msg);
+        ft__record_unescape(msg);
         res.message = strdup(msg);
     }
     res.paths = calloc(n ? n : 1, sizeof *res.paths);
@@ -104,18 +111,18 @@ static void read_done(cli_run *r, char *t)
         if (!nl)
             break;
         *tab = *nl = '\0';
-        cli_record_unescape(p);
-        cli_record_unescape(tab + 1);
+        ft__record_unescape(p);
+        ft__record_unescape(tab + 1);
         res.paths[k] = strdup(p);
         res.values[k] = strdup(tab + 1);
         res.n_swept = k + 1;
         p = nl + 1;
     }
-    cli_note_remote(r, &res);
-    cli_result_free(&res);
+    ft__note_remote(r, &res);
+    ft__case_result_free(&res);
 }
 
-void cli_mpi_serve(cli_run *r, size_t (*next)(cli_run *r, void *u), void *u)
+void ft__mpi_serve(ft__batch *r, size_t (*next)(ft__batch *r, void *u), void *u)
 {
     for (;;) {
         int flag = 0;
@@ -143,12 +150,12 @@ void cli_mpi_serve(cli_run *r, size_t (*next)(cli_run *r, void *u), void *u)
     }
 }
 
-int cli_mpi_all_done(const cli_run *r)
+int ft__mpi_all_done(const ft__batch *r)
 {
     return byes >= r->n_ranks - 1;
 }
 
-long cli_mpi_request(cli_run *r)
+long ft__mpi_request(ft__batch *r)
 {
     (void)r;
     long v = -1;
@@ -158,7 +165,7 @@ long cli_mpi_request(cli_run *r)
     return v;
 }
 
-void cli_mpi_report(cli_run *r, const cli_result *res)
+void ft__mpi_report(ft__batch *r, const ft__case_result *res)
 {
     if (r->rank == 0 || r->n_ranks < 2)
         return;
@@ -169,7 +176,7 @@ void cli_mpi_report(cli_run *r, const cli_result *res)
     free(t);
 }
 
-void cli_mpi_bye(cli_run *r)
+void ft__mpi_bye(ft__batch *r)
 {
     char c = 0;
     if (r->n_ranks > 1)
@@ -178,30 +185,35 @@ void cli_mpi_bye(cli_run *r)
 
 #else /* no MPI: one process */
 
-int cli_mpi_init(int *argc, char ***argv, int *rank, int *size)
+int ft_batch_mpi_init(int *argc, char ***argv, int *rank, int *size)
 {
     (void)argc, (void)argv;
     *rank = 0;
     *size = 1;
     return 0;
 }
-void cli_mpi_finalize(int *rc) { (void)rc; }
-int cli_mpi_bcast_int(int v) { return v; }
-void cli_mpi_serve(cli_run *r, size_t (*next)(cli_run *r, void *u), void *u)
+void ft_batch_mpi_finalize(int *rc) { (void)rc; }
+void ft__mpi_rank(int *rank, int *size)
+{
+    *rank = 0;
+    *size = 1;
+}
+int ft__mpi_bcast_int(int v) { return v; }
+void ft__mpi_serve(ft__batch *r, size_t (*next)(ft__batch *r, void *u), void *u)
 {
     (void)r, (void)next, (void)u;
 }
-int cli_mpi_all_done(const cli_run *r)
+int ft__mpi_all_done(const ft__batch *r)
 {
     (void)r;
     return 1;
 }
-long cli_mpi_request(cli_run *r)
+long ft__mpi_request(ft__batch *r)
 {
     (void)r;
     return -1;
 }
-void cli_mpi_report(cli_run *r, const cli_result *res) { (void)r, (void)res; }
-void cli_mpi_bye(cli_run *r) { (void)r; }
+void ft__mpi_report(ft__batch *r, const ft__case_result *res) { (void)r, (void)res; }
+void ft__mpi_bye(ft__batch *r) { (void)r; }
 
 #endif

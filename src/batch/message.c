@@ -8,10 +8,10 @@
 #include <stdio.h>
 #include <string.h>
 
-#include "cli/cli.h"
+#include "batch/batch.h"
 #include "util/util.h"
 
-void cli_eprint(const char *fmt, ...)
+void ft__eprint(const char *fmt, ...)
 {
     char raw[4096], safe[8192];
     va_list ap;
