@@ -55,7 +55,7 @@ static int open_output(ft__batch *r)
     char err[2048];
     int rc = 0;
     if (o->shard_n && !r->is_sweep) {
-        fprintf(stderr, "floqtrack: --shard needs a study with a sweep: key\n");
+        ft__say(o, FT_BATCH_MSG_ERROR, "floqtrack: --shard needs a study with a sweep: key\n");
         rc = FT_BATCH_USAGE;
     }
     if (rc == 0 && r->rank == 0 && ft__outdir_open(&r->od, o->outdir, 1, err, sizeof err) != FT_OK)
@@ -70,11 +70,11 @@ static int open_output(ft__batch *r)
         memset(r->status, 0, r->n_cases);
     }
     if (rc == FT_BATCH_IO && r->rank == 0)
-        ft__eprint("floqtrack: %s\n", err);
+        ft__eprint(o, FT_BATCH_MSG_ERROR, "floqtrack: %s\n", err);
     if (r->n_ranks > 1)
         rc = ft__mpi_bcast_int(rc);
     if (rc == 0 && r->rank != 0 && ft__outdir_open(&r->od, o->outdir, 0, err, sizeof err) != FT_OK) {
-        ft__eprint("floqtrack: rank %d: %s\n", r->rank, err);
+        ft__eprint(o, FT_BATCH_MSG_ERROR, "floqtrack: rank %d: %s\n", r->rank, err);
         rc = FT_BATCH_IO;
     }
     return rc;
@@ -120,7 +120,7 @@ static int command_run(const ft_batch_options *o, ft_study_plan *plan, double t_
     if (rc == 0 && rank == 0)
         rc = run_status(&r, summary_rc);
     if (rank == 0 && !o->quiet && (r.is_sweep || r.is_compare) && (r.n_failed || r.n_skipped))
-        fprintf(stderr, "floqtrack: %zu of %zu cases done, %zu kept from an earlier run, %zu "
+        ft__say(o, FT_BATCH_MSG_WARNING, "floqtrack: %zu of %zu cases done, %zu kept from an earlier run, %zu "
                 "failed\n", r.n_done, r.n_total, r.n_skipped, r.n_failed);
     ft__outdir_close(r.od, rc != 0 && rc != FT_BATCH_PLOTS && rc != FT_BATCH_CASES);
     for (size_t ci = 0; r.held && ci < r.n_cases; ci++)
@@ -138,7 +138,7 @@ static int report_load_error(const ft_batch_options *o, ft_status st, const ft_d
         ft_diag_format(diag, line, sizeof line);
     else
         snprintf(line, sizeof line, "%s: %s", o->study, ft_status_string(st));
-    ft__eprint("%s\n", line);
+    ft__eprint(o, FT_BATCH_MSG_ERROR, "%s\n", line);
     return st == FT_ERR_NOMEM ? FT_BATCH_NUMERIC : FT_BATCH_USAGE;
 }
 

@@ -30,9 +30,14 @@
 int ft__batch_check_plan(const ft_batch_options *o, const ft_study_plan *plan);
 int ft__batch_budget(const ft_batch_options *o, const ft_study_plan *plan);
 
-/* Print one error line on stderr, escaped so that it is one line and safe to print whatever
- * it quotes (message.c); a trailing newline in fmt is the line's end. */
-void ft__eprint(const char *fmt, ...) FT__BATCH_PRINTF(1, 2);
+/* A message to the caller's message function (message.c; nothing without one): say as it is
+ * (an error or a warning loses its trailing newline); eprint one line escaped so that it is
+ * one line and safe to print whatever it quotes (a trailing newline in fmt is the line's
+ * end). Calls are serialised: workers may say things. */
+void ft__say(const ft_batch_options *o, ft_batch_message_kind kind, const char *fmt, ...)
+    FT__BATCH_PRINTF(3, 4);
+void ft__eprint(const ft_batch_options *o, ft_batch_message_kind kind, const char *fmt, ...)
+    FT__BATCH_PRINTF(3, 4);
 
 typedef struct ft__plot_log ft__plot_log;
 

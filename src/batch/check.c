@@ -32,13 +32,14 @@ static void human_bytes(double b, char *buf, size_t len)
 }
 
 /* The message of a refused case at its key: "FILE:LINE:COL: key.path: what". */
-static int refuse(const ft_study_plan *plan, size_t ci, const char *msg)
+static int refuse(const ft_batch_options *o, const ft_study_plan *plan, size_t ci,
+                  const char *msg)
 {
     ft_diag d;
     char line[2048];
     ft_study_plan_key_diag(plan, ci, msg, &d);
     ft_diag_format(&d, line, sizeof line);
-    fprintf(stderr, "%s\n", line);
+    ft__say(o, FT_BATCH_MSG_ERROR, "%s", line);
     return FT_BATCH_USAGE;
 }
 
@@ -50,23 +51,23 @@ static int estimate_case(const ft_batch_options *o, const ft_study_plan *plan, s
     ft_estimate e;
     char msg[1024], mem[32], lim[32];
     if (ft_run_estimate(s, &e) != FT_OK)
-        return refuse(plan, ci, ft_errmsg());
+        return refuse(o, plan, ci, ft_errmsg());
     *work = e.work_ops;
     for (size_t i = 0; print && i < e.n_items; i++) {
         human_bytes(e.items[i].memory_bytes, mem, sizeof mem);
-        printf("  %-12s memory %-9s work %.2g operations (%s; %s)\n", e.items[i].analysis, mem,
+        ft__say(o, FT_BATCH_MSG_INFO, "  %-12s memory %-9s work %.2g operations (%s; %s)\n", e.items[i].analysis, mem,
                e.items[i].work_ops, e.items[i].memory_key, e.items[i].work_key);
     }
     human_bytes(e.memory_bytes, mem, sizeof mem);
     if (print)
-        printf("  estimate     memory %-9s work %.2g operations, about %.2g s on one core\n", mem,
+        ft__say(o, FT_BATCH_MSG_INFO, "  estimate     memory %-9s work %.2g operations, about %.2g s on one core\n", mem,
                e.work_ops, e.work_ops / FT__OPS_PER_SECOND);
     if (e.memory_bytes > budget_memory(o)) {
         human_bytes(budget_memory(o), lim, sizeof lim);
         snprintf(msg, sizeof msg, "%s: case %zu needs about %s of memory, more than the budget "
                  "of %s (lower this key, or raise the budget with --max-memory SIZE)",
                  e.memory_key, ci + 1, mem, lim);
-        return refuse(plan, ci, msg);
+        return refuse(o, plan, ci, msg);
     }
     return 0;
 }
@@ -77,7 +78,7 @@ static int check_work(const ft_batch_options *o, const ft_study_plan *plan, size
 {
     const size_t n = ft_study_plan_count(plan);
     if (print && n > 1 && walked == n)
-        printf("total: work %.2g operations in %zu cases, about %.2g s on one core\n", total, n,
+        ft__say(o, FT_BATCH_MSG_INFO, "total: work %.2g operations in %zu cases, about %.2g s on one core\n", total, n,
                total / FT__OPS_PER_SECOND);
     if (total <= budget_work(o))
         return 0;
@@ -90,7 +91,7 @@ static int check_work(const ft_batch_options *o, const ft_study_plan *plan, size
     const ft_status st = ft_run_estimate(&one.cases[0].study, &e);
     ft_study_set_free(&one);
     if (st != FT_OK)
-        return refuse(plan, worst, ft_errmsg());
+        return refuse(o, plan, worst, ft_errmsg());
     char part[64] = "";
     if (walked < n)
         snprintf(part, sizeof part, " (its first %zu of %zu cases)", walked, n);
@@ -98,7 +99,7 @@ static int check_work(const ft_batch_options *o, const ft_study_plan *plan, size
              "core, more than the budget of %.2g (lower this key%s, or raise the budget with "
              "--max-work N)", e.work_key, total, part, total / FT__OPS_PER_SECOND, budget_work(o),
              n > 1 ? " or use fewer cases" : "");
-    return refuse(plan, worst, msg);
+    return refuse(o, plan, worst, msg);
 }
 
 /* What check prints of a case's cell. */
@@ -109,9 +110,9 @@ static int describe(const ft_batch_options *o, const ft_study_plan *plan, size_t
     if (s->rails == 2) {
         ft_track_cell cell;
         if (ft_study_build_track_cell(s, &cell, err, sizeof err) != FT_OK)
-            return refuse(plan, ci, err);
+            return refuse(o, plan, ci, err);
         if (!o->quiet)
-            printf("two rails, gauge %.6g m, %s layout, period %.6g m, %zu %s sleeper%s (%s)\n",
+            ft__say(o, FT_BATCH_MSG_INFO, "two rails, gauge %.6g m, %s layout, period %.6g m, %zu %s sleeper%s (%s)\n",
                    cell.gauge, ft_layout_kind_name(s->layout.kind), cell.period,
                    cell.n_sleepers, ft_sleeper_model_name(s->track.sleeper.model),
                    cell.n_sleepers == 1 ? "" : "s",
@@ -123,9 +124,9 @@ static int describe(const ft_batch_options *o, const ft_study_plan *plan, size_t
     }
     ft_cell cell;
     if (ft_study_build_cell(s, &cell, err, sizeof err) != FT_OK)
-        return refuse(plan, ci, err);
+        return refuse(o, plan, ci, err);
     if (!o->quiet)
-        printf("%s layout, period %.6g m, %zu support bod%s\n",
+        ft__say(o, FT_BATCH_MSG_INFO, "%s layout, period %.6g m, %zu support bod%s\n",
                ft_layout_kind_name(s->layout.kind), cell.period, cell.n_bodies,
                cell.n_bodies == 1 ? "y" : "ies");
     ft_cell_free(&cell);
@@ -148,21 +149,21 @@ static int walk(const ft_batch_options *o, const ft_study_plan *plan, int check)
         char line[2048];
         if (ft_study_plan_case(plan, ci, &one, &d) != FT_OK) {
             ft_diag_format(&d, line, sizeof line);
-            fprintf(stderr, "%s\n", line);
+            ft__say(o, FT_BATCH_MSG_ERROR, "%s", line);
             return FT_BATCH_USAGE;
         }
         const ft_study *s = &one.cases[0].study;
         if (print && one.is_compare)
-            printf("variant %s: ", one.cases[0].name);
+            ft__say(o, FT_BATCH_MSG_INFO, "variant %s: ", one.cases[0].name);
         else if (print)
-            printf("case %zu: %s: ", ci + 1, s->title);
+            ft__say(o, FT_BATCH_MSG_INFO, "case %zu: %s: ", ci + 1, s->title);
         double work = 0.0;
         if (check)
             rc = describe(o, plan, ci, s);
         if (rc == 0)
             rc = estimate_case(o, plan, ci, s, print, &work);
         if (rc == 0 && ft_run_check(s) != FT_OK)
-            rc = refuse(plan, ci, ft_errmsg());
+            rc = refuse(o, plan, ci, ft_errmsg());
         ft_study_set_free(&one);
         walked++;
         total += work;
@@ -180,7 +181,7 @@ int ft__batch_check_plan(const ft_batch_options *o, const ft_study_plan *plan)
 {
     const int rc = walk(o, plan, 1);
     if (rc == 0 && !o->quiet)
-        printf("%s: ok\n", o->study);
+        ft__say(o, FT_BATCH_MSG_INFO, "%s: ok\n", o->study);
     return rc;
 }
 

@@ -215,7 +215,7 @@ int ft_batch_merge(const ft_batch_options *o)
         rc = FT_BATCH_PLOTS;
     }
     if (err[0])
-        ft__eprint("floqtrack: merge: %s\n", err);
+        ft__eprint(o, FT_BATCH_MSG_ERROR, "floqtrack: merge: %s\n", err);
     ft__outdir_close(r.od, rc != 0 && rc != FT_BATCH_CASES && rc != FT_BATCH_PLOTS);
     for (size_t i = 0; tops && i < o->n_inputs; i++)
         json_object_put(tops[i]);

@@ -13,12 +13,18 @@
 #include "study/study_json.h"
 
 /* A progress line on a terminal: evaluations and the best value so far. */
+typedef struct search_progress {
+    const ft_batch_options *o;
+    const char *what;
+} search_progress;
+
 static void progress(size_t evaluation, double best, void *user)
 {
+    const search_progress *p = user;
     if (evaluation % 10 != 0)
         return;
-    fprintf(stderr, "\r%s: evaluation %zu, best %.8g   ", (const char *)user, evaluation, best);
-    fflush(stderr);
+    ft__say(p->o, FT_BATCH_MSG_PROGRESS, "\r%s: evaluation %zu, best %.8g   ", p->what,
+            evaluation, best);
 }
 
 /* The overrides of case c: the command line's, then the case's swept values. */
@@ -51,10 +57,11 @@ int ft__optimise_case(const ft_batch_options *o, const ft_study_set *set, int tt
     ft_status st;
     const ft_override *optimum;
     size_t n_optimum;
+    search_progress sp_opt = {o, "optimise"}, sp_fit = {o, "fit"};
     if (study->optimise) {
         out->opt = calloc(1, sizeof *out->opt);
         st = out->opt ? ft_optimise(study->optimise, &src, tty ? progress : NULL,
-                                    (void *)"optimise", out->opt)
+                                    &sp_opt, out->opt)
                       : FT_ERR_NOMEM;
         if (st == FT_OK)
             st = ft_optimise_history_table(study->optimise, out->opt, &out->tables[0]);
@@ -64,7 +71,7 @@ int ft__optimise_case(const ft_batch_options *o, const ft_study_set *set, int tt
         n_optimum = out->opt ? out->opt->n_optimum : 0;
     } else {
         out->fit = calloc(1, sizeof *out->fit);
-        st = out->fit ? ft_fit(study->fit, &src, tty ? progress : NULL, (void *)"fit", out->fit)
+        st = out->fit ? ft_fit(study->fit, &src, tty ? progress : NULL, &sp_fit, out->fit)
                       : FT_ERR_NOMEM;
         if (st == FT_OK)
             st = ft_fit_tables(study->fit, out->fit, out->tables);
@@ -75,7 +82,7 @@ int ft__optimise_case(const ft_batch_options *o, const ft_study_set *set, int tt
         n_optimum = out->fit ? out->fit->n_optimum : 0;
     }
     if (tty)
-        fputc('\n', stderr);
+        ft__say(o, FT_BATCH_MSG_PROGRESS, "\n");
     /* the study at the optimum, and its full results */
     if (st == FT_OK) {
         ft_diag diag;

@@ -161,20 +161,19 @@ static void progress_line(sched *s, int last)
             clock_text(el / (double)computed * (double)(r->n_total - done), l, sizeof l);
             snprintf(left, sizeof left, ", about %s left", l);
         }
-        fprintf(stderr, "\r%zu/%zu cases done, %zu failed, %s elapsed%s   %s", done, r->n_total,
+        ft__say(r->o, FT_BATCH_MSG_PROGRESS, "\r%zu/%zu cases done, %zu failed, %s elapsed%s   %s", done, r->n_total,
                 r->n_failed, e, left, last ? "\n" : "");
     } else if (el >= 1.0 || last) {
         pthread_mutex_lock(&s->mu);
         if (s->p_total)
-            fprintf(stderr, "\r%s: %zu/%zu, %s elapsed   %s", s->what, s->p_done, s->p_total, e,
+            ft__say(r->o, FT_BATCH_MSG_PROGRESS, "\r%s: %zu/%zu, %s elapsed   %s", s->what, s->p_done, s->p_total, e,
                     last ? "\n" : "");
         else if (!last)
-            fprintf(stderr, "\rcomputing, %s elapsed   ", e);
+            ft__say(r->o, FT_BATCH_MSG_PROGRESS, "\rcomputing, %s elapsed   ", e);
         else if (el >= 1.0)
-            fprintf(stderr, "\rcomputed in %s          \n", e);
+            ft__say(r->o, FT_BATCH_MSG_PROGRESS, "\rcomputed in %s          \n", e);
         pthread_mutex_unlock(&s->mu);
     }
-    fflush(stderr);
 }
 
 static void note_failure(ft__batch *r, ft__case_result *res)
@@ -186,15 +185,15 @@ static void note_failure(ft__batch *r, ft__case_result *res)
     if (r->worst == 0 || res->rc == FT_BATCH_IO || (res->rc == FT_BATCH_USAGE && r->worst != FT_BATCH_IO))
         r->worst = res->rc;
     if (r->tty)
-        fputc('\n', stderr);
+        ft__say(r->o, FT_BATCH_MSG_PROGRESS, "\n");
     ft_diag d; /* bad input: at its key's FILE:LINE:COL when the message names one */
     char line[2048];
     if (res->rc == FT_BATCH_USAGE && res->message
         && ft_study_plan_key_diag(r->plan, res->ci, res->message, &d)) {
         ft_diag_format(&d, line, sizeof line);
-        ft__eprint("%s\n", line);
+        ft__eprint(r->o, FT_BATCH_MSG_ERROR, "%s\n", line);
     } else {
-        ft__eprint("%s: %s\n", r->o->study, res->message ? res->message : "failed");
+        ft__eprint(r->o, FT_BATCH_MSG_ERROR, "%s: %s\n", r->o->study, res->message ? res->message : "failed");
     }
     ft__case_failure *f = calloc(1, sizeof *f);
     if (!f)
@@ -250,9 +249,8 @@ static void commit_batch(sched *s, ft__case_result **batch, size_t n)
             r->plots_failed |= res->plots_failed;
             if (res->report) {
                 if (r->tty)
-                    fprintf(stderr, "\r\033[K");
-                fputs(res->report, stdout);
-                fflush(stdout);
+                    ft__say(r->o, FT_BATCH_MSG_PROGRESS, "\r\033[K");
+                ft__say(r->o, FT_BATCH_MSG_REPORT, "%s", res->report);
             }
             if (res->held) {
                 r->held[res->ci] = res->held;
@@ -422,7 +420,7 @@ int ft__batch_run_cases(ft__batch *r)
     if (!t || !s.queue) {
         free(t);
         free(s.queue);
-        fprintf(stderr, "floqtrack: out of memory\n");
+        ft__say(r->o, FT_BATCH_MSG_ERROR, "floqtrack: out of memory\n");
         return FT_BATCH_NUMERIC;
     }
     long started = 0;
@@ -436,7 +434,7 @@ int ft__batch_run_cases(ft__batch *r)
     if (started == 0) {
         free(t);
         free(s.queue);
-        fprintf(stderr, "floqtrack: cannot start a worker thread\n");
+        ft__say(r->o, FT_BATCH_MSG_ERROR, "floqtrack: cannot start a worker thread\n");
         return FT_BATCH_NUMERIC;
     }
     main_loop(&s);

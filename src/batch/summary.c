@@ -505,7 +505,7 @@ int ft__write_summary(ft__batch *r)
 {
     char err[2048] = "", stage_name[32];
     if (ft__outdir_stage(r->od, stage_name, sizeof stage_name, err, sizeof err) != FT_OK) {
-        ft__eprint("floqtrack: %s\n", err);
+        ft__eprint(r->o, FT_BATCH_MSG_ERROR, "floqtrack: %s\n", err);
         return FT_BATCH_IO;
     }
     char *dir = ft__outdir_stage_path(r->od, stage_name);
@@ -571,6 +571,6 @@ int ft__write_summary(ft__batch *r)
     else if (rc != 0)
         ft__outdir_remove_stage(r->od, stage_name);
     if (rc != 0)
-        ft__eprint("floqtrack: %s\n", err);
+        ft__eprint(r->o, FT_BATCH_MSG_ERROR, "floqtrack: %s\n", err);
     return rc;
 }

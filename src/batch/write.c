@@ -624,7 +624,8 @@ void ft__do_case(ft__batch *r, size_t ci, int n_threads, ft_run_progress_fn prog
         const size_t n_warn = ft__case_warnings(ws, c.optimum_run ? c.optimum_run : c.run, warn,
                                                 FT__MAX_WARNINGS);
         for (size_t i = 0; i < n_warn; i++)
-            ft__eprint("floqtrack: warning: %s%s%s\n", name, name[0] ? ": " : "", warn[i]);
+            ft__eprint(r->o, FT_BATCH_MSG_WARNING, "floqtrack: warning: %s%s%s\n", name,
+                       name[0] ? ": " : "", warn[i]);
         /* the headline figures, printed by the scheduler when the folder is committed */
         char *text = NULL;
         size_t len = 0;

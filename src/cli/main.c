@@ -29,6 +29,22 @@ typedef struct cli_args {
     ft_batch_options o;
 } cli_args;
 
+/* What the library says: errors, warnings and the progress line on stderr, a case's figures
+ * and check's description on stdout. */
+static void cli_message(ft_batch_message_kind kind, const char *text, void *user)
+{
+    (void)user;
+    FILE *f = kind == FT_BATCH_MSG_REPORT || kind == FT_BATCH_MSG_INFO ? stdout : stderr;
+    fputs(text, f);
+    if (kind == FT_BATCH_MSG_ERROR || kind == FT_BATCH_MSG_WARNING)
+        fputc('\n', f);
+    fflush(f);
+}
+
+/* The tool's own error lines, escaped as the library's are (src/batch/message.c). */
+static const ft_batch_options cli_say = {.message = cli_message};
+#define eprint(...) ft__eprint(&cli_say, FT_BATCH_MSG_ERROR, __VA_ARGS__)
+
 /* The options run and check share: the budgets and the data root. */
 #define HELP_INPUT_OPTIONS \
     "  --max-memory SIZE       refuse a case estimated to need more memory (bytes, or with K, M,\n" \
@@ -228,6 +244,7 @@ static int parse_args(int argc, char **argv, cli_args *c)
     memset(c, 0, sizeof *c);
     ft_batch_options *o = &c->o;
     ft_batch_options_defaults(o);
+    o->message = cli_message;
     c->command = argv[1];
     o->argc = argc;
     o->argv = argv;
@@ -300,7 +317,7 @@ static int parse_args(int argc, char **argv, cli_args *c)
             usage(stdout, c->command);
             return 1;
         } else if (a[0] == '-') {
-            ft__eprint("floqtrack: unknown option %s (floqtrack %s --help lists them)\n", a,
+            eprint("floqtrack: unknown option %s (floqtrack %s --help lists them)\n", a,
                        c->command);
             return -1;
         } else if (!strcmp(c->command, "merge")) {
@@ -308,7 +325,7 @@ static int parse_args(int argc, char **argv, cli_args *c)
         } else if (!o->study) {
             o->study = a;
         } else {
-            ft__eprint("floqtrack: unexpected argument %s\n", a);
+            eprint("floqtrack: unexpected argument %s\n", a);
             return -1;
         }
     }
@@ -333,7 +350,7 @@ static int parse_args(int argc, char **argv, cli_args *c)
 /* --data-root DIR that cannot be resolved. */
 static int data_root_error(const char *msg)
 {
-    ft__eprint("floqtrack: --data-root: %s", msg);
+    eprint("floqtrack: --data-root: %s", msg);
     return FT_BATCH_USAGE;
 }
 
@@ -373,7 +390,7 @@ int main(int argc, char **argv)
         }
     } else if (strcmp(argv[1], "run") != 0 && strcmp(argv[1], "check") != 0 &&
                strcmp(argv[1], "merge") != 0) {
-        ft__eprint("floqtrack: unknown command '%s' (expected run, merge, check, figures "
+        eprint("floqtrack: unknown command '%s' (expected run, merge, check, figures "
                    "or help)\n", argv[1]);
         usage(stderr, NULL);
     } else {

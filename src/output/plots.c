@@ -159,8 +159,8 @@ static pthread_mutex_t no_gnuplot_lock = PTHREAD_MUTEX_INITIALIZER;
  * to failed), FT__PLOTS_NO_SPACE if a full disk cut it short (nothing printed: the case fails as
  * an I/O error), 0 if it was drawn or gnuplot is missing (a warning, said once: --no-plot is the
  * way to say "no plots"). */
-static int render(const char *script, const char *dir, const char *title, const plot_vars *pv,
-                  const char *base, ft__plot_log *log)
+static int render(const ft__plot_ctx *x, const char *script, const char *dir, const char *title,
+                  const plot_vars *pv, const char *base, ft__plot_log *log)
 {
     char err[1024];
     pthread_mutex_lock(&no_gnuplot_lock);
@@ -179,7 +179,7 @@ static int render(const char *script, const char *dir, const char *title, const 
         no_gnuplot = 1;
         pthread_mutex_unlock(&no_gnuplot_lock);
         if (first)
-            ft__eprint("floqtrack: warning: no plots: %s\n", err);
+            ft__eprint(x->o, FT_BATCH_MSG_WARNING, "floqtrack: warning: no plots: %s\n", err);
         if (log)
             log->missing = 1;
         return 0;
@@ -187,7 +187,7 @@ static int render(const char *script, const char *dir, const char *title, const 
     if (st == FT_ERR_IO && !strncmp(err, FT_OUTPUT_NO_SPACE, strlen(FT_OUTPUT_NO_SPACE)))
         return FT__PLOTS_NO_SPACE; /* an I/O failure of the whole output: the caller says so */
     if (st != FT_OK) {
-        ft__eprint("floqtrack: plot %s not drawn: %s\n", base, err);
+        ft__eprint(x->o, FT_BATCH_MSG_ERROR, "floqtrack: plot %s not drawn: %s\n", base, err);
         if (log && log->n_failed < FT__MAX_PLOTS)
             snprintf(log->failed[log->n_failed++], sizeof log->failed[0], "%s", base);
     } else if (log && log->n_drawn < FT__MAX_PLOTS) {
@@ -217,7 +217,7 @@ int ft__render_case(const char *dir, const ft__plot_ctx *x, const ft_run *run, f
                                : "rail deflection around the moving load, on the equivalent "
                                  "continuous foundation (supports smeared)";
         ft__plot_title(x, what, title, sizeof title);
-        bad += render(plots[i].script, dir, title, &pv, plots[i].base, log);
+        bad += render(x, plots[i].script, dir, title, &pv, plots[i].base, log);
     }
     /* time histories: the script reads the table named by the variable table */
     for (size_t i = 0; i < ft_run_table_count(run); i++) {
@@ -237,7 +237,7 @@ int ft__render_case(const char *dir, const ft__plot_ctx *x, const ft_run *run, f
         plot_vars pv = {.n = 0};
         var(&pv, "table", name);
         ft__plot_title(x, what, title, sizeof title);
-        bad += render("history.gp", dir, title, &pv, base, log);
+        bad += render(x, "history.gp", dir, title, &pv, base, log);
     }
     return bad;
 }
@@ -256,15 +256,15 @@ int ft__render_search(const char *dir, const ft__plot_ctx *x, const ft__case *c,
                                                                                   : "minimise",
                  name, ft_probe_unit(&study->optimise->objective));
         ft__plot_title(x, what, title, sizeof title);
-        return render("optimise_history.gp", dir, title, NULL, "optimise_history", log);
+        return render(x, "optimise_history.gp", dir, title, NULL, "optimise_history", log);
     }
     ft__plot_title(x, "fit", title, sizeof title);
-    int bad = render("fit_history.gp", dir, title, NULL, "fit_history", log);
+    int bad = render(x, "fit_history.gp", dir, title, NULL, "fit_history", log);
     int has_receptance = 0;
     for (size_t d = 0; c->fit && d < FT_FIT_MAX_DATA; d++)
         has_receptance |= c->fit->n_points[d] > 0; /* checked per kind by the script */
     if (has_receptance)
-        bad += render("fit_receptance.gp", dir, title, NULL, "fit_receptance", log);
+        bad += render(x, "fit_receptance.gp", dir, title, NULL, "fit_receptance", log);
     return bad;
 }
 
@@ -279,7 +279,7 @@ int ft__render_summary(const char *dir, const ft__plot_ctx *x, int has_band, int
         plot_vars pv = {.n = 0};
         var(&pv, "swept", x->swept ? x->swept : "");
         ft__plot_title(x, "first stopping band of every case", title, sizeof title);
-        bad += render("cases.gp", dir, title, &pv, "cases", log);
+        bad += render(x, "cases.gp", dir, title, &pv, "cases", log);
     }
     if (is_compare) {
         static const char *const base[] = {"comparison_receptance", "comparison_decay"};
@@ -292,7 +292,7 @@ int ft__render_summary(const char *dir, const ft__plot_ctx *x, int has_band, int
             char script[64];
             snprintf(script, sizeof script, "%s%s.gp", base[i], two_rail ? "_two_rail" : "");
             ft__plot_title(x, what[i], title, sizeof title);
-            bad += render(script, dir, title, NULL, base[i], log);
+            bad += render(x, script, dir, title, NULL, base[i], log);
         }
         /* the moving load, from the variants' own folders (already committed) */
         char path[2048];
@@ -305,7 +305,7 @@ int ft__render_summary(const char *dir, const ft__plot_ctx *x, int has_band, int
             var(&pv, "casedir", x->casedir ? x->casedir : dir);
             var(&pv, "variants", x->variants);
             ft__plot_title(x, "moving constant load on the periodic track", title, sizeof title);
-            bad += render("comparison_moving.gp", dir, title, &pv, "comparison_moving", log);
+            bad += render(x, "comparison_moving.gp", dir, title, &pv, "comparison_moving", log);
         }
     }
     return bad;
