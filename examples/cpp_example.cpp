@@ -8,7 +8,7 @@
 #include <cstdio>
 #include <string>
 
-int main()
+int main(int argc, char **argv)
 {
     ft_study_set set;
     ft_diag diag;
@@ -27,5 +27,13 @@ int main()
     std::printf("support stiffness %.6g%+.6gi N/m (%s)\n", k.real(), k.imag(), what.c_str());
     ft_run_destroy(run);
     ft_study_set_free(&set);
-    return what == "ok" ? 0 : 1;
+    // the whole study into a folder through the library alone (floqtrack/batch.h)
+    ft_batch_options o;
+    ft_batch_options_defaults(&o);
+    o.study = "studies/classic.yaml";
+    o.outdir = argc > 1 ? argv[1] : "out/classic-cpp";
+    o.no_plot = 1;
+    const int outcome = ft_batch_run(&o);
+    std::printf("%s: %s\n", o.outdir, outcome == FT_BATCH_OK ? "written" : "failed");
+    return what == "ok" && outcome == FT_BATCH_OK ? 0 : 1;
 }

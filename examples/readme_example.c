@@ -1,7 +1,7 @@
 #include <floqtrack/floqtrack.h>
 #include <stdio.h>
 
-int main(void)
+int main(int argc, char **argv)
 {
     ft_study_set set;
     ft_diag diag;
@@ -18,5 +18,13 @@ int main(void)
     printf("%zu bands\n", ft_table_rows(edges));
     ft_run_destroy(run);
     ft_study_set_free(&set);
-    return 0;
+    /* the whole study into a folder, as `floqtrack run STUDY -o OUTDIR --no-plot` writes it */
+    ft_batch_options o;
+    ft_batch_options_defaults(&o);
+    o.study = "studies/classic.yaml";
+    o.outdir = argc > 1 ? argv[1] : "out/classic";
+    o.no_plot = 1;
+    const int outcome = ft_batch_run(&o);                /* 0: everything written */
+    printf("%s: %s\n", o.outdir, outcome == FT_BATCH_OK ? "written" : "failed");
+    return outcome;
 }

@@ -31,3 +31,8 @@ test('plots', find_program('plots.sh'),
 # tests/cli/budget/ refused at their keys, --max-memory, --max-work.
 test('budget', find_program('budget.sh'), args : [floqtrack_exe, meson.project_source_root()],
   suite : ['cli'], timeout : 200)
+# A whole study folder through ft_batch_run alone (examples/batch_study.c): the CLI's files,
+# every CSV byte for byte.
+test('batch_run', find_program('batch_run.sh'),
+  args : [floqtrack_exe, meson.project_source_root(), batch_study_exe], suite : ['cli'],
+  timeout : 300)

@@ -29,13 +29,22 @@ if ldd "$so" | grep -q libasan; then
     flags="-fsanitize=address,undefined $flags"
 fi
 libdir=$(PKG_CONFIG_PATH="$tmp/pc" pkg-config --variable=libdir floqtrack)
-run() { # NAME BINARY: run from the source folder (the example loads studies/classic.yaml)
-    if out=$(cd "$src" && LD_LIBRARY_PATH="$libdir" "$2" 2>&1) && echo "$out" | grep -q "bands.cut_on_hz = 84.0"; then
+# the installed tool's folder of the same study: what the examples' ft_batch_run must write
+(cd "$src" && LD_LIBRARY_PATH="$libdir" "$tmp/root$prefix/bin/floqtrack" run studies/classic.yaml \
+    -o "$tmp/out-cli" --no-plot --quiet) || { echo "FAIL the installed floqtrack run"; fail=1; }
+run() { # NAME BINARY: run from the source folder (the example loads studies/classic.yaml) and
+        # write the study's folder into $tmp/out-NAME (ft_batch_run): the CLI's tables
+    out_dir="$tmp/out-$(echo "$1" | tr -c 'a-zA-Z0-9\n' -)"
+    if out=$(cd "$src" && LD_LIBRARY_PATH="$libdir" "$2" "$out_dir" 2>&1) && echo "$out" | grep -q "bands.cut_on_hz = 84.0" \
+        && echo "$out" | grep -q ": written$"; then
         echo "ok   $1: $(echo "$out" | head -n 1)"
     else
         echo "FAIL $1: $out"
         fail=1
     fi
+    for f in "$tmp"/out-cli/*.csv; do
+        cmp -s "$f" "$out_dir/$(basename "$f")" || { echo "FAIL $1: $(basename "$f") differs from the CLI's"; fail=1; }
+    done
 }
 # shellcheck disable=SC2086
 if cc -std=c11 -Wall -Wextra -Werror "$src/examples/readme_example.c" $flags -o "$tmp/c_example"; then
