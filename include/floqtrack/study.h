@@ -253,6 +253,14 @@ ft_status ft_study_build_cell(const ft_study *study, ft_cell *cell, char *err, s
 ft_status ft_study_build_track_cell(const ft_study *study, ft_track_cell *cell, char *err,
                                     size_t errlen);
 
+/* The SI unit of a study key as a column suffix (docs/outputs.md: "m", "n_per_m", "hz", "pa",
+ * ...), or NULL for a pure number, a word, a key whose unit the study chooses (speeds) or one
+ * whose name ends in its unit already. ft_study_key_column writes the key's column name in
+ * cases.csv into buf ("layout.spacing_m"; the path itself where there is no unit) and returns
+ * its length (snprintf's: buf holds it if it is < len). */
+const char *ft_study_key_unit(const char *path);
+size_t ft_study_key_column(const char *path, char *buf, size_t len);
+
 FT_API_END
 
 #ifdef __cplusplus

@@ -287,9 +287,11 @@ static ft_status emit_cases(int fd, const void *ctx, char *err, size_t errlen)
         return FT_ERR_IO;
     }
     fputs("case", f);
-    for (size_t k = 0; k < c->n_paths; k++) {
+    for (size_t k = 0; k < c->n_paths; k++) { /* a swept key's column ends in its unit */
+        char name[256];
+        ft_study_key_column(c->paths[k], name, sizeof name);
         fputc(',', f);
-        ft__output_csv_field(f, c->paths[k]);
+        ft__output_csv_field(f, name);
     }
     for (size_t i = 0; i < c->n; i++) {
         fputc(',', f);

@@ -277,7 +277,20 @@ int ft__render_summary(const char *dir, const ft__plot_ctx *x, int has_band, int
     char title[1024];
     if (!is_compare && has_band) {
         plot_vars pv = {.n = 0};
-        var(&pv, "swept", x->swept ? x->swept : "");
+        /* the swept keys' columns of cases.csv (each ends in its key's unit) */
+        char cols[1024] = "", path[256];
+        for (const char *p = x->swept ? x->swept : ""; *p;) {
+            const size_t n = strcspn(p, " ");
+            snprintf(path, sizeof path, "%.*s", (int)n, p);
+            const size_t used = strlen(cols);
+            if (n && used + 1 < sizeof cols) {
+                char col[300];
+                ft_study_key_column(path, col, sizeof col);
+                snprintf(cols + used, sizeof cols - used, "%s%s", used ? " " : "", col);
+            }
+            p += n + (p[n] == ' ');
+        }
+        var(&pv, "swept", cols);
         ft__plot_title(x, "first stopping band of every case", title, sizeof title);
         bad += render(x, "cases.gp", dir, title, &pv, "cases", log);
     }

@@ -289,16 +289,19 @@ ft_status ft_run_summary_tables(const ft_study_set *set, ft_run *const *runs, si
     const char **ln = calloc(1 + ns, sizeof *ln);
     ft_column_type *lt = calloc(1 + ns, sizeof *lt);
     const char **values = calloc(1 + ns, sizeof *values);
-    if (!ln || !lt || !values) {
+    char (*cn)[256] = calloc(ns ? ns : 1, sizeof *cn);
+    if (!ln || !lt || !values || !cn) {
         free(ln);
         free(lt);
         free(values);
+        free(cn);
         return ft__fail(FT_ERR_NOMEM, "out of memory");
     }
     ln[0] = "case";
     lt[0] = FT_COL_INT;
-    for (size_t k = 0; k < ns; k++) {
-        ln[1 + k] = set->cases[0].swept_paths[k];
+    for (size_t k = 0; k < ns; k++) { /* a swept key's column ends in its unit */
+        ft_study_key_column(set->cases[0].swept_paths[k], cn[k], sizeof cn[k]);
+        ln[1 + k] = cn[k];
         lt[1 + k] = FT_COL_TEXT;
     }
     sweep_lead lead = {set, values};
@@ -306,6 +309,7 @@ ft_status ft_run_summary_tables(const ft_study_set *set, ft_run *const *runs, si
     free(ln);
     free(lt);
     free(values);
+    free(cn);
     if (st != FT_OK)
         return ft__fail_status(st);
     names[0] = "cases.csv";

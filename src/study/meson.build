@@ -3,6 +3,7 @@ ft_sources += files(
   'cell.c',
   'data_path.c',
   'diag.c',
+  'key_units.c',
   'load.c',
   'path.c',
   'schema.c',
