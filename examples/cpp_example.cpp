@@ -8,6 +8,17 @@
 #include <cstdio>
 #include <string>
 
+// The classic study's folder as `floqtrack run studies/classic.yaml -o DIR --no-plot` writes it.
+static ft_batch_options folder_options(const char *dir)
+{
+    ft_batch_options o;
+    ft_batch_options_defaults(&o);
+    o.study = "studies/classic.yaml";
+    o.outdir = dir;
+    o.no_plot = 1;
+    return o;
+}
+
 int main(int argc, char **argv)
 {
     ft_study_set set;
@@ -28,12 +39,8 @@ int main(int argc, char **argv)
     ft_run_destroy(run);
     ft_study_set_free(&set);
     // the whole study into a folder through the library alone (floqtrack/batch.h)
-    ft_batch_options o;
-    ft_batch_options_defaults(&o);
-    o.study = "studies/classic.yaml";
-    o.outdir = argc > 1 ? argv[1] : "out/classic-cpp";
-    o.no_plot = 1;
-    const int outcome = ft_batch_run(&o);
-    std::printf("%s: %s\n", o.outdir, outcome == FT_BATCH_OK ? "written" : "failed");
-    return what == "ok" && outcome == FT_BATCH_OK ? 0 : 1;
+    const ft_batch_options o = folder_options(argc > 1 ? argv[1] : "out/classic-cpp");
+    const bool written = ft_batch_run(&o) == FT_BATCH_OK;
+    std::printf("%s: %s\n", o.outdir, written ? "written" : "failed");
+    return what == "ok" && written ? 0 : 1;
 }

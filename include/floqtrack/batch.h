@@ -34,13 +34,8 @@ FT_API_BEGIN
  * written (an I/O error, a folder refused or locked); some cases of a sweep failed, the others
  * are written. A batch has partial outcomes, so it returns one of these rather than an
  * ft_status; the message of a failure went to the message function. */
-typedef enum ft_batch_outcome {
-    FT_BATCH_OK = 0,
-    FT_BATCH_NUMERIC = 1,
-    FT_BATCH_USAGE = 2,
-    FT_BATCH_PLOTS = 3,
-    FT_BATCH_IO = 4,
-    FT_BATCH_CASES = 5
+typedef enum ft_batch_outcome { /* 0 to 5, in this order */
+    FT_BATCH_OK, FT_BATCH_NUMERIC, FT_BATCH_USAGE, FT_BATCH_PLOTS, FT_BATCH_IO, FT_BATCH_CASES
 } ft_batch_outcome;
 
 /* The kinds of message a batch run hands to its caller. ERROR and WARNING are one line each,
@@ -50,10 +45,7 @@ typedef enum ft_batch_outcome {
  * sent only where progress is set). INFO is what check says of a study, a line each, with
  * its newline. */
 typedef enum ft_batch_message_kind {
-    FT_BATCH_MSG_ERROR,
-    FT_BATCH_MSG_WARNING,
-    FT_BATCH_MSG_REPORT,
-    FT_BATCH_MSG_PROGRESS,
+    FT_BATCH_MSG_ERROR, FT_BATCH_MSG_WARNING, FT_BATCH_MSG_REPORT, FT_BATCH_MSG_PROGRESS,
     FT_BATCH_MSG_INFO
 } ft_batch_message_kind;
 

@@ -73,7 +73,8 @@ static int open_output(ft__batch *r)
         ft__eprint(o, FT_BATCH_MSG_ERROR, "floqtrack: %s\n", err);
     if (r->n_ranks > 1)
         rc = ft__mpi_bcast_int(rc);
-    if (rc == 0 && r->rank != 0 && ft__outdir_open(&r->od, o->outdir, 0, err, sizeof err) != FT_OK) {
+    if (rc == 0 && r->rank != 0 &&
+        ft__outdir_open(&r->od, o->outdir, 0, err, sizeof err) != FT_OK) {
         ft__eprint(o, FT_BATCH_MSG_ERROR, "floqtrack: rank %d: %s\n", r->rank, err);
         rc = FT_BATCH_IO;
     }
@@ -120,8 +121,10 @@ static int command_run(const ft_batch_options *o, ft_study_plan *plan, double t_
     if (rc == 0 && rank == 0)
         rc = run_status(&r, summary_rc);
     if (rank == 0 && !o->quiet && (r.is_sweep || r.is_compare) && (r.n_failed || r.n_skipped))
-        ft__say(o, FT_BATCH_MSG_WARNING, "floqtrack: %zu of %zu cases done, %zu kept from an earlier run, %zu "
-                "failed\n", r.n_done, r.n_total, r.n_skipped, r.n_failed);
+        ft__say(o, FT_BATCH_MSG_WARNING,
+                "floqtrack: %zu of %zu cases done, %zu kept from an earlier run, %zu "
+                "failed\n",
+                r.n_done, r.n_total, r.n_skipped, r.n_failed);
     ft__outdir_close(r.od, rc != 0 && rc != FT_BATCH_PLOTS && rc != FT_BATCH_CASES);
     for (size_t ci = 0; r.held && ci < r.n_cases; ci++)
         ft_run_destroy(r.held[ci]);

@@ -55,13 +55,15 @@ static int estimate_case(const ft_batch_options *o, const ft_study_plan *plan, s
     *work = e.work_ops;
     for (size_t i = 0; print && i < e.n_items; i++) {
         human_bytes(e.items[i].memory_bytes, mem, sizeof mem);
-        ft__say(o, FT_BATCH_MSG_INFO, "  %-12s memory %-9s work %.2g operations (%s; %s)\n", e.items[i].analysis, mem,
-               e.items[i].work_ops, e.items[i].memory_key, e.items[i].work_key);
+        ft__say(o, FT_BATCH_MSG_INFO, "  %-12s memory %-9s work %.2g operations (%s; %s)\n",
+                e.items[i].analysis, mem, e.items[i].work_ops, e.items[i].memory_key,
+                e.items[i].work_key);
     }
     human_bytes(e.memory_bytes, mem, sizeof mem);
     if (print)
-        ft__say(o, FT_BATCH_MSG_INFO, "  estimate     memory %-9s work %.2g operations, about %.2g s on one core\n", mem,
-               e.work_ops, e.work_ops / FT__OPS_PER_SECOND);
+        ft__say(o, FT_BATCH_MSG_INFO,
+                "  estimate     memory %-9s work %.2g operations, about %.2g s on one core\n", mem,
+                e.work_ops, e.work_ops / FT__OPS_PER_SECOND);
     if (e.memory_bytes > budget_memory(o)) {
         human_bytes(budget_memory(o), lim, sizeof lim);
         snprintf(msg, sizeof msg, "%s: case %zu needs about %s of memory, more than the budget "
@@ -78,8 +80,9 @@ static int check_work(const ft_batch_options *o, const ft_study_plan *plan, size
 {
     const size_t n = ft_study_plan_count(plan);
     if (print && n > 1 && walked == n)
-        ft__say(o, FT_BATCH_MSG_INFO, "total: work %.2g operations in %zu cases, about %.2g s on one core\n", total, n,
-               total / FT__OPS_PER_SECOND);
+        ft__say(o, FT_BATCH_MSG_INFO,
+                "total: work %.2g operations in %zu cases, about %.2g s on one core\n", total, n,
+                total / FT__OPS_PER_SECOND);
     if (total <= budget_work(o))
         return 0;
     ft_study_set one;
@@ -112,13 +115,13 @@ static int describe(const ft_batch_options *o, const ft_study_plan *plan, size_t
         if (ft_study_build_track_cell(s, &cell, err, sizeof err) != FT_OK)
             return refuse(o, plan, ci, err);
         if (!o->quiet)
-            ft__say(o, FT_BATCH_MSG_INFO, "two rails, gauge %.6g m, %s layout, period %.6g m, %zu %s sleeper%s (%s)\n",
-                   cell.gauge, ft_layout_kind_name(s->layout.kind), cell.period,
-                   cell.n_sleepers, ft_sleeper_model_name(s->track.sleeper.model),
-                   cell.n_sleepers == 1 ? "" : "s",
-                   ft_track_cell_symmetric(&cell) ? "symmetric: in-phase and out-of-phase "
-                                                    "families"
-                                                  : "asymmetric: the waves do not split");
+            ft__say(o, FT_BATCH_MSG_INFO,
+                    "two rails, gauge %.6g m, %s layout, period %.6g m, %zu %s sleeper%s (%s)\n",
+                    cell.gauge, ft_layout_kind_name(s->layout.kind), cell.period, cell.n_sleepers,
+                    ft_sleeper_model_name(s->track.sleeper.model), cell.n_sleepers == 1 ? "" : "s",
+                    ft_track_cell_symmetric(&cell) ? "symmetric: in-phase and out-of-phase "
+                                                     "families"
+                                                   : "asymmetric: the waves do not split");
         ft_track_cell_free(&cell);
         return 0;
     }
@@ -185,4 +188,7 @@ int ft__batch_check_plan(const ft_batch_options *o, const ft_study_plan *plan)
     return rc;
 }
 
-int ft__batch_budget(const ft_batch_options *o, const ft_study_plan *plan) { return walk(o, plan, 0); }
+int ft__batch_budget(const ft_batch_options *o, const ft_study_plan *plan)
+{
+    return walk(o, plan, 0);
+}

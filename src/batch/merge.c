@@ -85,8 +85,10 @@ static int move_cases(ft__batch *r, const char *shard, struct json_object *top, 
             free(sp);
             if (!moved || ft__outdir_commit_dir(r->od, stage, name, err, errlen) != FT_OK) {
                 if (!moved)
-                    snprintf(err, errlen, "cannot move '%.900s' into '%.900s' (the shards must be on "
-                             "its file system)", from, r->o->outdir);
+                    snprintf(err, errlen,
+                             "cannot move '%.900s' into '%.900s' (the shards must be on "
+                             "its file system)",
+                             from, r->o->outdir);
                 return FT_BATCH_IO;
             }
         } else if (ft__outdir_read_record(ft__outdir_fd(r->od), name, NULL, NULL) != 0) {
@@ -156,7 +158,8 @@ static void title_from(const ft_batch_options *o, struct json_object *top, char 
     if (run && json_object_object_get_ex(run, "study", &study) && jstr(study, "title"))
         snprintf(title, len, "%s", jstr(study, "title"));
     struct json_object *sw;
-    if (run && json_object_object_get_ex(run, "swept", &sw) && json_object_is_type(sw, json_type_object)) {
+    if (run && json_object_object_get_ex(run, "swept", &sw) &&
+        json_object_is_type(sw, json_type_object)) {
         json_object_object_foreach(sw, key, val) {
             (void)val;
             const size_t n = strlen(swept);
@@ -177,7 +180,8 @@ int ft_batch_merge(const ft_batch_options *o)
     r.is_sweep = 1;
     r.n_ranks = 1;
     r.t_start = ft__now_seconds();
-    int rc = tops ? read_shards(o, tops, &r.n_cases, r.set_hash, err, sizeof err) : FT_BATCH_NUMERIC;
+    int rc =
+        tops ? read_shards(o, tops, &r.n_cases, r.set_hash, err, sizeof err) : FT_BATCH_NUMERIC;
     if (rc == 0) {
         /* the run record's header: the study file and overrides the shards ran */
         mo.study = jstr(tops[0], "study_file") ? jstr(tops[0], "study_file") : "";

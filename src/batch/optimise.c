@@ -122,14 +122,19 @@ static struct json_object *search_json(const ft_study *study, const ft__case *c)
         char name[96];
         ft_probe_name(&study->optimise->objective, name, sizeof name);
         json_object_object_add(j, "objective", json_object_new_string(name));
-        json_object_object_add(j, "unit", json_object_new_string(ft_probe_unit(&study->optimise->objective)));
-        json_object_object_add(j, "sense", json_object_new_string(
-            study->optimise->target ? "target" : study->optimise->maximise ? "maximise" : "minimise"));
+        json_object_object_add(j, "unit",
+                               json_object_new_string(ft_probe_unit(&study->optimise->objective)));
+        json_object_object_add(j, "sense",
+                               json_object_new_string(study->optimise->target     ? "target"
+                                                      : study->optimise->maximise ? "maximise"
+                                                                                  : "minimise"));
         json_object_object_add(j, "value", json_object_new_double(c->opt->objective));
         json_object_object_add(j, "optimum", keys_json(c->opt->optimum, c->opt->n_optimum));
         json_object_object_add(j, "algorithms", json_object_new_string(c->opt->algorithms));
-        json_object_object_add(j, "evaluations", json_object_new_int64((int64_t)c->opt->n_evaluations));
-        json_object_object_add(j, "stopped_by", json_object_new_string(ft_opt_stop_name(c->opt->stop)));
+        json_object_object_add(j, "evaluations",
+                               json_object_new_int64((int64_t)c->opt->n_evaluations));
+        json_object_object_add(j, "stopped_by",
+                               json_object_new_string(ft_opt_stop_name(c->opt->stop)));
         json_object_object_add(j, "seconds", json_object_new_double(c->opt->seconds));
     } else {
         json_object_object_add(j, "ssr", json_object_new_double(c->fit->ssr));
@@ -137,8 +142,10 @@ static struct json_object *search_json(const ft_study *study, const ft__case *c)
                                    ? json_object_new_double(c->fit->sigma) : NULL);
         json_object_object_add(j, "residuals", json_object_new_int64((int64_t)c->fit->n_residuals));
         json_object_object_add(j, "optimum", keys_json(c->fit->optimum, c->fit->n_optimum));
-        json_object_object_add(j, "evaluations", json_object_new_int64((int64_t)c->fit->n_evaluations));
-        json_object_object_add(j, "stopped_by", json_object_new_string(ft_opt_stop_name(c->fit->stop)));
+        json_object_object_add(j, "evaluations",
+                               json_object_new_int64((int64_t)c->fit->n_evaluations));
+        json_object_object_add(j, "stopped_by",
+                               json_object_new_string(ft_opt_stop_name(c->fit->stop)));
         json_object_object_add(j, "seconds", json_object_new_double(c->fit->seconds));
         json_object_object_add(j, "standard_errors", json_object_new_string(
             "s^2 (J^T J)^-1 of the free parameters at the optimum (docs/theory-optimise.md); "
@@ -164,7 +171,8 @@ int ft__stage_search(ft__stage *stage, const ft_study *study, const ft__case *c,
     char *copy = malloc(len + 96);
     int rc = copy ? 0 : FT_BATCH_NUMERIC;
     if (copy) {
-        const int h = snprintf(copy, 96, "# the study at the optimum (floqtrack %s)\n", ft_version());
+        const int h =
+            snprintf(copy, 96, "# the study at the optimum (floqtrack %s)\n", ft_version());
         memcpy(copy + h, text, len);
         copy[h + len] = '\n';
         if (ft__stage_text(stage, "optimum.yaml", copy, (size_t)h + len + 1, err, errlen)

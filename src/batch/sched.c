@@ -161,13 +161,13 @@ static void progress_line(sched *s, int last)
             clock_text(el / (double)computed * (double)(r->n_total - done), l, sizeof l);
             snprintf(left, sizeof left, ", about %s left", l);
         }
-        ft__say(r->o, FT_BATCH_MSG_PROGRESS, "\r%zu/%zu cases done, %zu failed, %s elapsed%s   %s", done, r->n_total,
-                r->n_failed, e, left, last ? "\n" : "");
+        ft__say(r->o, FT_BATCH_MSG_PROGRESS, "\r%zu/%zu cases done, %zu failed, %s elapsed%s   %s",
+                done, r->n_total, r->n_failed, e, left, last ? "\n" : "");
     } else if (el >= 1.0 || last) {
         pthread_mutex_lock(&s->mu);
         if (s->p_total)
-            ft__say(r->o, FT_BATCH_MSG_PROGRESS, "\r%s: %zu/%zu, %s elapsed   %s", s->what, s->p_done, s->p_total, e,
-                    last ? "\n" : "");
+            ft__say(r->o, FT_BATCH_MSG_PROGRESS, "\r%s: %zu/%zu, %s elapsed   %s", s->what,
+                    s->p_done, s->p_total, e, last ? "\n" : "");
         else if (!last)
             ft__say(r->o, FT_BATCH_MSG_PROGRESS, "\rcomputing, %s elapsed   ", e);
         else if (el >= 1.0)
@@ -182,7 +182,8 @@ static void note_failure(ft__batch *r, ft__case_result *res)
     r->status[res->ci] = CASE_FAILED;
     if (res->rc == FT_BATCH_IO)
         r->io_failed = 1;
-    if (r->worst == 0 || res->rc == FT_BATCH_IO || (res->rc == FT_BATCH_USAGE && r->worst != FT_BATCH_IO))
+    if (r->worst == 0 || res->rc == FT_BATCH_IO ||
+        (res->rc == FT_BATCH_USAGE && r->worst != FT_BATCH_IO))
         r->worst = res->rc;
     if (r->tty)
         ft__say(r->o, FT_BATCH_MSG_PROGRESS, "\n");
@@ -193,7 +194,8 @@ static void note_failure(ft__batch *r, ft__case_result *res)
         ft_diag_format(&d, line, sizeof line);
         ft__eprint(r->o, FT_BATCH_MSG_ERROR, "%s\n", line);
     } else {
-        ft__eprint(r->o, FT_BATCH_MSG_ERROR, "%s: %s\n", r->o->study, res->message ? res->message : "failed");
+        ft__eprint(r->o, FT_BATCH_MSG_ERROR, "%s: %s\n", r->o->study,
+                   res->message ? res->message : "failed");
     }
     ft__case_failure *f = calloc(1, sizeof *f);
     if (!f)

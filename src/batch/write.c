@@ -262,7 +262,9 @@ int ft__finish_folder(const char *dir, struct json_object *run, FILE *streamed_c
     json_object_object_add(run, "provenance", ft__provenance(o, !o->no_plot));
     json_object_object_add(run, "plots", plots_json(log, o->no_plot));
     json_object_object_add(run, "timings", ft__timings(t_load, t_solve, ft__now_seconds() - t0));
-    int rc = ft__write_report_html(dir, run, title, index_csv, casedir, err, errlen) == 0 ? 0 : FT_BATCH_IO;
+    int rc = ft__write_report_html(dir, run, title, index_csv, casedir, err, errlen) == 0
+                 ? 0
+                 : FT_BATCH_IO;
     if (rc == 0) {
         json_object_object_add(run, "files", ft__files_json(dir));
         ft__stage *stage = ft__stage_create(dir);
@@ -497,7 +499,8 @@ static int compute(ft__batch *r, const ft_study_set *one, ft__case *c, int n_thr
 /* Stage the folder of a computed case (and its optimum/), with plots, report page, run.json
  * and the record. */
 static int stage_all(ft__batch *r, size_t ci, const ft_study_set *one, const ft__case *c,
-                     const char *hash, double t_solve, ft__case_result *res, char *msg, size_t msglen)
+                     const char *hash, double t_solve, ft__case_result *res, char *msg,
+                     size_t msglen)
 {
     const double t0 = ft__now_seconds();
     if (ft__outdir_stage(r->od, res->stage, sizeof res->stage, msg, msglen) != FT_OK)
@@ -548,11 +551,11 @@ static int stage_all(ft__batch *r, size_t ci, const ft_study_set *one, const ft_
     char title[1024];
     ft__plot_title(&x, NULL, title, sizeof title);
     if (rc == 0 && search)
-        rc = ft__finish_folder(opt, jopt, NULL, r->o, &logs[1], title, NULL, NULL, r->t_load, t_solve, t0,
-                               msg, msglen);
+        rc = ft__finish_folder(opt, jopt, NULL, r->o, &logs[1], title, NULL, NULL, r->t_load,
+                               t_solve, t0, msg, msglen);
     if (rc == 0)
-        rc = ft__finish_folder(dir, jmain, NULL, r->o, &logs[0], title, NULL, NULL, r->t_load, t_solve, t0,
-                               msg, msglen);
+        rc = ft__finish_folder(dir, jmain, NULL, r->o, &logs[0], title, NULL, NULL, r->t_load,
+                               t_solve, t0, msg, msglen);
     json_object_put(jmain);
     json_object_put(jopt);
     free(logs);

@@ -46,13 +46,14 @@ static const ft_batch_options cli_say = {.message = cli_message};
 #define eprint(...) ft__eprint(&cli_say, FT_BATCH_MSG_ERROR, __VA_ARGS__)
 
 /* The options run and check share: the budgets and the data root. */
-#define HELP_INPUT_OPTIONS \
-    "  --max-memory SIZE       refuse a case estimated to need more memory (bytes, or with K, M,\n" \
-    "                          G, T: KiB ... TiB); default 4G\n" \
-    "  --max-work N            refuse a study estimated to need more work (floating-point\n" \
+#define HELP_INPUT_OPTIONS                                                                         \
+    "  --max-memory SIZE       refuse a case estimated to need more memory (bytes, or with K, "    \
+    "M,\n"                                                                                         \
+    "                          G, T: KiB ... TiB); default 4G\n"                                   \
+    "  --max-work N            refuse a study estimated to need more work (floating-point\n"       \
     "                          operations, ~2e9 a second on one core); default 7.2e12 (an hour)\n" \
-    "  --data-root DIR         refuse data files (profiles, measured data) outside DIR, links\n" \
-    "                          resolved (studies from untrusted sources); data file names are\n" \
+    "  --data-root DIR         refuse data files (profiles, measured data) outside DIR, links\n"   \
+    "                          resolved (studies from untrusted sources); data file names are\n"   \
     "                          relative to the study file's folder\n"
 
 static const char overview[] =

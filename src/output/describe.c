@@ -142,8 +142,12 @@ void ft__plot_title(const ft__plot_ctx *x, const char *what, char *buf, size_t l
     if (!x->summary && x->study) /* the track of a summary differs from case to case */
         ft__describe_track(x->study, track, sizeof track);
     ft__describe_case(x, which, sizeof which);
-    snprintf(buf, len, "%s%s%s\n%s%s%s", x->study ? x->study->title : x->title ? x->title : "", what && what[0] ? ": " : "",
-             what ? what : "", which, which[0] && track[0] ? " - " : "", track);
+    snprintf(buf, len, "%s%s%s\n%s%s%s",
+             x->study   ? x->study->title
+             : x->title ? x->title
+                        : "",
+             what && what[0] ? ": " : "", what ? what : "", which,
+             which[0] && track[0] ? " - " : "", track);
     /* each line on its own (the first one ends at the first newline) */
     char *nl = strchr(buf, '\n');
     if (nl)

@@ -30,7 +30,8 @@ static void var(plot_vars *pv, const char *name, const char *value)
     pv->n++;
 }
 
-/* ---- what each script is told ----------------------------------------------------------------- */
+/* ---- what each script is told -----------------------------------------------------------------
+ */
 
 static void vars_dispersion(const ft__plot_ctx *x, const ft_run *run, plot_vars *pv)
 {
@@ -149,7 +150,8 @@ static int header_has(const char *dir, const char *file, const char *column)
     return has;
 }
 
-/* ---- rendering --------------------------------------------------------------------------------- */
+/* ---- rendering ---------------------------------------------------------------------------------
+ */
 
 /* 1 once gnuplot was found missing: said once, then no more plots are tried. */
 static int no_gnuplot;
