@@ -158,6 +158,10 @@ typedef struct ft_estimate {
  * plan of it would be refused (its message, starting with the key path, in ft_errmsg()), or
  * FT_ERR_NOMEM. */
 ft_status ft_run_estimate(const ft_study *study, ft_estimate *estimate);
+/* The same for a case run with ft_run_options.n_threads = n_threads (0: the default, 2): each
+ * thread of a sweep holds its own solver (a Floquet object, the receptance's plans, the
+ * periodic moving-load plan, a time-domain run's factor). ft_run_estimate is this with 0. */
+ft_status ft_run_estimate_threads(const ft_study *study, int n_threads, ft_estimate *estimate);
 
 /* The dry run of a case: every plan ft_run_case would make (bands, the receptance's per load,
  * the periodic moving load's request, the time domain's finite track with its measured

@@ -6,6 +6,7 @@
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #include "cli/cli.h"
 
@@ -79,6 +80,16 @@ static int refuse(const ft_study_plan *plan, size_t ci, const char *msg)
     return EXIT_USAGE;
 }
 
+/* The threads each case's analyses get (sched.c: --jobs workers, no more than the cases, share
+ * the jobs; a single case gets them all): each thread holds its own solver. */
+static int case_threads(const cli_options *o, size_t n_cases)
+{
+    long jobs = o->jobs > 0 ? o->jobs : sysconf(_SC_NPROCESSORS_ONLN);
+    jobs = jobs < 1 ? 1 : jobs;
+    const long workers = n_cases > 1 ? (jobs < (long)n_cases ? jobs : (long)n_cases) : 1;
+    return (int)(jobs / workers);
+}
+
 /* The estimate of case ci against the memory budget (printed by check); *work receives its
  * work. */
 static int estimate_case(const cli_options *o, const ft_study_plan *plan, size_t ci,
@@ -86,7 +97,7 @@ static int estimate_case(const cli_options *o, const ft_study_plan *plan, size_t
 {
     ft_estimate e;
     char msg[1024], mem[32], lim[32];
-    if (ft_run_estimate(s, &e) != FT_OK)
+    if (ft_run_estimate_threads(s, case_threads(o, ft_study_plan_count(plan)), &e) != FT_OK)
         return refuse(plan, ci, ft_errmsg());
     *work = e.work_ops;
     for (size_t i = 0; print && i < e.n_items; i++) {

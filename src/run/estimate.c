@@ -12,6 +12,7 @@
 #include "run/run_internal.h"
 #include "timedomain/td_mesh.h"
 #include "util/error.h"
+#include "util/parallel.h"
 #include "util/util.h"
 
 /* The frequency the factors are measured from (the shipped studies' f_max) and the rail they
@@ -55,6 +56,13 @@ static const char *rail_key(const ft_rail *r)
         }
     }
     return keys[best];
+}
+
+/* The threads a sweep of n points runs on (ft__parallel_workers, in floating point). */
+static double workers(double n, int n_threads)
+{
+    const double nt = fmin((double)n_threads, (double)FT__PARALLEL_MAX_THREADS);
+    return fmax(1.0, fmin(nt, n));
 }
 
 static const char *largest(const factor *f, size_t n)
@@ -104,7 +112,8 @@ static double bands_grid_count(const ft_bands_request *r)
  * to 14 bands below 3 kHz); the result arrays (f, mu
  * and decay of 2 waves) and the three tables. */
 #define BANDS_EDGES 16.0
-static ft_status estimate_bands(const ft_study *s, const ft_cell *cell, ft_estimate *e)
+static ft_status estimate_bands(const ft_study *s, const ft_cell *cell, int n_threads,
+                               ft_estimate *e)
 {
     const ft_bands_request *r = &s->bands;
     const ft_floquet_options fo = {.f_max_hz = r->f_max};
@@ -114,8 +123,10 @@ static ft_status estimate_bands(const ft_study *s, const ft_cell *cell, ft_estim
         return st;
     const double n = bands_grid_count(r);
     const double scan = r->edge_scan_points ? (double)r->edge_scan_points : 4000.0;
+    /* a Floquet object per thread (floquet/bands.c: the grid or the scan, the longer) */
+    const double nw = workers(fmax(n, scan + 1.0), n_threads);
     ft_estimate_item *it = add_item(e, "bands");
-    it->memory_bytes = fq.bytes + n * (8.0 + 2.0 * 24.0) + n * 2.0 * 6.0 * TABLE_CELL_BYTES;
+    it->memory_bytes = nw * fq.bytes + n * (8.0 + 2.0 * 24.0) + n * 2.0 * 6.0 * TABLE_CELL_BYTES;
     it->work_ops = (n + scan + 45.0 * BANDS_EDGES) * (fq.work + 2000.0);
     factor f[4];
     mesh_factors(cell, r->f_max, "analyses.bands.f_max", f);
@@ -130,7 +141,8 @@ static ft_status estimate_bands(const ft_study *s, const ft_cell *cell, ft_estim
  * the frequency grid of every load and response point (the EN 15461 positions, 29, at each
  * frequency), the resonance refinements (about 60 evaluations a resonance, 16 a load), the
  * localised modes' scan. */
-static ft_status estimate_receptance(const ft_study *s, const ft_cell *cell, ft_estimate *e)
+static ft_status estimate_receptance(const ft_study *s, const ft_cell *cell, int n_threads,
+                                     ft_estimate *e)
 {
     const ft_study_receptance *r = &s->receptance;
     const double n_load = (double)(r->n_load ? r->n_load : 2);
@@ -156,8 +168,10 @@ static ft_status estimate_receptance(const ft_study *s, const ft_cell *cell, ft_
                                + 2.0);
     }
     const double n = (double)r->points;
+    /* the plans of every load, and the decay's, once per thread (response/analysis.c) */
+    const double nw = workers(n, n_threads);
     ft_estimate_item *it = add_item(e, "receptance");
-    it->memory_bytes = n_load * (1.0 + seg) * fq.bytes + fd.bytes
+    it->memory_bytes = nw * (n_load * (1.0 + seg) * fq.bytes + fd.bytes)
                        + n * n_load * n_resp * 16.0
                        + n * (n_load * n_resp + 2.0) * 6.0 * TABLE_CELL_BYTES;
     /* with defects, the localised modes: max(4 n, 4000) evaluations of the whole structure
@@ -179,7 +193,8 @@ static ft_status estimate_receptance(const ft_study *s, const ft_cell *cell, ft_
  * the profiles; on a discrete layout the periodic track at every speed (and with
  * periodic_oscillating every (speed, f > 0)): about 2000 integrand evaluations a point, each
  * an LU of the fasteners' n_f x n_f lattice matrix and the sums over 2 x 16 + 1 harmonics. */
-static void estimate_moving(const ft_study *s, const ft_cell *cell, ft_estimate *e)
+static void estimate_moving(const ft_study *s, const ft_cell *cell, int n_threads,
+                            ft_estimate *e)
 {
     const ft_study_moving *m = &s->moving;
     double nf = 0.0;
@@ -188,9 +203,12 @@ static void estimate_moving(const ft_study *s, const ft_cell *cell, ft_estimate 
     const double nv = (double)m->speed_points, nfr = (double)m->f_points;
     const double points = cell->continuous ? 0.0
                           : nv * (1.0 + (m->periodic_oscillating ? nfr : 0.0));
+    /* the periodic plan once per thread (moving/periodic_plan.c) */
+    const double nw = points > 0.0 ? workers(points, n_threads) : 1.0;
     ft_estimate_item *it = add_item(e, "moving_load");
-    it->memory_bytes = nv * nfr * 8.0 * TABLE_CELL_BYTES + 3.0 * 2000.0 * 32.0
-                       + 4.0 * nf * nf * 16.0 + points * 33.0 * 8.0 * TABLE_CELL_BYTES;
+    it->memory_bytes = nv * nfr * 8.0 * TABLE_CELL_BYTES
+                       + nw * (3.0 * 2000.0 * 32.0 + 4.0 * nf * nf * 16.0)
+                       + points * 33.0 * 8.0 * TABLE_CELL_BYTES;
     const double eval = 8.0 * nf * nf * nf / 3.0 + 33.0 * 200.0 * nf * nf + 2000.0;
     it->work_ops = nv * nfr * 400.0 + points * 2000.0 * eval;
     const factor f[3] = {{"analyses.moving_load.speed.points", nv / 50.0},
@@ -201,7 +219,8 @@ static void estimate_moving(const ft_study *s, const ft_cell *cell, ft_estimate 
 
 /* Time domain: the plan; a run per speed (again for the settling run and the speeds after
  * it), the history rows of the history speeds. */
-static ft_status estimate_time_domain(const ft_study *s, const ft_cell *cell, ft_estimate *e)
+static ft_status estimate_time_domain(const ft_study *s, const ft_cell *cell, int n_threads,
+                                      ft_estimate *e)
 {
     const ft_study_time_domain *t = &s->time_domain;
     ft_time_domain_request rq;
@@ -212,9 +231,13 @@ static ft_status estimate_time_domain(const ft_study *s, const ft_cell *cell, ft
     if (st != FT_OK)
         return st;
     const double nsp = (double)ft_time_domain_speed_count(&t->speeds);
+    /* a speed's run state (its factor, vectors) once per thread on the shared plan
+       (timedomain/moving.c); the analysis's default is 2 threads (timedomain/analysis.c) */
+    const double nw = workers(nsp, n_threads);
     ft_estimate_item *it = add_item(e, "time_domain");
     const double steps_per_speed = nsp > 0.0 ? td.steps / nsp : 0.0;
-    it->memory_bytes = td.bytes + (double)t->n_history * steps_per_speed * 5.0 * TABLE_CELL_BYTES;
+    it->memory_bytes = td.bytes + (nw - 1.0) * td.run_bytes
+                       + (double)t->n_history * steps_per_speed * 5.0 * TABLE_CELL_BYTES;
     it->work_ops = td.work * (t->settlement ? 2.0 : 1.0);
     const double nodes_ref = 1200.0;
     const factor f[3] = {{"analyses.time_domain.track_length", td.nodes / nodes_ref},
@@ -287,8 +310,15 @@ static ft_status refused(ft_status st, const char *section)
 
 ft_status ft_run_estimate(const ft_study *study, ft_estimate *e)
 {
+    return ft_run_estimate_threads(study, 0, e);
+}
+
+ft_status ft_run_estimate_threads(const ft_study *study, int n_threads, ft_estimate *e)
+{
     if (!e)
         return ft__fail(FT_ERR_INVALID, "ft_run_estimate: no estimate");
+    if (n_threads <= 0)
+        n_threads = 2; /* ft_run_case's default (run.c) */
     memset(e, 0, sizeof *e);
     if (!study)
         return ft__fail(FT_ERR_INVALID, "ft_run_estimate: no study");
@@ -300,15 +330,15 @@ ft_status ft_run_estimate(const ft_study *study, ft_estimate *e)
     ft_status st = ft_study_build_cell(study, &cell, err, sizeof err);
     if (st != FT_OK)
         return ft__fail(st == FT_ERR_NOMEM ? st : FT_ERR_INVALID, "%s", err);
-    if (study->bands_enabled && (st = estimate_bands(study, &cell, e)) != FT_OK)
+    if (study->bands_enabled && (st = estimate_bands(study, &cell, n_threads, e)) != FT_OK)
         st = refused(st, "analyses.bands");
     if (st == FT_OK && study->receptance_enabled
-        && (st = estimate_receptance(study, &cell, e)) != FT_OK)
+        && (st = estimate_receptance(study, &cell, n_threads, e)) != FT_OK)
         st = refused(st, "analyses.receptance");
     if (st == FT_OK && study->moving_enabled)
-        estimate_moving(study, &cell, e);
+        estimate_moving(study, &cell, n_threads, e);
     if (st == FT_OK && study->time_domain_enabled
-        && (st = estimate_time_domain(study, &cell, e)) != FT_OK)
+        && (st = estimate_time_domain(study, &cell, n_threads, e)) != FT_OK)
         st = refused(st, "analyses.time_domain");
     if (st == FT_OK && study->crosscheck_enabled
         && (st = estimate_crosscheck(study, &cell, e)) != FT_OK)

@@ -463,6 +463,9 @@ void ft__td_mesh_free(td_mesh *m)
  * L has at most 1 + L / h elements), before anything is allocated. FT_ERR_INVALID with the
  * plan's message (in the thread's channel) for what the plan would refuse there. */
 #define TD_BYTES_PER_DOF 800.0
+/* of which a run's own state (newmark.c, ft__td_run_init: its damping values, factor, vectors
+ * and cached columns), held once per thread of a sweep of speeds: measured */
+#define TD_RUN_BYTES_PER_DOF 400.0
 #define TD_OPS_PER_DOF_STEP 24.0
 #define TD_OPS_PER_DOF_PLAN 2000.0
 ft_status ft__td_estimate(const ft_cell *cell, const ft_time_domain_request *rq,
@@ -494,6 +497,7 @@ ft_status ft__td_estimate(const ft_cell *cell, const ft_time_domain_request *rq,
         /* w and psi a node, heave and pitch a support body */
         const double dofs = 2.0 * e->nodes + 2.0 * n_cells * (double)cell->n_bodies;
         e->bytes = TD_BYTES_PER_DOF * dofs;
+        e->run_bytes = TD_RUN_BYTES_PER_DOF * dofs;
         double steps = 0.0;
         const size_t nsp = ft_time_domain_speed_count(&rq->speeds);
         for (size_t i = 0; i < nsp; i++) {

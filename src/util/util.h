@@ -94,6 +94,7 @@ void *ft__reserve_one(void *arr, size_t n, size_t *cap, size_t elem, size_t firs
  * (time domain). */
 typedef struct ft__estimate {
     double bytes;
+    double run_bytes; /* of bytes, what each further thread's run holds again (time domain) */
     double work;
     double nodes;
     double steps;

@@ -35,7 +35,7 @@ typedef struct measured {
     char msg[1024];
 } measured;
 
-static void child(const char *path, const ft_override *ov, size_t n_ov, int fd)
+static void child(const char *path, const ft_override *ov, size_t n_ov, int n_threads, int fd)
 {
     measured m;
     memset(&m, 0, sizeof m);
@@ -43,14 +43,13 @@ static void child(const char *path, const ft_override *ov, size_t n_ov, int fd)
     ft_diag diag;
     ft_estimate e;
     ft_run *run = NULL;
-    /* one thread: the estimate counts one solver per analysis (a thread of a sweep adds its
-     * own workspace: not in the estimate yet) */
-    ft_run_options one_thread = {.n_threads = 1};
+    /* every thread of a sweep holds its own solver: the estimate of the same thread count */
+    const ft_run_options opts = {.n_threads = n_threads};
     if (ft_study_load(path, ov, n_ov, &set, &diag) != FT_OK) {
         snprintf(m.msg, sizeof m.msg, "load: %s", diag.message);
-    } else if (ft_run_estimate(&set.cases[0].study, &e) != FT_OK) {
+    } else if (ft_run_estimate_threads(&set.cases[0].study, n_threads, &e) != FT_OK) {
         snprintf(m.msg, sizeof m.msg, "estimate: %s", ft_errmsg());
-    } else if (ft_run_case(&run, &set.cases[0].study, &one_thread) != FT_OK) {
+    } else if (ft_run_case(&run, &set.cases[0].study, &opts) != FT_OK) {
         snprintf(m.msg, sizeof m.msg, "run: %s", ft_errmsg());
     } else {
         struct rusage ru;
@@ -67,7 +66,8 @@ static void child(const char *path, const ft_override *ov, size_t n_ov, int fd)
     _exit(0);
 }
 
-static void check_study(const char *dir, const char *name, const ft_override *ov, size_t n_ov)
+static void check_threads(const char *dir, const char *name, const ft_override *ov, size_t n_ov,
+                          int n_threads)
 {
     char path[1024];
     snprintf(path, sizeof path, "%s/%s", dir, name);
@@ -79,7 +79,7 @@ static void check_study(const char *dir, const char *name, const ft_override *ov
     const pid_t pid = fork();
     if (pid == 0) {
         close(fds[0]);
-        child(path, ov, n_ov, fds[1]);
+        child(path, ov, n_ov, n_threads, fds[1]);
     }
     close(fds[1]);
     measured m;
@@ -88,26 +88,36 @@ static void check_study(const char *dir, const char *name, const ft_override *ov
     close(fds[0]);
     int status = 0;
     waitpid(pid, &status, 0);
-    if (!ftt_check(got == (ssize_t)sizeof m && m.ok, "%s (%s%s): ran (%s)", name,
-                   n_ov ? ov[0].path : "", n_ov > 1 ? ", ..." : "", m.msg))
+    if (!ftt_check(got == (ssize_t)sizeof m && m.ok, "%s (%s%s) on %d threads: ran (%s)", name,
+                   n_ov ? ov[0].path : "", n_ov > 1 ? ", ..." : "", n_threads, m.msg))
         return;
     const double rm = m.est_bytes / m.rss_bytes;
     const double est_s = m.est_work / OPS_PER_SECOND;
     const double rw = est_s / (m.user_s > 0.01 ? m.user_s : 0.01);
-    printf("%-16s memory: estimated %.3g MB, peak %.3g MB (%.2f); time: estimated %.3g s, "
-           "user %.3g s (%.2f)\n", name, m.est_bytes / 1e6, m.rss_bytes / 1e6, rm, est_s,
-           m.user_s, rw);
+    printf("%-16s %d thread%s memory: estimated %.3g MB, peak %.3g MB (%.2f); time: estimated "
+           "%.3g s, user %.3g s (%.2f)\n", name, n_threads ? n_threads : 2, n_threads == 1 ? ": " : "s:",
+           m.est_bytes / 1e6, m.rss_bytes / 1e6, rm, est_s, m.user_s, rw);
 #ifdef __SANITIZE_ADDRESS__
     /* AddressSanitizer's shadow memory, redzones and quarantine, and its slower code, are not
        what the estimate describes: the studies still run (leaks, UB), the ratios are shown */
     (void)rm;
     (void)rw;
 #else
-    ftt_check(rm >= 1.0 / 1.6 && rm <= 2.5, "%s: estimated / measured memory %.3g in "
-              "[0.625, 2.5]", name, rm);
-    ftt_check(rw >= 1.0 / 8.0 && rw <= 8.0, "%s: estimated / measured time %.3g in "
-              "[1/8, 8]", name, rw);
+    ftt_check(rm >= 1.0 / 1.6 && rm <= 2.5, "%s on %d threads: estimated / measured memory "
+              "%.3g in [0.625, 2.5]", name, n_threads, rm);
+    ftt_check(rw >= 1.0 / 8.0 && rw <= 8.0, "%s on %d threads: estimated / measured time %.3g "
+              "in [1/8, 8]", name, n_threads, rw);
 #endif
+}
+
+/* On one thread and on the default (0: two; the same work, shared by the threads); both: 0
+ * where the second thread has nothing of its own to hold (one speed, two rails). */
+static void check_study(const char *dir, const char *name, const ft_override *ov, size_t n_ov,
+                        int both)
+{
+    if (both)
+        check_threads(dir, name, ov, n_ov, 1);
+    check_threads(dir, name, ov, n_ov, 0);
 }
 
 int main(int argc, char **argv)
@@ -117,29 +127,36 @@ int main(int argc, char **argv)
         return 2;
     }
     const char *dir = argv[1];
-    /* bands: a mesh of ~8e3 nodes (2e7 Hz), the scan of the edges; the range is narrow because
+    /* bands: a mesh of ~8e3 nodes (2e7 Hz), the scan of the edges; the range is narrow (10 kHz:
+     * 4 s of user time, 100 kHz took 22 s) because
      * the edge search finds every band (issue 16): from 10 Hz to 2e7 Hz that is hundreds of
      * pinned-pinned bands, each bisected on the 8e3-node mesh (minutes), which the estimate's
      * fixed number of edges does not describe */
     const ft_override bands[] = {
-        {"analyses.bands", "{f_min: 1.99e7, f_max: 2e7, points: 2, edge_scan_points: 400}"}};
-    check_study(dir, "classic.yaml", bands, 1);
+        {"analyses.bands", "{f_min: 1.999e7, f_max: 2e7, points: 2, edge_scan_points: 400}"}};
+    check_study(dir, "classic.yaml", bands, 1, 1);
     /* receptance: two loads' plans and the decay at 1e6 Hz */
     const ft_override rec[] = {{"analyses.bands", "{f_min: 10, f_max: 30, points: 2}"},
                                {"analyses.receptance.f_max", "1e6"},
                                {"analyses.receptance.points", "50"}};
-    check_study(dir, "receptance.yaml", rec, 3);
+    check_study(dir, "receptance.yaml", rec, 3, 1);
     /* defects: the segment of the defect sleepers and the localised modes' scan */
     const ft_override def[] = {{"analyses.receptance.f_max", "1e5"},
                                {"analyses.receptance.points", "20"}};
-    check_study(dir, "defects.yaml", def, 2);
+    check_study(dir, "defects.yaml", def, 2, 1);
     /* the time domain: a 600 m finite track, one speed */
     const ft_override td[] = {{"analyses.time_domain.track_length", "600"},
                               {"analyses.time_domain.speeds",
                                "{min: 100, max: 100, step: 10, unit: km/h}"},
                               {"analyses.time_domain.history", "[]"}};
-    check_study(dir, "corrugation.yaml", td, 3);
+    check_study(dir, "corrugation.yaml", td, 3, 0);
+    /* two speeds: each of the two threads a run of its own (its factor) on the shared plan */
+    const ft_override td2[] = {{"analyses.time_domain.track_length", "600"},
+                               {"analyses.time_domain.speeds",
+                                "{min: 100, max: 110, step: 10, unit: km/h}"},
+                               {"analyses.time_domain.history", "[]"}};
+    check_study(dir, "corrugation.yaml", td2, 3, 1);
     /* two rails on beam sleepers (the first variant): the rails' and the sleeper's meshes */
-    check_study(dir, "under-sleeper-pads.yaml", NULL, 0);
+    check_study(dir, "under-sleeper-pads.yaml", NULL, 0, 0);
     return ftt_summary("estimate");
 }
