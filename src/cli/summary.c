@@ -7,6 +7,7 @@
  * cases, and cases skipped by --resume, computed by other MPI ranks or merged from shards are
  * read the same way. A sweep with failed cases gets a last column, error.
  */
+#include <errno.h>
 #include <fcntl.h>
 #include <json-c/json.h>
 #include <sys/stat.h>
@@ -459,7 +460,7 @@ static ft_status emit_summary_json(int fd, const void *ctx, char *err, size_t er
     const char *at = strstr(sj->text, marker);
     FILE *f = fdopen(dup(fd), "w");
     if (!f) {
-        snprintf(err, errlen, "cannot write run.json");
+        snprintf(err, errlen, "cannot write run.json: %s", strerror(errno));
         return FT_ERR_IO;
     }
     long n_list = 0;
@@ -480,8 +481,10 @@ static ft_status emit_summary_json(int fd, const void *ctx, char *err, size_t er
         fwrite(sj->text + head, 1, sj->len - head, f);
     }
     fputc('\n', f);
-    if (fclose(f) != 0 || (sj->list && ferror(sj->list))) {
-        snprintf(err, errlen, "cannot write run.json");
+    /* the reason (a full disk: "No space left on device") with it */
+    const int e = fclose(f) != 0 ? errno : sj->list && ferror(sj->list) ? EIO : 0;
+    if (e) {
+        snprintf(err, errlen, "cannot write run.json: %s", strerror(e));
         return FT_ERR_IO;
     }
     return FT_OK;
@@ -550,8 +553,17 @@ int cli_write_summary(cli_run *r)
                             .casedir = ft__outdir_path(r->od), .variants = variants};
     if (rc == 0 && !log)
         rc = EXIT_NUMERIC;
-    if (rc == 0 && !r->o->no_plot)
-        r->plots_failed |= cli_render_summary(dir, &x, has_band, r->is_compare, log) > 0;
+    if (rc == 0 && !r->o->no_plot) {
+        const int bad = cli_render_summary(dir, &x, has_band, r->is_compare, log);
+        r->plots_failed |= bad > 0;
+        /* a full disk cut a plot short: an I/O failure of the whole output (the stage is
+           removed below, the old summary stays), as a case's plots (write.c) */
+        if (bad >= CLI_PLOTS_NO_SPACE) {
+            snprintf(err, sizeof err, "cannot write the plots into '%s': No space left on device",
+                     r->o->outdir);
+            rc = EXIT_IO;
+        }
+    }
     char title[1024];
     cli_plot_title(&x, NULL, title, sizeof title);
     if (rc == 0)

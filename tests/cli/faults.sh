@@ -7,7 +7,9 @@
 #    was cut short is rolled forward by the next run, which also removes what the kill left);
 #  * a full disk at many points (tmpfs of growing sizes, as root): every run either writes the
 #    whole output (exit 0) or says "No space", exits 4 and leaves the old output as it was, with
-#    nothing of its own left behind (tests/cli/scale.sh has one size, without plots);
+#    nothing of its own left behind (tests/cli/scale.sh has one size, without plots); the same
+#    for a sweep's summary and its plot (exit 4, never 3: a plot cut short by the disk is an
+#    I/O failure, not a failed plot);
 #  * two runs into one folder at the same moment: one is refused (exit 4) or they follow each
 #    other; the folder holds one run's complete output.
 # scale.sh covers the kill of a sweep between case folders and --resume.
@@ -151,10 +153,33 @@ if mount -t tmpfs -o size=1m tmpfs "$tmp/disk" 2>/dev/null; then
         fi
         s=$((s + (need + 64) / 7))
     done
-    umount "$tmp/disk"
     [ $full = 0 ] && [ $nfull -ge 3 ] \
         && ok "a full disk at $nsizes points ($nfull too small): the old output intact or the new one complete; one line 'No space', exit 4, nothing left behind" \
         || bad "full disk ($nfull of $nsizes sizes too small)"
+    # A sweep's summary (cases.csv, its plot, run.json, report.html) on a full disk: --resume
+    # over the complete output runs no case and writes the summary alone, so the disk fills
+    # while the summary's plot is rendered or committed (24 - 56 KiB free on tmpfs: the plot;
+    # 8 and 72 KiB: report.html); exit 4, one 'No space' line, the old output as it was.
+    rm -rf "$tmp/disk/out" "$tmp/disk/fill"
+    sweep='sweep={support.pad.stiffness: [1.2e8, 2.4e8]}'
+    "$exe" run "$study" --quiet -o "$tmp/disk/out" --set "$sweep" || bad "sweep: exit $?"
+    state "$tmp/disk/out" >"$tmp/s.state"
+    full=0 plots=0
+    for s in 8 24 40 56 72 88 120; do
+        fill $s
+        "$exe" run "$study" --quiet -o "$tmp/disk/out" --resume --set "$sweep" 2>"$tmp/err"
+        st=$?
+        grep -q 'cannot write the plots' "$tmp/err" && plots=$((plots + 1))
+        state "$tmp/disk/out" | cmp -s - "$tmp/s.state" && plots_whole "$tmp/disk/out" \
+            && no_orphans "$tmp/disk/out" && { [ $st -eq 0 ] || { [ $st -eq 4 ] \
+            && grep -q 'No space' "$tmp/err" && [ "$(wc -l <"$tmp/err")" -eq 1 ]; }; } \
+            || { full=1; echo "sweep summary, ${s}k free: exit $st: $(cat "$tmp/err")"; }
+    done
+    rm -f "$tmp/disk/fill"
+    umount "$tmp/disk"
+    [ $full = 0 ] && [ $plots -ge 1 ] \
+        && ok "a full disk at a sweep's summary ($plots times at its plot): exit 4, one 'No space' line, the old output intact" \
+        || bad "full disk at a sweep's summary (at its plot $plots times)"
 else
     echo "skip full disk (cannot mount a tmpfs here: needs root)"
 fi

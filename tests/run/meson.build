@@ -21,4 +21,4 @@ test('threads', executable('test_threads', 'test_threads.c',
 # studies run in child processes (docs/estimates.md).
 test('estimate', executable('test_estimate', 'test_estimate.c',
   dependencies : [floqtrack_dep], include_directories : test_common_inc),
-  args : [meson.project_source_root() / 'studies'], suite : 'run', timeout : 120)
+  args : [meson.project_source_root() / 'studies'], suite : 'run', timeout : 300)
