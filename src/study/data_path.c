@@ -2,7 +2,8 @@
  * against the study file's folder, and with a data root (ft_study_set_data_root, the CLI's
  * --data-root) refused unless they lie inside it once every symbolic link is resolved (issue 10
  * item 12: a study from an untrusted source must not read /etc/shadow or a private key, nor
- * quote them in its messages). */
+ * quote them in its messages). The root itself, and the open that reads from the checked file,
+ * are util/data_root.c's. */
 #include <errno.h>
 #include <limits.h>
 #include <stdio.h>
@@ -14,36 +15,20 @@
 #include "util/error.h"
 #include "util/util.h"
 
-/* The data root as realpath(3) gave it; "" for none. Process-wide by design: it is a policy of
- * the program (set once from its command line), not of one load. */
-static char data_root[PATH_MAX];
-
 ft_status ft_study_set_data_root(const char *dir)
 {
     if (!dir) {
-        data_root[0] = '\0';
+        ft__data_root_set(NULL);
         return FT_OK;
     }
     char *real = realpath(dir, NULL);
     if (!real)
         return ft__fail(FT_ERR_IO, "cannot resolve %s: %s", dir, strerror(errno));
-    const size_t n = strlen(real);
-    if (n >= sizeof data_root) {
-        free(real);
-        return ft__fail(FT_ERR_IO, "cannot resolve %s: path too long", dir);
-    }
-    memcpy(data_root, real, n + 1);
+    const int bad = ft__data_root_set(real);
     free(real);
+    if (bad)
+        return ft__fail(FT_ERR_IO, "cannot resolve %s: path too long", dir);
     return FT_OK;
-}
-
-/* 1 when real (an absolute path without links) lies inside the data root. */
-static int inside_root(const char *real)
-{
-    const size_t n = strlen(data_root);
-    if (n == 1) /* "/" holds everything */
-        return 1;
-    return strncmp(real, data_root, n) == 0 && (real[n] == '/' || real[n] == '\0');
 }
 
 ft_status ft__data_path(ft__vctx *c, const ft__ynode *v, const char *what, char *out,
@@ -62,19 +47,21 @@ ft_status ft__data_path(ft__vctx *c, const ft__ynode *v, const char *what, char 
     if ((size_t)dir + v->len >= outlen)
         return ft__node_fail(c, v, "file name too long");
     snprintf(out, outlen, "%.*s%s", dir, study_path, v->text);
-    if (!data_root[0])
+    const char *data_root = ft__data_root();
+    if (!data_root)
         return FT_OK;
     char *real = realpath(out, NULL);
     if (!real)
         return ft__node_fail(c, v, "cannot read the %s %s: %s", what, out, strerror(errno));
     ft_status st = FT_OK;
-    if (!inside_root(real))
+    if (!ft__data_root_holds(real))
         st = ft__node_fail(c, v, "the %s %s is outside the data root %s (--data-root: a study "
                            "may name data files inside it only, links resolved)", what, out,
                            data_root);
     else if (strlen(real) >= outlen)
         st = ft__node_fail(c, v, "file name too long");
-    else /* the checked file, without links, is the one read */
+    else /* the checked file, without links; every reader opens it again under the root
+            (ft__fopen_data), so that a link swapped in later is refused there */
         memcpy(out, real, strlen(real) + 1);
     free(real);
     return st;

@@ -188,11 +188,9 @@ FILE *ft__fopen_data(const char *path, size_t max_bytes, char *why, size_t whyle
     const char *kind = NULL;
     FILE *fp;
     /* O_NONBLOCK: opening a FIFO would otherwise wait for a writer. */
-    int fd = open(path, O_RDONLY | O_NONBLOCK | O_NOCTTY | O_CLOEXEC);
-    if (fd < 0) {
-        snprintf(why, whylen, "%s", strerror(errno));
+    int fd = ft__data_open(path, O_RDONLY | O_NONBLOCK | O_NOCTTY, why, whylen);
+    if (fd < 0)
         return NULL;
-    }
     if (fstat(fd, &sb) != 0) {
         snprintf(why, whylen, "%s", strerror(errno));
         close(fd);

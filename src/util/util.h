@@ -61,10 +61,22 @@ const char *ft__excerpt(char *dst, size_t cap, const char *line, size_t n);
  * docs/study-format.md. */
 #define FT__DATA_MAX_BYTES ((size_t)64 << 20)
 
-/* Open a data file for reading: a regular file of at most max_bytes. Never blocks (a FIFO is
- * refused, not waited on). On failure returns NULL and writes why into why (whylen bytes), e.g.
- * "not a regular file (a character device)". */
+/* Open a data file for reading: a regular file of at most max_bytes, under the data root if
+ * one is set (ft__data_open). Never blocks (a FIFO is refused, not waited on). On failure
+ * returns NULL and writes why into why (whylen bytes), e.g. "not a regular file (a character
+ * device)". */
 FILE *ft__fopen_data(const char *path, size_t max_bytes, char *why, size_t whylen);
+
+/* The data root (data_root.c; ft_study_set_data_root): set from an absolute path without links
+ * (realpath's; NULL: none; -1 if too long), read (NULL: none), and whether the absolute path
+ * without links real lies in it (1 without a root). */
+int ft__data_root_set(const char *real);
+const char *ft__data_root(void);
+int ft__data_root_holds(const char *real);
+/* open(2) path with flags; with a data root, only if it resolves inside it, opened so that a
+ * link put in its way after the check is refused, not followed (the fd is the file that was
+ * checked). -1 and why on failure. */
+int ft__data_open(const char *path, int flags, char *why, size_t whylen);
 
 /* Stable insertion sort of n elements of `size` bytes: an element moves before its
  * predecessor while before(element, predecessor, ctx) is nonzero (a strict order, so equal

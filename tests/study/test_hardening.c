@@ -7,9 +7,11 @@
  */
 #include <errno.h>
 #include <fcntl.h>
+#include <pthread.h>
 #include <signal.h>
 #include <sys/stat.h>
 
+#include "floqtrack/run.h"
 #include "floqtrack/time_domain.h"
 #include "study/study_internal.h"
 #include "study_test.h"
@@ -339,6 +341,99 @@ static void test_data_root(void)
     rmdir(sub2);
 }
 
+/* What is read under a data root is what was checked: a file (or a folder on its way) swapped
+ * for a link that points out, after the load checked it, is refused by the run's read
+ * (ft_run_check reads the profile again); and a thread that keeps swapping a file for such a
+ * link while it is opened never lets the outside file be read (ft__data_open: realpath, the
+ * check, then a walk that follows no link). */
+typedef struct swapper {
+    char inside[1200], link_tmp[1200], file_tmp[1200], target[1200];
+    volatile int stop;
+} swapper;
+
+static void *swap_loop(void *arg)
+{
+    swapper *w = arg;
+    while (!w->stop) {
+        if (symlink("../out.csv", w->link_tmp) == 0)
+            (void)rename(w->link_tmp, w->target);
+        if (link(w->inside, w->file_tmp) == 0)
+            (void)rename(w->file_tmp, w->target);
+    }
+    return NULL;
+}
+
+static void test_data_root_swap(void)
+{
+    char sub[1024], d[1024], o[1024], p[1200], q[1200];
+    snprintf(sub, sizeof sub, "%s/sub", tmpdir);
+    snprintf(d, sizeof d, "%s/sub/d", tmpdir);
+    snprintf(o, sizeof o, "%s/o", tmpdir);
+    CHECK(mkdir(sub, 0700) == 0 && mkdir(d, 0700) == 0 && mkdir(o, 0700) == 0);
+    static const char profile[] = "x_m,z_m\n0,0\n0.5,1e-5\n1,0\n";
+    static const char secret[] = "x_m,z_m\nsecret\n";
+    write_file("sub/in.csv", profile, strlen(profile));
+    write_file("sub/d/in.csv", profile, strlen(profile));
+    write_file("out.csv", secret, strlen(secret));
+    write_file("o/in.csv", secret, strlen(secret));
+    CHECK(ft_study_set_data_root(sub) == FT_OK);
+    /* the file, then a folder on its way, swapped for a link out between the load and the run */
+    static const char *const names[2] = {"in.csv", "d/in.csv"};
+    for (int k = 0; k < 2; k++) {
+        ft_study_set set;
+        CHECK(ft_study_load(root_study(names[k], 0), NULL, 0, &set, NULL) == FT_OK);
+        CHECK(set.n_cases == 1 && ft_run_check(&set.cases[0].study) == FT_OK);
+        snprintf(p, sizeof p, "%s/sub/%s", tmpdir, k ? "d" : "in.csv");
+        snprintf(q, sizeof q, "%s/sub/%s", tmpdir, k ? "d.old" : "in.old");
+        CHECK(rename(p, q) == 0 && symlink(k ? "../o" : "../out.csv", p) == 0);
+        CHECK(set.n_cases == 1 && ft_run_check(&set.cases[0].study) != FT_OK);
+        CHECK(strstr(ft_errmsg(), "outside the data root") != NULL);
+        CHECK(strstr(ft_errmsg(), "secret") == NULL);
+        CHECK(unlink(p) == 0 && rename(q, p) == 0);
+        ft_study_set_free(&set);
+    }
+    /* a swap while it is opened: never the outside file, both kinds of refusal seen or not */
+    swapper w = {.stop = 0};
+    snprintf(w.inside, sizeof w.inside, "%s/sub/in.csv", tmpdir);
+    snprintf(w.link_tmp, sizeof w.link_tmp, "%s/sub/l.tmp", tmpdir);
+    snprintf(w.file_tmp, sizeof w.file_tmp, "%s/sub/f.tmp", tmpdir);
+    snprintf(w.target, sizeof w.target, "%s/sub/swap.csv", tmpdir);
+    CHECK(link(w.inside, w.target) == 0);
+    pthread_t th;
+    CHECK(pthread_create(&th, NULL, swap_loop, &w) == 0);
+    int opened = 0, refused_n = 0, leaked = 0;
+    enum { N_OPENS = 10000 }; /* a check-then-reopen leaked about once in 3e4 here */
+    for (int i = 0; i < N_OPENS; i++) {
+        char why[128], line[64] = "";
+        FILE *f = ft__fopen_data(w.target, FT__DATA_MAX_BYTES, why, sizeof why);
+        if (!f) {
+            refused_n++;
+            continue;
+        }
+        opened++;
+        while (fgets(line, sizeof line, f))
+            leaked |= strstr(line, "secret") != NULL;
+        fclose(f);
+    }
+    w.stop = 1;
+    pthread_join(th, NULL);
+    printf("data root under a swap: %d opened (inside), %d refused, %d outside\n", opened,
+           refused_n, leaked);
+    CHECK(!leaked);
+    CHECK(opened + refused_n == N_OPENS);
+    CHECK(ft_study_set_data_root(NULL) == FT_OK);
+    static const char *const left[] = {"sub/in.csv", "sub/d/in.csv", "sub/swap.csv", "sub/l.tmp",
+                                       "sub/f.tmp", "sub/root.yaml", "out.csv", "o/in.csv",
+                                       NULL};
+    for (size_t i = 0; left[i]; i++) {
+        snprintf(p, sizeof p, "%s/%s", tmpdir, left[i]);
+        remove(p);
+    }
+    rmdir(d);
+    rmdir(o);
+    rmdir(sub);
+}
+
 static void test_format_escapes(void)
 {
     /* a diagnostic filled by hand: a file name with ESC, a message with every kind of byte */
@@ -372,6 +467,7 @@ int main(void)
     test_text();
     test_data_files();
     test_data_root();
+    test_data_root_swap();
     static const char *const names[] = {"classic.yaml", "deep-sweep.yaml", "nul.yaml",
                                         "profile.yaml", "fit.yaml", "sub-m.csv", NULL};
     char path[1024];
