@@ -35,8 +35,8 @@ static void *grow(void *list, size_t *cap, size_t n, size_t size)
     return q;
 }
 
-ft_status ft_track_bands_plan_create(ft_track_bands_plan **out, const ft_track_cell *cell,
-                                     const ft_bands_request *request, char *err, size_t errlen)
+static ft_status plan_create(ft_track_bands_plan **out, const ft_track_cell *cell,
+                             const ft_bands_request *request, char *err, size_t errlen)
 {
     *out = NULL;
     ft_track_bands_plan *p = calloc(1, sizeof *p);
@@ -60,6 +60,13 @@ ft_status ft_track_bands_plan_create(ft_track_bands_plan **out, const ft_track_c
     else
         ft_track_bands_plan_destroy(p);
     return st;
+}
+
+ft_status ft_track_bands_plan_create(ft_track_bands_plan **out, const ft_track_cell *cell,
+                                     const ft_bands_request *request, char *err, size_t errlen)
+{
+    char msg[512] = "";
+    return ft__tr_publish(plan_create(out, cell, request, msg, sizeof msg), msg, err, errlen);
 }
 
 void ft_track_bands_plan_destroy(ft_track_bands_plan *p)

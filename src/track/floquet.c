@@ -7,6 +7,7 @@
 
 #include "track/track_internal.h"
 #include "track/track_plan.h"
+#include "util/error.h"
 
 int ft__tr_cell_places(const ft_track_cell *cell, ft__tr_types *ts, ft__tr_place **out)
 {
@@ -38,13 +39,28 @@ int ft__tr_lines_init(ft__tr_line *lines, int split, const ft_track_cell *cell, 
     return 0;
 }
 
-ft_status ft_track_floquet_create(ft_track_floquet **out, const ft_track_cell *cell,
-                                  const ft_track_floquet_options *opts, char *err, size_t errlen)
+ft_status ft__tr_publish(ft_status st, const char *msg, char *err, size_t errlen)
+{
+    if (st == FT_OK)
+        return st;
+    ft__publish(st, msg);
+    if (err && errlen)
+        snprintf(err, errlen, "%s", ft_errmsg());
+    return st;
+}
+
+static ft_status floquet_create(ft_track_floquet **out, const ft_track_cell *cell,
+                                const ft_track_floquet_options *opts, char *err, size_t errlen)
 {
     *out = NULL;
     ft_status st = ft_track_cell_validate(cell, err, errlen);
     if (st != FT_OK)
         return st;
+    if (opts && !(opts->f_max_hz >= 0.0 && opts->f_max_hz <= 1e9)) {
+        snprintf(err, errlen, "f_max_hz must be in [0, 1e9] Hz (0: 10 kHz; got %g)",
+                 opts->f_max_hz);
+        return FT_ERR_INVALID;
+    }
     ft_track_floquet *fq = calloc(1, sizeof *fq);
     ft__tr_place *pl = NULL;
     if (!fq || ft_track_cell_copy(&fq->cell, cell) != FT_OK) {
@@ -82,6 +98,13 @@ ft_status ft_track_floquet_create(ft_track_floquet **out, const ft_track_cell *c
     }
     *out = fq;
     return FT_OK;
+}
+
+ft_status ft_track_floquet_create(ft_track_floquet **out, const ft_track_cell *cell,
+                                  const ft_track_floquet_options *opts, char *err, size_t errlen)
+{
+    char msg[512] = "";
+    return ft__tr_publish(floquet_create(out, cell, opts, msg, sizeof msg), msg, err, errlen);
 }
 
 int ft_track_floquet_split(const ft_track_floquet *fq) { return fq->split; }

@@ -363,13 +363,11 @@ static ft_status plan_build(ft_track_receptance_plan *p, const ft_track_cell *ce
     return FT_OK;
 }
 
-ft_status ft_track_receptance_plan_create(ft_track_receptance_plan **out,
-                                          const ft_track_cell *cell,
-                                          const ft_track_defect *defects, size_t n_def,
-                                          const ft_track_load *loads, size_t n_load,
-                                          const ft_track_point *resp, size_t n_resp,
-                                          const long *sleepers, size_t n_sl, double f_max_hz,
-                                          char *err, size_t errlen)
+static ft_status plan_create(ft_track_receptance_plan **out, const ft_track_cell *cell,
+                             const ft_track_defect *defects, size_t n_def,
+                             const ft_track_load *loads, size_t n_load, const ft_track_point *resp,
+                             size_t n_resp, const long *sleepers, size_t n_sl, double f_max_hz,
+                             char *err, size_t errlen)
 {
     *out = NULL;
     char msg[200];
@@ -392,6 +390,20 @@ ft_status ft_track_receptance_plan_create(ft_track_receptance_plan **out,
     snprintf(err, errlen, "%s", p->errmsg);
     ft_track_receptance_plan_destroy(p);
     return st;
+}
+
+ft_status ft_track_receptance_plan_create(ft_track_receptance_plan **out,
+                                          const ft_track_cell *cell,
+                                          const ft_track_defect *defects, size_t n_def,
+                                          const ft_track_load *loads, size_t n_load,
+                                          const ft_track_point *resp, size_t n_resp,
+                                          const long *sleepers, size_t n_sl, double f_max_hz,
+                                          char *err, size_t errlen)
+{
+    char msg[512] = "";
+    const ft_status st = plan_create(out, cell, defects, n_def, loads, n_load, resp, n_resp,
+                                     sleepers, n_sl, f_max_hz, msg, sizeof msg);
+    return ft__tr_publish(st, msg, err, errlen);
 }
 
 void ft_track_receptance_plan_destroy(ft_track_receptance_plan *p)

@@ -15,6 +15,11 @@ struct ft_track_floquet {
     char errmsg[256];
 };
 
+/* The end of a public create of the two-rail track (the one way to fail, status.h): on failure
+ * msg (or, empty, the status's text) becomes the thread's message and is copied into err
+ * (errlen bytes; err may be NULL). st unchanged. */
+ft_status ft__tr_publish(ft_status st, const char *msg, char *err, size_t errlen);
+
 /* The types of a cell's sleepers and their placements (*out malloc'd; -1 out of memory). */
 int ft__tr_cell_places(const ft_track_cell *cell, ft__tr_types *ts, ft__tr_place **out);
 

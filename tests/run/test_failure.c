@@ -161,6 +161,50 @@ static ft_status track_td_beam(void **o, int bad)
     return ft_track_td_plan_create((ft_track_td_plan **)o, &beam_cell, &rq);
 }
 
+/* The two-rail Bloch problem, bands and receptance (their message also in err: the same as
+ * the thread's channel's, checked below). */
+static ft_status track_floquet(void **o, int bad)
+{
+    char err[256];
+    const ft_track_floquet_options fo = {.f_max_hz = bad ? -1.0 : 2000.0};
+    const ft_status st = ft_track_floquet_create((ft_track_floquet **)o, &beam_cell, &fo, err,
+                                                 sizeof err);
+    ftt_check(st == FT_OK || strcmp(err, ft_errmsg()) == 0, "ft_track_floquet_create: err "
+              "\"%s\" is the thread's message \"%s\"", err, ft_errmsg());
+    return st;
+}
+static void track_floquet_free(void *o) { ft_track_floquet_destroy(o); }
+
+static ft_status track_bands(void **o, int bad)
+{
+    char err[256];
+    const ft_bands_request rq = {.f_min = bad ? 100.0 : 10.0, .f_max = 50.0 + 950.0 * !bad,
+                                 .points = 20};
+    const ft_status st = ft_track_bands_plan_create((ft_track_bands_plan **)o, &beam_cell, &rq,
+                                                    err, sizeof err);
+    ftt_check(st == FT_OK || strcmp(err, ft_errmsg()) == 0, "ft_track_bands_plan_create: err "
+              "\"%s\" is the thread's message \"%s\"", err, ft_errmsg());
+    return st;
+}
+static void track_bands_free(void *o) { ft_track_bands_plan_destroy(o); }
+
+static ft_status track_receptance(void **o, int bad)
+{
+    char err[256];
+    const ft_track_defect d = {.sleeper = 0, .seat = 0, .kind = FT_DEFECT_FRACTURED,
+                               .stiffness_factor = bad ? 5.0 : 0.5};
+    const ft_track_load ld = {FT_LOAD_IN_PHASE, 0.3};
+    const ft_track_point rp[2] = {{0, 0.3}, {1, 0.3}};
+    const long sl = 0;
+    const ft_status st = ft_track_receptance_plan_create((ft_track_receptance_plan **)o,
+                                                         &beam_cell, &d, 1, &ld, 1, rp, 2, &sl, 1,
+                                                         2000.0, err, sizeof err);
+    ftt_check(st == FT_OK || strcmp(err, ft_errmsg()) == 0, "ft_track_receptance_plan_create: "
+              "err \"%s\" is the thread's message \"%s\"", err, ft_errmsg());
+    return st;
+}
+static void track_receptance_free(void *o) { ft_track_receptance_plan_destroy(o); }
+
 static ft_status table(void **o, int bad)
 {
     const char *const names[2] = {"f_hz", bad ? "f_hz" : "abs_m_per_n"};
@@ -187,6 +231,9 @@ static const struct {
     {"ft_time_domain_plan_create", time_domain, time_domain_free, "track_length"},
     {"ft_track_td_plan_create", track_td, track_td_free, "track_length"},
     {"ft_track_td_plan_create (beam sleepers)", track_td_beam, track_td_free, "f_max"},
+    {"ft_track_floquet_create", track_floquet, track_floquet_free, "f_max"},
+    {"ft_track_bands_plan_create", track_bands, track_bands_free, "grid"},
+    {"ft_track_receptance_plan_create", track_receptance, track_receptance_free, "factor"},
     {"ft_table_create", table, table_free, "column"},
 };
 
