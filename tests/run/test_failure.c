@@ -161,17 +161,22 @@ static ft_status track_td_beam(void **o, int bad)
     return ft_track_td_plan_create((ft_track_td_plan **)o, &beam_cell, &rq);
 }
 
-/* The two-rail Bloch problem, bands and receptance (their message also in err: the same as
- * the thread's channel's, checked below). */
+/* The two-rail Bloch problem, bands and receptance: their message also in err, the same as the
+ * thread's channel's. */
+static ft_status same_message(const char *name, ft_status st, const char *err)
+{
+    ftt_check(st == FT_OK || strcmp(err, ft_errmsg()) == 0, "%s: err \"%s\" is the thread's "
+              "message \"%s\"", name, err, ft_errmsg());
+    return st;
+}
+
 static ft_status track_floquet(void **o, int bad)
 {
     char err[256];
     const ft_track_floquet_options fo = {.f_max_hz = bad ? -1.0 : 2000.0};
-    const ft_status st = ft_track_floquet_create((ft_track_floquet **)o, &beam_cell, &fo, err,
-                                                 sizeof err);
-    ftt_check(st == FT_OK || strcmp(err, ft_errmsg()) == 0, "ft_track_floquet_create: err "
-              "\"%s\" is the thread's message \"%s\"", err, ft_errmsg());
-    return st;
+    return same_message("ft_track_floquet_create",
+                        ft_track_floquet_create((ft_track_floquet **)o, &beam_cell, &fo, err,
+                                                sizeof err), err);
 }
 static void track_floquet_free(void *o) { ft_track_floquet_destroy(o); }
 
@@ -180,11 +185,9 @@ static ft_status track_bands(void **o, int bad)
     char err[256];
     const ft_bands_request rq = {.f_min = bad ? 100.0 : 10.0, .f_max = 50.0 + 950.0 * !bad,
                                  .points = 20};
-    const ft_status st = ft_track_bands_plan_create((ft_track_bands_plan **)o, &beam_cell, &rq,
-                                                    err, sizeof err);
-    ftt_check(st == FT_OK || strcmp(err, ft_errmsg()) == 0, "ft_track_bands_plan_create: err "
-              "\"%s\" is the thread's message \"%s\"", err, ft_errmsg());
-    return st;
+    return same_message("ft_track_bands_plan_create",
+                        ft_track_bands_plan_create((ft_track_bands_plan **)o, &beam_cell, &rq,
+                                                   err, sizeof err), err);
 }
 static void track_bands_free(void *o) { ft_track_bands_plan_destroy(o); }
 
@@ -199,9 +202,7 @@ static ft_status track_receptance(void **o, int bad)
     const ft_status st = ft_track_receptance_plan_create((ft_track_receptance_plan **)o,
                                                          &beam_cell, &d, 1, &ld, 1, rp, 2, &sl, 1,
                                                          2000.0, err, sizeof err);
-    ftt_check(st == FT_OK || strcmp(err, ft_errmsg()) == 0, "ft_track_receptance_plan_create: "
-              "err \"%s\" is the thread's message \"%s\"", err, ft_errmsg());
-    return st;
+    return same_message("ft_track_receptance_plan_create", st, err);
 }
 static void track_receptance_free(void *o) { ft_track_receptance_plan_destroy(o); }
 

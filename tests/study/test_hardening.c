@@ -275,6 +275,10 @@ static void refused(const char *path, int fit)
     ft_study_set_free(&set);
 }
 
+/* A profile inside the data root, and a file outside it that must never be read. */
+static const char profile[] = "x_m,z_m\n0,0\n0.5,1e-5\n1,0\n";
+static const char secret[] = "x_m,z_m\nsecret\n";
+
 static void test_data_root(void)
 {
     char sub[1024], link[1024], linkdir[1024];
@@ -282,9 +286,7 @@ static void test_data_root(void)
     snprintf(link, sizeof link, "%s/sub/link.csv", tmpdir);
     snprintf(linkdir, sizeof linkdir, "%s/sub/up", tmpdir);
     CHECK(mkdir(sub, 0700) == 0);
-    static const char profile[] = "x_m,z_m\n0,0\n0.5,1e-5\n1,0\n";
     static const char measured[] = "f_hz,re_m_per_n,im_m_per_n\n100,1e-9,-1e-9\n200,1e-9,-2e-9\n";
-    static const char secret[] = "x_m,z_m\nsecret\n";
     write_file("sub/in.csv", profile, strlen(profile));
     write_file("sub/m.csv", measured, strlen(measured));
     write_file("m.csv", measured, strlen(measured));
@@ -370,8 +372,6 @@ static void test_data_root_swap(void)
     snprintf(d, sizeof d, "%s/sub/d", tmpdir);
     snprintf(o, sizeof o, "%s/o", tmpdir);
     CHECK(mkdir(sub, 0700) == 0 && mkdir(d, 0700) == 0 && mkdir(o, 0700) == 0);
-    static const char profile[] = "x_m,z_m\n0,0\n0.5,1e-5\n1,0\n";
-    static const char secret[] = "x_m,z_m\nsecret\n";
     write_file("sub/in.csv", profile, strlen(profile));
     write_file("sub/d/in.csv", profile, strlen(profile));
     write_file("out.csv", secret, strlen(secret));
