@@ -803,11 +803,11 @@ int ft_study_plan_key_diag(const ft_study_plan *plan, size_t ci, const char *mes
         path[plen] = '\0';
         const ft__ynode *node = case_node(plan, ci, path);
         if (node) {
-            ft__diag_set(diag, node->file, node->line, node->column, path, colon + 2);
+            ft__diag_set(diag, node->file, node->line, node->column, path, "%s", colon + 2);
             found = 1;
         }
     }
     if (!found)
-        ft__diag_set(diag, plan->path, 0, 0, "", message);
+        ft__diag_set(diag, plan->path, 0, 0, "", "%s", message);
     return found;
 }

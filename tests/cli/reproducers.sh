@@ -71,6 +71,11 @@ printf 'x_m,z_m\nroot:x:0:0:secret-password-of-root:/root:/bin/bash\n' >"$tmp/pa
 sed -e 's|fifo.csv|passwd.csv|' "$tmp/fifo.yaml" >"$tmp/passwd.yaml"
 expect "a password file as the profile" '(got "root:x:0:0:secre...")' "$exe" run "$tmp/passwd.yaml" $out
 grep -q password "$tmp/err" && { echo "FAIL the password reached the message"; fail=1; }
+# a data file's name with printf conversions, quoted in a message check builds at its key
+# (ft_study_plan_key_diag took the message as a format: %n crashed check, exit 139)
+printf 'x_m,z_m\nabc,def\n' >"$tmp/p%s%s%s%s%s%s%s%s%n.csv"
+sed -e 's|fifo.csv|"p%s%s%s%s%s%s%s%s%n.csv"|' "$tmp/fifo.yaml" >"$tmp/pct.yaml"
+expect "printf conversions in a profile's name" 'p%s%s%s%s%s%s%s%s%n.csv:2:1' "$exe" check "$tmp/pct.yaml"
 mkdir "$tmp/root"
 sed -e 's|passwd.csv|../passwd.csv|' "$tmp/passwd.yaml" >"$tmp/root/s.yaml"
 expect "--data-root: a profile outside it" "outside the data root" \
