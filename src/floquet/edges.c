@@ -23,19 +23,14 @@
 #include <stdio.h>
 #include <stdlib.h>
 
+#include "floquet/edges.h"
 #include "floquet/floquet_internal.h"
 #include "util/extremum.h"
 #include "util/util.h"
 
-/* One evaluated frequency. */
-typedef struct pt {
-    double f;
-    int np;         /* propagating wave pairs                                              */
-    long n[2];      /* N0, Npi                                                             */
-    double dhat;    /* ((z1 - z2) / (|z1| + |z2|))^2: the discriminant, normalised; < 0: a
-                       complex pair; 1 when a root is beyond the range of doubles           */
-    double zstar;   /* Re (z1 + z2) / 2, where the roots meet                              */
-} pt;
+/* One evaluated frequency (edges.h); for the one-rail cell dhat = ((z1 - z2) / (|z1| +
+ * |z2|))^2, 1 when a root is beyond the range of doubles. */
+typedef ft__edge_pt pt;
 
 typedef struct edge {
     double f;
@@ -43,13 +38,19 @@ typedef struct edge {
 } edge;
 
 typedef struct finder {
-    ft_floquet *fq;
+    ft__edge_eval eval_fn;
+    void *ctx;
     double tol;
     edge *e;
     size_t n_e, cap_e;
+} finder;
+
+/* The one-rail cell's evaluation context. */
+typedef struct cell_ctx {
+    ft_floquet *fq;
     char *err;
     size_t errlen;
-} finder;
+} cell_ctx;
 
 static int robust_np(size_t nw, const ft_bloch_wave *w, const long n[2])
 {
@@ -70,17 +71,18 @@ static int robust_np(size_t nw, const ft_bloch_wave *w, const long n[2])
 
 /* Evaluate at f; a frequency on a singular point of the condensation (a natural frequency of
  * a piece of the model) is moved by a relative 1e-13, far below any tolerance. */
-static ft_status eval(finder *F, double f, pt *p)
+static ft_status cell_eval(void *ctx, double f, pt *p)
 {
+    cell_ctx *c = ctx;
     ft_bloch_wave w[2];
-    ft_status st = ft__floquet_solve_count(F->fq, 2.0 * M_PI * f, w, p->n);
+    ft_status st = ft__floquet_solve_count(c->fq, 2.0 * M_PI * f, w, p->n);
     if (st == FT_ERR_NUMERIC)
-        st = ft__floquet_solve_count(F->fq, 2.0 * M_PI * f * (1.0 + 1e-13), w, p->n);
+        st = ft__floquet_solve_count(c->fq, 2.0 * M_PI * f * (1.0 + 1e-13), w, p->n);
     if (st != FT_OK) {
-        snprintf(F->err, F->errlen, "at %.9g Hz: %s", f, ft_floquet_errmsg(F->fq));
+        snprintf(c->err, c->errlen, "at %.9g Hz: %s", f, ft_floquet_errmsg(c->fq));
         return st;
     }
-    const size_t nw = ft_floquet_wave_count(F->fq);
+    const size_t nw = ft_floquet_wave_count(c->fq);
     p->f = f;
     p->np = robust_np(nw, w, p->n);
     p->dhat = 1.0;
@@ -92,6 +94,8 @@ static ft_status eval(finder *F, double f, pt *p)
     }
     return FT_OK;
 }
+
+static ft_status eval(finder *F, double f, pt *p) { return F->eval_fn(F->ctx, f, p); }
 
 static ft_status push_edge(finder *F, double f, int pass_above)
 {
@@ -177,7 +181,7 @@ static ft_status dhat_at(void *ctx, double f, double *v)
 static ft_status complex_gap(finder *F, const pt *p0, const pt *p1, const pt *p2)
 {
     if (!(p1->dhat > 0.0 && p1->dhat <= p0->dhat && p1->dhat <= p2->dhat && p1->dhat < 0.25)
-        || fabs(p1->zstar) >= 2.0 || p0->np != 2 || p1->np != 2 || p2->np != 2
+        || fabs(p1->zstar) >= 2.0 || p0->np < 2 || p1->np < 2 || p2->np < 2
         || p0->n[0] != p2->n[0] || p0->n[1] != p2->n[1])
         return FT_OK;
     dhat_ctx c = {F, *p1};
@@ -201,13 +205,13 @@ static int edge_before(const void *a, const void *b, void *ctx)
     return ((const edge *)a)->f < ((const edge *)b)->f;
 }
 
-ft_status ft__floquet_band_edges(ft_floquet *fq, double f0, double f1, size_t n_scan,
-                                 double rel_tol, double **edges, size_t *n_edges,
-                                 int *first_pass, char *err, size_t errlen)
+ft_status ft__edges_find(ft__edge_eval eval_fn, void *ctx, double f0, double f1, size_t n_scan,
+                         double rel_tol, int gaps, double **edges, size_t *n_edges,
+                         int *first_pass)
 {
     *edges = NULL;
     *n_edges = 0;
-    finder F = {fq, rel_tol, NULL, 0, 0, err, errlen};
+    finder F = {eval_fn, ctx, rel_tol, NULL, 0, 0};
     pt p0 = {0}, p1 = {0}, p2 = {0};
     ft_status st = FT_OK;
     for (size_t i = 0; i <= n_scan && st == FT_OK; i++) {
@@ -220,7 +224,7 @@ ft_status ft__floquet_band_edges(ft_floquet *fq, double f0, double f1, size_t n_
             *first_pass = p2.np > 0;
         else
             st = resolve(&F, &p1, &p2);
-        if (st == FT_OK && i >= 2 && ft_floquet_wave_count(fq) == 2)
+        if (st == FT_OK && i >= 2 && gaps)
             st = complex_gap(&F, &p0, &p1, &p2);
     }
     if (st != FT_OK) {
@@ -254,11 +258,20 @@ ft_status ft__floquet_band_edges(ft_floquet *fq, double f0, double f1, size_t n_
     return FT_OK;
 }
 
+ft_status ft__floquet_band_edges(ft_floquet *fq, double f0, double f1, size_t n_scan,
+                                 double rel_tol, double **edges, size_t *n_edges,
+                                 int *first_pass, char *err, size_t errlen)
+{
+    cell_ctx c = {fq, err, errlen};
+    return ft__edges_find(cell_eval, &c, f0, f1, n_scan, rel_tol, ft_floquet_wave_count(fq) == 2,
+                          edges, n_edges, first_pass);
+}
+
 ft_status ft__floquet_n_propagating(ft_floquet *fq, double f, int *np, char *err, size_t errlen)
 {
-    finder F = {fq, 0.0, NULL, 0, 0, err, errlen};
+    cell_ctx c = {fq, err, errlen};
     pt p;
-    const ft_status st = eval(&F, f, &p);
+    const ft_status st = cell_eval(&c, f, &p);
     if (st == FT_OK)
         *np = p.np;
     return st;

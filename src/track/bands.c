@@ -6,6 +6,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "track/count.h"
 #include "track/track_plan.h"
 #include "util/util.h"
 
@@ -17,6 +18,7 @@ struct ft_track_bands_plan {
     ft_track_cell cell;
     ft_bands_request req;
     ft_track_floquet *fq;
+    ft__tr_counter *cnt;
     double *f_hz;
     size_t n_freq;
     char errmsg[256];
@@ -56,6 +58,8 @@ ft_status ft_track_bands_plan_create(ft_track_bands_plan **out, const ft_track_c
         st = ft_track_floquet_create(&p->fq, &p->cell, &fo, err, errlen);
     }
     if (st == FT_OK)
+        st = ft__tr_counter_create(&p->cnt, p->fq, err, errlen);
+    if (st == FT_OK)
         *out = p;
     else
         ft_track_bands_plan_destroy(p);
@@ -66,6 +70,7 @@ void ft_track_bands_plan_destroy(ft_track_bands_plan *p)
 {
     if (!p)
         return;
+    ft__tr_counter_destroy(p->cnt);
     ft_track_floquet_destroy(p->fq);
     ft_track_cell_free(&p->cell);
     TR_FREE_ALL(p->f_hz, p);
@@ -98,58 +103,28 @@ static ft_status waves_at(ft_track_bands_plan *p, double f, int undamped, ft_tra
     return FT_ERR_NUMERIC;
 }
 
-/* Which sets pass at f (bit s: set s has a propagating wave), and how many waves of each. */
-static ft_status passing(ft_track_bands_plan *p, double f, unsigned *mask, int count[N_SETS])
-{
-    ft_track_wave w[FT_TRACK_WAVES];
-    const ft_status st = waves_at(p, f, 1, w);
-    int c[N_SETS] = {0, 0, 0};
-    for (int k = 0; st == FT_OK && k < FT_TRACK_WAVES; k++)
-        if (w[k].propagating) {
-            c[SET_ALL]++;
-            c[w[k].family == FT_FAMILY_ANTISYMMETRIC ? SET_ANTI : SET_SYM]++;
-        }
-    *mask = 0;
-    for (int s = 0; s < N_SETS; s++) {
-        if (c[s] > 0)
-            *mask |= 1u << s;
-        if (count)
-            count[s] = c[s];
-    }
-    return st;
-}
-
 typedef struct edges {
-    size_t n, cap;
+    size_t n;
     double *f;
 } edges;
 
-/* Every change of set s's state in (a, b), a passing iff pa: bisect the first to the
- * relative tolerance, then look again above it. */
-static ft_status locate(ft_track_bands_plan *p, int s, double a, int pa, double b, int pb,
-                        edges *e)
+/* The propagating waves of every set at f, by the counts (count.c): line 0 is the symmetric
+ * family of a split cell, line 1 the antisymmetric; one line holds all the waves otherwise. */
+static ft_status set_counts(ft_track_bands_plan *p, double f, int count[N_SETS])
 {
-    if (pa == pb)
-        return FT_OK;
-    double lo = a, hi = b;
-    unsigned m;
-    while (hi - lo > p->req.edge_rel_tol * hi && 0.5 * (lo + hi) > lo && 0.5 * (lo + hi) < hi) {
-        const double mid = 0.5 * (lo + hi);
-        const ft_status st = passing(p, mid, &m, NULL);
-        if (st != FT_OK)
+    char e[200];
+    int np[2] = {0, 0};
+    for (int l = 0; l < p->fq->n_lines; l++) {
+        const ft_status st = ft__tr_count_np(p->cnt, l, f, &np[l], e, sizeof e);
+        if (st != FT_OK) {
+            snprintf(p->errmsg, sizeof p->errmsg, "bands: %s", e);
             return st;
-        if ((((m >> s) & 1u) != 0) == (pa != 0))
-            lo = mid;
-        else
-            hi = mid;
+        }
     }
-    double *f = grow(e->f, &e->cap, e->n, sizeof *f);
-    if (!f)
-        return FT_ERR_NOMEM;
-    e->f = f;
-    f[e->n++] = 0.5 * (lo + hi);
-    const ft_status st = passing(p, hi, &m, NULL);
-    return st != FT_OK ? st : locate(p, s, hi, (int)((m >> s) & 1u), b, pb, e);
+    count[SET_SYM] = np[0];
+    count[SET_ANTI] = np[1];
+    count[SET_ALL] = np[0] + np[1];
+    return FT_OK;
 }
 
 /* The bands of a set from its edges: consecutive, alternating, covering [f_min, f_max]. */
@@ -167,9 +142,8 @@ static ft_status bands_of(ft_track_bands_plan *p, int s, int first, const edges 
         b[k].f_hi_hz = k < e->n ? e->f[k] : p->req.f_max;
         b[k].kind = (k % 2 == 0) == (first != 0) ? FT_BAND_PASS : FT_BAND_STOP;
         /* the number of propagating waves of the set at the band's centre */
-        unsigned m;
         int count[N_SETS];
-        const ft_status st = passing(p, 0.5 * (b[k].f_lo_hz + b[k].f_hi_hz), &m, count);
+        const ft_status st = set_counts(p, 0.5 * (b[k].f_lo_hz + b[k].f_hi_hz), count);
         if (st != FT_OK)
             return st;
         b[k].n_propagating = count[s];
@@ -177,28 +151,61 @@ static ft_status bands_of(ft_track_bands_plan *p, int s, int first, const edges 
     return FT_OK;
 }
 
-/* Scan edge_scan_points + 1 frequencies, locate every change of every set. */
+/* The edges of the union of two sets' passing bands (where either passes): the changes of
+ * (a or b) as their edges are passed in order; two within the tolerance of each other bound no
+ * band (as the finder's own edges, edges.c). */
+static ft_status union_edges(const edges *a, int fa, const edges *b, int fb, double tol,
+                             edges *u)
+{
+    u->f = malloc((a->n + b->n + 1) * sizeof *u->f);
+    if (!u->f)
+        return FT_ERR_NOMEM;
+    u->n = 0;
+    int sa = fa, sb = fb, su = fa || fb;
+    for (size_t i = 0, j = 0; i < a->n || j < b->n;) {
+        const int from_a = j == b->n || (i < a->n && a->f[i] <= b->f[j]);
+        const double f = from_a ? a->f[i++] : b->f[j++];
+        if (from_a)
+            sa = !sa;
+        else
+            sb = !sb;
+        if ((sa || sb) == su)
+            continue;
+        su = sa || sb;
+        if (u->n > 0 && f - u->f[u->n - 1] <= 2.0 * tol * fabs(f))
+            u->n--;
+        else
+            u->f[u->n++] = f;
+    }
+    return FT_OK;
+}
+
+/* Every band edge of every set, by the counts of each line (count.c, the finder of
+ * src/floquet/edges.c): none missed whatever the scan. */
 static ft_status find_bands(ft_track_bands_plan *p, ft_track_bands_result *r)
 {
-    const int nset = r->split ? N_SETS : 1;
-    const size_t ns = p->req.edge_scan_points;
-    const double f0 = p->req.f_min, df = (p->req.f_max - f0) / (double)ns;
+    const int nl = p->fq->n_lines;
     edges e[N_SETS];
     memset(e, 0, sizeof e);
-    unsigned first = 0, prev = 0;
+    int first[N_SETS] = {0, 0, 0};
+    char msg[200] = "out of memory";
     ft_status st = FT_OK;
-    for (size_t i = 0; i <= ns && st == FT_OK; i++) {
-        unsigned m;
-        st = passing(p, f0 + df * (double)i, &m, NULL);
-        if (i == 0)
-            first = m;
-        for (int s = 0; st == FT_OK && i > 0 && s < nset; s++)
-            st = locate(p, s, f0 + df * (double)(i - 1), (int)((prev >> s) & 1u),
-                        f0 + df * (double)i, (int)((m >> s) & 1u), &e[s]);
-        prev = m;
+    /* a split cell: lines 0, 1 are the sets SYM, ANTI; otherwise line 0 is ALL */
+    for (int l = 0; l < nl && st == FT_OK; l++) {
+        const int s = nl == 2 ? (l == 0 ? SET_SYM : SET_ANTI) : SET_ALL;
+        st = ft__tr_count_edges(p->cnt, l, p->req.f_min, p->req.f_max, p->req.edge_scan_points,
+                                p->req.edge_rel_tol, &e[s].f, &e[s].n, &first[s], msg,
+                                sizeof msg);
+        if (st != FT_OK)
+            snprintf(p->errmsg, sizeof p->errmsg, "bands: %s", msg);
     }
-    for (int s = 0; st == FT_OK && s < nset; s++)
-        st = bands_of(p, s, (int)((first >> s) & 1u), &e[s], r);
+    if (st == FT_OK && nl == 2) {
+        st = union_edges(&e[SET_SYM], first[SET_SYM], &e[SET_ANTI], first[SET_ANTI],
+                         p->req.edge_rel_tol, &e[SET_ALL]);
+        first[SET_ALL] = first[SET_SYM] || first[SET_ANTI];
+    }
+    for (int s = 0; st == FT_OK && s < (r->split ? N_SETS : 1); s++)
+        st = bands_of(p, s, first[s], &e[s], r);
     for (int s = 0; s < N_SETS; s++)
         free(e[s].f);
     return st;

@@ -9,6 +9,7 @@
 
 #include "floquet/span.h"
 #include "model/model_internal.h"
+#include "track/count.h"
 #include "track/track_internal.h"
 #include "util/util.h"
 
@@ -500,6 +501,7 @@ int ft__tr_line_condense(ft__tr_line *ln, const ft__tr_types *ts, double omega, 
     ln->cond = 1.0;
     if (assemble(ln, ts, omega, undamped) != 0)
         return -1;
+    ln->neg_kii = (ln->cnt_w && undamped) ? ft__tr_line_kii_negcount(ln) : 0;
     memset(ln->S, 0, sizeof ln->S);
     for (size_t r = 0; r < nb; r++)
         for (size_t c = 0; c < nb; c++)

@@ -9,6 +9,7 @@ ft_sources += files(
   'bloch.c',
   'dense.c',
   'floquet.c',
+  'count.c',
   'bands.c',
   'receptance.c',
   'analysis.c',

@@ -323,6 +323,10 @@ int ft__tr_type_eval(ft__tr_type *t, double omega, int undamped)
             }
         }
     }
+    if (t->cnt_A && undamped) /* the count of the sleeper held at its fasteners (count.c) */
+        for (size_t j = 0; j < ns; j++)
+            for (size_t i = 0; i < ns; i++)
+                t->cnt_A[j * ns + i] = creal(A[j * N + i]);
     /* condense the sleeper: X = A_ss^-1 A_sk (in place in A's kept columns) */
     if (ft__tr_lu(A, ns, N, t->ipiv) != 0)
         return -1;

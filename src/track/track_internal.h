@@ -79,6 +79,7 @@ typedef struct ft__tr_type {
     double complex *Dk;         /* n_kind x 16 span stiffnesses                             */
     double complex kz[FT_BED_MAX_ZONES]; /* bed modulus (with USP) of each zone            */
     lapack_int *ipiv;
+    double *cnt_A;              /* counting (count.c): Re A_ss of the last undamped eval    */
 } ft__tr_type;
 
 /* The breakpoints along a sleeper, sorted and distinct: its ends, the crack, the edges of its
@@ -189,6 +190,8 @@ typedef struct ft__tr_line {
     double cond;                /* near 0 close to a pole of S (as in the one-rail solver)   */
     char errmsg[200];
     int nomem;                  /* the failure was out of memory (errmsg says so)            */
+    double *cnt_w;              /* counting (count.c): band work of s{Re K_II}, or NULL      */
+    long neg_kii;               /* s{Re K_II} of the last undamped condensation (counting)   */
 } ft__tr_line;
 
 /* One sleeper placed on a line: its type, and where its fasteners are (absolute x of the seat

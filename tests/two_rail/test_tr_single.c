@@ -85,11 +85,10 @@ static double compare_mu(const ft_cell *one, const ft_track_cell *two, int famil
 /* The band edges of one family against the one-rail bands. */
 static double compare_edges(const ft_cell *one, const ft_track_cell *two, int family)
 {
-    /* a scan fine enough for the two-rail solver, which brackets edges on its scan alone:
-     * the one-rail solver finds every band at any scan (issue 16 item 1), the five-support
-     * custom cell has a stopping band of 0.69 Hz at 88 Hz, below the default step of 0.75 Hz */
-    const ft_bands_request rq = {.f_min = 10.0, .f_max = 3000.0, .f_step = 10.0,
-                                 .edge_scan_points = 20000};
+    /* the default scan (4000 points, a step of 0.75 Hz): both solvers find every band by
+     * their counts (issue 16 item 1), the five-support custom cell's stopping band of 0.69 Hz
+     * at 88 Hz among them, below the step */
+    const ft_bands_request rq = {.f_min = 10.0, .f_max = 3000.0, .f_step = 10.0};
     ft_bands_plan *bp = NULL;
     ft_track_bands_plan *tp = NULL;
     ft_bands_result br;
@@ -275,10 +274,10 @@ int main(void)
             }
         }
         snprintf(name, sizeof name, "%s: symmetric band edges = one rail", c->name);
-        ftt_within(name, compare_edges(&one, &two, 0), 1e-10, "relative");
+        ftt_within(name, compare_edges(&one, &two, 0), 1e-12, "relative");
         if (c->anti) {
             snprintf(name, sizeof name, "%s: antisymmetric band edges = roll mapped", c->name);
-            ftt_within(name, compare_edges(&one_a, &two, 1), 1e-10, "relative");
+            ftt_within(name, compare_edges(&one_a, &two, 1), 1e-12, "relative");
         }
         compare_receptance(c, &one, &one_a, &two, NULL, 0);
         if (c->layout.kind == FT_LAYOUT_CLASSIC) {
