@@ -176,13 +176,17 @@ static ft_status dhat_at(void *ctx, double f, double *v)
 }
 
 /* Three consecutive scan points, all passing with both roots real inside (-2, 2) and no count
- * change: where the roots come closest (a local minimum of dhat below 1/4), refine; below zero
+ * change (gaps == 1; or the middle one passing with two roots inside, gaps == 2): where the
+ * roots come closest (a local minimum of dhat below 1/4), refine; below zero
  * the roots have left the real axis between the scan points: a narrow complex stopping band. */
-static ft_status complex_gap(finder *F, const pt *p0, const pt *p1, const pt *p2)
+static ft_status complex_gap(finder *F, const pt *p0, const pt *p1, const pt *p2, int gaps)
 {
     if (!(p1->dhat > 0.0 && p1->dhat <= p0->dhat && p1->dhat <= p2->dhat && p1->dhat < 0.25)
-        || fabs(p1->zstar) >= 2.0 || p0->np < 2 || p1->np < 2 || p2->np < 2
-        || p0->n[0] != p2->n[0] || p0->n[1] != p2->n[1])
+        || fabs(p1->zstar) >= 2.0 || p1->np < 2)
+        return FT_OK;
+    /* two waves: the pair meets only where both propagate on either side with no count
+     * change; more (gaps == 2): the interval may also hold a count change of another wave */
+    if (gaps == 1 && (p0->np < 2 || p2->np < 2 || p0->n[0] != p2->n[0] || p0->n[1] != p2->n[1]))
         return FT_OK;
     dhat_ctx c = {F, *p1};
     const ft__extremum_opts o = {.sign = -1, .rel_tol = 1e-13, .max_eval = 100};
@@ -193,9 +197,33 @@ static ft_status complex_gap(finder *F, const pt *p0, const pt *p1, const pt *p2
     pt m;
     st = eval(F, r.x, &m);
     if (st == FT_OK)
-        st = bisect_edges(F, *p0, &m);
+        st = gaps == 1 ? bisect_edges(F, *p0, &m) : resolve(F, p0, &m);
     if (st == FT_OK)
-        st = bisect_edges(F, m, p2);
+        st = gaps == 1 ? bisect_edges(F, m, p2) : resolve(F, &m, p2);
+    return st;
+}
+
+/* A line of more than two waves (gaps == 2): an interval whose counts change and whose ends
+ * have the same state is looked at on 8 sub-steps, with the same tests: where a root crosses
+ * +-2 the roots move fast (near a pole of the condensed cell, where one passes through
+ * infinity), and two others may meet and part again inside the step. */
+static ft_status sub_scan(finder *F, const pt *a, const pt *b)
+{
+    enum { NSUB = 8 };
+    if (a->n[0] == b->n[0] && a->n[1] == b->n[1])
+        return FT_OK;
+    pt q[NSUB + 1];
+    q[0] = *a;
+    q[NSUB] = *b;
+    ft_status st = FT_OK;
+    for (int k = 1; k <= NSUB && st == FT_OK; k++) {
+        if (k < NSUB)
+            st = eval(F, a->f + (b->f - a->f) * (double)k / NSUB, &q[k]);
+        if (st == FT_OK)
+            st = resolve(F, &q[k - 1], &q[k]);
+        if (st == FT_OK && k >= 2)
+            st = complex_gap(F, &q[k - 2], &q[k - 1], &q[k], 2);
+    }
     return st;
 }
 
@@ -224,8 +252,10 @@ ft_status ft__edges_find(ft__edge_eval eval_fn, void *ctx, double f0, double f1,
             *first_pass = p2.np > 0;
         else
             st = resolve(&F, &p1, &p2);
+        if (st == FT_OK && i >= 1 && gaps == 2 && (p1.np > 0) == (p2.np > 0))
+            st = sub_scan(&F, &p1, &p2);
         if (st == FT_OK && i >= 2 && gaps)
-            st = complex_gap(&F, &p0, &p1, &p2);
+            st = complex_gap(&F, &p0, &p1, &p2, gaps);
     }
     if (st != FT_OK) {
         free(F.e);

@@ -24,7 +24,8 @@ typedef ft_status (*ft__edge_eval)(void *ctx, double f, ft__edge_pt *p);
 /* Every pass/stop edge of the set in (f0, f1): a scan of n_scan intervals, each split where the
  * counts show more than one natural frequency with periodic or anti-periodic ends, edges
  * bisected to rel_tol; with gaps, local minima of dhat between scan points refined (the
- * complex stopping bands). *edges (ascending, caller frees), *first_pass the state at f0. */
+ * complex stopping bands): gaps 1 for two waves (between passing points of equal counts), 2 for
+ * more (wherever the middle point has two roots inside). *edges (ascending, caller frees), *first_pass the state at f0. */
 ft_status ft__edges_find(ft__edge_eval eval, void *ctx, double f0, double f1, size_t n_scan,
                          double rel_tol, int gaps, double **edges, size_t *n_edges,
                          int *first_pass);

@@ -395,23 +395,24 @@ static ft_status edge_eval(void *ctx, double f, ft__edge_pt *p)
             p->dhat = pair_dhat(w.z[0], w.z[1], &p->zstar);
         return FT_OK;
     }
-    /* both rails: the closest two propagating roots; fewer propagating than the counts allow
-     * (two roots left the real axis together) is a negative discriminant */
-    int np = 0;
-    for (int a = 0; a < w.m; a++) {
-        np += w.propagating[a];
+    /* both rails: the closest two roots that may meet or have just met: both propagating,
+     * or a conjugate pair near the real axis inside (-2, 2) (a pair that has left it there:
+     * Re q^2 < 0, continuous through the meeting) */
+    for (int a = 0; a < w.m; a++)
         for (int b = a + 1; b < w.m; b++) {
+            const double complex za = w.z[a], zb = w.z[b];
+            const int pair = (w.propagating[a] && w.propagating[b])
+                             || (cimag(za) != 0.0 && fabs(cimag(za)) <= 0.5
+                                 && fabs(creal(za)) < 2.0
+                                 && cabs(za - conj(zb)) <= 1e-6 * (cabs(za) + cabs(zb)));
             double zs = 0.0;
-            const double d = w.propagating[a] && w.propagating[b]
-                                 ? pair_dhat(w.z[a], w.z[b], &zs) : INFINITY;
+            const double d = pair && isfinite(cabs(za)) && isfinite(cabs(zb))
+                                 ? pair_dhat(za, zb, &zs) : INFINITY;
             if (d < p->dhat) {
                 p->dhat = d;
                 p->zstar = zs;
             }
         }
-    }
-    if (np < p->np)
-        p->dhat = -1.0;
     return FT_OK;
 }
 
@@ -420,8 +421,9 @@ ft_status ft__tr_count_edges(ft__tr_counter *c, int i, double f0, double f1, siz
                              char *err, size_t errlen)
 {
     edge_ctx e = {c, i, err, errlen};
-    return ft__edges_find(edge_eval, &e, f0, f1, n_scan, rel_tol, 1, edges, n_edges,
-                          first_pass);
+    /* a line of both rails: a complex gap may share a scan interval with a count change */
+    return ft__edges_find(edge_eval, &e, f0, f1, n_scan, rel_tol, c->fq->split ? 1 : 2, edges,
+                          n_edges, first_pass);
 }
 
 ft_status ft__tr_count_np(ft__tr_counter *c, int i, double f, int *np, char *err, size_t errlen)

@@ -1,0 +1,224 @@
+/* Two-rail band edges by count (issue 16 item 1 for two rails; docs/theory-two-rail.md, "Band
+ * edges by count"):
+ * 1. every shipped two-rail layout (classic with a rigid sleeper, with the concrete monoblock
+ *    beam, the beam on zoned ballast with under-sleeper pads; v-shaped sleepers of 10 degrees
+ *    and a track offset on its sleepers, neither symmetric: all eight waves on one line) against
+ *    a plain scan 100 times finer written here: in every step of the fine scan the number of
+ *    edges found is odd where the scan sees the state change and even where not (a band
+ *    narrower than the fine step, found by the counts, is the even case). The v-shaped track
+ *    has a complex stopping band of 0.32 Hz at 2282.4 Hz beside a count change, where the
+ *    roots move fast (the finder's sub-steps of such intervals, edges.c, find it);
+ * 2. stopping bands that close continuously: a bi-periodic cell of spacings 0.6 (1 -+ d) folds
+ *    the classic cell for d = 0, whose folded bands touch; for d > 0 each touching point opens
+ *    into a gap of width c d + O(d^2) (first-order perturbation). At the default scan the same
+ *    gaps are found for d = 1e-4 .. 1e-8 (relative widths down to about 1e-9; the beam
+ *    sleeper's smallest ones to 4e-12) and width / d is the same at every d to 1 % where the
+ *    width is above 5e-10 of the frequency (the edges are exact to 1e-12 relative: 2e-3 of
+ *    it), for the rigid and the beam sleeper, symmetric and antisymmetric family. (The track
+ *    of both rails on one line has no such gap: where one wave's folded bands touch, another
+ *    passes.) */
+#include "trt.h"
+
+static const ft_rail uic60 = FTT_UIC60;
+
+static ft_track_bands_result bands_of(const ft_track_cell *cell, double f0, double f1,
+                                      size_t scan, int *ok)
+{
+    ft_bands_request rq;
+    ft_bands_request_defaults(&rq);
+    rq.f_min = f0;
+    rq.f_max = f1;
+    rq.points = 2;
+    rq.edge_scan_points = scan;
+    ft_track_bands_plan *p = NULL;
+    ft_track_bands_result r;
+    memset(&r, 0, sizeof r);
+    char err[256] = "";
+    *ok = ft_track_bands_plan_create(&p, cell, &rq, err, sizeof err) == FT_OK
+          && ft_track_bands_execute(p, &r) == FT_OK;
+    if (!*ok)
+        ftt_fail("two-rail bands: %s %s", err, ft_track_bands_errmsg(p));
+    ft_track_bands_plan_destroy(p);
+    return r;
+}
+
+/* The state of set s (0 all, 1 symmetric, 2 antisymmetric) at f from the waves alone. */
+static int passes(ft_track_floquet *fq, int s, double f)
+{
+    ft_track_wave w[FT_TRACK_WAVES];
+    if (ft_track_floquet_solve(fq, 2.0 * FTT_PI * f, 1, w) != FT_OK
+        && ft_track_floquet_solve(fq, 2.0 * FTT_PI * f * (1.0 + 1e-13), 1, w) != FT_OK)
+        return -1;
+    int np = 0;
+    for (int k = 0; k < FT_TRACK_WAVES; k++)
+        if (w[k].propagating
+            && (s == 0 || (s == 1) == (w[k].family != FT_FAMILY_ANTISYMMETRIC)))
+            np++;
+    return np > 0;
+}
+
+/* Check 1 for one cell: the finder at `scan` points against a plain scan of 100 scan. */
+static void against_fine_scan(const char *name, const ft_track_cell *cell, double f0, double f1,
+                              size_t scan)
+{
+    int ok;
+    ft_track_bands_result r = bands_of(cell, f0, f1, scan, &ok);
+    if (!ok)
+        return;
+    ft_track_floquet *fq = NULL;
+    char err[256];
+    const ft_track_floquet_options fo = {.f_max_hz = f1};
+    if (ft_track_floquet_create(&fq, cell, &fo, err, sizeof err) != FT_OK) {
+        ftt_fail("%s: floquet: %s", name, err);
+        ft_track_bands_result_free(&r);
+        return;
+    }
+    const size_t nf = 100 * scan;
+    size_t bad = 0, changes = 0, narrow = 0;
+    for (int s = 0; s < (r.split ? 3 : 1); s++) {
+        const ft_band *b = r.bands[s];
+        const size_t nb = r.n_bands[s];
+        size_t k = 1; /* the next edge: b[k].f_lo_hz, k < nb */
+        int prev = passes(fq, s, f0);
+        bad += prev != (b[0].kind == FT_BAND_PASS);
+        for (size_t i = 1; i <= nf; i++) {
+            const double fa = f0 + (f1 - f0) * (double)(i - 1) / (double)nf;
+            const double fb = i == nf ? f1 : f0 + (f1 - f0) * (double)i / (double)nf;
+            const int cur = passes(fq, s, fb);
+            size_t m = 0;
+            while (k < nb && b[k].f_lo_hz <= fb) {
+                m++;
+                k++;
+            }
+            if (cur < 0) {
+                bad++;
+                break;
+            }
+            changes += cur != prev;
+            narrow += cur == prev && m > 0;
+            if ((m % 2 == 1) != (cur != prev)) {
+                bad++;
+                printf("     %s set %d: %zu edges in (%.9g, %.9g] Hz, state %d -> %d\n", name, s,
+                       m, fa, fb, prev, cur);
+            }
+            prev = cur;
+        }
+    }
+    char what[160];
+    snprintf(what, sizeof what, "%s: edges = fine scan", name);
+    char detail[120];
+    snprintf(detail, sizeof detail, "%zu changes, %zu narrow bands in a fine step, %zu x %zu "
+             "points", changes, narrow, scan, (size_t)100);
+    ftt_require(what, bad == 0, detail);
+    ft_track_floquet_destroy(fq);
+    ft_track_bands_result_free(&r);
+}
+
+/* The stopping bands of set s narrower than d of their frequency (the gaps that close). */
+static size_t gaps(const ft_track_bands_result *r, int s, double d, double *fc, double *w,
+                   size_t max)
+{
+    size_t n = 0;
+    for (size_t k = 0; k < r->n_bands[s]; k++) {
+        const ft_band *b = &r->bands[s][k];
+        const double c = 0.5 * (b->f_lo_hz + b->f_hi_hz), h = b->f_hi_hz - b->f_lo_hz;
+        if (b->kind == FT_BAND_STOP && h < d * c && n < max) {
+            fc[n] = c;
+            w[n++] = h;
+        }
+    }
+    return n;
+}
+
+/* Check 2 for one track on the bi-periodic layout. */
+static void closing_gaps(const char *name, const ft_track *tk, int s)
+{
+    enum { MAXG = 16 };
+    const double ds[] = {1e-4, 1e-6, 1e-7, 1e-8};
+    double fc0[MAXG], w0[MAXG];
+    size_t n0 = 0;
+    double worst = 0.0, narrowest = INFINITY;
+    const ft_support pad = trt_pad();
+    for (size_t i = 0; i < sizeof ds / sizeof ds[0]; i++) {
+        const double d = ds[i];
+        const ft_layout lay = {.kind = FT_LAYOUT_BIPERIODIC,
+                               .spacings = {0.6 * (1.0 - d), 0.6 * (1.0 + d)}};
+        ft_track_cell cell = trt_cell(&uic60, &pad, &lay, tk);
+        int ok;
+        ft_track_bands_result r = bands_of(&cell, 10.0, 2000.0, 0, &ok);
+        ft_track_cell_free(&cell);
+        if (!ok)
+            return;
+        double fc[MAXG], w[MAXG];
+        const size_t n = gaps(&r, s, d, fc, w, MAXG);
+        ft_track_bands_result_free(&r);
+        if (i == 0) {
+            n0 = n;
+            memcpy(fc0, fc, sizeof fc);
+            memcpy(w0, w, sizeof w);
+            ftt_expect(n0 > 0, "%s: no gap at d = %g", name, d);
+            continue;
+        }
+        if (!ftt_expect(n == n0, "%s: %zu gaps at d = %g, %zu at d = %g", name, n, d, n0, ds[0]))
+            return;
+        for (size_t k = 0; k < n; k++) {
+            ftt_expect(fabs(fc[k] - fc0[k]) < 1e-3 * fc0[k], "%s: gap %zu at %g Hz, was %g", name,
+                       k, fc[k], fc0[k]);
+            /* the law checked where the edges' 1e-12 are below 2e-3 of the width */
+            if (w[k] > 5e-10 * fc[k])
+                worst = fmax(worst, fabs((w[k] / d) / (w0[k] / ds[0]) - 1.0));
+            narrowest = fmin(narrowest, w[k] / fc[k]);
+        }
+    }
+    char what[160], detail[120];
+    snprintf(what, sizeof what, "%s: %zu closing gaps, width / d constant", name, n0);
+    snprintf(detail, sizeof detail, "d = 1e-4 .. 1e-8, narrowest %.2g relative", narrowest);
+    ftt_within(what, worst, 0.01, detail);
+    ftt_expect(narrowest < 3e-9, "%s: the narrowest gap is %g relative", name, narrowest);
+}
+
+int main(void)
+{
+    const ft_support half = FTT_CHAIN;
+    ft_track rigid = {.gauge = TRT_GAUGE};
+    rigid.sleeper = trt_rigid(&half);
+    ft_track beam = {.gauge = TRT_GAUGE};
+    beam.sleeper = trt_beam(FT_BEAM_TIMOSHENKO);
+    /* under-sleeper-pads.yaml: zoned ballast and a USP */
+    ft_track usp = beam;
+    usp.sleeper.n_bed = 3;
+    usp.sleeper.bed[0] = (ft_bed_zone){-1.3, -0.5, {6e7, 1.0, 0.0}};
+    usp.sleeper.bed[1] = (ft_bed_zone){-0.5, 0.5, {3e7, 1.0, 0.0}};
+    usp.sleeper.bed[2] = (ft_bed_zone){0.5, 1.3, {6e7, 1.0, 0.0}};
+    usp.sleeper.has_usp = 1;
+    usp.sleeper.usp = (ft_spring){50e6, 0.1, 0.0};
+    ft_track offset = rigid;
+    offset.offset = 0.1;
+    const ft_support pad = trt_pad();
+    const ft_layout classic = {.kind = FT_LAYOUT_CLASSIC, .spacing = 0.6};
+    const ft_layout vs = {.kind = FT_LAYOUT_VSHAPED, .spacing = 0.6, .angle_deg = 10.0};
+    /* the finder at 1000 points (a step of 3 Hz, four times the default), the plain scan at
+     * 100,000 */
+    const struct {
+        const char *name;
+        const ft_layout *lay;
+        const ft_track *tk;
+        size_t scan;
+    } cases[] = {{"classic, rigid sleeper", &classic, &rigid, 1000},
+                 {"classic, beam sleeper", &classic, &beam, 1000},
+                 {"classic, zoned bed and USP", &classic, &usp, 1000},
+                 {"v-shaped, beam sleeper", &vs, &beam, 1000},
+                 {"classic, offset track", &classic, &offset, 1000}};
+    for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+        if (getenv("H20_ONLY") && !strstr(cases[i].name, getenv("H20_ONLY")))
+            continue;
+        ft_track_cell cell = trt_cell(&uic60, &pad, cases[i].lay, cases[i].tk);
+        against_fine_scan(cases[i].name, &cell, 10.0, 3000.0, cases[i].scan);
+        ft_track_cell_free(&cell);
+    }
+    closing_gaps("bi-periodic, rigid: symmetric family", &rigid, 1);
+    closing_gaps("bi-periodic, rigid: antisymmetric family", &rigid, 2);
+    closing_gaps("bi-periodic, beam: symmetric family", &beam, 1);
+    closing_gaps("bi-periodic, beam: antisymmetric family", &beam, 2);
+    return ftt_summary("test_tr_count");
+}
