@@ -113,8 +113,9 @@ void ft_sleeper_bed_moments(const ft_sleeper *sleeper, double omega, int undampe
                             ft_complex moments[3]);
 
 /* Free vibration of the sleeper alone on its bed (no rails, no pads), undamped: the natural
- * frequencies in (0, f_max_hz], ascending, found by scanning n_scan frequencies (0: 2000) and
- * bisecting to 1e-12 relative. A rigid sleeper has its heave and roll modes (and pitch with
+ * frequencies in (0, f_max_hz], ascending, each bisected to 1e-12 relative on the count of
+ * natural frequencies below a frequency (Wittrick-Williams: none missed; n_scan is no longer
+ * used and kept for compatibility). A rigid sleeper has its heave and roll modes (and pitch with
  * pitch inertia and stiffness); a beam sleeper its two rigid-body-like modes and its bending
  * modes. At most max written; *n the number found. */
 ft_status ft_sleeper_modes(const ft_sleeper *sleeper, double f_max_hz, size_t n_scan,

@@ -5,7 +5,9 @@
  * frequency below f_max; then the number of natural frequencies below omega is the number of
  * negative eigenvalues of the real symmetric dynamic stiffness K(omega) (its inertia, from
  * LAPACK's symmetric indefinite factorisation), and the k-th natural frequency is where that
- * count reaches k. Coincident modes (the heave and roll of a uniform bed) are counted twice. */
+ * count reaches k: each bisected on the count from the one below it to f_max, no scan (none
+ * missed, however close two are). Coincident modes (the heave and roll of a uniform bed) are
+ * counted twice. */
 #include <lapacke.h>
 #include <math.h>
 #include <stdio.h>
@@ -13,6 +15,7 @@
 #include <string.h>
 
 #include "floquet/span.h"
+#include "track/count.h"
 #include "track/track_internal.h"
 #include "util/util.h"
 #include "util/error.h"
@@ -135,24 +138,7 @@ static long ww_count(ww *m, double omega)
                 m->K[q * n + p] -= k[j];
             }
     }
-    if (LAPACKE_dsytrf_work(LAPACK_COL_MAJOR, 'L', (lapack_int)n, m->K, (lapack_int)n, m->ipiv,
-                            m->work, m->lwork) < 0)
-        return -1;
-    /* inertia of the block diagonal D: 1 x 1 blocks by sign, 2 x 2 blocks have one negative
-     * eigenvalue when their determinant is negative, two when it is positive with a negative
-     * trace */
-    long neg = 0;
-    for (size_t k = 0; k < n; k++) {
-        if (m->ipiv[k] > 0) {
-            neg += m->K[k * n + k] < 0.0;
-            continue;
-        }
-        const double a = m->K[k * n + k], b = m->K[k * n + k + 1], c = m->K[(k + 1) * n + k + 1];
-        const double det = a * c - b * b;
-        neg += det < 0.0 ? 1 : (a + c < 0.0 ? 2 : 0);
-        k++;
-    }
-    return neg;
+    return ft__tr_sym_negcount(m->K, n, m->ipiv, m->work, m->lwork);
 }
 
 static size_t rigid_modes(const ft_sleeper *s, double f_max, double *f, size_t max)
@@ -219,23 +205,23 @@ ft_status ft_sleeper_modes(const ft_sleeper *sleeper, double f_max_hz, size_t n_
         ww_clear(&m);
         return FT_ERR_NOMEM;
     }
-    if (n_scan == 0)
-        n_scan = 2000;
+    (void)n_scan; /* the count needs no scan: mode k is where it reaches k */
     ft_status st = FT_OK;
-    long prev = 0;
-    double fprev = 0.0;
-    for (size_t i = 1; i <= n_scan && st == FT_OK; i++) {
-        const double f = f_max_hz * (double)i / (double)n_scan;
-        const long c = ww_count(&m, 2.0 * M_PI * f);
-        if (c < 0) {
-            SET_ERR("sleeper modes: at %g Hz the factorisation failed", f);
+    const long total = ww_count(&m, 2.0 * M_PI * f_max_hz);
+    if (total < 0) {
+        SET_ERR("sleeper modes: at %g Hz the factorisation failed", f_max_hz);
+        st = FT_ERR_NUMERIC;
+    }
+    double lo = 0.0;
+    for (long k = 1; st == FT_OK && k <= total && *n < max; k++) {
+        const double f = bisect_mode(&m, k, lo, f_max_hz);
+        if (!(f > 0.0)) {
+            SET_ERR("sleeper modes: near %g Hz the factorisation failed", lo);
             st = FT_ERR_NUMERIC;
             break;
         }
-        for (long k = prev + 1; k <= c && *n < max; k++)
-            f_hz[(*n)++] = bisect_mode(&m, k, fprev, f);
-        prev = c > prev ? c : prev;
-        fprev = f;
+        f_hz[(*n)++] = f;
+        lo = f * (1.0 - 1e-12) > lo ? f * (1.0 - 1e-12) : lo; /* mode k + 1 is not below mode k */
     }
     ww_clear(&m);
     return st;
