@@ -16,8 +16,15 @@
  *    width is above 5e-10 of the frequency (the edges are exact to 1e-12 relative: 2e-3 of
  *    it), for the rigid and the beam sleeper, symmetric and antisymmetric family. (The track
  *    of both rails on one line has no such gap: where one wave's folded bands touch, another
- *    passes.) */
+ *    passes.)
+ * 3. the split is exact for the counts: the symmetric and antisymmetric families' counts (closed
+ *    periodically and anti-periodically) add up to those of the line of both rails (no_split),
+ *    at 300 frequencies, for the rigid sleeper, the beam sleeper and the zoned bed with USP
+ *    (each family's sleeper count on its own reflection subspace, count.c), and never
+ *    decrease with the frequency. */
 #include "trt.h"
+/* after trt.h (<math.h>): the library's internal hooks, for check 3 */
+#include "track/count.h"
 
 static const ft_rail uic60 = FTT_UIC60;
 
@@ -177,6 +184,62 @@ static void closing_gaps(const char *name, const ft_track *tk, int s)
     ftt_expect(narrowest < 3e-9, "%s: the narrowest gap is %g relative", name, narrowest);
 }
 
+/* The counts of line i of a cell solved split or not. */
+static int counts_at(ft_track_floquet *fq, ft__tr_counter *c, int i, double f, long n[2])
+{
+    ft__tr_waves w;
+    if (ft__tr_count_line(c, i, 2.0 * FTT_PI * f, &w, n) == FT_OK)
+        return 0;
+    (void)fq;
+    return ft__tr_count_line(c, i, 2.0 * FTT_PI * f * (1.0 + 1e-13), &w, n) == FT_OK ? 0 : -1;
+}
+
+/* Check 3 for one symmetric cell. */
+static void split_counts(const char *name, const ft_track_cell *cell)
+{
+    ft_track_floquet *fs = NULL, *fa = NULL;
+    ft__tr_counter *cs = NULL, *ca = NULL;
+    char err[256] = "";
+    const ft_track_floquet_options os = {.f_max_hz = 3000.0};
+    const ft_track_floquet_options oa = {.f_max_hz = 3000.0, .no_split = 1};
+    if (ft_track_floquet_create(&fs, cell, &os, err, sizeof err) != FT_OK
+        || ft_track_floquet_create(&fa, cell, &oa, err, sizeof err) != FT_OK
+        || ft__tr_counter_create(&cs, fs, err, sizeof err) != FT_OK
+        || ft__tr_counter_create(&ca, fa, err, sizeof err) != FT_OK) {
+        ftt_fail("%s: %s", name, err);
+    } else {
+        size_t bad = 0;
+        long prev[2] = {0, 0}, top[2] = {0, 0};
+        for (int k = 1; k <= 300; k++) {
+            const double f = 10.0 * k;
+            long s0[2], s1[2], a[2];
+            if (counts_at(fs, cs, 0, f, s0) || counts_at(fs, cs, 1, f, s1)
+                || counts_at(fa, ca, 0, f, a)) {
+                bad++;
+                continue;
+            }
+            for (int j = 0; j < 2; j++) {
+                if (s0[j] + s1[j] != a[j] || a[j] < prev[j]) {
+                    bad++;
+                    printf("     %s at %g Hz (%s): %ld + %ld, both rails %ld (before %ld)\n",
+                           name, f, j ? "anti-periodic" : "periodic", s0[j], s1[j], a[j],
+                           prev[j]);
+                }
+                prev[j] = a[j];
+                top[j] = a[j];
+            }
+        }
+        char what[160], detail[80];
+        snprintf(what, sizeof what, "%s: family counts add up to both rails'", name);
+        snprintf(detail, sizeof detail, "300 frequencies, %ld / %ld at 3 kHz", top[0], top[1]);
+        ftt_require(what, bad == 0, detail);
+    }
+    ft__tr_counter_destroy(cs);
+    ft__tr_counter_destroy(ca);
+    ft_track_floquet_destroy(fs);
+    ft_track_floquet_destroy(fa);
+}
+
 int main(void)
 {
     const ft_support half = FTT_CHAIN;
@@ -214,6 +277,11 @@ int main(void)
             continue;
         ft_track_cell cell = trt_cell(&uic60, &pad, cases[i].lay, cases[i].tk);
         against_fine_scan(cases[i].name, &cell, 10.0, 3000.0, cases[i].scan);
+        ft_track_cell_free(&cell);
+    }
+    for (size_t i = 0; i < 3; i++) {
+        ft_track_cell cell = trt_cell(&uic60, &pad, cases[i].lay, cases[i].tk);
+        split_counts(cases[i].name, &cell);
         ft_track_cell_free(&cell);
     }
     closing_gaps("bi-periodic, rigid: symmetric family", &rigid, 1);
