@@ -63,11 +63,17 @@ void ft__chain_resonances(const ft_cell *cell, double f[2])
     } else if (!sleeper) {
         f[0] = sqrt(kp * kb / (kp + kb) / mr) / w;
     } else {
-        const double a = mr * ms, bq = mr * (kp + kb) + ms * kp, c = kp * kb;
-        const double r = sqrt(bq * bq - 4.0 * a * c), x2 = (bq + r) / (2.0 * a);
-        f[0] = sqrt(c / (a * x2)) / w; /* x1 = c / (a x2): no cancellation */
-        f[1] = sqrt(x2) / w;
+        ft__chain2_resonances(mr, kp, ms, kb, f);
     }
+}
+
+void ft__chain2_resonances(double mr, double kp, double ms, double kb, double f[2])
+{
+    const double w = 2.0 * M_PI;
+    const double a = mr * ms, bq = mr * (kp + kb) + ms * kp, c = kp * kb;
+    const double r = sqrt(bq * bq - 4.0 * a * c), x2 = (bq + r) / (2.0 * a);
+    f[0] = sqrt(c / (a * x2)) / w; /* x1 = c / (a x2): no cancellation */
+    f[1] = sqrt(x2) / w;
 }
 
 /* The grid maximum nearest to f_est in log frequency, within a factor 1.6 (SIZE_MAX: none). */

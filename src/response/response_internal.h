@@ -16,8 +16,9 @@ typedef struct ft__point_curve {
     int (*eval)(double f, void *user, double *abs); /* |alpha| at f: 0, or -1 on failure    */
     void *user;
     /* closed-form estimates of the full-track and rail-on-pad resonances of the support chain
-     * (ft__chain_resonances), Hz; 0: the chain has no such resonance. have_estimates 0: the
-     * first two maxima above a support take the names (the two-rail runner). */
+     * (ft__chain_resonances; the two-rail runner: each family's chain), Hz; 0: the chain has no
+     * such resonance. have_estimates 0: the first two maxima above a support take the names
+     * (the two-rail runner's loads on one rail). */
     double f_est[2];
     int have_estimates;
 } ft__point_curve;
@@ -32,6 +33,10 @@ typedef struct ft__point_curve {
  * sleeper mass, and a continuous foundation (sqrt(c / m)), the full-track one only; rigid
  * supports none (0). */
 void ft__chain_resonances(const ft_cell *cell, double f[2]);
+
+/* The two modes of the chain rail mass mr on the pad kp on the sleeper mass ms on the bed kb
+ * (all per fastener), Hz, ascending: the roots above. */
+void ft__chain2_resonances(double mr, double kp, double ms, double kb, double f[2]);
 
 /* Called for each resonance found, in ascending frequency: 0 to go on, -1 (out of memory). */
 typedef int (*ft__resonance_push)(const char *name, double f_hz, double abs_m_per_n, void *user);

@@ -228,6 +228,45 @@ static int push_resonance(const char *name, double f, double v, void *user)
     return 0;
 }
 
+/* The closed-form estimates of a family's support chain (docs/theory-two-rail.md, "Resonances
+ * by their physics"): per fastener of one rail, the rail's mass over the period, the mean pad,
+ * the sleeper's share and its bed's; the symmetric family (in phase) moves the sleeper in heave
+ * (M / 2 and k_heave / 2 per seat), the antisymmetric one in roll (J / (2 a^2) and
+ * k_roll / (2 a^2) per seat, a the seat's distance from the centre: a roll phi moves the seat
+ * by a phi). The modes are named by their shape: in the lower one the sleeper moves with the
+ * rail by kp / (kp + kb - omega^2 ms); when that is below 1/2 (a bed much stiffer than the pads:
+ * a slab) the lower mode is the rail on its pads, and the chain has no full-track resonance. */
+static void family_estimates(const ft_track_cell *cell, int anti, double f[2])
+{
+    double nf = 0.0, kp = 0.0, ms = 0.0, kb = 0.0;
+    for (size_t i = 0; i < cell->n_sleepers; i++) {
+        const ft_track_sleeper *t = &cell->sleepers[i];
+        const ft_sleeper *s = &t->body;
+        double complex m[3];
+        ft_sleeper_bed_moments(s, 1.0, 1, m);
+        const double a = 0.5 * fabs(t->y_seat[1] - t->y_seat[0]);
+        const double J = s->roll_inertia > 0.0 ? s->roll_inertia
+                                                : s->mass * s->length * s->length / 12.0;
+        const double n = (double)t->n_fasteners;
+        nf += n;
+        kp += n * 0.5 * (t->pad[0].stiffness + t->pad[1].stiffness);
+        ms += anti ? J / (2.0 * a * a) : 0.5 * s->mass;
+        kb += s->hanging ? 0.0 : anti ? creal(m[2]) / (2.0 * a * a) : 0.5 * creal(m[0]);
+    }
+    f[0] = f[1] = 0.0;
+    if (!(nf > 0.0 && kp > 0.0 && ms > 0.0 && kb > 0.0))
+        return;
+    kp /= nf;
+    ms /= nf;
+    kb /= nf;
+    ft__chain2_resonances(cell->rail.mass * cell->period / nf, kp, ms, kb, f);
+    const double w1 = 2.0 * M_PI * f[0];
+    if (kp / (kp + kb - w1 * w1 * ms) < 0.5) {
+        f[1] = f[0];
+        f[0] = 0.0;
+    }
+}
+
 /* The resonances of every load's point receptance, the peak over all of them. */
 static ft_status resonances(ft_run *run, const ft_track_cell *cell, const ft_study *study,
                             const ft_track_receptance_request *rq,
@@ -258,7 +297,12 @@ static ft_status resonances(ft_run *run, const ft_track_cell *cell, const ft_stu
                                              &pt, 1, NULL, 0, rq->f_max, err, sizeof err);
         if (st != FT_OK)
             return failed(st, "", err);
-        const ft__point_curve pc = {r->n_freq, r->f_hz, grid_abs, eval_abs, &p, {0.0, 0.0}, 0};
+        /* a family's load: its peaks named by its chain's estimates */
+        ft__point_curve pc = {r->n_freq, r->f_hz, grid_abs, eval_abs, &p, {0.0, 0.0}, 0};
+        if (p.names) {
+            family_estimates(cell, kind == FT_LOAD_OUT_OF_PHASE, pc.f_est);
+            pc.have_estimates = 1;
+        }
         const int rc = ft__point_resonances(&pc, study->receptance.track_loads[l].at.kind, fpp,
                                             push_resonance, &p);
         if (rc == -1)

@@ -14,6 +14,13 @@
  *     eps ~ 1e-15 place it apart by up to sqrt(eps / c) relative; c is about 1e-2 for the
  *     heavily damped full-track peak (1.6e-7 observed), so these figures are compared to 1e-6
  *     (their magnitudes, flat there, to 1e-10).
+ *  3. Resonances named by their physics (issue 16 item 5 for two rails): the in-phase and
+ *     out-of-phase peaks above a support are named by the closed-form estimates of their
+ *     family's chain (heave: M / 2, k_heave / 2 per seat; roll: J / (2 a^2), k_roll / (2 a^2)),
+ *     each figure within 15 % of its estimate, computed here. A slab-type track (a rigid
+ *     sleeper on a bed 1000 times stiffer than its soft pads) has no full-track resonance: its
+ *     first peak, at sqrt(k_p / (m P)) / 2 pi = 127 Hz, is the rail on its pads (main named it
+ *     full-track, by its order).
  */
 #include <math.h>
 #include <stdio.h>
@@ -377,6 +384,75 @@ static void half_sleeper(void)
     ft_study_set_free(&two);
 }
 
+/* ---- 3. resonances named by their physics -------------------------------------------------- */
+
+/* The lower and upper roots of the chain m_r, k_p, m_s, k_b (per fastener), Hz. */
+static void chain2(double mr, double kp, double ms, double kb, double f[2])
+{
+    const double a = mr * ms, b = mr * (kp + kb) + ms * kp, c = kp * kb;
+    const double d = sqrt(b * b - 4.0 * a * c);
+    f[0] = sqrt((b - d) / (2.0 * a)) / (2.0 * FTT_PI);
+    f[1] = sqrt((b + d) / (2.0 * a)) / (2.0 * FTT_PI);
+}
+
+static void near(const ft_run *r, const char *name, double want, double rtol)
+{
+    const ft_figure *f = ft_run_find_figure(r, name);
+    ftt_check(f && fabs(f->value / want - 1.0) <= rtol, "%s = %.4g Hz, the chain's %.4g Hz "
+              "(rtol %.2g)", name, f ? f->value : NAN, want, rtol);
+}
+
+static void named_resonances(void)
+{
+    char yaml[2048];
+    /* the ballasted track: 280 kg over 2.6 m on 2 x 50 MN/m; pads 120 MN/m every 0.6 m */
+    snprintf(yaml, sizeof yaml,
+             "%strack:\n  rails: 2\n  sleeper: {model: rigid, length: 2.6, mass: 280,\n"
+             "            ballast: {stiffness_per_m: 38461538.461538464, loss_factor: 1.0}}\n"
+             "support: {pad: {stiffness: 120e6, loss_factor: 0.25}}\nlayout: {kind: classic, "
+             "spacing: 0.6}\nanalyses:\n%s    loads: [{kind: in-phase, at: support}, "
+             "{kind: out-of-phase, at: support}]\n",
+             rail_yaml, analyses_yaml);
+    ft_study_set set;
+    if (load_text("ballasted.yaml", yaml, &set)) {
+        ft_run *r = run_case(&set.cases[0].study, "ballasted two-rail track");
+        if (r) {
+            /* heave: 140 kg and 50 MN/m per seat; roll of the uniform bar on its uniform bed:
+             * J = M L^2 / 12, k_roll = k L^2 / 12 over a = 0.75 m */
+            const double mr = 60.0 * 0.6, L = 2.6, a = 0.75;
+            double fs[2], fa[2];
+            chain2(mr, 120e6, 140.0, 50e6, fs);
+            chain2(mr, 120e6, 280.0 * L * L / 12.0 / (2.0 * a * a),
+                   100e6 * L * L / 12.0 / (2.0 * a * a), fa);
+            near(r, "receptance.full_track_hz", fs[0], 0.15);
+            near(r, "receptance.rail_on_pad_hz", fs[1], 0.15);
+            near(r, "receptance.out_of_phase_full_track_hz", fa[0], 0.15);
+            near(r, "receptance.out_of_phase_rail_on_pad_hz", fa[1], 0.15);
+        }
+        ft_run_destroy(r);
+        ft_study_set_free(&set);
+    }
+    /* the slab-type track: soft pads (25 MN/m every 0.65 m) on a rigid sleeper whose bed is
+     * 1000 times stiffer (2 x 25 GN/m) */
+    snprintf(yaml, sizeof yaml,
+             "%strack:\n  rails: 2\n  sleeper: {model: rigid, length: 2.6, mass: 280,\n"
+             "            ballast: {stiffness_per_m: 19230769230.769230, loss_factor: 0.1}}\n"
+             "support: {pad: {stiffness: 25e6, loss_factor: 0.2}}\nlayout: {kind: classic, "
+             "spacing: 0.65}\nanalyses:\n%s    loads: [{kind: in-phase, at: support}]\n",
+             rail_yaml, analyses_yaml);
+    if (load_text("slab.yaml", yaml, &set)) {
+        ft_run *r = run_case(&set.cases[0].study, "slab-type two-rail track");
+        if (r) {
+            ftt_check(!ft_run_find_figure(r, "receptance.full_track_hz"),
+                      "slab-type track: no full-track resonance named");
+            near(r, "receptance.rail_on_pad_hz", sqrt(25e6 / (60.0 * 0.65)) / (2.0 * FTT_PI),
+                 0.15);
+        }
+        ft_run_destroy(r);
+        ft_study_set_free(&set);
+    }
+}
+
 int main(void)
 {
     const char *base = getenv("TMPDIR");
@@ -387,6 +463,7 @@ int main(void)
     }
     wiring();
     half_sleeper();
+    named_resonances();
     rmdir(dir);
     return ftt_summary("run_two_rail");
 }
