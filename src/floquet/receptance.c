@@ -9,6 +9,7 @@
 
 #include "floquet/defects.h"
 #include "floquet/floquet_internal.h"
+#include "floquet/receptance_internal.h"
 #include "floquet/span.h"
 #include "model/model_internal.h"
 #include "util/linalg.h"
@@ -18,24 +19,6 @@
 static const char *const defect_kind_names[] = {"hanging", "fractured", "missing"};
 FT__ENUM_NAMES(ft_defect_kind, ft_defect_kind, defect_kind_names)
 
-struct ft_receptance_plan {
-    ft_floquet *reg;        /* the regular cell: Bloch waves, closing impedances, and the
-                               load-free cells outside the loaded structure                */
-    ft_floquet *seg;        /* the loaded structure: the cell itself, or the defect segment */
-    int shared;             /* seg == reg (no defects)                                      */
-    double period, x_cut;
-    long c_min, n_cells;    /* the segment: cells c_min .. c_min + n_cells - 1              */
-    size_t n_load, n_resp;
-    int *load_rigid;        /* the load acts on a rigid support: no response               */
-    long *resp_cell;        /* 0: inside the loaded structure; k < 0: k-th cell to its left;
-                               k > 0: k-th cell to its right                               */
-    size_t *resp_node;      /* node in seg (inside) or in reg (outside) where the response's
-                               span starts; the response is not a node of the model (a span
-                               of a few micrometres would cost accuracy everywhere), it is
-                               evaluated from the exact solution inside the span           */
-    double *resp_xi;        /* distance from that node, m (0: at the node)                 */
-    char errmsg[256];
-};
 
 static double floor_div(double x, double p) { return floor(x / p); }
 
@@ -536,13 +519,8 @@ static double complex span_w(const ft_floquet *fq, const ft__beam *beam, size_t 
     return Tx[0] * uL[0] + Tx[1] * uL[1] + Tx[2] * M + Tx[3] * Q;
 }
 
-/* The closing impedances of the regular semi-infinite track on both sides, from the Bloch
- * waves of the last condensed regular cell: Z_R = F U^-1, Z_L = G V^-1. */
-typedef struct closure {
-    double complex lam[2], U[4], V[4], Ui[4], Vi[4], ZL[4], ZR[4];
-} closure;
 
-static ft_status make_closure(ft_receptance_plan *p, double omega, int undamped, closure *cl)
+ft_status ft__rec_closure(ft_receptance_plan *p, double omega, int undamped, ft__closure *cl)
 {
     ft_floquet *fq = p->reg;
     ft_bloch_wave waves[2];
@@ -597,7 +575,7 @@ static ft_status make_closure(ft_receptance_plan *p, double omega, int undamped,
     return FT_OK;
 }
 
-static ft_status condense_both(ft_receptance_plan *p, double omega, int undamped)
+ft_status ft__rec_condense(ft_receptance_plan *p, double omega, int undamped)
 {
     ft_status st = ft__floquet_condense(p->reg, omega, undamped);
     if (st == FT_OK && !p->shared)
@@ -608,8 +586,8 @@ static ft_status condense_both(ft_receptance_plan *p, double omega, int undamped
     return st;
 }
 
-/* The loaded structure closed by the regular track: S + diag(Z_L, Z_R). */
-static void closed_matrix(const ft_receptance_plan *p, const closure *cl, double complex A[16])
+void ft__rec_closed_matrix(const ft_receptance_plan *p, const ft__closure *cl,
+                           double complex A[16])
 {
     memcpy(A, p->seg->S, 16 * sizeof *A);
     for (int r = 0; r < 2; r++)
@@ -622,10 +600,10 @@ static void closed_matrix(const ft_receptance_plan *p, const closure *cl, double
 static ft_status receptance_eval(ft_receptance_plan *p, double omega, int undamped,
                                  double complex *alpha)
 {
-    closure cl;
-    ft_status st = condense_both(p, omega, undamped);
+    ft__closure cl;
+    ft_status st = ft__rec_condense(p, omega, undamped);
     if (st == FT_OK)
-        st = make_closure(p, omega, undamped, &cl);
+        st = ft__rec_closure(p, omega, undamped, &cl);
     if (st != FT_OK)
         return st;
     const ft_floquet *seg = p->seg;
@@ -648,7 +626,7 @@ static ft_status receptance_eval(ft_receptance_plan *p, double omega, int undamp
                 acc += seg->Kib[(size_t)r * n + k] * seg->sol[(4 + col) * n + k];
             uB[r] = -acc;
         }
-        closed_matrix(p, &cl, A);
+        ft__rec_closed_matrix(p, &cl, A);
         if (lu4(A, uB, NULL) != 0) {
             snprintf(p->errmsg, sizeof p->errmsg, "receptance at %.9g Hz: singular system",
                      omega / (2 * M_PI));
@@ -693,95 +671,8 @@ static ft_status receptance_eval(ft_receptance_plan *p, double omega, int undamp
     return FT_OK;
 }
 
-/* det(S + diag(Z_L, Z_R)) of the undamped closed structure, and whether the regular track
- * passes a wave at this frequency (then no mode is localised). */
-static ft_status closed_det(ft_receptance_plan *p, double f, double complex *det, int *passing)
-{
-    const double omega = 2.0 * M_PI * f;
-    closure cl;
-    ft_status st = condense_both(p, omega, 1);
-    if (st == FT_OK)
-        st = make_closure(p, omega, 1, &cl);
-    if (st != FT_OK)
-        return st;
-    *passing = cabs(cl.lam[0]) > 1.0 - 1e-12 || cabs(cl.lam[1]) > 1.0 - 1e-12;
-    double complex A[16];
-    closed_matrix(p, &cl, A);
-    lu4(A, NULL, det); /* a singular matrix has det = 0, a localised mode */
-    return FT_OK;
-}
-
-/* The side of a sign change of the closed determinant (ft__bisect): 1 where its sign is that of
- * the bracket's lower end, 0 where not, -1 where it cannot be had (solver failure, or a
- * passing band: not a localised mode). */
-typedef struct det_side {
-    ft_receptance_plan *p;
-    int negative;
-} det_side;
-
-static int det_side_at(void *ctx, double f)
-{
-    const det_side *c = ctx;
-    double complex det;
-    int passing;
-    if (closed_det(c->p, f, &det, &passing) != FT_OK || passing)
-        return -1;
-    return (creal(det) < 0.0) == c->negative;
-}
-
 ft_status ft_receptance_eval(ft_receptance_plan *p, double omega, int undamped,
                              double complex *alpha)
 {
     return ft__publish(receptance_eval(p, omega, undamped, alpha), p->errmsg);
-}
-
-static ft_status defect_modes(ft_receptance_plan *p, double f_lo, double f_hi, size_t n_scan,
-                              double *f_hz, size_t max, size_t *n)
-{
-    *n = 0;
-    if (p->shared) {
-        snprintf(p->errmsg, sizeof p->errmsg, "defect modes: the track has no defect");
-        return FT_ERR_INVALID;
-    }
-    if (!(f_lo > 0.0) || !(f_hi > f_lo) || n_scan < 2) {
-        snprintf(p->errmsg, sizeof p->errmsg, "defect modes: need 0 < f_lo < f_hi, n_scan >= 2");
-        return FT_ERR_INVALID;
-    }
-    double fprev = 0.0, dprev = 0.0;
-    int have_prev = 0;
-    for (size_t i = 0; i < n_scan; i++) {
-        const double f = f_lo + (f_hi - f_lo) * (double)i / (double)(n_scan - 1);
-        double complex det;
-        int passing;
-        ft_status st = closed_det(p, f, &det, &passing);
-        if (st != FT_OK)
-            return st;
-        /* in a stopping band of the undamped track the closed matrix is real */
-        if (passing) {
-            have_prev = 0;
-            continue;
-        }
-        const double d = creal(det);
-        if (have_prev && ((d < 0.0) != (dprev < 0.0))) {
-            double a = fprev, b = f;
-            det_side c = {p, dprev < 0.0};
-            ft__bisect(det_side_at, &c, &a, &b, 1e-10, 200); /* a failure keeps the bracket */
-            /* a zero, not a pole: the determinant is small at the crossing */
-            double complex dz;
-            const double fz = 0.5 * (a + b);
-            if (closed_det(p, fz, &dz, &passing) == FT_OK && !passing
-                && cabs(dz) < 1e-3 * fmin(fabs(dprev), fabs(d)) && *n < max)
-                f_hz[(*n)++] = fz;
-        }
-        fprev = f;
-        dprev = d;
-        have_prev = 1;
-    }
-    return FT_OK;
-}
-
-ft_status ft_receptance_defect_modes(ft_receptance_plan *p, double f_lo, double f_hi,
-                                     size_t n_scan, double *f_hz, size_t max, size_t *n)
-{
-    return ft__publish(defect_modes(p, f_lo, f_hi, n_scan, f_hz, max, n), p->errmsg);
 }

@@ -377,8 +377,7 @@ ft_status ft_receptance_analyse(const ft_cell *cell, const ft_receptance_request
         else
             SET_ERR("%s", ft_receptance_errmsg(pp));
         if (st == FT_OK && req->n_defects > 0) {
-            /* localised modes: scan at least 4000 frequencies (a mode is a sign change of the
-             * closed determinant inside a stopping band) */
+            /* localised modes, counted in each stopping band (n_scan: the band-edge scan) */
             const size_t n_scan = r->n_freq * 4 > 4000 ? r->n_freq * 4 : 4000;
             r->defect_modes_hz = malloc(64 * sizeof *r->defect_modes_hz);
             if (!r->defect_modes_hz)
