@@ -8,7 +8,7 @@ rtest_dep = declare_dependency(link_with : rtest_lib, dependencies : floqtrack_d
   include_directories : test_common_inc)
 
 foreach t : ['finite', 'layouts', 'rigid', 'reciprocity', 'winkler', 'supercell', 'invariance',
-             'nodes', 'missing', 'names']
+             'nodes', 'missing', 'names', 'defect_modes']
   test('rec_' + t, executable('test_rec_' + t, 'test_rec_' + t + '.c', dependencies : rtest_dep),
     suite : 'receptance', timeout : 600)
 endforeach

@@ -181,4 +181,13 @@ typedef struct fm_model {
 int fm_receptance(const fm_model *m, double omega, double x_load, const double *x_resp,
                   size_t n_resp, double complex *w);
 
+/* The natural frequencies below omega of the undamped finite model (Wittrick-Williams): the rail
+ * cut into pieces no longer than h_max (each checked to have no clamped-clamped mode below
+ * omega, so J0 = 0), the negative eigenvalues of the assembled real dynamic stiffness by
+ * L D L^T of its band; rail ends free, or clamped (w = psi = 0). Returns 0, or -1. */
+int fm_count(const fm_model *m, double omega, int clamped_ends, double h_max, long *count);
+/* The longest piece l0 / 2^k whose clamped-clamped fundamental is above omega by fm_count's
+ * bound. */
+double fm_piece_max(const ft_rail *rail, double omega, double l0);
+
 #endif
