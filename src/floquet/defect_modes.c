@@ -9,7 +9,8 @@
  * stopping band. So inside one stopping band of the regular track the number of defect modes
  * below f, up to a constant, is
  *
- *     N(f) = J0_seg(f) + s{D_seg(f)} - J0_cell(f) - s{D_cell(f)},   D_cell = S_cell + diag(Z_L, Z_R)
+ *     N(f) = J0_seg(f) + s{D_seg(f)} - J0_cell(f) - s{D_cell(f)},
+ *     D_cell = S_cell + diag(Z_L, Z_R)
  *
  * exact and finite: every mode is counted whatever its distance from the others or from an
  * edge. The stopping bands come from the count-based band edges (edges.c); each mode is

@@ -461,7 +461,7 @@ int main(void)
           {.sleeper = 3, .kind = FT_DEFECT_HANGING, .gap = 1e-3}}},
         {"bi-periodic, missing", 3000, biper, 1, {{.sleeper = 1, .kind = FT_DEFECT_MISSING}}},
         /* studies/defects.yaml (its rail and support are FTT_UIC60, FTT_CHAIN) */
-        {"hanging + fractured 0.3 + missing", 3000, classic, 3,
+        {"hanging + fractured 0.3 + missing", 7000, classic, 3,
          {{.sleeper = 0, .kind = FT_DEFECT_HANGING, .gap = 1e-3},
           {.sleeper = 3, .kind = FT_DEFECT_FRACTURED, .stiffness_factor = 0.3},
           {.sleeper = 7, .kind = FT_DEFECT_MISSING}}},
