@@ -20,6 +20,7 @@
 #include "floqtrack/track.h"
 #include "floqtrack/crosscheck.h"
 #include "floqtrack/track_time_domain.h"
+#include "floqtrack/track_moving.h"
 
 #ifdef __cplusplus
 extern "C" {

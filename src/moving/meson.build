@@ -11,6 +11,7 @@ ft_sources += files(
   'periodic_eval.c',
   'periodic_plan.c',
   'periodic_resonances.c',
+  'track_moving.c',
   'analysis.c',
   'moving_tables.c',
 )

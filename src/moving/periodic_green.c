@@ -152,11 +152,18 @@ int ft__mp_freq_setup(ft_moving_periodic_plan *pl, double omega, mp_freq *fr)
     if (pl->continuous)
         return 0;
     mp_roots(pl, fr);
-    const double sg = mp_sign(pl, omega);
+    return ft__mp_bodies_stiffness(pl, omega, mp_sign(pl, omega), pl->Kb);
+}
+
+int ft__mp_bodies_stiffness(ft_moving_periodic_plan *pl, double omega, double sg,
+                            double complex *Kb)
+{
+    if (pl->has_src)
+        return pl->src.stiffness(pl->src_ctx, omega, sg, Kb, pl->nb);
     for (size_t b = 0; b < pl->nb; b++) {
         if (pl->body[b].rigid)
             continue;
-        if (ft__mp_body_stiffness(&pl->body[b], omega, sg, pl->Kb + 4 * b) != 0)
+        if (ft__mp_body_stiffness(&pl->body[b], omega, sg, Kb + 4 * b) != 0)
             return -1;
     }
     return 0;

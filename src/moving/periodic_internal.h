@@ -51,6 +51,24 @@ typedef struct mp_body {
     int pitch;         /* the pitch degree of freedom is active             */
 } mp_body;
 
+/* Where the support bodies' dynamic stiffness comes from when it is not the one-rail cell's own
+ * chains: a family of the symmetric two-rail track (src/moving/track_moving.c), whose sleepers
+ * are condensed onto the fasteners of one rail by the two-rail model. The plan keeps the cell's
+ * geometry (fasteners, spans, rail) and calls the source for everything the chains gave: K_b at
+ * each ground frequency, the static K_b of the continuous critical speed, and the least Bloch
+ * attenuation of the panels. Each plan (and each worker) owns its own context. */
+typedef struct ft__mp_source {
+    const void *arg;                       /* read by create only                             */
+    void *(*create)(const void *arg);      /* NULL: out of memory                             */
+    void (*destroy)(void *ctx);
+    /* 2x2 (or K[0]) of every body into Kb (4 per body) at omega, the loss factor signed by
+       sg (theory note, section 7; sg = 0: undamped springs); -1 if a body is singular */
+    int (*stiffness)(void *ctx, double omega, double sg, double complex *Kb, size_t nb);
+    /* the least attenuation (1/m) of the track's Bloch waves of this family at omega > 0, the
+       track meshed up to f_max_hz; NAN where it fails */
+    double (*gamma)(void *ctx, double omega, double f_max_hz);
+} ft__mp_source;
+
 /* Everything that depends on the ground frequency omega only. */
 typedef struct mp_freq {
     double omega;
@@ -151,10 +169,19 @@ struct ft_moving_periodic_plan {
      * k > 0 on workers[k - 1]; worker 0 on this plan */
     int n_workers;
     struct ft_moving_periodic_plan **workers;
+    /* the support bodies' source (has_src; the one-rail chains otherwise) and its context */
+    int has_src;
+    ft__mp_source src;
+    void *src_ctx;
     void (*progress)(size_t done, size_t total, void *user);
     void *progress_user;
     char errmsg[256];
 };
+
+/* The plan of ft_moving_periodic_plan_create with the support bodies' stiffness from src (NULL:
+ * the cell's chains; the cell then gives only the rail and the fastener geometry). */
+ft_status ft__mp_plan_create(ft_moving_periodic_plan **plan, const ft_cell *cell,
+                             const ft_moving_periodic_request *request, const ft__mp_source *src);
 
 /* Record msg as the plan's last error (pl may be NULL); returns st. (periodic_plan.c) */
 ft_status ft__mp_fail(ft_moving_periodic_plan *pl, ft_status st, const char *msg);
@@ -164,6 +191,10 @@ ft_status ft__mp_fail(ft_moving_periodic_plan *pl, ft_status st, const char *msg
 /* The 2x2 (or 1x1 in K[0]) dynamic stiffness of a support body at its fasteners, springs with
  * the loss factor signed by sg; -1 if singular. */
 int ft__mp_body_stiffness(const mp_body *b, double omega, double sg, double complex K[4]);
+/* Every elastic body's stiffness into Kb (4 per body), from the source or the chains; -1 if a
+ * body is singular. */
+int ft__mp_bodies_stiffness(ft_moving_periodic_plan *pl, double omega, double sg,
+                            double complex *Kb);
 /* Coefficients of H(x) = N(x) / Dp(x), x = k^2, at ground frequency omega (and the continuous
  * foundation's stiffness). */
 void ft__mp_coeffs(const ft_moving_periodic_plan *pl, double omega, mp_freq *fr);

@@ -186,7 +186,20 @@ static ft_status mp_setup_bodies(ft_moving_periodic_plan *pl, const ft_cell *cel
     return FT_OK;
 }
 
-/* Least Bloch attenuation over a log grid of frequencies (for the panel widths). */
+/* The least attenuation (1/m) of the one-rail cell's waves at w, NAN where the solve fails. */
+static double floquet_gamma(ft_floquet *fq, size_t nw, double P, double w)
+{
+    ft_bloch_wave waves[8];
+    if (ft_floquet_solve(fq, w, 0, waves) != FT_OK)
+        return NAN;
+    double g = INFINITY;
+    for (size_t j = 0; j < nw; j++)
+        g = fmin(g, -creal(waves[j].mu) / P);
+    return g;
+}
+
+/* Least Bloch attenuation over a log grid of frequencies (for the panel widths): the one-rail
+ * cell's waves, or those of the source's family. */
 static void mp_gamma_table(ft_moving_periodic_plan *pl, double w_hi)
 {
     pl->n_gam = 0;
@@ -194,16 +207,19 @@ static void mp_gamma_table(ft_moving_periodic_plan *pl, double w_hi)
         return;
     const double w_lo = MP_TWO_PI * 0.5;
     w_hi = fmax(w_hi, 4.0 * w_lo);
-    ft_floquet_options fo;
-    memset(&fo, 0, sizeof fo);
-    fo.f_max_hz = 1.05 * w_hi / MP_TWO_PI;
+    const double f_max = 1.05 * w_hi / MP_TWO_PI;
     ft_floquet *fq = NULL;
-    if (ft_floquet_create(&fq, &pl->cell, &fo) != FT_OK) {
-        ft_floquet_destroy(fq);
-        return;
+    size_t nw = 0;
+    if (!pl->has_src) {
+        ft_floquet_options fo;
+        memset(&fo, 0, sizeof fo);
+        fo.f_max_hz = f_max;
+        if (ft_floquet_create(&fq, &pl->cell, &fo) != FT_OK) {
+            ft_floquet_destroy(fq);
+            return;
+        }
+        nw = ft_floquet_wave_count(fq);
     }
-    const size_t nw = ft_floquet_wave_count(fq);
-    ft_bloch_wave waves[8];
     pl->gam = malloc(MP_N_GAMMA * sizeof *pl->gam);
     if (!pl->gam || nw > 8) {
         ft_floquet_destroy(fq);
@@ -214,13 +230,9 @@ static void mp_gamma_table(ft_moving_periodic_plan *pl, double w_hi)
     size_t good = 0;
     for (size_t i = 0; i < MP_N_GAMMA; i++) {
         const double w = exp(pl->gam_lw0 + pl->gam_dlw * (double)i);
-        double g = NAN;
-        if (ft_floquet_solve(fq, w, 0, waves) == FT_OK) {
-            g = INFINITY;
-            for (size_t j = 0; j < nw; j++)
-                g = fmin(g, -creal(waves[j].mu) / pl->P);
-            good++;
-        }
+        const double g = pl->has_src ? pl->src.gamma(pl->src_ctx, w, f_max)
+                                     : floquet_gamma(fq, nw, pl->P, w);
+        good += !isnan(g);
         pl->gam[i] = g;
     }
     ft_floquet_destroy(fq);
@@ -327,6 +339,12 @@ static ft_status alloc_workspace(ft_moving_periodic_plan *pl)
 ft_status ft_moving_periodic_plan_create(ft_moving_periodic_plan **plan, const ft_cell *cell,
                                          const ft_moving_periodic_request *rq)
 {
+    return ft__mp_plan_create(plan, cell, rq, NULL);
+}
+
+ft_status ft__mp_plan_create(ft_moving_periodic_plan **plan, const ft_cell *cell,
+                             const ft_moving_periodic_request *rq, const ft__mp_source *src)
+{
     if (!plan)
         return ft__fail(FT_ERR_INVALID, "moving load (periodic): no plan pointer");
     *plan = NULL;
@@ -366,6 +384,13 @@ ft_status ft_moving_periodic_plan_create(ft_moving_periodic_plan **plan, const f
     }
     if (st == FT_OK)
         st = alloc_workspace(pl);
+    if (st == FT_OK && src) {
+        pl->has_src = 1;
+        pl->src = *src;
+        pl->src_ctx = src->create(src->arg);
+        if (!pl->src_ctx)
+            st = FT_ERR_NOMEM;
+    }
     if (st != FT_OK) {
         ft_moving_periodic_plan_destroy(pl);
         return ft__fail_status(st);
@@ -388,7 +413,7 @@ ft_status ft_moving_periodic_plan_create(ft_moving_periodic_plan **plan, const f
         pl->workers = calloc((size_t)pl->n_workers - 1, sizeof *pl->workers);
         st = pl->workers ? FT_OK : ft__fail(FT_ERR_NOMEM, "moving load (periodic): out of memory");
         for (int k = 0; st == FT_OK && k < pl->n_workers - 1; k++)
-            st = ft_moving_periodic_plan_create(&pl->workers[k], cell, &one);
+            st = ft__mp_plan_create(&pl->workers[k], cell, &one, src);
         if (st != FT_OK) {
             ft_moving_periodic_plan_destroy(pl);
             return ft__fail_status(st);
@@ -410,6 +435,8 @@ void ft_moving_periodic_plan_destroy(ft_moving_periodic_plan *pl)
     for (int k = 0; pl->workers && k < pl->n_workers - 1; k++)
         ft_moving_periodic_plan_destroy(pl->workers[k]);
     free(pl->workers);
+    if (pl->has_src && pl->src_ctx)
+        pl->src.destroy(pl->src_ctx);
     ft_cell_free(&pl->cell);
     free(pl->body);
     free(pl->X0);

@@ -200,15 +200,18 @@ static ft_status continuous_critical(ft_moving_periodic_plan *pl, ft_moving_peri
                                      size_t *cap)
 {
     double c = 0.0;
-    for (size_t b = 0; b < pl->nb; b++) {
-        double complex K[4];
+    for (size_t b = 0; b < pl->nb; b++)
         if (pl->body[b].rigid)
             return FT_OK;
-        if (ft__mp_body_stiffness(&pl->body[b], 0.0, 0.0, K) == 0)
+    double complex *K = calloc(4 * (pl->nb ? pl->nb : 1), sizeof *K);
+    if (!K)
+        return FT_ERR_NOMEM;
+    if (ft__mp_bodies_stiffness(pl, 0.0, 0.0, K) == 0)
+        for (size_t b = 0; b < pl->nb; b++)
             for (int i = 0; i < pl->body[b].nf; i++)
                 for (int j = 0; j < pl->body[b].nf; j++)
-                    c += creal(K[2 * i + j]);
-    }
+                    c += creal(K[4 * b + 2 * (size_t)i + (size_t)j]);
+    free(K);
     if (!(c > 0.0))
         return FT_OK;
     ft_spring fnd = {c / pl->P, 0.0, 0.0};
