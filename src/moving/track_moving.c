@@ -31,12 +31,23 @@ typedef struct tm_arg {
     double sign;                     /* +1 in phase, -1 out of phase                           */
 } tm_arg;
 
+/* Beam sleepers are meshed per frequency band: band b serves f <= TM_F0 2^b (spans split where
+ * a wave grows by more than e^3 there). The span solutions are exact, so the band changes K by
+ * round-off only, and K is a function of omega alone (whatever was evaluated before: the
+ * results do not depend on the threads). */
+#define TM_F0 125.0
+#define TM_BANDS 24
+
 typedef struct tm_ctx {
     ft_track_cell cell;
     double sign;
-    ft__tr_types ts;
-    size_t *type;                    /* the type of each sleeper (= each body of the plan)     */
+    ft__tr_types ts[TM_BANDS];
+    size_t *type;                    /* the type of each sleeper (= each body of the plan): the
+                                        same index in every band                               */
     ft_track_floquet *fq;            /* the family's waves (the panels' attenuation), lazily  */
+    double last_w, last_sg;          /* the last evaluation (V = 0: every point at one omega) */
+    size_t nb;
+    double complex *last_K;          /* 4 per body                                            */
 } tm_ctx;
 
 static void tm_destroy(void *vc)
@@ -44,24 +55,28 @@ static void tm_destroy(void *vc)
     tm_ctx *c = vc;
     if (!c)
         return;
-    ft__tr_types_clear(&c->ts);
+    for (int b = 0; b < TM_BANDS; b++)
+        ft__tr_types_clear(&c->ts[b]);
     ft_track_floquet_destroy(c->fq);
     ft_track_cell_free(&c->cell);
     free(c->type);
+    free(c->last_K);
     free(c);
 }
 
-/* The sleeper types, meshed up to f_max_hz (beam sleepers: spans split where a wave grows by
- * more than e^3 up to that frequency; the span solutions are exact, so a finer mesh changes K
- * by round-off only). 0, or -1 out of memory. */
-static int tm_types(tm_ctx *c, double f_max_hz)
+/* The sleeper types of band b (built on first use). 0, or -1 out of memory. */
+static int tm_types(tm_ctx *c, int b)
 {
-    ft__tr_types_clear(&c->ts);
-    c->ts.f_max_hz = f_max_hz;
+    ft__tr_types *ts = &c->ts[b];
+    if (ts->n > 0)
+        return 0;
+    ts->f_max_hz = TM_F0 * ldexp(1.0, b);
     for (size_t i = 0; i < c->cell.n_sleepers; i++) {
-        c->type[i] = ft__tr_types_add(&c->ts, &c->cell.sleepers[i]);
-        if (c->type[i] == (size_t)-1)
+        c->type[i] = ft__tr_types_add(ts, &c->cell.sleepers[i]);
+        if (c->type[i] == (size_t)-1) {
+            ft__tr_types_clear(ts);
             return -1;
+        }
     }
     return 0;
 }
@@ -73,8 +88,12 @@ static void *tm_create(const void *varg)
     if (!c)
         return NULL;
     c->sign = a->sign;
-    c->type = malloc((a->cell->n_sleepers ? a->cell->n_sleepers : 1) * sizeof *c->type);
-    if (!c->type || ft_track_cell_copy(&c->cell, a->cell) != FT_OK || tm_types(c, 1e4) != 0) {
+    c->nb = a->cell->n_sleepers;
+    c->last_w = NAN;
+    c->type = malloc((c->nb ? c->nb : 1) * sizeof *c->type);
+    c->last_K = malloc(4 * (c->nb ? c->nb : 1) * sizeof *c->last_K);
+    if (!c->type || !c->last_K || ft_track_cell_copy(&c->cell, a->cell) != FT_OK
+        || tm_types(c, 0) != 0) {
         tm_destroy(c);
         return NULL;
     }
@@ -88,21 +107,30 @@ static void *tm_create(const void *varg)
 static int tm_stiffness(void *vc, double omega, double sg, double complex *Kb, size_t nb)
 {
     tm_ctx *c = vc;
+    if (omega == c->last_w && sg == c->last_sg && nb == c->nb) {
+        memcpy(Kb, c->last_K, 4 * nb * sizeof *Kb);
+        return 0;
+    }
     const double w = sg < 0.0 ? -omega : omega;
-    const double f = fabs(w) / (2.0 * MP_PI);
-    if (f > c->ts.f_max_hz && tm_types(c, 2.0 * f) != 0)
-        return -1;
+    int b = 0;
+    while (b < TM_BANDS - 1 && fabs(w) > 2.0 * MP_PI * TM_F0 * ldexp(1.0, b))
+        b++;
     size_t bad;
-    if (ft__tr_types_eval(&c->ts, w, sg == 0.0, &bad) != 0)
+    if (tm_types(c, b) != 0 || ft__tr_types_eval(&c->ts[b], w, sg == 0.0, &bad) != 0)
         return -1;
-    for (size_t b = 0; b < nb; b++) {
-        const ft__tr_type *t = &c->ts.t[c->type[b]];
+    for (size_t i = 0; i < nb; i++) {
+        const ft__tr_type *t = &c->ts[b].t[c->type[i]];
         const int nf = t->n_f, nk = t->n_k;
-        for (int i = 0; i < nf; i++)
-            for (int j = 0; j < nf; j++) {
-                const double complex k = t->K[i * nk + j] + c->sign * t->K[i * nk + nf + j];
-                Kb[4 * b + (size_t)(2 * i + j)] = sg < 0.0 ? conj(k) : k;
+        for (int p = 0; p < nf; p++)
+            for (int q = 0; q < nf; q++) {
+                const double complex k = t->K[p * nk + q] + c->sign * t->K[p * nk + nf + q];
+                Kb[4 * i + (size_t)(2 * p + q)] = sg < 0.0 ? conj(k) : k;
             }
+    }
+    if (nb == c->nb) {
+        memcpy(c->last_K, Kb, 4 * nb * sizeof *Kb);
+        c->last_w = omega;
+        c->last_sg = sg;
     }
     return 0;
 }

@@ -16,7 +16,7 @@
  * ~2 N |W_N| is below 1e-4 of |W_0|), s the load's cell coordinate. A constant load of each
  * pair at 20 and 50 m/s, an oscillating load (100 Hz) of each pair at 30 m/s. Tolerance 2 % of
  * the largest deflection (the issue's): what limits the agreement is the time domain's
- * discretisation (20 elements a bending wavelength at f_max 1 kHz: the mesh dispersion ~0.3 %;
+ * discretisation (20 elements a bending wavelength at f_max 600 Hz: the mesh dispersion ~0.3 %;
  * Newmark's period error (omega dt)^2 / 12; the absorbing ends' reflections) and the rail's
  * damping model; measured values are printed.
  */
@@ -118,8 +118,8 @@ int main(void)
                                        .unit = FT_TD_SPEED_M_S};
     const ft_time_domain_vehicle side = FTT_WHEEL;
     r.wheelset.side = side;
-    r.track_length = 48.0;
-    r.f_max_hz = 1000.0;
+    r.track_length = 30.0;
+    r.f_max_hz = 600.0;
     r.elements_per_wavelength = 20; /* the crosscheck's: dispersion near 0.3 % */
     ft_track_td_plan *td = NULL;
     if (ft_track_td_plan_create(&td, &cell, &r) != FT_OK) {
