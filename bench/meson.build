@@ -15,3 +15,6 @@ bench_two_rail = executable('bench_two_rail', 'bench_two_rail.c', dependencies :
 bench_track_time_domain = executable('bench_track_time_domain', 'bench_track_time_domain.c',
   dependencies : floqtrack_dep,
   include_directories : [test_common_inc, include_directories('../tests/two_rail')])
+bench_track_moving = executable('bench_track_moving', 'bench_track_moving.c',
+  dependencies : floqtrack_dep,
+  include_directories : [test_common_inc, include_directories('../tests/two_rail')])

@@ -105,6 +105,9 @@ typedef struct ft_study_moving {
                                       oscillating load at every (speed, f > 0) (default 0) */
     int loss_model;                /* ft_moving_loss_model: loss_model: causal (default) |
                                       as-written                                          */
+    int pairs;                     /* two rails: the pairs of loads (track_moving.h bits),
+                                      pair: in-phase | out-of-phase | both (default); 0 for
+                                      one rail                                             */
 } ft_study_moving;
 
 /* With periodic_oscillating, the periodic track is solved under the oscillating load at every

@@ -24,6 +24,7 @@
 
 #include "floqtrack/moving_periodic.h"
 #include "floqtrack/status.h"
+#include "floqtrack/table.h"
 #include "floqtrack/track.h"
 
 #ifdef __cplusplus
@@ -86,6 +87,20 @@ ft_status ft_track_moving_eval(ft_track_moving_plan *plan, int pair, double spee
  * p0 = p1 or p0 = -p1). */
 ft_status ft_track_moving_pair_eval(ft_track_moving_plan *plan, double speed_m_s, double f_hz,
                                     double p0_n, double p1_n, ft_complex *w0, ft_complex *w1);
+
+/* The tables of the command line (docs/outputs.md, "(two rails)"): periodic_response.csv and
+ * periodic_resonances.csv of the constant load (constant), periodic_oscillating.csv of the
+ * oscillating load (oscillating, may be NULL: *osc is then NULL), the one-rail tables' columns
+ * after a first column pair ("in_phase", "out_of_phase"); the displacement of rail 0 under its
+ * load. A point that did not converge is an error (FT_ERR_NUMERIC), never a row. The caller
+ * destroys the tables. */
+ft_status ft_track_moving_tables(const ft_track_moving_result *constant,
+                                 const ft_track_moving_result *oscillating, ft_table **response,
+                                 ft_table **resonances, ft_table **osc);
+
+/* "in_phase", "out_of_phase" (the pair column) for FT_TRACK_MOVING_IN_PHASE / _OUT_OF_PHASE;
+ * NULL otherwise. */
+const char *ft_track_moving_pair_name(int pair);
 
 /* The plan's number of harmonics per side, N. */
 size_t ft_track_moving_harmonics(const ft_track_moving_plan *plan);

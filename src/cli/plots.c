@@ -118,6 +118,8 @@ static const struct {
     {"settlement.csv", NULL, "settlement.gp", "settlement", "ballast settlement (Hettler)", NULL},
     {"crosscheck.csv", NULL, "crosscheck.gp", "crosscheck", "time domain against frequency domain",
      NULL},
+    {"periodic_response.csv", "pair", "periodic_response_two_rail.gp", "periodic_response",
+     "pairs of loads moving on the periodic two-rail track", NULL},
     {"periodic_response.csv", NULL, "periodic_response.gp", "periodic_response",
      "moving constant load on the periodic track", NULL},
     {"periodic_oscillating.csv", NULL, "periodic_oscillating.gp", "periodic_oscillating",

@@ -2,6 +2,7 @@
 #include <math.h>
 
 #include "floqtrack/moving_analysis.h"
+#include "moving/periodic_internal.h"
 #include "output/output.h"
 #include "util/error.h"
 
@@ -59,43 +60,76 @@ static ft_status check_converged(const ft_moving_periodic_point *q, const char *
                     "%g Hz", what, q->speed_m_s, q->f_hz);
 }
 
-static ft_status periodic_rows(const ft_moving_analysis *a, ft_table **t)
+/* The rows of one periodic result: the response (constant load, FT__MP_TABLE_RESPONSE columns)
+ * or the oscillating grid (FT__MP_TABLE_OSCILLATING) into resp, the resonances into res (may be
+ * NULL); with pair, a first text column naming the pair (two rails). */
+ft_status ft__mp_table_rows(const ft_moving_periodic_result *r, const char *pair, int oscillating,
+                            ft_table *resp, ft_table *res)
 {
-    const ft_moving_periodic_result *r = &a->periodic;
-    ft_status st = FT_OK;
-    for (size_t i = 0; st == FT_OK && i < r->n_speeds * r->n_freq; i++) {
-        const ft_moving_periodic_point *q = &r->points[i];
-        st = check_converged(q, "periodic track");
-        const double dv[] = {q->speed_m_s, ft_speed_kmh(q->speed_m_s), q->mean_abs_m, q->abs_max_m,
-                             q->abs_min_m, q->modulation, q->x_max_m, q->phase_deg};
-        if (st == FT_OK)
-            st = ft_table_add_row(t[FT_MOVING_TABLE_PERIODIC], dv, NULL, NULL);
-    }
-    for (size_t i = 0; st == FT_OK && i < r->n_resonances; i++) {
-        const ft_moving_periodic_resonance *q = &r->resonances[i];
-        const double dv[] = {0, q->speed_m_s, ft_speed_kmh(q->speed_m_s), 0, q->track_f_hz,
-                             q->abs_max_m};
-        const long iv[] = {0, 0, 0, q->order, 0, 0};
-        const char *const sv[] = {ft_moving_periodic_resonance_kind_name(q->kind), NULL, NULL, NULL,
-                                  NULL, NULL};
-        st = ft_table_add_row(t[FT_MOVING_TABLE_PERIODIC_RESONANCES], dv, iv, sv);
-    }
-    return st;
-}
-
-static ft_status oscillating_rows(const ft_moving_periodic_result *r, ft_table *t)
-{
+    const size_t o = pair ? 1 : 0;
+    const char *what = oscillating ? "periodic track, oscillating load" : "periodic track";
     ft_status st = FT_OK;
     /* speed-major, as the library orders the grid: point (i_speed, i_freq) */
     for (size_t i = 0; st == FT_OK && i < r->n_speeds * r->n_freq; i++) {
         const ft_moving_periodic_point *q = &r->points[i];
-        st = check_converged(q, "periodic track, oscillating load");
-        const double dv[] = {q->speed_m_s, ft_speed_kmh(q->speed_m_s), q->f_hz, q->mean_abs_m,
-                             q->abs_max_m, q->abs_min_m, q->modulation, q->phase_deg};
+        st = check_converged(q, what);
+        double dv[9] = {0};
+        const char *sv[9] = {pair};
+        const double w[8] = {q->mean_abs_m, q->abs_max_m, q->abs_min_m, q->modulation,
+                             oscillating ? q->phase_deg : q->x_max_m, q->phase_deg};
+        dv[o] = q->speed_m_s;
+        dv[o + 1] = ft_speed_kmh(q->speed_m_s);
+        const size_t k0 = o + 2 + (size_t)(oscillating != 0);
+        if (oscillating)
+            dv[o + 2] = q->f_hz;
+        for (size_t k = 0; k < 6 - (size_t)(oscillating != 0); k++)
+            dv[k0 + k] = w[k];
         if (st == FT_OK)
-            st = ft_table_add_row(t, dv, NULL, NULL);
+            st = ft_table_add_row(resp, dv, NULL, sv);
+    }
+    for (size_t i = 0; res && st == FT_OK && i < r->n_resonances; i++) {
+        const ft_moving_periodic_resonance *q = &r->resonances[i];
+        double dv[7] = {0};
+        long iv[7] = {0};
+        const char *sv[7] = {pair};
+        sv[o] = ft_moving_periodic_resonance_kind_name(q->kind);
+        dv[o + 1] = q->speed_m_s;
+        dv[o + 2] = ft_speed_kmh(q->speed_m_s);
+        iv[o + 3] = q->order;
+        dv[o + 4] = q->track_f_hz;
+        dv[o + 5] = q->abs_max_m;
+        st = ft_table_add_row(res, dv, iv, sv);
     }
     return st;
+}
+
+/* The columns of the periodic tables: FT__MP_TABLE_RESPONSE, _RESONANCES, _OSCILLATING; with_pair
+ * puts the text column "pair" first. names and types hold at least 9 entries. */
+ft_table_columns ft__mp_table_columns(int table, int with_pair, const char **names,
+                                      ft_column_type *types)
+{
+    static const char *const pn[] = {"speed_m_s", "speed_kmh", "mean_abs_w_m", "max_abs_w_m",
+                                     "min_abs_w_m", "modulation", "x_max_m", "phase_deg"};
+    static const char *const qn[] = {"kind", "speed_m_s", "speed_kmh", "order", "track_f_hz",
+                                     "abs_max_w_m"};
+    static const ft_column_type qt[] = {FT_COL_TEXT, FT_COL_DOUBLE, FT_COL_DOUBLE, FT_COL_INT,
+                                        FT_COL_DOUBLE, FT_COL_DOUBLE};
+    static const char *const on[] = {"speed_m_s", "speed_kmh", "f_hz", "mean_abs_w_m",
+                                     "max_abs_w_m", "min_abs_w_m", "modulation", "phase_deg"};
+    const char *const *n = table == FT__MP_TABLE_RESPONSE ? pn : table == FT__MP_TABLE_OSCILLATING
+                                                                     ? on
+                                                                     : qn;
+    const size_t nc = table == FT__MP_TABLE_RESONANCES ? 6 : 8, o = with_pair ? 1 : 0;
+    if (with_pair) {
+        names[0] = "pair";
+        types[0] = FT_COL_TEXT;
+    }
+    for (size_t i = 0; i < nc; i++) {
+        names[o + i] = n[i];
+        types[o + i] = table == FT__MP_TABLE_RESONANCES ? qt[i] : FT_COL_DOUBLE;
+    }
+    const ft_table_columns c = {nc + o, names, types};
+    return c;
 }
 
 ft_status ft_moving_analysis_tables(const ft_moving_analysis *a, ft_table *t[FT_MOVING_N_TABLES])
@@ -113,20 +147,17 @@ ft_status ft_moving_analysis_tables(const ft_moving_analysis *a, ft_table *t[FT_
     static const char *const kn[] = {"speed_m_s", "speed_kmh", "abs_w_under_load_m"};
     static const char *const fn[] = {"speed_m_s", "speed_kmh", "xi_m", "re_w_m", "im_w_m",
                                      "abs_w_m"};
-    static const char *const pn[] = {"speed_m_s", "speed_kmh", "mean_abs_w_m", "max_abs_w_m",
-                                     "min_abs_w_m", "modulation", "x_max_m", "phase_deg"};
-    static const char *const qn[] = {"kind", "speed_m_s", "speed_kmh", "order", "track_f_hz",
-                                     "abs_max_w_m"};
-    static const ft_column_type qt[] = {FT_COL_TEXT, FT_COL_DOUBLE, FT_COL_DOUBLE, FT_COL_INT,
-                                        FT_COL_DOUBLE, FT_COL_DOUBLE};
-    static const char *const on[] = {"speed_m_s", "speed_kmh", "f_hz", "mean_abs_w_m",
-                                     "max_abs_w_m", "min_abs_w_m", "modulation", "phase_deg"};
+    const char *pnames[3][9];
+    ft_column_type ptypes[3][9];
     /* every other column is a double */
     static const ft_column_type dd[] = {FT_COL_DOUBLE, FT_COL_DOUBLE, FT_COL_DOUBLE, FT_COL_DOUBLE,
                                         FT_COL_DOUBLE, FT_COL_DOUBLE, FT_COL_DOUBLE, FT_COL_DOUBLE};
     const ft_table_columns spec[FT_MOVING_N_TABLES] = {
         {7, gn, gt}, {5, bn, bt}, {4, cn, ct}, {4, rn, dd}, {3, kn, dd},
-        {6, fn, dd}, {8, pn, dd}, {6, qn, qt}, {8, on, dd}};
+        {6, fn, dd},
+        ft__mp_table_columns(FT__MP_TABLE_RESPONSE, 0, pnames[0], ptypes[0]),
+        ft__mp_table_columns(FT__MP_TABLE_RESONANCES, 0, pnames[1], ptypes[1]),
+        ft__mp_table_columns(FT__MP_TABLE_OSCILLATING, 0, pnames[2], ptypes[2])};
     ft_status st = ft__tables_create(t, spec, FT_MOVING_N_TABLES);
     if (st == FT_OK)
         st = continuous_rows(&a->continuous, t);
@@ -142,9 +173,10 @@ ft_status ft_moving_analysis_tables(const ft_moving_analysis *a, ft_table *t[FT_
         st = ft_table_add_row(t[FT_MOVING_TABLE_PROFILE], dv, NULL, NULL);
     }
     if (st == FT_OK && a->has_periodic)
-        st = periodic_rows(a, t);
+        st = ft__mp_table_rows(&a->periodic, NULL, 0, t[FT_MOVING_TABLE_PERIODIC],
+                               t[FT_MOVING_TABLE_PERIODIC_RESONANCES]);
     if (st == FT_OK && a->has_oscillating)
-        st = oscillating_rows(&a->oscillating, t[FT_MOVING_TABLE_OSCILLATING]);
+        st = ft__mp_table_rows(&a->oscillating, NULL, 1, t[FT_MOVING_TABLE_OSCILLATING], NULL);
     if (st != FT_OK) {
         ft__tables_destroy(t, FT_MOVING_N_TABLES);
         return st;

@@ -23,6 +23,7 @@
 
 #include "floqtrack/moving_periodic.h"
 #include "moving/periodic.h"
+#include "output/output.h"
 #include "util/quadrature.h"
 
 #define MP_PI 3.14159265358979323846
@@ -257,6 +258,18 @@ ft_status ft__mp_eval(ft_moving_periodic_plan *pl, double V, double f_hz, double
 /* a(t_j) from the harmonics (hist may be NULL); statistics into info (may be NULL). */
 void ft__mp_history(const ft_moving_periodic_plan *pl, const double complex *W,
                     double complex *hist, ft_moving_periodic_point *info);
+
+/* ---- moving_tables.c --------------------------------------------------------------------- */
+
+enum { FT__MP_TABLE_RESPONSE = 0, FT__MP_TABLE_RESONANCES = 1, FT__MP_TABLE_OSCILLATING = 2 };
+/* The columns of periodic_response.csv, periodic_resonances.csv, periodic_oscillating.csv;
+ * with_pair: the two-rail tables, "pair" first (names, types: 9 entries). */
+ft_table_columns ft__mp_table_columns(int table, int with_pair, const char **names,
+                                      ft_column_type *types);
+/* Their rows from one result (oscillating: the f > 0 grid into resp); res may be NULL; pair:
+ * the first column's text (two rails) or NULL. */
+ft_status ft__mp_table_rows(const ft_moving_periodic_result *r, const char *pair, int oscillating,
+                            ft_table *resp, ft_table *res);
 
 /* ---- periodic_resonances.c -------------------------------------------------------------- */
 

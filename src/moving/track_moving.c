@@ -363,6 +363,46 @@ ft_status ft_track_moving_pair_eval(ft_track_moving_plan *p, double speed_m_s, d
     return st;
 }
 
+const char *ft_track_moving_pair_name(int pair)
+{
+    return pair == FT_TRACK_MOVING_IN_PHASE       ? "in_phase"
+           : pair == FT_TRACK_MOVING_OUT_OF_PHASE ? "out_of_phase"
+                                                   : NULL;
+}
+
+ft_status ft_track_moving_tables(const ft_track_moving_result *constant,
+                                 const ft_track_moving_result *oscillating, ft_table **response,
+                                 ft_table **resonances, ft_table **osc)
+{
+    ft_table *t[3] = {NULL, NULL, NULL};
+    const char *names[3][9];
+    ft_column_type types[3][9];
+    ft_table_columns spec[3];
+    for (int i = 0; i < 3; i++)
+        spec[i] = ft__mp_table_columns(i, 1, names[i], types[i]);
+    *response = *resonances = *osc = NULL;
+    if (!constant)
+        return ft__fail(FT_ERR_INVALID, "moving load (two rails): no result");
+    ft_status st = ft__tables_create(t, spec, oscillating ? 3 : 2);
+    for (int i = 0; i < 2 && st == FT_OK; i++) {
+        const char *pair = ft_track_moving_pair_name(1 << i);
+        if (constant->has[i])
+            st = ft__mp_table_rows(&constant->pair[i], pair, 0, t[FT__MP_TABLE_RESPONSE],
+                                   t[FT__MP_TABLE_RESONANCES]);
+        if (st == FT_OK && oscillating && oscillating->has[i])
+            st = ft__mp_table_rows(&oscillating->pair[i], pair, 1, t[FT__MP_TABLE_OSCILLATING],
+                                   NULL);
+    }
+    if (st != FT_OK) {
+        ft__tables_destroy(t, 3);
+        return ft__fail_status(st);
+    }
+    *response = t[FT__MP_TABLE_RESPONSE];
+    *resonances = t[FT__MP_TABLE_RESONANCES];
+    *osc = t[FT__MP_TABLE_OSCILLATING];
+    return FT_OK;
+}
+
 size_t ft_track_moving_harmonics(const ft_track_moving_plan *p) { return p ? p->N : 0; }
 
 const char *ft_track_moving_errmsg(const ft_track_moving_plan *p)

@@ -394,6 +394,80 @@ static ft_status track_receptance(ft_run *run, const ft_track_cell *cell, const 
     return st == FT_OK ? st : ft__fail_status(st);
 }
 
+/* ---- moving load: the pairs on the periodic track ------------------------------------------- */
+
+/* One sweep of the pairs: the constant load (f NULL) or the oscillating load at the f > 0 of
+ * the grid. */
+static ft_status pair_sweep(const ft_track_cell *cell, const ft_study *study,
+                            const ft_run_options *o, const double *v, const double *f, size_t nf,
+                            ft_track_moving_result *res)
+{
+    const ft_study_moving *m = &study->moving;
+    const double force = f ? m->F : m->F0;
+    const ft_track_moving_request rq = {
+        .load = {.speeds_m_s = v, .n_speeds = m->speed_points, .f_hz = f, .n_freq = nf,
+                 .force_n = force > 0.0 ? force : 1.0, .n_threads = o->n_threads,
+                 .loss_model = (ft_moving_loss_model)m->loss_model},
+        .pairs = m->pairs};
+    ft_track_moving_plan *p = NULL;
+    ft_status st = ft_track_moving_plan_create(&p, cell, &rq);
+    if (st != FT_OK)
+        return failed(st, "moving_load: ", ft_errmsg());
+    st = ft_track_moving_execute(p, res);
+    if (st != FT_OK)
+        st = failed(st, "moving_load: ", ft_track_moving_errmsg(p));
+    ft_track_moving_plan_destroy(p);
+    return st;
+}
+
+/* The in-phase and out-of-phase pairs under the constant load F0 (or 1 N) against speed and,
+ * with periodic_oscillating, under the oscillating load F (or 1 N) at every f > 0 of the grid
+ * (docs/theory-moving-periodic.md, section 13). */
+static ft_status track_moving(ft_run *run, const ft_track_cell *cell, const ft_study *study,
+                              const ft_run_options *o)
+{
+    static const char *const names[3] = {"periodic_response.csv", "periodic_resonances.csv",
+                                         "periodic_oscillating.csv"};
+    const ft_study_moving *m = &study->moving;
+    double *v = malloc((m->speed_points ? m->speed_points : 1) * sizeof *v);
+    double *f = malloc((m->f_points ? m->f_points : 1) * sizeof *f);
+    if (!v || !f) {
+        free(v);
+        free(f);
+        return ft__fail(FT_ERR_NOMEM, "moving_load: out of memory");
+    }
+    for (size_t i = 0; i < m->speed_points; i++)
+        v[i] = m->speed_points > 1 ? m->speed_min + (m->speed_max - m->speed_min) * (double)i
+                                                        / (double)(m->speed_points - 1)
+                                   : m->speed_min;
+    size_t nf = 0;
+    for (size_t i = 0; m->periodic_oscillating && i < m->f_points; i++) {
+        const double fi = m->f_points == 1 ? m->f_min
+                          : i + 1 == m->f_points
+                              ? m->f_max
+                              : m->f_min + (m->f_max - m->f_min) * (double)i
+                                               / (double)(m->f_points - 1);
+        if (fi > 0.0)
+            f[nf++] = fi;
+    }
+    ft_track_moving_result rc, ro;
+    memset(&rc, 0, sizeof rc);
+    memset(&ro, 0, sizeof ro);
+    ft_status st = pair_sweep(cell, study, o, v, NULL, 0, &rc);
+    if (st == FT_OK && nf > 0)
+        st = pair_sweep(cell, study, o, v, f, nf, &ro);
+    ft_table *t[3] = {NULL, NULL, NULL};
+    if (st == FT_OK)
+        st = ft_track_moving_tables(&rc, nf > 0 ? &ro : NULL, &t[0], &t[1], &t[2]);
+    if (st == FT_OK)
+        st = add_named(run, names, t, 3);
+    free(v);
+    free(f);
+    ft_track_moving_result_free(&rc);
+    ft_track_moving_result_free(&ro);
+    return st == FT_OK ? st : ft__fail_status(st);
+}
+
 ft_status ft__run_track(ft_run *run, const ft_study *study, const ft_run_options *o)
 {
     ft_track_cell cell;
@@ -406,6 +480,8 @@ ft_status ft__run_track(ft_run *run, const ft_study *study, const ft_run_options
         st = track_bands(run, &cell, study);
     if (st == FT_OK && study->receptance_enabled)
         st = track_receptance(run, &cell, study);
+    if (st == FT_OK && study->moving_enabled)
+        st = track_moving(run, &cell, study, o);
     if (st == FT_OK && study->time_domain_enabled)
         st = ft__run_track_td(run, &cell, study, o);
     ft_track_cell_free(&cell);

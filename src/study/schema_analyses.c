@@ -283,6 +283,7 @@ static const ft__key moving_keys[] = {
     {"dimensionless", FT__K_BOOL, MOVING(dimensionless), 0, 0, 0, 0, NULL},
     {"periodic_oscillating", FT__K_BOOL, MOVING(periodic_oscillating), 0, 0, 0, 0, NULL},
     FT__OTHER("loss_model"),
+    FT__OTHER("pair"), /* two rails (schema_track.c) */
 };
 
 /* A grid {min, max, points} (speed: also unit). */

@@ -15,6 +15,7 @@
 #include <string.h>
 
 #include "floqtrack/track.h"
+#include "floqtrack/track_moving.h"
 #include "study/schema.h"
 
 FT__WORDS(ft_beam_theory, ft_beam_theory);
@@ -449,12 +450,19 @@ static ft_status one_rail_keys(ft__vctx *c, const ft__ynode *root)
             ft__pop(c, mark);
         }
     }
+    static const char *const moving[] = {"pair", NULL};
     const ft__ynode *an = ft__ymap_get(root, "analyses");
-    const ft__ynode *rec = an && an->kind == FT__Y_MAP ? ft__ymap_get(an, "receptance") : NULL;
-    if (st == FT_OK && rec) {
+    const struct {
+        const char *name;
+        const char *const *keys;
+    } sec[2] = {{"receptance", receptance}, {"moving_load", moving}};
+    for (size_t i = 0; st == FT_OK && i < 2; i++) {
+        const ft__ynode *n = an && an->kind == FT__Y_MAP ? ft__ymap_get(an, sec[i].name) : NULL;
+        if (!n)
+            continue;
         size_t mark = ft__push_key(c, "analyses");
-        ft__push_key(c, "receptance");
-        st = refuse_keys(c, rec, receptance, two_rail_key);
+        ft__push_key(c, sec[i].name);
+        st = refuse_keys(c, n, sec[i].keys, two_rail_key);
         ft__pop(c, mark);
     }
     return st;
@@ -656,12 +664,12 @@ static ft_status track_receptance(ft__vctx *c, const ft__ynode *root, ft_study *
     return st;
 }
 
-/* The analyses and searches two rails do not have yet (docs/theory-two-rail.md: the time
- * domain follows in its own issue; the optimiser's probes are one-rail). */
+/* The analyses and searches two rails do not have yet (the crosscheck is one-rail; the
+ * optimiser's probes are one-rail). */
 static ft_status not_yet(ft__vctx *c, const ft__ynode *root)
 {
     static const char msg[] = "not available for two-rail tracks yet";
-    static const char *const analyses[] = {"moving_load", "crosscheck", NULL};
+    static const char *const analyses[] = {"crosscheck", NULL};
     static const char *const searches[] = {"optimise", "fit", NULL};
     static const char *const td[] = {"settlement", NULL};
     const ft__ynode *an = ft__ymap_get(root, "analyses");
@@ -833,6 +841,56 @@ static ft_status plans(ft__vctx *c, const ft__ynode *root, const ft_study *s,
                         s->receptance_enabled ? "analyses.receptance" : "defects");
 }
 
+/* analyses.moving_load.pair: in-phase, out-of-phase, both (the bits 1, 2, 3 of track_moving.h) */
+static const char *pair_word(int v)
+{
+    static const char *const w[] = {"in-phase", "out-of-phase", "both"};
+    return v >= 0 && v < 3 ? w[v] : NULL;
+}
+
+static int pair_parse(const char *word, int *v)
+{
+    for (int i = 0; pair_word(i); i++)
+        if (!strcmp(word, pair_word(i))) {
+            *v = i;
+            return 0;
+        }
+    return -1;
+}
+
+static const ft__words pair_words = {pair_word, pair_parse};
+
+/* The moving load on two rails: the pairs, and the library's checks of the request (a
+ * symmetric track, the speeds) at analyses.moving_load. */
+static ft_status track_moving(ft__vctx *c, const ft__ynode *root, ft_study *s,
+                              const ft_track_cell *cell)
+{
+    const ft__ynode *an = ft__ymap_get(root, "analyses");
+    const ft__ynode *mv = an ? ft__ymap_get(an, "moving_load") : NULL;
+    if (!s->moving_enabled || !mv)
+        return FT_OK;
+    int w = 2;
+    size_t mark = ft__push_key(c, "analyses");
+    ft__push_key(c, "moving_load");
+    ft_status st = ft__word_key(c, mv, "pair", "pair", &pair_words, &w);
+    ft__pop(c, mark);
+    if (st != FT_OK)
+        return st;
+    s->moving.pairs = w + 1;
+    const double v[2] = {s->moving.speed_min, s->moving.speed_max};
+    const ft_track_moving_request rq = {.load = {.speeds_m_s = v, .n_speeds = 2},
+                                        .pairs = s->moving.pairs};
+    char err[512] = "";
+    st = ft_track_moving_check_request(cell, &rq, err, sizeof err);
+    if (st == FT_OK || st == FT_ERR_NOMEM)
+        return st;
+    mark = ft__push_key(c, "analyses");
+    ft__push_key(c, "moving_load");
+    st = ft__node_fail(c, mv, "%s", err);
+    ft__pop(c, mark);
+    return st;
+}
+
 ft_status ft__track_finish(ft__vctx *c, const ft__ynode *root, ft_study *s)
 {
     if (s->rails != 2)
@@ -853,6 +911,8 @@ ft_status ft__track_finish(ft__vctx *c, const ft__ynode *root, ft_study *s)
     if (st != FT_OK)
         return st == FT_ERR_NOMEM ? st : library_fail(c, root, s, err, NULL, NULL, "layout");
     st = plans(c, root, s, &cell);
+    if (st == FT_OK)
+        st = track_moving(c, root, s, &cell);
     ft_track_cell_free(&cell);
     return st;
 }

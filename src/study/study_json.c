@@ -416,6 +416,9 @@ static struct json_object *moving_json(const ft_study_moving *m)
         bad |= put_obj(o, "dimensionless", json_object_new_boolean(m->dimensionless));
         bad |= put_obj(o, "periodic_oscillating",
                        json_object_new_boolean(m->periodic_oscillating));
+        if (m->pairs) /* two rails */
+            bad |= put_str(o, "pair", m->pairs == 3 ? "both" : m->pairs == 1 ? "in-phase"
+                                                                          : "out-of-phase");
     }
     json_object_put(sp);
     json_object_put(fr);
