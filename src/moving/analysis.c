@@ -6,6 +6,7 @@
 #include <string.h>
 
 #include "floqtrack/moving_analysis.h"
+#include "moving/periodic_internal.h"
 #include "util/error.h"
 
 /* Points of each deflection profile around the load, 20 m either side. */
@@ -123,6 +124,31 @@ static ft_status profiles(const ft_cell *cell, const ft_moving_analysis_request 
     return FT_OK;
 }
 
+/* The grids of the periodic-track runs (periodic_internal.h). */
+ft_status ft__mp_grids(double v_min, double v_max, size_t n_v, double f_min, double f_max,
+                       size_t n_f, int oscillating, double **v, double **f, size_t *nf)
+{
+    *v = malloc((n_v ? n_v : 1) * sizeof **v);
+    *f = malloc((n_f ? n_f : 1) * sizeof **f);
+    *nf = 0;
+    if (!*v || !*f) {
+        free(*v);
+        free(*f);
+        *v = *f = NULL;
+        return ft__fail(FT_ERR_NOMEM, "moving_load: out of memory");
+    }
+    for (size_t i = 0; i < n_v; i++)
+        (*v)[i] = grid_speed(v_min, v_max, n_v, i);
+    for (size_t i = 0; i < n_f; i++) {
+        const double fi = n_f == 1 ? f_min
+                          : i + 1 == n_f ? f_max
+                                         : f_min + (f_max - f_min) * (double)i / (double)(n_f - 1);
+        if (fi > 0.0 && oscillating)
+            (*f)[(*nf)++] = fi;
+    }
+    return FT_OK;
+}
+
 /* The periodic track itself under the constant load F0 (or 1 N): the displacement under the
  * load over a sleeper passage, against speed, and its resonances; then, with
  * periodic_oscillating, under the oscillating load F (or 1 N) at every frequency f > 0 of the
@@ -130,25 +156,12 @@ static ft_status profiles(const ft_cell *cell, const ft_moving_analysis_request 
 static ft_status periodic_track(const ft_cell *cell, const ft_moving_analysis_request *m,
                                 ft_moving_analysis *a)
 {
-    double *v = malloc((m->speed_points ? m->speed_points : 1) * sizeof *v);
-    double *f = malloc((m->f_points ? m->f_points : 1) * sizeof *f);
-    if (!v || !f) {
-        free(v);
-        free(f);
-        return ft__fail(FT_ERR_NOMEM, "moving_load: out of memory");
-    }
-    for (size_t i = 0; i < m->speed_points; i++)
-        v[i] = grid_speed(m->speed_min_m_s, m->speed_max_m_s, m->speed_points, i);
-    size_t nf = 0;
-    for (size_t i = 0; i < m->f_points; i++) {
-        const double fi = m->f_points == 1 ? m->f_min_hz
-                          : i + 1 == m->f_points
-                              ? m->f_max_hz
-                              : m->f_min_hz + (m->f_max_hz - m->f_min_hz) * (double)i
-                                                  / (double)(m->f_points - 1);
-        if (fi > 0.0 && m->periodic_oscillating)
-            f[nf++] = fi;
-    }
+    double *v, *f;
+    size_t nf;
+    ft_status st0 = ft__mp_grids(m->speed_min_m_s, m->speed_max_m_s, m->speed_points, m->f_min_hz,
+                                 m->f_max_hz, m->f_points, m->periodic_oscillating, &v, &f, &nf);
+    if (st0 != FT_OK)
+        return st0;
     a->periodic_force_n = m->force_constant_n > 0.0 ? m->force_constant_n : 1.0;
     ft_moving_periodic_request pr = {.speeds_m_s = v, .n_speeds = m->speed_points,
                                      .force_n = a->periodic_force_n,

@@ -259,6 +259,14 @@ ft_status ft__mp_eval(ft_moving_periodic_plan *pl, double V, double f_hz, double
 void ft__mp_history(const ft_moving_periodic_plan *pl, const double complex *W,
                     double complex *hist, ft_moving_periodic_point *info);
 
+/* ---- analysis.c -------------------------------------------------------------------------- */
+
+/* The grids of the command line's periodic-track runs (docs/study-format.md, moving_load): n_v
+ * speeds from v_min to v_max, and with oscillating the frequencies > 0 of the n_f-point grid
+ * f_min .. f_max (*nf of them); *v and *f malloc'd (the caller frees both). */
+ft_status ft__mp_grids(double v_min, double v_max, size_t n_v, double f_min, double f_max,
+                       size_t n_f, int oscillating, double **v, double **f, size_t *nf);
+
 /* ---- moving_tables.c --------------------------------------------------------------------- */
 
 enum { FT__MP_TABLE_RESPONSE = 0, FT__MP_TABLE_RESONANCES = 1, FT__MP_TABLE_OSCILLATING = 2 };

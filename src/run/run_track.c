@@ -8,6 +8,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "moving/periodic_internal.h"
 #include "response/response_internal.h"
 #include "run/run_internal.h"
 #include "util/error.h"
@@ -429,31 +430,16 @@ static ft_status track_moving(ft_run *run, const ft_track_cell *cell, const ft_s
     static const char *const names[3] = {"periodic_response.csv", "periodic_resonances.csv",
                                          "periodic_oscillating.csv"};
     const ft_study_moving *m = &study->moving;
-    double *v = malloc((m->speed_points ? m->speed_points : 1) * sizeof *v);
-    double *f = malloc((m->f_points ? m->f_points : 1) * sizeof *f);
-    if (!v || !f) {
-        free(v);
-        free(f);
-        return ft__fail(FT_ERR_NOMEM, "moving_load: out of memory");
-    }
-    for (size_t i = 0; i < m->speed_points; i++)
-        v[i] = m->speed_points > 1 ? m->speed_min + (m->speed_max - m->speed_min) * (double)i
-                                                        / (double)(m->speed_points - 1)
-                                   : m->speed_min;
-    size_t nf = 0;
-    for (size_t i = 0; m->periodic_oscillating && i < m->f_points; i++) {
-        const double fi = m->f_points == 1 ? m->f_min
-                          : i + 1 == m->f_points
-                              ? m->f_max
-                              : m->f_min + (m->f_max - m->f_min) * (double)i
-                                               / (double)(m->f_points - 1);
-        if (fi > 0.0)
-            f[nf++] = fi;
-    }
+    double *v, *f;
+    size_t nf;
+    ft_status st = ft__mp_grids(m->speed_min, m->speed_max, m->speed_points, m->f_min, m->f_max,
+                                m->f_points, m->periodic_oscillating, &v, &f, &nf);
+    if (st != FT_OK)
+        return st;
     ft_track_moving_result rc, ro;
     memset(&rc, 0, sizeof rc);
     memset(&ro, 0, sizeof ro);
-    ft_status st = pair_sweep(cell, study, o, v, NULL, 0, &rc);
+    st = pair_sweep(cell, study, o, v, NULL, 0, &rc);
     if (st == FT_OK && nf > 0)
         st = pair_sweep(cell, study, o, v, f, nf, &ro);
     ft_table *t[3] = {NULL, NULL, NULL};

@@ -25,18 +25,6 @@
 
 static const ft_rail uic60 = FTT_UIC60;
 
-/* The one-rail chain of the antisymmetric family of a rigid sleeper (as test_tr_single.c). */
-static ft_support anti_half(const ft_support *half, const ft_sleeper *s, double gauge)
-{
-    ft_support a = *half;
-    double complex m[3];
-    ft_sleeper_bed_moments(s, 1.0, 1, m);
-    const double map = 2.0 / (gauge * gauge);
-    a.sleeper_mass = map * s->mass * s->length * s->length / 12.0;
-    a.ballast.stiffness = map * creal(m[2]);
-    a.ballast.damping = map * half->ballast.damping * 2.0 * s->length * s->length / 12.0;
-    return a;
-}
 
 #define NS 3
 #define NFQ 2
@@ -103,7 +91,7 @@ static void rigid_case(const char *name, const ft_layout *layout, const ft_suppo
     const ft_cell one = ftt_cell_or_exit(&uic60, half, NULL, layout);
     ft_track tk = {.gauge = TRT_GAUGE};
     tk.sleeper = trt_rigid(half);
-    const ft_support anti = anti_half(half, &tk.sleeper, TRT_GAUGE);
+    const ft_support anti = trt_anti_half(half, &tk.sleeper, TRT_GAUGE);
     const ft_cell roll = ftt_cell_or_exit(&uic60, &anti, NULL, layout);
     ft_support pad = trt_pad();
     pad.pad = half->pad;

@@ -21,18 +21,6 @@
 
 static const ft_rail uic60 = FTT_UIC60;
 
-/* The one-rail chain of the antisymmetric family of a rigid sleeper (closed form). */
-static ft_support anti_half(const ft_support *half, const ft_sleeper *s, double gauge)
-{
-    ft_support a = *half;
-    double complex m[3];
-    ft_sleeper_bed_moments(s, 1.0, 1, m);
-    const double map = 2.0 / (gauge * gauge);
-    a.sleeper_mass = map * s->mass * s->length * s->length / 12.0;
-    a.ballast.stiffness = map * creal(m[2]);
-    a.ballast.damping = map * half->ballast.damping * 2.0 * s->length * s->length / 12.0;
-    return a;
-}
 
 static double freq(int i) { return ftt_logspace(5.0, 5000.0, i, NF); }
 
@@ -244,14 +232,14 @@ int main(void)
         const ft_cell one = ftt_cell_or_exit(&uic60, &c->half, NULL, &c->layout);
         ft_track tk = {.gauge = TRT_GAUGE};
         tk.sleeper = trt_rigid(&c->half);
-        const ft_support anti = anti_half(&c->half, &tk.sleeper, TRT_GAUGE);
+        const ft_support anti = trt_anti_half(&c->half, &tk.sleeper, TRT_GAUGE);
         /* the custom layout: the two-rail pads come from the custom supports */
         ft_custom_support ca[NC], cp[NC];
         ft_layout la = c->layout, lp = c->layout;
         if (c->layout.kind == FT_LAYOUT_CUSTOM) {
             for (int i = 0; i < NC; i++) {
                 ca[i] = cs[i];
-                ca[i].support = anti_half(&cs[i].support, &tk.sleeper, TRT_GAUGE);
+                ca[i].support = trt_anti_half(&cs[i].support, &tk.sleeper, TRT_GAUGE);
                 cp[i] = cs[i];
                 cp[i].support = trt_pad();
                 cp[i].support.pad = cs[i].support.pad;

@@ -58,6 +58,20 @@ static inline ft_sleeper trt_beam(ft_beam_theory theory)
     return s;
 }
 
+/* The one-rail chain of the antisymmetric family of a rigid sleeper (closed form): the roll
+ * inertia and the roll stiffness mapped to each rail, m_a = 2 J / g^2, k_a = 2 K_roll / g^2. */
+static inline ft_support trt_anti_half(const ft_support *half, const ft_sleeper *s, double gauge)
+{
+    ft_support a = *half;
+    double complex m[3];
+    ft_sleeper_bed_moments(s, 1.0, 1, m);
+    const double map = 2.0 / (gauge * gauge);
+    a.sleeper_mass = map * s->mass * s->length * s->length / 12.0;
+    a.ballast.stiffness = map * creal(m[2]);
+    a.ballast.damping = map * half->ballast.damping * 2.0 * s->length * s->length / 12.0;
+    return a;
+}
+
 /* ft_track_cell_build, or stop the test (exit status 2) with the reason. */
 static inline ft_track_cell trt_cell(const ft_rail *rail, const ft_support *pad,
                                      const ft_layout *layout, const ft_track *track)
