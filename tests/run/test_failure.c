@@ -161,6 +161,22 @@ static ft_status track_td_beam(void **o, int bad)
     return ft_track_td_plan_create((ft_track_td_plan **)o, &beam_cell, &rq);
 }
 
+/* the pairs of a moving wheelset on two rails (track_moving.h): rigid and beam sleepers, two
+   threads (a plan per thread and pair, each with its sleeper types) */
+static ft_status track_moving_on(void **o, int bad, const ft_track_cell *c, int threads)
+{
+    const double v[2] = {20.0, bad ? -5.0 : 40.0};
+    const ft_track_moving_request rq = {
+        .load = {.speeds_m_s = v, .n_speeds = 2, .force_n = 1.0, .n_threads = threads}};
+    return ft_track_moving_plan_create((ft_track_moving_plan **)o, c, &rq);
+}
+static ft_status track_moving(void **o, int bad) { return track_moving_on(o, bad, &track_cell, 1); }
+static ft_status track_moving_beam(void **o, int bad)
+{
+    return track_moving_on(o, bad, &beam_cell, 2);
+}
+static void track_moving_free(void *o) { ft_track_moving_plan_destroy(o); }
+
 static ft_status table(void **o, int bad)
 {
     const char *const names[2] = {"f_hz", bad ? "f_hz" : "abs_m_per_n"};
@@ -187,6 +203,9 @@ static const struct {
     {"ft_time_domain_plan_create", time_domain, time_domain_free, "track_length"},
     {"ft_track_td_plan_create", track_td, track_td_free, "track_length"},
     {"ft_track_td_plan_create (beam sleepers)", track_td_beam, track_td_free, "f_max"},
+    {"ft_track_moving_plan_create", track_moving, track_moving_free, "speed"},
+    {"ft_track_moving_plan_create (beam sleepers, 2 threads)", track_moving_beam,
+     track_moving_free, "speed"},
     {"ft_table_create", table, table_free, "column"},
 };
 
