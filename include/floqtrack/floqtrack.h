@@ -21,6 +21,7 @@
 #include "floqtrack/crosscheck.h"
 #include "floqtrack/track_time_domain.h"
 #include "floqtrack/batch.h"
+#include "floqtrack/track_moving.h"
 
 #ifdef __cplusplus
 extern "C" {

@@ -8,6 +8,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "moving/periodic_internal.h"
 #include "response/response_internal.h"
 #include "run/run_internal.h"
 #include "util/error.h"
@@ -438,6 +439,65 @@ static ft_status track_receptance(ft_run *run, const ft_track_cell *cell, const 
     return st == FT_OK ? st : ft__fail_status(st);
 }
 
+/* ---- moving load: the pairs on the periodic track ------------------------------------------- */
+
+/* One sweep of the pairs: the constant load (f NULL) or the oscillating load at the f > 0 of
+ * the grid. */
+static ft_status pair_sweep(const ft_track_cell *cell, const ft_study *study,
+                            const ft_run_options *o, const double *v, const double *f, size_t nf,
+                            ft_track_moving_result *res)
+{
+    const ft_study_moving *m = &study->moving;
+    const double force = f ? m->F : m->F0;
+    const ft_track_moving_request rq = {
+        .load = {.speeds_m_s = v, .n_speeds = m->speed_points, .f_hz = f, .n_freq = nf,
+                 .force_n = force > 0.0 ? force : 1.0, .n_threads = o->n_threads,
+                 .loss_model = (ft_moving_loss_model)m->loss_model},
+        .pairs = m->pairs};
+    ft_track_moving_plan *p = NULL;
+    ft_status st = ft_track_moving_plan_create(&p, cell, &rq);
+    if (st != FT_OK)
+        return failed(st, "moving_load: ", ft_errmsg());
+    st = ft_track_moving_execute(p, res);
+    if (st != FT_OK)
+        st = failed(st, "moving_load: ", ft_track_moving_errmsg(p));
+    ft_track_moving_plan_destroy(p);
+    return st;
+}
+
+/* The in-phase and out-of-phase pairs under the constant load F0 (or 1 N) against speed and,
+ * with periodic_oscillating, under the oscillating load F (or 1 N) at every f > 0 of the grid
+ * (docs/theory-moving-periodic.md, section 13). */
+static ft_status track_moving(ft_run *run, const ft_track_cell *cell, const ft_study *study,
+                              const ft_run_options *o)
+{
+    static const char *const names[3] = {"periodic_response.csv", "periodic_resonances.csv",
+                                         "periodic_oscillating.csv"};
+    const ft_study_moving *m = &study->moving;
+    double *v, *f;
+    size_t nf;
+    ft_status st = ft__mp_grids(m->speed_min, m->speed_max, m->speed_points, m->f_min, m->f_max,
+                                m->f_points, m->periodic_oscillating, &v, &f, &nf);
+    if (st != FT_OK)
+        return st;
+    ft_track_moving_result rc, ro;
+    memset(&rc, 0, sizeof rc);
+    memset(&ro, 0, sizeof ro);
+    st = pair_sweep(cell, study, o, v, NULL, 0, &rc);
+    if (st == FT_OK && nf > 0)
+        st = pair_sweep(cell, study, o, v, f, nf, &ro);
+    ft_table *t[3] = {NULL, NULL, NULL};
+    if (st == FT_OK)
+        st = ft_track_moving_tables(&rc, nf > 0 ? &ro : NULL, &t[0], &t[1], &t[2]);
+    if (st == FT_OK)
+        st = add_named(run, names, t, 3);
+    free(v);
+    free(f);
+    ft_track_moving_result_free(&rc);
+    ft_track_moving_result_free(&ro);
+    return st == FT_OK ? st : ft__fail_status(st);
+}
+
 ft_status ft__run_track(ft_run *run, const ft_study *study, const ft_run_options *o)
 {
     ft_track_cell cell;
@@ -450,6 +510,8 @@ ft_status ft__run_track(ft_run *run, const ft_study *study, const ft_run_options
         st = track_bands(run, &cell, study);
     if (st == FT_OK && study->receptance_enabled)
         st = track_receptance(run, &cell, study);
+    if (st == FT_OK && study->moving_enabled)
+        st = track_moving(run, &cell, study, o);
     if (st == FT_OK && study->time_domain_enabled)
         st = ft__run_track_td(run, &cell, study, o);
     ft_track_cell_free(&cell);

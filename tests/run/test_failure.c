@@ -205,6 +205,21 @@ static ft_status track_receptance(void **o, int bad)
     return same_message("ft_track_receptance_plan_create", st, err);
 }
 static void track_receptance_free(void *o) { ft_track_receptance_plan_destroy(o); }
+/* the pairs of a moving wheelset on two rails (track_moving.h): rigid and beam sleepers, two
+   threads (a plan per thread and pair, each with its sleeper types) */
+static ft_status track_moving_on(void **o, int bad, const ft_track_cell *c, int threads)
+{
+    const double v[2] = {20.0, bad ? -5.0 : 40.0};
+    const ft_track_moving_request rq = {
+        .load = {.speeds_m_s = v, .n_speeds = 2, .force_n = 1.0, .n_threads = threads}};
+    return ft_track_moving_plan_create((ft_track_moving_plan **)o, c, &rq);
+}
+static ft_status track_moving(void **o, int bad) { return track_moving_on(o, bad, &track_cell, 1); }
+static ft_status track_moving_beam(void **o, int bad)
+{
+    return track_moving_on(o, bad, &beam_cell, 2);
+}
+static void track_moving_free(void *o) { ft_track_moving_plan_destroy(o); }
 
 static ft_status table(void **o, int bad)
 {
@@ -235,6 +250,9 @@ static const struct {
     {"ft_track_floquet_create", track_floquet, track_floquet_free, "f_max"},
     {"ft_track_bands_plan_create", track_bands, track_bands_free, "grid"},
     {"ft_track_receptance_plan_create", track_receptance, track_receptance_free, "factor"},
+    {"ft_track_moving_plan_create", track_moving, track_moving_free, "speed"},
+    {"ft_track_moving_plan_create (beam sleepers, 2 threads)", track_moving_beam,
+     track_moving_free, "speed"},
     {"ft_table_create", table, table_free, "column"},
 };
 
