@@ -11,6 +11,7 @@
 #include "floqtrack/status.h"
 #include "floqtrack/table.h"
 #include "floqtrack/time_domain.h"
+#include "floqtrack/track.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -100,6 +101,48 @@ void ft_crosscheck_result_free(ft_crosscheck_result *result);
 /* crosscheck.csv (check,position,f_hz,speed_kmh,frequency_domain,time_domain,rel_diff), one row
  * per ft_crosscheck_row. The caller destroys the table; on failure *table is NULL. */
 ft_status ft_crosscheck_table(const ft_crosscheck_result *result, ft_table **table);
+
+/* ---- two rails ------------------------------------------------------------------------------ */
+
+/* The same checks on a two-rail cell (track.h), per family: the time domain on the finite
+ * two-rail track (track_time_domain.h) against the two-rail frequency domain, for each of the
+ * two wheelset loads: an in-phase pair (the symmetric family of a symmetric track) and an
+ * out-of-phase pair (the antisymmetric family), responses on rail 0:
+ * (static) and (a) at a rail-0 seat and mid-span, as for one rail, against the receptance of
+ * that pair; (d) the peak in the middle of rail 0's longest span against the receptance's peak
+ * and the family's nearest stopping-band edge; (c) an impulse pair in the middle of that span,
+ * the transmission through n_cells cells against exp(-N Re mu) of the family's least
+ * attenuated Bloch wave (split cells only: on an asymmetric cell the families mix and only the
+ * receptance ratio "c-rec" is compared) and against the ratio of the exact transfer
+ * receptances. (c) maps every loss factor to the viscous damper eta k / omega_ref of the time
+ * domain (omega_ref: 2 pi times the pinned-pinned frequency), the frequency domain then takes
+ * the loss factors eta omega / omega_ref. (b), the moving constant load, needs the periodic
+ * two-rail moving load and is not run (rows none). */
+typedef struct ft_track_crosscheck_row {
+    char family[16];         /* "symmetric" (in-phase pair), "antisymmetric" (out of phase)   */
+    ft_crosscheck_row row;   /* as for one rail                                               */
+} ft_track_crosscheck_row;
+
+typedef struct ft_track_crosscheck_result {
+    size_t n_rows;
+    ft_track_crosscheck_row *rows;
+    int split;               /* the cell is symmetric: the loads excite one family each       */
+    /* per family (0 symmetric, 1 antisymmetric): the largest differences, as for one rail */
+    double worst_a[2], worst_phase_a[2], worst_static[2], worst_c[2], worst_c_rec[2],
+        worst_d[2];
+} ft_track_crosscheck_result;
+
+/* On failure: the status, *result empty, the message in ft_errmsg(). progress as above (steps:
+ * per family the static check, each frequency of (a), each run of (d), (c)). */
+ft_status ft_track_crosscheck_run(const ft_track_cell *cell,
+                                  const ft_crosscheck_request *request,
+                                  ft_track_crosscheck_result *result,
+                                  ft_crosscheck_progress_fn progress, void *user);
+void ft_track_crosscheck_result_free(ft_track_crosscheck_result *result);
+
+/* crosscheck.csv of two rails (check,family,position,f_hz,speed_kmh,frequency_domain,
+ * time_domain,rel_diff). The caller destroys the table; on failure *table is NULL. */
+ft_status ft_track_crosscheck_table(const ft_track_crosscheck_result *result, ft_table **table);
 
 FT_API_END
 

@@ -116,6 +116,8 @@ static const struct {
     {"contact_vs_speed.csv", NULL, "contact_vs_speed.gp", "contact_vs_speed",
      "wheel-rail contact force", vars_contact},
     {"settlement.csv", NULL, "settlement.gp", "settlement", "ballast settlement (Hettler)", NULL},
+    {"crosscheck.csv", "family", "crosscheck_two_rail.gp", "crosscheck",
+     "two-rail time domain against frequency domain, per family", NULL},
     {"crosscheck.csv", NULL, "crosscheck.gp", "crosscheck", "time domain against frequency domain",
      NULL},
     {"periodic_response.csv", NULL, "periodic_response.gp", "periodic_response",

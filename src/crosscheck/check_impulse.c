@@ -13,14 +13,9 @@
 #include "floqtrack/receptance.h"
 #include "util/util.h"
 
-/* A Gaussian force pulse: its spectrum exp(-(pi f sigma)^2) keeps half its height at f_max. */
-typedef struct pulse {
-    double t0, sigma;
-} pulse;
-
-static double pulse_force(double t, void *user)
+double ft__xc_pulse_force(double t, void *user)
 {
-    const pulse *q = user;
+    const ft__xc_pulse *q = user;
     const double u = (t - q->t0) / q->sigma;
     return exp(-u * u);
 }
@@ -50,10 +45,7 @@ static size_t impulse_grid(const xc_ctx *c, const ft_bands_result *br, double *f
     return mu;
 }
 
-/* |W1| / |W0| of the record w (ns + 1 rows of the two response points, step dt) at f, by a
- * direct Fourier sum (the record holds the whole response: it has decayed by many orders at
- * its end). */
-static double record_ratio(const double *w, size_t ns, double dt, double f)
+double ft__xc_record_ratio(const double *w, size_t ns, double dt, double f)
 {
     const double om = 2.0 * M_PI * f;
     const double complex rot = cexp(-I * om * dt);
@@ -218,9 +210,9 @@ ft_status ft__xc_check_impulse(xc_ctx *c)
     double *tfd = f + nf, *ttd = tfd + nf;
     const size_t m = impulse_grid(c, &br, f);
     /* the time domain: a pulse at mid-span, the deflections N cells apart */
-    pulse q = {.sigma = 0.25 / c->f_max};
+    ft__xc_pulse q = {.sigma = 0.25 / c->f_max};
     q.t0 = 6.0 * q.sigma;
-    const ft_time_domain_force_request fq = {.x_force = xf, .force = pulse_force, .user = &q,
+    const ft_time_domain_force_request fq = {.x_force = xf, .force = ft__xc_pulse_force, .user = &q,
                                              .x_response = xr, .n_response = 2, .n_steps = ns,
                                              .dt_s = dt,
                                              .omega_ref = c->w_visc};
@@ -232,7 +224,7 @@ ft_status ft__xc_check_impulse(xc_ctx *c)
     if (st == FT_OK)
         st = ft_cell_copy(&cf, cell);
     for (size_t j = 0; j < m && st == FT_OK; j++) {
-        ttd[j] = record_ratio(w, ns, dt, f[j]);
+        ttd[j] = ft__xc_record_ratio(w, ns, dt, f[j]);
         st = transmission_rows(c, &cf, f[j], ttd[j], xf, N, &tfd[j]);
     }
     ft_cell_free(&cf);

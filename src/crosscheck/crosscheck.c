@@ -94,9 +94,7 @@ double ft__xc_longest_span_middle(const ft_cell *cell)
     return mid - cell->period * floor(mid / cell->period);
 }
 
-/* The vertex of the parabola through three equally spaced values y[0], y[1], y[2], in steps
- * from the middle one (0 when they lie on a line). */
-static double parabola_vertex(const double y[3])
+double ft__xc_parabola_vertex(const double y[3])
 {
     const double den = y[0] - 2.0 * y[1] + y[2];
     return den != 0.0 ? 0.5 * (y[0] - y[2]) / den : 0.0;
@@ -139,7 +137,7 @@ static ft_status pp_reference(const ft_cell *cell, double fpp, double xm, double
                 "between %.1f and %.1f Hz", f0, f1);
         return FT_ERR_NUMERIC;
     }
-    *f_peak = f0 + h * ((double)best + parabola_vertex(a + best - 1));
+    *f_peak = f0 + h * ((double)best + ft__xc_parabola_vertex(a + best - 1));
     free(a);
     const ft_bands_request bq = {.f_min = f0, .f_max = f1, .points = 2};
     ft_bands_plan *bp = NULL;
@@ -307,7 +305,7 @@ static ft_status check_peak(xc_main *m, double xm, double fpp, double f_ref, dou
         return FT_ERR_NUMERIC;
     }
     const int c = best;
-    const double fpeak = fr[c] + parabola_vertex(amp + c - 1) * (fr[c + 1] - fr[c]);
+    const double fpeak = fr[c] + ft__xc_parabola_vertex(amp + c - 1) * (fr[c + 1] - fr[c]);
     const double d_peak = fabs(fpeak / f_ref - 1.0), d_edge = fabs(fpeak / f_edge - 1.0);
     m->r->worst_d = fmax(d_peak, d_edge);
     if (ft__xc_add_row(m->r, &m->cap, "d", "peak", fpp, f_ref, fpeak, d_peak)

@@ -68,6 +68,22 @@ int ft__xc_add_row(ft_crosscheck_result *r, size_t *cap, const char *check, cons
  * antinode of its pinned-pinned mode. */
 double ft__xc_longest_span_middle(const ft_cell *cell);
 
+/* The vertex of the parabola through three equally spaced values y[0], y[1], y[2], in steps
+ * from the middle one (0 when they lie on a line): (d)'s peak. */
+double ft__xc_parabola_vertex(const double y[3]);
+
+/* (c)'s force: a Gaussian pulse exp(-((t - t0) / sigma)^2); its spectrum exp(-(pi f sigma)^2)
+ * keeps half its height at f = 0.26 / sigma. */
+typedef struct ft__xc_pulse {
+    double t0, sigma;
+} ft__xc_pulse;
+double ft__xc_pulse_force(double t, void *user);
+
+/* |W1| / |W0| of the record w (ns + 1 rows of the two response points, step dt) at f, by a
+ * direct Fourier sum (the record holds the whole response: it has decayed by many orders at
+ * its end). */
+double ft__xc_record_ratio(const double *w, size_t ns, double dt, double f);
+
 /* (b) and (c): their rows into c->r (check_moving.c, check_impulse.c). */
 ft_status ft__xc_check_moving(xc_ctx *c);
 ft_status ft__xc_check_impulse(xc_ctx *c);

@@ -59,6 +59,9 @@ void ft__band_label(double fc, char *buf, size_t len);
 /* Two rails (run_track.c): the bands and the receptance of the two-rail cell, their tables,
  * figures and run-record sections. */
 ft_status ft__run_track(ft_run *run, const ft_study *study, const ft_run_options *o);
+/* The two-rail crosscheck (run_track_xc.c): crosscheck.csv per family, figures, record. */
+ft_status ft__run_track_crosscheck(ft_run *run, const ft_track_cell *cell, const ft_study *study,
+                                   const ft_run_options *o);
 /* Two rails in the time domain (run_track_td.c): the wheelset's sweep and histories. */
 ft_status ft__run_track_td(ft_run *run, const ft_track_cell *cell, const ft_study *study,
                            const ft_run_options *o);

@@ -408,6 +408,8 @@ ft_status ft__run_track(ft_run *run, const ft_study *study, const ft_run_options
         st = track_receptance(run, &cell, study);
     if (st == FT_OK && study->time_domain_enabled)
         st = ft__run_track_td(run, &cell, study, o);
+    if (st == FT_OK && study->crosscheck_enabled)
+        st = ft__run_track_crosscheck(run, &cell, study, o);
     ft_track_cell_free(&cell);
     return st;
 }

@@ -661,7 +661,8 @@ static ft_status track_receptance(ft__vctx *c, const ft__ynode *root, ft_study *
 static ft_status not_yet(ft__vctx *c, const ft__ynode *root)
 {
     static const char msg[] = "not available for two-rail tracks yet";
-    static const char *const analyses[] = {"moving_load", "crosscheck", NULL};
+    static const char *const analyses[] = {"moving_load", NULL};
+    static const char *const cross[] = {"speeds", NULL};
     static const char *const searches[] = {"optimise", "fit", NULL};
     static const char *const td[] = {"settlement", NULL};
     const ft__ynode *an = ft__ymap_get(root, "analyses");
@@ -669,8 +670,15 @@ static ft_status not_yet(ft__vctx *c, const ft__ynode *root)
     ft_status st = refuse_keys(c, an, analyses, msg);
     const ft__ynode *tdn = an && an->kind == FT__Y_MAP ? ft__ymap_get(an, "time_domain") : NULL;
     if (st == FT_OK && tdn) {
-        ft__push_key(c, "time_domain");
+        const size_t m2 = ft__push_key(c, "time_domain");
         st = refuse_keys(c, tdn, td, msg);
+        ft__pop(c, m2);
+    }
+    const ft__ynode *xn = an && an->kind == FT__Y_MAP ? ft__ymap_get(an, "crosscheck") : NULL;
+    if (st == FT_OK && xn && xn->kind == FT__Y_MAP) {
+        ft__push_key(c, "crosscheck");
+        st = refuse_keys(c, xn, cross, "the moving constant load (b) of two rails needs the "
+                         "periodic two-rail moving load, not available yet");
     }
     ft__pop(c, mark);
     return st == FT_OK ? refuse_keys(c, root, searches, msg) : st;

@@ -552,7 +552,7 @@ static struct json_object *build(const ft_study *s)
                    put_int(x, "points", (long long)s->crosscheck.points) |
                    put_num(x, "track_length", s->crosscheck.track_length) |
                    put_int(x, "n_cells", (long long)s->crosscheck.n_cells);
-        if (!bad)
+        if (!bad && s->rails != 2) /* two rails have no moving check (b) */
             bad |= put_nums(x, "speeds", s->crosscheck.speeds_kmh, s->crosscheck.n_speeds);
     }
     if (!bad && s->time_domain_enabled)

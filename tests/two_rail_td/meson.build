@@ -1,7 +1,9 @@
 # tests/two_rail_td — two rails in the time domain (src/tracktd): against the one-rail time
-# domain (the symmetric family) and the two-rail frequency domain.
-foreach t : ['single', 'freq']
+# domain (the symmetric family) and the two-rail frequency domain; the two-rail crosscheck per
+# family (ttd_crosscheck: about 22 s of CPU on the rigid sleepers and 3 times that on the beam
+# ones; under a load of 15 on the shared 2-core machine that took 8 minutes of wall time).
+foreach t : ['single', 'freq', 'crosscheck']
   test('ttd_' + t, executable('test_ttd_' + t, 'test_ttd_' + t + '.c',
     dependencies : floqtrack_dep, include_directories : test_common_inc),
-    suite : 'two_rail_td', timeout : 300)
+    suite : 'two_rail_td', timeout : t == 'crosscheck' ? 1200 : 300)
 endforeach

@@ -127,6 +127,42 @@ static double worst_diff(const double *a, const double *b, size_t n, double scal
     return w;
 }
 
+/* The speed sweep on the library's parallel loop: one thread and two give the same bits
+ * (every speed writes its own results; the bodies share the plan read-only). */
+static void threads(const ft_track_cell *two)
+{
+    ft_track_td_request r = two_rail_request(1e-5, 1e-5);
+    r.speeds = (ft_time_domain_speeds){.min = 20.0, .max = 30.0, .step = 10.0,
+                                       .unit = FT_TD_SPEED_M_S};
+    ft_track_td_plan *p = plan_or_fail(two, &r);
+    enum { NS = 2 };
+    ft_track_td_summary s[2][NS];
+    double lo[2][NS * FT_TTD_N_QUANTITIES], hi[2][NS * FT_TTD_N_QUANTITIES];
+    ft_track_td_plan_info info;
+    if (!p)
+        return;
+    ft_track_td_plan_info_get(p, &info);
+    int ok = info.n_observe == 1;
+    for (int k = 0; ok && k < 2; k++)
+        ok = ft_track_td_run_all(p, k + 1, s[k], lo[k], hi[k], NULL, NULL) == FT_OK;
+    ftt_require("sweep on 1 and 2 threads", ok, ft_errmsg());
+    for (int i = 0; ok && i < NS; i++) {
+        int same = s[0][i].roll_max_rad == s[1][i].roll_max_rad
+                   && s[0][i].ballast_max_n == s[1][i].ballast_max_n;
+        for (int j = 0; j < 2; j++) {
+            const ft_track_td_wheel *a = &s[0][i].wheel[j], *b = &s[1][i].wheel[j];
+            same = same && a->f_min_n == b->f_min_n && a->f_max_n == b->f_max_n
+                   && a->f_mean_n == b->f_mean_n && a->w_rail_min_m == b->w_rail_min_m
+                   && a->w_rail_max_m == b->w_rail_max_m && a->steps_lost == b->steps_lost;
+        }
+        ftt_expect(same, "speed %d: the summaries of 1 and 2 threads are bit-identical", i);
+    }
+    if (ok)
+        ftt_expect(!memcmp(lo[0], lo[1], sizeof lo[0]) && !memcmp(hi[0], hi[1], sizeof hi[0]),
+                   "the sleeper extremes of 1 and 2 threads are bit-identical");
+    ft_track_td_plan_destroy(p);
+}
+
 int main(void)
 {
     const ft_support chain = FTT_CHAIN;
@@ -250,6 +286,7 @@ int main(void)
     ft_track_td_plan_destroy(pa);
     ft_track_td_plan_destroy(p0);
     rec_free(&h0);
+    threads(&two);
     ft_track_td_plan_destroy(pc);
     ft_track_td_plan_destroy(p2);
     ft_time_domain_plan_destroy(p1);

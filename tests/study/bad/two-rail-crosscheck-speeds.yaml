@@ -1,4 +1,4 @@
-# expect: 27:3: analyses.crosscheck: not available for two-rail tracks yet
+# expect: 27:16: analyses.crosscheck.speeds: the moving constant load (b) of two rails needs the periodic two-rail moving load, not available yet
 rail:
   beam: timoshenko
   E: 2.1e11
@@ -24,4 +24,4 @@ support:
   pad: {stiffness: 120e6, loss_factor: 0.25}
 layout: {kind: classic, spacing: 0.6}
 analyses:
-  crosscheck: {}
+  crosscheck: {speeds: [100]}
