@@ -229,17 +229,19 @@ int cli_render_case(const char *dir, const cli_plot_ctx *x, const ft_run *run, c
         const size_t len = strlen(name);
         if (strncmp(name, "history_", 8) != 0 || len < 13 || len - 4 >= sizeof base)
             continue;
-        /* a wheelset's history (two rails: contact0_n, contact1_n) has no script yet */
-        if (!fits(t, "contact_n"))
+        /* a wheel's (contact_n) or a wheelset's on two rails (contact0_n, contact1_n) */
+        const int wheelset = fits(t, "contact0_n");
+        if (!wheelset && !fits(t, "contact_n"))
             continue;
         memcpy(base, name, len - 4);
         base[len - 4] = '\0';
-        snprintf(what, sizeof what, "the wheel at %s %s", base + 8,
+        snprintf(what, sizeof what, "the %s at %s %s", wheelset ? "wheelset" : "wheel", base + 8,
                  ft_td_speed_unit_name(x->study->time_domain.speeds.unit));
         plot_vars pv = {.n = 0};
         var(&pv, "table", name);
         cli_plot_title(x, what, title, sizeof title);
-        bad += render("history.gp", dir, title, &pv, base, log);
+        bad += render(wheelset ? "history_two_rail.gp" : "history.gp", dir, title, &pv, base,
+                      log);
     }
     return bad;
 }

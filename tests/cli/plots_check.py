@@ -76,6 +76,10 @@ def expected(table, path):
         return n, f"{n} variants"
     if table == "contact_vs_speed.csv":
         return 4, "static, maximum, mean, minimum"
+    if table.startswith("history_"):
+        # a wheelset's: both wheels' contact forces (top), both rails under them and the axle
+        # (bottom); a wheel's: its contact force (top), the rail and the wheel (bottom)
+        return (3, "both wheels and rails, the axle") if "contact0_n" in r[0] else (2, "rail and wheel")
     if table == "moving_profile.csv":
         n = len({x["speed_m_s"] for x in r})
         return n, f"{n} speeds"
@@ -88,7 +92,9 @@ def main():
     for root, _, files in os.walk(out):
         if "/.floqtrack" in root:
             continue
-        for table, base in PLOTS.items():
+        tables = dict(PLOTS)
+        tables.update({f: f[:-4] for f in files if re.fullmatch(r"history_[0-9.e+-]+\.csv", f)})
+        for table, base in tables.items():
             if table not in files:
                 continue
             if table == "moving_response.csv" and not rows(os.path.join(root, table)):
