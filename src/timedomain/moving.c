@@ -276,25 +276,6 @@ static void sweep_progress(void *ctx, size_t done, size_t n)
     c->progress(done, n, c->user);
 }
 
-void ft__td_threads(void *(*worker)(void *), void *ctx, int n_threads, size_t n_items)
-{
-    int nt = n_threads > 0 ? n_threads : 1;
-    if ((size_t)nt > n_items)
-        nt = (int)(n_items ? n_items : 1);
-    pthread_t th[64];
-    if (nt > 64)
-        nt = 64;
-    int started = 0;
-    for (int i = 1; i < nt; i++) {
-        if (pthread_create(&th[started], NULL, worker, ctx) != 0)
-            break; /* fewer threads: the workers share the items all the same */
-        started++;
-    }
-    worker(ctx);
-    for (int i = 0; i < started; i++)
-        pthread_join(th[i], NULL);
-}
-
 ft_status ft_time_domain_run_all(ft_time_domain_plan *p, int n_threads,
                                  ft_time_domain_summary *out)
 {

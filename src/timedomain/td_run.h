@@ -128,12 +128,6 @@ int ft__td_ballast_contact(td_run *R);
 /* u = K^-1 rhs with the hanging sleepers' unilateral ballast; rhs is overwritten by u. */
 ft_status ft__td_static_solve(ft_time_domain_plan *p, double *rhs, double *work);
 
-/* ---- moving.c --------------------------------------------------------------------------- */
-
-/* worker(ctx) on min(n_threads (0: 1), n_items, 64) threads, the caller's one of them; the
- * workers take their items from ctx themselves. Returns when every worker has. */
-void ft__td_threads(void *(*worker)(void *), void *ctx, int n_threads, size_t n_items);
-
 /* ---- force.c ---------------------------------------------------------------------------- */
 
 /* The steady state of a stationary harmonic force A sin(2 pi f t), switched on smoothly over 8

@@ -14,6 +14,7 @@
 #include <string.h>
 
 #include "util/error.h"
+#include "util/parallel.h"
 
 /* The auto run-in: 0.3 s of travel (the one-rail rule: the start's transient of the wheel on
  * the track below 1 % of the peak forces), at least two periods. */
@@ -260,40 +261,31 @@ ft_status ft_track_td_run(ft_track_td_plan *p, double V, ft_track_td_summary *su
 
 /* ---- every speed, on threads ------------------------------------------------------------- */
 
+/* The speeds are independent runs on the shared plan, one point each of the library's parallel
+ * loop (util/parallel.h): every speed writes its own slots, so the results are bit-identical
+ * on any number of threads. */
 typedef struct sweep_ctx {
     ft_track_td_plan *p;
     ft_track_td_summary *out;
     double *smin, *smax;
-    size_t n, next, done;
-    ft_status st;
-    pthread_mutex_t lock;
     ft_track_td_progress_fn progress;
     void *user;
 } sweep_ctx;
 
-static void *sweep_worker(void *arg)
+static int sweep_speed(void *ctx, size_t i, int worker)
 {
-    sweep_ctx *c = arg;
+    (void)worker;
+    const sweep_ctx *c = ctx;
     const size_t ns = c->p->n_obs * FT_TTD_N_QUANTITIES;
-    for (;;) {
-        pthread_mutex_lock(&c->lock);
-        const size_t i = c->next++;
-        const int stop = c->st != FT_OK || i >= c->n;
-        pthread_mutex_unlock(&c->lock);
-        if (stop)
-            break;
-        const double V = ft_time_domain_speed_m_s(&c->p->req.speeds, i);
-        const ft_status st = ft_track_td_run(c->p, V, &c->out[i], c->smin ? c->smin + i * ns : NULL,
-                                             c->smax ? c->smax + i * ns : NULL, NULL, NULL);
-        pthread_mutex_lock(&c->lock);
-        if (st != FT_OK && c->st == FT_OK)
-            c->st = st;
-        c->done++;
-        if (st == FT_OK && c->progress)
-            c->progress(c->done, c->n, c->user);
-        pthread_mutex_unlock(&c->lock);
-    }
-    return NULL;
+    const double V = ft_time_domain_speed_m_s(&c->p->req.speeds, i);
+    return (int)ft_track_td_run(c->p, V, &c->out[i], c->smin ? c->smin + i * ns : NULL,
+                                c->smax ? c->smax + i * ns : NULL, NULL, NULL);
+}
+
+static void sweep_progress(void *ctx, size_t done, size_t n)
+{
+    const sweep_ctx *c = ctx;
+    c->progress(done, n, c->user);
 }
 
 ft_status ft_track_td_run_all(ft_track_td_plan *p, int n_threads, ft_track_td_summary *out,
@@ -304,12 +296,12 @@ ft_status ft_track_td_run_all(ft_track_td_plan *p, int n_threads, ft_track_td_su
         return p ? ft__ttd_fail(p, FT_ERR_INVALID, "run_all: summaries (and both or neither of "
                                 "the sleeper extremes) are required")
                  : ft__fail(FT_ERR_INVALID, "run_all: no plan");
-    sweep_ctx c = {.p = p, .out = out, .smin = smin, .smax = smax,
-                   .n = ft_time_domain_speed_count(&p->req.speeds), .st = FT_OK,
-                   .progress = progress, .user = user};
-    if (pthread_mutex_init(&c.lock, NULL) != 0)
-        return ft__ttd_fail(p, FT_ERR_NOMEM, "run_all: cannot create a mutex");
-    ft__td_threads(sweep_worker, &c, n_threads, c.n);
-    pthread_mutex_destroy(&c.lock);
-    return ft__publish(c.st, p->errmsg);
+    sweep_ctx c = {.p = p, .out = out, .smin = smin, .smax = smax, .progress = progress,
+                   .user = user};
+    ft__parallel par = {.n = ft_time_domain_speed_count(&p->req.speeds), .n_threads = n_threads,
+                        .body = sweep_speed, .ctx = &c,
+                        .progress = progress ? sweep_progress : NULL};
+    const ft_status st = (ft_status)ft__parallel_for(&par);
+    /* a worker's failure: its message (the plan's) into the caller's channel */
+    return ft__publish(st, p->errmsg);
 }
