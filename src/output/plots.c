@@ -117,6 +117,8 @@ static const struct {
     {"contact_vs_speed.csv", NULL, "contact_vs_speed.gp", "contact_vs_speed",
      "wheel-rail contact force", vars_contact},
     {"settlement.csv", NULL, "settlement.gp", "settlement", "ballast settlement (Hettler)", NULL},
+    {"crosscheck.csv", "family", "crosscheck_two_rail.gp", "crosscheck",
+     "two-rail time domain against frequency domain, per family", NULL},
     {"crosscheck.csv", NULL, "crosscheck.gp", "crosscheck", "time domain against frequency domain",
      NULL},
     {"periodic_response.csv", "pair", "periodic_response_two_rail.gp", "periodic_response",
@@ -231,17 +233,19 @@ int ft__render_case(const char *dir, const ft__plot_ctx *x, const ft_run *run, f
         const size_t len = strlen(name);
         if (strncmp(name, "history_", 8) != 0 || len < 13 || len - 4 >= sizeof base)
             continue;
-        /* a wheelset's history (two rails: contact0_n, contact1_n) has no script yet */
-        if (!fits(t, "contact_n"))
+        /* a wheel's (contact_n) or a wheelset's on two rails (contact0_n, contact1_n) */
+        const int wheelset = fits(t, "contact0_n");
+        if (!wheelset && !fits(t, "contact_n"))
             continue;
         memcpy(base, name, len - 4);
         base[len - 4] = '\0';
-        snprintf(what, sizeof what, "the wheel at %s %s", base + 8,
+        snprintf(what, sizeof what, "the %s at %s %s", wheelset ? "wheelset" : "wheel", base + 8,
                  ft_td_speed_unit_name(x->study->time_domain.speeds.unit));
         plot_vars pv = {.n = 0};
         var(&pv, "table", name);
         ft__plot_title(x, what, title, sizeof title);
-        bad += render(x, "history.gp", dir, title, &pv, base, log);
+        bad += render(x, wheelset ? "history_two_rail.gp" : "history.gp", dir, title, &pv, base,
+                      log);
     }
     return bad;
 }
