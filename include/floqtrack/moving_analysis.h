@@ -6,8 +6,9 @@
  *   - the region, boundary and critical-speed maps of the rail on a continuous foundation: the
  *     layout's own for a continuous layout, else the supports smeared over the period
  *     (ft_cell_equivalent_foundation); with damping also the load-point response map, the
- *     deflection profile around the load at the lowest, middle and highest speed, and the
- *     constant load F0 against speed;
+ *     deflection profile around the load at the lowest, middle and highest speed (a discrete
+ *     layout's from the periodic track, with the load above a support and at mid-span), and
+ *     the constant load F0 against speed;
  *   - on a discrete layout, the periodic track under the moving constant load F0 (or 1 N) at
  *     every speed, and with periodic_oscillating under the oscillating load F (or 1 N) at every
  *     (speed, f > 0) of the grid (moving_periodic.h). Every point must converge: a point whose
@@ -62,6 +63,11 @@ typedef struct ft_moving_analysis {
     size_t n_profile;                /* 3 speeds x points around the load (damped track)     */
     double *profile_speed_m_s, *profile_xi_m;
     ft_complex *profile_w_m;
+    int *profile_load_at;            /* discrete layouts (the periodic track's deflection line,
+                                        docs/theory-moving-periodic.md section 9): the instant
+                                        of each row, 0 the load above the first support, 1 at
+                                        mid-span; NULL on a continuous layout (its foundation's
+                                        line)                                                 */
     size_t n_constant;               /* the constant load F0 against speed (damped track)    */
     double *constant_speed_m_s, *constant_abs_w_m;
     int has_periodic;                /* the periodic track under F0 (or 1 N)                 */
@@ -86,7 +92,8 @@ void ft_moving_analysis_free(ft_moving_analysis *result);
  * (curve,V0,Omega,speed_m_s,f_hz), critical_speeds.csv (kind,speed_m_s,V0,speed_kmh),
  * moving_response.csv (speed_m_s,f_hz,abs_w_under_load_m,phase_deg), constant_load.csv
  * (speed_m_s,speed_kmh,abs_w_under_load_m), moving_profile.csv
- * (speed_m_s,speed_kmh,xi_m,re_w_m,im_w_m,abs_w_m), periodic_response.csv
+ * (speed_m_s,speed_kmh,xi_m,re_w_m,im_w_m,abs_w_m; a discrete layout's with load_at, support
+ * or midspan, after speed_kmh), periodic_response.csv
  * (speed_m_s,speed_kmh,mean_abs_w_m,max_abs_w_m,min_abs_w_m,modulation,x_max_m,phase_deg),
  * periodic_resonances.csv (kind,speed_m_s,speed_kmh,order,track_f_hz,abs_max_w_m),
  * periodic_oscillating.csv (speed_m_s,speed_kmh,f_hz,mean_abs_w_m,max_abs_w_m,min_abs_w_m,

@@ -68,6 +68,11 @@ typedef struct ft_moving_periodic_request {
                                    amplitude when the load is there (costs one lattice sum per
                                    fastener and position per integrand evaluation) [none]       */
     size_t n_exact;
+    const double *x_response_m; /* NULL, or n_exact response positions (cell coordinates, m):
+                                   exact[i] is then the displacement at x_response_m[i] at the
+                                   instant the load is at x_exact_m[i] (the deflection line,
+                                   xi = x_response - x_exact; section 9 of the theory note;
+                                   discrete layouts only, |xi| = 0 or >= 5 mm) [NULL]          */
     int refine_peaks;           /* 1: refine the speed peaks by golden-section search to 1e-5
                                    relative in V (costs ~25 evaluations per peak); 0: parabolic
                                    interpolation on the grid                                    */
@@ -130,7 +135,7 @@ typedef struct ft_moving_periodic_resonance {
  * harmonics[p * (2 N + 1) + n + N] (m, for the request's force); its samples are
  * history[p * n_points + j] = a(t_j), t_j = j P / (V n_points), load at x_start + j P / n_points
  * (NULL unless keep_history); exact[p * n_exact + i] is the exact amplitude with the load at
- * x_exact_m[i] (NULL unless n_exact > 0). */
+ * x_exact_m[i], under the load or at x_response_m[i] (NULL unless n_exact > 0). */
 typedef struct ft_moving_periodic_result {
     size_t n_speeds, n_freq;
     size_t n_harmonics;         /* N                                                          */

@@ -43,6 +43,15 @@ static void vars_dispersion(const cli_plot_ctx *x, const ft_run *run, plot_vars 
     var(pv, "period", p);
 }
 
+/* moving_profile.csv of a discrete layout has two instants (column load_at) */
+static void vars_profile(const cli_plot_ctx *x, const ft_run *run, plot_vars *pv)
+{
+    (void)x;
+    const ft_table *t = ft_run_find_table(run, "moving_profile.csv");
+    size_t c;
+    var(pv, "periodic", t && ft_table_find_column(t, "load_at", &c) == FT_OK ? "1" : "0");
+}
+
 /* The legend name of load i: where it is and, when it stands over one, the defect there. */
 static void load_name(const ft_study *s, const ft_cell *cell, size_t i, char *buf, size_t len)
 {
@@ -122,7 +131,7 @@ static const struct {
      "moving constant load on the periodic track", NULL},
     {"periodic_oscillating.csv", NULL, "periodic_oscillating.gp", "periodic_oscillating",
      "moving oscillating load on the periodic track", NULL},
-    {"moving_profile.csv", NULL, "moving_profile.gp", "moving_profile", NULL, NULL},
+    {"moving_profile.csv", NULL, "moving_profile.gp", "moving_profile", NULL, vars_profile},
 };
 
 /* 1 when a plot entry fits the table: it names no column, or one the table has. */
@@ -210,12 +219,12 @@ int cli_render_case(const char *dir, const cli_plot_ctx *x, const ft_run *run, c
         plot_vars pv = {.n = 0};
         if (plots[i].vars)
             plots[i].vars(x, run, &pv);
-        /* a discrete layout's profile is that of its smeared (continuous) foundation */
+        /* a discrete layout's profile is the periodic track's, at two instants */
         const char *what = plots[i].what ? plots[i].what
                            : x->study->layout.kind == FT_LAYOUT_CONTINUOUS
                                ? "rail deflection around the moving load"
-                               : "rail deflection around the moving load, on the equivalent "
-                                 "continuous foundation (supports smeared)";
+                               : "rail deflection around the moving load on the periodic track "
+                                 "(load above a support: solid, at mid-span: dashed)";
         cli_plot_title(x, what, title, sizeof title);
         bad += render(plots[i].script, dir, title, &pv, plots[i].base, log);
     }

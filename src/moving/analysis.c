@@ -6,10 +6,15 @@
 #include <string.h>
 
 #include "floqtrack/moving_analysis.h"
+#include "floqtrack/receptance.h"
 #include "util/error.h"
 
-/* Points of each deflection profile around the load, 20 m either side. */
+/* Points of each deflection profile around the load, 20 m either side (continuous layouts);
+ * a discrete layout's, from the periodic track, 10 m either side about every 0.1 m (every
+ * point is a wavenumber integral of its own). */
 enum { PROFILE_N = 401 };
+#define PERIODIC_PROFILE_HALF_M 10.0
+#define PERIODIC_PROFILE_STEP_M 0.1
 
 /* Speed i of n evenly spaced from lo to hi (n = 1: lo). */
 static double grid_speed(double lo, double hi, size_t n, size_t i)
@@ -25,6 +30,7 @@ void ft_moving_analysis_free(ft_moving_analysis *a)
     free(a->profile_speed_m_s);
     free(a->profile_xi_m);
     free(a->profile_w_m);
+    free(a->profile_load_at);
     free(a->constant_speed_m_s);
     free(a->constant_abs_w_m);
     ft_moving_periodic_result_free(&a->periodic);
@@ -92,8 +98,60 @@ static ft_status continuous_maps(const ft_cell *cell, const ft_moving_analysis_r
     return FT_OK;
 }
 
+/* A discrete layout's deflection lines from the periodic track (docs/theory-moving-periodic.md,
+ * section 9) at the speeds vs, under force at f0: the load above the first support and at
+ * mid-span, xi = j h, |xi| <= 10 m, with h = P / n ~ 0.1 m so that the offsets of a period
+ * repeat (eq. 9.4: the other periods cost one product); one plan for all offsets and speeds.
+ * Rows speed-major, then the two instants, then xi. */
+static ft_status periodic_profiles(const ft_cell *cell, const ft_moving_analysis_request *m,
+                                   const double vs[3], double f0, double force,
+                                   ft_moving_analysis *a)
+{
+    const ft_position at[2] = {{FT_POS_SUPPORT, 0.0}, {FT_POS_MIDSPAN, 0.0}};
+    const double P = cell->period, h = P / fmax(1.0, nearbyint(P / PERIODIC_PROFILE_STEP_M));
+    const size_t J = (size_t)floor(PERIODIC_PROFILE_HALF_M / h + 1e-9), nx = 2 * J + 1;
+    const size_t ne = 2 * nx, n = 3 * ne;
+    double *xl = malloc(ne * sizeof *xl), *xr = malloc(ne * sizeof *xr);
+    a->profile_speed_m_s = malloc(n * sizeof *a->profile_speed_m_s);
+    a->profile_xi_m = malloc(n * sizeof *a->profile_xi_m);
+    a->profile_w_m = malloc(n * sizeof *a->profile_w_m);
+    a->profile_load_at = malloc(n * sizeof *a->profile_load_at);
+    ft_status st = FT_OK;
+    if (!xl || !xr || !a->profile_speed_m_s || !a->profile_xi_m || !a->profile_w_m
+        || !a->profile_load_at)
+        st = ft__fail(FT_ERR_NOMEM, "moving_load: out of memory");
+    for (size_t i = 0; st == FT_OK && i < ne; i++) {
+        xl[i] = ft_position_x(cell, &at[i / nx]);
+        xr[i] = xl[i] + h * ((double)(i % nx) - (double)J);
+    }
+    ft_moving_periodic_result r;
+    memset(&r, 0, sizeof r);
+    if (st == FT_OK) {
+        const ft_moving_periodic_request pr = {.speeds_m_s = vs, .n_speeds = 3, .f_hz = &f0,
+                                               .n_freq = 1, .force_n = force, .x_exact_m = xl,
+                                               .x_response_m = xr, .n_exact = ne,
+                                               .n_threads = m->n_threads,
+                                               .loss_model = m->loss_model};
+        st = periodic_solve(cell, &pr, "moving_load (deflection line of the periodic track)",
+                            &r);
+    }
+    for (size_t i = 0; st == FT_OK && i < n; i++) {
+        a->profile_speed_m_s[i] = vs[i / ne];
+        a->profile_xi_m[i] = xr[i % ne] - xl[i % ne];
+        a->profile_load_at[i] = (int)((i % ne) / nx);
+        a->profile_w_m[i] = r.exact[i];
+    }
+    if (st == FT_OK)
+        a->n_profile = n;
+    ft_moving_periodic_result_free(&r);
+    free(xl);
+    free(xr);
+    return st;
+}
+
 /* The deflection profile around the load under F0 (or F at the lowest frequency) at the
- * lowest, middle and highest speed, 20 m either side. */
+ * lowest, middle and highest speed, 20 m either side: on the continuous foundation, or a
+ * discrete layout's from the periodic track. */
 static ft_status profiles(const ft_cell *cell, const ft_moving_analysis_request *m,
                           ft_moving_analysis *a)
 {
@@ -101,6 +159,8 @@ static ft_status profiles(const ft_cell *cell, const ft_moving_analysis_request 
                           m->speed_max_m_s};
     const double force = m->force_constant_n > 0.0 ? m->force_constant_n : m->force_n;
     const double f0 = m->force_constant_n > 0.0 ? 0.0 : m->f_min_hz;
+    if (a->equivalent)
+        return periodic_profiles(cell, m, vs, f0, force, a);
     a->profile_speed_m_s = malloc(3 * PROFILE_N * sizeof *a->profile_speed_m_s);
     a->profile_xi_m = malloc(3 * PROFILE_N * sizeof *a->profile_xi_m);
     a->profile_w_m = malloc(3 * PROFILE_N * sizeof *a->profile_w_m);

@@ -113,6 +113,12 @@ ft_status ft_moving_analysis_tables(const ft_moving_analysis *a, ft_table *t[FT_
     static const char *const kn[] = {"speed_m_s", "speed_kmh", "abs_w_under_load_m"};
     static const char *const fn[] = {"speed_m_s", "speed_kmh", "xi_m", "re_w_m", "im_w_m",
                                      "abs_w_m"};
+    /* a discrete layout's deflection lines: the instant (load_at) after speed_kmh */
+    static const char *const fpn[] = {"speed_m_s", "speed_kmh", "load_at", "xi_m", "re_w_m",
+                                      "im_w_m", "abs_w_m"};
+    static const ft_column_type fpt[] = {FT_COL_DOUBLE, FT_COL_DOUBLE, FT_COL_TEXT,
+                                         FT_COL_DOUBLE, FT_COL_DOUBLE, FT_COL_DOUBLE,
+                                         FT_COL_DOUBLE};
     static const char *const pn[] = {"speed_m_s", "speed_kmh", "mean_abs_w_m", "max_abs_w_m",
                                      "min_abs_w_m", "modulation", "x_max_m", "phase_deg"};
     static const char *const qn[] = {"kind", "speed_m_s", "speed_kmh", "order", "track_f_hz",
@@ -124,9 +130,11 @@ ft_status ft_moving_analysis_tables(const ft_moving_analysis *a, ft_table *t[FT_
     /* every other column is a double */
     static const ft_column_type dd[] = {FT_COL_DOUBLE, FT_COL_DOUBLE, FT_COL_DOUBLE, FT_COL_DOUBLE,
                                         FT_COL_DOUBLE, FT_COL_DOUBLE, FT_COL_DOUBLE, FT_COL_DOUBLE};
+    const ft_table_columns fc = a->profile_load_at ? (ft_table_columns){7, fpn, fpt}
+                                                   : (ft_table_columns){6, fn, dd};
     const ft_table_columns spec[FT_MOVING_N_TABLES] = {
         {7, gn, gt}, {5, bn, bt}, {4, cn, ct}, {4, rn, dd}, {3, kn, dd},
-        {6, fn, dd}, {8, pn, dd}, {6, qn, qt}, {8, on, dd}};
+        fc,          {8, pn, dd}, {6, qn, qt}, {8, on, dd}};
     ft_status st = ft__tables_create(t, spec, FT_MOVING_N_TABLES);
     if (st == FT_OK)
         st = continuous_rows(&a->continuous, t);
@@ -137,9 +145,17 @@ ft_status ft_moving_analysis_tables(const ft_moving_analysis *a, ft_table *t[FT_
     }
     for (size_t i = 0; st == FT_OK && i < a->n_profile; i++) {
         const double complex w = a->profile_w_m[i];
-        const double dv[] = {a->profile_speed_m_s[i], ft_speed_kmh(a->profile_speed_m_s[i]),
-                             a->profile_xi_m[i], creal(w), cimag(w), cabs(w)};
-        st = ft_table_add_row(t[FT_MOVING_TABLE_PROFILE], dv, NULL, NULL);
+        const double v = a->profile_speed_m_s[i], kmh = ft_speed_kmh(v);
+        if (a->profile_load_at) {
+            const double dv[] = {v, kmh, 0.0, a->profile_xi_m[i], creal(w), cimag(w), cabs(w)};
+            const char *const sv[] = {NULL, NULL,
+                                      a->profile_load_at[i] ? "midspan" : "support", NULL, NULL,
+                                      NULL, NULL};
+            st = ft_table_add_row(t[FT_MOVING_TABLE_PROFILE], dv, NULL, sv);
+        } else {
+            const double dv[] = {v, kmh, a->profile_xi_m[i], creal(w), cimag(w), cabs(w)};
+            st = ft_table_add_row(t[FT_MOVING_TABLE_PROFILE], dv, NULL, NULL);
+        }
     }
     if (st == FT_OK && a->has_periodic)
         st = periodic_rows(a, t);

@@ -45,11 +45,9 @@ static ft_status mp_fn_central(void *ctx, double u, double complex *out)
     ft_moving_periodic_plan *pl = c->pl;
     const mp_point *pt = c->pt;
     ft_status st = ft__mp_integrand_at(pl, pt, u, out);
-    if (st == FT_OK && pt->w_taper > 0.0 && fabs(u) > pt->K_taper) {
-        const double chi = ft__mp_chi((fabs(u) - pt->K_taper) / pt->w_taper);
-        for (size_t i = 2 * pl->N + 1; i < pl->nc; i++)
-            out[i] *= chi;
-    }
+    if (st == FT_OK && pt->w_taper > 0.0 && fabs(u) > pt->K_taper)
+        for (size_t i = 0; i < pl->n_exact; i++)
+            out[2 * pl->N + 1 + i] *= ft__mp_chi((fabs(u) - pt->K_taper) / pl->wtap[i]);
     return st;
 }
 
@@ -218,18 +216,19 @@ typedef struct mp_xtctx {
     const double complex *phi_const; /* V = 0: phi_0 once for all */
 } mp_xtctx;
 
-/* k = sign K / t: out[i] = (1 - chi) H (1 - sum_pairs(i) phi_0) K / t^2 */
+/* k = sign K / t: out[i] = (1 - chi_i) H (1 - sum_pairs(i) phi_0) K / t^2, the 1 only at
+ * xi = 0 (eq. 9.3) */
 static ft_status mp_fn_xtail(void *ctx, double t, double complex *out)
 {
     const mp_xtctx *c = ctx;
     ft_moving_periodic_plan *pl = c->pl;
     const double k = c->sign * c->K / t;
-    const double w = 1.0 - ft__mp_chi((fabs(k) - c->pt.K_taper) / c->pt.w_taper);
-    const double complex h = ft__mp_htail(pl, &c->pt, k) * (c->K / (t * t)) * w;
+    const int beyond = fabs(k) > c->pt.K_taper;
+    const double complex h = ft__mp_htail(pl, &c->pt, k) * (c->K / (t * t));
     pl->n_eval++;
     const double complex *phi = c->phi_const;
     double complex *tmp = pl->xtail + pl->n_exact; /* n_pair values */
-    if (!phi && pl->n_pair > 0 && w > 0.0) {
+    if (!phi && pl->n_pair > 0 && beyond) {
         double qe;
         ft_status st = mp_phi0(pl, c->pt.Om + k * c->pt.V, c->atol_phi, tmp, &qe);
         if (st != FT_OK)
@@ -237,10 +236,17 @@ static ft_status mp_fn_xtail(void *ctx, double t, double complex *out)
         phi = tmp;
     }
     for (size_t i = 0; i < pl->n_exact; i++)
-        out[i] = h;
-    if (phi && w > 0.0)
-        for (size_t pi = 0; pi < pl->n_pair; pi++)
-            out[pl->pair[pi].ix] -= h * phi[pi];
+        out[i] = 0.0;
+    if (!beyond)
+        return FT_OK;
+    for (size_t i = 0; i < pl->n_exact; i++)
+        if (pl->free_tail[i])
+            out[i] = h * (1.0 - ft__mp_chi((fabs(k) - c->pt.K_taper) / pl->wtap[i]));
+    if (phi)
+        for (size_t pi = 0; pi < pl->n_pair; pi++) {
+            const size_t i = pl->pair[pi].ix;
+            out[i] -= h * (1.0 - ft__mp_chi((fabs(k) - c->pt.K_taper) / pl->wtap[i])) * phi[pi];
+        }
     return FT_OK;
 }
 
@@ -373,7 +379,9 @@ static ft_status exact_beyond_k(ft_moving_periodic_plan *pl, mp_point *pt, doubl
 {
     const size_t N = pl->N;
     const double rtol = pl->rtol, p = MP_TWO_PI / pl->P;
-    const double wt = fmin(fmax(20.0 * p, 100.0 / pl->dmin), 2e4);
+    double wt = 20.0 * p;
+    for (size_t i = 0; i < pl->n_exact; i++)
+        wt = fmax(wt, pl->wtap[i]);
     pt->K_taper = K;
     pt->w_taper = wt;
     const double K2 = K + wt;

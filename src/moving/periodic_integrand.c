@@ -172,20 +172,43 @@ static void comb_components(const ft_moving_periodic_plan *pl, const mp_freq *fr
     }
 }
 
-/* The exact load-point components: e^{i k x} W(x) = sum_E c_m e^{-i 2 pi m x / P}
- * - e^{i k x} sum_g G''(x - X_g) r_g. */
+/* pl->zpow[J + j] = e^{-i k j P} = conj(z)^j (|z| = 1, z = e^{i k P}), |j| <= J. */
+static void fill_zpow(const ft_moving_periodic_plan *pl, double complex z)
+{
+    const long J = pl->xshift_max;
+    if (J == 0)
+        return;
+    const double complex zc = conj(z);
+    pl->zpow[J] = 1.0;
+    for (long j = 1; j <= J; j++) {
+        pl->zpow[J + j] = pl->zpow[J + j - 1] * zc;
+        pl->zpow[J - j] = conj(pl->zpow[J + j]);
+    }
+}
+
+/* The exact components, load at x, response at y = x + xi (theory note, eq. 9.2):
+ * e^{i k x} W(y) = e^{-i k xi} sum_E c_m e^{-i 2 pi m y / P} - e^{i k x} sum_g G''(y - X_g) r_g
+ * (xi = 0: the load point). */
 static void exact_components(const ft_moving_periodic_plan *pl, const mp_freq *fr,
                              const mp_kdat *kd, double complex *out)
 {
     const double s = pl->P / MP_TWO_PI;
+    const long J = pl->xshift_max;
+    fill_zpow(pl, kd->z);
     for (size_t i = 0; i < pl->n_exact; i++) {
-        const double x = pl->x_exact[i];
+        if (pl->xbase[i] >= 0) {
+            out[i] = out[pl->xbase[i]] * pl->zpow[J + pl->xshift[i]];
+            continue;
+        }
+        const double x = pl->x_exact[i], y = pl->x_resp[i];
         double complex acc = 0.0;
         for (size_t j = 0; j < kd->nE; j++)
-            acc += pl->cE[j] * cexp(-I * ((double)pl->Em[j] * x / s));
+            acc += pl->cE[j] * cexp(-I * ((double)pl->Em[j] * y / s));
+        if (y != x)
+            acc *= cexp(-I * (kd->k * (y - x)));
         double complex sc = 0.0;
         for (size_t g = 0; g < pl->nf; g++)
-            sc += ft__mp_gl(pl, fr, kd, x - pl->X[g]) * pl->r[g];
+            sc += ft__mp_gl(pl, fr, kd, y - pl->X[g]) * pl->r[g];
         out[i] = acc - cexp(I * (kd->k * x)) * sc;
     }
 }
@@ -222,8 +245,9 @@ ft_status ft__mp_integrand_at(ft_moving_periodic_plan *pl, const mp_point *pt, d
 }
 
 /* Phi~ of every (exact position, fastener) pair at wavenumber q and frequency omega: the
- * displacement at the position per unit incident displacement at the fastener it sits on,
- * times e^{i q (x - X_h)} (periodic in q with period 2 pi / P). */
+ * displacement at the response position y per unit incident displacement at the fastener the
+ * load position x sits on, times e^{i q (x - X_h)} (periodic in q with period 2 pi / P;
+ * eq. 9.3). */
 ft_status ft__mp_phi(ft_moving_periodic_plan *pl, double omega, double q, double complex *phi)
 {
     mp_freq fr;
@@ -269,12 +293,18 @@ ft_status ft__mp_phi(ft_moving_periodic_plan *pl, double omega, double q, double
     if (ft__zlu_factor(Q, nf, 1, nf, pl->piv) != 0)
         return ft__mp_fail(pl, FT_ERR_NUMERIC, "singular support system");
     size_t last = (size_t)-1;
+    fill_zpow(pl, kd.z);
     for (size_t pi = 0; pi < pl->n_pair; pi++) {
         const size_t ix = pl->pair[pi].ix, h = pl->pair[pi].h;
-        const double x = pl->x_exact[ix];
+        if (pl->pair[pi].base >= 0) {
+            /* Phi~ of a response j periods on: e^{-i q j P} times the base's (eq. 9.4) */
+            phi[pi] = phi[pl->pair[pi].base] * pl->zpow[pl->xshift_max + pl->xshift[ix]];
+            continue;
+        }
+        const double x = pl->x_exact[ix], xr = pl->x_resp[ix];
         if (ix != last) {
             for (size_t g = 0; g < nf; g++)
-                gv[g] = y[g] = ft__mp_glfull(pl, &fr, &kd, x - X[g]);
+                gv[g] = y[g] = ft__mp_glfull(pl, &fr, &kd, xr - X[g]);
             ft__zlu_solve(Q, nf, 1, nf, pl->piv, y, 1, 1, 1);
             last = ix;
         }

@@ -80,6 +80,7 @@ typedef struct mp_kdat {
 typedef struct mp_pair {
     size_t ix;   /* exact position    */
     size_t h;    /* fastener          */
+    long base;   /* -1, or the pair of the component xbase[ix] with the same fastener      */
 } mp_pair;
 
 /* One (V, f) point of the integrand. */
@@ -110,7 +111,15 @@ struct ft_moving_periodic_plan {
     double *speeds, *freqs;
     double F;
     size_t N, npts, n_exact;
-    double *x_exact;     /* relative to x_start                                              */
+    double *x_exact;     /* load positions, relative to x_start                              */
+    double *x_resp;      /* response positions, relative to x_start (x_exact: under the load) */
+    double *wtap;        /* taper width of each exact component, 1/m                         */
+    unsigned char *free_tail; /* 1: xi = 0, the free rail's tail is not oscillating            */
+    long *xbase;         /* -1, or the earlier component with the same load position whose
+                            response position lies xshift[i] periods away (eq. 9.4)          */
+    long *xshift;
+    long xshift_max;     /* max |xshift|                                                      */
+    double complex *zpow; /* e^{-i k j P}, j = -xshift_max .. xshift_max (one wavenumber)      */
     double x_start;
     int causal;
     double rtol;

@@ -124,6 +124,19 @@ ft_status ft_moving_periodic_check_request(const ft_cell *cell,
             MP_ERR("moving periodic: x_exact %zu is not finite", i);
             return FT_ERR_INVALID;
         }
+    for (size_t i = 0; rq->x_response_m && i < rq->n_exact; i++) {
+        const double xi = rq->x_response_m[i] - rq->x_exact_m[i];
+        if (!isfinite(rq->x_response_m[i]) || (xi != 0.0 && !(fabs(xi) >= 5e-3))) {
+            MP_ERR("moving periodic: x_response %zu must be finite, at the load or >= 5 mm from "
+                   "it", i);
+            return FT_ERR_INVALID;
+        }
+        if (xi != 0.0 && cell->continuous) {
+            MP_ERR("moving periodic: the deflection line of a continuous foundation is the "
+                   "continuous module's (moving_load.h)");
+            return FT_ERR_UNSUPPORTED;
+        }
+    }
     if (rq->n_exact > 1024) {
         MP_ERR("moving periodic: n_exact = %zu exceeds 1024", rq->n_exact);
         return FT_ERR_INVALID;
@@ -244,6 +257,30 @@ static void mp_gamma_table(ft_moving_periodic_plan *pl, double w_hi)
     pl->n_gam = MP_N_GAMMA;
 }
 
+/* Components whose response lies a whole number j of periods (to 1e-12 P) from that of an
+ * earlier one with the same load position: by the Bloch property W(y + j P; k) =
+ * e^{-i k j P} W(y; k) (eq. 9.4) they cost one product per wavenumber, not nf lattice sums. */
+static ft_status shifted_components(ft_moving_periodic_plan *pl)
+{
+    pl->xshift_max = 0;
+    for (size_t i = 0; i < pl->n_exact; i++) {
+        pl->xbase[i] = -1;
+        pl->xshift[i] = 0;
+        for (size_t b = 0; b < i && pl->xbase[i] < 0; b++) {
+            if (pl->xbase[b] >= 0 || pl->x_exact[b] != pl->x_exact[i])
+                continue;
+            const double q = (pl->x_resp[i] - pl->x_resp[b]) / pl->P, j = nearbyint(q);
+            if (j != 0.0 && fabs(q - j) <= 1e-12 && fabs(j) < 1e6) {
+                pl->xbase[i] = (long)b;
+                pl->xshift[i] = (long)j;
+                pl->xshift_max = labs((long)j) > pl->xshift_max ? labs((long)j) : pl->xshift_max;
+            }
+        }
+    }
+    pl->zpow = malloc((size_t)(2 * pl->xshift_max + 1) * sizeof *pl->zpow);
+    return pl->zpow ? FT_OK : FT_ERR_NOMEM;
+}
+
 /* The request's settings (defaults filled) and its arrays, copied. */
 static ft_status copy_request(ft_moving_periodic_plan *pl, const ft_moving_periodic_request *rq)
 {
@@ -262,40 +299,62 @@ static ft_status copy_request(ft_moving_periodic_plan *pl, const ft_moving_perio
     pl->nc = 2 * pl->N + 1 + pl->n_exact;
     pl->speeds = malloc(pl->n_speeds * sizeof *pl->speeds);
     pl->freqs = malloc(pl->n_freq * sizeof *pl->freqs);
-    pl->x_exact = malloc((pl->n_exact ? pl->n_exact : 1) * sizeof *pl->x_exact);
-    if (!pl->speeds || !pl->freqs || !pl->x_exact)
+    const size_t ne = pl->n_exact ? pl->n_exact : 1;
+    pl->x_exact = malloc(ne * sizeof *pl->x_exact);
+    pl->x_resp = malloc(ne * sizeof *pl->x_resp);
+    pl->wtap = malloc(ne * sizeof *pl->wtap);
+    pl->free_tail = malloc(ne);
+    pl->xbase = malloc(ne * sizeof *pl->xbase);
+    pl->xshift = malloc(ne * sizeof *pl->xshift);
+    if (!pl->speeds || !pl->freqs || !pl->x_exact || !pl->x_resp || !pl->wtap || !pl->free_tail
+        || !pl->xbase || !pl->xshift)
         return FT_ERR_NOMEM;
     memcpy(pl->speeds, rq->speeds_m_s, pl->n_speeds * sizeof *pl->speeds);
     if (rq->f_hz)
         memcpy(pl->freqs, rq->f_hz, pl->n_freq * sizeof *pl->freqs);
     else
         pl->freqs[0] = 0.0;
-    for (size_t i = 0; i < pl->n_exact; i++)
+    for (size_t i = 0; i < pl->n_exact; i++) {
         pl->x_exact[i] = rq->x_exact_m[i] - pl->x_start;
-    return FT_OK;
+        pl->x_resp[i] = rq->x_response_m ? rq->x_response_m[i] - pl->x_start : pl->x_exact[i];
+        pl->free_tail[i] = pl->x_resp[i] == pl->x_exact[i];
+    }
+    return shifted_components(pl);
 }
 
-/* The exact positions that lie on fasteners (mod P), and the least distance of the others. */
+/* The load positions that lie on fasteners (mod P), and each exact component's taper width
+ * w = max(20 (2 pi / P), 100 / d) <= 2e4 1/m (theory note, sections 5 and 9): d is the least
+ * distance of its load position (mod P) from a fastener it is not on, and |xi| if xi != 0 (the
+ * free rail's term e^{-i k xi} oscillates then). */
 static ft_status exact_pairs(ft_moving_periodic_plan *pl)
 {
+    const double p = MP_TWO_PI / pl->P;
     pl->dmin = 0.5 * pl->P;
     if (!pl->n_exact || !pl->nf)
         return FT_OK;
     pl->pair = malloc(pl->n_exact * pl->nf * sizeof *pl->pair);
     if (!pl->pair)
         return FT_ERR_NOMEM;
-    for (size_t i = 0; i < pl->n_exact; i++)
+    for (size_t i = 0; i < pl->n_exact; i++) {
+        double di = pl->free_tail[i] ? 0.5 * pl->P : fabs(pl->x_resp[i] - pl->x_exact[i]);
         for (size_t h = 0; h < pl->nf; h++) {
             const double d = pl->x_exact[i] - pl->X[h];
             const double dist = fabs(ft__wrap(d + 0.5 * pl->P, pl->P) - 0.5 * pl->P);
             if (dist <= 1e-9 * pl->P) {
                 pl->pair[pl->n_pair].ix = i;
                 pl->pair[pl->n_pair].h = h;
+                pl->pair[pl->n_pair].base = -1;
+                for (size_t q = 0; pl->xbase[i] >= 0 && q < pl->n_pair; q++)
+                    if (pl->pair[q].ix == (size_t)pl->xbase[i] && pl->pair[q].h == h)
+                        pl->pair[pl->n_pair].base = (long)q;
                 pl->n_pair++;
             } else {
-                pl->dmin = fmin(pl->dmin, dist);
+                di = fmin(di, dist);
             }
         }
+        pl->dmin = fmin(pl->dmin, di);
+        pl->wtap[i] = fmin(fmax(20.0 * p, 100.0 / di), 2e4);
+    }
     return FT_OK;
 }
 
@@ -419,6 +478,12 @@ void ft_moving_periodic_plan_destroy(ft_moving_periodic_plan *pl)
     free(pl->speeds);
     free(pl->freqs);
     free(pl->x_exact);
+    free(pl->x_resp);
+    free(pl->wtap);
+    free(pl->free_tail);
+    free(pl->xbase);
+    free(pl->xshift);
+    free(pl->zpow);
     free(pl->gam);
     free(pl->Kb);
     free(pl->wN);
