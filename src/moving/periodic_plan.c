@@ -318,6 +318,7 @@ static ft_status copy_request(ft_moving_periodic_plan *pl, const ft_moving_perio
         pl->x_exact[i] = rq->x_exact_m[i] - pl->x_start;
         pl->x_resp[i] = rq->x_response_m ? rq->x_response_m[i] - pl->x_start : pl->x_exact[i];
         pl->free_tail[i] = pl->x_resp[i] == pl->x_exact[i];
+        pl->wtap[i] = 20.0 * MP_TWO_PI / pl->P; /* exact_pairs: the supports' */
     }
     return shifted_components(pl);
 }
