@@ -25,6 +25,8 @@
  *     over |xi| <= 3 m. The crosscheck's load-point check (b) reaches ~0.1 %; the profile adds
  *     the rail's own loss factor (hysteretic here, a viscous damper at 100 Hz there, a few
  *     1e-3 of the deflection) and the element's interpolation between nodes (~1e-3).
+ * Light variant (FT_TEST_LIGHT=1, sanitizers): (1) at 0 Hz only, (3) the two finest spacings,
+ * (4) at 100 km/h only; the same bounds.
  */
 #include "mptest.h"
 
@@ -76,7 +78,7 @@ static void test_xi_zero(void)
     rq.x_exact_m = xl;
     rq.n_exact = 2;
     ft_moving_periodic_plan *pl = mpt_plan(&c, &rq);
-    for (int k = 0; k < 2; k++) {
+    for (int k = 0; k < (ftt_light() ? 1 : 2); k++) {
         double complex prof[2 * NXI], lp[2];
         eval_checked(pp, V, fs[k], prof);
         eval_checked(pl, V, fs[k], lp);
@@ -134,15 +136,10 @@ static void test_static_line(void)
 
 static ft_cell pad_cell(double d)
 {
-    ft_rail r = ftt_uic60(FT_BEAM_EULER_BERNOULLI);
-    ft_support s;
-    memset(&s, 0, sizeof s);
-    s.kind = FT_SUPPORT_ELASTIC;
-    s.pad.stiffness = 2e8 * d;
-    s.pad.loss_factor = 0.25;
-    ft_layout L;
-    memset(&L, 0, sizeof L);
-    L.kind = FT_LAYOUT_CLASSIC;
+    /* pads straight to the ground: no sleeper, no ballast */
+    const ft_rail r = ftt_uic60(FT_BEAM_EULER_BERNOULLI);
+    const ft_support s = {.kind = FT_SUPPORT_ELASTIC, .pad = {2e8 * d, 0.25, 0.0}};
+    ft_layout L = mpt_layout(FT_LAYOUT_CLASSIC, 0.0, 0.0);
     L.spacing = d;
     return ftt_cell_or_exit(&r, &s, NULL, &L);
 }
@@ -162,8 +159,8 @@ static void test_continuous_limit(void)
         fprintf(stderr, "continuous response failed\n");
         exit(2);
     }
-    double err[3];
-    for (int id = 0; id < 3; id++) {
+    double err[3] = {INFINITY, INFINITY, INFINITY};
+    for (int id = ftt_light() ? 1 : 0; id < 3; id++) {
         ft_cell c = pad_cell(ds[id]);
         ft_moving_periodic_request rq = mpt_request(&V, 1, &f, 1);
         rq.loss_model = FT_MOVING_LOSS_CAUSAL;
@@ -189,7 +186,7 @@ static void test_continuous_limit(void)
     }
     const double order = log(err[1] / err[2]) / log(2.0);
     printf("(3) observed orders %.2f, %.2f\n", log(err[0] / err[1]) / log(2.0), order);
-    ftt_check(err[2] < err[1] && err[1] < err[0] && order >= 3.5,
+    ftt_check(err[2] < err[1] && (ftt_light() || err[1] < err[0]) && order >= 3.5,
               "(3) the profile converges to the continuous one with order %.2f >= 3.5", order);
     ftt_le("(3) difference at d = 0.075 m", err[2], 1e-4);
 }
@@ -228,7 +225,7 @@ static void test_time_domain(void)
     ft_time_domain_plan_info_get(tp, &info);
     const double kmh[2] = {100.0, 200.0}, xl[2] = {0.0, 0.5 * P};
     const double xc = P * floor(0.5 * info.track_length / P); /* a support near the middle */
-    for (int iv = 0; iv < 2; iv++) {
+    for (int iv = 0; iv < (ftt_light() ? 1 : 2); iv++) {
         const double V = kmh[iv] / 3.6, f = 0.0;
         ft_moving_periodic_request rq = mpt_request(&V, 1, &f, 1);
         rq.loss_model = FT_MOVING_LOSS_CAUSAL;
