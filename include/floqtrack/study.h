@@ -213,10 +213,21 @@ ft_status ft_study_load_case(const char *path, const ft_override *overrides, siz
 
 /* A study cut into cases one at a time, for studies too large to hold (a sweep of 100,000 cases
  * holds about 4 kB per case as an ft_study_set): ft_study_plan_open reads the file, applies the
- * overrides and validates every case exactly as ft_study_load does (the same diagnostics), but
- * keeps only the document; ft_study_plan_case builds case ci (0-based) again into a set of one
- * case (is_sweep / is_compare as the whole study's; free it with ft_study_set_free). Cases may
- * be built from several threads at once. */
+ * overrides and validates a sample of the cases exactly as ft_study_load validates every case
+ * (the same diagnostics), but keeps only the document; ft_study_plan_case builds case ci
+ * (0-based) again, validated, into a set of one case (is_sweep / is_compare as the whole
+ * study's; free it with ft_study_set_free). Cases may be built from several threads at once.
+ *
+ * The sample (ft_study_plan_sampled): every case of a study of at most FT_STUDY_PLAN_ALL cases,
+ * of a zip sweep and of a comparison; of a larger product sweep, every case in which at most
+ * one swept key is away from its first value (so every value of every key is validated once)
+ * and the last case: sum(n_k) - n_keys + 2 cases at most, whatever the product. A case outside
+ * the sample can still be refused (a combination of values the study's rules forbid) when it
+ * is built. ft_study_plan_axes gives the number of swept keys of a product sweep (0 for any
+ * other study) and, up to cap, their numbers of values in order: case ci has the value
+ * (ci / (n_{k+1} * ... * n_last)) % n_k of key k (the first key varies slowest).
+ * ft_study_plan_next_sampled: the sampled case after ci (n_cases when there is none). */
+#define FT_STUDY_PLAN_ALL 64
 typedef struct ft_study_plan ft_study_plan;
 ft_status ft_study_plan_open(const char *path, const ft_override *overrides, size_t n_overrides,
                              ft_study_plan **plan, ft_diag *diag);
@@ -226,6 +237,14 @@ int ft_study_plan_is_compare(const ft_study_plan *plan);
 ft_status ft_study_plan_case(const ft_study_plan *plan, size_t ci, ft_study_set *one,
                              ft_diag *diag);
 void ft_study_plan_free(ft_study_plan *plan);
+int ft_study_plan_sampled(const ft_study_plan *plan, size_t ci);
+size_t ft_study_plan_next_sampled(const ft_study_plan *plan, size_t ci);
+size_t ft_study_plan_axes(const ft_study_plan *plan, size_t *lengths, size_t cap);
+/* The key path and the value (as written) of swept key k of sweep case ci, without building
+ * the case (a case refused as it is built is still reported with its values); returns the
+ * number of swept keys (0 for a study that is not a sweep). */
+size_t ft_study_plan_swept_text(const ft_study_plan *plan, size_t ci, size_t k, char *path,
+                                size_t path_len, char *value, size_t value_len);
 
 /* A library message about case ci that starts with its key path ("analyses.bands.f_max: what
  * is wrong", as ft_errmsg() gives them) as a diagnostic at that key: the swept or compared

@@ -1,7 +1,8 @@
-/* floqtrack check, and the resource budget of check and run (docs/estimates.md): every case is
- * built, estimated (ft_run_estimate) and dry-run (ft_run_check), by check and by run before
- * it opens its output; a case beyond the memory budget, or a study beyond the work budget, is
- * refused as bad input at the key responsible. */
+/* floqtrack check, and the resource budget of check and run (docs/estimates.md): every case of
+ * a study of up to FT_STUDY_PLAN_ALL cases (a sample of a larger sweep, walk_sample) is built,
+ * estimated (ft_run_estimate) and dry-run (ft_run_check), by check and by run before it opens
+ * its output; a case beyond the memory budget, or a study beyond the work budget, is refused
+ * as bad input at the key responsible. */
 #include <errno.h>
 #include <math.h>
 #include <stdlib.h>
@@ -79,13 +80,28 @@ static int refuse(const ft_study_plan *plan, size_t ci, const char *msg)
     return EXIT_USAGE;
 }
 
+/* Is case ci's estimate beyond the memory budget? msg then says so, at the key responsible. */
+static int over_memory(const cli_options *o, const ft_estimate *e, size_t ci, char *msg,
+                       size_t len)
+{
+    char mem[32], lim[32];
+    if (e->memory_bytes <= budget_memory(o))
+        return 0;
+    human_bytes(e->memory_bytes, mem, sizeof mem);
+    human_bytes(budget_memory(o), lim, sizeof lim);
+    snprintf(msg, len, "%s: case %zu needs about %s of memory, more than the budget of %s "
+             "(lower this key, or raise the budget with --max-memory SIZE)", e->memory_key,
+             ci + 1, mem, lim);
+    return 1;
+}
+
 /* The estimate of case ci against the memory budget (printed by check); *work receives its
  * work. */
 static int estimate_case(const cli_options *o, const ft_study_plan *plan, size_t ci,
                          const ft_study *s, int print, double *work)
 {
     ft_estimate e;
-    char msg[1024], mem[32], lim[32];
+    char msg[1024], mem[32];
     if (ft_run_estimate(s, &e) != FT_OK)
         return refuse(plan, ci, ft_errmsg());
     *work = e.work_ops;
@@ -98,14 +114,19 @@ static int estimate_case(const cli_options *o, const ft_study_plan *plan, size_t
     if (print)
         printf("  estimate     memory %-9s work %.2g operations, about %.2g s on one core\n", mem,
                e.work_ops, e.work_ops / CLI_OPS_PER_SECOND);
-    if (e.memory_bytes > budget_memory(o)) {
-        human_bytes(budget_memory(o), lim, sizeof lim);
-        snprintf(msg, sizeof msg, "%s: case %zu needs about %s of memory, more than the budget "
-                 "of %s (lower this key, or raise the budget with --max-memory SIZE)",
-                 e.memory_key, ci + 1, mem, lim);
+    if (over_memory(o, &e, ci, msg, sizeof msg))
         return refuse(plan, ci, msg);
-    }
     return 0;
+}
+
+int cli_case_budget(const cli_options *o, const ft_study *s, size_t ci, char *msg, size_t len)
+{
+    ft_estimate e;
+    if (ft_run_estimate(s, &e) != FT_OK) {
+        snprintf(msg, len, "%s", ft_errmsg());
+        return EXIT_USAGE;
+    }
+    return over_memory(o, &e, ci, msg, len) ? EXIT_USAGE : 0;
 }
 
 /* The whole study's work against the work budget; worst: the case of the most work. */
@@ -169,38 +190,112 @@ static int describe(const cli_options *o, const ft_study_plan *plan, size_t ci,
     return 0;
 }
 
+/* One case of the walk: built, described (check), estimated, dry-run; *work its work. */
+static int walk_case(const cli_options *o, const ft_study_plan *plan, size_t ci, int check,
+                     int print, double *work)
+{
+    ft_study_set one;
+    ft_diag d;
+    char line[2048];
+    *work = 0.0;
+    if (ft_study_plan_case(plan, ci, &one, &d) != FT_OK) {
+        ft_diag_format(&d, line, sizeof line);
+        fprintf(stderr, "%s\n", line);
+        return EXIT_USAGE;
+    }
+    const ft_study *s = &one.cases[0].study;
+    if (print && one.is_compare)
+        printf("variant %s: ", one.cases[0].name);
+    else if (print)
+        printf("case %zu: %s: ", ci + 1, s->title);
+    int rc = check ? describe(o, plan, ci, s) : 0;
+    if (rc == 0)
+        rc = estimate_case(o, plan, ci, s, print, work);
+    if (rc == 0 && ft_run_check(s) != FT_OK)
+        rc = refuse(plan, ci, ft_errmsg());
+    ft_study_set_free(&one);
+    return rc;
+}
+
+/* A product sweep beyond FT_STUDY_PLAN_ALL cases: only the sample of ft_study_plan_open (every
+ * value of each key once, with the other keys at their first values; the last case) and the
+ * most expensive case are walked, so that the cost does not grow with the product. The work
+ * of the whole sweep is taken as separable: each key scales the work of the first case by a
+ * factor of its own (the work of an analysis is a product of counts: frequencies, degrees of
+ * freedom, speeds), and the most expensive case has each key at its costliest value. Every
+ * case is validated again, and its memory estimated, just before it runs (cli_do_case). */
+static int walk_sample(const cli_options *o, const ft_study_plan *plan, int check, int print,
+                       size_t n_axes)
+{
+    const size_t n = ft_study_plan_count(plan);
+    size_t *len = calloc(n_axes, sizeof *len), *best = calloc(n_axes, sizeof *best);
+    double *sum = calloc(n_axes, sizeof *sum), *top = calloc(n_axes, sizeof *top);
+    double w0 = 0.0, w_max = 0.0, w;
+    size_t walked = 0, worst = 0, stride = 1;
+    int rc = len && best && sum && top ? 0 : EXIT_NUMERIC;
+    if (rc == 0)
+        (void)ft_study_plan_axes(plan, len, n_axes);
+    for (size_t ci = 0; rc == 0 && ci < n; ci = ft_study_plan_next_sampled(plan, ci)) {
+        rc = walk_case(o, plan, ci, check, print, &w);
+        walked++;
+        w_max = w > w_max ? w : w_max;
+        size_t away = 0, n_away = 0, idx = 0;
+        stride = 1;
+        for (size_t j = n_axes; j-- > 0; stride *= len[j])
+            if (ci / stride % len[j] != 0) {
+                away = j;
+                idx = ci / stride % len[j];
+                n_away++;
+            }
+        if (n_away == 0)
+            w0 = w;
+        else if (n_away == 1 && (sum[away] += w, w > top[away])) {
+            top[away] = w;
+            best[away] = idx;
+        }
+    }
+    stride = 1;
+    for (size_t j = n_axes; rc == 0 && j-- > 0; stride *= len[j])
+        worst += top[j] > w0 ? best[j] * stride : 0;
+    if (rc == 0 && !ft_study_plan_sampled(plan, worst)) {
+        rc = walk_case(o, plan, worst, check, print, &w);
+        walked++;
+        w_max = w > w_max ? w : w_max;
+    }
+    double total = w0;
+    for (size_t j = 0; j < n_axes; j++)
+        total *= w0 > 0.0 ? (w0 + sum[j]) / w0 : 1.0;
+    if (!(w0 > 0.0))
+        total = (double)n * w_max;
+    free(len);
+    free(best);
+    free(sum);
+    free(top);
+    if (rc == 0 && print)
+        printf("validated %zu of %zu cases up front (every value of each swept key, the last "
+               "case, the most expensive); the others are validated just before they run\n"
+               "total: work about %.2g operations in %zu cases (each swept key scaling the "
+               "work by a factor of its own), about %.2g s on one core\n",
+               walked, n, total, n, total / CLI_OPS_PER_SECOND);
+    return rc == 0 ? check_work(o, plan, worst, n, total, 0) : rc;
+}
+
 /* check (print), or run's budget and dry run before anything is written (a case's bad input
  * is refused at its key, as check refuses it). */
 static int walk(const cli_options *o, const ft_study_plan *plan, int check)
 {
     const int print = check && !o->quiet;
     const size_t n = ft_study_plan_count(plan);
+    const size_t n_axes = ft_study_plan_axes(plan, NULL, 0);
+    if (n > FT_STUDY_PLAN_ALL && n_axes > 0)
+        return walk_sample(o, plan, check, print, n_axes);
     double total = 0.0, worst_work = -1.0;
     size_t worst = 0, walked = 0;
     int rc = 0;
     /* the walk stops where the work so far is beyond the budget: the study is refused then */
     for (size_t ci = 0; rc == 0 && ci < n && total <= budget_work(o); ci++) {
-        ft_study_set one;
-        ft_diag d;
-        char line[2048];
-        if (ft_study_plan_case(plan, ci, &one, &d) != FT_OK) {
-            ft_diag_format(&d, line, sizeof line);
-            fprintf(stderr, "%s\n", line);
-            return EXIT_USAGE;
-        }
-        const ft_study *s = &one.cases[0].study;
-        if (print && one.is_compare)
-            printf("variant %s: ", one.cases[0].name);
-        else if (print)
-            printf("case %zu: %s: ", ci + 1, s->title);
         double work = 0.0;
-        if (check)
-            rc = describe(o, plan, ci, s);
-        if (rc == 0)
-            rc = estimate_case(o, plan, ci, s, print, &work);
-        if (rc == 0 && ft_run_check(s) != FT_OK)
-            rc = refuse(plan, ci, ft_errmsg());
-        ft_study_set_free(&one);
+        rc = walk_case(o, plan, ci, check, print, &work);
         walked++;
         total += work;
         if (work > worst_work) {

@@ -57,6 +57,9 @@ int cli_parse_size(const char *s, double *bytes);
 int cli_parse_work(const char *s, double *ops);
 int cli_check(const cli_options *o, const ft_study_plan *plan);
 int cli_budget(const cli_options *o, const ft_study_plan *plan);
+/* The memory budget of one case of a sweep just before it runs (cases outside the sample
+ * cli_budget walked): 0, or EXIT_USAGE and the message at the key responsible in msg. */
+int cli_case_budget(const cli_options *o, const ft_study *s, size_t ci, char *msg, size_t len);
 
 /* Print one error line on stderr, escaped so that it is one line and safe to print whatever
  * it quotes (message.c); a trailing newline in fmt is the line's end. */

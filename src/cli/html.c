@@ -8,6 +8,7 @@
  * case's own page. Nothing is fetched: no script, no style sheet, no font from elsewhere.
  * tests/cli/report_page.sh opens it in headless Chromium. */
 #include <dirent.h>
+#include <errno.h>
 #include <json-c/json.h>
 #include <stdlib.h>
 #include <string.h>
@@ -233,8 +234,12 @@ static void table_preview(FILE *f, const char *dir, const char *name)
 static void case_index(FILE *f, const char *dir, const char *casedir, const char *name,
                        const char *top_name)
 {
-    char *text = slurp(dir, name, NULL);
-    if (!text)
+    /* read line by line: the index shows INDEX_ROWS rows, and the memory of the summary
+     * must not grow with the number of cases (cases.csv of 100,000 cases is ~20 MB) */
+    char path[2048];
+    snprintf(path, sizeof path, "%s/%s", dir, name);
+    FILE *in = fopen(path, "rb");
+    if (!in)
         return;
     fputs("<section id=\"cases\"><h2>", f);
     esc(f, top_name);
@@ -244,9 +249,11 @@ static void case_index(FILE *f, const char *dir, const char *casedir, const char
     esc(f, name);
     fputs("</a>); the first column links to the case's own page.</p>\n"
           "<div class=\"scroll\"><table>\n", f);
-    const char *line = text;
     const int sweep = !strcmp(name, "cases.csv");
-    for (size_t i = 0; *line && i <= INDEX_ROWS; i++) {
+    char *line = NULL;
+    size_t cap = 0;
+    int more = 0;
+    for (size_t i = 0; (more = getline(&line, &cap, in) > 0) != 0 && i <= INDEX_ROWS; i++) {
         char first[256], link[300];
         csv_field(line, first, sizeof first);
         if (sweep)
@@ -256,15 +263,14 @@ static void case_index(FILE *f, const char *dir, const char *casedir, const char
         const int linked = i > 0 && !strchr(first, '/') && strcmp(first, "..") &&
                            exists(casedir, link);
         csv_row(f, line, i == 0 ? "th" : "td", linked ? link : NULL);
-        const char *nl = strchr(line, '\n');
-        line = nl ? nl + 1 : line + strlen(line);
     }
-    if (*line)
+    free(line);
+    fclose(in);
+    if (more)
         fprintf(f, "</table></div><p>(the first %d cases; all of them in the CSV)</p>", INDEX_ROWS);
     else
         fputs("</table></div>", f);
     fputs("</section>\n", f);
-    free(text);
 }
 
 /* ---- plots, figures, study, provenance ----------------------------------------------------------- */
@@ -472,33 +478,51 @@ static void page(FILE *f, const char *dir, struct json_object *run, const char *
           "</ul></section>\n</body></html>\n", f);
 }
 
+/* What the page is drawn from (emit_page). */
+typedef struct page_ctx {
+    const char *dir, *title, *index_csv, *casedir;
+    struct json_object *run;
+    char **names;
+    size_t n;
+} page_ctx;
+
+/* The page written straight into its staged file: a sweep's index of 2,000 rows is not held
+ * in memory (the memory of a sweep's summary does not grow with its cases). */
+static ft_status emit_page(int fd, const void *ctx, char *err, size_t errlen)
+{
+    const page_ctx *x = ctx;
+    FILE *f = fdopen(dup(fd), "w");
+    if (!f) {
+        snprintf(err, errlen, "cannot write report.html");
+        return FT_ERR_IO;
+    }
+    page(f, x->dir, x->run, x->title, x->index_csv, x->casedir, x->names, x->n);
+    errno = 0;
+    if (fclose(f) != 0) {
+        snprintf(err, errlen, "%s", errno ? strerror(errno) : "cannot write report.html");
+        return FT_ERR_IO;
+    }
+    return FT_OK;
+}
+
 int cli_write_report_html(const char *dir, struct json_object *run, const char *title,
                           const char *index_csv, const char *casedir, char *err, size_t errlen)
 {
     size_t n = 0;
     char **names = files_of(dir, &n);
-    char *text = NULL;
-    size_t len = 0;
-    FILE *f = names ? open_memstream(&text, &len) : NULL;
-    int rc = -1;
-    if (f) {
-        page(f, dir, run, title ? title : "floqtrack", index_csv, casedir, names, n);
-        rc = fclose(f) == 0 ? 0 : -1;
-    }
-    for (size_t i = 0; names && i < n; i++)
-        free(names[i]);
-    free(names);
-    if (rc != 0) {
+    if (!names) {
         snprintf(err, errlen, "out of memory writing report.html");
-        free(text);
         return -1;
     }
+    const page_ctx x = {dir, title ? title : "floqtrack", index_csv, casedir, run, names, n};
     ft__stage *stage = ft__stage_create(dir);
-    rc = stage && ft__stage_text(stage, "report.html", text, len, err, errlen) == FT_OK &&
-                 ft__stage_commit(stage, err, errlen) == FT_OK
-             ? 0
-             : -1;
+    const int rc = stage && ft__stage_emit(stage, "report.html", emit_page, &x, err, errlen) ==
+                                FT_OK && ft__stage_commit(stage, err, errlen) == FT_OK
+                       ? 0
+                       : -1;
     ft__stage_destroy(stage);
-    free(text);
+    for (size_t i = 0; i < n; i++)
+        free(names[i]);
+    free(names);
     return rc;
 }

@@ -43,8 +43,9 @@ static const char overview[] =
     "run      computes every analysis of the study and writes its tables (CSV), run.json, plots\n"
     "         and report.html into OUTDIR (a sweep writes OUTDIR/case-NNN/ and OUTDIR/cases.csv)\n"
     "merge    joins the output folders of the shards of one sweep into OUTDIR\n"
-    "check    validates the study (every case's plans made, not run) and prints what it\n"
-    "         describes and each case's estimated memory and work, writes nothing\n"
+    "check    validates the study (every case's plans made, not run; a sweep of more than\n"
+    "         64 cases on a sample) and prints what it describes and each case's estimated\n"
+    "         memory and work, writes nothing\n"
     "figures  lists every headline figure (name, unit, analysis, meaning) as a Markdown table\n"
     "\n"
     "exit status: 0 ok; 1 numerical failure; 2 usage or study-file error (nothing written);\n"
@@ -92,6 +93,9 @@ static const char help_check[] =
     "them, not run) and prints, per case, its layout, period, number of support bodies and\n"
     "estimated memory and work; writes nothing. A bad study, or one beyond the budget, gets one\n"
     "line FILE:LINE:COL: key.path: what is wrong (what was expected) and exit status 2.\n"
+    "A sweep of more than 64 cases is validated on a sample (every value of each swept key, the\n"
+    "last and the most expensive case); run validates every other case just before it runs, and\n"
+    "a case refused then is a failed case (docs/study-format.md, sweep).\n"
     "\n"
     "options:\n"
     HELP_INPUT_OPTIONS
@@ -377,7 +381,8 @@ static int command_run(const cli_options *o, ft_study_plan *plan, double t_load,
         ft_study_set_free(&first);
     }
     r.status = calloc(r.n_cases ? r.n_cases : 1, 1);
-    r.held = calloc(r.n_cases ? r.n_cases : 1, sizeof *r.held);
+    /* a comparison's runs are held for its summary (at most 64); a sweep holds none */
+    r.held = calloc(r.is_compare ? r.n_cases : 1, sizeof *r.held);
     int rc = r.status && r.held ? open_output(&r) : EXIT_NUMERIC;
     ft__output_set_batched_sync(1);
     if (rc == 0)
@@ -393,7 +398,7 @@ static int command_run(const cli_options *o, ft_study_plan *plan, double t_load,
         fprintf(stderr, "floqtrack: %zu of %zu cases done, %zu kept from an earlier run, %zu "
                 "failed\n", r.n_done, r.n_total, r.n_skipped, r.n_failed);
     ft__outdir_close(r.od, rc != 0 && rc != EXIT_PLOTS && rc != EXIT_CASES);
-    for (size_t ci = 0; r.held && ci < r.n_cases; ci++)
+    for (size_t ci = 0; r.held && r.is_compare && ci < r.n_cases; ci++)
         ft_run_destroy(r.held[ci]);
     cli_failures_free(r.failures);
     free(r.held);

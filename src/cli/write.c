@@ -566,6 +566,24 @@ static int stage_all(cli_run *r, size_t ci, const ft_study_set *one, const cli_c
     return rc;
 }
 
+/* The message of sweep case ci refused as it was built, and its swept values into res. */
+static char *failed_sweep_case(const cli_run *r, size_t ci, const char *msg, cli_result *res)
+{
+    char name[80], path[256], value[256];
+    cli_case_name(r, ci, name, sizeof name);
+    const size_t n = ft_study_plan_swept_text(r->plan, ci, 0, path, sizeof path, value,
+                                              sizeof value);
+    res->paths = calloc(n ? n : 1, sizeof *res->paths);
+    res->values = calloc(n ? n : 1, sizeof *res->values);
+    for (size_t k = 0; res->paths && res->values && k < n; k++) {
+        (void)ft_study_plan_swept_text(r->plan, ci, k, path, sizeof path, value, sizeof value);
+        res->paths[k] = ft__strdup(path);
+        res->values[k] = ft__strdup(value);
+        res->n_swept = k + 1;
+    }
+    return dup_printf("case %s: %s", name + 5, msg);
+}
+
 void cli_do_case(cli_run *r, size_t ci, int n_threads, ft_run_progress_fn progress,
                  void *progress_user, cli_result *res)
 {
@@ -575,9 +593,10 @@ void cli_do_case(cli_run *r, size_t ci, int n_threads, ft_run_progress_fn progre
     ft_study_set one;
     ft_diag diag;
     if (ft_study_plan_case(r->plan, ci, &one, &diag) != FT_OK) {
+        /* a case outside the sample validated up front, refused now: a failed case */
         ft_diag_format(&diag, msg, sizeof msg);
         res->rc = EXIT_USAGE;
-        res->message = ft__strdup(msg);
+        res->message = r->is_sweep ? failed_sweep_case(r, ci, msg, res) : ft__strdup(msg);
         return;
     }
     const ft_study_case *sc = &one.cases[0];
@@ -597,7 +616,12 @@ void cli_do_case(cli_run *r, size_t ci, int n_threads, ft_run_progress_fn progre
     cli_case c;
     memset(&c, 0, sizeof c);
     const double t0 = ft__now_seconds();
-    res->rc = compute(r, &one, &c, n_threads, progress, progress_user, msg, sizeof msg);
+    /* a case outside the sample that check and run validated up front: its memory budget now
+     * (its study was validated as it was built; its plans are made by the run) */
+    if (!ft_study_plan_sampled(r->plan, ci))
+        res->rc = cli_case_budget(r->o, &sc->study, ci, msg, sizeof msg);
+    if (res->rc == 0)
+        res->rc = compute(r, &one, &c, n_threads, progress, progress_user, msg, sizeof msg);
     const double t_solve = ft__now_seconds() - t0;
     if (res->rc == 0)
         res->rc = stage_all(r, ci, &one, &c, hash, t_solve, res, msg, sizeof msg);

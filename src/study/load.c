@@ -669,6 +669,70 @@ static void c_numeric_end(locale_t c, locale_t old)
     }
 }
 
+/* Is case ci one of the sample (study.h, ft_study_plan_sampled): every case of a small study,
+ * of a zip sweep or a comparison (one case per value written); of a larger product sweep, the
+ * cases with at most one key away from its first value, and the last case. */
+static int sampled(const ft_study_plan *p, size_t ci)
+{
+    if (p->n_cases <= FT_STUDY_PLAN_ALL || !p->is_sweep || p->zip || ci + 1 == p->n_cases)
+        return 1;
+    size_t away = 0;
+    for (size_t j = 0; j < p->n_entries && away < 2; j++)
+        away += value_index(p->entries, p->n_entries, j, ci, 0) != 0;
+    return away < 2;
+}
+
+/* The sampled case after ci: the next case that changes one key's value from the first (the
+ * last key's values, then every stride of the others), without walking the cases between. */
+static size_t next_sampled(const ft_study_plan *p, size_t ci)
+{
+    if (sampled(p, ci + 1) || ci + 1 >= p->n_cases)
+        return ci + 1;
+    size_t best = p->n_cases - 1, stride = 1;
+    for (size_t j = p->n_entries; j-- > 0; stride *= p->entries[j].list->n) {
+        /* the cases of key j alone: i * stride, i = 1 .. n_j - 1 */
+        const size_t i = ci / stride + 1;
+        if (i < p->entries[j].list->n && i * stride > ci && i * stride < best)
+            best = i * stride;
+    }
+    return best;
+}
+
+int ft_study_plan_sampled(const ft_study_plan *plan, size_t ci)
+{
+    return plan && ci < plan->n_cases && sampled(plan, ci);
+}
+
+size_t ft_study_plan_axes(const ft_study_plan *plan, size_t *lengths, size_t cap)
+{
+    if (!plan || !plan->is_sweep || plan->zip)
+        return 0;
+    for (size_t j = 0; lengths && j < plan->n_entries && j < cap; j++)
+        lengths[j] = plan->entries[j].list->n;
+    return plan->n_entries;
+}
+
+size_t ft_study_plan_next_sampled(const ft_study_plan *plan, size_t ci)
+{
+    return plan && ci < plan->n_cases ? next_sampled(plan, ci) : (size_t)-1;
+}
+
+size_t ft_study_plan_swept_text(const ft_study_plan *plan, size_t ci, size_t k, char *path,
+                                size_t path_len, char *value, size_t value_len)
+{
+    if (!plan || !plan->is_sweep || ci >= plan->n_cases)
+        return 0;
+    if (k < plan->n_entries) {
+        const swept *e = &plan->entries[k];
+        char *text = ft__ynode_text(e->list->items[value_index(plan->entries, plan->n_entries, k,
+                                                               ci, plan->zip)]);
+        snprintf(path, path_len, "%s", e->key->text);
+        snprintf(value, value_len, "%s", text ? text : "");
+        free(text);
+    }
+    return plan->n_entries;
+}
+
 ft_status ft_study_plan_open(const char *path, const ft_override *overrides, size_t n_overrides,
                              ft_study_plan **plan, ft_diag *diag)
 {
@@ -694,8 +758,9 @@ ft_status ft_study_plan_open(const char *path, const ft_override *overrides, siz
     }
     locale_t old, c = c_numeric_begin(&old);
     ft_status st = prepare(path, overrides, n_overrides, 0, p, diag);
-    /* every case is validated now, as ft_study_load does, and let go */
-    for (size_t ci = 0; st == FT_OK && ci < p->n_cases; ci++) {
+    /* the sample is validated now, as ft_study_load validates every case, and let go; the
+     * other cases are validated when they are built (ft_study_plan_case) */
+    for (size_t ci = 0; st == FT_OK && ci < p->n_cases; ci = next_sampled(p, ci)) {
         ft_study_case one;
         st = build_one(p, ci, &one, diag);
         if (st == FT_OK)

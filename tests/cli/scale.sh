@@ -6,6 +6,8 @@
 #    gives the same outputs as one uninterrupted run;
 #  * a case that fails (an unphysical swept value: pad stiffness 1e300 makes the cell singular)
 #    is reported (stderr, cases.csv error column, run.json) and the others are written (exit 5);
+#  * a sweep of more than 64 cases is validated up front on a sample; a case refused only when
+#    it runs is a failed case (cases.csv with its error, exit 5), the sweep goes on;
 #  * a stale folder is refused (exit 4) and --force removes only floqtrack's own files;
 #  * a locked folder is refused; links are never written through; orphans are cleaned up;
 #  * a plot that gnuplot leaves truncated is not committed (exit 3); a full disk leaves the old
@@ -93,6 +95,27 @@ if [ $st -eq 5 ] && [ -d "$tmp/failing/case-001" ] && [ ! -e "$tmp/failing/case-
     ok "a failing case is reported, the others are written (exit 5)"
 else
     bad "failing case: exit $st, $(cat "$tmp/err")"
+fi
+
+# a sweep beyond 64 cases is validated up front on a sample (every value of each key once, the
+# last and the most expensive case): a combination outside it that the study's rules forbid
+# (f_max 500 < f_min 1000, case 41 of 9 x 9) passes check and fails alone when it runs
+sed -e 's/f_step: 5/f_step: 290/' "$src/studies/classic.yaml" >"$tmp/combo.yaml"
+cat >>"$tmp/combo.yaml" <<'EOF'
+sweep:
+  analyses.bands.f_max: [3000, 2900, 2800, 2700, 500, 2600, 2500, 2400, 2300]
+  analyses.bands.f_min: [10, 20, 30, 40, 1000, 50, 60, 70, 80]
+EOF
+"$exe" check "$tmp/combo.yaml" >"$tmp/out" 2>&1 && grep -q 'validated 18 of 81 cases' "$tmp/out" \
+    && ok "check of an 81-case sweep validates 18 cases up front" || bad "check: $(tail -3 "$tmp/out")"
+"$exe" run "$tmp/combo.yaml" --no-plot --quiet -o "$tmp/combo" --jobs 2 2>"$tmp/err"
+st=$?
+if [ $st -eq 5 ] && [ ! -e "$tmp/combo/case-041" ] && [ -d "$tmp/combo/case-042" ] \
+    && [ "$(ls -d "$tmp"/combo/case-* | wc -l)" -eq 80 ] && grep -q 'case 041: .*f_max' "$tmp/err" \
+    && grep -q '^41,500,1000,.*must be > f_min' "$tmp/combo/cases.csv"; then
+    ok "a case refused when it runs is a failed case, the sweep goes on (exit 5)"
+else
+    bad "refused case: exit $st, $(cat "$tmp/err")"
 fi
 
 # stale results and --force
