@@ -115,10 +115,6 @@ static void *worker(void *arg)
             break;
         const int single = !s->r->is_sweep && !s->r->is_compare;
         cli_do_case(s->r, ci, s->n_threads, single && s->r->tty ? progress_cb : NULL, s, res);
-        /* the folder's files flushed here, on the worker, so that the flushes of the cases
-         * overlap (on the main thread they were the serial part of a sweep) */
-        if (!single && res->rc == 0 && !res->skipped && res->stage[0])
-            ft__outdir_sync(s->r->od, res->stage);
         pthread_mutex_lock(&s->mu);
         res->next = NULL;
         *s->done_tail = res;
@@ -222,9 +218,21 @@ static void commit_batch(sched *s, cli_result **batch, size_t n)
     cli_run *r = s->r;
     if (n == 0)
         return;
-    /* each folder was flushed by its worker (a single case: by commit_top) */
-    if (n > 0) /* the renames of the previous batch */
-        (void)fsync(ft__outdir_fd(r->od));
+    /* the batch's folders flushed together here, while the workers compute on (a flush each
+     * on the workers made them wait for the device: a round trip per file, as long as the
+     * computing of a small case); a single case is flushed by commit_top */
+    if (r->is_sweep || r->is_compare) {
+        const char **stages = malloc(n * sizeof *stages);
+        for (size_t i = 0; stages && i < n; i++)
+            stages[i] = batch[i]->stage;
+        if (stages)
+            ft__outdir_sync_batch(r->od, stages, n);
+        else
+            for (size_t i = 0; i < n; i++)
+                ft__outdir_sync(r->od, batch[i]->stage);
+        free(stages);
+    }
+    (void)fsync(ft__outdir_fd(r->od)); /* the renames of the previous batch */
     for (size_t i = 0; i < n; i++) {
         cli_result *res = batch[i];
         char err[1024];

@@ -666,8 +666,12 @@ char *ft__outdir_stage_path(const ft__outdir *od, const char *stage)
     return p;
 }
 
-/* fsync every file of folder fd (recursively) and the folder itself. */
-static void sync_tree(int fd)
+/* Every file of folder fd (recursively): pass 0 starts their writeback (sync_file_range
+ * SYNC_FILE_RANGE_WRITE: queued, not waited for), pass 1 waits for each (fdatasync) and
+ * flushes the folders. The device then has every file of the case in flight at once: one
+ * round trip for the folder instead of one per file (a sweep's cases are small files, and a
+ * flush each cost as much wall time as computing the case). */
+static void sync_tree(int fd, int pass)
 {
     DIR *d = dir_stream(fd);
     struct dirent *e;
@@ -679,27 +683,39 @@ static void sync_tree(int fd)
         if (f < 0)
             continue;
         if (fstat(f, &st) == 0 && S_ISDIR(st.st_mode))
-            sync_tree(f);
+            sync_tree(f, pass);
+        else if (S_ISREG(st.st_mode) && pass == 0)
+            (void)sync_file_range(f, 0, 0, SYNC_FILE_RANGE_WRITE);
         else if (S_ISREG(st.st_mode))
             (void)fdatasync(f);
         close(f);
     }
     if (d)
         closedir(d);
-    (void)fsync(fd);
+    if (pass == 1)
+        (void)fsync(fd);
 }
 
-void ft__outdir_sync(ft__outdir *od, const char *stage)
+void ft__outdir_sync_batch(ft__outdir *od, const char *const *stages, size_t n)
 {
-    /* the files of a staged folder, flushed together just before it is committed: a crash
-     * then leaves the complete folder or none (syncfs(2) would be one call, but it flushes
-     * every dirty file of the file system, other programs' too) */
-    const int fd = openat(od->statefd, stage, O_RDONLY | O_DIRECTORY | O_NOFOLLOW | O_CLOEXEC);
-    if (fd >= 0) {
-        sync_tree(fd);
-        close(fd);
-    }
+    /* the files of staged folders, flushed together just before they are committed: a crash
+     * then leaves each complete folder or none (syncfs(2) would be one call, but it flushes
+     * every dirty file of the file system, other programs' too). Every file's writeback is
+     * started before the first is waited for, so that a batch costs a few round trips to the
+     * device, not one per file (on ext4 the inodes of files created together share blocks:
+     * the first wait writes them for the others). */
+    for (int pass = 0; pass < 2; pass++)
+        for (size_t i = 0; i < n; i++) {
+            const int fd = openat(od->statefd, stages[i],
+                                  O_RDONLY | O_DIRECTORY | O_NOFOLLOW | O_CLOEXEC);
+            if (fd >= 0) {
+                sync_tree(fd, pass);
+                close(fd);
+            }
+        }
 }
+
+void ft__outdir_sync(ft__outdir *od, const char *stage) { ft__outdir_sync_batch(od, &stage, 1); }
 
 static int exchange(int fd1, const char *a, int fd2, const char *b)
 {
