@@ -25,6 +25,7 @@
 
 #include "floquet/floquet_internal.h"
 #include "util/extremum.h"
+#include "util/parallel.h"
 #include "util/util.h"
 
 /* One evaluated frequency. */
@@ -201,57 +202,117 @@ static int edge_before(const void *a, const void *b, void *ctx)
     return ((const edge *)a)->f < ((const edge *)b)->f;
 }
 
-ft_status ft__floquet_band_edges(ft_floquet *fq, double f0, double f1, size_t n_scan,
-                                 double rel_tol, double **edges, size_t *n_edges,
+/* The scan on the plan's solvers (one per worker, built alike: the same numbers on any of
+ * them). Phase 1 evaluates the scan points, phase 2 resolves each scan interval (its splits and
+ * bisections, and the complex gap that ends at it) into edges of its own; the intervals' edges
+ * joined in scan order are those a single thread pushes, in the same order, so the stable sort
+ * below gives bit-identical edges on any number of threads. */
+typedef struct scan {
+    ft_floquet *const *fq;
+    double f0, f1, tol;
+    size_t n_scan;
+    pt *p;                /* the n_scan + 1 scan points                                    */
+    finder *iv;           /* interval i (1 .. n_scan) at iv[i - 1]: its edges              */
+    char (*err)[256];     /* a message per worker                                          */
+} scan;
+
+static int scan_point(void *ctx, size_t i, int worker)
+{
+    scan *s = ctx;
+    finder F = {s->fq[worker], s->tol, NULL, 0, 0, s->err[worker], sizeof s->err[worker]};
+    return (int)eval(&F, s->f0 + (s->f1 - s->f0) * (double)i / (double)s->n_scan, &s->p[i]);
+}
+
+static int scan_interval(void *ctx, size_t k, int worker)
+{
+    scan *s = ctx;
+    const size_t i = k + 1;
+    finder *F = &s->iv[k];
+    F->fq = s->fq[worker];
+    F->tol = s->tol;
+    F->err = s->err[worker];
+    F->errlen = sizeof s->err[worker];
+    ft_status st = resolve(F, &s->p[i - 1], &s->p[i]);
+    if (st == FT_OK && i >= 2 && ft_floquet_wave_count(F->fq) == 2)
+        st = complex_gap(F, &s->p[i - 2], &s->p[i - 1], &s->p[i]);
+    return (int)st;
+}
+
+/* Run phase body over n points; the lowest failing point's message into err. */
+static ft_status scan_phase(scan *s, size_t n, int n_workers,
+                            int (*body)(void *, size_t, int), char *err, size_t errlen)
+{
+    ft__parallel par = {.n = n, .n_threads = n_workers, .body = body, .ctx = s};
+    const int v = ft__parallel_for(&par);
+    if (v != 0)
+        snprintf(err, errlen, "%s", s->err[par.failed_worker]);
+    return (ft_status)v;
+}
+
+/* The intervals' edges joined in scan order, sorted, each a change of state. */
+static ft_status join_edges(const scan *s, int first, double **edges, size_t *n_edges)
+{
+    size_t total = 0;
+    for (size_t k = 0; k < s->n_scan; k++)
+        total += s->iv[k].n_e;
+    edge *all = malloc((total ? total : 1) * sizeof *all);
+    double *out = malloc((total ? total : 1) * sizeof *out);
+    if (!all || !out) {
+        free(all);
+        free(out);
+        return FT_ERR_NOMEM;
+    }
+    size_t m = 0;
+    for (size_t k = 0; k < s->n_scan; k++)
+        for (size_t j = 0; j < s->iv[k].n_e; j++)
+            all[m++] = s->iv[k].e[j];
+    /* in order, each edge a change of state (a transition found twice is one) */
+    ft__sort_stable(all, m, sizeof *all, edge_before, NULL);
+    int state = first;
+    size_t n = 0;
+    for (size_t k = 0; k < m; k++) {
+        if (all[k].pass_above == state)
+            continue;
+        state = all[k].pass_above;
+        /* two edges within the tolerance of each other bound no band that can be resolved:
+         * the state a round-off count or root gives at a touching point (two passing bands
+         * of a supercell of identical supports meet with zero width) */
+        if (n > 0 && all[k].f - out[n - 1] <= 2.0 * s->tol * fabs(all[k].f))
+            n--;
+        else
+            out[n++] = all[k].f;
+    }
+    free(all);
+    *edges = out;
+    *n_edges = n;
+    return FT_OK;
+}
+
+ft_status ft__floquet_band_edges(ft_floquet *const *fq, int n_workers, double f0, double f1,
+                                 size_t n_scan, double rel_tol, double **edges, size_t *n_edges,
                                  int *first_pass, char *err, size_t errlen)
 {
     *edges = NULL;
     *n_edges = 0;
-    finder F = {fq, rel_tol, NULL, 0, 0, err, errlen};
-    pt p0 = {0}, p1 = {0}, p2 = {0};
-    ft_status st = FT_OK;
-    for (size_t i = 0; i <= n_scan && st == FT_OK; i++) {
-        p0 = p1;
-        p1 = p2;
-        st = eval(&F, f0 + (f1 - f0) * (double)i / (double)n_scan, &p2);
-        if (st != FT_OK)
-            break;
-        if (i == 0)
-            *first_pass = p2.np > 0;
-        else
-            st = resolve(&F, &p1, &p2);
-        if (st == FT_OK && i >= 2 && ft_floquet_wave_count(fq) == 2)
-            st = complex_gap(&F, &p0, &p1, &p2);
+    if (n_workers < 1)
+        n_workers = 1;
+    scan s = {fq, f0, f1, rel_tol, n_scan, calloc(n_scan + 1, sizeof *s.p),
+              calloc(n_scan ? n_scan : 1, sizeof *s.iv), calloc((size_t)n_workers, sizeof *s.err)};
+    ft_status st = s.p && s.iv && s.err ? FT_OK : FT_ERR_NOMEM;
+    if (st == FT_OK)
+        st = scan_phase(&s, n_scan + 1, n_workers, scan_point, err, errlen);
+    if (st == FT_OK) {
+        *first_pass = s.p[0].np > 0;
+        st = scan_phase(&s, n_scan, n_workers, scan_interval, err, errlen);
     }
-    if (st != FT_OK) {
-        free(F.e);
-        return st;
-    }
-    /* in order, each edge a change of state (a transition found twice is one) */
-    ft__sort_stable(F.e, F.n_e, sizeof *F.e, edge_before, NULL);
-    double *out = malloc((F.n_e ? F.n_e : 1) * sizeof *out);
-    if (!out) {
-        free(F.e);
-        return FT_ERR_NOMEM;
-    }
-    int state = *first_pass;
-    size_t n = 0;
-    for (size_t k = 0; k < F.n_e; k++) {
-        if (F.e[k].pass_above == state)
-            continue;
-        state = F.e[k].pass_above;
-        /* two edges within the tolerance of each other bound no band that can be resolved:
-         * the state a round-off count or root gives at a touching point (two passing bands
-         * of a supercell of identical supports meet with zero width) */
-        if (n > 0 && F.e[k].f - out[n - 1] <= 2.0 * rel_tol * fabs(F.e[k].f))
-            n--;
-        else
-            out[n++] = F.e[k].f;
-    }
-    free(F.e);
-    *edges = out;
-    *n_edges = n;
-    return FT_OK;
+    if (st == FT_OK)
+        st = join_edges(&s, *first_pass, edges, n_edges);
+    for (size_t k = 0; s.iv && k < n_scan; k++)
+        free(s.iv[k].e);
+    free(s.iv);
+    free(s.p);
+    free(s.err);
+    return st;
 }
 
 ft_status ft__floquet_n_propagating(ft_floquet *fq, double f, int *np, char *err, size_t errlen)

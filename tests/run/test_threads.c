@@ -1,5 +1,5 @@
 /* tests/run — threads inside one case (issue 12): every analysis with a frequency or speed sweep
- * (bands, receptance with and without defects, the continuous moving-load maps, the periodic
+ * (bands and their count-based band edges, receptance with and without defects, the continuous moving-load maps, the periodic
  * track under a constant and an oscillating moving load, the time-domain speeds and the
  * settlement's second sweep) run through ft_run_case on 1 and on 3 threads gives the same
  * tables, in the same order, and the same figures, bit for bit: each point of a sweep is
