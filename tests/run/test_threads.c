@@ -1,9 +1,10 @@
 /* tests/run — threads inside one case (issue 12): every analysis with a frequency or speed sweep
- * (bands and their count-based band edges, receptance with and without defects, the continuous moving-load maps, the periodic
- * track under a constant and an oscillating moving load, the time-domain speeds and the
- * settlement's second sweep) run through ft_run_case on 1 and on 3 threads gives the same
- * tables, in the same order, and the same figures, bit for bit: each point of a sweep is
- * independent and written to its own slot (src/util/parallel.h), so no tolerance applies.
+ * (bands and their count-based band edges, receptance with and without defects, the
+ * continuous moving-load maps, the periodic track under a constant and an oscillating moving
+ * load, the time-domain speeds and the settlement's second sweep) run through ft_run_case on
+ * 1 and on 3 threads gives the same tables, in the same order, and the same figures, bit for
+ * bit: each point of a sweep is independent and written to its own slot
+ * (src/util/parallel.h), so no tolerance applies.
  * The shipped studies are cut down by overrides to keep the test short. */
 #include <stdint.h>
 #include <stdio.h>
