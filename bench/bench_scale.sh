@@ -2,7 +2,9 @@
 # Studies at scale (issue 12): wall time and peak memory of sweeps of the classic track's bands
 # (100 frequencies per case) with 100, 1,000 and 10,000 cases, --jobs 1 against --jobs 2; the
 # 10,000-frequency bands run of the classic track with --jobs 1 and 2; optionally the same
-# figures for another floqtrack (BASELINE=path/to/floqtrack, e.g. main's build) in the same run.
+# figures for another floqtrack (BASELINE=path/to/floqtrack, e.g. main's build) in the same run;
+# the peak memory of a sweep's summary alone, and the time of check (validation before the
+# first case) on a sweep of 99,856 cases of a 1000-support layout.
 # Usage: bench/bench_scale.sh [FLOQTRACK] [SOURCE_DIR]
 set -eu
 exe=${1:-build/src/cli/floqtrack}
@@ -38,4 +40,31 @@ grep -q 'f_step: 0.299' "$tmp/b10k.yaml" || sed -i 's/\(bands: {[^}]*f_step: *\)
 measure "bands 10,000 frequencies, --jobs 1" "$exe" run "$tmp/b10k.yaml" --jobs 1
 measure "bands 10,000 frequencies, --jobs 2" "$exe" run "$tmp/b10k.yaml" --jobs 2
 [ -n "${BASELINE:-}" ] && measure "baseline: bands 10,000 frequencies" "$BASELINE" run "$tmp/b10k.yaml"
+# the summary alone (every case kept by --resume): its peak memory must not grow with the cases
+for n in ${SIZES:-100 1000 10000}; do
+    rm -rf "$tmp/out"
+    "$exe" run "$tmp/s$n.yaml" -o "$tmp/out" --no-plot --quiet >/dev/null 2>&1 || true
+    /usr/bin/time -f '%e %U %M' -o "$tmp/time" "$exe" run "$tmp/s$n.yaml" -o "$tmp/out" --no-plot \
+        --quiet --resume >/dev/null 2>&1 || true
+    read -r wall user kb <"$tmp/time"
+    printf '%-44s %8.2f s %8.1f MiB\n' "summary of $n cases (--resume)" "$wall" "$(echo "$kb / 1024" | bc -l)"
+done
+# validation before the first case: check of 99,856 cases of a 1000-support custom layout
+awk 'BEGIN {
+    print "title: 1000-support cell"
+    print "rail: {beam: timoshenko, E: 2.1e11, I: 3.055e-5, mass: 60.0, A: 7.69e-3, G: 8.1e10, kappa: 0.4, loss_factor: 0.02}"
+    print "support:"
+    print "  pad: {stiffness: 120e6, loss_factor: 0.25}"
+    print "  sleeper: {mass: 140}"
+    print "  ballast: {stiffness: 50e6, loss_factor: 1.0}"
+    print "layout:\n  kind: custom\n  period: 600\n  supports:"
+    for (i = 0; i < 1000; i++) printf "    - {x: %.4f}\n", 0.6 * i
+    print "analyses:\n  bands: {f_min: 10, f_max: 3000, f_step: 29.9}\nsweep:"
+    printf "  support.pad.stiffness: ["; for (i = 0; i < 316; i++) printf "%s%.6g", i ? ", " : "", 120e6 + 1e5 * i; print "]"
+    printf "  support.ballast.stiffness: ["; for (i = 0; i < 316; i++) printf "%s%.6g", i ? ", " : "", 50e6 + 1e5 * i; print "]"
+}' >"$tmp/big.yaml"
+/usr/bin/time -f '%e %U %M' -o "$tmp/time" "$exe" check "$tmp/big.yaml" --max-work 1e16 -q \
+    >/dev/null 2>&1 || true
+read -r wall user kb <"$tmp/time"
+printf '%-44s %8.2f s %8.2f s CPU\n' "check 99,856 cases, 1000 supports" "$wall" "$user"
 exit 0
