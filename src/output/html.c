@@ -15,7 +15,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-#include "cli/cli.h"
+#include "batch/batch.h"
 #include "output/output.h"
 
 enum { PREVIEW_ROWS = 6, INDEX_ROWS = 2000, MAX_FILES = 512 };
@@ -505,7 +505,7 @@ static ft_status emit_page(int fd, const void *ctx, char *err, size_t errlen)
     return FT_OK;
 }
 
-int cli_write_report_html(const char *dir, struct json_object *run, const char *title,
+int ft__write_report_html(const char *dir, struct json_object *run, const char *title,
                           const char *index_csv, const char *casedir, char *err, size_t errlen)
 {
     size_t n = 0;

@@ -8,53 +8,16 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "cli/cli.h"
+#include "batch/batch.h"
 
-/* A size: a number of bytes with an optional binary suffix K, M, G, T (KiB ... TiB; "4G",
- * "512M", "1e9"). */
-int cli_parse_size(const char *s, double *bytes)
+static double budget_memory(const ft_batch_options *o)
 {
-    char *end;
-    errno = 0;
-    double v = strtod(s, &end);
-    if (errno || end == s || !(v > 0.0) || !isfinite(v))
-        return 0;
-    static const char suffix[] = "KMGT";
-    const char *k = *end ? strchr(suffix, *end) : NULL;
-    if (k && *end) {
-        v *= pow(1024.0, (double)(k - suffix + 1));
-        end++;
-        if (*end == 'i' && end[1] == 'B')
-            end += 2;
-        else if (*end == 'B')
-            end++;
-    }
-    if (*end != '\0')
-        return 0;
-    *bytes = v;
-    return 1;
+    return o->max_memory > 0.0 ? o->max_memory : FT__BATCH_DEFAULT_MAX_MEMORY;
 }
 
-/* A work budget: floating-point operations, > 0. */
-int cli_parse_work(const char *s, double *ops)
+static double budget_work(const ft_batch_options *o)
 {
-    char *end;
-    errno = 0;
-    const double v = strtod(s, &end);
-    if (errno || end == s || *end != '\0' || !(v > 0.0) || !isfinite(v))
-        return 0;
-    *ops = v;
-    return 1;
-}
-
-static double budget_memory(const cli_options *o)
-{
-    return o->max_memory > 0.0 ? o->max_memory : CLI_DEFAULT_MAX_MEMORY;
-}
-
-static double budget_work(const cli_options *o)
-{
-    return o->max_work > 0.0 ? o->max_work : CLI_DEFAULT_MAX_WORK;
+    return o->max_work > 0.0 ? o->max_work : FT__BATCH_DEFAULT_MAX_WORK;
 }
 
 /* 19.4 GiB, 512 MiB, 3.1 KiB (the units of --max-memory) */
@@ -77,11 +40,11 @@ static int refuse(const ft_study_plan *plan, size_t ci, const char *msg)
     ft_study_plan_key_diag(plan, ci, msg, &d);
     ft_diag_format(&d, line, sizeof line);
     fprintf(stderr, "%s\n", line);
-    return EXIT_USAGE;
+    return FT_BATCH_USAGE;
 }
 
 /* Is case ci's estimate beyond the memory budget? msg then says so, at the key responsible. */
-static int over_memory(const cli_options *o, const ft_estimate *e, size_t ci, char *msg,
+static int over_memory(const ft_batch_options *o, const ft_estimate *e, size_t ci, char *msg,
                        size_t len)
 {
     char mem[32], lim[32];
@@ -97,7 +60,7 @@ static int over_memory(const cli_options *o, const ft_estimate *e, size_t ci, ch
 
 /* The estimate of case ci against the memory budget (printed by check); *work receives its
  * work. */
-static int estimate_case(const cli_options *o, const ft_study_plan *plan, size_t ci,
+static int estimate_case(const ft_batch_options *o, const ft_study_plan *plan, size_t ci,
                          const ft_study *s, int print, double *work)
 {
     ft_estimate e;
@@ -113,36 +76,36 @@ static int estimate_case(const cli_options *o, const ft_study_plan *plan, size_t
     human_bytes(e.memory_bytes, mem, sizeof mem);
     if (print)
         printf("  estimate     memory %-9s work %.2g operations, about %.2g s on one core\n", mem,
-               e.work_ops, e.work_ops / CLI_OPS_PER_SECOND);
+               e.work_ops, e.work_ops / FT__OPS_PER_SECOND);
     if (over_memory(o, &e, ci, msg, sizeof msg))
         return refuse(plan, ci, msg);
     return 0;
 }
 
-int cli_case_budget(const cli_options *o, const ft_study *s, size_t ci, char *msg, size_t len)
+int ft__batch_case_budget(const ft_batch_options *o, const ft_study *s, size_t ci, char *msg, size_t len)
 {
     ft_estimate e;
     if (ft_run_estimate(s, &e) != FT_OK) {
         snprintf(msg, len, "%s", ft_errmsg());
-        return EXIT_USAGE;
+        return FT_BATCH_USAGE;
     }
-    return over_memory(o, &e, ci, msg, len) ? EXIT_USAGE : 0;
+    return over_memory(o, &e, ci, msg, len) ? FT_BATCH_USAGE : 0;
 }
 
 /* The whole study's work against the work budget; worst: the case of the most work. */
-static int check_work(const cli_options *o, const ft_study_plan *plan, size_t worst,
+static int check_work(const ft_batch_options *o, const ft_study_plan *plan, size_t worst,
                       size_t walked, double total, int print)
 {
     const size_t n = ft_study_plan_count(plan);
     if (print && n > 1 && walked == n)
         printf("total: work %.2g operations in %zu cases, about %.2g s on one core\n", total, n,
-               total / CLI_OPS_PER_SECOND);
+               total / FT__OPS_PER_SECOND);
     if (total <= budget_work(o))
         return 0;
     ft_study_set one;
     ft_diag d;
     if (ft_study_plan_case(plan, worst, &one, &d) != FT_OK)
-        return EXIT_USAGE;
+        return FT_BATCH_USAGE;
     ft_estimate e;
     char msg[1024];
     const ft_status st = ft_run_estimate(&one.cases[0].study, &e);
@@ -154,13 +117,13 @@ static int check_work(const cli_options *o, const ft_study_plan *plan, size_t wo
         snprintf(part, sizeof part, " (its first %zu of %zu cases)", walked, n);
     snprintf(msg, sizeof msg, "%s: the study needs about %.2g operations%s, about %.2g s on one "
              "core, more than the budget of %.2g (lower this key%s, or raise the budget with "
-             "--max-work N)", e.work_key, total, part, total / CLI_OPS_PER_SECOND, budget_work(o),
+             "--max-work N)", e.work_key, total, part, total / FT__OPS_PER_SECOND, budget_work(o),
              n > 1 ? " or use fewer cases" : "");
     return refuse(plan, worst, msg);
 }
 
 /* What check prints of a case's cell. */
-static int describe(const cli_options *o, const ft_study_plan *plan, size_t ci,
+static int describe(const ft_batch_options *o, const ft_study_plan *plan, size_t ci,
                     const ft_study *s)
 {
     char err[512];
@@ -191,7 +154,7 @@ static int describe(const cli_options *o, const ft_study_plan *plan, size_t ci,
 }
 
 /* One case of the walk: built, described (check), estimated, dry-run; *work its work. */
-static int walk_case(const cli_options *o, const ft_study_plan *plan, size_t ci, int check,
+static int walk_case(const ft_batch_options *o, const ft_study_plan *plan, size_t ci, int check,
                      int print, double *work)
 {
     ft_study_set one;
@@ -201,7 +164,7 @@ static int walk_case(const cli_options *o, const ft_study_plan *plan, size_t ci,
     if (ft_study_plan_case(plan, ci, &one, &d) != FT_OK) {
         ft_diag_format(&d, line, sizeof line);
         fprintf(stderr, "%s\n", line);
-        return EXIT_USAGE;
+        return FT_BATCH_USAGE;
     }
     const ft_study *s = &one.cases[0].study;
     if (print && one.is_compare)
@@ -223,8 +186,8 @@ static int walk_case(const cli_options *o, const ft_study_plan *plan, size_t ci,
  * of the whole sweep is taken as separable: each key scales the work of the first case by a
  * factor of its own (the work of an analysis is a product of counts: frequencies, degrees of
  * freedom, speeds), and the most expensive case has each key at its costliest value. Every
- * case is validated again, and its memory estimated, just before it runs (cli_do_case). */
-static int walk_sample(const cli_options *o, const ft_study_plan *plan, int check, int print,
+ * case is validated again, and its memory estimated, just before it runs (ft__do_case). */
+static int walk_sample(const ft_batch_options *o, const ft_study_plan *plan, int check, int print,
                        size_t n_axes)
 {
     const size_t n = ft_study_plan_count(plan);
@@ -232,7 +195,7 @@ static int walk_sample(const cli_options *o, const ft_study_plan *plan, int chec
     double *sum = calloc(n_axes, sizeof *sum), *top = calloc(n_axes, sizeof *top);
     double w0 = 0.0, w_max = 0.0, w;
     size_t walked = 0, worst = 0, stride = 1;
-    int rc = len && best && sum && top ? 0 : EXIT_NUMERIC;
+    int rc = len && best && sum && top ? 0 : FT_BATCH_NUMERIC;
     if (rc == 0)
         (void)ft_study_plan_axes(plan, len, n_axes);
     for (size_t ci = 0; rc == 0 && ci < n; ci = ft_study_plan_next_sampled(plan, ci)) {
@@ -276,13 +239,13 @@ static int walk_sample(const cli_options *o, const ft_study_plan *plan, int chec
                "case, the most expensive); the others are validated just before they run\n"
                "total: work about %.2g operations in %zu cases (each swept key scaling the "
                "work by a factor of its own), about %.2g s on one core\n",
-               walked, n, total, n, total / CLI_OPS_PER_SECOND);
+               walked, n, total, n, total / FT__OPS_PER_SECOND);
     return rc == 0 ? check_work(o, plan, worst, n, total, 0) : rc;
 }
 
 /* check (print), or run's budget and dry run before anything is written (a case's bad input
  * is refused at its key, as check refuses it). */
-static int walk(const cli_options *o, const ft_study_plan *plan, int check)
+static int walk(const ft_batch_options *o, const ft_study_plan *plan, int check)
 {
     const int print = check && !o->quiet;
     const size_t n = ft_study_plan_count(plan);
@@ -308,7 +271,7 @@ static int walk(const cli_options *o, const ft_study_plan *plan, int check)
     return rc;
 }
 
-int cli_check(const cli_options *o, const ft_study_plan *plan)
+int ft__batch_check_plan(const ft_batch_options *o, const ft_study_plan *plan)
 {
     const int rc = walk(o, plan, 1);
     if (rc == 0 && !o->quiet)
@@ -316,4 +279,4 @@ int cli_check(const cli_options *o, const ft_study_plan *plan)
     return rc;
 }
 
-int cli_budget(const cli_options *o, const ft_study_plan *plan) { return walk(o, plan, 0); }
+int ft__batch_budget(const ft_batch_options *o, const ft_study_plan *plan) { return walk(o, plan, 0); }
