@@ -108,7 +108,8 @@ static int command_run(const ft_batch_options *o, ft_study_plan *plan, double t_
         ft_study_set_free(&first);
     }
     r.status = calloc(r.n_cases ? r.n_cases : 1, 1);
-    r.held = calloc(r.n_cases ? r.n_cases : 1, sizeof *r.held);
+    /* a comparison's runs are held for its summary (at most 64); a sweep holds none */
+    r.held = calloc(r.is_compare ? r.n_cases : 1, sizeof *r.held);
     int rc = r.status && r.held ? open_output(&r) : FT_BATCH_NUMERIC;
     ft__output_set_batched_sync(1);
     if (rc == 0)
@@ -126,7 +127,7 @@ static int command_run(const ft_batch_options *o, ft_study_plan *plan, double t_
                 "failed\n",
                 r.n_done, r.n_total, r.n_skipped, r.n_failed);
     ft__outdir_close(r.od, rc != 0 && rc != FT_BATCH_PLOTS && rc != FT_BATCH_CASES);
-    for (size_t ci = 0; r.held && ci < r.n_cases; ci++)
+    for (size_t ci = 0; r.held && r.is_compare && ci < r.n_cases; ci++)
         ft_run_destroy(r.held[ci]);
     ft__case_failures_free(r.failures);
     free(r.held);

@@ -25,10 +25,15 @@
 #define FT__OPS_PER_SECOND 2e9
 #define FT__BATCH_DEFAULT_MAX_WORK (3600.0 * FT__OPS_PER_SECOND)
 
-/* check.c: check (every case built, estimated and dry-run); run's budget (every case
- * estimated and dry-run). 0 or an exit status. */
+/* check.c: check (every case built, estimated and dry-run; a sweep of more than
+ * FT_STUDY_PLAN_ALL cases on a sample); run's budget (the same cases estimated and dry-run).
+ * 0 or an exit status. */
 int ft__batch_check_plan(const ft_batch_options *o, const ft_study_plan *plan);
 int ft__batch_budget(const ft_batch_options *o, const ft_study_plan *plan);
+/* The memory budget of one case of a sweep just before it runs (cases outside the sample
+ * ft__batch_budget walked): 0, or EXIT_USAGE and the message at the key responsible in msg. */
+int ft__batch_case_budget(const ft_batch_options *o, const ft_study *s, size_t ci, char *msg,
+                          size_t len);
 
 /* A message to the caller's message function (message.c; nothing without one): say as it is
  * (an error or a warning loses its trailing newline); eprint one line escaped so that it is
