@@ -243,8 +243,9 @@ int ft__render_case(const char *dir, const ft__plot_ctx *x, const ft_run *run, f
         if (strncmp(name, "history_", 8) != 0 || len < 13 || len - 4 >= sizeof base)
             continue;
         /* a wheel's (contact_n) or a wheelset's on two rails (contact0_n, contact1_n) */
-        const int wheelset = fits(t, "contact0_n");
-        if (!wheelset && !fits(t, "contact_n"))
+        /* a streamed history is not held by the run (t NULL): its file's header tells */
+        const int wheelset = t ? fits(t, "contact0_n") : header_has(dir, name, "contact0_n");
+        if (!wheelset && !(t ? fits(t, "contact_n") : header_has(dir, name, "contact_n")))
             continue;
         memcpy(base, name, len - 4);
         base[len - 4] = '\0';

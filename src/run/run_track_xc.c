@@ -32,8 +32,8 @@ static struct json_object *track_xc_json(const ft_track_crosscheck_result *c)
                                               c->split ? "split: one family per load pair"
                                                        : "mixed: the cell is not symmetric"));
     json_object_object_add(o, "b_moving_load", json_object_new_string(
-                                                   "not run: needs the periodic two-rail "
-                                                   "moving load"));
+                                                   "not run: not yet wired to the periodic "
+                                                   "two-rail moving load"));
     json_object_object_add(o, "damping_of_c", json_object_new_string(
                                                   "every loss factor as a viscous damper eta k "
                                                   "/ omega_ref at the pinned-pinned frequency in "

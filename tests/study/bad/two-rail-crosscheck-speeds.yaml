@@ -1,4 +1,4 @@
-# expect: 27:16: analyses.crosscheck.speeds: the moving constant load (b) of two rails needs the periodic two-rail moving load, not available yet
+# expect: 27:16: analyses.crosscheck.speeds: the moving constant load (b) of the two-rail crosscheck is not available yet
 rail:
   beam: timoshenko
   E: 2.1e11
