@@ -17,6 +17,8 @@
 #include <math.h>
 #include <string.h>
 
+#include "model/model_internal.h"
+
 /* Gauss-Legendre points and weights on [0, 1]. */
 static const double G4x[4] = {0.0694318442029737, 0.3300094782075719, 0.6699905217924281,
                               0.9305681557970263};
@@ -26,6 +28,16 @@ static const double G5x[5] = {0.0469100770306680, 0.2307653449471585, 0.5,
                               0.7692346550528415, 0.9530899229693320};
 static const double G5w[5] = {0.1184634425280945, 0.2393143352496832, 0.2844444444444444,
                               0.2393143352496832, 0.1184634425280945};
+
+void ft__td_beam_of(const ft_rail *rail, td_beam *b)
+{
+    ft__rail_props rp;
+    ft__rail_props_get(rail, &rp);
+    b->EI = rp.EI;
+    b->kGA = rp.kGA;
+    b->rhoA = rp.rhoA;
+    b->rhoI = rp.rhoI;
+}
 
 void ft__td_shape_init(td_shape *s, const td_beam *b, double L)
 {

@@ -477,12 +477,7 @@ ft_status ft__td_estimate(const ft_cell *cell, const ft_time_domain_request *rq,
         return FT_ERR_NOMEM;
     p->cell = *cell; /* shallow: read only, never freed here */
     p->req = *rq;
-    ft__rail_props rp;
-    ft__rail_props_get(&cell->rail, &rp);
-    p->beam.EI = rp.EI;
-    p->beam.kGA = rp.kGA;
-    p->beam.rhoA = rp.rhoA;
-    p->beam.rhoI = rp.rhoI;
+    ft__td_beam_of(&cell->rail, &p->beam);
     p->g = rq->gravity > 0.0 ? rq->gravity : 9.81;
     double h_max = 0.0;
     ft_status st = time_step(p, &h_max);

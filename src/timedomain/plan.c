@@ -176,12 +176,7 @@ static ft_status plan_create(ft_time_domain_plan **out, const ft_cell *cell,
         p->req.rail_surface.profile_z = p->profile + n;
     }
     const ft_rail *r = &cell->rail;
-    ft__rail_props rp;
-    ft__rail_props_get(r, &rp);
-    p->beam.EI = rp.EI;
-    p->beam.kGA = rp.kGA;
-    p->beam.rhoA = rp.rhoA;
-    p->beam.rhoI = rp.rhoI;
+    ft__td_beam_of(r, &p->beam);
     p->eta_rail = r->loss_factor;
     p->g = rq->gravity > 0.0 ? rq->gravity : 9.81;
 

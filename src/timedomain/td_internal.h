@@ -47,6 +47,10 @@ typedef struct td_beam {
     double rhoI;    /* rotary inertia per metre, kg m (0: none)       */
 } td_beam;
 
+/* The element section of a rail (or of a beam sleeper as ft__sleeper_section gives it): the
+ * four properties of ft__rail_props_get that the elements use. */
+void ft__td_beam_of(const ft_rail *rail, td_beam *b);
+
 typedef struct td_shape {
     double L;
     double phi;

@@ -29,7 +29,7 @@ static ft_spring as_spring(double complex k, double omega, int undamped)
     return s;
 }
 
-static void section_of(const ft_sleeper *s, ft_rail *r)
+void ft__sleeper_section(const ft_sleeper *s, ft_rail *r)
 {
     memset(r, 0, sizeof *r);
     r->beam = s->beam;
@@ -189,7 +189,7 @@ int ft__tr_type_init(ft__tr_type *t, const ft_track_sleeper *sl, double f_max_hz
     t->arm[0] = t->n_f == 2 ? -0.5 * sl->fastener_gap : 0.0;
     t->arm[1] = -t->arm[0];
     t->beam = sl->body.model == FT_SLEEPER_BEAM;
-    section_of(&sl->body, &t->section);
+    ft__sleeper_section(&sl->body, &t->section);
     if (t->beam) {
         if (beam_nodes(t, f_max_hz) != 0)
             return -1;
@@ -504,7 +504,7 @@ void ft_track_mesh_size(const ft_track_cell *cell, double f_max_hz, double *rail
         if (sl->body.model != FT_SLEEPER_BEAM)
             continue;
         ft_rail sec;
-        section_of(&sl->body, &sec);
+        ft__sleeper_section(&sl->body, &sec);
         double p[TR_MAX_BREAKS];
         const double extra[3] = {0.0, sl->y_seat[0], sl->y_seat[1]};
         const size_t u = ft__tr_sleeper_breaks(&sl->body, extra, 3, p);

@@ -199,8 +199,7 @@ ft_status ft_sleeper_modes(const ft_sleeper *sleeper, double f_max_hz, size_t n_
     ww m;
     memset(&m, 0, sizeof m);
     m.s = &s;
-    m.sec = (ft_rail){.beam = s.beam, .E = s.E, .second_moment = s.second_moment,
-                      .mass = s.mass / s.length, .A = s.A, .G = s.G, .kappa = s.kappa};
+    ft__sleeper_section(&s, &m.sec);
     if (ww_nodes(&m, f_max_hz) != 0) {
         ww_clear(&m);
         return FT_ERR_NOMEM;

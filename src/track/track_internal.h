@@ -82,6 +82,10 @@ typedef struct ft__tr_type {
     double *cnt_A;              /* counting (count.c): Re A_ss of the last undamped eval    */
 } ft__tr_type;
 
+/* A beam sleeper's section as a rail (E, I, mass per metre, A, G, kappa, loss factor; its beam
+ * theory), so that ft__rail_props_get and the beam code of the rail serve the sleeper too. */
+void ft__sleeper_section(const ft_sleeper *s, ft_rail *r);
+
 /* The breakpoints along a sleeper, sorted and distinct: its ends, the crack, the edges of its
  * bed zones and n_extra more; at most TR_MAX_BREAKS (p's size). */
 #define TR_MAX_BREAKS (8 + 2 * FT_BED_MAX_ZONES)

@@ -287,12 +287,7 @@ static ft_status plan_create(ft_track_td_plan *p, const ft_track_cell *cell,
         st = check_request(p, rq);
     if (st != FT_OK)
         return st;
-    ft__rail_props rp;
-    ft__rail_props_get(&cell->rail, &rp);
-    p->beam.EI = rp.EI;
-    p->beam.kGA = rp.kGA;
-    p->beam.rhoA = rp.rhoA;
-    p->beam.rhoI = rp.rhoI;
+    ft__td_beam_of(&cell->rail, &p->beam);
     p->eta_rail = cell->rail.loss_factor;
     p->g = rq->gravity > 0.0 ? rq->gravity : 9.81;
     st = layers_and_window(p);

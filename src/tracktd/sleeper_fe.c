@@ -435,20 +435,8 @@ static int beam_mesh_build(beam_mesh *m, const ttd_type *t, double h)
 static void beam_section(const ft_sleeper *s, td_beam *bm)
 {
     ft_rail r;
-    memset(&r, 0, sizeof r);
-    r.beam = s->beam;
-    r.E = s->E;
-    r.second_moment = s->second_moment;
-    r.mass = s->mass / s->length;
-    r.A = s->A;
-    r.G = s->G;
-    r.kappa = s->kappa;
-    ft__rail_props rp;
-    ft__rail_props_get(&r, &rp);
-    bm->EI = rp.EI;
-    bm->kGA = rp.kGA;
-    bm->rhoA = rp.rhoA;
-    bm->rhoI = rp.rhoI;
+    ft__sleeper_section(s, &r);
+    ft__td_beam_of(&r, bm);
 }
 
 /* The rows of the bending moment at a node from the end forces of the element beside it (the
