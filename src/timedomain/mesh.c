@@ -7,6 +7,7 @@
 #include "util/util.h"
 
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -45,29 +46,69 @@ static ft_status time_step(ft_time_domain_plan *p, double *h_max)
                                   : ft__td_auto_f_max(&rq->vehicle, p->g, &rq->speeds,
                                                       ft__td_surface_shortest_wavelength(
                                                           &rq->rail_surface), f_pp);
-    if (!(p->f_max <= FT__TD_MAX_F_MAX_HZ))
-        return ft__td_fail(p, FT_ERR_INVALID,
-                           "the highest frequency of interest is %.3g Hz (%s): at most %.0e Hz; %s",
-                           p->f_max, rq->f_max_hz > 0.0 ? "f_max" : "from the wheel on its Hertz "
-                           "spring, the pinned-pinned frequency and the surface's wavelengths",
-                           FT__TD_MAX_F_MAX_HZ, rq->f_max_hz > 0.0 ? "lower f_max"
-                           : "check vehicle.wheel_mass and the Hertz constant, or set f_max");
-    if (p->abs_len > 0.0 && !(p->abs_damp > 0.0))
-        p->abs_damp = 2.0 * p->beam.rhoA * 2.0 * M_PI * 0.75 * p->f_max;
+    char err[256];
+    const ft_status st = ft__td_steps(p->f_max, !(rq->f_max_hz > 0.0), 1, &p->beam, rq, p->abs_len,
+                                      &p->abs_damp, h_max, &p->dt, err, sizeof err);
+    return st == FT_OK ? FT_OK : ft__td_fail(p, st, "%s", err);
+}
+
+ft_status ft__td_steps(double f_max, int auto_f, int n_surfaces, const td_beam *b,
+                       const ft_time_domain_request *rq, double abs_len, double *abs_damp,
+                       double *h_max, double *dt, char *err, size_t errlen)
+{
+    if (!(f_max <= FT__TD_MAX_F_MAX_HZ)) {
+        snprintf(err, errlen, "the highest frequency of interest is %.3g Hz (%s%s): at most %.0e "
+                 "Hz; %s", f_max, auto_f ? "from the wheel on its Hertz spring, the pinned-pinned "
+                 "frequency and the " : "f_max", !auto_f ? "" : n_surfaces > 1
+                 ? "surfaces' wavelengths" : "surface's wavelengths", FT__TD_MAX_F_MAX_HZ,
+                 auto_f ? "check vehicle.wheel_mass and the Hertz constant, or set f_max"
+                 : "lower f_max");
+        return FT_ERR_INVALID;
+    }
+    if (abs_len > 0.0 && !(*abs_damp > 0.0))
+        *abs_damp = 2.0 * b->rhoA * 2.0 * M_PI * 0.75 * f_max;
     const int nlam = rq->elements_per_wavelength ? rq->elements_per_wavelength
                                                  : ELEMENTS_PER_WAVELENGTH;
-    const double kmax = ft__td_bending_wavenumber(&p->beam, 2.0 * M_PI * p->f_max);
+    const double kmax = ft__td_bending_wavenumber(b, 2.0 * M_PI * f_max);
     *h_max = 2.0 * M_PI / (kmax * (double)nlam);
-    const double dt_limit = 1.0 / (MIN_STEPS_PER_PERIOD * p->f_max);
-    if (rq->dt > 0.0) {
-        if (rq->dt > dt_limit)
-            return ft__td_fail(p, FT_ERR_INVALID, "dt = %g s is too large: the highest frequency of "
-                           "interest %.6g Hz needs dt <= %.4g s (%d steps per period; auto uses "
-                           "%d)", rq->dt, p->f_max, dt_limit, MIN_STEPS_PER_PERIOD,
-                           N_TIME_STEPS_PER_PERIOD);
-        p->dt = rq->dt;
+    const double dt_limit = 1.0 / (MIN_STEPS_PER_PERIOD * f_max);
+    if (rq->dt > dt_limit) {
+        snprintf(err, errlen, "dt = %g s is too large: the highest frequency of interest %.6g Hz "
+                 "needs dt <= %.4g s (%d steps per period; auto uses %d)", rq->dt, f_max, dt_limit,
+                 MIN_STEPS_PER_PERIOD, N_TIME_STEPS_PER_PERIOD);
+        return FT_ERR_INVALID;
+    }
+    *dt = rq->dt > 0.0 ? rq->dt : 1.0 / (N_TIME_STEPS_PER_PERIOD * f_max);
+    return FT_OK;
+}
+
+ft_status ft__td_ends(const ft_time_domain_request *rq, double L, double P, double x_first,
+                      td_ends *e, char *err, size_t errlen)
+{
+    memset(e, 0, sizeof *e);
+    if (!rq->no_absorbing) {
+        e->abs_len = rq->absorbing_length > 0.0 ? rq->absorbing_length : fmin(10.0, 0.15 * L);
+        e->abs_damp = rq->absorbing_damping; /* 0: the default, set once f_max is known */
+        if (2.0 * e->abs_len >= L) {
+            snprintf(err, errlen, "absorbing_length %g m: two layers do not fit on the %g m track",
+                     e->abs_len, L);
+            return FT_ERR_INVALID;
+        }
+    }
+    if (rq->window_end > rq->window_start) {
+        e->win0 = rq->window_start;
+        e->win1 = rq->window_end;
     } else {
-        p->dt = 1.0 / (N_TIME_STEPS_PER_PERIOD * p->f_max);
+        const double W = 3.0 * P;
+        e->win0 = P * floor((0.5 * L - 0.5 * W) / P) + x_first;
+        e->win1 = e->win0 + W;
+        e->auto_window = 1;
+    }
+    if (e->win0 < e->abs_len + P || e->win1 > L - e->abs_len - P) {
+        snprintf(err, errlen, "the result window [%g, %g] m must lie at least one period away "
+                 "from the absorbing layers (track %g m, layers %g m)", e->win0, e->win1, L,
+                 e->abs_len);
+        return FT_ERR_INVALID;
     }
     return FT_OK;
 }

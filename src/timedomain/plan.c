@@ -17,17 +17,11 @@ ft_status ft__td_fail(ft_time_domain_plan *p, ft_status st, const char *fmt, ...
 {
     if (!p)
         return st;
-    char buf[sizeof p->errmsg];
     va_list ap;
     va_start(ap, fmt);
-    vsnprintf(buf, sizeof buf, fmt, ap);
+    st = ft__vfail_into(p->errmsg, sizeof p->errmsg, p->lock_ok ? &p->lock : NULL, st, fmt, ap);
     va_end(ap);
-    if (p->lock_ok)
-        pthread_mutex_lock(&p->lock);
-    memcpy(p->errmsg, buf, sizeof buf);
-    if (p->lock_ok)
-        pthread_mutex_unlock(&p->lock);
-    return ft__fail(st, "%s", buf); /* and the failing thread's channel */
+    return st;
 }
 
 const char *ft_time_domain_errmsg(const ft_time_domain_plan *p)
@@ -183,31 +177,16 @@ static ft_status plan_create(ft_time_domain_plan **out, const ft_cell *cell,
     /* absorbing layers and window (before the mesh: the layers enter the damping matrix) */
     const double P = cell->period;
     const double Lt = (double)(size_t)ceil(rq->track_length / P - 1e-9) * P;
-    if (!rq->no_absorbing) {
-        p->abs_len = rq->absorbing_length > 0.0 ? rq->absorbing_length : fmin(10.0, 0.15 * Lt);
-        /* 2 rhoA omega_a, omega_a = 2 pi 0.75 f_max (docs: "Ends"; set once f_max is known) */
-        p->abs_damp = rq->absorbing_damping;
-        if (2.0 * p->abs_len >= Lt)
-            return ft__td_fail(p, FT_ERR_INVALID, "absorbing_length %g m: two layers do not fit on "
-                           "the %g m track", p->abs_len, Lt);
-    }
-    if (rq->window_end > rq->window_start) {
-        p->win0 = rq->window_start;
-        p->win1 = rq->window_end;
-    } else {
-        double x_first = 0.0;
-        if (!cell->continuous)
-            x_first = cell->bodies[0].x[0];
-        const double W = 3.0 * P;
-        p->win0 = P * floor((0.5 * Lt - 0.5 * W) / P) + x_first;
-        p->win1 = p->win0 + W;
-        p->auto_window = 1;
-    }
-    const double margin = P;
-    if (p->win0 < p->abs_len + margin || p->win1 > Lt - p->abs_len - margin)
-        return ft__td_fail(p, FT_ERR_INVALID, "the result window [%g, %g] m must lie at least one "
-                       "period away from the absorbing layers (track %g m, layers %g m)",
-                       p->win0, p->win1, Lt, p->abs_len);
+    td_ends e;
+    char err[256];
+    st = ft__td_ends(rq, Lt, P, cell->continuous ? 0.0 : cell->bodies[0].x[0], &e, err, sizeof err);
+    if (st != FT_OK)
+        return ft__td_fail(p, st, "%s", err);
+    p->abs_len = e.abs_len;
+    p->abs_damp = e.abs_damp;
+    p->win0 = e.win0;
+    p->win1 = e.win1;
+    p->auto_window = e.auto_window;
     st = build(p);
     /* every speed of the request must fit the track before anything runs */
     const size_t nsp = ft_time_domain_speed_count(&rq->speeds);

@@ -46,6 +46,32 @@ double ft__td_bending_wavenumber(const td_beam *b, double omega);
 double ft__td_auto_f_max(const ft_time_domain_vehicle *veh, double g,
                          const ft_time_domain_speeds *speeds, double lambda_min, double f_pp);
 
+/* What follows from the highest frequency of interest f_max, one rule for the one- and two-rail
+ * time domains (docs/theory-time-domain.md, "Frequencies", "Ends"): f_max is refused above
+ * FT__TD_MAX_F_MAX_HZ (auto_f: it came from ft__td_auto_f_max, whose inputs the message names;
+ * n_surfaces: 1 or 2, for that message); layers of abs_len > 0 without a damping get
+ * 2 rhoA omega_a, omega_a = 2 pi 0.75 f_max; *h_max is the bending wavelength at f_max over the
+ * request's elements per wavelength (default 8); *dt the request's, at most
+ * 1 / (MIN_STEPS_PER_PERIOD f_max), else 1 / (20 f_max). FT_OK or FT_ERR_INVALID with the
+ * message in err. */
+ft_status ft__td_steps(double f_max, int auto_f, int n_surfaces, const td_beam *b,
+                       const ft_time_domain_request *rq, double abs_len, double *abs_damp,
+                       double *h_max, double *dt, char *err, size_t errlen);
+
+/* The absorbing layers and the result window of a finite track [0, L] of period P, one rule for
+ * the one- and two-rail time domains (docs/theory-time-domain.md, "Ends"): layers of the
+ * request's length (default min(10 m, 0.15 L)) unless no_absorbing, both fitting on the track;
+ * the request's window, else three periods from the support x_first of a cell near the middle
+ * (auto_window set); the window at least one period inside the layers. FT_OK or FT_ERR_INVALID
+ * with the message in err. */
+typedef struct td_ends {
+    double abs_len, abs_damp; /* the layers' length (0: none), m, and damping (0: default) */
+    double win0, win1;        /* the result window, m */
+    int auto_window;
+} td_ends;
+ft_status ft__td_ends(const ft_time_domain_request *rq, double L, double P, double x_first,
+                      td_ends *e, char *err, size_t errlen);
+
 /* The most nodes of a rail, checked in floating point before anything is allocated: 2e6 nodes
  * need about 3 GB of matrices and factor (the default 120 m track has 1,200). */
 #define FT__TD_MAX_NODES 2e6

@@ -15,24 +15,16 @@
 #include "track/track_internal.h"
 #include "util/error.h"
 
-#define N_TIME_STEPS_PER_PERIOD 20 /* auto dt = 1 / (20 f_max), as the one-rail time domain */
-#define ELEMENTS_PER_WAVELENGTH 8
-
 ft_status ft__ttd_fail(ft_track_td_plan *p, ft_status st, const char *fmt, ...)
 {
-    char buf[256];
     va_list ap;
     va_start(ap, fmt);
-    vsnprintf(buf, sizeof buf, fmt, ap);
+    if (p)
+        st = ft__vfail_into(p->errmsg, sizeof p->errmsg, p->lock_ok ? &p->lock : NULL, st, fmt, ap);
+    else
+        st = ft__vfail(st, fmt, ap);
     va_end(ap);
-    if (!p)
-        return ft__fail(st, "%s", buf);
-    if (p->lock_ok)
-        pthread_mutex_lock(&p->lock);
-    memcpy(p->errmsg, buf, sizeof buf);
-    if (p->lock_ok)
-        pthread_mutex_unlock(&p->lock);
-    return ft__fail(st, "%s", buf);
+    return st;
 }
 
 const char *ft_track_td_errmsg(const ft_track_td_plan *p)
@@ -160,24 +152,12 @@ static ft_status time_step(ft_track_td_plan *p)
     p->f_max = rq->f_max_hz > 0.0 ? rq->f_max_hz
                                   : ft__td_auto_f_max(&rq->wheelset.side, p->g, &rq->speeds, lam,
                                                       f_pp);
-    if (!(p->f_max <= FT__TD_MAX_F_MAX_HZ))
-        return ft__ttd_fail(p, FT_ERR_INVALID, "the highest frequency of interest is %.3g Hz (%s): "
-                            "at most %.0e Hz; %s", p->f_max, rq->f_max_hz > 0.0 ? "f_max"
-                            : "from the wheel on its Hertz spring, the pinned-pinned frequency and "
-                            "the surfaces' wavelengths", FT__TD_MAX_F_MAX_HZ,
-                            rq->f_max_hz > 0.0 ? "lower f_max"
-                            : "check vehicle.wheel_mass and the Hertz constant, or set f_max");
-    if (p->abs_len > 0.0 && !(p->abs_damp > 0.0))
-        p->abs_damp = 2.0 * p->beam.rhoA * 2.0 * M_PI * 0.75 * p->f_max;
-    const int nlam = rq->elements_per_wavelength ? rq->elements_per_wavelength
-                                                 : ELEMENTS_PER_WAVELENGTH;
-    p->h_max = 2.0 * M_PI / (ft__td_bending_wavenumber(&p->beam, 2.0 * M_PI * p->f_max) * nlam);
-    const double dt_limit = 1.0 / (MIN_STEPS_PER_PERIOD * p->f_max);
-    if (rq->dt > dt_limit)
-        return ft__ttd_fail(p, FT_ERR_INVALID, "dt = %g s is too large: the highest frequency of "
-                            "interest %.6g Hz needs dt <= %.4g s", rq->dt, p->f_max, dt_limit);
-    p->dt = rq->dt > 0.0 ? rq->dt : 1.0 / (N_TIME_STEPS_PER_PERIOD * p->f_max);
-    return FT_OK;
+    ft_time_domain_request o;
+    one_rail_request(rq, &o);
+    char err[256];
+    const ft_status st = ft__td_steps(p->f_max, !(rq->f_max_hz > 0.0), 2, &p->beam, &o, p->abs_len,
+                                      &p->abs_damp, &p->h_max, &p->dt, err, sizeof err);
+    return st == FT_OK ? FT_OK : ft__ttd_fail(p, st, "%s", err);
 }
 
 /* The layers and the window (3 periods from a sleeper near the middle by default), at least a
@@ -194,24 +174,17 @@ static ft_status layers_and_window(ft_track_td_plan *p)
                             rq->track_length);
     const double L = (double)p->n_cells * P;
     p->length = L;
-    if (!rq->no_absorbing) {
-        p->abs_len = rq->absorbing_length > 0.0 ? rq->absorbing_length : fmin(10.0, 0.15 * L);
-        p->abs_damp = rq->absorbing_damping;
-        if (2.0 * p->abs_len >= L)
-            return ft__ttd_fail(p, FT_ERR_INVALID, "absorbing_length %g m: two layers do not fit "
-                                "on the %g m track", p->abs_len, L);
-    }
-    if (rq->window_end > rq->window_start) {
-        p->win0 = rq->window_start;
-        p->win1 = rq->window_end;
-    } else {
-        p->win0 = P * floor((0.5 * L - 1.5 * P) / P) + p->cell.sleepers[0].x_centre;
-        p->win1 = p->win0 + 3.0 * P;
-    }
-    if (p->win0 < p->abs_len + P || p->win1 > L - p->abs_len - P)
-        return ft__ttd_fail(p, FT_ERR_INVALID, "the result window [%g, %g] m must lie at least one "
-                            "period away from the absorbing layers (track %g m, layers %g m)",
-                            p->win0, p->win1, L, p->abs_len);
+    ft_time_domain_request o;
+    one_rail_request(rq, &o);
+    td_ends e;
+    char err[256];
+    const ft_status st = ft__td_ends(&o, L, P, p->cell.sleepers[0].x_centre, &e, err, sizeof err);
+    if (st != FT_OK)
+        return ft__ttd_fail(p, st, "%s", err);
+    p->abs_len = e.abs_len;
+    p->abs_damp = e.abs_damp;
+    p->win0 = e.win0;
+    p->win1 = e.win1;
     return FT_OK;
 }
 

@@ -59,3 +59,16 @@ ft_status ft__publish(ft_status st, const char *object_message)
 void ft__error_clear(void) { last_message[0] = '\0'; }
 
 const char *ft_errmsg(void) { return last_message; }
+
+ft_status ft__vfail_into(char *msg, size_t msglen, pthread_mutex_t *lock, ft_status st,
+                         const char *fmt, va_list ap)
+{
+    char buf[1024];
+    vsnprintf(buf, msglen < sizeof buf ? msglen : sizeof buf, fmt, ap);
+    if (lock)
+        pthread_mutex_lock(lock);
+    memcpy(msg, buf, strlen(buf) + 1);
+    if (lock)
+        pthread_mutex_unlock(lock);
+    return ft__fail(st, "%s", buf);
+}

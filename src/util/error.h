@@ -7,6 +7,7 @@
 #ifndef FT_UTIL_ERROR_H
 #define FT_UTIL_ERROR_H
 
+#include <pthread.h>
 #include <stdarg.h>
 #include <stddef.h>
 
@@ -21,6 +22,12 @@ ft_status ft__fail(ft_status st, const char *fmt, ...)
 
 /* The same with a va_list. */
 ft_status ft__vfail(ft_status st, const char *fmt, va_list ap);
+
+/* The failure of an object that keeps its own message (a plan shared by threads): the message
+ * (printf format, cut to msglen bytes) copied into msg under lock (NULL: the object has no
+ * lock) and recorded for this thread; returns st. */
+ft_status ft__vfail_into(char *msg, size_t msglen, pthread_mutex_t *lock, ft_status st,
+                         const char *fmt, va_list ap);
 
 /* Record st with its generic text (ft_status_string) unless a message was recorded since the
  * last ft__error_clear: for failures deep inside (out of memory) that have nothing to add. */
