@@ -16,6 +16,7 @@
 #include <unistd.h>
 
 #include "batch/batch.h"
+#include "run/figcols.h"
 #include "study/study_json.h"
 #include "util/util.h"
 
@@ -124,15 +125,8 @@ int ft__commit_single(ft__batch *r, ft__case_result *res, char *err, size_t errl
 
 /* ---- cases.csv from the records ---------------------------------------------------------- */
 
-typedef struct column {
-    char name[64];
-    size_t rank;
-    double key;
-} column;
-
 typedef struct columns {
-    column *c;
-    size_t n, cap;
+    ft__figcols fig; /* the figure columns (run/figcols.h) */
     char **paths;    /* the swept key paths, from the first record */
     size_t n_paths;
     int has_band;
@@ -167,34 +161,9 @@ static int columns_line(const char *line, void *user)
         c->paths[c->n_paths++] = p;
         return 0;
     }
-    if (!figure_fields(line, &rank, &key, name, value))
-        return 0;
-    for (size_t i = 0; i < c->n; i++)
-        if (!strcmp(c->c[i].name, name))
-            return 0;
-    if (c->n == c->cap) {
-        const size_t cap = c->cap ? 2 * c->cap : 64;
-        column *nc = realloc(c->c, cap * sizeof *nc);
-        if (!nc) {
-            c->bad = 1;
-            return 0;
-        }
-        c->c = nc;
-        c->cap = cap;
-    }
-    column *col = &c->c[c->n++];
-    snprintf(col->name, sizeof col->name, "%s", name);
-    col->rank = rank;
-    col->key = key;
+    if (figure_fields(line, &rank, &key, name, value) && ft__figcols_add(&c->fig, name, rank, key))
+        c->bad = 1;
     return 0;
-}
-
-static int column_order(const void *a, const void *b)
-{
-    const column *x = a, *y = b;
-    if (x->rank != y->rank)
-        return x->rank < y->rank ? -1 : 1;
-    return (x->key > y->key) - (x->key < y->key);
 }
 
 /* One row of a record: its swept values and its figures' texts by column. */
@@ -223,11 +192,9 @@ static int row_line(const char *line, void *user)
     }
     if (!figure_fields(line, &rank, &key, name, value))
         return 0;
-    for (size_t i = 0; i < w->cols->n; i++)
-        if (!strcmp(w->cols->c[i].name, name)) {
-            snprintf(w->fig[i], sizeof w->fig[i], "%s", value);
-            break;
-        }
+    const size_t i = ft__figcols_find(&w->cols->fig, name);
+    if (i < w->cols->fig.n)
+        snprintf(w->fig[i], sizeof w->fig[i], "%s", value);
     return 0;
 }
 
@@ -294,14 +261,14 @@ static ft_status emit_cases(int fd, const void *ctx, char *err, size_t errlen)
         fputc(',', f);
         ft__output_csv_field(f, name);
     }
-    for (size_t i = 0; i < c->n; i++) {
+    for (size_t i = 0; i < c->fig.n; i++) {
         fputc(',', f);
-        ft__output_csv_field(f, c->c[i].name);
+        ft__output_csv_field(f, c->fig.c[i].name);
     }
     if (x->failures)
         fputs(",error", f);
     fputc('\n', f);
-    row w = {c, calloc(c->n_paths + 1, sizeof(char *)), 0, calloc(c->n + 1, sizeof *w.fig)};
+    row w = {c, calloc(c->n_paths + 1, sizeof(char *)), 0, calloc(c->fig.n + 1, sizeof *w.fig)};
     const ft__case_failure *fl = x->failures;
     for (size_t ci = 0; w.values && w.fig && ci < x->n; ci++) {
         const int st = x->status[ci];
@@ -312,7 +279,7 @@ static ft_status emit_cases(int fd, const void *ctx, char *err, size_t errlen)
         char folder[40];
         folder_of(ci, folder, sizeof folder);
         w.n_values = 0;
-        memset(w.fig, 0, (c->n + 1) * sizeof *w.fig);
+        memset(w.fig, 0, (c->fig.n + 1) * sizeof *w.fig);
         const char *error = "";
         if (st == CASE_FAILED) {
             for (size_t k = 0; k < c->n_paths && k < fl->n_swept; k++)
@@ -326,7 +293,7 @@ static ft_status emit_cases(int fd, const void *ctx, char *err, size_t errlen)
             fputc(',', f);
             ft__output_csv_field(f, k < w.n_values && w.values[k] ? w.values[k] : "");
         }
-        for (size_t i = 0; i < c->n; i++) {
+        for (size_t i = 0; i < c->fig.n; i++) {
             fputc(',', f);
             fputs(w.fig[i], f);
         }
@@ -355,7 +322,7 @@ int ft__stage_cases_csv(ft__stage *stage, int dirfd, size_t n, const unsigned ch
                         const ft__case_failure *failures, FILE *list, int *has_band, char *err,
                         size_t errlen)
 {
-    cases_ctx x = {dirfd, n, status, failures, {NULL, 0, 0, NULL, 0, 0, 0}, list, 0};
+    cases_ctx x = {dirfd, n, status, failures, {{NULL, 0, 0}, NULL, 0, 0, 0}, list, 0};
     for (size_t ci = 0; ci < n; ci++) /* pass 1: the columns */
         if (status[ci] == CASE_DONE || status[ci] == CASE_SKIPPED) {
             char folder[40];
@@ -375,7 +342,7 @@ int ft__stage_cases_csv(ft__stage *stage, int dirfd, size_t n, const unsigned ch
             x.cols.paths[x.cols.n_paths++] = ft__strdup(failures->paths[k]);
         x.cols.bad |= !x.cols.paths;
     }
-    qsort(x.cols.c, x.cols.n, sizeof *x.cols.c, column_order);
+    ft__figcols_sort(&x.cols.fig);
     *has_band = x.cols.has_band;
     int rc = 0;
     if (x.cols.bad) {
@@ -387,7 +354,7 @@ int ft__stage_cases_csv(ft__stage *stage, int dirfd, size_t n, const unsigned ch
     for (size_t k = 0; k < x.cols.n_paths; k++)
         free(x.cols.paths[k]);
     free(x.cols.paths);
-    free(x.cols.c);
+    ft__figcols_free(&x.cols.fig);
     return rc;
 }
 

@@ -217,61 +217,21 @@ static ft_status run_moving(ft_run *run, const ft_cell *cell, const ft_study *st
 
 /* ---- time-domain histories: streamed, or held as tables ------------------------------------- */
 
-typedef struct histories {
-    const ft_run_stream *stream;
-    size_t n;
-    char names[FT_STUDY_MAX_HISTORY][64];
-    void *handle[FT_STUDY_MAX_HISTORY];     /* streamed                                 */
-    ft_table *table[FT_STUDY_MAX_HISTORY];  /* held                                     */
-} histories;
-
 static int history_row(size_t index, const ft_time_domain_history_row *row, void *user)
 {
-    histories *h = user;
+    ft__histories *h = user;
     const double v[FT_TIME_DOMAIN_HISTORY_COLUMNS] = {row->t_s, row->x_m, row->contact_n,
                                                       row->w_rail_m, row->w_wheel_m};
-    if (h->stream)
-        return h->stream->row(h->handle[index], v);
-    return ft_table_add_row(h->table[index], v, NULL, NULL) == FT_OK ? 0 : -1;
+    memcpy(h->values, v, sizeof v);
+    return ft__histories_row(h, index);
 }
 
-static ft_status histories_open(histories *h, const ft_study_time_domain *t)
+static ft_status histories_open(ft__histories *h, const ft_study_time_domain *t)
 {
     const char *cols[FT_TIME_DOMAIN_HISTORY_COLUMNS];
-    ft_column_type types[FT_TIME_DOMAIN_HISTORY_COLUMNS];
-    for (int c = 0; c < FT_TIME_DOMAIN_HISTORY_COLUMNS; c++) {
+    for (int c = 0; c < FT_TIME_DOMAIN_HISTORY_COLUMNS; c++)
         cols[c] = ft_time_domain_history_column(c);
-        types[c] = FT_COL_DOUBLE;
-    }
-    for (h->n = 0; h->n < t->n_history; h->n++) {
-        snprintf(h->names[h->n], sizeof h->names[0], "history_%g.csv", t->history[h->n]);
-        if (h->stream) {
-            h->handle[h->n] = h->stream->open(h->stream->user, h->names[h->n],
-                                              FT_TIME_DOMAIN_HISTORY_COLUMNS, cols);
-            if (!h->handle[h->n])
-                return ft__fail(FT_ERR_IO, "time_domain: cannot open the stream of %s",
-                                h->names[h->n]);
-        } else if (ft_table_create(&h->table[h->n], FT_TIME_DOMAIN_HISTORY_COLUMNS, cols, types)
-                   != FT_OK) {
-            return ft__fail(FT_ERR_NOMEM, "out of memory");
-        }
-    }
-    return FT_OK;
-}
-
-/* Close the streams (ok: the run succeeded) and hand the tables to the run (or destroy them). */
-static ft_status histories_close(histories *h, ft_run *run, int ok)
-{
-    ft_status st = FT_OK;
-    for (size_t i = 0; i < h->n; i++) {
-        if (h->stream)
-            h->stream->close(h->handle[i], ok);
-        if (ok && st == FT_OK)
-            st = ft__run_add_table(run, h->names[i], h->table[i]); /* NULL when streamed */
-        else
-            ft_table_destroy(h->table[i]);
-    }
-    return st;
+    return ft__histories_open(h, t, FT_TIME_DOMAIN_HISTORY_COLUMNS, cols);
 }
 
 static ft_status run_time_domain(ft_run *run, const ft_cell *cell, const ft_study *study,
@@ -295,7 +255,7 @@ static ft_status run_time_domain(ft_run *run, const ft_cell *cell, const ft_stud
     char err[1024] = "";
     if (ft__run_td_profile(t, &prof, &rq.run, err, sizeof err) != FT_OK)
         return ft__fail(FT_ERR_INVALID, "%s", err);
-    histories h;
+    ft__histories h;
     memset(&h, 0, sizeof h);
     h.stream = o->stream;
     ft_status st = histories_open(&h, t);
@@ -307,14 +267,14 @@ static ft_status run_time_domain(ft_run *run, const ft_cell *cell, const ft_stud
         st = ft_time_domain_analyse(cell, &rq, &res);
     ft_time_domain_profile_free(&prof);
     if (st != FT_OK) {
-        histories_close(&h, run, 0);
+        ft__histories_close(&h, run, 0);
         return st;
     }
     ft_table *tt[FT_TIME_DOMAIN_N_TABLES];
     st = ft_time_domain_analysis_tables(&res, tt);
     if (st == FT_OK)
         st = add_tables(run, tt, FT_TIME_DOMAIN_N_TABLES, ft_time_domain_table_name);
-    const ft_status hs = histories_close(&h, run, st == FT_OK);
+    const ft_status hs = ft__histories_close(&h, run, st == FT_OK);
     st = st == FT_OK ? hs : st;
     if (st == FT_OK)
         st = ft__figures_time_domain(run, &res);

@@ -65,6 +65,24 @@ ft_status ft__run_track_crosscheck(ft_run *run, const ft_track_cell *cell, const
 /* Two rails in the time domain (run_track_td.c): the wheelset's sweep and histories. */
 ft_status ft__run_track_td(ft_run *run, const ft_track_cell *cell, const ft_study *study,
                            const ft_run_options *o);
+/* The history files of a time-domain run (history.c): history_<speed>.csv for each of the
+ * study's history speeds, streamed (stream set) or held as tables. Set stream, open with the
+ * column names (copied), fill values (n_cols) and call row for each row of history index;
+ * close streams (ok: the run succeeded) and hands the tables to the run or destroys them,
+ * whatever open left (also after its failure). */
+typedef struct ft__histories {
+    const ft_run_stream *stream;
+    size_t n, n_cols;
+    char names[FT_STUDY_MAX_HISTORY][64];
+    void *handle[FT_STUDY_MAX_HISTORY];     /* streamed */
+    ft_table *table[FT_STUDY_MAX_HISTORY];  /* held     */
+    double *values;                         /* the row  */
+} ft__histories;
+ft_status ft__histories_open(ft__histories *h, const ft_study_time_domain *t, size_t n_cols,
+                             const char *const *cols);
+int ft__histories_row(ft__histories *h, size_t index);
+ft_status ft__histories_close(ft__histories *h, ft_run *run, int ok);
+
 /* The time-domain request of a study on its cell (defs: FT_STUDY_MAX_DEFECTS) and its
  * measured profile read into prof (dryrun.c; run.c, estimate.c use them too). */
 void ft__run_td_request(const ft_study *study, const ft_cell *cell, ft_time_domain_defect *defs,

@@ -12,72 +12,30 @@
 #include "run/run_internal.h"
 #include "util/error.h"
 
-/* The histories of the run: their tables (held) or stream handles, and the row buffer. */
-typedef struct track_histories {
-    const ft_run_stream *stream;
-    size_t n, n_cols;
-    char names[FT_STUDY_MAX_HISTORY][64];
-    void *handle[FT_STUDY_MAX_HISTORY];
-    ft_table *table[FT_STUDY_MAX_HISTORY];
-    double *values;
-} track_histories;
-
 static int track_history_row(size_t index, const ft_track_td_history_row *row, void *user)
 {
-    track_histories *h = user;
+    ft__histories *h = user;
     ft_track_td_history_values(row, h->values);
-    if (h->stream)
-        return h->stream->row(h->handle[index], h->values);
-    return ft_table_add_row(h->table[index], h->values, NULL, NULL) == FT_OK ? 0 : -1;
+    return ft__histories_row(h, index);
 }
 
-/* The column names of a history (one block of n x 64 bytes) and the tables or streams. */
-static ft_status track_histories_open(track_histories *h, const ft_study_time_domain *t,
+/* The column names of a history (one block of n x 64 bytes), then the tables or streams
+ * (history.c). */
+static ft_status track_histories_open(ft__histories *h, const ft_study_time_domain *t,
                                       const long *observe, size_t n_observe)
 {
-    h->n_cols = ft_track_td_history_n_columns(n_observe);
-    char *text = malloc(h->n_cols * 64);
-    const char **cols = malloc(h->n_cols * sizeof *cols);
-    ft_column_type *types = malloc(h->n_cols * sizeof *types);
-    h->values = malloc(h->n_cols * sizeof *h->values);
-    ft_status st = text && cols && types && h->values ? FT_OK : ft__fail(FT_ERR_NOMEM,
-                                                                        "out of memory");
-    for (size_t c = 0; st == FT_OK && c < h->n_cols; c++) {
+    const size_t n_cols = ft_track_td_history_n_columns(n_observe);
+    char *text = malloc(n_cols * 64);
+    const char **cols = malloc(n_cols * sizeof *cols);
+    ft_status st = text && cols ? FT_OK : ft__fail(FT_ERR_NOMEM, "out of memory");
+    for (size_t c = 0; st == FT_OK && c < n_cols; c++) {
         ft_track_td_history_column_name(observe, n_observe, c, text + 64 * c, 64);
         cols[c] = text + 64 * c;
-        types[c] = FT_COL_DOUBLE;
     }
-    for (h->n = 0; st == FT_OK && h->n < t->n_history; h->n++) {
-        snprintf(h->names[h->n], sizeof h->names[0], "history_%g.csv", t->history[h->n]);
-        if (h->stream) {
-            h->handle[h->n] = h->stream->open(h->stream->user, h->names[h->n], h->n_cols, cols);
-            if (!h->handle[h->n])
-                st = ft__fail(FT_ERR_IO, "time_domain: cannot open the stream of %s",
-                              h->names[h->n]);
-        } else if (ft_table_create(&h->table[h->n], h->n_cols, cols, types) != FT_OK) {
-            st = ft__fail(FT_ERR_NOMEM, "out of memory");
-        }
-    }
+    if (st == FT_OK)
+        st = ft__histories_open(h, t, n_cols, cols);
     free(text);
     free(cols);
-    free(types);
-    return st;
-}
-
-/* Close the streams (ok: the run succeeded), hand the tables to the run or destroy them. */
-static ft_status track_histories_close(track_histories *h, ft_run *run, int ok)
-{
-    ft_status st = FT_OK;
-    for (size_t i = 0; i < h->n; i++) {
-        if (h->stream && h->handle[i])
-            h->stream->close(h->handle[i], ok);
-        if (ok && st == FT_OK)
-            st = ft__run_add_table(run, h->names[i], h->table[i]);
-        else
-            ft_table_destroy(h->table[i]);
-    }
-    free(h->values);
-    h->values = NULL;
     return st;
 }
 
@@ -165,7 +123,7 @@ ft_status ft__run_track_td(ft_run *run, const ft_track_cell *cell, const ft_stud
         st = ft__fail(st, "time_domain: %s", ft_errmsg());
     }
     ft_track_td_plan_destroy(plan);
-    track_histories h;
+    ft__histories h;
     memset(&h, 0, sizeof h);
     h.stream = o->stream;
     if (st == FT_OK)
@@ -187,7 +145,7 @@ ft_status ft__run_track_td(ft_run *run, const ft_track_cell *cell, const ft_stud
         else
             ft_table_destroy(tt[i]);
     }
-    const ft_status hs = track_histories_close(&h, run, st == FT_OK);
+    const ft_status hs = ft__histories_close(&h, run, st == FT_OK);
     st = st == FT_OK ? hs : st;
     if (st == FT_OK)
         json_object_object_add(run->json, "time_domain", track_td_json(&res));

@@ -5,56 +5,70 @@
 #include <string.h>
 
 #include "output/output.h"
+#include "run/figcols.h"
 #include "run/run_internal.h"
 #include "util/error.h"
 
-/* One column of a figure table: a figure name some case has, its catalogue rank and key. */
-typedef struct figure_column {
-    const char *name;
-    size_t rank;
-    double key;
-} figure_column;
+int ft__figcols_add(ft__figcols *s, const char *name, size_t rank, double key)
+{
+    if (ft__figcols_find(s, name) < s->n)
+        return 0;
+    if (s->n == s->cap) {
+        const size_t cap = s->cap ? 2 * s->cap : 64;
+        ft__figcol *nc = realloc(s->c, cap * sizeof *nc);
+        if (!nc)
+            return -1;
+        s->c = nc;
+        s->cap = cap;
+    }
+    ft__figcol *col = &s->c[s->n++];
+    snprintf(col->name, sizeof col->name, "%s", name);
+    col->rank = rank;
+    col->key = key;
+    return 0;
+}
 
 static int column_order(const void *a, const void *b)
 {
-    const figure_column *x = a, *y = b;
+    const ft__figcol *x = a, *y = b;
     if (x->rank != y->rank)
         return x->rank < y->rank ? -1 : 1;
     return (x->key > y->key) - (x->key < y->key);
 }
 
-/* The union of the cases' figure names, in catalogue order (and by key within a pattern, e.g.
- * the one-third octave bands by frequency). */
-static ft_status figure_columns(ft_run *const *runs, size_t n_runs, const char ***names,
-                                size_t *n)
+void ft__figcols_sort(ft__figcols *s)
 {
-    size_t cap = 0, k = 0;
-    *names = NULL;
-    *n = 0;
-    for (size_t c = 0; c < n_runs; c++)
-        cap += runs[c]->n_figures;
-    figure_column *cols = malloc((cap ? cap : 1) * sizeof *cols);
-    const char **out = malloc((cap ? cap : 1) * sizeof *out);
-    if (!cols || !out) {
-        free(cols);
-        free(out);
-        return ft__fail(FT_ERR_NOMEM, "out of memory");
-    }
+    if (s->n > 1)
+        qsort(s->c, s->n, sizeof *s->c, column_order);
+}
+
+size_t ft__figcols_find(const ft__figcols *s, const char *name)
+{
+    size_t j = 0;
+    while (j < s->n && strcmp(s->c[j].name, name) != 0)
+        j++;
+    return j;
+}
+
+void ft__figcols_free(ft__figcols *s)
+{
+    free(s->c);
+    memset(s, 0, sizeof *s);
+}
+
+/* The union of the cases' figure names, in catalogue order. */
+static ft_status figure_columns(ft_run *const *runs, size_t n_runs, ft__figcols *cols)
+{
+    memset(cols, 0, sizeof *cols);
     for (size_t c = 0; c < n_runs; c++)
         for (size_t i = 0; i < runs[c]->n_figures; i++) {
             const ft_figure *f = &runs[c]->figures[i];
-            size_t j = 0;
-            while (j < k && strcmp(cols[j].name, f->name) != 0)
-                j++;
-            if (j == k)
-                cols[k++] = (figure_column){f->name, ft__figure_rank(f), runs[c]->figure_keys[i]};
+            if (ft__figcols_add(cols, f->name, ft__figure_rank(f), runs[c]->figure_keys[i])) {
+                ft__figcols_free(cols);
+                return ft__fail(FT_ERR_NOMEM, "out of memory");
+            }
         }
-    qsort(cols, k, sizeof *cols, column_order);
-    for (size_t j = 0; j < k; j++)
-        out[j] = cols[j].name;
-    free(cols);
-    *names = out;
-    *n = k;
+    ft__figcols_sort(cols);
     return FT_OK;
 }
 
@@ -74,10 +88,9 @@ static ft_status figure_table(ft_run *const *runs, size_t n_runs, size_t n_lead,
                               const char *const *(*lead)(size_t c, void *u, long *iv), void *u,
                               ft_table **out)
 {
-    const char **fig = NULL;
-    size_t nf = 0;
-    ft_status st = figure_columns(runs, n_runs, &fig, &nf);
-    const size_t nc = n_lead + nf;
+    ft__figcols fig;
+    ft_status st = figure_columns(runs, n_runs, &fig);
+    const size_t nf = fig.n, nc = n_lead + nf;
     const char **names = calloc(nc ? nc : 1, sizeof *names);
     ft_column_type *types = calloc(nc ? nc : 1, sizeof *types);
     const char **sv = calloc(nc ? nc : 1, sizeof *sv);
@@ -86,7 +99,7 @@ static ft_status figure_table(ft_run *const *runs, size_t n_runs, size_t n_lead,
     if (st == FT_OK && (!names || !types || !sv || !buf || !iv))
         st = ft__fail(FT_ERR_NOMEM, "out of memory");
     for (size_t i = 0; st == FT_OK && i < nc; i++) {
-        names[i] = i < n_lead ? lead_names[i] : fig[i - n_lead];
+        names[i] = i < n_lead ? lead_names[i] : fig.c[i - n_lead].name;
         types[i] = i < n_lead ? lead_types[i] : FT_COL_TEXT;
     }
     if (st == FT_OK)
@@ -96,14 +109,14 @@ static ft_status figure_table(ft_run *const *runs, size_t n_runs, size_t n_lead,
         for (size_t i = 0; i < n_lead; i++)
             sv[i] = lv[i];
         for (size_t i = 0; i < nf; i++)
-            sv[n_lead + i] = figure_text(runs[c], fig[i], buf[i]);
+            sv[n_lead + i] = figure_text(runs[c], fig.c[i].name, buf[i]);
         st = ft_table_add_row(*out, NULL, iv, sv);
     }
     if (st != FT_OK && *out) {
         ft_table_destroy(*out);
         *out = NULL;
     }
-    free(fig);
+    ft__figcols_free(&fig);
     free(names);
     free(types);
     free(sv);
