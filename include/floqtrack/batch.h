@@ -74,6 +74,16 @@ typedef struct ft_batch_options {
     void *user;                 /* handed to message                                       */
 } ft_batch_options;
 
+/* An error line of the caller's own (a command-line tool's usage errors) to o->message, escaped
+ * as the library's messages are: one line whatever it quotes (control characters and bytes that
+ * are not UTF-8 written as \n, \t, \xHH, ...; a trailing newline in fmt is the line's end).
+ * Nothing without o or o->message. */
+void ft_batch_error(const ft_batch_options *o, const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 2, 3)))
+#endif
+    ;
+
 /* Everything 0 / NULL: all cases, the default budgets, every online CPU, plots drawn. */
 void ft_batch_options_defaults(ft_batch_options *o);
 

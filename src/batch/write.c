@@ -536,7 +536,7 @@ static int stage_all(ft__batch *r, size_t ci, const ft_study_set *one, const ft_
         if (search) {
             const ft__plot_ctx xo = {.study = &c->optimum_set.cases[0].study, .sc = sc,
                                      .o = r->o, .ci = ci, .n_cases = r->n_cases};
-            bad += ft__render_search(dir, &x, c, &logs[0]);
+            bad += ft__render_search(dir, &x, c->opt, c->fit, &logs[0]);
             bad += ft__render_case(opt, &xo, c->optimum_run, &logs[1]);
         } else {
             bad += ft__render_case(dir, &x, c->run, &logs[0]);
@@ -660,7 +660,8 @@ void ft__do_case(ft__batch *r, size_t ci, int n_threads, ft_run_progress_fn prog
         if (f) {
             char *where = name[0] ? dup_printf("%s/%s", ft__outdir_path(r->od), name)
                                   : ft__strdup(ft__outdir_path(r->od));
-            ft__print_case(f, where ? where : name, &sc->study, &c);
+            ft__print_case(f, where ? where : name, &sc->study, c.run, c.opt, c.fit,
+                           c.optimum_run);
             free(where);
             fclose(f);
             res->report = text;

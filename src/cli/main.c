@@ -13,12 +13,12 @@
  */
 #include <errno.h>
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <unistd.h>
 
-#include "batch/batch.h"
-#include "util/util.h"
+#include "floqtrack/floqtrack.h"
 
 /* The command line: the batch options, and what the tool keeps of its own. */
 typedef struct cli_args {
@@ -41,9 +41,9 @@ static void cli_message(ft_batch_message_kind kind, const char *text, void *user
     fflush(f);
 }
 
-/* The tool's own error lines, escaped as the library's are (src/batch/message.c). */
+/* The tool's own error lines, escaped as the library's are (ft_batch_error). */
 static const ft_batch_options cli_say = {.message = cli_message};
-#define eprint(...) ft__eprint(&cli_say, FT_BATCH_MSG_ERROR, __VA_ARGS__)
+#define eprint(...) ft_batch_error(&cli_say, __VA_ARGS__)
 
 /* The options run and check share: the budgets and the data root. */
 #define HELP_INPUT_OPTIONS                                                                         \

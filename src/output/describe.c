@@ -6,7 +6,7 @@
 #include <stdarg.h>
 #include <string.h>
 
-#include "batch/batch.h"
+#include "output/present.h"
 
 /* Append to buf (always terminated; silently cut when full). */
 static void add(char *buf, size_t len, const char *fmt, ...)

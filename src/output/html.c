@@ -15,8 +15,8 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-#include "batch/batch.h"
 #include "output/output.h"
+#include "output/present.h"
 
 enum { PREVIEW_ROWS = 6, INDEX_ROWS = 2000, MAX_FILES = 512 };
 

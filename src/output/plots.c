@@ -8,8 +8,8 @@
 #include <string.h>
 #include <unistd.h>
 
-#include "batch/batch.h"
 #include "output/output.h"
+#include "output/present.h"
 
 /* The variables of one plot: names and values live in the struct. */
 typedef struct plot_vars {
@@ -260,12 +260,12 @@ int ft__render_case(const char *dir, const ft__plot_ctx *x, const ft_run *run, f
     return bad;
 }
 
-int ft__render_search(const char *dir, const ft__plot_ctx *x, const ft__case *c,
-                      ft__plot_log *log)
+int ft__render_search(const char *dir, const ft__plot_ctx *x, const ft_optimise_result *opt,
+                      const ft_fit_result *fit, ft__plot_log *log)
 {
     const ft_study *study = x->study;
     char title[1024];
-    if (c->opt) {
+    if (opt) {
         /* the objective's name and unit go into the title (the column is "objective") */
         char name[96], what[256];
         ft_probe_name(&study->optimise->objective, name, sizeof name);
@@ -279,8 +279,8 @@ int ft__render_search(const char *dir, const ft__plot_ctx *x, const ft__case *c,
     ft__plot_title(x, "fit", title, sizeof title);
     int bad = render(x, "fit_history.gp", dir, title, NULL, "fit_history", log);
     int has_receptance = 0;
-    for (size_t d = 0; c->fit && d < FT_FIT_MAX_DATA; d++)
-        has_receptance |= c->fit->n_points[d] > 0; /* checked per kind by the script */
+    for (size_t d = 0; fit && d < FT_FIT_MAX_DATA; d++)
+        has_receptance |= fit->n_points[d] > 0; /* checked per kind by the script */
     if (has_receptance)
         bad += render(x, "fit_receptance.gp", dir, title, NULL, "fit_receptance", log);
     return bad;

@@ -10,6 +10,7 @@
 #include <json-c/json.h>
 #include <libfyaml.h>
 #include <nlopt.h>
+#include <pthread.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
@@ -17,9 +18,9 @@
 #include <time.h>
 #include <unistd.h>
 
-#include "batch/batch.h"
 #include "output/ft_revision.h"
 #include "output/output.h"
+#include "output/present.h"
 
 /* LAPACK's own version (Fortran: every argument by reference). */
 extern void ilaver_(int *major, int *minor, int *patch);

@@ -3,38 +3,41 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "batch/batch.h"
 #include "output/output.h"
+#include "output/present.h"
 
 /* The optimum of a search: its key values and the objective (or the fit's residual). */
-static void print_search(FILE *f, const ft__case *c)
+static void print_search(FILE *f, const ft_optimise_result *opt, const ft_fit_result *fit)
 {
-    const ft_override *ov = c->opt ? c->opt->optimum : c->fit->optimum;
-    const size_t n = c->opt ? c->opt->n_optimum : c->fit->n_optimum;
-    if (c->opt)
+    const ft_override *ov = opt ? opt->optimum : fit->optimum;
+    const size_t n = opt ? opt->n_optimum : fit->n_optimum;
+    if (opt)
         fprintf(f, "  optimum after %zu evaluations (%s, %s): objective %.10g\n",
-               c->opt->n_evaluations, c->opt->algorithms, ft_opt_stop_name(c->opt->stop),
-               c->opt->objective);
+               opt->n_evaluations, opt->algorithms, ft_opt_stop_name(opt->stop),
+               opt->objective);
     else
         fprintf(f, "  fit after %zu evaluations (%s): residual standard deviation %.4g\n",
-               c->fit->n_evaluations, ft_opt_stop_name(c->fit->stop), c->fit->sigma);
+               fit->n_evaluations, ft_opt_stop_name(fit->stop), fit->sigma);
     for (size_t i = 0; i < n; i++) {
-        if (c->fit && isfinite(c->fit->std_error[i]))
+        if (fit && isfinite(fit->std_error[i]))
             fprintf(f, "  %-36s %12.6g +- %.2g%s\n", ov[i].path, strtod(ov[i].value, NULL),
-                   c->fit->std_error[i], c->fit->at_bound[i] ? " (at a bound)" : "");
+                   fit->std_error[i], fit->at_bound[i] ? " (at a bound)" : "");
         else
             fprintf(f, "  %-36s %s%s\n", ov[i].path, ov[i].value,
-                   c->fit && c->fit->at_bound[i] ? " (at a bound)" : "");
+                   fit && fit->at_bound[i] ? " (at a bound)" : "");
     }
     fprintf(f, "  the optimum's results: optimum/\n");
 }
 
-void ft__print_case(FILE *f, const char *dir, const ft_study *study, const ft__case *c)
+void ft__print_case(FILE *f, const char *dir, const ft_study *study, const ft_run *run,
+                    const ft_optimise_result *opt, const ft_fit_result *fit,
+                    const ft_run *optimum_run)
 {
     fprintf(f, "%s: %s\n", dir, study->title);
-    if (c->optimum_run)
-        print_search(f, c);
-    const ft_run *run = c->optimum_run ? c->optimum_run : c->run;
+    if (optimum_run) {
+        print_search(f, opt, fit);
+        run = optimum_run;
+    }
     const ft_table *edges = ft_run_find_table(run, "band_edges.csv");
     for (size_t i = 0; i < ft_table_rows(edges); i++)
         fprintf(f, "  %s band %9.3f - %9.3f Hz\n", ft_table_get_text(edges, i, 1),

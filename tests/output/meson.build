@@ -1,5 +1,5 @@
 # tests/output: tables and CSV, atomic writes, commit sets, number formatting, plots.
-foreach name : ['numfmt', 'table', 'atomic', 'stage', 'plot', 'sha256']
+foreach name : ['numfmt', 'table', 'atomic', 'stage', 'plot', 'sha256', 'message']
   exe = executable('test_output_' + name, files('test_' + name + '.c'),
     dependencies : floqtrack_dep, include_directories : test_common_inc)
   test('output_' + name, exe, suite : 'output', timeout : 120,

@@ -1,4 +1,4 @@
-/* floqtrack — what a batch run says goes to the caller's message function (batch.h), one
+/* floqtrack — what a batch run says goes to the caller's message function (present.h), one
  * message a call and one call at a time (workers say things too: a case's warnings, a plot
  * that failed). Every error line is one line, safe to print (issue 10 item 12): a message may
  * quote the command line (a study's or a folder's name), the study (through the library's
@@ -12,7 +12,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "batch/batch.h"
+#include "output/present.h"
 #include "util/util.h"
 
 static pthread_mutex_t say_lock = PTHREAD_MUTEX_INITIALIZER;
@@ -51,18 +51,32 @@ void ft__say(const ft_batch_options *o, ft_batch_message_kind kind, const char *
     free(text);
 }
 
-void ft__eprint(const ft_batch_options *o, ft_batch_message_kind kind, const char *fmt, ...)
+static void veprint(const ft_batch_options *o, ft_batch_message_kind kind, const char *fmt,
+                    va_list ap)
 {
     if (!o || !o->message)
         return;
     char raw[4096], safe[8192];
-    va_list ap;
-    va_start(ap, fmt);
     vsnprintf(raw, sizeof raw, fmt, ap);
-    va_end(ap);
     size_t n = strlen(raw);
     if (n && raw[n - 1] == '\n') /* the line's own end */
         raw[--n] = '\0';
     ft__escape(safe, sizeof safe, raw, n);
     deliver(o, kind, safe);
+}
+
+void ft__eprint(const ft_batch_options *o, ft_batch_message_kind kind, const char *fmt, ...)
+{
+    va_list ap;
+    va_start(ap, fmt);
+    veprint(o, kind, fmt, ap);
+    va_end(ap);
+}
+
+void ft_batch_error(const ft_batch_options *o, const char *fmt, ...)
+{
+    va_list ap;
+    va_start(ap, fmt);
+    veprint(o, FT_BATCH_MSG_ERROR, fmt, ap);
+    va_end(ap);
 }
