@@ -43,8 +43,12 @@ typedef enum ft__ktype {
 } ft__ktype;
 
 /* One key of a mapping: name, type, where it goes (offsetof in the section's struct), whether
- * it must be given, its allowed range, and what it is with its unit (" (Young's modulus, Pa)",
- * shown when a required key is missing). */
+ * it must be given, its allowed range, what it is with its unit (" (Young's modulus, Pa)",
+ * shown when a required key is missing) and its SI unit as the suffix of its column in
+ * cases.csv (docs/outputs.md: "pa", "n_per_m", ...; NULL for a pure number, a count, a word,
+ * a speed, whose unit the study chooses, or a key whose name ends in its unit, angle_deg).
+ * The unit is stated here only: ft_study_key_unit reads it from the sections' tables
+ * (the ft__key_section lists below, key_units.c). */
 typedef struct ft__key {
     const char *name;
     ft__ktype type;
@@ -53,12 +57,28 @@ typedef struct ft__key {
     int rule;               /* FT__K_NUMBER: FT__R_*          */
     long long min, max;     /* FT__K_COUNT: the allowed range */
     const char *doc;
+    const char *unit;
 } ft__key;
 
 /* A key the section reads by its own rules. */
-#define FT__OTHER(name) {name, FT__K_OTHER, 0, 0, 0, 0, 0, NULL}
+#define FT__OTHER(name) {name, FT__K_OTHER, 0, 0, 0, 0, 0, NULL, NULL}
+/* ... that has a unit (a list of lengths). */
+#define FT__OTHER_UNIT(name, unit) {name, FT__K_OTHER, 0, 0, 0, 0, 0, NULL, unit}
 
 #define FT__NKEYS(table) (sizeof(table) / sizeof((table)[0]))
+
+/* A table of keys with units, named by the last components of the path of the mapping that
+ * holds it ("pad": support.pad and support_types.<name>.pad; "support.sleeper"): the tables
+ * ft_study_key_unit looks a swept key up in. Each schema file lists its own, ending in
+ * {NULL, NULL, 0}. */
+typedef struct ft__key_section {
+    const char *tail;
+    const ft__key *keys;
+    size_t n;
+} ft__key_section;
+extern const ft__key_section ft__model_unit_sections[];    /* schema_model.c    */
+extern const ft__key_section ft__analyses_unit_sections[]; /* schema_analyses.c */
+extern const ft__key_section ft__td_unit_sections[];       /* schema_td.c       */
 
 /* A set of words (the names of an enum): name(v) for v = 0, 1, ... until NULL lists them,
  * parse gives the value of a word (-1: not one of them). Made from a public enum's

@@ -80,19 +80,19 @@ static ft_status grid_head(ft__vctx *c, const ft__ynode *n, const char *what,
 #define BANDS(field) offsetof(ft_bands_request, field)
 /* f_min > 0 and f_max of a frequency grid in struct S */
 #define F_RANGE_KEYS(S)                                                                            \
-    {"f_min", FT__K_NUMBER, offsetof(S, f_min), 1, FT__R_POS, 0, 0, " (lowest frequency, Hz)"},    \
-    {                                                                                              \
-        "f_max", FT__K_NUMBER, offsetof(S, f_max), 1, FT__R_ANY, 0, 0, " (highest frequency, Hz)"  \
-    }
+    {"f_min", FT__K_NUMBER, offsetof(S, f_min), 1, FT__R_POS, 0, 0, " (lowest frequency, Hz)",     \
+     "hz"},                                                                                        \
+    {"f_max", FT__K_NUMBER, offsetof(S, f_max), 1, FT__R_ANY, 0, 0, " (highest frequency, Hz)",    \
+     "hz"}
 
 static const ft__key bands_keys[] = {
     F_RANGE_KEYS(ft_bands_request),
-    {"f_step", FT__K_NUMBER, BANDS(f_step), 0, FT__R_POS, 0, 0, NULL},
-    {"points", FT__K_COUNT, BANDS(points), 0, 0, 2, FT__MAX_GRID_POINTS, NULL},
+    {"f_step", FT__K_NUMBER, BANDS(f_step), 0, FT__R_POS, 0, 0, NULL, "hz"},
+    {"points", FT__K_COUNT, BANDS(points), 0, 0, 2, FT__MAX_GRID_POINTS, NULL, NULL},
     FT__OTHER("spacing"),
-    {"edge_tolerance", FT__K_NUMBER, BANDS(edge_rel_tol), 0, FT__R_POS, 0, 0, NULL},
+    {"edge_tolerance", FT__K_NUMBER, BANDS(edge_rel_tol), 0, FT__R_POS, 0, 0, NULL, NULL},
     {"edge_scan_points", FT__K_COUNT, BANDS(edge_scan_points), 0, 0, 100, FT__MAX_GRID_POINTS,
-     NULL},
+     NULL, NULL},
 };
 
 /* The grid: exactly one of f_step and points, at most FT__MAX_GRID_POINTS frequencies, a
@@ -166,7 +166,7 @@ static void receptance_defaults(ft_study_receptance *r)
 #define RECEPTANCE(field) offsetof(ft_study_receptance, field)
 static const ft__key receptance_keys[] = {
     F_RANGE_KEYS(ft_study_receptance),
-    {"points", FT__K_COUNT, RECEPTANCE(points), 0, 0, 2, FT__MAX_GRID_POINTS, NULL},
+    {"points", FT__K_COUNT, RECEPTANCE(points), 0, 0, 2, FT__MAX_GRID_POINTS, NULL, NULL},
     FT__OTHER("spacing"),
     FT__OTHER("load_at"),
     FT__OTHER("response_at"),
@@ -278,10 +278,10 @@ static void moving_defaults(ft_study_moving *m)
 static const ft__key moving_keys[] = {
     FT__OTHER("speed"),
     FT__OTHER("frequency"),
-    {"F0", FT__K_NUMBER, MOVING(F0), 0, FT__R_NONNEG, 0, 0, NULL},
-    {"F", FT__K_NUMBER, MOVING(F), 0, FT__R_NONNEG, 0, 0, NULL},
-    {"dimensionless", FT__K_BOOL, MOVING(dimensionless), 0, 0, 0, 0, NULL},
-    {"periodic_oscillating", FT__K_BOOL, MOVING(periodic_oscillating), 0, 0, 0, 0, NULL},
+    {"F0", FT__K_NUMBER, MOVING(F0), 0, FT__R_NONNEG, 0, 0, NULL, "n"},
+    {"F", FT__K_NUMBER, MOVING(F), 0, FT__R_NONNEG, 0, 0, NULL, "n"},
+    {"dimensionless", FT__K_BOOL, MOVING(dimensionless), 0, 0, 0, 0, NULL, NULL},
+    {"periodic_oscillating", FT__K_BOOL, MOVING(periodic_oscillating), 0, 0, 0, 0, NULL, NULL},
     FT__OTHER("loss_model"),
     FT__OTHER("pair"), /* two rails (schema_track.c) */
 };
@@ -296,9 +296,9 @@ typedef struct range {
 
 #define RANGE(field) offsetof(range, field)
 static const ft__key range_keys[] = {
-    {"min", FT__K_OTHER, RANGE(min), 1, FT__R_ANY, 0, 0, NULL},
-    {"max", FT__K_NUMBER, RANGE(max), 0, FT__R_ANY, 0, 0, NULL},
-    {"points", FT__K_COUNT, RANGE(points), 1, 0, 1, 100000, " (number of grid points, >= 1)"},
+    {"min", FT__K_OTHER, RANGE(min), 1, FT__R_ANY, 0, 0, NULL, NULL},
+    {"max", FT__K_NUMBER, RANGE(max), 0, FT__R_ANY, 0, 0, NULL, NULL},
+    {"points", FT__K_COUNT, RANGE(points), 1, 0, 1, 100000, " (number of grid points, >= 1)", NULL},
     FT__OTHER("unit"), /* speed only */
 };
 
@@ -411,12 +411,12 @@ static ft_status parse_moving(ft__vctx *c, const ft__ynode *n, void *study)
 
 #define CROSS(field) offsetof(ft_crosscheck_request, field)
 static const ft__key crosscheck_keys[] = {
-    {"f_min", FT__K_NUMBER, CROSS(f_min), 0, FT__R_POS, 0, 0, NULL},
-    {"f_max", FT__K_NUMBER, CROSS(f_max), 0, FT__R_POS, 0, 0, NULL},
-    {"points", FT__K_COUNT, CROSS(points), 0, 0, 2, 200, NULL},
-    {"track_length", FT__K_NUMBER, CROSS(track_length), 0, FT__R_POS, 0, 0, NULL},
+    {"f_min", FT__K_NUMBER, CROSS(f_min), 0, FT__R_POS, 0, 0, NULL, "hz"},
+    {"f_max", FT__K_NUMBER, CROSS(f_max), 0, FT__R_POS, 0, 0, NULL, "hz"},
+    {"points", FT__K_COUNT, CROSS(points), 0, 0, 2, 200, NULL, NULL},
+    {"track_length", FT__K_NUMBER, CROSS(track_length), 0, FT__R_POS, 0, 0, NULL, "m"},
     FT__OTHER("speeds"),
-    {"n_cells", FT__K_COUNT, CROSS(n_cells), 0, 0, 1, 200, NULL},
+    {"n_cells", FT__K_COUNT, CROSS(n_cells), 0, 0, 1, 200, NULL, NULL},
 };
 
 static ft_status parse_crosscheck(ft__vctx *c, const ft__ynode *v, void *study)
@@ -479,3 +479,12 @@ ft_status ft__parse_analyses(ft__vctx *c, const ft__ynode *n, void *study)
         return st;
     return ft__section(c, n, "crosscheck", parse_crosscheck, s, &s->crosscheck_enabled);
 }
+
+/* The keys of this file with units (ft_study_key_unit). */
+const ft__key_section ft__analyses_unit_sections[] = {
+    {"bands", bands_keys, FT__NKEYS(bands_keys)},
+    {"receptance", receptance_keys, FT__NKEYS(receptance_keys)},
+    {"crosscheck", crosscheck_keys, FT__NKEYS(crosscheck_keys)},
+    {"moving_load", moving_keys, FT__NKEYS(moving_keys)},
+    {NULL, NULL, 0},
+};

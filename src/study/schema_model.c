@@ -20,14 +20,15 @@ FT__WORDS(ft_defect_kind, ft_defect_kind);
 #define RAIL(field) offsetof(ft_rail, field)
 static const ft__key rail_keys[] = {
     FT__OTHER("beam"),
-    {"E", FT__K_NUMBER, RAIL(E), 1, FT__R_POS, 0, 0, " (Young's modulus, Pa)"},
-    {"I", FT__K_NUMBER, RAIL(second_moment), 1, FT__R_POS, 0, 0, " (second moment of area, m^4)"},
-    {"mass", FT__K_NUMBER, RAIL(mass), 1, FT__R_POS, 0, 0, " (mass per metre, kg/m)"},
+    {"E", FT__K_NUMBER, RAIL(E), 1, FT__R_POS, 0, 0, " (Young's modulus, Pa)", "pa"},
+    {"I", FT__K_NUMBER, RAIL(second_moment), 1, FT__R_POS, 0, 0, " (second moment of area, m^4)",
+     "m4"},
+    {"mass", FT__K_NUMBER, RAIL(mass), 1, FT__R_POS, 0, 0, " (mass per metre, kg/m)", "kg_per_m"},
     /* required by the beam theory: read by parse_rail's own rule */
-    {"A", FT__K_OTHER, RAIL(A), 0, FT__R_POS, 0, 0, "the cross-section area in m^2"},
-    {"G", FT__K_OTHER, RAIL(G), 0, FT__R_POS, 0, 0, "the shear modulus in Pa"},
-    {"kappa", FT__K_OTHER, RAIL(kappa), 0, FT__R_POS, 0, 0, "the shear coefficient"},
-    {"loss_factor", FT__K_NUMBER, RAIL(loss_factor), 0, FT__R_NONNEG, 0, 0, NULL},
+    {"A", FT__K_OTHER, RAIL(A), 0, FT__R_POS, 0, 0, "the cross-section area in m^2", "m2"},
+    {"G", FT__K_OTHER, RAIL(G), 0, FT__R_POS, 0, 0, "the shear modulus in Pa", "pa"},
+    {"kappa", FT__K_OTHER, RAIL(kappa), 0, FT__R_POS, 0, 0, "the shear coefficient", NULL},
+    {"loss_factor", FT__K_NUMBER, RAIL(loss_factor), 0, FT__R_NONNEG, 0, 0, NULL, NULL},
 };
 
 ft_status ft__parse_rail(ft__vctx *c, const ft__ynode *n, void *arg)
@@ -62,21 +63,22 @@ ft_status ft__parse_rail(ft__vctx *c, const ft__ynode *n, void *arg)
 /* pad, ballast and foundation; the ballast's pitch_stiffness is read by parse_ballast */
 static const ft__key pad_keys[] = {
     {"stiffness", FT__K_NUMBER, SPRING(stiffness), 1, FT__R_POS, 0, 0,
-     " (a number > 0, N/m per fastener)"},
-    {"loss_factor", FT__K_NUMBER, SPRING(loss_factor), 0, FT__R_NONNEG, 0, 0, NULL},
-    {"damping", FT__K_NUMBER, SPRING(damping), 0, FT__R_NONNEG, 0, 0, NULL},
+     " (a number > 0, N/m per fastener)", "n_per_m"},
+    {"loss_factor", FT__K_NUMBER, SPRING(loss_factor), 0, FT__R_NONNEG, 0, 0, NULL, NULL},
+    {"damping", FT__K_NUMBER, SPRING(damping), 0, FT__R_NONNEG, 0, 0, NULL, "n_s_per_m"},
 };
 static const ft__key ballast_keys[] = {
-    {"stiffness", FT__K_NUMBER, SPRING(stiffness), 1, FT__R_POS, 0, 0, " (a number > 0, N/m)"},
-    {"loss_factor", FT__K_NUMBER, SPRING(loss_factor), 0, FT__R_NONNEG, 0, 0, NULL},
-    {"damping", FT__K_NUMBER, SPRING(damping), 0, FT__R_NONNEG, 0, 0, NULL},
-    {"pitch_stiffness", FT__K_OTHER, 0, 0, FT__R_NONNEG, 0, 0, NULL},
+    {"stiffness", FT__K_NUMBER, SPRING(stiffness), 1, FT__R_POS, 0, 0, " (a number > 0, N/m)",
+     "n_per_m"},
+    {"loss_factor", FT__K_NUMBER, SPRING(loss_factor), 0, FT__R_NONNEG, 0, 0, NULL, NULL},
+    {"damping", FT__K_NUMBER, SPRING(damping), 0, FT__R_NONNEG, 0, 0, NULL, "n_s_per_m"},
+    {"pitch_stiffness", FT__K_OTHER, 0, 0, FT__R_NONNEG, 0, 0, NULL, "n_m_per_rad"},
 };
 static const ft__key foundation_keys[] = {
     {"stiffness_per_m", FT__K_NUMBER, SPRING(stiffness), 1, FT__R_POS, 0, 0,
-     " (a number > 0, N/m^2, per metre of rail)"},
-    {"loss_factor", FT__K_NUMBER, SPRING(loss_factor), 0, FT__R_NONNEG, 0, 0, NULL},
-    {"damping", FT__K_NUMBER, SPRING(damping), 0, FT__R_NONNEG, 0, 0, NULL},
+     " (a number > 0, N/m^2, per metre of rail)", "n_per_m2"},
+    {"loss_factor", FT__K_NUMBER, SPRING(loss_factor), 0, FT__R_NONNEG, 0, 0, NULL, NULL},
+    {"damping", FT__K_NUMBER, SPRING(damping), 0, FT__R_NONNEG, 0, 0, NULL, "n_s_per_m2"},
 };
 
 /* A spring {stiffness, loss_factor | damping} of the given table. */
@@ -108,8 +110,9 @@ static ft_status parse_pad(ft__vctx *c, const ft__ynode *n, void *support)
 #define SUPPORT(field) offsetof(ft_support, field)
 static const ft__key sleeper_keys[] = {
     {"mass", FT__K_NUMBER, SUPPORT(sleeper_mass), 1, FT__R_POS, 0, 0,
-     " (kg, the share of the sleeper carried by one rail)"},
-    {"pitch_inertia", FT__K_NUMBER, SUPPORT(sleeper_pitch_inertia), 0, FT__R_NONNEG, 0, 0, NULL},
+     " (kg, the share of the sleeper carried by one rail)", "kg"},
+    {"pitch_inertia", FT__K_NUMBER, SUPPORT(sleeper_pitch_inertia), 0, FT__R_NONNEG, 0, 0, NULL,
+     "kg_m2"},
 };
 
 static ft_status parse_sleeper(ft__vctx *c, const ft__ynode *n, void *support)
@@ -197,15 +200,15 @@ ft_status ft__parse_support_types(ft__vctx *c, const ft__ynode *n, void *arg)
  * take which. */
 static const ft__key all_layout_keys[] = {
     FT__OTHER("kind"),
-    {"spacing", FT__K_NUMBER, LAYOUT(spacing), 1, FT__R_POS, 0, 0, " (sleeper spacing, m)"},
-    FT__OTHER("spacings"),
+    {"spacing", FT__K_NUMBER, LAYOUT(spacing), 1, FT__R_POS, 0, 0, " (sleeper spacing, m)", "m"},
+    FT__OTHER_UNIT("spacings", "m"),
     {"angle_deg", FT__K_NUMBER, LAYOUT(angle_deg), 1, FT__R_NONNEG, 0, 0,
-     " (skew of each sleeper, degrees)"},
-    {"gauge", FT__K_NUMBER, LAYOUT(gauge), 0, FT__R_POS, 0, 0, NULL},
+     " (skew of each sleeper, degrees)", NULL},
+    {"gauge", FT__K_NUMBER, LAYOUT(gauge), 0, FT__R_POS, 0, 0, NULL, "m"},
     {"fastener_gap", FT__K_NUMBER, LAYOUT(fastener_gap), 1, FT__R_NONNEG, 0, 0,
-     " (distance between the two fasteners of a sleeper, m)"},
+     " (distance between the two fasteners of a sleeper, m)", "m"},
     {"period", FT__K_NUMBER, LAYOUT(period), 1, FT__R_POS, 0, 0,
-     " (length of the repeating cell, m)"},
+     " (length of the repeating cell, m)", "m"},
     FT__OTHER("supports"),
 };
 enum { L_KIND, L_SPACING, L_SPACINGS, L_ANGLE, L_GAUGE, L_GAP, L_PERIOD, L_SUPPORTS, L_N };
@@ -312,7 +315,7 @@ static ft_status custom_type(ft__vctx *c, const ft__ynode *name, const ft_study 
 
 static const ft__key custom_entry_keys[] = {
     {"x", FT__K_NUMBER, offsetof(ft_study_custom_support, x), 1, FT__R_ANY, 0, 0,
-     " (position in the cell, m)"},
+     " (position in the cell, m)", NULL},
     FT__OTHER("support"),
     FT__OTHER("sleeper"), /* two rails: a track.sleeper_types name (schema_track.c) */
 };
@@ -545,11 +548,11 @@ ft_status ft__check_top_keys_for_kind(ft__vctx *c, const ft__ynode *root, const 
 
 #define DEFECT(field) offsetof(ft_defect, field)
 static const ft__key defect_keys[] = {
-    {"sleeper", FT__K_OTHER, 0, 1, 0, -100000, 100000, NULL},
+    {"sleeper", FT__K_OTHER, 0, 1, 0, -100000, 100000, NULL, NULL},
     FT__OTHER("kind"),
-    {"gap", FT__K_NUMBER, DEFECT(gap), 1, FT__R_POS, 0, 0, " (the gap under the sleeper, m)"},
+    {"gap", FT__K_NUMBER, DEFECT(gap), 1, FT__R_POS, 0, 0, " (the gap under the sleeper, m)", NULL},
     {"stiffness_factor", FT__K_NUMBER, DEFECT(stiffness_factor), 1, FT__R_POS, 0, 0,
-     " (what remains of the pad and ballast stiffness, 0 < factor <= 1)"},
+     " (what remains of the pad and ballast stiffness, 0 < factor <= 1)", NULL},
     FT__OTHER("seat"), /* two rails (schema_track.c) */
     FT__OTHER("crack"),
 };
@@ -626,3 +629,15 @@ ft_status ft__parse_defects(ft__vctx *c, const ft__ynode *n, void *study)
         s->n_defects = n->n;
     return st;
 }
+
+/* The keys of this file with units (ft_study_key_unit): matched by the last components of a
+ * swept key's path, so that support.pad and support_types.<name>.pad are both a pad. */
+const ft__key_section ft__model_unit_sections[] = {
+    {"rail", rail_keys, FT__NKEYS(rail_keys)},
+    {"foundation", foundation_keys, FT__NKEYS(foundation_keys)},
+    {"pad", pad_keys, FT__NKEYS(pad_keys)},
+    {"ballast", ballast_keys, FT__NKEYS(ballast_keys)},
+    {"support.sleeper", sleeper_keys, FT__NKEYS(sleeper_keys)},
+    {"layout", all_layout_keys, FT__NKEYS(all_layout_keys)},
+    {NULL, NULL, 0},
+};

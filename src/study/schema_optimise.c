@@ -87,11 +87,11 @@ static ft_status parse_variable(ft__vctx *c, const whole *w, const ft__ynode *ke
                                 const ft__ynode *v, ft_opt_variable *var)
 {
     static const ft__key keys[] = {{"min", FT__K_NUMBER, offsetof(ft_opt_variable, lower), 1,
-                                    FT__R_ANY, 0, 0, " (the lower bound)"},
+                                    FT__R_ANY, 0, 0, " (the lower bound)", NULL},
                                    {"max", FT__K_NUMBER, offsetof(ft_opt_variable, upper), 1,
-                                    FT__R_ANY, 0, 0, " (the upper bound)"},
+                                    FT__R_ANY, 0, 0, " (the upper bound)", NULL},
                                    {"log", FT__K_BOOL, offsetof(ft_opt_variable, log), 0, 0, 0, 0,
-                                    NULL}};
+                                    NULL, NULL}};
     size_t bad = 0;
     const char *why = NULL;
     char got[64];
@@ -268,10 +268,10 @@ static ft_status parse_figure_name(ft__vctx *c, const ft__ynode *v, ft_probe *p)
 static ft_status parse_probe_args(ft__vctx *c, int kind, const ft__ynode *v, ft_probe *p)
 {
     static const ft__key f_keys[] = {{"f_hz", FT__K_NUMBER, offsetof(ft_probe, f_hz), 1,
-                                      FT__R_POS, 0, 0, " (the frequency, Hz)"},
+                                      FT__R_POS, 0, 0, " (the frequency, Hz)", NULL},
                                      FT__OTHER("at"),
                                      {"response_at", FT__K_NUMBER, offsetof(ft_probe, response_offset),
-                                      0, FT__R_ANY, 0, 0, NULL}};
+                                      0, FT__R_ANY, 0, 0, NULL, NULL}};
     static const ft__key band_keys[] = {FT__OTHER("bands")};
     ft_status st;
     p->at.kind = FT_POS_SUPPORT;
@@ -449,9 +449,9 @@ static ft_status parse_algorithm(ft__vctx *c, const ft__ynode *v, char *out, siz
 }
 
 static const ft__key search_keys[] = {
-    {"max_evaluations", FT__K_COUNT, 0, 0, 0, 1, 10000000, NULL},
-    {"max_time", FT__K_NUMBER, 0, 0, FT__R_POS, 0, 0, NULL},
-    {"xtol_rel", FT__K_NUMBER, 0, 0, FT__R_NONNEG, 0, 0, NULL},
+    {"max_evaluations", FT__K_COUNT, 0, 0, 0, 1, 10000000, NULL, NULL},
+    {"max_time", FT__K_NUMBER, 0, 0, FT__R_POS, 0, 0, NULL, NULL},
+    {"xtol_rel", FT__K_NUMBER, 0, 0, FT__R_NONNEG, 0, 0, NULL, NULL},
 };
 
 static ft_status search_limits(ft__vctx *c, const ft__ynode *n, size_t *max_eval, double *max_time,
@@ -686,9 +686,9 @@ static ft_status parse_measured_entry(ft__vctx *c, const ft__ynode *n, ft_measur
     static const ft__key keys[] = {
         FT__OTHER("file"), FT__OTHER("load_at"),
         {"response_at", FT__K_NUMBER, offsetof(ft_measured, response_offset), 0, FT__R_ANY, 0, 0,
-         NULL},
+         NULL, NULL},
         FT__OTHER("f_min"), FT__OTHER("f_max"),
-        {"weight", FT__K_NUMBER, offsetof(ft_measured, weight), 0, FT__R_POS, 0, 0, NULL}};
+        {"weight", FT__K_NUMBER, offsetof(ft_measured, weight), 0, FT__R_POS, 0, 0, NULL, NULL}};
     ft_status st;
     m->load_at.kind = FT_POS_SUPPORT;
     if ((st = ft__want_map(c, n, " {file, load_at, response_at, ...}")) != FT_OK ||
@@ -740,7 +740,7 @@ ft_status ft__parse_fit(ft__vctx *c, const ft__ynode *n, void *arg)
                                    FT__OTHER("max_evaluations"), FT__OTHER("max_time"),
                                    FT__OTHER("xtol_rel")};
     static const ft__key global_key[] = {{"global", FT__K_BOOL, offsetof(ft_fit_spec, global), 0,
-                                          0, 0, 0, NULL}};
+                                          0, 0, 0, NULL, NULL}};
     whole *w = arg;
     ft_status st;
     char got[64];

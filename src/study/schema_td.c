@@ -17,9 +17,9 @@ FT__WORDS(ft_td_surface_kind, ft_td_surface_kind);
 
 #define SPEEDS(field) offsetof(ft_time_domain_speeds, field)
 static const ft__key speed_keys[] = {
-    {"min", FT__K_NUMBER, SPEEDS(min), 1, FT__R_NONNEG, 0, 0, " (lowest speed)"},
-    {"max", FT__K_NUMBER, SPEEDS(max), 0, FT__R_NONNEG, 0, 0, NULL},
-    {"step", FT__K_NUMBER, SPEEDS(step), 0, FT__R_POS, 0, 0, NULL},
+    {"min", FT__K_NUMBER, SPEEDS(min), 1, FT__R_NONNEG, 0, 0, " (lowest speed)", NULL},
+    {"max", FT__K_NUMBER, SPEEDS(max), 0, FT__R_NONNEG, 0, 0, NULL, NULL},
+    {"step", FT__K_NUMBER, SPEEDS(step), 0, FT__R_POS, 0, 0, NULL, NULL},
     FT__OTHER("unit"),
 };
 
@@ -55,14 +55,14 @@ static ft_status parse_speeds(ft__vctx *c, const ft__ynode *v, void *speeds)
 #define HERTZ(field) offsetof(ft_hertz_geometry, field)
 static const ft__key hertz_keys[] = {
     {"wheel_radius", FT__K_NUMBER, HERTZ(wheel_radius), 1, FT__R_POS, 0, 0,
-     " (rolling radius of the wheel, m)"},
+     " (rolling radius of the wheel, m)", "m"},
     {"rail_profile_radius", FT__K_NUMBER, HERTZ(rail_profile_radius), 1, FT__R_POS, 0, 0,
-     " (transverse radius of the rail head, m)"},
+     " (transverse radius of the rail head, m)", "m"},
     {"wheel_profile_radius", FT__K_NUMBER, HERTZ(wheel_profile_radius), 0, FT__R_NONNEG, 0, 0,
-     NULL},
-    {"rail_radius", FT__K_NUMBER, HERTZ(rail_radius), 0, FT__R_NONNEG, 0, 0, NULL},
-    {"E", FT__K_NUMBER, HERTZ(E), 0, FT__R_POS, 0, 0, NULL},
-    {"poisson", FT__K_NUMBER, HERTZ(poisson), 0, FT__R_ANY, 0, 0, NULL},
+     NULL, "m"},
+    {"rail_radius", FT__K_NUMBER, HERTZ(rail_radius), 0, FT__R_NONNEG, 0, 0, NULL, "m"},
+    {"E", FT__K_NUMBER, HERTZ(E), 0, FT__R_POS, 0, 0, NULL, "pa"},
+    {"poisson", FT__K_NUMBER, HERTZ(poisson), 0, FT__R_ANY, 0, 0, NULL, NULL},
 };
 
 /* vehicle.hertz: the geometry of the wheel-rail contact; C_H = ft_hertz_constant of it (a
@@ -91,14 +91,15 @@ static ft_status parse_hertz(ft__vctx *c, const ft__ynode *n, void *time_domain)
 
 #define VEHICLE(field) offsetof(ft_time_domain_vehicle, field)
 static const ft__key vehicle_keys[] = {
-    {"wheel_mass", FT__K_NUMBER, VEHICLE(wheel_mass), 1, FT__R_POS, 0, 0, " (kg)"},
-    {"body_mass", FT__K_NUMBER, VEHICLE(body_mass), 0, FT__R_NONNEG, 0, 0, NULL},
+    {"wheel_mass", FT__K_NUMBER, VEHICLE(wheel_mass), 1, FT__R_POS, 0, 0, " (kg)", "kg"},
+    {"body_mass", FT__K_NUMBER, VEHICLE(body_mass), 0, FT__R_NONNEG, 0, 0, NULL, "kg"},
     /* required with a body: read by parse_vehicle's own rule */
     {"primary_stiffness", FT__K_OTHER, VEHICLE(primary_stiffness), 0, FT__R_POS, 0, 0,
-     " (N/m, carries the body)"},
-    {"primary_damping", FT__K_NUMBER, VEHICLE(primary_damping), 0, FT__R_NONNEG, 0, 0, NULL},
+     " (N/m, carries the body)", "n_per_m"},
+    {"primary_damping", FT__K_NUMBER, VEHICLE(primary_damping), 0, FT__R_NONNEG, 0, 0, NULL,
+     "n_s_per_m"},
     {"hertz_constant", FT__K_NUMBER, VEHICLE(hertz_constant), 1, FT__R_POS, 0, 0,
-     " (C_H of F = C_H delta^1.5, N/m^1.5)"},
+     " (C_H of F = C_H delta^1.5, N/m^1.5)", NULL},
     FT__OTHER("hertz"),
 };
 enum { V_WHEEL, V_BODY, V_PRIMARY_K, V_PRIMARY_C, V_HERTZ_CONSTANT, V_HERTZ };
@@ -137,18 +138,18 @@ static ft_status parse_vehicle(ft__vctx *c, const ft__ynode *v, void *time_domai
 static const ft__key all_surface_keys[] = {
     FT__OTHER("kind"),
     {"amplitude", FT__K_NUMBER, SURFACE(amplitude), 1, FT__R_POS, 0, 0,
-     " (semi-amplitude of the corrugation, m)"},
-    {"wavelength", FT__K_NUMBER, SURFACE(wavelength), 1, FT__R_POS, 0, 0, " (wavelength, m)"},
+     " (semi-amplitude of the corrugation, m)", "m"},
+    {"wavelength", FT__K_NUMBER, SURFACE(wavelength), 1, FT__R_POS, 0, 0, " (wavelength, m)", "m"},
     {"depth", FT__K_NUMBER, SURFACE(amplitude), 1, FT__R_POS, 0, 0,
-     " (depth of the irregularity, m)"},
+     " (depth of the irregularity, m)", "m"},
     {"length", FT__K_NUMBER, SURFACE(wavelength), 1, FT__R_POS, 0, 0,
-     " (length of the irregularity, m)"},
-    {"start", FT__K_NUMBER, SURFACE(start), 0, FT__R_NONNEG, 0, 0, NULL},
-    {"end", FT__K_NUMBER, SURFACE(end), 0, FT__R_NONNEG, 0, 0, NULL},
-    {"depth2", FT__K_NUMBER, SURFACE(depth2), 0, FT__R_NONNEG, 0, 0, NULL},
-    {"flank", FT__K_NUMBER, SURFACE(flank), 0, FT__R_NONNEG, 0, 0, NULL},
+     " (length of the irregularity, m)", "m"},
+    {"start", FT__K_NUMBER, SURFACE(start), 0, FT__R_NONNEG, 0, 0, NULL, "m"},
+    {"end", FT__K_NUMBER, SURFACE(end), 0, FT__R_NONNEG, 0, 0, NULL, "m"},
+    {"depth2", FT__K_NUMBER, SURFACE(depth2), 0, FT__R_NONNEG, 0, 0, NULL, "m"},
+    {"flank", FT__K_NUMBER, SURFACE(flank), 0, FT__R_NONNEG, 0, 0, NULL, "m"},
     FT__OTHER("file"),
-    {"offset", FT__K_NUMBER, SURFACE(profile_offset), 0, FT__R_ANY, 0, 0, NULL},
+    {"offset", FT__K_NUMBER, SURFACE(profile_offset), 0, FT__R_ANY, 0, 0, NULL, "m"},
 };
 enum { S_KIND, S_AMPLITUDE, S_WAVELENGTH, S_DEPTH, S_LENGTH, S_START, S_END, S_DEPTH2, S_FLANK,
        S_FILE, S_OFFSET, S_N };
@@ -216,19 +217,19 @@ static const ft__key td_keys[] = {
     FT__OTHER("vehicle"),
     FT__OTHER("rail_surface"),
     {"track_length", FT__K_NUMBER, TD(track_length), 1, FT__R_POS, 0, 0,
-     " (length of the finite track, m)"},
-    {"dt", FT__K_NUMBER, TD(dt), 0, FT__R_NONNEG, 0, 0, NULL},
-    {"f_max", FT__K_NUMBER, TD(f_max), 0, FT__R_NONNEG, 0, 0, NULL},
-    {"damping_frequency", FT__K_NUMBER, TD(damping_frequency), 0, FT__R_POS, 0, 0, NULL},
+     " (length of the finite track, m)", "m"},
+    {"dt", FT__K_NUMBER, TD(dt), 0, FT__R_NONNEG, 0, 0, NULL, "s"},
+    {"f_max", FT__K_NUMBER, TD(f_max), 0, FT__R_NONNEG, 0, 0, NULL, "hz"},
+    {"damping_frequency", FT__K_NUMBER, TD(damping_frequency), 0, FT__R_POS, 0, 0, NULL, "hz"},
     FT__OTHER("history"),
     FT__OTHER("settlement"),
 };
 
 static const ft__key settle_keys[] = {
     {"cycles", FT__K_NUMBER, TD(settlement_cycles), 1, FT__R_POS, 0, 0,
-     " (number of load cycles N of Hettler's law, >= 1)"},
+     " (number of load cycles N of Hettler's law, >= 1)", NULL},
     {"speed", FT__K_NUMBER, TD(settlement_speed), 1, FT__R_NONNEG, 0, 0,
-     " (speed of the settling run, unit of speeds)"},
+     " (speed of the settling run, unit of speeds)", NULL},
 };
 
 static ft_status parse_settlement(ft__vctx *c, const ft__ynode *v, void *time_domain)
@@ -280,3 +281,12 @@ ft_status ft__parse_time_domain(ft__vctx *c, const ft__ynode *n, void *time_doma
         return st;
     return ft__section(c, n, "settlement", parse_settlement, td, NULL);
 }
+
+/* The keys of this file with units (ft_study_key_unit). */
+const ft__key_section ft__td_unit_sections[] = {
+    {"time_domain", td_keys, FT__NKEYS(td_keys)},
+    {"vehicle", vehicle_keys, FT__NKEYS(vehicle_keys)},
+    {"hertz", hertz_keys, FT__NKEYS(hertz_keys)},
+    {"rail_surface", all_surface_keys, FT__NKEYS(all_surface_keys)},
+    {NULL, NULL, 0},
+};

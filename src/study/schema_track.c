@@ -54,12 +54,12 @@ static const char two_rail_key[] = "a key of the two-rail model (expected track:
 #define ZONE(field) offsetof(ft_bed_zone, field)
 #define MODULUS(field) (offsetof(ft_bed_zone, modulus) + offsetof(ft_spring, field))
 static const ft__key zone_keys[] = {
-    {"from", FT__K_NUMBER, ZONE(from), 1, FT__R_ANY, 0, 0, " (m from the sleeper's centre)"},
-    {"to", FT__K_NUMBER, ZONE(to), 1, FT__R_ANY, 0, 0, " (m from the sleeper's centre)"},
+    {"from", FT__K_NUMBER, ZONE(from), 1, FT__R_ANY, 0, 0, " (m from the sleeper's centre)", NULL},
+    {"to", FT__K_NUMBER, ZONE(to), 1, FT__R_ANY, 0, 0, " (m from the sleeper's centre)", NULL},
     {"stiffness_per_m", FT__K_NUMBER, MODULUS(stiffness), 1, FT__R_POS, 0, 0,
-     " (a number > 0, N/m^2 per metre of sleeper)"},
-    {"loss_factor", FT__K_NUMBER, MODULUS(loss_factor), 0, FT__R_NONNEG, 0, 0, NULL},
-    {"damping", FT__K_NUMBER, MODULUS(damping), 0, FT__R_NONNEG, 0, 0, NULL},
+     " (a number > 0, N/m^2 per metre of sleeper)", NULL},
+    {"loss_factor", FT__K_NUMBER, MODULUS(loss_factor), 0, FT__R_NONNEG, 0, 0, NULL, NULL},
+    {"damping", FT__K_NUMBER, MODULUS(damping), 0, FT__R_NONNEG, 0, 0, NULL, NULL},
 };
 enum { Z_SPRING = 2, Z_N = 5 };
 
@@ -140,11 +140,11 @@ static ft_status parse_bed(ft__vctx *c, const ft__ynode *n, void *sleeper)
     } else {
         /* one zone over the whole length, whatever the sleeper's length */
         static const ft__key one[] = {{"stiffness_per_m", FT__K_NUMBER, MODULUS(stiffness), 1,
-                                       FT__R_POS, 0, 0, NULL},
+                                       FT__R_POS, 0, 0, NULL, NULL},
                                       {"loss_factor", FT__K_NUMBER, MODULUS(loss_factor), 0,
-                                       FT__R_NONNEG, 0, 0, NULL},
+                                       FT__R_NONNEG, 0, 0, NULL, NULL},
                                       {"damping", FT__K_NUMBER, MODULUS(damping), 0,
-                                       FT__R_NONNEG, 0, 0, NULL}};
+                                       FT__R_NONNEG, 0, 0, NULL, NULL}};
         s->n_bed = 0;
         memset(&s->bed[0], 0, sizeof s->bed[0]);
         st = ft__read_keys(c, n, one, FT__NKEYS(one), &s->bed[0]);
@@ -205,11 +205,11 @@ ft_status ft__parse_crack(ft__vctx *c, const ft__ynode *n, void *crack)
 {
     static const ft__key keys[] = {
         {"position", FT__K_NUMBER, offsetof(ft_crack, position), 1, FT__R_ANY, 0, 0,
-         " (m from the sleeper's centre)"},
+         " (m from the sleeper's centre)", NULL},
         FT__OTHER("rotational_stiffness"),
         {"rotational_loss_factor", FT__K_NUMBER,
          offsetof(ft_crack, rotational) + offsetof(ft_spring, loss_factor), 0, FT__R_NONNEG, 0,
-         0, NULL},
+         0, NULL, NULL},
         FT__OTHER("shear_stiffness"),
     };
     ft_crack *k = crack;
@@ -237,18 +237,19 @@ ft_status ft__parse_crack(ft__vctx *c, const ft__ynode *n, void *crack)
 #define SLEEPER(field) offsetof(ft_sleeper, field)
 static const ft__key sleeper_keys[] = {
     FT__OTHER("model"),
-    {"length", FT__K_NUMBER, SLEEPER(length), 1, FT__R_POS, 0, 0, " (along the sleeper, m)"},
-    {"mass", FT__K_NUMBER, SLEEPER(mass), 1, FT__R_POS, 0, 0, " (the whole sleeper, kg)"},
-    {"roll_inertia", FT__K_NUMBER, SLEEPER(roll_inertia), 0, FT__R_NONNEG, 0, 0, NULL},
-    {"pitch_inertia", FT__K_NUMBER, SLEEPER(pitch_inertia), 0, FT__R_NONNEG, 0, 0, NULL},
+    {"length", FT__K_NUMBER, SLEEPER(length), 1, FT__R_POS, 0, 0, " (along the sleeper, m)", NULL},
+    {"mass", FT__K_NUMBER, SLEEPER(mass), 1, FT__R_POS, 0, 0, " (the whole sleeper, kg)", NULL},
+    {"roll_inertia", FT__K_NUMBER, SLEEPER(roll_inertia), 0, FT__R_NONNEG, 0, 0, NULL, NULL},
+    {"pitch_inertia", FT__K_NUMBER, SLEEPER(pitch_inertia), 0, FT__R_NONNEG, 0, 0, NULL, NULL},
     FT__OTHER("beam"),
     /* the section: which a beam sleeper needs depends on its theory (read by parse_sleeper) */
-    {"E", FT__K_OTHER, SLEEPER(E), 0, FT__R_POS, 0, 0, "Young's modulus in Pa"},
-    {"I", FT__K_OTHER, SLEEPER(second_moment), 0, FT__R_POS, 0, 0, "the second moment in m^4"},
-    {"A", FT__K_OTHER, SLEEPER(A), 0, FT__R_POS, 0, 0, "the cross-section area in m^2"},
-    {"G", FT__K_OTHER, SLEEPER(G), 0, FT__R_POS, 0, 0, "the shear modulus in Pa"},
-    {"kappa", FT__K_OTHER, SLEEPER(kappa), 0, FT__R_POS, 0, 0, "the shear coefficient"},
-    {"loss_factor", FT__K_NUMBER, SLEEPER(loss_factor), 0, FT__R_NONNEG, 0, 0, NULL},
+    {"E", FT__K_OTHER, SLEEPER(E), 0, FT__R_POS, 0, 0, "Young's modulus in Pa", NULL},
+    {"I", FT__K_OTHER, SLEEPER(second_moment), 0, FT__R_POS, 0, 0, "the second moment in m^4",
+     NULL},
+    {"A", FT__K_OTHER, SLEEPER(A), 0, FT__R_POS, 0, 0, "the cross-section area in m^2", NULL},
+    {"G", FT__K_OTHER, SLEEPER(G), 0, FT__R_POS, 0, 0, "the shear modulus in Pa", NULL},
+    {"kappa", FT__K_OTHER, SLEEPER(kappa), 0, FT__R_POS, 0, 0, "the shear coefficient", NULL},
+    {"loss_factor", FT__K_NUMBER, SLEEPER(loss_factor), 0, FT__R_NONNEG, 0, 0, NULL, NULL},
     FT__OTHER("ballast"),
     FT__OTHER("usp"),
     FT__OTHER("crack"),
@@ -314,8 +315,8 @@ static ft_status parse_sleeper_types(ft__vctx *c, const ft__ynode *n, void *stud
 
 static const ft__key track_keys[] = {
     FT__OTHER("rails"),
-    {"gauge", FT__K_NUMBER, offsetof(ft_track, gauge), 0, FT__R_POS, 0, 0, NULL},
-    {"offset", FT__K_NUMBER, offsetof(ft_track, offset), 0, FT__R_ANY, 0, 0, NULL},
+    {"gauge", FT__K_NUMBER, offsetof(ft_track, gauge), 0, FT__R_POS, 0, 0, NULL, NULL},
+    {"offset", FT__K_NUMBER, offsetof(ft_track, offset), 0, FT__R_ANY, 0, 0, NULL, NULL},
     FT__OTHER("sleeper"),
     FT__OTHER("sleeper_types"),
 };

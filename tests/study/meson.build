@@ -39,3 +39,7 @@ test('study_nomem', executable('test_study_nomem', 'test_nomem.c',
 test('study_check_defects', study_sh,
   args : [files('check_defects.sh'), floqtrack_exe, meson.project_source_root()],
   suite : ['study', 'cli'], timeout : 120)
+
+# The unit of a swept key's column (the key descriptors' units).
+test('study_key_units', executable('test_study_key_units', 'test_key_units.c',
+  dependencies : study_test_deps, include_directories : test_common_inc), suite : 'study')
