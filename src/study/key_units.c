@@ -15,8 +15,12 @@
 #include "study/schema.h"
 
 /* Every schema file's tables of keys with units. */
-static const ft__key_section *const sections[] = {ft__model_unit_sections, ft__td_unit_sections,
-                                                   ft__analyses_unit_sections};
+static const struct {
+    const ft__key_section *list;
+    size_t n;
+} sections[] = {{ft__model_unit_sections, FT__MODEL_UNIT_SECTIONS},
+                {ft__td_unit_sections, FT__TD_UNIT_SECTIONS},
+                {ft__analyses_unit_sections, FT__ANALYSES_UNIT_SECTIONS}};
 
 /* path without its list indices ("layout.supports[2].position" -> "layout.supports.position") */
 static void strip_indices(const char *path, char *out, size_t len)
@@ -53,7 +57,8 @@ const char *ft_study_key_unit(const char *path)
     *dot = '\0';
     const char *key = dot + 1;
     for (size_t f = 0; f < sizeof sections / sizeof sections[0]; f++)
-        for (const ft__key_section *s = sections[f]; s->tail; s++) {
+        for (const ft__key_section *s = sections[f].list; s < sections[f].list + sections[f].n;
+             s++) {
             if (!ends_in(bare, s->tail))
                 continue;
             for (size_t i = 0; i < s->n; i++)

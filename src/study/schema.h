@@ -69,16 +69,16 @@ typedef struct ft__key {
 
 /* A table of keys with units, named by the last components of the path of the mapping that
  * holds it ("pad": support.pad and support_types.<name>.pad; "support.sleeper"): the tables
- * ft_study_key_unit looks a swept key up in. Each schema file lists its own, ending in
- * {NULL, NULL, 0}. */
+ * ft_study_key_unit looks a swept key up in. Each schema file lists its own. */
 typedef struct ft__key_section {
     const char *tail;
     const ft__key *keys;
     size_t n;
 } ft__key_section;
-extern const ft__key_section ft__model_unit_sections[];    /* schema_model.c    */
-extern const ft__key_section ft__analyses_unit_sections[]; /* schema_analyses.c */
-extern const ft__key_section ft__td_unit_sections[];       /* schema_td.c       */
+enum { FT__MODEL_UNIT_SECTIONS = 6, FT__ANALYSES_UNIT_SECTIONS = 4, FT__TD_UNIT_SECTIONS = 4 };
+extern const ft__key_section ft__model_unit_sections[FT__MODEL_UNIT_SECTIONS];
+extern const ft__key_section ft__analyses_unit_sections[FT__ANALYSES_UNIT_SECTIONS];
+extern const ft__key_section ft__td_unit_sections[FT__TD_UNIT_SECTIONS];
 
 /* A set of words (the names of an enum): name(v) for v = 0, 1, ... until NULL lists them,
  * parse gives the value of a word (-1: not one of them). Made from a public enum's

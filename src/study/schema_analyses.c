@@ -481,10 +481,9 @@ ft_status ft__parse_analyses(ft__vctx *c, const ft__ynode *n, void *study)
 }
 
 /* The keys of this file with units (ft_study_key_unit). */
-const ft__key_section ft__analyses_unit_sections[] = {
+const ft__key_section ft__analyses_unit_sections[FT__ANALYSES_UNIT_SECTIONS] = {
     {"bands", bands_keys, FT__NKEYS(bands_keys)},
     {"receptance", receptance_keys, FT__NKEYS(receptance_keys)},
     {"crosscheck", crosscheck_keys, FT__NKEYS(crosscheck_keys)},
     {"moving_load", moving_keys, FT__NKEYS(moving_keys)},
-    {NULL, NULL, 0},
 };

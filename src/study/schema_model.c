@@ -632,12 +632,11 @@ ft_status ft__parse_defects(ft__vctx *c, const ft__ynode *n, void *study)
 
 /* The keys of this file with units (ft_study_key_unit): matched by the last components of a
  * swept key's path, so that support.pad and support_types.<name>.pad are both a pad. */
-const ft__key_section ft__model_unit_sections[] = {
+const ft__key_section ft__model_unit_sections[FT__MODEL_UNIT_SECTIONS] = {
     {"rail", rail_keys, FT__NKEYS(rail_keys)},
     {"foundation", foundation_keys, FT__NKEYS(foundation_keys)},
     {"pad", pad_keys, FT__NKEYS(pad_keys)},
     {"ballast", ballast_keys, FT__NKEYS(ballast_keys)},
     {"support.sleeper", sleeper_keys, FT__NKEYS(sleeper_keys)},
     {"layout", all_layout_keys, FT__NKEYS(all_layout_keys)},
-    {NULL, NULL, 0},
 };

@@ -283,10 +283,9 @@ ft_status ft__parse_time_domain(ft__vctx *c, const ft__ynode *n, void *time_doma
 }
 
 /* The keys of this file with units (ft_study_key_unit). */
-const ft__key_section ft__td_unit_sections[] = {
+const ft__key_section ft__td_unit_sections[FT__TD_UNIT_SECTIONS] = {
     {"time_domain", td_keys, FT__NKEYS(td_keys)},
     {"vehicle", vehicle_keys, FT__NKEYS(vehicle_keys)},
     {"hertz", hertz_keys, FT__NKEYS(hertz_keys)},
     {"rail_surface", all_surface_keys, FT__NKEYS(all_surface_keys)},
-    {NULL, NULL, 0},
 };
