@@ -8,19 +8,11 @@
 
 ft_rail ref_ft_rail(const ref_beam *b)
 {
-    ft_rail r;
-    memset(&r, 0, sizeof r);
-    r.beam = b->theory == REF_EB          ? FT_BEAM_EULER_BERNOULLI
-             : b->theory == REF_RAYLEIGH ? FT_BEAM_RAYLEIGH
-                                         : FT_BEAM_TIMOSHENKO;
-    r.E = b->E;
-    r.second_moment = b->Iy;
-    r.mass = b->mass;
-    r.A = b->A;
-    r.G = b->G;
-    r.kappa = b->kappa;
-    r.loss_factor = b->eta;
-    return r;
+    const ft_beam_theory beam = b->theory == REF_EB          ? FT_BEAM_EULER_BERNOULLI
+                                : b->theory == REF_RAYLEIGH ? FT_BEAM_RAYLEIGH
+                                                            : FT_BEAM_TIMOSHENKO;
+    return (ft_rail){.beam = beam, .E = b->E, .second_moment = b->Iy, .mass = b->mass,
+                     .A = b->A, .G = b->G, .kappa = b->kappa, .loss_factor = b->eta};
 }
 
 ft_support ref_ft_classic_support(void)
@@ -84,6 +76,22 @@ ft_layout ref_ft_classic_layout(double spacing)
     l.kind = FT_LAYOUT_CLASSIC;
     l.spacing = spacing;
     return l;
+}
+
+int ref_ft_classic_cell(ft_cell *cell, const ref_beam *b, const ft_support *support,
+                        double spacing)
+{
+    const ft_rail rail = ref_ft_rail(b);
+    const ft_layout lay = ref_ft_classic_layout(spacing);
+    return ref_ft_build(cell, &rail, support, NULL, &lay);
+}
+
+int ref_ft_sweep_solve(ft_floquet *fq, int i, int n, int undamped, double *f, double *omega,
+                       ft_bloch_wave w[2])
+{
+    *f = ftt_logspace(10.0, 5000.0, i, n);
+    *omega = 2 * REF_PI * *f;
+    return ft_floquet_solve(fq, *omega, undamped, w) == FT_OK;
 }
 
 int ref_ft_hand_cell(ft_cell *cell, const ft_rail *rail, double period, size_t n,

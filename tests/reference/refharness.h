@@ -29,6 +29,9 @@ cplx ref_ft_K(const ft_support *s, double omega, int undamped);
 int ref_ft_build(ft_cell *cell, const ft_rail *rail, const ft_support *support,
                  const ft_spring *foundation, const ft_layout *layout);
 ft_layout ref_ft_classic_layout(double spacing);
+/* The classic cell of beam b on support at the given spacing (ref_ft_build); 0 on success. */
+int ref_ft_classic_cell(ft_cell *cell, const ref_beam *b, const ft_support *support,
+                        double spacing);
 
 /* A cell filled by hand: n single-fastener bodies at x[j] with chains sup[j]. */
 int ref_ft_hand_cell(ft_cell *cell, const ft_rail *rail, double period, size_t n,
@@ -39,6 +42,11 @@ ft_floquet_options ref_ft_opts(double f_max_hz);
 
 /* A log-spaced band request, default edge tolerance (1e-12) and scan grid. */
 ft_bands_request ref_ft_bands_req(double f_min, double f_max, size_t points);
+
+/* Point i of the n log-spaced frequencies of a sweep from 10 Hz to 5 kHz: *f, *omega and the
+ * library's waves w; 1 when the solve succeeded. */
+int ref_ft_sweep_solve(ft_floquet *fq, int i, int n, int undamped, double *f, double *omega,
+                       ft_bloch_wave w[2]);
 
 /* One-shot Floquet solve; returns the wave count, or 0 on error (printed). */
 size_t ref_ft_solve_once(const ft_cell *cell, double omega, int undamped, ft_bloch_wave w[2]);

@@ -156,6 +156,7 @@ typedef struct ref_worst {
     double at;   /* frequency or parameter where it occurred */
     int wave;
 } ref_worst;
+#define REF_WORST_INIT {0.0, 0.0, -1} /* what ref_worst_init sets */
 void ref_worst_init(ref_worst *w);
 void ref_worst_add(ref_worst *w, double err, double at, int wave);
 

@@ -33,11 +33,9 @@ static int expected_sign(cplx EI, double m, double d, const ft_support *s, doubl
 static void sweep(const char *label, const ft_support *sup, int undamped, double d)
 {
     ref_beam eb = ref_uic60(REF_EB);
-    ft_rail rail = ref_ft_rail(&eb);
-    ft_layout lay = ref_ft_classic_layout(d);
     ft_cell cell;
     char buf[200];
-    if (ref_ft_build(&cell, &rail, sup, NULL, &lay) != 0) {
+    if (ref_ft_classic_cell(&cell, &eb, sup, d) != 0) {
         ftt_require("build classic cell", 0, label);
         return;
     }
@@ -51,18 +49,14 @@ static void sweep(const char *label, const ft_support *sup, int undamped, double
     }
     cplx EI;
     ref_beam_props(&eb, undamped, &EI, NULL, NULL, NULL);
-    ref_worst wz, wmu, wre, wim, wK;
-    ref_worst_init(&wz);
-    ref_worst_init(&wmu);
-    ref_worst_init(&wre);
-    ref_worst_init(&wim);
-    ref_worst_init(&wK);
+    ref_worst wz = REF_WORST_INIT, wmu = REF_WORST_INIT,
+              wre = REF_WORST_INIT, wim = REF_WORST_INIT, wK = REF_WORST_INIT;
     int n_fail = 0, invalid = 0, unsorted = 0, n_sign = 0, bad_sign = 0;
     const char *why = NULL;
     for (int i = 0; i < 200; i++) {
-        double f = ftt_logspace(10.0, 5000.0, i, 200), omega = 2 * REF_PI * f;
+        double f, omega;
         ft_bloch_wave w[2];
-        if (ft_floquet_solve(fq, omega, undamped, w) != FT_OK) {
+        if (!ref_ft_sweep_solve(fq, i, 200, undamped, &f, &omega, w)) {
             n_fail++;
             continue;
         }

@@ -69,9 +69,7 @@ static void folding(int N, int nf)
         snprintf(buf, sizeof buf, "N = %d: %s", N, fN ? ft_floquet_errmsg(fN) : "create failed");
         ftt_require("floquet plans", 0, buf);
     } else {
-        ref_worst wc, wr;
-        ref_worst_init(&wc);
-        ref_worst_init(&wr);
+        ref_worst wc = REF_WORST_INIT, wr = REF_WORST_INIT;
         int fails = 0;
         for (int i = 0; i < nf; i++) {
             double f = ftt_logspace(10.0, 5000.0, i, nf), omega = 2 * REF_PI * f;
@@ -320,11 +318,7 @@ static void damping_to_zero(void)
     ft_floquet_options opt = ref_ft_opts(5000.0);
     ft_floquet_create(&fd, &cell, &opt);
     ft_floquet_create(&fl, &lossless, &opt);
-    ref_worst wflag, wre, wband, wlin;
-    ref_worst_init(&wflag);
-    ref_worst_init(&wre);
-    ref_worst_init(&wband);
-    ref_worst_init(&wlin);
+    ref_worst wflag = REF_WORST_INIT, wre = REF_WORST_INIT, wlin = REF_WORST_INIT;
     int bad_count = 0, n_pass_pts = 0;
     for (int i = 0; i < 300 && fd && fl; i++) {
         double f = ftt_logspace(10.0, 5000.0, i, 300), omega = 2 * REF_PI * f;
@@ -425,14 +419,12 @@ static void pencil_reciprocity(void)
         ft_cell_free(&cell);
         return;
     }
-    ref_worst wl, winv;
-    ref_worst_init(&wl);
-    ref_worst_init(&winv);
+    ref_worst wl = REF_WORST_INIT, winv = REF_WORST_INIT;
     double d = cell.period;
     for (int i = 0; i < 80; i++) {
-        double f = ftt_logspace(10.0, 5000.0, i, 80), omega = 2 * REF_PI * f;
+        double f, omega;
         ft_bloch_wave w[2];
-        if (ft_floquet_solve(fq, omega, 0, w) != FT_OK) {
+        if (!ref_ft_sweep_solve(fq, i, 80, 0, &f, &omega, w)) {
             ref_worst_add(&wl, NAN, f, 0);
             continue;
         }

@@ -33,11 +33,9 @@ static int expected_sign(cplx EI, double m, double d, double omega)
 static void sweep(int undamped)
 {
     ref_beam eb = ref_uic60(REF_EB);
-    ft_rail rail = ref_ft_rail(&eb);
     ft_support rigid = ref_ft_rigid_support();
-    ft_layout lay = ref_ft_classic_layout(0.6);
     ft_cell cell;
-    if (ref_ft_build(&cell, &rail, &rigid, NULL, &lay) != 0) {
+    if (ref_ft_classic_cell(&cell, &eb, &rigid, 0.6) != 0) {
         ftt_require("build rigid classic cell", 0, NULL);
         return;
     }
@@ -58,17 +56,13 @@ static void sweep(int undamped)
     }
     cplx EI;
     ref_beam_props(&eb, undamped, &EI, NULL, NULL, NULL);
-    ref_worst wre, wim, wz, wmu;
-    ref_worst_init(&wre);
-    ref_worst_init(&wim);
-    ref_worst_init(&wz);
-    ref_worst_init(&wmu);
+    ref_worst wre = REF_WORST_INIT, wim = REF_WORST_INIT, wz = REF_WORST_INIT, wmu = REF_WORST_INIT;
     int n_fail = 0, n_sign = 0, bad_sign = 0, bad_flag = 0, invalid = 0;
     const char *why = NULL;
     for (int i = 0; i < 200; i++) {
-        double f = ftt_logspace(10.0, 5000.0, i, 200), omega = 2 * REF_PI * f;
+        double f, omega;
         ft_bloch_wave w[2];
-        if (ft_floquet_solve(fq, omega, undamped, w) != FT_OK) {
+        if (!ref_ft_sweep_solve(fq, i, 200, undamped, &f, &omega, w)) {
             n_fail++;
             continue;
         }
@@ -141,12 +135,10 @@ static int edges_check(double d, double f_max)
 {
     ref_beam eb = ref_uic60(REF_EB);
     double EI = eb.E * eb.Iy, m = eb.mass;
-    ft_rail rail = ref_ft_rail(&eb);
     ft_support rigid = ref_ft_rigid_support();
-    ft_layout lay = ref_ft_classic_layout(d);
     ft_cell cell;
     char buf[200];
-    if (ref_ft_build(&cell, &rail, &rigid, NULL, &lay) != 0)
+    if (ref_ft_classic_cell(&cell, &eb, &rigid, d) != 0)
         return -1;
     ft_bands_request req = ref_ft_bands_req(10.0, f_max, 200);
     ft_bands_plan *plan = NULL;

@@ -49,13 +49,11 @@ static void formula(void)
 static void exact_wave_and_edge(ref_theory th)
 {
     ref_beam b = ref_uic60(th);
-    ft_rail rail = ref_ft_rail(&b);
     ft_support sup = ref_ft_classic_support();
-    ft_layout lay = ref_ft_classic_layout(0.6);
     ft_cell cell;
     char buf[200];
     const char *tn = th == REF_EB ? "EB" : th == REF_RAYLEIGH ? "Rayleigh" : "Timoshenko";
-    if (ref_ft_build(&cell, &rail, &sup, NULL, &lay) != 0) {
+    if (ref_ft_classic_cell(&cell, &b, &sup, 0.6) != 0) {
         ftt_require("build classic", 0, tn);
         return;
     }

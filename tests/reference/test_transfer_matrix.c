@@ -50,14 +50,12 @@ static void compare_cell(const char *label, const ft_cell *cell, const ref_beam 
         ft_floquet_destroy(fq);
         return;
     }
-    ref_worst wz, wmu;
-    ref_worst_init(&wz);
-    ref_worst_init(&wmu);
+    ref_worst wz = REF_WORST_INIT, wmu = REF_WORST_INIT;
     int n_fail = 0, invalid = 0;
     for (int i = 0; i < NF; i++) {
-        double f = ftt_logspace(10.0, 5000.0, i, NF), omega = 2 * REF_PI * f;
+        double f, omega;
         ft_bloch_wave w[2];
-        if (ft_floquet_solve(fq, omega, undamped, w) != FT_OK) {
+        if (!ref_ft_sweep_solve(fq, i, NF, undamped, &f, &omega, w)) {
             n_fail++;
             continue;
         }
@@ -95,13 +93,11 @@ static void compare_cell(const char *label, const ft_cell *cell, const ref_beam 
 static void classic(ref_theory th, int undamped)
 {
     ref_beam b = beam_for(th);
-    ft_rail rail = ref_ft_rail(&b);
     ft_support sup = ref_ft_classic_support();
-    ft_layout lay = ref_ft_classic_layout(0.6);
     ft_cell cell;
     char label[96];
     snprintf(label, sizeof label, "classic %s %s", theory_name(th), undamped ? "undamped" : "damped");
-    if (ref_ft_build(&cell, &rail, &sup, NULL, &lay) != 0) {
+    if (ref_ft_classic_cell(&cell, &b, &sup, 0.6) != 0) {
         ftt_require("build classic", 0, label);
         return;
     }
@@ -133,8 +129,7 @@ static void biperiodic(void)
     if (ref_ft_hand_cell(&mine, &rail, 1.2, 2, x, s2) == 0) {
         ft_floquet *fq = NULL;
         ft_floquet_options opt = ref_ft_opts(5000.0);
-        ref_worst wz;
-        ref_worst_init(&wz);
+        ref_worst wz = REF_WORST_INIT;
         if (ft_floquet_create(&fq, &cell, &opt) == FT_OK) {
             for (int und = 0; und <= 1; und++)
                 for (int i = 0; i < NF; i++) {
@@ -193,12 +188,10 @@ static void custom3(void)
 static void cut_stiffness(ref_theory th)
 {
     ref_beam b = beam_for(th);
-    ft_rail rail = ref_ft_rail(&b);
     ft_support sup = ref_ft_classic_support();
-    ft_layout lay = ref_ft_classic_layout(0.6);
     ft_cell cell;
     char buf[160];
-    if (ref_ft_build(&cell, &rail, &sup, NULL, &lay) != 0)
+    if (ref_ft_classic_cell(&cell, &b, &sup, 0.6) != 0)
         return;
     ft_floquet *fq = NULL;
     ft_floquet_options opt = ref_ft_opts(5000.0);
@@ -208,14 +201,12 @@ static void cut_stiffness(ref_theory th)
         return;
     }
     double xcut = ft_floquet_cut_position(fq), d = cell.period;
-    ref_worst wd, wsym;
-    ref_worst_init(&wd);
-    ref_worst_init(&wsym);
+    ref_worst wd = REF_WORST_INIT, wsym = REF_WORST_INIT;
     for (int und = 0; und <= 1; und++)
         for (int i = 0; i < 60; i++) {
-            double f = ftt_logspace(10.0, 5000.0, i, 60), omega = 2 * REF_PI * f;
+            double f, omega;
             ft_bloch_wave w[2];
-            if (ft_floquet_solve(fq, omega, und, w) != FT_OK) {
+            if (!ref_ft_sweep_solve(fq, i, 60, und, &f, &omega, w)) {
                 ref_worst_add(&wd, NAN, f, und);
                 continue;
             }

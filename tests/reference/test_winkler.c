@@ -130,14 +130,12 @@ static void continuous(ref_theory th, int undamped, double period)
         ft_cell_free(&cell);
         return;
     }
-    ref_worst wmu, wz;
-    ref_worst_init(&wmu);
-    ref_worst_init(&wz);
+    ref_worst wmu = REF_WORST_INIT, wz = REF_WORST_INIT;
     int n_fail = 0, invalid = 0;
     for (int i = 0; i < 200; i++) {
-        double f = ftt_logspace(10.0, 5000.0, i, 200), omega = 2 * REF_PI * f;
+        double f, omega;
         ft_bloch_wave w[2];
-        if (ft_floquet_solve(fq, omega, undamped, w) != FT_OK) {
+        if (!ref_ft_sweep_solve(fq, i, 200, undamped, &f, &omega, w)) {
             n_fail++;
             continue;
         }
