@@ -94,6 +94,21 @@ int ref_ft_sweep_solve(ft_floquet *fq, int i, int n, int undamped, double *f, do
     return ft_floquet_solve(fq, *omega, undamped, w) == FT_OK;
 }
 
+ref_sweep ref_sweep_start(ft_floquet *fq, int n, int undamped)
+{
+    return (ref_sweep){.fq = fq, .n = n, .undamped = undamped, .i = -1};
+}
+
+int ref_sweep_next(ref_sweep *s)
+{
+    while (++s->i < s->n) {
+        if (ref_ft_sweep_solve(s->fq, s->i, s->n, s->undamped, &s->f, &s->omega, s->w))
+            return 1;
+        s->n_fail++;
+    }
+    return 0;
+}
+
 int ref_ft_hand_cell(ft_cell *cell, const ft_rail *rail, double period, size_t n,
                      const double *x, const ft_support *sup)
 {

@@ -48,6 +48,17 @@ ft_bands_request ref_ft_bands_req(double f_min, double f_max, size_t points);
 int ref_ft_sweep_solve(ft_floquet *fq, int i, int n, int undamped, double *f, double *omega,
                        ft_bloch_wave w[2]);
 
+/* The same sweep as a loop: while (ref_sweep_next(&s)) visits each frequency whose solve
+ * succeeded (s.f, s.omega, s.w) and counts the others in s.n_fail. */
+typedef struct ref_sweep {
+    ft_floquet *fq;
+    int n, undamped, i, n_fail;
+    double f, omega;
+    ft_bloch_wave w[2];
+} ref_sweep;
+ref_sweep ref_sweep_start(ft_floquet *fq, int n, int undamped);
+int ref_sweep_next(ref_sweep *s);
+
 /* One-shot Floquet solve; returns the wave count, or 0 on error (printed). */
 size_t ref_ft_solve_once(const ft_cell *cell, double omega, int undamped, ft_bloch_wave w[2]);
 

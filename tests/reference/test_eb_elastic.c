@@ -51,15 +51,12 @@ static void sweep(const char *label, const ft_support *sup, int undamped, double
     ref_beam_props(&eb, undamped, &EI, NULL, NULL, NULL);
     ref_worst wz = REF_WORST_INIT, wmu = REF_WORST_INIT,
               wre = REF_WORST_INIT, wim = REF_WORST_INIT, wK = REF_WORST_INIT;
-    int n_fail = 0, invalid = 0, unsorted = 0, n_sign = 0, bad_sign = 0;
+    int invalid = 0, unsorted = 0, n_sign = 0, bad_sign = 0;
     const char *why = NULL;
-    for (int i = 0; i < 200; i++) {
-        double f, omega;
-        ft_bloch_wave w[2];
-        if (!ref_ft_sweep_solve(fq, i, 200, undamped, &f, &omega, w)) {
-            n_fail++;
-            continue;
-        }
+    ref_sweep sw = ref_sweep_start(fq, 200, undamped);
+    while (ref_sweep_next(&sw)) {
+        const double f = sw.f, omega = sw.omega;
+        const ft_bloch_wave *w = sw.w;
         for (int j = 0; j < 2; j++) {
             const char *inv = ref_ft_wave_invalid(&w[j]);
             if (inv) {
@@ -102,8 +99,8 @@ static void sweep(const char *label, const ft_support *sup, int undamped, double
             }
         }
     }
-    snprintf(buf, sizeof buf, "%s: %d failures", label, n_fail);
-    ftt_require("ft_floquet_solve succeeds at 200 frequencies", n_fail == 0, buf);
+    snprintf(buf, sizeof buf, "%s: %d failures", label, sw.n_fail);
+    ftt_require("ft_floquet_solve succeeds at 200 frequencies", sw.n_fail == 0, buf);
     snprintf(buf, sizeof buf, "%s: %d invalid (%s)", label, invalid, why ? why : "-");
     ftt_require("waves valid: Re mu <= 0, Im in (-pi, pi], z = 2cosh mu", invalid == 0, buf);
     snprintf(buf, sizeof buf, "%s: %d frequencies out of order", label, unsorted);

@@ -57,15 +57,12 @@ static void sweep(int undamped)
     cplx EI;
     ref_beam_props(&eb, undamped, &EI, NULL, NULL, NULL);
     ref_worst wre = REF_WORST_INIT, wim = REF_WORST_INIT, wz = REF_WORST_INIT, wmu = REF_WORST_INIT;
-    int n_fail = 0, n_sign = 0, bad_sign = 0, bad_flag = 0, invalid = 0;
+    int n_sign = 0, bad_sign = 0, bad_flag = 0, invalid = 0;
     const char *why = NULL;
-    for (int i = 0; i < 200; i++) {
-        double f, omega;
-        ft_bloch_wave w[2];
-        if (!ref_ft_sweep_solve(fq, i, 200, undamped, &f, &omega, w)) {
-            n_fail++;
-            continue;
-        }
+    ref_sweep sw = ref_sweep_start(fq, 200, undamped);
+    while (ref_sweep_next(&sw)) {
+        const double f = sw.f, omega = sw.omega;
+        const ft_bloch_wave *w = sw.w;
         const char *inv = ref_ft_wave_invalid(&w[0]);
         if (inv) {
             if (invalid < 3)
@@ -101,8 +98,8 @@ static void sweep(int undamped)
     }
     char buf[160];
     const char *tag = undamped ? "undamped" : "damped eta 0.02";
-    snprintf(buf, sizeof buf, "%s: %d solve failures", tag, n_fail);
-    ftt_require("ft_floquet_solve succeeds at 200 frequencies", n_fail == 0, buf);
+    snprintf(buf, sizeof buf, "%s: %d solve failures", tag, sw.n_fail);
+    ftt_require("ft_floquet_solve succeeds at 200 frequencies", sw.n_fail == 0, buf);
     snprintf(buf, sizeof buf, "%s: %d invalid (%s)", tag, invalid, why ? why : "-");
     ftt_require("waves valid: Re mu <= 0, Im in (-pi, pi], z = 2cosh mu", invalid == 0, buf);
     /* Both sides are exact (closed form vs exact span stiffness): only round-off differs,

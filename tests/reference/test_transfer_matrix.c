@@ -51,19 +51,16 @@ static void compare_cell(const char *label, const ft_cell *cell, const ref_beam 
         return;
     }
     ref_worst wz = REF_WORST_INIT, wmu = REF_WORST_INIT;
-    int n_fail = 0, invalid = 0;
-    for (int i = 0; i < NF; i++) {
-        double f, omega;
-        ft_bloch_wave w[2];
-        if (!ref_ft_sweep_solve(fq, i, NF, undamped, &f, &omega, w)) {
-            n_fail++;
-            continue;
-        }
+    int invalid = 0;
+    ref_sweep sw = ref_sweep_start(fq, NF, undamped);
+    while (ref_sweep_next(&sw)) {
+        const double f = sw.f, omega = sw.omega;
+        const ft_bloch_wave *w = sw.w;
         invalid += ref_ft_wave_invalid(&w[0]) != NULL;
         invalid += ref_ft_wave_invalid(&w[1]) != NULL;
         cplx zr[2];
         if (ref_ft_tm_z(cell, b, omega, undamped, zr) != 0) {
-            n_fail++;
+            sw.n_fail++;
             continue;
         }
         cplx zg[2] = {w[0].z, w[1].z};
@@ -75,8 +72,8 @@ static void compare_cell(const char *label, const ft_cell *cell, const ref_beam 
                 ref_worst_add(&wmu, ref_mu_err(w[j].mu, mur, 1e-3), f, j);
         }
     }
-    snprintf(buf, sizeof buf, "%s: %d failures, %d invalid waves", label, n_fail, invalid);
-    ftt_require("solve succeeds, waves valid", n_fail == 0 && invalid == 0, buf);
+    snprintf(buf, sizeof buf, "%s: %d failures, %d invalid waves", label, sw.n_fail, invalid);
+    ftt_require("solve succeeds, waves valid", sw.n_fail == 0 && invalid == 0, buf);
     /* Reference precision: ~1e-11 in z (test_ref_self.c: zgeev vs characteristic polynomial,
      * 1.2e-11 worst on a 1.3 m cell at 4 kHz); the library's ~1e-12. 1e-7 (brief) is far above
      * both and far below any modelling difference (a shear coefficient off by 1 % moves z by

@@ -131,14 +131,11 @@ static void continuous(ref_theory th, int undamped, double period)
         return;
     }
     ref_worst wmu = REF_WORST_INIT, wz = REF_WORST_INIT;
-    int n_fail = 0, invalid = 0;
-    for (int i = 0; i < 200; i++) {
-        double f, omega;
-        ft_bloch_wave w[2];
-        if (!ref_ft_sweep_solve(fq, i, 200, undamped, &f, &omega, w)) {
-            n_fail++;
-            continue;
-        }
+    int invalid = 0;
+    ref_sweep sw = ref_sweep_start(fq, 200, undamped);
+    while (ref_sweep_next(&sw)) {
+        const double f = sw.f, omega = sw.omega;
+        const ft_bloch_wave *w = sw.w;
         invalid += (ref_ft_wave_invalid(&w[0]) != NULL) + (ref_ft_wave_invalid(&w[1]) != NULL);
         cplx c = ref_spring(found.stiffness, found.loss_factor, found.damping, omega, undamped);
         cplx g[2];
@@ -160,8 +157,8 @@ static void continuous(ref_theory th, int undamped, double period)
         }
     }
     snprintf(buf, sizeof buf, "%s %s: %d failures, %d invalid waves", tn,
-             undamped ? "undamped" : "damped", n_fail, invalid);
-    ftt_require("continuous: solve succeeds, waves valid", n_fail == 0 && invalid == 0, buf);
+             undamped ? "undamped" : "damped", sw.n_fail, invalid);
+    ftt_require("continuous: solve succeeds, waves valid", sw.n_fail == 0 && invalid == 0, buf);
     /* closed form vs the library's continuous model: both exact, 1e-10 (brief) */
     snprintf(buf, sizeof buf, "%s %s L=%g, at %.1f Hz wave %d", tn,
              undamped ? "undamped" : "damped", L, wmu.at, wmu.wave);
