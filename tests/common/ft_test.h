@@ -112,6 +112,18 @@ static inline int ftt_summary(const char *name)
     return ftt_failed ? 1 : 0;
 }
 
+/* A test run as PROG STUDIES_DIR: path = STUDIES_DIR/file; 0, or 2 (the exit status) after
+ * the usage line on stderr. */
+static inline int ftt_studies_arg(int argc, char **argv, const char *file, char *path, size_t len)
+{
+    if (argc != 2) {
+        fprintf(stderr, "usage: %s STUDIES_DIR\n", argv[0]);
+        return 2;
+    }
+    snprintf(path, len, "%s/%s", argv[1], file);
+    return 0;
+}
+
 /* A quiet boolean check: prints "FILE:LINE: check failed: COND" to stderr on failure. */
 #define CHECK(cond)                                                                               \
     do {                                                                                          \

@@ -233,11 +233,8 @@ static void bad_specs(double *f, double complex *a)
 
 int main(int argc, char **argv)
 {
-    if (argc != 2) {
-        fprintf(stderr, "usage: test_fit STUDIES_DIR\n");
+    if (ftt_studies_arg(argc, argv, "classic.yaml", study, sizeof study))
         return 2;
-    }
-    snprintf(study, sizeof study, "%s/classic.yaml", argv[1]);
     double f[NF];
     double complex a[NF];
     if (!ftt_require("synthetic measurement", synthetic(f, a) == 0, NULL))

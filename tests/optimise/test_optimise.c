@@ -49,6 +49,30 @@ static ft_probe figure(const char *name)
     return p;
 }
 
+/* A search of the classic study's layout.spacing in [0.4, 0.9] m from start for the figure
+ * objective, at most max_evaluations, xtol_rel 1e-12. */
+static ft_optimise_spec spacing_spec(double start, const char *objective, size_t max_evaluations)
+{
+    ft_optimise_spec s;
+    memset(&s, 0, sizeof s);
+    s.n_variables = 1;
+    s.variables[0] = var("layout.spacing", 0.4, 0.9, 0, start);
+    if (objective)
+        s.objective = figure(objective);
+    s.max_evaluations = max_evaluations;
+    s.xtol_rel = 1e-12;
+    return s;
+}
+
+/* ft_optimise of spec s on the study file path, a check named what: 1 when it ran. */
+static int optimise(const char *what, const ft_optimise_spec *s, const char *path,
+                    ft_optimise_result *r)
+{
+    ft_study_file_source file = {path, NULL, 0};
+    const ft_study_source src = ft_study_source_file(&file);
+    return ftt_require(what, ft_optimise(s, &src, NULL, NULL, r) == FT_OK, ft_errmsg());
+}
+
 /* The Euler-Bernoulli span with f_pp = f: f = (pi / (2 L^2)) sqrt(EI / m). */
 static double pp_spacing(double f)
 {
@@ -58,20 +82,11 @@ static double pp_spacing(double f)
 
 static void closed_form(void)
 {
-    ft_study_file_source file = {classic_eb, NULL, 0};
-    const ft_study_source src = ft_study_source_file(&file);
-    ft_optimise_spec s;
-    memset(&s, 0, sizeof s);
-    s.n_variables = 1;
-    s.variables[0] = var("layout.spacing", 0.4, 0.9, 0, 0.6);
-    s.objective = figure("track.pinned_pinned_hz");
+    ft_optimise_spec s = spacing_spec(0.6, "track.pinned_pinned_hz", 200);
     s.target = 1;
     s.target_value = 1000.0;
-    s.max_evaluations = 200;
-    s.xtol_rel = 1e-12;
     ft_optimise_result r;
-    if (!ftt_require("closed form: optimise", ft_optimise(&s, &src, NULL, NULL, &r) == FT_OK,
-                     ft_errmsg()))
+    if (!optimise("closed form: optimise", &s, classic_eb, &r))
         return;
     ftt_close("closed form: spacing with f_pp = 1000 Hz (target)", r.x[0], pp_spacing(1000.0),
               1e-8, 0.0);
@@ -90,22 +105,13 @@ static void closed_form(void)
 
 static void constrained(void)
 {
-    ft_study_file_source file = {classic_eb, NULL, 0};
-    const ft_study_source src = ft_study_source_file(&file);
-    ft_optimise_spec s;
-    memset(&s, 0, sizeof s);
-    s.n_variables = 1;
-    s.variables[0] = var("layout.spacing", 0.4, 0.9, 0, 0.8);
-    s.objective = figure("track.period_m");
+    ft_optimise_spec s = spacing_spec(0.8, "track.period_m", 300);
     s.n_constraints = 1;
     s.constraints[0].probe = figure("track.pinned_pinned_hz");
     s.constraints[0].kind = FT_CONSTRAINT_MAX;
     s.constraints[0].bound = 1000.0;
-    s.max_evaluations = 300;
-    s.xtol_rel = 1e-12;
     ft_optimise_result r;
-    if (!ftt_require("constrained: optimise", ft_optimise(&s, &src, NULL, NULL, &r) == FT_OK,
-                     ft_errmsg()))
+    if (!optimise("constrained: optimise", &s, classic_eb, &r))
         return;
     ftt_close("constrained: shortest spacing with f_pp <= 1000 Hz (COBYLA)", r.x[0],
               pp_spacing(1000.0), 1e-7, 0.0);
@@ -163,27 +169,18 @@ static void global(void)
             a = c1;
     }
     const double x_ref = 0.5 * (a + b), d_ref = decay_1000(x_ref);
-    ft_study_file_source file = {classic_eb, NULL, 0};
-    const ft_study_source src = ft_study_source_file(&file);
-    ft_optimise_spec s;
-    memset(&s, 0, sizeof s);
-    s.n_variables = 1;
-    s.variables[0] = var("layout.spacing", 0.4, 0.9, 0, 0.45);
+    ft_optimise_spec s = spacing_spec(0.45, NULL, 300);
     s.objective.kind = FT_PROBE_DECAY_AT;
     s.objective.f_hz = 1000.0;
     s.maximise = 1;
-    s.max_evaluations = 300;
-    s.xtol_rel = 1e-12;
     ft_optimise_result r, rl;
-    if (!ftt_require("global: optimise", ft_optimise(&s, &src, NULL, NULL, &r) == FT_OK,
-                     ft_errmsg()))
+    if (!optimise("global: optimise", &s, classic_eb, &r))
         return;
     ftt_close("global: the largest decay at 1000 Hz (DIRECT-L + polish vs scan)", r.objective,
               d_ref, 1e-6, 0.0);
     ftt_close("global: its spacing", r.x[0], x_ref, 0.0, 1e-5);
     snprintf(s.algorithm, sizeof s.algorithm, "LN_SBPLX");
-    if (ftt_require("global: local search only", ft_optimise(&s, &src, NULL, NULL, &rl) == FT_OK,
-                    ft_errmsg()))
+    if (optimise("global: local search only", &s, classic_eb, &rl))
         ftt_check(rl.objective < 0.7 * d_ref && rl.x[0] < 0.41,
                   "global: a local search from 0.45 m ends at the bound (%.4g m, %.4g dB/m) "
                   "against %.4g dB/m at %.6f m", rl.x[0], rl.objective, d_ref, x_ref);
@@ -193,8 +190,6 @@ static void global(void)
 
 static void linear_and_tie(void)
 {
-    ft_study_file_source file = {biperiodic, NULL, 0};
-    const ft_study_source src = ft_study_source_file(&file);
     ft_optimise_spec s;
     memset(&s, 0, sizeof s);
     s.n_variables = 2;
@@ -210,8 +205,7 @@ static void linear_and_tie(void)
     s.max_evaluations = 400;
     s.xtol_rel = 1e-12;
     ft_optimise_result r;
-    if (ftt_require("linear: optimise", ft_optimise(&s, &src, NULL, NULL, &r) == FT_OK,
-                    ft_errmsg())) {
+    if (optimise("linear: optimise", &s, biperiodic, &r)) {
         ftt_close("linear: the period at the optimum is the constraint's 1.2 m", r.objective, 1.2,
                   1e-7, 0.0);
         ftt_check(r.x[0] + r.x[1] <= 1.2 * (1.0 + 1e-6), "linear: s0 + s1 = %.12g <= 1.2",
@@ -233,8 +227,7 @@ static void linear_and_tie(void)
     s.maximise = 1;
     s.max_evaluations = 200;
     s.xtol_rel = 1e-12;
-    if (ftt_require("tie: optimise", ft_optimise(&s, &src, NULL, NULL, &r) == FT_OK,
-                    ft_errmsg())) {
+    if (optimise("tie: optimise", &s, biperiodic, &r)) {
         ftt_close("tie: equal spans maximise the longest span's f_pp", r.x[0], 0.6, 0.0, 1e-6);
         int period_ok = 1;
         for (size_t e = 0; e < r.n_evaluations; e++)
@@ -250,19 +243,12 @@ static void linear_and_tie(void)
 
 static void budget(void)
 {
-    ft_study_file_source file = {classic_eb, NULL, 0};
-    const ft_study_source src = ft_study_source_file(&file);
-    ft_optimise_spec s;
-    memset(&s, 0, sizeof s);
-    s.n_variables = 1;
-    s.variables[0] = var("layout.spacing", 0.4, 0.9, 0, 0.6);
-    s.objective = figure("track.pinned_pinned_hz");
+    ft_optimise_spec s = spacing_spec(0.6, "track.pinned_pinned_hz", 12);
+    s.xtol_rel = 0.0; /* the budget alone stops it */
     s.target = 1;
     s.target_value = 1000.0;
-    s.max_evaluations = 12;
     ft_optimise_result r;
-    if (!ftt_require("budget: optimise", ft_optimise(&s, &src, NULL, NULL, &r) == FT_OK,
-                     ft_errmsg()))
+    if (!optimise("budget: optimise", &s, classic_eb, &r))
         return;
     double best = HUGE_VAL;
     for (size_t e = 0; e < r.n_evaluations; e++)
@@ -305,12 +291,9 @@ static void bad_specs(void)
 
 int main(int argc, char **argv)
 {
-    if (argc != 2) {
-        fprintf(stderr, "usage: test_optimise STUDIES_DIR\n");
+    if (ftt_studies_arg(argc, argv, "classic-euler.yaml", classic_eb, sizeof classic_eb)
+        || ftt_studies_arg(argc, argv, "biperiodic.yaml", biperiodic, sizeof biperiodic))
         return 2;
-    }
-    snprintf(classic_eb, sizeof classic_eb, "%s/classic-euler.yaml", argv[1]);
-    snprintf(biperiodic, sizeof biperiodic, "%s/biperiodic.yaml", argv[1]);
     closed_form();
     constrained();
     global();
