@@ -203,7 +203,10 @@ static ft_status find_bands(ft_bands_plan *p, ft_bands_result *r)
     double *e = NULL;
     size_t ne = 0;
     int first = 0;
-    ft_status st = ft__floquet_band_edges(p->fq, f0, f1, p->req.edge_scan_points,
+    ft_floquet *fq[FT__PARALLEL_MAX_THREADS];
+    for (int k = 0; k < p->n_workers && k < FT__PARALLEL_MAX_THREADS; k++)
+        fq[k] = p->w[k].fq;
+    ft_status st = ft__floquet_band_edges(fq, p->n_workers, f0, f1, p->req.edge_scan_points,
                                           p->req.edge_rel_tol, &e, &ne, &first, msg, sizeof msg);
     r->n_bands = ne + 1;
     r->bands = st == FT_OK ? calloc(r->n_bands, sizeof *r->bands) : NULL;

@@ -158,7 +158,7 @@ static ft_status defect_modes(ft_receptance_plan *p, double f_lo, double f_hi, s
     size_t ne = 0;
     int first_pass = 0;
     char msg[200] = "";
-    ft_status st = ft__floquet_band_edges(p->reg, f_lo, f_hi, n_scan, EDGE_TOL, &edges, &ne,
+    ft_status st = ft__floquet_band_edges(&p->reg, 1, f_lo, f_hi, n_scan, EDGE_TOL, &edges, &ne,
                                           &first_pass, msg, sizeof msg);
     if (st != FT_OK) {
         snprintf(p->errmsg, sizeof p->errmsg, "defect modes: band edges %s", msg);

@@ -26,6 +26,7 @@
 #include "floquet/edges.h"
 #include "floquet/floquet_internal.h"
 #include "util/extremum.h"
+#include "util/parallel.h"
 #include "util/util.h"
 
 /* One evaluated frequency (edges.h); for the one-rail cell dhat = ((z1 - z2) / (|z1| +
@@ -233,68 +234,157 @@ static int edge_before(const void *a, const void *b, void *ctx)
     return ((const edge *)a)->f < ((const edge *)b)->f;
 }
 
-ft_status ft__edges_find(ft__edge_eval eval_fn, void *ctx, double f0, double f1, size_t n_scan,
-                         double rel_tol, int gaps, double **edges, size_t *n_edges,
-                         int *first_pass)
+/* The scan on n_workers threads (ctx[k] the context of worker k: contexts of the same set,
+ * built alike, give the same numbers). Phase 1 evaluates the scan points, phase 2 resolves each
+ * scan interval (its splits and bisections, its sub-scan, and the complex gap that ends at it)
+ * into edges of its own, in the order one thread meets them; the intervals' edges joined in scan
+ * order are those a single thread pushes, in the same order, so the stable sort below gives
+ * bit-identical edges on any number of threads. */
+typedef struct scan {
+    ft__edge_eval eval_fn;
+    void *const *ctx;
+    double f0, f1, tol;
+    size_t n_scan;
+    int gaps;
+    pt *p;      /* the n_scan + 1 scan points               */
+    finder *iv; /* interval i (1 .. n_scan) at iv[i - 1]    */
+} scan;
+
+static int scan_point(void *ctx, size_t i, int worker)
 {
-    *edges = NULL;
-    *n_edges = 0;
-    finder F = {eval_fn, ctx, rel_tol, NULL, 0, 0};
-    pt p0 = {0}, p1 = {0}, p2 = {0};
-    ft_status st = FT_OK;
-    for (size_t i = 0; i <= n_scan && st == FT_OK; i++) {
-        p0 = p1;
-        p1 = p2;
-        st = eval(&F, f0 + (f1 - f0) * (double)i / (double)n_scan, &p2);
-        if (st != FT_OK)
-            break;
-        if (i == 0)
-            *first_pass = p2.np > 0;
-        else
-            st = resolve(&F, &p1, &p2);
-        if (st == FT_OK && i >= 1 && gaps == 2 && (p1.np > 0) == (p2.np > 0))
-            st = sub_scan(&F, &p1, &p2);
-        if (st == FT_OK && i >= 2 && gaps)
-            st = complex_gap(&F, &p0, &p1, &p2, gaps);
-    }
-    if (st != FT_OK) {
-        free(F.e);
-        return st;
-    }
-    /* in order, each edge a change of state (a transition found twice is one) */
-    ft__sort_stable(F.e, F.n_e, sizeof *F.e, edge_before, NULL);
-    double *out = malloc((F.n_e ? F.n_e : 1) * sizeof *out);
-    if (!out) {
-        free(F.e);
+    const scan *s = ctx;
+    const double f = s->f0 + (s->f1 - s->f0) * (double)i / (double)s->n_scan;
+    return (int)s->eval_fn(s->ctx[worker], f, &s->p[i]);
+}
+
+static int scan_interval(void *ctx, size_t k, int worker)
+{
+    const scan *s = ctx;
+    const size_t i = k + 1;
+    finder *F = &s->iv[k];
+    F->eval_fn = s->eval_fn;
+    F->ctx = s->ctx[worker];
+    F->tol = s->tol;
+    const pt *p = s->p;
+    ft_status st = resolve(F, &p[i - 1], &p[i]);
+    if (st == FT_OK && s->gaps == 2 && (p[i - 1].np > 0) == (p[i].np > 0))
+        st = sub_scan(F, &p[i - 1], &p[i]);
+    if (st == FT_OK && i >= 2 && s->gaps)
+        st = complex_gap(F, &p[i - 2], &p[i - 1], &p[i], s->gaps);
+    return (int)st;
+}
+
+static ft_status scan_phase(scan *s, size_t n, int n_workers, int (*body)(void *, size_t, int),
+                            int *failed_worker)
+{
+    ft__parallel par = {.n = n, .n_threads = n_workers, .body = body, .ctx = s};
+    const int v = ft__parallel_for(&par);
+    if (v != 0 && failed_worker)
+        *failed_worker = par.failed_worker;
+    return (ft_status)v;
+}
+
+/* The intervals' edges joined in scan order, sorted, each a change of state (a transition
+ * found twice is one). */
+static ft_status join_edges(const scan *s, int first, double **edges, size_t *n_edges)
+{
+    size_t total = 0;
+    for (size_t k = 0; k < s->n_scan; k++)
+        total += s->iv[k].n_e;
+    edge *all = malloc((total ? total : 1) * sizeof *all);
+    double *out = malloc((total ? total : 1) * sizeof *out);
+    if (!all || !out) {
+        free(all);
+        free(out);
         return FT_ERR_NOMEM;
     }
-    int state = *first_pass;
+    size_t m = 0;
+    for (size_t k = 0; k < s->n_scan; k++)
+        for (size_t j = 0; j < s->iv[k].n_e; j++)
+            all[m++] = s->iv[k].e[j];
+    ft__sort_stable(all, m, sizeof *all, edge_before, NULL);
+    int state = first;
     size_t n = 0;
-    for (size_t k = 0; k < F.n_e; k++) {
-        if (F.e[k].pass_above == state)
+    for (size_t k = 0; k < m; k++) {
+        if (all[k].pass_above == state)
             continue;
-        state = F.e[k].pass_above;
+        state = all[k].pass_above;
         /* two edges within the tolerance of each other bound no band that can be resolved:
          * the state a round-off count or root gives at a touching point (two passing bands
          * of a supercell of identical supports meet with zero width) */
-        if (n > 0 && F.e[k].f - out[n - 1] <= 2.0 * rel_tol * fabs(F.e[k].f))
+        if (n > 0 && all[k].f - out[n - 1] <= 2.0 * s->tol * fabs(all[k].f))
             n--;
         else
-            out[n++] = F.e[k].f;
+            out[n++] = all[k].f;
     }
-    free(F.e);
+    free(all);
     *edges = out;
     *n_edges = n;
     return FT_OK;
 }
 
-ft_status ft__floquet_band_edges(ft_floquet *fq, double f0, double f1, size_t n_scan,
-                                 double rel_tol, double **edges, size_t *n_edges,
+ft_status ft__edges_find_par(ft__edge_eval eval_fn, void *const *ctx, int n_workers, double f0,
+                             double f1, size_t n_scan, double rel_tol, int gaps, double **edges,
+                             size_t *n_edges, int *first_pass, int *failed_worker)
+{
+    *edges = NULL;
+    *n_edges = 0;
+    if (failed_worker)
+        *failed_worker = 0;
+    if (n_workers < 1)
+        n_workers = 1;
+    if (n_scan < 1)
+        n_scan = 1;
+    scan s = {eval_fn, ctx, f0, f1, rel_tol, n_scan, gaps, calloc(n_scan + 1, sizeof *s.p),
+              calloc(n_scan, sizeof *s.iv)};
+    ft_status st = s.p && s.iv ? FT_OK : FT_ERR_NOMEM;
+    if (st == FT_OK)
+        st = scan_phase(&s, n_scan + 1, n_workers, scan_point, failed_worker);
+    if (st == FT_OK) {
+        *first_pass = s.p[0].np > 0;
+        st = scan_phase(&s, n_scan, n_workers, scan_interval, failed_worker);
+    }
+    if (st == FT_OK)
+        st = join_edges(&s, *first_pass, edges, n_edges);
+    for (size_t k = 0; s.iv && k < n_scan; k++)
+        free(s.iv[k].e);
+    free(s.iv);
+    free(s.p);
+    return st;
+}
+
+ft_status ft__edges_find(ft__edge_eval eval_fn, void *ctx, double f0, double f1, size_t n_scan,
+                         double rel_tol, int gaps, double **edges, size_t *n_edges,
+                         int *first_pass)
+{
+    void *const c[1] = {ctx};
+    return ft__edges_find_par(eval_fn, c, 1, f0, f1, n_scan, rel_tol, gaps, edges, n_edges,
+                              first_pass, NULL);
+}
+
+ft_status ft__floquet_band_edges(ft_floquet *const *fq, int n_workers, double f0, double f1,
+                                 size_t n_scan, double rel_tol, double **edges, size_t *n_edges,
                                  int *first_pass, char *err, size_t errlen)
 {
-    cell_ctx c = {fq, err, errlen};
-    return ft__edges_find(cell_eval, &c, f0, f1, n_scan, rel_tol, ft_floquet_wave_count(fq) == 2,
-                          edges, n_edges, first_pass);
+    if (n_workers < 1)
+        n_workers = 1;
+    if (n_workers > FT__PARALLEL_MAX_THREADS)
+        n_workers = FT__PARALLEL_MAX_THREADS;
+    cell_ctx c[FT__PARALLEL_MAX_THREADS];
+    void *cp[FT__PARALLEL_MAX_THREADS];
+    char msg[FT__PARALLEL_MAX_THREADS][200];
+    for (int k = 0; k < n_workers; k++) {
+        msg[k][0] = '\0';
+        c[k] = (cell_ctx){fq[k], msg[k], sizeof msg[k]};
+        cp[k] = &c[k];
+    }
+    int failed = 0;
+    const ft_status st =
+        ft__edges_find_par(cell_eval, cp, n_workers, f0, f1, n_scan, rel_tol,
+                           ft_floquet_wave_count(fq[0]) == 2, edges, n_edges, first_pass, &failed);
+    if (st != FT_OK && errlen > 0)
+        snprintf(err, errlen, "%s", msg[failed]);
+    return st;
 }
 
 ft_status ft__floquet_n_propagating(ft_floquet *fq, double f, int *np, char *err, size_t errlen)

@@ -30,4 +30,13 @@ ft_status ft__edges_find(ft__edge_eval eval, void *ctx, double f0, double f1, si
                          double rel_tol, int gaps, double **edges, size_t *n_edges,
                          int *first_pass);
 
+/* The same scan on n_workers threads (util/parallel.h), ctx[k] the context of worker k
+ * (contexts of the same set, built alike: the same numbers on any of them): the edges are
+ * bit-identical on any number of workers. On a failure *failed_worker (may be NULL) says whose
+ * context holds the message (the lowest failing scan point's, or interval's once every scan
+ * point is evaluated). */
+ft_status ft__edges_find_par(ft__edge_eval eval, void *const *ctx, int n_workers, double f0,
+                             double f1, size_t n_scan, double rel_tol, int gaps, double **edges,
+                             size_t *n_edges, int *first_pass, int *failed_worker);
+
 #endif

@@ -121,9 +121,11 @@ ft_status ft__floquet_solve_count(ft_floquet *fq, double omega, ft_bloch_wave *w
 /* Every band edge of the undamped cell in (f0, f1) (edges.c): a scan of n_scan intervals,
  * each split where the counts show more than one natural frequency with periodic or
  * anti-periodic ends, edges bisected to rel_tol; *edges (ascending, caller frees) are where the
- * state changes, *first_pass the state at f0. A message "at F Hz: ..." on failure. */
-ft_status ft__floquet_band_edges(ft_floquet *fq, double f0, double f1, size_t n_scan,
-                                 double rel_tol, double **edges, size_t *n_edges,
+ * state changes, *first_pass the state at f0. A message "at F Hz: ..." on failure. The scan
+ * runs on n_workers threads, fq[k] the solver of worker k (solvers of the same cell, built
+ * alike): the edges are bit-identical on any number of them. */
+ft_status ft__floquet_band_edges(ft_floquet *const *fq, int n_workers, double f0, double f1,
+                                 size_t n_scan, double rel_tol, double **edges, size_t *n_edges,
                                  int *first_pass, char *err, size_t errlen);
 
 /* The number of propagating wave pairs of the undamped cell at f Hz, decided by the counts
