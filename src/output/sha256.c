@@ -1,11 +1,18 @@
 /* floqtrack — SHA-256 (FIPS 180-4, section 6.2), for the checksums of the files a run writes
  * (run.json). Written from the standard; checked against its test vectors and sha256sum
- * (tests/output/test_sha256.c). */
+ * (tests/output/test_sha256.c, run with the SHA extensions and, FT_SHA256_PORTABLE=1, without). */
 #include <errno.h>
 #include <fcntl.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 #include <unistd.h>
+
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+#include <cpuid.h>
+#include <immintrin.h>
+#define FT_SHA_NI 1
+#endif
 
 #include "output/output.h"
 
@@ -25,7 +32,7 @@ static const uint32_t K[64] = {
 static uint32_t rotr(uint32_t x, int n) { return (x >> n) | (x << (32 - n)); }
 
 /* One 64-byte block into the hash state h (6.2.2). */
-static void block(uint32_t h[8], const unsigned char *p)
+static void block_portable(uint32_t h[8], const unsigned char *p)
 {
     uint32_t w[64];
     for (int t = 0; t < 16; t++)
@@ -60,6 +67,89 @@ static void block(uint32_t h[8], const unsigned char *p)
     h[7] += k;
 }
 
+static void blocks_portable(uint32_t h[8], const unsigned char *p, size_t n)
+{
+    for (size_t i = 0; i < n; i++)
+        block_portable(h, p + 64 * i);
+}
+
+#ifdef FT_SHA_NI
+/* The same compression with the x86 SHA extensions (Intel SDM vol. 2, SHA256RNDS2, SHA256MSG1,
+ * SHA256MSG2): why: the portable rounds hash ~200 MB/s, which made the checksums of run.json
+ * the largest single cost of a 10,000-frequency bands run (1.6 MB of CSV); these do ~1.5 GB/s.
+ * SHA256RNDS2 works on the state as the pairs ABEF and CDGH (A, C in the top lane), does two
+ * rounds with the two message-plus-constant words in the low lanes of its third operand;
+ * SHA256MSG1/MSG2 give W[t] of 6.2.2 step 1 for four t at a time:
+ * MSG1(W[t-16..], W[t-12..]) adds sigma0(W[t-15]), the add of the words t-7 (an alignr of the
+ * two previous groups), MSG2 adds sigma1(W[t-2]) in sequence. */
+__attribute__((target("sha,sse4.1,ssse3"))) static void blocks_ni(uint32_t h[8],
+                                                                const unsigned char *p, size_t n)
+{
+    const __m128i bswap = _mm_set_epi64x(0x0c0d0e0f08090a0bLL, 0x0405060700010203LL);
+    __m128i t = _mm_loadu_si128((const __m128i *)(const void *)&h[0]);      /* D C B A */
+    __m128i cdgh = _mm_loadu_si128((const __m128i *)(const void *)&h[4]);   /* H G F E */
+    t = _mm_shuffle_epi32(t, 0xB1);                                          /* C D A B */
+    cdgh = _mm_shuffle_epi32(cdgh, 0x1B);                                    /* E F G H */
+    __m128i abef = _mm_alignr_epi8(t, cdgh, 8);                              /* A B E F */
+    cdgh = _mm_blend_epi16(cdgh, t, 0xF0);                                   /* C D G H */
+    for (size_t b = 0; b < n; b++, p += 64) {
+        const __m128i abef0 = abef, cdgh0 = cdgh;
+        __m128i m[4];
+        for (int g = 0; g < 16; g++) {
+            if (g < 4)
+                m[g] = _mm_shuffle_epi8(
+                    _mm_loadu_si128((const __m128i *)(const void *)(p + 16 * g)), bswap);
+            else
+                m[g & 3] = _mm_sha256msg2_epu32(
+                    _mm_add_epi32(_mm_sha256msg1_epu32(m[g & 3], m[(g + 1) & 3]),
+                                  _mm_alignr_epi8(m[(g + 3) & 3], m[(g + 2) & 3], 4)),
+                    m[(g + 3) & 3]);
+            __m128i wk =
+                _mm_add_epi32(m[g & 3], _mm_loadu_si128((const __m128i *)(const void *)&K[4 * g]));
+            cdgh = _mm_sha256rnds2_epu32(cdgh, abef, wk);
+            wk = _mm_shuffle_epi32(wk, 0x0E);
+            abef = _mm_sha256rnds2_epu32(abef, cdgh, wk);
+        }
+        abef = _mm_add_epi32(abef, abef0);
+        cdgh = _mm_add_epi32(cdgh, cdgh0);
+    }
+    t = _mm_shuffle_epi32(abef, 0x1B);                                       /* F E B A */
+    cdgh = _mm_shuffle_epi32(cdgh, 0xB1);                                    /* D C H G */
+    abef = _mm_blend_epi16(t, cdgh, 0xF0);                                   /* D C B A */
+    cdgh = _mm_alignr_epi8(cdgh, t, 8);                                      /* H G F E */
+    _mm_storeu_si128((__m128i *)(void *)&h[0], abef);
+    _mm_storeu_si128((__m128i *)(void *)&h[4], cdgh);
+}
+
+static int have_sha_ni(void)
+{
+    unsigned a, b, c, d;
+    if (!__get_cpuid(1, &a, &b, &c, &d) || !(c & bit_SSE4_1) || !(c & bit_SSSE3))
+        return 0;
+    if (!__get_cpuid_count(7, 0, &a, &b, &c, &d))
+        return 0;
+    return (b & bit_SHA) != 0;
+}
+#endif
+
+/* n blocks: with the SHA extensions where the processor has them (FT_SHA256_PORTABLE=1 in the
+ * environment forces the portable rounds, for the tests that compare the two). */
+static void blocks(uint32_t h[8], const unsigned char *p, size_t n)
+{
+#ifdef FT_SHA_NI
+    static int ni = -1; /* a benign race: every thread computes the same value */
+    if (ni < 0) {
+        const char *e = getenv("FT_SHA256_PORTABLE");
+        ni = (e && e[0] == '1') ? 0 : have_sha_ni();
+    }
+    if (ni) {
+        blocks_ni(h, p, n);
+        return;
+    }
+#endif
+    blocks_portable(h, p, n);
+}
+
 void ft__sha256_init(ft_sha256 *s)
 {
     /* the first 32 bits of the fractional parts of the square roots of the first 8 primes */
@@ -74,6 +164,11 @@ void ft__sha256_update(ft_sha256 *s, const void *data, size_t len)
 {
     const unsigned char *p = data;
     s->len += len;
+    if (s->n == 0 && len >= 64) { /* whole blocks straight from the caller's buffer */
+        blocks(s->h, p, len / 64);
+        p += len / 64 * 64;
+        len %= 64;
+    }
     while (len > 0) {
         size_t take = 64 - s->n < len ? 64 - s->n : len;
         memcpy(s->buf + s->n, p, take);
@@ -81,7 +176,7 @@ void ft__sha256_update(ft_sha256 *s, const void *data, size_t len)
         p += take;
         len -= take;
         if (s->n == 64) {
-            block(s->h, s->buf);
+            blocks(s->h, s->buf, 1);
             s->n = 0;
         }
     }

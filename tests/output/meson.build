@@ -4,6 +4,11 @@ foreach name : ['numfmt', 'table', 'atomic', 'stage', 'plot', 'sha256']
     dependencies : floqtrack_dep, include_directories : test_common_inc)
   test('output_' + name, exe, suite : 'output', timeout : 120,
     env : {'FLOQTRACK_PLOTS_DIR' : ''})
+  if name == 'sha256'
+    # the portable rounds too, where the processor has the SHA extensions (src/output/sha256.c)
+    test('output_sha256_portable', exe, suite : 'output', timeout : 120,
+      env : {'FLOQTRACK_PLOTS_DIR' : '', 'FT_SHA256_PORTABLE' : '1'})
+  endif
 endforeach
 
 # meson test -C BUILD --benchmark --suite output
