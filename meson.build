@@ -44,10 +44,8 @@ ft_deps = [m_dep, fyaml_dep, jsonc_dep, lapacke_dep, lapack_dep, gsl_dep]
 
 conf = configuration_data()
 # MPI for the batch layer (src/batch/mpi.c: mpirun -np N floqtrack run ...): meson option mpi.
+# Only floqtrack-mpi links MPI (src/cli/meson.build); the library and floqtrack do not.
 mpi_dep = dependency('mpi', language : 'c', required : get_option('mpi'))
-if mpi_dep.found()
-  ft_deps += mpi_dep
-endif
 conf.set10('FT_HAVE_MPI', mpi_dep.found())
 conf.set_quoted('FT_SOURCE_PLOTS_DIR', meson.current_source_dir() / 'plots')
 conf.set_quoted('FT_INSTALL_PLOTS_DIR', get_option('prefix') / get_option('datadir') / 'floqtrack' / 'plots')

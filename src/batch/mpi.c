@@ -13,9 +13,12 @@
 #include <string.h>
 
 #include "batch/batch.h"
-#include "ft_config.h"
 
-#if FT_HAVE_MPI
+/* The library and the plain floqtrack are built with the stubs below and link no MPI (loading
+ * libmpi and its dependencies cost a serial run about 2 ms of start-up); floqtrack-mpi
+ * (src/cli/meson.build, built with the mpi feature) compiles this file with FT_BATCH_MPI,
+ * and floqtrack hands itself over to it under a launcher (src/cli/main.c). */
+#ifdef FT_BATCH_MPI
 #include <mpi.h>
 
 enum { TAG_REQ = 1, TAG_IDX, TAG_DONE, TAG_BYE };

@@ -18,6 +18,7 @@
 #include <unistd.h>
 
 #include "batch/batch.h"
+#include "ft_config.h"
 #include "util/util.h"
 
 /* The command line: the batch options, and what the tool keeps of its own. */
@@ -370,8 +371,34 @@ static int command_figures(void)
     return 0;
 }
 
+#if FT_HAVE_MPI && !defined(FT_BATCH_MPI)
+/* Under a launcher (mpirun: OpenMPI's, or a PMI/PMIx one), hand the process over to
+ * floqtrack-mpi, installed beside this program: only it links MPI, so a serial run loads
+ * none of it. Returns (and the run goes on as one process) if it cannot be started. */
+static void exec_mpi(char **argv)
+{
+    if (!getenv("OMPI_COMM_WORLD_SIZE") && !getenv("PMI_SIZE") && !getenv("PMIX_RANK"))
+        return;
+    char self[4096];
+    const ssize_t n = readlink("/proc/self/exe", self, sizeof self - 16);
+    if (n <= 0)
+        return;
+    self[n] = '\0';
+    char *slash = strrchr(self, '/');
+    if (!slash)
+        return;
+    strcpy(slash + 1, "floqtrack-mpi");
+    execv(self, argv);
+    fprintf(stderr, "floqtrack: under mpirun but cannot start %s (%s): one process\n", self,
+            strerror(errno));
+}
+#endif
+
 int main(int argc, char **argv)
 {
+#if FT_HAVE_MPI && !defined(FT_BATCH_MPI)
+    exec_mpi(argv);
+#endif
     int rank = 0, n_ranks = 1;
     ft_batch_mpi_init(&argc, &argv, &rank, &n_ranks);
     int rc = FT_BATCH_USAGE;
