@@ -5,6 +5,10 @@
 # figures for another floqtrack (BASELINE=path/to/floqtrack, e.g. main's build) in the same run;
 # the peak memory of a sweep's summary alone, and the time of check (validation before the
 # first case) on a sweep of 99,856 cases of a 1000-support layout.
+# CPU seconds (user + sys) beside each wall time: on a shared machine the wall times of a
+# loaded run say little. CORRUGATION=1 also times the 20-speed corrugation sweep
+# (studies/corrugation.yaml, --no-plot; and BASELINE's). Under a launcher floqtrack runs
+# floqtrack-mpi from its own folder (src/cli/main.c): the plain tool links no MPI.
 # Usage: bench/bench_scale.sh [FLOQTRACK] [SOURCE_DIR]
 set -eu
 exe=${1:-build/src/cli/floqtrack}
@@ -17,12 +21,13 @@ sweep() { # sweep N_SPACINGS N_PADS -> a study with N_SPACINGS x N_PADS cases
     sed -e 's/f_step: 10/f_step: 29.9/' -e "s/\[0.55, 0.6, 0.65\]/[$sp]/" \
         -e "s/\[60e6, 200e6, 600e6\]/[$pd]/" "$src/studies/sweep-pads.yaml"
 }
-measure() { # LABEL EXE ARGS... -> "label: wall s, peak RSS MiB"
+measure() { # LABEL EXE ARGS... -> "label: wall s, CPU s, peak RSS MiB"
     label=$1; shift
     rm -rf "$tmp/out"
-    /usr/bin/time -f '%e %M' -o "$tmp/time" "$@" -o "$tmp/out" --no-plot --quiet >/dev/null 2>&1 || true
-    read -r wall kb <"$tmp/time"
-    printf '%-44s %8.2f s %8.1f MiB\n' "$label" "$wall" "$(echo "$kb / 1024" | bc -l)"
+    /usr/bin/time -f '%e %U %S %M' -o "$tmp/time" "$@" -o "$tmp/out" --no-plot --quiet >/dev/null 2>&1 || true
+    read -r wall user sys kb <"$tmp/time"
+    printf '%-44s %8.2f s %8.2f s CPU %8.1f MiB\n' "$label" "$wall" "$(echo "$user + $sys" | bc -l)" \
+        "$(echo "$kb / 1024" | bc -l)"
 }
 sweep 10 10 >"$tmp/s100.yaml"
 sweep 25 40 >"$tmp/s1000.yaml"
@@ -39,7 +44,14 @@ sed -e 's/f_step: 5/f_step: 0.299/' "$src/studies/classic.yaml" >"$tmp/b10k.yaml
 grep -q 'f_step: 0.299' "$tmp/b10k.yaml" || sed -i 's/\(bands: {[^}]*f_step: *\)[0-9.]*/\10.299/' "$tmp/b10k.yaml"
 measure "bands 10,000 frequencies, --jobs 1" "$exe" run "$tmp/b10k.yaml" --jobs 1
 measure "bands 10,000 frequencies, --jobs 2" "$exe" run "$tmp/b10k.yaml" --jobs 2
-[ -n "${BASELINE:-}" ] && measure "baseline: bands 10,000 frequencies" "$BASELINE" run "$tmp/b10k.yaml"
+if [ -n "${BASELINE:-}" ]; then
+    measure "baseline: bands 10,000 frequencies, --jobs 2" "$BASELINE" run "$tmp/b10k.yaml" --jobs 2
+fi
+if [ "${CORRUGATION:-0}" = 1 ]; then
+    measure "corrugation sweep (20 speeds), --jobs 2" "$exe" run "$src/studies/corrugation.yaml" --jobs 2
+    [ -z "${BASELINE:-}" ] || measure "baseline: corrugation sweep, --jobs 2" "$BASELINE" run \
+        "$src/studies/corrugation.yaml" --jobs 2
+fi
 # the summary alone (every case kept by --resume): its peak memory must not grow with the cases
 for n in ${SIZES:-100 1000 10000}; do
     rm -rf "$tmp/out"
