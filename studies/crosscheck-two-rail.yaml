@@ -2,10 +2,11 @@
 # ft_track_crosscheck_run): an in-phase pair of unit forces (the symmetric family) and an
 # out-of-phase pair (the antisymmetric family) on the classic UIC60 track on rigid sleepers
 # (the rigid body of the one-rail crosscheck's half-sleeper chain: 280 kg, 2.6 m, 2 x 50e6 N/m
-# of ballast spread over its length). Static, (a) harmonic, (c) impulse through 10 cells, (d)
-# the pinned-pinned peak; (b), the moving load, needs the periodic two-rail moving load.
-# Rigid sleepers keep the run short (beam sleepers cost three times as much: --set
-# track.sleeper.model=beam with the keys of studies/fractured-sleeper.yaml).
+# of ballast spread over its length). Static, (a) harmonic, (b) the constant pair moving at 100
+# and 300 km/h against the periodic two-rail moving load (about 0.8 s of CPU per speed and
+# family), (c) impulse through 10 cells, (d) the pinned-pinned peak. Rigid sleepers keep the
+# run short (beam sleepers cost three times as much: --set track.sleeper.model=beam with the
+# keys of studies/fractured-sleeper.yaml).
 title: Two-rail time domain against frequency domain, per family, classic UIC60 track
 rail:
   beam: timoshenko
@@ -28,4 +29,5 @@ support:
   pad: {stiffness: 120e6, loss_factor: 0.25}
 layout: {kind: classic, spacing: 0.6}
 analyses:
-  crosscheck: {f_min: 20, f_max: 1500, points: 8, track_length: 120, n_cells: 10}
+  crosscheck: {f_min: 20, f_max: 1500, points: 8, track_length: 120, n_cells: 10,
+               speeds: [100, 300]}

@@ -116,8 +116,12 @@ ft_status ft_crosscheck_table(const ft_crosscheck_result *result, ft_table **tab
  * receptance ratio "c-rec" is compared) and against the ratio of the exact transfer
  * receptances. (c) maps every loss factor to the viscous damper eta k / omega_ref of the time
  * domain (omega_ref: 2 pi times the pinned-pinned frequency), the frequency domain then takes
- * the loss factors eta omega / omega_ref. (b), the moving constant load, needs the periodic
- * two-rail moving load and is not run (rows none). */
+ * the loss factors eta omega / omega_ref. (b) on a symmetric cell: the pair of constant unit
+ * forces moving at each speed, each rail's deflection under its load over the result window
+ * against the periodic two-rail moving load of the family (track_moving.h,
+ * ft_track_moving_pair_eval), both domains with the support loss factors as viscous dampers at
+ * 2 pi 100 Hz as for one rail; an asymmetric cell does not split and has no rows of (b)
+ * (moving 0). */
 typedef struct ft_track_crosscheck_row {
     char family[16];         /* "symmetric" (in-phase pair), "antisymmetric" (out of phase)   */
     ft_crosscheck_row row;   /* as for one rail                                               */
@@ -127,13 +131,16 @@ typedef struct ft_track_crosscheck_result {
     size_t n_rows;
     ft_track_crosscheck_row *rows;
     int split;               /* the cell is symmetric: the loads excite one family each       */
-    /* per family (0 symmetric, 1 antisymmetric): the largest differences, as for one rail */
+    int moving;              /* (b) ran (a symmetric cell)                                     */
+    /* per family (0 symmetric, 1 antisymmetric): the largest differences, as for one rail;
+       worst_b over both rails and every speed */
     double worst_a[2], worst_phase_a[2], worst_static[2], worst_c[2], worst_c_rec[2],
-        worst_d[2];
+        worst_d[2], worst_b[2];
 } ft_track_crosscheck_result;
 
 /* On failure: the status, *result empty, the message in ft_errmsg(). progress as above (steps:
- * per family the static check, each frequency of (a), each run of (d), (c)). */
+ * per family the static check, each frequency of (a), each run of (d), (c); then per family
+ * each speed of (b)). */
 ft_status ft_track_crosscheck_run(const ft_track_cell *cell,
                                   const ft_crosscheck_request *request,
                                   ft_track_crosscheck_result *result,

@@ -84,7 +84,8 @@ ft_status ft_track_moving_eval(ft_track_moving_plan *plan, int pair, double spee
 /* The general pair: loads p0_n on rail 0 and p1_n on rail 1 (N) at one (V, f); the 2 N + 1
  * harmonics of the displacement of rail 0 under its load into w0, of rail 1 under its load
  * into w1 (either may be NULL). Needs the families the pair excites planned (both unless
- * p0 = p1 or p0 = -p1). */
+ * p0 = p1 or p0 = -p1). A family's point whose quadrature did not reach rel_tol is an error
+ * (FT_ERR_NUMERIC, the message in ft_track_moving_errmsg). */
 ft_status ft_track_moving_pair_eval(ft_track_moving_plan *plan, double speed_m_s, double f_hz,
                                     double p0_n, double p1_n, ft_complex *w0, ft_complex *w1);
 

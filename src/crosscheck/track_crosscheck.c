@@ -277,21 +277,35 @@ static ft_status check_family(txc_ctx *c, int fam, double f_ref, double f_edge)
     return st;
 }
 
-static ft_status plan_create(txc_ctx *c, const ft_crosscheck_request *req)
+void ft__txc_td_request(const txc_ctx *c, ft_track_td_request *rq)
+{
+    const ft_crosscheck_request *req = c->req;
+    memset(rq, 0, sizeof *rq);
+    rq->speeds = (ft_time_domain_speeds){.min = 0.0, .max = 0.0, .step = 1.0,
+                                         .unit = FT_TD_SPEED_M_S};
+    rq->wheelset.side = req->vehicle;
+    if (!(rq->wheelset.side.wheel_mass > 0.0)) {
+        rq->wheelset.side.wheel_mass = 586.0;
+        rq->wheelset.side.hertz_constant = 9.3e10;
+    }
+    rq->track_length = req->track_length > 0.0 ? req->track_length : XC_TRACK_LENGTH_DEFAULT;
+    rq->f_max_hz = c->f_plan;
+    /* 20 elements per bending wavelength: the element's dispersion near 0.3 % (crosscheck.c) */
+    rq->elements_per_wavelength = 20;
+}
+
+size_t ft__txc_speeds(const txc_ctx *c, const double **kmh)
+{
+    static const double def[] = XC_SPEEDS_KMH_DEFAULT;
+    const size_t n = c->req->n_speeds;
+    *kmh = n > 0 ? c->req->speeds_kmh : def;
+    return n > 0 ? (n < 8 ? n : 8) : sizeof def / sizeof def[0];
+}
+
+static ft_status plan_create(txc_ctx *c)
 {
     ft_track_td_request rq;
-    memset(&rq, 0, sizeof rq);
-    rq.speeds = (ft_time_domain_speeds){.min = 0.0, .max = 0.0, .step = 1.0,
-                                        .unit = FT_TD_SPEED_M_S};
-    rq.wheelset.side = req->vehicle;
-    if (!(rq.wheelset.side.wheel_mass > 0.0)) {
-        rq.wheelset.side.wheel_mass = 586.0;
-        rq.wheelset.side.hertz_constant = 9.3e10;
-    }
-    rq.track_length = req->track_length > 0.0 ? req->track_length : XC_TRACK_LENGTH_DEFAULT;
-    rq.f_max_hz = c->f_plan;
-    /* 20 elements per bending wavelength: the element's dispersion near 0.3 % (crosscheck.c) */
-    rq.elements_per_wavelength = 20;
+    ft__txc_td_request(c, &rq);
     ft_status st = ft_track_td_plan_create(&c->plan, c->cell, &rq);
     if (st != FT_OK)
         return ft__fail(st, "crosscheck: %s", ft_errmsg());
@@ -326,14 +340,20 @@ ft_status ft_track_crosscheck_run(const ft_track_cell *cell, const ft_crosscheck
     if (st != FT_OK)
         return st;
     c.f_plan = fmax(c.f_max, 1.1 * fmax(c.fpp, fmax(f_ref[0], f_ref[1])));
-    /* steps per family: static, the nf frequencies of (a), the 5 runs of (d), (c) */
-    c.total = 2 * (1 + c.nf + 5 + 1);
-    st = plan_create(&c, req);
+    /* steps per family: static, the nf frequencies of (a), the 5 runs of (d), (c); then (b)
+     * per family and speed on a symmetric cell (the periodic two-rail moving load splits) */
+    const double *kmh;
+    const int moving = ft_track_cell_symmetric(cell);
+    c.total = 2 * (1 + c.nf + 5 + 1) + (moving ? 2 * ft__txc_speeds(&c, &kmh) : 0);
+    st = plan_create(&c);
     c.xs[0] = c.x0 + seat;
     c.xs[1] = c.x0 + mid;
     for (int fam = 0; st == FT_OK && fam < 2; fam++)
         st = check_family(&c, fam, f_ref[fam], f_edge[fam]);
     ft_track_td_plan_destroy(c.plan);
+    c.plan = NULL;
+    if (st == FT_OK && moving)
+        st = ft__txc_check_moving(&c);
     if (st != FT_OK)
         ft_track_crosscheck_result_free(r);
     return st;

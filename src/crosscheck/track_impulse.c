@@ -17,23 +17,30 @@ static void scale_spring(ft_spring *d, const ft_spring *s, double k)
     d->loss_factor = s->loss_factor * k;
 }
 
-/* dst (a copy of src) with every loss factor of src times k. */
-static void scale_losses(ft_track_cell *dst, const ft_track_cell *src, double k)
+void ft__txc_map_springs(ft_track_cell *dst, const ft_track_cell *src,
+                         void (*fn)(ft_spring *d, const ft_spring *s, double k), double k)
 {
-    dst->rail.loss_factor = src->rail.loss_factor * k;
     for (size_t i = 0; i < src->n_sleepers; i++) {
         const ft_track_sleeper *s = &src->sleepers[i];
         ft_track_sleeper *d = &dst->sleepers[i];
         for (int r = 0; r < 2; r++)
-            scale_spring(&d->pad[r], &s->pad[r], k);
-        d->body.loss_factor = s->body.loss_factor * k;
+            fn(&d->pad[r], &s->pad[r], k);
         for (int z = 0; z < FT_BED_MAX_ZONES; z++)
-            scale_spring(&d->body.bed[z].modulus, &s->body.bed[z].modulus, k);
-        scale_spring(&d->body.ballast_pitch, &s->body.ballast_pitch, k);
-        scale_spring(&d->body.usp, &s->body.usp, k);
-        scale_spring(&d->body.crack.rotational, &s->body.crack.rotational, k);
-        scale_spring(&d->body.crack.shear, &s->body.crack.shear, k);
+            fn(&d->body.bed[z].modulus, &s->body.bed[z].modulus, k);
+        fn(&d->body.ballast_pitch, &s->body.ballast_pitch, k);
+        fn(&d->body.usp, &s->body.usp, k);
+        fn(&d->body.crack.rotational, &s->body.crack.rotational, k);
+        fn(&d->body.crack.shear, &s->body.crack.shear, k);
     }
+}
+
+/* dst (a copy of src) with every loss factor of src times k. */
+static void scale_losses(ft_track_cell *dst, const ft_track_cell *src, double k)
+{
+    dst->rail.loss_factor = src->rail.loss_factor * k;
+    for (size_t i = 0; i < src->n_sleepers; i++)
+        dst->sleepers[i].body.loss_factor = src->sleepers[i].body.loss_factor * k;
+    ft__txc_map_springs(dst, src, scale_spring, k);
 }
 
 /* The frequency domain at f on cf (the cell's loss factors at f): the family's least

@@ -2,6 +2,8 @@
  *   track_crosscheck.c  the run: the finite track, per family static, (a), (d), then (c)
  *   track_impulse.c     (c) the impulse through N cells against the family's Bloch wave and
  *                       the exact transfer receptances
+ *   track_check_moving.c (b) the constant pair moving at each speed against the periodic
+ *                       two-rail moving load (track_moving.h)
  *   track_xc_tables.c   the table */
 #ifndef FT_TRACK_XC_H
 #define FT_TRACK_XC_H
@@ -41,5 +43,20 @@ ft_status ft__txc_add_row(txc_ctx *c, int family, const char *check, const char 
 void ft__txc_step(txc_ctx *c);
 /* (c) of a family: its rows into c->r (track_impulse.c). */
 ft_status ft__txc_check_impulse(txc_ctx *c, int family);
+
+/* fn(d, s, k) on every spring of the sleepers of dst (a copy of src) with its original in src:
+ * the pads, the bed zones, the ballast pitch, the USP, the crack's springs (track_impulse.c). */
+void ft__txc_map_springs(ft_track_cell *dst, const ft_track_cell *src,
+                         void (*fn)(ft_spring *d, const ft_spring *s, double k), double k);
+
+/* The request of the crosscheck's finite track (the plan of static, (a), (c), (d); (b) builds
+ * its own on the viscous cell from it). */
+void ft__txc_td_request(const txc_ctx *c, ft_track_td_request *rq);
+
+/* The speeds of (b), km/h (the request's, or its defaults); their count. */
+size_t ft__txc_speeds(const txc_ctx *c, const double **kmh);
+
+/* (b) of both families of a symmetric cell: its rows into c->r (track_check_moving.c). */
+ft_status ft__txc_check_moving(txc_ctx *c);
 
 #endif

@@ -348,7 +348,15 @@ ft_status ft_track_moving_pair_eval(ft_track_moving_plan *p, double speed_m_s, d
             W[i * nh + n] = 0.0;
         if (amp[i] == 0.0)
             continue;
-        st = ft_track_moving_eval(p, 1 << i, speed_m_s, f_hz, W + i * nh, NULL, NULL, NULL);
+        ft_moving_periodic_point pt;
+        st = ft_track_moving_eval(p, 1 << i, speed_m_s, f_hz, W + i * nh, NULL, NULL, &pt);
+        /* a point whose quadrature missed rel_tol is an error here, as in the tables */
+        if (st == FT_OK && !pt.converged) {
+            snprintf(p->errmsg, sizeof p->errmsg, "moving load (two rails): the %s pair did not "
+                     "converge at %g m/s, %g Hz", i == 0 ? "in-phase" : "out-of-phase",
+                     speed_m_s, f_hz);
+            st = ft__fail(FT_ERR_NUMERIC, "%s", p->errmsg);
+        }
         if (st == FT_OK)
             for (size_t n = 0; n < nh; n++)
                 W[i * nh + n] *= amp[i] / p->fam[i]->F;

@@ -1,6 +1,7 @@
 /* The study runner for the two-rail crosscheck (run.h; crosscheck.h, ft_track_crosscheck_run):
  * crosscheck.csv with its family column, the headline figures (the largest difference over the
- * two families, under the one-rail names) and the run-record section crosscheck (per family). */
+ * two families, under the one-rail names; crosscheck.b_rel_diff when (b) ran) and the
+ * run-record section crosscheck (per family). */
 #include <math.h>
 #include <string.h>
 
@@ -19,6 +20,8 @@ static struct json_object *family_json(const ft_track_crosscheck_result *c, int 
     json_object_object_add(o, "c_transmission_vs_receptances_rel_diff",
                            ft__json_number(c->worst_c_rec[k]));
     json_object_object_add(o, "d_pinned_pinned_rel_diff", ft__json_number(c->worst_d[k]));
+    if (c->moving)
+        json_object_object_add(o, "b_moving_load_rel_diff", ft__json_number(c->worst_b[k]));
     return o;
 }
 
@@ -32,8 +35,11 @@ static struct json_object *track_xc_json(const ft_track_crosscheck_result *c)
                                               c->split ? "split: one family per load pair"
                                                        : "mixed: the cell is not symmetric"));
     json_object_object_add(o, "b_moving_load", json_object_new_string(
-                                                   "not run: not yet wired to the periodic "
-                                                   "two-rail moving load"));
+                                                   c->moving ? "the periodic two-rail moving "
+                                                               "load per family, supports "
+                                                               "viscous at 100 Hz"
+                                                             : "not run: the track does not "
+                                                               "split into its families"));
     json_object_object_add(o, "damping_of_c", json_object_new_string(
                                                   "every loss factor as a viscous damper eta k "
                                                   "/ omega_ref at the pinned-pinned frequency in "
@@ -43,17 +49,19 @@ static struct json_object *track_xc_json(const ft_track_crosscheck_result *c)
 
 static ft_status track_xc_figures(ft_run *run, const ft_track_crosscheck_result *c)
 {
-    const struct { const char *name; const double *v; int need_split; } f[] = {
+    /* need: 1 a split cell, 2 (b) run */
+    const struct { const char *name; const double *v; int need; } f[] = {
         {"crosscheck.a_rel_diff", c->worst_a, 0},
         {"crosscheck.a_phase_rad", c->worst_phase_a, 0},
         {"crosscheck.static_rel_diff", c->worst_static, 0},
+        {"crosscheck.b_rel_diff", c->worst_b, 2},
         {"crosscheck.c_rel_diff", c->worst_c, 1},
         {"crosscheck.c_rec_rel_diff", c->worst_c_rec, 0},
         {"crosscheck.d_rel_diff", c->worst_d, 0},
     };
     ft_status st = FT_OK;
     for (size_t i = 0; st == FT_OK && i < sizeof f / sizeof f[0]; i++)
-        if (c->split || !f[i].need_split)
+        if (f[i].need == 0 || (f[i].need == 1 && c->split) || (f[i].need == 2 && c->moving))
             st = ft__run_add_figure(run, f[i].name, NULL, fmax(f[i].v[0], f[i].v[1]));
     return st;
 }

@@ -664,13 +664,12 @@ static ft_status track_receptance(ft__vctx *c, const ft__ynode *root, ft_study *
     return st;
 }
 
-/* The analyses and searches two rails do not have yet (the crosscheck is one-rail; the
- * optimiser's probes are one-rail). */
+/* The analyses and searches two rails do not have yet (the optimiser's probes are
+ * one-rail). */
 static ft_status not_yet(ft__vctx *c, const ft__ynode *root)
 {
     static const char msg[] = "not available for two-rail tracks yet";
     static const char *const analyses[] = {NULL};
-    static const char *const cross[] = {"speeds", NULL};
     static const char *const searches[] = {"optimise", "fit", NULL};
     static const char *const td[] = {"settlement", NULL};
     const ft__ynode *an = ft__ymap_get(root, "analyses");
@@ -681,12 +680,6 @@ static ft_status not_yet(ft__vctx *c, const ft__ynode *root)
         const size_t m2 = ft__push_key(c, "time_domain");
         st = refuse_keys(c, tdn, td, msg);
         ft__pop(c, m2);
-    }
-    const ft__ynode *xn = an && an->kind == FT__Y_MAP ? ft__ymap_get(an, "crosscheck") : NULL;
-    if (st == FT_OK && xn && xn->kind == FT__Y_MAP) {
-        ft__push_key(c, "crosscheck");
-        st = refuse_keys(c, xn, cross, "the moving constant load (b) of the two-rail crosscheck "
-                         "is not available yet");
     }
     ft__pop(c, mark);
     return st == FT_OK ? refuse_keys(c, root, searches, msg) : st;
@@ -899,6 +892,25 @@ static ft_status track_moving(ft__vctx *c, const ft__ynode *root, ft_study *s,
     return st;
 }
 
+/* The crosscheck's (b) on two rails is the periodic two-rail moving load's, which splits a
+ * symmetric track only: on another the speeds are refused (the other checks run). */
+static ft_status crosscheck_speeds(ft__vctx *c, const ft__ynode *root, const ft_track_cell *cell)
+{
+    const ft__ynode *an = ft__ymap_get(root, "analyses");
+    const ft__ynode *xn = an && an->kind == FT__Y_MAP ? ft__ymap_get(an, "crosscheck") : NULL;
+    const ft__ynode *sp = xn && xn->kind == FT__Y_MAP ? ft__ymap_get(xn, "speeds") : NULL;
+    if (!sp || ft_track_cell_symmetric(cell))
+        return FT_OK;
+    const size_t mark = ft__push_key(c, "analyses");
+    ft__push_key(c, "crosscheck");
+    ft__push_key(c, "speeds");
+    const ft_status st = ft__node_fail(c, sp, "the moving constant load (b) needs a track that "
+                                       "is its own mirror image about its centre line (the "
+                                       "periodic two-rail moving load splits into its families)");
+    ft__pop(c, mark);
+    return st;
+}
+
 ft_status ft__track_finish(ft__vctx *c, const ft__ynode *root, ft_study *s)
 {
     if (s->rails != 2)
@@ -921,6 +933,8 @@ ft_status ft__track_finish(ft__vctx *c, const ft__ynode *root, ft_study *s)
     st = plans(c, root, s, &cell);
     if (st == FT_OK)
         st = track_moving(c, root, s, &cell);
+    if (st == FT_OK && s->crosscheck_enabled)
+        st = crosscheck_speeds(c, root, &cell);
     ft_track_cell_free(&cell);
     return st;
 }

@@ -1,4 +1,4 @@
-# expect: 27:16: analyses.crosscheck.speeds: the moving constant load (b) of the two-rail crosscheck is not available yet
+# expect: 28:24: analyses.crosscheck.speeds: the moving constant load (b) needs a track that is its own mirror image
 rail:
   beam: timoshenko
   E: 2.1e11
@@ -7,6 +7,7 @@ rail:
   A: 7.69e-3
   G: 8.1e10
   kappa: 0.4
+  loss_factor: 0.02
 track:
   rails: 2
   sleeper:
@@ -22,6 +23,6 @@ track:
     ballast: {stiffness_per_m: 38.46e6, loss_factor: 1.0}
 support:
   pad: {stiffness: 120e6, loss_factor: 0.25}
-layout: {kind: classic, spacing: 0.6}
+layout: {kind: v-shaped, spacing: 0.6, angle_deg: 5}
 analyses:
   crosscheck: {speeds: [100]}
