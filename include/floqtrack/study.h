@@ -126,6 +126,11 @@ typedef struct ft_study_time_domain {
     ft_time_domain_surface surface;    /* measured profiles: the samples are read by the
                                           CLI from profile_file (surface.profile_* unset) */
     char profile_file[1024];           /* resolved against the study file's folder       */
+    int surface_per_rail;              /* rail_surface: [rail 0's, rail 1's] (two rails): rail
+                                          0 takes surface, rail 1 surface_rail1; 0: both
+                                          rails take surface                              */
+    ft_time_domain_surface surface_rail1;
+    char profile_file_rail1[1024];
     double track_length;               /* m                                              */
     double dt;                         /* s, 0: chosen from the contact and mesh         */
     double f_max;                      /* Hz, 0: chosen from the contact and speeds      */

@@ -3,7 +3,8 @@
  * two-rail track (ft_track_td_analyse): the tables contact_vs_speed.csv (two rows a speed, one
  * per wheel) and sleeper_vs_speed.csv (the observed sleepers: those with a defect, else the
  * one at the window's centre), the histories history_<speed>.csv (streamed or held), and the
- * run-record section time_domain. Both rails carry the study's rail_surface. */
+ * run-record section time_domain. Both rails carry the study's rail_surface, or each its own
+ * (rail_surface: [rail 0's, rail 1's]). */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -115,6 +116,34 @@ static struct json_object *track_td_json(const ft_track_td_analysis *a)
     return o;
 }
 
+/* The measured profiles of the rails (read by the CLI from their files: the study holds the
+ * paths) into prof[] and rq's surfaces; both rails share one profile unless each has its
+ * own. */
+static ft_status read_profiles(const ft_study_time_domain *t, ft_track_td_request *rq,
+                               ft_time_domain_profile prof[2])
+{
+    const char *file[2] = {t->profile_file, t->surface_per_rail ? t->profile_file_rail1
+                                                                : t->profile_file};
+    for (int r = 0; r < 2; r++) {
+        ft_time_domain_surface *sf = &rq->surface[r];
+        if (sf->kind != FT_TD_SURFACE_MEASURED || sf->profile_x)
+            continue;
+        const ft_time_domain_profile *use = &prof[0];
+        if (r == 0 || t->surface_per_rail) {
+            char err[1024];
+            if (ft_time_domain_profile_read_csv(file[r], &prof[r], err, sizeof err) != FT_OK) {
+                ft_time_domain_profile_free(&prof[0]);
+                return ft__fail(FT_ERR_INVALID, "%s", err);
+            }
+            use = &prof[r];
+        }
+        sf->profile_x = use->x;
+        sf->profile_z = use->z;
+        sf->profile_n = use->n;
+    }
+    return FT_OK;
+}
+
 ft_status ft__run_track_td(ft_run *run, const ft_track_cell *cell, const ft_study *study,
                            const ft_run_options *o)
 {
@@ -123,7 +152,8 @@ ft_status ft__run_track_td(ft_run *run, const ft_track_cell *cell, const ft_stud
     memset(&rq, 0, sizeof rq);
     rq.run.speeds = t->speeds;
     rq.run.wheelset.side = t->vehicle;
-    rq.run.surface[0] = rq.run.surface[1] = t->surface;
+    rq.run.surface[0] = t->surface;
+    rq.run.surface[1] = t->surface_per_rail ? t->surface_rail1 : t->surface;
     rq.run.track_length = t->track_length;
     rq.run.dt = t->dt;
     rq.run.f_max_hz = t->f_max;
@@ -138,20 +168,13 @@ ft_status ft__run_track_td(ft_run *run, const ft_track_cell *cell, const ft_stud
         rq.progress = forward_progress;
         rq.progress_user = &pf;
     }
-    ft_time_domain_profile prof = {0, NULL, NULL};
-    if (t->surface.kind == FT_TD_SURFACE_MEASURED && !t->surface.profile_x) {
-        char err[1024];
-        if (ft_time_domain_profile_read_csv(t->profile_file, &prof, err, sizeof err) != FT_OK)
-            return ft__fail(FT_ERR_INVALID, "%s", err);
-        for (int r = 0; r < 2; r++) {
-            rq.run.surface[r].profile_x = prof.x;
-            rq.run.surface[r].profile_z = prof.z;
-            rq.run.surface[r].profile_n = prof.n;
-        }
-    }
+    ft_time_domain_profile prof[2] = {{0, NULL, NULL}, {0, NULL, NULL}};
+    ft_status st = read_profiles(t, &rq.run, prof);
+    if (st != FT_OK)
+        return st;
     /* the observed sleepers name the history's columns: the plan knows them */
     ft_track_td_plan *plan = NULL;
-    ft_status st = ft_track_td_plan_create(&plan, cell, &rq.run);
+    st = ft_track_td_plan_create(&plan, cell, &rq.run);
     ft_track_td_plan_info info;
     long *observe = NULL;
     if (st == FT_OK) {
@@ -177,7 +200,8 @@ ft_status ft__run_track_td(ft_run *run, const ft_track_cell *cell, const ft_stud
     memset(&res, 0, sizeof res);
     if (st == FT_OK)
         st = ft_track_td_analyse(cell, &rq, &res);
-    ft_time_domain_profile_free(&prof);
+    ft_time_domain_profile_free(&prof[0]);
+    ft_time_domain_profile_free(&prof[1]);
     ft_table *tt[FT_TRACK_TD_N_TABLES] = {NULL, NULL};
     if (st == FT_OK)
         st = ft_track_td_analysis_tables(&res, tt);

@@ -162,30 +162,36 @@ static const int surface_keys[][S_N + 1] = {
     [FT_TD_SURFACE_MEASURED] = {S_KIND, S_FILE, S_OFFSET, -1},
 };
 
+/* Where one rail surface goes: the surface and its profile file's path. */
+typedef struct surface_dst {
+    ft_time_domain_surface *sf;
+    char *file;
+    size_t len;
+} surface_dst;
+
 /* A measured profile: a regular data file (docs/study-format.md), resolved against the study
  * file's folder. */
-static ft_status parse_profile_file(ft__vctx *c, const ft__ynode *v, void *time_domain)
+static ft_status parse_profile_file(ft__vctx *c, const ft__ynode *v, void *dst)
 {
-    ft_study_time_domain *td = time_domain;
+    const surface_dst *d = dst;
     char why[128];
-    ft_status st = ft__data_path(c, v, "profile", td->profile_file, sizeof td->profile_file);
+    ft_status st = ft__data_path(c, v, "profile", d->file, d->len);
     if (st != FT_OK)
         return st;
-    FILE *f = ft__fopen_data(td->profile_file, FT__DATA_MAX_BYTES, why, sizeof why);
+    FILE *f = ft__fopen_data(d->file, FT__DATA_MAX_BYTES, why, sizeof why);
     if (!f)
         return ft__node_fail(
             c, v,
             "cannot read the profile %s: %s; a profile is a regular file of at most "
             "%zu MiB",
-            td->profile_file, why, FT__DATA_MAX_BYTES >> 20);
+            d->file, why, FT__DATA_MAX_BYTES >> 20);
     fclose(f);
     return FT_OK;
 }
 
-static ft_status parse_surface(ft__vctx *c, const ft__ynode *n, void *time_domain)
+static ft_status parse_one_surface(ft__vctx *c, const ft__ynode *n, surface_dst *d)
 {
-    ft_study_time_domain *td = time_domain;
-    ft_time_domain_surface *sf = &td->surface;
+    ft_time_domain_surface *sf = d->sf;
     ft__key keys[S_N];
     int kind = 0;
     ft_status st;
@@ -202,10 +208,33 @@ static ft_status parse_surface(ft__vctx *c, const ft__ynode *n, void *time_domai
         if (!ft__ymap_get(n, "file"))
             return ft__key_fail(c, n, "file",
                                 "missing required key (a CSV file with columns x_m,z_m)");
-        if ((st = ft__section(c, n, "file", parse_profile_file, td, NULL)) != FT_OK)
+        if ((st = ft__section(c, n, "file", parse_profile_file, d, NULL)) != FT_OK)
             return st;
     }
     return ft__read_keys(c, n, keys, nk, sf);
+}
+
+/* rail_surface: one surface for every rail, or (two rails) a list of two, rail 0's and rail
+ * 1's (the one-rail check refuses the list: schema_track.c). */
+static ft_status parse_surface(ft__vctx *c, const ft__ynode *n, void *time_domain)
+{
+    ft_study_time_domain *td = time_domain;
+    surface_dst d[2] = {{&td->surface, td->profile_file, sizeof td->profile_file},
+                        {&td->surface_rail1, td->profile_file_rail1,
+                         sizeof td->profile_file_rail1}};
+    if (n->kind != FT__Y_SEQ)
+        return parse_one_surface(c, n, &d[0]);
+    if (n->n != 2)
+        return ft__node_fail(c, n, "a list of two rail surfaces, rail 0's and rail 1's (got %zu "
+                             "items), or one surface for both rails", n->n);
+    ft_status st = FT_OK;
+    for (size_t i = 0; st == FT_OK && i < 2; i++) {
+        const size_t mark = ft__push_index(c, i);
+        st = parse_one_surface(c, n->items[i], &d[i]);
+        ft__pop(c, mark);
+    }
+    td->surface_per_rail = st == FT_OK;
+    return st;
 }
 
 /* ---- time domain ---------------------------------------------------------------------------- */
@@ -267,7 +296,7 @@ ft_status ft__parse_time_domain(ft__vctx *c, const ft__ynode *n, void *time_doma
         return ft__key_fail(c, n, "vehicle",
                             "missing required key ({wheel_mass, body_mass, primary_stiffness, "
                             "primary_damping, hertz_constant or hertz})");
-    td->surface.kind = FT_TD_SURFACE_SMOOTH;
+    td->surface.kind = td->surface_rail1.kind = FT_TD_SURFACE_SMOOTH;
     if ((st = ft__section(c, n, "vehicle", parse_vehicle, td, NULL)) != FT_OK ||
         (st = ft__section(c, n, "rail_surface", parse_surface, td, NULL)) != FT_OK ||
         (st = ft__read_keys(c, n, td_keys, FT__NKEYS(td_keys), td)) != FT_OK)

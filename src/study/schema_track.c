@@ -452,6 +452,16 @@ static ft_status one_rail_keys(ft__vctx *c, const ft__ynode *root)
     }
     static const char *const moving[] = {"pair", NULL};
     const ft__ynode *an = ft__ymap_get(root, "analyses");
+    const ft__ynode *td = an && an->kind == FT__Y_MAP ? ft__ymap_get(an, "time_domain") : NULL;
+    const ft__ynode *sf = td && td->kind == FT__Y_MAP ? ft__ymap_get(td, "rail_surface") : NULL;
+    if (st == FT_OK && sf && sf->kind == FT__Y_SEQ) {
+        const size_t m = ft__push_key(c, "analyses");
+        ft__push_key(c, "time_domain");
+        ft__push_key(c, "rail_surface");
+        st = ft__node_fail(c, sf, "a list (one surface per rail) needs two rails (track: "
+                           "{rails: 2})");
+        ft__pop(c, m);
+    }
     const struct {
         const char *name;
         const char *const *keys;

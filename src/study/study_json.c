@@ -429,13 +429,57 @@ static struct json_object *moving_json(const ft_study_moving *m)
     return o;
 }
 
+/* One rail surface as written (file: its profile's path). */
+static int surface_json(struct json_object *sf, const ft_time_domain_surface *u, const char *file)
+{
+    int bad = put_str(sf, "kind", ft_td_surface_kind_name(u->kind));
+    if (u->kind == FT_TD_SURFACE_CORRUGATION)
+        bad |= put_num(sf, "amplitude", u->amplitude) | put_num(sf, "wavelength", u->wavelength)
+               | put_num(sf, "start", u->start) | put_num(sf, "end", u->end);
+    if (u->kind == FT_TD_SURFACE_UNIMODAL || u->kind == FT_TD_SURFACE_BIMODAL)
+        bad |= put_num(sf, "depth", u->amplitude) | put_num(sf, "length", u->wavelength)
+               | put_num(sf, "start", u->start);
+    if (u->kind == FT_TD_SURFACE_BIMODAL)
+        bad |= put_num(sf, "depth2", u->depth2) | put_num(sf, "flank", u->flank);
+    if (u->kind == FT_TD_SURFACE_MEASURED)
+        bad |= put_str(sf, "file", file) | put_num(sf, "offset", u->profile_offset);
+    return bad;
+}
+
+/* rail_surface: one map, or the list of rail 0's and rail 1's. */
+static struct json_object *surfaces_json(const ft_study_time_domain *t)
+{
+    if (!t->surface_per_rail) {
+        struct json_object *sf = json_object_new_object();
+        if (sf && surface_json(sf, &t->surface, t->profile_file)) {
+            json_object_put(sf);
+            sf = NULL;
+        }
+        return sf;
+    }
+    struct json_object *a = json_object_new_array();
+    const ft_time_domain_surface *u[2] = {&t->surface, &t->surface_rail1};
+    const char *file[2] = {t->profile_file, t->profile_file_rail1};
+    int bad = !a;
+    for (int r = 0; !bad && r < 2; r++) {
+        struct json_object *sf = json_object_new_object();
+        bad = !sf || surface_json(sf, u[r], file[r]) || json_object_array_add(a, sf) != 0;
+        if (bad)
+            json_object_put(sf);
+    }
+    if (bad) {
+        json_object_put(a);
+        a = NULL;
+    }
+    return a;
+}
+
 static struct json_object *time_domain_json(const ft_study_time_domain *t)
 {
     struct json_object *o = json_object_new_object(), *sp = json_object_new_object(),
-                       *vh = json_object_new_object(), *sf = json_object_new_object();
+                       *vh = json_object_new_object(), *sf = surfaces_json(t);
     int bad = !o || !sp || !vh || !sf;
     if (!bad) {
-        const ft_time_domain_surface *u = &t->surface;
         bad |= put_num(sp, "min", t->speeds.min) | put_num(sp, "max", t->speeds.max);
         bad |= put_num(sp, "step", t->speeds.step);
         bad |= put_str(sp, "unit", ft_td_speed_unit_name(t->speeds.unit));
@@ -457,17 +501,6 @@ static struct json_object *time_domain_json(const ft_study_time_domain *t)
         } else {
             bad |= put_num(vh, "hertz_constant", t->vehicle.hertz_constant);
         }
-        bad |= put_str(sf, "kind", ft_td_surface_kind_name(u->kind));
-        if (u->kind == FT_TD_SURFACE_CORRUGATION)
-            bad |= put_num(sf, "amplitude", u->amplitude) | put_num(sf, "wavelength", u->wavelength)
-                   | put_num(sf, "start", u->start) | put_num(sf, "end", u->end);
-        if (u->kind == FT_TD_SURFACE_UNIMODAL || u->kind == FT_TD_SURFACE_BIMODAL)
-            bad |= put_num(sf, "depth", u->amplitude) | put_num(sf, "length", u->wavelength)
-                   | put_num(sf, "start", u->start);
-        if (u->kind == FT_TD_SURFACE_BIMODAL)
-            bad |= put_num(sf, "depth2", u->depth2) | put_num(sf, "flank", u->flank);
-        if (u->kind == FT_TD_SURFACE_MEASURED)
-            bad |= put_str(sf, "file", t->profile_file) | put_num(sf, "offset", u->profile_offset);
         bad |= put_obj(o, "speeds", sp);
         sp = NULL;
         bad |= put_obj(o, "vehicle", vh);

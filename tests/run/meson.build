@@ -13,6 +13,11 @@ test('failure', executable('test_failure', 'test_failure.c',
 test('run_two_rail', executable('test_run_two_rail', 'test_run_two_rail.c',
   dependencies : [floqtrack_dep], include_directories : test_common_inc), suite : 'run',
   timeout : 120)
+# A rail surface per rail in the two-rail time domain: [S, S] = S bit for bit, no roll; an
+# antisymmetric pair moves the roll family only (to the Hertz contact's second order).
+test('run_two_rail_td', executable('test_run_two_rail_td', 'test_run_two_rail_td.c',
+  dependencies : [floqtrack_dep], include_directories : test_common_inc), suite : 'run',
+  timeout : 120)
 # Threads inside one case: every analysis on 1 and 3 threads, bit-identical tables and figures.
 test('threads', executable('test_threads', 'test_threads.c',
   dependencies : [floqtrack_dep], include_directories : test_common_inc),
