@@ -324,7 +324,7 @@ ft_status ft_run_estimate_threads(const ft_study *study, int n_threads, ft_estim
         return ft__fail(FT_ERR_INVALID, "ft_run_estimate: no study");
     ft__error_clear();
     if (study->rails == 2)
-        return ft__run_track_estimate(study, e);
+        return ft__run_track_estimate(study, n_threads, e);
     ft_cell cell;
     char err[512] = "";
     ft_status st = ft_study_build_cell(study, &cell, err, sizeof err);
@@ -362,7 +362,7 @@ static void sleeper_cost(double sn, double *bytes, double *work)
  * receptance's f_max, four times (two rails, each sleeper a beam between them: about twice the
  * dofs, a band twice as wide), each beam sleeper condensed densely at every frequency; the
  * receptance a plan per load. */
-ft_status ft__run_track_estimate(const ft_study *s, ft_estimate *e)
+ft_status ft__run_track_estimate(const ft_study *s, int n_threads, ft_estimate *e)
 {
     ft_track_cell tc;
     char err[512] = "";
@@ -382,6 +382,8 @@ ft_status ft__run_track_estimate(const ft_study *s, ft_estimate *e)
         ft_track_mesh_size(&tc, s->receptance.f_max, &rail_n, &sl_bb);
         sleeper_cost(sl_bb, &sl_bb, &sl_wr);
     }
+    if (s->moving_enabled)
+        ft__estimate_track_moving(s, &tc, n_threads, e);
     ft_track_cell_free(&tc);
     ft__estimate fq;
     if (s->bands_enabled) {

@@ -127,6 +127,19 @@ static const ft_figure_entry catalogue[] = {
      "largest modulation (max - min) / mean of |w| over a sleeper passage, over the speeds"},
     {"periodic.oscillating_max_w_m", "m", "moving_load",
      "periodic track: largest |w| under the moving oscillating load (F, or 1 N) over the grid"},
+    {"periodic.out_of_phase_max_w_m", "m", "moving_load",
+     "two rails: periodic.max_w_m of the out-of-phase pair (the periodic.* figures above are of "
+     "the in-phase pair, rail 0 under its load)"},
+    {"periodic.out_of_phase_max_w_speed_m_s", "m/s", "moving_load",
+     "two rails: speed of that largest |w|"},
+    {"periodic.out_of_phase_max_modulation", "1", "moving_load",
+     "two rails: periodic.max_modulation of the out-of-phase pair"},
+    {"periodic.out_of_phase_oscillating_max_w_m", "m", "moving_load",
+     "two rails: periodic.oscillating_max_w_m of the out-of-phase pair"},
+    {"moving.out_of_phase_critical_speed_m_s", "m/s", "moving_load",
+     "two rails: critical speed of the out-of-phase family's equivalent continuous track (its "
+     "supports' static stiffness smeared over the period; moving.critical_speed_m_s: the "
+     "in-phase family's)"},
     {"time_domain.f_max_n", "N", "time_domain",
      "largest wheel-rail contact force over the result window, over the speeds"},
     {"time_domain.f_max_speed_kmh", "km/h", "time_domain", "speed of that largest force"},
@@ -404,6 +417,36 @@ ft_status ft__figures_layout(ft_run *run, const ft_layout_metrics *m)
     return st;
 }
 
+/* The periodic track's figures of a constant-load result: the largest |w| over the grid, its
+ * speed, the largest modulation (names[0..2]). */
+static ft_status periodic_figures(ft_run *run, const ft_moving_periodic_result *r,
+                                  const char *const names[3])
+{
+    const ft_moving_periodic_point *p = r->points;
+    const size_t n = r->n_speeds * r->n_freq;
+    if (n == 0)
+        return FT_OK;
+    size_t imax = 0, imod = 0;
+    for (size_t i = 1; i < n; i++) {
+        imax = p[i].abs_max_m > p[imax].abs_max_m ? i : imax;
+        imod = p[i].modulation > p[imod].modulation ? i : imod;
+    }
+    ft_status st = ft__run_add_figure(run, names[0], NULL, p[imax].abs_max_m);
+    if (st == FT_OK)
+        st = ft__run_add_figure(run, names[1], NULL, p[imax].speed_m_s);
+    return st == FT_OK ? ft__run_add_figure(run, names[2], NULL, p[imod].modulation) : st;
+}
+
+/* The largest |w| of an oscillating-load result over its grid. */
+static ft_status oscillating_figure(ft_run *run, const ft_moving_periodic_result *r,
+                                    const char *name)
+{
+    double w = 0.0;
+    for (size_t i = 0; i < r->n_speeds * r->n_freq; i++)
+        w = fmax(w, r->points[i].abs_max_m);
+    return ft__run_add_figure(run, name, NULL, w);
+}
+
 ft_status ft__figures_moving(ft_run *run, const ft_moving_analysis *a)
 {
     const ft_moving_continuous_result *c = &a->continuous;
@@ -429,25 +472,41 @@ ft_status ft__figures_moving(ft_run *run, const ft_moving_analysis *a)
             st = ft__run_add_figure(run, "moving.constant_load_max_speed_m_s", NULL,
                                     a->constant_speed_m_s[best]);
     }
-    if (st == FT_OK && a->has_periodic && a->periodic.n_speeds > 0) {
-        const ft_moving_periodic_point *p = a->periodic.points;
-        const size_t n = a->periodic.n_speeds * a->periodic.n_freq;
-        size_t imax = 0, imod = 0;
-        for (size_t i = 1; i < n; i++) {
-            imax = p[i].abs_max_m > p[imax].abs_max_m ? i : imax;
-            imod = p[i].modulation > p[imod].modulation ? i : imod;
-        }
-        st = ft__run_add_figure(run, "periodic.max_w_m", NULL, p[imax].abs_max_m);
-        if (st == FT_OK)
-            st = ft__run_add_figure(run, "periodic.max_w_speed_m_s", NULL, p[imax].speed_m_s);
-        if (st == FT_OK)
-            st = ft__run_add_figure(run, "periodic.max_modulation", NULL, p[imod].modulation);
-    }
-    if (st == FT_OK && a->has_oscillating) {
-        double w = 0.0;
-        for (size_t i = 0; i < a->oscillating.n_speeds * a->oscillating.n_freq; i++)
-            w = fmax(w, a->oscillating.points[i].abs_max_m);
-        st = ft__run_add_figure(run, "periodic.oscillating_max_w_m", NULL, w);
+    static const char *const one_rail[4] = {"periodic.max_w_m", "periodic.max_w_speed_m_s",
+                                            "periodic.max_modulation",
+                                            "periodic.oscillating_max_w_m"};
+    if (st == FT_OK && a->has_periodic)
+        st = periodic_figures(run, &a->periodic, one_rail);
+    if (st == FT_OK && a->has_oscillating)
+        st = oscillating_figure(run, &a->oscillating, one_rail[3]);
+    return st;
+}
+
+/* Two rails (docs/figures.md, "Two rails"): the one-rail periodic figures of each pair, the
+ * in-phase pair under the one-rail names, the out-of-phase one under out_of_phase names; the
+ * critical speed of each family's equivalent continuous track (its resonance of that kind). */
+ft_status ft__figures_track_moving(ft_run *run, const ft_track_moving_result *constant,
+                                   const ft_track_moving_result *oscillating)
+{
+    static const char *const names[2][5] = {
+        {"periodic.max_w_m", "periodic.max_w_speed_m_s", "periodic.max_modulation",
+         "periodic.oscillating_max_w_m", "moving.critical_speed_m_s"},
+        {"periodic.out_of_phase_max_w_m", "periodic.out_of_phase_max_w_speed_m_s",
+         "periodic.out_of_phase_max_modulation", "periodic.out_of_phase_oscillating_max_w_m",
+         "moving.out_of_phase_critical_speed_m_s"}};
+    ft_status st = FT_OK;
+    for (int k = 0; st == FT_OK && k < 2; k++) {
+        if (!constant->has[k])
+            continue;
+        const ft_moving_periodic_result *r = &constant->pair[k];
+        st = periodic_figures(run, r, names[k]);
+        for (size_t i = 0; st == FT_OK && i < r->n_resonances; i++)
+            if (r->resonances[i].kind == FT_MP_RES_CONTINUOUS) {
+                st = ft__run_add_figure(run, names[k][4], NULL, r->resonances[i].speed_m_s);
+                break;
+            }
+        if (st == FT_OK && oscillating && oscillating->has[k])
+            st = oscillating_figure(run, &oscillating->pair[k], names[k][3]);
     }
     return st;
 }

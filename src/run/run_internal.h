@@ -45,6 +45,9 @@ ft_status ft__figures_bands(ft_run *run, const ft_cell *cell, const ft_bands_res
 ft_status ft__figures_receptance(ft_run *run, const ft_receptance_result *rec);
 ft_status ft__figures_layout(ft_run *run, const ft_layout_metrics *metrics);
 ft_status ft__figures_moving(ft_run *run, const ft_moving_analysis *moving);
+/* Two rails: the pairs' figures (oscillating may be NULL). */
+ft_status ft__figures_track_moving(ft_run *run, const ft_track_moving_result *constant,
+                                   const ft_track_moving_result *oscillating);
 ft_status ft__figures_time_domain(ft_run *run, const ft_time_domain_analysis *td);
 ft_status ft__figures_crosscheck(ft_run *run, const ft_crosscheck_result *cross);
 
@@ -72,7 +75,10 @@ void ft__run_td_request(const ft_study *study, const ft_cell *cell, ft_time_doma
 ft_status ft__run_td_profile(const ft_study_time_domain *t, ft_time_domain_profile *prof,
                              ft_time_domain_request *rq, char *err, size_t errlen);
 /* The estimate of a two-rail case (estimate.c). */
-ft_status ft__run_track_estimate(const ft_study *study, ft_estimate *estimate);
+ft_status ft__run_track_estimate(const ft_study *study, int n_threads, ft_estimate *estimate);
+/* Two rails, analyses.moving_load: its item (estimate_track_moving.c). */
+void ft__estimate_track_moving(const ft_study *study, const ft_track_cell *cell, int n_threads,
+                               ft_estimate *estimate);
 
 /* The run-record sections of each analysis (run_json.c). */
 struct json_object *ft__json_bands(const ft_bands_result *bands);

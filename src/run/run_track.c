@@ -491,6 +491,8 @@ static ft_status track_moving(ft_run *run, const ft_track_cell *cell, const ft_s
         st = ft_track_moving_tables(&rc, nf > 0 ? &ro : NULL, &t[0], &t[1], &t[2]);
     if (st == FT_OK)
         st = add_named(run, names, t, 3);
+    if (st == FT_OK)
+        st = ft__figures_track_moving(run, &rc, nf > 0 ? &ro : NULL);
     free(v);
     free(f);
     ft_track_moving_result_free(&rc);

@@ -158,5 +158,8 @@ int main(int argc, char **argv)
     check_study(dir, "corrugation.yaml", td2, 3, 1);
     /* two rails on beam sleepers (the first variant): the rails' and the sleeper's meshes */
     check_study(dir, "under-sleeper-pads.yaml", NULL, 0, 0);
+    /* two rails, the moving load: both pairs on beam sleepers, the constant and the
+     * oscillating load (estimate_track_moving.c) */
+    check_study(dir, "two-rail-moving.yaml", NULL, 0, 0);
     return ftt_summary("estimate");
 }

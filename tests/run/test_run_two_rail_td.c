@@ -1,6 +1,7 @@
-/* tests/run — a rail surface per rail in the two-rail time domain (issue 15), study file ->
- * ft_study_load -> ft_run_case: analyses.time_domain.rail_surface is one surface for both rails
- * or a list of two, rail 0's and rail 1's.
+/* tests/run — two rails under moving loads (issue 15), study file -> ft_study_load ->
+ * ft_run_case: a rail surface per rail in the two-rail time domain
+ * (analyses.time_domain.rail_surface is one surface for both rails or a list of two, rail 0's
+ * and rail 1's), and the headline figures of the two-rail moving load.
  *
  *  1. The same surface twice ([S, S]) gives the tables of the one surface S bit for bit
  *     (contact_vs_speed.csv, sleeper_vs_speed.csv, the history): the same request reaches the
@@ -22,6 +23,11 @@
  *     first-order leak into the in-phase family, which would give 2; measured 4e-5 and 2e-4).
  *     The in-phase part also stays below r^2 / 2 of P_s (the bound of test_ttd_single; the
  *     quasi-static estimate is r^2 / 6).
+ *  3. The moving load's figures (docs/figures.md): periodic.* of the in-phase pair and
+ *     periodic.out_of_phase_* of the other are the largest |w| of their rows of
+ *     periodic_response.csv / periodic_oscillating.csv, its speed and the largest modulation,
+ *     bit for bit; moving.critical_speed_m_s and moving.out_of_phase_critical_speed_m_s the
+ *     continuous rows of periodic_resonances.csv.
  */
 #include <math.h>
 #include <stdio.h>
@@ -56,11 +62,20 @@ static const char track_yaml[] =
 #define CORR(a, start) "{kind: corrugation, amplitude: " a ", wavelength: 0.1, start: " start "}"
 
 /* The study of track_yaml with the rail_surface line surface, run; NULL on failure. */
+static ft_run *run_text(const char *name, const char *text);
+
 static ft_run *run_surface(const char *name, const char *surface)
 {
-    char path[700], text[4096];
-    snprintf(path, sizeof path, "%s/%s.yaml", dir, name);
+    char text[4096];
     snprintf(text, sizeof text, "%s    rail_surface: %s\n", track_yaml, surface);
+    return run_text(name, text);
+}
+
+/* The study text, run; NULL on failure. */
+static ft_run *run_text(const char *name, const char *text)
+{
+    char path[700];
+    snprintf(path, sizeof path, "%s/%s.yaml", dir, name);
     FILE *f = fopen(path, "w");
     if (!f || fputs(text, f) < 0 || fclose(f) != 0) {
         ftt_check(0, "%s: cannot write %s", name, path);
@@ -210,6 +225,69 @@ static void antisymmetric(void)
     ft_run_destroy(an[1]);
 }
 
+/* The largest value of column col over the rows of t whose pair is pair (and the value of
+ * column at in that row). */
+static double pair_max(const ft_table *t, const char *pair, const char *col, const char *at,
+                       double *at_value)
+{
+    const long c = column(t, "", col), a = at ? column(t, "", at) : -1, p = column(t, "", "pair");
+    double m = -1.0;
+    for (size_t r = 0; c >= 0 && p >= 0 && r < ft_table_rows(t); r++)
+        if (!strcmp(ft_table_get_text(t, r, (size_t)p), pair)
+            && ft_table_get_double(t, r, (size_t)c) > m) {
+            m = ft_table_get_double(t, r, (size_t)c);
+            if (a >= 0)
+                *at_value = ft_table_get_double(t, r, (size_t)a);
+        }
+    return m;
+}
+
+/* 3. The moving load's figures against its tables. */
+static void moving_figures(void)
+{
+    char text[4096];
+    const char *cut = strstr(track_yaml, "  time_domain:");
+    snprintf(text, sizeof text, "%.*s  moving_load:\n"
+             "    speed: {min: 50, max: 300, points: 3, unit: km/h}\n"
+             "    frequency: {min: 0, max: 400, points: 2}\n"
+             "    periodic_oscillating: true\n", (int)(cut - track_yaml), track_yaml);
+    ft_run *run = run_text("moving", text);
+    if (!run)
+        return;
+    const ft_table *rs = ft_run_find_table(run, "periodic_response.csv");
+    const ft_table *os = ft_run_find_table(run, "periodic_oscillating.csv");
+    const ft_table *rz = ft_run_find_table(run, "periodic_resonances.csv");
+    static const char *const pair[2] = {"in_phase", "out_of_phase"};
+    static const char *const pre[2] = {"", "out_of_phase_"};
+    for (int k = 0; k < 2; k++) {
+        char n[5][96];
+        snprintf(n[0], sizeof n[0], "periodic.%smax_w_m", pre[k]);
+        snprintf(n[1], sizeof n[1], "periodic.%smax_w_speed_m_s", pre[k]);
+        snprintf(n[2], sizeof n[2], "periodic.%smax_modulation", pre[k]);
+        snprintf(n[3], sizeof n[3], "periodic.%soscillating_max_w_m", pre[k]);
+        snprintf(n[4], sizeof n[4], "moving.%scritical_speed_m_s", pre[k]);
+        double speed = 0.0, crit = 0.0;
+        const double wmax = pair_max(rs, pair[k], "max_abs_w_m", "speed_m_s", &speed);
+        const double want[4] = {wmax, speed, pair_max(rs, pair[k], "modulation", NULL, NULL),
+                                pair_max(os, pair[k], "max_abs_w_m", NULL, NULL)};
+        for (int i = 0; i < 4; i++) {
+            const ft_figure *f = ft_run_find_figure(run, n[i]);
+            ftt_check(f && f->value == want[i] && want[i] > 0.0, "%s = %.6g, the table's", n[i],
+                      want[i]);
+        }
+        const long ck = column(rz, "", "kind"), cp = column(rz, "", "pair");
+        const long cv = column(rz, "", "speed_m_s");
+        for (size_t r = 0; rz && ck >= 0 && cp >= 0 && cv >= 0 && r < ft_table_rows(rz); r++)
+            if (!strcmp(ft_table_get_text(rz, r, (size_t)ck), "continuous")
+                && !strcmp(ft_table_get_text(rz, r, (size_t)cp), pair[k]))
+                crit = ft_table_get_double(rz, r, (size_t)cv);
+        const ft_figure *f = ft_run_find_figure(run, n[4]);
+        ftt_check(f && f->value == crit && crit > 0.0, "%s = %.6g, the continuous resonance's",
+                  n[4], crit);
+    }
+    ft_run_destroy(run);
+}
+
 int main(void)
 {
     const char *base = getenv("TMPDIR");
@@ -220,6 +298,7 @@ int main(void)
     }
     identical();
     antisymmetric();
+    moving_figures();
     rmdir(dir);
     return ftt_summary("run_two_rail_td");
 }
