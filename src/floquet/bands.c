@@ -161,11 +161,7 @@ void ft_bands_result_free(ft_bands_result *r)
 {
     if (!r)
         return;
-    free(r->f_hz);
-    free(r->mu);
-    free(r->decay_db_per_m);
-    free(r->bands);
-    free(r->pinned_pinned);
+    FT__FREE_ALL(r->f_hz, r->mu, r->decay_db_per_m, r->bands, r->pinned_pinned);
     memset(r, 0, sizeof *r);
 }
 

@@ -438,23 +438,9 @@ void ft_floquet_destroy(ft_floquet *fq)
     if (!fq)
         return;
     ft_cell_free(&fq->cell);
-    free(fq->node_x);
-    free(fq->rigid);
-    free(fq->dof);
-    free(fq->span_len);
-    free(fq->len);
-    free(fq->body);
-    free(fq->Dlen);
-    free(fq->Kii);
-    free(fq->Kib);
-    free(fq->ipiv);
-    free(fq->coup);
-    free(fq->kii_scale);
-    free(fq->band_work);
-    free(fq->xs);
-    free(fq->len_mult);
-    free(fq->sol);
-    free(fq->load_dof);
+    FT__FREE_ALL(fq->node_x, fq->rigid, fq->dof, fq->span_len, fq->len, fq->body, fq->Dlen, fq->Kii,
+                 fq->Kib, fq->ipiv, fq->coup, fq->kii_scale, fq->band_work, fq->xs, fq->len_mult,
+                 fq->sol, fq->load_dof);
     ft_floquet_destroy(fq->alt);
     free(fq);
 }

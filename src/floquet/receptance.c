@@ -407,10 +407,7 @@ void ft_receptance_plan_destroy(ft_receptance_plan *p)
     if (!p->shared)
         ft_floquet_destroy(p->seg);
     ft_floquet_destroy(p->reg);
-    free(p->load_rigid);
-    free(p->resp_cell);
-    free(p->resp_node);
-    free(p->resp_xi);
+    FT__FREE_ALL(p->load_rigid, p->resp_cell, p->resp_node, p->resp_xi);
     free(p);
 }
 

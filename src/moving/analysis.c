@@ -9,6 +9,7 @@
 #include "moving/periodic_internal.h"
 #include "floqtrack/receptance.h"
 #include "util/error.h"
+#include "util/util.h"
 
 /* Points of each deflection profile around the load, 20 m either side (continuous layouts);
  * a discrete layout's, from the periodic track, 10 m either side about every 0.1 m (every
@@ -28,12 +29,8 @@ void ft_moving_analysis_free(ft_moving_analysis *a)
     if (!a)
         return;
     ft_moving_continuous_result_free(&a->continuous);
-    free(a->profile_speed_m_s);
-    free(a->profile_xi_m);
-    free(a->profile_w_m);
-    free(a->profile_load_at);
-    free(a->constant_speed_m_s);
-    free(a->constant_abs_w_m);
+    FT__FREE_ALL(a->profile_speed_m_s, a->profile_xi_m, a->profile_w_m, a->profile_load_at,
+                 a->constant_speed_m_s, a->constant_abs_w_m);
     ft_moving_periodic_result_free(&a->periodic);
     ft_moving_periodic_result_free(&a->oscillating);
     memset(a, 0, sizeof *a);

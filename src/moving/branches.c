@@ -387,22 +387,21 @@ size_t ft__mv_critical_speeds(const ft__mv_model *model, const ft__mv_branches *
             }
         }
     }
-    if (model->eps > 0.0) {
-        ft_moving_critical_speed *c = &all[n++];
-        double s = 1.0 / sqrt(model->eps);
-        c->kind = FT_MOVING_CRITICAL_BAR_WAVE;
-        c->V0 = s / FT__MV_SQRT2;
-        c->speed_m_s = s * model->s_unit;
-        c->khat = 0.0;
-    }
-    if (model->gam > 0.0) {
-        ft_moving_critical_speed *c = &all[n++];
-        double s = 1.0 / sqrt(model->gam);
-        c->kind = FT_MOVING_CRITICAL_SHEAR_WAVE;
-        c->V0 = s / FT__MV_SQRT2;
-        c->speed_m_s = s * model->s_unit;
-        c->khat = 0.0;
-    }
+    /* the wave speeds where a root pair leaves via infinity: 1 / sqrt(eps), 1 / sqrt(gam) */
+    const struct {
+        double e;
+        ft_moving_critical_kind kind;
+    } waves[2] = {{model->eps, FT_MOVING_CRITICAL_BAR_WAVE},
+                  {model->gam, FT_MOVING_CRITICAL_SHEAR_WAVE}};
+    for (int w = 0; w < 2; w++)
+        if (waves[w].e > 0.0) {
+            ft_moving_critical_speed *c = &all[n++];
+            const double s = 1.0 / sqrt(waves[w].e);
+            c->kind = waves[w].kind;
+            c->V0 = s / FT__MV_SQRT2;
+            c->speed_m_s = s * model->s_unit;
+            c->khat = 0.0;
+        }
     ft__sort_stable(all, n, sizeof *all, critical_before, NULL);
     for (size_t i = 0; i < n && i < max; i++) {
         out[i] = all[i];

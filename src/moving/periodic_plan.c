@@ -498,43 +498,13 @@ void ft_moving_periodic_plan_destroy(ft_moving_periodic_plan *pl)
     if (pl->has_src && pl->src_ctx)
         pl->src.destroy(pl->src_ctx);
     ft_cell_free(&pl->cell);
-    free(pl->body);
-    free(pl->X0);
-    free(pl->X);
-    free(pl->fbody);
-    free(pl->flocal);
-    free(pl->speeds);
-    free(pl->freqs);
-    free(pl->x_exact);
-    free(pl->x_resp);
-    free(pl->wtap);
-    free(pl->free_tail);
-    free(pl->xbase);
-    free(pl->xshift);
-    free(pl->zpow);
-    free(pl->gam);
-    free(pl->Kb);
-    free(pl->wN);
-    free(pl->wDp);
-    free(pl->wH);
-    free(pl->wHr);
-    free(pl->Em);
-    free(pl->G);
-    free(pl->Q);
-    free(pl->TA);
-    free(pl->ME);
-    free(pl->cE);
-    free(pl->r);
-    free(pl->Ab);
-    free(pl->outk);
+    FT__FREE_ALL(pl->body, pl->X0, pl->X, pl->fbody, pl->flocal, pl->speeds, pl->freqs, pl->x_exact,
+                 pl->x_resp, pl->wtap, pl->free_tail, pl->xbase, pl->xshift, pl->zpow, pl->gam,
+                 pl->Kb, pl->wN, pl->wDp, pl->wH, pl->wHr, pl->Em, pl->G, pl->Q, pl->TA, pl->ME,
+                 pl->cE, pl->r, pl->Ab, pl->outk);
     ft__quad_ws_free(&pl->qw[0]);
     ft__quad_ws_free(&pl->qw[1]);
-    free(pl->pair);
-    free(pl->xtail);
-    free(pl->phi_y);
-    free(pl->phi_g);
-    free(pl->piv);
-    free(pl->edges);
+    FT__FREE_ALL(pl->pair, pl->xtail, pl->phi_y, pl->phi_g, pl->piv, pl->edges);
     free(pl);
 }
 
@@ -542,11 +512,7 @@ void ft_moving_periodic_result_free(ft_moving_periodic_result *res)
 {
     if (!res)
         return;
-    free(res->points);
-    free(res->harmonics);
-    free(res->history);
-    free(res->exact);
-    free(res->resonances);
+    FT__FREE_ALL(res->points, res->harmonics, res->history, res->exact, res->resonances);
     memset(res, 0, sizeof *res);
 }
 

@@ -222,12 +222,8 @@ void ft_moving_continuous_result_free(ft_moving_continuous_result *result)
     if (!result) {
         return;
     }
-    free(result->regions);
-    free(result->curves);
-    free(result->boundary);
-    free(result->critical);
-    free(result->cut_on);
-    free(result->response);
+    FT__FREE_ALL(result->regions, result->curves, result->boundary, result->critical,
+                 result->cut_on, result->response);
     memset(result, 0, sizeof *result);
 }
 
@@ -428,6 +424,23 @@ static int response_row(void *ctx, size_t i, int worker)
     return 0;
 }
 
+/* One map: body for every speed on the plan's threads; a failure names the first failing
+ * (speed, frequency) in plan->err: "moving load: <failed> failed at V, f<why>". */
+static ft_status map_rows(ft_moving_continuous_plan *plan, ft_moving_continuous_result *result,
+                          int (*body)(void *ctx, size_t i, int worker), const char *failed,
+                          const char *why)
+{
+    map_sweep ms = {.plan = plan, .result = result};
+    ft__parallel par = {.n = plan->n_speeds, .n_threads = plan->n_threads, .body = body,
+                        .ctx = &ms};
+    const ft_status st = (ft_status)ft__parallel_for(&par);
+    if (st != FT_OK)
+        set_err(plan->err, sizeof plan->err, "moving load: %s failed at V = %.6g m/s, "
+                "f = %.6g Hz%s", failed, plan->speeds[par.failed],
+                plan->freqs[ms.failed_freq[par.failed_worker]], why);
+    return st;
+}
+
 ft_status ft_moving_continuous_execute(ft_moving_continuous_plan *plan,
                                        ft_moving_continuous_result *result)
 {
@@ -459,16 +472,9 @@ ft_status ft_moving_continuous_execute(ft_moving_continuous_plan *plan,
             goto fail;
         }
         result->n_regions = ngrid;
-        map_sweep ms = {.plan = plan, .result = result};
-        ft__parallel par = {.n = plan->n_speeds, .n_threads = plan->n_threads,
-                            .body = region_row, .ctx = &ms};
-        st = (ft_status)ft__parallel_for(&par);
-        if (st != FT_OK) {
-            set_err(plan->err, sizeof plan->err, "moving load: root finding failed at "
-                    "V = %.6g m/s, f = %.6g Hz", plan->speeds[par.failed],
-                    plan->freqs[ms.failed_freq[par.failed_worker]]);
+        st = map_rows(plan, result, region_row, "root finding", "");
+        if (st != FT_OK)
             goto fail;
-        }
         result->regions_seconds = ft__now_seconds() - t0;
     }
 
@@ -506,17 +512,10 @@ ft_status ft_moving_continuous_execute(ft_moving_continuous_plan *plan,
             goto fail;
         }
         result->n_response = ngrid;
-        map_sweep ms = {.plan = plan, .result = result};
-        ft__parallel par = {.n = plan->n_speeds, .n_threads = plan->n_threads,
-                            .body = response_row, .ctx = &ms};
-        st = (ft_status)ft__parallel_for(&par);
-        if (st != FT_OK) {
-            set_err(plan->err, sizeof plan->err, "moving load: response failed at "
-                    "V = %.6g m/s, f = %.6g Hz (a root on the real axis: too little "
-                    "damping)", plan->speeds[par.failed],
-                    plan->freqs[ms.failed_freq[par.failed_worker]]);
+        st = map_rows(plan, result, response_row, "response",
+                      " (a root on the real axis: too little damping)");
+        if (st != FT_OK)
             goto fail;
-        }
         result->response_seconds = ft__now_seconds() - t0;
     }
     return FT_OK;

@@ -291,9 +291,7 @@ void ft_fit_result_free(ft_fit_result *r)
 {
     if (!r)
         return;
-    free(r->correlation);
-    free(r->history_x);
-    free(r->history_ssr);
+    FT__FREE_ALL(r->correlation, r->history_x, r->history_ssr);
     for (size_t d = 0; d < FT_FIT_MAX_DATA; d++)
         free(r->fitted[d]);
     free(r->optimum);

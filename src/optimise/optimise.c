@@ -49,14 +49,10 @@ static int satisfied(const ft_opt_constraint *c, double v)
 static int record(opt_ctx *c, const ft_opt_evaluation *e)
 {
     ft_optimise_result *r = c->res;
-    if (r->n_evaluations == c->cap) {
-        const size_t cap = c->cap ? 2 * c->cap : 64;
-        ft_opt_evaluation *h = realloc(r->history, cap * sizeof *h);
-        if (!h)
-            return -1;
-        r->history = h;
-        c->cap = cap;
-    }
+    ft_opt_evaluation *h = ft__reserve_one(r->history, r->n_evaluations, &c->cap, sizeof *h, 64);
+    if (!h)
+        return -1;
+    r->history = h;
     r->history[r->n_evaluations++] = *e;
     return 0;
 }
@@ -263,9 +259,7 @@ void ft_optimise_result_free(ft_optimise_result *r)
 {
     if (!r)
         return;
-    free(r->history);
-    free(r->optimum);
-    free(r->values);
+    FT__FREE_ALL(r->history, r->optimum, r->values);
     memset(r, 0, sizeof *r);
 }
 

@@ -120,14 +120,10 @@ static int manifest_set(ft__outdir *od, const char *name, const char *hash)
 {
     manifest_entry *e = manifest_find(od, name);
     if (!e) {
-        if (od->n == od->cap) {
-            const size_t cap = od->cap ? 2 * od->cap : 16;
-            manifest_entry *m = realloc(od->m, cap * sizeof *m);
-            if (!m)
-                return -1;
-            od->m = m;
-            od->cap = cap;
-        }
+        manifest_entry *m = ft__reserve_one(od->m, od->n, &od->cap, sizeof *m, 16);
+        if (!m)
+            return -1;
+        od->m = m;
         e = &od->m[od->n];
         if (!(e->name = ft__strdup(name)))
             return -1;
@@ -795,6 +791,22 @@ ft_status ft__outdir_commit_dir(ft__outdir *od, const char *stage, const char *n
     return FT_ERR_IO;
 }
 
+/* Append the journal line "word name" to *j (len bytes of cap, grown as needed); nonzero when
+ * out of memory (*j unchanged). */
+static int journal_line(char **j, size_t *len, size_t *cap, const char *word, const char *name)
+{
+    const size_t need = strlen(word) + strlen(name) + 4;
+    if (*len + need >= *cap) {
+        char *p = realloc(*j, 2 * *cap + need);
+        if (!p)
+            return -1;
+        *j = p;
+        *cap = 2 * *cap + need;
+    }
+    *len += (size_t)snprintf(*j + *len, *cap - *len, "%s %s\n", word, name);
+    return 0;
+}
+
 ft_status ft__outdir_commit_top(ft__outdir *od, const char *stage, const char *hash,
                                const char *const *remove, size_t n_remove, char *err,
                                size_t errlen)
@@ -818,31 +830,19 @@ ft_status ft__outdir_commit_top(ft__outdir *od, const char *stage, const char *h
     while (st == FT_OK && (e = readdir(d)) != NULL) {
         if (e->d_name[0] == '.')
             continue;
-        const size_t need = strlen(e->d_name) + 8;
-        if (len + need >= cap) {
-            char *p = realloc(j, cap = 2 * cap + need);
-            if (!p) {
-                st = FT_ERR_NOMEM;
-                break;
-            }
-            j = p;
+        if (journal_line(&j, &len, &cap, "file", e->d_name) != 0) {
+            st = FT_ERR_NOMEM;
+            break;
         }
-        len += (size_t)snprintf(j + len, cap - len, "file %s\n", e->d_name);
         if (manifest_set(od, e->d_name, hash) != 0)
             st = FT_ERR_NOMEM;
     }
     closedir(d);
     for (size_t i = 0; st == FT_OK && i < n_remove; i++) {
-        const size_t need = strlen(remove[i]) + 10;
-        if (len + need >= cap) {
-            char *p = realloc(j, cap = 2 * cap + need);
-            if (!p) {
-                st = FT_ERR_NOMEM;
-                break;
-            }
-            j = p;
+        if (journal_line(&j, &len, &cap, "remove", remove[i]) != 0) {
+            st = FT_ERR_NOMEM;
+            break;
         }
-        len += (size_t)snprintf(j + len, cap - len, "remove %s\n", remove[i]);
         manifest_drop(od, remove[i]);
     }
     if (st == FT_ERR_NOMEM)

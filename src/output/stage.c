@@ -39,19 +39,23 @@ size_t ft__stage_count(const ft__stage *stage)
     return stage ? stage->n : 0;
 }
 
+/* A stage that can still take files or be committed: 1, else 0 with the message in err. */
+static int stage_open(const ft__stage *s, char *err, size_t errlen)
+{
+    if (!s)
+        ft__output_seterr(err, errlen, "no stage");
+    else if (s->spent)
+        ft__output_seterr(err, errlen, "stage for '%s' already committed", s->dir);
+    return s && !s->spent;
+}
+
 /* Validate name and reserve a slot with dir/name filled in; returns it or NULL (err set). */
 static staged_file *new_slot(ft__stage *s, const char *name, char *err, size_t errlen,
                              ft_status *st)
 {
     *st = FT_ERR_INVALID;
-    if (!s) {
-        ft__output_seterr(err, errlen, "no stage");
+    if (!stage_open(s, err, errlen))
         return NULL;
-    }
-    if (s->spent) {
-        ft__output_seterr(err, errlen, "stage for '%s' already committed", s->dir);
-        return NULL;
-    }
     if (!name || name[0] == '\0' || strchr(name, '/') || strcmp(name, ".") == 0 ||
         strcmp(name, "..") == 0) {
         ft__output_seterr(err, errlen, "invalid result file name '%s'", name ? name : "(null)");
@@ -144,14 +148,8 @@ ft_status ft__stage_emit(ft__stage *stage, const char *name, ft__output_emit_fn 
 
 ft_status ft__stage_commit(ft__stage *stage, char *err, size_t errlen)
 {
-    if (!stage) {
-        ft__output_seterr(err, errlen, "no stage");
+    if (!stage_open(stage, err, errlen))
         return FT_ERR_INVALID;
-    }
-    if (stage->spent) {
-        ft__output_seterr(err, errlen, "stage for '%s' already committed", stage->dir);
-        return FT_ERR_INVALID;
-    }
     stage->spent = 1;
     ft_status st = FT_OK;
     size_t done = 0;

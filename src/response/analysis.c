@@ -89,16 +89,9 @@ void ft_receptance_result_free(ft_receptance_result *r)
 {
     if (!r)
         return;
-    free(r->f_hz);
-    free(r->alpha);
-    free(r->resp_offsets);
-    free(r->load_labels);
-    free(r->tdr_db_per_m);
-    free(r->wave_decay_db_per_m);
-    free(r->third_f_hz);
-    free(r->third_db_per_m);
-    free(r->resonances);
-    free(r->defect_modes_hz);
+    FT__FREE_ALL(r->f_hz, r->alpha, r->resp_offsets, r->load_labels, r->tdr_db_per_m,
+                 r->wave_decay_db_per_m, r->third_f_hz, r->third_db_per_m, r->resonances,
+                 r->defect_modes_hz);
     memset(r, 0, sizeof *r);
 }
 

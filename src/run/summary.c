@@ -8,19 +8,16 @@
 #include "run/figcols.h"
 #include "run/run_internal.h"
 #include "util/error.h"
+#include "util/util.h"
 
 int ft__figcols_add(ft__figcols *s, const char *name, size_t rank, double key)
 {
     if (ft__figcols_find(s, name) < s->n)
         return 0;
-    if (s->n == s->cap) {
-        const size_t cap = s->cap ? 2 * s->cap : 64;
-        ft__figcol *nc = realloc(s->c, cap * sizeof *nc);
-        if (!nc)
-            return -1;
-        s->c = nc;
-        s->cap = cap;
-    }
+    ft__figcol *c = ft__reserve_one(s->c, s->n, &s->cap, sizeof *s->c, 64);
+    if (!c)
+        return -1;
+    s->c = c;
     ft__figcol *col = &s->c[s->n++];
     snprintf(col->name, sizeof col->name, "%s", name);
     col->rank = rank;

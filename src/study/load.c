@@ -600,6 +600,23 @@ static ft_status load(const char *path, const ft_override *overrides, size_t n_o
     return st;
 }
 
+/* The arguments of ft_study_load and ft_study_plan_open (out: the output pointer is given):
+ * FT_OK, or FT_ERR_INVALID with the message in diag. */
+static ft_status check_load_args(ft_diag *diag, int out, const char *function, const char *path,
+                                 const ft_override *overrides, size_t n_overrides)
+{
+    if (!path || !out || (n_overrides && !overrides)) {
+        ft__diag_set(diag, path ? path : "", 0, 0, "", "invalid argument to %s", function);
+        return FT_ERR_INVALID;
+    }
+    for (size_t i = 0; i < n_overrides; i++)
+        if (!overrides[i].path || !overrides[i].value) {
+            ft__diag_set(diag, set_label, 0, 0, "", "override %zu has no path or no value", i);
+            return FT_ERR_INVALID;
+        }
+    return FT_OK;
+}
+
 static ft_status load_locale(const char *path, const ft_override *overrides, size_t n_overrides,
                              int one_case, ft_study_set *set, ft_diag *diag)
 {
@@ -612,15 +629,9 @@ static ft_status load_locale(const char *path, const ft_override *overrides, siz
     memset(diag, 0, sizeof *diag);
     if (set)
         memset(set, 0, sizeof *set);
-    if (!path || !set || (n_overrides && !overrides)) {
-        ft__diag_set(diag, path ? path : "", 0, 0, "", "invalid argument to ft_study_load");
-        return FT_ERR_INVALID;
-    }
-    for (size_t i = 0; i < n_overrides; i++)
-        if (!overrides[i].path || !overrides[i].value) {
-            ft__diag_set(diag, set_label, 0, 0, "", "override %zu has no path or no value", i);
-            return FT_ERR_INVALID;
-        }
+    st = check_load_args(diag, set != NULL, "ft_study_load", path, overrides, n_overrides);
+    if (st != FT_OK)
+        return st;
 
     /* Numbers in a study are always read with a '.' decimal point, whatever locale the
      * program runs under: switch this thread to the C locale for the duration of the load. */
@@ -742,22 +753,17 @@ ft_status ft_study_plan_open(const char *path, const ft_override *overrides, siz
     memset(diag, 0, sizeof *diag);
     if (plan)
         *plan = NULL;
-    if (!path || !plan || (n_overrides && !overrides)) {
-        ft__diag_set(diag, path ? path : "", 0, 0, "", "invalid argument to ft_study_plan_open");
-        return FT_ERR_INVALID;
-    }
-    for (size_t i = 0; i < n_overrides; i++)
-        if (!overrides[i].path || !overrides[i].value) {
-            ft__diag_set(diag, set_label, 0, 0, "", "override %zu has no path or no value", i);
-            return FT_ERR_INVALID;
-        }
+    ft_status st = check_load_args(diag, plan != NULL, "ft_study_plan_open", path, overrides,
+                                   n_overrides);
+    if (st != FT_OK)
+        return st;
     ft_study_plan *p = calloc(1, sizeof *p);
     if (!p) {
         ft__diag_set(diag, path, 0, 0, "", "out of memory");
         return FT_ERR_NOMEM;
     }
     locale_t old, c = c_numeric_begin(&old);
-    ft_status st = prepare(path, overrides, n_overrides, 0, p, diag);
+    st = prepare(path, overrides, n_overrides, 0, p, diag);
     /* the sample is validated now, as ft_study_load validates every case, and let go; the
      * other cases are validated when they are built (ft_study_plan_case) */
     for (size_t ci = 0; st == FT_OK && ci < p->n_cases; ci = next_sampled(p, ci)) {

@@ -113,11 +113,7 @@ static struct json_object *spring_json(const ft_spring *sp, const char *stiff_ke
         bad |= put_num(o, "loss_factor", sp->loss_factor);
     if (pitch)
         bad |= put_num(o, "pitch_stiffness", *pitch);
-    if (bad) {
-        json_object_put(o);
-        return NULL;
-    }
-    return o;
+    return finish(o, bad);
 }
 
 static struct json_object *support_json(const ft_support *s)
@@ -140,11 +136,7 @@ static struct json_object *support_json(const ft_support *s)
     if (!bad && s->has_ballast)
         bad = put_obj(o, "ballast",
                       spring_json(&s->ballast, "stiffness", &s->ballast_pitch.stiffness));
-    if (bad) {
-        json_object_put(o);
-        return NULL;
-    }
-    return o;
+    return finish(o, bad);
 }
 
 static struct json_object *rail_json(const ft_rail *r)
@@ -162,11 +154,7 @@ static struct json_object *rail_json(const ft_rail *r)
     if (r->kappa > 0 || r->beam == FT_BEAM_TIMOSHENKO)
         bad |= put_num(o, "kappa", r->kappa);
     bad |= put_num(o, "loss_factor", r->loss_factor);
-    if (bad) {
-        json_object_put(o);
-        return NULL;
-    }
-    return o;
+    return finish(o, bad);
 }
 
 /* ---- two rails (docs/study-format.md, "Two rails") ------------------------------------------ */
@@ -307,11 +295,7 @@ static struct json_object *layout_json(const ft_study *s)
         bad |= put_num(o, "period", l->period);
         break;
     }
-    if (bad) {
-        json_object_put(o);
-        return NULL;
-    }
-    return o;
+    return finish(o, bad);
 }
 
 static struct json_object *bands_json(const ft_bands_request *b)
@@ -330,11 +314,7 @@ static struct json_object *bands_json(const ft_bands_request *b)
     /* the loader filled in the library's defaults (ft_bands_request_defaults) */
     bad |= put_num(o, "edge_tolerance", b->edge_rel_tol);
     bad |= put_int(o, "edge_scan_points", (long long)b->edge_scan_points);
-    if (bad) {
-        json_object_put(o);
-        return NULL;
-    }
-    return o;
+    return finish(o, bad);
 }
 
 static struct json_object *position_json(const ft_position *p)
@@ -388,11 +368,7 @@ static struct json_object *receptance_json(const ft_study_receptance *r, int rai
     }
     bad |= put_nums(o, "response_at", r->response_at, r->n_resp);
     bad |= put_obj(o, "tdr_load_at", position_json(&r->tdr_load_at));
-    if (bad) {
-        json_object_put(o);
-        return NULL;
-    }
-    return o;
+    return finish(o, bad);
 }
 
 static struct json_object *moving_json(const ft_study_moving *m)
@@ -422,11 +398,7 @@ static struct json_object *moving_json(const ft_study_moving *m)
     }
     json_object_put(sp);
     json_object_put(fr);
-    if (bad) {
-        json_object_put(o);
-        return NULL;
-    }
-    return o;
+    return finish(o, bad);
 }
 
 static struct json_object *time_domain_json(const ft_study_time_domain *t)
@@ -490,11 +462,7 @@ static struct json_object *time_domain_json(const ft_study_time_domain *t)
     json_object_put(sp);
     json_object_put(vh);
     json_object_put(sf);
-    if (bad) {
-        json_object_put(o);
-        return NULL;
-    }
-    return o;
+    return finish(o, bad);
 }
 
 static struct json_object *build(const ft_study *s)
@@ -562,11 +530,7 @@ static struct json_object *build(const ft_study *s)
         bad |= put_obj(analyses, "time_domain", time_domain_json(&s->time_domain));
     if (!bad && s->moving_enabled)
         bad |= put_obj(analyses, "moving_load", moving_json(&s->moving));
-    if (bad) {
-        json_object_put(o);
-        return NULL;
-    }
-    return o;
+    return finish(o, bad);
 }
 
 struct json_object *ft_study_json(const ft_study *study)

@@ -5,6 +5,7 @@
 
 #include "floqtrack/time_domain_analysis.h"
 #include "util/error.h"
+#include "util/util.h"
 #include "util/parallel.h"
 
 void ft_time_domain_defects_from_cell(const ft_cell *cell, const ft_defect *defects, size_t n,
@@ -26,12 +27,8 @@ void ft_time_domain_analysis_free(ft_time_domain_analysis *a)
 {
     if (!a)
         return;
-    free(a->summary);
-    free(a->settled);
-    free(a->support_x_m);
-    free(a->max_ballast_force_n);
-    free(a->settlement_m);
-    free(a->gap_m);
+    FT__FREE_ALL(a->summary, a->settled, a->support_x_m, a->max_ballast_force_n, a->settlement_m,
+                 a->gap_m);
     memset(a, 0, sizeof *a);
 }
 

@@ -83,31 +83,36 @@ ft_status ft__td_steps(double f_max, int auto_f, int n_surfaces, const td_beam *
 }
 
 ft_status ft__td_ends(const ft_time_domain_request *rq, double L, double P, double x_first,
-                      td_ends *e, char *err, size_t errlen)
+                      const td_ends *e, char *err, size_t errlen)
 {
-    memset(e, 0, sizeof *e);
+    double len = 0.0, damp = 0.0, w0, w1;
     if (!rq->no_absorbing) {
-        e->abs_len = rq->absorbing_length > 0.0 ? rq->absorbing_length : fmin(10.0, 0.15 * L);
-        e->abs_damp = rq->absorbing_damping; /* 0: the default, set once f_max is known */
-        if (2.0 * e->abs_len >= L) {
+        len = rq->absorbing_length > 0.0 ? rq->absorbing_length : fmin(10.0, 0.15 * L);
+        damp = rq->absorbing_damping; /* 0: the default, set once f_max is known */
+        if (2.0 * len >= L) {
             snprintf(err, errlen, "absorbing_length %g m: two layers do not fit on the %g m track",
-                     e->abs_len, L);
+                     len, L);
             return FT_ERR_INVALID;
         }
     }
-    if (rq->window_end > rq->window_start) {
-        e->win0 = rq->window_start;
-        e->win1 = rq->window_end;
+    const int automatic = !(rq->window_end > rq->window_start);
+    if (!automatic) {
+        w0 = rq->window_start;
+        w1 = rq->window_end;
     } else {
         const double W = 3.0 * P;
-        e->win0 = P * floor((0.5 * L - 0.5 * W) / P) + x_first;
-        e->win1 = e->win0 + W;
-        e->auto_window = 1;
+        w0 = P * floor((0.5 * L - 0.5 * W) / P) + x_first;
+        w1 = w0 + W;
     }
-    if (e->win0 < e->abs_len + P || e->win1 > L - e->abs_len - P) {
+    *e->abs_len = len;
+    *e->abs_damp = damp;
+    *e->win0 = w0;
+    *e->win1 = w1;
+    if (e->auto_window)
+        *e->auto_window = automatic;
+    if (w0 < len + P || w1 > L - len - P) {
         snprintf(err, errlen, "the result window [%g, %g] m must lie at least one period away "
-                 "from the absorbing layers (track %g m, layers %g m)", e->win0, e->win1, L,
-                 e->abs_len);
+                 "from the absorbing layers (track %g m, layers %g m)", w0, w1, L, len);
         return FT_ERR_INVALID;
     }
     return FT_OK;

@@ -3,6 +3,7 @@
  * product M p + C q in diagonal storage; cached unit-load responses for the forces that act
  * through the shape functions of a point; the start at rest. */
 #include "timedomain/td_run.h"
+#include "util/util.h"
 
 #include <math.h>
 #include <stdlib.h>
@@ -42,11 +43,7 @@ void ft__td_run_free(td_run *R)
     free(R->C);
     free(R->Cd);
     ft__td_factor_free(&R->F);
-    free(R->mem);
-    free(R->work);
-    free(R->Y);
-    free(R->Ylo);
-    free(R->hG);
+    FT__FREE_ALL(R->mem, R->work, R->Y, R->Ylo, R->hG);
     for (int k = 0; k < N_COLS; k++)
         free(R->cols[k].x);
     memset(R, 0, sizeof *R);

@@ -177,16 +177,11 @@ static ft_status plan_create(ft_time_domain_plan **out, const ft_cell *cell,
     /* absorbing layers and window (before the mesh: the layers enter the damping matrix) */
     const double P = cell->period;
     const double Lt = (double)(size_t)ceil(rq->track_length / P - 1e-9) * P;
-    td_ends e;
+    const td_ends e = {&p->abs_len, &p->abs_damp, &p->win0, &p->win1, &p->auto_window};
     char err[256];
     st = ft__td_ends(rq, Lt, P, cell->continuous ? 0.0 : cell->bodies[0].x[0], &e, err, sizeof err);
     if (st != FT_OK)
         return ft__td_fail(p, st, "%s", err);
-    p->abs_len = e.abs_len;
-    p->abs_damp = e.abs_damp;
-    p->win0 = e.win0;
-    p->win1 = e.win1;
-    p->auto_window = e.auto_window;
     st = build(p);
     /* every speed of the request must fit the track before anything runs */
     const size_t nsp = ft_time_domain_speed_count(&rq->speeds);
@@ -236,19 +231,9 @@ void ft_time_domain_plan_destroy(ft_time_domain_plan *p)
     if (!p)
         return;
     ft_cell_free(&p->cell);
-    free(p->defects);
-    free(p->profile);
-    free(p->node_x);
-    free(p->elem);
-    free(p->shapes);
-    free(p->hang);
-    free(p->sup);
+    FT__FREE_ALL(p->defects, p->profile, p->node_x, p->elem, p->shapes, p->hang, p->sup);
     ft__td_pattern_free(&p->pat);
-    free(p->K);
-    free(p->M);
-    free(p->Cv);
-    free(p->Ce);
-    free(p->f_grav);
+    FT__FREE_ALL(p->K, p->M, p->Cv, p->Ce, p->f_grav);
     ft__td_factor_free(&p->Kst);
     free(p->ord.perm);
     free(p->ord.seg);

@@ -62,15 +62,15 @@ ft_status ft__td_steps(double f_max, int auto_f, int n_surfaces, const td_beam *
  * the one- and two-rail time domains (docs/theory-time-domain.md, "Ends"): layers of the
  * request's length (default min(10 m, 0.15 L)) unless no_absorbing, both fitting on the track;
  * the request's window, else three periods from the support x_first of a cell near the middle
- * (auto_window set); the window at least one period inside the layers. FT_OK or FT_ERR_INVALID
- * with the message in err. */
+ * (*auto_window 1); the window at least one period inside the layers. FT_OK or FT_ERR_INVALID
+ * with the message in err. The results go where e points (a plan's fields). */
 typedef struct td_ends {
-    double abs_len, abs_damp; /* the layers' length (0: none), m, and damping (0: default) */
-    double win0, win1;        /* the result window, m */
-    int auto_window;
+    double *abs_len, *abs_damp; /* the layers' length (0: none), m, and damping (0: default) */
+    double *win0, *win1;        /* the result window, m */
+    int *auto_window;           /* may be NULL */
 } td_ends;
 ft_status ft__td_ends(const ft_time_domain_request *rq, double L, double P, double x_first,
-                      td_ends *e, char *err, size_t errlen);
+                      const td_ends *e, char *err, size_t errlen);
 
 /* The most nodes of a rail, checked in floating point before anything is allocated: 2e6 nodes
  * need about 3 GB of matrices and factor (the default 120 m track has 1,200). */

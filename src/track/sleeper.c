@@ -133,15 +133,6 @@ static int beam_nodes(ft__tr_type *t, double f_max_hz)
     return 0;
 }
 
-static size_t nearest(const double *y, size_t n, double v)
-{
-    size_t b = 0;
-    for (size_t i = 1; i < n; i++)
-        if (fabs(y[i] - v) < fabs(y[b] - v))
-            b = i;
-    return b;
-}
-
 /* Degrees of freedom of a beam sleeper, the span kinds (length, zone) and the special nodes. */
 static void beam_dofs(ft__tr_type *t)
 {
@@ -149,7 +140,7 @@ static void beam_dofs(ft__tr_type *t)
     long d = 0;
     t->crack_node = (size_t)-1;
     if (crack_splits(s))
-        t->crack_node = nearest(t->y, t->n_nodes, s->crack.position);
+        t->crack_node = ft__tr_nearest(t->y, t->n_nodes, s->crack.position);
     for (size_t i = 0; i < t->n_nodes; i++) {
         t->dof[2 * i] = d++;
         t->dof[2 * i + 1] = d++;
@@ -176,8 +167,8 @@ static void beam_dofs(ft__tr_type *t)
         t->span_kind[i] = j;
     }
     for (int r = 0; r < 2; r++)
-        t->seat_node[r] = nearest(t->y, t->n_nodes, t->sl.y_seat[r]);
-    t->centre_node = nearest(t->y, t->n_nodes, 0.0);
+        t->seat_node[r] = ft__tr_nearest(t->y, t->n_nodes, t->sl.y_seat[r]);
+    t->centre_node = ft__tr_nearest(t->y, t->n_nodes, 0.0);
 }
 
 int ft__tr_type_init(ft__tr_type *t, const ft_track_sleeper *sl, double f_max_hz)

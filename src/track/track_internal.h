@@ -15,10 +15,12 @@
 
 #include <complex.h>
 #include <lapacke.h>
+#include <math.h>
 #include <stddef.h>
 #include <stdlib.h>
 
 #include "floqtrack/track.h"
+#include "util/util.h"
 
 /* Largest growth exp(TR_KL_MAX) of a wave across one span before it is split (as the one-rail
  * solver: the span stiffness loses about exp(kL) eps of relative accuracy). */
@@ -32,17 +34,8 @@
 /* Cut coordinates per side of a line: (w, psi) per rail. */
 #define TR_MAX_B 8
 
-/* free() each of n owned blocks (the clear functions list what they own in a table) */
-static inline void ft__tr_free_all(void *const *p, size_t n)
-{
-    for (size_t i = 0; i < n; i++)
-        free(p[i]);
-}
-#define TR_FREE_ALL(...)                                                                          \
-    do {                                                                                          \
-        void *const owned_[] = {__VA_ARGS__};                                                     \
-        ft__tr_free_all(owned_, sizeof owned_ / sizeof owned_[0]);                                    \
-    } while (0)
+/* free() each of the owned blocks listed (util.h) */
+#define TR_FREE_ALL FT__FREE_ALL
 
 /* |re| + |im| */
 static inline double ft__tr_mag(double complex z) { return fabs(creal(z)) + fabs(cimag(z)); }
@@ -81,6 +74,17 @@ typedef struct ft__tr_type {
     lapack_int *ipiv;
     double *cnt_A;              /* counting (count.c): Re A_ss of the last undamped eval    */
 } ft__tr_type;
+
+/* The node of y[0..n) nearest to v (the first of equals): a sleeper's crack, seats and centre
+ * on its node chain, in the frequency and the time domain alike. */
+static inline size_t ft__tr_nearest(const double *y, size_t n, double v)
+{
+    size_t k = 0;
+    for (size_t i = 1; i < n; i++)
+        if (fabs(y[i] - v) < fabs(y[k] - v))
+            k = i;
+    return k;
+}
 
 /* A beam sleeper's section as a rail (E, I, mass per metre, A, G, kappa, loss factor; its beam
  * theory), so that ft__rail_props_get and the beam code of the rail serve the sleeper too. */

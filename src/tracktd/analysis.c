@@ -7,16 +7,13 @@
 #include "floqtrack/track_time_domain.h"
 #include "output/output.h"
 #include "util/error.h"
+#include "util/util.h"
 
 void ft_track_td_analysis_free(ft_track_td_analysis *a)
 {
     if (!a)
         return;
-    free(a->summary);
-    free(a->observe);
-    free(a->observe_x_m);
-    free(a->sleeper_min);
-    free(a->sleeper_max);
+    FT__FREE_ALL(a->summary, a->observe, a->observe_x_m, a->sleeper_min, a->sleeper_max);
     memset(a, 0, sizeof *a);
 }
 

@@ -176,16 +176,10 @@ static ft_status layers_and_window(ft_track_td_plan *p)
     p->length = L;
     ft_time_domain_request o;
     one_rail_request(rq, &o);
-    td_ends e;
+    const td_ends e = {&p->abs_len, &p->abs_damp, &p->win0, &p->win1, NULL};
     char err[256];
     const ft_status st = ft__td_ends(&o, L, P, p->cell.sleepers[0].x_centre, &e, err, sizeof err);
-    if (st != FT_OK)
-        return ft__ttd_fail(p, st, "%s", err);
-    p->abs_len = e.abs_len;
-    p->abs_damp = e.abs_damp;
-    p->win0 = e.win0;
-    p->win1 = e.win1;
-    return FT_OK;
+    return st == FT_OK ? FT_OK : ft__ttd_fail(p, st, "%s", err);
 }
 
 /* The observed sleepers (the request's, else each defect's, else the one nearest the window's
@@ -332,10 +326,7 @@ void ft_track_td_plan_destroy(ft_track_td_plan *p)
     if (!p)
         return;
     ft_track_cell_free(&p->cell);
-    free(p->defects);
-    free(p->observe_req);
-    free(p->profile[0]);
-    free(p->profile[1]);
+    FT__FREE_ALL(p->defects, p->observe_req, p->profile[0], p->profile[1]);
     for (int r = 0; r < 2; r++)
         free(p->node_x[r]);
     free(p->shapes);

@@ -337,15 +337,6 @@ static int crack_splits(const ft_sleeper *s)
     return s->crack.present && (isfinite(s->crack.rotational.stiffness) || s->crack.shear_flexible);
 }
 
-static size_t nearest_node(const double *y, size_t n, double v)
-{
-    size_t k = 0;
-    for (size_t i = 1; i < n; i++)
-        if (fabs(y[i] - v) < fabs(y[k] - v))
-            k = i;
-    return k;
-}
-
 /* The dofs of element e: (w, psi) of its left node (the crack's right side when it starts
  * there) and of its right node. */
 static void elem_dofs(const beam_mesh *m, size_t e, int d[4])
@@ -407,7 +398,7 @@ static int beam_mesh_build(beam_mesh *m, const ttd_type *t, double h)
                     m->ez[e] = (int)z;
     }
     if (crack_splits(s))
-        m->crack = nearest_node(m->y, nn, s->crack.position);
+        m->crack = ft__tr_nearest(m->y, nn, s->crack.position);
     int d = 2 * t->nf;
     for (size_t i = 0; i < nn; i++) {
         m->dw[i] = d++;
@@ -427,8 +418,8 @@ static int beam_mesh_build(beam_mesh *m, const ttd_type *t, double h)
     m->theta = t->nf == 2 ? d++ : -1;
     m->n = d;
     for (int r = 0; r < 2; r++)
-        m->seat[r] = nearest_node(m->y, nn, t->sl.y_seat[r]);
-    m->centre = nearest_node(m->y, nn, 0.0);
+        m->seat[r] = ft__tr_nearest(m->y, nn, t->sl.y_seat[r]);
+    m->centre = ft__tr_nearest(m->y, nn, 0.0);
     return 0;
 }
 
@@ -568,7 +559,7 @@ static void beam_build(fe_b *b, const ttd_type *t, const beam_mesh *m)
     /* the mirror: node i <-> the node at -y_i; w even, psi odd; the crack's sides swap */
     const double tol = 1e-9 * s->length;
     for (size_t i = 0; i < m->nn; i++) {
-        const size_t j = nearest_node(m->y, m->nn, -m->y[i]);
+        const size_t j = ft__tr_nearest(m->y, m->nn, -m->y[i]);
         if (fabs(m->y[j] + m->y[i]) > tol || j < i)
             continue;
         if (i == m->crack) {

@@ -51,10 +51,7 @@ void ft__quad_ws_free(ft__quad_ws *ws)
 {
     if (!ws)
         return;
-    free(ws->pan);
-    free(ws->res);
-    free(ws->heap);
-    free(ws->total);
+    FT__FREE_ALL(ws->pan, ws->res, ws->heap, ws->total);
     memset(ws, 0, sizeof *ws);
 }
 

@@ -3,6 +3,20 @@
 #define FT_UTIL_UTIL_H
 
 #include <stddef.h>
+#include <stdlib.h>
+
+/* free() each of n owned blocks: the clear and destroy functions list what they own in one
+ * table (FT__FREE_ALL(a->x, a->y, ...)) rather than a line each. */
+static inline void ft__free_all(void *const *p, size_t n)
+{
+    for (size_t i = 0; i < n; i++)
+        free(p[i]);
+}
+#define FT__FREE_ALL(...)                                                                          \
+    do {                                                                                           \
+        void *const owned_[] = {__VA_ARGS__};                                                      \
+        ft__free_all(owned_, sizeof owned_ / sizeof owned_[0]);                                    \
+    } while (0)
 
 /* qsort comparator for doubles, ascending: (x > y) - (x < y) (NaNs compare equal to all). */
 int ft__cmp_double(const void *a, const void *b);
