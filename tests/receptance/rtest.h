@@ -18,6 +18,7 @@
 #include <stdarg.h>
 #include <stddef.h>
 #include <stdio.h>
+#include <string.h>
 
 #include "floqtrack/floqtrack.h"
 #include "floqtrack/receptance.h"
@@ -72,6 +73,23 @@ static inline void rt_worst_report(const rt_worst *w, const char *name, double t
 
 /* The standard track of the checks is ftt_uic60 / ftt_chain (tests/common/ft_test.h). */
 
+/* The layouts of the case tables: classic, bi-periodic {s0, s1}, double-fastener (spacing,
+ * gap between the two fasteners of a sleeper); every other field zero. */
+static inline ft_layout rt_layout(ft_layout_kind kind, double spacing, double second)
+{
+    ft_layout l;
+    memset(&l, 0, sizeof l);
+    l.kind = kind;
+    if (kind == FT_LAYOUT_BIPERIODIC) {
+        l.spacings[0] = spacing;
+        l.spacings[1] = second;
+    } else {
+        l.spacing = spacing;
+        l.fastener_gap = second;
+    }
+    return l;
+}
+
 /* ft_cell_build with a printed failure; 0 on success. */
 static inline int rt_build(ft_cell *cell, const ft_rail *rail, const ft_support *support,
                            const ft_spring *foundation, const ft_layout *layout)
@@ -82,6 +100,14 @@ static inline int rt_build(ft_cell *cell, const ft_rail *rail, const ft_support 
         return -1;
     }
     return 0;
+}
+
+/* The cell of the standard rail (ftt_uic60 of theory) on support and layout (rt_build). */
+static inline int rt_uic60_cell(ft_cell *cell, ft_beam_theory theory, const ft_support *support,
+                                const ft_layout *layout)
+{
+    const ft_rail rail = ftt_uic60(theory);
+    return rt_build(cell, &rail, support, NULL, layout);
 }
 
 /* |lambda_1| = exp(Re mu) per period of the least attenuated wave at f_hz[0..n-1]. Returns -1

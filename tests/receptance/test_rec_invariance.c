@@ -228,8 +228,7 @@ int main(void)
     memset(cases, 0, sizeof cases);
 
     cases[0].name = "classic 0.6";
-    cases[0].layout.kind = FT_LAYOUT_CLASSIC;
-    cases[0].layout.spacing = 0.6;
+    cases[0].layout = rt_layout(FT_LAYOUT_CLASSIC, 0.6, 0.0);
     cases[0].support = chain;
     cases[0].x_load = 0.3;
     cases[0].x_load_sup = 0.0;
@@ -244,9 +243,7 @@ int main(void)
     cases[0].sb[0] = 0.5 - 0.6; /* nodes 0, 0.3, 0.5: cut 0.15 */
 
     cases[1].name = "bi-periodic {0.5, 0.7}";
-    cases[1].layout.kind = FT_LAYOUT_BIPERIODIC;
-    cases[1].layout.spacings[0] = 0.5;
-    cases[1].layout.spacings[1] = 0.7;
+    cases[1].layout = rt_layout(FT_LAYOUT_BIPERIODIC, 0.5, 0.7);
     cases[1].support = chain;
     cases[1].x_load = 0.25;
     cases[1].x_load_sup = 0.5;
@@ -265,9 +262,7 @@ int main(void)
     ft_support df = chain;
     df.sleeper_pitch_inertia = 4.0;
     cases[2].name = "double-fastener 0.65/0.25";
-    cases[2].layout.kind = FT_LAYOUT_DOUBLE_FASTENER;
-    cases[2].layout.spacing = 0.65;
-    cases[2].layout.fastener_gap = 0.25;
+    cases[2].layout = rt_layout(FT_LAYOUT_DOUBLE_FASTENER, 0.65, 0.25);
     cases[2].support = df;
     cases[2].x_load = 0.325;
     cases[2].x_load_sup = 0.125;

@@ -157,9 +157,7 @@ int main(void)
     memset(cases, 0, sizeof cases);
 
     cases[0].name = "bi-periodic {0.5, 0.7}";
-    cases[0].layout.kind = FT_LAYOUT_BIPERIODIC;
-    cases[0].layout.spacings[0] = 0.5;
-    cases[0].layout.spacings[1] = 0.7;
+    cases[0].layout = rt_layout(FT_LAYOUT_BIPERIODIC, 0.5, 0.7);
     cases[0].support = chain;
     cases[0].kind = 0;
     cases[0].n_load = 4;
@@ -174,9 +172,7 @@ int main(void)
     ft_support df = chain;
     df.sleeper_pitch_inertia = 4.0;
     cases[1].name = "double-fastener 0.65/0.25, default pitch";
-    cases[1].layout.kind = FT_LAYOUT_DOUBLE_FASTENER;
-    cases[1].layout.spacing = 0.65;
-    cases[1].layout.fastener_gap = 0.25;
+    cases[1].layout = rt_layout(FT_LAYOUT_DOUBLE_FASTENER, 0.65, 0.25);
     cases[1].support = df;
     cases[1].kind = 1;
     cases[1].ballast_split = 1;
@@ -196,8 +192,7 @@ int main(void)
     cases[2].ballast_split = 0;
 
     cases[3].name = "classic 0.6, viscous pad and ballast";
-    cases[3].layout.kind = FT_LAYOUT_CLASSIC;
-    cases[3].layout.spacing = 0.6;
+    cases[3].layout = rt_layout(FT_LAYOUT_CLASSIC, 0.6, 0.0);
     cases[3].support = chain;
     cases[3].support.pad.loss_factor = 0.0;
     cases[3].support.pad.damping = 2.5e4;     /* N s/m */

@@ -37,9 +37,8 @@ typedef struct rcase {
 
 static void run(const rcase *c, ft_beam_theory theory, int undamped)
 {
-    const ft_rail rail = ftt_uic60(theory);
     ft_cell cell;
-    if (rt_build(&cell, &rail, &c->support, NULL, &c->layout) != 0)
+    if (rt_uic60_cell(&cell, theory, &c->support, &c->layout) != 0)
         return;
     const double P = cell.period;
     double f[NF];
@@ -85,9 +84,7 @@ int main(void)
     memset(cases, 0, sizeof cases);
 
     cases[0].name = "bi-periodic {0.5, 0.7}";
-    cases[0].layout.kind = FT_LAYOUT_BIPERIODIC;
-    cases[0].layout.spacings[0] = 0.5;
-    cases[0].layout.spacings[1] = 0.7;
+    cases[0].layout = rt_layout(FT_LAYOUT_BIPERIODIC, 0.5, 0.7);
     cases[0].support = chain;
     {
         /* cell coordinates (period 1.2): a support, mid-short-span, mid-long-span, the other
@@ -100,9 +97,7 @@ int main(void)
     ft_support df = chain;
     df.sleeper_pitch_inertia = 4.0;
     cases[1].name = "double-fastener 0.65/0.25";
-    cases[1].layout.kind = FT_LAYOUT_DOUBLE_FASTENER;
-    cases[1].layout.spacing = 0.65;
-    cases[1].layout.fastener_gap = 0.25;
+    cases[1].layout = rt_layout(FT_LAYOUT_DOUBLE_FASTENER, 0.65, 0.25);
     cases[1].support = df;
     {
         /* sleeper centre, fastener (0.125), between sleepers (0.325), the other fastener
@@ -113,8 +108,7 @@ int main(void)
     }
 
     cases[2].name = "classic 0.6";
-    cases[2].layout.kind = FT_LAYOUT_CLASSIC;
-    cases[2].layout.spacing = 0.6;
+    cases[2].layout = rt_layout(FT_LAYOUT_CLASSIC, 0.6, 0.0);
     cases[2].support = chain;
     {
         const double x[NP] = {0.0, 0.3 + 0.6, 0.1 - 1.8, 0.45 + 6.0, 0.2 - 6.0, 0.53 + 1.2,
