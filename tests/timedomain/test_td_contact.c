@@ -24,13 +24,10 @@ typedef struct rec {
 static int record(const ft_time_domain_history_row *row, void *user)
 {
     rec *h = user;
-    if (h->n == h->cap) {
-        h->cap = h->cap ? 2 * h->cap : 4096;
-        ft_time_domain_history_row *nr = realloc(h->r, h->cap * sizeof *nr);
-        if (!nr)
-            return 1;
-        h->r = nr;
-    }
+    ft_time_domain_history_row *nr = ftt_grow(h->r, h->n, &h->cap, sizeof *nr);
+    if (!nr)
+        return 1;
+    h->r = nr;
     h->r[h->n++] = *row;
     return 0;
 }

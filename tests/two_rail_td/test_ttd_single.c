@@ -33,13 +33,15 @@ typedef struct rec {
     size_t n, cap;
     double *t, *c0, *c1, *z, *roll;
 } rec;
+/* the five series of a rec, grown and freed together */
+#define REC_COLS(h) {&(h)->t, &(h)->c0, &(h)->c1, &(h)->z, &(h)->roll}
 
 static int record(const ft_track_td_history_row *row, void *user)
 {
     rec *h = user;
     if (h->n == h->cap) {
         h->cap = h->cap ? 2 * h->cap : 4096;
-        double **cols[5] = {&h->t, &h->c0, &h->c1, &h->z, &h->roll};
+        double **cols[5] = REC_COLS(h);
         for (int k = 0; k < 5; k++) {
             double *nc = realloc(*cols[k], h->cap * sizeof **cols[k]);
             if (!nc)
@@ -58,11 +60,9 @@ static int record(const ft_track_td_history_row *row, void *user)
 
 static void rec_free(rec *h)
 {
-    free(h->t);
-    free(h->c0);
-    free(h->c1);
-    free(h->z);
-    free(h->roll);
+    double **cols[5] = REC_COLS(h);
+    for (int k = 0; k < 5; k++)
+        free(*cols[k]);
     memset(h, 0, sizeof *h);
 }
 
@@ -74,13 +74,10 @@ typedef struct rec1 {
 static int record1(const ft_time_domain_history_row *row, void *user)
 {
     rec1 *h = user;
-    if (h->n == h->cap) {
-        h->cap = h->cap ? 2 * h->cap : 4096;
-        double *nc = realloc(h->c, h->cap * sizeof *nc);
-        if (!nc)
-            return 1;
-        h->c = nc;
-    }
+    double *nc = ftt_grow(h->c, h->n, &h->cap, sizeof *nc);
+    if (!nc)
+        return 1;
+    h->c = nc;
     h->c[h->n++] = row->contact_n;
     return 0;
 }
