@@ -112,20 +112,6 @@ static inline int ftt_summary(const char *name)
     return ftt_failed ? 1 : 0;
 }
 
-/* The growable arrays of the tests' history recorders: p (NULL at first) with room for at least
- * n + 1 elements of size sz, *cap doubled (4096 at first) when it is full; NULL when out of
- * memory (p is then left as it was, for the caller to free). */
-static inline void *ftt_grow(void *p, size_t n, size_t *cap, size_t sz)
-{
-    if (n < *cap)
-        return p;
-    const size_t nc = *cap ? 2 * *cap : 4096;
-    void *q = realloc(p, nc * sz);
-    if (q)
-        *cap = nc;
-    return q;
-}
-
 /* A test run as PROG STUDIES_DIR: path = STUDIES_DIR/file; 0, or 2 (the exit status) after
  * the usage line on stderr. */
 static inline int ftt_studies_arg(int argc, char **argv, const char *file, char *path, size_t len)

@@ -26,8 +26,12 @@
 static const char *studies;
 
 /* Load STUDIES/name (with overrides) and run its case `c`; NULL (a failed check) on error. */
+static void check_catalogue(const ft_run *run, const char *what);
+
+/* Case c of the study file name (with the overrides ov) run by the library, its figures
+ * checked against the catalogue (check_catalogue(run, what)); NULL when it failed. */
 static ft_run *run_study(const char *name, const ft_override *ov, size_t n_ov, size_t c,
-                         ft_study_set *set)
+                         ft_study_set *set, const char *what)
 {
     char path[1024];
     ft_diag diag;
@@ -38,7 +42,14 @@ static ft_run *run_study(const char *name, const ft_override *ov, size_t n_ov, s
     const ft_run_options opts = {.layout_metrics = set->is_compare};
     if (!ftt_require(name, ft_run_case(&run, &set->cases[c].study, &opts) == FT_OK, ft_errmsg()))
         return NULL;
+    check_catalogue(run, what);
     return run;
+}
+
+static void run_done(ft_run *run, ft_study_set *set)
+{
+    ft_run_destroy(run);
+    ft_study_set_free(set);
 }
 
 static double figure(const ft_run *run, const char *name)
@@ -79,10 +90,9 @@ static void check_catalogue(const ft_run *run, const char *what)
 static void classic(void)
 {
     ft_study_set set;
-    ft_run *run = run_study("classic.yaml", NULL, 0, 0, &set);
+    ft_run *run = run_study("classic.yaml", NULL, 0, 0, &set, "classic.yaml");
     if (!run)
         return;
-    check_catalogue(run, "classic.yaml");
     const ft_rail *rail = &set.cases[0].study.rail;
     const double pp = ft_pinned_pinned_hz(rail, 0.6, 1);
     ftt_close("classic: bands.pp_stop_lo_hz = Timoshenko pinned-pinned frequency",
@@ -114,8 +124,7 @@ static void classic(void)
     const char *json = ft_run_json(run);
     ftt_require("classic: run record holds the bands and the figures",
                 json && strstr(json, "\"bands\"") && strstr(json, "\"figures\""), NULL);
-    ft_run_destroy(run);
-    ft_study_set_free(&set);
+    run_done(run, &set);
 }
 
 /* Two rails (issue 14): the figures of a shipped two-rail study are catalogue entries; the
@@ -128,10 +137,10 @@ static void two_rail(void)
                                "[{kind: in-phase, at: support}, "
                                "{kind: out-of-phase, at: support}]"}};
     ft_study_set set;
-    ft_run *run = run_study("fractured-sleeper.yaml", ov, 2, 2, &set);
+    ft_run *run = run_study("fractured-sleeper.yaml", ov, 2, 2, &set,
+                            "fractured-sleeper.yaml, crack at l/4");
     if (!run)
         return;
-    check_catalogue(run, "fractured-sleeper.yaml, crack at l/4");
     static const char *const named[] = {"track.sleeper_mode1_hz", "bands.cut_on_hz",
                                         "bands.out_of_phase_cut_on_hz",
                                         "receptance.full_track_hz",
@@ -140,17 +149,15 @@ static void two_rail(void)
                                         "tdr.out_of_phase_band_1000_db_per_m"};
     for (size_t i = 0; i < sizeof named / sizeof named[0]; i++)
         ftt_check(ft_run_find_figure(run, named[i]) != NULL, "two rails: %s", named[i]);
-    ft_run_destroy(run);
-    ft_study_set_free(&set);
+    run_done(run, &set);
 }
 
 static void receptance(void)
 {
     ft_study_set set;
-    ft_run *run = run_study("receptance.yaml", NULL, 0, 0, &set);
+    ft_run *run = run_study("receptance.yaml", NULL, 0, 0, &set, "receptance.yaml");
     if (!run)
         return;
-    check_catalogue(run, "receptance.yaml");
     const ft_table *r = ft_run_find_table(run, "receptance.csv");
     const double peak = figure(run, "receptance.peak_m_per_n");
     double largest = 0.0;
@@ -185,8 +192,7 @@ static void receptance(void)
     ftt_check(all && t && n_tdr == ft_table_rows(t) && n_tdr == 26,
               "receptance: one tdr.band figure per row of tdr_third_octave.csv (%zu; 26 bands "
               "12.5 Hz - 4 kHz), named by nominal centre (12p5, 31p5, 63, 1250, 4000)", n_tdr);
-    ft_run_destroy(run);
-    ft_study_set_free(&set);
+    run_done(run, &set);
 }
 
 static void moving_eb(void)
@@ -196,10 +202,10 @@ static void moving_eb(void)
                               {"analyses.moving_load.speed.points", "5"},
                               {"analyses.moving_load.frequency.points", "5"}};
     ft_study_set set;
-    ft_run *run = run_study("moving-load.yaml", ov, 3, 0, &set);
+    ft_run *run =
+        run_study("moving-load.yaml", ov, 3, 0, &set, "moving-load.yaml, Euler-Bernoulli");
     if (!run)
         return;
-    check_catalogue(run, "moving-load.yaml, Euler-Bernoulli");
     const ft_study *s = &set.cases[0].study;
     const double c = s->foundation.stiffness, EI = s->rail.E * s->rail.second_moment,
                  m = s->rail.mass;
@@ -210,17 +216,15 @@ static void moving_eb(void)
               sqrt(c / m) / (2.0 * FTT_PI), 1e-14, 0.0);
     ftt_close("moving: foundation of a continuous layout is its own",
               figure(run, "moving.foundation_n_per_m2"), c, 0.0, 0.0);
-    ft_run_destroy(run);
-    ft_study_set_free(&set);
+    run_done(run, &set);
 }
 
 static void settlement(void)
 {
     ft_study_set set;
-    ft_run *run = run_study("settlement.yaml", NULL, 0, 0, &set);
+    ft_run *run = run_study("settlement.yaml", NULL, 0, 0, &set, "settlement.yaml");
     if (!run)
         return;
-    check_catalogue(run, "settlement.yaml");
     const ft_time_domain_vehicle *v = &set.cases[0].study.time_domain.vehicle;
     ftt_close("time domain: f_static = (wheel + body) g", figure(run, "time_domain.f_static_n"),
               (v->wheel_mass + v->body_mass) * 9.81, 1e-15, 0.0);
@@ -239,8 +243,7 @@ static void settlement(void)
                 NULL);
     ftt_require("settlement: held histories (no stream) are tables: none requested",
                 ft_run_find_table(run, "history_100.csv") == NULL, NULL);
-    ft_run_destroy(run);
-    ft_study_set_free(&set);
+    run_done(run, &set);
 }
 
 static void sweep(void)

@@ -51,6 +51,17 @@ static inline void st_mkdtemp(char *dir, size_t len, const char *name)
     }
 }
 
+/* Remove the files names (NULL-terminated) of the temporary folder dir, then the folder. */
+static inline void st_remove_all(const char *dir, const char *const *names)
+{
+    char path[1024];
+    for (size_t i = 0; names[i]; i++) {
+        snprintf(path, sizeof path, "%s/%s", dir, names[i]);
+        remove(path);
+    }
+    rmdir(dir);
+}
+
 /* Print a failed load so that a broken test says why. */
 static inline void st_print_diag(const ft_diag *d)
 {

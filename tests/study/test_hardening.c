@@ -470,11 +470,6 @@ int main(void)
     test_data_root_swap();
     static const char *const names[] = {"classic.yaml", "deep-sweep.yaml", "nul.yaml",
                                         "profile.yaml", "fit.yaml", "sub-m.csv", NULL};
-    char path[1024];
-    for (size_t i = 0; names[i]; i++) {
-        snprintf(path, sizeof path, "%s/%s", tmpdir, names[i]);
-        remove(path);
-    }
-    rmdir(tmpdir);
+    st_remove_all(tmpdir, names);
     return ftt_summary("study_hardening");
 }

@@ -289,43 +289,29 @@ static void test_overrides(void)
         load_fails(cpath, key_on_list, 1, "--set", 1, 17, "layout.supports.x", "is a list");
     }
 
-    /* Errors: a bad value points into "path=value" on line 1 of "--set". */
-    {
-        const ft_override ov[] = {{"support.pad.stiffness", "-5"}};
-        load_fails(path, ov, 1, "--set", 1, 23, "support.pad.stiffness", "must be > 0 (got -5)");
-    }
-    {
-        const ft_override ov[] = {{"layout.spacing", "abc"}};
-        load_fails(path, ov, 1, "--set", 1, 16, "layout.spacing", "expected a number");
-    }
-    { /* An element of a flow value. */
-        const ft_override ov[] = {{"layout", "{kind: bi-periodic, spacings: [0.5, -0.7]}"}};
-        load_fails(path, ov, 1, "--set", 1, 44, "layout.spacings[1]", "must be > 0");
-    }
-    { /* A syntax error in the value. */
-        const ft_override ov[] = {{"layout.spacing", "[0.5"}};
-        load_fails(path, ov, 1, "--set", 1, 20, "layout.spacing", "closing bracket");
-    }
-    {
-        const ft_override ov[] = {{"rail.E.x", "1"}};
-        load_fails(path, ov, 1, "--set", 1, 8, "rail.E.x", "rail.E is a scalar");
-    }
-    { /* A created key the schema does not know is reported where the path names it. */
-        const ft_override ov[] = {{"rail.youngs", "1"}};
-        load_fails(path, ov, 1, "--set", 1, 6, "rail.youngs", "unknown key");
-    }
-    {
-        const ft_override ov[] = {{"rail..E", "1"}};
-        load_fails(path, ov, 1, "--set", 1, 6, "rail..E", "empty key");
-    }
-    {
-        const ft_override ov[] = {{"rail.E", ""}};
-        load_fails(path, ov, 1, "--set", 1, 8, "rail.E", "missing value");
-    }
-    { /* A quoted number stays a string, on the command line too. */
-        const ft_override ov[] = {{"rail.E", "'2e11'"}};
-        load_fails(path, ov, 1, "--set", 1, 8, "rail.E", "quoted");
-    }
+    /* Errors: a bad value points into "path=value" on line 1 of "--set", at column col. */
+    static const struct {
+        ft_override ov;
+        int col;
+        const char *key, *message;
+    } bad[] = {
+        {{"support.pad.stiffness", "-5"}, 23, "support.pad.stiffness", "must be > 0 (got -5)"},
+        {{"layout.spacing", "abc"}, 16, "layout.spacing", "expected a number"},
+        /* an element of a flow value */
+        {{"layout", "{kind: bi-periodic, spacings: [0.5, -0.7]}"}, 44, "layout.spacings[1]",
+         "must be > 0"},
+        /* a syntax error in the value */
+        {{"layout.spacing", "[0.5"}, 20, "layout.spacing", "closing bracket"},
+        {{"rail.E.x", "1"}, 8, "rail.E.x", "rail.E is a scalar"},
+        /* a created key the schema does not know is reported where the path names it */
+        {{"rail.youngs", "1"}, 6, "rail.youngs", "unknown key"},
+        {{"rail..E", "1"}, 6, "rail..E", "empty key"},
+        {{"rail.E", ""}, 8, "rail.E", "missing value"},
+        /* a quoted number stays a string, on the command line too */
+        {{"rail.E", "'2e11'"}, 8, "rail.E", "quoted"},
+    };
+    for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++)
+        load_fails(path, &bad[i].ov, 1, "--set", 1, bad[i].col, bad[i].key, bad[i].message);
     { /* Overrides come before the sweep, so they can change it. */
         const char *spath =
             write_study("sweep.yaml", CLASSIC "sweep: {layout.spacing: [0.5, 0.6]}\n");
@@ -560,12 +546,7 @@ static void cleanup(void)
         "anchors.yaml",       "base.yaml",    "custom.yaml",  "sweep.yaml",  "product.yaml",
         "zip.yaml",           "nozip.yaml",   "layouts.yaml", "create.yaml", "huge.yaml",
         "comments.yaml",      "scalar.yaml",  "api.yaml",     NULL};
-    char path[1024];
-    for (size_t i = 0; names[i]; i++) {
-        snprintf(path, sizeof path, "%s/%s", tmpdir, names[i]);
-        remove(path);
-    }
-    rmdir(tmpdir);
+    st_remove_all(tmpdir, names);
 }
 
 int main(void)

@@ -10,6 +10,7 @@
 #include "floqtrack/receptance.h"
 #include "floqtrack/time_domain.h"
 #include "tdtest.h"
+#include "util/util.h" /* ft__reserve_one */
 
 static const ft_rail uic60 = FTT_UIC60;
 static const ft_support chain = FTT_CHAIN;
@@ -24,7 +25,7 @@ typedef struct rec {
 static int record(const ft_time_domain_history_row *row, void *user)
 {
     rec *h = user;
-    ft_time_domain_history_row *nr = ftt_grow(h->r, h->n, &h->cap, sizeof *nr);
+    ft_time_domain_history_row *nr = ft__reserve_one(h->r, h->n, &h->cap, sizeof *nr, 4096);
     if (!nr)
         return 1;
     h->r = nr;

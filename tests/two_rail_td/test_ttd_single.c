@@ -25,6 +25,7 @@
 
 #include "floqtrack/floqtrack.h"
 #include "../two_rail/trt.h"
+#include "util/util.h" /* ft__reserve_one */
 
 static const ft_rail uic60 = FTT_UIC60;
 static const ft_time_domain_vehicle side = FTT_WHEEL;
@@ -74,7 +75,7 @@ typedef struct rec1 {
 static int record1(const ft_time_domain_history_row *row, void *user)
 {
     rec1 *h = user;
-    double *nc = ftt_grow(h->c, h->n, &h->cap, sizeof *nc);
+    double *nc = ft__reserve_one(h->c, h->n, &h->cap, sizeof *nc, 4096);
     if (!nc)
         return 1;
     h->c = nc;
