@@ -326,10 +326,7 @@ static void test_replace_and_errors(const char *dir)
     char *text = tu_read_file(path, NULL);
     CHECK(text && strcmp(text, "x\n1\n") == 0);
     free(text);
-    struct stat sb;
-    const mode_t mask = umask(022);
-    umask(mask);
-    CHECK(stat(path, &sb) == 0 && (sb.st_mode & 07777) == (0644 & ~mask));
+    CHECK(tu_has_new_file_mode(path));
     CHECK_MSG(tu_count_entries(dir, list, sizeof list) == 1, list);
     unlink(path);
 

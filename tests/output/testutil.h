@@ -118,6 +118,16 @@ static inline int tu_write_file(const char *path, const char *text)
     return (fclose(f) == 0 && ok) ? 0 : -1;
 }
 
+/* 1 when path has the mode of a new output file, 0644 & ~umask (a file it replaced hands
+ * over no mode of its own). */
+static inline int tu_has_new_file_mode(const char *path)
+{
+    struct stat sb;
+    const mode_t mask = umask(022);
+    umask(mask);
+    return stat(path, &sb) == 0 && (sb.st_mode & 07777) == (0644 & ~mask);
+}
+
 static inline int tu_exists(const char *path)
 {
     struct stat st;
