@@ -86,6 +86,22 @@ static inline ft_track_cell trt_cell(const ft_rail *rail, const ft_support *pad,
     exit(2);
 }
 
+/* A time-domain request of a wheelset (FTT_WHEEL on each rail) standing still (one speed, 0):
+ * a track of track_length m meshed up to f_max_hz with 20 elements per wavelength (the
+ * crosscheck's: dispersion near 0.3 %). */
+static inline ft_track_td_request trt_standing_request(double track_length, double f_max_hz)
+{
+    ft_track_td_request r = {0};
+    r.speeds = (ft_time_domain_speeds){.min = 0.0, .max = 0.0, .step = 1.0,
+                                       .unit = FT_TD_SPEED_M_S};
+    const ft_time_domain_vehicle side = FTT_WHEEL;
+    r.wheelset.side = side;
+    r.track_length = track_length;
+    r.f_max_hz = f_max_hz;
+    r.elements_per_wavelength = 20;
+    return r;
+}
+
 /* |a - b| / max(|b|, floor) */
 static inline double trt_rel(double complex a, double complex b, double floor)
 {

@@ -56,14 +56,7 @@ static double load_x(const ft_track_cell *c, long *sleeper)
 
 static ft_track_td_plan *make_plan(const tcase *c)
 {
-    ft_track_td_request r = {0};
-    r.speeds = (ft_time_domain_speeds){.min = 0.0, .max = 0.0, .step = 1.0,
-                                       .unit = FT_TD_SPEED_M_S};
-    const ft_time_domain_vehicle side = FTT_WHEEL;
-    r.wheelset.side = side;
-    r.track_length = 36.0;
-    r.f_max_hz = 1500.0;
-    r.elements_per_wavelength = 20; /* the crosscheck's: dispersion near 0.3 % */
+    ft_track_td_request r = trt_standing_request(36.0, 1500.0);
     r.defects = c->def;
     r.n_defects = c->n_def;
     ft_track_td_plan *p = NULL;

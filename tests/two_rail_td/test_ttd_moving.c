@@ -113,14 +113,7 @@ static double run_case(ft_track_td_plan *td, ft_track_moving_plan *fd, const ft_
 int main(void)
 {
     ft_track_cell cell = viscous_cell();
-    ft_track_td_request r = {0};
-    r.speeds = (ft_time_domain_speeds){.min = 0.0, .max = 0.0, .step = 1.0,
-                                       .unit = FT_TD_SPEED_M_S};
-    const ft_time_domain_vehicle side = FTT_WHEEL;
-    r.wheelset.side = side;
-    r.track_length = 30.0;
-    r.f_max_hz = 600.0;
-    r.elements_per_wavelength = 20; /* the crosscheck's: dispersion near 0.3 % */
+    ft_track_td_request r = trt_standing_request(30.0, 600.0);
     ft_track_td_plan *td = NULL;
     if (ft_track_td_plan_create(&td, &cell, &r) != FT_OK) {
         ftt_fail("time-domain plan: %s", ft_errmsg());
