@@ -249,12 +249,8 @@ int main(void)
     /* 4. request validation */
     {
         char err[256];
-        ft_moving_request rq;
-        memset(&rq, 0, sizeof rq);
-        rq.n_speeds = 10;
-        rq.speed_max_m_s = 100.0;
-        rq.n_freq = 10;
-        rq.f_max_hz = 100.0;
+        ft_moving_request rq = {.n_speeds = 10, .speed_max_m_s = 100.0, .n_freq = 10,
+                                .f_max_hz = 100.0};
         ft_status st = ft_moving_continuous_check_request(&eb, &fnd, &rq, err, sizeof err);
         ftt_check(st == FT_OK, "a good request passes");
         struct {

@@ -144,13 +144,7 @@ ft_floquet_options ref_ft_opts(double f_max_hz)
 
 ft_bands_request ref_ft_bands_req(double f_min, double f_max, size_t points)
 {
-    ft_bands_request r;
-    memset(&r, 0, sizeof r);
-    r.f_min = f_min;
-    r.f_max = f_max;
-    r.points = points;
-    r.log_spacing = 1;
-    return r;
+    return (ft_bands_request){.f_min = f_min, .f_max = f_max, .points = points, .log_spacing = 1};
 }
 
 size_t ref_ft_solve_once(const ft_cell *cell, double omega, int undamped, ft_bloch_wave w[2])
