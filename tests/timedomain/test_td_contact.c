@@ -10,6 +10,7 @@
 #include "floqtrack/receptance.h"
 #include "floqtrack/time_domain.h"
 #include "tdtest.h"
+#include "util/util.h" /* ft__reserve_one */
 
 static const ft_rail uic60 = FTT_UIC60;
 static const ft_support chain = FTT_CHAIN;
@@ -24,13 +25,10 @@ typedef struct rec {
 static int record(const ft_time_domain_history_row *row, void *user)
 {
     rec *h = user;
-    if (h->n == h->cap) {
-        h->cap = h->cap ? 2 * h->cap : 4096;
-        ft_time_domain_history_row *nr = realloc(h->r, h->cap * sizeof *nr);
-        if (!nr)
-            return 1;
-        h->r = nr;
-    }
+    ft_time_domain_history_row *nr = ft__reserve_one(h->r, h->n, &h->cap, sizeof *nr, 4096);
+    if (!nr)
+        return 1;
+    h->r = nr;
     h->r[h->n++] = *row;
     return 0;
 }
