@@ -91,7 +91,8 @@ int ft_batch_check(const ft_batch_options *o);
  * o->outdir (same file system) and write the sweep's summary. */
 int ft_batch_merge(const ft_batch_options *o);
 
-/* MPI (a library built with MPI; otherwise these do nothing and a run has one rank): init
+/* MPI (in floqtrack-mpi, which compiles src/batch/mpi.c on MPI; in the library itself these
+ * do nothing and a run has one rank, so that it links no MPI): init
  * starts MPI when the process runs under a launcher (mpirun) and returns 1 if there are more
  * ranks than one (*rank, *size set); finalize ends it (*rc: the outcome of every rank, the
  * worst). */
