@@ -9,6 +9,7 @@
 
 #include "floquet/floquet_internal.h"
 #include "floquet/span.h"
+#include "run/estimate_internal.h"
 #include "run/run_internal.h"
 #include "timedomain/td_mesh.h"
 #include "util/error.h"
@@ -20,14 +21,6 @@
 #define REF_F_HZ 3000.0
 static const ft_rail uic60 = {FT_BEAM_TIMOSHENKO, 2.1e11, 3.055e-5, 60.0, 7.69e-3, 8.1e10, 0.4,
                               0.0};
-/* A table cell: a double in its column, and the growth slack of the table's rows. */
-#define TABLE_CELL_BYTES 16.0
-
-/* One factor of an estimate: how many times its reference a key makes it. */
-typedef struct factor {
-    const char *key;
-    double ratio;
-} factor;
 
 static double rate_at(const ft_rail *rail, const ft_cell *cell, double f_hz)
 {
@@ -59,13 +52,13 @@ static const char *rail_key(const ft_rail *r)
 }
 
 /* The threads a sweep of n points runs on (ft__parallel_workers, in floating point). */
-static double workers(double n, int n_threads)
+double ft__est_workers(double n, int n_threads)
 {
     const double nt = fmin((double)n_threads, (double)FT__PARALLEL_MAX_THREADS);
     return fmax(1.0, fmin(nt, n));
 }
 
-static const char *largest(const factor *f, size_t n)
+static const char *largest(const ft__est_factor *f, size_t n)
 {
     size_t best = 0;
     for (size_t i = 1; i < n; i++)
@@ -75,17 +68,18 @@ static const char *largest(const factor *f, size_t n)
 }
 
 /* The factors of a Floquet mesh at f_max: the frequency (its key fkey), the rail, the cell. */
-static void mesh_factors(const ft_cell *cell, double f_max, const char *fkey, factor f[3])
+void ft__est_mesh_factors(const ft_cell *cell, double f_max, const char *fkey,
+                          ft__est_factor f[3])
 {
     const double r = rate_at(&cell->rail, cell, f_max), r_ref = rate_at(&cell->rail, cell,
                                                                          REF_F_HZ);
     const double r_uic = rate_at(&uic60, cell, REF_F_HZ);
-    f[0] = (factor){fkey, r / r_ref};
-    f[1] = (factor){rail_key(&cell->rail), r_ref / r_uic};
-    f[2] = (factor){"layout", fmax(cell->period / 0.6, (double)cell->n_bodies)};
+    f[0] = (ft__est_factor){fkey, r / r_ref};
+    f[1] = (ft__est_factor){rail_key(&cell->rail), r_ref / r_uic};
+    f[2] = (ft__est_factor){"layout", fmax(cell->period / 0.6, (double)cell->n_bodies)};
 }
 
-static ft_estimate_item *add_item(ft_estimate *e, const char *analysis)
+ft_estimate_item *ft__est_add_item(ft_estimate *e, const char *analysis)
 {
     ft_estimate_item *it = &e->items[e->n_items++];
     memset(it, 0, sizeof *it);
@@ -93,14 +87,15 @@ static ft_estimate_item *add_item(ft_estimate *e, const char *analysis)
     return it;
 }
 
-static void set_keys(ft_estimate_item *it, const factor *f, size_t n_mem, size_t n_work)
+void ft__est_set_keys(ft_estimate_item *it, const ft__est_factor *f, size_t n_mem,
+                      size_t n_work)
 {
     snprintf(it->memory_key, sizeof it->memory_key, "%s", largest(f, n_mem));
     snprintf(it->work_key, sizeof it->work_key, "%s", largest(f, n_work));
 }
 
 /* The frequencies of a bands grid (ft_bands_grid's count, in floating point). */
-static double bands_grid_count(const ft_bands_request *r)
+double ft__est_bands_grid_count(const ft_bands_request *r)
 {
     if (r->f_step > 0.0)
         return floor((r->f_max - r->f_min) / r->f_step + 1e-9) + 1.0;
@@ -111,7 +106,6 @@ static double bands_grid_count(const ft_bands_request *r)
  * bisection step (about 45 to 1e-12 per edge; BANDS_EDGES edges: the shipped studies have 3
  * to 14 bands below 3 kHz); the result arrays (f, mu
  * and decay of 2 waves) and the three tables. */
-#define BANDS_EDGES 16.0
 static ft_status estimate_bands(const ft_study *s, const ft_cell *cell, int n_threads,
                                ft_estimate *e)
 {
@@ -121,18 +115,18 @@ static ft_status estimate_bands(const ft_study *s, const ft_cell *cell, int n_th
     ft_status st = ft__floquet_estimate(cell, &fo, 0, &fq);
     if (st != FT_OK)
         return st;
-    const double n = bands_grid_count(r);
+    const double n = ft__est_bands_grid_count(r);
     const double scan = r->edge_scan_points ? (double)r->edge_scan_points : 4000.0;
     /* a Floquet object per thread (floquet/bands.c: the grid or the scan, the longer) */
-    const double nw = workers(fmax(n, scan + 1.0), n_threads);
-    ft_estimate_item *it = add_item(e, "bands");
+    const double nw = ft__est_workers(fmax(n, scan + 1.0), n_threads);
+    ft_estimate_item *it = ft__est_add_item(e, "bands");
     it->memory_bytes = nw * fq.bytes + n * (8.0 + 2.0 * 24.0) + n * 2.0 * 6.0 * TABLE_CELL_BYTES;
     it->work_ops = (n + scan + 45.0 * BANDS_EDGES) * (fq.work + 2000.0);
-    factor f[4];
-    mesh_factors(cell, r->f_max, "analyses.bands.f_max", f);
-    f[3] = (factor){r->f_step > 0.0 ? "analyses.bands.f_step" : "analyses.bands.points",
+    ft__est_factor f[4];
+    ft__est_mesh_factors(cell, r->f_max, "analyses.bands.f_max", f);
+    f[3] = (ft__est_factor){r->f_step > 0.0 ? "analyses.bands.f_step" : "analyses.bands.points",
                     n / 600.0};
-    set_keys(it, f, 3, 4);
+    ft__est_set_keys(it, f, 3, 4);
     return FT_OK;
 }
 
@@ -169,8 +163,8 @@ static ft_status estimate_receptance(const ft_study *s, const ft_cell *cell, int
     }
     const double n = (double)r->points;
     /* the plans of every load, and the decay's, once per thread (response/analysis.c) */
-    const double nw = workers(n, n_threads);
-    ft_estimate_item *it = add_item(e, "receptance");
+    const double nw = ft__est_workers(n, n_threads);
+    ft_estimate_item *it = ft__est_add_item(e, "receptance");
     it->memory_bytes = nw * (n_load * (1.0 + seg) * fq.bytes + fd.bytes)
                        + n * n_load * n_resp * 16.0
                        + n * (n_load * n_resp + 2.0) * 6.0 * TABLE_CELL_BYTES;
@@ -179,11 +173,11 @@ static ft_status estimate_receptance(const ft_study *s, const ft_cell *cell, int
     const double scan = s->n_defects ? fmax(4.0 * n, 4000.0) * (seg + 2.0) : 0.0;
     it->work_ops = (n * n_load * seg + n * 29.0 + 60.0 * 16.0 * n_load * seg + scan)
                    * (fq.work + 2000.0);
-    factor f[5];
-    mesh_factors(cell, r->f_max, "analyses.receptance.f_max", f);
-    f[3] = (factor){"analyses.receptance.points", n / 500.0};
-    f[4] = (factor){"defects", seg};
-    const factor fm[4] = {f[0], f[1], f[2], f[4]};
+    ft__est_factor f[5];
+    ft__est_mesh_factors(cell, r->f_max, "analyses.receptance.f_max", f);
+    f[3] = (ft__est_factor){"analyses.receptance.points", n / 500.0};
+    f[4] = (ft__est_factor){"defects", seg};
+    const ft__est_factor fm[4] = {f[0], f[1], f[2], f[4]};
     snprintf(it->memory_key, sizeof it->memory_key, "%s", largest(fm, 4));
     snprintf(it->work_key, sizeof it->work_key, "%s", largest(f, 5));
     return FT_OK;
@@ -192,7 +186,18 @@ static ft_status estimate_receptance(const ft_study *s, const ft_cell *cell, int
 /* Moving loads: the continuous maps (speed x frequency points, a few hundred operations each),
  * the profiles; on a discrete layout the periodic track at every speed (and with
  * periodic_oscillating every (speed, f > 0)): about 2000 integrand evaluations a point, each
- * an LU of the fasteners' n_f x n_f lattice matrix and the sums over 2 x 16 + 1 harmonics. */
+ * an LU of the fasteners' n_f x n_f lattice matrix and the sums over 2 x 16 + 1 harmonics,
+ * plus eval_extra operations (two rails: the sleepers' condensation). points: the periodic
+ * points, 0 on a continuous foundation. */
+void ft__est_moving_cost(double nv, double nfr, double points, double nf, double nw,
+                         double eval_extra, double *bytes, double *work)
+{
+    *bytes = nv * nfr * 8.0 * TABLE_CELL_BYTES + nw * (3.0 * 2000.0 * 32.0 + 4.0 * nf * nf * 16.0)
+             + points * 33.0 * 8.0 * TABLE_CELL_BYTES;
+    const double eval = 8.0 * nf * nf * nf / 3.0 + 33.0 * 200.0 * nf * nf + 2000.0 + eval_extra;
+    *work = nv * nfr * 400.0 + points * 2000.0 * eval;
+}
+
 static void estimate_moving(const ft_study *s, const ft_cell *cell, int n_threads,
                             ft_estimate *e)
 {
@@ -204,17 +209,35 @@ static void estimate_moving(const ft_study *s, const ft_cell *cell, int n_thread
     const double points = cell->continuous ? 0.0
                           : nv * (1.0 + (m->periodic_oscillating ? nfr : 0.0));
     /* the periodic plan once per thread (moving/periodic_plan.c) */
-    const double nw = points > 0.0 ? workers(points, n_threads) : 1.0;
-    ft_estimate_item *it = add_item(e, "moving_load");
-    it->memory_bytes = nv * nfr * 8.0 * TABLE_CELL_BYTES
-                       + nw * (3.0 * 2000.0 * 32.0 + 4.0 * nf * nf * 16.0)
-                       + points * 33.0 * 8.0 * TABLE_CELL_BYTES;
-    const double eval = 8.0 * nf * nf * nf / 3.0 + 33.0 * 200.0 * nf * nf + 2000.0;
-    it->work_ops = nv * nfr * 400.0 + points * 2000.0 * eval;
-    const factor f[3] = {{"analyses.moving_load.speed.points", nv / 50.0},
-                         {"analyses.moving_load.frequency.points", nfr / 10.0},
-                         {"layout", nf}};
-    set_keys(it, f, 3, 3);
+    const double nw = points > 0.0 ? ft__est_workers(points, n_threads) : 1.0;
+    ft_estimate_item *it = ft__est_add_item(e, "moving_load");
+    ft__est_moving_cost(nv, nfr, points, nf, nw, 0.0, &it->memory_bytes, &it->work_ops);
+    double prof_bytes = 0.0, prof_work = 0.0;
+    if (!cell->continuous) {
+        /* the deflection lines (moving/analysis.c, periodic_profiles): 3 speeds, the load at a
+           support and at mid-span, |xi| <= 10 m every P / round(P / 0.1 m); each exact point
+           a component of every integrand evaluation (2000 a speed, each point its sums over
+           the 33 harmonics), the quadrature holding every evaluation's 2 x 16 + 1 + n_exact
+           components (measured: moving-load-track.yaml, 8.8 s and 20 MB peak against 0.3 s
+           and 8.4 MiB estimated without them) */
+        const double P = cell->period, h = P / fmax(1.0, nearbyint(P / 0.1));
+        const double n_exact = 2.0 * (2.0 * floor(10.0 / h + 1e-9) + 1.0);
+        const double nwp = ft__est_workers(3.0, n_threads);
+        prof_bytes = nwp * 2000.0 * (33.0 + n_exact) * 16.0;
+        prof_work = 3.0 * 2000.0
+                    * (8.0 * nf * nf * nf / 3.0 + 33.0 * 200.0 * nf * (nf + n_exact) + 2000.0);
+    }
+    const ft__est_factor f[3] = {{"analyses.moving_load.speed.points", nv / 50.0},
+                                 {"analyses.moving_load.frequency.points", nfr / 10.0},
+                                 {"layout", nf}};
+    ft__est_set_keys(it, f, 3, 3);
+    /* the deflection lines' size is the discrete layout's (no key of the analysis sets it) */
+    if (prof_bytes > it->memory_bytes)
+        snprintf(it->memory_key, sizeof it->memory_key, "layout");
+    if (prof_work > it->work_ops)
+        snprintf(it->work_key, sizeof it->work_key, "layout");
+    it->memory_bytes += prof_bytes;
+    it->work_ops += prof_work;
 }
 
 /* Time domain: the plan; a run per speed (again for the settling run and the speeds after
@@ -233,18 +256,18 @@ static ft_status estimate_time_domain(const ft_study *s, const ft_cell *cell, in
     const double nsp = (double)ft_time_domain_speed_count(&t->speeds);
     /* a speed's run state (its factor, vectors) once per thread on the shared plan
        (timedomain/moving.c); the analysis's default is 2 threads (timedomain/analysis.c) */
-    const double nw = workers(nsp, n_threads);
-    ft_estimate_item *it = add_item(e, "time_domain");
+    const double nw = ft__est_workers(nsp, n_threads);
+    ft_estimate_item *it = ft__est_add_item(e, "time_domain");
     const double steps_per_speed = nsp > 0.0 ? td.steps / nsp : 0.0;
     it->memory_bytes = td.bytes + (nw - 1.0) * td.run_bytes
                        + (double)t->n_history * steps_per_speed * 5.0 * TABLE_CELL_BYTES;
     it->work_ops = td.work * (t->settlement ? 2.0 : 1.0);
     const double nodes_ref = 1200.0;
-    const factor f[3] = {{"analyses.time_domain.track_length", td.nodes / nodes_ref},
+    const ft__est_factor f[3] = {{"analyses.time_domain.track_length", td.nodes / nodes_ref},
                          {t->f_max > 0.0 ? "analyses.time_domain.f_max" : "analyses.time_domain",
                           steps_per_speed / 1e4},
                          {"analyses.time_domain.speeds", nsp}};
-    set_keys(it, f, 1, 3);
+    ft__est_set_keys(it, f, 1, 3);
     return FT_OK;
 }
 
@@ -270,7 +293,7 @@ static ft_status estimate_crosscheck(const ft_study *s, const ft_cell *cell, ft_
     const double n_harm = (double)(c->points ? c->points : 12) + 5.0;
     const double n_sp = (double)(c->n_speeds ? c->n_speeds : 3);
     /* td.work: one 0.1 s run; harmonic runs 2 s, speed runs ~1 s, the impulse 0.5 s */
-    ft_estimate_item *it = add_item(e, "crosscheck");
+    ft_estimate_item *it = ft__est_add_item(e, "crosscheck");
     it->memory_bytes = 2.0 * td.bytes;
     it->work_ops = td.work * (20.0 * n_harm + 10.0 * n_sp + 5.0);
     snprintf(it->memory_key, sizeof it->memory_key, "analyses.crosscheck.track_length");
@@ -280,7 +303,7 @@ static ft_status estimate_crosscheck(const ft_study *s, const ft_cell *cell, ft_
     return FT_OK;
 }
 
-static void totals(ft_estimate *e)
+void ft__est_totals(ft_estimate *e)
 {
     e->memory_bytes = FT_ESTIMATE_BASE_BYTES;
     e->work_ops = 0.0;
@@ -301,7 +324,7 @@ static void totals(ft_estimate *e)
 }
 
 /* An analysis whose plan would refuse the request: its message, at its section. */
-static ft_status refused(ft_status st, const char *section)
+ft_status ft__est_refused(ft_status st, const char *section)
 {
     if (st == FT_ERR_NOMEM)
         return ft__fail(st, "out of memory");
@@ -324,94 +347,27 @@ ft_status ft_run_estimate_threads(const ft_study *study, int n_threads, ft_estim
         return ft__fail(FT_ERR_INVALID, "ft_run_estimate: no study");
     ft__error_clear();
     if (study->rails == 2)
-        return ft__run_track_estimate(study, e);
+        return ft__run_track_estimate(study, n_threads, e);
     ft_cell cell;
     char err[512] = "";
     ft_status st = ft_study_build_cell(study, &cell, err, sizeof err);
     if (st != FT_OK)
         return ft__fail(st == FT_ERR_NOMEM ? st : FT_ERR_INVALID, "%s", err);
     if (study->bands_enabled && (st = estimate_bands(study, &cell, n_threads, e)) != FT_OK)
-        st = refused(st, "analyses.bands");
+        st = ft__est_refused(st, "analyses.bands");
     if (st == FT_OK && study->receptance_enabled
         && (st = estimate_receptance(study, &cell, n_threads, e)) != FT_OK)
-        st = refused(st, "analyses.receptance");
+        st = ft__est_refused(st, "analyses.receptance");
     if (st == FT_OK && study->moving_enabled)
         estimate_moving(study, &cell, n_threads, e);
     if (st == FT_OK && study->time_domain_enabled
         && (st = estimate_time_domain(study, &cell, n_threads, e)) != FT_OK)
-        st = refused(st, "analyses.time_domain");
+        st = ft__est_refused(st, "analyses.time_domain");
     if (st == FT_OK && study->crosscheck_enabled
         && (st = estimate_crosscheck(study, &cell, e)) != FT_OK)
-        st = refused(st, "analyses.crosscheck");
+        st = ft__est_refused(st, "analyses.crosscheck");
     ft_cell_free(&cell);
     if (st == FT_OK)
-        totals(e);
+        ft__est_totals(e);
     return st;
-}
-
-/* A beam sleeper of sn nodes (ft_track_mesh_size): its dofs are condensed densely at every
- * frequency, a type at a time: memory (2 sn)^2 complex entries, work the LU of that matrix. */
-static void sleeper_cost(double sn, double *bytes, double *work)
-{
-    const double n = 2.0 * sn;
-    *bytes = n * n * 16.0;
-    *work = 8.0 * n * n * n / 3.0;
-}
-
-/* Two rails: a rail of the track cell's period meshed as one rail at the bands' and the
- * receptance's f_max, four times (two rails, each sleeper a beam between them: about twice the
- * dofs, a band twice as wide), each beam sleeper condensed densely at every frequency; the
- * receptance a plan per load. */
-ft_status ft__run_track_estimate(const ft_study *s, ft_estimate *e)
-{
-    ft_track_cell tc;
-    char err[512] = "";
-    ft_status st = ft_study_build_track_cell(s, &tc, err, sizeof err);
-    if (st != FT_OK)
-        return ft__fail(st == FT_ERR_NOMEM ? st : FT_ERR_INVALID, "%s", err);
-    ft_cell cell;
-    memset(&cell, 0, sizeof cell);
-    cell.rail = s->rail;
-    cell.period = tc.period;
-    double rail_n, sl_b = 0.0, sl_w = 0.0, sl_bb = 0.0, sl_wr = 0.0;
-    if (s->bands_enabled) {
-        ft_track_mesh_size(&tc, s->bands.f_max, &rail_n, &sl_b);
-        sleeper_cost(sl_b, &sl_b, &sl_w);
-    }
-    if (s->receptance_enabled) {
-        ft_track_mesh_size(&tc, s->receptance.f_max, &rail_n, &sl_bb);
-        sleeper_cost(sl_bb, &sl_bb, &sl_wr);
-    }
-    ft_track_cell_free(&tc);
-    ft__estimate fq;
-    if (s->bands_enabled) {
-        const ft_floquet_options fo = {.f_max_hz = s->bands.f_max};
-        if ((st = ft__floquet_estimate(&cell, &fo, 0, &fq)) != FT_OK)
-            return refused(st, "analyses.bands");
-        const double n = bands_grid_count(&s->bands);
-        ft_estimate_item *it = add_item(e, "bands");
-        it->memory_bytes = 4.0 * fq.bytes + sl_b + n * 8.0 * 6.0 * TABLE_CELL_BYTES;
-        it->work_ops = (n + 4000.0 + 45.0 * BANDS_EDGES) * (4.0 * fq.work + sl_w + 8000.0);
-        factor f[4];
-        mesh_factors(&cell, s->bands.f_max, "analyses.bands.f_max", f);
-        f[3] = (factor){s->bands.f_step > 0.0 ? "analyses.bands.f_step" : "analyses.bands.points",
-                        n / 600.0};
-        set_keys(it, f, 3, 4);
-    }
-    if (s->receptance_enabled) {
-        const ft_study_receptance *r = &s->receptance;
-        const ft_floquet_options fo = {.f_max_hz = r->f_max};
-        if ((st = ft__floquet_estimate(&cell, &fo, 1, &fq)) != FT_OK)
-            return refused(st, "analyses.receptance");
-        const double nl = (double)(r->n_track_loads ? r->n_track_loads : 3), n = (double)r->points;
-        ft_estimate_item *it = add_item(e, "receptance");
-        it->memory_bytes = 4.0 * nl * fq.bytes + sl_bb + n * nl * 8.0 * 6.0 * TABLE_CELL_BYTES;
-        it->work_ops = (n * nl + 29.0 * n + 60.0 * 16.0 * nl) * (4.0 * fq.work + sl_wr + 8000.0);
-        factor f[4];
-        mesh_factors(&cell, r->f_max, "analyses.receptance.f_max", f);
-        f[3] = (factor){"analyses.receptance.points", n / 500.0};
-        set_keys(it, f, 3, 4);
-    }
-    totals(e);
-    return FT_OK;
 }

@@ -71,8 +71,10 @@ void ft__run_td_request(const ft_study *study, const ft_cell *cell, ft_time_doma
                         ft_time_domain_request *rq);
 ft_status ft__run_td_profile(const ft_study_time_domain *t, ft_time_domain_profile *prof,
                              ft_time_domain_request *rq, char *err, size_t errlen);
-/* The estimate of a two-rail case (estimate.c). */
-ft_status ft__run_track_estimate(const ft_study *study, ft_estimate *estimate);
+/* The estimate of a two-rail case on n_threads threads (estimate_track.c). */
+ft_status ft__run_track_estimate(const ft_study *study, int n_threads, ft_estimate *estimate);
+/* The two-rail time domain's run request of the study (both rails carry its rail_surface). */
+void ft__run_track_td_request(const ft_study *study, ft_track_td_request *rq);
 
 /* The run-record sections of each analysis (run_json.c). */
 struct json_object *ft__json_bands(const ft_bands_result *bands);

@@ -115,21 +115,28 @@ static struct json_object *track_td_json(const ft_track_td_analysis *a)
     return o;
 }
 
+void ft__run_track_td_request(const ft_study *study, ft_track_td_request *rq)
+{
+    const ft_study_time_domain *t = &study->time_domain;
+    memset(rq, 0, sizeof *rq);
+    rq->speeds = t->speeds;
+    rq->wheelset.side = t->vehicle;
+    rq->surface[0] = rq->surface[1] = t->surface;
+    rq->track_length = t->track_length;
+    rq->dt = t->dt;
+    rq->f_max_hz = t->f_max;
+    rq->omega_ref = 2.0 * M_PI * t->damping_frequency; /* 0: the module's choice per speed */
+    rq->defects = study->track_defects;
+    rq->n_defects = study->n_defects;
+}
+
 ft_status ft__run_track_td(ft_run *run, const ft_track_cell *cell, const ft_study *study,
                            const ft_run_options *o)
 {
     const ft_study_time_domain *t = &study->time_domain;
     ft_track_td_analysis_request rq;
     memset(&rq, 0, sizeof rq);
-    rq.run.speeds = t->speeds;
-    rq.run.wheelset.side = t->vehicle;
-    rq.run.surface[0] = rq.run.surface[1] = t->surface;
-    rq.run.track_length = t->track_length;
-    rq.run.dt = t->dt;
-    rq.run.f_max_hz = t->f_max;
-    rq.run.omega_ref = 2.0 * M_PI * t->damping_frequency; /* 0: the module's choice per speed */
-    rq.run.defects = study->track_defects;
-    rq.run.n_defects = study->n_defects;
+    ft__run_track_td_request(study, &rq.run);
     rq.n_history = t->n_history;
     rq.history_speeds = t->history;
     rq.n_threads = o->n_threads;

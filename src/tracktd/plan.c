@@ -3,6 +3,7 @@
  * size and time step, the absorbing layers and the window, the finite track (mesh.c,
  * assembly.c), the observed sleepers, the plan's queries. */
 #include "tracktd/ttd_internal.h"
+#include "tracktd/ttd_estimate.h"
 
 #include <math.h>
 #include <stdarg.h>
@@ -387,4 +388,98 @@ void ft_track_td_plan_destroy(ft_track_td_plan *p)
     if (p->lock_ok)
         pthread_mutex_destroy(&p->lock);
     free(p);
+}
+
+/* ---- the estimate (ft__ttd_estimate, ttd_estimate.h) ------------------------------------- */
+
+/* Bytes a degree of freedom of the finite two-rail track (its systems' band-stored matrices
+ * and static factor, the rails' arrays) and what a further thread's run holds again, and the
+ * operations a dof and time step: the one-rail figures (timedomain/mesh.c), measured again on
+ * the two-rail plans (tests/run/test_estimate.c, docs/estimates.md). */
+#define TTD_BYTES_PER_DOF 800.0
+#define TTD_RUN_BYTES_PER_DOF 400.0
+#define TTD_OPS_PER_DOF_STEP 24.0
+#define TTD_OPS_PER_DOF_PLAN 2000.0
+
+/* The own dofs of the cell's sleepers (their super-elements built as the plan builds them,
+ * default bed and all: a type is small, its size bounded by FT__TD_MAX_F_MAX_HZ), -1 out of
+ * memory. */
+static double own_dofs_per_cell(const ft_track_td_plan *p, double *nf)
+{
+    double own = 0.0;
+    *nf = 0.0;
+    const int nper = p->req.elements_per_wavelength ? p->req.elements_per_wavelength : 8;
+    for (size_t i = 0; i < p->cell.n_sleepers; i++) {
+        ft_track_sleeper t = p->cell.sleepers[i];
+        if (t.body.n_bed == 0) {
+            t.body.n_bed = 1;
+            t.body.bed[0].from = -0.5 * t.body.length;
+            t.body.bed[0].to = 0.5 * t.body.length;
+        }
+        ttd_type ty;
+        if (ft__ttd_type_build(&ty, &t, p->f_max, nper) != 0) {
+            ft__ttd_type_free(&ty);
+            return -1.0;
+        }
+        own += (double)(ty.var[TTD_COUPLED].n - ty.var[TTD_COUPLED].nk);
+        *nf += (double)t.n_fasteners;
+        ft__ttd_type_free(&ty);
+    }
+    return own;
+}
+
+/* The sizes the plan would have, in floating point (ft__ttd_mesh: each rail's nodes over the
+ * track at h_max plus its key points, 2 dofs a node; the sleepers' own dofs), and a run at
+ * every speed (ft__ttd_start_x's steps). */
+static ft_status estimate_sizes(ft_track_td_plan *p, ft__estimate *e)
+{
+    double nf = 0.0;
+    const double own = own_dofs_per_cell(p, &nf);
+    if (own < 0.0)
+        return ft__ttd_fail(p, FT_ERR_NOMEM, "out of memory");
+    const double nc = (double)p->n_cells, P = p->cell.period;
+    e->nodes = 2.0 * (1.0 + 5.0 + nc * nf + p->length / p->h_max);
+    const double dofs = 2.0 * e->nodes + nc * own;
+    e->bytes = TTD_BYTES_PER_DOF * dofs;
+    e->run_bytes = TTD_RUN_BYTES_PER_DOF * dofs;
+    double steps = 0.0;
+    const size_t nsp = ft_time_domain_speed_count(&p->req.speeds);
+    for (size_t i = 0; i < nsp; i++) {
+        const double V = ft_time_domain_speed_m_s(&p->req.speeds, i);
+        const double run_in = p->req.run_in > 0.0 ? p->req.run_in : fmax(2.0 * P, 0.3 * V);
+        steps += V > 0.0 ? (p->win1 - p->win0 + run_in) / (V * p->dt) : 0.1 / p->dt;
+    }
+    e->steps = steps;
+    e->work = TTD_OPS_PER_DOF_STEP * dofs * steps + TTD_OPS_PER_DOF_PLAN * dofs;
+    return FT_OK;
+}
+
+ft_status ft__ttd_estimate(const ft_track_cell *cell, const ft_track_td_request *rq,
+                           ft__estimate *e)
+{
+    memset(e, 0, sizeof *e);
+    if (!cell || !rq || cell->n_sleepers == 0)
+        return ft__fail(FT_ERR_INVALID, "time domain: a cell with sleepers and a request are "
+                        "required");
+    ft_track_td_plan *p = calloc(1, sizeof *p);
+    if (!p)
+        return ft__fail(FT_ERR_NOMEM, "out of memory");
+    p->cell = *cell; /* shallow: read only, never freed here */
+    p->req = *rq;
+    ft__rail_props rp;
+    ft__rail_props_get(&cell->rail, &rp);
+    p->beam.EI = rp.EI;
+    p->beam.kGA = rp.kGA;
+    p->beam.rhoA = rp.rhoA;
+    p->beam.rhoI = rp.rhoI;
+    p->g = rq->gravity > 0.0 ? rq->gravity : 9.81;
+    ft_status st = check_request(p, rq);
+    if (st == FT_OK)
+        st = layers_and_window(p);
+    if (st == FT_OK)
+        st = time_step(p);
+    if (st == FT_OK)
+        st = estimate_sizes(p, e);
+    free(p);
+    return st;
 }

@@ -61,6 +61,36 @@ if "$exe" check "$classic" | grep -q "^  estimate     memory .* work .* operatio
 else
     bad "check prints the estimate"
 fi
+# every shipped study: check prints an estimate, with work, for every analysis the study runs
+# (its keys under analyses:), and no case's estimate is 0 operations
+for study in "$src"/studies/*.yaml; do
+    name=$(basename "$study")
+    "$exe" check "$study" >"$tmp/check" 2>&1 || { bad "$name: check failed"; continue; }
+    missing=
+    for a in $(awk '/^analyses:/{x=1;next} /^[^ #]/{x=0} x && /^  [a-z_]+:/{sub(":.*","");gsub(" ","");print}' "$study"); do
+        grep -q "^  $a  *memory .* work [1-9][0-9.e+]* operations" "$tmp/check" || missing="$missing $a"
+    done
+    if [ -n "$missing" ]; then
+        bad "$name: no estimate for$missing"
+    elif grep -q "^  estimate .* work 0 operations" "$tmp/check"; then
+        bad "$name: a case estimated at 0 operations"
+    else
+        ok "$name: an estimate for every analysis"
+    fi
+done
+# a budget below the estimate of each analysis estimated since (two-rail time domain,
+# crosscheck and moving pairs, the periodic deflection lines) refuses it at its key
+refused "$src/studies/fractured-sleeper-wheelset.yaml" "analyses.time_domain.f_max" check \
+    --max-work 1e8
+refused "$src/studies/fractured-sleeper-wheelset.yaml" "analyses.time_domain.track_length" \
+    check --max-memory 10M
+refused "$src/studies/crosscheck-two-rail.yaml" "analyses.crosscheck.points" check \
+    --max-work 1e10
+refused "$src/studies/crosscheck-two-rail.yaml" "analyses.crosscheck.track_length" check \
+    --max-memory 16M
+refused "$src/studies/two-rail-moving.yaml" "track.sleeper" check --max-work 1e9
+refused "$src/studies/moving-load-track.yaml" "layout" check --max-work 1e9
+refused "$src/studies/moving-load-track.yaml" "layout" check --max-memory 20M
 refused "$classic" "analyses.bands.f_max" check --max-memory 1M
 refused "$classic" "analyses.bands.f_max" run -o "$tmp/out" --max-work 1e6
 "$exe" check "$classic" --max-memory 64MiB --max-work 1e9 >/dev/null \

@@ -158,5 +158,25 @@ int main(int argc, char **argv)
     check_study(dir, "corrugation.yaml", td2, 3, 1);
     /* two rails on beam sleepers (the first variant): the rails' and the sleeper's meshes */
     check_study(dir, "under-sleeper-pads.yaml", NULL, 0, 0);
+    /* the two-rail time domain: a 120 m track of beam sleepers (the intact case), one speed */
+    const ft_override ttd[] = {{"analyses.time_domain.track_length", "120"}};
+    check_study(dir, "fractured-sleeper-wheelset.yaml", ttd, 1, 0);
+    /* the one-rail crosscheck: the harmonic runs of (a) and (d), the speeds of (b), (c) */
+    const ft_override xc[] = {{"analyses.crosscheck.points", "2"},
+                              {"analyses.crosscheck.track_length", "80"}};
+    check_study(dir, "crosscheck.yaml", xc, 2, 0);
+    /* the two-rail crosscheck: the finite track's static, harmonic and impulse runs per family
+       (2 frequencies of (a), an 80 m track: about 13 s of user time) */
+    const ft_override txc[] = {{"analyses.crosscheck.points", "2"},
+                               {"analyses.crosscheck.track_length", "80"}};
+    check_study(dir, "crosscheck-two-rail.yaml", txc, 2, 0);
+    /* the moving pairs on beam sleepers: the sleepers' condensation at every evaluation */
+    const ft_override tmv[] = {{"analyses.moving_load.speed.points", "2"},
+                               {"analyses.moving_load.frequency.points", "2"}};
+    check_study(dir, "two-rail-moving.yaml", tmv, 2, 0);
+    /* the periodic track's deflection lines (3 speeds x 402 points), the sweep small */
+    const ft_override prof[] = {{"analyses.moving_load.speed.points", "2"},
+                                {"analyses.moving_load.frequency.points", "2"}};
+    check_study(dir, "moving-load-track.yaml", prof, 2, 0);
     return ftt_summary("estimate");
 }
