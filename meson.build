@@ -22,6 +22,9 @@ add_project_arguments('-ffp-contract=off', language : 'c')
 # Complex division with range reduction but without the C99 Annex G NaN/inf recovery calls:
 # the solver never divides by infinities, and the libgcc fallback dominated its profile.
 add_project_arguments(cc.get_supported_arguments('-fcx-fortran-rules'), language : 'c')
+# printf-style formats checked harder with both compilers (non-literal formats outside the
+# va_list wrappers, which carry format attributes; %n; the two-digit years of strftime).
+add_project_arguments(cc.get_supported_arguments('-Wformat=2'), language : 'c')
 
 # glibc's <complex.h> defines CMPLX for GCC only; clang (the fuzz build) has the same builtin.
 if not cc.has_header_symbol('complex.h', 'CMPLX', args : ['-std=c11'])

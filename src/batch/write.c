@@ -460,13 +460,18 @@ void ft__case_name(const ft__batch *r, size_t ci, char *buf, size_t len)
     /* a variant's name is filled in by ft__do_case from the study */
 }
 
-static char *dup_printf(const char *fmt, const char *a, const char *b)
+/* A new string p a s b (NULL out of memory). */
+static char *dup_cat(const char *p, const char *a, const char *s, const char *b)
 {
-    const int n = snprintf(NULL, 0, fmt, a, b);
-    char *s = n >= 0 ? malloc((size_t)n + 1) : NULL;
-    if (s)
-        snprintf(s, (size_t)n + 1, fmt, a, b);
-    return s;
+    const size_t n[4] = {strlen(p), strlen(a), strlen(s), strlen(b)};
+    char *out = malloc(n[0] + n[1] + n[2] + n[3] + 1);
+    if (out) {
+        memcpy(out, p, n[0]);
+        memcpy(out + n[0], a, n[1]);
+        memcpy(out + n[0] + n[1], s, n[2]);
+        memcpy(out + n[0] + n[1] + n[2], b, n[3] + 1);
+    }
+    return out;
 }
 
 /* Input trouble is the user's (2), a stream refused is I/O (4), the rest numerical (1). */
@@ -506,7 +511,7 @@ static int stage_all(ft__batch *r, size_t ci, const ft_study_set *one, const ft_
     if (ft__outdir_stage(r->od, res->stage, sizeof res->stage, msg, msglen) != FT_OK)
         return FT_BATCH_IO;
     char *dir = ft__outdir_stage_path(r->od, res->stage);
-    char *opt = dir ? dup_printf("%s%s", dir, "/optimum") : NULL;
+    char *opt = dir ? dup_cat("", dir, "/optimum", "") : NULL;
     if (!dir || !opt) {
         free(dir);
         snprintf(msg, msglen, "out of memory");
@@ -584,7 +589,7 @@ static char *failed_sweep_case(const ft__batch *r, size_t ci, const char *msg, f
         res->values[k] = ft__strdup(value);
         res->n_swept = k + 1;
     }
-    return dup_printf("case %s: %s", name + 5, msg);
+    return dup_cat("case ", name + 5, ": ", msg);
 }
 
 void ft__do_case(ft__batch *r, size_t ci, int n_threads, ft_run_progress_fn progress,
@@ -633,9 +638,9 @@ void ft__do_case(ft__batch *r, size_t ci, int n_threads, ft_run_progress_fn prog
             ft__outdir_remove_stage(r->od, res->stage);
         res->stage[0] = '\0';
         if (r->is_sweep)
-            res->message = dup_printf("case %s: %s", name + 5, msg);
+            res->message = dup_cat("case ", name + 5, ": ", msg);
         else if (r->is_compare)
-            res->message = dup_printf("variant %s: %s", name, msg);
+            res->message = dup_cat("variant ", name, ": ", msg);
         else
             res->message = ft__strdup(msg);
         res->paths = calloc(sc->n_swept ? sc->n_swept : 1, sizeof *res->paths);
@@ -658,7 +663,7 @@ void ft__do_case(ft__batch *r, size_t ci, int n_threads, ft_run_progress_fn prog
         size_t len = 0;
         FILE *f = open_memstream(&text, &len);
         if (f) {
-            char *where = name[0] ? dup_printf("%s/%s", ft__outdir_path(r->od), name)
+            char *where = name[0] ? dup_cat("", ft__outdir_path(r->od), "/", name)
                                   : ft__strdup(ft__outdir_path(r->od));
             ft__print_case(f, where ? where : name, &sc->study, &c);
             free(where);

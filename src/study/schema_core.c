@@ -53,6 +53,8 @@ void ft__pop(ft__vctx *c, size_t mark)
 /* ---- messages ----------------------------------------------------------------------------- */
 
 static ft_status vfail(ft__vctx *c, const ft__ynode *at, const char *fmt, va_list ap)
+    __attribute__((format(printf, 3, 0)));
+static ft_status vfail(ft__vctx *c, const ft__ynode *at, const char *fmt, va_list ap)
 {
     char msg[768];
     vsnprintf(msg, sizeof msg, fmt, ap);

@@ -96,7 +96,11 @@ void ft__diag_set(ft_diag *diag, const char *file, int line, int column, const c
 #endif
     ;
 void ft__diag_vset(ft_diag *diag, const char *file, int line, int column, const char *path,
-                   const char *fmt, va_list ap);
+                   const char *fmt, va_list ap)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 6, 0)))
+#endif
+    ;
 
 /* Shortest text that reads back as the same double ("0.55", "-1.2e+08"); buf >= 32 bytes. */
 void ft__fmt_double(char *buf, size_t len, double value);

@@ -232,8 +232,8 @@ static size_t merged_nodes(const ft_track_td_plan *p, mnode *mn)
 static int sort_last(const void *x, const void *y)
 {
     const size_t *a = x, *b = y;
-    return (a[0] > b[0]) - (a[0] < b[0]) ? (a[0] > b[0]) - (a[0] < b[0])
-                                         : (a[1] > b[1]) - (a[1] < b[1]);
+    const int c = (a[0] > b[0]) - (a[0] < b[0]);
+    return c ? c : (a[1] > b[1]) - (a[1] < b[1]);
 }
 
 /* Own dofs of a placed sleeper in a system of form f. */

@@ -20,7 +20,11 @@ ft_status ft__fail(ft_status st, const char *fmt, ...)
     ;
 
 /* The same with a va_list. */
-ft_status ft__vfail(ft_status st, const char *fmt, va_list ap);
+ft_status ft__vfail(ft_status st, const char *fmt, va_list ap)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 2, 0)))
+#endif
+    ;
 
 /* Record st with its generic text (ft_status_string) unless a message was recorded since the
  * last ft__error_clear: for failures deep inside (out of memory) that have nothing to add. */

@@ -65,6 +65,8 @@ static inline int ftt_count(int ok)
 }
 
 static inline int ftt_vcheck(int ok, const char *fmt, va_list ap)
+    __attribute__((format(printf, 2, 0)));
+static inline int ftt_vcheck(int ok, const char *fmt, va_list ap)
 {
     printf("%s ", ok ? "ok  " : "FAIL");
     vprintf(fmt, ap);
