@@ -3,11 +3,12 @@ test('runner', executable('test_runner', 'test_runner.c',
   dependencies : [floqtrack_dep], include_directories : test_common_inc),
   args : [meson.project_source_root() / 'studies'], suite : 'run', timeout : 120)
 # The one way to fail of every create / plan function, with bad input and out of memory at
-# every allocation (run it with -Db_sanitize=address to catch leaks on those paths).
+# every allocation, and the runner ft_run_case on small cases of shipped studies (run it with
+# -Db_sanitize=address to catch leaks on those paths).
 test('failure', executable('test_failure', 'test_failure.c',
   dependencies : [floqtrack_dep], include_directories : test_common_inc,
   link_args : ['-Wl,--wrap=malloc', '-Wl,--wrap=calloc', '-Wl,--wrap=realloc']),
-  suite : 'run', timeout : 300)
+  args : [meson.project_source_root() / 'studies'], suite : 'run', timeout : 300)
 # Two-rail studies end to end: the loader and the runner against the library called directly,
 # and the symmetric rigid track in phase against the one-rail half-sleeper study.
 test('run_two_rail', executable('test_run_two_rail', 'test_run_two_rail.c',

@@ -6,9 +6,15 @@
  *    link time (-Wl,--wrap) so that allocation k fails, for k = 1, 2, ... until the call gets
  *    through; every call then returns FT_OK (with a usable object) or an error with *out NULL
  *    and a message, and leaves nothing allocated (under -Db_sanitize=address the leak checker
- *    turns a leak on an error path into a failure).
+ *    turns a leak on an error path into a failure);
+ *  - the whole runner, ft_run_case, on one small case of a few shipped studies (bands,
+ *    receptance, moving load, time domain, two rails): out of memory at every one of its first
+ *    200 allocations and then at allocations 15 % apart up to its last, each a clean status
+ *    with a one-line message and no run (nothing the caller could write half).
+ * Usage: test_failure STUDIES_DIR
  */
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -258,7 +264,74 @@ static const struct {
 
 static void *garbage(void) { return (void *)(size_t)0x1; }
 
-int main(void)
+/* ft_run_case on the first case of dir/name (with its overrides) on one thread (the countdown
+ * is not thread-safe): with allocation k failing for k = 0 .. 199, then k += k / 7 + 1, until
+ * a run gets through without a failed allocation. */
+static void run_case_failures(const char *dir, const char *name, const ft_override *ov,
+                              size_t n_ov)
+{
+    char path[1024];
+    snprintf(path, sizeof path, "%s/%s", dir, name);
+    ft_study_set set;
+    ft_diag diag;
+    if (!ftt_check(ft_study_load(path, ov, n_ov, &set, &diag) == FT_OK, "%s: loaded (%s)", name,
+                   diag.message))
+        return;
+    const ft_run_options opts = {.n_threads = 1};
+    int ok = 1;
+    long k, tried = 0;
+    for (k = 0; k < 10000000; k = k < 200 ? k + 1 : k + k / 7 + 1) {
+        failed = 0;
+        countdown = k;
+        ft_run *run = (ft_run *)garbage();
+        const ft_status st = ft_run_case(&run, &set.cases[0].study, &opts);
+        countdown = -1;
+        tried++;
+        if (st == FT_OK) {
+            ok &= run != NULL;
+            ft_run_destroy(run);
+            if (!failed)
+                break; /* through without a failed allocation: past the last one */
+            continue;
+        }
+        const char *msg = ft_errmsg();
+        if (run != NULL || !msg[0] || strchr(msg, '\n')) {
+            ok = 0;
+            printf("FAIL ft_run_case %s: allocation %ld failed: status %d, run %s, \"%s\"\n",
+                   name, k, (int)st, run ? "left" : "NULL", msg);
+            if (run && run != garbage())
+                ft_run_destroy(run);
+        }
+    }
+    ftt_check(ok, "ft_run_case %s: out of memory at %ld allocations up to %ld: a status, a "
+              "one-line message and no run, or a usable run", name, tried, k);
+    ft_study_set_free(&set);
+}
+
+static void run_cases(const char *dir)
+{
+    const ft_override bands[] = {
+        {"analyses.bands", "{f_min: 10, f_max: 400, points: 6, edge_scan_points: 100}"}};
+    run_case_failures(dir, "classic.yaml", bands, 1);
+    const ft_override rec[] = {{"analyses.bands", "{f_min: 10, f_max: 100, points: 3}"},
+                               {"analyses.receptance.f_max", "300"},
+                               {"analyses.receptance.points", "6"}};
+    run_case_failures(dir, "receptance.yaml", rec, 3);
+    const ft_override mov[] = {{"analyses.moving_load.speed.points", "3"},
+                               {"analyses.moving_load.frequency.points", "2"}};
+    run_case_failures(dir, "moving-load.yaml", mov, 2);
+    const ft_override td[] = {{"analyses.time_domain.track_length", "30"},
+                              {"analyses.time_domain.speeds",
+                               "{min: 100, max: 100, step: 10, unit: km/h}"},
+                              {"analyses.time_domain.history", "[100]"}};
+    run_case_failures(dir, "corrugation.yaml", td, 3);
+    const ft_override two[] = {{"analyses.bands", "{f_min: 10, f_max: 300, points: 4}"},
+                               {"analyses.receptance.f_max", "300"},
+                               {"analyses.receptance.points", "4"}};
+    run_case_failures(dir, "under-sleeper-pads.yaml", two, 3);
+}
+
+int main(int argc, char **argv)
 {
     const ft_rail rail = FTT_UIC60;
     const ft_support sup = FTT_CHAIN;
@@ -315,6 +388,8 @@ int main(void)
         ftt_check(ok, "%s: out of memory at each of its %ld allocations: NULL and a message, or "
                   "a usable object", calls[i].name, k);
     }
+    if (argc > 1)
+        run_cases(argv[1]);
     ft_cell_free(&cell);
     ft_track_cell_free(&track_cell);
     ft_track_cell_free(&beam_cell);
