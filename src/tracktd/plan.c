@@ -271,6 +271,14 @@ static ft_status check_speeds(ft_track_td_plan *p)
     return FT_OK;
 }
 
+/* The rail's section as the time domain's beam. */
+static void rail_beam(ft_track_td_plan *p, const ft_track_cell *cell)
+{
+    ft__rail_props rp;
+    ft__rail_props_get(&cell->rail, &rp);
+    p->beam = (td_beam){.EI = rp.EI, .kGA = rp.kGA, .rhoA = rp.rhoA, .rhoI = rp.rhoI};
+}
+
 static ft_status plan_create(ft_track_td_plan *p, const ft_track_cell *cell,
                              const ft_track_td_request *rq)
 {
@@ -288,12 +296,7 @@ static ft_status plan_create(ft_track_td_plan *p, const ft_track_cell *cell,
         st = check_request(p, rq);
     if (st != FT_OK)
         return st;
-    ft__rail_props rp;
-    ft__rail_props_get(&cell->rail, &rp);
-    p->beam.EI = rp.EI;
-    p->beam.kGA = rp.kGA;
-    p->beam.rhoA = rp.rhoA;
-    p->beam.rhoI = rp.rhoI;
+    rail_beam(p, cell);
     p->eta_rail = cell->rail.loss_factor;
     p->g = rq->gravity > 0.0 ? rq->gravity : 9.81;
     st = layers_and_window(p);
@@ -466,12 +469,7 @@ ft_status ft__ttd_estimate(const ft_track_cell *cell, const ft_track_td_request 
         return ft__fail(FT_ERR_NOMEM, "out of memory");
     p->cell = *cell; /* shallow: read only, never freed here */
     p->req = *rq;
-    ft__rail_props rp;
-    ft__rail_props_get(&cell->rail, &rp);
-    p->beam.EI = rp.EI;
-    p->beam.kGA = rp.kGA;
-    p->beam.rhoA = rp.rhoA;
-    p->beam.rhoI = rp.rhoI;
+    rail_beam(p, cell);
     p->g = rq->gravity > 0.0 ? rq->gravity : 9.81;
     ft_status st = check_request(p, rq);
     if (st == FT_OK)
