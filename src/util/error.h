@@ -21,7 +21,11 @@ ft_status ft__fail(ft_status st, const char *fmt, ...)
     ;
 
 /* The same with a va_list. */
-ft_status ft__vfail(ft_status st, const char *fmt, va_list ap);
+ft_status ft__vfail(ft_status st, const char *fmt, va_list ap)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 2, 0)))
+#endif
+    ;
 
 /* The failure of an object that keeps its own message (a plan shared by threads): the message
  * (printf format, cut to msglen bytes) copied into msg under lock (NULL: the object has no

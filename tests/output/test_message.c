@@ -20,25 +20,38 @@ static void take(ft_batch_message_kind kind, const char *text, void *user)
     snprintf(s->text, sizeof s->text, "%s", text);
 }
 
-static void expect(const char *what, const char *want, const char *fmt, const char *arg)
+/* The options whose message function collects into s. */
+static ft_batch_options collecting(said *s)
 {
-    said s = {0, FT_BATCH_MSG_INFO, ""};
     ft_batch_options o;
     ft_batch_options_defaults(&o);
     o.message = take;
-    o.user = &s;
-    ft_batch_error(&o, fmt, arg);
-    ftt_check(s.n == 1 && s.kind == FT_BATCH_MSG_ERROR && strcmp(s.text, want) == 0,
-              "%s: one error line \"%s\" (got %d, \"%s\")", what, want, s.n, s.text);
+    o.user = s;
+    return o;
 }
+
+static void expect(const char *what, const char *want, const said *s)
+{
+    ftt_check(s->n == 1 && s->kind == FT_BATCH_MSG_ERROR && strcmp(s->text, want) == 0,
+              "%s: one error line \"%s\" (got %d, \"%s\")", what, want, s->n, s->text);
+}
+
+/* A macro, so that each format stays a literal at ft_batch_error (-Wformat=2). */
+#define EXPECT(what, want, fmt, arg)                                                              \
+    do {                                                                                          \
+        said s_ = {0, FT_BATCH_MSG_INFO, ""};                                                     \
+        const ft_batch_options o_ = collecting(&s_);                                              \
+        ft_batch_error(&o_, fmt, arg);                                                            \
+        expect(what, want, &s_);                                                                  \
+    } while (0)
 
 int main(void)
 {
-    expect("plain", "floqtrack: unknown option --x", "floqtrack: unknown option %s\n", "--x");
-    expect("no trailing newline", "abc", "%s", "abc");
-    expect("control characters", "a\\nb\\tc\\x1b[31m", "%s\n", "a\nb\tc\x1b[31m");
-    expect("not UTF-8", "caf\\xe9", "%s", "caf\xe9");
-    expect("UTF-8 kept", "caf\xc3\xa9", "%s", "caf\xc3\xa9");
+    EXPECT("plain", "floqtrack: unknown option --x", "floqtrack: unknown option %s\n", "--x");
+    EXPECT("no trailing newline", "abc", "%s", "abc");
+    EXPECT("control characters", "a\\nb\\tc\\x1b[31m", "%s\n", "a\nb\tc\x1b[31m");
+    EXPECT("not UTF-8", "caf\\xe9", "%s", "caf\xe9");
+    EXPECT("UTF-8 kept", "caf\xc3\xa9", "%s", "caf\xc3\xa9");
     ft_batch_error(NULL, "%s", "nothing"); /* no options: dropped */
     ft_batch_options o;
     ft_batch_options_defaults(&o);
