@@ -52,10 +52,11 @@ int main(void)
     EXPECT("control characters", "a\\nb\\tc\\x1b[31m", "%s\n", "a\nb\tc\x1b[31m");
     EXPECT("not UTF-8", "caf\\xe9", "%s", "caf\xe9");
     EXPECT("UTF-8 kept", "caf\xc3\xa9", "%s", "caf\xc3\xa9");
-    ft_batch_error(NULL, "%s", "nothing"); /* no options: dropped */
+    /* no options, or no message function: the line is dropped; nothing can observe that, so
+     * these two calls are checked only by not crashing (no check that cannot fail) */
+    ft_batch_error(NULL, "%s", "nothing");
     ft_batch_options o;
     ft_batch_options_defaults(&o);
-    ft_batch_error(&o, "%s", "nothing"); /* no message function: dropped */
-    ftt_check(1, "no options or no message function: nothing said, no crash");
+    ft_batch_error(&o, "%s", "nothing");
     return ftt_summary("output_message");
 }
