@@ -71,12 +71,15 @@ ft_status ft_receptance_plan_create_defects(ft_receptance_plan **plan, const ft_
 /* Localised (defect) modes: frequencies in [f_lo, f_hi] where the undamped infinite track with
  * its defects has a free vibration that decays away from them (inside stopping bands), ascending.
  * Counted, not scanned (docs/theory-bands.md, "Counting the defect modes in a stopping band"):
- * none is missed, however close to another or to a band edge, down to 1e-12 (relative) from an
- * edge; each refined to 1e-13 relative; a multiple mode is repeated. Modes at a band edge or in
- * a passing band are not localised and are not reported. n_scan (>= 2) is the number of
- * intervals of the band-edge scan of the regular track, which sets the cost only (the edges are
- * counted too). Writes at most max and returns in *n the number written. Needs a plan made with
- * at least one defect. */
+ * none is missed, however close to another or to a band edge, as long as it is localised within
+ * 2e5 cells (its least attenuated wave decays by at least 5e-6 per period; a mode closer to a
+ * band edge than that is not reported); each refined to 1e-13 relative; a multiple mode is
+ * repeated. Modes at a band edge or in a passing band are not localised and are not reported.
+ * n_scan (>= 2) is the number of intervals of the band-edge scan of the regular track, which
+ * sets the cost only (the edges are counted too). *n is the number of modes found; the first
+ * min(*n, max) are written (call again with a larger array if *n > max). A count that falls
+ * inside a stopping band (impossible in exact arithmetic) is FT_ERR_NUMERIC. Needs a plan made
+ * with at least one defect. */
 ft_status ft_receptance_defect_modes(ft_receptance_plan *plan, double f_lo, double f_hi,
                                      size_t n_scan, double *f_hz, size_t max, size_t *n);
 

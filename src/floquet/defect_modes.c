@@ -24,11 +24,19 @@
 #include "floquet/receptance_internal.h"
 #include "util/error.h"
 
-/* Band edges to 1e-14 relative; the counted bands start 1e-12 (relative) inside them, where
- * the closure is still accurate (its two waves differ by ~sqrt(1e-12) = 1e-6 in lambda). A mode
- * closer to an edge than that is not localised to any useful extent. */
+/* Band edges to 1e-14 relative (above the rail's shear cut-off they hold to ~1e-12 only: two
+ * scans of 7726.4-7728.5 Hz on the classic track differ by 1e-12 at the upper edge). Each end
+ * of a stopping band is counted at the first of the points 1e-12, 2e-12, 4e-12, ... (relative)
+ * in from its edge where the least attenuated wave of the regular track decays by DECAY_MIN
+ * nepers per period. Nearer an edge the closure is ill-conditioned (its two waves coalesce)
+ * and the edge's last digits may put a point in the passing band, where the count is wrong
+ * (seen as a count that falls by one across a band, and a mode found or lost with the range);
+ * a mode there is localised over more than 1/DECAY_MIN = 2e5 cells (120 km on 0.6 m), which
+ * no finite track holds and any damping removes, and is not reported (docs/theory-bands.md).
+ * The decay grows with the distance from the edge, so every reported mode decays by more. */
 #define EDGE_TOL 1e-14
 #define EDGE_HAIR 1e-12
+#define DECAY_MIN 5e-6
 /* Modes are refined to this relative width of their bracket. */
 #define MODE_TOL 1e-13
 
@@ -53,9 +61,10 @@ static int sym4_neg(const double complex A[16])
     return n;
 }
 
-/* N(f) once; FT_ERR_NUMERIC at a singular point of a condensation (a clamped natural frequency
- * of a piece of the model), where the caller moves f by a hair. */
-static ft_status count_once(ft_receptance_plan *p, double f, long *n, int *passing)
+/* N(f) once, and the decay per period of the least attenuated wave of the regular track
+ * (-ln max|lambda|: 0 in a passing band); FT_ERR_NUMERIC at a singular point of a condensation
+ * (a clamped natural frequency of a piece of the model), where the caller moves f by a hair. */
+static ft_status count_once(ft_receptance_plan *p, double f, long *n, double *decay)
 {
     const double omega = 2.0 * M_PI * f;
     p->reg->counting = 1;
@@ -81,7 +90,8 @@ static ft_status count_once(ft_receptance_plan *p, double f, long *n, int *passi
     st = ft__rec_closure(p, omega, 1, &cl);
     if (st != FT_OK)
         return st;
-    *passing = cabs(cl.lam[0]) > 1.0 - 1e-12 || cabs(cl.lam[1]) > 1.0 - 1e-12;
+    const double lam_max = fmax(cabs(cl.lam[0]), cabs(cl.lam[1]));
+    *decay = lam_max < 1.0 ? -log(lam_max) : 0.0;
     double complex A[16], R[16];
     ft__rec_closed_matrix(p, &cl, A);
     memcpy(R, p->reg->S, sizeof R);
@@ -99,47 +109,70 @@ static ft_status count_once(ft_receptance_plan *p, double f, long *n, int *passi
     return FT_OK;
 }
 
-static ft_status count_at(ft_receptance_plan *p, double f, long *n)
+static ft_status count_at(ft_receptance_plan *p, double f, long *n, double *decay)
 {
-    int passing = 0;
-    ft_status st = count_once(p, f, n, &passing);
+    ft_status st = count_once(p, f, n, decay);
     if (st == FT_ERR_NUMERIC)
-        st = count_once(p, f * (1.0 + 1e-13), n, &passing);
-    /* the band edges decide the bands (counted): 1e-12 inside an edge a wave's |lambda| may
-     * round to 1, where the closure is still real to round-off, so `passing` is not trusted */
-    (void)passing;
+        st = count_once(p, f * (1.0 + 1e-13), n, decay);
     return st;
 }
 
 typedef struct finder {
     ft_receptance_plan *p;
     double *f_hz;
-    size_t max, n;
+    size_t max, n; /* n counts every mode; the first max are written */
 } finder;
 
 /* The modes in (lo, hi), counted nlo and nhi below the ends: halved until each piece holds
  * one, then that one bisected to MODE_TOL (a piece narrower than that holding several gives
- * them all at its centre: a multiple mode). */
+ * them all at its centre: a multiple mode). A count that falls is numerical trouble: the count
+ * is exact arithmetic's non-decreasing spectral shift inside a stopping band. */
 static ft_status isolate(finder *F, double lo, long nlo, double hi, long nhi, int depth)
 {
-    /* a count that decreases is round-off of the counts far above the validated range (seen
-     * at 66 kHz on the classic track): that piece gives no mode (docs/theory-bands.md) */
-    if (nhi <= nlo)
+    if (nhi < nlo) {
+        snprintf(F->p->errmsg, sizeof F->p->errmsg,
+                 "defect modes: the mode count falls from %ld to %ld between %.12g and %.12g Hz "
+                 "inside a stopping band (numerical trouble: the count cannot decrease there)",
+                 nlo, nhi, lo, hi);
+        return FT_ERR_NUMERIC;
+    }
+    if (nhi == nlo)
         return FT_OK;
     const double mid = 0.5 * (lo + hi);
     if (hi - lo <= MODE_TOL * hi || mid <= lo || mid >= hi || depth > 200) {
-        for (long k = nlo; k < nhi; k++)
+        for (long k = nlo; k < nhi; k++, F->n++)
             if (F->n < F->max)
-                F->f_hz[F->n++] = mid;
+                F->f_hz[F->n] = mid;
         return FT_OK;
     }
     long nm;
-    ft_status st = count_at(F->p, mid, &nm);
+    double decay;
+    ft_status st = count_at(F->p, mid, &nm, &decay);
     if (st == FT_OK)
         st = isolate(F, lo, nlo, mid, nm, depth + 1);
     if (st == FT_OK)
         st = isolate(F, mid, nm, hi, nhi, depth + 1);
     return st;
+}
+
+/* One end of the counted part of a stopping band: from `start` (dir = +1 the band's lower end,
+ * -1 its upper; `exact` when start is an end of the range, not an edge, and may itself be
+ * counted) inwards until the least attenuated wave decays by DECAY_MIN per period, not beyond
+ * `stop` (the band's middle). *f = NAN if there is no such point before `stop`. */
+static ft_status band_end(ft_receptance_plan *p, double start, double dir, int exact,
+                          double stop, double *f, long *n)
+{
+    for (double h = exact ? 0.0 : EDGE_HAIR;; h = h > 0.0 ? 2.0 * h : EDGE_HAIR) {
+        double decay = 0.0;
+        *f = start * (1.0 + dir * h);
+        if (dir * (*f - stop) >= 0.0) {
+            *f = NAN;
+            return FT_OK;
+        }
+        const ft_status st = count_at(p, *f, n, &decay);
+        if (st != FT_OK || decay >= DECAY_MIN)
+            return st;
+    }
 }
 
 static ft_status defect_modes(ft_receptance_plan *p, double f_lo, double f_hi, size_t n_scan,
@@ -169,20 +202,20 @@ static ft_status defect_modes(ft_receptance_plan *p, double f_lo, double f_hi, s
     for (size_t k = 0; k <= ne && st == FT_OK; k++, passing = !passing) {
         if (passing)
             continue;
-        /* a stopping band: from f_lo or just above an edge to f_hi or just below one */
-        const double a = k == 0 ? f_lo : edges[k - 1] * (1.0 + EDGE_HAIR);
-        const double b = k == ne ? f_hi : edges[k] * (1.0 - EDGE_HAIR);
-        if (!(a < b))
-            continue;
+        /* a stopping band: from f_lo or an edge to f_hi or the next edge */
+        const double lo = k == 0 ? f_lo : edges[k - 1];
+        const double hi = k == ne ? f_hi : edges[k];
+        const double mid = 0.5 * (lo + hi);
+        double a = lo, b = hi;
         long na = 0, nb = 0;
-        st = count_at(p, a, &na);
+        st = band_end(p, lo, +1.0, k == 0, mid, &a, &na);
         if (st == FT_OK)
-            st = count_at(p, b, &nb);
-        if (st == FT_OK)
+            st = band_end(p, hi, -1.0, k == ne, mid, &b, &nb);
+        if (st == FT_OK && a < b)
             st = isolate(&F, a, na, b, nb, 0);
     }
     free(edges);
-    *n = F.n;
+    *n = st == FT_OK ? F.n : 0;
     return st;
 }
 

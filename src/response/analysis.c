@@ -372,12 +372,20 @@ ft_status ft_receptance_analyse(const ft_cell *cell, const ft_receptance_request
         if (st == FT_OK && req->n_defects > 0) {
             /* localised modes, counted in each stopping band (n_scan: the band-edge scan) */
             const size_t n_scan = r->n_freq * 4 > 4000 ? r->n_freq * 4 : 4000;
-            r->defect_modes_hz = malloc(64 * sizeof *r->defect_modes_hz);
-            if (!r->defect_modes_hz)
-                st = FT_ERR_NOMEM;
-            else
+            /* the count says how many there are: a second call if 64 did not hold them */
+            for (size_t cap = 64; st == FT_OK;) {
+                double *buf = realloc(r->defect_modes_hz, cap * sizeof *buf);
+                if (!buf) {
+                    st = FT_ERR_NOMEM;
+                    break;
+                }
+                r->defect_modes_hz = buf;
                 st = ft_receptance_defect_modes(pp, req->f_min, req->f_max, n_scan,
-                                                r->defect_modes_hz, 64, &r->n_defect_modes);
+                                                r->defect_modes_hz, cap, &r->n_defect_modes);
+                if (st != FT_OK || r->n_defect_modes <= cap)
+                    break;
+                cap = r->n_defect_modes;
+            }
             if (st != FT_OK && st != FT_ERR_NOMEM)
                 SET_ERR("%s", ft_receptance_errmsg(pp));
         }

@@ -144,6 +144,8 @@ int main(void)
         size_t nm = 0;
         if (ft_receptance_defect_modes(pd, 20.0, 3000.0, 3000, modes, 16, &nm) != FT_OK)
             ftt_fail("defect modes: %s", ft_receptance_errmsg(pd));
+        ftt_check(nm <= 16, "defect modes: %zu found, 16 held", nm);
+        nm = nm <= 16 ? nm : 16;
         printf("missing sleeper: %zu localised modes:", nm);
         for (size_t i = 0; i < nm; i++)
             printf(" %.4f Hz", modes[i]);

@@ -24,7 +24,13 @@
  *   (c) a fractured sleeper whose mode tends to a band edge as the factor tends to 1: found
  *       while the distance from the edge is down to 1e-9 relative;
  *   (d) the count never decreases with frequency inside a band (through ft_receptance_defect_
- *       modes' own check: it fails on a decrease) and the modes come out ascending. */
+ *       modes' own check: it fails on a decrease) and the modes come out ascending;
+ *   (e) above the rail's shear cut-off (5.15 kHz), 5-20 kHz at the default scan, where the
+ *       modes lie 1e-8 - 1e-9 below narrow bands' upper edges and no finite model holds them:
+ *       no numerical trouble, every mode decays by at least 5e-6 per period (the documented
+ *       localisation limit) and the range [5, 20] kHz cut at interior points gives the same
+ *       modes (the count at a band's end was wrong a hair from an edge and dropped the
+ *       7728.49 Hz mode of a missing support with f_hi = 20 kHz, found with f_hi = 7728.6). */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -56,6 +62,10 @@ static size_t lib_modes(const ft_cell *cell, const ft_defect *def, size_t n_def,
         ftt_fail("plan: %s", ft_receptance_errmsg(p));
     else if (ft_receptance_defect_modes(p, F_LO, F_HI, 4000, f, MAXM, &n) != FT_OK)
         ftt_fail("defect modes: %s", ft_receptance_errmsg(p));
+    else if (n > MAXM) {
+        ftt_fail("defect modes: %zu found, more than the %d this test holds", n, MAXM);
+        n = MAXM;
+    }
     ft_receptance_plan_destroy(p);
     return n;
 }
@@ -430,8 +440,8 @@ static void subranges(const double *all, size_t n_all)
         const double a = fmin(u[0], u[1]), b = fmax(u[0], u[1]);
         double f[MAXM];
         size_t n = 0, want = 0;
-        if (ft_receptance_defect_modes(p, a, b, 400, f, MAXM, &n) != FT_OK) {
-            ftt_fail("%.3f - %.3f Hz: %s", a, b, ft_receptance_errmsg(p));
+        if (ft_receptance_defect_modes(p, a, b, 400, f, MAXM, &n) != FT_OK || n > MAXM) {
+            ftt_fail("%.3f - %.3f Hz: %zu modes: %s", a, b, n, ft_receptance_errmsg(p));
             bad = 1;
             continue;
         }
@@ -443,6 +453,66 @@ static void subranges(const double *all, size_t n_all)
         bad |= n != want;
     }
     ftt_check(!bad, "missing support: 40 sub-ranges give the modes of the whole range in them");
+    ft_receptance_plan_destroy(p);
+    ft_cell_free(&cell);
+}
+
+/* (e) for one case: [F_CUT_LO, F_CUT_HI] whole and cut at interior points, default scan. */
+#define F_CUT_LO 5000.0
+#define F_CUT_HI 20000.0
+static void above_cutoff(const char *name, const ft_defect *def, size_t n_def)
+{
+    ft_cell cell;
+    if (classic_cell(&cell) != 0)
+        return;
+    const double x0 = 0.3;
+    ft_receptance_plan *p = NULL;
+    double all[MAXM], part[MAXM];
+    size_t n_all = 0;
+    if (ft_receptance_plan_create_defects(&p, &cell, def, n_def, &x0, 1, &x0, 1, F_CUT_HI) != FT_OK
+        || ft_receptance_defect_modes(p, F_CUT_LO, F_CUT_HI, 4000, all, MAXM, &n_all) != FT_OK
+        || n_all > MAXM) {
+        ftt_fail("%s, %.0f - %.0f Hz: %zu modes: %s", name, F_CUT_LO, F_CUT_HI, n_all,
+                 ft_receptance_errmsg(p));
+        ft_receptance_plan_destroy(p);
+        ft_cell_free(&cell);
+        return;
+    }
+    printf("%s, %.0f - %.0f Hz: %zu modes:", name, F_CUT_LO, F_CUT_HI, n_all);
+    double least = INFINITY;
+    for (size_t i = 0; i < n_all; i++) {
+        printf(" %.6f", all[i]);
+        least = fmin(least, decay(&cell, all[i]));
+    }
+    printf(" Hz\n");
+    ftt_check(n_all > 0 && least >= 5e-6, "%s above the cut-off: %zu modes, least decay %.3g "
+              "per period (limit 5e-6)", name, n_all, least);
+    /* Cut points between the modes and in the middle of the bands that hold them: the same
+     * modes on each side. Tolerance 1e-9: so near an edge the closure is ill-conditioned and
+     * the count's bisection reproduces a mode to ~1e-10 from other band ends. */
+    int bad = 0;
+    const double cuts[] = {7727.0, 10048.0, 12423.0, 14000.0, 17231.0};
+    for (size_t c = 0; c < sizeof cuts / sizeof cuts[0]; c++)
+        for (int side = 0; side < 2; side++) {
+            const double a = side ? cuts[c] : F_CUT_LO, b = side ? F_CUT_HI : cuts[c];
+            size_t n = 0, want = 0;
+            if (ft_receptance_defect_modes(p, a, b, 4000, part, MAXM, &n) != FT_OK || n > MAXM) {
+                ftt_fail("%s, %.1f - %.1f Hz: %s", name, a, b, ft_receptance_errmsg(p));
+                bad = 1;
+                continue;
+            }
+            for (size_t i = 0; i < n_all; i++)
+                if (all[i] > a && all[i] < b) {
+                    want++;
+                    bad |= !near(part, n, all[i], 1e-9);
+                }
+            if (n != want) {
+                printf("  %.1f - %.1f Hz: %zu modes, %zu in the whole range\n", a, b, n, want);
+                bad = 1;
+            }
+        }
+    ftt_check(!bad, "%s above the cut-off: the range cut at 5 points gives the same modes "
+              "(rtol 1e-9)", name);
     ft_receptance_plan_destroy(p);
     ft_cell_free(&cell);
 }
@@ -479,5 +549,7 @@ int main(void)
         }
     }
     edge_approach();
+    above_cutoff("missing", &cases[0].def[0], 1);
+    above_cutoff("hanging + fractured 0.3 + missing", cases[5].def, 3);
     return ftt_summary("rec_defect_modes");
 }
