@@ -2,8 +2,9 @@
  *
  * Workers take the next case number (dynamic scheduling: cases differ in cost by orders of
  * magnitude), compute the case and stage its folder; the main thread commits the staged folders
- * in batches (one flush of the file system per batch, at most every half second, instead of an
- * fsync per file), reports failures and draws the progress line. Memory does not grow with the
+ * in batches (every BATCH_SECONDS or BATCH_MAX folders, whichever comes first, and at the end),
+ * reports failures and draws the progress line. Between batches it sleeps: its flushes and
+ * wake-ups took the CPU from a worker when there are as many workers as cores. Memory does not grow with the
  * number of cases: a case's results are freed once its folder is staged (a comparison's runs
  * are kept: its summary needs them all, and it has at most 64 variants).
  *
@@ -19,6 +20,14 @@
 #include "batch/batch.h"
 #include "util/util.h"
 
+/* A batch of finished folders is committed when its first result is BATCH_SECONDS old or it
+ * holds BATCH_MAX results. A kill in between loses at most these cases' work (their staging
+ * folders are removed by the next open, --resume recomputes them); a committed folder is
+ * complete either way. Measured (issue 12): a commit per result cost the main thread about
+ * 9 % of a worker's CPU on a 1,000-case sweep of 7 ms cases. */
+#define BATCH_SECONDS 0.1
+enum { BATCH_MAX = 64 };
+
 typedef struct sched {
     ft__batch *r;
     pthread_mutex_t mu;
@@ -32,6 +41,8 @@ typedef struct sched {
     int running;            /* workers not yet finished                                     */
     int n_threads;          /* threads of each case's analyses                              */
     ft__case_result *done, **done_tail;
+    size_t n_ready;         /* results in done                                              */
+    double t_ready;         /* when the first of them arrived                               */
     /* progress of the one running analysis of a single case */
     char what[64];
     size_t p_done, p_total;
@@ -119,7 +130,12 @@ static void *worker(void *arg)
         res->next = NULL;
         *s->done_tail = res;
         s->done_tail = &res->next;
-        pthread_cond_broadcast(&s->cv);
+        if (s->n_ready++ == 0)
+            s->t_ready = ft__now_seconds();
+        /* the main thread is woken for the first result of a batch (it then sleeps until
+         * the batch is due) and for a full one, not for every result */
+        if (s->n_ready == 1 || s->n_ready == BATCH_MAX)
+            pthread_cond_broadcast(&s->cv);
         pthread_mutex_unlock(&s->mu);
     }
     pthread_mutex_lock(&s->mu);
@@ -279,6 +295,7 @@ static void collect(sched *s, ft__case_result ***batch, size_t *n, size_t *cap)
     ft__case_result *list = s->done;
     s->done = NULL;
     s->done_tail = &s->done;
+    s->n_ready = 0;
     pthread_mutex_unlock(&s->mu);
     while (list) {
         ft__case_result *res = list;
@@ -344,6 +361,29 @@ static void wait_a_while(sched *s, double seconds)
     (void)pthread_cond_timedwait(&s->cv, &s->mu, &ts);
 }
 
+/* Are the results in s->done to be committed now? (lock held) A single case's or a
+ * comparison's are at once (no batch to wait for: one case, or at most 64 costly variants);
+ * so is everything once the workers are done or stopped. */
+static int batch_due(const sched *s, double now)
+{
+    return s->done && (!s->r->is_sweep || s->running == 0 || s->stop || s->n_ready >= BATCH_MAX ||
+                       now - s->t_ready >= BATCH_SECONDS);
+}
+
+/* How long the main thread may sleep: until the pending batch is due, the next progress line
+ * (a terminal only) or, on MPI's rank 0, the next look at the other ranks' messages. */
+static double sleep_for(const sched *s, double now, double last_line)
+{
+    double t = 1.0; /* a worker's signal wakes it earlier: the first result, a full batch, exit */
+    if (s->done)
+        t = BATCH_SECONDS - (now - s->t_ready);
+    if (s->r->tty && 0.25 - (now - last_line) < t)
+        t = 0.25 - (now - last_line);
+    if (s->r->n_ranks > 1 && t > 0.002)
+        t = 0.002;
+    return t > 1e-4 ? t : 1e-4;
+}
+
 static void main_loop(sched *s)
 {
     ft__batch *r = s->r;
@@ -359,26 +399,27 @@ static void main_loop(sched *s)
             pthread_mutex_lock(&s->mu);
         }
         const int finished = s->running == 0 && !s->done;
-        if (s->done)
+        double now = ft__now_seconds();
+        if (batch_due(s, now))
             collect(s, &batch, &n, &cap);
-        const double now = ft__now_seconds();
-        if (n) { /* every folder is flushed on its own: nothing is gained by waiting */
+        if (n) {
             pthread_mutex_unlock(&s->mu);
             commit_batch(s, batch, n);
             n = 0;
             pthread_mutex_lock(&s->mu);
+            now = ft__now_seconds();
         }
-        if (now - last_line >= 0.25) {
+        if (r->tty && now - last_line >= 0.25) {
             pthread_mutex_unlock(&s->mu);
             progress_line(s, 0);
             last_line = now;
             pthread_mutex_lock(&s->mu);
         }
-        if (finished && n == 0 && (r->rank != 0 || r->n_ranks == 1 || ft__mpi_all_done(r)))
+        if (finished && (r->rank != 0 || r->n_ranks == 1 || ft__mpi_all_done(r)))
             break;
         /* sleep only while something can still happen: a worker or (rank 0) another rank */
-        if (!s->done && (s->running > 0 || (r->rank == 0 && r->n_ranks > 1)))
-            wait_a_while(s, r->n_ranks > 1 ? 0.002 : 0.25);
+        if (!batch_due(s, now) && (s->running > 0 || (r->rank == 0 && r->n_ranks > 1)))
+            wait_a_while(s, sleep_for(s, now, last_line));
     }
     pthread_mutex_unlock(&s->mu);
     free(batch);
