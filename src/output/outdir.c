@@ -695,11 +695,21 @@ static void sync_tree(int fd, int pass)
 void ft__outdir_sync_batch(ft__outdir *od, const char *const *stages, size_t n)
 {
     /* the files of staged folders, flushed together just before they are committed: a crash
-     * then leaves each complete folder or none (syncfs(2) would be one call, but it flushes
-     * every dirty file of the file system, other programs' too). Every file's writeback is
-     * started before the first is waited for, so that a batch costs a few round trips to the
-     * device, not one per file (on ext4 the inodes of files created together share blocks:
-     * the first wait writes them for the others). */
+     * then leaves each complete folder or none. Several folders: syncfs(2), one call that
+     * writes the file system's dirty data and metadata in merged requests and flushes the
+     * device once. It also writes other programs' dirty files (early, not wrongly), which is
+     * why one folder alone is flushed file by file. Measured (issue 12, 1,000-case sweep of
+     * 7 ms cases, batches of about 30 folders): the main thread's CPU 0.78 s file by file,
+     * 0.22 s with syncfs; an fdatasync is a device flush each, about 45 us of CPU on a
+     * virtual machine, and there are 7 files and folders to a case. */
+#if defined(__linux__)
+    if (n > 1 && syncfs(od->statefd) == 0)
+        return;
+#endif
+    /* file by file: every file's writeback is started before the first is waited for, so
+     * that a batch costs a few round trips to the device, not one per file (on ext4 the
+     * inodes of files created together share blocks: the first wait writes them for the
+     * others). */
     for (int pass = 0; pass < 2; pass++)
         for (size_t i = 0; i < n; i++) {
             const int fd = openat(od->statefd, stages[i],
