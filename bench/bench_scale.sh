@@ -21,13 +21,18 @@ sweep() { # sweep N_SPACINGS N_PADS -> a study with N_SPACINGS x N_PADS cases
     sed -e 's/f_step: 10/f_step: 29.9/' -e "s/\[0.55, 0.6, 0.65\]/[$sp]/" \
         -e "s/\[60e6, 200e6, 600e6\]/[$pd]/" "$src/studies/sweep-pads.yaml"
 }
+runs=0
 measure() { # LABEL EXE ARGS... -> "label: wall s, CPU s, peak RSS MiB"
     label=$1; shift
-    rm -rf "$tmp/out"
+    # the last run's folder is moved aside, removed at the end: ext4 without a journal skips
+    # the inodes freed in the last minute when it allocates one, and a sweep's 7 files a case
+    # just removed made the next run's file creation scan thousands of them (issue 12)
+    runs=$((runs + 1))
+    [ ! -e "$tmp/out" ] || mv "$tmp/out" "$tmp/old.$runs"
     /usr/bin/time -f '%e %U %S %M' -o "$tmp/time" "$@" -o "$tmp/out" --no-plot --quiet >/dev/null 2>&1 || true
     read -r wall user sys kb <"$tmp/time"
-    printf '%-44s %8.2f s %8.2f s CPU %8.1f MiB\n' "$label" "$wall" "$(echo "$user + $sys" | bc -l)" \
-        "$(echo "$kb / 1024" | bc -l)"
+    printf '%-44s %8.2f s %8.2f s CPU %8.1f MiB  load %s\n' "$label" "$wall" \
+        "$(echo "$user + $sys" | bc -l)" "$(echo "$kb / 1024" | bc -l)" "$(cut -d' ' -f1 /proc/loadavg)"
 }
 sweep 10 10 >"$tmp/s100.yaml"
 sweep 25 40 >"$tmp/s1000.yaml"
@@ -35,11 +40,11 @@ sweep 100 100 >"$tmp/s10000.yaml"
 for n in ${SIZES:-100 1000 10000}; do
     measure "sweep $n cases, --jobs 1" "$exe" run "$tmp/s$n.yaml" --jobs 1
     measure "sweep $n cases, --jobs 2" "$exe" run "$tmp/s$n.yaml" --jobs 2
+    if [ -n "${BASELINE:-}" ]; then
+        measure "baseline: sweep $n cases, --jobs 1" "$BASELINE" run "$tmp/s$n.yaml" --jobs 1
+        measure "baseline: sweep $n cases, --jobs 2" "$BASELINE" run "$tmp/s$n.yaml" --jobs 2
+    fi
 done
-if [ -n "${BASELINE:-}" ]; then
-    measure "baseline: sweep 100 cases" "$BASELINE" run "$tmp/s100.yaml"
-    measure "baseline: sweep 1000 cases" "$BASELINE" run "$tmp/s1000.yaml"
-fi
 sed -e 's/f_step: 5/f_step: 0.299/' "$src/studies/classic.yaml" >"$tmp/b10k.yaml"
 grep -q 'f_step: 0.299' "$tmp/b10k.yaml" || sed -i 's/\(bands: {[^}]*f_step: *\)[0-9.]*/\10.299/' "$tmp/b10k.yaml"
 measure "bands 10,000 frequencies, --jobs 1" "$exe" run "$tmp/b10k.yaml" --jobs 1
