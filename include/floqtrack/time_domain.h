@@ -180,7 +180,8 @@ typedef struct ft_time_domain_request {
     ft_time_domain_speeds speeds;
     ft_time_domain_vehicle vehicle;
     ft_time_domain_surface rail_surface;
-    double track_length;       /* m, rounded up to whole cells                               */
+    double track_length;       /* m, rounded up to whole cells; 0: from the track's decay,   */
+                               /* per speed (docs/theory-time-domain.md; one rail only)      */
     double dt;                 /* s; 0: auto (1 / (20 f_max))                                */
     double f_max_hz;           /* highest frequency of interest (mesh and step); 0: auto      */
     double omega_ref;          /* rad/s of the loss-factor mapping; 0: auto (per speed)       */
@@ -214,6 +215,8 @@ typedef struct ft_time_domain_summary {
     size_t steps_total;     /* steps of the run                                  */
     double dt_s;
     double omega_ref;       /* rad/s used for the loss factors                   */
+    double track_length_m;  /* m, the track of the run (the request's, or with   */
+                            /* track_length 0 the speed's own, from the decay)    */
 } ft_time_domain_summary;
 
 /* What the plan built (for reports and the command line). */

@@ -134,6 +134,7 @@ struct json_object *ft__json_time_domain(const ft_time_domain_analysis *a)
         put(e, "dt_s", a->summary[i].dt_s);
         put_int(e, "steps", a->summary[i].steps_total);
         put(e, "omega_ref_rad_s", a->summary[i].omega_ref);
+        put(e, "track_length_m", a->summary[i].track_length_m);
         json_object_array_add(tj, e);
     }
     return tj;

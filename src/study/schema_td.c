@@ -245,7 +245,8 @@ static const ft__key td_keys[] = {
     FT__OTHER("speeds"),
     FT__OTHER("vehicle"),
     FT__OTHER("rail_surface"),
-    {"track_length", FT__K_NUMBER, TD(track_length), 1, FT__R_POS, 0, 0,
+    /* optional: absent, the one-rail time domain chooses it per speed from the track's decay */
+    {"track_length", FT__K_NUMBER, TD(track_length), 0, FT__R_POS, 0, 0,
      " (length of the finite track, m)", "m"},
     {"dt", FT__K_NUMBER, TD(dt), 0, FT__R_NONNEG, 0, 0, NULL, "s"},
     {"f_max", FT__K_NUMBER, TD(f_max), 0, FT__R_NONNEG, 0, 0, NULL, "hz"},

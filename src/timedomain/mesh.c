@@ -527,9 +527,12 @@ ft_status ft__td_estimate(const ft_cell *cell, const ft_time_domain_request *rq,
     p->g = rq->gravity > 0.0 ? rq->gravity : 9.81;
     double h_max = 0.0;
     ft_status st = time_step(p, &h_max);
+    double length = rq->track_length;
+    if (st == FT_OK && length == 0.0) /* chosen from the decay, as the plan will */
+        st = ft__td_auto_track_length(p, cell, rq, &length);
     if (st == FT_OK) {
         const double P = cell->period;
-        const double n_cells = fmax(1.0, ceil(rq->track_length / P - 1e-9));
+        const double n_cells = fmax(1.0, ceil(length / P - 1e-9));
         double nf = 0.0;
         for (size_t i = 0; i < cell->n_bodies; i++)
             nf += (double)cell->bodies[i].n_fasteners;
@@ -549,6 +552,7 @@ ft_status ft__td_estimate(const ft_cell *cell, const ft_time_domain_request *rq,
         e->work = TD_OPS_PER_DOF_STEP * dofs * steps + TD_OPS_PER_DOF_PLAN * dofs;
         e->steps = steps;
     }
+    free(p->decay_db);
     free(p);
     return st;
 }

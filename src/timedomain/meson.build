@@ -12,6 +12,7 @@ ft_sources += files(
   'contact.c',
   'vehicle.c',
   'moving.c',
+  'autolength.c',
   'force.c',
   'analysis.c',
   'td_tables.c',

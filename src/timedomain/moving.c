@@ -114,6 +114,34 @@ static int wheel_step(td_run *R, const point_shape *ps, const td_col *const col[
     return 0;
 }
 
+/* The track of its own that a run at V uses when the plan's length came from the decay
+ * (autolength.c): *own NULL when the plan's track is the one (the speed needs it all; a
+ * requested window; defects, whose positions belong to the plan's track). The own track is the
+ * plan's shortened by whole cells, so that with x_shift (a whole number of periods: the windows
+ * start on supports of the same cell position) its supports and rail surface are those of the
+ * plan under the wheel; it keeps the plan's f_max and dt. */
+static ft_status own_track(ft_time_domain_plan *p, double V, ft_time_domain_plan **own)
+{
+    *own = NULL;
+    if (!p->auto_length || !p->auto_window || p->req.n_defects)
+        return FT_OK;
+    ft_time_domain_request rq = p->req;
+    rq.track_length = ft__td_auto_length(p, &p->req, V);
+    if (!(rq.track_length < p->length - 0.5 * p->cell.period))
+        return FT_OK;
+    rq.speeds = (ft_time_domain_speeds){.min = V, .max = V, .step = 0.0, .unit = FT_TD_SPEED_M_S};
+    rq.f_max_hz = p->f_max;
+    rq.dt = p->dt;
+    ft_time_domain_plan *c = NULL;
+    const ft_status st = ft_time_domain_plan_create(&c, &p->cell, &rq);
+    if (st != FT_OK)
+        return ft__td_fail(p, st, "speed %g m/s, its own %g m track: %s", V, rq.track_length,
+                           ft_errmsg());
+    c->x_shift = p->win0 - c->win0;
+    *own = c;
+    return FT_OK;
+}
+
 static ft_status moving_run(ft_time_domain_plan *p, double V, ft_time_domain_summary *sum,
                             ft_time_domain_history_fn history, void *user, double *fb)
 {
@@ -126,6 +154,18 @@ static ft_status moving_run(ft_time_domain_plan *p, double V, ft_time_domain_sum
     ft_status st = ft__td_check_speed(p, V, &x0);
     if (st != FT_OK)
         return st;
+    if (!fb) { /* the peak ballast forces are the plan's supports': on the plan's track */
+        ft_time_domain_plan *own = NULL;
+        if ((st = own_track(p, V, &own)) != FT_OK)
+            return st;
+        if (own) {
+            st = moving_run(own, V, sum, history, user, NULL);
+            if (st != FT_OK)
+                ft__td_fail(p, st, "%s", own->errmsg);
+            ft_time_domain_plan_destroy(own);
+            return st;
+        }
+    }
     const ft_time_domain_request *rq = &p->req;
     const ft_time_domain_vehicle *veh = &rq->vehicle;
     const double g = p->g, CH = veh->hertz_constant;
@@ -161,7 +201,8 @@ static ft_status moving_run(ft_time_domain_plan *p, double V, ft_time_domain_sum
         ballast_peak(&R, 1, fb);
     }
     const double wc0 = ft__td_interp(&ps, R.u) + ps.bubble * P0;
-    const double zw0 = wc0 - ft__td_surface_height(surf, x0, &shint) + pow(P0 / CH, 2.0 / 3.0);
+    const double xs = p->x_shift; /* the surface in the coordinates of the plan (own_track) */
+    const double zw0 = wc0 - ft__td_surface_height(surf, x0 + xs, &shint) + pow(P0 / CH, 2.0 / 3.0);
     vehicle_state vs;
     ft__td_vehicle_init(&vs, veh, &R, g, zw0);
 
@@ -180,7 +221,7 @@ static ft_status moving_run(ft_time_domain_plan *p, double V, ft_time_domain_sum
             e_prev = ps.e;
         }
         double P;
-        const double rough = ft__td_surface_height(surf, x1, &shint);
+        const double rough = ft__td_surface_height(surf, x1 + xs, &shint);
         if (wheel_step(&R, &ps, col, &vs, rough, CH, &P) != 0) {
             st = ft__td_fail(p, FT_ERR_NUMERIC, "speed %g m/s, t = %g s: the contact iteration did "
                          "not converge", V, t1);
@@ -196,7 +237,7 @@ static ft_status moving_run(ft_time_domain_plan *p, double V, ft_time_domain_sum
             if (P == 0.0)
                 nlost++;
             if (history && nwin % stride == 0) {
-                ft_time_domain_history_row row = {t1, x1, P,
+                ft_time_domain_history_row row = {t1, x1 + xs, P,
                                                   ft__td_interp(&ps, R.u) + ps.bubble * P,
                                                   vs.z[0]};
                 if (history(&row, user) != 0)
@@ -220,6 +261,7 @@ static ft_status moving_run(ft_time_domain_plan *p, double V, ft_time_domain_sum
     sum->steps_total = nsteps;
     sum->dt_s = dt;
     sum->omega_ref = wref;
+    sum->track_length_m = p->length;
     return FT_OK;
 }
 

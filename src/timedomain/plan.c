@@ -144,13 +144,23 @@ static ft_status plan_create(ft_time_domain_plan **out, const ft_cell *cell,
     ft_status st = ft_cell_validate(cell, p->errmsg, sizeof p->errmsg);
     if (st != FT_OK)
         return st;
-    st = ft__td_check_request(p, rq);
+    /* track_length 0: chosen from the decay below, once the rest of the request is checked */
+    ft_time_domain_request chk = *rq;
+    if (chk.track_length == 0.0)
+        chk.track_length = cell->period;
+    st = ft__td_check_request(p, &chk);
     if (st != FT_OK)
         return st;
     st = ft_cell_copy(&p->cell, cell);
     if (st != FT_OK)
         return ft__td_fail(p, st, "out of memory");
     p->req = *rq;
+    if (rq->track_length == 0.0) {
+        p->auto_length = 1;
+        st = ft__td_auto_track_length(p, &p->cell, rq, &p->req.track_length);
+        if (st != FT_OK)
+            return st;
+    }
     p->req.defects = NULL;
     if (rq->n_defects) {
         p->defects = malloc(rq->n_defects * sizeof *p->defects);
@@ -176,10 +186,10 @@ static ft_status plan_create(ft_time_domain_plan **out, const ft_cell *cell,
 
     /* absorbing layers and window (before the mesh: the layers enter the damping matrix) */
     const double P = cell->period;
-    const double Lt = (double)(size_t)ceil(rq->track_length / P - 1e-9) * P;
+    const double Lt = (double)(size_t)ceil(p->req.track_length / P - 1e-9) * P;
     const td_ends e = {&p->abs_len, &p->abs_damp, &p->win0, &p->win1, &p->auto_window};
     char err[256];
-    st = ft__td_ends(rq, Lt, P, cell->continuous ? 0.0 : cell->bodies[0].x[0], &e, err, sizeof err);
+    st = ft__td_ends(&p->req, Lt, P, cell->continuous ? 0.0 : cell->bodies[0].x[0], &e, err, sizeof err);
     if (st != FT_OK)
         return ft__td_fail(p, st, "%s", err);
     st = build(p);
@@ -239,6 +249,7 @@ void ft_time_domain_plan_destroy(ft_time_domain_plan *p)
     free(p->ord.seg);
     ft__td_dia_free(&p->dia);
     free(p->Md);
+    free(p->decay_db);
     if (p->lock_ok)
         pthread_mutex_destroy(&p->lock);
     free(p);

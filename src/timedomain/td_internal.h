@@ -227,6 +227,14 @@ struct ft_time_domain_plan {
     double win0, win1;              /* result window (auto or requested) */
     int auto_window;
 
+    /* track_length 0 in the request: the length chosen from the decay (autolength.c) */
+    int auto_length;
+    size_t n_decay;
+    double decay_df;                /* Hz between the samples of decay_db               */
+    double *decay_db;               /* n_decay: least decay (dB/m) up to (k + 1) decay_df */
+    double x_shift;                 /* a speed's own track: its x + x_shift is the track
+                                       coordinate of the plan it was made for (moving.c) */
+
     pthread_mutex_t lock;
     int lock_ok;
     char errmsg[256];
@@ -272,6 +280,19 @@ static inline void ft__td_hang_load(const td_hang *h, double *y, double f)
  * and starts (run-in before the result window) outside the absorbing layer; *x0 receives the
  * start. FT_OK or FT_ERR_INVALID with the message recorded (moving.c). */
 ft_status ft__td_check_speed(ft_time_domain_plan *p, double V, double *x0);
+
+/* ---- the track length from the decay (autolength.c) --------------------------------------- */
+
+/* The decay table of p (the least attenuated Bloch wave of cell up to the highest frequency
+ * any speed of rq excites); FT_OK or the error recorded in p. */
+ft_status ft__td_auto_decay(ft_time_domain_plan *p, const ft_cell *cell,
+                            const ft_time_domain_request *rq);
+/* The track a moving run at V needs (whole cells of p->cell, from p's decay table). */
+double ft__td_auto_length(const ft_time_domain_plan *p, const ft_time_domain_request *rq,
+                          double V);
+/* The decay table and the longest track of every speed of rq into *L. */
+ft_status ft__td_auto_track_length(ft_time_domain_plan *p, const ft_cell *cell,
+                                   const ft_time_domain_request *rq, double *L);
 
 /* The element containing x (the last one for x = length) and the local coordinate. */
 size_t ft__td_find_element(const ft_time_domain_plan *p, double x, size_t hint, double *xi);

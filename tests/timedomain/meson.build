@@ -8,6 +8,9 @@ endforeach
 test('td_hanging_pitch', executable('test_td_hanging_pitch', 'test_td_hanging_pitch.c',
   dependencies : floqtrack_dep, include_directories : test_common_inc), suite : 'timedomain',
   timeout : 120)
+test('td_autolength', executable('test_td_autolength', 'test_td_autolength.c',
+  dependencies : floqtrack_dep, include_directories : test_common_inc), suite : 'timedomain',
+  timeout : 120)
 test('td_progress', executable('test_td_progress', 'test_td_progress.c',
   dependencies : floqtrack_dep, include_directories : test_common_inc), suite : 'timedomain',
   timeout : 60)
