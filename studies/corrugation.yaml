@@ -19,5 +19,6 @@ analyses:
     vehicle: {wheel_mass: 586, body_mass: 7414, primary_stiffness: 0.88e6,
               primary_damping: 4e3, hertz_constant: 9.3e10}
     rail_surface: {kind: corrugation, amplitude: 1.0e-5, wavelength: 0.05}
-    track_length: 120
+    # no track_length: each speed's track is chosen from the track's decay (10-50 km/h: 17-22 m,
+    # 140-200 km/h: 119 m; run.json lists them; docs/theory-time-domain.md)
     history: [100]

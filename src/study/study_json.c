@@ -479,8 +479,9 @@ static struct json_object *time_domain_json(const ft_study_time_domain *t)
         vh = NULL;
         bad |= put_obj(o, "rail_surface", sf);
         sf = NULL;
-        bad |= put_num(o, "track_length", t->track_length) | put_num(o, "dt", t->dt)
-               | put_num(o, "f_max", t->f_max);
+        if (t->track_length > 0.0) /* absent: chosen from the decay */
+            bad |= put_num(o, "track_length", t->track_length);
+        bad |= put_num(o, "dt", t->dt) | put_num(o, "f_max", t->f_max);
         if (t->damping_frequency > 0.0)
             bad |= put_num(o, "damping_frequency", t->damping_frequency);
         bad |= put_nums(o, "history", t->history, t->n_history);

@@ -12,12 +12,13 @@
 #include <stdlib.h>
 #include <string.h>
 
-/* The attenuation a wave must gather from the result window to a layer and back: 50 dB on top
- * of the ~25 dB the default layers absorb (measured on studies/corrugation.yaml at 100-200 km/h:
- * the windows' forces move by 4.7e-3 of the force range between 120 m and 60 m tracks, 1e-3
- * between 120 m and 90 m, i.e. ~25 dB + the round trip at 0.5 dB/m); with it the rule gives
- * 120 m at 0.5 dB/m, the length the shipped studies set by hand. */
-#define AUTO_ROUND_TRIP_DB 50.0
+/* The attenuation a wave must gather from the result window to a layer and back. The default
+ * layers absorb about 27 dB: on studies/corrugation.yaml at 100-200 km/h (0.5 dB/m) the
+ * window's forces move by 4.7e-3 of the force range between 120 m and 60 m tracks (window
+ * 20 m from the layers) and by 1e-3 between 120 m and 90 m (33 m), i.e. -(27 dB + the round
+ * trip). 47 dB more puts the reflections near -74 dB, 2e-4 of the force range: a fifth of the
+ * 1e-3 the issue allows against the former fixed 120 m (which it reproduces at 0.5 dB/m). */
+#define AUTO_ROUND_TRIP_DB 47.0
 /* Frequencies up to AUTO_F_MARGIN times the excitation of the surface at a speed (and at least
  * AUTO_F_FLOOR_HZ, the P2 band of the start) count as excited. */
 #define AUTO_F_MARGIN 1.25
