@@ -7,7 +7,7 @@
 # first case) on a sweep of 99,856 cases of a 1000-support layout.
 # CPU seconds (user + sys) beside each wall time: on a shared machine the wall times of a
 # loaded run say little. CORRUGATION=1 also times the 20-speed corrugation sweep
-# (studies/corrugation.yaml, --no-plot; and BASELINE's). Under a launcher floqtrack runs
+# (bench/bench_corrugation.sh: the shipped study, its former 120 m track, BASELINE's). Under a launcher floqtrack runs
 # floqtrack-mpi from its own folder (src/cli/main.c): the plain tool links no MPI.
 # Usage: bench/bench_scale.sh [FLOQTRACK] [SOURCE_DIR]
 set -eu
@@ -48,9 +48,8 @@ if [ -n "${BASELINE:-}" ]; then
     measure "baseline: bands 10,000 frequencies, --jobs 2" "$BASELINE" run "$tmp/b10k.yaml" --jobs 2
 fi
 if [ "${CORRUGATION:-0}" = 1 ]; then
-    measure "corrugation sweep (20 speeds), --jobs 2" "$exe" run "$src/studies/corrugation.yaml" --jobs 2
-    [ -z "${BASELINE:-}" ] || measure "baseline: corrugation sweep, --jobs 2" "$BASELINE" run \
-        "$src/studies/corrugation.yaml" --jobs 2
+    # the study as shipped, the former 120 m track, BASELINE's (which needs the track_length)
+    REPEAT=1 sh "$src/bench/bench_corrugation.sh" "$exe" "$src"
 fi
 # the summary alone (every case kept by --resume): its peak memory must not grow with the cases
 for n in ${SIZES:-100 1000 10000}; do

@@ -541,15 +541,21 @@ ft_status ft__td_estimate(const ft_cell *cell, const ft_time_domain_request *rq,
         /* w and psi a node, heave and pitch a support body */
         const double dofs = 2.0 * e->nodes + 2.0 * n_cells * (double)cell->n_bodies;
         e->bytes = TD_BYTES_PER_DOF * dofs;
-        e->run_bytes = TD_RUN_BYTES_PER_DOF * dofs;
-        double steps = 0.0;
+        /* a run on a track of its own (moving.c) holds that plan too: at most the plan's size */
+        e->run_bytes = (TD_RUN_BYTES_PER_DOF + (rq->track_length == 0.0 ? TD_BYTES_PER_DOF : 0.0))
+                       * dofs;
+        double steps = 0.0, dof_steps = 0.0;
         const size_t nsp = ft_time_domain_speed_count(&rq->speeds);
         for (size_t i = 0; i < nsp; i++) {
             const double V = ft_time_domain_speed_m_s(&rq->speeds, i);
             const double run_in = rq->run_in > 0.0 ? rq->run_in : fmax(2.0 * P, RUN_IN_S * V);
-            steps += V > 0.0 ? (3.0 * P + run_in) / (V * p->dt) : 0.1 / p->dt;
+            const double s = V > 0.0 ? (3.0 * P + run_in) / (V * p->dt) : 0.1 / p->dt;
+            /* the dofs of the speed's own track, in proportion to its length */
+            const double own = rq->track_length == 0.0 ? ft__td_auto_length(p, rq, V) / Lt : 1.0;
+            steps += s;
+            dof_steps += s * dofs * fmin(1.0, own);
         }
-        e->work = TD_OPS_PER_DOF_STEP * dofs * steps + TD_OPS_PER_DOF_PLAN * dofs;
+        e->work = TD_OPS_PER_DOF_STEP * dof_steps + TD_OPS_PER_DOF_PLAN * dofs;
         e->steps = steps;
     }
     free(p->decay_db);
