@@ -96,6 +96,9 @@ ft_status ft__td_check_request(ft_time_domain_plan *p, const ft_time_domain_requ
     char err[200];
     if (ft_time_domain_surface_check(&r->rail_surface, err, sizeof err) != FT_OK)
         return ft__td_fail(p, FT_ERR_INVALID, "%s", err);
+    if (r->track_length == 0.0) /* a one-rail plan has chosen it by now (plan_create) */
+        return ft__td_fail(p, FT_ERR_INVALID, "track_length is required with two rails (one rail "
+                           "chooses it from the track's decay)");
     if (!(r->track_length > 0.0) || !isfinite(r->track_length))
         return ft__td_fail(p, FT_ERR_INVALID, "track_length must be > 0 (got %g m)", r->track_length);
     if (ft_time_domain_speed_count(&r->speeds) == 0)
