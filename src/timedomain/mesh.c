@@ -527,9 +527,12 @@ ft_status ft__td_estimate(const ft_cell *cell, const ft_time_domain_request *rq,
     p->g = rq->gravity > 0.0 ? rq->gravity : 9.81;
     double h_max = 0.0;
     ft_status st = time_step(p, &h_max);
+    double length = rq->track_length;
+    if (st == FT_OK && length == 0.0) /* chosen from the decay, as the plan will */
+        st = ft__td_auto_track_length(p, cell, rq, &length);
     if (st == FT_OK) {
         const double P = cell->period;
-        const double n_cells = fmax(1.0, ceil(rq->track_length / P - 1e-9));
+        const double n_cells = fmax(1.0, ceil(length / P - 1e-9));
         double nf = 0.0;
         for (size_t i = 0; i < cell->n_bodies; i++)
             nf += (double)cell->bodies[i].n_fasteners;
@@ -538,17 +541,24 @@ ft_status ft__td_estimate(const ft_cell *cell, const ft_time_domain_request *rq,
         /* w and psi a node, heave and pitch a support body */
         const double dofs = 2.0 * e->nodes + 2.0 * n_cells * (double)cell->n_bodies;
         e->bytes = TD_BYTES_PER_DOF * dofs;
-        e->run_bytes = TD_RUN_BYTES_PER_DOF * dofs;
-        double steps = 0.0;
+        /* a run on a track of its own (moving.c) holds that plan too: at most the plan's size */
+        e->run_bytes = (TD_RUN_BYTES_PER_DOF + (rq->track_length == 0.0 ? TD_BYTES_PER_DOF : 0.0))
+                       * dofs;
+        double steps = 0.0, dof_steps = 0.0;
         const size_t nsp = ft_time_domain_speed_count(&rq->speeds);
         for (size_t i = 0; i < nsp; i++) {
             const double V = ft_time_domain_speed_m_s(&rq->speeds, i);
             const double run_in = rq->run_in > 0.0 ? rq->run_in : fmax(2.0 * P, RUN_IN_S * V);
-            steps += V > 0.0 ? (3.0 * P + run_in) / (V * p->dt) : 0.1 / p->dt;
+            const double s = V > 0.0 ? (3.0 * P + run_in) / (V * p->dt) : 0.1 / p->dt;
+            /* the dofs of the speed's own track, in proportion to its length */
+            const double own = rq->track_length == 0.0 ? ft__td_auto_length(p, rq, V) / Lt : 1.0;
+            steps += s;
+            dof_steps += s * dofs * fmin(1.0, own);
         }
-        e->work = TD_OPS_PER_DOF_STEP * dofs * steps + TD_OPS_PER_DOF_PLAN * dofs;
+        e->work = TD_OPS_PER_DOF_STEP * dof_steps + TD_OPS_PER_DOF_PLAN * dofs;
         e->steps = steps;
     }
+    free(p->decay_db);
     free(p);
     return st;
 }
