@@ -3,7 +3,9 @@
 #   MODE replay: run every seed once (libFuzzer -runs=0, or the replay driver)
 #   MODE fuzz:   fuzz for FT_FUZZ_SECONDS (default 20) from the seeds, new inputs into a
 #                scratch corpus; a crash leaves its input in the scratch folder (named on stderr)
-#   KIND libfuzzer (a -Dfuzz=true build) or replay (any other build: MODE fuzz is skipped)
+#   KIND libfuzzer (EXE is a libFuzzer program: this build's in a -Dfuzz=true build, else the
+#        clang build of tests/fuzz/clang_build.sh), replay (EXE is linked with replay.c), or
+#        skip:REASON (MODE fuzz only: no libFuzzer program, exit 77 saying why)
 set -eu
 mode=$1 kind=$2 exe=$3
 shift 3
@@ -13,12 +15,18 @@ if [ "$mode" = replay ]; then
     fi
     exec "$exe" "$@"
 fi
-if [ "$kind" != libfuzzer ]; then
-    echo "fuzz_run: skipped: this build has no libFuzzer; fuzzing needs clang (Debian package" \
-         "clang) and a build of its own:" \
-         "CC=clang meson setup build-fuzz -Dfuzz=true -Db_sanitize=address,undefined &&" \
-         "meson test -C build-fuzz --suite fuzz (the seeds are replayed here by fuzz_corpus_*)"
-    exit 77
+case $kind in
+    libfuzzer) ;;
+    *)
+        echo "fuzz_run: skipped: ${kind#skip:}; with clang's libFuzzer (tools/setup installs it)" \
+             "this build's fuzz_run_* build the targets with clang; or a build of its own:" \
+             "CC=clang meson setup build-fuzz -Dfuzz=true -Db_sanitize=address,undefined &&" \
+             "meson test -C build-fuzz --suite fuzz (the seeds are replayed here by fuzz_corpus_*)"
+        exit 77 ;;
+esac
+if [ ! -x "$exe" ]; then
+    echo "fuzz_run: $exe is missing (meson test builds it; --no-rebuild does not)" >&2
+    exit 1
 fi
 work=$(mktemp -d "${TMPDIR:-/tmp}/ft-fuzz-run-XXXXXX")
 mkdir "$work/corpus"
