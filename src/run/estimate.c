@@ -273,13 +273,22 @@ static ft_status estimate_time_domain(const ft_study *s, const ft_cell *cell, in
 
 /* Crosscheck: the time domain on its track for (a) points + (d) 5 harmonic runs of about 40
  * periods of 20 Hz each, (b) one run per speed and (c) one impulse run of 0.5 s; the frequency
- * domain beside it is small. */
+ * domain beside it is small. The track is crosscheck.c's: its mesh at max(f_max, 1.1 times
+ * the larger of the pinned-pinned frequency and the receptance peak near it, which lies within
+ * a few per cent of it; 1.2 fpp bounds that) with 20 elements a bending wavelength (the
+ * default 8 and the wheel's f_max made the estimate 0.85 of the measured peak), twice: the
+ * plan of (a), (c), (d) and the viscous plan of (b) beside it. */
 static ft_status estimate_crosscheck(const ft_study *s, const ft_cell *cell, ft_estimate *e)
 {
     const ft_crosscheck_request *c = &s->crosscheck;
     ft_time_domain_request rq;
     memset(&rq, 0, sizeof rq);
     rq.track_length = c->track_length > 0.0 ? c->track_length : 120.0;
+    const double span = ft_cell_longest_span(cell);
+    const double fpp = !cell->continuous && span > 0.0 ? ft_pinned_pinned_hz(&cell->rail, span, 1)
+                                                       : 1000.0;
+    rq.f_max_hz = fmax(c->f_max > 0.0 ? c->f_max : 2000.0, 1.2 * fpp);
+    rq.elements_per_wavelength = 20;
     rq.vehicle = c->vehicle;
     if (!(rq.vehicle.wheel_mass > 0.0)) {
         rq.vehicle.wheel_mass = 586.0;
@@ -292,10 +301,13 @@ static ft_status estimate_crosscheck(const ft_study *s, const ft_cell *cell, ft_
         return st;
     const double n_harm = (double)(c->points ? c->points : 12) + 5.0;
     const double n_sp = (double)(c->n_speeds ? c->n_speeds : 3);
-    /* td.work: one 0.1 s run; harmonic runs 2 s, speed runs ~1 s, the impulse 0.5 s */
+    /* td.work: one 0.1 s run on this plan; harmonic runs 2 s, speed runs ~1 s, the impulse
+       0.5 s nominally, a third of that measured (crosscheck.yaml with points 2, 80 m: 6.2 s of
+       user time against 39.7 s estimated from the nominal lengths on this finer plan; the
+       factor 1/3 puts it beside the other analyses' 1 - 2.6, tests/run/test_estimate.c) */
     ft_estimate_item *it = ft__est_add_item(e, "crosscheck");
     it->memory_bytes = 2.0 * td.bytes;
-    it->work_ops = td.work * (20.0 * n_harm + 10.0 * n_sp + 5.0);
+    it->work_ops = td.work * (20.0 * n_harm + 10.0 * n_sp + 5.0) / 3.0;
     snprintf(it->memory_key, sizeof it->memory_key, "analyses.crosscheck.track_length");
     snprintf(it->work_key, sizeof it->work_key, "%s",
              n_harm > 4.0 * n_sp ? "analyses.crosscheck.points"
