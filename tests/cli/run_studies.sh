@@ -15,9 +15,9 @@
 # receptance, defects, fit, optimise, sweep, compare, moving load one-rail and two-rail,
 # time domain one-rail and two-rail with settlement, crosscheck) and every kind of table
 # docs/outputs.md lists, one-rail and two-rail, but the two-rail crosscheck's (28 s of CPU,
-# some 250 s under AddressSanitizer, as much as the rest of the light variant: the sanitizers run its
-# analysis in tests/two_rail_td/test_ttd_crosscheck.c); the other studies left out repeat those
-# writers at a larger size. Their tables are compared with the same lines of regression.sha256
+# some 250 s under AddressSanitizer, as much as the rest of the light variant: the sanitizers
+# run its analysis in tests/two_rail_td/test_ttd_crosscheck.c); the other studies left out
+# repeat those writers at a larger size. Their tables are compared with the same lines of regression.sha256
 # (the sanitized debug build must write the very same digits); the library runs the subset
 # $light_lib (ft_run_case is the code the CLI runs, the large analyses are not run twice), and
 # the seed trends, which need the whole gallery, are left to the normal build.
