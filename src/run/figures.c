@@ -1,6 +1,7 @@
 /* The headline figures: the catalogue (one name, one unit, one meaning each) and the figures
  * each analysis contributes (run.h; docs/figures.md lists the catalogue). */
 #include <math.h>
+#include <stddef.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -10,31 +11,30 @@
 
 /* The order of this table is the order of the figures in every table built from them. */
 static const ft_figure_entry catalogue[] = {
-    {"track.period_m", "m", "track", "length of the periodic cell (the period of the layout)"},
+    {"track.period_m", "m", "track",
+     "length of the periodic cell (the period of the layout)"},
     {"track.pinned_pinned_hz", "Hz", "track",
      "first pinned-pinned frequency of the longest span (undamped rail, closed form)"},
     {"track.mass_per_m", "kg/m", "track",
-     "rail mass per metre plus the sleeper mass per metre of one rail (sleeper shares / period; "
-     "two rails: half of every sleeper)"},
+     "rail mass per metre plus the sleeper mass per metre of one rail (sleeper shares / period; two rails: half of every sleeper)"},
     {"track.sleeper_mode<n>_hz", "Hz", "track",
-     "two rails: natural frequency n (1, 2, 3) of the cell's first sleeper alone on its bed "
-     "(free-free, without rails and pads, undamped; up to 5 kHz)"},
+     "two rails: natural frequency n (1, 2, 3) of the cell's first sleeper alone on its bed (free-free, without rails and pads, undamped; up to 5 kHz)"},
     {"bands.cut_on_hz", "Hz", "bands",
-     "lower edge of the lowest passing band, where a stopping band lies below it in the range "
-     "(undamped model)"},
+     "lower edge of the lowest passing band, where a stopping band lies below it in the range (undamped model)"},
     {"bands.stop1_lo_hz", "Hz", "bands",
      "lower edge of the first stopping band above a passing band (undamped model)"},
     {"bands.stop1_hi_hz", "Hz", "bands",
      "upper edge of that band, where it closes inside the range"},
-    {"bands.stop1_width_hz", "Hz", "bands", "width of that band, where it closes inside the range"},
+    {"bands.stop1_width_hz", "Hz", "bands",
+     "width of that band, where it closes inside the range"},
     {"bands.pp_stop_lo_hz", "Hz", "bands",
-     "lower edge of the first stopping band whose upper edge lies above track.pinned_pinned_hz "
-     "(the band at the pinned-pinned frequency) and inside the range"},
-    {"bands.pp_stop_hi_hz", "Hz", "bands", "upper edge of that band"},
-    {"bands.pp_stop_width_hz", "Hz", "bands", "width of that band"},
+     "lower edge of the first stopping band whose upper edge lies above track.pinned_pinned_hz (the band at the pinned-pinned frequency) and inside the range"},
+    {"bands.pp_stop_hi_hz", "Hz", "bands",
+     "upper edge of that band"},
+    {"bands.pp_stop_width_hz", "Hz", "bands",
+     "width of that band"},
     {"bands.out_of_phase_cut_on_hz", "Hz", "bands",
-     "two rails, a symmetric track: bands.cut_on_hz of the out-of-phase (antisymmetric) family "
-     "(the bands.* figures above are of the in-phase family)"},
+     "two rails, a symmetric track: bands.cut_on_hz of the out-of-phase (antisymmetric) family (the bands.* figures above are of the in-phase family)"},
     {"bands.out_of_phase_stop1_lo_hz", "Hz", "bands",
      "bands.stop1_lo_hz of the out-of-phase family"},
     {"bands.out_of_phase_stop1_hi_hz", "Hz", "bands",
@@ -49,24 +49,26 @@ static const ft_figure_entry catalogue[] = {
      "bands.pp_stop_width_hz of the out-of-phase family"},
     {"receptance.peak_m_per_n", "m/N", "receptance",
      "largest point-receptance magnitude over the load positions (grid and refined peaks)"},
-    {"receptance.peak_f_hz", "Hz", "receptance", "frequency of that peak"},
+    {"receptance.peak_f_hz", "Hz", "receptance",
+     "frequency of that peak"},
     {"receptance.full_track_hz", "Hz", "receptance",
      "full-track resonance: the first peak of the point receptance above a support"},
-    {"receptance.full_track_m_per_n", "m/N", "receptance", "its receptance magnitude"},
+    {"receptance.full_track_m_per_n", "m/N", "receptance",
+     "its receptance magnitude"},
     {"receptance.rail_on_pad_hz", "Hz", "receptance",
      "rail-on-pad resonance: the second peak of the point receptance above a support"},
-    {"receptance.rail_on_pad_m_per_n", "m/N", "receptance", "its receptance magnitude"},
+    {"receptance.rail_on_pad_m_per_n", "m/N", "receptance",
+     "its receptance magnitude"},
     {"receptance.pp_peak_hz", "Hz", "receptance",
-     "pinned-pinned peak: the mid-span point-receptance maximum within 15 % of "
-     "track.pinned_pinned_hz"},
-    {"receptance.pp_peak_m_per_n", "m/N", "receptance", "its receptance magnitude"},
+     "pinned-pinned peak: the mid-span point-receptance maximum within 15 % of track.pinned_pinned_hz"},
+    {"receptance.pp_peak_m_per_n", "m/N", "receptance",
+     "its receptance magnitude"},
     {"receptance.pp_dip_hz", "Hz", "receptance",
-     "pinned-pinned dip: the point-receptance minimum above a support within 15 % of "
-     "track.pinned_pinned_hz"},
-    {"receptance.pp_dip_m_per_n", "m/N", "receptance", "its receptance magnitude"},
+     "pinned-pinned dip: the point-receptance minimum above a support within 15 % of track.pinned_pinned_hz"},
+    {"receptance.pp_dip_m_per_n", "m/N", "receptance",
+     "its receptance magnitude"},
     {"receptance.out_of_phase_full_track_hz", "Hz", "receptance",
-     "two rails: receptance.full_track_hz of the out-of-phase wheelset (the resonance figures "
-     "above are of the in-phase wheelset, point receptance on rail 0)"},
+     "two rails: receptance.full_track_hz of the out-of-phase wheelset (the resonance figures above are of the in-phase wheelset, point receptance on rail 0)"},
     {"receptance.out_of_phase_full_track_m_per_n", "m/N", "receptance",
      "the magnitude of that out-of-phase full-track"},
     {"receptance.out_of_phase_rail_on_pad_hz", "Hz", "receptance",
@@ -82,54 +84,53 @@ static const ft_figure_entry catalogue[] = {
     {"receptance.out_of_phase_pp_dip_m_per_n", "m/N", "receptance",
      "the magnitude of that out-of-phase pinned-pinned dip"},
     {"receptance.sleeper_moment_peak_nm_per_n", "N m/N", "receptance",
-     "two rails: largest bending moment per unit load at the rail seats and the centre of the "
-     "sleepers of analyses.receptance.sleepers, over the loads and frequencies"},
-    {"receptance.sleeper_moment_peak_f_hz", "Hz", "receptance", "frequency of that moment"},
+     "two rails: largest bending moment per unit load at the rail seats and the centre of the sleepers of analyses.receptance.sleepers, over the loads and frequencies"},
+    {"receptance.sleeper_moment_peak_f_hz", "Hz", "receptance",
+     "frequency of that moment"},
     {"receptance.defect_modes", "1", "receptance",
      "number of localised modes of the defects in the range (undamped)"},
-    {"receptance.defect_mode1_hz", "Hz", "receptance", "frequency of the lowest of them"},
+    {"receptance.defect_mode1_hz", "Hz", "receptance",
+     "frequency of the lowest of them"},
     {"tdr.band_<f>_db_per_m", "dB/m", "receptance",
-     "EN 15461 track decay rate in the one-third octave band of nominal centre <f> Hz (31p5 for "
-     "31.5 Hz), for every band inside the receptance range (two rails: the in-phase wheelset, "
-     "along rail 0)"},
+     "EN 15461 track decay rate in the one-third octave band of nominal centre <f> Hz (31p5 for 31.5 Hz), for every band inside the receptance range (two rails: the in-phase wheelset, along rail 0)"},
     {"tdr.out_of_phase_band_<f>_db_per_m", "dB/m", "receptance",
      "two rails: the same for the out-of-phase wheelset"},
     {"layout.pp_peak_hz", "Hz", "layout",
-     "comparison metrics (fixed range 10 Hz - 5 kHz, 400 log-spaced frequencies): the mid-span "
-     "point-receptance peak near track.pinned_pinned_hz"},
+     "comparison metrics (fixed range 10 Hz - 5 kHz, 400 log-spaced frequencies): the mid-span point-receptance peak near track.pinned_pinned_hz"},
     {"layout.pp_ratio", "1", "layout",
      "|receptance at mid-span| / |receptance above a support| at layout.pp_peak_hz"},
     {"layout.peak_m_per_n", "m/N", "layout",
      "largest point receptance above a support or at mid-span, 10 Hz - 5 kHz"},
-    {"layout.peak_f_hz", "Hz", "layout", "frequency of that peak"},
+    {"layout.peak_f_hz", "Hz", "layout",
+     "frequency of that peak"},
     {"layout.pp_stop_lo_hz", "Hz", "layout",
-     "lower edge of the stopping band at the pinned-pinned frequency (as bands.pp_stop_lo_hz, "
-     "over 10 Hz - 5 kHz)"},
-    {"layout.pp_stop_hi_hz", "Hz", "layout", "upper edge of that band"},
-    {"layout.pp_stop_width_hz", "Hz", "layout", "width of that band"},
+     "lower edge of the stopping band at the pinned-pinned frequency (as bands.pp_stop_lo_hz, over 10 Hz - 5 kHz)"},
+    {"layout.pp_stop_hi_hz", "Hz", "layout",
+     "upper edge of that band"},
+    {"layout.pp_stop_width_hz", "Hz", "layout",
+     "width of that band"},
     {"layout.tdr_band_<f>_db_per_m", "dB/m", "layout",
      "EN 15461 decay rate in the one-third octave bands of 250, 500, 1000 and 2000 Hz"},
     {"moving.foundation_n_per_m2", "N/m^2", "moving_load",
-     "stiffness of the continuous foundation of the Mathews maps (the layout's own, or the "
-     "supports smeared over the period)"},
+     "stiffness of the continuous foundation of the Mathews maps (the layout's own, or the supports smeared over the period)"},
     {"moving.critical_speed_m_s", "m/s", "moving_load",
-     "classic critical speed of a constant load on that foundation: the minimum phase velocity "
-     "of the lower branch"},
-    {"moving.cut_on_hz", "Hz", "moving_load", "cut-on frequency of that foundation, sqrt(c/m)/2 pi"},
+     "classic critical speed of a constant load on that foundation: the minimum phase velocity of the lower branch"},
+    {"moving.cut_on_hz", "Hz", "moving_load",
+     "cut-on frequency of that foundation, sqrt(c/m)/2 pi"},
     {"moving.constant_load_max_w_m", "m", "moving_load",
      "largest |w| under the constant load F0 over the speeds (continuous foundation, damped)"},
-    {"moving.constant_load_max_speed_m_s", "m/s", "moving_load", "speed of that largest |w|"},
+    {"moving.constant_load_max_speed_m_s", "m/s", "moving_load",
+     "speed of that largest |w|"},
     {"periodic.max_w_m", "m", "moving_load",
-     "periodic track: largest |w| under the moving constant load (F0, or 1 N) over a sleeper "
-     "passage and over the speeds"},
-    {"periodic.max_w_speed_m_s", "m/s", "moving_load", "speed of that largest |w|"},
+     "periodic track: largest |w| under the moving constant load (F0, or 1 N) over a sleeper passage and over the speeds"},
+    {"periodic.max_w_speed_m_s", "m/s", "moving_load",
+     "speed of that largest |w|"},
     {"periodic.max_modulation", "1", "moving_load",
      "largest modulation (max - min) / mean of |w| over a sleeper passage, over the speeds"},
     {"periodic.oscillating_max_w_m", "m", "moving_load",
      "periodic track: largest |w| under the moving oscillating load (F, or 1 N) over the grid"},
     {"periodic.out_of_phase_max_w_m", "m", "moving_load",
-     "two rails: periodic.max_w_m of the out-of-phase pair (the periodic.* figures above are of "
-     "the in-phase pair, rail 0 under its load)"},
+     "two rails: periodic.max_w_m of the out-of-phase pair (the periodic.* figures above are of the in-phase pair, rail 0 under its load)"},
     {"periodic.out_of_phase_max_w_speed_m_s", "m/s", "moving_load",
      "two rails: speed of that largest |w|"},
     {"periodic.out_of_phase_max_modulation", "1", "moving_load",
@@ -137,37 +138,43 @@ static const ft_figure_entry catalogue[] = {
     {"periodic.out_of_phase_oscillating_max_w_m", "m", "moving_load",
      "two rails: periodic.oscillating_max_w_m of the out-of-phase pair"},
     {"moving.out_of_phase_critical_speed_m_s", "m/s", "moving_load",
-     "two rails: critical speed of the out-of-phase family's equivalent continuous track (its "
-     "supports' static stiffness smeared over the period; moving.critical_speed_m_s: the "
-     "in-phase family's)"},
+     "two rails: critical speed of the out-of-phase family's equivalent continuous track (its supports' static stiffness smeared over the period; moving.critical_speed_m_s: the in-phase family's)"},
     {"time_domain.f_max_n", "N", "time_domain",
      "largest wheel-rail contact force over the result window, over the speeds"},
-    {"time_domain.f_max_speed_kmh", "km/h", "time_domain", "speed of that largest force"},
+    {"time_domain.f_max_speed_kmh", "km/h", "time_domain",
+     "speed of that largest force"},
     {"time_domain.f_min_n", "N", "time_domain",
      "smallest contact force over the result window, over the speeds (0: contact lost)"},
-    {"time_domain.f_min_speed_kmh", "km/h", "time_domain", "speed of that smallest force"},
-    {"time_domain.f_static_n", "N", "time_domain", "static wheel load (wheel and body mass) g"},
+    {"time_domain.f_min_speed_kmh", "km/h", "time_domain",
+     "speed of that smallest force"},
+    {"time_domain.f_static_n", "N", "time_domain",
+     "static wheel load (wheel and body mass) g"},
     {"time_domain.dynamic_ratio", "1", "time_domain",
      "time_domain.f_max_n / time_domain.f_static_n"},
     {"time_domain.contact_lost_speeds", "1", "time_domain",
      "number of speeds at which the wheel lost contact"},
-    {"settlement.max_m", "m", "time_domain", "largest ballast settlement (Hettler) of a sleeper"},
+    {"settlement.max_m", "m", "time_domain",
+     "largest ballast settlement (Hettler) of a sleeper"},
     {"settlement.max_gap_m", "m", "time_domain",
      "largest hanging-sleeper gap the uneven settlement leaves"},
     {"settlement.f_max_n", "N", "time_domain",
      "largest contact force over the speeds on the settled track"},
     {"crosscheck.a_rel_diff", "1", "crosscheck",
      "(a) largest relative difference of the harmonic receptance amplitude"},
-    {"crosscheck.a_phase_rad", "rad", "crosscheck", "(a) largest phase difference"},
-    {"crosscheck.static_rel_diff", "1", "crosscheck", "static deflection, relative difference"},
+    {"crosscheck.a_phase_rad", "rad", "crosscheck",
+     "(a) largest phase difference"},
+    {"crosscheck.static_rel_diff", "1", "crosscheck",
+     "static deflection, relative difference"},
     {"crosscheck.b_rel_diff", "1", "crosscheck",
      "(b) moving constant load against the periodic-track solution, largest relative difference"},
     {"crosscheck.c_rel_diff", "1", "crosscheck",
      "(c) transmission through N cells against exp(-N Re mu), largest relative difference"},
-    {"crosscheck.c_db", "dB", "crosscheck", "(c) the same in decibels"},
+    {"crosscheck.c_db", "dB", "crosscheck",
+     "(c) the same in decibels"},
     {"crosscheck.c_rec_rel_diff", "1", "crosscheck",
      "(c) transmission against the exact transfer receptances, largest relative difference"},
-    {"crosscheck.c_bands", "1", "crosscheck", "(c) stopping bands with a damped loss peak"},
+    {"crosscheck.c_bands", "1", "crosscheck",
+     "(c) stopping bands with a damped loss peak"},
     {"crosscheck.c_bands_inside", "1", "crosscheck",
      "(c) of those, the bands whose time-domain peak loss lies inside the band edges"},
     {"crosscheck.d_rel_diff", "1", "crosscheck",
@@ -266,6 +273,20 @@ void ft__band_label(double fc, char *buf, size_t len)
         if (*p == '.')
             *p = 'p';
     snprintf(buf, len, "%s", num);
+}
+
+/* A list of figures with their values, added in order until one fails. */
+typedef struct {
+    const char *name;
+    double v;
+} named_value;
+
+static ft_status add_figures(ft_run *run, const named_value *f, size_t n)
+{
+    ft_status st = FT_OK;
+    for (size_t i = 0; st == FT_OK && i < n; i++)
+        st = ft__run_add_figure(run, f[i].name, NULL, f[i].v);
+    return st;
 }
 
 /* The first pinned-pinned frequency of the longest span (NaN without spans). */
@@ -395,18 +416,25 @@ ft_status ft__figures_receptance(ft_run *run, const ft_receptance_result *r)
 
 ft_status ft__figures_layout(ft_run *run, const ft_layout_metrics *m)
 {
-    const struct { const char *name; double v; } f[] = {
-        {"layout.pp_peak_hz", m->pp_peak_hz},
-        {"layout.pp_ratio", m->pp_ratio},
-        {"layout.peak_m_per_n", m->peak_receptance_m_per_n},
-        {"layout.peak_f_hz", m->peak_f_hz},
-        {"layout.pp_stop_lo_hz", m->stop1_lo_hz},
-        {"layout.pp_stop_hi_hz", m->stop1_hi_hz},
-        {"layout.pp_stop_width_hz", m->stop1_width_hz},
+    /* every metric is a double of ft_layout_metrics: one static table of offsets */
+    static const struct {
+        const char *name;
+        size_t offset;
+    } f[] = {
+        {"layout.pp_peak_hz", offsetof(ft_layout_metrics, pp_peak_hz)},
+        {"layout.pp_ratio", offsetof(ft_layout_metrics, pp_ratio)},
+        {"layout.peak_m_per_n", offsetof(ft_layout_metrics, peak_receptance_m_per_n)},
+        {"layout.peak_f_hz", offsetof(ft_layout_metrics, peak_f_hz)},
+        {"layout.pp_stop_lo_hz", offsetof(ft_layout_metrics, stop1_lo_hz)},
+        {"layout.pp_stop_hi_hz", offsetof(ft_layout_metrics, stop1_hi_hz)},
+        {"layout.pp_stop_width_hz", offsetof(ft_layout_metrics, stop1_width_hz)},
     };
     ft_status st = FT_OK;
-    for (size_t i = 0; st == FT_OK && i < sizeof f / sizeof f[0]; i++)
-        st = ft__run_add_figure(run, f[i].name, NULL, f[i].v);
+    for (size_t i = 0; st == FT_OK && i < sizeof f / sizeof f[0]; i++) {
+        double v;
+        memcpy(&v, (const char *)m + f[i].offset, sizeof v);
+        st = ft__run_add_figure(run, f[i].name, NULL, v);
+    }
     static const char *const bands[4] = {"250", "500", "1000", "2000"};
     for (int b = 0; st == FT_OK && b < 4; b++) {
         char name[64];
@@ -522,7 +550,7 @@ ft_status ft__figures_time_domain(ft_run *run, const ft_time_domain_analysis *a)
         imin = s[i].f_min_n < s[imin].f_min_n ? i : imin;
         lost += s[i].contact_lost != 0;
     }
-    const struct { const char *name; double v; } f[] = {
+    const named_value f[] = {
         {"time_domain.f_max_n", s[imax].f_max_n},
         {"time_domain.f_max_speed_kmh", s[imax].speed_kmh},
         {"time_domain.f_min_n", s[imin].f_min_n},
@@ -531,9 +559,7 @@ ft_status ft__figures_time_domain(ft_run *run, const ft_time_domain_analysis *a)
         {"time_domain.dynamic_ratio", s[imax].f_max_n / s[0].f_static_n},
         {"time_domain.contact_lost_speeds", (double)lost},
     };
-    ft_status st = FT_OK;
-    for (size_t i = 0; st == FT_OK && i < sizeof f / sizeof f[0]; i++)
-        st = ft__run_add_figure(run, f[i].name, NULL, f[i].v);
+    ft_status st = add_figures(run, f, sizeof f / sizeof f[0]);
     if (st != FT_OK || !a->settled)
         return st;
     double settle = 0.0, gap = 0.0, f_settled = 0.0;
@@ -553,7 +579,7 @@ ft_status ft__figures_time_domain(ft_run *run, const ft_time_domain_analysis *a)
 
 ft_status ft__figures_crosscheck(ft_run *run, const ft_crosscheck_result *c)
 {
-    const struct { const char *name; double v; } f[] = {
+    const named_value f[] = {
         {"crosscheck.a_rel_diff", c->worst_a},
         {"crosscheck.a_phase_rad", c->worst_phase_a},
         {"crosscheck.static_rel_diff", c->worst_static},
@@ -565,8 +591,5 @@ ft_status ft__figures_crosscheck(ft_run *run, const ft_crosscheck_result *c)
         {"crosscheck.c_bands_inside", (double)c->c_bands_inside},
         {"crosscheck.d_rel_diff", c->worst_d},
     };
-    ft_status st = FT_OK;
-    for (size_t i = 0; st == FT_OK && i < sizeof f / sizeof f[0]; i++)
-        st = ft__run_add_figure(run, f[i].name, NULL, f[i].v);
-    return st;
+    return add_figures(run, f, sizeof f / sizeof f[0]);
 }
