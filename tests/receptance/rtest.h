@@ -90,6 +90,15 @@ static inline ft_layout rt_layout(ft_layout_kind kind, double spacing, double se
     return l;
 }
 
+/* The support of the double-fastener cases: the standard chain with a sleeper pitch inertia
+ * (kg m^2), so that the two fasteners of a sleeper are coupled through its rotation. */
+static inline ft_support rt_double_fastener_support(void)
+{
+    ft_support s = ftt_chain();
+    s.sleeper_pitch_inertia = 4.0;
+    return s;
+}
+
 /* ft_cell_build with a printed failure; 0 on success. */
 static inline int rt_build(ft_cell *cell, const ft_rail *rail, const ft_support *support,
                            const ft_spring *foundation, const ft_layout *layout)

@@ -224,56 +224,27 @@ int main(void)
     for (int k = 0; k < NF; k++)
         freq[k] = ftt_logspace(10.0, 5000.0, k, NF);
     const ft_support chain = ftt_chain();
-    icase cases[3];
-    memset(cases, 0, sizeof cases);
-
-    cases[0].name = "classic 0.6";
-    cases[0].layout = rt_layout(FT_LAYOUT_CLASSIC, 0.6, 0.0);
-    cases[0].support = chain;
-    cases[0].x_load = 0.3;
-    cases[0].x_load_sup = 0.0;
-    {
-        const double r[] = {0.3, 0.3 + 1.8, 0.3 - 3.6, 0.3 + 6.0, 0.0 - 1.2};
-        memcpy(cases[0].resp, r, sizeof r);
-        cases[0].n_resp = 5;
-    }
-    cases[0].n_sa = 1;
-    cases[0].sa[0] = 0.1 + 1.2; /* nodes 0, 0.1, 0.3: cut 0.45 */
-    cases[0].n_sb = 1;
-    cases[0].sb[0] = 0.5 - 0.6; /* nodes 0, 0.3, 0.5: cut 0.15 */
-
-    cases[1].name = "bi-periodic {0.5, 0.7}";
-    cases[1].layout = rt_layout(FT_LAYOUT_BIPERIODIC, 0.5, 0.7);
-    cases[1].support = chain;
-    cases[1].x_load = 0.25;
-    cases[1].x_load_sup = 0.5;
-    {
-        const double r[] = {0.25, 0.25 + 2.4, 0.25 - 3.6, 0.25 + 7.2, 0.5 - 1.2};
-        memcpy(cases[1].resp, r, sizeof r);
-        cases[1].n_resp = 5;
-    }
-    cases[1].n_sa = 0; /* cut in the middle of the long span (0.85) */
-    cases[1].n_sb = 4; /* the long span filled with points: the cut moves into the short span */
-    cases[1].sb[0] = 0.65 + 1.2;
-    cases[1].sb[1] = 0.8;
-    cases[1].sb[2] = 0.95 - 2.4;
-    cases[1].sb[3] = 1.1;
-
-    ft_support df = chain;
-    df.sleeper_pitch_inertia = 4.0;
-    cases[2].name = "double-fastener 0.65/0.25";
-    cases[2].layout = rt_layout(FT_LAYOUT_DOUBLE_FASTENER, 0.65, 0.25);
-    cases[2].support = df;
-    cases[2].x_load = 0.325;
-    cases[2].x_load_sup = 0.125;
-    {
-        const double r[] = {0.325, 0.325 + 1.3, 0.325 - 1.95, 0.325 + 5.2, 0.0 - 0.65};
-        memcpy(cases[2].resp, r, sizeof r);
-        cases[2].n_resp = 5;
-    }
-    cases[2].n_sa = 0; /* free gap 0.125 .. 0.525 split by the load: cut at 0.225 */
-    cases[2].n_sb = 1;
-    cases[2].sb[0] = 0.2 + 0.65; /* 0.125, 0.2, 0.325, 0.525: cut at 0.425 */
+    const ft_support df = rt_double_fastener_support();
+    const icase cases[3] = {
+        {.name = "classic 0.6", .layout = rt_layout(FT_LAYOUT_CLASSIC, 0.6, 0.0),
+         .support = chain, .x_load = 0.3, .x_load_sup = 0.0,
+         .n_resp = 5, .resp = {0.3, 0.3 + 1.8, 0.3 - 3.6, 0.3 + 6.0, 0.0 - 1.2},
+         .n_sa = 1, .sa = {0.1 + 1.2},  /* nodes 0, 0.1, 0.3: cut 0.45 */
+         .n_sb = 1, .sb = {0.5 - 0.6}}, /* nodes 0, 0.3, 0.5: cut 0.15 */
+        /* plan A: the cut in the middle of the long span (0.85); plan B: the long span filled
+         * with points, the cut moves into the short span */
+        {.name = "bi-periodic {0.5, 0.7}", .layout = rt_layout(FT_LAYOUT_BIPERIODIC, 0.5, 0.7),
+         .support = chain, .x_load = 0.25, .x_load_sup = 0.5,
+         .n_resp = 5, .resp = {0.25, 0.25 + 2.4, 0.25 - 3.6, 0.25 + 7.2, 0.5 - 1.2},
+         .n_sa = 0, .n_sb = 4, .sb = {0.65 + 1.2, 0.8, 0.95 - 2.4, 1.1}},
+        /* plan A: the free gap 0.125 .. 0.525 split by the load, cut at 0.225; plan B: 0.125,
+         * 0.2, 0.325, 0.525, cut at 0.425 */
+        {.name = "double-fastener 0.65/0.25",
+         .layout = rt_layout(FT_LAYOUT_DOUBLE_FASTENER, 0.65, 0.25), .support = df,
+         .x_load = 0.325, .x_load_sup = 0.125,
+         .n_resp = 5, .resp = {0.325, 0.325 + 1.3, 0.325 - 1.95, 0.325 + 5.2, 0.0 - 0.65},
+         .n_sa = 0, .n_sb = 1, .sb = {0.2 + 0.65}},
+    };
 
     for (int c = 0; c < 3; c++)
         for (int t = 0; t < 2; t++)

@@ -152,61 +152,36 @@ static void run_case(const lcase *c, ft_beam_theory theory)
 
 int main(void)
 {
-    ft_support chain = ftt_chain();
-    lcase cases[4];
-    memset(cases, 0, sizeof cases);
-
-    cases[0].name = "bi-periodic {0.5, 0.7}";
-    cases[0].layout = rt_layout(FT_LAYOUT_BIPERIODIC, 0.5, 0.7);
-    cases[0].support = chain;
-    cases[0].kind = 0;
-    cases[0].n_load = 4;
-    {
-        const double xl[] = {0.0, 0.5, 0.25, 0.85};
-        const double xr[] = {0.0, 3.6, -3.6, 0.37, -0.81, 7.3, -7.9};
-        memcpy(cases[0].x_load, xl, sizeof xl);
-        memcpy(cases[0].x_resp, xr, sizeof xr);
-        cases[0].n_resp = 7;
-    }
-
-    ft_support df = chain;
-    df.sleeper_pitch_inertia = 4.0;
-    cases[1].name = "double-fastener 0.65/0.25, default pitch";
-    cases[1].layout = rt_layout(FT_LAYOUT_DOUBLE_FASTENER, 0.65, 0.25);
-    cases[1].support = df;
-    cases[1].kind = 1;
-    cases[1].ballast_split = 1;
-    cases[1].n_load = 4;
-    {
-        /* sleeper centre, right fastener, mid-gap between sleepers, left fastener of the next */
-        const double xl[] = {0.0, 0.125, 0.325, 0.525};
-        const double xr[] = {0.0, 1.95, -1.95, 0.0625, -0.2, 7.3, -7.9};
-        memcpy(cases[1].x_load, xl, sizeof xl);
-        memcpy(cases[1].x_resp, xr, sizeof xr);
-        cases[1].n_resp = 7;
-    }
-    cases[2] = cases[1];
-    cases[2].name = "double-fastener 0.65/0.25, pitch 3e6 eta 0.4";
-    cases[2].support.ballast_pitch.stiffness = 3e6;
-    cases[2].support.ballast_pitch.loss_factor = 0.4;
-    cases[2].ballast_split = 0;
-
-    cases[3].name = "classic 0.6, viscous pad and ballast";
-    cases[3].layout = rt_layout(FT_LAYOUT_CLASSIC, 0.6, 0.0);
-    cases[3].support = chain;
-    cases[3].support.pad.loss_factor = 0.0;
-    cases[3].support.pad.damping = 2.5e4;     /* N s/m */
-    cases[3].support.ballast.loss_factor = 0.0;
-    cases[3].support.ballast.damping = 6e4;
-    cases[3].kind = 2;
-    cases[3].n_load = 2;
-    {
-        const double xl[] = {0.0, 0.3};
-        const double xr[] = {0.0, 1.8, -1.8, 0.45, -0.15, 7.2, -6.9};
-        memcpy(cases[3].x_load, xl, sizeof xl);
-        memcpy(cases[3].x_resp, xr, sizeof xr);
-        cases[3].n_resp = 7;
-    }
+    const ft_support chain = ftt_chain();
+    const ft_support df = rt_double_fastener_support();
+    ft_support pitched = rt_double_fastener_support();
+    pitched.ballast_pitch.stiffness = 3e6;
+    pitched.ballast_pitch.loss_factor = 0.4;
+    ft_support viscous = chain;
+    viscous.pad.loss_factor = 0.0;
+    viscous.pad.damping = 2.5e4; /* N s/m */
+    viscous.ballast.loss_factor = 0.0;
+    viscous.ballast.damping = 6e4;
+    const ft_layout dfl = rt_layout(FT_LAYOUT_DOUBLE_FASTENER, 0.65, 0.25);
+    /* double fastener: sleeper centre, right fastener, mid-gap between sleepers, left fastener
+     * of the next */
+    const lcase cases[4] = {
+        {.name = "bi-periodic {0.5, 0.7}", .layout = rt_layout(FT_LAYOUT_BIPERIODIC, 0.5, 0.7),
+         .support = chain, .kind = 0, .n_load = 4, .x_load = {0.0, 0.5, 0.25, 0.85},
+         .n_resp = 7, .x_resp = {0.0, 3.6, -3.6, 0.37, -0.81, 7.3, -7.9}},
+        {.name = "double-fastener 0.65/0.25, default pitch", .layout = dfl, .support = df,
+         .kind = 1, .ballast_split = 1, .n_load = 4, .x_load = {0.0, 0.125, 0.325, 0.525},
+         .n_resp = 7, .x_resp = {0.0, 1.95, -1.95, 0.0625, -0.2, 7.3, -7.9}},
+        /* the same with a pitch stiffness of the ballast */
+        {.name = "double-fastener 0.65/0.25, pitch 3e6 eta 0.4", .layout = dfl,
+         .support = pitched, .kind = 1, .ballast_split = 0,
+         .n_load = 4, .x_load = {0.0, 0.125, 0.325, 0.525},
+         .n_resp = 7, .x_resp = {0.0, 1.95, -1.95, 0.0625, -0.2, 7.3, -7.9}},
+        {.name = "classic 0.6, viscous pad and ballast",
+         .layout = rt_layout(FT_LAYOUT_CLASSIC, 0.6, 0.0), .support = viscous, .kind = 2,
+         .n_load = 2, .x_load = {0.0, 0.3},
+         .n_resp = 7, .x_resp = {0.0, 1.8, -1.8, 0.45, -0.15, 7.2, -6.9}},
+    };
 
     for (int c = 0; c < 4; c++) {
         run_case(&cases[c], FT_BEAM_EULER_BERNOULLI);

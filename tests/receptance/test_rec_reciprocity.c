@@ -80,41 +80,20 @@ static void run(const rcase *c, ft_beam_theory theory, int undamped)
 int main(void)
 {
     const ft_support chain = ftt_chain();
-    rcase cases[3];
-    memset(cases, 0, sizeof cases);
-
-    cases[0].name = "bi-periodic {0.5, 0.7}";
-    cases[0].layout = rt_layout(FT_LAYOUT_BIPERIODIC, 0.5, 0.7);
-    cases[0].support = chain;
-    {
+    const ft_support df = rt_double_fastener_support();
+    const rcase cases[3] = {
         /* cell coordinates (period 1.2): a support, mid-short-span, mid-long-span, the other
          * support, and off-symmetric points; cells -3 .. 5 */
-        const double x[NP] = {0.0, 0.25 + 1.2, 0.85 - 2.4, 0.5 + 3.6, 0.66 - 3.6, 1.07 + 6.0,
-                              0.37 + 1.2, 0.13 - 1.2};
-        memcpy(cases[0].x, x, sizeof x);
-    }
-
-    ft_support df = chain;
-    df.sleeper_pitch_inertia = 4.0;
-    cases[1].name = "double-fastener 0.65/0.25";
-    cases[1].layout = rt_layout(FT_LAYOUT_DOUBLE_FASTENER, 0.65, 0.25);
-    cases[1].support = df;
-    {
+        {"bi-periodic {0.5, 0.7}", rt_layout(FT_LAYOUT_BIPERIODIC, 0.5, 0.7), chain,
+         {0.0, 0.25 + 1.2, 0.85 - 2.4, 0.5 + 3.6, 0.66 - 3.6, 1.07 + 6.0, 0.37 + 1.2, 0.13 - 1.2}},
         /* sleeper centre, fastener (0.125), between sleepers (0.325), the other fastener
          * (0.525), points on the rail over a sleeper (0.06) and in the free gap (0.25) */
-        const double x[NP] = {0.0, 0.125 + 0.65, 0.325 - 1.3, 0.525 + 1.95, 0.06 - 1.95,
-                              0.25 + 3.25, 0.45 + 0.65, 0.6 - 0.65};
-        memcpy(cases[1].x, x, sizeof x);
-    }
-
-    cases[2].name = "classic 0.6";
-    cases[2].layout = rt_layout(FT_LAYOUT_CLASSIC, 0.6, 0.0);
-    cases[2].support = chain;
-    {
-        const double x[NP] = {0.0, 0.3 + 0.6, 0.1 - 1.8, 0.45 + 6.0, 0.2 - 6.0, 0.53 + 1.2,
-                              0.37 - 0.6, 0.0 + 3.0};
-        memcpy(cases[2].x, x, sizeof x);
-    }
+        {"double-fastener 0.65/0.25", rt_layout(FT_LAYOUT_DOUBLE_FASTENER, 0.65, 0.25), df,
+         {0.0, 0.125 + 0.65, 0.325 - 1.3, 0.525 + 1.95, 0.06 - 1.95, 0.25 + 3.25, 0.45 + 0.65,
+          0.6 - 0.65}},
+        {"classic 0.6", rt_layout(FT_LAYOUT_CLASSIC, 0.6, 0.0), chain,
+         {0.0, 0.3 + 0.6, 0.1 - 1.8, 0.45 + 6.0, 0.2 - 6.0, 0.53 + 1.2, 0.37 - 0.6, 0.0 + 3.0}},
+    };
 
     for (int c = 0; c < 3; c++)
         for (int t = 0; t < 2; t++)

@@ -151,41 +151,15 @@ static void run(const kcase *c, ft_beam_theory theory)
 
 int main(void)
 {
-    kcase cases[2];
-    memset(cases, 0, sizeof cases);
-    cases[0].name = "all rigid, 0.6 m";
-    cases[0].period = 0.6;
-    cases[0].n_sup = 1;
-    cases[0].rigid[0] = 1;
-    cases[0].n_load = 2;
-    cases[0].x_load[0] = 0.3;
-    cases[0].x_load[1] = 0.17;
-    cases[0].n_resp = 5;
-    {
-        const double r[] = {0.0, 1.8, -1.8, 6.0, -6.0};
-        memcpy(cases[0].resp, r, sizeof r);
-    }
-    cases[0].zero_at[0] = 1.2;
-    cases[0].zero_at[1] = -3.0;
-
-    cases[1].name = "custom 1.8 m: rigid + 2 elastic";
-    cases[1].period = 1.8;
-    cases[1].n_sup = 3;
-    cases[1].x[0] = 0.0;
-    cases[1].x[1] = 0.6;
-    cases[1].x[2] = 1.2;
-    cases[1].rigid[0] = 1;
-    cases[1].n_load = 3;
-    cases[1].x_load[0] = 0.3;
-    cases[1].x_load[1] = 0.6;
-    cases[1].x_load[2] = 1.45;
-    cases[1].n_resp = 5;
-    {
-        const double r[] = {0.0, 5.4, -5.4, 18.0, -18.0};
-        memcpy(cases[1].resp, r, sizeof r);
-    }
-    cases[1].zero_at[0] = 3.6;
-    cases[1].zero_at[1] = -5.4;
+    const kcase cases[2] = {
+        {.name = "all rigid, 0.6 m", .period = 0.6, .n_sup = 1, .rigid = {1},
+         .n_load = 2, .x_load = {0.3, 0.17},
+         .n_resp = 5, .resp = {0.0, 1.8, -1.8, 6.0, -6.0}, .zero_at = {1.2, -3.0}},
+        {.name = "custom 1.8 m: rigid + 2 elastic", .period = 1.8,
+         .n_sup = 3, .x = {0.0, 0.6, 1.2}, .rigid = {1},
+         .n_load = 3, .x_load = {0.3, 0.6, 1.45},
+         .n_resp = 5, .resp = {0.0, 5.4, -5.4, 18.0, -18.0}, .zero_at = {3.6, -5.4}},
+    };
 
     for (int c = 0; c < 2; c++) {
         run(&cases[c], FT_BEAM_EULER_BERNOULLI);
