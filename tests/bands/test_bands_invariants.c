@@ -22,11 +22,8 @@ static void cut_invariance(const ft_layout *layout, const ft_support *s, double 
                            double cut_b, const char *name)
 {
     ft_cell cell;
-    char err[256];
-    if (ft_cell_build(&cell, &uic60, s, NULL, layout, err, sizeof err) != FT_OK) {
-        ftt_fail("%s: %s", name, err);
+    if (!ftt_cell_or_fail(&cell, &uic60, s, NULL, layout, name))
         return;
-    }
     ft_floquet *fa = NULL, *fb = NULL;
     ft_floquet_options oa = {.f_max_hz = 5000, .force_cut = 1, .cut_x = cut_a};
     ft_floquet_options ob = {.f_max_hz = 5000, .force_cut = 1, .cut_x = cut_b};

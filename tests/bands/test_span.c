@@ -12,17 +12,6 @@
 #include "floquet/span.h"
 #include "ft_test.h"
 
-static void mul4(const double complex *X, const double complex *Y, double complex *Z)
-{
-    for (int i = 0; i < 4; i++)
-        for (int j = 0; j < 4; j++) {
-            double complex a = 0.0;
-            for (int k = 0; k < 4; k++)
-                a += X[4 * i + k] * Y[4 * k + j];
-            Z[4 * i + j] = a;
-        }
-}
-
 static double complex det4(const double complex *M)
 {
     double complex A[16];
@@ -65,7 +54,7 @@ int main(void)
             ft__span_transfer(&b, 0.25, T1);
             ft__span_transfer(&b, 0.35, T2);
             ft__span_transfer(&b, 0.6, T);
-            mul4(T1, T2, T12);
+            ftt_mat4_mul(T1, T2, T12);
             /* entries differ in units by many orders of magnitude: bound each entry's error by
              * the size of the terms that make it, (|T1| |T2|)_ij */
             for (int i = 0; i < 4; i++)

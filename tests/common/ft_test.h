@@ -27,6 +27,7 @@
 #include <complex.h>
 #include <math.h>
 #include <stdarg.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <time.h>
@@ -199,6 +200,45 @@ static inline int ftt_rel_report(const char *what, double got, double want, doub
                      want, err, tol);
 }
 
+/* C = A B for 4 x 4 complex matrices in row order; C may be A or B. */
+static inline void ftt_mat4_mul(const double complex *A, const double complex *B,
+                                double complex *C)
+{
+    double complex R[16];
+    for (int i = 0; i < 4; i++)
+        for (int j = 0; j < 4; j++) {
+            double complex acc = 0.0;
+            for (int k = 0; k < 4; k++)
+                acc += A[4 * i + k] * B[4 * k + j];
+            R[4 * i + j] = acc;
+        }
+    for (int i = 0; i < 16; i++)
+        C[i] = R[i];
+}
+
+/* A new folder $TMPDIR/NAME-XXXXXX (/tmp where TMPDIR is unset or empty) into dir (len
+ * bytes); 0, or -1 with the reason on stderr. */
+static inline int ftt_tmpdir(char *dir, size_t len, const char *name)
+{
+    const char *base = getenv("TMPDIR");
+    snprintf(dir, len, "%s/%s-XXXXXX", base && base[0] ? base : "/tmp", name);
+    if (!mkdtemp(dir)) {
+        perror("mkdtemp");
+        return -1;
+    }
+    return 0;
+}
+
+/* A uniform number in (0, 1) from the xorshift64* generator (Vigna 2016) of state *s (not
+ * 0): reproducible noise for the tests. */
+static inline double ftt_uniform(uint64_t *s)
+{
+    *s ^= *s >> 12;
+    *s ^= *s << 25;
+    *s ^= *s >> 27;
+    return ((double)((*s * 2685821657736338717ull) >> 11) + 0.5) / 9007199254740992.0;
+}
+
 /* ---- grids and clocks -------------------------------------------------------------------- */
 
 /* Point i of n log-spaced in [a, b] (n < 2: a). */
@@ -270,6 +310,19 @@ static inline ft_spring ftt_winkler(double loss_factor, double damping)
 {
     const ft_spring s = {4.0e7, loss_factor, damping};
     return s;
+}
+
+/* ft_cell_build into *c; 1, or 0 with the failure "what: reason" counted (ftt_fail). */
+static inline int ftt_cell_or_fail(ft_cell *c, const ft_rail *rail, const ft_support *support,
+                                   const ft_spring *foundation, const ft_layout *layout,
+                                   const char *what)
+{
+    char err[256] = "";
+    if (ft_cell_build(c, rail, support, foundation, layout, err, sizeof err) != FT_OK) {
+        ftt_fail("%s: %s", what, err);
+        return 0;
+    }
+    return 1;
 }
 
 /* ft_cell_build, or stop the program (exit status 2) with the reason. */

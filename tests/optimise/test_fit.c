@@ -82,18 +82,11 @@ static void spec_init(ft_fit_spec *s, double *f, double complex *a)
     m->load_at.kind = FT_POS_SUPPORT;
 }
 
-/* xorshift64* and Box-Muller: reproducible Gaussian noise. */
+/* xorshift64* (ftt_uniform) and Box-Muller: reproducible Gaussian noise. */
 static uint64_t rng_state;
-static double uniform(void)
-{
-    rng_state ^= rng_state >> 12;
-    rng_state ^= rng_state << 25;
-    rng_state ^= rng_state >> 27;
-    return ((double)((rng_state * 2685821657736338717ull) >> 11) + 0.5) / 9007199254740992.0;
-}
 static double gauss(void)
 {
-    return sqrt(-2.0 * log(uniform())) * cos(2.0 * FTT_PI * uniform());
+    return sqrt(-2.0 * log(ftt_uniform(&rng_state))) * cos(2.0 * FTT_PI * ftt_uniform(&rng_state));
 }
 
 static void noise_free(const double *f, const double complex *a0)

@@ -52,19 +52,6 @@ void fm_span_eb(const ft_rail *rail, double omega, double L, int undamped, doubl
     memcpy(K, M, sizeof M);
 }
 
-static void mat4_mul(const double complex *A, const double complex *B, double complex *C)
-{
-    double complex R[16];
-    for (int i = 0; i < 4; i++)
-        for (int j = 0; j < 4; j++) {
-            double complex acc = 0.0;
-            for (int k = 0; k < 4; k++)
-                acc += A[4 * i + k] * B[4 * k + j];
-            R[4 * i + j] = acc;
-        }
-    memcpy(C, R, sizeof R);
-}
-
 /* expm of a 4x4 complex matrix: scale to norm <= 1/2, Taylor to degree 24 (Horner; the
  * remainder is below (1/2)^25 / 25! ~ 1e-33), square back. */
 static void expm4(const double complex *A, double complex *E)
@@ -90,12 +77,12 @@ static void expm4(const double complex *A, double complex *E)
         R[i] = (i % 5 == 0) ? 1.0 : 0.0;
     for (int n = 24; n >= 1; n--) {
         double complex P[16];
-        mat4_mul(B, R, P);
+        ftt_mat4_mul(B, R, P);
         for (int i = 0; i < 16; i++)
             R[i] = P[i] / (double)n + ((i % 5 == 0) ? 1.0 : 0.0);
     }
     for (int s = 0; s < sq; s++)
-        mat4_mul(R, R, R);
+        ftt_mat4_mul(R, R, R);
     memcpy(E, R, sizeof R);
 }
 

@@ -19,34 +19,8 @@
 #include <string.h>
 
 #include "floqtrack/floqtrack.h"
+#include "ft_nomem.h"
 #include "ft_test.h"
-
-void *__real_malloc(size_t size);
-void *__real_calloc(size_t n, size_t size);
-void *__real_realloc(void *p, size_t size);
-void *__wrap_malloc(size_t size);
-void *__wrap_calloc(size_t n, size_t size);
-void *__wrap_realloc(void *p, size_t size);
-
-static long countdown = -1; /* allocations left before one fails; -1: never fail */
-static int failed;
-
-static int fail_now(void)
-{
-    if (countdown < 0)
-        return 0;
-    if (countdown-- == 0) {
-        failed = 1;
-        return 1;
-    }
-    return 0;
-}
-void *__wrap_malloc(size_t size) { return fail_now() ? NULL : __real_malloc(size); }
-void *__wrap_calloc(size_t n, size_t size) { return fail_now() ? NULL : __real_calloc(n, size); }
-void *__wrap_realloc(void *p, size_t size)
-{
-    return fail_now() ? NULL : __real_realloc(p, size);
-}
 
 static ft_cell cell; /* the standard classic track */
 
@@ -114,7 +88,7 @@ static ft_status moving_periodic(void **o, int bad)
 }
 static void moving_periodic_free(void *o) { ft_moving_periodic_plan_destroy(o); }
 /* with two threads: a plan per thread */
-static ft_status moving_periodic_threads(void **o, int bad)
+static ft_status periodic_threads(void **o, int bad)
 {
     const double v[2] = {20.0, bad ? -5.0 : 40.0};
     const ft_moving_periodic_request rq = {.speeds_m_s = v, .n_speeds = 2, .force_n = 1.0,
@@ -248,8 +222,7 @@ static const struct {
     {"ft_receptance_plan_create_defects", defects, receptance_free, "factor"},
     {"ft_moving_continuous_plan_create", moving_continuous, moving_continuous_free, "speed"},
     {"ft_moving_periodic_plan_create", moving_periodic, moving_periodic_free, "speed"},
-    {"ft_moving_periodic_plan_create (2 threads)", moving_periodic_threads, moving_periodic_free,
-     "speed"},
+    {"ft_moving_periodic_plan_create (2 threads)", periodic_threads, moving_periodic_free, "speed"},
     {"ft_time_domain_plan_create", time_domain, time_domain_free, "track_length"},
     {"ft_track_td_plan_create", track_td, track_td_free, "track_length"},
     {"ft_track_td_plan_create (beam sleepers)", track_td_beam, track_td_free, "f_max"},
@@ -257,8 +230,7 @@ static const struct {
     {"ft_track_bands_plan_create", track_bands, track_bands_free, "grid"},
     {"ft_track_receptance_plan_create", track_receptance, track_receptance_free, "factor"},
     {"ft_track_moving_plan_create", track_moving, track_moving_free, "speed"},
-    {"ft_track_moving_plan_create (beam sleepers, 2 threads)", track_moving_beam,
-     track_moving_free, "speed"},
+    {"ft_track_moving_plan_create (beam, 2 threads)", track_moving_beam, track_moving_free, "speed"},
     {"ft_table_create", table, table_free, "column"},
 };
 
@@ -310,25 +282,32 @@ static void run_case_failures(const char *dir, const char *name, const ft_overri
 
 static void run_cases(const char *dir)
 {
-    const ft_override bands[] = {
-        {"analyses.bands", "{f_min: 10, f_max: 400, points: 6, edge_scan_points: 100}"}};
-    run_case_failures(dir, "classic.yaml", bands, 1);
-    const ft_override rec[] = {{"analyses.bands", "{f_min: 10, f_max: 100, points: 3}"},
-                               {"analyses.receptance.f_max", "300"},
-                               {"analyses.receptance.points", "6"}};
-    run_case_failures(dir, "receptance.yaml", rec, 3);
-    const ft_override mov[] = {{"analyses.moving_load.speed.points", "3"},
-                               {"analyses.moving_load.frequency.points", "2"}};
-    run_case_failures(dir, "moving-load.yaml", mov, 2);
-    const ft_override td[] = {{"analyses.time_domain.track_length", "30"},
-                              {"analyses.time_domain.speeds",
-                               "{min: 100, max: 100, step: 10, unit: km/h}"},
-                              {"analyses.time_domain.history", "[100]"}};
-    run_case_failures(dir, "corrugation.yaml", td, 3);
-    const ft_override two[] = {{"analyses.bands", "{f_min: 10, f_max: 300, points: 4}"},
-                               {"analyses.receptance.f_max", "300"},
-                               {"analyses.receptance.points", "4"}};
-    run_case_failures(dir, "under-sleeper-pads.yaml", two, 3);
+    /* each study made small by its overrides */
+    static const struct {
+        const char *study;
+        size_t n_ov;
+        ft_override ov[3];
+    } runs[] = {
+        {"classic.yaml", 1,
+         {{"analyses.bands", "{f_min: 10, f_max: 400, points: 6, edge_scan_points: 100}"}}},
+        {"receptance.yaml", 3,
+         {{"analyses.bands", "{f_min: 10, f_max: 100, points: 3}"},
+          {"analyses.receptance.f_max", "300"},
+          {"analyses.receptance.points", "6"}}},
+        {"moving-load.yaml", 2,
+         {{"analyses.moving_load.speed.points", "3"},
+          {"analyses.moving_load.frequency.points", "2"}}},
+        {"corrugation.yaml", 3,
+         {{"analyses.time_domain.track_length", "30"},
+          {"analyses.time_domain.speeds", "{min: 100, max: 100, step: 10, unit: km/h}"},
+          {"analyses.time_domain.history", "[100]"}}},
+        {"under-sleeper-pads.yaml", 3,
+         {{"analyses.bands", "{f_min: 10, f_max: 300, points: 4}"},
+          {"analyses.receptance.f_max", "300"},
+          {"analyses.receptance.points", "4"}}},
+    };
+    for (size_t i = 0; i < sizeof runs / sizeof runs[0]; i++)
+        run_case_failures(dir, runs[i].study, runs[i].ov, runs[i].n_ov);
 }
 
 int main(int argc, char **argv)

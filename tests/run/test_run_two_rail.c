@@ -455,12 +455,8 @@ static void named_resonances(void)
 
 int main(void)
 {
-    const char *base = getenv("TMPDIR");
-    snprintf(dir, sizeof dir, "%s/ft-two-rail-XXXXXX", base && base[0] ? base : "/tmp");
-    if (!mkdtemp(dir)) {
-        perror("mkdtemp");
+    if (ftt_tmpdir(dir, sizeof dir, "ft-two-rail") != 0)
         return 1;
-    }
     wiring();
     half_sleeper();
     named_resonances();

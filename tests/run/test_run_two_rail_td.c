@@ -290,12 +290,8 @@ static void moving_figures(void)
 
 int main(void)
 {
-    const char *base = getenv("TMPDIR");
-    snprintf(dir, sizeof dir, "%s/ft-two-rail-td-XXXXXX", base && base[0] ? base : "/tmp");
-    if (!mkdtemp(dir)) {
-        perror("mkdtemp");
+    if (ftt_tmpdir(dir, sizeof dir, "ft-two-rail-td") != 0)
         return 1;
-    }
     identical();
     antisymmetric();
     moving_figures();

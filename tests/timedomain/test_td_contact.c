@@ -104,11 +104,8 @@ static void rigid_rail(void)
     const ft_support pin = {.kind = FT_SUPPORT_RIGID};
     const ft_layout lay = {.kind = FT_LAYOUT_CLASSIC, .spacing = 0.05};
     ft_cell cell;
-    char err[256];
-    if (ft_cell_build(&cell, &eb, &pin, NULL, &lay, err, sizeof err) != FT_OK) {
-        ftt_fail("rigid cell: %s", err);
+    if (!ftt_cell_or_fail(&cell, &eb, &pin, NULL, &lay, "rigid cell"))
         return;
-    }
     const double xd = 3.0;
     ft_time_domain_request rq = {
         .speeds = {5.0, 5.0, 0, FT_TD_SPEED_M_S},

@@ -168,11 +168,8 @@ static void requests(void)
     const ft_support s = FTT_CHAIN;
     const ft_layout l = {.kind = FT_LAYOUT_CLASSIC, .spacing = 0.6};
     ft_cell cell;
-    char err[256];
-    if (ft_cell_build(&cell, &r, &s, NULL, &l, err, sizeof err) != FT_OK) {
-        ftt_fail("cell: %s", err);
+    if (!ftt_cell_or_fail(&cell, &r, &s, NULL, &l, "cell"))
         return;
-    }
     ft_time_domain_request rq = {.speeds = {10, 200, 10, FT_TD_SPEED_KM_H},
                                  .vehicle = FTT_WHEEL,
                                  .track_length = 30.0, .f_max_hz = 2000.0, .dt = 1e-4};
