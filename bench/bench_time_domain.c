@@ -11,8 +11,8 @@
 #include <unistd.h>
 
 #include "floqtrack/floqtrack.h"
+#include "bench.h"
 #include "floqtrack/time_domain.h"
-#include "ft_test.h"
 
 static const ft_support chain = FTT_CHAIN;
 
@@ -40,14 +40,8 @@ static ft_time_domain_plan *plan_or_die(const ft_cell *cell, const ft_time_domai
 int main(int argc, char **argv)
 {
     (void)argc;
-    /* OpenBLAS (linked for LAPACK elsewhere in the library) starts spinning worker threads
-     * that compete for the two cores; the time-domain module does not use BLAS. */
-    if (!getenv("OPENBLAS_NUM_THREADS")) {
-        setenv("OPENBLAS_NUM_THREADS", "1", 1);
-        execv("/proc/self/exe", argv);
-    }
-    ft_rail uic60 = ftt_uic60(FT_BEAM_TIMOSHENKO);
-    uic60.loss_factor = 0.0; /* this benchmark's rail is undamped */
+    bench_one_blas_thread(argv);
+    const ft_rail uic60 = bench_undamped_uic60();
     ft_cell cell;
     char err[256];
     const ft_layout lay = {.kind = FT_LAYOUT_CLASSIC, .spacing = 0.6};

@@ -12,6 +12,7 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "bench.h"
 #include "floqtrack/floqtrack.h"
 #include "trt.h"
 
@@ -20,13 +21,8 @@
 int main(int argc, char **argv)
 {
     (void)argc;
-    /* as bench_time_domain: OpenBLAS's spinning threads would compete for the two cores */
-    if (!getenv("OPENBLAS_NUM_THREADS")) {
-        setenv("OPENBLAS_NUM_THREADS", "1", 1);
-        execv("/proc/self/exe", argv);
-    }
-    ft_rail uic60 = ftt_uic60(FT_BEAM_TIMOSHENKO);
-    uic60.loss_factor = 0.0; /* bench_time_domain's undamped rail */
+    bench_one_blas_thread(argv);
+    const ft_rail uic60 = bench_undamped_uic60();
     const ft_support chain = FTT_CHAIN, pad = trt_pad();
     const ft_layout lay = {.kind = FT_LAYOUT_CLASSIC, .spacing = 0.6};
     const ft_cell one = ftt_cell_or_exit(&uic60, &chain, NULL, &lay);

@@ -12,11 +12,7 @@
 set -u
 exe=$1
 src=$2
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-fail=0
-ok() { echo "ok   $1"; }
-bad() { echo "FAIL $1"; fail=1; }
+. "$src/tests/cli/common.sh"
 
 # 4 GB of address space, unless the build cannot start under it (AddressSanitizer reserves
 # terabytes of shadow memory: then the time limit alone)

@@ -17,11 +17,8 @@
 set -u
 exe=$1
 src=$2
-tmp=$(mktemp -d "${TMPDIR:-/tmp}/ft-faults-XXXXXX")
+. "$src/tests/cli/common.sh"
 trap 'umount "$tmp/disk" 2>/dev/null; rm -rf "$tmp"' EXIT HUP INT TERM
-fail=0
-ok() { echo "ok   $1"; }
-bad() { echo "FAIL $1"; fail=1; }
 study=$src/studies/classic.yaml
 # old and new outputs differ in every table (another frequency step)
 old() { "$exe" run "$study" --quiet -o "$1" "$@"; }

@@ -9,9 +9,8 @@ set -u
 # shellcheck disable=SC2086
 exe=$1
 src=$2
-tmp=$(mktemp -d "${TMPDIR:-/tmp}/ft-repro-XXXXXX")
+. "$src/tests/cli/common.sh"
 trap 'rm -rf "$tmp"' EXIT HUP INT TERM
-fail=0
 n=0
 esc=$(printf '\033')
 cr=$(printf '\r')

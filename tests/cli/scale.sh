@@ -17,11 +17,7 @@ set -u
 exe=$1
 src=$2
 mpirun=${3:-}
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-fail=0
-ok() { echo "ok   $1"; }
-bad() { echo "FAIL $1"; fail=1; }
+. "$src/tests/cli/common.sh"
 sums() { (cd "$1" && find . -name '*.csv' | sort | xargs sha256sum); }
 same() { # same A B WHAT
     if sums "$1" >"$tmp/a" && sums "$2" >"$tmp/b" && [ -s "$tmp/a" ] && cmp -s "$tmp/a" "$tmp/b"

@@ -6,9 +6,7 @@
 set -u
 build=$1
 src=$2
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-fail=0
+. "$src/tests/cli/common.sh"
 # the README's snippet is the example
 awk '/^## Library/{f=1} f&&/^```c$/{g=1;next} g&&/^```$/{exit} g{print}' "$src/README.md" >"$tmp/readme.c"
 if ! cmp -s "$tmp/readme.c" "$src/examples/readme_example.c"; then

@@ -26,21 +26,13 @@ ft_support ref_ft_classic_support(void)
 
 ft_support ref_ft_pad_support(double kp, double eta, double c)
 {
-    ft_support s;
-    memset(&s, 0, sizeof s);
-    s.kind = FT_SUPPORT_ELASTIC;
-    s.pad.stiffness = kp;
-    s.pad.loss_factor = eta;
-    s.pad.damping = c;
-    return s;
+    return (ft_support){.kind = FT_SUPPORT_ELASTIC,
+                        .pad = {.stiffness = kp, .loss_factor = eta, .damping = c}};
 }
 
 ft_support ref_ft_rigid_support(void)
 {
-    ft_support s;
-    memset(&s, 0, sizeof s);
-    s.kind = FT_SUPPORT_RIGID;
-    return s;
+    return (ft_support){.kind = FT_SUPPORT_RIGID};
 }
 
 cplx ref_ft_K(const ft_support *s, double omega, int undamped)
@@ -71,11 +63,7 @@ int ref_ft_build(ft_cell *cell, const ft_rail *rail, const ft_support *support,
 
 ft_layout ref_ft_classic_layout(double spacing)
 {
-    ft_layout l;
-    memset(&l, 0, sizeof l);
-    l.kind = FT_LAYOUT_CLASSIC;
-    l.spacing = spacing;
-    return l;
+    return (ft_layout){.kind = FT_LAYOUT_CLASSIC, .spacing = spacing};
 }
 
 int ref_ft_classic_cell(ft_cell *cell, const ref_beam *b, const ft_support *support,
@@ -136,10 +124,7 @@ int ref_ft_hand_cell(ft_cell *cell, const ft_rail *rail, double period, size_t n
 
 ft_floquet_options ref_ft_opts(double f_max_hz)
 {
-    ft_floquet_options o;
-    memset(&o, 0, sizeof o);
-    o.f_max_hz = f_max_hz;
-    return o;
+    return (ft_floquet_options){.f_max_hz = f_max_hz};
 }
 
 ft_bands_request ref_ft_bands_req(double f_min, double f_max, size_t points)

@@ -204,6 +204,13 @@ void ref_tm_cell(const ref_tm *tm, double period, size_t n, const double *x, con
     ref_m4_mul(T, &E, T);
 }
 
+/* out = {a, b}, or {b, a} where swap. */
+static void store_pair(cplx a, cplx b, int swap, cplx out[2])
+{
+    out[0] = swap ? b : a;
+    out[1] = swap ? a : b;
+}
+
 static double attenuation_of_z(cplx z)
 {
     return fabs(creal(ref_mu_from_z(z)));
@@ -228,13 +235,7 @@ int ref_tm_z(const ref_m4 *T, cplx z[2], double *pair_res)
     }
     const int *q = pairings[best];
     cplx za = ev[q[0]] + ev[q[1]], zb = ev[q[2]] + ev[q[3]];
-    if (attenuation_of_z(zb) < attenuation_of_z(za)) {
-        cplx t = za;
-        za = zb;
-        zb = t;
-    }
-    z[0] = za;
-    z[1] = zb;
+    store_pair(za, zb, attenuation_of_z(zb) < attenuation_of_z(za), z);
     if (pair_res)
         *pair_res = best_max;
     return 0;
@@ -325,13 +326,12 @@ int ref_tm_cut_stiffness(const ref_tm *tm, const ref_m4 *Ts, cplx D[16])
 
 /* ---- closed forms ---------------------------------------------------------------------- */
 
-/* sinh x - sin x = 2 (x^3/3! + x^7/7! + ...), accurate also for small |x|. */
-static cplx sinh_minus_sin(cplx x)
+/* 2 (x^n/n! + x^(n+4)/(n+4)! + ...) from its first term x^n/n!, x4 = x^4: summed until a
+ * term is below 1e-18 of the sum. */
+static cplx twice_series(cplx x4, cplx term, int n)
 {
-    if (cabs(x) > 1.0)
-        return csinh(x) - csin(x);
-    cplx x4 = x * x * x * x, term = x * x * x / 6.0, sum = 0.0;
-    for (int n = 3; n < 80; n += 4) {
+    cplx sum = 0.0;
+    for (; n < 80; n += 4) {
         sum += term;
         if (cabs(term) < 1e-18 * cabs(sum))
             break;
@@ -340,19 +340,22 @@ static cplx sinh_minus_sin(cplx x)
     return 2.0 * sum;
 }
 
+/* sinh x - sin x = 2 (x^3/3! + x^7/7! + ...), accurate also for small |x|. */
+static cplx sinh_minus_sin(cplx x)
+{
+    if (cabs(x) > 1.0)
+        return csinh(x) - csin(x);
+    const cplx x4 = x * x * x * x;
+    return twice_series(x4, x * x * x / 6.0, 3);
+}
+
 /* cosh x + cos x - 2 = 2 (x^4/4! + x^8/8! + ...). */
 static cplx cosh_plus_cos_minus_2(cplx x)
 {
     if (cabs(x) > 1.0)
         return 2.0 * csinh(0.5 * x) * csinh(0.5 * x) - 2.0 * csin(0.5 * x) * csin(0.5 * x);
-    cplx x4 = x * x * x * x, term = x4 / 24.0, sum = 0.0;
-    for (int n = 4; n < 80; n += 4) {
-        sum += term;
-        if (cabs(term) < 1e-18 * cabs(sum))
-            break;
-        term *= x4 / ((double)(n + 1) * (n + 2) * (n + 3) * (n + 4));
-    }
-    return 2.0 * sum;
+    const cplx x4 = x * x * x * x;
+    return twice_series(x4, x4 / 24.0, 4);
 }
 
 cplx ref_mead_rigid_cosh(cplx EI, double m, double omega, double d)
@@ -526,13 +529,7 @@ void ref_quadratic(cplx a, cplx b, cplx c, cplx r[2])
         r0 = c / q;
         r1 = (a == 0.0) ? INFINITY : q / a;
     }
-    if (cabs(r1) < cabs(r0)) {
-        cplx t = r0;
-        r0 = r1;
-        r1 = t;
-    }
-    r[0] = r0;
-    r[1] = r1;
+    store_pair(r0, r1, cabs(r1) < cabs(r0), r);
 }
 
 /* ---- checks ---------------------------------------------------------------------------- */

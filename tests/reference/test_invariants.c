@@ -24,18 +24,23 @@ static ref_beam tim(void)
     return ref_uic60(REF_TIMOSHENKO);
 }
 
+/* The library's rail of that beam. */
+static ft_rail tim_rail(void)
+{
+    const ref_beam b = tim();
+    return ref_ft_rail(&b);
+}
+
 static int build_classic(ft_cell *cell, double d, const ft_support *sup)
 {
-    ref_beam b = tim();
-    ft_rail rail = ref_ft_rail(&b);
+    const ft_rail rail = tim_rail();
     ft_layout lay = ref_ft_classic_layout(d);
     return ref_ft_build(cell, &rail, sup, NULL, &lay);
 }
 
 static int build_supercell(ft_cell *cell, int N, double d, const ft_support *sup)
 {
-    ref_beam b = tim();
-    ft_rail rail = ref_ft_rail(&b);
+    const ft_rail rail = tim_rail();
     ft_custom_support *cs = calloc((size_t)N, sizeof *cs);
     if (!cs)
         return -1;
@@ -155,13 +160,9 @@ static void same_waves(ft_cell *a, ft_cell *b, int fold, const char *what)
 
 static void biperiodic_equal(void)
 {
-    ref_beam b = tim();
-    ft_rail rail = ref_ft_rail(&b);
+    const ft_rail rail = tim_rail();
     ft_support sup = ref_ft_classic_support();
-    ft_layout lay;
-    memset(&lay, 0, sizeof lay);
-    lay.kind = FT_LAYOUT_BIPERIODIC;
-    lay.spacings[0] = lay.spacings[1] = 0.6;
+    const ft_layout lay = {.kind = FT_LAYOUT_BIPERIODIC, .spacings = {0.6, 0.6}};
     ft_cell bi, c1;
     if (ref_ft_build(&bi, &rail, &sup, NULL, &lay) != 0 || build_classic(&c1, 0.6, &sup) != 0) {
         ftt_require("build bi-periodic 0.6 + 0.6", 0, NULL);
@@ -173,13 +174,10 @@ static void biperiodic_equal(void)
 
 static void double_fastener_zero_gap(void)
 {
-    ref_beam b = tim();
-    ft_rail rail = ref_ft_rail(&b);
+    const ft_rail rail = tim_rail();
     ft_support sup = ref_ft_classic_support();
     sup.pad.damping = 3e4; /* exercise the viscous part too */
-    ft_layout lay = ref_ft_classic_layout(0.6);
-    lay.kind = FT_LAYOUT_DOUBLE_FASTENER;
-    lay.fastener_gap = 0.0;
+    const ft_layout lay = {.kind = FT_LAYOUT_DOUBLE_FASTENER, .spacing = 0.6, .fastener_gap = 0.0};
     ft_cell df, c2;
     if (ref_ft_build(&df, &rail, &sup, NULL, &lay) != 0) {
         ftt_require("double-fastener with fastener_gap = 0 builds", 0, NULL);
@@ -198,8 +196,7 @@ static void double_fastener_zero_gap(void)
 
 static void cut_independence(void)
 {
-    ref_beam b = tim();
-    ft_rail rail = ref_ft_rail(&b);
+    const ft_rail rail = tim_rail();
     ft_support sup = ref_ft_classic_support();
     double d = 0.6, x0 = 0.0, x1 = 0.37 * d;
     ft_cell a, c;
@@ -218,8 +215,7 @@ static void forced_cuts(void)
     ft_support sup = ref_ft_classic_support();
     double x[2] = {0.0, 0.5};
     ft_support s2[2] = {sup, ref_ft_pad_support(90e6, 0.2, 1e4)};
-    ref_beam b = tim();
-    ft_rail rail = ref_ft_rail(&b);
+    const ft_rail rail = tim_rail();
     ft_cell cell;
     if (ref_ft_hand_cell(&cell, &rail, 1.2, 2, x, s2) != 0)
         return;

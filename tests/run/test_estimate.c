@@ -127,56 +127,60 @@ int main(int argc, char **argv)
         return 2;
     }
     const char *dir = argv[1];
-    /* bands: a mesh of ~8e3 nodes (2e7 Hz), the scan of the edges; the range is narrow (10 kHz:
-     * 4 s of user time, 100 kHz took 22 s) because
-     * the edge search finds every band (issue 16): from 10 Hz to 2e7 Hz that is hundreds of
-     * pinned-pinned bands, each bisected on the 8e3-node mesh (minutes), which the estimate's
-     * fixed number of edges does not describe */
-    const ft_override bands[] = {
-        {"analyses.bands", "{f_min: 1.999e7, f_max: 2e7, points: 2, edge_scan_points: 400}"}};
-    check_study(dir, "classic.yaml", bands, 1, 1);
-    /* receptance: two loads' plans and the decay at 1e6 Hz */
-    const ft_override rec[] = {{"analyses.bands", "{f_min: 10, f_max: 30, points: 2}"},
-                               {"analyses.receptance.f_max", "1e6"},
-                               {"analyses.receptance.points", "50"}};
-    check_study(dir, "receptance.yaml", rec, 3, 1);
-    /* defects: the segment of the defect sleepers and the localised modes' scan */
-    const ft_override def[] = {{"analyses.receptance.f_max", "1e5"},
-                               {"analyses.receptance.points", "20"}};
-    check_study(dir, "defects.yaml", def, 2, 1);
-    /* the time domain: a 600 m finite track, one speed */
-    const ft_override td[] = {{"analyses.time_domain.track_length", "600"},
-                              {"analyses.time_domain.speeds",
-                               "{min: 100, max: 100, step: 10, unit: km/h}"},
-                              {"analyses.time_domain.history", "[]"}};
-    check_study(dir, "corrugation.yaml", td, 3, 0);
-    /* two speeds: each of the two threads a run of its own (its factor) on the shared plan */
-    const ft_override td2[] = {{"analyses.time_domain.track_length", "600"},
-                               {"analyses.time_domain.speeds",
-                                "{min: 100, max: 110, step: 10, unit: km/h}"},
-                               {"analyses.time_domain.history", "[]"}};
-    check_study(dir, "corrugation.yaml", td2, 3, 1);
-    /* two rails on beam sleepers (the first variant): the rails' and the sleeper's meshes */
-    check_study(dir, "under-sleeper-pads.yaml", NULL, 0, 0);
-    /* the two-rail time domain: a 120 m track of beam sleepers (the intact case), one speed */
-    const ft_override ttd[] = {{"analyses.time_domain.track_length", "120"}};
-    check_study(dir, "fractured-sleeper-wheelset.yaml", ttd, 1, 0);
-    /* the one-rail crosscheck: the harmonic runs of (a) and (d), the speeds of (b), (c) */
-    const ft_override xc[] = {{"analyses.crosscheck.points", "2"},
-                              {"analyses.crosscheck.track_length", "80"}};
-    check_study(dir, "crosscheck.yaml", xc, 2, 0);
-    /* the two-rail crosscheck: the finite track's static, harmonic and impulse runs per family
-       (2 frequencies of (a), an 80 m track: about 13 s of user time) */
-    const ft_override txc[] = {{"analyses.crosscheck.points", "2"},
-                               {"analyses.crosscheck.track_length", "80"}};
-    check_study(dir, "crosscheck-two-rail.yaml", txc, 2, 0);
-    /* the moving pairs on beam sleepers: the sleepers' condensation at every evaluation */
-    const ft_override tmv[] = {{"analyses.moving_load.speed.points", "2"},
-                               {"analyses.moving_load.frequency.points", "2"}};
-    check_study(dir, "two-rail-moving.yaml", tmv, 2, 0);
-    /* the periodic track's deflection lines (3 speeds x 402 points), the sweep small */
-    const ft_override prof[] = {{"analyses.moving_load.speed.points", "2"},
-                                {"analyses.moving_load.frequency.points", "2"}};
-    check_study(dir, "moving-load-track.yaml", prof, 2, 0);
+    /* each study made small by its overrides; both: also on two threads */
+    static const struct {
+        const char *study;
+        int both;
+        size_t n_ov;
+        ft_override ov[3];
+    } runs[] = {
+        /* bands: a mesh of ~8e3 nodes (2e7 Hz), the scan of the edges; the range is narrow (10
+         * kHz: 4 s of user time, 100 kHz took 22 s) because the edge search finds every band
+         * (issue 16): from 10 Hz to 2e7 Hz that is hundreds of pinned-pinned bands, each
+         * bisected on the 8e3-node mesh (minutes), which the estimate's fixed number of edges
+         * does not describe */
+        {"classic.yaml", 1, 1,
+         {{"analyses.bands", "{f_min: 1.999e7, f_max: 2e7, points: 2, edge_scan_points: 400}"}}},
+        /* receptance: two loads' plans and the decay at 1e6 Hz */
+        {"receptance.yaml", 1, 3,
+         {{"analyses.bands", "{f_min: 10, f_max: 30, points: 2}"},
+          {"analyses.receptance.f_max", "1e6"},
+          {"analyses.receptance.points", "50"}}},
+        /* defects: the segment of the defect sleepers and the localised modes' scan */
+        {"defects.yaml", 1, 2,
+         {{"analyses.receptance.f_max", "1e5"}, {"analyses.receptance.points", "20"}}},
+        /* the time domain: a 600 m finite track, one speed */
+        {"corrugation.yaml", 0, 3,
+         {{"analyses.time_domain.track_length", "600"},
+          {"analyses.time_domain.speeds", "{min: 100, max: 100, step: 10, unit: km/h}"},
+          {"analyses.time_domain.history", "[]"}}},
+        /* two speeds: each of the two threads a run of its own (its factor) on the shared plan */
+        {"corrugation.yaml", 1, 3,
+         {{"analyses.time_domain.track_length", "600"},
+          {"analyses.time_domain.speeds", "{min: 100, max: 110, step: 10, unit: km/h}"},
+          {"analyses.time_domain.history", "[]"}}},
+        /* two rails on beam sleepers (the first variant): the rails' and the sleeper's meshes */
+        {"under-sleeper-pads.yaml", 0, 0, {{NULL, NULL}}},
+        /* the two-rail time domain: a 120 m track of beam sleepers (the intact case), one speed */
+        {"fractured-sleeper-wheelset.yaml", 0, 1, {{"analyses.time_domain.track_length", "120"}}},
+        /* the one-rail crosscheck: the harmonic runs of (a) and (d), the speeds of (b), (c) */
+        {"crosscheck.yaml", 0, 2,
+         {{"analyses.crosscheck.points", "2"}, {"analyses.crosscheck.track_length", "80"}}},
+        /* the two-rail crosscheck: the finite track's static, harmonic and impulse runs per
+         * family (2 frequencies of (a), an 80 m track: about 13 s of user time) */
+        {"crosscheck-two-rail.yaml", 0, 2,
+         {{"analyses.crosscheck.points", "2"}, {"analyses.crosscheck.track_length", "80"}}},
+        /* the moving pairs on beam sleepers: the sleepers' condensation at every evaluation */
+        {"two-rail-moving.yaml", 0, 2,
+         {{"analyses.moving_load.speed.points", "2"},
+          {"analyses.moving_load.frequency.points", "2"}}},
+        /* the periodic track's deflection lines (3 speeds x 402 points), the sweep small */
+        {"moving-load-track.yaml", 0, 2,
+         {{"analyses.moving_load.speed.points", "2"},
+          {"analyses.moving_load.frequency.points", "2"}}},
+    };
+    for (size_t i = 0; i < sizeof runs / sizeof runs[0]; i++)
+        check_study(dir, runs[i].study, runs[i].n_ov ? runs[i].ov : NULL, runs[i].n_ov,
+                    runs[i].both);
     return ftt_summary("estimate");
 }

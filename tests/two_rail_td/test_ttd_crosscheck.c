@@ -94,25 +94,31 @@ static void check(const char *name, const ft_track_cell *cell, const ft_crossche
                    r.rows[i].row.position, r.rows[i].row.f_hz, r.rows[i].row.frequency_domain,
                    r.rows[i].row.time_domain, r.rows[i].row.rel_diff);
     static const char *const fam[2] = {"symmetric", "antisymmetric"};
-    for (int k = 0; k < 2; k++) {
-        char n[128];
-        snprintf(n, sizeof n, "%s %s: static", name, fam[k]);
-        ftt_within(n, r.worst_static[k], 1e-3, "rel.");
-        snprintf(n, sizeof n, "%s %s: (a) amplitude", name, fam[k]);
-        ftt_within(n, r.worst_a[k], 0.02, "rel.");
-        snprintf(n, sizeof n, "%s %s: (a) phase", name, fam[k]);
-        ftt_within(n, r.worst_phase_a[k], 0.05, "rad");
-        snprintf(n, sizeof n, "%s %s: (c) against the receptances", name, fam[k]);
-        ftt_within(n, r.worst_c_rec[k], 0.02, "rel., where >= 1e-3");
-        if (r.split) {
-            snprintf(n, sizeof n, "%s %s: (c) against the Bloch wave", name, fam[k]);
-            ftt_within(n, r.worst_c[k], 0.02, "rel., where >= 0.1");
+    /* each family's worst differences and their tolerances; the comparison with the Bloch wave
+     * only where the families are solved apart */
+    const struct {
+        const char *what;
+        const double *worst;
+        double tol;
+        const char *detail;
+        int split_only;
+    } lim[] = {
+        {"static", r.worst_static, 1e-3, "rel.", 0},
+        {"(a) amplitude", r.worst_a, 0.02, "rel.", 0},
+        {"(a) phase", r.worst_phase_a, 0.05, "rad", 0},
+        {"(c) against the receptances", r.worst_c_rec, 0.02, "rel., where >= 1e-3", 0},
+        {"(c) against the Bloch wave", r.worst_c, 0.02, "rel., where >= 0.1", 1},
+        {"(d) pinned-pinned peak", r.worst_d, 0.02, "rel.", 0},
+        {"(b) moving constant load", r.worst_b, 0.005, "rel., both rails, every speed", 0},
+    };
+    for (int k = 0; k < 2; k++)
+        for (size_t j = 0; j < sizeof lim / sizeof lim[0]; j++) {
+            if (lim[j].split_only && !r.split)
+                continue;
+            char n[128];
+            snprintf(n, sizeof n, "%s %s: %s", name, fam[k], lim[j].what);
+            ftt_within(n, lim[j].worst[k], lim[j].tol, lim[j].detail);
         }
-        snprintf(n, sizeof n, "%s %s: (d) pinned-pinned peak", name, fam[k]);
-        ftt_within(n, r.worst_d[k], 0.02, "rel.");
-        snprintf(n, sizeof n, "%s %s: (b) moving constant load", name, fam[k]);
-        ftt_within(n, r.worst_b[k], 0.005, "rel., both rails, every speed");
-    }
     size_t nb = 0;
     for (size_t i = 0; i < r.n_rows; i++)
         nb += !strcmp(r.rows[i].row.check, "b");

@@ -116,6 +116,17 @@ static ft_track_td_plan *plan_or_fail(const ft_track_cell *cell, const ft_track_
     return p;
 }
 
+/* Runs plan p (NULL: not built) for 30 m, recording the history into h; 1 and the plan's
+ * info where it ran. */
+static int run_recorded(ft_track_td_plan *p, ft_track_td_summary *s, rec *h,
+                        ft_track_td_plan_info *info)
+{
+    if (!p || ft_track_td_run(p, 30.0, s, NULL, NULL, record, h) != FT_OK)
+        return 0;
+    ft_track_td_plan_info_get(p, info);
+    return 1;
+}
+
 /* The largest |a - b| over the common rows, relative to scale. */
 static double worst_diff(const double *a, const double *b, size_t n, double scale)
 {
@@ -196,9 +207,8 @@ int main(void)
     ft_track_td_plan *p2 = plan_or_fail(&two, &r2);
     ft_track_td_summary s2;
     rec h2 = {0};
-    if (p2 && ft_track_td_run(p2, 30.0, &s2, NULL, NULL, record, &h2) == FT_OK) {
-        ft_track_td_plan_info i2;
-        ft_track_td_plan_info_get(p2, &i2);
+    ft_track_td_plan_info i2;
+    if (run_recorded(p2, &s2, &h2, &i2)) {
         printf("# one rail: %zu elements (max %.6g m), %zu dofs, L %.6g, abs %.6g, window %.6g..%.6g\n",
                i1.n_elements, i1.element_max, i1.n_dofs, i1.track_length, i1.absorbing_length,
                i1.window_start, i1.window_end);
@@ -234,9 +244,8 @@ int main(void)
     ft_track_td_plan *pc = plan_or_fail(&two, &rc);
     ft_track_td_summary sc;
     rec hc = {0};
-    if (pc && ft_track_td_run(pc, 30.0, &sc, NULL, NULL, record, &hc) == FT_OK) {
-        ft_track_td_plan_info ic;
-        ft_track_td_plan_info_get(pc, &ic);
+    ft_track_td_plan_info ic;
+    if (run_recorded(pc, &sc, &hc, &ic)) {
         ftt_require("no_split", ic.split == 0, "one coupled system");
         const size_t n = hc.n < h2.n ? hc.n : h2.n;
         ftt_within("coupled = split, wheel 0", worst_diff(hc.c0, h2.c0, n, s2.f_static_n), 1e-8,
