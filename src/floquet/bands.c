@@ -132,12 +132,7 @@ ft_status ft_bands_plan_create(ft_bands_plan **out, const ft_cell *cell,
 {
     ft_bands_plan *p = NULL;
     const ft_status st = plan_create(&p, cell, request);
-    if (st != FT_OK) {
-        ft__publish(st, p ? p->errmsg : NULL);
-        ft_bands_plan_destroy(p);
-        p = NULL;
-    }
-    *out = p;
+    FT__FINISH_CREATE(out, st, p, ft_bands_plan_destroy);
     return st;
 }
 
@@ -159,10 +154,7 @@ void ft_bands_plan_destroy(ft_bands_plan *plan)
 
 void ft_bands_result_free(ft_bands_result *r)
 {
-    if (!r)
-        return;
-    FT__FREE_ALL(r->f_hz, r->mu, r->decay_db_per_m, r->bands, r->pinned_pinned);
-    memset(r, 0, sizeof *r);
+    FT__FREE_AND_ZERO(r, r->f_hz, r->mu, r->decay_db_per_m, r->bands, r->pinned_pinned);
 }
 
 /* Solve at f; a frequency that hits a singular point exactly (a natural frequency of the

@@ -421,12 +421,7 @@ ft_status ft_floquet_create(ft_floquet **out, const ft_cell *cell, const ft_floq
 {
     ft_floquet *fq = NULL;
     const ft_status st = floquet_create(&fq, cell, opts);
-    if (st != FT_OK) {
-        ft__publish(st, fq ? fq->errmsg : NULL);
-        ft_floquet_destroy(fq);
-        fq = NULL;
-    }
-    *out = fq;
+    FT__FINISH_CREATE(out, st, fq, ft_floquet_destroy);
     return st;
 }
 

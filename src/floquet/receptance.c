@@ -380,12 +380,7 @@ ft_status ft_receptance_plan_create_defects(ft_receptance_plan **out, const ft_c
     ft_receptance_plan *p = NULL;
     const ft_status st = plan_create(&p, cell, defects, n_def, x_load, n_load, x_resp, n_resp,
                                      f_max_hz);
-    if (st != FT_OK) {
-        ft__publish(st, p ? p->errmsg : NULL);
-        ft_receptance_plan_destroy(p);
-        p = NULL;
-    }
-    *out = p;
+    FT__FINISH_CREATE(out, st, p, ft_receptance_plan_destroy);
     return st;
 }
 

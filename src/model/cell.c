@@ -348,13 +348,20 @@ ft_status ft_cell_validate(const ft_cell *cell, char *err, size_t errlen)
     return FT_OK;
 }
 
+/* The fasteners of all the bodies of the cell. */
+static size_t fastener_count(const ft_cell *cell)
+{
+    size_t n = 0;
+    for (size_t i = 0; i < cell->n_bodies; i++)
+        n += (size_t)cell->bodies[i].n_fasteners;
+    return n;
+}
+
 size_t ft_cell_span_lengths(const ft_cell *cell, double *spans, size_t max_spans)
 {
     if (cell->continuous || cell->n_bodies == 0)
         return 0;
-    size_t nx = 0;
-    for (size_t i = 0; i < cell->n_bodies; i++)
-        nx += (size_t)cell->bodies[i].n_fasteners;
+    const size_t nx = fastener_count(cell);
     double *x = malloc(nx * sizeof *x);
     double *gaps = malloc(nx * sizeof *gaps);
     if (!x || !gaps) {
@@ -393,9 +400,7 @@ double ft_cell_longest_span(const ft_cell *cell)
 {
     if (cell->continuous || cell->n_bodies == 0)
         return 0.0;
-    size_t nx = 1;
-    for (size_t i = 0; i < cell->n_bodies; i++)
-        nx += (size_t)cell->bodies[i].n_fasteners;
+    const size_t nx = fastener_count(cell) + 1;
     double *spans = malloc(nx * sizeof *spans);
     /* every distinct span fits: there are at most as many as fasteners */
     const size_t ns = spans ? ft_cell_span_lengths(cell, spans, nx) : 0;

@@ -464,12 +464,17 @@ void ft_moving_eb_boundary_point(double khat, double *V0, double *Omega)
 
 /* The model of a rail on a foundation and its undamped ground-frame branches: the common
  * start of the single-point queries below. */
+typedef struct undamped {
+    ft__mv_model model;
+    ft__mv_branches br;
+} undamped;
+
 static ft_status undamped_branches(const ft_rail *rail, const ft_spring *foundation,
-                                   ft__mv_model *model, ft__mv_branches *br)
+                                   undamped *u)
 {
-    ft_status st = ft__mv_model_init(model, rail, foundation, NULL, 0);
+    ft_status st = ft__mv_model_init(&u->model, rail, foundation, NULL, 0);
     if (st == FT_OK)
-        st = ft__mv_branches_analyse(model, 0.0, br);
+        st = ft__mv_branches_analyse(&u->model, 0.0, &u->br);
     return st;
 }
 
@@ -481,13 +486,12 @@ ft_status ft_moving_continuous_boundary_at_speed(const ft_rail *rail,
     if (!n || (max > 0 && !points) || !isfinite(speed_m_s) || speed_m_s < 0.0) {
         return FT_ERR_INVALID;
     }
-    ft__mv_model model;
-    ft__mv_branches br;
-    ft_status st = undamped_branches(rail, foundation, &model, &br);
+    undamped u;
+    ft_status st = undamped_branches(rail, foundation, &u);
     if (st != FT_OK) {
         return st;
     }
-    st = ft__mv_boundary_at_s(&model, &br, speed_m_s / model.s_unit, points, max, n);
+    st = ft__mv_boundary_at_s(&u.model, &u.br, speed_m_s / u.model.s_unit, points, max, n);
     for (size_t i = 0; i < *n && i < max; i++) {
         points[i].curve = -1;
     }
@@ -503,14 +507,13 @@ static ft_status continuous_list(const ft_rail *rail, const ft_spring *foundatio
     if (!n || (max > 0 && !out)) {
         return FT_ERR_INVALID;
     }
-    ft__mv_model model;
-    ft__mv_branches br;
-    ft_status st = undamped_branches(rail, foundation, &model, &br);
+    undamped u;
+    const ft_status st = undamped_branches(rail, foundation, &u);
     if (st != FT_OK) {
         return st;
     }
-    *n = critical ? ft__mv_critical_speeds(&model, &br, out, max)
-                  : ft__mv_cut_on(&model, &br, out, max);
+    *n = critical ? ft__mv_critical_speeds(&u.model, &u.br, out, max)
+                  : ft__mv_cut_on(&u.model, &u.br, out, max);
     return *n > max ? FT_ERR_NUMERIC : FT_OK;
 }
 

@@ -510,10 +510,7 @@ void ft_moving_periodic_plan_destroy(ft_moving_periodic_plan *pl)
 
 void ft_moving_periodic_result_free(ft_moving_periodic_result *res)
 {
-    if (!res)
-        return;
-    FT__FREE_ALL(res->points, res->harmonics, res->history, res->exact, res->resonances);
-    memset(res, 0, sizeof *res);
+    FT__FREE_AND_ZERO(res, res->points, res->harmonics, res->history, res->exact, res->resonances);
 }
 
 /* One (speed, frequency) point of the grid on worker w's plan and harmonics buffer. */

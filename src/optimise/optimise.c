@@ -257,10 +257,7 @@ ft_status ft_optimise_check(const ft_optimise_spec *s)
 
 void ft_optimise_result_free(ft_optimise_result *r)
 {
-    if (!r)
-        return;
-    FT__FREE_ALL(r->history, r->optimum, r->values);
-    memset(r, 0, sizeof *r);
+    FT__FREE_AND_ZERO(r, r->history, r->optimum, r->values);
 }
 
 /* The algorithms the spec asks for, with the defaults: without constraints a global DIRECT-L

@@ -255,14 +255,11 @@ static ft_status run_time_domain(ft_run *run, const ft_cell *cell, const ft_stud
     char err[1024] = "";
     if (ft__run_td_profile(t, &prof, &rq.run, err, sizeof err) != FT_OK)
         return ft__fail(FT_ERR_INVALID, "%s", err);
-    ft__histories h;
-    memset(&h, 0, sizeof h);
-    h.stream = o->stream;
+    ft__histories h = {.stream = o->stream};
     ft_status st = histories_open(&h, t);
     rq.history = history_row;
     rq.history_user = &h;
-    ft_time_domain_analysis res;
-    memset(&res, 0, sizeof res);
+    ft_time_domain_analysis res = {0};
     if (st == FT_OK)
         st = ft_time_domain_analyse(cell, &rq, &res);
     ft_time_domain_profile_free(&prof);

@@ -154,16 +154,13 @@ ft_status ft__run_track_td(ft_run *run, const ft_track_cell *cell, const ft_stud
         st = ft__fail(st, "time_domain: %s", ft_errmsg());
     }
     ft_track_td_plan_destroy(plan);
-    ft__histories h;
-    memset(&h, 0, sizeof h);
-    h.stream = o->stream;
+    ft__histories h = {.stream = o->stream};
     if (st == FT_OK)
         st = track_histories_open(&h, t, observe, info.n_observe);
     free(observe);
     rq.history = track_history_row;
     rq.history_user = &h;
-    ft_track_td_analysis res;
-    memset(&res, 0, sizeof res);
+    ft_track_td_analysis res = {0};
     if (st == FT_OK)
         st = ft_track_td_analyse(cell, &rq, &res);
     ft_time_domain_profile_free(&prof[0]);

@@ -206,6 +206,25 @@ typedef struct ft__named {
 } ft__named;
 ft_status ft__parse_named(ft__vctx *c, const ft__ynode *n, const ft__named *spec, void **items,
                           size_t *count);
+/* The item named by the scalar `name` among the n items (of size bytes, each its name first)
+ * of such a mapping: its index in *k; else a failure at name: not a name, no such items in
+ * the study (section: "support_types"), or an unknown `what` ("support") type with the list
+ * of the names. */
+ft_status ft__find_named(ft__vctx *c, const ft__ynode *name, const void *items, size_t size,
+                         size_t n, const char *what, const char *section, size_t *k);
+/* The section function's body for such a mapping: the items of `type` (its member `name`
+ * first, its value the member `field`, read by parse) into *out, their count into *count;
+ * returns the status. */
+#define FT__RETURN_NAMED(c, n, what, type, field, parse, out, count)                              \
+    do {                                                                                          \
+        _Static_assert(offsetof(type, name) == 0 && sizeof(((type *)0)->name) == FT__NAME_CAP,    \
+                       "a named " what " starts with its name");                                  \
+        static const ft__named spec_ = {what, sizeof(type), offsetof(type, field), parse};        \
+        void *items_ = NULL;                                                                      \
+        const ft_status st_ = ft__parse_named((c), (n), &spec_, &items_, (count));                \
+        *(out) = items_;                                                                          \
+        return st_;                                                                               \
+    } while (0)
 
 /* ---- the sections ---- */
 ft_status ft__parse_rail(ft__vctx *c, const ft__ynode *n, void *rail);

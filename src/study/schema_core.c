@@ -460,6 +460,34 @@ ft_status ft__parse_named(ft__vctx *c, const ft__ynode *n, const ft__named *spec
     return FT_OK;
 }
 
+ft_status ft__find_named(ft__vctx *c, const ft__ynode *name, const void *items, size_t size,
+                         size_t n, const char *what, const char *section, size_t *k)
+{
+    char got[64], list[400];
+    if (name->kind != FT__Y_SCALAR)
+        return ft__node_fail(c, name, "expected the name of a %s entry (got %s)", section,
+                             ft__describe(name, got, sizeof got));
+    const char *base = items; /* each item its name first: char[FT__NAME_CAP] */
+    for (*k = 0; *k < n; (*k)++) {
+        const char *item = base + *k * size;
+        if (strlen(item) == name->len && memcmp(item, name->text, name->len) == 0)
+            return FT_OK;
+    }
+    if (n == 0)
+        return ft__node_fail(c, name, "unknown %s type %s (the study defines no %s)", what,
+                             ft__describe(name, got, sizeof got), section);
+    size_t used = 0;
+    list[0] = '\0';
+    for (size_t j = 0; j < n; j++) {
+        int w = snprintf(list + used, sizeof list - used, "%s%s", j ? ", " : "", base + j * size);
+        if (w < 0 || (size_t)w >= sizeof list - used)
+            break;
+        used += (size_t)w;
+    }
+    return ft__node_fail(c, name, "unknown %s type %s (expected one of: %s)", what,
+                         ft__describe(name, got, sizeof got), list);
+}
+
 ft_status ft__section(ft__vctx *c, const ft__ynode *map, const char *key, ft__section_fn fn,
                       void *arg, int *present)
 {

@@ -182,15 +182,8 @@ ft_status ft__parse_support(ft__vctx *c, const ft__ynode *n, void *arg)
 ft_status ft__parse_support_types(ft__vctx *c, const ft__ynode *n, void *arg)
 {
     ft_study *s = arg;
-    _Static_assert(offsetof(ft_named_support, name) == 0
-                       && sizeof(((ft_named_support *)0)->name) == FT__NAME_CAP,
-                   "a named support starts with its name");
-    static const ft__named spec = {"support", sizeof(ft_named_support),
-                                   offsetof(ft_named_support, support), ft__parse_support};
-    void *items = NULL;
-    const ft_status st = ft__parse_named(c, n, &spec, &items, &s->n_support_types);
-    s->support_types = items;
-    return st;
+    FT__RETURN_NAMED(c, n, "support", ft_named_support, support, ft__parse_support,
+                     &s->support_types, &s->n_support_types);
 }
 
 /* ---- layout -------------------------------------------------------------------------------- */
@@ -285,32 +278,14 @@ static int cmp_xpos(const void *a, const void *b)
 static ft_status custom_type(ft__vctx *c, const ft__ynode *name, const ft_study *s,
                              ft_study_custom_support *cs, ft_custom_support *cr)
 {
-    char got[64], list[400];
-    size_t k, used = 0;
-    if (name->kind != FT__Y_SCALAR)
-        return ft__node_fail(c, name, "expected the name of a support_types entry (got %s)",
-                             ft__describe(name, got, sizeof got));
-    for (k = 0; k < s->n_support_types; k++)
-        if (strlen(s->support_types[k].name) == name->len &&
-            memcmp(s->support_types[k].name, name->text, name->len) == 0) {
-            cr->support = s->support_types[k].support;
-            memcpy(cs->type, s->support_types[k].name, sizeof cs->type);
-            return FT_OK;
-        }
-    if (s->n_support_types == 0)
-        return ft__node_fail(c, name,
-                             "unknown support type %s (the study defines no support_types)",
-                             ft__describe(name, got, sizeof got));
-    list[0] = '\0';
-    for (k = 0; k < s->n_support_types; k++) {
-        int w = snprintf(list + used, sizeof list - used, "%s%s", k ? ", " : "",
-                         s->support_types[k].name);
-        if (w < 0 || (size_t)w >= sizeof list - used)
-            break;
-        used += (size_t)w;
-    }
-    return ft__node_fail(c, name, "unknown support type %s (expected one of: %s)",
-                         ft__describe(name, got, sizeof got), list);
+    size_t k;
+    const ft_status st = ft__find_named(c, name, s->support_types, sizeof *s->support_types,
+                                        s->n_support_types, "support", "support_types", &k);
+    if (st != FT_OK)
+        return st;
+    cr->support = s->support_types[k].support;
+    memcpy(cs->type, s->support_types[k].name, sizeof cs->type);
+    return FT_OK;
 }
 
 static const ft__key custom_entry_keys[] = {

@@ -150,6 +150,22 @@ static ft_status parse_variables(ft__vctx *c, const whole *w, const ft__ynode *n
     return FT_OK;
 }
 
+/* The mapping of key paths to bounds under key (variables, parameters) of the section n. */
+static ft_status section_variables(ft__vctx *c, const whole *w, const ft__ynode *n,
+                                   const char *key, ft_opt_variable *vars, size_t *nv)
+{
+    const size_t mark = ft__push_key(c, key);
+    const ft_status st = parse_variables(c, w, ft__ymap_get(n, key), vars, nv);
+    ft__pop(c, mark);
+    return st;
+}
+
+/* That mapping is missing from the section n. */
+static ft_status missing_variables(ft__vctx *c, const ft__ynode *n, const char *key)
+{
+    return ft__key_fail(c, n, key, "missing required key ({key.path: [lower, upper], ...})");
+}
+
 static int variable_index(const ft_opt_variable *vars, size_t nv, const char *path)
 {
     for (size_t i = 0; i < nv; i++)
@@ -484,8 +500,7 @@ ft_status ft__parse_optimise(ft__vctx *c, const ft__ynode *n, void *arg)
         (st = ft__check_keys(c, n, keys, FT__NKEYS(keys))) != FT_OK)
         return st;
     if (!ft__ymap_get(n, "variables"))
-        return ft__key_fail(c, n, "variables", "missing required key ({key.path: [lower, upper], "
-                            "...})");
+        return missing_variables(c, n, "variables");
     if (!ft__ymap_get(n, "objective"))
         return ft__key_fail(c, n, "objective", "missing required key ({minimise: FIGURE} or "
                             "{maximise: FIGURE})");
@@ -493,28 +508,26 @@ ft_status ft__parse_optimise(ft__vctx *c, const ft__ynode *n, void *arg)
     if (!s)
         return FT_ERR_NOMEM;
     w->study->optimise = s;
-    size_t mark = ft__push_key(c, "variables");
-    st = parse_variables(c, w, ft__ymap_get(n, "variables"), s->variables, &s->n_variables);
-    ft__pop(c, mark);
+    st = section_variables(c, w, n, "variables", s->variables, &s->n_variables);
     if (st == FT_OK && ft__ymap_get(n, "tied")) {
-        mark = ft__push_key(c, "tied");
+        const size_t mark = ft__push_key(c, "tied");
         st = parse_ties(c, w, ft__ymap_get(n, "tied"), s);
         ft__pop(c, mark);
     }
     if (st == FT_OK)
         st = ft__section(c, n, "objective", parse_objective, s, NULL);
     if (st == FT_OK && ft__ymap_get(n, "constraints")) {
-        mark = ft__push_key(c, "constraints");
+        const size_t mark = ft__push_key(c, "constraints");
         st = parse_constraints(c, ft__ymap_get(n, "constraints"), s);
         ft__pop(c, mark);
     }
     if (st == FT_OK && ft__ymap_get(n, "algorithm")) {
-        mark = ft__push_key(c, "algorithm");
+        const size_t mark = ft__push_key(c, "algorithm");
         st = parse_algorithm(c, ft__ymap_get(n, "algorithm"), s->algorithm, sizeof s->algorithm, 0);
         ft__pop(c, mark);
     }
     if (st == FT_OK && ft__ymap_get(n, "local_algorithm")) {
-        mark = ft__push_key(c, "local_algorithm");
+        const size_t mark = ft__push_key(c, "local_algorithm");
         st = parse_algorithm(c, ft__ymap_get(n, "local_algorithm"), s->local_algorithm,
                              sizeof s->local_algorithm, 1);
         if (st == FT_OK && strcmp(s->local_algorithm, "none") != 0
@@ -748,8 +761,7 @@ ft_status ft__parse_fit(ft__vctx *c, const ft__ynode *n, void *arg)
         (st = ft__check_keys(c, n, keys, FT__NKEYS(keys))) != FT_OK)
         return st;
     if (!ft__ymap_get(n, "parameters"))
-        return ft__key_fail(c, n, "parameters", "missing required key ({key.path: [lower, upper], "
-                            "...})");
+        return missing_variables(c, n, "parameters");
     const ft__ynode *meas = ft__ymap_get(n, "measured");
     if (!meas)
         return ft__key_fail(c, n, "measured", "missing required key (a list of {file, ...})");
@@ -757,10 +769,8 @@ ft_status ft__parse_fit(ft__vctx *c, const ft__ynode *n, void *arg)
     if (!f)
         return FT_ERR_NOMEM;
     w->study->fit = f;
-    size_t mark = ft__push_key(c, "parameters");
-    st = parse_variables(c, w, ft__ymap_get(n, "parameters"), f->parameters, &f->n_parameters);
-    ft__pop(c, mark);
-    mark = ft__push_key(c, "measured");
+    st = section_variables(c, w, n, "parameters", f->parameters, &f->n_parameters);
+    size_t mark = ft__push_key(c, "measured");
     if (st == FT_OK && (meas->kind != FT__Y_SEQ || meas->n == 0 || meas->n > FT_FIT_MAX_DATA))
         st = ft__node_fail(c, meas, "expected a list of 1 to %d measured data sets (got %s)",
                            FT_FIT_MAX_DATA, ft__describe(meas, got, sizeof got));

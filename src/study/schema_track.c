@@ -300,15 +300,8 @@ static ft_status parse_sleeper(ft__vctx *c, const ft__ynode *n, void *sleeper)
 static ft_status parse_sleeper_types(ft__vctx *c, const ft__ynode *n, void *study)
 {
     ft_study *s = study;
-    _Static_assert(offsetof(ft_named_sleeper, name) == 0
-                       && sizeof(((ft_named_sleeper *)0)->name) == FT__NAME_CAP,
-                   "a named sleeper starts with its name");
-    static const ft__named spec = {"sleeper", sizeof(ft_named_sleeper),
-                                   offsetof(ft_named_sleeper, sleeper), parse_sleeper};
-    void *items = NULL;
-    const ft_status st = ft__parse_named(c, n, &spec, &items, &s->n_sleeper_types);
-    s->sleeper_types = items;
-    return st;
+    FT__RETURN_NAMED(c, n, "sleeper", ft_named_sleeper, sleeper, parse_sleeper, &s->sleeper_types,
+                     &s->n_sleeper_types);
 }
 
 /* ---- track ---------------------------------------------------------------------------------- */
@@ -482,28 +475,8 @@ static ft_status one_rail_keys(ft__vctx *c, const ft__ynode *root)
 /* The name under supports[i].sleeper of a custom layout: a track.sleeper_types entry. */
 static ft_status sleeper_type(ft__vctx *c, const ft__ynode *name, const ft_study *s, size_t *k)
 {
-    char got[64], list[400];
-    size_t used = 0;
-    if (name->kind != FT__Y_SCALAR)
-        return ft__node_fail(c, name, "expected the name of a track.sleeper_types entry (got %s)",
-                             ft__describe(name, got, sizeof got));
-    for (*k = 0; *k < s->n_sleeper_types; (*k)++)
-        if (strlen(s->sleeper_types[*k].name) == name->len
-            && memcmp(s->sleeper_types[*k].name, name->text, name->len) == 0)
-            return FT_OK;
-    if (s->n_sleeper_types == 0)
-        return ft__node_fail(c, name, "unknown sleeper type %s (the study defines no "
-                             "track.sleeper_types)", ft__describe(name, got, sizeof got));
-    list[0] = '\0';
-    for (size_t j = 0; j < s->n_sleeper_types; j++) {
-        int w = snprintf(list + used, sizeof list - used, "%s%s", j ? ", " : "",
-                         s->sleeper_types[j].name);
-        if (w < 0 || (size_t)w >= sizeof list - used)
-            break;
-        used += (size_t)w;
-    }
-    return ft__node_fail(c, name, "unknown sleeper type %s (expected one of: %s)",
-                         ft__describe(name, got, sizeof got), list);
+    return ft__find_named(c, name, s->sleeper_types, sizeof *s->sleeper_types, s->n_sleeper_types,
+                          "sleeper", "track.sleeper_types", k);
 }
 
 /* A custom layout whose supports name sleeper types: one sleeper per support (track.sleeper

@@ -22,16 +22,21 @@ static struct json_object *num_json(double v)
     return json_object_new_double_s(v, buf);
 }
 
-static int put_num(struct json_object *obj, const char *key, double v)
+/* Add child under key; takes ownership of child either way. */
+static int put_obj(struct json_object *obj, const char *key, struct json_object *child)
 {
-    struct json_object *num = num_json(v);
-    if (!num)
+    if (!child)
         return -1;
-    if (json_object_object_add(obj, key, num) != 0) {
-        json_object_put(num);
+    if (json_object_object_add(obj, key, child) != 0) {
+        json_object_put(child);
         return -1;
     }
     return 0;
+}
+
+static int put_num(struct json_object *obj, const char *key, double v)
+{
+    return put_obj(obj, key, num_json(v));
 }
 
 /* A list of n doubles under key, each as put_num writes it. */
@@ -50,43 +55,17 @@ static int put_nums(struct json_object *obj, const char *key, const double *v, s
         json_object_put(arr);
         return -1;
     }
-    if (json_object_object_add(obj, key, arr) != 0) {
-        json_object_put(arr);
-        return -1;
-    }
-    return 0;
+    return put_obj(obj, key, arr);
 }
 
 static int put_int(struct json_object *obj, const char *key, long long v)
 {
-    struct json_object *num = json_object_new_int64(v);
-    if (!num || json_object_object_add(obj, key, num) != 0) {
-        json_object_put(num);
-        return -1;
-    }
-    return 0;
+    return put_obj(obj, key, json_object_new_int64(v));
 }
 
 static int put_str(struct json_object *obj, const char *key, const char *s)
 {
-    struct json_object *str = json_object_new_string(s);
-    if (!str || json_object_object_add(obj, key, str) != 0) {
-        json_object_put(str);
-        return -1;
-    }
-    return 0;
-}
-
-/* Add child under key; takes ownership of child either way. */
-static int put_obj(struct json_object *obj, const char *key, struct json_object *child)
-{
-    if (!child)
-        return -1;
-    if (json_object_object_add(obj, key, child) != 0) {
-        json_object_put(child);
-        return -1;
-    }
-    return 0;
+    return put_obj(obj, key, json_object_new_string(s));
 }
 
 /* o when everything went in, else NULL (o freed): the end of every builder below. */
@@ -103,10 +82,9 @@ static struct json_object *spring_json(const ft_spring *sp, const char *stiff_ke
                                        const double *pitch)
 {
     struct json_object *o = json_object_new_object();
-    int bad;
     if (!o)
         return NULL;
-    bad = put_num(o, stiff_key, sp->stiffness);
+    int bad = put_num(o, stiff_key, sp->stiffness);
     if (sp->damping > 0 && sp->loss_factor == 0)
         bad |= put_num(o, "damping", sp->damping);
     else
@@ -142,10 +120,9 @@ static struct json_object *support_json(const ft_support *s)
 static struct json_object *rail_json(const ft_rail *r)
 {
     struct json_object *o = json_object_new_object();
-    int bad;
     if (!o)
         return NULL;
-    bad = put_str(o, "beam", ft_beam_theory_name(r->beam));
+    int bad = put_str(o, "beam", ft_beam_theory_name(r->beam));
     bad |= put_num(o, "E", r->E) | put_num(o, "I", r->second_moment) | put_num(o, "mass", r->mass);
     if (r->A > 0 || r->beam != FT_BEAM_EULER_BERNOULLI)
         bad |= put_num(o, "A", r->A);
@@ -301,10 +278,9 @@ static struct json_object *layout_json(const ft_study *s)
 static struct json_object *bands_json(const ft_bands_request *b)
 {
     struct json_object *o = json_object_new_object();
-    int bad;
     if (!o)
         return NULL;
-    bad = put_num(o, "f_min", b->f_min) | put_num(o, "f_max", b->f_max);
+    int bad = put_num(o, "f_min", b->f_min) | put_num(o, "f_max", b->f_max);
     if (b->f_step > 0) {
         bad |= put_num(o, "f_step", b->f_step);
     } else {

@@ -4,6 +4,7 @@
 #include <string.h>
 
 #include "floqtrack/time_domain_analysis.h"
+#include "timedomain/td_internal.h"
 #include "util/error.h"
 #include "util/util.h"
 #include "util/parallel.h"
@@ -61,11 +62,6 @@ static int forward_row(const ft_time_domain_history_row *row, void *user)
     return h->rq->history(h->index, row, h->rq->history_user);
 }
 
-static double unit_to_m_s(const ft_time_domain_speeds *s)
-{
-    return s->unit == FT_TD_SPEED_KM_H ? 1.0 / 3.6 : 1.0;
-}
-
 /* Hettler: the peak sleeper-ballast forces of a run at the settling speed give each sleeper's
  * settlement after N cycles; the uneven part becomes hanging-sleeper gaps (the sleepers the
  * wheel passes inside the result window, where every sleeper saw the full load), and the sweep
@@ -85,8 +81,9 @@ static ft_status settle_and_rerun(const ft_cell *cell, const ft_time_domain_anal
     }
     a->n_supports = n;
     ft_time_domain_summary sum;
-    ft_status st = ft_time_domain_run_ballast(plan, rq->settlement_speed * unit_to_m_s(&rq->run.speeds),
-                                              &sum, a->max_ballast_force_n, a->support_x_m);
+    const double V = rq->settlement_speed * ft__td_unit_m_s(&rq->run.speeds);
+    ft_status st = ft_time_domain_run_ballast(plan, V, &sum, a->max_ballast_force_n,
+                                              a->support_x_m);
     if (st == FT_OK)
         st = ft_time_domain_hettler(a->max_ballast_force_n, n, rq->settlement_cycles, 0.0, 0.0,
                                     a->settlement_m);
@@ -147,8 +144,8 @@ ft_status ft_time_domain_analyse(const ft_cell *cell, const ft_time_domain_analy
     for (size_t h = 0; st == FT_OK && h < rq->n_history; h++) {
         ft_time_domain_summary sum;
         history_forward fw = {rq, h};
-        st = ft_time_domain_run(plan, rq->history_speeds[h] * unit_to_m_s(&rq->run.speeds), &sum,
-                                rq->history ? forward_row : NULL, &fw);
+        const double V = rq->history_speeds[h] * ft__td_unit_m_s(&rq->run.speeds);
+        st = ft_time_domain_run(plan, V, &sum, rq->history ? forward_row : NULL, &fw);
     }
     if (st != FT_OK)
         plan_failure(st, plan, "time_domain");

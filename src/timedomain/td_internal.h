@@ -35,6 +35,13 @@
  * peak forces is below 0.5 % (after 0.05 s it was 10 % at 100 km/h). */
 #define RUN_IN_S 0.3
 
+/* The factor from the unit of a list of speeds to m/s (the analyses' settling and history
+ * speeds are in the sweep's unit). */
+static inline double ft__td_unit_m_s(const ft_time_domain_speeds *s)
+{
+    return s->unit == FT_TD_SPEED_KM_H ? 1.0 / 3.6 : 1.0;
+}
+
 /* ---- beam elements (element.c) -------------------------------------------------------------
  * A two-node element of length L, dofs (w1, psi1, w2, psi2). Its shape functions are the exact
  * homogeneous static solutions of the beam theory: w cubic, psi quadratic, linked through the

@@ -6,15 +6,13 @@
 
 #include "floqtrack/track_time_domain.h"
 #include "output/output.h"
+#include "timedomain/td_internal.h"
 #include "util/error.h"
 #include "util/util.h"
 
 void ft_track_td_analysis_free(ft_track_td_analysis *a)
 {
-    if (!a)
-        return;
-    FT__FREE_ALL(a->summary, a->observe, a->observe_x_m, a->sleeper_min, a->sleeper_max);
-    memset(a, 0, sizeof *a);
+    FT__FREE_AND_ZERO(a, a->summary, a->observe, a->observe_x_m, a->sleeper_min, a->sleeper_max);
 }
 
 typedef struct history_forward {
@@ -26,11 +24,6 @@ static int forward_row(const ft_track_td_history_row *row, void *user)
 {
     const history_forward *h = user;
     return h->rq->history(h->index, row, h->rq->history_user);
-}
-
-static double unit_to_m_s(const ft_time_domain_speeds *s)
-{
-    return s->unit == FT_TD_SPEED_KM_H ? 1.0 / 3.6 : 1.0;
 }
 
 /* The results' arrays for the plan's speeds and observed sleepers. */
@@ -68,8 +61,8 @@ ft_status ft_track_td_analyse(const ft_track_cell *cell, const ft_track_td_analy
     for (size_t h = 0; st == FT_OK && h < rq->n_history; h++) {
         ft_track_td_summary sum;
         history_forward fw = {rq, h};
-        st = ft_track_td_run(plan, rq->history_speeds[h] * unit_to_m_s(&rq->run.speeds), &sum,
-                             NULL, NULL, rq->history ? forward_row : NULL, &fw);
+        const double V = rq->history_speeds[h] * ft__td_unit_m_s(&rq->run.speeds);
+        st = ft_track_td_run(plan, V, &sum, NULL, NULL, rq->history ? forward_row : NULL, &fw);
     }
     if (st != FT_OK)
         ft__fail(st, "time_domain: %s", ft_track_td_errmsg(plan));

@@ -49,6 +49,19 @@ void ft__set_err(char *err, size_t errlen, const char *fmt, ...)
  * the object's message (or, empty or NULL, the status's text) becomes the thread's. */
 ft_status ft__publish(ft_status st, const char *object_message);
 
+/* The end of a public create whose object keeps its own message in ->errmsg (the one way to
+ * fail, status.h): on failure that message (or the thread's, where nothing was built) is
+ * published and the half-built object destroyed; *out is the object or NULL. */
+#define FT__FINISH_CREATE(out, st, obj, destroy)                                               \
+    do {                                                                                       \
+        if ((st) != FT_OK) {                                                                   \
+            ft__publish((st), (obj) ? (obj)->errmsg : NULL);                                   \
+            destroy(obj);                                                                      \
+            (obj) = NULL;                                                                      \
+        }                                                                                      \
+        *(out) = (obj);                                                                        \
+    } while (0)
+
 /* Forget this thread's message (at the start of a public call that may set it). */
 void ft__error_clear(void);
 

@@ -49,10 +49,7 @@ ft_status ft__quad_ws_init(ft__quad_ws *ws, size_t nc_max)
 
 void ft__quad_ws_free(ft__quad_ws *ws)
 {
-    if (!ws)
-        return;
-    FT__FREE_ALL(ws->pan, ws->res, ws->heap, ws->total);
-    memset(ws, 0, sizeof *ws);
+    FT__FREE_AND_ZERO(ws, ws->pan, ws->res, ws->heap, ws->total);
 }
 
 /* Room for n panels (the arrays double; on failure the old ones stay valid). */

@@ -4,6 +4,7 @@
 
 #include <stddef.h>
 #include <stdlib.h>
+#include <string.h>
 
 /* free() each of n owned blocks: the clear and destroy functions list what they own in one
  * table (FT__FREE_ALL(a->x, a->y, ...)) rather than a line each. */
@@ -16,6 +17,16 @@ static inline void ft__free_all(void *const *p, size_t n)
     do {                                                                                           \
         void *const owned_[] = {__VA_ARGS__};                                                      \
         ft__free_all(owned_, sizeof owned_ / sizeof owned_[0]);                                    \
+    } while (0)
+
+/* A result's free function: every owned array of the struct *s freed and *s zeroed (s may be
+ * NULL). */
+#define FT__FREE_AND_ZERO(s, ...)                                                                  \
+    do {                                                                                           \
+        if (s) {                                                                                   \
+            FT__FREE_ALL(__VA_ARGS__);                                                             \
+            memset((s), 0, sizeof *(s));                                                           \
+        }                                                                                          \
     } while (0)
 
 /* qsort comparator for doubles, ascending: (x > y) - (x < y) (NaNs compare equal to all). */
