@@ -413,6 +413,31 @@ static void edge_approach(void)
     ft_cell_free(&cell);
 }
 
+/* 1 if the modes of [a, b] (scan n_scan) are those of the whole range's all[] that lie in it,
+ * each within rtol; else says how they differ (or that the call failed) and returns 0. */
+static int same_modes(ft_receptance_plan *p, double a, double b, size_t n_scan,
+                      const double *all, size_t n_all, double rtol)
+{
+    double f[MAXM];
+    size_t n = 0, want = 0;
+    if (ft_receptance_defect_modes(p, a, b, n_scan, f, MAXM, &n) != FT_OK || n > MAXM) {
+        ftt_fail("%.3f - %.3f Hz: %zu modes: %s", a, b, n, ft_receptance_errmsg(p));
+        return 0;
+    }
+    int ok = 1;
+    for (size_t i = 0; i < n_all; i++)
+        if (all[i] > a && all[i] < b) {
+            want++;
+            ok &= near(f, n, all[i], rtol);
+        }
+    if (n != want || !ok) {
+        printf("  %.3f - %.3f Hz: %zu modes, %zu in the whole range%s\n", a, b, n, want,
+               ok ? "" : ", not all within rtol");
+        return 0;
+    }
+    return 1;
+}
+
 /* (d): the modes of any sub-range are those of the whole range that lie in it (the count is
  * evaluated afresh at the sub-range's ends; a count that decreased would be an error, one that
  * jumped by a non-integer or wrong amount would give other modes). 40 sub-ranges. */
@@ -437,20 +462,7 @@ static void subranges(const double *all, size_t n_all)
             r = r * 6364136223846793005ULL + 1442695040888963407ULL;
             u[j] = F_LO + (F_HI - F_LO) * (double)(r >> 11) / 9007199254740992.0;
         }
-        const double a = fmin(u[0], u[1]), b = fmax(u[0], u[1]);
-        double f[MAXM];
-        size_t n = 0, want = 0;
-        if (ft_receptance_defect_modes(p, a, b, 400, f, MAXM, &n) != FT_OK || n > MAXM) {
-            ftt_fail("%.3f - %.3f Hz: %zu modes: %s", a, b, n, ft_receptance_errmsg(p));
-            bad = 1;
-            continue;
-        }
-        for (size_t i = 0; i < n_all; i++)
-            if (all[i] > a && all[i] < b) {
-                want++;
-                bad |= !near(f, n, all[i], 1e-12);
-            }
-        bad |= n != want;
+        bad |= !same_modes(p, fmin(u[0], u[1]), fmax(u[0], u[1]), 400, all, n_all, 1e-12);
     }
     ftt_check(!bad, "missing support: 40 sub-ranges give the modes of the whole range in them");
     ft_receptance_plan_destroy(p);
@@ -467,7 +479,7 @@ static void above_cutoff(const char *name, const ft_defect *def, size_t n_def)
         return;
     const double x0 = 0.3;
     ft_receptance_plan *p = NULL;
-    double all[MAXM], part[MAXM];
+    double all[MAXM];
     size_t n_all = 0;
     if (ft_receptance_plan_create_defects(&p, &cell, def, n_def, &x0, 1, &x0, 1, F_CUT_HI) != FT_OK
         || ft_receptance_defect_modes(p, F_CUT_LO, F_CUT_HI, 4000, all, MAXM, &n_all) != FT_OK
@@ -495,21 +507,7 @@ static void above_cutoff(const char *name, const ft_defect *def, size_t n_def)
     for (size_t c = 0; c < sizeof cuts / sizeof cuts[0]; c++)
         for (int side = 0; side < 2; side++) {
             const double a = side ? cuts[c] : F_CUT_LO, b = side ? F_CUT_HI : cuts[c];
-            size_t n = 0, want = 0;
-            if (ft_receptance_defect_modes(p, a, b, 4000, part, MAXM, &n) != FT_OK || n > MAXM) {
-                ftt_fail("%s, %.1f - %.1f Hz: %s", name, a, b, ft_receptance_errmsg(p));
-                bad = 1;
-                continue;
-            }
-            for (size_t i = 0; i < n_all; i++)
-                if (all[i] > a && all[i] < b) {
-                    want++;
-                    bad |= !near(part, n, all[i], 1e-9);
-                }
-            if (n != want) {
-                printf("  %.1f - %.1f Hz: %zu modes, %zu in the whole range\n", a, b, n, want);
-                bad = 1;
-            }
+            bad |= !same_modes(p, a, b, 4000, all, n_all, 1e-9);
         }
     ftt_check(!bad, "%s above the cut-off: the range cut at 5 points gives the same modes "
               "(rtol 1e-9)", name);
