@@ -9,9 +9,10 @@
  * anti-periodic ends, so a scan interval that holds more than one of them is split until each
  * piece holds at most one, however close two of them are (a stopping band of any width above
  * the edge tolerance between two passing bands that nearly touch). The second kind, where the
- * scan sees no change, is found by following the normalised discriminant of the quadratic
- * between scan points: a local minimum that comes within reach of zero is refined (Brent), and
- * bisected on both sides if it goes below zero.
+ * scan sees no change, is found by following the scaled discriminant of the quadratic
+ * (ft__pair_dhat) between scan points: every local minimum on the scan is refined (Brent), and
+ * resolved on both sides if it goes below zero by more than its round-off; its floor and
+ * accuracy are in docs/theory-bands.md.
  *
  * The number of propagating wave pairs is taken from the counts where they decide it: each
  * propagating wave changes N_theta(f) by one as theta runs from 0 to pi, so N0 - Npi has the
@@ -29,8 +30,8 @@
 #include "util/parallel.h"
 #include "util/util.h"
 
-/* One evaluated frequency (edges.h); for the one-rail cell dhat = ((z1 - z2) / (|z1| +
- * |z2|))^2, 1 when a root is beyond the range of doubles. */
+/* One evaluated frequency (edges.h); for the one-rail cell dhat = ft__pair_dhat(z1, z2),
+ * FT__DHAT_NONE when a root is beyond the range of doubles. */
 typedef ft__edge_pt pt;
 
 typedef struct edge {
@@ -86,13 +87,10 @@ static ft_status cell_eval(void *ctx, double f, pt *p)
     const size_t nw = ft_floquet_wave_count(c->fq);
     p->f = f;
     p->np = robust_np(nw, w, p->n);
-    p->dhat = 1.0;
+    p->dhat = FT__DHAT_NONE;
     p->zstar = 0.0;
-    if (nw == 2 && isfinite(cabs(w[0].z)) && isfinite(cabs(w[1].z))) {
-        const double complex q = (w[0].z - w[1].z) / (cabs(w[0].z) + cabs(w[1].z));
-        p->dhat = creal(q * q);
-        p->zstar = 0.5 * creal(w[0].z + w[1].z);
-    }
+    if (nw == 2 && isfinite(cabs(w[0].z)) && isfinite(cabs(w[1].z)))
+        p->dhat = ft__pair_dhat(w[0].z, w[1].z, &p->zstar);
     return FT_OK;
 }
 
@@ -176,18 +174,17 @@ static ft_status dhat_at(void *ctx, double f, double *v)
     return st;
 }
 
-/* Three consecutive scan points, all passing with both roots real inside (-2, 2) and no count
- * change (gaps == 1; or the middle one passing with two roots inside, gaps == 2): where the
- * roots come closest (a local minimum of dhat below 1/4), refine; below zero
- * the roots have left the real axis between the scan points: a narrow complex stopping band. */
-static ft_status complex_gap(finder *F, const pt *p0, const pt *p1, const pt *p2, int gaps)
+/* Three consecutive scan points whose middle one passes with both roots real inside (-2, 2):
+ * where the roots come closest (a local minimum of dhat on the scan, any depth: a pair that
+ * meets and parts between two scan points leaves one, since dhat is smooth there), refine (Brent)
+ * over the two steps around it; below zero the roots have left the real axis between the scan
+ * points: a narrow complex stopping band, whose two sides are resolved as scan intervals (a
+ * root may also cross +-2 beside it within the same steps). A minimum that stays above zero
+ * (the roots pass close by) costs the search only. */
+static ft_status complex_gap(finder *F, const pt *p0, const pt *p1, const pt *p2)
 {
-    if (!(p1->dhat > 0.0 && p1->dhat <= p0->dhat && p1->dhat <= p2->dhat && p1->dhat < 0.25)
+    if (!(p1->dhat > 0.0 && p1->dhat <= p0->dhat && p1->dhat <= p2->dhat)
         || fabs(p1->zstar) >= 2.0 || p1->np < 2)
-        return FT_OK;
-    /* two waves: the pair meets only where both propagate on either side with no count
-     * change; more (gaps == 2): the interval may also hold a count change of another wave */
-    if (gaps == 1 && (p0->np < 2 || p2->np < 2 || p0->n[0] != p2->n[0] || p0->n[1] != p2->n[1]))
         return FT_OK;
     dhat_ctx c = {F, *p1};
     const ft__extremum_opts o = {.sign = -1, .rel_tol = 1e-13, .max_eval = 100};
@@ -195,12 +192,22 @@ static ft_status complex_gap(finder *F, const pt *p0, const pt *p1, const pt *p2
     ft_status st = ft__extremum(dhat_at, &c, p0->f, p2->f, p1->f, p1->dhat, &o, &r);
     if (st != FT_OK || !(r.fx < 0.0))
         return st;
+    /* A dip within the round-off of dhat (a pair that passes close by, its discriminant about
+     * 1e-13, 100 ulp of the quadratic's coefficients) can go below zero at single points: a
+     * shallow dip is a band only where dhat is negative on both sides of the minimum, 1e-12 ..
+     * 3e-12 of it away, where its smooth part differs from the minimum's by (1e-12 f)^2 dhat''/2
+     * only. (A deeper one is a band; its pair may even leave the two-rail candidates there.) */
+    for (int j = -3; j <= 3 && r.fx > -1e-9; j++) {
+        double v;
+        if (j != 0 && ((st = dhat_at(&c, r.x * (1.0 + 1e-12 * j), &v)) != FT_OK || !(v < 0.0)))
+            return st;
+    }
     pt m;
     st = eval(F, r.x, &m);
     if (st == FT_OK)
-        st = gaps == 1 ? bisect_edges(F, *p0, &m) : resolve(F, p0, &m);
+        st = resolve(F, p0, &m);
     if (st == FT_OK)
-        st = gaps == 1 ? bisect_edges(F, m, p2) : resolve(F, &m, p2);
+        st = resolve(F, &m, p2);
     return st;
 }
 
@@ -223,7 +230,7 @@ static ft_status sub_scan(finder *F, const pt *a, const pt *b)
         if (st == FT_OK)
             st = resolve(F, &q[k - 1], &q[k]);
         if (st == FT_OK && k >= 2)
-            st = complex_gap(F, &q[k - 2], &q[k - 1], &q[k], 2);
+            st = complex_gap(F, &q[k - 2], &q[k - 1], &q[k]);
     }
     return st;
 }
@@ -270,7 +277,7 @@ static int scan_interval(void *ctx, size_t k, int worker)
     if (st == FT_OK && s->gaps == 2 && (p[i - 1].np > 0) == (p[i].np > 0))
         st = sub_scan(F, &p[i - 1], &p[i]);
     if (st == FT_OK && i >= 2 && s->gaps)
-        st = complex_gap(F, &p[i - 2], &p[i - 1], &p[i], s->gaps);
+        st = complex_gap(F, &p[i - 2], &p[i - 1], &p[i]);
     return (int)st;
 }
 

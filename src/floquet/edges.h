@@ -4,6 +4,7 @@
 #ifndef FT_FLOQUET_EDGES_H
 #define FT_FLOQUET_EDGES_H
 
+#include <complex.h>
 #include <stddef.h>
 
 #include "floqtrack/status.h"
@@ -13,10 +14,29 @@ typedef struct ft__edge_pt {
     double f;
     int np;         /* propagating wave pairs of the set                                   */
     long n[2];      /* N0, Npi: natural frequencies below f, periodic / anti-periodic ends  */
-    double dhat;    /* the normalised discriminant of the two roots that may meet inside
-                       (-2, 2) and leave the real axis (< 0: they have); 1 when none       */
+    double dhat;    /* the scaled discriminant of the two roots that may meet inside (-2, 2)
+                       and leave the real axis (< 0: they have; ft__pair_dhat); FT__DHAT_NONE
+                       when there are none                                                */
     double zstar;   /* Re (z1 + z2) / 2 of those roots, where they meet                    */
 } ft__edge_pt;
+
+/* The scaled discriminant of two roots z1, z2 of the Bloch quadratic(s),
+ *     dhat = Re (z1 - z2)^2 / (4 + |z1|^2 + |z2|^2),
+ * and *zstar = Re (z1 + z2) / 2, where they meet. (z1 - z2)^2 is the quadratic's discriminant,
+ * real through the meeting (negative once the roots are a conjugate pair) and as smooth as the
+ * roots' coefficients, so a pair that meets and parts between two scan points leaves a local
+ * minimum on the scan; the scale keeps it within [-2, 2] near a pole of the condensed cell
+ * (a root through infinity) without flattening it where the roots are small: the earlier
+ * ((z1 - z2) / (|z1| + |z2|))^2 is 1 for any two real roots of opposite signs, so a pair that
+ * met near z = 0 (theta = pi / 2) left no minimum at all. */
+#define FT__DHAT_NONE 2.0
+static inline double ft__pair_dhat(double complex z1, double complex z2, double *zstar)
+{
+    const double complex d = z1 - z2;
+    const double a1 = cabs(z1), a2 = cabs(z2);
+    *zstar = 0.5 * creal(z1 + z2);
+    return creal(d * d) / (4.0 + a1 * a1 + a2 * a2);
+}
 
 /* The evaluation of the set at f Hz; a failure leaves its message with the caller's ctx. */
 typedef ft_status (*ft__edge_eval)(void *ctx, double f, ft__edge_pt *p);

@@ -367,14 +367,6 @@ static int robust_np(const ft__tr_waves *w, const long n[2])
     return np < d ? (int)d : np;
 }
 
-/* The normalised discriminant of two roots, and where they meet. */
-static double pair_dhat(double complex a, double complex b, double *zstar)
-{
-    const double complex q = (a - b) / (cabs(a) + cabs(b));
-    *zstar = 0.5 * creal(a + b);
-    return creal(q * q);
-}
-
 static ft_status edge_eval(void *ctx, double f, ft__edge_pt *p)
 {
     edge_ctx *e = ctx;
@@ -388,11 +380,11 @@ static ft_status edge_eval(void *ctx, double f, ft__edge_pt *p)
     }
     p->f = f;
     p->np = robust_np(&w, p->n);
-    p->dhat = 1.0;
+    p->dhat = FT__DHAT_NONE;
     p->zstar = 0.0;
     if (w.m == 2) {
         if (isfinite(cabs(w.z[0])) && isfinite(cabs(w.z[1])))
-            p->dhat = pair_dhat(w.z[0], w.z[1], &p->zstar);
+            p->dhat = ft__pair_dhat(w.z[0], w.z[1], &p->zstar);
         return FT_OK;
     }
     /* both rails: the closest two roots that may meet or have just met: both propagating,
@@ -407,7 +399,7 @@ static ft_status edge_eval(void *ctx, double f, ft__edge_pt *p)
                                  && cabs(za - conj(zb)) <= 1e-6 * (cabs(za) + cabs(zb)));
             double zs = 0.0;
             const double d = pair && isfinite(cabs(za)) && isfinite(cabs(zb))
-                                 ? pair_dhat(za, zb, &zs) : INFINITY;
+                                 ? ft__pair_dhat(za, zb, &zs) : INFINITY;
             if (d < p->dhat) {
                 p->dhat = d;
                 p->zstar = zs;

@@ -143,10 +143,121 @@ static int moved_support(double d, ft_cell *cell)
     return ft_cell_build(cell, &uic60, &chain, NULL, &l, NULL, 0) == FT_OK ? 0 : -1;
 }
 
-/* Every default edge against a plain scan of n_fine points. */
-static void against_fine_scan(const char *name, const ft_cell *cell, size_t n_fine)
+/* 4. Complex stopping bands (both waves propagate on either side; no count changes across
+ * them). (a) The classic Timoshenko cell with its pad stiffness scaled by s: at s = 0 the rail
+ * is free and its two folded waves cross (near 5608.56 and 7723.89 Hz); the supports couple
+ * them, and each crossing opens into a band of width c s + O(s^2) where the pair of roots
+ * leaves the real axis. Found at the default scan (4000 points over 1 Hz - 10 kHz, a step of
+ * 2.5 Hz) with width / s the same to 1 % (the edges are located to the discriminant's
+ * round-off over its slope, about 1e-10 of f here, 2e-6 of the narrowest width), down to the
+ * round-off floor of each: the dip of the discriminant, -(c s)^2 roughly, must stand above
+ * its round-off of ~1e-13 (measured: the 5608 Hz band to s = 1e-4, 3.6e-8 wide; the 7724 Hz
+ * one, where the quadratic's coefficients are less accurate, to s = 1e-3, 2.7e-7 wide).
+ * (b) The same bands whatever the scan: on the standard cell over 3.2 - 16.5 kHz, scans of
+ * 100 .. 4000 points give the bands of a 40,000-point scan, each edge within 1e-9 of f (the
+ * complex edges' round-off, ~1e-10; count-detected edges agree to 1e-12). Main before this
+ * test missed the 2 Hz band at 5611.3 - 5613.4 Hz at 400 points: the discriminant's local
+ * minimum on that scan was 0.375, above the 1/4 it refined, and its normalisation by
+ * |z1| + |z2| made it 1 wherever the two roots had opposite signs. */
+static int pad_scaled(double s, ft_cell *cell)
 {
-    const double f0 = 1.0, f1 = 3000.0, h = (f1 - f0) / (double)n_fine;
+    ft_support c = chain;
+    c.pad.stiffness *= s;
+    const ft_layout l = {.kind = FT_LAYOUT_CLASSIC, .spacing = 0.6};
+    return ft_cell_build(cell, &uic60, &c, NULL, &l, NULL, 0) == FT_OK ? 0 : -1;
+}
+
+static void complex_closing(void)
+{
+    const struct {
+        double fc;
+        int e_min; /* found for s = 10^-1 .. 10^-e_min */
+    } gap[] = {{5608.5566, 4}, {7723.8869, 3}};
+    double ratio0[2] = {0};
+    for (int e = 1; e <= 4; e++) {
+        const double sc = pow(10.0, -e);
+        ft_cell cell;
+        ft_bands_result r;
+        if (pad_scaled(sc, &cell) != 0 || bands_of(&cell, 1.0, 10000.0, 0, &r) != 0) {
+            ftt_fail("pad scaled by %g: cell or bands", sc);
+            return;
+        }
+        ft_floquet *fq = NULL;
+        const ft_floquet_options o = {.f_max_hz = 10000.0};
+        CHECK(ft_floquet_create(&fq, &cell, &o) == FT_OK);
+        for (int g = 0; g < 2 && fq; g++) {
+            if (e > gap[g].e_min)
+                continue;
+            const ft_band *b = NULL;
+            for (size_t k = 0; k < r.n_bands; k++)
+                if (r.bands[k].kind == FT_BAND_STOP && fabs(r.bands[k].f_lo_hz - gap[g].fc) < 1.0)
+                    b = &r.bands[k];
+            if (!ftt_require("complex band", b != NULL, "found at the default scan")) {
+                printf("    s = %g: no stopping band near %g Hz\n", sc, gap[g].fc);
+                continue;
+            }
+            const double w = b->f_hi_hz - b->f_lo_hz, mid = 0.5 * (b->f_lo_hz + b->f_hi_hz);
+            if (e == 1)
+                ratio0[g] = w / sc;
+            else
+                ftt_rel("complex band width / s", w / sc, ratio0[g], 1e-2);
+            /* a complex band: both waves propagate just outside it, none at its centre */
+            CHECK(passes(fq, mid) == 0);
+            ft_bloch_wave wv[2];
+            for (int side = -1; side <= 1; side += 2) {
+                const double f = mid + side * 10.0 * w;
+                CHECK(ft_floquet_solve(fq, 2.0 * FTT_PI * f, 1, wv) == FT_OK && wv[0].propagating
+                      && wv[1].propagating);
+            }
+            if (e == gap[g].e_min)
+                printf("  complex band near %g Hz: found down to s = %g, width %.2g of f\n",
+                       gap[g].fc, sc, w / mid);
+        }
+        ft_floquet_destroy(fq);
+        ft_bands_result_free(&r);
+        ft_cell_free(&cell);
+    }
+}
+
+static void complex_any_scan(void)
+{
+    const ft_layout l = {.kind = FT_LAYOUT_CLASSIC, .spacing = 0.6};
+    ft_cell cell = ftt_cell_or_exit(&uic60, &chain, NULL, &l);
+    ft_bands_result ref;
+    if (bands_of(&cell, 3200.0, 16500.0, 40000, &ref) != 0) {
+        ft_cell_free(&cell);
+        return;
+    }
+    size_t n_complex = 0;
+    for (size_t k = 0; k < ref.n_bands; k++)
+        n_complex += ref.bands[k].kind == FT_BAND_STOP && ref.bands[k].f_lo_hz > 5500.0
+                     && ref.bands[k].f_hi_hz < 5700.0;
+    CHECK(n_complex == 1); /* the 5611.3 - 5613.4 Hz band is in the reference */
+    const size_t scans[] = {100, 400, 1000, 4000};
+    for (size_t i = 0; i < sizeof scans / sizeof scans[0]; i++) {
+        ft_bands_result r;
+        if (bands_of(&cell, 3200.0, 16500.0, scans[i], &r) != 0)
+            break;
+        if (!ftt_require("coarse scan", r.n_bands == ref.n_bands, "the 40,000-point scan's bands"))
+            printf("    %zu points: %zu bands, the reference %zu\n", scans[i], r.n_bands,
+                   ref.n_bands);
+        for (size_t k = 0; k + 1 < r.n_bands && r.n_bands == ref.n_bands; k++) {
+            CHECK(r.bands[k].kind == ref.bands[k].kind);
+            ftt_rel("coarse scan edge", r.bands[k].f_hi_hz, ref.bands[k].f_hi_hz, 1e-9);
+        }
+        ft_bands_result_free(&r);
+    }
+    printf("  classic 3.2-16.5 kHz: %zu bands at 100 .. 4000 scan points as at 40,000\n",
+           ref.n_bands);
+    ft_bands_result_free(&ref);
+    ft_cell_free(&cell);
+}
+
+/* Every default edge in [f0, f1] against a plain scan of n_fine points. */
+static void against_fine_scan(const char *name, const ft_cell *cell, double f0, double f1,
+                              size_t n_fine)
+{
+    const double h = (f1 - f0) / (double)n_fine;
     ft_bands_result r;
     ft_floquet *fq = NULL;
     const ft_floquet_options o = {.f_max_hz = f1};
@@ -190,7 +301,8 @@ static void against_fine_scan(const char *name, const ft_cell *cell, size_t n_fi
         printf("    %s: an edge at %.9f Hz that the fine scan does not see\n", name, e);
     }
     CHECK(extra == 0);
-    printf("  %s: %zu edges, %zu changes of state on the fine scan\n", name, r.n_bands - 1, n_ref);
+    printf("  %s, %g-%g Hz: %zu edges, %zu changes of state on the fine scan\n", name, f0, f1,
+           r.n_bands - 1, n_ref);
     ft_floquet_destroy(fq);
     ft_bands_result_free(&r);
 }
@@ -224,7 +336,11 @@ static void shipped_layouts(size_t n_fine)
     for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
         const ft_rail rail = ftt_uic60(cases[i].beam);
         ft_cell cell = ftt_cell_or_exit(&rail, cases[i].s, NULL, &cases[i].l);
-        against_fine_scan(cases[i].name, &cell, n_fine);
+        against_fine_scan(cases[i].name, &cell, 1.0, 3000.0, n_fine);
+        /* above the rail's shear cut-off (5.15 kHz) two waves propagate, and their roots can
+         * meet and leave the real axis: the complex stopping bands of part 4 */
+        if (cases[i].beam == FT_BEAM_TIMOSHENKO)
+            against_fine_scan(cases[i].name, &cell, 3000.0, 12000.0, n_fine);
         ft_cell_free(&cell);
     }
 }
@@ -251,6 +367,8 @@ int main(void)
         CHECK(n3 >= 2);
         closing("three supports, the middle one moved by 0.6 d", moved_support, g3, n3);
     }
+    complex_closing();
+    complex_any_scan();
     shipped_layouts(400000);
     return ftt_summary("band_finding");
 }
