@@ -7,6 +7,7 @@
 #include <stdio.h>
 #include <string.h>
 
+#include "crosscheck/crosscheck_internal.h"
 #include "floquet/floquet_internal.h"
 #include "floquet/span.h"
 #include "run/estimate_internal.h"
@@ -299,19 +300,36 @@ static ft_status estimate_crosscheck(const ft_study *s, const ft_cell *cell, ft_
     ft_status st = ft__td_estimate(cell, &rq, &td);
     if (st != FT_OK)
         return st;
-    const double n_harm = (double)(c->points ? c->points : 12) + 5.0;
-    const double n_sp = (double)(c->n_speeds ? c->n_speeds : 3);
-    /* td.work: one 0.1 s run on this plan; harmonic runs 2 s, speed runs ~1 s, the impulse
-       0.5 s nominally, a third of that measured (crosscheck.yaml with points 2, 80 m: 6.2 s of
-       user time against 39.7 s estimated from the nominal lengths on this finer plan; the
-       factor 1/3 puts it beside the other analyses' 1 - 2.6, tests/run/test_estimate.c) */
+    /* td: one 0.1 s run on this plan, td.steps steps of dt = 0.1 s / td.steps at td.work /
+       td.steps operations each (its plan's assembly, 2 % of that, counted in). Each check's
+       steps (src/crosscheck):
+       - (a) two harmonic runs per point, (d) five at the pinned-pinned peak: 64 steps a period
+         (ft__td_harmonic_setup), 8 periods of switch-on, then 8-period windows until two agree
+         to 1e-4; measured on the standard track: 24 - 32 periods for (a) (up to 64 at 1.3 - 2
+         kHz), 2048 steps taken for each, and 128 - 144 periods for the lightly damped peak;
+       - (b) one force run per speed over its run-in max(4 P, B_RUN_IN_S V) and the result
+         window, three periods as ft__td_estimate takes it, at the plan's dt (check_moving.c);
+       - (c) C_RECORD_S recorded at the plan's dt / C_DT_DIVIDE (check_impulse.c).
+       That is derived, not fitted: tests/run/test_estimate.c shows it against the measured time. */
+    const double dt = 0.1 / fmax(td.steps, 1.0), op_step = td.work / fmax(td.steps, 1.0);
+    const double n_points = (double)(c->points ? c->points : XC_POINTS_DEFAULT);
+    double steps = 2.0 * n_points * 2048.0 + 5.0 * 144.0 * 64.0
+                   + C_RECORD_S * C_DT_DIVIDE / dt;
+    static const double speeds_default[] = XC_SPEEDS_KMH_DEFAULT;
+    const size_t n_sp = c->n_speeds ? (c->n_speeds < 8 ? c->n_speeds : 8)
+                                    : sizeof speeds_default / sizeof speeds_default[0];
+    const double *kmh = c->n_speeds ? c->speeds_kmh : speeds_default;
+    for (size_t i = 0; i < n_sp; i++) {
+        const double V = kmh[i] / 3.6, P = cell->period;
+        steps += V > 0.0 ? (fmax(4.0 * P, B_RUN_IN_S * V) + 3.0 * P) / (V * dt) : 0.0;
+    }
     ft_estimate_item *it = ft__est_add_item(e, "crosscheck");
     it->memory_bytes = 2.0 * td.bytes;
-    it->work_ops = td.work * (20.0 * n_harm + 10.0 * n_sp + 5.0) / 3.0;
+    it->work_ops = op_step * steps;
     snprintf(it->memory_key, sizeof it->memory_key, "analyses.crosscheck.track_length");
+    const int points_lead = 2.0 * n_points * 2048.0 > C_RECORD_S * C_DT_DIVIDE / dt;
     snprintf(it->work_key, sizeof it->work_key, "%s",
-             n_harm > 4.0 * n_sp ? "analyses.crosscheck.points"
-                                 : "analyses.crosscheck.track_length");
+             points_lead ? "analyses.crosscheck.points" : "analyses.crosscheck.track_length");
     return FT_OK;
 }
 
