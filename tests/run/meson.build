@@ -20,9 +20,11 @@ test('run_two_rail_td', executable('test_run_two_rail_td', 'test_run_two_rail_td
   dependencies : [floqtrack_dep], include_directories : test_common_inc), suite : 'run',
   timeout : 120)
 # Threads inside one case: every analysis on 1 and 3 threads, bit-identical tables and figures.
+# 40-45 s on the 2-core CI machine; the sanitizer run (-t 6) needs ~5x that, and at a load of
+# 15 it took over 720 s: the same budget as estimate and failure.
 test('threads', executable('test_threads', 'test_threads.c',
   dependencies : [floqtrack_dep], include_directories : test_common_inc),
-  args : [meson.project_source_root() / 'studies'], suite : 'run', timeout : 120)
+  args : [meson.project_source_root() / 'studies'], suite : 'run', timeout : 300)
 # The estimates (ft_run_estimate) against the measured peak memory and user time of the same
 # studies run in child processes (docs/estimates.md).
 test('estimate', executable('test_estimate', 'test_estimate.c',
