@@ -43,6 +43,7 @@ typedef struct sched {
     ft__case_result *done, **done_tail;
     size_t n_ready;         /* results in done                                              */
     double t_ready;         /* when the first of them arrived                               */
+    int unflushed;          /* case folders renamed into OUT since the last flush of OUT    */
     /* progress of the one running analysis of a single case */
     char what[64];
     size_t p_done, p_total;
@@ -238,18 +239,21 @@ static void commit_batch(sched *s, ft__case_result **batch, size_t n)
     /* the batch's folders flushed together here, while the workers compute on (a flush each
      * on the workers made them wait for the device: a round trip per file, as long as the
      * computing of a small case); a single case is flushed by commit_top */
+    int flushed = 0; /* a syncfs: the previous batch's renames are durable too */
     if (r->is_sweep || r->is_compare) {
         const char **stages = malloc(n * sizeof *stages);
         for (size_t i = 0; stages && i < n; i++)
             stages[i] = batch[i]->stage;
         if (stages)
-            ft__outdir_sync_batch(r->od, stages, n);
+            flushed = ft__outdir_sync_batch(r->od, stages, n);
         else
             for (size_t i = 0; i < n; i++)
                 ft__outdir_sync(r->od, batch[i]->stage);
         free(stages);
     }
-    (void)fsync(ft__outdir_fd(r->od)); /* the renames of the previous batch */
+    if (s->unflushed && !flushed)
+        (void)fsync(ft__outdir_fd(r->od)); /* the renames of the previous batch */
+    s->unflushed = 0;
     for (size_t i = 0; i < n; i++) {
         ft__case_result *res = batch[i];
         char err[1024];
@@ -257,6 +261,8 @@ static void commit_batch(sched *s, ft__case_result **batch, size_t n)
         if (r->is_sweep || r->is_compare) {
             if (ft__outdir_commit_dir(r->od, res->stage, res->folder, err, sizeof err) != FT_OK)
                 rc = FT_BATCH_IO;
+            else
+                s->unflushed = 1;
         } else {
             rc = ft__commit_single(r, res, err, sizeof err);
         }

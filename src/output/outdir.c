@@ -166,19 +166,31 @@ static void manifest_read(ft__outdir *od)
     fclose(f);
 }
 
+/* Write the small text file name in the state folder (created or truncated; no flush). */
+static int state_put(ft__outdir *od, const char *name, const char *text, size_t len)
+{
+    int fd = openat(od->statefd, name, O_WRONLY | O_CREAT | O_TRUNC | O_NOFOLLOW | O_CLOEXEC,
+                    0644);
+    int e = fd < 0 ? errno : ft__output_write_all(fd, text, len);
+    if (fd >= 0 && close(fd) != 0 && e == 0 && errno != EINTR)
+        e = errno;
+    return e;
+}
+
 /* Write a small text file in the state folder atomically (temporary, fsync, rename). */
 static ft_status state_write(ft__outdir *od, const char *name, const char *text, size_t len,
                              char *err, size_t errlen)
 {
     char tmp[64], eb[128];
     snprintf(tmp, sizeof tmp, "%s.new", name);
-    int fd = openat(od->statefd, tmp, O_WRONLY | O_CREAT | O_TRUNC | O_NOFOLLOW | O_CLOEXEC,
-                    0644);
-    int e = fd < 0 ? errno : ft__output_write_all(fd, text, len);
-    if (e == 0 && fsync(fd) != 0)
-        e = errno;
-    if (fd >= 0 && close(fd) != 0 && e == 0 && errno != EINTR)
-        e = errno;
+    int e = state_put(od, tmp, text, len);
+    if (e == 0) {
+        const int fd = openat(od->statefd, tmp, O_RDONLY | O_NOFOLLOW | O_CLOEXEC);
+        if (fd < 0 || fsync(fd) != 0)
+            e = errno;
+        if (fd >= 0)
+            close(fd);
+    }
     if (e == 0 && renameat(od->statefd, tmp, od->statefd, name) != 0)
         e = errno;
     if (e != 0) {
@@ -191,20 +203,30 @@ static ft_status state_write(ft__outdir *od, const char *name, const char *text,
     return FT_OK;
 }
 
-static ft_status manifest_write(ft__outdir *od, char *err, size_t errlen)
+/* The manifest's text (malloc'd, its length in *len), or NULL when out of memory. */
+static char *manifest_text(const ft__outdir *od, size_t *len)
 {
-    size_t cap = 64, len = 0;
+    size_t cap = 64;
     for (size_t i = 0; i < od->n; i++)
         cap += strlen(od->m[i].name) + FT_OUTDIR_HASH_LEN + 8;
     char *text = malloc(cap);
+    if (!text)
+        return NULL;
+    *len = (size_t)snprintf(text, cap, "floqtrack-output 1\n");
+    for (size_t i = 0; i < od->n; i++)
+        *len += (size_t)snprintf(text + *len, cap - *len, "file %s %s\n", od->m[i].name,
+                                 od->m[i].hash);
+    return text;
+}
+
+static ft_status manifest_write(ft__outdir *od, char *err, size_t errlen)
+{
+    size_t len = 0;
+    char *text = manifest_text(od, &len);
     if (!text) {
         ft__output_seterr(err, errlen, "out of memory");
         return FT_ERR_NOMEM;
     }
-    len += (size_t)snprintf(text, cap, "floqtrack-output 1\n");
-    for (size_t i = 0; i < od->n; i++)
-        len += (size_t)snprintf(text + len, cap - len, "file %s %s\n", od->m[i].name,
-                                od->m[i].hash);
     const ft_status st = state_write(od, "manifest", text, len, err, errlen);
     free(text);
     return st;
@@ -347,18 +369,38 @@ static void remove_case_files(int dirfd, const char *dir, const listing *l)
 
 /* ---- opening: lock, roll forward, clean up ----------------------------------------------- */
 
-/* Finish a top-level commit a kill interrupted: the journal names the staging folder whose
- * files still have to be renamed into OUT, and old files to remove. */
-static void roll_forward(ft__outdir *od)
+/* Make everything written on the output folder's file system so far durable: one syncfs(2),
+ * one device flush (it also writes other programs' dirty files: early, not wrongly). 0 on
+ * success; -1 where it is missing or failed, and the caller flushes what it wrote itself. */
+static int sync_fs(const ft__outdir *od)
+{
+#if defined(__linux__)
+    return syncfs(od->statefd);
+#else
+    (void)od;
+    errno = ENOSYS;
+    return -1;
+#endif
+}
+
+/* The renames and removals the journal lists (the commit point has passed: see
+ * ft__outdir_commit_top). A journal whose staging folder is gone belongs to a commit that
+ * was completed (the folder is removed last): nothing to do. */
+static void journal_apply(ft__outdir *od)
 {
     FILE *f = state_open_read(od, "journal");
     if (!f)
         return;
     char line[1200], stage[256] = "";
-    while (fgets(line, sizeof line, f)) {
+    int gone = 0;
+    while (!gone && fgets(line, sizeof line, f)) {
         line[strcspn(line, "\n")] = '\0';
         if (!strncmp(line, "stage ", 6)) {
+            struct stat st;
             snprintf(stage, sizeof stage, "%.200s", line + 6);
+            gone = fstatat(od->statefd, stage, &st, AT_SYMLINK_NOFOLLOW) != 0;
+        } else if (!strcmp(line, "manifest")) {
+            (void)renameat(od->statefd, "manifest.new", od->statefd, "manifest"); /* ENOENT: done */
         } else if (!strncmp(line, "file ", 5) && stage[0]) {
             char from[1300];
             snprintf(from, sizeof from, "%s/%s", stage, line + 5);
@@ -368,6 +410,27 @@ static void roll_forward(ft__outdir *od)
         }
     }
     fclose(f);
+}
+
+/* Flush the renames of a commit (OUT and the state folder) before its journal goes: one
+ * syncfs, or a folder at a time. 0, or the errno of a failed flush of OUT. */
+static int sync_renames(ft__outdir *od)
+{
+    if (sync_fs(od) == 0)
+        return 0;
+    const int e = fsync(od->dirfd) != 0 && errno != EINVAL && errno != EROFS ? errno : 0;
+    (void)fsync(od->statefd);
+    return e;
+}
+
+/* Finish a top-level commit a kill interrupted: the journal names the staging folder whose
+ * files still have to be renamed into OUT, and old files to remove. */
+static void roll_forward(ft__outdir *od)
+{
+    if (faccessat(od->statefd, "journal", F_OK, AT_SYMLINK_NOFOLLOW) != 0)
+        return;
+    journal_apply(od);
+    (void)sync_renames(od);
     (void)unlinkat(od->statefd, "journal", 0);
 }
 
@@ -692,24 +755,11 @@ static void sync_tree(int fd, int pass)
         (void)fsync(fd);
 }
 
-void ft__outdir_sync_batch(ft__outdir *od, const char *const *stages, size_t n)
+/* file by file: every file's writeback is started before the first is waited for, so that a
+ * batch costs a few round trips to the device, not one per file (on ext4 the inodes of files
+ * created together share blocks: the first wait writes them for the others). */
+static void sync_stages_by_file(ft__outdir *od, const char *const *stages, size_t n)
 {
-    /* the files of staged folders, flushed together just before they are committed: a crash
-     * then leaves each complete folder or none. Several folders: syncfs(2), one call that
-     * writes the file system's dirty data and metadata in merged requests and flushes the
-     * device once. It also writes other programs' dirty files (early, not wrongly), which is
-     * why one folder alone is flushed file by file. Measured (issue 12, 1,000-case sweep of
-     * 7 ms cases, batches of about 30 folders): the main thread's CPU 0.78 s file by file,
-     * 0.22 s with syncfs; an fdatasync is a device flush each, about 45 us of CPU on a
-     * virtual machine, and there are 7 files and folders to a case. */
-#if defined(__linux__)
-    if (n > 1 && syncfs(od->statefd) == 0)
-        return;
-#endif
-    /* file by file: every file's writeback is started before the first is waited for, so
-     * that a batch costs a few round trips to the device, not one per file (on ext4 the
-     * inodes of files created together share blocks: the first wait writes them for the
-     * others). */
     for (int pass = 0; pass < 2; pass++)
         for (size_t i = 0; i < n; i++) {
             const int fd = openat(od->statefd, stages[i],
@@ -719,6 +769,22 @@ void ft__outdir_sync_batch(ft__outdir *od, const char *const *stages, size_t n)
                 close(fd);
             }
         }
+}
+
+int ft__outdir_sync_batch(ft__outdir *od, const char *const *stages, size_t n)
+{
+    /* the files of staged folders, flushed together just before they are committed: a crash
+     * then leaves each complete folder or none. Several folders: syncfs(2), one call that
+     * writes the file system's dirty data and metadata in merged requests and flushes the
+     * device once. It also writes other programs' dirty files (early, not wrongly), which is
+     * why one folder alone is flushed file by file. Measured (issue 12, 1,000-case sweep of
+     * 7 ms cases, batches of about 30 folders): the main thread's CPU 0.78 s file by file,
+     * 0.22 s with syncfs; an fdatasync is a device flush each, about 45 us of CPU on a
+     * virtual machine, and there are 7 files and folders to a case. */
+    if (n > 1 && sync_fs(od) == 0)
+        return 1;
+    sync_stages_by_file(od, stages, n);
+    return 0;
 }
 
 void ft__outdir_sync(ft__outdir *od, const char *stage) { ft__outdir_sync_batch(od, &stage, 1); }
@@ -817,6 +883,70 @@ static int journal_line(char **j, size_t *len, size_t *cap, const char *word, co
     return 0;
 }
 
+/* Flush the data of a top-level commit before its journal is named: the staging folder's
+ * files, manifest.new and journal.new. One syncfs; else file by file, then the state folder
+ * (which holds the staging folder and both). */
+static void sync_staged(ft__outdir *od, const char *stage)
+{
+    if (sync_fs(od) == 0)
+        return;
+    sync_stages_by_file(od, &stage, 1);
+    static const char *const mine[] = {"manifest.new", "journal.new"};
+    for (size_t i = 0; i < 2; i++) {
+        const int fd = openat(od->statefd, mine[i], O_RDONLY | O_NOFOLLOW | O_CLOEXEC);
+        if (fd >= 0) {
+            (void)fdatasync(fd);
+            close(fd);
+        }
+    }
+    (void)fsync(od->statefd);
+}
+
+/* The journal of a top-level commit (malloc'd, its length in *len): the staging folder, the
+ * new manifest, each file that goes in, each old one that goes; the manifest (in memory)
+ * updated to match. NULL when out of memory. */
+static char *journal_text(ft__outdir *od, DIR *d, const char *stage, const char *hash,
+                          const char *const *remove, size_t n_remove, size_t *len)
+{
+    size_t cap = 256;
+    char *j = malloc(cap);
+    if (!j)
+        return NULL;
+    *len = (size_t)snprintf(j, cap, "stage %s\nmanifest\n", stage);
+    struct dirent *e;
+    int bad = 0;
+    while (!bad && (e = readdir(d)) != NULL)
+        if (e->d_name[0] != '.')
+            bad = journal_line(&j, len, &cap, "file", e->d_name) != 0
+                  || manifest_set(od, e->d_name, hash) != 0;
+    for (size_t i = 0; !bad && i < n_remove; i++) {
+        bad = journal_line(&j, len, &cap, "remove", remove[i]) != 0;
+        manifest_drop(od, remove[i]);
+    }
+    if (bad) {
+        free(j);
+        return NULL;
+    }
+    return j;
+}
+
+/* The commit of a set of top-level files, in this order (three device flushes):
+ *   1. the files are complete in the staging folder (written without a flush each);
+ *      manifest.new (the manifest with them) and journal.new are written beside it;
+ *   2. flush 1: one syncfs(2) makes all of it durable (the data before its names);
+ *   3. journal.new is renamed to journal and flush 2 (fsync of the state folder) makes the
+ *      name durable: the commit point. Before it, a kill or a power cut leaves the old output
+ *      and the next open removes the staging folder and the .new files; after it, the next
+ *      open finishes the commit from the journal (roll_forward: renames whose source is gone
+ *      are done already);
+ *   4. manifest.new and the files are renamed into place, the old files removed;
+ *   5. flush 3 (syncfs, else OUT and the state folder): the renames are durable, and only
+ *      then the journal and the emptied staging folder go (their removal needs no flush: a
+ *      journal whose staging folder is gone is a completed commit, and one that outlives a
+ *      crash here only repeats renames already done).
+ * Flush 2 cannot join flush 1: the journal must not be durable before the files it renames
+ * (a file system may write one file's name before another file's data), nor may a rename
+ * into OUT be durable before the journal is (a mix no journal could finish). */
 ft_status ft__outdir_commit_top(ft__outdir *od, const char *stage, const char *hash,
                                const char *const *remove, size_t n_remove, char *err,
                                size_t errlen)
@@ -830,48 +960,44 @@ ft_status ft__outdir_commit_top(ft__outdir *od, const char *stage, const char *h
         ft__output_seterr(err, errlen, "cannot read the staging folder of '%s'", od->path);
         return FT_ERR_IO;
     }
-    /* the journal: which files go in, which old ones go; the manifest lists them first */
-    size_t cap = 256, len = 0;
-    char *j = malloc(cap);
-    ft_status st = j ? FT_OK : FT_ERR_NOMEM;
-    if (j)
-        len = (size_t)snprintf(j, cap, "stage %s\n", stage);
-    struct dirent *e;
-    while (st == FT_OK && (e = readdir(d)) != NULL) {
-        if (e->d_name[0] == '.')
-            continue;
-        if (journal_line(&j, &len, &cap, "file", e->d_name) != 0) {
-            st = FT_ERR_NOMEM;
-            break;
-        }
-        if (manifest_set(od, e->d_name, hash) != 0)
-            st = FT_ERR_NOMEM;
-    }
+    size_t len = 0, mlen = 0;
+    char *j = journal_text(od, d, stage, hash, remove, n_remove, &len);
     closedir(d);
-    for (size_t i = 0; st == FT_OK && i < n_remove; i++) {
-        if (journal_line(&j, &len, &cap, "remove", remove[i]) != 0) {
-            st = FT_ERR_NOMEM;
-            break;
-        }
-        manifest_drop(od, remove[i]);
-    }
-    if (st == FT_ERR_NOMEM)
+    char *m = j ? manifest_text(od, &mlen) : NULL;
+    ft_status st = FT_OK;
+    int e = 0;
+    if (!m) {
         ft__output_seterr(err, errlen, "out of memory");
-    ft__outdir_sync(od, stage);
-    if (st == FT_OK)
-        st = manifest_write(od, err, errlen);
-    if (st == FT_OK)
-        st = state_write(od, "journal", j, len, err, errlen);
+        st = FT_ERR_NOMEM;
+    } else if ((e = state_put(od, "manifest.new", m, mlen)) != 0
+               || (e = state_put(od, "journal.new", j, len)) != 0) {
+        ft__output_seterr(err, errlen, "cannot write '%s/" STATE "/journal': %s", od->path,
+                         errtext(e, eb, sizeof eb));
+        st = FT_ERR_IO;
+    }
     if (st == FT_OK) {
-        /* a kill from here on is completed by the next open (roll_forward) */
-        roll_forward(od);
-        od->committed = 1;
-        if (fsync(od->dirfd) != 0 && errno != EINVAL && errno != EROFS) {
-            ft__output_seterr(err, errlen, "cannot sync '%s': %s", od->path,
+        sync_staged(od, stage);                                   /* flush 1 */
+        if (renameat(od->statefd, "journal.new", od->statefd, "journal") != 0) {
+            ft__output_seterr(err, errlen, "cannot write '%s/" STATE "/journal': %s", od->path,
                              errtext(errno, eb, sizeof eb));
             st = FT_ERR_IO;
         }
     }
+    if (st == FT_OK) {
+        (void)fsync(od->statefd);                                 /* flush 2: committed */
+        journal_apply(od);
+        od->committed = 1;
+        if ((e = sync_renames(od)) != 0) {                        /* flush 3 */
+            ft__output_seterr(err, errlen, "cannot sync '%s': %s", od->path,
+                             errtext(e, eb, sizeof eb));
+            st = FT_ERR_IO;
+        }
+        (void)unlinkat(od->statefd, "journal", 0);
+    } else {
+        (void)unlinkat(od->statefd, "manifest.new", 0);
+        (void)unlinkat(od->statefd, "journal.new", 0);
+    }
+    free(m);
     free(j);
     remove_tree_at(od->statefd, stage);
     return st;

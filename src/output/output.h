@@ -143,8 +143,9 @@ void ft__outdir_remove_stage(ft__outdir *od, const char *stage);
  * it is committed: once per folder, not once per file as it is written. */
 void ft__outdir_sync(ft__outdir *od, const char *stage);
 /* The same for n staging folders together: n > 1 (Linux) one syncfs(2) of the output folder's
- * file system, else file by file (the writeback of all started, then waited for). */
-void ft__outdir_sync_batch(ft__outdir *od, const char *const *stages, size_t n);
+ * file system (returns 1: everything written there before is durable too), else file by file
+ * (the writeback of all started, then waited for; returns 0). */
+int ft__outdir_sync_batch(ft__outdir *od, const char *const *stages, size_t n);
 
 /* Make the staging folder stage the case folder OUT/name (which must hold a case record): a
  * rename, or an exchange with the old folder of that name, which is then removed (its

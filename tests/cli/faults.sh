@@ -101,6 +101,49 @@ done
     || bad "kill -9: orphans or a wrong output after the next run"
 [ $seen_old -ge 1 ] && [ $seen_new -ge 1 ] || bad "the kills did not span the run (old $seen_old, new $seen_new)"
 
+# ---- a commit cut short at each of its steps (outdir.c, ft__outdir_commit_top) -----------
+# Built by hand from the two reference outputs: OUT holds the old output and in .floqtrack the
+# new files staged (tmp-cut), manifest.new, and the journal (after the commit point, with
+# MOVED of the files already renamed) or only journal.new (before it). A user's file makes the
+# next run refuse the folder, after its open has rolled the commit forward (or back).
+cut_commit() { # MOVED JOURNAL_NAME -> $tmp/cut
+    rm -rf "$tmp/cut"
+    cp -a "$tmp/ref-old" "$tmp/cut"
+    mkdir "$tmp/cut/.floqtrack/tmp-cut"
+    cp "$tmp/ref-new/.floqtrack/manifest" "$tmp/cut/.floqtrack/manifest.new"
+    { echo "stage tmp-cut"; echo manifest; } >"$tmp/cut/.floqtrack/$2"
+    i=0
+    for f in $(cd "$tmp/ref-new" && ls); do
+        echo "file $f" >>"$tmp/cut/.floqtrack/$2"
+        if [ $i -lt "$1" ]; then cp -p "$tmp/ref-new/$f" "$tmp/cut/$f"
+        else cp -p "$tmp/ref-new/$f" "$tmp/cut/.floqtrack/tmp-cut/$f"; fi
+        i=$((i + 1))
+    done
+    echo "notes" >"$tmp/cut/user-notes.txt"
+    "$exe" run "$study" --quiet -o "$tmp/cut" >/dev/null 2>&1 && return 1
+    rm "$tmp/cut/user-notes.txt"
+    [ "$(ls -A "$tmp/cut/.floqtrack")" = "$(printf 'lock\nmanifest')" ]
+}
+cutbad=0
+for moved in 0 2 99; do
+    cut_commit $moved journal && state "$tmp/cut" | cmp -s - "$tmp/new.state" \
+        && cmp -s "$tmp/cut/.floqtrack/manifest" "$tmp/ref-new/.floqtrack/manifest" \
+        || { cutbad=1; echo "a commit cut after the commit point ($moved renamed) not finished"; }
+done
+cut_commit 0 journal.new && state "$tmp/cut" | cmp -s - "$tmp/old.state" \
+    && cmp -s "$tmp/cut/.floqtrack/manifest" "$tmp/ref-old/.floqtrack/manifest" \
+    || { cutbad=1; echo "a commit cut before the commit point not undone"; }
+# a completed commit whose journal outlived it (its staging folder gone): nothing is removed
+cp -a "$tmp/ref-old" "$tmp/done"
+printf 'stage tmp-gone\nmanifest\nremove bands.csv\n' >"$tmp/done/.floqtrack/journal"
+echo "notes" >"$tmp/done/user-notes.txt"
+"$exe" run "$study" --quiet -o "$tmp/done" >/dev/null 2>&1
+rm "$tmp/done/user-notes.txt"
+state "$tmp/done" | cmp -s - "$tmp/old.state" && [ ! -e "$tmp/done/.floqtrack/journal" ] \
+    || { cutbad=1; echo "the journal of a completed commit changed the folder"; }
+[ $cutbad = 0 ] && ok "a commit cut short is finished after its commit point (0, 2, all files renamed) and undone before it; a completed commit's journal changes nothing" \
+    || bad "a commit cut short at a given step"
+
 # ---- a full disk at many points -------------------------------------------------------------
 # A 1 MiB tmpfs (as root) and a filler file that leaves free only so much room: from 8 KiB to
 # more than a whole output, so that the disk fills while the tables, run.json, each plot, the
