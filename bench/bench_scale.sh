@@ -3,13 +3,15 @@
 # (100 frequencies per case) with 100, 1,000 and 10,000 cases, --jobs 1 against --jobs 2; the
 # 10,000-frequency bands run of the classic track with --jobs 1 and 2; optionally the same
 # figures for another floqtrack (BASELINE=path/to/floqtrack, e.g. main's build) in the same run;
-# the peak memory of a sweep's summary alone, and the time of check (validation before the
+# the single 10,000-frequency bands run (REPEAT runs each, the minimum; the device flushes of
+# one run by strace); the peak memory of a sweep's summary alone, and the time of check (validation before the
 # first case) on a sweep of 99,856 cases of a 1000-support layout.
 # CPU seconds (user + sys) beside each wall time: on a shared machine the wall times of a
 # loaded run say little. CORRUGATION=1 also times the 20-speed corrugation sweep
 # (bench/bench_corrugation.sh: the shipped study, its former 120 m track, BASELINE's). Under a launcher floqtrack runs
 # floqtrack-mpi from its own folder (src/cli/main.c): the plain tool links no MPI.
-# Usage: bench/bench_scale.sh [FLOQTRACK] [SOURCE_DIR]
+# Usage: [SIZES="100 1000 10000"] [REPEAT=15] [BASELINE=...] bench/bench_scale.sh [FLOQTRACK] [SOURCE_DIR]
+# (SIZES= : no sweeps: the single run and check only; CHECK=0: no check)
 set -eu
 exe=${1:-build/src/cli/floqtrack}
 src=${2:-.}
@@ -37,7 +39,7 @@ measure() { # LABEL EXE ARGS... -> "label: wall s, CPU s, peak RSS MiB"
 sweep 10 10 >"$tmp/s100.yaml"
 sweep 25 40 >"$tmp/s1000.yaml"
 sweep 100 100 >"$tmp/s10000.yaml"
-for n in ${SIZES:-100 1000 10000}; do
+for n in ${SIZES-100 1000 10000}; do
     measure "sweep $n cases, --jobs 1" "$exe" run "$tmp/s$n.yaml" --jobs 1
     measure "sweep $n cases, --jobs 2" "$exe" run "$tmp/s$n.yaml" --jobs 2
     if [ -n "${BASELINE:-}" ]; then
@@ -47,17 +49,38 @@ for n in ${SIZES:-100 1000 10000}; do
 done
 sed -e 's/f_step: 5/f_step: 0.299/' "$src/studies/classic.yaml" >"$tmp/b10k.yaml"
 grep -q 'f_step: 0.299' "$tmp/b10k.yaml" || sed -i 's/\(bands: {[^}]*f_step: *\)[0-9.]*/\10.299/' "$tmp/b10k.yaml"
-measure "bands 10,000 frequencies, --jobs 1" "$exe" run "$tmp/b10k.yaml" --jobs 1
-measure "bands 10,000 frequencies, --jobs 2" "$exe" run "$tmp/b10k.yaml" --jobs 2
-if [ -n "${BASELINE:-}" ]; then
-    measure "baseline: bands 10,000 frequencies, --jobs 2" "$BASELINE" run "$tmp/b10k.yaml" --jobs 2
-fi
+# the single run (issue 12, "one case faster"): REPEAT runs of each (default 15), this build
+# and BASELINE's in turn, into a folder of its own that each run rewrites (as a user's rerun);
+# the minimum wall and CPU of each and the flushes of one run (strace -c -f, if installed)
+single() { # LABEL EXE JOBS -> "label: min wall s, min CPU s over REPEAT runs, device flushes"
+    i=0 wmin=1e9 cmin=1e9
+    while [ $i -lt "${REPEAT:-15}" ]; do
+        /usr/bin/time -f '%e %U %S' -o "$tmp/time" "$2" run "$tmp/b10k.yaml" -o "$tmp/one.$3.$4" \
+            --no-plot --quiet --jobs "$3" >/dev/null 2>&1 || true
+        read -r wall user sys <"$tmp/time"
+        wmin=$(awk -v a="$wall" -v m="$wmin" 'BEGIN { print a < m ? a : m }')
+        cmin=$(awk -v a="$user" -v b="$sys" -v m="$cmin" 'BEGIN { print a + b < m ? a + b : m }')
+        i=$((i + 1))
+    done
+    flushes=-
+    if command -v strace >/dev/null 2>&1; then
+        flushes=$(strace -f -c -e trace=fsync,fdatasync,syncfs "$2" run "$tmp/b10k.yaml" \
+            -o "$tmp/one.$3.$4" --no-plot --quiet --jobs "$3" 2>&1 >/dev/null \
+            | awk '$NF ~ /^(fsync|fdatasync|syncfs)$/ { n += $4 } END { print n + 0 }')
+    fi
+    printf '%-44s %8.3f s %8.3f s CPU (min of %s)  flushes %s  load %s\n' "$1" "$wmin" "$cmin" \
+        "${REPEAT:-15}" "$flushes" "$(cut -d' ' -f1 /proc/loadavg)"
+}
+for j in 1 2; do
+    single "bands 10,000 frequencies, --jobs $j" "$exe" $j a
+    [ -z "${BASELINE:-}" ] || single "baseline: bands 10,000 frequencies, --jobs $j" "$BASELINE" $j b
+done
 if [ "${CORRUGATION:-0}" = 1 ]; then
     # the study as shipped, the former 120 m track, BASELINE's (which needs the track_length)
     REPEAT=1 sh "$src/bench/bench_corrugation.sh" "$exe" "$src"
 fi
 # the summary alone (every case kept by --resume): its peak memory must not grow with the cases
-for n in ${SIZES:-100 1000 10000}; do
+for n in ${SIZES-100 1000 10000}; do
     rm -rf "$tmp/out"
     "$exe" run "$tmp/s$n.yaml" -o "$tmp/out" --no-plot --quiet >/dev/null 2>&1 || true
     /usr/bin/time -f '%e %U %M' -o "$tmp/time" "$exe" run "$tmp/s$n.yaml" -o "$tmp/out" --no-plot \
@@ -65,6 +88,7 @@ for n in ${SIZES:-100 1000 10000}; do
     read -r wall user kb <"$tmp/time"
     printf '%-44s %8.2f s %8.1f MiB\n' "summary of $n cases (--resume)" "$wall" "$(echo "$kb / 1024" | bc -l)"
 done
+[ "${CHECK:-1}" = 1 ] || exit 0
 # validation before the first case: check of 99,856 cases of a 1000-support custom layout
 awk 'BEGIN {
     print "title: 1000-support cell"

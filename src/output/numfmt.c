@@ -31,6 +31,15 @@ typedef struct u128 {
 
 static u128 mul_64x64(uint64_t a, uint64_t b)
 {
+    u128 r;
+#if defined(__SIZEOF_INT128__)
+    /* one multiplication instruction where the compiler has 128-bit integers (__extension__:
+     * not ISO C, hence the marker for -Wpedantic) */
+    __extension__ typedef unsigned __int128 wide;
+    const wide p = (wide)a * b;
+    r.lo = (uint64_t)p;
+    r.hi = (uint64_t)(p >> 64);
+#else
     uint64_t a_lo = a & 0xffffffffu, a_hi = a >> 32;
     uint64_t b_lo = b & 0xffffffffu, b_hi = b >> 32;
     uint64_t p0 = a_lo * b_lo;
@@ -38,9 +47,9 @@ static u128 mul_64x64(uint64_t a, uint64_t b)
     uint64_t p2 = a_hi * b_lo;
     uint64_t p3 = a_hi * b_hi;
     uint64_t mid = (p0 >> 32) + (p1 & 0xffffffffu) + (p2 & 0xffffffffu);
-    u128 r;
     r.lo = (mid << 32) | (p0 & 0xffffffffu);
     r.hi = p3 + (p1 >> 32) + (p2 >> 32) + (mid >> 32);
+#endif
     return r;
 }
 
@@ -134,6 +143,33 @@ static int scaled_floor(uint64_t m, int q, int k, uint64_t *n, unsigned *round_b
     return 1;
 }
 
+/* "00" "01" ... "99": two digits a lookup */
+static const char two_digits[201] =
+    "00010203040506070809101112131415161718192021222324252627282930313233343536373839"
+    "40414243444546474849505152535455565758596061626364656667686970717273747576777879"
+    "8081828384858687888990919293949596979899";
+
+/* The 8 decimal digits of v < 10^8 (leading zeros kept) into out[0..8): 32-bit divisions,
+ * two digits at a time. */
+static void put_digits8(uint32_t v, char *out)
+{
+    const uint32_t hi = v / 10000, lo = v % 10000;
+    memcpy(out, two_digits + 2 * (hi / 100), 2);
+    memcpy(out + 2, two_digits + 2 * (hi % 100), 2);
+    memcpy(out + 4, two_digits + 2 * (lo / 100), 2);
+    memcpy(out + 6, two_digits + 2 * (lo % 100), 2);
+}
+
+/* The 17 decimal digits of n < 10^17 (leading zeros kept) into out[0..17). */
+static void put_digits17(uint64_t n, char *out)
+{
+    const uint64_t head = n / 100000000u; /* < 10^9 */
+    const uint32_t tail = (uint32_t)(n % 100000000u);
+    out[0] = (char)('0' + (int)(head / 100000000u));
+    put_digits8((uint32_t)(head % 100000000u), out + 1);
+    put_digits8(tail, out + 9);
+}
+
 static size_t fallback(double v, char *buf)
 {
     char tmp[FT_FMT_DOUBLE_MAX + 8];
@@ -206,10 +242,7 @@ size_t ft__fmt_double17(double v, char *buf)
     int dexp = 16 - k; /* decimal exponent of the rounded value, as %e would print it */
 
     char digits[17];
-    for (int i = 16; i >= 0; --i) {
-        digits[i] = (char)('0' + (int)(n % 10));
-        n /= 10;
-    }
+    put_digits17(n, digits);
     int ndig = 17;
     while (ndig > 1 && digits[ndig - 1] == '0')
         --ndig;
@@ -219,28 +252,28 @@ size_t ft__fmt_double17(double v, char *buf)
         buf[len++] = '-';
     if (dexp >= -4 && dexp < 17) {
         if (dexp >= 0) {
-            int int_digits = dexp + 1;
-            for (int i = 0; i < int_digits; ++i)
-                buf[len++] = digits[i];
+            const int int_digits = dexp + 1;
+            memcpy(buf + len, digits, (size_t)int_digits);
+            len += (size_t)int_digits;
             if (ndig > int_digits) {
                 buf[len++] = '.';
-                for (int i = int_digits; i < ndig; ++i)
-                    buf[len++] = digits[i];
+                memcpy(buf + len, digits + int_digits, (size_t)(ndig - int_digits));
+                len += (size_t)(ndig - int_digits);
             }
         } else {
             buf[len++] = '0';
             buf[len++] = '.';
             for (int i = 0; i < -dexp - 1; ++i)
                 buf[len++] = '0';
-            for (int i = 0; i < ndig; ++i)
-                buf[len++] = digits[i];
+            memcpy(buf + len, digits, (size_t)ndig);
+            len += (size_t)ndig;
         }
     } else {
         buf[len++] = digits[0];
         if (ndig > 1) {
             buf[len++] = '.';
-            for (int i = 1; i < ndig; ++i)
-                buf[len++] = digits[i];
+            memcpy(buf + len, digits + 1, (size_t)(ndig - 1));
+            len += (size_t)(ndig - 1);
         }
         buf[len++] = 'e';
         buf[len++] = dexp < 0 ? '-' : '+';
