@@ -7,14 +7,17 @@
  *   OUT/.floqtrack/manifest   the top-level files floqtrack wrote, each with the hash of the
  *                             study it was written for (rewritten atomically on each commit)
  *   OUT/.floqtrack/journal    a top-level commit in progress (rolled forward on the next open)
+ *   OUT/.floqtrack/manifest.new, journal.new  a top-level commit before its commit
+ *                             point (removed on the next open)
  *   OUT/.floqtrack/tmp-*      staging folders: everything is written there first
  *   OUT/<case>/.floqtrack-case  the record of a case folder (written with it, renamed with it)
  *
  * A case folder appears by rename(2) of its complete staging folder (or renameat2's
  * RENAME_EXCHANGE over the old one), so it is always complete; the top-level files of one
  * commit (a single case's tables and plots, a sweep's summary) are renamed one by one under a
- * journal, so that a kill in the middle is completed by the next run. Nothing outside
- * .floqtrack is ever removed unless the manifest or a case record lists it.
+ * journal, so that a kill in the middle is completed by the next run (the flushes, the
+ * journal and the commit order: commit.c). Nothing outside .floqtrack is ever removed unless
+ * the manifest or a case record lists it.
  */
 #define _GNU_SOURCE
 #include <dirent.h>
@@ -29,28 +32,12 @@
 #include <sys/types.h>
 #include <unistd.h>
 
-#include "output/output.h"
+#include "output/outdir_impl.h"
 #include "util/util.h"
-
-#define STATE ".floqtrack"
-
-typedef struct manifest_entry {
-    char *name;
-    char hash[FT_OUTDIR_HASH_LEN + 1];
-} manifest_entry;
-
-struct ft__outdir {
-    char *path;
-    int dirfd, statefd, lockfd;
-    int created;       /* OUT did not exist before this run            */
-    int committed;     /* something was committed into OUT             */
-    size_t n, cap;     /* the manifest                                 */
-    manifest_entry *m;
-};
 
 /* _GNU_SOURCE (above) gives the GNU strerror_r, which returns the text (in buf or static);
  * read as the XSI one it printed "error 2" for every error (tests/cli/faults.sh) */
-static const char *errtext(int e, char *buf, size_t n)
+const char *ft__outdir_errtext(int e, char *buf, size_t n)
 {
     const char *m = strerror_r(e, buf, n);
     return m ? m : "unknown error";
@@ -58,7 +45,7 @@ static const char *errtext(int e, char *buf, size_t n)
 
 /* A directory stream on a copy of fd, from the start (a dup shares the read position with fd
  * and every earlier stream on it). */
-static DIR *dir_stream(int fd)
+DIR *ft__outdir_dir_stream(int fd)
 {
     const int d = dup(fd);
     DIR *s = d >= 0 ? fdopendir(d) : NULL;
@@ -74,7 +61,7 @@ static DIR *dir_stream(int fd)
 /* Remove the folder name (in dirfd) and everything in it; never follows a link (a link is
  * removed as a name). Only used on staging folders and old case folders whose content is
  * floqtrack's. */
-static void remove_tree_at(int dirfd, const char *name)
+void ft__outdir_remove_tree_at(int dirfd, const char *name)
 {
     int fd = openat(dirfd, name, O_RDONLY | O_DIRECTORY | O_NOFOLLOW | O_CLOEXEC);
     if (fd < 0) {
@@ -92,7 +79,7 @@ static void remove_tree_at(int dirfd, const char *name)
             continue;
         struct stat st;
         if (fstatat(fd, e->d_name, &st, AT_SYMLINK_NOFOLLOW) == 0 && S_ISDIR(st.st_mode))
-            remove_tree_at(fd, e->d_name);
+            ft__outdir_remove_tree_at(fd, e->d_name);
         else
             (void)unlinkat(fd, e->d_name, 0);
     }
@@ -103,7 +90,7 @@ static void remove_tree_at(int dirfd, const char *name)
 void ft__outdir_remove_stage(ft__outdir *od, const char *stage)
 {
     if (od && stage)
-        remove_tree_at(od->statefd, stage);
+        ft__outdir_remove_tree_at(od->statefd, stage);
 }
 
 /* ---- the manifest ------------------------------------------------------------------------ */
@@ -116,7 +103,7 @@ static manifest_entry *manifest_find(const ft__outdir *od, const char *name)
     return NULL;
 }
 
-static int manifest_set(ft__outdir *od, const char *name, const char *hash)
+int ft__outdir_manifest_set(ft__outdir *od, const char *name, const char *hash)
 {
     manifest_entry *e = manifest_find(od, name);
     if (!e) {
@@ -133,7 +120,7 @@ static int manifest_set(ft__outdir *od, const char *name, const char *hash)
     return 0;
 }
 
-static void manifest_drop(ft__outdir *od, const char *name)
+void ft__outdir_manifest_drop(ft__outdir *od, const char *name)
 {
     manifest_entry *e = manifest_find(od, name);
     if (!e)
@@ -143,7 +130,7 @@ static void manifest_drop(ft__outdir *od, const char *name)
 }
 
 /* The state file name of od's state folder opened for reading, or NULL (missing, a link). */
-static FILE *state_open_read(const ft__outdir *od, const char *name)
+FILE *ft__outdir_state_open_read(const ft__outdir *od, const char *name)
 {
     const int fd = openat(od->statefd, name, O_RDONLY | O_NOFOLLOW | O_CLOEXEC);
     FILE *f = fd >= 0 ? fdopen(fd, "r") : NULL;
@@ -154,20 +141,20 @@ static FILE *state_open_read(const ft__outdir *od, const char *name)
 
 static void manifest_read(ft__outdir *od)
 {
-    FILE *f = state_open_read(od, "manifest");
+    FILE *f = ft__outdir_state_open_read(od, "manifest");
     if (!f)
         return;
     char line[1200];
     while (fgets(line, sizeof line, f)) {
         char name[1024], hash[64];
         if (sscanf(line, "file %1023s %63s", name, hash) == 2 && strlen(hash) <= FT_OUTDIR_HASH_LEN)
-            (void)manifest_set(od, name, hash);
+            (void)ft__outdir_manifest_set(od, name, hash);
     }
     fclose(f);
 }
 
 /* Write the small text file name in the state folder (created or truncated; no flush). */
-static int state_put(ft__outdir *od, const char *name, const char *text, size_t len)
+int ft__outdir_state_put(ft__outdir *od, const char *name, const char *text, size_t len)
 {
     int fd = openat(od->statefd, name, O_WRONLY | O_CREAT | O_TRUNC | O_NOFOLLOW | O_CLOEXEC,
                     0644);
@@ -183,7 +170,7 @@ static ft_status state_write(ft__outdir *od, const char *name, const char *text,
 {
     char tmp[64], eb[128];
     snprintf(tmp, sizeof tmp, "%s.new", name);
-    int e = state_put(od, tmp, text, len);
+    int e = ft__outdir_state_put(od, tmp, text, len);
     if (e == 0) {
         const int fd = openat(od->statefd, tmp, O_RDONLY | O_NOFOLLOW | O_CLOEXEC);
         if (fd < 0 || fsync(fd) != 0)
@@ -196,7 +183,7 @@ static ft_status state_write(ft__outdir *od, const char *name, const char *text,
     if (e != 0) {
         (void)unlinkat(od->statefd, tmp, 0);
         ft__output_seterr(err, errlen, "cannot write '%s/" STATE "/%s': %s", od->path, name,
-                         errtext(e, eb, sizeof eb));
+                         ft__outdir_errtext(e, eb, sizeof eb));
         return FT_ERR_IO;
     }
     (void)fsync(od->statefd);
@@ -204,7 +191,7 @@ static ft_status state_write(ft__outdir *od, const char *name, const char *text,
 }
 
 /* The manifest's text (malloc'd, its length in *len), or NULL when out of memory. */
-static char *manifest_text(const ft__outdir *od, size_t *len)
+char *ft__outdir_manifest_text(const ft__outdir *od, size_t *len)
 {
     size_t cap = 64;
     for (size_t i = 0; i < od->n; i++)
@@ -222,7 +209,7 @@ static char *manifest_text(const ft__outdir *od, size_t *len)
 static ft_status manifest_write(ft__outdir *od, char *err, size_t errlen)
 {
     size_t len = 0;
-    char *text = manifest_text(od, &len);
+    char *text = ft__outdir_manifest_text(od, &len);
     if (!text) {
         ft__output_seterr(err, errlen, "out of memory");
         return FT_ERR_NOMEM;
@@ -318,7 +305,7 @@ static int listed(const listing *l, const char *rel)
 static size_t foreign_in(int fd, const char *rel, const listing *l,
                          void (*found)(const char *path, void *u), void *u)
 {
-    DIR *d = dir_stream(fd);
+    DIR *d = ft__outdir_dir_stream(fd);
     if (!d)
         return 0;
     size_t n = 0;
@@ -369,85 +356,20 @@ static void remove_case_files(int dirfd, const char *dir, const listing *l)
 
 /* ---- opening: lock, roll forward, clean up ----------------------------------------------- */
 
-/* Make everything written on the output folder's file system so far durable: one syncfs(2),
- * one device flush (it also writes other programs' dirty files: early, not wrongly). 0 on
- * success; -1 where it is missing or failed, and the caller flushes what it wrote itself. */
-static int sync_fs(const ft__outdir *od)
-{
-#if defined(__linux__)
-    return syncfs(od->statefd);
-#else
-    (void)od;
-    errno = ENOSYS;
-    return -1;
-#endif
-}
-
-/* The renames and removals the journal lists (the commit point has passed: see
- * ft__outdir_commit_top). A journal whose staging folder is gone belongs to a commit that
- * was completed (the folder is removed last): nothing to do. */
-static void journal_apply(ft__outdir *od)
-{
-    FILE *f = state_open_read(od, "journal");
-    if (!f)
-        return;
-    char line[1200], stage[256] = "";
-    int gone = 0;
-    while (!gone && fgets(line, sizeof line, f)) {
-        line[strcspn(line, "\n")] = '\0';
-        if (!strncmp(line, "stage ", 6)) {
-            struct stat st;
-            snprintf(stage, sizeof stage, "%.200s", line + 6);
-            gone = fstatat(od->statefd, stage, &st, AT_SYMLINK_NOFOLLOW) != 0;
-        } else if (!strcmp(line, "manifest")) {
-            (void)renameat(od->statefd, "manifest.new", od->statefd, "manifest"); /* ENOENT: done */
-        } else if (!strncmp(line, "file ", 5) && stage[0]) {
-            char from[1300];
-            snprintf(from, sizeof from, "%s/%s", stage, line + 5);
-            (void)renameat(od->statefd, from, od->dirfd, line + 5); /* ENOENT: already done */
-        } else if (!strncmp(line, "remove ", 7)) {
-            (void)unlinkat(od->dirfd, line + 7, 0);
-        }
-    }
-    fclose(f);
-}
-
-/* Flush the renames of a commit (OUT and the state folder) before its journal goes: one
- * syncfs, or a folder at a time. 0, or the errno of a failed flush of OUT. */
-static int sync_renames(ft__outdir *od)
-{
-    if (sync_fs(od) == 0)
-        return 0;
-    const int e = fsync(od->dirfd) != 0 && errno != EINVAL && errno != EROFS ? errno : 0;
-    (void)fsync(od->statefd);
-    return e;
-}
-
-/* Finish a top-level commit a kill interrupted: the journal names the staging folder whose
- * files still have to be renamed into OUT, and old files to remove. */
-static void roll_forward(ft__outdir *od)
-{
-    if (faccessat(od->statefd, "journal", F_OK, AT_SYMLINK_NOFOLLOW) != 0)
-        return;
-    journal_apply(od);
-    (void)sync_renames(od);
-    (void)unlinkat(od->statefd, "journal", 0);
-}
-
 /* Remove the staging folders and temporaries earlier runs left: everything in .floqtrack but
  * the lock and the manifest; in OUT, files named like the temporaries of floqtrack 0.1
  * ("bands.csv.Ab12Cd": a result name, a dot and six letters or digits) and empty case
  * folders. */
 static void clean_orphans(ft__outdir *od)
 {
-    DIR *d = dir_stream(od->statefd);
+    DIR *d = ft__outdir_dir_stream(od->statefd);
     struct dirent *e;
     while (d && (e = readdir(d)) != NULL)
         if (!strncmp(e->d_name, "tmp-", 4) || strstr(e->d_name, ".new"))
-            remove_tree_at(od->statefd, e->d_name);
+            ft__outdir_remove_tree_at(od->statefd, e->d_name);
     if (d)
         closedir(d);
-    d = dir_stream(od->dirfd);
+    d = ft__outdir_dir_stream(od->dirfd);
     while (d && (e = readdir(d)) != NULL) {
         const size_t n = strlen(e->d_name);
         if (ft__output_is_temp_name(e->d_name)) {
@@ -484,13 +406,13 @@ static ft_status open_state(ft__outdir *od, int primary, char *err, size_t errle
     char eb[128];
     if (mkdirat(od->dirfd, STATE, 0755) != 0 && errno != EEXIST) {
         ft__output_seterr(err, errlen, "cannot create '%s/" STATE "': %s", od->path,
-                         errtext(errno, eb, sizeof eb));
+                         ft__outdir_errtext(errno, eb, sizeof eb));
         return FT_ERR_IO;
     }
     od->statefd = openat(od->dirfd, STATE, O_RDONLY | O_DIRECTORY | O_NOFOLLOW | O_CLOEXEC);
     if (od->statefd < 0) {
         ft__output_seterr(err, errlen, "'%s/" STATE "' is not a folder (%s): floqtrack keeps its "
-                         "lock and manifest there", od->path, errtext(errno, eb, sizeof eb));
+                         "lock and manifest there", od->path, ft__outdir_errtext(errno, eb, sizeof eb));
         return FT_ERR_IO;
     }
     if (!primary)
@@ -498,7 +420,7 @@ static ft_status open_state(ft__outdir *od, int primary, char *err, size_t errle
     od->lockfd = openat(od->statefd, "lock", O_RDWR | O_CREAT | O_NOFOLLOW | O_CLOEXEC, 0644);
     if (od->lockfd < 0) {
         ft__output_seterr(err, errlen, "cannot open the lock of '%s': %s", od->path,
-                         errtext(errno, eb, sizeof eb));
+                         ft__outdir_errtext(errno, eb, sizeof eb));
         return FT_ERR_IO;
     }
     if (flock(od->lockfd, LOCK_EX | LOCK_NB) != 0) {
@@ -517,7 +439,7 @@ static ft_status open_state(ft__outdir *od, int primary, char *err, size_t errle
     const int n = snprintf(pid, sizeof pid, "%ld\n", (long)getpid());
     if (ftruncate(od->lockfd, 0) == 0)
         (void)!pwrite(od->lockfd, pid, (size_t)n, 0);
-    roll_forward(od);
+    ft__outdir_roll_forward(od);
     clean_orphans(od);
     manifest_read(od);
     return FT_OK;
@@ -541,7 +463,7 @@ ft_status ft__outdir_open(ft__outdir **out, const char *path, int primary, char 
         od->dirfd = open(path, O_RDONLY | O_DIRECTORY | O_CLOEXEC);
         if (od->dirfd < 0) {
             ft__output_seterr(err, errlen, "cannot open folder '%s': %s", path,
-                             errtext(errno, eb, sizeof eb));
+                             ft__outdir_errtext(errno, eb, sizeof eb));
             s = FT_ERR_IO;
         }
     }
@@ -605,7 +527,7 @@ ft_status ft__outdir_check(ft__outdir *od, const char *hash, ft__outdir_writes_f
                           void *user, int force, char *err, size_t errlen)
 {
     problems stale = {"", 0}, foreign = {"", 0}, links = {"", 0};
-    DIR *d = dir_stream(od->dirfd);
+    DIR *d = ft__outdir_dir_stream(od->dirfd);
     if (!d) {
         ft__output_seterr(err, errlen, "cannot read folder '%s'", od->path);
         return FT_ERR_IO;
@@ -658,7 +580,7 @@ ft_status ft__outdir_check(ft__outdir *od, const char *hash, ft__outdir_writes_f
         else if (!w && strcmp(m->hash, hash) != 0) {
             if (force) {
                 (void)unlinkat(od->dirfd, name, 0);
-                manifest_drop(od, name);
+                ft__outdir_manifest_drop(od, name);
             } else {
                 add_problem(name, &stale);
             }
@@ -708,7 +630,7 @@ ft_status ft__outdir_stage(ft__outdir *od, char *name, size_t len, char *err, si
         }
         if (errno != EEXIST) {
             ft__output_seterr(err, errlen, "cannot create a staging folder in '%s/" STATE "': %s",
-                             od->path, errtext(errno, eb, sizeof eb));
+                             od->path, ft__outdir_errtext(errno, eb, sizeof eb));
             return FT_ERR_IO;
         }
     }
@@ -724,70 +646,6 @@ char *ft__outdir_stage_path(const ft__outdir *od, const char *stage)
         snprintf(p, n, "%s/" STATE "/%s", od->path, stage);
     return p;
 }
-
-/* Every file of folder fd (recursively): pass 0 starts their writeback (sync_file_range
- * SYNC_FILE_RANGE_WRITE: queued, not waited for), pass 1 waits for each (fdatasync) and
- * flushes the folders. The device then has every file of the case in flight at once: one
- * round trip for the folder instead of one per file (a sweep's cases are small files, and a
- * flush each cost as much wall time as computing the case). */
-static void sync_tree(int fd, int pass)
-{
-    DIR *d = dir_stream(fd);
-    struct dirent *e;
-    while (d && (e = readdir(d)) != NULL) {
-        if (!strcmp(e->d_name, ".") || !strcmp(e->d_name, ".."))
-            continue;
-        const int f = openat(fd, e->d_name, O_RDONLY | O_NOFOLLOW | O_CLOEXEC);
-        struct stat st;
-        if (f < 0)
-            continue;
-        if (fstat(f, &st) == 0 && S_ISDIR(st.st_mode))
-            sync_tree(f, pass);
-        else if (S_ISREG(st.st_mode) && pass == 0)
-            (void)sync_file_range(f, 0, 0, SYNC_FILE_RANGE_WRITE);
-        else if (S_ISREG(st.st_mode))
-            (void)fdatasync(f);
-        close(f);
-    }
-    if (d)
-        closedir(d);
-    if (pass == 1)
-        (void)fsync(fd);
-}
-
-/* file by file: every file's writeback is started before the first is waited for, so that a
- * batch costs a few round trips to the device, not one per file (on ext4 the inodes of files
- * created together share blocks: the first wait writes them for the others). */
-static void sync_stages_by_file(ft__outdir *od, const char *const *stages, size_t n)
-{
-    for (int pass = 0; pass < 2; pass++)
-        for (size_t i = 0; i < n; i++) {
-            const int fd = openat(od->statefd, stages[i],
-                                  O_RDONLY | O_DIRECTORY | O_NOFOLLOW | O_CLOEXEC);
-            if (fd >= 0) {
-                sync_tree(fd, pass);
-                close(fd);
-            }
-        }
-}
-
-int ft__outdir_sync_batch(ft__outdir *od, const char *const *stages, size_t n)
-{
-    /* the files of staged folders, flushed together just before they are committed: a crash
-     * then leaves each complete folder or none. Several folders: syncfs(2), one call that
-     * writes the file system's dirty data and metadata in merged requests and flushes the
-     * device once. It also writes other programs' dirty files (early, not wrongly), which is
-     * why one folder alone is flushed file by file. Measured (issue 12, 1,000-case sweep of
-     * 7 ms cases, batches of about 30 folders): the main thread's CPU 0.78 s file by file,
-     * 0.22 s with syncfs; an fdatasync is a device flush each, about 45 us of CPU on a
-     * virtual machine, and there are 7 files and folders to a case. */
-    if (n > 1 && sync_fs(od) == 0)
-        return 1;
-    sync_stages_by_file(od, stages, n);
-    return 0;
-}
-
-void ft__outdir_sync(ft__outdir *od, const char *stage) { ft__outdir_sync_batch(od, &stage, 1); }
 
 static int exchange(int fd1, const char *a, int fd2, const char *b)
 {
@@ -808,7 +666,7 @@ static void keep_foreign(ft__outdir *od, const char *stage, const char *name)
         return;
     int from = openat(od->statefd, stage, O_RDONLY | O_DIRECTORY | O_NOFOLLOW | O_CLOEXEC);
     int to = openat(od->dirfd, name, O_RDONLY | O_DIRECTORY | O_NOFOLLOW | O_CLOEXEC);
-    DIR *d = from >= 0 && to >= 0 ? dir_stream(from) : NULL;
+    DIR *d = from >= 0 && to >= 0 ? ft__outdir_dir_stream(from) : NULL;
     struct dirent *e;
     while (d && (e = readdir(d)) != NULL)
         if (strcmp(e->d_name, ".") && strcmp(e->d_name, "..") &&
@@ -863,144 +721,8 @@ ft_status ft__outdir_commit_dir(ft__outdir *od, const char *stage, const char *n
         e = errno;
     }
     ft__output_seterr(err, errlen, "cannot commit '%s/%s': %s", od->path, name,
-                     errtext(e, eb, sizeof eb));
+                     ft__outdir_errtext(e, eb, sizeof eb));
     return FT_ERR_IO;
-}
-
-/* Append the journal line "word name" to *j (len bytes of cap, grown as needed); nonzero when
- * out of memory (*j unchanged). */
-static int journal_line(char **j, size_t *len, size_t *cap, const char *word, const char *name)
-{
-    const size_t need = strlen(word) + strlen(name) + 4;
-    if (*len + need >= *cap) {
-        char *p = realloc(*j, 2 * *cap + need);
-        if (!p)
-            return -1;
-        *j = p;
-        *cap = 2 * *cap + need;
-    }
-    *len += (size_t)snprintf(*j + *len, *cap - *len, "%s %s\n", word, name);
-    return 0;
-}
-
-/* Flush the data of a top-level commit before its journal is named: the staging folder's
- * files, manifest.new and journal.new. One syncfs; else file by file, then the state folder
- * (which holds the staging folder and both). */
-static void sync_staged(ft__outdir *od, const char *stage)
-{
-    if (sync_fs(od) == 0)
-        return;
-    sync_stages_by_file(od, &stage, 1);
-    static const char *const mine[] = {"manifest.new", "journal.new"};
-    for (size_t i = 0; i < 2; i++) {
-        const int fd = openat(od->statefd, mine[i], O_RDONLY | O_NOFOLLOW | O_CLOEXEC);
-        if (fd >= 0) {
-            (void)fdatasync(fd);
-            close(fd);
-        }
-    }
-    (void)fsync(od->statefd);
-}
-
-/* The journal of a top-level commit (malloc'd, its length in *len): the staging folder, the
- * new manifest, each file that goes in, each old one that goes; the manifest (in memory)
- * updated to match. NULL when out of memory. */
-static char *journal_text(ft__outdir *od, DIR *d, const char *stage, const char *hash,
-                          const char *const *remove, size_t n_remove, size_t *len)
-{
-    size_t cap = 256;
-    char *j = malloc(cap);
-    if (!j)
-        return NULL;
-    *len = (size_t)snprintf(j, cap, "stage %s\nmanifest\n", stage);
-    struct dirent *e;
-    int bad = 0;
-    while (!bad && (e = readdir(d)) != NULL)
-        if (e->d_name[0] != '.')
-            bad = journal_line(&j, len, &cap, "file", e->d_name) != 0
-                  || manifest_set(od, e->d_name, hash) != 0;
-    for (size_t i = 0; !bad && i < n_remove; i++) {
-        bad = journal_line(&j, len, &cap, "remove", remove[i]) != 0;
-        manifest_drop(od, remove[i]);
-    }
-    if (bad) {
-        free(j);
-        return NULL;
-    }
-    return j;
-}
-
-/* The commit of a set of top-level files, in this order (three device flushes):
- *   1. the files are complete in the staging folder (written without a flush each);
- *      manifest.new (the manifest with them) and journal.new are written beside it;
- *   2. flush 1: one syncfs(2) makes all of it durable (the data before its names);
- *   3. journal.new is renamed to journal and flush 2 (fsync of the state folder) makes the
- *      name durable: the commit point. Before it, a kill or a power cut leaves the old output
- *      and the next open removes the staging folder and the .new files; after it, the next
- *      open finishes the commit from the journal (roll_forward: renames whose source is gone
- *      are done already);
- *   4. manifest.new and the files are renamed into place, the old files removed;
- *   5. flush 3 (syncfs, else OUT and the state folder): the renames are durable, and only
- *      then the journal and the emptied staging folder go (their removal needs no flush: a
- *      journal whose staging folder is gone is a completed commit, and one that outlives a
- *      crash here only repeats renames already done).
- * Flush 2 cannot join flush 1: the journal must not be durable before the files it renames
- * (a file system may write one file's name before another file's data), nor may a rename
- * into OUT be durable before the journal is (a mix no journal could finish). */
-ft_status ft__outdir_commit_top(ft__outdir *od, const char *stage, const char *hash,
-                               const char *const *remove, size_t n_remove, char *err,
-                               size_t errlen)
-{
-    char eb[128];
-    int sfd = openat(od->statefd, stage, O_RDONLY | O_DIRECTORY | O_NOFOLLOW | O_CLOEXEC);
-    DIR *d = sfd >= 0 ? fdopendir(sfd) : NULL;
-    if (!d) {
-        if (sfd >= 0)
-            close(sfd);
-        ft__output_seterr(err, errlen, "cannot read the staging folder of '%s'", od->path);
-        return FT_ERR_IO;
-    }
-    size_t len = 0, mlen = 0;
-    char *j = journal_text(od, d, stage, hash, remove, n_remove, &len);
-    closedir(d);
-    char *m = j ? manifest_text(od, &mlen) : NULL;
-    ft_status st = FT_OK;
-    int e = 0;
-    if (!m) {
-        ft__output_seterr(err, errlen, "out of memory");
-        st = FT_ERR_NOMEM;
-    } else if ((e = state_put(od, "manifest.new", m, mlen)) != 0
-               || (e = state_put(od, "journal.new", j, len)) != 0) {
-        ft__output_seterr(err, errlen, "cannot write '%s/" STATE "/journal': %s", od->path,
-                         errtext(e, eb, sizeof eb));
-        st = FT_ERR_IO;
-    }
-    if (st == FT_OK) {
-        sync_staged(od, stage);                                   /* flush 1 */
-        if (renameat(od->statefd, "journal.new", od->statefd, "journal") != 0) {
-            ft__output_seterr(err, errlen, "cannot write '%s/" STATE "/journal': %s", od->path,
-                             errtext(errno, eb, sizeof eb));
-            st = FT_ERR_IO;
-        }
-    }
-    if (st == FT_OK) {
-        (void)fsync(od->statefd);                                 /* flush 2: committed */
-        journal_apply(od);
-        od->committed = 1;
-        if ((e = sync_renames(od)) != 0) {                        /* flush 3 */
-            ft__output_seterr(err, errlen, "cannot sync '%s': %s", od->path,
-                             errtext(e, eb, sizeof eb));
-            st = FT_ERR_IO;
-        }
-        (void)unlinkat(od->statefd, "journal", 0);
-    } else {
-        (void)unlinkat(od->statefd, "manifest.new", 0);
-        (void)unlinkat(od->statefd, "journal.new", 0);
-    }
-    free(m);
-    free(j);
-    remove_tree_at(od->statefd, stage);
-    return st;
 }
 
 int ft__outdir_listed(const ft__outdir *od, const char *name)

@@ -101,7 +101,7 @@ done
     || bad "kill -9: orphans or a wrong output after the next run"
 [ $seen_old -ge 1 ] && [ $seen_new -ge 1 ] || bad "the kills did not span the run (old $seen_old, new $seen_new)"
 
-# ---- a commit cut short at each of its steps (outdir.c, ft__outdir_commit_top) -----------
+# ---- a commit cut short at each of its steps (commit.c, ft__outdir_commit_top) -----------
 # Built by hand from the two reference outputs: OUT holds the old output and in .floqtrack the
 # new files staged (tmp-cut), manifest.new, and the journal (after the commit point, with
 # MOVED of the files already renamed) or only journal.new (before it). A user's file makes the
