@@ -14,10 +14,8 @@
  * load's cell coordinate. */
 ft_status ft__xc_check_moving(xc_ctx *c)
 {
-    static const double def[] = XC_SPEEDS_KMH_DEFAULT;
-    const size_t n_def = sizeof def / sizeof def[0];
-    const size_t n = c->req->n_speeds > 0 ? (c->req->n_speeds < 8 ? c->req->n_speeds : 8) : n_def;
-    const double *kmh = c->req->n_speeds > 0 ? c->req->speeds_kmh : def;
+    const double *kmh = NULL;
+    const size_t n = ft__xc_speeds(c->req, &kmh);
     double V[8];
     for (size_t i = 0; i < n; i++)
         V[i] = kmh[i] / 3.6;
@@ -48,7 +46,7 @@ ft_status ft__xc_check_moving(xc_ctx *c)
             st = FT_ERR_NUMERIC;
             break;
         }
-        const double run_in = fmax(4.0 * P, B_RUN_IN_S * V[i]);
+        const double run_in = ft__xc_run_in(P, V[i]);
         const double x0 = w0 - run_in;
         if (x0 < c->vinfo.absorbing_length) {
             SET_ERR_C(c, "crosscheck (b): at %g km/h the run-in of %g m does not fit on the track "

@@ -200,6 +200,14 @@ static const char *xc_name(int i)
     return ft_position_kind_name(i == 0 ? FT_POS_SUPPORT : FT_POS_MIDSPAN);
 }
 
+size_t ft__xc_speeds(const ft_crosscheck_request *req, const double **kmh)
+{
+    static const double def[] = XC_SPEEDS_KMH_DEFAULT;
+    const size_t n = req->n_speeds;
+    *kmh = n > 0 ? req->speeds_kmh : def;
+    return n > 0 ? (n < 8 ? n : 8) : sizeof def / sizeof def[0];
+}
+
 void ft_crosscheck_request_defaults(ft_crosscheck_request *request)
 {
     static const double speeds[] = XC_SPEEDS_KMH_DEFAULT;

@@ -7,6 +7,7 @@
 #ifndef FT_CROSSCHECK_INTERNAL_H
 #define FT_CROSSCHECK_INTERNAL_H
 
+#include <math.h>
 #include <stdio.h>
 
 #include "floqtrack/crosscheck.h"
@@ -30,6 +31,11 @@
 /* (b): the run starts this long (s of travel, at least 4 cells) before the result window: the
  * start transient (free waves from the sudden start) has left or decayed by then */
 #define B_RUN_IN_S 0.2
+/* (b)'s run-in at V m/s on cells of period P m, as the checks and the estimate take it */
+static inline double ft__xc_run_in(double P, double V)
+{
+    return fmax(4.0 * P, B_RUN_IN_S * V);
+}
 #define B_HARMONICS 32        /* comb harmonics of the periodic-track solution             */
 /* (c): cells between the impulse and the first response point (the near field of the
  * evanescent wave, |lambda_2| < e^-2 per cell, is below 1e-3 there), record length (the track
@@ -87,5 +93,9 @@ double ft__xc_record_ratio(const double *w, size_t ns, double dt, double f);
 /* (b) and (c): their rows into c->r (check_moving.c, check_impulse.c). */
 ft_status ft__xc_check_moving(xc_ctx *c);
 ft_status ft__xc_check_impulse(xc_ctx *c);
+
+/* The speeds of (b), km/h, into *kmh and their number: the request's (at most 8), or
+ * XC_SPEEDS_KMH_DEFAULT when it gives none (one rail, two rails and the estimate). */
+size_t ft__xc_speeds(const ft_crosscheck_request *req, const double **kmh);
 
 #endif

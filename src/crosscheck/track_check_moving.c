@@ -39,7 +39,7 @@ typedef struct tb_ctx {
 
 static ft_status tb_setup(txc_ctx *c, tb_ctx *b)
 {
-    b->n = ft__txc_speeds(c, &b->kmh);
+    b->n = ft__xc_speeds(c->req, &b->kmh);
     for (size_t i = 0; i < b->n; i++)
         b->V[i] = b->kmh[i] / 3.6;
     ft_status st = ft_track_cell_copy(&b->visc, c->cell);
@@ -88,7 +88,7 @@ static ft_status check_speed(txc_ctx *c, tb_ctx *b, int fam, size_t i)
 {
     const double P = c->cell->period, dt = b->info.dt_s, V = b->V[i];
     const double w0 = b->info.window_start, w1 = b->info.window_end;
-    const double run_in = fmax(4.0 * P, B_RUN_IN_S * V), x0 = w0 - run_in;
+    const double run_in = ft__xc_run_in(P, V), x0 = w0 - run_in;
     if (x0 < b->info.absorbing_length)
         return ft__fail(FT_ERR_INVALID, "crosscheck (b): at %g km/h the run-in of %g m does not "
                         "fit on the track before the result window; lengthen track_length",

@@ -294,14 +294,6 @@ void ft__txc_td_request(const txc_ctx *c, ft_track_td_request *rq)
     rq->elements_per_wavelength = 20;
 }
 
-size_t ft__txc_speeds(const txc_ctx *c, const double **kmh)
-{
-    static const double def[] = XC_SPEEDS_KMH_DEFAULT;
-    const size_t n = c->req->n_speeds;
-    *kmh = n > 0 ? c->req->speeds_kmh : def;
-    return n > 0 ? (n < 8 ? n : 8) : sizeof def / sizeof def[0];
-}
-
 static ft_status plan_create(txc_ctx *c)
 {
     ft_track_td_request rq;
@@ -344,7 +336,7 @@ ft_status ft_track_crosscheck_run(const ft_track_cell *cell, const ft_crosscheck
      * per family and speed on a symmetric cell (the periodic two-rail moving load splits) */
     const double *kmh;
     const int moving = ft_track_cell_symmetric(cell);
-    c.total = 2 * (1 + c.nf + 5 + 1) + (moving ? 2 * ft__txc_speeds(&c, &kmh) : 0);
+    c.total = 2 * (1 + c.nf + 5 + 1) + (moving ? 2 * ft__xc_speeds(c.req, &kmh) : 0);
     st = plan_create(&c);
     c.xs[0] = c.x0 + seat;
     c.xs[1] = c.x0 + mid;

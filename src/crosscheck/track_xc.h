@@ -53,9 +53,6 @@ void ft__txc_map_springs(ft_track_cell *dst, const ft_track_cell *src,
  * its own on the viscous cell from it). */
 void ft__txc_td_request(const txc_ctx *c, ft_track_td_request *rq);
 
-/* The speeds of (b), km/h (the request's, or its defaults); their count. */
-size_t ft__txc_speeds(const txc_ctx *c, const double **kmh);
-
 /* (b) of both families of a symmetric cell: its rows into c->r (track_check_moving.c). */
 ft_status ft__txc_check_moving(txc_ctx *c);
 

@@ -315,13 +315,11 @@ static ft_status estimate_crosscheck(const ft_study *s, const ft_cell *cell, ft_
     const double n_points = (double)(c->points ? c->points : XC_POINTS_DEFAULT);
     double steps = 2.0 * n_points * 2048.0 + 5.0 * 144.0 * 64.0
                    + C_RECORD_S * C_DT_DIVIDE / dt;
-    static const double speeds_default[] = XC_SPEEDS_KMH_DEFAULT;
-    const size_t n_sp = c->n_speeds ? (c->n_speeds < 8 ? c->n_speeds : 8)
-                                    : sizeof speeds_default / sizeof speeds_default[0];
-    const double *kmh = c->n_speeds ? c->speeds_kmh : speeds_default;
+    const double *kmh = NULL;
+    const size_t n_sp = ft__xc_speeds(c, &kmh);
     for (size_t i = 0; i < n_sp; i++) {
         const double V = kmh[i] / 3.6, P = cell->period;
-        steps += V > 0.0 ? (fmax(4.0 * P, B_RUN_IN_S * V) + 3.0 * P) / (V * dt) : 0.0;
+        steps += V > 0.0 ? (ft__xc_run_in(P, V) + 3.0 * P) / (V * dt) : 0.0;
     }
     ft_estimate_item *it = ft__est_add_item(e, "crosscheck");
     it->memory_bytes = 2.0 * td.bytes;
