@@ -12,7 +12,10 @@
  * scan sees no change, is found by following the scaled discriminant of the quadratic
  * (ft__pair_dhat) between scan points: every local minimum on the scan is refined (Brent), and
  * resolved on both sides if it goes below zero by more than its round-off; its floor and
- * accuracy are in docs/theory-bands.md.
+ * accuracy are in docs/theory-bands.md. A line of four roots (the two-rail track of all eight
+ * waves, docs/theory-two-rail.md, "Band edges by count") also follows each pair of roots on its
+ * own, and probes every count change in a passing stretch for a band bounded by it and a
+ * complex edge.
  *
  * The number of propagating wave pairs is taken from the counts where they decide it: each
  * propagating wave changes N_theta(f) by one as theta runs from 0 to pi, so N0 - Npi has the
@@ -43,6 +46,7 @@ typedef struct finder {
     ft__edge_eval eval_fn;
     void *ctx;
     double tol;
+    int gaps;       /* ft__edges_find's gaps: 2 probes the count changes (count_edge_probe) */
     edge *e;
     size_t n_e, cap_e;
 } finder;
@@ -89,6 +93,7 @@ static ft_status cell_eval(void *ctx, double f, pt *p)
     p->np = robust_np(nw, w, p->n);
     p->dhat = FT__DHAT_NONE;
     p->zstar = 0.0;
+    p->n_pair = 0;
     if (nw == 2 && isfinite(cabs(w[0].z)) && isfinite(cabs(w[1].z)))
         p->dhat = ft__pair_dhat(w[0].z, w[1].z, &p->zstar);
     return FT_OK;
@@ -142,6 +147,40 @@ static ft_status bisect_edges(finder *F, pt a, const pt *b)
     return FT_OK;
 }
 
+static ft_status resolve(finder *F, const pt *a, const pt *b);
+
+/* A line of more than two waves (gaps == 2): (a, b) holds one natural frequency with periodic
+ * or anti-periodic ends (a root z crossing +-2) and has the same state at both ends. The state
+ * may still change twice inside: the wave that crosses is the only one that propagates on one
+ * side of the crossing, and on that side two other roots meet inside (-2, 2) (a complex pair
+ * reaching or leaving the real axis), which no count sees: a stopping band bounded by a count
+ * edge and a complex edge (the v-shaped track's 2282.44-2282.75 Hz). Its count edge is found
+ * by bisection on the counts, to the edge tolerance; the bracket's upper end is then inside
+ * any such band above it wider than the tolerance, and its lower end inside one below it, so
+ * every point of the bisection is also tested for the other state, and the first one found in
+ * it splits (a, b) into two intervals whose ends differ, resolved as any. With the same state
+ * throughout, the bisection costs the search only. */
+static ft_status count_edge_probe(finder *F, const pt *a, const pt *b)
+{
+    const long top = b->n[0] + b->n[1];
+    pt lo = *a, hi = *b;
+    while (hi.f - lo.f > F->tol * fabs(hi.f)) {
+        pt mid;
+        ft_status st = eval(F, 0.5 * (lo.f + hi.f), &mid);
+        if (st != FT_OK)
+            return st;
+        if ((mid.np > 0) != (a->np > 0)) {
+            st = resolve(F, a, &mid);
+            return st == FT_OK ? resolve(F, &mid, b) : st;
+        }
+        if (mid.n[0] + mid.n[1] < top)
+            lo = mid;
+        else
+            hi = mid;
+    }
+    return FT_OK;
+}
+
 /* The interval (a, b): split while it holds two or more natural frequencies with periodic or
  * anti-periodic ends, then bisect what changes state. */
 static ft_status resolve(finder *F, const pt *a, const pt *b)
@@ -149,8 +188,11 @@ static ft_status resolve(finder *F, const pt *a, const pt *b)
     long m = (b->n[0] - a->n[0]) + (b->n[1] - a->n[1]);
     if (m < 0)
         m = 2; /* counts that decrease (round-off at a singular point): look closer */
-    if (m <= 1 || b->f - a->f <= F->tol * fabs(b->f))
-        return (a->np > 0) != (b->np > 0) ? bisect_edges(F, *a, b) : FT_OK;
+    if (m <= 1 || b->f - a->f <= F->tol * fabs(b->f)) {
+        if ((a->np > 0) != (b->np > 0))
+            return bisect_edges(F, *a, b);
+        return F->gaps == 2 && m == 1 ? count_edge_probe(F, a, b) : FT_OK;
+    }
     pt mid;
     ft_status st = eval(F, 0.5 * (a->f + b->f), &mid);
     if (st == FT_OK)
@@ -160,36 +202,48 @@ static ft_status resolve(finder *F, const pt *a, const pt *b)
     return st;
 }
 
-/* The normalised discriminant at f, for the extremum search. */
+/* The dhat of the listed pair of p whose meeting point is nearest zs (a line of more than two
+ * waves: the same pair of roots from one frequency to the next, as long as the pairs' meeting
+ * points stay apart), FT__DHAT_NONE if p lists none. */
+static double pair_near(const pt *p, double zs)
+{
+    double d = FT__DHAT_NONE, best = INFINITY;
+    for (int k = 0; k < p->n_pair; k++)
+        if (fabs(p->pair_zstar[k] - zs) < best) {
+            best = fabs(p->pair_zstar[k] - zs);
+            d = p->pair_dhat[k];
+        }
+    return d;
+}
+
+/* The normalised discriminant at f, for the extremum search: the point's (follow = 0) or that
+ * of the pair nearest zs (follow = 1). */
 typedef struct dhat_ctx {
     finder *F;
     pt last;
+    int follow;
+    double zs;
 } dhat_ctx;
 
 static ft_status dhat_at(void *ctx, double f, double *v)
 {
     dhat_ctx *c = ctx;
     const ft_status st = eval(c->F, f, &c->last);
-    *v = c->last.dhat;
+    *v = c->follow ? pair_near(&c->last, c->zs) : c->last.dhat;
     return st;
 }
 
-/* Three consecutive scan points whose middle one passes with both roots real inside (-2, 2):
- * where the roots come closest (a local minimum of dhat on the scan, any depth: a pair that
- * meets and parts between two scan points leaves one, since dhat is smooth there), refine (Brent)
- * over the two steps around it; below zero the roots have left the real axis between the scan
- * points: a narrow complex stopping band, whose two sides are resolved as scan intervals (a
- * root may also cross +-2 beside it within the same steps). A minimum that stays above zero
- * (the roots pass close by) costs the search only. */
-static ft_status complex_gap(finder *F, const pt *p0, const pt *p1, const pt *p2)
+/* A local minimum v1 > 0 at p1 of the discriminant c follows, refined (Brent) over the two
+ * steps around it; below zero the roots have left the real axis between the scan points: a
+ * narrow complex stopping band, whose two sides are resolved as scan intervals (a root may also
+ * cross +-2 beside it within the same steps). A minimum that stays above zero (the roots pass
+ * close by) costs the search only. */
+static ft_status refine_dip(finder *F, const pt *p0, const pt *p1, const pt *p2, dhat_ctx *c,
+                            double v1)
 {
-    if (!(p1->dhat > 0.0 && p1->dhat <= p0->dhat && p1->dhat <= p2->dhat)
-        || fabs(p1->zstar) >= 2.0 || p1->np < 2)
-        return FT_OK;
-    dhat_ctx c = {F, *p1};
     const ft__extremum_opts o = {.sign = -1, .rel_tol = 1e-13, .max_eval = 100};
     ft__extremum_result r;
-    ft_status st = ft__extremum(dhat_at, &c, p0->f, p2->f, p1->f, p1->dhat, &o, &r);
+    ft_status st = ft__extremum(dhat_at, c, p0->f, p2->f, p1->f, v1, &o, &r);
     if (st != FT_OK || !(r.fx < 0.0))
         return st;
     /* A dip within the round-off of dhat (a pair that passes close by, its discriminant about
@@ -199,7 +253,7 @@ static ft_status complex_gap(finder *F, const pt *p0, const pt *p1, const pt *p2
      * only. (A deeper one is a band; its pair may even leave the two-rail candidates there.) */
     for (int j = -3; j <= 3 && r.fx > -1e-9; j++) {
         double v;
-        if (j != 0 && ((st = dhat_at(&c, r.x * (1.0 + 1e-12 * j), &v)) != FT_OK || !(v < 0.0)))
+        if (j != 0 && ((st = dhat_at(c, r.x * (1.0 + 1e-12 * j), &v)) != FT_OK || !(v < 0.0)))
             return st;
     }
     pt m;
@@ -208,6 +262,38 @@ static ft_status complex_gap(finder *F, const pt *p0, const pt *p1, const pt *p2
         st = resolve(F, p0, &m);
     if (st == FT_OK)
         st = resolve(F, &m, p2);
+    return st;
+}
+
+/* Three consecutive scan points whose middle one passes with both roots real inside (-2, 2):
+ * where the roots come closest (a local minimum of dhat on the scan, any depth: a pair that
+ * meets and parts between two scan points leaves one, since dhat is smooth there), refine_dip.
+ * A line of more than two waves (gaps == 2) also follows each listed pair of p1 on its own
+ * (pair_near): the closest pair of one point need not be that of the next (the v-shaped
+ * track's 300.2-306.1 Hz band between scan points 288.3, 297.3 and 306.3 Hz at 333 points:
+ * three roots propagate at 288.3 Hz, two of them closer than the pair that meets), so the
+ * point's dhat may have no minimum where a pair's has. The pair the point's dhat followed
+ * already is not followed again. */
+static ft_status complex_gap(finder *F, const pt *p0, const pt *p1, const pt *p2)
+{
+    if (p1->np < 2)
+        return FT_OK;
+    const int at_min = p1->dhat > 0.0 && p1->dhat <= p0->dhat && p1->dhat <= p2->dhat
+                       && fabs(p1->zstar) < 2.0;
+    ft_status st = FT_OK;
+    if (at_min) {
+        dhat_ctx c = {F, *p1, 0, 0.0};
+        st = refine_dip(F, p0, p1, p2, &c, p1->dhat);
+    }
+    for (int k = 0; k < p1->n_pair && F->gaps == 2 && st == FT_OK; k++) {
+        const double v = p1->pair_dhat[k], zs = p1->pair_zstar[k];
+        if (at_min && v == p1->dhat && zs == p1->zstar)
+            continue;
+        if (v > 0.0 && fabs(zs) < 2.0 && v <= pair_near(p0, zs) && v <= pair_near(p2, zs)) {
+            dhat_ctx c = {F, *p1, 1, zs};
+            st = refine_dip(F, p0, p1, p2, &c, v);
+        }
+    }
     return st;
 }
 
@@ -272,6 +358,7 @@ static int scan_interval(void *ctx, size_t k, int worker)
     F->eval_fn = s->eval_fn;
     F->ctx = s->ctx[worker];
     F->tol = s->tol;
+    F->gaps = s->gaps;
     const pt *p = s->p;
     ft_status st = resolve(F, &p[i - 1], &p[i]);
     if (st == FT_OK && s->gaps == 2 && (p[i - 1].np > 0) == (p[i].np > 0))

@@ -9,6 +9,9 @@
 
 #include "floqtrack/status.h"
 
+/* The pairs of four roots z. */
+#define FT__EDGE_PAIRS 6
+
 /* One evaluated frequency of a set of waves. */
 typedef struct ft__edge_pt {
     double f;
@@ -18,6 +21,11 @@ typedef struct ft__edge_pt {
                        and leave the real axis (< 0: they have; ft__pair_dhat); FT__DHAT_NONE
                        when there are none                                                */
     double zstar;   /* Re (z1 + z2) / 2 of those roots, where they meet                    */
+    /* a line of more than two waves: every pair of roots that may meet inside (-2, 2) or has
+     * met there (both propagating, or a conjugate pair near the axis or in |z| < 2), each
+     * followed on its own between scan points (edges.c, complex_gap); 0 for two waves      */
+    int n_pair;
+    double pair_dhat[FT__EDGE_PAIRS], pair_zstar[FT__EDGE_PAIRS];
 } ft__edge_pt;
 
 /* The scaled discriminant of two roots z1, z2 of the Bloch quadratic(s),
@@ -45,7 +53,9 @@ typedef ft_status (*ft__edge_eval)(void *ctx, double f, ft__edge_pt *p);
  * counts show more than one natural frequency with periodic or anti-periodic ends, edges
  * bisected to rel_tol; with gaps, local minima of dhat between scan points refined (the
  * complex stopping bands): gaps 1 for two waves (between passing points of equal counts), 2 for
- * more (wherever the middle point has two roots inside). *edges (ascending, caller frees), *first_pass the state at f0. */
+ * more (wherever the middle point has two roots inside; each listed pair's minima too, the
+ * count changes of passing stretches probed, intervals with count changes sub-scanned).
+ * *edges (ascending, caller frees), *first_pass the state at f0. */
 ft_status ft__edges_find(ft__edge_eval eval, void *ctx, double f0, double f1, size_t n_scan,
                          double rel_tol, int gaps, double **edges, size_t *n_edges,
                          int *first_pass);

@@ -382,6 +382,7 @@ static ft_status edge_eval(void *ctx, double f, ft__edge_pt *p)
     p->np = robust_np(&w, p->n);
     p->dhat = FT__DHAT_NONE;
     p->zstar = 0.0;
+    p->n_pair = 0;
     if (w.m == 2) {
         if (isfinite(cabs(w.z[0])) && isfinite(cabs(w.z[1])))
             p->dhat = ft__pair_dhat(w.z[0], w.z[1], &p->zstar);
@@ -389,18 +390,27 @@ static ft_status edge_eval(void *ctx, double f, ft__edge_pt *p)
     }
     /* both rails: the closest two roots that may meet or have just met: both propagating,
      * or a conjugate pair near the real axis inside (-2, 2) (a pair that has left it there:
-     * Re q^2 < 0, continuous through the meeting) */
+     * Re q^2 < 0, continuous through the meeting). Each such pair is also listed on its own,
+     * a conjugate pair while it stays in the disc |z| < 2 too (a band whose pair goes further
+     * from the axis than 0.5 between scan points: the v-shaped track's 300.2-306.1 Hz, where
+     * Im z reaches 0.73, its roots' dhat continuous through the band). */
     for (int a = 0; a < w.m; a++)
         for (int b = a + 1; b < w.m; b++) {
             const double complex za = w.z[a], zb = w.z[b];
-            const int pair = (w.propagating[a] && w.propagating[b])
-                             || (cimag(za) != 0.0 && fabs(cimag(za)) <= 0.5
-                                 && fabs(creal(za)) < 2.0
-                                 && cabs(za - conj(zb)) <= 1e-6 * (cabs(za) + cabs(zb)));
+            const int both = w.propagating[a] && w.propagating[b];
+            const int conj_pair = cimag(za) != 0.0
+                                  && cabs(za - conj(zb)) <= 1e-6 * (cabs(za) + cabs(zb));
+            const int near = fabs(cimag(za)) <= 0.5 && fabs(creal(za)) < 2.0;
+            if (!(both || (conj_pair && (near || cabs(za) < 2.0)))
+                || !isfinite(cabs(za)) || !isfinite(cabs(zb)))
+                continue;
             double zs = 0.0;
-            const double d = pair && isfinite(cabs(za)) && isfinite(cabs(zb))
-                                 ? ft__pair_dhat(za, zb, &zs) : INFINITY;
-            if (d < p->dhat) {
+            const double d = ft__pair_dhat(za, zb, &zs);
+            if (p->n_pair < FT__EDGE_PAIRS) {
+                p->pair_dhat[p->n_pair] = d;
+                p->pair_zstar[p->n_pair++] = zs;
+            }
+            if ((both || (conj_pair && near)) && d < p->dhat) {
                 p->dhat = d;
                 p->zstar = zs;
             }

@@ -64,12 +64,89 @@ static int passes(ft_track_floquet *fq, int s, double f)
     return np > 0;
 }
 
-/* Check 1 for one cell: the finder at `scan` points against a plain scan of 100 scan. */
-static void against_fine_scan(const char *name, const ft_track_cell *cell, double f0, double f1,
-                              size_t scan)
+/* The states of a plain scan of nf steps over (f0, f1), each set (s = 0 .. n_sets - 1) at
+ * st[s * (nf + 1) + i]; -1 where the waves cannot be solved. */
+static signed char *plain_scan(ft_track_floquet *fq, int n_sets, double f0, double f1, size_t nf)
 {
+    signed char *st = malloc((size_t)n_sets * (nf + 1));
+    for (int s = 0; st && s < n_sets; s++)
+        for (size_t i = 0; i <= nf; i++) {
+            const double f = i == nf ? f1 : f0 + (f1 - f0) * (double)i / (double)nf;
+            st[(size_t)s * (nf + 1) + i] = (signed char)passes(fq, s, f);
+        }
+    return st;
+}
+
+/* The edges of r against the plain scan: in every fine step the number of edges found is odd
+ * where the scan sees the state change and even where not (a band narrower than the fine
+ * step, found by the counts, is the even case). Returns the mismatches. */
+static size_t fine_mismatch(const char *name, const ft_track_bands_result *r,
+                            const signed char *st, double f0, double f1, size_t nf,
+                            size_t *changes, size_t *narrow)
+{
+    size_t bad = 0;
+    *changes = *narrow = 0;
+    for (int s = 0; s < (r->split ? 3 : 1); s++) {
+        const ft_band *b = r->bands[s];
+        const size_t nb = r->n_bands[s];
+        const signed char *ss = st + (size_t)s * (nf + 1);
+        size_t k = 1; /* the next edge: b[k].f_lo_hz, k < nb */
+        int prev = ss[0];
+        bad += prev != (b[0].kind == FT_BAND_PASS);
+        for (size_t i = 1; i <= nf; i++) {
+            const double fa = f0 + (f1 - f0) * (double)(i - 1) / (double)nf;
+            const double fb = i == nf ? f1 : f0 + (f1 - f0) * (double)i / (double)nf;
+            const int cur = ss[i];
+            size_t m = 0;
+            while (k < nb && b[k].f_lo_hz <= fb) {
+                m++;
+                k++;
+            }
+            if (cur < 0) {
+                bad++;
+                break;
+            }
+            *changes += cur != prev;
+            *narrow += cur == prev && m > 0;
+            if ((m % 2 == 1) != (cur != prev)) {
+                bad++;
+                printf("     %s set %d: %zu edges in (%.9g, %.9g] Hz, state %d -> %d\n", name, s,
+                       m, fa, fb, prev, cur);
+            }
+            prev = cur;
+        }
+    }
+    return bad;
+}
+
+/* The largest relative difference of the edges of r and ref, INFINITY if their bands differ in
+ * number or kind. */
+static double edges_diff(const ft_track_bands_result *r, const ft_track_bands_result *ref)
+{
+    double worst = 0.0;
+    for (int s = 0; s < (r->split ? 3 : 1); s++) {
+        if (r->n_bands[s] != ref->n_bands[s])
+            return INFINITY;
+        for (size_t k = 0; k < r->n_bands[s]; k++) {
+            const ft_band *a = &r->bands[s][k], *b = &ref->bands[s][k];
+            if (a->kind != b->kind)
+                return INFINITY;
+            worst = fmax(worst, fabs(a->f_lo_hz - b->f_lo_hz) / b->f_lo_hz);
+            worst = fmax(worst, fabs(a->f_hi_hz - b->f_hi_hz) / b->f_hi_hz);
+        }
+    }
+    return worst;
+}
+
+/* Checks 1 and 4 for one cell: the finder at 1000 scan points against a plain scan of
+ * 100,000 written here (check 1), and at the other scans against the same plain scan, with
+ * the same edges as at 1000 to 2e-12 (check 4). */
+static void against_fine_scan(const char *name, const ft_track_cell *cell, double f0, double f1)
+{
+    enum { SCAN = 1000, FINE = 100 };
+    static const size_t others[] = {100, 200, 333, 500, 2000, 4000};
     int ok;
-    ft_track_bands_result r = bands_of(cell, f0, f1, scan, &ok);
+    ft_track_bands_result r = bands_of(cell, f0, f1, SCAN, &ok);
     if (!ok)
         return;
     ft_track_floquet *fq = NULL;
@@ -80,44 +157,47 @@ static void against_fine_scan(const char *name, const ft_track_cell *cell, doubl
         ft_track_bands_result_free(&r);
         return;
     }
-    const size_t nf = 100 * scan;
-    size_t bad = 0, changes = 0, narrow = 0;
-    for (int s = 0; s < (r.split ? 3 : 1); s++) {
-        const ft_band *b = r.bands[s];
-        const size_t nb = r.n_bands[s];
-        size_t k = 1; /* the next edge: b[k].f_lo_hz, k < nb */
-        int prev = passes(fq, s, f0);
-        bad += prev != (b[0].kind == FT_BAND_PASS);
-        for (size_t i = 1; i <= nf; i++) {
-            const double fa = f0 + (f1 - f0) * (double)(i - 1) / (double)nf;
-            const double fb = i == nf ? f1 : f0 + (f1 - f0) * (double)i / (double)nf;
-            const int cur = passes(fq, s, fb);
-            size_t m = 0;
-            while (k < nb && b[k].f_lo_hz <= fb) {
-                m++;
-                k++;
-            }
-            if (cur < 0) {
-                bad++;
-                break;
-            }
-            changes += cur != prev;
-            narrow += cur == prev && m > 0;
-            if ((m % 2 == 1) != (cur != prev)) {
-                bad++;
-                printf("     %s set %d: %zu edges in (%.9g, %.9g] Hz, state %d -> %d\n", name, s,
-                       m, fa, fb, prev, cur);
-            }
-            prev = cur;
-        }
-    }
-    char what[160];
-    snprintf(what, sizeof what, "%s: edges = fine scan", name);
-    char detail[120];
-    snprintf(detail, sizeof detail, "%zu changes, %zu narrow bands in a fine step, %zu x %zu "
-             "points", changes, narrow, scan, (size_t)100);
-    ftt_require(what, bad == 0, detail);
+    const size_t nf = (size_t)FINE * SCAN;
+    signed char *st = plain_scan(fq, r.split ? 3 : 1, f0, f1, nf);
     ft_track_floquet_destroy(fq);
+    if (!st) {
+        ftt_fail("%s: out of memory", name);
+        ft_track_bands_result_free(&r);
+        return;
+    }
+    size_t changes, narrow;
+    const size_t bad = fine_mismatch(name, &r, st, f0, f1, nf, &changes, &narrow);
+    char what[160], detail[160];
+    snprintf(what, sizeof what, "%s: edges = fine scan", name);
+    snprintf(detail, sizeof detail, "%zu changes, %zu narrow bands in a fine step, %zu x %zu "
+             "points", changes, narrow, (size_t)SCAN, (size_t)FINE);
+    ftt_require(what, bad == 0, detail);
+    /* Check 4. Every edge is the middle of a bisection bracket of at most 1e-12 of f around
+     * the frequency where the computed state changes (edge_tolerance), so two scans' edges
+     * differ by at most 1e-12 plus the spread of that frequency by round-off: the counts'
+     * inertia and the discriminant's zero (about 1e-13 over its slope), bounded here by
+     * another 1e-12 (measured: at most 7.3e-13 over 100 .. 4000 points). */
+    double worst = 0.0;
+    size_t bad4 = 0;
+    for (size_t j = 0; j < sizeof others / sizeof others[0]; j++) {
+        ft_track_bands_result q = bands_of(cell, f0, f1, others[j], &ok);
+        if (!ok)
+            break;
+        size_t c2, n2;
+        const size_t b2 = fine_mismatch(name, &q, st, f0, f1, nf, &c2, &n2);
+        const double d = edges_diff(&q, &r);
+        if (b2 || !(d <= 2e-12))
+            printf("     %s at %zu scan points: %zu fine-scan mismatches, edges differ by %.3g\n",
+                   name, others[j], b2, d);
+        bad4 += b2;
+        worst = fmax(worst, d);
+        ft_track_bands_result_free(&q);
+    }
+    snprintf(what, sizeof what, "%s: 100 .. 4000 scan points = fine scan", name);
+    snprintf(detail, sizeof detail, "%zu fine-scan mismatches; edges against %d points",
+             bad4, SCAN);
+    ftt_within(what, bad4 ? INFINITY : worst, 2e-12, detail);
+    free(st);
     ft_track_bands_result_free(&r);
 }
 
@@ -182,6 +262,54 @@ static void closing_gaps(const char *name, const ft_track *tk, int s)
     snprintf(detail, sizeof detail, "d = 1e-4 .. 1e-8, narrowest %.2g relative", narrowest);
     ftt_within(what, worst, 0.01, detail);
     ftt_expect(narrowest < 3e-9, "%s: the narrowest gap is %g relative", name, narrowest);
+}
+
+/* Check 5: the v-shaped track of angle a folds the classic track at a = 0 (period 1.2 m),
+ * whose folded bands touch; for a > 0 the touching points near 304.4 and 2282.4 Hz open into
+ * stopping bands of width c a + O(a^2) on the line of all eight waves (no split: the track is
+ * not symmetric), bounded by complex edges (two roots meeting inside (-2, 2)) or a complex
+ * edge and a count edge. Found on a scan of 100 points over 20 and 15 Hz (steps of 0.2 and
+ * 0.15 Hz, wider than every band here) for a = 0.1 .. 1e-6 degrees, one stopping band in each
+ * window, width / a the same at every a to 1 % where the width is above 5e-10 of the frequency
+ * (the edges are exact to 1e-12 relative: 2e-3 of it; the O(a^2) term is 1e-3 of it at 0.1
+ * degrees, measured). */
+static void closing_vshaped(const ft_track *tk)
+{
+    static const double angles[] = {1e-1, 1e-2, 1e-3, 1e-4, 1e-5, 1e-6};
+    static const double win[2][2] = {{295.0, 315.0}, {2275.0, 2290.0}};
+    const ft_support pad = trt_pad();
+    for (int g = 0; g < 2; g++) {
+        double c0 = 0.0, worst = 0.0, narrowest = INFINITY;
+        size_t found = 0;
+        for (size_t i = 0; i < sizeof angles / sizeof angles[0]; i++) {
+            const ft_layout lay = {.kind = FT_LAYOUT_VSHAPED, .spacing = 0.6,
+                                   .angle_deg = angles[i]};
+            ft_track_cell cell = trt_cell(&uic60, &pad, &lay, tk);
+            int ok;
+            ft_track_bands_result r = bands_of(&cell, win[g][0], win[g][1], 100, &ok);
+            ft_track_cell_free(&cell);
+            if (!ok)
+                return;
+            double fc[4], w[4];
+            const size_t n = r.split ? 0 : gaps(&r, 0, 1.0, fc, w, 4);
+            ft_track_bands_result_free(&r);
+            if (!ftt_expect(n == 1, "v-shaped at %g degrees: %zu stopping bands in %g .. %g Hz",
+                            angles[i], n, win[g][0], win[g][1]))
+                continue;
+            found++;
+            narrowest = fmin(narrowest, w[0] / fc[0]);
+            if (i == 0)
+                c0 = w[0] / angles[i];
+            else if (w[0] > 5e-10 * fc[0])
+                worst = fmax(worst, fabs((w[0] / angles[i]) / c0 - 1.0));
+        }
+        char what[160], detail[160];
+        snprintf(what, sizeof what, "v-shaped: the band near %g Hz closes, width / angle "
+                 "constant", win[g][0]);
+        snprintf(detail, sizeof detail, "%zu of 6 angles 0.1 .. 1e-6 deg, width %.3g Hz/deg, "
+                 "narrowest %.2g relative", found, c0, narrowest);
+        ftt_within(what, found == 6 ? worst : INFINITY, 0.01, detail);
+    }
 }
 
 /* The counts of line i of a cell solved split or not. */
@@ -261,22 +389,21 @@ int main(void)
     const ft_layout classic = {.kind = FT_LAYOUT_CLASSIC, .spacing = 0.6};
     const ft_layout vs = {.kind = FT_LAYOUT_VSHAPED, .spacing = 0.6, .angle_deg = 10.0};
     /* the finder at 1000 points (a step of 3 Hz, four times the default), the plain scan at
-     * 100,000 */
+     * 100,000; the finder at 100 .. 4000 points against both */
     const struct {
         const char *name;
         const ft_layout *lay;
         const ft_track *tk;
-        size_t scan;
-    } cases[] = {{"classic, rigid sleeper", &classic, &rigid, 1000},
-                 {"classic, beam sleeper", &classic, &beam, 1000},
-                 {"classic, zoned bed and USP", &classic, &usp, 1000},
-                 {"v-shaped, beam sleeper", &vs, &beam, 1000},
-                 {"classic, offset track", &classic, &offset, 1000}};
+    } cases[] = {{"classic, rigid sleeper", &classic, &rigid},
+                 {"classic, beam sleeper", &classic, &beam},
+                 {"classic, zoned bed and USP", &classic, &usp},
+                 {"v-shaped, beam sleeper", &vs, &beam},
+                 {"classic, offset track", &classic, &offset}};
     for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
         if (getenv("H20_ONLY") && !strstr(cases[i].name, getenv("H20_ONLY")))
             continue;
         ft_track_cell cell = trt_cell(&uic60, &pad, cases[i].lay, cases[i].tk);
-        against_fine_scan(cases[i].name, &cell, 10.0, 3000.0, cases[i].scan);
+        against_fine_scan(cases[i].name, &cell, 10.0, 3000.0);
         ft_track_cell_free(&cell);
     }
     for (size_t i = 0; i < 3; i++) {
@@ -288,5 +415,6 @@ int main(void)
     closing_gaps("bi-periodic, rigid: antisymmetric family", &rigid, 2);
     closing_gaps("bi-periodic, beam: symmetric family", &beam, 1);
     closing_gaps("bi-periodic, beam: antisymmetric family", &beam, 2);
+    closing_vshaped(&beam);
     return ftt_summary("test_tr_count");
 }
