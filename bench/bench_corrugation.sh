@@ -3,7 +3,8 @@
 # case faster"): wall and CPU seconds (user + sys), the smallest of REPEAT runs (default 3), the
 # load average beside them; the study as shipped (each speed's track from the decay) against
 # the former fixed 120 m track (--set analyses.time_domain.track_length=120) with the same
-# binary and, with BASELINE=path/to/floqtrack (e.g. main's build), with that one; then the
+# binary and, with BASELINE=path/to/floqtrack (e.g. main's build), with that one (TODAY=: the
+# study as shipped with another binary; REFERENCE=: a converged contact_vs_speed.csv); then the
 # largest difference of each column of contact_vs_speed.csv against the 120 m run, as a
 # fraction of the force range (largest f_max - smallest f_min).
 # Usage: bench/bench_corrugation.sh [FLOQTRACK] [SOURCE_DIR]
@@ -36,12 +37,24 @@ run "corrugation, track_length 120 m" fixed "$exe" run "$study" \
     --set analyses.time_domain.track_length=120
 [ -z "${BASELINE:-}" ] || run "baseline: corrugation, track_length 120 m" base "$BASELINE" run \
     "$study" --set analyses.time_domain.track_length=120
-if [ -f "$tmp/auto/contact_vs_speed.csv" ] && [ -f "$tmp/fixed/contact_vs_speed.csv" ]; then
-    paste -d, "$tmp/fixed/contact_vs_speed.csv" "$tmp/auto/contact_vs_speed.csv" | awk -F, '
+# TODAY=path/to/floqtrack (e.g. main's build): the study as shipped with that binary, the
+# outputs the new defaults are compared with
+[ -z "${TODAY:-}" ] || run "today: corrugation as shipped" today "$TODAY" run "$study"
+against() { # LABEL REFERENCE.csv OTHER.csv: the largest difference per column / force range
+    [ -f "$2" ] && [ -f "$3" ] || return 0
+    paste -d, "$2" "$3" | awk -F, -v label="$1" '
         NR == 1 { next }
         { for (c = 2; c <= 4; c++) { d = $c - $(c + 6); if (d < 0) d = -d; if (d > w[c]) w[c] = d }
           if (NR == 2 || $3 > hi) hi = $3; if (NR == 2 || $2 < lo) lo = $2 }
-        END { printf "against 120 m (force range %.0f N): f_min %.2e, f_max %.2e, f_mean %.2e of the range\n",
-                     hi - lo, w[2] / (hi - lo), w[3] / (hi - lo), w[4] / (hi - lo) }'
-fi
+        END { printf "against %s (force range %.0f N): f_min %.2e, f_max %.2e, f_mean %.2e of the range\n",
+                     label, hi - lo, w[2] / (hi - lo), w[3] / (hi - lo), w[4] / (hi - lo) }'
+}
+against "120 m" "$tmp/fixed/contact_vs_speed.csv" "$tmp/auto/contact_vs_speed.csv"
+against "today's outputs" "$tmp/today/contact_vs_speed.csv" "$tmp/auto/contact_vs_speed.csv"
+# REFERENCE=contact_vs_speed.csv of a converged run; default bench/corrugation_reference.csv:
+# every speed with 2.4 s of undamped run-in on its auto track (docs/theory-time-domain.md,
+# "The damped start"; a damped start of 0.6 + 1.0 s of the same 2.4 s differs by 3.5e-5)
+REFERENCE=${REFERENCE:-$src/bench/corrugation_reference.csv}
+[ -z "${REFERENCE:-}" ] || against "the reference" "$REFERENCE" "$tmp/auto/contact_vs_speed.csv"
+[ -z "${REFERENCE:-}" ] || against "the reference (today's)" "$REFERENCE" "$tmp/today/contact_vs_speed.csv"
 exit 0

@@ -217,6 +217,10 @@ typedef struct ft_time_domain_summary {
     double omega_ref;       /* rad/s used for the loss factors                   */
     double track_length_m;  /* m, the track of the run (the request's, or with   */
                             /* track_length 0 the speed's own, from the decay)    */
+    double run_in_m;        /* m travelled before the window (the request's run_in */
+                            /* or the auto one)                                  */
+    double start_omega_ref; /* rad/s of the damped start of an auto run-in, 0:   */
+                            /* none (docs/theory-time-domain.md)                 */
 } ft_time_domain_summary;
 
 /* What the plan built (for reports and the command line). */

@@ -50,8 +50,7 @@ ft_status ft__td_check_speed(ft_time_domain_plan *p, double V, double *x0)
         return ft__td_fail(p, FT_ERR_INVALID, "speed %g m/s: the wheel would cross half an element "
                        "(%g m) per step (dt %g s)", V, p->element_max, p->dt);
     const ft_time_domain_request *rq = &p->req;
-    const double run_in = rq->run_in > 0.0 ? rq->run_in
-                                           : fmax(2.0 * p->cell.period, RUN_IN_S * V);
+    const double run_in = ft__td_run_in(p, rq, V);
     *x0 = V > 0.0 ? p->win0 - run_in : p->win0;
     /* the steps in floating point before any run: a slow wheel over a long way with a small dt
      * must be refused, not started */
@@ -142,6 +141,52 @@ static ft_status own_track(ft_time_domain_plan *p, double V, ft_time_domain_plan
     return FT_OK;
 }
 
+/* The damped start of an auto run-in (docs/theory-time-domain.md, "The damped start"): the
+ * run starts at rest, and the start rings the wheel on the track (its P2-like mode), which the
+ * loss factors mapped at the run's omega_ref (the corrugation frequency, up to 1.1 kHz) damp
+ * only lightly. Mapped at w0 = 2 pi TD_START_HZ instead (heavier damping near the mode) the
+ * ring dies within the first part of the run-in; the mapping then returns to the run's w1 in
+ * geometric stages, slowly against the mode's period so that the forced response follows the
+ * damping without ringing again (one sudden switch rang ten times more: 1.3 kN at 180 km/h).
+ * The state (u, p, q) does not depend on the damping (newmark.c, ft__td_run_set_damping). */
+typedef struct damped_start {
+    double w0, w1; /* rad/s: the start's mapping and the run's */
+    double t0, t1; /* s: w0 up to t0, the stages between t0 and t1 */
+    int n, done;   /* stages (0: no damped start), stages applied */
+} damped_start;
+
+static void damped_start_init(damped_start *d, const ft_time_domain_plan *p, double V,
+                              double wref, double run_in)
+{
+    memset(d, 0, sizeof *d);
+    d->w0 = d->w1 = wref;
+    /* a requested run-in runs as requested; a mapping at or below w0 damps the start already */
+    if (!ft__td_start_damped(p, &p->req, V) || !(2.0 * M_PI * TD_START_HZ < wref))
+        return;
+    d->w0 = 2.0 * M_PI * TD_START_HZ;
+    d->t0 = TD_START_HEAVY * run_in / V;
+    d->t1 = TD_START_END * run_in / V;
+    d->n = TD_START_STAGES;
+}
+
+/* The mapping of the stage the run reaches at time t, applied if it is a new one. */
+static ft_status damped_start_step(damped_start *d, td_run *R, ft_time_domain_plan *p,
+                                   double t, int *changed)
+{
+    *changed = 0;
+    if (d->done >= d->n || !(t > d->t0))
+        return FT_OK;
+    int k = 1 + (int)floor((t - d->t0) / (d->t1 - d->t0) * (double)d->n);
+    k = k > d->n ? d->n : k;
+    if (k <= d->done)
+        return FT_OK;
+    d->done = k;
+    *changed = 1;
+    /* the last stage is the run's own mapping exactly */
+    const double w = k == d->n ? d->w1 : d->w0 * pow(d->w1 / d->w0, (double)k / (double)d->n);
+    return ft__td_run_set_damping(R, p, w);
+}
+
 static ft_status moving_run(ft_time_domain_plan *p, double V, ft_time_domain_summary *sum,
                             ft_time_domain_history_fn history, void *user, double *fb)
 {
@@ -180,8 +225,10 @@ static ft_status moving_run(ft_time_domain_plan *p, double V, ft_time_domain_sum
         t_win = 0.05;
         nsteps = (size_t)ceil(0.1 / dt);
     }
+    damped_start ds;
+    damped_start_init(&ds, p, V, wref, V > 0.0 ? p->win0 - x0 : 0.0);
     td_run R;
-    st = ft__td_run_init(&R, p, dt, wref);
+    st = ft__td_run_init(&R, p, dt, ds.w0);
     if (st != FT_OK)
         return st;
     const int bub = !rq->no_static_correction;
@@ -214,8 +261,11 @@ static ft_status moving_run(ft_time_domain_plan *p, double V, ft_time_domain_sum
     for (size_t s = 0; s < nsteps && st == FT_OK; s++) {
         const double t1 = (double)(s + 1) * dt;
         const double x1 = x0 + V * t1;
+        int refactored;
+        if ((st = damped_start_step(&ds, &R, p, t1, &refactored)) != FT_OK)
+            break;
         ft__td_shape_at(p, x1, ps.e, bub, &ps);
-        if (ps.e != e_prev) {
+        if (ps.e != e_prev || refactored) {
             for (int k = 0; k < 4; k++)
                 col[k] = ps.dof[k] >= 0 ? ft__td_get_col(&R, ps.dof[k], ps.dof) : NULL;
             e_prev = ps.e;
@@ -262,6 +312,8 @@ static ft_status moving_run(ft_time_domain_plan *p, double V, ft_time_domain_sum
     sum->dt_s = dt;
     sum->omega_ref = wref;
     sum->track_length_m = p->length;
+    sum->run_in_m = V > 0.0 ? p->win0 - x0 : 0.0;
+    sum->start_omega_ref = ds.n ? ds.w0 : 0.0;
     return FT_OK;
 }
 

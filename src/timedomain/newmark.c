@@ -64,6 +64,51 @@ static void trim_range(const double *x, size_t n, size_t *lo, size_t *hi)
     *hi = b;
 }
 
+/* C = Cv + Ce / wref, its diagonal storage, the factor of K_eff = K + a0 M + a1 C and what
+ * depends on the factor: the hanging sleepers' columns Y; the cached unit-load responses are
+ * dropped. The state (u, p, q) does not depend on C (p = a0 u + a2 v + a, q = a1 u + v), so a
+ * run may switch its damping between steps (moving.c, the damped start). */
+ft_status ft__td_run_set_damping(td_run *R, ft_time_domain_plan *p, double wref)
+{
+    const size_t n = R->n, nnz = p->pat.nnz, m = p->n_hang;
+    double *Ke = malloc(nnz * sizeof *Ke);
+    if (!Ke)
+        return ft__td_fail(p, FT_ERR_NOMEM, "out of memory");
+    R->wref = wref;
+    for (size_t q = 0; q < nnz; q++) {
+        R->C[q] = p->Cv[q] + p->Ce[q] / wref;
+        Ke[q] = p->K[q] + R->a0 * p->M[q] + R->a1 * R->C[q];
+    }
+    ft__td_factor_free(&R->F);
+    free(R->Cd);
+    R->Cd = NULL;
+    ft_status st = ft__td_factor_build(&R->F, &p->pat, Ke, &p->ord);
+    free(Ke);
+    if (st == FT_OK && !(R->Cd = ft__td_dia_values(&p->dia, &p->pat, R->C)))
+        st = FT_ERR_NOMEM;
+    if (st == FT_OK && !R->work) {
+        R->work = malloc(R->F.work_len * sizeof *R->work);
+        if (!R->work)
+            st = FT_ERR_NOMEM;
+    }
+    if (st != FT_OK)
+        return ft__td_fail(p, st, st == FT_ERR_NOMEM ? "out of memory"
+                           : "the effective matrix is not positive definite");
+    for (int k = 0; k < N_COLS; k++)
+        R->cols[k].dof = -1;
+    for (size_t j = 0; j < m; j++) {
+        double *y = R->Y + j * n;
+        memset(y, 0, n * sizeof *y);
+        ft__td_hang_load(&p->hang[j], y, 1.0);
+        ft__td_factor_solve(&R->F, y, R->work);
+        trim_range(y, n, &R->Ylo[j], &R->Yhi[j]);
+    }
+    for (size_t j = 0; j < m; j++)
+        for (size_t k = 0; k < m; k++)
+            R->hG[j * m + k] = ft__td_hang_coord(&p->hang[j], R->Y + k * n);
+    return FT_OK;
+}
+
 /* Factor K + a0 M + a1 C for the step dt and the loss-factor mapping omega_ref. */
 ft_status ft__td_run_init(td_run *R, ft_time_domain_plan *p, double dt, double wref)
 {
@@ -75,9 +120,7 @@ ft_status ft__td_run_init(td_run *R, ft_time_domain_plan *p, double dt, double w
     R->a0 = 4.0 / (dt * dt);
     R->a1 = 2.0 / dt;
     R->a2 = 4.0 / dt;
-    R->wref = wref;
     R->C = malloc(nnz * sizeof *R->C);
-    double *Ke = malloc(nnz * sizeof *Ke);
     R->mem = malloc(5 * n * sizeof *R->mem);
     const size_t m = p->n_hang;
     if (m) {
@@ -85,14 +128,13 @@ ft_status ft__td_run_init(td_run *R, ft_time_domain_plan *p, double dt, double w
         R->Ylo = malloc(2 * m * sizeof *R->Ylo);
         R->hG = malloc((m * m + 5 * m) * sizeof *R->hG);
     }
-    int bad = !R->C || !Ke || !R->mem || (m && (!R->Y || !R->Ylo || !R->hG));
+    int bad = !R->C || !R->mem || (m && (!R->Y || !R->Ylo || !R->hG));
     for (int k = 0; k < N_COLS && !bad; k++) {
         R->cols[k].x = malloc(n * sizeof *R->cols[k].x);
         R->cols[k].dof = -1;
         bad = !R->cols[k].x;
     }
     if (bad) {
-        free(Ke);
         ft__td_run_free(R);
         return ft__td_fail(p, FT_ERR_NOMEM, "out of memory");
     }
@@ -102,24 +144,6 @@ ft_status ft__td_run_init(td_run *R, ft_time_domain_plan *p, double dt, double w
     R->x = R->mem + 3 * n;
     R->zero = R->mem + 4 * n;
     memset(R->mem, 0, 5 * n * sizeof *R->mem);
-    for (size_t q = 0; q < nnz; q++) {
-        R->C[q] = p->Cv[q] + p->Ce[q] / wref;
-        Ke[q] = p->K[q] + R->a0 * p->M[q] + R->a1 * R->C[q];
-    }
-    ft_status st = ft__td_factor_build(&R->F, &p->pat, Ke, &p->ord);
-    free(Ke);
-    if (st == FT_OK && !(R->Cd = ft__td_dia_values(&p->dia, &p->pat, R->C)))
-        st = FT_ERR_NOMEM;
-    if (st == FT_OK) {
-        R->work = malloc(R->F.work_len * sizeof *R->work);
-        if (!R->work)
-            st = FT_ERR_NOMEM;
-    }
-    if (st != FT_OK) {
-        ft__td_run_free(R);
-        return ft__td_fail(p, st, st == FT_ERR_NOMEM ? "out of memory"
-                                                 : "the effective matrix is not positive definite");
-    }
     if (m) {
         R->Yhi = R->Ylo + m;
         R->hzA = R->hG + m * m;
@@ -127,18 +151,11 @@ ft_status ft__td_run_init(td_run *R, ft_time_domain_plan *p, double dt, double w
         R->hs = R->hcw + m;
         R->hoff = R->hs + m;
         R->hF = R->hoff + m;
-        for (size_t j = 0; j < m; j++) {
-            double *y = R->Y + j * n;
-            memset(y, 0, n * sizeof *y);
-            ft__td_hang_load(&p->hang[j], y, 1.0);
-            ft__td_factor_solve(&R->F, y, R->work);
-            trim_range(y, n, &R->Ylo[j], &R->Yhi[j]);
-        }
-        for (size_t j = 0; j < m; j++)
-            for (size_t k = 0; k < m; k++)
-                R->hG[j * m + k] = ft__td_hang_coord(&p->hang[j], R->Y + k * n);
     }
-    return FT_OK;
+    const ft_status st = ft__td_run_set_damping(R, p, wref);
+    if (st != FT_OK)
+        ft__td_run_free(R);
+    return st;
 }
 
 /* The unit-load response of a dof, cached. */

@@ -32,8 +32,22 @@
 /* The auto run-in (moving.c; the estimate in mesh.c): the wheel starts in static
  * equilibrium, and the start excites the wheel on the track (its P2-like mode, ~50-100 Hz,
  * decays with a time constant of ~45 ms on the standard track): after 0.3 s its trace in the
- * peak forces is below 0.5 % (after 0.05 s it was 10 % at 100 km/h). */
+ * peak forces is below 0.5 % (after 0.05 s it was 10 % at 100 km/h). The two-rail module's
+ * run-in (tracktd/moving.c) is this one. */
 #define RUN_IN_S 0.3
+/* One rail's auto run-in (TD_RUN_IN_S of travel, at least two periods) starts damped
+ * (moving.c, "The damped start" in docs/theory-time-domain.md): the loss factors mapped at
+ * TD_START_HZ up to TD_START_HEAVY of the run-in, then TD_START_STAGES geometric steps to the
+ * run's own mapping, reached at TD_START_END of the run-in. On studies/corrugation.yaml the
+ * P2-like mode of the start, lightly damped under the mapping at the corrugation frequency
+ * (time constant ~0.1 s at 180 km/h), is gone in 0.15 s closer to a 2.4 s run-in than 0.3 s
+ * of the undamped start came. */
+#define TD_RUN_IN_S 0.15
+#define TD_START_HZ 50.0
+#define TD_START_HEAVY 0.25
+#define TD_START_END 0.65
+#define TD_START_STAGES 20
+
 
 /* The factor from the unit of a list of speeds to m/s (the analyses' settling and history
  * speeds are in the sweep's unit). */
@@ -239,6 +253,8 @@ struct ft_time_domain_plan {
     size_t n_decay;
     double decay_df;                /* Hz between the samples of decay_db               */
     double *decay_db;               /* n_decay: least decay (dB/m) up to (k + 1) decay_df */
+    double start_hz[2];             /* the wheel's mode on the track above a support and
+                                       at mid-span (autolength.c), 0: unknown */
     double x_shift;                 /* a speed's own track: its x + x_shift is the track
                                        coordinate of the plan it was made for (moving.c) */
 
@@ -297,6 +313,14 @@ ft_status ft__td_auto_decay(ft_time_domain_plan *p, const ft_cell *cell,
 /* The track a moving run at V needs (whole cells of p->cell, from p's decay table). */
 double ft__td_auto_length(const ft_time_domain_plan *p, const ft_time_domain_request *rq,
                           double V);
+/* The frequencies of the wheel's mode on the track (p->start_hz; left 0 when the receptance
+ * fails or with a requested run-in). */
+void ft__td_start_mode(ft_time_domain_plan *p, const ft_cell *cell, const ft_time_domain_request *rq);
+/* 1 if a moving run at V starts damped with the short run-in (moving.c): the auto run-in, and
+ * no harmonic of the sleeper passing near the wheel's mode on the track. */
+int ft__td_start_damped(const ft_time_domain_plan *p, const ft_time_domain_request *rq, double V);
+/* The run-in before the window at V (m): the request's, or the auto one. */
+double ft__td_run_in(const ft_time_domain_plan *p, const ft_time_domain_request *rq, double V);
 /* The decay table and the longest track of every speed of rq into *L. */
 ft_status ft__td_auto_track_length(ft_time_domain_plan *p, const ft_cell *cell,
                                    const ft_time_domain_request *rq, double *L);

@@ -64,6 +64,8 @@ void ft__td_fpu_leave(const fpu_state *s);
 /* Factor K + a0 M + a1 C for the step dt and the loss-factor mapping omega_ref = wref. */
 ft_status ft__td_run_init(td_run *R, ft_time_domain_plan *p, double dt, double wref);
 void ft__td_run_free(td_run *R);
+/* Switch the damping mapping to wref: C, the factor and what depends on it (state kept). */
+ft_status ft__td_run_set_damping(td_run *R, ft_time_domain_plan *p, double wref);
 /* The unit-load response K_eff^-1 e_dof, cached (the dofs in keep stay cached). */
 const td_col *ft__td_get_col(td_run *R, long dof, const long keep[4]);
 /* x = K_eff^-1 (f + M p + C q), f may be NULL. */

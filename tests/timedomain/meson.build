@@ -14,3 +14,6 @@ test('td_autolength', executable('test_td_autolength', 'test_td_autolength.c',
 test('td_progress', executable('test_td_progress', 'test_td_progress.c',
   dependencies : floqtrack_dep, include_directories : test_common_inc), suite : 'timedomain',
   timeout : 60)
+test('td_start', executable('test_td_start', 'test_td_start.c',
+  dependencies : floqtrack_dep, include_directories : test_common_inc), suite : 'timedomain',
+  timeout : 120)

@@ -17,4 +17,13 @@ static inline ft_time_domain_plan *tdt_plan(const ft_cell *cell, const ft_time_d
     return p;
 }
 
+/* The standard track of the checks: UIC60 on the pad-sleeper-ballast chain, 0.6 m classic. */
+static inline ft_cell tdt_standard_cell(void)
+{
+    const ft_rail rail = FTT_UIC60;
+    const ft_support chain = FTT_CHAIN;
+    const ft_layout classic = {.kind = FT_LAYOUT_CLASSIC, .spacing = 0.6};
+    return ftt_cell_or_exit(&rail, &chain, NULL, &classic);
+}
+
 #endif

@@ -1,0 +1,77 @@
+/* The damped start of the auto run-in (docs/theory-time-domain.md, "The damped start"), the
+ * standard UIC60 track under the wheel of seed 001 over the 0.010 mm, 50 mm corrugation of
+ * studies/corrugation.yaml at 180 km/h, where the start's ring (the wheel on the track, its
+ * P2-like mode) lasts longest: the loss factors are mapped at the corrugation frequency, 1 kHz.
+ * One 150 m track for every run, so that only the start differs:
+ *  1. the auto run-in is TD_RUN_IN_S (0.15 s of travel) and starts damped at 50 Hz (run.json's
+ *     run_in_m and start_omega_ref_rad_s);
+ *  2. a requested run-in runs as requested, undamped: 0.3 s of travel (the former auto run-in)
+ *     and the reference, 1.2 s (0.6 s moved the forces by 2.7e-3 of the force range of the
+ *     corrugation sweep, 1.2 s by 3e-4 more, 2.4 s by 1.4e-4 more);
+ *  3. the damped 0.15 s is closer to the reference than the undamped 0.3 s in f_min, f_max and
+ *     f_mean, and within 1e-3 of the reference's force range (f_max - f_min) of it: the issue's
+ *     accuracy; without the damped start 0.15 s missed by 4e-3 (undamped 0.3 s: 2.9e-3). */
+#include <math.h>
+#include <stdio.h>
+
+#include "floqtrack/floqtrack.h"
+#include "floqtrack/time_domain.h"
+#include "tdtest.h"
+
+static int run(ft_time_domain_plan *p, double V, ft_time_domain_summary *s, const char *what)
+{
+    if (!p || ft_time_domain_run(p, V, s, NULL, NULL) != FT_OK) {
+        ftt_fail("%s: %s", what, p ? ft_time_domain_errmsg(p) : ft_errmsg());
+        return -1;
+    }
+    printf("%-22s run-in %6.2f m, start %7.2f rad/s, %6zu steps: f_min %.3f  f_max %.3f  "
+           "f_mean %.3f N\n", what, s->run_in_m, s->start_omega_ref, s->steps_total, s->f_min_n,
+           s->f_max_n, s->f_mean_n);
+    return 0;
+}
+
+int main(void)
+{
+    ft_cell cell = tdt_standard_cell();
+    const double V = 180.0 / 3.6;
+    ft_time_domain_request rq = {
+        .speeds = {180.0, 180.0, 0.0, FT_TD_SPEED_KM_H},
+        .vehicle = FTT_WHEEL,
+        .rail_surface = {.kind = FT_TD_SURFACE_CORRUGATION, .amplitude = 1e-5, .wavelength = 0.05},
+        .track_length = 150.0,
+        .f_max_hz = 1666.6666666666667}; /* the corrugation sweep's mesh and step */
+    ft_time_domain_summary sa, so, sr;
+    ft_time_domain_plan *pa = tdt_plan(&cell, &rq);
+    rq.run_in = 0.3 * V;
+    ft_time_domain_plan *po = tdt_plan(&cell, &rq);
+    rq.run_in = 1.2 * V;
+    ft_time_domain_plan *pr = tdt_plan(&cell, &rq);
+    if (run(pa, V, &sa, "auto (damped 0.15 s)") == 0 && run(po, V, &so, "requested 0.3 s")
+        == 0 && run(pr, V, &sr, "requested 1.2 s (ref)") == 0) {
+        ftt_check(fabs(sa.run_in_m - 0.15 * V) < 1e-9 && fabs(sa.start_omega_ref - 2.0 * M_PI * 50.0)
+                      < 1e-9, "auto run-in %g m (0.15 s), damped start at %g rad/s (50 Hz)",
+                  sa.run_in_m, sa.start_omega_ref);
+        ftt_check(so.run_in_m == 0.3 * V && so.start_omega_ref == 0.0 && sr.run_in_m == 1.2 * V
+                      && sr.start_omega_ref == 0.0,
+                  "requested run-ins as requested (%g, %g m), undamped", so.run_in_m, sr.run_in_m);
+        const double range = sr.f_max_n - sr.f_min_n;
+        const double ea[3] = {sa.f_min_n - sr.f_min_n, sa.f_max_n - sr.f_max_n,
+                              sa.f_mean_n - sr.f_mean_n};
+        const double eo[3] = {so.f_min_n - sr.f_min_n, so.f_max_n - sr.f_max_n,
+                              so.f_mean_n - sr.f_mean_n};
+        const char *name[3] = {"f_min", "f_max", "f_mean"};
+        for (int k = 0; k < 3; k++) {
+            printf("%-6s against 1.2 s: damped 0.15 s %.2e, undamped 0.3 s %.2e of the range "
+                   "(%.0f N)\n", name[k], fabs(ea[k]) / range, fabs(eo[k]) / range, range);
+            ftt_check(fabs(ea[k]) <= fabs(eo[k]), "%s: damped 0.15 s (%.1f N) at least as close "
+                      "to 1.2 s as undamped 0.3 s (%.1f N)", name[k], ea[k], eo[k]);
+            ftt_check(fabs(ea[k]) < 1e-3 * range, "%s: damped 0.15 s within 1e-3 of the range "
+                      "of 1.2 s (%.2e)", name[k], fabs(ea[k]) / range);
+        }
+    }
+    ft_time_domain_plan_destroy(pa);
+    ft_time_domain_plan_destroy(po);
+    ft_time_domain_plan_destroy(pr);
+    ft_cell_free(&cell);
+    return ftt_summary("test_td_start");
+}
