@@ -221,6 +221,8 @@ typedef struct ft_time_domain_summary {
                             /* or the auto one)                                  */
     double start_omega_ref; /* rad/s of the damped start of an auto run-in, 0:   */
                             /* none (docs/theory-time-domain.md)                 */
+    char start_rule[192];   /* why the start is damped or not ("damped",          */
+                            /* "undamped: ...", "requested run_in"; run.json)     */
 } ft_time_domain_summary;
 
 /* What the plan built (for reports and the command line). */

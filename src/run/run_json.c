@@ -137,6 +137,7 @@ struct json_object *ft__json_time_domain(const ft_time_domain_analysis *a)
         put(e, "track_length_m", a->summary[i].track_length_m);
         put(e, "run_in_m", a->summary[i].run_in_m);
         put(e, "start_omega_ref_rad_s", a->summary[i].start_omega_ref);
+        put_str(e, "start", a->summary[i].start_rule);
         json_object_array_add(tj, e);
     }
     return tj;

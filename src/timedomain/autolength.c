@@ -5,7 +5,6 @@
  * a moving run then uses a track of that length of its own (moving.c) instead of the plan's. */
 #include "timedomain/td_run.h"
 #include "floqtrack/floquet.h"
-#include "floqtrack/receptance.h"
 #include "util/error.h"
 
 #include <complex.h>
@@ -108,88 +107,4 @@ ft_status ft__td_auto_track_length(ft_time_domain_plan *p, const ft_cell *cell,
     for (size_t i = 0; i < nsp; i++)
         *L = fmax(*L, ft__td_auto_length(p, rq, ft_time_domain_speed_m_s(&rq->speeds, i)));
     return FT_OK;
-}
-
-/* ---- the run-in (moving.c, "The damped start") ------------------------------------------- */
-
-/* The wheel's mode on the track, the start's ring: the lowest frequency in (START_F_LO,
- * START_F_HI) Hz at which the wheel mass meets the track's point receptance alpha and the
- * linearised Hertz spring k_H = 1.5 C_H^(2/3) P0^(1/3) (Thompson 2009) in resonance,
- * M_w omega^2 Re(alpha + 1 / k_H) = 1; the body hangs on its soft suspension (1.7 Hz) and is
- * left out. Above a support and at mid-span of the first bay. */
-#define START_F_LO 5.0
-#define START_F_HI 300.0
-/* A speed's sleeper passing V / period, or its second or third harmonic, within START_BAND of
- * the mode (relative) resonates: the mode's forced response builds up with its own, light
- * damping, which no start can shorten; such a speed keeps the former undamped 0.3 s. On
- * studies/corrugation.yaml (mode ~50 Hz) the damped 0.15 s missed a 2.4 s run-in by 2e-2 of
- * the force range at 120 km/h, 2e-3 at 60 km/h (the second harmonic). */
-#define START_BAND 0.35
-/* The damped start is for the wheel's mode on the track (P2-like, 30-100 Hz, damped by the
- * pads and the ballast); a mode above START_MODE_MAX_HZ is the wheel on its contact spring
- * over a rail that hardly yields (studies/corrugation-rigid-rail.yaml: 240 Hz), which no
- * mapping of the track's loss factors damps: such a track keeps the undamped 0.3 s. */
-#define START_MODE_MAX_HZ 150.0
-
-static double mode_at(ft_receptance_plan *rp, double M, double kH)
-{
-    double g_prev = -1.0;
-    for (double f = START_F_LO; f <= START_F_HI; f += 1.0) {
-        const double w = 2.0 * M_PI * f;
-        ft_complex a;
-        if (ft_receptance_eval(rp, w, 1, &a) != FT_OK)
-            return 0.0;
-        const double g = M * w * w * (creal(a) + 1.0 / kH) - 1.0;
-        if (g >= 0.0 && g_prev < 0.0 && f > START_F_LO)
-            return f - g / (g - g_prev); /* linear between the samples */
-        g_prev = g;
-    }
-    return 0.0;
-}
-
-void ft__td_start_mode(ft_time_domain_plan *p, const ft_cell *cell, const ft_time_domain_request *rq)
-{
-    p->start_hz[0] = p->start_hz[1] = 0.0;
-    if (rq->run_in > 0.0)
-        return;
-    const ft_time_domain_vehicle *v = &rq->vehicle;
-    const double g = rq->gravity > 0.0 ? rq->gravity : 9.81;
-    const double P0 = (v->wheel_mass + v->body_mass) * g;
-    const double kH = 1.5 * pow(v->hertz_constant, 2.0 / 3.0) * cbrt(P0);
-    const double x0 = cell->continuous || !cell->n_bodies ? 0.0 : cell->bodies[0].x[0];
-    const double xs[2] = {x0, x0 + 0.5 * cell->period};
-    for (int k = 0; k < 2; k++) {
-        ft_receptance_plan *rp = NULL;
-        if (ft_receptance_plan_create(&rp, cell, &xs[k], 1, &xs[k], 1, START_F_HI) == FT_OK)
-            p->start_hz[k] = mode_at(rp, v->wheel_mass, kH);
-        ft_receptance_plan_destroy(rp);
-    }
-    ft__error_clear(); /* a failed receptance leaves the former run-in, not an error */
-    if (!(p->start_hz[0] > 0.0) || !(p->start_hz[1] > 0.0) || p->start_hz[0] > START_MODE_MAX_HZ
-        || p->start_hz[1] > START_MODE_MAX_HZ)
-        p->start_hz[0] = p->start_hz[1] = 0.0;
-}
-
-int ft__td_start_damped(const ft_time_domain_plan *p, const ft_time_domain_request *rq, double V)
-{
-    if (rq->run_in > 0.0 || !(V > 0.0) || !(p->start_hz[0] > 0.0))
-        return 0;
-    if (p->cell.continuous)
-        return 1; /* no sleeper passing */
-    const double lo = fmin(p->start_hz[0], p->start_hz[1]) * (1.0 - START_BAND);
-    const double hi = fmax(p->start_hz[0], p->start_hz[1]) * (1.0 + START_BAND);
-    for (int n = 1; n <= 2; n++) {
-        const double f = n * V / p->cell.period;
-        if (f > lo && f < hi)
-            return 0;
-    }
-    return 1;
-}
-
-double ft__td_run_in(const ft_time_domain_plan *p, const ft_time_domain_request *rq, double V)
-{
-    if (rq->run_in > 0.0)
-        return rq->run_in;
-    const double t = ft__td_start_damped(p, rq, V) ? TD_RUN_IN_S : RUN_IN_S;
-    return fmax(2.0 * p->cell.period, t * V);
 }

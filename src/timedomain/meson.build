@@ -13,6 +13,7 @@ ft_sources += files(
   'vehicle.c',
   'moving.c',
   'autolength.c',
+  'start.c',
   'force.c',
   'analysis.c',
   'td_tables.c',

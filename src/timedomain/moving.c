@@ -5,6 +5,7 @@
 #include "util/error.h"
 #include "util/parallel.h"
 
+#include <stdio.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -161,7 +162,7 @@ static void damped_start_init(damped_start *d, const ft_time_domain_plan *p, dou
     memset(d, 0, sizeof *d);
     d->w0 = d->w1 = wref;
     /* a requested run-in runs as requested; a mapping at or below w0 damps the start already */
-    if (!ft__td_start_damped(p, &p->req, V) || !(2.0 * M_PI * TD_START_HZ < wref))
+    if (!ft__td_start_damped(p, &p->req, V))
         return;
     d->w0 = 2.0 * M_PI * TD_START_HZ;
     d->t0 = TD_START_HEAVY * run_in / V;
@@ -314,6 +315,8 @@ static ft_status moving_run(ft_time_domain_plan *p, double V, ft_time_domain_sum
     sum->track_length_m = p->length;
     sum->run_in_m = V > 0.0 ? p->win0 - x0 : 0.0;
     sum->start_omega_ref = ds.n ? ds.w0 : 0.0;
+    int damped;
+    snprintf(sum->start_rule, sizeof sum->start_rule, "%s", ft__td_start_rule(p, rq, V, &damped));
     return FT_OK;
 }
 

@@ -253,8 +253,11 @@ struct ft_time_domain_plan {
     size_t n_decay;
     double decay_df;                /* Hz between the samples of decay_db               */
     double *decay_db;               /* n_decay: least decay (dB/m) up to (k + 1) decay_df */
-    double start_hz[2];             /* the wheel's mode on the track above a support and
-                                       at mid-span (autolength.c), 0: unknown */
+    /* the start rule (start.c): the wheel's mode on the track above a support and at
+     * mid-span; start_why: why no speed starts damped (NULL: per speed) */
+    double start_hz[2];             /* Hz, 0: unknown                                    */
+    const char *start_why;
+    char start_err[192];
     double x_shift;                 /* a speed's own track: its x + x_shift is the track
                                        coordinate of the plan it was made for (moving.c) */
 
@@ -313,11 +316,15 @@ ft_status ft__td_auto_decay(ft_time_domain_plan *p, const ft_cell *cell,
 /* The track a moving run at V needs (whole cells of p->cell, from p's decay table). */
 double ft__td_auto_length(const ft_time_domain_plan *p, const ft_time_domain_request *rq,
                           double V);
-/* The frequencies of the wheel's mode on the track (p->start_hz; left 0 when the receptance
+/* The wheel's mode on the track (p->start_hz; left 0 and start_why set when the receptance
  * fails or with a requested run-in). */
 void ft__td_start_mode(ft_time_domain_plan *p, const ft_cell *cell, const ft_time_domain_request *rq);
-/* 1 if a moving run at V starts damped with the short run-in (moving.c): the auto run-in, and
- * no harmonic of the sleeper passing near the wheel's mode on the track. */
+/* Whether a moving run at V starts damped with the short run-in (moving.c) into *damped,
+ * and why (a static string or the plan's; summary.start_rule). */
+const char *ft__td_start_rule(const ft_time_domain_plan *p, const ft_time_domain_request *rq,
+                              double V, int *damped);
+/* 1 if a moving run at V starts damped with the short run-in (moving.c): the auto run-in, no
+ * harmonic of the sleeper passing near the wheel's mode on the track. */
 int ft__td_start_damped(const ft_time_domain_plan *p, const ft_time_domain_request *rq, double V);
 /* The run-in before the window at V (m): the request's, or the auto one. */
 double ft__td_run_in(const ft_time_domain_plan *p, const ft_time_domain_request *rq, double V);
