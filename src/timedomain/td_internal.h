@@ -254,8 +254,10 @@ struct ft_time_domain_plan {
     double decay_df;                /* Hz between the samples of decay_db               */
     double *decay_db;               /* n_decay: least decay (dB/m) up to (k + 1) decay_df */
     /* the start rule (start.c): the wheel's mode on the track above a support and at
-     * mid-span; start_why: why no speed starts damped (NULL: per speed) */
+     * mid-span, its decay rate with the dashpots alone and the loss factors' share of it with
+     * them mapped at the mode; start_why: why no speed starts damped (NULL: per speed) */
     double start_hz[2];             /* Hz, 0: unknown                                    */
+    double start_sv[2], start_se[2]; /* 1/s                                              */
     const char *start_why;
     char start_err[192];
     double x_shift;                 /* a speed's own track: its x + x_shift is the track
@@ -316,15 +318,16 @@ ft_status ft__td_auto_decay(ft_time_domain_plan *p, const ft_cell *cell,
 /* The track a moving run at V needs (whole cells of p->cell, from p's decay table). */
 double ft__td_auto_length(const ft_time_domain_plan *p, const ft_time_domain_request *rq,
                           double V);
-/* The wheel's mode on the track (p->start_hz; left 0 and start_why set when the receptance
- * fails or with a requested run-in). */
+/* The wheel's mode on the track and its decay rates (p->start_*; start_hz left 0 and
+ * start_why set when the receptance fails or with a requested run-in). */
 void ft__td_start_mode(ft_time_domain_plan *p, const ft_cell *cell, const ft_time_domain_request *rq);
 /* Whether a moving run at V starts damped with the short run-in (moving.c) into *damped,
  * and why (a static string or the plan's; summary.start_rule). */
 const char *ft__td_start_rule(const ft_time_domain_plan *p, const ft_time_domain_request *rq,
                               double V, int *damped);
 /* 1 if a moving run at V starts damped with the short run-in (moving.c): the auto run-in, no
- * harmonic of the sleeper passing near the wheel's mode on the track. */
+ * harmonic of the sleeper passing near the wheel's mode on the track, and a ring no larger
+ * than the undamped RUN_IN_S would leave. */
 int ft__td_start_damped(const ft_time_domain_plan *p, const ft_time_domain_request *rq, double V);
 /* The run-in before the window at V (m): the request's, or the auto one. */
 double ft__td_run_in(const ft_time_domain_plan *p, const ft_time_domain_request *rq, double V);

@@ -10,9 +10,17 @@
  *     corrugation sweep, 1.2 s by 3e-4 more, 2.4 s by 1.4e-4 more);
  *  3. the damped 0.15 s is closer to the reference than the undamped 0.3 s in f_min, f_max and
  *     f_mean, and within 1e-3 of the reference's force range (f_max - f_min) of it: the issue's
- *     accuracy; without the damped start 0.15 s missed by 4e-3 (undamped 0.3 s: 2.9e-3). */
+ *     accuracy; without the damped start 0.15 s missed by 4e-3 (undamped 0.3 s: 2.9e-3);
+ *  4. the rule (start.c): the damped start shortens the run-in only where remapping the loss
+ *     factors damps the wheel's mode on the track more than the undamped 0.3 s would. On a 50 m
+ *     track at 180 km/h: the standard track starts damped; the same track with its support loss
+ *     factors turned into the dashpots eta k / omega_m they are at the mode (52 Hz), which no
+ *     mapping changes, keeps the undamped 0.3 s (the mode decays at ~110 1/s whatever the
+ *     mapping: 0.3 s leave exp(-33) of the ring), and so does the undamped track (nothing
+ *     decays: the damped start would leave all of the ring). */
 #include <math.h>
 #include <stdio.h>
+#include <string.h>
 
 #include "floqtrack/floqtrack.h"
 #include "floqtrack/time_domain.h"
@@ -28,6 +36,54 @@ static int run(ft_time_domain_plan *p, double V, ft_time_domain_summary *s, cons
            "f_mean %.3f N\n", what, s->run_in_m, s->start_omega_ref, s->steps_total, s->f_min_n,
            s->f_max_n, s->f_mean_n);
     return 0;
+}
+
+/* Part 4: the start rule of the cell at 180 km/h on a 50 m track: damped or not, its run-in. */
+static void rule(const ft_cell *cell, int damped, const char *why, const char *what)
+{
+    const double V = 180.0 / 3.6;
+    ft_time_domain_request rq = {
+        .speeds = {180.0, 180.0, 0.0, FT_TD_SPEED_KM_H},
+        .vehicle = FTT_WHEEL,
+        .rail_surface = {.kind = FT_TD_SURFACE_CORRUGATION, .amplitude = 1e-5, .wavelength = 0.05},
+        .track_length = 50.0,
+        .f_max_hz = 1666.6666666666667};
+    ft_time_domain_summary s;
+    ft_time_domain_plan *p = tdt_plan(cell, &rq);
+    if (run(p, V, &s, what) == 0) {
+        printf("%-22s start: %s\n", what, s.start_rule);
+        const double t = damped ? 0.15 : 0.3;
+        ftt_check(fabs(s.run_in_m - t * V) < 1e-9 && (s.start_omega_ref > 0.0) == damped
+                      && strcmp(s.start_rule, why) == 0,
+                  "%s: run-in %g m (%g s expected), start at %g rad/s, \"%s\"", what, s.run_in_m, t,
+                  s.start_omega_ref, s.start_rule);
+    }
+    ft_time_domain_plan_destroy(p);
+}
+
+static void rules(const ft_cell *std)
+{
+    rule(std, 1, "damped", "standard track");
+    ft_cell c;
+    if (ft_cell_copy(&c, std) != FT_OK) {
+        ftt_fail("cell copy: %s", ft_errmsg());
+        return;
+    }
+    const double wm = 2.0 * M_PI * 52.0;
+    for (size_t i = 0; i < c.n_bodies; i++) {
+        ft_spring *sp[2] = {&c.bodies[i].support.pad, &c.bodies[i].support.ballast};
+        for (int k = 0; k < 2; k++) {
+            sp[k]->damping = sp[k]->loss_factor * sp[k]->stiffness / wm;
+            sp[k]->loss_factor = 0.0;
+        }
+    }
+    rule(&c, 0, "undamped: the undamped start leaves less than 1 % of the ring", "dashpots");
+    c.rail.loss_factor = 0.0;
+    for (size_t i = 0; i < c.n_bodies; i++)
+        c.bodies[i].support.pad.damping = c.bodies[i].support.ballast.damping = 0.0;
+    rule(&c, 0, "undamped: the damped start would leave more than 1 % of the ring",
+         "undamped track");
+    ft_cell_free(&c);
 }
 
 int main(void)
@@ -72,6 +128,7 @@ int main(void)
     ft_time_domain_plan_destroy(pa);
     ft_time_domain_plan_destroy(po);
     ft_time_domain_plan_destroy(pr);
+    rules(&cell);
     ft_cell_free(&cell);
     return ftt_summary("test_td_start");
 }
