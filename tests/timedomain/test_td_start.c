@@ -38,16 +38,23 @@ static int run(ft_time_domain_plan *p, double V, ft_time_domain_summary *s, cons
     return 0;
 }
 
+/* 180 km/h over the corrugation on an L m track, the corrugation sweep's mesh and step. */
+static ft_time_domain_request request(double L)
+{
+    const ft_time_domain_request rq = {
+        .speeds = {180.0, 180.0, 0.0, FT_TD_SPEED_KM_H},
+        .vehicle = FTT_WHEEL,
+        .rail_surface = {.kind = FT_TD_SURFACE_CORRUGATION, .amplitude = 1e-5, .wavelength = 0.05},
+        .track_length = L,
+        .f_max_hz = 1666.6666666666667};
+    return rq;
+}
+
 /* Part 4: the start rule of the cell at 180 km/h on a 50 m track: damped or not, its run-in. */
 static void rule(const ft_cell *cell, int damped, const char *why, const char *what)
 {
     const double V = 180.0 / 3.6;
-    ft_time_domain_request rq = {
-        .speeds = {180.0, 180.0, 0.0, FT_TD_SPEED_KM_H},
-        .vehicle = FTT_WHEEL,
-        .rail_surface = {.kind = FT_TD_SURFACE_CORRUGATION, .amplitude = 1e-5, .wavelength = 0.05},
-        .track_length = 50.0,
-        .f_max_hz = 1666.6666666666667};
+    const ft_time_domain_request rq = request(50.0);
     ft_time_domain_summary s;
     ft_time_domain_plan *p = tdt_plan(cell, &rq);
     if (run(p, V, &s, what) == 0) {
@@ -90,12 +97,7 @@ int main(void)
 {
     ft_cell cell = tdt_standard_cell();
     const double V = 180.0 / 3.6;
-    ft_time_domain_request rq = {
-        .speeds = {180.0, 180.0, 0.0, FT_TD_SPEED_KM_H},
-        .vehicle = FTT_WHEEL,
-        .rail_surface = {.kind = FT_TD_SURFACE_CORRUGATION, .amplitude = 1e-5, .wavelength = 0.05},
-        .track_length = 150.0,
-        .f_max_hz = 1666.6666666666667}; /* the corrugation sweep's mesh and step */
+    ft_time_domain_request rq = request(150.0);
     ft_time_domain_summary sa, so, sr;
     ft_time_domain_plan *pa = tdt_plan(&cell, &rq);
     rq.run_in = 0.3 * V;
