@@ -81,7 +81,7 @@ double ft__td_auto_length(const ft_time_domain_plan *p, const ft_time_domain_req
     const double alpha = p->decay_db[k - 1];
     const double D = alpha > 0.0 ? fmin(AUTO_MAX_DISTANCE, AUTO_ROUND_TRIP_DB / (2.0 * alpha))
                                  : AUTO_MAX_DISTANCE;
-    const double run_in = rq->run_in > 0.0 ? rq->run_in : fmax(2.0 * P, RUN_IN_S * V);
+    const double run_in = ft__td_run_in(p, rq, V);
     /* the window in the middle: D (and the run-in and a period) on its left, D on its right,
      * a layer beyond each (ft__td_ends: the request's or min(10 m, 0.15 L)), two periods for
      * the window's rounding onto a support */
