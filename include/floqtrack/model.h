@@ -47,6 +47,30 @@ typedef struct ft_spring {
     double damping;     /* N s/m (N m s/rad, N s/m^2)                           */
 } ft_spring;
 
+/* How the loss factors of a support's pad and ballast act (docs/theory-bands.md, "The causal
+ * loss law"). */
+typedef enum ft_loss_law {
+    FT_LOSS_CONSTANT = 0, /* k (1 + i eta) at every frequency (the moving-load modules sign it
+                             by the ground frequency: ft_moving_loss_model)               */
+    FT_LOSS_MAXWELL = 1   /* a generalised Maxwell solid, causal in every analysis:
+                             k*(omega) = k (1 + sum_j x_j i omega tau_j / (1 + i omega tau_j)),
+                             its loss factor ~ eta over maxwell_band_hz, k*(0) = k        */
+} ft_loss_law;
+
+/* Most branches of a Maxwell law (ft_support.maxwell_terms). */
+#define FT_MAXWELL_MAX_TERMS 24
+/* The defaults of a Maxwell law where the study does not give them. */
+#define FT_MAXWELL_TERMS_DEFAULT 12
+#define FT_MAXWELL_BAND_LO_DEFAULT 1.0
+#define FT_MAXWELL_BAND_HI_DEFAULT 2000.0
+
+/* The springs of a support chain, for ft_support_spring_stiffness. */
+typedef enum ft_support_spring {
+    FT_SPRING_PAD = 0,
+    FT_SPRING_BALLAST = 1,
+    FT_SPRING_BALLAST_PITCH = 2
+} ft_support_spring;
+
 typedef enum ft_support_kind {
     FT_SUPPORT_ELASTIC = 0, /* pad [-> sleeper mass -> ballast] -> ground */
     FT_SUPPORT_RIGID = 1    /* rigid simple support: w = 0, rotation free */
@@ -66,7 +90,30 @@ typedef struct ft_support {
                                    sleeper, frequency domain): it hangs on its pads alone  */
     ft_spring ballast;          /* heave, N/m                                     */
     ft_spring ballast_pitch;    /* pitch, N m/rad (double-fastener)               */
+    /* The loss law of the pad and the ballast (heave and pitch), each with its own loss
+     * factor; FT_LOSS_CONSTANT (0) unless set. A Maxwell law's branches are fitted by
+     * ft_support_maxwell_fit from the band and the count. */
+    ft_loss_law loss_law;
+    int maxwell_terms;          /* N, 1 .. FT_MAXWELL_MAX_TERMS                        */
+    double maxwell_band_hz[2];  /* [f_lo, f_hi]: the branches' relaxation frequencies  */
+    double maxwell_tau[FT_MAXWELL_MAX_TERMS];    /* relaxation times tau_j, s          */
+    double maxwell_x[2][FT_MAXWELL_MAX_TERMS];   /* branch stiffnesses k_j / k of the pad
+                                                    [0] and the ballast [1] (its pitch
+                                                    spring shares its loss factor)      */
 } ft_support;
+
+/* Fit the Maxwell branches of a support with loss_law FT_LOSS_MAXWELL to the loss factors of
+ * its pad and ballast: relaxation frequencies log-uniform over [f_lo, f_hi], weights by least
+ * squares on the loss factor at 8 N + 1 log-spaced frequencies of the band; the static
+ * stiffness of each spring stays its `stiffness`. A support with the constant law is left
+ * alone. FT_ERR_INVALID (message in err) for a band or count out of range, or a fit with a
+ * negative (non-passive) branch. */
+ft_status ft_support_maxwell_fit(ft_support *support, char *err, size_t errlen);
+
+/* K(omega) of one spring of a support chain with the support's loss law (undamped: its
+ * stiffness k, the static stiffness of either law). */
+ft_complex ft_support_spring_stiffness(const ft_support *support, ft_support_spring which,
+                                       double omega, int undamped);
 
 /* Dynamic stiffness of a single-fastener support chain seen by the rail (N/m):
  * K = kp (kb - omega^2 Ms) / (kp + kb - omega^2 Ms). Rigid supports return INFINITY. */

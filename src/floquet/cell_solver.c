@@ -474,10 +474,13 @@ static void add_entry(ft_floquet *fq, long dr, long dc, double complex v)
 static int body_stiffness(const fq_body *b, double omega, int undamped, double complex K[4])
 {
     const ft_support *s = &b->src->support;
-    const double complex kp = ft_spring_stiffness(&s->pad, omega, undamped);
-    const double complex kb = s->hanging ? 0.0 : ft_spring_stiffness(&s->ballast, omega, undamped);
+    /* with the support's loss law (constant or Maxwell, ft_support_spring_stiffness) */
+    const double complex kp = ft_support_spring_stiffness(s, FT_SPRING_PAD, omega, undamped);
+    const double complex kb =
+        s->hanging ? 0.0 : ft_support_spring_stiffness(s, FT_SPRING_BALLAST, omega, undamped);
     const double complex kt =
-        s->hanging ? 0.0 : ft_spring_stiffness(&s->ballast_pitch, omega, undamped);
+        s->hanging ? 0.0
+                   : ft_support_spring_stiffness(s, FT_SPRING_BALLAST_PITCH, omega, undamped);
     return ft__body_stiffness(s, kp, kb, kt, omega, b->n_f, b->pitch, b->arm, K);
 }
 

@@ -23,10 +23,11 @@ double complex ft_support_point_stiffness(const ft_support *s, double omega)
 {
     if (s->kind == FT_SUPPORT_RIGID)
         return INFINITY;
-    const double complex kp = ft_spring_stiffness(&s->pad, omega, 0);
+    const double complex kp = ft_support_spring_stiffness(s, FT_SPRING_PAD, omega, 0);
     if (!s->has_ballast)
         return kp;
-    const double complex kb = s->hanging ? 0.0 : ft_spring_stiffness(&s->ballast, omega, 0);
+    const double complex kb =
+        s->hanging ? 0.0 : ft_support_spring_stiffness(s, FT_SPRING_BALLAST, omega, 0);
     const double ms = s->has_sleeper ? s->sleeper_mass : 0.0;
     const double complex lower = kb - omega * omega * ms;
     if (lower == 0.0 && kp == 0.0)
@@ -270,6 +271,23 @@ static int spring_ok(const ft_spring *s)
 
 static int pos(double v) { return v > 0.0 && isfinite(v); }
 
+/* The support's loss law is usable: the constant law, or Maxwell branches as
+ * ft_support_maxwell_fit leaves them (relaxation times > 0, weights >= 0). */
+static int law_ok(const ft_support *s)
+{
+    if (s->loss_law == FT_LOSS_CONSTANT)
+        return 1;
+    if (s->loss_law != FT_LOSS_MAXWELL || s->maxwell_terms < 1
+        || s->maxwell_terms > FT_MAXWELL_MAX_TERMS)
+        return 0;
+    for (int j = 0; j < s->maxwell_terms; j++)
+        for (int k = 0; k < 2; k++)
+            if (!pos(s->maxwell_tau[j]) || !(s->maxwell_x[k][j] >= 0.0)
+                || !isfinite(s->maxwell_x[k][j]))
+                return 0;
+    return 1;
+}
+
 ft_status ft_cell_validate(const ft_cell *cell, char *err, size_t errlen)
 {
     const ft_rail *r = &cell->rail;
@@ -337,6 +355,11 @@ ft_status ft_cell_validate(const ft_cell *cell, char *err, size_t errlen)
         }
         if (s->has_ballast && !spring_ok(&s->ballast)) {
             SET_ERR("support %zu: ballast stiffness must be > 0, loss factor and damping >= 0", i);
+            return FT_ERR_INVALID;
+        }
+        if (!law_ok(s)) {
+            SET_ERR("support %zu: the loss law is not usable (a Maxwell law needs 1 .. %d terms "
+                    "fitted by ft_support_maxwell_fit)", i, FT_MAXWELL_MAX_TERMS);
             return FT_ERR_INVALID;
         }
         if (s->has_ballast && (!(s->ballast_pitch.stiffness >= 0.0)

@@ -1,1 +1,1 @@
-ft_sources += files('cell.c', 'foundation.c')
+ft_sources += files('cell.c', 'foundation.c', 'loss_law.c')
