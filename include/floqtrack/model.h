@@ -102,6 +102,9 @@ typedef struct ft_support {
                                                     spring shares its loss factor)      */
 } ft_support;
 
+const char *ft_loss_law_name(ft_loss_law law);
+ft_status ft_loss_law_from_name(const char *name, ft_loss_law *law);
+
 /* Fit the Maxwell branches of a support with loss_law FT_LOSS_MAXWELL to the loss factors of
  * its pad and ballast: relaxation frequencies log-uniform over [f_lo, f_hi], weights by least
  * squares on the loss factor at 8 N + 1 log-spaced frequencies of the band; the static

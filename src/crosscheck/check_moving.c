@@ -12,6 +12,20 @@
 /* (b) a constant unit force moving at V: the deflection under it at every step of the result
  * window against the periodic-track solution w(s) = Re sum_n W_n e^{i 2 pi n s / P}, s the
  * load's cell coordinate. */
+/* The longest relaxation time of the cell's Maxwell laws (0 without): the time domain starts at
+ * rest with its branches relaxed, and the start's trace decays with it. */
+static double longest_relaxation(const ft_cell *cell)
+{
+    double t = 0.0;
+    for (size_t i = 0; i < cell->n_bodies; i++) {
+        const ft_support *s = &cell->bodies[i].support;
+        if (s->loss_law == FT_LOSS_MAXWELL)
+            for (int j = 0; j < s->maxwell_terms; j++)
+                t = fmax(t, s->maxwell_tau[j]);
+    }
+    return t;
+}
+
 ft_status ft__xc_check_moving(xc_ctx *c)
 {
     static const double def[] = XC_SPEEDS_KMH_DEFAULT;
@@ -48,7 +62,10 @@ ft_status ft__xc_check_moving(xc_ctx *c)
             st = FT_ERR_NUMERIC;
             break;
         }
-        const double run_in = fmax(4.0 * P, B_RUN_IN_S * V[i]);
+        /* 4 relaxation times of the slowest Maxwell branch: with a band from 1 Hz (0.5 s) the
+         * 0.2 s run-in left 4.7 % at 50 km/h, with one from 10 Hz 0.27 % */
+        const double run_in = fmax(fmax(4.0 * P, B_RUN_IN_S * V[i]),
+                                   4.0 * longest_relaxation(c->cell) * V[i]);
         const double x0 = w0 - run_in;
         if (x0 < c->vinfo.absorbing_length) {
             SET_ERR_C(c, "crosscheck (b): at %g km/h the run-in of %g m does not fit on the track "

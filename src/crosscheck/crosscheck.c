@@ -50,6 +50,10 @@ static ft_status viscous_cell(const ft_cell *src, double w, ft_cell *dst)
         return st;
     for (size_t i = 0; i < dst->n_bodies; i++) {
         ft_support *s = &dst->bodies[i].support;
+        /* a Maxwell law is causal and carried exactly by both domains: its loss factors stay
+         * as given (docs/theory-time-domain.md, "Damping of (b) and (c)") */
+        if (s->loss_law == FT_LOSS_MAXWELL)
+            continue;
         viscous_spring(&s->pad, w);
         viscous_spring(&s->ballast, w);
         viscous_spring(&s->ballast_pitch, w);

@@ -79,10 +79,12 @@ int ft__body_stiffness(const ft_support *s, double complex kp, double complex kb
 /* The words of the study format (docs/study-format.md), in enum order. */
 static const char *const beam_names[] = {"euler-bernoulli", "rayleigh", "timoshenko"};
 static const char *const support_kind_names[] = {"elastic", "rigid"};
+static const char *const loss_law_names[] = {"constant", "maxwell"};
 static const char *const layout_names[] = {"classic",         "bi-periodic", "v-shaped",
                                            "double-fastener", "custom",      "continuous"};
 FT__ENUM_NAMES(ft_beam_theory, ft_beam_theory, beam_names)
 FT__ENUM_NAMES(ft_support_kind, ft_support_kind, support_kind_names)
+FT__ENUM_NAMES(ft_loss_law, ft_loss_law, loss_law_names)
 FT__ENUM_NAMES(ft_layout_kind, ft_layout_kind, layout_names)
 
 /* The defaults of ft_layout, here only (model.h): a standard-gauge track (1.5 m between the

@@ -145,7 +145,44 @@ static ft_status parse_ballast(ft__vctx *c, const ft__ynode *n, void *support)
 }
 
 static const ft__key support_keys[] = {FT__OTHER("pad"), FT__OTHER("sleeper"),
-                                       FT__OTHER("ballast")};
+                                       FT__OTHER("ballast"), FT__OTHER("loss_law"),
+                                       FT__OTHER("maxwell_band_hz"),
+                                       FT__OTHER("maxwell_terms")};
+FT__WORDS(ft_loss_law, ft_loss_law);
+
+/* The support's loss law (docs/study-format.md, "Supports"): loss_law (constant | maxwell),
+ * maxwell_band_hz [f_lo, f_hi] and maxwell_terms, the Maxwell branches fitted here. */
+static ft_status parse_loss_law(ft__vctx *c, const ft__ynode *n, ft_support *s)
+{
+    int law = FT_LOSS_CONSTANT;
+    ft_status st = ft__word_key(c, n, "loss_law", "loss law", &ft_loss_law_words, &law);
+    if (st != FT_OK)
+        return st;
+    s->loss_law = (ft_loss_law)law;
+    const int has_band = ft__ymap_get(n, "maxwell_band_hz") != NULL;
+    const int has_terms = ft__ymap_get(n, "maxwell_terms") != NULL;
+    if (s->loss_law != FT_LOSS_MAXWELL) {
+        if (has_band || has_terms)
+            return ft__key_fail(c, n, has_band ? "maxwell_band_hz" : "maxwell_terms",
+                                "needs loss_law: maxwell");
+        return FT_OK;
+    }
+    static const ft__number_list band = {2, 2, 0.0, 1, 1e9, "frequencies (Hz)",
+                                         "not a frequency > 0"};
+    double b[2] = {FT_MAXWELL_BAND_LO_DEFAULT, FT_MAXWELL_BAND_HI_DEFAULT};
+    size_t nb = 0;
+    long long terms = FT_MAXWELL_TERMS_DEFAULT;
+    if ((st = ft__read_number_list(c, n, "maxwell_band_hz", &band, b, &nb)) != FT_OK ||
+        (st = ft__int_key(c, n, "maxwell_terms", 1, FT_MAXWELL_MAX_TERMS, &terms, NULL)) != FT_OK)
+        return st;
+    s->maxwell_band_hz[0] = b[0];
+    s->maxwell_band_hz[1] = b[1];
+    s->maxwell_terms = (int)terms;
+    char err[256] = "";
+    if (ft_support_maxwell_fit(s, err, sizeof err) != FT_OK)
+        return ft__key_fail(c, n, has_band ? "maxwell_band_hz" : "loss_law", "%s", err);
+    return FT_OK;
+}
 
 ft_status ft__parse_support(ft__vctx *c, const ft__ynode *n, void *arg)
 {
@@ -176,7 +213,7 @@ ft_status ft__parse_support(ft__vctx *c, const ft__ynode *n, void *arg)
         return st;
     if (s->has_sleeper && !s->has_ballast)
         return ft__key_fail(c, n, "ballast", "a sleeper needs a ballast under it (missing key)");
-    return FT_OK;
+    return parse_loss_law(c, n, s);
 }
 
 ft_status ft__parse_support_types(ft__vctx *c, const ft__ynode *n, void *arg)

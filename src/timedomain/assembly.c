@@ -109,11 +109,13 @@ static int assemble_body(ft_time_domain_plan *p, const td_mesh *m, size_t i, td_
     sp->hang2 = -1;
     if (s->kind == FT_SUPPORT_RIGID)
         return 0;
+    /* a Maxwell law carries the loss factors in its branches (maxwell.c), not in E */
+    const double lawf = s->loss_law == FT_LOSS_MAXWELL ? 0.0 : 1.0;
     if (s->has_ballast && !s->hanging) {
         sp->dof = m->dz[i];
         sp->k = s->ballast.stiffness;
         sp->c_visc = s->ballast.damping;
-        sp->k_loss = s->ballast.loss_factor * s->ballast.stiffness;
+        sp->k_loss = lawf * s->ballast.loss_factor * s->ballast.stiffness;
         if (b->hanging) {
             sp->hang = (long)p->n_hang; /* the entries hanging_springs adds */
             sp->hang2 = b->pitch ? (long)p->n_hang + 1 : -1;
@@ -121,10 +123,14 @@ static int assemble_body(ft_time_domain_plan *p, const td_mesh *m, size_t i, td_
     }
     int terr = 0;
     const double kp = s->pad.stiffness, cp = s->pad.damping;
-    const double ep = s->pad.loss_factor * kp;
+    const double ep = lawf * s->pad.loss_factor * kp;
     if (!s->has_ballast) {
-        for (int j = 0; j < b->nf; j++)
-            terr |= add_spring(T, m->dw[b->node[j]], -2, kp, cp, ep);
+        for (int j = 0; j < b->nf; j++) {
+            const long dof[3] = {m->dw[b->node[j]], -1, -1};
+            const double cf[3] = {1.0, 0.0, 0.0};
+            terr |= add_spring(T, dof[0], -2, kp, cp, ep);
+            terr |= ft__td_mx_add(p, s, FT_SPRING_PAD, dof, cf, kp);
+        }
         return terr;
     }
     const long z = m->dz[i], th = m->dth[i];
@@ -141,6 +147,7 @@ static int assemble_body(ft_time_domain_plan *p, const td_mesh *m, size_t i, td_
                 const double f = cf[r] * cf[c];
                 terr |= ft__td_triplets_add(T, dofs[r], dofs[c], f * kp, 0.0, f * cp, f * ep);
             }
+        terr |= ft__td_mx_add(p, s, FT_SPRING_PAD, dofs, cf, kp);
     }
     const double ms = s->has_sleeper ? s->sleeper_mass : 0.0;
     terr |= ft__td_triplets_add(T, z, z, 0.0, ms, 0.0, 0.0);
@@ -152,14 +159,22 @@ static int assemble_body(ft_time_domain_plan *p, const td_mesh *m, size_t i, td_
         hanging_springs(p, b, z, th);
     } else {
         terr |= add_spring(T, z, -2, s->ballast.stiffness, s->ballast.damping,
-                           s->ballast.loss_factor * s->ballast.stiffness);
+                           lawf * s->ballast.loss_factor * s->ballast.stiffness);
+        const long dof[3] = {z, -1, -1};
+        const double cf[3] = {1.0, 0.0, 0.0};
+        terr |= ft__td_mx_add(p, s, FT_SPRING_BALLAST, dof, cf, s->ballast.stiffness);
     }
     if (b->pitch) {
         const double J = s->has_sleeper ? s->sleeper_pitch_inertia : 0.0;
         terr |= ft__td_triplets_add(T, th, th, 0.0, J, 0.0, 0.0);
-        if (!s->hanging && !b->hanging)
+        if (!s->hanging && !b->hanging) {
+            const long dof[3] = {th, -1, -1};
+            const double cf[3] = {1.0, 0.0, 0.0};
             terr |= add_spring(T, th, -2, s->ballast_pitch.stiffness, s->ballast_pitch.damping,
-                               s->ballast_pitch.loss_factor * s->ballast_pitch.stiffness);
+                               lawf * s->ballast_pitch.loss_factor * s->ballast_pitch.stiffness);
+            terr |= ft__td_mx_add(p, s, FT_SPRING_BALLAST_PITCH, dof, cf,
+                                  s->ballast_pitch.stiffness);
+        }
     }
     return terr;
 }
@@ -177,6 +192,7 @@ static int assemble_supports(ft_time_domain_plan *p, const td_mesh *m, td_triple
         return -1;
     int terr = 0;
     size_t ns = 0;
+    p->n_mx = 0;
     for (size_t i = 0; i < m->nb; i++)
         if (!m->tb[i].missing)
             terr |= assemble_body(p, m, i, &p->sup[ns++], T);
@@ -213,6 +229,11 @@ ft_status ft__td_assemble(ft_time_domain_plan *p, const td_mesh *m)
     memset(&T, 0, sizeof T);
     p->f_grav = calloc(p->n_dof, sizeof *p->f_grav);
     ft_status st;
+    for (size_t i = 0; i < m->nb; i++)
+        if (m->tb[i].hanging && !m->tb[i].missing && m->tb[i].s.loss_law == FT_LOSS_MAXWELL)
+            return ft__td_fail(p, FT_ERR_INVALID, "a hanging-sleeper defect on a support with "
+                               "loss_law maxwell is not supported (its unilateral ballast has no "
+                               "branches); use the constant law");
     if (!p->f_grav || ft__td_assemble_rail(p, &T) || assemble_supports(p, m, &T))
         st = ft__td_fail(p, FT_ERR_NOMEM, "out of memory");
     else

@@ -25,13 +25,15 @@ static double bubble_between(const ft_time_domain_plan *p, const point_shape *pf
 static int force_step(td_run *R, const point_shape *pf, double F)
 {
     const int hang = R->p->n_hang > 0;
-    ft__td_predict(R, NULL);
+    ft__td_predict(R, ft__td_mx_force(R, NULL)); /* NULL without Maxwell springs */
     if (hang)
         ft__td_hang_params(R);
     ft__td_add_point_force(R, pf, F);
     if (hang && ft__td_ballast_contact(R) != 0)
         return -1;
     ft__td_advance(R);
+    if (R->mxf)
+        ft__td_mx_update(R);
     return 0;
 }
 

@@ -9,6 +9,7 @@ ft_sources += files(
   'mesh.c',
   'assembly.c',
   'newmark.c',
+  'maxwell.c',
   'contact.c',
   'vehicle.c',
   'moving.c',

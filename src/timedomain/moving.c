@@ -76,7 +76,7 @@ static int wheel_step(td_run *R, const point_shape *ps, const td_col *const col[
                       vehicle_state *vs, double rough, double CH, double *P)
 {
     const ft_time_domain_plan *p = R->p;
-    ft__td_predict(R, p->f_grav);
+    ft__td_predict(R, ft__td_mx_force(R, p->f_grav)); /* f_grav without Maxwell springs */
     double zA[2], h;
     ft__td_vehicle_predict(vs, R, zA, &h);
     const double wcA = ft__td_interp(ps, R->x);
@@ -110,6 +110,8 @@ static int wheel_step(td_run *R, const point_shape *ps, const td_col *const col[
     if (p->n_hang)
         ft__td_hang_apply(R);
     ft__td_advance(R);
+    if (R->mxf)
+        ft__td_mx_update(R);
     ft__td_vehicle_advance(vs, R, zA, *P);
     return 0;
 }

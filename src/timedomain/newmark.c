@@ -43,6 +43,7 @@ void ft__td_run_free(td_run *R)
     free(R->C);
     free(R->Cd);
     ft__td_factor_free(&R->F);
+    ft__td_mx_run_free(R);
     FT__FREE_ALL(R->mem, R->work, R->Y, R->Ylo, R->hG);
     for (int k = 0; k < N_COLS; k++)
         free(R->cols[k].x);
@@ -106,7 +107,9 @@ ft_status ft__td_run_init(td_run *R, ft_time_domain_plan *p, double dt, double w
         R->C[q] = p->Cv[q] + p->Ce[q] / wref;
         Ke[q] = p->K[q] + R->a0 * p->M[q] + R->a1 * R->C[q];
     }
-    ft_status st = ft__td_factor_build(&R->F, &p->pat, Ke, &p->ord);
+    ft_status st = ft__td_mx_run_init(R, Ke) != 0 ? FT_ERR_NOMEM : FT_OK;
+    if (st == FT_OK)
+        st = ft__td_factor_build(&R->F, &p->pat, Ke, &p->ord);
     free(Ke);
     if (st == FT_OK && !(R->Cd = ft__td_dia_values(&p->dia, &p->pat, R->C)))
         st = FT_ERR_NOMEM;
@@ -359,6 +362,7 @@ ft_status ft__td_start_at_rest(ft_time_domain_plan *p, td_run *R, const double *
     if (st == FT_OK) {
         memcpy(R->u, R->x, R->n * sizeof *R->u);
         set_pq(R);
+        ft__td_mx_start(R);
     }
     return st;
 }

@@ -197,6 +197,15 @@ typedef struct td_sup {
     double k_loss;      /* eta k (mapped to eta k / omega_ref) */
 } td_sup;
 
+/* A spring with a Maxwell loss law (maxwell.c): its coordinate d = sum_r cf_r u[dof_r]
+ * (dof -1: none) and its branches k_j (N/m), tau_j (s). */
+typedef struct td_mx {
+    long dof[3];
+    double cf[3];
+    int nt;
+    double k[FT_MAXWELL_MAX_TERMS], tau[FT_MAXWELL_MAX_TERMS];
+} td_mx;
+
 struct ft_time_domain_plan {
     ft_cell cell;
     ft_time_domain_request req;     /* copy; defects and profile point into the plan */
@@ -220,6 +229,8 @@ struct ft_time_domain_plan {
     size_t n_hang;
     td_hang *hang;
     td_sup *sup;                    /* n_supports, sorted by x */
+    size_t n_mx, cap_mx;            /* the springs with a Maxwell loss law (maxwell.c) */
+    td_mx *mx;
 
     td_pattern pat;
     td_ordering ord;
@@ -300,6 +311,13 @@ double ft__td_auto_length(const ft_time_domain_plan *p, const ft_time_domain_req
 /* The decay table and the longest track of every speed of rq into *L. */
 ft_status ft__td_auto_track_length(ft_time_domain_plan *p, const ft_cell *cell,
                                    const ft_time_domain_request *rq, double *L);
+
+/* ---- the Maxwell loss law (maxwell.c) --------------------------------------------------- */
+
+/* Record the branches of the spring `which` of support s (k its stiffness, on the coordinate
+ * sum cf_r u[dof_r]) if its law is Maxwell. Nonzero when out of memory. */
+int ft__td_mx_add(ft_time_domain_plan *p, const ft_support *s, int which, const long dof[3],
+                  const double cf[3], double k);
 
 /* The element containing x (the last one for x = length) and the local coordinate. */
 size_t ft__td_find_element(const ft_time_domain_plan *p, double x, size_t hint, double *xi);

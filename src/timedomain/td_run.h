@@ -39,6 +39,9 @@ typedef struct td_run {
     size_t *Ylo, *Yhi;
     /* per-step contact data of the hanging sleepers */
     double *hG, *hzA, *hcw, *hs, *hoff, *hF;
+    /* the Maxwell branches (maxwell.c; NULL without): forces f, the recursion's a and b per
+     * branch, the springs' coordinates d^n, the right-hand side with the history forces */
+    double *mxf, *mxa, *mxb, *mxd, *mxrhs;
 } td_run;
 
 /* Shape functions of the element under x, with the dofs. */
@@ -88,6 +91,20 @@ void ft__td_add_point_force(td_run *R, const point_shape *ps, double F);
  * ps. */
 ft_status ft__td_start_at_rest(ft_time_domain_plan *p, td_run *R, const double *f,
                                const point_shape *ps, double F);
+
+/* ---- maxwell.c --------------------------------------------------------------------------- */
+
+/* The branches' stiffness added to the effective matrix Ke (on the plan's pattern) and their
+ * state allocated; nonzero when out of memory. Nothing without Maxwell springs. */
+int ft__td_mx_run_init(td_run *R, double *Ke);
+/* At rest: the branches relaxed, the coordinates of R->u. */
+void ft__td_mx_start(td_run *R);
+/* The step's right-hand side: f (may be NULL) plus the branches' history forces; f itself
+ * without Maxwell springs. */
+const double *ft__td_mx_force(td_run *R, const double *f);
+/* After the update (the new displacements in R->u): the branch forces of the step. */
+void ft__td_mx_update(td_run *R);
+void ft__td_mx_run_free(td_run *R);
 
 /* ---- vehicle.c --------------------------------------------------------------------------- */
 
