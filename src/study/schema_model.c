@@ -172,8 +172,9 @@ static ft_status parse_loss_law(ft__vctx *c, const ft__ynode *n, ft_support *s)
     double b[2] = {FT_MAXWELL_BAND_LO_DEFAULT, FT_MAXWELL_BAND_HI_DEFAULT};
     size_t nb = 0;
     long long terms = FT_MAXWELL_TERMS_DEFAULT;
+    int has_n = 0;
     if ((st = ft__read_number_list(c, n, "maxwell_band_hz", &band, b, &nb)) != FT_OK ||
-        (st = ft__int_key(c, n, "maxwell_terms", 1, FT_MAXWELL_MAX_TERMS, &terms, NULL)) != FT_OK)
+        (st = ft__int_key(c, n, "maxwell_terms", 1, FT_MAXWELL_MAX_TERMS, &terms, &has_n)) != FT_OK)
         return st;
     s->maxwell_band_hz[0] = b[0];
     s->maxwell_band_hz[1] = b[1];
