@@ -79,18 +79,17 @@ int ft__td_assemble_rail(ft_time_domain_plan *p, td_triplets *T)
  * sleeper with pitch (td_internal.h), appended to p->hang. */
 static void hanging_springs(ft_time_domain_plan *p, const tbody *b, long z, long th)
 {
-    const ft_support *s = &b->s;
     const int two = b->pitch;
-    const double kb = s->ballast.stiffness;
-    const double e = two && kb > 0.0 ? sqrt(s->ballast_pitch.stiffness / kb) : 0.0;
+    const double kb = b->ballast.stiffness;
+    const double e = two && kb > 0.0 ? sqrt(b->ballast_pitch.stiffness / kb) : 0.0;
     for (int j = 0; j < (two ? 2 : 1); j++) {
         td_hang *h = &p->hang[p->n_hang++];
         h->dof = z;
         h->dof2 = two ? th : -1;
         h->arm = two ? (j == 0 ? -e : e) : 0.0;
         h->k = two ? 0.5 * kb : kb;
-        h->c_visc = (two ? 0.5 : 1.0) * s->ballast.damping;
-        h->k_loss = s->ballast.loss_factor * h->k;
+        h->c_visc = (two ? 0.5 : 1.0) * b->ballast.damping;
+        h->k_loss = b->ballast.loss_factor * h->k;
         h->settlement = b->settlement;
         h->x = b->xc;
     }
@@ -102,7 +101,7 @@ static int assemble_body(ft_time_domain_plan *p, const td_mesh *m, size_t i, td_
                          td_triplets *T)
 {
     const tbody *b = &m->tb[i];
-    const ft_support *s = &b->s;
+    const ft_support *s = b->s;
     sp->x = b->xc;
     sp->dof = -1;
     sp->hang = -1;
@@ -113,17 +112,17 @@ static int assemble_body(ft_time_domain_plan *p, const td_mesh *m, size_t i, td_
     const double lawf = s->loss_law == FT_LOSS_MAXWELL ? 0.0 : 1.0;
     if (s->has_ballast && !s->hanging) {
         sp->dof = m->dz[i];
-        sp->k = s->ballast.stiffness;
-        sp->c_visc = s->ballast.damping;
-        sp->k_loss = lawf * s->ballast.loss_factor * s->ballast.stiffness;
+        sp->k = b->ballast.stiffness;
+        sp->c_visc = b->ballast.damping;
+        sp->k_loss = lawf * b->ballast.loss_factor * b->ballast.stiffness;
         if (b->hanging) {
             sp->hang = (long)p->n_hang; /* the entries hanging_springs adds */
             sp->hang2 = b->pitch ? (long)p->n_hang + 1 : -1;
         }
     }
     int terr = 0;
-    const double kp = s->pad.stiffness, cp = s->pad.damping;
-    const double ep = lawf * s->pad.loss_factor * kp;
+    const double kp = b->pad.stiffness, cp = b->pad.damping;
+    const double ep = lawf * b->pad.loss_factor * kp;
     if (!s->has_ballast) {
         for (int j = 0; j < b->nf; j++) {
             const long dof[3] = {m->dw[b->node[j]], -1, -1};
@@ -158,11 +157,11 @@ static int assemble_body(ft_time_domain_plan *p, const td_mesh *m, size_t i, td_
     } else if (b->hanging) {
         hanging_springs(p, b, z, th);
     } else {
-        terr |= add_spring(T, z, -2, s->ballast.stiffness, s->ballast.damping,
-                           lawf * s->ballast.loss_factor * s->ballast.stiffness);
+        terr |= add_spring(T, z, -2, b->ballast.stiffness, b->ballast.damping,
+                           lawf * b->ballast.loss_factor * b->ballast.stiffness);
         const long dof[3] = {z, -1, -1};
         const double cf[3] = {1.0, 0.0, 0.0};
-        terr |= ft__td_mx_add(p, s, FT_SPRING_BALLAST, dof, cf, s->ballast.stiffness);
+        terr |= ft__td_mx_add(p, s, FT_SPRING_BALLAST, dof, cf, b->ballast.stiffness);
     }
     if (b->pitch) {
         const double J = s->has_sleeper ? s->sleeper_pitch_inertia : 0.0;
@@ -170,10 +169,10 @@ static int assemble_body(ft_time_domain_plan *p, const td_mesh *m, size_t i, td_
         if (!s->hanging && !b->hanging) {
             const long dof[3] = {th, -1, -1};
             const double cf[3] = {1.0, 0.0, 0.0};
-            terr |= add_spring(T, th, -2, s->ballast_pitch.stiffness, s->ballast_pitch.damping,
-                               lawf * s->ballast_pitch.loss_factor * s->ballast_pitch.stiffness);
+            terr |= add_spring(T, th, -2, b->ballast_pitch.stiffness, b->ballast_pitch.damping,
+                               lawf * b->ballast_pitch.loss_factor * b->ballast_pitch.stiffness);
             terr |= ft__td_mx_add(p, s, FT_SPRING_BALLAST_PITCH, dof, cf,
-                                  s->ballast_pitch.stiffness);
+                                  b->ballast_pitch.stiffness);
         }
     }
     return terr;
@@ -184,7 +183,7 @@ static int assemble_supports(ft_time_domain_plan *p, const td_mesh *m, td_triple
 {
     size_t nh = 0;
     for (size_t i = 0; i < m->nb; i++)
-        if (m->tb[i].hanging && !m->tb[i].missing && !m->tb[i].s.hanging)
+        if (m->tb[i].hanging && !m->tb[i].missing && !m->tb[i].s->hanging)
             nh += m->tb[i].pitch ? 2 : 1;
     p->hang = calloc(nh ? nh : 1, sizeof *p->hang);
     p->sup = calloc(p->n_supports ? p->n_supports : 1, sizeof *p->sup);
@@ -230,7 +229,7 @@ ft_status ft__td_assemble(ft_time_domain_plan *p, const td_mesh *m)
     p->f_grav = calloc(p->n_dof, sizeof *p->f_grav);
     ft_status st;
     for (size_t i = 0; i < m->nb; i++)
-        if (m->tb[i].hanging && !m->tb[i].missing && m->tb[i].s.loss_law == FT_LOSS_MAXWELL)
+        if (m->tb[i].hanging && !m->tb[i].missing && m->tb[i].s->loss_law == FT_LOSS_MAXWELL)
             return ft__td_fail(p, FT_ERR_INVALID, "a hanging-sleeper defect on a support with "
                                "loss_law maxwell is not supported (its unilateral ballast has no "
                                "branches); use the constant law");

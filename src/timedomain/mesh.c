@@ -136,7 +136,7 @@ static ft_status apply_defects(ft_time_domain_plan *p, tbody *tb, size_t nb)
             return ft__td_fail(p, FT_ERR_INVALID, "defect %zu: no support within half a period of "
                            "x = %g m", d + 1, df->x);
         tbody *b = &tb[best];
-        if (b->s.kind == FT_SUPPORT_RIGID)
+        if (b->s->kind == FT_SUPPORT_RIGID)
             return ft__td_fail(p, FT_ERR_INVALID, "defect %zu at x = %g m: the support is rigid",
                            d + 1, df->x);
         switch (df->kind) {
@@ -149,16 +149,16 @@ static ft_status apply_defects(ft_time_domain_plan *p, tbody *tb, size_t nb)
             if (!(fp > 0.0) || !(fb > 0.0) || !isfinite(fp) || !isfinite(fb))
                 return ft__td_fail(p, FT_ERR_INVALID, "defect %zu (fractured): pad_factor and "
                                "ballast_factor must be > 0 (got %g, %g)", d + 1, fp, fb);
-            b->s.pad.stiffness *= fp;
-            b->s.pad.damping *= fp;
-            b->s.ballast.stiffness *= fb;
-            b->s.ballast.damping *= fb;
-            b->s.ballast_pitch.stiffness *= fb;
-            b->s.ballast_pitch.damping *= fb;
+            b->pad.stiffness *= fp;
+            b->pad.damping *= fp;
+            b->ballast.stiffness *= fb;
+            b->ballast.damping *= fb;
+            b->ballast_pitch.stiffness *= fb;
+            b->ballast_pitch.damping *= fb;
             break;
         }
         case FT_TD_DEFECT_HANGING:
-            if (!b->s.has_ballast || !b->s.has_sleeper)
+            if (!b->s->has_ballast || !b->s->has_sleeper)
                 return ft__td_fail(p, FT_ERR_INVALID, "defect %zu (hanging) at x = %g m: the support "
                                "has no sleeper on ballast", d + 1, df->x);
             if (!(df->settlement > 0.0) || !isfinite(df->settlement))
@@ -203,7 +203,10 @@ static ft_status place_bodies(ft_time_domain_plan *p, td_mesh *m)
             const ft_support_body *sb = &cell->bodies[i];
             tbody b;
             memset(&b, 0, sizeof b);
-            b.s = sb->support;
+            b.s = &sb->support;
+            b.pad = sb->support.pad;
+            b.ballast = sb->support.ballast;
+            b.ballast_pitch = sb->support.ballast_pitch;
             b.nf = sb->n_fasteners;
             b.xc = (double)c * P + sb->x_centre;
             int inside = 1;
@@ -217,7 +220,7 @@ static ft_status place_bodies(ft_time_domain_plan *p, td_mesh *m)
             if (!inside)
                 continue;
             b.pitch = (b.nf == 2 && fabs(b.arm[1] - b.arm[0]) > tol
-                       && b.s.kind != FT_SUPPORT_RIGID && b.s.has_ballast);
+                       && b.s->kind != FT_SUPPORT_RIGID && b.s->has_ballast);
             m->tb[m->nb++] = b;
         }
     return apply_defects(p, m->tb, m->nb);
@@ -419,7 +422,7 @@ static ft_status number_dofs(ft_time_domain_plan *p, td_mesh *m)
             tb[i].node[j] = nearest_node(p->node_x, nn, tb[i].X[j]);
             if (tb[i].node[j] > last[i])
                 last[i] = tb[i].node[j];
-            if (tb[i].s.kind == FT_SUPPORT_RIGID)
+            if (tb[i].s->kind == FT_SUPPORT_RIGID)
                 rigid[tb[i].node[j]] = 1;
         }
         order[i] = i;
@@ -434,7 +437,7 @@ static ft_status number_dofs(ft_time_domain_plan *p, td_mesh *m)
         dp[i] = (long)nd++;
         while (ob < nb && last[order[ob]] == i) {
             tbody *b = &tb[order[ob]];
-            if (!b->missing && b->s.kind != FT_SUPPORT_RIGID && b->s.has_ballast) {
+            if (!b->missing && b->s->kind != FT_SUPPORT_RIGID && b->s->has_ballast) {
                 dz[order[ob]] = (long)nd++;
                 if (b->pitch)
                     dth[order[ob]] = (long)nd++;

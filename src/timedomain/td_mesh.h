@@ -13,8 +13,12 @@
 #include "util/util.h"
 
 /* A support body placed on the track. */
+/* The body refers to its cell's support (kind, flags, loss law with its fitted branches, read
+ * only) instead of copying it: a copy of ft_support per body made a 1.1e6 m track's bodies
+ * ~1 GB. Its springs are per body, as a fractured-sleeper defect scales them. */
 typedef struct tbody {
-    ft_support s;
+    const ft_support *s;        /* the cell's support: p->cell.bodies[i].support          */
+    ft_spring pad, ballast, ballast_pitch; /* the support's springs, the defects applied */
     int nf;
     double X[2];        /* fastener positions on the track, m */
     double arm[2];      /* lever arms from the sleeper centre, m */
