@@ -118,6 +118,14 @@ ft_status ft__td_ends(const ft_time_domain_request *rq, double L, double P, doub
     return FT_OK;
 }
 
+/* A fractured sleeper's spring: stiffness and viscous damping scaled alike, its loss factor
+ * (a ratio) kept. */
+static void scale_spring(ft_spring *s, double f)
+{
+    s->stiffness *= f;
+    s->damping *= f;
+}
+
 static ft_status apply_defects(ft_time_domain_plan *p, tbody *tb, size_t nb)
 {
     const double P = p->cell.period;
@@ -149,12 +157,9 @@ static ft_status apply_defects(ft_time_domain_plan *p, tbody *tb, size_t nb)
             if (!(fp > 0.0) || !(fb > 0.0) || !isfinite(fp) || !isfinite(fb))
                 return ft__td_fail(p, FT_ERR_INVALID, "defect %zu (fractured): pad_factor and "
                                "ballast_factor must be > 0 (got %g, %g)", d + 1, fp, fb);
-            b->pad.stiffness *= fp;
-            b->pad.damping *= fp;
-            b->ballast.stiffness *= fb;
-            b->ballast.damping *= fb;
-            b->ballast_pitch.stiffness *= fb;
-            b->ballast_pitch.damping *= fb;
+            scale_spring(&b->pad, fp);
+            scale_spring(&b->ballast, fb);
+            scale_spring(&b->ballast_pitch, fb);
             break;
         }
         case FT_TD_DEFECT_HANGING:
