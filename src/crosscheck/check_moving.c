@@ -28,10 +28,8 @@ static double longest_relaxation(const ft_cell *cell)
 
 ft_status ft__xc_check_moving(xc_ctx *c)
 {
-    static const double def[] = XC_SPEEDS_KMH_DEFAULT;
-    const size_t n_def = sizeof def / sizeof def[0];
-    const size_t n = c->req->n_speeds > 0 ? (c->req->n_speeds < 8 ? c->req->n_speeds : 8) : n_def;
-    const double *kmh = c->req->n_speeds > 0 ? c->req->speeds_kmh : def;
+    const double *kmh = NULL;
+    const size_t n = ft__xc_speeds(c->req, &kmh);
     double V[8];
     for (size_t i = 0; i < n; i++)
         V[i] = kmh[i] / 3.6;
@@ -64,7 +62,7 @@ ft_status ft__xc_check_moving(xc_ctx *c)
         }
         /* 4 relaxation times of the slowest Maxwell branch: with a band from 1 Hz (0.5 s) the
          * 0.2 s run-in left 4.7 % at 50 km/h, with one from 10 Hz 0.27 % */
-        const double run_in = fmax(fmax(4.0 * P, B_RUN_IN_S * V[i]),
+        const double run_in = fmax(ft__xc_run_in(P, V[i]),
                                    4.0 * longest_relaxation(c->cell) * V[i]);
         const double x0 = w0 - run_in;
         if (x0 < c->vinfo.absorbing_length) {
