@@ -64,13 +64,6 @@ typedef enum ft_loss_law {
 #define FT_MAXWELL_BAND_LO_DEFAULT 1.0
 #define FT_MAXWELL_BAND_HI_DEFAULT 2000.0
 
-/* The springs of a support chain, for ft_support_spring_stiffness. */
-typedef enum ft_support_spring {
-    FT_SPRING_PAD = 0,
-    FT_SPRING_BALLAST = 1,
-    FT_SPRING_BALLAST_PITCH = 2
-} ft_support_spring;
-
 typedef enum ft_support_kind {
     FT_SUPPORT_ELASTIC = 0, /* pad [-> sleeper mass -> ballast] -> ground */
     FT_SUPPORT_RIGID = 1    /* rigid simple support: w = 0, rotation free */
@@ -91,35 +84,28 @@ typedef struct ft_support {
     ft_spring ballast;          /* heave, N/m                                     */
     ft_spring ballast_pitch;    /* pitch, N m/rad (double-fastener)               */
     /* The loss law of the pad and the ballast (heave and pitch), each with its own loss
-     * factor; FT_LOSS_CONSTANT (0) unless set. A Maxwell law's branches are fitted by
-     * ft_support_maxwell_fit from the band and the count. */
+     * factor; FT_LOSS_CONSTANT (0) unless set. Of a Maxwell law the user gives the band and
+     * the number of branches only: each analysis fits the branches once, when its plan is
+     * made (one fit per distinct law of the cell), and keeps them to itself. */
     ft_loss_law loss_law;
     int maxwell_terms;          /* N, 1 .. FT_MAXWELL_MAX_TERMS                        */
     double maxwell_band_hz[2];  /* [f_lo, f_hi]: the branches' relaxation frequencies  */
-    double maxwell_tau[FT_MAXWELL_MAX_TERMS];    /* relaxation times tau_j, s          */
-    double maxwell_x[2][FT_MAXWELL_MAX_TERMS];   /* branch stiffnesses k_j / k of the pad
-                                                    [0] and the ballast [1] (its pitch
-                                                    spring shares its loss factor)      */
 } ft_support;
 
 const char *ft_loss_law_name(ft_loss_law law);
 ft_status ft_loss_law_from_name(const char *name, ft_loss_law *law);
 
-/* Fit the Maxwell branches of a support with loss_law FT_LOSS_MAXWELL to the loss factors of
- * its pad and ballast: relaxation frequencies log-uniform over [f_lo, f_hi], weights by least
- * squares on the loss factor at 8 N + 1 log-spaced frequencies of the band; the static
- * stiffness of each spring stays its `stiffness`. A support with the constant law is left
- * alone. FT_ERR_INVALID (message in err) for a band or count out of range, or a fit with a
- * negative (non-passive) branch. */
-ft_status ft_support_maxwell_fit(ft_support *support, char *err, size_t errlen);
-
-/* K(omega) of one spring of a support chain with the support's loss law (undamped: its
- * stiffness k, the static stiffness of either law). */
-ft_complex ft_support_spring_stiffness(const ft_support *support, ft_support_spring which,
-                                       double omega, int undamped);
+/* Check that the Maxwell law of a support can be fitted as the analyses fit it: relaxation
+ * frequencies log-uniform over the band widened by half a decade at each end, weights >= 0 by
+ * least squares on the loss factor at 8 N + 1 log-spaced frequencies of the band, the static
+ * stiffness of each spring its `stiffness` (docs/theory-bands.md, "The causal loss law").
+ * FT_OK for the constant law; FT_ERR_INVALID (message in err) for a band or count out of
+ * range, a negative loss factor or a fit that fails. */
+ft_status ft_support_loss_law_check(const ft_support *support, char *err, size_t errlen);
 
 /* Dynamic stiffness of a single-fastener support chain seen by the rail (N/m):
- * K = kp (kb - omega^2 Ms) / (kp + kb - omega^2 Ms). Rigid supports return INFINITY. */
+ * K = kp (kb - omega^2 Ms) / (kp + kb - omega^2 Ms), with the support's loss law (a Maxwell
+ * law is fitted at each call: NAN if it cannot be). Rigid supports return INFINITY. */
 ft_complex ft_support_point_stiffness(const ft_support *support, double omega);
 
 /* K(omega) of one spring, with or without damping. */

@@ -8,6 +8,7 @@
 #include <string.h>
 
 #include "floqtrack/moving_periodic.h"
+#include "model/loss_law.h"
 
 /* (b) a constant unit force moving at V: the deflection under it at every step of the result
  * window against the periodic-track solution w(s) = Re sum_n W_n e^{i 2 pi n s / P}, s the
@@ -17,12 +18,8 @@
 static double longest_relaxation(const ft_cell *cell)
 {
     double t = 0.0;
-    for (size_t i = 0; i < cell->n_bodies; i++) {
-        const ft_support *s = &cell->bodies[i].support;
-        if (s->loss_law == FT_LOSS_MAXWELL)
-            for (int j = 0; j < s->maxwell_terms; j++)
-                t = fmax(t, s->maxwell_tau[j]);
-    }
+    for (size_t i = 0; i < cell->n_bodies; i++)
+        t = fmax(t, ft__maxwell_longest_tau(&cell->bodies[i].support));
     return t;
 }
 

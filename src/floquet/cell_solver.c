@@ -222,6 +222,7 @@ static ft_status place_bodies(ft_floquet *fq)
         const ft_support_body *b = &fq->cell.bodies[i];
         fq_body *qb = &fq->body[fq->n_body++];
         qb->src = b;
+        qb->law = ft__law_of(&fq->laws, i);
         qb->n_f = b->n_fasteners;
         for (int j = 0; j < b->n_fasteners; j++) {
             const double xr = ft__wrap(b->x[j] - fq->x_cut, P);
@@ -336,6 +337,9 @@ static ft_status floquet_create(ft_floquet **out, const ft_cell *cell,
                 2.0 * M_PI * f_max, 0);
     const double rate = ft__beam_max_rate(&beam);
     double gap;
+    st = ft__law_table_build(&fq->laws, &fq->cell);
+    if (st != FT_OK)
+        return fail(fq, st, ft_errmsg());
     st = make_nodes(fq, opts, rate, f_max, &gap);
     if (st == FT_OK)
         st = place_bodies(fq);
@@ -433,6 +437,7 @@ void ft_floquet_destroy(ft_floquet *fq)
     if (!fq)
         return;
     ft_cell_free(&fq->cell);
+    ft__law_table_free(&fq->laws);
     FT__FREE_ALL(fq->node_x, fq->rigid, fq->dof, fq->span_len, fq->len, fq->body, fq->Dlen, fq->Kii,
                  fq->Kib, fq->ipiv, fq->coup, fq->kii_scale, fq->band_work, fq->xs, fq->len_mult,
                  fq->sol, fq->load_dof);
@@ -474,13 +479,13 @@ static void add_entry(ft_floquet *fq, long dr, long dc, double complex v)
 static int body_stiffness(const fq_body *b, double omega, int undamped, double complex K[4])
 {
     const ft_support *s = &b->src->support;
-    /* with the support's loss law (constant or Maxwell, ft_support_spring_stiffness) */
-    const double complex kp = ft_support_spring_stiffness(s, FT_SPRING_PAD, omega, undamped);
+    /* with the support's loss law (constant, or Maxwell with the plan's fit: loss_law.h) */
+    const double complex kp = ft__support_spring(s, b->law, FT_SPRING_PAD, omega, undamped);
     const double complex kb =
-        s->hanging ? 0.0 : ft_support_spring_stiffness(s, FT_SPRING_BALLAST, omega, undamped);
+        s->hanging ? 0.0 : ft__support_spring(s, b->law, FT_SPRING_BALLAST, omega, undamped);
     const double complex kt =
         s->hanging ? 0.0
-                   : ft_support_spring_stiffness(s, FT_SPRING_BALLAST_PITCH, omega, undamped);
+                   : ft__support_spring(s, b->law, FT_SPRING_BALLAST_PITCH, omega, undamped);
     return ft__body_stiffness(s, kp, kb, kt, omega, b->n_f, b->pitch, b->arm, K);
 }
 

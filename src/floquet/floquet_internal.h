@@ -6,6 +6,7 @@
 #include <lapacke.h>
 
 #include "floqtrack/floquet.h"
+#include "model/loss_law.h"
 #include "util/linalg.h"
 #include "util/util.h"
 
@@ -25,6 +26,7 @@ ft_status ft__floquet_estimate(const struct ft_cell *cell, const ft_floquet_opti
 
 typedef struct fq_body {
     const ft_support_body *src;
+    const ft__maxwell_fit *law; /* its Maxwell branches in ft_floquet.laws; NULL: constant */
     int n_f;
     size_t node[2];  /* node index of each fastener */
     double arm[2];   /* lever arm from the sleeper centre, m */
@@ -44,6 +46,7 @@ struct ft_floquet {
     double *len;
     size_t n_body;
     fq_body *body;
+    ft__law_table laws;     /* the supports' fitted Maxwell laws (model/loss_law.h)    */
     size_t n_int;
     int kl;                 /* half bandwidth of the interior system        */
     size_t n_waves;

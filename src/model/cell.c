@@ -1,5 +1,6 @@
 /* The periodic cell: layouts reduced to support bodies in one period. */
 #include "floqtrack/model.h"
+#include "model/loss_law.h"
 #include "model/model_internal.h"
 #include "util/util.h"
 #include "util/error.h"
@@ -19,20 +20,30 @@ double complex ft_spring_stiffness(const ft_spring *spring, double omega, int un
     return spring->stiffness * (1.0 + I * spring->loss_factor) + I * omega * spring->damping;
 }
 
-double complex ft_support_point_stiffness(const ft_support *s, double omega)
+double complex ft__support_point_stiffness(const ft_support *s, const ft__maxwell_fit *fit,
+                                           double omega)
 {
     if (s->kind == FT_SUPPORT_RIGID)
         return INFINITY;
-    const double complex kp = ft_support_spring_stiffness(s, FT_SPRING_PAD, omega, 0);
+    const double complex kp = ft__support_spring(s, fit, FT_SPRING_PAD, omega, 0);
     if (!s->has_ballast)
         return kp;
     const double complex kb =
-        s->hanging ? 0.0 : ft_support_spring_stiffness(s, FT_SPRING_BALLAST, omega, 0);
+        s->hanging ? 0.0 : ft__support_spring(s, fit, FT_SPRING_BALLAST, omega, 0);
     const double ms = s->has_sleeper ? s->sleeper_mass : 0.0;
     const double complex lower = kb - omega * omega * ms;
     if (lower == 0.0 && kp == 0.0)
         return 0.0;
     return kp * lower / (kp + lower);
+}
+
+double complex ft_support_point_stiffness(const ft_support *s, double omega)
+{
+    ft__maxwell_fit fit;
+    if (s->kind != FT_SUPPORT_RIGID && s->loss_law == FT_LOSS_MAXWELL
+        && ft__maxwell_fit_support(s, &fit, NULL, 0) != FT_OK)
+        return NAN;
+    return ft__support_point_stiffness(s, s->loss_law == FT_LOSS_MAXWELL ? &fit : NULL, omega);
 }
 
 int ft__body_stiffness(const ft_support *s, double complex kp, double complex kb,
@@ -273,21 +284,16 @@ static int spring_ok(const ft_spring *s)
 
 static int pos(double v) { return v > 0.0 && isfinite(v); }
 
-/* The support's loss law is usable: the constant law, or Maxwell branches as
- * ft_support_maxwell_fit leaves them (relaxation times > 0, weights >= 0). */
+/* The support's loss law is usable: the constant law, or a Maxwell law with 1 ..
+ * FT_MAXWELL_MAX_TERMS branches over a band 0 < f_lo < f_hi (its fit is made, and checked, by
+ * the plans that read it: loss_law.h). */
 static int law_ok(const ft_support *s)
 {
     if (s->loss_law == FT_LOSS_CONSTANT)
         return 1;
-    if (s->loss_law != FT_LOSS_MAXWELL || s->maxwell_terms < 1
-        || s->maxwell_terms > FT_MAXWELL_MAX_TERMS)
-        return 0;
-    for (int j = 0; j < s->maxwell_terms; j++)
-        for (int k = 0; k < 2; k++)
-            if (!pos(s->maxwell_tau[j]) || !(s->maxwell_x[k][j] >= 0.0)
-                || !isfinite(s->maxwell_x[k][j]))
-                return 0;
-    return 1;
+    return s->loss_law == FT_LOSS_MAXWELL && s->maxwell_terms >= 1
+           && s->maxwell_terms <= FT_MAXWELL_MAX_TERMS && pos(s->maxwell_band_hz[0])
+           && isfinite(s->maxwell_band_hz[1]) && s->maxwell_band_hz[1] > s->maxwell_band_hz[0];
 }
 
 ft_status ft_cell_validate(const ft_cell *cell, char *err, size_t errlen)
@@ -361,7 +367,7 @@ ft_status ft_cell_validate(const ft_cell *cell, char *err, size_t errlen)
         }
         if (!law_ok(s)) {
             SET_ERR("support %zu: the loss law is not usable (a Maxwell law needs 1 .. %d terms "
-                    "fitted by ft_support_maxwell_fit)", i, FT_MAXWELL_MAX_TERMS);
+                    "and a band 0 < f_lo < f_hi)", i, FT_MAXWELL_MAX_TERMS);
             return FT_ERR_INVALID;
         }
         if (s->has_ballast && (!(s->ballast_pitch.stiffness >= 0.0)

@@ -16,11 +16,14 @@
  * whose static stiffness matrix is the spring's k. The branches are stored relative to k
  * (x_j = k_j / k), so that a derived spring (the ballast's pitch spring, k_b gap^2 / 4) carries
  * the same law. */
-#include "floqtrack/model.h"
+#include "model/loss_law.h"
+
 #include "util/error.h"
 
 #include <complex.h>
 #include <math.h>
+#include <stdint.h>
+#include <stdlib.h>
 #include <string.h>
 
 #define SET_ERR(...) ft__set_err(err, errlen, __VA_ARGS__)
@@ -31,24 +34,23 @@
 #define RELAX_WIDEN 3.16227766016837933 /* half a decade: sqrt(10) */             /* reweighting passes (the loss factor's relative residual) */
 #define FIT_ROWS_MAX (FIT_SAMPLES_PER_TERM * FT_MAXWELL_MAX_TERMS + 1)
 
-/* The spring of a support and the row of its relative branch weights. */
-static const ft_spring *spring_of(const ft_support *s, ft_support_spring which, const double **x)
+/* The spring of a support. */
+static const ft_spring *spring_of(const ft_support *s, ft_support_spring which)
 {
-    *x = s->maxwell_x[which == FT_SPRING_PAD ? 0 : 1];
     return which == FT_SPRING_PAD ? &s->pad
                                   : (which == FT_SPRING_BALLAST ? &s->ballast : &s->ballast_pitch);
 }
 
-double complex ft_support_spring_stiffness(const ft_support *s, ft_support_spring which,
-                                           double omega, int undamped)
+double complex ft__support_spring(const ft_support *s, const ft__maxwell_fit *fit,
+                                  ft_support_spring which, double omega, int undamped)
 {
-    const double *x;
-    const ft_spring *sp = spring_of(s, which, &x);
-    if (undamped || s->loss_law != FT_LOSS_MAXWELL)
+    const ft_spring *sp = spring_of(s, which);
+    if (undamped || !fit)
         return ft_spring_stiffness(sp, omega, undamped);
+    const double *x = fit->x[which == FT_SPRING_PAD ? 0 : 1];
     double complex acc = 1.0;
-    for (int j = 0; j < s->maxwell_terms; j++) {
-        const double wt = omega * s->maxwell_tau[j];
+    for (int j = 0; j < fit->n; j++) {
+        const double wt = omega * fit->tau[j];
         acc += x[j] * CMPLX(wt * wt, wt) / (1.0 + wt * wt);
     }
     return sp->stiffness * acc + I * omega * sp->damping;
@@ -196,38 +198,59 @@ static int fit_weights(const double *tau, int n, double eta, const double *om, i
 
 /* The relaxation times, log-uniform from f_lo / sqrt 10 to f_hi sqrt 10 (one term: the band's
  * geometric centre). */
-static void relaxation_times(ft_support *s)
+static void relaxation_times(const ft_support *s, double *tau)
 {
     const int n = s->maxwell_terms;
     const double flo = s->maxwell_band_hz[0] / RELAX_WIDEN,
                  r = s->maxwell_band_hz[1] / s->maxwell_band_hz[0] * RELAX_WIDEN * RELAX_WIDEN;
-    memset(s->maxwell_tau, 0, sizeof s->maxwell_tau);
     for (int j = 0; j < n; j++) {
         const double f = n > 1 ? flo * pow(r, (double)j / (double)(n - 1)) : flo * sqrt(r);
-        s->maxwell_tau[j] = 1.0 / (2.0 * M_PI * f);
+        tau[j] = 1.0 / (2.0 * M_PI * f);
     }
 }
 
-ft_status ft_support_maxwell_fit(ft_support *s, char *err, size_t errlen)
+/* The band and the count are usable (if not, the message in err and the thread's channel,
+ * unless err is NULL). */
+static int band_ok(const ft_support *s, char *err, size_t errlen)
 {
-    if (s->loss_law == FT_LOSS_CONSTANT)
-        return FT_OK;
-    if (s->loss_law != FT_LOSS_MAXWELL) {
-        SET_ERR("unknown loss law %d", (int)s->loss_law);
-        return FT_ERR_INVALID;
-    }
     const int n = s->maxwell_terms;
     const double flo = s->maxwell_band_hz[0], fhi = s->maxwell_band_hz[1];
     if (n < 1 || n > FT_MAXWELL_MAX_TERMS) {
-        SET_ERR("maxwell_terms: %d, must be 1 .. %d", n, FT_MAXWELL_MAX_TERMS);
-        return FT_ERR_INVALID;
+        if (err)
+            SET_ERR("maxwell_terms: %d, must be 1 .. %d", n, FT_MAXWELL_MAX_TERMS);
+        return 0;
     }
     if (!(flo > 0.0) || !isfinite(fhi) || !(fhi > 1.0001 * flo)) {
-        SET_ERR("maxwell_band_hz: [%g, %g] Hz, need 0 < f_lo < f_hi", flo, fhi);
+        if (err)
+            SET_ERR("maxwell_band_hz: [%g, %g] Hz, need 0 < f_lo < f_hi", flo, fhi);
+        return 0;
+    }
+    return 1;
+}
+
+double ft__maxwell_longest_tau(const ft_support *s)
+{
+    if (s->loss_law != FT_LOSS_MAXWELL || !band_ok(s, NULL, 0))
+        return 0.0;
+    double tau[FT_MAXWELL_MAX_TERMS];
+    relaxation_times(s, tau);
+    return tau[0]; /* the lowest relaxation frequency comes first */
+}
+
+ft_status ft__maxwell_fit_support(const ft_support *s, ft__maxwell_fit *fit, char *err,
+                                  size_t errlen)
+{
+    memset(fit, 0, sizeof *fit);
+    if (s->loss_law != FT_LOSS_MAXWELL) {
+        SET_ERR("loss law %d: not a Maxwell law", (int)s->loss_law);
         return FT_ERR_INVALID;
     }
-    relaxation_times(s);
-    memset(s->maxwell_x, 0, sizeof s->maxwell_x);
+    if (!band_ok(s, err, errlen))
+        return FT_ERR_INVALID;
+    const int n = s->maxwell_terms;
+    const double flo = s->maxwell_band_hz[0], fhi = s->maxwell_band_hz[1];
+    fit->n = n;
+    relaxation_times(s, fit->tau);
     const int m = FIT_SAMPLES_PER_TERM * n + 1;
     double om[FIT_ROWS_MAX];
     for (int i = 0; i < m; i++)
@@ -237,14 +260,16 @@ ft_status ft_support_maxwell_fit(ft_support *s, char *err, size_t errlen)
         const double eta = k == 0 ? s->pad.loss_factor : s->ballast.loss_factor;
         if (!(eta >= 0.0) || !isfinite(eta)) {
             SET_ERR("maxwell fit: the %s's loss factor must be >= 0", name[k]);
+            memset(fit, 0, sizeof *fit);
             return FT_ERR_INVALID;
         }
         if (eta == 0.0)
             continue; /* no loss: the branches carry nothing */
-        double *x = s->maxwell_x[k];
-        if (fit_weights(s->maxwell_tau, n, eta, om, m, x) != 0) {
+        double *x = fit->x[k];
+        if (fit_weights(fit->tau, n, eta, om, m, x) != 0) {
             SET_ERR("maxwell fit: the least-squares problem is singular (band [%g, %g] Hz, %d "
                     "terms)", flo, fhi, n);
+            memset(fit, 0, sizeof *fit);
             return FT_ERR_INVALID;
         }
         for (int j = 0; j < n; j++)
@@ -252,9 +277,80 @@ ft_status ft_support_maxwell_fit(ft_support *s, char *err, size_t errlen)
                 SET_ERR("maxwell fit: branch %d of %d of the %s has a negative stiffness (not "
                         "passive) for loss factor %g over [%g, %g] Hz; use fewer maxwell_terms",
                         j + 1, n, name[k], eta, flo, fhi);
-                memset(s->maxwell_x, 0, sizeof s->maxwell_x);
+                memset(fit, 0, sizeof *fit);
                 return FT_ERR_INVALID;
             }
     }
     return FT_OK;
+}
+
+ft_status ft_support_loss_law_check(const ft_support *s, char *err, size_t errlen)
+{
+    if (s->loss_law == FT_LOSS_CONSTANT)
+        return FT_OK;
+    ft__maxwell_fit fit;
+    return ft__maxwell_fit_support(s, &fit, err, errlen);
+}
+
+/* Two supports' Maxwell laws fit to the same branches: the fit reads the band, the count, the
+ * pad's loss factor and, with a ballast, the ballast's. */
+int ft__maxwell_same_law(const ft_support *a, const ft_support *b)
+{
+    return a->maxwell_terms == b->maxwell_terms && a->maxwell_band_hz[0] == b->maxwell_band_hz[0]
+           && a->maxwell_band_hz[1] == b->maxwell_band_hz[1]
+           && a->pad.loss_factor == b->pad.loss_factor && a->has_ballast == b->has_ballast
+           && (!a->has_ballast || a->ballast.loss_factor == b->ballast.loss_factor);
+}
+
+ft_status ft__law_table_build(ft__law_table *t, const ft_cell *cell)
+{
+    memset(t, 0, sizeof *t);
+    size_t nm = 0;
+    for (size_t i = 0; i < cell->n_bodies; i++)
+        nm += cell->bodies[i].support.loss_law == FT_LOSS_MAXWELL;
+    if (nm == 0)
+        return FT_OK;
+    t->of_body = malloc(cell->n_bodies * sizeof *t->of_body);
+    t->fits = malloc(nm * sizeof *t->fits);
+    if (!t->of_body || !t->fits) {
+        ft__law_table_free(t);
+        return ft__fail(FT_ERR_NOMEM, "out of memory");
+    }
+    for (size_t i = 0; i < cell->n_bodies; i++) {
+        const ft_support *s = &cell->bodies[i].support;
+        t->of_body[i] = SIZE_MAX;
+        if (s->loss_law != FT_LOSS_MAXWELL)
+            continue;
+        size_t f = 0; /* the body of each fit is the first that has it */
+        while (f < t->n_fits) {
+            size_t b = 0;
+            while (t->of_body[b] != f)
+                b++;
+            if (ft__maxwell_same_law(s, &cell->bodies[b].support))
+                break;
+            f++;
+        }
+        if (f == t->n_fits) {
+            char err[256] = "";
+            if (ft__maxwell_fit_support(s, &t->fits[f], err, sizeof err) != FT_OK) {
+                ft__law_table_free(t);
+                return ft__fail(FT_ERR_INVALID, "support %zu: %s", i, err);
+            }
+            t->n_fits++;
+        }
+        t->of_body[i] = f;
+    }
+    return FT_OK;
+}
+
+const ft__maxwell_fit *ft__law_of(const ft__law_table *t, size_t body)
+{
+    return t->of_body && t->of_body[body] != SIZE_MAX ? &t->fits[t->of_body[body]] : NULL;
+}
+
+void ft__law_table_free(ft__law_table *t)
+{
+    free(t->fits);
+    free(t->of_body);
+    memset(t, 0, sizeof *t);
 }

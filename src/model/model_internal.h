@@ -43,4 +43,10 @@ int ft__body_stiffness(const ft_support *s, double complex kp, double complex kb
                        double complex kt, double omega, int n_f, int pitch, const double arm[2],
                        double complex K[4]);
 
+/* ft_support_point_stiffness with the support's fitted Maxwell law (NULL: the constant law;
+ * loss_law.h). */
+struct ft__maxwell_fit;
+double complex ft__support_point_stiffness(const ft_support *s, const struct ft__maxwell_fit *fit,
+                                           double omega);
+
 #endif

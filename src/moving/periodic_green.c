@@ -29,14 +29,14 @@ int ft__mp_body_stiffness(const mp_body *b, double omega, double sg, double comp
 {
     const ft_support *s = &b->s;
     /* a hanging sleeper (ft_support.hanging) has no ballast under it, as in the cell solver */
-    if (s->loss_law == FT_LOSS_MAXWELL) {
+    if (b->law) {
         /* a Maxwell law is causal as it stands: k*(-omega) = conj k*(omega) at every ground
          * frequency, whatever the loss model (docs/theory-moving-periodic.md) */
         const double complex kb =
-            s->hanging ? 0.0 : ft_support_spring_stiffness(s, FT_SPRING_BALLAST, omega, 0);
+            s->hanging ? 0.0 : ft__support_spring(s, b->law, FT_SPRING_BALLAST, omega, 0);
         const double complex kt =
-            s->hanging ? 0.0 : ft_support_spring_stiffness(s, FT_SPRING_BALLAST_PITCH, omega, 0);
-        return ft__body_stiffness(s, ft_support_spring_stiffness(s, FT_SPRING_PAD, omega, 0), kb,
+            s->hanging ? 0.0 : ft__support_spring(s, b->law, FT_SPRING_BALLAST_PITCH, omega, 0);
+        return ft__body_stiffness(s, ft__support_spring(s, b->law, FT_SPRING_PAD, omega, 0), kb,
                                   kt, omega, b->nf, b->pitch, b->arm, K);
     }
     return ft__body_stiffness(s, mp_spring(&s->pad, omega, sg),

@@ -22,6 +22,7 @@
 #include <stddef.h>
 
 #include "floqtrack/moving_periodic.h"
+#include "model/loss_law.h"
 #include "moving/periodic.h"
 #include "output/output.h"
 #include "util/quadrature.h"
@@ -45,6 +46,7 @@
 
 typedef struct mp_body {
     ft_support s;
+    const ft__maxwell_fit *law; /* its Maxwell branches in the plan's laws; NULL: constant */
     int rigid;
     int nf;
     size_t f[2];       /* fastener indices                                    */
@@ -119,6 +121,7 @@ struct ft_moving_periodic_plan {
     ft_spring fnd;
     size_t nb;
     mp_body *body;
+    ft__law_table laws;  /* the supports' fitted Maxwell laws (model/loss_law.h)             */
     size_t nf;
     double *X0;          /* fastener positions (bodies unwrapped), cell coordinates          */
     double *X;           /* X0 - x_start: coordinates of the load's frame at t = 0           */

@@ -160,11 +160,15 @@ static ft_status mp_setup_bodies(ft_moving_periodic_plan *pl, const ft_cell *cel
     pl->Kb = calloc(4 * (cell->n_bodies ? cell->n_bodies : 1), sizeof *pl->Kb);
     if (!pl->body || !pl->X0 || !pl->X || !pl->fbody || !pl->flocal || !pl->Kb)
         return FT_ERR_NOMEM;
+    const ft_status st = ft__law_table_build(&pl->laws, cell);
+    if (st != FT_OK)
+        return st;
     size_t f = 0;
     for (size_t i = 0; i < cell->n_bodies; i++) {
         const ft_support_body *sb = &cell->bodies[i];
         mp_body *b = &pl->body[pl->nb];
         b->s = sb->support;
+        b->law = ft__law_of(&pl->laws, i);
         b->rigid = sb->support.kind == FT_SUPPORT_RIGID;
         b->nf = 0;
         for (int j = 0; j < sb->n_fasteners; j++) {
@@ -498,6 +502,7 @@ void ft_moving_periodic_plan_destroy(ft_moving_periodic_plan *pl)
     if (pl->has_src && pl->src_ctx)
         pl->src.destroy(pl->src_ctx);
     ft_cell_free(&pl->cell);
+    ft__law_table_free(&pl->laws);
     FT__FREE_ALL(pl->body, pl->X0, pl->X, pl->fbody, pl->flocal, pl->speeds, pl->freqs, pl->x_exact,
                  pl->x_resp, pl->wtap, pl->free_tail, pl->xbase, pl->xshift, pl->zpow, pl->gam,
                  pl->Kb, pl->wN, pl->wDp, pl->wH, pl->wHr, pl->Em, pl->G, pl->Q, pl->TA, pl->ME,

@@ -151,7 +151,8 @@ static const ft__key support_keys[] = {FT__OTHER("pad"), FT__OTHER("sleeper"),
 FT__WORDS(ft_loss_law, ft_loss_law);
 
 /* The support's loss law (docs/study-format.md, "Supports"): loss_law (constant | maxwell),
- * maxwell_band_hz [f_lo, f_hi] and maxwell_terms, the Maxwell branches fitted here. */
+ * maxwell_band_hz [f_lo, f_hi] and maxwell_terms; the Maxwell branches are fitted here once to
+ * refuse a law that cannot be fitted at its key (the analyses fit them again for their plans). */
 static ft_status parse_loss_law(ft__vctx *c, const ft__ynode *n, ft_support *s)
 {
     int law = FT_LOSS_CONSTANT;
@@ -180,7 +181,7 @@ static ft_status parse_loss_law(ft__vctx *c, const ft__ynode *n, ft_support *s)
     s->maxwell_band_hz[1] = b[1];
     s->maxwell_terms = (int)terms;
     char err[256] = "";
-    if (ft_support_maxwell_fit(s, err, sizeof err) != FT_OK)
+    if (ft_support_loss_law_check(s, err, sizeof err) != FT_OK)
         return ft__key_fail(c, n, has_band ? "maxwell_band_hz" : "loss_law", "%s", err);
     return FT_OK;
 }

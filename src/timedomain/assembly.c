@@ -233,6 +233,10 @@ ft_status ft__td_assemble(ft_time_domain_plan *p, const td_mesh *m)
             return ft__td_fail(p, FT_ERR_INVALID, "a hanging-sleeper defect on a support with "
                                "loss_law maxwell is not supported (its unilateral ballast has no "
                                "branches); use the constant law");
+    /* the supports' Maxwell branches, fitted once for the plan (maxwell.c reads them) */
+    st = ft__law_table_build(&p->laws, &p->cell);
+    if (st != FT_OK)
+        return ft__td_fail(p, st, "%s", ft_errmsg());
     if (!p->f_grav || ft__td_assemble_rail(p, &T) || assemble_supports(p, m, &T))
         st = ft__td_fail(p, FT_ERR_NOMEM, "out of memory");
     else

@@ -14,15 +14,27 @@
  * Only the runs of a plan with such springs pay for it (n_mx > 0). */
 #include "timedomain/td_run.h"
 
+#include <stddef.h>
 #include <stdlib.h>
 #include <string.h>
+
+/* The fit of a support of the plan's cell: s is bodies[i].support, its body's first member. */
+static const ft__maxwell_fit *fit_of(const ft_time_domain_plan *p, const ft_support *s)
+{
+    const ft_support_body *b =
+        (const ft_support_body *)(const void *)((const char *)s - offsetof(ft_support_body, support));
+    return ft__law_of(&p->laws, (size_t)(b - p->cell.bodies));
+}
 
 int ft__td_mx_add(ft_time_domain_plan *p, const ft_support *s, int which, const long dof[3],
                   const double cf[3], double k)
 {
     if (s->loss_law != FT_LOSS_MAXWELL)
         return 0;
-    const double *x = s->maxwell_x[which == FT_SPRING_PAD ? 0 : 1];
+    const ft__maxwell_fit *fit = fit_of(p, s);
+    if (!fit)
+        return -1; /* not reached: ft__td_assemble fitted every Maxwell law of the cell */
+    const double *x = fit->x[which == FT_SPRING_PAD ? 0 : 1];
     if (p->n_mx == p->cap_mx) {
         const size_t cap = p->cap_mx ? 2 * p->cap_mx : 16;
         td_mx *m = realloc(p->mx, cap * sizeof *m);
@@ -37,10 +49,10 @@ int ft__td_mx_add(ft_time_domain_plan *p, const ft_support *s, int which, const 
         m->dof[r] = dof[r];
         m->cf[r] = dof[r] >= 0 ? cf[r] : 0.0;
     }
-    m->nt = s->maxwell_terms;
+    m->nt = fit->n;
     for (int j = 0; j < m->nt; j++) {
         m->k[j] = x[j] * k;
-        m->tau[j] = s->maxwell_tau[j];
+        m->tau[j] = fit->tau[j];
     }
     return 0;
 }

@@ -244,6 +244,7 @@ void ft_time_domain_plan_destroy(ft_time_domain_plan *p)
     if (!p)
         return;
     ft_cell_free(&p->cell);
+    ft__law_table_free(&p->laws);
     FT__FREE_ALL(p->defects, p->profile, p->node_x, p->elem, p->shapes, p->hang, p->sup, p->mx);
     ft__td_pattern_free(&p->pat);
     FT__FREE_ALL(p->K, p->M, p->Cv, p->Ce, p->f_grav);

@@ -6,6 +6,7 @@
 #include <stddef.h>
 
 #include "floqtrack/time_domain.h"
+#include "model/loss_law.h"
 
 /* The per-step kernels are also compiled for x86-64-v3 (AVX2, FMA) and picked at load time
  * where the processor has it (GCC function multi-versioning); elsewhere the plain build. Not
@@ -231,6 +232,7 @@ struct ft_time_domain_plan {
     td_sup *sup;                    /* n_supports, sorted by x */
     size_t n_mx, cap_mx;            /* the springs with a Maxwell loss law (maxwell.c) */
     td_mx *mx;
+    ft__law_table laws;             /* the cell's fitted Maxwell laws (model/loss_law.h) */
 
     td_pattern pat;
     td_ordering ord;
@@ -314,8 +316,9 @@ ft_status ft__td_auto_track_length(ft_time_domain_plan *p, const ft_cell *cell,
 
 /* ---- the Maxwell loss law (maxwell.c) --------------------------------------------------- */
 
-/* Record the branches of the spring `which` of support s (k its stiffness, on the coordinate
- * sum cf_r u[dof_r]) if its law is Maxwell. Nonzero when out of memory. */
+/* Record the branches of the spring `which` of support s (a body's support in p->cell; k its
+ * stiffness, on the coordinate sum cf_r u[dof_r]) if its law is Maxwell, with the fit of
+ * p->laws. Nonzero when out of memory. */
 int ft__td_mx_add(ft_time_domain_plan *p, const ft_support *s, int which, const long dof[3],
                   const double cf[3], double k);
 

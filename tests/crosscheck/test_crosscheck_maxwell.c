@@ -27,7 +27,7 @@ int main(void)
     const ft_layout classic = {.kind = FT_LAYOUT_CLASSIC, .spacing = 0.6};
     ft_cell cell;
     char err[512];
-    if (ft_support_maxwell_fit(&chain, err, sizeof err) != FT_OK
+    if (ft_support_loss_law_check(&chain, err, sizeof err) != FT_OK
         || ft_cell_build(&cell, &rail, &chain, NULL, &classic, err, sizeof err) != FT_OK) {
         printf("FAIL cell: %s\n", err);
         return 1;

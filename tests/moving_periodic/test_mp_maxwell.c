@@ -17,7 +17,7 @@ int main(void)
     sm.maxwell_band_hz[0] = 1.0;
     sm.maxwell_band_hz[1] = 2000.0;
     char err[256] = "";
-    if (ft_support_maxwell_fit(&sm, err, sizeof err) != FT_OK) {
+    if (ft_support_loss_law_check(&sm, err, sizeof err) != FT_OK) {
         fprintf(stderr, "fit: %s\n", err);
         return 2;
     }
