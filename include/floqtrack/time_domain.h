@@ -256,7 +256,8 @@ ft_status ft_time_domain_run(ft_time_domain_plan *plan, double speed_m_s,
 /* ft_time_domain_run at speed_m_s (no history) that also records, for every support body of the
  * track (ft_time_domain_plan_info.n_supports of them, missing ones removed, sorted along the
  * track), the largest compressive sleeper-ballast force over the whole run, N: the ballast
- * spring force k z + c z' (hanging sleepers: their unilateral ballast force) in the static start
+ * spring force k z + c z' with, under loss_law maxwell, the forces of its branches
+ * (src/timedomain/maxwell.c; hanging sleepers: their unilateral ballast force) in the static start
  * state and after every step, dead weight of rail and sleepers included. Supports without a
  * ballast spring (rigid, pad on a rigid base, ft_support.hanging) get 0. Sleepers the wheel
  * never passes keep roughly their dead-weight force. max_ballast_force_n is required;

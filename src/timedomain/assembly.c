@@ -106,6 +106,7 @@ static int assemble_body(ft_time_domain_plan *p, const td_mesh *m, size_t i, td_
     sp->dof = -1;
     sp->hang = -1;
     sp->hang2 = -1;
+    sp->mx = -1;
     if (s->kind == FT_SUPPORT_RIGID)
         return 0;
     /* a Maxwell law carries the loss factors in its branches (maxwell.c), not in E */
@@ -162,6 +163,8 @@ static int assemble_body(ft_time_domain_plan *p, const td_mesh *m, size_t i, td_
         const long dof[3] = {z, -1, -1};
         const double cf[3] = {1.0, 0.0, 0.0};
         terr |= ft__td_mx_add(p, s, FT_SPRING_BALLAST, dof, cf, b->ballast.stiffness);
+        if (s->loss_law == FT_LOSS_MAXWELL) /* the branches of its ballast force */
+            sp->mx = (long)p->n_mx - 1;
     }
     if (b->pitch) {
         const double J = s->has_sleeper ? s->sleeper_pitch_inertia : 0.0;

@@ -162,6 +162,23 @@ void ft__td_mx_update(td_run *R)
     }
 }
 
+double ft__td_ballast_force(const td_run *R, const td_sup *sp, int at_rest)
+{
+    const double z = R->u[sp->dof];
+    if (at_rest)
+        return sp->k * z;
+    double F = sp->k * z + (sp->c_visc + sp->k_loss / R->wref) * ft__td_velocity(R, sp->dof);
+    if (sp->mx >= 0 && R->mxf) {
+        /* the branches carry the law's loss (and its stiffening): a force of k z + c z' alone
+         * would leave out all of it (sp->k_loss is 0 under a Maxwell law) */
+        const td_mx *m = &R->p->mx[sp->mx];
+        const double *fb = R->mxf + (size_t)sp->mx * FT_MAXWELL_MAX_TERMS;
+        for (int j = 0; j < m->nt; j++)
+            F += fb[j];
+    }
+    return F;
+}
+
 void ft__td_mx_run_free(td_run *R)
 {
     free(R->mxf);

@@ -19,7 +19,6 @@ static void ballast_peak(const td_run *R, int at_rest, double *fb)
         const td_sup *sp = &p->sup[i];
         if (sp->dof < 0)
             continue;
-        const double z = R->u[sp->dof];
         double F;
         if (sp->hang >= 0) {
             /* the unilateral spring(s) of a hanging sleeper */
@@ -34,9 +33,7 @@ static void ballast_peak(const td_run *R, int at_rest, double *fb)
             }
         }
         else
-            F = sp->k * z + (at_rest ? 0.0
-                                     : (sp->c_visc + sp->k_loss / R->wref)
-                                           * ft__td_velocity(R, sp->dof));
+            F = ft__td_ballast_force(R, sp, at_rest);
         if (F > fb[i])
             fb[i] = F;
     }

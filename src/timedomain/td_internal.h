@@ -196,6 +196,7 @@ typedef struct td_sup {
     double k;           /* ballast stiffness, N/m */
     double c_visc;      /* ballast damping, N s/m */
     double k_loss;      /* eta k (mapped to eta k / omega_ref) */
+    long mx;            /* its ballast's Maxwell branches: index into plan->mx, -1: none */
 } td_sup;
 
 /* A spring with a Maxwell loss law (maxwell.c): its coordinate d = sum_r cf_r u[dof_r]

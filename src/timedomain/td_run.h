@@ -104,6 +104,10 @@ void ft__td_mx_start(td_run *R);
 const double *ft__td_mx_force(td_run *R, const double *f);
 /* After the update (the new displacements in R->u): the branch forces of the step. */
 void ft__td_mx_update(td_run *R);
+/* The sleeper-ballast force of a support with a linear ballast spring (sp->dof >= 0, not
+ * hanging) in the current state: k z + (c + eta k / omega_ref) z' and, with a Maxwell law, the
+ * forces of its branches (at_rest: the static state, k z, the branches relaxed). */
+double ft__td_ballast_force(const td_run *R, const td_sup *sp, int at_rest);
 void ft__td_mx_run_free(td_run *R);
 
 /* ---- vehicle.c --------------------------------------------------------------------------- */

@@ -1,6 +1,6 @@
 # tests/timedomain — the time-domain module (docs/theory-time-domain.md).
 foreach t : ['test_td_elements', 'test_td_frequency', 'test_td_contact',
-    'test_td_settlement', 'test_td_trends', 'test_td_hertz']
+    'test_td_settlement', 'test_td_trends', 'test_td_hertz', 'test_td_maxwell_force']
   exe = executable(t, t + '.c', dependencies : floqtrack_dep,
     include_directories : test_common_inc)
   test(t, exe, suite : 'timedomain', timeout : 180)
