@@ -58,6 +58,11 @@ typedef struct ft_moving_analysis_request {
  * with count 0. */
 typedef struct ft_moving_analysis {
     int equivalent;                  /* 1: discrete supports smeared into a foundation       */
+    int law_not_smeared;             /* 1: the supports carry loss_law maxwell, which a
+                                        Winkler foundation (one ft_spring) cannot: the
+                                        continuous module's damped outputs (the response map,
+                                        the constant load against speed) are not computed;
+                                        the periodic track carries the law                    */
     ft_spring foundation;            /* N/m^2, the foundation of the continuous maps         */
     ft_moving_continuous_result continuous;
     size_t n_profile;                /* 3 speeds x points around the load (damped track)     */

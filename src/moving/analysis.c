@@ -273,14 +273,21 @@ ft_status ft_moving_analyse(const ft_cell *cell, const ft_moving_analysis_reques
     if (!(a->foundation.stiffness > 0.0))
         return ft__fail(FT_ERR_INVALID, "moving_load: the track has no elastic support to smear "
                                         "into a foundation (rigid supports)");
+    /* a Maxwell law smeared into the foundation would keep its static stiffness only (its
+     * phase at omega -> 0 is 0): the continuous module's damped results would be those of an
+     * undamped foundation, silently, so they are not computed (law_not_smeared); its undamped
+     * maps (k*(0) = k) and the periodic track, which carries the law, are */
+    for (size_t i = 0; i < cell->n_bodies; i++)
+        a->law_not_smeared |= cell->bodies[i].support.loss_law == FT_LOSS_MAXWELL;
     const int damped = a->foundation.loss_factor > 0.0 || a->foundation.damping > 0.0
                        || cell->rail.loss_factor > 0.0;
-    ft_status st = continuous_maps(cell, m, damped, a);
+    const int smeared = damped && !a->law_not_smeared; /* the foundation's damping is right */
+    ft_status st = continuous_maps(cell, m, smeared, a);
     if (st == FT_OK && damped)
-        st = profiles(cell, m, a);
+        st = profiles(cell, m, a); /* a discrete layout's from the periodic track */
     if (st == FT_OK && a->equivalent)
         st = periodic_track(cell, m, a);
-    if (st == FT_OK && m->force_constant_n > 0.0 && damped)
+    if (st == FT_OK && m->force_constant_n > 0.0 && smeared)
         st = constant_load(cell, m, a);
     if (st != FT_OK)
         ft_moving_analysis_free(a);

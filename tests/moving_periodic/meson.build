@@ -2,7 +2,8 @@
 # The tests include the module's internal hooks (src/moving/periodic.h) and GSL, both provided
 # by floqtrack_dep.
 foreach t : ['test_mp_vzero', 'test_mp_continuous', 'test_mp_periodicity', 'test_mp_symmetry',
-             'test_mp_internal', 'test_mp_layouts', 'test_mp_profile', 'test_mp_maxwell']
+             'test_mp_internal', 'test_mp_layouts', 'test_mp_profile', 'test_mp_maxwell',
+             'test_mp_supercritical']
   exe = executable(t, t + '.c', dependencies : floqtrack_dep,
     include_directories : test_common_inc)
   test(t, exe, suite : 'moving_periodic', timeout : 300)
