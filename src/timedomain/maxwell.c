@@ -13,6 +13,7 @@
  * rest of the scheme: the harmonic steady state is the frequency domain's at that frequency.
  * Only the runs of a plan with such springs pay for it (n_mx > 0). */
 #include "timedomain/td_run.h"
+#include "util/util.h"
 
 #include <stddef.h>
 #include <stdlib.h>
@@ -35,14 +36,10 @@ int ft__td_mx_add(ft_time_domain_plan *p, const ft_support *s, int which, const 
     if (!fit)
         return -1; /* not reached: ft__td_assemble fitted every Maxwell law of the cell */
     const double *x = fit->x[which == FT_SPRING_PAD ? 0 : 1];
-    if (p->n_mx == p->cap_mx) {
-        const size_t cap = p->cap_mx ? 2 * p->cap_mx : 16;
-        td_mx *m = realloc(p->mx, cap * sizeof *m);
-        if (!m)
-            return -1;
-        p->mx = m;
-        p->cap_mx = cap;
-    }
+    td_mx *grown = ft__reserve_one(p->mx, p->n_mx, &p->cap_mx, sizeof *p->mx, 16);
+    if (!grown)
+        return -1;
+    p->mx = grown;
     td_mx *m = &p->mx[p->n_mx++];
     memset(m, 0, sizeof *m);
     for (int r = 0; r < 3; r++) {
