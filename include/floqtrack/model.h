@@ -47,6 +47,23 @@ typedef struct ft_spring {
     double damping;     /* N s/m (N m s/rad, N s/m^2)                           */
 } ft_spring;
 
+/* How the loss factors of a support's pad and ballast act (docs/theory-bands.md, "The causal
+ * loss law"). */
+typedef enum ft_loss_law {
+    FT_LOSS_CONSTANT = 0, /* k (1 + i eta) at every frequency (the moving-load modules sign it
+                             by the ground frequency: ft_moving_loss_model)               */
+    FT_LOSS_MAXWELL = 1   /* a generalised Maxwell solid, causal in every analysis:
+                             k*(omega) = k (1 + sum_j x_j i omega tau_j / (1 + i omega tau_j)),
+                             its loss factor ~ eta over maxwell_band_hz, k*(0) = k        */
+} ft_loss_law;
+
+/* Most branches of a Maxwell law (ft_support.maxwell_terms). */
+#define FT_MAXWELL_MAX_TERMS 24
+/* The defaults of a Maxwell law where the study does not give them. */
+#define FT_MAXWELL_TERMS_DEFAULT 12
+#define FT_MAXWELL_BAND_LO_DEFAULT 1.0
+#define FT_MAXWELL_BAND_HI_DEFAULT 2000.0
+
 typedef enum ft_support_kind {
     FT_SUPPORT_ELASTIC = 0, /* pad [-> sleeper mass -> ballast] -> ground */
     FT_SUPPORT_RIGID = 1    /* rigid simple support: w = 0, rotation free */
@@ -66,10 +83,29 @@ typedef struct ft_support {
                                    sleeper, frequency domain): it hangs on its pads alone  */
     ft_spring ballast;          /* heave, N/m                                     */
     ft_spring ballast_pitch;    /* pitch, N m/rad (double-fastener)               */
+    /* The loss law of the pad and the ballast (heave and pitch), each with its own loss
+     * factor; FT_LOSS_CONSTANT (0) unless set. Of a Maxwell law the user gives the band and
+     * the number of branches only: each analysis fits the branches once, when its plan is
+     * made (one fit per distinct law of the cell), and keeps them to itself. */
+    ft_loss_law loss_law;
+    int maxwell_terms;          /* N, 1 .. FT_MAXWELL_MAX_TERMS                        */
+    double maxwell_band_hz[2];  /* [f_lo, f_hi]: the branches' relaxation frequencies  */
 } ft_support;
 
+const char *ft_loss_law_name(ft_loss_law law);
+ft_status ft_loss_law_from_name(const char *name, ft_loss_law *law);
+
+/* Check that the Maxwell law of a support can be fitted as the analyses fit it: relaxation
+ * frequencies log-uniform over the band widened by half a decade at each end, weights >= 0 by
+ * least squares on the loss factor at 8 N + 1 log-spaced frequencies of the band, the static
+ * stiffness of each spring its `stiffness` (docs/theory-bands.md, "The causal loss law").
+ * FT_OK for the constant law; FT_ERR_INVALID (message in err) for a band or count out of
+ * range, a negative loss factor or a fit that fails. */
+ft_status ft_support_loss_law_check(const ft_support *support, char *err, size_t errlen);
+
 /* Dynamic stiffness of a single-fastener support chain seen by the rail (N/m):
- * K = kp (kb - omega^2 Ms) / (kp + kb - omega^2 Ms). Rigid supports return INFINITY. */
+ * K = kp (kb - omega^2 Ms) / (kp + kb - omega^2 Ms), with the support's loss law (a Maxwell
+ * law is fitted at each call: NAN if it cannot be). Rigid supports return INFINITY. */
 ft_complex ft_support_point_stiffness(const ft_support *support, double omega);
 
 /* K(omega) of one spring, with or without damping. */

@@ -8,10 +8,21 @@
 #include <string.h>
 
 #include "floqtrack/moving_periodic.h"
+#include "model/loss_law.h"
 
 /* (b) a constant unit force moving at V: the deflection under it at every step of the result
  * window against the periodic-track solution w(s) = Re sum_n W_n e^{i 2 pi n s / P}, s the
  * load's cell coordinate. */
+/* The longest relaxation time of the cell's Maxwell laws (0 without): the time domain starts at
+ * rest with its branches relaxed, and the start's trace decays with it. */
+static double longest_relaxation(const ft_cell *cell)
+{
+    double t = 0.0;
+    for (size_t i = 0; i < cell->n_bodies; i++)
+        t = fmax(t, ft__maxwell_longest_tau(&cell->bodies[i].support));
+    return t;
+}
+
 ft_status ft__xc_check_moving(xc_ctx *c)
 {
     const double *kmh = NULL;
@@ -46,7 +57,10 @@ ft_status ft__xc_check_moving(xc_ctx *c)
             st = FT_ERR_NUMERIC;
             break;
         }
-        const double run_in = ft__xc_run_in(P, V[i]);
+        /* 4 relaxation times of the slowest Maxwell branch: with a band from 1 Hz (0.5 s) the
+         * 0.2 s run-in left 4.7 % at 50 km/h, with one from 10 Hz 0.27 % */
+        const double run_in = fmax(ft__xc_run_in(P, V[i]),
+                                   4.0 * longest_relaxation(c->cell) * V[i]);
         const double x0 = w0 - run_in;
         if (x0 < c->vinfo.absorbing_length) {
             SET_ERR_C(c, "crosscheck (b): at %g km/h the run-in of %g m does not fit on the track "

@@ -79,18 +79,17 @@ int ft__td_assemble_rail(ft_time_domain_plan *p, td_triplets *T)
  * sleeper with pitch (td_internal.h), appended to p->hang. */
 static void hanging_springs(ft_time_domain_plan *p, const tbody *b, long z, long th)
 {
-    const ft_support *s = &b->s;
     const int two = b->pitch;
-    const double kb = s->ballast.stiffness;
-    const double e = two && kb > 0.0 ? sqrt(s->ballast_pitch.stiffness / kb) : 0.0;
+    const double kb = b->ballast.stiffness;
+    const double e = two && kb > 0.0 ? sqrt(b->ballast_pitch.stiffness / kb) : 0.0;
     for (int j = 0; j < (two ? 2 : 1); j++) {
         td_hang *h = &p->hang[p->n_hang++];
         h->dof = z;
         h->dof2 = two ? th : -1;
         h->arm = two ? (j == 0 ? -e : e) : 0.0;
         h->k = two ? 0.5 * kb : kb;
-        h->c_visc = (two ? 0.5 : 1.0) * s->ballast.damping;
-        h->k_loss = s->ballast.loss_factor * h->k;
+        h->c_visc = (two ? 0.5 : 1.0) * b->ballast.damping;
+        h->k_loss = b->ballast.loss_factor * h->k;
         h->settlement = b->settlement;
         h->x = b->xc;
     }
@@ -102,29 +101,36 @@ static int assemble_body(ft_time_domain_plan *p, const td_mesh *m, size_t i, td_
                          td_triplets *T)
 {
     const tbody *b = &m->tb[i];
-    const ft_support *s = &b->s;
+    const ft_support *s = b->s;
     sp->x = b->xc;
     sp->dof = -1;
     sp->hang = -1;
     sp->hang2 = -1;
+    sp->mx = -1;
     if (s->kind == FT_SUPPORT_RIGID)
         return 0;
+    /* a Maxwell law carries the loss factors in its branches (maxwell.c), not in E */
+    const double lawf = s->loss_law == FT_LOSS_MAXWELL ? 0.0 : 1.0;
     if (s->has_ballast && !s->hanging) {
         sp->dof = m->dz[i];
-        sp->k = s->ballast.stiffness;
-        sp->c_visc = s->ballast.damping;
-        sp->k_loss = s->ballast.loss_factor * s->ballast.stiffness;
+        sp->k = b->ballast.stiffness;
+        sp->c_visc = b->ballast.damping;
+        sp->k_loss = lawf * b->ballast.loss_factor * b->ballast.stiffness;
         if (b->hanging) {
             sp->hang = (long)p->n_hang; /* the entries hanging_springs adds */
             sp->hang2 = b->pitch ? (long)p->n_hang + 1 : -1;
         }
     }
     int terr = 0;
-    const double kp = s->pad.stiffness, cp = s->pad.damping;
-    const double ep = s->pad.loss_factor * kp;
+    const double kp = b->pad.stiffness, cp = b->pad.damping;
+    const double ep = lawf * b->pad.loss_factor * kp;
     if (!s->has_ballast) {
-        for (int j = 0; j < b->nf; j++)
-            terr |= add_spring(T, m->dw[b->node[j]], -2, kp, cp, ep);
+        for (int j = 0; j < b->nf; j++) {
+            const long dof[3] = {m->dw[b->node[j]], -1, -1};
+            const double cf[3] = {1.0, 0.0, 0.0};
+            terr |= add_spring(T, dof[0], -2, kp, cp, ep);
+            terr |= ft__td_mx_add(p, s, FT_SPRING_PAD, dof, cf, kp);
+        }
         return terr;
     }
     const long z = m->dz[i], th = m->dth[i];
@@ -141,6 +147,7 @@ static int assemble_body(ft_time_domain_plan *p, const td_mesh *m, size_t i, td_
                 const double f = cf[r] * cf[c];
                 terr |= ft__td_triplets_add(T, dofs[r], dofs[c], f * kp, 0.0, f * cp, f * ep);
             }
+        terr |= ft__td_mx_add(p, s, FT_SPRING_PAD, dofs, cf, kp);
     }
     const double ms = s->has_sleeper ? s->sleeper_mass : 0.0;
     terr |= ft__td_triplets_add(T, z, z, 0.0, ms, 0.0, 0.0);
@@ -151,15 +158,25 @@ static int assemble_body(ft_time_domain_plan *p, const td_mesh *m, size_t i, td_
     } else if (b->hanging) {
         hanging_springs(p, b, z, th);
     } else {
-        terr |= add_spring(T, z, -2, s->ballast.stiffness, s->ballast.damping,
-                           s->ballast.loss_factor * s->ballast.stiffness);
+        terr |= add_spring(T, z, -2, b->ballast.stiffness, b->ballast.damping,
+                           lawf * b->ballast.loss_factor * b->ballast.stiffness);
+        const long dof[3] = {z, -1, -1};
+        const double cf[3] = {1.0, 0.0, 0.0};
+        terr |= ft__td_mx_add(p, s, FT_SPRING_BALLAST, dof, cf, b->ballast.stiffness);
+        if (s->loss_law == FT_LOSS_MAXWELL) /* the branches of its ballast force */
+            sp->mx = (long)p->n_mx - 1;
     }
     if (b->pitch) {
         const double J = s->has_sleeper ? s->sleeper_pitch_inertia : 0.0;
         terr |= ft__td_triplets_add(T, th, th, 0.0, J, 0.0, 0.0);
-        if (!s->hanging && !b->hanging)
-            terr |= add_spring(T, th, -2, s->ballast_pitch.stiffness, s->ballast_pitch.damping,
-                               s->ballast_pitch.loss_factor * s->ballast_pitch.stiffness);
+        if (!s->hanging && !b->hanging) {
+            const long dof[3] = {th, -1, -1};
+            const double cf[3] = {1.0, 0.0, 0.0};
+            terr |= add_spring(T, th, -2, b->ballast_pitch.stiffness, b->ballast_pitch.damping,
+                               lawf * b->ballast_pitch.loss_factor * b->ballast_pitch.stiffness);
+            terr |= ft__td_mx_add(p, s, FT_SPRING_BALLAST_PITCH, dof, cf,
+                                  b->ballast_pitch.stiffness);
+        }
     }
     return terr;
 }
@@ -169,7 +186,7 @@ static int assemble_supports(ft_time_domain_plan *p, const td_mesh *m, td_triple
 {
     size_t nh = 0;
     for (size_t i = 0; i < m->nb; i++)
-        if (m->tb[i].hanging && !m->tb[i].missing && !m->tb[i].s.hanging)
+        if (m->tb[i].hanging && !m->tb[i].missing && !m->tb[i].s->hanging)
             nh += m->tb[i].pitch ? 2 : 1;
     p->hang = calloc(nh ? nh : 1, sizeof *p->hang);
     p->sup = calloc(p->n_supports ? p->n_supports : 1, sizeof *p->sup);
@@ -177,6 +194,7 @@ static int assemble_supports(ft_time_domain_plan *p, const td_mesh *m, td_triple
         return -1;
     int terr = 0;
     size_t ns = 0;
+    p->n_mx = 0;
     for (size_t i = 0; i < m->nb; i++)
         if (!m->tb[i].missing)
             terr |= assemble_body(p, m, i, &p->sup[ns++], T);
@@ -213,6 +231,15 @@ ft_status ft__td_assemble(ft_time_domain_plan *p, const td_mesh *m)
     memset(&T, 0, sizeof T);
     p->f_grav = calloc(p->n_dof, sizeof *p->f_grav);
     ft_status st;
+    for (size_t i = 0; i < m->nb; i++)
+        if (m->tb[i].hanging && !m->tb[i].missing && m->tb[i].s->loss_law == FT_LOSS_MAXWELL)
+            return ft__td_fail(p, FT_ERR_INVALID, "a hanging-sleeper defect on a support with "
+                               "loss_law maxwell is not supported (its unilateral ballast has no "
+                               "branches); use the constant law");
+    /* the supports' Maxwell branches, fitted once for the plan (maxwell.c reads them) */
+    st = ft__law_table_build(&p->laws, &p->cell);
+    if (st != FT_OK)
+        return ft__td_fail(p, st, "%s", ft_errmsg());
     if (!p->f_grav || ft__td_assemble_rail(p, &T) || assemble_supports(p, m, &T))
         st = ft__td_fail(p, FT_ERR_NOMEM, "out of memory");
     else

@@ -20,7 +20,6 @@ static void ballast_peak(const td_run *R, int at_rest, double *fb)
         const td_sup *sp = &p->sup[i];
         if (sp->dof < 0)
             continue;
-        const double z = R->u[sp->dof];
         double F;
         if (sp->hang >= 0) {
             /* the unilateral spring(s) of a hanging sleeper */
@@ -35,9 +34,7 @@ static void ballast_peak(const td_run *R, int at_rest, double *fb)
             }
         }
         else
-            F = sp->k * z + (at_rest ? 0.0
-                                     : (sp->c_visc + sp->k_loss / R->wref)
-                                           * ft__td_velocity(R, sp->dof));
+            F = ft__td_ballast_force(R, sp, at_rest);
         if (F > fb[i])
             fb[i] = F;
     }
@@ -76,7 +73,7 @@ static int wheel_step(td_run *R, const point_shape *ps, const td_col *const col[
                       vehicle_state *vs, double rough, double CH, double *P)
 {
     const ft_time_domain_plan *p = R->p;
-    ft__td_predict(R, p->f_grav);
+    ft__td_predict(R, ft__td_mx_force(R, p->f_grav)); /* f_grav without Maxwell springs */
     double zA[2], h;
     ft__td_vehicle_predict(vs, R, zA, &h);
     const double wcA = ft__td_interp(ps, R->x);
@@ -110,6 +107,8 @@ static int wheel_step(td_run *R, const point_shape *ps, const td_col *const col[
     if (p->n_hang)
         ft__td_hang_apply(R);
     ft__td_advance(R);
+    if (R->mxf)
+        ft__td_mx_update(R);
     ft__td_vehicle_advance(vs, R, zA, *P);
     return 0;
 }

@@ -6,6 +6,7 @@
 #include <stddef.h>
 
 #include "floqtrack/time_domain.h"
+#include "model/loss_law.h"
 
 /* The per-step kernels are also compiled for x86-64-v3 (AVX2, FMA) and picked at load time
  * where the processor has it (GCC function multi-versioning); elsewhere the plain build. Not
@@ -209,7 +210,17 @@ typedef struct td_sup {
     double k;           /* ballast stiffness, N/m */
     double c_visc;      /* ballast damping, N s/m */
     double k_loss;      /* eta k (mapped to eta k / omega_ref) */
+    long mx;            /* its ballast's Maxwell branches: index into plan->mx, -1: none */
 } td_sup;
+
+/* A spring with a Maxwell loss law (maxwell.c): its coordinate d = sum_r cf_r u[dof_r]
+ * (dof -1: none) and its branches k_j (N/m), tau_j (s). */
+typedef struct td_mx {
+    long dof[3];
+    double cf[3];
+    int nt;
+    double k[FT_MAXWELL_MAX_TERMS], tau[FT_MAXWELL_MAX_TERMS];
+} td_mx;
 
 struct ft_time_domain_plan {
     ft_cell cell;
@@ -234,6 +245,9 @@ struct ft_time_domain_plan {
     size_t n_hang;
     td_hang *hang;
     td_sup *sup;                    /* n_supports, sorted by x */
+    size_t n_mx, cap_mx;            /* the springs with a Maxwell loss law (maxwell.c) */
+    td_mx *mx;
+    ft__law_table laws;             /* the cell's fitted Maxwell laws (model/loss_law.h) */
 
     td_pattern pat;
     td_ordering ord;
@@ -334,6 +348,14 @@ double ft__td_run_in(const ft_time_domain_plan *p, const ft_time_domain_request 
 /* The decay table and the longest track of every speed of rq into *L. */
 ft_status ft__td_auto_track_length(ft_time_domain_plan *p, const ft_cell *cell,
                                    const ft_time_domain_request *rq, double *L);
+
+/* ---- the Maxwell loss law (maxwell.c) --------------------------------------------------- */
+
+/* Record the branches of the spring `which` of support s (a body's support in p->cell; k its
+ * stiffness, on the coordinate sum cf_r u[dof_r]) if its law is Maxwell, with the fit of
+ * p->laws. Nonzero when out of memory. */
+int ft__td_mx_add(ft_time_domain_plan *p, const ft_support *s, int which, const long dof[3],
+                  const double cf[3], double k);
 
 /* The element containing x (the last one for x = length) and the local coordinate. */
 size_t ft__td_find_element(const ft_time_domain_plan *p, double x, size_t hint, double *xi);
