@@ -136,6 +136,14 @@ void ft__td_start_mode(ft_time_domain_plan *p, const ft_cell *cell, const ft_tim
         p->start_why = "requested run_in";
         return;
     }
+    /* a Maxwell law's damping lives in its branches, which the damped start's remapping of
+     * the loss factors (C = Ce / omega_ref) does not reach: its ring estimate (scale_loss)
+     * would not hold, so such a track keeps the undamped start */
+    for (size_t i = 0; i < cell->n_bodies; i++)
+        if (cell->bodies[i].support.loss_law == FT_LOSS_MAXWELL) {
+            p->start_why = "undamped: a support carries the Maxwell loss law";
+            return;
+        }
     const ft_time_domain_vehicle *v = &rq->vehicle;
     const double g = rq->gravity > 0.0 ? rq->gravity : 9.81;
     const double P0 = (v->wheel_mass + v->body_mass) * g;
