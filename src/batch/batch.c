@@ -110,6 +110,9 @@ static int command_run(const ft_batch_options *o, ft_study_plan *plan, double t_
     r.status = calloc(r.n_cases ? r.n_cases : 1, 1);
     /* a comparison's runs are held for its summary (at most 64); a sweep holds none */
     r.held = calloc(r.is_compare ? r.n_cases : 1, sizeof *r.held);
+    /* the records of the cases computed here, for the summary (sched.c); without: read from
+     * the folders */
+    r.spool = rank == 0 && r.is_sweep ? tmpfile() : NULL;
     int rc = r.status && r.held ? open_output(&r) : FT_BATCH_NUMERIC;
     ft__output_set_batched_sync(1);
     if (rc == 0)
@@ -130,6 +133,8 @@ static int command_run(const ft_batch_options *o, ft_study_plan *plan, double t_
     for (size_t ci = 0; r.held && r.is_compare && ci < r.n_cases; ci++)
         ft_run_destroy(r.held[ci]);
     ft__case_failures_free(r.failures);
+    if (r.spool)
+        fclose(r.spool);
     free(r.held);
     free(r.status);
     return rc;

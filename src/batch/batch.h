@@ -100,6 +100,7 @@ typedef struct ft__batch {
     int plots_failed, io_failed, worst; /* worst: the worst exit status of a failed case */
     size_t n_done, n_failed, n_skipped, n_total;
     double t_start, t_load, t_solve;
+    FILE *spool;                  /* a sweep's case records (rank 0, may be NULL): sched.c */
     char title[256];              /* the study's title (the summary plot's)              */
     char swept[512];              /* the swept key paths, space-separated                */
 } ft__batch;
@@ -126,6 +127,8 @@ typedef struct ft__case_result {
     char **paths, **values;
     ft_run *held;         /* a comparison variant's run, kept for the summary           */
     char *report;         /* the headline figures, printed when the folder is committed */
+    char *record;         /* a sweep's: the text of its case record (for the spool)      */
+    size_t record_len;
     struct ft__case_result *next;
 } ft__case_result;
 
@@ -172,12 +175,12 @@ int ft__writes(const char *name, int is_dir, void *user);
 int ft__write_summary(ft__batch *r);
 
 /* Stage cases.csv for cases [0, n) whose status is CASE_DONE / CASE_SKIPPED (a record in
- * dirfd) or CASE_FAILED (failures); list (may be NULL) receives the run.json entry of each
+ * spool, sched.c, or in dirfd) or CASE_FAILED (failures); list (may be NULL) receives the run.json entry of each
  * case as text, one at a time (the entries of the "cases" array, indented and separated as in
  * run.json: memory does not grow with the number of cases). */
 int ft__stage_cases_csv(ft__stage *stage, int dirfd, size_t n, const unsigned char *status,
-                        const ft__case_failure *failures, FILE *list, int *has_band, char *err,
-                        size_t errlen);
+                        const ft__case_failure *failures, FILE *spool, FILE *list,
+                        int *has_band, char *err, size_t errlen);
 void ft__case_failures_free(ft__case_failure *f);
 
 /* ---- shards (merge.c) and MPI (mpi.c) ---------------------------------------------------- */

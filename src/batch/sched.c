@@ -28,6 +28,14 @@
 #define BATCH_SECONDS 0.1
 enum { BATCH_MAX = 64 };
 
+/* A committed case's record waiting for the spool. */
+typedef struct ft__spooled {
+    size_t ci;
+    char *text;
+    size_t len;
+    struct ft__spooled *next;
+} ft__spooled;
+
 typedef struct sched {
     ft__batch *r;
     pthread_mutex_t mu;
@@ -44,6 +52,9 @@ typedef struct sched {
     size_t n_ready;         /* results in done                                              */
     double t_ready;         /* when the first of them arrived                               */
     int unflushed;          /* case folders renamed into OUT since the last flush of OUT    */
+    ft__spooled *pending;   /* committed records waiting for an earlier case (spool_batch)  */
+    size_t n_pending;
+    size_t spool_next;      /* the first case not yet resolved or spooled                   */
     /* progress of the one running analysis of a single case */
     char what[64];
     size_t p_done, p_total;
@@ -59,6 +70,7 @@ void ft__case_result_free(ft__case_result *res)
     free(res->paths);
     free(res->values);
     free(res->report);
+    free(res->record);
     ft_run_destroy(res->held);
     memset(res, 0, sizeof *res);
 }
@@ -230,6 +242,58 @@ static void note_failure(ft__batch *r, ft__case_result *res)
     *p = f;
 }
 
+/* The records of committed cases into the spool, in case order: the summary then reads them
+ * in one pass over one file instead of a file of each case folder (measured, issue 12:
+ * cases.csv of 10,000 cases took 0.47 s of CPU after the last case, most of it opening and
+ * reading the records). A record waits (at most SPOOL_HOLD of them) until every earlier case
+ * is resolved, so that the spool stays in case order; one that cannot wait is read from its
+ * folder, as is every record once a write to the spool failed. */
+enum { SPOOL_HOLD = 256 };
+
+static void spool_batch(sched *s, ft__case_result **batch, size_t n)
+{
+    ft__batch *r = s->r;
+    for (size_t i = 0; r->spool && i < n; i++) {
+        ft__case_result *res = batch[i];
+        if (res->rc != 0 || !res->record)
+            continue;
+        ft__spooled *e = malloc(sizeof *e), **p = &s->pending;
+        if (!e)
+            continue;
+        e->ci = res->ci;
+        e->text = res->record;
+        e->len = res->record_len;
+        res->record = NULL;
+        while (*p && (*p)->ci < e->ci)
+            p = &(*p)->next;
+        e->next = *p;
+        *p = e;
+        if (++s->n_pending > SPOOL_HOLD) { /* the last one waits longest: from its folder */
+            for (p = &s->pending; (*p)->next; p = &(*p)->next)
+                ;
+            free((*p)->text);
+            free(*p);
+            *p = NULL;
+            s->n_pending--;
+        }
+    }
+    while (r->spool && s->spool_next < r->n_cases && r->status[s->spool_next] != CASE_PENDING) {
+        ft__spooled *e = s->pending;
+        if (e && e->ci == s->spool_next) {
+            if (fprintf(r->spool, "%zu %zu\n", e->ci, e->len) < 0 ||
+                fwrite(e->text, 1, e->len, r->spool) != e->len) {
+                fclose(r->spool);
+                r->spool = NULL;
+            }
+            s->pending = e->next;
+            s->n_pending--;
+            free(e->text);
+            free(e);
+        }
+        s->spool_next++;
+    }
+}
+
 /* Commit the batch of staged case folders (flushed by their workers): a rename each. */
 static void commit_batch(sched *s, ft__case_result **batch, size_t n)
 {
@@ -289,9 +353,12 @@ static void commit_batch(sched *s, ft__case_result **batch, size_t n)
                 res->held = NULL;
             }
         }
-        ft__mpi_report(r, res);
-        ft__case_result_free(res);
-        free(res);
+    }
+    spool_batch(s, batch, n);
+    for (size_t i = 0; i < n; i++) {
+        ft__mpi_report(r, batch[i]);
+        ft__case_result_free(batch[i]);
+        free(batch[i]);
     }
 }
 
@@ -497,6 +564,12 @@ int ft__batch_run_cases(ft__batch *r)
     main_loop(&s);
     for (long i = 0; i < started; i++)
         pthread_join(t[i], NULL);
+    while (s.pending) { /* behind a case never run (an I/O failure stopped the sweep) */
+        ft__spooled *e = s.pending;
+        s.pending = e->next;
+        free(e->text);
+        free(e);
+    }
     free(t);
     free(s.queue);
     pthread_cond_destroy(&s.cv);

@@ -198,6 +198,48 @@ static int row_line(const char *line, void *user)
     return 0;
 }
 
+/* A pass over the spool of case records (sched.c: "CI LEN\n" and the record's LEN bytes, in
+ * increasing case order, not every case): the record of case ci from it when it is there,
+ * from the case folder otherwise. */
+typedef struct spool_cursor {
+    FILE *f;      /* NULL: no (more) spool */
+    size_t ci;    /* the case of the entry read next */
+    size_t len;
+} spool_cursor;
+
+static void spool_head(spool_cursor *c)
+{
+    if (c->f && fscanf(c->f, "%zu %zu", &c->ci, &c->len) != 2)
+        c->f = NULL;
+    if (c->f && fgetc(c->f) != '\n')
+        c->f = NULL;
+}
+
+static void spool_start(spool_cursor *c, FILE *spool)
+{
+    c->f = spool && fflush(spool) == 0 && fseek(spool, 0, SEEK_SET) == 0 ? spool : NULL;
+    spool_head(c);
+}
+
+static int case_record(spool_cursor *c, int dirfd, size_t ci, ft__outdir_record_fn fn,
+                       void *user)
+{
+    char folder[40];
+    snprintf(folder, sizeof folder, "case-%03zu", ci + 1);
+    if (!c->f || c->ci != ci)
+        return ft__outdir_read_record(dirfd, folder, fn, user);
+    char *text = malloc(c->len + 1);
+    const int got = text && fread(text, 1, c->len, c->f) == c->len;
+    int rc = got ? ft__outdir_parse_record(text, c->len, fn, user) : -1;
+    free(text);
+    if (!got) { /* unreadable: this record and the rest from the folders */
+        c->f = NULL;
+        rc = ft__outdir_read_record(dirfd, folder, fn, user);
+    }
+    spool_head(c);
+    return rc;
+}
+
 typedef struct cases_ctx {
     int dirfd;
     size_t n;
@@ -206,6 +248,7 @@ typedef struct cases_ctx {
     columns cols;
     FILE *list;
     size_t n_listed;
+    FILE *spool;
 } cases_ctx;
 
 static void folder_of(size_t ci, char *buf, size_t len)
@@ -270,6 +313,8 @@ static ft_status emit_cases(int fd, const void *ctx, char *err, size_t errlen)
     fputc('\n', f);
     row w = {c, calloc(c->n_paths + 1, sizeof(char *)), 0, calloc(c->fig.n + 1, sizeof *w.fig)};
     const ft__case_failure *fl = x->failures;
+    spool_cursor sc;
+    spool_start(&sc, x->spool);
     for (size_t ci = 0; w.values && w.fig && ci < x->n; ci++) {
         const int st = x->status[ci];
         while (fl && fl->ci < ci)
@@ -286,7 +331,7 @@ static ft_status emit_cases(int fd, const void *ctx, char *err, size_t errlen)
                 w.values[w.n_values++] = ft__strdup(fl->values[k]);
             error = fl->message ? fl->message : "failed";
         } else {
-            (void)ft__outdir_read_record(x->dirfd, folder, row_line, &w);
+            (void)case_record(&sc, x->dirfd, ci, row_line, &w);
         }
         fprintf(f, "%zu", ci + 1);
         for (size_t k = 0; k < c->n_paths; k++) {
@@ -319,16 +364,16 @@ static ft_status emit_cases(int fd, const void *ctx, char *err, size_t errlen)
 }
 
 int ft__stage_cases_csv(ft__stage *stage, int dirfd, size_t n, const unsigned char *status,
-                        const ft__case_failure *failures, FILE *list, int *has_band, char *err,
-                        size_t errlen)
+                        const ft__case_failure *failures, FILE *spool, FILE *list,
+                        int *has_band, char *err, size_t errlen)
 {
-    cases_ctx x = {dirfd, n, status, failures, {{NULL, 0, 0}, NULL, 0, 0, 0}, list, 0};
+    cases_ctx x = {dirfd, n, status, failures, {{NULL, 0, 0}, NULL, 0, 0, 0}, list, 0, spool};
+    spool_cursor sc;
+    spool_start(&sc, spool);
     for (size_t ci = 0; ci < n; ci++) /* pass 1: the columns */
         if (status[ci] == CASE_DONE || status[ci] == CASE_SKIPPED) {
-            char folder[40];
-            folder_of(ci, folder, sizeof folder);
             const size_t had = x.cols.n_paths;
-            (void)ft__outdir_read_record(dirfd, folder, columns_line, &x.cols);
+            (void)case_record(&sc, dirfd, ci, columns_line, &x.cols);
             if (had) { /* the swept paths are taken from the first record only */
                 for (size_t k = had; k < x.cols.n_paths; k++)
                     free(x.cols.paths[k]);
@@ -475,6 +520,9 @@ int ft__stage_summary_json(ft__stage *stage, struct json_object *top, FILE *list
 
 int ft__write_summary(ft__batch *r)
 {
+    /* write_s of run.json: the whole summary after the last case (cases.csv included) but its
+     * commit, the sweep's serial tail (bench/bench_scale.sh prints it) */
+    const double t0 = ft__now_seconds();
     char err[2048] = "", stage_name[32];
     if (ft__outdir_stage(r->od, stage_name, sizeof stage_name, err, sizeof err) != FT_OK) {
         ft__eprint(r->o, FT_BATCH_MSG_ERROR, "floqtrack: %s\n", err);
@@ -492,7 +540,7 @@ int ft__write_summary(ft__batch *r)
     }
     if (rc == 0 && r->is_sweep)
         rc = ft__stage_cases_csv(stage, ft__outdir_fd(r->od), r->n_cases, r->status, r->failures,
-                                 streamed, &has_band, err, sizeof err);
+                                 r->spool, streamed, &has_band, err, sizeof err);
     else if (rc == 0)
         rc = stage_comparison(r, stage, list, err, sizeof err);
     json_object_object_add(top, "cases", list);
@@ -504,7 +552,6 @@ int ft__write_summary(ft__batch *r)
     json_object_object_add(top, "failed", failures_json(r->failures));
     json_object_object_add(top, "study_hash", json_object_new_string(r->set_hash));
     json_object_object_add(top, "n_cases", json_object_new_int64((int64_t)r->n_cases));
-    const double t0 = ft__now_seconds();
     if (rc == 0 && ft__stage_commit(stage, err, sizeof err) != FT_OK)
         rc = FT_BATCH_IO;
     ft__plot_log *log = calloc(1, sizeof *log);

@@ -378,9 +378,12 @@ static void list_files(int fd, const char *rel, textbuf *b)
 }
 
 /* Write dir/.floqtrack-case: the study's hash, the case, its swept values, every file of the
- * folder and the headline figures (for cases.csv, exactly as they will be written). */
+ * folder and the headline figures (for cases.csv, exactly as they will be written). keep (may
+ * be NULL) receives the record's text: a sweep's summary reads it from the scheduler's spool
+ * instead of the folder (sched.c). */
 static int write_record(const char *dir, const char *hash, size_t ci, const ft_study_case *sc,
-                        const ft_run *run, char *err, size_t errlen)
+                        const ft_run *run, char **keep, size_t *keep_len, char *err,
+                        size_t errlen)
 {
     textbuf b = {NULL, 0, 0, 0};
     put(&b, "floqtrack-case 1\nhash %s\ncase %zu\nname %s\n", hash, ci + 1, sc->name);
@@ -413,7 +416,12 @@ static int write_record(const char *dir, const char *hash, size_t ci, const ft_s
     } else if (ft__output_write_text_atomic(path, b.s, b.len, err, errlen) != FT_OK) {
         rc = FT_BATCH_IO;
     }
-    free(b.s);
+    if (rc == 0 && keep) {
+        *keep = b.s;
+        *keep_len = b.len;
+    } else {
+        free(b.s);
+    }
     return rc;
 }
 
@@ -566,9 +574,10 @@ static int stage_all(ft__batch *r, size_t ci, const ft_study_set *one, const ft_
     free(logs);
     const ft_run *run = search ? c->optimum_run : c->run;
     if (rc == 0 && (r->is_sweep || r->is_compare))
-        rc = write_record(dir, hash, ci, sc, run, msg, msglen);
+        rc = write_record(dir, hash, ci, sc, run, r->spool ? &res->record : NULL,
+                          &res->record_len, msg, msglen);
     else if (rc == 0 && search) /* the one case's optimum/ is a folder of its own */
-        rc = write_record(opt, hash, ci, sc, run, msg, msglen);
+        rc = write_record(opt, hash, ci, sc, run, NULL, NULL, msg, msglen);
     free(opt);
     free(dir);
     return rc;

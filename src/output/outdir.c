@@ -221,26 +221,18 @@ static ft_status manifest_write(ft__outdir *od, char *err, size_t errlen)
 
 /* ---- case records ------------------------------------------------------------------------ */
 
-int ft__outdir_read_record(int dirfd, const char *dir, ft__outdir_record_fn fn, void *user)
+int ft__outdir_parse_record(char *text, size_t len, ft__outdir_record_fn fn, void *user)
 {
-    int dfd = openat(dirfd, dir, O_RDONLY | O_DIRECTORY | O_NOFOLLOW | O_CLOEXEC);
-    if (dfd < 0)
-        return -1;
-    int fd = openat(dfd, FT_OUTDIR_RECORD, O_RDONLY | O_NOFOLLOW | O_CLOEXEC);
-    close(dfd);
-    FILE *f = fd >= 0 ? fdopen(fd, "r") : NULL;
-    if (!f) {
-        if (fd >= 0)
-            close(fd);
-        return -1;
-    }
-    char *line = NULL;
-    size_t cap = 0;
-    ssize_t n;
+    /* line by line, as getline(3) would give them: the newline cut off, an empty last piece
+     * after the final newline no line */
     int rc = -1, first = 1;
-    while ((n = getline(&line, &cap, f)) > 0) {
-        if (line[n - 1] == '\n')
-            line[--n] = '\0';
+    char *p = text, *end = text + len;
+    while (p < end) {
+        char *nl = memchr(p, '\n', (size_t)(end - p));
+        char *line = p;
+        if (nl)
+            *nl = '\0';
+        p = nl ? nl + 1 : end;
         if (first) {
             first = 0;
             if (strcmp(line, "floqtrack-case 1") != 0)
@@ -253,8 +245,39 @@ int ft__outdir_read_record(int dirfd, const char *dir, ft__outdir_record_fn fn, 
             break;
         }
     }
-    free(line);
-    fclose(f);
+    return rc;
+}
+
+int ft__outdir_read_record(int dirfd, const char *dir, ft__outdir_record_fn fn, void *user)
+{
+    int dfd = openat(dirfd, dir, O_RDONLY | O_DIRECTORY | O_NOFOLLOW | O_CLOEXEC);
+    if (dfd < 0)
+        return -1;
+    int fd = openat(dfd, FT_OUTDIR_RECORD, O_RDONLY | O_NOFOLLOW | O_CLOEXEC);
+    close(dfd);
+    if (fd < 0)
+        return -1;
+    /* read whole (a record is about 1 kB; it can grow while read: read until the end) and
+     * parsed in memory: cases.csv reads one a case */
+    size_t len = 0, cap = 4096;
+    char *text = malloc(cap + 1);
+    ssize_t got = 0;
+    while (text && (got = read(fd, text + len, cap - len)) > 0) {
+        len += (size_t)got;
+        if (len == cap) {
+            char *t = realloc(text, 2 * cap + 1);
+            if (!t) {
+                free(text);
+                text = NULL;
+                break;
+            }
+            text = t;
+            cap *= 2;
+        }
+    }
+    close(fd);
+    const int rc = text && got >= 0 ? ft__outdir_parse_record(text, len, fn, user) : -1;
+    free(text);
     return rc;
 }
 

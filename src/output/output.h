@@ -165,6 +165,8 @@ ft_status ft__outdir_commit_top(ft__outdir *od, const char *stage, const char *h
  * no valid record or fn returned non-zero. */
 typedef int (*ft__outdir_record_fn)(const char *line, void *user);
 int ft__outdir_read_record(int dirfd, const char *dir, ft__outdir_record_fn fn, void *user);
+/* The same for a record's text (modified: its newlines become NULs). */
+int ft__outdir_parse_record(char *text, size_t len, ft__outdir_record_fn fn, void *user);
 
 /* ---- commit set (stage.c) ---------------------------------------------------------------- */
 
