@@ -70,6 +70,51 @@ libfloqtrack = both_libraries('floqtrack', ft_sources,
 floqtrack_dep = declare_dependency(link_with : libfloqtrack.get_static_lib(),
   include_directories : [inc, config_inc], dependencies : ft_deps)
 
+# The tool (src/cli) links the static archives of the Debian -dev packages (option static_deps,
+# auto: when every archive is there): a run then maps 7 shared objects instead of 24, and its
+# start-up took 5-7 ms of CPU instead of 15-20 ms (perf stat of `floqtrack --version`, load
+# 10-12; the dynamic loader alone 0.6 M cycles instead of 14 M, LD_DEBUG=statistics), a fifth
+# of the 10,000-frequency bands run (issue 12). The libraries without an archive stay shared:
+# NLopt, METIS (CHOLMOD's orderings; Debian ships libmetis.so.5 without libmetis-dev), libm,
+# libc. The library itself (libfloqtrack.so, .a) links its dependencies as before.
+ft_libdir = lapack_dep.type_name() == 'pkgconfig' ? lapack_dep.get_variable(pkgconfig : 'libdir') : ''
+ft_static_names = [['fyaml', []], ['json-c', []], ['lapacke', []], ['lapack', ['lapack']],
+  ['blas', ['blas']], ['gsl', []], ['gslcblas', []], ['cholmod', []], ['amd', []],
+  ['camd', []], ['colamd', []], ['ccolamd', []], ['suitesparseconfig', []],
+  ['gfortran', []], ['quadmath', []], ['gomp', []]]
+ft_static_deps = []
+ft_static_ok = not get_option('static_deps').disabled() and ft_libdir != ''
+foreach nd : ft_static_names
+  if ft_static_ok
+    dirs = []
+    foreach sub : nd[1]
+      dirs += ft_libdir / sub
+    endforeach
+    lib = cc.find_library(nd[0], static : true, dirs : dirs, required : false)
+    ft_static_ok = lib.found()
+    ft_static_deps += lib
+  endif
+endforeach
+ft_metis_args = ['-l:libmetis.so.5']
+ft_static_ok = ft_static_ok and cc.links('int main(void) { return 0; }', args : ft_metis_args,
+  name : 'libmetis.so.5')
+if get_option('static_deps').enabled() and not ft_static_ok
+  error('static_deps: a static archive (or libmetis.so.5) is missing: see meson-log.txt')
+endif
+if ft_static_ok
+  # the library's objects again, in an archive that carries none of its shared dependencies
+  # (linking libfloqtrack.a would add them: symbols then resolve to liblapack.so & co.)
+  ft_tool_lib = static_library('floqtrack-tool',
+    objects : libfloqtrack.get_static_lib().extract_all_objects(recursive : true))
+  floqtrack_tool_dep = declare_dependency(link_with : ft_tool_lib,
+    include_directories : [inc, config_inc],
+    dependencies : ft_static_deps + [m_dep, dependency('nlopt'), dependency('threads'),
+      declare_dependency(link_args : ft_metis_args)])
+else
+  floqtrack_tool_dep = floqtrack_dep
+endif
+summary({'static dependencies (the tool)' : ft_static_ok}, section : 'Linking')
+
 install_subdir('include/floqtrack', install_dir : get_option('includedir'),
   exclude_files : ['meson.build', 'version.h.in'])
 install_subdir('plots', install_dir : get_option('datadir') / 'floqtrack')
