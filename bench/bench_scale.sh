@@ -5,7 +5,9 @@
 # figures for another floqtrack (BASELINE=path/to/floqtrack, e.g. main's build) in the same run;
 # the single 10,000-frequency bands run (REPEAT runs each, the minimum; the device flushes of
 # one run by strace); the peak memory of a sweep's summary alone, and the time of check (validation before the
-# first case) on a sweep of 99,856 cases of a 1000-support layout.
+# first case) on a sweep of 99,856 cases of a 1000-support layout. Each sweep's line ends with
+# its summary's time after the last case (run.json write_s: the serial tail) and the start-up
+# of the tool alone (floqtrack --version) is timed before the single run.
 # CPU seconds (user + sys) beside each wall time: on a shared machine the wall times of a
 # loaded run say little. CORRUGATION=1 also times the 20-speed corrugation sweep
 # (bench/bench_corrugation.sh: the shipped study, its former 120 m track, BASELINE's). Under a launcher floqtrack runs
@@ -33,8 +35,11 @@ measure() { # LABEL EXE ARGS... -> "label: wall s, CPU s, peak RSS MiB"
     [ ! -e "$tmp/out" ] || mv "$tmp/out" "$tmp/old.$runs"
     /usr/bin/time -f '%e %U %S %M' -o "$tmp/time" "$@" -o "$tmp/out" --no-plot --quiet >/dev/null 2>&1 || true
     read -r wall user sys kb <"$tmp/time"
-    printf '%-44s %8.2f s %8.2f s CPU %8.1f MiB  load %s\n' "$label" "$wall" \
-        "$(echo "$user + $sys" | bc -l)" "$(echo "$kb / 1024" | bc -l)" "$(cut -d' ' -f1 /proc/loadavg)"
+    # the summary after the last case (cases.csv, run.json; not its commit): run.json's write_s
+    ws=$(sed -n 's/.*"write_s": *\([0-9.e+-]*\).*/\1/p' "$tmp/out/run.json" 2>/dev/null | tail -n 1)
+    printf '%-44s %8.2f s %8.2f s CPU %8.1f MiB  summary %s s  load %s\n' "$label" "$wall" \
+        "$(echo "$user + $sys" | bc -l)" "$(echo "$kb / 1024" | bc -l)" "${ws:--}" \
+        "$(cut -d' ' -f1 /proc/loadavg)"
 }
 sweep 10 10 >"$tmp/s100.yaml"
 sweep 25 40 >"$tmp/s1000.yaml"
@@ -71,6 +76,20 @@ single() { # LABEL EXE JOBS -> "label: min wall s, min CPU s over REPEAT runs, d
     printf '%-44s %8.3f s %8.3f s CPU (min of %s)  flushes %s  load %s\n' "$1" "$wmin" "$cmin" \
         "${REPEAT:-15}" "$flushes" "$(cut -d' ' -f1 /proc/loadavg)"
 }
+# start-up alone (the dynamic loader, the libraries' constructors): 100 runs of floqtrack
+# --version in one timed shell loop (a run is below /usr/bin/time's 10 ms resolution), the
+# CPU per run (the loop's shell included, the same for both)
+startup() { # LABEL EXE -> CPU per run, shared libraries
+    /usr/bin/time -f '%U %S' -o "$tmp/time" sh -c \
+        'i=0; while [ $i -lt 100 ]; do "$0" --version >/dev/null; i=$((i + 1)); done' "$2" \
+        >/dev/null 2>&1 || true
+    read -r user sys <"$tmp/time"
+    printf '%-44s %8.2f ms CPU a run (100 runs), %s shared libraries  load %s\n' "$1" \
+        "$(echo "($user + $sys) * 10" | bc -l)" "$(ldd "$2" 2>/dev/null | grep -c '=>')" \
+        "$(cut -d' ' -f1 /proc/loadavg)"
+}
+startup "start-up (floqtrack --version)" "$exe"
+[ -z "${BASELINE:-}" ] || startup "baseline: start-up (floqtrack --version)" "$BASELINE"
 for j in 1 2; do
     single "bands 10,000 frequencies, --jobs $j" "$exe" $j a
     [ -z "${BASELINE:-}" ] || single "baseline: bands 10,000 frequencies, --jobs $j" "$BASELINE" $j b
