@@ -226,6 +226,11 @@ static int case_record(spool_cursor *c, int dirfd, size_t ci, ft__outdir_record_
 {
     char folder[40];
     snprintf(folder, sizeof folder, "case-%03zu", ci + 1);
+    while (c->f && c->ci < ci) { /* a case this pass does not list */
+        if (fseek(c->f, (long)c->len, SEEK_CUR) != 0)
+            c->f = NULL;
+        spool_head(c);
+    }
     if (!c->f || c->ci != ci)
         return ft__outdir_read_record(dirfd, folder, fn, user);
     char *text = malloc(c->len + 1);
