@@ -221,11 +221,16 @@ static void spool_start(spool_cursor *c, FILE *spool)
     spool_head(c);
 }
 
+static void folder_of(size_t ci, char *buf, size_t len)
+{
+    snprintf(buf, len, "case-%03zu", ci + 1);
+}
+
 static int case_record(spool_cursor *c, int dirfd, size_t ci, ft__outdir_record_fn fn,
                        void *user)
 {
     char folder[40];
-    snprintf(folder, sizeof folder, "case-%03zu", ci + 1);
+    folder_of(ci, folder, sizeof folder);
     while (c->f && c->ci < ci) { /* a case this pass does not list */
         if (fseek(c->f, (long)c->len, SEEK_CUR) != 0)
             c->f = NULL;
@@ -255,11 +260,6 @@ typedef struct cases_ctx {
     size_t n_listed;
     FILE *spool;
 } cases_ctx;
-
-static void folder_of(size_t ci, char *buf, size_t len)
-{
-    snprintf(buf, len, "case-%03zu", ci + 1);
-}
 
 static struct json_object *case_entry(size_t ci, const char *folder, char **paths, char **values,
                                       size_t n)
