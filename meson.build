@@ -13,6 +13,9 @@ jsonc_dep = dependency('json-c')
 lapacke_dep = dependency('lapacke')
 lapack_dep = dependency('lapack')
 gsl_dep = dependency('gsl')
+# binary128 arithmetic's functions (sqrtq, coshq, ...): GCC's libquadmath, for the band finder's
+# extended-precision condensation at shallow dips only (src/floquet/cell_quad.c)
+quadmath_dep = cc.find_library('quadmath', required : true)
 
 add_project_arguments('-D_XOPEN_SOURCE=700', language : 'c')
 # The same floating-point results on every processor: never fuse a multiply and an add (also
@@ -43,7 +46,7 @@ inc = include_directories('include', 'src')
 subdir('include/floqtrack')
 
 ft_sources = []
-ft_deps = [m_dep, fyaml_dep, jsonc_dep, lapacke_dep, lapack_dep, gsl_dep]
+ft_deps = [m_dep, fyaml_dep, jsonc_dep, lapacke_dep, lapack_dep, gsl_dep, quadmath_dep]
 
 conf = configuration_data()
 # MPI for the batch layer (src/batch/mpi.c: mpirun -np N floqtrack run ...): meson option mpi.

@@ -47,6 +47,7 @@ typedef struct finder {
     void *ctx;
     double tol;
     int gaps;       /* ft__edges_find's gaps: 2 probes the count changes (count_edge_probe) */
+    int precise;    /* evaluate in extended precision where the set can (refine_dip)       */
     edge *e;
     size_t n_e, cap_e;
 } finder;
@@ -75,15 +76,41 @@ static int robust_np(size_t nw, const ft_bloch_wave *w, const long n[2])
     return (m0 >= m1 ? w[0].propagating : w[1].propagating) ? 2 : 0;
 }
 
+/* The binary128 dhat, zstar and np at omega (ft__floquet_pair_quad), on the cut the double
+ * solve used (the other one near a pole of this one, ft__floquet_solve_count); the counts stay
+ * the double solve's (exact integers). p is left as it is where that path declines. */
+static void precise_pair(const ft_floquet *fq, double omega, pt *p)
+{
+    const ft_floquet *cut = fq->alt && fq->cond < 1e-3 && fq->alt->cond > fq->cond ? fq->alt : fq;
+    ft_bloch_wave w[2];
+    double complex z[2];
+    int real_pair;
+    double dhat, zstar;
+    if (ft__floquet_pair_quad(cut, omega, &dhat, &zstar, z, &real_pair) != 0)
+        return;
+    p->dhat = dhat;
+    p->zstar = zstar;
+    for (int k = 0; k < 2; k++) {
+        w[k].z = z[k];
+        w[k].propagating = real_pair && fabs(creal(z[k])) <= 2.0;
+    }
+    p->np = robust_np(2, w, p->n);
+    p->precise = FT__EDGE_PRECISE;
+}
+
 /* Evaluate at f; a frequency on a singular point of the condensation (a natural frequency of
  * a piece of the model) is moved by a relative 1e-13, far below any tolerance. */
 static ft_status cell_eval(void *ctx, double f, pt *p)
 {
     cell_ctx *c = ctx;
+    const int ask = p->precise == FT__EDGE_ASK_PRECISE;
     ft_bloch_wave w[2];
-    ft_status st = ft__floquet_solve_count(c->fq, 2.0 * M_PI * f, w, p->n);
-    if (st == FT_ERR_NUMERIC)
-        st = ft__floquet_solve_count(c->fq, 2.0 * M_PI * f * (1.0 + 1e-13), w, p->n);
+    double omega = 2.0 * M_PI * f;
+    ft_status st = ft__floquet_solve_count(c->fq, omega, w, p->n);
+    if (st == FT_ERR_NUMERIC) {
+        omega = 2.0 * M_PI * f * (1.0 + 1e-13);
+        st = ft__floquet_solve_count(c->fq, omega, w, p->n);
+    }
     if (st != FT_OK) {
         snprintf(c->err, c->errlen, "at %.9g Hz: %s", f, ft_floquet_errmsg(c->fq));
         return st;
@@ -94,12 +121,19 @@ static ft_status cell_eval(void *ctx, double f, pt *p)
     p->dhat = FT__DHAT_NONE;
     p->zstar = 0.0;
     p->n_pair = 0;
+    p->precise = 0;
     if (nw == 2 && isfinite(cabs(w[0].z)) && isfinite(cabs(w[1].z)))
         p->dhat = ft__pair_dhat(w[0].z, w[1].z, &p->zstar);
+    if (ask && nw == 2)
+        precise_pair(c->fq, omega, p);
     return FT_OK;
 }
 
-static ft_status eval(finder *F, double f, pt *p) { return F->eval_fn(F->ctx, f, p); }
+static ft_status eval(finder *F, double f, pt *p)
+{
+    p->precise = F->precise ? FT__EDGE_ASK_PRECISE : 0;
+    return F->eval_fn(F->ctx, f, p);
+}
 
 static ft_status push_edge(finder *F, double f, int pass_above)
 {
@@ -233,28 +267,65 @@ static ft_status dhat_at(void *ctx, double f, double *v)
     return st;
 }
 
+/* The round-off of dhat and the two-sided rule (docs/theory-bands.md). In doubles dhat carries
+ * about 1e-13 (some 100 ulp of the quadratic's coefficients, from the condensation); in the
+ * binary128 condensation (cell_quad.c) it is below 1e-29 (measured: the scatter of dhat over
+ * neighbouring doubles of f at the classic cell's 5608 and 7724 Hz meetings is ~1e-31). A
+ * refined minimum below DIP_REACH may hide a band under the double round-off and is refined
+ * again in binary128 where the set has it; a minimum above -DIP_SHALLOW (10^4 round-offs) is a
+ * band only where dhat is also negative at the offsets DIP_STEP * j of f, j = +-1 .. 3, on
+ * both sides (a pair that only passes close by can go below zero at single points). There
+ * the smooth part differs from the minimum by (3 DIP_STEP f)^2 dhat''/2 only: with dhat'' f^2
+ * up to ~1e3 (the classic cell's meetings) 1e-20 in doubles and 1e-28 in binary128, both far
+ * below the dips they judge; a band so shallow in binary128 (under 1e-25: narrower than about
+ * 3e-13 of f) is below the edge tolerance anyway. */
+#define DIP_REACH 1e-11
+static const double dip_shallow[2] = {1e-9, 1e-25}, dip_step[2] = {1e-12, 1e-15};
+
+/* The minimum r of a shallow dip again, in binary128 (over the same bracket, from r->x): sets
+ * F->precise and *q = 1 if the set evaluates so, else leaves r and *q = 0. */
+static ft_status precise_dip(finder *F, const pt *p0, const pt *p2, dhat_ctx *c,
+                             ft__extremum_result *r, int *q)
+{
+    double v;
+    F->precise = 1;
+    ft_status st = dhat_at(c, r->x, &v);
+    *q = st == FT_OK && c->last.precise == FT__EDGE_PRECISE;
+    F->precise = *q;
+    if (!*q)
+        return st;
+    const ft__extremum_opts o = {.sign = -1, .rel_tol = 1e-13, .max_eval = 100};
+    return ft__extremum(dhat_at, c, p0->f, p2->f, r->x, v, &o, r);
+}
+
 /* A local minimum v1 > 0 at p1 of the discriminant c follows, refined (Brent) over the two
  * steps around it; below zero the roots have left the real axis between the scan points: a
  * narrow complex stopping band, whose two sides are resolved as scan intervals (a root may also
  * cross +-2 beside it within the same steps). A minimum that stays above zero (the roots pass
- * close by) costs the search only. */
+ * close by) costs the search only. A shallow one (within reach of the round-off) is refined and
+ * judged in binary128 where the set has it, and its band's sides are then resolved with every
+ * evaluation in binary128 too (the double state is noise there); the ordinary scan and the
+ * deeper dips keep doubles. */
 static ft_status refine_dip(finder *F, const pt *p0, const pt *p1, const pt *p2, dhat_ctx *c,
                             double v1)
 {
     const ft__extremum_opts o = {.sign = -1, .rel_tol = 1e-13, .max_eval = 100};
     ft__extremum_result r;
     ft_status st = ft__extremum(dhat_at, c, p0->f, p2->f, p1->f, v1, &o, &r);
-    if (st != FT_OK || !(r.fx < 0.0))
+    if (st != FT_OK || !(r.fx < DIP_REACH))
         return st;
-    /* A dip within the round-off of dhat (a pair that passes close by, its discriminant about
-     * 1e-13, 100 ulp of the quadratic's coefficients) can go below zero at single points: a
-     * shallow dip is a band only where dhat is negative on both sides of the minimum, 1e-12 ..
-     * 3e-12 of it away, where its smooth part differs from the minimum's by (1e-12 f)^2 dhat''/2
-     * only. (A deeper one is a band; its pair may even leave the two-rail candidates there.) */
-    for (int j = -3; j <= 3 && r.fx > -1e-9; j++) {
-        double v;
-        if (j != 0 && ((st = dhat_at(c, r.x * (1.0 + 1e-12 * j), &v)) != FT_OK || !(v < 0.0)))
-            return st;
+    int q = 0;
+    if (r.fx > -dip_shallow[0] && (st = precise_dip(F, p0, p2, c, &r, &q)) != FT_OK)
+        goto done;
+    /* A dip within the round-off can go below zero at single points: a shallow one is a band
+     * only where dhat is negative on both sides of the minimum as well (a deeper one is a
+     * band; its pair may even leave the two-rail candidates there). */
+    for (int j = -3; j <= 3 && r.fx > -dip_shallow[q]; j++) {
+        double v = r.fx;
+        if (j != 0 && (st = dhat_at(c, r.x * (1.0 + dip_step[q] * j), &v)) != FT_OK)
+            goto done;
+        if (!(v < 0.0))
+            goto done;
     }
     pt m;
     st = eval(F, r.x, &m);
@@ -262,6 +333,8 @@ static ft_status refine_dip(finder *F, const pt *p0, const pt *p1, const pt *p2,
         st = resolve(F, p0, &m);
     if (st == FT_OK)
         st = resolve(F, &m, p2);
+done:
+    F->precise = 0;
     return st;
 }
 
@@ -485,6 +558,7 @@ ft_status ft__floquet_n_propagating(ft_floquet *fq, double f, int *np, char *err
 {
     cell_ctx c = {fq, err, errlen};
     pt p;
+    p.precise = 0;
     const ft_status st = cell_eval(&c, f, &p);
     if (st == FT_OK)
         *np = p.np;

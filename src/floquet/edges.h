@@ -12,6 +12,8 @@
 /* The pairs of four roots z. */
 #define FT__EDGE_PAIRS 6
 
+enum { FT__EDGE_ASK_PRECISE = 1, FT__EDGE_PRECISE = 2 };
+
 /* One evaluated frequency of a set of waves. */
 typedef struct ft__edge_pt {
     double f;
@@ -26,6 +28,11 @@ typedef struct ft__edge_pt {
      * followed on its own between scan points (edges.c, complex_gap); 0 for two waves      */
     int n_pair;
     double pair_dhat[FT__EDGE_PAIRS], pair_zstar[FT__EDGE_PAIRS];
+    /* on entry FT__EDGE_ASK_PRECISE asks for the set's extended-precision np, dhat and zstar
+     * where it has them (the one-rail cell's binary128 condensation, for edges.c's shallow
+     * dips), else 0; FT__EDGE_PRECISE on return if they are that (an evaluation without one
+     * may leave the field as it was)                                                      */
+    int precise;
 } ft__edge_pt;
 
 /* The scaled discriminant of two roots z1, z2 of the Bloch quadratic(s),

@@ -102,6 +102,14 @@ size_t ft__floquet_node_at(const ft_floquet *fq, double x_cell);
 /* Solve the Bloch problem on the condensed S of the last condense (no reassembly). */
 ft_status ft__floquet_bloch(ft_floquet *fq, double omega, int undamped, ft_bloch_wave *waves);
 
+/* The undamped Bloch quadratic at omega condensed in binary128 (cell_quad.c), for the band
+ * finder's shallow dips: the scaled discriminant *dhat and *zstar of ft__pair_dhat (edges.h),
+ * the two roots z (to double) and *real_pair (1: both real, 0: a conjugate pair), decided in
+ * binary128. -1 where the path does not apply (one wave, a banded interior system, a long
+ * cell, complex beam exponents) or the cell is singular at omega: the caller keeps doubles. */
+int ft__floquet_pair_quad(const ft_floquet *fq, double omega, double *dhat, double *zstar,
+                          double complex z[2], int *real_pair);
+
 /* ---- counting natural frequencies (count.c; docs/theory-bands.md) ------------------------ */
 
 /* The negative eigenvalues of the real part of the assembled K_II (called by the condensation

@@ -147,13 +147,28 @@ static int moved_support(double d, ft_cell *cell)
  * them). (a) The classic Timoshenko cell with its pad stiffness scaled by s: at s = 0 the rail
  * is free and its two folded waves cross (near 5608.56 and 7723.89 Hz); the supports couple
  * them, and each crossing opens into a band of width c s + O(s^2) where the pair of roots
- * leaves the real axis. Found at the default scan (4000 points over 1 Hz - 10 kHz, a step of
- * 2.5 Hz) with width / s the same to 1 % (the edges are located to the discriminant's
- * round-off over its slope, about 1e-10 of f here, 2e-6 of the narrowest width), down to the
- * round-off floor of each: the dip of the discriminant, -(c s)^2 roughly, must stand above
- * its round-off of ~1e-13 (measured: the 5608 Hz band to s = 1e-4, 3.6e-8 wide; the 7724 Hz
- * one, where the quadratic's coefficients are less accurate, to s = 1e-3, 2.7e-7 wide).
- * (b) The same bands whatever the scan: on the standard cell over 3.2 - 16.5 kHz, scans of
+ * leaves the real axis (their group velocities have opposite signs there: contra-directional
+ * coupling). Found at the default scan (4000 points over 1 Hz - 10 kHz, a step of 2.5 Hz) for
+ * s = 0.1 .. 3e-6, down to 1.1e-9 and 8.1e-10 of f, with width / s the same to 1 %. The
+ * discriminant dips to about -C w^2 (C ~ 50 .. 100 here: -4.4e-17 and -2.4e-17 at s = 3e-6),
+ * under its double round-off (~1e-15 at 5608 Hz, ~1e-13 at 7724 Hz) below s = 1e-4 and 1e-3
+ * (main stopped there, at 3.6e-8 and 2.7e-7 of f): such shallow dips are judged, and their
+ * edges bisected, in binary128 (src/floquet/cell_quad.c; round-off ~1e-31). The edges are then
+ * located to the bisection's edge tolerance, 1e-12 of f (the binary128 round-off over the
+ * slope of dhat at an edge, ~C w, moves them by ~1e-23 f only); checked where the band is
+ * 1e-9 wide: its centre moves as s^2 (O(s^4) beyond), so the centre at s = 3e-6 is that at
+ * s = 1e-5 plus the s^2 law fitted on s = 1e-3 .. 1e-5, to 3e-12 of f (the two edges' 1e-12
+ * each, and the fit's O(s^4) ~1e-15 f). The roots' double classification (ft_floquet_solve) still
+ * sees the centre stop where the dip is above the double round-off (down to s = 1e-4 and 1e-3),
+ * and both waves propagate 10 widths outside (1000 widths below those s, where 10 widths
+ * out the pair is within the round-off of meeting).
+ * (b) No band is invented where a pair only passes close by: near 9727.54 Hz the two folded
+ * waves cross with group velocities of one sign (co-directional coupling), so the supports push
+ * the roots apart on the real axis: dhat has a positive minimum, 2.7e-7 s^2 (measured in
+ * binary128 at s = 1e-3 .. 1e-5). At s = 3e-6 and 6e-10 the roots come within 8e-9 and 1e-12
+ * of meeting (dhat 2.4e-18 and 1e-25, far under the double round-off, where a double dip goes
+ * below zero at single points), and no band is reported there.
+ * (c) The same bands whatever the scan: on the standard cell over 3.2 - 16.5 kHz, scans of
  * 100 .. 4000 points give the bands of a 40,000-point scan, each edge within 1e-9 of f (the
  * complex edges' round-off, ~1e-10; count-detected edges agree to 1e-12). Main before this
  * test missed the 2 Hz band at 5611.3 - 5613.4 Hz at 400 points: the discriminant's local
@@ -167,15 +182,36 @@ static int pad_scaled(double s, ft_cell *cell)
     return ft_cell_build(cell, &uic60, &c, NULL, &l, NULL, 0) == FT_OK ? 0 : -1;
 }
 
+/* The stopping band within 1 Hz of fc in r, NULL if none. */
+static const ft_band *stop_near(const ft_bands_result *r, double fc)
+{
+    const ft_band *b = NULL;
+    for (size_t k = 0; k < r->n_bands; k++)
+        if (r->bands[k].kind == FT_BAND_STOP && fabs(r->bands[k].f_lo_hz - fc) < 1.0)
+            b = &r->bands[k];
+    return b;
+}
+
+/* Both waves propagate at f. */
+static int both_propagate(ft_floquet *fq, double f)
+{
+    ft_bloch_wave wv[2];
+    return ft_floquet_solve(fq, 2.0 * FTT_PI * f, 1, wv) == FT_OK && wv[0].propagating
+           && wv[1].propagating;
+}
+
 static void complex_closing(void)
 {
+    enum { NS = 6 };
+    const double sv[NS] = {1e-1, 1e-2, 1e-3, 1e-4, 1e-5, 3e-6};
     const struct {
         double fc;
-        int e_min; /* found for s = 10^-1 .. 10^-e_min */
-    } gap[] = {{5608.5566, 4}, {7723.8869, 3}};
-    double ratio0[2] = {0};
-    for (int e = 1; e <= 4; e++) {
-        const double sc = pow(10.0, -e);
+        int seen; /* the double classification sees the centre for sv[0 .. seen] */
+    } gap[] = {{5608.5566, 3}, {7723.8869, 2}};
+    const double f_pass = 9727.535; /* the co-directional crossing: no band */
+    double ratio0[2] = {0}, mid[2][NS] = {{0}}, narrowest[2] = {1.0, 1.0};
+    for (int e = 0; e <= NS; e++) {
+        const double sc = e < NS ? sv[e] : 6e-10;
         ft_cell cell;
         ft_bands_result r;
         if (pad_scaled(sc, &cell) != 0 || bands_of(&cell, 1.0, 10000.0, 0, &r) != 0) {
@@ -185,37 +221,48 @@ static void complex_closing(void)
         ft_floquet *fq = NULL;
         const ft_floquet_options o = {.f_max_hz = 10000.0};
         CHECK(ft_floquet_create(&fq, &cell, &o) == FT_OK);
-        for (int g = 0; g < 2 && fq; g++) {
-            if (e > gap[g].e_min)
-                continue;
-            const ft_band *b = NULL;
-            for (size_t k = 0; k < r.n_bands; k++)
-                if (r.bands[k].kind == FT_BAND_STOP && fabs(r.bands[k].f_lo_hz - gap[g].fc) < 1.0)
-                    b = &r.bands[k];
+        if (!ftt_require("close pass", stop_near(&r, f_pass) == NULL, "no band invented"))
+            printf("    s = %g: a stopping band near %g Hz\n", sc, f_pass);
+        for (int g = 0; g < 2 && fq && e < NS; g++) {
+            const ft_band *b = stop_near(&r, gap[g].fc);
             if (!ftt_require("complex band", b != NULL, "found at the default scan")) {
                 printf("    s = %g: no stopping band near %g Hz\n", sc, gap[g].fc);
                 continue;
             }
-            const double w = b->f_hi_hz - b->f_lo_hz, mid = 0.5 * (b->f_lo_hz + b->f_hi_hz);
-            if (e == 1)
+            const double w = b->f_hi_hz - b->f_lo_hz;
+            mid[g][e] = 0.5 * (b->f_lo_hz + b->f_hi_hz);
+            narrowest[g] = fmin(narrowest[g], w / mid[g][e]);
+            if (e == 0)
                 ratio0[g] = w / sc;
             else
                 ftt_rel("complex band width / s", w / sc, ratio0[g], 1e-2);
-            /* a complex band: both waves propagate just outside it, none at its centre */
-            CHECK(passes(fq, mid) == 0);
-            ft_bloch_wave wv[2];
-            for (int side = -1; side <= 1; side += 2) {
-                const double f = mid + side * 10.0 * w;
-                CHECK(ft_floquet_solve(fq, 2.0 * FTT_PI * f, 1, wv) == FT_OK && wv[0].propagating
-                      && wv[1].propagating);
-            }
-            if (e == gap[g].e_min)
-                printf("  complex band near %g Hz: found down to s = %g, width %.2g of f\n",
-                       gap[g].fc, sc, w / mid);
+            /* a complex band: both waves propagate outside it, none at its centre */
+            if (e <= gap[g].seen)
+                CHECK(passes(fq, mid[g][e]) == 0);
+            const double out = e <= gap[g].seen ? 10.0 * w : 1000.0 * w;
+            CHECK(both_propagate(fq, mid[g][e] - out) && both_propagate(fq, mid[g][e] + out));
         }
         ft_floquet_destroy(fq);
         ft_bands_result_free(&r);
         ft_cell_free(&cell);
+    }
+    for (int g = 0; g < 2; g++) {
+        /* the centre's law c0 + c1 s + c2 s^2 through s = 1e-3, 1e-4, 1e-5 (Lagrange),
+         * carried on to s = 3e-6 */
+        double pred = 0.0;
+        for (int i = 2; i <= 4; i++) {
+            double l = 1.0;
+            for (int j = 2; j <= 4; j++)
+                if (j != i)
+                    l *= (sv[5] - sv[j]) / (sv[i] - sv[j]);
+            pred += l * mid[g][i];
+        }
+        printf("  centres at s = 1e-3 .. 3e-6: %.12f %.12f %.12f %.12f Hz\n", mid[g][2], mid[g][3],
+               mid[g][4], mid[g][5]);
+        ftt_close("complex band centre at s = 3e-6 (its law in s)", mid[g][5], pred, 3e-12, 0.0);
+        printf("  complex band near %g Hz: found down to s = %g, width %.2g of f\n", gap[g].fc,
+               sv[NS - 1], narrowest[g]);
+        ftt_le("narrowest complex band found (relative width)", narrowest[g], 1.2e-9);
     }
 }
 
