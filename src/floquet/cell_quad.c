@@ -4,9 +4,9 @@
  *
  * Why: where the two roots z of the quadratic meet inside (-2, 2) and become a complex pair
  * over a stopping band of relative width w, their scaled discriminant dips to about -C w^2
- * (C = 1 .. 100 on the classic cell). In doubles dhat carries a round-off of about 1e-13 (some
+ * (C ~ 40 on the classic cell). In doubles dhat carries a round-off of about 1e-13 (some
  * 100 .. 500 ulp of the quadratic's coefficients, from the condensation), so bands narrower
- * than 1e-7 .. 3e-7 of f were lost under it; a band of 1e-9 needs dhat resolved to ~1e-18 ..
+ * than 3.6e-8 .. 2.7e-7 of f were lost under it; a band of 1e-9 needs dhat resolved to ~1e-18 ..
  * 1e-17. A long double (64-bit mantissa, eps 5.4e-20, the same ~500 ulp: ~3e-17) would not
  * resolve the shallower of the two; binary128 (eps 9.6e-35, ~1e-31 after the same growth)
  * does, with 13 decades to spare.
@@ -17,9 +17,11 @@
  * dynamic stiffness, the supports' condensed stiffness, the assembly onto the mesh's degrees of
  * freedom, the dense LU of K_II with partial pivoting, the Schur complement S and the quadratic
  * of ft__floquet_bloch. It is undamped (everything real) and runs where that path is plain: two
- * waves, a dense interior system (n_int <= DENSE_MAX), not a long cell (no rescaled S_LR), and
- * real exponents sigma (always, without a foundation: p^2 - 4q = (ad - bc)^2 + 4bd > 0).
- * Elsewhere it declines and the finder keeps its double rule. The ordinary sweep never calls it,
+ * waves, a dense interior system (n_int <= DENSE_MAX) and real exponents sigma (always, without a foundation: p^2 - 4q = (ad - bc)^2 + 4bd > 0).
+ * A long cell's rescaling of S_LR
+ * is not needed: binary128 reaches 1e+-4932, and where a pair meets inside (-2, 2) both roots
+ * are of order one (the classic cell is "long" above ~6 kHz; its round-off here is ~1e-32,
+ * docs/theory-bands.md). Elsewhere it declines and the finder keeps its double rule. The ordinary sweep never calls it,
  * so its results stay bit-identical. */
 #include <math.h>
 #include <string.h>

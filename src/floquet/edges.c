@@ -11,8 +11,9 @@
  * the edge tolerance between two passing bands that nearly touch). The second kind, where the
  * scan sees no change, is found by following the scaled discriminant of the quadratic
  * (ft__pair_dhat) between scan points: every local minimum on the scan is refined (Brent), and
- * resolved on both sides if it goes below zero by more than its round-off; its floor and
- * accuracy are in docs/theory-bands.md. A line of four roots (the two-rail track of all eight
+ * resolved on both sides if it goes below zero by more than its round-off; a shallow one, within
+ * reach of the double round-off, is refined, judged and resolved in binary128 where the set has
+ * it (the one-rail cell: cell_quad.c). Its floor and accuracy are in docs/theory-bands.md. A line of four roots (the two-rail track of all eight
  * waves, docs/theory-two-rail.md, "Band edges by count") also follows each pair of roots on its
  * own, and probes every count change in a passing stretch for a band bounded by it and a
  * complex edge.

@@ -150,7 +150,7 @@ static int moved_support(double d, ft_cell *cell)
  * leaves the real axis (their group velocities have opposite signs there: contra-directional
  * coupling). Found at the default scan (4000 points over 1 Hz - 10 kHz, a step of 2.5 Hz) for
  * s = 0.1 .. 3e-6, down to 1.1e-9 and 8.1e-10 of f, with width / s the same to 1 %. The
- * discriminant dips to about -C w^2 (C ~ 50 .. 100 here: -4.4e-17 and -2.4e-17 at s = 3e-6),
+ * discriminant dips to about -C w^2 (C ~ 40 here: -4.4e-17 and -2.4e-17 at s = 3e-6),
  * under its double round-off (~1e-15 at 5608 Hz, ~1e-13 at 7724 Hz) below s = 1e-4 and 1e-3
  * (main stopped there, at 3.6e-8 and 2.7e-7 of f): such shallow dips are judged, and their
  * edges bisected, in binary128 (src/floquet/cell_quad.c; round-off ~1e-31). The edges are then
