@@ -318,6 +318,8 @@ static ft_status refine_dip(finder *F, const pt *p0, const pt *p1, const pt *p2,
     int q = 0;
     if (r.fx > -dip_shallow[0] && (st = precise_dip(F, p0, p2, c, &r, &q)) != FT_OK)
         goto done;
+    if (!(r.fx < 0.0))
+        goto done;
     /* A dip within the round-off can go below zero at single points: a shallow one is a band
      * only where dhat is negative on both sides of the minimum as well (a deeper one is a
      * band; its pair may even leave the two-rail candidates there). */
