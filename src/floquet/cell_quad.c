@@ -9,7 +9,9 @@
  * than 3.6e-8 .. 2.7e-7 of f were lost under it; a band of 1e-9 needs dhat resolved to ~1e-18 ..
  * 1e-17. A long double (64-bit mantissa, eps 5.4e-20, the same ~500 ulp: ~3e-17) would not
  * resolve the shallower of the two; binary128 (eps 9.6e-35, ~1e-31 after the same growth)
- * does, with 13 decades to spare.
+ * does, with 13 decades to spare. (Measured: the double round-off is that of the quadratic
+ * formed from S in doubles, not the condensation's: the double S with the quadratic in
+ * binary128 gives dhat to ~1e-21; docs/theory-bands.md.)
  *
  * What: every piece that sets the quadratic's coefficients, in binary128 from the plan's double
  * inputs (the rail's properties, the supports' stiffnesses and masses, the mesh, and omega as
