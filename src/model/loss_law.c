@@ -302,16 +302,22 @@ int ft__maxwell_same_law(const ft_support *a, const ft_support *b)
            && (!a->has_ballast || a->ballast.loss_factor == b->ballast.loss_factor);
 }
 
+int ft__cell_has_maxwell(const ft_cell *cell)
+{
+    for (size_t i = 0; i < cell->n_bodies; i++)
+        if (cell->bodies[i].support.loss_law == FT_LOSS_MAXWELL)
+            return 1;
+    return 0;
+}
+
 ft_status ft__law_table_build(ft__law_table *t, const ft_cell *cell)
 {
     memset(t, 0, sizeof *t);
-    size_t nm = 0;
-    for (size_t i = 0; i < cell->n_bodies; i++)
-        nm += cell->bodies[i].support.loss_law == FT_LOSS_MAXWELL;
-    if (nm == 0)
+    if (!ft__cell_has_maxwell(cell))
         return FT_OK;
+    /* at most one fit per body (a cell's supports mostly share one law) */
     t->of_body = malloc(cell->n_bodies * sizeof *t->of_body);
-    t->fits = malloc(nm * sizeof *t->fits);
+    t->fits = malloc(cell->n_bodies * sizeof *t->fits);
     if (!t->of_body || !t->fits) {
         ft__law_table_free(t);
         return ft__fail(FT_ERR_NOMEM, "out of memory");

@@ -47,6 +47,11 @@ double ft__maxwell_longest_tau(const ft_support *s);
 double complex ft__support_spring(const ft_support *s, const ft__maxwell_fit *fit,
                                   ft_support_spring which, double omega, int undamped);
 
+/* A support of the cell carries the Maxwell law: what the plans without a Maxwell branch of
+ * their own (the continuous moving load's smeared foundation, the time domain's damped start)
+ * ask before they trust a loss factor alone. */
+int ft__cell_has_maxwell(const ft_cell *cell);
+
 /* The fits of a cell's supports: one per distinct law (supports of the same band, count and
  * loss factors share it), and for each body the index of its fit. Nothing is allocated for a
  * cell without a Maxwell law. */

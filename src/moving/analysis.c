@@ -277,8 +277,7 @@ ft_status ft_moving_analyse(const ft_cell *cell, const ft_moving_analysis_reques
      * phase at omega -> 0 is 0): the continuous module's damped results would be those of an
      * undamped foundation, silently, so they are not computed (law_not_smeared); its undamped
      * maps (k*(0) = k) and the periodic track, which carries the law, are */
-    for (size_t i = 0; i < cell->n_bodies; i++)
-        a->law_not_smeared |= cell->bodies[i].support.loss_law == FT_LOSS_MAXWELL;
+    a->law_not_smeared = ft__cell_has_maxwell(cell);
     const int damped = a->foundation.loss_factor > 0.0 || a->foundation.damping > 0.0
                        || cell->rail.loss_factor > 0.0;
     const int smeared = damped && !a->law_not_smeared; /* the foundation's damping is right */

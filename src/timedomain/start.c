@@ -139,11 +139,10 @@ void ft__td_start_mode(ft_time_domain_plan *p, const ft_cell *cell, const ft_tim
     /* a Maxwell law's damping lives in its branches, which the damped start's remapping of
      * the loss factors (C = Ce / omega_ref) does not reach: its ring estimate (scale_loss)
      * would not hold, so such a track keeps the undamped start */
-    for (size_t i = 0; i < cell->n_bodies; i++)
-        if (cell->bodies[i].support.loss_law == FT_LOSS_MAXWELL) {
-            p->start_why = "undamped: a support carries the Maxwell loss law";
-            return;
-        }
+    if (ft__cell_has_maxwell(cell)) {
+        p->start_why = "undamped: a support carries the Maxwell loss law";
+        return;
+    }
     const ft_time_domain_vehicle *v = &rq->vehicle;
     const double g = rq->gravity > 0.0 ? rq->gravity : 9.81;
     const double P0 = (v->wheel_mass + v->body_mass) * g;
