@@ -116,6 +116,14 @@ enum {
     FT_MOVING_N_TABLES = 9
 };
 const char *ft_moving_table_name(int table);
+/* Why table (FT_MOVING_TABLE_*) of result, analysed with request, was asked for and not
+ * computed: a sentence (static storage), or NULL when it was computed or not asked for (the
+ * constant load without F0, the periodic tables of a continuous layout, the oscillating grid
+ * without periodic_oscillating). Two reasons: a support carries loss_law maxwell
+ * (law_not_smeared: the response map and the constant load of the smeared foundation), or the
+ * track is undamped (the response map, the constant load and the deflection lines). */
+const char *ft_moving_table_skipped(const ft_moving_analysis *result,
+                                    const ft_moving_analysis_request *request, int table);
 ft_status ft_moving_analysis_tables(const ft_moving_analysis *result,
                                     ft_table *tables[FT_MOVING_N_TABLES]);
 

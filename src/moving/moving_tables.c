@@ -16,6 +16,30 @@ const char *ft_moving_table_name(int table)
     return table >= 0 && table < FT_MOVING_N_TABLES ? table_names[table] : NULL;
 }
 
+const char *ft_moving_table_skipped(const ft_moving_analysis *a,
+                                    const ft_moving_analysis_request *rq, int table)
+{
+    /* ft_moving_analyse: a damped track without the law computes the response map, so none
+     * computed means one of the two reasons */
+    static const char *const maxwell =
+        "a support carries loss_law maxwell, which the continuous module's smeared foundation "
+        "(one spring) cannot: it would keep the law's static stiffness and none of its loss; "
+        "the periodic track's tables carry the law";
+    static const char *const undamped =
+        "the track is undamped: the steady state is not unique past the critical speed";
+    const char *why = a->law_not_smeared ? maxwell : undamped;
+    switch (table) {
+    case FT_MOVING_TABLE_RESPONSE:
+        return a->continuous.n_response == 0 ? why : NULL;
+    case FT_MOVING_TABLE_CONSTANT:
+        return rq->force_constant_n > 0.0 && a->n_constant == 0 ? why : NULL;
+    case FT_MOVING_TABLE_PROFILE: /* the periodic track's on a layout with the law */
+        return a->n_profile == 0 ? undamped : NULL;
+    default:
+        return NULL;
+    }
+}
+
 double ft_speed_kmh(double v_m_s) { return nearbyint(3.6 * v_m_s * 1e9) / 1e9; }
 
 /* regions, boundaries, critical speeds and the response map of the continuous maps */

@@ -3,6 +3,8 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include <json-c/json.h>
+
 #include "output/output.h"
 #include "output/present.h"
 
@@ -29,6 +31,23 @@ static void print_search(FILE *f, const ft_optimise_result *opt, const ft_fit_re
     fprintf(f, "  the optimum's results: optimum/\n");
 }
 
+/* The moving-load tables asked for and not computed, with the reason run.json's moving_load
+ * entry gives ("skipped"): a missing table is said where the figures are. */
+static void print_skipped(FILE *f, const ft_run *run)
+{
+    struct json_object *j = json_tokener_parse(ft_run_json(run)), *m, *sk;
+    if (j && json_object_object_get_ex(j, "moving_load", &m)
+        && json_object_object_get_ex(m, "skipped", &sk))
+        for (size_t i = 0; i < json_object_array_length(sk); i++) {
+            struct json_object *e = json_object_array_get_idx(sk, i), *t, *r;
+            if (json_object_object_get_ex(e, "table", &t)
+                && json_object_object_get_ex(e, "reason", &r))
+                fprintf(f, "  %s not written: %s\n", json_object_get_string(t),
+                        json_object_get_string(r));
+        }
+    json_object_put(j);
+}
+
 void ft__print_case(FILE *f, const char *dir, const ft_study *study, const ft_run *run,
                     const ft_optimise_result *opt, const ft_fit_result *fit,
                     const ft_run *optimum_run)
@@ -49,6 +68,7 @@ void ft__print_case(FILE *f, const char *dir, const ft_study *study, const ft_ru
             fprintf(f, "  %-36s %12.6g %s\n", g->name, g->value,
                     strcmp(g->unit, "1") ? g->unit : "");
     }
+    print_skipped(f, run);
 }
 
 /* ---- warnings: results a track engineer should not take at face value --------------------- */

@@ -210,7 +210,7 @@ static ft_status run_moving(ft_run *run, const ft_cell *cell, const ft_study *st
     if (st == FT_OK)
         st = ft__figures_moving(run, &res);
     if (st == FT_OK)
-        json_object_object_add(run->json, "moving_load", ft__json_moving(&res));
+        json_object_object_add(run->json, "moving_load", ft__json_moving(&res, &rq));
     ft_moving_analysis_free(&res);
     return st == FT_OK ? st : ft__fail_status(st);
 }

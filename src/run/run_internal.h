@@ -100,7 +100,8 @@ void ft__run_track_td_request(const ft_study *study, ft_track_td_request *rq);
 /* The run-record sections of each analysis (run_json.c). */
 struct json_object *ft__json_bands(const ft_bands_result *bands);
 struct json_object *ft__json_receptance(const ft_receptance_result *rec);
-struct json_object *ft__json_moving(const ft_moving_analysis *moving);
+struct json_object *ft__json_moving(const ft_moving_analysis *moving,
+                                    const ft_moving_analysis_request *request);
 struct json_object *ft__json_crosscheck(const ft_crosscheck_result *cross);
 struct json_object *ft__json_time_domain(const ft_time_domain_analysis *td);
 struct json_object *ft__json_contact(const ft_study_time_domain *td);

@@ -77,7 +77,8 @@ struct json_object *ft__json_receptance(const ft_receptance_result *r)
     return o;
 }
 
-struct json_object *ft__json_moving(const ft_moving_analysis *a)
+struct json_object *ft__json_moving(const ft_moving_analysis *a,
+                                    const ft_moving_analysis_request *rq)
 {
     struct json_object *mj = json_object_new_object();
     const ft_moving_scales *sc = &a->continuous.scales;
@@ -100,9 +101,22 @@ struct json_object *ft__json_moving(const ft_moving_analysis *a)
         put(oj, "solve_s", o->seconds);
         json_object_object_add(mj, "periodic_oscillating", oj);
     }
-    if (a->continuous.n_response == 0)
-        put_str(mj, "response",
-                "not computed: the undamped steady state is not unique past the critical speed");
+    /* the tables asked for and not computed, each with its reason (also in the printed
+     * summary: ft__print_case) */
+    struct json_object *sk = NULL;
+    for (int i = 0; i < FT_MOVING_N_TABLES; i++) {
+        const char *why = ft_moving_table_skipped(a, rq, i);
+        if (!why)
+            continue;
+        struct json_object *e = json_object_new_object();
+        put_str(e, "table", ft_moving_table_name(i));
+        put_str(e, "reason", why);
+        if (!sk)
+            sk = json_object_new_array();
+        json_object_array_add(sk, e);
+    }
+    if (sk)
+        json_object_object_add(mj, "skipped", sk);
     return mj;
 }
 

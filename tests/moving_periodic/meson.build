@@ -13,3 +13,9 @@ endforeach
 test('test_mp_cli', executable('test_mp_cli', 'test_mp_cli.c', dependencies : floqtrack_dep,
     include_directories : test_common_inc),
   args : [floqtrack_exe], suite : ['moving_periodic', 'cli'], timeout : 120)
+
+# A table asked for and not computed (the Maxwell law, an undamped track): run.json and the
+# printed summary say which and why.
+test('test_mp_skipped', executable('test_mp_skipped', 'test_mp_skipped.c',
+    dependencies : [floqtrack_dep, jsonc_dep], include_directories : test_common_inc),
+  args : [floqtrack_exe], suite : ['moving_periodic', 'cli'], timeout : 120)
