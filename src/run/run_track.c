@@ -173,6 +173,16 @@ static const resonance_names out_of_phase_res = {{
     {"receptance.out_of_phase_pp_peak_hz", "receptance.out_of_phase_pp_peak_m_per_n"},
     {"receptance.out_of_phase_pp_dip_hz", "receptance.out_of_phase_pp_dip_m_per_n"}}};
 
+/* The sleeper-alone modes a peak may be named after (a beam sleeper's first 64 reach far past
+ * any receptance grid: the 62nd bending mode of a 2.6 m concrete sleeper, beta L ~ 62.5 pi, is
+ * near 175 kHz). */
+#define SLEEPER_MODES_MAX 64
+/* A peak is the sleeper's own mode when the sleeper's seat moves with the rail: |w_seat| more
+ * than half the rail's |w| (the rail rides on a sleeper resonance; at a rail resonance the pads
+ * isolate the sleeper: measured 0.01 - 0.05 on the beam-sleeper tracks against 0.74 - 2.5 at
+ * the sleeper's modes, docs/theory-two-rail.md, "Resonances by their physics"). */
+#define SLEEPER_WITH_RAIL 0.5
+
 /* One load's point receptance (response on the loaded rail; rail 0 for a wheelset) and what
  * its resonances give: the figures of its family (the first load of a family names them), the
  * peak over every load, the run-record list. */
@@ -187,6 +197,10 @@ typedef struct point_search {
     double peak, f_peak;
     struct json_object *list;
     const char *label;
+    /* a family's load above a beam sleeper: its other peaks named by the sleeper's motion */
+    const ft_sleeper *sleeper;    /* the sleeper under the load (the plan's sleeper 0), or NULL */
+    size_t n_modes;               /* its modes alone on its bed (ft_sleeper_modes), to f_max    */
+    double modes[SLEEPER_MODES_MAX];
 } point_search;
 
 static double grid_abs(size_t k, void *user)
@@ -206,9 +220,36 @@ static int eval_abs(double f, void *user, double *abs)
     return 0;
 }
 
+/* A family's "peak" above a beam sleeper at which the sleeper's seat moves with the rail
+ * (SLEEPER_WITH_RAIL) is the sleeper's mode: named sleeper-mode-<n>, n the nearest (in log
+ * frequency) of the sleeper's modes alone on its bed, sleeper_modes.csv's numbering; the pads
+ * stiffen them (docs/theory-two-rail.md). 0: name kept, 1: renamed into buf, -1: failure. */
+static int sleeper_peak(point_search *p, double f, char *buf, size_t len)
+{
+    double complex a, sl[FT_SLEEPER_N_RESPONSES];
+    if (ft_track_receptance_eval(p->plan, 2.0 * M_PI * f, 0, &a, sl) != FT_OK)
+        return -1;
+    if (!(cabs(sl[FT_SLEEPER_W_SEAT0]) > SLEEPER_WITH_RAIL * cabs(a)) || p->n_modes == 0)
+        return 0;
+    size_t best = 0;
+    for (size_t i = 1; i < p->n_modes; i++)
+        if (fabs(log(f / p->modes[i])) < fabs(log(f / p->modes[best])))
+            best = i;
+    snprintf(buf, len, "sleeper-mode-%zu", best + 1);
+    return 1;
+}
+
 static int push_resonance(const char *name, double f, double v, void *user)
 {
     point_search *p = user;
+    char buf[40];
+    if (p->sleeper && !strcmp(name, "peak")) {
+        const int rc = sleeper_peak(p, f, buf, sizeof buf);
+        if (rc < 0)
+            return -1;
+        if (rc)
+            name = buf;
+    }
     if (strcmp(name, "pinned-pinned-dip") != 0 && v > p->peak) {
         p->peak = v;
         p->f_peak = f;
@@ -281,7 +322,7 @@ static ft_status resonances(ft_run *run, const ft_track_cell *cell, const ft_stu
         const ft_track_load_kind kind = rq->loads[l].kind;
         const double x = cell->sleepers[0].x_seat[0] + rq->loads[l].x;
         point_search p = {r, l, kind == FT_LOAD_RAIL1, NULL, NULL, NULL, run, peak, f_peak, list,
-                          ft_track_load_kind_name(kind)};
+                          ft_track_load_kind_name(kind), NULL, 0, {0}};
         if (kind == FT_LOAD_IN_PHASE || kind == FT_LOAD_OUT_OF_PHASE) {
             p.names = kind == FT_LOAD_IN_PHASE ? &in_phase_res : &out_of_phase_res;
             p.done = done[kind == FT_LOAD_OUT_OF_PHASE];
@@ -294,8 +335,21 @@ static ft_status resonances(ft_run *run, const ft_track_cell *cell, const ft_stu
         char err[512] = "";
         const ft_track_load load = {kind, x};
         const ft_track_point pt = {p.rail, x};
+        /* a family's load above a beam sleeper (sleeper 0, whose seat x is): with its response;
+         * not with defects, which may change or remove that sleeper */
+        const long s0 = 0;
+        if (p.names && rq->n_defects == 0
+            && study->receptance.track_loads[l].at.kind == FT_POS_SUPPORT
+            && rq->loads[l].x == 0.0 && cell->sleepers[0].body.model == FT_SLEEPER_BEAM) {
+            p.sleeper = &cell->sleepers[0].body;
+            st = ft_sleeper_modes(p.sleeper, rq->f_max, 0, p.modes, SLEEPER_MODES_MAX,
+                                  &p.n_modes, err, sizeof err);
+            if (st != FT_OK)
+                return failed(st, "", err);
+        }
         st = ft_track_receptance_plan_create(&p.plan, cell, rq->defects, rq->n_defects, &load, 1,
-                                             &pt, 1, NULL, 0, rq->f_max, err, sizeof err);
+                                             &pt, 1, p.sleeper ? &s0 : NULL, p.sleeper ? 1 : 0,
+                                             rq->f_max, err, sizeof err);
         if (st != FT_OK)
             return failed(st, "", err);
         /* a family's load: its peaks named by its chain's estimates */

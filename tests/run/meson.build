@@ -12,7 +12,7 @@ test('failure', executable('test_failure', 'test_failure.c',
 # Two-rail studies end to end: the loader and the runner against the library called directly,
 # and the symmetric rigid track in phase against the one-rail half-sleeper study.
 test('run_two_rail', executable('test_run_two_rail', 'test_run_two_rail.c',
-  dependencies : [floqtrack_dep], include_directories : test_common_inc), suite : 'run',
+  dependencies : [floqtrack_dep, jsonc_dep], include_directories : test_common_inc), suite : 'run',
   timeout : 120)
 # A rail surface per rail in the two-rail time domain: [S, S] = S bit for bit, no roll; an
 # antisymmetric pair moves the roll family only (to the Hertz contact's second order).

@@ -21,7 +21,24 @@
  *     sleeper on a bed 1000 times stiffer than its soft pads) has no full-track resonance: its
  *     first peak, at sqrt(k_p / (m P)) / 2 pi = 127 Hz, is the rail on its pads (main named it
  *     full-track, by its order).
+ *  4. Beam sleepers' own modes (issue 16 item 5): above a beam sleeper, an in-phase peak at which
+ *     the sleeper's seat moves with the rail (more than half the rail's |w|) is named
+ *     sleeper-mode-<n>, n the nearest of the sleeper's modes alone on its bed. On a uniform bed
+ *     k an Euler-Bernoulli free-free sleeper has the closed form omega_n^2 = (EI beta_n^4 + k) /
+ *     (rho A), beta_n L = 4.7300, 7.8532, 10.9956, 14.1372 (the two rigid modes, heave and
+ *     roll, both at k / (rho A)): ft_sleeper_modes against it, modes 1-6, to 1e-9 (measured
+ *     3.4e-10); then the track (pads 100, 50 and 25 MN/m): the wheelset moves the symmetric modes only, so the peaks named are modes 3 (the
+ *     first bending mode) and 5 (the third), never an antisymmetric one. Mode 3 has its nodes
+ *     3 cm from the seats (the pads' first-order shift 2 k_p phi(a)^2 / M is 0.4 %): within
+ *     0.5 % of the closed form. Mode 5 is stiffened by the pads, to first order
+ *     Delta(omega^2) = 2 k_p phi_5(a)^2 / M (phi normalised to mean square 1; phi_5(a)^2 =
+ *     1.731): its shift over the closed form halves with k_p (measured 35.0, 17.2, 8.7 Hz: ratios
+ *     2.03, 1.98; checked 2 +- 0.1) and is 1 to 2 first-order shifts (measured 1.43: the pad acts
+ *     through the rail, whose mass in series stiffens it above the rail-on-pad resonance). The
+ *     peak near the pinned-pinned frequency, where the pads isolate the sleeper (seat / rail
+ *     0.01 - 0.04), stays a plain peak.
  */
+#include <json-c/json.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -453,6 +470,127 @@ static void named_resonances(void)
     }
 }
 
+/* ---- 4. beam sleepers' own modes ----------------------------------------------------------- */
+
+/* The free-free mode shape (mean square 1 over the length) at xi = x / L, by a midpoint sum. */
+static double free_free_phi(double bl, double xi)
+{
+    const double sg = (cosh(bl) - cos(bl)) / (sinh(bl) - sin(bl));
+    double ms = 0.0, at = 0.0;
+    enum { N = 20000 };
+    for (int i = 0; i <= N; i++) {
+        const double z = i < N ? bl * (i + 0.5) / N : bl * xi;
+        const double v = cosh(z) + cos(z) - sg * (sinh(z) + sin(z));
+        if (i < N)
+            ms += v * v / N;
+        else
+            at = v;
+    }
+    return at / sqrt(ms);
+}
+
+/* The frequencies of the in-phase resonances named name in run.json (at most max), count. */
+static size_t named_f(const ft_run *r, const char *name, double *f, size_t max, size_t *n_other)
+{
+    struct json_object *j = json_tokener_parse(ft_run_json(r)), *rec, *list;
+    size_t n = 0;
+    *n_other = 0;
+    if (j && json_object_object_get_ex(j, "receptance", &rec)
+        && json_object_object_get_ex(rec, "resonances", &list))
+        for (size_t i = 0; i < json_object_array_length(list); i++) {
+            struct json_object *e = json_object_array_get_idx(list, i), *nm, *fh;
+            if (!json_object_object_get_ex(e, "name", &nm)
+                || !json_object_object_get_ex(e, "f_hz", &fh))
+                continue;
+            const char *s = json_object_get_string(nm);
+            if (!strcmp(s, name) && n < max)
+                f[n++] = json_object_get_double(fh);
+            else if (!strncmp(s, "sleeper-mode-", 13) && strcmp(s, name))
+                (*n_other)++;
+        }
+    json_object_put(j);
+    return n;
+}
+
+static void sleeper_modes_named(void)
+{
+    const double L = 2.6, M = 320.0, EI = 33e9 * 1.4e-4, k = 4.5e7, rA = M / L, a = 0.55;
+    const double bl[4] = {4.730040744862704, 7.853204624095838, 10.995607838001671,
+                          14.137165491257464};
+    double fc[6]; /* modes 1 .. 6, Hz; beta_n L: the roots of cosh x cos x = 1 */
+    fc[0] = fc[1] = sqrt(k / rA) / (2.0 * FTT_PI);
+    for (int i = 0; i < 4; i++)
+        fc[2 + i] = sqrt((EI * pow(bl[i] / L, 4.0) + k) / rA) / (2.0 * FTT_PI);
+    static const char sleeper[] =
+        "  sleeper: {model: beam, length: 2.6, mass: 320, beam: euler-bernoulli, E: 33e9,\n"
+        "            I: 1.4e-4, loss_factor: 0.01,\n"
+        "            ballast: {stiffness_per_m: 4.5e7, loss_factor: 0.1}}\n";
+    const double kp[3] = {100e6, 50e6, 25e6};
+    double shift[3] = {NAN, NAN, NAN};
+    for (int c = 0; c < 3; c++) {
+        char yaml[2048], what[64];
+        snprintf(yaml, sizeof yaml,
+                 "%strack:\n  rails: 2\n  gauge: 1.5\n%ssupport: {pad: {stiffness: %g, "
+                 "loss_factor: 0.1}}\nlayout: {kind: classic, spacing: 0.6}\nanalyses:\n"
+                 "  receptance:\n    f_min: 50\n    f_max: 2500\n    points: 800\n"
+                 "    loads: [{kind: in-phase, at: support}]\n",
+                 rail_yaml, sleeper, kp[c]);
+        snprintf(what, sizeof what, "beam sleeper, pads %g MN/m", kp[c] / 1e6);
+        ft_study_set set;
+        if (!load_text("beam-sleeper.yaml", yaml, &set))
+            continue;
+        if (c == 0) {
+            const ft_track_cell *cell = NULL;
+            ft_track_cell tc;
+            char err[512];
+            if (ft_study_build_track_cell(&set.cases[0].study, &tc, err, sizeof err) == FT_OK)
+                cell = &tc;
+            double f[8];
+            size_t n = 0;
+            const int ok = cell && ft_sleeper_modes(&cell->sleepers[0].body, 1000.0, 0, f, 8, &n,
+                                                    err, sizeof err) == FT_OK;
+            ftt_check(ok && n == 6, "the sleeper alone has 6 modes below 1 kHz (%zu)", n);
+            double worst = 0.0;
+            for (size_t i = 0; i < n && i < 6; i++)
+                worst = fmax(worst, fabs(f[i] / fc[i] - 1.0));
+            ftt_le("ft_sleeper_modes against the closed form, modes 1-6, relative", worst, 1e-9);
+            if (cell)
+                ft_track_cell_free(&tc);
+        }
+        ft_run *r = run_case(&set.cases[0].study, what);
+        if (r) {
+            double f3[4], f5[4];
+            size_t other3, other5;
+            const size_t n3 = named_f(r, "sleeper-mode-3", f3, 4, &other3);
+            const size_t n5 = named_f(r, "sleeper-mode-5", f5, 4, &other5);
+            /* at 25 MN/m mode 3 merges with the rail-on-pad resonance (154 Hz): not named */
+            if (c < 2)
+                ftt_check(n3 == 1 && fabs(f3[0] / fc[2] - 1.0) <= 5e-3,
+                          "%s: one sleeper-mode-3, at %.5g Hz, the closed form's %.5g Hz "
+                          "(rtol 5e-3)", what, n3 ? f3[0] : NAN, fc[2]);
+            ftt_check(n5 == 1 && other5 == (size_t)(c < 2 ? 1 : 0),
+                      "%s: one sleeper-mode-5 and no other mode named but mode 3 (%zu, %zu)",
+                      what, n5, other5);
+            const double phi2 = pow(free_free_phi(bl[2], a / L), 2.0);
+            const double w5 = 2.0 * FTT_PI * fc[4];
+            const double first = sqrt(w5 * w5 + 2.0 * kp[c] * phi2 / M) / (2.0 * FTT_PI) - fc[4];
+            if (n5 == 1) {
+                shift[c] = f5[0] - fc[4];
+                ftt_check(shift[c] >= first && shift[c] <= 2.0 * first,
+                          "%s: sleeper-mode-5 at %.5g Hz, %.3g Hz over the closed form %.5g Hz: "
+                          "1 to 2 first-order pad shifts (%.3g Hz)", what, f5[0], shift[c],
+                          fc[4], first);
+            }
+        }
+        ft_run_destroy(r);
+        ft_study_set_free(&set);
+    }
+    for (int c = 0; c < 2; c++)
+        ftt_check(fabs(shift[c] / shift[c + 1] - 2.0) <= 0.1,
+                  "sleeper-mode-5's shift halves with the pads (%g -> %g MN/m: ratio %.4g)",
+                  kp[c] / 1e6, kp[c + 1] / 1e6, shift[c] / shift[c + 1]);
+}
+
 int main(void)
 {
     if (ftt_tmpdir(dir, sizeof dir, "ft-two-rail") != 0)
@@ -460,6 +598,7 @@ int main(void)
     wiring();
     half_sleeper();
     named_resonances();
+    sleeper_modes_named();
     rmdir(dir);
     return ftt_summary("run_two_rail");
 }
