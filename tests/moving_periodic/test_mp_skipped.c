@@ -23,14 +23,15 @@
 
 #include "ft_test.h"
 
-static const char *const DISCRETE =
+/* the classic track: its support's loss law is put between the two parts */
+static const char *const DISCRETE_HEAD =
     "title: a moving load on the classic track (test_mp_skipped)\n"
     "rail: {beam: euler-bernoulli, E: 2.1e11, I: 3.055e-5, mass: 60.0, loss_factor: 0.02}\n"
     "support:\n"
     "  pad:     {stiffness: 120e6, loss_factor: 0.25}\n"
     "  sleeper: {mass: 140}\n"
-    "  ballast: {stiffness: 50e6, loss_factor: 1.0}\n"
-    "%s"
+    "  ballast: {stiffness: 50e6, loss_factor: 1.0}\n";
+static const char *const DISCRETE_TAIL =
     "layout: {kind: classic, spacing: 0.6}\n"
     "analyses:\n"
     "  moving_load:\n"
@@ -145,7 +146,8 @@ int main(int argc, char **argv)
     size_t n;
 
     /* (a) the Maxwell law */
-    snprintf(text, sizeof text, DISCRETE, "  loss_law: maxwell\n  maxwell_terms: 8\n");
+    snprintf(text, sizeof text, "%s%s%s", DISCRETE_HEAD,
+             "  loss_law: maxwell\n  maxwell_terms: 8\n", DISCRETE_TAIL);
     struct json_object *run = run_study(argv[1], "maxwell", text, out, sizeof out, log,
                                         sizeof log);
     check_skipped("maxwell", out, run, log, "moving_response.csv", "loss_law maxwell");
@@ -158,7 +160,7 @@ int main(int argc, char **argv)
     json_object_put(run);
 
     /* (b) the constant law: nothing skipped */
-    snprintf(text, sizeof text, DISCRETE, "");
+    snprintf(text, sizeof text, "%s%s", DISCRETE_HEAD, DISCRETE_TAIL);
     run = run_study(argv[1], "constant", text, out, sizeof out, log, sizeof log);
     struct json_object *m, *sk;
     ftt_check(run && json_object_object_get_ex(run, "moving_load", &m)
