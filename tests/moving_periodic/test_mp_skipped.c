@@ -50,11 +50,12 @@ static const char *const CONTINUOUS =
     "    frequency: {min: 0, max: 600, points: 3}\n"
     "    F0: 100e3\n";
 
-static char dir[] = "/tmp/ft-mp-skipped-XXXXXX";
+static char dir[512];
 
-static void remove_dir(void)
+/* the three studies' folders and files, at exit */
+static void remove_all(void)
 {
-    char cmd[256];
+    char cmd[600];
     snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
     if (system(cmd) != 0)
         fprintf(stderr, "could not remove %s\n", dir);
@@ -62,7 +63,7 @@ static void remove_dir(void)
 
 static int exists(const char *out, const char *name)
 {
-    char path[512];
+    char path[1100];
     snprintf(path, sizeof path, "%s/%s", out, name);
     return access(path, F_OK) == 0;
 }
@@ -72,7 +73,7 @@ static int exists(const char *out, const char *name)
 static struct json_object *run_study(const char *exe, const char *name, const char *text,
                                      char *out, size_t outlen, char *log, size_t loglen)
 {
-    char study[320], cmd[2048], logpath[400];
+    char study[700], cmd[4096], logpath[700];
     snprintf(study, sizeof study, "%s/%s.yaml", dir, name);
     snprintf(out, outlen, "%s/%s", dir, name);
     snprintf(logpath, sizeof logpath, "%s/%s.log", dir, name);
@@ -91,7 +92,7 @@ static struct json_object *run_study(const char *exe, const char *name, const ch
     if (f)
         fclose(f);
     log[n] = '\0';
-    char runjson[512];
+    char runjson[1100];
     snprintf(runjson, sizeof runjson, "%s/run.json", out);
     return json_object_from_file(runjson);
 }
@@ -133,16 +134,12 @@ static void check_skipped(const char *name, const char *out, struct json_object 
 
 int main(int argc, char **argv)
 {
-    if (argc != 2) {
-        fprintf(stderr, "usage: test_mp_skipped FLOQTRACK\n");
+    if (argc != 2 || ftt_tmpdir(dir, sizeof dir, "ft-mp-skipped") != 0) {
+        fprintf(stderr, "usage: test_mp_skipped FLOQTRACK (and a writable TMPDIR)\n");
         return 2;
     }
-    if (!mkdtemp(dir)) {
-        perror("mkdtemp");
-        return 2;
-    }
-    atexit(remove_dir);
-    char text[2048], out[320], log[16384];
+    atexit(remove_all);
+    char text[2048], out[700], log[16384];
     size_t n;
 
     /* (a) the Maxwell law */
