@@ -23,6 +23,13 @@ static double longest_relaxation(const ft_cell *cell)
     return t;
 }
 
+double ft__xc_b_run_in(const ft_cell *cell, double V)
+{
+    /* 4 relaxation times of the slowest Maxwell branch: with a band from 1 Hz (0.5 s) the
+     * 0.2 s run-in left 4.7 % at 50 km/h, with one from 10 Hz 0.27 % */
+    return fmax(ft__xc_run_in(cell->period, V), 4.0 * longest_relaxation(cell) * V);
+}
+
 ft_status ft__xc_check_moving(xc_ctx *c)
 {
     const double *kmh = NULL;
@@ -57,10 +64,7 @@ ft_status ft__xc_check_moving(xc_ctx *c)
             st = FT_ERR_NUMERIC;
             break;
         }
-        /* 4 relaxation times of the slowest Maxwell branch: with a band from 1 Hz (0.5 s) the
-         * 0.2 s run-in left 4.7 % at 50 km/h, with one from 10 Hz 0.27 % */
-        const double run_in = fmax(ft__xc_run_in(P, V[i]),
-                                   4.0 * longest_relaxation(c->cell) * V[i]);
+        const double run_in = ft__xc_b_run_in(c->cell, V[i]);
         const double x0 = w0 - run_in;
         if (x0 < c->vinfo.absorbing_length) {
             SET_ERR_C(c, "crosscheck (b): at %g km/h the run-in of %g m does not fit on the track "

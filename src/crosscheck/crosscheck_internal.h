@@ -36,6 +36,9 @@ static inline double ft__xc_run_in(double P, double V)
 {
     return fmax(4.0 * P, B_RUN_IN_S * V);
 }
+/* (b)'s run-in on the cell at V m/s (check_moving.c, and the estimate, run/estimate.c):
+ * ft__xc_run_in, or 4 relaxation times of the cell's slowest Maxwell branch where longer */
+double ft__xc_b_run_in(const ft_cell *cell, double V);
 #define B_HARMONICS 32        /* comb harmonics of the periodic-track solution             */
 /* (c): cells between the impulse and the first response point (the near field of the
  * evanescent wave, |lambda_2| < e^-2 per cell, is below 1e-3 there), record length (the track

@@ -307,7 +307,8 @@ static ft_status estimate_crosscheck(const ft_study *s, const ft_cell *cell, ft_
          (ft__td_harmonic_setup), 8 periods of switch-on, then 8-period windows until two agree
          to 1e-4; measured on the standard track: 24 - 32 periods for (a) (up to 64 at 1.3 - 2
          kHz), 2048 steps taken for each, and 128 - 144 periods for the lightly damped peak;
-       - (b) one force run per speed over its run-in max(4 P, B_RUN_IN_S V) and the result
+       - (b) one force run per speed over its run-in (ft__xc_b_run_in: max(4 P, B_RUN_IN_S V),
+         or 4 relaxation times of a Maxwell law's slowest branch where longer) and the result
          window, three periods as ft__td_estimate takes it, at the plan's dt (check_moving.c);
        - (c) C_RECORD_S recorded at the plan's dt / C_DT_DIVIDE (check_impulse.c).
        That is derived, not fitted: tests/run/test_estimate.c shows it against the measured time. */
@@ -319,7 +320,7 @@ static ft_status estimate_crosscheck(const ft_study *s, const ft_cell *cell, ft_
     const size_t n_sp = ft__xc_speeds(c, &kmh);
     for (size_t i = 0; i < n_sp; i++) {
         const double V = kmh[i] / 3.6, P = cell->period;
-        steps += V > 0.0 ? (ft__xc_run_in(P, V) + 3.0 * P) / (V * dt) : 0.0;
+        steps += V > 0.0 ? (ft__xc_b_run_in(cell, V) + 3.0 * P) / (V * dt) : 0.0;
     }
     ft_estimate_item *it = ft__est_add_item(e, "crosscheck");
     it->memory_bytes = 2.0 * td.bytes;

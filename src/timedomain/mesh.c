@@ -535,6 +535,10 @@ ft_status ft__td_estimate(const ft_cell *cell, const ft_time_domain_request *rq,
     p->g = rq->gravity > 0.0 ? rq->gravity : 9.81;
     double h_max = 0.0;
     ft_status st = time_step(p, &h_max);
+    /* the start rule of the plan (start.c): which speeds start damped with the shorter run-in;
+     * before the track length, which depends on the run-in, as in plan_create */
+    if (st == FT_OK)
+        ft__td_start_mode(p, cell, rq);
     double length = rq->track_length;
     if (st == FT_OK && length == 0.0) /* chosen from the decay, as the plan will */
         st = ft__td_auto_track_length(p, cell, rq, &length);
@@ -553,11 +557,15 @@ ft_status ft__td_estimate(const ft_cell *cell, const ft_time_domain_request *rq,
         e->run_bytes = (TD_RUN_BYTES_PER_DOF + (rq->track_length == 0.0 ? TD_BYTES_PER_DOF : 0.0))
                        * dofs;
         double steps = 0.0, dof_steps = 0.0;
+        const double win = rq->window_end > rq->window_start ? rq->window_end - rq->window_start
+                                                             : 3.0 * P;
         const size_t nsp = ft_time_domain_speed_count(&rq->speeds);
         for (size_t i = 0; i < nsp; i++) {
             const double V = ft_time_domain_speed_m_s(&rq->speeds, i);
-            const double run_in = rq->run_in > 0.0 ? rq->run_in : fmax(2.0 * P, RUN_IN_S * V);
-            const double s = V > 0.0 ? (3.0 * P + run_in) / (V * p->dt) : 0.1 / p->dt;
+            /* the run's own run-in (ft__td_run_in: damped and short, or undamped) and window
+             * (three periods, or the requested one) */
+            const double run_in = ft__td_run_in(p, rq, V);
+            const double s = V > 0.0 ? (win + run_in) / (V * p->dt) : 0.1 / p->dt;
             /* the dofs of the speed's own track, in proportion to its length */
             const double own = rq->track_length == 0.0 ? ft__td_auto_length(p, rq, V) / Lt : 1.0;
             steps += s;

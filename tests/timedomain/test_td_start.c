@@ -17,13 +17,19 @@
  *     factors turned into the dashpots eta k / omega_m they are at the mode (52 Hz), which no
  *     mapping changes, keeps the undamped 0.3 s (the mode decays at ~110 1/s whatever the
  *     mapping: 0.3 s leave exp(-33) of the ring), and so does the undamped track (nothing
- *     decays: the damped start would leave all of the ring). */
+ *     decays: the damped start would leave all of the ring);
+ *  5. the work estimate (ft__td_estimate, what `floqtrack estimate` and check add up) counts
+ *     the steps each speed runs, its own run-in included: 100 km/h undamped (0.3 s), 180 km/h
+ *     damped (0.15 s), on the 50 m track, equal to the runs' steps_total but for the rounding
+ *     of each run up to a whole step (so within one step a speed); before, the estimate took
+ *     0.3 s for every speed: 4000 steps too many at 180 km/h. */
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
 
 #include "floqtrack/floqtrack.h"
 #include "floqtrack/time_domain.h"
+#include "timedomain/td_mesh.h"
 #include "tdtest.h"
 
 static int run(ft_time_domain_plan *p, double V, ft_time_domain_summary *s, const char *what)
@@ -93,6 +99,31 @@ static void rules(const ft_cell *std)
     ft_cell_free(&c);
 }
 
+/* Part 5: the estimate's steps against the runs' at a damped and an undamped speed. */
+static void estimate(const ft_cell *cell)
+{
+    ft_time_domain_request rq = request(50.0);
+    rq.speeds = (ft_time_domain_speeds){100.0, 180.0, 80.0, FT_TD_SPEED_KM_H};
+    ft__estimate e;
+    if (ft__td_estimate(cell, &rq, &e) != FT_OK) {
+        ftt_fail("estimate: %s", ft_errmsg());
+        return;
+    }
+    ft_time_domain_plan *p = tdt_plan(cell, &rq);
+    ft_time_domain_summary s[2];
+    if (run(p, 100.0 / 3.6, &s[0], "estimate, 100 km/h") == 0
+        && run(p, 180.0 / 3.6, &s[1], "estimate, 180 km/h") == 0) {
+        const double ran = (double)(s[0].steps_total + s[1].steps_total);
+        printf("estimate: %.1f steps, the runs %.0f (%s; %s)\n", e.steps, ran, s[0].start_rule,
+               s[1].start_rule);
+        ftt_check(s[0].start_omega_ref == 0.0 && s[1].start_omega_ref > 0.0,
+                  "100 km/h starts undamped, 180 km/h damped");
+        ftt_check(e.steps <= ran && e.steps > ran - 2.0, "estimate %.2f steps against %.0f run",
+                  e.steps, ran);
+    }
+    ft_time_domain_plan_destroy(p);
+}
+
 int main(void)
 {
     ft_cell cell = tdt_standard_cell();
@@ -131,6 +162,7 @@ int main(void)
     ft_time_domain_plan_destroy(po);
     ft_time_domain_plan_destroy(pr);
     rules(&cell);
+    estimate(&cell);
     ft_cell_free(&cell);
     return ftt_summary("test_td_start");
 }
