@@ -54,9 +54,9 @@ against "today's outputs" "$tmp/today/contact_vs_speed.csv" "$tmp/auto/contact_v
 # REFERENCE=contact_vs_speed.csv of a converged run; default bench/corrugation_reference.csv:
 # every speed with 2.4 s of undamped run-in on its auto track (docs/theory-time-domain.md,
 # "The damped start"; a damped start of 0.6 + 1.0 s of the same 2.4 s differs by 3.5e-5).
-# The study format has no run_in key: it was made by a scratch build whose ft__td_run_in
-# (src/timedomain/start.c) returns max(2 periods, 2.4 s x V), undamped, for every speed, and
-# remade so (bit for bit) when the start rule was checked (h37)
+# It was made by a scratch build whose ft__td_run_in (src/timedomain/start.c) returned
+# max(2 periods, 2.4 s x V), undamped, for every speed, remade so (bit for bit) when the start
+# rule was checked (h37); the study key run_in remakes it: --set analyses.time_domain.run_in=2.4
 REFERENCE=${REFERENCE:-$src/bench/corrugation_reference.csv}
 [ -z "${REFERENCE:-}" ] || against "the reference" "$REFERENCE" "$tmp/auto/contact_vs_speed.csv"
 [ -z "${REFERENCE:-}" ] || against "the reference (today's)" "$REFERENCE" "$tmp/today/contact_vs_speed.csv"

@@ -137,6 +137,8 @@ typedef struct ft_study_time_domain {
     double damping_frequency;          /* Hz where loss factors become viscous dampers
                                           eta k / (2 pi f); 0: per speed, the excitation
                                           frequency V / wavelength (else 100 Hz)          */
+    double run_in;                     /* s of travel before the window, undamped (one
+                                          rail); 0: the module's start rule per speed     */
     size_t n_history;
     double history[FT_STUDY_MAX_HISTORY]; /* speeds (unit of speeds) with a history file */
     int settlement;                    /* 1: settle the ballast (Hettler) and run again   */

@@ -188,6 +188,8 @@ typedef struct ft_time_domain_request {
     double window_start;       /* m, wheel positions of the result window;                   */
     double window_end;         /*    window_end <= window_start: auto (3 bays at the centre)  */
     double run_in;             /* m travelled before the window; 0: auto                     */
+    double run_in_s;           /* s of travel before the window (at least two periods), every */
+                               /* speed undamped; 0: auto; run_in (m) takes precedence        */
     int no_absorbing;          /* 1: no absorbing end layers                                 */
     double absorbing_length;   /* m of each end layer; 0: auto                               */
     double absorbing_damping;  /* N s/m^2 at the rail ends; 0: auto                          */

@@ -83,6 +83,7 @@ void ft__run_td_request(const ft_study *s, const ft_cell *cell, ft_time_domain_d
     rq->dt = t->dt;
     rq->f_max_hz = t->f_max;
     rq->omega_ref = 2.0 * M_PI * t->damping_frequency; /* 0: the module's choice per speed */
+    rq->run_in_s = t->run_in;                          /* 0: the start rule per speed */
     ft_time_domain_defects_from_cell(cell, s->defects, s->n_defects, defs);
     rq->defects = defs;
     rq->n_defects = s->n_defects;

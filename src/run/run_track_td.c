@@ -123,6 +123,9 @@ ft_status ft__run_track_td(ft_run *run, const ft_track_cell *cell, const ft_stud
                            const ft_run_options *o)
 {
     const ft_study_time_domain *t = &study->time_domain;
+    if (t->run_in > 0.0) /* the two-rail module has no such request (tracktd/moving.c) */
+        return ft__fail(FT_ERR_INVALID, "time_domain.run_in: one rail only (two rails run "
+                        "max(2 periods, 0.3 s x V) before the window)");
     ft_track_td_analysis_request rq;
     memset(&rq, 0, sizeof rq);
     ft__run_track_td_request(study, &rq.run);

@@ -251,6 +251,9 @@ static const ft__key td_keys[] = {
     {"dt", FT__K_NUMBER, TD(dt), 0, FT__R_NONNEG, 0, 0, NULL, "s"},
     {"f_max", FT__K_NUMBER, TD(f_max), 0, FT__R_NONNEG, 0, 0, NULL, "hz"},
     {"damping_frequency", FT__K_NUMBER, TD(damping_frequency), 0, FT__R_POS, 0, 0, NULL, "hz"},
+    /* optional: absent, each speed's run-in from the start rule (damped or not) */
+    {"run_in", FT__K_NUMBER, TD(run_in), 0, FT__R_POS, 0, 0, " (s of travel before the window)",
+     "s"},
     FT__OTHER("history"),
     FT__OTHER("settlement"),
 };

@@ -460,6 +460,8 @@ static struct json_object *time_domain_json(const ft_study_time_domain *t)
         bad |= put_num(o, "dt", t->dt) | put_num(o, "f_max", t->f_max);
         if (t->damping_frequency > 0.0)
             bad |= put_num(o, "damping_frequency", t->damping_frequency);
+        if (t->run_in > 0.0)
+            bad |= put_num(o, "run_in", t->run_in);
         bad |= put_nums(o, "history", t->history, t->n_history);
         if (t->settlement) {
             struct json_object *se = json_object_new_object();

@@ -105,10 +105,10 @@ ft_status ft__td_check_request(ft_time_domain_plan *p, const ft_time_domain_requ
         return ft__td_fail(p, FT_ERR_INVALID,
                        "speeds: need 0 <= min <= max and step > 0 when max > min (got %g, %g, %g)",
                        r->speeds.min, r->speeds.max, r->speeds.step);
-    const double nonneg[] = {r->dt, r->f_max_hz, r->omega_ref, r->run_in, r->absorbing_length,
-                             r->absorbing_damping, r->gravity};
-    const char *names[] = {"dt", "f_max_hz", "omega_ref", "run_in", "absorbing_length",
-                           "absorbing_damping", "gravity"};
+    const double nonneg[] = {r->dt, r->f_max_hz, r->omega_ref, r->run_in, r->run_in_s,
+                             r->absorbing_length, r->absorbing_damping, r->gravity};
+    const char *names[] = {"dt", "f_max_hz", "omega_ref", "run_in", "run_in_s",
+                           "absorbing_length", "absorbing_damping", "gravity"};
     for (size_t i = 0; i < sizeof nonneg / sizeof *nonneg; i++)
         if (!(nonneg[i] >= 0.0) || !isfinite(nonneg[i]))
             return ft__td_fail(p, FT_ERR_INVALID, "%s must be >= 0 (got %g)", names[i], nonneg[i]);

@@ -132,7 +132,7 @@ void ft__td_start_mode(ft_time_domain_plan *p, const ft_cell *cell, const ft_tim
     memset(p->start_se, 0, sizeof p->start_se);
     p->start_why = NULL;
     p->start_err[0] = '\0';
-    if (rq->run_in > 0.0) {
+    if (rq->run_in > 0.0 || rq->run_in_s > 0.0) {
         p->start_why = "requested run_in";
         return;
     }
@@ -190,7 +190,7 @@ const char *ft__td_start_rule(const ft_time_domain_plan *p, const ft_time_domain
                               double V, int *damped)
 {
     *damped = 0;
-    if (rq->run_in > 0.0)
+    if (rq->run_in > 0.0 || rq->run_in_s > 0.0)
         return "requested run_in";
     if (!(V > 0.0))
         return "standing load";
@@ -242,6 +242,9 @@ double ft__td_run_in(const ft_time_domain_plan *p, const ft_time_domain_request 
 {
     if (rq->run_in > 0.0)
         return rq->run_in;
-    const double t = ft__td_start_damped(p, rq, V) ? TD_RUN_IN_S : RUN_IN_S;
+    /* a requested time of travel: undamped (the rule above says "requested run_in"), e.g. the
+     * converged references of docs/theory-time-domain.md (2.4 s) */
+    const double t = rq->run_in_s > 0.0 ? rq->run_in_s
+                     : ft__td_start_damped(p, rq, V) ? TD_RUN_IN_S : RUN_IN_S;
     return fmax(2.0 * p->cell.period, t * V);
 }

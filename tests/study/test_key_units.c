@@ -46,6 +46,7 @@ static const unit_case cases[] = {
     {"analyses.time_domain.dt", "s"},
     {"analyses.time_domain.f_max", "hz"},
     {"analyses.time_domain.damping_frequency", "hz"},
+    {"analyses.time_domain.run_in", "s"},
     {"analyses.time_domain.vehicle.wheel_mass", "kg"},
     {"analyses.time_domain.vehicle.body_mass", "kg"},
     {"analyses.time_domain.vehicle.primary_stiffness", "n_per_m"},

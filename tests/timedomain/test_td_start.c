@@ -5,8 +5,9 @@
  * One 150 m track for every run, so that only the start differs:
  *  1. the auto run-in is TD_RUN_IN_S (0.15 s of travel) and starts damped at 50 Hz (run.json's
  *     run_in_m and start_omega_ref_rad_s);
- *  2. a requested run-in runs as requested, undamped: 0.3 s of travel (the former auto run-in)
- *     and the reference, 1.2 s (0.6 s moved the forces by 2.7e-3 of the force range of the
+ *  2. a requested run-in runs as requested, undamped: 0.3 s of travel (the former auto run-in;
+ *     requested in metres, run_in, and in seconds of travel, run_in_s: the same run bit for
+ *     bit) and the reference, 1.2 s (0.6 s moved the forces by 2.7e-3 of the force range of the
  *     corrugation sweep, 1.2 s by 3e-4 more, 2.4 s by 1.4e-4 more);
  *  3. the damped 0.15 s is closer to the reference than the undamped 0.3 s in f_min, f_max and
  *     f_mean, and within 1e-3 of the reference's force range (f_max - f_min) of it: the issue's
@@ -135,8 +136,19 @@ int main(void)
     ft_time_domain_plan *po = tdt_plan(&cell, &rq);
     rq.run_in = 1.2 * V;
     ft_time_domain_plan *pr = tdt_plan(&cell, &rq);
+    rq.run_in = 0.0;
+    rq.run_in_s = 0.3;
+    ft_time_domain_plan *ps = tdt_plan(&cell, &rq);
     if (run(pa, V, &sa, "auto (damped 0.15 s)") == 0 && run(po, V, &so, "requested 0.3 s")
         == 0 && run(pr, V, &sr, "requested 1.2 s (ref)") == 0) {
+        ft_time_domain_summary ss;
+        if (run(ps, V, &ss, "requested 0.3 s (s)") == 0)
+            ftt_check(ss.run_in_m == so.run_in_m && ss.steps_total == so.steps_total
+                          && ss.f_min_n == so.f_min_n && ss.f_max_n == so.f_max_n
+                          && ss.f_mean_n == so.f_mean_n && ss.start_omega_ref == 0.0
+                          && strcmp(ss.start_rule, "requested run_in") == 0,
+                      "run_in_s 0.3 s = run_in %g m, bit for bit, undamped (\"%s\")",
+                      so.run_in_m, ss.start_rule);
         ftt_check(fabs(sa.run_in_m - 0.15 * V) < 1e-9 && fabs(sa.start_omega_ref - 2.0 * M_PI * 50.0)
                       < 1e-9, "auto run-in %g m (0.15 s), damped start at %g rad/s (50 Hz)",
                   sa.run_in_m, sa.start_omega_ref);
@@ -161,6 +173,7 @@ int main(void)
     ft_time_domain_plan_destroy(pa);
     ft_time_domain_plan_destroy(po);
     ft_time_domain_plan_destroy(pr);
+    ft_time_domain_plan_destroy(ps);
     rules(&cell);
     estimate(&cell);
     ft_cell_free(&cell);
