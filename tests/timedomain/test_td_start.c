@@ -5,8 +5,9 @@
  * One 150 m track for every run, so that only the start differs:
  *  1. the auto run-in is TD_RUN_IN_S (0.15 s of travel) and starts damped at 50 Hz (run.json's
  *     run_in_m and start_omega_ref_rad_s);
- *  2. a requested run-in runs as requested, undamped: 0.3 s of travel (the former auto run-in)
- *     and the reference, 1.2 s (0.6 s moved the forces by 2.7e-3 of the force range of the
+ *  2. a requested run-in runs as requested, undamped: 0.3 s of travel (the former auto run-in;
+ *     requested in metres, run_in, and in seconds of travel, run_in_s: the same run bit for
+ *     bit) and the reference, 1.2 s (0.6 s moved the forces by 2.7e-3 of the force range of the
  *     corrugation sweep, 1.2 s by 3e-4 more, 2.4 s by 1.4e-4 more);
  *  3. the damped 0.15 s is closer to the reference than the undamped 0.3 s in f_min, f_max and
  *     f_mean, and within 1e-3 of the reference's force range (f_max - f_min) of it: the issue's
@@ -17,13 +18,19 @@
  *     factors turned into the dashpots eta k / omega_m they are at the mode (52 Hz), which no
  *     mapping changes, keeps the undamped 0.3 s (the mode decays at ~110 1/s whatever the
  *     mapping: 0.3 s leave exp(-33) of the ring), and so does the undamped track (nothing
- *     decays: the damped start would leave all of the ring). */
+ *     decays: the damped start would leave all of the ring);
+ *  5. the work estimate (ft__td_estimate, what `floqtrack estimate` and check add up) counts
+ *     the steps each speed runs, its own run-in included: 100 km/h undamped (0.3 s), 180 km/h
+ *     damped (0.15 s), on the 50 m track, equal to the runs' steps_total but for the rounding
+ *     of each run up to a whole step (so within one step a speed); before, the estimate took
+ *     0.3 s for every speed: 4000 steps too many at 180 km/h. */
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
 
 #include "floqtrack/floqtrack.h"
 #include "floqtrack/time_domain.h"
+#include "timedomain/td_mesh.h"
 #include "tdtest.h"
 
 static int run(ft_time_domain_plan *p, double V, ft_time_domain_summary *s, const char *what)
@@ -93,6 +100,31 @@ static void rules(const ft_cell *std)
     ft_cell_free(&c);
 }
 
+/* Part 5: the estimate's steps against the runs' at a damped and an undamped speed. */
+static void estimate(const ft_cell *cell)
+{
+    ft_time_domain_request rq = request(50.0);
+    rq.speeds = (ft_time_domain_speeds){100.0, 180.0, 80.0, FT_TD_SPEED_KM_H};
+    ft__estimate e;
+    if (ft__td_estimate(cell, &rq, &e) != FT_OK) {
+        ftt_fail("estimate: %s", ft_errmsg());
+        return;
+    }
+    ft_time_domain_plan *p = tdt_plan(cell, &rq);
+    ft_time_domain_summary s[2];
+    if (run(p, 100.0 / 3.6, &s[0], "estimate, 100 km/h") == 0
+        && run(p, 180.0 / 3.6, &s[1], "estimate, 180 km/h") == 0) {
+        const double ran = (double)(s[0].steps_total + s[1].steps_total);
+        printf("estimate: %.1f steps, the runs %.0f (%s; %s)\n", e.steps, ran, s[0].start_rule,
+               s[1].start_rule);
+        ftt_check(s[0].start_omega_ref == 0.0 && s[1].start_omega_ref > 0.0,
+                  "100 km/h starts undamped, 180 km/h damped");
+        ftt_check(e.steps <= ran && e.steps > ran - 2.0, "estimate %.2f steps against %.0f run",
+                  e.steps, ran);
+    }
+    ft_time_domain_plan_destroy(p);
+}
+
 int main(void)
 {
     ft_cell cell = tdt_standard_cell();
@@ -104,8 +136,19 @@ int main(void)
     ft_time_domain_plan *po = tdt_plan(&cell, &rq);
     rq.run_in = 1.2 * V;
     ft_time_domain_plan *pr = tdt_plan(&cell, &rq);
+    rq.run_in = 0.0;
+    rq.run_in_s = 0.3;
+    ft_time_domain_plan *ps = tdt_plan(&cell, &rq);
     if (run(pa, V, &sa, "auto (damped 0.15 s)") == 0 && run(po, V, &so, "requested 0.3 s")
         == 0 && run(pr, V, &sr, "requested 1.2 s (ref)") == 0) {
+        ft_time_domain_summary ss;
+        if (run(ps, V, &ss, "requested 0.3 s (s)") == 0)
+            ftt_check(ss.run_in_m == so.run_in_m && ss.steps_total == so.steps_total
+                          && ss.f_min_n == so.f_min_n && ss.f_max_n == so.f_max_n
+                          && ss.f_mean_n == so.f_mean_n && ss.start_omega_ref == 0.0
+                          && strcmp(ss.start_rule, "requested run_in") == 0,
+                      "run_in_s 0.3 s = run_in %g m, bit for bit, undamped (\"%s\")",
+                      so.run_in_m, ss.start_rule);
         ftt_check(fabs(sa.run_in_m - 0.15 * V) < 1e-9 && fabs(sa.start_omega_ref - 2.0 * M_PI * 50.0)
                       < 1e-9, "auto run-in %g m (0.15 s), damped start at %g rad/s (50 Hz)",
                   sa.run_in_m, sa.start_omega_ref);
@@ -130,7 +173,9 @@ int main(void)
     ft_time_domain_plan_destroy(pa);
     ft_time_domain_plan_destroy(po);
     ft_time_domain_plan_destroy(pr);
+    ft_time_domain_plan_destroy(ps);
     rules(&cell);
+    estimate(&cell);
     ft_cell_free(&cell);
     return ftt_summary("test_td_start");
 }
