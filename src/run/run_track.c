@@ -198,9 +198,15 @@ typedef struct point_search {
     struct json_object *list;
     const char *label;
     /* a family's load above a beam sleeper: its other peaks named by the sleeper's motion */
-    const ft_sleeper *sleeper;    /* the sleeper under the load (the plan's sleeper 0), or NULL */
+    const ft_sleeper *sleeper;    /* the sleeper under the load (sleeper 0), or NULL         */
+    ft_track_receptance_plan *splan; /* with its response, made at the first peak to name: the
+                                        resonances' own plan is left as it was, so that their
+                                        refinement keeps its digits                           */
+    ft_track_load sload;
     size_t n_modes;               /* its modes alone on its bed (ft_sleeper_modes), to f_max    */
     double modes[SLEEPER_MODES_MAX];
+    const ft_track_cell *cell;
+    double f_max;
 } point_search;
 
 static double grid_abs(size_t k, void *user)
@@ -227,7 +233,14 @@ static int eval_abs(double f, void *user, double *abs)
 static int sleeper_peak(point_search *p, double f, char *buf, size_t len)
 {
     double complex a, sl[FT_SLEEPER_N_RESPONSES];
-    if (ft_track_receptance_eval(p->plan, 2.0 * M_PI * f, 0, &a, sl) != FT_OK)
+    const long s0 = 0;
+    const ft_track_point pt = {p->rail, p->sload.x};
+    char err[256];
+    if (!p->splan
+        && ft_track_receptance_plan_create(&p->splan, p->cell, NULL, 0, &p->sload, 1, &pt, 1, &s0,
+                                           1, p->f_max, err, sizeof err) != FT_OK)
+        return -1;
+    if (ft_track_receptance_eval(p->splan, 2.0 * M_PI * f, 0, &a, sl) != FT_OK)
         return -1;
     if (!(cabs(sl[FT_SLEEPER_W_SEAT0]) > SLEEPER_WITH_RAIL * cabs(a)) || p->n_modes == 0)
         return 0;
@@ -322,7 +335,7 @@ static ft_status resonances(ft_run *run, const ft_track_cell *cell, const ft_stu
         const ft_track_load_kind kind = rq->loads[l].kind;
         const double x = cell->sleepers[0].x_seat[0] + rq->loads[l].x;
         point_search p = {r, l, kind == FT_LOAD_RAIL1, NULL, NULL, NULL, run, peak, f_peak, list,
-                          ft_track_load_kind_name(kind), NULL, 0, {0}};
+                          ft_track_load_kind_name(kind), NULL, NULL, {0}, 0, {0}, NULL, 0.0};
         if (kind == FT_LOAD_IN_PHASE || kind == FT_LOAD_OUT_OF_PHASE) {
             p.names = kind == FT_LOAD_IN_PHASE ? &in_phase_res : &out_of_phase_res;
             p.done = done[kind == FT_LOAD_OUT_OF_PHASE];
@@ -335,21 +348,22 @@ static ft_status resonances(ft_run *run, const ft_track_cell *cell, const ft_stu
         char err[512] = "";
         const ft_track_load load = {kind, x};
         const ft_track_point pt = {p.rail, x};
-        /* a family's load above a beam sleeper (sleeper 0, whose seat x is): with its response;
+        /* a family's load above a beam sleeper (sleeper 0, whose seat x is): its response;
          * not with defects, which may change or remove that sleeper */
-        const long s0 = 0;
         if (p.names && rq->n_defects == 0
             && study->receptance.track_loads[l].at.kind == FT_POS_SUPPORT
             && rq->loads[l].x == 0.0 && cell->sleepers[0].body.model == FT_SLEEPER_BEAM) {
             p.sleeper = &cell->sleepers[0].body;
+            p.cell = cell;
+            p.f_max = rq->f_max;
+            p.sload = load;
             st = ft_sleeper_modes(p.sleeper, rq->f_max, 0, p.modes, SLEEPER_MODES_MAX,
                                   &p.n_modes, err, sizeof err);
             if (st != FT_OK)
                 return failed(st, "", err);
         }
         st = ft_track_receptance_plan_create(&p.plan, cell, rq->defects, rq->n_defects, &load, 1,
-                                             &pt, 1, p.sleeper ? &s0 : NULL, p.sleeper ? 1 : 0,
-                                             rq->f_max, err, sizeof err);
+                                             &pt, 1, NULL, 0, rq->f_max, err, sizeof err);
         if (st != FT_OK)
             return failed(st, "", err);
         /* a family's load: its peaks named by its chain's estimates */
@@ -365,6 +379,7 @@ static ft_status resonances(ft_run *run, const ft_track_cell *cell, const ft_stu
         else if (rc != 0)
             st = ft__fail_status(FT_ERR_NOMEM);
         ft_track_receptance_plan_destroy(p.plan);
+        ft_track_receptance_plan_destroy(p.splan);
         peak = p.peak;
         f_peak = p.f_peak;
     }
