@@ -1,7 +1,9 @@
 /* Band results as tables with named, unit-suffixed columns. */
+#include <stdint.h>
 #include <stdlib.h>
 
 #include "floqtrack/bands.h"
+#include "output/output.h"
 #include "util/util.h"
 
 static const char *const band_kind_names[] = {"stop", "pass"};
@@ -23,6 +25,11 @@ ft_status ft_bands_tables(const ft_bands_result *r, ft_table **bands, ft_table *
         st = ft_table_create(edges, 4, en, et);
     if (st == FT_OK)
         st = ft_table_create(pp, 3, pn, pt);
+    /* the rows in one allocation (issue 12: 20,000 rows of a 10,000-frequency sweep) */
+    if (st == FT_OK && r->n_waves > 0 && r->n_freq > SIZE_MAX / r->n_waves)
+        st = FT_ERR_NOMEM;
+    if (st == FT_OK)
+        st = ft__table_reserve(*bands, r->n_freq * r->n_waves);
     for (size_t i = 0; st == FT_OK && i < r->n_freq; i++)
         for (size_t k = 0; st == FT_OK && k < r->n_waves; k++) {
             const double complex mu = r->mu[i * r->n_waves + k];

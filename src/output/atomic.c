@@ -52,6 +52,9 @@ int ft__output_write_all(int fd, const void *data, size_t len)
  * flushes a whole batch at once. */
 static int batched;
 
+/* The size from which a batched file's writeback starts as soon as it is written. */
+enum { EARLY_WRITEBACK_BYTES = 1 << 18 };
+
 void ft__output_set_batched_sync(int on) { batched = on; }
 int ft__output_batched_sync(void) { return batched; }
 
@@ -138,6 +141,13 @@ ft_status ft__output_write_temp(const char *path, ft__output_emit_fn emit, const
         if (st != FT_OK)
             ft__output_seterr(err, errlen, "cannot write '%s': %s", path, msg);
     }
+    /* Batched: the caller's one syncfs makes the file durable later. A large file's writeback
+     * is started now (SYNC_FILE_RANGE_WRITE waits for nothing but a full device queue), so that
+     * the device writes it while the report page, the hashes and run.json are made and that
+     * syncfs has less left to wait for (issue 12: bands.csv of a 10,000-frequency run, 1.5 MB).
+     * Best effort: a refusal (another system, a file system without it) changes nothing. */
+    if (st == FT_OK && batched && lseek(fd, 0, SEEK_CUR) >= EARLY_WRITEBACK_BYTES)
+        ft__output_start_writeback(fd);
     if (st == FT_OK && !batched && fsync(fd) != 0) {
         int e = errno;
         ft__output_seterr(err, errlen, "cannot write '%s' (fsync): %s", path,

@@ -14,6 +14,17 @@
 
 #include "output/outdir_impl.h"
 
+/* Start the writeback of fd's file, waiting for nothing but a full device queue (atomic.c:
+ * a large batched file). Best effort: a system or file system without it changes nothing. */
+void ft__output_start_writeback(int fd)
+{
+#ifdef SYNC_FILE_RANGE_WRITE
+    (void)sync_file_range(fd, 0, 0, SYNC_FILE_RANGE_WRITE);
+#else
+    (void)fd;
+#endif
+}
+
 /* Make everything written on the output folder's file system so far durable: one syncfs(2),
  * one device flush (it also writes other programs' dirty files: early, not wrongly). 0 on
  * success; -1 where it is missing or failed, and the caller flushes what it wrote itself. */

@@ -18,7 +18,7 @@
 #include "output/output.h"
 #include "output/present.h"
 
-enum { PREVIEW_ROWS = 6, INDEX_ROWS = 2000, MAX_FILES = 512 };
+enum { PREVIEW_ROWS = 6, INDEX_ROWS = 2000, MAX_FILES = 512, PREVIEW_BLOCK = 1 << 16 };
 
 static void esc(FILE *f, const char *s)
 {
@@ -195,7 +195,10 @@ static void csv_row(FILE *f, const char *line, const char *cell, const char *lin
     fputs("</tr>\n", f);
 }
 
-/* A table's first rows and its size, read as a stream (a time history may be large). */
+/* A table's first rows and its size, read as a stream (a time history may be large) in
+ * blocks whose lines are counted with memchr: a 10,000-frequency bands.csv (1.5 MB) took 1.4 ms
+ * line by line with getline, a fifth of that in blocks (issue 12). The first PREVIEW_ROWS + 1
+ * lines are kept whole, whatever their length. */
 static void table_preview(FILE *f, const char *dir, const char *name)
 {
     char path[2048];
@@ -204,16 +207,52 @@ static void table_preview(FILE *f, const char *dir, const char *name)
     if (!in)
         return;
     char *head[PREVIEW_ROWS + 1] = {NULL};
-    char *line = NULL;
-    size_t cap = 0, n_lines = 0, bytes = 0;
-    ssize_t len;
-    while ((len = getline(&line, &cap, in)) > 0) {
-        bytes += (size_t)len;
+    size_t n_lines = 0, bytes = 0;
+    char *buf = malloc(PREVIEW_BLOCK);
+    char *part = NULL; /* the head line being read, across blocks */
+    size_t part_len = 0;
+    int partial = 0;   /* the last block did not end a line */
+    int lost = 0;      /* the head line being read could not be kept */
+    size_t got;
+    while (buf && (got = fread(buf, 1, PREVIEW_BLOCK, in)) > 0) {
+        bytes += got;
+        for (const char *p = buf, *end = buf + got; p < end;) {
+            const char *nl = memchr(p, '\n', (size_t)(end - p));
+            const char *stop = nl ? nl + 1 : end;
+            if (n_lines <= PREVIEW_ROWS && !lost) {
+                char *grown = realloc(part, part_len + (size_t)(stop - p) + 1);
+                if (grown) {
+                    memcpy(grown + part_len, p, (size_t)(stop - p));
+                    part_len += (size_t)(stop - p);
+                    grown[part_len] = '\0';
+                } else { /* out of memory: the row is not shown (as a failed strdup) */
+                    free(part);
+                    lost = 1;
+                }
+                part = grown;
+            }
+            partial = !nl;
+            if (nl) {
+                if (n_lines <= PREVIEW_ROWS)
+                    head[n_lines] = part;
+                part = NULL;
+                part_len = 0;
+                lost = 0;
+                n_lines++;
+            }
+            p = stop;
+        }
+    }
+    if (partial) { /* a last line without its newline is a line (as getline reads it) */
         if (n_lines <= PREVIEW_ROWS)
-            head[n_lines] = strdup(line);
+            head[n_lines] = part;
+        else
+            free(part);
+        part = NULL;
         n_lines++;
     }
-    free(line);
+    free(part);
+    free(buf);
     fclose(in);
     const size_t rows = n_lines ? n_lines - 1 : 0;
     fputs("<section class=\"table\"><h3><a href=\"", f);

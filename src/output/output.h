@@ -89,6 +89,8 @@ void ft__output_seterr(char *err, size_t errlen, const char *fmt, ...)
  * its commit, for durability across a system crash. Set once, before any thread writes. */
 void ft__output_set_batched_sync(int on);
 int ft__output_batched_sync(void);
+/* Start the writeback of a written file's pages now (commit.c; best effort, no wait). */
+void ft__output_start_writeback(int fd);
 
 /* 1 if name looks like a temporary of floqtrack 0.1's atomic writer: a result file name
  * (.csv, .png, .svg, .json, .yaml), a dot and six letters or digits. */
@@ -224,6 +226,10 @@ typedef struct ft_table_columns {
 
 /* Create n empty tables from their column specs; on failure none is left (all NULL). */
 ft_status ft__tables_create(ft_table **tables, const ft_table_columns *spec, size_t n);
+
+/* Make room for n_rows rows in all (one allocation before a known number of ft_table_add_row
+ * calls, instead of doubling: a 20,000-row bands table grew through 9 reallocations). */
+ft_status ft__table_reserve(ft_table *table, size_t n_rows);
 
 /* Destroy n tables and set them to NULL. */
 void ft__tables_destroy(ft_table **tables, size_t n);

@@ -73,6 +73,23 @@ ft_status ft_table_create(ft_table **table, size_t n_cols, const char *const *na
     return FT_OK;
 }
 
+ft_status ft__table_reserve(ft_table *table, size_t n_rows)
+{
+    if (!table)
+        return FT_ERR_INVALID;
+    if (n_rows <= table->cap_rows)
+        return FT_OK;
+    const size_t nc = table->n_cols;
+    if (n_rows > SIZE_MAX / (nc * sizeof(ft_cell_value)))
+        return FT_ERR_NOMEM;
+    ft_cell_value *cells = realloc(table->cells, n_rows * nc * sizeof *cells);
+    if (!cells)
+        return FT_ERR_NOMEM;
+    table->cells = cells;
+    table->cap_rows = n_rows;
+    return FT_OK;
+}
+
 ft_status ft_table_add_row(ft_table *table, const double *dvals, const long *ivals,
                            const char *const *svals)
 {
@@ -97,13 +114,8 @@ ft_status ft_table_add_row(ft_table *table, const double *dvals, const long *iva
     }
     if (table->n_rows == table->cap_rows) {
         size_t cap = table->cap_rows ? table->cap_rows * 2 : 64;
-        if (cap < table->cap_rows || cap > SIZE_MAX / (nc * sizeof(ft_cell_value)))
+        if (cap < table->cap_rows || ft__table_reserve(table, cap) != FT_OK)
             return FT_ERR_NOMEM;
-        ft_cell_value *cells = realloc(table->cells, cap * nc * sizeof *cells);
-        if (!cells)
-            return FT_ERR_NOMEM;
-        table->cells = cells;
-        table->cap_rows = cap;
     }
     ft_cell_value *row = table->cells + table->n_rows * nc;
     for (size_t c = 0; c < nc; ++c) {
