@@ -7,7 +7,8 @@
 # one run by strace); the peak memory of a sweep's summary alone, and the time of check (validation before the
 # first case) on a sweep of 99,856 cases of a 1000-support layout. Each sweep's line ends with
 # its summary's time after the last case (run.json write_s: the serial tail) and the start-up
-# of the tool alone (floqtrack --version) is timed before the single run.
+# of the tool alone (floqtrack --version) is timed before the single run; the single run's
+# phases (run.json) follow its line; where the rest of its wall time goes: bench/single-run.md.
 # CPU seconds (user + sys) beside each wall time: on a shared machine the wall times of a
 # loaded run say little. CORRUGATION=1 also times the 20-speed corrugation sweep
 # (bench/bench_corrugation.sh: the shipped study, its former 120 m track, BASELINE's). Under a launcher floqtrack runs
@@ -75,6 +76,14 @@ single() { # LABEL EXE JOBS -> "label: min wall s, min CPU s over REPEAT runs, d
     fi
     printf '%-44s %8.3f s %8.3f s CPU (min of %s)  flushes %s  load %s\n' "$1" "$wmin" "$cmin" \
         "${REPEAT:-15}" "$flushes" "$(cut -d' ' -f1 /proc/loadavg)"
+    # the last run's own phases (run.json): the sweep's solves, the band edges, the analyses
+    # as a whole (plans and tables included) and the tables' writing (bench/single-run.md)
+    rj="$tmp/one.$3.$4/run.json"
+    printf '%-44s solve %s  edges %s  analyses %s  write %s s\n' "  its phases (last run)" \
+        "$(sed -n 's/.*"solve_s": *\([0-9.e+-]*\).*/\1/p' "$rj" 2>/dev/null | head -n 1)" \
+        "$(sed -n 's/.*"edges_s": *\([0-9.e+-]*\).*/\1/p' "$rj" 2>/dev/null | head -n 1)" \
+        "$(sed -n 's/.*"analyses_s": *\([0-9.e+-]*\).*/\1/p' "$rj" 2>/dev/null | tail -n 1)" \
+        "$(sed -n 's/.*"write_s": *\([0-9.e+-]*\).*/\1/p' "$rj" 2>/dev/null | tail -n 1)"
 }
 # start-up alone (the dynamic loader, the libraries' constructors): 100 runs of floqtrack
 # --version in one timed shell loop (a run is below /usr/bin/time's 10 ms resolution), the
