@@ -207,6 +207,8 @@ typedef struct point_search {
     double modes[SLEEPER_MODES_MAX];
     const ft_track_cell *cell;
     double f_max;
+    ft_status sst;                /* why naming failed (sleeper_peak), with its message:      */
+    char serr[256];               /* reported as is, not as the curve's failure               */
 } point_search;
 
 static double grid_abs(size_t k, void *user)
@@ -235,13 +237,15 @@ static int sleeper_peak(point_search *p, double f, char *buf, size_t len)
     double complex a, sl[FT_SLEEPER_N_RESPONSES];
     const long s0 = 0;
     const ft_track_point pt = {p->rail, p->sload.x};
-    char err[256];
     if (!p->splan
-        && ft_track_receptance_plan_create(&p->splan, p->cell, NULL, 0, &p->sload, 1, &pt, 1, &s0,
-                                           1, p->f_max, err, sizeof err) != FT_OK)
+        && (p->sst = ft_track_receptance_plan_create(&p->splan, p->cell, NULL, 0, &p->sload, 1,
+                                                     &pt, 1, &s0, 1, p->f_max, p->serr,
+                                                     sizeof p->serr)) != FT_OK)
         return -1;
-    if (ft_track_receptance_eval(p->splan, 2.0 * M_PI * f, 0, &a, sl) != FT_OK)
+    if ((p->sst = ft_track_receptance_eval(p->splan, 2.0 * M_PI * f, 0, &a, sl)) != FT_OK) {
+        snprintf(p->serr, sizeof p->serr, "%s", ft_track_receptance_errmsg(p->splan));
         return -1;
+    }
     if (!(cabs(sl[FT_SLEEPER_W_SEAT0]) > SLEEPER_WITH_RAIL * cabs(a)) || p->n_modes == 0)
         return 0;
     size_t best = 0;
@@ -335,7 +339,8 @@ static ft_status resonances(ft_run *run, const ft_track_cell *cell, const ft_stu
         const ft_track_load_kind kind = rq->loads[l].kind;
         const double x = cell->sleepers[0].x_seat[0] + rq->loads[l].x;
         point_search p = {r, l, kind == FT_LOAD_RAIL1, NULL, NULL, NULL, run, peak, f_peak, list,
-                          ft_track_load_kind_name(kind), NULL, NULL, {0}, 0, {0}, NULL, 0.0};
+                          ft_track_load_kind_name(kind), NULL, NULL, {0}, 0, {0}, NULL, 0.0,
+                          FT_OK, ""};
         if (kind == FT_LOAD_IN_PHASE || kind == FT_LOAD_OUT_OF_PHASE) {
             p.names = kind == FT_LOAD_IN_PHASE ? &in_phase_res : &out_of_phase_res;
             p.done = done[kind == FT_LOAD_OUT_OF_PHASE];
@@ -374,7 +379,9 @@ static ft_status resonances(ft_run *run, const ft_track_cell *cell, const ft_stu
         }
         const int rc = ft__point_resonances(&pc, study->receptance.track_loads[l].at.kind, fpp,
                                             push_resonance, &p);
-        if (rc == -1)
+        if (p.sst != FT_OK) /* naming a peak by the sleeper's motion failed */
+            st = failed(p.sst, "naming a peak by the sleeper's motion: ", p.serr);
+        else if (rc == -1)
             st = failed(FT_ERR_NUMERIC, "", ft_track_receptance_errmsg(p.plan));
         else if (rc != 0)
             st = ft__fail_status(FT_ERR_NOMEM);
