@@ -43,6 +43,7 @@ qr coshq(qr x);
 qr sinhq(qr x);
 qr cosq(qr x);
 qr sinq(qr x);
+qr expq(qr x);
 #endif
 
 /* C(s) = cosh(sqrt(s) L) and S(s) = sinh(sqrt(s) L) / sqrt(s) for real s (cos and sin of
@@ -294,17 +295,13 @@ static int condense_q(qsys *q, qr S[16])
     return 0;
 }
 
-int ft__floquet_pair_quad(const ft_floquet *fq, double omega, double *dhat, double *zstar,
-                          double complex z[2], int *real_pair)
+/* dhat, zstar, the roots and real_pair of the undamped quadratic of S (B = S_LR scaled by
+ * 2^be exactly, C = S_LL + S_RR), all in binary128. -1 if degenerate. */
+static int pair_of_S(const qr S[16], qr bs, double *dhat, double *zstar, double complex z[2],
+                     int *real_pair)
 {
-    if (fq->n_waves != 2 || fq->n_int > DENSE_MAX)
-        return -1;
-    qsys q;
-    qr S[16];
-    if (assemble_q(fq, omega, &q) != 0 || condense_q(&q, S) != 0)
-        return -1;
     /* det(lambda B + C + B^T / lambda) = qa z^2 + qb z + qc, B = S_LR, C = S_LL + S_RR */
-    const qr b11 = S[2], b12 = S[3], b21 = S[6], b22 = S[7];
+    const qr b11 = S[2] * bs, b12 = S[3] * bs, b21 = S[6] * bs, b22 = S[7] * bs;
     const qr c11 = S[0] + S[10], c12 = S[1] + S[11], c22 = S[5] + S[15];
     const qr qa = b11 * b22 - b12 * b21;
     const qr qb = b11 * c22 + c11 * b22 - c12 * (b12 + b21);
@@ -329,4 +326,63 @@ int ft__floquet_pair_quad(const ft_floquet *fq, double omega, double *dhat, doub
         z[1] = CMPLX(re, -im);
     }
     return 0;
+}
+
+/* The fallback of a banded interior system (n_int > DENSE_MAX: a supercell of several
+ * supports, too large for the dense binary128 LU): the double S of the regular undamped
+ * condensation (ft__floquet_condense, banded LU), its real parts (the undamped S is real
+ * but for round-off) taken exactly into binary128, and the quadratic, its discriminant and
+ * dhat formed there. The double round-off of dhat comes from forming the quadratic from S in
+ * doubles (cancellation in c11 c22 - c12^2 and in qb^2 - 4 qa qc), not from S: a round-off
+ * dS of S is the S of a slightly different cell, whose dip moves by ~dS in f and whose depth
+ * -C w^2 by ~2 C w dS only (measured, docs/theory-bands.md: dhat to ~1e-20 here against
+ * ~1e-13 in doubles). A long cell's S_LR = Bm 2^Be is taken with its exact scale (binary128
+ * reaches 2^+-16382; declined beyond |Be| > 4000, where det(S_LR) ~ 2^(2 Be) would leave
+ * its range: the waves there are far from meeting inside (-2, 2)). Where ft__floquet_bloch
+ * takes det(S_LR) of a long chain from its coupling determinants instead (the strongly
+ * evanescent wave, whose det(S_LR) is below the round-off of S), the determinant of the
+ * double S_LR is meaningless: declined unless the two agree to 1e-6 (they do where a pair
+ * meets inside (-2, 2), both roots of order one). One wave (a rigid support): declined. */
+static int pair_from_double_S(ft_floquet *fq, double omega, double *dhat, double *zstar,
+                              double complex z[2], int *real_pair)
+{
+    if (ft__floquet_condense(fq, omega, 1) != FT_OK)
+        return -1;
+    const long be = fq->Be;
+    if (be < -4000 || be > 4000)
+        return -1;
+    qr S[16], bs = 1;
+    for (int i = 0; i < 16; i++)
+        S[i] = creal(fq->S[i]);
+    if (be != 0) {
+        for (int r = 0; r < 2; r++)
+            for (int c = 0; c < 2; c++)
+                S[4 * r + c + 2] = creal(fq->Bm[2 * r + c]);
+        for (long k = 0; k < -be; k++)
+            bs /= 2;
+        for (long k = 0; k < be; k++)
+            bs *= 2;
+    }
+    if (fq->chain && fq->long_cell && fq->n_int > 0) {
+        int ok;
+        const double complex loga = ft__floquet_chain_log_det(fq, &ok);
+        const qr det = (S[2] * S[7] - S[3] * S[6]) * bs * bs;
+        if (!ok || det == 0 || fabs(log(fabs((double)(det / expq((qr)creal(loga)))))) > 1e-6)
+            return -1;
+    }
+    return pair_of_S(S, bs, dhat, zstar, z, real_pair) == 0 ? 1 : -1;
+}
+
+int ft__floquet_pair_quad(ft_floquet *fq, double omega, double *dhat, double *zstar,
+                          double complex z[2], int *real_pair)
+{
+    if (fq->n_waves != 2)
+        return -1;
+    if (fq->n_int > DENSE_MAX)
+        return pair_from_double_S(fq, omega, dhat, zstar, z, real_pair);
+    qsys q;
+    qr S[16];
+    if (assemble_q(fq, omega, &q) != 0 || condense_q(&q, S) != 0)
+        return -1;
+    return pair_of_S(S, 1, dhat, zstar, z, real_pair);
 }

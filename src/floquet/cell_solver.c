@@ -853,7 +853,7 @@ size_t ft__floquet_node_at(const ft_floquet *fq, double x_cell)
 
 /* log det(S_LR) of a chain from its coupling blocks and K_II (see ft__floquet_bloch); 0 if a
  * coupling block is singular (then *ok = 0). */
-static double complex chain_log_det(const ft_floquet *fq, int *ok)
+double complex ft__floquet_chain_log_det(const ft_floquet *fq, int *ok)
 {
     det_acc prod = {1.0, 0};
     *ok = 1;
@@ -909,7 +909,7 @@ ft_status ft__floquet_bloch(ft_floquet *fq, double omega, int undamped, ft_bloch
         double complex loga = 0.0;
         int have_log = fq->chain && fq->long_cell && fq->n_int > 0;
         if (have_log)
-            loga = chain_log_det(fq, &have_log) - 2.0 * shift;
+            loga = ft__floquet_chain_log_det(fq, &have_log) - 2.0 * shift;
         if (have_log)
             qa = creal(loga) > -700.0 ? cexp(loga) : 0.0;
         else if (qa != 0.0)

@@ -80,14 +80,15 @@ static int robust_np(size_t nw, const ft_bloch_wave *w, const long n[2])
 /* The binary128 dhat, zstar and np at omega (ft__floquet_pair_quad), on the cut the double
  * solve used (the other one near a pole of this one, ft__floquet_solve_count); the counts stay
  * the double solve's (exact integers). p is left as it is where that path declines. */
-static void precise_pair(const ft_floquet *fq, double omega, pt *p)
+static void precise_pair(ft_floquet *fq, double omega, pt *p)
 {
-    const ft_floquet *cut = fq->alt && fq->cond < 1e-3 && fq->alt->cond > fq->cond ? fq->alt : fq;
+    ft_floquet *cut = fq->alt && fq->cond < 1e-3 && fq->alt->cond > fq->cond ? fq->alt : fq;
     ft_bloch_wave w[2];
     double complex z[2];
     int real_pair;
     double dhat, zstar;
-    if (ft__floquet_pair_quad(cut, omega, &dhat, &zstar, z, &real_pair) != 0)
+    const int how = ft__floquet_pair_quad(cut, omega, &dhat, &zstar, z, &real_pair);
+    if (how < 0)
         return;
     p->dhat = dhat;
     p->zstar = zstar;
@@ -96,7 +97,7 @@ static void precise_pair(const ft_floquet *fq, double omega, pt *p)
         w[k].propagating = real_pair && fabs(creal(z[k])) <= 2.0;
     }
     p->np = robust_np(2, w, p->n);
-    p->precise = FT__EDGE_PRECISE;
+    p->precise = how == 0 ? FT__EDGE_PRECISE : FT__EDGE_PRECISE_S;
 }
 
 /* Evaluate at f; a frequency on a singular point of the condensation (a natural frequency of
@@ -281,7 +282,7 @@ static ft_status dhat_at(void *ctx, double f, double *v)
  * below the dips they judge; a band so shallow in binary128 (under 1e-25: narrower than about
  * 3e-13 of f) is below the edge tolerance anyway. */
 #define DIP_REACH 1e-11
-static const double dip_shallow[2] = {1e-9, 1e-25}, dip_step[2] = {1e-12, 1e-15};
+static const double dip_shallow[3] = {1e-9, 1e-25, 1e-17}, dip_step[3] = {1e-12, 1e-15, 1e-11};
 
 /* The minimum r of a shallow dip again, in binary128 (over the same bracket, from r->x): sets
  * F->precise and *q = 1 if the set evaluates so, else leaves r and *q = 0. */
@@ -291,8 +292,11 @@ static ft_status precise_dip(finder *F, const pt *p0, const pt *p2, dhat_ctx *c,
     double v;
     F->precise = 1;
     ft_status st = dhat_at(c, r->x, &v);
-    *q = st == FT_OK && c->last.precise == FT__EDGE_PRECISE;
-    F->precise = *q;
+    *q = st != FT_OK                                   ? 0
+         : c->last.precise == FT__EDGE_PRECISE   ? 1
+         : c->last.precise == FT__EDGE_PRECISE_S ? 2
+                                                 : 0;
+    F->precise = *q != 0;
     if (!*q)
         return st;
     const ft__extremum_opts o = {.sign = -1, .rel_tol = 1e-13, .max_eval = 100};

@@ -12,7 +12,9 @@
 /* The pairs of four roots z. */
 #define FT__EDGE_PAIRS 6
 
-enum { FT__EDGE_ASK_PRECISE = 1, FT__EDGE_PRECISE = 2 };
+/* FT__EDGE_PRECISE: extended precision to ~1e-29 (the dense binary128 condensation);
+ * FT__EDGE_PRECISE_S: to ~1e-20 (the double S, the quadratic in binary128: cell_quad.c) */
+enum { FT__EDGE_ASK_PRECISE = 1, FT__EDGE_PRECISE = 2, FT__EDGE_PRECISE_S = 3 };
 
 /* One evaluated frequency of a set of waves. */
 typedef struct ft__edge_pt {

@@ -102,13 +102,21 @@ size_t ft__floquet_node_at(const ft_floquet *fq, double x_cell);
 /* Solve the Bloch problem on the condensed S of the last condense (no reassembly). */
 ft_status ft__floquet_bloch(ft_floquet *fq, double omega, int undamped, ft_bloch_wave *waves);
 
-/* The undamped Bloch quadratic at omega condensed in binary128 (cell_quad.c), for the band
- * finder's shallow dips: the scaled discriminant *dhat and *zstar of ft__pair_dhat (edges.h),
- * the two roots z (to double) and *real_pair (1: both real, 0: a conjugate pair), decided in
- * binary128. -1 where the path does not apply (one wave, a banded interior system, a long
- * cell, complex beam exponents) or the cell is singular at omega: the caller keeps doubles. */
-int ft__floquet_pair_quad(const ft_floquet *fq, double omega, double *dhat, double *zstar,
+/* The undamped Bloch quadratic at omega in binary128 (cell_quad.c), for the band finder's
+ * shallow dips: the scaled discriminant *dhat and *zstar of ft__pair_dhat (edges.h), the two
+ * roots z (to double) and *real_pair (1: both real, 0: a conjugate pair), decided in binary128.
+ * 0: the whole condensation in binary128 (a dense interior system, n_int <= DENSE_MAX; dhat to
+ * ~1e-31); 1: a banded one (n_int > DENSE_MAX), from the double S of a regular undamped
+ * condensation of fq at omega (fq's work is overwritten) with the quadratic formed in binary128
+ * (dhat to ~1e-20). -1 where neither applies (one wave, complex beam exponents, a long chain
+ * whose det(S_LR) is below the round-off of S) or the cell is singular at omega: the caller
+ * keeps doubles. */
+int ft__floquet_pair_quad(ft_floquet *fq, double omega, double *dhat, double *zstar,
                           double complex z[2], int *real_pair);
+
+/* log det(S_LR) of a chain from its coupling blocks and the last condensation's K_II (see
+ * ft__floquet_bloch); 0 and *ok = 0 if a coupling block is singular. */
+double complex ft__floquet_chain_log_det(const ft_floquet *fq, int *ok);
 
 /* ---- counting natural frequencies (count.c; docs/theory-bands.md) ------------------------ */
 
