@@ -79,7 +79,9 @@ static int robust_np(size_t nw, const ft_bloch_wave *w, const long n[2])
 
 /* The binary128 dhat, zstar and np at omega (ft__floquet_pair_quad), on the cut the double
  * solve used (the other one near a pole of this one, ft__floquet_solve_count); the counts stay
- * the double solve's (exact integers). p is left as it is where that path declines. */
+ * the double solve's (exact integers). p is left as it is where that path declines; its
+ * precise says which path it took (a banded cell is condensed again in doubles, undamped:
+ * the same S as the solve's at this omega). */
 static void precise_pair(ft_floquet *fq, double omega, pt *p)
 {
     ft_floquet *cut = fq->alt && fq->cond < 1e-3 && fq->alt->cond > fq->cond ? fq->alt : fq;
@@ -280,7 +282,15 @@ static ft_status dhat_at(void *ctx, double f, double *v)
  * the smooth part differs from the minimum by (3 DIP_STEP f)^2 dhat''/2 only: with dhat'' f^2
  * up to ~1e3 (the classic cell's meetings) 1e-20 in doubles and 1e-28 in binary128, both far
  * below the dips they judge; a band so shallow in binary128 (under 1e-25: narrower than about
- * 3e-13 of f) is below the edge tolerance anyway. */
+ * 3e-13 of f) is below the edge tolerance anyway. A banded cell (n_int > 24, cell_quad.c's
+ * second path: the double S, the quadratic in binary128) has its own pair (q = 2): dhat's
+ * round-off there is ~1e-24 .. 2e-21 (measured: the second differences of dhat over 40
+ * consecutive 1e-15 steps of f on two classic supports with pads scaled by 3e-6 scatter by
+ * 4e-25, 4e-23 and 5e-21 rms at 5608, 7724 and 9727.5 Hz), so a dip is shallow above -1e-17
+ * (5000 round-offs), and its offsets are 1e-11 of f: there the smooth rise of a pair that only
+ * passes close by, (1e-11 f)^2 dhat''/2 = 1e-20 at dhat'' f^2 ~ 200 (measured at 9727.5 Hz), is
+ * above the round-off, which 1e-12 (1e-22) would not be; a band keeps its minimum's sign at
+ * 3e-11 of f if it is wider than 6e-11 of f (dhat'' f^2 up to 3e3: the 7724 Hz meeting). */
 #define DIP_REACH 1e-11
 static const double dip_shallow[3] = {1e-9, 1e-25, 1e-17}, dip_step[3] = {1e-12, 1e-15, 1e-11};
 

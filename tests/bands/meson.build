@@ -7,7 +7,7 @@ test('en15461', executable('test_en15461', 'test_en15461.c', dependencies : floq
 test('defects', executable('test_defects', 'test_defects.c', dependencies : floqtrack_dep,
   include_directories : test_common_inc), suite : 'bands')
 # every band whatever the scan, long supercells (issue 16 items 1 and 7)
-foreach t : ['band_finding', 'long_supercell', 'band_quad_supercell']
+foreach t : ['band_finding', 'long_supercell']
   test(t, executable('test_' + t, 'test_' + t + '.c', dependencies : floqtrack_dep,
     include_directories : test_common_inc), suite : 'bands', timeout : 120)
 endforeach

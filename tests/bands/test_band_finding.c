@@ -17,7 +17,10 @@
  *    here: every change of state that scan sees is an edge within one of its steps, every
  *    edge found is such a change or bounds a band narrower than one fine step whose centre has
  *    the other state. Main missed none of these at the shipped layouts, but the fine scan is
- *    the only independent reference for them. */
+ *    the only independent reference for them;
+ * 4. complex stopping bands (no count changes across them) that close continuously, and the
+ *    same bands whatever the scan;
+ * 5. the same complex bands on a cell too large for the dense binary128 condensation. */
 #include <complex.h>
 #include <math.h>
 #include <stdio.h>
@@ -266,6 +269,72 @@ static void complex_closing(void)
     }
 }
 
+/* 5. The same complex bands on a banded cell (issue 16, item 1): the classic cell of part 4
+ * taken twice (a custom cell of 1.2 m, identical supports at 0.3 and 0.9 m, pads scaled by s).
+ * Its Bloch factor is the classic one squared, so it has the classic cell's bands, the complex
+ * ones near 5608.56 and 7723.89 Hz of width c s + O(s^2) with the classic cell's c. Its interior
+ * system has 28 unknowns there, more than the dense binary128 condensation takes (24), so its
+ * shallow dips are judged on the double S with the quadratic formed in binary128 (cell_quad.c;
+ * dhat to ~1e-24 .. 2e-21, against ~1e-13 in doubles, which found these bands only down to
+ * 4e-7 and 2.7e-8 of f, the first 10 % too wide at s = 1e-3). Checked: found at the default scan
+ * (over 5 - 10 kHz) for s = 1e-2 .. 3e-6, down to about 1e-9 of f, width / s that of the
+ * classic cell at s = 1e-2 to 1 % (part 4's law); no band near 9727.54 Hz, where the two waves
+ * pass close by, at s = 1e-2 .. 3e-6 and at s = 6e-10, where the roots come within ~1e-25 of
+ * meeting, far under this path's round-off (~2e-21 there: such a dip can go below zero at
+ * single points; the two-sided rule at offsets of 1e-11 f, where the smooth rise ~1e-20 is
+ * above that round-off, rejects it). */
+static int two_pads_scaled(double s, ft_cell *cell)
+{
+    ft_support c = chain;
+    c.pad.stiffness *= s;
+    ft_custom_support sp[2] = {{.x = 0.3, .support = c}, {.x = 0.9, .support = c}};
+    const ft_layout l = {.kind = FT_LAYOUT_CUSTOM, .period = 1.2, .n_custom = 2, .custom = sp};
+    return ft_cell_build(cell, &uic60, &c, NULL, &l, NULL, 0) == FT_OK ? 0 : -1;
+}
+
+static void complex_banded(void)
+{
+    enum { NS = 5 };
+    const double sv[NS] = {1e-2, 1e-3, 1e-4, 1e-5, 3e-6};
+    const double fc[2] = {5608.5566, 7723.8869}, f_pass = 9727.535;
+    double ratio0[2] = {0}, narrowest[2] = {1.0, 1.0};
+    for (int e = -1; e <= NS; e++) {
+        const double s = e < 0 ? sv[0] : e < NS ? sv[e] : 6e-10;
+        const char *what = e < 0 ? " (the classic cell)" : "";
+        ft_cell cell;
+        ft_bands_result r;
+        if ((e < 0 ? pad_scaled(s, &cell) : two_pads_scaled(s, &cell)) != 0
+            || bands_of(&cell, 5000.0, 10000.0, 0, &r) != 0) {
+            ftt_fail("two supports, pads scaled by %g: cell or bands", s);
+            return;
+        }
+        if (!ftt_require("close pass (banded)", stop_near(&r, f_pass) == NULL, "no band invented"))
+            printf("    s = %g%s: a stopping band near %g Hz\n", s, what, f_pass);
+        for (int g = 0; g < 2 && e < NS; g++) {
+            const ft_band *b = stop_near(&r, fc[g]);
+            if (!ftt_require("complex band (banded)", b != NULL, "found at the default scan")) {
+                printf("    s = %g%s: no stopping band near %g Hz\n", s, what, fc[g]);
+                continue;
+            }
+            const double w = b->f_hi_hz - b->f_lo_hz, mid = 0.5 * (b->f_lo_hz + b->f_hi_hz);
+            if (e < 0) {
+                ratio0[g] = w / s;
+                continue;
+            }
+            narrowest[g] = fmin(narrowest[g], w / mid);
+            ftt_rel("two supports: band width / s against the classic cell's", w / s, ratio0[g],
+                    1e-2);
+        }
+        ft_bands_result_free(&r);
+        ft_cell_free(&cell);
+    }
+    for (int g = 0; g < 2; g++) {
+        printf("  two supports (banded): complex band near %g Hz found down to %.2g of f\n", fc[g],
+               narrowest[g]);
+        ftt_le("narrowest complex band found, banded cell (relative width)", narrowest[g], 1.2e-9);
+    }
+}
+
 static void complex_any_scan(void)
 {
     const ft_layout l = {.kind = FT_LAYOUT_CLASSIC, .spacing = 0.6};
@@ -415,6 +484,7 @@ int main(void)
         closing("three supports, the middle one moved by 0.6 d", moved_support, g3, n3);
     }
     complex_closing();
+    complex_banded();
     complex_any_scan();
     shipped_layouts(400000);
     return ftt_summary("band_finding");
