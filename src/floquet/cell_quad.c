@@ -346,7 +346,9 @@ static int pair_of_S(const qr S[16], qr bs, double *dhat, double *zstar, double 
 static int pair_from_double_S(ft_floquet *fq, double omega, double *dhat, double *zstar,
                               double complex z[2], int *real_pair)
 {
-    if (ft__floquet_condense(fq, omega, 1) != FT_OK)
+    /* the solve's own S where its last condensation was undamped at this very omega (the
+     * band finder's: it solves, then asks here at the same omega); else condensed again */
+    if (!(fq->s_omega == omega && fq->s_undamped) && ft__floquet_condense(fq, omega, 1) != FT_OK)
         return -1;
     const long be = fq->Be;
     if (be < -4000 || be > 4000)

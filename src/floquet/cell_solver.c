@@ -627,6 +627,7 @@ ft_status ft__floquet_condense(ft_floquet *fq, double omega, int undamped)
     memset(fq->coup, 0, 4 * fq->n_nodes * sizeof *fq->coup);
     memset(fq->kii_scale, 0, (n ? n : 1) * sizeof *fq->kii_scale);
     fq->logdet_kii = 0.0;
+    fq->s_omega = NAN; /* S is of no frequency until this condensation succeeds */
 
     ft__beam beam;
     ft__beam_at(&beam, &fq->cell.rail, fq->cell.continuous ? &fq->cell.foundation : NULL,
@@ -750,6 +751,8 @@ ft_status ft__floquet_condense(ft_floquet *fq, double omega, int undamped)
             fq->Be = e;
         }
     }
+    fq->s_omega = omega;
+    fq->s_undamped = undamped;
     return FT_OK;
 }
 
@@ -817,24 +820,39 @@ static int cmp_wave(const void *pa, const void *pb)
     return (cimag(a->mu) > cimag(b->mu)) - (cimag(a->mu) < cimag(b->mu));
 }
 
+/* The one cut rule (ft__floquet_condense_cut): near a pole of the condensed cell (cond small,
+ * where its round-off grows like eps / cond) the other cut is exact to round-off. */
+ft_status ft__floquet_condense_cut(ft_floquet *fq, double omega, int undamped, int counting)
+{
+    fq->counting = counting;
+    ft_status st = ft__floquet_condense(fq, omega, undamped);
+    fq->counting = 0;
+    fq->on_alt = 0;
+    if (fq->alt && (st != FT_OK || fq->cond < 1e-3)) {
+        fq->alt->counting = counting;
+        const ft_status sa = ft__floquet_condense(fq->alt, omega, undamped);
+        fq->alt->counting = 0;
+        if (sa == FT_OK && (st != FT_OK || fq->alt->cond > fq->cond)) {
+            fq->on_alt = 1;
+            st = FT_OK;
+        }
+    }
+    return st;
+}
+
+ft_floquet *ft__floquet_cut(ft_floquet *fq) { return fq->on_alt ? fq->alt : fq; }
+
 static ft_status floquet_solve(ft_floquet *fq, double omega, int undamped, ft_bloch_wave *waves)
 {
     if (!(omega > 0.0) || !isfinite(omega))
         return fail(fq, FT_ERR_INVALID, "frequency must be > 0");
-    /* Near a pole of the condensed cell (cond small) the other cut is exact to round-off. */
-    ft_status st = ft__floquet_condense(fq, omega, undamped);
-    if (fq->alt && (st != FT_OK || fq->cond < 1e-3)) {
-        ft_status sa = ft__floquet_condense(fq->alt, omega, undamped);
-        if (sa == FT_OK && (st != FT_OK || fq->alt->cond > fq->cond)) {
-            sa = ft__floquet_bloch(fq->alt, omega, undamped, waves);
-            if (sa != FT_OK)
-                snprintf(fq->errmsg, sizeof fq->errmsg, "%s", fq->alt->errmsg);
-            return sa;
-        }
-    }
-    if (st != FT_OK)
-        return st;
-    return ft__floquet_bloch(fq, omega, undamped, waves);
+    ft_status st = ft__floquet_condense_cut(fq, omega, undamped, 0);
+    ft_floquet *cut = ft__floquet_cut(fq);
+    if (st == FT_OK)
+        st = ft__floquet_bloch(cut, omega, undamped, waves);
+    if (st != FT_OK && cut != fq)
+        snprintf(fq->errmsg, sizeof fq->errmsg, "%s", cut->errmsg);
+    return st;
 }
 
 ft_status ft_floquet_solve(ft_floquet *fq, double omega, int undamped, ft_bloch_wave *waves)

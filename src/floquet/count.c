@@ -107,22 +107,11 @@ ft_status ft__floquet_solve_count(ft_floquet *fq, double omega, ft_bloch_wave *w
         snprintf(fq->errmsg, sizeof fq->errmsg, "frequency must be > 0");
         return ft__publish(FT_ERR_INVALID, fq->errmsg);
     }
-    /* the cut choice of ft_floquet_solve: the other cut near a pole of this one */
-    fq->counting = 1;
-    ft_status st = ft__floquet_condense(fq, omega, 1);
-    fq->counting = 0;
-    if (fq->alt && (st != FT_OK || fq->cond < 1e-3)) {
-        fq->alt->counting = 1;
-        ft_status sa = ft__floquet_condense(fq->alt, omega, 1);
-        fq->alt->counting = 0;
-        if (sa == FT_OK && (st != FT_OK || fq->alt->cond > fq->cond)) {
-            sa = solve_count_on(fq->alt, omega, waves, counts);
-            if (sa != FT_OK)
-                snprintf(fq->errmsg, sizeof fq->errmsg, "%s", fq->alt->errmsg);
-            return ft__publish(sa, fq->errmsg);
-        }
-    }
+    ft_status st = ft__floquet_condense_cut(fq, omega, 1, 1);
+    ft_floquet *cut = ft__floquet_cut(fq);
     if (st == FT_OK)
-        st = solve_count_on(fq, omega, waves, counts);
+        st = solve_count_on(cut, omega, waves, counts);
+    if (st != FT_OK && cut != fq)
+        snprintf(fq->errmsg, sizeof fq->errmsg, "%s", cut->errmsg);
     return ft__publish(st, fq->errmsg);
 }

@@ -78,13 +78,13 @@ static int robust_np(size_t nw, const ft_bloch_wave *w, const long n[2])
 }
 
 /* The binary128 dhat, zstar and np at omega (ft__floquet_pair_quad), on the cut the double
- * solve used (the other one near a pole of this one, ft__floquet_solve_count); the counts stay
- * the double solve's (exact integers). p is left as it is where that path declines; its
- * precise says which path it took (a banded cell is condensed again in doubles, undamped:
- * the same S as the solve's at this omega). */
+ * solve used (ft__floquet_cut: the other one near a pole of this one); the counts stay the
+ * double solve's (exact integers). p is left as it is where that path declines; its precise
+ * says which path it took (a banded cell's quadratic is formed from the solve's own S, the
+ * undamped condensation at this omega). */
 static void precise_pair(ft_floquet *fq, double omega, pt *p)
 {
-    ft_floquet *cut = fq->alt && fq->cond < 1e-3 && fq->alt->cond > fq->cond ? fq->alt : fq;
+    ft_floquet *cut = ft__floquet_cut(fq);
     ft_bloch_wave w[2];
     double complex z[2];
     int real_pair;

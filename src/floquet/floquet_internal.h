@@ -63,6 +63,8 @@ struct ft_floquet {
     lapack_int *ipiv;
     double complex Kbb[16];
     double complex S[16];
+    double s_omega;         /* S, Bm, Be, coup and logdet_kii are the condensation at s_omega */
+    int s_undamped;         /* (NAN: none) with this undamped flag                           */
     /* receptance: unit loads at interior dofs solved with the cell (K_II^-1 F) */
     size_t n_load;
     long *load_dof;         /* n_load interior dof indices (set by the caller)             */
@@ -73,6 +75,7 @@ struct ft_floquet {
      * at its cut, where S has a pole and round-off grows like eps/cond */
     double cond;
     ft_floquet *alt;        /* the same cell cut elsewhere: used where cond is small        */
+    int on_alt;             /* the last ft__floquet_condense_cut chose alt (ft__floquet_cut)  */
     /* Long cells: S_LR = Bm 2^Be. Be = 0 where S_LR as condensed is accurate; in a stopping
      * band of a cell hundreds of metres long it lies below the range of a double (e^-745), and
      * the right-end solutions are then back-substituted with rescaling (scaled_coupling). */
@@ -96,6 +99,15 @@ static inline double mag1(double complex z) { return ft__mag1(z); }
  * n_load > 0, the solutions K_II^-1 [K_IB | F]). */
 ft_status ft__floquet_condense(ft_floquet *fq, double omega, int undamped);
 
+/* Condense at omega on the cut the solver uses there (ft_floquet_solve and the counts of
+ * ft__floquet_solve_count alike), with counting set as given: this one, or near a pole of it
+ * (cond < 1e-3) the other one where that condenses and is better conditioned or this one fails.
+ * Returns the status of the cut used; ft__floquet_cut(fq) then says which that is. */
+ft_status ft__floquet_condense_cut(ft_floquet *fq, double omega, int undamped, int counting);
+
+/* The cut (fq or fq->alt) whose condensation the last ft__floquet_condense_cut chose. */
+ft_floquet *ft__floquet_cut(ft_floquet *fq);
+
 /* Node index of a position in cell coordinates (within 1e-9 period), or (size_t)-1. */
 size_t ft__floquet_node_at(const ft_floquet *fq, double x_cell);
 
@@ -106,9 +118,9 @@ ft_status ft__floquet_bloch(ft_floquet *fq, double omega, int undamped, ft_bloch
  * shallow dips: the scaled discriminant *dhat and *zstar of ft__pair_dhat (edges.h), the two
  * roots z (to double) and *real_pair (1: both real, 0: a conjugate pair), decided in binary128.
  * 0: the whole condensation in binary128 (a dense interior system, n_int <= DENSE_MAX; dhat to
- * ~1e-31); 1: a banded one (n_int > DENSE_MAX), from the double S of a regular undamped
- * condensation of fq at omega (fq's work is overwritten) with the quadratic formed in binary128
- * (dhat to ~1e-20). -1 where neither applies (one wave, complex beam exponents, a long chain
+ * ~1e-31); 1: a banded one (n_int > DENSE_MAX), from the double S of fq's last condensation
+ * where that was undamped at this omega (the solve's: s_omega), else of a regular undamped one
+ * at omega (fq's work is overwritten), with the quadratic formed in binary128 (dhat to ~1e-20). -1 where neither applies (one wave, complex beam exponents, a long chain
  * whose det(S_LR) is below the round-off of S) or the cell is singular at omega: the caller
  * keeps doubles. */
 int ft__floquet_pair_quad(ft_floquet *fq, double omega, double *dhat, double *zstar,
