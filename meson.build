@@ -13,8 +13,8 @@ jsonc_dep = dependency('json-c')
 lapacke_dep = dependency('lapacke')
 lapack_dep = dependency('lapack')
 gsl_dep = dependency('gsl')
-# binary128 arithmetic's functions (sqrtq, coshq, ...): GCC's libquadmath, for the band finder's
-# extended-precision condensation at shallow dips only (src/floquet/cell_quad.c)
+# binary128 arithmetic's functions (sqrtq, expq): GCC's libquadmath, for the band finder's
+# Bloch quadratic in binary128 at shallow dips only (src/floquet/cell_quad.c)
 quadmath_dep = cc.find_library('quadmath', required : true)
 
 add_project_arguments('-D_XOPEN_SOURCE=700', language : 'c')

@@ -12,8 +12,9 @@
  * scan sees no change, is found by following the scaled discriminant of the quadratic
  * (ft__pair_dhat) between scan points: every local minimum on the scan is refined (Brent), and
  * resolved on both sides if it goes below zero by more than its round-off; a shallow one, within
- * reach of the double round-off, is refined, judged and resolved in binary128 where the set has
- * it (the one-rail cell: cell_quad.c). Its floor and accuracy are in docs/theory-bands.md. A line of four roots (the two-rail track of all eight
+ * reach of the double round-off, is refined, judged and resolved with the quadratic formed in
+ * binary128 where the set has it (the one-rail cell: cell_quad.c). Its floor and accuracy are
+ * in docs/theory-bands.md. A line of four roots (the two-rail track of all eight
  * waves, docs/theory-two-rail.md, "Band edges by count") also follows each pair of roots on its
  * own, and probes every count change in a passing stretch for a band bounded by it and a
  * complex edge.
@@ -77,11 +78,10 @@ static int robust_np(size_t nw, const ft_bloch_wave *w, const long n[2])
     return (m0 >= m1 ? w[0].propagating : w[1].propagating) ? 2 : 0;
 }
 
-/* The binary128 dhat, zstar and np at omega (ft__floquet_pair_quad), on the cut the double
- * solve used (ft__floquet_cut: the other one near a pole of this one); the counts stay the
- * double solve's (exact integers). p is left as it is where that path declines; its precise
- * says which path it took (a banded cell's quadratic is formed from the solve's own S, the
- * undamped condensation at this omega). */
+/* The binary128 dhat, zstar and np at omega (ft__floquet_pair_quad: the quadratic formed in
+ * binary128 from the solve's own S, the undamped condensation at this omega), on the cut the
+ * double solve used (ft__floquet_cut: the other one near a pole of this one); the counts stay
+ * the double solve's (exact integers). p is left as it is where that path declines. */
 static void precise_pair(ft_floquet *fq, double omega, pt *p)
 {
     ft_floquet *cut = ft__floquet_cut(fq);
@@ -89,8 +89,7 @@ static void precise_pair(ft_floquet *fq, double omega, pt *p)
     double complex z[2];
     int real_pair;
     double dhat, zstar;
-    const int how = ft__floquet_pair_quad(cut, omega, &dhat, &zstar, z, &real_pair);
-    if (how < 0)
+    if (ft__floquet_pair_quad(cut, omega, &dhat, &zstar, z, &real_pair) != 0)
         return;
     p->dhat = dhat;
     p->zstar = zstar;
@@ -99,7 +98,7 @@ static void precise_pair(ft_floquet *fq, double omega, pt *p)
         w[k].propagating = real_pair && fabs(creal(z[k])) <= 2.0;
     }
     p->np = robust_np(2, w, p->n);
-    p->precise = how == 0 ? FT__EDGE_PRECISE : FT__EDGE_PRECISE_S;
+    p->precise = FT__EDGE_PRECISE;
 }
 
 /* Evaluate at f; a frequency on a singular point of the condensation (a natural frequency of
@@ -272,27 +271,24 @@ static ft_status dhat_at(void *ctx, double f, double *v)
 }
 
 /* The round-off of dhat and the two-sided rule (docs/theory-bands.md). In doubles dhat carries
- * about 1e-13 (some 100 ulp of the quadratic's coefficients, from the condensation); in the
- * binary128 condensation (cell_quad.c) it is below 1e-29 (measured: the scatter of dhat over
- * neighbouring doubles of f at the classic cell's 5608 and 7724 Hz meetings is ~1e-31). A
- * refined minimum below DIP_REACH may hide a band under the double round-off and is refined
- * again in binary128 where the set has it; a minimum above -DIP_SHALLOW (10^4 round-offs) is a
- * band only where dhat is also negative at the offsets DIP_STEP * j of f, j = +-1 .. 3, on
- * both sides (a pair that only passes close by can go below zero at single points). There
- * the smooth part differs from the minimum by (3 DIP_STEP f)^2 dhat''/2 only: with dhat'' f^2
- * up to ~1e3 (the classic cell's meetings) 1e-20 in doubles and 1e-28 in binary128, both far
- * below the dips they judge; a band so shallow in binary128 (under 1e-25: narrower than about
- * 3e-13 of f) is below the edge tolerance anyway. A banded cell (n_int > 24, cell_quad.c's
- * second path: the double S, the quadratic in binary128) has its own pair (q = 2): dhat's
- * round-off there is ~1e-24 .. 2e-21 (measured: the second differences of dhat over 40
- * consecutive 1e-15 steps of f on two classic supports with pads scaled by 3e-6 scatter by
- * 4e-25, 4e-23 and 5e-21 rms at 5608, 7724 and 9727.5 Hz), so a dip is shallow above -1e-17
- * (5000 round-offs), and its offsets are 1e-11 of f: there the smooth rise of a pair that only
- * passes close by, (1e-11 f)^2 dhat''/2 = 1e-20 at dhat'' f^2 ~ 200 (measured at 9727.5 Hz), is
- * above the round-off, which 1e-12 (1e-22) would not be; a band keeps its minimum's sign at
- * 3e-11 of f if it is wider than 6e-11 of f (dhat'' f^2 up to 3e3: the 7724 Hz meeting). */
+ * about 1e-13 (some 100 ulp of the quadratic's coefficients formed from S); with the quadratic
+ * formed in binary128 from the same double S (cell_quad.c) ~4e-23 .. 5e-21 (measured: the
+ * second differences of dhat over 40 consecutive doubles of omega, pads scaled by 3e-6, scatter
+ * by 8e-22, 4e-23 and 3e-22 rms at the classic cell's 5608, 7724 and 9727.5 Hz, 2e-23, 4e-22 and
+ * 4e-21 on two classic supports). A refined minimum below DIP_REACH may hide a band under the
+ * double round-off and is refined again in binary128 where the set has it (q = 1); a minimum
+ * above -dip_shallow[q] (10^4 round-offs in doubles, 2000 and more in binary128) is a band only
+ * where dhat is also negative at the offsets dip_step[q] j of f, j = +-1 .. 3, on both sides (a
+ * pair that only passes close by can go below zero at single points). In doubles the smooth
+ * part there differs from the minimum by (3e-12 f)^2 dhat''/2 only, ~1e-20 (dhat'' f^2 up to
+ * ~3e3), far below the dips it judges. In binary128 the offsets are 1e-11 of f: there the
+ * smooth rise of a pair that only passes close by, (1e-11 f)^2 dhat''/2, is twice the
+ * round-off or more at j = 1 and 18 times or more at j = 3 (5e-22 at the flattest measured pass,
+ * dhat'' f^2 = 11, the classic cell's 9727.5 Hz; 1e-20 at the two supports', 205), which 1e-12
+ * would not be; a band keeps its minimum's sign at 3e-11 of f if it is wider than 6e-11 of f
+ * (dhat'' f^2 up to 3e3: the 7724 Hz meeting of two supports). */
 #define DIP_REACH 1e-11
-static const double dip_shallow[3] = {1e-9, 1e-25, 1e-17}, dip_step[3] = {1e-12, 1e-15, 1e-11};
+static const double dip_shallow[2] = {1e-9, 1e-17}, dip_step[2] = {1e-12, 1e-11};
 
 /* The minimum r of a shallow dip again, in binary128 (over the same bracket, from r->x): sets
  * F->precise and *q = 1 if the set evaluates so, else leaves r and *q = 0. */
@@ -302,10 +298,7 @@ static ft_status precise_dip(finder *F, const pt *p0, const pt *p2, dhat_ctx *c,
     double v;
     F->precise = 1;
     ft_status st = dhat_at(c, r->x, &v);
-    *q = st != FT_OK                                   ? 0
-         : c->last.precise == FT__EDGE_PRECISE   ? 1
-         : c->last.precise == FT__EDGE_PRECISE_S ? 2
-                                                 : 0;
+    *q = st == FT_OK && c->last.precise == FT__EDGE_PRECISE;
     F->precise = *q != 0;
     if (!*q)
         return st;

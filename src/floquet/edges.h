@@ -12,9 +12,9 @@
 /* The pairs of four roots z. */
 #define FT__EDGE_PAIRS 6
 
-/* FT__EDGE_PRECISE: extended precision to ~1e-29 (the dense binary128 condensation);
- * FT__EDGE_PRECISE_S: to ~1e-20 (the double S, the quadratic in binary128: cell_quad.c) */
-enum { FT__EDGE_ASK_PRECISE = 1, FT__EDGE_PRECISE = 2, FT__EDGE_PRECISE_S = 3 };
+/* FT__EDGE_PRECISE: extended precision, dhat to ~5e-21 (the double S, the quadratic in
+ * binary128: cell_quad.c) */
+enum { FT__EDGE_ASK_PRECISE = 1, FT__EDGE_PRECISE = 2 };
 
 /* One evaluated frequency of a set of waves. */
 typedef struct ft__edge_pt {
@@ -31,7 +31,7 @@ typedef struct ft__edge_pt {
     int n_pair;
     double pair_dhat[FT__EDGE_PAIRS], pair_zstar[FT__EDGE_PAIRS];
     /* on entry FT__EDGE_ASK_PRECISE asks for the set's extended-precision np, dhat and zstar
-     * where it has them (the one-rail cell's binary128 condensation, for edges.c's shallow
+     * where it has them (the one-rail cell's quadratic in binary128, for edges.c's shallow
      * dips), else 0; FT__EDGE_PRECISE on return if they are that (an evaluation without one
      * may leave the field as it was)                                                      */
     int precise;

@@ -114,15 +114,14 @@ size_t ft__floquet_node_at(const ft_floquet *fq, double x_cell);
 /* Solve the Bloch problem on the condensed S of the last condense (no reassembly). */
 ft_status ft__floquet_bloch(ft_floquet *fq, double omega, int undamped, ft_bloch_wave *waves);
 
-/* The undamped Bloch quadratic at omega in binary128 (cell_quad.c), for the band finder's
- * shallow dips: the scaled discriminant *dhat and *zstar of ft__pair_dhat (edges.h), the two
- * roots z (to double) and *real_pair (1: both real, 0: a conjugate pair), decided in binary128.
- * 0: the whole condensation in binary128 (a dense interior system, n_int <= DENSE_MAX; dhat to
- * ~1e-31); 1: a banded one (n_int > DENSE_MAX), from the double S of fq's last condensation
- * where that was undamped at this omega (the solve's: s_omega), else of a regular undamped one
- * at omega (fq's work is overwritten), with the quadratic formed in binary128 (dhat to ~1e-20). -1 where neither applies (one wave, complex beam exponents, a long chain
- * whose det(S_LR) is below the round-off of S) or the cell is singular at omega: the caller
- * keeps doubles. */
+/* The undamped Bloch quadratic at omega formed in binary128 (cell_quad.c), for the band
+ * finder's shallow dips: the scaled discriminant *dhat and *zstar of ft__pair_dhat (edges.h),
+ * the two roots z (to double) and *real_pair (1: both real, 0: a conjugate pair), decided in
+ * binary128 from the double S of fq's last condensation where that was undamped at this omega
+ * (the solve's: s_omega), else of a new undamped one at omega (fq's work is overwritten); dhat
+ * to ~4e-23 .. 5e-21. 0 on success; -1 where it does not apply (one wave, a long chain whose
+ * det(S_LR) is below the round-off of S) or the cell is singular at omega: the caller keeps
+ * doubles. */
 int ft__floquet_pair_quad(ft_floquet *fq, double omega, double *dhat, double *zstar,
                           double complex z[2], int *real_pair);
 

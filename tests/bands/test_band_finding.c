@@ -28,7 +28,7 @@
 #include <string.h>
 
 #include "floqtrack/floqtrack.h"
-#include "floquet/floquet_internal.h" /* part 5: the banded path's S (ft__floquet_pair_quad) */
+#include "floquet/floquet_internal.h" /* part 5: the quadratic on the solve's S */
 #include "ft_test.h"
 
 static const ft_rail uic60 = FTT_UIC60;
@@ -337,59 +337,64 @@ static void complex_banded(void)
     }
 }
 
-/* 5 (continued). On the banded path the quadratic is formed from the solve's own S where the
- * last condensation of the cut was undamped at that very omega (the band finder solves, then asks
- * there), and from an undamped condensation made again otherwise. Both must give the same bits:
- * dhat, zstar, the roots and real_pair, at the three meetings of part 5 (s = 3e-6) and 1e-9 of f
- * either side, each (a) just after ft__floquet_solve_count, (b) after a damped condensation at
- * the same omega (whose S, with the pads' and ballast's loss factors, is not the undamped one:
- * it must be condensed again) and (c) after (b)'s own undamped condensation (read as in (a)). */
-static void banded_reads_solve_S(void)
+/* 5 (continued). The shallow dips' quadratic in binary128 is formed from the solve's own S where
+ * the last condensation of the cut was undamped at that very omega (the band finder solves, then
+ * asks there), and from an undamped condensation made again otherwise. Both must give the same
+ * bits: dhat, zstar, the roots and real_pair, at the three meetings of parts 4 and 5 (s = 3e-6)
+ * and 1e-9 of f either side, on the classic cell (a dense interior system, 14 unknowns) and on
+ * the two classic supports (banded, 28), each (a) just after ft__floquet_solve_count, (b) after a
+ * damped condensation at the same omega (whose S, with the pads' and ballast's loss factors, is
+ * not the undamped one: it must be condensed again) and (c) after (b)'s own undamped
+ * condensation (read as in (a)). */
+static void quad_reads_solve_S(void)
 {
-    ft_cell cell;
-    ft_floquet *fq = NULL;
-    const ft_floquet_options o = {.f_max_hz = 10000.0};
-    if (two_pads_scaled(3e-6, &cell) != 0 || ft_floquet_create(&fq, &cell, &o) != FT_OK) {
-        ftt_fail("two supports, pads scaled by 3e-6: cell or solver");
-        ft_floquet_destroy(fq);
-        return;
-    }
-    const double fc[3] = {5608.5566, 7723.8869, 9727.535};
     int same = 1, n = 0;
-    for (int g = 0; g < 3; g++)
-        for (int k = -1; k <= 1; k++) {
-            const double omega = 2.0 * FTT_PI * fc[g] * (1.0 + 1e-9 * k);
-            ft_bloch_wave w[2];
-            long cnt[2];
-            if (ft__floquet_solve_count(fq, omega, w, cnt) != FT_OK) {
-                ftt_fail("solve at %g Hz", omega / (2.0 * FTT_PI));
-                continue;
-            }
-            ft_floquet *cut = ft__floquet_cut(fq);
-            CHECK(cut->n_int > DENSE_MAX); /* the banded path, not the dense one */
-            double d[3], zs[3];
-            double complex z[3][2];
-            int rp[3], how[3];
-            how[0] = ft__floquet_pair_quad(cut, omega, &d[0], &zs[0], z[0], &rp[0]);
-            CHECK(ft__floquet_condense(cut, omega, 0) == FT_OK);
-            CHECK(cimag(ft_floquet_cut_stiffness(cut)[0]) != 0.0); /* a damped S now */
-            how[1] = ft__floquet_pair_quad(cut, omega, &d[1], &zs[1], z[1], &rp[1]);
-            how[2] = ft__floquet_pair_quad(cut, omega, &d[2], &zs[2], z[2], &rp[2]);
-            for (int j = 0; j < 3; j++) {
-                CHECK(how[j] == 1);
-                same &= memcmp(&d[j], &d[0], sizeof d[0]) == 0
-                        && memcmp(&zs[j], &zs[0], sizeof zs[0]) == 0
-                        && memcmp(z[j], z[0], sizeof z[0]) == 0 && rp[j] == rp[0];
-            }
-            n++;
+    for (int two = 0; two <= 1; two++) {
+        ft_cell cell;
+        ft_floquet *fq = NULL;
+        const ft_floquet_options o = {.f_max_hz = 10000.0};
+        if ((two ? two_pads_scaled(3e-6, &cell) : pad_scaled(3e-6, &cell)) != 0
+            || ft_floquet_create(&fq, &cell, &o) != FT_OK) {
+            ftt_fail("pads scaled by 3e-6: cell or solver");
+            ft_floquet_destroy(fq);
+            return;
         }
-    if (!ftt_require("banded path on the solve's S", same && n == 9,
+        const double fc[3] = {5608.5566, 7723.8869, 9727.535};
+        for (int g = 0; g < 3; g++)
+            for (int k = -1; k <= 1; k++) {
+                const double omega = 2.0 * FTT_PI * fc[g] * (1.0 + 1e-9 * k);
+                ft_bloch_wave w[2];
+                long cnt[2];
+                if (ft__floquet_solve_count(fq, omega, w, cnt) != FT_OK) {
+                    ftt_fail("solve at %g Hz", omega / (2.0 * FTT_PI));
+                    continue;
+                }
+                ft_floquet *cut = ft__floquet_cut(fq);
+                CHECK((cut->n_int > DENSE_MAX) == two); /* the dense LU, then the banded one */
+                double d[3], zs[3];
+                double complex z[3][2];
+                int rp[3], how[3];
+                how[0] = ft__floquet_pair_quad(cut, omega, &d[0], &zs[0], z[0], &rp[0]);
+                CHECK(ft__floquet_condense(cut, omega, 0) == FT_OK);
+                CHECK(cimag(ft_floquet_cut_stiffness(cut)[0]) != 0.0); /* a damped S now */
+                how[1] = ft__floquet_pair_quad(cut, omega, &d[1], &zs[1], z[1], &rp[1]);
+                how[2] = ft__floquet_pair_quad(cut, omega, &d[2], &zs[2], z[2], &rp[2]);
+                for (int j = 0; j < 3; j++) {
+                    CHECK(how[j] == 0);
+                    same &= memcmp(&d[j], &d[0], sizeof d[0]) == 0
+                            && memcmp(&zs[j], &zs[0], sizeof zs[0]) == 0
+                            && memcmp(z[j], z[0], sizeof z[0]) == 0 && rp[j] == rp[0];
+                }
+                n++;
+            }
+        ft_floquet_destroy(fq);
+        ft_cell_free(&cell);
+    }
+    if (!ftt_require("binary128 quadratic on the solve's S", same && n == 18,
                      "the bits of an undamped condensation made again"))
-        printf("    %d of 9 frequencies solved\n", n);
-    printf("  two supports (banded): dhat from the solve's S = from a new condensation, bit for "
-           "bit, at %d frequencies\n", n);
-    ft_floquet_destroy(fq);
-    ft_cell_free(&cell);
+        printf("    %d of 18 frequencies solved\n", n);
+    printf("  dhat from the solve's S = from a new condensation, bit for bit, at %d frequencies\n",
+           n);
 }
 
 static void complex_any_scan(void)
@@ -542,7 +547,7 @@ int main(void)
     }
     complex_closing();
     complex_banded();
-    banded_reads_solve_S();
+    quad_reads_solve_S();
     complex_any_scan();
     shipped_layouts(400000);
     return ftt_summary("band_finding");
