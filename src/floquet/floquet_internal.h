@@ -63,8 +63,9 @@ struct ft_floquet {
     lapack_int *ipiv;
     double complex Kbb[16];
     double complex S[16];
-    double s_omega;         /* S, Bm, Be, coup and logdet_kii are the condensation at s_omega */
-    int s_undamped;         /* (NAN: none) with this undamped flag                           */
+    double s_omega;         /* S, Bm, Be, coup and logdet_kii: the condensation at s_omega
+                               (NAN: none; ft__floquet_pair_quad reads them there)          */
+    int s_undamped;         /* ... and with this undamped flag                              */
     /* receptance: unit loads at interior dofs solved with the cell (K_II^-1 F) */
     size_t n_load;
     long *load_dof;         /* n_load interior dof indices (set by the caller)             */
