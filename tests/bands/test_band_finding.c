@@ -20,7 +20,7 @@
  *    the only independent reference for them;
  * 4. complex stopping bands (no count changes across them) that close continuously, and the
  *    same bands whatever the scan;
- * 5. the same complex bands on a cell too large for the dense binary128 condensation. */
+ * 5. the same complex bands on a cell with a banded interior system. */
 #include <complex.h>
 #include <math.h>
 #include <stdio.h>
@@ -158,9 +158,10 @@ static int moved_support(double d, ft_cell *cell)
  * discriminant dips to about -C w^2 (C ~ 40 here: -4.4e-17 and -2.4e-17 at s = 3e-6),
  * under its double round-off (~1e-15 at 5608 Hz, ~1e-13 at 7724 Hz) below s = 1e-4 and 1e-3
  * (main stopped there, at 3.6e-8 and 2.7e-7 of f): such shallow dips are judged, and their
- * edges bisected, in binary128 (src/floquet/cell_quad.c; round-off ~1e-31). The edges are then
- * located to the bisection's edge tolerance, 1e-12 of f (the binary128 round-off over the
- * slope of dhat at an edge, ~C w, moves them by ~1e-23 f only); checked where the band is
+ * edges bisected, with the quadratic formed in binary128 from the double S (src/floquet/
+ * cell_quad.c; round-off 4e-23 .. 8e-22 here). The edges are then located to the bisection's
+ * edge tolerance, 1e-12 of f (that round-off over the slope of dhat at an edge, ~4 C w, moves
+ * them by ~4e-14 f only); checked where the band is
  * 1e-9 wide: its centre moves as s^2 (O(s^4) beyond), so the centre at s = 3e-6 is that at
  * s = 1e-5 plus the s^2 law fitted on s = 1e-3 .. 1e-5, to 3e-12 of f (the two edges' 1e-12
  * each, and the fit's O(s^4) ~1e-15 f). The roots' double classification (ft_floquet_solve) still
@@ -275,14 +276,14 @@ static void complex_closing(void)
  * taken twice (a custom cell of 1.2 m, identical supports at 0.3 and 0.9 m, pads scaled by s).
  * Its Bloch factor is the classic one squared, so it has the classic cell's bands, the complex
  * ones near 5608.56 and 7723.89 Hz of width c s + O(s^2) with the classic cell's c. Its interior
- * system has 28 unknowns there, more than the dense binary128 condensation takes (24), so its
- * shallow dips are judged on the double S with the quadratic formed in binary128 (cell_quad.c;
- * dhat to ~1e-24 .. 2e-21, against ~1e-13 in doubles, which found these bands only down to
+ * system has 28 unknowns there (banded LU, against the classic cell's dense 14); its shallow
+ * dips are judged on the double S with the quadratic formed in binary128 as there (cell_quad.c;
+ * dhat to ~2e-23 .. 4e-21, against ~1e-13 in doubles, which found these bands only down to
  * 4e-7 and 2.7e-8 of f, the first 10 % too wide at s = 1e-3). Checked: found at the default scan
  * (over 5 - 10 kHz) for s = 1e-2 .. 3e-6, down to about 1e-9 of f, width / s that of the
  * classic cell at s = 1e-2 to 1 % (part 4's law); no band near 9727.54 Hz, where the two waves
  * pass close by, at s = 1e-2 .. 3e-6 and at s = 6e-10, where the roots come within ~1e-25 of
- * meeting, far under this path's round-off (~2e-21 there: such a dip can go below zero at
+ * meeting, far under this path's round-off (~4e-21 there: such a dip can go below zero at
  * single points; the two-sided rule at offsets of 1e-11 f, where the smooth rise ~1e-20 is
  * above that round-off, rejects it). */
 static int two_pads_scaled(double s, ft_cell *cell)
