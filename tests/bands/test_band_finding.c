@@ -20,13 +20,15 @@
  *    the only independent reference for them;
  * 4. complex stopping bands (no count changes across them) that close continuously, and the
  *    same bands whatever the scan;
- * 5. the same complex bands on a cell too large for the dense binary128 condensation. */
+ * 5. the same complex bands on a cell with a banded interior system. */
 #include <complex.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 
 #include "floqtrack/floqtrack.h"
+#include "floquet/floquet_internal.h" /* part 5: the quadratic on the solve's S */
 #include "ft_test.h"
 
 static const ft_rail uic60 = FTT_UIC60;
@@ -156,9 +158,10 @@ static int moved_support(double d, ft_cell *cell)
  * discriminant dips to about -C w^2 (C ~ 40 here: -4.4e-17 and -2.4e-17 at s = 3e-6),
  * under its double round-off (~1e-15 at 5608 Hz, ~1e-13 at 7724 Hz) below s = 1e-4 and 1e-3
  * (main stopped there, at 3.6e-8 and 2.7e-7 of f): such shallow dips are judged, and their
- * edges bisected, in binary128 (src/floquet/cell_quad.c; round-off ~1e-31). The edges are then
- * located to the bisection's edge tolerance, 1e-12 of f (the binary128 round-off over the
- * slope of dhat at an edge, ~C w, moves them by ~1e-23 f only); checked where the band is
+ * edges bisected, with the quadratic formed in binary128 from the double S (src/floquet/
+ * cell_quad.c; round-off 4e-23 .. 8e-22 here). The edges are then located to the bisection's
+ * edge tolerance, 1e-12 of f (that round-off over the slope of dhat at an edge, ~4 C w, moves
+ * them by ~4e-14 f only); checked where the band is
  * 1e-9 wide: its centre moves as s^2 (O(s^4) beyond), so the centre at s = 3e-6 is that at
  * s = 1e-5 plus the s^2 law fitted on s = 1e-3 .. 1e-5, to 3e-12 of f (the two edges' 1e-12
  * each, and the fit's O(s^4) ~1e-15 f). The roots' double classification (ft_floquet_solve) still
@@ -273,14 +276,14 @@ static void complex_closing(void)
  * taken twice (a custom cell of 1.2 m, identical supports at 0.3 and 0.9 m, pads scaled by s).
  * Its Bloch factor is the classic one squared, so it has the classic cell's bands, the complex
  * ones near 5608.56 and 7723.89 Hz of width c s + O(s^2) with the classic cell's c. Its interior
- * system has 28 unknowns there, more than the dense binary128 condensation takes (24), so its
- * shallow dips are judged on the double S with the quadratic formed in binary128 (cell_quad.c;
- * dhat to ~1e-24 .. 2e-21, against ~1e-13 in doubles, which found these bands only down to
+ * system has 28 unknowns there (banded LU, against the classic cell's dense 14); its shallow
+ * dips are judged on the double S with the quadratic formed in binary128 as there (cell_quad.c;
+ * dhat to ~2e-23 .. 4e-21, against ~1e-13 in doubles, which found these bands only down to
  * 4e-7 and 2.7e-8 of f, the first 10 % too wide at s = 1e-3). Checked: found at the default scan
  * (over 5 - 10 kHz) for s = 1e-2 .. 3e-6, down to about 1e-9 of f, width / s that of the
  * classic cell at s = 1e-2 to 1 % (part 4's law); no band near 9727.54 Hz, where the two waves
  * pass close by, at s = 1e-2 .. 3e-6 and at s = 6e-10, where the roots come within ~1e-25 of
- * meeting, far under this path's round-off (~2e-21 there: such a dip can go below zero at
+ * meeting, far under this path's round-off (~4e-21 there: such a dip can go below zero at
  * single points; the two-sided rule at offsets of 1e-11 f, where the smooth rise ~1e-20 is
  * above that round-off, rejects it). */
 static int two_pads_scaled(double s, ft_cell *cell)
@@ -333,6 +336,66 @@ static void complex_banded(void)
                narrowest[g]);
         ftt_le("narrowest complex band found, banded cell (relative width)", narrowest[g], 1.2e-9);
     }
+}
+
+/* 5 (continued). The shallow dips' quadratic in binary128 is formed from the solve's own S where
+ * the last condensation of the cut was undamped at that very omega (the band finder solves, then
+ * asks there), and from an undamped condensation made again otherwise. Both must give the same
+ * bits: dhat, zstar, the roots and real_pair, at the three meetings of parts 4 and 5 (s = 3e-6)
+ * and 1e-9 of f either side, on the classic cell (a dense interior system, 14 unknowns) and on
+ * the two classic supports (banded, 28), each (a) just after ft__floquet_solve_count, (b) after a
+ * damped condensation at the same omega (whose S, with the pads' and ballast's loss factors, is
+ * not the undamped one: it must be condensed again) and (c) after (b)'s own undamped
+ * condensation (read as in (a)). */
+static void quad_reads_solve_S(void)
+{
+    int same = 1, n = 0;
+    for (int two = 0; two <= 1; two++) {
+        ft_cell cell;
+        ft_floquet *fq = NULL;
+        const ft_floquet_options o = {.f_max_hz = 10000.0};
+        if ((two ? two_pads_scaled(3e-6, &cell) : pad_scaled(3e-6, &cell)) != 0
+            || ft_floquet_create(&fq, &cell, &o) != FT_OK) {
+            ftt_fail("pads scaled by 3e-6: cell or solver");
+            ft_floquet_destroy(fq);
+            return;
+        }
+        const double fc[3] = {5608.5566, 7723.8869, 9727.535};
+        for (int g = 0; g < 3; g++)
+            for (int k = -1; k <= 1; k++) {
+                const double omega = 2.0 * FTT_PI * fc[g] * (1.0 + 1e-9 * k);
+                ft_bloch_wave w[2];
+                long cnt[2];
+                if (ft__floquet_solve_count(fq, omega, w, cnt) != FT_OK) {
+                    ftt_fail("solve at %g Hz", omega / (2.0 * FTT_PI));
+                    continue;
+                }
+                ft_floquet *cut = ft__floquet_cut(fq);
+                CHECK((cut->n_int > DENSE_MAX) == two); /* the dense LU, then the banded one */
+                double d[3], zs[3];
+                double complex z[3][2];
+                int rp[3], how[3];
+                how[0] = ft__floquet_pair_quad(cut, omega, &d[0], &zs[0], z[0], &rp[0]);
+                CHECK(ft__floquet_condense(cut, omega, 0) == FT_OK);
+                CHECK(cimag(ft_floquet_cut_stiffness(cut)[0]) != 0.0); /* a damped S now */
+                how[1] = ft__floquet_pair_quad(cut, omega, &d[1], &zs[1], z[1], &rp[1]);
+                how[2] = ft__floquet_pair_quad(cut, omega, &d[2], &zs[2], z[2], &rp[2]);
+                for (int j = 0; j < 3; j++) {
+                    CHECK(how[j] == 0);
+                    same &= memcmp(&d[j], &d[0], sizeof d[0]) == 0
+                            && memcmp(&zs[j], &zs[0], sizeof zs[0]) == 0
+                            && memcmp(z[j], z[0], sizeof z[0]) == 0 && rp[j] == rp[0];
+                }
+                n++;
+            }
+        ft_floquet_destroy(fq);
+        ft_cell_free(&cell);
+    }
+    if (!ftt_require("binary128 quadratic on the solve's S", same && n == 18,
+                     "the bits of an undamped condensation made again"))
+        printf("    %d of 18 frequencies solved\n", n);
+    printf("  dhat from the solve's S = from a new condensation, bit for bit, at %d frequencies\n",
+           n);
 }
 
 static void complex_any_scan(void)
@@ -485,6 +548,7 @@ int main(void)
     }
     complex_closing();
     complex_banded();
+    quad_reads_solve_S();
     complex_any_scan();
     shipped_layouts(400000);
     return ftt_summary("band_finding");
