@@ -115,6 +115,9 @@ int ft__commit_single(ft__batch *r, ft__case_result *res, char *err, size_t errl
     if (has_optimum) {
         char sub[64];
         snprintf(sub, sizeof sub, "%s/optimum", res->stage);
+        /* its files flushed before it is renamed into OUT: commit_top's flush 1 covers only
+         * what is still in the staging folder (it no longer flushes the whole file system) */
+        ft__outdir_sync(r->od, sub);
         if (ft__outdir_commit_dir(r->od, sub, "optimum", err, errlen) != FT_OK)
             return FT_BATCH_IO;
     }

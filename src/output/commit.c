@@ -5,6 +5,7 @@
 #include <dirent.h>
 #include <errno.h>
 #include <fcntl.h>
+#include <pthread.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -13,6 +14,7 @@
 #include <unistd.h>
 
 #include "output/outdir_impl.h"
+#include "util/util.h"
 
 /* Start the writeback of fd's file, waiting for nothing but a full device queue (atomic.c:
  * a large batched file). Best effort: a system or file system without it changes nothing. */
@@ -39,6 +41,120 @@ static int sync_fs(const ft__outdir *od)
 #endif
 }
 
+/* ---- system calls at once ------------------------------------------------------------------
+ * The flushes, renames and removals of a commit are independent of each other within each of
+ * its steps, and each waits for the device, not the CPU: on this project's virtual machine
+ * (ext4 without a journal, mounted with discard) an fdatasync costs one device flush, ~4 ms,
+ * and so does every rename over an old file or removal (freeing the old file's blocks waits
+ * for their discard). Issued from one thread each they overlap: measured (issue 12, load 10),
+ * 7 fdatasyncs 6-7 ms at once against 25-28 ms one after the other, 5 renames over old files
+ * 2.3-6.5 ms against 12-20 ms. The steps stay in order (each waits for all its calls). */
+
+enum { IO_DATASYNC, IO_FSYNC, IO_RENAME, IO_UNLINK };
+enum { IO_NAME = 1300, IO_MAX_THREADS = 32 };
+
+typedef struct io_op {
+    int kind;
+    int fd;    /* the file or folder flushed; the folder of from                             */
+    int to_fd; /* IO_RENAME: the folder of to; IO_UNLINK: unlinkat's flags                   */
+    int err;   /* out: 0 or the errno                                                         */
+    int owned; /* close fd after the step                                                     */
+    char from[IO_NAME], to[IO_NAME];
+} io_op;
+
+typedef struct io_step {
+    io_op *op;
+    size_t n, cap;
+} io_step;
+
+static void io_do(io_op *o)
+{
+    int r = 0;
+    switch (o->kind) {
+    case IO_DATASYNC:
+        r = fdatasync(o->fd);
+        break;
+    case IO_FSYNC:
+        r = fsync(o->fd);
+        break;
+    case IO_RENAME:
+        r = renameat(o->fd, o->from, o->to_fd, o->to);
+        break;
+    default:
+        r = unlinkat(o->fd, o->from, o->to_fd);
+        break;
+    }
+    o->err = r != 0 ? errno : 0;
+}
+
+static void *io_thread(void *p)
+{
+    io_do(p);
+    return NULL;
+}
+
+/* Add a call to the step; when out of memory it is made at once (the step's calls have no
+ * order among them). Returns its index, or (size_t)-1 when it was made at once. */
+static size_t io_add(io_step *s, int kind, int fd, int to_fd, const char *from, const char *to,
+                     int owned)
+{
+    io_op one;
+    if (s->n == s->cap) {
+        io_op *g = ft__reserve_one(s->op, s->n, &s->cap, sizeof *g, 16);
+        if (g)
+            s->op = g;
+    }
+    io_op *o = s->n < s->cap ? &s->op[s->n] : &one;
+    o->kind = kind;
+    o->fd = fd;
+    o->to_fd = to_fd;
+    o->err = 0;
+    o->owned = owned;
+    snprintf(o->from, sizeof o->from, "%s", from ? from : "");
+    snprintf(o->to, sizeof o->to, "%s", to ? to : "");
+    if (o == &one) {
+        io_do(o);
+        if (owned)
+            close(fd);
+        return (size_t)-1;
+    }
+    return s->n++;
+}
+
+/* Make every call of the step, IO_MAX_THREADS at a time (one on this thread, the others each
+ * on a thread of its own; a thread that cannot be started leaves its call to this one), and
+ * wait for all; the descriptors the step owns are closed. The calls' errors stay in op[].err
+ * until io_free. */
+static void io_run(io_step *s)
+{
+    for (size_t at = 0; at < s->n; at += IO_MAX_THREADS) {
+        const size_t m = s->n - at < IO_MAX_THREADS ? s->n - at : IO_MAX_THREADS;
+        pthread_t th[IO_MAX_THREADS];
+        int started[IO_MAX_THREADS];
+        for (size_t i = 1; i < m; i++)
+            started[i] = pthread_create(&th[i], NULL, io_thread, &s->op[at + i]) == 0;
+        io_do(&s->op[at]);
+        for (size_t i = 1; i < m; i++) {
+            if (started[i])
+                pthread_join(th[i], NULL);
+            else
+                io_do(&s->op[at + i]);
+        }
+    }
+    for (size_t i = 0; i < s->n; i++)
+        if (s->op[i].owned) {
+            close(s->op[i].fd);
+            s->op[i].owned = 0;
+        }
+}
+
+static void io_free(io_step *s)
+{
+    free(s->op);
+    s->op = NULL;
+    s->n = s->cap = 0;
+}
+
 /* The renames and removals the journal lists (the commit point has passed: see
  * ft__outdir_commit_top). A journal whose staging folder is gone belongs to a commit that
  * was completed (the folder is removed last): nothing to do. */
@@ -49,6 +165,8 @@ static void journal_apply(ft__outdir *od)
         return;
     char line[1200], stage[256] = "";
     int gone = 0;
+    io_step step = {NULL, 0, 0};
+    /* ENOENT of a rename: it was done already (a roll-forward repeats the whole list) */
     while (!gone && fgets(line, sizeof line, f)) {
         line[strcspn(line, "\n")] = '\0';
         if (!strncmp(line, "stage ", 6)) {
@@ -56,27 +174,33 @@ static void journal_apply(ft__outdir *od)
             snprintf(stage, sizeof stage, "%.200s", line + 6);
             gone = fstatat(od->statefd, stage, &st, AT_SYMLINK_NOFOLLOW) != 0;
         } else if (!strcmp(line, "manifest")) {
-            (void)renameat(od->statefd, "manifest.new", od->statefd, "manifest"); /* ENOENT: done */
+            (void)io_add(&step, IO_RENAME, od->statefd, od->statefd, "manifest.new", "manifest", 0);
         } else if (!strncmp(line, "file ", 5) && stage[0]) {
-            char from[1300];
+            char from[IO_NAME];
             snprintf(from, sizeof from, "%s/%s", stage, line + 5);
-            (void)renameat(od->statefd, from, od->dirfd, line + 5); /* ENOENT: already done */
+            (void)io_add(&step, IO_RENAME, od->statefd, od->dirfd, from, line + 5, 0);
         } else if (!strncmp(line, "remove ", 7)) {
-            (void)unlinkat(od->dirfd, line + 7, 0);
+            (void)io_add(&step, IO_UNLINK, od->dirfd, 0, line + 7, NULL, 0);
         }
     }
     fclose(f);
+    io_run(&step);
+    io_free(&step);
 }
 
-/* Flush the renames of a commit (OUT and the state folder) before its journal goes: one
- * syncfs, or a folder at a time. 0, or the errno of a failed flush of OUT. */
+/* Flush the renames of a commit (OUT and the state folder) before its journal goes: an fsync
+ * of each folder (not syncfs: that would also wait for every other program's dirty data on
+ * the file system, 30-70 ms on a busy machine; issue 12). 0, or the errno of a failed flush
+ * of OUT (EINVAL, EROFS: a file system that cannot flush folders, nothing to wait for). */
 static int sync_renames(ft__outdir *od)
 {
-    if (sync_fs(od) == 0)
-        return 0;
-    const int e = fsync(od->dirfd) != 0 && errno != EINVAL && errno != EROFS ? errno : 0;
-    (void)fsync(od->statefd);
-    return e;
+    io_step step = {NULL, 0, 0};
+    const size_t out = io_add(&step, IO_FSYNC, od->dirfd, 0, NULL, NULL, 0);
+    (void)io_add(&step, IO_FSYNC, od->statefd, 0, NULL, NULL, 0);
+    io_run(&step);
+    const int e = out != (size_t)-1 ? step.op[out].err : 0;
+    io_free(&step);
+    return e != EINVAL && e != EROFS ? e : 0;
 }
 
 /* Finish a top-level commit a kill interrupted: the journal names the staging folder whose
@@ -90,12 +214,9 @@ void ft__outdir_roll_forward(ft__outdir *od)
     (void)unlinkat(od->statefd, "journal", 0);
 }
 
-/* Every file of folder fd (recursively): pass 0 starts their writeback (sync_file_range
- * SYNC_FILE_RANGE_WRITE: queued, not waited for), pass 1 waits for each (fdatasync) and
- * flushes the folders. The device then has every file of the case in flight at once: one
- * round trip for the folder instead of one per file (a sweep's cases are small files, and a
- * flush each cost as much wall time as computing the case). */
-static void sync_tree(int fd, int pass)
+/* Add to step an fdatasync of every file of folder fd (recursively) and an fsync of every
+ * folder in it (not of fd itself: the caller's). */
+static void sync_tree(io_step *step, int fd)
 {
     DIR *d = ft__outdir_dir_stream(fd);
     struct dirent *e;
@@ -106,34 +227,34 @@ static void sync_tree(int fd, int pass)
         struct stat st;
         if (f < 0)
             continue;
-        if (fstat(f, &st) == 0 && S_ISDIR(st.st_mode))
-            sync_tree(f, pass);
-        else if (S_ISREG(st.st_mode) && pass == 0)
-            (void)sync_file_range(f, 0, 0, SYNC_FILE_RANGE_WRITE);
-        else if (S_ISREG(st.st_mode))
-            (void)fdatasync(f);
-        close(f);
+        if (fstat(f, &st) != 0) {
+            close(f);
+            continue;
+        }
+        if (S_ISDIR(st.st_mode))
+            sync_tree(step, f);
+        if (S_ISDIR(st.st_mode) || S_ISREG(st.st_mode))
+            (void)io_add(step, S_ISDIR(st.st_mode) ? IO_FSYNC : IO_DATASYNC, f, 0, NULL, NULL, 1);
+        else
+            close(f);
     }
     if (d)
         closedir(d);
-    if (pass == 1)
-        (void)fsync(fd);
 }
 
-/* file by file: every file's writeback is started before the first is waited for, so that a
- * batch costs a few round trips to the device, not one per file (on ext4 the inodes of files
- * created together share blocks: the first wait writes them for the others). */
-static void sync_stages_by_file(ft__outdir *od, const char *const *stages, size_t n)
+/* Add the flushes of the staging folders to step: each file's data, each folder's names (all
+ * at once, see io_run: a device flush each, overlapped). */
+static void sync_stages_by_file(ft__outdir *od, io_step *step, const char *const *stages,
+                                size_t n)
 {
-    for (int pass = 0; pass < 2; pass++)
-        for (size_t i = 0; i < n; i++) {
-            const int fd = openat(od->statefd, stages[i],
-                                  O_RDONLY | O_DIRECTORY | O_NOFOLLOW | O_CLOEXEC);
-            if (fd >= 0) {
-                sync_tree(fd, pass);
-                close(fd);
-            }
+    for (size_t i = 0; i < n; i++) {
+        const int fd = openat(od->statefd, stages[i],
+                              O_RDONLY | O_DIRECTORY | O_NOFOLLOW | O_CLOEXEC);
+        if (fd >= 0) {
+            sync_tree(step, fd);
+            (void)io_add(step, IO_FSYNC, fd, 0, NULL, NULL, 1);
         }
+    }
 }
 
 int ft__outdir_sync_batch(ft__outdir *od, const char *const *stages, size_t n)
@@ -148,7 +269,10 @@ int ft__outdir_sync_batch(ft__outdir *od, const char *const *stages, size_t n)
      * virtual machine, and there are 7 files and folders to a case. */
     if (n > 1 && sync_fs(od) == 0)
         return 1;
-    sync_stages_by_file(od, stages, n);
+    io_step step = {NULL, 0, 0};
+    sync_stages_by_file(od, &step, stages, n);
+    io_run(&step);
+    io_free(&step);
     return 0;
 }
 
@@ -171,22 +295,23 @@ static int journal_line(char **j, size_t *len, size_t *cap, const char *word, co
 }
 
 /* Flush the data of a top-level commit before its journal is named: the staging folder's
- * files, manifest.new and journal.new. One syncfs; else file by file, then the state folder
- * (which holds the staging folder and both). */
+ * files and the folder, manifest.new and journal.new, and the state folder (which holds the
+ * staging folder and both), all at once (io_run). File by file, not syncfs(2): a commit then
+ * waits for its own few files only, not for whatever other programs left dirty on the file
+ * system (issue 12: syncfs took 30-70 ms of a single 10,000-frequency run at load 10). */
 static void sync_staged(ft__outdir *od, const char *stage)
 {
-    if (sync_fs(od) == 0)
-        return;
-    sync_stages_by_file(od, &stage, 1);
     static const char *const mine[] = {"manifest.new", "journal.new"};
+    io_step step = {NULL, 0, 0};
+    sync_stages_by_file(od, &step, &stage, 1);
     for (size_t i = 0; i < 2; i++) {
         const int fd = openat(od->statefd, mine[i], O_RDONLY | O_NOFOLLOW | O_CLOEXEC);
-        if (fd >= 0) {
-            (void)fdatasync(fd);
-            close(fd);
-        }
+        if (fd >= 0)
+            (void)io_add(&step, IO_DATASYNC, fd, 0, NULL, NULL, 1);
     }
-    (void)fsync(od->statefd);
+    (void)io_add(&step, IO_FSYNC, od->statefd, 0, NULL, NULL, 0);
+    io_run(&step);
+    io_free(&step);
 }
 
 /* The journal of a top-level commit (malloc'd, its length in *len): the staging folder, the
@@ -217,20 +342,26 @@ static char *journal_text(ft__outdir *od, DIR *d, const char *stage, const char 
     return j;
 }
 
-/* The commit of a set of top-level files, in this order (three device flushes):
+/* The commit of a set of top-level files, in this order (three flushes, each of this commit's
+ * own files and folders only, never syncfs: see sync_staged):
  *   1. the files are complete in the staging folder (written without a flush each);
  *      manifest.new (the manifest with them) and journal.new are written beside it;
- *   2. flush 1: one syncfs(2) makes all of it durable (the data before its names);
+ *   2. flush 1: fdatasync of each of them (data and size), then fsync of the staging folder
+ *      (the files' names) and of the state folder (the staging folder's name and the .new
+ *      files'): what the journal will name is durable before the journal can be;
  *   3. journal.new is renamed to journal and flush 2 (fsync of the state folder) makes the
  *      name durable: the commit point. Before it, a kill or a power cut leaves the old output
  *      and the next open removes the staging folder and the .new files; after it, the next
  *      open finishes the commit from the journal (roll_forward: renames whose source is gone
  *      are done already);
  *   4. manifest.new and the files are renamed into place, the old files removed;
- *   5. flush 3 (syncfs, else OUT and the state folder): the renames are durable, and only
+ *   5. flush 3 (fsync of OUT and of the state folder): the renames are durable, and only
  *      then the journal and the emptied staging folder go (their removal needs no flush: a
  *      journal whose staging folder is gone is a completed commit, and one that outlives a
  *      crash here only repeats renames already done).
+ * A kill -9 needs none of the flushes (the page cache survives it, and each rename is atomic);
+ * they are for a power cut, in which each file renamed into OUT is the old file or the new one
+ * whole, because its data was durable (flush 1) before its rename could be.
  * Flush 2 cannot join flush 1: the journal must not be durable before the files it renames
  * (a file system may write one file's name before another file's data), nor may a rename
  * into OUT be durable before the journal is (a mix no journal could finish). */
@@ -270,7 +401,8 @@ ft_status ft__outdir_commit_top(ft__outdir *od, const char *stage, const char *h
             st = FT_ERR_IO;
         }
     }
-    if (st == FT_OK) {
+    const int committed = st == FT_OK;
+    if (committed) {
         (void)fsync(od->statefd);                                 /* flush 2: committed */
         journal_apply(od);
         od->committed = 1;
@@ -279,14 +411,24 @@ ft_status ft__outdir_commit_top(ft__outdir *od, const char *stage, const char *h
                              ft__outdir_errtext(e, eb, sizeof eb));
             st = FT_ERR_IO;
         }
-        (void)unlinkat(od->statefd, "journal", 0);
-    } else {
-        (void)unlinkat(od->statefd, "manifest.new", 0);
-        (void)unlinkat(od->statefd, "journal.new", 0);
     }
+    /* the journal (committed) or the .new files (not) and the staging folder, emptied by the
+     * renames, go at once: in either order a crash leaves a finished commit (a journal whose
+     * staging folder is gone changes nothing; a staging folder without a journal is an
+     * orphan the next run removes) */
+    io_step step = {NULL, 0, 0};
+    if (committed) {
+        (void)io_add(&step, IO_UNLINK, od->statefd, 0, "journal", NULL, 0);
+        (void)io_add(&step, IO_UNLINK, od->statefd, AT_REMOVEDIR, stage, NULL, 0);
+    } else {
+        (void)io_add(&step, IO_UNLINK, od->statefd, 0, "manifest.new", NULL, 0);
+        (void)io_add(&step, IO_UNLINK, od->statefd, 0, "journal.new", NULL, 0);
+    }
+    io_run(&step);
+    io_free(&step);
     free(m);
     free(j);
-    ft__outdir_remove_tree_at(od->statefd, stage);
+    ft__outdir_remove_tree_at(od->statefd, stage); /* what is left of it (ENOENT: nothing) */
     return st;
 }
 

@@ -104,18 +104,22 @@ done
 # ---- a commit cut short at each of its steps (commit.c, ft__outdir_commit_top) -----------
 # Built by hand from the two reference outputs: OUT holds the old output and in .floqtrack the
 # new files staged (tmp-cut), manifest.new, and the journal (after the commit point, with
-# MOVED of the files already renamed) or only journal.new (before it). A user's file makes the
-# next run refuse the folder, after its open has rolled the commit forward (or back).
+# MOVED of the files already renamed) or only journal.new (before it). MOVED "odd": the
+# renames are made at once (commit.c), so any of them may be done when the run is killed: here
+# the manifest's and every other file's. A user's file makes the next run refuse the folder,
+# after its open has rolled the commit forward (or back).
 cut_commit() { # MOVED JOURNAL_NAME -> $tmp/cut
     rm -rf "$tmp/cut"
     cp -a "$tmp/ref-old" "$tmp/cut"
     mkdir "$tmp/cut/.floqtrack/tmp-cut"
-    cp "$tmp/ref-new/.floqtrack/manifest" "$tmp/cut/.floqtrack/manifest.new"
+    if [ "$1" = odd ]; then cp "$tmp/ref-new/.floqtrack/manifest" "$tmp/cut/.floqtrack/manifest"
+    else cp "$tmp/ref-new/.floqtrack/manifest" "$tmp/cut/.floqtrack/manifest.new"; fi
     { echo "stage tmp-cut"; echo manifest; } >"$tmp/cut/.floqtrack/$2"
     i=0
     for f in $(cd "$tmp/ref-new" && ls); do
         echo "file $f" >>"$tmp/cut/.floqtrack/$2"
-        if [ $i -lt "$1" ]; then cp -p "$tmp/ref-new/$f" "$tmp/cut/$f"
+        if { [ "$1" = odd ] && [ $((i % 2)) = 1 ]; } || { [ "$1" != odd ] && [ $i -lt "$1" ]; }
+        then cp -p "$tmp/ref-new/$f" "$tmp/cut/$f"
         else cp -p "$tmp/ref-new/$f" "$tmp/cut/.floqtrack/tmp-cut/$f"; fi
         i=$((i + 1))
     done
@@ -125,7 +129,7 @@ cut_commit() { # MOVED JOURNAL_NAME -> $tmp/cut
     [ "$(ls -A "$tmp/cut/.floqtrack")" = "$(printf 'lock\nmanifest')" ]
 }
 cutbad=0
-for moved in 0 2 99; do
+for moved in 0 2 99 odd; do
     cut_commit $moved journal && state "$tmp/cut" | cmp -s - "$tmp/new.state" \
         && cmp -s "$tmp/cut/.floqtrack/manifest" "$tmp/ref-new/.floqtrack/manifest" \
         || { cutbad=1; echo "a commit cut after the commit point ($moved renamed) not finished"; }
@@ -141,7 +145,7 @@ echo "notes" >"$tmp/done/user-notes.txt"
 rm "$tmp/done/user-notes.txt"
 state "$tmp/done" | cmp -s - "$tmp/old.state" && [ ! -e "$tmp/done/.floqtrack/journal" ] \
     || { cutbad=1; echo "the journal of a completed commit changed the folder"; }
-[ $cutbad = 0 ] && ok "a commit cut short is finished after its commit point (0, 2, all files renamed) and undone before it; a completed commit's journal changes nothing" \
+[ $cutbad = 0 ] && ok "a commit cut short is finished after its commit point (0, 2, every other, all files renamed) and undone before it; a completed commit's journal changes nothing" \
     || bad "a commit cut short at a given step"
 
 # ---- a full disk at many points -------------------------------------------------------------
