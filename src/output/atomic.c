@@ -3,6 +3,7 @@
 #include <fcntl.h>
 #include <pthread.h>
 #include <stdarg.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -11,6 +12,7 @@
 #include <unistd.h>
 
 #include "output/output.h"
+#include "util/util.h"
 
 void ft__output_seterr(char *err, size_t errlen, const char *fmt, ...)
 {
@@ -30,8 +32,80 @@ static const char *errtext(int e, char *buf, size_t n)
     return buf;
 }
 
+/* ---- hashing while writing ------------------------------------------------------------------
+ * run.json lists every file of a folder with its SHA-256 (provenance.c). A file written by
+ * ft__output_write_temp through ft__output_write_all is hashed from the bytes as they are
+ * written, on the writing thread, instead of being read back later (issue 12: the 1.5 MB
+ * bands.csv of a 10,000-frequency run). The digest is kept under the file's final path with
+ * its identity (device, inode, size, modification time); ft__output_known_hash gives it back
+ * only while the file at that path is still that file, else the caller reads the file. A
+ * file whose emitter wrote some bytes another way (a FILE on a dup of the descriptor: the
+ * report page) is told by its size differing from what was hashed, and is not kept. */
+static _Thread_local struct {
+    int fd; /* the file being hashed, -1 for none */
+    uint64_t size;
+    ft_sha256 sha;
+} hashing = {-1, 0, {{0}, 0, {0}, 0}};
+
+enum { KNOWN_MAX = 64 };
+typedef struct known_hash {
+    char *path;
+    dev_t dev;
+    ino_t ino;
+    off_t size;
+    struct timespec mtime;
+    char hex[65];
+} known_hash;
+static known_hash known[KNOWN_MAX]; /* a ring: an entry not asked for is overwritten later */
+static size_t known_next;
+static pthread_mutex_t known_lock = PTHREAD_MUTEX_INITIALIZER;
+
+static int same_file(const known_hash *k, const struct stat *st)
+{
+    return k->dev == st->st_dev && k->ino == st->st_ino && k->size == st->st_size &&
+           k->mtime.tv_sec == st->st_mtim.tv_sec && k->mtime.tv_nsec == st->st_mtim.tv_nsec;
+}
+
+static void known_put(const char *path, const struct stat *st, const char *hex)
+{
+    char *copy = ft__strdup(path);
+    if (!copy)
+        return;
+    pthread_mutex_lock(&known_lock);
+    size_t at = known_next;
+    for (size_t i = 0; i < KNOWN_MAX; i++) /* a rewrite of the same path replaces its entry */
+        if (known[i].path && !strcmp(known[i].path, path))
+            at = i;
+    if (at == known_next)
+        known_next = (known_next + 1) % KNOWN_MAX;
+    free(known[at].path);
+    known[at] = (known_hash){copy, st->st_dev, st->st_ino, st->st_size, st->st_mtim, ""};
+    memcpy(known[at].hex, hex, sizeof known[at].hex);
+    pthread_mutex_unlock(&known_lock);
+}
+
+int ft__output_known_hash(const char *path, const struct stat *st, char out[65])
+{
+    int found = 0;
+    pthread_mutex_lock(&known_lock);
+    for (size_t i = 0; i < KNOWN_MAX && !found; i++)
+        if (known[i].path && !strcmp(known[i].path, path)) {
+            found = same_file(&known[i], st);
+            if (found)
+                memcpy(out, known[i].hex, sizeof known[i].hex);
+            free(known[i].path);
+            known[i].path = NULL; /* asked once: run.json is made once per folder */
+        }
+    pthread_mutex_unlock(&known_lock);
+    return found;
+}
+
 int ft__output_write_all(int fd, const void *data, size_t len)
 {
+    if (fd == hashing.fd) {
+        ft__sha256_update(&hashing.sha, data, len);
+        hashing.size += len; /* a failed write fails the file: the digest is then not kept */
+    }
     const char *p = data;
     while (len > 0) {
         ssize_t w = write(fd, p, len);
@@ -134,17 +208,28 @@ ft_status ft__output_write_temp(const char *path, ft__output_emit_fn emit, const
     ft_status st = ft__output_make_temp(path, &tmp, &fd, err, errlen);
     if (st != FT_OK)
         return st;
+    char hex[65] = "";
+    struct stat fst;
     {
         char msg[512];
         msg[0] = '\0';
+        hashing.fd = fd;
+        hashing.size = 0;
+        ft__sha256_init(&hashing.sha);
         st = emit(fd, ctx, msg, sizeof msg);
+        hashing.fd = -1;
         if (st != FT_OK)
             ft__output_seterr(err, errlen, "cannot write '%s': %s", path, msg);
+        else if (fstat(fd, &fst) == 0 && fst.st_size >= 0 &&
+                 (uint64_t)fst.st_size == hashing.size &&
+                 lseek(fd, 0, SEEK_CUR) == fst.st_size)
+            ft__sha256_hex(&hashing.sha, hex); /* every byte of the file went through the hash */
     }
-    /* Batched: the caller's one syncfs makes the file durable later. A large file's writeback
-     * is started now (SYNC_FILE_RANGE_WRITE waits for nothing but a full device queue), so that
-     * the device writes it while the report page, the hashes and run.json are made and that
-     * syncfs has less left to wait for (issue 12: bands.csv of a 10,000-frequency run, 1.5 MB).
+    /* Batched: the caller's flush before its commit makes the file durable later. A large
+     * file's writeback is started now (SYNC_FILE_RANGE_WRITE waits for nothing but a full
+     * device queue), so that the device writes it while the report page and run.json are made
+     * and that flush has less left to wait for (issue 12: bands.csv of a 10,000-frequency run,
+     * 1.5 MB).
      * Best effort: a refusal (another system, a file system without it) changes nothing. */
     if (st == FT_OK && batched && lseek(fd, 0, SEEK_CUR) >= EARLY_WRITEBACK_BYTES)
         ft__output_start_writeback(fd);
@@ -167,6 +252,8 @@ ft_status ft__output_write_temp(const char *path, ft__output_emit_fn emit, const
         free(tmp);
         return st;
     }
+    if (hex[0])
+        known_put(path, &fst, hex); /* the inode keeps its identity through the rename */
     *tmp_path = tmp;
     return FT_OK;
 }

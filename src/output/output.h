@@ -141,12 +141,12 @@ ft_status ft__outdir_stage(ft__outdir *od, char *name, size_t len, char *err, si
 char *ft__outdir_stage_path(const ft__outdir *od, const char *stage);
 void ft__outdir_remove_stage(ft__outdir *od, const char *stage);
 
-/* Flush the files of the staging folder stage (fdatasync each, then the folder) just before
- * it is committed: once per folder, not once per file as it is written. */
+/* Flush the files of the staging folder stage (fdatasync each and fsync the folders, all at
+ * once) just before it is committed: once per folder, not once per file as it is written. */
 void ft__outdir_sync(ft__outdir *od, const char *stage);
 /* The same for n staging folders together: n > 1 (Linux) one syncfs(2) of the output folder's
  * file system (returns 1: everything written there before is durable too), else file by file
- * (the writeback of all started, then waited for; returns 0). */
+ * (all at once; returns 0). */
 int ft__outdir_sync_batch(ft__outdir *od, const char *const *stages, size_t n);
 
 /* Make the staging folder stage the case folder OUT/name (which must hold a case record): a
@@ -261,6 +261,12 @@ void ft__sha256_update(ft_sha256 *s, const void *data, size_t len);
 void ft__sha256_hex(ft_sha256 *s, char out[65]);
 /* The digest and size of the file path (relative to dirfd; links not followed): 0, or -1. */
 int ft__sha256_file(int dirfd, const char *path, char out[65], uint64_t *size);
+
+/* The SHA-256 of the file at path (a final path as given to ft__output_write_temp, which
+ * hashed its bytes as they were written), if st (its fstatat) is still that file: 1 and the
+ * digest in out, else 0 (read the file). Each digest is given once. */
+struct stat;
+int ft__output_known_hash(const char *path, const struct stat *st, char out[65]);
 
 /* ---- plots (plot.c) ---------------------------------------------------------------------- */
 

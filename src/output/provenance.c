@@ -107,7 +107,9 @@ struct json_object *ft__provenance(const ft_batch_options *o, int plots)
 
 /* ---- the files of a folder ---------------------------------------------------------------- */
 
-static void list(int fd, const char *rel, struct json_object *a, int depth)
+/* The files of folder fd (path rel below dir) into a. A file's digest is the one taken as it
+ * was written where there is one (ft__output_known_hash), else it is read back. */
+static void list(int fd, const char *dir, const char *rel, struct json_object *a, int depth)
 {
     const int dfd = dup(fd);
     DIR *d = dfd >= 0 ? fdopendir(dfd) : NULL;
@@ -150,13 +152,18 @@ static void list(int fd, const char *rel, struct json_object *a, int depth)
         if (fstatat(fd, names[i]->d_name, &st, AT_SYMLINK_NOFOLLOW) == 0 && S_ISDIR(st.st_mode)) {
             const int sub = openat(fd, names[i]->d_name, O_RDONLY | O_DIRECTORY | O_NOFOLLOW);
             if (sub >= 0 && depth < 4)
-                list(sub, path, a, depth + 1);
+                list(sub, dir, path, a, depth + 1);
             if (sub >= 0)
                 close(sub);
         } else if (S_ISREG(st.st_mode)) {
             char hex[65];
             uint64_t size = 0;
-            if (ft__sha256_file(fd, names[i]->d_name, hex, &size) == 0) {
+            char full[2100];
+            snprintf(full, sizeof full, "%.1000s/%s", dir, path);
+            const int known = ft__output_known_hash(full, &st, hex);
+            if (known)
+                size = (uint64_t)st.st_size;
+            if (known || ft__sha256_file(fd, names[i]->d_name, hex, &size) == 0) {
                 struct json_object *f = json_object_new_object();
                 add_str(f, "path", path);
                 json_object_object_add(f, "size", json_object_new_int64((int64_t)size));
@@ -174,7 +181,7 @@ struct json_object *ft__files_json(const char *dir)
     struct json_object *a = json_object_new_array();
     const int fd = open(dir, O_RDONLY | O_DIRECTORY | O_NOFOLLOW);
     if (fd >= 0) {
-        list(fd, "", a, 0);
+        list(fd, dir, "", a, 0);
         close(fd);
     }
     return a;

@@ -1,5 +1,5 @@
-/* tests/output — ft_table: API, CSV round trip with exact doubles, refusal of non-finite
- * values, atomic replacement, missing folder. */
+/* tests/output — ft_table: API, CSV round trip with exact doubles, the digest taken while a
+ * table is written, refusal of non-finite values, atomic replacement, missing folder. */
 #include <errno.h>
 #include <float.h>
 #include <limits.h>
@@ -8,6 +8,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <fcntl.h>
 #include <sys/stat.h>
 
 #include "floqtrack/table.h"
@@ -156,6 +157,17 @@ static void test_api(void)
     ft_table_destroy(t);
 }
 
+/* A double of random bits (a 64-bit LCG, Knuth's MMIX constants), drawn again until finite. */
+static double random_finite(uint64_t *seed)
+{
+    double x;
+    do {
+        *seed = *seed * UINT64_C(6364136223846793005) + 1442695040888963407u;
+        memcpy(&x, seed, sizeof x);
+    } while (!isfinite(x));
+    return x;
+}
+
 static void test_round_trip(const char *dir)
 {
     static const double values[] = {0.0,
@@ -195,15 +207,7 @@ static void test_round_trip(const char *dir)
             d0 = values[r];
             d1 = -values[r] * 0.7;
         } else {
-            /* random bit patterns, kept finite */
-            uint64_t b;
-            double x;
-            do {
-                seed = seed * UINT64_C(6364136223846793005) + 1442695040888963407u;
-                b = seed;
-                memcpy(&x, &b, sizeof x);
-            } while (!isfinite(x));
-            d0 = x;
+            d0 = random_finite(&seed); /* random bit patterns, kept finite */
             d1 = ldexp((double)(seed >> 11), -40);
         }
         expect_d[r][0] = d0;
@@ -352,6 +356,57 @@ static void test_replace_and_errors(const char *dir)
     ft_table_destroy(t);
 }
 
+/* The digest taken while a table was written (atomic.c, run.json's files) is the SHA-256 of
+ * the file read back: a table of 10,007 rows (0.8 MB: several of the writer's 256 kB buffers,
+ * text cells with quotes and random doubles among them), written twice to the same path (the
+ * second digest replaces the first). */
+static void test_hash_while_written(const char *dir)
+{
+    static const char *const texts[] = {"a", "with,comma", "q\"uote", ""};
+    ft_table *t = NULL;
+    CHECK(ft_table_create(&t, 5, names5, types5) == FT_OK);
+    uint64_t seed = 777;
+    for (size_t r = 0; r < 10007 && t; ++r) {
+        const double x = random_finite(&seed);
+        double dv[5] = {x, 0, 0, (double)r * 0.37, -ldexp((double)(seed >> 11), -60)};
+        long iv[5] = {0, (long)(seed >> 3) - (long)r, 0, 0, 0};
+        const char *sv[5] = {NULL, NULL, texts[r % 4], NULL, NULL};
+        CHECK(ft_table_add_row(t, dv, iv, sv) == FT_OK);
+    }
+    char path[4096], err[512] = "";
+    tu_path(path, sizeof path, dir, "hashed.csv");
+    for (int pass = 0; pass < 2 && t; pass++) {
+        if (pass == 1) { /* a different table at the same path */
+            const double dv[5] = {1.5, 0, 0, 2.5, 3.5};
+            const long iv[5] = {0, 9, 0, 0, 0};
+            const char *sv[5] = {NULL, NULL, "z", NULL, NULL};
+            CHECK(ft_table_add_row(t, dv, iv, sv) == FT_OK);
+        }
+        CHECK_MSG(ft_table_write_csv(t, path, err, sizeof err) == FT_OK, err);
+        struct stat st;
+        char known[65] = "", read_back[65] = "";
+        uint64_t size = 0;
+        CHECK(stat(path, &st) == 0 && st.st_size > 700000);
+        CHECK(ft__output_known_hash(path, &st, known) == 1);
+        CHECK(ft__sha256_file(AT_FDCWD, path, read_back, &size) == 0 &&
+              size == (uint64_t)st.st_size);
+        CHECK_MSG(strcmp(known, read_back) == 0, path);
+        CHECK(ft__output_known_hash(path, &st, known) == 0); /* given once */
+    }
+    /* a file that is no longer the one hashed (another inode at the path) is not answered */
+    CHECK_MSG(ft_table_write_csv(t, path, err, sizeof err) == FT_OK, err);
+    char copy[4096], known[65];
+    tu_path(copy, sizeof copy, dir, "hashed.copy");
+    struct stat st;
+    CHECK(rename(path, copy) == 0 && link(copy, path) == 0 && unlink(copy) == 0);
+    CHECK(stat(path, &st) == 0 && ft__output_known_hash(path, &st, known) == 1);
+    CHECK_MSG(ft_table_write_csv(t, path, err, sizeof err) == FT_OK, err);
+    FILE *f = fopen(path, "a"); /* the same inode, written to since: its size changes */
+    CHECK(f && fputc('9', f) != EOF && fclose(f) == 0);
+    CHECK(stat(path, &st) == 0 && ft__output_known_hash(path, &st, known) == 0);
+    ft_table_destroy(t);
+}
+
 int main(void)
 {
     umask(022);
@@ -359,6 +414,7 @@ int main(void)
     tu_mkdtemp(dir, sizeof dir, "table");
     test_api();
     test_round_trip(dir);
+    test_hash_while_written(dir);
     tu_rmtree(dir);
     tu_mkdtemp(dir, sizeof dir, "table");
     test_nonfinite(dir);
