@@ -15,6 +15,7 @@ ft_sources += files(
   'moving.c',
   'autolength.c',
   'start.c',
+  'prerun.c',
   'force.c',
   'analysis.c',
   'td_tables.c',

@@ -137,6 +137,7 @@ static ft_status own_track(ft_time_domain_plan *p, double V, ft_time_domain_plan
         return ft__td_fail(p, st, "speed %g m/s, its own %g m track: %s", V, rq.track_length,
                            ft_errmsg());
     c->x_shift = p->win0 - c->win0;
+    c->prerun_ok = 1;
     *own = c;
     return FT_OK;
 }
@@ -187,6 +188,159 @@ static ft_status damped_start_step(damped_start *d, td_run *R, ft_time_domain_pl
     return ft__td_run_set_damping(R, p, w);
 }
 
+/* The wheel's steps on one track: the state of a moving run between steps, so that the run
+ * can move from the short track of its run-in to its own (prerun.c). */
+typedef struct wheel_loop {
+    ft_time_domain_plan *p;     /* the track the steps run on */
+    td_run *R;
+    vehicle_state *vs;
+    damped_start *ds;
+    double V, x0, xs, CH, t_win;
+    int bub;
+    const ft_time_domain_surface *surf;
+    size_t shint, e_prev;
+    point_shape ps;
+    const td_col *col[4];
+    double *fb;
+    ft_time_domain_history_fn history;
+    void *user;
+    size_t stride;
+    /* over the window */
+    double fmin_, fmax_, fsum;
+    size_t nwin, nlost;
+} wheel_loop;
+
+/* Steps [s0, s1) of the run (time (s + 1) dt, the wheel at x0 + V t on L->p). */
+static ft_status wheel_steps(wheel_loop *L, size_t s0, size_t s1)
+{
+    ft_time_domain_plan *p = L->p;
+    const double dt = p->dt, V = L->V, x0 = L->x0, xs = L->xs;
+    ft_status st = FT_OK;
+    for (size_t s = s0; s < s1 && st == FT_OK; s++) {
+        const double t1 = (double)(s + 1) * dt;
+        const double x1 = x0 + V * t1;
+        int refactored;
+        if ((st = damped_start_step(L->ds, L->R, p, t1, &refactored)) != FT_OK)
+            break;
+        ft__td_shape_at(p, x1, L->ps.e, L->bub, &L->ps);
+        if (L->ps.e != L->e_prev || refactored) {
+            for (int k = 0; k < 4; k++)
+                L->col[k] = L->ps.dof[k] >= 0 ? ft__td_get_col(L->R, L->ps.dof[k], L->ps.dof) : NULL;
+            L->e_prev = L->ps.e;
+        }
+        double P;
+        const double rough = ft__td_surface_height(L->surf, x1 + xs, &L->shint);
+        if (wheel_step(L->R, &L->ps, L->col, L->vs, rough, L->CH, &P) != 0) {
+            st = ft__td_fail(p, FT_ERR_NUMERIC, "speed %g m/s, t = %g s: the contact iteration did "
+                         "not converge", V, t1);
+            break;
+        }
+        if (L->fb)
+            ballast_peak(L->R, 0, L->fb);
+        const int in_win = V > 0.0 ? (x1 >= p->win0 - 1e-12) : (t1 >= L->t_win);
+        if (in_win) {
+            L->fmin_ = fmin(L->fmin_, P);
+            L->fmax_ = fmax(L->fmax_, P);
+            L->fsum += P;
+            if (P == 0.0)
+                L->nlost++;
+            if (L->history && L->nwin % L->stride == 0) {
+                ft_time_domain_history_row row = {t1, x1 + xs, P,
+                                                  ft__td_interp(&L->ps, L->R->u)
+                                                      + L->ps.bubble * P,
+                                                  L->vs->z[0]};
+                if (L->history(&row, L->user) != 0)
+                    st = ft__td_fail(p, FT_ERR_IO, "speed %g m/s: the history callback failed", V);
+            }
+            L->nwin++;
+        }
+    }
+    return st;
+}
+
+/* The run starts at rest on L->p at x (static equilibrium under gravity and the static wheel
+ * load), the wheel and body above it. */
+static ft_status wheel_start(wheel_loop *L, double x, double P0)
+{
+    ft_time_domain_plan *p = L->p;
+    ft__td_shape_at(p, x, 0, L->bub, &L->ps);
+    const ft_status st = ft__td_start_at_rest(p, L->R, p->f_grav, &L->ps, P0);
+    if (st != FT_OK)
+        return st;
+    const double wc0 = ft__td_interp(&L->ps, L->R->u) + L->ps.bubble * P0;
+    const double zw0 = wc0 - ft__td_surface_height(L->surf, x + L->xs, &L->shint)
+                       + pow(P0 / L->CH, 2.0 / 3.0);
+    ft__td_vehicle_init(L->vs, &p->req.vehicle, L->R, p->g, zw0);
+    L->e_prev = (size_t)-1;
+    return FT_OK;
+}
+
+/* A run whose run-in runs on the short track pr->c (prerun.c): its first pr->steps steps
+ * there, then the state moved onto the run's own track L->p (R factored there at the run's own
+ * mapping wref: the damped start's schedule has ended on the short track) and the rest of the
+ * nsteps on it. R is freed before the return. */
+static ft_status prerun(wheel_loop *L, const td_prerun *pr, double P0, double wref,
+                        size_t nsteps, td_run *R)
+{
+    ft_time_domain_plan *p = L->p, *c = pr->c;
+    const double x0 = L->x0;
+    td_run Rc;
+    ft_status st = ft__td_run_init(&Rc, c, p->dt, L->ds->w0);
+    if (st != FT_OK)
+        return ft__td_fail(p, st, "%s", c->errmsg);
+    L->p = c;
+    L->R = &Rc;
+    L->x0 = x0 - pr->shift;
+    L->xs = c->x_shift;
+    st = wheel_start(L, L->x0, P0);
+    if (st == FT_OK)
+        st = wheel_steps(L, 0, pr->steps);
+    if (st == FT_OK && L->ds->done < L->ds->n)
+        st = ft__td_fail(c, FT_ERR_NUMERIC, "speed %g m/s: the damped start's schedule has not "
+                         "ended on the short track", L->V);
+    /* where the last step left the wheel (c's coordinates) */
+    const double xt = L->x0 + L->V * ((double)pr->steps * p->dt);
+    const size_t nc = Rc.n;
+    double *X = NULL;
+    const vehicle_state vs = *L->vs;
+    if (st == FT_OK && !(X = malloc(3 * nc * sizeof *X)))
+        st = ft__td_fail(c, FT_ERR_NOMEM, "out of memory");
+    if (st == FT_OK) {
+        memcpy(X, Rc.u, nc * sizeof *X);
+        memcpy(X + nc, Rc.pp, nc * sizeof *X);
+        memcpy(X + 2 * nc, Rc.qq, nc * sizeof *X);
+        /* the short track's static equilibrium under the wheel at xt, into Rc */
+        st = wheel_start(L, xt, P0);
+    }
+    if (st != FT_OK) {
+        free(X);
+        ft__td_run_free(&Rc);
+        return ft__td_fail(p, st, "%s", c->errmsg);
+    }
+    L->p = p;
+    L->R = R;
+    L->x0 = x0;
+    L->xs = p->x_shift;
+    st = ft__td_run_init(R, p, p->dt, wref);
+    if (st == FT_OK) {
+        /* the own track's static equilibrium under the wheel, plus the short track's motion
+         * about its own; the vehicle as it was */
+        st = wheel_start(L, xt + pr->shift, P0);
+        if (st == FT_OK) {
+            const double *const Xs[3] = {X, X + nc, X + 2 * nc};
+            ft__td_prerun_move(pr, Xs, &Rc, R);
+            *L->vs = vs;
+        }
+    }
+    free(X);
+    ft__td_run_free(&Rc);
+    if (st != FT_OK)
+        return st; /* R is freed by ft__td_run_init's failure or below */
+    st = wheel_steps(L, pr->steps, nsteps);
+    ft__td_run_free(R);
+    return st;
+}
+
 static ft_status moving_run(ft_time_domain_plan *p, double V, ft_time_domain_summary *sum,
                             ft_time_domain_history_fn history, void *user, double *fb)
 {
@@ -213,7 +367,7 @@ static ft_status moving_run(ft_time_domain_plan *p, double V, ft_time_domain_sum
     }
     const ft_time_domain_request *rq = &p->req;
     const ft_time_domain_vehicle *veh = &rq->vehicle;
-    const double g = p->g, CH = veh->hertz_constant;
+    const double g = p->g;
     const double P0 = (veh->wheel_mass + veh->body_mass) * g;
     const double wref = rq->omega_ref > 0.0 ? rq->omega_ref : ft__td_auto_omega_ref(p, V);
     const double dt = p->dt;
@@ -227,87 +381,43 @@ static ft_status moving_run(ft_time_domain_plan *p, double V, ft_time_domain_sum
     }
     damped_start ds;
     damped_start_init(&ds, p, V, wref, V > 0.0 ? p->win0 - x0 : 0.0);
-    td_run R;
-    st = ft__td_run_init(&R, p, dt, ds.w0);
-    if (st != FT_OK)
-        return st;
-    const int bub = !rq->no_static_correction;
-    const ft_time_domain_surface *surf = &rq->rail_surface;
-    size_t shint = 0;
-
-    /* static equilibrium under gravity and the static wheel load at x0 */
-    point_shape ps;
-    ft__td_shape_at(p, x0, 0, bub, &ps);
-    st = ft__td_start_at_rest(p, &R, p->f_grav, &ps, P0);
-    if (st != FT_OK) {
-        ft__td_run_free(&R);
-        return st;
-    }
-    if (fb) {
-        memset(fb, 0, p->n_supports * sizeof *fb);
-        ballast_peak(&R, 1, fb);
-    }
-    const double wc0 = ft__td_interp(&ps, R.u) + ps.bubble * P0;
-    const double xs = p->x_shift; /* the surface in the coordinates of the plan (own_track) */
-    const double zw0 = wc0 - ft__td_surface_height(surf, x0 + xs, &shint) + pow(P0 / CH, 2.0 / 3.0);
     vehicle_state vs;
-    ft__td_vehicle_init(&vs, veh, &R, g, zw0);
-
-    double fmin_ = INFINITY, fmax_ = -INFINITY, fsum = 0.0;
-    size_t nwin = 0, nlost = 0;
-    const size_t stride = rq->history_stride > 1 ? rq->history_stride : 1;
-    size_t e_prev = (size_t)-1;
-    const td_col *col[4] = {NULL, NULL, NULL, NULL};
-    for (size_t s = 0; s < nsteps && st == FT_OK; s++) {
-        const double t1 = (double)(s + 1) * dt;
-        const double x1 = x0 + V * t1;
-        int refactored;
-        if ((st = damped_start_step(&ds, &R, p, t1, &refactored)) != FT_OK)
-            break;
-        ft__td_shape_at(p, x1, ps.e, bub, &ps);
-        if (ps.e != e_prev || refactored) {
-            for (int k = 0; k < 4; k++)
-                col[k] = ps.dof[k] >= 0 ? ft__td_get_col(&R, ps.dof[k], ps.dof) : NULL;
-            e_prev = ps.e;
+    wheel_loop L = {.p = p, .vs = &vs, .ds = &ds, .V = V, .x0 = x0, .xs = p->x_shift,
+                    .CH = veh->hertz_constant, .t_win = t_win, .bub = !rq->no_static_correction,
+                    .surf = &rq->rail_surface, .fb = fb, .history = history, .user = user,
+                    .stride = rq->history_stride > 1 ? rq->history_stride : 1,
+                    .fmin_ = INFINITY, .fmax_ = -INFINITY};
+    td_prerun pre = {0};
+    if (!fb && V > 0.0 && (st = ft__td_prerun_create(&pre, p, V, x0, ds.n ? ds.t1 : 0.0)) != FT_OK)
+        return st;
+    td_run R;
+    if (pre.c) {
+        st = prerun(&L, &pre, P0, wref, nsteps, &R);
+        ft__td_prerun_free(&pre);
+    } else {
+        L.R = &R;
+        if ((st = ft__td_run_init(&R, p, dt, ds.w0)) != FT_OK)
+            return st;
+        st = wheel_start(&L, x0, P0);
+        if (st == FT_OK && fb) {
+            memset(fb, 0, p->n_supports * sizeof *fb);
+            ballast_peak(&R, 1, fb);
         }
-        double P;
-        const double rough = ft__td_surface_height(surf, x1 + xs, &shint);
-        if (wheel_step(&R, &ps, col, &vs, rough, CH, &P) != 0) {
-            st = ft__td_fail(p, FT_ERR_NUMERIC, "speed %g m/s, t = %g s: the contact iteration did "
-                         "not converge", V, t1);
-            break;
-        }
-        if (fb)
-            ballast_peak(&R, 0, fb);
-        const int in_win = V > 0.0 ? (x1 >= p->win0 - 1e-12) : (t1 >= t_win);
-        if (in_win) {
-            fmin_ = fmin(fmin_, P);
-            fmax_ = fmax(fmax_, P);
-            fsum += P;
-            if (P == 0.0)
-                nlost++;
-            if (history && nwin % stride == 0) {
-                ft_time_domain_history_row row = {t1, x1 + xs, P,
-                                                  ft__td_interp(&ps, R.u) + ps.bubble * P,
-                                                  vs.z[0]};
-                if (history(&row, user) != 0)
-                    st = ft__td_fail(p, FT_ERR_IO, "speed %g m/s: the history callback failed", V);
-            }
-            nwin++;
-        }
+        if (st == FT_OK)
+            st = wheel_steps(&L, 0, nsteps);
+        ft__td_run_free(&R);
     }
-    ft__td_run_free(&R);
     if (st != FT_OK)
         return st;
     sum->speed_m_s = V;
     sum->speed_kmh = 3.6 * V;
-    sum->f_min_n = nwin ? fmin_ : 0.0;
-    sum->f_max_n = nwin ? fmax_ : 0.0;
-    sum->f_mean_n = nwin ? fsum / (double)nwin : 0.0;
+    sum->f_min_n = L.nwin ? L.fmin_ : 0.0;
+    sum->f_max_n = L.nwin ? L.fmax_ : 0.0;
+    sum->f_mean_n = L.nwin ? L.fsum / (double)L.nwin : 0.0;
     sum->f_static_n = P0;
-    sum->contact_lost = nlost > 0;
-    sum->steps_lost = nlost;
-    sum->steps_window = nwin;
+    sum->contact_lost = L.nlost > 0;
+    sum->steps_lost = L.nlost;
+    sum->steps_window = L.nwin;
     sum->steps_total = nsteps;
     sum->dt_s = dt;
     sum->omega_ref = wref;

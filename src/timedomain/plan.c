@@ -160,7 +160,7 @@ static ft_status plan_create(ft_time_domain_plan **out, const ft_cell *cell,
     p->req = *rq;
     ft__td_start_mode(p, &p->cell, rq);
     if (rq->track_length == 0.0) {
-        p->auto_length = 1;
+        p->auto_length = p->prerun_ok = 1;
         st = ft__td_auto_track_length(p, &p->cell, rq, &p->req.track_length);
         if (st != FT_OK)
             return st;

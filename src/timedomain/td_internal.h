@@ -274,6 +274,8 @@ struct ft_time_domain_plan {
     double start_sv[2], start_se[2]; /* 1/s                                              */
     const char *start_why;
     char start_err[192];
+    int prerun_ok;                  /* a track from the decay or a speed's own: its run-in
+                                       may run on a short track (prerun.c)               */
     double x_shift;                 /* a speed's own track: its x + x_shift is the track
                                        coordinate of the plan it was made for (moving.c) */
 

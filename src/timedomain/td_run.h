@@ -174,4 +174,33 @@ ft_status ft__td_harmonic_setup(ft_time_domain_plan *p, double f, int steps_per_
 /* Run it into res: FT_OK, FT_ERR_NOMEM, or FT_ERR_NUMERIC when a step failed. */
 ft_status ft__td_harmonic_loop(const td_harmonic_loop *h, ft_time_domain_harmonic_result *res);
 
+/* ---- prerun.c ---------------------------------------------------------------------------- */
+/* The run-in on a short track (docs/theory-time-domain.md, "The run-in on a short track"):
+ * where a run from x0 over run_in (m) at V, its damped start's schedule ending at t_sched s,
+ * on an own track of L_own m (period P, step dt) runs its first *steps steps on a track of
+ * *L_short m whose coordinates are the own track's less *shift (whole periods): 1, else 0
+ * (no short track). Arithmetic only: the estimate (mesh.c) uses it too. */
+int ft__td_prerun_geometry(double P, double x0, double run_in, double V, double dt,
+                           double t_sched, double L_own, double *shift, double *L_short,
+                           size_t *steps);
+typedef struct td_prerun {
+    ft_time_domain_plan *c;  /* the short track; NULL: none */
+    double shift;            /* m: the run's track coordinate is c's plus shift */
+    size_t steps;            /* the run's first steps run on c */
+    size_t n_map;            /* c's dofs between its layers, their dofs on the run's track and */
+    long *from, *to;         /* the weights of the moved state (one allocation)               */
+    double *w;
+} td_prerun;
+/* The short track of a moving run at V from x0 on p (its damped start's schedule ending at
+ * t_sched s), pr->c NULL where none is used (a requested run-in, defects, hanging sleepers,
+ * Maxwell springs, no layers, a requested window, a short own track, meshes that do not
+ * match); FT_OK or FT_ERR_NOMEM recorded in p. */
+ft_status ft__td_prerun_create(td_prerun *pr, ft_time_domain_plan *p, double V, double x0,
+                               double t_sched);
+void ft__td_prerun_free(td_prerun *pr);
+/* The state X (u, p, q) of the short track's run moved onto Rp, which holds the run's track
+ * in static equilibrium under the wheel; Sc holds the short track's static equilibrium under
+ * the wheel at the same place: Rp += w (X - Sc) over the mapped dofs. */
+void ft__td_prerun_move(const td_prerun *pr, const double *const X[3], const td_run *Sc,
+                        td_run *Rp);
 #endif
