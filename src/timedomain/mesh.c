@@ -560,6 +560,11 @@ ft_status ft__td_estimate(const ft_cell *cell, const ft_time_domain_request *rq,
         const double win = rq->window_end > rq->window_start ? rq->window_end - rq->window_start
                                                              : 3.0 * P;
         const size_t nsp = ft_time_domain_speed_count(&rq->speeds);
+        /* which plans may run their run-ins on a short track (prerun.c, ft__td_prerun_create) */
+        const int prerun = rq->track_length == 0.0 && !(rq->window_end > rq->window_start)
+                           && !rq->n_defects && !rq->no_absorbing && !(rq->run_in > 0.0)
+                           && !(rq->run_in_s > 0.0) && !ft__cell_has_maxwell(cell);
+        const double x_first = cell->continuous || !cell->n_bodies ? 0.0 : cell->bodies[0].x[0];
         for (size_t i = 0; i < nsp; i++) {
             const double V = ft_time_domain_speed_m_s(&rq->speeds, i);
             /* the run's own run-in (ft__td_run_in: damped and short, or undamped) and window
@@ -567,9 +572,22 @@ ft_status ft__td_estimate(const ft_cell *cell, const ft_time_domain_request *rq,
             const double run_in = ft__td_run_in(p, rq, V);
             const double s = V > 0.0 ? (win + run_in) / (V * p->dt) : 0.1 / p->dt;
             /* the dofs of the speed's own track, in proportion to its length */
-            const double own = rq->track_length == 0.0 ? ft__td_auto_length(p, rq, V) / Lt : 1.0;
+            const double L_own = rq->track_length == 0.0 ? fmin(Lt, ft__td_auto_length(p, rq, V))
+                                                         : Lt;
             steps += s;
-            dof_steps += s * dofs * fmin(1.0, own);
+            /* the run-in on a short track (prerun.c), where the plan will use one: its steps
+             * on that track's dofs */
+            double shift, L_short;
+            size_t s_short = 0;
+            if (prerun && V > 0.0) {
+                const double w0 = P * floor((0.5 * L_own - 1.5 * P) / P) + x_first;
+                const double t_sched = ft__td_start_damped(p, rq, V) ? TD_START_END * run_in / V
+                                                                     : 0.0;
+                (void)ft__td_prerun_geometry(P, w0 - run_in, run_in, V, p->dt, t_sched, L_own,
+                                             &shift, &L_short, &s_short);
+            }
+            dof_steps += (s - (double)s_short) * dofs * (L_own / Lt)
+                         + (double)s_short * dofs * (L_short / Lt);
         }
         e->work = TD_OPS_PER_DOF_STEP * dof_steps + TD_OPS_PER_DOF_PLAN * dofs;
         e->steps = steps;

@@ -21,14 +21,14 @@
 
 /* The wheel's path stays this far from the short track's layers: the static bowl and the
  * mode's deflection under the wheel decay by 6-10 dB/m on the standard track, 60 dB over 6 m. */
-#define PRE_MARGIN_M 6.0
+#define PRE_MARGIN_M 4.0
 /* The short track's layers (each end); their reflections above 300 Hz are left to the tail. */
-#define PRE_LAYER_M 4.0
+#define PRE_LAYER_M 3.0
 /* The moved state is tapered to the own track's static state over this length next to the
  * short track's layers (a cut would send a wave front along the own track). */
 #define PRE_RAMP_M 2.0
 /* The last part of the run-in, on the run's own track. */
-#define PRE_TAIL_S 0.05
+#define PRE_TAIL_S 0.04
 /* A short track is used only where it is shorter than this fraction of the own track. */
 #define PRE_GAIN 0.7
 

@@ -351,6 +351,16 @@ double ft__td_run_in(const ft_time_domain_plan *p, const ft_time_domain_request 
 ft_status ft__td_auto_track_length(ft_time_domain_plan *p, const ft_cell *cell,
                                    const ft_time_domain_request *rq, double *L);
 
+/* ---- the run-in on a short track (prerun.c) ------------------------------------------------
+ * The run-in on a short track (docs/theory-time-domain.md, "The run-in on a short track"):
+ * where a run from x0 over run_in (m) at V, its damped start's schedule ending at t_sched s,
+ * on an own track of L_own m (period P, step dt) runs its first *steps steps on a track of
+ * *L_short m whose coordinates are the own track's less *shift (whole periods): 1, else 0
+ * (no short track). Arithmetic only: the estimate (mesh.c) uses it too. */
+int ft__td_prerun_geometry(double P, double x0, double run_in, double V, double dt,
+                           double t_sched, double L_own, double *shift, double *L_short,
+                           size_t *steps);
+
 /* ---- the Maxwell loss law (maxwell.c) --------------------------------------------------- */
 
 /* Record the branches of the spring `which` of support s (a body's support in p->cell; k its

@@ -175,14 +175,6 @@ ft_status ft__td_harmonic_setup(ft_time_domain_plan *p, double f, int steps_per_
 ft_status ft__td_harmonic_loop(const td_harmonic_loop *h, ft_time_domain_harmonic_result *res);
 
 /* ---- prerun.c ---------------------------------------------------------------------------- */
-/* The run-in on a short track (docs/theory-time-domain.md, "The run-in on a short track"):
- * where a run from x0 over run_in (m) at V, its damped start's schedule ending at t_sched s,
- * on an own track of L_own m (period P, step dt) runs its first *steps steps on a track of
- * *L_short m whose coordinates are the own track's less *shift (whole periods): 1, else 0
- * (no short track). Arithmetic only: the estimate (mesh.c) uses it too. */
-int ft__td_prerun_geometry(double P, double x0, double run_in, double V, double dt,
-                           double t_sched, double L_own, double *shift, double *L_short,
-                           size_t *steps);
 typedef struct td_prerun {
     ft_time_domain_plan *c;  /* the short track; NULL: none */
     double shift;            /* m: the run's track coordinate is c's plus shift */
