@@ -225,6 +225,9 @@ typedef struct ft_time_domain_summary {
                             /* none (docs/theory-time-domain.md)                 */
     char start_rule[192];   /* why the start is damped or not ("damped",          */
                             /* "undamped: ...", "requested run_in"; run.json)     */
+    double run_in_track_m;  /* m, the short track the run-in ran on before the   */
+                            /* run moved to its own, 0: none (theory-time-domain) */
+    size_t run_in_track_steps; /* the steps of the run on it (of steps_total)     */
 } ft_time_domain_summary;
 
 /* What the plan built (for reports and the command line). */

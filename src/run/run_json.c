@@ -152,6 +152,8 @@ struct json_object *ft__json_time_domain(const ft_time_domain_analysis *a)
         put(e, "run_in_m", a->summary[i].run_in_m);
         put(e, "start_omega_ref_rad_s", a->summary[i].start_omega_ref);
         put_str(e, "start", a->summary[i].start_rule);
+        put(e, "run_in_track_m", a->summary[i].run_in_track_m);
+        put_int(e, "run_in_track_steps", a->summary[i].run_in_track_steps);
         json_object_array_add(tj, e);
     }
     return tj;

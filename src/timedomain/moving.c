@@ -391,6 +391,8 @@ static ft_status moving_run(ft_time_domain_plan *p, double V, ft_time_domain_sum
     if (!fb && V > 0.0 && (st = ft__td_prerun_create(&pre, p, V, x0, ds.n ? ds.t1 : 0.0)) != FT_OK)
         return st;
     td_run R;
+    const double pre_len = pre.c ? pre.c->length : 0.0;
+    const size_t pre_steps = pre.c ? pre.steps : 0;
     if (pre.c) {
         st = prerun(&L, &pre, P0, wref, nsteps, &R);
         ft__td_prerun_free(&pre);
@@ -424,6 +426,8 @@ static ft_status moving_run(ft_time_domain_plan *p, double V, ft_time_domain_sum
     sum->track_length_m = p->length;
     sum->run_in_m = V > 0.0 ? p->win0 - x0 : 0.0;
     sum->start_omega_ref = ds.n ? ds.w0 : 0.0;
+    sum->run_in_track_m = pre_len;
+    sum->run_in_track_steps = pre_steps;
     int damped;
     snprintf(sum->start_rule, sizeof sum->start_rule, "%s", ft__td_start_rule(p, rq, V, &damped));
     return FT_OK;

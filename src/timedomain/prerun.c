@@ -20,16 +20,26 @@
 #include <string.h>
 
 /* The wheel's path stays this far from the short track's layers: the static bowl and the
- * mode's deflection under the wheel decay by 6-10 dB/m on the standard track, 60 dB over 6 m. */
+ * mode's deflection under the wheel decay by 6-10 dB/m on the standard track, 24-40 dB over
+ * 4 m. On studies/corrugation.yaml 6 m moved the outputs no less from the whole run-in on the
+ * own track (1.0e-4 of the force range against 6.4e-5, both with the 0.05 s tail). */
 #define PRE_MARGIN_M 4.0
-/* The short track's layers (each end); their reflections above 300 Hz are left to the tail. */
+/* The short track's layers (each end); their reflections above 300 Hz are left to the tail
+ * (layers of 2.5, 4 and 8 m moved the sweep's outputs alike, the tail decides). */
 #define PRE_LAYER_M 3.0
 /* The moved state is tapered to the own track's static state over this length next to the
  * short track's layers (a cut would send a wave front along the own track). */
 #define PRE_RAMP_M 2.0
-/* The last part of the run-in, on the run's own track. */
+/* The last part of the run-in, on the run's own track: on studies/corrugation.yaml the
+ * outputs moved from the whole run-in on the own track by 1.0e-4 / 3.2e-4 / 5.3e-4 / 8.2e-4 of
+ * the force range with 0.05 / 0.03 / 0.02 / 0.01 s (6 m margins, 4 m layers; 0.04 s with 4 m and
+ * 3 m, as here: 1.9e-4), most at 160-200 km/h,
+ * whose 0.9-1.1 kHz corrugation lies at the edge of the pinned-pinned stopping band, where
+ * the waves leave the wheel slowly; 0.03 s took the sweep's f_max error against its 2.4 s
+ * reference at 110 km/h from 1.75e-3 to 1.79e-3, 0.04 s leaves it at 1.74e-3. */
 #define PRE_TAIL_S 0.04
-/* A short track is used only where it is shorter than this fraction of the own track. */
+/* A short track is used only where it is shorter than this fraction of the own track: the
+ * saving must outweigh the second plan (its assembly and static factor) and the tail. */
 #define PRE_GAIN 0.7
 
 int ft__td_prerun_geometry(double P, double x0, double run_in, double V, double dt,

@@ -23,7 +23,14 @@
  *     the steps each speed runs, its own run-in included: 100 km/h undamped (0.3 s), 180 km/h
  *     damped (0.15 s), on the 50 m track, equal to the runs' steps_total but for the rounding
  *     of each run up to a whole step (so within one step a speed); before, the estimate took
- *     0.3 s for every speed: 4000 steps too many at 180 km/h. */
+ *     0.3 s for every speed: 4000 steps too many at 180 km/h;
+ *  6. the run-in on a short track (prerun.c): on the track from the decay (no track_length)
+ *     120 km/h (undamped, near the sleeper passing's resonance) and 180 km/h (damped) run most
+ *     of their run-in on 23 and 20 m tracks and move to their own 106-119 m: f_min, f_max and
+ *     f_mean agree with the same runs on a requested track of their own length (the whole
+ *     run-in there) within 1e-3 of the force range f_max - f_min (the issue's accuracy; the
+ *     corrugation sweep's error against its 2.4 s reference is 2.6e-3 of its range; measured
+ *     here 3.0e-5 / 1.2e-5), with the same steps in all. */
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
@@ -125,6 +132,50 @@ static void estimate(const ft_cell *cell)
     ft_time_domain_plan_destroy(p);
 }
 
+/* Part 6: the run-in on a short track against the whole run-in on the run's own track. */
+static void short_track(const ft_cell *cell)
+{
+    ft_time_domain_request rq = request(0.0);
+    rq.speeds = (ft_time_domain_speeds){120.0, 180.0, 60.0, FT_TD_SPEED_KM_H};
+    ft_time_domain_plan *pa = tdt_plan(cell, &rq);
+    const double v[2] = {120.0, 180.0};
+    for (int i = 0; i < 2 && pa; i++) {
+        ft_time_domain_summary sa, sb;
+        char what[64];
+        snprintf(what, sizeof what, "%g km/h, short run-in", v[i]);
+        if (run(pa, v[i] / 3.6, &sa, what) != 0)
+            continue;
+        ft_time_domain_request rb = rq;
+        rb.speeds = (ft_time_domain_speeds){v[i], v[i], 0.0, FT_TD_SPEED_KM_H};
+        rb.track_length = sa.track_length_m;
+        ft_time_domain_plan *pb = tdt_plan(cell, &rb);
+        snprintf(what, sizeof what, "%g km/h, own track", v[i]);
+        if (pb && run(pb, v[i] / 3.6, &sb, what) == 0) {
+            printf("%g km/h: run-in on %.1f m for %zu of %zu steps, own track %.1f m\n", v[i],
+                   sa.run_in_track_m, sa.run_in_track_steps, sa.steps_total, sa.track_length_m);
+            ftt_check(sa.run_in_track_m > 0.0 && sa.run_in_track_m < 0.7 * sa.track_length_m
+                          && sa.run_in_track_steps > sa.steps_total / 2 && sb.run_in_track_m == 0.0
+                          && sa.steps_total == sb.steps_total && sa.run_in_m == sb.run_in_m
+                          && sa.start_omega_ref == sb.start_omega_ref,
+                      "%g km/h: the run-in on the short track (%g m, %zu steps), the same run-in "
+                      "and %zu steps as on the own track", v[i], sa.run_in_track_m,
+                      sa.run_in_track_steps, sb.steps_total);
+            const double range = sb.f_max_n - sb.f_min_n;
+            const double e[3] = {sa.f_min_n - sb.f_min_n, sa.f_max_n - sb.f_max_n,
+                                 sa.f_mean_n - sb.f_mean_n};
+            const char *name[3] = {"f_min", "f_max", "f_mean"};
+            for (int k = 0; k < 3; k++) {
+                printf("%g km/h %-6s short run-in against the own track: %.2e of the range "
+                       "(%.0f N)\n", v[i], name[k], fabs(e[k]) / range, range);
+                ftt_check(fabs(e[k]) < 1e-3 * range, "%g km/h %s: within 1e-3 of the range "
+                          "(%.2e)", v[i], name[k], fabs(e[k]) / range);
+            }
+        }
+        ft_time_domain_plan_destroy(pb);
+    }
+    ft_time_domain_plan_destroy(pa);
+}
+
 int main(void)
 {
     ft_cell cell = tdt_standard_cell();
@@ -176,6 +227,7 @@ int main(void)
     ft_time_domain_plan_destroy(ps);
     rules(&cell);
     estimate(&cell);
+    short_track(&cell);
     ft_cell_free(&cell);
     return ftt_summary("test_td_start");
 }
