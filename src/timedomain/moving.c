@@ -322,22 +322,22 @@ static ft_status prerun(wheel_loop *L, const td_prerun *pr, double P0, double wr
     L->x0 = x0;
     L->xs = p->x_shift;
     st = ft__td_run_init(R, p, p->dt, wref);
-    if (st == FT_OK) {
-        /* the own track's static equilibrium under the wheel, plus the short track's motion
-         * about its own; the vehicle as it was */
+    const int have_R = st == FT_OK; /* a failed init frees its own */
+    /* the own track's static equilibrium under the wheel, plus the short track's motion about
+     * its own; the vehicle as it was */
+    if (st == FT_OK)
         st = wheel_start(L, xt + pr->shift, P0);
-        if (st == FT_OK) {
-            const double *const Xs[3] = {X, X + nc, X + 2 * nc};
-            ft__td_prerun_move(pr, Xs, &Rc, R);
-            *L->vs = vs;
-        }
+    if (st == FT_OK) {
+        const double *const Xs[3] = {X, X + nc, X + 2 * nc};
+        ft__td_prerun_move(pr, Xs, &Rc, R);
+        *L->vs = vs;
     }
     free(X);
     ft__td_run_free(&Rc);
-    if (st != FT_OK)
-        return st; /* R is freed by ft__td_run_init's failure or below */
-    st = wheel_steps(L, pr->steps, nsteps);
-    ft__td_run_free(R);
+    if (st == FT_OK)
+        st = wheel_steps(L, pr->steps, nsteps);
+    if (have_R)
+        ft__td_run_free(R);
     return st;
 }
 
