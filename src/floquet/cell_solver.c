@@ -2,6 +2,7 @@
  * Bloch quadratic in z = lambda + 1/lambda (docs/theory-bands.md, "Cell solver"). */
 #include "floqtrack/floquet.h"
 
+#include <float.h>
 #include <lapacke.h>
 #include <math.h>
 #include <stdio.h>
@@ -312,6 +313,82 @@ static ft_status alloc_work(ft_floquet *fq)
     return FT_OK;
 }
 
+/* The K_IB entries (interior row dr, boundary column dc) an assembly can reach: the rows of
+ * each column between kib_lo and kib_hi (add_entry's placement; rows outside stay zero). */
+static void mark_kib(ft_floquet *fq, long dr, long dc)
+{
+    if (dr < 0 || dc > -10)
+        return;
+    const size_t c = (size_t)(-10 - dc), r = (size_t)dr;
+    if (r < fq->kib_lo[c])
+        fq->kib_lo[c] = r;
+    if (r + 1 > fq->kib_hi[c])
+        fq->kib_hi[c] = r + 1;
+}
+
+/* Where a span's entry (dr, dc) goes in add_entry, or NULL where it drops it. */
+static double complex *entry_slot(ft_floquet *fq, long dr, long dc, double **scale)
+{
+    const size_t n = fq->n_int;
+    *scale = NULL;
+    if (dr == -1 || dc == -1)
+        return NULL;
+    if (dr >= 0 && dc >= 0) {
+        if (dr == dc)
+            *scale = fq->kii_scale + dr;
+        return fq->Kii + (size_t)dc * n + (size_t)dr; /* dense, column-major */
+    }
+    if (dr >= 0)
+        return fq->Kib + (size_t)(-10 - dc) * n + (size_t)dr;
+    if (dc < 0)
+        return fq->Kbb + 4 * (-10 - dr) + (-10 - dc);
+    return NULL;
+}
+
+/* The plan of the per-frequency assembly (ft_floquet.beam_c, sc_dst, kib_lo/hi, need_det):
+ * everything of it that does not depend on omega. */
+static ft_status plan_assembly(ft_floquet *fq)
+{
+    ft__beam_plan(&fq->beam_c, &fq->cell.rail, fq->cell.continuous ? &fq->cell.foundation : NULL);
+    fq->need_det = fq->chain && fq->long_cell;
+    for (int c = 0; c < 4; c++) {
+        fq->kib_lo[c] = fq->n_int;
+        fq->kib_hi[c] = 0;
+    }
+    for (size_t i = 0; i + 1 < fq->n_nodes; i++)
+        for (int r = 0; r < 4; r++)
+            for (int c = 0; c < 4; c++)
+                mark_kib(fq, fq->dof[2 * i + (size_t)r], fq->dof[2 * i + (size_t)c]);
+    for (size_t i = 0; i < fq->n_body; i++)
+        for (int r = 0; r < fq->body[i].n_f; r++)
+            for (int c = 0; c < fq->body[i].n_f; c++)
+                mark_kib(fq, fq->dof[2 * fq->body[i].node[r]], fq->dof[2 * fq->body[i].node[c]]);
+    for (int c = 0; c < 4; c++)
+        if (fq->kib_hi[c] < fq->kib_lo[c])
+            fq->kib_lo[c] = fq->kib_hi[c] = 0;
+    if (fq->n_int > DENSE_MAX)
+        return FT_OK;
+    const size_t ns = fq->n_nodes - 1;
+    fq->slots = malloc((ns ? ns : 1) * 16 * sizeof *fq->slots);
+    fq->slot_start = malloc((ns + 1) * sizeof *fq->slot_start);
+    if (!fq->slots || !fq->slot_start)
+        return fail(fq, FT_ERR_NOMEM, "out of memory");
+    size_t m = 0;
+    for (size_t i = 0; i < ns; i++) {
+        fq->slot_start[i] = m;
+        for (int r = 0; r < 4; r++)
+            for (int c = 0; c < 4; c++) {
+                fq_slot *sl = &fq->slots[m];
+                sl->dst = entry_slot(fq, fq->dof[2 * i + (size_t)r], fq->dof[2 * i + (size_t)c],
+                                     &sl->scale);
+                sl->k = 4 * r + c;
+                m += sl->dst != NULL;
+            }
+    }
+    fq->slot_start[ns] = m;
+    return FT_OK;
+}
+
 static ft_status floquet_create(ft_floquet **out, const ft_cell *cell,
                                 const ft_floquet_options *opts)
 {
@@ -347,6 +424,8 @@ static ft_status floquet_create(ft_floquet **out, const ft_cell *cell,
         return st;
     number_dofs(fq, rate);
     st = alloc_work(fq);
+    if (st == FT_OK)
+        st = plan_assembly(fq);
     if (st != FT_OK)
         return st;
     /* A second cut, 0.29 of the free gap away from the first (poles of the two condensed
@@ -440,7 +519,7 @@ void ft_floquet_destroy(ft_floquet *fq)
     ft__law_table_free(&fq->laws);
     FT__FREE_ALL(fq->node_x, fq->rigid, fq->dof, fq->span_len, fq->len, fq->body, fq->Dlen, fq->Kii,
                  fq->Kib, fq->ipiv, fq->coup, fq->kii_scale, fq->band_work, fq->xs, fq->len_mult,
-                 fq->sol, fq->load_dof);
+                 fq->sol, fq->load_dof, fq->slots, fq->slot_start);
     ft_floquet_destroy(fq->alt);
     free(fq);
 }
@@ -513,15 +592,16 @@ static inline double complex det_log(const det_acc *d)
     return clog(d->m) + (double)d->e * M_LN2;
 }
 
-/* The interior system K_II X = B (column-major, n <= DENSE_MAX) by the shared LU, with its
- * determinant into det and pivot_ratio = the smallest |pivot| / (sum of |contributions| to its
- * diagonal entry, scale), a measure of the cancellation that makes the matrix nearly
+/* The interior system K_II X = B (column-major, n <= DENSE_MAX, half bandwidth kl) by the
+ * shared LU (its band form: the bits of the dense one, linalg.h), with, if det is not NULL,
+ * its determinant into det, and pivot_ratio = the smallest |pivot| / (sum of |contributions|
+ * to its diagonal entry, scale), a measure of the cancellation that makes the matrix nearly
  * singular. -1 if singular. */
-static int dense_solve(double complex *A, size_t n, double complex *B, size_t nrhs, det_acc *det,
-                       double *scale, double *pivot_ratio)
+static int dense_solve(double complex *A, size_t n, size_t kl, double complex *B, size_t nrhs,
+                       det_acc *det, double *scale, double *pivot_ratio)
 {
-    size_t piv[DENSE_MAX];
-    if (ft__zlu_factor(A, n, 1, n, piv) != 0)
+    size_t piv[DENSE_MAX], prof[2 * DENSE_MAX];
+    if (ft__zlu_factor_band(A, n, kl, piv, prof) != 0)
         return -1;
     double pmin = INFINITY;
     for (size_t k = 0; k < n; k++) {
@@ -529,14 +609,20 @@ static int dense_solve(double complex *A, size_t n, double complex *B, size_t nr
             const double t = scale[k];
             scale[k] = scale[piv[k]];
             scale[piv[k]] = t;
-            det->m = -det->m;
+            if (det)
+                det->m = -det->m;
         }
         const double complex u = A[k * n + k];
-        det_mul(det, u);
-        if (scale[k] > 0.0)
-            pmin = fmin(pmin, ft__mag1(u) / scale[k]);
+        if (det)
+            det_mul(det, u);
+        if (scale[k] > 0.0) {
+            /* fmin's value (the ratio is >= +0 and ordered), without its library call */
+            const double ratio = ft__mag1(u) / scale[k];
+            if (ratio < pmin)
+                pmin = ratio;
+        }
     }
-    ft__zlu_solve(A, n, 1, n, piv, B, nrhs, 1, n);
+    ft__zlu_solve_band(A, n, piv, prof, B, nrhs);
     *pivot_ratio = pmin;
     return 0;
 }
@@ -620,33 +706,50 @@ static void scaled_coupling(ft_floquet *fq)
 ft_status ft__floquet_condense(ft_floquet *fq, double omega, int undamped)
 {
     const size_t n = fq->n_int;
-    const size_t nkii = n <= DENSE_MAX ? n * n : (size_t)(3 * fq->kl + 1) * n;
+    const int dense = n <= DENSE_MAX;
+    const size_t nkii = dense ? n * n : (size_t)(3 * fq->kl + 1) * n;
     memset(fq->Kii, 0, (nkii ? nkii : 1) * sizeof *fq->Kii);
     memset(fq->Kib, 0, (n ? n * 4 : 1) * sizeof *fq->Kib);
     memset(fq->Kbb, 0, sizeof fq->Kbb);
-    memset(fq->coup, 0, 4 * fq->n_nodes * sizeof *fq->coup);
+    if (fq->need_det) /* the coupling blocks serve det(S_LR) of a long chain only */
+        memset(fq->coup, 0, 4 * fq->n_nodes * sizeof *fq->coup);
     memset(fq->kii_scale, 0, (n ? n : 1) * sizeof *fq->kii_scale);
     fq->logdet_kii = 0.0;
 
     ft__beam beam;
-    ft__beam_at(&beam, &fq->cell.rail, fq->cell.continuous ? &fq->cell.foundation : NULL,
-                omega, undamped);
-    fq->cond = 1.0;
+    ft__beam_eval(&beam, &fq->beam_c, omega, undamped);
+    fq->cond = FT__COND_SWITCH;
     for (size_t j = 0; j < fq->n_len; j++) {
         double c;
-        if (ft__span_stiffness(&beam, fq->len[j], fq->Dlen + 16 * j, &c) != 0)
+        if (ft__span_stiffness_floor(&beam, fq->len[j], fq->Dlen + 16 * j, &c, FT__COND_SWITCH)
+            != 0)
             return fail(fq, FT_ERR_NUMERIC, "span at a clamped-clamped natural frequency");
-        fq->cond = fmin(fq->cond, c);
+        if (c < fq->cond) /* fmin: c is min(indicator, FT__COND_SWITCH), never a NaN */
+            fq->cond = c;
     }
     for (size_t i = 0; i + 1 < fq->n_nodes; i++) {
         const double complex *D = fq->Dlen + 16 * fq->span_len[i];
-        const long d[4] = {fq->dof[2 * i], fq->dof[2 * i + 1], fq->dof[2 * i + 2],
-                           fq->dof[2 * i + 3]};
-        for (int r = 0; r < 4; r++)
-            for (int c = 0; c < 4; c++)
-                add_entry(fq, d[r], d[c], D[4 * r + c]);
-        double complex *cp = fq->coup + 4 * i;
-        cp[0] += D[2]; cp[1] += D[3]; cp[2] += D[6]; cp[3] += D[7];
+        if (dense) {
+            /* add_entry's placement, planned (plan_assembly): the same sums in the same order
+             * (the entries of one span go to distinct places) */
+            const fq_slot *sl = fq->slots + fq->slot_start[i], *end = fq->slots + fq->slot_start[i + 1];
+            for (; sl < end; sl++) {
+                const double complex v = D[sl->k];
+                if (sl->scale)
+                    *sl->scale += fabs(creal(v)) + fabs(cimag(v));
+                *sl->dst += v;
+            }
+        } else {
+            const long d[4] = {fq->dof[2 * i], fq->dof[2 * i + 1], fq->dof[2 * i + 2],
+                               fq->dof[2 * i + 3]};
+            for (int r = 0; r < 4; r++)
+                for (int c = 0; c < 4; c++)
+                    add_entry(fq, d[r], d[c], D[4 * r + c]);
+        }
+        if (fq->need_det) {
+            double complex *cp = fq->coup + 4 * i;
+            cp[0] += D[2]; cp[1] += D[3]; cp[2] += D[6]; cp[3] += D[7];
+        }
     }
     for (size_t i = 0; i < fq->n_body; i++) {
         const fq_body *b = &fq->body[i];
@@ -658,7 +761,7 @@ ft_status ft__floquet_condense(ft_floquet *fq, double omega, int undamped)
         for (int r = 0; r < b->n_f; r++)
             for (int c = 0; c < b->n_f; c++)
                 add_entry(fq, fq->dof[2 * b->node[r]], fq->dof[2 * b->node[c]], K[2 * r + c]);
-        if (b->n_f == 2 && b->node[0] != b->node[1]) {
+        if (fq->need_det && b->n_f == 2 && b->node[0] != b->node[1]) {
             /* w-w coupling of neighbouring fastener nodes, row = the left node */
             const int left = b->node[0] < b->node[1] ? 0 : 1;
             fq->coup[4 * b->node[left]] += K[2 * left + (1 - left)];
@@ -685,9 +788,10 @@ ft_status ft__floquet_condense(ft_floquet *fq, double omega, int undamped)
             rhs[(4 + j) * n + (size_t)fq->load_dof[j]] = 1.0;
         int bad;
         det_acc det = {1.0, 0};
-        if (n <= DENSE_MAX) {
+        if (dense) {
             double ratio;
-            bad = dense_solve(fq->Kii, n, rhs, nrhs, &det, fq->kii_scale, &ratio);
+            bad = dense_solve(fq->Kii, n, (size_t)fq->kl, rhs, nrhs, fq->need_det ? &det : NULL,
+                              fq->kii_scale, &ratio);
             if (!bad)
                 fq->cond = fmin(fq->cond, ratio);
         } else {
@@ -707,10 +811,18 @@ ft_status ft__floquet_condense(ft_floquet *fq, double omega, int undamped)
             return fail(fq, FT_ERR_NUMERIC,
                         "the cell clamped at its cut is at a natural frequency (singular)");
         }
+        /* The rows of K_IB's column r outside kib_lo .. kib_hi are zero: their terms add an
+         * exact zero to the sums (acc is never -0), provided the solution is finite; where it
+         * is not, S would not be either. */
+        int nonfinite = 0;
+        for (size_t k = 0; k < 4 * n; k++)
+            nonfinite |= !(fabs(creal(rhs[k])) <= DBL_MAX) | !(fabs(cimag(rhs[k])) <= DBL_MAX);
+        if (nonfinite)
+            return fail(fq, FT_ERR_NUMERIC, "non-finite cell stiffness");
         for (int r = 0; r < 4; r++)
             for (int c = 0; c < 4; c++) {
                 double complex acc = 0.0;
-                for (size_t k = 0; k < n; k++)
+                for (size_t k = fq->kib_lo[r]; k < fq->kib_hi[r]; k++)
                     acc += fq->Kib[(size_t)r * n + k] * rhs[(size_t)c * n + k];
                 fq->S[4 * r + c] -= acc;
             }
@@ -801,11 +913,18 @@ static void wave_from_z(const ft_floquet *fq, double complex z, double complex l
         if (power < 0.0)
             lam = l2;
     }
+    if (w->propagating) {
+        /* mu = i arg(lambda): the imaginary part of clog, which is atan2 (glibc's clog takes
+         * it so), without the real part's log1p of |lambda|^2 - 1 (dropped here) */
+        double t = atan2(cimag(lam), creal(lam));
+        if (t <= -M_PI) /* a negative zero imaginary part of lambda: keep (-pi, pi] */
+            t = M_PI;
+        w->mu = CMPLX(0.0, t);
+        return;
+    }
     w->mu = clog(lam);
     if (cimag(w->mu) <= -M_PI) /* a negative zero imaginary part of lambda: keep (-pi, pi] */
         w->mu = CMPLX(creal(w->mu), M_PI);
-    if (w->propagating)
-        w->mu = CMPLX(0.0, cimag(w->mu));
 }
 
 static int cmp_wave(const void *pa, const void *pb)
@@ -912,8 +1031,6 @@ ft_status ft__floquet_bloch(ft_floquet *fq, double omega, int undamped, ft_bloch
             loga = ft__floquet_chain_log_det(fq, &have_log) - 2.0 * shift;
         if (have_log)
             qa = creal(loga) > -700.0 ? cexp(loga) : 0.0;
-        else if (qa != 0.0)
-            loga = clog(qa);
         if (undamped)
             qa = creal(qa);
         const double complex disc = qb * qb - 4.0 * qa * qc;
@@ -928,7 +1045,13 @@ ft_status ft__floquet_bloch(ft_floquet *fq, double omega, int undamped, ft_bloch
         if (q == 0.0 || (qa == 0.0 && !have_log))
             return fail(fq, FT_ERR_NUMERIC, "degenerate Bloch equation");
         z[0] = qc / q;
-        logz[1] = clog(q) - loga;
+        /* log z[1] = log q - log a serves a huge root only: |q| / |a| < sqrt 2 (|re| + |im|)(q)
+         * / (|re| + |im|)(a) < e^17 shows it is not (the logarithms' round-off is ~1e-15) */
+        if (have_log || !(ft__mag1(q) < 1.6e7 * ft__mag1(qa))) {
+            if (!have_log)
+                loga = clog(qa);
+            logz[1] = clog(q) - loga;
+        }
         if (creal(logz[1]) > 18.0) {
             huge[1] = 1; /* |z| > 6.6e7: lambda = 1/z to 1e-15 */
         } else {

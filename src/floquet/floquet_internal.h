@@ -6,6 +6,7 @@
 #include <lapacke.h>
 
 #include "floqtrack/floquet.h"
+#include "floquet/span.h"
 #include "model/loss_law.h"
 #include "util/linalg.h"
 #include "util/util.h"
@@ -15,6 +16,9 @@
 #define KL_MAX 3.0
 /* Interior systems up to this size use the inline dense LU; larger ones LAPACK's band LU. */
 #define DENSE_MAX 24
+/* Below this conditioning of the condensation (ft_floquet.cond) the solvers take the other
+ * cut (ft_floquet.alt) where it is better conditioned: floquet_solve, count.c, edges.c. */
+#define FT__COND_SWITCH 1e-3
 /* The most rail nodes a cell's mesh may have: 1e7 nodes are about 6 GB of work arrays (the
  * classic cell at 3 kHz has 5); checked in floating point before anything is allocated. */
 #define FT__FLOQUET_MAX_NODES 1e7
@@ -23,6 +27,15 @@
  * (ft__estimate: util.h). */
 ft_status ft__floquet_estimate(const struct ft_cell *cell, const ft_floquet_options *opts,
                                size_t n_load, ft__estimate *e);
+
+/* One entry of a span's dynamic stiffness in a dense interior system's assembly (the plan's
+ * ft_floquet.slots): D[k] is added to *dst (in K_II, K_IB or K_BB) and, for a diagonal entry of
+ * K_II, |re| + |im| of it to *scale. */
+typedef struct fq_slot {
+    double complex *dst;
+    double *scale;
+    int k;
+} fq_slot;
 
 typedef struct fq_body {
     const ft_support_body *src;
@@ -69,8 +82,9 @@ struct ft_floquet {
     double complex *sol;    /* n_int x (4 + n_load), column-major: K_II^-1 [K_IB | F]      */
     size_t sol_cap;
     /* conditioning of the last condensation: the smallest of the span pole indicators and of
-     * the interior pivot ratio; near 0 at a natural frequency of a span or of the cell clamped
-     * at its cut, where S has a pole and round-off grows like eps/cond */
+     * the interior pivot ratio, and of FT__COND_SWITCH (above it the exact value is never
+     * needed, and the spans' is not computed); near 0 at a natural frequency of a span or of
+     * the cell clamped at its cut, where S has a pole and round-off grows like eps/cond */
     double cond;
     ft_floquet *alt;        /* the same cell cut elsewhere: used where cond is small        */
     /* Long cells: S_LR = Bm 2^Be. Be = 0 where S_LR as condensed is accurate; in a stopping
@@ -79,6 +93,16 @@ struct ft_floquet {
     double complex Bm[4];
     long Be;
     double complex *xs;     /* n_int x 2: the rescaled solutions                              */
+    /* The plan of the per-frequency work (what does not depend on omega, made once by
+     * ft_floquet_create): the rail's constants of ft__beam_at; for a dense interior system,
+     * where the stiffness entries of span i go, slots[slot_start[i] .. slot_start[i + 1])
+     * (those add_entry keeps, in its order); the rows k of K_IB's column c that can be
+     * non-zero, kib_lo[c] <= k < kib_hi[c]; need_det: det K_II is needed (a long chain) */
+    ft__beam_const beam_c;
+    fq_slot *slots;
+    size_t *slot_start;
+    size_t kib_lo[4], kib_hi[4];
+    int need_det;
     /* Wittrick-Williams counts (count.c): with counting set, an undamped condensation also
      * counts the negative eigenvalues of K_II (neg_kii) */
     int counting;

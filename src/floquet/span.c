@@ -4,6 +4,7 @@
 #include <math.h>
 
 #include "model/model_internal.h"
+#include "util/linalg.h"
 
 static double complex spring_k(const ft_spring *s, double omega, int undamped)
 {
@@ -12,26 +13,38 @@ static double complex spring_k(const ft_spring *s, double omega, int undamped)
     return s->stiffness * (1.0 + I * s->loss_factor) + I * omega * s->damping;
 }
 
-void ft__beam_at(ft__beam *beam, const ft_rail *rail, const ft_spring *foundation,
-                 double omega, int undamped)
+void ft__beam_plan(ft__beam_const *bc, const ft_rail *rail, const ft_spring *foundation)
 {
-    const double eta = undamped ? 0.0 : rail->loss_factor;
     ft__rail_props rp;
     ft__rail_props_get(rail, &rp);
-    const double complex EI = rp.EI * (1.0 + I * eta);
-    const double w2 = omega * omega;
-    beam->b = 1.0 / EI;
-    beam->a = 0.0;
-    beam->c = 0.0;
-    if (rail->beam == FT_BEAM_TIMOSHENKO) {
-        const double complex kGA = rp.kGA * (1.0 + I * eta);
-        beam->a = 1.0 / kGA;
+    bc->rail = rail;
+    bc->foundation = foundation;
+    bc->rhoI = rail->beam != FT_BEAM_EULER_BERNOULLI ? rp.rhoI : 0.0;
+    bc->rhoA = rp.rhoA;
+    for (int u = 0; u < 2; u++) {
+        const double eta = u ? 0.0 : rail->loss_factor;
+        const double complex EI = rp.EI * (1.0 + I * eta);
+        bc->b[u] = 1.0 / EI;
+        bc->a[u] = 0.0;
+        if (rail->beam == FT_BEAM_TIMOSHENKO) {
+            const double complex kGA = rp.kGA * (1.0 + I * eta);
+            bc->a[u] = 1.0 / kGA;
+        }
     }
-    if (rail->beam != FT_BEAM_EULER_BERNOULLI)
-        beam->c = rp.rhoI * w2; /* rho I omega^2 */
-    beam->d = rp.rhoA * w2;
-    if (foundation)
-        beam->d -= spring_k(foundation, omega, undamped);
+}
+
+void ft__beam_eval(ft__beam *beam, const ft__beam_const *bc, double omega, int undamped)
+{
+    const int u = undamped ? 1 : 0;
+    const double w2 = omega * omega;
+    beam->b = bc->b[u];
+    beam->a = bc->a[u];
+    beam->c = 0.0;
+    if (bc->rail->beam != FT_BEAM_EULER_BERNOULLI)
+        beam->c = bc->rhoI * w2; /* rho I omega^2 */
+    beam->d = bc->rhoA * w2;
+    if (bc->foundation)
+        beam->d -= spring_k(bc->foundation, omega, undamped);
 
     /* Characteristic polynomial of A: s^4 + p s^2 + q with p = a d + b c, q = det A =
      * b d (a c - 1). Solve sigma^2 + p sigma + q = 0 without cancellation. */
@@ -43,6 +56,14 @@ void ft__beam_at(ft__beam *beam, const ft_rail *rail, const ft_spring *foundatio
     const double complex big = -(p + r) / 2.0;
     beam->sigma[0] = big;
     beam->sigma[1] = (big != 0.0) ? q / big : 0.0;
+}
+
+void ft__beam_at(ft__beam *beam, const ft_rail *rail, const ft_spring *foundation,
+                 double omega, int undamped)
+{
+    ft__beam_const bc;
+    ft__beam_plan(&bc, rail, foundation);
+    ft__beam_eval(beam, &bc, omega, undamped);
 }
 
 double ft__beam_max_rate(const ft__beam *beam)
@@ -149,7 +170,27 @@ static void mul2(const double complex X[4], const double complex Y[4], double co
     Z[3] = X[2] * Y[1] + X[3] * Y[3];
 }
 
-int ft__span_stiffness(const ft__beam *beam, double L, double complex D[16], double *cond)
+/* The pole indicator of ft__span_stiffness, |det T12| / (|T12_11 T12_22| + |T12_12 T12_21|);
+ * with floor < INFINITY, min(indicator, floor), the three moduli (hypot) taken only where a
+ * bound does not already show the indicator above floor: |z| lies between |re| + |im| and
+ * that over sqrt 2, so (|re| + |im|)(det) > 1.5 floor ((|re| + |im|)(T12_11 T12_22) +
+ * (|re| + |im|)(T12_12 T12_21)) puts it above floor by a margin (1.5 / sqrt 2 = 1.06) far
+ * beyond the round-off of either side. */
+static double pole_indicator(const double complex T12[4], double floor)
+{
+    const double complex p0 = T12[0] * T12[3], p1 = T12[1] * T12[2];
+    if (floor < INFINITY) {
+        const double m = ft__mag1(p0) + ft__mag1(p1), md = ft__mag1(p0 - p1);
+        if (md > 1.5 * floor * m && m < INFINITY)
+            return floor;
+    }
+    const double terms = cabs(p0) + cabs(p1);
+    const double c = terms > 0.0 ? cabs(p0 - p1) / terms : 0.0;
+    return floor < INFINITY ? fmin(c, floor) : c;
+}
+
+static int span_stiffness(const ft__beam *beam, double L, double complex D[16], double *cond,
+                          double floor)
 {
     double complex T[16];
     ft__span_transfer(beam, L, T);
@@ -160,10 +201,8 @@ int ft__span_stiffness(const ft__beam *beam, double L, double complex D[16], dou
     const double complex T21[4] = {T[8], T[9], T[12], T[13]};
     const double complex T22[4] = {T[10], T[11], T[14], T[15]};
     double complex X[4];
-    if (cond) {
-        const double terms = cabs(T12[0] * T12[3]) + cabs(T12[1] * T12[2]);
-        *cond = terms > 0.0 ? cabs(T12[0] * T12[3] - T12[1] * T12[2]) / terms : 0.0;
-    }
+    if (cond)
+        *cond = pole_indicator(T12, floor);
     if (ft__inv2(T12, X) != 0)
         return -1;
     /* s_L = X (u_R - T11 u_L); s_R = (T21 - T22 X T11) u_L + T22 X u_R. The end forces
@@ -189,6 +228,17 @@ int ft__span_stiffness(const ft__beam *beam, double L, double complex D[16], dou
         if (!isfinite(creal(D[i])) || !isfinite(cimag(D[i])))
             return -1;
     return 0;
+}
+
+int ft__span_stiffness(const ft__beam *beam, double L, double complex D[16], double *cond)
+{
+    return span_stiffness(beam, L, D, cond, INFINITY);
+}
+
+int ft__span_stiffness_floor(const ft__beam *beam, double L, double complex D[16], double *cond,
+                             double floor)
+{
+    return span_stiffness(beam, L, D, cond, floor);
 }
 
 int ft__sym2_neg(double p, double q, double r)

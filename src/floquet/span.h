@@ -30,6 +30,20 @@ typedef struct ft__beam {
 void ft__beam_at(ft__beam *beam, const ft_rail *rail, const ft_spring *foundation,
                  double omega, int undamped);
 
+/* What ft__beam_at computes that does not depend on omega (the section's properties, 1/EI and
+ * 1/kGA with and without the loss factor), made once by a plan; ft__beam_eval then gives at
+ * omega the same bits as ft__beam_at (ft__beam_at is the two in turn). The rail and the
+ * foundation are referred to, not copied: they must outlive bc. */
+typedef struct ft__beam_const {
+    const ft_rail *rail;
+    const ft_spring *foundation; /* NULL: none                                  */
+    double rhoA, rhoI;           /* kg/m, kg m (rhoI 0 for Euler-Bernoulli)       */
+    double complex b[2], a[2];   /* [0] damped, [1] undamped: 1/EI, 1/(kappa G A) */
+} ft__beam_const;
+
+void ft__beam_plan(ft__beam_const *bc, const ft_rail *rail, const ft_spring *foundation);
+void ft__beam_eval(ft__beam *beam, const ft__beam_const *bc, double omega, int undamped);
+
 /* The largest |sqrt(sigma)|: the fastest spatial growth rate of any wave, 1/m. */
 double ft__beam_max_rate(const ft__beam *beam);
 
@@ -42,6 +56,11 @@ void ft__span_transfer(const ft__beam *beam, double L, double complex T[16]);
  * not NULL it receives |det T12| / (|T12_11 T12_22| + |T12_12 T12_21|): near 0 close to such
  * a frequency, where D has a pole and loses about eps/cond of relative accuracy. */
 int ft__span_stiffness(const ft__beam *beam, double L, double complex D[16], double *cond);
+
+/* The same D, and *cond = min(that indicator, floor): a solver that only compares the
+ * indicator with floor is spared its moduli where a bound shows it above. */
+int ft__span_stiffness_floor(const ft__beam *beam, double L, double complex D[16], double *cond,
+                             double floor);
 
 /* The number of natural frequencies below omega of a span of length L clamped at both ends
  * (w = psi = 0), for the undamped beam at omega (a Wittrick-Williams count, docs/theory-bands.md

@@ -76,6 +76,129 @@ void ft__zlu_solve(const double complex *A, size_t n, size_t rs, size_t cs, cons
     }
 }
 
+/* Why the left-out operations change nothing (ft__zlu_factor_band, linalg.h): an entry that
+ * starts as +0 and is only ever decreased by products with an exact zero factor stays +0, and
+ * x - (+-0) = x for any x that is not -0; no entry of the active matrix or of the right-hand
+ * sides is -0 (they start as sums of +0 and finite values, and a difference a - b is -0 only
+ * if a is). Row i of the active matrix at step k is non-zero in columns k .. prof[i] at most,
+ * and only the rows k .. k + kl below the diagonal of column k can be non-zero there (a row
+ * below k + kl has not been swapped or eliminated yet), as in LAPACK's zgbtrf. The later
+ * interchanges, applied over the whole width as in ft__zlu_factor, move a multiplier of
+ * column j further down, to a row prof[n + j] at most. */
+int ft__zlu_factor_band(double complex *A, size_t n, size_t kl, size_t *piv, size_t *prof)
+{
+    size_t *last = prof, *lend = prof + n;
+    for (size_t i = 0; i < n; i++)
+        last[i] = i + kl < n ? i + kl : n - 1;
+    for (size_t k = 0; k < n; k++) {
+        double complex *ak = A + k * n; /* column k */
+        const size_t im = k + kl < n ? k + kl : n - 1;
+        size_t p = k;
+        double best = ft__mag1(ak[k]);
+        for (size_t i = k + 1; i <= im; i++) {
+            const double v = ft__mag1(ak[i]);
+            if (v > best) {
+                best = v;
+                p = i;
+            }
+        }
+        if (!(best > 0.0) || !isfinite(best))
+            return -1;
+        piv[k] = p;
+        lend[k] = im;
+        if (p != k) {
+            const size_t jm = last[p] > last[k] ? last[p] : last[k];
+            for (size_t j = 0; j <= jm; j++) {
+                const double complex t = A[k + j * n];
+                A[k + j * n] = A[p + j * n];
+                A[p + j * n] = t;
+            }
+            const size_t t = last[k];
+            last[k] = last[p];
+            last[p] = t;
+            for (size_t j = 0; j < k; j++)
+                if (lend[j] >= k && lend[j] < p)
+                    lend[j] = p;
+        }
+        const double complex inv = 1.0 / ak[k];
+        const size_t jm = last[k];
+        int any = 0;
+        for (size_t i = k + 1; i <= im; i++) {
+            ak[i] *= inv;
+            if (ak[i] != 0.0) {
+                any = 1;
+                if (last[i] < jm)
+                    last[i] = jm;
+            }
+        }
+        if (!any)
+            continue;
+        /* each entry takes one update a_ij -= l_ik u_kj per step: by columns, as by rows */
+        for (size_t j = k + 1; j <= jm; j++) {
+            double complex *aj = A + j * n;
+            const double complex u = aj[k];
+            for (size_t i = k + 1; i <= im; i++)
+                if (ak[i] != 0.0)
+                    aj[i] -= ak[i] * u;
+        }
+    }
+    return 0;
+}
+
+void ft__zlu_solve_band(const double complex *A, size_t n, const size_t *piv, const size_t *prof,
+                        double complex *B, size_t nrhs)
+{
+    const size_t *last = prof, *lend = prof + n;
+    for (size_t k = 0; k < n; k++)
+        if (piv[k] != k)
+            for (size_t j = 0; j < nrhs; j++) {
+                double complex *b = B + j * n;
+                const double complex t = b[k];
+                b[k] = b[piv[k]];
+                b[piv[k]] = t;
+            }
+    /* Four columns at a time, their updates interleaved (independent chains of operations;
+     * each entry's own sequence is that of ft__zlu_solve). A column's rows above its first
+     * non-zero one stay zero through the forward substitution. */
+    for (size_t j0 = 0; j0 < nrhs; j0 += 4) {
+        const size_t m = nrhs - j0 < 4 ? nrhs - j0 : 4;
+        double complex *b[4];
+        size_t first[4], k0 = n;
+        for (size_t j = 0; j < m; j++) {
+            b[j] = B + (j0 + j) * n;
+            first[j] = 0;
+            while (first[j] < n && b[j][first[j]] == 0.0)
+                first[j]++;
+            if (first[j] < k0)
+                k0 = first[j];
+        }
+        for (size_t k = k0; k + 1 < n; k++) {
+            const double complex *ak = A + k * n;
+            for (size_t i = k + 1; i <= lend[k]; i++) {
+                const double complex l = ak[i];
+                if (l == 0.0)
+                    continue;
+                for (size_t j = 0; j < m; j++)
+                    if (first[j] <= k)
+                        b[j][i] -= l * b[j][k];
+            }
+        }
+        for (size_t i = n; i-- > 0;) {
+            double complex s[4];
+            for (size_t j = 0; j < m; j++)
+                s[j] = b[j][i];
+            for (size_t c = i + 1; c <= last[i]; c++) {
+                const double complex u = A[i + c * n];
+                for (size_t j = 0; j < m; j++)
+                    s[j] -= u * b[j][c];
+            }
+            const double complex d = A[i + i * n];
+            for (size_t j = 0; j < m; j++)
+                b[j][i] = s[j] / d;
+        }
+    }
+}
+
 int ft__chol_factor(double *A, size_t n)
 {
     for (size_t j = 0; j < n; j++) {

@@ -29,6 +29,21 @@ int ft__zlu_factor(double complex *A, size_t n, size_t rs, size_t cs, size_t *pi
 void ft__zlu_solve(const double complex *A, size_t n, size_t rs, size_t cs, const size_t *piv,
                    double complex *B, size_t nrhs, size_t brs, size_t bcs);
 
+/* The same factorisation and solve for a column-major n x n A (element (i, j) at A[i + j n])
+ * whose entries with |i - j| > kl are zero (a band of half width kl, stored whole): the
+ * operations of ft__zlu_factor and ft__zlu_solve that involve only the band and the fill-in
+ * of partial pivoting, in the same order, so that the factor and the solution have the same
+ * bits as theirs; what is left out multiplies an exact zero (the structural zeros outside the
+ * band, and a right-hand side's leading zero rows in the forward substitution), which changes
+ * no finite result. prof (2 n entries, set by the factorisation, read by the solve): prof[i]
+ * the last column in which row i of U may be non-zero, prof[n + j] the last row in which
+ * column j of L may be. Where ft__zlu_factor stores a zero multiplier (of either sign) outside
+ * that profile, these leave the entry as it was (zero). B is n x nrhs, column-major (element
+ * (i, j) at B[i + j n]). */
+int ft__zlu_factor_band(double complex *A, size_t n, size_t kl, size_t *piv, size_t *prof);
+void ft__zlu_solve_band(const double complex *A, size_t n, const size_t *piv, const size_t *prof,
+                        double complex *B, size_t nrhs);
+
 /* Cholesky factorisation A = L L^T of a symmetric positive definite n x n row-major A: L
  * overwrites the lower triangle (the strict upper triangle is not read). Returns 0, or -1 if A
  * is not positive definite (a pivot <= 0 or not a number). */

@@ -13,7 +13,13 @@
  *   tridiag(-1, 2, -1) minus sigma I, whose eigenvalues are 2 - 2 cos(k pi / (n + 1)) and their
  *   squares: the number below sigma exactly, for sigma on a grid and 1e-12 of the matrix norm
  *   either side of each eigenvalue (a backward-stable count errs only within eps |A| n), n = 1
- *   .. 60. */
+ *   .. 60;
+ * - the band form of the LU (ft__zlu_factor_band / ft__zlu_solve_band, the cell solver's
+ *   interior systems): on band matrices n = 1 .. 24, half widths 1 .. n - 1, entries of
+ *   magnitudes spread over 1e-3 .. 1e3 (so that rows are swapped often), complex or real (the
+ *   undamped systems, whose +0 imaginary parts must stay +0), with exact zeros inside the band,
+ *   and right-hand sides with leading zero rows (the cut's columns of K_IB): the same pivots,
+ *   factor and solution bits (memcmp) as the dense LU, whose accuracy the first check shows. */
 #include <math.h>
 #include <string.h>
 
@@ -165,8 +171,76 @@ static void test_band_inertia(void)
     ftt_check(bad == 0, "band inertia count: %zu of %zu counts wrong", bad, cases);
 }
 
+/* A linear congruential generator: the same matrices on every machine. */
+static double lcg(unsigned long long *st)
+{
+    *st = *st * 6364136223846793005ull + 1442695040888963407ull;
+    return (double)(*st >> 11) / 9007199254740992.0;
+}
+
+static void test_lu_band(void)
+{
+    unsigned long long st = 12345;
+    size_t cases = 0, bad = 0;
+    for (int real = 0; real < 2; real++)
+        for (size_t n = 1; n <= NMAX; n++)
+            for (size_t kl = 1; kl < n || (n == 1 && kl == 1); kl++) {
+                double complex A[NMAX * NMAX], Ab[NMAX * NMAX], B[NMAX * 5], Bb[NMAX * 5];
+                for (size_t j = 0; j < n; j++)
+                    for (size_t i = 0; i < n; i++) {
+                        double complex a = 0.0;
+                        const size_t d = i > j ? i - j : j - i;
+                        if (d <= kl && lcg(&st) > 0.15) {
+                            const double m = pow(10.0, 6.0 * lcg(&st) - 3.0);
+                            a = CMPLX(m * (lcg(&st) - 0.5), real ? 0.0 : m * (lcg(&st) - 0.5));
+                        }
+                        A[j * n + i] = Ab[j * n + i] = a;
+                    }
+                for (size_t c = 0; c < 5; c++) {
+                    const size_t first = c < 2 ? 0 : c < 4 ? n - 1 - (n > 1) : n / 2;
+                    for (size_t i = 0; i < n; i++) {
+                        double complex b = 0.0;
+                        if (i >= first && (c == 4 ? i == first : i < first + 2))
+                            b = c == 4 ? 1.0 : CMPLX(lcg(&st) - 0.5, real ? 0.0 : lcg(&st));
+                        B[c * n + i] = Bb[c * n + i] = b;
+                    }
+                }
+                size_t p[NMAX], pb[NMAX], prof[2 * NMAX];
+                const int f = ft__zlu_factor(A, n, 1, n, p);
+                const int fb = ft__zlu_factor_band(Ab, n, kl, pb, prof);
+                cases++;
+                if (f != 0 || fb != 0) {
+                    bad += f != fb;
+                    continue;
+                }
+                ft__zlu_solve(A, n, 1, n, p, B, 5, 1, n);
+                ft__zlu_solve_band(Ab, n, pb, prof, Bb, 5);
+                int same = memcmp(p, pb, n * sizeof *p) == 0
+                           && memcmp(B, Bb, 5 * n * sizeof *B) == 0;
+                for (size_t j = 0; j < n; j++)
+                    for (size_t i = 0; i < n; i++) {
+                        /* the factor: bit for bit inside the profile, zero outside; a zero
+                         * multiplier may differ in the sign of its zeros (the dense LU forms
+                         * 0 / u_kk outside the band, which a later swap can move inside;
+                         * either solve skips a zero multiplier) */
+                        const int inside = i <= j ? j <= prof[i] : i <= prof[n + j];
+                        const double complex x = A[j * n + i], y = Ab[j * n + i];
+                        const int zero_l = i > j && x == 0.0 && y == 0.0;
+                        if (inside && !zero_l ? memcmp(&x, &y, sizeof x) != 0
+                                              : (x != 0.0 || y != 0.0))
+                            same = 0;
+                    }
+                if (!same && bad < 4)
+                    printf("    band LU differs: n %zu kl %zu real %d\n", n, kl, real);
+                bad += !same;
+            }
+    ftt_check(bad == 0, "band LU bit-identical to the dense LU: %zu of %zu cases differ", bad,
+              cases);
+}
+
 int main(void)
 {
+    test_lu_band();
     test_band_inertia();
     test_lu_closed_form();
     test_lu_pivoting();
