@@ -819,13 +819,16 @@ ft_status ft__floquet_condense(ft_floquet *fq, double omega, int undamped)
             nonfinite |= !(fabs(creal(rhs[k])) <= DBL_MAX) | !(fabs(cimag(rhs[k])) <= DBL_MAX);
         if (nonfinite)
             return fail(fq, FT_ERR_NUMERIC, "non-finite cell stiffness");
-        for (int r = 0; r < 4; r++)
-            for (int c = 0; c < 4; c++) {
-                double complex acc = 0.0;
-                for (size_t k = fq->kib_lo[r]; k < fq->kib_hi[r]; k++)
-                    acc += fq->Kib[(size_t)r * n + k] * rhs[(size_t)c * n + k];
-                fq->S[4 * r + c] -= acc;
-            }
+        for (int r = 0; r < 4; r++) {
+            /* the four sums of row r side by side, each over k in ascending order */
+            double complex acc[4] = {0.0, 0.0, 0.0, 0.0};
+            const double complex *kr = fq->Kib + (size_t)r * n;
+            for (size_t k = fq->kib_lo[r]; k < fq->kib_hi[r]; k++)
+                for (int c = 0; c < 4; c++)
+                    acc[c] += kr[k] * rhs[(size_t)c * n + k];
+            for (int c = 0; c < 4; c++)
+                fq->S[4 * r + c] -= acc[c];
+        }
     }
     /* The exact S is symmetric (reciprocity); remove the round-off asymmetry. */
     for (int r = 0; r < 4; r++)

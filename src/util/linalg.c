@@ -87,6 +87,9 @@ void ft__zlu_solve(const double complex *A, size_t n, size_t rs, size_t cs, cons
  * column j further down, to a row prof[n + j] at most. */
 int ft__zlu_factor_band(double complex *A, size_t n, size_t kl, size_t *piv, size_t *prof)
 {
+    if (n > FT__ZLU_BAND_MAX)
+        return -1;
+
     size_t *last = prof, *lend = prof + n;
     for (size_t i = 0; i < n; i++)
         last[i] = i + kl < n ? i + kl : n - 1;
@@ -122,27 +125,65 @@ int ft__zlu_factor_band(double complex *A, size_t n, size_t kl, size_t *piv, siz
         }
         const double complex inv = 1.0 / ak[k];
         const size_t jm = last[k];
-        int any = 0;
+        size_t rows[FT__ZLU_BAND_MAX], nr = 0; /* the rows of non-zero multipliers */
         for (size_t i = k + 1; i <= im; i++) {
             ak[i] *= inv;
             if (ak[i] != 0.0) {
-                any = 1;
+                rows[nr++] = i;
                 if (last[i] < jm)
                     last[i] = jm;
             }
         }
-        if (!any)
-            continue;
         /* each entry takes one update a_ij -= l_ik u_kj per step: by columns, as by rows */
-        for (size_t j = k + 1; j <= jm; j++) {
+        for (size_t j = k + 1; nr && j <= jm; j++) {
             double complex *aj = A + j * n;
             const double complex u = aj[k];
-            for (size_t i = k + 1; i <= im; i++)
-                if (ak[i] != 0.0)
-                    aj[i] -= ak[i] * u;
+            for (size_t r = 0; r < nr; r++)
+                aj[rows[r]] -= ak[rows[r]] * u;
         }
     }
     return 0;
+}
+
+/* Up to four columns b[0 .. m) of the solve, their updates interleaved (independent chains
+ * of operations; each entry's own sequence is that of ft__zlu_solve). A column's rows above
+ * its first non-zero one stay zero through the forward substitution. Inlined with m = 4, the
+ * common count, the column loops unroll. */
+static inline void solve_block(const double complex *A, size_t n, const size_t *last,
+                               const size_t *lend, double complex *const *b, size_t m)
+{
+    size_t first[4], k0 = n;
+    for (size_t j = 0; j < m; j++) {
+        first[j] = 0;
+        while (first[j] < n && b[j][first[j]] == 0.0)
+            first[j]++;
+        if (first[j] < k0)
+            k0 = first[j];
+    }
+    for (size_t k = k0; k + 1 < n; k++) {
+        const double complex *ak = A + k * n;
+        for (size_t i = k + 1; i <= lend[k]; i++) {
+            const double complex l = ak[i];
+            if (l == 0.0)
+                continue;
+            for (size_t j = 0; j < m; j++)
+                if (first[j] <= k)
+                    b[j][i] -= l * b[j][k];
+        }
+    }
+    for (size_t i = n; i-- > 0;) {
+        double complex s[4];
+        for (size_t j = 0; j < m; j++)
+            s[j] = b[j][i];
+        for (size_t c = i + 1; c <= last[i]; c++) {
+            const double complex u = A[i + c * n];
+            for (size_t j = 0; j < m; j++)
+                s[j] -= u * b[j][c];
+        }
+        const double complex d = A[i + i * n];
+        for (size_t j = 0; j < m; j++)
+            b[j][i] = s[j] / d;
+    }
 }
 
 void ft__zlu_solve_band(const double complex *A, size_t n, const size_t *piv, const size_t *prof,
@@ -157,45 +198,15 @@ void ft__zlu_solve_band(const double complex *A, size_t n, const size_t *piv, co
                 b[k] = b[piv[k]];
                 b[piv[k]] = t;
             }
-    /* Four columns at a time, their updates interleaved (independent chains of operations;
-     * each entry's own sequence is that of ft__zlu_solve). A column's rows above its first
-     * non-zero one stay zero through the forward substitution. */
     for (size_t j0 = 0; j0 < nrhs; j0 += 4) {
+        double complex *b[4] = {NULL, NULL, NULL, NULL};
         const size_t m = nrhs - j0 < 4 ? nrhs - j0 : 4;
-        double complex *b[4];
-        size_t first[4], k0 = n;
-        for (size_t j = 0; j < m; j++) {
+        for (size_t j = 0; j < m; j++)
             b[j] = B + (j0 + j) * n;
-            first[j] = 0;
-            while (first[j] < n && b[j][first[j]] == 0.0)
-                first[j]++;
-            if (first[j] < k0)
-                k0 = first[j];
-        }
-        for (size_t k = k0; k + 1 < n; k++) {
-            const double complex *ak = A + k * n;
-            for (size_t i = k + 1; i <= lend[k]; i++) {
-                const double complex l = ak[i];
-                if (l == 0.0)
-                    continue;
-                for (size_t j = 0; j < m; j++)
-                    if (first[j] <= k)
-                        b[j][i] -= l * b[j][k];
-            }
-        }
-        for (size_t i = n; i-- > 0;) {
-            double complex s[4];
-            for (size_t j = 0; j < m; j++)
-                s[j] = b[j][i];
-            for (size_t c = i + 1; c <= last[i]; c++) {
-                const double complex u = A[i + c * n];
-                for (size_t j = 0; j < m; j++)
-                    s[j] -= u * b[j][c];
-            }
-            const double complex d = A[i + i * n];
-            for (size_t j = 0; j < m; j++)
-                b[j][i] = s[j] / d;
-        }
+        if (m == 4)
+            solve_block(A, n, last, lend, b, 4);
+        else
+            solve_block(A, n, last, lend, b, m);
     }
 }
 

@@ -40,6 +40,7 @@ void ft__zlu_solve(const double complex *A, size_t n, size_t rs, size_t cs, cons
  * column j of L may be. Where ft__zlu_factor stores a zero multiplier (of either sign) outside
  * that profile, these leave the entry as it was (zero). B is n x nrhs, column-major (element
  * (i, j) at B[i + j n]). */
+#define FT__ZLU_BAND_MAX 32 /* the largest n of ft__zlu_factor_band (else it returns -1) */
 int ft__zlu_factor_band(double complex *A, size_t n, size_t kl, size_t *piv, size_t *prof);
 void ft__zlu_solve_band(const double complex *A, size_t n, const size_t *piv, const size_t *prof,
                         double complex *B, size_t nrhs);
