@@ -2,7 +2,6 @@
  * Bloch quadratic in z = lambda + 1/lambda (docs/theory-bands.md, "Cell solver"). */
 #include "floqtrack/floquet.h"
 
-#include <float.h>
 #include <lapacke.h>
 #include <math.h>
 #include <stdio.h>
@@ -814,10 +813,7 @@ ft_status ft__floquet_condense(ft_floquet *fq, double omega, int undamped)
         /* The rows of K_IB's column r outside kib_lo .. kib_hi are zero: their terms add an
          * exact zero to the sums (acc is never -0), provided the solution is finite; where it
          * is not, S would not be either. */
-        int nonfinite = 0;
-        for (size_t k = 0; k < 4 * n; k++)
-            nonfinite |= !(fabs(creal(rhs[k])) <= DBL_MAX) | !(fabs(cimag(rhs[k])) <= DBL_MAX);
-        if (nonfinite)
+        if (ft__any_nonfinite(rhs, 4 * n))
             return fail(fq, FT_ERR_NUMERIC, "non-finite cell stiffness");
         for (int r = 0; r < 4; r++) {
             /* the four sums of row r side by side, each over k in ascending order */
@@ -836,9 +832,8 @@ ft_status ft__floquet_condense(ft_floquet *fq, double omega, int undamped)
             const double complex v = 0.5 * (fq->S[4 * r + c] + fq->S[4 * c + r]);
             fq->S[4 * r + c] = fq->S[4 * c + r] = v;
         }
-    for (int i = 0; i < 16; i++)
-        if (!isfinite(creal(fq->S[i])) || !isfinite(cimag(fq->S[i])))
-            return fail(fq, FT_ERR_NUMERIC, "non-finite cell stiffness");
+    if (ft__any_nonfinite(fq->S, 16))
+        return fail(fq, FT_ERR_NUMERIC, "non-finite cell stiffness");
     fq->Be = 0;
     fq->Bm[0] = fq->S[2];
     fq->Bm[1] = fq->S[3];
@@ -945,7 +940,7 @@ static ft_status floquet_solve(ft_floquet *fq, double omega, int undamped, ft_bl
         return fail(fq, FT_ERR_INVALID, "frequency must be > 0");
     /* Near a pole of the condensed cell (cond small) the other cut is exact to round-off. */
     ft_status st = ft__floquet_condense(fq, omega, undamped);
-    if (fq->alt && (st != FT_OK || fq->cond < 1e-3)) {
+    if (fq->alt && (st != FT_OK || fq->cond < FT__COND_SWITCH)) {
         ft_status sa = ft__floquet_condense(fq->alt, omega, undamped);
         if (sa == FT_OK && (st != FT_OK || fq->alt->cond > fq->cond)) {
             sa = ft__floquet_bloch(fq->alt, omega, undamped, waves);

@@ -56,8 +56,7 @@ static int body_count(const fq_body *b, double omega)
 ft_status ft__floquet_clamped_count(ft_floquet *fq, double omega, long *count)
 {
     ft__beam beam;
-    ft__beam_at(&beam, &fq->cell.rail, fq->cell.continuous ? &fq->cell.foundation : NULL, omega,
-                1);
+    ft__beam_eval(&beam, &fq->beam_c, omega, 1); /* ft__beam_at's bits, from the plan */
     ft__rail_props rp;
     ft__rail_props_get(&fq->cell.rail, &rp);
     long J = fq->neg_kii;
@@ -111,7 +110,7 @@ ft_status ft__floquet_solve_count(ft_floquet *fq, double omega, ft_bloch_wave *w
     fq->counting = 1;
     ft_status st = ft__floquet_condense(fq, omega, 1);
     fq->counting = 0;
-    if (fq->alt && (st != FT_OK || fq->cond < 1e-3)) {
+    if (fq->alt && (st != FT_OK || fq->cond < FT__COND_SWITCH)) {
         fq->alt->counting = 1;
         ft_status sa = ft__floquet_condense(fq->alt, omega, 1);
         fq->alt->counting = 0;

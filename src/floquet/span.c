@@ -224,10 +224,7 @@ static int span_stiffness(const ft__beam *beam, double L, double complex D[16], 
             for (int r = 0; r < 2; r++)
                 for (int c = 0; c < 2; c++)
                     D[4 * (2 * bi + r) + 2 * bj + c] = blk[bi][bj][2 * (1 - r) + c];
-    for (int i = 0; i < 16; i++)
-        if (!isfinite(creal(D[i])) || !isfinite(cimag(D[i])))
-            return -1;
-    return 0;
+    return ft__any_nonfinite(D, 16) ? -1 : 0;
 }
 
 int ft__span_stiffness(const ft__beam *beam, double L, double complex D[16], double *cond)

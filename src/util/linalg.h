@@ -12,9 +12,28 @@
 #include <complex.h>
 #include <math.h>
 #include <stddef.h>
+#include <stdint.h>
+#include <string.h>
 
 /* |re| + |im|: the magnitude by which a pivot is chosen (as LAPACK's izamax), without hypot. */
 static inline double ft__mag1(double complex z) { return fabs(creal(z)) + fabs(cimag(z)); }
+
+/* 1 if an entry of x[0 .. m) is infinite or not a number (as !isfinite of a part): an
+ * exponent field of all ones, found by integer operations alone (adding 2^52 to the field
+ * carries into the sign bit only then), which the compiler can run on several entries at
+ * once. */
+static inline int ft__any_nonfinite(const double complex *x, size_t m)
+{
+    const uint64_t e = 0x7ff0000000000000u, one = 0x0010000000000000u;
+    const double *d = (const double *)x;
+    uint64_t acc = 0;
+    for (size_t k = 0; k < 2 * m; k++) {
+        uint64_t u;
+        memcpy(&u, d + k, sizeof u);
+        acc |= (u & e) + one;
+    }
+    return (int)(acc >> 63);
+}
 
 /* LU factorisation P A = L U in place, partial pivoting by rows: at step k the entry of largest
  * |re| + |im| on or below the diagonal of column k becomes the pivot (the first of equals), and
