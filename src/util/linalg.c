@@ -2,21 +2,30 @@
 #include "util/linalg.h"
 
 #include <math.h>
+#include <stdint.h>
+
+/* The pivot of a column among its rows k .. im (row i at c[i * rs]): the first of the
+ * largest |re| + |im|; SIZE_MAX if that is zero or not finite. */
+static inline size_t pivot_of(const double complex *c, size_t rs, size_t k, size_t im)
+{
+    size_t p = k;
+    double best = ft__mag1(c[k * rs]);
+    for (size_t i = k + 1; i <= im; i++) {
+        const double v = ft__mag1(c[i * rs]);
+        if (v > best) {
+            best = v;
+            p = i;
+        }
+    }
+    return best > 0.0 && isfinite(best) ? p : SIZE_MAX;
+}
 
 int ft__zlu_factor(double complex *A, size_t n, size_t rs, size_t cs, size_t *piv)
 {
     for (size_t k = 0; k < n; k++) {
         double complex *rk = A + k * rs;
-        size_t p = k;
-        double best = ft__mag1(rk[k * cs]);
-        for (size_t i = k + 1; i < n; i++) {
-            const double v = ft__mag1(A[i * rs + k * cs]);
-            if (v > best) {
-                best = v;
-                p = i;
-            }
-        }
-        if (!(best > 0.0) || !isfinite(best))
+        const size_t p = pivot_of(A + k * cs, rs, k, n - 1);
+        if (p == SIZE_MAX)
             return -1;
         piv[k] = p;
         if (p != k) {
@@ -96,16 +105,8 @@ int ft__zlu_factor_band(double complex *A, size_t n, size_t kl, size_t *piv, siz
     for (size_t k = 0; k < n; k++) {
         double complex *ak = A + k * n; /* column k */
         const size_t im = k + kl < n ? k + kl : n - 1;
-        size_t p = k;
-        double best = ft__mag1(ak[k]);
-        for (size_t i = k + 1; i <= im; i++) {
-            const double v = ft__mag1(ak[i]);
-            if (v > best) {
-                best = v;
-                p = i;
-            }
-        }
-        if (!(best > 0.0) || !isfinite(best))
+        const size_t p = pivot_of(ak, 1, k, im);
+        if (p == SIZE_MAX)
             return -1;
         piv[k] = p;
         lend[k] = im;
