@@ -344,7 +344,7 @@ static double complex *entry_slot(ft_floquet *fq, long dr, long dc, double **sca
     return NULL;
 }
 
-/* The plan of the per-frequency assembly (ft_floquet.beam_c, sc_dst, kib_lo/hi, need_det):
+/* The plan of the per-frequency assembly (ft_floquet.beam_c, slots, kib_lo/hi, need_det):
  * everything of it that does not depend on omega. */
 static ft_status plan_assembly(ft_floquet *fq)
 {
@@ -731,7 +731,8 @@ ft_status ft__floquet_condense(ft_floquet *fq, double omega, int undamped)
         if (dense) {
             /* add_entry's placement, planned (plan_assembly): the same sums in the same order
              * (the entries of one span go to distinct places) */
-            const fq_slot *sl = fq->slots + fq->slot_start[i], *end = fq->slots + fq->slot_start[i + 1];
+            const fq_slot *sl = fq->slots + fq->slot_start[i];
+            const fq_slot *const end = fq->slots + fq->slot_start[i + 1];
             for (; sl < end; sl++) {
                 const double complex v = D[sl->k];
                 if (sl->scale)
