@@ -577,7 +577,7 @@ ft_status ft__td_estimate(const ft_cell *cell, const ft_time_domain_request *rq,
             steps += s;
             /* the run-in on a short track (prerun.c), where the plan will use one: its steps
              * on that track's dofs */
-            double shift, L_short;
+            double shift = 0.0, L_short = 0.0; /* the own track only, unless set below */
             size_t s_short = 0;
             if (prerun && V > 0.0) {
                 const double w0 = P * floor((0.5 * L_own - 1.5 * P) / P) + x_first;
