@@ -325,8 +325,12 @@ static void mark_kib(ft_floquet *fq, long dr, long dc)
         fq->kib_hi[c] = r + 1;
 }
 
-/* Where a span's entry (dr, dc) goes in add_entry, or NULL where it drops it. */
-static double complex *entry_slot(ft_floquet *fq, long dr, long dc, double **scale)
+/* Where a stiffness entry (dr, dc) goes: in K_II (dense column-major, or LAPACK's band
+ * storage), K_IB or K_BB, and for a diagonal entry of K_II the sum its |re| + |im| goes to
+ * (*scale, else NULL); NULL where it is dropped: a constrained dof (-1, a rigid support), or a
+ * boundary row of an interior column (the transpose of K_IB: the system is symmetric). The
+ * one placement rule of add_entry and of the dense assembly's plan (plan_assembly). */
+static inline double complex *entry_slot(ft_floquet *fq, long dr, long dc, double **scale)
 {
     const size_t n = fq->n_int;
     *scale = NULL;
@@ -335,7 +339,10 @@ static double complex *entry_slot(ft_floquet *fq, long dr, long dc, double **sca
     if (dr >= 0 && dc >= 0) {
         if (dr == dc)
             *scale = fq->kii_scale + dr;
-        return fq->Kii + (size_t)dc * n + (size_t)dr; /* dense, column-major */
+        if (n <= DENSE_MAX)
+            return fq->Kii + (size_t)dc * n + (size_t)dr; /* dense, column-major */
+        const long kl = fq->kl, ldab = 3 * kl + 1;
+        return fq->Kii + (size_t)dc * (size_t)ldab + (size_t)(2 * kl + dr - dc);
     }
     if (dr >= 0)
         return fq->Kib + (size_t)(-10 - dc) * n + (size_t)dr;
@@ -525,30 +532,21 @@ void ft_floquet_destroy(ft_floquet *fq)
 
 /* ---- per-frequency assembly ------------------------------------------------------------ */
 
-static inline void add_ii(ft_floquet *fq, long r, long c, double complex v)
+/* Add v at a place entry_slot gave (dst NULL: dropped). */
+static inline void add_at(double complex *dst, double *scale, double complex v)
 {
-    const size_t n = fq->n_int;
-    if (r == c)
-        fq->kii_scale[r] += fabs(creal(v)) + fabs(cimag(v));
-    if (n <= DENSE_MAX) {
-        fq->Kii[(size_t)c * n + (size_t)r] += v; /* column-major */
-    } else {
-        const long kl = fq->kl, ldab = 3 * kl + 1;
-        fq->Kii[(size_t)c * (size_t)ldab + (size_t)(2 * kl + r - c)] += v;
-    }
+    if (!dst)
+        return;
+    if (scale)
+        *scale += fabs(creal(v)) + fabs(cimag(v));
+    *dst += v;
 }
 
 static void add_entry(ft_floquet *fq, long dr, long dc, double complex v)
 {
-    if (dr == -1 || dc == -1)
-        return; /* constrained (rigid support) */
-    if (dr >= 0 && dc >= 0)
-        add_ii(fq, dr, dc, v);
-    else if (dr >= 0) /* interior row, boundary column */
-        fq->Kib[(size_t)(-10 - dc) * fq->n_int + (size_t)dr] += v;
-    else if (dc < 0)
-        fq->Kbb[4 * (-10 - dr) + (-10 - dc)] += v;
-    /* boundary row, interior column: the transpose of Kib (the system is symmetric) */
+    double *scale;
+    double complex *dst = entry_slot(fq, dr, dc, &scale);
+    add_at(dst, scale, v);
 }
 
 /* Condensed stiffness of one support body on its fasteners' w (2x2, row-major): springs with
@@ -734,12 +732,8 @@ ft_status ft__floquet_condense(ft_floquet *fq, double omega, int undamped)
              * (the entries of one span go to distinct places) */
             const fq_slot *sl = fq->slots + fq->slot_start[i];
             const fq_slot *const end = fq->slots + fq->slot_start[i + 1];
-            for (; sl < end; sl++) {
-                const double complex v = D[sl->k];
-                if (sl->scale)
-                    *sl->scale += fabs(creal(v)) + fabs(cimag(v));
-                *sl->dst += v;
-            }
+            for (; sl < end; sl++)
+                add_at(sl->dst, sl->scale, D[sl->k]);
         } else {
             const long d[4] = {fq->dof[2 * i], fq->dof[2 * i + 1], fq->dof[2 * i + 2],
                                fq->dof[2 * i + 3]};
