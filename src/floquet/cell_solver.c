@@ -719,8 +719,7 @@ ft_status ft__floquet_condense(ft_floquet *fq, double omega, int undamped)
     fq->cond = FT__COND_SWITCH;
     for (size_t j = 0; j < fq->n_len; j++) {
         double c;
-        if (ft__span_stiffness_floor(&beam, fq->len[j], fq->Dlen + 16 * j, &c, FT__COND_SWITCH)
-            != 0)
+        if (ft__span_stiffness(&beam, fq->len[j], fq->Dlen + 16 * j, &c, FT__COND_SWITCH) != 0)
             return fail(fq, FT_ERR_NUMERIC, "span at a clamped-clamped natural frequency");
         if (c < fq->cond) /* fmin: c is min(indicator, FT__COND_SWITCH), never a NaN */
             fq->cond = c;

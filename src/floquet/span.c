@@ -189,8 +189,8 @@ static double pole_indicator(const double complex T12[4], double floor)
     return floor < INFINITY ? fmin(c, floor) : c;
 }
 
-static int span_stiffness(const ft__beam *beam, double L, double complex D[16], double *cond,
-                          double floor)
+int ft__span_stiffness(const ft__beam *beam, double L, double complex D[16], double *cond,
+                       double floor)
 {
     double complex T[16];
     ft__span_transfer(beam, L, T);
@@ -225,17 +225,6 @@ static int span_stiffness(const ft__beam *beam, double L, double complex D[16], 
                 for (int c = 0; c < 2; c++)
                     D[4 * (2 * bi + r) + 2 * bj + c] = blk[bi][bj][2 * (1 - r) + c];
     return ft__any_nonfinite(D, 16) ? -1 : 0;
-}
-
-int ft__span_stiffness(const ft__beam *beam, double L, double complex D[16], double *cond)
-{
-    return span_stiffness(beam, L, D, cond, INFINITY);
-}
-
-int ft__span_stiffness_floor(const ft__beam *beam, double L, double complex D[16], double *cond,
-                             double floor)
-{
-    return span_stiffness(beam, L, D, cond, floor);
 }
 
 int ft__sym2_neg(double p, double q, double r)
@@ -274,7 +263,7 @@ int ft__span_clamped_count(const ft__beam *beam, const ft__rail_props *rp, doubl
     long J = 0;
     for (int k = depth - 1; k >= 0; k--) {
         double complex D[16];
-        if (ft__span_stiffness(beam, ldexp(L, -(k + 1)), D, NULL) != 0)
+        if (ft__span_stiffness(beam, ldexp(L, -(k + 1)), D, NULL, INFINITY) != 0)
             return -1;
         J = 2 * J + ft__sym2_neg(creal(D[10] + D[0]), creal(D[11] + D[1]), creal(D[15] + D[5]));
     }

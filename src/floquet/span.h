@@ -54,13 +54,12 @@ void ft__span_transfer(const ft__beam *beam, double L, double complex T[16]);
  * (Q-like, M-like) conjugate to (w, psi) applied to the span's ends. Returns 0, or -1 when
  * the span is at a clamped-clamped natural frequency (singular transfer block). If cond is
  * not NULL it receives |det T12| / (|T12_11 T12_22| + |T12_12 T12_21|): near 0 close to such
- * a frequency, where D has a pole and loses about eps/cond of relative accuracy. */
-int ft__span_stiffness(const ft__beam *beam, double L, double complex D[16], double *cond);
-
-/* The same D, and *cond = min(that indicator, floor): a solver that only compares the
- * indicator with floor is spared its moduli where a bound shows it above. */
-int ft__span_stiffness_floor(const ft__beam *beam, double L, double complex D[16], double *cond,
-                             double floor);
+ * a frequency, where D has a pole and loses about eps/cond of relative accuracy. With floor
+ * finite, *cond = min(that indicator, floor): a solver that only compares the indicator with
+ * floor is spared its moduli where a bound shows it above; floor = INFINITY gives the
+ * indicator itself (the exact path, no bound taken). D does not depend on floor. */
+int ft__span_stiffness(const ft__beam *beam, double L, double complex D[16], double *cond,
+                       double floor);
 
 /* The number of natural frequencies below omega of a span of length L clamped at both ends
  * (w = psi = 0), for the undamped beam at omega (a Wittrick-Williams count, docs/theory-bands.md

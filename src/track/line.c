@@ -409,7 +409,7 @@ static int assemble(ft__tr_line *ln, const ft__tr_types *ts, double omega, int u
     ft__beam_at(&beam, &ln->rail, NULL, omega, undamped);
     for (size_t j = 0; j < ln->n_len; j++) {
         double c;
-        if (ft__span_stiffness(&beam, ln->len[j], ln->Dlen + 16 * j, &c) != 0)
+        if (ft__span_stiffness(&beam, ln->len[j], ln->Dlen + 16 * j, &c, INFINITY) != 0)
             return LINE_FAIL(ln, "a rail span at a clamped-clamped natural frequency");
         ln->cond = fmin(ln->cond, c);
     }

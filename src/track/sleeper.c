@@ -237,7 +237,7 @@ static int assemble_beam(ft__tr_type *t, double omega, int undamped, double comp
     for (size_t j = 0; j < t->n_kind; j++) {
         const int z = t->kind_zone[j];
         const ft__beam *b = &bz[(z < 0 || s->hanging) ? FT_BED_MAX_ZONES : (size_t)z];
-        if (ft__span_stiffness(b, t->kind_len[j], t->Dk + 16 * j, NULL) != 0)
+        if (ft__span_stiffness(b, t->kind_len[j], t->Dk + 16 * j, NULL, INFINITY) != 0)
             return -1;
     }
     for (size_t i = 0; i < t->n_span; i++) {

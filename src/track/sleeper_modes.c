@@ -116,7 +116,7 @@ static long ww_count(ww *m, double omega)
         ft__beam b;
         ft__beam_at(&b, &m->sec, &f, omega, 1);
         double complex D[16];
-        if (ft__span_stiffness(&b, L, D, NULL) != 0)
+        if (ft__span_stiffness(&b, L, D, NULL, INFINITY) != 0)
             return -1;
         long d[4];
         ft__tr_span_dofs(m->dof, i, m->crack, m->crack_dof, d);

@@ -68,7 +68,7 @@ int main(void)
                 }
             ftt_rel("det T = 1", cabs(det4(T)), 1.0, 1e-11);
             double complex D[16];
-            if (ft__span_stiffness(&b, 0.6, D, NULL) != 0) {
+            if (ft__span_stiffness(&b, 0.6, D, NULL, INFINITY) != 0) {
                 ftt_fail("span stiffness singular");
                 continue;
             }
@@ -85,7 +85,7 @@ int main(void)
         const double phi = rail.beam == FT_BEAM_TIMOSHENKO
                                ? 12.0 * EI / (rail.kappa * rail.G * rail.A * L * L) : 0.0;
         double complex D[16];
-        ft__span_stiffness(&b, L, D, NULL);
+        ft__span_stiffness(&b, L, D, NULL, INFINITY);
         ftt_rel("k_ww", creal(D[0]), 12.0 * EI / (L * L * L * (1.0 + phi)), 1e-9);
         ftt_rel("k_wpsi", creal(D[1]), 6.0 * EI / (L * L * (1.0 + phi)), 1e-9);
         ftt_rel("k_psipsi", creal(D[5]), (4.0 + phi) * EI / (L * (1.0 + phi)), 1e-9);
