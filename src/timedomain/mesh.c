@@ -560,10 +560,6 @@ ft_status ft__td_estimate(const ft_cell *cell, const ft_time_domain_request *rq,
         const double win = rq->window_end > rq->window_start ? rq->window_end - rq->window_start
                                                              : 3.0 * P;
         const size_t nsp = ft_time_domain_speed_count(&rq->speeds);
-        /* which plans may run their run-ins on a short track (prerun.c, ft__td_prerun_create) */
-        const int prerun = rq->track_length == 0.0 && !(rq->window_end > rq->window_start)
-                           && !rq->n_defects && !rq->no_absorbing && !(rq->run_in > 0.0)
-                           && !(rq->run_in_s > 0.0) && !ft__cell_has_maxwell(cell);
         const double x_first = cell->continuous || !cell->n_bodies ? 0.0 : cell->bodies[0].x[0];
         for (size_t i = 0; i < nsp; i++) {
             const double V = ft_time_domain_speed_m_s(&rq->speeds, i);
@@ -579,13 +575,17 @@ ft_status ft__td_estimate(const ft_cell *cell, const ft_time_domain_request *rq,
              * on that track's dofs */
             double shift = 0.0, L_short = 0.0; /* the own track only, unless set below */
             size_t s_short = 0;
-            if (prerun && V > 0.0) {
+            /* the rule of the run (prerun.c): a plan from the decay (no track_length), a
+             * sweep's run (no peak ballast forces: the settling run is the caller's, run/
+             * estimate.c) */
+            if (ft__td_prerun_applies(cell, rq, rq->track_length == 0.0, 0, V)) {
                 const double w0 = P * floor((0.5 * L_own - 1.5 * P) / P) + x_first;
                 const double t_sched = ft__td_start_damped(p, rq, V) ? TD_START_END * run_in / V
                                                                      : 0.0;
                 (void)ft__td_prerun_geometry(P, w0 - run_in, run_in, V, p->dt, t_sched, L_own,
                                              &shift, &L_short, &s_short);
             }
+            e->run_in_track_steps += (double)s_short;
             dof_steps += (s - (double)s_short) * dofs * (L_own / Lt)
                          + (double)s_short * dofs * (L_short / Lt);
         }

@@ -388,7 +388,7 @@ static ft_status moving_run(ft_time_domain_plan *p, double V, ft_time_domain_sum
                     .stride = rq->history_stride > 1 ? rq->history_stride : 1,
                     .fmin_ = INFINITY, .fmax_ = -INFINITY};
     td_prerun pre = {0};
-    if (!fb && V > 0.0 && (st = ft__td_prerun_create(&pre, p, V, x0, ds.n ? ds.t1 : 0.0)) != FT_OK)
+    if ((st = ft__td_prerun_create(&pre, p, V, x0, ds.n ? ds.t1 : 0.0, fb != NULL)) != FT_OK)
         return st;
     td_run R;
     const double pre_len = pre.c ? pre.c->length : 0.0;

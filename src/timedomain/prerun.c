@@ -42,6 +42,23 @@
  * saving must outweigh the second plan (its assembly and static factor) and the tail. */
 #define PRE_GAIN 0.7
 
+int ft__td_prerun_applies(const ft_cell *cell, const ft_time_domain_request *rq,
+                          int decay_track, int ballast_peaks, double V)
+{
+    /* the springs that carry a Maxwell law's branches (maxwell.c, ft__td_mx_add: every
+     * support but a rigid one): their branch state is not moved over */
+    for (size_t i = 0; i < cell->n_bodies; i++) {
+        const ft_support *s = &cell->bodies[i].support;
+        if (s->kind != FT_SUPPORT_RIGID && s->loss_law == FT_LOSS_MAXWELL)
+            return 0;
+    }
+    /* defects (a hanging sleeper is one: mesh.c, place_bodies) lie on the plan's track; a
+     * requested run-in or window is run as requested; the short track needs its layers */
+    return V > 0.0 && decay_track && !ballast_peaks && !(rq->window_end > rq->window_start)
+           && !rq->n_defects && !rq->no_absorbing && !(rq->run_in > 0.0)
+           && !(rq->run_in_s > 0.0);
+}
+
 int ft__td_prerun_geometry(double P, double x0, double run_in, double V, double dt,
                            double t_sched, double L_own, double *shift, double *L_short,
                            size_t *steps)
@@ -97,12 +114,11 @@ void ft__td_prerun_free(td_prerun *pr)
 }
 
 ft_status ft__td_prerun_create(td_prerun *pr, ft_time_domain_plan *p, double V, double x0,
-                               double t_sched)
+                               double t_sched, int ballast_peaks)
 {
     memset(pr, 0, sizeof *pr);
     const ft_time_domain_request *rq = &p->req;
-    if (!p->prerun_ok || !p->auto_window || rq->n_defects || p->n_hang || p->n_mx
-        || rq->run_in > 0.0 || rq->run_in_s > 0.0 || rq->no_absorbing)
+    if (!ft__td_prerun_applies(&p->cell, rq, p->prerun_ok, ballast_peaks, V))
         return FT_OK;
     const double P = p->cell.period;
     double shift, L;

@@ -357,6 +357,14 @@ ft_status ft__td_auto_track_length(ft_time_domain_plan *p, const ft_cell *cell,
  * on an own track of L_own m (period P, step dt) runs its first *steps steps on a track of
  * *L_short m whose coordinates are the own track's less *shift (whole periods): 1, else 0
  * (no short track). Arithmetic only: the estimate (mesh.c) uses it too. */
+/* 1 if a run at V of a plan of rq on cell may run its run-in on a short track, 0 if it keeps
+ * its whole run-in on its own track: the rule of ft__td_prerun_create, which the estimate
+ * (mesh.c) applies too. decay_track: the plan's track is from the decay or a speed's own
+ * (plan.prerun_ok); ballast_peaks: the run records the peak ballast forces of the plan's
+ * supports (ft_time_domain_run_ballast), which live on the plan's track. Not the geometry
+ * (ft__td_prerun_geometry) nor whether the two meshes match (ft__td_prerun_create). */
+int ft__td_prerun_applies(const ft_cell *cell, const ft_time_domain_request *rq,
+                          int decay_track, int ballast_peaks, double V);
 int ft__td_prerun_geometry(double P, double x0, double run_in, double V, double dt,
                            double t_sched, double L_own, double *shift, double *L_short,
                            size_t *steps);

@@ -184,11 +184,12 @@ typedef struct td_prerun {
     double *w;
 } td_prerun;
 /* The short track of a moving run at V from x0 on p (its damped start's schedule ending at
- * t_sched s), pr->c NULL where none is used (a requested run-in, defects, hanging sleepers,
- * Maxwell springs, no layers, a requested window, a short own track, meshes that do not
- * match); FT_OK or FT_ERR_NOMEM recorded in p. */
+ * t_sched s; ballast_peaks: the run records the peak ballast forces), pr->c NULL where none is
+ * used (where ft__td_prerun_applies says no: V = 0, a requested run-in or window, defects,
+ * hanging sleepers, Maxwell springs, no layers, the peak ballast forces; a short own track;
+ * meshes that do not match); FT_OK or FT_ERR_NOMEM recorded in p. */
 ft_status ft__td_prerun_create(td_prerun *pr, ft_time_domain_plan *p, double V, double x0,
-                               double t_sched);
+                               double t_sched, int ballast_peaks);
 void ft__td_prerun_free(td_prerun *pr);
 /* The state X (u, p, q) of the short track's run moved onto Rp, which holds the run's track
  * in static equilibrium under the wheel; Sc holds the short track's static equilibrium under

@@ -135,6 +135,7 @@ typedef struct ft__estimate {
     double work;
     double nodes;
     double steps;
+    double run_in_track_steps; /* of steps, those run on a short track (time domain) */
 } ft__estimate;
 
 #endif

@@ -30,7 +30,9 @@
  *     f_mean agree with the same runs on a requested track of their own length (the whole
  *     run-in there) within 1e-3 of the force range f_max - f_min (the issue's accuracy; the
  *     corrugation sweep's error against its 2.4 s reference is 2.6e-3 of its range; measured
- *     here 3.0e-5 / 1.2e-5), with the same steps in all. */
+ *     here 3.0e-5 / 1.2e-5), with the same steps in all; the estimate (ft__td_estimate) counts
+ *     the steps they run on the short track exactly, and none for 120 km/h over a hanging
+ *     sleeper in the window (a defect: the run keeps its whole run-in on its own track). */
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
@@ -132,6 +134,25 @@ static void estimate(const ft_cell *cell)
     ft_time_domain_plan_destroy(p);
 }
 
+/* Part 6 (the estimate): ft__td_estimate's steps of rq, those on a short track too, against
+ * what the runs took (ran, ran_short): the same rule (ft__td_prerun_applies) and geometry, so
+ * the short track's steps agree exactly and the total within the rounding of each run up to a
+ * whole step (part 5). */
+static void estimate_short(const ft_cell *cell, const ft_time_domain_request *rq, double ran,
+                           double ran_short, const char *what)
+{
+    ft__estimate e;
+    if (ft__td_estimate(cell, rq, &e) != FT_OK) {
+        ftt_fail("%s: estimate: %s", what, ft_errmsg());
+        return;
+    }
+    printf("%s: estimate %.1f steps, %.0f on a short track; the runs %.0f, %.0f\n", what, e.steps,
+           e.run_in_track_steps, ran, ran_short);
+    ftt_check(e.run_in_track_steps == ran_short && e.steps <= ran && e.steps > ran - 2.0,
+              "%s: the estimate's %.0f steps on a short track (of %.2f) as the runs' %.0f (of "
+              "%.0f)", what, e.run_in_track_steps, e.steps, ran_short, ran);
+}
+
 /* Part 6: the run-in on a short track against the whole run-in on the run's own track. */
 static void short_track(const ft_cell *cell)
 {
@@ -139,12 +160,18 @@ static void short_track(const ft_cell *cell)
     rq.speeds = (ft_time_domain_speeds){120.0, 180.0, 60.0, FT_TD_SPEED_KM_H};
     ft_time_domain_plan *pa = tdt_plan(cell, &rq);
     const double v[2] = {120.0, 180.0};
+    double ran = 0.0, ran_short = 0.0;
+    int ran_all = pa != NULL;
     for (int i = 0; i < 2 && pa; i++) {
         ft_time_domain_summary sa, sb;
         char what[64];
         snprintf(what, sizeof what, "%g km/h, short run-in", v[i]);
-        if (run(pa, v[i] / 3.6, &sa, what) != 0)
+        if (run(pa, v[i] / 3.6, &sa, what) != 0) {
+            ran_all = 0;
             continue;
+        }
+        ran += (double)sa.steps_total;
+        ran_short += (double)sa.run_in_track_steps;
         ft_time_domain_request rb = rq;
         rb.speeds = (ft_time_domain_speeds){v[i], v[i], 0.0, FT_TD_SPEED_KM_H};
         rb.track_length = sa.track_length_m;
@@ -173,6 +200,29 @@ static void short_track(const ft_cell *cell)
         }
         ft_time_domain_plan_destroy(pb);
     }
+    if (ran_all)
+        estimate_short(cell, &rq, ran, ran_short, "120, 180 km/h from the decay");
+    /* a hanging sleeper (a defect, on the plan's track) in the window of the same track: the
+     * run keeps its whole run-in on it, and the estimate counts no short track */
+    ft_time_domain_plan_info info;
+    ft_time_domain_plan_info_get(pa, &info);
+    const double P = cell->period;
+    const ft_time_domain_defect hang = {
+        .kind = FT_TD_DEFECT_HANGING, .settlement = 1e-3,
+        .x = P * (floor(info.window_start / P) + 1.0) + cell->bodies[0].x_centre};
+    ft_time_domain_request rh = rq;
+    rh.speeds = (ft_time_domain_speeds){120.0, 120.0, 0.0, FT_TD_SPEED_KM_H};
+    rh.defects = &hang;
+    rh.n_defects = 1;
+    ft_time_domain_plan *ph = pa ? tdt_plan(cell, &rh) : NULL;
+    ft_time_domain_summary sh;
+    if (ph && run(ph, 120.0 / 3.6, &sh, "120 km/h, hanging sleeper") == 0) {
+        ftt_check(sh.run_in_track_m == 0.0 && sh.run_in_track_steps == 0,
+                  "a hanging sleeper: the whole run-in on the plan's track (%g m, %zu steps)",
+                  sh.run_in_track_m, sh.run_in_track_steps);
+        estimate_short(cell, &rh, (double)sh.steps_total, 0.0, "120 km/h, hanging sleeper");
+    }
+    ft_time_domain_plan_destroy(ph);
     ft_time_domain_plan_destroy(pa);
 }
 
