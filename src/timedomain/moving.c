@@ -258,13 +258,20 @@ static ft_status wheel_steps(wheel_loop *L, size_t s0, size_t s1)
     return st;
 }
 
-/* The run starts at rest on L->p at x (static equilibrium under gravity and the static wheel
- * load), the wheel and body above it. */
-static ft_status wheel_start(wheel_loop *L, double x, double P0)
+/* L->R at rest on L->p with the wheel at x: the static equilibrium under gravity and the
+ * static wheel load P0 (the wheel's shape at x in L->ps); the vehicle is not touched. */
+static ft_status track_at_rest(wheel_loop *L, double x, double P0)
 {
     ft_time_domain_plan *p = L->p;
     ft__td_shape_at(p, x, 0, L->bub, &L->ps);
-    const ft_status st = ft__td_start_at_rest(p, L->R, p->f_grav, &L->ps, P0);
+    return ft__td_start_at_rest(p, L->R, p->f_grav, &L->ps, P0);
+}
+
+/* The run starts at rest on L->p at x (track_at_rest), the wheel and body above it. */
+static ft_status wheel_start(wheel_loop *L, double x, double P0)
+{
+    ft_time_domain_plan *p = L->p;
+    const ft_status st = track_at_rest(L, x, P0);
     if (st != FT_OK)
         return st;
     const double wc0 = ft__td_interp(&L->ps, L->R->u) + L->ps.bubble * P0;
@@ -302,7 +309,6 @@ static ft_status prerun(wheel_loop *L, const td_prerun *pr, double P0, double wr
     const double xt = L->x0 + L->V * ((double)pr->steps * p->dt);
     const size_t nc = Rc.n;
     double *X = NULL;
-    const vehicle_state vs = *L->vs;
     if (st == FT_OK && !(X = malloc(3 * nc * sizeof *X)))
         st = ft__td_fail(c, FT_ERR_NOMEM, "out of memory");
     if (st == FT_OK) {
@@ -310,7 +316,7 @@ static ft_status prerun(wheel_loop *L, const td_prerun *pr, double P0, double wr
         memcpy(X + nc, Rc.pp, nc * sizeof *X);
         memcpy(X + 2 * nc, Rc.qq, nc * sizeof *X);
         /* the short track's static equilibrium under the wheel at xt, into Rc */
-        st = wheel_start(L, xt, P0);
+        st = track_at_rest(L, xt, P0);
     }
     if (st != FT_OK) {
         free(X);
@@ -321,16 +327,17 @@ static ft_status prerun(wheel_loop *L, const td_prerun *pr, double P0, double wr
     L->R = R;
     L->x0 = x0;
     L->xs = p->x_shift;
+    /* the columns of R cached by the element the wheel is on (wheel_steps) were Rc's */
+    L->e_prev = (size_t)-1;
     st = ft__td_run_init(R, p, p->dt, wref);
     const int have_R = st == FT_OK; /* a failed init frees its own */
     /* the own track's static equilibrium under the wheel, plus the short track's motion about
-     * its own; the vehicle as it was */
+     * its own; the vehicle goes on as the short track left it */
     if (st == FT_OK)
-        st = wheel_start(L, xt + pr->shift, P0);
+        st = track_at_rest(L, xt + pr->shift, P0);
     if (st == FT_OK) {
         const double *const Xs[3] = {X, X + nc, X + 2 * nc};
         ft__td_prerun_move(pr, Xs, &Rc, R);
-        *L->vs = vs;
     }
     free(X);
     ft__td_run_free(&Rc);
