@@ -953,17 +953,22 @@ ft_status ft__floquet_condense_cut(ft_floquet *fq, double omega, int undamped, i
 
 ft_floquet *ft__floquet_cut(ft_floquet *fq) { return fq->on_alt ? fq->alt : fq; }
 
+ft_status ft__floquet_cut_status(ft_floquet *fq, ft_status st)
+{
+    const ft_floquet *cut = ft__floquet_cut(fq);
+    if (st != FT_OK && cut != fq)
+        snprintf(fq->errmsg, sizeof fq->errmsg, "%s", cut->errmsg);
+    return st;
+}
+
 static ft_status floquet_solve(ft_floquet *fq, double omega, int undamped, ft_bloch_wave *waves)
 {
     if (!(omega > 0.0) || !isfinite(omega))
         return fail(fq, FT_ERR_INVALID, "frequency must be > 0");
     ft_status st = ft__floquet_condense_cut(fq, omega, undamped, 0);
-    ft_floquet *cut = ft__floquet_cut(fq);
     if (st == FT_OK)
-        st = ft__floquet_bloch(cut, omega, undamped, waves);
-    if (st != FT_OK && cut != fq)
-        snprintf(fq->errmsg, sizeof fq->errmsg, "%s", cut->errmsg);
-    return st;
+        st = ft__floquet_bloch(ft__floquet_cut(fq), omega, undamped, waves);
+    return ft__floquet_cut_status(fq, st);
 }
 
 ft_status ft_floquet_solve(ft_floquet *fq, double omega, int undamped, ft_bloch_wave *waves)

@@ -107,10 +107,7 @@ ft_status ft__floquet_solve_count(ft_floquet *fq, double omega, ft_bloch_wave *w
         return ft__publish(FT_ERR_INVALID, fq->errmsg);
     }
     ft_status st = ft__floquet_condense_cut(fq, omega, 1, 1);
-    ft_floquet *cut = ft__floquet_cut(fq);
     if (st == FT_OK)
-        st = solve_count_on(cut, omega, waves, counts);
-    if (st != FT_OK && cut != fq)
-        snprintf(fq->errmsg, sizeof fq->errmsg, "%s", cut->errmsg);
-    return ft__publish(st, fq->errmsg);
+        st = solve_count_on(ft__floquet_cut(fq), omega, waves, counts);
+    return ft__publish(ft__floquet_cut_status(fq, st), fq->errmsg);
 }

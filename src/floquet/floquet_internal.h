@@ -133,6 +133,10 @@ ft_status ft__floquet_condense_cut(ft_floquet *fq, double omega, int undamped, i
 /* The cut (fq or fq->alt) whose condensation the last ft__floquet_condense_cut chose. */
 ft_floquet *ft__floquet_cut(ft_floquet *fq);
 
+/* st, the status of a solve on ft__floquet_cut(fq); where that failed on the other cut, its
+ * message copied into fq's (the caller reports fq's). */
+ft_status ft__floquet_cut_status(ft_floquet *fq, ft_status st);
+
 /* Node index of a position in cell coordinates (within 1e-9 period), or (size_t)-1. */
 size_t ft__floquet_node_at(const ft_floquet *fq, double x_cell);
 
