@@ -32,7 +32,8 @@
  *     corrugation sweep's error against its 2.4 s reference is 2.6e-3 of its range; measured
  *     here 3.0e-5 / 1.2e-5), with the same steps in all; the estimate (ft__td_estimate) counts
  *     the steps they run on the short track exactly, and none for 120 km/h over a hanging
- *     sleeper in the window (a defect: the run keeps its whole run-in on its own track). */
+ *     sleeper in the window (a defect: the run keeps its whole run-in on its own track); the
+ *     peak ballast forces' run (run_ballast) runs on the plan's track throughout. */
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
@@ -223,6 +224,23 @@ static void short_track(const ft_cell *cell)
         estimate_short(cell, &rh, (double)sh.steps_total, 0.0, "120 km/h, hanging sleeper");
     }
     ft_time_domain_plan_destroy(ph);
+    /* the peak ballast forces of the plan's supports (ft_time_domain_run_ballast, the settling
+     * run): the whole run on the plan's track, no short track (and no own track) */
+    double fb[1024];
+    ft_time_domain_summary sf;
+    if (pa && info.n_supports <= sizeof fb / sizeof fb[0]) {
+        if (ft_time_domain_run_ballast(pa, 120.0 / 3.6, &sf, fb, NULL) != FT_OK)
+            ftt_fail("run_ballast: %s", ft_time_domain_errmsg(pa));
+        else
+            ftt_check(sf.run_in_track_m == 0.0 && sf.run_in_track_steps == 0
+                          && sf.track_length_m == info.track_length,
+                      "the peak ballast forces at 120 km/h: the whole run on the plan's %g m "
+                      "track (%g m, %zu steps on a short track; %g m)", info.track_length,
+                      sf.run_in_track_m, sf.run_in_track_steps, sf.track_length_m);
+    } else if (pa) {
+        ftt_fail("%zu supports: more than the test's %zu", info.n_supports,
+                 sizeof fb / sizeof fb[0]);
+    }
     ft_time_domain_plan_destroy(pa);
 }
 
