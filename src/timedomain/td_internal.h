@@ -352,15 +352,15 @@ ft_status ft__td_auto_track_length(ft_time_domain_plan *p, const ft_cell *cell,
                                    const ft_time_domain_request *rq, double *L);
 
 /* ---- the run-in on a short track (prerun.c) ------------------------------------------------
- * The run-in on a short track (docs/theory-time-domain.md, "The run-in on a short track"):
- * where a run from x0 over run_in (m) at V, its damped start's schedule ending at t_sched s,
- * on an own track of L_own m (period P, step dt) runs its first *steps steps on a track of
- * *L_short m whose coordinates are the own track's less *shift (whole periods): 1, else 0
- * (no short track). Arithmetic only: the estimate (mesh.c) uses it too. */
-/* 1 if a run at V of a plan of rq on cell may run its run-in on a short track, 0 if it keeps
- * its whole run-in on its own track: the rule of ft__td_prerun_create, which the estimate
- * (mesh.c) applies too. decay_track: the plan's track is from the decay or a speed's own
- * (plan.prerun_ok); ballast_peaks: the run records the peak ballast forces of the plan's
+ * The run-in on a short track (docs/theory-time-domain.md, "The run-in on a short track").
+ * ft__td_prerun_geometry: where a run from x0 over run_in (m) at V, its damped start's schedule
+ * ending at t_sched s, on an own track of L_own m (period P, step dt) runs its first *steps steps
+ * on a track of *L_short m whose coordinates are the own track's less *shift (whole periods): 1,
+ * else 0 (no short track). Arithmetic only: the estimate (mesh.c) uses it too.
+ * ft__td_prerun_applies: 1 if a run at V of a plan of rq on cell may run its run-in on a short
+ * track, 0 if it keeps its whole run-in on its own track: the rule of ft__td_prerun_create, which
+ * the estimate (mesh.c) applies too. decay_track: the plan's track is from the decay or a speed's
+ * own (plan.prerun_ok); ballast_peaks: the run records the peak ballast forces of the plan's
  * supports (ft_time_domain_run_ballast), which live on the plan's track. Not the geometry
  * (ft__td_prerun_geometry) nor whether the two meshes match (ft__td_prerun_create). */
 int ft__td_prerun_applies(const ft_cell *cell, const ft_time_domain_request *rq,
