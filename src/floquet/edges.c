@@ -426,10 +426,15 @@ typedef struct scan {
     finder *iv; /* interval i (1 .. n_scan) at iv[i - 1]    */
 } scan;
 
+/* The point's first access is a write (precise = 0, as calloc left it): the eval reads
+ * precise first, and a read of a fresh calloc page maps the shared zero page, which the
+ * write after it must then copy, with a TLB shootdown of the other sweep thread's core
+ * (157 of them a 4001-point scan, perf: ptep_clear_flush from do_wp_page). */
 static int scan_point(void *ctx, size_t i, int worker)
 {
     const scan *s = ctx;
     const double f = s->f0 + (s->f1 - s->f0) * (double)i / (double)s->n_scan;
+    s->p[i].precise = 0;
     return (int)s->eval_fn(s->ctx[worker], f, &s->p[i]);
 }
 
