@@ -458,10 +458,13 @@ static ft_status open_state(ft__outdir *od, int primary, char *err, size_t errle
         od->lockfd = -1;
         return FT_ERR_IO;
     }
+    /* the pid over the old one, then the length cut to it: a truncation to 0 frees the
+     * file's block, which waits for its discard on this machine's file system (0.3-3.5 ms,
+     * perf trace); a reader in between reads up to the first newline, this pid's */
     char pid[32];
     const int n = snprintf(pid, sizeof pid, "%ld\n", (long)getpid());
-    if (ftruncate(od->lockfd, 0) == 0)
-        (void)!pwrite(od->lockfd, pid, (size_t)n, 0);
+    if (pwrite(od->lockfd, pid, (size_t)n, 0) == n)
+        (void)!ftruncate(od->lockfd, n);
     ft__outdir_roll_forward(od);
     clean_orphans(od);
     manifest_read(od);
@@ -550,6 +553,7 @@ ft_status ft__outdir_check(ft__outdir *od, const char *hash, ft__outdir_writes_f
                           void *user, int force, char *err, size_t errlen)
 {
     problems stale = {"", 0}, foreign = {"", 0}, links = {"", 0};
+    size_t dropped = 0;
     DIR *d = ft__outdir_dir_stream(od->dirfd);
     if (!d) {
         ft__output_seterr(err, errlen, "cannot read folder '%s'", od->path);
@@ -604,6 +608,7 @@ ft_status ft__outdir_check(ft__outdir *od, const char *hash, ft__outdir_writes_f
             if (force) {
                 (void)unlinkat(od->dirfd, name, 0);
                 ft__outdir_manifest_drop(od, name);
+                dropped++;
             } else {
                 add_problem(name, &stale);
             }
@@ -628,7 +633,10 @@ ft_status ft__outdir_check(ft__outdir *od, const char *hash, ft__outdir_writes_f
                          od->path, foreign.text, foreign.n > 5 ? ", ..." : "");
         return FT_ERR_IO;
     }
-    return force ? manifest_write(od, err, errlen) : FT_OK;
+    /* the manifest rewritten (a temporary, its fsync, a rename and the folder's fsync: two
+     * device flushes, 1-9 ms here) only when a file it lists was removed above: otherwise it
+     * is the one read at the open (a rerun of the same study with --force) */
+    return force && dropped ? manifest_write(od, err, errlen) : FT_OK;
 }
 
 /* ---- staging and commits ----------------------------------------------------------------- */
