@@ -40,12 +40,37 @@ static const char *errtext(int e, char *buf, size_t n)
  * its identity (device, inode, size, modification time); ft__output_known_hash gives it back
  * only while the file at that path is still that file, else the caller reads the file. A
  * file whose emitter wrote some bytes another way (a FILE on a dup of the descriptor: the
- * report page) is told by its size differing from what was hashed, and is not kept. */
+ * report page before h47) is told by its size differing from what was hashed, and is not kept.
+ * The same pass counts the file's newlines, for the report page's "N rows" of a table (html.c:
+ * it read the whole CSV back to count them, 1.5 MB for that bands.csv). */
 static _Thread_local struct {
     int fd; /* the file being hashed, -1 for none */
     uint64_t size;
+    uint64_t newlines;
+    int last_nl; /* the last byte written was a newline */
     ft_sha256 sha;
-} hashing = {-1, 0, {{0}, 0, {0}, 0}};
+} hashing = {-1, 0, 0, 0, {{0}, 0, {0}, 0}};
+
+/* The number of '\n' bytes in p[0..n): eight bytes a step, each byte that equals '\n' made
+ * 0x80 exactly (x = w ^ 0x0a..0a is zero there; ((x & 0x7f) + 0x7f) | x has the high bit of
+ * every non-zero byte and no carry between bytes), the eight flags summed by one multiply,
+ * the rest byte by byte. */
+static uint64_t count_newlines(const unsigned char *p, size_t n)
+{
+    const uint64_t nl = UINT64_C(0x0a0a0a0a0a0a0a0a), low = UINT64_C(0x7f7f7f7f7f7f7f7f);
+    uint64_t count = 0;
+    size_t i = 0;
+    for (; i + 8 <= n; i += 8) {
+        uint64_t w;
+        memcpy(&w, p + i, sizeof w);
+        const uint64_t x = w ^ nl;
+        const uint64_t zero = ~(((x & low) + low) | x | low);
+        count += ((zero >> 7) * UINT64_C(0x0101010101010101)) >> 56; /* the bytes' 0/1 summed */
+    }
+    for (; i < n; i++)
+        count += p[i] == '\n';
+    return count;
+}
 
 enum { KNOWN_MAX = 64 };
 typedef struct known_hash {
@@ -54,6 +79,7 @@ typedef struct known_hash {
     ino_t ino;
     off_t size;
     struct timespec mtime;
+    uint64_t lines; /* as a line reader counts them: a last line without '\n' is one */
     char hex[65];
 } known_hash;
 static known_hash known[KNOWN_MAX]; /* a ring: an entry not asked for is overwritten later */
@@ -66,7 +92,7 @@ static int same_file(const known_hash *k, const struct stat *st)
            k->mtime.tv_sec == st->st_mtim.tv_sec && k->mtime.tv_nsec == st->st_mtim.tv_nsec;
 }
 
-static void known_put(const char *path, const struct stat *st, const char *hex)
+static void known_put(const char *path, const struct stat *st, const char *hex, uint64_t lines)
 {
     char *copy = ft__strdup(path);
     if (!copy)
@@ -79,7 +105,7 @@ static void known_put(const char *path, const struct stat *st, const char *hex)
     if (at == known_next)
         known_next = (known_next + 1) % KNOWN_MAX;
     free(known[at].path);
-    known[at] = (known_hash){copy, st->st_dev, st->st_ino, st->st_size, st->st_mtim, ""};
+    known[at] = (known_hash){copy, st->st_dev, st->st_ino, st->st_size, st->st_mtim, lines, ""};
     memcpy(known[at].hex, hex, sizeof known[at].hex);
     pthread_mutex_unlock(&known_lock);
 }
@@ -100,11 +126,29 @@ int ft__output_known_hash(const char *path, const struct stat *st, char out[65])
     return found;
 }
 
+int ft__output_known_lines(const char *path, const struct stat *st, uint64_t *lines)
+{
+    int found = 0;
+    pthread_mutex_lock(&known_lock);
+    for (size_t i = 0; i < KNOWN_MAX && !found; i++)
+        if (known[i].path && !strcmp(known[i].path, path)) {
+            found = same_file(&known[i], st);
+            if (found)
+                *lines = known[i].lines;
+        }
+    pthread_mutex_unlock(&known_lock);
+    return found;
+}
+
 int ft__output_write_all(int fd, const void *data, size_t len)
 {
     if (fd == hashing.fd) {
         ft__sha256_update(&hashing.sha, data, len);
         hashing.size += len; /* a failed write fails the file: the digest is then not kept */
+        if (len > 0) {
+            hashing.newlines += count_newlines(data, len);
+            hashing.last_nl = ((const unsigned char *)data)[len - 1] == '\n';
+        }
     }
     const char *p = data;
     while (len > 0) {
@@ -215,6 +259,8 @@ ft_status ft__output_write_temp(const char *path, ft__output_emit_fn emit, const
         msg[0] = '\0';
         hashing.fd = fd;
         hashing.size = 0;
+        hashing.newlines = 0;
+        hashing.last_nl = 0;
         ft__sha256_init(&hashing.sha);
         st = emit(fd, ctx, msg, sizeof msg);
         hashing.fd = -1;
@@ -252,8 +298,9 @@ ft_status ft__output_write_temp(const char *path, ft__output_emit_fn emit, const
         free(tmp);
         return st;
     }
-    if (hex[0])
-        known_put(path, &fst, hex); /* the inode keeps its identity through the rename */
+    if (hex[0]) /* the inode keeps its identity through the rename */
+        known_put(path, &fst, hex,
+                  hashing.newlines + (hashing.size > 0 && !hashing.last_nl ? 1 : 0));
     *tmp_path = tmp;
     return FT_OK;
 }

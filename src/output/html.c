@@ -7,6 +7,7 @@
  * CSV, the provenance, and for a sweep or comparison the index of its cases, each linked to the
  * case's own page. Nothing is fetched: no script, no style sheet, no font from elsewhere.
  * tests/cli/report_page.sh opens it in headless Chromium. */
+#define _GNU_SOURCE /* fopencookie: the page's FILE writes through the atomic writer */
 #include <dirent.h>
 #include <errno.h>
 #include <json-c/json.h>
@@ -198,7 +199,9 @@ static void csv_row(FILE *f, const char *line, const char *cell, const char *lin
 /* A table's first rows and its size, read as a stream (a time history may be large) in
  * blocks whose lines are counted with memchr: a 10,000-frequency bands.csv (1.5 MB) took 1.4 ms
  * line by line with getline, a fifth of that in blocks (issue 12). The first PREVIEW_ROWS + 1
- * lines are kept whole, whatever their length. */
+ * lines are kept whole, whatever their length. A file the atomic writer wrote (every table of
+ * a run) has its lines counted already (ft__output_known_lines) and its size in its stat: only
+ * the blocks that hold its first lines are read (one, for bands.csv). */
 static void table_preview(FILE *f, const char *dir, const char *name)
 {
     char path[2048];
@@ -206,6 +209,10 @@ static void table_preview(FILE *f, const char *dir, const char *name)
     FILE *in = fopen(path, "rb");
     if (!in)
         return;
+    struct stat st;
+    uint64_t known_lines = 0;
+    const int known = fstat(fileno(in), &st) == 0 && S_ISREG(st.st_mode) &&
+                      ft__output_known_lines(path, &st, &known_lines);
     char *head[PREVIEW_ROWS + 1] = {NULL};
     size_t n_lines = 0, bytes = 0;
     char *buf = malloc(PREVIEW_BLOCK);
@@ -214,7 +221,7 @@ static void table_preview(FILE *f, const char *dir, const char *name)
     int partial = 0;   /* the last block did not end a line */
     int lost = 0;      /* the head line being read could not be kept */
     size_t got;
-    while (buf && (got = fread(buf, 1, PREVIEW_BLOCK, in)) > 0) {
+    while (buf && !(known && n_lines > PREVIEW_ROWS) && (got = fread(buf, 1, PREVIEW_BLOCK, in)) > 0) {
         bytes += got;
         for (const char *p = buf, *end = buf + got; p < end;) {
             const char *nl = memchr(p, '\n', (size_t)(end - p));
@@ -254,6 +261,10 @@ static void table_preview(FILE *f, const char *dir, const char *name)
     free(part);
     free(buf);
     fclose(in);
+    if (known) { /* the head is complete (its last line ended, or the file did) */
+        n_lines = (size_t)known_lines;
+        bytes = (size_t)st.st_size;
+    }
     const size_t rows = n_lines ? n_lines - 1 : 0;
     fputs("<section class=\"table\"><h3><a href=\"", f);
     href(f, name);
@@ -525,12 +536,25 @@ typedef struct page_ctx {
     size_t n;
 } page_ctx;
 
+/* A write of the page's FILE: through ft__output_write_all, so that the atomic writer hashes
+ * the page as it is written (run.json does not read it back). */
+static ssize_t page_write(void *cookie, const char *buf, size_t size)
+{
+    const int e = ft__output_write_all(*(const int *)cookie, buf, size);
+    if (e != 0) {
+        errno = e;
+        return -1;
+    }
+    return (ssize_t)size;
+}
+
 /* The page written straight into its staged file: a sweep's index of 2,000 rows is not held
  * in memory (the memory of a sweep's summary does not grow with its cases). */
 static ft_status emit_page(int fd, const void *ctx, char *err, size_t errlen)
 {
     const page_ctx *x = ctx;
-    FILE *f = fdopen(dup(fd), "w");
+    int cookie = fd;
+    FILE *f = fopencookie(&cookie, "w", (cookie_io_functions_t){NULL, page_write, NULL, NULL});
     if (!f) {
         snprintf(err, errlen, "cannot write report.html");
         return FT_ERR_IO;

@@ -268,6 +268,11 @@ int ft__sha256_file(int dirfd, const char *path, char out[65], uint64_t *size);
 struct stat;
 int ft__output_known_hash(const char *path, const struct stat *st, char out[65]);
 
+/* The number of lines of that file (its '\n' bytes, and one more for a last line without
+ * one), counted as it was written, if st is still that file: 1 and *lines, else 0. Asked any
+ * number of times (before its digest is). */
+int ft__output_known_lines(const char *path, const struct stat *st, uint64_t *lines);
+
 /* ---- plots (plot.c) ---------------------------------------------------------------------- */
 
 /* Folder holding the gnuplot scripts: $FLOQTRACK_PLOTS_DIR if set and non-empty, else

@@ -356,6 +356,57 @@ static void test_replace_and_errors(const char *dir)
     ft_table_destroy(t);
 }
 
+/* The lines of the file at path as a line reader counts them, byte by byte: its newlines,
+ * and one more for a last line without one (the report page's count, html.c). */
+static uint64_t count_lines(const char *path)
+{
+    FILE *f = fopen(path, "rb");
+    uint64_t n = 0;
+    int c, last = '\n';
+    while (f && (c = fgetc(f)) != EOF) {
+        n += c == '\n';
+        last = c;
+    }
+    if (f)
+        fclose(f);
+    return n + (last != '\n');
+}
+
+/* The newline count the atomic writer keeps for the page (ft__output_known_lines): texts
+ * with and without a last newline, empty lines, a newline inside a quoted CSV field (one
+ * row, two lines), lengths around the eight-byte steps of its count. */
+static void test_known_lines(const char *dir)
+{
+    static const char *const texts[] = {"", "\n", "a", "a\n", "\n\n\n", "a\nb", "a\nb\n",
+                                        "0123456\n", "01234567\n89", "\n0123456789abcdef\n\n",
+                                        "x\"two\nlines\",y\n\n\n\n\n\n\n\n\n\nz"};
+    char path[4096], err[512] = "";
+    tu_path(path, sizeof path, dir, "lines.txt");
+    for (size_t i = 0; i < sizeof texts / sizeof texts[0]; i++) {
+        CHECK_MSG(ft__output_write_text_atomic(path, texts[i], strlen(texts[i]), err,
+                                               sizeof err) == FT_OK, err);
+        struct stat st;
+        uint64_t lines = 99;
+        CHECK(stat(path, &st) == 0 && ft__output_known_lines(path, &st, &lines) == 1);
+        CHECK_MSG(lines == count_lines(path), texts[i]);
+    }
+    const uint64_t expect[] = {0, 1, 1, 1, 3, 2, 2, 1, 2, 3, 12};
+    for (size_t i = 0; i < sizeof texts / sizeof texts[0]; i++) {
+        CHECK_MSG(ft__output_write_text_atomic(path, texts[i], strlen(texts[i]), err,
+                                               sizeof err) == FT_OK, err);
+        struct stat st;
+        uint64_t lines = 99;
+        CHECK(stat(path, &st) == 0 && ft__output_known_lines(path, &st, &lines) == 1);
+        CHECK_MSG(lines == expect[i], texts[i]);
+    }
+    /* another file at the path since: not answered */
+    FILE *f = fopen(path, "a");
+    CHECK(f && fputc('\n', f) != EOF && fclose(f) == 0);
+    struct stat st;
+    uint64_t lines = 0;
+    CHECK(stat(path, &st) == 0 && ft__output_known_lines(path, &st, &lines) == 0);
+}
+
 /* The digest taken while a table was written (atomic.c, run.json's files) is the SHA-256 of
  * the file read back: a table of 10,007 rows (0.8 MB: several of the writer's 256 kB buffers,
  * text cells with quotes and random doubles among them), written twice to the same path (the
@@ -387,6 +438,10 @@ static void test_hash_while_written(const char *dir)
         char known[65] = "", read_back[65] = "";
         uint64_t size = 0;
         CHECK(stat(path, &st) == 0 && st.st_size > 700000);
+        uint64_t lines = 0;
+        CHECK(ft__output_known_lines(path, &st, &lines) == 1);
+        CHECK(lines == count_lines(path) && lines == ft_table_rows(t) + 1);
+        CHECK(ft__output_known_lines(path, &st, &lines) == 1); /* asked again */
         CHECK(ft__output_known_hash(path, &st, known) == 1);
         CHECK(ft__sha256_file(AT_FDCWD, path, read_back, &size) == 0 &&
               size == (uint64_t)st.st_size);
@@ -415,6 +470,7 @@ int main(void)
     test_api();
     test_round_trip(dir);
     test_hash_while_written(dir);
+    test_known_lines(dir);
     tu_rmtree(dir);
     tu_mkdtemp(dir, sizeof dir, "table");
     test_nonfinite(dir);
