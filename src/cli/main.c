@@ -17,6 +17,9 @@
 #include <stdlib.h>
 #include <string.h>
 #include <unistd.h>
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
 
 #include "floqtrack/floqtrack.h"
 #include "ft_config.h"
@@ -396,6 +399,16 @@ static void exec_mpi(char **argv)
 
 int main(int argc, char **argv)
 {
+#if defined(__GLIBC__)
+    /* A run's arrays of 0.1-1 MB (a sweep's results, the edge scan's points, a table, the CSV
+     * buffer) are taken from the heap and their memory reused when freed, instead of each
+     * being a mapping of its own that is unmapped when freed and faulted in page by page
+     * again for the next one (glibc: from 128 kB): the 10,000-frequency bands run had 941
+     * page faults, 678 with these (bench/single-run.md, h47). Memory above 4 MB is still
+     * mapped alone, and a heap keeps at most 16 MB free. */
+    mallopt(M_MMAP_THRESHOLD, 4 << 20);
+    mallopt(M_TRIM_THRESHOLD, 16 << 20);
+#endif
 #if FT_HAVE_MPI && !defined(FT_BATCH_MPI)
     exec_mpi(argv);
 #endif
