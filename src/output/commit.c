@@ -6,6 +6,7 @@
 #include <errno.h>
 #include <fcntl.h>
 #include <pthread.h>
+#include <stdatomic.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -87,9 +88,27 @@ static void io_do(io_op *o)
     o->err = r != 0 ? errno : 0;
 }
 
+/* A step's calls handed out one at a time, to this thread and to the threads started for the
+ * step alike: a thread that starts late (on a busy machine a new thread waited 0.3-4 ms for a
+ * core, uprobes) finds its call made already, instead of the step waiting for it. */
+typedef struct io_queue {
+    io_step *s;
+    atomic_size_t next;
+} io_queue;
+
+static void io_drain(io_queue *q)
+{
+    for (;;) {
+        const size_t i = atomic_fetch_add(&q->next, 1);
+        if (i >= q->s->n)
+            return;
+        io_do(&q->s->op[i]);
+    }
+}
+
 static void *io_thread(void *p)
 {
-    io_do(p);
+    io_drain(p);
     return NULL;
 }
 
@@ -121,26 +140,22 @@ static size_t io_add(io_step *s, int kind, int fd, int to_fd, const char *from, 
     return s->n++;
 }
 
-/* Make every call of the step, IO_MAX_THREADS at a time (one on this thread, the others each
- * on a thread of its own; a thread that cannot be started leaves its call to this one), and
- * wait for all; the descriptors the step owns are closed. The calls' errors stay in op[].err
- * until io_free. */
+/* Make every call of the step, at most IO_MAX_THREADS at a time (this thread and a thread
+ * for each other call, up to IO_MAX_THREADS - 1; a thread that cannot be started leaves its
+ * calls to the others), and wait for all; the descriptors the step owns are closed. The
+ * calls' errors stay in op[].err until io_free. */
 static void io_run(io_step *s)
 {
-    for (size_t at = 0; at < s->n; at += IO_MAX_THREADS) {
-        const size_t m = s->n - at < IO_MAX_THREADS ? s->n - at : IO_MAX_THREADS;
-        pthread_t th[IO_MAX_THREADS];
-        int started[IO_MAX_THREADS];
-        for (size_t i = 1; i < m; i++)
-            started[i] = pthread_create(&th[i], NULL, io_thread, &s->op[at + i]) == 0;
-        io_do(&s->op[at]);
-        for (size_t i = 1; i < m; i++) {
-            if (started[i])
-                pthread_join(th[i], NULL);
-            else
-                io_do(&s->op[at + i]);
-        }
-    }
+    io_queue q = {.s = s};
+    atomic_init(&q.next, 0);
+    pthread_t th[IO_MAX_THREADS];
+    size_t started = 0;
+    for (size_t i = 1; i < s->n && i < IO_MAX_THREADS && atomic_load(&q.next) < s->n; i++)
+        if (pthread_create(&th[started], NULL, io_thread, &q) == 0)
+            started++;
+    io_drain(&q);
+    for (size_t i = 0; i < started; i++)
+        pthread_join(th[i], NULL);
     for (size_t i = 0; i < s->n; i++)
         if (s->op[i].owned) {
             close(s->op[i].fd);
