@@ -6,7 +6,6 @@
 #include <errno.h>
 #include <fcntl.h>
 #include <pthread.h>
-#include <stdatomic.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -15,6 +14,7 @@
 #include <unistd.h>
 
 #include "output/outdir_impl.h"
+#include "util/parallel.h"
 #include "util/util.h"
 
 /* Start the writeback of fd's file, waiting for nothing but a full device queue (atomic.c:
@@ -88,28 +88,12 @@ static void io_do(io_op *o)
     o->err = r != 0 ? errno : 0;
 }
 
-/* A step's calls handed out one at a time, to this thread and to the threads started for the
- * step alike: a thread that starts late (on a busy machine a new thread waited 0.3-4 ms for a
- * core, uprobes) finds its call made already, instead of the step waiting for it. */
-typedef struct io_queue {
-    io_step *s;
-    atomic_size_t next;
-} io_queue;
-
-static void io_drain(io_queue *q)
+/* One call of a step (ft__parallel_for's body). */
+static int io_point(void *ctx, size_t i, int worker)
 {
-    for (;;) {
-        const size_t i = atomic_fetch_add(&q->next, 1);
-        if (i >= q->s->n)
-            return;
-        io_do(&q->s->op[i]);
-    }
-}
-
-static void *io_thread(void *p)
-{
-    io_drain(p);
-    return NULL;
+    (void)worker;
+    io_do(&((io_step *)ctx)->op[i]);
+    return 0;
 }
 
 /* Add a call to the step; when out of memory it is made at once (the step's calls have no
@@ -140,22 +124,16 @@ static size_t io_add(io_step *s, int kind, int fd, int to_fd, const char *from, 
     return s->n++;
 }
 
-/* Make every call of the step, at most IO_MAX_THREADS at a time (this thread and a thread
- * for each other call, up to IO_MAX_THREADS - 1; a thread that cannot be started leaves its
- * calls to the others), and wait for all; the descriptors the step owns are closed. The
- * calls' errors stay in op[].err until io_free. */
+/* Make every call of the step, at most IO_MAX_THREADS at a time, and wait for all: the calls
+ * handed out one at a time (ft__parallel_for) to this thread and to a thread for each other
+ * call, so that a call whose thread starts late (0.3-4 ms for a new thread to get a core at
+ * load 2, h47) is made by one that runs, and the step does not wait for a thread that found
+ * no call left. The descriptors the step owns are closed. The calls' errors stay in
+ * op[].err until io_free. */
 static void io_run(io_step *s)
 {
-    io_queue q = {.s = s};
-    atomic_init(&q.next, 0);
-    pthread_t th[IO_MAX_THREADS];
-    size_t started = 0;
-    for (size_t i = 1; i < s->n && i < IO_MAX_THREADS && atomic_load(&q.next) < s->n; i++)
-        if (pthread_create(&th[started], NULL, io_thread, &q) == 0)
-            started++;
-    io_drain(&q);
-    for (size_t i = 0; i < started; i++)
-        pthread_join(th[i], NULL);
+    ft__parallel par = {.n = s->n, .n_threads = IO_MAX_THREADS, .body = io_point, .ctx = s};
+    (void)ft__parallel_for(&par);
     for (size_t i = 0; i < s->n; i++)
         if (s->op[i].owned) {
             close(s->op[i].fd);
