@@ -110,32 +110,37 @@ static void known_put(const char *path, const struct stat *st, const char *hex, 
     pthread_mutex_unlock(&known_lock);
 }
 
+/* The entry of path (known_lock held), or -1. */
+static int known_index(const char *path)
+{
+    for (int i = 0; i < KNOWN_MAX; i++)
+        if (known[i].path && !strcmp(known[i].path, path))
+            return i;
+    return -1;
+}
+
 int ft__output_known_hash(const char *path, const struct stat *st, char out[65])
 {
-    int found = 0;
     pthread_mutex_lock(&known_lock);
-    for (size_t i = 0; i < KNOWN_MAX && !found; i++)
-        if (known[i].path && !strcmp(known[i].path, path)) {
-            found = same_file(&known[i], st);
-            if (found)
-                memcpy(out, known[i].hex, sizeof known[i].hex);
-            free(known[i].path);
-            known[i].path = NULL; /* asked once: run.json is made once per folder */
-        }
+    const int i = known_index(path);
+    const int found = i >= 0 && same_file(&known[i], st);
+    if (found)
+        memcpy(out, known[i].hex, sizeof known[i].hex);
+    if (i >= 0) {
+        free(known[i].path);
+        known[i].path = NULL; /* asked once: run.json is made once per folder */
+    }
     pthread_mutex_unlock(&known_lock);
     return found;
 }
 
 int ft__output_known_lines(const char *path, const struct stat *st, uint64_t *lines)
 {
-    int found = 0;
     pthread_mutex_lock(&known_lock);
-    for (size_t i = 0; i < KNOWN_MAX && !found; i++)
-        if (known[i].path && !strcmp(known[i].path, path)) {
-            found = same_file(&known[i], st);
-            if (found)
-                *lines = known[i].lines;
-        }
+    const int i = known_index(path);
+    const int found = i >= 0 && same_file(&known[i], st);
+    if (found)
+        *lines = known[i].lines;
     pthread_mutex_unlock(&known_lock);
     return found;
 }

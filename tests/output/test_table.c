@@ -382,22 +382,14 @@ static void test_known_lines(const char *dir)
                                         "x\"two\nlines\",y\n\n\n\n\n\n\n\n\n\nz"};
     char path[4096], err[512] = "";
     tu_path(path, sizeof path, dir, "lines.txt");
+    const uint64_t expect[] = {0, 1, 1, 1, 3, 2, 2, 1, 2, 3, 12}; /* counted by hand */
     for (size_t i = 0; i < sizeof texts / sizeof texts[0]; i++) {
         CHECK_MSG(ft__output_write_text_atomic(path, texts[i], strlen(texts[i]), err,
                                                sizeof err) == FT_OK, err);
         struct stat st;
         uint64_t lines = 99;
         CHECK(stat(path, &st) == 0 && ft__output_known_lines(path, &st, &lines) == 1);
-        CHECK_MSG(lines == count_lines(path), texts[i]);
-    }
-    const uint64_t expect[] = {0, 1, 1, 1, 3, 2, 2, 1, 2, 3, 12};
-    for (size_t i = 0; i < sizeof texts / sizeof texts[0]; i++) {
-        CHECK_MSG(ft__output_write_text_atomic(path, texts[i], strlen(texts[i]), err,
-                                               sizeof err) == FT_OK, err);
-        struct stat st;
-        uint64_t lines = 99;
-        CHECK(stat(path, &st) == 0 && ft__output_known_lines(path, &st, &lines) == 1);
-        CHECK_MSG(lines == expect[i], texts[i]);
+        CHECK_MSG(lines == count_lines(path) && lines == expect[i], texts[i]);
     }
     /* another file at the path since: not answered */
     FILE *f = fopen(path, "a");
