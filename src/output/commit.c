@@ -14,6 +14,7 @@
 #include <unistd.h>
 
 #include "output/outdir_impl.h"
+#include "util/parallel.h"
 #include "util/util.h"
 
 /* Start the writeback of fd's file, waiting for nothing but a full device queue (atomic.c:
@@ -87,10 +88,12 @@ static void io_do(io_op *o)
     o->err = r != 0 ? errno : 0;
 }
 
-static void *io_thread(void *p)
+/* One call of a step (ft__parallel_for's body). */
+static int io_point(void *ctx, size_t i, int worker)
 {
-    io_do(p);
-    return NULL;
+    (void)worker;
+    io_do(&((io_step *)ctx)->op[i]);
+    return 0;
 }
 
 /* Add a call to the step; when out of memory it is made at once (the step's calls have no
@@ -121,26 +124,16 @@ static size_t io_add(io_step *s, int kind, int fd, int to_fd, const char *from, 
     return s->n++;
 }
 
-/* Make every call of the step, IO_MAX_THREADS at a time (one on this thread, the others each
- * on a thread of its own; a thread that cannot be started leaves its call to this one), and
- * wait for all; the descriptors the step owns are closed. The calls' errors stay in op[].err
- * until io_free. */
+/* Make every call of the step, at most IO_MAX_THREADS at a time, and wait for all: the calls
+ * handed out one at a time (ft__parallel_for) to this thread and to a thread for each other
+ * call, so that a call whose thread starts late (0.3-4 ms for a new thread to get a core at
+ * load 2, h47) is made by one that runs, and the step does not wait for a thread that found
+ * no call left. The descriptors the step owns are closed. The calls' errors stay in
+ * op[].err until io_free. */
 static void io_run(io_step *s)
 {
-    for (size_t at = 0; at < s->n; at += IO_MAX_THREADS) {
-        const size_t m = s->n - at < IO_MAX_THREADS ? s->n - at : IO_MAX_THREADS;
-        pthread_t th[IO_MAX_THREADS];
-        int started[IO_MAX_THREADS];
-        for (size_t i = 1; i < m; i++)
-            started[i] = pthread_create(&th[i], NULL, io_thread, &s->op[at + i]) == 0;
-        io_do(&s->op[at]);
-        for (size_t i = 1; i < m; i++) {
-            if (started[i])
-                pthread_join(th[i], NULL);
-            else
-                io_do(&s->op[at + i]);
-        }
-    }
+    ft__parallel par = {.n = s->n, .n_threads = IO_MAX_THREADS, .body = io_point, .ctx = s};
+    (void)ft__parallel_for(&par);
     for (size_t i = 0; i < s->n; i++)
         if (s->op[i].owned) {
             close(s->op[i].fd);
