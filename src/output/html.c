@@ -221,7 +221,8 @@ static void table_preview(FILE *f, const char *dir, const char *name)
     int partial = 0;   /* the last block did not end a line */
     int lost = 0;      /* the head line being read could not be kept */
     size_t got;
-    while (buf && !(known && n_lines > PREVIEW_ROWS) && (got = fread(buf, 1, PREVIEW_BLOCK, in)) > 0) {
+    while (buf && !(known && n_lines > PREVIEW_ROWS)
+           && (got = fread(buf, 1, PREVIEW_BLOCK, in)) > 0) {
         bytes += got;
         for (const char *p = buf, *end = buf + got; p < end;) {
             const char *nl = memchr(p, '\n', (size_t)(end - p));
