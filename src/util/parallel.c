@@ -31,7 +31,6 @@ struct loop {
     pthread_cond_t idle;    /* active reached 0                                               */
     size_t done;
     size_t chunk;           /* consecutive points handed out at once                          */
-    int lock_ok;
     worker_arg args[FT__PARALLEL_MAX_THREADS];
 };
 
@@ -48,16 +47,14 @@ int ft__parallel_workers(size_t n, int n_threads)
 /* Record the failure of point i, kept if it is the lowest so far. */
 static void record_failure(loop *l, size_t i, int worker, int value)
 {
-    if (l->lock_ok)
-        pthread_mutex_lock(&l->lock);
+    pthread_mutex_lock(&l->lock);
     if (i < atomic_load(&l->stop_at)) {
         atomic_store(&l->stop_at, i);
         l->p->failed = i;
         l->p->failed_worker = worker;
         l->p->failed_value = value;
     }
-    if (l->lock_ok)
-        pthread_mutex_unlock(&l->lock);
+    pthread_mutex_unlock(&l->lock);
 }
 
 static void run_points(loop *l, int worker)
@@ -74,7 +71,7 @@ static void run_points(loop *l, int worker)
                 record_failure(l, i, worker, v);
                 return;
             }
-            if (p->progress && l->lock_ok) {
+            if (p->progress) {
                 pthread_mutex_lock(&l->lock);
                 p->progress(p->ctx, ++l->done, p->n);
                 pthread_mutex_unlock(&l->lock);
@@ -145,7 +142,6 @@ int ft__parallel_for(ft__parallel *p)
         free(l);
         return run_alone(p);
     }
-    l->lock_ok = 1;
     l->p = p;
     l->n = p->n;
     atomic_init(&l->next, 0);
